@@ -1,0 +1,63 @@
+# tensegrity: static analysis of tensegrity structures.
+# `make` builds build/libtensegrity.a and build/tensegrity; `make test` installs
+# missing dependencies, builds and runs every test; `make demo` solves Example 1.
+
+CC      ?= cc
+PKGS    := gsl libcjson
+OPT     ?= -O2 -g
+CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
+           -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
+           $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
+BUILD   ?= build
+
+LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+HEADERS  := $(wildcard include/*.h src/*.h)
+
+.PHONY: all deps demo test check bench asan clean
+
+all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff
+
+deps:
+	@sh scripts/install-deps.sh
+
+demo: deps
+	@$(MAKE) --no-print-directory all
+	./$(BUILD)/tensegrity solve problems/example1.json
+
+test: deps
+	@$(MAKE) --no-print-directory check
+
+check: all
+	@sh tests/run.sh $(BUILD)
+
+bench: all
+	@sh scripts/bench.sh $(BUILD)
+
+asan:
+	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" LDFLAGS="-fsanitize=address,undefined" check
+
+$(BUILD)/obj/%.o: src/%.c $(HEADERS) | $(BUILD)/obj
+	$(CC) $(CFLAGS) -Isrc -c $< -o $@
+
+$(BUILD)/libtensegrity.a: $(LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/tensegrity: $(BUILD)/obj/main.o $(BUILD)/libtensegrity.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/tests/%: tests/%.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
+	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+$(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
+
+$(BUILD) $(BUILD)/obj $(BUILD)/tests:
+	mkdir -p $@
+
+clean:
+	rm -rf build build-asan

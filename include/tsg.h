@@ -1,0 +1,12 @@
+/* Umbrella header of the tensegrity library. */
+#ifndef TSG_H
+#define TSG_H
+
+#include "tsg_status.h"
+#include "tsg_model.h"
+#include "tsg_energy.h"
+#include "tsg_solve.h"
+#include "tsg_verify.h"
+#include "tsg_io.h"
+
+#endif /* TSG_H */

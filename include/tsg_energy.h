@@ -1,0 +1,56 @@
+/* Total potential Pi = V - W, its gradient and Hessian (eqs. 3.26-3.46), and
+   the applied-load vector they take.  Pure functions: no I/O, no allocation. */
+#ifndef TSG_ENERGY_H
+#define TSG_ENERGY_H
+
+#include "tsg_model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The loads on strut j at one load step reduce to TSG_LV numbers at
+   lv[TSG_LV*j + ...]:
+     F[3]  = sum of the force vectors on the strut,
+     G[3]  = sum of L_F times each force (its moment arm along the strut),
+     M_eps, M_beta = sums of the generalized moments.
+   The external work of eqs. 3.26-3.36 is then
+     W_j = F . E_j + G . s_j + M_eps eps_j + M_beta beta_j. */
+enum {
+    TSG_LV_F = 0,
+    TSG_LV_G = 3,
+    TSG_LV_MEPS = 6,
+    TSG_LV_MBETA = 7,
+    TSG_LV = 8
+};
+
+/* Fills lv (length TSG_LV * nstruts, output) with the model's loads scaled
+   by load_factor.  TURNING loads take their direction from the state qref
+   (length 4n, input; the previous step's equilibrium); qref may be NULL only
+   if the model has no TURNING load. */
+tsg_status tsg_model_load_vector(const tsg_model *model, double load_factor,
+                                 const double *qref, double *lv);
+
+/* Total potential Pi (eq. 3.37 summed, minus W) at q (length 4n) under lv.
+   If grad is not NULL it receives dPi/dq (length 4n).  If hess is not NULL
+   it receives d2Pi/dq2 as a dense row-major 4n x 4n matrix.  pi may be NULL.
+   Returns TSG_OK, or TSG_EDOMAIN if a tie has zero length at q. */
+tsg_status tsg_energy(const tsg_model *model, const double *lv, const double *q,
+                      double *pi, double *grad, double *hess);
+
+/* The same with a caller's workspace `work` of tsg_energy_work_size(model)
+   doubles (or NULL), so that large structures compute each strut's frame
+   once per evaluation without allocating. */
+size_t tsg_energy_work_size(const tsg_model *model);
+tsg_status tsg_energy_work(const tsg_model *model, const double *lv, const double *q,
+                           double *work, double *pi, double *grad, double *hess);
+
+/* Tie part V alone and the external work W alone (either may be NULL). */
+tsg_status tsg_energy_parts(const tsg_model *model, const double *lv, const double *q,
+                            double *v, double *w);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_ENERGY_H */

@@ -1,0 +1,57 @@
+/* Problem files (JSON) in, results (text report, JSON, CSV) out.  These are
+   the only functions that know the file formats (docs/problem-format.md,
+   docs/output.md).  They read and write the streams they are given; the
+   library opens no file. */
+#ifndef TSG_IO_H
+#define TSG_IO_H
+
+#include <stdio.h>
+#include "tsg_solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Where and why a problem file was rejected. */
+typedef struct {
+    char message[512]; /* "FILE: PLACE: PROBLEM", one line, no newline */
+} tsg_error;
+
+/* Reads a problem from `in` (the whole stream), named `name` in messages.
+   On TSG_OK *out owns a new problem (tsg_problem_free()).  On failure *out is
+   NULL and err->message names the file, the place in it (a JSON path such as
+   loads[2].strut, or line:column for syntax errors) and what is wrong:
+   TSG_EPARSE for any fault of the file, TSG_EIO if it cannot be read,
+   TSG_ENOMEM.  Never prints. */
+tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out,
+                            tsg_error *err);
+
+/* Reads a problem from a string of length len (need not be NUL-terminated). */
+tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,
+                                   tsg_problem **out, tsg_error *err);
+
+/* Writing.  Flags select what goes out. */
+enum {
+    TSG_WRITE_ALL_STEPS = 1 /* every step, not just the final state (report) */
+};
+
+/* Readable report of the final state (or every state with
+   TSG_WRITE_ALL_STEPS).  Returns TSG_EIO on a write error. */
+tsg_status tsg_write_report(FILE *out, const tsg_problem *problem,
+                            const tsg_result *result, unsigned flags);
+
+/* The whole result as one JSON object {"status": ..., "steps": [...]}
+   (docs/output.md).  Numbers are printed with %.17g; non-finite ones as null. */
+tsg_status tsg_write_json(FILE *out, const tsg_problem *problem,
+                          const tsg_result *result);
+
+/* CSV tables: one row per step, per step and strut, per step and tie. */
+tsg_status tsg_write_csv_steps(FILE *out, const tsg_result *result);
+tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result);
+tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_IO_H */

@@ -1,0 +1,174 @@
+/* Problems (a model, a start, a load path, options), the solvers that follow
+   the load path, and the verified results they return. */
+#ifndef TSG_SOLVE_H
+#define TSG_SOLVE_H
+
+#include <stddef.h>
+#include "tsg_model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Solver methods.  Newton on the virtual-work residuals is always built in;
+   the minimisers are drop-in methods of the same interface. */
+typedef enum {
+    TSG_METHOD_NEWTON = 0
+} tsg_method;
+
+/* Every tolerance and limit of the numerics, with defaults from
+   tsg_options_default(). */
+typedef struct {
+    tsg_method method;
+    /* Newton on the residuals (src/newton.c) */
+    double ftol;          /* converged when max |f_i| <= ftol * fscale, where
+                             fscale is the largest single term of the residual
+                             equations (tie force times lever, load) */
+    int max_iter;         /* Newton iterations per load step */
+    double ls_armijo;     /* sufficient-decrease constant of the line search */
+    double ls_shrink;     /* step reduction factor of the line search, in (0,1) */
+    double ls_min;        /* smallest step fraction before giving up */
+    double max_angle_step;/* largest change of an angle in one Newton step, rad */
+    double max_length_step;/* largest change of a base coordinate in one Newton
+                              step, as a fraction of the longest strut */
+    double singular_rcond;/* reciprocal condition below which a Newton matrix is
+                             treated as singular and regularised */
+    /* Unloaded position (Yin's equations, src/yin.c) */
+    double yin_tol;       /* relative residual of eqs. 3.16-3.18 */
+    int yin_max_iter;
+    /* Verification (src/verify.c) */
+    double eig_tol;       /* an eigenvalue with |lambda| <= eig_tol * max|lambda|
+                             counts as zero (class "singular") */
+    double sym_tol;       /* relative size below which a net load component
+                             counts as zero when rigid motions are detected */
+    int stability;        /* compute eigenvalues and the stability class (1) */
+    /* Input */
+    double start_length_tol; /* relative tolerance on |top - base| - length of
+                                an explicit start given by tops: the thesis
+                                prints Section 2.5's start to three digits
+                                (0.2497 m for a 0.25 m strut) */
+} tsg_options;
+
+/* Fills *options with the defaults (documented in docs/solver.md). */
+void tsg_options_default(tsg_options *options);
+
+/* How the first state is obtained. */
+typedef enum {
+    TSG_START_UNLOADED = 0, /* Yin's unloaded prism (needs a prism model) */
+    TSG_START_Q = 1,        /* explicit coordinates */
+    TSG_START_TOPS = 2      /* explicit tops and bases, by inverse kinematics */
+} tsg_start_kind;
+
+/* Opaque problem: owns a model, a start, the number of load steps and the
+   options.  Defined in src/problem.c. */
+typedef struct tsg_problem tsg_problem;
+
+/* Allocates a problem that takes ownership of model (freed with the
+   problem).  Defaults: start unloaded, 1 step, tsg_options_default().
+   Returns NULL if model is NULL or out of memory (then model is freed). */
+tsg_problem *tsg_problem_alloc(tsg_model *model);
+void tsg_problem_free(tsg_problem *problem);
+
+tsg_model *tsg_problem_model(tsg_problem *problem);
+const tsg_model *tsg_problem_model_const(const tsg_problem *problem);
+tsg_options *tsg_problem_options(tsg_problem *problem);
+const tsg_options *tsg_problem_options_const(const tsg_problem *problem);
+/* Number of load steps N >= 1: step s applies the load factor s / N. */
+tsg_status tsg_problem_set_steps(tsg_problem *problem, size_t steps);
+size_t tsg_problem_steps(const tsg_problem *problem);
+/* Start from Yin's unloaded position. */
+void tsg_problem_start_unloaded(tsg_problem *problem);
+/* Start from q (length 4n, copied). */
+tsg_status tsg_problem_start_q(tsg_problem *problem, const double *q);
+/* Start from the tops (3n numbers) and bases (2n numbers, a_j b_j; NULL puts
+   every base at the origin), both copied; the angles follow by inverse
+   kinematics.  TSG_EDOMAIN if a top is not at the strut's length from its
+   base to options.start_length_tol. */
+tsg_status tsg_problem_start_tops(tsg_problem *problem, const double *tops,
+                                  const double *bases);
+tsg_start_kind tsg_problem_start_kind(const tsg_problem *problem);
+/* Free-form text of the problem's source (thesis section), copied; NULL clears. */
+tsg_status tsg_problem_set_source(tsg_problem *problem, const char *source);
+const char *tsg_problem_source(const tsg_problem *problem);
+
+/* Stability of an equilibrium from the eigenvalues of the Hessian of Pi on
+   the free coordinates, rigid motions projected out. */
+typedef enum {
+    TSG_STAB_MINIMUM = 0, /* every eigenvalue positive: stable */
+    TSG_STAB_SADDLE = 1,  /* `index` negative eigenvalues, none zero */
+    TSG_STAB_MAXIMUM = 2, /* every eigenvalue negative */
+    TSG_STAB_SINGULAR = 3,/* some eigenvalue zero to tolerance */
+    TSG_STAB_UNKNOWN = 4  /* not computed */
+} tsg_stab_class;
+
+const char *tsg_stab_class_name(tsg_stab_class c);
+
+/* One state on the load path, verified.  Arrays are owned by the result. */
+typedef struct {
+    double load_factor;    /* s / N; 0 for the start state */
+    int converged;         /* 1 if the solver met its tolerance */
+    tsg_status status;     /* TSG_OK, or why the step failed */
+    int iterations;        /* Newton iterations of this step */
+    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta] */
+    double *E, *A;         /* 3n bases and 3n tops */
+    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h) */
+    double *tie_length;    /* nties */
+    double *tie_tension;   /* nties, k (w - w0) */
+    double *plucker;       /* 6 nties: unitized line coordinates [s; r1 x s]
+                              of each tie from its first end to its second,
+                              about the global origin (eq. 2.22) */
+    double *reaction_force;  /* 3n, global frame, at each base */
+    double *reaction_moment; /* 3n, global frame, about each base */
+    double pi;             /* total potential Pi = V - W */
+    double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 over free coords */
+    double residual_scale; /* fscale of tsg_options.ftol */
+    double newton3_max;    /* largest deviation of the strut wrench balances */
+    tsg_stab_class stab_class;
+    size_t stab_index;     /* number of negative eigenvalues */
+    size_t neig;           /* number of eigenvalues (free coords - rigid modes) */
+    double *eig;           /* neig eigenvalues, ascending (NULL if not computed) */
+    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged */
+} tsg_step;
+
+/* Opaque result of a solve; defined in src/result.c. */
+typedef struct tsg_result tsg_result;
+void tsg_result_free(tsg_result *result);
+
+/* Overall status: TSG_OK when every step converged, TSG_ENOCONV when the
+   path stopped at a step that did not (that step is the last one stored, with
+   what it reached). */
+tsg_status tsg_result_status(const tsg_result *result);
+/* Message for the overall status (static or owned by the result). */
+const char *tsg_result_message(const tsg_result *result);
+/* Number of stored states: the start (index 0) and one per attempted step. */
+size_t tsg_result_nsteps(const tsg_result *result);
+const tsg_step *tsg_result_step(const tsg_result *result, size_t i);
+const tsg_model *tsg_result_model(const tsg_result *result);
+tsg_method tsg_result_method(const tsg_result *result);
+/* Rigid motions found (bit 0: x translation, bit 1: y, bit 2: rotation about z)
+   and the coordinates held to fix that gauge (4j + TSG_Q_*), ngauge of them. */
+unsigned tsg_result_rigid_mask(const tsg_result *result);
+size_t tsg_result_ngauge(const tsg_result *result);
+size_t tsg_result_gauge(const tsg_result *result, size_t i);
+/* Yin's R_B, R_T, L, H of the unloaded prism (eqs. 3.16-3.22); returns 0 if
+   the start was not the unloaded prism. */
+int tsg_result_yin(const tsg_result *result, double out[4]);
+
+/* Solves the problem along its load path.  On TSG_OK or TSG_ENOCONV *out owns
+   a new result (free with tsg_result_free()); on any other status *out is
+   NULL and message (if not NULL, msglen > 0) receives an explanation. */
+tsg_status tsg_solve(const tsg_problem *problem, tsg_result **out, char *message,
+                     size_t msglen);
+
+/* Yin's unloaded prism (eqs. 3.11-3.25, MODEL.md with errata 1-2): solves
+   eqs. 3.16-3.18 for R_B, R_T, L with a GSL multiroot solver and the analytic
+   Jacobian, then fills q (length 4n) from eqs. 3.20-3.25.  yin (may be NULL)
+   receives R_B, R_T, L, H. */
+tsg_status tsg_yin(const tsg_prism *prism, const tsg_options *options, double *q,
+                   double yin[4]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_SOLVE_H */

@@ -1,0 +1,35 @@
+/* Status codes returned by every tensegrity library function. */
+#ifndef TSG_STATUS_H
+#define TSG_STATUS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One status enum for the whole library.  TSG_OK is zero.  Codes below
+   TSG_EINVAL are results, not errors of input: the computation ran and did
+   not reach what was asked (a solver that did not converge, a singular
+   system).  Codes from TSG_EINVAL on are errors: bad arguments, bad problem
+   files, out of memory, a backend that was built out. */
+typedef enum {
+    TSG_OK = 0,
+    TSG_ENOCONV,   /* did not converge within the iteration limit */
+    TSG_ESINGULAR, /* a linear system was singular where it had to be solved */
+    TSG_EDOMAIN,   /* configuration undefined (a tie of zero length, a strut
+                      lying in the floor plane); recoverable: try a shorter step */
+    TSG_EINVAL,    /* invalid argument or model */
+    TSG_ENOMEM,    /* out of memory */
+    TSG_EPARSE,    /* problem or result file not valid */
+    TSG_EIO,       /* a file could not be read or written */
+    TSG_EBACKEND   /* the requested solver backend is not built in */
+} tsg_status;
+
+/* Static, human-readable description of a status (never NULL, never to be
+   freed). */
+const char *tsg_strerror(tsg_status status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_STATUS_H */

@@ -1,0 +1,75 @@
+/* Verification of a state, by code independent of the energy's gradient:
+   the virtual-work residuals, the Newton's-third-law wrench balance of every
+   strut in Pluecker coordinates, the reactions, and the stability class. */
+#ifndef TSG_VERIFY_H
+#define TSG_VERIFY_H
+
+#include "tsg_model.h"
+#include "tsg_solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Virtual-work residuals f (eqs. 3.43-3.46), computed from the tie forces and
+   the loads: f receives 4n numbers, strut-major; fixed coordinates are
+   included (their equations are carried by the supports).  If scale is not
+   NULL it receives the largest absolute single term over the free coordinates,
+   the yardstick of tsg_options.ftol.  Returns TSG_EDOMAIN if a tie has zero
+   length. */
+tsg_status tsg_residual(const tsg_model *model, const double *lv, const double *q,
+                        double *f, double *scale);
+
+/* Unitized Pluecker coordinates (eq. 2.22) of the line from p to r:
+   out[0..2] = (r - p)/|r - p|, out[3..5] = p x out[0..2].  TSG_EDOMAIN if
+   p == r. */
+tsg_status tsg_plucker(const double p[3], const double r[3], double out[6]);
+
+/* Expresses the line (or wrench) `line` (6 numbers, global frame A) in the
+   joint frame C of a strut with base `base` (3 numbers) and first rotation
+   eps: $C = e^{-1} $A with e of eqs. 2.26-2.30, R = Rx(eps) (eq. 2.67). */
+void tsg_plucker_to_joint(const double line[6], const double base[3], double eps,
+                          double out[6]);
+
+/* Newton's-third-law check of every strut (Sections 2.4, 2.6, 4.3.2,
+   4.4.2): the wrench of the tie forces at the strut's two ends, of the
+   external forces and of the external moments, about its base.  The joint
+   cannot carry moment along its two axes (base x, and (0, cos eps, sin eps))
+   unless that rotation is fixed, nor horizontal force along a free base
+   coordinate; the largest such component over all struts goes to *max_dev.
+   What the support does carry is the reaction: force and moment (3n each,
+   global frame, either may be NULL). */
+tsg_status tsg_newton3(const tsg_model *model, const double *lv, const double *q,
+                       double *max_dev, double *reaction_force,
+                       double *reaction_moment);
+
+/* Planar rigid motions that leave Pi unchanged at this load: bit 0 the x
+   translation (every a free, net x force zero), bit 1 the y translation,
+   bit 2 the rotation about z (every coordinate free, no horizontal force and
+   no moment).  tol is relative to the largest load. */
+unsigned tsg_rigid_modes(const tsg_model *model, const double *lv, double tol);
+
+/* Tangents at q of the rigid motions in `mask` (in bit order), as columns of
+   the 4n x k row-major matrix T (k = number of bits set).  Rotation is about
+   the z axis through the origin. */
+void tsg_rigid_tangents(const tsg_model *model, const double *q, unsigned mask,
+                        double *T);
+
+/* Workspace for tsg_stability (dense eigenproblem on the free coordinates). */
+typedef struct tsg_stab_ws tsg_stab_ws;
+tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *model);
+void tsg_stab_ws_free(tsg_stab_ws *ws);
+
+/* Eigenvalues of the Hessian of Pi on the free coordinates, with the rigid
+   motions of `rigid` projected out (eig receives nfree - k numbers,
+   ascending; *neig their count), and the class with tolerance eig_tol. */
+tsg_status tsg_stability(const tsg_model *model, const double *lv, const double *q,
+                         unsigned rigid, double eig_tol, tsg_stab_ws *ws,
+                         double *eig, size_t *neig, tsg_stab_class *cls,
+                         size_t *index);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_VERIFY_H */

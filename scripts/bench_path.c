@@ -1,0 +1,105 @@
+/* Benchmark (not a test): the median in-process time of the whole load path
+   of each problem given (read once, solved R times, verification included),
+   and the median whole-process time of `tensegrity solve PROBLEM` (spawned
+   R times, output to /dev/null).  Usage: bench_path TENSEGRITY R PROBLEM... */
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "tsg.h"
+
+extern char **environ;
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static int spawn_once(const char *exe, const char *problem)
+{
+    posix_spawn_file_actions_t fa;
+    char *argv[4];
+    pid_t pid;
+    int status = 0;
+    argv[0] = (char *)exe, argv[1] = "solve", argv[2] = (char *)problem, argv[3] = NULL;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    if (posix_spawn(&pid, exe, &fa, NULL, argv, environ) != 0)
+        return -1;
+    posix_spawn_file_actions_destroy(&fa);
+    waitpid(pid, &status, 0);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    int reps, i, k;
+    double *t;
+    if (argc < 4) {
+        fprintf(stderr, "usage: bench_path TENSEGRITY REPS PROBLEM...\n");
+        return 2;
+    }
+    reps = atoi(argv[2]);
+    if (reps < 1)
+        reps = 1;
+    t = malloc((size_t)reps * sizeof *t);
+    printf("%-28s %8s %14s %14s %10s\n", "problem", "steps", "in-process_us", "process_ms",
+           "newton_its");
+    for (k = 3; k < argc; k++) {
+        FILE *f = fopen(argv[k], "r");
+        tsg_problem *p = NULL;
+        tsg_error err;
+        tsg_result *r = NULL;
+        double inproc, proc;
+        long its = 0;
+        size_t s;
+        if (!f || tsg_read_problem(f, argv[k], &p, &err) != TSG_OK) {
+            fprintf(stderr, "bench_path: cannot read %s\n", argv[k]);
+            if (f)
+                fclose(f);
+            continue;
+        }
+        fclose(f);
+        for (i = 0; i < reps; i++) {
+            double t0 = now();
+            tsg_solve(p, &r, NULL, 0);
+            t[i] = now() - t0;
+            if (i < reps - 1)
+                tsg_result_free(r);
+        }
+        inproc = median(t, reps);
+        for (s = 0; s < tsg_result_nsteps(r); s++)
+            its += tsg_result_step(r, s)->iterations;
+        for (i = 0; i < reps; i++) {
+            double t0 = now();
+            spawn_once(argv[1], argv[k]);
+            t[i] = now() - t0;
+        }
+        proc = median(t, reps);
+        printf("%-28s %8zu %14.1f %14.3f %10ld\n", argv[k], tsg_problem_steps(p), 1e6 * inproc,
+               1e3 * proc, its);
+        tsg_result_free(r);
+        tsg_problem_free(p);
+    }
+    free(t);
+    return 0;
+}

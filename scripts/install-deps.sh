@@ -1,0 +1,16 @@
+#!/bin/sh
+# Installs the build dependencies from Debian's packages when they are missing.
+# Called by `make demo` and `make test`; safe to run again.
+set -e
+need=""
+pkg-config --exists gsl 2>/dev/null || need="$need libgsl-dev"
+pkg-config --exists libcjson 2>/dev/null || need="$need libcjson-dev"
+command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
+command -v cc >/dev/null 2>&1 || need="$need gcc"
+command -v make >/dev/null 2>&1 || need="$need make"
+[ -z "$need" ] && exit 0
+echo "install-deps: installing$need" >&2
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $need >/dev/null

@@ -1,0 +1,145 @@
+/* Problems: a model with its start, load steps, options and source. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "problem_impl.h"
+
+void tsg_options_default(tsg_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->method = TSG_METHOD_NEWTON;
+    o->ftol = 1e-12;
+    o->max_iter = 100;
+    o->ls_armijo = 1e-4;
+    o->ls_shrink = 0.5;
+    o->ls_min = 1e-10;
+    o->max_angle_step = 0.5;
+    o->max_length_step = 0.25;
+    o->singular_rcond = 1e-14;
+    o->yin_tol = 1e-13;
+    o->yin_max_iter = 200;
+    o->eig_tol = 1e-9;
+    o->sym_tol = 1e-12;
+    o->stability = 1;
+    o->start_length_tol = 5e-3;
+}
+
+tsg_problem *tsg_problem_alloc(tsg_model *model)
+{
+    tsg_problem *p;
+    if (!model)
+        return NULL;
+    p = calloc(1, sizeof *p);
+    if (!p) {
+        tsg_model_free(model);
+        return NULL;
+    }
+    p->model = model;
+    p->steps = 1;
+    p->start = TSG_START_UNLOADED;
+    tsg_options_default(&p->options);
+    return p;
+}
+
+void tsg_problem_free(tsg_problem *p)
+{
+    if (!p)
+        return;
+    tsg_model_free(p->model);
+    free(p->q0);
+    free(p->tops);
+    free(p->bases);
+    free(p->source);
+    free(p);
+}
+
+tsg_model *tsg_problem_model(tsg_problem *p) { return p->model; }
+const tsg_model *tsg_problem_model_const(const tsg_problem *p) { return p->model; }
+tsg_options *tsg_problem_options(tsg_problem *p) { return &p->options; }
+const tsg_options *tsg_problem_options_const(const tsg_problem *p) { return &p->options; }
+size_t tsg_problem_steps(const tsg_problem *p) { return p->steps; }
+tsg_start_kind tsg_problem_start_kind(const tsg_problem *p) { return p->start; }
+const char *tsg_problem_source(const tsg_problem *p) { return p->source; }
+
+tsg_status tsg_problem_set_steps(tsg_problem *p, size_t steps)
+{
+    if (!p || steps < 1)
+        return TSG_EINVAL;
+    p->steps = steps;
+    return TSG_OK;
+}
+
+void tsg_problem_start_unloaded(tsg_problem *p)
+{
+    p->start = TSG_START_UNLOADED;
+}
+
+tsg_status tsg_problem_start_q(tsg_problem *p, const double *q)
+{
+    size_t n = TSG_QPS * tsg_model_nstruts(p->model), i;
+    double *c;
+    if (!q)
+        return TSG_EINVAL;
+    for (i = 0; i < n; i++)
+        if (!isfinite(q[i]))
+            return TSG_EINVAL;
+    c = malloc(n * sizeof *c);
+    if (!c)
+        return TSG_ENOMEM;
+    memcpy(c, q, n * sizeof *c);
+    free(p->q0);
+    p->q0 = c;
+    p->start = TSG_START_Q;
+    return TSG_OK;
+}
+
+tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const double *bases)
+{
+    size_t n = tsg_model_nstruts(p->model), j;
+    double *t, *b, *q;
+    if (!tops)
+        return TSG_EINVAL;
+    t = malloc(3 * n * sizeof *t);
+    b = calloc(2 * n, sizeof *b);
+    q = malloc(TSG_QPS * n * sizeof *q);
+    if (!t || !b || !q) {
+        free(t), free(b), free(q);
+        return TSG_ENOMEM;
+    }
+    memcpy(t, tops, 3 * n * sizeof *t);
+    if (bases)
+        memcpy(b, bases, 2 * n * sizeof *b);
+    for (j = 0; j < n; j++) {
+        double L = tsg_model_length(p->model, j);
+        double d[3] = { t[3 * j] - b[2 * j], t[3 * j + 1] - b[2 * j + 1], t[3 * j + 2] };
+        double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (!isfinite(len) || len == 0 || fabs(len - L) > p->options.start_length_tol * L) {
+            free(t), free(b), free(q);
+            return TSG_EDOMAIN;
+        }
+        q[TSG_QPS * j + TSG_Q_A] = b[2 * j];
+        q[TSG_QPS * j + TSG_Q_B] = b[2 * j + 1];
+        tsg_inverse_kinematics(b[2 * j], b[2 * j + 1], t + 3 * j,
+                               &q[TSG_QPS * j + TSG_Q_EPS], &q[TSG_QPS * j + TSG_Q_BETA]);
+    }
+    free(p->tops), free(p->bases), free(p->q0);
+    p->tops = t, p->bases = b, p->q0 = q;
+    p->start = TSG_START_TOPS;
+    return TSG_OK;
+}
+
+tsg_status tsg_problem_set_source(tsg_problem *p, const char *source)
+{
+    char *c = NULL;
+    if (source) {
+        size_t len = strlen(source);
+        c = malloc(len + 1);
+        if (!c)
+            return TSG_ENOMEM;
+        memcpy(c, source, len + 1);
+    }
+    free(p->source);
+    p->source = c;
+    return TSG_OK;
+}

@@ -1,0 +1,109 @@
+/* Results: the verified states of a load path. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "result_impl.h"
+
+tsg_result *tsg_result_alloc(const tsg_model *model, size_t cap)
+{
+    tsg_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return NULL;
+    r->steps = calloc(cap, sizeof *r->steps);
+    if (!r->steps) {
+        free(r);
+        return NULL;
+    }
+    r->cap = cap;
+    r->model = model;
+    return r;
+}
+
+static void step_free(tsg_step *s)
+{
+    free(s->q);
+    free(s->E);
+    free(s->A);
+    free(s->lv);
+    free(s->tie_length);
+    free(s->tie_tension);
+    free(s->plucker);
+    free(s->reaction_force);
+    free(s->reaction_moment);
+    free(s->eig);
+}
+
+void tsg_result_free(tsg_result *r)
+{
+    size_t i;
+    if (!r)
+        return;
+    for (i = 0; i < r->nsteps; i++)
+        step_free(&r->steps[i]);
+    free(r->steps);
+    free(r);
+}
+
+tsg_step *tsg_result_push(tsg_result *r)
+{
+    size_t n = tsg_model_nstruts(r->model), nt = tsg_model_nties(r->model);
+    size_t nf = tsg_model_nfree(r->model);
+    tsg_step *s;
+    if (r->nsteps >= r->cap)
+        return NULL;
+    s = &r->steps[r->nsteps];
+    memset(s, 0, sizeof *s);
+    s->q = calloc(TSG_QPS * n, sizeof *s->q);
+    s->E = calloc(3 * n, sizeof *s->E);
+    s->A = calloc(3 * n, sizeof *s->A);
+    s->lv = calloc(8 * n, sizeof *s->lv);
+    s->tie_length = calloc(nt ? nt : 1, sizeof *s->tie_length);
+    s->tie_tension = calloc(nt ? nt : 1, sizeof *s->tie_tension);
+    s->plucker = calloc(nt ? 6 * nt : 1, sizeof *s->plucker);
+    s->reaction_force = calloc(3 * n, sizeof *s->reaction_force);
+    s->reaction_moment = calloc(3 * n, sizeof *s->reaction_moment);
+    s->eig = calloc(nf ? nf : 1, sizeof *s->eig);
+    s->stab_class = TSG_STAB_UNKNOWN;
+    if (!s->q || !s->E || !s->A || !s->lv || !s->tie_length || !s->tie_tension ||
+        !s->plucker || !s->reaction_force || !s->reaction_moment || !s->eig) {
+        step_free(s);
+        return NULL;
+    }
+    r->nsteps++;
+    return s;
+}
+
+tsg_status tsg_result_status(const tsg_result *r) { return r->status; }
+const char *tsg_result_message(const tsg_result *r)
+{
+    return r->message[0] ? r->message : tsg_strerror(r->status);
+}
+size_t tsg_result_nsteps(const tsg_result *r) { return r->nsteps; }
+const tsg_step *tsg_result_step(const tsg_result *r, size_t i)
+{
+    return i < r->nsteps ? &r->steps[i] : NULL;
+}
+const tsg_model *tsg_result_model(const tsg_result *r) { return r->model; }
+tsg_method tsg_result_method(const tsg_result *r) { return r->method; }
+unsigned tsg_result_rigid_mask(const tsg_result *r) { return r->rigid_mask; }
+size_t tsg_result_ngauge(const tsg_result *r) { return r->ngauge; }
+size_t tsg_result_gauge(const tsg_result *r, size_t i) { return r->gauge[i]; }
+int tsg_result_yin(const tsg_result *r, double out[4])
+{
+    if (!r->has_yin)
+        return 0;
+    memcpy(out, r->yin, sizeof r->yin);
+    return 1;
+}
+
+const char *tsg_stab_class_name(tsg_stab_class c)
+{
+    switch (c) {
+    case TSG_STAB_MINIMUM: return "minimum";
+    case TSG_STAB_SADDLE: return "saddle";
+    case TSG_STAB_MAXIMUM: return "maximum";
+    case TSG_STAB_SINGULAR: return "singular";
+    case TSG_STAB_UNKNOWN: break;
+    }
+    return "unknown";
+}

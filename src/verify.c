@@ -1,0 +1,446 @@
+/* Verification of a state by code independent of the energy's derivatives:
+   the virtual-work residuals written from the tie forces (eqs. 3.43-3.46),
+   Pluecker coordinates (eqs. 2.14-2.30), the Newton's-third-law wrench
+   balance of each strut with its reactions (eqs. 2.43-2.44, 2.74-2.84), the
+   planar rigid motions, and the stability class from the Hessian. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_linalg.h>
+
+#include "model_impl.h"
+#include "tsg_energy.h"
+#include "tsg_verify.h"
+
+static double dot3(const double *x, const double *y)
+{
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+}
+
+static void cross3(const double *x, const double *y, double *z)
+{
+    z[0] = x[1] * y[2] - x[2] * y[1];
+    z[1] = x[2] * y[0] - x[0] * y[2];
+    z[2] = x[0] * y[1] - x[1] * y[0];
+}
+
+static double fmax3(double a, double b, double c)
+{
+    return fmax(a, fmax(b, c));
+}
+
+/* Generalized forces on strut q = (a, b, eps, beta) of a force F at distance
+   l along it, in the form of eqs. 3.43-3.46:
+   (Fx, Fy, l(-Fy ce cb - Fz se cb), l(Fx cb + Fy se sb - Fz ce sb)). */
+static void generalized_force(const double *qj, const double F[3], double l, double Q[4])
+{
+    double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
+    double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
+    Q[TSG_Q_A] = F[0];
+    Q[TSG_Q_B] = F[1];
+    Q[TSG_Q_EPS] = l * (-F[1] * ce * cb - F[2] * se * cb);
+    Q[TSG_Q_BETA] = l * (F[0] * cb + F[1] * se * sb - F[2] * ce * sb);
+}
+
+/* Largest |term| over the free coordinates of strut j. */
+static double term_scale(const tsg_model *m, size_t j, const double Q[4])
+{
+    double s = 0;
+    int c;
+    for (c = 0; c < TSG_QPS; c++)
+        if (!(m->fixed[j] & (1u << c)))
+            s = fmax(s, fabs(Q[c]));
+    return s;
+}
+
+tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, double *f,
+                        double *scale)
+{
+    double sc = 0;
+    size_t i, j;
+    memset(f, 0, TSG_QPS * m->n * sizeof *f);
+    /* external loads: Q_k of eq. 2.11 with the moments of eq. 3.36 */
+    for (j = 0; j < m->n; j++) {
+        const double *v = lv + TSG_LV * j;
+        double Q[4];
+        int c;
+        generalized_force(q + TSG_QPS * j, v + TSG_LV_G, 1.0, Q);
+        Q[TSG_Q_A] = v[TSG_LV_F];
+        Q[TSG_Q_B] = v[TSG_LV_F + 1];
+        sc = fmax(sc, term_scale(m, j, Q));
+        Q[TSG_Q_EPS] += v[TSG_LV_MEPS];
+        Q[TSG_Q_BETA] += v[TSG_LV_MBETA];
+        sc = fmax(sc, fmax(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])));
+        for (c = 0; c < TSG_QPS; c++)
+            f[TSG_QPS * j + c] += Q[c];
+    }
+    /* ties: -sum k (w - w0) dw/dq is the virtual work of the tie forces on
+       their ends; the tie pulls each end toward the other */
+    for (i = 0; i < m->nties; i++) {
+        const tsg_tie *t = &m->ties[i];
+        double p1[3], p2[3], u[3], F[3], w, ten, Q[4];
+        int k, c;
+        tsg_model_end_point(m, q, t->strut1, t->end1, p1);
+        tsg_model_end_point(m, q, t->strut2, t->end2, p2);
+        for (k = 0; k < 3; k++)
+            u[k] = p2[k] - p1[k];
+        w = sqrt(dot3(u, u));
+        if (!(w > 0))
+            return TSG_EDOMAIN;
+        ten = t->k * (w - t->free_length);
+        for (k = 0; k < 3; k++)
+            F[k] = ten * u[k] / w;
+        generalized_force(q + TSG_QPS * t->strut1, F,
+                          t->end1 == TSG_TOP ? m->length[t->strut1] : 0, Q);
+        sc = fmax(sc, term_scale(m, t->strut1, Q));
+        for (c = 0; c < TSG_QPS; c++)
+            f[TSG_QPS * t->strut1 + c] += Q[c];
+        for (k = 0; k < 3; k++)
+            F[k] = -F[k];
+        generalized_force(q + TSG_QPS * t->strut2, F,
+                          t->end2 == TSG_TOP ? m->length[t->strut2] : 0, Q);
+        sc = fmax(sc, term_scale(m, t->strut2, Q));
+        for (c = 0; c < TSG_QPS; c++)
+            f[TSG_QPS * t->strut2 + c] += Q[c];
+    }
+    if (scale)
+        *scale = sc;
+    return TSG_OK;
+}
+
+/* eqs. 2.14-2.22 */
+tsg_status tsg_plucker(const double p[3], const double r[3], double out[6])
+{
+    double d[3] = { r[0] - p[0], r[1] - p[1], r[2] - p[2] };
+    double len = sqrt(dot3(d, d));
+    int k;
+    if (!(len > 0))
+        return TSG_EDOMAIN;
+    for (k = 0; k < 3; k++)
+        out[k] = d[k] / len;
+    cross3(p, out, out + 3);
+    return TSG_OK;
+}
+
+/* eqs. 2.29-2.30 with R = Rx(eps) of eq. 2.67: $C = [R^T s; R^T (s0 - E x s)] */
+void tsg_plucker_to_joint(const double line[6], const double base[3], double eps,
+                          double out[6])
+{
+    double ce = cos(eps), se = sin(eps), m[3], exs[3];
+    int k;
+    cross3(base, line, exs);
+    for (k = 0; k < 3; k++)
+        m[k] = line[3 + k] - exs[k];
+    out[0] = line[0];
+    out[1] = ce * line[1] + se * line[2];
+    out[2] = -se * line[1] + ce * line[2];
+    out[3] = m[0];
+    out[4] = ce * m[1] + se * m[2];
+    out[5] = -se * m[1] + ce * m[2];
+}
+
+/* Adds t * (Pluecker line of the tie from the strut's end toward the other end)
+   to the wrench wr (about the global origin). */
+static tsg_status add_tie_wrench(const tsg_model *m, const double *q, const tsg_tie *t,
+                                 int from_first, double wr[6])
+{
+    double p1[3], p2[3], line[6], w;
+    int k;
+    tsg_status st;
+    tsg_model_end_point(m, q, t->strut1, t->end1, p1);
+    tsg_model_end_point(m, q, t->strut2, t->end2, p2);
+    w = sqrt((p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1]) +
+             (p2[2] - p1[2]) * (p2[2] - p1[2]));
+    st = from_first ? tsg_plucker(p1, p2, line) : tsg_plucker(p2, p1, line);
+    if (st != TSG_OK)
+        return st;
+    for (k = 0; k < 6; k++)
+        wr[k] += t->k * (w - t->free_length) * line[k];
+    return TSG_OK;
+}
+
+tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
+                       double *max_dev, double *rf, double *rm)
+{
+    double dev = 0;
+    size_t i, j;
+    for (j = 0; j < m->n; j++) {
+        const double *qj = q + TSG_QPS * j, *v = lv + TSG_LV * j;
+        const unsigned fx = m->fixed[j];
+        double wr[6] = { 0 }, E[3] = { qj[TSG_Q_A], qj[TSG_Q_B], 0 }, s[3], c[6];
+        double ce = cos(qj[TSG_Q_EPS]), se = sin(qj[TSG_Q_EPS]), tmp[3];
+        double axis_y[3] = { 0, ce, se }, axis_z[3] = { 0, -se, ce }, mr[3];
+        int k;
+        /* tie forces at the strut's two ends (Table 4.14's lines) */
+        for (i = 0; i < m->nties; i++) {
+            const tsg_tie *t = &m->ties[i];
+            tsg_status st;
+            if (t->strut1 == j && (st = add_tie_wrench(m, q, t, 1, wr)) != TSG_OK)
+                return st;
+            if (t->strut2 == j && (st = add_tie_wrench(m, q, t, 0, wr)) != TSG_OK)
+                return st;
+        }
+        /* external forces: sum [F_k; (E + l_k s) x F_k] = [F; E x F + s x G] */
+        tsg_strut_direction(qj[TSG_Q_EPS], qj[TSG_Q_BETA], s);
+        for (k = 0; k < 3; k++)
+            wr[k] += v[TSG_LV_F + k];
+        cross3(E, v + TSG_LV_F, tmp);
+        for (k = 0; k < 3; k++)
+            wr[3 + k] += tmp[k];
+        cross3(s, v + TSG_LV_G, tmp);
+        for (k = 0; k < 3; k++)
+            wr[3 + k] += tmp[k];
+        /* external moments along the joint axes (eqs. 2.69-2.71) */
+        wr[3] += v[TSG_LV_MEPS];
+        for (k = 0; k < 3; k++)
+            wr[3 + k] += v[TSG_LV_MBETA] * axis_y[k];
+        /* in the joint frame C (eq. 2.74): rows 4 and 5 vanish at equilibrium */
+        tsg_plucker_to_joint(wr, E, qj[TSG_Q_EPS], c);
+        if (!(fx & TSG_FIX_A))
+            dev = fmax(dev, fabs(wr[0]));
+        if (!(fx & TSG_FIX_B))
+            dev = fmax(dev, fabs(wr[1]));
+        if (!(fx & TSG_FIX_EPS))
+            dev = fmax(dev, fabs(c[3]));
+        if (!(fx & TSG_FIX_BETA))
+            dev = fmax(dev, fabs(c[4]));
+        /* reactions: what the support carries, opposite to the applied wrench */
+        if (rf) {
+            rf[3 * j] = (fx & TSG_FIX_A) ? -wr[0] : 0;
+            rf[3 * j + 1] = (fx & TSG_FIX_B) ? -wr[1] : 0;
+            rf[3 * j + 2] = -wr[2];
+        }
+        if (rm) {
+            for (k = 0; k < 3; k++) {
+                mr[k] = -c[5] * axis_z[k];
+                if (fx & TSG_FIX_EPS)
+                    mr[k] -= (k == 0) * c[3];
+                if (fx & TSG_FIX_BETA)
+                    mr[k] -= c[4] * axis_y[k];
+                rm[3 * j + k] = mr[k];
+            }
+        }
+    }
+    if (max_dev)
+        *max_dev = dev;
+    return TSG_OK;
+}
+
+unsigned tsg_rigid_modes(const tsg_model *m, const double *lv, double tol)
+{
+    double big = 0, sx = 0, sy = 0, horiz = 0;
+    unsigned all_fixed = 0, mask = 0;
+    size_t j;
+    int k;
+    for (j = 0; j < m->n; j++) {
+        const double *v = lv + TSG_LV * j;
+        for (k = 0; k < TSG_LV; k++)
+            big = fmax(big, fabs(v[k]));
+        sx += v[TSG_LV_F];
+        sy += v[TSG_LV_F + 1];
+        horiz = fmax(horiz, fmax3(fabs(v[TSG_LV_F]), fabs(v[TSG_LV_F + 1]),
+                                  fmax3(fabs(v[TSG_LV_G]), fabs(v[TSG_LV_G + 1]),
+                                        fmax(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])))));
+        all_fixed |= m->fixed[j];
+    }
+    if (!(all_fixed & TSG_FIX_A) && fabs(sx) <= tol * big)
+        mask |= 1u;
+    if (!(all_fixed & TSG_FIX_B) && fabs(sy) <= tol * big)
+        mask |= 2u;
+    if (!all_fixed && horiz <= tol * big)
+        mask |= 4u;
+    return mask;
+}
+
+void tsg_rigid_tangents(const tsg_model *m, const double *q, unsigned mask, double *T)
+{
+    size_t nq = TSG_QPS * m->n, j, col = 0, k = 0;
+    unsigned b;
+    for (b = mask; b; b >>= 1)
+        k += b & 1u;
+    memset(T, 0, nq * k * sizeof *T);
+    for (b = 0; b < 3; b++) {
+        if (!(mask & (1u << b)))
+            continue;
+        for (j = 0; j < m->n; j++) {
+            double *row = T + TSG_QPS * j * k + col;
+            const double *qj = q + TSG_QPS * j;
+            if (b < 2) {
+                row[(b == 0 ? TSG_Q_A : TSG_Q_B) * k] = 1;
+            } else {
+                /* rotation about z: dE = e_z x E, ds = e_z x s, and
+                   (deps, dbeta) from ds = s_eps deps + s_beta dbeta, where
+                   s_eps and s_beta are orthogonal, |s_eps| = cos beta, |s_beta| = 1 */
+                double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
+                double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
+                double s[3] = { sb, -se * cb, ce * cb }, ds[3] = { -s[1], s[0], 0 };
+                double s_e[3] = { 0, -ce * cb, -se * cb }, s_b[3] = { cb, se * sb, -ce * sb };
+                row[TSG_Q_A * k] = -qj[TSG_Q_B];
+                row[TSG_Q_B * k] = qj[TSG_Q_A];
+                row[TSG_Q_EPS * k] = cb != 0 ? dot3(ds, s_e) / (cb * cb) : 0;
+                row[TSG_Q_BETA * k] = dot3(ds, s_b);
+            }
+        }
+        col++;
+    }
+}
+
+struct tsg_stab_ws {
+    size_t nq, nf;
+    size_t *free_idx;
+    double *H;     /* nq x nq */
+    double *Hf;    /* nf x nf */
+    double *T;     /* nq x 3 */
+    double *Tf;    /* nf x 3 */
+    double *Z;     /* nf x nf: orthogonal basis, complement of the rigid modes last */
+    double *tmp;   /* nf x nf */
+    double *tau;   /* 3 */
+    gsl_eigen_symm_workspace *eig; /* for matrices of order eig_n */
+    size_t eig_n;
+};
+
+tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
+{
+    tsg_stab_ws *w = calloc(1, sizeof *w);
+    size_t j, c, nf;
+    if (!w)
+        return NULL;
+    w->nq = TSG_QPS * m->n;
+    w->nf = nf = tsg_model_nfree(m);
+    w->free_idx = malloc((nf ? nf : 1) * sizeof *w->free_idx);
+    w->H = malloc(w->nq * w->nq * sizeof *w->H);
+    w->Hf = malloc((nf ? nf * nf : 1) * sizeof *w->Hf);
+    w->T = malloc(w->nq * 3 * sizeof *w->T);
+    w->Tf = malloc((nf ? nf * 3 : 1) * sizeof *w->Tf);
+    w->Z = malloc((nf ? nf * nf : 1) * sizeof *w->Z);
+    w->tmp = malloc((nf ? nf * nf : 1) * sizeof *w->tmp);
+    w->tau = malloc(3 * sizeof *w->tau);
+    w->eig = gsl_eigen_symm_alloc(nf ? nf : 1);
+    w->eig_n = nf ? nf : 1;
+    if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->Z || !w->tmp ||
+        !w->tau || !w->eig) {
+        tsg_stab_ws_free(w);
+        return NULL;
+    }
+    nf = 0;
+    for (j = 0; j < m->n; j++)
+        for (c = 0; c < TSG_QPS; c++)
+            if (!(m->fixed[j] & (1u << c)))
+                w->free_idx[nf++] = TSG_QPS * j + c;
+    return w;
+}
+
+void tsg_stab_ws_free(tsg_stab_ws *w)
+{
+    if (!w)
+        return;
+    free(w->free_idx);
+    free(w->H);
+    free(w->Hf);
+    free(w->T);
+    free(w->Tf);
+    free(w->Z);
+    free(w->tmp);
+    free(w->tau);
+    if (w->eig)
+        gsl_eigen_symm_free(w->eig);
+    free(w);
+}
+
+static int cmp_double(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
+                         unsigned rigid, double eig_tol, tsg_stab_ws *w, double *eig,
+                         size_t *neig, tsg_stab_class *cls, size_t *index)
+{
+    const size_t nf = w->nf, nq = w->nq;
+    size_t k = 0, nr, a, b, c, nneg = 0, nzero = 0;
+    double big = 0;
+    unsigned bits;
+    tsg_status st;
+    *neig = 0;
+    *index = 0;
+    *cls = TSG_STAB_UNKNOWN;
+    for (bits = rigid; bits; bits >>= 1)
+        k += bits & 1u;
+    if (nf == 0 || k >= nf)
+        return TSG_OK;
+    st = tsg_energy(m, lv, q, NULL, NULL, w->H);
+    if (st != TSG_OK)
+        return st;
+    for (a = 0; a < nf; a++)
+        for (b = 0; b < nf; b++)
+            w->Hf[a * nf + b] = w->H[w->free_idx[a] * nq + w->free_idx[b]];
+    nr = nf - k;
+    if (k > 0) {
+        /* orthonormal basis Z of the free space whose first k columns span the
+           rigid tangents (Householder QR of Tf), then Hr = Z2^T Hf Z2 */
+        gsl_matrix_view Tf = gsl_matrix_view_array(w->Tf, nf, k);
+        gsl_vector_view tau = gsl_vector_view_array(w->tau, k);
+        gsl_matrix_view Z = gsl_matrix_view_array(w->Z, nf, nf);
+        gsl_matrix_view R = gsl_matrix_view_array(w->tmp, nf, k);
+        tsg_rigid_tangents(m, q, rigid, w->T);
+        for (a = 0; a < nf; a++)
+            for (c = 0; c < k; c++)
+                w->Tf[a * k + c] = w->T[w->free_idx[a] * k + c];
+        if (gsl_linalg_QR_decomp(&Tf.matrix, &tau.vector) != GSL_SUCCESS ||
+            gsl_linalg_QR_unpack(&Tf.matrix, &tau.vector, &Z.matrix, &R.matrix) !=
+                GSL_SUCCESS)
+            return TSG_ESINGULAR;
+        /* tmp = Hf Z2 (nf x nr), then Hf <- Z2^T tmp (nr x nr) */
+        for (a = 0; a < nf; a++)
+            for (b = 0; b < nr; b++) {
+                double sum = 0;
+                for (c = 0; c < nf; c++)
+                    sum += w->Hf[a * nf + c] * w->Z[c * nf + k + b];
+                w->tmp[a * nr + b] = sum;
+            }
+        for (a = 0; a < nr; a++)
+            for (b = 0; b < nr; b++) {
+                double sum = 0;
+                for (c = 0; c < nf; c++)
+                    sum += w->Z[c * nf + k + a] * w->tmp[c * nr + b];
+                w->Hf[a * nr + b] = sum;
+            }
+        /* symmetrise against round-off */
+        for (a = 0; a < nr; a++)
+            for (b = 0; b < a; b++)
+                w->Hf[a * nr + b] = w->Hf[b * nr + a] =
+                    0.5 * (w->Hf[a * nr + b] + w->Hf[b * nr + a]);
+    }
+    {
+        gsl_matrix_view Hr = gsl_matrix_view_array(w->Hf, nr, nr);
+        gsl_vector_view ev = gsl_vector_view_array(eig, nr);
+        if (w->eig_n != nr) {
+            if (w->eig)
+                gsl_eigen_symm_free(w->eig);
+            w->eig = gsl_eigen_symm_alloc(nr);
+            w->eig_n = w->eig ? nr : 0;
+            if (!w->eig)
+                return TSG_ENOMEM;
+        }
+        if (gsl_eigen_symm(&Hr.matrix, &ev.vector, w->eig) != GSL_SUCCESS)
+            return TSG_ESINGULAR;
+    }
+    qsort(eig, nr, sizeof *eig, cmp_double);
+    for (a = 0; a < nr; a++)
+        big = fmax(big, fabs(eig[a]));
+    for (a = 0; a < nr; a++) {
+        if (fabs(eig[a]) <= eig_tol * big)
+            nzero++;
+        else if (eig[a] < 0)
+            nneg++;
+    }
+    *neig = nr;
+    *index = nneg;
+    *cls = nzero ? TSG_STAB_SINGULAR
+                 : nneg == 0 ? TSG_STAB_MINIMUM
+                             : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+    return TSG_OK;
+}
