@@ -16,10 +16,19 @@ typedef enum {
     TSG_METHOD_NEWTON = 0
 } tsg_method;
 
+/* How each load step's solve is started. */
+typedef enum {
+    TSG_PREDICT_SECANT = 0, /* extrapolate the last two equilibria (from step 2
+                               on); falls back to the previous equilibrium if
+                               the solve fails from there */
+    TSG_PREDICT_NONE = 1    /* the previous equilibrium, as the thesis did */
+} tsg_predictor;
+
 /* Every tolerance and limit of the numerics, with defaults from
    tsg_options_default(). */
 typedef struct {
     tsg_method method;
+    tsg_predictor predictor;
     /* Newton on the residuals (src/newton.c) */
     double ftol;          /* converged when max |f_i| <= ftol * fscale, where
                              fscale is the largest single term of the residual

@@ -208,13 +208,17 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
                 grad[idx[a]] += ten * uJ[a]; /* dV/dq = k (w - w0) u . dd/dq */
         if (!hess)
             continue;
-        for (a = 0; a < 8; a++)
-            for (b = 0; b < 8; b++) {
-                /* k (u.Ja)(u.Jb) + k (w - w0)/w (Ja.Jb - (u.Ja)(u.Jb)) */
-                double h = t->k * uJ[a] * uJ[b] +
-                           ten / w * (dot3(J[a], J[b]) - uJ[a] * uJ[b]);
-                hess[idx[a] * nq + idx[b]] += h;
-            }
+        {
+            /* k (u.Ja)(u.Jb) + k (w - w0)/w (Ja.Jb - (u.Ja)(u.Jb)), symmetric */
+            const double c1 = t->k - ten / w, c2 = ten / w;
+            for (a = 0; a < 8; a++)
+                for (b = a; b < 8; b++) {
+                    double h = c1 * uJ[a] * uJ[b] + c2 * dot3(J[a], J[b]);
+                    hess[idx[a] * nq + idx[b]] += h;
+                    if (b != a)
+                        hess[idx[b] * nq + idx[a]] += h;
+                }
+        }
         /* k (w - w0) u . d2d/dq2: only the angle pairs of one strut */
         for (side = 0; side < 2; side++) {
             double sg = side ? cs[1] : -cs[0];

@@ -79,6 +79,7 @@ typedef struct {
     void *bws;
     tsg_stab_ws *sws;
     double *lv, *q, *f, *T;
+    double *qprev;          /* the previous equilibrium, for the predictor */
     unsigned char *active;
 } solve_ws;
 
@@ -91,6 +92,7 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->q);
     free(w->f);
     free(w->T);
+    free(w->qprev);
     free(w->active);
 }
 
@@ -194,12 +196,13 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     w.q = calloc(nq, sizeof *w.q);
     w.f = calloc(nq, sizeof *w.f);
     w.T = calloc(3 * nq, sizeof *w.T);
+    w.qprev = calloc(nq, sizeof *w.qprev);
     w.active = calloc(nq, sizeof *w.active);
     w.bws = be->alloc(m);
     if (o->stability)
         w.sws = tsg_stab_ws_alloc(m);
     r = tsg_result_alloc(m, p->steps + 1);
-    if (!w.lv || !w.q || !w.f || !w.T || !w.active || !w.bws || (o->stability && !w.sws) ||
+    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.active || !w.bws || (o->stability && !w.sws) ||
         !r) {
         st = TSG_ENOMEM;
         goto fail;
@@ -252,7 +255,24 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                 w.active[TSG_QPS * j + i] = !(tsg_model_fixed(m, j) & (1u << i));
         for (i = 0; i < r->ngauge; i++)
             w.active[r->gauge[i]] = 0;
-        bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+        if (o->predictor == TSG_PREDICT_SECANT && s >= 2) {
+            /* q_s ~ 2 q_{s-1} - q_{s-2} (equal load increments) */
+            for (i = 0; i < nq; i++) {
+                double d = w.q[i] - w.qprev[i];
+                w.qprev[i] = w.q[i];
+                w.q[i] += d;
+            }
+            bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+            if (bst != TSG_OK) {
+                int its = info.iterations;
+                memcpy(w.q, w.qprev, nq * sizeof *w.q);
+                bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+                info.iterations += its;
+            }
+        } else {
+            memcpy(w.qprev, w.q, nq * sizeof *w.q);
+            bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+        }
         st = store_state(r, o, &w, lambda, rigid, info.iterations, bst);
         if (st != TSG_OK)
             goto fail;

@@ -31,17 +31,52 @@ static double fmax3(double a, double b, double c)
     return fmax(a, fmax(b, c));
 }
 
-/* Generalized forces on strut q = (a, b, eps, beta) of a force F at distance
-   l along it, in the form of eqs. 3.43-3.46:
-   (Fx, Fy, l(-Fy ce cb - Fz se cb), l(Fx cb + Fy se sb - Fz ce sb)). */
-static void generalized_force(const double *qj, const double F[3], double l, double Q[4])
+/* Trigonometry and end points of one strut (eqs. 3.6, 3.7), computed once
+   per verification. */
+typedef struct {
+    double se, ce, sb, cb;
+    double end[2][3]; /* [TSG_BASE], [TSG_TOP] */
+} strut_geo;
+
+/* Structures up to this many struts keep their geometry on the stack. */
+#define GEO_STACK_STRUTS 64
+
+static strut_geo *geometry(const tsg_model *m, const double *q, strut_geo *local)
 {
-    double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
-    double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
+    strut_geo *g = m->n <= GEO_STACK_STRUTS ? local : malloc(m->n * sizeof *g);
+    size_t j;
+    if (!g)
+        return NULL;
+    for (j = 0; j < m->n; j++) {
+        const double *qj = q + TSG_QPS * j;
+        double Ls = m->length[j];
+        g[j].se = sin(qj[TSG_Q_EPS]), g[j].ce = cos(qj[TSG_Q_EPS]);
+        g[j].sb = sin(qj[TSG_Q_BETA]), g[j].cb = cos(qj[TSG_Q_BETA]);
+        g[j].end[TSG_BASE][0] = qj[TSG_Q_A];
+        g[j].end[TSG_BASE][1] = qj[TSG_Q_B];
+        g[j].end[TSG_BASE][2] = 0;
+        g[j].end[TSG_TOP][0] = qj[TSG_Q_A] + Ls * g[j].sb;           /* eq. 3.7 */
+        g[j].end[TSG_TOP][1] = qj[TSG_Q_B] - Ls * g[j].se * g[j].cb;
+        g[j].end[TSG_TOP][2] = Ls * g[j].ce * g[j].cb;
+    }
+    return g;
+}
+
+static void geometry_free(const tsg_model *m, strut_geo *g)
+{
+    if (m->n > GEO_STACK_STRUTS)
+        free(g);
+}
+
+/* Generalized forces on a strut of a force F at distance l along it, in the
+   form of eqs. 3.43-3.46:
+   (Fx, Fy, l(-Fy ce cb - Fz se cb), l(Fx cb + Fy se sb - Fz ce sb)). */
+static void generalized_force(const strut_geo *g, const double F[3], double l, double Q[4])
+{
     Q[TSG_Q_A] = F[0];
     Q[TSG_Q_B] = F[1];
-    Q[TSG_Q_EPS] = l * (-F[1] * ce * cb - F[2] * se * cb);
-    Q[TSG_Q_BETA] = l * (F[0] * cb + F[1] * se * sb - F[2] * ce * sb);
+    Q[TSG_Q_EPS] = l * (-F[1] * g->ce * g->cb - F[2] * g->se * g->cb);
+    Q[TSG_Q_BETA] = l * (F[0] * g->cb + F[1] * g->se * g->sb - F[2] * g->ce * g->sb);
 }
 
 /* Largest |term| over the free coordinates of strut j. */
@@ -58,15 +93,18 @@ static double term_scale(const tsg_model *m, size_t j, const double Q[4])
 tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, double *f,
                         double *scale)
 {
+    strut_geo local[GEO_STACK_STRUTS], *g = geometry(m, q, local);
     double sc = 0;
     size_t i, j;
+    if (!g)
+        return TSG_ENOMEM;
     memset(f, 0, TSG_QPS * m->n * sizeof *f);
     /* external loads: Q_k of eq. 2.11 with the moments of eq. 3.36 */
     for (j = 0; j < m->n; j++) {
         const double *v = lv + TSG_LV * j;
         double Q[4];
         int c;
-        generalized_force(q + TSG_QPS * j, v + TSG_LV_G, 1.0, Q);
+        generalized_force(&g[j], v + TSG_LV_G, 1.0, Q);
         Q[TSG_Q_A] = v[TSG_LV_F];
         Q[TSG_Q_B] = v[TSG_LV_F + 1];
         sc = fmax(sc, term_scale(m, j, Q));
@@ -80,31 +118,31 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
        their ends; the tie pulls each end toward the other */
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
-        double p1[3], p2[3], u[3], F[3], w, ten, Q[4];
+        const double *p1 = g[t->strut1].end[t->end1], *p2 = g[t->strut2].end[t->end2];
+        double u[3], F[3], w, ten, Q[4];
         int k, c;
-        tsg_model_end_point(m, q, t->strut1, t->end1, p1);
-        tsg_model_end_point(m, q, t->strut2, t->end2, p2);
         for (k = 0; k < 3; k++)
             u[k] = p2[k] - p1[k];
         w = sqrt(dot3(u, u));
-        if (!(w > 0))
+        if (!(w > 0)) {
+            geometry_free(m, g);
             return TSG_EDOMAIN;
+        }
         ten = t->k * (w - t->free_length);
         for (k = 0; k < 3; k++)
             F[k] = ten * u[k] / w;
-        generalized_force(q + TSG_QPS * t->strut1, F,
-                          t->end1 == TSG_TOP ? m->length[t->strut1] : 0, Q);
+        generalized_force(&g[t->strut1], F, t->end1 == TSG_TOP ? m->length[t->strut1] : 0, Q);
         sc = fmax(sc, term_scale(m, t->strut1, Q));
         for (c = 0; c < TSG_QPS; c++)
             f[TSG_QPS * t->strut1 + c] += Q[c];
         for (k = 0; k < 3; k++)
             F[k] = -F[k];
-        generalized_force(q + TSG_QPS * t->strut2, F,
-                          t->end2 == TSG_TOP ? m->length[t->strut2] : 0, Q);
+        generalized_force(&g[t->strut2], F, t->end2 == TSG_TOP ? m->length[t->strut2] : 0, Q);
         sc = fmax(sc, term_scale(m, t->strut2, Q));
         for (c = 0; c < TSG_QPS; c++)
             f[TSG_QPS * t->strut2 + c] += Q[c];
     }
+    geometry_free(m, g);
     if (scale)
         *scale = sc;
     return TSG_OK;
@@ -143,14 +181,13 @@ void tsg_plucker_to_joint(const double line[6], const double base[3], double eps
 
 /* Adds t * (Pluecker line of the tie from the strut's end toward the other end)
    to the wrench wr (about the global origin). */
-static tsg_status add_tie_wrench(const tsg_model *m, const double *q, const tsg_tie *t,
-                                 int from_first, double wr[6])
+static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_first,
+                                 double wr[6])
 {
-    double p1[3], p2[3], line[6], w;
+    const double *p1 = g[t->strut1].end[t->end1], *p2 = g[t->strut2].end[t->end2];
+    double line[6], w;
     int k;
     tsg_status st;
-    tsg_model_end_point(m, q, t->strut1, t->end1, p1);
-    tsg_model_end_point(m, q, t->strut2, t->end2, p2);
     w = sqrt((p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1]) +
              (p2[2] - p1[2]) * (p2[2] - p1[2]));
     st = from_first ? tsg_plucker(p1, p2, line) : tsg_plucker(p2, p1, line);
@@ -164,26 +201,29 @@ static tsg_status add_tie_wrench(const tsg_model *m, const double *q, const tsg_
 tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
                        double *max_dev, double *rf, double *rm)
 {
+    strut_geo local[GEO_STACK_STRUTS], *g = geometry(m, q, local);
     double dev = 0;
     size_t i, j;
-    for (j = 0; j < m->n; j++) {
+    tsg_status st = TSG_OK;
+    if (!g)
+        return TSG_ENOMEM;
+    for (j = 0; j < m->n && st == TSG_OK; j++) {
         const double *qj = q + TSG_QPS * j, *v = lv + TSG_LV * j;
         const unsigned fx = m->fixed[j];
         double wr[6] = { 0 }, E[3] = { qj[TSG_Q_A], qj[TSG_Q_B], 0 }, s[3], c[6];
-        double ce = cos(qj[TSG_Q_EPS]), se = sin(qj[TSG_Q_EPS]), tmp[3];
+        double ce = g[j].ce, se = g[j].se, tmp[3];
         double axis_y[3] = { 0, ce, se }, axis_z[3] = { 0, -se, ce }, mr[3];
         int k;
         /* tie forces at the strut's two ends (Table 4.14's lines) */
-        for (i = 0; i < m->nties; i++) {
+        for (i = 0; i < m->nties && st == TSG_OK; i++) {
             const tsg_tie *t = &m->ties[i];
-            tsg_status st;
-            if (t->strut1 == j && (st = add_tie_wrench(m, q, t, 1, wr)) != TSG_OK)
-                return st;
-            if (t->strut2 == j && (st = add_tie_wrench(m, q, t, 0, wr)) != TSG_OK)
-                return st;
+            if (t->strut1 == j)
+                st = add_tie_wrench(g, t, 1, wr);
+            if (t->strut2 == j && st == TSG_OK)
+                st = add_tie_wrench(g, t, 0, wr);
         }
         /* external forces: sum [F_k; (E + l_k s) x F_k] = [F; E x F + s x G] */
-        tsg_strut_direction(qj[TSG_Q_EPS], qj[TSG_Q_BETA], s);
+        s[0] = g[j].sb, s[1] = -g[j].se * g[j].cb, s[2] = g[j].ce * g[j].cb;
         for (k = 0; k < 3; k++)
             wr[k] += v[TSG_LV_F + k];
         cross3(E, v + TSG_LV_F, tmp);
@@ -223,6 +263,9 @@ tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
             }
         }
     }
+    geometry_free(m, g);
+    if (st != TSG_OK)
+        return st;
     if (max_dev)
         *max_dev = dev;
     return TSG_OK;
