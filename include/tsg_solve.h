@@ -10,11 +10,21 @@
 extern "C" {
 #endif
 
+/* Version of the library and the CLI. */
+#define TSG_VERSION "0.1.0"
+
 /* Solver methods.  Newton on the virtual-work residuals is always built in;
    the minimisers are drop-in methods of the same interface. */
 typedef enum {
     TSG_METHOD_NEWTON = 0
 } tsg_method;
+
+/* Name of a method ("newton"; static string), or "unknown". */
+const char *tsg_method_name(tsg_method method);
+/* The method called `name`; TSG_EINVAL if none is (or name is NULL). */
+tsg_status tsg_method_from_name(const char *name, tsg_method *method);
+/* The names of the built-in methods, separated by ", " (static string). */
+const char *tsg_method_list(void);
 
 /* How each load step's solve is started. */
 typedef enum {
@@ -92,13 +102,17 @@ tsg_status tsg_problem_start_q(tsg_problem *problem, const double *q);
 /* Start from the tops (3n numbers) and bases (2n numbers, a_j b_j; NULL puts
    every base at the origin), both copied; the angles follow by inverse
    kinematics.  TSG_EDOMAIN if a top is not at the strut's length from its
-   base to options.start_length_tol. */
+   base to options.start_length_tol; then *bad_strut (if not NULL) receives
+   the first such strut (0-based). */
 tsg_status tsg_problem_start_tops(tsg_problem *problem, const double *tops,
-                                  const double *bases);
+                                  const double *bases, size_t *bad_strut);
 tsg_start_kind tsg_problem_start_kind(const tsg_problem *problem);
-/* Free-form text of the problem's source (thesis section), copied; NULL clears. */
+/* Free-form texts: where the problem comes from (thesis section) and what it
+   is; copied; NULL clears.  The getters return NULL when unset. */
 tsg_status tsg_problem_set_source(tsg_problem *problem, const char *source);
 const char *tsg_problem_source(const tsg_problem *problem);
+tsg_status tsg_problem_set_description(tsg_problem *problem, const char *description);
+const char *tsg_problem_description(const tsg_problem *problem);
 
 /* Stability of an equilibrium from the eigenvalues of the Hessian of Pi on
    the free coordinates, rigid motions projected out. */
@@ -115,8 +129,11 @@ const char *tsg_stab_class_name(tsg_stab_class c);
 /* One state on the load path, verified.  Arrays are owned by the result. */
 typedef struct {
     double load_factor;    /* s / N; 0 for the start state */
-    int converged;         /* 1 if the solver met its tolerance */
-    tsg_status status;     /* TSG_OK, or why the step failed */
+    int converged;         /* 1 if the solver met its tolerance and the
+                              verification agrees; for the start state (index
+                              0), 1 if it is an equilibrium at zero load */
+    tsg_status status;     /* TSG_OK, or why the step failed (TSG_OK for the
+                              start state, equilibrium or not) */
     int iterations;        /* Newton iterations of this step */
     double *q;             /* 4n coordinates, strut-major [a, b, eps, beta] */
     double *E, *A;         /* 3n bases and 3n tops */
@@ -159,6 +176,10 @@ tsg_method tsg_result_method(const tsg_result *result);
 unsigned tsg_result_rigid_mask(const tsg_result *result);
 size_t tsg_result_ngauge(const tsg_result *result);
 size_t tsg_result_gauge(const tsg_result *result, size_t i);
+/* In-process wall time (seconds) spent solving (start state and load steps)
+   and verifying the stored states; either pointer may be NULL. */
+void tsg_result_timing(const tsg_result *result, double *solve_seconds,
+                       double *verify_seconds);
 /* Yin's R_B, R_T, L, H of the unloaded prism (eqs. 3.16-3.22); returns 0 if
    the start was not the unloaded prism. */
 int tsg_result_yin(const tsg_result *result, double out[4]);

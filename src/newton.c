@@ -172,7 +172,8 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
         }
         if (it >= o->max_iter) {
             snprintf(info->reason, sizeof info->reason,
-                     "%d iterations without reaching the tolerance", o->max_iter);
+                     "%d iteration%s without reaching the tolerance", o->max_iter,
+                     o->max_iter == 1 ? "" : "s");
             return TSG_ENOCONV;
         }
         st = tsg_energy(m, lv, q, NULL, w->g, w->H);

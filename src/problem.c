@@ -9,6 +9,7 @@ void tsg_options_default(tsg_options *o)
 {
     memset(o, 0, sizeof *o);
     o->method = TSG_METHOD_NEWTON;
+    o->predictor = TSG_PREDICT_SECANT;
     o->ftol = 1e-12;
     o->max_iter = 100;
     o->ls_armijo = 1e-4;
@@ -51,6 +52,7 @@ void tsg_problem_free(tsg_problem *p)
     free(p->tops);
     free(p->bases);
     free(p->source);
+    free(p->description);
     free(p);
 }
 
@@ -94,7 +96,8 @@ tsg_status tsg_problem_start_q(tsg_problem *p, const double *q)
     return TSG_OK;
 }
 
-tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const double *bases)
+tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const double *bases,
+                                  size_t *bad_strut)
 {
     size_t n = tsg_model_nstruts(p->model), j;
     double *t, *b, *q;
@@ -116,6 +119,8 @@ tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const doub
         double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (!isfinite(len) || len == 0 || fabs(len - L) > p->options.start_length_tol * L) {
             free(t), free(b), free(q);
+            if (bad_strut)
+                *bad_strut = j;
             return TSG_EDOMAIN;
         }
         q[TSG_QPS * j + TSG_Q_A] = b[2 * j];
@@ -129,17 +134,30 @@ tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const doub
     return TSG_OK;
 }
 
-tsg_status tsg_problem_set_source(tsg_problem *p, const char *source)
+/* Replaces *dst by a copy of src (NULL clears). */
+static tsg_status set_text(char **dst, const char *src)
 {
     char *c = NULL;
-    if (source) {
-        size_t len = strlen(source);
+    if (src) {
+        size_t len = strlen(src);
         c = malloc(len + 1);
         if (!c)
             return TSG_ENOMEM;
-        memcpy(c, source, len + 1);
+        memcpy(c, src, len + 1);
     }
-    free(p->source);
-    p->source = c;
+    free(*dst);
+    *dst = c;
     return TSG_OK;
 }
+
+tsg_status tsg_problem_set_source(tsg_problem *p, const char *source)
+{
+    return set_text(&p->source, source);
+}
+
+tsg_status tsg_problem_set_description(tsg_problem *p, const char *description)
+{
+    return set_text(&p->description, description);
+}
+
+const char *tsg_problem_description(const tsg_problem *p) { return p->description; }

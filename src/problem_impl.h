@@ -12,6 +12,7 @@ struct tsg_problem {
     double *tops;   /* TSG_START_TOPS: 3n */
     double *bases;  /* TSG_START_TOPS: 2n */
     char *source;
+    char *description;
     tsg_options options;
 };
 

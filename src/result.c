@@ -88,6 +88,14 @@ tsg_method tsg_result_method(const tsg_result *r) { return r->method; }
 unsigned tsg_result_rigid_mask(const tsg_result *r) { return r->rigid_mask; }
 size_t tsg_result_ngauge(const tsg_result *r) { return r->ngauge; }
 size_t tsg_result_gauge(const tsg_result *r, size_t i) { return r->gauge[i]; }
+void tsg_result_timing(const tsg_result *r, double *solve_seconds, double *verify_seconds)
+{
+    if (solve_seconds)
+        *solve_seconds = r->t_solve;
+    if (verify_seconds)
+        *verify_seconds = r->t_verify;
+}
+
 int tsg_result_yin(const tsg_result *r, double out[4])
 {
     if (!r->has_yin)

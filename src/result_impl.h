@@ -16,6 +16,7 @@ struct tsg_result {
     size_t ngauge;
     int has_yin;
     double yin[4];
+    double t_solve, t_verify; /* seconds */
 };
 
 /* Allocates an empty result for model with room for cap states. */

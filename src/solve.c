@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "backend.h"
 #include "problem_impl.h"
@@ -13,12 +14,46 @@
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
+/* The built-in methods: the only list of them. */
+static const struct {
+    tsg_method method;
+    const tsg_backend *backend;
+} methods[] = {
+    { TSG_METHOD_NEWTON, &tsg_backend_newton },
+};
+#define NMETHODS (sizeof methods / sizeof methods[0])
+
 static const tsg_backend *backend_for(tsg_method method)
 {
-    switch (method) {
-    case TSG_METHOD_NEWTON: return &tsg_backend_newton;
-    }
+    size_t i;
+    for (i = 0; i < NMETHODS; i++)
+        if (methods[i].method == method)
+            return methods[i].backend;
     return NULL;
+}
+
+const char *tsg_method_name(tsg_method method)
+{
+    const tsg_backend *b = backend_for(method);
+    return b ? b->name : "unknown";
+}
+
+tsg_status tsg_method_from_name(const char *name, tsg_method *method)
+{
+    size_t i;
+    if (!name || !method)
+        return TSG_EINVAL;
+    for (i = 0; i < NMETHODS; i++)
+        if (strcmp(name, methods[i].backend->name) == 0) {
+            *method = methods[i].method;
+            return TSG_OK;
+        }
+    return TSG_EINVAL;
+}
+
+const char *tsg_method_list(void)
+{
+    return "newton";
 }
 
 static void say(char *msg, size_t len, const char *fmt, ...)
@@ -72,6 +107,13 @@ static size_t choose_gauge(const tsg_model *m, const double *q, unsigned mask, d
         for (c = 0; c < k; c++)
             T[bi * k + c] = 0;
     }
+    /* in coordinate order, for the reader of the output */
+    for (g = 1; g < k; g++)
+        for (i = g; i > 0 && gauge[i - 1] > gauge[i]; i--) {
+            size_t tmp = gauge[i];
+            gauge[i] = gauge[i - 1];
+            gauge[i - 1] = tmp;
+        }
     return k;
 }
 
@@ -96,8 +138,15 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->active);
 }
 
+static double seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 /* Verifies q under lv and stores it as a new state of r. */
-static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
+static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                               double load_factor, unsigned rigid, int iterations,
                               tsg_status step_status)
 {
@@ -159,6 +208,16 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     return TSG_OK;
 }
 
+static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
+                              double load_factor, unsigned rigid, int iterations,
+                              tsg_status step_status)
+{
+    double t0 = seconds();
+    tsg_status st = verify_state(r, o, w, load_factor, rigid, iterations, step_status);
+    r->t_verify += seconds() - t0;
+    return st;
+}
+
 tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t msglen)
 {
     const tsg_model *m;
@@ -169,6 +228,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     size_t n, nq, s, i, j;
     unsigned gauge_mask = 0;
     tsg_status st = TSG_OK;
+    double t_start = 0;
 
     if (!out)
         return TSG_EINVAL;
@@ -208,6 +268,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         goto fail;
     }
     r->method = o->method;
+    t_start = seconds();
 
     /* the start state */
     if (p->start == TSG_START_UNLOADED) {
@@ -281,14 +342,15 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
             r->status = TSG_ENOCONV;
             snprintf(r->message, sizeof r->message,
                      "step %zu of %zu (load factor %.6g) did not converge: %s; reached "
-                     "residual %.3g (scale %.3g)",
+                     "residual %.3g (tolerance %.3g)",
                      s, p->steps, lambda,
                      info.reason[0] ? info.reason : tsg_strerror(last->status),
-                     last->residual_max, last->residual_scale);
+                     last->residual_max, o->ftol * last->residual_scale);
             break;
         }
     }
     solve_ws_free(&w, be);
+    r->t_solve = seconds() - t_start - r->t_verify;
     *out = r;
     return r->status;
 

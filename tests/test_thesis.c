@@ -519,8 +519,44 @@ static void example3(void)
     tsg_problem_free(p);
 }
 
+/* The thesis started each step from the previous equilibrium; the default
+   secant predictor must reach the same states (the same branch), to 1e-9
+   relative in every coordinate. */
+static void predictor_invariance(void)
+{
+    static const char *files[] = { "problems/example1.json", "problems/example2.json",
+                                   "problems/example3.json" };
+    size_t f, i, k;
+    for (f = 0; f < 3; f++) {
+        tsg_problem *p = load(files[f]);
+        tsg_result *r1, *r2;
+        double worst = 0;
+        if (!p)
+            continue;
+        r1 = solve(p, files[f]);
+        tsg_problem_options(p)->predictor = TSG_PREDICT_NONE;
+        r2 = solve(p, files[f]);
+        if (r1 && r2 && tsg_result_nsteps(r1) == tsg_result_nsteps(r2)) {
+            size_t nq = 4 * tsg_model_nstruts(tsg_problem_model(p));
+            for (k = 0; k < tsg_result_nsteps(r1); k++)
+                for (i = 0; i < nq; i++) {
+                    double a = tsg_result_step(r1, k)->q[i], b = tsg_result_step(r2, k)->q[i];
+                    worst = fmax(worst, fabs(a - b) / fmax(1, fabs(a)));
+                }
+        } else {
+            worst = HUGE_VAL;
+        }
+        test_le(worst, 1e-9, "%s: secant predictor and previous-state start agree at every step",
+                files[f]);
+        tsg_result_free(r1);
+        tsg_result_free(r2);
+        tsg_problem_free(p);
+    }
+}
+
 int main(void)
 {
+    predictor_invariance();
     section2_5();
     example1();
     example2();

@@ -1,0 +1,708 @@
+/* Results out: the readable report, the JSON document and the CSV tables of
+   docs/output.md, written through the public accessors only. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "tsg_energy.h"
+#include "tsg_io.h"
+
+/* Significant digits of the readable report (JSON and CSV use %.17g). */
+#define REPORT_DIGITS 6
+/* Width of a number column of the report: room for "-1.23457e-05". */
+#define REPORT_WIDTH 12
+/* Entries of a report table smaller than this times the table's largest
+   print as 0: they are round-off (the JSON keeps every digit). */
+#define REPORT_ZERO 1e-10
+/* Eigenvalues per line of the report. */
+#define REPORT_EIG_PER_LINE 6
+
+static const double RAD_TO_DEG = 57.295779513082320876798154814105;
+
+static const char *const coord_names[TSG_QPS] = { "a", "b", "eps", "beta" };
+static const char *const rigid_names[3] = { "x", "y", "rz" };
+
+/* ---------------------------------------------------------------- shared */
+
+/* TSG_EIO if anything written to `out` failed. */
+static tsg_status stream_status(FILE *out)
+{
+    if (fflush(out) != 0 || ferror(out))
+        return TSG_EIO;
+    return TSG_OK;
+}
+
+/* Thesis names of strut ends: A_j the top, E_j the base (1-based). */
+static void end_name(char *buf, size_t len, size_t strut, tsg_end end)
+{
+    snprintf(buf, len, "%c%zu", end == TSG_TOP ? 'A' : 'E', strut + 1);
+}
+
+/* Name of coordinate 4j + c: "a1", "eps2", ... */
+static void coord_name(char *buf, size_t len, size_t index)
+{
+    snprintf(buf, len, "%s%zu", coord_names[index % TSG_QPS], index / TSG_QPS + 1);
+}
+
+/* Overall status word: "converged", "not converged", or the error. */
+static const char *overall_status(const tsg_result *r)
+{
+    switch (tsg_result_status(r)) {
+    case TSG_OK: return "converged";
+    case TSG_ENOCONV: return "not converged";
+    default: return tsg_strerror(tsg_result_status(r));
+    }
+}
+
+/* Item i of a comma-separated list of names, in JSON quotes if `quoted`. */
+static void list_item(FILE *out, size_t i, const char *name, int quoted)
+{
+    fprintf(out, quoted ? "%s\"%s\"" : "%s%s", i ? ", " : "", name);
+}
+
+/* The rigid motions of the result ("x", "y", "rz") as a list. */
+static void rigid_list(FILE *out, const tsg_result *r, int quoted)
+{
+    unsigned mask = tsg_result_rigid_mask(r);
+    size_t i, k = 0;
+    for (i = 0; i < 3; i++)
+        if (mask & (1u << i))
+            list_item(out, k++, rigid_names[i], quoted);
+}
+
+/* The gauge coordinates held ("a1", "b1", ...) as a list. */
+static void gauge_list(FILE *out, const tsg_result *r, int quoted)
+{
+    size_t i, ng = tsg_result_ngauge(r);
+    for (i = 0; i < ng; i++) {
+        char name[32];
+        coord_name(name, sizeof name, tsg_result_gauge(r, i));
+        list_item(out, i, name, quoted);
+    }
+}
+
+/* The state at which a path that did not converge stopped: the last one
+   stored (tsg_result_status()), or NULL if the path converged. */
+static const tsg_step *failed_step(const tsg_result *r, size_t *index)
+{
+    size_t n = tsg_result_nsteps(r);
+    if (tsg_result_status(r) == TSG_OK || n == 0)
+        return NULL;
+    *index = n - 1;
+    return tsg_result_step(r, n - 1);
+}
+
+/* Load steps of the path: the problem's, or what the result holds. */
+static size_t path_steps(const tsg_problem *p, const tsg_result *r)
+{
+    size_t n = tsg_result_nsteps(r);
+    if (p)
+        return tsg_problem_steps(p);
+    return n > 1 ? n - 1 : 0;
+}
+
+static int has_eigenvalues(const tsg_step *s)
+{
+    return s->eig && (s->neig > 0 || s->stab_class != TSG_STAB_UNKNOWN);
+}
+
+/* ------------------------------------------------------------------ JSON */
+
+static void json_num(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, "%.17g", x + 0.0); /* + 0.0 turns -0 into 0 */
+    else
+        fputs("null", out);
+}
+
+static void json_nums(FILE *out, const double *x, size_t n)
+{
+    size_t i;
+    fputc('[', out);
+    for (i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", out);
+        json_num(out, x[i]);
+    }
+    fputc(']', out);
+}
+
+static void json_str(FILE *out, const char *s)
+{
+    if (!s) {
+        fputs("null", out);
+        return;
+    }
+    fputc('"', out);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        switch (c) {
+        case '"': fputs("\\\"", out); break;
+        case '\\': fputs("\\\\", out); break;
+        case '\n': fputs("\\n", out); break;
+        case '\r': fputs("\\r", out); break;
+        case '\t': fputs("\\t", out); break;
+        default:
+            if (c < 0x20)
+                fprintf(out, "\\u%04x", c);
+            else
+                fputc(c, out);
+        }
+    }
+    fputc('"', out);
+}
+
+/* `"key": [` + n rows of `stride` numbers, one row per line, + `]`. */
+static void json_rows(FILE *out, const char *key, const double *x, size_t n,
+                      size_t stride)
+{
+    size_t j;
+    fprintf(out, "      \"%s\": [\n", key);
+    for (j = 0; j < n; j++) {
+        fputs("        ", out);
+        json_nums(out, x + stride * j, stride);
+        fputs(j + 1 < n ? ",\n" : "\n", out);
+    }
+    fputs("      ],\n", out);
+}
+
+static void json_loads(FILE *out, const tsg_step *s, size_t n)
+{
+    size_t j;
+    fputs("      \"loads\": [\n", out);
+    for (j = 0; j < n; j++) {
+        const double *lv = s->lv + TSG_LV * j;
+        fputs("        {\"force\": ", out);
+        json_nums(out, lv + TSG_LV_F, 3);
+        fputs(", \"moment_arm_force\": ", out);
+        json_nums(out, lv + TSG_LV_G, 3);
+        fputs(", \"moment_eps\": ", out);
+        json_num(out, lv[TSG_LV_MEPS]);
+        fputs(", \"moment_beta\": ", out);
+        json_num(out, lv[TSG_LV_MBETA]);
+        fputs(j + 1 < n ? "},\n" : "}\n", out);
+    }
+    fputs("      ],\n", out);
+}
+
+static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
+{
+    size_t i, nt = tsg_model_nties(m);
+    fputs("      \"ties\": [", out);
+    fputs(nt ? "\n" : "", out);
+    for (i = 0; i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        char e1[32], e2[32];
+        end_name(e1, sizeof e1, t->strut1, t->end1);
+        end_name(e2, sizeof e2, t->strut2, t->end2);
+        fputs("        {\"name\": ", out);
+        json_str(out, t->name);
+        fprintf(out, ", \"ends\": [\"%s\", \"%s\"], \"length\": ", e1, e2);
+        json_num(out, s->tie_length[i]);
+        fputs(", \"free_length\": ", out);
+        json_num(out, t->free_length);
+        fputs(", \"tension\": ", out);
+        json_num(out, s->tie_tension[i]);
+        fputs(", \"plucker\": ", out);
+        json_nums(out, s->plucker + 6 * i, 6);
+        fputs(i + 1 < nt ? "},\n" : "}\n", out);
+    }
+    fputs(nt ? "      ],\n" : "],\n", out);
+}
+
+static void json_reactions(FILE *out, const tsg_step *s, size_t n)
+{
+    size_t j;
+    fputs("      \"reactions\": [\n", out);
+    for (j = 0; j < n; j++) {
+        fputs("        {\"force\": ", out);
+        json_nums(out, s->reaction_force + 3 * j, 3);
+        fputs(", \"moment\": ", out);
+        json_nums(out, s->reaction_moment + 3 * j, 3);
+        fputs(j + 1 < n ? "},\n" : "}\n", out);
+    }
+    fputs("      ],\n", out);
+}
+
+static void json_stability(FILE *out, const tsg_step *s)
+{
+    fputs("      \"stability\": {\"class\": ", out);
+    json_str(out, tsg_stab_class_name(s->stab_class));
+    fprintf(out, ", \"index\": %zu, \"eigenvalues\": ", s->stab_index);
+    if (has_eigenvalues(s))
+        json_nums(out, s->eig, s->neig);
+    else
+        fputs("null", out);
+    fprintf(out, ", \"rigid_modes\": %zu}\n", s->rigid_modes);
+}
+
+/* `"key": number,` on a line of its own. */
+static void json_field(FILE *out, const char *key, double x)
+{
+    fprintf(out, "      \"%s\": ", key);
+    json_num(out, x);
+    fputs(",\n", out);
+}
+
+static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last)
+{
+    size_t n = tsg_model_nstruts(m);
+    fputs("    {\n", out);
+    json_field(out, "load_factor", s->load_factor);
+    fprintf(out, "      \"converged\": %s,\n", s->converged ? "true" : "false");
+    fputs("      \"status\": ", out);
+    json_str(out, tsg_strerror(s->status));
+    fprintf(out, ",\n      \"iterations\": %d,\n", s->iterations);
+    json_field(out, "pi", s->pi);
+    json_rows(out, "q", s->q, n, TSG_QPS);
+    json_rows(out, "E", s->E, n, 3);
+    json_rows(out, "A", s->A, n, 3);
+    json_loads(out, s, n);
+    json_ties(out, m, s);
+    json_reactions(out, s, n);
+    json_field(out, "residual_max", s->residual_max);
+    json_field(out, "residual_scale", s->residual_scale);
+    json_field(out, "newton3_max", s->newton3_max);
+    json_stability(out, s);
+    fputs(last ? "    }\n" : "    },\n", out);
+}
+
+tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_result *result)
+{
+    const tsg_model *m = tsg_result_model(result);
+    size_t i, ns = tsg_result_nsteps(result);
+    double yin[4];
+
+    fputs("{\n  \"status\": ", out);
+    json_str(out, overall_status(result));
+    fputs(",\n  \"message\": ", out);
+    json_str(out, tsg_result_message(result));
+    fputs(",\n  \"method\": ", out);
+    json_str(out, tsg_method_name(tsg_result_method(result)));
+    fputs(",\n  \"source\": ", out);
+    json_str(out, problem ? tsg_problem_source(problem) : NULL);
+    fputs(",\n  \"description\": ", out);
+    json_str(out, problem ? tsg_problem_description(problem) : NULL);
+    fprintf(out, ",\n  \"struts\": %zu,\n  \"ties_count\": %zu,\n  \"rigid_motions\": [",
+            tsg_model_nstruts(m), tsg_model_nties(m));
+    rigid_list(out, result, 1);
+    fputs("],\n  \"gauge\": [", out);
+    gauge_list(out, result, 1);
+    fputs("],\n  \"yin\": ", out);
+    if (tsg_result_yin(result, yin)) {
+        fputs("{\"R_B\": ", out);
+        json_num(out, yin[0]);
+        fputs(", \"R_T\": ", out);
+        json_num(out, yin[1]);
+        fputs(", \"L\": ", out);
+        json_num(out, yin[2]);
+        fputs(", \"H\": ", out);
+        json_num(out, yin[3]);
+        fputs("}", out);
+    } else {
+        fputs("null", out);
+    }
+    fputs(",\n  \"steps\": [\n", out);
+    for (i = 0; i < ns; i++)
+        json_step(out, m, tsg_result_step(result, i), i + 1 == ns);
+    fputs("  ]\n}\n", out);
+    return stream_status(out);
+}
+
+/* ---------------------------------------------------------------- report */
+
+static const char *plural(long n)
+{
+    return n == 1 ? "" : "s";
+}
+
+/* A number of a report table; entries within `zero` of 0 (round-off relative
+   to the table, REPORT_ZERO) print as 0. */
+static void rep_num(FILE *out, double x, double zero)
+{
+    if (fabs(x) <= zero)
+        x = 0; /* also turns -0 into 0 */
+    fprintf(out, " %*.*g", REPORT_WIDTH, REPORT_DIGITS, x);
+}
+
+/* Largest |x[i]| times REPORT_ZERO: the round-off level of a table. */
+static double zero_level(const double *x, size_t n, size_t stride)
+{
+    double big = 0;
+    size_t i;
+    for (i = 0; i < n; i++)
+        big = fmax(big, fabs(x[i * stride]));
+    return REPORT_ZERO * big;
+}
+
+static void rep_heading(FILE *out, const char *const *labels, const char *const *cols,
+                        size_t n)
+{
+    size_t i;
+    fprintf(out, "  %-7s", labels[0]);
+    if (labels[1])
+        fprintf(out, " %-7s", labels[1]);
+    for (i = 0; i < n; i++)
+        fprintf(out, " %*s", REPORT_WIDTH, cols[i]);
+    fputc('\n', out);
+}
+
+/* Fills row (ncols numbers) for strut j of state s. */
+typedef void (*row_fn)(const tsg_step *s, size_t j, double *row);
+
+#define MAX_COLS 6
+
+/* A table with one row per strut: a pass for the round-off level, then the
+   rows. */
+static void rep_strut_table(FILE *out, const char *title, const char *const *cols,
+                            size_t ncols, const tsg_step *s, size_t n, row_fn fill)
+{
+    static const char *const labels[2] = { "strut", NULL };
+    double row[MAX_COLS], zero = 0;
+    size_t i, j;
+    for (j = 0; j < n; j++) {
+        fill(s, j, row);
+        zero = fmax(zero, zero_level(row, ncols, 1));
+    }
+    fprintf(out, "\n  %s\n", title);
+    rep_heading(out, labels, cols, ncols);
+    for (j = 0; j < n; j++) {
+        fill(s, j, row);
+        fprintf(out, "  %-7zu", j + 1);
+        for (i = 0; i < ncols; i++)
+            rep_num(out, row[i], zero);
+        fputc('\n', out);
+    }
+}
+
+static void coordinate_row(const tsg_step *s, size_t j, double *row)
+{
+    const double *q = s->q + TSG_QPS * j;
+    row[0] = q[TSG_Q_A];
+    row[1] = q[TSG_Q_B];
+    row[2] = q[TSG_Q_EPS];
+    row[3] = q[TSG_Q_BETA];
+    row[4] = q[TSG_Q_EPS] * RAD_TO_DEG;
+    row[5] = q[TSG_Q_BETA] * RAD_TO_DEG;
+}
+
+static void pair_row(const double *u, const double *v, size_t j, double *row)
+{
+    memcpy(row, u + 3 * j, 3 * sizeof *row);
+    memcpy(row + 3, v + 3 * j, 3 * sizeof *row);
+}
+
+static void point_row(const tsg_step *s, size_t j, double *row)
+{
+    pair_row(s->E, s->A, j, row);
+}
+
+static void reaction_row(const tsg_step *s, size_t j, double *row)
+{
+    pair_row(s->reaction_force, s->reaction_moment, j, row);
+}
+
+static void load_row(const tsg_step *s, size_t j, double *row)
+{
+    const double *lv = s->lv + TSG_LV * j;
+    memcpy(row, lv + TSG_LV_F, 3 * sizeof *row);
+    row[3] = lv[TSG_LV_MEPS];
+    row[4] = lv[TSG_LV_MBETA];
+}
+
+/* "step 7 of 10 (load factor 0.7)" or "the start state (load factor 0)". */
+static void rep_step_name(FILE *out, size_t index, size_t nsteps, double load_factor)
+{
+    if (index == 0)
+        fputs("the start state (load factor 0)", out);
+    else
+        fprintf(out, "step %zu of %zu (load factor %.*g)", index, nsteps, REPORT_DIGITS,
+                load_factor);
+}
+
+/* The plain statement of a failed path, used at the top and at the end. */
+static void rep_failure(FILE *out, const tsg_problem *p, const tsg_result *r)
+{
+    size_t index = 0;
+    const tsg_step *s = failed_step(r, &index);
+    fputs("NOT CONVERGED: ", out);
+    if (!s) {
+        fprintf(out, "%s\n", tsg_result_message(r));
+        return;
+    }
+    rep_step_name(out, index, path_steps(p, r), s->load_factor);
+    fprintf(out, " failed after %d iteration%s (%s);\n  it reached residual max %.4g",
+            s->iterations, plural(s->iterations), tsg_strerror(s->status), s->residual_max);
+    if (p)
+        fprintf(out, " against a tolerance of %.4g",
+                tsg_problem_options_const(p)->ftol * s->residual_scale);
+    fputs(".\n", out);
+    if (index > 1)
+        fprintf(out, "  Steps 1 to %zu converged; the state shown last is what step %zu "
+                "reached.\n", index - 1, index);
+    else
+        fputs("  No load step converged; the state shown last is what step 1 reached.\n", out);
+    fprintf(out, "  Solver: %s\n", tsg_result_message(r));
+}
+
+static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
+{
+    const tsg_model *m = tsg_result_model(r);
+    size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nl = tsg_model_nloads(m);
+    size_t nsteps = path_steps(p, r);
+    const char *source = p ? tsg_problem_source(p) : NULL;
+    double yin[4];
+
+    fputs("Tensegrity static analysis\n", out);
+    fprintf(out, "  problem:       %s\n", source ? source : "(no source given)");
+    if (p && tsg_problem_description(p))
+        fprintf(out, "  description:   %s\n", tsg_problem_description(p));
+    fprintf(out, "  structure:     %zu strut%s, %zu tie%s, %zu load%s; %zu of %zu coordinates "
+            "free\n", n, plural((long)n), nt, plural((long)nt), nl, plural((long)nl),
+            tsg_model_nfree(m), TSG_QPS * n);
+    fprintf(out, "  load path:     %zu step%s to load factor 1, method %s\n", nsteps,
+            plural((long)nsteps), tsg_method_name(tsg_result_method(r)));
+    fputs("  rigid motions: ", out);
+    if (!tsg_result_rigid_mask(r))
+        fputs("none", out);
+    rigid_list(out, r, 0);
+    if (tsg_result_ngauge(r)) {
+        fputs("; gauge held: ", out);
+        gauge_list(out, r, 0);
+    }
+    fputc('\n', out);
+    if (tsg_result_yin(r, yin))
+        fprintf(out, "  unloaded prism (Yin): R_B = %.*g, R_T = %.*g, L = %.*g, H = %.*g\n",
+                REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2],
+                REPORT_DIGITS, yin[3]);
+    fputs("  units:         those of the problem file\n", out);
+    if (tsg_result_status(r) == TSG_OK) {
+        fputs("  status:        converged at every step\n", out);
+    } else {
+        fprintf(out, "  status:        %s\n\n", overall_status(r));
+        rep_failure(out, p, r);
+    }
+}
+
+static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
+{
+    static const char *const labels[2] = { "tie", "ends" };
+    static const char *const cols[3] = { "length", "free length", "tension" };
+    size_t i, nt = tsg_model_nties(m), slack = 0;
+    double zero;
+    if (!nt)
+        return;
+    zero = fmax(zero_level(s->tie_length, nt, 1), zero_level(s->tie_tension, nt, 1));
+    fputs("\n  Ties\n", out);
+    rep_heading(out, labels, cols, 3);
+    for (i = 0; i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        char e1[32], e2[32], ends[80];
+        end_name(e1, sizeof e1, t->strut1, t->end1);
+        end_name(e2, sizeof e2, t->strut2, t->end2);
+        snprintf(ends, sizeof ends, "%s-%s", e1, e2);
+        fprintf(out, "  %-7s %-7s", t->name, ends);
+        rep_num(out, s->tie_length[i], zero);
+        rep_num(out, t->free_length, zero);
+        rep_num(out, s->tie_tension[i], zero);
+        if (!(s->tie_tension[i] > 0)) {
+            fputs("  SLACK", out);
+            slack++;
+        }
+        fputc('\n', out);
+    }
+    if (slack)
+        fprintf(out, "  %zu tie%s SLACK (tension <= 0): not a tensegrity in this state\n",
+                slack, plural((long)slack));
+}
+
+static void rep_stability(FILE *out, const tsg_step *s)
+{
+    size_t i;
+    double zero;
+    if (s->stab_class == TSG_STAB_UNKNOWN && !has_eigenvalues(s)) {
+        fputs("  stability:     not computed\n", out);
+        return;
+    }
+    fprintf(out, "  stability:     %s, index %zu (negative eigenvalues), %zu rigid mode%s "
+            "projected out\n", tsg_stab_class_name(s->stab_class), s->stab_index,
+            s->rigid_modes, plural((long)s->rigid_modes));
+    if (!has_eigenvalues(s))
+        return;
+    zero = zero_level(s->eig, s->neig, 1);
+    fprintf(out, "  eigenvalues (%zu):", s->neig);
+    for (i = 0; i < s->neig; i++) {
+        if (i % REPORT_EIG_PER_LINE == 0)
+            fputs("\n   ", out);
+        rep_num(out, s->eig[i], zero);
+    }
+    fputc('\n', out);
+}
+
+static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size_t index)
+{
+    static const char *const coord_cols[] = { "a", "b", "eps (rad)", "beta (rad)",
+                                              "eps (deg)", "beta (deg)" };
+    static const char *const point_cols[] = { "E.x", "E.y", "E.z", "A.x", "A.y", "A.z" };
+    static const char *const load_cols[] = { "F.x", "F.y", "F.z", "M_eps", "M_beta" };
+    static const char *const react_cols[] = { "force.x", "force.y", "force.z",
+                                              "moment.x", "moment.y", "moment.z" };
+    const tsg_model *m = tsg_result_model(r);
+    const tsg_step *s = tsg_result_step(r, index);
+    size_t n = tsg_model_nstruts(m);
+
+    fputs("\n== ", out);
+    rep_step_name(out, index, path_steps(p, r), s->load_factor);
+    fputs(" ==\n", out);
+    if (index == 0)
+        fputs(s->converged ? "  an equilibrium of the unloaded structure"
+                           : "  not an equilibrium (where the path begins)", out);
+    else if (s->converged)
+        fprintf(out, "  converged in %d iteration%s", s->iterations, plural(s->iterations));
+    else
+        fprintf(out, "  NOT CONVERGED after %d iteration%s (%s)", s->iterations,
+                plural(s->iterations), tsg_strerror(s->status));
+    fprintf(out, "; total potential Pi = %.*g\n", REPORT_DIGITS, s->pi);
+    rep_strut_table(out, "Coordinates", coord_cols, 6, s, n, coordinate_row);
+    rep_strut_table(out, "Bases E and tops A", point_cols, 6, s, n, point_row);
+    if (tsg_model_nloads(m))
+        rep_strut_table(out, "Applied loads (F: sum of forces; M: generalized moments)",
+                        load_cols, 5, s, n, load_row);
+    rep_ties(out, m, s);
+    rep_strut_table(out, "Reactions at the bases (global frame; moment about the base)",
+                    react_cols, 6, s, n, reaction_row);
+    fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law max "
+            "deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+    rep_stability(out, s);
+}
+
+tsg_status tsg_write_report(FILE *out, const tsg_problem *problem, const tsg_result *result,
+                            unsigned flags)
+{
+    size_t i, ns = tsg_result_nsteps(result), nsteps = path_steps(problem, result);
+
+    rep_header(out, problem, result);
+    if (ns) {
+        for (i = (flags & TSG_WRITE_ALL_STEPS) ? 0 : ns - 1; i < ns; i++)
+            rep_state(out, problem, result, i);
+    }
+    fputc('\n', out);
+    if (tsg_result_status(result) == TSG_OK)
+        fprintf(out, "Every step converged (%zu load step%s).\n", nsteps, plural((long)nsteps));
+    else
+        rep_failure(out, problem, result);
+    return stream_status(out);
+}
+
+/* ------------------------------------------------------------------- CSV */
+
+static void csv_num(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, ",%.17g", x + 0.0); /* + 0.0 turns -0 into 0 */
+    else
+        fputc(',', out);
+}
+
+static void csv_nums(FILE *out, const double *x, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        csv_num(out, x[i]);
+}
+
+/* A text field (RFC 4180: quoted when it holds a comma, quote or newline). */
+static void csv_text(FILE *out, const char *s)
+{
+    fputc(',', out);
+    if (!strpbrk(s, ",\"\r\n")) {
+        fputs(s, out);
+        return;
+    }
+    fputc('"', out);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', out);
+        fputc(*s, out);
+    }
+    fputc('"', out);
+}
+
+/* The two leading columns of every table: step, load_factor. */
+static void csv_row_start(FILE *out, size_t index, const tsg_step *s)
+{
+    fprintf(out, "%zu", index);
+    csv_num(out, s->load_factor);
+}
+
+tsg_status tsg_write_csv_steps(FILE *out, const tsg_result *result)
+{
+    size_t i, ns = tsg_result_nsteps(result);
+    fputs("step,load_factor,converged,iterations,pi,residual_max,newton3_max,"
+          "stability,index,min_eigenvalue\n", out);
+    for (i = 0; i < ns; i++) {
+        const tsg_step *s = tsg_result_step(result, i);
+        csv_row_start(out, i, s);
+        fprintf(out, ",%d,%d", s->converged ? 1 : 0, s->iterations);
+        csv_num(out, s->pi);
+        csv_num(out, s->residual_max);
+        csv_num(out, s->newton3_max);
+        fprintf(out, ",%s,%zu", tsg_stab_class_name(s->stab_class), s->stab_index);
+        if (s->eig && s->neig > 0)
+            csv_num(out, s->eig[0]);
+        else
+            fputc(',', out);
+        fputc('\n', out);
+    }
+    return stream_status(out);
+}
+
+tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result)
+{
+    size_t i, j, ns = tsg_result_nsteps(result);
+    size_t n = tsg_model_nstruts(tsg_result_model(result));
+    fputs("step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,"
+          "reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz\n", out);
+    for (i = 0; i < ns; i++) {
+        const tsg_step *s = tsg_result_step(result, i);
+        for (j = 0; j < n; j++) {
+            csv_row_start(out, i, s);
+            fprintf(out, ",%zu", j + 1);
+            csv_nums(out, s->q + TSG_QPS * j, TSG_QPS);
+            csv_nums(out, s->E + 3 * j, 3);
+            csv_nums(out, s->A + 3 * j, 3);
+            csv_nums(out, s->reaction_force + 3 * j, 3);
+            csv_nums(out, s->reaction_moment + 3 * j, 3);
+            fputc('\n', out);
+        }
+    }
+    return stream_status(out);
+}
+
+tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result)
+{
+    const tsg_model *m = tsg_result_model(result);
+    size_t i, k, ns = tsg_result_nsteps(result), nt = tsg_model_nties(m);
+    fputs("step,load_factor,tie,name,end1,end2,length,free_length,tension,"
+          "s0,s1,s2,s3,s4,s5\n", out);
+    for (i = 0; i < ns; i++) {
+        const tsg_step *s = tsg_result_step(result, i);
+        for (k = 0; k < nt; k++) {
+            const tsg_tie *t = tsg_model_tie(m, k);
+            char e1[32], e2[32];
+            end_name(e1, sizeof e1, t->strut1, t->end1);
+            end_name(e2, sizeof e2, t->strut2, t->end2);
+            csv_row_start(out, i, s);
+            fprintf(out, ",%zu", k + 1);
+            csv_text(out, t->name);
+            fprintf(out, ",%s,%s", e1, e2);
+            csv_num(out, s->tie_length[k]);
+            csv_num(out, t->free_length);
+            csv_num(out, s->tie_tension[k]);
+            csv_nums(out, s->plucker + 6 * k, 6);
+            fputc('\n', out);
+        }
+    }
+    return stream_status(out);
+}

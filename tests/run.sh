@@ -1,0 +1,344 @@
+#!/bin/sh
+# Runs every test: the C test programs BUILD/tests/test_*, then the CLI tests
+# (golden files tests/cli/, bad problem files tests/bad/, usage errors, CSV,
+# JSON syntax).  Adds up the "# NAME: X passed, Y failed" lines and ends with
+# the line "N passed, N failed"; exits 1 if anything failed.
+#
+#   sh tests/run.sh [BUILD]        (BUILD defaults to build; `make check`)
+#   VALGRIND=1 sh tests/run.sh     wraps every test program and CLI run in
+#                                  valgrind --error-exitcode=99 --leak-check=full -q
+#
+# The golden files are made by scripts/update_refs.sh with the same commands
+# as here: `tensegrity solve P --json` and `tensegrity solve P`.
+
+BUILD=${1:-build}
+cd "$(dirname "$0")/.." || exit 2
+
+BIN=$BUILD/tensegrity
+NUMDIFF=$BUILD/numdiff
+# Golden-file tolerances.  Numbers are compared to 1e-8 relative; the
+# absolute floor 1e-9 is for quantities that are zero up to round-off and so
+# may change in every digit: residuals, Newton's-third-law deviations,
+# reaction components along free directions, eigenvalues near zero (rigid
+# modes, singular classes), Pluecker components and coordinates that vanish.
+# With the problems' units (mm, N) their round-off is 1e-12 or below.
+REL=1e-8
+ABS=1e-9
+
+VG=
+if [ "${VALGRIND:-0}" = 1 ]; then
+    VG="valgrind --error-exitcode=99 --leak-check=full -q"
+fi
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/tsg-run.XXXXXX") || exit 2
+trap 'rm -rf "$TMP"' EXIT
+trap 'exit 2' INT TERM
+
+total_pass=0
+total_fail=0
+cli_pass=0
+cli_fail=0
+
+pass() {
+    echo "PASS: $*"
+    cli_pass=$((cli_pass + 1))
+}
+
+fail() {
+    echo "FAIL: $*"
+    cli_fail=$((cli_fail + 1))
+}
+
+# PASS if the command "$@" succeeds, else FAIL; the label comes first.
+check() { # LABEL COMMAND...
+    label=$1
+    shift
+    if "$@"; then pass "$label"; else fail "$label"; fi
+}
+
+# Shows a file indented under a FAIL line (at most 20 lines).
+show() {
+    sed -n '1,20s/^/    /p' "$1"
+}
+
+# Runs the CLI; sets rc, leaves $TMP/stdout and $TMP/stderr.
+cli() {
+    $VG "$BIN" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
+    rc=$?
+}
+
+# ---------------------------------------------------------------- C tests
+
+for t in "$BUILD"/tests/test_*; do
+    if [ ! -f "$t" ] || [ ! -x "$t" ]; then
+        continue
+    fi
+    name=$(basename "$t")
+    $VG "$t" >"$TMP/test.out"
+    rc=$?
+    cat "$TMP/test.out"
+    summary=$(grep '^# .*: [0-9][0-9]* passed, [0-9][0-9]* failed$' "$TMP/test.out" | tail -n 1)
+    if [ -z "$summary" ]; then
+        echo "FAIL: $name printed no summary line (exit status $rc)"
+        echo "# $name: 0 passed, 1 failed"
+        total_fail=$((total_fail + 1))
+        continue
+    fi
+    p=$(echo "$summary" | sed 's/.*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/')
+    f=$(echo "$summary" | sed 's/.*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/')
+    want=$f
+    [ "$want" -gt 255 ] && want=255
+    if [ "$rc" -ne "$want" ]; then
+        echo "FAIL: $name exit status $rc, but its summary counts $f failures"
+        f=$((f + 1))
+    fi
+    total_pass=$((total_pass + p))
+    total_fail=$((total_fail + f))
+done
+
+# ---------------------------------------------------------------- CLI tests
+
+# (a) golden files: numdiff EXPECTED ACTUAL, one check each.
+golden() { # LABEL REFERENCE
+    if [ "$rc" -ne 0 ] && [ "$rc" -ne 1 ]; then
+        fail "$1: exit status $rc"
+        show "$TMP/stderr"
+    elif [ ! -f "$2" ]; then
+        fail "$1: no reference $2 (make one with scripts/update_refs.sh)"
+    elif "$NUMDIFF" -r "$REL" -a "$ABS" "$2" "$TMP/stdout" >"$TMP/diff" 2>&1; then
+        pass "$1 matches $2"
+    else
+        fail "$1 differs from $2"
+        show "$TMP/diff"
+    fi
+}
+
+# The number after `"KEY": ` on a line of its own in a JSON output.
+json_count() { # KEY FILE
+    sed -n "s/^  \"$1\": \([0-9][0-9]*\),\$/\1/p" "$2"
+}
+
+# (d) the CSV tables: header line and number of rows.
+csv_check() { # FILE HEADER ROWS
+    if [ ! -f "$1" ]; then
+        echo "missing $1"
+    elif [ "$(head -n 1 "$1")" != "$2" ]; then
+        echo "$1: header is '$(head -n 1 "$1")'"
+    elif [ "$(($(wc -l <"$1") - 1))" -ne "$3" ]; then
+        echo "$1: $(($(wc -l <"$1") - 1)) rows, expected $3"
+    fi
+}
+
+H_STEPS="step,load_factor,converged,iterations,pi,residual_max,newton3_max,stability,index,min_eigenvalue"
+H_STRUTS="step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz"
+H_TIES="step,load_factor,tie,name,end1,end2,length,free_length,tension,s0,s1,s2,s3,s4,s5"
+
+if command -v python3 >/dev/null 2>&1; then
+    have_python=1
+else
+    have_python=0
+    echo "NOTE: python3 not found; the JSON syntax checks (e) are skipped"
+fi
+
+first=
+if [ ! -x "$BIN" ] || [ ! -x "$NUMDIFF" ]; then
+    fail "$BIN or $NUMDIFF is not built: no CLI tests run"
+else
+    for p in problems/*.json; do
+        [ -f "$p" ] || continue
+        name=$(basename "$p" .json)
+        [ -n "$first" ] || first=$p
+        out=$TMP/$name.json
+
+        # (a) JSON and report against the golden files
+        cli solve "$p" --json </dev/null
+        json_rc=$rc
+        cp "$TMP/stdout" "$out"
+        golden "solve $p --json" "tests/cli/$name.json"
+        cli solve "$p" </dev/null
+        golden "solve $p" "tests/cli/$name.out"
+
+        # the exit status agrees with the status in the JSON
+        if grep -q '^  "status": "converged",$' "$out"; then want=0; else want=1; fi
+        if [ "$json_rc" -eq "$want" ]; then
+            pass "solve $p: exit status $json_rc agrees with the JSON status"
+        else
+            fail "solve $p: exit status $json_rc, but the JSON status wants $want"
+        fi
+
+        nsteps=$(grep -c '^      "load_factor": ' "$out")
+        n=$(json_count struts "$out")
+        nt=$(json_count ties_count "$out")
+
+        # --steps reports every state
+        cli solve "$p" --steps </dev/null
+        got=$(grep -c '^== ' "$TMP/stdout")
+        if [ "$rc" -eq "$json_rc" ] && [ "$got" -eq "$nsteps" ]; then
+            pass "solve $p --steps: $got states"
+        else
+            fail "solve $p --steps: exit status $rc, $got states (expected $json_rc, $nsteps)"
+        fi
+
+        # (d) --csv PREFIX: three tables, nothing else left behind
+        rm -rf "$TMP/csv"
+        mkdir "$TMP/csv"
+        cli solve "$p" --csv "$TMP/csv/$name" </dev/null
+        {
+            [ "$rc" -eq "$json_rc" ] || echo "exit status $rc"
+            if [ -z "$n" ] || [ -z "$nt" ]; then
+                echo "cannot read struts/ties_count from the JSON output"
+            else
+                csv_check "$TMP/csv/$name-steps.csv" "$H_STEPS" "$nsteps"
+                csv_check "$TMP/csv/$name-struts.csv" "$H_STRUTS" "$((nsteps * n))"
+                csv_check "$TMP/csv/$name-ties.csv" "$H_TIES" "$((nsteps * nt))"
+            fi
+            for f in "$TMP/csv"/* "$TMP/csv"/.[!.]*; do
+                case $f in
+                "$TMP/csv/$name-steps.csv" | "$TMP/csv/$name-struts.csv" | \
+                    "$TMP/csv/$name-ties.csv") ;;
+                *) [ -e "$f" ] && echo "left behind: $f" ;;
+                esac
+            done
+        } >"$TMP/why"
+        if [ -s "$TMP/why" ]; then
+            fail "solve $p --csv PREFIX"
+            show "$TMP/why"
+        else
+            pass "solve $p --csv PREFIX: 3 tables of $nsteps steps"
+        fi
+
+        # (e) the JSON parses
+        if [ "$have_python" = 1 ]; then
+            if python3 -m json.tool "$out" >/dev/null 2>"$TMP/why"; then
+                pass "solve $p --json is valid JSON"
+            else
+                fail "solve $p --json is not valid JSON"
+                show "$TMP/why"
+            fi
+        fi
+    done
+    [ -n "$first" ] || fail "no problems/*.json to run"
+
+    # (b) bad problem files: FILE<TAB>EXITCODE<TAB>MESSAGE per line of
+    # tests/bad/expected.txt (blank lines and lines starting with # skipped)
+    tab=$(printf '\t')
+    if [ -f tests/bad/expected.txt ]; then
+        while IFS=$tab read -r file code msg; do
+            case $file in '' | '#'*) continue ;; esac
+            cli solve "tests/bad/$file" </dev/null
+            printf 'tensegrity: %s\n' "$msg" >"$TMP/experr"
+            {
+                [ "$rc" = "$code" ] || echo "exit status $rc, expected $code"
+                [ -s "$TMP/stdout" ] && echo "stdout is not empty"
+                if ! cmp -s "$TMP/experr" "$TMP/stderr"; then
+                    echo "stderr:   $(head -n 3 "$TMP/stderr")"
+                    echo "expected: tensegrity: $msg"
+                fi
+            } >"$TMP/why"
+            if [ -s "$TMP/why" ]; then
+                fail "bad file tests/bad/$file"
+                show "$TMP/why"
+            else
+                pass "bad file tests/bad/$file: exit $code and its message"
+            fi
+        done <tests/bad/expected.txt
+    else
+        fail "tests/bad/expected.txt is missing"
+    fi
+
+    # (c) usage errors and the other exit codes.  Checks that the exit status
+    # is $1, stdout is empty (unless $2 is "out") and stderr matches the
+    # grep pattern $3 (if given).
+    expect() { # RC STDOUT PATTERN LABEL
+        {
+            [ "$rc" -eq "$1" ] || echo "exit status $rc, expected $1"
+            if [ "$2" = out ]; then
+                [ -s "$TMP/stdout" ] || echo "stdout is empty"
+            else
+                [ -s "$TMP/stdout" ] && echo "stdout is not empty"
+            fi
+            if [ -n "$3" ] && ! grep -q -- "$3" "$TMP/stderr"; then
+                echo "stderr does not match '$3':"
+                head -n 5 "$TMP/stderr"
+            fi
+        } >"$TMP/why"
+        if [ -s "$TMP/why" ]; then
+            fail "$4"
+            show "$TMP/why"
+        else
+            pass "$4"
+        fi
+    }
+
+    cli </dev/null
+    expect 2 empty "Usage:" "no arguments: exit 2 and usage on stderr"
+    cli --help </dev/null
+    expect 0 out "" "--help: exit 0"
+    check "--help documents the exit status" grep -q "Exit status" "$TMP/stdout"
+    cli --version </dev/null
+    expect 0 out "" "--version: exit 0"
+    cli frobnicate </dev/null
+    expect 2 empty "unknown command" "unknown command: exit 2"
+    cli solve </dev/null
+    expect 2 empty "no problem file" "solve without a file: exit 2"
+    cli solve "$TMP/no-such-file.json" </dev/null
+    expect 2 empty "^tensegrity: $TMP/no-such-file.json: " "missing problem file: exit 2"
+    if [ -n "$first" ]; then
+        ref=$TMP/$(basename "$first" .json).json
+        cli solve "$first" --bogus </dev/null
+        expect 2 empty "unknown option '--bogus'" "unknown option: exit 2"
+        cli solve "$first" --csv </dev/null
+        expect 2 empty "needs a value" "--csv without a value: exit 2"
+        cli solve "$first" extra </dev/null
+        expect 2 empty "unexpected argument" "extra argument: exit 2"
+        cli solve "$first" --method bogus </dev/null
+        expect 2 empty "newton" "unknown --method: exit 2, listing the known methods"
+        cli solve "$first" --json --method newton </dev/null
+        check "--method newton gives the same JSON" cmp -s "$ref" "$TMP/stdout"
+        cli solve - --json <"$first"
+        check "'-' reads the problem from stdin" cmp -s "$ref" "$TMP/stdout"
+        cli solve "$first" --stats </dev/null
+        if grep -q '^stats: read [0-9.]* ms, solve [0-9.]* ms, verify [0-9.]* ms, write [0-9.]* ms' \
+            "$TMP/stderr"; then
+            pass "--stats prints the timing line"
+        else
+            fail "--stats: no timing line on stderr"
+            show "$TMP/stderr"
+        fi
+        cli solve "$first" --csv "$TMP/no-such-dir/x" </dev/null
+        expect 2 empty "cannot write" "--csv into a missing directory: exit 2, no output"
+        # a path that does not converge: exit 1, the result still written,
+        # the failure stated at the top and at the end
+        cat >"$TMP/noconv.json" <<'EOF'
+{
+  "source": "tests/run.sh: Example 1 with one Newton iteration per step",
+  "prism": {"n": 3, "strut_length": 100, "top": {"k": 0.5, "free_length": 35},
+            "bottom": {"k": 0.3, "free_length": 52}, "lateral": {"k": 1, "free_length": 80}},
+  "loads": [{"strut": "all", "force": [0, 0, -10], "at": 100}],
+  "steps": 4,
+  "solver": {"max_iter": 1}
+}
+EOF
+        cli solve "$TMP/noconv.json" </dev/null
+        expect 1 out "" "a path that does not converge: exit 1, report written"
+        got=$(grep -c '^NOT CONVERGED: step 1 of 4 ' "$TMP/stdout")
+        check "the failed step is named at the top and at the end ($got times)" \
+            [ "$got" -eq 2 ]
+        cli solve "$TMP/noconv.json" --json </dev/null
+        expect 1 out "" "a path that does not converge: --json exit 1"
+        check "a path that does not converge: JSON status \"not converged\"" \
+            grep -q '^  "status": "not converged",$' "$TMP/stdout"
+        if [ -w /dev/full ]; then
+            $VG "$BIN" solve "$first" >/dev/full 2>"$TMP/stderr" </dev/null
+            rc=$?
+            : >"$TMP/stdout"
+            expect 2 empty "write error" "stdout write error (/dev/full): exit 2"
+        fi
+    fi
+fi
+
+echo "# cli: $cli_pass passed, $cli_fail failed"
+total_pass=$((total_pass + cli_pass))
+total_fail=$((total_fail + cli_fail))
+echo "$total_pass passed, $total_fail failed"
+[ "$total_fail" -eq 0 ]
