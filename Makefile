@@ -4,7 +4,7 @@
 
 CC      ?= cc
 PKGS    := gsl libcjson
-OPT     ?= -O2 -g
+OPT     ?= -O3 -g
 CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
@@ -34,7 +34,7 @@ test: deps
 check: all
 	@sh tests/run.sh $(BUILD)
 
-bench: all
+bench: all $(BUILD)/bench_path
 	@sh scripts/bench.sh $(BUILD)
 
 asan:
@@ -52,6 +52,9 @@ $(BUILD)/tensegrity: $(BUILD)/obj/main.o $(BUILD)/libtensegrity.a
 
 $(BUILD)/tests/%: tests/%.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+$(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm

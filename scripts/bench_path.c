@@ -1,7 +1,8 @@
 /* Benchmark (not a test): the median in-process time of the whole load path
-   of each problem given (read once, solved R times, verification included),
-   and the median whole-process time of `tensegrity solve PROBLEM` (spawned
-   R times, output to /dev/null).  Usage: bench_path TENSEGRITY R PROBLEM... */
+   of each problem given (read once, solved R times: path_us, of which
+   solve_us in the solver and verify_us verifying every state), and the
+   median whole-process time of `tensegrity solve PROBLEM` (spawned R times,
+   output to /dev/null).  Usage: bench_path TENSEGRITY R PROBLEM... */
 #include <fcntl.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -62,14 +63,14 @@ int main(int argc, char **argv)
     if (reps < 1)
         reps = 1;
     t = malloc((size_t)reps * sizeof *t);
-    printf("%-28s %8s %14s %14s %10s\n", "problem", "steps", "in-process_us", "process_ms",
-           "newton_its");
+    printf("%-26s %6s %12s %10s %10s %11s %10s\n", "problem", "steps", "path_us", "solve_us",
+           "verify_us", "process_ms", "newton_its");
     for (k = 3; k < argc; k++) {
         FILE *f = fopen(argv[k], "r");
         tsg_problem *p = NULL;
         tsg_error err;
         tsg_result *r = NULL;
-        double inproc, proc;
+        double inproc, proc, *tv = malloc((size_t)reps * sizeof *tv), *ts;
         long its = 0;
         size_t s;
         if (!f || tsg_read_problem(f, argv[k], &p, &err) != TSG_OK) {
@@ -79,10 +80,12 @@ int main(int argc, char **argv)
             continue;
         }
         fclose(f);
+        ts = malloc((size_t)reps * sizeof *ts);
         for (i = 0; i < reps; i++) {
             double t0 = now();
             tsg_solve(p, &r, NULL, 0);
             t[i] = now() - t0;
+            tsg_result_timing(r, &ts[i], &tv[i]);
             if (i < reps - 1)
                 tsg_result_free(r);
         }
@@ -95,8 +98,10 @@ int main(int argc, char **argv)
             t[i] = now() - t0;
         }
         proc = median(t, reps);
-        printf("%-28s %8zu %14.1f %14.3f %10ld\n", argv[k], tsg_problem_steps(p), 1e6 * inproc,
-               1e3 * proc, its);
+        printf("%-26s %6zu %12.1f %10.1f %10.1f %11.3f %10ld\n", argv[k], tsg_problem_steps(p),
+               1e6 * inproc, 1e6 * median(ts, reps), 1e6 * median(tv, reps), 1e3 * proc, its);
+        free(ts);
+        free(tv);
         tsg_result_free(r);
         tsg_problem_free(p);
     }

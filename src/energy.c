@@ -165,8 +165,7 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
         strut_frame fl[2];
         const strut_frame *f[2];
         double p[3], r[3], d[3], u[3], w, ext, ten;
-        double J[8][3], uJ[8];
-        size_t idx[8];
+        double col[2][4][3], uc[2][4];
         int a, b, side, k;
 
         for (side = 0; side < 2; side++) {
@@ -196,27 +195,40 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
         for (k = 0; k < 3; k++)
             u[k] = d[k] / w;
         ten = t->k * ext;
-        /* d = r - p: columns 0-3 for strut1 (sign -1), 4-7 for strut2 */
-        point_jacobian(f[0], cs[0], -1.0, &J[0]);
-        point_jacobian(f[1], cs[1], 1.0, &J[4]);
-        for (a = 0; a < 8; a++) {
-            idx[a] = TSG_QPS * js[a / 4] + (size_t)(a % 4);
-            uJ[a] = dot3(u, J[a]);
+        /* d = r - p depends on strut1's coordinates through -dp/dq and on
+           strut2's through dr/dq; col[side] holds dp/dq or dr/dq */
+        for (side = 0; side < 2; side++) {
+            point_jacobian(f[side], cs[side], 1.0, col[side]);
+            for (a = 0; a < TSG_QPS; a++)
+                uc[side][a] = (side ? 1.0 : -1.0) * dot3(u, col[side][a]);
         }
         if (grad)
-            for (a = 0; a < 8; a++)
-                grad[idx[a]] += ten * uJ[a]; /* dV/dq = k (w - w0) u . dd/dq */
+            for (side = 0; side < 2; side++)
+                for (a = 0; a < TSG_QPS; a++) /* dV/dq = k (w - w0) u . dd/dq */
+                    grad[TSG_QPS * js[side] + (size_t)a] += ten * uc[side][a];
         if (!hess)
             continue;
         {
-            /* k (u.Ja)(u.Jb) + k (w - w0)/w (Ja.Jb - (u.Ja)(u.Jb)), symmetric */
+            /* d2V = k (u.dd_a)(u.dd_b) + k (w - w0)/w (dd_a.dd_b - (u.dd_a)(u.dd_b))
+               = c1 uc_a uc_b + c2 dd_a.dd_b, block by block */
             const double c1 = t->k - ten / w, c2 = ten / w;
-            for (a = 0; a < 8; a++)
-                for (b = a; b < 8; b++) {
-                    double h = c1 * uJ[a] * uJ[b] + c2 * dot3(J[a], J[b]);
-                    hess[idx[a] * nq + idx[b]] += h;
-                    if (b != a)
-                        hess[idx[b] * nq + idx[a]] += h;
+            int si, sj;
+            for (si = 0; si < 2; si++)
+                for (sj = si; sj < 2; sj++) {
+                    const double sg = si == sj ? 1.0 : -1.0;
+                    double *rowi = hess + TSG_QPS * js[si] * nq + TSG_QPS * js[sj];
+                    double *rowj = hess + TSG_QPS * js[sj] * nq + TSG_QPS * js[si];
+                    for (a = 0; a < TSG_QPS; a++)
+                        for (b = (si == sj ? a : 0); b < TSG_QPS; b++) {
+                            /* dot of the Jacobian columns: e_x, e_y are unit */
+                            double g = a < 2 ? col[sj][b][a]
+                                             : b < 2 ? col[si][a][b]
+                                                     : dot3(col[si][a], col[sj][b]);
+                            double h = c1 * uc[si][a] * uc[sj][b] + sg * c2 * g;
+                            rowi[(size_t)a * nq + (size_t)b] += h;
+                            if (si != sj || a != b)
+                                rowj[(size_t)b * nq + (size_t)a] += h;
+                        }
                 }
         }
         /* k (w - w0) u . d2d/dq2: only the angle pairs of one strut */

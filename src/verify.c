@@ -337,7 +337,6 @@ struct tsg_stab_ws {
     double *Hf;    /* nf x nf */
     double *T;     /* nq x 3 */
     double *Tf;    /* nf x 3 */
-    double *Z;     /* nf x nf: orthogonal basis, complement of the rigid modes last */
     double *tmp;   /* nf x nf */
     double *tau;   /* 3 */
     gsl_eigen_symm_workspace *eig; /* for matrices of order eig_n */
@@ -357,12 +356,11 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->Hf = malloc((nf ? nf * nf : 1) * sizeof *w->Hf);
     w->T = malloc(w->nq * 3 * sizeof *w->T);
     w->Tf = malloc((nf ? nf * 3 : 1) * sizeof *w->Tf);
-    w->Z = malloc((nf ? nf * nf : 1) * sizeof *w->Z);
     w->tmp = malloc((nf ? nf * nf : 1) * sizeof *w->tmp);
     w->tau = malloc(3 * sizeof *w->tau);
     w->eig = gsl_eigen_symm_alloc(nf ? nf : 1);
     w->eig_n = nf ? nf : 1;
-    if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->Z || !w->tmp ||
+    if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->tmp ||
         !w->tau || !w->eig) {
         tsg_stab_ws_free(w);
         return NULL;
@@ -384,7 +382,6 @@ void tsg_stab_ws_free(tsg_stab_ws *w)
     free(w->Hf);
     free(w->T);
     free(w->Tf);
-    free(w->Z);
     free(w->tmp);
     free(w->tau);
     if (w->eig)
@@ -422,40 +419,29 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
             w->Hf[a * nf + b] = w->H[w->free_idx[a] * nq + w->free_idx[b]];
     nr = nf - k;
     if (k > 0) {
-        /* orthonormal basis Z of the free space whose first k columns span the
-           rigid tangents (Householder QR of Tf), then Hr = Z2^T Hf Z2 */
+        /* Q of the Householder QR of the rigid tangents Tf: its first k
+           columns span them, the others their complement Z2.  Q^T Hf Q by two
+           applications of Q^T (Hf symmetric: (Q^T Hf)^T = Hf Q), then
+           Hr = Z2^T Hf Z2 is its trailing nr x nr block. */
         gsl_matrix_view Tf = gsl_matrix_view_array(w->Tf, nf, k);
         gsl_vector_view tau = gsl_vector_view_array(w->tau, k);
-        gsl_matrix_view Z = gsl_matrix_view_array(w->Z, nf, nf);
-        gsl_matrix_view R = gsl_matrix_view_array(w->tmp, nf, k);
+        gsl_matrix_view Hm = gsl_matrix_view_array(w->Hf, nf, nf);
         tsg_rigid_tangents(m, q, rigid, w->T);
         for (a = 0; a < nf; a++)
             for (c = 0; c < k; c++)
                 w->Tf[a * k + c] = w->T[w->free_idx[a] * k + c];
         if (gsl_linalg_QR_decomp(&Tf.matrix, &tau.vector) != GSL_SUCCESS ||
-            gsl_linalg_QR_unpack(&Tf.matrix, &tau.vector, &Z.matrix, &R.matrix) !=
-                GSL_SUCCESS)
+            gsl_linalg_QR_QTmat(&Tf.matrix, &tau.vector, &Hm.matrix) != GSL_SUCCESS)
             return TSG_ESINGULAR;
-        /* tmp = Hf Z2 (nf x nr), then Hf <- Z2^T tmp (nr x nr) */
-        for (a = 0; a < nf; a++)
-            for (b = 0; b < nr; b++) {
-                double sum = 0;
-                for (c = 0; c < nf; c++)
-                    sum += w->Hf[a * nf + c] * w->Z[c * nf + k + b];
-                w->tmp[a * nr + b] = sum;
-            }
+        gsl_matrix_transpose(&Hm.matrix);
+        if (gsl_linalg_QR_QTmat(&Tf.matrix, &tau.vector, &Hm.matrix) != GSL_SUCCESS)
+            return TSG_ESINGULAR;
+        /* trailing block, symmetrised against round-off, packed nr x nr */
         for (a = 0; a < nr; a++)
-            for (b = 0; b < nr; b++) {
-                double sum = 0;
-                for (c = 0; c < nf; c++)
-                    sum += w->Z[c * nf + k + a] * w->tmp[c * nr + b];
-                w->Hf[a * nr + b] = sum;
-            }
-        /* symmetrise against round-off */
-        for (a = 0; a < nr; a++)
-            for (b = 0; b < a; b++)
-                w->Hf[a * nr + b] = w->Hf[b * nr + a] =
-                    0.5 * (w->Hf[a * nr + b] + w->Hf[b * nr + a]);
+            for (b = 0; b < nr; b++)
+                w->tmp[a * nr + b] = 0.5 * (w->Hf[(k + a) * nf + k + b] +
+                                            w->Hf[(k + b) * nf + k + a]);
+        memcpy(w->Hf, w->tmp, nr * nr * sizeof *w->Hf);
     }
     {
         gsl_matrix_view Hr = gsl_matrix_view_array(w->Hf, nr, nr);
