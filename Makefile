@@ -4,6 +4,20 @@
 
 CC      ?= cc
 PKGS    := gsl libcjson
+# Optional backends: built in when pkg-config finds their libraries, left out
+# otherwise (NO_NLOPT=1 / NO_IPOPT=1 leave them out by hand).
+ifeq ($(NO_NLOPT),)
+ifeq ($(shell pkg-config --exists nlopt 2>/dev/null && echo yes),yes)
+PKGS    += nlopt
+CFLAGS  += -DTSG_HAVE_NLOPT
+endif
+endif
+ifeq ($(NO_IPOPT),)
+ifeq ($(shell pkg-config --exists ipopt 2>/dev/null && echo yes),yes)
+PKGS    += ipopt
+CFLAGS  += -DTSG_HAVE_IPOPT
+endif
+endif
 OPT     ?= -O3 -g
 CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
@@ -17,7 +31,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 HEADERS  := $(wildcard include/*.h src/*.h)
 
-.PHONY: all deps demo test check bench asan clean
+.PHONY: all deps demo test check bench asan clean FORCE
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff
 
@@ -40,7 +54,13 @@ bench: all $(BUILD)/bench_path
 asan:
 	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" LDFLAGS="-fsanitize=address,undefined" check
 
-$(BUILD)/obj/%.o: src/%.c $(HEADERS) | $(BUILD)/obj
+# Objects are rebuilt when the flags change (a backend built in or out).
+$(BUILD)/flags: FORCE | $(BUILD)
+	@echo '$(CC) $(CFLAGS)' | cmp -s - $@ || echo '$(CC) $(CFLAGS)' > $@
+
+FORCE:
+
+$(BUILD)/obj/%.o: src/%.c $(HEADERS) $(BUILD)/flags | $(BUILD)/obj
 	$(CC) $(CFLAGS) -Isrc -c $< -o $@
 
 $(BUILD)/libtensegrity.a: $(LIB_OBJ)

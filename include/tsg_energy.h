@@ -45,6 +45,32 @@ size_t tsg_energy_work_size(const tsg_model *model);
 tsg_status tsg_energy_work(const tsg_model *model, const double *lv, const double *q,
                            double *work, double *pi, double *grad, double *hess);
 
+/* --- Inequality constraints g_i(q) >= 0 for the minimisers --- */
+
+/* Which constraints: TSG_CON_TENSION, one per tie, g = w - w0 (the tie is at
+   least its free length: tensegrity status); TSG_CON_GROUND, one per strut,
+   g = A_z = Ls cos eps cos beta (the strut stays above the floor).  They are
+   numbered ties first (in tie order), then struts. */
+enum { TSG_CON_TENSION = 1u, TSG_CON_GROUND = 2u };
+
+size_t tsg_constraints_count(const tsg_model *model, unsigned flags);
+
+/* Values of every selected constraint at q (g receives the count).
+   TSG_EDOMAIN if a tie has zero length. */
+tsg_status tsg_constraints(const tsg_model *model, unsigned flags, const double *q,
+                           double *g);
+
+/* Sparse gradient of constraint i at q: at most TSG_CON_NNZ entries, dg/dq[idx[k]]
+   = val[k]; returns their number (the pattern depends on i alone, not on q:
+   8 for a tie between two struts, 4 for a tie on one strut, 2 for the ground). */
+enum { TSG_CON_NNZ = 8 };
+size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const double *q,
+                               size_t i, size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
+
+/* Adds sum_i mult[i] * d2g_i/dq2 to the dense row-major 4n x 4n matrix hess. */
+tsg_status tsg_constraints_hessian(const tsg_model *model, unsigned flags, const double *q,
+                                   const double *mult, double *hess);
+
 /* Tie part V alone and the external work W alone (either may be NULL). */
 tsg_status tsg_energy_parts(const tsg_model *model, const double *lv, const double *q,
                             double *v, double *w);

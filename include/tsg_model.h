@@ -32,6 +32,10 @@ enum {
 /* An end of a strut: its base E (on the floor) or its top A. */
 typedef enum { TSG_BASE = 0, TSG_TOP = 1 } tsg_end;
 
+/* How a tie resists: the thesis' linear spring, which pushes when shorter
+   than its free length, or a tension-only cable, V = 1/2 k max(0, w - w0)^2. */
+typedef enum { TSG_TIE_SPRING = 0, TSG_TIE_CABLE = 1 } tsg_tie_kind;
+
 /* A tie: a linear spring between two strut ends (eqs. 3.37-3.39). */
 typedef struct {
     char name[24];      /* label such as "T1", "B2", "L3" (NUL-terminated) */
@@ -41,6 +45,7 @@ typedef struct {
     tsg_end end2;
     double k;           /* stiffness, > 0 */
     double free_length; /* free length w0, >= 0 */
+    tsg_tie_kind kind;  /* TSG_TIE_SPRING (0, the thesis) or TSG_TIE_CABLE */
 } tsg_tie;
 
 /* Kinds of load. */
@@ -98,6 +103,18 @@ tsg_status tsg_model_add_load(tsg_model *model, const tsg_load *load);
    keep their starting values.  Masks accumulate. */
 tsg_status tsg_model_fix(tsg_model *model, size_t strut, unsigned coords);
 
+/* Sets the kind of tie i (0-based). */
+tsg_status tsg_model_set_tie_kind(tsg_model *model, size_t i, tsg_tie_kind kind);
+
+/* Confines the base of strut `strut` to the slot amin <= a <= amax,
+   bmin <= b <= bmax (infinite values leave a side open; min <= max).  The
+   minimisers enforce it as bounds; Newton reports a state outside it. */
+tsg_status tsg_model_set_slot(tsg_model *model, size_t strut, double amin, double amax,
+                              double bmin, double bmax);
+/* Bounds of every coordinate (4n each, -inf/+inf where none), borrowed. */
+const double *tsg_model_lower(const tsg_model *model);
+const double *tsg_model_upper(const tsg_model *model);
+
 /* Builds the anti-prism of *prism: n struts of the given length and the 3n
    ties T_j (A_j-A_{j+1}), B_j (E_j-E_{j+1}), L_j (A_j-E_{j+1}), eqs. 3.8-3.10.
    On success *out owns a new model that remembers *prism (see
@@ -129,6 +146,10 @@ void tsg_model_points(const tsg_model *model, const double *q, double *E, double
 
 /* Lengths of every tie at q (w receives nties numbers). */
 void tsg_model_tie_lengths(const tsg_model *model, const double *q, double *w);
+
+/* Tension of tie `tie` at length w: k (w - w0) for a spring (eq. 3.38;
+   negative when compressed), k max(0, w - w0) for a cable. */
+double tsg_tie_tension(const tsg_tie *tie, double w);
 
 /* Inverse kinematics (eqs. 2.37-2.39): the angles of a strut with base
    (a, b, 0) and top `top` (3 numbers): eps = atan2(b - y, z),

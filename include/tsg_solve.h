@@ -16,15 +16,25 @@ extern "C" {
 /* Solver methods.  Newton on the virtual-work residuals is always built in;
    the minimisers are drop-in methods of the same interface. */
 typedef enum {
-    TSG_METHOD_NEWTON = 0
+    TSG_METHOD_NEWTON = 0, /* Newton on the virtual-work residuals (always built) */
+    TSG_METHOD_SLSQP = 1,  /* NLopt LD_SLSQP: minimises Pi, any constraints */
+    TSG_METHOD_MMA = 2,    /* NLopt LD_MMA */
+    TSG_METHOD_CCSAQ = 3,  /* NLopt LD_CCSAQ */
+    TSG_METHOD_LBFGS = 4,  /* NLopt LD_LBFGS: bounds only, no inequality */
+    TSG_METHOD_IPOPT = 5   /* Ipopt, exact Hessian of the Lagrangian */
 } tsg_method;
 
 /* Name of a method ("newton"; static string), or "unknown". */
 const char *tsg_method_name(tsg_method method);
-/* The method called `name`; TSG_EINVAL if none is (or name is NULL). */
+/* The method called `name` ("newton", "slsqp", "mma", "ccsaq", "lbfgs",
+   "ipopt"); TSG_EINVAL if none is (or name is NULL).  A known method may
+   still be built out (tsg_method_available). */
 tsg_status tsg_method_from_name(const char *name, tsg_method *method);
-/* The names of the built-in methods, separated by ", " (static string). */
+/* The names of every known method, separated by ", " (static string). */
 const char *tsg_method_list(void);
+/* 1 if the method's backend is built into this library, 0 if it was left out
+   (its library was missing at build time). */
+int tsg_method_available(tsg_method method);
 
 /* How each load step's solve is started. */
 typedef enum {
@@ -61,6 +71,27 @@ typedef struct {
     double sym_tol;       /* relative size below which a net load component
                              counts as zero when rigid motions are detected */
     int stability;        /* compute eigenvalues and the stability class (1) */
+    /* Minimisers (src/backend_nlopt.c, src/backend_ipopt.c) */
+    unsigned constraints; /* TSG_CON_TENSION | TSG_CON_GROUND (tsg_energy.h):
+                             inequalities the minimisers enforce */
+    double opt_tol;       /* relative tolerance handed to the minimiser (NLopt
+                             xtol_rel and ftol_rel; Ipopt tol relative to the
+                             residual scale) */
+    int opt_maxeval;      /* largest number of objective evaluations */
+    double kkt_tol;       /* a minimiser's result passes its cross-check when
+                             stationarity and complementarity are within
+                             kkt_tol times the residual scale and no
+                             constraint or bound is violated by more than
+                             kkt_tol times the longest strut */
+    double active_tol;    /* a constraint counts as active when g <= active_tol
+                             times the longest strut */
+    int polish;           /* polish a minimiser's result with Newton when no
+                             constraint is active (1) */
+    double polish_radius; /* the polish is kept only if it moves no angle more
+                             than this (rad) and no base more than this times
+                             the longest strut */
+    double event_tol;     /* events (a tie reaching its free length) are
+                             located in the load factor to this, relative */
     /* Input */
     double start_length_tol; /* relative tolerance on |top - base| - length of
                                 an explicit start given by tops: the thesis
@@ -154,6 +185,24 @@ typedef struct {
     size_t neig;           /* number of eigenvalues (free coords - rigid modes) */
     double *eig;           /* neig eigenvalues, ascending (NULL if not computed) */
     size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged */
+    /* Loss of tensegrity status and the constraints of the minimisers */
+    unsigned char *slack;  /* nties: 1 if the tie is at or below its free
+                              length (a spring pushing, a cable carrying
+                              nothing, or an active tension constraint) */
+    size_t nslack;         /* number of slack ties */
+    double *tie_multiplier;    /* nties: multiplier of the tie's tension
+                                  constraint, the compression the tie would have
+                                  to carry at its free length (0 if inactive) */
+    double *ground_multiplier; /* n: multiplier of the ground constraint of each
+                                  top, the floor's push (0 if inactive) */
+    double *slot_force;        /* 2n: force of the slot on each base (x, y) */
+    int constrained;       /* 1 if a minimiser enforced constraints or bounds
+                              here; residual_max and newton3_max then include
+                              the constraint forces (the KKT stationarity) */
+    size_t nactive;        /* active constraints and bounds */
+    double complementarity;/* largest |multiplier x constraint value| */
+    double infeasibility;  /* largest violation of a constraint or bound */
+    int polished;          /* 1 if Newton polished the minimiser's result */
 } tsg_step;
 
 /* Opaque result of a solve; defined in src/result.c. */
@@ -180,6 +229,35 @@ size_t tsg_result_gauge(const tsg_result *result, size_t i);
    and verifying the stored states; either pointer may be NULL. */
 void tsg_result_timing(const tsg_result *result, double *solve_seconds,
                        double *verify_seconds);
+/* For a minimiser's path: the equilibrium that Newton reaches along the same
+   load path, for comparison (MODEL.md erratum 8: the thesis sometimes reports
+   saddles, which minimisers do not find).  Returns 0 if there is none (the
+   method was Newton, or the comparison was not made); otherwise fills the
+   fields: whether Newton converged, its final state's class and index, and
+   the largest coordinate difference between the two final states. */
+typedef struct {
+    int converged;
+    tsg_stab_class stab_class;
+    size_t stab_index;
+    double max_difference; /* NaN if Newton stopped before the last load step */
+    double load_factor;    /* the last load factor Newton reached */
+} tsg_newton_comparison;
+int tsg_result_newton_comparison(const tsg_result *result, tsg_newton_comparison *out);
+
+/* Where the structure first loses its tensegrity status: a tie reaches its
+   free length.  Found at the first state with a tie slack that was taut in
+   the state before, and located between the two load factors by bisection
+   along Newton's unconstrained path (to options.event_tol).  Returns 0 if no
+   tie went slack. */
+typedef struct {
+    size_t step;        /* the first state with the newly slack tie */
+    size_t tie;         /* the tie that reaches its free length first (0-based) */
+    double load_factor; /* where it does, located */
+    int located;        /* 0 if the bisection failed (load_factor is then the
+                           step's own) */
+} tsg_slack_event;
+int tsg_result_slack_event(const tsg_result *result, tsg_slack_event *out);
+
 /* Yin's R_B, R_T, L, H of the unloaded prism (eqs. 3.16-3.22); returns 0 if
    the start was not the unloaded prism. */
 int tsg_result_yin(const tsg_result *result, double out[4]);

@@ -11,6 +11,19 @@
 extern "C" {
 #endif
 
+/* Forces that active inequality constraints exert, from a minimiser's
+   multipliers, for the verification of a constrained equilibrium.  Any
+   pointer may be NULL (no such force). */
+typedef struct {
+    const double *tie_extra;  /* nties: added to each tie's tension (minus the
+                                 multiplier of its tension constraint: the
+                                 compression a tie at its free length carries) */
+    const double *top_up;     /* n: upward force at each top (the multiplier of
+                                 its ground constraint: the floor's push) */
+    const double *base_force; /* 2n: horizontal force on each base (the slot's
+                                 push: lower minus upper bound multiplier) */
+} tsg_contact;
+
 /* Virtual-work residuals f (eqs. 3.43-3.46), computed from the tie forces and
    the loads: f receives 4n numbers, strut-major; fixed coordinates are
    included (their equations are carried by the supports).  If scale is not
@@ -19,6 +32,9 @@ extern "C" {
    length. */
 tsg_status tsg_residual(const tsg_model *model, const double *lv, const double *q,
                         double *f, double *scale);
+/* The same with the constraint forces of *contact (NULL: none) added. */
+tsg_status tsg_residual_contact(const tsg_model *model, const double *lv, const double *q,
+                                const tsg_contact *contact, double *f, double *scale);
 
 /* Unitized Pluecker coordinates (eq. 2.22) of the line from p to r:
    out[0..2] = (r - p)/|r - p|, out[3..5] = p x out[0..2].  TSG_EDOMAIN if
@@ -42,9 +58,15 @@ void tsg_plucker_to_joint(const double line[6], const double base[3], double eps
 tsg_status tsg_newton3(const tsg_model *model, const double *lv, const double *q,
                        double *max_dev, double *reaction_force,
                        double *reaction_moment);
+/* The same with the constraint forces of *contact (NULL: none) in the
+   balance of each strut. */
+tsg_status tsg_newton3_contact(const tsg_model *model, const double *lv, const double *q,
+                               const tsg_contact *contact, double *max_dev,
+                               double *reaction_force, double *reaction_moment);
 
 /* Planar rigid motions that leave Pi unchanged at this load: bit 0 the x
-   translation (every a free, net x force zero), bit 1 the y translation,
+   translation (every a free and in no slot, net x force zero), bit 1 the y
+   translation,
    bit 2 the rotation about z (every coordinate free, no horizontal force and
    no moment).  tol is relative to the largest load. */
 unsigned tsg_rigid_modes(const tsg_model *model, const double *lv, double tol);
@@ -67,6 +89,20 @@ tsg_status tsg_stability(const tsg_model *model, const double *lv, const double 
                          unsigned rigid, double eig_tol, tsg_stab_ws *ws,
                          double *eig, size_t *neig, tsg_stab_class *cls,
                          size_t *index);
+
+/* Stability of a constrained equilibrium: the Hessian of the Lagrangian
+   Pi - sum mult_k g_k (constraints `flags`, mult one per constraint as in
+   tsg_constraints; NULL: none) on the free coordinates, restricted to the
+   directions that keep the active constraints: orthogonal to the rigid
+   motions and to the nactive gradient rows `active_rows` (nactive x 4n,
+   row-major; an active bound is the row of its unit vector).  The second-order
+   test of a constrained minimum (strict complementarity assumed). */
+tsg_status tsg_stability_constrained(const tsg_model *model, const double *lv,
+                                     const double *q, unsigned rigid, unsigned flags,
+                                     const double *mult, const double *active_rows,
+                                     size_t nactive, double eig_tol, tsg_stab_ws *ws,
+                                     double *eig, size_t *neig, tsg_stab_class *cls,
+                                     size_t *index);
 
 #ifdef __cplusplus
 }

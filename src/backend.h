@@ -1,7 +1,11 @@
 /* Private: the one interface every solver backend implements.  A backend
    finds the equilibrium of one load step: it moves the active coordinates of
    q (the free ones minus those held to fix a rigid-motion gauge) and leaves
-   the others as they are. */
+   the others as they are.  Minimisers minimise Pi (tsg_energy) over the
+   active coordinates subject to the bounds tsg_model_lower/upper and to the
+   inequalities options->constraints (tsg_constraints*, tsg_energy.h); they
+   report the multipliers.  The caller cross-checks every result (KKT,
+   residuals) and decides whether it counts as converged. */
 #ifndef TSG_BACKEND_H
 #define TSG_BACKEND_H
 
@@ -9,10 +13,17 @@
 #include "tsg_solve.h"
 
 typedef struct {
-    int iterations;      /* iterations taken */
+    int iterations;      /* iterations (or objective evaluations) taken */
     double residual_max; /* largest |f_i| over the active coordinates at the end */
     double scale;        /* the yardstick of tsg_options.ftol at the end */
     char reason[128];    /* why it stopped without converging ("" if it did) */
+    /* Set by the caller before solve(): buffers the minimisers fill (Newton
+       zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the
+       Lagrangian L = Pi - sum mult_i g_i - sum lower_i (x_i - lo_i)
+       - sum upper_i (hi_i - x_i). */
+    double *mult;        /* tsg_constraints_count(model, options->constraints) */
+    double *lower_mult;  /* 4n: multipliers of the lower bounds (0 where inactive) */
+    double *upper_mult;  /* 4n: multipliers of the upper bounds */
 } tsg_backend_info;
 
 typedef struct {
@@ -28,5 +39,15 @@ typedef struct {
 } tsg_backend;
 
 extern const tsg_backend tsg_backend_newton;
+#ifdef TSG_HAVE_NLOPT
+/* NLopt: one backend per algorithm, sharing src/backend_nlopt.c */
+extern const tsg_backend tsg_backend_slsqp;
+extern const tsg_backend tsg_backend_mma;
+extern const tsg_backend tsg_backend_ccsaq;
+extern const tsg_backend tsg_backend_lbfgs;
+#endif
+#ifdef TSG_HAVE_IPOPT
+extern const tsg_backend tsg_backend_ipopt;
+#endif
 
 #endif /* TSG_BACKEND_H */

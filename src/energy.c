@@ -90,33 +90,6 @@ static double strut_work(const double *v, const double *qj, const strut_frame *f
            v[TSG_LV_MBETA] * qj[TSG_Q_BETA];
 }
 
-tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *q,
-                            double *vout, double *wout)
-{
-    double V = 0, W = 0;
-    size_t i, j;
-    for (i = 0; i < m->nties; i++) {
-        const tsg_tie *t = &m->ties[i];
-        double p[3], r[3], d[3], w;
-        tsg_model_end_point(m, q, t->strut1, t->end1, p);
-        tsg_model_end_point(m, q, t->strut2, t->end2, r);
-        d[0] = r[0] - p[0], d[1] = r[1] - p[1], d[2] = r[2] - p[2];
-        w = sqrt(dot3(d, d));
-        V += 0.5 * t->k * (w - t->free_length) * (w - t->free_length); /* eq. 3.37 */
-    }
-    for (j = 0; j < m->n; j++) {
-        strut_frame f;
-        const double *qj = q + TSG_QPS * j;
-        frame(qj[TSG_Q_EPS], qj[TSG_Q_BETA], &f);
-        W += strut_work(lv + TSG_LV * j, qj, &f);
-    }
-    if (vout)
-        *vout = V;
-    if (wout)
-        *wout = W;
-    return TSG_OK;
-}
-
 size_t tsg_energy_work_size(const tsg_model *m)
 {
     return m->n * (sizeof(strut_frame) / sizeof(double));
@@ -141,6 +114,108 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
     return tsg_energy_work(m, lv, q, NULL, pi, grad, hess);
 }
 
+/* One tie at q: its ends, length, direction and the derivatives of
+   d = r - p (r its second end, p its first) with respect to the coordinates
+   of its two struts. */
+typedef struct {
+    size_t js[2];          /* the struts of the first and second end */
+    double cs[2];          /* distance of each end from its base (0 or Ls) */
+    const strut_frame *f[2];
+    strut_frame fl[2];     /* frames when no cache is given */
+    double w;              /* length */
+    double u[3];           /* unit vector from the first end to the second */
+    double col[2][4][3];   /* dp/dq of each end's point (unsigned) */
+    double uc[2][4];       /* u . dd/dq: -u.dp/dq for the first end, +u.dr/dq */
+} tie_geo;
+
+/* Fills *g for tie t; derivatives only if `derivs`.  Returns 0 if the tie
+   has zero length (derivatives undefined). */
+static int tie_geometry(const tsg_model *m, const double *q, const strut_frame *fr,
+                        const tsg_tie *t, int derivs, tie_geo *g)
+{
+    double p[2][3], d[3];
+    int side, k, a;
+    g->js[0] = t->strut1, g->js[1] = t->strut2;
+    g->cs[0] = t->end1 == TSG_TOP ? m->length[t->strut1] : 0;
+    g->cs[1] = t->end2 == TSG_TOP ? m->length[t->strut2] : 0;
+    for (side = 0; side < 2; side++) {
+        const double *qj = q + TSG_QPS * g->js[side];
+        if (fr) {
+            g->f[side] = &fr[g->js[side]];
+        } else {
+            frame(qj[TSG_Q_EPS], qj[TSG_Q_BETA], &g->fl[side]);
+            g->f[side] = &g->fl[side];
+        }
+        for (k = 0; k < 3; k++)
+            p[side][k] = g->cs[side] * g->f[side]->s[k];
+        p[side][0] += qj[TSG_Q_A];
+        p[side][1] += qj[TSG_Q_B];
+    }
+    for (k = 0; k < 3; k++)
+        d[k] = p[1][k] - p[0][k];
+    g->w = sqrt(dot3(d, d));
+    if (!derivs)
+        return 1;
+    if (!(g->w > 0))
+        return 0;
+    for (k = 0; k < 3; k++)
+        g->u[k] = d[k] / g->w;
+    for (side = 0; side < 2; side++) {
+        point_jacobian(g->f[side], g->cs[side], 1.0, g->col[side]);
+        for (a = 0; a < TSG_QPS; a++)
+            g->uc[side][a] = (side ? 1.0 : -1.0) * dot3(g->u, g->col[side][a]);
+    }
+    return 1;
+}
+
+/* Adds c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b to the
+   dense nq x nq matrix hess, over the coordinates of the tie's struts.  With
+   c1 = k - t/w, c2 = t/w, c3 = t (t the tension) this is the tie's energy
+   Hessian; with c1 = -mu/w, c2 = mu/w, c3 = mu it is mu times the Hessian of
+   its length w, since d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d. */
+static void tie_hessian_add(const tie_geo *g, double c1, double c2, double c3, double *hess,
+                            size_t nq)
+{
+    int si, sj, a, b, side;
+    for (si = 0; si < 2; si++)
+        for (sj = si; sj < 2; sj++) {
+            const double sg = si == sj ? 1.0 : -1.0;
+            double *rowi = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
+            double *rowj = hess + TSG_QPS * g->js[sj] * nq + TSG_QPS * g->js[si];
+            for (a = 0; a < TSG_QPS; a++)
+                for (b = (si == sj ? a : 0); b < TSG_QPS; b++) {
+                    /* dot of the Jacobian columns: e_x, e_y are unit */
+                    double gg = a < 2 ? g->col[sj][b][a]
+                                      : b < 2 ? g->col[si][a][b]
+                                              : dot3(g->col[si][a], g->col[sj][b]);
+                    double h = c1 * g->uc[si][a] * g->uc[sj][b] + sg * c2 * gg;
+                    rowi[(size_t)a * nq + (size_t)b] += h;
+                    if (si != sj || a != b)
+                        rowj[(size_t)b * nq + (size_t)a] += h;
+                }
+        }
+    /* u . d2d/dq2: only the angle pairs of one strut */
+    for (side = 0; side < 2; side++) {
+        const double sg = side ? g->cs[1] : -g->cs[0];
+        const strut_frame *f = g->f[side];
+        const size_t base = TSG_QPS * g->js[side];
+        double hee = c3 * sg * dot3(g->u, f->see);
+        double heb = c3 * sg * dot3(g->u, f->seb);
+        double hbb = c3 * sg * dot3(g->u, f->sbb);
+        hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_EPS] += hee;
+        hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_BETA] += heb;
+        hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_EPS] += heb;
+        hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_BETA] += hbb;
+    }
+}
+
+/* Extension that carries tension: w - w0 for a spring; max(0, w - w0) for a
+   cable, which is slack when shorter than its free length. */
+static double tie_extension(const tsg_tie *t, double w)
+{
+    return tsg_tie_tension(t, w) / t->k;
+}
+
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
                            double *work, double *pi, double *grad, double *hess)
 {
@@ -156,93 +231,26 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
     if (fr)
         all_frames(m, q, fr);
 
-    /* ties: V = sum 1/2 k (w - w0)^2 (eqs. 3.37-3.39) */
+    /* ties: V = sum 1/2 k (w - w0)^2 (eqs. 3.37-3.39); a slack cable stores
+       nothing and has no stiffness */
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
-        const size_t js[2] = { t->strut1, t->strut2 };
-        const double cs[2] = { t->end1 == TSG_TOP ? m->length[t->strut1] : 0,
-                               t->end2 == TSG_TOP ? m->length[t->strut2] : 0 };
-        strut_frame fl[2];
-        const strut_frame *f[2];
-        double p[3], r[3], d[3], u[3], w, ext, ten;
-        double col[2][4][3], uc[2][4];
-        int a, b, side, k;
-
-        for (side = 0; side < 2; side++) {
-            if (fr) {
-                f[side] = &fr[js[side]];
-            } else {
-                const double *qj = q + TSG_QPS * js[side];
-                frame(qj[TSG_Q_EPS], qj[TSG_Q_BETA], &fl[side]);
-                f[side] = &fl[side];
-            }
-        }
-        for (k = 0; k < 3; k++) {
-            p[k] = cs[0] * f[0]->s[k];
-            r[k] = cs[1] * f[1]->s[k];
-        }
-        p[0] += q[TSG_QPS * js[0] + TSG_Q_A], p[1] += q[TSG_QPS * js[0] + TSG_Q_B];
-        r[0] += q[TSG_QPS * js[1] + TSG_Q_A], r[1] += q[TSG_QPS * js[1] + TSG_Q_B];
-        for (k = 0; k < 3; k++)
-            d[k] = r[k] - p[k];
-        w = sqrt(dot3(d, d));
-        ext = w - t->free_length;
-        V += 0.5 * t->k * ext * ext;
-        if (!grad && !hess)
-            continue;
-        if (!(w > 0))
+        tie_geo g;
+        double ext, ten;
+        int side, a;
+        if (!tie_geometry(m, q, fr, t, grad || hess, &g))
             return TSG_EDOMAIN;
-        for (k = 0; k < 3; k++)
-            u[k] = d[k] / w;
+        ext = tie_extension(t, g.w);
+        V += 0.5 * t->k * ext * ext;
+        if ((!grad && !hess) || (t->kind == TSG_TIE_CABLE && g.w <= t->free_length))
+            continue;
         ten = t->k * ext;
-        /* d = r - p depends on strut1's coordinates through -dp/dq and on
-           strut2's through dr/dq; col[side] holds dp/dq or dr/dq */
-        for (side = 0; side < 2; side++) {
-            point_jacobian(f[side], cs[side], 1.0, col[side]);
-            for (a = 0; a < TSG_QPS; a++)
-                uc[side][a] = (side ? 1.0 : -1.0) * dot3(u, col[side][a]);
-        }
         if (grad)
             for (side = 0; side < 2; side++)
                 for (a = 0; a < TSG_QPS; a++) /* dV/dq = k (w - w0) u . dd/dq */
-                    grad[TSG_QPS * js[side] + (size_t)a] += ten * uc[side][a];
-        if (!hess)
-            continue;
-        {
-            /* d2V = k (u.dd_a)(u.dd_b) + k (w - w0)/w (dd_a.dd_b - (u.dd_a)(u.dd_b))
-               = c1 uc_a uc_b + c2 dd_a.dd_b, block by block */
-            const double c1 = t->k - ten / w, c2 = ten / w;
-            int si, sj;
-            for (si = 0; si < 2; si++)
-                for (sj = si; sj < 2; sj++) {
-                    const double sg = si == sj ? 1.0 : -1.0;
-                    double *rowi = hess + TSG_QPS * js[si] * nq + TSG_QPS * js[sj];
-                    double *rowj = hess + TSG_QPS * js[sj] * nq + TSG_QPS * js[si];
-                    for (a = 0; a < TSG_QPS; a++)
-                        for (b = (si == sj ? a : 0); b < TSG_QPS; b++) {
-                            /* dot of the Jacobian columns: e_x, e_y are unit */
-                            double g = a < 2 ? col[sj][b][a]
-                                             : b < 2 ? col[si][a][b]
-                                                     : dot3(col[si][a], col[sj][b]);
-                            double h = c1 * uc[si][a] * uc[sj][b] + sg * c2 * g;
-                            rowi[(size_t)a * nq + (size_t)b] += h;
-                            if (si != sj || a != b)
-                                rowj[(size_t)b * nq + (size_t)a] += h;
-                        }
-                }
-        }
-        /* k (w - w0) u . d2d/dq2: only the angle pairs of one strut */
-        for (side = 0; side < 2; side++) {
-            double sg = side ? cs[1] : -cs[0];
-            size_t base = TSG_QPS * js[side];
-            double hee = ten * sg * dot3(u, f[side]->see);
-            double heb = ten * sg * dot3(u, f[side]->seb);
-            double hbb = ten * sg * dot3(u, f[side]->sbb);
-            hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_EPS] += hee;
-            hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_BETA] += heb;
-            hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_EPS] += heb;
-            hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_BETA] += hbb;
-        }
+                    grad[TSG_QPS * g.js[side] + (size_t)a] += ten * g.uc[side][a];
+        if (hess)
+            tie_hessian_add(&g, t->k - ten / g.w, ten / g.w, ten, hess, nq);
     }
 
     /* loads: Pi -= W_j, W_j = F.E + G.s + Me eps + Mb beta (eqs. 3.26-3.36) */
@@ -273,3 +281,111 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
         *pi = V - W;
     return TSG_OK;
 }
+
+/* --- inequality constraints (tsg_energy.h) --- */
+
+size_t tsg_constraints_count(const tsg_model *m, unsigned flags)
+{
+    return ((flags & TSG_CON_TENSION) ? m->nties : 0) + ((flags & TSG_CON_GROUND) ? m->n : 0);
+}
+
+tsg_status tsg_constraints(const tsg_model *m, unsigned flags, const double *q, double *g)
+{
+    size_t i, k = 0;
+    if (flags & TSG_CON_TENSION)
+        for (i = 0; i < m->nties; i++) {
+            tie_geo tg;
+            tie_geometry(m, q, NULL, &m->ties[i], 0, &tg);
+            g[k++] = tg.w - m->ties[i].free_length;
+        }
+    if (flags & TSG_CON_GROUND)
+        for (i = 0; i < m->n; i++) /* A_z of eq. 3.7 */
+            g[k++] = m->length[i] * cos(q[TSG_QPS * i + TSG_Q_EPS]) *
+                     cos(q[TSG_QPS * i + TSG_Q_BETA]);
+    return TSG_OK;
+}
+
+size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double *q, size_t i,
+                               size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ])
+{
+    size_t nt = (flags & TSG_CON_TENSION) ? m->nties : 0, nnz = 0, c;
+    int side, a;
+    if (i < nt) {
+        tie_geo g;
+        if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g)) {
+            /* zero length: the direction is undefined; report zeros */
+            memset(g.uc, 0, sizeof g.uc);
+        }
+        for (side = 0; side < 2; side++)
+            for (a = 0; a < TSG_QPS; a++) {
+                size_t at = TSG_QPS * g.js[side] + (size_t)a;
+                for (c = 0; c < nnz && idx[c] != at; c++)
+                    ;
+                if (c == nnz)
+                    idx[nnz] = at, val[nnz++] = 0;
+                val[c] += g.uc[side][a]; /* dw/dq = u . dd/dq */
+            }
+        return nnz;
+    }
+    i -= nt;
+    if ((flags & TSG_CON_GROUND) && i < m->n) {
+        double e = q[TSG_QPS * i + TSG_Q_EPS], b = q[TSG_QPS * i + TSG_Q_BETA];
+        idx[0] = TSG_QPS * i + TSG_Q_EPS, val[0] = -m->length[i] * sin(e) * cos(b);
+        idx[1] = TSG_QPS * i + TSG_Q_BETA, val[1] = -m->length[i] * cos(e) * sin(b);
+        return 2;
+    }
+    return 0;
+}
+
+tsg_status tsg_constraints_hessian(const tsg_model *m, unsigned flags, const double *q,
+                                   const double *mult, double *hess)
+{
+    const size_t nq = TSG_QPS * m->n;
+    size_t i, k = 0;
+    if (flags & TSG_CON_TENSION)
+        for (i = 0; i < m->nties; i++, k++) {
+            tie_geo g;
+            if (mult[k] == 0)
+                continue;
+            if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g))
+                return TSG_EDOMAIN;
+            tie_hessian_add(&g, -mult[k] / g.w, mult[k] / g.w, mult[k], hess, nq);
+        }
+    if (flags & TSG_CON_GROUND)
+        for (i = 0; i < m->n; i++, k++) {
+            const size_t e = TSG_QPS * i + TSG_Q_EPS, b = TSG_QPS * i + TSG_Q_BETA;
+            double se = sin(q[e]), ce = cos(q[e]), sb = sin(q[b]), cb = cos(q[b]);
+            double L = mult[k] * m->length[i];
+            hess[e * nq + e] += -L * ce * cb;
+            hess[e * nq + b] += L * se * sb;
+            hess[b * nq + e] += L * se * sb;
+            hess[b * nq + b] += -L * ce * cb;
+        }
+    return TSG_OK;
+}
+
+tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *q,
+                            double *vout, double *wout)
+{
+    double V = 0, W = 0;
+    size_t i, j;
+    for (i = 0; i < m->nties; i++) {
+        tie_geo g;
+        double ext;
+        tie_geometry(m, q, NULL, &m->ties[i], 0, &g);
+        ext = tie_extension(&m->ties[i], g.w);
+        V += 0.5 * m->ties[i].k * ext * ext; /* eq. 3.37 */
+    }
+    for (j = 0; j < m->n; j++) {
+        strut_frame f;
+        const double *qj = q + TSG_QPS * j;
+        frame(qj[TSG_Q_EPS], qj[TSG_Q_BETA], &f);
+        W += strut_work(lv + TSG_LV * j, qj, &f);
+    }
+    if (vout)
+        *vout = V;
+    if (wout)
+        *wout = W;
+    return TSG_OK;
+}
+

@@ -19,10 +19,14 @@ tsg_model *tsg_model_alloc(size_t nstruts)
     m->n = nstruts;
     m->length = calloc(nstruts, sizeof *m->length);
     m->fixed = calloc(nstruts, sizeof *m->fixed);
-    if (!m->length || !m->fixed) {
+    m->lo = malloc(TSG_QPS * nstruts * sizeof *m->lo);
+    m->hi = malloc(TSG_QPS * nstruts * sizeof *m->hi);
+    if (!m->length || !m->fixed || !m->lo || !m->hi) {
         tsg_model_free(m);
         return NULL;
     }
+    for (size_t i = 0; i < TSG_QPS * nstruts; i++)
+        m->lo[i] = -HUGE_VAL, m->hi[i] = HUGE_VAL;
     return m;
 }
 
@@ -32,6 +36,8 @@ void tsg_model_free(tsg_model *m)
         return;
     free(m->length);
     free(m->fixed);
+    free(m->lo);
+    free(m->hi);
     free(m->ties);
     free(m->loads);
     free(m);
@@ -72,7 +78,7 @@ tsg_status tsg_model_add_tie(tsg_model *m, const tsg_tie *t)
     if (t->strut1 == t->strut2 && t->end1 == t->end2)
         return TSG_EINVAL;
     if (!isfinite(t->k) || t->k <= 0 || !isfinite(t->free_length) ||
-        t->free_length < 0)
+        t->free_length < 0 || (t->kind != TSG_TIE_SPRING && t->kind != TSG_TIE_CABLE))
         return TSG_EINVAL;
     if (!grow((void **)&m->ties, &m->cap_ties, m->nties + 1, sizeof *m->ties))
         return TSG_ENOMEM;
@@ -109,6 +115,28 @@ tsg_status tsg_model_fix(tsg_model *m, size_t strut, unsigned coords)
     m->fixed[strut] |= coords;
     return TSG_OK;
 }
+
+tsg_status tsg_model_set_tie_kind(tsg_model *m, size_t i, tsg_tie_kind kind)
+{
+    if (!m || i >= m->nties || (kind != TSG_TIE_SPRING && kind != TSG_TIE_CABLE))
+        return TSG_EINVAL;
+    m->ties[i].kind = kind;
+    return TSG_OK;
+}
+
+tsg_status tsg_model_set_slot(tsg_model *m, size_t strut, double amin, double amax,
+                              double bmin, double bmax)
+{
+    if (!m || strut >= m->n || isnan(amin) || isnan(amax) || isnan(bmin) || isnan(bmax) ||
+        amin > amax || bmin > bmax)
+        return TSG_EINVAL;
+    m->lo[TSG_QPS * strut + TSG_Q_A] = amin, m->hi[TSG_QPS * strut + TSG_Q_A] = amax;
+    m->lo[TSG_QPS * strut + TSG_Q_B] = bmin, m->hi[TSG_QPS * strut + TSG_Q_B] = bmax;
+    return TSG_OK;
+}
+
+const double *tsg_model_lower(const tsg_model *m) { return m->lo; }
+const double *tsg_model_upper(const tsg_model *m) { return m->hi; }
 
 tsg_status tsg_model_from_prism(const tsg_prism *p, tsg_model **out)
 {
@@ -234,6 +262,12 @@ void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
         w[i] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
                     (r[2] - p[2]) * (r[2] - p[2]));
     }
+}
+
+double tsg_tie_tension(const tsg_tie *t, double w)
+{
+    double ext = w - t->free_length;
+    return t->k * (t->kind == TSG_TIE_CABLE && ext < 0 ? 0 : ext);
 }
 
 /* eqs. 2.37-2.39 */

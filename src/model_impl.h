@@ -8,6 +8,7 @@ struct tsg_model {
     size_t n;           /* struts */
     double *length;     /* n strut lengths */
     unsigned *fixed;    /* n masks of TSG_FIX_* */
+    double *lo, *hi;    /* 4n bounds (slots), -inf / +inf by default */
     tsg_tie *ties;
     size_t nties, cap_ties;
     tsg_load *loads;

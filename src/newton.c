@@ -130,7 +130,9 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
     tsg_status st;
     int it;
 
-    memset(info, 0, sizeof *info);
+    info->iterations = 0;
+    info->residual_max = info->scale = 0;
+    info->reason[0] = '\0';
     for (i = 0; i < nq; i++)
         if (active[i])
             w->act[na++] = i;

@@ -23,6 +23,14 @@ void tsg_options_default(tsg_options *o)
     o->eig_tol = 1e-9;
     o->sym_tol = 1e-12;
     o->stability = 1;
+    o->constraints = 0;
+    o->opt_tol = 1e-12;
+    o->opt_maxeval = 20000;
+    o->kkt_tol = 1e-6;
+    o->active_tol = 1e-9;
+    o->polish = 1;
+    o->polish_radius = 1e-4;
+    o->event_tol = 1e-10;
     o->start_length_tol = 5e-3;
 }
 

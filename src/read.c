@@ -11,6 +11,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "tsg_energy.h"
 #include "tsg_io.h"
 
 /* Largest count (struts of a prism, load steps) a file may ask for: far
@@ -555,7 +556,19 @@ static int read_rows(reader *r, const cJSON *v, const path *at, size_t rows, siz
 static const char *const prism_keys[] = { "n", "strut_length", "top", "bottom", "lateral" };
 static const char *const family_keys[] = { "k", "free_length" };
 static const char *const strut_keys[] = { "length" };
-static const char *const tie_keys[] = { "name", "ends", "k", "free_length" };
+static const char *const tie_keys[] = { "name", "ends", "k", "free_length", "kind" };
+
+/* A tie model: "spring" (the thesis' linear spring) or "cable" (tension only). */
+static int read_tie_kind(reader *r, const cJSON *v, const path *at, tsg_tie_kind *kind)
+{
+    if (cJSON_IsString(v) && strcmp(v->valuestring, "spring") == 0)
+        *kind = TSG_TIE_SPRING;
+    else if (cJSON_IsString(v) && strcmp(v->valuestring, "cable") == 0)
+        *kind = TSG_TIE_CABLE;
+    else
+        return fail_expected(r, at, "\"spring\" or \"cable\"", v);
+    return 1;
+}
 
 /* Stiffness and free length of one tie family of a prism. */
 static int read_family(reader *r, const cJSON *prism, const path *at, const char *key,
@@ -737,7 +750,8 @@ static int check_tie_names(reader *r, const tsg_model *m, size_t first_item,
     return dup == n;
 }
 
-static int read_ties(reader *r, const cJSON *v, const path *at, tsg_model *m)
+static int read_ties(reader *r, const cJSON *v, const path *at, tsg_model *m,
+                     tsg_tie_kind default_kind)
 {
     size_t nstruts = tsg_model_nstruts(m), first = tsg_model_nties(m), i = 0;
     const cJSON *e;
@@ -779,6 +793,11 @@ static int read_ties(reader *r, const cJSON *v, const path *at, tsg_model *m)
         if (ok && tie.strut1 == tie.strut2 && tie.end1 == tie.end2)
             ok = fail(r, &pe, "a tie cannot join a point (%c%zu) to itself",
                       tie.end1 == TSG_TOP ? 'A' : 'E', tie.strut1 + 1);
+        tie.kind = default_kind;
+        if (ok && member(e, "kind")) {
+            path pkd = at_key(&p, "kind");
+            ok = read_tie_kind(r, member(e, "kind"), &pkd, &tie.kind);
+        }
         ok = ok && read_real(r, vk, &pk, REAL_POSITIVE, &tie.k) &&
              read_real(r, vw, &pw, REAL_NONNEGATIVE, &tie.free_length) &&
              library(r, &p, tsg_model_add_tie(m, &tie));
@@ -967,6 +986,58 @@ static int read_fixed(reader *r, const cJSON *v, const path *at, tsg_model *m)
     return 1;
 }
 
+static const char *const slot_keys[] = { "strut", "a", "b" };
+
+/* One side pair [min, max] of a slot; null leaves a side open. */
+static int read_range(reader *r, const cJSON *v, const path *at, double *lo, double *hi)
+{
+    const cJSON *e;
+    double x[2];
+    size_t i = 0;
+    if (!cJSON_IsArray(v) || array_length(v) != 2)
+        return fail_expected(r, at, "[min, max] (null for an open side)", v);
+    for (e = v->child; e; e = e->next, i++) {
+        path p = at_index(at, i);
+        if (cJSON_IsNull(e))
+            x[i] = i ? HUGE_VAL : -HUGE_VAL;
+        else if (!read_real(r, e, &p, REAL_ANY, &x[i]))
+            return 0;
+    }
+    if (x[0] > x[1])
+        return fail(r, at, "the slot's min %.6g is above its max %.6g", x[0], x[1]);
+    *lo = x[0], *hi = x[1];
+    return 1;
+}
+
+static int read_slots(reader *r, const cJSON *v, const path *at, tsg_model *m)
+{
+    const cJSON *e;
+    size_t i = 0;
+    if (!cJSON_IsArray(v))
+        return fail_expected(r, at, "an array of slots", v);
+    for (e = v->child; e; e = e->next, i++) {
+        path p = at_index(at, i), ps = at_key(&p, "strut"), pa = at_key(&p, "a"),
+             pb = at_key(&p, "b");
+        const cJSON *vs, *va, *vb;
+        double amin = -HUGE_VAL, amax = HUGE_VAL, bmin = -HUGE_VAL, bmax = HUGE_VAL;
+        size_t first, last, j;
+        if (!expect_object(r, e, &p) || !check_keys(r, e, &p, KEYS(slot_keys)) ||
+            !(vs = require(r, e, &p, "strut")) ||
+            !read_struts_selected(r, vs, &ps, tsg_model_nstruts(m), &first, &last))
+            return 0;
+        va = member(e, "a"), vb = member(e, "b");
+        if (!va && !vb)
+            return fail(r, &p, "a slot needs \"a\" or \"b\" (or both)");
+        if ((va && !read_range(r, va, &pa, &amin, &amax)) ||
+            (vb && !read_range(r, vb, &pb, &bmin, &bmax)))
+            return 0;
+        for (j = first; j < last; j++)
+            if (!library(r, &p, tsg_model_set_slot(m, j, amin, amax, bmin, bmax)))
+                return 0;
+    }
+    return 1;
+}
+
 /* ------------------------------------------------------------------------ */
 /* Solver options                                                            */
 
@@ -1022,6 +1093,28 @@ static int set_flag(reader *r, const cJSON *v, const path *at, void *field)
     return 1;
 }
 
+static int set_constraint_bit(reader *r, const cJSON *v, const path *at, unsigned bit,
+                              void *field)
+{
+    if (!cJSON_IsBool(v))
+        return fail_expected(r, at, "true or false", v);
+    if (cJSON_IsTrue(v))
+        *(unsigned *)field |= bit;
+    else
+        *(unsigned *)field &= ~bit;
+    return 1;
+}
+
+static int set_tension(reader *r, const cJSON *v, const path *at, void *field)
+{
+    return set_constraint_bit(r, v, at, TSG_CON_TENSION, field);
+}
+
+static int set_ground(reader *r, const cJSON *v, const path *at, void *field)
+{
+    return set_constraint_bit(r, v, at, TSG_CON_GROUND, field);
+}
+
 /* Every field of tsg_options a file may set.  Relative tolerances and line
    search factors lie in (0, 1); step limits are positive. */
 static const struct {
@@ -1045,6 +1138,14 @@ static const struct {
     { "sym_tol", set_unit, offsetof(tsg_options, sym_tol) },
     { "stability", set_flag, offsetof(tsg_options, stability) },
     { "start_length_tol", set_unit, offsetof(tsg_options, start_length_tol) },
+    { "tension", set_tension, offsetof(tsg_options, constraints) },
+    { "ground", set_ground, offsetof(tsg_options, constraints) },
+    { "opt_tol", set_unit, offsetof(tsg_options, opt_tol) },
+    { "opt_maxeval", set_iterations, offsetof(tsg_options, opt_maxeval) },
+    { "kkt_tol", set_unit, offsetof(tsg_options, kkt_tol) },
+    { "active_tol", set_unit, offsetof(tsg_options, active_tol) },
+    { "polish", set_flag, offsetof(tsg_options, polish) },
+    { "polish_radius", set_positive, offsetof(tsg_options, polish_radius) },
 };
 
 static int read_solver(reader *r, const cJSON *v, const path *at, tsg_options *o)
@@ -1134,8 +1235,9 @@ static int read_start(reader *r, const cJSON *v, const path *at, const path *roo
 /* ------------------------------------------------------------------------ */
 /* The document                                                              */
 
-static const char *const top_keys[] = { "source", "description", "prism", "struts", "ties",
-                                        "loads", "fixed", "steps", "start", "solver" };
+static const char *const top_keys[] = { "source", "description", "prism", "struts",
+                                        "tie_model", "ties", "loads", "fixed", "slots",
+                                        "steps", "start", "solver" };
 
 static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
 {
@@ -1144,8 +1246,10 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
          ppr = at_key(&root, "prism"), pst = at_key(&root, "struts"),
          pti = at_key(&root, "ties"), plo = at_key(&root, "loads"),
          pfi = at_key(&root, "fixed"), psp = at_key(&root, "steps"),
-         psa = at_key(&root, "start"), psv = at_key(&root, "solver");
-    const cJSON *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv;
+         psa = at_key(&root, "start"), psv = at_key(&root, "solver"),
+         ptm = at_key(&root, "tie_model"), psl = at_key(&root, "slots");
+    const cJSON *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv, *vtm, *vsl;
+    tsg_tie_kind kind = TSG_TIE_SPRING;
     const char *source = NULL, *description = NULL;
     tsg_model *model = NULL;
     tsg_problem *problem = NULL;
@@ -1160,8 +1264,10 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
     vpr = member(doc, "prism"), vst = member(doc, "struts"), vti = member(doc, "ties");
     vlo = member(doc, "loads"), vfi = member(doc, "fixed"), vsp = member(doc, "steps");
     vsa = member(doc, "start"), vsv = member(doc, "solver");
+    vtm = member(doc, "tie_model"), vsl = member(doc, "slots");
     if ((vso && !read_string(r, vso, &pso, &source)) ||
-        (vde && !read_string(r, vde, &pde, &description)))
+        (vde && !read_string(r, vde, &pde, &description)) ||
+        (vtm && !read_tie_kind(r, vtm, &ptm, &kind)))
         return 0;
     if (vpr && vst)
         return fail(r, &root, "\"prism\" and \"struts\" cannot both be given");
@@ -1169,9 +1275,15 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
         return fail(r, &root, "missing \"prism\" or \"struts\"");
 
     ok = vpr ? read_prism(r, vpr, &ppr, &model) : read_struts(r, vst, &pst, &model);
-    ok = ok && (!vti || read_ties(r, vti, &pti, model)) &&
+    if (ok) {
+        size_t i;
+        for (i = 0; i < tsg_model_nties(model) && ok; i++)
+            ok = library(r, &ptm, tsg_model_set_tie_kind(model, i, kind));
+    }
+    ok = ok && (!vti || read_ties(r, vti, &pti, model, kind)) &&
          (!vlo || read_loads(r, vlo, &plo, model)) &&
          (!vfi || read_fixed(r, vfi, &pfi, model)) &&
+         (!vsl || read_slots(r, vsl, &psl, model)) &&
          (!vsp || read_integer(r, vsp, &psp, 1, READ_MAX_COUNT, "", &steps));
     if (ok) {
         problem = tsg_problem_alloc(model); /* owns the model, or freed it */

@@ -31,6 +31,10 @@ static void step_free(tsg_step *s)
     free(s->reaction_force);
     free(s->reaction_moment);
     free(s->eig);
+    free(s->slack);
+    free(s->tie_multiplier);
+    free(s->ground_multiplier);
+    free(s->slot_force);
 }
 
 void tsg_result_free(tsg_result *r)
@@ -63,9 +67,14 @@ tsg_step *tsg_result_push(tsg_result *r)
     s->reaction_force = calloc(3 * n, sizeof *s->reaction_force);
     s->reaction_moment = calloc(3 * n, sizeof *s->reaction_moment);
     s->eig = calloc(nf ? nf : 1, sizeof *s->eig);
+    s->slack = calloc(nt ? nt : 1, sizeof *s->slack);
+    s->tie_multiplier = calloc(nt ? nt : 1, sizeof *s->tie_multiplier);
+    s->ground_multiplier = calloc(n, sizeof *s->ground_multiplier);
+    s->slot_force = calloc(2 * n, sizeof *s->slot_force);
     s->stab_class = TSG_STAB_UNKNOWN;
     if (!s->q || !s->E || !s->A || !s->lv || !s->tie_length || !s->tie_tension ||
-        !s->plucker || !s->reaction_force || !s->reaction_moment || !s->eig) {
+        !s->plucker || !s->reaction_force || !s->reaction_moment || !s->eig || !s->slack ||
+        !s->tie_multiplier || !s->ground_multiplier || !s->slot_force) {
         step_free(s);
         return NULL;
     }
@@ -94,6 +103,24 @@ void tsg_result_timing(const tsg_result *r, double *solve_seconds, double *verif
         *solve_seconds = r->t_solve;
     if (verify_seconds)
         *verify_seconds = r->t_verify;
+}
+
+int tsg_result_slack_event(const tsg_result *r, tsg_slack_event *out)
+{
+    if (!r->has_slack_event)
+        return 0;
+    if (out)
+        *out = r->slack_event;
+    return 1;
+}
+
+int tsg_result_newton_comparison(const tsg_result *r, tsg_newton_comparison *out)
+{
+    if (!r->has_comparison)
+        return 0;
+    if (out)
+        *out = r->comparison;
+    return 1;
 }
 
 int tsg_result_yin(const tsg_result *r, double out[4])

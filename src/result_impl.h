@@ -17,6 +17,10 @@ struct tsg_result {
     int has_yin;
     double yin[4];
     double t_solve, t_verify; /* seconds */
+    int has_slack_event;
+    tsg_slack_event slack_event;
+    int has_comparison;
+    tsg_newton_comparison comparison;
 };
 
 /* Allocates an empty result for model with room for cap states. */

@@ -14,12 +14,30 @@
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
-/* The built-in methods: the only list of them. */
+/* Every known method, with its backend where it is built in: the only list
+   of them. */
 static const struct {
     tsg_method method;
-    const tsg_backend *backend;
+    const char *name;
+    const tsg_backend *backend; /* NULL: built out */
 } methods[] = {
-    { TSG_METHOD_NEWTON, &tsg_backend_newton },
+    { TSG_METHOD_NEWTON, "newton", &tsg_backend_newton },
+#ifdef TSG_HAVE_NLOPT
+    { TSG_METHOD_SLSQP, "slsqp", &tsg_backend_slsqp },
+    { TSG_METHOD_MMA, "mma", &tsg_backend_mma },
+    { TSG_METHOD_CCSAQ, "ccsaq", &tsg_backend_ccsaq },
+    { TSG_METHOD_LBFGS, "lbfgs", &tsg_backend_lbfgs },
+#else
+    { TSG_METHOD_SLSQP, "slsqp", NULL },
+    { TSG_METHOD_MMA, "mma", NULL },
+    { TSG_METHOD_CCSAQ, "ccsaq", NULL },
+    { TSG_METHOD_LBFGS, "lbfgs", NULL },
+#endif
+#ifdef TSG_HAVE_IPOPT
+    { TSG_METHOD_IPOPT, "ipopt", &tsg_backend_ipopt },
+#else
+    { TSG_METHOD_IPOPT, "ipopt", NULL },
+#endif
 };
 #define NMETHODS (sizeof methods / sizeof methods[0])
 
@@ -34,8 +52,11 @@ static const tsg_backend *backend_for(tsg_method method)
 
 const char *tsg_method_name(tsg_method method)
 {
-    const tsg_backend *b = backend_for(method);
-    return b ? b->name : "unknown";
+    size_t i;
+    for (i = 0; i < NMETHODS; i++)
+        if (methods[i].method == method)
+            return methods[i].name;
+    return "unknown";
 }
 
 tsg_status tsg_method_from_name(const char *name, tsg_method *method)
@@ -44,7 +65,7 @@ tsg_status tsg_method_from_name(const char *name, tsg_method *method)
     if (!name || !method)
         return TSG_EINVAL;
     for (i = 0; i < NMETHODS; i++)
-        if (strcmp(name, methods[i].backend->name) == 0) {
+        if (strcmp(name, methods[i].name) == 0) {
             *method = methods[i].method;
             return TSG_OK;
         }
@@ -53,7 +74,12 @@ tsg_status tsg_method_from_name(const char *name, tsg_method *method)
 
 const char *tsg_method_list(void)
 {
-    return "newton";
+    return "newton, slsqp, mma, ccsaq, lbfgs, ipopt";
+}
+
+int tsg_method_available(tsg_method method)
+{
+    return backend_for(method) != NULL;
 }
 
 static void say(char *msg, size_t len, const char *fmt, ...)
@@ -118,24 +144,43 @@ static size_t choose_gauge(const tsg_model *m, const double *q, unsigned mask, d
 }
 
 typedef struct {
-    void *bws;
+    void *bws;              /* the method's backend workspace */
+    void *pws;              /* Newton's, to polish a minimiser's result */
     tsg_stab_ws *sws;
     double *lv, *q, *f, *T;
     double *qprev;          /* the previous equilibrium, for the predictor */
+    double *qsave;          /* a state kept while polishing */
     unsigned char *active;
+    /* minimisers: multipliers, constraint values, their forces, active rows */
+    double *mult, *lower, *upper, *g;
+    double *tie_extra, *top_up, *base_force;
+    double *rows;           /* (nconstraints + 2n) x 4n */
+    size_t nactive;
+    int polished, minimiser;
 } solve_ws;
 
 static void solve_ws_free(solve_ws *w, const tsg_backend *be)
 {
     if (be)
         be->free(w->bws);
+    if (w->pws)
+        tsg_backend_newton.free(w->pws);
     tsg_stab_ws_free(w->sws);
     free(w->lv);
     free(w->q);
     free(w->f);
     free(w->T);
     free(w->qprev);
+    free(w->qsave);
     free(w->active);
+    free(w->mult);
+    free(w->lower);
+    free(w->upper);
+    free(w->g);
+    free(w->tie_extra);
+    free(w->top_up);
+    free(w->base_force);
+    free(w->rows);
 }
 
 static double seconds(void)
@@ -145,22 +190,99 @@ static double seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double longest_strut(const tsg_model *m)
+{
+    double l = 0;
+    size_t j;
+    for (j = 0; j < tsg_model_nstruts(m); j++)
+        l = fmax(l, tsg_model_length(m, j));
+    return l;
+}
+
+/* After a minimiser's step: the active constraints and bounds (their gradient
+   rows into w->rows), the forces they exert (w->tie_extra, top_up,
+   base_force), and a Newton polish when none is active. */
+static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws *w,
+                             tsg_status *bst, tsg_backend_info *info)
+{
+    const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nt = tsg_model_nties(m);
+    const size_t nc = tsg_constraints_count(m, o->constraints);
+    const size_t ntc = (o->constraints & TSG_CON_TENSION) ? nt : 0;
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
+    const double act = o->active_tol * longest_strut(m);
+    size_t k, i, j;
+
+    w->nactive = 0;
+    w->polished = 0;
+    tsg_constraints(m, o->constraints, w->q, w->g);
+    for (k = 0; k < nc; k++)
+        if (w->g[k] <= act) {
+            size_t idx[TSG_CON_NNZ], c, nnz;
+            double val[TSG_CON_NNZ], *row = w->rows + w->nactive++ * nq;
+            memset(row, 0, nq * sizeof *row);
+            nnz = tsg_constraint_gradient(m, o->constraints, w->q, k, idx, val);
+            for (c = 0; c < nnz; c++)
+                row[idx[c]] += val[c];
+        }
+    for (i = 0; i < nq; i++)
+        if (w->active[i] && (w->q[i] - lo[i] <= act || hi[i] - w->q[i] <= act)) {
+            double *row = w->rows + w->nactive++ * nq;
+            memset(row, 0, nq * sizeof *row);
+            row[i] = 1;
+        }
+    if (w->nactive == 0 && o->polish && w->pws) {
+        /* no constraint binds: the minimum is an equilibrium of the residuals,
+           and Newton brings it to round-off; kept only if it stays close */
+        tsg_backend_info pinfo;
+        double moved = 0, lmax = longest_strut(m);
+        memcpy(w->qsave, w->q, nq * sizeof *w->q);
+        if (tsg_backend_newton.solve(m, w->lv, w->active, o, w->pws, w->q, &pinfo) == TSG_OK) {
+            for (i = 0; i < nq; i++)
+                moved = fmax(moved, fabs(w->q[i] - w->qsave[i]) /
+                                        ((i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : lmax));
+            if (moved <= o->polish_radius) {
+                w->polished = 1;
+                info->iterations += pinfo.iterations;
+                *bst = TSG_OK;
+            }
+        }
+        if (!w->polished)
+            memcpy(w->q, w->qsave, nq * sizeof *w->q);
+        memset(w->mult, 0, (nc ? nc : 1) * sizeof *w->mult);
+        memset(w->lower, 0, nq * sizeof *w->lower);
+        memset(w->upper, 0, nq * sizeof *w->upper);
+    }
+    for (i = 0; i < nt; i++)
+        w->tie_extra[i] = i < ntc ? -w->mult[i] : 0;
+    for (j = 0; j < n; j++) {
+        w->top_up[j] = (o->constraints & TSG_CON_GROUND) ? w->mult[ntc + j] : 0;
+        w->base_force[2 * j] = w->lower[TSG_QPS * j + TSG_Q_A] - w->upper[TSG_QPS * j + TSG_Q_A];
+        w->base_force[2 * j + 1] =
+            w->lower[TSG_QPS * j + TSG_Q_B] - w->upper[TSG_QPS * j + TSG_Q_B];
+    }
+}
+
 /* Verifies q under lv and stores it as a new state of r. */
 static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
-                              double load_factor, unsigned rigid, int iterations,
-                              tsg_status step_status)
+                               double load_factor, unsigned rigid, int iterations,
+                               tsg_status step_status)
 {
     const tsg_model *m = r->model;
-    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n;
+    const double act = o->active_tol * longest_strut(m);
+    const double feas = o->kkt_tol * longest_strut(m); /* allowed violation */
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     tsg_step *s = tsg_result_push(r);
-    double scale, fmx = 0;
+    tsg_contact contact = { NULL, NULL, NULL };
+    const tsg_contact *cp = NULL;
+    double scale, fmx = 0, tol;
     size_t i, j, c;
     tsg_status st;
     if (!s)
         return TSG_ENOMEM;
     s->load_factor = load_factor;
     s->iterations = iterations;
-    memcpy(s->q, w->q, TSG_QPS * n * sizeof *s->q);
+    memcpy(s->q, w->q, nq * sizeof *s->q);
     memcpy(s->lv, w->lv, TSG_LV * n * sizeof *s->lv);
     tsg_model_points(m, w->q, s->E, s->A);
     tsg_model_tie_lengths(m, w->q, s->tie_length);
@@ -171,16 +293,48 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
         const double *P2 = t->end2 == TSG_TOP ? s->A : s->E;
         memcpy(p, P1 + 3 * t->strut1, sizeof p);
         memcpy(q2, P2 + 3 * t->strut2, sizeof q2);
-        s->tie_tension[i] = t->k * (s->tie_length[i] - t->free_length);
+        s->tie_tension[i] = tsg_tie_tension(t, s->tie_length[i]);
         if (tsg_plucker(p, q2, s->plucker + 6 * i) != TSG_OK)
             for (c = 0; c < 6; c++)
                 s->plucker[6 * i + c] = NAN;
+        s->slack[i] = s->tie_length[i] - t->free_length <= act;
+        s->nslack += s->slack[i];
     }
+    /* bounds (slots): how far outside, and the minimisers' constraints */
+    for (i = 0; i < nq; i++)
+        s->infeasibility = fmax(s->infeasibility, fmax(lo[i] - w->q[i], w->q[i] - hi[i]));
+    if (w->minimiser) {
+        const size_t nc = tsg_constraints_count(m, o->constraints);
+        const size_t ntc = (o->constraints & TSG_CON_TENSION) ? nt : 0;
+        for (i = 0; i < nc; i++) {
+            s->infeasibility = fmax(s->infeasibility, -w->g[i]);
+            s->complementarity = fmax(s->complementarity, fabs(w->mult[i] * w->g[i]));
+        }
+        for (i = 0; i < nq; i++)
+            s->complementarity =
+                fmax(s->complementarity, fmax(fabs(w->lower[i] * (w->q[i] - lo[i])),
+                                              fabs(w->upper[i] * (hi[i] - w->q[i]))));
+        for (i = 0; i < ntc; i++)
+            s->tie_multiplier[i] = w->mult[i];
+        for (j = 0; j < n; j++) {
+            s->ground_multiplier[j] = w->top_up[j];
+            s->slot_force[2 * j] = w->base_force[2 * j];
+            s->slot_force[2 * j + 1] = w->base_force[2 * j + 1];
+        }
+        s->nactive = w->nactive;
+        s->constrained = w->nactive > 0;
+        s->polished = w->polished;
+        contact.tie_extra = w->tie_extra;
+        contact.top_up = w->top_up;
+        contact.base_force = w->base_force;
+        cp = s->constrained ? &contact : NULL;
+    }
+    s->infeasibility = fmax(s->infeasibility, 0);
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
     st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);
     if (st == TSG_OK)
-        st = tsg_residual(m, w->lv, w->q, w->f, &scale);
+        st = tsg_residual_contact(m, w->lv, w->q, cp, w->f, &scale);
     if (st == TSG_OK) {
         for (j = 0; j < n; j++)
             for (c = 0; c < TSG_QPS; c++)
@@ -188,23 +342,32 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                     fmx = fmax(fmx, fabs(w->f[TSG_QPS * j + c]));
         s->residual_max = fmx;
         s->residual_scale = scale;
-        st = tsg_newton3(m, w->lv, w->q, &s->newton3_max, s->reaction_force,
-                         s->reaction_moment);
+        st = tsg_newton3_contact(m, w->lv, w->q, cp, &s->newton3_max, s->reaction_force,
+                                 s->reaction_moment);
     }
     s->rigid_modes = 0;
     for (c = 0; c < 3; c++)
         s->rigid_modes += (rigid >> c) & 1u;
     if (st == TSG_OK && o->stability && w->sws)
-        st = tsg_stability(m, w->lv, w->q, rigid, o->eig_tol, w->sws, s->eig, &s->neig,
-                           &s->stab_class, &s->stab_index);
+        st = s->constrained
+                 ? tsg_stability_constrained(m, w->lv, w->q, rigid, o->constraints, w->mult,
+                                             w->rows, w->nactive, o->eig_tol, w->sws, s->eig,
+                                             &s->neig, &s->stab_class, &s->stab_index)
+                 : tsg_stability(m, w->lv, w->q, rigid, o->eig_tol, w->sws, s->eig, &s->neig,
+                                 &s->stab_class, &s->stab_index);
     if (step_status == TSG_OK && st != TSG_OK)
         step_status = st;
-    /* a state counts as converged only if the independent residual agrees */
+    /* a state counts as converged only if the independent verification
+       agrees: the residual (with the constraint forces, for a constrained
+       minimum: the KKT stationarity), complementarity and feasibility */
+    tol = (!w->minimiser || s->polished) ? o->ftol : o->kkt_tol;
     s->status = step_status;
     s->converged = step_status == TSG_OK && isfinite(s->residual_max) &&
-                   s->residual_max <= o->ftol * s->residual_scale;
+                   s->residual_max <= tol * s->residual_scale &&
+                   s->complementarity <= o->kkt_tol * s->residual_scale &&
+                   s->infeasibility <= feas;
     if (step_status == TSG_OK && !s->converged)
-        s->status = TSG_ENOCONV;
+        s->status = s->infeasibility > feas ? TSG_EDOMAIN : TSG_ENOCONV;
     return TSG_OK;
 }
 
@@ -216,6 +379,147 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     tsg_status st = verify_state(r, o, w, load_factor, rigid, iterations, step_status);
     r->t_verify += seconds() - t0;
     return st;
+}
+
+/* One backend solve of the current step, with the multiplier buffers. */
+static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const tsg_options *o,
+                               solve_ws *w, tsg_backend_info *info)
+{
+    size_t nc = tsg_constraints_count(m, o->constraints), nq = TSG_QPS * tsg_model_nstruts(m);
+    memset(info, 0, sizeof *info);
+    memset(w->mult, 0, (nc ? nc : 1) * sizeof *w->mult);
+    memset(w->lower, 0, nq * sizeof *w->lower);
+    memset(w->upper, 0, nq * sizeof *w->upper);
+    info->mult = w->mult;
+    info->lower_mult = w->lower;
+    info->upper_mult = w->upper;
+    return be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
+}
+
+/* min over the ties taut before (taut[i]) of w_i - w0_i at q, and which. */
+static double least_extension(const tsg_model *m, const double *q, const unsigned char *taut,
+                              double *w, size_t *which)
+{
+    double best = HUGE_VAL;
+    size_t i;
+    tsg_model_tie_lengths(m, q, w);
+    for (i = 0; i < tsg_model_nties(m); i++)
+        if (taut[i] && w[i] - tsg_model_tie(m, i)->free_length < best) {
+            best = w[i] - tsg_model_tie(m, i)->free_length;
+            *which = i;
+        }
+    return best;
+}
+
+/* Locates the load factor between lo (state qlo, all ties in `taut` longer
+   than their free length) and hi where the first of them reaches it, by
+   regula falsi (Illinois) along Newton's unconstrained path from qlo. */
+static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
+                         const double *qlo, double lo, double hi, const unsigned char *taut,
+                         tsg_slack_event *ev)
+{
+    const size_t nq = TSG_QPS * tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    double *qa = calloc(nq, sizeof *qa), *qt = calloc(nq, sizeof *qt);
+    double *len = calloc(nt ? nt : 1, sizeof *len);
+    double *lv = calloc(TSG_LV * tsg_model_nstruts(m), sizeof *lv);
+    double flo, fhi, x = hi;
+    size_t which = 0, wx = 0;
+    int side = 0, it;
+    ev->located = 0;
+    ev->load_factor = hi;
+    if (!qa || !qt || !len || !lv || !w->pws)
+        goto out;
+    memcpy(qa, qlo, nq * sizeof *qa);
+    flo = least_extension(m, qa, taut, len, &which);
+    /* Newton's state at hi */
+    memcpy(qt, qa, nq * sizeof *qt);
+    if (tsg_model_load_vector(m, hi, qlo, lv) != TSG_OK) /* turning loads: from qlo */
+        goto out;
+    {
+        tsg_backend_info info;
+        memset(&info, 0, sizeof info);
+        if (tsg_backend_newton.solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
+            goto out;
+    }
+    fhi = least_extension(m, qt, taut, len, &which);
+    if (!(flo > 0) || !(fhi <= 0))
+        goto out;
+    for (it = 0; it < 4 * o->max_iter; it++) {
+        tsg_backend_info info;
+        double fx;
+        x = (lo * fhi - hi * flo) / (fhi - flo);
+        if (!(x > lo && x < hi))
+            x = 0.5 * (lo + hi);
+        memcpy(qt, qa, nq * sizeof *qt);
+        if (tsg_model_load_vector(m, x, qlo, lv) != TSG_OK)
+            goto out;
+        memset(&info, 0, sizeof info);
+        if (tsg_backend_newton.solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
+            goto out;
+        fx = least_extension(m, qt, taut, len, &wx);
+        if (fx > 0) {
+            lo = x, flo = fx;
+            which = wx; /* the tie closest to slack just before the event */
+            memcpy(qa, qt, nq * sizeof *qa); /* warm start from the taut side */
+            if (side == -1)
+                fhi *= 0.5;
+            side = -1;
+        } else {
+            hi = x, fhi = fx;
+            if (side == 1)
+                flo *= 0.5;
+            side = 1;
+        }
+        if (hi - lo <= o->event_tol * fmax(1.0, fabs(hi)) || fx == 0) {
+            ev->located = 1;
+            break;
+        }
+    }
+    ev->load_factor = 0.5 * (lo + hi);
+    ev->tie = which;
+out:
+    free(qa);
+    free(qt);
+    free(len);
+    free(lv);
+}
+
+/* Follows the same load path with Newton and records how its final state
+   compares with the minimiser's (MODEL.md erratum 8). */
+static void compare_with_newton(const tsg_problem *p, tsg_result *r)
+{
+    tsg_problem np = *p; /* shallow: the same model and start, read only */
+    tsg_result *nr = NULL;
+    const tsg_step *a, *b;
+    size_t i, nq = TSG_QPS * tsg_model_nstruts(p->model);
+    const double *lo = tsg_model_lower(p->model), *hi = tsg_model_upper(p->model);
+    for (i = 0; i < nq; i++)
+        if (isfinite(lo[i]) || isfinite(hi[i]))
+            return; /* Newton cannot hold a base in its slot: nothing to compare */
+    np.options.method = TSG_METHOD_NEWTON;
+    np.options.constraints = 0;
+    np.options.stability = 1;
+    if (tsg_solve(&np, &nr, NULL, 0) == TSG_EINVAL || !nr || tsg_result_nsteps(nr) == 0) {
+        tsg_result_free(nr);
+        return;
+    }
+    a = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+    b = tsg_result_step(nr, tsg_result_nsteps(nr) - 1);
+    if (!b->converged && tsg_result_nsteps(nr) > 1)
+        b = tsg_result_step(nr, tsg_result_nsteps(nr) - 2); /* the last it reached */
+    r->has_comparison = 1;
+    r->comparison.converged = tsg_result_status(nr) == TSG_OK;
+    r->comparison.stab_class = b->stab_class;
+    r->comparison.stab_index = b->stab_index;
+    r->comparison.load_factor = b->load_factor;
+    r->comparison.max_difference = 0;
+    if (a->load_factor == b->load_factor)
+        for (i = 0; i < nq; i++)
+            r->comparison.max_difference =
+                fmax(r->comparison.max_difference, fabs(a->q[i] - b->q[i]));
+    else
+        r->comparison.max_difference = NAN;
+    tsg_result_free(nr);
 }
 
 tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t msglen)
@@ -248,10 +552,36 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         }
     be = backend_for(o->method);
     if (!be) {
-        say(msg, msglen, "solver method %d is not built in", (int)o->method);
+        say(msg, msglen, "method %s is not built in: this build of tensegrity left out %s",
+            tsg_method_name(o->method), o->method == TSG_METHOD_IPOPT ? "Ipopt" : "NLopt");
         return TSG_EBACKEND;
     }
+    if (o->method == TSG_METHOD_NEWTON && o->constraints) {
+        say(msg, msglen, "solver.tension and solver.ground need a minimiser (slsqp, mma, "
+                         "ccsaq or ipopt): newton follows the residuals and cannot enforce "
+                         "inequalities");
+        return TSG_EINVAL;
+    }
     memset(&w, 0, sizeof w);
+    w.minimiser = o->method != TSG_METHOD_NEWTON;
+    {
+        size_t nc = tsg_constraints_count(m, o->constraints), nt = tsg_model_nties(m);
+        w.mult = calloc(nc ? nc : 1, sizeof *w.mult);
+        w.g = calloc(nc ? nc : 1, sizeof *w.g);
+        w.lower = calloc(nq, sizeof *w.lower);
+        w.upper = calloc(nq, sizeof *w.upper);
+        w.tie_extra = calloc(nt ? nt : 1, sizeof *w.tie_extra);
+        w.top_up = calloc(n, sizeof *w.top_up);
+        w.base_force = calloc(2 * n, sizeof *w.base_force);
+        w.rows = calloc((nc + nq) * nq, sizeof *w.rows);
+        w.qsave = calloc(nq, sizeof *w.qsave);
+        w.pws = tsg_backend_newton.alloc(m);
+        if (!w.mult || !w.g || !w.lower || !w.upper || !w.tie_extra || !w.top_up ||
+            !w.base_force || !w.rows || !w.qsave || !w.pws) {
+            st = TSG_ENOMEM;
+            goto fail;
+        }
+    }
     w.lv = calloc(TSG_LV * n, sizeof *w.lv);
     w.q = calloc(nq, sizeof *w.q);
     w.f = calloc(nq, sizeof *w.f);
@@ -301,6 +631,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         tsg_backend_info info;
         unsigned rigid;
         tsg_status bst;
+        memset(&info, 0, sizeof info);
         /* loads of this step, turning ones from the previous equilibrium */
         st = tsg_model_load_vector(m, lambda, w.q, w.lv);
         if (st != TSG_OK)
@@ -323,20 +654,47 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                 w.qprev[i] = w.q[i];
                 w.q[i] += d;
             }
-            bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+            bst = backend_step(be, m, o, &w, &info);
             if (bst != TSG_OK) {
                 int its = info.iterations;
                 memcpy(w.q, w.qprev, nq * sizeof *w.q);
-                bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+                bst = backend_step(be, m, o, &w, &info);
                 info.iterations += its;
             }
         } else {
             memcpy(w.qprev, w.q, nq * sizeof *w.q);
-            bst = be->solve(m, w.lv, w.active, o, w.bws, w.q, &info);
+            bst = backend_step(be, m, o, &w, &info);
         }
+        if (w.minimiser)
+            minimiser_result(m, o, &w, &bst, &info);
         st = store_state(r, o, &w, lambda, rigid, info.iterations, bst);
         if (st != TSG_OK)
             goto fail;
+        if (!r->has_slack_event && r->steps[r->nsteps - 1].nslack) {
+            /* a tie newly at its free length: where along the path? */
+            const tsg_step *prev = &r->steps[r->nsteps - 2], *cur = &r->steps[r->nsteps - 1];
+            unsigned char *taut = malloc(tsg_model_nties(m));
+            size_t k;
+            if (!taut) {
+                st = TSG_ENOMEM;
+                goto fail;
+            }
+            for (k = 0; k < tsg_model_nties(m); k++)
+                taut[k] = !prev->slack[k];
+            r->has_slack_event = 1;
+            r->slack_event.step = r->nsteps - 1;
+            r->slack_event.tie = 0;
+            for (k = 0; k < tsg_model_nties(m); k++)
+                if (cur->slack[k] && taut[k]) {
+                    r->slack_event.tie = k;
+                    break;
+                }
+            r->slack_event.load_factor = lambda;
+            r->slack_event.located = 0;
+            if (!prev->nslack)
+                locate_slack(m, o, &w, prev->q, prev->load_factor, lambda, taut, &r->slack_event);
+            free(taut);
+        }
         if (!r->steps[r->nsteps - 1].converged) {
             const tsg_step *last = &r->steps[r->nsteps - 1];
             r->status = TSG_ENOCONV;
@@ -344,12 +702,18 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                      "step %zu of %zu (load factor %.6g) did not converge: %s; reached "
                      "residual %.3g (tolerance %.3g)",
                      s, p->steps, lambda,
-                     info.reason[0] ? info.reason : tsg_strerror(last->status),
-                     last->residual_max, o->ftol * last->residual_scale);
+                     last->status == TSG_EDOMAIN && !info.reason[0]
+                         ? "the state leaves a base's slot or breaks a constraint"
+                         : info.reason[0] ? info.reason : tsg_strerror(last->status),
+                     last->residual_max,
+                     (w.minimiser && !last->polished ? o->kkt_tol : o->ftol) *
+                         last->residual_scale);
             break;
         }
     }
     solve_ws_free(&w, be);
+    if (w.minimiser)
+        compare_with_newton(p, r);
     r->t_solve = seconds() - t_start - r->t_verify;
     *out = r;
     return r->status;

@@ -128,7 +128,7 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
             geometry_free(m, g);
             return TSG_EDOMAIN;
         }
-        ten = t->k * (w - t->free_length);
+        ten = tsg_tie_tension(t, w);
         for (k = 0; k < 3; k++)
             F[k] = ten * u[k] / w;
         generalized_force(&g[t->strut1], F, t->end1 == TSG_TOP ? m->length[t->strut1] : 0, Q);
@@ -146,6 +146,99 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
     if (scale)
         *scale = sc;
     return TSG_OK;
+}
+
+/* The load vector lv plus the constraint forces of *c, at q, as applied
+   forces (out: TSG_LV * n numbers). */
+static tsg_status contact_loads(const tsg_model *m, const double *lv, const double *q,
+                                const tsg_contact *c, double *out)
+{
+    size_t i, j;
+    int k;
+    memcpy(out, lv, TSG_LV * m->n * sizeof *out);
+    if (!c)
+        return TSG_OK;
+    for (j = 0; j < m->n; j++) {
+        double *v = out + TSG_LV * j;
+        if (c->top_up) { /* upward force at the top: at distance Ls */
+            v[TSG_LV_F + 2] += c->top_up[j];
+            v[TSG_LV_G + 2] += m->length[j] * c->top_up[j];
+        }
+        if (c->base_force) { /* horizontal force at the base: distance 0 */
+            v[TSG_LV_F] += c->base_force[2 * j];
+            v[TSG_LV_F + 1] += c->base_force[2 * j + 1];
+        }
+    }
+    if (c->tie_extra)
+        for (i = 0; i < m->nties; i++) {
+            const tsg_tie *t = &m->ties[i];
+            double p1[3], p2[3], u[3], w;
+            size_t js[2] = { t->strut1, t->strut2 };
+            double cs[2] = { t->end1 == TSG_TOP ? m->length[t->strut1] : 0,
+                             t->end2 == TSG_TOP ? m->length[t->strut2] : 0 };
+            int side;
+            if (c->tie_extra[i] == 0)
+                continue;
+            tsg_model_end_point(m, q, t->strut1, t->end1, p1);
+            tsg_model_end_point(m, q, t->strut2, t->end2, p2);
+            for (k = 0; k < 3; k++)
+                u[k] = p2[k] - p1[k];
+            w = sqrt(dot3(u, u));
+            if (!(w > 0))
+                return TSG_EDOMAIN;
+            /* extra tension t pulls the first end toward the second, and back */
+            for (side = 0; side < 2; side++) {
+                double *v = out + TSG_LV * js[side];
+                double sg = (side ? -1.0 : 1.0) * c->tie_extra[i] / w;
+                for (k = 0; k < 3; k++) {
+                    v[TSG_LV_F + k] += sg * u[k];
+                    v[TSG_LV_G + k] += cs[side] * sg * u[k];
+                }
+            }
+        }
+    return TSG_OK;
+}
+
+tsg_status tsg_residual_contact(const tsg_model *m, const double *lv, const double *q,
+                                const tsg_contact *c, double *f, double *scale)
+{
+    double *aug;
+    tsg_status st;
+    if (!c)
+        return tsg_residual(m, lv, q, f, scale);
+    aug = malloc(TSG_LV * m->n * sizeof *aug);
+    if (!aug)
+        return TSG_ENOMEM;
+    st = contact_loads(m, lv, q, c, aug);
+    if (st == TSG_OK) {
+        /* the yardstick counts the loads and the constraint forces apart:
+           where they cancel, the sum is no measure of the terms */
+        double s_loads = 0, s_all = 0;
+        st = tsg_residual(m, lv, q, f, &s_loads);
+        if (st == TSG_OK)
+            st = tsg_residual(m, aug, q, f, &s_all);
+        if (scale)
+            *scale = fmax(s_loads, s_all);
+    }
+    free(aug);
+    return st;
+}
+
+tsg_status tsg_newton3_contact(const tsg_model *m, const double *lv, const double *q,
+                               const tsg_contact *c, double *max_dev, double *rf, double *rm)
+{
+    double *aug;
+    tsg_status st;
+    if (!c)
+        return tsg_newton3(m, lv, q, max_dev, rf, rm);
+    aug = malloc(TSG_LV * m->n * sizeof *aug);
+    if (!aug)
+        return TSG_ENOMEM;
+    st = contact_loads(m, lv, q, c, aug);
+    if (st == TSG_OK)
+        st = tsg_newton3(m, aug, q, max_dev, rf, rm);
+    free(aug);
+    return st;
 }
 
 /* eqs. 2.14-2.22 */
@@ -194,7 +287,7 @@ static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_
     if (st != TSG_OK)
         return st;
     for (k = 0; k < 6; k++)
-        wr[k] += t->k * (w - t->free_length) * line[k];
+        wr[k] += tsg_tie_tension(t, w) * line[k];
     return TSG_OK;
 }
 
@@ -287,6 +380,11 @@ unsigned tsg_rigid_modes(const tsg_model *m, const double *lv, double tol)
                                   fmax3(fabs(v[TSG_LV_G]), fabs(v[TSG_LV_G + 1]),
                                         fmax(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])))));
         all_fixed |= m->fixed[j];
+        /* a slot (finite bound) holds its base like a fixed coordinate */
+        if (isfinite(m->lo[TSG_QPS * j + TSG_Q_A]) || isfinite(m->hi[TSG_QPS * j + TSG_Q_A]))
+            all_fixed |= TSG_FIX_A;
+        if (isfinite(m->lo[TSG_QPS * j + TSG_Q_B]) || isfinite(m->hi[TSG_QPS * j + TSG_Q_B]))
+            all_fixed |= TSG_FIX_B;
     }
     if (!(all_fixed & TSG_FIX_A) && fabs(sx) <= tol * big)
         mask |= 1u;
@@ -336,9 +434,11 @@ struct tsg_stab_ws {
     double *H;     /* nq x nq */
     double *Hf;    /* nf x nf */
     double *T;     /* nq x 3 */
-    double *Tf;    /* nf x 3 */
+    double *Tf;    /* nf x nf: rigid tangents and active rows, free coords */
     double *tmp;   /* nf x nf */
-    double *tau;   /* 3 */
+    double *tau;   /* nf */
+    double *negmult; /* constraints: -mult */
+    size_t ncons_max;
     gsl_eigen_symm_workspace *eig; /* for matrices of order eig_n */
     size_t eig_n;
 };
@@ -355,13 +455,15 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->H = malloc(w->nq * w->nq * sizeof *w->H);
     w->Hf = malloc((nf ? nf * nf : 1) * sizeof *w->Hf);
     w->T = malloc(w->nq * 3 * sizeof *w->T);
-    w->Tf = malloc((nf ? nf * 3 : 1) * sizeof *w->Tf);
+    w->Tf = malloc((nf ? nf * nf : 1) * sizeof *w->Tf);
     w->tmp = malloc((nf ? nf * nf : 1) * sizeof *w->tmp);
-    w->tau = malloc(3 * sizeof *w->tau);
+    w->tau = malloc((nf ? nf : 1) * sizeof *w->tau);
+    w->ncons_max = tsg_constraints_count(m, TSG_CON_TENSION | TSG_CON_GROUND);
+    w->negmult = malloc((w->ncons_max ? w->ncons_max : 1) * sizeof *w->negmult);
     w->eig = gsl_eigen_symm_alloc(nf ? nf : 1);
     w->eig_n = nf ? nf : 1;
     if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->tmp ||
-        !w->tau || !w->eig) {
+        !w->tau || !w->negmult || !w->eig) {
         tsg_stab_ws_free(w);
         return NULL;
     }
@@ -384,6 +486,7 @@ void tsg_stab_ws_free(tsg_stab_ws *w)
     free(w->Tf);
     free(w->tmp);
     free(w->tau);
+    free(w->negmult);
     if (w->eig)
         gsl_eigen_symm_free(w->eig);
     free(w);
@@ -399,8 +502,18 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
                          unsigned rigid, double eig_tol, tsg_stab_ws *w, double *eig,
                          size_t *neig, tsg_stab_class *cls, size_t *index)
 {
+    return tsg_stability_constrained(m, lv, q, rigid, 0, NULL, NULL, 0, eig_tol, w, eig, neig,
+                                     cls, index);
+}
+
+tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const double *q,
+                                     unsigned rigid, unsigned flags, const double *mult,
+                                     const double *rows, size_t nactive, double eig_tol,
+                                     tsg_stab_ws *w, double *eig, size_t *neig,
+                                     tsg_stab_class *cls, size_t *index)
+{
     const size_t nf = w->nf, nq = w->nq;
-    size_t k = 0, nr, a, b, c, nneg = 0, nzero = 0;
+    size_t k = 0, kc, nr, a, b, c, nneg = 0, nzero = 0;
     double big = 0;
     unsigned bits;
     tsg_status st;
@@ -409,27 +522,44 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
     *cls = TSG_STAB_UNKNOWN;
     for (bits = rigid; bits; bits >>= 1)
         k += bits & 1u;
-    if (nf == 0 || k >= nf)
+    kc = k + nactive;
+    if (nf == 0 || kc >= nf)
         return TSG_OK;
     st = tsg_energy(m, lv, q, NULL, NULL, w->H);
     if (st != TSG_OK)
         return st;
+    if (mult && flags) {
+        /* Hessian of the Lagrangian Pi - sum mult_k g_k */
+        size_t nc = tsg_constraints_count(m, flags);
+        if (nc > w->ncons_max)
+            return TSG_EINVAL;
+        for (c = 0; c < nc; c++)
+            w->negmult[c] = -mult[c];
+        st = tsg_constraints_hessian(m, flags, q, w->negmult, w->H);
+        if (st != TSG_OK)
+            return st;
+    }
     for (a = 0; a < nf; a++)
         for (b = 0; b < nf; b++)
             w->Hf[a * nf + b] = w->H[w->free_idx[a] * nq + w->free_idx[b]];
-    nr = nf - k;
-    if (k > 0) {
-        /* Q of the Householder QR of the rigid tangents Tf: its first k
-           columns span them, the others their complement Z2.  Q^T Hf Q by two
-           applications of Q^T (Hf symmetric: (Q^T Hf)^T = Hf Q), then
-           Hr = Z2^T Hf Z2 is its trailing nr x nr block. */
-        gsl_matrix_view Tf = gsl_matrix_view_array(w->Tf, nf, k);
-        gsl_vector_view tau = gsl_vector_view_array(w->tau, k);
+    nr = nf - kc;
+    if (kc > 0) {
+        /* Q of the Householder QR of the kc directions to remove (rigid
+           tangents, then active constraint gradients, on the free
+           coordinates): its first kc columns span them, the others their
+           complement Z2.  Q^T Hf Q by two applications of Q^T (Hf symmetric:
+           (Q^T Hf)^T = Hf Q); Hr = Z2^T Hf Z2 is its trailing nr x nr block. */
+        gsl_matrix_view Tf = gsl_matrix_view_array(w->Tf, nf, kc);
+        gsl_vector_view tau = gsl_vector_view_array(w->tau, kc);
         gsl_matrix_view Hm = gsl_matrix_view_array(w->Hf, nf, nf);
-        tsg_rigid_tangents(m, q, rigid, w->T);
-        for (a = 0; a < nf; a++)
+        if (k > 0)
+            tsg_rigid_tangents(m, q, rigid, w->T);
+        for (a = 0; a < nf; a++) {
             for (c = 0; c < k; c++)
-                w->Tf[a * k + c] = w->T[w->free_idx[a] * k + c];
+                w->Tf[a * kc + c] = w->T[w->free_idx[a] * k + c];
+            for (c = 0; c < nactive; c++)
+                w->Tf[a * kc + k + c] = rows[c * nq + w->free_idx[a]];
+        }
         if (gsl_linalg_QR_decomp(&Tf.matrix, &tau.vector) != GSL_SUCCESS ||
             gsl_linalg_QR_QTmat(&Tf.matrix, &tau.vector, &Hm.matrix) != GSL_SUCCESS)
             return TSG_ESINGULAR;
@@ -439,8 +569,8 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
         /* trailing block, symmetrised against round-off, packed nr x nr */
         for (a = 0; a < nr; a++)
             for (b = 0; b < nr; b++)
-                w->tmp[a * nr + b] = 0.5 * (w->Hf[(k + a) * nf + k + b] +
-                                            w->Hf[(k + b) * nf + k + a]);
+                w->tmp[a * nr + b] = 0.5 * (w->Hf[(kc + a) * nf + kc + b] +
+                                            w->Hf[(kc + b) * nf + kc + a]);
         memcpy(w->Hf, w->tmp, nr * nr * sizeof *w->Hf);
     }
     {

@@ -14,6 +14,9 @@
 /* Entries of a report table smaller than this times the table's largest
    print as 0: they are round-off (the JSON keeps every digit). */
 #define REPORT_ZERO 1e-10
+/* Two final states whose coordinates differ by less than this (rad, or the
+   problem's length unit) are reported as the same equilibrium. */
+#define REPORT_SAME_STATE 1e-6
 /* Eigenvalues per line of the report. */
 #define REPORT_EIG_PER_LINE 6
 
@@ -93,6 +96,16 @@ static const tsg_step *failed_step(const tsg_result *r, size_t *index)
 }
 
 /* Load steps of the path: the problem's, or what the result holds. */
+/* The first state with a slack tie, or nsteps if none. */
+static size_t first_slack(const tsg_result *r)
+{
+    size_t i, ns = tsg_result_nsteps(r);
+    for (i = 0; i < ns; i++)
+        if (tsg_result_step(r, i)->nslack)
+            return i;
+    return ns;
+}
+
 static size_t path_steps(const tsg_problem *p, const tsg_result *r)
 {
     size_t n = tsg_result_nsteps(r);
@@ -206,6 +219,9 @@ static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         json_num(out, s->tie_tension[i]);
         fputs(", \"plucker\": ", out);
         json_nums(out, s->plucker + 6 * i, 6);
+        fprintf(out, ", \"kind\": \"%s\", \"slack\": %s, \"multiplier\": ",
+                t->kind == TSG_TIE_CABLE ? "cable" : "spring", s->slack[i] ? "true" : "false");
+        json_num(out, s->tie_multiplier[i]);
         fputs(i + 1 < nt ? "},\n" : "}\n", out);
     }
     fputs(nt ? "      ],\n" : "],\n", out);
@@ -220,6 +236,10 @@ static void json_reactions(FILE *out, const tsg_step *s, size_t n)
         json_nums(out, s->reaction_force + 3 * j, 3);
         fputs(", \"moment\": ", out);
         json_nums(out, s->reaction_moment + 3 * j, 3);
+        fputs(", \"ground_force\": ", out);
+        json_num(out, s->ground_multiplier[j]);
+        fputs(", \"slot_force\": ", out);
+        json_nums(out, s->slot_force + 2 * j, 2);
         fputs(j + 1 < n ? "},\n" : "}\n", out);
     }
     fputs("      ],\n", out);
@@ -264,6 +284,12 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
     json_field(out, "residual_max", s->residual_max);
     json_field(out, "residual_scale", s->residual_scale);
     json_field(out, "newton3_max", s->newton3_max);
+    fprintf(out, "      \"slack_ties\": %zu,\n      \"constrained\": %s,\n"
+            "      \"active_constraints\": %zu,\n      \"polished\": %s,\n",
+            s->nslack, s->constrained ? "true" : "false", s->nactive,
+            s->polished ? "true" : "false");
+    json_field(out, "complementarity", s->complementarity);
+    json_field(out, "infeasibility", s->infeasibility);
     json_stability(out, s);
     fputs(last ? "    }\n" : "    },\n", out);
 }
@@ -302,6 +328,53 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
         fputs("}", out);
     } else {
         fputs("null", out);
+    }
+    fputs(",\n  \"first_slack\": ", out);
+    {
+        size_t first = first_slack(result);
+        if (first < ns) {
+            const tsg_step *s = tsg_result_step(result, first);
+            size_t k, nt = tsg_model_nties(m), listed = 0;
+            fprintf(out, "{\"step\": %zu, \"load_factor\": ", first);
+            json_num(out, s->load_factor);
+            fputs(", \"ties\": [", out);
+            for (k = 0; k < nt; k++)
+                if (s->slack[k]) {
+                    fputs(listed++ ? ", " : "", out);
+                    json_str(out, tsg_model_tie(m, k)->name);
+                }
+            fputs("]}", out);
+        } else {
+            fputs("null", out);
+        }
+    }
+    fputs(",\n  \"slack_event\": ", out);
+    {
+        tsg_slack_event ev;
+        if (tsg_result_slack_event(result, &ev)) {
+            fprintf(out, "{\"step\": %zu, \"tie\": ", ev.step);
+            json_str(out, tsg_model_tie(m, ev.tie)->name);
+            fputs(", \"load_factor\": ", out);
+            json_num(out, ev.load_factor);
+            fprintf(out, ", \"located\": %s}", ev.located ? "true" : "false");
+        } else {
+            fputs("null", out);
+        }
+    }
+    fputs(",\n  \"newton_comparison\": ", out);
+    {
+        tsg_newton_comparison c;
+        if (tsg_result_newton_comparison(result, &c)) {
+            fprintf(out, "{\"converged\": %s, \"class\": ", c.converged ? "true" : "false");
+            json_str(out, tsg_stab_class_name(c.stab_class));
+            fprintf(out, ", \"index\": %zu, \"load_factor\": ", c.stab_index);
+            json_num(out, c.load_factor);
+            fputs(", \"max_difference\": ", out);
+            json_num(out, c.max_difference);
+            fputs("}", out);
+        } else {
+            fputs("null", out);
+        }
     }
     fputs(",\n  \"steps\": [\n", out);
     for (i = 0; i < ns; i++)
@@ -477,6 +550,46 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
                 REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2],
                 REPORT_DIGITS, yin[3]);
     fputs("  units:         those of the problem file\n", out);
+    {
+        size_t first = first_slack(r), k, nt2 = tsg_model_nties(m), listed = 0;
+        if (first < tsg_result_nsteps(r)) {
+            const tsg_step *s = tsg_result_step(r, first);
+            fputs("  tensegrity:    LOST at ", out);
+            rep_step_name(out, first, nsteps, s->load_factor);
+            fputs(": slack ", out);
+            for (k = 0; k < nt2; k++)
+                if (s->slack[k])
+                    fprintf(out, "%s%s", listed++ ? ", " : "", tsg_model_tie(m, k)->name);
+            fputc('\n', out);
+            {
+                tsg_slack_event ev;
+                if (tsg_result_slack_event(r, &ev) && ev.located)
+                    fprintf(out, "                 %s reaches its free length first, at load "
+                            "factor %.10g (located along Newton's path)\n",
+                            tsg_model_tie(m, ev.tie)->name, ev.load_factor);
+            }
+        } else if (nt2) {
+            fputs("  tensegrity:    every tie taut in every state\n", out);
+        }
+    }
+    {
+        tsg_newton_comparison c;
+        if (tsg_result_newton_comparison(r, &c)) {
+            if (!c.converged)
+                fprintf(out, "  vs Newton:     Newton along the same load path did not converge "
+                        "(its last equilibrium: %s, index %zu, at load factor %.*g)\n",
+                        tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
+                        c.load_factor);
+            else if (c.max_difference <= REPORT_SAME_STATE)
+                fprintf(out, "  vs Newton:     the same equilibrium as Newton along the same "
+                        "load path (largest coordinate difference %.3g)\n", c.max_difference);
+            else
+                fprintf(out, "  vs Newton:     NOT the equilibrium Newton reaches along the same "
+                        "load path: Newton's is a %s (index %zu), %.4g away in the largest "
+                        "coordinate\n", tsg_stab_class_name(c.stab_class), c.stab_index,
+                        c.max_difference);
+        }
+    }
     if (tsg_result_status(r) == TSG_OK) {
         fputs("  status:        converged at every step\n", out);
     } else {
@@ -506,15 +619,18 @@ static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         rep_num(out, s->tie_length[i], zero);
         rep_num(out, t->free_length, zero);
         rep_num(out, s->tie_tension[i], zero);
-        if (!(s->tie_tension[i] > 0)) {
+        if (s->slack[i]) {
             fputs("  SLACK", out);
+            if (s->tie_multiplier[i] > 0)
+                fprintf(out, " (held at its free length; it would have to carry a "
+                             "compression of %.*g)", REPORT_DIGITS, s->tie_multiplier[i]);
             slack++;
         }
         fputc('\n', out);
     }
     if (slack)
-        fprintf(out, "  %zu tie%s SLACK (tension <= 0): not a tensegrity in this state\n",
-                slack, plural((long)slack));
+        fprintf(out, "  %zu tie%s SLACK (at or below the free length): not a tensegrity in "
+                "this state\n", slack, plural((long)slack));
 }
 
 static void rep_stability(FILE *out, const tsg_step *s)
@@ -574,6 +690,12 @@ static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size
                     react_cols, 6, s, n, reaction_row);
     fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law max "
             "deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+    if (s->constrained)
+        fprintf(out, "  constraints:   %zu active; the residual and Newton's third law include "
+                "their forces (KKT stationarity); complementarity %.4g, infeasibility %.4g\n",
+                s->nactive, s->complementarity, s->infeasibility);
+    else if (s->polished)
+        fputs("  constraints:   none active; the minimiser's result polished by Newton\n", out);
     rep_stability(out, s);
 }
 

@@ -1,0 +1,336 @@
+/* Equilibrium as constrained minimisation (src/solve.c with the NLopt and
+   Ipopt backends): tension, ground and slot constraints, slack ties and
+   their location along the load path, tension-only cables, the KKT
+   cross-check, and minima against Newton's saddles.  Skipped, with a check
+   that says so, when the backends are built out. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test.h"
+#include "tsg.h"
+
+static const tsg_method minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
+                                         TSG_METHOD_IPOPT };
+#define NMIN (sizeof minimisers / sizeof minimisers[0])
+
+static tsg_problem *load(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    tsg_problem *p = NULL;
+    tsg_error err;
+    if (!f || tsg_read_problem(f, path, &p, &err) != TSG_OK) {
+        test_int(0, 1, "read %s", path);
+        p = NULL;
+    }
+    if (f)
+        fclose(f);
+    return p;
+}
+
+static tsg_result *solve_with(tsg_problem *p, tsg_method method, const char *label)
+{
+    tsg_result *r = NULL;
+    char msg[256] = "";
+    tsg_status st;
+    tsg_problem_options(p)->method = method;
+    st = tsg_solve(p, &r, msg, sizeof msg);
+    test_int(st, TSG_OK, "%s with %s: every step converged and passed its cross-check (%s)",
+             label, tsg_method_name(method), r ? tsg_result_message(r) : msg);
+    return r;
+}
+
+static const tsg_step *last(const tsg_result *r)
+{
+    return tsg_result_step(r, tsg_result_nsteps(r) - 1);
+}
+
+/* KKT figures of every state, relative to the residual scale (the
+   cross-check's own bound is kkt_tol = 1e-6; these are the observed ones). */
+static void check_kkt(const tsg_result *r, const char *label)
+{
+    double stat = 0, comp = 0, infeas = 0;
+    size_t i;
+    for (i = 1; i < tsg_result_nsteps(r); i++) {
+        const tsg_step *s = tsg_result_step(r, i);
+        stat = fmax(stat, s->residual_max / s->residual_scale);
+        comp = fmax(comp, s->complementarity / s->residual_scale);
+        infeas = fmax(infeas, s->infeasibility);
+    }
+    test_le(stat, 1e-6, "%s: KKT stationarity (residual with constraint forces, relative)",
+            label);
+    test_le(comp, 1e-6, "%s: complementarity (relative)", label);
+    test_le(infeas, 1e-6, "%s: largest constraint violation", label);
+}
+
+/* The pinned prism under a horizontal force 20 lambda N on top 1 (as
+   problems/slack_lateral.json), Newton from q0 at load factor lambda; returns
+   the least w - w0 over the ties and which tie. */
+static double newton_extension(double lambda, const double *q0, double *qout, size_t *which)
+{
+    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_model *m = NULL;
+    tsg_problem *p;
+    tsg_result *r = NULL;
+    tsg_load l;
+    double best = HUGE_VAL;
+    size_t j, i;
+    tsg_model_from_prism(&pr, &m);
+    memset(&l, 0, sizeof l);
+    l.strut = 0, l.at = 100, l.force[0] = 20 * lambda;
+    tsg_model_add_load(m, &l);
+    for (j = 0; j < 3; j++)
+        tsg_model_fix(m, j, TSG_FIX_A | TSG_FIX_B);
+    p = tsg_problem_alloc(m);
+    tsg_problem_options(p)->predictor = TSG_PREDICT_NONE;
+    tsg_problem_start_q(p, q0);
+    if (tsg_solve(p, &r, NULL, 0) == TSG_OK) {
+        const tsg_step *s = last(r);
+        for (i = 0; i < 9; i++) {
+            double e = s->tie_length[i] - tsg_model_tie(m, i)->free_length;
+            if (e < best)
+                best = e, *which = i;
+        }
+        memcpy(qout, s->q, sizeof(double) * 12);
+    } else {
+        best = NAN;
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+    return best;
+}
+
+static void slack_tests(void)
+{
+    tsg_problem *p = load("problems/slack_lateral.json");
+    tsg_result *r;
+    tsg_slack_event ev;
+    size_t k;
+    if (!p)
+        return;
+    for (k = 0; k < NMIN; k++) {
+        char label[64];
+        snprintf(label, sizeof label, "slack_lateral (%s)", tsg_method_name(minimisers[k]));
+        r = solve_with(p, minimisers[k], "slack_lateral");
+        if (!r)
+            continue;
+        check_kkt(r, label);
+        test_int(tsg_result_slack_event(r, &ev), 1, "%s: a tie goes slack", label);
+        {
+            const tsg_step *s = last(r);
+            const tsg_model *m = tsg_result_model(r);
+            double neg = 0, wmin = HUGE_VAL;
+            size_t i;
+            for (i = 0; i < tsg_model_nties(m); i++) {
+                neg = fmin(neg, s->tie_multiplier[i]);
+                wmin = fmin(wmin, s->tie_length[i] - tsg_model_tie(m, i)->free_length);
+            }
+            test_le(-wmin, 1e-6, "%s: every tie at least its free length at full load", label);
+            test_le(-neg, 0, "%s: multipliers of the tension constraints are >= 0", label);
+            {
+                double most = 0;
+                size_t bad = 0;
+                for (i = 0; i < tsg_model_nties(m); i++) {
+                    most = fmax(most, s->tie_multiplier[i]);
+                    bad += s->tie_multiplier[i] > 0 && !s->slack[i];
+                }
+                test_le(1e-3, most, "%s: a slack tie would have to carry compression "
+                                    "(largest multiplier)", label);
+                test_int((long)bad, 0, "%s: only slack ties have multipliers", label);
+            }
+            test_int(s->stab_class, TSG_STAB_MINIMUM,
+                     "%s: the constrained state is a minimum on its active set", label);
+        }
+        if (k == 0) {
+            /* independent location: bisection along Newton's path, from the
+               last state before the event (step ev.step - 1 of 20) */
+            const tsg_step *before = tsg_result_step(r, ev.step - 1);
+            double lo = before->load_factor, hi = tsg_result_step(r, ev.step)->load_factor;
+            double q[12], qlo[12], qt[12];
+            size_t which = 0, wlo = 0;
+            newton_extension(lo, q, qt, &wlo);
+            memcpy(q, before->q, sizeof q);
+            memcpy(qlo, q, sizeof q);
+            while (hi - lo > 1e-10) {
+                double mid = 0.5 * (lo + hi), e = newton_extension(mid, qlo, qt, &which);
+                if (e > 0) {
+                    lo = mid, wlo = which;
+                    memcpy(qlo, qt, sizeof qlo);
+                } else {
+                    hi = mid;
+                }
+            }
+            test_abs(ev.load_factor, 0.5 * (lo + hi), 1e-6,
+                     "slack_lateral: located load factor vs bisection along Newton's path");
+            test_int((long)ev.tie, (long)wlo,
+                     "slack_lateral: the tie that goes slack first (bisection: the shortest "
+                     "relative to its free length just before, tie %zu)",
+                     wlo + 1);
+            test_int(ev.located, 1, "slack_lateral: the event was located");
+        }
+        tsg_result_free(r);
+    }
+    tsg_problem_free(p);
+}
+
+static void cable_tests(void)
+{
+    /* tension-only cables: Newton continues past slackening (the spring
+       model's Newton stops at 0.75, see slack_lateral's comparison); a slack
+       cable carries nothing, and minimisers without any constraint reach the
+       same states */
+    tsg_problem *p = load("problems/cable_slack.json");
+    tsg_result *rn, *rs;
+    if (!p)
+        return;
+    rn = solve_with(p, TSG_METHOD_NEWTON, "cable_slack");
+    rs = solve_with(p, TSG_METHOD_IPOPT, "cable_slack");
+    if (rn && rs) {
+        const tsg_step *a = last(rn), *b = last(rs);
+        const tsg_model *m = tsg_result_model(rn);
+        double diff = 0, slack_tension = 0;
+        size_t i, nslack = 0;
+        for (i = 0; i < 12; i++)
+            diff = fmax(diff, fabs(a->q[i] - b->q[i]));
+        test_le(diff, 1e-6, "cable_slack: Newton and Ipopt reach the same state");
+        for (i = 0; i < tsg_model_nties(m); i++)
+            if (a->slack[i]) {
+                nslack++;
+                slack_tension = fmax(slack_tension, fabs(a->tie_tension[i]));
+            }
+        test_le(1, (double)nslack, "cable_slack: slack cables at full load are listed");
+        test_abs(slack_tension, 0, 0, "cable_slack: a slack cable carries no tension");
+        test_int((long)nslack, (long)a->nslack, "cable_slack: nslack counts them");
+        test_le(a->residual_max / a->residual_scale, 1e-12,
+                "cable_slack: Newton's residual at round-off with slack cables");
+    }
+    tsg_result_free(rn);
+    tsg_result_free(rs);
+    tsg_problem_free(p);
+}
+
+static void ground_tests(void)
+{
+    /* closed form: with Fz < 0 and the top held at z >= 0, the strut lies
+       along the horizontal part of F = (0, -1, -1): s = (0, -1, 0), i.e.
+       eps = pi/2, beta = 0; the floor pushes up with -Fz = 1 */
+    tsg_problem *p = load("problems/ground_strut.json");
+    size_t k;
+    if (!p)
+        return;
+    for (k = 0; k < NMIN; k++) {
+        tsg_result *r = solve_with(p, minimisers[k], "ground_strut");
+        const char *name = tsg_method_name(minimisers[k]);
+        const tsg_step *s;
+        if (!r)
+            continue;
+        s = last(r);
+        test_abs(s->q[TSG_Q_EPS], M_PI / 2, 1e-6, "ground_strut (%s): eps = pi/2", name);
+        test_abs(s->q[TSG_Q_BETA], 0, 1e-6, "ground_strut (%s): beta = 0", name);
+        test_abs(s->A[2], 0, 1e-6, "ground_strut (%s): the top on the floor", name);
+        test_abs(s->ground_multiplier[0], 1, 1e-6, "ground_strut (%s): the floor's push = -Fz",
+                 name);
+        test_int(s->constrained, 1, "ground_strut (%s): the ground constraint is active", name);
+        tsg_result_free(r);
+    }
+    tsg_problem_free(p);
+}
+
+static void slot_tests(void)
+{
+    tsg_problem *p = load("problems/slots.json");
+    tsg_result *a, *b;
+    if (!p)
+        return;
+    a = solve_with(p, TSG_METHOD_SLSQP, "slots");
+    b = solve_with(p, TSG_METHOD_IPOPT, "slots");
+    if (a && b) {
+        const tsg_step *s = last(a), *t = last(b);
+        const double *hi = tsg_model_upper(tsg_result_model(a));
+        const double *lo = tsg_model_lower(tsg_result_model(a));
+        double diff = 0, out = 0;
+        size_t i, j, at_wall = 0;
+        check_kkt(a, "slots (slsqp)");
+        check_kkt(b, "slots (ipopt)");
+        for (i = 0; i < 12; i++)
+            diff = fmax(diff, fabs(s->q[i] - t->q[i]));
+        test_le(diff, 1e-6, "slots: slsqp and ipopt reach the same state");
+        for (j = 0; j < 3; j++) {
+            for (i = 4 * j; i < 4 * j + 2; i++)
+                at_wall += fabs(s->q[i] - hi[i]) < 1e-6 || fabs(s->q[i] - lo[i]) < 1e-6;
+            /* the slot pushes the base back toward the centre: the slot force
+               points inward, against the radius */
+            out = fmax(out, s->slot_force[2 * j] * s->E[3 * j] +
+                                s->slot_force[2 * j + 1] * s->E[3 * j + 1]);
+        }
+        test_le(3, (double)at_wall, "slots: the bases rest against their slots' walls");
+        test_le(out, 0, "slots: every slot force points inward (force . E <= 0)");
+        test_int(tsg_result_rigid_mask(a), 0, "slots: slots remove the rigid motions");
+    }
+    tsg_result_free(a);
+    tsg_result_free(b);
+    tsg_problem_free(p);
+}
+
+static void saddle_tests(void)
+{
+    /* Example 1: Newton reproduces the thesis' symmetric saddle (index 2) at
+       10 N; a minimiser along the same path finds a minimum elsewhere, and
+       the result says so (MODEL.md erratum 8) */
+    tsg_problem *p = load("problems/example1.json");
+    tsg_result *r;
+    tsg_newton_comparison c;
+    if (!p)
+        return;
+    r = solve_with(p, TSG_METHOD_SLSQP, "example1");
+    if (r) {
+        test_int(last(r)->stab_class, TSG_STAB_MINIMUM, "example1 (slsqp): a minimum at 10 N");
+        test_int(tsg_result_newton_comparison(r, &c), 1, "example1 (slsqp): compared with Newton");
+        test_int(c.stab_class, TSG_STAB_SADDLE, "example1: Newton's state is a saddle");
+        test_int((long)c.stab_index, 2, "example1: of index 2");
+        test_le(1e-3, c.max_difference, "example1: the two equilibria differ (mm or rad)");
+        test_le(last(r)->pi, tsg_result_step(r, tsg_result_nsteps(r) - 1)->pi,
+                "example1: (Pi of the minimum, for the record)");
+    }
+    tsg_result_free(r);
+    /* Newton cannot enforce inequalities: a clear refusal */
+    {
+        char msg[256] = "";
+        tsg_result *rr = NULL;
+        tsg_problem_options(p)->method = TSG_METHOD_NEWTON;
+        tsg_problem_options(p)->constraints = TSG_CON_TENSION;
+        test_int(tsg_solve(p, &rr, msg, sizeof msg), TSG_EINVAL,
+                 "newton with solver.tension is refused (%s)", msg);
+        test_int(rr == NULL, 1, "no result when refused");
+    }
+    tsg_problem_free(p);
+}
+
+int main(void)
+{
+    size_t k, built = 0;
+    for (k = 0; k < NMIN; k++)
+        built += tsg_method_available(minimisers[k]);
+    if (built < NMIN) {
+        tsg_problem *p = load("problems/ground_strut.json");
+        tsg_result *r = NULL;
+        char msg[256] = "";
+        printf("# minimisers built out (%zu of %zu present): constrained tests skipped\n",
+               built, NMIN);
+        if (p) {
+            tsg_problem_options(p)->method = TSG_METHOD_IPOPT;
+            test_int(tsg_method_available(TSG_METHOD_IPOPT) ||
+                         tsg_solve(p, &r, msg, sizeof msg) == TSG_EBACKEND,
+                     1, "a built-out backend gives TSG_EBACKEND (%s)", msg);
+            tsg_result_free(r);
+            tsg_problem_free(p);
+        }
+        return test_summary("minimise");
+    }
+    slack_tests();
+    cable_tests();
+    ground_tests();
+    slot_tests();
+    saddle_tests();
+    return test_summary("minimise");
+}
