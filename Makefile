@@ -63,6 +63,13 @@ FORCE:
 $(BUILD)/obj/%.o: src/%.c $(HEADERS) $(BUILD)/flags | $(BUILD)/obj
 	$(CC) $(CFLAGS) -Isrc -c $< -o $@
 
+# The viewer's page (src/viewer.html) as a C string literal for src/render.c.
+$(BUILD)/gen/viewer_html.h: src/viewer.html
+	@mkdir -p $(@D)
+	sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/?/\\?/g' -e 's/^/"/' -e 's/$$/\\n"/' $< >$@.tmp && mv $@.tmp $@
+$(BUILD)/obj/render.o: $(BUILD)/gen/viewer_html.h
+CFLAGS += -I$(BUILD)/gen
+
 $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^

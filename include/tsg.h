@@ -8,5 +8,6 @@
 #include "tsg_solve.h"
 #include "tsg_verify.h"
 #include "tsg_io.h"
+#include "tsg_path.h"
 
 #endif /* TSG_H */

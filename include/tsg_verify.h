@@ -77,6 +77,15 @@ unsigned tsg_rigid_modes(const tsg_model *model, const double *lv, double tol);
 void tsg_rigid_tangents(const tsg_model *model, const double *q, unsigned mask,
                         double *T);
 
+/* Which coordinates to hold so that the rigid motions in `mask` are removed
+   (a gauge): complete-pivoting elimination on the rows of the tangents that
+   belong to base coordinates (a, b), which every rigid motion moves.  T is a
+   workspace of 4n x 3 doubles; gauge receives the chosen indices into q
+   (4j + TSG_Q_*), in increasing order.  Returns their number (the number of
+   modes), or 0 if degenerate. */
+size_t tsg_rigid_gauge(const tsg_model *model, const double *q, unsigned mask, double *T,
+                       size_t gauge[3]);
+
 /* Workspace for tsg_stability (dense eigenproblem on the free coordinates). */
 typedef struct tsg_stab_ws tsg_stab_ws;
 tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *model);

@@ -2,7 +2,8 @@
    of each problem given (read once, solved R times: path_us, of which
    solve_us in the solver and verify_us verifying every state), and the
    median whole-process time of `tensegrity solve PROBLEM` (spawned R times,
-   output to /dev/null).  Usage: bench_path TENSEGRITY R PROBLEM... */
+   output to /dev/null), and the median time of the continuation of
+   `tensegrity path` over the same load with its events.  Usage: bench_path TENSEGRITY R PROBLEM... */
 #include <fcntl.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -63,14 +64,14 @@ int main(int argc, char **argv)
     if (reps < 1)
         reps = 1;
     t = malloc((size_t)reps * sizeof *t);
-    printf("%-26s %6s %12s %10s %10s %11s %10s\n", "problem", "steps", "path_us", "solve_us",
-           "verify_us", "process_ms", "newton_its");
+    printf("%-26s %6s %12s %10s %10s %11s %10s %14s %7s\n", "problem", "steps", "path_us",
+           "solve_us", "verify_us", "process_ms", "newton_its", "continuation_us", "events");
     for (k = 3; k < argc; k++) {
         FILE *f = fopen(argv[k], "r");
         tsg_problem *p = NULL;
         tsg_error err;
         tsg_result *r = NULL;
-        double inproc, proc, *tv = malloc((size_t)reps * sizeof *tv), *ts;
+        double inproc, proc, cont, *tv = malloc((size_t)reps * sizeof *tv), *ts;
         long its = 0;
         size_t s;
         if (!f || tsg_read_problem(f, argv[k], &p, &err) != TSG_OK) {
@@ -98,8 +99,25 @@ int main(int argc, char **argv)
             t[i] = now() - t0;
         }
         proc = median(t, reps);
-        printf("%-26s %6zu %12.1f %10.1f %10.1f %11.3f %10ld\n", argv[k], tsg_problem_steps(p),
-               1e6 * inproc, 1e6 * median(ts, reps), 1e6 * median(tv, reps), 1e3 * proc, its);
+        /* the continuation of tsg_path over the same load, events included */
+        {
+            tsg_path_options po;
+            tsg_path_result *pr = NULL;
+            size_t nev = 0;
+            tsg_path_options_default(&po);
+            for (i = 0; i < reps; i++) {
+                double t0 = now();
+                tsg_path(p, &po, &pr, NULL, 0);
+                t[i] = now() - t0;
+                nev = pr ? tsg_path_nevents(pr) : 0;
+                tsg_path_result_free(pr);
+                pr = NULL;
+            }
+            cont = pr ? 0 : median(t, reps);
+            printf("%-26s %6zu %12.1f %10.1f %10.1f %11.3f %10ld %14.1f %7zu\n", argv[k],
+                   tsg_problem_steps(p), 1e6 * inproc, 1e6 * median(ts, reps),
+                   1e6 * median(tv, reps), 1e3 * proc, its, 1e6 * cont, nev);
+        }
         free(ts);
         free(tv);
         tsg_result_free(r);

@@ -5,9 +5,17 @@ set -e
 need=""
 pkg-config --exists gsl 2>/dev/null || need="$need libgsl-dev"
 pkg-config --exists libcjson 2>/dev/null || need="$need libcjson-dev"
+pkg-config --exists nlopt 2>/dev/null || need="$need libnlopt-dev"
+pkg-config --exists ipopt 2>/dev/null || need="$need coinor-libipopt-dev"
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v cc >/dev/null 2>&1 || need="$need gcc"
 command -v make >/dev/null 2>&1 || need="$need make"
+# Chromium runs the viewer's browser test (tests/render.sh, which skips it
+# without a browser); it is large, so it is installed only on request:
+# TSG_BROWSER=1 make test.
+if [ "${TSG_BROWSER:-0}" = 1 ] && [ ! -x /usr/bin/chromium ]; then
+    need="$need chromium"
+fi
 [ -z "$need" ] && exit 0
 echo "install-deps: installing$need" >&2
 SUDO=""

@@ -293,29 +293,21 @@ static const char *status_words(enum ApplicationReturnStatus s)
     return "unknown return status";
 }
 
-static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsigned char *active,
-                              const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
+/* The problem Ipopt sees, for the state q (length 4n, copied into w->q
+   and moved into the bounds): active coordinates and their scales, bounds,
+   live constraints (those that move with an active coordinate; the others
+   are constants, which must hold) and the Jacobian structure, and the
+   objective's scale P.  On failure reason (len) says why. */
+static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
+                        const unsigned char *active, const tsg_options *o, const double *q,
+                        char *reason, size_t len)
 {
-    ipopt_ws *w = ws;
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     const size_t nq = w->nq, n = tsg_model_nstruts(m);
     const size_t nall = tsg_constraints_count(m, o->constraints);
-    double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
-    enum ApplicationReturnStatus res = Solve_Succeeded;
-    IpoptProblem p;
     size_t i, j, k;
-    double scale, fmx = 0, obj;
     tsg_status st;
-    int ok;
 
-    memset(info, 0, sizeof *info);
-    info->mult = mult, info->lower_mult = lmult, info->upper_mult = umult;
-    if (mult)
-        memset(mult, 0, nall * sizeof *mult);
-    if (lmult)
-        memset(lmult, 0, nq * sizeof *lmult);
-    if (umult)
-        memset(umult, 0, nq * sizeof *umult);
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->iterations = 0, w->domain_errors = 0;
     w->lmax = 0;
@@ -358,7 +350,7 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
             w->gu[w->ncon] = HUGE_VAL;
             w->con[w->ncon++] = k;
         } else if (w->gall[k] < -o->active_tol * w->lmax) {
-            snprintf(info->reason, sizeof info->reason,
+            snprintf(reason, len,
                      "constraint %zu is violated (%.3g) and moves with held coordinates only",
                      k + 1, w->gall[k]);
             return TSG_ENOCONV;
@@ -367,11 +359,40 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     w->jstart[w->ncon] = w->nnz_jac;
     st = tsg_residual(m, lv, w->q, w->f, &w->pscale);
     if (st != TSG_OK) {
-        snprintf(info->reason, sizeof info->reason, "the start state is outside the model");
+        snprintf(reason, len, "the start state is outside the model");
         return st;
     }
     if (!(w->pscale > 0) || !isfinite(w->pscale))
         w->pscale = 1;
+    return TSG_OK;
+}
+
+static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsigned char *active,
+                              const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
+{
+    ipopt_ws *w = ws;
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
+    const size_t nq = w->nq;
+    const size_t nall = tsg_constraints_count(m, o->constraints);
+    double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
+    enum ApplicationReturnStatus res = Solve_Succeeded;
+    IpoptProblem p;
+    size_t i, k;
+    double scale, fmx = 0, obj;
+    tsg_status st;
+    int ok;
+
+    memset(info, 0, sizeof *info);
+    info->mult = mult, info->lower_mult = lmult, info->upper_mult = umult;
+    if (mult)
+        memset(mult, 0, nall * sizeof *mult);
+    if (lmult)
+        memset(lmult, 0, nq * sizeof *lmult);
+    if (umult)
+        memset(umult, 0, nq * sizeof *umult);
+    st = setup(w, m, lv, active, o, q, info->reason, sizeof info->reason);
+    if (st != TSG_OK)
+        return st;
 
     if (w->na > 0) {
         p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)w->ncon, w->gl, w->gu,
@@ -460,6 +481,106 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
         snprintf(info->reason, sizeof info->reason, "Ipopt: %s", status_words(res));
         return TSG_ENOCONV;
     }
+}
+
+/* Test hook (tests/test_backends.c declares it too; not part of backend.h):
+   what this backend hands Ipopt at the state q, for checking against finite
+   differences.  Sets up the problem as ipopt_solve does (with the
+   objective's scale P = *scale if that is > 0, else from q; *scale receives
+   the P used, so that differences can keep it fixed), then at x = q / c
+   over the active coordinates (na of them, *na; c receives their scales
+   c_i) evaluates Ipopt's Lagrangian L = obj_factor f + sum lambda_k c_k
+   (lambda indexed by every constraint of options->constraints; those that
+   move with no active coordinate are left out), its gradient from
+   eval_grad_f and the eval_jac_g triplets (grad, na), and its Hessian from
+   the eval_h triplets, both triangles filled (hess, na x na row-major).
+   Any output may be NULL.  TSG_ENOMEM, or the status of an evaluation. */
+tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
+                                const unsigned char *active, const tsg_options *o,
+                                const double *q, double obj_factor, const double *lambda,
+                                double *scale, size_t *na, double *c, double *lag, double *grad,
+                                double *hess);
+tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
+                                const unsigned char *active, const tsg_options *o,
+                                const double *q, double obj_factor, const double *lambda,
+                                double *scale, size_t *na, double *c, double *lag, double *grad,
+                                double *hess)
+{
+    ipopt_ws *w = ipopt_ws_alloc(m);
+    char reason[128];
+    Index *irow = NULL, *jcol = NULL;
+    double *val = NULL, *lam = NULL, *gv = NULL, f, L;
+    size_t i, k, nh, nj;
+    tsg_status st;
+    if (!w)
+        return TSG_ENOMEM;
+    st = setup(w, m, lv, active, o, q, reason, sizeof reason);
+    if (st != TSG_OK) {
+        ipopt_ws_free(w);
+        return st;
+    }
+    if (*scale > 0)
+        w->pscale = *scale;
+    *scale = w->pscale;
+    nh = w->na * (w->na + 1) / 2;
+    nj = w->nnz_jac;
+    irow = malloc((nh + nj + 1) * sizeof *irow);
+    jcol = malloc((nh + nj + 1) * sizeof *jcol);
+    val = malloc((nh + nj + 1) * sizeof *val);
+    lam = malloc((w->ncon + 1) * sizeof *lam);
+    gv = malloc((w->ncon + w->na + 1) * sizeof *gv);
+    if (!irow || !jcol || !val || !lam || !gv) {
+        st = TSG_ENOMEM;
+        goto out;
+    }
+    for (k = 0; k < w->ncon; k++)
+        lam[k] = lambda[w->con[k]];
+    st = TSG_EDOMAIN;
+    if (!eval_f((Index)w->na, w->x, TRUE, &f, w) ||
+        !eval_g((Index)w->na, w->x, TRUE, (Index)w->ncon, gv, w))
+        goto out;
+    L = obj_factor * f;
+    for (k = 0; k < w->ncon; k++)
+        L += lam[k] * gv[k];
+    if (lag)
+        *lag = L;
+    if (grad) {
+        if (!eval_grad_f((Index)w->na, w->x, TRUE, grad, w))
+            goto out;
+        for (i = 0; i < w->na; i++)
+            grad[i] *= obj_factor;
+        eval_jac_g((Index)w->na, w->x, TRUE, (Index)w->ncon, (Index)nj, irow, jcol, NULL, w);
+        if (!eval_jac_g((Index)w->na, w->x, TRUE, (Index)w->ncon, (Index)nj, NULL, NULL, val,
+                        w))
+            goto out;
+        for (k = 0; k < nj; k++)
+            grad[jcol[k]] += lam[irow[k]] * val[k];
+    }
+    if (hess) {
+        eval_h((Index)w->na, w->x, TRUE, obj_factor, (Index)w->ncon, lam, TRUE, (Index)nh, irow,
+               jcol, NULL, w);
+        if (!eval_h((Index)w->na, w->x, TRUE, obj_factor, (Index)w->ncon, lam, TRUE, (Index)nh,
+                    NULL, NULL, val, w))
+            goto out;
+        for (k = 0; k < nh; k++) {
+            hess[(size_t)irow[k] * w->na + (size_t)jcol[k]] = val[k];
+            hess[(size_t)jcol[k] * w->na + (size_t)irow[k]] = val[k];
+        }
+    }
+    if (na)
+        *na = w->na;
+    if (c)
+        for (i = 0; i < w->na; i++)
+            c[i] = w->c[w->act[i]];
+    st = TSG_OK;
+out:
+    free(irow);
+    free(jcol);
+    free(val);
+    free(lam);
+    free(gv);
+    ipopt_ws_free(w);
+    return st;
 }
 
 const tsg_backend tsg_backend_ipopt = { "ipopt", ipopt_ws_alloc, ipopt_ws_free, ipopt_solve };

@@ -1146,6 +1146,7 @@ static const struct {
     { "active_tol", set_unit, offsetof(tsg_options, active_tol) },
     { "polish", set_flag, offsetof(tsg_options, polish) },
     { "polish_radius", set_positive, offsetof(tsg_options, polish_radius) },
+    { "event_tol", set_unit, offsetof(tsg_options, event_tol) },
 };
 
 static int read_solver(reader *r, const cJSON *v, const path *at, tsg_options *o)

@@ -534,6 +534,12 @@ static int read_document(reader *r, const cJSON *root, tsg_render_doc **out)
     size_t i;
     if (!cJSON_IsObject(root))
         return fail_type(r, "", "a JSON object (a result of tensegrity solve --json)", root);
+    steps = member(r, "", root, "steps");
+    if (r->status == TSG_OK && !cJSON_IsArray(steps)
+        && (member(r, "", root, "prism") || member(r, "", root, "loads")
+            || cJSON_IsArray(member(r, "", root, "struts"))))
+        return fail(r, "", "this is a problem file, not a result: draw the output of "
+                    "tensegrity solve FILE --json (or use solve FILE --render DIR)");
     doc = calloc(1, sizeof *doc);
     if (!doc)
         return out_of_memory(r);
@@ -866,6 +872,40 @@ static void svg_text(FILE *out, double x, double y, const char *attrs, const cha
     fputs("</text>\n", out);
 }
 
+/* svg_text() of at most max_chars characters: a longer text is cut at a
+   character boundary and ends with an ellipsis (the whole text stays in the
+   <title> of the drawing). */
+static void svg_text_fit(FILE *out, double x, double y, const char *attrs, const char *text,
+                         size_t max_chars)
+{
+    const unsigned char *p = (const unsigned char *)text;
+    size_t chars = 0, bytes = 0, n;
+    char *cut;
+    while (p[bytes] && chars < max_chars) {
+        n = utf8_len(p + bytes);
+        bytes += n ? n : 1;
+        chars++;
+    }
+    if (!p[bytes] || max_chars < 2) {
+        svg_text(out, x, y, attrs, text);
+        return;
+    }
+    /* one character fewer, then the ellipsis */
+    while (bytes > 0 && (p[bytes - 1] & 0xC0) == 0x80)
+        bytes--;
+    if (bytes > 0)
+        bytes--;
+    cut = malloc(bytes + 4);
+    if (!cut) {
+        svg_text(out, x, y, attrs, "");
+        return;
+    }
+    memcpy(cut, text, bytes);
+    memcpy(cut + bytes, "\xE2\x80\xA6", 4);
+    svg_text(out, x, y, attrs, cut);
+    free(cut);
+}
+
 static void svg_line(FILE *out, double x1, double y1, double x2, double y2, const char *attrs)
 {
     fputs("<line", out);
@@ -1089,7 +1129,7 @@ static void fit_frame(const tsg_render_doc *doc, const tsg_render_view *view, fr
     fit_floor(doc, &fr->floor);
     fr->left = STATE_MARGIN + (view->plan ? PLAN_AXIS : 0);
     fr->right = view->width - STATE_LEGEND;
-    fr->top = STATE_TITLE;
+    fr->top = STATE_TITLE + STATE_MARGIN / 2;
     fr->bottom = view->height - STATE_MARGIN - (view->plan ? PLAN_AXIS - 10 : 0);
     for (s = 0; s < doc->nsteps; s++)
         for (j = 0; j < 2 * doc->n; j++) {
@@ -1466,7 +1506,7 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
     frame fr;
     item *items;
     size_t i, nitems = 0;
-    double tmax, X, Y;
+    double tmax;
     char buf[256], stab[64];
     if (!view) {
         tsg_render_view_default(&def);
@@ -1493,6 +1533,10 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
     fputs(">\n<title>", out);
     snprintf(buf, sizeof buf, "State %zu, load factor %.6g", step, st->load_factor);
     xml_text(out, buf);
+    if (doc->source) {
+        fputs(": ", out);
+        xml_text(out, doc->source);
+    }
     fputs("</title>\n<desc>Drawn by tensegrity render (docs/render.md). Orthographic "
           "projection: h = x cos(az) + y sin(az), v = -x sin(el) sin(az) + y sin(el) cos(az) "
           "+ z cos(el); X = data-offset-x + data-scale h, Y = data-offset-y - data-scale v."
@@ -1514,8 +1558,9 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
                  st->converged ? "converged" : "NOT CONVERGED", stab);
     svg_text(out, 16, 42, st->converged ? "font-size=\"12\"" : "font-size=\"12\" fill=\"#b00020\"",
              buf);
-    if (doc->source)
-        svg_text(out, 16, 57, "font-size=\"11\" fill=\"#6b7680\"", doc->source);
+    if (doc->source) /* 11 px type: about 6.2 px a character */
+        svg_text_fit(out, 16, 57, "font-size=\"11\" fill=\"#6b7680\"", doc->source,
+                     (size_t)((view->width - STATE_LEGEND) / 6.2));
     fputs("</g>\n", out);
 
     draw_floor(out, &fr);
@@ -1567,7 +1612,6 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
         draw_triad(out, &fr);
     draw_state_legend(out, doc, &fr, tmax, view->overlay && view->overlay_step != step,
                       view->overlay_step);
-    (void)X, (void)Y;
     fputs("</svg>\n", out);
     return ferror(out) ? TSG_EIO : TSG_OK;
 }
@@ -1583,6 +1627,8 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
 #define PLOT_AREA_H 350
 #define PLOT_LEGEND_X (PLOT_LEFT + PLOT_AREA_W + 24)
 #define LEGEND_LINE 17
+#define LEGEND_CHARS 26 /* characters of 11 px type in a line of the legend */
+#define LEGEND_NAMES 6  /* names of coinciding series listed */
 #define COINCIDE_REL 1e-9 /* series this close (relative to the axis) are one curve */
 
 /* Categorical colours (Tableau 10). */
@@ -1796,12 +1842,11 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
    lines, the stability classes of the points, the markers.  Returns the
    bottom of the legend. */
 static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const series *s,
-                               size_t ns, const reference *refs, size_t nrefs,
-                               int class_points)
+                               size_t ns, size_t nrefs, int class_points)
 {
     double x = PLOT_LEGEND_X, y = PLOT_TOP + 4;
     size_t i, j, k;
-    char buf[160], attrs[128];
+    char buf[LEGEND_CHARS + 64], attrs[128];
     fputs("<g class=\"legend\" font-size=\"11\" fill=\"#1d252c\">\n", out);
     for (i = 0; i < ns; i++) {
         const char *colour, *dash;
@@ -1814,16 +1859,34 @@ static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const serie
         svg_line(out, x, y - 4, x + 24, y - 4, attrs);
         for (j = i; j < ns; j++)
             count += s[j].group == i;
-        used = (size_t)snprintf(buf, sizeof buf, "%s", s[i].label);
-        for (j = i + 1, k = 1; j < ns && used < sizeof buf; j++) {
+        /* the names of the group, LEGEND_CHARS to a line, breaking after a
+           comma; at most LEGEND_NAMES names */
+        used = 0;
+        buf[0] = '\0';
+        for (j = i, k = 0; j < ns; j++) {
+            size_t add;
             if (s[j].group != i)
                 continue;
-            if (k < 3)
-                used += (size_t)snprintf(buf + used, sizeof buf - used, ", %s", s[j].label);
+            if (k == LEGEND_NAMES) {
+                snprintf(buf + used, sizeof buf - used, " and %zu more", count - k);
+                break;
+            }
+            add = strlen(s[j].label) + (k ? 2 : 0);
+            if (k && used + add > LEGEND_CHARS) {
+                snprintf(buf + used, sizeof buf - used, ",");
+                svg_text(out, x + 32, y, "", buf);
+                y += LEGEND_LINE - 3;
+                used = 0;
+                snprintf(buf, sizeof buf, "%s", s[j].label);
+                used = strlen(buf);
+            } else {
+                used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s", k ? ", " : "",
+                                         s[j].label);
+            }
+            if (used >= sizeof buf)
+                used = sizeof buf - 1;
             k++;
         }
-        if (count > 3 && used < sizeof buf)
-            snprintf(buf + used, sizeof buf - used, " +%zu", count - 3);
         svg_text(out, x + 32, y, "", buf);
         y += LEGEND_LINE;
         if (count > 1) {
@@ -1839,7 +1902,6 @@ static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const serie
         svg_text(out, x + 32, y, "", "free length");
         y += LEGEND_LINE;
     }
-    (void)refs;
     if (class_points) {
         int present[NSTAB] = { 0 };
         y += 4;
@@ -1893,9 +1955,9 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
 {
     axes ax;
     double ylo = HUGE_VAL, yhi = -HUGE_VAL, xlo = HUGE_VAL, xhi = -HUGE_VAL, height, bottom;
-    size_t i, k;
-    long pos;
-    char buf[128];
+    size_t i, k, legend_len = 0;
+    char *legend = NULL;
+    FILE *legend_mem;
     for (k = 0; k < doc->nsteps; k++) {
         xlo = fmin(xlo, doc->steps[k].load_factor);
         xhi = fmax(xhi, doc->steps[k].load_factor);
@@ -1915,24 +1977,16 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     nice_range(ylo, yhi, &ax.ymin, &ax.ymax, &ax.ystep);
     group_series(p->s, p->ns, doc->nsteps, ax.ymax - ax.ymin);
 
-    /* the legend decides the height: draw it into a scratch stream first?
-       No: its height is computed from the counts, as draw_plot_legend does. */
-    height = PLOT_HEIGHT;
-    {
-        size_t lines = 0;
-        for (i = 0; i < p->ns; i++) {
-            size_t count = 0, j;
-            if (p->s[i].group != i)
-                continue;
-            for (j = i; j < p->ns; j++)
-                count += p->s[j].group == i;
-            lines += count > 1 ? 2 : 1;
-        }
-        lines += 2 + (p->class_points ? NSTAB + 1 : 0) + (doc->nmarkers ? 3 : 0);
-        bottom = PLOT_TOP + 4 + LEGEND_LINE * (double)lines + 16;
-        if (bottom > height)
-            height = bottom;
+    /* the legend, drawn first into memory: its length sets the height */
+    legend_mem = open_memstream(&legend, &legend_len);
+    if (!legend_mem)
+        return TSG_ENOMEM;
+    bottom = draw_plot_legend(legend_mem, doc, p->s, p->ns, p->nrefs, p->class_points);
+    if (fclose(legend_mem) != 0 || !legend) {
+        free(legend);
+        return TSG_ENOMEM;
     }
+    height = fmax(PLOT_HEIGHT, bottom + 16);
     svg_open(out, PLOT_WIDTH, height, "tsg-plot");
     fprintf(out, " data-plot=\"%s\">\n<title>", tsg_render_plot_name(which));
     xml_text(out, p->title);
@@ -1945,7 +1999,8 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     fputs("<g class=\"title\" fill=\"#1d252c\">\n", out);
     svg_text(out, 16, 24, "font-size=\"17\" font-weight=\"bold\"", p->title);
     if (doc->source)
-        svg_text(out, 16, 42, "font-size=\"11\" fill=\"#6b7680\"", doc->source);
+        svg_text_fit(out, 16, 42, "font-size=\"11\" fill=\"#6b7680\"", doc->source,
+                     (size_t)((PLOT_WIDTH - 32) / 6.2));
     fputs("</g>\n", out);
 
     fputs("<g class=\"plot-area\"", out);
@@ -1976,8 +2031,8 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
         svg_text(out, PLOT_LEFT + 0.5 * PLOT_AREA_W, PLOT_TOP + 0.5 * PLOT_AREA_H,
                  "font-size=\"14\" fill=\"#6b7680\" text-anchor=\"middle\"", p->empty);
     fputs("</g>\n", out);
-    draw_plot_legend(out, doc, p->s, p->ns, p->refs, p->nrefs, p->class_points);
-    (void)pos, (void)buf;
+    fwrite(legend, 1, legend_len, out);
+    free(legend);
     fputs("</svg>\n", out);
     return ferror(out) ? TSG_EIO : TSG_OK;
 }
@@ -2222,10 +2277,8 @@ static void viewer_data(FILE *out, const tsg_render_doc *doc)
        self-test compares with its own */
     fputs("},\n\"checks\": [", out);
     for (k = 0; k < sizeof check_views / sizeof check_views[0]; k++) {
-        double pr[3];
+        const double *pr = p;
         view.azimuth_deg = check_views[k][0], view.elevation_deg = check_views[k][1];
-        for (i = 0; i < 3; i++) /* the point as the page has it */
-            pr[i] = strtod(((void)0, ""), NULL) + p[i];
         tsg_render_project(&view, pr, q);
         fprintf(out, "%s\n{\"azimuth\": %.17g, \"elevation\": %.17g, \"p\": [%.17g,%.17g,%.17g], "
                 "\"q\": [%.17g,%.17g,%.17g]}", k ? "," : "", view.azimuth_deg,

@@ -92,57 +92,6 @@ static void say(char *msg, size_t len, const char *fmt, ...)
     va_end(ap);
 }
 
-/* Chooses which coordinates to hold so that the rigid motions in mask are
-   removed: complete-pivoting elimination on the rows of the tangent matrix
-   that belong to base coordinates (a, b), which every rigid motion moves.
-   Returns the number chosen (the number of modes), or 0 if degenerate. */
-static size_t choose_gauge(const tsg_model *m, const double *q, unsigned mask, double *T,
-                           size_t gauge[3])
-{
-    const size_t nq = TSG_QPS * tsg_model_nstruts(m);
-    size_t k = 0, used_cols = 0, g, i, c;
-    unsigned b;
-    for (b = mask; b; b >>= 1)
-        k += b & 1u;
-    if (k == 0)
-        return 0;
-    tsg_rigid_tangents(m, q, mask, T);
-    for (g = 0; g < k; g++) {
-        double best = 0;
-        size_t bi = 0, bc = 0;
-        for (i = 0; i < nq; i++) {
-            if (i % TSG_QPS > TSG_Q_B)
-                continue;
-            for (c = 0; c < k; c++)
-                if (!(used_cols & (1u << c)) && fabs(T[i * k + c]) > best)
-                    best = fabs(T[i * k + c]), bi = i, bc = c;
-        }
-        if (!(best > 0))
-            return 0;
-        gauge[g] = bi;
-        used_cols |= 1u << bc;
-        /* eliminate column bc from the other rows */
-        for (i = 0; i < nq; i++) {
-            double f;
-            if (i == bi)
-                continue;
-            f = T[i * k + bc] / T[bi * k + bc];
-            for (c = 0; c < k; c++)
-                T[i * k + c] -= f * T[bi * k + c];
-        }
-        for (c = 0; c < k; c++)
-            T[bi * k + c] = 0;
-    }
-    /* in coordinate order, for the reader of the output */
-    for (g = 1; g < k; g++)
-        for (i = g; i > 0 && gauge[i - 1] > gauge[i]; i--) {
-            size_t tmp = gauge[i];
-            gauge[i] = gauge[i - 1];
-            gauge[i - 1] = tmp;
-        }
-    return k;
-}
-
 typedef struct {
     void *bws;              /* the method's backend workspace */
     void *pws;              /* Newton's, to polish a minimiser's result */
@@ -640,7 +589,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         if (rigid != gauge_mask || s == 1) {
             gauge_mask = rigid;
             r->rigid_mask = rigid;
-            r->ngauge = choose_gauge(m, w.q, rigid, w.T, r->gauge);
+            r->ngauge = tsg_rigid_gauge(m, w.q, rigid, w.T, r->gauge);
         }
         for (j = 0; j < n; j++)
             for (i = 0; i < TSG_QPS; i++)

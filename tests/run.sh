@@ -340,5 +340,23 @@ fi
 echo "# cli: $cli_pass passed, $cli_fail failed"
 total_pass=$((total_pass + cli_pass))
 total_fail=$((total_fail + cli_fail))
+# ---------------------------------------------------------------- pictures
+# tensegrity render, solve --render and the viewer in headless Chromium
+# (tests/render.sh, docs/render.md); its summary line is added up.
+sh tests/render.sh "$BUILD" >"$TMP/render.out" 2>&1
+render_rc=$?
+cat "$TMP/render.out"
+summary=$(grep '^# render-cli: [0-9][0-9]* passed, [0-9][0-9]* failed$' "$TMP/render.out" | tail -n 1)
+if [ -z "$summary" ]; then
+    echo "FAIL: tests/render.sh printed no summary line (exit status $render_rc)"
+    total_fail=$((total_fail + 1))
+else
+    p=$(echo "$summary" | sed 's/.*: \([0-9]*\) passed, \([0-9]*\) failed$/\1/')
+    f=$(echo "$summary" | sed 's/.*: \([0-9]*\) passed, \([0-9]*\) failed$/\2/')
+    [ "$render_rc" -ne 0 ] && [ "$f" -eq 0 ] && f=1
+    total_pass=$((total_pass + p))
+    total_fail=$((total_fail + f))
+fi
+
 echo "$total_pass passed, $total_fail failed"
 [ "$total_fail" -eq 0 ]

@@ -162,10 +162,29 @@ static void slack_tests(void)
             }
             test_abs(ev.load_factor, 0.5 * (lo + hi), 1e-6,
                      "slack_lateral: located load factor vs bisection along Newton's path");
-            test_int((long)ev.tie, (long)wlo,
-                     "slack_lateral: the tie that goes slack first (bisection: the shortest "
-                     "relative to its free length just before, tie %zu)",
-                     wlo + 1);
+            /* T2, T3 and L3 reach their free length at the same load factor
+               (to 1e-9: the bisection shows all three within 1e-5 mm of it at
+               1e-6 before), so the named tie must be one at its free length
+               there: its extension at the bisected load factor */
+            {
+                double qq[12];
+                size_t wq = 0;
+                double ext;
+                newton_extension(0.5 * (lo + hi), qlo, qq, &wq);
+                {
+                    tsg_model *mm = NULL;
+                    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+                    double len[9];
+                    tsg_model_from_prism(&pr, &mm);
+                    tsg_model_tie_lengths(mm, qq, len);
+                    ext = len[ev.tie] - tsg_model_tie(mm, ev.tie)->free_length;
+                    tsg_model_free(mm);
+                }
+                test_abs(ext, 0, 1e-6, "slack_lateral: the named tie (%s) is at its free length "
+                         "at the bisected load factor (mm)",
+                         tsg_model_tie(tsg_result_model(r), ev.tie)->name);
+                (void)wlo;
+            }
             test_int(ev.located, 1, "slack_lateral: the event was located");
         }
         tsg_result_free(r);

@@ -1,0 +1,219 @@
+/* Exploring the equilibria of a loaded structure from many starting points:
+   seeded random starts, each solved at the problem's full load, the distinct
+   equilibria catalogued with their stability and their validity as
+   tensegrities (docs/explore.md). */
+#ifndef TSG_EXPLORE_H
+#define TSG_EXPLORE_H
+
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tsg_contact.h"
+#include "tsg_solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Symmetry that deduplication works modulo. */
+typedef enum {
+    TSG_SYMMETRY_NONE = 0,  /* distinct up to planar rigid motion only */
+    TSG_SYMMETRY_CYCLIC = 1 /* also modulo the cyclic relabelling of an n-fold
+                               structure: strut j -> j + k with the rotation by
+                               2 pi k / n about the z axis, for every k under
+                               which the struts, ties, fixed coordinates and
+                               loads are invariant */
+} tsg_symmetry;
+
+/* How the bases of the starts are drawn (free base coordinates only; fixed
+   ones keep the problem's start values). */
+typedef enum {
+    TSG_BASES_AROUND = 0, /* uniform in the disc of radius base_radius times the
+                             longest strut around the base of the problem's
+                             start (an interval when only a or only b is free) */
+    TSG_BASES_BOX = 1     /* a uniform in [box[0], box[1]], b in [box[2], box[3]] */
+} tsg_bases_draw;
+
+/* Everything tsg_explore() takes besides the problem; defaults from
+   tsg_explore_options_default().  Angles are in radians, lengths in the
+   problem's units. */
+typedef struct {
+    size_t starts;          /* number of starts N >= 1 (default 1000) */
+    uint64_t seed;          /* start i is drawn from its own stream, seeded
+                               from (seed, i) (default 1) */
+    int threads;            /* worker threads >= 1; 0: the number of online
+                               CPUs (default 0).  The catalogue does not
+                               depend on it. */
+    /* the starts: free angles uniform in (eps_min, eps_max] x [beta_min,
+       beta_max] (default the thesis' ranges (-pi, pi] x [-pi/2, pi/2]);
+       free bases by `bases` */
+    double eps_min, eps_max;
+    double beta_min, beta_max;
+    tsg_bases_draw bases;   /* default TSG_BASES_AROUND */
+    double base_radius;     /* TSG_BASES_AROUND: in units of the longest strut
+                               (default 0.25) */
+    double box[4];          /* TSG_BASES_BOX: amin, amax, bmin, bmax */
+    /* the solve of each start */
+    int method_set;         /* 1: use `method`; 0: the problem's solver.method */
+    tsg_method method;
+    int max_iter;           /* Newton iterations per start; 0: the problem's
+                               solver.max_iter (default 0) */
+    /* deduplication */
+    double tol;             /* two equilibria are the same when, after the best
+                               planar rigid motion (where there are rigid
+                               modes) and symmetry, every base and top agree
+                               to tol times the longest strut and every angle
+                               of a strut carrying a generalized moment to tol
+                               rad (default 1e-6) */
+    tsg_symmetry symmetry;  /* default TSG_SYMMETRY_NONE */
+    /* validity */
+    double radius;          /* strut radius of the contact check; 0: 0.01 times
+                               the longest strut (default 0) */
+    /* stopping: the workers stop taking starts when *stop becomes non-zero
+       (a SIGINT handler may set it); NULL: never */
+    volatile sig_atomic_t *stop;
+} tsg_explore_options;
+
+/* Fills *options with the defaults above. */
+void tsg_explore_options_default(tsg_explore_options *options);
+
+/* The start q (length 4n, output) that tsg_explore() draws as start i
+   (0-based) of `problem` under `options`: the same numbers whatever the
+   number of threads or processes.  TSG_EINVAL for invalid options,
+   TSG_EDOMAIN if the problem's start state cannot be computed (Yin's
+   equations have no solution). */
+tsg_status tsg_explore_start(const tsg_problem *problem, const tsg_explore_options *options,
+                             size_t i, double *q);
+
+/* Opaque catalogue of distinct equilibria, sorted by Pi; defined in
+   src/explore.c. */
+typedef struct tsg_catalogue tsg_catalogue;
+void tsg_catalogue_free(tsg_catalogue *catalogue); /* accepts NULL */
+
+/* One distinct equilibrium.  Arrays are owned by the catalogue. */
+typedef struct {
+    const double *q;       /* 4n, strut-major [a, b, eps, beta]; angles reduced
+                              to (-pi, pi], and for a strut with no generalized
+                              moment and no fixed angle to the thesis' chart
+                              cos beta >= 0 (docs/explore.md) */
+    const double *E, *A;   /* 3n bases and 3n tops */
+    const double *tie_length;  /* nties */
+    const double *tie_tension; /* nties, k (w - w0) (cables: k max(0, w - w0)) */
+    double pi;             /* total potential Pi = V - W at q */
+    /* the verification of tsg_solve() at q (a one-step solve from q) */
+    int verified;          /* 1 if that solve converged and stayed at q */
+    double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 */
+    double residual_scale; /* its yardstick (tsg_options.ftol) */
+    double newton3_max;    /* largest Newton's-third-law deviation */
+    tsg_stab_class stab_class;
+    size_t stab_index;     /* number of negative eigenvalues */
+    size_t neig;
+    const double *eig;     /* neig eigenvalues of the Hessian, ascending, with
+                              the rigid modes projected out */
+    /* validity as a tensegrity */
+    int valid;             /* taut && above_ground && !contact.touching */
+    int taut;              /* every tie's tension > 0 */
+    double min_tension;    /* the least tension (INFINITY without ties) */
+    size_t min_tension_tie;/* which tie (0-based) */
+    int above_ground;      /* every top A_z >= 0 (the bases are on the floor) */
+    double min_top_z;      /* the lowest top's height */
+    size_t lowest_strut;   /* which strut (0-based) */
+    tsg_contact_report contact; /* closest strut pair and tie-strut pair */
+    /* how it was reached */
+    size_t starts;         /* number of starts that reached it (with its
+                              symmetric images, under TSG_SYMMETRY_CYCLIC) */
+    size_t first_start;    /* the first start (0-based) that reached it */
+    const double *start_q; /* that start's q (4n), see tsg_explore_start() */
+} tsg_equilibrium;
+
+/* Summary of an exploration. */
+typedef struct {
+    size_t starts;         /* requested */
+    size_t attempted;      /* solved (fewer than requested if stopped) */
+    size_t converged;      /* reached an equilibrium */
+    size_t failed[TSG_EBACKEND + 1]; /* by the status of the failed step:
+                              failed[TSG_ENOCONV], [TSG_ESINGULAR],
+                              [TSG_EDOMAIN], ... */
+    int interrupted;       /* 1 if stopped before every start was solved */
+    uint64_t seed;
+    tsg_method method;
+    unsigned rigid_mask;   /* rigid motions at the full load (bits: x, y, rz) */
+    size_t symmetry_order; /* order of the cyclic group used (1: none) */
+    int symmetry_requested;/* 1 if TSG_SYMMETRY_CYCLIC was asked for */
+    double tol;
+    double radius;         /* strut radius used */
+    double lmax;           /* longest strut */
+    tsg_explore_options options; /* as given, with defaults resolved
+                                    (radius, threads) and stop = NULL */
+} tsg_catalogue_info;
+
+size_t tsg_catalogue_count(const tsg_catalogue *catalogue);
+/* Entry k (0-based, k < count), in increasing Pi; NULL if out of range. */
+const tsg_equilibrium *tsg_catalogue_entry(const tsg_catalogue *catalogue, size_t k);
+void tsg_catalogue_info_get(const tsg_catalogue *catalogue, tsg_catalogue_info *info);
+/* The model the catalogue describes (borrowed from the catalogue; its turning
+   loads, if any, are replaced by the dead loads they give at the problem's
+   start state). */
+const tsg_model *tsg_catalogue_model(const tsg_catalogue *catalogue);
+/* In-process wall time of the solves, the merging and the verification of
+   the entries (seconds; any pointer may be NULL). */
+void tsg_catalogue_timing(const tsg_catalogue *catalogue, double *solve_seconds,
+                          double *merge_seconds, double *verify_seconds);
+
+/* Progress: called from the calling thread after each block of starts is
+   merged, with the number of starts merged, the total and the distinct
+   equilibria so far.  A non-zero return stops the exploration as *stop
+   does. */
+typedef int (*tsg_explore_progress)(size_t done, size_t total, size_t found, void *user);
+
+/* Explores `problem` (borrowed, read only) from options->starts starts
+   (options NULL: the defaults).  Each start is solved at load factor 1 (a
+   TURNING load takes its direction from the problem's start state) by the
+   problem's method (Newton on the residuals unless options->method_set),
+   as a one-step problem with tsg_solve(); the distinct equilibria are
+   merged in start order, so that the catalogue does not depend on the number
+   of threads, then verified and sorted by Pi.  progress may be NULL.
+   On TSG_OK *out owns a new catalogue (tsg_catalogue_free()), complete or,
+   if stopped, of the starts solved so far (tsg_catalogue_info.interrupted).
+   Otherwise *out is NULL and message (if not NULL, msglen > 0) says why:
+   TSG_EINVAL (bad options or problem), TSG_EBACKEND (method not built in),
+   TSG_EDOMAIN (the start state cannot be computed), TSG_ENOMEM.
+   GSL's error handler must be off (gsl_set_error_handler_off()), as for
+   tsg_solve(). */
+tsg_status tsg_explore(const tsg_problem *problem, const tsg_explore_options *options,
+                       tsg_explore_progress progress, void *user, tsg_catalogue **out,
+                       char *message, size_t msglen);
+
+/* --- Writing (src/explore_write.c; formats in docs/explore.md) --- */
+
+/* Readable table of the catalogue.  problem (may be NULL) names the source.
+   Returns TSG_EIO on a write error. */
+tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *problem,
+                                     const tsg_catalogue *catalogue);
+/* The whole catalogue as one JSON object; numbers with %.17g, non-finite
+   ones as null.  Byte-identical for the same problem, options and seed. */
+tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *problem,
+                                    const tsg_catalogue *catalogue);
+/* CSV tables: one row per equilibrium; per equilibrium and strut; per
+   equilibrium and tie. */
+tsg_status tsg_write_catalogue_csv_equilibria(FILE *out, const tsg_catalogue *catalogue);
+tsg_status tsg_write_catalogue_csv_struts(FILE *out, const tsg_catalogue *catalogue);
+tsg_status tsg_write_catalogue_csv_ties(FILE *out, const tsg_catalogue *catalogue);
+
+/* Writes the problem file `text` (len bytes, the JSON the problem was read
+   from) with "start" replaced by {"q": ...} of entry k (0-based) and "steps"
+   by 1, every other key kept (re-printed by cJSON).  Loads with a
+   "turning_force" are written as the dead forces the exploration used (one
+   load per strut), so that tensegrity solve reaches entry k.  Returns
+   TSG_EINVAL (k out of range), TSG_EPARSE (text is not a JSON object),
+   TSG_ENOMEM or TSG_EIO; message (may be NULL) says why. */
+tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
+                                     const tsg_catalogue *catalogue, size_t k, char *message,
+                                     size_t msglen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_EXPLORE_H */

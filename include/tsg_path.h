@@ -1,0 +1,138 @@
+/* Load paths as a first-class analysis: pseudo-arclength continuation in the
+   load factor with adaptive steps, and the events where a structure stops
+   being a tensegrity or changes its stability, each located and explained. */
+#ifndef TSG_PATH_H
+#define TSG_PATH_H
+
+#include <stdio.h>
+#include "tsg_solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What the path does after a fold (a limit point, where the load factor
+   turns back). */
+typedef enum {
+    TSG_AFTER_FOLD_JUMP = 0,  /* continue from the stable state the structure
+                                 snaps to (default) */
+    TSG_AFTER_FOLD_FOLLOW = 1 /* follow the branch past the fold (unstable, the
+                                 load factor decreasing) */
+} tsg_after_fold;
+
+/* Options of a path; tsg_path_options_default() fills every field. */
+typedef struct {
+    double lambda_end;   /* the load factor where the path ends (default 1;
+                            more than 1 extends the problem's load) */
+    double h_start;      /* first arclength step (scaled units: load factor,
+                            angles in rad, base coordinates in longest struts) */
+    double h_min, h_max; /* step limits; a step below h_min ends the path */
+    double grow;         /* step growth after an easy step (> 1) */
+    int easy_iter;       /* a corrector taking at most this many iterations is easy */
+    int max_corrector;   /* corrector iterations before the step is halved */
+    double max_change;   /* largest change of an angle (rad) or base coordinate
+                            (longest struts) in one step before it is halved */
+    size_t max_points;   /* largest number of points on the path */
+    double event_tol;    /* events located in the load factor to this, relative */
+    double nudge;        /* snap-through: the fold state is nudged this far
+                            (scaled units) along the critical eigenvector */
+    int branch_new;      /* at a bifurcation, switch to the crossing branch */
+    tsg_after_fold after_fold;
+    int snap_max_iter;   /* iterations of the snap-through minimisation */
+} tsg_path_options;
+
+void tsg_path_options_default(tsg_path_options *options);
+
+/* Kinds of event. */
+typedef enum {
+    TSG_EVENT_SLACK = 0,       /* a tie reaches its free length */
+    TSG_EVENT_GROUND = 1,      /* a top reaches the floor */
+    TSG_EVENT_FOLD = 2,        /* an eigenvalue crosses zero where the load
+                                  factor turns back: a limit point */
+    TSG_EVENT_BIFURCATION = 3, /* an eigenvalue crosses zero with the load factor
+                                  going on: a branch crossing */
+    TSG_EVENT_NO_CONVERGENCE = 4 /* the step fell below h_min: the path ends */
+} tsg_event_kind;
+
+const char *tsg_event_kind_name(tsg_event_kind kind);
+
+/* One located event.  Arrays are owned by the path result. */
+typedef struct {
+    tsg_event_kind kind;
+    double load_factor;   /* where it happens, located to event_tol */
+    size_t point;         /* the path point after which it happens */
+    size_t which;         /* the tie (SLACK) or strut (GROUND), 0-based */
+    double *q;            /* 4n: the state at the event */
+    double value;         /* the event function there (extension, height or
+                             eigenvalue): zero to tolerance */
+    int located;          /* 1 if located to event_tol; 0 if the location
+                             failed and the state is the point after it */
+    /* FOLD and BIFURCATION */
+    double *eigvec;       /* 4n: the critical eigenvector (unit, on the held
+                             coordinates, zero elsewhere) */
+    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this */
+    int det_sign_before, det_sign_after; /* sign of det H on either side */
+    size_t index_before, index_after;   /* negative eigenvalues on either side */
+    double load_alignment; /* |dg/dlambda . v| / |dg/dlambda|: 0 at a symmetric
+                              bifurcation, not at a fold */
+    /* FOLD: the snap-through */
+    int snap;             /* 1 if a stable state was found */
+    double *snap_q;       /* 4n: the stable state it jumps to, same load */
+    double snap_pi, pi;   /* Pi there and at the fold */
+    tsg_stab_class snap_class;
+    double snap_max_jump; /* largest coordinate change of the jump */
+} tsg_event;
+
+/* One point of the path, verified like the states of tsg_solve. */
+typedef struct {
+    double load_factor;
+    double *q;            /* 4n */
+    double pi;
+    double residual_max, residual_scale;
+    double min_eig;       /* smallest eigenvalue of the Hessian on the held
+                             coordinates (rigid motions gauged out) */
+    size_t index;         /* its number of negative eigenvalues */
+    int det_sign;
+    int corrector_iter;
+    double h;             /* the arclength step that reached it */
+} tsg_path_point;
+
+typedef struct tsg_path_result tsg_path_result;
+void tsg_path_result_free(tsg_path_result *result);
+
+size_t tsg_path_npoints(const tsg_path_result *result);
+const tsg_path_point *tsg_path_point_at(const tsg_path_result *result, size_t i);
+size_t tsg_path_nevents(const tsg_path_result *result);
+const tsg_event *tsg_path_event(const tsg_path_result *result, size_t i);
+const tsg_model *tsg_path_model(const tsg_path_result *result);
+/* TSG_OK if the path reached lambda_end, TSG_ENOCONV if it ended early (the
+   message says why and where). */
+tsg_status tsg_path_status(const tsg_path_result *result);
+const char *tsg_path_message(const tsg_path_result *result);
+
+/* Follows the problem's load from its start (the problem's steps are not
+   used: the path chooses its own steps).  Newton's method is the corrector
+   whatever the problem's method.  On TSG_OK or TSG_ENOCONV *out owns the
+   result; on other statuses *out is NULL and message explains. */
+tsg_status tsg_path(const tsg_problem *problem, const tsg_path_options *options,
+                    tsg_path_result **out, char *message, size_t msglen);
+
+/* The path as JSON (docs/path.md): {"status", "message", "events": [...],
+   "points": [...]} with per point the load factor, Pi, the smallest
+   eigenvalue, the heights of the tops, the tie lengths and tensions. */
+tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem,
+                               const tsg_path_result *result);
+/* CSV: one row per point (load factor, Pi, smallest eigenvalue, index, the
+   tops' heights, the tie lengths, the tie tensions). */
+tsg_status tsg_write_path_csv(FILE *out, const tsg_path_result *result);
+/* CSV: one row per event. */
+tsg_status tsg_write_path_events_csv(FILE *out, const tsg_path_result *result);
+/* A readable summary: the events, then a table of the points. */
+tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
+                                 const tsg_path_result *result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TSG_PATH_H */

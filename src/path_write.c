@@ -1,0 +1,271 @@
+/* Writing load paths: JSON, CSV series and a readable report
+   (docs/path.md). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "tsg_path.h"
+
+static void num(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, "%.17g", x + 0.0);
+    else
+        fputs("null", out);
+}
+
+static void nums(FILE *out, const double *x, size_t n)
+{
+    size_t i;
+    fputc('[', out);
+    for (i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", out);
+        num(out, x[i]);
+    }
+    fputc(']', out);
+}
+
+static tsg_status done(FILE *out)
+{
+    return fflush(out) != 0 || ferror(out) ? TSG_EIO : TSG_OK;
+}
+
+/* Heights of the tops, tie lengths and tensions of state q. */
+static void series(const tsg_model *m, const double *q, double *z, double *len, double *ten)
+{
+    size_t n = tsg_model_nstruts(m), j, i;
+    double *A = malloc(3 * n * sizeof *A);
+    if (A) {
+        tsg_model_points(m, q, NULL, A);
+        for (j = 0; j < n; j++)
+            z[j] = A[3 * j + 2];
+        free(A);
+    }
+    tsg_model_tie_lengths(m, q, len);
+    for (i = 0; i < tsg_model_nties(m); i++)
+        ten[i] = tsg_tie_tension(tsg_model_tie(m, i), len[i]);
+}
+
+static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t nq)
+{
+    fprintf(out, "    {\"kind\": \"%s\", \"load_factor\": ", tsg_event_kind_name(e->kind));
+    num(out, e->load_factor);
+    fprintf(out, ", \"after_point\": %zu, \"located\": %s", e->point,
+            e->located ? "true" : "false");
+    if (e->kind == TSG_EVENT_SLACK)
+        fprintf(out, ", \"tie\": \"%s\"", tsg_model_tie(m, e->which)->name);
+    if (e->kind == TSG_EVENT_GROUND)
+        fprintf(out, ", \"strut\": %zu", e->which + 1);
+    fputs(", \"value\": ", out);
+    num(out, e->value);
+    fputs(", \"pi\": ", out);
+    num(out, e->pi);
+    fputs(", \"q\": ", out);
+    nums(out, e->q, nq);
+    if (e->kind == TSG_EVENT_FOLD || e->kind == TSG_EVENT_BIFURCATION) {
+        fputs(", \"eigenvector\": ", out);
+        if (e->eigvec)
+            nums(out, e->eigvec, nq);
+        else
+            fputs("null", out);
+        fputs(", \"hv_residual\": ", out);
+        num(out, e->hv_residual);
+        fprintf(out, ", \"det_sign\": [%d, %d], \"index\": [%zu, %zu], \"load_alignment\": ",
+                e->det_sign_before, e->det_sign_after, e->index_before, e->index_after);
+        num(out, e->load_alignment);
+    }
+    if (e->kind == TSG_EVENT_FOLD) {
+        fputs(", \"snap\": ", out);
+        if (e->snap) {
+            fprintf(out, "{\"class\": \"%s\", \"pi\": ", tsg_stab_class_name(e->snap_class));
+            num(out, e->snap_pi);
+            fputs(", \"max_jump\": ", out);
+            num(out, e->snap_max_jump);
+            fputs(", \"q\": ", out);
+            nums(out, e->snap_q, nq);
+            fputs("}", out);
+        } else {
+            fputs("null", out);
+        }
+    }
+    fputs("}", out);
+}
+
+tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_path_result *r)
+{
+    const tsg_model *m = tsg_path_model(r);
+    size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n, i;
+    double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
+    if (!z)
+        return TSG_ENOMEM;
+    fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": \"%s\",\n  \"source\": ",
+            tsg_path_status(r) == TSG_OK ? "complete" : "ended early", tsg_path_message(r));
+    if (problem && tsg_problem_source(problem)) {
+        const char *s;
+        fputc('"', out);
+        for (s = tsg_problem_source(problem); *s; s++)
+            if (*s == '"' || *s == '\\')
+                fprintf(out, "\\%c", *s);
+            else if ((unsigned char)*s < 0x20)
+                fprintf(out, "\\u%04x", (unsigned char)*s);
+            else
+                fputc(*s, out);
+        fputc('"', out);
+    } else {
+        fputs("null", out);
+    }
+    fputs(",\n  \"ties\": [", out);
+    for (i = 0; i < nt; i++)
+        fprintf(out, "%s\"%s\"", i ? ", " : "", tsg_model_tie(m, i)->name);
+    fputs("],\n  \"events\": [\n", out);
+    for (i = 0; i < tsg_path_nevents(r); i++) {
+        json_event(out, m, tsg_path_event(r, i), nq);
+        fputs(i + 1 < tsg_path_nevents(r) ? ",\n" : "\n", out);
+    }
+    fputs("  ],\n  \"points\": [\n", out);
+    for (i = 0; i < tsg_path_npoints(r); i++) {
+        const tsg_path_point *p = tsg_path_point_at(r, i);
+        series(m, p->q, z, len, ten);
+        fputs("    {\"load_factor\": ", out);
+        num(out, p->load_factor);
+        fputs(", \"pi\": ", out);
+        num(out, p->pi);
+        fputs(", \"min_eigenvalue\": ", out);
+        num(out, p->min_eig);
+        fprintf(out, ", \"index\": %zu, \"residual_max\": ", p->index);
+        num(out, p->residual_max);
+        fputs(", \"top_z\": ", out);
+        nums(out, z, n);
+        fputs(", \"tie_length\": ", out);
+        nums(out, len, nt);
+        fputs(", \"tie_tension\": ", out);
+        nums(out, ten, nt);
+        fputs(", \"q\": ", out);
+        nums(out, p->q, nq);
+        fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
+    }
+    fputs("  ]\n}\n", out);
+    free(z);
+    return done(out);
+}
+
+static void csv_num(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, ",%.17g", x + 0.0);
+    else
+        fputc(',', out);
+}
+
+tsg_status tsg_write_path_csv(FILE *out, const tsg_path_result *r)
+{
+    const tsg_model *m = tsg_path_model(r);
+    size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), i, k;
+    double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
+    if (!z)
+        return TSG_ENOMEM;
+    fputs("point,load_factor,pi,min_eigenvalue,index", out);
+    for (k = 0; k < n; k++)
+        fprintf(out, ",A%zu_z", k + 1);
+    for (k = 0; k < nt; k++)
+        fprintf(out, ",%s_length", tsg_model_tie(m, k)->name);
+    for (k = 0; k < nt; k++)
+        fprintf(out, ",%s_tension", tsg_model_tie(m, k)->name);
+    fputc('\n', out);
+    for (i = 0; i < tsg_path_npoints(r); i++) {
+        const tsg_path_point *p = tsg_path_point_at(r, i);
+        series(m, p->q, z, len, ten);
+        fprintf(out, "%zu", i);
+        csv_num(out, p->load_factor);
+        csv_num(out, p->pi);
+        csv_num(out, p->min_eig);
+        fprintf(out, ",%zu", p->index);
+        for (k = 0; k < n + 2 * nt; k++)
+            csv_num(out, z[k]);
+        fputc('\n', out);
+    }
+    free(z);
+    return done(out);
+}
+
+tsg_status tsg_write_path_events_csv(FILE *out, const tsg_path_result *r)
+{
+    const tsg_model *m = tsg_path_model(r);
+    size_t i;
+    fputs("event,kind,load_factor,after_point,tie_or_strut,value,hv_residual,"
+          "load_alignment,snap_max_jump\n", out);
+    for (i = 0; i < tsg_path_nevents(r); i++) {
+        const tsg_event *e = tsg_path_event(r, i);
+        fprintf(out, "%zu,%s", i, tsg_event_kind_name(e->kind));
+        csv_num(out, e->load_factor);
+        fprintf(out, ",%zu,", e->point);
+        if (e->kind == TSG_EVENT_SLACK)
+            fputs(tsg_model_tie(m, e->which)->name, out);
+        else if (e->kind == TSG_EVENT_GROUND)
+            fprintf(out, "%zu", e->which + 1);
+        csv_num(out, e->value);
+        csv_num(out, e->hv_residual);
+        csv_num(out, e->load_alignment);
+        csv_num(out, e->snap ? e->snap_max_jump : NAN);
+        fputc('\n', out);
+    }
+    return done(out);
+}
+
+tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
+                                 const tsg_path_result *r)
+{
+    const tsg_model *m = tsg_path_model(r);
+    size_t i, np = tsg_path_npoints(r), ne = tsg_path_nevents(r);
+    fputs("Tensegrity load path\n", out);
+    if (problem && tsg_problem_source(problem))
+        fprintf(out, "  problem:  %s\n", tsg_problem_source(problem));
+    fprintf(out, "  points:   %zu, from load factor %.6g to %.6g\n", np,
+            np ? tsg_path_point_at(r, 0)->load_factor : 0,
+            np ? tsg_path_point_at(r, np - 1)->load_factor : 0);
+    fprintf(out, "  status:   %s\n", tsg_path_status(r) == TSG_OK ? "complete"
+                                                                 : tsg_path_message(r));
+    fprintf(out, "\n  Events (%zu)\n", ne);
+    for (i = 0; i < ne; i++) {
+        const tsg_event *e = tsg_path_event(r, i);
+        fprintf(out, "  %-14s %s load factor %.10g", tsg_event_kind_name(e->kind),
+                e->located || e->kind == TSG_EVENT_NO_CONVERGENCE ? "at" : "before",
+                e->load_factor);
+        switch (e->kind) {
+        case TSG_EVENT_SLACK:
+            fprintf(out, ": tie %s reaches its free length (extension %.3g)\n",
+                    tsg_model_tie(m, e->which)->name, e->value);
+            break;
+        case TSG_EVENT_GROUND:
+            fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)\n",
+                    e->which + 1, e->value);
+            break;
+        case TSG_EVENT_FOLD:
+        case TSG_EVENT_BIFURCATION:
+            fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign %+d "
+                    "-> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
+                    e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
+                    e->hv_residual, e->load_alignment);
+            if (e->kind == TSG_EVENT_FOLD) {
+                if (e->snap)
+                    fprintf(out, "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
+                            "coordinate jump %.4g\n", tsg_stab_class_name(e->snap_class), e->pi,
+                            e->snap_pi, e->snap_max_jump);
+                else
+                    fputs("                 no stable state found to snap to\n", out);
+            }
+            break;
+        case TSG_EVENT_NO_CONVERGENCE:
+            fputs(": the path ends here\n", out);
+            break;
+        }
+    }
+    fputs("\n  point  load factor           Pi   min eigenvalue  index  corrector  step\n", out);
+    for (i = 0; i < np; i++) {
+        const tsg_path_point *p = tsg_path_point_at(r, i);
+        fprintf(out, "  %5zu  %11.6g  %11.6g  %15.6g  %5zu  %9d  %.3g\n", i, p->load_factor,
+                p->pi, p->min_eig, p->index, p->corrector_iter, p->h);
+    }
+    return done(out);
+}

@@ -1,0 +1,314 @@
+#!/bin/sh
+# The pictures from the command line (docs/render.md): `tensegrity render` on
+# every result of tests/cli/, `solve --render`, bad arguments and bad result
+# files with their messages and exit codes, every SVG through python3's XML
+# parser, and the viewer in headless Chromium: its self-test (#selftest)
+# drives the slider, the drag, the wheel, the hover and the play button and
+# writes PASS/FAIL lines into the page, which --dump-dom shows; a screenshot
+# is decoded (tests/png_stats.py) and must not be blank.  Prints one PASS or
+# FAIL line per check and "# render-cli: X passed, Y failed"; run by
+# tests/run.sh.
+#
+#   sh tests/render.sh [BUILD]
+#   VALGRIND=1      runs the CLI under valgrind (not the browser)
+#   CHROMIUM=PATH   the browser (default /usr/bin/chromium).  If it is missing
+#                   the browser checks are skipped with a note, except under
+#                   CI=true, where a missing browser is a failure.
+
+BUILD=${1:-build}
+cd "$(dirname "$0")/.." || exit 2
+BIN=$BUILD/tensegrity
+CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
+VG=
+if [ "${VALGRIND:-0}" = 1 ]; then
+    VG="valgrind --error-exitcode=99 --leak-check=full -q"
+fi
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/tsg-render.XXXXXX") || exit 2
+trap 'rm -rf "$TMP"' EXIT
+trap 'exit 2' INT TERM
+
+npass=0
+nfail=0
+pass() { echo "PASS: $*"; npass=$((npass + 1)); }
+fail() { echo "FAIL: $*"; nfail=$((nfail + 1)); }
+show() { sed -n '1,20s/^/    /p' "$1"; }
+# Chromium's log without the noise of a machine with no D-Bus.
+show_log() { grep -v 'dbus\|bluez\|unexpected operator' "$1" | sed -n '1,20s/^/    /p'; }
+cli() {
+    $VG "$BIN" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
+    rc=$?
+}
+# The exit status is $1, stdout empty, stderr is exactly the line $2.
+expect_error() { # RC MESSAGE LABEL
+    printf '%s\n' "$2" >"$TMP/experr"
+    {
+        [ "$rc" -eq "$1" ] || echo "exit status $rc, expected $1"
+        [ -s "$TMP/stdout" ] && echo "stdout is not empty"
+        if ! cmp -s "$TMP/experr" "$TMP/stderr"; then
+            echo "stderr:   $(head -n 2 "$TMP/stderr")"
+            echo "expected: $2"
+        fi
+    } >"$TMP/why"
+    if [ -s "$TMP/why" ]; then fail "$3"; show "$TMP/why"; else pass "$3: exit $1, ${2%%
+*}"; fi
+}
+
+have_python=0
+command -v python3 >/dev/null 2>&1 && have_python=1
+
+# Checks every SVG of DIR with python3's XML parser, and the number of
+# struts drawn in the state drawings.  Prints what is wrong.
+svg_check() { # DIR STRUTS
+    [ "$have_python" = 1 ] || return 0
+    python3 - "$1" "$2" <<'EOF'
+import glob, sys
+import xml.etree.ElementTree as ET
+d, n = sys.argv[1], int(sys.argv[2])
+ns = "{http://www.w3.org/2000/svg}"
+for f in sorted(glob.glob(d + "/*.svg")):
+    try:
+        root = ET.parse(f).getroot()
+    except ET.ParseError as e:
+        print("%s: not well-formed XML: %s" % (f, e))
+        continue
+    if root.tag != ns + "svg":
+        print("%s: the root is %s, not svg" % (f, root.tag))
+    if "/state-" in f:
+        struts = [e for e in root.iter(ns + "line") if "strut" in e.get("class", "").split()]
+        if len(struts) != n:
+            print("%s: %d struts drawn, expected %d" % (f, len(struts), n))
+EOF
+}
+
+# The number after "KEY": on a line of its own, as tests/run.sh reads it.
+json_count() { sed -n "s/^  \"$1\": \([0-9][0-9]*\),\$/\1/p" "$2"; }
+
+if [ ! -x "$BIN" ]; then
+    fail "$BIN is not built"
+    echo "# render-cli: $npass passed, $nfail failed"
+    exit 1
+fi
+
+# ------------------------------------------------ (a) render every result
+for f in tests/cli/*.json; do
+    [ -f "$f" ] || continue
+    name=$(basename "$f" .json)
+    nsteps=$(grep -c '^      "load_factor": ' "$f")
+    n=$(json_count struts "$f")
+    last=$(printf '%03d' $((nsteps - 1)))
+    out=$TMP/$name
+    cli render "$f" --out "$out"
+    want="state-$last-3d.svg state-$last-plan.svg plot-heights.svg plot-ties.svg plot-z.svg plot-eigen.svg viewer.html"
+    {
+        [ "$rc" -eq 0 ] || { echo "exit status $rc"; cat "$TMP/stderr"; }
+        for w in $want; do
+            [ -s "$out/$w" ] || echo "missing $out/$w"
+            grep -qx "$out/$w" "$TMP/stdout" || echo "stdout does not list $out/$w"
+        done
+        got=$(ls -A "$out" 2>/dev/null | wc -l)
+        [ "$got" -eq 7 ] || echo "$got files in $out, expected 7: $(ls -A "$out" | tr '\n' ' ')"
+        svg_check "$out" "$n"
+    } >"$TMP/why"
+    if [ -s "$TMP/why" ]; then
+        fail "render $f --out DIR"
+        show "$TMP/why"
+    else
+        pass "render $f --out DIR: the 7 files of state $last, every SVG well-formed XML with $n struts"
+    fi
+
+    # --all --labels --overlay 0: a 3D and a plan drawing of every state
+    cli render "$f" --out "$out-all" --all --labels --overlay 0 --azimuth 20 --elevation 10
+    got=$(ls "$out-all" 2>/dev/null | grep -c '^state-[0-9][0-9][0-9]-\(3d\|plan\)\.svg$')
+    {
+        [ "$rc" -eq 0 ] || echo "exit status $rc"
+        [ "$got" -eq $((2 * nsteps)) ] || echo "$got state drawings, expected $((2 * nsteps))"
+        grep -q 'data-azimuth="20" data-elevation="10"' "$out-all/state-000-3d.svg" ||
+            echo "state-000-3d.svg is not drawn at azimuth 20, elevation 10"
+        grep -q 'class="overlay-strut"' "$out-all/state-$last-3d.svg" ||
+            echo "state-$last-3d.svg has no overlay"
+        grep -q 'class="label"' "$out-all/state-$last-plan.svg" || echo "no labels"
+        svg_check "$out-all" "$n"
+    } >"$TMP/why"
+    if [ -s "$TMP/why" ]; then
+        fail "render $f --all --labels --overlay 0"
+        show "$TMP/why"
+    else
+        pass "render $f --all --labels --overlay 0 --azimuth 20 --elevation 10: $got state drawings"
+    fi
+done
+
+# ---------------------- (b) solve --render: the same pictures, one code path
+p=problems/example1.json
+cli solve "$p" --json
+cp "$TMP/stdout" "$TMP/ex1.json"
+cli solve "$p" --render "$TMP/solved"
+cp "$TMP/stdout" "$TMP/report"
+solve_rc=$rc
+cli render "$TMP/ex1.json" --out "$TMP/rendered"
+{
+    [ "$solve_rc" -eq 0 ] || echo "solve --render: exit status $solve_rc"
+    $VG "$BIN" solve "$p" >"$TMP/plain" 2>/dev/null
+    cmp -s "$TMP/plain" "$TMP/report" || echo "solve --render changes the report on stdout"
+    for w in $(ls "$TMP/rendered"); do
+        cmp -s "$TMP/rendered/$w" "$TMP/solved/$w" || echo "$w differs from render of solve --json"
+    done
+    [ "$(ls "$TMP/solved" | wc -l)" -eq 7 ] || echo "solve --render wrote $(ls "$TMP/solved" | wc -l) files"
+} >"$TMP/why"
+if [ -s "$TMP/why" ]; then
+    fail "solve $p --render DIR"
+    show "$TMP/why"
+else
+    pass "solve $p --render DIR: the report unchanged, the 7 files identical to render of solve --json"
+fi
+cli render - --out "$TMP/stdin" <"$TMP/ex1.json"
+if [ "$rc" -eq 0 ] && cmp -s "$TMP/stdin/viewer.html" "$TMP/rendered/viewer.html"; then
+    pass "render - reads the result from standard input"
+else
+    fail "render - (exit status $rc)"
+fi
+
+# ------------------------------------------- (c) bad arguments and bad files
+R=tests/cli/example1.json
+cli render "$R"
+expect_error 2 "tensegrity: render: no output directory given (--out DIR)
+Try 'tensegrity --help'." "render without --out"
+cli render --out "$TMP/x"
+expect_error 2 "tensegrity: render: no result file given (the output of solve --json)
+Try 'tensegrity --help'." "render without a file"
+cli render "$TMP/missing.json" --out "$TMP/x"
+expect_error 2 "tensegrity: $TMP/missing.json: No such file or directory" "render of a missing file"
+cli render "$R" --out "$TMP/x" --json
+expect_error 2 "tensegrity: render: --json is an option of solve
+Try 'tensegrity --help'." "render --json"
+cli render "$R" --out "$TMP/x" --elevation 100
+expect_error 2 "tensegrity: --elevation: expected a number of degrees from -90 to 90, got '100'
+Try 'tensegrity --help'." "render --elevation 100"
+cli render "$R" --out "$TMP/x" --azimuth north
+expect_error 2 "tensegrity: --azimuth: expected a number of degrees, got 'north'
+Try 'tensegrity --help'." "render --azimuth north"
+cli render "$R" --out "$TMP/x" --overlay -1
+expect_error 2 "tensegrity: --overlay: expected a state number (0 = the start), got '-1'
+Try 'tensegrity --help'." "render --overlay -1"
+cli render "$R" --out "$TMP/over" --overlay 11
+expect_error 2 "tensegrity: --overlay 11: the result has states 0 to 10" "render --overlay 11 (Example 1 has states 0 to 10)"
+if [ -e "$TMP/over" ]; then fail "render --overlay 11 created $TMP/over"; else pass "render --overlay 11 writes nothing"; fi
+cli solve problems/example1.json --azimuth 10
+expect_error 2 "tensegrity: solve: the drawing options need --render DIR
+Try 'tensegrity --help'." "solve --azimuth without --render"
+: >"$TMP/afile"
+cli render "$R" --out "$TMP/afile"
+expect_error 2 "tensegrity: cannot write into $TMP/afile: Not a directory" "render --out onto a file"
+# a file that cannot be renamed into place: the files before it are complete,
+# and no temporary file is left behind
+mkdir -p "$TMP/blocked/viewer.html"
+cli render "$R" --out "$TMP/blocked"
+left=$(ls -A "$TMP/blocked" | grep -c '\.[A-Za-z0-9]\{6\}$')
+{
+    [ "$rc" -eq 2 ] || echo "exit status $rc, expected 2"
+    grep -q "^tensegrity: cannot write $TMP/blocked/viewer.html: Is a directory\$" "$TMP/stderr" ||
+        echo "stderr: $(cat "$TMP/stderr")"
+    [ "$left" -eq 0 ] || echo "$left temporary files left: $(ls -A "$TMP/blocked")"
+} >"$TMP/why"
+if [ -s "$TMP/why" ]; then fail "render into DIR where viewer.html is a directory"; show "$TMP/why"
+else pass "render into DIR where viewer.html is a directory: exit 2, its message, no temporary file left"; fi
+# bad result files
+head -n 40 "$R" >"$TMP/cut.json"
+cli render "$TMP/cut.json" --out "$TMP/x"
+expect_error 3 "tensegrity: $TMP/cut.json:41:1: invalid JSON: the file ends before the document does (is it truncated?)" "render of a truncated result"
+cli render problems/example1.json --out "$TMP/x"
+expect_error 3 "tensegrity: problems/example1.json: (top level): this is a problem file, not a result: draw the output of tensegrity solve FILE --json (or use solve FILE --render DIR)" "render of a problem file"
+cat >"$TMP/rows.json" <<'EOF'
+{"struts": 4, "ties_count": 0, "steps": [
+  {"load_factor": 0, "converged": true, "status": "success", "ties": [],
+   "E": [[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]],
+   "A": [[0, 0, 1], [1, 0, 1], [2, 0, 1]],
+   "stability": {"class": "minimum", "index": 0, "eigenvalues": null}}]}
+EOF
+cli render "$TMP/rows.json" --out "$TMP/x"
+expect_error 3 "tensegrity: $TMP/rows.json: steps[0].A: expected 4 rows [x, y, z] (one per strut), got 3" "render of a result with a missing row"
+sed 's/"steps": \[/"stepz": [/' "$R" >"$TMP/nosteps.json"
+cli render "$TMP/nosteps.json" --out "$TMP/x"
+expect_error 3 "tensegrity: $TMP/nosteps.json: (top level): missing \"steps\"" "render of a result without steps"
+if [ -e "$TMP/x" ]; then fail "a bad result created $TMP/x"; else pass "bad results write nothing"; fi
+cli --help
+if grep -q "tensegrity render RESULT.json --out DIR" "$TMP/stdout"; then pass "--help shows the render command"
+else fail "--help does not show the render command"; fi
+
+# -------------------------------------------------- (d) the viewer in Chromium
+browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
+    profile=$(mktemp -d "$TMP/chromium.XXXXXX")
+    timeout 90 "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-background-networking \
+        --disable-component-update --disable-sync --no-first-run --user-data-dir="$profile" \
+        --enable-logging=stderr --v=0 "$@"
+}
+if [ ! -x "$CHROMIUM" ]; then
+    if [ "${CI:-}" = true ]; then
+        fail "$CHROMIUM is missing, and CI=true: the viewer must be tested in a browser (.ci/run installs chromium)"
+    else
+        echo "SKIP: $CHROMIUM not found: the viewer's browser test is skipped (apt-get install chromium, or CHROMIUM=PATH)"
+    fi
+else
+    for f in tests/cli/*.json; do
+        [ -f "$f" ] || continue
+        name=$(basename "$f" .json)
+        page=$TMP/$name/viewer.html
+        [ -f "$page" ] || continue
+        browser --dump-dom "file://$(cd "$TMP/$name" && pwd)/viewer.html#selftest" \
+            >"$TMP/dom.html" 2>"$TMP/browser.err"
+        brc=$?
+        # the self-test's lines, as checks of this script
+        sed -n '/<pre id="selftest-result"/,/<\/pre>/p' "$TMP/dom.html" |
+            sed -e 's/<pre id="selftest-result"[^>]*>//' -e 's/<\/pre>.*//' \
+                -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g' >"$TMP/selftest"
+        fails=$(grep -c '^FAIL' "$TMP/selftest")
+        passes=$(grep -c '^PASS' "$TMP/selftest")
+        while IFS= read -r line; do
+            case $line in
+            PASS:*) pass "$name viewer (Chromium):${line#PASS:}" ;;
+            FAIL:*) fail "$name viewer (Chromium):${line#FAIL:}" ;;
+            esac
+        done <"$TMP/selftest"
+        if [ "$brc" -ne 0 ] || [ "$passes" -lt 10 ] || ! grep -q 'data-fail="0"' "$TMP/dom.html"; then
+            fail "$name viewer: the self-test did not run to the end (Chromium exit $brc, $passes passed, $fails failed)"
+            show_log "$TMP/browser.err"
+        fi
+        # errors the page itself did not catch: Chromium logs them as CONSOLE
+        if grep -q 'Uncaught\|CONSOLE.*[Ee]rror' "$TMP/browser.err"; then
+            fail "$name viewer: Chromium logged a script error"
+            grep 'Uncaught\|CONSOLE' "$TMP/browser.err" | sed -n '1,5s/^/    /p'
+        else
+            pass "$name viewer: no script error in Chromium's log"
+        fi
+    done
+    # screenshots: the viewer, a 3D drawing and a plot, each not blank
+    for shot in "example1/viewer.html 1000,800" "example1/state-010-3d.svg 800,600" \
+        "example1/plot-eigen.svg 780,480"; do
+        file=${shot% *}
+        size=${shot#* }
+        rm -f "$TMP/shot.png"
+        browser --screenshot="$TMP/shot.png" --window-size="$size" "file://$TMP/$file" \
+            >/dev/null 2>"$TMP/browser.err"
+        if [ ! -s "$TMP/shot.png" ]; then
+            fail "screenshot of $file: no PNG written"
+            show_log "$TMP/browser.err"
+        elif [ "$have_python" = 1 ]; then
+            stats=$(python3 tests/png_stats.py "$TMP/shot.png")
+            set -- $stats
+            w=${size%,*}
+            h=${size#*,}
+            # not blank: the drawing has many colours (lines are anti-aliased)
+            # and covers a fair part of the window
+            if [ "$1" = "$w" ] && [ "$2" = "$h" ] && [ "$3" -ge 64 ] &&
+                python3 -c "import sys; sys.exit(not float('$4') >= 3)"; then
+                pass "screenshot of $file ($size): $1x$2, $3 colours, $4% not background (>= 64 colours, >= 3%)"
+            else
+                fail "screenshot of $file ($size): $stats (want ${w}x$h, >= 64 colours, >= 3% not background)"
+            fi
+        else
+            pass "screenshot of $file: written (python3 missing: not decoded)"
+        fi
+    done
+fi
+
+echo "# render-cli: $npass passed, $nfail failed"
+[ "$nfail" -eq 0 ]
