@@ -347,6 +347,11 @@ size_t tsg_explorer_nblocks(const tsg_explorer *ex)
     return (ex->o.starts + TSG_EXPLORE_BLOCK - 1) / TSG_EXPLORE_BLOCK;
 }
 
+size_t tsg_explorer_record_size(const tsg_explorer *ex)
+{
+    return ex->stride;
+}
+
 static size_t block_starts(const tsg_explorer *ex, size_t b)
 {
     size_t first = b * TSG_EXPLORE_BLOCK;

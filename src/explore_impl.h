@@ -21,6 +21,8 @@ tsg_status tsg_explorer_alloc(const tsg_problem *problem, const tsg_explore_opti
 void tsg_explorer_free(tsg_explorer *ex);
 
 size_t tsg_explorer_nblocks(const tsg_explorer *ex);
+/* Number of doubles in the record of one start. */
+size_t tsg_explorer_record_size(const tsg_explorer *ex);
 /* Number of doubles in the records of block b. */
 size_t tsg_explorer_block_size(const tsg_explorer *ex, size_t b);
 

@@ -3,8 +3,11 @@
    (docs/output.md). */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,8 +18,12 @@
 #include <gsl/gsl_errno.h>
 
 #include "tsg.h"
+#include "tsg_explore.h"
 #include "tsg_path.h"
 #include "tsg_render.h"
+#ifdef TSG_HAVE_MPI
+#include "explore_mpi.h"
+#endif
 
 
 /* Exit codes, documented in usage() and docs/output.md. */
@@ -60,6 +67,8 @@ static void usage(FILE *out)
           "                        [--stats] [--method NAME]\n"
           "       tensegrity render RESULT.json --out DIR [--all] [--labels]\n"
           "                        [--overlay STATE] [--azimuth DEG] [--elevation DEG]\n"
+          "       tensegrity explore PROBLEM.json [--starts N] [--seed S] [--threads T] ...\n"
+          "                        (the other equilibria; tensegrity explore --help)\n"
           "       tensegrity --help | --version\n"
           "\n"
           "Static analysis of tensegrity structures (J. C. Correa, 2001): follows the\n"
@@ -256,6 +265,9 @@ static int parse_args(int argc, char **argv, struct cli *cli)
         return usage_error("no command given (the commands are: solve, render)");
     if (strcmp(command, "render") == 0)
         return render_args(cli, out_dir, solve_only);
+    if (strcmp(command, "explore") == 0)
+        return usage_error("explore: the command comes first: tensegrity explore PROBLEM.json "
+                           "[OPTIONS]");
     if (strcmp(command, "solve") != 0)
         return usage_error("unknown command '%s' (the commands are: solve, render)", command);
     if (!cli->problem)
@@ -934,14 +946,579 @@ static int path_main(int argc, char **argv)
     return rc;
 }
 
+/* ------------------------------------------- explore (docs/explore.md) */
+
+/* Set by SIGINT while exploring: the workers stop between starts and the
+   catalogue of what was found is written. */
+static volatile sig_atomic_t explore_interrupted = 0;
+
+static void explore_on_sigint(int sig)
+{
+    (void)sig;
+    explore_interrupted = 1;
+}
+
+static void explore_usage(FILE *out)
+{
+    fputs("Usage: tensegrity explore PROBLEM.json [--starts N] [--seed S] [--threads T]\n"
+          "           [--method NAME] [--max-iter N] [--tol X] [--symmetry none|cyclic]\n"
+          "           [--radius R] [--eps-range MIN,MAX] [--beta-range MIN,MAX]\n"
+          "           [--base-radius F | --base-box AMIN,AMAX,BMIN,BMAX]\n"
+          "           [--json] [--csv PREFIX] [--write-start K FILE] [--stats] [--no-progress]\n"
+          "\n"
+          "Solves PROBLEM.json at its full load from N seeded random starts and writes the\n"
+          "distinct equilibria found, by increasing Pi, with their stability and whether\n"
+          "each is still a tensegrity (ties taut, tops above the floor, no contact).\n"
+          "\n"
+          "Options:\n"
+          "  --starts N            number of starts (default 1000)\n"
+          "  --seed S              seed of the starts, an integer >= 0 (default 1)\n"
+          "  --threads T           worker threads (default: the online CPUs); the result\n"
+          "                        does not depend on it\n"
+          "  --method NAME         solve each start with NAME, not the file's solver.method\n"
+          "                        (newton finds equilibria of every kind, minimisers minima)\n"
+          "  --max-iter N          Newton iterations per start (default: solver.max_iter)\n"
+          "  --tol X               equilibria within X are the same (lengths over the\n"
+          "                        longest strut, angles in rad; default 1e-6)\n"
+          "  --symmetry KIND       none (default), or cyclic: also the same modulo strut\n"
+          "                        j -> j+k with the rotation 2 pi k/n, where the\n"
+          "                        structure and its loads have that symmetry\n"
+          "  --radius R            strut radius of the contact check (default 0.01 times\n"
+          "                        the longest strut)\n"
+          "  --eps-range MIN,MAX   eps of the starts uniform in (MIN, MAX] degrees\n"
+          "                        (default -180,180)\n"
+          "  --beta-range MIN,MAX  beta uniform in [MIN, MAX) degrees (default -90,90)\n"
+          "  --base-radius F       free bases uniform within F times the longest strut of\n"
+          "                        the start's bases (default 0.25)\n"
+          "  --base-box AMIN,AMAX,BMIN,BMAX\n"
+          "                        free bases uniform in this box instead\n"
+          "  --json                write the catalogue as JSON instead of the table\n"
+          "  --csv PREFIX          also write PREFIX-equilibria.csv, PREFIX-struts.csv and\n"
+          "                        PREFIX-ties.csv\n"
+          "  --write-start K FILE  write PROBLEM.json with equilibrium K (from 1) as its\n"
+          "                        start and one load step, for tensegrity solve\n"
+          "  --stats               print the times and the starts per second to stderr\n"
+          "  --no-progress         no progress bar (drawn on stderr when it is a terminal)\n"
+          "  -h, --help            print this help and exit\n"
+          "\n"
+          "Ctrl-C stops the exploration; the equilibria found so far are written, saying so.\n"
+          "\n"
+          "Exit status:\n"
+          "  0  every start was solved (whether or not it reached an equilibrium)\n"
+          "  1  stopped early (Ctrl-C): the catalogue of the starts solved is still written\n"
+          "  2  usage error, or a file that cannot be read or written\n"
+          "  3  bad problem file\n"
+          "  4  out of memory or internal error\n"
+          "\n"
+          "The output is described in docs/explore.md.\n",
+          out);
+}
+
+static int explore_usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int explore_usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("tensegrity: explore: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputs("\nTry 'tensegrity explore --help'.\n", stderr);
+    return EXIT_USAGE;
+}
+
+/* A whole number >= min (at most max) into *out; 0, or the exit code after
+   the message. */
+static int explore_count(const char *opt, const char *arg, unsigned long long min,
+                         unsigned long long max, unsigned long long *out)
+{
+    char *end;
+    unsigned long long v;
+    errno = 0;
+    v = strtoull(arg, &end, 10);
+    if (!arg[0] || *end || errno || arg[0] == '-' || arg[0] == '+' || v < min || v > max)
+        return explore_usage_error("%s: expected a whole number from %llu to %llu, got '%s'",
+                                   opt, min, max, arg);
+    *out = v;
+    return 0;
+}
+
+/* n numbers separated by commas into v; 0, or the exit code. */
+static int explore_numbers(const char *opt, const char *arg, double *v, int n,
+                           const char *what)
+{
+    const char *s = arg;
+    int k;
+    for (k = 0; k < n; k++) {
+        char *end;
+        v[k] = strtod(s, &end);
+        if (end == s || !isfinite(v[k]) || (k < n - 1 ? *end != ',' : *end != '\0'))
+            return explore_usage_error("%s: expected %s, got '%s'", opt, what, arg);
+        s = end + 1;
+    }
+    return 0;
+}
+
+/* A number > 0 (>= 0 if zero_ok) into *out; 0, or the exit code. */
+static int explore_positive(const char *opt, const char *arg, int zero_ok, double *out)
+{
+    char *end;
+    double v = strtod(arg, &end);
+    if (!arg[0] || *end || !isfinite(v) || v < 0 || (!zero_ok && v == 0))
+        return explore_usage_error("%s: expected a number %s 0, got '%s'", opt,
+                                   zero_ok ? ">=" : ">", arg);
+    *out = v;
+    return 0;
+}
+
+struct explore_cli {
+    const char *problem, *csv_prefix, *start_file;
+    size_t start_k; /* 1-based; 0: no --write-start */
+    int json, stats, progress;
+    tsg_explore_options o;
+};
+
+/* Fills *cli from argv (argv[0] is "explore").  Returns -1 to go on, or the
+   exit code (0 after --help). */
+static int explore_args(int argc, char **argv, struct explore_cli *cli)
+{
+    enum { O_STARTS = 256, O_SEED, O_THREADS, O_METHOD, O_MAXIT, O_TOL, O_SYM, O_RADIUS,
+           O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG };
+    static const struct option longopts[] = {
+        { "starts", required_argument, NULL, O_STARTS },
+        { "seed", required_argument, NULL, O_SEED },
+        { "threads", required_argument, NULL, O_THREADS },
+        { "method", required_argument, NULL, O_METHOD },
+        { "max-iter", required_argument, NULL, O_MAXIT },
+        { "tol", required_argument, NULL, O_TOL },
+        { "symmetry", required_argument, NULL, O_SYM },
+        { "radius", required_argument, NULL, O_RADIUS },
+        { "eps-range", required_argument, NULL, O_EPS },
+        { "beta-range", required_argument, NULL, O_BETA },
+        { "base-radius", required_argument, NULL, O_BRAD },
+        { "base-box", required_argument, NULL, O_BOX },
+        { "json", no_argument, NULL, O_JSON },
+        { "csv", required_argument, NULL, O_CSV },
+        { "write-start", required_argument, NULL, O_WSTART },
+        { "stats", no_argument, NULL, O_STATS },
+        { "no-progress", no_argument, NULL, O_NOPROG },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 }
+    };
+    unsigned long long v;
+    double r[4];
+    int c, rc, have_radius = 0, have_box = 0;
+
+    memset(cli, 0, sizeof *cli);
+    tsg_explore_options_default(&cli->o);
+    cli->progress = 1;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "-:h", longopts, NULL)) != -1) {
+        rc = 0;
+        switch (c) {
+        case 1:
+            if (cli->problem)
+                return explore_usage_error("unexpected argument '%s'", optarg);
+            cli->problem = optarg;
+            break;
+        case O_STARTS:
+            rc = explore_count("--starts", optarg, 1, (unsigned long long)SIZE_MAX / 2, &v);
+            cli->o.starts = (size_t)v;
+            break;
+        case O_SEED:
+            rc = explore_count("--seed", optarg, 0, UINT64_MAX, &v);
+            cli->o.seed = (uint64_t)v;
+            break;
+        case O_THREADS:
+            rc = explore_count("--threads", optarg, 1, 256, &v);
+            cli->o.threads = (int)v;
+            break;
+        case O_METHOD:
+            if (tsg_method_from_name(optarg, &cli->o.method) != TSG_OK)
+                return unknown_method(optarg);
+            cli->o.method_set = 1;
+            break;
+        case O_MAXIT:
+            rc = explore_count("--max-iter", optarg, 1, INT_MAX, &v);
+            cli->o.max_iter = (int)v;
+            break;
+        case O_TOL:
+            rc = explore_positive("--tol", optarg, 0, &cli->o.tol);
+            break;
+        case O_SYM:
+            if (strcmp(optarg, "none") == 0)
+                cli->o.symmetry = TSG_SYMMETRY_NONE;
+            else if (strcmp(optarg, "cyclic") == 0)
+                cli->o.symmetry = TSG_SYMMETRY_CYCLIC;
+            else
+                return explore_usage_error("--symmetry: unknown symmetry '%s' (known: none, "
+                                           "cyclic)", optarg);
+            break;
+        case O_RADIUS:
+            rc = explore_positive("--radius", optarg, 0, &cli->o.radius);
+            break;
+        case O_EPS:
+        case O_BETA: {
+            const char *opt = c == O_EPS ? "--eps-range" : "--beta-range";
+            rc = explore_numbers(opt, optarg, r, 2, "MIN,MAX in degrees");
+            if (!rc && !(r[0] < r[1] && r[1] - r[0] <= 360))
+                return explore_usage_error("%s: expected MIN < MAX at most 360 degrees apart, "
+                                           "got '%s'", opt, optarg);
+            if (c == O_EPS)
+                cli->o.eps_min = r[0] * M_PI / 180, cli->o.eps_max = r[1] * M_PI / 180;
+            else
+                cli->o.beta_min = r[0] * M_PI / 180, cli->o.beta_max = r[1] * M_PI / 180;
+            break;
+        }
+        case O_BRAD:
+            rc = explore_positive("--base-radius", optarg, 1, &cli->o.base_radius);
+            have_radius = 1;
+            break;
+        case O_BOX:
+            rc = explore_numbers("--base-box", optarg, cli->o.box, 4, "AMIN,AMAX,BMIN,BMAX");
+            if (!rc && (cli->o.box[0] > cli->o.box[1] || cli->o.box[2] > cli->o.box[3]))
+                return explore_usage_error("--base-box: expected AMIN <= AMAX and BMIN <= BMAX, "
+                                           "got '%s'", optarg);
+            cli->o.bases = TSG_BASES_BOX;
+            have_box = 1;
+            break;
+        case O_JSON: cli->json = 1; break;
+        case O_CSV:
+            if (!optarg[0])
+                return explore_usage_error("--csv: empty prefix");
+            cli->csv_prefix = optarg;
+            break;
+        case O_WSTART:
+            rc = explore_count("--write-start", optarg, 1, (unsigned long long)SIZE_MAX / 2, &v);
+            if (rc)
+                break;
+            if (optind >= argc || !argv[optind][0])
+                return explore_usage_error("--write-start needs K and FILE");
+            cli->start_k = (size_t)v;
+            cli->start_file = argv[optind++];
+            break;
+        case O_STATS: cli->stats = 1; break;
+        case O_NOPROG: cli->progress = 0; break;
+        case 'h':
+            explore_usage(stdout);
+            return EXIT_CONVERGED;
+        case ':':
+            return explore_usage_error("option '%s' needs a value", argv[optind - 1]);
+        default:
+            if (optopt)
+                return explore_usage_error("unknown option '-%c'", optopt);
+            return explore_usage_error("unknown option '%s'", argv[optind - 1]);
+        }
+        if (rc)
+            return rc;
+    }
+    if (!cli->problem)
+        return explore_usage_error("no problem file given");
+    if (have_radius && have_box)
+        return explore_usage_error("--base-radius and --base-box cannot both be given");
+    return -1;
+}
+
+/* The whole of `path` ('-': standard input) into *text, *len.  Returns -1,
+   or the exit code after the message. */
+static int explore_read_text(const char *path, char **text, size_t *len)
+{
+    int is_stdin = strcmp(path, "-") == 0;
+    FILE *in = is_stdin ? stdin : fopen(path, "rb");
+    size_t cap = 1 << 16, n = 0, got;
+    char *buf;
+    if (!in) {
+        error("%s: %s", path, strerror(errno));
+        return EXIT_USAGE;
+    }
+    buf = malloc(cap + 1);
+    while (buf && (got = fread(buf + n, 1, cap - n, in)) > 0) {
+        n += got;
+        if (n == cap) {
+            char *nb = realloc(buf, 2 * cap + 1);
+            if (!nb) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+    }
+    if (buf && ferror(in)) {
+        error("%s: cannot read the file: %s", path, strerror(errno));
+        free(buf);
+        if (!is_stdin)
+            fclose(in);
+        return EXIT_USAGE;
+    }
+    if (!is_stdin)
+        fclose(in);
+    if (!buf) {
+        error("%s", tsg_strerror(TSG_ENOMEM));
+        return EXIT_INTERNAL;
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *len = n;
+    return -1;
+}
+
+struct explore_bar {
+    int on;
+    double t0, last; /* ms */
+};
+
+/* The progress bar on stderr, redrawn at most ten times a second. */
+static int explore_progress(size_t done, size_t total, size_t found, void *user)
+{
+    struct explore_bar *bar = user;
+    const int width = 30;
+    double t = now_ms();
+    int k, fill;
+    if (!bar->on || (done < total && t - bar->last < 100))
+        return 0;
+    bar->last = t;
+    fill = (int)((double)width * (double)done / (double)total);
+    fputs("\rexplore [", stderr);
+    for (k = 0; k < width; k++)
+        fputc(k < fill ? '#' : '-', stderr);
+    fprintf(stderr, "] %3d%% %zu/%zu starts, %zu equilibria, %.1f s\033[K",
+            (int)(100.0 * (double)done / (double)total), done, total, found,
+            (t - bar->t0) / 1e3);
+    fflush(stderr);
+    return 0;
+}
+
+/* Writes one output of the catalogue to a temporary file beside `final` and
+   renames it.  Returns -1, or the exit code after the message. */
+static int explore_write_file(const char *final, const tsg_catalogue *cat,
+                              tsg_status (*write)(FILE *, const tsg_catalogue *),
+                              const char *text, size_t len, size_t k)
+{
+    size_t n = strlen(final) + 16;
+    char *tmp = malloc(n), msg[256] = "";
+    mode_t mask = umask(0);
+    FILE *f;
+    int fd, failed = 0;
+    tsg_status st;
+    umask(mask);
+    if (!tmp) {
+        error("%s", tsg_strerror(TSG_ENOMEM));
+        return EXIT_INTERNAL;
+    }
+    snprintf(tmp, n, "%s.XXXXXX", final);
+    fd = mkstemp(tmp);
+    if (fd < 0) {
+        error("cannot write %s: %s", final, strerror(errno));
+        free(tmp);
+        return EXIT_USAGE;
+    }
+    if (fchmod(fd, 0666 & ~mask) != 0 || !(f = fdopen(fd, "w"))) {
+        error("cannot write %s: %s", final, strerror(errno));
+        close(fd);
+        remove(tmp);
+        free(tmp);
+        return EXIT_USAGE;
+    }
+    errno = 0;
+    st = write ? write(f, cat) : tsg_write_catalogue_start(f, text, len, cat, k, msg, sizeof msg);
+    if (st == TSG_EIO)
+        failed = errno ? errno : EIO;
+    if (fclose(f) != 0 && !failed)
+        failed = errno ? errno : EIO;
+    if (st != TSG_OK && st != TSG_EIO) {
+        error("%s: %s", final, msg[0] ? msg : tsg_strerror(st));
+        remove(tmp);
+        free(tmp);
+        return st == TSG_EINVAL ? EXIT_USAGE : EXIT_INTERNAL;
+    }
+    if (failed || rename(tmp, final) != 0) {
+        error("cannot write %s: %s", final, strerror(failed ? failed : errno));
+        remove(tmp);
+        free(tmp);
+        return EXIT_USAGE;
+    }
+    free(tmp);
+    return -1;
+}
+
+/* tensegrity explore (argv[0] is "explore").  Returns the exit code. */
+static int explore_main(int argc, char **argv)
+{
+    static const struct {
+        const char *suffix;
+        tsg_status (*write)(FILE *, const tsg_catalogue *);
+    } tables[] = { { "-equilibria.csv", tsg_write_catalogue_csv_equilibria },
+                   { "-struts.csv", tsg_write_catalogue_csv_struts },
+                   { "-ties.csv", tsg_write_catalogue_csv_ties } };
+    struct explore_cli cli;
+    struct explore_bar bar;
+    struct sigaction sa, old;
+    tsg_problem *problem = NULL;
+    tsg_catalogue *cat = NULL;
+    tsg_catalogue_info info;
+    tsg_error err;
+    char *text = NULL, *buf = NULL, message[512] = "";
+    size_t len = 0, blen = 0, i;
+    double t0, t1, t2, c0, c1;
+    struct timespec cpu;
+    tsg_status st;
+    int rc, rank = 0;
+    FILE *mem;
+
+    rc = explore_args(argc, argv, &cli);
+    if (rc >= 0)
+        return rc;
+#ifdef TSG_HAVE_MPI
+    rank = tsg_mpi_rank();
+#endif
+    t0 = now_ms();
+    if (rank == 0)
+        rc = explore_read_text(cli.problem, &text, &len);
+#ifdef TSG_HAVE_MPI
+    rc = tsg_mpi_bcast_int(rc);
+    if (rc >= 0)
+        len = (size_t)-1;
+    if (tsg_mpi_share_text(&text, &len) != TSG_OK)
+        rc = EXIT_INTERNAL;
+#endif
+    if (rc >= 0)
+        goto out;
+    memset(&err, 0, sizeof err);
+    st = tsg_read_problem_string(text, len, strcmp(cli.problem, "-") == 0 ? "<stdin>"
+                                                                            : cli.problem,
+                                 &problem, &err);
+    if (st != TSG_OK) {
+        error("%s", err.message[0] ? err.message : tsg_strerror(st));
+        rc = st == TSG_EIO ? EXIT_USAGE : st == TSG_ENOMEM ? EXIT_INTERNAL : EXIT_PROBLEM;
+        goto out;
+    }
+    t1 = now_ms();
+    bar.on = cli.progress && rank == 0 && isatty(STDERR_FILENO);
+    bar.t0 = bar.last = t1;
+    explore_interrupted = 0;
+    cli.o.stop = &explore_interrupted;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = explore_on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND; /* a second Ctrl-C ends the program */
+    sigaction(SIGINT, &sa, &old);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    c0 = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
+#ifdef TSG_HAVE_MPI
+    st = tsg_explore_mpi(problem, &cli.o, explore_progress, &bar, &cat, message, sizeof message);
+#else
+    st = tsg_explore(problem, &cli.o, explore_progress, &bar, &cat, message, sizeof message);
+#endif
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    c1 = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
+    sigaction(SIGINT, &old, NULL);
+    if (bar.on)
+        fputs("\r\033[K", stderr);
+    t2 = now_ms();
+    if (st != TSG_OK) {
+        error("%s: %s", cli.problem, message[0] ? message : tsg_strerror(st));
+        rc = st == TSG_EBACKEND ? EXIT_USAGE
+             : st == TSG_ENOMEM ? EXIT_INTERNAL
+                                : EXIT_PROBLEM;
+        goto out;
+    }
+    if (!cat) { /* an MPI rank other than 0: its part is done */
+        rc = EXIT_CONVERGED;
+        goto out;
+    }
+    tsg_catalogue_info_get(cat, &info);
+    mem = open_memstream(&buf, &blen);
+    if (!mem) {
+        error("cannot allocate the output buffer: %s", strerror(errno));
+        rc = EXIT_INTERNAL;
+        goto out;
+    }
+    st = cli.json ? tsg_write_catalogue_json(mem, problem, cat)
+                  : tsg_write_catalogue_table(mem, problem, cat);
+    if (fclose(mem) != 0 || st != TSG_OK) {
+        error("cannot render the output: %s", tsg_strerror(st == TSG_OK ? TSG_ENOMEM : st));
+        rc = EXIT_INTERNAL;
+        goto out;
+    }
+    if (cli.start_k && cli.start_k > tsg_catalogue_count(cat)) {
+        error("--write-start %zu: the catalogue has %zu equilibri%s", cli.start_k,
+              tsg_catalogue_count(cat), tsg_catalogue_count(cat) == 1 ? "um" : "a");
+        rc = EXIT_USAGE;
+        goto out;
+    }
+    for (i = 0; cli.csv_prefix && i < sizeof tables / sizeof tables[0]; i++) {
+        size_t n = strlen(cli.csv_prefix) + 32;
+        char *name = malloc(n);
+        if (!name) {
+            rc = EXIT_INTERNAL;
+            goto out;
+        }
+        snprintf(name, n, "%s%s", cli.csv_prefix, tables[i].suffix);
+        rc = explore_write_file(name, cat, tables[i].write, NULL, 0, 0);
+        free(name);
+        if (rc >= 0)
+            goto out;
+    }
+    if (cli.start_k) {
+        rc = explore_write_file(cli.start_file, cat, NULL, text, len, cli.start_k - 1);
+        if (rc >= 0)
+            goto out;
+    }
+    if (fwrite(buf, 1, blen, stdout) != blen || fflush(stdout) != 0) {
+        error("write error on standard output: %s", strerror(errno));
+        rc = EXIT_USAGE;
+        goto out;
+    }
+    rc = EXIT_CONVERGED;
+    if (info.interrupted) {
+        error("interrupted: the catalogue covers the %zu of %zu starts solved", info.attempted,
+              info.starts);
+        rc = EXIT_NOCONV;
+    }
+    if (cli.stats) {
+        double ts, tm, tv, cpu_s = c1 - c0, wall = (t2 - t1) / 1e3;
+        tsg_catalogue_timing(cat, &ts, &tm, &tv);
+        fprintf(stderr,
+                "stats: read %.3f ms, explore %.3f ms (solves %.3f ms, merge %.3f ms, verify "
+                "%.3f ms), %zu starts, %.0f starts/s, cpu %.3f s, %.0f starts per cpu second, "
+                "%d threads\n",
+                t1 - t0, t2 - t1, 1e3 * ts, 1e3 * tm, 1e3 * tv, info.attempted,
+                wall > 0 ? (double)info.attempted / wall : 0, cpu_s,
+                cpu_s > 0 ? (double)info.attempted / cpu_s : 0, info.options.threads);
+    }
+out:
+#ifdef TSG_HAVE_MPI
+    rc = tsg_mpi_bcast_int(rc);
+#endif
+    free(buf);
+    free(text);
+    tsg_catalogue_free(cat);
+    tsg_problem_free(problem);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     struct cli cli;
     int rc;
 
     gsl_set_error_handler_off();
+#ifdef TSG_HAVE_MPI
+    {
+        /* build/tensegrity-mpi: only rank 0 speaks (src/explore_mpi.c) */
+        int mpi_size;
+        if (tsg_mpi_init(&argc, &argv, &mpi_size) != 0) {
+            if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+                tsg_mpi_abort(EXIT_INTERNAL);
+        }
+    }
+#endif
     if (argc >= 2 && strcmp(argv[1], "path") == 0)
         rc = path_main(argc - 1, argv + 1);
+    else if (argc >= 2 && strcmp(argv[1], "explore") == 0)
+        rc = explore_main(argc - 1, argv + 1);
     else
         rc = parse_args(argc, argv, &cli);
     if (rc < 0)
@@ -952,5 +1529,8 @@ int main(int argc, char **argv)
         if (rc == EXIT_CONVERGED || rc == EXIT_NOCONV)
             rc = EXIT_USAGE;
     }
+#ifdef TSG_HAVE_MPI
+    tsg_mpi_finalize();
+#endif
     return rc;
 }

@@ -573,6 +573,22 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
         }
     }
     {
+        /* events between the fixed steps: changes of the stability class */
+        size_t i, ns = tsg_result_nsteps(r), said = 0;
+        for (i = 1; i < ns; i++) {
+            const tsg_step *a = tsg_result_step(r, i - 1), *b = tsg_result_step(r, i);
+            if (a->stab_class == TSG_STAB_UNKNOWN || b->stab_class == TSG_STAB_UNKNOWN ||
+                (a->stab_class == b->stab_class && a->stab_index == b->stab_index))
+                continue;
+            fputs(said++ ? "                 " : "  stability:     ", out);
+            fprintf(out, "%s (index %zu) at load factor %.*g, %s (index %zu) at %.*g: an "
+                    "eigenvalue crossed zero between them (tensegrity path locates it)\n",
+                    tsg_stab_class_name(a->stab_class), a->stab_index, REPORT_DIGITS,
+                    a->load_factor, tsg_stab_class_name(b->stab_class), b->stab_index,
+                    REPORT_DIGITS, b->load_factor);
+        }
+    }
+    {
         tsg_newton_comparison c;
         if (tsg_result_newton_comparison(r, &c)) {
             if (!c.converged)

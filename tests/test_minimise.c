@@ -148,9 +148,9 @@ static void slack_tests(void)
             double lo = before->load_factor, hi = tsg_result_step(r, ev.step)->load_factor;
             double q[12], qlo[12], qt[12];
             size_t which = 0, wlo = 0;
-            newton_extension(lo, q, qt, &wlo);
             memcpy(q, before->q, sizeof q);
             memcpy(qlo, q, sizeof q);
+            newton_extension(lo, q, qt, &wlo);
             while (hi - lo > 1e-10) {
                 double mid = 0.5 * (lo + hi), e = newton_extension(mid, qlo, qt, &which);
                 if (e > 0) {
