@@ -22,16 +22,16 @@ OPT     ?= -O3 -g
 CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
+LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm -pthread
 BUILD   ?= build
 
-LIB_SRC  := $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_SRC  := $(filter-out src/main.c src/explore_mpi.c,$(wildcard src/*.c))
 LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 HEADERS  := $(wildcard include/*.h src/*.h)
 
-.PHONY: all deps demo test check bench asan clean FORCE
+.PHONY: all deps demo test check bench asan clean FORCE mpi
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff
 
@@ -45,7 +45,7 @@ demo: deps
 test: deps
 	@$(MAKE) --no-print-directory check
 
-check: all
+check: all $(MPI_BIN)
 	@sh tests/run.sh $(BUILD)
 
 bench: all $(BUILD)/bench_path
@@ -87,6 +87,35 @@ $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
 
 $(BUILD) $(BUILD)/obj $(BUILD)/tests:
+	mkdir -p $@
+
+# Optional: tensegrity explore across processes (docs/explore.md).  `make mpi`
+# builds $(BUILD)/tensegrity-mpi from the same sources with mpicc and
+# -DTSG_HAVE_MPI (src/explore_mpi.c is compiled only here), in $(BUILD)/mpi
+# and without Ipopt: Debian's Ipopt links MUMPS' sequential MPI stubs, whose
+# MPI_Init would stand in for Open MPI's.  `make check` builds it too when
+# mpicc and mpirun are installed.
+MPICC   ?= mpicc
+HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && echo yes)
+MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
+MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/main.c src/explore_mpi.c)
+
+mpi:
+	@command -v $(MPICC) >/dev/null 2>&1 || { echo "make mpi: $(MPICC) not found (apt-get install libopenmpi-dev openmpi-bin)" >&2; exit 2; }
+	@$(MAKE) --no-print-directory $(BUILD)/tensegrity-mpi
+
+$(BUILD)/tensegrity-mpi: FORCE
+	@$(MAKE) --no-print-directory NO_IPOPT=1 BUILD=$(BUILD)/mpi $(BUILD)/mpi/mpi-bin
+	@cmp -s $(BUILD)/mpi/mpi-bin $@ || cp $(BUILD)/mpi/mpi-bin $@
+
+$(BUILD)/mpi-bin: $(MPI_OBJ)
+	$(MPICC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/mpi-obj/%.o: src/%.c $(HEADERS) $(BUILD)/flags | $(BUILD)/mpi-obj
+	$(MPICC) $(CFLAGS) -DTSG_HAVE_MPI -Isrc -c $< -o $@
+$(BUILD)/mpi-obj/render.o: $(BUILD)/gen/viewer_html.h
+
+$(BUILD)/mpi-obj:
 	mkdir -p $@
 
 clean:

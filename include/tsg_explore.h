@@ -16,6 +16,13 @@
 extern "C" {
 #endif
 
+/* Default iteration limit per start.  Newton from a random start either
+   converges within about 30 iterations or wanders: on Example 1 (n = 3,
+   4000 starts) the limit 100 of solver.max_iter gives 363 converged starts
+   and 90 distinct equilibria, 30 gives 359 and 89 in half the time
+   (docs/explore.md). */
+#define TSG_EXPLORE_MAX_ITER 30
+
 /* Symmetry that deduplication works modulo. */
 typedef enum {
     TSG_SYMMETRY_NONE = 0,  /* distinct up to planar rigid motion only */
@@ -57,8 +64,9 @@ typedef struct {
     /* the solve of each start */
     int method_set;         /* 1: use `method`; 0: the problem's solver.method */
     tsg_method method;
-    int max_iter;           /* Newton iterations per start; 0: the problem's
-                               solver.max_iter (default 0) */
+    int max_iter;           /* iteration limit per start (Newton's, or the
+                               polish of a minimiser); 0: the problem's
+                               solver.max_iter (default TSG_EXPLORE_MAX_ITER) */
     /* deduplication */
     double tol;             /* two equilibria are the same when, after the best
                                planar rigid motion (where there are rigid

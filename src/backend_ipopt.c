@@ -37,20 +37,20 @@ typedef struct {
     const double *lv;
     unsigned flags;
     size_t na, ncon, nnz_jac;
-    size_t *act;          /* na active indices into q */
-    long *pos;            /* nq: position among the active ones, or -1 */
-    size_t *con;          /* ncon live constraints (indices into all of them) */
-    size_t *jstart;       /* ncon + 1: first Jacobian entry of each live one */
-    size_t *jq;           /* nnz: the coordinate (index into q) of each entry */
-    double *c;            /* nq: q_i = c_i x_i */
+    size_t *act;    /* na active indices into q */
+    long *pos;      /* nq: position among the active ones, or -1 */
+    size_t *con;    /* ncon live constraints (indices into all of them) */
+    size_t *jstart; /* ncon + 1: first Jacobian entry of each live one */
+    size_t *jq;     /* nnz: the coordinate (index into q) of each entry */
+    double *c;      /* nq: q_i = c_i x_i */
     double lmax, pscale;
     double *x, *xlo, *xhi, *zl, *zu; /* na */
     double *gl, *gu, *gx, *lam;      /* ncon (gx: values at the end) */
     double *q, *grad, *f, *gall;     /* nq, nq, nq, ncon_all */
-    double *H;            /* nq x nq dense Hessian */
-    double *cmult;        /* ncon_all: multipliers handed to tsg_constraints_hessian */
+    double *H;                       /* nq x nq dense Hessian */
+    double *cmult;                   /* ncon_all: multipliers handed to tsg_constraints_hessian */
     int iterations;
-    int domain_errors;    /* evaluations that hit a zero-length tie */
+    int domain_errors; /* evaluations that hit a zero-length tie */
 } ipopt_ws;
 
 static void ipopt_ws_free(void *p)
@@ -112,8 +112,8 @@ static void *ipopt_ws_alloc(const tsg_model *m)
     w->H = malloc(nq * nq * sizeof *w->H);
     w->cmult = calloc(nc + 1, sizeof *w->cmult);
     if (!w->act || !w->pos || !w->con || !w->jstart || !w->jq || !w->c || !w->x || !w->xlo ||
-        !w->xhi || !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q ||
-        !w->grad || !w->f || !w->gall || !w->H || !w->cmult) {
+        !w->xhi || !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q || !w->grad ||
+        !w->f || !w->gall || !w->H || !w->cmult) {
         ipopt_ws_free(w);
         return NULL;
     }
@@ -254,8 +254,7 @@ static Bool eval_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, N
 
 static Bool count_iterations(Index alg_mod, Index iter_count, Number obj_value, Number inf_pr,
                              Number inf_du, Number mu, Number d_norm, Number regularization,
-                             Number alpha_du, Number alpha_pr, Index ls_trials,
-                             UserDataPtr data)
+                             Number alpha_du, Number alpha_pr, Index ls_trials, UserDataPtr data)
 {
     ipopt_ws *w = data;
     (void)alg_mod, (void)obj_value, (void)inf_pr, (void)inf_du, (void)mu, (void)d_norm;
@@ -269,26 +268,44 @@ static Bool count_iterations(Index alg_mod, Index iter_count, Number obj_value, 
 static const char *status_words(enum ApplicationReturnStatus s)
 {
     switch (s) {
-    case Solve_Succeeded: return "Solve_Succeeded: Optimal Solution Found";
-    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Solve_Succeeded:
+        return "Solve_Succeeded: Optimal Solution Found";
+    case Solved_To_Acceptable_Level:
+        return "Solved_To_Acceptable_Level";
     case Infeasible_Problem_Detected:
         return "Infeasible_Problem_Detected: converged to a point of local infeasibility";
-    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Diverging_Iterates: return "Diverging_Iterates: problem might be unbounded";
-    case User_Requested_Stop: return "User_Requested_Stop";
-    case Feasible_Point_Found: return "Feasible_Point_Found";
-    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Restoration_Failed: return "Restoration_Failed";
-    case Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Invalid_Option: return "Invalid_Option";
-    case Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Insufficient_Memory: return "Insufficient_Memory";
-    case Internal_Error: return "Internal_Error";
+    case Search_Direction_Becomes_Too_Small:
+        return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates:
+        return "Diverging_Iterates: problem might be unbounded";
+    case User_Requested_Stop:
+        return "User_Requested_Stop";
+    case Feasible_Point_Found:
+        return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded:
+        return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed:
+        return "Restoration_Failed";
+    case Error_In_Step_Computation:
+        return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded:
+        return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom:
+        return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition:
+        return "Invalid_Problem_Definition";
+    case Invalid_Option:
+        return "Invalid_Option";
+    case Invalid_Number_Detected:
+        return "Invalid_Number_Detected";
+    case Unrecoverable_Exception:
+        return "Unrecoverable_Exception";
+    case NonIpopt_Exception_Thrown:
+        return "NonIpopt_Exception_Thrown";
+    case Insufficient_Memory:
+        return "Insufficient_Memory";
+    case Internal_Error:
+        return "Internal_Error";
     }
     return "unknown return status";
 }
@@ -399,8 +416,9 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
                                (Index)w->nnz_jac, (Index)(w->na * (w->na + 1) / 2), 0, eval_f,
                                eval_g, eval_grad_f, eval_jac_g, eval_h);
         if (!p) {
-            snprintf(info->reason, sizeof info->reason, "Ipopt rejected the problem");
-            return TSG_ENOMEM;
+            snprintf(info->reason, sizeof info->reason,
+                     "Ipopt rejected the problem (CreateIpoptProblem)");
+            return TSG_EBACKEND;
         }
         ok = AddIpoptStrOption(p, "option_file_name", "") &&
              AddIpoptIntOption(p, "print_level", 0) && AddIpoptStrOption(p, "sb", "yes") &&
@@ -423,8 +441,8 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     if (st == TSG_OK)
         st = tsg_residual(m, lv, w->q, w->f, &scale);
     if (st != TSG_OK) {
-        snprintf(info->reason, sizeof info->reason, "Ipopt: %s; the final state is outside the model",
-                 status_words(res));
+        snprintf(info->reason, sizeof info->reason,
+                 "Ipopt: %s; the final state is outside the model", status_words(res));
         return st;
     }
     memcpy(q, w->q, nq * sizeof *q);
@@ -495,16 +513,14 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
    eval_grad_f and the eval_jac_g triplets (grad, na), and its Hessian from
    the eval_h triplets, both triangles filled (hess, na x na row-major).
    Any output may be NULL.  TSG_ENOMEM, or the status of an evaluation. */
-tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
-                                const unsigned char *active, const tsg_options *o,
-                                const double *q, double obj_factor, const double *lambda,
-                                double *scale, size_t *na, double *c, double *lag, double *grad,
-                                double *hess);
-tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
-                                const unsigned char *active, const tsg_options *o,
-                                const double *q, double obj_factor, const double *lambda,
-                                double *scale, size_t *na, double *c, double *lag, double *grad,
-                                double *hess)
+tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsigned char *active,
+                                const tsg_options *o, const double *q, double obj_factor,
+                                const double *lambda, double *scale, size_t *na, double *c,
+                                double *lag, double *grad, double *hess);
+tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsigned char *active,
+                                const tsg_options *o, const double *q, double obj_factor,
+                                const double *lambda, double *scale, size_t *na, double *c,
+                                double *lag, double *grad, double *hess)
 {
     ipopt_ws *w = ipopt_ws_alloc(m);
     char reason[128];
@@ -550,8 +566,7 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
         for (i = 0; i < w->na; i++)
             grad[i] *= obj_factor;
         eval_jac_g((Index)w->na, w->x, TRUE, (Index)w->ncon, (Index)nj, irow, jcol, NULL, w);
-        if (!eval_jac_g((Index)w->na, w->x, TRUE, (Index)w->ncon, (Index)nj, NULL, NULL, val,
-                        w))
+        if (!eval_jac_g((Index)w->na, w->x, TRUE, (Index)w->ncon, (Index)nj, NULL, NULL, val, w))
             goto out;
         for (k = 0; k < nj; k++)
             grad[jcol[k]] += lam[irow[k]] * val[k];
@@ -583,7 +598,7 @@ out:
     return st;
 }
 
-const tsg_backend tsg_backend_ipopt = { "ipopt", ipopt_ws_alloc, ipopt_ws_free, ipopt_solve };
+const tsg_backend tsg_backend_ipopt = {"ipopt", ipopt_ws_alloc, ipopt_ws_free, ipopt_solve};
 
 #else
 

@@ -10,10 +10,9 @@
    lever, N mm), so that its gradient is O(1) as well; and each constraint
    g_k / Lmax (a tie's extension or a top's height as a fraction of the
    longest strut), as NLopt's -g_k / Lmax <= 0 with tolerance
-   options->active_tol.  The initial step is options->max_angle_step for an
-   angle and options->max_length_step (a fraction of Lmax) for a base
-   coordinate, the same limits as Newton's (MMA and CCSAQ start their
-   asymptotes from their own default).
+   options->active_tol.  (None of the four algorithms uses NLopt's initial
+   step: MMA and CCSAQ start their asymptotes 1 from x, that is 1 rad or
+   Lmax, when a variable has no bounds.)
 
    Stopping: xtol_rel = ftol_rel = options->opt_tol, and at most
    options->opt_maxeval evaluations over all the runs below.
@@ -29,9 +28,10 @@
    the optimiser is started again from there while that residual decreases:
    at most NLOPT_MAX_RUNS runs of at most opt_maxeval / NLOPT_MAX_RUNS
    evaluations each; the best state is kept.  Measured on the constrained
-   test problems (tests/test_backends.c and loads around them), the relative
-   stationarity reached is 1e-16..5e-8 for SLSQP and 1e-10..2e-5 for MMA and
-   CCSAQ, against 5e-5 and worse for a single run.
+   test problems of tests/test_backends.c with loads from 9 to 20 N, the
+   relative stationarity reached is 3e-16..4e-8 for SLSQP, 3e-10..8e-6 for
+   MMA and 2e-13..2e-5 for CCSAQ (a single run: up to 6e-5).  MMA and CCSAQ
+   thus do not always meet a KKT tolerance of 1e-6.
 
    Multipliers: NLopt's algorithms do not report them, so they are the
    least-squares solution of the stationarity condition over the active
@@ -71,27 +71,27 @@ typedef struct {
     /* per solve */
     const tsg_model *model;
     const double *lv;
-    unsigned flags;     /* options->constraints */
-    size_t na, ncon;    /* active coordinates, live constraints */
-    size_t *act;        /* na active indices into q */
-    long *pos;          /* nq: position of q_i among the active ones, or -1 */
-    size_t *con;        /* ncon live constraints (indices into all of them) */
-    double *c;          /* nq: q_i = c_i x_i */
+    unsigned flags;  /* options->constraints */
+    size_t na, ncon; /* active coordinates, live constraints */
+    size_t *act;     /* na active indices into q */
+    long *pos;       /* nq: position of q_i among the active ones, or -1 */
+    size_t *con;     /* ncon live constraints (indices into all of them) */
+    double *c;       /* nq: q_i = c_i x_i */
     double lmax, pscale;
-    double *x, *xbest, *xlo, *xhi, *ctol, *dx; /* na (ctol: ncon_all) */
-    double *q, *grad, *f;                      /* nq scratch */
-    double *gall;                              /* ncon_all constraint values */
-    double *mult, *lmult, *umult;              /* ncon_all, nq, nq: multipliers */
+    double *x, *xbest, *xlo, *xhi, *ctol; /* na (ctol: ncon_all) */
+    double *q, *grad, *f;                 /* nq scratch */
+    double *gall;                         /* ncon_all constraint values */
+    double *mult, *lmult, *umult;         /* ncon_all, nq, nq: multipliers */
     nlopt_opt opt;
     int nevals;
-    tsg_status fail;    /* TSG_EDOMAIN when a callback hit a zero-length tie */
+    tsg_status fail; /* TSG_EDOMAIN when a callback hit a zero-length tie */
     /* least squares: at most nq rows and ncon_all + 2 nq columns (big); A
        holds 2 big^2 doubles (the matrix and its transpose), V big^2 */
     double *A, *V, *S, *work, *b, *y, *cnorm;
-    size_t *col;        /* what each column is: constraint k, or ncon_all + i
-                           for the lower bound of q_i, or ncon_all + nq + i
-                           for its upper bound */
-    size_t *var;        /* projection: the coordinates it may move */
+    size_t *col; /* what each column is: constraint k, or ncon_all + i
+                    for the lower bound of q_i, or ncon_all + nq + i
+                    for its upper bound */
+    size_t *var; /* projection: the coordinates it may move */
 } nlopt_ws;
 
 static void nlopt_ws_free(void *p)
@@ -108,7 +108,6 @@ static void nlopt_ws_free(void *p)
     free(w->xlo);
     free(w->xhi);
     free(w->ctol);
-    free(w->dx);
     free(w->q);
     free(w->grad);
     free(w->f);
@@ -146,7 +145,6 @@ static void *nlopt_ws_alloc(const tsg_model *m)
     w->xlo = malloc(nq * sizeof *w->xlo);
     w->xhi = malloc(nq * sizeof *w->xhi);
     w->ctol = malloc((nc + 1) * sizeof *w->ctol);
-    w->dx = malloc(nq * sizeof *w->dx);
     w->q = malloc(nq * sizeof *w->q);
     w->grad = malloc(nq * sizeof *w->grad);
     w->f = malloc(nq * sizeof *w->f);
@@ -164,9 +162,8 @@ static void *nlopt_ws_alloc(const tsg_model *m)
     w->col = malloc(big * sizeof *w->col);
     w->var = malloc(nq * sizeof *w->var);
     if (!w->act || !w->pos || !w->con || !w->c || !w->x || !w->xbest || !w->xlo || !w->xhi ||
-        !w->ctol || !w->dx || !w->q || !w->grad || !w->f || !w->gall || !w->mult ||
-        !w->lmult || !w->umult || !w->A || !w->V || !w->S || !w->work || !w->b || !w->y ||
-        !w->cnorm || !w->col || !w->var) {
+        !w->ctol || !w->q || !w->grad || !w->f || !w->gall || !w->mult || !w->lmult || !w->umult ||
+        !w->A || !w->V || !w->S || !w->work || !w->b || !w->y || !w->cnorm || !w->col || !w->var) {
         nlopt_ws_free(w);
         return NULL;
     }
@@ -460,17 +457,14 @@ static nlopt_result nlopt_run(nlopt_ws *w, const char *name, nlopt_algorithm alg
     if (!w->opt)
         return NLOPT_OUT_OF_MEMORY;
     if (nlopt_set_min_objective(w->opt, nlopt_objective, w) < 0 ||
-        nlopt_set_lower_bounds(w->opt, w->xlo) < 0 ||
-        nlopt_set_upper_bounds(w->opt, w->xhi) < 0 ||
-        nlopt_set_xtol_rel(w->opt, o->opt_tol) < 0 ||
-        nlopt_set_ftol_rel(w->opt, o->opt_tol) < 0 ||
+        nlopt_set_lower_bounds(w->opt, w->xlo) < 0 || nlopt_set_upper_bounds(w->opt, w->xhi) < 0 ||
+        nlopt_set_xtol_rel(w->opt, o->opt_tol) < 0 || nlopt_set_ftol_rel(w->opt, o->opt_tol) < 0 ||
         nlopt_set_maxeval(w->opt, maxeval) < 0 ||
-        nlopt_set_initial_step(w->opt, w->dx) < 0 ||
         (w->ncon > 0 && nlopt_add_inequality_mconstraint(w->opt, (unsigned)w->ncon,
                                                          nlopt_constraints, w, w->ctol) < 0)) {
         const char *msg = nlopt_get_errmsg(w->opt);
-        snprintf(reason, len, "NLopt %s rejected the problem%s%s", name,
-                 msg ? ": " : "", msg ? msg : "");
+        snprintf(reason, len, "NLopt %s rejected the problem%s%s", name, msg ? ": " : "",
+                 msg ? msg : "");
         nlopt_destroy(w->opt);
         w->opt = NULL;
         return NLOPT_INVALID_ARGS;
@@ -478,8 +472,8 @@ static nlopt_result nlopt_run(nlopt_ws *w, const char *name, nlopt_algorithm alg
     res = nlopt_optimize(w->opt, w->x, &fval);
     if (res < 0 && res != NLOPT_FORCED_STOP && res != NLOPT_ROUNDOFF_LIMITED) {
         const char *msg = nlopt_get_errmsg(w->opt);
-        snprintf(reason, len, "NLopt %s: %s%s%s", name,
-                 nlopt_result_to_string(res), msg ? ": " : "", msg ? msg : "");
+        snprintf(reason, len, "NLopt %s: %s%s%s", name, nlopt_result_to_string(res),
+                 msg ? ": " : "", msg ? msg : "");
     }
     nlopt_destroy(w->opt);
     w->opt = NULL;
@@ -487,9 +481,8 @@ static nlopt_result nlopt_run(nlopt_ws *w, const char *name, nlopt_algorithm alg
 }
 
 static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_model *m,
-                              const double *lv,
-                              const unsigned char *active, const tsg_options *o, void *ws,
-                              double *q, tsg_backend_info *info)
+                              const double *lv, const unsigned char *active, const tsg_options *o,
+                              void *ws, double *q, tsg_backend_info *info)
 {
     nlopt_ws *w = ws;
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
@@ -531,7 +524,6 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
         w->x[i] = w->q[a] / w->c[a];
         w->xlo[i] = isfinite(lo[a]) ? lo[a] / w->c[a] : -HUGE_VAL;
         w->xhi[i] = isfinite(hi[a]) ? hi[a] / w->c[a] : HUGE_VAL;
-        w->dx[i] = (a % TSG_QPS) >= TSG_Q_EPS ? o->max_angle_step : o->max_length_step;
     }
     /* live constraints: those that involve an active coordinate; the others
        are constants, which must hold at the start */
@@ -572,8 +564,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     for (run = 0; run < NLOPT_MAX_RUNS && w->na > 0 && w->nevals < o->opt_maxeval; run++) {
         int left = o->opt_maxeval - w->nevals, cap = o->opt_maxeval / NLOPT_MAX_RUNS;
         double r;
-        res = nlopt_run(w, name, alg, o, cap > 0 && cap < left ? cap : left, runmsg,
-                        sizeof runmsg);
+        res = nlopt_run(w, name, alg, o, cap > 0 && cap < left ? cap : left, runmsg, sizeof runmsg);
         if (w->fail == TSG_EDOMAIN || res == NLOPT_INVALID_ARGS || res == NLOPT_OUT_OF_MEMORY)
             break;
         if (res == NLOPT_SUCCESS || res == NLOPT_FTOL_REACHED || res == NLOPT_XTOL_REACHED)
@@ -586,9 +577,9 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
             break;
         best = r;
         memcpy(w->xbest, w->x, w->na * sizeof *w->x);
-        if (r <= o->opt_tol || (res != NLOPT_SUCCESS && res != NLOPT_FTOL_REACHED &&
-                                res != NLOPT_XTOL_REACHED && res != NLOPT_ROUNDOFF_LIMITED &&
-                                res != NLOPT_MAXEVAL_REACHED))
+        if (r <= o->opt_tol ||
+            (res != NLOPT_SUCCESS && res != NLOPT_FTOL_REACHED && res != NLOPT_XTOL_REACHED &&
+             res != NLOPT_ROUNDOFF_LIMITED && res != NLOPT_MAXEVAL_REACHED))
             break;
     }
     info->iterations = w->nevals;
@@ -596,8 +587,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
         /* the first run failed outright */
         if (w->fail == TSG_EDOMAIN) {
             snprintf(info->reason, sizeof info->reason,
-                     "NLopt %s stopped: an evaluation hit a zero-length tie",
-                     name);
+                     "NLopt %s stopped: an evaluation hit a zero-length tie", name);
             return TSG_EDOMAIN;
         }
         snprintf(info->reason, sizeof info->reason, "%s", runmsg[0] ? runmsg : "NLopt failed");
@@ -630,8 +620,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     switch (fail_res) {
     case NLOPT_MAXEVAL_REACHED:
         snprintf(info->reason, sizeof info->reason,
-                 "NLopt %s: MAXEVAL_REACHED after %d evaluations", name,
-                 w->nevals);
+                 "NLopt %s: MAXEVAL_REACHED after %d evaluations", name, w->nevals);
         break;
     case NLOPT_ROUNDOFF_LIMITED:
         snprintf(info->reason, sizeof info->reason,
@@ -642,8 +631,8 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
         if (runmsg[0])
             snprintf(info->reason, sizeof info->reason, "%s", runmsg);
         else
-            snprintf(info->reason, sizeof info->reason, "NLopt %s: %s",
-                     name, nlopt_result_to_string(fail_res));
+            snprintf(info->reason, sizeof info->reason, "NLopt %s: %s", name,
+                     nlopt_result_to_string(fail_res));
         break;
     }
     return TSG_ENOCONV;
@@ -673,10 +662,10 @@ static tsg_status lbfgs_solve(const tsg_model *m, const double *lv, const unsign
     return nlopt_solve("LD_LBFGS", NLOPT_LD_LBFGS, m, lv, active, o, ws, q, info);
 }
 
-const tsg_backend tsg_backend_slsqp = { "slsqp", nlopt_ws_alloc, nlopt_ws_free, slsqp_solve };
-const tsg_backend tsg_backend_mma = { "mma", nlopt_ws_alloc, nlopt_ws_free, mma_solve };
-const tsg_backend tsg_backend_ccsaq = { "ccsaq", nlopt_ws_alloc, nlopt_ws_free, ccsaq_solve };
-const tsg_backend tsg_backend_lbfgs = { "lbfgs", nlopt_ws_alloc, nlopt_ws_free, lbfgs_solve };
+const tsg_backend tsg_backend_slsqp = {"slsqp", nlopt_ws_alloc, nlopt_ws_free, slsqp_solve};
+const tsg_backend tsg_backend_mma = {"mma", nlopt_ws_alloc, nlopt_ws_free, mma_solve};
+const tsg_backend tsg_backend_ccsaq = {"ccsaq", nlopt_ws_alloc, nlopt_ws_free, ccsaq_solve};
+const tsg_backend tsg_backend_lbfgs = {"lbfgs", nlopt_ws_alloc, nlopt_ws_free, lbfgs_solve};
 
 #else
 

@@ -52,7 +52,7 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->base_radius = 0.25;
     o->method_set = 0;
     o->method = TSG_METHOD_NEWTON;
-    o->max_iter = 0;
+    o->max_iter = TSG_EXPLORE_MAX_ITER;
     o->tol = 1e-6;
     o->symmetry = TSG_SYMMETRY_NONE;
     o->radius = 0;
@@ -718,6 +718,7 @@ typedef struct {
     size_t *done;                /* per ring slot: records written */
     size_t next;                 /* next of my starts to hand out (0..total) */
     size_t released;             /* my blocks consumed */
+    size_t inflight;             /* chunks being solved */
     tsg_status err;
     pthread_mutex_t mu;
     pthread_cond_t cv;
@@ -750,7 +751,7 @@ static void *work(void *arg)
     for (;;) {
         size_t k, off, nb, cnt, c, slot;
         tsg_status st = TSG_OK;
-        if (rs->err != TSG_OK || rs->next >= rs->total)
+        if (rs->err != TSG_OK || rs->next >= rs->total || stopped(ex))
             break;
         locate(rs, rs->next, &k, &off);
         if (k >= rs->released + rs->ring) {
@@ -762,27 +763,55 @@ static void *work(void *arg)
         /* only the last of my blocks can be short, so my start u is at
            (u / BLOCK, u % BLOCK) */
         rs->next += cnt;
+        rs->inflight++;
         slot = k % rs->ring;
         pthread_mutex_unlock(&rs->mu);
         for (c = 0; c < cnt; c++) {
             size_t start = (rs->first + k * rs->stride) * TSG_EXPLORE_BLOCK + off + c;
             double *rec = rs->buf[slot] + (off + c) * ex->stride;
-            if (st == TSG_OK && !stopped(ex)) {
+            if (st == TSG_OK && !stopped(ex))
                 st = solve_start(ex, ta->w, start, rec);
-            } else {
-                memset(rec, 0, ex->stride * sizeof *rec);
-                rec[REC_OUTCOME] = OUTCOME_SKIPPED;
-            }
+            else
+                rec[REC_OUTCOME] = OUTCOME_SKIPPED; /* the rest is not read */
         }
         pthread_mutex_lock(&rs->mu);
         if (st != TSG_OK && rs->err == TSG_OK)
             rs->err = st;
         rs->done[slot] += cnt;
-        if (rs->done[slot] == nb || st != TSG_OK)
-            pthread_cond_broadcast(&rs->cv);
+        rs->inflight--;
+        pthread_cond_broadcast(&rs->cv);
     }
     pthread_mutex_unlock(&rs->mu);
     return NULL;
+}
+
+/* Waits (rs->mu held) until block k of mine is complete, or, once stopped,
+   until no chunk is in flight; then marks its starts nobody took as not
+   attempted.  Returns 0 if the block has none taken (stopped before it). */
+static int wait_block(run_state *rs, size_t k)
+{
+    const size_t slot = k % rs->ring, nb = my_block_starts(rs, k), u0 = k * TSG_EXPLORE_BLOCK;
+    size_t off;
+    while (rs->done[slot] < nb && rs->err == TSG_OK) {
+        struct timespec until;
+        if (stopped(rs->ex) && rs->inflight == 0)
+            break;
+        /* the stop flag is set by a signal handler, which wakes nobody:
+           look again every 50 ms */
+        clock_gettime(CLOCK_REALTIME, &until);
+        until.tv_nsec += 50000000L;
+        if (until.tv_nsec >= 1000000000L)
+            until.tv_sec++, until.tv_nsec -= 1000000000L;
+        pthread_cond_timedwait(&rs->cv, &rs->mu, &until);
+    }
+    if (rs->err != TSG_OK || rs->done[slot] == nb)
+        return 1;
+    if (rs->next <= u0)
+        return 0;
+    for (off = rs->next - u0; off < nb; off++)
+        rs->buf[slot][off * rs->ex->stride + REC_OUTCOME] = OUTCOME_SKIPPED;
+    rs->done[slot] = nb;
+    return 1;
 }
 
 tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
@@ -817,7 +846,7 @@ tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
         goto out;
     }
     for (s = 0; s < rs.ring; s++)
-        if (!(rs.buf[s] = malloc(TSG_EXPLORE_BLOCK * ex->stride * sizeof **rs.buf))) {
+        if (!(rs.buf[s] = calloc(TSG_EXPLORE_BLOCK * ex->stride, sizeof **rs.buf))) {
             st = TSG_ENOMEM;
             goto out;
         }
@@ -834,14 +863,14 @@ tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
     if (started == 0)
         st = TSG_ENOMEM;
     for (k = 0; k < rs.nmine && st == TSG_OK; k++) {
-        const size_t slot = k % rs.ring, nb = my_block_starts(&rs, k);
+        const size_t slot = k % rs.ring;
+        int any;
         pthread_mutex_lock(&rs.mu);
-        while (rs.done[slot] < nb && rs.err == TSG_OK)
-            pthread_cond_wait(&rs.cv, &rs.mu);
+        any = wait_block(&rs, k);
         st = rs.err;
         pthread_mutex_unlock(&rs.mu);
-        if (st != TSG_OK)
-            break;
+        if (st != TSG_OK || !any)
+            break; /* stopped: the blocks from here on were not started */
         st = consume(ex, first + k * stride, rs.buf[slot], user);
         pthread_mutex_lock(&rs.mu);
         if (st != TSG_OK && rs.err == TSG_OK)
@@ -1028,7 +1057,8 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
     const size_t nb = block_starts(ex, b);
     double t0 = seconds();
     size_t i;
-    if (b != ex->merged_blocks)
+    /* blocks may be left out (never started after a stop), not repeated */
+    if (b < ex->merged_blocks)
         return TSG_EINVAL;
     for (i = 0; i < nb; i++) {
         const double *r = rec + i * ex->stride;
@@ -1049,7 +1079,7 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
             ex->failed[code]++;
         }
     }
-    ex->merged_blocks++;
+    ex->merged_blocks = b + 1;
     ex->t_merge += seconds() - t0;
     if (ex->progress &&
         ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->o.starts

@@ -34,13 +34,15 @@ typedef tsg_status (*tsg_explorer_consume)(tsg_explorer *ex, size_t block, const
                                            void *user);
 
 /* Computes blocks first, first + stride, first + 2 stride, ... with the
-   threads.  Stops early (marking the rest "not attempted") when *stop is set
-   or progress asks; the blocks are still all handed to consume. */
+   threads.  Stops early when *stop is set or progress asks: the starts
+   being solved are finished, the rest of their blocks marked "not
+   attempted", and the blocks not begun are not handed to consume. */
 tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
                             tsg_explorer_consume consume, void *user);
 
 /* Merges block b's records into the catalogue being built.  Blocks must be
-   merged in increasing order, each once.  Calls the progress callback. */
+   merged in increasing order, each at most once (a block left out counts as
+   not attempted).  Calls the progress callback. */
 tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec);
 
 /* Sets the callback that tsg_explorer_merge() calls. */

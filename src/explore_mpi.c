@@ -103,7 +103,7 @@ static tsg_status receive_upto(tsg_explorer *ex, root_state *rs, size_t upto)
         const size_t cnt = tsg_explorer_block_size(ex, rs->next);
         tsg_status st;
         if (from == 0)
-            return TSG_EINVAL; /* rank 0's own blocks come through root_consume */
+            continue; /* rank 0's own: not started, after a stop */
         if (MPI_Recv(rs->buf, (int)cnt, MPI_DOUBLE, from, TAG_BLOCK, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE) != MPI_SUCCESS)
             return TSG_EIO;

@@ -977,7 +977,8 @@ static void explore_usage(FILE *out)
           "                        does not depend on it\n"
           "  --method NAME         solve each start with NAME, not the file's solver.method\n"
           "                        (newton finds equilibria of every kind, minimisers minima)\n"
-          "  --max-iter N          Newton iterations per start (default: solver.max_iter)\n"
+          "  --max-iter N          iteration limit per start (default 30; 0: the file's\n"
+          "                        solver.max_iter)\n"
           "  --tol X               equilibria within X are the same (lengths over the\n"
           "                        longest strut, angles in rad; default 1e-6)\n"
           "  --symmetry KIND       none (default), or cyclic: also the same modulo strut\n"
@@ -1139,7 +1140,7 @@ static int explore_args(int argc, char **argv, struct explore_cli *cli)
             cli->o.method_set = 1;
             break;
         case O_MAXIT:
-            rc = explore_count("--max-iter", optarg, 1, INT_MAX, &v);
+            rc = explore_count("--max-iter", optarg, 0, INT_MAX, &v);
             cli->o.max_iter = (int)v;
             break;
         case O_TOL:

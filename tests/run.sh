@@ -337,6 +337,137 @@ EOF
     fi
 fi
 
+# ---------------------------------------------------------------- explore
+# tensegrity explore (docs/explore.md): the table, JSON and CSV, the same
+# catalogue for 1 and 2 threads, a written start solved again, the option
+# errors, Ctrl-C, and the same catalogue under MPI with 1 and 2 ranks.
+if [ -x "$BIN" ] && [ -f problems/section2_5.json ]; then
+    P25=problems/section2_5.json
+    cli explore "$P25" --starts 500 --threads 1 </dev/null
+    expect 0 out "" "explore $P25: exit 0"
+    check "explore $P25: 4 distinct equilibria (the closed form's 4, tests/test_explore.c)" \
+        grep -q '^  distinct:      4 equilibria' "$TMP/stdout"
+    cli explore "$P25" --starts 500 --threads 1 --json </dev/null
+    cp "$TMP/stdout" "$TMP/explore1.json"
+    cli explore "$P25" --starts 500 --threads 2 --json </dev/null
+    check "explore --json: byte-identical for 1 and 2 threads" cmp -s "$TMP/explore1.json" "$TMP/stdout"
+    if [ "$have_python" = 1 ]; then
+        check "explore --json is valid JSON" python3 -m json.tool "$TMP/explore1.json" >/dev/null
+    fi
+    ne=$(json_count count "$TMP/explore1.json")
+    rm -rf "$TMP/ecsv"
+    mkdir "$TMP/ecsv"
+    cli explore problems/example1.json --starts 300 --csv "$TMP/ecsv/e1" --json </dev/null
+    ne1=$(json_count count "$TMP/stdout")
+    {
+        [ "$rc" -eq 0 ] || echo "exit status $rc"
+        if [ -z "$ne1" ]; then
+            echo "no count in the JSON"
+        else
+            csv_check "$TMP/ecsv/e1-equilibria.csv" "index,pi,verified,residual_max,residual_scale,newton3_max,stability,negative_eigenvalues,min_eigenvalue,valid,taut,min_tension,above_ground,min_top_z,strut_distance,tie_distance,touching,starts,first_start" "$ne1"
+            csv_check "$TMP/ecsv/e1-struts.csv" "index,strut,a,b,eps,beta,Ax,Ay,Az,start_a,start_b,start_eps,start_beta" "$((3 * ne1))"
+            csv_check "$TMP/ecsv/e1-ties.csv" "index,tie,name,length,free_length,tension" "$((9 * ne1))"
+        fi
+        [ "$(ls "$TMP/ecsv" | wc -l)" -eq 3 ] || echo "left behind: $(ls "$TMP/ecsv")"
+    } >"$TMP/why"
+    if [ -s "$TMP/why" ]; then
+        fail "explore --csv PREFIX"
+        show "$TMP/why"
+    else
+        pass "explore --csv PREFIX: 3 tables of $ne1 equilibria"
+    fi
+    # --write-start K FILE, then tensegrity solve FILE: converged, 0 iterations
+    cli explore "$P25" --starts 500 --write-start 2 "$TMP/start2.json" </dev/null
+    expect 0 out "" "explore --write-start 2 FILE: exit 0"
+    cli solve "$TMP/start2.json" --json </dev/null
+    {
+        [ "$rc" -eq 0 ] || echo "solve of the written start: exit status $rc"
+        grep -q '^      "iterations": 0,$' "$TMP/stdout" || echo "not 0 iterations"
+    } >"$TMP/why"
+    if [ -s "$TMP/why" ]; then
+        fail "the written start solves in 0 iterations"
+        show "$TMP/why"
+    else
+        pass "the written start solves in 0 iterations"
+    fi
+    cli explore "$P25" --starts 100 --write-start 9 "$TMP/start9.json" </dev/null
+    expect 2 empty "the catalogue has 4 equilibria" "explore --write-start 9: exit 2, says how many"
+    check "explore --write-start 9: no file left" [ ! -e "$TMP/start9.json" ]
+    # option errors: exit 2 and a message naming the option
+    for args in "--starts 0|--starts: expected a whole number" "--starts abc|--starts: expected a whole number" \
+        "--threads 0|--threads: expected a whole number from 1" "--symmetry mirror|unknown symmetry 'mirror'" \
+        "--eps-range 10,5|--eps-range: expected MIN < MAX" "--base-box 1,2,3|--base-box: expected" \
+        "--tol -1|--tol: expected a number > 0" "--method bogus|unknown method" "--frob|unknown option '--frob'" \
+        "--write-start 1|--write-start needs K and FILE" "--starts|needs a value" \
+        "--base-radius 1 --base-box 0,1,0,1|cannot both be given"; do
+        a=${args%%|*}
+        pat=${args#*|}
+        # shellcheck disable=SC2086
+        cli explore "$P25" $a </dev/null
+        expect 2 empty "$pat" "explore $a: exit 2, '$pat'"
+    done
+    cli explore </dev/null
+    expect 2 empty "no problem file given" "explore without a file: exit 2"
+    cli explore "$TMP/no-such.json" </dev/null
+    expect 2 empty "no-such.json" "explore of a missing file: exit 2"
+    badfile=$(sed -n 's/^\([^#][^	]*\)	3	.*/\1/p' tests/bad/expected.txt | head -n 1)
+    if [ -n "$badfile" ]; then
+        cli explore "tests/bad/$badfile" </dev/null
+        expect 3 empty "tests/bad/$badfile" "explore of a bad problem file: exit 3 as for solve"
+    fi
+    cli explore --help </dev/null
+    expect 0 out "" "explore --help: exit 0"
+    cli solve "$P25" explore </dev/null
+    expect 2 empty "" "explore as a second word is an unexpected argument: exit 2"
+    # Ctrl-C: stops cleanly, writes what was found, says so, exit 1
+    if [ -z "$VG" ]; then
+        "$BIN" explore "$P25" --starts 100000000 --threads 1 >"$TMP/int.out" 2>"$TMP/int.err" </dev/null &
+        ipid=$!
+        sleep 1
+        kill -INT "$ipid" 2>/dev/null
+        wait "$ipid"
+        rc=$?
+        {
+            [ "$rc" -eq 1 ] || echo "exit status $rc, expected 1"
+            grep -q '^  INTERRUPTED: ' "$TMP/int.out" || echo "the table does not say INTERRUPTED"
+            grep -q 'interrupted: the catalogue covers the' "$TMP/int.err" || echo "stderr does not say so"
+        } >"$TMP/why"
+        if [ -s "$TMP/why" ]; then
+            fail "explore stopped by SIGINT: the catalogue so far, exit 1"
+            show "$TMP/why"
+        else
+            pass "explore stopped by SIGINT: the catalogue so far, exit 1 ($(grep INTERRUPTED "$TMP/int.out" | sed 's/^ *//'))"
+        fi
+    fi
+    # MPI: the same catalogue with 1 and 2 ranks as in one process
+    MPIBIN=$BUILD/tensegrity-mpi
+    if command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1; then
+        if [ -n "$VG" ]; then
+            echo "NOTE: the MPI test is skipped under valgrind"
+        elif [ ! -x "$MPIBIN" ]; then
+            fail "$MPIBIN is not built (make mpi)"
+        else
+            "$BIN" explore problems/example1.json --starts 600 --threads 1 --json >"$TMP/mpi0.json" 2>"$TMP/mpi.err" </dev/null
+            for np in 1 2; do
+                ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -np $np \
+                    "$MPIBIN" explore problems/example1.json --starts 600 --threads 1 --json \
+                    >"$TMP/mpi$np.json" 2>"$TMP/mpi.err" </dev/null
+                rc=$?
+                if [ "$rc" -eq 0 ] && [ -s "$TMP/mpi$np.json" ] && cmp -s "$TMP/mpi0.json" "$TMP/mpi$np.json"; then
+                    pass "explore under MPI with $np rank(s): the single-process catalogue, byte for byte"
+                else
+                    fail "explore under MPI with $np rank(s): exit $rc, differs from one process"
+                    show "$TMP/mpi.err"
+                fi
+            done
+        fi
+    elif [ "${CI:-}" = true ]; then
+        fail "CI: mpicc or mpirun is missing, but the MPI test is mandatory in CI (.ci/run installs them)"
+    else
+        echo "NOTE: mpicc or mpirun not found: the MPI test of explore is skipped (apt-get install libopenmpi-dev openmpi-bin; make mpi)"
+    fi
+fi
+
 echo "# cli: $cli_pass passed, $cli_fail failed"
 total_pass=$((total_pass + cli_pass))
 total_fail=$((total_fail + cli_fail))

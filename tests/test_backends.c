@@ -3,9 +3,11 @@
    polish and cross-check are on the path:
    - Example 2 in one load step and Example 3 in four: every minimiser
      reaches Newton's equilibrium (a minimum) and the thesis' Table 4.12;
-     every two minimisers agree;
+     every two minimisers agree; without the caller's Newton polish they
+     still come within the thesis' printed precision;
    - tension and ground constraints: feasibility, multipliers >= 0,
      complementarity, stationarity of the Lagrangian, SLSQP against Ipopt;
+   - bounds (problems/slots.json): the slot forces' signs and stationarity;
    - error paths: LBFGS with constraints, evaluation limits, and silence
      (nothing printed on stdout or stderr);
    - Ipopt's exact Hessian of the Lagrangian (the triplets it is given)
@@ -30,13 +32,12 @@
 #include "test.h"
 #include "tsg.h"
 
-static const tsg_method all_minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA,
-                                             TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS,
-                                             TSG_METHOD_IPOPT };
+static const tsg_method all_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
+                                            TSG_METHOD_LBFGS, TSG_METHOD_IPOPT};
 #define NALL (sizeof all_minimisers / sizeof all_minimisers[0])
 /* those that enforce inequalities */
-static const tsg_method con_minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA,
-                                             TSG_METHOD_CCSAQ, TSG_METHOD_IPOPT };
+static const tsg_method con_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
+                                            TSG_METHOD_IPOPT};
 #define NCON (sizeof con_minimisers / sizeof con_minimisers[0])
 
 /* Agreement of two solutions of the same equilibrium in every coordinate
@@ -52,8 +53,10 @@ static const tsg_method con_minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA,
 /* ... and for MMA and CCSAQ, first-order methods stopped by ftol_rel: their
    stationarity at the constrained minima below was measured between 1e-10
    and 2e-5 depending on the load (src/backend_nlopt.c); 1e-4 bounds it with
-   a factor 5.  It is looser than the caller's kkt_tol, which they do not
-   always meet (see the report of the backends). */
+   a factor 5.  It is looser than the caller's kkt_tol (1e-6), which they
+   do not always meet: on the tension problem below CCSAQ's step 2 misses it
+   (1.9e-6, printed as a NOTE), and tests/test_minimise.c's 20-step
+   slack_lateral path shows it for both. */
 #define KKT_TOL_CCSA 1e-4
 
 static tsg_problem *load(const char *path)
@@ -95,8 +98,9 @@ static tsg_result *solve_with(tsg_problem *p, tsg_method method, const char *lab
     tsg_problem_options(p)->method = method;
     st = tsg_solve(p, &r, msg, sizeof msg);
     if (must_converge)
-        test_int(st, TSG_OK, "%s, %s: every step converged and passed the caller's "
-                             "cross-check (%s)",
+        test_int(st, TSG_OK,
+                 "%s, %s: every step converged and passed the caller's "
+                 "cross-check (%s)",
                  label, tsg_method_name(method), r ? tsg_result_message(r) : msg);
     else
         printf("NOTE: %s, %s: %s\n", label, tsg_method_name(method),
@@ -120,9 +124,8 @@ static int built_out_checks(void)
         if (mth == TSG_METHOD_IPOPT)
             expect = 0;
 #endif
-        test_int(tsg_method_available(mth), expect,
-                 "tsg_method_available(%s) (this build: %s)", tsg_method_name(mth),
-                 expect ? "built in" : "built out");
+        test_int(tsg_method_available(mth), expect, "tsg_method_available(%s) (this build: %s)",
+                 tsg_method_name(mth), expect ? "built in" : "built out");
         if (!expect) {
             tsg_problem *p = load("problems/example2.json");
             tsg_result *r = NULL;
@@ -173,7 +176,7 @@ static void example_checks(const char *path, size_t steps, const char *label,
                            const char *(*table)[2])
 {
     double qn[64], qs[NALL][64];
-    int have[NALL] = { 0 };
+    int have[NALL] = {0};
     tsg_problem *p;
     size_t k, l, j, c, nq;
     if (!newton_final(path, qn) || !(p = load(path)))
@@ -195,16 +198,16 @@ static void example_checks(const char *path, size_t steps, const char *label,
         test_le(max_diff(s->q, qn, nq), SAME_STATE,
                 "%s, %s: final state equals Newton's in every coordinate (max |dq|)", label,
                 tsg_method_name(mth));
-        test_int(s->stab_class, TSG_STAB_MINIMUM, "%s, %s: the state reached is a minimum",
-                 label, tsg_method_name(mth));
+        test_int(s->stab_class, TSG_STAB_MINIMUM, "%s, %s: the state reached is a minimum", label,
+                 tsg_method_name(mth));
         if (table)
             for (j = 0; j < nq / 4; j++)
                 for (c = 0; c < 2; c++) {
                     double exp = strtod(table[j][c], NULL);
                     /* one unit in the 4th decimal, as printed */
                     test_abs(s->q[4 * j + 2 + c], exp, 1e-4 * (1 + 1e-9),
-                             "%s, %s: Table 4.12 strut %zu %s = %s", label,
-                             tsg_method_name(mth), j + 1, c ? "beta" : "eps", table[j][c]);
+                             "%s, %s: Table 4.12 strut %zu %s = %s", label, tsg_method_name(mth),
+                             j + 1, c ? "beta" : "eps", table[j][c]);
                 }
         memcpy(qs[k], s->q, nq * sizeof *qs[k]);
         have[k] = 1;
@@ -222,8 +225,10 @@ static void example_checks(const char *path, size_t steps, const char *label,
 /* The minimisers on their own, without the caller's Newton polish: Example 2
    in one step.  They stop on NLopt's ftol_rel / xtol_rel (1e-12) or Ipopt's
    tol, so they come within about |grad| / lambda_min of the minimum:
-   observed max |dq| 2e-8 (SLSQP, LBFGS), 4e-6 (MMA), 6e-6 (CCSAQ), 1e-13
-   (Ipopt); 1e-4 leaves a margin of 15 and is the thesis' printed precision. */
+   observed max |dq| 2e-8 (SLSQP), 3e-8 (LBFGS), 3e-6 (MMA), 6e-6 (CCSAQ),
+   2e-13 (Ipopt); 1e-4 leaves a margin of 15 and is the thesis' printed
+   precision.  Their relative residuals were 3e-9 .. 7e-7 (Ipopt 4e-16);
+   the bound 1e-5 is the same margin. */
 static void unpolished_checks(void)
 {
     double qn[64];
@@ -322,11 +327,11 @@ static void kkt_checks(const tsg_result *r, unsigned flags, tsg_method mth, cons
             nact += mu > 0;
     }
     (void)n;
-    test_le(-gmin, 1e-9, "%s, %s: every constraint holds to 1e-9 mm (largest violation, -min g)", label,
-            tsg_method_name(mth));
+    test_le(-gmin, 1e-9, "%s, %s: every constraint holds to 1e-9 mm (largest violation, -min g)",
+            label, tsg_method_name(mth));
     test_le(-mneg, 0, "%s, %s: every multiplier >= 0 (-min mult)", label, tsg_method_name(mth));
-    test_abs(stray, 0, 0, "%s, %s: complementarity: no multiplier where g > active_tol Lmax",
-             label, tsg_method_name(mth));
+    test_abs(stray, 0, 0, "%s, %s: complementarity: no multiplier where g > active_tol Lmax", label,
+             tsg_method_name(mth));
     test_int((long)nact, (long)expect_active,
              "%s, %s: constraints at their bound with a positive multiplier (Newton's path "
              "says which)",
@@ -344,7 +349,7 @@ static void kkt_checks(const tsg_result *r, unsigned flags, tsg_method mth, cons
    step 1 (5 N) is unconstrained, step 2 holds L1 at 80 mm. */
 static tsg_problem *tension_problem(void)
 {
-    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
     tsg_model *m = NULL;
     tsg_problem *p;
     tsg_load l;
@@ -370,7 +375,7 @@ static tsg_problem *tension_problem(void)
    (eps_1 = pi/2) with every tie on it taut. */
 static tsg_problem *ground_problem(void)
 {
-    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
     tsg_model *m = NULL;
     tsg_problem *p;
     tsg_load l;
@@ -392,7 +397,7 @@ static void constrained_checks(const char *label, tsg_problem *p, unsigned flags
                                size_t expect_active, size_t expect_constrained_steps)
 {
     double q[NCON][64], mult[NCON][64];
-    int have[NCON] = { 0 };
+    int have[NCON] = {0};
     size_t k, nq, nc, i;
     int slsqp = -1, ipopt = -1;
     if (!p)
@@ -436,6 +441,66 @@ static void constrained_checks(const char *label, tsg_problem *p, unsigned flags
                 "%s: slsqp and ipopt reach the same state (max |dq|)", label);
         test_le(dm, 1e-6 * fmax(1, mm), "%s: slsqp and ipopt give the same multipliers", label);
     }
+    tsg_problem_free(p);
+}
+
+/* Bounds: problems/slots.json (Example 1's prism, 10 N down on every top, each
+   base in a 6 mm slot): the bases spread against the slots' walls.  With
+   L = Pi - sum lower_i (q_i - lo_i) - sum upper_i (hi_i - q_i), stationarity
+   is dPi/dq_i = lower_i - upper_i, the slot force the caller reports; it
+   must push inward from a wall (>= 0 at a lower bound, <= 0 at an upper one)
+   and vanish inside. */
+static void bounds_checks(void)
+{
+    static const tsg_method mths[] = { TSG_METHOD_SLSQP, TSG_METHOD_IPOPT };
+    tsg_problem *p = load("problems/slots.json");
+    double qs[2][64];
+    int have[2] = { 0, 0 };
+    size_t k;
+    if (!p)
+        return;
+    for (k = 0; k < 2; k++) {
+        const tsg_model *m = tsg_problem_model(p);
+        const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
+        const size_t n = tsg_model_nstruts(m);
+        const double tol = 1e-9 * tsg_model_length(m, 0); /* active_tol x Lmax */
+        tsg_result *r;
+        const tsg_step *s;
+        double grad[64], stat = 0, wrong = 0, out = 0;
+        size_t j, c, walls = 0;
+        if (!tsg_method_available(mths[k]))
+            continue;
+        r = solve_with(p, mths[k], "slots", 1);
+        if (!r)
+            continue;
+        s = last(r);
+        tsg_energy(m, s->lv, s->q, NULL, grad, NULL);
+        for (j = 0; j < n; j++)
+            for (c = 0; c < 4; c++) {
+                size_t i = 4 * j + c;
+                double force = c < 2 ? s->slot_force[2 * j + c] : 0;
+                int atlo = s->q[i] - lo[i] <= tol, athi = hi[i] - s->q[i] <= tol;
+                out = fmax(out, fmax(lo[i] - s->q[i], s->q[i] - hi[i]));
+                walls += atlo || athi;
+                if ((atlo && force < 0) || (athi && force > 0) || (!atlo && !athi && force != 0))
+                    wrong = fmax(wrong, fabs(force));
+                stat = fmax(stat, fabs(grad[i] - force));
+            }
+        test_le(out, 0, "slots, %s: every base inside its slot (largest excess, mm)",
+                tsg_method_name(mths[k]));
+        test_int((long)walls, 6, "slots, %s: the three bases against the walls (a and b each)",
+                 tsg_method_name(mths[k]));
+        test_abs(wrong, 0, 0, "slots, %s: slot forces push inward at a wall, none inside",
+                 tsg_method_name(mths[k]));
+        test_le(stat / s->residual_scale, KKT_TOL,
+                "slots, %s: stationarity |dPi/dq - slot force| / scale", tsg_method_name(mths[k]));
+        memcpy(qs[k], s->q, 4 * n * sizeof *qs[k]);
+        have[k] = 1;
+        tsg_result_free(r);
+    }
+    if (have[0] && have[1])
+        test_le(max_diff(qs[0], qs[1], 4 * tsg_model_nstruts(tsg_problem_model(p))), 1e-6,
+                "slots: slsqp and ipopt reach the same state (max |dq|)");
     tsg_problem_free(p);
 }
 
@@ -520,7 +585,7 @@ static void error_checks(void)
             /* the backend itself, as backend.h describes it */
             const tsg_model *m = tsg_problem_model(p);
             void *ws = tsg_backend_lbfgs.alloc(m);
-            double q[12] = { 0 }, lv[24] = { 0 }, mult[9], lo[12], up[12];
+            double q[12] = {0}, lv[24] = {0}, mult[9], lo[12], up[12];
             unsigned char act[12];
             tsg_backend_info info;
             memset(&info, 0, sizeof info);
@@ -546,9 +611,9 @@ static void error_checks(void)
         bytes = silent(run_all, &qr);
         test_int(bytes, 0, "every minimiser stopped by its evaluation limit prints nothing");
         for (k = 0; k < NALL; k++) {
-            const char *words =
-                all_minimisers[k] == TSG_METHOD_IPOPT ? "Maximum_Iterations_Exceeded"
-                                                      : "MAXEVAL_REACHED";
+            const char *words = all_minimisers[k] == TSG_METHOD_IPOPT
+                                    ? "Maximum_Iterations_Exceeded"
+                                    : "MAXEVAL_REACHED";
             if (!tsg_method_available(all_minimisers[k]))
                 continue;
             test_int(qr.st[k], TSG_ENOCONV, "%s with 3 evaluations: TSG_ENOCONV (%s)",
@@ -574,11 +639,10 @@ static void error_checks(void)
 
 #ifdef TSG_HAVE_IPOPT
 /* src/backend_ipopt.c's test hook (see there). */
-tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
-                                const unsigned char *active, const tsg_options *o,
-                                const double *q, double obj_factor, const double *lambda,
-                                double *scale, size_t *na, double *c, double *lag, double *grad,
-                                double *hess);
+tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsigned char *active,
+                                const tsg_options *o, const double *q, double obj_factor,
+                                const double *lambda, double *scale, size_t *na, double *c,
+                                double *lag, double *grad, double *hess);
 
 /* An irregular structure and state: Example 1's prism with unequal struts,
    an extra top-to-top tie, forces below the tops and moments on every
@@ -587,10 +651,10 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv,
    right for any). */
 static void ipopt_hessian_checks(void)
 {
-    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
-    static const double len[3] = { 97.3, 104.1, 88.6 };
-    static const double q[12] = { 31.2, 2.4, -0.41, -0.77, -18.1, 27.9, 0.63, -0.58,
-                                  -14.6, -29.3, 0.77, 0.093 };
+    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
+    static const double len[3] = {97.3, 104.1, 88.6};
+    static const double q[12] = {31.2, 2.4,   -0.41, -0.77, -18.1, 27.9,
+                                 0.63, -0.58, -14.6, -29.3, 0.77,  0.093};
     const double obj_factor = 0.7, h = 1e-5;
     tsg_model *m = NULL;
     tsg_options o;
@@ -613,8 +677,7 @@ static void ipopt_hessian_checks(void)
     }
     memset(&t, 0, sizeof t);
     strcpy(t.name, "X1");
-    t.strut1 = 0, t.end1 = TSG_TOP, t.strut2 = 2, t.end2 = TSG_BASE, t.k = 0.7,
-    t.free_length = 60;
+    t.strut1 = 0, t.end1 = TSG_TOP, t.strut2 = 2, t.end2 = TSG_BASE, t.k = 0.7, t.free_length = 60;
     tsg_model_add_tie(m, &t);
     tsg_model_fix(m, 1, TSG_FIX_A | TSG_FIX_B);
     tsg_model_load_vector(m, 1.0, q, lv);
@@ -623,8 +686,7 @@ static void ipopt_hessian_checks(void)
         lambda[k] = (k % 3 == 0 ? -1.0 : 0.6) * (0.3 + 0.1 * (double)k);
     for (i = 0; i < 12; i++)
         active[i] = !(tsg_model_fixed(m, i / 4) & (1u << (i % 4)));
-    if (tsg_ipopt_lagrangian(m, lv, active, &o, q, obj_factor, lambda, &P, &na, c, NULL, g0,
-                             H) !=
+    if (tsg_ipopt_lagrangian(m, lv, active, &o, q, obj_factor, lambda, &P, &na, c, NULL, g0, H) !=
         TSG_OK) {
         test_int(0, 1, "ipopt hook evaluates the Lagrangian");
         tsg_model_free(m);
@@ -637,11 +699,11 @@ static void ipopt_hessian_checks(void)
             continue;
         memcpy(q1, q, sizeof q1);
         q1[i] = q[i] + h * c[j];
-        tsg_ipopt_lagrangian(m, lv, active, &o, q1, obj_factor, lambda, &P, NULL, NULL, &Lp,
-                             gp, NULL);
+        tsg_ipopt_lagrangian(m, lv, active, &o, q1, obj_factor, lambda, &P, NULL, NULL, &Lp, gp,
+                             NULL);
         q1[i] = q[i] - h * c[j];
-        tsg_ipopt_lagrangian(m, lv, active, &o, q1, obj_factor, lambda, &P, NULL, NULL, &Lm,
-                             gm, NULL);
+        tsg_ipopt_lagrangian(m, lv, active, &o, q1, obj_factor, lambda, &P, NULL, NULL, &Lm, gm,
+                             NULL);
         gerr = fmax(gerr, fabs((Lp - Lm) / (2 * h) - g0[j]));
         gmax = fmax(gmax, fabs(g0[j]));
         for (k = 0; k < na; k++) {
@@ -670,8 +732,8 @@ static void ipopt_hessian_checks(void)
 
 int main(void)
 {
-    static const char *t412[4][2] = { { "-0.4689", "-0.2916" }, { "0.6311", "0.1598" },
-                                      { "0.8140", "1.2136" }, { "-1.1716", "0.5948" } };
+    static const char *t412[4][2] = {
+        {"-0.4689", "-0.2916"}, {"0.6311", "0.1598"}, {"0.8140", "1.2136"}, {"-1.1716", "0.5948"}};
     if (!built_out_checks())
         return test_summary("backends");
     /* Example 2: the full load in one step from the unloaded prism */
@@ -680,11 +742,12 @@ int main(void)
     example_checks("problems/example3.json", 4, "Example 3", NULL);
     unpolished_checks();
     /* one tie (L1) slack at step 2 of 2 */
-    constrained_checks("tension, pinned prism, 10 N on top 1", tension_problem(),
-                       TSG_CON_TENSION, 1, 1);
-    /* the top of strut 1 on the floor */
-    constrained_checks("ground, strut 1 pushed to the floor", ground_problem(), TSG_CON_GROUND,
+    constrained_checks("tension, pinned prism, 10 N on top 1", tension_problem(), TSG_CON_TENSION,
                        1, 1);
+    /* the top of strut 1 on the floor */
+    constrained_checks("ground, strut 1 pushed to the floor", ground_problem(), TSG_CON_GROUND, 1,
+                       1);
+    bounds_checks();
     error_checks();
 #ifdef TSG_HAVE_IPOPT
     ipopt_hessian_checks();

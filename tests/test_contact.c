@@ -1,0 +1,162 @@
+/* tsg_segment_distance and tsg_contact_check against distances computed by
+   hand (each case says how). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "test.h"
+#include "tsg.h"
+#include "tsg_contact.h"
+
+/* Exact in binary floating point or to round-off of a few operations. */
+#define ROUNDOFF 1e-14
+
+static void segments(void)
+{
+    double s, t, d;
+    {
+        /* the x axis from 0 to 1, and the line x = 0.5, z = 2 along y from -1
+           to 1: the common perpendicular is the z axis at x = 0.5, length 2 */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 0.5, -1, 2 }, q2[3] = { 0.5, 1, 2 };
+        d = tsg_segment_distance(p1, q1, p2, q2, &s, &t);
+        test_abs(d, 2, ROUNDOFF, "skew segments, perpendicular 2 between interiors (hand)");
+        test_abs(s, 0.5, ROUNDOFF, "skew segments: s at the middle of the first");
+        test_abs(t, 0.5, ROUNDOFF, "skew segments: t at the middle of the second");
+    }
+    {
+        /* the lines cross above the first segment's end: the closest points
+           are its end (1, 0, 0) and (2, 1, 0) on the second: sqrt(2) */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 2, 1, 0 }, q2[3] = { 2, 1, 1 };
+        d = tsg_segment_distance(p1, q1, p2, q2, &s, &t);
+        test_abs(d, sqrt(2), ROUNDOFF, "skew segments, closest at end points: sqrt 2 (hand)");
+        test_abs(s, 1, ROUNDOFF, "  s = 1 (the end of the first)");
+        test_abs(t, 0, ROUNDOFF, "  t = 0 (the start of the second)");
+    }
+    {
+        /* the second segment is (u, 1 + u, 1), u in [0, 1]; its squared
+           distance from (x, 0, 0) is (x - u)^2 + (1 + u)^2 + 1 >= 2, equal at
+           x = u = 0: sqrt 2, with the second clamped at its start */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 0, 1, 1 }, q2[3] = { 1, 2, 1 };
+        d = tsg_segment_distance(p1, q1, p2, q2, NULL, NULL);
+        test_abs(d, sqrt(2), ROUNDOFF, "skew segments, the second clamped at its start: "
+                                       "sqrt 2 (hand)");
+    }
+    {
+        /* parallel, overlapping in x: distance 3 */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 0.5, 3, 0 }, q2[3] = { 2, 3, 0 };
+        d = tsg_segment_distance(p1, q1, p2, q2, NULL, NULL);
+        test_abs(d, 3, ROUNDOFF, "parallel segments overlapping in x, 3 apart (hand)");
+    }
+    {
+        /* parallel, not overlapping: from (1, 0, 0) to (2, 1, 0) */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 2, 1, 0 }, q2[3] = { 3, 1, 0 };
+        d = tsg_segment_distance(p1, q1, p2, q2, NULL, NULL);
+        test_abs(d, sqrt(2), ROUNDOFF, "parallel segments end to end: sqrt 2 (hand)");
+    }
+    {
+        /* antiparallel collinear and overlapping: touching */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
+        const double p2[3] = { 1.5, 0, 0 }, q2[3] = { 0.5, 0, 0 };
+        d = tsg_segment_distance(p1, q1, p2, q2, NULL, NULL);
+        test_abs(d, 0, ROUNDOFF, "collinear overlapping segments touch (hand)");
+    }
+    {
+        /* crossing at (0.25, 0.25, 0.25) of both */
+        const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 1, 1 };
+        const double p2[3] = { 0.5, 0, 0.5 }, q2[3] = { 0, 0.5, 0 };
+        d = tsg_segment_distance(p1, q1, p2, q2, &s, &t);
+        test_abs(d, 0, ROUNDOFF, "crossing segments touch (hand)");
+        test_abs(s, 0.25, ROUNDOFF, "  at s = 1/4");
+        test_abs(t, 0.5, ROUNDOFF, "  at t = 1/2");
+    }
+    {
+        /* a point and a segment: (0, 3, 4) from the x axis segment: 5 */
+        const double p1[3] = { 0.5, 3, 4 }, p2[3] = { 0, 0, 0 }, q2[3] = { 1, 0, 0 };
+        d = tsg_segment_distance(p1, p1, p2, q2, NULL, NULL);
+        test_abs(d, 5, ROUNDOFF, "a point 3-4-5 from a segment (hand)");
+        d = tsg_segment_distance(p1, p1, p1, p1, NULL, NULL);
+        test_abs(d, 0, 0, "a point and itself");
+    }
+}
+
+/* A model of n struts of length 1, no loads. */
+static tsg_model *struts(size_t n)
+{
+    tsg_model *m = tsg_model_alloc(n);
+    size_t j;
+    for (j = 0; j < n; j++)
+        tsg_model_set_length(m, j, 1);
+    return m;
+}
+
+static void add_tie(tsg_model *m, size_t s1, tsg_end e1, size_t s2, tsg_end e2)
+{
+    tsg_tie t = { "X", s1, e1, s2, e2, 1, 0.1, TSG_TIE_SPRING };
+    snprintf(t.name, sizeof t.name, "X%zu", tsg_model_nties(m) + 1);
+    tsg_model_add_tie(m, &t);
+}
+
+static void check(void)
+{
+    tsg_contact_report r;
+    /* Strut 1 vertical at the origin, (0,0,0)-(0,0,1).  Strut 2 at
+       (0.3, -0.5) with eps = -pi/4: s = (0, sin pi/4, cos pi/4), so it lies
+       in the plane x = 0.3 and crosses y = 0 at z = 0.5: 0.3 from strut 1.
+       Strut 3 the mirror image at (-0.3, 0.5), eps = pi/4: 0.3 from strut 1
+       and 0.6 from strut 2 (both cross y = 0 at z = 0.5).  Tie A2-A3 joins
+       (0.3, 0.2071, 0.7071) and (-0.3, -0.2071, 0.7071): its middle
+       (0, 0, 0.7071) is on strut 1's axis. */
+    tsg_model *m = struts(3);
+    const double q[12] = { 0, 0, 0, 0, 0.3, -0.5, -M_PI / 4, 0, -0.3, 0.5, M_PI / 4, 0 };
+    add_tie(m, 1, TSG_TOP, 2, TSG_TOP);
+    test_int(tsg_contact_check(m, q, 0.14, &r), TSG_OK, "contact check runs");
+    test_abs(r.strut_distance, 0.3, ROUNDOFF, "closest struts 0.3 apart (hand)");
+    test_int((long)r.strut_a, 0, "  strut pair: 1 (0-based 0) ...");
+    test_int((long)r.strut_b, 1, "  ... and 2 (0-based 1), the first of two equal pairs");
+    test_abs(r.tie_distance, 0, ROUNDOFF, "tie A2-A3 passes through strut 1's axis (hand)");
+    test_int((long)r.tie, 0, "  the tie");
+    test_int((long)r.tie_strut, 0, "  strut 1 (its own struts 2, 3 are not compared)");
+    test_int(r.struts_touch, 0, "radius 0.14: struts 0.3 apart do not touch (0.3 >= 2 x 0.14)");
+    test_int(r.tie_through, 1, "radius 0.14: the tie passes through strut 1");
+    test_int(r.touching, 1, "radius 0.14: touching");
+    tsg_contact_check(m, q, 0.16, &r);
+    test_int(r.struts_touch, 1, "radius 0.16: struts 0.3 apart touch (0.3 < 2 x 0.16)");
+    test_int(tsg_contact_check(m, q, -1, &r), TSG_EINVAL, "a negative radius is rejected");
+    test_int(tsg_contact_check(m, q, NAN, &r), TSG_EINVAL, "a NaN radius is rejected");
+    tsg_model_free(m);
+
+    /* Two parallel vertical struts 0.5 apart and a tie between their tops:
+       the tie meets only its own struts, so there is no tie-strut pair. */
+    m = struts(2);
+    {
+        const double q2[8] = { 0, 0, 0, 0, 0.5, 0, 0, 0 };
+        add_tie(m, 0, TSG_TOP, 1, TSG_TOP);
+        tsg_contact_check(m, q2, 0.01, &r);
+        test_abs(r.strut_distance, 0.5, ROUNDOFF, "parallel vertical struts 0.5 apart (hand)");
+        test_int(isinf(r.tie_distance), 1, "a tie between the two struts' tops: no other strut "
+                                           "(INFINITY)");
+        test_int(r.touching, 0, "  nothing touches");
+    }
+    tsg_model_free(m);
+
+    /* One strut: no pair at all. */
+    m = struts(1);
+    {
+        const double q1[4] = { 0, 0, 0.3, 0.2 };
+        tsg_contact_check(m, q1, 0.01, &r);
+        test_int(isinf(r.strut_distance) && isinf(r.tie_distance), 1,
+                 "one strut, no ties: both distances INFINITY");
+    }
+    tsg_model_free(m);
+}
+
+int main(void)
+{
+    segments();
+    check();
+    return test_summary("test_contact");
+}

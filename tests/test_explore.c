@@ -1,0 +1,726 @@
+/* tensegrity explore: the equilibria of Section 2.5 derived independently,
+   the thesis' states of Examples 1 and 2 among those found, the same
+   catalogue for any number of threads, the starts, the symmetry, the
+   written start, the stop flag and the options' errors.  Starts are kept to
+   a few thousand per problem. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "test.h"
+#include "tsg.h"
+#include "tsg_explore.h"
+
+static double deg(double rad) { return rad * 180 / M_PI; }
+
+static double wrap(double x)
+{
+    double r = remainder(x, 2 * M_PI);
+    return r <= -M_PI ? r + 2 * M_PI : r;
+}
+
+/* |obs - value| <= one unit in the last printed digit (MODEL.md erratum 7). */
+static int check_printed(double obs, const char *printed, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int check_printed(double obs, const char *printed, const char *fmt, ...)
+{
+    const char *dot = strchr(printed, '.');
+    int decimals = dot ? (int)strlen(dot + 1) : 0;
+    double exp = strtod(printed, NULL), tol = pow(10.0, -decimals);
+    char label[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(label, sizeof label, fmt, ap);
+    va_end(ap);
+    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s", label, printed);
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf;
+    long n;
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    buf = malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(f);
+    if (buf)
+        buf[n] = '\0';
+    *len = (size_t)n;
+    return buf;
+}
+
+static tsg_problem *load(const char *path)
+{
+    size_t len;
+    char *text = slurp(path, &len);
+    tsg_problem *p = NULL;
+    tsg_error err;
+    if (!text || tsg_read_problem_string(text, len, path, &p, &err) != TSG_OK) {
+        test_int(0, 1, "read %s", path);
+        p = NULL;
+    }
+    free(text);
+    return p;
+}
+
+static tsg_catalogue *explore(const tsg_problem *p, const tsg_explore_options *o,
+                              const char *label)
+{
+    tsg_catalogue *c = NULL;
+    char msg[256] = "";
+    tsg_status st = tsg_explore(p, o, NULL, NULL, &c, msg, sizeof msg);
+    test_int(st, TSG_OK, "%s: tsg_explore succeeds (%s)", label, msg);
+    return c;
+}
+
+/* The catalogue as JSON, in a new string. */
+static char *as_json(const tsg_problem *p, const tsg_catalogue *c, size_t *len)
+{
+    char *buf = NULL;
+    FILE *f = open_memstream(&buf, len);
+    tsg_write_catalogue_json(f, p, c);
+    fclose(f);
+    return buf;
+}
+
+/* Every entry verified by tsg_solve's own verification: residual and
+   Newton's third law at round-off (relative 1e-10), as tests/test_thesis.c. */
+static void check_verified(const tsg_catalogue *c, const char *label)
+{
+    double res = 0, n3 = 0;
+    size_t k, nv = 0;
+    for (k = 0; k < tsg_catalogue_count(c); k++) {
+        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+        nv += (size_t)e->verified;
+        res = fmax(res, e->residual_max / e->residual_scale);
+        n3 = fmax(n3, e->newton3_max / e->residual_scale);
+    }
+    test_int((long)nv, (long)tsg_catalogue_count(c), "%s: every equilibrium verified", label);
+    test_le(res, 1e-10, "%s: largest relative residual of the equilibria", label);
+    test_le(n3, 1e-10, "%s: largest relative Newton's-third-law deviation", label);
+}
+
+/* ---------------- Section 2.5 ---------------- */
+
+/* The strut of Section 2.5 in closed form (MODEL.md; Fy = 0, the load at
+   the top Ls): with se = sin eps etc.,
+     f_eps  = -Fz Ls se cb + M_eps,
+     f_beta = Fx Ls cb - Fz Ls ce sb + M_beta,
+   and Pi = -Ls (Fx sb + Fz ce cb) - M_eps eps - M_beta beta, so that
+     Pi_ee = Fz Ls ce cb, Pi_bb = Ls (Fx sb + Fz ce cb), Pi_eb = -Fz Ls se sb. */
+static const double Fx = -2, Fz = -2, Ls = 0.25, Me = -0.15, Mb = 0.3;
+
+static void residual25(double e, double b, double f[2], double J[4])
+{
+    const double se = sin(e), ce = cos(e), sb = sin(b), cb = cos(b);
+    f[0] = -Fz * Ls * se * cb + Me;
+    f[1] = Fx * Ls * cb - Fz * Ls * ce * sb + Mb;
+    /* J = df/d(e, b) = -Hessian of Pi */
+    J[0] = -Fz * Ls * ce * cb;
+    J[1] = Fz * Ls * se * sb;
+    J[2] = Fz * Ls * se * sb;
+    J[3] = -Fx * Ls * sb - Fz * Ls * ce * cb;
+}
+
+typedef struct {
+    double e, b;
+    tsg_stab_class cls;
+    long index;
+} eq25;
+
+/* Every zero of (f_eps, f_beta) on the torus: Newton from a 60 x 60 grid
+   (spacing 6 degrees) with a step limit of 0.2 rad, kept when |f| < 1e-14
+   and distinct to 1e-9 rad; classified by the closed-form Hessian. */
+static size_t derive25(eq25 *out, size_t cap)
+{
+    const int N = 60;
+    size_t n = 0, k;
+    int i, j, it;
+    for (i = 0; i < N; i++)
+        for (j = 0; j < N; j++) {
+            double e = -M_PI + 2 * M_PI * i / N, b = -M_PI + 2 * M_PI * j / N, f[2], J[4];
+            for (it = 0; it < 100; it++) {
+                double det, de, db, s;
+                residual25(e, b, f, J);
+                det = J[0] * J[3] - J[1] * J[2];
+                if (fabs(det) < 1e-14)
+                    break;
+                de = (-f[0] * J[3] + f[1] * J[1]) / det;
+                db = (-f[1] * J[0] + f[0] * J[2]) / det;
+                s = fmin(1, 0.2 / fmax(fabs(de), fabs(db)));
+                e += s * de, b += s * db;
+            }
+            residual25(e, b, f, J);
+            if (!(fabs(f[0]) < 1e-14 && fabs(f[1]) < 1e-14))
+                continue;
+            e = wrap(e), b = wrap(b);
+            for (k = 0; k < n; k++)
+                if (fabs(wrap(e - out[k].e)) < 1e-9 && fabs(wrap(b - out[k].b)) < 1e-9)
+                    break;
+            if (k == n && n < cap) {
+                /* Hessian of Pi = -J: eigenvalue signs from det and trace */
+                double hee = -J[0], hbb = -J[3], heb = -J[1], det = hee * hbb - heb * heb;
+                out[n].e = e, out[n].b = b;
+                out[n].cls = det < 0 ? TSG_STAB_SADDLE : hee + hbb > 0 ? TSG_STAB_MINIMUM
+                                                                        : TSG_STAB_MAXIMUM;
+                out[n].index = det < 0 ? 1 : hee + hbb > 0 ? 0 : 2;
+                n++;
+            }
+        }
+    return n;
+}
+
+static const tsg_equilibrium *find25(const tsg_catalogue *c, double e, double b, double tol)
+{
+    size_t k;
+    for (k = 0; k < tsg_catalogue_count(c); k++) {
+        const tsg_equilibrium *x = tsg_catalogue_entry(c, k);
+        if (fabs(wrap(x->q[TSG_Q_EPS] - e)) <= tol && fabs(wrap(x->q[TSG_Q_BETA] - b)) <= tol)
+            return x;
+    }
+    return NULL;
+}
+
+static void section2_5(void)
+{
+    /* Table 2.1 and eq. 2.57 (eps, beta in degrees) */
+    static const char *thesis[4][2] = {
+        { "18.7", "20.7" }, { "107.5", "71.7" }, { "161.3", "-20.7" }, { "72.5", "-71.7" }
+    };
+    tsg_problem *p = load("problems/section2_5.json");
+    tsg_explore_options o;
+    tsg_catalogue *c, *c1;
+    eq25 eq[16];
+    size_t n, k, i, outside = 0;
+    char *j1, *j2;
+    size_t l1, l2;
+    if (!p)
+        return;
+    n = derive25(eq, 16);
+    /* counting: the torus (eps, beta) mod 2 pi is the joint's configuration
+       space; (eps + pi, pi - beta) points the strut the same way but under
+       the generalized moments is a different load (M_beta acts along
+       (0, cos eps, sin eps)), so every zero on the torus counts once. */
+    for (k = 0; k < n; k++)
+        outside += cos(eq[k].b) < 0;
+    test_int((long)n, 4, "Section 2.5: zeros of the closed-form residuals on the torus "
+                         "(grid + Newton in the test)");
+    test_int((long)outside, 0, "Section 2.5: none has cos beta < 0 (all in the thesis' chart)");
+
+    tsg_explore_options_default(&o);
+    o.starts = 2000;
+    o.threads = 2;
+    c = explore(p, &o, "Section 2.5, 2000 starts, 2 threads");
+    if (!c) {
+        tsg_problem_free(p);
+        return;
+    }
+    test_int((long)tsg_catalogue_count(c), (long)n,
+             "Section 2.5: explore finds as many equilibria as the closed form");
+    for (k = 0; k < n; k++) {
+        /* Newton converges to ftol 1e-12 relative: the angles to ~1e-12 */
+        const tsg_equilibrium *x = find25(c, eq[k].e, eq[k].b, 1e-9);
+        test_int(x != NULL, 1, "Section 2.5: closed-form zero (%.4f, %.4f) deg found (tol 1e-9 rad)",
+                 deg(eq[k].e), deg(eq[k].b));
+        if (!x)
+            continue;
+        test_int(x->stab_class, eq[k].cls, "  its class %s (closed-form Hessian: %s)",
+                 tsg_stab_class_name(x->stab_class), tsg_stab_class_name(eq[k].cls));
+        test_int((long)x->stab_index, eq[k].index, "  its index");
+    }
+    for (i = 0; i < 4; i++) {
+        double e = strtod(thesis[i][0], NULL) * M_PI / 180, b = strtod(thesis[i][1], NULL) * M_PI / 180;
+        /* within one unit of the last printed digit, 0.1 deg */
+        const tsg_equilibrium *x = find25(c, e, b, 0.1 * M_PI / 180 * (1 + 1e-9));
+        test_int(x != NULL, 1, "Section 2.5: the thesis' (%s, %s) deg (%s) is found", thesis[i][0],
+                 thesis[i][1], i < 3 ? "Table 2.1" : "eq. 2.57");
+        if (!x)
+            continue;
+        check_printed(deg(x->q[TSG_Q_EPS]), thesis[i][0], "  eps (deg)");
+        check_printed(deg(x->q[TSG_Q_BETA]), thesis[i][1], "  beta (deg)");
+    }
+    {
+        /* eq. 2.57 is a saddle of index 1 (test_thesis.c; MODEL.md erratum 8) */
+        const tsg_equilibrium *x = find25(c, 72.5 * M_PI / 180, -71.7 * M_PI / 180, 0.002);
+        if (x)
+            test_int(x->stab_class, TSG_STAB_SADDLE, "Section 2.5: eq. 2.57 is a saddle");
+    }
+    check_verified(c, "Section 2.5");
+    {
+        tsg_catalogue_info in;
+        size_t reached = 0;
+        tsg_catalogue_info_get(c, &in);
+        for (k = 0; k < tsg_catalogue_count(c); k++)
+            reached += tsg_catalogue_entry(c, k)->starts;
+        test_int((long)reached, (long)in.converged,
+                 "Section 2.5: the starts of the entries add up to the converged starts");
+        test_int((long)(in.converged + in.failed[TSG_ENOCONV] + in.failed[TSG_ESINGULAR] +
+                        in.failed[TSG_EDOMAIN] + in.failed[TSG_EINVAL]),
+                 2000, "Section 2.5: every start converged or failed");
+        test_int(in.interrupted, 0, "Section 2.5: not interrupted");
+    }
+    /* sorted by Pi */
+    for (k = 1; k < tsg_catalogue_count(c); k++)
+        if (tsg_catalogue_entry(c, k)->pi < tsg_catalogue_entry(c, k - 1)->pi)
+            break;
+    test_int(k >= tsg_catalogue_count(c), 1, "Section 2.5: the entries are sorted by Pi");
+
+    /* the same catalogue with one thread: byte-identical JSON */
+    o.threads = 1;
+    c1 = explore(p, &o, "Section 2.5, 1 thread");
+    j1 = as_json(p, c1, &l1);
+    j2 = as_json(p, c, &l2);
+    test_int(l1 == l2 && memcmp(j1, j2, l1) == 0, 1,
+             "Section 2.5: the JSON of 1 and 2 threads is byte-identical (%zu bytes)", l1);
+    free(j1);
+    free(j2);
+    tsg_catalogue_free(c1);
+
+    /* --write-start: the problem file with entry 2 as start, solved again */
+    {
+        size_t len, blen = 0;
+        char *text = slurp("problems/section2_5.json", &len), *buf = NULL, msg[256] = "";
+        FILE *f = open_memstream(&buf, &blen);
+        tsg_status st = tsg_write_catalogue_start(f, text, len, c, 1, msg, sizeof msg);
+        tsg_problem *p2 = NULL;
+        tsg_result *r = NULL;
+        tsg_error err;
+        fclose(f);
+        test_int(st, TSG_OK, "Section 2.5: write the start of entry 2 (%s)", msg);
+        test_int(buf && strstr(buf, "\"source\"") != NULL, 1, "  the written file keeps \"source\"");
+        if (tsg_read_problem_string(buf, blen, "written", &p2, &err) == TSG_OK &&
+            tsg_solve(p2, &r, NULL, 0) == TSG_OK) {
+            const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+            const tsg_equilibrium *x = tsg_catalogue_entry(c, 1);
+            double d = 0;
+            for (i = 0; i < 4; i++)
+                d = fmax(d, fabs(s->q[i] - x->q[i]));
+            test_int((long)tsg_result_nsteps(r), 2, "  the written problem has one step");
+            test_le(d, 1e-12, "  tensegrity solve of it stays at entry 2 (largest change)");
+            test_int(s->iterations, 0, "  in 0 Newton iterations");
+        } else {
+            test_int(0, 1, "  the written problem reads and solves (%s)", err.message);
+        }
+        tsg_result_free(r);
+        tsg_problem_free(p2);
+        st = tsg_write_catalogue_start(stdout, text, len, c, 99, msg, sizeof msg);
+        test_int(st, TSG_EINVAL, "  entry 100 does not exist: TSG_EINVAL (%s)", msg);
+        free(buf);
+        free(text);
+    }
+    tsg_catalogue_free(c);
+    tsg_problem_free(p);
+}
+
+/* ---------------- Example 1 at 10 N ---------------- */
+
+/* Best planar rigid motion of the points P (n bases then n tops, xyz) onto
+   R, and the largest deviation after it (tests/test_thesis.c planar_fit). */
+static double fit_deviation(const double *E, const double *A, const double *RE,
+                            const double *RA, size_t n)
+{
+    double cx = 0, cy = 0, rx = 0, ry = 0, sxx = 0, sxy = 0, th, c, s, d = 0;
+    size_t j, k;
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 2; k++) {
+            const double *P = k ? A : E, *R = k ? RA : RE;
+            cx += P[3 * j], cy += P[3 * j + 1], rx += R[3 * j], ry += R[3 * j + 1];
+        }
+    cx /= 2.0 * n, cy /= 2.0 * n, rx /= 2.0 * n, ry /= 2.0 * n;
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 2; k++) {
+            const double *P = k ? A : E, *R = k ? RA : RE;
+            double x = P[3 * j] - cx, y = P[3 * j + 1] - cy, X = R[3 * j] - rx, Y = R[3 * j + 1] - ry;
+            sxx += x * X + y * Y;
+            sxy += x * Y - y * X;
+        }
+    th = atan2(sxy, sxx), c = cos(th), s = sin(th);
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 2; k++) {
+            const double *P = k ? A : E, *R = k ? RA : RE;
+            double x = P[3 * j] - cx, y = P[3 * j + 1] - cy;
+            d = fmax(d, fabs(c * x - s * y + rx - R[3 * j]));
+            d = fmax(d, fabs(s * x + c * y + ry - R[3 * j + 1]));
+            d = fmax(d, fabs(P[3 * j + 2] - R[3 * j + 2]));
+        }
+    return d;
+}
+
+/* Least distance between segments by golden-section search on the first
+   segment of the distance to the second (itself minimised in closed form
+   along a line, clamped): independent of src/contact.c. */
+static double point_segment(const double *x, const double *p, const double *q)
+{
+    double d[3], w[3], t, dd = 0, r = 0;
+    int k;
+    for (k = 0; k < 3; k++)
+        d[k] = q[k] - p[k], w[k] = x[k] - p[k], dd += d[k] * d[k];
+    t = (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / dd;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    for (k = 0; k < 3; k++)
+        r += (w[k] - t * d[k]) * (w[k] - t * d[k]);
+    return sqrt(r);
+}
+
+static double segment_distance_search(const double *p1, const double *q1, const double *p2,
+                                      const double *q2)
+{
+    /* the distance from a point moving along the first segment to the
+       second is convex in the parameter: golden-section search */
+    double a = 0, b = 1, g = (sqrt(5) - 1) / 2;
+    int it;
+    for (it = 0; it < 200; it++) {
+        double s1 = b - g * (b - a), s2 = a + g * (b - a), x1[3], x2[3];
+        int k;
+        for (k = 0; k < 3; k++)
+            x1[k] = p1[k] + s1 * (q1[k] - p1[k]), x2[k] = p1[k] + s2 * (q1[k] - p1[k]);
+        if (point_segment(x1, p2, q2) < point_segment(x2, p2, q2))
+            b = s2;
+        else
+            a = s1;
+    }
+    {
+        double x[3];
+        int k;
+        for (k = 0; k < 3; k++)
+            x[k] = p1[k] + 0.5 * (a + b) * (q1[k] - p1[k]);
+        return point_segment(x, p2, q2);
+    }
+}
+
+static void example1(void)
+{
+    /* Table 4.6 (final state, 10 N): tops; bases from Table 4.5 */
+    static const double A1[3][3] = { { -26.8241, 1.9750, 73.5888 },
+                                     { 11.7016, -24.2179, 73.5888 },
+                                     { 15.1224, 22.2429, 73.5888 } };
+    static const double E1[3][3] = { { 40.8573, -0.0053, 0 },
+                                     { -20.4241, 35.3861, 0 },
+                                     { -20.4332, -35.3808, 0 } };
+    tsg_problem *p = load("problems/example1.json");
+    tsg_explore_options o;
+    tsg_catalogue *c, *cs;
+    const tsg_equilibrium *hit = NULL;
+    size_t k, found = 0;
+    double best = HUGE_VAL;
+    if (!p)
+        return;
+    tsg_explore_options_default(&o);
+    /* starts near the upright prism: angles within 45 deg, bases within 10 mm */
+    o.starts = 1500;
+    o.eps_min = o.beta_min = -M_PI / 4;
+    o.eps_max = o.beta_max = M_PI / 4;
+    o.base_radius = 0.1;
+    c = explore(p, &o, "Example 1, 1500 starts");
+    if (!c) {
+        tsg_problem_free(p);
+        return;
+    }
+    {
+        tsg_catalogue_info in;
+        tsg_catalogue_info_get(c, &in);
+        test_int(in.rigid_mask, 7, "Example 1: the rigid motions x, y, rz are found");
+    }
+    for (k = 0; k < tsg_catalogue_count(c); k++) {
+        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+        double d = fit_deviation(e->E, e->A, &E1[0][0], &A1[0][0], 3);
+        if (d < best)
+            best = d, hit = e;
+        found += d <= 1e-4 * (1 + 1e-9);
+    }
+    /* the thesis prints its coordinates to 1e-4 mm */
+    test_le(best, 1e-4, "Example 1 at 10 N: Table 4.6 is among the equilibria found, modulo "
+                        "planar rigid motion (largest deviation, mm)");
+    test_int((long)found, 1, "Example 1: exactly one entry matches it");
+    if (hit) {
+        double d;
+        test_int(hit->stab_class, TSG_STAB_SADDLE, "Example 1: the thesis' state is a saddle "
+                                                   "(test_thesis.c)");
+        test_int((long)hit->stab_index, 2, "  of index 2");
+        test_int(hit->taut && hit->above_ground, 1, "  its ties are taut, its tops above the floor");
+        /* struts 1 and 2 of Table 4.6 pass 1.87 mm apart: touching for the
+           default radius 0.01 x 100 mm (diameter 2 mm) */
+        d = segment_distance_search(hit->E, hit->A, hit->E + 3, hit->A + 3);
+        test_abs(hit->contact.strut_distance, d, 1e-9,
+                 "  closest struts: contact.c against a golden-section search (mm)");
+        test_int((long)hit->contact.strut_a * 10 + (long)hit->contact.strut_b, 1,
+                 "  between struts 1 and 2");
+        test_int(hit->contact.struts_touch, 1, "  which touch for the default strut radius 1 mm");
+        test_int(hit->valid, 0, "  so that it is flagged as no tensegrity at radius 1 mm");
+    }
+    check_verified(c, "Example 1");
+    /* modulo the cyclic symmetry (equal vertical loads: order 3) */
+    o.symmetry = TSG_SYMMETRY_CYCLIC;
+    cs = explore(p, &o, "Example 1, --symmetry cyclic");
+    if (cs) {
+        tsg_catalogue_info in, in0;
+        size_t sum = 0;
+        tsg_catalogue_info_get(cs, &in);
+        tsg_catalogue_info_get(c, &in0);
+        test_int((long)in.symmetry_order, 3, "Example 1: cyclic symmetry of order 3");
+        test_int(tsg_catalogue_count(cs) <= tsg_catalogue_count(c) &&
+                     3 * tsg_catalogue_count(cs) >= tsg_catalogue_count(c),
+                 1, "Example 1: %zu classes modulo symmetry for %zu equilibria (between 1/3 and 1)",
+                 tsg_catalogue_count(cs), tsg_catalogue_count(c));
+        for (k = 0; k < tsg_catalogue_count(cs); k++)
+            sum += tsg_catalogue_entry(cs, k)->starts;
+        test_int((long)sum, (long)in0.converged, "Example 1: the classes' starts add up to the "
+                                                 "converged starts");
+        tsg_catalogue_free(cs);
+    }
+    tsg_catalogue_free(c);
+    tsg_problem_free(p);
+}
+
+/* ---------------- Example 2 at its final load ---------------- */
+
+static void example2(void)
+{
+    /* Table 4.12: eps, beta of the final state (bases fixed) */
+    static const char *Q1[4][2] = { { "-0.4689", "-0.2916" }, { "0.6311", "0.1598" },
+                                    { "0.8140", "1.2136" }, { "-1.1716", "0.5948" } };
+    tsg_problem *p = load("problems/example2.json");
+    tsg_explore_options o;
+    tsg_catalogue *c;
+    const tsg_equilibrium *hit = NULL;
+    size_t k, j;
+    if (!p)
+        return;
+    tsg_explore_options_default(&o);
+    o.starts = 1500;
+    c = explore(p, &o, "Example 2, 1500 starts");
+    if (!c) {
+        tsg_problem_free(p);
+        return;
+    }
+    for (k = 0; k < tsg_catalogue_count(c) && !hit; k++) {
+        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+        int ok = 1;
+        for (j = 0; j < 4; j++)
+            ok = ok &&
+                 fabs(wrap(e->q[4 * j + TSG_Q_EPS] - strtod(Q1[j][0], NULL))) <= 1e-4 * (1 + 1e-9) &&
+                 fabs(wrap(e->q[4 * j + TSG_Q_BETA] - strtod(Q1[j][1], NULL))) <= 1e-4 * (1 + 1e-9);
+        if (ok)
+            hit = e;
+    }
+    test_int(hit != NULL, 1, "Example 2 at its final load: Table 4.12 is among the %zu "
+                             "equilibria found (each angle within 1e-4 rad, its printed precision)",
+             tsg_catalogue_count(c));
+    if (hit) {
+        for (j = 0; j < 4; j++) {
+            check_printed(hit->q[4 * j + TSG_Q_EPS], Q1[j][0], "  Table 4.12 strut %zu eps", j + 1);
+            check_printed(hit->q[4 * j + TSG_Q_BETA], Q1[j][1], "  Table 4.12 strut %zu beta", j + 1);
+        }
+        test_int(hit->stab_class, TSG_STAB_MINIMUM, "  a minimum (test_thesis.c)");
+    }
+    check_verified(c, "Example 2");
+    {
+        tsg_catalogue_info in;
+        tsg_explore_options os = o;
+        tsg_catalogue *cs;
+        os.symmetry = TSG_SYMMETRY_CYCLIC;
+        os.starts = 300;
+        cs = explore(p, &os, "Example 2, --symmetry cyclic");
+        if (cs) {
+            tsg_catalogue_info_get(cs, &in);
+            test_int((long)in.symmetry_order, 1, "Example 2: the generalized moments break the "
+                                                 "cyclic symmetry (order 1)");
+            tsg_catalogue_free(cs);
+        }
+    }
+    tsg_catalogue_free(c);
+    tsg_problem_free(p);
+}
+
+/* ---------------- Example 3: turning loads, written start ---------------- */
+
+static void example3(void)
+{
+    tsg_problem *p = load("problems/example3.json");
+    tsg_explore_options o;
+    tsg_catalogue *c;
+    size_t len, blen = 0, i;
+    char *text, *buf = NULL, msg[256] = "";
+    if (!p)
+        return;
+    tsg_explore_options_default(&o);
+    o.starts = 200;
+    o.eps_min = o.beta_min = -M_PI / 3;
+    o.eps_max = o.beta_max = M_PI / 3;
+    c = explore(p, &o, "Example 3, 200 starts");
+    text = slurp("problems/example3.json", &len);
+    if (c && tsg_catalogue_count(c) > 0 && text) {
+        FILE *f = open_memstream(&buf, &blen);
+        tsg_problem *p2 = NULL;
+        tsg_result *r = NULL;
+        tsg_error err;
+        tsg_write_catalogue_start(f, text, len, c, 0, msg, sizeof msg);
+        fclose(f);
+        test_int(buf && strstr(buf, "turning_force") == NULL, 1,
+                 "Example 3: the written start has the turning loads as dead forces");
+        if (tsg_read_problem_string(buf, blen, "written", &p2, &err) == TSG_OK &&
+            tsg_solve(p2, &r, NULL, 0) == TSG_OK) {
+            const tsg_step *s = tsg_result_step(r, 1);
+            const tsg_equilibrium *x = tsg_catalogue_entry(c, 0);
+            double d = 0;
+            for (i = 0; i < 24; i++)
+                d = fmax(d, fabs(s->q[i] - x->q[i]));
+            test_le(d, 1e-9, "Example 3: tensegrity solve of the written start stays at entry 1");
+        } else {
+            test_int(0, 1, "Example 3: the written start reads and solves (%s)", err.message);
+        }
+        tsg_result_free(r);
+        tsg_problem_free(p2);
+    } else {
+        test_int(0, 1, "Example 3: some equilibrium found");
+    }
+    if (c) {
+        tsg_catalogue_info in;
+        tsg_explore_options os = o;
+        tsg_catalogue *cs;
+        os.symmetry = TSG_SYMMETRY_CYCLIC;
+        os.starts = 50;
+        cs = explore(p, &os, "Example 3, --symmetry cyclic");
+        if (cs) {
+            tsg_catalogue_info_get(cs, &in);
+            test_int((long)in.symmetry_order, 6, "Example 3: fixed bases and turning forces of "
+                                                 "the symmetric start: order 6");
+            tsg_catalogue_free(cs);
+        }
+    }
+    free(buf);
+    free(text);
+    tsg_catalogue_free(c);
+    tsg_problem_free(p);
+}
+
+/* ---------------- starts, stopping, options ---------------- */
+
+static int stop_after_first(size_t done, size_t total, size_t found, void *user)
+{
+    (void)done, (void)total, (void)found;
+    ++*(int *)user;
+    return 1;
+}
+
+static void starts_and_options(void)
+{
+    tsg_problem *p = load("problems/example1.json"), *p25 = load("problems/section2_5.json");
+    tsg_explore_options o;
+    tsg_catalogue *c = NULL;
+    double q[12], q2[12], q0[12];
+    char msg[256];
+    size_t i, j;
+    int ok = 1, calls = 0;
+    volatile sig_atomic_t stop = 1;
+    tsg_result *r = NULL;
+    if (!p || !p25)
+        goto out;
+    tsg_explore_options_default(&o);
+    /* the unloaded prism, the center of the bases' discs */
+    tsg_problem_set_steps(p, 1);
+    tsg_solve(p, &r, NULL, 0);
+    memcpy(q0, tsg_result_step(r, 0)->q, sizeof q0);
+    tsg_result_free(r);
+    for (i = 0; i < 1000 && ok; i++) {
+        tsg_explore_start(p, &o, i, q);
+        tsg_explore_start(p, &o, i, q2);
+        ok = memcmp(q, q2, sizeof q) == 0;
+        for (j = 0; j < 3 && ok; j++) {
+            double da = q[4 * j] - q0[4 * j], db = q[4 * j + 1] - q0[4 * j + 1];
+            ok = q[4 * j + 2] > -M_PI && q[4 * j + 2] <= M_PI && q[4 * j + 3] >= -M_PI / 2 &&
+                 q[4 * j + 3] < M_PI / 2 && hypot(da, db) <= 0.25 * 100;
+        }
+    }
+    test_int(ok, 1, "1000 starts of Example 1: the same twice, eps in (-pi, pi], beta in "
+                    "[-pi/2, pi/2), bases within 25 mm of the unloaded prism's");
+    tsg_explore_start(p, &o, 0, q);
+    o.seed = 2;
+    tsg_explore_start(p, &o, 0, q2);
+    test_int(memcmp(q, q2, sizeof q) != 0, 1, "another seed, other starts");
+    tsg_explore_options_default(&o);
+    tsg_explore_start(p25, &o, 7, q);
+    test_int(q[0] == 0 && q[1] == 0, 1, "Section 2.5: the fixed base stays at the origin");
+
+    /* stopping */
+    o.starts = 100;
+    o.stop = &stop;
+    test_int(tsg_explore(p25, &o, NULL, NULL, &c, msg, sizeof msg), TSG_OK,
+             "stop flag set before the start: still a catalogue");
+    if (c) {
+        tsg_catalogue_info in;
+        tsg_catalogue_info_get(c, &in);
+        test_int(in.interrupted, 1, "  marked interrupted");
+        test_int((long)in.attempted, 0, "  no start solved");
+        tsg_catalogue_free(c);
+        c = NULL;
+    }
+    o.stop = NULL;
+    o.starts = 4000;
+    o.threads = 1;
+    tsg_explore(p25, &o, stop_after_first, &calls, &c, msg, sizeof msg);
+    if (c) {
+        tsg_catalogue_info in;
+        tsg_catalogue_info_get(c, &in);
+        test_int(in.interrupted, 1, "a progress callback that asks to stop: interrupted");
+        test_int(in.attempted >= 256 && in.attempted < 4000, 1,
+                 "  after the first block (%zu of 4000 solved)", in.attempted);
+        test_int(calls >= 1, 1, "  the callback was called (%d times)", calls);
+        tsg_catalogue_free(c);
+        c = NULL;
+    }
+
+    /* bad options: TSG_EINVAL with a message, no catalogue */
+    {
+        static const struct {
+            const char *what;
+            int field;
+        } bad[] = { { "0 starts", 0 }, { "-1 threads", 1 }, { "eps range reversed", 2 },
+                    { "tolerance 0", 3 }, { "negative radius", 4 }, { "box amin > amax", 5 },
+                    { "negative base radius", 6 } };
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            tsg_status st;
+            tsg_explore_options_default(&o);
+            switch (bad[i].field) {
+            case 0: o.starts = 0; break;
+            case 1: o.threads = -1; break;
+            case 2: o.eps_min = 1, o.eps_max = -1; break;
+            case 3: o.tol = 0; break;
+            case 4: o.radius = -1; break;
+            case 5: o.bases = TSG_BASES_BOX, o.box[0] = 1, o.box[1] = 0; break;
+            default: o.base_radius = -1; break;
+            }
+            msg[0] = '\0';
+            st = tsg_explore(p25, &o, NULL, NULL, &c, msg, sizeof msg);
+            test_int(st == TSG_EINVAL && !c && msg[0], 1, "%s: TSG_EINVAL, \"%s\"", bad[i].what,
+                     msg);
+            tsg_catalogue_free(c);
+            c = NULL;
+        }
+    }
+    tsg_catalogue_free(NULL); /* NULL-safe */
+out:
+    tsg_problem_free(p);
+    tsg_problem_free(p25);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    section2_5();
+    example1();
+    example2();
+    example3();
+    starts_and_options();
+    return test_summary("test_explore");
+}
