@@ -92,6 +92,8 @@ typedef struct {
                              the longest strut */
     double event_tol;     /* events (a tie reaching its free length) are
                              located in the load factor to this, relative */
+    double contact_radius;/* radius of every strut for the contact check, as
+                             a fraction of the longest strut */
     /* Input */
     double start_length_tol; /* relative tolerance on |top - base| - length of
                                 an explicit start given by tops: the thesis
@@ -203,6 +205,17 @@ typedef struct {
     double complementarity;/* largest |multiplier x constraint value| */
     double infeasibility;  /* largest violation of a constraint or bound */
     int polished;          /* 1 if Newton polished the minimiser's result */
+    /* Validity as a tensegrity beyond the ties (the thesis' software crashed
+       where struts touched): tsg_contact.h, radius options.contact_radius */
+    double strut_distance; /* least distance between two strut axes */
+    size_t strut_pair[2];  /* which struts (0-based) */
+    double tie_distance;   /* least distance between a tie and a strut it does
+                              not end on */
+    size_t tie_strut[2];   /* which tie and strut (0-based) */
+    int touching;          /* two struts closer than two radii, or a tie
+                              closer than a radius to a strut's axis */
+    double min_height;     /* lowest top (A_z); below 0 the strut is through
+                              the floor */
 } tsg_step;
 
 /* Opaque result of a solve; defined in src/result.c. */

@@ -31,6 +31,7 @@ void tsg_options_default(tsg_options *o)
     o->polish = 1;
     o->polish_radius = 1e-4;
     o->event_tol = 1e-10;
+    o->contact_radius = 0.01;
     o->start_length_tol = 5e-3;
 }
 

@@ -1147,6 +1147,7 @@ static const struct {
     { "polish", set_flag, offsetof(tsg_options, polish) },
     { "polish_radius", set_positive, offsetof(tsg_options, polish_radius) },
     { "event_tol", set_unit, offsetof(tsg_options, event_tol) },
+    { "contact_radius", set_unit, offsetof(tsg_options, contact_radius) },
 };
 
 static int read_solver(reader *r, const cJSON *v, const path *at, tsg_options *o)

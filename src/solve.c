@@ -11,6 +11,7 @@
 #include "backend.h"
 #include "problem_impl.h"
 #include "result_impl.h"
+#include "tsg_contact.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -279,6 +280,19 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
         cp = s->constrained ? &contact : NULL;
     }
     s->infeasibility = fmax(s->infeasibility, 0);
+    {
+        tsg_contact_report cr;
+        s->min_height = HUGE_VAL;
+        for (j = 0; j < n; j++)
+            s->min_height = fmin(s->min_height, s->A[3 * j + 2]);
+        if (tsg_contact_check(m, w->q, o->contact_radius * longest_strut(m), &cr) == TSG_OK) {
+            s->strut_distance = cr.strut_distance;
+            s->strut_pair[0] = cr.strut_a, s->strut_pair[1] = cr.strut_b;
+            s->tie_distance = cr.tie_distance;
+            s->tie_strut[0] = cr.tie, s->tie_strut[1] = cr.tie_strut;
+            s->touching = cr.touching;
+        }
+    }
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
     st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);

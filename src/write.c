@@ -288,6 +288,17 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
             "      \"active_constraints\": %zu,\n      \"polished\": %s,\n",
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
+    fprintf(out, "      \"contact\": {\"strut_distance\": ");
+    json_num(out, s->strut_distance);
+    fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
+            s->strut_pair[1] + 1);
+    json_num(out, s->tie_distance);
+    fputs(", \"tie\": ", out);
+    json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
+    fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ",
+            s->tie_strut[1] + 1, s->touching ? "true" : "false");
+    json_num(out, s->min_height);
+    fputs("},\n", out);
     json_field(out, "complementarity", s->complementarity);
     json_field(out, "infeasibility", s->infeasibility);
     json_stability(out, s);
@@ -706,6 +717,20 @@ static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size
                     react_cols, 6, s, n, reaction_row);
     fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law max "
             "deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+    fputs("  contact:       ", out);
+    if (isfinite(s->strut_distance))
+        fprintf(out, "struts %zu and %zu %.4g apart", s->strut_pair[0] + 1, s->strut_pair[1] + 1,
+                s->strut_distance);
+    if (isfinite(s->tie_distance))
+        fprintf(out, "%stie %s %.4g from strut %zu", isfinite(s->strut_distance) ? "; " : "",
+                tsg_model_tie(m, s->tie_strut[0])->name, s->tie_distance, s->tie_strut[1] + 1);
+    if (!isfinite(s->strut_distance) && !isfinite(s->tie_distance))
+        fputs("nothing to compare", out);
+    fputs(s->touching ? ": TOUCHING (closer than the strut radius): not a valid tensegrity\n"
+                      : "\n", out);
+    if (s->min_height < 0)
+        fprintf(out, "  floor:         a top is %.4g BELOW the floor: the strut passes through "
+                "it\n", -s->min_height);
     if (s->constrained)
         fprintf(out, "  constraints:   %zu active; the residual and Newton's third law include "
                 "their forces (KKT stationarity); complementarity %.4g, infeasibility %.4g\n",

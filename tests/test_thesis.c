@@ -339,6 +339,15 @@ static void example1(void)
     test_int((long)s->stab_index, 2,
              "Example 1 at 10 N: two descent directions (a pair, by the 3-fold symmetry)");
     test_int((long)s->rigid_modes, 3, "Example 1: rigid modes counted apart");
+    /* contact: the thesis' own Table 4.6 puts the axes of struts 1 and 2
+       1.8720 mm apart at 10 N (closest points of the two segments, computed
+       from the printed coordinates; rigid motion does not change it): any
+       strut thicker than that would pass through its neighbour */
+    test_abs(s->strut_distance, 1.8720, 2e-3,
+             "Example 1 at 10 N: least distance between strut axes (mm, from Table 4.6)");
+    test_int((long)(s->strut_pair[0] * 10 + s->strut_pair[1]), 1,
+             "Example 1 at 10 N: the closest struts are 1 and 2");
+    test_int(s->touching, 1, "Example 1 at 10 N: flagged as touching for a 1 mm strut radius");
     check_verified(r, "Example 1");
     tsg_result_free(r);
     tsg_problem_free(p);
