@@ -16,6 +16,11 @@ command -v make >/dev/null 2>&1 || need="$need make"
 if [ "${TSG_BROWSER:-0}" = 1 ] && [ ! -x /usr/bin/chromium ]; then
     need="$need chromium"
 fi
+# Open MPI builds build/tensegrity-mpi (make mpi; docs/explore.md), installed
+# only on request: TSG_MPI=1 make test.
+if [ "${TSG_MPI:-0}" = 1 ] && ! command -v mpicc >/dev/null 2>&1; then
+    need="$need libopenmpi-dev openmpi-bin"
+fi
 [ -z "$need" ] && exit 0
 echo "install-deps: installing$need" >&2
 SUDO=""

@@ -41,28 +41,34 @@ static const char *rigid_names(unsigned mask, char *buf, size_t len)
     return buf;
 }
 
-/* What makes entry e not a tensegrity, or "yes". */
+/* What makes entry e not a tensegrity ("no: slack T2; strut 3 below the
+   floor"), or "yes". */
 static const char *why_invalid(const tsg_model *m, const tsg_equilibrium *e, char *buf,
                                size_t len)
 {
-    size_t used = 0;
+    size_t used;
+    const char *sep = " ";
     if (e->valid)
         return "yes";
-    buf[0] = '\0';
-    used += (size_t)snprintf(buf, len, "no:");
+    used = (size_t)snprintf(buf, len, "no:");
+#define WHY(...)                                                                              \
+    do {                                                                                      \
+        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0, \
+                                 "%s", sep);                                                  \
+        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0, \
+                                 __VA_ARGS__);                                                \
+        sep = "; ";                                                                           \
+    } while (0)
     if (!e->taut)
-        used += (size_t)snprintf(buf + used, used < len ? len - used : 0, " slack %s",
-                                 tsg_model_tie(m, e->min_tension_tie)->name);
+        WHY("slack %s", tsg_model_tie(m, e->min_tension_tie)->name);
     if (!e->above_ground)
-        used += (size_t)snprintf(buf + used, used < len ? len - used : 0,
-                                 " strut %zu below the floor", e->lowest_strut + 1);
+        WHY("strut %zu below the floor", e->lowest_strut + 1);
     if (e->contact.struts_touch)
-        used += (size_t)snprintf(buf + used, used < len ? len - used : 0,
-                                 " struts %zu-%zu touch", e->contact.strut_a + 1,
-                                 e->contact.strut_b + 1);
+        WHY("struts %zu-%zu touch", e->contact.strut_a + 1, e->contact.strut_b + 1);
     if (e->contact.tie_through)
-        snprintf(buf + used, used < len ? len - used : 0, " %s through strut %zu",
-                 tsg_model_tie(m, e->contact.tie)->name, e->contact.tie_strut + 1);
+        WHY("%s through strut %zu", tsg_model_tie(m, e->contact.tie)->name,
+            e->contact.tie_strut + 1);
+#undef WHY
     return buf;
 }
 

@@ -8,6 +8,8 @@
 #include <string.h>
 #include <time.h>
 
+#include <gsl/gsl_linalg.h>
+
 #include "backend.h"
 #include "problem_impl.h"
 #include "result_impl.h"
@@ -104,7 +106,9 @@ typedef struct {
     /* minimisers: multipliers, constraint values, their forces, active rows */
     double *mult, *lower, *upper, *g;
     double *tie_extra, *top_up, *base_force;
-    double *rows;           /* (nconstraints + 2n) x 4n */
+    double *rows;           /* (nconstraints + 4n) x 4n */
+    size_t *rowref;         /* what each row is: constraint k, or nc + i for
+                               the lower bound of q_i, nc + 4n + i its upper */
     size_t nactive;
     int polished, minimiser;
 } solve_ws;
@@ -131,6 +135,7 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->top_up);
     free(w->base_force);
     free(w->rows);
+    free(w->rowref);
 }
 
 static double seconds(void)
@@ -147,6 +152,151 @@ static double longest_strut(const tsg_model *m)
     for (j = 0; j < tsg_model_nstruts(m); j++)
         l = fmax(l, tsg_model_length(m, j));
     return l;
+}
+
+/* Newton on the KKT system of the active set, from the minimiser's state
+   and multipliers: the constrained polish.  Unknowns: the active coordinates
+   x and one multiplier per active row r (w->rows, w->rowref); equations
+   grad Pi - sum mu_r grad g_r = 0 and g_r = 0, with the Jacobian
+   [H - sum mu_r H_r, -G^T; G, 0].  Kept only if it converges to ftol, every
+   multiplier stays >= 0 (the active set was right) and the state moves at
+   most polish_radius; then the multipliers are written back.  Returns 1 if
+   kept. */
+static int kkt_polish(const tsg_model *m, const tsg_options *o, solve_ws *w)
+{
+    const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nr = w->nactive;
+    const size_t nc = tsg_constraints_count(m, o->constraints);
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m), lmax = longest_strut(m);
+    size_t na = 0, i, j, r, N;
+    size_t *act = malloc(nq * sizeof *act);
+    double *mu = malloc((nr ? nr : 1) * sizeof *mu), *K = NULL, *F = NULL, *d = NULL;
+    double *H = malloc(nq * nq * sizeof *H), *grad = malloc(nq * sizeof *grad);
+    double *neg = malloc((nc ? nc : 1) * sizeof *neg), *gv = malloc((nc ? nc : 1) * sizeof *gv);
+    double scale = 0, moved = 0;
+    gsl_permutation *perm = NULL;
+    int it, kept = 0;
+    if (!act || !mu || !H || !grad || !neg || !gv)
+        goto out;
+    for (i = 0; i < nq; i++)
+        if (w->active[i])
+            act[na++] = i;
+    N = na + nr;
+    K = malloc(N * N * sizeof *K);
+    F = malloc(N * sizeof *F);
+    d = malloc(N * sizeof *d);
+    perm = gsl_permutation_alloc(N);
+    if (!K || !F || !d || !perm)
+        goto out;
+    for (r = 0; r < nr; r++) {
+        size_t ref = w->rowref[r];
+        mu[r] = ref < nc ? w->mult[ref] : ref < nc + nq ? w->lower[ref - nc] : w->upper[ref - nc - nq];
+    }
+    memcpy(w->qsave, w->q, nq * sizeof *w->q);
+    if (tsg_residual(m, w->lv, w->q, w->f, &scale) != TSG_OK)
+        goto out;
+    for (it = 0; it <= o->max_iter; it++) {
+        double f1 = 0, f2 = 0;
+        int sg;
+        gsl_matrix_view Km = gsl_matrix_view_array(K, N, N);
+        gsl_vector_view Fv = gsl_vector_view_array(F, N), dv = gsl_vector_view_array(d, N);
+        if (tsg_energy(m, w->lv, w->q, NULL, grad, H) != TSG_OK ||
+            tsg_constraints(m, o->constraints, w->q, gv) != TSG_OK)
+            goto out;
+        memset(neg, 0, (nc ? nc : 1) * sizeof *neg);
+        for (r = 0; r < nr; r++)
+            if (w->rowref[r] < nc)
+                neg[w->rowref[r]] = -mu[r];
+        if (nc && tsg_constraints_hessian(m, o->constraints, w->q, neg, H) != TSG_OK)
+            goto out;
+        /* the rows at the current state */
+        for (r = 0; r < nr; r++) {
+            size_t ref = w->rowref[r], idx[TSG_CON_NNZ], c, nnz;
+            double val[TSG_CON_NNZ], *row = w->rows + r * nq;
+            if (ref < nc) {
+                memset(row, 0, nq * sizeof *row);
+                nnz = tsg_constraint_gradient(m, o->constraints, w->q, ref, idx, val);
+                for (c = 0; c < nnz; c++)
+                    row[idx[c]] += val[c];
+                F[na + r] = gv[ref];
+            } else if (ref < nc + nq) {
+                F[na + r] = w->q[ref - nc] - lo[ref - nc];
+            } else {
+                F[na + r] = hi[ref - nc - nq] - w->q[ref - nc - nq];
+            }
+            f2 = fmax(f2, fabs(F[na + r]));
+        }
+        for (i = 0; i < na; i++) {
+            double v = grad[act[i]];
+            for (r = 0; r < nr; r++)
+                v -= mu[r] * w->rows[r * nq + act[i]];
+            F[i] = v;
+            f1 = fmax(f1, fabs(v));
+        }
+        if (f1 <= o->ftol * scale && f2 <= o->ftol * lmax)
+            break;
+        if (it == o->max_iter)
+            goto out;
+        for (i = 0; i < na; i++) {
+            for (j = 0; j < na; j++)
+                K[i * N + j] = H[act[i] * nq + act[j]];
+            for (r = 0; r < nr; r++) {
+                K[i * N + na + r] = -w->rows[r * nq + act[i]];
+                K[(na + r) * N + i] = w->rows[r * nq + act[i]];
+            }
+        }
+        for (r = 0; r < nr; r++)
+            for (j = 0; j < nr; j++)
+                K[(na + r) * N + na + j] = 0;
+        for (i = 0; i < N; i++)
+            F[i] = -F[i];
+        if (gsl_linalg_LU_decomp(&Km.matrix, perm, &sg) != GSL_SUCCESS)
+            goto out;
+        for (i = 0; i < N; i++)
+            if (!(fabs(K[i * N + i]) > 0))
+                goto out;
+        if (gsl_linalg_LU_solve(&Km.matrix, perm, &Fv.vector, &dv.vector) != GSL_SUCCESS)
+            goto out;
+        for (i = 0; i < na; i++)
+            w->q[act[i]] += d[i];
+        for (r = 0; r < nr; r++)
+            mu[r] += d[na + r];
+    }
+    for (i = 0; i < nq; i++)
+        moved = fmax(moved, fabs(w->q[i] - w->qsave[i]) / ((i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : lmax));
+    for (r = 0; r < nr; r++)
+        if (!(mu[r] >= 0))
+            goto out;
+    if (moved > o->polish_radius)
+        goto out;
+    for (r = 0; r < nr; r++) {
+        size_t ref = w->rowref[r];
+        if (ref < nc)
+            w->mult[ref] = mu[r];
+        else if (ref < nc + nq)
+            w->lower[ref - nc] = mu[r];
+        else
+            w->upper[ref - nc - nq] = mu[r];
+    }
+    /* the rows stay those of the polished state, for the stability */
+    kept = 1;
+out:
+    if (!kept) {
+        /* back to the minimiser's state, and its rows */
+        memcpy(w->q, w->qsave, nq * sizeof *w->q);
+        for (r = 0; r < nr; r++)
+            if (w->rowref[r] < nc) {
+                size_t idx[TSG_CON_NNZ], c, nnz;
+                double val[TSG_CON_NNZ], *row = w->rows + r * nq;
+                memset(row, 0, nq * sizeof *row);
+                nnz = tsg_constraint_gradient(m, o->constraints, w->q, w->rowref[r], idx, val);
+                for (c = 0; c < nnz; c++)
+                    row[idx[c]] += val[c];
+            }
+    }
+    if (perm)
+        gsl_permutation_free(perm);
+    free(act), free(mu), free(K), free(F), free(d), free(H), free(grad), free(neg), free(gv);
+    return kept;
 }
 
 /* After a minimiser's step: the active constraints and bounds (their gradient
@@ -168,7 +318,9 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
     for (k = 0; k < nc; k++)
         if (w->g[k] <= act) {
             size_t idx[TSG_CON_NNZ], c, nnz;
-            double val[TSG_CON_NNZ], *row = w->rows + w->nactive++ * nq;
+            double val[TSG_CON_NNZ], *row;
+            w->rowref[w->nactive] = k;
+            row = w->rows + w->nactive++ * nq;
             memset(row, 0, nq * sizeof *row);
             nnz = tsg_constraint_gradient(m, o->constraints, w->q, k, idx, val);
             for (c = 0; c < nnz; c++)
@@ -176,10 +328,17 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
         }
     for (i = 0; i < nq; i++)
         if (w->active[i] && (w->q[i] - lo[i] <= act || hi[i] - w->q[i] <= act)) {
-            double *row = w->rows + w->nactive++ * nq;
+            double *row;
+            int upper = hi[i] - w->q[i] <= act;
+            w->rowref[w->nactive] = nc + (upper ? nq : 0) + i;
+            row = w->rows + w->nactive++ * nq;
             memset(row, 0, nq * sizeof *row);
-            row[i] = 1;
+            row[i] = upper ? -1 : 1; /* gradient of hi - x, or of x - lo */
         }
+    if (w->nactive > 0 && o->polish && kkt_polish(m, o, w)) {
+        w->polished = 1;
+        *bst = TSG_OK;
+    }
     if (w->nactive == 0 && o->polish && w->pws) {
         /* no constraint binds: the minimum is an equilibrium of the residuals,
            and Newton brings it to round-off; kept only if it stays close */
@@ -519,6 +678,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
             tsg_method_name(o->method), o->method == TSG_METHOD_IPOPT ? "Ipopt" : "NLopt");
         return TSG_EBACKEND;
     }
+    if (o->method == TSG_METHOD_LBFGS && o->constraints) {
+        say(msg, msglen, "lbfgs cannot enforce inequality constraints (solver.tension, "
+                         "solver.ground); use slsqp, mma, ccsaq or ipopt");
+        return TSG_EINVAL;
+    }
     if (o->method == TSG_METHOD_NEWTON && o->constraints) {
         say(msg, msglen, "solver.tension and solver.ground need a minimiser (slsqp, mma, "
                          "ccsaq or ipopt): newton follows the residuals and cannot enforce "
@@ -537,10 +701,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         w.top_up = calloc(n, sizeof *w.top_up);
         w.base_force = calloc(2 * n, sizeof *w.base_force);
         w.rows = calloc((nc + nq) * nq, sizeof *w.rows);
+        w.rowref = calloc(nc + nq, sizeof *w.rowref);
         w.qsave = calloc(nq, sizeof *w.qsave);
         w.pws = tsg_backend_newton.alloc(m);
         if (!w.mult || !w.g || !w.lower || !w.upper || !w.tie_extra || !w.top_up ||
-            !w.base_force || !w.rows || !w.qsave || !w.pws) {
+            !w.base_force || !w.rows || !w.rowref || !w.qsave || !w.pws) {
             st = TSG_ENOMEM;
             goto fail;
         }

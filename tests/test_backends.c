@@ -565,14 +565,14 @@ static void error_checks(void)
 
     /* LBFGS has bounds but no inequality constraints */
     if (tsg_method_available(TSG_METHOD_LBFGS) && (p = tension_problem())) {
-        const char *want =
-            "lbfgs cannot enforce inequality constraints; use slsqp, mma, ccsaq or ipopt";
+        /* tsg_solve refuses it before the path starts */
+        const char *want = "lbfgs cannot enforce inequality constraints";
         tsg_result *r = NULL;
         char msg[256] = "";
         tsg_status st;
         tsg_problem_options(p)->method = TSG_METHOD_LBFGS;
         st = tsg_solve(p, &r, msg, sizeof msg);
-        test_int(st != TSG_OK, 1, "lbfgs with the tension constraints: tsg_solve fails (%s)",
+        test_int(st, TSG_EINVAL, "lbfgs with the tension constraints: tsg_solve refuses (%s)",
                  r ? tsg_result_message(r) : msg);
         test_int(strstr(r ? tsg_result_message(r) : msg, want) != NULL, 1,
                  "lbfgs with constraints: the message says why (\"%s\")", want);
@@ -593,7 +593,7 @@ static void error_checks(void)
             info.mult = mult, info.lower_mult = lo, info.upper_mult = up;
             st = tsg_backend_lbfgs.solve(m, lv, act, tsg_problem_options(p), ws, q, &info);
             test_int(st, TSG_EINVAL, "lbfgs backend with constraints: TSG_EINVAL");
-            test_int(strcmp(info.reason, want) == 0, 1, "lbfgs backend: reason \"%s\"",
+            test_int(strstr(info.reason, want) != NULL, 1, "lbfgs backend: reason \"%s\"",
                      info.reason);
             tsg_backend_lbfgs.free(ws);
         }
