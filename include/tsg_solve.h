@@ -252,7 +252,9 @@ typedef struct {
     int converged;
     tsg_stab_class stab_class;
     size_t stab_index;
-    double max_difference; /* NaN if Newton stopped before the last load step */
+    double max_difference; /* largest difference of a base or top coordinate
+                              between the two final states (length units);
+                              NaN if Newton stopped before the last step */
     double load_factor;    /* the last load factor Newton reached */
 } tsg_newton_comparison;
 int tsg_result_newton_comparison(const tsg_result *result, tsg_newton_comparison *out);

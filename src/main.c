@@ -1036,9 +1036,13 @@ static int explore_count(const char *opt, const char *arg, unsigned long long mi
     unsigned long long v;
     errno = 0;
     v = strtoull(arg, &end, 10);
-    if (!arg[0] || *end || errno || arg[0] == '-' || arg[0] == '+' || v < min || v > max)
+    if (!arg[0] || *end || errno || arg[0] == '-' || arg[0] == '+' || v < min || v > max) {
+        if (max > 1000000000000ull)
+            return explore_usage_error("%s: expected a whole number >= %llu, got '%s'", opt, min,
+                                       arg);
         return explore_usage_error("%s: expected a whole number from %llu to %llu, got '%s'",
                                    opt, min, max, arg);
+    }
     *out = v;
     return 0;
 }

@@ -635,10 +635,13 @@ static void compare_with_newton(const tsg_problem *p, tsg_result *r)
     r->comparison.stab_index = b->stab_index;
     r->comparison.load_factor = b->load_factor;
     r->comparison.max_difference = 0;
+    /* the same physical state whatever turns the angles took: compare the
+       bases and tops */
     if (a->load_factor == b->load_factor)
-        for (i = 0; i < nq; i++)
+        for (i = 0; i < 3 * tsg_model_nstruts(p->model); i++)
             r->comparison.max_difference =
-                fmax(r->comparison.max_difference, fabs(a->q[i] - b->q[i]));
+                fmax(r->comparison.max_difference,
+                     fmax(fabs(a->E[i] - b->E[i]), fabs(a->A[i] - b->A[i])));
     else
         r->comparison.max_difference = NAN;
     tsg_result_free(nr);

@@ -609,11 +609,11 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
                         c.load_factor);
             else if (c.max_difference <= REPORT_SAME_STATE)
                 fprintf(out, "  vs Newton:     the same equilibrium as Newton along the same "
-                        "load path (largest coordinate difference %.3g)\n", c.max_difference);
+                        "load path (bases and tops within %.3g)\n", c.max_difference);
             else
                 fprintf(out, "  vs Newton:     NOT the equilibrium Newton reaches along the same "
-                        "load path: Newton's is a %s (index %zu), %.4g away in the largest "
-                        "coordinate\n", tsg_stab_class_name(c.stab_class), c.stab_index,
+                        "load path: Newton's is a %s (index %zu); a base or top differs by "
+                        "%.4g\n", tsg_stab_class_name(c.stab_class), c.stab_index,
                         c.max_difference);
         }
     }
