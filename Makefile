@@ -12,10 +12,14 @@ PKGS    += nlopt
 CFLAGS  += -DTSG_HAVE_NLOPT
 endif
 endif
+# Ipopt is compiled against its header and loaded at run time (dlopen) by
+# src/backend_ipopt.c, so a run that does not use it does not load it.
+IPOPT_SONAME ?= libipopt.so.1
 ifeq ($(NO_IPOPT),)
 ifeq ($(shell pkg-config --exists ipopt 2>/dev/null && echo yes),yes)
-PKGS    += ipopt
-CFLAGS  += -DTSG_HAVE_IPOPT
+CFLAGS  += -DTSG_HAVE_IPOPT -DTSG_IPOPT_SONAME='"$(IPOPT_SONAME)"' \
+           $(shell pkg-config --cflags ipopt 2>/dev/null)
+LDLIBS  += -ldl
 endif
 endif
 OPT     ?= -O3 -g
@@ -30,6 +34,12 @@ LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 HEADERS  := $(wildcard include/*.h src/*.h)
+# The optional MPI build (below): built by `make check` when mpicc and mpirun
+# are installed.
+MPICC   ?= mpicc
+HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && echo yes)
+MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
+MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/main.c src/explore_mpi.c)
 
 .PHONY: all deps demo test check bench asan clean FORCE mpi
 
@@ -48,7 +58,7 @@ test: deps
 check: all $(MPI_BIN)
 	@sh tests/run.sh $(BUILD)
 
-bench: all $(BUILD)/bench_path
+bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 	@sh scripts/bench.sh $(BUILD)
 
 asan:
@@ -83,6 +93,9 @@ $(BUILD)/tests/%: tests/%.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $
 $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
+$(BUILD)/bench_backends: scripts/bench_backends.c $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
 $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
 
@@ -95,10 +108,6 @@ $(BUILD) $(BUILD)/obj $(BUILD)/tests:
 # and without Ipopt: Debian's Ipopt links MUMPS' sequential MPI stubs, whose
 # MPI_Init would stand in for Open MPI's.  `make check` builds it too when
 # mpicc and mpirun are installed.
-MPICC   ?= mpicc
-HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && echo yes)
-MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
-MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/main.c src/explore_mpi.c)
 
 mpi:
 	@command -v $(MPICC) >/dev/null 2>&1 || { echo "make mpi: $(MPICC) not found (apt-get install libopenmpi-dev openmpi-bin)" >&2; exit 2; }

@@ -144,6 +144,7 @@ typedef struct {
                               failed[TSG_ENOCONV], [TSG_ESINGULAR],
                               [TSG_EDOMAIN], ... */
     int interrupted;       /* 1 if stopped before every start was solved */
+    unsigned long long iterations; /* iterations of all the starts solved */
     uint64_t seed;
     tsg_method method;
     unsigned rigid_mask;   /* rigid motions at the full load (bits: x, y, rz) */

@@ -8,3 +8,6 @@ BUILD=${1:-build}
 REPS=${2:-201}
 echo "# $(date -u +%Y-%m-%d) $(uname -m), $(nproc) cores, median of $REPS runs"
 "$BUILD/bench_path" "$BUILD/tensegrity" "$REPS" problems/*.json
+echo
+echo "# every backend on every bundled problem (median of 21 runs)"
+"$BUILD/bench_backends" 21 problems/*.json

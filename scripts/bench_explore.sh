@@ -31,33 +31,38 @@ prism() { # N FILE
         printf "  \"steps\": 1\n}\n" }' >"$2"
 }
 
-# The figures of one --stats line and the JSON: starts, wall s, starts/s,
-# starts per cpu s, converged, distinct.
-run() { # PROBLEM STARTS THREADS
-    "$BIN" explore "$1" --starts "$2" --threads "$3" --seed 1 --json --stats --no-progress \
+# One row: starts, wall s, starts/s, starts per cpu second, converged,
+# distinct, iterations per start.
+run() { # PROBLEM STARTS THREADS LABEL [OPTIONS...]
+    rp=$1 rn=$2 rt=$3 label=$4
+    shift 4
+    "$BIN" explore "$rp" --starts "$rn" --threads "$rt" --seed 1 --json --stats --no-progress "$@" \
         >"$TMP/out.json" 2>"$TMP/err" || { cat "$TMP/err" >&2; return 1; }
     conv=$(sed -n 's/^  "converged": \([0-9]*\),$/\1/p' "$TMP/out.json")
     dist=$(sed -n 's/^  "count": \([0-9]*\),$/\1/p' "$TMP/out.json")
-    sed -n 's/.*explore \([0-9.]*\) ms .*), \([0-9]*\) starts, \([0-9]*\) starts\/s, cpu \([0-9.]*\) s, \([0-9]*\) starts per cpu second.*/\2 \1 \3 \5/p' \
-        "$TMP/err" | { read -r s ms rate cpurate
-        printf '| %s | %s | %s | %.2f | %s | %s | %s | %s |\n' "$4" "$3" "$s" "$(echo "$ms / 1000" | bc -l)" \
-            "$rate" "$cpurate" "$conv" "$dist"; }
+    sed -n 's/.*explore \([0-9.]*\) ms .*), \([0-9]*\) starts, \([0-9]*\) starts\/s, cpu \([0-9.]*\) s, \([0-9]*\) starts per cpu second, [0-9]* threads, \([0-9]*\) iterations.*/\2 \1 \3 \5 \6/p' \
+        "$TMP/err" | { read -r s ms rate cpurate its
+        printf '| %s | %s | %s | %.2f | %s | **%s** | %.1f | %s | %s |\n' "$label" "$rt" "$s" \
+            "$(echo "$ms / 1000" | bc -l)" "$rate" "$cpurate" "$(echo "$its / $s" | bc -l)" \
+            "$conv" "$dist"; }
 }
 
-echo "Starts per second (seed 1, default options: angles over their full range, bases"
-echo "within 0.25 strut lengths, at most 30 Newton iterations per start):"
+NEAR="--eps-range -45,45 --beta-range -45,45 --base-radius 0.1"
+echo "Starts per second (seed 1; at most 30 Newton iterations per start; 'full': the"
+echo "default starts, angles over their whole range and bases within 0.25 strut lengths;"
+echo "'near': $NEAR):"
 echo
-echo "| problem | threads | starts | wall s | starts/s | starts per cpu second | converged | distinct |"
-echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+echo "| problem | threads | starts | wall s | starts/s | starts per cpu second | iterations per start | converged | distinct |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for n in 3 6 12; do
     prism "$n" "$TMP/prism$n.json"
     case $n in 3) N=20000 ;; 6) N=5000 ;; *) N=2000 ;; esac
-    for t in 1 2; do
-        run "$TMP/prism$n.json" "$N" "$t" "n = $n prism"
-    done
+    run "$TMP/prism$n.json" "$N" 1 "n = $n prism, full"
+    # shellcheck disable=SC2086
+    run "$TMP/prism$n.json" "$N" 1 "n = $n prism, near" $NEAR
 done
-run problems/example1.json 20000 1 "problems/example1.json (n = 3)"
-run problems/example3.json 2000 1 "problems/example3.json (n = 6, bases fixed)"
+run "$TMP/prism3.json" 20000 2 "n = 3 prism, full"
+run problems/example3.json 2000 1 "problems/example3.json (n = 6, bases fixed), full"
 
 # Saturation: the entries of one run of N starts are the distinct equilibria
 # of its first M starts for every M < N, the ones with first_start < M

@@ -24,7 +24,65 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dlfcn.h>
+#include <pthread.h>
+
 #include "IpStdCInterface.h"
+
+/* Ipopt is loaded when first used (dlopen), not linked: it brings MUMPS,
+   LAPACK, BLAS and the Fortran and C++ runtimes, whose loading would add
+   several milliseconds to every run of the CLI, Ipopt or not.  The entry
+   points this file calls, resolved once; the names below then refer to them. */
+#ifndef TSG_IPOPT_SONAME
+#define TSG_IPOPT_SONAME "libipopt.so.1"
+#endif
+static struct {
+    void *handle;
+    char error[160];
+    __typeof__(CreateIpoptProblem) *create;
+    __typeof__(FreeIpoptProblem) *free_problem;
+    __typeof__(AddIpoptStrOption) *str_option;
+    __typeof__(AddIpoptNumOption) *num_option;
+    __typeof__(AddIpoptIntOption) *int_option;
+    __typeof__(SetIntermediateCallback) *intermediate;
+    __typeof__(IpoptSolve) *solve;
+} ipopt_api;
+static pthread_once_t ipopt_once = PTHREAD_ONCE_INIT;
+
+static void ipopt_load(void)
+{
+    void *h = dlopen(TSG_IPOPT_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        snprintf(ipopt_api.error, sizeof ipopt_api.error, "cannot load %s: %s",
+                 TSG_IPOPT_SONAME, dlerror());
+        return;
+    }
+    /* POSIX: a function pointer is read through dlsym's void * */
+    *(void **)&ipopt_api.create = dlsym(h, "CreateIpoptProblem");
+    *(void **)&ipopt_api.free_problem = dlsym(h, "FreeIpoptProblem");
+    *(void **)&ipopt_api.str_option = dlsym(h, "AddIpoptStrOption");
+    *(void **)&ipopt_api.num_option = dlsym(h, "AddIpoptNumOption");
+    *(void **)&ipopt_api.int_option = dlsym(h, "AddIpoptIntOption");
+    *(void **)&ipopt_api.intermediate = dlsym(h, "SetIntermediateCallback");
+    *(void **)&ipopt_api.solve = dlsym(h, "IpoptSolve");
+    if (!ipopt_api.create || !ipopt_api.free_problem || !ipopt_api.str_option ||
+        !ipopt_api.num_option || !ipopt_api.int_option || !ipopt_api.intermediate ||
+        !ipopt_api.solve) {
+        snprintf(ipopt_api.error, sizeof ipopt_api.error, "%s lacks Ipopt's C interface",
+                 TSG_IPOPT_SONAME);
+        dlclose(h);
+        return;
+    }
+    ipopt_api.handle = h;
+}
+
+#define CreateIpoptProblem ipopt_api.create
+#define FreeIpoptProblem ipopt_api.free_problem
+#define AddIpoptStrOption ipopt_api.str_option
+#define AddIpoptNumOption ipopt_api.num_option
+#define AddIpoptIntOption ipopt_api.int_option
+#define SetIntermediateCallback ipopt_api.intermediate
+#define IpoptSolve ipopt_api.solve
 
 #include "backend.h"
 #include "tsg_energy.h"
@@ -407,6 +465,12 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
         memset(lmult, 0, nq * sizeof *lmult);
     if (umult)
         memset(umult, 0, nq * sizeof *umult);
+    pthread_once(&ipopt_once, ipopt_load);
+    if (!ipopt_api.handle) {
+        snprintf(info->reason, sizeof info->reason, "Ipopt is not available: %.90s",
+                 ipopt_api.error);
+        return TSG_EBACKEND;
+    }
     st = setup(w, m, lv, active, o, q, info->reason, sizeof info->reason);
     if (st != TSG_OK)
         return st;

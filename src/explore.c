@@ -333,6 +333,7 @@ struct tsg_explorer {
     size_t nent, cap;
     size_t *order;         /* entries by increasing pi */
     size_t merged_blocks, attempted, converged;
+    unsigned long long iterations;
     size_t failed[TSG_EBACKEND + 1];
     double *img;           /* nsym x 6n points of the candidate's images */
     double *cq;            /* candidate q */
@@ -1066,6 +1067,7 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
         if (out == OUTCOME_SKIPPED)
             continue;
         ex->attempted++;
+        ex->iterations += (unsigned long long)r[REC_ITER];
         if (out == 0) {
             tsg_status st;
             ex->converged++;
@@ -1275,6 +1277,7 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.converged = ex->converged;
     memcpy(c->info.failed, ex->failed, sizeof ex->failed);
     c->info.interrupted = ex->attempted < ex->o.starts;
+    c->info.iterations = ex->iterations;
     c->info.seed = ex->o.seed;
     c->info.method = tsg_problem_options_const(ex->w[0].p)->method;
     c->info.rigid_mask = ex->rigid;

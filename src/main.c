@@ -1488,10 +1488,11 @@ static int explore_main(int argc, char **argv)
         fprintf(stderr,
                 "stats: read %.3f ms, explore %.3f ms (solves %.3f ms, merge %.3f ms, verify "
                 "%.3f ms), %zu starts, %.0f starts/s, cpu %.3f s, %.0f starts per cpu second, "
-                "%d threads\n",
+                "%d threads, %llu iterations\n",
                 t1 - t0, t2 - t1, 1e3 * ts, 1e3 * tm, 1e3 * tv, info.attempted,
                 wall > 0 ? (double)info.attempted / wall : 0, cpu_s,
-                cpu_s > 0 ? (double)info.attempted / cpu_s : 0, info.options.threads);
+                cpu_s > 0 ? (double)info.attempted / cpu_s : 0, info.options.threads,
+                info.iterations);
     }
 out:
 #ifdef TSG_HAVE_MPI
