@@ -76,8 +76,9 @@ typedef struct {
                                rad (default 1e-6) */
     tsg_symmetry symmetry;  /* default TSG_SYMMETRY_NONE */
     /* validity */
-    double radius;          /* strut radius of the contact check; 0: 0.01 times
-                               the longest strut (default 0) */
+    double radius;          /* strut radius of the contact check; 0: the
+                               problem's solver.contact_radius (default 0.01)
+                               times the longest strut (default 0) */
     /* stopping: the workers stop taking starts when *stop becomes non-zero
        (a SIGINT handler may set it); NULL: never */
     volatile sig_atomic_t *stop;

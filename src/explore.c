@@ -555,8 +555,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->nfree = tsg_model_nfree(p->model);
     ex->stride = REC_Q + ex->nq;
     ex->lmax = longest_strut(p->model);
-    if (ex->o.radius == 0)
-        ex->o.radius = 0.01 * ex->lmax;
+    if (ex->o.radius == 0) /* the file's solver.contact_radius, as solve's check */
+        ex->o.radius = (p->options.contact_radius > 0 ? p->options.contact_radius : 0.01) *
+                       ex->lmax;
     if (ex->o.threads == 0) {
         long c = sysconf(_SC_NPROCESSORS_ONLN);
         ex->o.threads = c < 1 ? 1 : c > MAX_THREADS ? MAX_THREADS : (int)c;

@@ -708,6 +708,18 @@ static void starts_and_options(void)
             c = NULL;
         }
     }
+    /* the strut radius follows the file's solver.contact_radius */
+    tsg_explore_options_default(&o);
+    o.starts = 10;
+    tsg_problem_options(p25)->contact_radius = 0.02;
+    if (tsg_explore(p25, &o, NULL, NULL, &c, msg, sizeof msg) == TSG_OK) {
+        tsg_catalogue_info in;
+        tsg_catalogue_info_get(c, &in);
+        test_abs(in.radius, 0.02 * 0.25, 1e-15, "solver.contact_radius 0.02 of the 0.25 m strut "
+                                                "is the default strut radius (m)");
+    }
+    tsg_catalogue_free(c);
+    c = NULL;
     tsg_catalogue_free(NULL); /* NULL-safe */
 out:
     tsg_problem_free(p);
