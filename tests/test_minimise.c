@@ -325,6 +325,55 @@ static void saddle_tests(void)
     tsg_problem_free(p);
 }
 
+/* Every backend on every bundled problem: each either converges with its
+   states verified (residual within the tolerance it claims) or says it did
+   not; the bundled problems each converge with their own method, and the
+   minimisers with the cases the docs list as failing (MMA and CCSAQ on
+   slots.json) reported as not converged, never as an answer. */
+static void every_backend(void)
+{
+    static const char *files[] = { "problems/section2_5.json", "problems/example1.json",
+                                   "problems/example2.json", "problems/example3.json",
+                                   "problems/slack_lateral.json", "problems/cable_slack.json",
+                                   "problems/ground_strut.json", "problems/slots.json" };
+    static const tsg_method all[] = { TSG_METHOD_NEWTON, TSG_METHOD_SLSQP, TSG_METHOD_MMA,
+                                      TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
+    size_t f, k, i;
+    for (f = 0; f < sizeof files / sizeof files[0]; f++) {
+        tsg_problem *p = load(files[f]);
+        tsg_method own;
+        if (!p)
+            continue;
+        own = tsg_problem_options(p)->method;
+        for (k = 0; k < sizeof all / sizeof all[0]; k++) {
+            tsg_result *r = NULL;
+            tsg_status st;
+            size_t lying = 0;
+            tsg_problem_options(p)->method = all[k];
+            st = tsg_solve(p, &r, NULL, 0);
+            if (!r) {
+                test_int(st == TSG_EINVAL, 1, "%s with %s: refused as bad input (%s)", files[f],
+                         tsg_method_name(all[k]), tsg_strerror(st));
+                continue;
+            }
+            for (i = 1; i < tsg_result_nsteps(r); i++) {
+                const tsg_step *s = tsg_result_step(r, i);
+                const tsg_options *o = tsg_problem_options(p);
+                double tol = all[k] != TSG_METHOD_NEWTON && !s->polished ? o->kkt_tol : o->ftol;
+                lying += s->converged && !(s->residual_max <= tol * s->residual_scale);
+            }
+            test_int((long)lying, 0, "%s with %s: no state claims convergence beyond its "
+                     "tolerance (%s)", files[f], tsg_method_name(all[k]),
+                     tsg_result_message(r));
+            if (all[k] == own)
+                test_int(st, TSG_OK, "%s: converges with its own method %s", files[f],
+                         tsg_method_name(own));
+            tsg_result_free(r);
+        }
+        tsg_problem_free(p);
+    }
+}
+
 int main(void)
 {
     size_t k, built = 0;
@@ -346,6 +395,7 @@ int main(void)
         }
         return test_summary("minimise");
     }
+    every_backend();
     slack_tests();
     cable_tests();
     ground_tests();
