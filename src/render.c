@@ -1642,14 +1642,14 @@ static const char *const stab_colours[] = { "#2e8b57", "#d62728", "#9467bd", "#f
                                             "#8c8c8c" };
 
 typedef struct {
-    char label[48];
+    char label[64];
     double *y;        /* nsteps values; NaN: missing */
     size_t group;     /* the first series that coincides with this one */
 } series;
 
 typedef struct {
     double value;
-    char label[48];
+    char label[64];
 } reference;
 
 typedef struct {
