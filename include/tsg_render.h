@@ -146,6 +146,16 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc,
    TSG_EIO. */
 tsg_status tsg_render_html(FILE *out, const tsg_render_doc *doc);
 
+/* The catalogue of `tensegrity explore` (include/tsg_explore.h) as one SVG
+   grid of small 3D views (view NULL: tsg_render_view_default()), each scaled
+   to its cell, in catalogue order (by Pi), labelled with its class, index,
+   Pi, validity and the number of starts that reached it; ties coloured when
+   taut and grey dashed when slack.  Elements: one <g class="equilibrium">
+   per entry, holding one line.strut per strut and one line.tie per tie. */
+struct tsg_catalogue;
+tsg_status tsg_render_catalogue_svg(FILE *out, const struct tsg_catalogue *catalogue,
+                                    const tsg_render_view *view);
+
 #ifdef __cplusplus
 }
 #endif

@@ -996,6 +996,7 @@ static void explore_usage(FILE *out)
           "  --json                write the catalogue as JSON instead of the table\n"
           "  --csv PREFIX          also write PREFIX-equilibria.csv, PREFIX-struts.csv and\n"
           "                        PREFIX-ties.csv\n"
+          "  --grid FILE           also draw the catalogue as a grid of small views (SVG)\n"
           "  --write-start K FILE  write PROBLEM.json with equilibrium K (from 1) as its\n"
           "                        start and one load step, for tensegrity solve\n"
           "  --stats               print the times and the starts per second to stderr\n"
@@ -1076,7 +1077,7 @@ static int explore_positive(const char *opt, const char *arg, int zero_ok, doubl
 }
 
 struct explore_cli {
-    const char *problem, *csv_prefix, *start_file;
+    const char *problem, *csv_prefix, *start_file, *grid_file;
     size_t start_k; /* 1-based; 0: no --write-start */
     int json, stats, progress;
     tsg_explore_options o;
@@ -1087,7 +1088,7 @@ struct explore_cli {
 static int explore_args(int argc, char **argv, struct explore_cli *cli)
 {
     enum { O_STARTS = 256, O_SEED, O_THREADS, O_METHOD, O_MAXIT, O_TOL, O_SYM, O_RADIUS,
-           O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG };
+           O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG, O_GRID };
     static const struct option longopts[] = {
         { "starts", required_argument, NULL, O_STARTS },
         { "seed", required_argument, NULL, O_SEED },
@@ -1103,6 +1104,7 @@ static int explore_args(int argc, char **argv, struct explore_cli *cli)
         { "base-box", required_argument, NULL, O_BOX },
         { "json", no_argument, NULL, O_JSON },
         { "csv", required_argument, NULL, O_CSV },
+        { "grid", required_argument, NULL, O_GRID },
         { "write-start", required_argument, NULL, O_WSTART },
         { "stats", no_argument, NULL, O_STATS },
         { "no-progress", no_argument, NULL, O_NOPROG },
@@ -1192,6 +1194,11 @@ static int explore_args(int argc, char **argv, struct explore_cli *cli)
             if (!optarg[0])
                 return explore_usage_error("--csv: empty prefix");
             cli->csv_prefix = optarg;
+            break;
+        case O_GRID:
+            if (!optarg[0])
+                return explore_usage_error("--grid: empty file name");
+            cli->grid_file = optarg;
             break;
         case O_WSTART:
             rc = explore_count("--write-start", optarg, 1, (unsigned long long)SIZE_MAX / 2, &v);
@@ -1349,6 +1356,12 @@ static int explore_write_file(const char *final, const tsg_catalogue *cat,
 }
 
 /* tensegrity explore (argv[0] is "explore").  Returns the exit code. */
+/* --grid FILE: the catalogue drawn as a grid of small views. */
+static tsg_status catalogue_grid(FILE *out, const tsg_catalogue *cat)
+{
+    return tsg_render_catalogue_svg(out, cat, NULL);
+}
+
 static int explore_main(int argc, char **argv)
 {
     static const struct {
@@ -1463,6 +1476,11 @@ static int explore_main(int argc, char **argv)
         snprintf(name, n, "%s%s", cli.csv_prefix, tables[i].suffix);
         rc = explore_write_file(name, cat, tables[i].write, NULL, 0, 0);
         free(name);
+        if (rc >= 0)
+            goto out;
+    }
+    if (cli.grid_file) {
+        rc = explore_write_file(cli.grid_file, cat, catalogue_grid, NULL, 0, 0);
         if (rc >= 0)
             goto out;
     }

@@ -354,6 +354,21 @@ if [ -x "$BIN" ] && [ -f problems/section2_5.json ]; then
     if [ "$have_python" = 1 ]; then
         check "explore --json is valid JSON" python3 -m json.tool "$TMP/explore1.json" >/dev/null
     fi
+    # --grid: the catalogue drawn as a grid, one group per equilibrium with one
+    # bar per strut and one line per tie (the count from the JSON catalogue)
+    cli explore problems/example1.json --starts 300 --seed 7 --grid "$TMP/grid.svg" --json \
+        </dev/null
+    if [ "$have_python" = 1 ]; then
+        check "explore --grid: one group per equilibrium, 3 struts and 9 ties in each" \
+            python3 -c 'import json, sys, xml.etree.ElementTree as ET
+ns = {"s": "http://www.w3.org/2000/svg"}
+g = ET.parse(sys.argv[1]).getroot().findall("s:g", ns)
+n = json.load(open(sys.argv[2]))["count"]
+ok = len(g) == n and n > 0 and all(
+    len(x.findall("s:line[@class=\"strut\"]", ns)) == 3 and
+    len(x.findall("s:line[@class=\"tie\"]", ns)) == 9 for x in g)
+sys.exit(0 if ok else 1)' "$TMP/grid.svg" "$TMP/stdout"
+    fi
     ne=$(json_count count "$TMP/explore1.json")
     rm -rf "$TMP/ecsv"
     mkdir "$TMP/ecsv"
