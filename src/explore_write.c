@@ -9,6 +9,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "json_out.h"
 #include "tsg_explore.h"
 
 /* Significant digits of the table (JSON and CSV use %.17g). */
@@ -179,44 +180,6 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
 
 /* ------------------------------------------------------------ JSON */
 
-static void json_num(FILE *out, double x)
-{
-    if (isfinite(x))
-        fprintf(out, "%.17g", x + 0.0); /* + 0.0 turns -0 into 0 */
-    else
-        fputs("null", out);
-}
-
-static void json_nums(FILE *out, const double *x, size_t n)
-{
-    size_t i;
-    fputc('[', out);
-    for (i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", out);
-        json_num(out, x[i]);
-    }
-    fputc(']', out);
-}
-
-static void json_str(FILE *out, const char *s)
-{
-    if (!s) {
-        fputs("null", out);
-        return;
-    }
-    fputc('"', out);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(out, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(out, "\\u%04x", ch);
-        else
-            fputc(ch, out);
-    }
-    fputc('"', out);
-}
 
 static void json_rows(FILE *out, const char *key, const double *x, size_t n, size_t w,
                       int last)
@@ -225,7 +188,7 @@ static void json_rows(FILE *out, const char *key, const double *x, size_t n, siz
     fprintf(out, "      \"%s\": [", key);
     for (j = 0; j < n; j++) {
         fputs(j ? ",\n        " : "\n        ", out);
-        json_nums(out, x + w * j, w);
+        tsg_json_nums(out, x + w * j, w);
     }
     fprintf(out, "\n      ]%s\n", last ? "" : ",");
 }
@@ -247,7 +210,7 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     tsg_catalogue_info_get(c, &in);
     o = &in.options;
     fputs("{\n  \"source\": ", out);
-    json_str(out, p ? tsg_problem_source(p) : NULL);
+    tsg_json_str(out, p ? tsg_problem_source(p) : NULL);
     fprintf(out, ",\n  \"method\": \"%s\",\n", tsg_method_name(in.method));
     fprintf(out, "  \"struts\": %zu,\n  \"ties_count\": %zu,\n", n, nt);
     fprintf(out, "  \"load_factor\": 1,\n  \"seed\": %llu,\n", (unsigned long long)in.seed);
@@ -263,19 +226,19 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
         }
     fprintf(out, "},\n  \"interrupted\": %s,\n", tf(in.interrupted));
     fputs("  \"distribution\": {\"eps\": ", out);
-    json_nums(out, &o->eps_min, 2);
+    tsg_json_nums(out, &o->eps_min, 2);
     fputs(", \"beta\": ", out);
-    json_nums(out, &o->beta_min, 2);
+    tsg_json_nums(out, &o->beta_min, 2);
     if (o->bases == TSG_BASES_BOX) {
         fputs(", \"bases\": \"box\", \"box\": ", out);
-        json_nums(out, o->box, 4);
+        tsg_json_nums(out, o->box, 4);
     } else {
         fputs(", \"bases\": \"around\", \"base_radius\": ", out);
-        json_num(out, o->base_radius * in.lmax);
+        tsg_json_num(out, o->base_radius * in.lmax);
     }
     fputs("},\n", out);
     fprintf(out, "  \"max_iter\": %d,\n  \"tolerance\": ", o->max_iter);
-    json_num(out, in.tol);
+    tsg_json_num(out, in.tol);
     fputs(",\n  \"rigid_motions\": [", out);
     for (k = 0, first = 1; k < 3; k++)
         if (in.rigid_mask & (1u << k)) {
@@ -285,45 +248,45 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     fprintf(out, "],\n  \"symmetry\": \"%s\",\n  \"symmetry_order\": %zu,\n",
             in.symmetry_requested ? "cyclic" : "none", in.symmetry_order);
     fputs("  \"radius\": ", out);
-    json_num(out, in.radius);
+    tsg_json_num(out, in.radius);
     fputs(",\n  \"longest_strut\": ", out);
-    json_num(out, in.lmax);
+    tsg_json_num(out, in.lmax);
     fprintf(out, ",\n  \"count\": %zu,\n  \"equilibria\": [", count);
     for (k = 0; k < count; k++) {
         const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
         fprintf(out, "%s\n    {\n      \"index\": %zu,\n      \"pi\": ", k ? "," : "", k + 1);
-        json_num(out, e->pi);
+        tsg_json_num(out, e->pi);
         fprintf(out, ",\n      \"verified\": %s,\n      \"residual_max\": ", tf(e->verified));
-        json_num(out, e->residual_max);
+        tsg_json_num(out, e->residual_max);
         fputs(",\n      \"residual_scale\": ", out);
-        json_num(out, e->residual_scale);
+        tsg_json_num(out, e->residual_scale);
         fputs(",\n      \"newton3_max\": ", out);
-        json_num(out, e->newton3_max);
+        tsg_json_num(out, e->newton3_max);
         fprintf(out, ",\n      \"stability\": \"%s\",\n      \"negative_eigenvalues\": %zu,\n"
                      "      \"eigenvalues\": ",
                 tsg_stab_class_name(e->stab_class), e->stab_index);
-        json_nums(out, e->eig, e->neig);
+        tsg_json_nums(out, e->eig, e->neig);
         fprintf(out, ",\n      \"valid\": %s,\n      \"taut\": %s,\n      \"min_tension\": ",
                 tf(e->valid), tf(e->taut));
-        json_num(out, e->min_tension);
+        tsg_json_num(out, e->min_tension);
         fputs(",\n      \"min_tension_tie\": ", out);
-        json_str(out, nt ? tsg_model_tie(m, e->min_tension_tie)->name : NULL);
+        tsg_json_str(out, nt ? tsg_model_tie(m, e->min_tension_tie)->name : NULL);
         fprintf(out, ",\n      \"above_ground\": %s,\n      \"min_top_z\": ", tf(e->above_ground));
-        json_num(out, e->min_top_z);
+        tsg_json_num(out, e->min_top_z);
         fprintf(out, ",\n      \"lowest_strut\": %zu,\n      \"strut_distance\": ",
                 e->lowest_strut + 1);
-        json_num(out, e->contact.strut_distance);
+        tsg_json_num(out, e->contact.strut_distance);
         fputs(",\n      \"strut_pair\": ", out);
         if (isfinite(e->contact.strut_distance))
             fprintf(out, "[%zu, %zu]", e->contact.strut_a + 1, e->contact.strut_b + 1);
         else
             fputs("null", out);
         fputs(",\n      \"tie_distance\": ", out);
-        json_num(out, e->contact.tie_distance);
+        tsg_json_num(out, e->contact.tie_distance);
         fputs(",\n      \"tie_strut_pair\": ", out);
         if (isfinite(e->contact.tie_distance)) {
             fputc('[', out);
-            json_str(out, tsg_model_tie(m, e->contact.tie)->name);
+            tsg_json_str(out, tsg_model_tie(m, e->contact.tie)->name);
             fprintf(out, ", %zu]", e->contact.tie_strut + 1);
         } else {
             fputs("null", out);
@@ -337,9 +300,9 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
         json_rows(out, "E", e->E, n, 3, 0);
         json_rows(out, "A", e->A, n, 3, 0);
         fputs("      \"tie_length\": ", out);
-        json_nums(out, e->tie_length, nt);
+        tsg_json_nums(out, e->tie_length, nt);
         fputs(",\n      \"tie_tension\": ", out);
-        json_nums(out, e->tie_tension, nt);
+        tsg_json_nums(out, e->tie_tension, nt);
         fputs("\n    }", out);
     }
     fputs(count ? "\n  ],\n" : "],\n", out);
@@ -347,7 +310,7 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     for (i = 0; i < nt; i++) {
         if (i)
             fputs(", ", out);
-        json_str(out, tsg_model_tie(m, i)->name);
+        tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
     fputs("]\n}\n", out);
     (void)buf;

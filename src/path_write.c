@@ -4,27 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "json_out.h"
 #include "tsg_path.h"
-
-static void num(FILE *out, double x)
-{
-    if (isfinite(x))
-        fprintf(out, "%.17g", x + 0.0);
-    else
-        fputs("null", out);
-}
-
-static void nums(FILE *out, const double *x, size_t n)
-{
-    size_t i;
-    fputc('[', out);
-    for (i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", out);
-        num(out, x[i]);
-    }
-    fputc(']', out);
-}
 
 static tsg_status done(FILE *out)
 {
@@ -50,7 +31,7 @@ static void series(const tsg_model *m, const double *q, double *z, double *len, 
 static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t nq)
 {
     fprintf(out, "    {\"kind\": \"%s\", \"load_factor\": ", tsg_event_kind_name(e->kind));
-    num(out, e->load_factor);
+    tsg_json_num(out, e->load_factor);
     fprintf(out, ", \"after_point\": %zu, \"located\": %s", e->point,
             e->located ? "true" : "false");
     if (e->kind == TSG_EVENT_SLACK)
@@ -58,32 +39,32 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     if (e->kind == TSG_EVENT_GROUND)
         fprintf(out, ", \"strut\": %zu", e->which + 1);
     fputs(", \"value\": ", out);
-    num(out, e->value);
+    tsg_json_num(out, e->value);
     fputs(", \"pi\": ", out);
-    num(out, e->pi);
+    tsg_json_num(out, e->pi);
     fputs(", \"q\": ", out);
-    nums(out, e->q, nq);
+    tsg_json_nums(out, e->q, nq);
     if (e->kind == TSG_EVENT_FOLD || e->kind == TSG_EVENT_BIFURCATION) {
         fputs(", \"eigenvector\": ", out);
         if (e->eigvec)
-            nums(out, e->eigvec, nq);
+            tsg_json_nums(out, e->eigvec, nq);
         else
             fputs("null", out);
         fputs(", \"hv_residual\": ", out);
-        num(out, e->hv_residual);
+        tsg_json_num(out, e->hv_residual);
         fprintf(out, ", \"det_sign\": [%d, %d], \"index\": [%zu, %zu], \"load_alignment\": ",
                 e->det_sign_before, e->det_sign_after, e->index_before, e->index_after);
-        num(out, e->load_alignment);
+        tsg_json_num(out, e->load_alignment);
     }
     if (e->kind == TSG_EVENT_FOLD) {
         fputs(", \"snap\": ", out);
         if (e->snap) {
             fprintf(out, "{\"class\": \"%s\", \"pi\": ", tsg_stab_class_name(e->snap_class));
-            num(out, e->snap_pi);
+            tsg_json_num(out, e->snap_pi);
             fputs(", \"max_jump\": ", out);
-            num(out, e->snap_max_jump);
+            tsg_json_num(out, e->snap_max_jump);
             fputs(", \"q\": ", out);
-            nums(out, e->snap_q, nq);
+            tsg_json_nums(out, e->snap_q, nq);
             fputs("}", out);
         } else {
             fputs("null", out);
@@ -99,25 +80,16 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
     double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
     if (!z)
         return TSG_ENOMEM;
-    fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": \"%s\",\n  \"source\": ",
-            tsg_path_status(r) == TSG_OK ? "complete" : "ended early", tsg_path_message(r));
-    if (problem && tsg_problem_source(problem)) {
-        const char *s;
-        fputc('"', out);
-        for (s = tsg_problem_source(problem); *s; s++)
-            if (*s == '"' || *s == '\\')
-                fprintf(out, "\\%c", *s);
-            else if ((unsigned char)*s < 0x20)
-                fprintf(out, "\\u%04x", (unsigned char)*s);
-            else
-                fputc(*s, out);
-        fputc('"', out);
-    } else {
-        fputs("null", out);
-    }
+    fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": ",
+            tsg_path_status(r) == TSG_OK ? "complete" : "ended early");
+    tsg_json_str(out, tsg_path_message(r));
+    fputs(",\n  \"source\": ", out);
+    tsg_json_str(out, problem ? tsg_problem_source(problem) : NULL);
     fputs(",\n  \"ties\": [", out);
-    for (i = 0; i < nt; i++)
-        fprintf(out, "%s\"%s\"", i ? ", " : "", tsg_model_tie(m, i)->name);
+    for (i = 0; i < nt; i++) {
+        fputs(i ? ", " : "", out);
+        tsg_json_str(out, tsg_model_tie(m, i)->name);
+    }
     fputs("],\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
         json_event(out, m, tsg_path_event(r, i), nq);
@@ -128,21 +100,21 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         const tsg_path_point *p = tsg_path_point_at(r, i);
         series(m, p->q, z, len, ten);
         fputs("    {\"load_factor\": ", out);
-        num(out, p->load_factor);
+        tsg_json_num(out, p->load_factor);
         fputs(", \"pi\": ", out);
-        num(out, p->pi);
+        tsg_json_num(out, p->pi);
         fputs(", \"min_eigenvalue\": ", out);
-        num(out, p->min_eig);
+        tsg_json_num(out, p->min_eig);
         fprintf(out, ", \"index\": %zu, \"residual_max\": ", p->index);
-        num(out, p->residual_max);
+        tsg_json_num(out, p->residual_max);
         fputs(", \"top_z\": ", out);
-        nums(out, z, n);
+        tsg_json_nums(out, z, n);
         fputs(", \"tie_length\": ", out);
-        nums(out, len, nt);
+        tsg_json_nums(out, len, nt);
         fputs(", \"tie_tension\": ", out);
-        nums(out, ten, nt);
+        tsg_json_nums(out, ten, nt);
         fputs(", \"q\": ", out);
-        nums(out, p->q, nq);
+        tsg_json_nums(out, p->q, nq);
         fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
     }
     fputs("  ]\n}\n", out);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "tsg_energy.h"
+#include "json_out.h"
 #include "tsg_io.h"
 
 /* Significant digits of the readable report (JSON and CSV use %.17g). */
@@ -121,51 +122,6 @@ static int has_eigenvalues(const tsg_step *s)
 
 /* ------------------------------------------------------------------ JSON */
 
-static void json_num(FILE *out, double x)
-{
-    if (isfinite(x))
-        fprintf(out, "%.17g", x + 0.0); /* + 0.0 turns -0 into 0 */
-    else
-        fputs("null", out);
-}
-
-static void json_nums(FILE *out, const double *x, size_t n)
-{
-    size_t i;
-    fputc('[', out);
-    for (i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", out);
-        json_num(out, x[i]);
-    }
-    fputc(']', out);
-}
-
-static void json_str(FILE *out, const char *s)
-{
-    if (!s) {
-        fputs("null", out);
-        return;
-    }
-    fputc('"', out);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        switch (c) {
-        case '"': fputs("\\\"", out); break;
-        case '\\': fputs("\\\\", out); break;
-        case '\n': fputs("\\n", out); break;
-        case '\r': fputs("\\r", out); break;
-        case '\t': fputs("\\t", out); break;
-        default:
-            if (c < 0x20)
-                fprintf(out, "\\u%04x", c);
-            else
-                fputc(c, out);
-        }
-    }
-    fputc('"', out);
-}
-
 /* `"key": [` + n rows of `stride` numbers, one row per line, + `]`. */
 static void json_rows(FILE *out, const char *key, const double *x, size_t n,
                       size_t stride)
@@ -174,7 +130,7 @@ static void json_rows(FILE *out, const char *key, const double *x, size_t n,
     fprintf(out, "      \"%s\": [\n", key);
     for (j = 0; j < n; j++) {
         fputs("        ", out);
-        json_nums(out, x + stride * j, stride);
+        tsg_json_nums(out, x + stride * j, stride);
         fputs(j + 1 < n ? ",\n" : "\n", out);
     }
     fputs("      ],\n", out);
@@ -187,13 +143,13 @@ static void json_loads(FILE *out, const tsg_step *s, size_t n)
     for (j = 0; j < n; j++) {
         const double *lv = s->lv + TSG_LV * j;
         fputs("        {\"force\": ", out);
-        json_nums(out, lv + TSG_LV_F, 3);
+        tsg_json_nums(out, lv + TSG_LV_F, 3);
         fputs(", \"moment_arm_force\": ", out);
-        json_nums(out, lv + TSG_LV_G, 3);
+        tsg_json_nums(out, lv + TSG_LV_G, 3);
         fputs(", \"moment_eps\": ", out);
-        json_num(out, lv[TSG_LV_MEPS]);
+        tsg_json_num(out, lv[TSG_LV_MEPS]);
         fputs(", \"moment_beta\": ", out);
-        json_num(out, lv[TSG_LV_MBETA]);
+        tsg_json_num(out, lv[TSG_LV_MBETA]);
         fputs(j + 1 < n ? "},\n" : "}\n", out);
     }
     fputs("      ],\n", out);
@@ -210,18 +166,18 @@ static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         end_name(e1, sizeof e1, t->strut1, t->end1);
         end_name(e2, sizeof e2, t->strut2, t->end2);
         fputs("        {\"name\": ", out);
-        json_str(out, t->name);
+        tsg_json_str(out, t->name);
         fprintf(out, ", \"ends\": [\"%s\", \"%s\"], \"length\": ", e1, e2);
-        json_num(out, s->tie_length[i]);
+        tsg_json_num(out, s->tie_length[i]);
         fputs(", \"free_length\": ", out);
-        json_num(out, t->free_length);
+        tsg_json_num(out, t->free_length);
         fputs(", \"tension\": ", out);
-        json_num(out, s->tie_tension[i]);
+        tsg_json_num(out, s->tie_tension[i]);
         fputs(", \"plucker\": ", out);
-        json_nums(out, s->plucker + 6 * i, 6);
+        tsg_json_nums(out, s->plucker + 6 * i, 6);
         fprintf(out, ", \"kind\": \"%s\", \"slack\": %s, \"multiplier\": ",
                 t->kind == TSG_TIE_CABLE ? "cable" : "spring", s->slack[i] ? "true" : "false");
-        json_num(out, s->tie_multiplier[i]);
+        tsg_json_num(out, s->tie_multiplier[i]);
         fputs(i + 1 < nt ? "},\n" : "}\n", out);
     }
     fputs(nt ? "      ],\n" : "],\n", out);
@@ -233,13 +189,13 @@ static void json_reactions(FILE *out, const tsg_step *s, size_t n)
     fputs("      \"reactions\": [\n", out);
     for (j = 0; j < n; j++) {
         fputs("        {\"force\": ", out);
-        json_nums(out, s->reaction_force + 3 * j, 3);
+        tsg_json_nums(out, s->reaction_force + 3 * j, 3);
         fputs(", \"moment\": ", out);
-        json_nums(out, s->reaction_moment + 3 * j, 3);
+        tsg_json_nums(out, s->reaction_moment + 3 * j, 3);
         fputs(", \"ground_force\": ", out);
-        json_num(out, s->ground_multiplier[j]);
+        tsg_json_num(out, s->ground_multiplier[j]);
         fputs(", \"slot_force\": ", out);
-        json_nums(out, s->slot_force + 2 * j, 2);
+        tsg_json_nums(out, s->slot_force + 2 * j, 2);
         fputs(j + 1 < n ? "},\n" : "}\n", out);
     }
     fputs("      ],\n", out);
@@ -248,10 +204,10 @@ static void json_reactions(FILE *out, const tsg_step *s, size_t n)
 static void json_stability(FILE *out, const tsg_step *s)
 {
     fputs("      \"stability\": {\"class\": ", out);
-    json_str(out, tsg_stab_class_name(s->stab_class));
+    tsg_json_str(out, tsg_stab_class_name(s->stab_class));
     fprintf(out, ", \"index\": %zu, \"eigenvalues\": ", s->stab_index);
     if (has_eigenvalues(s))
-        json_nums(out, s->eig, s->neig);
+        tsg_json_nums(out, s->eig, s->neig);
     else
         fputs("null", out);
     fprintf(out, ", \"rigid_modes\": %zu}\n", s->rigid_modes);
@@ -261,7 +217,7 @@ static void json_stability(FILE *out, const tsg_step *s)
 static void json_field(FILE *out, const char *key, double x)
 {
     fprintf(out, "      \"%s\": ", key);
-    json_num(out, x);
+    tsg_json_num(out, x);
     fputs(",\n", out);
 }
 
@@ -272,7 +228,7 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
     json_field(out, "load_factor", s->load_factor);
     fprintf(out, "      \"converged\": %s,\n", s->converged ? "true" : "false");
     fputs("      \"status\": ", out);
-    json_str(out, tsg_strerror(s->status));
+    tsg_json_str(out, tsg_strerror(s->status));
     fprintf(out, ",\n      \"iterations\": %d,\n", s->iterations);
     json_field(out, "pi", s->pi);
     json_rows(out, "q", s->q, n, TSG_QPS);
@@ -289,15 +245,15 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
     fprintf(out, "      \"contact\": {\"strut_distance\": ");
-    json_num(out, s->strut_distance);
+    tsg_json_num(out, s->strut_distance);
     fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
             s->strut_pair[1] + 1);
-    json_num(out, s->tie_distance);
+    tsg_json_num(out, s->tie_distance);
     fputs(", \"tie\": ", out);
-    json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
+    tsg_json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
     fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ",
             s->tie_strut[1] + 1, s->touching ? "true" : "false");
-    json_num(out, s->min_height);
+    tsg_json_num(out, s->min_height);
     fputs("},\n", out);
     json_field(out, "complementarity", s->complementarity);
     json_field(out, "infeasibility", s->infeasibility);
@@ -312,15 +268,15 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
     double yin[4];
 
     fputs("{\n  \"status\": ", out);
-    json_str(out, overall_status(result));
+    tsg_json_str(out, overall_status(result));
     fputs(",\n  \"message\": ", out);
-    json_str(out, tsg_result_message(result));
+    tsg_json_str(out, tsg_result_message(result));
     fputs(",\n  \"method\": ", out);
-    json_str(out, tsg_method_name(tsg_result_method(result)));
+    tsg_json_str(out, tsg_method_name(tsg_result_method(result)));
     fputs(",\n  \"source\": ", out);
-    json_str(out, problem ? tsg_problem_source(problem) : NULL);
+    tsg_json_str(out, problem ? tsg_problem_source(problem) : NULL);
     fputs(",\n  \"description\": ", out);
-    json_str(out, problem ? tsg_problem_description(problem) : NULL);
+    tsg_json_str(out, problem ? tsg_problem_description(problem) : NULL);
     fprintf(out, ",\n  \"struts\": %zu,\n  \"ties_count\": %zu,\n  \"rigid_motions\": [",
             tsg_model_nstruts(m), tsg_model_nties(m));
     rigid_list(out, result, 1);
@@ -329,13 +285,13 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
     fputs("],\n  \"yin\": ", out);
     if (tsg_result_yin(result, yin)) {
         fputs("{\"R_B\": ", out);
-        json_num(out, yin[0]);
+        tsg_json_num(out, yin[0]);
         fputs(", \"R_T\": ", out);
-        json_num(out, yin[1]);
+        tsg_json_num(out, yin[1]);
         fputs(", \"L\": ", out);
-        json_num(out, yin[2]);
+        tsg_json_num(out, yin[2]);
         fputs(", \"H\": ", out);
-        json_num(out, yin[3]);
+        tsg_json_num(out, yin[3]);
         fputs("}", out);
     } else {
         fputs("null", out);
@@ -347,12 +303,12 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
             const tsg_step *s = tsg_result_step(result, first);
             size_t k, nt = tsg_model_nties(m), listed = 0;
             fprintf(out, "{\"step\": %zu, \"load_factor\": ", first);
-            json_num(out, s->load_factor);
+            tsg_json_num(out, s->load_factor);
             fputs(", \"ties\": [", out);
             for (k = 0; k < nt; k++)
                 if (s->slack[k]) {
                     fputs(listed++ ? ", " : "", out);
-                    json_str(out, tsg_model_tie(m, k)->name);
+                    tsg_json_str(out, tsg_model_tie(m, k)->name);
                 }
             fputs("]}", out);
         } else {
@@ -364,9 +320,9 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
         tsg_slack_event ev;
         if (tsg_result_slack_event(result, &ev)) {
             fprintf(out, "{\"step\": %zu, \"tie\": ", ev.step);
-            json_str(out, tsg_model_tie(m, ev.tie)->name);
+            tsg_json_str(out, tsg_model_tie(m, ev.tie)->name);
             fputs(", \"load_factor\": ", out);
-            json_num(out, ev.load_factor);
+            tsg_json_num(out, ev.load_factor);
             fprintf(out, ", \"located\": %s}", ev.located ? "true" : "false");
         } else {
             fputs("null", out);
@@ -377,11 +333,11 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
         tsg_newton_comparison c;
         if (tsg_result_newton_comparison(result, &c)) {
             fprintf(out, "{\"converged\": %s, \"class\": ", c.converged ? "true" : "false");
-            json_str(out, tsg_stab_class_name(c.stab_class));
+            tsg_json_str(out, tsg_stab_class_name(c.stab_class));
             fprintf(out, ", \"index\": %zu, \"load_factor\": ", c.stab_index);
-            json_num(out, c.load_factor);
+            tsg_json_num(out, c.load_factor);
             fputs(", \"max_difference\": ", out);
-            json_num(out, c.max_difference);
+            tsg_json_num(out, c.max_difference);
             fputs("}", out);
         } else {
             fputs("null", out);
