@@ -12,6 +12,7 @@
 #include <cjson/cJSON.h>
 
 #include "tsg_energy.h"
+#include "stream.h"
 #include "tsg_io.h"
 
 /* Largest count (struts of a prism, load steps) a file may ask for: far
@@ -23,8 +24,6 @@
 /* Room for one value described in a message ("got ..."): the quoted bytes,
    each possibly escaped as \u00XX, plus quotes and an ellipsis. */
 #define READ_VALUE_TEXT (6 * READ_MAX_QUOTE + 16)
-/* First size of the buffer a stream is read into; it doubles as needed. */
-#define READ_CHUNK 4096
 /* Name used in messages when the caller gives none. */
 #define READ_DEFAULT_NAME "(input)"
 
@@ -1381,39 +1380,24 @@ tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_e
     tsg_error scratch;
     tsg_status st = start_read(&name, out, &err, &scratch);
     char *text = NULL;
-    size_t len = 0, cap = 0;
+    size_t len = 0;
     if (st != TSG_OK)
         return st;
     if (!in) {
         set_message(err, "%s: no input stream", name);
         return TSG_EINVAL;
     }
-    for (;;) {
-        size_t want, got;
-        if (cap - len < 2) { /* room for at least one byte and the NUL */
-            size_t ncap = cap ? 2 * cap : READ_CHUNK;
-            char *grown = ncap > cap ? realloc(text, ncap) : NULL;
-            if (!grown) {
-                free(text);
-                set_message(err, "%s: out of memory", name);
-                return TSG_ENOMEM;
-            }
-            text = grown, cap = ncap;
-        }
-        want = cap - len - 1;
-        got = fread(text + len, 1, want, in);
-        len += got;
-        if (got < want)
-            break;
+    st = tsg_read_stream(in, &text, &len);
+    if (st == TSG_ENOMEM) {
+        set_message(err, "%s: out of memory", name);
+        return st;
     }
-    if (ferror(in)) {
+    if (st != TSG_OK) {
         int e = errno;
-        free(text);
         set_message(err, "%s: cannot read the file: %s", name,
-                 e ? strerror(e) : "read error");
-        return TSG_EIO;
+                    e ? strerror(e) : "read error");
+        return st;
     }
-    text[len] = '\0';
     st = read_text(text, len, name, out, err);
     free(text);
     return st;

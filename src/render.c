@@ -11,10 +11,10 @@
 
 #include <cjson/cJSON.h>
 
+#include "stream.h"
 #include "tsg_render.h"
 
 #define READ_DEFAULT_NAME "<result>"
-#define READ_CHUNK 65536
 #define PLACE_MAX 160     /* longest JSON path in a message */
 #define GOT_TEXT 48       /* longest quoted value in a message */
 #define LABEL_MAX 64      /* marker labels, with the NUL */
@@ -719,38 +719,24 @@ tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg
     tsg_error scratch;
     tsg_status st = start_read(&name, out, &err, &scratch);
     char *text = NULL;
-    size_t len = 0, cap = 0;
+    size_t len = 0;
     if (st != TSG_OK)
         return st;
     if (!in) {
         set_message(err, "%s: no input stream", name);
         return TSG_EINVAL;
     }
-    for (;;) {
-        size_t want, got;
-        if (cap - len < 2) {
-            size_t ncap = cap ? 2 * cap : READ_CHUNK;
-            char *grown = ncap > cap ? realloc(text, ncap) : NULL;
-            if (!grown) {
-                free(text);
-                set_message(err, "%s: out of memory", name);
-                return TSG_ENOMEM;
-            }
-            text = grown, cap = ncap;
-        }
-        want = cap - len - 1;
-        got = fread(text + len, 1, want, in);
-        len += got;
-        if (got < want)
-            break;
+    st = tsg_read_stream(in, &text, &len);
+    if (st == TSG_ENOMEM) {
+        set_message(err, "%s: out of memory", name);
+        return st;
     }
-    if (ferror(in)) {
+    if (st != TSG_OK) {
         int e = errno;
-        free(text);
-        set_message(err, "%s: cannot read the file: %s", name, e ? strerror(e) : "read error");
-        return TSG_EIO;
+        set_message(err, "%s: cannot read the file: %s", name,
+                    e ? strerror(e) : "read error");
+        return st;
     }
-    text[len] = '\0';
     st = read_text(text, len, name, out, err);
     free(text);
     return st;
