@@ -87,7 +87,7 @@ $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 $(BUILD)/tensegrity: $(BUILD)/obj/main.o $(BUILD)/libtensegrity.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
+$(BUILD)/tests/%: tests/%.c tests/test.h tests/test_problem.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)

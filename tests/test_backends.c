@@ -30,6 +30,7 @@
 
 #include "backend.h"
 #include "test.h"
+#include "test_problem.h"
 #include "tsg.h"
 
 static const tsg_method all_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
@@ -58,20 +59,6 @@ static const tsg_method con_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TS
    (1.9e-6, printed as a NOTE), and tests/test_minimise.c's 20-step
    slack_lateral path shows it for both. */
 #define KKT_TOL_CCSA 1e-4
-
-static tsg_problem *load(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    tsg_problem *p = NULL;
-    tsg_error err;
-    if (!f || tsg_read_problem(f, path, &p, &err) != TSG_OK) {
-        test_int(0, 1, "read %s", path);
-        p = NULL;
-    }
-    if (f)
-        fclose(f);
-    return p;
-}
 
 static const tsg_step *last(const tsg_result *r)
 {

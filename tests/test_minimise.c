@@ -8,25 +8,12 @@
 #include <string.h>
 
 #include "test.h"
+#include "test_problem.h"
 #include "tsg.h"
 
 static const tsg_method minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
                                          TSG_METHOD_IPOPT };
 #define NMIN (sizeof minimisers / sizeof minimisers[0])
-
-static tsg_problem *load(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    tsg_problem *p = NULL;
-    tsg_error err;
-    if (!f || tsg_read_problem(f, path, &p, &err) != TSG_OK) {
-        test_int(0, 1, "read %s", path);
-        p = NULL;
-    }
-    if (f)
-        fclose(f);
-    return p;
-}
 
 static tsg_result *solve_with(tsg_problem *p, tsg_method method, const char *label)
 {

@@ -8,21 +8,8 @@
 #include <string.h>
 
 #include "test.h"
+#include "test_problem.h"
 #include "tsg.h"
-
-static tsg_problem *load(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    tsg_problem *p = NULL;
-    tsg_error err;
-    if (!f || tsg_read_problem(f, path, &p, &err) != TSG_OK) {
-        test_int(0, 1, "read %s", path);
-        p = NULL;
-    }
-    if (f)
-        fclose(f);
-    return p;
-}
 
 static tsg_path_result *follow(tsg_problem *p, double to, const char *label)
 {
