@@ -44,6 +44,33 @@ typedef enum {
     TSG_PREDICT_NONE = 1    /* the previous equilibrium, as the thesis did */
 } tsg_predictor;
 
+/* What the verification of a state computes beyond its core (coordinates,
+   bases and tops, tie lengths, tensions and slack flags, Pi, the largest
+   residual of eqs. 3.43-3.46, bounds): bits of tsg_options.output.  The last
+   stored state gets every selected item; the states before it get only
+   TSG_OUTPUT_STABILITY among them (the class, for the report of stability
+   changes along the path), unless TSG_OUTPUT_STEPS asks for all at every
+   state.  A tsg_step says what it holds in `computed`. */
+enum {
+    TSG_OUTPUT_NEWTON3 = 1u << 0,     /* Newton's-third-law balance of every
+                                         strut and the reactions at the bases */
+    TSG_OUTPUT_PLUCKER = 1u << 1,     /* Pluecker coordinates of every tie */
+    TSG_OUTPUT_STABILITY = 1u << 2,   /* stability class and index */
+    TSG_OUTPUT_EIGENVALUES = 1u << 3, /* the eigenvalues of the Hessian (implies
+                                         the class from them) */
+    TSG_OUTPUT_CONTACT = 1u << 4,     /* strut-strut and tie-strut distances,
+                                         lowest top */
+    TSG_OUTPUT_STEPS = 1u << 5,       /* every item at every state, not only at
+                                         the last */
+    TSG_OUTPUT_ALL = (1u << 6) - 1
+};
+
+/* The name of one output bit ("newton3", "plucker", "stability",
+   "eigenvalues", "contact", "steps"; static string), NULL if not a single
+   bit; and the bit called `name`, 0 if none. */
+const char *tsg_output_name(unsigned bit);
+unsigned tsg_output_from_name(const char *name);
+
 /* Every tolerance and limit of the numerics, with defaults from
    tsg_options_default(). */
 typedef struct {
@@ -70,7 +97,10 @@ typedef struct {
                              counts as zero (class "singular") */
     double sym_tol;       /* relative size below which a net load component
                              counts as zero when rigid motions are detected */
-    int stability;        /* compute eigenvalues and the stability class (1) */
+    int stability;        /* compute the stability class at all (1); 0 turns
+                             off TSG_OUTPUT_STABILITY and _EIGENVALUES */
+    unsigned output;      /* TSG_OUTPUT_* bits: what the verification
+                             computes (default TSG_OUTPUT_ALL) */
     /* Minimisers (src/backend_nlopt.c, src/backend_ipopt.c) */
     unsigned constraints; /* TSG_CON_TENSION | TSG_CON_GROUND (tsg_energy.h):
                              inequalities the minimisers enforce */
@@ -216,6 +246,10 @@ typedef struct {
                               closer than a radius to a strut's axis */
     double min_height;     /* lowest top (A_z); below 0 the strut is through
                               the floor */
+    unsigned computed;     /* TSG_OUTPUT_* bits of what this state holds
+                              (TSG_OUTPUT_STEPS never set); fields not computed
+                              are NaN (numbers), zero (arrays, counts) or
+                              TSG_STAB_UNKNOWN */
 } tsg_step;
 
 /* Opaque result of a solve; defined in src/result.c. */

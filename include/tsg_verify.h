@@ -99,6 +99,16 @@ tsg_status tsg_stability(const tsg_model *model, const double *lv, const double 
                          double *eig, size_t *neig, tsg_stab_class *cls,
                          size_t *index);
 
+/* The class and index alone, without eigenvalues: the inertia (Sylvester's
+   law) of the Hessian of Pi on the free coordinates less the gauge that
+   tsg_rigid_gauge holds, from the pivots of a symmetric-indefinite LDL^T; a
+   pivot with |d| <= eig_tol * max |d| counts as zero.  At an equilibrium the
+   rigid tangents are null vectors of the Hessian, so this inertia equals that
+   of tsg_stability's projected Hessian.  TSG_ESINGULAR if no gauge exists. */
+tsg_status tsg_stability_inertia(const tsg_model *model, const double *lv, const double *q,
+                                 unsigned rigid, double eig_tol, tsg_stab_ws *ws,
+                                 tsg_stab_class *cls, size_t *index);
+
 /* Stability of a constrained equilibrium: the Hessian of the Lagrangian
    Pi - sum mult_k g_k (constraints `flags`, mult one per constraint as in
    tsg_constraints; NULL: none) on the free coordinates, restricted to the

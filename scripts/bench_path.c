@@ -1,6 +1,10 @@
 /* Benchmark (not a test): the median in-process time of the whole load path
-   of each problem given (read once, solved R times: path_us, of which
-   solve_us in the solver and verify_us verifying every state), and the
+   of each problem given (read once, solved R times), for three output lists
+   (tsg_options.output): all_us verifies every state in full (what solve
+   --json computes; of which solve_us in the solver and verify_us verifying),
+   report_us computes what the default report of `tensegrity solve` shows
+   (the last state in full but for the Pluecker coordinates, the class of the
+   others), core_us only the core (residuals, ties, Pi); then the
    median whole-process time of `tensegrity solve PROBLEM` (spawned R times,
    output to /dev/null), and the median time of the continuation of
    `tensegrity path` over the same load with its events.  Usage: bench_path TENSEGRITY R PROBLEM... */
@@ -52,6 +56,21 @@ static int spawn_once(const char *exe, const char *problem)
     return status;
 }
 
+/* The median time of tsg_solve on p over reps runs (t: reps doubles of
+   scratch). */
+static double time_solve(const tsg_problem *p, int reps, double *t)
+{
+    int i;
+    for (i = 0; i < reps; i++) {
+        tsg_result *r = NULL;
+        double t0 = now();
+        tsg_solve(p, &r, NULL, 0);
+        t[i] = now() - t0;
+        tsg_result_free(r);
+    }
+    return median(t, reps);
+}
+
 int main(int argc, char **argv)
 {
     int reps, i, k;
@@ -64,14 +83,16 @@ int main(int argc, char **argv)
     if (reps < 1)
         reps = 1;
     t = malloc((size_t)reps * sizeof *t);
-    printf("%-26s %6s %12s %10s %10s %11s %10s %14s %7s\n", "problem", "steps", "path_us",
-           "solve_us", "verify_us", "process_ms", "newton_its", "continuation_us", "events");
+    printf("%-26s %6s %9s %9s %9s %9s %9s %11s %10s %14s %7s\n", "problem", "steps", "all_us",
+           "solve_us", "verify_us", "report_us", "core_us", "process_ms", "newton_its",
+           "continuation_us", "events");
     for (k = 3; k < argc; k++) {
         FILE *f = fopen(argv[k], "r");
         tsg_problem *p = NULL;
         tsg_error err;
         tsg_result *r = NULL;
         double inproc, proc, cont, *tv = malloc((size_t)reps * sizeof *tv), *ts;
+        double report_us, core_us;
         long its = 0;
         size_t s;
         if (!f || tsg_read_problem(f, argv[k], &p, &err) != TSG_OK) {
@@ -82,6 +103,12 @@ int main(int argc, char **argv)
         }
         fclose(f);
         ts = malloc((size_t)reps * sizeof *ts);
+        tsg_problem_options(p)->output = TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_PLUCKER |
+                                                                       TSG_OUTPUT_STEPS);
+        report_us = 1e6 * time_solve(p, reps, t);
+        tsg_problem_options(p)->output = 0;
+        core_us = 1e6 * time_solve(p, reps, t);
+        tsg_problem_options(p)->output = TSG_OUTPUT_ALL;
         for (i = 0; i < reps; i++) {
             double t0 = now();
             tsg_solve(p, &r, NULL, 0);
@@ -114,9 +141,10 @@ int main(int argc, char **argv)
                 pr = NULL;
             }
             cont = pr ? 0 : median(t, reps);
-            printf("%-26s %6zu %12.1f %10.1f %10.1f %11.3f %10ld %14.1f %7zu\n", argv[k],
-                   tsg_problem_steps(p), 1e6 * inproc, 1e6 * median(ts, reps),
-                   1e6 * median(tv, reps), 1e3 * proc, its, 1e6 * cont, nev);
+            printf("%-26s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %11.3f %10ld %14.1f %7zu\n",
+                   argv[k], tsg_problem_steps(p), 1e6 * inproc, 1e6 * median(ts, reps),
+                   1e6 * median(tv, reps), report_us, core_us, 1e3 * proc, its, 1e6 * cont,
+                   nev);
         }
         free(ts);
         free(tv);

@@ -52,6 +52,8 @@ struct cli {
     int json, all_steps, stats;
     int have_method;
     tsg_method method;
+    int have_output;        /* --output LIST given */
+    unsigned output;        /* its TSG_OUTPUT_* bits */
     /* tensegrity render RESULT --out DIR, and solve --render DIR
        (docs/render.md) */
     int render_cmd;         /* the command is render; problem is the result */
@@ -81,6 +83,9 @@ static void usage(FILE *out)
           "  --csv PREFIX    also write PREFIX-steps.csv, PREFIX-struts.csv, PREFIX-ties.csv\n"
           "  --stats         print the times of reading, solving, verifying, writing to stderr\n"
           "  --render DIR    also draw the result into DIR, as tensegrity render does\n"
+          "  --output LIST   compute only these items, comma-separated (overrides the\n"
+          "                  problem's \"output\"): newton3, plucker, stability,\n"
+          "                  eigenvalues, contact, steps; or all, or none\n"
           "  --method NAME   override the problem's solver.method; known:",
           out);
     fprintf(out, " %s", tsg_method_list());
@@ -147,7 +152,7 @@ static int render_args(struct cli *cli, const char *out_dir, int solve_only)
         int c;
         const char *name;
     } solve_options[] = { { 'j', "--json" }, { 's', "--steps" }, { 'c', "--csv" },
-                          { 'R', "--render" }, { 'm', "--method" } };
+                          { 'R', "--render" }, { 'm', "--method" }, { 'u', "--output" } };
     size_t i;
     cli->render_cmd = 1;
     for (i = 0; i < sizeof solve_options / sizeof solve_options[0]; i++)
@@ -163,6 +168,41 @@ static int render_args(struct cli *cli, const char *out_dir, int solve_only)
     return -1;
 }
 
+/* --output LIST: comma-separated output names, "all" or "none".  Returns 0,
+   or -1 after saying what is wrong. */
+static int parse_output(const char *list, unsigned *bits)
+{
+    const char *p = list;
+    *bits = 0;
+    if (strcmp(list, "all") == 0) {
+        *bits = TSG_OUTPUT_ALL;
+        return 0;
+    }
+    if (strcmp(list, "none") == 0)
+        return 0;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char name[32];
+        unsigned bit = 0;
+        if (len > 0 && len < sizeof name) {
+            memcpy(name, p, len);
+            name[len] = '\0';
+            bit = tsg_output_from_name(name);
+        }
+        if (!bit) {
+            usage_error("--output: unknown item '%.*s' in '%s' (known: newton3, plucker, "
+                        "stability, eigenvalues, contact, steps; or all, or none)",
+                        (int)(len < 64 ? len : 64), p, list);
+            return -1;
+        }
+        *bits |= bit;
+        if (!comma)
+            return 0;
+        p = comma + 1;
+    }
+}
+
 /* Fills *cli.  Returns -1 to go on, or the exit code (0 after --help or
    --version). */
 static int parse_args(int argc, char **argv, struct cli *cli)
@@ -173,6 +213,7 @@ static int parse_args(int argc, char **argv, struct cli *cli)
         { "csv", required_argument, NULL, 'c' },
         { "stats", no_argument, NULL, 'S' },
         { "method", required_argument, NULL, 'm' },
+        { "output", required_argument, NULL, 'u' },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { "render", required_argument, NULL, 'R' },
@@ -246,6 +287,11 @@ static int parse_args(int argc, char **argv, struct cli *cli)
             if (tsg_method_from_name(optarg, &cli->method) != TSG_OK)
                 return unknown_method(optarg);
             cli->have_method = 1, solve_only = 'm';
+            break;
+        case 'u':
+            if (parse_output(optarg, &cli->output) != 0)
+                return EXIT_USAGE;
+            cli->have_output = 1, solve_only = 'u';
             break;
         case 'h':
             usage(stdout);
@@ -710,6 +756,18 @@ static int run_solve(const struct cli *cli)
         goto out;
     if (cli->have_method)
         tsg_problem_options(problem)->method = cli->method;
+    {
+        /* compute what is asked (the problem's "output", or --output) and
+           what this output shows: the report leaves out the Pluecker
+           coordinates, and the states before the last unless --steps */
+        tsg_options *o = tsg_problem_options(problem);
+        unsigned shows = TSG_OUTPUT_ALL;
+        if (cli->have_output)
+            o->output = cli->output;
+        if (!cli->json && !cli->csv_prefix && !cli->render_dir)
+            shows &= ~(unsigned)(TSG_OUTPUT_PLUCKER | (cli->all_steps ? 0 : TSG_OUTPUT_STEPS));
+        o->output &= shows;
+    }
     t_read = now_ms();
 
     st = tsg_solve(problem, &result, message, sizeof message);

@@ -1,5 +1,6 @@
 /* Newton's method on the virtual-work residuals f = -dPi/dq (eqs. 3.43-3.47)
-   with the analytic Hessian, GSL's LU factorisation, a step limit and a
+   with the analytic Hessian, a symmetric-indefinite LDL^T (src/dense.c), a
+   step limit and a
    backtracking line search on the merit 1/2 |f|^2.  Finds equilibria of any
    stability type: it follows the residual, not the energy. */
 #include <math.h>
@@ -7,9 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_linalg.h>
-
 #include "backend.h"
+#include "dense.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -20,7 +20,9 @@ typedef struct {
     double *A;          /* na x na Newton matrix */
     double *r, *dx;     /* active residual and step */
     double *qtrial, *f; /* trial state, residual scratch */
-    gsl_permutation *perm;
+    double *d;          /* na pivots of the LDL^T */
+    size_t *swap;       /* na: its pivoting record */
+    unsigned char *blk; /* na */
 } newton_ws;
 
 static void newton_free(void *p)
@@ -36,8 +38,9 @@ static void newton_free(void *p)
     free(w->dx);
     free(w->qtrial);
     free(w->f);
-    if (w->perm)
-        gsl_permutation_free(w->perm);
+    free(w->d);
+    free(w->swap);
+    free(w->blk);
     free(w);
 }
 
@@ -56,7 +59,11 @@ static void *newton_alloc(const tsg_model *m)
     w->dx = malloc(nq * sizeof *w->dx);
     w->qtrial = malloc(nq * sizeof *w->qtrial);
     w->f = malloc(nq * sizeof *w->f);
-    if (!w->act || !w->g || !w->H || !w->A || !w->r || !w->dx || !w->qtrial || !w->f) {
+    w->d = malloc(nq * sizeof *w->d);
+    w->swap = malloc(nq * sizeof *w->swap);
+    w->blk = malloc(nq);
+    if (!w->act || !w->g || !w->H || !w->A || !w->r || !w->dx || !w->qtrial || !w->f || !w->d ||
+        !w->swap || !w->blk) {
         newton_free(w);
         return NULL;
     }
@@ -85,15 +92,14 @@ static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
     return TSG_OK;
 }
 
-/* Factorises A (na x na) by LU; if the pivots say it is singular to
+/* Factorises A (na x na) by LDL^T; if its pivots say it is singular to
    options->singular_rcond, adds mu I (Levenberg) with mu growing tenfold from
    sqrt(singular_rcond) times the largest entry up to that entry. */
 static tsg_status factorise(newton_ws *w, const tsg_options *o)
 {
     const size_t na = w->na;
-    gsl_matrix_view A = gsl_matrix_view_array(w->A, na, na);
+    const tsg_ldlt_piv piv = { w->swap, w->blk };
     double big = 0, mu = 0;
-    int signum;
     size_t i, j;
     for (i = 0; i < na * na; i++)
         big = fmax(big, fabs(w->A[i]));
@@ -101,15 +107,15 @@ static tsg_status factorise(newton_ws *w, const tsg_options *o)
         return TSG_ESINGULAR;
     for (;;) {
         double pmin = HUGE_VAL, pmax = 0;
-        if (gsl_linalg_LU_decomp(&A.matrix, w->perm, &signum) == GSL_SUCCESS) {
-            for (i = 0; i < na; i++) {
-                double d = fabs(w->A[i * na + i]);
-                pmin = fmin(pmin, d);
-                pmax = fmax(pmax, d);
-            }
-            if (pmax > 0 && pmin > o->singular_rcond * pmax)
-                return TSG_OK;
+        tsg_ldlt_factor(w->A, na, piv);
+        tsg_ldlt_pivots(w->A, na, piv, w->d);
+        for (i = 0; i < na; i++) {
+            double d = fabs(w->d[i]);
+            pmin = fmin(pmin, d);
+            pmax = fmax(pmax, d);
         }
+        if (pmax > 0 && pmin > o->singular_rcond * pmax)
+            return TSG_OK;
         mu = mu > 0 ? mu * 10 : big * sqrt(o->singular_rcond);
         if (mu > big)
             return TSG_ESINGULAR;
@@ -137,13 +143,6 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
         if (active[i])
             w->act[na++] = i;
     w->na = na;
-    if (na > 0 && (!w->perm || w->perm->size != na)) {
-        if (w->perm)
-            gsl_permutation_free(w->perm);
-        w->perm = gsl_permutation_alloc(na);
-        if (!w->perm)
-            return TSG_ENOMEM;
-    }
     for (j = 0; j < tsg_model_nstruts(m); j++)
         lmax = fmax(lmax, tsg_model_length(m, j));
 
@@ -159,8 +158,7 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
         return st;
     for (it = 0;; it++) {
         double t = 1, limit = 1;
-        gsl_matrix_view A;
-        gsl_vector_view r, dx;
+        const tsg_ldlt_piv piv = { w->swap, w->blk };
         info->iterations = it;
         info->residual_max = fmx;
         info->scale = scale;
@@ -190,10 +188,8 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
             snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
             return TSG_ESINGULAR;
         }
-        A = gsl_matrix_view_array(w->A, na, na);
-        r = gsl_vector_view_array(w->r, na);
-        dx = gsl_vector_view_array(w->dx, na);
-        if (gsl_linalg_LU_solve(&A.matrix, w->perm, &r.vector, &dx.vector) != GSL_SUCCESS) {
+        memcpy(w->dx, w->r, na * sizeof *w->dx);
+        if (tsg_ldlt_solve(w->A, na, piv, w->dx) != 0) {
             snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
             return TSG_ESINGULAR;
         }

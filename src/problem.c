@@ -23,6 +23,7 @@ void tsg_options_default(tsg_options *o)
     o->eig_tol = 1e-9;
     o->sym_tol = 1e-12;
     o->stability = 1;
+    o->output = TSG_OUTPUT_ALL;
     o->constraints = 0;
     o->opt_tol = 1e-12;
     o->opt_maxeval = 20000;
@@ -33,6 +34,29 @@ void tsg_options_default(tsg_options *o)
     o->event_tol = 1e-10;
     o->contact_radius = 0.01;
     o->start_length_tol = 5e-3;
+}
+
+static const char *const output_names[] = { "newton3", "plucker",  "stability",
+                                            "eigenvalues", "contact", "steps" };
+
+const char *tsg_output_name(unsigned bit)
+{
+    size_t i;
+    for (i = 0; i < sizeof output_names / sizeof output_names[0]; i++)
+        if (bit == 1u << i)
+            return output_names[i];
+    return NULL;
+}
+
+unsigned tsg_output_from_name(const char *name)
+{
+    size_t i;
+    if (!name)
+        return 0;
+    for (i = 0; i < sizeof output_names / sizeof output_names[0]; i++)
+        if (strcmp(name, output_names[i]) == 0)
+            return 1u << i;
+    return 0;
 }
 
 tsg_problem *tsg_problem_alloc(tsg_model *model)

@@ -1234,11 +1234,42 @@ static int read_start(reader *r, const cJSON *v, const path *at, const path *roo
 }
 
 /* ------------------------------------------------------------------------ */
+/* Output list                                                               */
+
+#define OUTPUT_NAMES "newton3, plucker, stability, eigenvalues, contact, steps"
+
+/* "output": the TSG_OUTPUT_* items to compute, by name, each at most once. */
+static int read_output(reader *r, const cJSON *v, const path *at, tsg_options *o)
+{
+    const cJSON *e;
+    size_t i = 0;
+    unsigned bits = 0;
+    if (!cJSON_IsArray(v))
+        return fail_expected(r, at, "a list of output names (" OUTPUT_NAMES ")", v);
+    for (e = v->child; e; e = e->next, i++) {
+        path p = at_index(at, i);
+        char got[READ_VALUE_TEXT];
+        unsigned bit;
+        if (!cJSON_IsString(e))
+            return fail_expected(r, &p, "an output name (" OUTPUT_NAMES ")", e);
+        describe(e, got, sizeof got);
+        bit = tsg_output_from_name(e->valuestring);
+        if (!bit)
+            return fail(r, &p, "unknown output %s (known: " OUTPUT_NAMES ")", got);
+        if (bits & bit)
+            return fail(r, &p, "output %s is listed twice", got);
+        bits |= bit;
+    }
+    o->output = bits;
+    return 1;
+}
+
+/* ------------------------------------------------------------------------ */
 /* The document                                                              */
 
 static const char *const top_keys[] = { "source", "description", "prism", "struts",
                                         "tie_model", "ties", "loads", "fixed", "slots",
-                                        "steps", "start", "solver" };
+                                        "steps", "start", "solver", "output" };
 
 static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
 {
@@ -1248,8 +1279,9 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
          pti = at_key(&root, "ties"), plo = at_key(&root, "loads"),
          pfi = at_key(&root, "fixed"), psp = at_key(&root, "steps"),
          psa = at_key(&root, "start"), psv = at_key(&root, "solver"),
-         ptm = at_key(&root, "tie_model"), psl = at_key(&root, "slots");
-    const cJSON *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv, *vtm, *vsl;
+         ptm = at_key(&root, "tie_model"), psl = at_key(&root, "slots"),
+         pou = at_key(&root, "output");
+    const cJSON *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv, *vtm, *vsl, *vou;
     tsg_tie_kind kind = TSG_TIE_SPRING;
     const char *source = NULL, *description = NULL;
     tsg_model *model = NULL;
@@ -1265,7 +1297,7 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
     vpr = member(doc, "prism"), vst = member(doc, "struts"), vti = member(doc, "ties");
     vlo = member(doc, "loads"), vfi = member(doc, "fixed"), vsp = member(doc, "steps");
     vsa = member(doc, "start"), vsv = member(doc, "solver");
-    vtm = member(doc, "tie_model"), vsl = member(doc, "slots");
+    vtm = member(doc, "tie_model"), vsl = member(doc, "slots"), vou = member(doc, "output");
     if ((vso && !read_string(r, vso, &pso, &source)) ||
         (vde && !read_string(r, vde, &pde, &description)) ||
         (vtm && !read_tie_kind(r, vtm, &ptm, &kind)))
@@ -1295,6 +1327,7 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
          library(r, &pde, tsg_problem_set_description(problem, description)) &&
          library(r, &psp, tsg_problem_set_steps(problem, (size_t)steps)) &&
          (!vsv || read_solver(r, vsv, &psv, tsg_problem_options(problem))) &&
+         (!vou || read_output(r, vou, &pou, tsg_problem_options(problem))) &&
          read_start(r, vsa, &psa, &root, problem);
     if (!ok) {
         tsg_model_free(model);

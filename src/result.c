@@ -19,22 +19,10 @@ tsg_result *tsg_result_alloc(const tsg_model *model, size_t cap)
     return r;
 }
 
+/* Every array of a state lives in one block, at s->q. */
 static void step_free(tsg_step *s)
 {
     free(s->q);
-    free(s->E);
-    free(s->A);
-    free(s->lv);
-    free(s->tie_length);
-    free(s->tie_tension);
-    free(s->plucker);
-    free(s->reaction_force);
-    free(s->reaction_moment);
-    free(s->eig);
-    free(s->slack);
-    free(s->tie_multiplier);
-    free(s->ground_multiplier);
-    free(s->slot_force);
 }
 
 void tsg_result_free(tsg_result *r)
@@ -57,27 +45,30 @@ tsg_step *tsg_result_push(tsg_result *r)
         return NULL;
     s = &r->steps[r->nsteps];
     memset(s, 0, sizeof *s);
-    s->q = calloc(TSG_QPS * n, sizeof *s->q);
-    s->E = calloc(3 * n, sizeof *s->E);
-    s->A = calloc(3 * n, sizeof *s->A);
-    s->lv = calloc(8 * n, sizeof *s->lv);
-    s->tie_length = calloc(nt ? nt : 1, sizeof *s->tie_length);
-    s->tie_tension = calloc(nt ? nt : 1, sizeof *s->tie_tension);
-    s->plucker = calloc(nt ? 6 * nt : 1, sizeof *s->plucker);
-    s->reaction_force = calloc(3 * n, sizeof *s->reaction_force);
-    s->reaction_moment = calloc(3 * n, sizeof *s->reaction_moment);
-    s->eig = calloc(nf ? nf : 1, sizeof *s->eig);
-    s->slack = calloc(nt ? nt : 1, sizeof *s->slack);
-    s->tie_multiplier = calloc(nt ? nt : 1, sizeof *s->tie_multiplier);
-    s->ground_multiplier = calloc(n, sizeof *s->ground_multiplier);
-    s->slot_force = calloc(2 * n, sizeof *s->slot_force);
-    s->stab_class = TSG_STAB_UNKNOWN;
-    if (!s->q || !s->E || !s->A || !s->lv || !s->tie_length || !s->tie_tension ||
-        !s->plucker || !s->reaction_force || !s->reaction_moment || !s->eig || !s->slack ||
-        !s->tie_multiplier || !s->ground_multiplier || !s->slot_force) {
-        step_free(s);
-        return NULL;
+    {
+        /* one zeroed block: the doubles first, then the slack flags */
+        const size_t ntt = nt ? nt : 1;
+        const size_t nd = TSG_QPS * n + 3 * n + 3 * n + 8 * n + ntt + ntt + 6 * ntt + 3 * n +
+                          3 * n + (nf ? nf : 1) + ntt + n + 2 * n;
+        double *b = calloc(nd * sizeof(double) + ntt, 1);
+        if (!b)
+            return NULL;
+        s->q = b, b += TSG_QPS * n;
+        s->E = b, b += 3 * n;
+        s->A = b, b += 3 * n;
+        s->lv = b, b += 8 * n;
+        s->tie_length = b, b += ntt;
+        s->tie_tension = b, b += ntt;
+        s->plucker = b, b += 6 * ntt;
+        s->reaction_force = b, b += 3 * n;
+        s->reaction_moment = b, b += 3 * n;
+        s->eig = b, b += nf ? nf : 1;
+        s->tie_multiplier = b, b += ntt;
+        s->ground_multiplier = b, b += n;
+        s->slot_force = b, b += 2 * n;
+        s->slack = (unsigned char *)b;
     }
+    s->stab_class = TSG_STAB_UNKNOWN;
     r->nsteps++;
     return s;
 }

@@ -372,9 +372,97 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
 }
 
 /* Verifies q under lv and stores it as a new state of r. */
+/* The TSG_OUTPUT_* items a state gets: `last` for the last stored state. */
+static unsigned wanted(const tsg_options *o, int last)
+{
+    unsigned want = o->output & TSG_OUTPUT_ALL;
+    if (!o->stability)
+        want &= ~(unsigned)(TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES);
+    if (want & TSG_OUTPUT_EIGENVALUES)
+        want |= TSG_OUTPUT_STABILITY;
+    if (!last && !(want & TSG_OUTPUT_STEPS))
+        want &= TSG_OUTPUT_STABILITY;
+    return want & ~(unsigned)TSG_OUTPUT_STEPS;
+}
+
+/* The items of `want` that the state s (already verified in its core by
+   verify_state) does not hold yet: Pluecker coordinates, the wrench balance
+   and reactions, contact distances, the stability class (from the
+   eigenvalues when they are asked or the state is constrained, otherwise
+   from the inertia of the gauged Hessian). */
+static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_ws *w,
+                               tsg_step *s, unsigned rigid, unsigned want)
+{
+    const size_t nt = tsg_model_nties(m);
+    tsg_contact contact = { NULL, NULL, NULL };
+    const tsg_contact *cp = NULL;
+    tsg_status st = TSG_OK;
+    size_t i, c;
+    want &= ~s->computed;
+    if (w->minimiser && s->constrained) {
+        contact.tie_extra = w->tie_extra;
+        contact.top_up = w->top_up;
+        contact.base_force = w->base_force;
+        cp = &contact;
+    }
+    if (want & TSG_OUTPUT_PLUCKER) {
+        for (i = 0; i < nt; i++) {
+            const tsg_tie *t = tsg_model_tie(m, i);
+            const double *P1 = t->end1 == TSG_TOP ? s->A : s->E;
+            const double *P2 = t->end2 == TSG_TOP ? s->A : s->E;
+            if (tsg_plucker(P1 + 3 * t->strut1, P2 + 3 * t->strut2, s->plucker + 6 * i) !=
+                TSG_OK)
+                for (c = 0; c < 6; c++)
+                    s->plucker[6 * i + c] = NAN;
+        }
+        s->computed |= TSG_OUTPUT_PLUCKER;
+    }
+    if (want & TSG_OUTPUT_CONTACT) {
+        tsg_contact_report cr;
+        if (tsg_contact_check(m, w->q, o->contact_radius * longest_strut(m), &cr) == TSG_OK) {
+            s->strut_distance = cr.strut_distance;
+            s->strut_pair[0] = cr.strut_a, s->strut_pair[1] = cr.strut_b;
+            s->tie_distance = cr.tie_distance;
+            s->tie_strut[0] = cr.tie, s->tie_strut[1] = cr.tie_strut;
+            s->touching = cr.touching;
+            s->computed |= TSG_OUTPUT_CONTACT;
+        }
+    }
+    if (want & TSG_OUTPUT_NEWTON3) {
+        st = tsg_newton3_contact(m, w->lv, w->q, cp, &s->newton3_max, s->reaction_force,
+                                 s->reaction_moment);
+        if (st != TSG_OK)
+            return st;
+        s->computed |= TSG_OUTPUT_NEWTON3;
+    }
+    if ((want & TSG_OUTPUT_STABILITY) && w->sws) {
+        if (s->constrained)
+            st = tsg_stability_constrained(m, w->lv, w->q, rigid, o->constraints, w->mult,
+                                           w->rows, w->nactive, o->eig_tol, w->sws, s->eig,
+                                           &s->neig, &s->stab_class, &s->stab_index);
+        else if (want & TSG_OUTPUT_EIGENVALUES)
+            st = tsg_stability(m, w->lv, w->q, rigid, o->eig_tol, w->sws, s->eig, &s->neig,
+                               &s->stab_class, &s->stab_index);
+        else
+            st = tsg_stability_inertia(m, w->lv, w->q, rigid, o->eig_tol, w->sws,
+                                       &s->stab_class, &s->stab_index);
+        if (st != TSG_OK)
+            return st;
+        s->computed |= TSG_OUTPUT_STABILITY;
+        if (s->neig)
+            s->computed |= TSG_OUTPUT_EIGENVALUES;
+    }
+    return TSG_OK;
+}
+
+/* The core of the verification of the current state (w->q under w->lv),
+   pushed as a new state of r: coordinates, points, ties, bounds and the
+   minimisers' constraints, Pi and the independent residual, which decides
+   whether it counts as converged; then the items of wanted(o, last), where
+   a state that did not converge is always the last. */
 static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                                double load_factor, unsigned rigid, int iterations,
-                               tsg_status step_status)
+                               tsg_status step_status, int last)
 {
     const tsg_model *m = r->model;
     const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n;
@@ -386,6 +474,7 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     const tsg_contact *cp = NULL;
     double scale, fmx = 0, tol;
     size_t i, j, c;
+    unsigned want;
     tsg_status st;
     if (!s)
         return TSG_ENOMEM;
@@ -397,15 +486,7 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     tsg_model_tie_lengths(m, w->q, s->tie_length);
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
-        double p[3], q2[3];
-        const double *P1 = t->end1 == TSG_TOP ? s->A : s->E;
-        const double *P2 = t->end2 == TSG_TOP ? s->A : s->E;
-        memcpy(p, P1 + 3 * t->strut1, sizeof p);
-        memcpy(q2, P2 + 3 * t->strut2, sizeof q2);
         s->tie_tension[i] = tsg_tie_tension(t, s->tie_length[i]);
-        if (tsg_plucker(p, q2, s->plucker + 6 * i) != TSG_OK)
-            for (c = 0; c < 6; c++)
-                s->plucker[6 * i + c] = NAN;
         s->slack[i] = s->tie_length[i] - t->free_length <= act;
         s->nslack += s->slack[i];
     }
@@ -439,19 +520,14 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
         cp = s->constrained ? &contact : NULL;
     }
     s->infeasibility = fmax(s->infeasibility, 0);
-    {
-        tsg_contact_report cr;
-        s->min_height = HUGE_VAL;
-        for (j = 0; j < n; j++)
-            s->min_height = fmin(s->min_height, s->A[3 * j + 2]);
-        if (tsg_contact_check(m, w->q, o->contact_radius * longest_strut(m), &cr) == TSG_OK) {
-            s->strut_distance = cr.strut_distance;
-            s->strut_pair[0] = cr.strut_a, s->strut_pair[1] = cr.strut_b;
-            s->tie_distance = cr.tie_distance;
-            s->tie_strut[0] = cr.tie, s->tie_strut[1] = cr.tie_strut;
-            s->touching = cr.touching;
-        }
-    }
+    s->min_height = HUGE_VAL;
+    for (j = 0; j < n; j++)
+        s->min_height = fmin(s->min_height, s->A[3 * j + 2]);
+    s->strut_distance = s->tie_distance = NAN;
+    for (i = 0; i < 6 * nt; i++)
+        s->plucker[i] = NAN;
+    for (i = 0; i < 3 * n; i++)
+        s->reaction_force[i] = s->reaction_moment[i] = NAN;
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
     st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);
@@ -464,19 +540,10 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                     fmx = fmax(fmx, fabs(w->f[TSG_QPS * j + c]));
         s->residual_max = fmx;
         s->residual_scale = scale;
-        st = tsg_newton3_contact(m, w->lv, w->q, cp, &s->newton3_max, s->reaction_force,
-                                 s->reaction_moment);
     }
     s->rigid_modes = 0;
     for (c = 0; c < 3; c++)
         s->rigid_modes += (rigid >> c) & 1u;
-    if (st == TSG_OK && o->stability && w->sws)
-        st = s->constrained
-                 ? tsg_stability_constrained(m, w->lv, w->q, rigid, o->constraints, w->mult,
-                                             w->rows, w->nactive, o->eig_tol, w->sws, s->eig,
-                                             &s->neig, &s->stab_class, &s->stab_index)
-                 : tsg_stability(m, w->lv, w->q, rigid, o->eig_tol, w->sws, s->eig, &s->neig,
-                                 &s->stab_class, &s->stab_index);
     if (step_status == TSG_OK && st != TSG_OK)
         step_status = st;
     /* a state counts as converged only if the independent verification
@@ -490,15 +557,24 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                    s->infeasibility <= feas;
     if (step_status == TSG_OK && !s->converged)
         s->status = s->infeasibility > feas ? TSG_EDOMAIN : TSG_ENOCONV;
+    want = wanted(o, last || !s->converged);
+    st = verify_extra(m, o, w, s, rigid, want);
+    if (st != TSG_OK && s->status == TSG_OK) {
+        /* the state could not be verified (a tie of zero length, a
+           singular projection): it does not count as converged */
+        s->status = st;
+        s->converged = 0;
+    }
     return TSG_OK;
 }
 
 static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                               double load_factor, unsigned rigid, int iterations,
-                              tsg_status step_status)
+                              tsg_status step_status, int last)
 {
     double t0 = seconds();
-    tsg_status st = verify_state(r, o, w, load_factor, rigid, iterations, step_status);
+    tsg_status st =
+        verify_state(r, o, w, load_factor, rigid, iterations, step_status, last);
     r->t_verify += seconds() - t0;
     return st;
 }
@@ -751,7 +827,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     }
     st = tsg_model_load_vector(m, 0.0, w.q, w.lv);
     if (st == TSG_OK)
-        st = store_state(r, o, &w, 0.0, tsg_rigid_modes(m, w.lv, o->sym_tol), 0, TSG_OK);
+        st = store_state(r, o, &w, 0.0, tsg_rigid_modes(m, w.lv, o->sym_tol), 0, TSG_OK, 0);
     if (st != TSG_OK)
         goto fail;
     /* the start state of an explicit problem need not be an equilibrium */
@@ -798,7 +874,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         }
         if (w.minimiser)
             minimiser_result(m, o, &w, &bst, &info);
-        st = store_state(r, o, &w, lambda, rigid, info.iterations, bst);
+        st = store_state(r, o, &w, lambda, rigid, info.iterations, bst, s == p->steps);
         if (st != TSG_OK)
             goto fail;
         if (!r->has_slack_event && r->steps[r->nsteps - 1].nslack) {

@@ -10,6 +10,7 @@
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 
+#include "dense.h"
 #include "model_impl.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
@@ -492,6 +493,8 @@ struct tsg_stab_ws {
     size_t ncons_max;
     gsl_eigen_symm_workspace *eig; /* for matrices of order eig_n */
     size_t eig_n;
+    size_t *swap;  /* nf: LDL^T pivoting (tsg_stability_inertia) */
+    unsigned char *blk; /* nf */
 };
 
 tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
@@ -513,8 +516,10 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->negmult = malloc((w->ncons_max ? w->ncons_max : 1) * sizeof *w->negmult);
     w->eig = gsl_eigen_symm_alloc(nf ? nf : 1);
     w->eig_n = nf ? nf : 1;
+    w->swap = malloc((nf ? nf : 1) * sizeof *w->swap);
+    w->blk = malloc(nf ? nf : 1);
     if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->tmp ||
-        !w->tau || !w->negmult || !w->eig) {
+        !w->tau || !w->negmult || !w->eig || !w->swap || !w->blk) {
         tsg_stab_ws_free(w);
         return NULL;
     }
@@ -538,6 +543,8 @@ void tsg_stab_ws_free(tsg_stab_ws *w)
     free(w->tmp);
     free(w->tau);
     free(w->negmult);
+    free(w->swap);
+    free(w->blk);
     if (w->eig)
         gsl_eigen_symm_free(w->eig);
     free(w);
@@ -557,6 +564,63 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
                                      cls, index);
 }
 
+/* Class and index from the counts of negative and zero values among nr
+   (eigenvalues or pivots). */
+static tsg_stab_class classify(const double *v, size_t nr, double tol, size_t *index)
+{
+    double big = 0;
+    size_t a, nneg = 0, nzero = 0;
+    for (a = 0; a < nr; a++)
+        big = fmax(big, fabs(v[a]));
+    for (a = 0; a < nr; a++) {
+        if (fabs(v[a]) <= tol * big)
+            nzero++;
+        else if (v[a] < 0)
+            nneg++;
+    }
+    *index = nneg;
+    return nzero ? TSG_STAB_SINGULAR
+                 : nneg == 0 ? TSG_STAB_MINIMUM : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+}
+
+tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const double *q,
+                                 unsigned rigid, double eig_tol, tsg_stab_ws *w,
+                                 tsg_stab_class *cls, size_t *index)
+{
+    const size_t nf = w->nf, nq = w->nq;
+    size_t gauge[3], ng = 0, nr = 0, a, b, g;
+    const tsg_ldlt_piv piv = { w->swap, w->blk };
+    tsg_status st;
+    *index = 0;
+    *cls = TSG_STAB_UNKNOWN;
+    if (rigid) {
+        ng = tsg_rigid_gauge(m, q, rigid, w->T, gauge);
+        if (ng == 0)
+            return TSG_ESINGULAR;
+    }
+    if (nf <= ng)
+        return TSG_OK;
+    st = tsg_energy(m, lv, q, NULL, NULL, w->H);
+    if (st != TSG_OK)
+        return st;
+    /* the free coordinates less the gauge, listed in w->swap until the
+       factorisation needs it */
+    for (a = 0; a < nf; a++) {
+        int held = 0;
+        for (g = 0; g < ng; g++)
+            held |= w->free_idx[a] == gauge[g];
+        if (!held)
+            w->swap[nr++] = w->free_idx[a];
+    }
+    for (a = 0; a < nr; a++)
+        for (b = 0; b < nr; b++)
+            w->Hf[a * nr + b] = w->H[w->swap[a] * nq + w->swap[b]];
+    tsg_ldlt_factor(w->Hf, nr, piv);
+    tsg_ldlt_pivots(w->Hf, nr, piv, w->tau);
+    *cls = classify(w->tau, nr, eig_tol, index);
+    return TSG_OK;
+}
+
 tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const double *q,
                                      unsigned rigid, unsigned flags, const double *mult,
                                      const double *rows, size_t nactive, double eig_tol,
@@ -564,8 +628,7 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
                                      tsg_stab_class *cls, size_t *index)
 {
     const size_t nf = w->nf, nq = w->nq;
-    size_t k = 0, kc, nr, a, b, c, nneg = 0, nzero = 0;
-    double big = 0;
+    size_t k = 0, kc, nr, a, b, c;
     unsigned bits;
     tsg_status st;
     *neig = 0;
@@ -639,18 +702,7 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
             return TSG_ESINGULAR;
     }
     qsort(eig, nr, sizeof *eig, cmp_double);
-    for (a = 0; a < nr; a++)
-        big = fmax(big, fabs(eig[a]));
-    for (a = 0; a < nr; a++) {
-        if (fabs(eig[a]) <= eig_tol * big)
-            nzero++;
-        else if (eig[a] < 0)
-            nneg++;
-    }
     *neig = nr;
-    *index = nneg;
-    *cls = nzero ? TSG_STAB_SINGULAR
-                 : nneg == 0 ? TSG_STAB_MINIMUM
-                             : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+    *cls = classify(eig, nr, eig_tol, index);
     return TSG_OK;
 }

@@ -117,7 +117,7 @@ static size_t path_steps(const tsg_problem *p, const tsg_result *r)
 
 static int has_eigenvalues(const tsg_step *s)
 {
-    return s->eig && (s->neig > 0 || s->stab_class != TSG_STAB_UNKNOWN);
+    return s->eig && (s->computed & TSG_OUTPUT_EIGENVALUES);
 }
 
 /* ------------------------------------------------------------------ JSON */
@@ -244,6 +244,18 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
             "      \"active_constraints\": %zu,\n      \"polished\": %s,\n",
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
+    {
+        unsigned bit;
+        int first = 1;
+        fputs("      \"computed\": [", out);
+        for (bit = 1; bit < TSG_OUTPUT_ALL; bit <<= 1)
+            if (s->computed & bit) {
+                fputs(first ? "" : ", ", out);
+                tsg_json_str(out, tsg_output_name(bit));
+                first = 0;
+            }
+        fputs("],\n", out);
+    }
     fprintf(out, "      \"contact\": {\"strut_distance\": ");
     tsg_json_num(out, s->strut_distance);
     fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
@@ -252,7 +264,8 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s, int last
     fputs(", \"tie\": ", out);
     tsg_json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
     fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ",
-            s->tie_strut[1] + 1, s->touching ? "true" : "false");
+            s->tie_strut[1] + 1,
+            !(s->computed & TSG_OUTPUT_CONTACT) ? "null" : s->touching ? "true" : "false");
     tsg_json_num(out, s->min_height);
     fputs("},\n", out);
     json_field(out, "complementarity", s->complementarity);
@@ -669,11 +682,19 @@ static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size
         rep_strut_table(out, "Applied loads (F: sum of forces; M: generalized moments)",
                         load_cols, 5, s, n, load_row);
     rep_ties(out, m, s);
-    rep_strut_table(out, "Reactions at the bases (global frame; moment about the base)",
-                    react_cols, 6, s, n, reaction_row);
-    fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law max "
-            "deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+    if (s->computed & TSG_OUTPUT_NEWTON3) {
+        rep_strut_table(out, "Reactions at the bases (global frame; moment about the base)",
+                        react_cols, 6, s, n, reaction_row);
+        fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
+                "max deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+    } else
+        fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
+                "and reactions not computed (output list)\n", s->residual_max,
+                s->residual_scale);
     fputs("  contact:       ", out);
+    if (!(s->computed & TSG_OUTPUT_CONTACT))
+        fputs("not computed (output list)\n", out);
+    else {
     if (isfinite(s->strut_distance))
         fprintf(out, "struts %zu and %zu %.4g apart", s->strut_pair[0] + 1, s->strut_pair[1] + 1,
                 s->strut_distance);
@@ -684,6 +705,7 @@ static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size
         fputs("nothing to compare", out);
     fputs(s->touching ? ": TOUCHING (closer than the strut radius): not a valid tensegrity\n"
                       : "\n", out);
+    }
     if (s->min_height < 0)
         fprintf(out, "  floor:         a top is %.4g BELOW the floor: the strut passes through "
                 "it\n", -s->min_height);

@@ -295,6 +295,17 @@ else
         expect 2 empty "newton" "unknown --method: exit 2, listing the known methods"
         cli solve "$first" --json --method newton </dev/null
         check "--method newton gives the same JSON" cmp -s "$ref" "$TMP/stdout"
+        cli solve "$first" --output newton3,bogus </dev/null
+        expect 2 empty "unknown item 'bogus'" "unknown --output item: exit 2"
+        cli solve "$first" --output all --json </dev/null
+        check "--output all gives the same JSON as no list" cmp -s "$ref" "$TMP/stdout"
+        cli solve problems/example1.json --output none </dev/null
+        check "--output none: the report says what was not computed" \
+            grep -q "Newton's third law and reactions not computed" "$TMP/stdout"
+        cli solve problems/example1.json --output newton3,contact --json </dev/null
+        check "--output newton3,contact: only the last state lists them as computed" \
+            sh -c 'grep -c "\"computed\": \[\"newton3\", \"contact\"\]" "$1" | grep -qx 1 &&
+                   grep -c "\"computed\": \[\]" "$1" | grep -qx 10' sh "$TMP/stdout"
         cli solve - --json <"$first"
         check "'-' reads the problem from stdin" cmp -s "$ref" "$TMP/stdout"
         cli solve "$first" --stats </dev/null
