@@ -62,11 +62,15 @@ enum {
                                          lowest top */
     TSG_OUTPUT_STEPS = 1u << 5,       /* every item at every state, not only at
                                          the last */
-    TSG_OUTPUT_ALL = (1u << 6) - 1
+    TSG_OUTPUT_EVENTS = 1u << 6,      /* locate the load factor where the first
+                                         tie goes slack (tsg_result_slack_event;
+                                         without it the event is reported at the
+                                         step's own load factor, not located) */
+    TSG_OUTPUT_ALL = (1u << 7) - 1
 };
 
 /* The name of one output bit ("newton3", "plucker", "stability",
-   "eigenvalues", "contact", "steps"; static string), NULL if not a single
+   "eigenvalues", "contact", "steps", "events"; static string), NULL if not a single
    bit; and the bit called `name`, 0 if none. */
 const char *tsg_output_name(unsigned bit);
 unsigned tsg_output_from_name(const char *name);

@@ -509,9 +509,12 @@ static tsg_status make_worker(tsg_explorer *ex, const tsg_problem *src, worker *
         po->method = ex->o.method;
     if (ex->o.max_iter > 0)
         po->max_iter = ex->o.max_iter;
-    /* the class of each distinct equilibrium is computed once, when it is
-       verified (tsg_explorer_finish), not for every start */
+    /* the class, the wrench balance and the contacts of each distinct
+       equilibrium are computed once, when it is verified
+       (tsg_explorer_finish), not for every start: a start computes only the
+       core (the residual that says it converged) */
     po->stability = 0;
+    po->output = 0;
     tsg_problem_set_steps(w->p, 1);
     return tsg_problem_start_q(w->p, ex->q0);
 }
@@ -1177,10 +1180,12 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     eq->stab_class = TSG_STAB_UNKNOWN;
     eq->residual_max = eq->residual_scale = eq->newton3_max = NAN;
     po->stability = 1;
+    po->output = TSG_OUTPUT_ALL;
     st = tsg_problem_start_q(p, q);
     if (st == TSG_OK)
         st = tsg_solve(p, &r, NULL, 0);
     po->stability = 0;
+    po->output = 0;
     if (st == TSG_ENOMEM)
         return st;
     if (r) {

@@ -85,7 +85,7 @@ static void usage(FILE *out)
           "  --render DIR    also draw the result into DIR, as tensegrity render does\n"
           "  --output LIST   compute only these items, comma-separated (overrides the\n"
           "                  problem's \"output\"): newton3, plucker, stability,\n"
-          "                  eigenvalues, contact, steps; or all, or none\n"
+          "                  eigenvalues, contact, steps, events; or all, or none\n"
           "  --method NAME   override the problem's solver.method; known:",
           out);
     fprintf(out, " %s", tsg_method_list());
@@ -192,7 +192,7 @@ static int parse_output(const char *list, unsigned *bits)
         }
         if (!bit) {
             usage_error("--output: unknown item '%.*s' in '%s' (known: newton3, plucker, "
-                        "stability, eigenvalues, contact, steps; or all, or none)",
+                        "stability, eigenvalues, contact, steps, events; or all, or none)",
                         (int)(len < 64 ? len : 64), p, list);
             return -1;
         }

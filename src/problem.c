@@ -37,7 +37,8 @@ void tsg_options_default(tsg_options *o)
 }
 
 static const char *const output_names[] = { "newton3", "plucker",  "stability",
-                                            "eigenvalues", "contact", "steps" };
+                                            "eigenvalues", "contact", "steps",
+                                            "events" };
 
 const char *tsg_output_name(unsigned bit)
 {

@@ -382,7 +382,7 @@ static unsigned wanted(const tsg_options *o, int last)
         want |= TSG_OUTPUT_STABILITY;
     if (!last && !(want & TSG_OUTPUT_STEPS))
         want &= TSG_OUTPUT_STABILITY;
-    return want & ~(unsigned)TSG_OUTPUT_STEPS;
+    return want & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_EVENTS);
 }
 
 /* The items of `want` that the state s (already verified in its core by
@@ -898,7 +898,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                 }
             r->slack_event.load_factor = lambda;
             r->slack_event.located = 0;
-            if (!prev->nslack)
+            if (!prev->nslack && (o->output & TSG_OUTPUT_EVENTS))
                 locate_slack(m, o, &w, prev->q, prev->load_factor, lambda, taut, &r->slack_event);
             free(taut);
         }

@@ -69,8 +69,9 @@ int main(void)
                                  ? rp->computed == (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)
                                  : rp->computed == TSG_OUTPUT_STABILITY && rp->neig == 0;
             else if (i + 1 == tsg_result_nsteps(report))
-                report_ok &= rp->computed == (TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_STEPS |
-                                                                           TSG_OUTPUT_PLUCKER));
+                report_ok &= rp->computed ==
+                             (TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_PLUCKER |
+                                                           TSG_OUTPUT_EVENTS));
             /* the inertia's class against the eigenvalues' (unconstrained
                converged states; a constrained one always uses eigenvalues) */
             if (a->converged && !a->constrained && rp->computed == TSG_OUTPUT_STABILITY &&
