@@ -104,17 +104,17 @@ $(BUILD) $(BUILD)/obj $(BUILD)/tests:
 
 # Optional: tensegrity explore across processes (docs/explore.md).  `make mpi`
 # builds $(BUILD)/tensegrity-mpi from the same sources with mpicc and
-# -DTSG_HAVE_MPI (src/explore_mpi.c is compiled only here), in $(BUILD)/mpi
-# and without Ipopt: Debian's Ipopt links MUMPS' sequential MPI stubs, whose
-# MPI_Init would stand in for Open MPI's.  `make check` builds it too when
-# mpicc and mpirun are installed.
+# -DTSG_HAVE_MPI (src/explore_mpi.c is compiled only here), in $(BUILD)/mpi.
+# Debian's Ipopt links MUMPS' sequential MPI stubs; src/backend_ipopt.c
+# loads it with RTLD_DEEPBIND there so that they do not meet Open MPI's.
+# `make check` builds it too when mpicc and mpirun are installed.
 
 mpi:
 	@command -v $(MPICC) >/dev/null 2>&1 || { echo "make mpi: $(MPICC) not found (apt-get install libopenmpi-dev openmpi-bin)" >&2; exit 2; }
 	@$(MAKE) --no-print-directory $(BUILD)/tensegrity-mpi
 
 $(BUILD)/tensegrity-mpi: FORCE
-	@$(MAKE) --no-print-directory NO_IPOPT=1 BUILD=$(BUILD)/mpi $(BUILD)/mpi/mpi-bin
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/mpi $(BUILD)/mpi/mpi-bin
 	@cmp -s $(BUILD)/mpi/mpi-bin $@ || cp $(BUILD)/mpi/mpi-bin $@
 
 $(BUILD)/mpi-bin: $(MPI_OBJ)

@@ -49,9 +49,19 @@ static struct {
 } ipopt_api;
 static pthread_once_t ipopt_once = PTHREAD_ONCE_INIT;
 
+/* In the MPI build, Ipopt's MUMPS comes with its own sequential MPI stubs
+   (libmpiseq): RTLD_DEEPBIND makes Ipopt's libraries bind to those first,
+   not to Open MPI's MPI_Init and friends that the program already has.
+   AddressSanitizer refuses RTLD_DEEPBIND, so its MPI build goes without. */
+#if defined(TSG_HAVE_MPI) && defined(RTLD_DEEPBIND) && !defined(__SANITIZE_ADDRESS__)
+#define TSG_DLOPEN_FLAGS (RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND)
+#else
+#define TSG_DLOPEN_FLAGS (RTLD_NOW | RTLD_LOCAL)
+#endif
+
 static void ipopt_load(void)
 {
-    void *h = dlopen(TSG_IPOPT_SONAME, RTLD_NOW | RTLD_LOCAL);
+    void *h = dlopen(TSG_IPOPT_SONAME, TSG_DLOPEN_FLAGS);
     if (!h) {
         snprintf(ipopt_api.error, sizeof ipopt_api.error, "cannot load %s: %s",
                  TSG_IPOPT_SONAME, dlerror());

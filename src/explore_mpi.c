@@ -13,9 +13,10 @@
 #include "explore_impl.h"
 #include "explore_mpi.h"
 
-/* Tag of the block messages; messages between two ranks arrive in the order
-   sent, so one tag serves every block. */
-enum { TAG_BLOCK = 1 };
+/* Tags: the block messages, and the empty message that ends a rank's
+   blocks (after its last, or after a stop).  Messages between two ranks
+   arrive in the order sent, so one tag serves every block. */
+enum { TAG_BLOCK = 1, TAG_END = 2 };
 
 int tsg_mpi_init(int *argc, char ***argv, int *size)
 {
@@ -89,11 +90,12 @@ tsg_status tsg_mpi_share_text(char **text, size_t *len)
 }
 
 /* Rank 0: the blocks before `upto` not yet merged come from the other
-   ranks. */
+   ranks, each until its end message. */
 typedef struct {
     int size;
     size_t next;  /* the next block to merge */
     double *buf;  /* one block */
+    unsigned char *ended; /* per rank: its end message has come */
 } root_state;
 
 static tsg_status receive_upto(tsg_explorer *ex, root_state *rs, size_t upto)
@@ -101,9 +103,19 @@ static tsg_status receive_upto(tsg_explorer *ex, root_state *rs, size_t upto)
     for (; rs->next < upto; rs->next++) {
         const int from = (int)(rs->next % (size_t)rs->size);
         const size_t cnt = tsg_explorer_block_size(ex, rs->next);
+        MPI_Status ms;
         tsg_status st;
-        if (from == 0)
-            continue; /* rank 0's own: not started, after a stop */
+        if (from == 0 || rs->ended[from])
+            continue; /* not started, after a stop */
+        if (MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &ms) != MPI_SUCCESS)
+            return TSG_EIO;
+        if (ms.MPI_TAG == TAG_END) {
+            if (MPI_Recv(NULL, 0, MPI_DOUBLE, from, TAG_END, MPI_COMM_WORLD,
+                         MPI_STATUS_IGNORE) != MPI_SUCCESS)
+                return TSG_EIO;
+            rs->ended[from] = 1; /* stopped: its later blocks were not begun */
+            continue;
+        }
         if (MPI_Recv(rs->buf, (int)cnt, MPI_DOUBLE, from, TAG_BLOCK, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE) != MPI_SUCCESS)
             return TSG_EIO;
@@ -111,6 +123,20 @@ static tsg_status receive_upto(tsg_explorer *ex, root_state *rs, size_t upto)
         if (st != TSG_OK)
             return st;
     }
+    return TSG_OK;
+}
+
+/* Rank 0, after every block: the end messages not received yet. */
+static tsg_status receive_ends(root_state *rs)
+{
+    int r;
+    for (r = 1; r < rs->size; r++)
+        if (!rs->ended[r]) {
+            if (MPI_Recv(NULL, 0, MPI_DOUBLE, r, TAG_END, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
+                MPI_SUCCESS)
+                return TSG_EIO;
+            rs->ended[r] = 1;
+        }
     return TSG_OK;
 }
 
@@ -170,7 +196,10 @@ tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
         rs.size = size;
         rs.next = 0;
         rs.buf = malloc(TSG_EXPLORE_BLOCK * tsg_explorer_record_size(ex) * sizeof *rs.buf);
-        if (!rs.buf) {
+        rs.ended = calloc((size_t)size, 1);
+        if (!rs.buf || !rs.ended) {
+            free(rs.buf);
+            free(rs.ended);
             tsg_explorer_free(ex);
             tsg_mpi_abort(4);
             return TSG_ENOMEM;
@@ -179,7 +208,10 @@ tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
         st = tsg_explorer_run(ex, 0, (size_t)size, root_consume, &rs);
         if (st == TSG_OK)
             st = receive_upto(ex, &rs, tsg_explorer_nblocks(ex));
+        if (st == TSG_OK)
+            st = receive_ends(&rs);
         free(rs.buf);
+        free(rs.ended);
         if (st != TSG_OK) {
             say(msg, msglen, "%s", tsg_strerror(st));
             tsg_explorer_free(ex);
@@ -191,6 +223,9 @@ tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
         (void)progress;
         (void)user;
         st = tsg_explorer_run(ex, (size_t)rank, (size_t)size, send_consume, NULL);
+        if (st == TSG_OK && MPI_Send(NULL, 0, MPI_DOUBLE, 0, TAG_END, MPI_COMM_WORLD) !=
+                                MPI_SUCCESS)
+            st = TSG_EIO;
         if (st != TSG_OK) {
             tsg_explorer_free(ex);
             tsg_mpi_abort(4);

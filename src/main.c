@@ -1006,7 +1006,7 @@ static int path_main(int argc, char **argv)
 
 /* ------------------------------------------- explore (docs/explore.md) */
 
-/* Set by SIGINT while exploring: the workers stop between starts and the
+/* Set by SIGINT (or SIGUSR1) while exploring: the workers stop between starts and the
    catalogue of what was found is written. */
 static volatile sig_atomic_t explore_interrupted = 0;
 
@@ -1430,7 +1430,7 @@ static int explore_main(int argc, char **argv)
                    { "-ties.csv", tsg_write_catalogue_csv_ties } };
     struct explore_cli cli;
     struct explore_bar bar;
-    struct sigaction sa, old;
+    struct sigaction sa, old, old_usr1;
     tsg_problem *problem = NULL;
     tsg_catalogue *cat = NULL;
     tsg_catalogue_info info;
@@ -1480,6 +1480,8 @@ static int explore_main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESETHAND; /* a second Ctrl-C ends the program */
     sigaction(SIGINT, &sa, &old);
+    /* SIGUSR1 too: mpirun forwards it to every rank (Ctrl-C it does not) */
+    sigaction(SIGUSR1, &sa, &old_usr1);
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
     c0 = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
 #ifdef TSG_HAVE_MPI
@@ -1490,6 +1492,7 @@ static int explore_main(int argc, char **argv)
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
     c1 = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
     sigaction(SIGINT, &old, NULL);
+    sigaction(SIGUSR1, &old_usr1, NULL);
     if (bar.on)
         fputs("\r\033[K", stderr);
     t2 = now_ms();

@@ -486,6 +486,39 @@ sys.exit(0 if ok else 1)' "$TMP/grid.svg" "$TMP/stdout"
                     show "$TMP/mpi.err"
                 fi
             done
+            # Ipopt in the MPI build (loaded with RTLD_DEEPBIND, which
+            # AddressSanitizer refuses: skipped there)
+            if "$MPIBIN" --version >/dev/null 2>&1 && [ -z "$(nm "$MPIBIN" 2>/dev/null | grep -i __asan_init)" ] &&
+                "$BIN" explore problems/example2.json --starts 40 --threads 1 --method ipopt --json \
+                    >"$TMP/mpiip0.json" 2>/dev/null </dev/null; then
+                mpirun --allow-run-as-root --oversubscribe -np 2 "$MPIBIN" explore problems/example2.json \
+                    --starts 40 --threads 1 --method ipopt --json >"$TMP/mpiip.json" 2>"$TMP/mpi.err" </dev/null
+                rc=$?
+                if [ "$rc" -eq 0 ] && cmp -s "$TMP/mpiip0.json" "$TMP/mpiip.json"; then
+                    pass "explore --method ipopt under MPI with 2 ranks: the single-process catalogue"
+                else
+                    fail "explore --method ipopt under MPI with 2 ranks: exit $rc, differs from one process"
+                    show "$TMP/mpi.err"
+                fi
+            else
+                echo "NOTE: Ipopt under MPI is not tested in this build (AddressSanitizer, or no Ipopt)"
+            fi
+            # SIGUSR1 to mpirun, which forwards it to every rank: a clean stop
+            ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -np 2 \
+                "$MPIBIN" explore "$P25" --starts 100000000 --threads 1 \
+                >"$TMP/mpiint.out" 2>"$TMP/mpiint.err" </dev/null &
+            ipid=$!
+            sleep 3
+            kill -USR1 "$ipid" 2>/dev/null
+            wait "$ipid"
+            rc=$?
+            if [ "$rc" -eq 1 ] && grep -q '^  INTERRUPTED: ' "$TMP/mpiint.out" &&
+                grep -q 'interrupted: the catalogue covers the' "$TMP/mpiint.err"; then
+                pass "explore under MPI stopped by SIGUSR1: the catalogue so far, exit 1 ($(grep INTERRUPTED "$TMP/mpiint.out" | sed 's/^ *//'))"
+            else
+                fail "explore under MPI stopped by SIGUSR1: exit $rc, expected 1 and the catalogue so far"
+                show "$TMP/mpiint.err"
+            fi
         fi
     elif [ "${CI:-}" = true ]; then
         fail "CI: mpicc or mpirun is missing, but the MPI test is mandatory in CI (.ci/run installs them)"
