@@ -524,10 +524,6 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     for (j = 0; j < n; j++)
         s->min_height = fmin(s->min_height, s->A[3 * j + 2]);
     s->strut_distance = s->tie_distance = NAN;
-    for (i = 0; i < 6 * nt; i++)
-        s->plucker[i] = NAN;
-    for (i = 0; i < 3 * n; i++)
-        s->reaction_force[i] = s->reaction_moment[i] = NAN;
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
     st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);

@@ -122,6 +122,14 @@ static int has_eigenvalues(const tsg_step *s)
 
 /* ------------------------------------------------------------------ JSON */
 
+/* n numbers, or n nulls when the state does not hold them (`bit` of
+   TSG_OUTPUT_* not computed). */
+static void json_item(FILE *out, const tsg_step *s, unsigned bit, const double *x, size_t n)
+{
+    static const double none[6] = { NAN, NAN, NAN, NAN, NAN, NAN };
+    tsg_json_nums(out, (s->computed & bit) ? x : none, n);
+}
+
 /* `"key": [` + n rows of `stride` numbers, one row per line, + `]`. */
 static void json_rows(FILE *out, const char *key, const double *x, size_t n,
                       size_t stride)
@@ -174,7 +182,7 @@ static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         fputs(", \"tension\": ", out);
         tsg_json_num(out, s->tie_tension[i]);
         fputs(", \"plucker\": ", out);
-        tsg_json_nums(out, s->plucker + 6 * i, 6);
+        json_item(out, s, TSG_OUTPUT_PLUCKER, s->plucker + 6 * i, 6);
         fprintf(out, ", \"kind\": \"%s\", \"slack\": %s, \"multiplier\": ",
                 t->kind == TSG_TIE_CABLE ? "cable" : "spring", s->slack[i] ? "true" : "false");
         tsg_json_num(out, s->tie_multiplier[i]);
@@ -189,9 +197,9 @@ static void json_reactions(FILE *out, const tsg_step *s, size_t n)
     fputs("      \"reactions\": [\n", out);
     for (j = 0; j < n; j++) {
         fputs("        {\"force\": ", out);
-        tsg_json_nums(out, s->reaction_force + 3 * j, 3);
+        json_item(out, s, TSG_OUTPUT_NEWTON3, s->reaction_force + 3 * j, 3);
         fputs(", \"moment\": ", out);
-        tsg_json_nums(out, s->reaction_moment + 3 * j, 3);
+        json_item(out, s, TSG_OUTPUT_NEWTON3, s->reaction_moment + 3 * j, 3);
         fputs(", \"ground_force\": ", out);
         tsg_json_num(out, s->ground_multiplier[j]);
         fputs(", \"slot_force\": ", out);
@@ -813,8 +821,11 @@ tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result)
             csv_nums(out, s->q + TSG_QPS * j, TSG_QPS);
             csv_nums(out, s->E + 3 * j, 3);
             csv_nums(out, s->A + 3 * j, 3);
-            csv_nums(out, s->reaction_force + 3 * j, 3);
-            csv_nums(out, s->reaction_moment + 3 * j, 3);
+            if (s->computed & TSG_OUTPUT_NEWTON3) {
+                csv_nums(out, s->reaction_force + 3 * j, 3);
+                csv_nums(out, s->reaction_moment + 3 * j, 3);
+            } else
+                fputs(",,,,,,", out);
             fputc('\n', out);
         }
     }
@@ -841,7 +852,10 @@ tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result)
             csv_num(out, s->tie_length[k]);
             csv_num(out, t->free_length);
             csv_num(out, s->tie_tension[k]);
-            csv_nums(out, s->plucker + 6 * k, 6);
+            if (s->computed & TSG_OUTPUT_PLUCKER)
+                csv_nums(out, s->plucker + 6 * k, 6);
+            else
+                fputs(",,,,,,", out);
             fputc('\n', out);
         }
     }

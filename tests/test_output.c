@@ -60,7 +60,7 @@ int main(void)
             /* core: nothing beyond it */
             core_nan &= c->computed == 0 && isnan(c->newton3_max) && isnan(c->strut_distance) &&
                         c->stab_class == TSG_STAB_UNKNOWN && c->neig == 0 &&
-                        (tsg_model_nties(tsg_result_model(core)) == 0 || isnan(c->plucker[0]));
+                        (tsg_model_nties(tsg_result_model(core)) == 0 || c->plucker[0] == 0);
             /* the default report's list: the last state in full but the
                Pluecker coordinates, the class alone before it */
             if (i + 1 < tsg_result_nsteps(report) && rp->converged)
