@@ -1,7 +1,7 @@
 /* Contact geometry of a state: the closest pair of struts and the closest
    tie-strut pair, by segment-to-segment distances between their axes, and
    whether they touch for a given strut radius.  Pure functions of (model, q):
-   no I/O, no allocation. */
+   no I/O; tsg_contact_check allocates a workspace for large structures. */
 #ifndef TSG_CONTACT_H
 #define TSG_CONTACT_H
 
@@ -45,8 +45,14 @@ typedef struct {
 
 /* Checks state q (length 4n, input) of model for contacts with strut radius
    `radius` (>= 0, finite) and fills *report (output).  Returns TSG_OK, or
-   TSG_EINVAL if an argument is NULL or radius is negative or not finite.
-   Cost: O(n^2 + nties n) segment distances. */
+   TSG_EINVAL if an argument is NULL or radius is negative or not finite,
+   TSG_ENOMEM if a large structure's workspace cannot be allocated.  Cost:
+   O(n^2 + nties n) segment distances below 48 struts (no allocation); from
+   48 on, the pairs that share a cell of a grid whose cells hold every
+   segment's box grown by the longest strut, which for structures whose
+   parts are local (a prism) is O(n log n), with the same result (the
+   exact least distances: the grid falls back to every pair when it cannot
+   prove them). */
 tsg_status tsg_contact_check(const tsg_model *model, const double *q, double radius,
                              tsg_contact_report *report);
 

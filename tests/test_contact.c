@@ -6,6 +6,7 @@
 #include "test.h"
 #include "tsg.h"
 #include "tsg_contact.h"
+#include "model_impl.h" /* tsg_model_end_point */
 
 /* Exact in binary floating point or to round-off of a few operations. */
 #define ROUNDOFF 1e-14
@@ -154,9 +155,91 @@ static void check(void)
     tsg_model_free(m);
 }
 
+/* Large structures take their candidate pairs from a grid: the same report
+   as measuring every pair (computed here with tsg_segment_distance), on
+   prisms from 48 to 400 struts in Yin-like and in randomly disturbed
+   states (seeded: rand_r). */
+static void grid(void)
+{
+    static const size_t sizes[] = { 48, 60, 200, 400 };
+    size_t si;
+    unsigned seed = 20261213;
+    for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        const size_t n = sizes[si];
+        tsg_prism pr = { n, 100, 0.5, 35, 0.3, 52, 1, 80 };
+        tsg_model *m = NULL;
+        double *q = malloc(4 * n * sizeof *q), best = INFINITY, tbest = INFINITY;
+        double R = 52 / (2 * sin(M_PI / (double)n));
+        size_t j, i, l, ba = 0, bb = 0, tl = 0, ts = 0;
+        int pass;
+        tsg_contact_report r;
+        if (!q || tsg_model_from_prism(&pr, &m) != TSG_OK) {
+            test_int(0, 1, "prism of %zu struts", n);
+            free(q);
+            continue;
+        }
+        for (pass = 0; pass < 2; pass++) {
+            /* bases on a circle of radius R (the bottom ties near their free
+               length); pass 1 disturbs every coordinate */
+            for (j = 0; j < n; j++) {
+                double th = 2 * M_PI * (double)j / (double)n;
+                double d = pass ? 1.0 : 0.0;
+                q[4 * j] = R * cos(th) + d * 20 * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+                q[4 * j + 1] = R * sin(th) + d * 20 * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+                q[4 * j + 2] = 0.3 + d * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+                q[4 * j + 3] = -0.6 + d * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+            }
+            best = tbest = INFINITY;
+            for (i = 0; i < n; i++) {
+                double Ei[3], Ai[3];
+                tsg_model_end_point(m, q, i, TSG_BASE, Ei);
+                tsg_model_end_point(m, q, i, TSG_TOP, Ai);
+                for (j = i + 1; j < n; j++) {
+                    double Ej[3], Aj[3], d;
+                    tsg_model_end_point(m, q, j, TSG_BASE, Ej);
+                    tsg_model_end_point(m, q, j, TSG_TOP, Aj);
+                    d = tsg_segment_distance(Ei, Ai, Ej, Aj, NULL, NULL);
+                    if (d < best)
+                        best = d, ba = i, bb = j;
+                }
+            }
+            for (l = 0; l < tsg_model_nties(m); l++) {
+                const tsg_tie *t = tsg_model_tie(m, l);
+                double P[3], Q[3];
+                tsg_model_end_point(m, q, t->strut1, t->end1, P);
+                tsg_model_end_point(m, q, t->strut2, t->end2, Q);
+                for (j = 0; j < n; j++) {
+                    double Ej[3], Aj[3], d;
+                    if (j == t->strut1 || j == t->strut2)
+                        continue;
+                    tsg_model_end_point(m, q, j, TSG_BASE, Ej);
+                    tsg_model_end_point(m, q, j, TSG_TOP, Aj);
+                    d = tsg_segment_distance(P, Q, Ej, Aj, NULL, NULL);
+                    if (d < tbest)
+                        tbest = d, tl = l, ts = j;
+                }
+            }
+            test_int(tsg_contact_check(m, q, 1, &r), TSG_OK, "n = %zu%s: contact check", n,
+                     pass ? " disturbed" : "");
+            /* the same segment pair through the same function: bit for bit */
+            test_abs(r.strut_distance, best, 0, "n = %zu%s: least strut distance = all pairs'",
+                     n, pass ? " disturbed" : "");
+            test_int((long)(r.strut_a * 100000 + r.strut_b), (long)(ba * 100000 + bb),
+                     "n = %zu%s: the same closest struts", n, pass ? " disturbed" : "");
+            test_abs(r.tie_distance, tbest, 0, "n = %zu%s: least tie distance = all pairs'", n,
+                     pass ? " disturbed" : "");
+            test_int((long)(r.tie * 100000 + r.tie_strut), (long)(tl * 100000 + ts),
+                     "n = %zu%s: the same tie and strut", n, pass ? " disturbed" : "");
+        }
+        tsg_model_free(m);
+        free(q);
+    }
+}
+
 int main(void)
 {
     segments();
     check();
+    grid();
     return test_summary("test_contact");
 }
