@@ -96,6 +96,46 @@ $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
 $(BUILD)/bench_backends: scripts/bench_backends.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
+# Benchmark (not a test): run time against error of every backend over a
+# sweep of tolerances (scripts/bench_pareto.c, docs/benchmarks.md); writes
+# $(BUILD)/pareto.csv and the plot $(BUILD)/pareto.svg.  PARETO_REPS repeats.
+PARETO_REPS ?= 21
+.PHONY: bench-pareto fuzz
+bench-pareto: $(BUILD)/bench_pareto
+	./$(BUILD)/bench_pareto $(PARETO_REPS) >$(BUILD)/pareto.csv.tmp && mv $(BUILD)/pareto.csv.tmp $(BUILD)/pareto.csv
+	python3 scripts/pareto_svg.py $(BUILD)/pareto.csv $(BUILD)/pareto.svg
+
+$(BUILD)/bench_pareto: scripts/bench_pareto.c $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+# Fuzzing the problem-file reader (tests/fuzz_read.c, docs/testing.md): the
+# library built with clang and -fsanitize=fuzzer-no-link,address,undefined in
+# $(BUILD)/fuzz, the harness linked with libFuzzer, FUZZ_SECONDS of fuzzing
+# from a corpus seeded with problems/, tests/bad/, tests/cli/*.json and
+# tests/fuzz-regress/.  Fails on a crash, a leak, a sanitizer report or a
+# slow input (FUZZ_TIMEOUT seconds), leaving the input in $(BUILD)/fuzz/crashes/.
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_MAX_LEN ?= 4096
+FUZZ_TIMEOUT ?= 30
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+fuzz:
+	@command -v $(FUZZ_CC) >/dev/null 2>&1 || { echo "make fuzz: $(FUZZ_CC) not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/fuzz CC=$(FUZZ_CC) NO_IPOPT=1 \
+	    OPT="-O1 -g -fsanitize=fuzzer-no-link $(FUZZ_SAN)" $(BUILD)/fuzz/fuzz_read
+	@rm -rf $(BUILD)/fuzz/seeds && mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/crashes \
+	    $(BUILD)/fuzz/seeds/problems $(BUILD)/fuzz/seeds/bad $(BUILD)/fuzz/seeds/cli $(BUILD)/fuzz/seeds/regress
+	@cp problems/*.json $(BUILD)/fuzz/seeds/problems/ && cp tests/bad/*.json $(BUILD)/fuzz/seeds/bad/ && \
+	    cp tests/cli/*.json $(BUILD)/fuzz/seeds/cli/ && cp tests/fuzz-regress/*.json $(BUILD)/fuzz/seeds/regress/
+	./$(BUILD)/fuzz/fuzz_read -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) \
+	    -timeout=$(FUZZ_TIMEOUT) -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=$(BUILD)/fuzz/crashes/ $(BUILD)/fuzz/corpus $(BUILD)/fuzz/seeds/* || \
+	    { echo "make fuzz: failed; the input is in $(BUILD)/fuzz/crashes/ (add it to tests/fuzz-regress/)" >&2; exit 1; }
+
+$(BUILD)/tests/test_fuzz_regress: tests/fuzz_check.h
+$(BUILD)/fuzz_read: tests/fuzz_read.c tests/fuzz_check.h $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) -fsanitize=fuzzer -Itests -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
 $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
 

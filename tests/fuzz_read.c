@@ -1,32 +1,25 @@
 /* libFuzzer harness for the problem-file reader: every input must give
-   TSG_OK (a problem, freed here) or TSG_EPARSE with a one-line message that
-   names the file, and nothing built.  Not part of `make`; the build command
-   is in docs/problem-format.md ("Fuzzing the reader"). */
-#include <stddef.h>
+   TSG_OK (a problem, freed) or a clean TSG_EPARSE (tests/fuzz_check.h);
+   anything else aborts, and so does any sanitizer report.  Built and run by
+   `make fuzz` (docs/testing.md); the inputs it finds go to tests/fuzz-regress/,
+   which tests/test_fuzz_regress.c reads in every `make check`. */
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-#include "tsg_io.h"
+#include "fuzz_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static const char name[] = "fuzz.json";
-    tsg_problem *problem = NULL;
+    tsg_status st;
     tsg_error err;
-    tsg_status st = tsg_read_problem_string((const char *)data, size, name, &problem, &err);
-    if (st == TSG_OK) {
-        if (!problem)
-            abort();
-        tsg_problem_free(problem);
-        return 0;
-    }
-    /* out of memory is allowed; anything else must be a clean parse error */
-    if (st != TSG_ENOMEM &&
-        (st != TSG_EPARSE || problem != NULL ||
-         strncmp(err.message, name, sizeof name - 1) != 0 || strchr(err.message, '\n')))
+    const char *why = fuzz_check((const char *)data, size, "fuzz.json", &st, &err);
+    if (why) {
+        fprintf(stderr, "fuzz_read: %s (status %d, message \"%s\")\n", why, (int)st,
+                st == TSG_OK ? "" : err.message);
         abort();
+    }
     return 0;
 }
