@@ -26,7 +26,7 @@ OPT     ?= -O3 -g
 CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm -pthread
+LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lcholmod -lm -pthread
 BUILD   ?= build
 
 LIB_SRC  := $(filter-out src/main.c src/explore_mpi.c,$(wildcard src/*.c))

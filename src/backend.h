@@ -39,6 +39,10 @@ typedef struct {
 } tsg_backend;
 
 extern const tsg_backend tsg_backend_newton;
+/* The same Newton iteration with the sparse Hessian and a sparse LDL^T
+   (src/newton_sparse.c, src/sparse.h): memory and cost per iteration O(n),
+   for large structures (docs/scaling.md) */
+extern const tsg_backend tsg_backend_newton_sparse;
 #ifdef TSG_HAVE_NLOPT
 /* NLopt: one backend per algorithm, sharing src/backend_nlopt.c */
 extern const tsg_backend tsg_backend_slsqp;

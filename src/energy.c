@@ -5,48 +5,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "model_impl.h"
-#include "tsg_energy.h"
-
-/* Strut direction s (eq. 2.36) and its first and second derivatives with
-   respect to eps and beta (MODEL.md). */
-typedef struct {
-    double s[3], se[3], sb[3], see[3], seb[3], sbb[3];
-} strut_frame;
+#include "energy_impl.h"
 
 /* Structures up to this many struts keep their frames on the stack in
    tsg_energy() (18 doubles each). */
 #define TSG_ENERGY_STACK_STRUTS 64
-
-static void frame(double eps, double beta, strut_frame *f)
-{
-    double se = sin(eps), ce = cos(eps), sb = sin(beta), cb = cos(beta);
-    f->s[0] = sb, f->s[1] = -se * cb, f->s[2] = ce * cb;
-    f->se[0] = 0, f->se[1] = -ce * cb, f->se[2] = -se * cb;
-    f->sb[0] = cb, f->sb[1] = se * sb, f->sb[2] = -ce * sb;
-    f->see[0] = 0, f->see[1] = se * cb, f->see[2] = -ce * cb;
-    f->seb[0] = 0, f->seb[1] = ce * sb, f->seb[2] = se * sb;
-    f->sbb[0] = -sb, f->sbb[1] = se * cb, f->sbb[2] = -ce * cb;
-}
-
-static double dot3(const double *x, const double *y)
-{
-    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-}
-
-/* Columns of dp/dq for the point at distance c along a strut with frame f:
-   d/da = e_x, d/db = e_y, d/deps = c s_eps, d/dbeta = c s_beta (eq. 2.40-2.42). */
-static void point_jacobian(const strut_frame *f, double c, double sign, double J[][3])
-{
-    int k;
-    memset(J, 0, 4 * sizeof J[0]);
-    J[0][0] = sign;
-    J[1][1] = sign;
-    for (k = 0; k < 3; k++) {
-        J[2][k] = sign * c * f->se[k];
-        J[3][k] = sign * c * f->sb[k];
-    }
-}
 
 tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double *qref,
                                  double *lv)
@@ -114,120 +77,71 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
     return tsg_energy_work(m, lv, q, NULL, pi, grad, hess);
 }
 
-/* One tie at q: its ends, length, direction and the derivatives of
-   d = r - p (r its second end, p its first) with respect to the coordinates
-   of its two struts. */
-typedef struct {
-    size_t js[2];          /* the struts of the first and second end */
-    double cs[2];          /* distance of each end from its base (0 or Ls) */
-    const strut_frame *f[2];
-    strut_frame fl[2];     /* frames when no cache is given */
-    double w;              /* length */
-    double u[3];           /* unit vector from the first end to the second */
-    double col[2][4][3];   /* dp/dq of each end's point (unsigned) */
-    double uc[2][4];       /* u . dd/dq: -u.dp/dq for the first end, +u.dr/dq */
-} tie_geo;
-
-/* Fills *g for tie t; derivatives only if `derivs`.  Returns 0 if the tie
-   has zero length (derivatives undefined). */
-static int tie_geometry(const tsg_model *m, const double *q, const strut_frame *fr,
-                        const tsg_tie *t, int derivs, tie_geo *g)
+/* The dense sink: adds the blocks of tie_hessian_blocks to the row-major
+   nq x nq matrix hess over the coordinates of the tie's struts. */
+static void dense_add_tie(const tie_geo *g, const double B[3][16], double *hess, size_t nq)
 {
-    double p[2][3], d[3];
-    int side, k, a;
-    g->js[0] = t->strut1, g->js[1] = t->strut2;
-    g->cs[0] = t->end1 == TSG_TOP ? m->length[t->strut1] : 0;
-    g->cs[1] = t->end2 == TSG_TOP ? m->length[t->strut2] : 0;
-    for (side = 0; side < 2; side++) {
-        const double *qj = q + TSG_QPS * g->js[side];
-        if (fr) {
-            g->f[side] = &fr[g->js[side]];
-        } else {
-            frame(qj[TSG_Q_EPS], qj[TSG_Q_BETA], &g->fl[side]);
-            g->f[side] = &g->fl[side];
-        }
-        for (k = 0; k < 3; k++)
-            p[side][k] = g->cs[side] * g->f[side]->s[k];
-        p[side][0] += qj[TSG_Q_A];
-        p[side][1] += qj[TSG_Q_B];
-    }
-    for (k = 0; k < 3; k++)
-        d[k] = p[1][k] - p[0][k];
-    g->w = sqrt(dot3(d, d));
-    if (!derivs)
-        return 1;
-    if (!(g->w > 0))
-        return 0;
-    for (k = 0; k < 3; k++)
-        g->u[k] = d[k] / g->w;
-    for (side = 0; side < 2; side++) {
-        point_jacobian(g->f[side], g->cs[side], 1.0, g->col[side]);
-        for (a = 0; a < TSG_QPS; a++)
-            g->uc[side][a] = (side ? 1.0 : -1.0) * dot3(g->u, g->col[side][a]);
-    }
-    return 1;
-}
-
-/* Adds c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b to the
-   dense nq x nq matrix hess, over the coordinates of the tie's struts.  With
-   c1 = k - t/w, c2 = t/w, c3 = t (t the tension) this is the tie's energy
-   Hessian; with c1 = -mu/w, c2 = mu/w, c3 = mu it is mu times the Hessian of
-   its length w, since d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d. */
-static void tie_hessian_add(const tie_geo *g, double c1, double c2, double c3, double *hess,
-                            size_t nq)
-{
-    int si, sj, a, b, side;
+    static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
+    int si, sj, a, b;
     for (si = 0; si < 2; si++)
         for (sj = si; sj < 2; sj++) {
-            const double sg = si == sj ? 1.0 : -1.0;
+            const double *h = B[blk[si][sj]];
             double *rowi = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
             double *rowj = hess + TSG_QPS * g->js[sj] * nq + TSG_QPS * g->js[si];
             for (a = 0; a < TSG_QPS; a++)
-                for (b = (si == sj ? a : 0); b < TSG_QPS; b++) {
-                    /* dot of the Jacobian columns: e_x, e_y are unit */
-                    double gg = a < 2 ? g->col[sj][b][a]
-                                      : b < 2 ? g->col[si][a][b]
-                                              : dot3(g->col[si][a], g->col[sj][b]);
-                    double h = c1 * g->uc[si][a] * g->uc[sj][b] + sg * c2 * gg;
-                    rowi[(size_t)a * nq + (size_t)b] += h;
-                    if (si != sj || a != b)
-                        rowj[(size_t)b * nq + (size_t)a] += h;
+                for (b = 0; b < TSG_QPS; b++) {
+                    rowi[(size_t)a * nq + (size_t)b] += h[a * 4 + b];
+                    if (si != sj)
+                        rowj[(size_t)b * nq + (size_t)a] += h[a * 4 + b];
                 }
         }
-    /* u . d2d/dq2: only the angle pairs of one strut */
-    for (side = 0; side < 2; side++) {
-        const double sg = side ? g->cs[1] : -g->cs[0];
-        const strut_frame *f = g->f[side];
-        const size_t base = TSG_QPS * g->js[side];
-        double hee = c3 * sg * dot3(g->u, f->see);
-        double heb = c3 * sg * dot3(g->u, f->seb);
-        double hbb = c3 * sg * dot3(g->u, f->sbb);
-        hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_EPS] += hee;
-        hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_BETA] += heb;
-        hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_EPS] += heb;
-        hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_BETA] += hbb;
-    }
 }
 
-/* Extension that carries tension: w - w0 for a spring; max(0, w - w0) for a
-   cable, which is slack when shorter than its free length. */
-static double tie_extension(const tsg_tie *t, double w)
+static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
+                         double c2, double c3)
 {
-    return tsg_tie_tension(t, w) / t->k;
+    double B[3][16];
+    tie_hessian_blocks(g, c1, c2, c3, B);
+    if (sink->dense)
+        dense_add_tie(g, B, sink->dense, sink->nq);
+    else
+        tsg_sparse_add_tie(sink->sparse, tie, g, B);
+}
+
+/* Adds the angle block h (eps-eps, eps-beta, beta-beta) of strut j. */
+static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
+{
+    if (sink->dense) {
+        const size_t nq = sink->nq, e = TSG_QPS * j + TSG_Q_EPS, b = TSG_QPS * j + TSG_Q_BETA;
+        sink->dense[e * nq + e] += h[0];
+        sink->dense[e * nq + b] += h[1];
+        sink->dense[b * nq + e] += h[1];
+        sink->dense[b * nq + b] += h[2];
+    } else {
+        tsg_sparse_add_angles(sink->sparse, j, h);
+    }
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
                            double *work, double *pi, double *grad, double *hess)
 {
+    hess_sink sink = { hess, TSG_QPS * m->n, NULL };
+    return tsg_energy_eval(m, lv, q, (strut_frame *)work, pi, grad, hess ? &sink : NULL);
+}
+
+tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q,
+                           strut_frame *fr, double *pi, double *grad, const hess_sink *hess)
+{
     const size_t n = m->n, nq = TSG_QPS * n;
-    strut_frame *fr = (strut_frame *)work;
     double V = 0, W = 0;
     size_t i, j;
 
     if (grad)
         memset(grad, 0, nq * sizeof *grad);
-    if (hess)
-        memset(hess, 0, nq * nq * sizeof *hess);
+    if (hess && hess->dense)
+        memset(hess->dense, 0, nq * nq * sizeof *hess->dense);
+    else if (hess)
+        tsg_sparse_clear(hess->sparse);
     if (fr)
         all_frames(m, q, fr);
 
@@ -242,7 +156,7 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
             return TSG_EDOMAIN;
         ext = tie_extension(t, g.w);
         V += 0.5 * t->k * ext * ext;
-        if ((!grad && !hess) || (t->kind == TSG_TIE_CABLE && g.w <= t->free_length))
+        if ((!grad && !hess) || tie_slack(t, g.w))
             continue;
         ten = t->k * ext;
         if (grad)
@@ -250,7 +164,7 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
                 for (a = 0; a < TSG_QPS; a++) /* dV/dq = k (w - w0) u . dd/dq */
                     grad[TSG_QPS * g.js[side] + (size_t)a] += ten * g.uc[side][a];
         if (hess)
-            tie_hessian_add(&g, t->k - ten / g.w, ten / g.w, ten, hess, nq);
+            sink_add_tie(hess, i, &g, t->k - ten / g.w, ten / g.w, ten);
     }
 
     /* loads: Pi -= W_j, W_j = F.E + G.s + Me eps + Mb beta (eqs. 3.26-3.36) */
@@ -269,12 +183,9 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
             grad[base + TSG_Q_BETA] -= dot3(v + TSG_LV_G, f->sb) + v[TSG_LV_MBETA];
         }
         if (hess) {
-            double hee = dot3(v + TSG_LV_G, f->see), heb = dot3(v + TSG_LV_G, f->seb);
-            double hbb = dot3(v + TSG_LV_G, f->sbb);
-            hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_EPS] -= hee;
-            hess[(base + TSG_Q_EPS) * nq + base + TSG_Q_BETA] -= heb;
-            hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_EPS] -= heb;
-            hess[(base + TSG_Q_BETA) * nq + base + TSG_Q_BETA] -= hbb;
+            double h[3];
+            load_hessian_angles(v, f, h);
+            sink_add_angles(hess, j, h);
         }
     }
     if (pi)
@@ -340,7 +251,13 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
 tsg_status tsg_constraints_hessian(const tsg_model *m, unsigned flags, const double *q,
                                    const double *mult, double *hess)
 {
-    const size_t nq = TSG_QPS * m->n;
+    hess_sink sink = { hess, TSG_QPS * m->n, NULL };
+    return tsg_constraints_hessian_sink(m, flags, q, mult, &sink);
+}
+
+tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, const double *q,
+                                        const double *mult, const hess_sink *sink)
+{
     size_t i, k = 0;
     if (flags & TSG_CON_TENSION)
         for (i = 0; i < m->nties; i++, k++) {
@@ -349,17 +266,14 @@ tsg_status tsg_constraints_hessian(const tsg_model *m, unsigned flags, const dou
                 continue;
             if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g))
                 return TSG_EDOMAIN;
-            tie_hessian_add(&g, -mult[k] / g.w, mult[k] / g.w, mult[k], hess, nq);
+            sink_add_tie(sink, i, &g, -mult[k] / g.w, mult[k] / g.w, mult[k]);
         }
     if (flags & TSG_CON_GROUND)
         for (i = 0; i < m->n; i++, k++) {
-            const size_t e = TSG_QPS * i + TSG_Q_EPS, b = TSG_QPS * i + TSG_Q_BETA;
-            double se = sin(q[e]), ce = cos(q[e]), sb = sin(q[b]), cb = cos(q[b]);
-            double L = mult[k] * m->length[i];
-            hess[e * nq + e] += -L * ce * cb;
-            hess[e * nq + b] += L * se * sb;
-            hess[b * nq + e] += L * se * sb;
-            hess[b * nq + b] += -L * ce * cb;
+            double h[3];
+            ground_hessian_angles(mult[k], m->length[i], q[TSG_QPS * i + TSG_Q_EPS],
+                                  q[TSG_QPS * i + TSG_Q_BETA], h);
+            sink_add_angles(sink, i, h);
         }
     return TSG_OK;
 }

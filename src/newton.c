@@ -1,7 +1,9 @@
 /* Newton's method on the virtual-work residuals f = -dPi/dq (eqs. 3.43-3.47)
    with the analytic Hessian, GSL's LU factorisation, a step limit and a
    backtracking line search on the merit 1/2 |f|^2.  Finds equilibria of any
-   stability type: it follows the residual, not the energy. */
+   stability type: it follows the residual, not the energy.  The iteration
+   (tsg_newton_iterate, src/newton_impl.h) is shared with the sparse backend
+   of src/newton_sparse.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,17 +11,40 @@
 
 #include <gsl/gsl_linalg.h>
 
-#include "backend.h"
+#include "newton_impl.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
+int tsg_newton_core_init(newton_core *c, const newton_linear *la, void *ctx, size_t nq)
+{
+    memset(c, 0, sizeof *c);
+    c->la = la;
+    c->ctx = ctx;
+    c->nq = nq;
+    c->act = malloc((nq ? nq : 1) * sizeof *c->act);
+    c->g = malloc((nq ? nq : 1) * sizeof *c->g);
+    c->r = malloc((nq ? nq : 1) * sizeof *c->r);
+    c->dx = malloc((nq ? nq : 1) * sizeof *c->dx);
+    c->qtrial = malloc((nq ? nq : 1) * sizeof *c->qtrial);
+    c->f = malloc((nq ? nq : 1) * sizeof *c->f);
+    return c->act && c->g && c->r && c->dx && c->qtrial && c->f;
+}
+
+void tsg_newton_core_release(newton_core *c)
+{
+    free(c->act);
+    free(c->g);
+    free(c->r);
+    free(c->dx);
+    free(c->qtrial);
+    free(c->f);
+}
+
+/* The dense backend: GSL's LU on the na x na Newton matrix. */
 typedef struct {
-    size_t nq, na;
-    size_t *act;        /* na active indices into q */
-    double *g, *H;      /* full gradient and Hessian */
+    newton_core core;
+    double *H;          /* full nq x nq Hessian */
     double *A;          /* na x na Newton matrix */
-    double *r, *dx;     /* active residual and step */
-    double *qtrial, *f; /* trial state, residual scratch */
     gsl_permutation *perm;
 } newton_ws;
 
@@ -28,61 +53,19 @@ static void newton_free(void *p)
     newton_ws *w = p;
     if (!w)
         return;
-    free(w->act);
-    free(w->g);
+    tsg_newton_core_release(&w->core);
     free(w->H);
     free(w->A);
-    free(w->r);
-    free(w->dx);
-    free(w->qtrial);
-    free(w->f);
     if (w->perm)
         gsl_permutation_free(w->perm);
     free(w);
 }
 
-static void *newton_alloc(const tsg_model *m)
+static tsg_status dense_gradient(newton_core *c, const tsg_model *m, const double *lv,
+                                 const double *q, double *g)
 {
-    newton_ws *w = calloc(1, sizeof *w);
-    size_t nq = TSG_QPS * tsg_model_nstruts(m);
-    if (!w)
-        return NULL;
-    w->nq = nq;
-    w->act = malloc(nq * sizeof *w->act);
-    w->g = malloc(nq * sizeof *w->g);
-    w->H = malloc(nq * nq * sizeof *w->H);
-    w->A = malloc(nq * nq * sizeof *w->A);
-    w->r = malloc(nq * sizeof *w->r);
-    w->dx = malloc(nq * sizeof *w->dx);
-    w->qtrial = malloc(nq * sizeof *w->qtrial);
-    w->f = malloc(nq * sizeof *w->f);
-    if (!w->act || !w->g || !w->H || !w->A || !w->r || !w->dx || !w->qtrial || !w->f) {
-        newton_free(w);
-        return NULL;
-    }
-    return w;
-}
-
-/* Merit 1/2 |f|^2 over the active coordinates, with f = -grad Pi; also the
-   largest |f_i|. */
-static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
-                        newton_ws *w, double *phi, double *fmax_out)
-{
-    double s = 0, mx = 0;
-    size_t i;
-    tsg_status st = tsg_energy(m, lv, q, NULL, w->g, NULL);
-    if (st != TSG_OK)
-        return st;
-    for (i = 0; i < w->na; i++) {
-        double v = w->g[w->act[i]];
-        s += v * v;
-        mx = fmax(mx, fabs(v));
-    }
-    if (!isfinite(s))
-        return TSG_EDOMAIN;
-    *phi = 0.5 * s;
-    *fmax_out = mx;
-    return TSG_OK;
+    (void)c;
+    return tsg_energy(m, lv, q, NULL, g, NULL);
 }
 
 /* Factorises A (na x na) by LU; if the pivots say it is singular to
@@ -90,7 +73,7 @@ static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
    sqrt(singular_rcond) times the largest entry up to that entry. */
 static tsg_status factorise(newton_ws *w, const tsg_options *o)
 {
-    const size_t na = w->na;
+    const size_t na = w->core.na, nq = w->core.nq, *act = w->core.act;
     gsl_matrix_view A = gsl_matrix_view_array(w->A, na, na);
     double big = 0, mu = 0;
     int signum;
@@ -115,15 +98,93 @@ static tsg_status factorise(newton_ws *w, const tsg_options *o)
             return TSG_ESINGULAR;
         for (i = 0; i < na; i++)
             for (j = 0; j < na; j++)
-                w->A[i * na + j] = w->H[w->act[i] * w->nq + w->act[j]] + (i == j) * mu;
+                w->A[i * na + j] = w->H[act[i] * nq + act[j]] + (i == j) * mu;
     }
 }
 
-static tsg_status newton_solve(const tsg_model *m, const double *lv,
-                               const unsigned char *active, const tsg_options *o, void *ws,
-                               double *q, tsg_backend_info *info)
+static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *lv,
+                             const double *q, const unsigned char *active,
+                             const tsg_options *o)
 {
-    newton_ws *w = ws;
+    newton_ws *w = c->ctx;
+    const size_t na = c->na, nq = c->nq;
+    gsl_matrix_view A;
+    gsl_vector_view r, dx;
+    size_t i, j;
+    tsg_status st;
+    (void)active;
+    if (!w->perm || w->perm->size != na) {
+        if (w->perm)
+            gsl_permutation_free(w->perm);
+        w->perm = gsl_permutation_alloc(na);
+        if (!w->perm)
+            return TSG_ENOMEM;
+    }
+    st = tsg_energy(m, lv, q, NULL, c->g, w->H);
+    if (st != TSG_OK)
+        return st;
+    for (i = 0; i < na; i++) {
+        c->r[i] = -c->g[c->act[i]];
+        for (j = 0; j < na; j++)
+            w->A[i * na + j] = w->H[c->act[i] * nq + c->act[j]];
+    }
+    if (factorise(w, o) != TSG_OK)
+        return TSG_ESINGULAR;
+    A = gsl_matrix_view_array(w->A, na, na);
+    r = gsl_vector_view_array(c->r, na);
+    dx = gsl_vector_view_array(c->dx, na);
+    if (gsl_linalg_LU_solve(&A.matrix, w->perm, &r.vector, &dx.vector) != GSL_SUCCESS)
+        return TSG_ESINGULAR;
+    return TSG_OK;
+}
+
+static const newton_linear dense_linear = { dense_gradient, dense_step };
+
+static void *newton_alloc(const tsg_model *m)
+{
+    newton_ws *w = calloc(1, sizeof *w);
+    size_t nq = TSG_QPS * tsg_model_nstruts(m);
+    if (!w)
+        return NULL;
+    if (!tsg_newton_core_init(&w->core, &dense_linear, w, nq)) {
+        newton_free(w);
+        return NULL;
+    }
+    w->H = malloc(nq * nq * sizeof *w->H);
+    w->A = malloc(nq * nq * sizeof *w->A);
+    if (!w->H || !w->A) {
+        newton_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+/* Merit 1/2 |f|^2 over the active coordinates, with f = -grad Pi; also the
+   largest |f_i|. */
+static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
+                        newton_core *w, double *phi, double *fmax_out)
+{
+    double s = 0, mx = 0;
+    size_t i;
+    tsg_status st = w->la->gradient(w, m, lv, q, w->g);
+    if (st != TSG_OK)
+        return st;
+    for (i = 0; i < w->na; i++) {
+        double v = w->g[w->act[i]];
+        s += v * v;
+        mx = fmax(mx, fabs(v));
+    }
+    if (!isfinite(s))
+        return TSG_EDOMAIN;
+    *phi = 0.5 * s;
+    *fmax_out = mx;
+    return TSG_OK;
+}
+
+tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *lv,
+                              const unsigned char *active, const tsg_options *o, double *q,
+                              tsg_backend_info *info)
+{
     const size_t nq = w->nq;
     size_t i, j, na = 0;
     double lmax = 0, phi, fmx, scale;
@@ -137,13 +198,6 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
         if (active[i])
             w->act[na++] = i;
     w->na = na;
-    if (na > 0 && (!w->perm || w->perm->size != na)) {
-        if (w->perm)
-            gsl_permutation_free(w->perm);
-        w->perm = gsl_permutation_alloc(na);
-        if (!w->perm)
-            return TSG_ENOMEM;
-    }
     for (j = 0; j < tsg_model_nstruts(m); j++)
         lmax = fmax(lmax, tsg_model_length(m, j));
 
@@ -159,8 +213,6 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
         return st;
     for (it = 0;; it++) {
         double t = 1, limit = 1;
-        gsl_matrix_view A;
-        gsl_vector_view r, dx;
         info->iterations = it;
         info->residual_max = fmx;
         info->scale = scale;
@@ -178,25 +230,13 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
                      o->max_iter == 1 ? "" : "s");
             return TSG_ENOCONV;
         }
-        st = tsg_energy(m, lv, q, NULL, w->g, w->H);
+        st = w->la->step(w, m, lv, q, active, o);
+        if (st == TSG_ESINGULAR) {
+            snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
+            return TSG_ESINGULAR;
+        }
         if (st != TSG_OK)
             return st;
-        for (i = 0; i < na; i++) {
-            w->r[i] = -w->g[w->act[i]];
-            for (j = 0; j < na; j++)
-                w->A[i * na + j] = w->H[w->act[i] * nq + w->act[j]];
-        }
-        if (factorise(w, o) != TSG_OK) {
-            snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
-            return TSG_ESINGULAR;
-        }
-        A = gsl_matrix_view_array(w->A, na, na);
-        r = gsl_vector_view_array(w->r, na);
-        dx = gsl_vector_view_array(w->dx, na);
-        if (gsl_linalg_LU_solve(&A.matrix, w->perm, &r.vector, &dx.vector) != GSL_SUCCESS) {
-            snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
-            return TSG_ESINGULAR;
-        }
         /* step limit: no angle moves more than max_angle_step, no base more
            than max_length_step times the longest strut */
         for (i = 0; i < na; i++) {
@@ -231,6 +271,13 @@ static tsg_status newton_solve(const tsg_model *m, const double *lv,
             }
         }
     }
+}
+
+static tsg_status newton_solve(const tsg_model *m, const double *lv,
+                               const unsigned char *active, const tsg_options *o, void *ws,
+                               double *q, tsg_backend_info *info)
+{
+    return tsg_newton_iterate(&((newton_ws *)ws)->core, m, lv, active, o, q, info);
 }
 
 const tsg_backend tsg_backend_newton = { "newton", newton_alloc, newton_free, newton_solve };
