@@ -41,7 +41,7 @@ HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/d
 MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
 MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/main.c src/explore_mpi.c)
 
-.PHONY: all deps demo test check bench asan clean FORCE mpi
+.PHONY: all deps demo test check bench bench-scale asan clean FORCE mpi
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff
 
@@ -60,6 +60,15 @@ check: all $(MPI_BIN)
 
 bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 	@sh scripts/bench.sh $(BUILD)
+
+# Scaling in n of the sparse Newton backend (docs/scaling.md): one process
+# per n so that the peak memory is per size; the dense backend up to n = 300.
+SCALE_N ?= 3 10 100 1000 10000 100000
+SCALE_DENSE_N ?= 3 10 30 100 300
+bench-scale: $(BUILD)/bench_scale
+	@echo "       n backend       reps iters     path_ms   iter_ms  ns/strut/it  setup_ms  res/tol  peak_MB"
+	@for n in $(SCALE_N); do r=5; [ $$n -ge 10000 ] && r=3; ./$(BUILD)/bench_scale $$n $$r; done
+	@for n in $(SCALE_DENSE_N); do r=5; [ $$n -ge 300 ] && r=3; ./$(BUILD)/bench_scale --dense $$n $$r; done
 
 asan:
 	@$(MAKE) --no-print-directory BUILD=build-asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" LDFLAGS="-fsanitize=address,undefined" check
@@ -95,6 +104,9 @@ $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
 
 $(BUILD)/bench_backends: scripts/bench_backends.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+$(BUILD)/bench_scale: scripts/bench_scale.c $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm

@@ -87,22 +87,25 @@ tsg_status tsg_sparse_factorise(tsg_sparse_factor *f, const tsg_sparse_hessian *
     size_t c, k;
     for (c = 0; c < h->nq; c++)
         f->active[c] = !active || active[c];
+    /* A's values (inactive rows and columns zero), then the diagonal of the
+       inactive coordinates once the largest |entry| is known */
     for (c = 0; c < h->nq; c++)
-        for (k = (size_t)cp[c]; k < (size_t)cp[c + 1]; k++)
+        for (k = (size_t)cp[c]; k < (size_t)cp[c + 1]; k++) {
+            double v = 0, a;
             if (f->active[c] && f->active[ri[k]])
-                big = fmax(big, fabs(h->val[k] + (ri[k] == (int)c ? shift : 0)));
+                v = h->val[k] + (k == (size_t)cp[c] ? shift : 0);
+            ax[k] = v;
+            a = fabs(v);
+            if (a > big || a != a) /* a NaN propagates to big */
+                big = a;
+        }
     if (big_out)
         *big_out = big;
     if (!(big > 0) || !isfinite(big))
         return TSG_ESINGULAR;
     for (c = 0; c < h->nq; c++)
-        for (k = (size_t)cp[c]; k < (size_t)cp[c + 1]; k++) {
-            const int diag = ri[k] == (int)c;
-            if (f->active[c] && f->active[ri[k]])
-                ax[k] = h->val[k] + (diag ? shift : 0);
-            else
-                ax[k] = diag ? big : 0; /* an inactive coordinate stays put */
-        }
+        if (!f->active[c])
+            ax[cp[c]] = big; /* an inactive coordinate stays put */
     f->c.status = CHOLMOD_OK;
     if (!cholmod_factorize(f->A, f->L, &f->c) && f->c.status == CHOLMOD_OUT_OF_MEMORY)
         return TSG_ENOMEM;
@@ -117,8 +120,10 @@ tsg_status tsg_sparse_factorise(tsg_sparse_factor *f, const tsg_sparse_hessian *
             double d = fabs(lx[lp[k]]);
             if (!isfinite(d))
                 return TSG_ESINGULAR;
-            pmin = fmin(pmin, d);
-            pmax = fmax(pmax, d);
+            if (d < pmin)
+                pmin = d;
+            if (d > pmax)
+                pmax = d;
         }
     if (f->zero_pivot)
         pmin = 0;
@@ -169,4 +174,10 @@ void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg
         *neg = nn;
     if (zero)
         *zero = nz;
+}
+
+size_t tsg_sparse_factor_nnz(const tsg_sparse_factor *f);
+size_t tsg_sparse_factor_nnz(const tsg_sparse_factor *f)
+{
+    return (size_t)f->c.lnz;
 }

@@ -1,0 +1,200 @@
+/* Scaling in n of the Newton backends (docs/scaling.md): Example 1's prism
+   with n struts (rings scaled so that Yin's unloaded prism exists for every
+   n; see prism() below), 10 N down at every top in 10 load steps from Yin's
+   unloaded position, each step solved by the backend through the backend
+   interface (src/backend.h) with the rigid-motion gauge of tsg_solve.
+
+     bench_scale [--dense] [--ftol X] N [REPEATS]
+
+   Prints one line for this N: the median over REPEATS runs (default 1) of
+   the time of the 10-step load path and of a Newton iteration, the
+   iterations, the time per strut per iteration, the largest residual over
+   the path relative to its tolerance, and the peak resident memory of the
+   process (getrusage; run one process per N).  --dense uses the dense
+   backend (src/newton.c) instead of the sparse one.
+
+   The tolerance is ftol = 1e-9 (--ftol), not the default 1e-12: in this
+   family the ring ties are 2 R sin(pi/n) long at a fixed radius R, so the
+   round-off of the tie extensions, and with it the residual at an exact
+   equilibrium, grows like n (measured at Yin's state: max |f| / fscale =
+   4e-15 at n = 10, 8e-13 at 1000, 1.4e-11 at 10,000, 1.0e-10 at 100,000);
+   1e-12 is out of reach of double precision above n ~ 2000. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "backend.h"
+#include "tsg.h"
+
+#define STEPS 10
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Example 1's prism (problems/example1.json) with n struts: the free ring
+   radii of n = 3 kept (ring free lengths times sin(pi/n)/sin(pi/3)) and the
+   ring stiffnesses times sin(pi/3)/sin(pi/n), so that each node's radial
+   pull in Yin's eqs. 3.16-3.17 is Example 1's; struts and lateral ties as
+   in Example 1.  The load: 15 N down in all, 15/n N at every top (at n = 3
+   half of Example 1's 10 N per top).  The prism softens as n grows (with
+   10 N per top the path reaches a fold, a singular Hessian, near load
+   factor 0.35 at n = 10 and n = 100), so the total rather than the load
+   per strut is kept. */
+#define TOTAL_LOAD 15.0
+
+static tsg_model *prism(size_t n)
+{
+    const double s = sin(M_PI / 3) / sin(M_PI / (double)n);
+    tsg_prism p = { n, 100, 0.5 * s, 35 / s, 0.3 * s, 52 / s, 1, 80 };
+    tsg_model *m = NULL;
+    size_t j;
+    if (tsg_model_from_prism(&p, &m) != TSG_OK)
+        return NULL;
+    for (j = 0; j < n; j++) {
+        tsg_load l;
+        memset(&l, 0, sizeof l);
+        l.strut = j, l.force[2] = -TOTAL_LOAD / (double)n, l.at = 100;
+        tsg_model_add_load(m, &l);
+    }
+    return m;
+}
+
+typedef struct {
+    double path, alloc; /* seconds: the 10 steps; the workspace (analysis) */
+    int iterations, converged;
+    double worst;       /* largest max|f_i| / (ftol * scale) over the steps */
+    char reason[160];
+} run_result;
+
+static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
+{
+    const size_t nq = TSG_QPS * n;
+    tsg_model *m = prism(n);
+    double *q = malloc(nq * sizeof *q), *lv = malloc(TSG_LV * n * sizeof *lv);
+    double *T = malloc(3 * nq * sizeof *T), *f = malloc(nq * sizeof *f), t0;
+    unsigned char *active = malloc(nq);
+    void *ws = NULL;
+    tsg_options o;
+    size_t s, i, j, gauge[3], ng = 0;
+    unsigned mask = 0;
+    int ok = 0;
+    tsg_options_default(&o);
+    o.ftol = ftol;
+    memset(out, 0, sizeof *out);
+    out->converged = 1;
+    if (!m || !q || !lv || !T || !f || !active || tsg_yin(tsg_model_prism(m), &o, q, NULL))
+        goto done;
+    t0 = now();
+    ws = be->alloc(m);
+    out->alloc = now() - t0;
+    if (!ws)
+        goto done;
+    t0 = now();
+    for (s = 1; s <= STEPS; s++) {
+        tsg_backend_info info;
+        double scale, fmx = 0;
+        unsigned rigid;
+        memset(&info, 0, sizeof info);
+        /* as tsg_solve (src/solve.c): the loads, the rigid motions they
+           leave, a gauge for them, the active mask */
+        tsg_model_load_vector(m, (double)s / STEPS, q, lv);
+        rigid = tsg_rigid_modes(m, lv, o.sym_tol);
+        if (s == 1 || rigid != mask) {
+            mask = rigid;
+            ng = tsg_rigid_gauge(m, q, rigid, T, gauge);
+        }
+        for (j = 0; j < n; j++)
+            for (i = 0; i < TSG_QPS; i++)
+                active[TSG_QPS * j + i] = !(tsg_model_fixed(m, j) & (1u << i));
+        for (i = 0; i < ng; i++)
+            active[gauge[i]] = 0;
+        if (be->solve(m, lv, active, &o, ws, q, &info) != TSG_OK && out->converged) {
+            out->converged = 0;
+            snprintf(out->reason, sizeof out->reason, "step %zu: %s", s, info.reason);
+        }
+        out->iterations += info.iterations;
+        /* the residual by the independent code of tsg_residual (untimed) */
+        {
+            double t1 = now();
+            tsg_residual(m, lv, q, f, &scale);
+            for (i = 0; i < nq; i++)
+                if (active[i])
+                    fmx = fmax(fmx, fabs(f[i]));
+            out->worst = fmax(out->worst, fmx / (o.ftol * scale));
+            t0 += now() - t1;
+        }
+    }
+    out->path = now() - t0;
+    ok = 1;
+done:
+    be->free(ws);
+    tsg_model_free(m);
+    free(q), free(lv), free(T), free(f), free(active);
+    return ok;
+}
+
+int main(int argc, char **argv)
+{
+    const tsg_backend *be = &tsg_backend_newton_sparse;
+    int a = 1, reps = 1, r;
+    size_t n;
+    double ftol = 1e-9, *path, *iter, alloc = 0, worst = 0;
+    run_result res;
+    struct rusage ru;
+    for (; a < argc && argv[a][0] == '-'; a++)
+        if (!strcmp(argv[a], "--dense"))
+            be = &tsg_backend_newton;
+        else if (!strcmp(argv[a], "--ftol") && a + 1 < argc && sscanf(argv[a + 1], "%lf", &ftol) == 1 && ftol > 0)
+            a++;
+        else
+            break;
+    if (a >= argc || sscanf(argv[a], "%zu", &n) != 1 || n < 3) {
+        fprintf(stderr, "usage: bench_scale [--dense] [--ftol X] N [REPEATS]  (N >= 3)\n");
+        return 2;
+    }
+    if (a + 1 < argc)
+        reps = atoi(argv[a + 1]);
+    if (reps < 1)
+        reps = 1;
+    path = malloc((size_t)reps * sizeof *path);
+    iter = malloc((size_t)reps * sizeof *iter);
+    if (!path || !iter)
+        return 2;
+    for (r = 0; r < reps; r++) {
+        if (!run(be, n, ftol, &res)) {
+            fprintf(stderr, "bench_scale: n = %zu: set-up failed (Yin or memory)\n", n);
+            return 1;
+        }
+        path[r] = res.path;
+        iter[r] = res.path / (res.iterations ? res.iterations : 1);
+        alloc = r ? fmin(alloc, res.alloc) : res.alloc;
+        worst = fmax(worst, res.worst);
+        if (!res.converged)
+            fprintf(stderr, "bench_scale: n = %zu: not converged: %s\n", n, res.reason);
+    }
+    qsort(path, (size_t)reps, sizeof *path, cmp_double);
+    qsort(iter, (size_t)reps, sizeof *iter, cmp_double);
+    getrusage(RUSAGE_SELF, &ru);
+    /* n backend repeats iterations path_ms iter_ms ns/strut/iter setup_ms
+       worst_residual/tol peak_MB */
+    printf("%8zu %-13s %3d %5d %11.3f %9.4f %9.0f %9.3f %9.2g %8.1f%s\n", n, be->name, reps,
+           res.iterations, 1e3 * path[reps / 2], 1e3 * iter[reps / 2],
+           1e9 * iter[reps / 2] / (double)n, 1e3 * alloc, worst, ru.ru_maxrss / 1024.0,
+           res.converged ? "" : "  NOT CONVERGED");
+    free(path);
+    free(iter);
+    return res.converged ? 0 : 1;
+}
