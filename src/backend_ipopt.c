@@ -85,6 +85,7 @@ static void ipopt_load(void)
 #define IpoptSolve ipopt_api.solve
 
 #include "backend.h"
+#include "sparse.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -105,7 +106,8 @@ typedef struct {
     double *x, *xlo, *xhi, *zl, *zu; /* na */
     double *gl, *gu, *gx, *lam;      /* ncon (gx: values at the end) */
     double *q, *grad, *f, *gall;     /* nq, nq, nq, ncon_all */
-    double *H;                       /* nq x nq dense Hessian */
+    tsg_sparse_hessian *H;           /* the Hessian's sparse lower triangle (src/sparse.h) */
+    size_t nnz_hess;                 /* its entries in active rows and columns */
     double *cmult;                   /* ncon_all: multipliers handed to tsg_constraints_hessian */
     int iterations;
     int domain_errors; /* evaluations that hit a zero-length tie */
@@ -135,7 +137,7 @@ static void ipopt_ws_free(void *p)
     free(w->grad);
     free(w->f);
     free(w->gall);
-    free(w->H);
+    tsg_sparse_hessian_free(w->H);
     free(w->cmult);
     free(w);
 }
@@ -167,7 +169,7 @@ static void *ipopt_ws_alloc(const tsg_model *m)
     w->grad = malloc(nq * sizeof *w->grad);
     w->f = malloc(nq * sizeof *w->f);
     w->gall = malloc((nc + 1) * sizeof *w->gall);
-    w->H = malloc(nq * nq * sizeof *w->H);
+    w->H = tsg_sparse_hessian_alloc(m);
     w->cmult = calloc(nc + 1, sizeof *w->cmult);
     if (!w->act || !w->pos || !w->con || !w->jstart || !w->jq || !w->c || !w->x || !w->xlo ||
         !w->xhi || !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q || !w->grad ||
@@ -267,46 +269,44 @@ static Bool eval_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Inde
 }
 
 /* Hessian of Ipopt's Lagrangian obj_factor f + sum lambda_k c_k, in the
-   dense lower triangle of the active coordinates (row by row: at these sizes
-   a dense triangle costs less than finding the sparsity), from the dense
-   d2Pi of tsg_energy and tsg_constraints_hessian's sum mult_k d2g_k with
-   mult_k = lambda_k / Lmax (c_k = g_k / Lmax). */
+   sparse lower triangle of the active coordinates: the structure's pattern
+   (src/sparse.h, column by column), which holds the constraint Hessians
+   too, from d2Pi (tsg_sparse_assemble) and sum mult_k d2g_k
+   (tsg_sparse_add_constraints) with mult_k = lambda_k / Lmax
+   (c_k = g_k / Lmax). */
 static Bool eval_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda,
                    Bool new_lambda, Index nele, Index *irow, Index *jcol, Number *val,
                    UserDataPtr data)
 {
     ipopt_ws *w = data;
-    const size_t na = w->na, nq = w->nq;
-    size_t i, j, k, s = 0;
+    const tsg_sparse_hessian *h = w->H;
+    size_t c, k, s = 0;
     (void)n, (void)new_x, (void)m, (void)new_lambda, (void)nele;
     if (!val) {
-        for (i = 0; i < na; i++)
-            for (j = 0; j <= i; j++, s++) {
-                irow[s] = (Index)i;
-                jcol[s] = (Index)j;
-            }
+        for (c = 0; c < w->nq; c++)
+            for (k = (size_t)h->colptr[c]; w->pos[c] >= 0 && k < (size_t)h->colptr[c + 1]; k++)
+                if (w->pos[h->rowind[k]] >= 0) {
+                    irow[s] = (Index)w->pos[h->rowind[k]];
+                    jcol[s++] = (Index)w->pos[c];
+                }
         return TRUE;
     }
     to_q(w, x);
-    if (tsg_energy(w->model, w->lv, w->q, NULL, NULL, w->H) != TSG_OK) {
+    if (tsg_sparse_assemble(w->model, w->lv, w->q, w->H, NULL, NULL) != TSG_OK) {
         w->domain_errors++;
         return FALSE;
     }
-    for (i = 0; i < nq * nq; i++)
-        w->H[i] *= obj_factor / w->pscale;
-    if (w->ncon > 0) {
-        for (k = 0; k < w->ncon; k++)
-            w->cmult[w->con[k]] = lambda[k] / w->lmax;
-        if (tsg_constraints_hessian(w->model, w->flags, w->q, w->cmult, w->H) != TSG_OK) {
-            w->domain_errors++;
-            return FALSE;
-        }
+    for (k = 0; k < w->ncon; k++)
+        w->cmult[w->con[k]] = lambda[k] / w->lmax;
+    if (tsg_sparse_add_constraints(w->model, w->ncon > 0 ? w->flags : 0, w->q, w->cmult,
+                                   obj_factor / w->pscale, w->H) != TSG_OK) {
+        w->domain_errors++;
+        return FALSE;
     }
-    for (i = 0; i < na; i++)
-        for (j = 0; j <= i; j++, s++) {
-            size_t a = w->act[i], b = w->act[j];
-            val[s] = w->H[a * nq + b] * w->c[a] * w->c[b];
-        }
+    for (c = 0; c < w->nq; c++)
+        for (k = (size_t)h->colptr[c]; w->pos[c] >= 0 && k < (size_t)h->colptr[c + 1]; k++)
+            if (w->pos[h->rowind[k]] >= 0)
+                val[s++] = h->val[k] * w->c[h->rowind[k]] * w->c[c];
     return TRUE;
 }
 
@@ -432,6 +432,11 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
         }
     }
     w->jstart[w->ncon] = w->nnz_jac;
+    /* the Hessian's entries in active rows and columns */
+    w->nnz_hess = 0;
+    for (i = 0; i < nq; i++)
+        for (k = (size_t)w->H->colptr[i]; active[i] && k < (size_t)w->H->colptr[i + 1]; k++)
+            w->nnz_hess += active[w->H->rowind[k]] != 0;
     st = tsg_residual(m, lv, w->q, w->f, &w->pscale);
     if (st != TSG_OK) {
         snprintf(reason, len, "the start state is outside the model");
@@ -477,7 +482,7 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
 
     if (w->na > 0) {
         p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)w->ncon, w->gl, w->gu,
-                               (Index)w->nnz_jac, (Index)(w->na * (w->na + 1) / 2), 0, eval_f,
+                               (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f,
                                eval_g, eval_grad_f, eval_jac_g, eval_h);
         if (!p) {
             snprintf(info->reason, sizeof info->reason,
@@ -575,7 +580,8 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
    (lambda indexed by every constraint of options->constraints; those that
    move with no active coordinate are left out), its gradient from
    eval_grad_f and the eval_jac_g triplets (grad, na), and its Hessian from
-   the eval_h triplets, both triangles filled (hess, na x na row-major).
+   the eval_h triplets, both triangles filled and zero outside the sparse
+   pattern (hess, na x na row-major).
    Any output may be NULL.  TSG_ENOMEM, or the status of an evaluation. */
 tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsigned char *active,
                                 const tsg_options *o, const double *q, double obj_factor,
@@ -602,7 +608,7 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsi
     if (*scale > 0)
         w->pscale = *scale;
     *scale = w->pscale;
-    nh = w->na * (w->na + 1) / 2;
+    nh = w->nnz_hess;
     nj = w->nnz_jac;
     irow = malloc((nh + nj + 1) * sizeof *irow);
     jcol = malloc((nh + nj + 1) * sizeof *jcol);
@@ -641,6 +647,7 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsi
         if (!eval_h((Index)w->na, w->x, TRUE, obj_factor, (Index)w->ncon, lam, TRUE, (Index)nh,
                     NULL, NULL, val, w))
             goto out;
+        memset(hess, 0, w->na * w->na * sizeof *hess); /* zero outside the pattern */
         for (k = 0; k < nh; k++) {
             hess[(size_t)irow[k] * w->na + (size_t)jcol[k]] = val[k];
             hess[(size_t)jcol[k] * w->na + (size_t)irow[k]] = val[k];

@@ -79,6 +79,10 @@ typedef struct tsg_sparse_factor tsg_sparse_factor;
 tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h);
 void tsg_sparse_factor_free(tsg_sparse_factor *f);
 
+/* Entries of L (with D) that the symbolic analysis predicts: the fill of
+   the ordering. */
+size_t tsg_sparse_factor_nnz(const tsg_sparse_factor *f);
+
 /* Numeric LDL^T of the matrix A = H + shift I on the active coordinates
    (active: nq flags, nonzero = active; NULL = all), where H is h's current
    values: the rows and columns of inactive coordinates are replaced by

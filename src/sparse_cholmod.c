@@ -176,7 +176,6 @@ void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg
         *zero = nz;
 }
 
-size_t tsg_sparse_factor_nnz(const tsg_sparse_factor *f);
 size_t tsg_sparse_factor_nnz(const tsg_sparse_factor *f)
 {
     return (size_t)f->c.lnz;
