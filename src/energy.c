@@ -97,17 +97,6 @@ static void dense_add_tie(const tie_geo *g, const double B[3][16], double *hess,
         }
 }
 
-static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
-                         double c2, double c3)
-{
-    double B[3][16];
-    tie_hessian_blocks(g, c1, c2, c3, B);
-    if (sink->dense)
-        dense_add_tie(g, B, sink->dense, sink->nq);
-    else
-        tsg_sparse_add_tie(sink->sparse, tie, g, B);
-}
-
 /* Adds the angle block h (eps-eps, eps-beta, beta-beta) of strut j. */
 static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
 {
@@ -120,6 +109,20 @@ static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
     } else {
         tsg_sparse_add_angles(sink->sparse, j, h);
     }
+}
+
+static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
+                         double c2, double c3)
+{
+    double B[3][16], ang[2][3];
+    int side;
+    tie_hessian_blocks(g, c1, c2, c3, B, ang);
+    if (sink->dense)
+        dense_add_tie(g, B, sink->dense, sink->nq);
+    else
+        tsg_sparse_add_tie(sink->sparse, tie, g, B);
+    for (side = 0; side < 2; side++)
+        sink_add_angles(sink, g->js[side], ang[side]);
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,

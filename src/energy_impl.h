@@ -102,15 +102,19 @@ static inline int tie_geometry(const tsg_model *m, const double *q, const strut_
 }
 
 /* The blocks of c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b
-   over the coordinates of the tie's two struts: B[0] the 4x4 block of the
-   first end's strut with itself, B[1] the first end's strut (rows) against
-   the second's (columns), B[2] the second with itself; row-major, the
-   diagonal blocks both triangles.  With c1 = k - t/w, c2 = t/w, c3 = t (t the
+   over the coordinates of the tie's two struts.  B receives the first two
+   terms: B[0] the 4x4 block of the first end's strut with itself, B[1] the
+   first end's strut (rows) against the second's (columns), B[2] the second
+   with itself; row-major, the diagonal blocks both triangles.  ang[side]
+   receives the third, which has only the angle pairs of one strut: the
+   (eps, eps), (eps, beta) and (beta, beta) entries of the strut of end
+   `side` (added after B, in the order side 0, side 1, so that the dense sum
+   is rounded as it always was).  With c1 = k - t/w, c2 = t/w, c3 = t (t the
    tension) this is the tie's energy Hessian; with c1 = -mu/w, c2 = mu/w,
    c3 = mu it is mu times the Hessian of its length w, since
    d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d. */
 static inline void tie_hessian_blocks(const tie_geo *g, double c1, double c2, double c3,
-                                      double B[3][16])
+                                      double B[3][16], double ang[2][3])
 {
     static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
     int si, sj, a, b, side;
@@ -129,16 +133,12 @@ static inline void tie_hessian_blocks(const tie_geo *g, double c1, double c2, do
                         h[b * 4 + a] = h[a * 4 + b];
                 }
         }
-    /* u . d2d/dq2: only the angle pairs of one strut */
     for (side = 0; side < 2; side++) {
         const double sg = side ? g->cs[1] : -g->cs[0];
         const strut_frame *f = g->f[side];
-        double *h = B[side ? 2 : 0];
-        double heb = c3 * sg * dot3(g->u, f->seb);
-        h[TSG_Q_EPS * 4 + TSG_Q_EPS] += c3 * sg * dot3(g->u, f->see);
-        h[TSG_Q_EPS * 4 + TSG_Q_BETA] += heb;
-        h[TSG_Q_BETA * 4 + TSG_Q_EPS] += heb;
-        h[TSG_Q_BETA * 4 + TSG_Q_BETA] += c3 * sg * dot3(g->u, f->sbb);
+        ang[side][0] = c3 * sg * dot3(g->u, f->see);
+        ang[side][1] = c3 * sg * dot3(g->u, f->seb);
+        ang[side][2] = c3 * sg * dot3(g->u, f->sbb);
     }
 }
 
@@ -199,8 +199,9 @@ tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, cons
                                         const double *mult, const hess_sink *sink);
 
 /* The sparse sink (src/energy_sparse.c): adds the blocks B of
-   tie_hessian_blocks for tie `tie` with geometry *g, or the angle block h of
-   strut `strut`, into the values of the sparse lower triangle. */
+   tie_hessian_blocks (without its angle terms) for tie `tie` with geometry
+   *g, or the angle block h of strut `strut`, into the values of the sparse
+   lower triangle. */
 void tsg_sparse_add_tie(struct tsg_sparse_hessian *sp, size_t tie, const tie_geo *g,
                         const double B[3][16]);
 void tsg_sparse_add_angles(struct tsg_sparse_hessian *sp, size_t strut, const double h[3]);

@@ -54,6 +54,9 @@ static void add_loads(tsg_model *m, size_t j)
     tsg_model_add_load(m, &l);
 }
 
+static size_t dense_negative(const tsg_model *m, const double *lv, const double *q,
+                             const unsigned char *active, double *rel_min);
+
 /* The largest |entry| of the dense Hessian and the largest difference of
    the sparse one from it over every entry (both triangles, inside and
    outside the pattern). */
@@ -84,6 +87,29 @@ static void compare_hessians(const tsg_model *m, const double *lv, const double 
              h->nnz);
     test_abs(gdiff, 0, 0, "%s: gradient of the sparse assembly = tsg_energy's", what);
     test_abs(pis, pi, 0, "%s: Pi of the sparse assembly = tsg_energy's", what);
+    if (nq > 4) {
+        /* an irregular state is far from equilibrium and its Hessian
+           indefinite: the LDL^T's negative pivots against the eigenvalues,
+           with strut 1's base held (the translations leave Pi's Hessian
+           unchanged, two exactly zero eigenvalues whose signs are
+           round-off) */
+        unsigned char *all = malloc(nq);
+        tsg_sparse_factor *f = tsg_sparse_factor_alloc(h);
+        double rel_min;
+        size_t neg = 0, dneg;
+        if (all && f) {
+            memset(all, 1, nq);
+            all[TSG_Q_A] = all[TSG_Q_B] = 0;
+            dneg = dense_negative(m, lv, q, all, &rel_min);
+            tsg_sparse_factorise(f, h, all, 0, NULL, NULL, NULL);
+            tsg_sparse_inertia(f, 0, &neg, NULL);
+            test_int((long)neg, (long)dneg, "%s: negative LDL^T pivots = negative eigenvalues "
+                     "(GSL) of the indefinite Hessian (least |eigenvalue| %.2g of the largest)",
+                     what, rel_min);
+        }
+        free(all);
+        tsg_sparse_factor_free(f);
+    }
 out:
     tsg_sparse_hessian_free(h);
     free(H);
