@@ -66,7 +66,7 @@ bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 SCALE_N ?= 3 10 100 1000 10000 100000
 SCALE_DENSE_N ?= 3 10 30 100 300
 bench-scale: $(BUILD)/bench_scale
-	@echo "       n backend       reps iters     path_ms   iter_ms  ns/strut/it  setup_ms  res/tol  peak_MB"
+	@echo "       n backend       reps iters  path_ms_wall path_ms_cpu iter_ms ns/strut/it setup_ms  res/tol  peak_MB"
 	@for n in $(SCALE_N); do r=5; [ $$n -ge 10000 ] && r=3; ./$(BUILD)/bench_scale $$n $$r; done
 	@for n in $(SCALE_DENSE_N); do r=5; [ $$n -ge 300 ] && r=3; ./$(BUILD)/bench_scale --dense $$n $$r; done
 

@@ -2,13 +2,14 @@
    with n struts (rings scaled so that Yin's unloaded prism exists for every
    n; see prism() below), 10 N down at every top in 10 load steps from Yin's
    unloaded position, each step solved by the backend through the backend
-   interface (src/backend.h) with the rigid-motion gauge of tsg_solve.
+   interface (src/backend.h) with the rigid-motion gauge and the default
+   (secant) predictor of tsg_solve.
 
      bench_scale [--dense] [--ftol X] N [REPEATS]
 
    Prints one line for this N: the median over REPEATS runs (default 1) of
-   the time of the 10-step load path and of a Newton iteration, the
-   iterations, the time per strut per iteration, the largest residual over
+   the time of the 10-step load path (wall clock and CPU) and of a Newton
+   iteration (CPU), the iterations, the CPU time per strut per iteration, the largest residual over
    the path relative to its tolerance, and the peak resident memory of the
    process (getrusage; run one process per N).  --dense uses the dense
    backend (src/newton.c) instead of the sparse one.
@@ -31,10 +32,20 @@
 
 #define STEPS 10
 
+/* Wall-clock time and the process's CPU time, seconds.  On a shared
+   machine the CPU time is the fairer figure: it leaves out the time the
+   process waited for a core. */
 static double now(void)
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double cpu(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -74,6 +85,7 @@ static tsg_model *prism(size_t n)
 
 typedef struct {
     double path, alloc; /* seconds: the 10 steps; the workspace (analysis) */
+    double path_cpu;    /* CPU seconds of the 10 steps */
     int iterations, converged;
     double worst;       /* largest max|f_i| / (ftol * scale) over the steps */
     char reason[160];
@@ -84,7 +96,8 @@ static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
     const size_t nq = TSG_QPS * n;
     tsg_model *m = prism(n);
     double *q = malloc(nq * sizeof *q), *lv = malloc(TSG_LV * n * sizeof *lv);
-    double *T = malloc(3 * nq * sizeof *T), *f = malloc(nq * sizeof *f), t0;
+    double *T = malloc(3 * nq * sizeof *T), *f = malloc(nq * sizeof *f), t0, c0;
+    double *qprev = malloc(nq * sizeof *qprev);
     unsigned char *active = malloc(nq);
     void *ws = NULL;
     tsg_options o;
@@ -95,7 +108,8 @@ static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
     o.ftol = ftol;
     memset(out, 0, sizeof *out);
     out->converged = 1;
-    if (!m || !q || !lv || !T || !f || !active || tsg_yin(tsg_model_prism(m), &o, q, NULL))
+    if (!m || !q || !lv || !T || !f || !qprev || !active ||
+        tsg_yin(tsg_model_prism(m), &o, q, NULL))
         goto done;
     t0 = now();
     ws = be->alloc(m);
@@ -103,6 +117,7 @@ static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
     if (!ws)
         goto done;
     t0 = now();
+    c0 = cpu();
     for (s = 1; s <= STEPS; s++) {
         tsg_backend_info info;
         double scale, fmx = 0;
@@ -121,28 +136,53 @@ static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
                 active[TSG_QPS * j + i] = !(tsg_model_fixed(m, j) & (1u << i));
         for (i = 0; i < ng; i++)
             active[gauge[i]] = 0;
-        if (be->solve(m, lv, active, &o, ws, q, &info) != TSG_OK && out->converged) {
-            out->converged = 0;
-            snprintf(out->reason, sizeof out->reason, "step %zu: %s", s, info.reason);
+        /* tsg_solve's default predictor (TSG_PREDICT_SECANT): from step 2
+           on, q_s ~ 2 q_{s-1} - q_{s-2}, falling back to q_{s-1} */
+        if (s >= 2) {
+            tsg_status st;
+            for (i = 0; i < nq; i++) {
+                double d = q[i] - qprev[i];
+                qprev[i] = q[i];
+                q[i] += d;
+            }
+            st = be->solve(m, lv, active, &o, ws, q, &info);
+            out->iterations += info.iterations;
+            if (st != TSG_OK) {
+                memcpy(q, qprev, nq * sizeof *q);
+                st = be->solve(m, lv, active, &o, ws, q, &info);
+                out->iterations += info.iterations;
+            }
+            if (st != TSG_OK && out->converged) {
+                out->converged = 0;
+                snprintf(out->reason, sizeof out->reason, "step %zu: %s", s, info.reason);
+            }
+        } else {
+            memcpy(qprev, q, nq * sizeof *q);
+            if (be->solve(m, lv, active, &o, ws, q, &info) != TSG_OK && out->converged) {
+                out->converged = 0;
+                snprintf(out->reason, sizeof out->reason, "step %zu: %s", s, info.reason);
+            }
+            out->iterations += info.iterations;
         }
-        out->iterations += info.iterations;
         /* the residual by the independent code of tsg_residual (untimed) */
         {
-            double t1 = now();
+            double t1 = now(), c1 = cpu();
             tsg_residual(m, lv, q, f, &scale);
             for (i = 0; i < nq; i++)
                 if (active[i])
                     fmx = fmax(fmx, fabs(f[i]));
             out->worst = fmax(out->worst, fmx / (o.ftol * scale));
             t0 += now() - t1;
+            c0 += cpu() - c1;
         }
     }
     out->path = now() - t0;
+    out->path_cpu = cpu() - c0;
     ok = 1;
 done:
     be->free(ws);
     tsg_model_free(m);
-    free(q), free(lv), free(T), free(f), free(active);
+    free(q), free(lv), free(T), free(f), free(qprev), free(active);
     return ok;
 }
 
@@ -151,7 +191,7 @@ int main(int argc, char **argv)
     const tsg_backend *be = &tsg_backend_newton_sparse;
     int a = 1, reps = 1, r;
     size_t n;
-    double ftol = 1e-9, *path, *iter, alloc = 0, worst = 0;
+    double ftol = 1e-9, *path, *pcpu, *iter, alloc = 0, worst = 0;
     run_result res;
     struct rusage ru;
     for (; a < argc && argv[a][0] == '-'; a++)
@@ -171,7 +211,8 @@ int main(int argc, char **argv)
         reps = 1;
     path = malloc((size_t)reps * sizeof *path);
     iter = malloc((size_t)reps * sizeof *iter);
-    if (!path || !iter)
+    pcpu = malloc((size_t)reps * sizeof *pcpu);
+    if (!path || !iter || !pcpu)
         return 2;
     for (r = 0; r < reps; r++) {
         if (!run(be, n, ftol, &res)) {
@@ -179,7 +220,8 @@ int main(int argc, char **argv)
             return 1;
         }
         path[r] = res.path;
-        iter[r] = res.path / (res.iterations ? res.iterations : 1);
+        pcpu[r] = res.path_cpu;
+        iter[r] = res.path_cpu / (res.iterations ? res.iterations : 1);
         alloc = r ? fmin(alloc, res.alloc) : res.alloc;
         worst = fmax(worst, res.worst);
         if (!res.converged)
@@ -187,14 +229,16 @@ int main(int argc, char **argv)
     }
     qsort(path, (size_t)reps, sizeof *path, cmp_double);
     qsort(iter, (size_t)reps, sizeof *iter, cmp_double);
+    qsort(pcpu, (size_t)reps, sizeof *pcpu, cmp_double);
     getrusage(RUSAGE_SELF, &ru);
-    /* n backend repeats iterations path_ms iter_ms ns/strut/iter setup_ms
-       worst_residual/tol peak_MB */
-    printf("%8zu %-13s %3d %5d %11.3f %9.4f %9.0f %9.3f %9.2g %8.1f%s\n", n, be->name, reps,
-           res.iterations, 1e3 * path[reps / 2], 1e3 * iter[reps / 2],
+    /* n backend repeats iterations path_ms (wall) path_ms (CPU) iter_ms (CPU)
+       ns/strut/iter (CPU) setup_ms worst_residual/tol peak_MB */
+    printf("%8zu %-13s %3d %5d %11.3f %11.3f %9.4f %9.0f %9.3f %9.2g %8.1f%s\n", n, be->name,
+           reps, res.iterations, 1e3 * path[reps / 2], 1e3 * pcpu[reps / 2], 1e3 * iter[reps / 2],
            1e9 * iter[reps / 2] / (double)n, 1e3 * alloc, worst, ru.ru_maxrss / 1024.0,
            res.converged ? "" : "  NOT CONVERGED");
     free(path);
+    free(pcpu);
     free(iter);
     return res.converged ? 0 : 1;
 }

@@ -10,12 +10,19 @@
 
 #include "sparse.h"
 
+/* CHOLMOD factorises P A P^T.  The ordering P is found once (AMD on the
+   pattern); the matrix handed to CHOLMOD at every factorisation is then
+   P A P^T itself, in upper-triangular storage, with the natural ordering:
+   so CHOLMOD need not permute and transpose A at every factorisation (its
+   row-oriented LDL^T reads the upper triangle as rows). */
 struct tsg_sparse_factor {
     cholmod_common c;
     int started;
     size_t nq;
-    cholmod_sparse *A;     /* the lower triangle handed to CHOLMOD */
-    cholmod_factor *L;     /* symbolic, then numeric LDL^T */
+    int *perm;             /* nq: row k of P A P^T is row perm[k] of A */
+    int *map;              /* nnz: where entry k of h's lower triangle goes in A */
+    cholmod_sparse *A;     /* P A P^T, upper triangle */
+    cholmod_factor *L;     /* symbolic, then numeric LDL^T of P A P^T */
     cholmod_dense *B, *X, *Y, *E; /* right-hand side, solution, workspaces */
     unsigned char *active; /* nq: the mask of the last factorisation */
     int zero_pivot;        /* the last factorisation met D(k,k) = 0 */
@@ -34,8 +41,96 @@ void tsg_sparse_factor_free(tsg_sparse_factor *f)
         cholmod_free_dense(&f->E, &f->c);
         cholmod_finish(&f->c);
     }
+    free(f->perm);
+    free(f->map);
     free(f->active);
     free(f);
+}
+
+/* The AMD ordering of h's pattern (with CHOLMOD's postorder of the
+   elimination tree) into f->perm. */
+static int find_ordering(tsg_sparse_factor *f, const tsg_sparse_hessian *h)
+{
+    cholmod_sparse *A = cholmod_allocate_sparse(h->nq, h->nq, h->nnz, 1, 1, -1, CHOLMOD_PATTERN,
+                                                &f->c);
+    cholmod_factor *L;
+    if (!A)
+        return 0;
+    memcpy(A->p, h->colptr, (h->nq + 1) * sizeof *h->colptr);
+    memcpy(A->i, h->rowind, h->nnz * sizeof *h->rowind);
+    f->c.nmethods = 1;
+    f->c.method[0].ordering = CHOLMOD_AMD;
+    f->c.postorder = 1;
+    L = cholmod_analyze(A, &f->c);
+    cholmod_free_sparse(&A, &f->c);
+    if (!L || f->c.status < CHOLMOD_OK) {
+        cholmod_free_factor(&L, &f->c);
+        return 0;
+    }
+    memcpy(f->perm, L->Perm, h->nq * sizeof *f->perm);
+    cholmod_free_factor(&L, &f->c);
+    return 1;
+}
+
+/* P A P^T's upper-triangular pattern (rows sorted in each column) into f->A
+   and the map from h's entries to it. */
+static int permuted_pattern(tsg_sparse_factor *f, const tsg_sparse_hessian *h)
+{
+    const size_t nq = h->nq;
+    int *pinv = malloc((nq ? nq : 1) * sizeof *pinv), *ap, *ai;
+    size_t c, k;
+    f->A = cholmod_allocate_sparse(nq, nq, h->nnz, 1, 1, 1, CHOLMOD_REAL, &f->c);
+    if (!pinv || !f->A) {
+        free(pinv);
+        return 0;
+    }
+    ap = f->A->p, ai = f->A->i;
+    for (k = 0; k < nq; k++)
+        pinv[f->perm[k]] = (int)k;
+    memset(ap, 0, (nq + 1) * sizeof *ap);
+    for (c = 0; c < nq; c++) /* count the entries of each column */
+        for (k = (size_t)h->colptr[c]; k < (size_t)h->colptr[c + 1]; k++) {
+            int pr = pinv[h->rowind[k]], pc = pinv[c];
+            ap[(pr > pc ? pr : pc) + 1]++;
+        }
+    for (c = 0; c < nq; c++)
+        ap[c + 1] += ap[c];
+    for (c = 0; c < nq; c++) /* place them, then sort each column's rows */
+        for (k = (size_t)h->colptr[c]; k < (size_t)h->colptr[c + 1]; k++) {
+            int pr = pinv[h->rowind[k]], pc = pinv[c];
+            int col = pr > pc ? pr : pc, row = pr > pc ? pc : pr, at = ap[col]++;
+            ai[at] = row;
+            f->map[k] = at;
+        }
+    for (c = nq; c > 0; c--)
+        ap[c] = ap[c - 1];
+    ap[0] = 0;
+    free(pinv);
+    /* insertion sort within the columns (a few entries each), carrying the
+       map along through the inverse map in pinv's place */
+    {
+        int *back = malloc((h->nnz ? h->nnz : 1) * sizeof *back);
+        if (!back)
+            return 0;
+        for (k = 0; k < h->nnz; k++)
+            back[f->map[k]] = (int)k;
+        for (c = 0; c < nq; c++) {
+            int i, j;
+            for (i = ap[c] + 1; i < ap[c + 1]; i++) {
+                int row = ai[i], from = back[i];
+                for (j = i; j > ap[c] && ai[j - 1] > row; j--) {
+                    ai[j] = ai[j - 1];
+                    back[j] = back[j - 1];
+                }
+                ai[j] = row;
+                back[j] = from;
+            }
+        }
+        for (k = 0; k < h->nnz; k++)
+            f->map[back[k]] = (int)k;
+        free(back);
+    }
+    return 1;
 }
 
 tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h)
@@ -45,7 +140,9 @@ tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h)
         return NULL;
     f->nq = h->nq;
     f->active = malloc(h->nq ? h->nq : 1);
-    if (!f->active || !cholmod_start(&f->c)) {
+    f->perm = malloc((h->nq ? h->nq : 1) * sizeof *f->perm);
+    f->map = malloc((h->nnz ? h->nnz : 1) * sizeof *f->map);
+    if (!f->active || !f->perm || !f->map || !cholmod_start(&f->c)) {
         tsg_sparse_factor_free(f);
         return NULL;
     }
@@ -54,22 +151,20 @@ tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h)
     f->c.print = 0;
     f->c.error_handler = NULL;
     /* LDL^T (not LL^T, which needs a positive definite matrix), simplicial
-       (CHOLMOD's supernodal factorisation is LL^T only), one AMD ordering */
+       (CHOLMOD's supernodal factorisation is LL^T only) */
     f->c.supernodal = CHOLMOD_SIMPLICIAL;
     f->c.final_ll = 0;
-    f->c.nmethods = 1;
-    f->c.method[0].ordering = CHOLMOD_AMD;
-    f->c.postorder = 1;
-    f->A = cholmod_allocate_sparse(h->nq, h->nq, h->nnz, 1, 1, -1, CHOLMOD_REAL, &f->c);
-    f->B = cholmod_zeros(h->nq, 1, CHOLMOD_REAL, &f->c);
-    if (!f->A || !f->B) {
+    if (!find_ordering(f, h) || !permuted_pattern(f, h)) {
         tsg_sparse_factor_free(f);
         return NULL;
     }
-    memcpy(f->A->p, h->colptr, (h->nq + 1) * sizeof *h->colptr);
-    memcpy(f->A->i, h->rowind, h->nnz * sizeof *h->rowind);
+    /* the symbolic analysis of P A P^T as it stands */
+    f->c.nmethods = 1;
+    f->c.method[0].ordering = CHOLMOD_NATURAL;
+    f->c.postorder = 0;
     f->L = cholmod_analyze(f->A, &f->c);
-    if (!f->L || f->c.status < CHOLMOD_OK) {
+    f->B = cholmod_zeros(h->nq, 1, CHOLMOD_REAL, &f->c);
+    if (!f->L || !f->B || f->c.status < CHOLMOD_OK) {
         tsg_sparse_factor_free(f);
         return NULL;
     }
@@ -89,32 +184,37 @@ tsg_status tsg_sparse_factorise(tsg_sparse_factor *f, const tsg_sparse_hessian *
         f->active[c] = !active || active[c];
     /* A's values (inactive rows and columns zero), then the diagonal of the
        inactive coordinates once the largest |entry| is known */
-    for (c = 0; c < h->nq; c++)
-        for (k = (size_t)cp[c]; k < (size_t)cp[c + 1]; k++) {
-            double v = 0, a;
-            if (f->active[c] && f->active[ri[k]])
-                v = h->val[k] + (k == (size_t)cp[c] ? shift : 0);
-            ax[k] = v;
-            a = fabs(v);
-            if (a > big || a != a) /* a NaN propagates to big */
-                big = a;
+    for (c = 0; c < h->nq; c++) {
+        if (!f->active[c]) {
+            for (k = (size_t)cp[c]; k < (size_t)cp[c + 1]; k++)
+                ax[f->map[k]] = 0;
+            continue;
         }
+        ax[f->map[cp[c]]] = h->val[cp[c]] + shift;
+        for (k = (size_t)cp[c] + 1; k < (size_t)cp[c + 1]; k++)
+            ax[f->map[k]] = f->active[ri[k]] ? h->val[k] : 0;
+    }
+    for (k = 0; k < h->nnz; k++) {
+        double a = fabs(ax[k]);
+        if (a > big || a != a) /* a NaN propagates to big */
+            big = a;
+    }
     if (big_out)
         *big_out = big;
     if (!(big > 0) || !isfinite(big))
         return TSG_ESINGULAR;
     for (c = 0; c < h->nq; c++)
         if (!f->active[c])
-            ax[cp[c]] = big; /* an inactive coordinate stays put */
+            ax[f->map[cp[c]]] = big; /* an inactive coordinate stays put */
     f->c.status = CHOLMOD_OK;
     if (!cholmod_factorize(f->A, f->L, &f->c) && f->c.status == CHOLMOD_OUT_OF_MEMORY)
         return TSG_ENOMEM;
     if (f->c.status < CHOLMOD_OK)
         return f->c.status == CHOLMOD_OUT_OF_MEMORY ? TSG_ENOMEM : TSG_ESINGULAR;
     /* simplicial LDL^T: D(k,k) is the first entry of column k of L, and row k
-       of the permuted matrix is row Perm[k] of A */
+       of the permuted matrix is row perm[k] of A */
     f->zero_pivot = f->L->minor < f->L->n;
-    lp = f->L->p, lx = f->L->x, perm = f->L->Perm;
+    lp = f->L->p, lx = f->L->x, perm = f->perm;
     for (k = 0; k < h->nq; k++)
         if (f->active[perm[k]]) {
             double d = fabs(lx[lp[k]]);
@@ -137,8 +237,10 @@ tsg_status tsg_sparse_factorise(tsg_sparse_factor *f, const tsg_sparse_hessian *
 tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x)
 {
     const double *xx;
+    double *bb = f->B->x;
     size_t i;
-    memcpy(f->B->x, b, f->nq * sizeof *b);
+    for (i = 0; i < f->nq; i++)
+        bb[i] = b[f->perm[i]];
     if (f->zero_pivot)
         return TSG_ESINGULAR;
     if (!cholmod_solve2(CHOLMOD_A, f->L, f->B, NULL, &f->X, NULL, &f->Y, &f->E, &f->c))
@@ -147,7 +249,7 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x)
     for (i = 0; i < f->nq; i++) {
         if (!isfinite(xx[i]))
             return TSG_ESINGULAR;
-        x[i] = xx[i];
+        x[f->perm[i]] = xx[i];
     }
     return TSG_OK;
 }
@@ -155,7 +257,7 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x)
 void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
                         size_t *zero)
 {
-    const int *lp = f->L->p, *perm = f->L->Perm;
+    const int *lp = f->L->p, *perm = f->perm;
     const double *lx = f->L->x;
     double dmax = 0;
     size_t k, nn = 0, nz = 0;
