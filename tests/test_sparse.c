@@ -401,6 +401,44 @@ out:
     free(q), free(lv), free(T), free(fr), free(active);
 }
 
+/* Example 1's first load step with every coordinate active: the Newton
+   matrix has the three rigid motions in its null space, so the
+   factorisation must be regularised (options.singular_rcond) as in
+   src/newton.c (the LDL^T's pivot ratio there is 6e-20, below the default
+   1e-14); both backends then reach an equilibrium (tsg_residual). */
+static void singular_checks(void)
+{
+    tsg_problem *p = load("problems/example1.json");
+    const tsg_backend *be[2] = { &tsg_backend_newton, &tsg_backend_newton_sparse };
+    int b;
+    if (!p)
+        return;
+    for (b = 0; b < 2; b++) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        const tsg_options *o = tsg_problem_options_const(p);
+        double q[12], lv[24], f[12], scale, fmx = 0;
+        unsigned char active[12];
+        tsg_backend_info info;
+        void *ws = be[b]->alloc(m);
+        tsg_status st;
+        size_t i;
+        memset(&info, 0, sizeof info);
+        memset(active, 1, sizeof active);
+        tsg_yin(tsg_model_prism(m), o, q, NULL);
+        tsg_model_load_vector(m, 0.1, q, lv);
+        st = ws ? be[b]->solve(m, lv, active, o, ws, q, &info) : TSG_ENOMEM;
+        test_int(st, TSG_OK, "%s without a gauge (singular Newton matrix): converges",
+                 be[b]->name);
+        tsg_residual(m, lv, q, f, &scale);
+        for (i = 0; i < 12; i++)
+            fmx = fmax(fmx, fabs(f[i]));
+        test_le(fmx, o->ftol * scale, "%s without a gauge: residual (tsg_residual) within "
+                "ftol x scale", be[b]->name);
+        be[b]->free(ws);
+    }
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
     size_t mins = 0, saddles = 0;
@@ -412,6 +450,7 @@ int main(void)
        minima and at saddles */
     test_le(1, (double)mins, "inertia checked at a minimum (%zu minima)", mins);
     test_le(1, (double)saddles, "inertia checked at a saddle (%zu saddles)", saddles);
+    singular_checks();
     large_prism(2000);
     return test_summary("sparse");
 }
