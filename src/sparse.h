@@ -106,7 +106,8 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x);
    d < -zero_tol * max|d|, *zero the number with |d| <= zero_tol * max|d|
    (either may be NULL).  The negative count equals the number of negative
    eigenvalues of A restricted to the active coordinates (Sylvester's law);
-   the zero count is a pivot test, not an eigenvalue test. */
+   the zero count is a pivot test, not an eigenvalue test.  Meaningless after
+   a factorisation that met an exactly zero pivot (*pmin = 0 there). */
 void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
                         size_t *zero);
 
