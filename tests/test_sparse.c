@@ -201,19 +201,29 @@ static void hessian_checks(void)
     }
 }
 
-/* The active mask of tsg_solve (src/solve.c): free coordinates minus the
-   gauge of the rigid motions at this load. */
+/* The gauge and active mask of tsg_solve (src/solve.c): a gauge for the
+   rigid motions at this load, chosen at step 1 and again when the motions
+   change; the active coordinates are the free ones minus the gauge. */
+typedef struct {
+    unsigned mask;
+    size_t gauge[3], ng;
+} gauge_state;
+
 static void active_mask(const tsg_model *m, const double *lv, const double *q,
-                        const tsg_options *o, double *T, unsigned char *active)
+                        const tsg_options *o, size_t step, gauge_state *gs, double *T,
+                        unsigned char *active)
 {
-    size_t gauge[3], ng, i, j;
+    size_t i, j;
     unsigned rigid = tsg_rigid_modes(m, lv, o->sym_tol);
-    ng = tsg_rigid_gauge(m, q, rigid, T, gauge);
+    if (step == 1 || rigid != gs->mask) {
+        gs->mask = rigid;
+        gs->ng = tsg_rigid_gauge(m, q, rigid, T, gs->gauge);
+    }
     for (j = 0; j < tsg_model_nstruts(m); j++)
         for (i = 0; i < TSG_QPS; i++)
             active[TSG_QPS * j + i] = !(tsg_model_fixed(m, j) & (1u << i));
-    for (i = 0; i < ng; i++)
-        active[gauge[i]] = 0;
+    for (i = 0; i < gs->ng; i++)
+        active[gs->gauge[i]] = 0;
 }
 
 /* Negative eigenvalues of the dense Hessian on the active coordinates
@@ -267,8 +277,10 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
     const tsg_model *m;
     const tsg_options *o;
     size_t n, nq, s, steps, i;
-    double *qd, *qs, *lv, *T, lmax = 0;
+    double *qd, *qs, *lv, *T, *eig, lmax = 0;
     unsigned char *active;
+    gauge_state gs = { 0, { 0, 0, 0 }, 0 };
+    tsg_stab_ws *sw;
     void *wd, *ws;
     tsg_sparse_hessian *h;
     tsg_sparse_factor *f;
@@ -282,6 +294,8 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
     qd = malloc(nq * sizeof *qd), qs = malloc(nq * sizeof *qs);
     lv = malloc(TSG_LV * n * sizeof *lv), T = malloc(3 * nq * sizeof *T);
     active = malloc(nq);
+    eig = malloc(nq * sizeof *eig);
+    sw = tsg_stab_ws_alloc(m);
     wd = tsg_backend_newton.alloc(m), ws = tsg_backend_newton_sparse.alloc(m);
     h = tsg_sparse_hessian_alloc(m);
     f = h ? tsg_sparse_factor_alloc(h) : NULL;
@@ -298,7 +312,7 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
         size_t neg_dense, neg, zero;
         memset(&id, 0, sizeof id), memset(&is, 0, sizeof is);
         tsg_model_load_vector(m, (double)s / (double)steps, qd, lv);
-        active_mask(m, lv, qd, o, T, active);
+        active_mask(m, lv, qd, o, s, &gs, T, active);
         sd = tsg_backend_newton.solve(m, lv, active, o, wd, qd, &id);
         ss = tsg_backend_newton_sparse.solve(m, lv, active, o, ws, qs, &is);
         test_int(ss, sd, "%s step %zu: sparse Newton's status = dense Newton's", file, s);
@@ -326,6 +340,15 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
             tsg_sparse_inertia(f, o->eig_tol, &neg, &zero);
             test_int((long)neg, (long)neg_dense,
                      "%s step %zu: negative pivots = negative dense eigenvalues (GSL)", file, s);
+            if (sw && eig) {
+                /* the index of tsg_stability, which projects the rigid
+                   motions out instead of holding a gauge */
+                size_t neig, index;
+                tsg_stab_class cls;
+                tsg_stability(m, lv, qs, gs.mask, o->eig_tol, sw, eig, &neig, &cls, &index);
+                test_int((long)neg, (long)index, "%s step %zu: negative pivots = "
+                         "tsg_stability's index", file, s);
+            }
             if (rel_min > o->eig_tol)
                 test_int((long)zero, 0, "%s step %zu: no zero pivot (least |eigenvalue| %.3g "
                          "of the largest)", file, s, rel_min);
@@ -342,7 +365,8 @@ out:
     tsg_sparse_hessian_free(h);
     tsg_backend_newton.free(wd);
     tsg_backend_newton_sparse.free(ws);
-    free(qd), free(qs), free(lv), free(T), free(active);
+    free(qd), free(qs), free(lv), free(T), free(active), free(eig);
+    tsg_stab_ws_free(sw);
     tsg_problem_free(p);
 }
 
@@ -361,6 +385,7 @@ static void large_prism(size_t n)
     double *T = malloc(3 * nq * sizeof *T), *fr = malloc(nq * sizeof *fr), worst = 0;
     unsigned char *active = malloc(nq);
     tsg_options o;
+    gauge_state gs = { 0, { 0, 0, 0 }, 0 };
     void *ws = NULL;
     size_t s, j, i, failed = 0;
     tsg_options_default(&o);
@@ -383,7 +408,7 @@ static void large_prism(size_t n)
         double scale, fmx = 0;
         memset(&info, 0, sizeof info);
         tsg_model_load_vector(m, s / 10.0, q, lv);
-        active_mask(m, lv, q, &o, T, active);
+        active_mask(m, lv, q, &o, s, &gs, T, active);
         failed += tsg_backend_newton_sparse.solve(m, lv, active, &o, ws, q, &info) != TSG_OK;
         tsg_residual(m, lv, q, fr, &scale);
         for (i = 0; i < nq; i++)
@@ -445,9 +470,9 @@ int main(void)
     hessian_checks();
     path_checks("problems/example1.json", &mins, &saddles);
     path_checks("problems/example2.json", &mins, &saddles);
-    /* Example 1's last state is a saddle of index 2 (thesis Table 4.6,
-       MODEL.md erratum 8; tests/test_thesis.c): the inertia was checked at
-       minima and at saddles */
+    /* Example 1's last state is a saddle of index 2 (tsg_solve's report,
+       tests/cli/example1.out): the inertia was checked at minima and at
+       saddles */
     test_le(1, (double)mins, "inertia checked at a minimum (%zu minima)", mins);
     test_le(1, (double)saddles, "inertia checked at a saddle (%zu saddles)", saddles);
     singular_checks();
