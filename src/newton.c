@@ -170,9 +170,10 @@ static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
     if (st != TSG_OK)
         return st;
     for (i = 0; i < w->na; i++) {
-        double v = w->g[w->act[i]];
+        double v = fabs(w->g[w->act[i]]);
         s += v * v;
-        mx = fmax(mx, fabs(v));
+        if (v > mx) /* a NaN makes s NaN, caught below */
+            mx = v;
     }
     if (!isfinite(s))
         return TSG_EDOMAIN;
