@@ -93,6 +93,12 @@ typedef struct {
                               step, as a fraction of the longest strut */
     double singular_rcond;/* reciprocal condition below which a Newton matrix is
                              treated as singular and regularised */
+    int sparse_min_struts;/* from this many struts on, Newton and the stability
+                             class use the sparse Hessian and CHOLMOD's LDL^T
+                             (docs/scaling.md) instead of dense matrices */
+    int eig_max_struts;   /* the eigenvalues (dense, O(n^3)) are computed for
+                             at most this many struts; above, the class comes
+                             from the inertia alone */
     /* Unloaded position (Yin's equations, src/yin.c) */
     double yin_tol;       /* relative residual of eqs. 3.16-3.18 */
     int yin_max_iter;

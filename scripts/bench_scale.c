@@ -5,14 +5,24 @@
    interface (src/backend.h) with the rigid-motion gauge and the default
    (secant) predictor of tsg_solve.
 
-     bench_scale [--dense] [--ftol X] N [REPEATS]
+     bench_scale [--dense | --solve | --solve-core] [--ftol X] N [REPEATS]
 
    Prints one line for this N: the median over REPEATS runs (default 1) of
    the time of the 10-step load path (wall clock and CPU) and of a Newton
    iteration (CPU), the iterations, the CPU time per strut per iteration, the largest residual over
    the path relative to its tolerance, and the peak resident memory of the
    process (getrusage; run one process per N).  --dense uses the dense
-   backend (src/newton.c) instead of the sparse one.
+   backend (src/newton.c) instead of the sparse one.  --solve times the
+   whole tsg_solve() instead (Yin's prism, the 10 steps, the verification
+   of every state with the output list of the default report: the class of
+   every state from the sparse inertia, the last state in full -- wrench
+   balance, reactions, the slack-event location -- but for the Pluecker
+   coordinates and the contact check: this family keeps the ring radius of
+   n = 3, so that every strut overlaps hundreds of others and the contact
+   check is quadratic in n here, while in a prism whose radius grows with n
+   it is not (include/tsg_contact.h)), and
+   --solve-core the same with the core of the verification alone (output
+   list empty).
 
    The tolerance is ftol = 1e-9 (--ftol), not the default 1e-12: in this
    family the ring ties are 2 R sin(pi/n) long at a fixed radius R, so the
@@ -186,9 +196,51 @@ done:
     return ok;
 }
 
+/* The whole tsg_solve() of the same prism with the output list `output`. */
+static int run_solve(size_t n, double ftol, unsigned output, run_result *out)
+{
+    tsg_model *m = prism(n);
+    tsg_problem *p = m ? tsg_problem_alloc(m) : NULL;
+    tsg_result *r = NULL;
+    double t0, c0;
+    size_t s;
+    memset(out, 0, sizeof *out);
+    if (!p)
+        return 0;
+    tsg_problem_set_steps(p, STEPS);
+    tsg_problem_options(p)->ftol = ftol;
+    tsg_problem_options(p)->output = output;
+    t0 = now();
+    c0 = cpu();
+    tsg_solve(p, &r, NULL, 0);
+    out->path = now() - t0;
+    out->path_cpu = cpu() - c0;
+    if (!r) {
+        tsg_problem_free(p);
+        return 0;
+    }
+    out->converged = tsg_result_status(r) == TSG_OK;
+    if (!out->converged)
+        snprintf(out->reason, sizeof out->reason, "%s", tsg_result_message(r));
+    for (s = 1; s < tsg_result_nsteps(r); s++) {
+        const tsg_step *st = tsg_result_step(r, s);
+        if (getenv("BENCH_SCALE_DEBUG"))
+            fprintf(stderr, "step %zu: %s its %d res %.3g scale %.3g class %s\n", s,
+                    st->converged ? "ok" : "NO", st->iterations, st->residual_max,
+                    st->residual_scale, tsg_stab_class_name(st->stab_class));
+        out->iterations += st->iterations;
+        out->worst = fmax(out->worst, st->residual_max / (ftol * st->residual_scale));
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     const tsg_backend *be = &tsg_backend_newton_sparse;
+    const char *mode = NULL;
+    unsigned output = 0;
     int a = 1, reps = 1, r;
     size_t n;
     double ftol = 1e-9, *path, *pcpu, *iter, alloc = 0, worst = 0;
@@ -197,12 +249,19 @@ int main(int argc, char **argv)
     for (; a < argc && argv[a][0] == '-'; a++)
         if (!strcmp(argv[a], "--dense"))
             be = &tsg_backend_newton;
+        else if (!strcmp(argv[a], "--solve"))
+            mode = "solve", output = TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_PLUCKER |
+                                                                   TSG_OUTPUT_STEPS |
+                                                                   TSG_OUTPUT_CONTACT);
+        else if (!strcmp(argv[a], "--solve-core"))
+            mode = "solve-core", output = 0;
         else if (!strcmp(argv[a], "--ftol") && a + 1 < argc && sscanf(argv[a + 1], "%lf", &ftol) == 1 && ftol > 0)
             a++;
         else
             break;
     if (a >= argc || sscanf(argv[a], "%zu", &n) != 1 || n < 3) {
-        fprintf(stderr, "usage: bench_scale [--dense] [--ftol X] N [REPEATS]  (N >= 3)\n");
+        fprintf(stderr, "usage: bench_scale [--dense | --solve | --solve-core] [--ftol X] N "
+                        "[REPEATS]  (N >= 3)\n");
         return 2;
     }
     if (a + 1 < argc)
@@ -215,7 +274,7 @@ int main(int argc, char **argv)
     if (!path || !iter || !pcpu)
         return 2;
     for (r = 0; r < reps; r++) {
-        if (!run(be, n, ftol, &res)) {
+        if (mode ? !run_solve(n, ftol, output, &res) : !run(be, n, ftol, &res)) {
             fprintf(stderr, "bench_scale: n = %zu: set-up failed (Yin or memory)\n", n);
             return 1;
         }
@@ -233,7 +292,8 @@ int main(int argc, char **argv)
     getrusage(RUSAGE_SELF, &ru);
     /* n backend repeats iterations path_ms (wall) path_ms (CPU) iter_ms (CPU)
        ns/strut/iter (CPU) setup_ms worst_residual/tol peak_MB */
-    printf("%8zu %-13s %3d %5d %11.3f %11.3f %9.4f %9.0f %9.3f %9.2g %8.1f%s\n", n, be->name,
+    printf("%8zu %-13s %3d %5d %11.3f %11.3f %9.4f %9.0f %9.3f %9.2g %8.1f%s\n", n,
+           mode ? mode : be->name,
            reps, res.iterations, 1e3 * path[reps / 2], 1e3 * pcpu[reps / 2], 1e3 * iter[reps / 2],
            1e9 * iter[reps / 2] / (double)n, 1e3 * alloc, worst, ru.ru_maxrss / 1024.0,
            res.converged ? "" : "  NOT CONVERGED");

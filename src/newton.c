@@ -215,11 +215,21 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
         info->residual_max = fmx;
         info->scale = scale;
         if (na == 0 || fmx <= o->ftol * scale) {
+            /* confirmed by the independent residual over every free
+               coordinate, the held gauge coordinates included, as the
+               verification will: at an equilibrium their residuals are
+               sums of the others' (rigid invariance), which in a large
+               structure can add up past the tolerance; then iterate on */
+            double fall = 0;
             st = tsg_residual(m, lv, q, w->f, &scale);
             if (st != TSG_OK)
                 return st;
             info->scale = scale;
-            if (na == 0 || fmx <= o->ftol * scale)
+            for (j = 0; j < tsg_model_nstruts(m); j++)
+                for (i = 0; i < TSG_QPS; i++)
+                    if (!(tsg_model_fixed(m, j) & (1u << i)))
+                        fall = fmax(fall, fabs(w->f[TSG_QPS * j + i]));
+            if (na == 0 || (fmx <= o->ftol * scale && fall <= o->ftol * scale))
                 return TSG_OK;
         }
         if (it >= o->max_iter) {

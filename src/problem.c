@@ -18,6 +18,8 @@ void tsg_options_default(tsg_options *o)
     o->max_angle_step = 0.5;
     o->max_length_step = 0.25;
     o->singular_rcond = 1e-14;
+    o->sparse_min_struts = 8;
+    o->eig_max_struts = 200;
     o->yin_tol = 1e-13;
     o->yin_max_iter = 200;
     o->eig_tol = 1e-9;

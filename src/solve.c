@@ -13,6 +13,7 @@
 #include "backend.h"
 #include "problem_impl.h"
 #include "result_impl.h"
+#include "sparse.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
@@ -97,8 +98,13 @@ static void say(char *msg, size_t len, const char *fmt, ...)
 
 typedef struct {
     void *bws;              /* the method's backend workspace */
-    void *pws;              /* Newton's, to polish a minimiser's result */
-    tsg_stab_ws *sws;
+    const tsg_backend *nb;  /* Newton's backend: dense, or sparse for large n */
+    void *pws;              /* its workspace, to polish a minimiser's result and
+                               locate slack events (allocated when needed) */
+    tsg_stab_ws *sws;       /* dense stability, or for large n: */
+    tsg_sparse_hessian *sh; /* the sparse Hessian and its factorisation */
+    tsg_sparse_factor *sf;
+    unsigned char *smask;   /* 4n */
     double *lv, *q, *f, *T;
     double *qprev;          /* the previous equilibrium, for the predictor */
     double *qsave;          /* a state kept while polishing */
@@ -118,8 +124,11 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     if (be)
         be->free(w->bws);
     if (w->pws)
-        tsg_backend_newton.free(w->pws);
+        w->nb->free(w->pws);
     tsg_stab_ws_free(w->sws);
+    tsg_sparse_factor_free(w->sf);
+    tsg_sparse_hessian_free(w->sh);
+    free(w->smask);
     free(w->lv);
     free(w->q);
     free(w->f);
@@ -339,13 +348,15 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
         w->polished = 1;
         *bst = TSG_OK;
     }
+    if (w->nactive == 0 && o->polish && !w->pws)
+        w->pws = w->nb->alloc(m);
     if (w->nactive == 0 && o->polish && w->pws) {
         /* no constraint binds: the minimum is an equilibrium of the residuals,
            and Newton brings it to round-off; kept only if it stays close */
         tsg_backend_info pinfo;
         double moved = 0, lmax = longest_strut(m);
         memcpy(w->qsave, w->q, nq * sizeof *w->q);
-        if (tsg_backend_newton.solve(m, w->lv, w->active, o, w->pws, w->q, &pinfo) == TSG_OK) {
+        if (w->nb->solve(m, w->lv, w->active, o, w->pws, w->q, &pinfo) == TSG_OK) {
             for (i = 0; i < nq; i++)
                 moved = fmax(moved, fabs(w->q[i] - w->qsave[i]) /
                                         ((i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : lmax));
@@ -435,7 +446,15 @@ static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_w
             return st;
         s->computed |= TSG_OUTPUT_NEWTON3;
     }
-    if ((want & TSG_OUTPUT_STABILITY) && w->sws) {
+    if ((want & TSG_OUTPUT_STABILITY) && w->sh && !s->constrained &&
+        !((want & TSG_OUTPUT_EIGENVALUES) && w->sws)) {
+        /* a large structure: the class from the sparse inertia */
+        st = tsg_sparse_stability(m, w->lv, w->q, rigid, o->eig_tol, w->sh, w->sf, w->T,
+                                  w->smask, &s->stab_class, &s->stab_index);
+        if (st != TSG_OK)
+            return st;
+        s->computed |= TSG_OUTPUT_STABILITY;
+    } else if ((want & TSG_OUTPUT_STABILITY) && w->sws) {
         if (s->constrained)
             st = tsg_stability_constrained(m, w->lv, w->q, rigid, o->constraints, w->mult,
                                            w->rows, w->nactive, o->eig_tol, w->sws, s->eig,
@@ -621,6 +640,8 @@ static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
     int side = 0, it;
     ev->located = 0;
     ev->load_factor = hi;
+    if (!w->pws)
+        w->pws = w->nb->alloc(m);
     if (!qa || !qt || !len || !lv || !w->pws)
         goto out;
     memcpy(qa, qlo, nq * sizeof *qa);
@@ -632,7 +653,7 @@ static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
     {
         tsg_backend_info info;
         memset(&info, 0, sizeof info);
-        if (tsg_backend_newton.solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
+        if (w->nb->solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
             goto out;
     }
     fhi = least_extension(m, qt, taut, len, &which);
@@ -648,7 +669,7 @@ static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
         if (tsg_model_load_vector(m, x, qlo, lv) != TSG_OK)
             goto out;
         memset(&info, 0, sizeof info);
-        if (tsg_backend_newton.solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
+        if (w->nb->solve(m, lv, w->active, o, w->pws, qt, &info) != TSG_OK)
             goto out;
         fx = least_extension(m, qt, taut, len, &wx);
         if (fx > 0) {
@@ -728,6 +749,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     tsg_result *r = NULL;
     size_t n, nq, s, i, j;
     unsigned gauge_mask = 0;
+    int large, stab_ok = 1;
     tsg_status st = TSG_OK;
     double t_start = 0;
 
@@ -766,6 +788,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     }
     memset(&w, 0, sizeof w);
     w.minimiser = o->method != TSG_METHOD_NEWTON;
+    /* large structures: sparse matrices throughout (docs/scaling.md) */
+    large = n >= (size_t)(o->sparse_min_struts > 0 ? o->sparse_min_struts : 1);
+    w.nb = large ? &tsg_backend_newton_sparse : &tsg_backend_newton;
+    if (!w.minimiser)
+        be = w.nb;
     {
         size_t nc = tsg_constraints_count(m, o->constraints), nt = tsg_model_nties(m);
         w.mult = calloc(nc ? nc : 1, sizeof *w.mult);
@@ -775,12 +802,12 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         w.tie_extra = calloc(nt ? nt : 1, sizeof *w.tie_extra);
         w.top_up = calloc(n, sizeof *w.top_up);
         w.base_force = calloc(2 * n, sizeof *w.base_force);
-        w.rows = calloc((nc + nq) * nq, sizeof *w.rows);
+        /* the active constraint rows: minimisers only */
+        w.rows = calloc(w.minimiser ? (nc + nq) * nq : 1, sizeof *w.rows);
         w.rowref = calloc(nc + nq, sizeof *w.rowref);
         w.qsave = calloc(nq, sizeof *w.qsave);
-        w.pws = tsg_backend_newton.alloc(m);
         if (!w.mult || !w.g || !w.lower || !w.upper || !w.tie_extra || !w.top_up ||
-            !w.base_force || !w.rows || !w.rowref || !w.qsave || !w.pws) {
+            !w.base_force || !w.rows || !w.rowref || !w.qsave) {
             st = TSG_ENOMEM;
             goto fail;
         }
@@ -792,11 +819,20 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     w.qprev = calloc(nq, sizeof *w.qprev);
     w.active = calloc(nq, sizeof *w.active);
     w.bws = be->alloc(m);
-    if (o->stability)
+    /* the stability class: dense eigenvalues for at most eig_max_struts,
+       the sparse inertia for large structures (both in between) */
+    if (o->stability && n <= (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0)) {
         w.sws = tsg_stab_ws_alloc(m);
+        stab_ok = w.sws != NULL;
+    }
+    if (o->stability && large && stab_ok) {
+        w.sh = tsg_sparse_hessian_alloc(m);
+        w.sf = w.sh ? tsg_sparse_factor_alloc(w.sh) : NULL;
+        w.smask = malloc(nq);
+        stab_ok = w.sh && w.sf && w.smask;
+    }
     r = tsg_result_alloc(m, p->steps + 1);
-    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.active || !w.bws || (o->stability && !w.sws) ||
-        !r) {
+    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.active || !w.bws || !stab_ok || !r) {
         st = TSG_ENOMEM;
         goto fail;
     }

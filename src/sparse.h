@@ -26,6 +26,7 @@
 #include <stddef.h>
 
 #include "tsg_model.h"
+#include "tsg_solve.h"
 
 /* The pattern and values of the Hessian's lower triangle.  The fields are
    read-only outside src/energy_sparse.c. */
@@ -110,5 +111,19 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x);
    a factorisation that met an exactly zero pivot (*pmin = 0 there). */
 void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
                         size_t *zero);
+
+/* --- The stability class of a large structure (src/stability_sparse.c) --- */
+
+/* The class and index of the state q under lv from the inertia of the
+   sparse Hessian on the free coordinates less the gauge of the rigid motions
+   `rigid` (tsg_rigid_gauge, T a workspace of 4n x 3 doubles): as
+   tsg_stability_inertia (include/tsg_verify.h) does with dense matrices, a
+   pivot within eig_tol of the largest counting as zero.  An exactly zero
+   pivot, after which the counts mean nothing, gives TSG_STAB_SINGULAR.
+   TSG_ESINGULAR if no gauge exists, TSG_EDOMAIN, TSG_ENOMEM. */
+tsg_status tsg_sparse_stability(const tsg_model *model, const double *lv, const double *q,
+                                unsigned rigid, double eig_tol, tsg_sparse_hessian *h,
+                                tsg_sparse_factor *f, double *T, unsigned char *mask,
+                                tsg_stab_class *cls, size_t *index);
 
 #endif /* TSG_SPARSE_H */

@@ -296,11 +296,25 @@ tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
                        double *max_dev, double *rf, double *rm)
 {
     strut_geo local[GEO_STACK_STRUTS], *g = geometry(m, q, local);
-    double dev = 0;
+    double dev = 0, wlocal[6 * GEO_STACK_STRUTS], *wall;
     size_t i, j;
     tsg_status st = TSG_OK;
     if (!g)
         return TSG_ENOMEM;
+    /* tie forces at the struts' ends (Table 4.14's lines), in one pass over
+       the ties: each strut's sum in tie order */
+    wall = m->n <= GEO_STACK_STRUTS ? wlocal : malloc(6 * m->n * sizeof *wall);
+    if (!wall) {
+        geometry_free(m, g);
+        return TSG_ENOMEM;
+    }
+    memset(wall, 0, 6 * m->n * sizeof *wall);
+    for (i = 0; i < m->nties && st == TSG_OK; i++) {
+        const tsg_tie *t = &m->ties[i];
+        st = add_tie_wrench(g, t, 1, wall + 6 * t->strut1);
+        if (st == TSG_OK)
+            st = add_tie_wrench(g, t, 0, wall + 6 * t->strut2);
+    }
     for (j = 0; j < m->n && st == TSG_OK; j++) {
         const double *qj = q + TSG_QPS * j, *v = lv + TSG_LV * j;
         const unsigned fx = m->fixed[j];
@@ -308,14 +322,7 @@ tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
         double ce = g[j].ce, se = g[j].se, tmp[3];
         double axis_y[3] = { 0, ce, se }, axis_z[3] = { 0, -se, ce }, mr[3];
         int k;
-        /* tie forces at the strut's two ends (Table 4.14's lines) */
-        for (i = 0; i < m->nties && st == TSG_OK; i++) {
-            const tsg_tie *t = &m->ties[i];
-            if (t->strut1 == j)
-                st = add_tie_wrench(g, t, 1, wr);
-            if (t->strut2 == j && st == TSG_OK)
-                st = add_tie_wrench(g, t, 0, wr);
-        }
+        memcpy(wr, wall + 6 * j, sizeof wr);
         /* external forces: sum [F_k; (E + l_k s) x F_k] = [F; E x F + s x G] */
         s[0] = g[j].sb, s[1] = -g[j].se * g[j].cb, s[2] = g[j].ce * g[j].cb;
         for (k = 0; k < 3; k++)
@@ -358,6 +365,8 @@ tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
         }
     }
     geometry_free(m, g);
+    if (wall != wlocal)
+        free(wall);
     if (st != TSG_OK)
         return st;
     if (max_dev)

@@ -3,6 +3,7 @@
    tsg_energy, entry by entry; the sparse Newton path against the dense one
    on the thesis' Examples 1 and 2, step by step; the inertia of the LDL^T
    against the dense eigenvalues; a large prism. */
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -464,8 +465,61 @@ static void singular_checks(void)
     tsg_problem_free(p);
 }
 
+/* tsg_solve with sparse matrices (solver.sparse_min_struts = 1) against
+   dense ones on a bundled problem: the same states to round-off of the
+   solve's tolerance, the same status, and the same class and index at
+   every state (the sparse ones from CHOLMOD's inertia, the dense ones from
+   the eigenvalues at the last state and the LDL^T inertia before it). */
+static void solve_sparse_vs_dense(const char *file)
+{
+    tsg_problem *p = load(file);
+    tsg_result *rd = NULL, *rs = NULL;
+    size_t i, k, ns, nq;
+    double dq = 0;
+    int same_class = 1;
+    if (!p)
+        return;
+    nq = TSG_QPS * tsg_model_nstruts(tsg_problem_model_const(p));
+    tsg_problem_options(p)->sparse_min_struts = INT_MAX;
+    tsg_solve(p, &rd, NULL, 0);
+    tsg_problem_options(p)->sparse_min_struts = 1;
+    tsg_solve(p, &rs, NULL, 0);
+    if (!rd || !rs) {
+        test_int(0, 1, "%s: solved dense and sparse", file);
+        goto out;
+    }
+    ns = tsg_result_nsteps(rd);
+    test_int((long)tsg_result_nsteps(rs), (long)ns, "%s: as many states sparse as dense", file);
+    test_int(tsg_result_status(rs), tsg_result_status(rd), "%s: the same status", file);
+    for (i = 0; i < ns && i < tsg_result_nsteps(rs); i++) {
+        const tsg_step *a = tsg_result_step(rd, i), *b = tsg_result_step(rs, i);
+        for (k = 0; k < nq; k++)
+            dq = fmax(dq, fabs(a->q[k] - b->q[k]));
+        if (a->stab_class != b->stab_class || a->stab_index != b->stab_index) {
+            same_class = 0;
+            printf("  state %zu: dense %s %zu, sparse %s %zu\n", i,
+                   tsg_stab_class_name(a->stab_class), a->stab_index,
+                   tsg_stab_class_name(b->stab_class), b->stab_index);
+        }
+    }
+    /* two factorisations of the same Newton systems: the iterates differ by
+       round-off amplified by the conditioning, far below the 1e-12 relative
+       residual tolerance's effect on the state (mm and rad here) */
+    test_le(dq, 1e-9, "%s: largest coordinate difference sparse - dense", file);
+    test_int(same_class, 1, "%s: the same class and index at every state", file);
+out:
+    tsg_result_free(rd);
+    tsg_result_free(rs);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
+    solve_sparse_vs_dense("problems/example1.json");
+    solve_sparse_vs_dense("problems/example2.json");
+    solve_sparse_vs_dense("problems/example3.json");
+    solve_sparse_vs_dense("problems/cable_slack.json");
+    solve_sparse_vs_dense("problems/section2_5.json");
     size_t mins = 0, saddles = 0;
     hessian_checks();
     path_checks("problems/example1.json", &mins, &saddles);
