@@ -51,7 +51,13 @@ typedef enum {
                                   factor turns back: a limit point */
     TSG_EVENT_BIFURCATION = 3, /* an eigenvalue crosses zero with the load factor
                                   going on: a branch crossing */
-    TSG_EVENT_NO_CONVERGENCE = 4 /* the step fell below h_min: the path ends */
+    TSG_EVENT_NO_CONVERGENCE = 4, /* the step fell below h_min: the path ends */
+    TSG_EVENT_STRUT_CONTACT = 5,  /* two struts touch: their axes come within
+                                     two strut radii (tsg_contact.h; radius
+                                     options.contact_radius times the longest
+                                     strut) */
+    TSG_EVENT_TIE_CONTACT = 6     /* a tie touches a strut it does not end on:
+                                     within one strut radius of its axis */
 } tsg_event_kind;
 
 const char *tsg_event_kind_name(tsg_event_kind kind);
@@ -61,7 +67,14 @@ typedef struct {
     tsg_event_kind kind;
     double load_factor;   /* where it happens, located to event_tol */
     size_t point;         /* the path point after which it happens */
-    size_t which;         /* the tie (SLACK) or strut (GROUND), 0-based */
+    size_t which;         /* 0-based: the tie (SLACK), the strut (GROUND),
+                             the first strut (STRUT_CONTACT) or the tie
+                             (TIE_CONTACT) */
+    size_t other;         /* 0-based: the second strut (STRUT_CONTACT) or the
+                             strut the tie touches (TIE_CONTACT); 0 otherwise */
+    double threshold;     /* CONTACT: the distance at which they touch (two
+                             radii for struts, one for a tie); value is the
+                             axes' distance minus it */
     double *q;            /* 4n: the state at the event */
     double value;         /* the event function there (extension, height or
                              eigenvalue): zero to tolerance */

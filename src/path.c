@@ -13,6 +13,7 @@
 #include <gsl/gsl_linalg.h>
 
 #include "problem_impl.h"
+#include "tsg_contact.h"
 #include "tsg_energy.h"
 #include "tsg_path.h"
 #include "tsg_verify.h"
@@ -44,6 +45,8 @@ const char *tsg_event_kind_name(tsg_event_kind k)
     case TSG_EVENT_FOLD: return "fold";
     case TSG_EVENT_BIFURCATION: return "bifurcation";
     case TSG_EVENT_NO_CONVERGENCE: return "no convergence";
+    case TSG_EVENT_STRUT_CONTACT: return "strut contact";
+    case TSG_EVENT_TIE_CONTACT: return "tie contact";
     }
     return "unknown";
 }
@@ -94,6 +97,18 @@ const char *tsg_path_message(const tsg_path_result *r)
 
 /* ---------------------------------------------------------------- work */
 
+/* Event functions: a tie's extension, a top's height, an eigenvalue, the
+   distance of two struts or of a tie and a strut minus its threshold. */
+typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE } ef_kind;
+
+/* An event function that reaches its bound between two accepted points. */
+typedef struct {
+    double s, fa, fb; /* arclength estimate; the values at the two ends */
+    ef_kind kind;
+    size_t which;
+} event_pick;
+
+
 typedef struct {
     const tsg_model *m;
     const tsg_options *o;
@@ -113,6 +128,11 @@ typedef struct {
     double *tl;    /* tie lengths */
     double *qs2;   /* the corrector's state before a step */
     double *qlo, *tlo, *tau1s; /* locate: the bracket's near end, its tangent */
+    double *pe, *pa; /* bases and tops (3n each), for the contact events */
+    double lmax;     /* the longest strut */
+    event_pick *cand; /* candidate events of one step */
+    double *qnew, lnew; /* the state the path goes on from after a jump */
+    double radius;   /* strut radius: contact_radius times the longest strut */
 } pw;
 
 static void pw_free(pw *w)
@@ -147,6 +167,10 @@ static void pw_free(pw *w)
     free(w->qlo);
     free(w->tlo);
     free(w->tau1s);
+    free(w->pe);
+    free(w->pa);
+    free(w->cand);
+    free(w->qnew);
 }
 
 static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
@@ -184,7 +208,15 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
     w->qlo = calloc(nq, sizeof *w->qlo);
     w->tlo = calloc(na + 1, sizeof *w->tlo);
     w->tau1s = calloc(na + 1, sizeof *w->tau1s);
-    if (!w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
+    w->pe = calloc(3 * n, sizeof *w->pe);
+    w->pa = calloc(3 * n, sizeof *w->pa);
+    {
+        /* ties, tops, strut pairs, tie-strut pairs and one eigenvalue */
+        size_t nt = tsg_model_nties(m), ncand = nt + n + n * n + nt * n + 1;
+        w->cand = calloc(ncand, sizeof *w->cand);
+    }
+    w->qnew = calloc(nq, sizeof *w->qnew);
+    if (!w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
         !w->H || !w->J || !w->rhs || !w->dy || !w->perm || !w->Ha || !w->evec || !w->eval ||
         !w->ew || !w->qs || !w->qt || !w->qt2 || !w->tau || !w->tau1 || !w->taus)
         return 0;
@@ -195,6 +227,7 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
             w->act[na] = i;
             w->sc[na++] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : lmax;
         }
+    w->lmax = lmax;
     return 1;
 }
 
@@ -450,12 +483,34 @@ static tsg_event *push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, con
 
 /* -------------------------------------------------------------- events */
 
-typedef enum { EF_SLACK, EF_GROUND, EF_EIG } ef_kind;
 
-/* The event function at q: a tie's extension, a top's height, or the k-th
-   smallest eigenvalue. */
+/* Contact event functions (tsg_contact.h): for EF_STRUTS, which = i n + j
+   (struts i < j), the distance of their axes minus two strut radii; for
+   EF_TIE, which = l n + j, the distance of tie l from the axis of strut j
+   (one it does not end on) minus one radius.  Segment distances are
+   continuous in q, so a sign change brackets the touch. */
+static double contact_value(pw *w, ef_kind kind, size_t which, const double *q)
+{
+    const size_t i = which / w->n, j = which % w->n;
+    double *E = w->pe, *A = w->pa;
+    tsg_model_points(w->m, q, E, A);
+    if (kind == EF_STRUTS)
+        return tsg_segment_distance(E + 3 * i, A + 3 * i, E + 3 * j, A + 3 * j, NULL, NULL) -
+               2 * w->radius;
+    {
+        const tsg_tie *t = tsg_model_tie(w->m, i);
+        const double *p = (t->end1 == TSG_TOP ? A : E) + 3 * t->strut1;
+        const double *r = (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2;
+        return tsg_segment_distance(p, r, E + 3 * j, A + 3 * j, NULL, NULL) - w->radius;
+    }
+}
+
+/* The event function at q: a tie's extension, a top's height, the k-th
+   smallest eigenvalue, or a contact distance minus its threshold. */
 static double event_value(pw *w, ef_kind kind, size_t which, const double *q, double lambda)
 {
+    if (kind == EF_STRUTS || kind == EF_TIE)
+        return contact_value(w, kind, which, q);
     if (kind == EF_SLACK) {
         tsg_model_tie_lengths(w->m, q, w->tl);
         return w->tl[which] - tsg_model_tie(w->m, which)->free_length;
@@ -470,6 +525,28 @@ static double event_value(pw *w, ef_kind kind, size_t which, const double *q, do
             return NAN;
         return w->eval[which];
     }
+}
+
+static int by_arclength(const void *x, const void *y)
+{
+    const event_pick *a = x, *b = y;
+    return (a->s > b->s) - (a->s < b->s);
+}
+
+/* Compares event function (kind, which) at the points (q0, l0) and (q1, l1),
+   an arclength h apart: a bound reached (the function from positive to zero
+   or below) or, for an eigenvalue, a sign change either way.  If so fills
+   *pk, with its arclength by linear interpolation, and counts it in *nc. */
+static void consider(pw *w, event_pick *pk, size_t *nc, ef_kind kind, size_t which,
+                     const double *q0, double l0, const double *q1, double l1, double h)
+{
+    double a = event_value(w, kind, which, q0, l0), b = event_value(w, kind, which, q1, l1);
+    if (!isfinite(a) || !isfinite(b))
+        return;
+    if (kind == EF_EIG ? (a > 0) == (b > 0) : !(a > 0 && b <= 0))
+        return;
+    pk->s = h * a / (a - b), pk->kind = kind, pk->which = which, pk->fa = a, pk->fb = b;
+    (*nc)++;
 }
 
 /* Corrector iterations allowed while locating, as a multiple of max_corrector,
@@ -656,6 +733,147 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
     e->index_after = after->index;
 }
 
+/* Outcomes of step_events(). */
+enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2 };
+
+/* Builds event e at the located state: which struts or ties, the value of
+   its function, Pi, and for an eigenvalue the details. */
+static void fill_event(pw *w, tsg_path_result *r, tsg_event *e, ef_kind kind, size_t which)
+{
+    double ev_pi;
+    e->point = r->np - 2;
+    e->which = which;
+    if (kind == EF_STRUTS || kind == EF_TIE) {
+        e->which = which / w->n;
+        e->other = which % w->n;
+        e->threshold = kind == EF_STRUTS ? 2 * w->radius : w->radius;
+    }
+    if (kind != EF_EIG)
+        e->value = event_value(w, kind, which, e->q, e->load_factor);
+    else
+        eigen_details(w, e, which, &r->pts[r->np - 2], &r->pts[r->np - 1]);
+    evaluate(w, e->q, e->load_factor, 0);
+    tsg_energy(w->m, w->lv, e->q, &ev_pi, NULL, NULL);
+    e->pi = ev_pi;
+}
+
+/* At a bifurcation, the first point of the crossing branch: predicted along
+   the null vector v from the bifurcation point (qb, lb), corrected, and
+   oriented toward increasing load.  Into w->qnew, w->lnew, w->tau; returns 1
+   on success. */
+static int switch_branch(pw *w, const double *qb, double lb, const double *v)
+{
+    size_t i;
+    double nrm, l1 = lb, *q1 = w->qnew;
+    for (i = 0; i < w->na; i++)
+        w->tau[i] = v[w->act[i]] * w->sc[i];
+    w->tau[w->na] = 0;
+    nrm = scaled_norm(w, w->tau);
+    for (i = 0; i <= w->na; i++)
+        w->tau[i] /= nrm;
+    memcpy(q1, qb, w->nq * sizeof *q1);
+    for (i = 0; i < w->na; i++)
+        q1[w->act[i]] += w->po->h_start * w->tau[i];
+    memcpy(w->qs, q1, w->nq * sizeof *q1);
+    if (correct(w, q1, &l1, w->tau, w->qs, lb) < 0 || !tangent(w, q1, l1, w->tau, w->tau1))
+        return 0;
+    if (w->tau1[w->na] < 0) /* go on toward increasing load */
+        for (i = 0; i <= w->na; i++)
+            w->tau1[i] = -w->tau1[i];
+    memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
+    w->lnew = l1;
+    return 1;
+}
+
+/* The events between the accepted path point (q, lambda), tangent w->tau,
+   and the new point (q1, l1) an arclength hs further, tangent w->tau1: every
+   event function that reaches its bound (or eigenvalue that crosses zero)
+   is located, in order of arclength, and the new point is stored after the
+   last path point.  A fold with a snap-through (after_fold jump) or a
+   bifurcation with branch_new ends the list: the path goes on from the new
+   state, put in w->qnew, w->lnew, w->tau (EV_JUMPED).  Returns EV_NONE
+   (nothing stored), EV_FOUND, EV_JUMPED, or -1 (out of memory). */
+static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, const double *q,
+                       double lambda, const double *q1, double l1, int it, double hs)
+{
+    const tsg_model *m = w->m;
+    const size_t n = w->n, nt = tsg_model_nties(m), nq = w->nq;
+    event_pick *c = w->cand;
+    size_t nc = 0, i, j, index1, k;
+    int ds1;
+    for (i = 0; i < nt; i++)
+        consider(w, &c[nc], &nc, EF_SLACK, i, q, lambda, q1, l1, hs);
+    for (i = 0; i < n; i++)
+        consider(w, &c[nc], &nc, EF_GROUND, i, q, lambda, q1, l1, hs);
+    if (w->radius > 0) {
+        for (i = 0; i < n; i++)
+            for (j = i + 1; j < n; j++)
+                consider(w, &c[nc], &nc, EF_STRUTS, i * n + j, q, lambda, q1, l1, hs);
+        for (i = 0; i < nt; i++)
+            for (j = 0; j < n; j++)
+                if (j != tsg_model_tie(m, i)->strut1 && j != tsg_model_tie(m, i)->strut2)
+                    consider(w, &c[nc], &nc, EF_TIE, i * n + j, q, lambda, q1, l1, hs);
+    }
+    if (spectrum(w, q1, l1, &index1, &ds1) && index1 != prev->index) {
+        /* the eigenvalue that crosses: number prev->index going negative, or
+           number index1 coming back positive */
+        k = index1 > prev->index ? prev->index : index1;
+        consider(w, &c[nc], &nc, EF_EIG, k, q, lambda, q1, l1, hs);
+    }
+    if (nc == 0)
+        return EV_NONE;
+    qsort(c, nc, sizeof *c, by_arclength);
+    /* the point after the events stays on the path */
+    if (!push_point(r, w, q1, l1, it, hs))
+        return -1;
+    for (k = 0; k < nc; k++) {
+        double le = l1;
+        tsg_event *e;
+        int ok = locate(w, c[k].kind, c[k].which, q, lambda, w->tau, hs, c[k].fa, c[k].fb,
+                        w->qnew, &le);
+        e = push_event(r, w, c[k].kind == EF_SLACK    ? TSG_EVENT_SLACK
+                             : c[k].kind == EF_GROUND ? TSG_EVENT_GROUND
+                             : c[k].kind == EF_STRUTS ? TSG_EVENT_STRUT_CONTACT
+                             : c[k].kind == EF_TIE    ? TSG_EVENT_TIE_CONTACT
+                             : (w->tau[w->na] > 0) != (w->tau1[w->na] > 0)
+                                 ? TSG_EVENT_FOLD
+                                 : TSG_EVENT_BIFURCATION,
+                       ok ? w->qnew : q1, ok ? le : l1);
+        if (!e)
+            return -1;
+        e->located = ok;
+        fill_event(w, r, e, c[k].kind, c[k].which);
+        if (e->kind == TSG_EVENT_FOLD && e->eigvec) {
+            e->snap_q = malloc(nq * sizeof *e->snap_q);
+            if (!e->snap_q)
+                return -1;
+            e->snap = snap_through(w, e->q, e->load_factor, e->eigvec, e->snap_q, &e->snap_pi,
+                                   &e->snap_class);
+            if (e->snap) {
+                for (i = 0; i < nq; i++)
+                    e->snap_max_jump = fmax(e->snap_max_jump, fabs(e->snap_q[i] - e->q[i]));
+                if (w->po->after_fold == TSG_AFTER_FOLD_JUMP) {
+                    /* continue from the stable state it snaps to */
+                    memcpy(w->qnew, e->snap_q, nq * sizeof *w->qnew);
+                    w->lnew = e->load_factor;
+                    if (!push_point(r, w, w->qnew, w->lnew, 0, 0))
+                        return -1;
+                    if (!tangent(w, w->qnew, w->lnew, NULL, w->tau))
+                        return -1;
+                    return EV_JUMPED;
+                }
+            }
+        }
+        if (e->kind == TSG_EVENT_BIFURCATION && w->po->branch_new && e->eigvec &&
+            switch_branch(w, e->q, e->load_factor, e->eigvec)) {
+            if (!push_point(r, w, w->qnew, w->lnew, 0, w->po->h_start))
+                return -1;
+            return EV_JUMPED;
+        }
+    }
+    return EV_FOUND;
+}
+
 /* ---------------------------------------------------------------- path */
 
 static void say(char *msg, size_t len, const char *text)
@@ -737,6 +955,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
         goto fail;
     }
     w.o = o, w.po = po;
+    w.radius = o->contact_radius * w.lmax;
     tsg_model_load_vector(m, 1.0, q, w.lv1);
     /* the start: an equilibrium at lambda = 0 */
     if (correct(&w, q, &lambda, NULL, q, 0.0) < 0) {
@@ -797,147 +1016,35 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
             }
             continue;
         }
+        if (final) {
+            /* the last point was corrected at lambda_end, not on the
+               arclength plane: its arclength is its projection on the
+               tangent (the events' brackets are measured in it) */
+            hs = w.tau[w.na] * (l1 - lambda);
+            for (i = 0; i < w.na; i++)
+                hs += w.tau[i] * (q1[w.act[i]] - q[w.act[i]]) / (w.sc[i] * w.sc[i]);
+        }
         if (!tangent(&w, q1, l1, w.tau, w.tau1)) {
             h = 0.5 * hs;
             continue;
         }
         prev = &r->pts[r->np - 1];
         {
-            /* events between the accepted points: the first in arclength */
-            const size_t nt = tsg_model_nties(m);
-            double best_s = HUGE_VAL, fa = 0, fb = 0;
-            ef_kind bk = EF_SLACK;
-            size_t bw = 0, index1;
-            int ds1, have = 0;
-            for (i = 0; i < nt; i++) {
-                double a = event_value(&w, EF_SLACK, i, q, lambda);
-                double b = event_value(&w, EF_SLACK, i, q1, l1);
-                if (a > 0 && b <= 0) {
-                    double s = hs * a / (a - b); /* first estimate, to order them */
-                    if (s < best_s)
-                        best_s = s, bk = EF_SLACK, bw = i, fa = a, fb = b, have = 1;
-                }
+            /* every event between the accepted points, in order of arclength */
+            int ev = step_events(&w, r, prev, q, lambda, q1, l1, it, hs);
+            if (ev < 0) {
+                st = TSG_ENOMEM;
+                goto fail;
             }
-            for (i = 0; i < n; i++) {
-                double a = event_value(&w, EF_GROUND, i, q, lambda);
-                double b = event_value(&w, EF_GROUND, i, q1, l1);
-                if (a > 0 && b <= 0) {
-                    double s = hs * a / (a - b);
-                    if (s < best_s)
-                        best_s = s, bk = EF_GROUND, bw = i, fa = a, fb = b, have = 1;
-                }
+            if (ev == EV_JUMPED) {
+                /* snapped through a fold, or switched branch: q, lambda and
+                   the tangent are the new branch's */
+                memcpy(q, w.qnew, nq * sizeof *q);
+                lambda = w.lnew;
+                h = po->h_start;
+                continue;
             }
-            if (spectrum(&w, q1, l1, &index1, &ds1) && index1 != prev->index) {
-                /* the eigenvalue that crosses: number prev->index going
-                   negative, or number index1 coming back positive */
-                size_t k = index1 > prev->index ? prev->index : index1;
-                double a = event_value(&w, EF_EIG, k, q, lambda);
-                double b = event_value(&w, EF_EIG, k, q1, l1);
-                if (isfinite(a) && isfinite(b) && (a > 0) != (b > 0)) {
-                    double s = hs * a / (a - b);
-                    if (s < best_s)
-                        best_s = s, bk = EF_EIG, bw = k, fa = a, fb = b, have = 1;
-                }
-            }
-            if (have) {
-                double le = l1;
-                double *qe = malloc(nq * sizeof *qe);
-                tsg_path_point *after;
-                tsg_event *e;
-                int ok;
-                if (!qe) {
-                    st = TSG_ENOMEM;
-                    goto fail;
-                }
-                ok = locate(&w, bk, bw, q, lambda, w.tau, hs, fa, fb, qe, &le);
-                /* the point after the event stays on the path */
-                after = push_point(r, &w, q1, l1, it, hs);
-                if (!after) {
-                    free(qe);
-                    st = TSG_ENOMEM;
-                    goto fail;
-                }
-                e = push_event(r, &w, bk == EF_SLACK    ? TSG_EVENT_SLACK
-                                      : bk == EF_GROUND ? TSG_EVENT_GROUND
-                                      : (w.tau[w.na] > 0) != (w.tau1[w.na] > 0)
-                                          ? TSG_EVENT_FOLD
-                                          : TSG_EVENT_BIFURCATION,
-                               ok ? qe : q1, ok ? le : l1);
-                free(qe);
-                if (!e) {
-                    st = TSG_ENOMEM;
-                    goto fail;
-                }
-                e->point = r->np - 2;
-                e->which = bw;
-                e->located = ok;
-                if (bk != EF_EIG)
-                    e->value = event_value(&w, bk, bw, e->q, e->load_factor);
-                else
-                    eigen_details(&w, e, bw, &r->pts[r->np - 2], &r->pts[r->np - 1]);
-                {
-                    double ev_pi;
-                    evaluate(&w, e->q, e->load_factor, 0);
-                    tsg_energy(m, w.lv, e->q, &ev_pi, NULL, NULL);
-                    e->pi = ev_pi;
-                }
-                if (e->kind == TSG_EVENT_FOLD && e->eigvec) {
-                    e->snap_q = malloc(nq * sizeof *e->snap_q);
-                    if (e->snap_q)
-                        e->snap = snap_through(&w, e->q, e->load_factor, e->eigvec, e->snap_q,
-                                               &e->snap_pi, &e->snap_class);
-                    if (e->snap) {
-                        for (i = 0; i < nq; i++)
-                            e->snap_max_jump =
-                                fmax(e->snap_max_jump, fabs(e->snap_q[i] - e->q[i]));
-                        if (po->after_fold == TSG_AFTER_FOLD_JUMP) {
-                            /* continue from the stable state it snaps to */
-                            double ls = e->load_factor;
-                            memcpy(q, e->snap_q, nq * sizeof *q);
-                            lambda = ls;
-                            if (!push_point(r, &w, q, lambda, 0, 0) ||
-                                !tangent(&w, q, lambda, NULL, w.tau)) {
-                                st = TSG_ENOMEM;
-                                goto fail;
-                            }
-                            h = po->h_start;
-                            continue;
-                        }
-                    }
-                }
-                if (e->kind == TSG_EVENT_BIFURCATION && po->branch_new && e->eigvec) {
-                    /* switch to the crossing branch: predict along the null
-                       vector from the bifurcation point */
-                    double nrm;
-                    memcpy(q, e->q, nq * sizeof *q);
-                    lambda = e->load_factor;
-                    for (i = 0; i < w.na; i++)
-                        w.tau[i] = e->eigvec[w.act[i]] * w.sc[i];
-                    w.tau[w.na] = 0;
-                    nrm = scaled_norm(&w, w.tau);
-                    for (i = 0; i <= w.na; i++)
-                        w.tau[i] /= nrm;
-                    memcpy(q1, q, nq * sizeof *q);
-                    for (i = 0; i < w.na; i++)
-                        q1[w.act[i]] += po->h_start * w.tau[i];
-                    l1 = lambda;
-                    memcpy(w.qs, q1, nq * sizeof *q1);
-                    if (correct(&w, q1, &l1, w.tau, w.qs, lambda) >= 0 &&
-                        tangent(&w, q1, l1, w.tau, w.tau1)) {
-                        if (w.tau1[w.na] < 0) /* go on toward increasing load */
-                            for (i = 0; i <= w.na; i++)
-                                w.tau1[i] = -w.tau1[i];
-                        memcpy(q, q1, nq * sizeof *q);
-                        lambda = l1;
-                        memcpy(w.tau, w.tau1, (w.na + 1) * sizeof *w.tau);
-                        if (!push_point(r, &w, q, lambda, 0, po->h_start)) {
-                            st = TSG_ENOMEM;
-                            goto fail;
-                        }
-                        h = po->h_start;
-                        continue;
-                    }
-                }
+            if (ev == EV_FOUND) {
                 memcpy(q, q1, nq * sizeof *q);
                 lambda = l1;
                 memcpy(w.tau, w.tau1, (w.na + 1) * sizeof *w.tau);

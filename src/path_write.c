@@ -38,6 +38,15 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
         fprintf(out, ", \"tie\": \"%s\"", tsg_model_tie(m, e->which)->name);
     if (e->kind == TSG_EVENT_GROUND)
         fprintf(out, ", \"strut\": %zu", e->which + 1);
+    if (e->kind == TSG_EVENT_STRUT_CONTACT)
+        fprintf(out, ", \"struts\": [%zu, %zu]", e->which + 1, e->other + 1);
+    if (e->kind == TSG_EVENT_TIE_CONTACT)
+        fprintf(out, ", \"tie\": \"%s\", \"strut\": %zu", tsg_model_tie(m, e->which)->name,
+                e->other + 1);
+    if (e->kind == TSG_EVENT_STRUT_CONTACT || e->kind == TSG_EVENT_TIE_CONTACT) {
+        fputs(", \"threshold\": ", out);
+        tsg_json_num(out, e->threshold);
+    }
     fputs(", \"value\": ", out);
     tsg_json_num(out, e->value);
     fputs(", \"pi\": ", out);
@@ -176,6 +185,10 @@ tsg_status tsg_write_path_events_csv(FILE *out, const tsg_path_result *r)
             fputs(tsg_model_tie(m, e->which)->name, out);
         else if (e->kind == TSG_EVENT_GROUND)
             fprintf(out, "%zu", e->which + 1);
+        else if (e->kind == TSG_EVENT_STRUT_CONTACT)
+            fprintf(out, "%zu-%zu", e->which + 1, e->other + 1);
+        else if (e->kind == TSG_EVENT_TIE_CONTACT)
+            fprintf(out, "%s-%zu", tsg_model_tie(m, e->which)->name, e->other + 1);
         csv_num(out, e->value);
         csv_num(out, e->hv_residual);
         csv_num(out, e->load_alignment);
@@ -230,6 +243,15 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
             break;
         case TSG_EVENT_NO_CONVERGENCE:
             fputs(": the path ends here\n", out);
+            break;
+        case TSG_EVENT_STRUT_CONTACT:
+            fprintf(out, ": struts %zu and %zu touch (axes %.6g apart, two radii; off by %.3g)\n",
+                    e->which + 1, e->other + 1, e->threshold + e->value, e->value);
+            break;
+        case TSG_EVENT_TIE_CONTACT:
+            fprintf(out, ": tie %s touches strut %zu (%.6g from its axis, one radius; off by "
+                    "%.3g)\n", tsg_model_tie(m, e->which)->name, e->other + 1,
+                    e->threshold + e->value, e->value);
             break;
         }
     }

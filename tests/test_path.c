@@ -10,6 +10,7 @@
 #include "test.h"
 #include "test_problem.h"
 #include "tsg.h"
+#include "tsg_contact.h"
 
 static tsg_path_result *follow(tsg_problem *p, double to, const char *label)
 {
@@ -235,6 +236,165 @@ static void adaptive_vs_fixed(void)
     tsg_problem_free(p);
 }
 
+/* Example 1 (problems/example1.json, Table 4.1) with the vertical force
+   10 lambda N at each top, applied in `steps` Newton steps, and strut radius
+   `radius` times the longest strut: built through the public interface, so
+   that tsg_solve can be run at any load factor. */
+static tsg_problem *example1_at(double lambda, size_t steps, double radius)
+{
+    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1, 80 };
+    tsg_model *m = NULL;
+    tsg_problem *p;
+    size_t j;
+    if (tsg_model_from_prism(&pr, &m) != TSG_OK)
+        return NULL;
+    for (j = 0; j < 3; j++) {
+        tsg_load l;
+        memset(&l, 0, sizeof l);
+        l.strut = j, l.kind = TSG_LOAD_DEAD, l.at = 100, l.reference = TSG_TOP;
+        l.force[2] = -10 * lambda;
+        tsg_model_add_load(m, &l);
+    }
+    p = tsg_problem_alloc(m);
+    if (p) {
+        tsg_problem_set_steps(p, steps);
+        tsg_problem_options(p)->contact_radius = radius;
+    }
+    return p;
+}
+
+/* Least distance of the axes of struts i and j at q (tsg_segment_distance on
+   the ends from tsg_model_points: the contact geometry, not the path). */
+static double axes_distance(const tsg_model *m, const double *q, size_t i, size_t j)
+{
+    double E[9], A[9];
+    tsg_model_points(m, q, E, A);
+    return tsg_segment_distance(E + 3 * i, A + 3 * i, E + 3 * j, A + 3 * j, NULL, NULL);
+}
+
+/* Distance of struts 1 and 2 minus two radii at Newton's state for load
+   factor lambda (tsg_solve, 10 fixed steps from the unloaded prism). */
+static double example1_gap(double lambda, double radius, int *ok)
+{
+    tsg_problem *p = example1_at(lambda, 10, radius);
+    tsg_result *s = NULL;
+    double gap = NAN;
+    if (p && tsg_solve(p, &s, NULL, 0) == TSG_OK) {
+        const tsg_step *st = tsg_result_step(s, tsg_result_nsteps(s) - 1);
+        gap = axes_distance(tsg_problem_model_const(p), st->q, 0, 1) - 2 * radius * 100;
+    } else {
+        *ok = 0;
+    }
+    tsg_result_free(s);
+    tsg_problem_free(p);
+    return gap;
+}
+
+static void example1_contact(void)
+{
+    /* At 10 N the axes of struts 1 and 2 pass 1.872 mm apart (README, the
+       thesis' Table 4.6): with a strut radius of 0.94 mm (0.0094 of the 100 mm
+       strut; two radii 1.88 mm) they touch just before the thesis' load */
+    const double radius = 0.0094;
+    tsg_problem *p = example1_at(1.0, 10, radius);
+    tsg_path_result *r;
+    const tsg_event *e;
+    if (!p || !(r = follow(p, 1.0, "example1 r = 0.94 mm"))) {
+        tsg_problem_free(p);
+        return;
+    }
+    check_points(r, "example1 r = 0.94 mm");
+    e = find_event(r, TSG_EVENT_STRUT_CONTACT, 0);
+    test_int(e != NULL, 1, "example1 r = 0.94 mm: a strut contact event before 10 N");
+    if (e) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        size_t k, npair = 0;
+        double lo = 0.9, hi = 1.0, d;
+        int ok = 1, it;
+        test_int(e->located, 1, "example1 contact: located to event_tol");
+        test_abs(e->threshold, 2 * radius * 100, 1e-12, "example1 contact: the threshold is "
+                 "two radii (mm)");
+        /* confirmed at the located state by the contact geometry itself:
+           the axes are two radii apart, to event_tol (1e-8 in lambda) times
+           the distance's slope, about 11 mm per unit load factor (1.88 mm at
+           0.99928, 1.872 mm at 1): 1.1e-7 mm, bound 2e-7 */
+        d = axes_distance(m, e->q, e->which, e->other);
+        test_abs(d, 2 * radius * 100, 2e-7, "example1 contact: struts %zu and %zu are two "
+                 "radii apart at the event (mm)", e->which + 1, e->other + 1);
+        {
+            tsg_contact_report cr;
+            tsg_contact_check(m, e->q, radius * 100 * (1 + 1e-6), &cr);
+            test_int(cr.struts_touch, 1, "example1 contact: tsg_contact_check finds them "
+                     "touching for a radius 1e-6 larger");
+            tsg_contact_check(m, e->q, radius * 100 * (1 - 1e-6), &cr);
+            test_int(cr.struts_touch, 0, "example1 contact: ... and apart for one 1e-6 "
+                     "smaller");
+        }
+        /* by the three-fold symmetry all three pairs touch at once */
+        for (k = 0; k < tsg_path_nevents(r); k++) {
+            const tsg_event *f = tsg_path_event(r, k);
+            if (f->kind == TSG_EVENT_STRUT_CONTACT && fabs(f->load_factor - e->load_factor) <=
+                                                          1e-8 * e->load_factor)
+                npair++;
+        }
+        test_int((long)npair, 3, "example1 contact: the three strut pairs touch at one load "
+                 "factor (three-fold symmetry)");
+        /* an independent location: bisection in lambda of the gap of struts
+           1 and 2 at tsg_solve's fixed-step Newton states (the symmetric
+           branch, as the path's) */
+        if (example1_gap(lo, radius, &ok) > 0 && example1_gap(hi, radius, &ok) < 0) {
+            for (it = 0; it < 40 && ok; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (example1_gap(mid, radius, &ok) > 0)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            test_abs(e->load_factor, 0.5 * (lo + hi), 1e-8, "example1 contact: the load "
+                     "factor of a bisection along tsg_solve's states");
+        } else {
+            test_int(0, 1, "example1 contact: tsg_solve brackets the contact in [0.9, 1]");
+        }
+    }
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
+static void example1_tie_contact(void)
+{
+    /* At 10 N tie L1 passes 29.43 mm from the axis of strut 3 (README): with
+       a radius of 30 mm (0.3) the lateral ties touch the struts on the way */
+    const double radius = 0.3;
+    tsg_problem *p = example1_at(1.0, 10, radius);
+    tsg_path_result *r;
+    const tsg_event *e;
+    if (!p || !(r = follow(p, 1.0, "example1 r = 30 mm"))) {
+        tsg_problem_free(p);
+        return;
+    }
+    e = find_event(r, TSG_EVENT_TIE_CONTACT, 0);
+    test_int(e != NULL, 1, "example1 r = 30 mm: a tie contact event before 10 N");
+    if (e) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        const tsg_tie *t = tsg_model_tie(m, e->which);
+        double E[9], A[9], d;
+        tsg_model_points(m, e->q, E, A);
+        d = tsg_segment_distance((t->end1 == TSG_TOP ? A : E) + 3 * t->strut1,
+                                 (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2,
+                                 E + 3 * e->other, A + 3 * e->other, NULL, NULL);
+        test_int(e->located, 1, "example1 tie contact: located to event_tol");
+        test_int(e->other != t->strut1 && e->other != t->strut2, 1,
+                 "example1 tie contact: tie %s and strut %zu (one it does not end on)",
+                 t->name, e->other + 1);
+        /* to event_tol (1e-8) times the distance's slope, about 3 mm per
+           unit load factor (30 mm at 0.809, 29.43 mm at 1): bound 1e-7 mm */
+        test_abs(d, radius * 100, 1e-7, "example1 tie contact: tie %s is one radius from the "
+                 "axis of strut %zu at the event (mm)", t->name, e->other + 1);
+    }
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
 static void bad_options(void)
 {
     tsg_problem *p = load("problems/example1.json");
@@ -264,6 +424,8 @@ int main(void)
     example2_fold();
     slack_event();
     adaptive_vs_fixed();
+    example1_contact();
+    example1_tie_contact();
     bad_options();
     return test_summary("path");
 }
