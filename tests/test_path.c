@@ -395,6 +395,111 @@ static void example1_tie_contact(void)
     tsg_problem_free(p);
 }
 
+/* The eigenvalues (ascending) of the projected Hessian (tsg_stability) at
+   state q, load factor lambda: into eig (4n), their number returned. */
+static size_t eigenvalues_at(const tsg_model *m, double lambda, const double *q, double *eig,
+                             size_t *index)
+{
+    size_t n = tsg_model_nstruts(m), nev = 0;
+    double *lv = calloc(TSG_LV * n, sizeof *lv);
+    tsg_stab_ws *ws = tsg_stab_ws_alloc(m);
+    tsg_stab_class cls;
+    tsg_model_load_vector(m, lambda, q, lv);
+    tsg_stability(m, lv, q, tsg_rigid_modes(m, lv, 1e-12), 1e-9, ws, eig, &nev, &cls, index);
+    tsg_stab_ws_free(ws);
+    free(lv);
+    return nev;
+}
+
+static void example1_new_branch(void)
+{
+    /* --branch new at Example 1's symmetry-breaking bifurcation (9.5948 N):
+       a pair of eigenvalues crosses zero there (index 0 -> 2 on the
+       symmetric branch).  For a pair crossing with the three-fold symmetry
+       (D3) the reduced potential is mu |z|^2 / 2 + (a / 3) Re z^3, with mu
+       the pair's eigenvalue on the symmetric branch (Golubitsky, Stewart and
+       Schaeffer, Singularities and Groups in Bifurcation Theory II (1988),
+       Ch. XV): its branches are transcritical, and on them the pair's
+       eigenvalues are -mu and 3 mu to leading order -- one negative on either
+       side, so the new branch has index 1, and the ratio of the pair is -3
+       past the bifurcation (-1/3 before it).  A short switch step (5e-4)
+       keeps the first point of the new branch close to it. */
+    tsg_problem *p = load("problems/example1.json");
+    tsg_path_options po;
+    tsg_path_result *r = NULL;
+    const tsg_event *e;
+    char msg[256] = "";
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    po.lambda_end = 1.2;
+    po.branch_new = 1;
+    po.h_start = 5e-4;
+    test_int(tsg_path(p, &po, &r, msg, sizeof msg), TSG_OK,
+             "example1 --branch new: the path reaches 1.2 (%s)", r ? tsg_path_message(r) : msg);
+    if (!r) {
+        tsg_problem_free(p);
+        return;
+    }
+    check_points(r, "example1 --branch new");
+    e = find_event(r, TSG_EVENT_BIFURCATION, 0);
+    test_int(e != NULL, 1, "example1 --branch new: the bifurcation");
+    if (e && e->point + 2 < tsg_path_npoints(r)) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        /* the first point of the new branch follows the point after the
+           bifurcation */
+        const tsg_path_point *b = tsg_path_point_at(r, e->point + 2), *last;
+        double A[9], eig[12], spread = 0, ratio, want;
+        size_t index = 99, i;
+        tsg_result *s = NULL;
+        tsg_problem *ps;
+        test_abs(e->load_factor, 0.95947603, 1e-8, "example1 --branch new: the bifurcation "
+                 "is where the symmetric path finds it (docs/path.md)");
+        test_le(fabs(b->load_factor - e->load_factor), 0.01, "example1 --branch new: the new "
+                "branch starts next to it (load factor %.8g)", b->load_factor);
+        /* a different equilibrium: the symmetric branch has three equal
+           heights (to round-off, 1e-10 mm), the new one does not */
+        tsg_model_points(m, b->q, NULL, A);
+        for (i = 0; i < 3; i++)
+            spread = fmax(spread, fabs(A[3 * i + 2] - A[3 * ((i + 1) % 3) + 2]));
+        test_le(1e-3, spread, "example1 --branch new: the tops' heights differ (mm): the "
+                "symmetry is broken");
+        test_le(b->residual_max / b->residual_scale, 1e-10, "example1 --branch new: its "
+                "relative residual (an equilibrium)");
+        eigenvalues_at(m, b->load_factor, b->q, eig, &index);
+        test_int((long)index, 1, "example1 --branch new: index 1 (tsg_stability): one of the "
+                 "crossing pair negative, as the D3 normal form says");
+        ratio = eig[0] / eig[1];
+        want = b->load_factor > e->load_factor ? -3.0 : -1.0 / 3.0;
+        /* leading order: the correction is of the order of the branch's
+           amplitude, (load factor - 0.9595) / 0.9595 = 2e-3 here */
+        test_rel(ratio, want, 0.05, "example1 --branch new: the pair's eigenvalues are -mu "
+                 "and 3 mu (ratio, leading order)");
+        /* mu itself: the pair's eigenvalue on the symmetric branch at the
+           same load, from tsg_solve's fixed-step Newton state */
+        ps = example1_at(b->load_factor, 10, 0.01);
+        if (ps && tsg_solve(ps, &s, NULL, 0) == TSG_OK) {
+            const tsg_step *st = tsg_result_step(s, tsg_result_nsteps(s) - 1);
+            double mu = 0.5 * (st->eig[0] + st->eig[1]);
+            test_rel(eig[0] + eig[1], 2 * mu, 0.05, "example1 --branch new: their sum is "
+                     "2 mu, mu = %.4g the symmetric branch's pair at that load", mu);
+        } else {
+            test_int(0, 1, "example1 --branch new: tsg_solve's symmetric state at that load");
+        }
+        tsg_result_free(s);
+        tsg_problem_free(ps);
+        /* followed to 12 N, still the new branch: asymmetric, index 1 */
+        last = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
+        tsg_model_points(m, last->q, NULL, A);
+        spread = 0;
+        for (i = 0; i < 3; i++)
+            spread = fmax(spread, fabs(A[3 * i + 2] - A[3 * ((i + 1) % 3) + 2]));
+        test_le(1e-3, spread, "example1 --branch new: at 12 N still asymmetric (mm)");
+    }
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
 static void bad_options(void)
 {
     tsg_problem *p = load("problems/example1.json");
@@ -426,6 +531,7 @@ int main(void)
     adaptive_vs_fixed();
     example1_contact();
     example1_tie_contact();
+    example1_new_branch();
     bad_options();
     return test_summary("path");
 }
