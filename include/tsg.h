@@ -9,5 +9,6 @@
 #include "tsg_verify.h"
 #include "tsg_io.h"
 #include "tsg_path.h"
+#include "tsg_follower.h"
 
 #endif /* TSG_H */

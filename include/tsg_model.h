@@ -57,6 +57,21 @@ typedef enum {
                             equilibrium plus an offset; constant within a step */
 } tsg_load_kind;
 
+/* How a TURNING load's direction follows the structure. */
+typedef enum {
+    TSG_FOLLOW_STEPS = 0,     /* the thesis' Example 3: set before each load step
+                                 from the previous step's equilibrium, constant
+                                 within the step (conservative within a step) */
+    TSG_FOLLOW_CONTINUOUS = 1 /* a true follower load: the direction is that of
+                                 the current state, inside every solve.  Not
+                                 conservative (no potential: Pi is not defined),
+                                 so it is solved by Newton on the residuals with
+                                 their non-symmetric Jacobian (tsg_follower.h).
+                                 Only tsg_path() follows it; tsg_solve() and
+                                 tsg_explore() do not (the CLI refuses: see
+                                 tsg_model_nfollower()). */
+} tsg_follow;
+
 /* A load on one strut.  Several loads may act on the same strut. */
 typedef struct {
     size_t strut;        /* 0-based strut */
@@ -70,6 +85,9 @@ typedef struct {
     double offset;       /* TURNING: angle added to the polar angle, radians */
     tsg_end reference;   /* TURNING: polar angle of the top (thesis tables) or
                             of the base (thesis eq. 4.25) */
+    tsg_follow follow;   /* TURNING: TSG_FOLLOW_STEPS (0, the thesis) or
+                            TSG_FOLLOW_CONTINUOUS (a true follower load);
+                            must be TSG_FOLLOW_STEPS for a DEAD load */
 } tsg_load;
 
 /* Parameters of the anti-prism of Section 3.4: n struts of one length, three
@@ -96,7 +114,8 @@ tsg_status tsg_model_set_length(tsg_model *model, size_t strut, double length);
 tsg_status tsg_model_add_tie(tsg_model *model, const tsg_tie *tie);
 
 /* Appends a copy of *load.  TSG_EINVAL if the strut does not exist, a value
-   is not finite, or `at` is negative. */
+   is not finite, `at` is negative, or `follow` is not a tsg_follow (or is
+   TSG_FOLLOW_CONTINUOUS on a DEAD load). */
 tsg_status tsg_model_add_load(tsg_model *model, const tsg_load *load);
 
 /* Fixes the coordinates in mask coords (TSG_FIX_*) of strut `strut`; they
@@ -130,6 +149,9 @@ double tsg_model_length(const tsg_model *model, size_t strut);
 const tsg_tie *tsg_model_tie(const tsg_model *model, size_t i);
 const tsg_load *tsg_model_load(const tsg_model *model, size_t i);
 unsigned tsg_model_fixed(const tsg_model *model, size_t strut);
+/* Number of TURNING loads with follow = TSG_FOLLOW_CONTINUOUS: true follower
+   loads, which only tsg_path() solves. */
+size_t tsg_model_nfollower(const tsg_model *model);
 /* Number of free coordinates: 4n minus the fixed ones. */
 size_t tsg_model_nfree(const tsg_model *model);
 /* The prism this model was built from, or NULL (borrowed from the model). */

@@ -100,12 +100,15 @@ typedef struct {
 typedef struct {
     double load_factor;
     double *q;            /* 4n */
-    double pi;
+    double pi;            /* NaN for a non-conservative path (no potential) */
     double residual_max, residual_scale;
     double min_eig;       /* smallest eigenvalue of the Hessian on the held
-                             coordinates (rigid motions gauged out) */
-    size_t index;         /* its number of negative eigenvalues */
-    int det_sign;
+                             coordinates (rigid motions gauged out); NaN for
+                             a non-conservative path */
+    size_t index;         /* its number of negative eigenvalues (0 for a
+                             non-conservative path: not defined) */
+    int det_sign;         /* sign of det H (conservative) or of det(-df/dq),
+                             the tangent stiffness (follower loads) */
     int corrector_iter;
     double h;             /* the arclength step that reached it */
 } tsg_path_point;
@@ -122,6 +125,14 @@ const tsg_model *tsg_path_model(const tsg_path_result *result);
    message says why and where). */
 tsg_status tsg_path_status(const tsg_path_result *result);
 const char *tsg_path_message(const tsg_path_result *result);
+/* 1 if every load has a potential (Pi is defined and its Hessian's
+   eigenvalues classify stability); 0 if the problem has follower loads
+   (tsg_model_nfollower() > 0): then the path was solved by Newton on the
+   residuals with their non-symmetric Jacobian, points and events carry no
+   Pi (NaN), no eigenvalues (NaN) and no index, det_sign is that of the
+   tangent stiffness -df/dq, and folds are found where the load factor turns
+   back (the tangent's load component crosses zero), with no snap-through. */
+int tsg_path_conservative(const tsg_path_result *result);
 
 /* Follows the problem's load from its start (the problem's steps are not
    used: the path chooses its own steps).  Newton's method is the corrector

@@ -318,6 +318,18 @@ static int read_problem(const char *path, tsg_problem **out)
     }
 }
 
+/* Refuses a problem with follower loads, which only `tensegrity path`
+   solves (they have no potential).  Returns -1, or EXIT_USAGE with the
+   message written. */
+static int refuse_follower(const char *file, const tsg_problem *p, const char *command)
+{
+    if (tsg_model_nfollower(tsg_problem_model_const(p)) == 0)
+        return -1;
+    error("%s: %s cannot solve a follower load (turning_force \"follow\": \"continuous\"): "
+          "it has no potential; use tensegrity path", file, command);
+    return EXIT_USAGE;
+}
+
 /* Exit code of a solve that returned no result. */
 static int solve_failure(tsg_status st)
 {
@@ -706,6 +718,8 @@ static int run_solve(const struct cli *cli)
 
     t0 = now_ms();
     rc = read_problem(cli->problem, &problem);
+    if (rc < 0)
+        rc = refuse_follower(cli->problem, problem, "solve");
     if (rc >= 0)
         goto out;
     if (cli->have_method)
@@ -866,7 +880,10 @@ static int path_main(int argc, char **argv)
                   "                       [--h-max H] [--stats]\n"
                   "Follows the problem's load by pseudo-arclength continuation up to load\n"
                   "factor LAMBDA (default 1) and reports the events: slack ties, tops on the\n"
-                  "floor, folds (with the snap-through) and bifurcations (docs/path.md).\n",
+                  "floor, struts touching (solver.contact_radius), folds (with the\n"
+                  "snap-through) and bifurcations.  Follower loads (turning_force \"follow\":\n"
+                  "\"continuous\") are solved by Newton on the residuals with their\n"
+                  "non-symmetric Jacobian, with no Pi and no stability class (docs/path.md).\n",
                   stdout);
             return EXIT_CONVERGED;
         case ':':
@@ -1412,6 +1429,9 @@ static int explore_main(int argc, char **argv)
         rc = st == TSG_EIO ? EXIT_USAGE : st == TSG_ENOMEM ? EXIT_INTERNAL : EXIT_PROBLEM;
         goto out;
     }
+    rc = refuse_follower(cli.problem, problem, "explore");
+    if (rc >= 0)
+        goto out;
     t1 = now_ms();
     bar.on = cli.progress && rank == 0 && isatty(STDERR_FILENO);
     bar.t0 = bar.last = t1;

@@ -100,6 +100,9 @@ tsg_status tsg_model_add_load(tsg_model *m, const tsg_load *l)
         return TSG_EINVAL;
     if (l->reference != TSG_BASE && l->reference != TSG_TOP)
         return TSG_EINVAL;
+    if ((l->follow != TSG_FOLLOW_STEPS && l->follow != TSG_FOLLOW_CONTINUOUS) ||
+        (l->kind == TSG_LOAD_DEAD && l->follow != TSG_FOLLOW_STEPS))
+        return TSG_EINVAL;
     if (!grow((void **)&m->loads, &m->cap_loads, m->nloads + 1, sizeof *m->loads))
         return TSG_ENOMEM;
     m->loads[m->nloads++] = *l;
@@ -194,6 +197,13 @@ tsg_status tsg_model_from_prism(const tsg_prism *p, tsg_model **out)
 size_t tsg_model_nstruts(const tsg_model *m) { return m->n; }
 size_t tsg_model_nties(const tsg_model *m) { return m->nties; }
 size_t tsg_model_nloads(const tsg_model *m) { return m->nloads; }
+size_t tsg_model_nfollower(const tsg_model *m)
+{
+    size_t i, k = 0;
+    for (i = 0; i < m->nloads; i++)
+        k += m->loads[i].kind == TSG_LOAD_TURNING && m->loads[i].follow == TSG_FOLLOW_CONTINUOUS;
+    return k;
+}
 double tsg_model_length(const tsg_model *m, size_t j) { return m->length[j]; }
 const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i) { return &m->ties[i]; }
 const tsg_load *tsg_model_load(const tsg_model *m, size_t i) { return &m->loads[i]; }

@@ -15,6 +15,7 @@
 #include "problem_impl.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
+#include "tsg_follower.h"
 #include "tsg_path.h"
 #include "tsg_verify.h"
 
@@ -53,6 +54,7 @@ const char *tsg_event_kind_name(tsg_event_kind k)
 
 struct tsg_path_result {
     const tsg_model *model;
+    int follower;  /* follower loads: not conservative */
     tsg_status status;
     char message[256];
     tsg_path_point *pts;
@@ -90,6 +92,7 @@ const tsg_event *tsg_path_event(const tsg_path_result *r, size_t i)
 }
 const tsg_model *tsg_path_model(const tsg_path_result *r) { return r->model; }
 tsg_status tsg_path_status(const tsg_path_result *r) { return r->status; }
+int tsg_path_conservative(const tsg_path_result *r) { return !r->follower; }
 const char *tsg_path_message(const tsg_path_result *r)
 {
     return r->message[0] ? r->message : tsg_strerror(r->status);
@@ -98,8 +101,10 @@ const char *tsg_path_message(const tsg_path_result *r)
 /* ---------------------------------------------------------------- work */
 
 /* Event functions: a tie's extension, a top's height, an eigenvalue, the
-   distance of two struts or of a tie and a strut minus its threshold. */
-typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE } ef_kind;
+   distance of two struts or of a tie and a strut minus its threshold, and
+   (with follower loads, which have no Hessian of a potential) the load
+   component of the unit tangent, zero where the load factor turns back. */
+typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN } ef_kind;
 
 /* An event function that reaches its bound between two accepted points. */
 typedef struct {
@@ -132,6 +137,11 @@ typedef struct {
     double lmax;     /* the longest strut */
     event_pick *cand; /* candidate events of one step */
     double *qnew, lnew; /* the state the path goes on from after a jump */
+    int follower;    /* follower loads: no potential, non-symmetric Jacobian */
+    double *tturn;   /* na + 1: the tangent at a trial point of a fold */
+    double *qref;    /* the start: where loads that turn in steps are held */
+    double *K;       /* nq^2: the follower's load stiffness */
+    gsl_permutation *perma; /* na: LU of the Jacobian on the moved coordinates */
     double radius;   /* strut radius: contact_radius times the longest strut */
 } pw;
 
@@ -171,6 +181,11 @@ static void pw_free(pw *w)
     free(w->pa);
     free(w->cand);
     free(w->qnew);
+    free(w->qref);
+    free(w->tturn);
+    free(w->K);
+    if (w->perma)
+        gsl_permutation_free(w->perma);
 }
 
 static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
@@ -216,7 +231,12 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
         w->cand = calloc(ncand, sizeof *w->cand);
     }
     w->qnew = calloc(nq, sizeof *w->qnew);
-    if (!w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
+    w->qref = calloc(nq, sizeof *w->qref);
+    w->tturn = calloc(na + 1, sizeof *w->tturn);
+    w->follower = tsg_model_nfollower(m) > 0;
+    w->K = calloc(w->follower ? nq * nq : 1, sizeof *w->K);
+    w->perma = gsl_permutation_alloc(na ? na : 1);
+    if (!w->qref || !w->tturn || !w->K || !w->perma || !w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
         !w->H || !w->J || !w->rhs || !w->dy || !w->perm || !w->Ha || !w->evec || !w->eval ||
         !w->ew || !w->qs || !w->qt || !w->qt2 || !w->tau || !w->tau1 || !w->taus)
         return 0;
@@ -233,11 +253,19 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
 
 /* lv = lambda * lv1; the gradient g (and Hessian H if wanted) of Pi there,
    and dg/dlambda = grad(q, lv1) - grad(q, 0) into g1 (Pi is linear in the
-   load).  Returns the status of the energy. */
+   load).  With follower loads lv1 is that of the current q (its directions
+   from q; tsg_follower.h), g = -f is minus the residuals and H their
+   Jacobian's negative, dV/dq's Hessian at the frozen load minus the load
+   stiffness: not symmetric (the bordered systems are solved by LU either
+   way).  Returns the status of the energy. */
 static tsg_status evaluate(pw *w, const double *q, double lambda, int hess)
 {
     size_t k;
-    tsg_status st;
+    tsg_status st = TSG_OK;
+    if (w->follower)
+        st = tsg_follower_load_vector(w->m, 1.0, w->qref, q, w->lv1);
+    if (st != TSG_OK)
+        return st;
     for (k = 0; k < TSG_LV * w->n; k++)
         w->lv[k] = lambda * w->lv1[k];
     st = tsg_energy(w->m, w->lv, q, NULL, w->g, hess ? w->H : NULL);
@@ -248,7 +276,38 @@ static tsg_status evaluate(pw *w, const double *q, double lambda, int hess)
     if (st == TSG_OK)
         for (k = 0; k < w->nq; k++)
             w->g1[k] -= w->g0[k];
+    if (st == TSG_OK && hess && w->follower) {
+        memset(w->K, 0, w->nq * w->nq * sizeof *w->K);
+        st = tsg_follower_load_stiffness(w->m, lambda, q, w->K);
+        for (k = 0; st == TSG_OK && k < w->nq * w->nq; k++)
+            w->H[k] -= w->K[k];
+    }
     return st;
+}
+
+/* For a path with follower loads: the sign of the determinant of the
+   tangent stiffness dg/dq = -df/dq on the moved coordinates (LU; for a
+   conservative load it is det H), 0 if it is singular or cannot be
+   evaluated. */
+static int jacobian_det_sign(pw *w, const double *q, double lambda)
+{
+    const size_t na = w->na;
+    size_t i, j;
+    int sg = 0, neg = 0;
+    gsl_matrix_view A = gsl_matrix_view_array(w->Ha, na, na);
+    if (na == 0 || evaluate(w, q, lambda, 1) != TSG_OK)
+        return 0;
+    for (i = 0; i < na; i++)
+        for (j = 0; j < na; j++)
+            w->Ha[i * na + j] = w->H[w->act[i] * w->nq + w->act[j]];
+    if (gsl_linalg_LU_decomp(&A.matrix, w->perma, &sg) != GSL_SUCCESS)
+        return 0;
+    for (i = 0; i < na; i++) {
+        if (!(fabs(w->Ha[i * na + i]) > 0))
+            return 0;
+        neg += w->Ha[i * na + i] < 0;
+    }
+    return sg * (neg % 2 ? -1 : 1);
 }
 
 /* Solves the bordered system [H_aa g_l; row] d = rhs (na + 1). */
@@ -396,7 +455,9 @@ static int spectrum(pw *w, const double *q, double lambda, size_t *index, int *d
     gsl_matrix_view A = gsl_matrix_view_array(w->Ha, na, na);
     gsl_matrix_view V = gsl_matrix_view_array(w->evec, na, na);
     gsl_vector_view e = gsl_vector_view_array(w->eval, na);
-    if (na == 0 || evaluate(w, q, lambda, 1) != TSG_OK)
+    /* a follower load has no potential: the Jacobian is not symmetric and
+       its spectrum is no test of stability (no eigenvalue events) */
+    if (na == 0 || w->follower || evaluate(w, q, lambda, 1) != TSG_OK)
         return 0;
     for (i = 0; i < na; i++)
         for (j = 0; j < na; j++)
@@ -440,7 +501,10 @@ static tsg_path_point *push_point(tsg_path_result *r, pw *w, const double *q, do
     p->corrector_iter = iters;
     p->h = h;
     evaluate(w, q, lambda, 0);
-    tsg_energy(w->m, w->lv, q, &p->pi, NULL, NULL);
+    if (w->follower)
+        p->pi = NAN; /* no potential */
+    else
+        tsg_energy(w->m, w->lv, q, &p->pi, NULL, NULL);
     {
         double *f = w->qt2;
         size_t i;
@@ -453,6 +517,8 @@ static tsg_path_point *push_point(tsg_path_result *r, pw *w, const double *q, do
         p->min_eig = w->eval[0];
     else
         p->min_eig = NAN;
+    if (w->follower)
+        p->index = 0, p->det_sign = jacobian_det_sign(w, q, lambda);
     r->np++;
     return p;
 }
@@ -511,6 +577,8 @@ static double event_value(pw *w, ef_kind kind, size_t which, const double *q, do
 {
     if (kind == EF_STRUTS || kind == EF_TIE)
         return contact_value(w, kind, which, q);
+    if (kind == EF_TURN) /* oriented along the bracket's near end, w->tlo */
+        return tangent(w, q, lambda, w->tlo, w->tturn) ? w->tturn[w->na] : NAN;
     if (kind == EF_SLACK) {
         tsg_model_tie_lengths(w->m, q, w->tl);
         return w->tl[which] - tsg_model_tie(w->m, which)->free_length;
@@ -535,18 +603,25 @@ static int by_arclength(const void *x, const void *y)
 
 /* Compares event function (kind, which) at the points (q0, l0) and (q1, l1),
    an arclength h apart: a bound reached (the function from positive to zero
-   or below) or, for an eigenvalue, a sign change either way.  If so fills
+   or below) or, for an eigenvalue or the tangent's load component, a sign
+   change either way.  If so fills
    *pk, with its arclength by linear interpolation, and counts it in *nc. */
-static void consider(pw *w, event_pick *pk, size_t *nc, ef_kind kind, size_t which,
-                     const double *q0, double l0, const double *q1, double l1, double h)
+static void consider_values(event_pick *pk, size_t *nc, ef_kind kind, size_t which, double a,
+                            double b, double h)
 {
-    double a = event_value(w, kind, which, q0, l0), b = event_value(w, kind, which, q1, l1);
     if (!isfinite(a) || !isfinite(b))
         return;
-    if (kind == EF_EIG ? (a > 0) == (b > 0) : !(a > 0 && b <= 0))
+    if (kind == EF_EIG || kind == EF_TURN ? (a > 0) == (b > 0) : !(a > 0 && b <= 0))
         return;
     pk->s = h * a / (a - b), pk->kind = kind, pk->which = which, pk->fa = a, pk->fb = b;
     (*nc)++;
+}
+
+static void consider(pw *w, event_pick *pk, size_t *nc, ef_kind kind, size_t which,
+                     const double *q0, double l0, const double *q1, double l1, double h)
+{
+    consider_values(pk, nc, kind, which, event_value(w, kind, which, q0, l0),
+                    event_value(w, kind, which, q1, l1), h);
 }
 
 /* Corrector iterations allowed while locating, as a multiple of max_corrector,
@@ -734,7 +809,50 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
 }
 
 /* Outcomes of step_events(). */
-enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2 };
+enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2, EV_STOP = 3 };
+
+/* A fold of a path with follower loads, at the located state e->q: the
+   null vector v of the Jacobian is the tangent's state part there (J v = 0
+   where the tangent's load component is zero), unit; |J v| / |J| on the
+   moved coordinates; the signs of det of the tangent stiffness on either
+   side.  There is no index (no potential), no load alignment (the left null
+   vector of a non-symmetric J is not v) and no snap-through: the state a
+   structure snaps to under a non-conservative load is a question of its
+   dynamics.  Returns 0 if out of memory. */
+static int follower_fold(pw *w, tsg_event *e, const tsg_path_point *before,
+                         const tsg_path_point *after)
+{
+    size_t i, j;
+    double nv = 0, hv = 0, hn = 0;
+    e->eigvec = calloc(w->nq, sizeof *e->eigvec);
+    if (!e->eigvec)
+        return 0;
+    e->det_sign_before = before->det_sign;
+    e->det_sign_after = after->det_sign;
+    e->load_alignment = NAN;
+    e->hv_residual = NAN;
+    if (!tangent(w, e->q, e->load_factor, w->tlo, w->tturn))
+        return 1;
+    for (i = 0; i < w->na; i++)
+        nv += w->tturn[i] * w->tturn[i];
+    nv = sqrt(nv);
+    if (!(nv > 0))
+        return 1;
+    for (i = 0; i < w->na; i++)
+        e->eigvec[w->act[i]] = w->tturn[i] / nv;
+    /* tangent() evaluated the Jacobian at e->q */
+    for (i = 0; i < w->na; i++) {
+        double sum = 0;
+        for (j = 0; j < w->na; j++) {
+            double h = w->H[w->act[i] * w->nq + w->act[j]];
+            sum += h * e->eigvec[w->act[j]];
+            hn += h * h;
+        }
+        hv += sum * sum;
+    }
+    e->hv_residual = sqrt(hv / hn);
+    return 1;
+}
 
 /* Builds event e at the located state: which struts or ties, the value of
    its function, Pi, and for an eigenvalue the details. */
@@ -753,7 +871,10 @@ static void fill_event(pw *w, tsg_path_result *r, tsg_event *e, ef_kind kind, si
     else
         eigen_details(w, e, which, &r->pts[r->np - 2], &r->pts[r->np - 1]);
     evaluate(w, e->q, e->load_factor, 0);
-    tsg_energy(w->m, w->lv, e->q, &ev_pi, NULL, NULL);
+    if (w->follower)
+        ev_pi = NAN; /* no potential */
+    else
+        tsg_energy(w->m, w->lv, e->q, &ev_pi, NULL, NULL);
     e->pi = ev_pi;
 }
 
@@ -820,6 +941,8 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         k = index1 > prev->index ? prev->index : index1;
         consider(w, &c[nc], &nc, EF_EIG, k, q, lambda, q1, l1, hs);
     }
+    if (w->follower) /* a limit point: the load factor turns back */
+        consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
     if (nc == 0)
         return EV_NONE;
     qsort(c, nc, sizeof *c, by_arclength);
@@ -835,6 +958,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
                              : c[k].kind == EF_GROUND ? TSG_EVENT_GROUND
                              : c[k].kind == EF_STRUTS ? TSG_EVENT_STRUT_CONTACT
                              : c[k].kind == EF_TIE    ? TSG_EVENT_TIE_CONTACT
+                             : c[k].kind == EF_TURN   ? TSG_EVENT_FOLD
                              : (w->tau[w->na] > 0) != (w->tau1[w->na] > 0)
                                  ? TSG_EVENT_FOLD
                                  : TSG_EVENT_BIFURCATION,
@@ -843,6 +967,11 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             return -1;
         e->located = ok;
         fill_event(w, r, e, c[k].kind, c[k].which);
+        if (c[k].kind == EF_TURN && !follower_fold(w, e, &r->pts[r->np - 2],
+                                                   &r->pts[r->np - 1]))
+            return -1;
+        if (c[k].kind == EF_TURN && w->po->after_fold == TSG_AFTER_FOLD_JUMP)
+            return EV_STOP; /* no potential: nothing to snap to */
         if (e->kind == TSG_EVENT_FOLD && e->eigvec) {
             e->snap_q = malloc(nq * sizeof *e->snap_q);
             if (!e->snap_q)
@@ -918,6 +1047,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
         goto fail;
     }
     r->model = m;
+    r->follower = tsg_model_nfollower(m) > 0;
     if (p->start == TSG_START_UNLOADED) {
         if (!tsg_model_prism(m)) {
             say(msg, msglen, "start \"unloaded\" needs a prism");
@@ -957,6 +1087,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     w.o = o, w.po = po;
     w.radius = o->contact_radius * w.lmax;
     tsg_model_load_vector(m, 1.0, q, w.lv1);
+    memcpy(w.qref, q, nq * sizeof *q);
     /* the start: an equilibrium at lambda = 0 */
     if (correct(&w, q, &lambda, NULL, q, 0.0) < 0) {
         say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could not "
@@ -1035,6 +1166,16 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
             if (ev < 0) {
                 st = TSG_ENOMEM;
                 goto fail;
+            }
+            if (ev == EV_STOP) {
+                const tsg_event *f = &r->ev[r->ne - 1];
+                r->status = TSG_ENOCONV;
+                snprintf(r->message, sizeof r->message,
+                         "a fold of the follower load at load factor %.10g: past it there is "
+                         "no nearby equilibrium, and without a potential the state the "
+                         "structure snaps to is a question of its dynamics (--after-fold "
+                         "follow goes on along the branch)", f->load_factor);
+                break;
             }
             if (ev == EV_JUMPED) {
                 /* snapped through a fold, or switched branch: q, lambda and

@@ -28,7 +28,15 @@ static void series(const tsg_model *m, const double *q, double *z, double *len, 
         ten[i] = tsg_tie_tension(tsg_model_tie(m, i), len[i]);
 }
 
-static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t nq)
+/* What a path with follower loads is and is not (tsg_path_conservative). */
+static const char follower_note[] =
+    "non-conservative (follower load): Newton on the residuals with their non-symmetric "
+    "Jacobian (LU); no potential, so no Pi and no stability class (the eigenvalues of a "
+    "non-symmetric stiffness, or of its symmetric part, are no static test of stability: "
+    "that needs the structure's masses); det sign of the tangent stiffness per point";
+
+static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t nq,
+                       int conservative)
 {
     fprintf(out, "    {\"kind\": \"%s\", \"load_factor\": ", tsg_event_kind_name(e->kind));
     tsg_json_num(out, e->load_factor);
@@ -61,8 +69,13 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
             fputs("null", out);
         fputs(", \"hv_residual\": ", out);
         tsg_json_num(out, e->hv_residual);
-        fprintf(out, ", \"det_sign\": [%d, %d], \"index\": [%zu, %zu], \"load_alignment\": ",
-                e->det_sign_before, e->det_sign_after, e->index_before, e->index_after);
+        fprintf(out, ", \"det_sign\": [%d, %d], \"index\": ", e->det_sign_before,
+                e->det_sign_after);
+        if (conservative)
+            fprintf(out, "[%zu, %zu]", e->index_before, e->index_after);
+        else
+            fputs("null", out);
+        fputs(", \"load_alignment\": ", out);
         tsg_json_num(out, e->load_alignment);
     }
     if (e->kind == TSG_EVENT_FOLD) {
@@ -94,6 +107,12 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
     tsg_json_str(out, tsg_path_message(r));
     fputs(",\n  \"source\": ", out);
     tsg_json_str(out, problem ? tsg_problem_source(problem) : NULL);
+    fprintf(out, ",\n  \"conservative\": %s,\n  \"solver\": ",
+            tsg_path_conservative(r) ? "true" : "false");
+    tsg_json_str(out, tsg_path_conservative(r)
+                          ? "pseudo-arclength continuation, Newton on the residuals with the "
+                            "bordered Hessian of Pi (LU); stability from the Hessian's eigenvalues"
+                          : follower_note);
     fputs(",\n  \"ties\": [", out);
     for (i = 0; i < nt; i++) {
         fputs(i ? ", " : "", out);
@@ -101,7 +120,7 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
     }
     fputs("],\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
-        json_event(out, m, tsg_path_event(r, i), nq);
+        json_event(out, m, tsg_path_event(r, i), nq, tsg_path_conservative(r));
         fputs(i + 1 < tsg_path_nevents(r) ? ",\n" : "\n", out);
     }
     fputs("  ],\n  \"points\": [\n", out);
@@ -114,7 +133,11 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         tsg_json_num(out, p->pi);
         fputs(", \"min_eigenvalue\": ", out);
         tsg_json_num(out, p->min_eig);
-        fprintf(out, ", \"index\": %zu, \"residual_max\": ", p->index);
+        if (tsg_path_conservative(r))
+            fprintf(out, ", \"index\": %zu", p->index);
+        else
+            fputs(", \"index\": null", out);
+        fprintf(out, ", \"det_sign\": %d, \"residual_max\": ", p->det_sign);
         tsg_json_num(out, p->residual_max);
         fputs(", \"top_z\": ", out);
         tsg_json_nums(out, z, n);
@@ -146,7 +169,7 @@ tsg_status tsg_write_path_csv(FILE *out, const tsg_path_result *r)
     double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
     if (!z)
         return TSG_ENOMEM;
-    fputs("point,load_factor,pi,min_eigenvalue,index", out);
+    fputs("point,load_factor,pi,min_eigenvalue,index,det_sign,conservative", out);
     for (k = 0; k < n; k++)
         fprintf(out, ",A%zu_z", k + 1);
     for (k = 0; k < nt; k++)
@@ -161,7 +184,11 @@ tsg_status tsg_write_path_csv(FILE *out, const tsg_path_result *r)
         csv_num(out, p->load_factor);
         csv_num(out, p->pi);
         csv_num(out, p->min_eig);
-        fprintf(out, ",%zu", p->index);
+        if (tsg_path_conservative(r))
+            fprintf(out, ",%zu", p->index);
+        else
+            fputc(',', out); /* not defined without a potential */
+        fprintf(out, ",%d,%d", p->det_sign, tsg_path_conservative(r));
         for (k = 0; k < n + 2 * nt; k++)
             csv_num(out, z[k]);
         fputc('\n', out);
@@ -211,6 +238,8 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
             np ? tsg_path_point_at(r, np - 1)->load_factor : 0);
     fprintf(out, "  status:   %s\n", tsg_path_status(r) == TSG_OK ? "complete"
                                                                  : tsg_path_message(r));
+    if (!tsg_path_conservative(r))
+        fprintf(out, "  load:     %s\n", follower_note);
     fprintf(out, "\n  Events (%zu)\n", ne);
     for (i = 0; i < ne; i++) {
         const tsg_event *e = tsg_path_event(r, i);
@@ -228,6 +257,12 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
             break;
         case TSG_EVENT_FOLD:
         case TSG_EVENT_BIFURCATION:
+            if (!tsg_path_conservative(r)) {
+                fprintf(out, ": the load factor turns back (a limit point of the follower "
+                        "load; det sign %+d -> %+d); |Jv|/|J| = %.2g; no snap-through without a "
+                        "potential\n", e->det_sign_before, e->det_sign_after, e->hv_residual);
+                break;
+            }
             fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign %+d "
                     "-> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
                     e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
@@ -254,6 +289,15 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
                     e->threshold + e->value, e->value);
             break;
         }
+    }
+    if (!tsg_path_conservative(r)) {
+        fputs("\n  point  load factor  det sign  residual max  corrector  step\n", out);
+        for (i = 0; i < np; i++) {
+            const tsg_path_point *p = tsg_path_point_at(r, i);
+            fprintf(out, "  %5zu  %11.6g  %8d  %12.3g  %9d  %.3g\n", i, p->load_factor,
+                    p->det_sign, p->residual_max, p->corrector_iter, p->h);
+        }
+        return done(out);
     }
     fputs("\n  point  load factor           Pi   min eigenvalue  index  corrector  step\n", out);
     for (i = 0; i < np; i++) {

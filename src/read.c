@@ -811,7 +811,7 @@ static int read_ties(reader *r, const cJSON *v, const path *at, tsg_model *m,
 
 static const char *const load_keys[] = { "strut", "force", "at", "moment_eps", "moment_beta",
                                          "turning_force" };
-static const char *const turning_keys[] = { "magnitude", "offset_deg", "reference" };
+static const char *const turning_keys[] = { "magnitude", "offset_deg", "reference", "follow" };
 static const char *const fixed_keys[] = { "strut", "coords" };
 
 static const struct {
@@ -846,11 +846,25 @@ static int read_struts_selected(reader *r, const cJSON *v, const path *at, size_
     }
 }
 
+/* One of two words: *first = 1 for `one`, 0 for `other`; anything else is
+   an error naming both. */
+static int read_either(reader *r, const cJSON *v, const path *at, const char *one,
+                       const char *other, int *first)
+{
+    char expected[READ_VALUE_TEXT];
+    if (cJSON_IsString(v) && strcmp(v->valuestring, one) == 0)
+        return *first = 1, 1;
+    if (cJSON_IsString(v) && strcmp(v->valuestring, other) == 0)
+        return *first = 0, 1;
+    snprintf(expected, sizeof expected, "\"%s\" or \"%s\"", one, other);
+    return fail_expected(r, at, expected, v);
+}
+
 static int read_turning(reader *r, const cJSON *v, const path *at, tsg_load *load)
 {
     path pm = at_key(at, "magnitude"), po = at_key(at, "offset_deg"),
-         pr = at_key(at, "reference");
-    const cJSON *vm, *vo, *vr;
+         pr = at_key(at, "reference"), pf = at_key(at, "follow");
+    const cJSON *vm, *vo, *vr, *vf;
     double degrees = 0;
     if (!expect_object(r, v, at) || !check_keys(r, v, at, KEYS(turning_keys)) ||
         !(vm = require(r, v, at, "magnitude")) || !(vo = require(r, v, at, "offset_deg")) ||
@@ -860,13 +874,18 @@ static int read_turning(reader *r, const cJSON *v, const path *at, tsg_load *loa
     load->kind = TSG_LOAD_TURNING;
     load->offset = degrees * RAD_PER_DEG;
     load->reference = TSG_TOP;
+    load->follow = TSG_FOLLOW_STEPS;
     if ((vr = member(v, "reference")) != NULL) {
-        if (cJSON_IsString(vr) && strcmp(vr->valuestring, "top") == 0)
-            load->reference = TSG_TOP;
-        else if (cJSON_IsString(vr) && strcmp(vr->valuestring, "base") == 0)
-            load->reference = TSG_BASE;
-        else
-            return fail_expected(r, &pr, "\"top\" or \"base\"", vr);
+        int top;
+        if (!read_either(r, vr, &pr, "top", "base", &top))
+            return 0;
+        load->reference = top ? TSG_TOP : TSG_BASE;
+    }
+    if ((vf = member(v, "follow")) != NULL) {
+        int steps;
+        if (!read_either(r, vf, &pf, "steps", "continuous", &steps))
+            return 0;
+        load->follow = steps ? TSG_FOLLOW_STEPS : TSG_FOLLOW_CONTINUOUS;
     }
     return 1;
 }
