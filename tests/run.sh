@@ -334,6 +334,25 @@ EOF
             : >"$TMP/stdout"
             expect 2 empty "write error" "stdout write error (/dev/full): exit 2"
         fi
+        # tensegrity path (docs/path.md): contact events, and follower loads,
+        # which only path solves (docs/problem-format.md)
+        cli path problems/example1.json --to 1.2 </dev/null
+        expect 0 out "" "path example1 --to 1.2: exit 0"
+        check "path example1: struts 1 and 2 touch (strut contact event)" \
+            grep -q '^  strut contact  at load factor .*: struts 1 and 2 touch' "$TMP/stdout"
+        sed 's/"reference": "top" }/"reference": "top", "follow": "continuous" }/' \
+            problems/example3.json >"$TMP/follower.json"
+        cli solve "$TMP/follower.json" </dev/null
+        expect 2 empty "solve cannot solve a follower load" \
+            "solve refuses a follower load: exit 2, no output"
+        cli path "$TMP/follower.json" </dev/null
+        expect 1 out "" "path with a follower load: ends at its fold, exit 1"
+        check "path with a follower load: the report says how it was solved" \
+            grep -q '^  load:     non-conservative (follower load): Newton on the residuals' \
+            "$TMP/stdout"
+        cli path "$TMP/follower.json" --json </dev/null
+        check "path with a follower load: JSON \"conservative\": false" \
+            grep -q '^  "conservative": false,$' "$TMP/stdout"
     fi
 fi
 
