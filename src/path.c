@@ -134,6 +134,9 @@ typedef struct {
     double *qs2;   /* the corrector's state before a step */
     double *qlo, *tlo, *tau1s; /* locate: the bracket's near end, its tangent */
     double *pe, *pa; /* bases and tops (3n each), for the contact events */
+    double *cv;      /* 3 (n^2 + nties n): the contact functions at the path
+                        point, at the new point, at a trial of locate() */
+    int cv_fresh;    /* the first block is that of the current path point */
     double lmax;     /* the longest strut */
     event_pick *cand; /* candidate events of one step */
     double *qnew, lnew; /* the state the path goes on from after a jump */
@@ -179,6 +182,7 @@ static void pw_free(pw *w)
     free(w->tau1s);
     free(w->pe);
     free(w->pa);
+    free(w->cv);
     free(w->cand);
     free(w->qnew);
     free(w->qref);
@@ -229,6 +233,7 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
         /* ties, tops, strut pairs, tie-strut pairs and one eigenvalue */
         size_t nt = tsg_model_nties(m), ncand = nt + n + n * n + nt * n + 1;
         w->cand = calloc(ncand, sizeof *w->cand);
+        w->cv = calloc(3 * (n * n + nt * n), sizeof *w->cv);
     }
     w->qnew = calloc(nq, sizeof *w->qnew);
     w->qref = calloc(nq, sizeof *w->qref);
@@ -236,7 +241,7 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
     w->follower = tsg_model_nfollower(m) > 0;
     w->K = calloc(w->follower ? nq * nq : 1, sizeof *w->K);
     w->perma = gsl_permutation_alloc(na ? na : 1);
-    if (!w->qref || !w->tturn || !w->K || !w->perma || !w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
+    if (!w->cv || !w->qref || !w->tturn || !w->K || !w->perma || !w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
         !w->H || !w->J || !w->rhs || !w->dy || !w->perm || !w->Ha || !w->evec || !w->eval ||
         !w->ew || !w->qs || !w->qt || !w->qt2 || !w->tau || !w->tau1 || !w->taus)
         return 0;
@@ -550,24 +555,31 @@ static tsg_event *push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, con
 /* -------------------------------------------------------------- events */
 
 
-/* Contact event functions (tsg_contact.h): for EF_STRUTS, which = i n + j
-   (struts i < j), the distance of their axes minus two strut radii; for
-   EF_TIE, which = l n + j, the distance of tie l from the axis of strut j
-   (one it does not end on) minus one radius.  Segment distances are
-   continuous in q, so a sign change brackets the touch. */
-static double contact_value(pw *w, ef_kind kind, size_t which, const double *q)
+/* Contact event functions (tsg_contact.h) at q into v: v[i n + j] for
+   struts i < j, the distance of their axes minus two strut radii; then
+   v[n n + l n + j] for tie l and a strut j it does not end on, the distance
+   of the tie from the strut's axis minus one radius (other entries are left
+   alone).  Segment distances are continuous in q, so a sign change brackets
+   the touch. */
+static void contact_all(pw *w, const double *q, double *v)
 {
-    const size_t i = which / w->n, j = which % w->n;
+    const size_t n = w->n, nt = tsg_model_nties(w->m);
     double *E = w->pe, *A = w->pa;
+    size_t i, j;
     tsg_model_points(w->m, q, E, A);
-    if (kind == EF_STRUTS)
-        return tsg_segment_distance(E + 3 * i, A + 3 * i, E + 3 * j, A + 3 * j, NULL, NULL) -
-               2 * w->radius;
-    {
+    for (i = 0; i < n; i++)
+        for (j = i + 1; j < n; j++)
+            v[i * n + j] =
+                tsg_segment_distance(E + 3 * i, A + 3 * i, E + 3 * j, A + 3 * j, NULL, NULL) -
+                2 * w->radius;
+    for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(w->m, i);
         const double *p = (t->end1 == TSG_TOP ? A : E) + 3 * t->strut1;
         const double *r = (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2;
-        return tsg_segment_distance(p, r, E + 3 * j, A + 3 * j, NULL, NULL) - w->radius;
+        for (j = 0; j < n; j++)
+            if (j != t->strut1 && j != t->strut2)
+                v[n * n + i * n + j] =
+                    tsg_segment_distance(p, r, E + 3 * j, A + 3 * j, NULL, NULL) - w->radius;
     }
 }
 
@@ -575,8 +587,12 @@ static double contact_value(pw *w, ef_kind kind, size_t which, const double *q)
    smallest eigenvalue, or a contact distance minus its threshold. */
 static double event_value(pw *w, ef_kind kind, size_t which, const double *q, double lambda)
 {
-    if (kind == EF_STRUTS || kind == EF_TIE)
-        return contact_value(w, kind, which, q);
+    if (kind == EF_STRUTS || kind == EF_TIE) {
+        /* locating (beside a corrector, cheap): the third block of cv */
+        double *v = w->cv + 2 * (w->n * w->n + tsg_model_nties(w->m) * w->n);
+        contact_all(w, q, v);
+        return v[(kind == EF_TIE ? w->n * w->n : 0) + which];
+    }
     if (kind == EF_TURN) /* oriented along the bracket's near end, w->tlo */
         return tangent(w, q, lambda, w->tlo, w->tturn) ? w->tturn[w->na] : NAN;
     if (kind == EF_SLACK) {
@@ -927,13 +943,22 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
     for (i = 0; i < n; i++)
         consider(w, &c[nc], &nc, EF_GROUND, i, q, lambda, q1, l1, hs);
     if (w->radius > 0) {
+        /* every contact function at both points, the geometry once each;
+           those at q are the last step's at its new point, unless the path
+           jumped since */
+        double *va = w->cv, *vb = w->cv + n * n + nt * n;
+        if (!w->cv_fresh)
+            contact_all(w, q, va);
+        contact_all(w, q1, vb);
         for (i = 0; i < n; i++)
             for (j = i + 1; j < n; j++)
-                consider(w, &c[nc], &nc, EF_STRUTS, i * n + j, q, lambda, q1, l1, hs);
+                consider_values(&c[nc], &nc, EF_STRUTS, i * n + j, va[i * n + j],
+                                vb[i * n + j], hs);
         for (i = 0; i < nt; i++)
             for (j = 0; j < n; j++)
                 if (j != tsg_model_tie(m, i)->strut1 && j != tsg_model_tie(m, i)->strut2)
-                    consider(w, &c[nc], &nc, EF_TIE, i * n + j, q, lambda, q1, l1, hs);
+                    consider_values(&c[nc], &nc, EF_TIE, i * n + j, va[n * n + i * n + j],
+                                    vb[n * n + i * n + j], hs);
     }
     if (spectrum(w, q1, l1, &index1, &ds1) && index1 != prev->index) {
         /* the eigenvalue that crosses: number prev->index going negative, or
@@ -943,6 +968,9 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
     }
     if (w->follower) /* a limit point: the load factor turns back */
         consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
+    /* the path goes on from q1 unless an event below makes it jump */
+    memcpy(w->cv, w->cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->cv);
+    w->cv_fresh = w->radius > 0;
     if (nc == 0)
         return EV_NONE;
     qsort(c, nc, sizeof *c, by_arclength);
@@ -989,6 +1017,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
                         return -1;
                     if (!tangent(w, w->qnew, w->lnew, NULL, w->tau))
                         return -1;
+                    w->cv_fresh = 0;
                     return EV_JUMPED;
                 }
             }
@@ -997,6 +1026,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             switch_branch(w, e->q, e->load_factor, e->eigvec)) {
             if (!push_point(r, w, w->qnew, w->lnew, 0, w->po->h_start))
                 return -1;
+            w->cv_fresh = 0;
             return EV_JUMPED;
         }
     }
