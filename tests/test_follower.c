@@ -10,6 +10,7 @@
 
 #include "test.h"
 #include "tsg.h"
+#include "test_problem.h"
 #include "tsg_follower.h"
 
 /* Example 3 (problems/example3.json, Table 4.17): six struts of 80 mm, bases
@@ -136,11 +137,42 @@ static double qdiff(const double *a, const double *b)
     return d;
 }
 
+/* problems/example3.json with its turning force made a true follower load
+   ("follow": "continuous" added to its turning_force), read as a problem. */
+static tsg_problem *example3_follower(void)
+{
+    static const char key[] = "\"reference\": \"top\" }";
+    static const char with[] = "\"reference\": \"top\", \"follow\": \"continuous\" }";
+    FILE *f = fopen("problems/example3.json", "rb");
+    char text[8192], out[8400], *at;
+    size_t len;
+    tsg_problem *p = NULL;
+    tsg_error err;
+    if (!f) {
+        test_int(0, 1, "open problems/example3.json");
+        return NULL;
+    }
+    len = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[len] = '\0';
+    at = strstr(text, key);
+    if (!at) {
+        test_int(0, 1, "problems/example3.json has a turning_force with \"reference\": \"top\"");
+        return NULL;
+    }
+    snprintf(out, sizeof out, "%.*s%s%s", (int)(at - text), text, with, at + strlen(key));
+    if (tsg_read_problem_string(out, strlen(out), "example3 follower", &p, &err) != TSG_OK)
+        test_int(0, 1, "read example3 with a follower load: %s", err.message);
+    return p;
+}
+
 static void follower_path(void)
 {
-    /* below the follower's limit point (about 0.468, below): a complete path */
-    const double L = 0.3;
-    tsg_problem *p = example3_at(1.0, 1, TSG_FOLLOW_CONTINUOUS);
+    /* below the follower's limit point (about 0.468, below): a complete path
+       to a quarter of Example 3's load (4 N per top), where the thesis' own
+       first step ends */
+    const double L = 0.25;
+    tsg_problem *p = example3_follower();
     tsg_path_options po;
     tsg_path_result *r = NULL;
     const tsg_path_point *last;
@@ -151,6 +183,7 @@ static void follower_path(void)
     if (!p)
         return;
     m = tsg_problem_model_const(p);
+    test_int((long)tsg_model_nfollower(m), 6, "example3 follower: six follower loads");
     tsg_path_options_default(&po);
     po.lambda_end = L;
     test_int(tsg_path(p, &po, &r, msg, sizeof msg), TSG_OK,
@@ -184,15 +217,20 @@ static void follower_path(void)
             "from verify.c's residuals at each point's own load directions");
     last = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
     test_abs(last->load_factor, L, 1e-12, "example3 follower: the path ends at %g", L);
-    /* the thesis' stepwise turning load (direction from the previous step's
-       tops) approaches the follower as its steps shrink: the lag of the
-       direction is one step, so the difference is O(1/N) */
+    /* the thesis' stepwise turning load (problems/example3.json, direction
+       from the previous step's tops), solved by tsg_solve in N steps, at its
+       step N / 4 (load factor 1/4): it approaches the follower as the steps
+       shrink; the direction lags one step, so the difference is O(1/N) */
     for (i = 0; i < 4; i++) {
-        tsg_problem *ps = example3_at(L, N[i], TSG_FOLLOW_STEPS);
+        tsg_problem *ps = load("problems/example3.json");
         tsg_result *s = NULL;
         d[i] = NAN;
-        if (ps && tsg_solve(ps, &s, NULL, 0) == TSG_OK)
-            d[i] = qdiff(tsg_result_step(s, tsg_result_nsteps(s) - 1)->q, last->q);
+        if (ps && tsg_problem_set_steps(ps, N[i]) == TSG_OK &&
+            tsg_solve(ps, &s, NULL, 0) == TSG_OK && tsg_result_nsteps(s) > N[i] / 4) {
+            const tsg_step *st = tsg_result_step(s, N[i] / 4);
+            if (fabs(st->load_factor - L) < 1e-15)
+                d[i] = qdiff(st->q, last->q);
+        }
         tsg_result_free(s);
         tsg_problem_free(ps);
         printf("# example3 at load factor %g: %3zu steps, largest angle difference from the "
@@ -202,7 +240,8 @@ static void follower_path(void)
         test_rel(d[i] * (double)N[i], d[i - 1] * (double)N[i - 1], 0.1,
                  "example3: N x difference steady from %zu to %zu steps (first order in 1/N)",
                  N[i - 1], N[i]);
-    test_le(d[3], 1e-3, "example3: 256 steps within 1e-3 rad of the follower");
+    test_le(d[3], d[0] / 32, "example3: 64 times the steps bring the stepwise state more "
+            "than 32 times closer to the follower (rad)");
     tsg_path_result_free(r);
     tsg_problem_free(p);
 }
@@ -212,7 +251,7 @@ static void follower_fold(void)
     /* Example 3's follower load to the thesis' 16 N: the load factor turns
        back first -- a limit point of the non-conservative load -- and the
        path stops there (no potential, nothing to snap to) */
-    tsg_problem *p = example3_at(1.0, 1, TSG_FOLLOW_CONTINUOUS);
+    tsg_problem *p = example3_follower();
     tsg_path_options po;
     tsg_path_result *r = NULL;
     const tsg_event *e = NULL;
