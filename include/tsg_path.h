@@ -48,9 +48,11 @@ typedef enum {
     TSG_EVENT_SLACK = 0,       /* a tie reaches its free length */
     TSG_EVENT_GROUND = 1,      /* a top reaches the floor */
     TSG_EVENT_FOLD = 2,        /* an eigenvalue crosses zero where the load
-                                  factor turns back: a limit point */
+                                  factor turns back: a limit point (follower
+                                  loads: the load factor turns back) */
     TSG_EVENT_BIFURCATION = 3, /* an eigenvalue crosses zero with the load factor
-                                  going on: a branch crossing */
+                                  going on: a branch crossing (follower loads:
+                                  det of the tangent stiffness changes sign) */
     TSG_EVENT_NO_CONVERGENCE = 4, /* the step fell below h_min: the path ends */
     TSG_EVENT_STRUT_CONTACT = 5,  /* two struts touch: their axes come within
                                      two strut radii (tsg_contact.h; radius
@@ -82,9 +84,12 @@ typedef struct {
                              failed and the state is the point after it */
     /* FOLD and BIFURCATION */
     double *eigvec;       /* 4n: the critical eigenvector (unit, on the held
-                             coordinates, zero elsewhere) */
-    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this */
-    int det_sign_before, det_sign_after; /* sign of det H on either side */
+                             coordinates, zero elsewhere); follower loads: a
+                             null vector of the Jacobian */
+    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this
+                             (follower loads: |J v| / |J|) */
+    int det_sign_before, det_sign_after; /* sign of det H on either side
+                                            (follower loads: of det(-J)) */
     size_t index_before, index_after;   /* negative eigenvalues on either side */
     double load_alignment; /* |dg/dlambda . v| / |dg/dlambda|: 0 at a symmetric
                               bifurcation, not at a fold */
@@ -130,8 +135,10 @@ const char *tsg_path_message(const tsg_path_result *result);
    (tsg_model_nfollower() > 0): then the path was solved by Newton on the
    residuals with their non-symmetric Jacobian, points and events carry no
    Pi (NaN), no eigenvalues (NaN) and no index, det_sign is that of the
-   tangent stiffness -df/dq, and folds are found where the load factor turns
-   back (the tangent's load component crosses zero), with no snap-through. */
+   tangent stiffness -df/dq; folds are found where the load factor turns
+   back (the tangent's load component crosses zero), with no snap-through,
+   and bifurcations where det of the tangent stiffness changes sign with the
+   load going on (docs/path.md). */
 int tsg_path_conservative(const tsg_path_result *result);
 
 /* Follows the problem's load from its start (the problem's steps are not

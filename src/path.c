@@ -103,8 +103,10 @@ const char *tsg_path_message(const tsg_path_result *r)
 /* Event functions: a tie's extension, a top's height, an eigenvalue, the
    distance of two struts or of a tie and a strut minus its threshold, and
    (with follower loads, which have no Hessian of a potential) the load
-   component of the unit tangent, zero where the load factor turns back. */
-typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN } ef_kind;
+   component of the unit tangent, zero where the load factor turns back,
+   and the determinant of the tangent stiffness over the product of its
+   rows' norms (Hadamard: between -1 and 1), zero where it is singular. */
+typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN, EF_DET } ef_kind;
 
 /* An event function that reaches its bound between two accepted points. */
 typedef struct {
@@ -313,6 +315,37 @@ static int jacobian_det_sign(pw *w, const double *q, double lambda)
         neg += w->Ha[i * na + i] < 0;
     }
     return sg * (neg % 2 ? -1 : 1);
+}
+
+/* For a path with follower loads: det of the tangent stiffness on the moved
+   coordinates over the product of the norms of its rows (|.| <= 1 by
+   Hadamard's inequality), continuous in q; NaN if it cannot be evaluated. */
+static double jacobian_det_scaled(pw *w, const double *q, double lambda)
+{
+    const size_t na = w->na;
+    size_t i, j;
+    int sg = 0;
+    double d = 1;
+    gsl_matrix_view A = gsl_matrix_view_array(w->Ha, na, na);
+    if (na == 0 || evaluate(w, q, lambda, 1) != TSG_OK)
+        return NAN;
+    for (i = 0; i < na; i++) {
+        double rn = 0;
+        for (j = 0; j < na; j++) {
+            double h = w->H[w->act[i] * w->nq + w->act[j]];
+            w->Ha[i * na + j] = h;
+            rn += h * h;
+        }
+        if (!(rn > 0))
+            return 0;
+        for (j = 0; j < na; j++)
+            w->Ha[i * na + j] /= sqrt(rn);
+    }
+    if (gsl_linalg_LU_decomp(&A.matrix, w->perma, &sg) != GSL_SUCCESS)
+        return NAN;
+    for (i = 0; i < na; i++)
+        d *= w->Ha[i * na + i];
+    return sg * d;
 }
 
 /* Solves the bordered system [H_aa g_l; row] d = rhs (na + 1). */
@@ -593,6 +626,8 @@ static double event_value(pw *w, ef_kind kind, size_t which, const double *q, do
         contact_all(w, q, v);
         return v[(kind == EF_TIE ? w->n * w->n : 0) + which];
     }
+    if (kind == EF_DET)
+        return jacobian_det_scaled(w, q, lambda);
     if (kind == EF_TURN) /* oriented along the bracket's near end, w->tlo */
         return tangent(w, q, lambda, w->tlo, w->tturn) ? w->tturn[w->na] : NAN;
     if (kind == EF_SLACK) {
@@ -627,7 +662,8 @@ static void consider_values(event_pick *pk, size_t *nc, ef_kind kind, size_t whi
 {
     if (!isfinite(a) || !isfinite(b))
         return;
-    if (kind == EF_EIG || kind == EF_TURN ? (a > 0) == (b > 0) : !(a > 0 && b <= 0))
+    if (kind == EF_EIG || kind == EF_TURN || kind == EF_DET ? (a > 0) == (b > 0)
+                                                            : !(a > 0 && b <= 0))
         return;
     pk->s = h * a / (a - b), pk->kind = kind, pk->which = which, pk->fa = a, pk->fb = b;
     (*nc)++;
@@ -827,17 +863,20 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
 /* Outcomes of step_events(). */
 enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2, EV_STOP = 3 };
 
-/* A fold of a path with follower loads, at the located state e->q: the
-   null vector v of the Jacobian is the tangent's state part there (J v = 0
-   where the tangent's load component is zero), unit; |J v| / |J| on the
-   moved coordinates; the signs of det of the tangent stiffness on either
-   side.  There is no index (no potential), no load alignment (the left null
-   vector of a non-symmetric J is not v) and no snap-through: the state a
-   structure snaps to under a non-conservative load is a question of its
-   dynamics.  Returns 0 if out of memory. */
-static int follower_fold(pw *w, tsg_event *e, const tsg_path_point *before,
-                         const tsg_path_point *after)
+/* A fold or bifurcation of a path with follower loads, at the located
+   state e->q: the null vector v of the Jacobian, unit -- at a fold the
+   tangent's state part (J v = 0 where the tangent's load component is
+   zero), at a bifurcation the right singular vector of the least singular
+   value -- with |J v| / |J| on the moved coordinates and the signs of det of
+   the tangent stiffness on either side.  There is no index (no potential),
+   no load alignment (the left null vector of a non-symmetric J is not v)
+   and no snap-through: the state a structure snaps to under a
+   non-conservative load is a question of its dynamics.  Returns 0 if out of
+   memory. */
+static int follower_critical(pw *w, tsg_event *e, ef_kind kind, const tsg_path_point *before,
+                             const tsg_path_point *after)
 {
+    const size_t na = w->na;
     size_t i, j;
     double nv = 0, hv = 0, hn = 0;
     e->eigvec = calloc(w->nq, sizeof *e->eigvec);
@@ -847,19 +886,38 @@ static int follower_fold(pw *w, tsg_event *e, const tsg_path_point *before,
     e->det_sign_after = after->det_sign;
     e->load_alignment = NAN;
     e->hv_residual = NAN;
-    if (!tangent(w, e->q, e->load_factor, w->tlo, w->tturn))
+    if (kind == EF_TURN) {
+        if (!tangent(w, e->q, e->load_factor, w->tlo, w->tturn))
+            return 1;
+        for (i = 0; i < na; i++)
+            nv += w->tturn[i] * w->tturn[i];
+        nv = sqrt(nv);
+        if (!(nv > 0))
+            return 1;
+        for (i = 0; i < na; i++)
+            e->eigvec[w->act[i]] = w->tturn[i] / nv;
+    } else {
+        /* SVD of the na x na Jacobian: A = U S V^T, V's last column */
+        gsl_matrix_view A = gsl_matrix_view_array(w->Ha, na, na);
+        gsl_matrix_view V = gsl_matrix_view_array(w->evec, na, na);
+        gsl_vector_view S = gsl_vector_view_array(w->eval, na);
+        gsl_vector_view work = gsl_vector_view_array(w->dy, na);
+        if (na == 0 || evaluate(w, e->q, e->load_factor, 1) != TSG_OK)
+            return 1;
+        for (i = 0; i < na; i++)
+            for (j = 0; j < na; j++)
+                w->Ha[i * na + j] = w->H[w->act[i] * w->nq + w->act[j]];
+        if (gsl_linalg_SV_decomp(&A.matrix, &V.matrix, &S.vector, &work.vector) != GSL_SUCCESS)
+            return 1;
+        for (i = 0; i < na; i++)
+            e->eigvec[w->act[i]] = w->evec[i * na + na - 1];
+    }
+    /* |J v| / |J| with J evaluated again at e->q */
+    if (evaluate(w, e->q, e->load_factor, 1) != TSG_OK)
         return 1;
-    for (i = 0; i < w->na; i++)
-        nv += w->tturn[i] * w->tturn[i];
-    nv = sqrt(nv);
-    if (!(nv > 0))
-        return 1;
-    for (i = 0; i < w->na; i++)
-        e->eigvec[w->act[i]] = w->tturn[i] / nv;
-    /* tangent() evaluated the Jacobian at e->q */
-    for (i = 0; i < w->na; i++) {
+    for (i = 0; i < na; i++) {
         double sum = 0;
-        for (j = 0; j < w->na; j++) {
+        for (j = 0; j < na; j++) {
             double h = w->H[w->act[i] * w->nq + w->act[j]];
             sum += h * e->eigvec[w->act[j]];
             hn += h * h;
@@ -966,8 +1024,14 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         k = index1 > prev->index ? prev->index : index1;
         consider(w, &c[nc], &nc, EF_EIG, k, q, lambda, q1, l1, hs);
     }
-    if (w->follower) /* a limit point: the load factor turns back */
-        consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
+    if (w->follower) {
+        /* a limit point: the load factor turns back; or, with the load going
+           on, the tangent stiffness singular: a bifurcation */
+        if ((w->tau[w->na] > 0) != (w->tau1[w->na] > 0))
+            consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
+        else
+            consider(w, &c[nc], &nc, EF_DET, 0, q, lambda, q1, l1, hs);
+    }
     /* the path goes on from q1 unless an event below makes it jump */
     memcpy(w->cv, w->cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->cv);
     w->cv_fresh = w->radius > 0;
@@ -987,6 +1051,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
                              : c[k].kind == EF_STRUTS ? TSG_EVENT_STRUT_CONTACT
                              : c[k].kind == EF_TIE    ? TSG_EVENT_TIE_CONTACT
                              : c[k].kind == EF_TURN   ? TSG_EVENT_FOLD
+                             : c[k].kind == EF_DET    ? TSG_EVENT_BIFURCATION
                              : (w->tau[w->na] > 0) != (w->tau1[w->na] > 0)
                                  ? TSG_EVENT_FOLD
                                  : TSG_EVENT_BIFURCATION,
@@ -995,8 +1060,8 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             return -1;
         e->located = ok;
         fill_event(w, r, e, c[k].kind, c[k].which);
-        if (c[k].kind == EF_TURN && !follower_fold(w, e, &r->pts[r->np - 2],
-                                                   &r->pts[r->np - 1]))
+        if ((c[k].kind == EF_TURN || c[k].kind == EF_DET) &&
+            !follower_critical(w, e, c[k].kind, &r->pts[r->np - 2], &r->pts[r->np - 1]))
             return -1;
         if (c[k].kind == EF_TURN && w->po->after_fold == TSG_AFTER_FOLD_JUMP)
             return EV_STOP; /* no potential: nothing to snap to */

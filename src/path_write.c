@@ -258,9 +258,12 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
         case TSG_EVENT_FOLD:
         case TSG_EVENT_BIFURCATION:
             if (!tsg_path_conservative(r)) {
-                fprintf(out, ": the load factor turns back (a limit point of the follower "
-                        "load; det sign %+d -> %+d); |Jv|/|J| = %.2g; no snap-through without a "
-                        "potential\n", e->det_sign_before, e->det_sign_after, e->hv_residual);
+                fprintf(out, ": %s (det sign %+d -> %+d); |Jv|/|J| = %.2g%s\n",
+                        e->kind == TSG_EVENT_FOLD
+                            ? "the load factor turns back (a limit point of the follower load)"
+                            : "the tangent stiffness is singular with the load going on",
+                        e->det_sign_before, e->det_sign_after, e->hv_residual,
+                        e->kind == TSG_EVENT_FOLD ? "; no snap-through without a potential" : "");
                 break;
             }
             fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign %+d "

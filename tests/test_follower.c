@@ -246,6 +246,37 @@ static void follower_path(void)
     tsg_problem_free(p);
 }
 
+/* J v = 0 at event e (state e->q, load factor e->load_factor, vector
+   e->eigvec) by differences of the residuals along v, not the analytic
+   Jacobian, on the free coordinates (eps, beta; Example 3's bases are
+   fixed): |f(q + h v) - f(q - h v)| / (2 h) against the largest
+   |df_i/dq_k|; h = 1e-6 leaves truncation and round-off near 1e-10 of it. */
+static void check_null_vector(const tsg_model *m, const double *q0, const tsg_event *e,
+                              const char *label)
+{
+    double qp[24], qm[24], lv[48], fp[24], fm[24], f0[24], jv = 0, fs = 0, h = 1e-6;
+    size_t k, i;
+    for (k = 0; k < 24; k++)
+        qp[k] = e->q[k] + h * e->eigvec[k], qm[k] = e->q[k] - h * e->eigvec[k];
+    tsg_follower_residual(m, e->load_factor, q0, qp, lv, fp, NULL);
+    tsg_follower_residual(m, e->load_factor, q0, qm, lv, fm, NULL);
+    tsg_follower_residual(m, e->load_factor, q0, e->q, lv, f0, NULL);
+    for (k = 0; k < 24; k++) {
+        double qq[24], g[24];
+        if (k % 4 < 2)
+            continue;
+        jv = fmax(jv, fabs(fp[k] - fm[k]) / (2 * h));
+        memcpy(qq, e->q, sizeof qq);
+        qq[k] += h;
+        tsg_follower_residual(m, e->load_factor, q0, qq, lv, g, NULL);
+        for (i = 0; i < 24; i++)
+            if (i % 4 >= 2)
+                fs = fmax(fs, fabs(g[i] - f0[i]) / h);
+    }
+    test_le(jv / fs, 1e-6, "%s: J v = 0 by differences of the residuals (|Jv| / largest "
+            "|J_ik|)", label);
+}
+
 static void follower_fold(void)
 {
     /* Example 3's follower load to the thesis' 16 N: the load factor turns
@@ -270,8 +301,6 @@ static void follower_fold(void)
     if (e) {
         const tsg_model *m = tsg_problem_model_const(p);
         const double *q0 = tsg_path_point_at(r, 0)->q;
-        double qp[24], qm[24], lv[48], fp[24], fm[24], f0[24], jv = 0, fs = 0, h = 1e-6;
-        size_t k;
         const tsg_path_point *a = tsg_path_point_at(r, e->point);
         const tsg_path_point *b = tsg_path_point_at(r, e->point + 1);
         test_int(e->located, 1, "example3 follower fold: located");
@@ -280,30 +309,47 @@ static void follower_fold(void)
                 "... above the points on either side (the load factor turns back)");
         test_le(fabs(e->value), 1e-8, "example3 follower fold: the tangent's load component "
                 "is zero there");
-        /* J v = 0 by differences of f along v (not the analytic Jacobian),
-           on the free coordinates (eps, beta; the bases are fixed):
-           |f(q + h v) - f(q - h v)| / (2 h) against the largest |df_i/dq_k|;
-           h = 1e-6 leaves truncation and round-off near 1e-10 of it */
-        for (k = 0; k < 24; k++)
-            qp[k] = e->q[k] + h * e->eigvec[k], qm[k] = e->q[k] - h * e->eigvec[k];
-        tsg_follower_residual(m, e->load_factor, q0, qp, lv, fp, NULL);
-        tsg_follower_residual(m, e->load_factor, q0, qm, lv, fm, NULL);
-        for (k = 0; k < 24; k++) {
-            double qq[24], g[24];
-            if (k % 4 >= 2) /* the equations of the free coordinates */
-                jv = fmax(jv, fabs(fp[k] - fm[k]) / (2 * h));
-            memcpy(qq, e->q, sizeof qq);
-            qq[k] += h;
-            tsg_follower_residual(m, e->load_factor, q0, qq, lv, g, NULL);
-            tsg_follower_residual(m, e->load_factor, q0, e->q, lv, f0, NULL);
-            if (k % 4 >= 2)
-                for (i = 0; i < 24; i++)
-                    if (i % 4 >= 2)
-                        fs = fmax(fs, fabs(g[i] - f0[i]) / h);
-        }
-        test_le(jv / fs, 1e-6, "example3 follower fold: J v = 0 by differences of the "
-                "residuals (|Jv| / largest |J_ik|)");
+        check_null_vector(m, q0, e, "example3 follower fold");
         test_int(e->snap, 0, "example3 follower fold: no snap-through without a potential");
+    }
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
+static void follower_bifurcation(void)
+{
+    /* with steps of at most 0.05 the tangent stiffness is seen to turn
+       singular with the load still rising, just before the fold: a
+       bifurcation of the non-conservative problem */
+    tsg_problem *p = example3_follower();
+    tsg_path_options po;
+    tsg_path_result *r = NULL;
+    const tsg_event *e = NULL, *fold = NULL;
+    char msg[256] = "";
+    size_t i;
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    po.h_max = 0.05;
+    tsg_path(p, &po, &r, msg, sizeof msg);
+    for (i = 0; r && i < tsg_path_nevents(r); i++) {
+        if (tsg_path_event(r, i)->kind == TSG_EVENT_BIFURCATION && !e)
+            e = tsg_path_event(r, i);
+        if (tsg_path_event(r, i)->kind == TSG_EVENT_FOLD && !fold)
+            fold = tsg_path_event(r, i);
+    }
+    test_int(e != NULL, 1, "example3 follower, h_max 0.05: a bifurcation is reported");
+    if (e) {
+        test_int(e->located, 1, "example3 follower bifurcation: located");
+        test_le(fabs(e->value), 1e-8, "example3 follower bifurcation: the scaled determinant "
+                "is zero there");
+        test_int(e->det_sign_before * e->det_sign_after, -1, "example3 follower bifurcation: "
+                 "det of the tangent stiffness changes sign");
+        if (fold)
+            test_le(e->load_factor, fold->load_factor, "example3 follower bifurcation: below "
+                    "the fold");
+        check_null_vector(tsg_problem_model_const(p), tsg_path_point_at(r, 0)->q, e,
+                          "example3 follower bifurcation");
     }
     tsg_path_result_free(r);
     tsg_problem_free(p);
@@ -329,6 +375,7 @@ int main(void)
     jacobian_fd();
     follower_path();
     follower_fold();
+    follower_bifurcation();
     refusals();
     return test_summary("follower");
 }
