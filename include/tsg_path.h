@@ -48,10 +48,18 @@ typedef enum {
     TSG_EVENT_SLACK = 0,       /* a tie reaches its free length */
     TSG_EVENT_GROUND = 1,      /* a top reaches the floor */
     TSG_EVENT_FOLD = 2,        /* an eigenvalue crosses zero where the load
-                                  factor turns back: a limit point */
+                                  factor turns back: a limit point (follower
+                                  loads: the load factor turns back) */
     TSG_EVENT_BIFURCATION = 3, /* an eigenvalue crosses zero with the load factor
-                                  going on: a branch crossing */
-    TSG_EVENT_NO_CONVERGENCE = 4 /* the step fell below h_min: the path ends */
+                                  going on: a branch crossing (follower loads:
+                                  det of the tangent stiffness changes sign) */
+    TSG_EVENT_NO_CONVERGENCE = 4, /* the step fell below h_min: the path ends */
+    TSG_EVENT_STRUT_CONTACT = 5,  /* two struts touch: their axes come within
+                                     two strut radii (tsg_contact.h; radius
+                                     options.contact_radius times the longest
+                                     strut) */
+    TSG_EVENT_TIE_CONTACT = 6     /* a tie touches a strut it does not end on:
+                                     within one strut radius of its axis */
 } tsg_event_kind;
 
 const char *tsg_event_kind_name(tsg_event_kind kind);
@@ -61,7 +69,14 @@ typedef struct {
     tsg_event_kind kind;
     double load_factor;   /* where it happens, located to event_tol */
     size_t point;         /* the path point after which it happens */
-    size_t which;         /* the tie (SLACK) or strut (GROUND), 0-based */
+    size_t which;         /* 0-based: the tie (SLACK), the strut (GROUND),
+                             the first strut (STRUT_CONTACT) or the tie
+                             (TIE_CONTACT) */
+    size_t other;         /* 0-based: the second strut (STRUT_CONTACT) or the
+                             strut the tie touches (TIE_CONTACT); 0 otherwise */
+    double threshold;     /* CONTACT: the distance at which they touch (two
+                             radii for struts, one for a tie); value is the
+                             axes' distance minus it */
     double *q;            /* 4n: the state at the event */
     double value;         /* the event function there (extension, height or
                              eigenvalue): zero to tolerance */
@@ -69,9 +84,12 @@ typedef struct {
                              failed and the state is the point after it */
     /* FOLD and BIFURCATION */
     double *eigvec;       /* 4n: the critical eigenvector (unit, on the held
-                             coordinates, zero elsewhere) */
-    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this */
-    int det_sign_before, det_sign_after; /* sign of det H on either side */
+                             coordinates, zero elsewhere); follower loads: a
+                             null vector of the Jacobian */
+    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this
+                             (follower loads: |J v| / |J|) */
+    int det_sign_before, det_sign_after; /* sign of det H on either side
+                                            (follower loads: of det(-J)) */
     size_t index_before, index_after;   /* negative eigenvalues on either side */
     double load_alignment; /* |dg/dlambda . v| / |dg/dlambda|: 0 at a symmetric
                               bifurcation, not at a fold */
@@ -87,12 +105,15 @@ typedef struct {
 typedef struct {
     double load_factor;
     double *q;            /* 4n */
-    double pi;
+    double pi;            /* NaN for a non-conservative path (no potential) */
     double residual_max, residual_scale;
     double min_eig;       /* smallest eigenvalue of the Hessian on the held
-                             coordinates (rigid motions gauged out) */
-    size_t index;         /* its number of negative eigenvalues */
-    int det_sign;
+                             coordinates (rigid motions gauged out); NaN for
+                             a non-conservative path */
+    size_t index;         /* its number of negative eigenvalues (0 for a
+                             non-conservative path: not defined) */
+    int det_sign;         /* sign of det H (conservative) or of det(-df/dq),
+                             the tangent stiffness (follower loads) */
     int corrector_iter;
     double h;             /* the arclength step that reached it */
 } tsg_path_point;
@@ -109,6 +130,16 @@ const tsg_model *tsg_path_model(const tsg_path_result *result);
    message says why and where). */
 tsg_status tsg_path_status(const tsg_path_result *result);
 const char *tsg_path_message(const tsg_path_result *result);
+/* 1 if every load has a potential (Pi is defined and its Hessian's
+   eigenvalues classify stability); 0 if the problem has follower loads
+   (tsg_model_nfollower() > 0): then the path was solved by Newton on the
+   residuals with their non-symmetric Jacobian, points and events carry no
+   Pi (NaN), no eigenvalues (NaN) and no index, det_sign is that of the
+   tangent stiffness -df/dq; folds are found where the load factor turns
+   back (the tangent's load component crosses zero), with no snap-through,
+   and bifurcations where det of the tangent stiffness changes sign with the
+   load going on (docs/path.md). */
+int tsg_path_conservative(const tsg_path_result *result);
 
 /* Follows the problem's load from its start (the problem's steps are not
    used: the path chooses its own steps).  Newton's method is the corrector
