@@ -323,7 +323,9 @@ int tsg_result_yin(const tsg_result *result, double out[4]);
 
 /* Solves the problem along its load path.  On TSG_OK or TSG_ENOCONV *out owns
    a new result (free with tsg_result_free()); on any other status *out is
-   NULL and message (if not NULL, msglen > 0) receives an explanation. */
+   NULL and message (if not NULL, msglen > 0) receives an explanation.  A
+   model with follower loads (tsg_model_nfollower) is refused with
+   TSG_EINVAL: they have no potential (tsg_path follows them). */
 tsg_status tsg_solve(const tsg_problem *problem, tsg_result **out, char *message,
                      size_t msglen);
 

@@ -769,6 +769,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
             say(msg, msglen, "strut %zu has no length", j + 1);
             return TSG_EINVAL;
         }
+    if (tsg_model_nfollower(m) > 0) {
+        say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") has no "
+                         "potential: tsg_path follows it, tsg_solve does not");
+        return TSG_EINVAL;
+    }
     be = backend_for(o->method);
     if (!be) {
         say(msg, msglen, "method %s is not built in: this build of tensegrity left out %s",
