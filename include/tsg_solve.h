@@ -209,7 +209,9 @@ typedef struct {
                               start state, equilibrium or not) */
     int iterations;        /* Newton iterations of this step */
     double *q;             /* 4n coordinates, strut-major [a, b, eps, beta] */
-    double *E, *A;         /* 3n bases and 3n tops */
+    double *E, *A;         /* 3n bases and 3n tops; NULL (with lv) for a
+                              state before the last when the output list
+                              leaves out TSG_OUTPUT_STEPS */
     double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h) */
     double *tie_length;    /* nties */
     double *tie_tension;   /* nties, k (w - w0) */

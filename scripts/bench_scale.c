@@ -220,6 +220,11 @@ static int run_solve(size_t n, double ftol, unsigned output, run_result *out)
         return 0;
     }
     out->converged = tsg_result_status(r) == TSG_OK;
+    if (getenv("BENCH_SCALE_DEBUG")) {
+        double ts, tv;
+        tsg_result_timing(r, &ts, &tv);
+        fprintf(stderr, "tsg_solve: solve %.3f s, verify %.3f s\n", ts, tv);
+    }
     if (!out->converged)
         snprintf(out->reason, sizeof out->reason, "%s", tsg_result_message(r));
     for (s = 1; s < tsg_result_nsteps(r); s++) {

@@ -94,9 +94,13 @@ static inline int tie_geometry(const tsg_model *m, const double *q, const strut_
     for (k = 0; k < 3; k++)
         g->u[k] = d[k] / g->w;
     for (side = 0; side < 2; side++) {
+        const double sg = side ? 1.0 : -1.0;
         point_jacobian(g->f[side], g->cs[side], g->col[side]);
-        for (a = 0; a < TSG_QPS; a++)
-            g->uc[side][a] = (side ? 1.0 : -1.0) * dot3(g->u, g->col[side][a]);
+        /* the base (c = 0) does not turn with eps and beta */
+        g->uc[side][0] = sg * g->u[0];
+        g->uc[side][1] = sg * g->u[1];
+        for (a = 2; a < TSG_QPS; a++)
+            g->uc[side][a] = g->cs[side] != 0 ? sg * dot3(g->u, g->col[side][a]) : 0.0;
     }
     return 1;
 }
@@ -117,13 +121,18 @@ static inline void tie_hessian_blocks(const tie_geo *g, double c1, double c2, do
                                       double B[3][16], double ang[2][3])
 {
     static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
+    /* a base end (c = 0) has no angle columns: its rows and columns of the
+       blocks are zero past (a, b) */
+    const int na[2] = { g->cs[0] != 0 ? TSG_QPS : 2, g->cs[1] != 0 ? TSG_QPS : 2 };
     int si, sj, a, b, side;
+    if (na[0] < TSG_QPS || na[1] < TSG_QPS)
+        memset(B, 0, 3 * sizeof B[0]);
     for (si = 0; si < 2; si++)
         for (sj = si; sj < 2; sj++) {
             const double sg = si == sj ? 1.0 : -1.0;
             double *h = B[blk[si][sj]];
-            for (a = 0; a < TSG_QPS; a++)
-                for (b = (si == sj ? a : 0); b < TSG_QPS; b++) {
+            for (a = 0; a < na[si]; a++)
+                for (b = (si == sj ? a : 0); b < na[sj]; b++) {
                     /* dot of the Jacobian columns: e_x, e_y are unit */
                     double gg = a < 2 ? g->col[sj][b][a]
                                       : b < 2 ? g->col[si][a][b]

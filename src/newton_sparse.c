@@ -85,6 +85,13 @@ static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *
 
 static const newton_linear sparse_linear = { sparse_gradient, sparse_step };
 
+void tsg_newton_sparse_matrices(void *ws, tsg_sparse_hessian **h, tsg_sparse_factor **f)
+{
+    sparse_ws *w = ws;
+    *h = w->h;
+    *f = w->fac;
+}
+
 static void *sparse_alloc(const tsg_model *m)
 {
     sparse_ws *w = calloc(1, sizeof *w);

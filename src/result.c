@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "result_impl.h"
+#include "tsg_energy.h"
 
 tsg_result *tsg_result_alloc(const tsg_model *model, size_t cap)
 {
@@ -36,41 +37,72 @@ void tsg_result_free(tsg_result *r)
     free(r);
 }
 
-tsg_step *tsg_result_push(tsg_result *r)
+/* Sizes of a state's block: the doubles that every state keeps, the slack
+   flags padded to a whole number of doubles, then E, A and lv. */
+static void block_sizes(const tsg_result *r, size_t *keep, size_t *flags, size_t *points)
 {
     size_t n = tsg_model_nstruts(r->model), nt = tsg_model_nties(r->model);
-    size_t nf = tsg_model_nfree(r->model);
+    size_t nf = tsg_model_nfree(r->model), ntt = nt ? nt : 1;
+    *keep = TSG_QPS * n + ntt + ntt + 6 * ntt + 3 * n + 3 * n + (nf ? nf : 1) + ntt + n + 2 * n;
+    *flags = (ntt + sizeof(double) - 1) / sizeof(double);
+    *points = 3 * n + 3 * n + TSG_LV * n;
+}
+
+/* Points the arrays of s into its block b (s->q == b). */
+static void block_layout(const tsg_result *r, tsg_step *s, double *b, int with_points)
+{
+    size_t n = tsg_model_nstruts(r->model), nt = tsg_model_nties(r->model);
+    size_t nf = tsg_model_nfree(r->model), ntt = nt ? nt : 1, keep, flags, points;
+    block_sizes(r, &keep, &flags, &points);
+    s->q = b, b += TSG_QPS * n;
+    s->tie_length = b, b += ntt;
+    s->tie_tension = b, b += ntt;
+    s->plucker = b, b += 6 * ntt;
+    s->reaction_force = b, b += 3 * n;
+    s->reaction_moment = b, b += 3 * n;
+    s->eig = b, b += nf ? nf : 1;
+    s->tie_multiplier = b, b += ntt;
+    s->ground_multiplier = b, b += n;
+    s->slot_force = b, b += 2 * n;
+    s->slack = (unsigned char *)b, b += flags;
+    s->E = with_points ? b : NULL, b += 3 * n;
+    s->A = with_points ? b : NULL, b += 3 * n;
+    s->lv = with_points ? b : NULL;
+}
+
+tsg_step *tsg_result_push(tsg_result *r)
+{
+    size_t keep, flags, points;
     tsg_step *s;
+    double *b;
     if (r->nsteps >= r->cap)
         return NULL;
     s = &r->steps[r->nsteps];
     memset(s, 0, sizeof *s);
-    {
-        /* one zeroed block: the doubles first, then the slack flags */
-        const size_t ntt = nt ? nt : 1;
-        const size_t nd = TSG_QPS * n + 3 * n + 3 * n + 8 * n + ntt + ntt + 6 * ntt + 3 * n +
-                          3 * n + (nf ? nf : 1) + ntt + n + 2 * n;
-        double *b = calloc(nd * sizeof(double) + ntt, 1);
-        if (!b)
-            return NULL;
-        s->q = b, b += TSG_QPS * n;
-        s->E = b, b += 3 * n;
-        s->A = b, b += 3 * n;
-        s->lv = b, b += 8 * n;
-        s->tie_length = b, b += ntt;
-        s->tie_tension = b, b += ntt;
-        s->plucker = b, b += 6 * ntt;
-        s->reaction_force = b, b += 3 * n;
-        s->reaction_moment = b, b += 3 * n;
-        s->eig = b, b += nf ? nf : 1;
-        s->tie_multiplier = b, b += ntt;
-        s->ground_multiplier = b, b += n;
-        s->slot_force = b, b += 2 * n;
-        s->slack = (unsigned char *)b;
-    }
+    block_sizes(r, &keep, &flags, &points);
+    b = calloc(keep + flags + points, sizeof(double)); /* one zeroed block */
+    if (!b)
+        return NULL;
+    block_layout(r, s, b, 1);
     s->stab_class = TSG_STAB_UNKNOWN;
     r->nsteps++;
     return s;
+}
+
+void tsg_result_thin_last(tsg_result *r)
+{
+    size_t keep, flags, points;
+    tsg_step *s;
+    double *b;
+    if (r->nsteps == 0)
+        return;
+    s = &r->steps[r->nsteps - 1];
+    if (!s->E)
+        return;
+    block_sizes(r, &keep, &flags, &points);
+    b = realloc(s->q, (keep + flags) * sizeof(double));
+    if (b)
+        block_layout(r, s, b, 0);
 }
 
 tsg_status tsg_result_status(const tsg_result *r) { return r->status; }

@@ -104,6 +104,7 @@ typedef struct {
     tsg_stab_ws *sws;       /* dense stability, or for large n: */
     tsg_sparse_hessian *sh; /* the sparse Hessian and its factorisation */
     tsg_sparse_factor *sf;
+    int sborrowed;          /* sh, sf are the Newton backend's (bws) */
     unsigned char *smask;   /* 4n */
     double *lv, *q, *f, *T;
     double *qprev;          /* the previous equilibrium, for the predictor */
@@ -126,8 +127,10 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     if (w->pws)
         w->nb->free(w->pws);
     tsg_stab_ws_free(w->sws);
-    tsg_sparse_factor_free(w->sf);
-    tsg_sparse_hessian_free(w->sh);
+    if (!w->sborrowed) {
+        tsg_sparse_factor_free(w->sf);
+        tsg_sparse_hessian_free(w->sh);
+    }
     free(w->smask);
     free(w->lv);
     free(w->q);
@@ -540,8 +543,10 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     }
     s->infeasibility = fmax(s->infeasibility, 0);
     s->min_height = HUGE_VAL;
-    for (j = 0; j < n; j++)
-        s->min_height = fmin(s->min_height, s->A[3 * j + 2]);
+    for (j = 0; j < n; j++) /* A_z = Ls cos eps cos beta (eq. 3.7) */
+        s->min_height = fmin(s->min_height, tsg_model_length(m, j) *
+                                                cos(w->q[TSG_QPS * j + TSG_Q_EPS]) *
+                                                cos(w->q[TSG_QPS * j + TSG_Q_BETA]));
     s->strut_distance = s->tie_distance = NAN;
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
@@ -580,6 +585,11 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
         s->status = st;
         s->converged = 0;
     }
+    /* a state before the last keeps its bases, tops and loads only if every
+       state is asked for (a large structure's path then needs the memory
+       of one state's points, not of every state's) */
+    if (!last && s->converged && !(o->output & TSG_OUTPUT_STEPS))
+        tsg_result_thin_last(r);
     return TSG_OK;
 }
 
@@ -831,8 +841,14 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         stab_ok = w.sws != NULL;
     }
     if (o->stability && large && stab_ok) {
-        w.sh = tsg_sparse_hessian_alloc(m);
-        w.sf = w.sh ? tsg_sparse_factor_alloc(w.sh) : NULL;
+        if (be == &tsg_backend_newton_sparse && w.bws) {
+            /* the solver's own matrices, re-assembled at each state */
+            tsg_newton_sparse_matrices(w.bws, &w.sh, &w.sf);
+            w.sborrowed = 1;
+        } else {
+            w.sh = tsg_sparse_hessian_alloc(m);
+            w.sf = w.sh ? tsg_sparse_factor_alloc(w.sh) : NULL;
+        }
         w.smask = malloc(nq);
         stab_ok = w.sh && w.sf && w.smask;
     }

@@ -112,6 +112,12 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x);
 void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
                         size_t *zero);
 
+/* The sparse Hessian and factorisation inside a workspace of
+   tsg_backend_newton_sparse (src/newton_sparse.c), borrowed: the stability
+   class of a large structure reuses them between Newton's solves rather
+   than holding a second copy. */
+void tsg_newton_sparse_matrices(void *ws, tsg_sparse_hessian **h, tsg_sparse_factor **f);
+
 /* --- The stability class of a large structure (src/stability_sparse.c) --- */
 
 /* The class and index of the state q under lv from the inertia of the

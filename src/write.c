@@ -130,11 +130,16 @@ static void json_item(FILE *out, const tsg_step *s, unsigned bit, const double *
     tsg_json_nums(out, (s->computed & bit) ? x : none, n);
 }
 
-/* `"key": [` + n rows of `stride` numbers, one row per line, + `]`. */
+/* `"key": [` + n rows of `stride` numbers, one row per line, + `]`; or
+   `"key": null,` for a state that does not keep them (x NULL). */
 static void json_rows(FILE *out, const char *key, const double *x, size_t n,
                       size_t stride)
 {
     size_t j;
+    if (!x) {
+        fprintf(out, "      \"%s\": null,\n", key);
+        return;
+    }
     fprintf(out, "      \"%s\": [\n", key);
     for (j = 0; j < n; j++) {
         fputs("        ", out);
@@ -147,6 +152,10 @@ static void json_rows(FILE *out, const char *key, const double *x, size_t n,
 static void json_loads(FILE *out, const tsg_step *s, size_t n)
 {
     size_t j;
+    if (!s->lv) {
+        fputs("      \"loads\": null,\n", out);
+        return;
+    }
     fputs("      \"loads\": [\n", out);
     for (j = 0; j < n; j++) {
         const double *lv = s->lv + TSG_LV * j;
@@ -685,8 +694,12 @@ static void rep_state(FILE *out, const tsg_problem *p, const tsg_result *r, size
                 plural(s->iterations), tsg_strerror(s->status));
     fprintf(out, "; total potential Pi = %.*g\n", REPORT_DIGITS, s->pi);
     rep_strut_table(out, "Coordinates", coord_cols, 6, s, n, coordinate_row);
-    rep_strut_table(out, "Bases E and tops A", point_cols, 6, s, n, point_row);
-    if (tsg_model_nloads(m))
+    if (s->E)
+        rep_strut_table(out, "Bases E and tops A", point_cols, 6, s, n, point_row);
+    else
+        fputs("\n  Bases E and tops A: not kept for this state (output list without "
+              "\"steps\")\n", out);
+    if (tsg_model_nloads(m) && s->lv)
         rep_strut_table(out, "Applied loads (F: sum of forces; M: generalized moments)",
                         load_cols, 5, s, n, load_row);
     rep_ties(out, m, s);
@@ -819,8 +832,11 @@ tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result)
             csv_row_start(out, i, s);
             fprintf(out, ",%zu", j + 1);
             csv_nums(out, s->q + TSG_QPS * j, TSG_QPS);
-            csv_nums(out, s->E + 3 * j, 3);
-            csv_nums(out, s->A + 3 * j, 3);
+            if (s->E) {
+                csv_nums(out, s->E + 3 * j, 3);
+                csv_nums(out, s->A + 3 * j, 3);
+            } else
+                fputs(",,,,,,", out);
             if (s->computed & TSG_OUTPUT_NEWTON3) {
                 csv_nums(out, s->reaction_force + 3 * j, 3);
                 csv_nums(out, s->reaction_moment + 3 * j, 3);
