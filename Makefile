@@ -26,7 +26,21 @@ OPT     ?= -O3 -g
 CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lcholmod -lm -pthread
+# CHOLMOD (src/sparse_cholmod.c) is compiled against its header and loaded
+# at run time (dlopen) only by large structures; GSL is linked statically
+# when its archive is installed (libgsl-dev has it): both keep the start-up
+# of the CLI short (README, Speed).
+CHOLMOD_SONAME ?= libcholmod.so.3
+CFLAGS  += -DTSG_CHOLMOD_SONAME='"$(CHOLMOD_SONAME)"'
+GSL_A   := $(shell $(CC) -print-file-name=libgsl.a 2>/dev/null)
+GSLCBLAS_A := $(shell $(CC) -print-file-name=libgslcblas.a 2>/dev/null)
+ifeq ($(NO_STATIC_GSL)$(filter-out /%,$(GSL_A) $(GSLCBLAS_A)),)
+LDLIBS  += $(GSL_A) $(GSLCBLAS_A)
+LINK_PKGS := $(filter-out gsl,$(PKGS))
+else
+LINK_PKGS := $(PKGS)
+endif
+LDLIBS  += $(shell pkg-config --libs $(LINK_PKGS) 2>/dev/null) -ldl -lm -pthread
 BUILD   ?= build
 
 LIB_SRC  := $(filter-out src/main.c src/explore_mpi.c,$(wildcard src/*.c))

@@ -70,7 +70,7 @@ static void block_layout(const tsg_result *r, tsg_step *s, double *b, int with_p
     s->lv = with_points ? b : NULL;
 }
 
-tsg_step *tsg_result_push(tsg_result *r)
+static tsg_step *push(tsg_result *r, int with_points)
 {
     size_t keep, flags, points;
     tsg_step *s;
@@ -80,29 +80,42 @@ tsg_step *tsg_result_push(tsg_result *r)
     s = &r->steps[r->nsteps];
     memset(s, 0, sizeof *s);
     block_sizes(r, &keep, &flags, &points);
-    b = calloc(keep + flags + points, sizeof(double)); /* one zeroed block */
+    b = calloc(keep + flags + (with_points ? points : 0), sizeof(double)); /* zeroed */
     if (!b)
         return NULL;
-    block_layout(r, s, b, 1);
+    block_layout(r, s, b, with_points);
     s->stab_class = TSG_STAB_UNKNOWN;
     r->nsteps++;
     return s;
 }
 
-void tsg_result_thin_last(tsg_result *r)
+tsg_step *tsg_result_push(tsg_result *r)
+{
+    return push(r, 1);
+}
+
+tsg_step *tsg_result_push_thin(tsg_result *r)
+{
+    return push(r, 0);
+}
+
+tsg_status tsg_result_thicken_last(tsg_result *r)
 {
     size_t keep, flags, points;
     tsg_step *s;
     double *b;
     if (r->nsteps == 0)
-        return;
+        return TSG_EINVAL;
     s = &r->steps[r->nsteps - 1];
-    if (!s->E)
-        return;
+    if (s->E)
+        return TSG_OK;
     block_sizes(r, &keep, &flags, &points);
-    b = realloc(s->q, (keep + flags) * sizeof(double));
-    if (b)
-        block_layout(r, s, b, 0);
+    b = realloc(s->q, (keep + flags + points) * sizeof(double));
+    if (!b)
+        return TSG_ENOMEM;
+    block_layout(r, s, b, 1);
+    memset(s->E, 0, points * sizeof(double));
+    return TSG_OK;
 }
 
 tsg_status tsg_result_status(const tsg_result *r) { return r->status; }

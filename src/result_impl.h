@@ -28,9 +28,11 @@ tsg_result *tsg_result_alloc(const tsg_model *model, size_t cap);
 /* Appends a state with every array allocated (eig with room for nfree
    numbers); returns it, or NULL when out of memory or full. */
 tsg_step *tsg_result_push(tsg_result *r);
-/* Gives back the memory of the last state's E, A and lv, which become
-   NULL: a state before the last when the output list leaves out
-   TSG_OUTPUT_STEPS.  Keeps the state as it is if the allocator refuses. */
-void tsg_result_thin_last(tsg_result *r);
+/* The same without E, A and lv (NULL): a state before the last when the
+   output list leaves out TSG_OUTPUT_STEPS. */
+tsg_step *tsg_result_push_thin(tsg_result *r);
+/* Gives the last state its E, A and lv (zeroed) after all, if it has none:
+   TSG_OK or TSG_ENOMEM (the state then stays as it was). */
+tsg_status tsg_result_thicken_last(tsg_result *r);
 
 #endif /* TSG_RESULT_IMPL_H */

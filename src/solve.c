@@ -491,7 +491,12 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     const double act = o->active_tol * longest_strut(m);
     const double feas = o->kkt_tol * longest_strut(m); /* allowed violation */
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    tsg_step *s = tsg_result_push(r);
+    /* a state before the last keeps its bases, tops and loads only if every
+       state is asked for (a large structure's path then needs the memory
+       of one state's points, not of every state's); one that fails to
+       converge is the last and gets them after all */
+    const int thin = !last && !(o->output & TSG_OUTPUT_STEPS);
+    tsg_step *s = thin ? tsg_result_push_thin(r) : tsg_result_push(r);
     tsg_contact contact = { NULL, NULL, NULL };
     const tsg_contact *cp = NULL;
     double scale, fmx = 0, tol;
@@ -503,8 +508,10 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     s->load_factor = load_factor;
     s->iterations = iterations;
     memcpy(s->q, w->q, nq * sizeof *s->q);
-    memcpy(s->lv, w->lv, TSG_LV * n * sizeof *s->lv);
-    tsg_model_points(m, w->q, s->E, s->A);
+    if (s->E) {
+        memcpy(s->lv, w->lv, TSG_LV * n * sizeof *s->lv);
+        tsg_model_points(m, w->q, s->E, s->A);
+    }
     tsg_model_tie_lengths(m, w->q, s->tie_length);
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
@@ -578,6 +585,13 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     if (step_status == TSG_OK && !s->converged)
         s->status = s->infeasibility > feas ? TSG_EDOMAIN : TSG_ENOCONV;
     want = wanted(o, last || !s->converged);
+    if (!s->E && (!s->converged || (want & TSG_OUTPUT_PLUCKER))) {
+        /* the last state after all, or items that need the points */
+        if (tsg_result_thicken_last(r) != TSG_OK)
+            return TSG_ENOMEM;
+        memcpy(s->lv, w->lv, TSG_LV * n * sizeof *s->lv);
+        tsg_model_points(m, w->q, s->E, s->A);
+    }
     st = verify_extra(m, o, w, s, rigid, want);
     if (st != TSG_OK && s->status == TSG_OK) {
         /* the state could not be verified (a tie of zero length, a
@@ -585,11 +599,6 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
         s->status = st;
         s->converged = 0;
     }
-    /* a state before the last keeps its bases, tops and loads only if every
-       state is asked for (a large structure's path then needs the memory
-       of one state's points, not of every state's) */
-    if (!last && s->converged && !(o->output & TSG_OUTPUT_STEPS))
-        tsg_result_thin_last(r);
     return TSG_OK;
 }
 

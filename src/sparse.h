@@ -75,7 +75,8 @@ double tsg_sparse_entry(const tsg_sparse_hessian *h, size_t row, size_t col);
 typedef struct tsg_sparse_factor tsg_sparse_factor;
 
 /* Fill-reducing ordering and symbolic analysis of h's pattern.  NULL if out
-   of memory or the analysis fails.  Free with tsg_sparse_factor_free(),
+   of memory, if the analysis fails, or if CHOLMOD (loaded with dlopen on
+   first use, soname TSG_CHOLMOD_SONAME) cannot be loaded.  Free with tsg_sparse_factor_free(),
    which accepts NULL. */
 tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h);
 void tsg_sparse_factor_free(tsg_sparse_factor *f);

@@ -2,13 +2,71 @@
    CHOLMOD (SuiteSparse): AMD ordering and symbolic analysis once, simplicial
    LDL^T per factorisation, and the inertia from the signs of D.  The only
    file that includes cholmod.h. */
+#include <dlfcn.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <suitesparse/cholmod.h>
 
 #include "sparse.h"
+
+/* CHOLMOD is loaded when first used (dlopen), not linked: it brings
+   LAPACK, BLAS, METIS and the Fortran and OpenMP runtimes, whose loading
+   would double the start-up time of every run of the CLI, while only
+   structures of solver.sparse_min_struts struts or more use it.  The entry
+   points this file calls, resolved once; the names below then refer to
+   them. */
+#ifndef TSG_CHOLMOD_SONAME
+#define TSG_CHOLMOD_SONAME "libcholmod.so.3"
+#endif
+static struct {
+    int ok;
+    __typeof__(cholmod_start) *start;
+    __typeof__(cholmod_finish) *finish;
+    __typeof__(cholmod_allocate_sparse) *allocate_sparse;
+    __typeof__(cholmod_free_sparse) *free_sparse;
+    __typeof__(cholmod_analyze) *analyze;
+    __typeof__(cholmod_factorize) *factorize;
+    __typeof__(cholmod_free_factor) *free_factor;
+    __typeof__(cholmod_zeros) *zeros;
+    __typeof__(cholmod_free_dense) *free_dense;
+    __typeof__(cholmod_solve2) *solve2;
+} cm;
+static pthread_once_t cm_once = PTHREAD_ONCE_INIT;
+
+static void cm_load(void)
+{
+    void *h = dlopen(TSG_CHOLMOD_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!h)
+        return;
+    /* POSIX: a function pointer is read through dlsym's void * */
+    *(void **)&cm.start = dlsym(h, "cholmod_start");
+    *(void **)&cm.finish = dlsym(h, "cholmod_finish");
+    *(void **)&cm.allocate_sparse = dlsym(h, "cholmod_allocate_sparse");
+    *(void **)&cm.free_sparse = dlsym(h, "cholmod_free_sparse");
+    *(void **)&cm.analyze = dlsym(h, "cholmod_analyze");
+    *(void **)&cm.factorize = dlsym(h, "cholmod_factorize");
+    *(void **)&cm.free_factor = dlsym(h, "cholmod_free_factor");
+    *(void **)&cm.zeros = dlsym(h, "cholmod_zeros");
+    *(void **)&cm.free_dense = dlsym(h, "cholmod_free_dense");
+    *(void **)&cm.solve2 = dlsym(h, "cholmod_solve2");
+    cm.ok = cm.start && cm.finish && cm.allocate_sparse && cm.free_sparse && cm.analyze &&
+            cm.factorize && cm.free_factor && cm.zeros && cm.free_dense && cm.solve2;
+    /* the handle stays open for the life of the process */
+}
+
+#define cholmod_start (*cm.start)
+#define cholmod_finish (*cm.finish)
+#define cholmod_allocate_sparse (*cm.allocate_sparse)
+#define cholmod_free_sparse (*cm.free_sparse)
+#define cholmod_analyze (*cm.analyze)
+#define cholmod_factorize (*cm.factorize)
+#define cholmod_free_factor (*cm.free_factor)
+#define cholmod_zeros (*cm.zeros)
+#define cholmod_free_dense (*cm.free_dense)
+#define cholmod_solve2 (*cm.solve2)
 
 /* CHOLMOD factorises P A P^T.  The ordering P is found once (AMD on the
    pattern); the matrix handed to CHOLMOD at every factorisation is then
@@ -135,7 +193,11 @@ static int permuted_pattern(tsg_sparse_factor *f, const tsg_sparse_hessian *h)
 
 tsg_sparse_factor *tsg_sparse_factor_alloc(const tsg_sparse_hessian *h)
 {
-    tsg_sparse_factor *f = calloc(1, sizeof *f);
+    tsg_sparse_factor *f;
+    pthread_once(&cm_once, cm_load);
+    if (!cm.ok)
+        return NULL; /* CHOLMOD cannot be loaded */
+    f = calloc(1, sizeof *f);
     if (!f)
         return NULL;
     f->nq = h->nq;

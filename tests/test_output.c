@@ -96,6 +96,38 @@ int main(void)
         tsg_problem_free(p);
     }
     {
+        /* a path that stops (one Newton iteration per step is too few):
+           its last state, stored thin while it was a state before the last,
+           has its bases and tops after all (tsg_model_points), and the
+           states before it have none */
+        tsg_problem *p = load("problems/example1.json");
+        tsg_result *r = NULL;
+        if (p) {
+            tsg_problem_options(p)->max_iter = 1;
+            tsg_problem_options(p)->output = TSG_OUTPUT_STABILITY;
+            tsg_solve(p, &r, NULL, 0);
+        }
+        if (r) {
+            const size_t ns = tsg_result_nsteps(r), n = 3;
+            const tsg_step *last = tsg_result_step(r, ns - 1);
+            double E[9], A[9], d = 0;
+            size_t c;
+            test_int(tsg_result_status(r), TSG_ENOCONV, "Example 1 with max_iter 1 stops");
+            test_int(last->E != NULL && last->lv != NULL, 1,
+                     "  its last state has its bases, tops and loads");
+            if (last->E) {
+                tsg_model_points(tsg_result_model(r), last->q, E, A);
+                for (c = 0; c < 3 * n; c++)
+                    d = fmax(d, fmax(fabs(E[c] - last->E[c]), fabs(A[c] - last->A[c])));
+                test_abs(d, 0, 0, "  equal to tsg_model_points of its q");
+            }
+            test_int(ns >= 2 && tsg_result_step(r, 0)->E == NULL, 1,
+                     "  the start state, before it, keeps none");
+        }
+        tsg_result_free(r);
+        tsg_problem_free(p);
+    }
+    {
         /* names and bits */
         unsigned bit;
         int ok = 1;
