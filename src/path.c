@@ -13,6 +13,7 @@
 #include <gsl/gsl_linalg.h>
 
 #include "problem_impl.h"
+#include "backend.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
 #include "tsg_follower.h"
@@ -479,6 +480,32 @@ static int correct(pw *w, double *q, double *lambda, const double *tau, const do
                    double lp)
 {
     return correct_n(w, q, lambda, tau, qp, lp, w->po->max_corrector);
+}
+
+/* The equilibrium at the fixed load factor lambda from q (in/out) once the
+   loads that turn in steps have new directions: Newton on the residuals
+   with its line search and step limits (src/newton.c), as tsg_solve solves
+   a load step, since the state may move far; the path's own corrector for
+   follower loads.  Returns the iterations, or -1. */
+static int step_resolve(pw *w, const tsg_model *m, const unsigned char *active, double *q,
+                        double lambda)
+{
+    tsg_backend_info info;
+    void *ws;
+    size_t k;
+    tsg_status st;
+    double l = lambda;
+    if (w->follower)
+        return correct_n(w, q, &l, NULL, w->qs, lambda, w->o->max_iter);
+    for (k = 0; k < TSG_LV * w->n; k++)
+        w->lv[k] = lambda * w->lv1[k];
+    ws = tsg_backend_newton.alloc(m);
+    if (!ws)
+        return -1;
+    memset(&info, 0, sizeof info);
+    st = tsg_backend_newton.solve(m, w->lv, active, w->o, ws, q, &info);
+    tsg_backend_newton.free(ws);
+    return st == TSG_OK ? info.iterations : -1;
 }
 
 /* Eigenvalues of the Hessian on the active coordinates at (q, lambda),
@@ -1115,7 +1142,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     pw w;
     unsigned char *active = NULL;
     double *q = NULL, *q1 = NULL, *T = NULL, lambda = 0, h, yin[4];
-    size_t n, nq, i, gauge[3], ng;
+    size_t n, nq, i, gauge[3], ng, stepwise = 0;
     unsigned rigid;
     tsg_status st = TSG_OK;
 
@@ -1157,9 +1184,9 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     } else {
         memcpy(q, p->q0, nq * sizeof *q);
     }
-    /* the load at factor 1; a turning load's direction is taken from the
-       start state and held along the path (a continuation needs one load
-       pattern: the thesis' per-step update is tsg_solve's) */
+    /* the load at factor 1; a turning load that follows in steps (the
+       thesis') takes its direction from the start, and from the state at
+       each step's load factor s/N on (below) */
     {
         double *lv1 = calloc(TSG_LV * n, sizeof *lv1);
         if (!lv1) {
@@ -1202,10 +1229,27 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     }
     h = po->h_start;
     r->status = TSG_OK;
+    {
+        size_t k;
+        for (k = 0; k < tsg_model_nloads(m); k++) {
+            const tsg_load *l = tsg_model_load(m, k);
+            stepwise += l->kind == TSG_LOAD_TURNING && l->follow == TSG_FOLLOW_STEPS;
+        }
+    }
     while (lambda < po->lambda_end * (1 - po->event_tol)) {
         const tsg_path_point *prev;
-        double lp, l1, hs = h;
-        int it, final = 0;
+        double lp, l1, hs = h, lstop = po->lambda_end;
+        int it, final = 0, at_step = 0;
+        if (stepwise) {
+            /* the next step's load factor s/N, where the directions of the
+               loads that turn in steps are updated, as tsg_solve does */
+            const double N = (double)tsg_problem_steps(p);
+            const double next = (floor(lambda * N * (1 + po->event_tol)) + 1) / N;
+            if (next < lstop * (1 - po->event_tol)) {
+                lstop = next;
+                at_step = 1;
+            }
+        }
         if (r->np >= po->max_points) {
             r->status = TSG_ENOCONV;
             snprintf(r->message, sizeof r->message, "the path reached %zu points at load "
@@ -1213,10 +1257,11 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
                      po->lambda_end);
             break;
         }
-        /* predictor; the last step lands on lambda_end exactly */
+        /* predictor; the last step lands on lambda_end (or the step's load
+           factor) exactly */
         lp = lambda + hs * w.tau[w.na];
-        if (lp > po->lambda_end && w.tau[w.na] > 0) {
-            hs = (po->lambda_end - lambda) / w.tau[w.na];
+        if (lp > lstop && w.tau[w.na] > 0) {
+            hs = (lstop - lambda) / w.tau[w.na];
             final = 1;
         }
         memcpy(q1, q, nq * sizeof *q);
@@ -1224,7 +1269,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
             q1[w.act[i]] += hs * w.tau[i];
         l1 = lambda + hs * w.tau[w.na];
         memcpy(w.qs, q1, nq * sizeof *q1);
-        it = final ? correct(&w, q1, &l1, NULL, w.qs, po->lambda_end)
+        it = final ? correct(&w, q1, &l1, NULL, w.qs, lstop)
                    : correct(&w, q1, &l1, w.tau, w.qs, l1);
         if (it < 0) {
             h = 0.5 * hs;
@@ -1302,6 +1347,36 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
         memcpy(w.tau, w.tau1, (w.na + 1) * sizeof *w.tau);
         if (it <= po->easy_iter)
             h = fmin(hs * po->grow, po->h_max);
+        if (final && at_step) {
+            /* step s reached: the turning loads now point as this state
+               says, so it is no longer an equilibrium; corrected at the
+               same load factor, as tsg_solve's next step starts from it */
+            memcpy(w.qref, q, nq * sizeof *q);
+            if (!w.follower)
+                tsg_model_load_vector(m, 1.0, q, w.lv1);
+            memcpy(q1, q, nq * sizeof *q);
+            l1 = lambda;
+            it = step_resolve(&w, m, active, q1, lambda);
+            if (it < 0 || !tangent(&w, q1, l1, NULL, w.tau)) {
+                tsg_event *e = push_event(r, &w, TSG_EVENT_NO_CONVERGENCE, q, lambda);
+                if (!e) {
+                    st = TSG_ENOMEM;
+                    goto fail;
+                }
+                r->status = TSG_ENOCONV;
+                snprintf(r->message, sizeof r->message,
+                         "at load factor %.10g the turning loads took their new directions "
+                         "and Newton found no equilibrium there", lambda);
+                break;
+            }
+            if (!push_point(r, &w, q1, l1, it, 0)) {
+                st = TSG_ENOMEM;
+                goto fail;
+            }
+            memcpy(q, q1, nq * sizeof *q);
+            h = po->h_start;
+            continue;
+        }
         if (final)
             break;
         if (lambda < 0) {

@@ -523,8 +523,51 @@ static void bad_options(void)
     }
 }
 
+/* Example 3's load turns in steps (the thesis' 4 steps, MODEL.md erratum
+   6): the path updates the directions at each step's load factor s/4 from
+   the state there, so that its last point before each update is
+   tsg_solve's step s (an independent computation: Newton's fixed steps),
+   to the tolerance of the two solves, and it ends on the thesis' state. */
+static void example3_stepwise(void)
+{
+    tsg_problem *p = load("problems/example3.json");
+    tsg_path_result *r;
+    tsg_result *s = NULL;
+    size_t i, k, matched = 0;
+    double worst = 0;
+    if (!p || !(r = follow(p, 1.0, "example3 (stepwise turning loads)"))) {
+        tsg_problem_free(p);
+        return;
+    }
+    if (tsg_solve(p, &s, NULL, 0) == TSG_OK) {
+        for (k = 1; k < tsg_result_nsteps(s); k++) {
+            const tsg_step *b = tsg_result_step(s, k);
+            /* the first path point at this load factor: before the update */
+            for (i = 0; i < tsg_path_npoints(r); i++) {
+                const tsg_path_point *a = tsg_path_point_at(r, i);
+                if (fabs(a->load_factor - b->load_factor) <= 1e-12) {
+                    size_t c;
+                    for (c = 0; c < 24; c++)
+                        worst = fmax(worst, fabs(a->q[c] - b->q[c]));
+                    matched++;
+                    break;
+                }
+            }
+        }
+        test_int((long)matched, 4, "example3: a path point at each of the 4 steps' load factors");
+        /* both solves stop at a relative residual of 1e-12: states agree to
+           about 1e-9 in mm and rad */
+        test_le(worst, 1e-8, "example3: the path's state at each step = tsg_solve's (max |dq|)");
+    } else
+        test_int(0, 1, "example3: tsg_solve converges");
+    tsg_result_free(s);
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
+    example3_stepwise();
     example1_bifurcation();
     example2_fold();
     slack_event();
