@@ -612,6 +612,16 @@ static tsg_event *push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, con
     return e;
 }
 
+/* Ends the path at (q, lambda) with a loss-of-convergence event; the caller
+   writes the message.  Returns 0 if out of memory. */
+static int stop_unconverged(tsg_path_result *r, pw *w, const double *q, double lambda)
+{
+    if (!push_event(r, w, TSG_EVENT_NO_CONVERGENCE, q, lambda))
+        return 0;
+    r->status = TSG_ENOCONV;
+    return 1;
+}
+
 /* -------------------------------------------------------------- events */
 
 
@@ -1274,12 +1284,10 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
         if (it < 0) {
             h = 0.5 * hs;
             if (h < po->h_min) {
-                tsg_event *e = push_event(r, &w, TSG_EVENT_NO_CONVERGENCE, q, lambda);
-                if (!e) {
+                if (!stop_unconverged(r, &w, q, lambda)) {
                     st = TSG_ENOMEM;
                     goto fail;
                 }
-                r->status = TSG_ENOCONV;
                 snprintf(r->message, sizeof r->message,
                          "the step fell below %.3g at load factor %.10g: Newton's corrector "
                          "does not converge beyond it", po->h_min, lambda);
@@ -1358,12 +1366,10 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
             l1 = lambda;
             it = step_resolve(&w, m, active, q1, lambda);
             if (it < 0 || !tangent(&w, q1, l1, NULL, w.tau)) {
-                tsg_event *e = push_event(r, &w, TSG_EVENT_NO_CONVERGENCE, q, lambda);
-                if (!e) {
+                if (!stop_unconverged(r, &w, q, lambda)) {
                     st = TSG_ENOMEM;
                     goto fail;
                 }
-                r->status = TSG_ENOCONV;
                 snprintf(r->message, sizeof r->message,
                          "at load factor %.10g the turning loads took their new directions "
                          "and Newton found no equilibrium there", lambda);
