@@ -82,14 +82,16 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
 static void dense_add_tie(const tie_geo *g, const double B[3][16], double *hess, size_t nq)
 {
     static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
+    /* a base end's angle rows and columns of B are zero (tie_hessian_blocks) */
+    const int na[2] = { g->cs[0] != 0 ? TSG_QPS : 2, g->cs[1] != 0 ? TSG_QPS : 2 };
     int si, sj, a, b;
     for (si = 0; si < 2; si++)
         for (sj = si; sj < 2; sj++) {
             const double *h = B[blk[si][sj]];
             double *rowi = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
             double *rowj = hess + TSG_QPS * g->js[sj] * nq + TSG_QPS * g->js[si];
-            for (a = 0; a < TSG_QPS; a++)
-                for (b = 0; b < TSG_QPS; b++) {
+            for (a = 0; a < na[si]; a++)
+                for (b = 0; b < na[sj]; b++) {
                     rowi[(size_t)a * nq + (size_t)b] += h[a * 4 + b];
                     if (si != sj)
                         rowj[(size_t)b * nq + (size_t)a] += h[a * 4 + b];
