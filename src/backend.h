@@ -15,7 +15,10 @@
 typedef struct {
     int iterations;      /* iterations (or objective evaluations) taken */
     double residual_max; /* largest |f_i| over the active coordinates at the end */
-    double scale;        /* the yardstick of tsg_options.ftol at the end */
+    double scale;        /* the yardstick of tsg_options.ftol at the end; on
+                            input, if > 0, an estimate of it (the previous
+                            state's), which Newton uses until it confirms
+                            convergence with the independent residual */
     char reason[128];    /* why it stopped without converging ("" if it did) */
     /* Set by the caller before solve(): buffers the minimisers fill (Newton
        zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the

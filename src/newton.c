@@ -189,6 +189,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     tsg_status st;
     int it;
 
+    scale = info->scale;
     info->iterations = 0;
     info->residual_max = info->scale = 0;
     info->reason[0] = '\0';
@@ -204,11 +205,14 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
         snprintf(info->reason, sizeof info->reason, "the start state is outside the model");
         return st;
     }
-    /* the yardstick of the tolerance, from the start state and confirmed at
-       the end (it changes little within a load step) */
-    st = tsg_residual(m, lv, q, w->f, &scale);
-    if (st != TSG_OK)
-        return st;
+    /* the yardstick of the tolerance: the caller's estimate, or that of the
+       start state, confirmed at the end either way (it changes little
+       within a load step) */
+    if (!(scale > 0) || !isfinite(scale)) {
+        st = tsg_residual(m, lv, q, w->f, &scale);
+        if (st != TSG_OK)
+            return st;
+    }
     for (it = 0;; it++) {
         double t = 1, limit = 1;
         info->iterations = it;

@@ -105,6 +105,7 @@ typedef struct {
     tsg_sparse_hessian *sh; /* the sparse Hessian and its factorisation */
     tsg_sparse_factor *sf;
     int sborrowed;          /* sh, sf are the Newton backend's (bws) */
+    double scale_hint;      /* the residual yardstick of the last stored state */
     unsigned char *smask;   /* 4n */
     double *lv, *q, *f, *T;
     double *qprev;          /* the previous equilibrium, for the predictor */
@@ -359,6 +360,7 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
         tsg_backend_info pinfo;
         double moved = 0, lmax = longest_strut(m);
         memcpy(w->qsave, w->q, nq * sizeof *w->q);
+        memset(&pinfo, 0, sizeof pinfo);
         if (w->nb->solve(m, w->lv, w->active, o, w->pws, w->q, &pinfo) == TSG_OK) {
             for (i = 0; i < nq; i++)
                 moved = fmax(moved, fabs(w->q[i] - w->qsave[i]) /
@@ -610,6 +612,8 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     tsg_status st =
         verify_state(r, o, w, load_factor, rigid, iterations, step_status, last);
     r->t_verify += seconds() - t0;
+    if (st == TSG_OK && r->nsteps > 0)
+        w->scale_hint = r->steps[r->nsteps - 1].residual_scale;
     return st;
 }
 
@@ -625,6 +629,7 @@ static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const 
     info->mult = w->mult;
     info->lower_mult = w->lower;
     info->upper_mult = w->upper;
+    info->scale = w->scale_hint; /* the last verified state's yardstick */
     return be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
