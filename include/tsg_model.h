@@ -146,6 +146,9 @@ size_t tsg_model_nstruts(const tsg_model *model);
 size_t tsg_model_nties(const tsg_model *model);
 size_t tsg_model_nloads(const tsg_model *model);
 double tsg_model_length(const tsg_model *model, size_t strut);
+/* The longest strut's length (0 for a model without struts): the length
+   scale of the tolerances and step limits. */
+double tsg_model_longest(const tsg_model *model);
 const tsg_tie *tsg_model_tie(const tsg_model *model, size_t i);
 const tsg_load *tsg_model_load(const tsg_model *model, size_t i);
 unsigned tsg_model_fixed(const tsg_model *model, size_t strut);

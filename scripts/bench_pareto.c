@@ -103,15 +103,6 @@ static tsg_problem *read_file(const char *path)
     return p;
 }
 
-static double longest_strut(const tsg_model *m)
-{
-    double l = 0;
-    size_t j;
-    for (j = 0; j < tsg_model_nstruts(m); j++)
-        l = fmax(l, tsg_model_length(m, j));
-    return l;
-}
-
 /* Largest coordinate difference of the bases and tops of s from those of
    ref, after the planar rigid motion in `mask` (bit 0 x, bit 1 y, bit 2
    rotation about z) that best aligns s's points with ref's in least
@@ -232,7 +223,7 @@ static void run(tsg_problem *p, const char *name, const tsg_result *ref, int rep
             what = "stopped";
         } else {
             dist = distance(s, b, tsg_model_nstruts(m), tsg_result_rigid_mask(ref)) /
-                   longest_strut(m);
+                   tsg_model_longest(m);
             what = (dist > DIFFERENT_DISTANCE && res < DIFFERENT_RESIDUAL) || dist > FAR_DISTANCE
                        ? "different"
                    : st == TSG_OK                                        ? "same"

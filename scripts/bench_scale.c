@@ -22,7 +22,9 @@
    check is quadratic in n here, while in a prism whose radius grows with n
    it is not (include/tsg_contact.h)), and
    --solve-core the same with the core of the verification alone (output
-   list empty).
+   list empty).  With BENCH_SCALE_DEBUG set in the environment, the
+   tsg_solve modes also print each state and tsg_solve's own split between
+   solving and verifying (tsg_result_timing) on standard error.
 
    The tolerance is ftol = 1e-9 (--ftol), not the default 1e-12: in this
    family the ring ties are 2 R sin(pi/n) long at a fixed radius R, so the

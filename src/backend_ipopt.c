@@ -388,16 +388,14 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
                         char *reason, size_t len)
 {
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    const size_t nq = w->nq, n = tsg_model_nstruts(m);
+    const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
-    size_t i, j, k;
+    size_t i, k;
     tsg_status st;
 
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->iterations = 0, w->domain_errors = 0;
-    w->lmax = 0;
-    for (j = 0; j < n; j++)
-        w->lmax = fmax(w->lmax, tsg_model_length(m, j));
+    w->lmax = tsg_model_longest(m);
     w->na = 0;
     for (i = 0; i < nq; i++) {
         w->c[i] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;

@@ -486,13 +486,13 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
 {
     nlopt_ws *w = ws;
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    const size_t nq = w->nq, n = tsg_model_nstruts(m);
+    const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
     double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
     double best = HUGE_VAL, fmx = 0, scale;
     nlopt_result res = NLOPT_SUCCESS, fail_res = NLOPT_SUCCESS;
     char runmsg[sizeof info->reason] = "";
-    size_t i, j, k;
+    size_t i, k;
     tsg_status st;
     int run, succeeded = 0;
 
@@ -505,9 +505,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     }
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->nevals = 0, w->fail = TSG_OK;
-    w->lmax = 0;
-    for (j = 0; j < n; j++)
-        w->lmax = fmax(w->lmax, tsg_model_length(m, j));
+    w->lmax = tsg_model_longest(m);
     w->na = 0;
     for (i = 0; i < nq; i++) {
         w->c[i] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;

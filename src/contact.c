@@ -179,11 +179,10 @@ static int grid_pairs(const tsg_model *m, const segment *sg, tsg_contact_report 
 {
     const size_t n = tsg_model_nstruts(m), ns = n + tsg_model_nties(m);
     double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-    double c = 0, e = 0, h;
+    const double c = tsg_model_longest(m);
+    double e = 0, h;
     size_t i, k, nm = 0, a, b;
     member *mb;
-    for (i = 0; i < n; i++)
-        c = fmax(c, tsg_model_length(m, i));
     for (i = 0; i < ns; i++)
         for (k = 0; k < 3; k++) {
             double mn = fmin(sg[i].p[k], sg[i].r[k]), mx = fmax(sg[i].p[k], sg[i].r[k]);

@@ -101,15 +101,6 @@ static double uniform(uint64_t *x)
     return (double)(mix64(*x) >> 11) * 0x1.0p-53;
 }
 
-static double longest_strut(const tsg_model *m)
-{
-    double l = 0;
-    size_t j;
-    for (j = 0; j < tsg_model_nstruts(m); j++)
-        l = fmax(l, tsg_model_length(m, j));
-    return l;
-}
-
 /* Start i: per strut, four draws u_a, u_b, u_eps, u_beta (always all four,
    so that a strut's numbers do not depend on what is fixed), used for the
    free coordinates; the fixed ones keep q0's values. */
@@ -237,7 +228,7 @@ tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o,
         return TSG_ENOMEM;
     st = start_state(p, q0);
     if (st == TSG_OK)
-        draw_start(p->model, o, q0, longest_strut(p->model), i, q);
+        draw_start(p->model, o, q0, tsg_model_longest(p->model), i, q);
     free(q0);
     return st;
 }
@@ -557,7 +548,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->nt = tsg_model_nties(p->model);
     ex->nfree = tsg_model_nfree(p->model);
     ex->stride = REC_Q + ex->nq;
-    ex->lmax = longest_strut(p->model);
+    ex->lmax = tsg_model_longest(p->model);
     if (ex->o.radius == 0) /* the file's solver.contact_radius, as solve's check */
         ex->o.radius = (p->options.contact_radius > 0 ? p->options.contact_radius : 0.01) *
                        ex->lmax;

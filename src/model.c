@@ -205,6 +205,15 @@ size_t tsg_model_nfollower(const tsg_model *m)
     return k;
 }
 double tsg_model_length(const tsg_model *m, size_t j) { return m->length[j]; }
+
+double tsg_model_longest(const tsg_model *m)
+{
+    double l = 0;
+    size_t j;
+    for (j = 0; j < m->n; j++)
+        l = fmax(l, m->length[j]);
+    return l;
+}
 const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i) { return &m->ties[i]; }
 const tsg_load *tsg_model_load(const tsg_model *m, size_t i) { return &m->loads[i]; }
 unsigned tsg_model_fixed(const tsg_model *m, size_t j) { return m->fixed[j]; }

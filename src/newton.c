@@ -185,7 +185,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
 {
     const size_t nq = w->nq;
     size_t i, j, na = 0;
-    double lmax = 0, phi, fmx, scale;
+    double lmax, phi, fmx, scale;
     tsg_status st;
     int it;
 
@@ -197,8 +197,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
         if (active[i])
             w->act[na++] = i;
     w->na = na;
-    for (j = 0; j < tsg_model_nstruts(m); j++)
-        lmax = fmax(lmax, tsg_model_length(m, j));
+    lmax = tsg_model_longest(m);
 
     st = merit(m, lv, q, w, &phi, &fmx);
     if (st != TSG_OK) {

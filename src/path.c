@@ -197,8 +197,8 @@ static void pw_free(pw *w)
 
 static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
 {
-    size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, i, na = 0, j;
-    double lmax = 0;
+    size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, i, na = 0;
+    double lmax;
     for (i = 0; i < nq; i++)
         na += active[i] != 0;
     w->m = m, w->n = n, w->nq = nq, w->na = na;
@@ -248,8 +248,7 @@ static int pw_alloc(pw *w, const tsg_model *m, const unsigned char *active)
         !w->H || !w->J || !w->rhs || !w->dy || !w->perm || !w->Ha || !w->evec || !w->eval ||
         !w->ew || !w->qs || !w->qt || !w->qt2 || !w->tau || !w->tau1 || !w->taus)
         return 0;
-    for (j = 0; j < n; j++)
-        lmax = fmax(lmax, tsg_model_length(m, j));
+    lmax = tsg_model_longest(m);
     for (i = 0, na = 0; i < nq; i++)
         if (active[i]) {
             w->act[na] = i;

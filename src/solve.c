@@ -158,15 +158,6 @@ static double seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static double longest_strut(const tsg_model *m)
-{
-    double l = 0;
-    size_t j;
-    for (j = 0; j < tsg_model_nstruts(m); j++)
-        l = fmax(l, tsg_model_length(m, j));
-    return l;
-}
-
 /* Newton on the KKT system of the active set, from the minimiser's state
    and multipliers: the constrained polish.  Unknowns: the active coordinates
    x and one multiplier per active row r (w->rows, w->rowref); equations
@@ -179,7 +170,7 @@ static int kkt_polish(const tsg_model *m, const tsg_options *o, solve_ws *w)
 {
     const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nr = w->nactive;
     const size_t nc = tsg_constraints_count(m, o->constraints);
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m), lmax = longest_strut(m);
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m), lmax = tsg_model_longest(m);
     size_t na = 0, i, j, r, N;
     size_t *act = malloc(nq * sizeof *act);
     double *mu = malloc((nr ? nr : 1) * sizeof *mu), *K = NULL, *F = NULL, *d = NULL;
@@ -322,7 +313,7 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
     const size_t nc = tsg_constraints_count(m, o->constraints);
     const size_t ntc = (o->constraints & TSG_CON_TENSION) ? nt : 0;
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    const double act = o->active_tol * longest_strut(m);
+    const double act = o->active_tol * tsg_model_longest(m);
     size_t k, i, j;
 
     w->nactive = 0;
@@ -358,7 +349,7 @@ static void minimiser_result(const tsg_model *m, const tsg_options *o, solve_ws 
         /* no constraint binds: the minimum is an equilibrium of the residuals,
            and Newton brings it to round-off; kept only if it stays close */
         tsg_backend_info pinfo;
-        double moved = 0, lmax = longest_strut(m);
+        double moved = 0, lmax = tsg_model_longest(m);
         memcpy(w->qsave, w->q, nq * sizeof *w->q);
         memset(&pinfo, 0, sizeof pinfo);
         if (w->nb->solve(m, w->lv, w->active, o, w->pws, w->q, &pinfo) == TSG_OK) {
@@ -435,7 +426,7 @@ static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_w
     }
     if (want & TSG_OUTPUT_CONTACT) {
         tsg_contact_report cr;
-        if (tsg_contact_check(m, w->q, o->contact_radius * longest_strut(m), &cr) == TSG_OK) {
+        if (tsg_contact_check(m, w->q, o->contact_radius * tsg_model_longest(m), &cr) == TSG_OK) {
             s->strut_distance = cr.strut_distance;
             s->strut_pair[0] = cr.strut_a, s->strut_pair[1] = cr.strut_b;
             s->tie_distance = cr.tie_distance;
@@ -490,8 +481,9 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
 {
     const tsg_model *m = r->model;
     const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n;
-    const double act = o->active_tol * longest_strut(m);
-    const double feas = o->kkt_tol * longest_strut(m); /* allowed violation */
+    const double lmax = tsg_model_longest(m);
+    const double act = o->active_tol * lmax;
+    const double feas = o->kkt_tol * lmax; /* allowed violation */
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     /* a state before the last keeps its bases, tops and loads only if every
        state is asked for (a large structure's path then needs the memory

@@ -119,7 +119,7 @@ void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg
    than holding a second copy. */
 void tsg_newton_sparse_matrices(void *ws, tsg_sparse_hessian **h, tsg_sparse_factor **f);
 
-/* --- The stability class of a large structure (src/stability_sparse.c) --- */
+/* --- The stability class of a large structure (src/verify.c) --- */
 
 /* The class and index of the state q under lv from the inertia of the
    sparse Hessian on the free coordinates less the gauge of the rigid motions

@@ -12,6 +12,7 @@
 
 #include "dense.h"
 #include "model_impl.h"
+#include "sparse.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -573,8 +574,16 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
                                      cls, index);
 }
 
+/* The class of nr values (eigenvalues or pivots) of which nneg are
+   negative and nzero zero. */
+static tsg_stab_class class_of(size_t nneg, size_t nzero, size_t nr)
+{
+    return nzero ? TSG_STAB_SINGULAR
+                 : nneg == 0 ? TSG_STAB_MINIMUM : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+}
+
 /* Class and index from the counts of negative and zero values among nr
-   (eigenvalues or pivots). */
+   (eigenvalues or pivots), zero meaning within tol of the largest. */
 static tsg_stab_class classify(const double *v, size_t nr, double tol, size_t *index)
 {
     double big = 0;
@@ -588,8 +597,7 @@ static tsg_stab_class classify(const double *v, size_t nr, double tol, size_t *i
             nneg++;
     }
     *index = nneg;
-    return nzero ? TSG_STAB_SINGULAR
-                 : nneg == 0 ? TSG_STAB_MINIMUM : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+    return class_of(nneg, nzero, nr);
 }
 
 tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const double *q,
@@ -627,6 +635,51 @@ tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const dou
     tsg_ldlt_factor(w->Hf, nr, piv);
     tsg_ldlt_pivots(w->Hf, nr, piv, w->tau);
     *cls = classify(w->tau, nr, eig_tol, index);
+    return TSG_OK;
+}
+
+/* The sparse counterpart of tsg_stability_inertia for large structures
+   (src/sparse.h): Sylvester's law of inertia on CHOLMOD's LDL^T of the
+   Hessian with the same gauge held. */
+tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const double *q,
+                                unsigned rigid, double eig_tol, tsg_sparse_hessian *h,
+                                tsg_sparse_factor *f, double *T, unsigned char *mask,
+                                tsg_stab_class *cls, size_t *index)
+{
+    const size_t n = m->n;
+    size_t gauge[3], ng = 0, nr = 0, j, c, neg = 0, zero = 0;
+    double pmin = 0, pmax = 0;
+    tsg_status st;
+    *index = 0;
+    *cls = TSG_STAB_UNKNOWN;
+    if (rigid) {
+        ng = tsg_rigid_gauge(m, q, rigid, T, gauge);
+        if (ng == 0)
+            return TSG_ESINGULAR;
+    }
+    for (j = 0; j < n; j++)
+        for (c = 0; c < TSG_QPS; c++) {
+            mask[TSG_QPS * j + c] = !(tsg_model_fixed(m, j) & (1u << c));
+            nr += mask[TSG_QPS * j + c];
+        }
+    for (c = 0; c < ng; c++) {
+        nr -= mask[gauge[c]];
+        mask[gauge[c]] = 0;
+    }
+    if (nr == 0)
+        return TSG_OK;
+    st = tsg_sparse_assemble(m, lv, q, h, NULL, NULL);
+    if (st == TSG_OK)
+        st = tsg_sparse_factorise(f, h, mask, 0, NULL, &pmin, &pmax);
+    if (st == TSG_ESINGULAR || (st == TSG_OK && !(pmin > 0))) {
+        *cls = TSG_STAB_SINGULAR; /* a zero matrix, or an exactly zero pivot */
+        return TSG_OK;
+    }
+    if (st != TSG_OK)
+        return st;
+    tsg_sparse_inertia(f, eig_tol, &neg, &zero);
+    *index = neg;
+    *cls = class_of(neg, zero, nr);
     return TSG_OK;
 }
 
