@@ -4,7 +4,6 @@
    the verification of each distinct one. */
 #include <math.h>
 #include <pthread.h>
-#include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "status_impl.h"
 #include "explore_impl.h"
 #include "problem_impl.h" /* the problem's start (no public getter yet) */
 #include "tsg_energy.h"
@@ -57,24 +57,6 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->symmetry = TSG_SYMMETRY_NONE;
     o->radius = 0;
     o->stop = NULL;
-}
-
-static void say(char *msg, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void say(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || len == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
-
-static double seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* ------------------------------------------------------------ the starts */
@@ -159,49 +141,49 @@ static tsg_status start_state(const tsg_problem *p, double *q)
 static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t len)
 {
     if (o->starts < 1) {
-        say(msg, len, "the number of starts must be at least 1");
+        tsg_say(msg, len, "the number of starts must be at least 1");
         return TSG_EINVAL;
     }
     if (o->threads < 0 || o->threads > MAX_THREADS) {
-        say(msg, len, "the number of threads must be from 1 to %d (0: the online CPUs)",
-            MAX_THREADS);
+        tsg_say(msg, len, "the number of threads must be from 1 to %d (0: the online CPUs)",
+                MAX_THREADS);
         return TSG_EINVAL;
     }
     if (!isfinite(o->eps_min) || !isfinite(o->eps_max) || !(o->eps_min < o->eps_max) ||
         o->eps_max - o->eps_min > 2 * M_PI * (1 + 1e-15)) {
-        say(msg, len, "the range of eps must be an interval of at most 2 pi");
+        tsg_say(msg, len, "the range of eps must be an interval of at most 2 pi");
         return TSG_EINVAL;
     }
     if (!isfinite(o->beta_min) || !isfinite(o->beta_max) || !(o->beta_min < o->beta_max) ||
         o->beta_max - o->beta_min > 2 * M_PI * (1 + 1e-15)) {
-        say(msg, len, "the range of beta must be an interval of at most 2 pi");
+        tsg_say(msg, len, "the range of beta must be an interval of at most 2 pi");
         return TSG_EINVAL;
     }
     if (o->bases == TSG_BASES_BOX) {
         if (!isfinite(o->box[0]) || !isfinite(o->box[1]) || !isfinite(o->box[2]) ||
             !isfinite(o->box[3]) || o->box[0] > o->box[1] || o->box[2] > o->box[3]) {
-            say(msg, len, "the box of the bases must have amin <= amax and bmin <= bmax");
+            tsg_say(msg, len, "the box of the bases must have amin <= amax and bmin <= bmax");
             return TSG_EINVAL;
         }
     } else if (o->bases != TSG_BASES_AROUND || !isfinite(o->base_radius) ||
                o->base_radius < 0) {
-        say(msg, len, "the radius of the bases must be a number >= 0 (in strut lengths)");
+        tsg_say(msg, len, "the radius of the bases must be a number >= 0 (in strut lengths)");
         return TSG_EINVAL;
     }
     if (o->max_iter < 0) {
-        say(msg, len, "the iteration limit must be >= 1 (0: the problem's)");
+        tsg_say(msg, len, "the iteration limit must be >= 1 (0: the problem's)");
         return TSG_EINVAL;
     }
     if (!(o->tol > 0) || !isfinite(o->tol)) {
-        say(msg, len, "the tolerance must be a number > 0");
+        tsg_say(msg, len, "the tolerance must be a number > 0");
         return TSG_EINVAL;
     }
     if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC) {
-        say(msg, len, "unknown symmetry");
+        tsg_say(msg, len, "unknown symmetry");
         return TSG_EINVAL;
     }
     if (!(o->radius >= 0) || !isfinite(o->radius)) {
-        say(msg, len, "the strut radius must be a number >= 0 (0: the default)");
+        tsg_say(msg, len, "the strut radius must be a number >= 0 (0: the default)");
         return TSG_EINVAL;
     }
     return TSG_OK;
@@ -523,7 +505,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         return TSG_EINVAL;
     *out = NULL;
     if (!p) {
-        say(msg, msglen, "no problem given");
+        tsg_say(msg, msglen, "no problem given");
         return TSG_EINVAL;
     }
     if (!opt) {
@@ -535,7 +517,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         return st;
     for (j = 0; j < tsg_model_nstruts(p->model); j++)
         if (!(tsg_model_length(p->model, j) > 0)) {
-            say(msg, msglen, "strut %zu has no length", j + 1);
+            tsg_say(msg, msglen, "strut %zu has no length", j + 1);
             return TSG_EINVAL;
         }
     ex = calloc(1, sizeof *ex);
@@ -566,9 +548,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         goto oom;
     st = start_state(p, ex->q0);
     if (st != TSG_OK) {
-        say(msg, msglen, st == TSG_EINVAL ? "the problem has no start state"
+        tsg_say(msg, msglen, st == TSG_EINVAL ? "the problem has no start state"
                                           : "Yin's equations (3.16-3.18) have no solution "
-                                            "here: no start state");
+                                                "here: no start state");
         tsg_explorer_free(ex);
         return st;
     }
@@ -577,7 +559,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
     if (st != TSG_OK) {
         tsg_explorer_free(ex);
-        say(msg, msglen, "%s", tsg_strerror(st));
+        tsg_say(msg, msglen, "%s", tsg_strerror(st));
         return st;
     }
     ex->rigid = tsg_rigid_modes(ex->model, ex->lv, p->options.sym_tol);
@@ -610,7 +592,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         st = make_worker(ex, p, &ex->w[t]);
         if (st != TSG_OK) {
             tsg_explorer_free(ex);
-            say(msg, msglen, "%s", tsg_strerror(st));
+            tsg_say(msg, msglen, "%s", tsg_strerror(st));
             return st;
         }
     }
@@ -623,7 +605,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         if (r) {
             tsg_result_free(r);
         } else if (st != TSG_ENOCONV && st != TSG_ESINGULAR && st != TSG_EDOMAIN) {
-            say(msg, msglen, "%s", m2[0] ? m2 : tsg_strerror(st));
+            tsg_say(msg, msglen, "%s", m2[0] ? m2 : tsg_strerror(st));
             tsg_explorer_free(ex);
             return st;
         }
@@ -632,7 +614,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     return TSG_OK;
 oom:
     tsg_explorer_free(ex);
-    say(msg, msglen, "out of memory");
+    tsg_say(msg, msglen, "out of memory");
     return TSG_ENOMEM;
 }
 
@@ -848,7 +830,7 @@ tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
         }
     pthread_mutex_init(&rs.mu, NULL);
     pthread_cond_init(&rs.cv, NULL);
-    ex->t_run0 = seconds();
+    ex->t_run0 = tsg_seconds();
     for (t = 0; t < ex->nthreads; t++) {
         ta[t].rs = &rs;
         ta[t].w = &ex->w[t];
@@ -1051,7 +1033,7 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
 tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
 {
     const size_t nb = block_starts(ex, b);
-    double t0 = seconds();
+    double t0 = tsg_seconds();
     size_t i;
     /* blocks may be left out (never started after a stop), not repeated */
     if (b < ex->merged_blocks)
@@ -1077,7 +1059,7 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
         }
     }
     ex->merged_blocks = b + 1;
-    ex->t_merge += seconds() - t0;
+    ex->t_merge += tsg_seconds() - t0;
     if (ex->progress &&
         ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->o.starts
                                                                    : ex->merged_blocks *
@@ -1230,7 +1212,7 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
 {
     tsg_catalogue *c = calloc(1, sizeof *c);
     const size_t per = ex->nq + 6 * ex->n + 2 * ex->nt + ex->nq + ex->nq;
-    double t0 = seconds();
+    double t0 = tsg_seconds();
     tsg_status st = TSG_OK;
     size_t k;
     *out = NULL;
@@ -1285,13 +1267,13 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.lmax = ex->lmax;
     c->info.options = ex->o;
     c->info.options.stop = NULL;
-    c->t_verify = seconds() - t0;
+    c->t_verify = tsg_seconds() - t0;
     *out = c;
     return TSG_OK;
 oom:
     st = TSG_ENOMEM;
 fail:
-    say(msg, msglen, "%s", tsg_strerror(st));
+    tsg_say(msg, msglen, "%s", tsg_strerror(st));
     tsg_catalogue_free(c);
     return st;
 }
@@ -1319,7 +1301,7 @@ tsg_status tsg_explore(const tsg_problem *p, const tsg_explore_options *o,
     tsg_explorer_set_progress(ex, progress, user);
     st = tsg_explorer_run(ex, 0, 1, merge_consumer, NULL);
     if (st != TSG_OK)
-        say(msg, msglen, "%s", tsg_strerror(st));
+        tsg_say(msg, msglen, "%s", tsg_strerror(st));
     else
         st = tsg_explorer_finish(ex, out, msg, msglen);
     tsg_explorer_free(ex);

@@ -3,13 +3,13 @@
    receives the blocks and merges them in block order with its own.  Only
    this file includes mpi.h; it is compiled only into the MPI build. */
 #ifdef TSG_HAVE_MPI
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <mpi.h>
 
+#include "status_impl.h"
 #include "explore_impl.h"
 #include "explore_mpi.h"
 
@@ -160,17 +160,6 @@ static tsg_status send_consume(tsg_explorer *ex, size_t block, const double *rec
                : TSG_EIO;
 }
 
-static void say(char *msg, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void say(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || len == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
-
 tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
                            tsg_explore_progress progress, void *user, tsg_catalogue **out,
                            char *msg, size_t msglen)
@@ -213,7 +202,7 @@ tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
         free(rs.buf);
         free(rs.ended);
         if (st != TSG_OK) {
-            say(msg, msglen, "%s", tsg_strerror(st));
+            tsg_say(msg, msglen, "%s", tsg_strerror(st));
             tsg_explorer_free(ex);
             tsg_mpi_abort(4);
             return st;

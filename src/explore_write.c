@@ -2,13 +2,13 @@
    problem file that starts from one of them (docs/explore.md).  Uses only
    the public interface of the catalogue. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
 
+#include "status_impl.h"
 #include "json_out.h"
 #include "tsg_explore.h"
 
@@ -16,17 +16,6 @@
 #define TABLE_DIGITS 6
 
 static double deg(double rad) { return rad * 180 / M_PI; }
-
-static void say(char *msg, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void say(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || len == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
 
 static const char *rigid_names(unsigned mask, char *buf, size_t len)
 {
@@ -457,8 +446,8 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
     size_t n, j;
     int ok = 1;
     if (!e) {
-        say(msg, msglen, "there is no equilibrium %zu (the catalogue has %zu)", k + 1,
-            tsg_catalogue_count(c));
+        tsg_say(msg, msglen, "there is no equilibrium %zu (the catalogue has %zu)", k + 1,
+                tsg_catalogue_count(c));
         return TSG_EINVAL;
     }
     m = tsg_catalogue_model(c);
@@ -466,7 +455,7 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
     root = cJSON_ParseWithLength(text, len);
     if (!cJSON_IsObject(root)) {
         cJSON_Delete(root);
-        say(msg, msglen, "the problem file is not a JSON object");
+        tsg_say(msg, msglen, "the problem file is not a JSON object");
         return TSG_EPARSE;
     }
     start = cJSON_CreateObject();
@@ -497,7 +486,7 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
     printed = ok ? cJSON_Print(root) : NULL;
     cJSON_Delete(root);
     if (!printed) {
-        say(msg, msglen, "out of memory");
+        tsg_say(msg, msglen, "out of memory");
         return TSG_ENOMEM;
     }
     fputs(printed, out);

@@ -12,6 +12,7 @@
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 
+#include "status_impl.h"
 #include "problem_impl.h"
 #include "backend.h"
 #include "tsg_contact.h"
@@ -1136,12 +1137,6 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
 
 /* ---------------------------------------------------------------- path */
 
-static void say(char *msg, size_t len, const char *text)
-{
-    if (msg && len)
-        snprintf(msg, len, "%s", text);
-}
-
 tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_result **out,
                     char *msg, size_t msglen)
 {
@@ -1161,7 +1156,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     *out = NULL;
     if (!p || !po || !(po->lambda_end > 0) || !(po->h_min > 0) || !(po->h_max >= po->h_min) ||
         !(po->h_start > 0) || !(po->grow > 1)) {
-        say(msg, msglen, "invalid path options");
+        tsg_say(msg, msglen, "invalid path options");
         return TSG_EINVAL;
     }
     m = p->model;
@@ -1181,13 +1176,13 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     r->follower = tsg_model_nfollower(m) > 0;
     if (p->start == TSG_START_UNLOADED) {
         if (!tsg_model_prism(m)) {
-            say(msg, msglen, "start \"unloaded\" needs a prism");
+            tsg_say(msg, msglen, "start \"unloaded\" needs a prism");
             st = TSG_EINVAL;
             goto fail;
         }
         st = tsg_yin(tsg_model_prism(m), o, q, yin);
         if (st != TSG_OK) {
-            say(msg, msglen, "Yin's equations (3.16-3.18) have no solution here");
+            tsg_say(msg, msglen, "Yin's equations (3.16-3.18) have no solution here");
             goto fail;
         }
     } else {
@@ -1221,8 +1216,8 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     memcpy(w.qref, q, nq * sizeof *q);
     /* the start: an equilibrium at lambda = 0 */
     if (correct(&w, q, &lambda, NULL, q, 0.0) < 0) {
-        say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could not "
-                         "make it one");
+        tsg_say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could "
+                             "not make it one");
         st = TSG_ENOCONV;
         goto fail;
     }
@@ -1231,8 +1226,8 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
         goto fail;
     }
     if (!tangent(&w, q, lambda, NULL, w.tau)) {
-        say(msg, msglen, "the path cannot start: the system is singular at zero load (no "
-                         "stiffness holds the start; give ties, or fix the free coordinates)");
+        tsg_say(msg, msglen, "the path cannot start: the system is singular at zero load (no "
+                             "stiffness holds the start; give ties, or fix the free coordinates)");
         st = TSG_ESINGULAR;
         goto fail;
     }
@@ -1396,7 +1391,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     return r->status;
 fail:
     if (st == TSG_ENOMEM)
-        say(msg, msglen, "out of memory");
+        tsg_say(msg, msglen, "out of memory");
     pw_free(&w);
     free(q), free(q1), free(T), free(active);
     tsg_path_result_free(r);

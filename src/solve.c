@@ -2,14 +2,13 @@
    by the chosen backend, the rigid-motion gauge, and the verification of
    every stored state (src/verify.c). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_linalg.h>
 
+#include "status_impl.h"
 #include "backend.h"
 #include "problem_impl.h"
 #include "result_impl.h"
@@ -86,16 +85,6 @@ int tsg_method_available(tsg_method method)
     return backend_for(method) != NULL;
 }
 
-static void say(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || len == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
-
 typedef struct {
     void *bws;              /* the method's backend workspace */
     const tsg_backend *nb;  /* Newton's backend: dense, or sparse for large n */
@@ -149,13 +138,6 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->base_force);
     free(w->rows);
     free(w->rowref);
-}
-
-static double seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* Newton on the KKT system of the active set, from the minimiser's state
@@ -600,10 +582,10 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
                               double load_factor, unsigned rigid, int iterations,
                               tsg_status step_status, int last)
 {
-    double t0 = seconds();
+    double t0 = tsg_seconds();
     tsg_status st =
         verify_state(r, o, w, load_factor, rigid, iterations, step_status, last);
-    r->t_verify += seconds() - t0;
+    r->t_verify += tsg_seconds() - t0;
     if (st == TSG_OK && r->nsteps > 0)
         w->scale_hint = r->steps[r->nsteps - 1].residual_scale;
     return st;
@@ -773,7 +755,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         return TSG_EINVAL;
     *out = NULL;
     if (!p) {
-        say(msg, msglen, "no problem given");
+        tsg_say(msg, msglen, "no problem given");
         return TSG_EINVAL;
     }
     m = p->model;
@@ -782,29 +764,29 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     nq = TSG_QPS * n;
     for (j = 0; j < n; j++)
         if (!(tsg_model_length(m, j) > 0)) {
-            say(msg, msglen, "strut %zu has no length", j + 1);
+            tsg_say(msg, msglen, "strut %zu has no length", j + 1);
             return TSG_EINVAL;
         }
     if (tsg_model_nfollower(m) > 0) {
-        say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") has no "
-                         "potential: tsg_path follows it, tsg_solve does not");
+        tsg_say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") has no "
+                             "potential: tsg_path follows it, tsg_solve does not");
         return TSG_EINVAL;
     }
     be = backend_for(o->method);
     if (!be) {
-        say(msg, msglen, "method %s is not built in: this build of tensegrity left out %s",
-            tsg_method_name(o->method), o->method == TSG_METHOD_IPOPT ? "Ipopt" : "NLopt");
+        tsg_say(msg, msglen, "method %s is not built in: this build of tensegrity left out %s",
+                tsg_method_name(o->method), o->method == TSG_METHOD_IPOPT ? "Ipopt" : "NLopt");
         return TSG_EBACKEND;
     }
     if (o->method == TSG_METHOD_LBFGS && o->constraints) {
-        say(msg, msglen, "lbfgs cannot enforce inequality constraints (solver.tension, "
-                         "solver.ground); use slsqp, mma, ccsaq or ipopt");
+        tsg_say(msg, msglen, "lbfgs cannot enforce inequality constraints (solver.tension, "
+                             "solver.ground); use slsqp, mma, ccsaq or ipopt");
         return TSG_EINVAL;
     }
     if (o->method == TSG_METHOD_NEWTON && o->constraints) {
-        say(msg, msglen, "solver.tension and solver.ground need a minimiser (slsqp, mma, "
-                         "ccsaq or ipopt): newton follows the residuals and cannot enforce "
-                         "inequalities");
+        tsg_say(msg, msglen, "solver.tension and solver.ground need a minimiser (slsqp, mma, "
+                             "ccsaq or ipopt): newton follows the residuals and cannot enforce "
+                             "inequalities");
         return TSG_EINVAL;
     }
     memset(&w, 0, sizeof w);
@@ -864,20 +846,20 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         goto fail;
     }
     r->method = o->method;
-    t_start = seconds();
+    t_start = tsg_seconds();
 
     /* the start state */
     if (p->start == TSG_START_UNLOADED) {
         const tsg_prism *pr = tsg_model_prism(m);
         if (!pr) {
-            say(msg, msglen, "start \"unloaded\" needs a prism");
+            tsg_say(msg, msglen, "start \"unloaded\" needs a prism");
             st = TSG_EINVAL;
             goto fail;
         }
         st = tsg_yin(pr, o, w.q, r->yin);
         if (st != TSG_OK) {
-            say(msg, msglen, "Yin's equations (3.16-3.18) have no solution here: %s",
-                tsg_strerror(st));
+            tsg_say(msg, msglen, "Yin's equations (3.16-3.18) have no solution here: %s",
+                    tsg_strerror(st));
             goto fail;
         }
         r->has_yin = 1;
@@ -980,13 +962,13 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     solve_ws_free(&w, be);
     if (w.minimiser)
         compare_with_newton(p, r);
-    r->t_solve = seconds() - t_start - r->t_verify;
+    r->t_solve = tsg_seconds() - t_start - r->t_verify;
     *out = r;
     return r->status;
 
 fail:
     if (st == TSG_ENOMEM)
-        say(msg, msglen, "out of memory");
+        tsg_say(msg, msglen, "out of memory");
     solve_ws_free(&w, be);
     tsg_result_free(r);
     return st;

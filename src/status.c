@@ -1,5 +1,27 @@
-/* Messages of the status codes. */
+/* Messages of the status codes, and the private helpers of status_impl.h. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <time.h>
+
+#include "status_impl.h"
 #include "tsg_status.h"
+
+void tsg_say(char *msg, size_t len, const char *fmt, ...)
+{
+    va_list ap;
+    if (!msg || len == 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(msg, len, fmt, ap);
+    va_end(ap);
+}
+
+double tsg_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 const char *tsg_strerror(tsg_status status)
 {
