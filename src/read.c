@@ -1,6 +1,5 @@
 /* Problem files: reads the JSON problem format of docs/problem-format.md into
    a tsg_problem with cJSON.  This is the only file that knows that format. */
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -80,15 +79,6 @@ static size_t path_write(const path *p, char *buf, size_t len)
 }
 
 /* Writes the one-line message of err (truncated if need be). */
-static void set_message(tsg_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void set_message(tsg_error *err, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
-
 /* Records "FILE: PLACE: PROBLEM" unless a failure is already recorded.
    Returns 0, so that readers can `return fail(...)`. */
 static int fail(reader *r, const path *at, const char *fmt, ...)
@@ -105,7 +95,7 @@ static int fail(reader *r, const path *at, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(problem, sizeof problem, fmt, ap);
     va_end(ap);
-    set_message(r->err, "%s: %s: %s", r->name, place, problem);
+    tsg_error_set(r->err, "%s: %s: %s", r->name, place, problem);
     r->status = TSG_EPARSE;
     return 0;
 }
@@ -114,7 +104,7 @@ static int out_of_memory(reader *r)
 {
     if (r->status != TSG_OK)
         return 0;
-    set_message(r->err, "%s: out of memory", r->name);
+    tsg_error_set(r->err, "%s: out of memory", r->name);
     r->status = TSG_ENOMEM;
     return 0;
 }
@@ -309,7 +299,7 @@ static int syntax_fail(reader *r, const char *text, size_t pos, const char *fmt,
     vsnprintf(problem, sizeof problem, fmt, ap);
     va_end(ap);
     line_column(text, pos, &line, &column);
-    set_message(r->err, "%s:%zu:%zu: invalid JSON: %s", r->name, line, column, problem);
+    tsg_error_set(r->err, "%s:%zu:%zu: invalid JSON: %s", r->name, line, column, problem);
     r->status = TSG_EPARSE;
     return 0;
 }
@@ -1396,7 +1386,7 @@ static tsg_status start_read(const char **name, tsg_problem **out, tsg_error **e
     if (!*name)
         *name = READ_DEFAULT_NAME;
     if (!out) {
-        set_message(*err, "%s: no place for the problem",
+        tsg_error_set(*err, "%s: no place for the problem",
                  *name);
         return TSG_EINVAL;
     }
@@ -1409,22 +1399,11 @@ tsg_status tsg_read_problem_string(const char *text, size_t len, const char *nam
 {
     tsg_error scratch;
     tsg_status st = start_read(&name, out, &err, &scratch);
-    char *copy;
-    if (st != TSG_OK)
-        return st;
-    if (!text && len > 0) {
-        set_message(err, "%s: no text", name);
-        return TSG_EINVAL;
-    }
-    copy = len < (size_t)-1 ? malloc(len + 1) : NULL;
-    if (!copy) {
-        set_message(err, "%s: out of memory", name);
-        return TSG_ENOMEM;
-    }
-    if (len > 0)
-        memcpy(copy, text, len);
-    copy[len] = '\0';
-    st = read_text(copy, len, name, out, err);
+    char *copy = NULL;
+    if (st == TSG_OK)
+        st = tsg_read_text_string(text, len, name, &copy, err);
+    if (st == TSG_OK)
+        st = read_text(copy, len, name, out, err);
     free(copy);
     return st;
 }
@@ -1435,24 +1414,10 @@ tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_e
     tsg_status st = start_read(&name, out, &err, &scratch);
     char *text = NULL;
     size_t len = 0;
-    if (st != TSG_OK)
-        return st;
-    if (!in) {
-        set_message(err, "%s: no input stream", name);
-        return TSG_EINVAL;
-    }
-    st = tsg_read_stream(in, &text, &len);
-    if (st == TSG_ENOMEM) {
-        set_message(err, "%s: out of memory", name);
-        return st;
-    }
-    if (st != TSG_OK) {
-        int e = errno;
-        set_message(err, "%s: cannot read the file: %s", name,
-                    e ? strerror(e) : "read error");
-        return st;
-    }
-    st = read_text(text, len, name, out, err);
+    if (st == TSG_OK)
+        st = tsg_read_text_stream(in, name, &text, &len, err);
+    if (st == TSG_OK)
+        st = read_text(text, len, name, out, err);
     free(text);
     return st;
 }

@@ -133,15 +133,6 @@ typedef struct {
     tsg_status status;
 } reader;
 
-static void set_message(tsg_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void set_message(tsg_error *err, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
-
 /* Records "FILE: PLACE: PROBLEM" unless a failure is already recorded;
    returns 0 so that readers can `return fail(...)`. */
 static int fail(reader *r, const char *place, const char *fmt, ...)
@@ -155,7 +146,7 @@ static int fail(reader *r, const char *place, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(problem, sizeof problem, fmt, ap);
     va_end(ap);
-    set_message(r->err, "%s: %s: %s", r->name, place[0] ? place : "(top level)", problem);
+    tsg_error_set(r->err, "%s: %s: %s", r->name, place[0] ? place : "(top level)", problem);
     r->status = TSG_EPARSE;
     return 0;
 }
@@ -163,7 +154,7 @@ static int fail(reader *r, const char *place, const char *fmt, ...)
 static int out_of_memory(reader *r)
 {
     if (r->status == TSG_OK) {
-        set_message(r->err, "%s: out of memory", r->name);
+        tsg_error_set(r->err, "%s: out of memory", r->name);
         r->status = TSG_ENOMEM;
     }
     return 0;
@@ -629,7 +620,7 @@ static void syntax_error(reader *r, const char *text, size_t len, size_t pos)
     }
     if (in_string || (depth > 0 && !structural_after)) {
         line_column(text, len, &line, &column);
-        set_message(r->err, "%s:%zu:%zu: invalid JSON: the file ends before the document "
+        tsg_error_set(r->err, "%s:%zu:%zu: invalid JSON: the file ends before the document "
                     "does (is it truncated?)", r->name, line, column);
     } else {
         if (pos > len)
@@ -642,7 +633,7 @@ static void syntax_error(reader *r, const char *text, size_t len, size_t pos)
             snprintf(what, sizeof what, "character '%c'", c);
         else
             snprintf(what, sizeof what, "byte 0x%02X", c);
-        set_message(r->err, "%s:%zu:%zu: invalid JSON: unexpected %s", r->name, line, column,
+        tsg_error_set(r->err, "%s:%zu:%zu: invalid JSON: unexpected %s", r->name, line, column,
                     what);
     }
     r->status = TSG_EPARSE;
@@ -682,7 +673,7 @@ static tsg_status start_read(const char **name, tsg_render_doc **out, tsg_error 
     if (!*name)
         *name = READ_DEFAULT_NAME;
     if (!out) {
-        set_message(*err, "%s: no place for the document", *name);
+        tsg_error_set(*err, "%s: no place for the document", *name);
         return TSG_EINVAL;
     }
     *out = NULL;
@@ -694,22 +685,11 @@ tsg_status tsg_render_read_string(const char *text, size_t len, const char *name
 {
     tsg_error scratch;
     tsg_status st = start_read(&name, out, &err, &scratch);
-    char *copy;
-    if (st != TSG_OK)
-        return st;
-    if (!text && len > 0) {
-        set_message(err, "%s: no text", name);
-        return TSG_EINVAL;
-    }
-    copy = len < SIZE_MAX ? malloc(len + 1) : NULL;
-    if (!copy) {
-        set_message(err, "%s: out of memory", name);
-        return TSG_ENOMEM;
-    }
-    if (len > 0)
-        memcpy(copy, text, len);
-    copy[len] = '\0';
-    st = read_text(copy, len, name, out, err);
+    char *copy = NULL;
+    if (st == TSG_OK)
+        st = tsg_read_text_string(text, len, name, &copy, err);
+    if (st == TSG_OK)
+        st = read_text(copy, len, name, out, err);
     free(copy);
     return st;
 }
@@ -720,24 +700,10 @@ tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg
     tsg_status st = start_read(&name, out, &err, &scratch);
     char *text = NULL;
     size_t len = 0;
-    if (st != TSG_OK)
-        return st;
-    if (!in) {
-        set_message(err, "%s: no input stream", name);
-        return TSG_EINVAL;
-    }
-    st = tsg_read_stream(in, &text, &len);
-    if (st == TSG_ENOMEM) {
-        set_message(err, "%s: out of memory", name);
-        return st;
-    }
-    if (st != TSG_OK) {
-        int e = errno;
-        set_message(err, "%s: cannot read the file: %s", name,
-                    e ? strerror(e) : "read error");
-        return st;
-    }
-    st = read_text(text, len, name, out, err);
+    if (st == TSG_OK)
+        st = tsg_read_text_stream(in, name, &text, &len, err);
+    if (st == TSG_OK)
+        st = read_text(text, len, name, out, err);
     free(text);
     return st;
 }

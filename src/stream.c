@@ -1,6 +1,9 @@
-/* Reading a whole stream into memory (src/stream.h). */
+/* The text of the JSON readers (src/stream.h). */
 #include <errno.h>
+#include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "stream.h"
 
@@ -41,4 +44,53 @@ tsg_status tsg_read_stream(FILE *in, char **out, size_t *outlen)
     *out = text;
     *outlen = len;
     return TSG_OK;
+}
+
+void tsg_error_set(tsg_error *err, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+}
+
+tsg_status tsg_read_text_string(const char *text, size_t len, const char *name, char **out,
+                                tsg_error *err)
+{
+    char *copy;
+    *out = NULL;
+    if (!text && len > 0) {
+        tsg_error_set(err, "%s: no text", name);
+        return TSG_EINVAL;
+    }
+    copy = len < SIZE_MAX ? malloc(len + 1) : NULL;
+    if (!copy) {
+        tsg_error_set(err, "%s: out of memory", name);
+        return TSG_ENOMEM;
+    }
+    if (len > 0)
+        memcpy(copy, text, len);
+    copy[len] = '\0';
+    *out = copy;
+    return TSG_OK;
+}
+
+tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *len,
+                                tsg_error *err)
+{
+    tsg_status st;
+    *out = NULL;
+    if (!in) {
+        tsg_error_set(err, "%s: no input stream", name);
+        return TSG_EINVAL;
+    }
+    st = tsg_read_stream(in, out, len);
+    if (st == TSG_ENOMEM)
+        tsg_error_set(err, "%s: out of memory", name);
+    else if (st != TSG_OK) {
+        int e = errno;
+        tsg_error_set(err, "%s: cannot read the file: %s", name,
+                      e ? strerror(e) : "read error");
+    }
+    return st;
 }

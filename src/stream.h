@@ -1,16 +1,30 @@
-/* Private: reading a whole stream into memory, for the JSON readers of
-   problems (src/read.c) and results (src/render.c). */
+/* Private: the text of the JSON readers of problems (src/read.c) and
+   results (src/render.c), from a stream or a string, with their messages. */
 #ifndef TSG_STREAM_H
 #define TSG_STREAM_H
 
 #include <stddef.h>
 #include <stdio.h>
 
+#include "tsg_io.h"
 #include "tsg_status.h"
 
 /* Reads `in` to its end.  On TSG_OK *text owns the bytes (free()), followed by
    a NUL not counted in *len.  TSG_ENOMEM, or TSG_EIO with errno as fread left
    it (0 if it set none); *text is then NULL. */
 tsg_status tsg_read_stream(FILE *in, char **text, size_t *len);
+
+/* Writes the formatted message into err->message (truncated). */
+void tsg_error_set(tsg_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* The text a reader parses, named `name` in the messages: a NUL-terminated
+   copy of text[0..len) (text may be NULL only if len is 0), or all of `in`
+   (tsg_read_stream).  On TSG_OK *out owns it (free()), followed by a NUL not
+   counted in len; otherwise *out is NULL and err says "NAME: ..."
+   (TSG_EINVAL, TSG_ENOMEM, TSG_EIO). */
+tsg_status tsg_read_text_string(const char *text, size_t len, const char *name, char **out,
+                                tsg_error *err);
+tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *len,
+                                tsg_error *err);
 
 #endif /* TSG_STREAM_H */
