@@ -7,6 +7,8 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 static int test_passed = 0, test_failed = 0;
 
@@ -76,6 +78,25 @@ static __attribute__((unused)) int test_int(long obs, long exp, const char *fmt,
 
 /* Prints the summary line that tests/run.sh adds up, and returns the exit
    status. */
+/* A thesis number printed to some decimals: |obs - value| <= one unit in
+   its last printed digit (MODEL.md erratum 7), e.g. "73.5888" to 1e-4. */
+static __attribute__((unused)) int check_printed(double obs, const char *printed,
+                                                 const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static __attribute__((unused)) int check_printed(double obs, const char *printed,
+                                                 const char *fmt, ...)
+{
+    const char *dot = strchr(printed, '.');
+    int decimals = dot ? (int)strlen(dot + 1) : 0;
+    double exp = strtod(printed, NULL), tol = pow(10.0, -decimals);
+    char label[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(label, sizeof label, fmt, ap);
+    va_end(ap);
+    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s", label, printed);
+}
+
 static __attribute__((unused)) int test_summary(const char *name)
 {
     printf("# %s: %d passed, %d failed\n", name, test_passed, test_failed);

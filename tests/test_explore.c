@@ -21,22 +21,6 @@ static double wrap(double x)
     return r <= -M_PI ? r + 2 * M_PI : r;
 }
 
-/* |obs - value| <= one unit in the last printed digit (MODEL.md erratum 7). */
-static int check_printed(double obs, const char *printed, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int check_printed(double obs, const char *printed, const char *fmt, ...)
-{
-    const char *dot = strchr(printed, '.');
-    int decimals = dot ? (int)strlen(dot + 1) : 0;
-    double exp = strtod(printed, NULL), tol = pow(10.0, -decimals);
-    char label[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(label, sizeof label, fmt, ap);
-    va_end(ap);
-    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s", label, printed);
-}
-
 static char *slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");

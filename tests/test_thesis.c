@@ -14,22 +14,6 @@
 #include "test.h"
 #include "tsg.h"
 
-/* |obs - value| <= one unit in the last digit of the printed value. */
-static int check_printed(double obs, const char *printed, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int check_printed(double obs, const char *printed, const char *fmt, ...)
-{
-    const char *dot = strchr(printed, '.');
-    int decimals = dot ? (int)strlen(dot + 1) : 0;
-    double exp = strtod(printed, NULL), tol = pow(10.0, -decimals);
-    char label[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(label, sizeof label, fmt, ap);
-    va_end(ap);
-    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s", label, printed);
-}
-
 /* The thesis solved with Matlab's fsolve, whose default step tolerance
    (TolX = 1e-6) leaves its angles uncertain by about 1e-6 rad: the tops of a
    strut of length Ls carry up to 1e-6 Ls beyond the rounding of the printed
