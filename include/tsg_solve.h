@@ -41,7 +41,11 @@ typedef enum {
     TSG_PREDICT_SECANT = 0, /* extrapolate the last two equilibria (from step 2
                                on); falls back to the previous equilibrium if
                                the solve fails from there */
-    TSG_PREDICT_NONE = 1    /* the previous equilibrium, as the thesis did */
+    TSG_PREDICT_NONE = 1,   /* the previous equilibrium, as the thesis did */
+    TSG_PREDICT_QUADRATIC = 2 /* the default: extrapolate the last three
+                               equilibria (from step 3 on; the secant at step
+                               2), falling back to the secant and then to the
+                               previous equilibrium if the solve fails */
 } tsg_predictor;
 
 /* What the verification of a state computes beyond its core (coordinates,
@@ -93,6 +97,11 @@ typedef struct {
                               step, as a fraction of the longest strut */
     double singular_rcond;/* reciprocal condition below which a Newton matrix is
                              treated as singular and regularised */
+    double newton_reuse;  /* a Newton step that contracted the residual norm by
+                             this factor or more lets the next step reuse its
+                             factorisation (a chord step, kept only if it
+                             passes the line search whole); 0: always a fresh
+                             Hessian */
     int sparse_min_struts;/* from this many struts on, Newton and the stability
                              class use the sparse Hessian and CHOLMOD's LDL^T
                              (docs/scaling.md) instead of dense matrices */

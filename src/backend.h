@@ -20,6 +20,13 @@ typedef struct {
                             state's), which Newton uses until it confirms
                             convergence with the independent residual */
     char reason[128];    /* why it stopped without converging ("" if it did) */
+    /* Set by the caller before solve() (may be NULL): 4n numbers where the
+       Newton backends, when they return TSG_OK, leave the independent
+       residual tsg_residual() at the returned q, the one that confirmed
+       convergence (its scale in `scale`), and set residual_valid; the
+       verification then need not compute it again. */
+    double *residual;
+    int residual_valid;
     /* Set by the caller before solve(): buffers the minimisers fill (Newton
        zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the
        Lagrangian L = Pi - sum mult_i g_i - sum lower_i (x_i - lo_i)

@@ -3,6 +3,7 @@
    4.4.4; LAPACK dsytf2, lower form).  Rows and columns are
    exchanged in full, so that P A P^T = L D L^T holds explicitly with P the
    product of the recorded exchanges in their order. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -46,7 +47,7 @@ void tsg_ldlt_factor(double *a, size_t n, tsg_ldlt_piv piv)
             double rowmax = 0;
             for (j = k; j < n; j++)
                 if (j != imax)
-                    rowmax = fmax(rowmax, fabs(a[imax * n + j]));
+                    rowmax = tsg_max(rowmax, fabs(a[imax * n + j]));
             if (absakk * rowmax >= BK_ALPHA * colmax * colmax)
                 kp = k;
             else if (fabs(a[imax * n + imax]) >= BK_ALPHA * rowmax)
@@ -120,11 +121,10 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
             b[k] = b[piv.swap[k]];
             b[piv.swap[k]] = t;
         }
-    /* L y = P b */
+    /* L y = P b (a 2x2 block's a[k+1][k] belongs to D) */
     for (k = 0; k < n; k++)
-        for (i = k + 1; i < n; i++)
-            if (!(piv.blk[k] == 2 && i == k + 1))
-                b[i] -= a[i * n + k] * b[k];
+        for (i = k + (piv.blk[k] == 2 ? 2 : 1); i < n; i++)
+            b[i] -= a[i * n + k] * b[k];
     /* D z = y */
     for (k = 0; k < n;) {
         if (piv.blk[k] == 2) {
@@ -146,9 +146,8 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
     }
     /* L^T w = z */
     for (k = n; k-- > 0;)
-        for (i = k + 1; i < n; i++)
-            if (!(piv.blk[k] == 2 && i == k + 1))
-                b[k] -= a[i * n + k] * b[i];
+        for (i = k + (piv.blk[k] == 2 ? 2 : 1); i < n; i++)
+            b[k] -= a[i * n + k] * b[i];
     /* x = P^T w */
     for (k = n; k-- > 0;)
         if (piv.swap[k] != k) {
@@ -156,5 +155,193 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
             b[k] = b[piv.swap[k]];
             b[piv.swap[k]] = t;
         }
+    return 0;
+}
+
+/* --- symmetric eigenvalues ---------------------------------------------- */
+
+/* The Householder reflector of x (length m, m >= 1): v (written over x) and
+   beta with (I - beta v v^T) x = alpha e_1, |alpha| = |x|; returns alpha.
+   beta = 0 (the identity) when x is zero. */
+static double householder(double *x, size_t m, double *beta)
+{
+    double scale = 0, ss = 0, sigma, alpha;
+    size_t i;
+    for (i = 0; i < m; i++)
+        scale = tsg_max(scale, fabs(x[i]));
+    if (!(scale > 0)) {
+        *beta = 0;
+        return 0;
+    }
+    for (i = 0; i < m; i++)
+        ss += (x[i] / scale) * (x[i] / scale);
+    sigma = scale * sqrt(ss);
+    alpha = x[0] >= 0 ? -sigma : sigma;
+    /* v = x - alpha e_1, v^T v = 2 sigma (sigma + |x_0|) */
+    *beta = 1.0 / (sigma * (sigma + fabs(x[0])));
+    x[0] -= alpha;
+    return alpha;
+}
+
+/* A <- (I - beta v v^T) A (I - beta v v^T) for the symmetric n x n
+   row-major a (both triangles), v supported on rows and columns off ..
+   off + m - 1 (v[0 .. m-1]), where rows before r0 are zero in those
+   columns; w: m numbers of scratch. */
+static void reflect_both(double *restrict a, size_t n, size_t r0, size_t off,
+                         const double *restrict v, size_t m, double beta, double *restrict w)
+{
+    double K = 0;
+    size_t i, j;
+    if (beta == 0)
+        return;
+    /* the rows and columns outside the support change by one side only:
+       A[r][S] <- A[r][S] - beta (A[r][S] . v) v^T for r outside S */
+    for (i = r0; i < n; i++) {
+        double *row = a + i * n + off, t = 0;
+        if (i >= off && i < off + m)
+            continue;
+        for (j = 0; j < m; j++)
+            t += row[j] * v[j];
+        t *= beta;
+        for (j = 0; j < m; j++)
+            row[j] -= t * v[j];
+        for (j = 0; j < m; j++)
+            a[(off + j) * n + i] = row[j];
+    }
+    /* the block S x S: p = beta A v, w = p - (beta/2)(p . v) v,
+       A <- A - v w^T - w v^T */
+    for (i = 0; i < m; i++) {
+        const double *row = a + (off + i) * n + off;
+        double t = 0;
+        for (j = 0; j < m; j++)
+            t += row[j] * v[j];
+        w[i] = beta * t;
+        K += w[i] * v[i];
+    }
+    K *= 0.5 * beta;
+    for (i = 0; i < m; i++)
+        w[i] -= K * v[i];
+    for (i = 0; i < m; i++) {
+        double *row = a + (off + i) * n + off;
+        const double vi = v[i], wi = w[i];
+        for (j = 0; j < m; j++)
+            row[j] -= vi * w[j] + wi * v[j];
+    }
+}
+
+void tsg_project_out(double *a, size_t n, double *t, size_t k, double *work)
+{
+    double *v = work, *w = work + n;
+    size_t c, i, j;
+    for (c = 0; c < k && c < n; c++) {
+        double beta, alpha;
+        const size_t m = n - c;
+        for (i = 0; i < m; i++)
+            v[i] = t[(c + i) * k + c];
+        alpha = householder(v, m, &beta);
+        /* the later columns of t, to be reflected next */
+        for (j = c + 1; j < k; j++) {
+            double s = 0;
+            for (i = 0; i < m; i++)
+                s += v[i] * t[(c + i) * k + j];
+            s *= beta;
+            for (i = 0; i < m; i++)
+                t[(c + i) * k + j] -= s * v[i];
+        }
+        t[c * k + c] = beta != 0 ? alpha : t[c * k + c];
+        reflect_both(a, n, 0, c, v, m, beta, w);
+    }
+}
+
+/* The implicit symmetric QR step with Wilkinson's shift on the unreduced
+   block p..q of the tridiagonal (d, e) (Golub and Van Loan, Algorithm
+   8.3.2), by Givens rotations chasing the bulge down. */
+static void tridiagonal_qr_step(double *d, double *e, size_t p, size_t q)
+{
+    /* the entries are at most 1 (tsg_symm_eigenvalues scales them), so
+       sqrt(x^2 + z^2) cannot overflow */
+    const double dd = 0.5 * (d[q - 1] - d[q]), eq = e[q - 1];
+    const double den = dd + (dd >= 0 ? 1.0 : -1.0) * sqrt(dd * dd + eq * eq);
+    const double mu = d[q] - (den != 0 ? eq * eq / den : 0);
+    double x = d[p] - mu, z = e[p];
+    size_t k;
+    for (k = p; k < q; k++) {
+        /* R = [c s; -s c] with R [x; z] = [r; 0] */
+        const double r = sqrt(x * x + z * z), c = r > 0 ? x / r : 1, s = r > 0 ? z / r : 0;
+        const double a = d[k], b = e[k], d2 = d[k + 1];
+        if (k > p)
+            e[k - 1] = r;
+        d[k] = c * c * a + 2 * c * s * b + s * s * d2;
+        d[k + 1] = s * s * a - 2 * c * s * b + c * c * d2;
+        e[k] = c * s * (d2 - a) + (c * c - s * s) * b;
+        if (k + 1 < q) {
+            x = e[k];
+            z = s * e[k + 1];
+            e[k + 1] *= c;
+        }
+    }
+}
+
+int tsg_symm_eigenvalues(double *a, size_t n, double *work, double *eig)
+{
+    double *d = eig, *e = work, *v = work + n, *w = work + 2 * n;
+    size_t k, i, q, iter = 0;
+    const double eps = DBL_EPSILON;
+    double big = 0;
+    int ex = 0;
+    if (n == 0)
+        return 0;
+    /* scaled by a power of two (exactly) to entries of at most 1 */
+    for (i = 0; i < n * n; i++)
+        big = tsg_max(big, fabs(a[i]));
+    if (!isfinite(big))
+        return -1;
+    if (big > 0) {
+        double down;
+        frexp(big, &ex);
+        down = ldexp(1.0, -ex);
+        for (i = 0; i < n * n; i++)
+            a[i] = ex > -1000 ? a[i] * down : ldexp(a[i], -ex);
+    }
+    /* Householder tridiagonalisation (Golub and Van Loan, Algorithm
+       8.3.1): reflector k zeroes column k below its subdiagonal */
+    for (k = 0; k + 2 < n; k++) {
+        const size_t m = n - k - 1;
+        double beta;
+        for (i = 0; i < m; i++)
+            v[i] = a[(k + 1 + i) * n + k];
+        e[k] = householder(v, m, &beta);
+        if (beta == 0)
+            e[k] = a[(k + 1) * n + k];
+        else
+            reflect_both(a, n, k, k + 1, v, m, beta, w);
+    }
+    for (i = 0; i < n; i++)
+        d[i] = a[i * n + i];
+    if (n >= 2)
+        e[n - 2] = a[(n - 1) * n + n - 2];
+    /* implicit QR with deflation: the largest unreduced block p..q at the
+       bottom, until every subdiagonal entry is negligible */
+    q = n - 1;
+    while (q > 0) {
+        size_t p;
+        for (i = 0; i < q; i++)
+            if (fabs(e[i]) <= eps * (fabs(d[i]) + fabs(d[i + 1])))
+                e[i] = 0;
+        while (q > 0 && e[q - 1] == 0)
+            q--;
+        if (q == 0)
+            break;
+        for (p = q - 1; p > 0 && e[p - 1] != 0; p--)
+            ;
+        if (++iter > 30 * n)
+            return -1;
+        tridiagonal_qr_step(d, e, p, q);
+    }
+    {
+        const double up = ldexp(1.0, ex);
+        for (i = 0; i < n; i++)
+            d[i] = ex < 1000 ? d[i] * up : ldexp(d[i], ex);
+    }
     return 0;
 }

@@ -77,25 +77,18 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
     return tsg_energy_work(m, lv, q, NULL, pi, grad, hess);
 }
 
-/* The dense sink: adds the blocks of tie_hessian_blocks to the row-major
-   nq x nq matrix hess over the coordinates of the tie's struts. */
-static void dense_add_tie(const tie_geo *g, const double B[3][16], double *hess, size_t nq)
+/* The dense sink: adds the 8 x 8 matrix H of tie_hessian to the row-major
+   nq x nq matrix hess over the coordinates of the tie's struts (its four
+   4 x 4 blocks; both into one block when both ends are on one strut). */
+static void dense_add_tie(const tie_geo *g, const double H[8][8], double *hess, size_t nq)
 {
-    static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
-    /* a base end's angle rows and columns of B are zero (tie_hessian_blocks) */
-    const int na[2] = { g->cs[0] != 0 ? TSG_QPS : 2, g->cs[1] != 0 ? TSG_QPS : 2 };
     int si, sj, a, b;
     for (si = 0; si < 2; si++)
-        for (sj = si; sj < 2; sj++) {
-            const double *h = B[blk[si][sj]];
-            double *rowi = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
-            double *rowj = hess + TSG_QPS * g->js[sj] * nq + TSG_QPS * g->js[si];
-            for (a = 0; a < na[si]; a++)
-                for (b = 0; b < na[sj]; b++) {
-                    rowi[(size_t)a * nq + (size_t)b] += h[a * 4 + b];
-                    if (si != sj)
-                        rowj[(size_t)b * nq + (size_t)a] += h[a * 4 + b];
-                }
+        for (sj = 0; sj < 2; sj++) {
+            double *blk = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
+            for (a = 0; a < TSG_QPS; a++)
+                for (b = 0; b < TSG_QPS; b++)
+                    blk[(size_t)a * nq + (size_t)b] += H[4 * si + a][4 * sj + b];
         }
 }
 
@@ -116,15 +109,12 @@ static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
 static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
                          double c2, double c3)
 {
-    double B[3][16], ang[2][3];
-    int side;
-    tie_hessian_blocks(g, c1, c2, c3, B, ang);
+    double H[8][8];
+    tie_hessian(g, c1, c2, c3, H);
     if (sink->dense)
-        dense_add_tie(g, B, sink->dense, sink->nq);
+        dense_add_tie(g, H, sink->dense, sink->nq);
     else
-        tsg_sparse_add_tie(sink->sparse, tie, g, B);
-    for (side = 0; side < 2; side++)
-        sink_add_angles(sink, g->js[side], ang[side]);
+        tsg_sparse_add_tie(sink->sparse, tie, g, H);
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
@@ -165,11 +155,16 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
             continue;
         ten = t->k * ext;
         if (grad)
-            for (side = 0; side < 2; side++)
-                for (a = 0; a < TSG_QPS; a++) /* dV/dq = k (w - w0) u . dd/dq */
-                    grad[TSG_QPS * g.js[side] + (size_t)a] += ten * g.uc[side][a];
-        if (hess)
-            sink_add_tie(hess, i, &g, t->k - ten / g.w, ten / g.w, ten);
+            for (side = 0; side < 2; side++) {
+                /* dV/dq = k (w - w0) u . dd/dq */
+                double *gj = grad + TSG_QPS * g.js[side];
+                for (a = 0; a < TSG_QPS; a++)
+                    gj[a] += ten * g.v[4 * side + a];
+            }
+        if (hess) {
+            const double tw = ten / g.w;
+            sink_add_tie(hess, i, &g, t->k - tw, tw, ten);
+        }
     }
 
     /* loads: Pi -= W_j, W_j = F.E + G.s + Me eps + Mb beta (eqs. 3.26-3.36) */
@@ -230,7 +225,7 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
         tie_geo g;
         if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g)) {
             /* zero length: the direction is undefined; report zeros */
-            memset(g.uc, 0, sizeof g.uc);
+            memset(g.v, 0, sizeof g.v);
         }
         for (side = 0; side < 2; side++)
             for (a = 0; a < TSG_QPS; a++) {
@@ -239,7 +234,7 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
                     ;
                 if (c == nnz)
                     idx[nnz] = at, val[nnz++] = 0;
-                val[c] += g.uc[side][a]; /* dw/dq = u . dd/dq */
+                val[c] += g.v[4 * side + a]; /* dw/dq = u . dd/dq */
             }
         return nnz;
     }

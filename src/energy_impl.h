@@ -32,9 +32,10 @@ static inline double dot3(const double *x, const double *y)
     return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
 }
 
-/* One tie at q: its ends, length, direction and the derivatives of
-   d = r - p (r its second end, p its first) with respect to the coordinates
-   of its two struts. */
+/* One tie at q: its ends, length, direction and the derivatives of its
+   length w with respect to the coordinates of its two struts, the eight
+   numbers q_a of the first end's strut (a = 0..3) then the second's
+   (a = 4..7). */
 typedef struct {
     size_t js[2];          /* the struts of the first and second end */
     double cs[2];          /* distance of each end from its base (0 or Ls) */
@@ -42,32 +43,19 @@ typedef struct {
     strut_frame fl[2];     /* frames when no cache is given */
     double w;              /* length */
     double u[3];           /* unit vector from the first end to the second */
-    double col[2][4][3];   /* dp/dq of each end's point (unsigned) */
-    double uc[2][4];       /* u . dd/dq: -u.dp/dq for the first end, +u.dr/dq */
+    double v[8];           /* dw/dq = u . dd/dq, d = r - p (r the second end) */
 } tie_geo;
 
-/* Columns of dp/dq for the point at distance c along a strut with frame f:
-   d/da = e_x, d/db = e_y, d/deps = c s_eps, d/dbeta = c s_beta (eq. 2.40-2.42). */
-static inline void point_jacobian(const strut_frame *f, double c, double J[][3])
-{
-    int k;
-    memset(J, 0, 4 * sizeof J[0]);
-    J[0][0] = 1;
-    J[1][1] = 1;
-    for (k = 0; k < 3; k++) {
-        J[2][k] = c * f->se[k];
-        J[3][k] = c * f->sb[k];
-    }
-}
-
 /* Fills *g for tie t at q, with the strut frames fr (n of them) or, if fr
-   is NULL, frames computed here; derivatives only if `derivs`.  Returns 0 if
+   is NULL, frames computed here; derivatives only if `derivs`.  The point
+   at distance c along a strut has dp/da = e_x, dp/db = e_y,
+   dp/deps = c s_eps, dp/dbeta = c s_beta (eqs. 2.40-2.42).  Returns 0 if
    the tie has zero length (derivatives undefined). */
 static inline int tie_geometry(const tsg_model *m, const double *q, const strut_frame *fr,
                                const tsg_tie *t, int derivs, tie_geo *g)
 {
     double p[2][3], d[3];
-    int side, k, a;
+    int side, k;
     g->js[0] = t->strut1, g->js[1] = t->strut2;
     g->cs[0] = t->end1 == TSG_TOP ? m->length[t->strut1] : 0;
     g->cs[1] = t->end2 == TSG_TOP ? m->length[t->strut2] : 0;
@@ -91,63 +79,77 @@ static inline int tie_geometry(const tsg_model *m, const double *q, const strut_
         return 1;
     if (!(g->w > 0))
         return 0;
-    for (k = 0; k < 3; k++)
-        g->u[k] = d[k] / g->w;
+    {
+        const double inv = 1 / g->w;
+        for (k = 0; k < 3; k++)
+            g->u[k] = d[k] * inv;
+    }
+    /* -dp/dq for the first end, +dr/dq for the second; a base (c = 0)
+       does not turn with eps and beta */
+    g->v[0] = -g->u[0], g->v[1] = -g->u[1];
+    g->v[4] = g->u[0], g->v[5] = g->u[1];
     for (side = 0; side < 2; side++) {
-        const double sg = side ? 1.0 : -1.0;
-        point_jacobian(g->f[side], g->cs[side], g->col[side]);
-        /* the base (c = 0) does not turn with eps and beta */
-        g->uc[side][0] = sg * g->u[0];
-        g->uc[side][1] = sg * g->u[1];
-        for (a = 2; a < TSG_QPS; a++)
-            g->uc[side][a] = g->cs[side] != 0 ? sg * dot3(g->u, g->col[side][a]) : 0.0;
+        const double sc = side ? g->cs[1] : -g->cs[0];
+        double *v = g->v + 4 * side;
+        if (sc != 0) {
+            v[2] = sc * dot3(g->u, g->f[side]->se);
+            v[3] = sc * dot3(g->u, g->f[side]->sb);
+        } else {
+            v[2] = v[3] = 0;
+        }
     }
     return 1;
 }
 
-/* The blocks of c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b
-   over the coordinates of the tie's two struts.  B receives the first two
-   terms: B[0] the 4x4 block of the first end's strut with itself, B[1] the
-   first end's strut (rows) against the second's (columns), B[2] the second
-   with itself; row-major, the diagonal blocks both triangles.  ang[side]
-   receives the third, which has only the angle pairs of one strut: the
-   (eps, eps), (eps, beta) and (beta, beta) entries of the strut of end
-   `side` (added after B, in the order side 0, side 1, so that the dense sum
-   is rounded as it always was).  With c1 = k - t/w, c2 = t/w, c3 = t (t the
-   tension) this is the tie's energy Hessian; with c1 = -mu/w, c2 = mu/w,
-   c3 = mu it is mu times the Hessian of its length w, since
-   d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d. */
-static inline void tie_hessian_blocks(const tie_geo *g, double c1, double c2, double c3,
-                                      double B[3][16], double ang[2][3])
+/* The 8 x 8 matrix c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b
+   over the coordinates of the tie's two struts (tie_geo's order), both
+   triangles.  With c1 = k - t/w, c2 = t/w, c3 = t (t the tension) it is the
+   tie's energy Hessian, the derivative of eqs. 3.43-3.46; with c1 = -mu/w,
+   c2 = mu/w, c3 = mu it is mu times the Hessian of its length w, since
+   d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d.  The third term has only the
+   angle pairs of one strut: c s_ee, c s_eb, c s_bb of MODEL.md. */
+static inline void tie_hessian(const tie_geo *g, double c1, double c2, double c3,
+                               double H[8][8])
 {
-    static const int blk[2][2] = { { 0, 1 }, { -1, 2 } };
-    /* a base end (c = 0) has no angle columns: its rows and columns of the
-       blocks are zero past (a, b) */
-    const int na[2] = { g->cs[0] != 0 ? TSG_QPS : 2, g->cs[1] != 0 ? TSG_QPS : 2 };
-    int si, sj, a, b, side;
-    if (na[0] < TSG_QPS || na[1] < TSG_QPS)
-        memset(B, 0, 3 * sizeof B[0]);
-    for (si = 0; si < 2; si++)
-        for (sj = si; sj < 2; sj++) {
-            const double sg = si == sj ? 1.0 : -1.0;
-            double *h = B[blk[si][sj]];
-            for (a = 0; a < na[si]; a++)
-                for (b = (si == sj ? a : 0); b < na[sj]; b++) {
-                    /* dot of the Jacobian columns: e_x, e_y are unit */
-                    double gg = a < 2 ? g->col[sj][b][a]
-                                      : b < 2 ? g->col[si][a][b]
-                                              : dot3(g->col[si][a], g->col[sj][b]);
-                    h[a * 4 + b] = c1 * g->uc[si][a] * g->uc[sj][b] + sg * c2 * gg;
-                    if (si == sj)
-                        h[b * 4 + a] = h[a * 4 + b];
-                }
+    /* dd/dq_a: -e_x, -e_y for the first end's base, +e_x, +e_y for the
+       second's (a = 0, 1, 4, 5); the angle columns (a = 2, 3, 6, 7) are
+       -c0 s_eps, -c0 s_beta of the first end, +c1 s_eps, +c1 s_beta of the
+       second; so dd_a . dd_b is +-1 or 0 between base columns, a signed
+       component of an angle column between a base and an angle column, and
+       a dot product only between two angle columns */
+    static const int ang[4] = { 2, 3, 6, 7 }, base[4] = { 0, 1, 4, 5 };
+    static const double bsign[4] = { -1, -1, 1, 1 };
+    double A[4][3], G[8][8];
+    int a, b, k;
+    for (k = 0; k < 3; k++) {
+        A[0][k] = -g->cs[0] * g->f[0]->se[k];
+        A[1][k] = -g->cs[0] * g->f[0]->sb[k];
+        A[2][k] = g->cs[1] * g->f[1]->se[k];
+        A[3][k] = g->cs[1] * g->f[1]->sb[k];
+    }
+    memset(G, 0, sizeof G);
+    G[0][0] = G[1][1] = G[4][4] = G[5][5] = 1;
+    G[0][4] = G[4][0] = G[1][5] = G[5][1] = -1;
+    for (a = 0; a < 4; a++)
+        for (b = 0; b < 4; b++) {
+            /* base column base[a] is bsign[a] e_(a % 2) */
+            G[base[a]][ang[b]] = G[ang[b]][base[a]] = bsign[a] * A[b][a % 2];
+            if (b <= a)
+                G[ang[a]][ang[b]] = G[ang[b]][ang[a]] = dot3(A[a], A[b]);
         }
-    for (side = 0; side < 2; side++) {
-        const double sg = side ? g->cs[1] : -g->cs[0];
-        const strut_frame *f = g->f[side];
-        ang[side][0] = c3 * sg * dot3(g->u, f->see);
-        ang[side][1] = c3 * sg * dot3(g->u, f->seb);
-        ang[side][2] = c3 * sg * dot3(g->u, f->sbb);
+    for (a = 0; a < 8; a++)
+        for (b = 0; b < 8; b++)
+            H[a][b] = c1 * g->v[a] * g->v[b] + c2 * G[a][b];
+    for (k = 0; k < 2; k++) {
+        const double sc = c3 * (k ? g->cs[1] : -g->cs[0]);
+        const strut_frame *f = g->f[k];
+        const double hee = sc * dot3(g->u, f->see), heb = sc * dot3(g->u, f->seb),
+                     hbb = sc * dot3(g->u, f->sbb);
+        const int e = 4 * k + TSG_Q_EPS, bb = 4 * k + TSG_Q_BETA;
+        H[e][e] += hee;
+        H[e][bb] += heb;
+        H[bb][e] += heb;
+        H[bb][bb] += hbb;
     }
 }
 
@@ -155,7 +157,8 @@ static inline void tie_hessian_blocks(const tie_geo *g, double c1, double c2, do
    cable, which is slack when shorter than its free length. */
 static inline double tie_extension(const tsg_tie *t, double w)
 {
-    return tsg_tie_tension(t, w) / t->k;
+    const double ext = w - t->free_length; /* tsg_tie_tension / k, inline */
+    return t->kind == TSG_TIE_CABLE && ext < 0 ? 0 : ext;
 }
 
 /* 1 if tie t carries no stiffness at length w (a slack cable). */
@@ -207,12 +210,11 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
 tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, const double *q,
                                         const double *mult, const hess_sink *sink);
 
-/* The sparse sink (src/energy_sparse.c): adds the blocks B of
-   tie_hessian_blocks (without its angle terms) for tie `tie` with geometry
-   *g, or the angle block h of strut `strut`, into the values of the sparse
-   lower triangle. */
+/* The sparse sink (src/energy_sparse.c): adds the 8 x 8 matrix H of
+   tie_hessian for tie `tie` with geometry *g, or the angle block h of strut
+   `strut`, into the values of the sparse lower triangle. */
 void tsg_sparse_add_tie(struct tsg_sparse_hessian *sp, size_t tie, const tie_geo *g,
-                        const double B[3][16]);
+                        const double H[8][8]);
 void tsg_sparse_add_angles(struct tsg_sparse_hessian *sp, size_t strut, const double h[3]);
 /* Sets every value of the sparse lower triangle to zero. */
 void tsg_sparse_clear(struct tsg_sparse_hessian *sp);

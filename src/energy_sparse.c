@@ -127,30 +127,36 @@ static void add_diagonal_block(tsg_sparse_hessian *h, size_t j, const double *bl
 }
 
 void tsg_sparse_add_tie(tsg_sparse_hessian *h, size_t tie, const tie_geo *g,
-                        const double B[3][16])
+                        const double H[8][8])
 {
     const int rank = h->tie_rank[tie];
+    double blk[2][16];
     int a, b;
+    for (a = 0; a < TSG_QPS; a++)
+        for (b = 0; b < TSG_QPS; b++) {
+            blk[0][a * 4 + b] = H[a][b];
+            blk[1][a * 4 + b] = H[4 + a][4 + b];
+        }
     if (rank < 0) {
         /* both ends on one strut: every block falls in its diagonal block */
-        double s[16];
-        for (a = 0; a < 16; a++)
-            s[a] = B[0][a] + B[2][a] + B[1][a] + B[1][(a % 4) * 4 + a / 4];
-        add_diagonal_block(h, g->js[0], s);
+        for (a = 0; a < TSG_QPS; a++)
+            for (b = 0; b < TSG_QPS; b++)
+                blk[0][a * 4 + b] += blk[1][a * 4 + b] + H[a][4 + b] + H[4 + a][b];
+        add_diagonal_block(h, g->js[0], blk[0]);
         return;
     }
-    add_diagonal_block(h, g->js[0], B[0]);
-    add_diagonal_block(h, g->js[1], B[2]);
+    add_diagonal_block(h, g->js[0], blk[0]);
+    add_diagonal_block(h, g->js[1], blk[1]);
     {
-        /* B[1]: rows of js[0], columns of js[1]; stored as rows of the
-           higher-numbered strut in the columns of the lower one */
+        /* H's off-diagonal block: rows of js[0], columns of js[1]; stored as
+           rows of the higher-numbered strut in the columns of the lower one */
         const int swap = g->js[0] < g->js[1];
         const size_t lo = swap ? g->js[0] : g->js[1];
         for (a = 0; a < TSG_QPS; a++) {
             double *v = h->val + h->colptr[TSG_QPS * lo + (size_t)a] + (TSG_QPS - a) +
                         TSG_QPS * rank;
             for (b = 0; b < TSG_QPS; b++)
-                v[b] += swap ? B[1][a * 4 + b] : B[1][b * 4 + a];
+                v[b] += swap ? H[a][4 + b] : H[b][4 + a];
         }
     }
 }

@@ -270,14 +270,36 @@ void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut,
     p[2] = c * s[2];
 }
 
+/* Structures up to this many struts get their strut directions computed
+   once in tsg_model_tie_lengths (on the stack) rather than at each tie end. */
+#define TIE_LENGTHS_STACK_STRUTS 64
+
 void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
 {
-    size_t i;
+    double dir[TIE_LENGTHS_STACK_STRUTS][3];
+    const int cached = m->n <= TIE_LENGTHS_STACK_STRUTS;
+    size_t i, j;
+    if (cached)
+        for (j = 0; j < m->n; j++)
+            tsg_strut_direction(q[TSG_QPS * j + TSG_Q_EPS], q[TSG_QPS * j + TSG_Q_BETA],
+                                dir[j]);
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
         double p[3], r[3];
-        tsg_model_end_point(m, q, t->strut1, t->end1, p);
-        tsg_model_end_point(m, q, t->strut2, t->end2, r);
+        if (cached) {
+            const double c1 = t->end1 == TSG_TOP ? m->length[t->strut1] : 0;
+            const double c2 = t->end2 == TSG_TOP ? m->length[t->strut2] : 0;
+            const double *q1 = q + TSG_QPS * t->strut1, *q2 = q + TSG_QPS * t->strut2;
+            p[0] = q1[TSG_Q_A] + c1 * dir[t->strut1][0];
+            p[1] = q1[TSG_Q_B] + c1 * dir[t->strut1][1];
+            p[2] = c1 * dir[t->strut1][2];
+            r[0] = q2[TSG_Q_A] + c2 * dir[t->strut2][0];
+            r[1] = q2[TSG_Q_B] + c2 * dir[t->strut2][1];
+            r[2] = c2 * dir[t->strut2][2];
+        } else {
+            tsg_model_end_point(m, q, t->strut1, t->end1, p);
+            tsg_model_end_point(m, q, t->strut2, t->end2, r);
+        }
         w[i] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
                     (r[2] - p[2]) * (r[2] - p[2]));
     }

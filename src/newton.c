@@ -83,7 +83,7 @@ static tsg_status factorise(newton_ws *w, const tsg_options *o)
     double big = 0, mu = 0;
     size_t i, j;
     for (i = 0; i < na * na; i++)
-        big = fmax(big, fabs(w->A[i]));
+        big = tsg_max(big, fabs(w->A[i]));
     if (!(big > 0) || !isfinite(big))
         return TSG_ESINGULAR;
     for (;;) {
@@ -92,8 +92,8 @@ static tsg_status factorise(newton_ws *w, const tsg_options *o)
         tsg_ldlt_pivots(w->A, na, piv, w->d);
         for (i = 0; i < na; i++) {
             double d = fabs(w->d[i]);
-            pmin = fmin(pmin, d);
-            pmax = fmax(pmax, d);
+            pmin = d < pmin ? d : pmin;
+            pmax = tsg_max(pmax, d);
         }
         if (pmax > 0 && pmin > o->singular_rcond * pmax)
             return TSG_OK;
@@ -106,13 +106,22 @@ static tsg_status factorise(newton_ws *w, const tsg_options *o)
     }
 }
 
+/* The step for c->r from the factorisation held (the chord step, and the
+   end of a fresh one). */
+static tsg_status dense_resolve(newton_core *c)
+{
+    newton_ws *w = c->ctx;
+    const tsg_ldlt_piv piv = { w->swap, w->blk };
+    memcpy(c->dx, c->r, c->na * sizeof *c->dx);
+    return tsg_ldlt_solve(w->A, c->na, piv, c->dx) == 0 ? TSG_OK : TSG_ESINGULAR;
+}
+
 static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *lv,
                              const double *q, const unsigned char *active,
                              const tsg_options *o)
 {
     newton_ws *w = c->ctx;
     const size_t na = c->na, nq = c->nq;
-    const tsg_ldlt_piv piv = { w->swap, w->blk };
     size_t i, j;
     tsg_status st;
     (void)active;
@@ -126,13 +135,10 @@ static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *l
     }
     if (factorise(w, o) != TSG_OK)
         return TSG_ESINGULAR;
-    memcpy(c->dx, c->r, na * sizeof *c->dx);
-    if (tsg_ldlt_solve(w->A, na, piv, c->dx) != 0)
-        return TSG_ESINGULAR;
-    return TSG_OK;
+    return dense_resolve(c);
 }
 
-static const newton_linear dense_linear = { dense_gradient, dense_step };
+static const newton_linear dense_linear = { dense_gradient, dense_step, dense_resolve };
 
 static void *newton_alloc(const tsg_model *m)
 {
@@ -185,11 +191,12 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
 {
     const size_t nq = w->nq;
     size_t i, j, na = 0;
-    double lmax, phi, fmx, scale;
+    double lmax, phi, fmx, scale, contraction = HUGE_VAL;
     tsg_status st;
     int it;
 
     scale = info->scale;
+    info->residual_valid = 0;
     info->iterations = 0;
     info->residual_max = info->scale = 0;
     info->reason[0] = '\0';
@@ -214,6 +221,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     }
     for (it = 0;; it++) {
         double t = 1, limit = 1;
+        int chord;
         info->iterations = it;
         info->residual_max = fmx;
         info->scale = scale;
@@ -231,9 +239,14 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
             for (j = 0; j < tsg_model_nstruts(m); j++)
                 for (i = 0; i < TSG_QPS; i++)
                     if (!(tsg_model_fixed(m, j) & (1u << i)))
-                        fall = fmax(fall, fabs(w->f[TSG_QPS * j + i]));
-            if (na == 0 || (fmx <= o->ftol * scale && fall <= o->ftol * scale))
+                        fall = tsg_max(fall, fabs(w->f[TSG_QPS * j + i]));
+            if (na == 0 || (fmx <= o->ftol * scale && fall <= o->ftol * scale)) {
+                if (info->residual) {
+                    memcpy(info->residual, w->f, nq * sizeof *w->f);
+                    info->residual_valid = 1;
+                }
                 return TSG_OK;
+            }
         }
         if (it >= o->max_iter) {
             snprintf(info->reason, sizeof info->reason,
@@ -241,15 +254,27 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
                      o->max_iter == 1 ? "" : "s");
             return TSG_ENOCONV;
         }
-        st = w->la->step(w, m, lv, q, active, o);
-        if (st == TSG_ESINGULAR) {
-            snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
-            return TSG_ESINGULAR;
+        /* the chord step while the last step contracted the residual fast
+           (w->g is the gradient at q: the last merit evaluation was there) */
+        chord = contraction <= o->newton_reuse;
+        if (chord) {
+            for (i = 0; i < na; i++)
+                w->r[i] = -w->g[w->act[i]];
+            chord = w->la->resolve(w) == TSG_OK;
         }
-        if (st != TSG_OK)
-            return st;
+    fresh:
+        if (!chord) {
+            st = w->la->step(w, m, lv, q, active, o);
+            if (st == TSG_ESINGULAR) {
+                snprintf(info->reason, sizeof info->reason, "singular Newton matrix");
+                return TSG_ESINGULAR;
+            }
+            if (st != TSG_OK)
+                return st;
+        }
         /* step limit: no angle moves more than max_angle_step, no base more
            than max_length_step times the longest strut */
+        limit = 1;
         for (i = 0; i < na; i++) {
             int angle = (w->act[i] % TSG_QPS) >= TSG_Q_EPS;
             double cap = angle ? o->max_angle_step : o->max_length_step * lmax;
@@ -261,7 +286,9 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
                 limit = cap / fabs(w->dx[i]);
         }
         /* backtracking on phi = 1/2 |f|^2: the Newton direction has
-           d phi = -2 phi, so accept phi(t) <= (1 - 2 c t) phi */
+           d phi = -2 phi, so accept phi(t) <= (1 - 2 c t) phi; a chord step
+           is tried whole, once, and replaced by a fresh Newton step at q if
+           it fails */
         for (;;) {
             double phit, fmxt;
             memcpy(w->qtrial, q, nq * sizeof *q);
@@ -269,10 +296,18 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
                 w->qtrial[w->act[i]] += t * limit * w->dx[i];
             st = merit(m, lv, w->qtrial, w, &phit, &fmxt);
             if (st == TSG_OK && phit <= (1 - 2 * o->ls_armijo * t * limit) * phi) {
+                /* the contraction |f(q + dq)| / |f(q)| of a whole step */
+                contraction = t * limit == 1 && phi > 0 ? sqrt(phit / phi) : HUGE_VAL;
                 memcpy(q, w->qtrial, nq * sizeof *q);
                 phi = phit;
                 fmx = fmxt;
                 break;
+            }
+            if (chord) {
+                /* w->g was overwritten at the trial; step() recomputes it */
+                chord = 0;
+                contraction = HUGE_VAL;
+                goto fresh;
             }
             t *= o->ls_shrink;
             if (t < o->ls_min) {

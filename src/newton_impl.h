@@ -21,6 +21,10 @@ typedef struct {
     tsg_status (*step)(newton_core *c, const tsg_model *model, const double *lv,
                        const double *q, const unsigned char *active,
                        const tsg_options *options);
+    /* The step c->dx for the current c->r (filled by the caller) from the
+       factorisation of the last call of step(): the chord step.  TSG_OK, or
+       TSG_ESINGULAR. */
+    tsg_status (*resolve)(newton_core *c);
 } newton_linear;
 
 struct newton_core {
@@ -40,7 +44,10 @@ void tsg_newton_core_release(newton_core *c);
 
 /* Newton on the virtual-work residuals f = -dPi/dq (eqs. 3.43-3.47) over the
    active coordinates, with a step limit and a backtracking line search on
-   1/2 |f|^2: the solve() of tsg_backend. */
+   1/2 |f|^2: the solve() of tsg_backend.  Near the solution, where the last
+   step contracted the residual by options->newton_reuse or more, the next
+   step reuses the last factorisation (a chord step) if that step alone
+   passes the line search's test. */
 tsg_status tsg_newton_iterate(newton_core *c, const tsg_model *model, const double *lv,
                               const unsigned char *active, const tsg_options *options,
                               double *q, tsg_backend_info *info);

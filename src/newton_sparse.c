@@ -59,6 +59,25 @@ static tsg_status factorise(sparse_ws *w, const unsigned char *active, const tsg
     }
 }
 
+/* The step for c->r from the factorisation held (the chord step, and the
+   end of a fresh one). */
+static tsg_status sparse_resolve(newton_core *c)
+{
+    sparse_ws *w = c->ctx;
+    size_t i;
+    tsg_status st;
+    for (i = 0; i < c->nq; i++)
+        w->rfull[i] = 0;
+    for (i = 0; i < c->na; i++)
+        w->rfull[c->act[i]] = c->r[i];
+    st = tsg_sparse_solve(w->fac, w->rfull, w->rfull);
+    if (st != TSG_OK)
+        return st;
+    for (i = 0; i < c->na; i++)
+        c->dx[i] = w->rfull[c->act[i]];
+    return TSG_OK;
+}
+
 static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *lv,
                               const double *q, const unsigned char *active,
                               const tsg_options *o)
@@ -68,22 +87,15 @@ static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *
     tsg_status st = tsg_sparse_assemble(m, lv, q, w->h, NULL, c->g);
     if (st != TSG_OK)
         return st;
-    for (i = 0; i < c->nq; i++)
-        w->rfull[i] = 0;
     for (i = 0; i < c->na; i++)
-        w->rfull[c->act[i]] = c->r[i] = -c->g[c->act[i]];
+        c->r[i] = -c->g[c->act[i]];
     st = factorise(w, active, o);
     if (st != TSG_OK)
         return st;
-    st = tsg_sparse_solve(w->fac, w->rfull, w->rfull);
-    if (st != TSG_OK)
-        return st;
-    for (i = 0; i < c->na; i++)
-        c->dx[i] = w->rfull[c->act[i]];
-    return TSG_OK;
+    return sparse_resolve(c);
 }
 
-static const newton_linear sparse_linear = { sparse_gradient, sparse_step };
+static const newton_linear sparse_linear = { sparse_gradient, sparse_step, sparse_resolve };
 
 void tsg_newton_sparse_matrices(void *ws, tsg_sparse_hessian **h, tsg_sparse_factor **f)
 {

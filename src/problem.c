@@ -9,7 +9,7 @@ void tsg_options_default(tsg_options *o)
 {
     memset(o, 0, sizeof *o);
     o->method = TSG_METHOD_NEWTON;
-    o->predictor = TSG_PREDICT_SECANT;
+    o->predictor = TSG_PREDICT_QUADRATIC;
     o->ftol = 1e-12;
     o->max_iter = 100;
     o->ls_armijo = 1e-4;
@@ -18,6 +18,7 @@ void tsg_options_default(tsg_options *o)
     o->max_angle_step = 0.5;
     o->max_length_step = 0.25;
     o->singular_rcond = 1e-14;
+    o->newton_reuse = 0.1;
     o->sparse_min_struts = 8;
     o->eig_max_struts = 200;
     o->yin_tol = 1e-13;

@@ -1065,18 +1065,25 @@ static int set_method(reader *r, const cJSON *v, const path *at, void *field)
 
 static int set_predictor(reader *r, const cJSON *v, const path *at, void *field)
 {
-    if (cJSON_IsString(v) && strcmp(v->valuestring, "secant") == 0)
+    if (cJSON_IsString(v) && strcmp(v->valuestring, "quadratic") == 0)
+        *(tsg_predictor *)field = TSG_PREDICT_QUADRATIC;
+    else if (cJSON_IsString(v) && strcmp(v->valuestring, "secant") == 0)
         *(tsg_predictor *)field = TSG_PREDICT_SECANT;
     else if (cJSON_IsString(v) && strcmp(v->valuestring, "none") == 0)
         *(tsg_predictor *)field = TSG_PREDICT_NONE;
     else
-        return fail_expected(r, at, "\"secant\" or \"none\"", v);
+        return fail_expected(r, at, "\"quadratic\", \"secant\" or \"none\"", v);
     return 1;
 }
 
 static int set_positive(reader *r, const cJSON *v, const path *at, void *field)
 {
     return read_real(r, v, at, REAL_POSITIVE, field);
+}
+
+static int set_nonnegative(reader *r, const cJSON *v, const path *at, void *field)
+{
+    return read_real(r, v, at, REAL_NONNEGATIVE, field);
 }
 
 static int set_unit(reader *r, const cJSON *v, const path *at, void *field)
@@ -1140,6 +1147,7 @@ static const struct {
     { "max_angle_step", set_positive, offsetof(tsg_options, max_angle_step) },
     { "max_length_step", set_positive, offsetof(tsg_options, max_length_step) },
     { "singular_rcond", set_unit, offsetof(tsg_options, singular_rcond) },
+    { "newton_reuse", set_nonnegative, offsetof(tsg_options, newton_reuse) },
     { "sparse_min_struts", set_iterations, offsetof(tsg_options, sparse_min_struts) },
     { "yin_tol", set_unit, offsetof(tsg_options, yin_tol) },
     { "yin_max_iter", set_iterations, offsetof(tsg_options, yin_max_iter) },

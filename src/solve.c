@@ -95,9 +95,13 @@ typedef struct {
     tsg_sparse_factor *sf;
     int sborrowed;          /* sh, sf are the Newton backend's (bws) */
     double scale_hint;      /* the residual yardstick of the last stored state */
+    int f_valid;            /* f holds tsg_residual at (q, lv), of scale f_scale
+                               (Newton's confirmation of convergence) */
+    double f_scale;
     unsigned char *smask;   /* 4n */
     double *lv, *q, *f, *T;
-    double *qprev;          /* the previous equilibrium, for the predictor */
+    double *qprev, *qprev2; /* the last two equilibria, for the predictor */
+    double *qlast;          /* the last equilibrium while a step is tried */
     double *qsave;          /* a state kept while polishing */
     unsigned char *active;
     /* minimisers: multipliers, constraint values, their forces, active rows */
@@ -127,6 +131,8 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->f);
     free(w->T);
     free(w->qprev);
+    free(w->qprev2);
+    free(w->qlast);
     free(w->qsave);
     free(w->active);
     free(w->mult);
@@ -534,8 +540,11 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
     st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);
-    if (st == TSG_OK)
+    if (st == TSG_OK && w->f_valid && !cp)
+        scale = w->f_scale; /* Newton's last tsg_residual, at this q */
+    else if (st == TSG_OK)
         st = tsg_residual_contact(m, w->lv, w->q, cp, w->f, &scale);
+    w->f_valid = 0;
     if (st == TSG_OK) {
         for (j = 0; j < n; j++)
             for (c = 0; c < TSG_QPS; c++)
@@ -591,6 +600,29 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     return st;
 }
 
+/* Whether the quadratic extrapolation of the last three equilibria
+   (w->qlast, w->qprev, w->qprev2) has a smaller residual norm over the
+   active coordinates than the secant from the last two, under the step's
+   loads w->lv; w->q and w->f are scratch. */
+static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
+{
+    double norm[2] = { 0, 0 };
+    size_t i;
+    int k;
+    for (k = 0; k < 2; k++) {
+        for (i = 0; i < nq; i++) {
+            const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
+            w->q[i] = k == 0 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
+        }
+        if (tsg_energy(m, w->lv, w->q, NULL, w->f, NULL) != TSG_OK)
+            return k == 1; /* outside the model: take the other */
+        for (i = 0; i < nq; i++)
+            if (w->active[i])
+                norm[k] += w->f[i] * w->f[i];
+    }
+    return norm[0] < norm[1];
+}
+
 /* One backend solve of the current step, with the multiplier buffers. */
 static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const tsg_options *o,
                                solve_ws *w, tsg_backend_info *info)
@@ -604,6 +636,7 @@ static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const 
     info->lower_mult = w->lower;
     info->upper_mult = w->upper;
     info->scale = w->scale_hint; /* the last verified state's yardstick */
+    info->residual = w->f;
     return be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
@@ -820,6 +853,8 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     w.f = calloc(nq, sizeof *w.f);
     w.T = calloc(3 * nq, sizeof *w.T);
     w.qprev = calloc(nq, sizeof *w.qprev);
+    w.qprev2 = calloc(nq, sizeof *w.qprev2);
+    w.qlast = calloc(nq, sizeof *w.qlast);
     w.active = calloc(nq, sizeof *w.active);
     w.bws = be->alloc(m);
     /* the stability class: dense eigenvalues for at most eig_max_struts,
@@ -841,7 +876,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         stab_ok = w.sh && w.sf && w.smask;
     }
     r = tsg_result_alloc(m, p->steps + 1);
-    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.active || !w.bws || !stab_ok || !r) {
+    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.qprev2 || !w.qlast || !w.active || !w.bws || !stab_ok || !r) {
         st = TSG_ENOMEM;
         goto fail;
     }
@@ -895,24 +930,39 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                 w.active[TSG_QPS * j + i] = !(tsg_model_fixed(m, j) & (1u << i));
         for (i = 0; i < r->ngauge; i++)
             w.active[r->gauge[i]] = 0;
-        if (o->predictor == TSG_PREDICT_SECANT && s >= 2) {
-            /* q_s ~ 2 q_{s-1} - q_{s-2} (equal load increments) */
-            for (i = 0; i < nq; i++) {
-                double d = w.q[i] - w.qprev[i];
-                w.qprev[i] = w.q[i];
-                w.q[i] += d;
-            }
-            bst = backend_step(be, m, o, &w, &info);
-            if (bst != TSG_OK) {
-                int its = info.iterations;
-                memcpy(w.q, w.qprev, nq * sizeof *w.q);
+        /* the start: extrapolated from the last three equilibria
+           (quadratic; q_s ~ 3 q_{s-1} - 3 q_{s-2} + q_{s-3} for equal load
+           increments) if its residual is smaller than the secant's, or from
+           two (secant; 2 q_{s-1} - q_{s-2}), then the last equilibrium
+           itself, each tried in turn until the solve succeeds */
+        memcpy(w.qlast, w.q, nq * sizeof *w.q);
+        {
+            int order = o->predictor == TSG_PREDICT_NONE ? 0
+                        : s >= 3 && o->predictor == TSG_PREDICT_QUADRATIC ? 2
+                        : s >= 2 ? 1 : 0;
+            int its = 0;
+            if (order == 2 && !start_residual_smaller(m, &w, nq))
+                order = 1;
+            for (;; order--) {
+                for (i = 0; i < nq; i++) {
+                    const double q1 = w.qlast[i], q2 = w.qprev[i], q3 = w.qprev2[i];
+                    w.q[i] = order == 2   ? 3 * q1 - 3 * q2 + q3
+                             : order == 1 ? 2 * q1 - q2
+                                          : q1;
+                }
                 bst = backend_step(be, m, o, &w, &info);
-                info.iterations += its;
+                its += info.iterations;
+                if (bst == TSG_OK || order == 0)
+                    break;
             }
-        } else {
-            memcpy(w.qprev, w.q, nq * sizeof *w.q);
-            bst = backend_step(be, m, o, &w, &info);
+            info.iterations = its;
         }
+        memcpy(w.qprev2, w.qprev, nq * sizeof *w.q);
+        memcpy(w.qprev, w.qlast, nq * sizeof *w.q);
+        /* Newton's residual at q serves the verification; a minimiser's
+           state is checked (and maybe polished) anew */
+        w.f_valid = !w.minimiser && bst == TSG_OK && info.residual_valid;
+        w.f_scale = info.scale;
         if (w.minimiser)
             minimiser_result(m, o, &w, &bst, &info);
         st = store_state(r, o, &w, lambda, rigid, info.iterations, bst, s == p->steps);

@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_linalg.h>
 
 #include "dense.h"
 #include "model_impl.h"
@@ -88,7 +86,7 @@ static double term_scale(const tsg_model *m, size_t j, const double Q[4])
     int c;
     for (c = 0; c < TSG_QPS; c++)
         if (!(m->fixed[j] & (1u << c)))
-            s = fmax(s, fabs(Q[c]));
+            s = tsg_max(s, fabs(Q[c]));
     return s;
 }
 
@@ -109,10 +107,10 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
         generalized_force(&g[j], v + TSG_LV_G, 1.0, Q);
         Q[TSG_Q_A] = v[TSG_LV_F];
         Q[TSG_Q_B] = v[TSG_LV_F + 1];
-        sc = fmax(sc, term_scale(m, j, Q));
+        sc = tsg_max(sc, term_scale(m, j, Q));
         Q[TSG_Q_EPS] += v[TSG_LV_MEPS];
         Q[TSG_Q_BETA] += v[TSG_LV_MBETA];
-        sc = fmax(sc, fmax(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])));
+        sc = tsg_max(sc, tsg_max(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])));
         for (c = 0; c < TSG_QPS; c++)
             f[TSG_QPS * j + c] += Q[c];
     }
@@ -134,13 +132,13 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
         for (k = 0; k < 3; k++)
             F[k] = ten * u[k] / w;
         generalized_force(&g[t->strut1], F, t->end1 == TSG_TOP ? m->length[t->strut1] : 0, Q);
-        sc = fmax(sc, term_scale(m, t->strut1, Q));
+        sc = tsg_max(sc, term_scale(m, t->strut1, Q));
         for (c = 0; c < TSG_QPS; c++)
             f[TSG_QPS * t->strut1 + c] += Q[c];
         for (k = 0; k < 3; k++)
             F[k] = -F[k];
         generalized_force(&g[t->strut2], F, t->end2 == TSG_TOP ? m->length[t->strut2] : 0, Q);
-        sc = fmax(sc, term_scale(m, t->strut2, Q));
+        sc = tsg_max(sc, term_scale(m, t->strut2, Q));
         for (c = 0; c < TSG_QPS; c++)
             f[TSG_QPS * t->strut2 + c] += Q[c];
     }
@@ -501,8 +499,6 @@ struct tsg_stab_ws {
     double *tau;   /* nf */
     double *negmult; /* constraints: -mult */
     size_t ncons_max;
-    gsl_eigen_symm_workspace *eig; /* for matrices of order eig_n */
-    size_t eig_n;
     size_t *swap;  /* nf: LDL^T pivoting (tsg_stability_inertia) */
     unsigned char *blk; /* nf */
 };
@@ -520,16 +516,15 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->Hf = malloc((nf ? nf * nf : 1) * sizeof *w->Hf);
     w->T = malloc(w->nq * 3 * sizeof *w->T);
     w->Tf = malloc((nf ? nf * nf : 1) * sizeof *w->Tf);
-    w->tmp = malloc((nf ? nf * nf : 1) * sizeof *w->tmp);
+    /* nf x nf, and the 3 nf of tsg_symm_eigenvalues */
+    w->tmp = malloc((nf * nf > 3 * nf ? nf * nf : 3 * nf + 1) * sizeof *w->tmp);
     w->tau = malloc((nf ? nf : 1) * sizeof *w->tau);
     w->ncons_max = tsg_constraints_count(m, TSG_CON_TENSION | TSG_CON_GROUND);
     w->negmult = malloc((w->ncons_max ? w->ncons_max : 1) * sizeof *w->negmult);
-    w->eig = gsl_eigen_symm_alloc(nf ? nf : 1);
-    w->eig_n = nf ? nf : 1;
     w->swap = malloc((nf ? nf : 1) * sizeof *w->swap);
     w->blk = malloc(nf ? nf : 1);
     if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->tmp ||
-        !w->tau || !w->negmult || !w->eig || !w->swap || !w->blk) {
+        !w->tau || !w->negmult || !w->swap || !w->blk) {
         tsg_stab_ws_free(w);
         return NULL;
     }
@@ -555,8 +550,6 @@ void tsg_stab_ws_free(tsg_stab_ws *w)
     free(w->negmult);
     free(w->swap);
     free(w->blk);
-    if (w->eig)
-        gsl_eigen_symm_free(w->eig);
     free(w);
 }
 
@@ -589,7 +582,7 @@ static tsg_stab_class classify(const double *v, size_t nr, double tol, size_t *i
     double big = 0;
     size_t a, nneg = 0, nzero = 0;
     for (a = 0; a < nr; a++)
-        big = fmax(big, fabs(v[a]));
+        big = tsg_max(big, fabs(v[a]));
     for (a = 0; a < nr; a++) {
         if (fabs(v[a]) <= tol * big)
             nzero++;
@@ -723,11 +716,8 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
         /* Q of the Householder QR of the kc directions to remove (rigid
            tangents, then active constraint gradients, on the free
            coordinates): its first kc columns span them, the others their
-           complement Z2.  Q^T Hf Q by two applications of Q^T (Hf symmetric:
-           (Q^T Hf)^T = Hf Q); Hr = Z2^T Hf Z2 is its trailing nr x nr block. */
-        gsl_matrix_view Tf = gsl_matrix_view_array(w->Tf, nf, kc);
-        gsl_vector_view tau = gsl_vector_view_array(w->tau, kc);
-        gsl_matrix_view Hm = gsl_matrix_view_array(w->Hf, nf, nf);
+           complement Z2; Hr = Z2^T Hf Z2 is the trailing nr x nr block of
+           Q^T Hf Q (tsg_project_out). */
         if (k > 0)
             tsg_rigid_tangents(m, q, rigid, w->T);
         for (a = 0; a < nf; a++) {
@@ -736,12 +726,7 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
             for (c = 0; c < nactive; c++)
                 w->Tf[a * kc + k + c] = rows[c * nq + w->free_idx[a]];
         }
-        if (gsl_linalg_QR_decomp(&Tf.matrix, &tau.vector) != GSL_SUCCESS ||
-            gsl_linalg_QR_QTmat(&Tf.matrix, &tau.vector, &Hm.matrix) != GSL_SUCCESS)
-            return TSG_ESINGULAR;
-        gsl_matrix_transpose(&Hm.matrix);
-        if (gsl_linalg_QR_QTmat(&Tf.matrix, &tau.vector, &Hm.matrix) != GSL_SUCCESS)
-            return TSG_ESINGULAR;
+        tsg_project_out(w->Hf, nf, w->Tf, kc, w->tmp);
         /* trailing block, symmetrised against round-off, packed nr x nr */
         for (a = 0; a < nr; a++)
             for (b = 0; b < nr; b++)
@@ -749,20 +734,8 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
                                             w->Hf[(kc + b) * nf + kc + a]);
         memcpy(w->Hf, w->tmp, nr * nr * sizeof *w->Hf);
     }
-    {
-        gsl_matrix_view Hr = gsl_matrix_view_array(w->Hf, nr, nr);
-        gsl_vector_view ev = gsl_vector_view_array(eig, nr);
-        if (w->eig_n != nr) {
-            if (w->eig)
-                gsl_eigen_symm_free(w->eig);
-            w->eig = gsl_eigen_symm_alloc(nr);
-            w->eig_n = w->eig ? nr : 0;
-            if (!w->eig)
-                return TSG_ENOMEM;
-        }
-        if (gsl_eigen_symm(&Hr.matrix, &ev.vector, w->eig) != GSL_SUCCESS)
-            return TSG_ESINGULAR;
-    }
+    if (tsg_symm_eigenvalues(w->Hf, nr, w->tmp, eig) != 0)
+        return TSG_ESINGULAR;
     qsort(eig, nr, sizeof *eig, cmp_double);
     *neig = nr;
     *cls = classify(eig, nr, eig_tol, index);

@@ -3,17 +3,168 @@
    inertia), the solution against the residual |A x - b|, and the
    reconstruction P A P^T = L D L^T, on seeded random symmetric matrices
    (definite, indefinite, with 2x2 pivots forced by a zero diagonal, and
-   singular). */
+   singular); the symmetric eigenvalues of tsg_symm_eigenvalues and the
+   projection of tsg_project_out against GSL's eigenvalues and QR. */
 #include <stdlib.h>
 #include <string.h>
 
 #include <gsl/gsl_eigen.h>
+#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_rng.h>
 
 #include "dense.h"
 #include "test.h"
 
 #define NMAX 40
+
+static void random_symmetric(gsl_rng *rng, size_t n, int kind, double *a);
+
+static int cmp_double(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+/* GSL's eigenvalues of the n x n symmetric a (kept), ascending, into ev. */
+static void gsl_eigenvalues(const double *a, size_t n, double *ev)
+{
+    static double c[40 * 40];
+    gsl_eigen_symm_workspace *ws = gsl_eigen_symm_alloc(n);
+    gsl_matrix_view m;
+    gsl_vector_view v = gsl_vector_view_array(ev, n);
+    memcpy(c, a, n * n * sizeof *a);
+    m = gsl_matrix_view_array(c, n, n);
+    gsl_eigen_symm(&m.matrix, &v.vector, ws);
+    gsl_eigen_symm_free(ws);
+    qsort(ev, n, sizeof *ev, cmp_double);
+}
+
+/* tsg_symm_eigenvalues on a copy of a, ascending, against GSL's: both are
+   backward stable, so by Weyl's inequality they differ by a small multiple
+   of n eps |A|.  Returns the largest difference relative to |A|, or -1 if
+   the iteration failed. */
+static double eigen_error(const double *a, size_t n)
+{
+    static double c[40 * 40], work[3 * 40], mine[40], ref[40];
+    double big = 0, err = 0;
+    size_t i;
+    memcpy(c, a, n * n * sizeof *a);
+    if (tsg_symm_eigenvalues(c, n, work, mine) != 0)
+        return -1;
+    qsort(mine, n, sizeof *mine, cmp_double);
+    gsl_eigenvalues(a, n, ref);
+    for (i = 0; i < n * n; i++)
+        big = fmax(big, fabs(a[i]));
+    for (i = 0; i < n; i++)
+        err = fmax(err, fabs(mine[i] - ref[i]));
+    return big > 0 ? err / big : err;
+}
+
+/* The eigenvalues against GSL's on random, structured and badly scaled
+   matrices; the projection against GSL's QR. */
+static void eigen_tests(gsl_rng *rng)
+{
+    static double a[40 * 40], t[40 * 8], t2[40 * 8], work[2 * 40], z[40 * 40], b[40 * 40],
+        ev1[40], ev2[40];
+    const size_t sizes[] = { 1, 2, 3, 5, 9, 12, 16, 40 };
+    size_t si, i, j, k;
+    int kind;
+    for (kind = 0; kind < 4; kind++)
+        for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+            const size_t n = sizes[si];
+            if (kind == 3 && n < 2)
+                continue;
+            random_symmetric(rng, n, kind, a);
+            test_le(eigen_error(a, n), 1e2 * (double)n * 2.2e-16,
+                    "kind %d n %zu: eigenvalues = GSL's, relative to |A|", kind, n);
+        }
+    /* structured: diagonal (already tridiagonal), zero, a triple eigenvalue
+       in a rotated basis (H D H with H a Householder reflection), and the
+       last scaled by 1e200 and 1e-200 (entries past the range of squares) */
+    for (kind = 0; kind < 5; kind++) {
+        const size_t n = 12;
+        const double scale[5] = { 1, 1, 1, 1e200, 1e-200 };
+        static double u[40];
+        double nu = 0;
+        memset(a, 0, sizeof a);
+        if (kind == 0)
+            for (i = 0; i < n; i++)
+                a[i * n + i] = (double)i - 5.5;
+        if (kind >= 2) {
+            for (i = 0; i < n; i++) {
+                u[i] = 2 * gsl_rng_uniform(rng) - 1;
+                nu += u[i] * u[i];
+            }
+            for (i = 0; i < n; i++)
+                u[i] /= sqrt(nu);
+            for (i = 0; i < n; i++)
+                for (j = 0; j < n; j++) {
+                    double s = 0;
+                    for (k = 0; k < n; k++) {
+                        /* (I - 2uu^T) D (I - 2uu^T), D = diag(1,1,1,2,..) */
+                        double d = k < 3 ? 1.0 : (double)k - 1;
+                        s += ((i == k) - 2 * u[i] * u[k]) * d * ((k == j) - 2 * u[k] * u[j]);
+                    }
+                    a[i * n + j] = scale[kind] * s;
+                }
+            for (i = 0; i < n; i++) /* exactly symmetric */
+                for (j = 0; j < i; j++)
+                    a[j * n + i] = a[i * n + j];
+        }
+        test_le(eigen_error(a, n), 1e2 * (double)n * 2.2e-16,
+                "structured matrix %d: eigenvalues = GSL's, relative to |A|", kind);
+    }
+    a[0] = NAN;
+    {
+        static double wk[3 * 40];
+        test_int(tsg_symm_eigenvalues(a, 12, wk, ev1), -1, "a NaN entry is refused");
+    }
+    /* the projection onto the complement of k columns: the eigenvalues of
+       the trailing block against those of Z^T A Z with Z from GSL's QR
+       (any orthonormal basis of the complement has the same spectrum) */
+    for (si = 2; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (k = 1; k <= 3 && k < sizes[si]; k++) {
+            const size_t n = sizes[si], r = n - k;
+            static double q[40 * 40], tau[8], trail[40 * 40];
+            gsl_matrix_view T = gsl_matrix_view_array(t2, n, k), Q, R;
+            gsl_vector_view tv = gsl_vector_view_array(tau, k);
+            static double rr[40 * 8];
+            double big = 0, err = 0;
+            random_symmetric(rng, n, 0, a);
+            for (i = 0; i < n * k; i++)
+                t[i] = t2[i] = 2 * gsl_rng_uniform(rng) - 1;
+            gsl_linalg_QR_decomp(&T.matrix, &tv.vector);
+            Q = gsl_matrix_view_array(q, n, n);
+            R = gsl_matrix_view_array(rr, n, k);
+            gsl_linalg_QR_unpack(&T.matrix, &tv.vector, &Q.matrix, &R.matrix);
+            for (i = 0; i < r; i++)
+                for (j = 0; j < r; j++) {
+                    double s = 0;
+                    size_t u, v;
+                    for (u = 0; u < n; u++)
+                        for (v = 0; v < n; v++)
+                            s += q[u * n + k + i] * a[u * n + v] * q[v * n + k + j];
+                    z[i * r + j] = s;
+                }
+            for (i = 0; i < r; i++) /* exactly symmetric */
+                for (j = 0; j < i; j++)
+                    z[j * r + i] = z[i * r + j] = 0.5 * (z[i * r + j] + z[j * r + i]);
+            memcpy(b, a, n * n * sizeof *a);
+            tsg_project_out(b, n, t, k, work);
+            for (i = 0; i < r; i++)
+                for (j = 0; j < r; j++)
+                    trail[i * r + j] = 0.5 * (b[(k + i) * n + k + j] + b[(k + j) * n + k + i]);
+            gsl_eigenvalues(z, r, ev1);
+            gsl_eigenvalues(trail, r, ev2);
+            for (i = 0; i < n * n; i++)
+                big = fmax(big, fabs(a[i]));
+            for (i = 0; i < r; i++)
+                err = fmax(err, fabs(ev1[i] - ev2[i]));
+            test_le(err / big, 1e2 * (double)n * 2.2e-16,
+                    "n %zu, %zu columns out: projected spectrum = GSL QR's, relative to |A|", n,
+                    k);
+        }
+}
 
 static void random_symmetric(gsl_rng *rng, size_t n, int kind, double *a)
 {
@@ -144,6 +295,7 @@ int main(void)
         }
     /* the zero-diagonal matrices can only be factorised with 2x2 blocks */
     test_le(1, (double)twos, "2x2 pivots taken (%d)", twos);
+    eigen_tests(rng);
     gsl_rng_free(rng);
     return test_summary("test_dense");
 }

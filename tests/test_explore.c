@@ -437,8 +437,16 @@ static void example1(void)
         d = segment_distance_search(hit->E, hit->A, hit->E + 3, hit->A + 3);
         test_abs(hit->contact.strut_distance, d, 1e-9,
                  "  closest struts: contact.c against a golden-section search (mm)");
-        test_int((long)hit->contact.strut_a * 10 + (long)hit->contact.strut_b, 1,
-                 "  between struts 1 and 2");
+        /* the three pairs are equally close by the 3-fold symmetry, so the
+           pair reported is round-off's choice: its own distance is the one
+           reported */
+        {
+            const size_t a = hit->contact.strut_a, b = hit->contact.strut_b;
+            test_abs(segment_distance_search(hit->E + 3 * a, hit->A + 3 * a, hit->E + 3 * b,
+                                             hit->A + 3 * b),
+                     hit->contact.strut_distance, 1e-9,
+                     "  the reported pair (%zu, %zu) is that far apart (mm)", a + 1, b + 1);
+        }
         test_int(hit->contact.struts_touch, 1, "  which touch for the default strut radius 1 mm");
         test_int(hit->valid, 0, "  so that it is flagged as no tensegrity at radius 1 mm");
     }

@@ -453,7 +453,12 @@ static void example1_new_branch(void)
         size_t index = 99, i;
         tsg_result *s = NULL;
         tsg_problem *ps;
-        test_abs(e->load_factor, 0.95947603, 1e-8, "example1 --branch new: the bifurcation "
+        /* where the mean of the crossing pair of eigenvalues vanishes along
+           tsg_solve's fixed-step states (100 steps, no predictor), by
+           bisection: 0.959476067.  Two eigenvalues cross together, so the
+           located crossing moves by up to 3e-8 with the round-off of the
+           path's corrector (seen: 0.959476034 to 0.959476063) */
+        test_abs(e->load_factor, 0.959476067, 5e-8, "example1 --branch new: the bifurcation "
                  "is where the symmetric path finds it (docs/path.md)");
         test_le(fabs(b->load_factor - e->load_factor), 0.01, "example1 --branch new: the new "
                 "branch starts next to it (load factor %.8g)", b->load_factor);

@@ -13,6 +13,7 @@
 
 #include "test.h"
 #include "tsg.h"
+#include "tsg_contact.h"
 
 /* The thesis solved with Matlab's fsolve, whose default step tolerance
    (TolX = 1e-6) leaves its angles uncertain by about 1e-6 rad: the tops of a
@@ -114,8 +115,11 @@ static void section2_5(void)
         check_printed(s->reaction_moment[0], "0", "Section 2.5 reaction RMx (N m)");
         check_printed(s->reaction_moment[1], "0.432", "Section 2.5 reaction RMy (N m)");
         check_printed(s->reaction_moment[2], "-0.136", "Section 2.5 reaction RMz (N m)");
-        /* eqs. 2.83-2.84: g1 = g2 = 0 is the Newton's-third-law check */
-        test_le(s->newton3_max, 1e-14, "Section 2.5 eqs. 2.83-2.84: g1, g2 vanish (N m)");
+        /* eqs. 2.83-2.84: g1 = g2 = 0 is the Newton's-third-law check, to
+           the solver's tolerance: ftol (1e-12, the default) times the
+           residual's scale (0.3 N m here) */
+        test_le(s->newton3_max, 1e-12 * s->residual_scale,
+                "Section 2.5 eqs. 2.83-2.84: g1, g2 vanish (N m)");
         /* closed form for this strut (Fy = 0): Pi = -Ls (Fx sin b + Fz cos e cos b)
            - Me e - Mb b, so Pi_ee = Fz Ls ce cb, Pi_bb = Ls (Fx sb + Fz ce cb),
            Pi_eb = -Fz Ls se sb; eq. 2.57 has det < 0: a saddle of index 1
@@ -329,8 +333,14 @@ static void example1(void)
        strut thicker than that would pass through its neighbour */
     test_abs(s->strut_distance, 1.8720, 2e-3,
              "Example 1 at 10 N: least distance between strut axes (mm, from Table 4.6)");
-    test_int((long)(s->strut_pair[0] * 10 + s->strut_pair[1]), 1,
-             "Example 1 at 10 N: the closest struts are 1 and 2");
+    /* the three pairs are equally close by the 3-fold symmetry, so which
+       one is reported is round-off: struts 1 and 2 are as close as the
+       reported pair, to 1e-9 relative (segment distance from the state's
+       points) */
+    test_abs(tsg_segment_distance(s->E, s->A, s->E + 3, s->A + 3, NULL, NULL) /
+                 s->strut_distance,
+             1, 1e-9, "Example 1 at 10 N: struts 1 and 2 are among the closest (pair %zu-%zu "
+             "reported)", s->strut_pair[0] + 1, s->strut_pair[1] + 1);
     test_int(s->touching, 1, "Example 1 at 10 N: flagged as touching for a 1 mm strut radius");
     check_verified(r, "Example 1");
     tsg_result_free(r);
@@ -512,37 +522,53 @@ static void example3(void)
     tsg_problem_free(p);
 }
 
-/* The thesis started each step from the previous equilibrium; the default
-   secant predictor must reach the same states (the same branch), to 1e-9
-   relative in every coordinate. */
+/* The thesis started each step from the previous equilibrium with fresh
+   Newton steps; the default quadratic predictor, the secant one and the
+   chord steps (newton_reuse) must reach the same states (the same branch),
+   to 1e-9 relative in every coordinate. */
 static void predictor_invariance(void)
 {
     static const char *files[] = { "problems/example1.json", "problems/example2.json",
                                    "problems/example3.json" };
-    size_t f, i, k;
+    static const struct {
+        tsg_predictor predictor;
+        double reuse;
+        const char *name;
+    } runs[] = { { TSG_PREDICT_QUADRATIC, 0.1, "quadratic predictor with chord steps" },
+                 { TSG_PREDICT_SECANT, 0.1, "secant predictor with chord steps" },
+                 { TSG_PREDICT_QUADRATIC, 0, "quadratic predictor, fresh Newton steps" } };
+    size_t f, i, k, run;
     for (f = 0; f < 3; f++) {
         tsg_problem *p = load(files[f]);
-        tsg_result *r1, *r2;
-        double worst = 0;
+        tsg_result *ref;
         if (!p)
             continue;
-        r1 = solve(p, files[f]);
         tsg_problem_options(p)->predictor = TSG_PREDICT_NONE;
-        r2 = solve(p, files[f]);
-        if (r1 && r2 && tsg_result_nsteps(r1) == tsg_result_nsteps(r2)) {
-            size_t nq = 4 * tsg_model_nstruts(tsg_problem_model(p));
-            for (k = 0; k < tsg_result_nsteps(r1); k++)
-                for (i = 0; i < nq; i++) {
-                    double a = tsg_result_step(r1, k)->q[i], b = tsg_result_step(r2, k)->q[i];
-                    worst = fmax(worst, fabs(a - b) / fmax(1, fabs(a)));
-                }
-        } else {
-            worst = HUGE_VAL;
+        tsg_problem_options(p)->newton_reuse = 0;
+        ref = solve(p, files[f]);
+        for (run = 0; run < sizeof runs / sizeof runs[0]; run++) {
+            tsg_result *r;
+            double worst = 0;
+            tsg_problem_options(p)->predictor = runs[run].predictor;
+            tsg_problem_options(p)->newton_reuse = runs[run].reuse;
+            r = solve(p, files[f]);
+            if (r && ref && tsg_result_nsteps(r) == tsg_result_nsteps(ref)) {
+                size_t nq = 4 * tsg_model_nstruts(tsg_problem_model(p));
+                for (k = 0; k < tsg_result_nsteps(r); k++)
+                    for (i = 0; i < nq; i++) {
+                        double a = tsg_result_step(r, k)->q[i],
+                               b = tsg_result_step(ref, k)->q[i];
+                        worst = fmax(worst, fabs(a - b) / fmax(1, fabs(a)));
+                    }
+            } else {
+                worst = HUGE_VAL;
+            }
+            test_le(worst, 1e-9,
+                    "%s: %s and the thesis' start (previous state, fresh steps) agree at "
+                    "every step", files[f], runs[run].name);
+            tsg_result_free(r);
         }
-        test_le(worst, 1e-9, "%s: secant predictor and previous-state start agree at every step",
-                files[f]);
-        tsg_result_free(r1);
-        tsg_result_free(r2);
+        tsg_result_free(ref);
         tsg_problem_free(p);
     }
 }
