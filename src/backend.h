@@ -27,6 +27,10 @@ typedef struct {
        verification then need not compute it again. */
     double *residual;
     int residual_valid;
+    /* Set by the caller before solve() (may be NULL): dPi/dq at q under the
+       loads, 4n numbers, which the Newton backends take instead of
+       computing it again. */
+    const double *gradient;
     /* Set by the caller before solve(): buffers the minimisers fill (Newton
        zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the
        Lagrangian L = Pi - sum mult_i g_i - sum lower_i (x_i - lo_i)

@@ -65,12 +65,16 @@ void tsg_ldlt_factor(double *a, size_t n, tsg_ldlt_piv piv)
         if (kstep == 1) {
             double d = a[k * n + k];
             if (d != 0) {
+                /* l_i = w_i / d below the pivot; row k right of it keeps
+                   w_j, so the update a_ij -= l_i w_j runs along rows */
                 for (i = k + 1; i < n; i++)
                     a[i * n + k] /= d;
                 for (i = k + 1; i < n; i++) {
-                    double li = a[i * n + k] * d;
+                    const double li = a[i * n + k];
+                    double *ri = a + i * n;
+                    const double *rk = a + k * n;
                     for (j = k + 1; j < n; j++)
-                        a[i * n + j] -= li * a[j * n + k];
+                        ri[j] -= li * rk[j];
                 }
             }
         } else {
@@ -121,10 +125,15 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
             b[k] = b[piv.swap[k]];
             b[piv.swap[k]] = t;
         }
-    /* L y = P b (a 2x2 block's a[k+1][k] belongs to D) */
-    for (k = 0; k < n; k++)
-        for (i = k + (piv.blk[k] == 2 ? 2 : 1); i < n; i++)
-            b[i] -= a[i * n + k] * b[k];
+    /* L y = P b, by rows (a 2x2 block's a[k+1][k] belongs to D) */
+    for (i = 1; i < n; i++) {
+        const size_t kmax = piv.blk[i - 1] == 2 ? i - 1 : i;
+        const double *ri = a + i * n;
+        double s = b[i];
+        for (k = 0; k < kmax; k++)
+            s -= ri[k] * b[k];
+        b[i] = s;
+    }
     /* D z = y */
     for (k = 0; k < n;) {
         if (piv.blk[k] == 2) {
@@ -144,10 +153,13 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
             k += 1;
         }
     }
-    /* L^T w = z */
-    for (k = n; k-- > 0;)
-        for (i = k + (piv.blk[k] == 2 ? 2 : 1); i < n; i++)
-            b[k] -= a[i * n + k] * b[i];
+    /* L^T w = z, by rows of L from the last */
+    for (i = n; i-- > 1;) {
+        const size_t kmax = piv.blk[i - 1] == 2 ? i - 1 : i;
+        const double *ri = a + i * n;
+        for (k = 0; k < kmax; k++)
+            b[k] -= ri[k] * b[i];
+    }
     /* x = P^T w */
     for (k = n; k-- > 0;)
         if (piv.swap[k] != k) {

@@ -77,19 +77,36 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
     return tsg_energy_work(m, lv, q, NULL, pi, grad, hess);
 }
 
-/* The dense sink: adds the 8 x 8 matrix H of tie_hessian to the row-major
-   nq x nq matrix hess over the coordinates of the tie's struts (its four
-   4 x 4 blocks; both into one block when both ends are on one strut). */
-static void dense_add_tie(const tie_geo *g, const double H[8][8], double *hess, size_t nq)
+/* The dense sink: adds the tie's Hessian blocks (tie_hessian_block) to the
+   lower triangle (row >= column) of the row-major nq x nq matrix hess over
+   the coordinates of its struts; the block above the diagonal is left to
+   dense_mirror.  When both ends are on one strut all four blocks fall in
+   its diagonal block, whose lower triangle gets each one's. */
+static void dense_add_tie(const tie_geo *g, double c1, double c2, double c3, double *hess,
+                          size_t nq)
 {
+    double B[4][4];
     int si, sj, a, b;
     for (si = 0; si < 2; si++)
         for (sj = 0; sj < 2; sj++) {
             double *blk = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
+            if (g->js[si] < g->js[sj])
+                continue; /* above the diagonal: the transpose of (sj, si) */
+            tie_hessian_block(g, c1, c2, c3, si, sj, B);
             for (a = 0; a < TSG_QPS; a++)
-                for (b = 0; b < TSG_QPS; b++)
-                    blk[(size_t)a * nq + (size_t)b] += H[4 * si + a][4 * sj + b];
+                for (b = 0; b < (g->js[si] == g->js[sj] ? a + 1 : TSG_QPS); b++)
+                    blk[(size_t)a * nq + (size_t)b] += B[a][b];
         }
+}
+
+/* Copies the lower triangle of the row-major nq x nq matrix a over its
+   upper one. */
+static void dense_mirror(double *a, size_t nq)
+{
+    size_t i, j;
+    for (i = 0; i < nq; i++)
+        for (j = 0; j < i; j++)
+            a[j * nq + i] = a[i * nq + j];
 }
 
 /* Adds the angle block h (eps-eps, eps-beta, beta-beta) of strut j. */
@@ -97,8 +114,8 @@ static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
 {
     if (sink->dense) {
         const size_t nq = sink->nq, e = TSG_QPS * j + TSG_Q_EPS, b = TSG_QPS * j + TSG_Q_BETA;
+        /* the lower triangle (dense_mirror copies it up) */
         sink->dense[e * nq + e] += h[0];
-        sink->dense[e * nq + b] += h[1];
         sink->dense[b * nq + e] += h[1];
         sink->dense[b * nq + b] += h[2];
     } else {
@@ -109,12 +126,13 @@ static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
 static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
                          double c2, double c3)
 {
-    double H[8][8];
-    tie_hessian(g, c1, c2, c3, H);
-    if (sink->dense)
-        dense_add_tie(g, H, sink->dense, sink->nq);
-    else
+    if (sink->dense) {
+        dense_add_tie(g, c1, c2, c3, sink->dense, sink->nq);
+    } else {
+        double H[8][8];
+        tie_hessian(g, c1, c2, c3, H);
         tsg_sparse_add_tie(sink->sparse, tie, g, H);
+    }
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
@@ -188,6 +206,8 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
             sink_add_angles(hess, j, h);
         }
     }
+    if (hess && hess->dense)
+        dense_mirror(hess->dense, nq);
     if (pi)
         *pi = V - W;
     return TSG_OK;
@@ -275,6 +295,8 @@ tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, cons
                                   q[TSG_QPS * i + TSG_Q_BETA], h);
             sink_add_angles(sink, i, h);
         }
+    if (sink->dense)
+        dense_mirror(sink->dense, sink->nq);
     return TSG_OK;
 }
 

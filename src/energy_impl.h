@@ -102,55 +102,61 @@ static inline int tie_geometry(const tsg_model *m, const double *q, const strut_
 }
 
 /* The 8 x 8 matrix c1 (u.dd_a)(u.dd_b) + c2 (dd_a . dd_b) + c3 u . d2d/dq_a dq_b
-   over the coordinates of the tie's two struts (tie_geo's order), both
-   triangles.  With c1 = k - t/w, c2 = t/w, c3 = t (t the tension) it is the
-   tie's energy Hessian, the derivative of eqs. 3.43-3.46; with c1 = -mu/w,
+   over the coordinates of the tie's two struts (tie_geo's order), by its
+   4 x 4 blocks: B receives rows 4 si .. 4 si + 3 and columns 4 sj .. 4 sj + 3.
+   With c1 = k - t/w, c2 = t/w, c3 = t (t the tension) it is the tie's
+   energy Hessian, the derivative of eqs. 3.43-3.46; with c1 = -mu/w,
    c2 = mu/w, c3 = mu it is mu times the Hessian of its length w, since
    d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d.  The third term has only the
    angle pairs of one strut: c s_ee, c s_eb, c s_bb of MODEL.md. */
+static inline void tie_hessian_block(const tie_geo *g, double c1, double c2, double c3, int si,
+                                     int sj, double B[4][4])
+{
+    /* dd/dq: -e_x, -e_y for the first end's base, +e_x, +e_y for the
+       second's; the angle columns are -c0 s_eps, -c0 s_beta of the first
+       end, +c1 s_eps, +c1 s_beta of the second.  So dd_a . dd_b is +-1 or 0
+       between base columns, a signed component of an angle column between a
+       base and an angle column, and a dot product between angle columns. */
+    const double gi = si ? 1.0 : -1.0, gj = sj ? 1.0 : -1.0;
+    const double ci = gi * g->cs[si], cj = gj * g->cs[sj];
+    const strut_frame *fi = g->f[si], *fj = g->f[sj];
+    const double *vi = g->v + 4 * si, *vj = g->v + 4 * sj;
+    double G[4][4];
+    int a, b;
+    G[0][0] = G[1][1] = gi * gj;
+    G[0][1] = G[1][0] = 0;
+    G[0][2] = gi * cj * fj->se[0], G[0][3] = gi * cj * fj->sb[0];
+    G[1][2] = gi * cj * fj->se[1], G[1][3] = gi * cj * fj->sb[1];
+    G[2][0] = gj * ci * fi->se[0], G[2][1] = gj * ci * fi->se[1];
+    G[3][0] = gj * ci * fi->sb[0], G[3][1] = gj * ci * fi->sb[1];
+    G[2][2] = ci * cj * dot3(fi->se, fj->se), G[2][3] = ci * cj * dot3(fi->se, fj->sb);
+    G[3][2] = ci * cj * dot3(fi->sb, fj->se), G[3][3] = ci * cj * dot3(fi->sb, fj->sb);
+    for (a = 0; a < 4; a++)
+        for (b = 0; b < 4; b++)
+            B[a][b] = c1 * vi[a] * vj[b] + c2 * G[a][b];
+    if (si == sj) {
+        const double sc = c3 * ci;
+        const double heb = sc * dot3(g->u, fi->seb);
+        B[2][2] += sc * dot3(g->u, fi->see);
+        B[2][3] += heb;
+        B[3][2] += heb;
+        B[3][3] += sc * dot3(g->u, fi->sbb);
+    }
+}
+
+/* The whole 8 x 8 matrix of tie_hessian_block. */
 static inline void tie_hessian(const tie_geo *g, double c1, double c2, double c3,
                                double H[8][8])
 {
-    /* dd/dq_a: -e_x, -e_y for the first end's base, +e_x, +e_y for the
-       second's (a = 0, 1, 4, 5); the angle columns (a = 2, 3, 6, 7) are
-       -c0 s_eps, -c0 s_beta of the first end, +c1 s_eps, +c1 s_beta of the
-       second; so dd_a . dd_b is +-1 or 0 between base columns, a signed
-       component of an angle column between a base and an angle column, and
-       a dot product only between two angle columns */
-    static const int ang[4] = { 2, 3, 6, 7 }, base[4] = { 0, 1, 4, 5 };
-    static const double bsign[4] = { -1, -1, 1, 1 };
-    double A[4][3], G[8][8];
-    int a, b, k;
-    for (k = 0; k < 3; k++) {
-        A[0][k] = -g->cs[0] * g->f[0]->se[k];
-        A[1][k] = -g->cs[0] * g->f[0]->sb[k];
-        A[2][k] = g->cs[1] * g->f[1]->se[k];
-        A[3][k] = g->cs[1] * g->f[1]->sb[k];
-    }
-    memset(G, 0, sizeof G);
-    G[0][0] = G[1][1] = G[4][4] = G[5][5] = 1;
-    G[0][4] = G[4][0] = G[1][5] = G[5][1] = -1;
-    for (a = 0; a < 4; a++)
-        for (b = 0; b < 4; b++) {
-            /* base column base[a] is bsign[a] e_(a % 2) */
-            G[base[a]][ang[b]] = G[ang[b]][base[a]] = bsign[a] * A[b][a % 2];
-            if (b <= a)
-                G[ang[a]][ang[b]] = G[ang[b]][ang[a]] = dot3(A[a], A[b]);
+    double B[4][4];
+    int si, sj, a, b;
+    for (si = 0; si < 2; si++)
+        for (sj = 0; sj < 2; sj++) {
+            tie_hessian_block(g, c1, c2, c3, si, sj, B);
+            for (a = 0; a < 4; a++)
+                for (b = 0; b < 4; b++)
+                    H[4 * si + a][4 * sj + b] = B[a][b];
         }
-    for (a = 0; a < 8; a++)
-        for (b = 0; b < 8; b++)
-            H[a][b] = c1 * g->v[a] * g->v[b] + c2 * G[a][b];
-    for (k = 0; k < 2; k++) {
-        const double sc = c3 * (k ? g->cs[1] : -g->cs[0]);
-        const strut_frame *f = g->f[k];
-        const double hee = sc * dot3(g->u, f->see), heb = sc * dot3(g->u, f->seb),
-                     hbb = sc * dot3(g->u, f->sbb);
-        const int e = 4 * k + TSG_Q_EPS, bb = 4 * k + TSG_Q_BETA;
-        H[e][e] += hee;
-        H[e][bb] += heb;
-        H[bb][e] += heb;
-        H[bb][bb] += hbb;
-    }
 }
 
 /* Extension that carries tension: w - w0 for a spring; max(0, w - w0) for a

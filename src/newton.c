@@ -162,14 +162,18 @@ static void *newton_alloc(const tsg_model *m)
     return w;
 }
 
-/* Merit 1/2 |f|^2 over the active coordinates, with f = -grad Pi; also the
-   largest |f_i|. */
+/* Merit 1/2 |f|^2 over the active coordinates, with f = -grad Pi (from the
+   gradient `given` at q, when not NULL); also the largest |f_i|. */
 static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
-                        newton_core *w, double *phi, double *fmax_out)
+                        const double *given, newton_core *w, double *phi, double *fmax_out)
 {
     double s = 0, mx = 0;
     size_t i;
-    tsg_status st = w->la->gradient(w, m, lv, q, w->g);
+    tsg_status st = TSG_OK;
+    if (given)
+        memcpy(w->g, given, w->nq * sizeof *w->g);
+    else
+        st = w->la->gradient(w, m, lv, q, w->g);
     if (st != TSG_OK)
         return st;
     for (i = 0; i < w->na; i++) {
@@ -206,7 +210,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     w->na = na;
     lmax = tsg_model_longest(m);
 
-    st = merit(m, lv, q, w, &phi, &fmx);
+    st = merit(m, lv, q, info->gradient, w, &phi, &fmx);
     if (st != TSG_OK) {
         snprintf(info->reason, sizeof info->reason, "the start state is outside the model");
         return st;
@@ -294,7 +298,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
             memcpy(w->qtrial, q, nq * sizeof *q);
             for (i = 0; i < na; i++)
                 w->qtrial[w->act[i]] += t * limit * w->dx[i];
-            st = merit(m, lv, w->qtrial, w, &phit, &fmxt);
+            st = merit(m, lv, w->qtrial, NULL, w, &phit, &fmxt);
             if (st == TSG_OK && phit <= (1 - 2 * o->ls_armijo * t * limit) * phi) {
                 /* the contraction |f(q + dq)| / |f(q)| of a whole step */
                 contraction = t * limit == 1 && phi > 0 ? sqrt(phit / phi) : HUGE_VAL;

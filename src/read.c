@@ -304,6 +304,60 @@ static int syntax_fail(reader *r, const char *text, size_t pos, const char *fmt,
     return 0;
 }
 
+/* The length of the UTF-8 sequence at s (n bytes left), 0 if it is not a
+   valid one (RFC 3629: no overlong forms, no surrogates, at most
+   U+10FFFF). */
+static size_t utf8_length(const unsigned char *s, size_t n)
+{
+    size_t len, k;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (s[0] >= 0xC2 && s[0] <= 0xDF)
+        len = 2;
+    else if (s[0] >= 0xE0 && s[0] <= 0xEF)
+        len = 3, lo = s[0] == 0xE0 ? 0xA0 : 0x80, hi = s[0] == 0xED ? 0x9F : 0xBF;
+    else if (s[0] >= 0xF0 && s[0] <= 0xF4)
+        len = 4, lo = s[0] == 0xF0 ? 0x90 : 0x80, hi = s[0] == 0xF4 ? 0x8F : 0xBF;
+    else
+        return 0;
+    if (n < len || s[1] < lo || s[1] > hi)
+        return 0;
+    for (k = 2; k < len; k++)
+        if ((s[k] & 0xC0) != 0x80)
+            return 0;
+    return len;
+}
+
+/* What cJSON would take without a word: JSON text must be UTF-8 (RFC 8259),
+   and cJSON ends a string at an escaped NUL (\u0000) without saying so.
+   Returns 1 if text (len bytes) has neither, else fails with the place. */
+static int check_text(reader *r, const char *text, size_t len)
+{
+    const unsigned char *t = (const unsigned char *)text;
+    size_t i = 0;
+    int in_string = 0;
+    while (i < len) {
+        if (t[i] >= 0x80) {
+            size_t n = utf8_length(t + i, len - i);
+            if (!n)
+                return syntax_fail(r, text, i, "byte 0x%02X is not valid UTF-8 (JSON text is "
+                                   "UTF-8)", t[i]);
+            i += n;
+            continue;
+        }
+        if (t[i] == '\\' && in_string) {
+            if (len - i >= 6 && memcmp(text + i, "\\u0000", 6) == 0)
+                return syntax_fail(r, text, i, "a string holds \\u0000 (a NUL character), "
+                                   "which problem files cannot carry");
+            i += 2;
+            continue;
+        }
+        if (t[i] == '"')
+            in_string = !in_string;
+        i++;
+    }
+    return 1;
+}
+
 /* Explains the failure cJSON reported at text + pos (text has len bytes and
    a NUL after them).  cJSON stops where its parse failed, except that a key
    that does not start with '"' is reported one byte late; the lexical state
@@ -1377,6 +1431,10 @@ static tsg_status read_text(const char *text, size_t len, const char *name,
     doc = cJSON_ParseWithLengthOpts(text, len + 1, &end, 1);
     if (!doc) {
         syntax_error(&r, text, len, end && end >= text ? (size_t)(end - text) : 0);
+        return r.status;
+    }
+    if (!check_text(&r, text, len)) {
+        cJSON_Delete(doc);
         return r.status;
     }
     read_document(&r, doc, out);

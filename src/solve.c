@@ -102,6 +102,8 @@ typedef struct {
     double *lv, *q, *f, *T;
     double *qprev, *qprev2; /* the last two equilibria, for the predictor */
     double *qlast;          /* the last equilibrium while a step is tried */
+    double *gstart;         /* dPi/dq at the start of the next solve, when */
+    int gstart_valid;       /* this is set */
     double *qsave;          /* a state kept while polishing */
     unsigned char *active;
     /* minimisers: multipliers, constraint values, their forces, active rows */
@@ -133,6 +135,7 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->qprev);
     free(w->qprev2);
     free(w->qlast);
+    free(w->gstart);
     free(w->qsave);
     free(w->active);
     free(w->mult);
@@ -603,10 +606,12 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
 /* Whether the quadratic extrapolation of the last three equilibria
    (w->qlast, w->qprev, w->qprev2) has a smaller residual norm over the
    active coordinates than the secant from the last two, under the step's
-   loads w->lv; w->q and w->f are scratch. */
+   loads w->lv; the gradient at the start chosen is left in w->gstart.  w->q
+   and w->f are scratch. */
 static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
 {
     double norm[2] = { 0, 0 };
+    double *g[2] = { w->gstart, w->f };
     size_t i;
     int k;
     for (k = 0; k < 2; k++) {
@@ -614,11 +619,13 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
             const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
             w->q[i] = k == 0 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
         }
-        if (tsg_energy(m, w->lv, w->q, NULL, w->f, NULL) != TSG_OK)
-            return k == 1; /* outside the model: take the other */
+        if (tsg_energy(m, w->lv, w->q, NULL, g[k], NULL) != TSG_OK) {
+            norm[k] = HUGE_VAL; /* outside the model */
+            continue;
+        }
         for (i = 0; i < nq; i++)
             if (w->active[i])
-                norm[k] += w->f[i] * w->f[i];
+                norm[k] += g[k][i] * g[k][i];
     }
     return norm[0] < norm[1];
 }
@@ -637,6 +644,8 @@ static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const 
     info->upper_mult = w->upper;
     info->scale = w->scale_hint; /* the last verified state's yardstick */
     info->residual = w->f;
+    info->gradient = w->gstart_valid ? w->gstart : NULL;
+    w->gstart_valid = 0;
     return be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
@@ -855,6 +864,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     w.qprev = calloc(nq, sizeof *w.qprev);
     w.qprev2 = calloc(nq, sizeof *w.qprev2);
     w.qlast = calloc(nq, sizeof *w.qlast);
+    w.gstart = calloc(nq, sizeof *w.gstart);
     w.active = calloc(nq, sizeof *w.active);
     w.bws = be->alloc(m);
     /* the stability class: dense eigenvalues for at most eig_max_struts,
@@ -876,7 +886,8 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
         stab_ok = w.sh && w.sf && w.smask;
     }
     r = tsg_result_alloc(m, p->steps + 1);
-    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.qprev2 || !w.qlast || !w.active || !w.bws || !stab_ok || !r) {
+    if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.qprev2 || !w.qlast || !w.gstart ||
+        !w.active || !w.bws || !stab_ok || !r) {
         st = TSG_ENOMEM;
         goto fail;
     }
@@ -940,9 +951,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
             int order = o->predictor == TSG_PREDICT_NONE ? 0
                         : s >= 3 && o->predictor == TSG_PREDICT_QUADRATIC ? 2
                         : s >= 2 ? 1 : 0;
-            int its = 0;
-            if (order == 2 && !start_residual_smaller(m, &w, nq))
-                order = 1;
+            int its = 0, have_gradient = 0;
+            if (order == 2) {
+                have_gradient = start_residual_smaller(m, &w, nq);
+                order = have_gradient ? 2 : 1;
+            }
             for (;; order--) {
                 for (i = 0; i < nq; i++) {
                     const double q1 = w.qlast[i], q2 = w.qprev[i], q3 = w.qprev2[i];
@@ -950,6 +963,8 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                              : order == 1 ? 2 * q1 - q2
                                           : q1;
                 }
+                /* the gradient there, if start_residual_smaller has it */
+                w.gstart_valid = have_gradient && order == 2;
                 bst = backend_step(be, m, o, &w, &info);
                 its += info.iterations;
                 if (bst == TSG_OK || order == 0)
