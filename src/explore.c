@@ -488,6 +488,11 @@ static tsg_status make_worker(tsg_explorer *ex, const tsg_problem *src, worker *
        core (the residual that says it converged) */
     po->stability = 0;
     po->output = 0;
+    /* fresh Newton steps only: a start far from any equilibrium gains
+       nothing from chord steps (docs/solver.md), and near one they would
+       spend the iteration limit sooner and change which starts converge
+       (docs/explore.md) */
+    po->newton_reuse = 0;
     tsg_problem_set_steps(w->p, 1);
     return tsg_problem_start_q(w->p, ex->q0);
 }

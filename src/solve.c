@@ -102,6 +102,7 @@ typedef struct {
     double *lv, *q, *f, *T;
     double *qprev, *qprev2; /* the last two equilibria, for the predictor */
     double *qlast;          /* the last equilibrium while a step is tried */
+    double *ework;          /* tsg_energy_work's frames */
     double *gstart;         /* dPi/dq at the start of the next solve, when */
     int gstart_valid;       /* this is set */
     double *qsave;          /* a state kept while polishing */
@@ -136,6 +137,7 @@ static void solve_ws_free(solve_ws *w, const tsg_backend *be)
     free(w->qprev2);
     free(w->qlast);
     free(w->gstart);
+    free(w->ework);
     free(w->qsave);
     free(w->active);
     free(w->mult);
@@ -542,7 +544,7 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     s->strut_distance = s->tie_distance = NAN;
     s->pi = NAN;
     s->residual_max = s->residual_scale = s->newton3_max = NAN;
-    st = tsg_energy(m, w->lv, w->q, &s->pi, NULL, NULL);
+    st = tsg_energy_work(m, w->lv, w->q, w->ework, &s->pi, NULL, NULL);
     if (st == TSG_OK && w->f_valid && !cp)
         scale = w->f_scale; /* Newton's last tsg_residual, at this q */
     else if (st == TSG_OK)
@@ -619,7 +621,7 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
             const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
             w->q[i] = k == 0 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
         }
-        if (tsg_energy(m, w->lv, w->q, NULL, g[k], NULL) != TSG_OK) {
+        if (tsg_energy_work(m, w->lv, w->q, w->ework, NULL, g[k], NULL) != TSG_OK) {
             norm[k] = HUGE_VAL; /* outside the model */
             continue;
         }
@@ -865,6 +867,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     w.qprev2 = calloc(nq, sizeof *w.qprev2);
     w.qlast = calloc(nq, sizeof *w.qlast);
     w.gstart = calloc(nq, sizeof *w.gstart);
+    w.ework = calloc(tsg_energy_work_size(m), sizeof *w.ework);
     w.active = calloc(nq, sizeof *w.active);
     w.bws = be->alloc(m);
     /* the stability class: dense eigenvalues for at most eig_max_struts,
@@ -887,7 +890,7 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
     }
     r = tsg_result_alloc(m, p->steps + 1);
     if (!w.lv || !w.q || !w.f || !w.T || !w.qprev || !w.qprev2 || !w.qlast || !w.gstart ||
-        !w.active || !w.bws || !stab_ok || !r) {
+        !w.ework || !w.active || !w.bws || !stab_ok || !r) {
         st = TSG_ENOMEM;
         goto fail;
     }

@@ -492,6 +492,7 @@ struct tsg_stab_ws {
     size_t nq, nf;
     size_t *free_idx;
     double *H;     /* nq x nq */
+    double *ework; /* tsg_energy_work's frames */
     double *Hf;    /* nf x nf */
     double *T;     /* nq x 3 */
     double *Tf;    /* nf x nf: rigid tangents and active rows, free coords */
@@ -513,6 +514,7 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->nf = nf = tsg_model_nfree(m);
     w->free_idx = malloc((nf ? nf : 1) * sizeof *w->free_idx);
     w->H = malloc(w->nq * w->nq * sizeof *w->H);
+    w->ework = malloc((tsg_energy_work_size(m) ? tsg_energy_work_size(m) : 1) * sizeof *w->ework);
     w->Hf = malloc((nf ? nf * nf : 1) * sizeof *w->Hf);
     w->T = malloc(w->nq * 3 * sizeof *w->T);
     w->Tf = malloc((nf ? nf * nf : 1) * sizeof *w->Tf);
@@ -523,7 +525,7 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->negmult = malloc((w->ncons_max ? w->ncons_max : 1) * sizeof *w->negmult);
     w->swap = malloc((nf ? nf : 1) * sizeof *w->swap);
     w->blk = malloc(nf ? nf : 1);
-    if (!w->free_idx || !w->H || !w->Hf || !w->T || !w->Tf || !w->tmp ||
+    if (!w->free_idx || !w->H || !w->ework || !w->Hf || !w->T || !w->Tf || !w->tmp ||
         !w->tau || !w->negmult || !w->swap || !w->blk) {
         tsg_stab_ws_free(w);
         return NULL;
@@ -542,6 +544,7 @@ void tsg_stab_ws_free(tsg_stab_ws *w)
         return;
     free(w->free_idx);
     free(w->H);
+    free(w->ework);
     free(w->Hf);
     free(w->T);
     free(w->Tf);
@@ -610,7 +613,7 @@ tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const dou
     }
     if (nf <= ng)
         return TSG_OK;
-    st = tsg_energy(m, lv, q, NULL, NULL, w->H);
+    st = tsg_energy_work(m, lv, q, w->ework, NULL, NULL, w->H);
     if (st != TSG_OK)
         return st;
     /* the free coordinates less the gauge, listed in w->swap until the
@@ -694,7 +697,7 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
     kc = k + nactive;
     if (nf == 0 || kc >= nf)
         return TSG_OK;
-    st = tsg_energy(m, lv, q, NULL, NULL, w->H);
+    st = tsg_energy_work(m, lv, q, w->ework, NULL, NULL, w->H);
     if (st != TSG_OK)
         return st;
     if (mult && flags) {
