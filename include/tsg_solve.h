@@ -44,8 +44,10 @@ typedef enum {
     TSG_PREDICT_NONE = 1,   /* the previous equilibrium, as the thesis did */
     TSG_PREDICT_QUADRATIC = 2 /* the default: extrapolate the last three
                                equilibria (from step 3 on; the secant at step
-                               2), falling back to the secant and then to the
-                               previous equilibrium if the solve fails */
+                               2) when that start has the smaller residual,
+                               falling back to the secant and then to the
+                               previous equilibrium if the solve fails; the
+                               minimisers take the secant */
 } tsg_predictor;
 
 /* What the verification of a state computes beyond its core (coordinates,

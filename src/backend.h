@@ -52,6 +52,26 @@ typedef struct {
                         void *ws, double *q, tsg_backend_info *info);
 } tsg_backend;
 
+/* For the minimisers: the scaled variables.  For the 4n coordinates the
+   scale c (1 for the angles, lmax for the base coordinates), pos[i] (the
+   place of q_i among the active coordinates, -1 if it is held) and act (the
+   active ones in order, na of them); qc is q moved into the bounds, and
+   x = qc / c over the active ones with its bounds xlo, xhi (-HUGE_VAL,
+   HUGE_VAL where there is none).  c, pos, act, qc: 4n each; x, xlo, xhi:
+   na.  Returns na. */
+size_t tsg_backend_scale(const tsg_model *model, const unsigned char *active, const double *q,
+                         double lmax, double *c, long *pos, size_t *act, double *qc,
+                         double *x, double *xlo, double *xhi);
+
+/* Sorts inequality constraint k (value g at q) for a minimiser: 1 if it
+   moves with an active coordinate (its gradient's nonzeros are left in idx
+   and val, *nnz of them, TSG_CON_NNZ at most); 0 if only held coordinates
+   move it and it holds (g >= -tol), so that it can be left out; -1 if it
+   cannot hold, with the reason in reason (len bytes). */
+int tsg_backend_constraint(const tsg_model *model, unsigned flags, const double *q, size_t k,
+                           double g, const unsigned char *active, double tol, size_t *idx,
+                           double *val, size_t *nnz, char *reason, size_t len);
+
 extern const tsg_backend tsg_backend_newton;
 /* The same Newton iteration with the sparse Hessian and a sparse LDL^T
    (src/newton_sparse.c, src/sparse.h): memory and cost per iteration O(n),

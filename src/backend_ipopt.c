@@ -387,7 +387,6 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
                         const unsigned char *active, const tsg_options *o, const double *q,
                         char *reason, size_t len)
 {
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
     size_t i, k;
@@ -396,24 +395,8 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->iterations = 0, w->domain_errors = 0;
     w->lmax = tsg_model_longest(m);
-    w->na = 0;
-    for (i = 0; i < nq; i++) {
-        w->c[i] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
-        w->pos[i] = -1;
-        if (active[i]) {
-            w->pos[i] = (long)w->na;
-            w->act[w->na++] = i;
-        }
-    }
-    memcpy(w->q, q, nq * sizeof *q);
-    for (i = 0; i < w->na; i++) {
-        size_t a = w->act[i];
-        w->q[a] = fmin(fmax(w->q[a], lo[a]), hi[a]);
-        w->x[i] = w->q[a] / w->c[a];
-        /* Ipopt's default nlp_lower_bound_inf is -1e19: HUGE_VAL is beyond it */
-        w->xlo[i] = isfinite(lo[a]) ? lo[a] / w->c[a] : -HUGE_VAL;
-        w->xhi[i] = isfinite(hi[a]) ? hi[a] / w->c[a] : HUGE_VAL;
-    }
+    w->na = tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo,
+                              w->xhi);
     /* live constraints and the Jacobian structure (at the start state: the
        pattern does not depend on q) */
     w->ncon = 0, w->nnz_jac = 0;
@@ -421,23 +404,21 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     if (nall > 0)
         tsg_constraints(m, o->constraints, w->q, w->gall);
     for (k = 0; k < nall; k++) {
-        size_t idx[TSG_CON_NNZ], nnz, e, s0 = w->nnz_jac;
+        size_t idx[TSG_CON_NNZ], nnz, e;
         double val[TSG_CON_NNZ];
-        nnz = tsg_constraint_gradient(m, o->constraints, w->q, k, idx, val);
+        int live = tsg_backend_constraint(m, o->constraints, w->q, k, w->gall[k], active,
+                                          o->active_tol * w->lmax, idx, val, &nnz, reason, len);
+        if (live < 0)
+            return TSG_ENOCONV;
+        if (!live)
+            continue;
+        w->jstart[w->ncon] = w->nnz_jac;
         for (e = 0; e < nnz; e++)
             if (active[idx[e]])
                 w->jq[w->nnz_jac++] = idx[e];
-        if (w->nnz_jac > s0) {
-            w->jstart[w->ncon] = s0;
-            w->gl[w->ncon] = 0;
-            w->gu[w->ncon] = HUGE_VAL;
-            w->con[w->ncon++] = k;
-        } else if (w->gall[k] < -o->active_tol * w->lmax) {
-            snprintf(reason, len,
-                     "constraint %zu is violated (%.3g) and moves with held coordinates only",
-                     k + 1, w->gall[k]);
-            return TSG_ENOCONV;
-        }
+        w->gl[w->ncon] = 0;
+        w->gu[w->ncon] = HUGE_VAL;
+        w->con[w->ncon++] = k;
     }
     w->jstart[w->ncon] = w->nnz_jac;
     /* the Hessian's entries in active rows and columns */

@@ -485,14 +485,13 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
                               void *ws, double *q, tsg_backend_info *info)
 {
     nlopt_ws *w = ws;
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
     double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
     double best = HUGE_VAL, fmx = 0, scale;
     nlopt_result res = NLOPT_SUCCESS, fail_res = NLOPT_SUCCESS;
     char runmsg[sizeof info->reason] = "";
-    size_t i, k;
+    size_t k;
     tsg_status st;
     int run, succeeded = 0;
 
@@ -506,43 +505,24 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->nevals = 0, w->fail = TSG_OK;
     w->lmax = tsg_model_longest(m);
-    w->na = 0;
-    for (i = 0; i < nq; i++) {
-        w->c[i] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
-        w->pos[i] = -1;
-        if (active[i]) {
-            w->pos[i] = (long)w->na;
-            w->act[w->na++] = i;
-        }
-    }
-    memcpy(w->q, q, nq * sizeof *q);
-    for (i = 0; i < w->na; i++) {
-        size_t a = w->act[i];
-        w->q[a] = fmin(fmax(w->q[a], lo[a]), hi[a]);
-        w->x[i] = w->q[a] / w->c[a];
-        w->xlo[i] = isfinite(lo[a]) ? lo[a] / w->c[a] : -HUGE_VAL;
-        w->xhi[i] = isfinite(hi[a]) ? hi[a] / w->c[a] : HUGE_VAL;
-    }
+    w->na = tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo,
+                              w->xhi);
     /* live constraints: those that involve an active coordinate; the others
        are constants, which must hold at the start */
     w->ncon = 0;
     if (nall > 0) {
         tsg_constraints(m, o->constraints, w->q, w->gall);
         for (k = 0; k < nall; k++) {
-            size_t idx[TSG_CON_NNZ], nnz, e;
+            size_t idx[TSG_CON_NNZ], nnz;
             double val[TSG_CON_NNZ];
-            int live = 0;
-            nnz = tsg_constraint_gradient(m, o->constraints, w->q, k, idx, val);
-            for (e = 0; e < nnz; e++)
-                live |= active[idx[e]] != 0;
+            int live = tsg_backend_constraint(m, o->constraints, w->q, k, w->gall[k], active,
+                                              o->active_tol * w->lmax, idx, val, &nnz,
+                                              info->reason, sizeof info->reason);
+            if (live < 0)
+                return TSG_ENOCONV;
             if (live) {
                 w->con[w->ncon] = k;
                 w->ctol[w->ncon++] = o->active_tol;
-            } else if (w->gall[k] < -o->active_tol * w->lmax) {
-                snprintf(info->reason, sizeof info->reason,
-                         "constraint %zu is violated (%.3g) and moves with held coordinates only",
-                         k + 1, w->gall[k]);
-                return TSG_ENOCONV;
             }
         }
     }

@@ -951,8 +951,11 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
            itself, each tried in turn until the solve succeeds */
         memcpy(w.qlast, w.q, nq * sizeof *w.q);
         {
+            /* a minimiser takes the secant: a start closer to an unstable
+               branch is one it has further to leave (MMA and CCSAQ then stop
+               short on Example 1, docs/solver.md) */
             int order = o->predictor == TSG_PREDICT_NONE ? 0
-                        : s >= 3 && o->predictor == TSG_PREDICT_QUADRATIC ? 2
+                        : s >= 3 && o->predictor == TSG_PREDICT_QUADRATIC && !w.minimiser ? 2
                         : s >= 2 ? 1 : 0;
             int its = 0, have_gradient = 0;
             if (order == 2) {
