@@ -92,9 +92,10 @@ static void dense_add_tie(const tie_geo *g, double c1, double c2, double c3, dou
             double *blk = hess + TSG_QPS * g->js[si] * nq + TSG_QPS * g->js[sj];
             if (g->js[si] < g->js[sj])
                 continue; /* above the diagonal: the transpose of (sj, si) */
+            const int ni = tie_block_size(g, si), nj = tie_block_size(g, sj);
             tie_hessian_block(g, c1, c2, c3, si, sj, B);
-            for (a = 0; a < TSG_QPS; a++)
-                for (b = 0; b < (g->js[si] == g->js[sj] ? a + 1 : TSG_QPS); b++)
+            for (a = 0; a < ni; a++)
+                for (b = 0; b < (g->js[si] == g->js[sj] && a + 1 < nj ? a + 1 : nj); b++)
                     blk[(size_t)a * nq + (size_t)b] += B[a][b];
         }
 }

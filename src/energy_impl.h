@@ -116,7 +116,9 @@ static inline void tie_hessian_block(const tie_geo *g, double c1, double c2, dou
        second's; the angle columns are -c0 s_eps, -c0 s_beta of the first
        end, +c1 s_eps, +c1 s_beta of the second.  So dd_a . dd_b is +-1 or 0
        between base columns, a signed component of an angle column between a
-       base and an angle column, and a dot product between angle columns. */
+       base and an angle column, and a dot product between angle columns.
+       A base end (c = 0) has no angle columns: those rows or columns of B
+       are zero, and only the first tie_block_size() are written. */
     const double gi = si ? 1.0 : -1.0, gj = sj ? 1.0 : -1.0;
     const double ci = gi * g->cs[si], cj = gj * g->cs[sj];
     const strut_frame *fi = g->f[si], *fj = g->f[sj];
@@ -125,16 +127,25 @@ static inline void tie_hessian_block(const tie_geo *g, double c1, double c2, dou
     int a, b;
     G[0][0] = G[1][1] = gi * gj;
     G[0][1] = G[1][0] = 0;
-    G[0][2] = gi * cj * fj->se[0], G[0][3] = gi * cj * fj->sb[0];
-    G[1][2] = gi * cj * fj->se[1], G[1][3] = gi * cj * fj->sb[1];
-    G[2][0] = gj * ci * fi->se[0], G[2][1] = gj * ci * fi->se[1];
-    G[3][0] = gj * ci * fi->sb[0], G[3][1] = gj * ci * fi->sb[1];
-    G[2][2] = ci * cj * dot3(fi->se, fj->se), G[2][3] = ci * cj * dot3(fi->se, fj->sb);
-    G[3][2] = ci * cj * dot3(fi->sb, fj->se), G[3][3] = ci * cj * dot3(fi->sb, fj->sb);
-    for (a = 0; a < 4; a++)
-        for (b = 0; b < 4; b++)
-            B[a][b] = c1 * vi[a] * vj[b] + c2 * G[a][b];
-    if (si == sj) {
+    if (cj != 0) {
+        G[0][2] = gi * cj * fj->se[0], G[0][3] = gi * cj * fj->sb[0];
+        G[1][2] = gi * cj * fj->se[1], G[1][3] = gi * cj * fj->sb[1];
+    }
+    if (ci != 0) {
+        G[2][0] = gj * ci * fi->se[0], G[2][1] = gj * ci * fi->se[1];
+        G[3][0] = gj * ci * fi->sb[0], G[3][1] = gj * ci * fi->sb[1];
+    }
+    if (ci != 0 && cj != 0) {
+        G[2][2] = ci * cj * dot3(fi->se, fj->se), G[2][3] = ci * cj * dot3(fi->se, fj->sb);
+        G[3][2] = ci * cj * dot3(fi->sb, fj->se), G[3][3] = ci * cj * dot3(fi->sb, fj->sb);
+    }
+    {
+        const int ni = ci != 0 ? 4 : 2, nj = cj != 0 ? 4 : 2;
+        for (a = 0; a < ni; a++)
+            for (b = 0; b < nj; b++)
+                B[a][b] = c1 * vi[a] * vj[b] + c2 * G[a][b];
+    }
+    if (si == sj && ci != 0) {
         const double sc = c3 * ci;
         const double heb = sc * dot3(g->u, fi->seb);
         B[2][2] += sc * dot3(g->u, fi->see);
@@ -142,6 +153,13 @@ static inline void tie_hessian_block(const tie_geo *g, double c1, double c2, dou
         B[3][2] += heb;
         B[3][3] += sc * dot3(g->u, fi->sbb);
     }
+}
+
+/* The rows (or columns) of a block of tie_hessian_block that end `side`
+   of the tie has: 2 at a base, 4 at a top. */
+static inline int tie_block_size(const tie_geo *g, int side)
+{
+    return g->cs[side] != 0 ? 4 : 2;
 }
 
 /* The whole 8 x 8 matrix of tie_hessian_block. */
@@ -152,10 +170,11 @@ static inline void tie_hessian(const tie_geo *g, double c1, double c2, double c3
     int si, sj, a, b;
     for (si = 0; si < 2; si++)
         for (sj = 0; sj < 2; sj++) {
+            const int ni = tie_block_size(g, si), nj = tie_block_size(g, sj);
             tie_hessian_block(g, c1, c2, c3, si, sj, B);
             for (a = 0; a < 4; a++)
                 for (b = 0; b < 4; b++)
-                    H[4 * si + a][4 * sj + b] = B[a][b];
+                    H[4 * si + a][4 * sj + b] = a < ni && b < nj ? B[a][b] : 0;
         }
 }
 
