@@ -23,6 +23,8 @@
 
 extern char **environ;
 
+/* Runs `exe solve problem`, or `exe --version` if problem is NULL (the
+   start-up and exit alone), with its output to /dev/null. */
 static int spawn_once(const char *exe, const char *problem)
 {
     posix_spawn_file_actions_t fa;
@@ -30,6 +32,8 @@ static int spawn_once(const char *exe, const char *problem)
     pid_t pid;
     int status = 0;
     argv[0] = (char *)exe, argv[1] = "solve", argv[2] = (char *)problem, argv[3] = NULL;
+    if (!problem)
+        argv[1] = "--version", argv[2] = NULL;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     if (posix_spawn(&pid, exe, &fa, NULL, argv, environ) != 0)
@@ -68,7 +72,7 @@ int main(int argc, char **argv)
     const unsigned report = TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_PLUCKER | TSG_OUTPUT_STEPS);
     int reps, i, k, np;
     tsg_problem **pb;
-    double *t;
+    double *t, *base;
     long *its;
     size_t *nev;
     int *cont_ok;
@@ -86,7 +90,8 @@ int main(int argc, char **argv)
     cont_ok = calloc((size_t)np, sizeof *cont_ok);
     /* t[(k * NCOL + c) * reps + i]: problem k, column c, round i */
     t = malloc((size_t)np * NCOL * (size_t)reps * sizeof *t);
-    if (!pb || !its || !nev || !cont_ok || !t)
+    base = malloc((size_t)reps * sizeof *base);
+    if (!pb || !its || !nev || !cont_ok || !t || !base)
         return 1;
     for (k = 0; k < np; k++) {
         FILE *f = fopen(argv[3 + k], "r");
@@ -101,7 +106,10 @@ int main(int argc, char **argv)
     }
     /* round by round, every problem and output list in turn: the slow
        spells of a shared machine fall on all of them alike */
-    for (i = 0; i < reps; i++)
+    for (i = 0; i < reps; i++) {
+        double tb = now();
+        spawn_once(argv[1], NULL);
+        base[i] = now() - tb;
         for (k = 0; k < np; k++) {
             double *tk = t + (size_t)k * NCOL * (size_t)reps;
             if (!pb[k])
@@ -135,6 +143,7 @@ int main(int argc, char **argv)
                                               &tk[C_SOLVE * reps + i],
                                               &tk[C_VERIFY * reps + i]);
         }
+    }
     printf("%-26s %6s %9s %9s %9s %9s %9s %11s %10s %14s %7s\n", "problem", "steps", "all_us",
            "solve_us", "verify_us", "report_us", "core_us", "process_ms", "newton_its",
            "continuation_us", "events");
@@ -154,6 +163,9 @@ int main(int argc, char **argv)
                cont, nev[k]);
         tsg_problem_free(pb[k]);
     }
+    printf("# the start-up and exit of the process alone (tensegrity --version): %.3f ms\n",
+           1e3 * median(base, reps));
+    free(base);
     free(pb);
     free(its);
     free(nev);
