@@ -664,48 +664,28 @@ static tsg_status read_text(const char *text, size_t len, const char *name,
     return r.status;
 }
 
-static tsg_status start_read(const char **name, tsg_render_doc **out, tsg_error **err,
-                             tsg_error *scratch)
+/* read_text for tsg_read_document. */
+static tsg_status parse_text(const char *text, size_t len, const char *name, void *out,
+                             tsg_error *err)
 {
-    if (!*err)
-        *err = scratch;
-    (*err)->message[0] = '\0';
-    if (!*name)
-        *name = READ_DEFAULT_NAME;
-    if (!out) {
-        tsg_error_set(*err, "%s: no place for the document", *name);
-        return TSG_EINVAL;
-    }
-    *out = NULL;
-    return TSG_OK;
+    return read_text(text, len, name, out, err);
 }
 
 tsg_status tsg_render_read_string(const char *text, size_t len, const char *name,
                                   tsg_render_doc **out, tsg_error *err)
 {
-    tsg_error scratch;
-    tsg_status st = start_read(&name, out, &err, &scratch);
-    char *copy = NULL;
-    if (st == TSG_OK)
-        st = tsg_read_text_string(text, len, name, &copy, err);
-    if (st == TSG_OK)
-        st = read_text(copy, len, name, out, err);
-    free(copy);
-    return st;
+    if (out)
+        *out = NULL;
+    return tsg_read_document(0, NULL, text, len, name, READ_DEFAULT_NAME, "document", out,
+                             err, parse_text);
 }
 
 tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg_error *err)
 {
-    tsg_error scratch;
-    tsg_status st = start_read(&name, out, &err, &scratch);
-    char *text = NULL;
-    size_t len = 0;
-    if (st == TSG_OK)
-        st = tsg_read_text_stream(in, name, &text, &len, err);
-    if (st == TSG_OK)
-        st = read_text(text, len, name, out, err);
-    free(text);
-    return st;
+    if (out)
+        *out = NULL;
+    return tsg_read_document(1, in, NULL, 0, name, READ_DEFAULT_NAME, "document", out, err,
+                             parse_text);
 }
 
 /* ------------------------------------------------------ output primitives */

@@ -94,3 +94,28 @@ tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *
     }
     return st;
 }
+
+tsg_status tsg_read_document(int from_stream, FILE *in, const char *text, size_t len,
+                             const char *name,
+                             const char *default_name, const char *what, void *out,
+                             tsg_error *err, tsg_text_parser parse)
+{
+    tsg_error scratch;
+    char *copy = NULL;
+    tsg_status st;
+    if (!err)
+        err = &scratch;
+    err->message[0] = '\0';
+    if (!name)
+        name = default_name;
+    if (!out) {
+        tsg_error_set(err, "%s: no place for the %s", name, what);
+        return TSG_EINVAL;
+    }
+    st = from_stream ? tsg_read_text_stream(in, name, &copy, &len, err)
+                     : tsg_read_text_string(text, len, name, &copy, err);
+    if (st == TSG_OK)
+        st = parse(copy, len, name, out, err);
+    free(copy);
+    return st;
+}

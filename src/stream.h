@@ -27,4 +27,19 @@ tsg_status tsg_read_text_string(const char *text, size_t len, const char *name, 
 tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *len,
                                 tsg_error *err);
 
+/* Reads the text of one document and hands it to parse: the front of
+   tsg_read_problem(_string) and tsg_render_read(_string).  The text is all
+   of `in` if from_stream (tsg_read_text_stream), else text[0..len)
+   (tsg_read_text_string).  parse gets it with len bytes
+   and a NUL after them, the name (default_name if `name` is NULL), `out`
+   and err, and returns the status.  Before that, err (a scratch one if
+   NULL) is cleared, and a NULL `out` is refused: "NAME: no place for the
+   WHAT" (TSG_EINVAL).  The caller sets what `out` points to beforehand. */
+typedef tsg_status (*tsg_text_parser)(const char *text, size_t len, const char *name,
+                                      void *out, tsg_error *err);
+tsg_status tsg_read_document(int from_stream, FILE *in, const char *text, size_t len,
+                             const char *name,
+                             const char *default_name, const char *what, void *out,
+                             tsg_error *err, tsg_text_parser parse);
+
 #endif /* TSG_STREAM_H */
