@@ -67,7 +67,10 @@ enum { TSG_CON_NNZ = 8 };
 size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const double *q,
                                size_t i, size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
 
-/* Adds sum_i mult[i] * d2g_i/dq2 to the dense row-major 4n x 4n matrix hess. */
+/* Adds sum_i mult[i] * d2g_i/dq2 to the dense row-major 4n x 4n matrix hess,
+   which must be symmetric on input (a Hessian from tsg_energy, for
+   instance): the sum is formed in its lower triangle and copied over the
+   upper one. */
 tsg_status tsg_constraints_hessian(const tsg_model *model, unsigned flags, const double *q,
                                    const double *mult, double *hess);
 

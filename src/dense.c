@@ -48,7 +48,10 @@ void tsg_ldlt_factor(double *a, size_t n, tsg_ldlt_piv piv)
             for (j = k; j < n; j++)
                 if (j != imax)
                     rowmax = tsg_max(rowmax, fabs(a[imax * n + j]));
-            if (absakk * rowmax >= BK_ALPHA * colmax * colmax)
+            /* absakk rowmax >= alpha colmax^2, written as LAPACK's dsytf2
+               does so that the squares cannot underflow (rowmax >= colmax
+               > 0 here) */
+            if (absakk >= BK_ALPHA * colmax * (colmax / rowmax))
                 kp = k;
             else if (fabs(a[imax * n + imax]) >= BK_ALPHA * rowmax)
                 kp = imax;
@@ -78,15 +81,21 @@ void tsg_ldlt_factor(double *a, size_t n, tsg_ldlt_piv piv)
                 }
             }
         } else {
-            const double d11 = a[k * n + k], d21 = a[(k + 1) * n + k],
-                         d22 = a[(k + 1) * n + k + 1];
-            const double det = d11 * d22 - d21 * d21;
+            /* D = [d11 d21; d21 d22] with d21 != 0 (the largest entry of
+               the column brought here); its inverse in LAPACK dsytf2's
+               scaled form, which forms no product of two entries (the
+               determinant d11 d22 - d21^2 can underflow where D does not):
+               D^-1 = t / d21 [e22 -1; -1 e11], e11 = d11 / d21,
+               e22 = d22 / d21, t = 1 / (e11 e22 - 1) */
+            const double d21 = a[(k + 1) * n + k];
+            const double e11 = a[k * n + k] / d21, e22 = a[(k + 1) * n + k + 1] / d21;
+            const double td = 1 / (e11 * e22 - 1) / d21;
             piv.blk[k + 1] = 0;
             /* [l_i0 l_i1] = [w_i0 w_i1] D^-1; rows k and k + 1 above the
                diagonal keep the original w_j while column k is replaced */
             for (i = k + 2; i < n; i++) {
                 double w0 = a[i * n + k], w1 = a[i * n + k + 1];
-                double l0 = (d22 * w0 - d21 * w1) / det, l1 = (d11 * w1 - d21 * w0) / det;
+                double l0 = td * (e22 * w0 - w1), l1 = td * (e11 * w1 - w0);
                 for (j = k + 2; j < n; j++)
                     a[i * n + j] -= l0 * a[k * n + j] + l1 * a[(k + 1) * n + j];
                 a[i * n + k] = l0;
@@ -137,12 +146,17 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
     /* D z = y */
     for (k = 0; k < n;) {
         if (piv.blk[k] == 2) {
-            double p = a[k * n + k], q = a[(k + 1) * n + k + 1], r = a[(k + 1) * n + k];
-            double det = p * q - r * r, z0, z1;
-            if (det == 0)
+            /* D^-1 in the scaled form of tsg_ldlt_factor */
+            const double r = a[(k + 1) * n + k];
+            double e11, e22, td, z0, z1;
+            if (r == 0)
                 return -1;
-            z0 = (q * b[k] - r * b[k + 1]) / det;
-            z1 = (p * b[k + 1] - r * b[k]) / det;
+            e11 = a[k * n + k] / r, e22 = a[(k + 1) * n + k + 1] / r;
+            if (e11 * e22 == 1)
+                return -1;
+            td = 1 / (e11 * e22 - 1) / r;
+            z0 = td * (e22 * b[k] - b[k + 1]);
+            z1 = td * (e11 * b[k + 1] - b[k]);
             b[k] = z0;
             b[k + 1] = z1;
             k += 2;
@@ -185,14 +199,18 @@ static double householder(double *x, size_t m, double *beta)
         *beta = 0;
         return 0;
     }
-    for (i = 0; i < m; i++)
-        ss += (x[i] / scale) * (x[i] / scale);
-    sigma = scale * sqrt(ss);
+    /* v and beta of x / scale, the same reflector, so that beta neither
+       underflows nor overflows (sigma below is in [1, sqrt m]) */
+    for (i = 0; i < m; i++) {
+        x[i] /= scale;
+        ss += x[i] * x[i];
+    }
+    sigma = sqrt(ss);
     alpha = x[0] >= 0 ? -sigma : sigma;
     /* v = x - alpha e_1, v^T v = 2 sigma (sigma + |x_0|) */
     *beta = 1.0 / (sigma * (sigma + fabs(x[0])));
     x[0] -= alpha;
-    return alpha;
+    return alpha * scale;
 }
 
 /* A <- (I - beta v v^T) A (I - beta v v^T) for the symmetric n x n
@@ -268,18 +286,26 @@ void tsg_project_out(double *a, size_t n, double *t, size_t k, double *work)
 /* The implicit symmetric QR step with Wilkinson's shift on the unreduced
    block p..q of the tridiagonal (d, e) (Golub and Van Loan, Algorithm
    8.3.2), by Givens rotations chasing the bulge down. */
+/* sqrt(x^2 + z^2) without overflow or underflow of the squares, as
+   hypot() does, inline (this is the inner loop of the QR steps). */
+static inline double pythag(double x, double z)
+{
+    const double ax = fabs(x), az = fabs(z), m = ax > az ? ax : az;
+    if (!(m > 0))
+        return 0;
+    return m * sqrt((ax / m) * (ax / m) + (az / m) * (az / m));
+}
+
 static void tridiagonal_qr_step(double *d, double *e, size_t p, size_t q)
 {
-    /* the entries are at most 1 (tsg_symm_eigenvalues scales them), so
-       sqrt(x^2 + z^2) cannot overflow */
     const double dd = 0.5 * (d[q - 1] - d[q]), eq = e[q - 1];
-    const double den = dd + (dd >= 0 ? 1.0 : -1.0) * sqrt(dd * dd + eq * eq);
-    const double mu = d[q] - (den != 0 ? eq * eq / den : 0);
+    const double den = dd + (dd >= 0 ? 1.0 : -1.0) * pythag(dd, eq);
+    const double mu = d[q] - (den != 0 ? eq * (eq / den) : 0);
     double x = d[p] - mu, z = e[p];
     size_t k;
     for (k = p; k < q; k++) {
         /* R = [c s; -s c] with R [x; z] = [r; 0] */
-        const double r = sqrt(x * x + z * z), c = r > 0 ? x / r : 1, s = r > 0 ? z / r : 0;
+        const double r = pythag(x, z), c = r > 0 ? x / r : 1, s = r > 0 ? z / r : 0;
         const double a = d[k], b = e[k], d2 = d[k + 1];
         if (k > p)
             e[k - 1] = r;
@@ -304,10 +330,11 @@ int tsg_symm_eigenvalues(double *a, size_t n, double *work, double *eig)
     if (n == 0)
         return 0;
     /* scaled by a power of two (exactly) to entries of at most 1 */
-    for (i = 0; i < n * n; i++)
+    for (i = 0; i < n * n; i++) {
+        if (!isfinite(a[i]))
+            return -1;
         big = tsg_max(big, fabs(a[i]));
-    if (!isfinite(big))
-        return -1;
+    }
     if (big > 0) {
         double down;
         frexp(big, &ex);

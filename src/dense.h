@@ -50,8 +50,9 @@ int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b);
 int tsg_symm_eigenvalues(double *a, size_t n, double *work, double *eig);
 
 /* Projects the symmetric n x n row-major matrix a (both triangles) onto
-   the complement of the k columns of t (n x k, row-major; overwritten by
-   their QR factor): with Q = P_0 .. P_(k-1) the Householder reflectors of
+   the complement of the k columns of t (n x k, row-major; its upper
+   triangle is overwritten by R of their QR factorisation, the rest by
+   intermediate values): with Q = P_0 .. P_(k-1) the Householder reflectors of
    t's QR (Golub and Van Loan, Algorithm 5.2.1), a becomes Q^T a Q, whose
    trailing (n - k) x (n - k) block is Z^T a Z for Z an orthonormal basis
    of the complement of t's columns (when they are independent).  work: 2n

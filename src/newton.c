@@ -197,7 +197,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     size_t i, j, na = 0;
     double lmax, phi, fmx, scale, contraction = HUGE_VAL;
     tsg_status st;
-    int it;
+    int it, factorised = 0; /* a step() of this call left its factors */
 
     scale = info->scale;
     info->residual_valid = 0;
@@ -260,7 +260,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
         }
         /* the chord step while the last step contracted the residual fast
            (w->g is the gradient at q: the last merit evaluation was there) */
-        chord = contraction <= o->newton_reuse;
+        chord = factorised && contraction <= o->newton_reuse;
         if (chord) {
             for (i = 0; i < na; i++)
                 w->r[i] = -w->g[w->act[i]];
@@ -275,6 +275,7 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
             }
             if (st != TSG_OK)
                 return st;
+            factorised = 1;
         }
         /* step limit: no angle moves more than max_angle_step, no base more
            than max_length_step times the longest strut */

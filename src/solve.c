@@ -608,18 +608,20 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
 /* Whether the quadratic extrapolation of the last three equilibria
    (w->qlast, w->qprev, w->qprev2) has a smaller residual norm over the
    active coordinates than the secant from the last two, under the step's
-   loads w->lv; the gradient at the start chosen is left in w->gstart.  w->q
-   and w->f are scratch. */
+   loads w->lv; w->q is left at the quadratic start and w->gstart holds the
+   gradient there.  w->f is scratch. */
 static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
 {
     double norm[2] = { 0, 0 };
-    double *g[2] = { w->gstart, w->f };
+    double *g[2] = { w->f, w->gstart };
     size_t i;
     int k;
+    /* the secant first, so that w->q is left at the quadratic start, where
+       w->gstart is */
     for (k = 0; k < 2; k++) {
         for (i = 0; i < nq; i++) {
             const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
-            w->q[i] = k == 0 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
+            w->q[i] = k == 1 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
         }
         if (tsg_energy_work(m, w->lv, w->q, w->ework, NULL, g[k], NULL) != TSG_OK) {
             norm[k] = HUGE_VAL; /* outside the model */
@@ -629,7 +631,7 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
             if (w->active[i])
                 norm[k] += g[k][i] * g[k][i];
     }
-    return norm[0] < norm[1];
+    return norm[1] < norm[0];
 }
 
 /* One backend solve of the current step, with the multiplier buffers. */
@@ -963,14 +965,15 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
                 order = have_gradient ? 2 : 1;
             }
             for (;; order--) {
-                for (i = 0; i < nq; i++) {
+                /* the quadratic start and its gradient are where
+                   start_residual_smaller left them */
+                w.gstart_valid = have_gradient && order == 2;
+                for (i = 0; i < nq && !w.gstart_valid; i++) {
                     const double q1 = w.qlast[i], q2 = w.qprev[i], q3 = w.qprev2[i];
                     w.q[i] = order == 2   ? 3 * q1 - 3 * q2 + q3
                              : order == 1 ? 2 * q1 - q2
                                           : q1;
                 }
-                /* the gradient there, if start_residual_smaller has it */
-                w.gstart_valid = have_gradient && order == 2;
                 bst = backend_step(be, m, o, &w, &info);
                 its += info.iterations;
                 if (bst == TSG_OK || order == 0)

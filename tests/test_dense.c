@@ -117,7 +117,34 @@ static void eigen_tests(gsl_rng *rng)
     a[0] = NAN;
     {
         static double wk[3 * 40];
+        double one = NAN, three[9] = { NAN, 0, 0, 0, 1, 0, 0, 0, 2 };
         test_int(tsg_symm_eigenvalues(a, 12, wk, ev1), -1, "a NaN entry is refused");
+        /* where the NaN cannot spread: a 1 x 1 and a diagonal matrix */
+        test_int(tsg_symm_eigenvalues(&one, 1, wk, ev1), -1, "a 1 x 1 NaN is refused");
+        test_int(tsg_symm_eigenvalues(three, 3, wk, ev1), -1,
+                 "a NaN on a diagonal is refused");
+    }
+    /* blocks far below the largest entry: their squares underflow, which
+       must neither stall the QR steps nor turn the reflectors into NaN */
+    {
+        const double sm = 1e-170;
+        double tiny_block[9] = { 1, 0, 0, 0, 2 * sm, sm, 0, sm, 2 * sm };
+        double tiny_column[9] = { 1, sm, sm, sm, 1, 0, sm, 0, 1 };
+        static double wk[3 * 40];
+        double ev[3], ref[3];
+        int k2;
+        gsl_eigenvalues(tiny_block, 3, ref);
+        test_int(tsg_symm_eigenvalues(tiny_block, 3, wk, ev), 0,
+                 "a block of 1e-170 beside 1: the iteration converges");
+        qsort(ev, 3, sizeof *ev, cmp_double);
+        for (k2 = 0; k2 < 3; k2++) /* GSL: 1e-170, 3e-170, 1 */
+            test_abs(ev[k2], ref[k2], 1e-185, "  eigenvalue %d = GSL's", k2);
+        gsl_eigenvalues(tiny_column, 3, ref);
+        test_int(tsg_symm_eigenvalues(tiny_column, 3, wk, ev), 0,
+                 "a column of 1e-170 below a diagonal of 1: the iteration converges");
+        qsort(ev, 3, sizeof *ev, cmp_double);
+        for (k2 = 0; k2 < 3; k2++)
+            test_abs(ev[k2], ref[k2], 1e-15, "  eigenvalue %d = GSL's (1, 1, 1)", k2);
     }
     /* the projection onto the complement of k columns: the eigenvalues of
        the trailing block against those of Z^T A Z with Z from GSL's QR
@@ -164,6 +191,38 @@ static void eigen_tests(gsl_rng *rng)
                     "n %zu, %zu columns out: projected spectrum = GSL QR's, relative to |A|", n,
                     k);
         }
+    /* the projection does not depend on the scale of the columns: the
+       same spectrum for columns scaled by 1e-170 and by 1e160 (where the
+       reflectors' beta would underflow or overflow unscaled) */
+    {
+        const size_t n = 12, kk = 2, r = n - kk;
+        const double scales[2] = { 1e-170, 1e160 };
+        static double ref_ev[40], trail[40 * 40];
+        int sc;
+        random_symmetric(rng, n, 0, a);
+        for (sc = -1; sc < 2; sc++) {
+            double big = 0, err = 0;
+            for (i = 0; i < n * kk; i++)
+                t[i] = (double)((i * 7919) % 13) - 6.0 + 0.5; /* fixed, independent */
+            if (sc >= 0)
+                for (i = 0; i < n * kk; i++)
+                    t[i] *= scales[sc];
+            memcpy(b, a, n * n * sizeof *a);
+            tsg_project_out(b, n, t, kk, work);
+            for (i = 0; i < r; i++)
+                for (j = 0; j < r; j++)
+                    trail[i * r + j] = 0.5 * (b[(kk + i) * n + kk + j] + b[(kk + j) * n + kk + i]);
+            gsl_eigenvalues(trail, r, sc < 0 ? ref_ev : ev2);
+            if (sc < 0)
+                continue;
+            for (i = 0; i < n * n; i++)
+                big = fmax(big, fabs(a[i]));
+            for (i = 0; i < r; i++)
+                err = fmax(err, fabs(ev2[i] - ref_ev[i]));
+            test_le(err / big, 1e2 * (double)n * 2.2e-16,
+                    "columns scaled by %g: the same projected spectrum", scales[sc]);
+        }
+    }
 }
 
 static void random_symmetric(gsl_rng *rng, size_t n, int kind, double *a)
@@ -296,6 +355,36 @@ int main(void)
     /* the zero-diagonal matrices can only be factorised with 2x2 blocks */
     test_le(1, (double)twos, "2x2 pivots taken (%d)", twos);
     eigen_tests(rng);
+    /* Bunch-Kaufman's pivot test without squares: a matrix of 1e-170,
+       whose colmax^2 underflows, is factorised like the same matrix of 1
+       (its inertia that of its eigenvalues) and solved */
+    {
+        double m3[9] = { 0, 1, .5, 1, 0, .3, .5, .3, -2 }, f3[9], d3[3], x3[3], ev3[3], res3 = 0;
+        size_t sw3[3], neg_d = 0, neg_e = 0;
+        unsigned char bk3[3];
+        const tsg_ldlt_piv p3 = { sw3, bk3 };
+        for (i = 0; i < 9; i++)
+            m3[i] *= 1e-170;
+        memcpy(f3, m3, sizeof m3);
+        gsl_eigenvalues(m3, 3, ev3);
+        tsg_ldlt_factor(f3, 3, p3);
+        tsg_ldlt_pivots(f3, 3, p3, d3);
+        for (i = 0; i < 3; i++) {
+            neg_d += d3[i] < 0;
+            neg_e += ev3[i] < 0;
+            x3[i] = 1e-170 * (double)(i + 1);
+        }
+        test_int((long)neg_d, (long)neg_e, "a 3 x 3 of 1e-170: negative pivots = negative "
+                                           "eigenvalues");
+        test_int(tsg_ldlt_solve(f3, 3, p3, x3), 0, "  and it solves");
+        for (i = 0; i < 3; i++) {
+            double sum = 0;
+            for (j = 0; j < 3; j++)
+                sum += m3[i * 3 + j] * x3[j];
+            res3 = fmax(res3, fabs(sum - 1e-170 * (double)(i + 1)));
+        }
+        test_le(res3, 1e-184, "  |A x - b| (b of 1e-170)");
+    }
     gsl_rng_free(rng);
     return test_summary("test_dense");
 }

@@ -536,7 +536,10 @@ static void predictor_invariance(void)
         const char *name;
     } runs[] = { { TSG_PREDICT_QUADRATIC, 0.1, "quadratic predictor with chord steps" },
                  { TSG_PREDICT_SECANT, 0.1, "secant predictor with chord steps" },
-                 { TSG_PREDICT_QUADRATIC, 0, "quadratic predictor, fresh Newton steps" } };
+                 { TSG_PREDICT_QUADRATIC, 0, "quadratic predictor, fresh Newton steps" },
+                 /* a chord step whenever one passes, from the first step on
+                    (which must still be fresh: no factorisation yet) */
+                 { TSG_PREDICT_QUADRATIC, HUGE_VAL, "chord steps whenever one passes" } };
     size_t f, i, k, run;
     for (f = 0; f < 3; f++) {
         tsg_problem *p = load(files[f]);
