@@ -127,13 +127,10 @@ static void sink_add_angles(const hess_sink *sink, size_t j, const double h[3])
 static void sink_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
                          double c2, double c3)
 {
-    if (sink->dense) {
+    if (sink->dense)
         dense_add_tie(g, c1, c2, c3, sink->dense, sink->nq);
-    } else {
-        double H[8][8];
-        tie_hessian(g, c1, c2, c3, H);
-        tsg_sparse_add_tie(sink->sparse, tie, g, H);
-    }
+    else
+        tsg_sparse_add_tie(sink->sparse, tie, g, c1, c2, c3);
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,

@@ -162,22 +162,6 @@ static inline int tie_block_size(const tie_geo *g, int side)
     return g->cs[side] != 0 ? 4 : 2;
 }
 
-/* The whole 8 x 8 matrix of tie_hessian_block. */
-static inline void tie_hessian(const tie_geo *g, double c1, double c2, double c3,
-                               double H[8][8])
-{
-    double B[4][4];
-    int si, sj, a, b;
-    for (si = 0; si < 2; si++)
-        for (sj = 0; sj < 2; sj++) {
-            const int ni = tie_block_size(g, si), nj = tie_block_size(g, sj);
-            tie_hessian_block(g, c1, c2, c3, si, sj, B);
-            for (a = 0; a < 4; a++)
-                for (b = 0; b < 4; b++)
-                    H[4 * si + a][4 * sj + b] = a < ni && b < nj ? B[a][b] : 0;
-        }
-}
-
 /* Extension that carries tension: w - w0 for a spring; max(0, w - w0) for a
    cable, which is slack when shorter than its free length. */
 static inline double tie_extension(const tsg_tie *t, double w)
@@ -235,11 +219,12 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
 tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, const double *q,
                                         const double *mult, const hess_sink *sink);
 
-/* The sparse sink (src/energy_sparse.c): adds the 8 x 8 matrix H of
-   tie_hessian for tie `tie` with geometry *g, or the angle block h of strut
-   `strut`, into the values of the sparse lower triangle. */
-void tsg_sparse_add_tie(struct tsg_sparse_hessian *sp, size_t tie, const tie_geo *g,
-                        const double H[8][8]);
+/* The sparse sink (src/energy_sparse.c): adds the Hessian blocks of
+   tie_hessian_block with c1, c2, c3 for tie `tie` with geometry *g, or the
+   angle block h of strut `strut`, into the values of the sparse lower
+   triangle. */
+void tsg_sparse_add_tie(struct tsg_sparse_hessian *sp, size_t tie, const tie_geo *g, double c1,
+                        double c2, double c3);
 void tsg_sparse_add_angles(struct tsg_sparse_hessian *sp, size_t strut, const double h[3]);
 /* Sets every value of the sparse lower triangle to zero. */
 void tsg_sparse_clear(struct tsg_sparse_hessian *sp);

@@ -126,29 +126,38 @@ static void add_diagonal_block(tsg_sparse_hessian *h, size_t j, const double *bl
     }
 }
 
-void tsg_sparse_add_tie(tsg_sparse_hessian *h, size_t tie, const tie_geo *g,
-                        const double H[8][8])
+/* Block (si, sj) of the tie's Hessian (tie_hessian_block), the rows and
+   columns of a base end's angles as zeros. */
+static void tie_block(const tie_geo *g, double c1, double c2, double c3, int si, int sj,
+                      double B[4][4])
+{
+    memset(B, 0, 16 * sizeof B[0][0]);
+    tie_hessian_block(g, c1, c2, c3, si, sj, B);
+}
+
+void tsg_sparse_add_tie(tsg_sparse_hessian *h, size_t tie, const tie_geo *g, double c1,
+                        double c2, double c3)
 {
     const int rank = h->tie_rank[tie];
-    double blk[2][16];
+    double B00[4][4], B11[4][4], B01[4][4];
     int a, b;
-    for (a = 0; a < TSG_QPS; a++)
-        for (b = 0; b < TSG_QPS; b++) {
-            blk[0][a * 4 + b] = H[a][b];
-            blk[1][a * 4 + b] = H[4 + a][4 + b];
-        }
+    tie_block(g, c1, c2, c3, 0, 0, B00);
+    tie_block(g, c1, c2, c3, 1, 1, B11);
+    tie_block(g, c1, c2, c3, 0, 1, B01);
     if (rank < 0) {
         /* both ends on one strut: every block falls in its diagonal block */
+        double B10[4][4];
+        tie_block(g, c1, c2, c3, 1, 0, B10);
         for (a = 0; a < TSG_QPS; a++)
             for (b = 0; b < TSG_QPS; b++)
-                blk[0][a * 4 + b] += blk[1][a * 4 + b] + H[a][4 + b] + H[4 + a][b];
-        add_diagonal_block(h, g->js[0], blk[0]);
+                B00[a][b] += B11[a][b] + B01[a][b] + B10[a][b];
+        add_diagonal_block(h, g->js[0], &B00[0][0]);
         return;
     }
-    add_diagonal_block(h, g->js[0], blk[0]);
-    add_diagonal_block(h, g->js[1], blk[1]);
+    add_diagonal_block(h, g->js[0], &B00[0][0]);
+    add_diagonal_block(h, g->js[1], &B11[0][0]);
     {
-        /* H's off-diagonal block: rows of js[0], columns of js[1]; stored as
+        /* the off-diagonal block: rows of js[0], columns of js[1]; stored as
            rows of the higher-numbered strut in the columns of the lower one */
         const int swap = g->js[0] < g->js[1];
         const size_t lo = swap ? g->js[0] : g->js[1];
@@ -156,7 +165,7 @@ void tsg_sparse_add_tie(tsg_sparse_hessian *h, size_t tie, const tie_geo *g,
             double *v = h->val + h->colptr[TSG_QPS * lo + (size_t)a] + (TSG_QPS - a) +
                         TSG_QPS * rank;
             for (b = 0; b < TSG_QPS; b++)
-                v[b] += swap ? H[a][4 + b] : H[b][4 + a];
+                v[b] += swap ? B01[a][b] : B01[b][a];
         }
     }
 }

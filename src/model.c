@@ -259,15 +259,22 @@ void tsg_model_points(const tsg_model *m, const double *q, double *E, double *A)
     }
 }
 
+/* The point at distance c along strut j (coordinates qj, direction s):
+   eq. 3.7 at c = Ls. */
+static void point_along(const double *qj, double c, const double s[3], double p[3])
+{
+    p[0] = qj[TSG_Q_A] + c * s[0];
+    p[1] = qj[TSG_Q_B] + c * s[1];
+    p[2] = c * s[2];
+}
+
 void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut,
                          tsg_end end, double p[3])
 {
     const double *qj = q + TSG_QPS * strut;
-    double c = end == TSG_TOP ? m->length[strut] : 0, s[3];
+    double s[3];
     tsg_strut_direction(qj[TSG_Q_EPS], qj[TSG_Q_BETA], s);
-    p[0] = qj[TSG_Q_A] + c * s[0];
-    p[1] = qj[TSG_Q_B] + c * s[1];
-    p[2] = c * s[2];
+    point_along(qj, end == TSG_TOP ? m->length[strut] : 0, s, p);
 }
 
 /* Structures up to this many struts get their strut directions computed
@@ -287,15 +294,10 @@ void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
         const tsg_tie *t = &m->ties[i];
         double p[3], r[3];
         if (cached) {
-            const double c1 = t->end1 == TSG_TOP ? m->length[t->strut1] : 0;
-            const double c2 = t->end2 == TSG_TOP ? m->length[t->strut2] : 0;
-            const double *q1 = q + TSG_QPS * t->strut1, *q2 = q + TSG_QPS * t->strut2;
-            p[0] = q1[TSG_Q_A] + c1 * dir[t->strut1][0];
-            p[1] = q1[TSG_Q_B] + c1 * dir[t->strut1][1];
-            p[2] = c1 * dir[t->strut1][2];
-            r[0] = q2[TSG_Q_A] + c2 * dir[t->strut2][0];
-            r[1] = q2[TSG_Q_B] + c2 * dir[t->strut2][1];
-            r[2] = c2 * dir[t->strut2][2];
+            point_along(q + TSG_QPS * t->strut1, t->end1 == TSG_TOP ? m->length[t->strut1] : 0,
+                        dir[t->strut1], p);
+            point_along(q + TSG_QPS * t->strut2, t->end2 == TSG_TOP ? m->length[t->strut2] : 0,
+                        dir[t->strut2], r);
         } else {
             tsg_model_end_point(m, q, t->strut1, t->end1, p);
             tsg_model_end_point(m, q, t->strut2, t->end2, r);

@@ -1412,9 +1412,10 @@ static int read_document(reader *r, const cJSON *doc, tsg_problem **out)
 }
 
 /* Reads text (len bytes followed by a NUL, which cJSON needs to detect
-   trailing garbage). */
-static tsg_status read_text(const char *text, size_t len, const char *name,
-                            tsg_problem **out, tsg_error *err)
+   trailing garbage) into *(tsg_problem **)out: the parser of
+   tsg_read_document. */
+static tsg_status read_text(const char *text, size_t len, const char *name, void *out,
+                            tsg_error *err)
 {
     reader r;
     const char *end = NULL;
@@ -1442,20 +1443,13 @@ static tsg_status read_text(const char *text, size_t len, const char *name,
     return r.status;
 }
 
-/* read_text for tsg_read_document. */
-static tsg_status parse_text(const char *text, size_t len, const char *name, void *out,
-                             tsg_error *err)
-{
-    return read_text(text, len, name, out, err);
-}
-
 tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,
                                    tsg_problem **out, tsg_error *err)
 {
     if (out)
         *out = NULL;
     return tsg_read_document(0, NULL, text, len, name, READ_DEFAULT_NAME, "problem", out,
-                             err, parse_text);
+                             err, read_text);
 }
 
 tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_error *err)
@@ -1463,5 +1457,5 @@ tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_e
     if (out)
         *out = NULL;
     return tsg_read_document(1, in, NULL, 0, name, READ_DEFAULT_NAME, "problem", out, err,
-                             parse_text);
+                             read_text);
 }

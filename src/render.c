@@ -639,9 +639,10 @@ static void syntax_error(reader *r, const char *text, size_t len, size_t pos)
     r->status = TSG_EPARSE;
 }
 
-/* text has len bytes and a NUL after them. */
-static tsg_status read_text(const char *text, size_t len, const char *name,
-                            tsg_render_doc **out, tsg_error *err)
+/* Reads text (len bytes and a NUL after them) into *(tsg_render_doc **)out:
+   the parser of tsg_read_document. */
+static tsg_status read_text(const char *text, size_t len, const char *name, void *out,
+                            tsg_error *err)
 {
     reader r;
     const char *end = NULL;
@@ -664,20 +665,13 @@ static tsg_status read_text(const char *text, size_t len, const char *name,
     return r.status;
 }
 
-/* read_text for tsg_read_document. */
-static tsg_status parse_text(const char *text, size_t len, const char *name, void *out,
-                             tsg_error *err)
-{
-    return read_text(text, len, name, out, err);
-}
-
 tsg_status tsg_render_read_string(const char *text, size_t len, const char *name,
                                   tsg_render_doc **out, tsg_error *err)
 {
     if (out)
         *out = NULL;
     return tsg_read_document(0, NULL, text, len, name, READ_DEFAULT_NAME, "document", out,
-                             err, parse_text);
+                             err, read_text);
 }
 
 tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg_error *err)
@@ -685,7 +679,7 @@ tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg
     if (out)
         *out = NULL;
     return tsg_read_document(1, in, NULL, 0, name, READ_DEFAULT_NAME, "document", out, err,
-                             parse_text);
+                             read_text);
 }
 
 /* ------------------------------------------------------ output primitives */

@@ -103,8 +103,7 @@ typedef struct {
     double *qprev, *qprev2; /* the last two equilibria, for the predictor */
     double *qlast;          /* the last equilibrium while a step is tried */
     double *ework;          /* tsg_energy_work's frames */
-    double *gstart;         /* dPi/dq at the start of the next solve, when */
-    int gstart_valid;       /* this is set */
+    double *gstart;         /* dPi/dq at the quadratic start */
     double *qsave;          /* a state kept while polishing */
     unsigned char *active;
     /* minimisers: multipliers, constraint values, their forces, active rows */
@@ -605,6 +604,18 @@ static tsg_status store_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     return st;
 }
 
+/* The start of a step in w->q: the last equilibrium w->qlast (order 0),
+   the secant through it and w->qprev (1), or the quadratic through those
+   and w->qprev2 (2), for equal load increments. */
+static void extrapolate(solve_ws *w, int order, size_t nq)
+{
+    size_t i;
+    for (i = 0; i < nq; i++) {
+        const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
+        w->q[i] = order == 2 ? 3 * q1 - 3 * q2 + q3 : order == 1 ? 2 * q1 - q2 : q1;
+    }
+}
+
 /* Whether the quadratic extrapolation of the last three equilibria
    (w->qlast, w->qprev, w->qprev2) has a smaller residual norm over the
    active coordinates than the secant from the last two, under the step's
@@ -619,10 +630,7 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
     /* the secant first, so that w->q is left at the quadratic start, where
        w->gstart is */
     for (k = 0; k < 2; k++) {
-        for (i = 0; i < nq; i++) {
-            const double q1 = w->qlast[i], q2 = w->qprev[i], q3 = w->qprev2[i];
-            w->q[i] = k == 1 ? 3 * q1 - 3 * q2 + q3 : 2 * q1 - q2;
-        }
+        extrapolate(w, k + 1, nq);
         if (tsg_energy_work(m, w->lv, w->q, w->ework, NULL, g[k], NULL) != TSG_OK) {
             norm[k] = HUGE_VAL; /* outside the model */
             continue;
@@ -634,9 +642,10 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
     return norm[1] < norm[0];
 }
 
-/* One backend solve of the current step, with the multiplier buffers. */
+/* One backend solve of the current step, with the multiplier buffers;
+   gradient (may be NULL): dPi/dq at w->q, if the caller has it. */
 static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const tsg_options *o,
-                               solve_ws *w, tsg_backend_info *info)
+                               solve_ws *w, const double *gradient, tsg_backend_info *info)
 {
     size_t nc = tsg_constraints_count(m, o->constraints), nq = TSG_QPS * tsg_model_nstruts(m);
     memset(info, 0, sizeof *info);
@@ -648,8 +657,7 @@ static tsg_status backend_step(const tsg_backend *be, const tsg_model *m, const 
     info->upper_mult = w->upper;
     info->scale = w->scale_hint; /* the last verified state's yardstick */
     info->residual = w->f;
-    info->gradient = w->gstart_valid ? w->gstart : NULL;
-    w->gstart_valid = 0;
+    info->gradient = gradient;
     return be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
@@ -967,14 +975,10 @@ tsg_status tsg_solve(const tsg_problem *p, tsg_result **out, char *msg, size_t m
             for (;; order--) {
                 /* the quadratic start and its gradient are where
                    start_residual_smaller left them */
-                w.gstart_valid = have_gradient && order == 2;
-                for (i = 0; i < nq && !w.gstart_valid; i++) {
-                    const double q1 = w.qlast[i], q2 = w.qprev[i], q3 = w.qprev2[i];
-                    w.q[i] = order == 2   ? 3 * q1 - 3 * q2 + q3
-                             : order == 1 ? 2 * q1 - q2
-                                          : q1;
-                }
-                bst = backend_step(be, m, o, &w, &info);
+                const int given = have_gradient && order == 2;
+                if (!given)
+                    extrapolate(&w, order, nq);
+                bst = backend_step(be, m, o, &w, given ? w.gstart : NULL, &info);
                 its += info.iterations;
                 if (bst == TSG_OK || order == 0)
                     break;

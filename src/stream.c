@@ -96,9 +96,8 @@ tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *
 }
 
 tsg_status tsg_read_document(int from_stream, FILE *in, const char *text, size_t len,
-                             const char *name,
-                             const char *default_name, const char *what, void *out,
-                             tsg_error *err, tsg_text_parser parse)
+                             const char *name, const char *default_name, const char *what,
+                             void *out, tsg_error *err, tsg_text_parser parse)
 {
     tsg_error scratch;
     char *copy = NULL;

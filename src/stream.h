@@ -38,8 +38,7 @@ tsg_status tsg_read_text_stream(FILE *in, const char *name, char **out, size_t *
 typedef tsg_status (*tsg_text_parser)(const char *text, size_t len, const char *name,
                                       void *out, tsg_error *err);
 tsg_status tsg_read_document(int from_stream, FILE *in, const char *text, size_t len,
-                             const char *name,
-                             const char *default_name, const char *what, void *out,
-                             tsg_error *err, tsg_text_parser parse);
+                             const char *name, const char *default_name, const char *what,
+                             void *out, tsg_error *err, tsg_text_parser parse);
 
 #endif /* TSG_STREAM_H */

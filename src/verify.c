@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 #include "dense.h"
 #include "model_impl.h"
 #include "sparse.h"
