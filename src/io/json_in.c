@@ -395,19 +395,27 @@ int tsg_jin_word(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
     return tsg_jin_expected(r, at, expected, v);
 }
 
+/* v is an array of n entries; else "expected EXPECTED, got ..." with the
+   length of an array of another length. */
+static int array_of(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                    size_t n, const char *expected)
+{
+    if (cJSON_IsArray(v) && tsg_jin_length(v) == n)
+        return 1;
+    if (!cJSON_IsArray(v))
+        return tsg_jin_expected(r, at, expected, v);
+    return tsg_jin_fail(r, at, "expected %s, got an array of %zu", expected, tsg_jin_length(v));
+}
+
 int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                    size_t n, const char *form, double *out)
 {
+    char expected[TSG_JIN_VALUE_TEXT];
     const cJSON *e;
     size_t i = 0;
-    if (!cJSON_IsArray(v) || tsg_jin_length(v) != n) {
-        char expected[TSG_JIN_VALUE_TEXT];
-        snprintf(expected, sizeof expected, "%zu numbers %s", n, form);
-        if (!cJSON_IsArray(v))
-            return tsg_jin_expected(r, at, expected, v);
-        return tsg_jin_fail(r, at, "expected %s, got an array of %zu", expected,
-                            tsg_jin_length(v));
-    }
+    snprintf(expected, sizeof expected, "%zu numbers %s", n, form);
+    if (!array_of(r, v, at, n, expected))
+        return 0;
     for (e = v->child; e; e = e->next, i++) {
         tsg_jin_place p = tsg_jin_at_index(at, i);
         if (!tsg_jin_real(r, e, &p, TSG_JIN_ANY, &out[i]))
@@ -419,17 +427,12 @@ int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_plac
 int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                  size_t rows, size_t cols, const char *form, double *out)
 {
+    char expected[TSG_JIN_VALUE_TEXT];
     const cJSON *e;
     size_t i = 0;
-    if (!cJSON_IsArray(v) || tsg_jin_length(v) != rows) {
-        char expected[TSG_JIN_VALUE_TEXT];
-        snprintf(expected, sizeof expected, "%zu row%s %s (one per strut)", rows, plural(rows),
-                 form);
-        if (!cJSON_IsArray(v))
-            return tsg_jin_expected(r, at, expected, v);
-        return tsg_jin_fail(r, at, "expected %s, got an array of %zu", expected,
-                            tsg_jin_length(v));
-    }
+    snprintf(expected, sizeof expected, "%zu row%s %s (one per strut)", rows, plural(rows), form);
+    if (!array_of(r, v, at, rows, expected))
+        return 0;
     for (e = v->child; e; e = e->next, i++) {
         tsg_jin_place p = tsg_jin_at_index(at, i);
         if (!tsg_jin_vector(r, e, &p, cols, form, out + i * cols))
