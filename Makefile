@@ -53,8 +53,10 @@ LDLIBS  += $(shell pkg-config --libs lapack 2>/dev/null || echo -llapack)
 LDLIBS  += $(shell pkg-config --libs $(LINK_PKGS) 2>/dev/null) -ldl -lm -pthread
 BUILD   ?= build
 
-LIB_SRC  := $(filter-out src/cli/main.c src/analysis/explore_mpi.c,$(wildcard src/*/*.c))
+CLI_SRC  := $(wildcard src/cli/*.c)
+LIB_SRC  := $(filter-out $(CLI_SRC) src/analysis/explore_mpi.c,$(wildcard src/*/*.c))
 LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
+CLI_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(CLI_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 HEADERS  := $(wildcard include/*.h src/*/*.h)
@@ -63,7 +65,7 @@ HEADERS  := $(wildcard include/*.h src/*/*.h)
 MPICC   ?= mpicc
 HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && echo yes)
 MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
-MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/cli/main.c src/analysis/explore_mpi.c)
+MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) $(CLI_SRC) src/analysis/explore_mpi.c)
 
 .PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi
 
@@ -135,7 +137,7 @@ $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/tensegrity: $(BUILD)/obj/cli/main.o $(BUILD)/libtensegrity.a
+$(BUILD)/tensegrity: $(CLI_OBJ) $(BUILD)/libtensegrity.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/tests/%: tests/%.c tests/test.h tests/test_problem.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests

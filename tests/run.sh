@@ -866,6 +866,11 @@ sub_script() { # SCRIPT NAME
 # (tests/render.sh, docs/render.md).
 sub_script tests/render.sh render-cli
 
+# ---------------------------------------------------------------- commands
+# the command table: help, unknown commands, one exit code per status
+# (tests/cli_commands.sh, docs/architecture.md).
+sub_script tests/cli_commands.sh cli-commands
+
 # ---------------------------------------------------------------- reference
 # the specialised reference solver against the library (tests/ref_prism.sh,
 # docs/benchmarks.md).

@@ -1,0 +1,80 @@
+/* tensegrity render RESULT.json --out DIR (docs/render.md): reads a result
+   of solve --json and draws it into DIR, all files or none, then lists the
+   files written on standard output. */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+/* The checks of render's options.  Returns -1 to go on, or the exit code. */
+static int check_args(const solve_args *a)
+{
+    if (a->solve_only)
+        return usage_error(NULL, "render: %s is an option of solve",
+                           solve_args_name(a->solve_only));
+    if (!a->file)
+        return usage_error(NULL, "render: no result file given (the output of solve --json)");
+    if (!a->out_dir)
+        return usage_error(NULL, "render: no output directory given (--out DIR)");
+    if (!a->out_dir[0])
+        return usage_error(NULL, "--out: empty directory name");
+    return -1;
+}
+
+/* The result document of a->file ('-': standard input).  Returns -1, or the
+   exit code after the message. */
+static int read_result(const solve_args *a, tsg_render_doc **doc)
+{
+    int is_stdin = strcmp(a->file, "-") == 0;
+    FILE *in = is_stdin ? stdin : fopen(a->file, "r");
+    tsg_error err;
+    tsg_status st;
+    if (!in) {
+        error("%s: %s", a->file, strerror(errno));
+        return EXIT_USAGE;
+    }
+    st = tsg_render_read_limited(in, is_stdin ? "<stdin>" : a->file,
+                                 a->have_max_input ? a->limits.max_bytes : TSG_RENDER_MAX_BYTES,
+                                 doc, &err);
+    if (!is_stdin)
+        fclose(in);
+    if (st == TSG_OK)
+        return -1;
+    error("%s", err.message[0] ? err.message : tsg_strerror(st));
+    return exit_code(st);
+}
+
+int cmd_render(int argc, char **argv)
+{
+    tsg_render_doc *doc = NULL;
+    pictures *run = NULL;
+    out_set set;
+    solve_args a;
+    size_t nfiles, bytes = 0;
+    double t0, t1;
+    int rc = solve_args_parse(argc, argv, &a);
+    if (rc < 0)
+        rc = check_args(&a);
+    if (rc >= 0)
+        return rc;
+    t0 = now_ms();
+    rc = read_result(&a, &doc);
+    if (rc >= 0)
+        return rc;
+    t1 = now_ms();
+    out_init(&set);
+    rc = pictures_draw(&a, a.out_dir, doc, &set, &run, &bytes);
+    if (rc >= 0)
+        out_abort(&set);
+    else
+        rc = out_commit(&set);
+    nfiles = pictures_done(run, rc, 1); /* the names written, once they are all in place */
+    if (rc < 0)
+        rc = out_flushed(stdout);
+    if (rc < 0 && a.stats)
+        fprintf(stderr, "stats: read %.3f ms, render %.3f ms, %zu files, %zu bytes, %zu states\n",
+                t1 - t0, now_ms() - t1, nfiles, bytes, tsg_render_nsteps(doc));
+    tsg_render_free(doc);
+    return rc < 0 ? EXIT_CONVERGED : rc;
+}

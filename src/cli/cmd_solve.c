@@ -1,0 +1,283 @@
+/* tensegrity solve PROBLEM.json (docs/output.md): reads the problem, follows
+   its load path with the states written as they come (the CSV tables into
+   their files, the JSON and --steps report into spools), then writes the
+   files (the CSV tables and, with --render DIR, the pictures: all or none)
+   and standard output. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+/* The CSV tables of --csv PREFIX: PREFIX-steps.csv, ... */
+static const char *const csv_suffix[] = { "-steps.csv", "-struts.csv", "-ties.csv" };
+static const tsg_format csv_formats[] = { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_STRUTS,
+                                          TSG_FORMAT_CSV_TIES };
+#define NCSV (sizeof csv_suffix / sizeof csv_suffix[0])
+
+/* What solve writes as the states come, from tsg_solve_stream's callback:
+   the CSV tables into their files, the JSON states (for --json and
+   --render) and the report's states (for --steps) into spools. */
+typedef struct {
+    const tsg_problem *problem;
+    out_set *files;
+    FILE *csv[NCSV];
+    spool json, report;
+    int rc; /* -1, or the exit code of a failure (said) */
+} solve_out;
+
+/* One state into a spool: TSG_OK, or TSG_EIO after saying why. */
+static tsg_status spool_state(solve_out *so, spool *sp, tsg_format format,
+                              const tsg_result *r, size_t i)
+{
+    tsg_status st;
+    if (!sp->f)
+        return TSG_OK;
+    st = tsg_write_state(sp->f, format, r, i);
+    if (st != TSG_OK) {
+        error("cannot write a state of the output: %s",
+              st == TSG_EIO ? strerror(errno ? errno : EIO) : tsg_strerror(st));
+        so->rc = exit_write_failed(st);
+        return st;
+    }
+    if (spool_check(sp) != 0) {
+        so->rc = EXIT_USAGE;
+        return TSG_EIO;
+    }
+    return TSG_OK;
+}
+
+static tsg_status solve_on_state(const tsg_result *r, size_t i, void *user)
+{
+    solve_out *so = user;
+    tsg_status st = TSG_OK;
+    size_t k;
+    for (k = 0; k < NCSV && st == TSG_OK; k++) {
+        if (!so->csv[k])
+            continue;
+        errno = 0;
+        if (i == 0)
+            st = tsg_write_head(so->csv[k], csv_formats[k], so->problem, r);
+        if (st == TSG_OK)
+            st = tsg_write_state(so->csv[k], csv_formats[k], r, i);
+        if (st != TSG_OK) {
+            out_close(so->files, so->csv[k], st);
+            so->csv[k] = NULL;
+            so->rc = so->files->rc;
+        }
+    }
+    if (st == TSG_OK)
+        st = spool_state(so, &so->json, TSG_FORMAT_JSON, r, i);
+    if (st == TSG_OK)
+        st = spool_state(so, &so->report, TSG_FORMAT_REPORT, r, i);
+    return st;
+}
+
+/* The whole document of `format` to out: its head, the spooled states (or
+   the result's last state, sp NULL) and its tail.  Returns -1, or the exit
+   code after saying why (a write error of out is left to the caller). */
+static int write_document(FILE *out, tsg_format format, const tsg_problem *p,
+                          const tsg_result *r, spool *sp)
+{
+    tsg_status st = tsg_write_head(out, format, p, r);
+    if (st == TSG_OK && sp && spool_copy(sp, out) != 0)
+        return EXIT_USAGE;
+    if (st == TSG_OK && !sp)
+        st = tsg_write_state(out, format, r, tsg_result_nsteps(r) - 1);
+    if (st == TSG_OK)
+        st = tsg_write_tail(out, format, p, r);
+    if (st == TSG_EIO)
+        return -1; /* the caller's check of out says it */
+    if (st != TSG_OK) {
+        error("cannot render the output: %s", tsg_strerror(st));
+        return EXIT_INTERNAL;
+    }
+    return -1;
+}
+
+/* --stats: the times of reading and writing measured here, and the
+   library's own split of tsg_solve into solving and verifying. */
+static void print_stats(const tsg_result *r, double read_ms, double write_ms)
+{
+    double solve_s, verify_s;
+    tsg_result_timing(r, &solve_s, &verify_s);
+    fprintf(stderr, "stats: read %.3f ms, solve %.3f ms, verify %.3f ms, write %.3f ms, "
+            "%zu states, %ld iterations\n", read_ms, 1e3 * solve_s, 1e3 * verify_s, write_ms,
+            tsg_result_nsteps(r), tsg_result_iterations(r));
+}
+
+/* solve --render DIR: the result goes through its JSON document (the
+   spooled states between its head and its tail) and the reader of
+   tsg_render_read, the one path of tensegrity render. */
+static int render_solved(const solve_args *a, const tsg_problem *p, const tsg_result *r,
+                         spool *states, out_set *set, pictures **run)
+{
+    spool doc;
+    tsg_render_doc *rd = NULL;
+    size_t bytes = 0;
+    tsg_error err;
+    tsg_status st;
+    int rc;
+    if (spool_open(&doc) != 0)
+        return EXIT_INTERNAL;
+    rc = write_document(doc.f, TSG_FORMAT_JSON, p, r, states);
+    if (rc < 0 && (fflush(doc.f) != 0 || ferror(doc.f))) {
+        error("cannot write the result for its pictures: %s", strerror(errno ? errno : EIO));
+        rc = EXIT_USAGE;
+    }
+    if (rc >= 0) {
+        spool_close(&doc);
+        return rc;
+    }
+    memset(&err, 0, sizeof err);
+    if (doc.on_disk) {
+        rewind(doc.f);
+        st = tsg_render_read(doc.f, "<result>", &rd, &err);
+    } else {
+        st = tsg_render_read_string(doc.buf, doc.len, "<result>", &rd, &err);
+    }
+    spool_close(&doc);
+    if (st != TSG_OK) {
+        error("internal error: the result does not read back: %s", err.message);
+        return EXIT_INTERNAL;
+    }
+    rc = pictures_draw(a, a->render_dir, rd, set, run, &bytes);
+    tsg_render_free(rd);
+    return rc;
+}
+
+/* The checks of solve's options.  Returns -1 to go on, or the exit code. */
+static int check_args(const solve_args *a)
+{
+    if (!a->file)
+        return usage_error(NULL, "solve: no problem file given");
+    if (a->render_only)
+        return usage_error(NULL, "solve: --out is an option of render (solve draws with "
+                           "--render DIR)");
+    if (!a->render_dir && (a->all || a->labels || a->have_overlay || a->have_view))
+        return usage_error(NULL, "solve: the drawing options need --render DIR");
+    if (a->render_dir && !a->render_dir[0])
+        return usage_error(NULL, "--render: empty directory name");
+    if (a->csv_prefix && !a->csv_prefix[0])
+        return usage_error(NULL, "--csv: empty prefix");
+    return -1;
+}
+
+/* --method and --output into the problem's options: what is computed (the
+   problem's "output", or --output) is what this output shows: the report
+   leaves out the Pluecker coordinates, and the states before the last
+   unless --steps. */
+static void apply_args(const solve_args *a, tsg_problem *problem)
+{
+    tsg_options *o = tsg_problem_options(problem);
+    unsigned shows = TSG_OUTPUT_ALL;
+    if (a->have_method)
+        o->method = a->method;
+    if (a->have_output)
+        o->output = a->output;
+    if (!a->json && !a->csv_prefix && !a->render_dir)
+        shows &= ~(unsigned)(TSG_OUTPUT_PLUCKER | (a->all_steps ? 0 : TSG_OUTPUT_STEPS));
+    o->output &= shows;
+}
+
+/* Opens what the states are written to as they come: the CSV tables (as
+   files of the set) and the spools.  Returns -1, or the exit code. */
+static int open_outputs(const solve_args *a, solve_out *so)
+{
+    size_t k;
+    for (k = 0; a->csv_prefix && k < NCSV; k++)
+        if (!(so->csv[k] = out_open(so->files, a->csv_prefix, csv_suffix[k])))
+            return so->files->rc;
+    if (((a->json || a->render_dir) && spool_open(&so->json) != 0) ||
+        (!a->json && a->all_steps && spool_open(&so->report) != 0))
+        return EXIT_INTERNAL;
+    return -1;
+}
+
+/* The files of a finished solve (the tails of the CSV tables, the
+   pictures) and standard output.  Returns the exit code. */
+static int write_outputs(const solve_args *a, const tsg_problem *problem,
+                         const tsg_result *result, solve_out *so, pictures **run)
+{
+    size_t k;
+    int rc = -1;
+    for (k = 0; k < NCSV; k++)
+        if (so->csv[k]) {
+            errno = 0;
+            out_close(so->files, so->csv[k],
+                      tsg_write_tail(so->csv[k], csv_formats[k], problem, result));
+            so->csv[k] = NULL;
+        }
+    if (a->render_dir && so->files->rc < 0)
+        rc = render_solved(a, problem, result, &so->json, so->files, run);
+    if (rc >= 0)
+        return rc;
+    rc = out_commit(so->files);
+    pictures_done(*run, rc, 0);
+    *run = NULL;
+    if (rc >= 0)
+        return rc;
+    rc = write_document(stdout, a->json ? TSG_FORMAT_JSON : TSG_FORMAT_REPORT, problem, result,
+                        a->json ? &so->json : a->all_steps ? &so->report : NULL);
+    if (rc < 0)
+        rc = out_flushed(stdout);
+    return rc >= 0 ? rc : exit_written(tsg_result_status(result));
+}
+
+int cmd_solve(int argc, char **argv)
+{
+    tsg_problem *problem = NULL;
+    tsg_result *result = NULL;
+    pictures *run = NULL;
+    out_set files;
+    solve_out so;
+    solve_args a;
+    char message[512] = "";
+    double t0, t_read, t_solve;
+    tsg_status st;
+    int rc = solve_args_parse(argc, argv, &a);
+    if (rc < 0)
+        rc = check_args(&a);
+    if (rc >= 0)
+        return rc;
+    memset(&so, 0, sizeof so);
+    so.rc = -1;
+    out_init(&files);
+    so.files = &files;
+    t0 = now_ms();
+    rc = read_problem(a.file, &a.limits, &problem);
+    if (rc < 0)
+        rc = refuse_follower(a.file, problem, "solve");
+    if (rc >= 0)
+        goto out;
+    apply_args(&a, problem);
+    t_read = now_ms();
+    so.problem = problem;
+    rc = open_outputs(&a, &so);
+    if (rc >= 0)
+        goto out;
+    st = tsg_solve_stream(problem, solve_on_state, &so, &result, message, sizeof message);
+    t_solve = now_ms();
+    if (!result) {
+        if (so.rc >= 0) {
+            rc = so.rc; /* a write failed, and said so */
+        } else {
+            error("%s: %s", a.file, message[0] ? message : tsg_strerror(st));
+            rc = exit_code(st);
+        }
+        goto out;
+    }
+    rc = write_outputs(&a, problem, result, &so, &run);
+    if (a.stats && rc <= EXIT_NOCONV)
+        print_stats(result, t_read - t0, now_ms() - t_solve);
+out:
+    if (files.n)
+        out_abort(&files); /* a failure before the files were complete: none of them */
+    pictures_done(run, EXIT_USAGE, 0);
+    spool_close(&so.json);
+    spool_close(&so.report);
+    tsg_result_free(result);
+    tsg_problem_free(problem);
+    return rc;
+}

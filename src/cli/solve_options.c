@@ -1,0 +1,170 @@
+/* The options of solve and render (src/cli/cli.h), one set: solve draws with
+   render's drawing options (solve --render DIR), both take --stats and
+   --max-input, and each says which options are the other's. */
+#include <getopt.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+static const struct option options[] = {
+    { "json", no_argument, NULL, 'j' },
+    { "steps", no_argument, NULL, 's' },
+    { "csv", required_argument, NULL, 'c' },
+    { "stats", no_argument, NULL, 'S' },
+    { "method", required_argument, NULL, 'm' },
+    { "output", required_argument, NULL, 'u' },
+    { "help", no_argument, NULL, 'h' },
+    { "version", no_argument, NULL, 'V' },
+    { "render", required_argument, NULL, 'R' },
+    { "out", required_argument, NULL, 'o' },
+    { "all", no_argument, NULL, 'a' },
+    { "labels", no_argument, NULL, 'l' },
+    { "overlay", required_argument, NULL, 'O' },
+    { "azimuth", required_argument, NULL, 'z' },
+    { "elevation", required_argument, NULL, 'e' },
+    { "max-input", required_argument, NULL, 'I' },
+    { "max-count", required_argument, NULL, 'N' },
+    { NULL, 0, NULL, 0 }
+};
+
+const struct option *solve_args_options(void)
+{
+    return options;
+}
+
+const char *solve_args_name(int c)
+{
+    static char name[32];
+    size_t i;
+    for (i = 0; options[i].name; i++)
+        if (options[i].val == c) {
+            snprintf(name, sizeof name, "--%s", options[i].name);
+            return name;
+        }
+    return "?";
+}
+
+/* --output LIST: comma-separated output names, "all" or "none".  Returns 0,
+   or EXIT_USAGE after saying what is wrong. */
+static int parse_output(const char *list, unsigned *bits)
+{
+    const char *p = list;
+    *bits = 0;
+    if (strcmp(list, "all") == 0) {
+        *bits = TSG_OUTPUT_ALL;
+        return 0;
+    }
+    if (strcmp(list, "none") == 0)
+        return 0;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char name[32];
+        unsigned bit = 0;
+        if (len > 0 && len < sizeof name) {
+            memcpy(name, p, len);
+            name[len] = '\0';
+            bit = tsg_output_from_name(name);
+        }
+        if (!bit)
+            return usage_error(NULL, "--output: unknown item '%.*s' in '%s' (known: newton3, "
+                               "plucker, stability, eigenvalues, contact, steps, events; or "
+                               "all, or none)",
+                               (int)(len < 64 ? len : 64), p, list);
+        *bits |= bit;
+        if (!comma)
+            return 0;
+        p = comma + 1;
+    }
+}
+
+/* A drawing option's value (--overlay, --azimuth, --elevation) into *a.
+   Returns 0, or EXIT_USAGE after the message. */
+static int draw_option(int c, const char *arg, solve_args *a)
+{
+    static const number_spec state = { 1, 0, SIZE_MAX, 0, 0, 0, 0, 0,
+                                       "a state number (0 = the start)" };
+    static const number_spec azimuth = { 0, 0, 0, 0, 1, -HUGE_VAL, HUGE_VAL, 0,
+                                         "a number of degrees" };
+    static const number_spec elevation = { 0, 0, 0, 0, 1, -90, 90, 0,
+                                           "a number of degrees from -90 to 90" };
+    unsigned long long v = 0;
+    int rc;
+    if (c == 'O') {
+        rc = parse_number(NULL, "--overlay", arg, &state, &v, NULL);
+        a->overlay = (size_t)v, a->have_overlay = 1;
+        return rc;
+    }
+    a->have_view = 1;
+    if (c == 'z')
+        return parse_number(NULL, "--azimuth", arg, &azimuth, NULL, &a->azimuth);
+    return parse_number(NULL, "--elevation", arg, &elevation, NULL, &a->elevation);
+}
+
+int solve_args_parse(int argc, char **argv, solve_args *a)
+{
+    tsg_render_view view;
+    int c, rc;
+
+    memset(a, 0, sizeof *a);
+    tsg_read_limits_default(&a->limits);
+    tsg_render_view_default(&view);
+    a->azimuth = view.azimuth_deg, a->elevation = view.elevation_deg;
+    opterr = 0;
+    optind = 0; /* glibc: start afresh */
+    /* "-": positional arguments come back in order as 1, so options may
+       follow them even under POSIXLY_CORRECT; ":": report missing values. */
+    while ((c = getopt_long(argc, argv, "-:hV", options, NULL)) != -1) {
+        rc = 0;
+        switch (c) {
+        case 1:
+            if (a->file)
+                return usage_error(NULL, "unexpected argument '%s'", optarg);
+            a->file = optarg;
+            break;
+        case 'j': a->json = 1, a->solve_only = 'j'; break;
+        case 's': a->all_steps = 1, a->solve_only = 's'; break;
+        case 'c': a->csv_prefix = optarg, a->solve_only = 'c'; break;
+        case 'S': a->stats = 1; break;
+        case 'R': a->render_dir = optarg, a->solve_only = 'R'; break;
+        case 'o': a->out_dir = optarg, a->render_only = 'o'; break;
+        case 'I':
+            rc = parse_limit("--max-input", optarg, &a->limits.max_bytes);
+            a->have_max_input = 1;
+            break;
+        case 'N':
+            rc = parse_limit("--max-count", optarg, &a->limits.max_count);
+            a->solve_only = 'N';
+            break;
+        case 'a': a->all = 1; break;
+        case 'l': a->labels = 1; break;
+        case 'O':
+        case 'z':
+        case 'e': rc = draw_option(c, optarg, a); break;
+        case 'm':
+            if (tsg_method_from_name(optarg, &a->method) != TSG_OK)
+                return unknown_method(optarg);
+            a->have_method = 1, a->solve_only = 'm';
+            break;
+        case 'u':
+            rc = parse_output(optarg, &a->output);
+            a->have_output = 1, a->solve_only = 'u';
+            break;
+        case 'h':
+            cli_usage(stdout);
+            return EXIT_CONVERGED;
+        case 'V': return cli_version();
+        case ':': return usage_error(NULL, "option '%s' needs a value", argv[optind - 1]);
+        default:
+            if (optopt)
+                return usage_error(NULL, "unknown option '-%c'", optopt);
+            return usage_error(NULL, "unknown option '%s'", argv[optind - 1]);
+        }
+        if (rc)
+            return rc;
+    }
+    return -1;
+}
