@@ -16,7 +16,7 @@
 extern "C" {
 #endif
 
-/* A result document as read for drawing; opaque, defined in src/render/render.c. */
+/* A result document as read for drawing; opaque, defined in src/render/render_impl.h. */
 typedef struct tsg_render_doc tsg_render_doc;
 
 /* Reads a result JSON document (docs/output.md) from `in` (the whole stream,
