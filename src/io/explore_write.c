@@ -170,6 +170,65 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
 
 static const char *tf(int b) { return b ? "true" : "false"; }
 
+/* Equilibrium k (from 0) of the catalogue's "equilibria" in the JSON, with
+   its leading comma after the first. */
+static void json_equilibrium(FILE *out, const tsg_catalogue *c, size_t k)
+{
+    const tsg_model *m = tsg_catalogue_model(c);
+    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+    fprintf(out, "%s\n    {\n      \"index\": %zu,\n      \"pi\": ", k ? "," : "", k + 1);
+    tsg_json_num(out, e->pi);
+    fprintf(out, ",\n      \"verified\": %s,\n      \"residual_max\": ", tf(e->verified));
+    tsg_json_num(out, e->residual_max);
+    fputs(",\n      \"residual_scale\": ", out);
+    tsg_json_num(out, e->residual_scale);
+    fputs(",\n      \"newton3_max\": ", out);
+    tsg_json_num(out, e->newton3_max);
+    fprintf(out, ",\n      \"stability\": \"%s\",\n      \"negative_eigenvalues\": %zu,\n"
+                 "      \"eigenvalues\": ",
+            tsg_stab_class_name(e->stab_class), e->stab_index);
+    tsg_json_nums(out, e->eig, e->neig);
+    fprintf(out, ",\n      \"valid\": %s,\n      \"taut\": %s,\n      \"min_tension\": ",
+            tf(e->valid), tf(e->taut));
+    tsg_json_num(out, e->min_tension);
+    fputs(",\n      \"min_tension_tie\": ", out);
+    tsg_json_str(out, nt ? tsg_model_tie(m, e->min_tension_tie)->name : NULL);
+    fprintf(out, ",\n      \"above_ground\": %s,\n      \"min_top_z\": ", tf(e->above_ground));
+    tsg_json_num(out, e->min_top_z);
+    fprintf(out, ",\n      \"lowest_strut\": %zu,\n      \"strut_distance\": ",
+            e->lowest_strut + 1);
+    tsg_json_num(out, e->contact.strut_distance);
+    fputs(",\n      \"strut_pair\": ", out);
+    if (isfinite(e->contact.strut_distance))
+        fprintf(out, "[%zu, %zu]", e->contact.strut_a + 1, e->contact.strut_b + 1);
+    else
+        fputs("null", out);
+    fputs(",\n      \"tie_distance\": ", out);
+    tsg_json_num(out, e->contact.tie_distance);
+    fputs(",\n      \"tie_strut_pair\": ", out);
+    if (isfinite(e->contact.tie_distance)) {
+        fputc('[', out);
+        tsg_json_str(out, tsg_model_tie(m, e->contact.tie)->name);
+        fprintf(out, ", %zu]", e->contact.tie_strut + 1);
+    } else {
+        fputs("null", out);
+    }
+    fprintf(out, ",\n      \"struts_touch\": %s,\n      \"tie_through_strut\": %s,\n",
+            tf(e->contact.struts_touch), tf(e->contact.tie_through));
+    fprintf(out, "      \"starts\": %zu,\n      \"first_start\": %zu,\n", e->starts,
+            e->first_start);
+    tsg_json_rows(out, "start_q", e->start_q, n, 4);
+    tsg_json_rows(out, "q", e->q, n, 4);
+    tsg_json_rows(out, "E", e->E, n, 3);
+    tsg_json_rows(out, "A", e->A, n, 3);
+    fputs("      \"tie_length\": ", out);
+    tsg_json_nums(out, e->tie_length, nt);
+    fputs(",\n      \"tie_tension\": ", out);
+    tsg_json_nums(out, e->tie_tension, nt);
+    fputs("\n    }", out);
+}
+
 tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_catalogue *c)
 {
     const tsg_model *m = tsg_catalogue_model(c);
@@ -226,59 +285,8 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     fputs(",\n  \"longest_strut\": ", out);
     tsg_json_num(out, in.lmax);
     fprintf(out, ",\n  \"count\": %zu,\n  \"equilibria\": [", count);
-    for (k = 0; k < count; k++) {
-        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
-        fprintf(out, "%s\n    {\n      \"index\": %zu,\n      \"pi\": ", k ? "," : "", k + 1);
-        tsg_json_num(out, e->pi);
-        fprintf(out, ",\n      \"verified\": %s,\n      \"residual_max\": ", tf(e->verified));
-        tsg_json_num(out, e->residual_max);
-        fputs(",\n      \"residual_scale\": ", out);
-        tsg_json_num(out, e->residual_scale);
-        fputs(",\n      \"newton3_max\": ", out);
-        tsg_json_num(out, e->newton3_max);
-        fprintf(out, ",\n      \"stability\": \"%s\",\n      \"negative_eigenvalues\": %zu,\n"
-                     "      \"eigenvalues\": ",
-                tsg_stab_class_name(e->stab_class), e->stab_index);
-        tsg_json_nums(out, e->eig, e->neig);
-        fprintf(out, ",\n      \"valid\": %s,\n      \"taut\": %s,\n      \"min_tension\": ",
-                tf(e->valid), tf(e->taut));
-        tsg_json_num(out, e->min_tension);
-        fputs(",\n      \"min_tension_tie\": ", out);
-        tsg_json_str(out, nt ? tsg_model_tie(m, e->min_tension_tie)->name : NULL);
-        fprintf(out, ",\n      \"above_ground\": %s,\n      \"min_top_z\": ", tf(e->above_ground));
-        tsg_json_num(out, e->min_top_z);
-        fprintf(out, ",\n      \"lowest_strut\": %zu,\n      \"strut_distance\": ",
-                e->lowest_strut + 1);
-        tsg_json_num(out, e->contact.strut_distance);
-        fputs(",\n      \"strut_pair\": ", out);
-        if (isfinite(e->contact.strut_distance))
-            fprintf(out, "[%zu, %zu]", e->contact.strut_a + 1, e->contact.strut_b + 1);
-        else
-            fputs("null", out);
-        fputs(",\n      \"tie_distance\": ", out);
-        tsg_json_num(out, e->contact.tie_distance);
-        fputs(",\n      \"tie_strut_pair\": ", out);
-        if (isfinite(e->contact.tie_distance)) {
-            fputc('[', out);
-            tsg_json_str(out, tsg_model_tie(m, e->contact.tie)->name);
-            fprintf(out, ", %zu]", e->contact.tie_strut + 1);
-        } else {
-            fputs("null", out);
-        }
-        fprintf(out, ",\n      \"struts_touch\": %s,\n      \"tie_through_strut\": %s,\n",
-                tf(e->contact.struts_touch), tf(e->contact.tie_through));
-        fprintf(out, "      \"starts\": %zu,\n      \"first_start\": %zu,\n", e->starts,
-                e->first_start);
-        tsg_json_rows(out, "start_q", e->start_q, n, 4);
-        tsg_json_rows(out, "q", e->q, n, 4);
-        tsg_json_rows(out, "E", e->E, n, 3);
-        tsg_json_rows(out, "A", e->A, n, 3);
-        fputs("      \"tie_length\": ", out);
-        tsg_json_nums(out, e->tie_length, nt);
-        fputs(",\n      \"tie_tension\": ", out);
-        tsg_json_nums(out, e->tie_tension, nt);
-        fputs("\n    }", out);
-    }
+    for (k = 0; k < count; k++)
+        json_equilibrium(out, c, k);
     fputs(count ? "\n  ],\n" : "],\n", out);
     fputs("  \"tie_names\": [", out);
     for (i = 0; i < nt; i++) {

@@ -286,10 +286,92 @@ static void branch_line(FILE *out, const tsg_path_result *r, const tsg_event *e)
     fputc('\n', out);
 }
 
+/* The rest of a fold's or bifurcation's line in the report: the signs and
+   index of the stiffness across it, and after a fold the snap-through. */
+static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
+{
+    if (!tsg_path_conservative(r)) {
+        fprintf(out, ": %s (det sign %+d -> %+d); |Jv|/|J| = %.2g%s\n",
+                e->kind == TSG_EVENT_FOLD
+                    ? "the load factor turns back (a limit point of the follower load)"
+                    : "the tangent stiffness is singular with the load going on",
+                e->det_sign_before, e->det_sign_after, e->hv_residual,
+                e->kind == TSG_EVENT_FOLD ? "; no snap-through without a potential" : "");
+        return;
+    }
+    if (e->index_before == e->index_after && e->kind == TSG_EVENT_FOLD)
+        fprintf(out, ": the load factor turns back, an eigenvalue touching zero "
+                "without changing sign (negative ones %zu, det sign %+d); |Hv|/|H| = "
+                "%.2g, load alignment %.2g\n", e->index_before, e->det_sign_before,
+                e->hv_residual, e->load_alignment);
+    else
+        fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign "
+                "%+d -> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
+                e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
+                e->hv_residual, e->load_alignment);
+    if (e->kind == TSG_EVENT_FOLD) {
+        if (e->snap)
+            fprintf(out, "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
+                    "coordinate jump %.4g%s\n", tsg_stab_class_name(e->snap_class), e->pi,
+                    e->snap_pi, e->snap_max_jump,
+                    e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
+        else if (e->snap_turns)
+            fprintf(out, "                 no stable state to snap to: struts turn through "
+                    "full turns back to this shape, Pi lower by %.6g each time\n",
+                    -e->snap_turn_pi);
+        else
+            fputs("                 no stable state found to snap to\n", out);
+        if (e->snap && !e->snap_valid) {
+            fputs("                 ", out);
+            if (e->snap_min_z < 0)
+                fprintf(out, "its lowest top is below the floor, at z = %.6g%s",
+                        e->snap_min_z, e->snap_touching ? "; " : "");
+            if (e->snap_touching)
+                fputs("struts touch or a tie passes through a strut", out);
+            fputc('\n', out);
+        }
+    }
+}
+
+/* One event's lines in the report. */
+static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
+{
+    const tsg_model *m = tsg_path_model(r);
+    fprintf(out, "  %-14s %s load factor %.10g", tsg_event_kind_name(e->kind),
+            e->located || e->kind == TSG_EVENT_NO_CONVERGENCE ? "at" : "before",
+            e->load_factor);
+    switch (e->kind) {
+    case TSG_EVENT_SLACK:
+        fprintf(out, ": tie %s reaches its free length (extension %.3g)\n",
+                tsg_model_tie(m, e->which)->name, e->value);
+        break;
+    case TSG_EVENT_GROUND:
+        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)\n",
+                e->which + 1, e->value);
+        break;
+    case TSG_EVENT_FOLD:
+    case TSG_EVENT_BIFURCATION:
+        rep_fold(out, r, e);
+        break;
+    case TSG_EVENT_NO_CONVERGENCE:
+        fputs(": the path ends here\n", out);
+        break;
+    case TSG_EVENT_STRUT_CONTACT:
+        fprintf(out, ": struts %zu and %zu touch (axes %.6g apart, two radii; off by %.3g)\n",
+                e->which + 1, e->other + 1, e->threshold + e->value, e->value);
+        break;
+    case TSG_EVENT_TIE_CONTACT:
+        fprintf(out, ": tie %s touches strut %zu (%.6g from its axis, one radius; off by "
+                "%.3g)\n", tsg_model_tie(m, e->which)->name, e->other + 1,
+                e->threshold + e->value, e->value);
+        break;
+    }
+    branch_line(out, r, e);
+}
+
 tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
                                  const tsg_path_result *r)
 {
-    const tsg_model *m = tsg_path_model(r);
     size_t i, np = tsg_path_npoints(r), ne = tsg_path_nevents(r);
     fputs("Tensegrity load path\n", out);
     if (problem && tsg_problem_source(problem))
@@ -312,79 +394,8 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
                   "(the load's moment about z vanishes there)\n", out);
     }
     fprintf(out, "\n  Events (%zu)\n", ne);
-    for (i = 0; i < ne; i++) {
-        const tsg_event *e = tsg_path_event(r, i);
-        fprintf(out, "  %-14s %s load factor %.10g", tsg_event_kind_name(e->kind),
-                e->located || e->kind == TSG_EVENT_NO_CONVERGENCE ? "at" : "before",
-                e->load_factor);
-        switch (e->kind) {
-        case TSG_EVENT_SLACK:
-            fprintf(out, ": tie %s reaches its free length (extension %.3g)\n",
-                    tsg_model_tie(m, e->which)->name, e->value);
-            break;
-        case TSG_EVENT_GROUND:
-            fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)\n",
-                    e->which + 1, e->value);
-            break;
-        case TSG_EVENT_FOLD:
-        case TSG_EVENT_BIFURCATION:
-            if (!tsg_path_conservative(r)) {
-                fprintf(out, ": %s (det sign %+d -> %+d); |Jv|/|J| = %.2g%s\n",
-                        e->kind == TSG_EVENT_FOLD
-                            ? "the load factor turns back (a limit point of the follower load)"
-                            : "the tangent stiffness is singular with the load going on",
-                        e->det_sign_before, e->det_sign_after, e->hv_residual,
-                        e->kind == TSG_EVENT_FOLD ? "; no snap-through without a potential" : "");
-                break;
-            }
-            if (e->index_before == e->index_after && e->kind == TSG_EVENT_FOLD)
-                fprintf(out, ": the load factor turns back, an eigenvalue touching zero "
-                        "without changing sign (negative ones %zu, det sign %+d); |Hv|/|H| = "
-                        "%.2g, load alignment %.2g\n", e->index_before, e->det_sign_before,
-                        e->hv_residual, e->load_alignment);
-            else
-                fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign "
-                        "%+d -> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
-                        e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
-                        e->hv_residual, e->load_alignment);
-            if (e->kind == TSG_EVENT_FOLD) {
-                if (e->snap)
-                    fprintf(out, "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
-                            "coordinate jump %.4g%s\n", tsg_stab_class_name(e->snap_class), e->pi,
-                            e->snap_pi, e->snap_max_jump,
-                            e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
-                else if (e->snap_turns)
-                    fprintf(out, "                 no stable state to snap to: struts turn through "
-                            "full turns back to this shape, Pi lower by %.6g each time\n",
-                            -e->snap_turn_pi);
-                else
-                    fputs("                 no stable state found to snap to\n", out);
-                if (e->snap && !e->snap_valid) {
-                    fputs("                 ", out);
-                    if (e->snap_min_z < 0)
-                        fprintf(out, "its lowest top is below the floor, at z = %.6g%s",
-                                e->snap_min_z, e->snap_touching ? "; " : "");
-                    if (e->snap_touching)
-                        fputs("struts touch or a tie passes through a strut", out);
-                    fputc('\n', out);
-                }
-            }
-            break;
-        case TSG_EVENT_NO_CONVERGENCE:
-            fputs(": the path ends here\n", out);
-            break;
-        case TSG_EVENT_STRUT_CONTACT:
-            fprintf(out, ": struts %zu and %zu touch (axes %.6g apart, two radii; off by %.3g)\n",
-                    e->which + 1, e->other + 1, e->threshold + e->value, e->value);
-            break;
-        case TSG_EVENT_TIE_CONTACT:
-            fprintf(out, ": tie %s touches strut %zu (%.6g from its axis, one radius; off by "
-                    "%.3g)\n", tsg_model_tie(m, e->which)->name, e->other + 1,
-                    e->threshold + e->value, e->value);
-            break;
-        }
-        branch_line(out, r, e);
-    }
+    for (i = 0; i < ne; i++)
+        rep_event(out, r, tsg_path_event(r, i));
     if (!tsg_path_conservative(r)) {
         fputs("\n  point  load factor  det sign  residual max  corrector  step\n", out);
         for (i = 0; i < np; i++) {

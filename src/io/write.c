@@ -472,6 +472,96 @@ static void rep_failure(FILE *out, const tsg_problem *p, const tsg_result *r)
     fprintf(out, "  Solver: %s\n", tsg_result_message(r));
 }
 
+/* The report's "tensegrity:" line: the first state with a slack tie, and
+   where the first tie reaches its free length. */
+static void rep_tensegrity(FILE *out, const tsg_result *r)
+{
+    const tsg_model *m = tsg_result_model(r);
+    const size_t nsteps = tsg_result_load_steps(r);
+    size_t first = tsg_result_first_slack(r), k, nt2 = tsg_model_nties(m), listed = 0;
+    if (first < tsg_result_nsteps(r)) {
+        const tsg_step *s = tsg_result_step(r, first);
+        fputs("  tensegrity:    LOST at ", out);
+        rep_step_name(out, first, nsteps, s->load_factor);
+        fputs(": slack ", out);
+        for (k = 0; k < nt2; k++)
+            if (s->slack[k])
+                fprintf(out, "%s%s", listed++ ? ", " : "", tsg_model_tie(m, k)->name);
+        fputc('\n', out);
+        {
+            tsg_slack_event ev;
+            if (tsg_result_slack_event(r, &ev) && ev.located)
+                fprintf(out, "                 %s reaches its free length first, at load "
+                        "factor %.10g (located along Newton's path)\n",
+                        tsg_model_tie(m, ev.tie)->name, ev.load_factor);
+        }
+    } else if (nt2) {
+        fputs("  tensegrity:    every tie taut in every state\n", out);
+    }
+}
+
+/* The report's "stability:" lines: the events between the fixed steps,
+   changes of the stability class, and whether tensegrity path can locate
+   them: it follows the unconstrained equilibria from the start, and cannot
+   begin where the start is singular (no stiffness holds it). */
+static void rep_stability_changes(FILE *out, const tsg_result *r)
+{
+    size_t k, nc = tsg_result_nchanges(r);
+    const tsg_step *s0 = tsg_result_step(r, 0);
+    for (k = 0; k < nc; k++) {
+        const tsg_stab_change *c = tsg_result_change(r, k);
+        const int from0 = c->from_class == TSG_STAB_SINGULAR;
+        const int to0 = c->to_class == TSG_STAB_SINGULAR;
+        fputs(k ? "                 " : "  stability:     ", out);
+        fprintf(out, "%s (index %zu) at load factor %.*g, %s (index %zu) at %.*g: an "
+                "eigenvalue %s between them",
+                tsg_stab_class_name(c->from_class), c->from_index, REPORT_DIGITS,
+                c->from_load_factor, tsg_stab_class_name(c->to_class), c->to_index,
+                REPORT_DIGITS, c->to_load_factor,
+                from0 && to0 ? "changed at zero"
+                : from0      ? "left zero"
+                : to0        ? "reached zero"
+                             : "crossed zero");
+        if (c->constrained)
+            fputs(" (constrained states: tensegrity path follows the unconstrained "
+                  "equilibria)\n", out);
+        else if (s0 && s0->stab_class == TSG_STAB_SINGULAR)
+            fputs(" (tensegrity path cannot locate it: the start state is singular, no "
+                  "stiffness holds it)\n", out);
+        else if (s0 && s0->stab_class != TSG_STAB_UNKNOWN)
+            fputs(" (tensegrity path locates it)\n", out);
+        else
+            fputc('\n', out);
+    }
+}
+
+/* The report's "vs Newton:" line: a minimiser's path against Newton's
+   along the same load path. */
+static void rep_vs_newton(FILE *out, const tsg_result *r)
+{
+    tsg_newton_comparison c;
+    if (tsg_result_newton_comparison(r, &c)) {
+        if (!c.converged)
+            fprintf(out, "  vs Newton:     Newton along the same load path did not converge "
+                    "(its last equilibrium: %s, index %zu, at load factor %.*g)\n",
+                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
+                    c.load_factor);
+        else if (isnan(c.max_difference))
+            fprintf(out, "  vs Newton:     not compared: the last states are at different "
+                    "load factors (Newton's, a %s of index %zu, at %.*g)\n",
+                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
+                    c.load_factor);
+        else if (c.max_difference <= REPORT_SAME_STATE)
+            fprintf(out, "  vs Newton:     the same equilibrium as Newton along the same "
+                    "load path (bases and tops within %.3g)\n", c.max_difference);
+        else
+            fprintf(out, "  vs Newton:     NOT the equilibrium Newton reaches along the same "
+                    "load path: Newton's is a %s (index %zu); a base or top differs by "
+                    "%.4g\n", tsg_stab_class_name(c.stab_class), c.stab_index,
+                    c.max_difference);
+    }
+}
+
 static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
 {
     const tsg_model *m = tsg_result_model(r);
@@ -503,84 +593,9 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
                 REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2],
                 REPORT_DIGITS, yin[3]);
     fputs("  units:         those of the problem file\n", out);
-    {
-        size_t first = tsg_result_first_slack(r), k, nt2 = tsg_model_nties(m), listed = 0;
-        if (first < tsg_result_nsteps(r)) {
-            const tsg_step *s = tsg_result_step(r, first);
-            fputs("  tensegrity:    LOST at ", out);
-            rep_step_name(out, first, nsteps, s->load_factor);
-            fputs(": slack ", out);
-            for (k = 0; k < nt2; k++)
-                if (s->slack[k])
-                    fprintf(out, "%s%s", listed++ ? ", " : "", tsg_model_tie(m, k)->name);
-            fputc('\n', out);
-            {
-                tsg_slack_event ev;
-                if (tsg_result_slack_event(r, &ev) && ev.located)
-                    fprintf(out, "                 %s reaches its free length first, at load "
-                            "factor %.10g (located along Newton's path)\n",
-                            tsg_model_tie(m, ev.tie)->name, ev.load_factor);
-            }
-        } else if (nt2) {
-            fputs("  tensegrity:    every tie taut in every state\n", out);
-        }
-    }
-    {
-        /* events between the fixed steps: changes of the stability class,
-           and whether tensegrity path can locate them: it follows the
-           unconstrained equilibria from the start, and cannot begin where
-           the start is singular (no stiffness holds it) */
-        size_t k, nc = tsg_result_nchanges(r);
-        const tsg_step *s0 = tsg_result_step(r, 0);
-        for (k = 0; k < nc; k++) {
-            const tsg_stab_change *c = tsg_result_change(r, k);
-            const int from0 = c->from_class == TSG_STAB_SINGULAR;
-            const int to0 = c->to_class == TSG_STAB_SINGULAR;
-            fputs(k ? "                 " : "  stability:     ", out);
-            fprintf(out, "%s (index %zu) at load factor %.*g, %s (index %zu) at %.*g: an "
-                    "eigenvalue %s between them",
-                    tsg_stab_class_name(c->from_class), c->from_index, REPORT_DIGITS,
-                    c->from_load_factor, tsg_stab_class_name(c->to_class), c->to_index,
-                    REPORT_DIGITS, c->to_load_factor,
-                    from0 && to0 ? "changed at zero"
-                    : from0      ? "left zero"
-                    : to0        ? "reached zero"
-                                 : "crossed zero");
-            if (c->constrained)
-                fputs(" (constrained states: tensegrity path follows the unconstrained "
-                      "equilibria)\n", out);
-            else if (s0 && s0->stab_class == TSG_STAB_SINGULAR)
-                fputs(" (tensegrity path cannot locate it: the start state is singular, no "
-                      "stiffness holds it)\n", out);
-            else if (s0 && s0->stab_class != TSG_STAB_UNKNOWN)
-                fputs(" (tensegrity path locates it)\n", out);
-            else
-                fputc('\n', out);
-        }
-    }
-    {
-        tsg_newton_comparison c;
-        if (tsg_result_newton_comparison(r, &c)) {
-            if (!c.converged)
-                fprintf(out, "  vs Newton:     Newton along the same load path did not converge "
-                        "(its last equilibrium: %s, index %zu, at load factor %.*g)\n",
-                        tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
-                        c.load_factor);
-            else if (isnan(c.max_difference))
-                fprintf(out, "  vs Newton:     not compared: the last states are at different "
-                        "load factors (Newton's, a %s of index %zu, at %.*g)\n",
-                        tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
-                        c.load_factor);
-            else if (c.max_difference <= REPORT_SAME_STATE)
-                fprintf(out, "  vs Newton:     the same equilibrium as Newton along the same "
-                        "load path (bases and tops within %.3g)\n", c.max_difference);
-            else
-                fprintf(out, "  vs Newton:     NOT the equilibrium Newton reaches along the same "
-                        "load path: Newton's is a %s (index %zu); a base or top differs by "
-                        "%.4g\n", tsg_stab_class_name(c.stab_class), c.stab_index,
-                        c.max_difference);
-        }
-    }
+    rep_tensegrity(out, r);
+    rep_stability_changes(out, r);
+    rep_vs_newton(out, r);
     if (tsg_result_status(r) == TSG_OK) {
         fputs("  status:        converged at every step\n", out);
     } else {
