@@ -57,6 +57,7 @@ LIB_SRC  := $(filter-out src/cli/main.c src/analysis/explore_mpi.c,$(wildcard sr
 LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+TEST_HDR := $(wildcard tests/*.h)
 HEADERS  := $(wildcard include/*.h src/*/*.h)
 # The optional MPI build (below): built by `make check` when mpicc and mpirun
 # are installed.
@@ -80,7 +81,7 @@ test: deps
 	@$(MAKE) --no-print-directory check
 
 check: all $(MPI_BIN) $(BUILD)/ref_prism
-	@sh tests/run.sh $(BUILD)
+	@TSG_LDLIBS='$(LDLIBS)' sh tests/run.sh $(BUILD)
 
 bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 	@sh scripts/bench.sh $(BUILD)
@@ -138,7 +139,7 @@ $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 $(BUILD)/tensegrity: $(BUILD)/obj/cli/main.o $(BUILD)/libtensegrity.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/test.h tests/test_problem.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
+$(BUILD)/tests/%: tests/%.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
@@ -156,7 +157,7 @@ bench-pareto: $(BUILD)/bench_pareto
 	./$(BUILD)/bench_pareto $(PARETO_REPS) >$(BUILD)/pareto.csv.tmp && mv $(BUILD)/pareto.csv.tmp $(BUILD)/pareto.csv
 	python3 scripts/pareto_svg.py $(BUILD)/pareto.csv $(BUILD)/pareto.svg
 
-$(BUILD)/bench_path $(BUILD)/bench_backends $(BUILD)/bench_pareto: scripts/bench_util.h
+$(BUILD)/bench_path $(BUILD)/bench_backends $(BUILD)/bench_pareto $(BUILD)/bench_scale: scripts/bench_util.h
 $(BUILD)/bench_pareto: scripts/bench_pareto.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
@@ -219,8 +220,8 @@ $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
 
 # The independent residual of every state a command's JSON reports
-# (tests/check_states.c, run by tests/run.sh).
-$(BUILD)/check_states: tests/check_states.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)
+# (tests/check_states.c, run by tests/cli_solve.sh, cli_path.sh, cli_explore.sh).
+$(BUILD)/check_states: tests/check_states.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD) $(BUILD)/obj $(BUILD)/tests:

@@ -34,8 +34,7 @@
 #include <pthread.h>
 
 #include "solvers/backend.h"
-#include "test.h"
-#include "test_problem.h"
+#include "test_util.h"
 #include "tsg.h"
 
 static const tsg_method all_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
@@ -85,18 +84,13 @@ static tsg_result *solve_with(tsg_problem *p, tsg_method method, const char *lab
                               int must_converge)
 {
     tsg_result *r = NULL;
-    char msg[256] = "";
-    tsg_status st;
+    char msg[256] = "", what[256];
     tsg_problem_options(p)->method = method;
-    st = tsg_solve(p, &r, msg, sizeof msg);
+    snprintf(what, sizeof what, "%s, %s", label, tsg_method_name(method));
     if (must_converge)
-        test_int(st, TSG_OK,
-                 "%s, %s: every step converged and passed the caller's "
-                 "cross-check (%s)",
-                 label, tsg_method_name(method), r ? tsg_result_message(r) : msg);
-    else
-        printf("NOTE: %s, %s: %s\n", label, tsg_method_name(method),
-               r ? tsg_result_message(r) : msg);
+        return solve_checked(p, what);
+    tsg_solve(p, &r, msg, sizeof msg);
+    printf("NOTE: %s: %s\n", what, r ? tsg_result_message(r) : msg);
     return r;
 }
 
@@ -121,9 +115,14 @@ static int built_out_checks(void)
         if (!expect) {
             tsg_problem *p = load("problems/example2.json");
             tsg_result *r = NULL;
-            char msg[256] = "";
+            char msg[256] = "", what[64];
             tsg_status st;
             out++;
+            snprintf(what, sizeof what, "the checks of %s", tsg_method_name(mth));
+            test_skip("backends", what,
+                      mth == TSG_METHOD_IPOPT
+                          ? "built out (Ipopt not found: apt-get install coinor-libipopt-dev; or NO_IPOPT=1)"
+                          : "built out (NLopt not found: apt-get install libnlopt-dev; or NO_NLOPT=1)");
             if (!p)
                 continue;
             tsg_problem_options(p)->method = mth;
@@ -138,8 +137,6 @@ static int built_out_checks(void)
             tsg_problem_free(p);
         }
     }
-    if (out == NALL)
-        printf("NOTE: NLopt and Ipopt are both built out; the backend tests are skipped\n");
     return out < NALL;
 }
 
