@@ -59,6 +59,7 @@ LIB_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 CLI_OBJ  := $(patsubst src/%.c,$(BUILD)/obj/%.o,$(CLI_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+TEST_HDR := $(wildcard tests/*.h)
 HEADERS  := $(wildcard include/*.h src/*/*.h)
 # The optional MPI build (below): built by `make check` when mpicc and mpirun
 # are installed.
@@ -82,7 +83,7 @@ test: deps
 	@$(MAKE) --no-print-directory check
 
 check: all $(MPI_BIN) $(BUILD)/ref_prism
-	@sh tests/run.sh $(BUILD)
+	@TSG_LDLIBS='$(LDLIBS)' sh tests/run.sh $(BUILD)
 
 bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 	@sh scripts/bench.sh $(BUILD)
@@ -140,7 +141,7 @@ $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 $(BUILD)/tensegrity: $(CLI_OBJ) $(BUILD)/libtensegrity.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/test.h tests/test_problem.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
+$(BUILD)/tests/%: tests/%.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD)/bench_path: scripts/bench_path.c $(BUILD)/libtensegrity.a $(HEADERS)
@@ -158,7 +159,7 @@ bench-pareto: $(BUILD)/bench_pareto
 	./$(BUILD)/bench_pareto $(PARETO_REPS) >$(BUILD)/pareto.csv.tmp && mv $(BUILD)/pareto.csv.tmp $(BUILD)/pareto.csv
 	python3 scripts/pareto_svg.py $(BUILD)/pareto.csv $(BUILD)/pareto.svg
 
-$(BUILD)/bench_path $(BUILD)/bench_backends $(BUILD)/bench_pareto: scripts/bench_util.h
+$(BUILD)/bench_path $(BUILD)/bench_backends $(BUILD)/bench_pareto $(BUILD)/bench_scale: scripts/bench_util.h
 $(BUILD)/bench_pareto: scripts/bench_pareto.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
@@ -206,12 +207,23 @@ bench-statics: $(BUILD)/bench_statics
 $(BUILD)/bench_statics: scripts/bench_statics.c scripts/bench_util.h $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
+# The stability index from the tie lines along the thesis' load paths
+# (scripts/line_index.c, docs/statics.md): the CSV and the plot in $(BUILD);
+# docs/line_index.svg is a copy of the plot.
+.PHONY: line-index
+line-index: $(BUILD)/line_index
+	./$(BUILD)/line_index >$(BUILD)/line_index.csv.tmp && mv $(BUILD)/line_index.csv.tmp $(BUILD)/line_index.csv
+	python3 scripts/line_index_svg.py $(BUILD)/line_index.csv $(BUILD)/line_index.svg
+
+$(BUILD)/line_index: scripts/line_index.c $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
 $(BUILD)/numdiff: tests/numdiff.c | $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
 
 # The independent residual of every state a command's JSON reports
-# (tests/check_states.c, run by tests/run.sh).
-$(BUILD)/check_states: tests/check_states.c tests/test.h $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)
+# (tests/check_states.c, run by tests/cli_solve.sh, cli_path.sh, cli_explore.sh).
+$(BUILD)/check_states: tests/check_states.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 $(BUILD) $(BUILD)/obj $(BUILD)/tests:

@@ -11,23 +11,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "test.h"
+#include "test_util.h"
 #include "tsg_io.h"
 #include "tsg_render.h"
-
-/* String equality, in the manner of test.h. */
-static int test_str(const char *obs, const char *exp, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int test_str(const char *obs, const char *exp, const char *fmt, ...)
-{
-    int ok = obs && exp && strcmp(obs, exp) == 0;
-    va_list ap;
-    va_start(ap, fmt);
-    test_report(ok, fmt, ap);
-    va_end(ap);
-    printf(" (observed \"%s\", expected \"%s\")\n", obs ? obs : "(null)", exp ? exp : "(null)");
-    return ok;
-}
 
 /* Reads text (len bytes) with both readers as "broken.json": the status and
    message of each.  Returns 1 if both fail with TSG_EPARSE and nothing
@@ -123,22 +109,17 @@ static void check_broken_texts(void)
    byte: each cut is a broken file, and both readers say the same of it. */
 static void check_truncations(void)
 {
-    tsg_problem *p = NULL;
+    tsg_problem *p = load("problems/example1.json");
     tsg_result *r = NULL;
-    tsg_error e;
     char *json = NULL;
     size_t len = 0, cut, tried = 0, same = 0;
-    FILE *f = fopen("problems/example1.json", "rb"), *m;
-    if (!f || tsg_read_problem(f, "problems/example1.json", &p, &e) != TSG_OK ||
-        tsg_solve(p, &r, NULL, 0) != TSG_OK) {
-        test_int(0, 1, "problems/example1.json is read and solved");
-        if (f)
-            fclose(f);
+    FILE *m;
+    if (!p || tsg_solve(p, &r, NULL, 0) != TSG_OK) {
+        test_int(0, 1, "problems/example1.json is solved");
         tsg_problem_free(p);
         tsg_result_free(r);
         return;
     }
-    fclose(f);
     m = open_memstream(&json, &len);
     if (m) {
         tsg_write_json(m, p, r);
