@@ -65,19 +65,34 @@ static const char *plural(size_t k, const char *one, const char *many)
     return k == 1 ? one : many;
 }
 
+/* The starts that failed, per status, comma-separated: "N MESSAGE" in the
+   table, "MESSAGE": N in the JSON. */
+static void failed_list(FILE *out, const tsg_catalogue_info *in, int json)
+{
+    size_t k;
+    int first = 1;
+    for (k = 1; k <= TSG_EBACKEND; k++) {
+        if (!in->failed[k])
+            continue;
+        fputs(first ? "" : ", ", out);
+        if (json) {
+            tsg_json_str(out, tsg_strerror((tsg_status)k));
+            fprintf(out, ": %zu", in->failed[k]);
+        } else {
+            fprintf(out, "%zu %s", in->failed[k], tsg_strerror((tsg_status)k));
+        }
+        first = 0;
+    }
+}
+
 static void failures(FILE *out, const tsg_catalogue_info *in)
 {
-    size_t k, nf = in->attempted - in->converged;
-    int first = 1;
+    size_t nf = in->attempted - in->converged;
     fprintf(out, "%zu converged, %zu not", in->converged, nf);
     if (!nf)
         return;
     fputs(" (", out);
-    for (k = 1; k <= TSG_EBACKEND; k++)
-        if (in->failed[k]) {
-            fprintf(out, "%s%zu %s", first ? "" : ", ", in->failed[k], tsg_strerror((tsg_status)k));
-            first = 0;
-        }
+    failed_list(out, in, 0);
     fputs(")", out);
 }
 
@@ -250,13 +265,7 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     fprintf(out, "  \"starts\": %zu,\n  \"attempted\": %zu,\n  \"converged\": %zu,\n",
             in.starts, in.attempted, in.converged);
     fputs("  \"failed\": {", out);
-    first = 1;
-    for (k = 1; k <= TSG_EBACKEND; k++)
-        if (in.failed[k]) {
-            fprintf(out, "%s\"%s\": %zu", first ? "" : ", ", tsg_strerror((tsg_status)k),
-                    in.failed[k]);
-            first = 0;
-        }
+    failed_list(out, &in, 1);
     fprintf(out, "},\n  \"interrupted\": %s,\n", tf(in.interrupted));
     fputs("  \"distribution\": {\"eps\": ", out);
     tsg_json_nums(out, &o->eps_min, 2);
