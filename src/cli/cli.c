@@ -103,9 +103,12 @@ static int read_whole(const char *arg, const number_spec *spec, unsigned long lo
     char *end;
     errno = 0;
     v = strtoull(arg, &end, 10);
-    if (spec->suffix && end != arg && end[0] && !end[1])
+    if (spec->suffix && end != arg && end[0] && !end[1]) {
         scale = end[0] == 'k' ? 1ull << 10 : end[0] == 'M' ? 1ull << 20
-                : end[0] == 'G' ? 1ull << 30 : 0, end += scale != 0;
+                : end[0] == 'G' ? 1ull << 30 : 0;
+        if (scale)
+            end++;
+    }
     if (!arg[0] || *end || errno || arg[0] == '-' || arg[0] == '+' || !scale ||
         v > spec->wmax / scale || v * scale < spec->wmin)
         return 0;
@@ -151,8 +154,9 @@ int parse_number(const char *cmd, const char *opt, const char *arg, const number
 int parse_limit(const char *opt, const char *arg, size_t *out)
 {
     static const number_spec limit = {
-        1, 1, SIZE_MAX, 1, 0, 0, 0, 0,
-        "a whole number >= 1 (a suffix k, M or G multiplies it by 1024, 1024^2 or 1024^3)"
+        .whole = 1, .wmin = 1, .wmax = SIZE_MAX, .suffix = 1,
+        .expected = "a whole number >= 1 (a suffix k, M or G multiplies it by 1024, 1024^2 or "
+                    "1024^3)"
     };
     unsigned long long v = 0;
     int rc = parse_number(NULL, opt, arg, &limit, &v, NULL);

@@ -126,9 +126,7 @@ static const struct option options[] = {
 static int count(const char *opt, const char *arg, unsigned long long min,
                  unsigned long long max, unsigned long long *out)
 {
-    number_spec spec;
-    memset(&spec, 0, sizeof spec);
-    spec.whole = 1, spec.wmin = min, spec.wmax = max;
+    const number_spec spec = { .whole = 1, .wmin = min, .wmax = max };
     return parse_number("explore", opt, arg, &spec, out, NULL);
 }
 
@@ -136,18 +134,14 @@ static int count(const char *opt, const char *arg, unsigned long long min,
    message.  Returns 0, or EXIT_USAGE after the message. */
 static int numbers(const char *opt, const char *arg, size_t n, const char *what, double *v)
 {
-    number_spec spec;
-    memset(&spec, 0, sizeof spec);
-    spec.count = n, spec.min = -HUGE_VAL, spec.max = HUGE_VAL, spec.expected = what;
+    const number_spec spec = { .count = n, .min = -HUGE_VAL, .max = HUGE_VAL, .expected = what };
     return parse_number("explore", opt, arg, &spec, NULL, v);
 }
 
 /* A number > 0 (>= 0 if zero_ok) into *out.  Returns 0, or EXIT_USAGE. */
 static int positive(const char *opt, const char *arg, int zero_ok, double *out)
 {
-    number_spec spec;
-    memset(&spec, 0, sizeof spec);
-    spec.count = 1, spec.min = 0, spec.max = HUGE_VAL, spec.above_min = !zero_ok;
+    const number_spec spec = { .count = 1, .min = 0, .max = HUGE_VAL, .above_min = !zero_ok };
     return parse_number("explore", opt, arg, &spec, NULL, out);
 }
 

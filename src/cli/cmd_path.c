@@ -61,7 +61,8 @@ static int parse_args(int argc, char **argv, path_args *a)
         { "max-count", required_argument, NULL, 'N' },
         { NULL, 0, NULL, 0 }
     };
-    static const number_spec positive = { 0, 0, 0, 0, 1, 0, HUGE_VAL, 1, NULL };
+    static const number_spec positive = { .count = 1, .min = 0, .max = HUGE_VAL,
+                                          .above_min = 1 };
     int c, rc, k = 0;
     double v = 0;
     memset(a, 0, sizeof *a);

@@ -85,12 +85,12 @@ static int parse_output(const char *list, unsigned *bits)
    Returns 0, or EXIT_USAGE after the message. */
 static int draw_option(int c, const char *arg, solve_args *a)
 {
-    static const number_spec state = { 1, 0, SIZE_MAX, 0, 0, 0, 0, 0,
-                                       "a state number (0 = the start)" };
-    static const number_spec azimuth = { 0, 0, 0, 0, 1, -HUGE_VAL, HUGE_VAL, 0,
-                                         "a number of degrees" };
-    static const number_spec elevation = { 0, 0, 0, 0, 1, -90, 90, 0,
-                                           "a number of degrees from -90 to 90" };
+    static const number_spec state = { .whole = 1, .wmin = 0, .wmax = SIZE_MAX,
+                                       .expected = "a state number (0 = the start)" };
+    static const number_spec azimuth = { .count = 1, .min = -HUGE_VAL, .max = HUGE_VAL,
+                                         .expected = "a number of degrees" };
+    static const number_spec elevation = { .count = 1, .min = -90, .max = 90,
+                                           .expected = "a number of degrees from -90 to 90" };
     unsigned long long v = 0;
     int rc;
     if (c == 'O') {
