@@ -66,9 +66,33 @@ HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v mpirun >/d
 MPI_BIN := $(if $(HAVE_MPI),$(BUILD)/tensegrity-mpi)
 MPI_OBJ := $(patsubst src/%.c,$(BUILD)/mpi-obj/%.o,$(LIB_SRC) src/cli/main.c src/analysis/explore_mpi.c)
 
-.PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi
+# The shared library (docs/library.md): the library's objects are compiled
+# position-independent (-fno-semantic-interposition keeps the calls between
+# them direct, as in the static archive) and linked against the shared GSL;
+# it exports only the functions the public headers declare (the version
+# script scripts/exports.sh makes from include/*.h) and hides the rest.
+VERSION  := $(shell sed -n 's/^\#define TSG_VERSION "\(.*\)"/\1/p' include/tsg_version.h)
+SO_MAJOR := $(shell sed -n 's/^\#define TSG_VERSION_MAJOR //p' include/tsg_version.h)
+SONAME   := libtensegrity.so.$(SO_MAJOR)
+SO_FILE  := libtensegrity.so.$(VERSION)
+SO_LDLIBS := $(shell pkg-config --libs lapack 2>/dev/null || echo -llapack) \
+             $(shell pkg-config --libs $(PKGS) 2>/dev/null) -ldl -lm -pthread
+PIC     := -fPIC -fno-semantic-interposition
 
-all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states
+# `make install PREFIX=... DESTDIR=...` (docs/library.md): the CLI, the static
+# and the shared library, the headers in include/tensegrity/, tensegrity.pc
+# and the man page.
+PREFIX  ?= /usr/local
+BINDIR  ?= $(PREFIX)/bin
+LIBDIR  ?= $(PREFIX)/lib
+INCDIR  ?= $(PREFIX)/include
+MANDIR  ?= $(PREFIX)/share/man
+PCDIR   ?= $(LIBDIR)/pkgconfig
+
+.PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi install
+
+all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states \
+     $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.1 $(BUILD)/tensegrity.pc
 
 deps:
 	@sh scripts/install-deps.sh
@@ -80,7 +104,14 @@ demo: deps
 test: deps
 	@$(MAKE) --no-print-directory check
 
+# tests/install.sh checks two installs made here: into $(BUILD)/prefix, and
+# staged with DESTDIR (their logs and exit statuses in $(BUILD)/install*).
 check: all $(MPI_BIN) $(BUILD)/ref_prism
+	@rm -rf $(BUILD)/stage $(BUILD)/prefix
+	@$(MAKE) --no-print-directory install DESTDIR=$(abspath $(BUILD))/stage PREFIX=/usr \
+	    >$(BUILD)/install-destdir.log 2>&1; echo $$? >$(BUILD)/install-destdir.rc
+	@$(MAKE) --no-print-directory install PREFIX=$(abspath $(BUILD))/prefix \
+	    >$(BUILD)/install.log 2>&1; echo $$? >$(BUILD)/install.rc
 	@TSG_LDLIBS='$(LDLIBS)' sh tests/run.sh $(BUILD)
 
 bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
@@ -123,7 +154,7 @@ FORCE:
 
 $(BUILD)/obj/%.o: src/%.c $(HEADERS) $(BUILD)/flags | $(BUILD)/obj
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -Isrc -c $< -o $@
+	$(CC) $(CFLAGS) $(PIC) -Isrc -c $< -o $@
 
 # The viewer's page (src/render/viewer.html) as a C string literal for src/render/render.c.
 $(BUILD)/gen/viewer_html.h: src/render/viewer.html
@@ -138,6 +169,40 @@ $(BUILD)/libtensegrity.a: $(LIB_OBJ)
 
 $(BUILD)/tensegrity: $(BUILD)/obj/cli/main.o $(BUILD)/libtensegrity.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/tensegrity.map: scripts/exports.sh $(wildcard include/*.h) | $(BUILD)
+	sh scripts/exports.sh $(CC) include --map >$@.tmp && mv $@.tmp $@
+
+$(BUILD)/$(SO_FILE): $(LIB_OBJ) $(BUILD)/tensegrity.map
+	$(CC) $(LDFLAGS) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=$(BUILD)/tensegrity.map \
+	    -Wl,--no-undefined -o $@ $(LIB_OBJ) $(SO_LDLIBS)
+	ln -sf $(SO_FILE) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libtensegrity.so
+
+# The man page, made from the CLI's own --help texts (scripts/man.sh).
+$(BUILD)/tensegrity.1: $(BUILD)/tensegrity scripts/man.sh
+	sh scripts/man.sh $(BUILD)/tensegrity $(VERSION) >$@.tmp && mv $@.tmp $@
+
+# pkg-config's file; the prefix is the one given to `make install`.
+$(BUILD)/tensegrity.pc: scripts/tensegrity.pc.in include/tsg_version.h $(BUILD)/flags FORCE
+	@sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCDIR@|$(INCDIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|; s|@REQUIRES@|$(PKGS)|' \
+	    -e 's|@LIBS_PRIVATE@|$(shell pkg-config --libs lapack 2>/dev/null || echo -llapack) -ldl -lm -pthread|' \
+	    scripts/tensegrity.pc.in >$@.tmp
+	@cmp -s $@.tmp $@ && rm -f $@.tmp || mv $@.tmp $@
+
+install: $(BUILD)/tensegrity $(BUILD)/libtensegrity.a $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.pc \
+         $(BUILD)/tensegrity.1
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR)/tensegrity \
+	    $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1
+	install -m 755 $(BUILD)/tensegrity $(DESTDIR)$(BINDIR)/tensegrity
+	install -m 644 $(BUILD)/libtensegrity.a $(DESTDIR)$(LIBDIR)/libtensegrity.a
+	install -m 755 $(BUILD)/$(SO_FILE) $(DESTDIR)$(LIBDIR)/$(SO_FILE)
+	ln -sf $(SO_FILE) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libtensegrity.so
+	install -m 644 include/*.h $(DESTDIR)$(INCDIR)/tensegrity/
+	install -m 644 $(BUILD)/tensegrity.pc $(DESTDIR)$(PCDIR)/tensegrity.pc
+	install -m 644 $(BUILD)/tensegrity.1 $(DESTDIR)$(MANDIR)/man1/tensegrity.1
 
 $(BUILD)/tests/%: tests/%.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)

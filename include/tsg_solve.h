@@ -5,13 +5,11 @@
 
 #include <stddef.h>
 #include "tsg_model.h"
+#include "tsg_version.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Version of the library and the CLI. */
-#define TSG_VERSION "0.1.0"
 
 /* Solver methods.  Newton on the virtual-work residuals is always built in;
    the minimisers are drop-in methods of the same interface. */

@@ -678,7 +678,8 @@ static int parse_args(int argc, char **argv, struct cli *cli)
             usage(stdout);
             return EXIT_CONVERGED;
         case 'V':
-            printf("tensegrity %s\n", TSG_VERSION);
+            printf("tensegrity %s (library %s)\nbackends: %s\n", TSG_VERSION, tsg_version(),
+                   tsg_backends());
             return EXIT_CONVERGED;
         case ':':
             return usage_error("option '%s' needs a value", argv[optind - 1]);
