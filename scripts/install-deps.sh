@@ -25,9 +25,28 @@ fi
 if [ "${TSG_MPI:-0}" = 1 ] && ! command -v mpicc >/dev/null 2>&1; then
     need="$need libopenmpi-dev openmpi-bin"
 fi
+# valgrind for `make check VALGRIND=1`, on request as well
+if [ "${VALGRIND:-0}" = 1 ] && ! command -v valgrind >/dev/null 2>&1; then
+    need="$need valgrind"
+fi
 [ -z "$need" ] && exit 0
+line="apt-get update && apt-get install -y$need"
+if [ "$(id -u)" -eq 0 ]; then
+    SUDO=""
+elif command -v sudo >/dev/null 2>&1 && { sudo -n true 2>/dev/null || [ -t 0 ]; }; then
+    # sudo without a password, or one asked for on this terminal
+    SUDO="sudo"
+else
+    echo "install-deps: these Debian packages are missing:$need" >&2
+    echo "install-deps: installing them needs root; ask an administrator to run:" >&2
+    echo "    $line" >&2
+    exit 2
+fi
+command -v apt-get >/dev/null 2>&1 || {
+    echo "install-deps: apt-get not found (not Debian?); install these packages or their equivalents:$need" >&2
+    exit 2
+}
 echo "install-deps: installing$need" >&2
-SUDO=""
-[ "$(id -u)" -ne 0 ] && SUDO="sudo"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $need >/dev/null
+$SUDO apt-get update -qq || { echo "install-deps: apt-get update failed; run by hand: $line" >&2; exit 2; }
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $need >/dev/null ||
+    { echo "install-deps: apt-get install failed; run by hand: $line" >&2; exit 2; }
