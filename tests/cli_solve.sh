@@ -128,4 +128,19 @@ for p in problems/*.json tests/path/*.json; do
     [ -f "$p" ] && check_states solve "$p"
 done
 
+# A spring tie in compression is not a tensegrity state, and the report says
+# so loudly, naming the physical model (README, "Problem files"): the pinned
+# prism of slack_lateral.json on springs, without solver.tension, to 14 N;
+# its far ties T2, T3 and L3 push at the last state (tensions -1.98551,
+# -0.586152, -3.27395, Newton's equilibrium); with solver.tension (the bundled problem,
+# checked against tests/cli/slack_lateral.out above) they are held, not
+# pushing.
+cli solve tests/compressed_springs.json </dev/null
+expect 0 out "" "spring ties in compression: solve exits 0 (every step converged)"
+check_eq "the ties flagged IN COMPRESSION at the last state" \
+    "$(grep -c '^  [TBL][0-9].*IN COMPRESSION' "$TMP/stdout")" 3
+check_grep "the summary says the spring ties push" "spring ties IN COMPRESSION in that state" "$TMP/stdout"
+check_eq "slack_lateral.json with solver.tension: no tie flagged in compression" \
+    "$(grep -c 'IN COMPRESSION' tests/cli/slack_lateral.out)" 0
+
 summary

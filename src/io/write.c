@@ -477,6 +477,28 @@ static void rep_step_name(FILE *out, size_t index, size_t nsteps, double load_fa
                 load_factor);
 }
 
+/* Whether a spring tie of state s carries a compression (a negative
+   tension): a valid state of the spring model's equations that no cable
+   structure has. */
+static int compressed_spring(const tsg_model *m, const tsg_step *s, size_t i)
+{
+    /* a tie held at its free length by solver.tension (a multiplier) is
+       slack, not pushing; a tension that prints as zero is round-off */
+    const size_t nt = tsg_model_nties(m);
+    return s->slack[i] && tsg_model_tie(m, i)->kind == TSG_TIE_SPRING &&
+           !(s->tie_multiplier && s->tie_multiplier[i] > 0) &&
+           s->tie_tension[i] < -zero_level(s->tie_tension, nt, 1);
+}
+
+static int compressed_springs(const tsg_model *m, const tsg_step *s)
+{
+    size_t i, nt = tsg_model_nties(m);
+    for (i = 0; i < nt; i++)
+        if (compressed_spring(m, s, i))
+            return 1;
+    return 0;
+}
+
 /* The plain statement of a failed path, used at the top and at the end. */
 static void rep_failure(FILE *out, const tsg_problem *p, const tsg_result *r)
 {
@@ -548,6 +570,10 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
                 if (s->slack[k])
                     fprintf(out, "%s%s", listed++ ? ", " : "", tsg_model_tie(m, k)->name);
             fputc('\n', out);
+            if (compressed_springs(m, s))
+                fputs("                 spring ties IN COMPRESSION in that state: the spring "
+                      "model lets a tie push, which no cable can (\"tie_model\": \"cable\" "
+                      "is the physical model: docs/problem-format.md)\n", out);
             {
                 tsg_slack_event ev;
                 if (tsg_result_slack_event(r, &ev) && ev.located)
@@ -644,7 +670,13 @@ static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         rep_num(out, s->tie_length[i], zero);
         rep_num(out, t->free_length, zero);
         rep_num(out, s->tie_tension[i], zero);
-        if (s->slack[i]) {
+        if (compressed_spring(m, s, i)) {
+            /* a spring tie shorter than its free length pushes: a cable
+               cannot, so the state is not a tensegrity's */
+            fputs("  IN COMPRESSION: a cable cannot push (\"tie_model\": \"cable\" is the "
+                  "physical model)", out);
+            slack++;
+        } else if (s->slack[i]) {
             fputs("  SLACK", out);
             if (s->tie_multiplier[i] > 0)
                 fprintf(out, " (held at its free length; it would have to carry a "
@@ -654,8 +686,10 @@ static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
         fputc('\n', out);
     }
     if (slack)
-        fprintf(out, "  %zu tie%s SLACK (at or below the free length): not a tensegrity in "
-                "this state\n", slack, plural((long)slack));
+        fprintf(out, "  %zu tie%s SLACK (at or below the free length)%s: not a tensegrity in "
+                "this state\n", slack, plural((long)slack), compressed_springs(m, s)
+                    ? ", the spring ties among them IN COMPRESSION, pushing as no cable can"
+                    : "");
 }
 
 static void rep_stability(FILE *out, const tsg_step *s)
