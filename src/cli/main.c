@@ -115,7 +115,8 @@ void cli_usage(FILE *out)
 
 int cli_version(void)
 {
-    printf("tensegrity %s\n", TSG_VERSION);
+    printf("tensegrity %s (library %s)\nbackends: %s\n", TSG_VERSION, tsg_version(),
+           tsg_backends());
     return EXIT_CONVERGED;
 }
 
