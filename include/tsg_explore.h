@@ -89,6 +89,16 @@ typedef struct {
 
 /* Fills *options with the defaults above. */
 void tsg_explore_options_default(tsg_explore_options *options);
+/* For callers that do not see this struct's layout (a language binding):
+   its size in bytes, and the field called `name` set to value: "starts",
+   "seed" (a whole number up to 2^53), "threads", "method" (a tsg_method;
+   sets method_set), "max_iter", "tol", "radius" or "base_radius".
+   TSG_EINVAL for an unknown name, a fraction for a count or a value out of
+   range (as tsg_explore would refuse it), with *options unchanged and
+   message saying which. */
+size_t tsg_explore_options_size(void);
+tsg_status tsg_explore_options_set(tsg_explore_options *options, const char *name,
+                                   double value, char *message, size_t msglen);
 
 /* The start q (length 4n, output) that tsg_explore() draws as start i
    (0-based) of `problem` under `options`: the same numbers whatever the

@@ -58,6 +58,16 @@ void tsg_path_options_default(tsg_path_options *options);
    (may be NULL) names the field, its range and its value. */
 tsg_status tsg_path_options_check(const tsg_path_options *options, char *message,
                                   size_t msglen);
+/* For callers that do not see this struct's layout (a language binding):
+   its size in bytes, and the field called `name` (as above: "lambda_end",
+   "h_start", "h_max", "branch_new", "after_fold", ...; not max_points, stop
+   and stop_user) set to value, checked against its range as
+   tsg_path_options_check does.  TSG_EINVAL for an unknown name, a
+   fraction for an integer field or a value out of range, with *options
+   unchanged and message saying which. */
+size_t tsg_path_options_size(void);
+tsg_status tsg_path_options_set(tsg_path_options *options, const char *name, double value,
+                                char *message, size_t msglen);
 
 /* Kinds of event. */
 typedef enum {

@@ -636,6 +636,29 @@ static void starts_and_options(void)
     if (!p || !p25)
         goto out;
     tsg_explore_options_default(&o);
+    /* the setter by name (for bindings that do not see the struct): writes
+       the field, refuses what tsg_explore refuses, leaves the options
+       unchanged then */
+    test_int(tsg_explore_options_size() == sizeof o, 1, "tsg_explore_options_size is sizeof");
+    test_int(tsg_explore_options_set(&o, "starts", 40, msg, sizeof msg) == TSG_OK &&
+                 tsg_explore_options_set(&o, "seed", 9007199254740992.0, msg, sizeof msg) == TSG_OK &&
+                 tsg_explore_options_set(&o, "threads", 2, msg, sizeof msg) == TSG_OK &&
+                 tsg_explore_options_set(&o, "method", TSG_METHOD_SLSQP, msg, sizeof msg) == TSG_OK &&
+                 tsg_explore_options_set(&o, "tol", 1e-7, msg, sizeof msg) == TSG_OK,
+             1, "set starts, seed, threads, method, tol");
+    test_int(o.starts == 40 && o.seed == 9007199254740992ull && o.threads == 2 &&
+                 o.method_set == 1 && o.method == TSG_METHOD_SLSQP && o.tol == 1e-7,
+             1, "... the fields hold 40, 2^53, 2, slsqp (method_set 1), 1e-7");
+    test_int(tsg_explore_options_set(&o, "starts", 0, msg, sizeof msg), TSG_EINVAL,
+             "starts 0: refused (%s)", msg);
+    test_int(o.starts == 40, 1, "... and starts unchanged");
+    test_int(tsg_explore_options_set(&o, "threads", 1.5, msg, sizeof msg), TSG_EINVAL,
+             "threads 1.5: refused (%s)", msg);
+    test_int(tsg_explore_options_set(&o, "tol", -1, msg, sizeof msg), TSG_EINVAL,
+             "tol -1: refused (%s)", msg);
+    test_int(tsg_explore_options_set(&o, "colour", 1, msg, sizeof msg), TSG_EINVAL,
+             "an unknown name: refused (%s)", msg);
+    tsg_explore_options_default(&o);
     /* the unloaded prism, the center of the bases' discs */
     tsg_problem_set_steps(p, 1);
     tsg_solve(p, &r, NULL, 0);

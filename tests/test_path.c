@@ -1012,6 +1012,26 @@ static void bad_options(void)
         test_int(strstr(msg, "net force along x") != NULL, 1, "... and the message says why");
         tsg_problem_free(p);
     }
+    /* the setter by name (for bindings that do not see the struct):
+       writes the field, refuses what tsg_path_options_check refuses and
+       leaves the options unchanged then */
+    tsg_path_options_default(&po);
+    test_int(tsg_path_options_size() == sizeof po, 1, "tsg_path_options_size is sizeof");
+    test_int(tsg_path_options_set(&po, "lambda_end", 1.5, msg, sizeof msg), TSG_OK,
+             "set lambda_end 1.5");
+    test_rel(po.lambda_end, 1.5, 0, "lambda_end after the setter");
+    test_int(tsg_path_options_set(&po, "lambda_end", -1, msg, sizeof msg), TSG_EINVAL,
+             "set lambda_end -1: refused (%s)", msg);
+    test_str(msg, "path option lambda_end: expected a number > 0, got -1",
+             "... with the checker's message");
+    test_rel(po.lambda_end, 1.5, 0, "... and lambda_end unchanged");
+    test_int(tsg_path_options_set(&po, "snap_max_iter", 2.5, msg, sizeof msg), TSG_EINVAL,
+             "an integer field set to 2.5: refused (%s)", msg);
+    test_int(tsg_path_options_set(&po, "branch_new", 1, msg, sizeof msg), TSG_OK,
+             "set branch_new 1");
+    test_int(po.branch_new, 1, "branch_new after the setter");
+    test_int(tsg_path_options_set(&po, "lambda", 1, msg, sizeof msg), TSG_EINVAL,
+             "an unknown name: refused (%s)", msg);
     p = load("problems/section2_5.json");
     if (p) {
         tsg_path_options_default(&po);

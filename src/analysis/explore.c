@@ -191,6 +191,62 @@ static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t 
     return TSG_OK;
 }
 
+size_t tsg_explore_options_size(void)
+{
+    return sizeof(tsg_explore_options);
+}
+
+tsg_status tsg_explore_options_set(tsg_explore_options *o, const char *name, double value,
+                                   char *msg, size_t len)
+{
+    /* the whole-number fields and the largest value each takes */
+    static const struct {
+        const char *name;
+        double max;
+    } counts[] = { { "starts", 9007199254740992.0 }, { "seed", 9007199254740992.0 },
+                   { "threads", MAX_THREADS }, { "method", TSG_METHOD_IPOPT },
+                   { "max_iter", 2147483647.0 } };
+    tsg_explore_options saved;
+    tsg_status st;
+    size_t i;
+    if (!o || !name) {
+        tsg_say(msg, len, "no explore options or no name given");
+        return TSG_EINVAL;
+    }
+    for (i = 0; i < sizeof counts / sizeof counts[0]; i++)
+        if (strcmp(name, counts[i].name) == 0 &&
+            !(value == floor(value) && value >= 0 && value <= counts[i].max)) {
+            tsg_say(msg, len, "explore option %s: expected an integer from 0 to %.17g, got %.17g",
+                    name, counts[i].max, value);
+            return TSG_EINVAL;
+        }
+    saved = *o;
+    if (strcmp(name, "starts") == 0)
+        o->starts = (size_t)value;
+    else if (strcmp(name, "seed") == 0)
+        o->seed = (uint64_t)value;
+    else if (strcmp(name, "threads") == 0)
+        o->threads = (int)value;
+    else if (strcmp(name, "method") == 0)
+        o->method = (tsg_method)value, o->method_set = 1;
+    else if (strcmp(name, "max_iter") == 0)
+        o->max_iter = (int)value;
+    else if (strcmp(name, "tol") == 0)
+        o->tol = value;
+    else if (strcmp(name, "radius") == 0)
+        o->radius = value;
+    else if (strcmp(name, "base_radius") == 0)
+        o->base_radius = value;
+    else {
+        tsg_say(msg, len, "explore option %.80s: no such option", name);
+        return TSG_EINVAL;
+    }
+    st = check_options(o, msg, len);
+    if (st != TSG_OK)
+        *o = saved;
+    return st;
+}
+
 tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o, size_t i,
                              double *q)
 {

@@ -260,3 +260,44 @@ tsg_status tsg_path_options_check(const tsg_path_options *options, char *msg, si
     }
     return st;
 }
+
+size_t tsg_path_options_size(void)
+{
+    return sizeof(tsg_path_options);
+}
+
+tsg_status tsg_path_options_set(tsg_path_options *options, const char *name, double value,
+                                char *msg, size_t len)
+{
+    const size_t n = sizeof path_table / sizeof path_table[0];
+    size_t i;
+    if (!options || !name) {
+        tsg_say(msg, len, "no path options or no name given");
+        return TSG_EINVAL;
+    }
+    for (i = 0; i < n && strcmp(path_table[i].name, name) != 0; i++)
+        ;
+    if (i == n) {
+        tsg_say(msg, len, "path option %.80s: no such option", name);
+        return TSG_EINVAL;
+    }
+    {
+        const tsg_option_spec *o = &path_table[i];
+        char *f = (char *)options + o->offset, saved[sizeof(double)];
+        size_t size = o->type == TSG_OPT_REAL ? sizeof(double) : sizeof(int);
+        tsg_status st;
+        if (o->type != TSG_OPT_REAL && !(value == floor(value) && fabs(value) <= INTMAX)) {
+            tsg_say(msg, len, "path option %s: expected an integer, got %.17g", o->name, value);
+            return TSG_EINVAL;
+        }
+        memcpy(saved, f, size);
+        if (o->type == TSG_OPT_REAL)
+            *(double *)(void *)f = value;
+        else
+            *(int *)(void *)f = (int)value;
+        st = check_table(o, 1, options, "path option", msg, len);
+        if (st != TSG_OK)
+            memcpy(f, saved, size); /* the options stay as they were */
+        return st;
+    }
+}
