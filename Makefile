@@ -89,7 +89,7 @@ INCDIR  ?= $(PREFIX)/include
 MANDIR  ?= $(PREFIX)/share/man
 PCDIR   ?= $(LIBDIR)/pkgconfig
 
-.PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi install
+.PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi install python
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states \
      $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.1 $(BUILD)/tensegrity.pc
@@ -203,6 +203,11 @@ install: $(BUILD)/tensegrity $(BUILD)/libtensegrity.a $(BUILD)/$(SO_FILE) $(BUIL
 	install -m 644 include/*.h $(DESTDIR)$(INCDIR)/tensegrity/
 	install -m 644 $(BUILD)/tensegrity.pc $(DESTDIR)$(PCDIR)/tensegrity.pc
 	install -m 644 $(BUILD)/tensegrity.1 $(DESTDIR)$(MANDIR)/man1/tensegrity.1
+
+# The Python package (python/, docs/python.md) with a copy of the shared
+# library, into the active virtual environment or VENV (python/install.sh).
+python: $(BUILD)/$(SO_FILE)
+	@sh python/install.sh $(BUILD) $(BUILD)/$(SO_FILE)
 
 $(BUILD)/tests/%: tests/%.c $(TEST_HDR) $(BUILD)/libtensegrity.a $(HEADERS) | $(BUILD)/tests
 	$(CC) $(CFLAGS) -Isrc -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
