@@ -158,10 +158,10 @@ _libc = None
 def _c():
     global _libc
     if _libc is None:
-        try:
-            libc = ctypes.CDLL("libc.so.6")
-        except OSError:
-            libc = ctypes.CDLL(ctypes.util.find_library("c"))
+        # the process's global symbols: the free() that goes with the
+        # malloc() open_memstream uses, also when another allocator is
+        # interposed (a sanitizer's runtime preloaded)
+        libc = ctypes.CDLL(None)
         libc.open_memstream.restype = P
         libc.open_memstream.argtypes = [ctypes.POINTER(P), ctypes.POINTER(ctypes.c_size_t)]
         libc.fclose.restype = ctypes.c_int
