@@ -182,15 +182,8 @@ class Problem:
         res = ctypes.c_void_p()
         msg = ctypes.create_string_buffer(MESSAGE_SIZE)
         st = lib.tsg_solve(self._ptr(), ctypes.byref(res), msg, MESSAGE_SIZE)
-        if not res:
-            raise _error(st, "%s: %s" % (self.name, msg.value.decode() or _strerror(st)))
-        _live["result"] += 1
-        try:
-            status = lib.tsg_result_status(res)
-            doc = _document(lib.tsg_write_json, self._handle, res)
-        finally:
-            lib.tsg_result_free(res)
-            _live["result"] -= 1
+        status, doc = self._take("result", st, res, msg, lib.tsg_result_status,
+                                 lib.tsg_write_json, lib.tsg_result_free)
         for s in doc.get("steps", []):
             ties = s.get("ties", [])
             s["tie_length"] = [t.get("length") for t in ties]
@@ -217,15 +210,8 @@ class Problem:
                 raise _error(st, msg.value.decode())
         res = ctypes.c_void_p()
         st = lib.tsg_path(self._ptr(), po, ctypes.byref(res), msg, MESSAGE_SIZE)
-        if not res:
-            raise _error(st, "%s: %s" % (self.name, msg.value.decode() or _strerror(st)))
-        _live["path"] += 1
-        try:
-            status = lib.tsg_path_status(res)
-            doc = _document(lib.tsg_write_path_json, self._handle, res)
-        finally:
-            lib.tsg_path_result_free(res)
-            _live["path"] -= 1
+        status, doc = self._take("path", st, res, msg, lib.tsg_path_status,
+                                 lib.tsg_write_path_json, lib.tsg_path_result_free)
         return _finish(_arrays(doc), status, self.name, raise_on_failure)
 
     # --------------------------------------------------------- explore
@@ -257,16 +243,23 @@ class Problem:
                 raise _error(st, msg.value.decode())
         cat = ctypes.c_void_p()
         st = lib.tsg_explore(self._ptr(), eo, None, None, ctypes.byref(cat), msg, MESSAGE_SIZE)
-        if st != 0 or not cat:
-            lib.tsg_catalogue_free(cat)
-            raise _error(st, "%s: %s" % (self.name, msg.value.decode() or _strerror(st)))
-        _live["catalogue"] += 1
-        try:
-            doc = _document(lib.tsg_write_catalogue_json, self._handle, cat)
-        finally:
-            lib.tsg_catalogue_free(cat)
-            _live["catalogue"] -= 1
+        _, doc = self._take("catalogue", st, cat, msg, None, lib.tsg_write_catalogue_json,
+                            lib.tsg_catalogue_free)
         return _arrays(doc)
+
+    def _take(self, kind, st, handle, msg, status_of, writer, free):
+        """(status, document) of the object `handle` a library call made,
+        written by `writer` and freed by `free`; the error of status st
+        with the call's message if it made none."""
+        if not handle:
+            raise _error(st, "%s: %s" % (self.name, msg.value.decode() or _strerror(st)))
+        _live[kind] += 1
+        try:
+            status = status_of(handle) if status_of else st
+            return status, _document(writer, self._handle, handle)
+        finally:
+            free(handle)
+            _live[kind] -= 1
 
 
 def _finish(doc, status, name, raise_on_failure):
