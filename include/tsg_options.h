@@ -54,7 +54,9 @@ typedef enum {
    stored state gets every selected item; the states before it get only
    TSG_OUTPUT_STABILITY among them (the class, for the report of stability
    changes along the path), unless TSG_OUTPUT_STEPS asks for all at every
-   state.  A tsg_step says what it holds in `computed`. */
+   state.  A tsg_step says what it holds in `computed`.  TSG_OUTPUT_EVENTS
+   and TSG_OUTPUT_COMPARISON are items of the whole result, not of a
+   state. */
 enum {
     TSG_OUTPUT_NEWTON3 = 1u << 0,     /* Newton's-third-law balance of every
                                          strut and the reactions at the bases */
@@ -70,14 +72,21 @@ enum {
                                          tie goes slack (tsg_result_slack_event;
                                          without it the event is reported at the
                                          step's own load factor, not located) */
-    TSG_OUTPUT_ALL = (1u << 7) - 1
+    TSG_OUTPUT_COMPARISON = 1u << 7,  /* for a minimiser's path: follow it with
+                                         Newton too and compare the final
+                                         states (tsg_result_newton_comparison),
+                                         a second solve of the whole path */
+    TSG_OUTPUT_ALL = (1u << 8) - 1
 };
 
 /* The name of one output bit ("newton3", "plucker", "stability",
-   "eigenvalues", "contact", "steps", "events"; static string), NULL if not a single
-   bit; and the bit called `name`, 0 if none. */
+   "eigenvalues", "contact", "steps", "events", "comparison"; static string),
+   NULL if not a single bit; and the bit called `name`, 0 if none. */
 const char *tsg_output_name(unsigned bit);
 unsigned tsg_output_from_name(const char *name);
+/* The names of every output bit, in bit order, separated by ", " (static
+   string). */
+const char *tsg_output_list(void);
 
 /* Every tolerance and limit of the numerics, with defaults from
    tsg_options_default(). */

@@ -71,7 +71,8 @@ int main(void)
             else if (i + 1 == tsg_result_nsteps(report))
                 report_ok &= rp->computed ==
                              (TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_PLUCKER |
-                                                           TSG_OUTPUT_EVENTS));
+                                                           TSG_OUTPUT_EVENTS |
+                                                           TSG_OUTPUT_COMPARISON));
             /* the inertia's class against the eigenvalues' (unconstrained
                converged states; a constrained one always uses eigenvalues) */
             if (a->converged && !a->constrained && rp->computed == TSG_OUTPUT_STABILITY &&

@@ -487,7 +487,8 @@ static tsg_status make_worker(tsg_explorer *ex, const tsg_problem *src, worker *
     /* the class, the wrench balance and the contacts of each distinct
        equilibrium are computed once, when it is verified
        (tsg_explorer_finish), not for every start: a start computes only the
-       core (the residual that says it converged) */
+       core (the residual that says it converged), and a minimiser's start
+       no comparison with Newton (TSG_OUTPUT_COMPARISON) */
     po->output = 0;
     /* fresh Newton steps only: a start far from any equilibrium gains
        nothing from chord steps (docs/solver.md), and near one they would
@@ -1161,7 +1162,7 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     eq->pi = e->pi;
     eq->stab_class = TSG_STAB_UNKNOWN;
     eq->residual_max = eq->residual_scale = eq->newton3_max = NAN;
-    po->output = TSG_OUTPUT_ALL;
+    po->output = TSG_OUTPUT_ALL & ~(unsigned)TSG_OUTPUT_COMPARISON; /* not catalogued */
     st = tsg_problem_start_q(p, q);
     if (st == TSG_OK)
         st = tsg_solve(p, &r, NULL, 0);

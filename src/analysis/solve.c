@@ -322,6 +322,7 @@ static void compare_with_newton(const tsg_problem *p, tsg_result *r)
     np.options.method = TSG_METHOD_NEWTON;
     np.options.constraints = 0;
     np.options.output |= TSG_OUTPUT_STABILITY; /* its class, to compare */
+    np.options.output &= ~(unsigned)TSG_OUTPUT_COMPARISON;
     /* streamed: it keeps only its last two states */
     if (tsg_solve_stream(&np, NULL, NULL, &nr, NULL, 0) == TSG_EINVAL || !nr ||
         tsg_result_nsteps(nr) == 0) {
@@ -350,10 +351,11 @@ static void compare_with_newton(const tsg_problem *p, tsg_result *r)
     tsg_result_free(nr);
 }
 
-/* tsg_solve and tsg_solve_stream: set-up, start, the load steps, the
-   comparison.  Streamed, the result keeps only the window of states it
-   still needs (src/core/result.c), and on_state (may be NULL) sees each
-   state as it is complete. */
+/* tsg_solve and tsg_solve_stream: set-up, start, the load steps, and for
+   a minimiser the comparison (when the output list has it).  Streamed, the
+   result keeps only the window of states it still needs
+   (src/core/result.c), and on_state (may be NULL) sees each state as it
+   is complete. */
 static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback on_state,
                         void *user, tsg_result **out, char *msg, size_t msglen)
 {
@@ -385,7 +387,7 @@ static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback o
         tsg_result_free(run.r);
         return st;
     }
-    if (run.w.minimiser)
+    if (run.w.minimiser && (p->options.output & TSG_OUTPUT_COMPARISON))
         compare_with_newton(p, run.r);
     run.r->t_solve = tsg_seconds() - t_start - run.r->t_verify;
     *out = run.r;

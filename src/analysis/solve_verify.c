@@ -21,7 +21,7 @@ static unsigned wanted(const tsg_options *o, int last)
         want |= TSG_OUTPUT_STABILITY;
     if (!last && !(want & TSG_OUTPUT_STEPS))
         want &= TSG_OUTPUT_STABILITY;
-    return want & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_EVENTS);
+    return want & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_EVENTS | TSG_OUTPUT_COMPARISON);
 }
 
 /* The constraint forces of a constrained minimiser's state s, into *forces;

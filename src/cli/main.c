@@ -80,7 +80,8 @@ static void usage(FILE *out)
           "  --render DIR    also draw the result into DIR, as tensegrity render does\n"
           "  --output LIST   compute only these items, comma-separated (overrides the\n"
           "                  problem's \"output\"): newton3, plucker, stability,\n"
-          "                  eigenvalues, contact, steps, events; or all, or none\n"
+          "                  eigenvalues, contact, steps, events, comparison; or all,\n"
+          "                  or none\n"
           "  --max-input BYTES  read at most BYTES of the file (default 64M; k, M, G: 1024,\n"
           "                  1024^2, 1024^3; render: 1G)\n"
           "  --max-count N   accept counts (struts, ties, loads, steps) up to N (default\n"
@@ -558,7 +559,8 @@ static int parse_output(const char *list, unsigned *bits)
         }
         if (!bit) {
             usage_error("--output: unknown item '%.*s' in '%s' (known: newton3, plucker, "
-                        "stability, eigenvalues, contact, steps, events; or all, or none)",
+                        "stability, eigenvalues, contact, steps, events, comparison; or all, "
+                        "or none)",
                         (int)(len < 64 ? len : 64), p, list);
             return -1;
         }

@@ -69,10 +69,21 @@ int tsg_method_available(tsg_method method)
     return 0;
 }
 
-/* The output items, bit i named output_names[i]. */
-static const char *const output_names[] = { "newton3", "plucker",  "stability",
-                                            "eigenvalues", "contact", "steps",
-                                            "events" };
+/* The output items, bit i named output_names[i] (TSG_OUTPUT_ALL's bits);
+   OUTPUT_LIST is the same names as one string, for messages. */
+#define OUTPUT_0 "newton3"
+#define OUTPUT_1 "plucker"
+#define OUTPUT_2 "stability"
+#define OUTPUT_3 "eigenvalues"
+#define OUTPUT_4 "contact"
+#define OUTPUT_5 "steps"
+#define OUTPUT_6 "events"
+#define OUTPUT_7 "comparison"
+static const char *const output_names[] = { OUTPUT_0, OUTPUT_1, OUTPUT_2, OUTPUT_3,
+                                            OUTPUT_4, OUTPUT_5, OUTPUT_6, OUTPUT_7 };
+#define OUTPUT_LIST                                                                            \
+    OUTPUT_0 ", " OUTPUT_1 ", " OUTPUT_2 ", " OUTPUT_3 ", " OUTPUT_4 ", " OUTPUT_5 ", " OUTPUT_6 \
+             ", " OUTPUT_7
 
 const char *tsg_output_name(unsigned bit)
 {
@@ -81,6 +92,11 @@ const char *tsg_output_name(unsigned bit)
         if (bit == 1u << i)
             return output_names[i];
     return NULL;
+}
+
+const char *tsg_output_list(void)
+{
+    return OUTPUT_LIST;
 }
 
 unsigned tsg_output_from_name(const char *name)

@@ -131,8 +131,7 @@ void tsg_option_range(const tsg_option_spec *o, char *buf, size_t len)
     case TSG_OPT_METHOD: snprintf(buf, len, "a method: %s", tsg_method_list()); break;
     case TSG_OPT_PREDICTOR: snprintf(buf, len, "\"quadratic\", \"secant\" or \"none\""); break;
     case TSG_OPT_OUTPUT:
-        snprintf(buf, len, "a list of output names (newton3, plucker, stability, eigenvalues, "
-                           "contact, steps, events)");
+        snprintf(buf, len, "a list of output names (%s)", tsg_output_list());
         break;
     }
 }

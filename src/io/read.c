@@ -1294,7 +1294,7 @@ static int read_start(reader *r, const cJSON *v, const path *at, const path *roo
 /* ------------------------------------------------------------------------ */
 /* Output list                                                               */
 
-#define OUTPUT_NAMES "newton3, plucker, stability, eigenvalues, contact, steps, events"
+#define OUTPUT_NAMES "newton3, plucker, stability, eigenvalues, contact, steps, events, comparison"
 
 /* "output": the TSG_OUTPUT_* items to compute, by name, each at most once. */
 static int read_output(reader *r, const cJSON *v, const path *at, tsg_options *o)
