@@ -11,9 +11,10 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "core/status_impl.h"
+#include "analysis/driver.h"
 #include "analysis/explore_impl.h"
-#include "core/problem_impl.h" /* the problem's start (no public getter yet) */
+#include "core/status_impl.h"
+#include "core/problem_impl.h" /* the problem's model and options */
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -122,22 +123,12 @@ static void draw_start(const tsg_model *m, const tsg_explore_options *o, const d
     }
 }
 
-/* The problem's start state (Yin's unloaded prism or the given q); why
-   (may be NULL) receives the reason Yin's prism does not exist. */
-static tsg_status start_state(const tsg_problem *p, double *q, char *why, size_t whylen)
+/* The problem's start state (tsg_driver_start): TSG_EINVAL if there is
+   none, TSG_EDOMAIN if Yin's equations have no solution (msg says why). */
+static tsg_status start_state(const tsg_problem *p, double *q, char *msg, size_t len)
 {
-    const size_t nq = TSG_QPS * tsg_model_nstruts(p->model);
-    if (p->start == TSG_START_UNLOADED) {
-        const tsg_prism *pr = tsg_model_prism(p->model);
-        if (!pr)
-            return TSG_EINVAL;
-        return tsg_yin_explain(pr, &p->options, q, NULL, why, whylen) == TSG_OK ? TSG_OK
-                                                                              : TSG_EDOMAIN;
-    }
-    if (!p->q0)
-        return TSG_EINVAL;
-    memcpy(q, p->q0, nq * sizeof *q);
-    return TSG_OK;
+    const tsg_status st = tsg_driver_start(p, q, NULL, msg, len);
+    return st == TSG_OK || st == TSG_EINVAL ? st : TSG_EDOMAIN;
 }
 
 static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t len)
@@ -505,9 +496,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     tsg_explorer *ex;
     tsg_explore_options d;
     tsg_status st;
+    tsg_options defaults;
     size_t j;
     int t;
-    char why[400] = "";
 
     if (!out)
         return TSG_EINVAL;
@@ -522,14 +513,10 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     }
     st = check_options(opt, msg, msglen);
     if (st == TSG_OK)
-        st = tsg_options_check(&p->options, msg, msglen);
+        st = tsg_driver_check(p, msg, msglen);
     if (st != TSG_OK)
         return st;
-    for (j = 0; j < tsg_model_nstruts(p->model); j++)
-        if (!(tsg_model_length(p->model, j) > 0)) {
-            tsg_say(msg, msglen, "strut %zu has no length", j + 1);
-            return TSG_EINVAL;
-        }
+    tsg_options_default(&defaults);
     ex = calloc(1, sizeof *ex);
     if (!ex)
         goto oom;
@@ -541,8 +528,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->nfree = tsg_model_nfree(p->model);
     ex->stride = REC_Q + ex->nq;
     ex->lmax = tsg_model_longest(p->model);
-    if (ex->o.radius == 0) /* the file's solver.contact_radius, as solve's check */
-        ex->o.radius = (p->options.contact_radius > 0 ? p->options.contact_radius : 0.01) *
+    if (ex->o.radius == 0) /* the file's solver.contact_radius, or its default */
+        ex->o.radius = (p->options.contact_radius > 0 ? p->options.contact_radius
+                                                      : defaults.contact_radius) *
                        ex->lmax;
     if (ex->o.threads == 0) {
         long c = sysconf(_SC_NPROCESSORS_ONLN);
@@ -556,11 +544,8 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->pw = malloc(6 * ex->n * sizeof *ex->pw);
     if (!ex->q0 || !ex->lv || !ex->moment || !ex->cq || !ex->pw)
         goto oom;
-    st = start_state(p, ex->q0, why, sizeof why);
+    st = start_state(p, ex->q0, msg, msglen);
     if (st != TSG_OK) {
-        tsg_say(msg, msglen, st == TSG_EINVAL ? "the problem has no start state"
-                                              : "Yin's unloaded prism (eqs. 3.16-3.18): %s",
-                why);
         tsg_explorer_free(ex);
         return st;
     }
