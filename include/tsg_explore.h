@@ -5,7 +5,6 @@
 #ifndef TSG_EXPLORE_H
 #define TSG_EXPLORE_H
 
-#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -82,9 +81,13 @@ typedef struct {
     double radius;          /* strut radius of the contact check; 0: the
                                problem's solver.contact_radius (default 0.01)
                                times the longest strut (default 0) */
-    /* stopping: the workers stop taking starts when *stop becomes non-zero
-       (a SIGINT handler may set it); NULL: never */
-    volatile sig_atomic_t *stop;
+    /* stopping early: the workers call stop(stop_user) before each start
+       (stop NULL: never), and a non-zero return stops them taking starts,
+       as tsg_path_options.stop does; the function may read a flag that a
+       signal handler sets.  It is called from the worker threads at once:
+       it must be safe to call so (reading a volatile sig_atomic_t is) */
+    int (*stop)(void *stop_user);
+    void *stop_user;
 } tsg_explore_options;
 
 /* Fills *options with the defaults above. */
@@ -158,7 +161,8 @@ typedef struct {
     double radius;         /* strut radius used */
     double lmax;           /* longest strut */
     tsg_explore_options options; /* as given, with defaults resolved
-                                    (radius, threads) and stop = NULL */
+                                    (radius, threads) and stop, stop_user
+                                    NULL */
 } tsg_catalogue_info;
 
 size_t tsg_catalogue_count(const tsg_catalogue *catalogue);
@@ -176,8 +180,8 @@ void tsg_catalogue_timing(const tsg_catalogue *catalogue, double *solve_seconds,
 
 /* Progress: called from the calling thread after each block of starts is
    merged, with the number of starts merged, the total and the distinct
-   equilibria so far.  A non-zero return stops the exploration as *stop
-   does. */
+   equilibria so far.  A non-zero return stops the exploration as
+   options.stop does. */
 typedef int (*tsg_explore_progress)(size_t done, size_t total, size_t found, void *user);
 
 /* Explores `problem` (borrowed, read only) from options->starts starts

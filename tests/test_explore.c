@@ -662,6 +662,13 @@ static void example3(void)
 
 /* ---------------- starts, stopping, options ---------------- */
 
+/* tsg_explore_options.stop that stops before the first start. */
+static int stop_at_once(void *user)
+{
+    (void)user;
+    return 1;
+}
+
 static int stop_after_first(size_t done, size_t total, size_t found, void *user)
 {
     (void)done, (void)total, (void)found;
@@ -678,7 +685,6 @@ static void starts_and_options(void)
     char msg[256];
     size_t i, j;
     int ok = 1, calls = 0;
-    volatile sig_atomic_t stop = 1;
     tsg_result *r = NULL;
     if (!p || !p25)
         goto out;
@@ -710,9 +716,9 @@ static void starts_and_options(void)
 
     /* stopping */
     o.starts = 100;
-    o.stop = &stop;
+    o.stop = stop_at_once;
     test_int(tsg_explore(p25, &o, NULL, NULL, &c, msg, sizeof msg), TSG_OK,
-             "stop flag set before the start: still a catalogue");
+             "stop function true before the start: still a catalogue");
     if (c) {
         tsg_catalogue_info in;
         tsg_catalogue_info_get(c, &in);

@@ -58,6 +58,7 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->symmetry = TSG_SYMMETRY_NONE;
     o->radius = 0;
     o->stop = NULL;
+    o->stop_user = NULL;
 }
 
 /* ------------------------------------------------------------ the starts */
@@ -343,7 +344,7 @@ void tsg_explorer_stop(tsg_explorer *ex)
 
 static int stopped(tsg_explorer *ex)
 {
-    return atomic_load(&ex->stop_req) || (ex->o.stop && *ex->o.stop);
+    return atomic_load(&ex->stop_req) || (ex->o.stop && ex->o.stop(ex->o.stop_user));
 }
 
 void tsg_explorer_free(tsg_explorer *ex)
@@ -769,8 +770,8 @@ static int wait_block(run_state *rs, size_t k)
         struct timespec until;
         if (stopped(rs->ex) && rs->inflight == 0)
             break;
-        /* the stop flag is set by a signal handler, which wakes nobody:
-           look again every 50 ms */
+        /* the stop function may read a flag that a signal handler sets,
+           which wakes nobody: look again every 50 ms */
         clock_gettime(CLOCK_REALTIME, &until);
         until.tv_nsec += 50000000L;
         if (until.tv_nsec >= 1000000000L)
@@ -1260,6 +1261,7 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.lmax = ex->lmax;
     c->info.options = ex->o;
     c->info.options.stop = NULL;
+    c->info.options.stop_user = NULL;
     c->t_verify = tsg_seconds() - t0;
     *out = c;
     return TSG_OK;

@@ -34,7 +34,7 @@ typedef tsg_status (*tsg_explorer_consume)(tsg_explorer *ex, size_t block, const
                                            void *user);
 
 /* Computes blocks first, first + stride, first + 2 stride, ... with the
-   threads.  Stops early when *stop is set or progress asks: the starts
+   threads.  Stops early when options.stop or progress asks: the starts
    being solved are finished, the rest of their blocks marked "not
    attempted", and the blocks not begun are not handed to consume. */
 tsg_status tsg_explorer_run(tsg_explorer *ex, size_t first, size_t stride,
@@ -53,7 +53,7 @@ void tsg_explorer_set_progress(tsg_explorer *ex, tsg_explore_progress progress, 
 tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *message,
                                size_t msglen);
 
-/* Asks the run to stop (as *options->stop does). */
+/* Asks the run to stop (as options->stop does). */
 void tsg_explorer_stop(tsg_explorer *ex);
 
 #endif /* TSG_EXPLORE_IMPL_H */

@@ -1838,7 +1838,7 @@ static int explore_main(int argc, char **argv)
     t1 = now_ms();
     bar.on = cli.progress && rank == 0 && isatty(STDERR_FILENO);
     bar.t0 = bar.last = t1;
-    cli.o.stop = &interrupted;
+    cli.o.stop = stop_requested;
     catch_stop_signals(old, NULL);
     results = results_stream();
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
