@@ -1012,6 +1012,31 @@ static void bad_options(void)
         test_int(strstr(msg, "net force along x") != NULL, 1, "... and the message says why");
         tsg_problem_free(p);
     }
+    /* a strut of no length (a model made by hand, its lengths never set):
+       the path refuses it on entry with tsg_solve's message, the drivers'
+       one check (src/analysis/driver.c) */
+    {
+        tsg_model *m = tsg_model_alloc(3);
+        double q[12] = { 0 };
+        char smsg[128] = "";
+        tsg_result *sr = NULL;
+        p = m ? tsg_problem_alloc(m) : NULL;
+        if (p && tsg_problem_start_q(p, q) == TSG_OK) {
+            tsg_path_options_default(&po);
+            test_int(tsg_path(p, &po, &r, msg, sizeof msg), TSG_EINVAL,
+                     "a strut of no length is refused (%s)", msg);
+            test_int(tsg_solve(p, &sr, smsg, sizeof smsg), TSG_EINVAL,
+                     "... as tsg_solve refuses it (%s)", smsg);
+            test_int(strcmp(msg, smsg) == 0 && strstr(msg, "no length") != NULL, 1,
+                     "... with the same message");
+            test_int(r == NULL, 1, "... and no result");
+        } else {
+            test_int(0, 1, "a model of 3 struts and a given start");
+            if (!p)
+                tsg_model_free(m);
+        }
+        tsg_problem_free(p);
+    }
     p = load("problems/section2_5.json");
     if (p) {
         tsg_path_options_default(&po);

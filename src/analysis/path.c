@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/driver.h"
 #include "core/status_impl.h"
 #include "core/problem_impl.h"
 #include "linalg/dense.h"
@@ -1802,385 +1803,446 @@ static double align_start(const tsg_model *m, const tsg_options *o, const double
     return best;
 }
 
-tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_result **out,
-                    char *msg, size_t msglen)
-{
+/* ------------------------------------------------------------ the driver */
+
+/* One run of tsg_path: what its phases share.  The workspace of the
+   corrector, the spectrum and the events is w (pw above); this holds the
+   run's own state. */
+typedef struct {
+    const tsg_problem *p;
     const tsg_model *m;
     const tsg_options *o;
-    tsg_path_result *r = NULL;
+    tsg_path_options po; /* as given, event_tol resolved */
+    tsg_path_result *r;
     pw w;
-    unsigned char *active = NULL;
-    double *q = NULL, *q1 = NULL, *T = NULL, lambda = 0, h, yin[4];
-    size_t n, nq, i, gauge[3], ng, stepwise = 0;
-    unsigned rigid;
-    int start_turns = 0;
-    tsg_status st = TSG_OK;
-    tsg_path_options resolved;
+    size_t nq;
+    double *q, *q1;      /* the current point; the trial point (nq each) */
+    double *T;           /* 3 nq: the rigid tangents of the start */
+    unsigned char *active; /* nq: step_resolve's mask */
+    double lambda, h;    /* the current load factor; the next step's length */
+    size_t stepwise;     /* loads that turn in steps (at each s/N) */
+    tsg_status st;       /* a failure's status (TSG_ENOMEM, ...) */
+} path_run;
 
-    memset(&w, 0, sizeof w);
-    if (!out)
-        return TSG_EINVAL;
-    *out = NULL;
-    if (!p) {
-        tsg_say(msg, msglen, "no problem given");
-        return TSG_EINVAL;
-    }
+/* What one load step leaves the driver to do. */
+enum { STEP_ON, STEP_END, STEP_FAIL };
+
+/* Set-up: the checks on entry (tsg_driver_check, tsg_path_options_check),
+   the options resolved, the run's buffers and result, and the refusal of
+   slots.  TSG_OK, or the status with msg saying why. */
+static tsg_status path_setup(path_run *run, const tsg_problem *p, const tsg_path_options *po,
+                             char *msg, size_t msglen)
+{
+    size_t i;
+    tsg_path_result *r;
+    if (!p)
+        return tsg_driver_check(p, msg, msglen);
     if (tsg_path_options_check(po, msg, msglen) != TSG_OK ||
-        tsg_options_check(&p->options, msg, msglen) != TSG_OK)
+        tsg_driver_check(p, msg, msglen) != TSG_OK)
         return TSG_EINVAL;
-    resolved = *po;
-    if (resolved.event_tol == 0)
-        resolved.event_tol = p->options.event_tol;
-    po = &resolved;
-    m = p->model;
-    o = &p->options;
-    n = tsg_model_nstruts(m);
-    nq = TSG_QPS * n;
-    q = calloc(nq, sizeof *q);
-    q1 = calloc(nq, sizeof *q1);
-    T = calloc(3 * nq, sizeof *T);
-    active = calloc(nq, 1);
-    r = calloc(1, sizeof *r);
-    if (!q || !q1 || !T || !active || !r) {
-        st = TSG_ENOMEM;
-        goto fail;
-    }
-    r->model = tsg_model_copy(m);
-    if (!r->model) {
-        st = TSG_ENOMEM;
-        goto fail;
-    }
-    r->follower = tsg_model_nfollower(m) > 0;
-    for (i = 0; i < nq; i++)
-        if (isfinite(tsg_model_lower(m)[i]) || isfinite(tsg_model_upper(m)[i])) {
+    run->p = p;
+    run->po = *po;
+    if (run->po.event_tol == 0)
+        run->po.event_tol = p->options.event_tol;
+    run->m = p->model;
+    run->o = &p->options;
+    run->nq = TSG_QPS * tsg_model_nstruts(run->m);
+    run->q = calloc(run->nq, sizeof *run->q);
+    run->q1 = calloc(run->nq, sizeof *run->q1);
+    run->T = calloc(3 * run->nq, sizeof *run->T);
+    run->active = calloc(run->nq, 1);
+    run->r = r = calloc(1, sizeof *r);
+    if (!run->q || !run->q1 || !run->T || !run->active || !r)
+        return TSG_ENOMEM;
+    r->model = tsg_model_copy(run->m);
+    if (!r->model)
+        return TSG_ENOMEM;
+    r->follower = tsg_model_nfollower(run->m) > 0;
+    for (i = 0; i < run->nq; i++)
+        if (isfinite(tsg_model_lower(run->m)[i]) || isfinite(tsg_model_upper(run->m)[i])) {
             /* a slot is a bound: the path would go through its walls */
             tsg_say(msg, msglen, "strut %zu's base is in a slot: tensegrity path does not "
                     "follow bounds (tensegrity solve with a minimiser does)", i / TSG_QPS + 1);
-            st = TSG_EINVAL;
-            goto fail;
+            return TSG_EINVAL;
         }
-    if (p->start == TSG_START_UNLOADED) {
-        if (!tsg_model_prism(m)) {
-            tsg_say(msg, msglen, "start \"unloaded\" needs a prism");
-            st = TSG_EINVAL;
-            goto fail;
-        }
-        char why[400];
-        st = tsg_yin_explain(tsg_model_prism(m), o, q, yin, why, sizeof why);
-        if (st != TSG_OK) {
-            tsg_say(msg, msglen, "Yin's unloaded prism (eqs. 3.16-3.18): %s",
-                    why[0] ? why : tsg_strerror(st));
-            goto fail;
-        }
-    } else {
-        memcpy(q, p->q0, nq * sizeof *q);
+    for (i = 0; i < tsg_model_nloads(run->m); i++) {
+        const tsg_load *l = tsg_model_load(run->m, i);
+        run->stepwise += l->kind == TSG_LOAD_TURNING && l->follow == TSG_FOLLOW_STEPS;
     }
-    st = tsg_problem_check_start(p, q, msg, msglen);
-    if (st != TSG_OK)
-        goto fail;
+    return TSG_OK;
+}
+
+/* The rigid motions of the load at factor 1 into *rigid, and the start
+   turned to where the load leaves it if it turns freely at zero load only
+   (align_start; *turns set).  TSG_EINVAL if a net horizontal force meets
+   bases free to slide that way. */
+static tsg_status path_rigid(path_run *run, unsigned *rigid, int *turns, char *msg,
+                             size_t msglen)
+{
+    const size_t n = tsg_model_nstruts(run->m), nq = run->nq;
+    double *lv1 = calloc(2 * TSG_LV * n, sizeof *lv1), *zero = lv1 + TSG_LV * n;
+    unsigned rigid0;
+    tsg_status st = TSG_OK;
+    if (!lv1)
+        return TSG_ENOMEM;
     /* the load at factor 1; a turning load that follows in steps (the
        thesis') takes its direction from the start, and from the state at
-       each step's load factor s/N on (below) */
-    {
-        double *lv1 = calloc(2 * TSG_LV * n, sizeof *lv1), *zero = lv1 + TSG_LV * n;
-        unsigned rigid0;
-        if (!lv1) {
-            st = TSG_ENOMEM;
-            goto fail;
-        }
-        tsg_model_load_vector(m, 1.0, q, lv1);
-        rigid = tsg_rigid_modes(m, lv1, o->sym_tol);
-        rigid0 = tsg_rigid_modes(m, zero, o->sym_tol);
-        if (rigid0 & ~rigid & 3u) {
-            /* a net horizontal force on a structure free to slide that way */
-            tsg_say(msg, msglen, "the load has a net force along %s and every base is free to "
-                    "slide that way: there is no equilibrium under any load",
-                    rigid0 & ~rigid & 1u ? "x" : "y");
-            free(lv1);
-            st = TSG_EINVAL;
-            goto fail;
-        }
-        if (rigid0 & ~rigid & 4u) {
-            /* the structure turns freely at zero load but not under it:
-               the start is a branch point (every turn of it an
-               equilibrium), and the path leaves it along the load alone
-               from the turn where the load's moment about z vanishes */
-            r->start_turn = align_start(m, o, lv1, zero, q, q1, T + nq, T + 2 * nq);
-            r->start_turns = start_turns = 1;
-        }
-        free(lv1);
+       each step's load factor s/N on (path_turn_loads) */
+    tsg_model_load_vector(run->m, 1.0, run->q, lv1);
+    *rigid = tsg_rigid_modes(run->m, lv1, run->o->sym_tol);
+    rigid0 = tsg_rigid_modes(run->m, zero, run->o->sym_tol);
+    if (rigid0 & ~*rigid & 3u) {
+        /* a net horizontal force on a structure free to slide that way */
+        tsg_say(msg, msglen, "the load has a net force along %s and every base is free to "
+                "slide that way: there is no equilibrium under any load",
+                rigid0 & ~*rigid & 1u ? "x" : "y");
+        st = TSG_EINVAL;
+    } else if (rigid0 & ~*rigid & 4u) {
+        /* the structure turns freely at zero load but not under it: the
+           start is a branch point (every turn of it an equilibrium), and
+           the path leaves it along the load alone from the turn where the
+           load's moment about z vanishes */
+        run->r->start_turn = align_start(run->m, run->o, lv1, zero, run->q, run->q1,
+                                         run->T + nq, run->T + 2 * nq);
+        run->r->start_turns = *turns = 1;
     }
-    ng = tsg_rigid_gauge(m, q, rigid, T, gauge);
-    if (!pw_alloc(&w, m, rigid, ng)) {
-        st = TSG_ENOMEM;
-        goto fail;
-    }
-    gauge_set(&w, gauge);
-    w.o = o, w.po = po;
-    w.radius = o->contact_radius * w.lmax;
-    w.start_turns = start_turns;
-    tsg_model_load_vector(m, 1.0, q, w.lv1);
-    memcpy(w.qref, q, nq * sizeof *q);
+    free(lv1);
+    return st;
+}
+
+/* Start: the problem's start state (tsg_driver_start) checked, its rigid
+   motions and their gauge, the workspace, the start made an equilibrium at
+   zero load and stored as the first point, and the first tangent. */
+static tsg_status path_start(path_run *run, char *msg, size_t msglen)
+{
+    pw *w = &run->w;
+    double yin[4];
+    size_t gauge[3], ng;
+    unsigned rigid = 0;
+    int turns = 0;
+    tsg_status st = tsg_driver_start(run->p, run->q, yin, msg, msglen);
+    if (st == TSG_OK)
+        st = tsg_problem_check_start(run->p, run->q, msg, msglen);
+    if (st == TSG_OK)
+        st = path_rigid(run, &rigid, &turns, msg, msglen);
+    if (st != TSG_OK)
+        return st;
+    ng = tsg_rigid_gauge(run->m, run->q, rigid, run->T, gauge);
+    if (!pw_alloc(w, run->m, rigid, ng))
+        return TSG_ENOMEM;
+    gauge_set(w, gauge);
+    w->o = run->o, w->po = &run->po;
+    w->radius = run->o->contact_radius * w->lmax;
+    w->start_turns = turns;
+    tsg_model_load_vector(run->m, 1.0, run->q, w->lv1);
+    memcpy(w->qref, run->q, run->nq * sizeof *run->q);
     /* the start: an equilibrium at lambda = 0 */
-    if (correct(&w, q, &lambda, NULL, q, 0.0) < 0) {
+    if (correct(w, run->q, &run->lambda, NULL, run->q, 0.0) < 0) {
         tsg_say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could "
                              "not make it one");
-        st = TSG_ENOCONV;
-        goto fail;
+        return TSG_ENOCONV;
     }
-    if (!push_point(r, &w, q, lambda, 0, 0)) {
-        st = TSG_ENOMEM;
-        goto fail;
-    }
-    if (start_turns) {
+    if (!push_point(run->r, w, run->q, run->lambda, 0, 0))
+        return TSG_ENOMEM;
+    if (turns) {
         /* the first step in the load alone (its corrector keeps lambda at
            the predicted load factor): the tangent at the start is not
            defined, the start's turn being free at zero load */
-        memset(w.tau, 0, (w.na + 1) * sizeof *w.tau);
-        w.tau[w.na] = 1;
-    } else if (!tangent(&w, q, lambda, NULL, w.tau)) {
+        memset(w->tau, 0, (w->na + 1) * sizeof *w->tau);
+        w->tau[w->na] = 1;
+    } else if (!tangent(w, run->q, run->lambda, NULL, w->tau)) {
         tsg_say(msg, msglen, "the path cannot start: the system is singular at zero load (no "
                              "stiffness holds the start; give ties, or fix the free coordinates)");
-        st = TSG_ESINGULAR;
-        goto fail;
+        return TSG_ESINGULAR;
     }
-    h = po->h_start;
-    r->status = TSG_OK;
-    {
-        size_t k;
-        for (k = 0; k < tsg_model_nloads(m); k++) {
-            const tsg_load *l = tsg_model_load(m, k);
-            stepwise += l->kind == TSG_LOAD_TURNING && l->follow == TSG_FOLLOW_STEPS;
-        }
+    run->h = run->po.h_start;
+    run->r->status = TSG_OK;
+    return TSG_OK;
+}
+
+/* The path stopped without converging at the current point: r's status
+   and message set (fmt with the numbers a and b, or a alone); STEP_END,
+   or STEP_FAIL out of memory. */
+static int path_unconverged(path_run *run, const char *fmt, double a, double b)
+{
+    if (!stop_unconverged(run->r, &run->w, run->q, run->lambda)) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
     }
-    while (lambda < po->lambda_end * (1 - po->event_tol)) {
-        const tsg_path_point *prev;
-        double lp, l1, hs = h, lstop = po->lambda_end;
-        int it, final = 0, at_step = 0;
-        if (stepwise) {
-            /* the next step's load factor s/N, where the directions of the
-               loads that turn in steps are updated, as tsg_solve does */
-            const double N = (double)tsg_problem_steps(p);
-            const double next = (floor(lambda * N * (1 + po->event_tol)) + 1) / N;
-            if (next < lstop * (1 - po->event_tol)) {
-                lstop = next;
-                at_step = 1;
-            }
-        }
-        if (po->stop && po->stop(po->stop_user)) {
-            r->status = TSG_ENOCONV;
-            r->interrupted = 1;
-            snprintf(r->message, sizeof r->message, "INTERRUPTED at load factor %.10g: the "
-                     "path is kept up to there", lambda);
-            break;
-        }
-        /* the held coordinates must still fix the rigid motions here */
-        if (gauge_check(&w, q, w.tau) < 0) {
-            if (!stop_unconverged(r, &w, q, lambda)) {
-                st = TSG_ENOMEM;
-                goto fail;
-            }
-            snprintf(r->message, sizeof r->message,
-                     "at load factor %.10g no choice of coordinates fixes the rigid "
-                     "motions", lambda);
-            break;
-        }
-        if (r->np >= po->max_points) {
-            r->status = TSG_ENOCONV;
-            snprintf(r->message, sizeof r->message, "the path reached %zu points at load "
-                     "factor %.6g without reaching %.6g", po->max_points, lambda,
-                     po->lambda_end);
-            break;
-        }
-        /* predictor; the last step lands on lambda_end (or the step's load
-           factor) exactly */
-        lp = lambda + hs * w.tau[w.na];
-        if (lp > lstop && w.tau[w.na] > 0) {
-            hs = (lstop - lambda) / w.tau[w.na];
-            final = 1;
-        }
-        memcpy(q1, q, nq * sizeof *q);
-        for (i = 0; i < w.na; i++)
-            q1[w.act[i]] += hs * w.tau[i];
-        l1 = lambda + hs * w.tau[w.na];
-        memcpy(w.qs, q1, nq * sizeof *q1);
-        it = final ? correct(&w, q1, &l1, NULL, w.qs, lstop)
-                   : correct(&w, q1, &l1, w.tau, w.qs, l1);
-        if (it < 0) {
-            h = 0.5 * hs;
-            if (h < po->h_min) {
-                if (!stop_unconverged(r, &w, q, lambda)) {
-                    st = TSG_ENOMEM;
-                    goto fail;
-                }
-                snprintf(r->message, sizeof r->message,
-                         "the step fell below %.3g at load factor %.10g: Newton's corrector "
-                         "does not converge beyond it", po->h_min, lambda);
-                break;
-            }
-            continue;
-        }
-        if (final) {
-            /* the last point was corrected at lambda_end, not on the
-               arclength plane: its arclength is its projection on the
-               tangent (the events' brackets are measured in it) */
-            hs = w.tau[w.na] * (l1 - lambda);
-            for (i = 0; i < w.na; i++)
-                hs += w.tau[i] * (q1[w.act[i]] - q[w.act[i]]) / (w.sc[i] * w.sc[i]);
-        }
-        if (!tangent(&w, q1, l1, w.tau, w.tau1)) {
-            h = 0.5 * hs;
-            continue;
-        }
-        prev = &r->pts[r->np - 1];
-        {
-            /* every event between the accepted points, in order of arclength */
-            int ev = step_events(&w, r, prev, q, lambda, q1, l1, it, hs);
-            if (ev != EV_RETRY)
-                w.retries = 0;
-            if (ev < 0) {
-                st = TSG_ENOMEM;
-                goto fail;
-            }
-            if (ev == EV_STOP) {
-                const tsg_event *f = &r->ev[r->ne - 1];
-                r->status = TSG_ENOCONV;
-                snprintf(r->message, sizeof r->message,
-                         "a fold of the follower load at load factor %.10g: past it there is "
-                         "no nearby equilibrium, and without a potential the state the "
-                         "structure snaps to is a question of its dynamics (--after-fold "
-                         "follow goes on along the branch)", f->load_factor);
-                break;
-            }
-            if (ev == EV_RETRY) {
-                h = 0.5 * hs;
-                continue;
-            }
-            if (ev == EV_NOSNAP) {
-                const tsg_event *f = &r->ev[r->ne - 1];
-                r->status = TSG_ENOCONV;
-                if (f->snap)
-                    snprintf(r->message, sizeof r->message,
-                             "at the fold at load factor %.10g the structure snaps through to a "
-                             "stable state that is not physically valid (%s%.4g%s): the path "
-                             "does not go on from it (--after-fold follow follows the branch "
-                             "past the fold%s)", f->load_factor,
-                             f->snap_min_z < 0 ? "its lowest top is below the floor, at z = "
-                                               : "its lowest top at z = ",
-                             f->snap_min_z, f->snap_touching ? "; struts touch" : "",
-                             (o->constraints & TSG_CON_GROUND) && f->snap_min_z < 0
-                                 ? "; with solver.ground, tensegrity solve with a minimiser "
-                                   "finds where it comes to rest on the floor"
-                                 : "");
-                else if (f->snap_turns)
-                    snprintf(r->message, sizeof r->message,
-                             "at the fold at load factor %.10g the structure snaps through and "
-                             "does not settle: struts turn through full turns back to the "
-                             "fold's shape with Pi lower by %.6g, the loads working over each "
-                             "turn (--after-fold follow follows the branch past the fold)",
-                             f->load_factor, -f->snap_turn_pi);
-                else
-                    snprintf(r->message, sizeof r->message,
-                             "at the fold at load factor %.10g the structure snaps through, and "
-                             "the minimisation of Pi found no stable state to settle in "
-                             "(--after-fold follow follows the branch past the fold)",
-                             f->load_factor);
-                break;
-            }
-            if (ev == EV_FLOOR) {
-                const tsg_event *f = &r->ev[r->ne - 1];
-                r->status = TSG_ENOCONV;
-                snprintf(r->message, sizeof r->message,
-                         "the top of strut %zu reaches the floor at load factor %.10g: with "
-                         "solver.ground the floor holds it there, a constraint the path does "
-                         "not follow (tensegrity solve with a minimiser does)",
-                         f->which + 1, f->load_factor);
-                break;
-            }
-            if (ev == EV_LOOP) {
-                const tsg_event *f = &r->ev[r->ne - 1];
-                r->status = TSG_ENOCONV;
-                snprintf(r->message, sizeof r->message,
-                         "the path came back to the fold at load factor %.10g that it passed "
-                         "before: it is a closed loop that does not reach load factor %.6g",
-                         f->load_factor, po->lambda_end);
-                break;
-            }
-            if (ev == EV_JUMPED) {
-                /* snapped through a fold, or switched branch: q, lambda and
-                   the tangent are the new branch's */
-                memcpy(q, w.qnew, nq * sizeof *q);
-                lambda = w.lnew;
-                h = po->h_start;
-                continue;
-            }
-            if (ev == EV_FOUND) {
-                memcpy(q, q1, nq * sizeof *q);
-                lambda = l1;
-                memcpy(w.tau, w.tau1, (w.na + 1) * sizeof *w.tau);
-                if (lambda < 0) {
-                    r->status = TSG_ENOCONV;
-                    snprintf(r->message, sizeof r->message,
-                             "the path turned back to zero load");
-                    break;
-                }
-                continue;
-            }
-        }
-        if (!push_point(r, &w, q1, l1, it, hs)) {
-            st = TSG_ENOMEM;
-            goto fail;
-        }
-        memcpy(q, q1, nq * sizeof *q);
-        lambda = l1;
-        memcpy(w.tau, w.tau1, (w.na + 1) * sizeof *w.tau);
-        if (it <= po->easy_iter)
-            h = fmin(hs * po->grow, po->h_max);
-        if (final && at_step) {
-            /* step s reached: the turning loads now point as this state
-               says, so it is no longer an equilibrium; corrected at the
-               same load factor, as tsg_solve's next step starts from it */
-            memcpy(w.qref, q, nq * sizeof *q);
-            if (!w.follower)
-                tsg_model_load_vector(m, 1.0, q, w.lv1);
-            memcpy(q1, q, nq * sizeof *q);
-            l1 = lambda;
-            it = step_resolve(&w, m, active, q1, lambda);
-            if (it < 0 || !tangent(&w, q1, l1, NULL, w.tau)) {
-                if (!stop_unconverged(r, &w, q, lambda)) {
-                    st = TSG_ENOMEM;
-                    goto fail;
-                }
-                snprintf(r->message, sizeof r->message,
-                         "at load factor %.10g the turning loads took their new directions "
-                         "and Newton found no equilibrium there", lambda);
-                break;
-            }
-            if (!push_point(r, &w, q1, l1, it, 0)) {
-                st = TSG_ENOMEM;
-                goto fail;
-            }
-            memcpy(q, q1, nq * sizeof *q);
-            h = po->h_start;
-            continue;
-        }
-        if (final)
-            break;
-        if (lambda < 0) {
+    snprintf(run->r->message, sizeof run->r->message, fmt, a, b);
+    return STEP_END;
+}
+
+/* The reasons to stop before a step: the caller's stop function, a gauge
+   that no longer fixes the rigid motions, the limit on points.  STEP_ON to
+   go on. */
+static int path_stop_before(path_run *run)
+{
+    tsg_path_result *r = run->r;
+    if (run->po.stop && run->po.stop(run->po.stop_user)) {
+        r->status = TSG_ENOCONV;
+        r->interrupted = 1;
+        snprintf(r->message, sizeof r->message, "INTERRUPTED at load factor %.10g: the "
+                 "path is kept up to there", run->lambda);
+        return STEP_END;
+    }
+    /* the held coordinates must still fix the rigid motions here */
+    if (gauge_check(&run->w, run->q, run->w.tau) < 0)
+        return path_unconverged(run, "at load factor %.10g no choice of coordinates fixes "
+                                     "the rigid motions", run->lambda, 0);
+    if (r->np >= run->po.max_points) {
+        r->status = TSG_ENOCONV;
+        snprintf(r->message, sizeof r->message, "the path reached %zu points at load "
+                 "factor %.6g without reaching %.6g", run->po.max_points, run->lambda,
+                 run->po.lambda_end);
+        return STEP_END;
+    }
+    return STEP_ON;
+}
+
+/* The message of a step's event that ends the path (EV_STOP, EV_NOSNAP,
+   EV_FLOOR, EV_LOOP; f the event), and r's status TSG_ENOCONV. */
+static void path_event_end(path_run *run, int ev, const tsg_event *f)
+{
+    tsg_path_result *r = run->r;
+    r->status = TSG_ENOCONV;
+    if (ev == EV_STOP)
+        snprintf(r->message, sizeof r->message,
+                 "a fold of the follower load at load factor %.10g: past it there is "
+                 "no nearby equilibrium, and without a potential the state the "
+                 "structure snaps to is a question of its dynamics (--after-fold "
+                 "follow goes on along the branch)", f->load_factor);
+    else if (ev == EV_NOSNAP && f->snap)
+        snprintf(r->message, sizeof r->message,
+                 "at the fold at load factor %.10g the structure snaps through to a "
+                 "stable state that is not physically valid (%s%.4g%s): the path "
+                 "does not go on from it (--after-fold follow follows the branch "
+                 "past the fold%s)", f->load_factor,
+                 f->snap_min_z < 0 ? "its lowest top is below the floor, at z = "
+                                   : "its lowest top at z = ",
+                 f->snap_min_z, f->snap_touching ? "; struts touch" : "",
+                 (run->o->constraints & TSG_CON_GROUND) && f->snap_min_z < 0
+                     ? "; with solver.ground, tensegrity solve with a minimiser "
+                       "finds where it comes to rest on the floor"
+                     : "");
+    else if (ev == EV_NOSNAP && f->snap_turns)
+        snprintf(r->message, sizeof r->message,
+                 "at the fold at load factor %.10g the structure snaps through and "
+                 "does not settle: struts turn through full turns back to the "
+                 "fold's shape with Pi lower by %.6g, the loads working over each "
+                 "turn (--after-fold follow follows the branch past the fold)",
+                 f->load_factor, -f->snap_turn_pi);
+    else if (ev == EV_NOSNAP)
+        snprintf(r->message, sizeof r->message,
+                 "at the fold at load factor %.10g the structure snaps through, and "
+                 "the minimisation of Pi found no stable state to settle in "
+                 "(--after-fold follow follows the branch past the fold)",
+                 f->load_factor);
+    else if (ev == EV_FLOOR)
+        snprintf(r->message, sizeof r->message,
+                 "the top of strut %zu reaches the floor at load factor %.10g: with "
+                 "solver.ground the floor holds it there, a constraint the path does "
+                 "not follow (tensegrity solve with a minimiser does)",
+                 f->which + 1, f->load_factor);
+    else
+        snprintf(r->message, sizeof r->message,
+                 "the path came back to the fold at load factor %.10g that it passed "
+                 "before: it is a closed loop that does not reach load factor %.6g",
+                 f->load_factor, run->po.lambda_end);
+}
+
+/* Events: every event between the point (q, lambda) and the corrected
+   trial (q1, l1), found by step_events; it iterations, hs the step's
+   arclength.  STEP_ON with *done 1 when the events decided the step
+   (a retry, a jump, a stop at an event), *done 0 when the trial is to be
+   accepted as it is. */
+static int path_events(path_run *run, double l1, int it, double hs, int *done)
+{
+    pw *w = &run->w;
+    tsg_path_result *r = run->r;
+    const size_t nq = run->nq;
+    int ev = step_events(w, r, &r->pts[r->np - 1], run->q, run->lambda, run->q1, l1, it, hs);
+    *done = 1;
+    if (ev != EV_RETRY)
+        w->retries = 0;
+    if (ev < 0) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
+    }
+    if (ev == EV_STOP || ev == EV_NOSNAP || ev == EV_FLOOR || ev == EV_LOOP) {
+        path_event_end(run, ev, &r->ev[r->ne - 1]);
+        return STEP_END;
+    }
+    if (ev == EV_RETRY) {
+        run->h = 0.5 * hs;
+        return STEP_ON;
+    }
+    if (ev == EV_JUMPED) {
+        /* snapped through a fold, or switched branch: q, lambda and
+           the tangent are the new branch's */
+        memcpy(run->q, w->qnew, nq * sizeof *run->q);
+        run->lambda = w->lnew;
+        run->h = run->po.h_start;
+        return STEP_ON;
+    }
+    if (ev == EV_FOUND) {
+        memcpy(run->q, run->q1, nq * sizeof *run->q);
+        run->lambda = l1;
+        memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
+        if (run->lambda < 0) {
             r->status = TSG_ENOCONV;
             snprintf(r->message, sizeof r->message, "the path turned back to zero load");
-            break;
+            return STEP_END;
+        }
+        return STEP_ON;
+    }
+    *done = 0;
+    return STEP_ON;
+}
+
+/* At a step's load factor s/N, reached: the turning loads now point as
+   the current state says, so it is no longer an equilibrium; corrected at
+   the same load factor, as tsg_solve's next step starts from it. */
+static int path_turn_loads(path_run *run)
+{
+    pw *w = &run->w;
+    const size_t nq = run->nq;
+    double l1;
+    int it;
+    memcpy(w->qref, run->q, nq * sizeof *run->q);
+    if (!w->follower)
+        tsg_model_load_vector(run->m, 1.0, run->q, w->lv1);
+    memcpy(run->q1, run->q, nq * sizeof *run->q);
+    l1 = run->lambda;
+    it = step_resolve(w, run->m, run->active, run->q1, run->lambda);
+    if (it < 0 || !tangent(w, run->q1, l1, NULL, w->tau))
+        return path_unconverged(run, "at load factor %.10g the turning loads took their new "
+                                     "directions and Newton found no equilibrium there",
+                                run->lambda, 0);
+    if (!push_point(run->r, w, run->q1, l1, it, 0)) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
+    }
+    memcpy(run->q, run->q1, nq * sizeof *run->q);
+    run->h = run->po.h_start;
+    return STEP_ON;
+}
+
+/* Load step: the predictor (the last step lands on lambda_end, or on the
+   next step's load factor, exactly), Newton's corrector, the tangent, the
+   events, and the new point stored (verified by push_point) with the next
+   step's length. */
+static int path_load_step(path_run *run)
+{
+    pw *w = &run->w;
+    const tsg_path_options *po = &run->po;
+    const size_t nq = run->nq;
+    double *q = run->q, *q1 = run->q1;
+    double lp, l1, hs = run->h, lstop = po->lambda_end;
+    size_t i;
+    int it, final = 0, at_step = 0, rc, done;
+    if (run->stepwise) {
+        /* the next step's load factor s/N, where the directions of the
+           loads that turn in steps are updated, as tsg_solve does */
+        const double N = (double)tsg_problem_steps(run->p);
+        const double next = (floor(run->lambda * N * (1 + po->event_tol)) + 1) / N;
+        if (next < lstop * (1 - po->event_tol)) {
+            lstop = next;
+            at_step = 1;
         }
     }
-    pw_free(&w);
-    free(q), free(q1), free(T), free(active);
-    *out = r;
-    return r->status;
-fail:
-    if (st == TSG_ENOMEM)
-        tsg_say(msg, msglen, "out of memory");
-    pw_free(&w);
-    free(q), free(q1), free(T), free(active);
-    tsg_path_result_free(r);
-    return st;
+    if ((rc = path_stop_before(run)) != STEP_ON)
+        return rc;
+    lp = run->lambda + hs * w->tau[w->na];
+    if (lp > lstop && w->tau[w->na] > 0) {
+        hs = (lstop - run->lambda) / w->tau[w->na];
+        final = 1;
+    }
+    memcpy(q1, q, nq * sizeof *q);
+    for (i = 0; i < w->na; i++)
+        q1[w->act[i]] += hs * w->tau[i];
+    l1 = run->lambda + hs * w->tau[w->na];
+    memcpy(w->qs, q1, nq * sizeof *q1);
+    it = final ? correct(w, q1, &l1, NULL, w->qs, lstop) : correct(w, q1, &l1, w->tau, w->qs, l1);
+    if (it < 0) {
+        run->h = 0.5 * hs;
+        if (run->h < po->h_min)
+            return path_unconverged(run, "the step fell below %.3g at load factor %.10g: "
+                                         "Newton's corrector does not converge beyond it",
+                                    po->h_min, run->lambda);
+        return STEP_ON;
+    }
+    if (final) {
+        /* the last point was corrected at lambda_end, not on the
+           arclength plane: its arclength is its projection on the
+           tangent (the events' brackets are measured in it) */
+        hs = w->tau[w->na] * (l1 - run->lambda);
+        for (i = 0; i < w->na; i++)
+            hs += w->tau[i] * (q1[w->act[i]] - q[w->act[i]]) / (w->sc[i] * w->sc[i]);
+    }
+    if (!tangent(w, q1, l1, w->tau, w->tau1)) {
+        run->h = 0.5 * hs;
+        return STEP_ON;
+    }
+    rc = path_events(run, l1, it, hs, &done);
+    if (done)
+        return rc;
+    if (!push_point(run->r, w, q1, l1, it, hs)) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
+    }
+    memcpy(q, q1, nq * sizeof *q);
+    run->lambda = l1;
+    memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
+    if (it <= po->easy_iter)
+        run->h = fmin(hs * po->grow, po->h_max);
+    if (final && at_step)
+        return path_turn_loads(run);
+    if (final)
+        return STEP_END;
+    if (run->lambda < 0) {
+        run->r->status = TSG_ENOCONV;
+        snprintf(run->r->message, sizeof run->r->message, "the path turned back to zero load");
+        return STEP_END;
+    }
+    return STEP_ON;
+}
+
+static void path_run_free(path_run *run)
+{
+    pw_free(&run->w);
+    free(run->q), free(run->q1), free(run->T), free(run->active);
+}
+
+/* tsg_path: set-up, start, the load steps (each with its events) until
+   lambda_end or a stop. */
+tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_result **out,
+                    char *msg, size_t msglen)
+{
+    path_run run;
+    tsg_status st;
+    int rc = STEP_ON;
+
+    memset(&run, 0, sizeof run);
+    if (!out)
+        return TSG_EINVAL;
+    *out = NULL;
+    st = path_setup(&run, p, po, msg, msglen);
+    if (st == TSG_OK)
+        st = path_start(&run, msg, msglen);
+    while (st == TSG_OK && rc == STEP_ON &&
+           run.lambda < run.po.lambda_end * (1 - run.po.event_tol))
+        rc = path_load_step(&run);
+    if (st == TSG_OK && rc == STEP_FAIL)
+        st = run.st;
+    if (st != TSG_OK) {
+        if (st == TSG_ENOMEM)
+            tsg_say(msg, msglen, "out of memory");
+        path_run_free(&run);
+        tsg_path_result_free(run.r);
+        return st;
+    }
+    path_run_free(&run);
+    *out = run.r;
+    return run.r->status;
 }
