@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "analysis/driver.h"
+#include "core/model_impl.h"
 #include "core/status_impl.h"
 #include "core/problem_impl.h"
 #include "linalg/dense.h"
@@ -115,115 +116,146 @@ typedef struct {
 } event_pick;
 
 
+/* The continuation's workspace, allocated once per path (pw_alloc), in
+   parts: the coordinates, the rigid motions, the load, the corrector, the
+   tangents, the spectrum and the events. */
 typedef struct {
-    const tsg_model *m;
-    const tsg_options *o;
-    const tsg_path_options *po;
-    size_t n, nq, na, nf;
     size_t *act;   /* na active (free, not gauge) coordinates */
     double *sc;    /* na scales: 1 for angles, the longest strut for bases */
     size_t *fr;    /* nf free coordinates: the active ones and the gauge,
                       whose residuals are verified too */
+    double *scf;   /* nf scales of the free coordinates (as sc) */
+    size_t *b0, *b1; /* nf: the first and one past the last free coordinate
+                        of each one's strut (the metric's blocks) */
+} pw_vars;
+
+typedef struct {
     unsigned rigid;   /* the rigid motions of the load (tsg_rigid_modes) */
     size_t gauge[3], ng; /* the coordinates held to fix them */
     double *T;       /* 3 nq: the rigid tangents (tsg_rigid_gauge's workspace) */
+    double *Tq, *Rq;   /* 3 nf each: the scaled tangents' QR, and R */
+    double *qrtau; /* ng */
+} pw_rigid;
+
+typedef struct {
     double *lv1;   /* the load at factor 1 */
     double *lv, *zero;
+    double *qref;    /* the start: where loads that turn in steps are held */
+    int follower;    /* follower loads: no potential, non-symmetric Jacobian */
+    double *K;       /* nq^2: the follower's load stiffness */
+} pw_load;
+
+typedef struct {
     double *g, *g0, *g1, *H;
     double *J, *rhs, *dy; /* (na + 1)^2, na + 1, na + 1 */
     size_t *perm;  /* na + 1: the LU of the bordered matrix */
+    size_t *perma; /* na: LU of the Jacobian on the moved coordinates */
+    double *qs, *qt, *qt2; /* state scratch (nq) */
+    double *qs2;   /* the corrector's state before a step */
+} pw_corr;
+
+typedef struct {
+    double *tau, *tau1, *taus; /* tangents (na + 1), scaled */
+    double *tturn;   /* na + 1: the tangent at a trial point of a fold */
+} pw_tan;
+
+typedef struct {
     double *Ha, *evec, *eval; /* na^2, na^2, na */
-    double *scf;   /* nf scales of the free coordinates (as sc) */
     double *Hs;    /* nf^2: the Hessian on the free coordinates in the
                       metric's coordinates (spectrum()) */
     double *Li;    /* nf^2: L^-1, L the Cholesky factor of that metric */
-    size_t *b0, *b1; /* nf: the first and one past the last free coordinate
-                        of each one's strut (the metric's blocks) */
     double *Zq;    /* nf^2: Q of the QR of the scaled rigid tangents; its last
                       na columns Z span their orthogonal complement */
     double *Mz;    /* nf na: Hs Z */
     double *vec;   /* nf na: the eigenvectors of spectrum(), S Z y (physical
                       units, orthogonal to the rigid motions in the scaled
                       metric) */
-    double *Tq, *Rq;   /* 3 nf each: the scaled tangents' QR, and R */
-    double *qrtau; /* ng */
     tsg_eigen_ws *ew; /* of order na */
-    double *qs, *qt, *qt2; /* state scratch (nq) */
-    double *tau, *tau1, *taus; /* tangents (na + 1), scaled */
+} pw_spec;
+
+typedef struct {
     double *tl;    /* tie lengths */
-    double *qs2;   /* the corrector's state before a step */
     double *shp;   /* 12 n: the bases and tops of two states (shape_distance) */
     double *qlo, *tlo, *tau1s; /* locate: the bracket's near end, its tangent */
     double *pe, *pa; /* bases and tops (3n each), for the contact events */
     double *cv;      /* 3 (n^2 + nties n): the contact functions at the path
                         point, at the new point, at a trial of locate() */
     int cv_fresh;    /* the first block is that of the current path point */
-    double lmax;     /* the longest strut */
     event_pick *cand; /* candidate events of one step */
     double *qnew, lnew; /* the state the path goes on from after a jump */
-    int follower;    /* follower loads: no potential, non-symmetric Jacobian */
-    double *tturn;   /* na + 1: the tangent at a trial point of a fold */
-    double *qref;    /* the start: where loads that turn in steps are held */
-    double *K;       /* nq^2: the follower's load stiffness */
-    size_t *perma; /* na: LU of the Jacobian on the moved coordinates */
     double radius;   /* strut radius: contact_radius times the longest strut */
     int start_turns; /* the structure turns freely at zero load, not under it */
     int retries;     /* times the current step was halved to locate an event */
+} pw_events;
+
+typedef struct {
+    const tsg_model *m;
+    const tsg_options *o;
+    const tsg_path_options *po;
+    size_t n, nq, na, nf;
+    double lmax;     /* the longest strut */
+    pw_vars vars;
+    pw_rigid rig;
+    pw_load load;
+    pw_corr corr;
+    pw_tan tan;
+    pw_spec spec;
+    pw_events ev;
 } pw;
 
 static void pw_free(pw *w)
 {
-    free(w->act);
-    free(w->sc);
-    free(w->fr);
-    free(w->T);
-    free(w->lv1);
-    free(w->lv);
-    free(w->zero);
-    free(w->g);
-    free(w->g0);
-    free(w->g1);
-    free(w->H);
-    free(w->J);
-    free(w->rhs);
-    free(w->dy);
-    free(w->perm);
-    free(w->Ha);
-    free(w->evec);
-    free(w->eval);
-    free(w->scf);
-    free(w->Hs);
-    free(w->Li);
-    free(w->b0);
-    free(w->b1);
-    free(w->Zq);
-    free(w->Mz);
-    free(w->vec);
-    free(w->Tq);
-    free(w->Rq);
-    free(w->qrtau);
-    tsg_eigen_ws_free(w->ew);
-    free(w->qs);
-    free(w->qt);
-    free(w->qt2);
-    free(w->tau);
-    free(w->tau1);
-    free(w->taus);
-    free(w->tl);
-    free(w->qs2);
-    free(w->shp);
-    free(w->qlo);
-    free(w->tlo);
-    free(w->tau1s);
-    free(w->pe);
-    free(w->pa);
-    free(w->cv);
-    free(w->cand);
-    free(w->qnew);
-    free(w->qref);
-    free(w->tturn);
-    free(w->K);
-    free(w->perma);
+    free(w->vars.act);
+    free(w->vars.sc);
+    free(w->vars.fr);
+    free(w->rig.T);
+    free(w->load.lv1);
+    free(w->load.lv);
+    free(w->load.zero);
+    free(w->corr.g);
+    free(w->corr.g0);
+    free(w->corr.g1);
+    free(w->corr.H);
+    free(w->corr.J);
+    free(w->corr.rhs);
+    free(w->corr.dy);
+    free(w->corr.perm);
+    free(w->spec.Ha);
+    free(w->spec.evec);
+    free(w->spec.eval);
+    free(w->vars.scf);
+    free(w->spec.Hs);
+    free(w->spec.Li);
+    free(w->vars.b0);
+    free(w->vars.b1);
+    free(w->spec.Zq);
+    free(w->spec.Mz);
+    free(w->spec.vec);
+    free(w->rig.Tq);
+    free(w->rig.Rq);
+    free(w->rig.qrtau);
+    tsg_eigen_ws_free(w->spec.ew);
+    free(w->corr.qs);
+    free(w->corr.qt);
+    free(w->corr.qt2);
+    free(w->tan.tau);
+    free(w->tan.tau1);
+    free(w->tan.taus);
+    free(w->ev.tl);
+    free(w->corr.qs2);
+    free(w->ev.shp);
+    free(w->ev.qlo);
+    free(w->ev.tlo);
+    free(w->ev.tau1s);
+    free(w->ev.pe);
+    free(w->ev.pa);
+    free(w->ev.cv);
+    free(w->ev.cand);
+    free(w->ev.qnew);
+    free(w->load.qref);
+    free(w->tan.tturn);
+    free(w->load.K);
+    free(w->corr.perma);
 }
 
 /* The workspace of a path on model m whose rigid motions `rigid` are fixed
@@ -231,87 +263,89 @@ static void pw_free(pw *w)
    those; gauge_set() says which). */
 static int pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
 {
-    size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, i, nf = 0, na;
-    for (i = 0; i < nq; i++)
-        nf += !(tsg_model_fixed(m, i / TSG_QPS) & (1u << (i % TSG_QPS)));
-    na = nf - ng;
+    const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nf = tsg_model_nfree(m),
+                 na = nf - ng;
+    size_t i;
     w->m = m, w->n = n, w->nq = nq, w->na = na, w->nf = nf;
-    w->rigid = rigid, w->ng = ng;
-    w->act = malloc((na ? na : 1) * sizeof *w->act);
-    w->sc = malloc((na ? na : 1) * sizeof *w->sc);
-    w->fr = malloc((nf ? nf : 1) * sizeof *w->fr);
-    w->T = calloc(3 * nq, sizeof *w->T);
-    w->lv1 = calloc(TSG_LV * n, sizeof *w->lv1);
-    w->lv = calloc(TSG_LV * n, sizeof *w->lv);
-    w->zero = calloc(TSG_LV * n, sizeof *w->zero);
-    w->g = calloc(nq, sizeof *w->g);
-    w->g0 = calloc(nq, sizeof *w->g0);
-    w->g1 = calloc(nq, sizeof *w->g1);
-    w->H = calloc(nq * nq, sizeof *w->H);
-    w->J = calloc((na + 1) * (na + 1), sizeof *w->J);
-    w->rhs = calloc(na + 1, sizeof *w->rhs);
-    w->dy = calloc(na + 1, sizeof *w->dy);
-    w->perm = calloc(na + 1, sizeof *w->perm);
-    w->Ha = calloc(na ? na * na : 1, sizeof *w->Ha);
-    w->scf = calloc(nf ? nf : 1, sizeof *w->scf);
-    w->Hs = calloc(nf ? nf * nf : 1, sizeof *w->Hs);
-    w->Li = calloc(nf ? nf * nf : 1, sizeof *w->Li);
-    w->b0 = calloc(nf ? nf : 1, sizeof *w->b0);
-    w->b1 = calloc(nf ? nf : 1, sizeof *w->b1);
-    w->Zq = calloc(nf ? nf * nf : 1, sizeof *w->Zq);
-    w->Mz = calloc(nf && na ? nf * na : 1, sizeof *w->Mz);
-    w->vec = calloc(nf && na ? nf * na : 1, sizeof *w->vec);
-    w->Tq = calloc(3 * (nf ? nf : 1), sizeof *w->Tq);
-    w->Rq = calloc(3 * (nf ? nf : 1), sizeof *w->Rq);
-    w->qrtau = ng ? calloc(ng, sizeof *w->qrtau) : NULL;
-    w->evec = calloc(na ? na * na : 1, sizeof *w->evec);
-    w->eval = calloc(na ? na : 1, sizeof *w->eval);
-    w->ew = tsg_eigen_ws_alloc(na ? na : 1);
-    w->qs = calloc(nq, sizeof *w->qs);
-    w->qt = calloc(nq, sizeof *w->qt);
-    w->qt2 = calloc(nq, sizeof *w->qt2);
-    w->tau = calloc(na + 1, sizeof *w->tau);
-    w->tau1 = calloc(na + 1, sizeof *w->tau1);
-    w->taus = calloc(na + 1, sizeof *w->taus);
-    w->tl = calloc(tsg_model_nties(m) + 1, sizeof *w->tl);
-    w->qs2 = calloc(nq, sizeof *w->qs2);
-    w->shp = calloc(12 * n, sizeof *w->shp);
-    w->qlo = calloc(nq, sizeof *w->qlo);
-    w->tlo = calloc(na + 1, sizeof *w->tlo);
-    w->tau1s = calloc(na + 1, sizeof *w->tau1s);
-    w->pe = calloc(3 * n, sizeof *w->pe);
-    w->pa = calloc(3 * n, sizeof *w->pa);
+    w->rig.rigid = rigid, w->rig.ng = ng;
+    w->vars.act = malloc((na ? na : 1) * sizeof *w->vars.act);
+    w->vars.sc = malloc((na ? na : 1) * sizeof *w->vars.sc);
+    w->vars.fr = malloc((nf ? nf : 1) * sizeof *w->vars.fr);
+    w->rig.T = calloc(3 * nq, sizeof *w->rig.T);
+    w->load.lv1 = calloc(TSG_LV * n, sizeof *w->load.lv1);
+    w->load.lv = calloc(TSG_LV * n, sizeof *w->load.lv);
+    w->load.zero = calloc(TSG_LV * n, sizeof *w->load.zero);
+    w->corr.g = calloc(nq, sizeof *w->corr.g);
+    w->corr.g0 = calloc(nq, sizeof *w->corr.g0);
+    w->corr.g1 = calloc(nq, sizeof *w->corr.g1);
+    w->corr.H = calloc(nq * nq, sizeof *w->corr.H);
+    w->corr.J = calloc((na + 1) * (na + 1), sizeof *w->corr.J);
+    w->corr.rhs = calloc(na + 1, sizeof *w->corr.rhs);
+    w->corr.dy = calloc(na + 1, sizeof *w->corr.dy);
+    w->corr.perm = calloc(na + 1, sizeof *w->corr.perm);
+    w->spec.Ha = calloc(na ? na * na : 1, sizeof *w->spec.Ha);
+    w->vars.scf = calloc(nf ? nf : 1, sizeof *w->vars.scf);
+    w->spec.Hs = calloc(nf ? nf * nf : 1, sizeof *w->spec.Hs);
+    w->spec.Li = calloc(nf ? nf * nf : 1, sizeof *w->spec.Li);
+    w->vars.b0 = calloc(nf ? nf : 1, sizeof *w->vars.b0);
+    w->vars.b1 = calloc(nf ? nf : 1, sizeof *w->vars.b1);
+    w->spec.Zq = calloc(nf ? nf * nf : 1, sizeof *w->spec.Zq);
+    w->spec.Mz = calloc(nf && na ? nf * na : 1, sizeof *w->spec.Mz);
+    w->spec.vec = calloc(nf && na ? nf * na : 1, sizeof *w->spec.vec);
+    w->rig.Tq = calloc(3 * (nf ? nf : 1), sizeof *w->rig.Tq);
+    w->rig.Rq = calloc(3 * (nf ? nf : 1), sizeof *w->rig.Rq);
+    w->rig.qrtau = ng ? calloc(ng, sizeof *w->rig.qrtau) : NULL;
+    w->spec.evec = calloc(na ? na * na : 1, sizeof *w->spec.evec);
+    w->spec.eval = calloc(na ? na : 1, sizeof *w->spec.eval);
+    w->spec.ew = tsg_eigen_ws_alloc(na ? na : 1);
+    w->corr.qs = calloc(nq, sizeof *w->corr.qs);
+    w->corr.qt = calloc(nq, sizeof *w->corr.qt);
+    w->corr.qt2 = calloc(nq, sizeof *w->corr.qt2);
+    w->tan.tau = calloc(na + 1, sizeof *w->tan.tau);
+    w->tan.tau1 = calloc(na + 1, sizeof *w->tan.tau1);
+    w->tan.taus = calloc(na + 1, sizeof *w->tan.taus);
+    w->ev.tl = calloc(tsg_model_nties(m) + 1, sizeof *w->ev.tl);
+    w->corr.qs2 = calloc(nq, sizeof *w->corr.qs2);
+    w->ev.shp = calloc(12 * n, sizeof *w->ev.shp);
+    w->ev.qlo = calloc(nq, sizeof *w->ev.qlo);
+    w->ev.tlo = calloc(na + 1, sizeof *w->ev.tlo);
+    w->ev.tau1s = calloc(na + 1, sizeof *w->ev.tau1s);
+    w->ev.pe = calloc(3 * n, sizeof *w->ev.pe);
+    w->ev.pa = calloc(3 * n, sizeof *w->ev.pa);
     {
         /* ties, tops, strut pairs, tie-strut pairs and one eigenvalue */
         size_t nt = tsg_model_nties(m), ncand = nt + n + n * n + nt * n + 1;
-        w->cand = calloc(ncand, sizeof *w->cand);
-        w->cv = calloc(3 * (n * n + nt * n), sizeof *w->cv);
+        w->ev.cand = calloc(ncand, sizeof *w->ev.cand);
+        w->ev.cv = calloc(3 * (n * n + nt * n), sizeof *w->ev.cv);
     }
-    w->qnew = calloc(nq, sizeof *w->qnew);
-    w->qref = calloc(nq, sizeof *w->qref);
-    w->tturn = calloc(na + 1, sizeof *w->tturn);
-    w->follower = tsg_model_nfollower(m) > 0;
-    w->K = calloc(w->follower ? nq * nq : 1, sizeof *w->K);
-    w->perma = calloc(na ? na : 1, sizeof *w->perma);
-    if (!w->cv || !w->qref || !w->tturn || !w->K || !w->perma || !w->cand || !w->qnew || !w->pe || !w->pa || !w->tl || !w->qs2 || !w->shp || !w->qlo || !w->tlo || !w->tau1s || !w->act || !w->sc || !w->lv1 || !w->lv || !w->zero || !w->g || !w->g0 || !w->g1 ||
-        !w->H || !w->J || !w->rhs || !w->dy || !w->perm || !w->Ha || !w->evec || !w->eval ||
-        !w->ew || !w->qs || !w->qt || !w->qt2 || !w->tau || !w->tau1 || !w->taus || !w->fr ||
-        !w->T || !w->scf || !w->Hs || !w->Li || !w->b0 || !w->b1 || !w->Zq || !w->Mz || !w->vec || !w->Tq || !w->Rq ||
-        (ng && !w->qrtau))
+    w->ev.qnew = calloc(nq, sizeof *w->ev.qnew);
+    w->load.qref = calloc(nq, sizeof *w->load.qref);
+    w->tan.tturn = calloc(na + 1, sizeof *w->tan.tturn);
+    w->load.follower = tsg_model_nfollower(m) > 0;
+    w->load.K = calloc(w->load.follower ? nq * nq : 1, sizeof *w->load.K);
+    w->corr.perma = calloc(na ? na : 1, sizeof *w->corr.perma);
+    if (!w->ev.cv || !w->load.qref || !w->tan.tturn || !w->load.K || !w->corr.perma ||
+        !w->ev.cand || !w->ev.qnew || !w->ev.pe || !w->ev.pa || !w->ev.tl || !w->corr.qs2 ||
+        !w->ev.shp || !w->ev.qlo || !w->ev.tlo || !w->ev.tau1s || !w->vars.act || !w->vars.sc ||
+        !w->load.lv1 || !w->load.lv || !w->load.zero || !w->corr.g || !w->corr.g0 ||
+        !w->corr.g1 || !w->corr.H || !w->corr.J || !w->corr.rhs || !w->corr.dy ||
+        !w->corr.perm || !w->spec.Ha || !w->spec.evec || !w->spec.eval || !w->spec.ew ||
+        !w->corr.qs || !w->corr.qt || !w->corr.qt2 || !w->tan.tau || !w->tan.tau1 ||
+        !w->tan.taus || !w->vars.fr || !w->rig.T || !w->vars.scf || !w->spec.Hs ||
+        !w->spec.Li || !w->vars.b0 || !w->vars.b1 || !w->spec.Zq || !w->spec.Mz ||
+        !w->spec.vec || !w->rig.Tq || !w->rig.Rq || (ng && !w->rig.qrtau))
         return 0;
     w->lmax = tsg_model_longest(m);
-    for (i = 0, nf = 0; i < nq; i++)
-        if (!(tsg_model_fixed(m, i / TSG_QPS) & (1u << (i % TSG_QPS)))) {
-            w->scf[nf] = (i % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
-            w->fr[nf++] = i;
-        }
+    tsg_model_active(m, NULL, 0, NULL, w->vars.fr);
+    for (i = 0; i < nf; i++)
+        w->vars.scf[i] = (w->vars.fr[i] % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
     for (i = 0; i < nf; i++) {
         size_t a = i, b = i;
-        while (a > 0 && w->fr[a - 1] / TSG_QPS == w->fr[i] / TSG_QPS)
+        while (a > 0 && w->vars.fr[a - 1] / TSG_QPS == w->vars.fr[i] / TSG_QPS)
             a--;
-        while (b < nf && w->fr[b] / TSG_QPS == w->fr[i] / TSG_QPS)
+        while (b < nf && w->vars.fr[b] / TSG_QPS == w->vars.fr[i] / TSG_QPS)
             b++;
-        w->b0[i] = a, w->b1[i] = b;
+        w->vars.b0[i] = a, w->vars.b1[i] = b;
     }
     return 1;
 }
@@ -323,31 +357,31 @@ static double scaled_norm(const pw *w, const double *v);
 static void gauge_set(pw *w, const size_t *gauge)
 {
     size_t i, g, na = 0;
-    for (g = 0; g < w->ng; g++)
-        w->gauge[g] = gauge[g];
+    for (g = 0; g < w->rig.ng; g++)
+        w->rig.gauge[g] = gauge[g];
     for (i = 0; i < w->nf; i++) {
-        size_t c = w->fr[i];
+        size_t c = w->vars.fr[i];
         int held = 0;
-        for (g = 0; g < w->ng; g++)
+        for (g = 0; g < w->rig.ng; g++)
             held |= gauge[g] == c;
         if (held)
             continue;
-        w->act[na] = c;
-        w->sc[na++] = (c % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
+        w->vars.act[na] = c;
+        w->vars.sc[na++] = (c % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
     }
 }
 
 /* The largest residual (tsg_residual, written from the tie forces: the
    verification's) over every free coordinate, the gauge's included, at q
-   under w->lv into *fmax, its yardstick into *scale.  Returns the status. */
+   under w->load.lv into *fmax, its yardstick into *scale.  Returns the status. */
 static tsg_status free_residual(pw *w, const double *q, double *fmx, double *scale)
 {
-    double *f = w->qt2;
+    double *f = w->corr.qt2;
     size_t i;
-    tsg_status st = tsg_residual(w->m, w->lv, q, f, scale);
+    tsg_status st = tsg_residual(w->m, w->load.lv, q, f, scale);
     *fmx = 0;
     for (i = 0; st == TSG_OK && i < w->nf; i++)
-        *fmx = fmax(*fmx, fabs(f[w->fr[i]]));
+        *fmx = fmax(*fmx, fabs(f[w->vars.fr[i]]));
     if (st == TSG_OK && !isfinite(*fmx))
         st = TSG_EDOMAIN;
     return st;
@@ -365,23 +399,23 @@ static tsg_status free_residual(pw *w, const double *q, double *fmx, double *sca
    no gauge fixes the motions at q. */
 static int gauge_check(pw *w, const double *q, double *tau)
 {
-    size_t best[3], k = w->ng, i, g, c;
+    size_t best[3], k = w->rig.ng, i, g, c;
     double t[3], A[9], x[3], nrm;
-    double *full = w->qt;
-    if (k == 0 || tsg_rigid_gauge_quality(w->m, q, w->rigid, w->gauge, k, w->T) >=
+    double *full = w->corr.qt;
+    if (k == 0 || tsg_rigid_gauge_quality(w->m, q, w->rig.rigid, w->rig.gauge, k, w->rig.T) >=
                       w->o->gauge_tol)
         return 0;
-    if (tsg_rigid_gauge(w->m, q, w->rigid, w->T, best) != k)
+    if (tsg_rigid_gauge(w->m, q, w->rig.rigid, w->rig.T, best) != k)
         return -1;
     if (tau) {
         memset(full, 0, w->nq * sizeof *full);
         for (i = 0; i < w->na; i++)
-            full[w->act[i]] = tau[i];
-        tsg_rigid_tangents(w->m, q, w->rigid, w->T);
+            full[w->vars.act[i]] = tau[i];
+        tsg_rigid_tangents(w->m, q, w->rig.rigid, w->rig.T);
         for (g = 0; g < k; g++) {
             t[g] = -full[best[g]];
             for (c = 0; c < k; c++)
-                A[g * k + c] = w->T[best[g] * k + c];
+                A[g * k + c] = w->rig.T[best[g] * k + c];
         }
         /* k <= 3: Gaussian elimination with partial pivoting */
         for (c = 0; c < k; c++) {
@@ -413,10 +447,10 @@ static int gauge_check(pw *w, const double *q, double *tau)
         }
         for (i = 0; i < w->nq; i++)
             for (c = 0; c < k; c++)
-                full[i] += w->T[i * k + c] * x[c];
+                full[i] += w->rig.T[i * k + c] * x[c];
         gauge_set(w, best);
         for (i = 0; i < w->na; i++)
-            tau[i] = full[w->act[i]];
+            tau[i] = full[w->vars.act[i]];
         nrm = scaled_norm(w, tau);
         if (!(nrm > 0) || !isfinite(nrm))
             return -1;
@@ -439,25 +473,25 @@ static tsg_status evaluate(pw *w, const double *q, double lambda, int hess)
 {
     size_t k;
     tsg_status st = TSG_OK;
-    if (w->follower)
-        st = tsg_follower_load_vector(w->m, 1.0, w->qref, q, w->lv1);
+    if (w->load.follower)
+        st = tsg_follower_load_vector(w->m, 1.0, w->load.qref, q, w->load.lv1);
     if (st != TSG_OK)
         return st;
     for (k = 0; k < TSG_LV * w->n; k++)
-        w->lv[k] = lambda * w->lv1[k];
-    st = tsg_energy(w->m, w->lv, q, NULL, w->g, hess ? w->H : NULL);
+        w->load.lv[k] = lambda * w->load.lv1[k];
+    st = tsg_energy(w->m, w->load.lv, q, NULL, w->corr.g, hess ? w->corr.H : NULL);
     if (st == TSG_OK)
-        st = tsg_energy(w->m, w->lv1, q, NULL, w->g1, NULL);
+        st = tsg_energy(w->m, w->load.lv1, q, NULL, w->corr.g1, NULL);
     if (st == TSG_OK)
-        st = tsg_energy(w->m, w->zero, q, NULL, w->g0, NULL);
+        st = tsg_energy(w->m, w->load.zero, q, NULL, w->corr.g0, NULL);
     if (st == TSG_OK)
         for (k = 0; k < w->nq; k++)
-            w->g1[k] -= w->g0[k];
-    if (st == TSG_OK && hess && w->follower) {
-        memset(w->K, 0, w->nq * w->nq * sizeof *w->K);
-        st = tsg_follower_load_stiffness(w->m, lambda, q, w->K);
+            w->corr.g1[k] -= w->corr.g0[k];
+    if (st == TSG_OK && hess && w->load.follower) {
+        memset(w->load.K, 0, w->nq * w->nq * sizeof *w->load.K);
+        st = tsg_follower_load_stiffness(w->m, lambda, q, w->load.K);
         for (k = 0; st == TSG_OK && k < w->nq * w->nq; k++)
-            w->H[k] -= w->K[k];
+            w->corr.H[k] -= w->load.K[k];
     }
     return st;
 }
@@ -475,13 +509,13 @@ static int jacobian_det_sign(pw *w, const double *q, double lambda)
         return 0;
     for (i = 0; i < na; i++)
         for (j = 0; j < na; j++)
-            w->Ha[i * na + j] = w->H[w->act[i] * w->nq + w->act[j]];
-    if (tsg_lu_factor(w->Ha, na, w->perma, &sg) != 0)
+            w->spec.Ha[i * na + j] = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
+    if (tsg_lu_factor(w->spec.Ha, na, w->corr.perma, &sg) != 0)
         return 0;
     for (i = 0; i < na; i++) {
-        if (!(fabs(w->Ha[i * na + i]) > 0))
+        if (!(fabs(w->spec.Ha[i * na + i]) > 0))
             return 0;
-        neg += w->Ha[i * na + i] < 0;
+        neg += w->spec.Ha[i * na + i] < 0;
     }
     return sg * (neg % 2 ? -1 : 1);
 }
@@ -500,19 +534,19 @@ static double jacobian_det_scaled(pw *w, const double *q, double lambda)
     for (i = 0; i < na; i++) {
         double rn = 0;
         for (j = 0; j < na; j++) {
-            double h = w->H[w->act[i] * w->nq + w->act[j]];
-            w->Ha[i * na + j] = h;
+            double h = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
+            w->spec.Ha[i * na + j] = h;
             rn += h * h;
         }
         if (!(rn > 0))
             return 0;
         for (j = 0; j < na; j++)
-            w->Ha[i * na + j] /= sqrt(rn);
+            w->spec.Ha[i * na + j] /= sqrt(rn);
     }
-    if (tsg_lu_factor(w->Ha, na, w->perma, &sg) != 0)
+    if (tsg_lu_factor(w->spec.Ha, na, w->corr.perma, &sg) != 0)
         return NAN;
     for (i = 0; i < na; i++)
-        d *= w->Ha[i * na + i];
+        d *= w->spec.Ha[i * na + i];
     return sg * d;
 }
 
@@ -524,17 +558,17 @@ static int bordered_solve(pw *w, const double *row)
     int sg;
     for (i = 0; i < na; i++) {
         for (j = 0; j < na; j++)
-            w->J[i * N + j] = w->H[w->act[i] * w->nq + w->act[j]];
-        w->J[i * N + na] = w->g1[w->act[i]];
+            w->corr.J[i * N + j] = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
+        w->corr.J[i * N + na] = w->corr.g1[w->vars.act[i]];
     }
     for (j = 0; j < N; j++)
-        w->J[na * N + j] = row[j];
-    if (tsg_lu_factor(w->J, N, w->perm, &sg) != 0)
+        w->corr.J[na * N + j] = row[j];
+    if (tsg_lu_factor(w->corr.J, N, w->corr.perm, &sg) != 0)
         return 0;
     for (i = 0; i < N; i++)
-        if (!(fabs(w->J[i * N + i]) > 0))
+        if (!(fabs(w->corr.J[i * N + i]) > 0))
             return 0;
-    return tsg_lu_solve(w->J, N, w->perm, w->rhs, w->dy) == 0;
+    return tsg_lu_solve(w->corr.J, N, w->corr.perm, w->corr.rhs, w->corr.dy) == 0;
 }
 
 /* Scaled norm of a vector of na + 1 unknowns given in physical units; if
@@ -545,17 +579,17 @@ static double scaled_norm(const pw *w, const double *v)
     double s = v[w->na] * v[w->na], big;
     size_t i;
     for (i = 0; i < w->na; i++)
-        s += (v[i] / w->sc[i]) * (v[i] / w->sc[i]);
+        s += (v[i] / w->vars.sc[i]) * (v[i] / w->vars.sc[i]);
     if (!isinf(s))
         return sqrt(s);
     big = fabs(v[w->na]);
     for (i = 0; i < w->na; i++)
-        big = fmax(big, fabs(v[i] / w->sc[i]));
+        big = fmax(big, fabs(v[i] / w->vars.sc[i]));
     if (!isfinite(big))
         return big;
     s = (v[w->na] / big) * (v[w->na] / big);
     for (i = 0; i < w->na; i++)
-        s += (v[i] / w->sc[i] / big) * (v[i] / w->sc[i] / big);
+        s += (v[i] / w->vars.sc[i] / big) * (v[i] / w->vars.sc[i] / big);
     return big * sqrt(s);
 }
 
@@ -564,21 +598,21 @@ static double scaled_norm(const pw *w, const double *v)
 static int tangent(pw *w, const double *q, double lambda, const double *prev, double *tau)
 {
     size_t i;
-    double nrm, *row = w->taus;
+    double nrm, *row = w->tan.taus;
     if (evaluate(w, q, lambda, 1) != TSG_OK)
         return 0;
     for (i = 0; i < w->na; i++)
-        row[i] = prev ? prev[i] / (w->sc[i] * w->sc[i]) : 0;
+        row[i] = prev ? prev[i] / (w->vars.sc[i] * w->vars.sc[i]) : 0;
     row[w->na] = prev ? prev[w->na] : 1;
-    memset(w->rhs, 0, w->na * sizeof *w->rhs);
-    w->rhs[w->na] = 1;
+    memset(w->corr.rhs, 0, w->na * sizeof *w->corr.rhs);
+    w->corr.rhs[w->na] = 1;
     if (!bordered_solve(w, row))
         return 0;
-    nrm = scaled_norm(w, w->dy);
+    nrm = scaled_norm(w, w->corr.dy);
     if (!(nrm > 0) || !isfinite(nrm))
         return 0;
     for (i = 0; i <= w->na; i++)
-        tau[i] = w->dy[i] / nrm;
+        tau[i] = w->corr.dy[i] / nrm;
     return 1;
 }
 
@@ -593,15 +627,16 @@ static int correct_n(pw *w, double *q, double *lambda, const double *tau, const 
     int it;
     double scale = 0;
     for (it = 0; it <= max_it; it++) {
-        double gmax = 0, c, *row = w->taus;
+        double gmax = 0, c, *row = w->tan.taus;
         if (evaluate(w, q, *lambda, 1) != TSG_OK)
             return -1;
         for (i = 0; i < w->na; i++) /* in tsg_residual's units */
-            gmax = fmax(gmax, fabs(w->g[w->act[i]]) * w->sc[i]);
+            gmax = fmax(gmax, fabs(w->corr.g[w->vars.act[i]]) * w->vars.sc[i]);
         if (tau) {
             c = tau[w->na] * (*lambda - lp);
             for (i = 0; i < w->na; i++)
-                c += tau[i] * (q[w->act[i]] - qp[w->act[i]]) / (w->sc[i] * w->sc[i]);
+                c += tau[i] * (q[w->vars.act[i]] - qp[w->vars.act[i]]) /
+                     (w->vars.sc[i] * w->vars.sc[i]);
         } else {
             c = *lambda - lp;
         }
@@ -619,15 +654,15 @@ static int correct_n(pw *w, double *q, double *lambda, const double *tau, const 
         if (it == max_it)
             break;
         for (i = 0; i < w->na; i++) {
-            row[i] = tau ? tau[i] / (w->sc[i] * w->sc[i]) : 0;
-            w->rhs[i] = -w->g[w->act[i]];
+            row[i] = tau ? tau[i] / (w->vars.sc[i] * w->vars.sc[i]) : 0;
+            w->corr.rhs[i] = -w->corr.g[w->vars.act[i]];
         }
         row[w->na] = tau ? tau[w->na] : 1;
-        w->rhs[w->na] = -c;
+        w->corr.rhs[w->na] = -c;
         if (!bordered_solve(w, row))
             return -1;
         for (i = 0; i < w->na; i++)
-            if (!(fabs(w->dy[i]) / w->sc[i] <= w->po->max_change))
+            if (!(fabs(w->corr.dy[i]) / w->vars.sc[i] <= w->po->max_change))
                 return -1;
         {
             /* damped: near a bifurcation the bordered matrix is nearly
@@ -635,15 +670,15 @@ static int correct_n(pw *w, double *q, double *lambda, const double *tau, const 
                does not grow (the arclength condition is linear, so it holds
                along the step) */
             double t = 1, lam0 = *lambda;
-            memcpy(w->qs2, q, w->nq * sizeof *q);
+            memcpy(w->corr.qs2, q, w->nq * sizeof *q);
             for (;;) {
                 double gnew = 0;
                 for (i = 0; i < w->na; i++)
-                    q[w->act[i]] = w->qs2[w->act[i]] + t * w->dy[i];
-                *lambda = lam0 + t * w->dy[w->na];
+                    q[w->vars.act[i]] = w->corr.qs2[w->vars.act[i]] + t * w->corr.dy[i];
+                *lambda = lam0 + t * w->corr.dy[w->na];
                 if (evaluate(w, q, *lambda, 0) == TSG_OK) {
                     for (i = 0; i < w->na; i++)
-                        gnew = fmax(gnew, fabs(w->g[w->act[i]]) * w->sc[i]);
+                        gnew = fmax(gnew, fabs(w->corr.g[w->vars.act[i]]) * w->vars.sc[i]);
                     if (gnew <= gmax || t < o->ls_min)
                         break;
                 }
@@ -675,18 +710,18 @@ static int step_resolve(pw *w, const tsg_model *m, unsigned char *active, double
     size_t k;
     tsg_status st;
     double l = lambda, fmx, scale;
-    if (w->follower)
-        return correct_n(w, q, &l, NULL, w->qs, lambda, w->o->max_iter);
+    if (w->load.follower)
+        return correct_n(w, q, &l, NULL, w->corr.qs, lambda, w->o->max_iter);
     for (k = 0; k < TSG_LV * w->n; k++)
-        w->lv[k] = lambda * w->lv1[k];
+        w->load.lv[k] = lambda * w->load.lv1[k];
     memset(active, 0, w->nq);
     for (k = 0; k < w->na; k++)
-        active[w->act[k]] = 1;
+        active[w->vars.act[k]] = 1;
     ws = tsg_backend_newton.alloc(m);
     if (!ws)
         return -1;
     memset(&info, 0, sizeof info);
-    st = tsg_backend_newton.solve(m, w->lv, active, w->o, ws, q, &info);
+    st = tsg_backend_newton.solve(m, w->load.lv, active, w->o, ws, q, &info);
     tsg_backend_newton.free(ws);
     /* verified on every free coordinate, the gauge's too */
     if (st == TSG_OK && (free_residual(w, q, &fmx, &scale) != TSG_OK ||
@@ -699,11 +734,11 @@ static int step_resolve(pw *w, const tsg_model *m, unsigned char *active, double
    class's: the displacements of every base and top over the longest
    strut, free of the unit of length; a rotation of the structure about z
    and a relabelling of its struts keep it) on the free coordinates, block
-   diagonal by strut: into w->Li its Cholesky factor's inverse L^-1 (G = L
+   diagonal by strut: into w->spec.Li its Cholesky factor's inverse L^-1 (G = L
    L^T).  Returns 0 if a pivot is not positive. */
 static int motion_metric(pw *w, const double *q)
 {
-    return tsg_motion_metric_on(w->m, q, w->fr, w->nf, NULL, w->Li) == 0;
+    return tsg_motion_metric_on(w->m, q, w->vars.fr, w->nf, NULL, w->spec.Li) == 0;
 }
 
 /* Eigenvalues of the Hessian of Pi at (q, lambda) on the free coordinates
@@ -716,8 +751,8 @@ static int motion_metric(pw *w, const double *q)
    struts onto struts) keeps the metric, so its multiple eigenvalues stay
    equal and their mean is insensitive, to first order, to errors of the
    state that break the symmetry (the Hessian on the moved coordinates, the
-   gauge held, splits them).  Ascending in w->eval (na of them, energy
-   units), eigenvectors L^-T Z y in the columns of w->vec (physical units, on
+   gauge held, splits them).  Ascending in w->spec.eval (na of them, energy
+   units), eigenvectors L^-T Z y in the columns of w->spec.vec (physical units, on
    the free coordinates).  *index the negative ones, *det_sign the sign of
    the determinant (0 if one is zero by the stability class's test,
    tsg_stab_zero: eig_tol of the state's energy scale).  These are the
@@ -726,80 +761,80 @@ static int motion_metric(pw *w, const double *q)
    (Sylvester's law). */
 static int spectrum(pw *w, const double *q, double lambda, size_t *index, int *det_sign)
 {
-    const size_t na = w->na, nf = w->nf, k = w->ng, nq = w->nq;
+    const size_t na = w->na, nf = w->nf, k = w->rig.ng, nq = w->nq;
     size_t i, j, a, b, neg = 0, zero = 0;
     double big = 0, escale = 0, zero_at;
     /* a follower load has no potential: the Jacobian is not symmetric and
        its spectrum is no test of stability (no eigenvalue events) */
-    if (na == 0 || w->follower || evaluate(w, q, lambda, 1) != TSG_OK)
+    if (na == 0 || w->load.follower || evaluate(w, q, lambda, 1) != TSG_OK)
         return 0;
     if (!motion_metric(w, q))
         return 0;
     /* Hs = L^-1 H L^-T (Zq as scratch, before it holds Q) */
-    tsg_motion_congruence(w->Li, w->fr, nf, w->H, nq, w->Zq, w->Hs);
+    tsg_motion_congruence(w->spec.Li, w->vars.fr, nf, w->corr.H, nq, w->spec.Zq, w->spec.Hs);
     if (k) {
         /* L^T T: L^T = (L^-1)^-T, so solve (L^-1)^T x = T by back
            substitution on the block-triangular L^-1 */
-        tsg_rigid_tangents(w->m, q, w->rigid, w->T);
+        tsg_rigid_tangents(w->m, q, w->rig.rigid, w->rig.T);
         for (j = 0; j < k; j++)
             for (i = nf; i-- > 0;) {
-                double sum = w->T[w->fr[i] * k + j];
-                for (a = i + 1; a < w->b1[i]; a++)
-                    sum -= w->Li[a * nf + i] * w->Tq[a * k + j];
-                w->Tq[i * k + j] = sum / w->Li[i * nf + i];
+                double sum = w->rig.T[w->vars.fr[i] * k + j];
+                for (a = i + 1; a < w->vars.b1[i]; a++)
+                    sum -= w->spec.Li[a * nf + i] * w->rig.Tq[a * k + j];
+                w->rig.Tq[i * k + j] = sum / w->spec.Li[i * nf + i];
             }
-        if (tsg_qr(w->Tq, nf, k, w->qrtau, w->Zq, w->Rq) != 0)
+        if (tsg_qr(w->rig.Tq, nf, k, w->rig.qrtau, w->spec.Zq, w->rig.Rq) != 0)
             return 0;
     } else {
         for (i = 0; i < nf; i++)
             for (j = 0; j < nf; j++)
-                w->Zq[i * nf + j] = i == j;
+                w->spec.Zq[i * nf + j] = i == j;
     }
     /* Z is columns k.. of Zq: Mz = Hs Z, then Z^T Mz, symmetrised */
     for (i = 0; i < nf; i++)
         for (a = 0; a < na; a++) {
             double sum = 0;
             for (j = 0; j < nf; j++)
-                sum += w->Hs[i * nf + j] * w->Zq[j * nf + k + a];
-            w->Mz[i * na + a] = sum;
+                sum += w->spec.Hs[i * nf + j] * w->spec.Zq[j * nf + k + a];
+            w->spec.Mz[i * na + a] = sum;
         }
     for (a = 0; a < na; a++)
         for (b = 0; b <= a; b++) {
             double s1 = 0, s2 = 0;
             for (i = 0; i < nf; i++) {
-                s1 += w->Zq[i * nf + k + a] * w->Mz[i * na + b];
-                s2 += w->Zq[i * nf + k + b] * w->Mz[i * na + a];
+                s1 += w->spec.Zq[i * nf + k + a] * w->spec.Mz[i * na + b];
+                s2 += w->spec.Zq[i * nf + k + b] * w->spec.Mz[i * na + a];
             }
-            w->Ha[a * na + b] = w->Ha[b * na + a] = 0.5 * (s1 + s2);
+            w->spec.Ha[a * na + b] = w->spec.Ha[b * na + a] = 0.5 * (s1 + s2);
         }
-    if (tsg_symm_eigen(w->Ha, na, w->eval, w->evec, w->ew) != 0)
+    if (tsg_symm_eigen(w->spec.Ha, na, w->spec.eval, w->spec.evec, w->spec.ew) != 0)
         return 0;
     /* vec = L^-T Z y: first Z y into Mz, then L^-T */
     for (i = 0; i < nf; i++)
         for (a = 0; a < na; a++) {
             double sum = 0;
             for (b = 0; b < na; b++)
-                sum += w->Zq[i * nf + k + b] * w->evec[b * na + a];
-            w->Mz[i * na + a] = sum;
+                sum += w->spec.Zq[i * nf + k + b] * w->spec.evec[b * na + a];
+            w->spec.Mz[i * na + a] = sum;
         }
     for (i = 0; i < nf; i++)
         for (a = 0; a < na; a++) {
             double sum = 0;
-            for (j = i; j < w->b1[i]; j++)
-                sum += w->Li[j * nf + i] * w->Mz[j * na + a];
-            w->vec[i * na + a] = sum;
+            for (j = i; j < w->vars.b1[i]; j++)
+                sum += w->spec.Li[j * nf + i] * w->spec.Mz[j * na + a];
+            w->spec.vec[i * na + a] = sum;
         }
     /* zero as the stability class decides it (tsg_stab_zero): eig_tol of
        the state's energy scale, plus the eigensolver's round-off */
     for (i = 0; i < na; i++)
-        big = fmax(big, fabs(w->eval[i]));
-    if (tsg_stab_energy(w->m, w->lv, q, &escale) != TSG_OK)
+        big = fmax(big, fabs(w->spec.eval[i]));
+    if (tsg_stab_energy(w->m, w->load.lv, q, &escale) != TSG_OK)
         return 0;
     zero_at = tsg_stab_zero(w->o->eig_tol, escale, big, na);
     for (i = 0; i < na; i++) {
-        if (fabs(w->eval[i]) <= zero_at)
+        if (fabs(w->spec.eval[i]) <= zero_at)
             zero++;
-        else if (w->eval[i] < 0)
+        else if (w->spec.eval[i] < 0)
             neg++;
     }
     *index = neg;
@@ -832,17 +867,17 @@ static tsg_path_point *push_point(tsg_path_result *r, pw *w, const double *q, do
     p->arclength = r->np ? r->pts[r->np - 1].arclength + h : 0;
     p->branch = r->branch;
     evaluate(w, q, lambda, 0);
-    if (w->follower)
+    if (w->load.follower)
         p->pi = NAN; /* no potential */
     else
-        tsg_energy(w->m, w->lv, q, &p->pi, NULL, NULL);
+        tsg_energy(w->m, w->load.lv, q, &p->pi, NULL, NULL);
     if (free_residual(w, q, &p->residual_max, &p->residual_scale) != TSG_OK)
         p->residual_max = NAN;
     if (spectrum(w, q, lambda, &p->index, &p->det_sign))
-        p->min_eig = w->eval[0];
+        p->min_eig = w->spec.eval[0];
     else
         p->min_eig = NAN;
-    if (w->follower)
+    if (w->load.follower)
         p->index = 0, p->det_sign = jacobian_det_sign(w, q, lambda);
     r->np++;
     return p;
@@ -897,14 +932,14 @@ static int stop_unconverged(tsg_path_result *r, pw *w, const double *q, double l
 static void contact_all(pw *w, const double *q, double *v)
 {
     const size_t n = w->n, nt = tsg_model_nties(w->m);
-    double *E = w->pe, *A = w->pa;
+    double *E = w->ev.pe, *A = w->ev.pa;
     size_t i, j;
     tsg_model_points(w->m, q, E, A);
     for (i = 0; i < n; i++)
         for (j = i + 1; j < n; j++)
             v[i * n + j] =
                 tsg_segment_distance(E + 3 * i, A + 3 * i, E + 3 * j, A + 3 * j, NULL, NULL) -
-                2 * w->radius;
+                2 * w->ev.radius;
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(w->m, i);
         const double *p = (t->end1 == TSG_TOP ? A : E) + 3 * t->strut1;
@@ -912,7 +947,7 @@ static void contact_all(pw *w, const double *q, double *v)
         for (j = 0; j < n; j++)
             if (j != t->strut1 && j != t->strut2)
                 v[n * n + i * n + j] =
-                    tsg_segment_distance(p, r, E + 3 * j, A + 3 * j, NULL, NULL) - w->radius;
+                    tsg_segment_distance(p, r, E + 3 * j, A + 3 * j, NULL, NULL) - w->ev.radius;
     }
 }
 
@@ -924,17 +959,17 @@ static double event_value(pw *w, ef_kind kind, size_t which, size_t span, const 
 {
     if (kind == EF_STRUTS || kind == EF_TIE) {
         /* locating (beside a corrector, cheap): the third block of cv */
-        double *v = w->cv + 2 * (w->n * w->n + tsg_model_nties(w->m) * w->n);
+        double *v = w->ev.cv + 2 * (w->n * w->n + tsg_model_nties(w->m) * w->n);
         contact_all(w, q, v);
         return v[(kind == EF_TIE ? w->n * w->n : 0) + which];
     }
     if (kind == EF_DET)
         return jacobian_det_scaled(w, q, lambda);
-    if (kind == EF_TURN) /* oriented along the bracket's near end, w->tlo */
-        return tangent(w, q, lambda, w->tlo, w->tturn) ? w->tturn[w->na] : NAN;
+    if (kind == EF_TURN) /* oriented along the bracket's near end, w->ev.tlo */
+        return tangent(w, q, lambda, w->ev.tlo, w->tan.tturn) ? w->tan.tturn[w->na] : NAN;
     if (kind == EF_SLACK) {
-        tsg_model_tie_lengths(w->m, q, w->tl);
-        return w->tl[which] - tsg_model_tie(w->m, which)->free_length;
+        tsg_model_tie_lengths(w->m, q, w->ev.tl);
+        return w->ev.tl[which] - tsg_model_tie(w->m, which)->free_length;
     }
     if (kind == EF_GROUND)
         return tsg_model_length(w->m, which) * cos(q[TSG_QPS * which + TSG_Q_EPS]) *
@@ -950,7 +985,7 @@ static double event_value(pw *w, ef_kind kind, size_t which, size_t span, const 
         if (!spectrum(w, q, lambda, &index, &ds) || which + span > w->na)
             return NAN;
         for (k = 0; k < span; k++)
-            sum += w->eval[which + k];
+            sum += w->spec.eval[which + k];
         return sum / (double)span;
     }
 }
@@ -996,8 +1031,8 @@ static int cluster(const pw *w, size_t which, size_t span)
     double big = 0;
     size_t i;
     for (i = 0; i < w->na; i++)
-        big = fmax(big, fabs(w->eval[i]));
-    return w->eval[which + span - 1] - w->eval[which] <= w->o->eig_tol * big;
+        big = fmax(big, fabs(w->spec.eval[i]));
+    return w->spec.eval[which + span - 1] - w->spec.eval[which] <= w->o->eig_tol * big;
 }
 
 /* Corrector iterations allowed while locating, as a multiple of max_corrector,
@@ -1021,7 +1056,7 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
        tangent: each trial is predicted from there, so the correction is small
        and stays on the branch even next to a bifurcation */
     double s0 = 0, s1 = h1, lam0 = l0, lam1 = l0 + h1 * tau0[w->na];
-    double *qlo = w->qlo, *tlo = w->tlo, s_off = 0;
+    double *qlo = w->ev.qlo, *tlo = w->ev.tlo, s_off = 0;
     int side = 0, it, off_branch = 0;
     size_t i;
     memcpy(qlo, q0, w->nq * sizeof *q0);
@@ -1034,15 +1069,15 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
         if (!(s > s0 && s < s1) || off_branch)
             s = off_branch ? s0 + 0.5 * (s_off - s0) : 0.5 * (s0 + s1);
         off_branch = 0;
-        memcpy(w->qs, qlo, w->nq * sizeof *qlo);
+        memcpy(w->corr.qs, qlo, w->nq * sizeof *qlo);
         for (i = 0; i < w->na; i++)
-            w->qs[w->act[i]] += (s - s0) * tlo[i];
+            w->corr.qs[w->vars.act[i]] += (s - s0) * tlo[i];
         lam = lam0 + (s - s0) * tlo[w->na];
-        memcpy(w->qt, w->qs, w->nq * sizeof *w->qt);
+        memcpy(w->corr.qt, w->corr.qs, w->nq * sizeof *w->corr.qt);
         /* near a bifurcation the bordered matrix is nearly singular and
            Newton converges linearly: allow it more iterations here */
         lpred = lam;
-        if (correct_n(w, w->qt, &lam, tlo, w->qs, lam,
+        if (correct_n(w, w->corr.qt, &lam, tlo, w->corr.qs, lam,
                       LOCATE_CORRECTOR_FACTOR * w->po->max_corrector) < 0)
             return 0;
         {
@@ -1051,14 +1086,15 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
                several): a trial nearer the bracket's near end instead */
             double dc = (lam - lpred) * (lam - lpred);
             for (i = 0; i < w->na; i++)
-                dc += (w->qt[w->act[i]] - w->qs[w->act[i]]) *
-                      (w->qt[w->act[i]] - w->qs[w->act[i]]) / (w->sc[i] * w->sc[i]);
+                dc += (w->corr.qt[w->vars.act[i]] - w->corr.qs[w->vars.act[i]]) *
+                      (w->corr.qt[w->vars.act[i]] - w->corr.qs[w->vars.act[i]]) /
+                      (w->vars.sc[i] * w->vars.sc[i]);
             if (sqrt(dc) > s - s0) {
                 off_branch = 1, s_off = s;
                 continue;
             }
         }
-        f = event_value(w, kind, which, span, w->qt, lam);
+        f = event_value(w, kind, which, span, w->corr.qt, lam);
         if (!isfinite(f))
             return 0;
         if (kind == EF_EIG && span > 1 && !cluster(w, which, span)) {
@@ -1070,15 +1106,15 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
             off_branch = 1, s_off = s;
             continue;
         }
-        memcpy(qout, w->qt, w->nq * sizeof *w->qt);
+        memcpy(qout, w->corr.qt, w->nq * sizeof *w->corr.qt);
         *lout = lam;
         *sout = s;
         if ((f > 0) == (f0 > 0)) {
             s0 = s, f0 = f, lam0 = lam;
-            memcpy(qlo, w->qt, w->nq * sizeof *qlo);
-            if (!tangent(w, qlo, lam0, tlo, w->tau1s))
+            memcpy(qlo, w->corr.qt, w->nq * sizeof *qlo);
+            if (!tangent(w, qlo, lam0, tlo, w->ev.tau1s))
                 return 0;
-            memcpy(tlo, w->tau1s, (w->na + 1) * sizeof *tlo);
+            memcpy(tlo, w->ev.tau1s, (w->na + 1) * sizeof *tlo);
             if (side == -1)
                 f1 *= 0.5;
             side = -1;
@@ -1107,7 +1143,7 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
 static int descend(pw *w, double lambda, double *qout, double *pi_out, tsg_stab_class *cls)
 {
     const size_t na = w->na, nf = w->nf;
-    double pi, *d = w->qs; /* nf: the step, physical units */
+    double pi, *d = w->corr.qs; /* nf: the step, physical units */
     size_t i, k, index;
     int it, ds;
     for (it = 0; it < w->po->snap_max_iter; it++) {
@@ -1115,14 +1151,14 @@ static int descend(pw *w, double lambda, double *qout, double *pi_out, tsg_stab_
         if (!spectrum(w, qout, lambda, &index, &ds))
             return 0;
         for (k = 0; k < TSG_LV * w->n; k++)
-            w->lv[k] = lambda * w->lv1[k];
-        tsg_energy(w->m, w->lv, qout, &pi, w->g, NULL);
+            w->load.lv[k] = lambda * w->load.lv1[k];
+        tsg_energy(w->m, w->load.lv, qout, &pi, w->corr.g, NULL);
         if (free_residual(w, qout, &fmx, &scale) != TSG_OK)
             return 0;
         for (i = 0; i < nf; i++) /* in tsg_residual's units */
-            gmax = fmax(gmax, fabs(w->g[w->fr[i]]) * w->scf[i]);
+            gmax = fmax(gmax, fabs(w->corr.g[w->vars.fr[i]]) * w->vars.scf[i]);
         for (i = 0; i < na; i++)
-            big = fmax(big, fabs(w->eval[i]));
+            big = fmax(big, fabs(w->spec.eval[i]));
         if (fmx <= w->o->ftol * scale) {
             *pi_out = pi;
             *cls = index ? TSG_STAB_SADDLE : (ds == 0 ? TSG_STAB_SINGULAR : TSG_STAB_MINIMUM);
@@ -1130,35 +1166,36 @@ static int descend(pw *w, double lambda, double *qout, double *pi_out, tsg_stab_
         }
         /* in the scaled coordinates, with u_k = S^-1 v_k orthonormal:
            d = -S sum_k u_k (u_k . S g) / (e_k + shift), every e_k + shift > 0 */
-        shift = w->eval[0] < w->o->eig_tol * big ? -w->eval[0] + w->o->eig_tol * big : 0;
+        shift =
+            w->spec.eval[0] < w->o->eig_tol * big ? -w->spec.eval[0] + w->o->eig_tol * big : 0;
         memset(d, 0, nf * sizeof *d);
         for (k = 0; k < na; k++) {
             double ug = 0;
             for (i = 0; i < nf; i++)
-                ug += w->vec[i * na + k] * w->g[w->fr[i]];
+                ug += w->spec.vec[i * na + k] * w->corr.g[w->vars.fr[i]];
             for (i = 0; i < nf; i++)
-                d[i] -= w->vec[i * na + k] * ug / (w->eval[k] + shift);
+                d[i] -= w->spec.vec[i * na + k] * ug / (w->spec.eval[k] + shift);
         }
         for (i = 0; i < nf; i++) {
-            gd += w->g[w->fr[i]] * d[i];
-            if (fabs(d[i]) / w->scf[i] * t > w->po->max_change)
-                t = w->po->max_change * w->scf[i] / fabs(d[i]);
+            gd += w->corr.g[w->vars.fr[i]] * d[i];
+            if (fabs(d[i]) / w->vars.scf[i] * t > w->po->max_change)
+                t = w->po->max_change * w->vars.scf[i] / fabs(d[i]);
         }
         for (;;) {
             double pit, gnew = 0;
             int ok;
-            memcpy(w->qt, qout, w->nq * sizeof *qout);
+            memcpy(w->corr.qt, qout, w->nq * sizeof *qout);
             for (i = 0; i < nf; i++)
-                w->qt[w->fr[i]] += t * d[i];
-            ok = tsg_energy(w->m, w->lv, w->qt, &pit, w->g1, NULL) == TSG_OK;
+                w->corr.qt[w->vars.fr[i]] += t * d[i];
+            ok = tsg_energy(w->m, w->load.lv, w->corr.qt, &pit, w->corr.g1, NULL) == TSG_OK;
             for (i = 0; ok && i < nf; i++)
-                gnew = fmax(gnew, fabs(w->g1[w->fr[i]]) * w->scf[i]);
+                gnew = fmax(gnew, fabs(w->corr.g1[w->vars.fr[i]]) * w->vars.scf[i]);
             /* descent on Pi (Armijo); once the Hessian is positive definite,
                Newton's steps may be judged by the gradient instead (next to
                the minimum Pi's round-off would stall the Armijo test) */
             if (ok && (pit <= pi + w->o->ls_armijo * t * gd ||
                        (shift == 0 && index == 0 && gnew < gmax))) {
-                memcpy(qout, w->qt, w->nq * sizeof *qout);
+                memcpy(qout, w->corr.qt, w->nq * sizeof *qout);
                 break;
             }
             t *= w->o->ls_shrink;
@@ -1184,21 +1221,21 @@ static int snap_through(pw *w, const double *qf, double lambda, const double *v,
     size_t i, k;
     int side;
     for (k = 0; k < TSG_LV * w->n; k++)
-        w->lv[k] = lambda * w->lv1[k];
-    memcpy(w->qt, qf, w->nq * sizeof *qf);
+        w->load.lv[k] = lambda * w->load.lv1[k];
+    memcpy(w->corr.qt, qf, w->nq * sizeof *qf);
     memcpy(qout, qf, w->nq * sizeof *qf);
     for (i = 0; i < nf; i++) {
-        w->qt[w->fr[i]] += d * v[w->fr[i]];
-        qout[w->fr[i]] -= d * v[w->fr[i]];
+        w->corr.qt[w->vars.fr[i]] += d * v[w->vars.fr[i]];
+        qout[w->vars.fr[i]] -= d * v[w->vars.fr[i]];
     }
-    if (tsg_energy(w->m, w->lv, w->qt, &pip, NULL, NULL) != TSG_OK ||
-        tsg_energy(w->m, w->lv, qout, &pim, NULL, NULL) != TSG_OK)
+    if (tsg_energy(w->m, w->load.lv, w->corr.qt, &pip, NULL, NULL) != TSG_OK ||
+        tsg_energy(w->m, w->load.lv, qout, &pim, NULL, NULL) != TSG_OK)
         return 0;
     for (side = 0; side < 2; side++) {
         const double sg = (pip < pim) == (side == 0) ? 1 : -1;
         memcpy(qout, qf, w->nq * sizeof *qf);
         for (i = 0; i < nf; i++)
-            qout[w->fr[i]] += sg * d * v[w->fr[i]];
+            qout[w->vars.fr[i]] += sg * d * v[w->vars.fr[i]];
         /* a minimum within the nudge of the fold's shape is none to snap
            to: the stable state just before the fold (located to event_tol,
            it lies about its square root away), or the fold's shape again
@@ -1207,7 +1244,7 @@ static int snap_through(pw *w, const double *qf, double lambda, const double *v,
             double pf = NAN;
             if (shape_distance(w, qout, qf) > d)
                 return 1;
-            tsg_energy(w->m, w->lv, qf, &pf, NULL, NULL);
+            tsg_energy(w->m, w->load.lv, qf, &pf, NULL, NULL);
             if (*pi_out < pf - w->o->ftol * fabs(pf)) {
                 *turns = 1;
                 *turn_pi = *pi_out - pf;
@@ -1231,22 +1268,22 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
     e->eigvec = calloc(w->nq, sizeof *e->eigvec);
     if (!e->eigvec || !spectrum(w, e->q, e->load_factor, &index, &ds))
         return;
-    e->value = w->eval[k];
+    e->value = w->spec.eval[k];
     for (i = 0; i < nf; i++)
-        e->eigvec[w->fr[i]] = w->vec[i * na + k];
-    /* in the metric's coordinates: u = Z y (w->Mz), Hs u, |Hs|_F, and
+        e->eigvec[w->vars.fr[i]] = w->spec.vec[i * na + k];
+    /* in the metric's coordinates: u = Z y (w->spec.Mz), Hs u, |Hs|_F, and
        dg/dlambda there, L^-1 g1 */
     for (i = 0; i < nf; i++) {
         double sum = 0, gi = 0;
         for (j = 0; j < nf; j++) {
-            double h = w->Hs[i * nf + j];
-            sum += h * w->Mz[j * na + k];
+            double h = w->spec.Hs[i * nf + j];
+            sum += h * w->spec.Mz[j * na + k];
             hn += h * h;
-            gi += w->Li[i * nf + j] * w->g1[w->fr[j]];
+            gi += w->spec.Li[i * nf + j] * w->corr.g1[w->vars.fr[j]];
         }
         hv += sum * sum;
         gl += gi * gi;
-        gv += gi * w->Mz[i * na + k];
+        gv += gi * w->spec.Mz[i * na + k];
     }
     e->hv_residual = sqrt(hv) / sqrt(hn);
     e->load_alignment = gl > 0 ? fabs(gv) / sqrt(gl) : 0;
@@ -1273,8 +1310,8 @@ static void snap_validity(pw *w, tsg_event *e)
         e->snap_min_z = fmin(e->snap_min_z, tsg_model_length(w->m, j) *
                                                 cos(e->snap_q[TSG_QPS * j + TSG_Q_EPS]) *
                                                 cos(e->snap_q[TSG_QPS * j + TSG_Q_BETA]));
-    e->snap_touching = w->radius > 0 &&
-                       tsg_contact_check(w->m, e->snap_q, w->radius, &cr) == TSG_OK &&
+    e->snap_touching = w->ev.radius > 0 &&
+                       tsg_contact_check(w->m, e->snap_q, w->ev.radius, &cr) == TSG_OK &&
                        cr.touching;
     e->snap_valid = e->snap_min_z >= -w->o->active_tol * w->lmax && !e->snap_touching;
 }
@@ -1303,26 +1340,26 @@ static int follower_critical(pw *w, tsg_event *e, ef_kind kind, const tsg_path_p
     e->load_alignment = NAN;
     e->hv_residual = NAN;
     if (kind == EF_TURN) {
-        if (!tangent(w, e->q, e->load_factor, w->tlo, w->tturn))
+        if (!tangent(w, e->q, e->load_factor, w->ev.tlo, w->tan.tturn))
             return 1;
         for (i = 0; i < na; i++)
-            nv += w->tturn[i] * w->tturn[i];
+            nv += w->tan.tturn[i] * w->tan.tturn[i];
         nv = sqrt(nv);
         if (!(nv > 0))
             return 1;
         for (i = 0; i < na; i++)
-            e->eigvec[w->act[i]] = w->tturn[i] / nv;
+            e->eigvec[w->vars.act[i]] = w->tan.tturn[i] / nv;
     } else {
         /* SVD of the na x na Jacobian: A = U S V^T, V's last column */
         if (na == 0 || evaluate(w, e->q, e->load_factor, 1) != TSG_OK)
             return 1;
         for (i = 0; i < na; i++)
             for (j = 0; j < na; j++)
-                w->Ha[i * na + j] = w->H[w->act[i] * w->nq + w->act[j]];
-        if (tsg_svd(w->Ha, na, na, w->evec, w->eval, w->dy) != 0)
+                w->spec.Ha[i * na + j] = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
+        if (tsg_svd(w->spec.Ha, na, na, w->spec.evec, w->spec.eval, w->corr.dy) != 0)
             return 1;
         for (i = 0; i < na; i++)
-            e->eigvec[w->act[i]] = w->evec[i * na + na - 1];
+            e->eigvec[w->vars.act[i]] = w->spec.evec[i * na + na - 1];
     }
     /* |J v| / |J| with J evaluated again at e->q */
     if (evaluate(w, e->q, e->load_factor, 1) != TSG_OK)
@@ -1330,8 +1367,8 @@ static int follower_critical(pw *w, tsg_event *e, ef_kind kind, const tsg_path_p
     for (i = 0; i < na; i++) {
         double sum = 0;
         for (j = 0; j < na; j++) {
-            double h = w->H[w->act[i] * w->nq + w->act[j]];
-            sum += h * e->eigvec[w->act[j]];
+            double h = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
+            sum += h * e->eigvec[w->vars.act[j]];
             hn += h * h;
         }
         hv += sum * sum;
@@ -1357,18 +1394,18 @@ static void fill_event(pw *w, tsg_path_result *r, tsg_event *e, ef_kind kind, si
     if (kind == EF_STRUTS || kind == EF_TIE) {
         e->which = which / w->n;
         e->other = which % w->n;
-        e->threshold = kind == EF_STRUTS ? 2 * w->radius : w->radius;
+        e->threshold = kind == EF_STRUTS ? 2 * w->ev.radius : w->ev.radius;
     }
     if (kind == EF_EIG) {
         eigen_details(w, e, which, &r->pts[r->np - 2], &r->pts[r->np - 1]);
         if (span > 1)
             e->value = event_value(w, kind, which, span, e->q, e->load_factor);
-    } else if (kind == EF_TURN && !w->follower) {
+    } else if (kind == EF_TURN && !w->load.follower) {
         size_t index, k, best = 0;
         int ds;
         if (spectrum(w, e->q, e->load_factor, &index, &ds)) {
             for (k = 1; k < w->na; k++)
-                if (fabs(w->eval[k]) < fabs(w->eval[best]))
+                if (fabs(w->spec.eval[k]) < fabs(w->spec.eval[best]))
                     best = k;
             eigen_details(w, e, best, &r->pts[r->np - 2], &r->pts[r->np - 1]);
         }
@@ -1377,38 +1414,39 @@ static void fill_event(pw *w, tsg_path_result *r, tsg_event *e, ef_kind kind, si
     }
     state_stability(w, e->q, e->load_factor, &e->state_class, &e->state_index);
     evaluate(w, e->q, e->load_factor, 0);
-    if (w->follower)
+    if (w->load.follower)
         ev_pi = NAN; /* no potential */
     else
-        tsg_energy(w->m, w->lv, e->q, &ev_pi, NULL, NULL);
+        tsg_energy(w->m, w->load.lv, e->q, &ev_pi, NULL, NULL);
     e->pi = ev_pi;
 }
 
 /* At a bifurcation, the first point of the crossing branch: predicted along
    the null vector v from the bifurcation point (qb, lb), corrected, and
-   oriented toward increasing load.  Into w->qnew, w->lnew, w->tau; returns 1
+   oriented toward increasing load.  Into w->ev.qnew, w->ev.lnew, w->tan.tau; returns 1
    on success. */
 static int switch_branch(pw *w, const double *qb, double lb, const double *v)
 {
     size_t i;
-    double nrm, l1 = lb, *q1 = w->qnew;
+    double nrm, l1 = lb, *q1 = w->ev.qnew;
     for (i = 0; i < w->na; i++)
-        w->tau[i] = v[w->act[i]];
-    w->tau[w->na] = 0;
-    nrm = scaled_norm(w, w->tau);
+        w->tan.tau[i] = v[w->vars.act[i]];
+    w->tan.tau[w->na] = 0;
+    nrm = scaled_norm(w, w->tan.tau);
     for (i = 0; i <= w->na; i++)
-        w->tau[i] /= nrm;
+        w->tan.tau[i] /= nrm;
     memcpy(q1, qb, w->nq * sizeof *q1);
     for (i = 0; i < w->na; i++)
-        q1[w->act[i]] += w->po->h_start * w->tau[i];
-    memcpy(w->qs, q1, w->nq * sizeof *q1);
-    if (correct(w, q1, &l1, w->tau, w->qs, lb) < 0 || !tangent(w, q1, l1, w->tau, w->tau1))
+        q1[w->vars.act[i]] += w->po->h_start * w->tan.tau[i];
+    memcpy(w->corr.qs, q1, w->nq * sizeof *q1);
+    if (correct(w, q1, &l1, w->tan.tau, w->corr.qs, lb) < 0 ||
+        !tangent(w, q1, l1, w->tan.tau, w->tan.tau1))
         return 0;
-    if (w->tau1[w->na] < 0) /* go on toward increasing load */
+    if (w->tan.tau1[w->na] < 0) /* go on toward increasing load */
         for (i = 0; i <= w->na; i++)
-            w->tau1[i] = -w->tau1[i];
-    memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
-    w->lnew = l1;
+            w->tan.tau1[i] = -w->tan.tau1[i];
+    memcpy(w->tan.tau, w->tan.tau1, (w->na + 1) * sizeof *w->tan.tau);
+    w->ev.lnew = l1;
     return 1;
 }
 
@@ -1418,7 +1456,7 @@ static int switch_branch(pw *w, const double *qb, double lb, const double *v)
 static double shape_distance(pw *w, const double *qa, const double *qb)
 {
     const size_t n = w->n;
-    double *Pa = w->shp, *Pb = w->shp + 6 * n, d = 0; /* 2n points each */
+    double *Pa = w->ev.shp, *Pb = w->ev.shp + 6 * n, d = 0; /* 2n points each */
     size_t i, j;
     tsg_model_points(w->m, qa, Pa, Pa + 3 * n);
     tsg_model_points(w->m, qb, Pb, Pb + 3 * n);
@@ -1489,20 +1527,20 @@ static void state_stability(pw *w, const double *q, double lambda, tsg_stab_clas
     int ds;
     *cls = TSG_STAB_UNKNOWN;
     *index = 0;
-    if (w->follower || !spectrum(w, q, lambda, index, &ds))
+    if (w->load.follower || !spectrum(w, q, lambda, index, &ds))
         return;
     *cls = ds == 0 ? TSG_STAB_SINGULAR : *index ? TSG_STAB_SADDLE : TSG_STAB_MINIMUM;
 }
 
-/* The events between the accepted path point (q, lambda), tangent w->tau,
-   and the new point (q1, l1) an arclength hs further, tangent w->tau1: every
+/* The events between the accepted path point (q, lambda), tangent w->tan.tau,
+   and the new point (q1, l1) an arclength hs further, tangent w->tan.tau1: every
    event function that reaches its bound (or eigenvalue that crosses zero,
    or load factor that turns back) is located, and the events are stored in
    the order of their located arclength, after the new point is stored after
    the last path point.  A fold with a snap-through (after_fold jump) or a
    bifurcation with branch_new ends the list: the events after it in the
    step lie on the branch it leaves, and the path goes on from the new
-   state, put in w->qnew, w->lnew, w->tau (EV_JUMPED).  Returns EV_NONE
+   state, put in w->ev.qnew, w->ev.lnew, w->tan.tau (EV_JUMPED).  Returns EV_NONE
    (nothing stored), EV_FOUND, EV_JUMPED, EV_STOP (the path ends at a fold
    of a follower load), EV_LOOP (the path came back to a fold it passed
    before), or -1 (out of memory). */
@@ -1511,20 +1549,21 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
 {
     const tsg_model *m = w->m;
     const size_t n = w->n, nt = tsg_model_nties(m), nq = w->nq;
-    event_pick *c = w->cand;
+    event_pick *c = w->ev.cand;
     size_t nc = 0, i, j, index1, k;
-    int ds1, turned = (w->tau[w->na] > 0) != (w->tau1[w->na] > 0), eig = 0, out = EV_FOUND;
+    int ds1, turned = (w->tan.tau[w->na] > 0) != (w->tan.tau1[w->na] > 0), eig = 0,
+             out = EV_FOUND;
     double *buf, s0 = prev->arclength;
     for (i = 0; i < nt; i++)
         consider(w, &c[nc], &nc, EF_SLACK, i, 1, q, lambda, q1, l1, hs);
     for (i = 0; i < n; i++)
         consider(w, &c[nc], &nc, EF_GROUND, i, 1, q, lambda, q1, l1, hs);
-    if (w->radius > 0) {
+    if (w->ev.radius > 0) {
         /* every contact function at both points, the geometry once each;
            those at q are the last step's at its new point, unless the path
            jumped since */
-        double *va = w->cv, *vb = w->cv + n * n + nt * n;
-        if (!w->cv_fresh)
+        double *va = w->ev.cv, *vb = w->ev.cv + n * n + nt * n;
+        if (!w->ev.cv_fresh)
             contact_all(w, q, va);
         contact_all(w, q1, vb);
         for (i = 0; i < n; i++)
@@ -1550,11 +1589,11 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         consider(w, &c[nc], &nc, EF_EIG, lo, span, q, lambda, q1, l1, hs);
         eig = nc > 0 && c[nc - 1].kind == EF_EIG;
     }
-    if (w->follower) {
+    if (w->load.follower) {
         /* a limit point: the load factor turns back; or, with the load going
            on, the tangent stiffness singular: a bifurcation */
         if (turned)
-            consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
+            consider_values(&c[nc], &nc, EF_TURN, 0, w->tan.tau[w->na], w->tan.tau1[w->na], hs);
         else
             consider(w, &c[nc], &nc, EF_DET, 0, 1, q, lambda, q1, l1, hs);
         eig = nc > 0 && c[nc - 1].kind == EF_DET;
@@ -1562,11 +1601,11 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         /* the load factor turns back with no eigenvalue changing sign (one
            that touches zero and comes back): a fold all the same, the limit
            point test of AUTO and MATCONT */
-        consider_values(&c[nc], &nc, EF_TURN, 0, w->tau[w->na], w->tau1[w->na], hs);
+        consider_values(&c[nc], &nc, EF_TURN, 0, w->tan.tau[w->na], w->tan.tau1[w->na], hs);
     }
     /* the path goes on from q1 unless an event below makes it jump */
-    memcpy(w->cv, w->cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->cv);
-    w->cv_fresh = w->radius > 0;
+    memcpy(w->ev.cv, w->ev.cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->ev.cv);
+    w->ev.cv_fresh = w->ev.radius > 0;
     if (nc == 0)
         return EV_NONE;
     /* every event located from the step's start, then taken in path order */
@@ -1575,7 +1614,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         return -1;
     for (k = 0; k < nc; k++) {
         c[k].q = buf + k * nq;
-        if (c[k].kind == EF_EIG && w->start_turns && r->np == 1) {
+        if (c[k].kind == EF_EIG && w->ev.start_turns && r->np == 1) {
             /* the first step from a start that turns freely at zero load:
                the eigenvalue that changes sign is the turn's, zero at the
                start by that freedom -- the start is where the loaded branch
@@ -1584,18 +1623,18 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             c[k].ok = 1, c[k].ll = lambda, c[k].sl = 0;
             continue;
         }
-        c[k].ok = locate(w, c[k].kind, c[k].which, c[k].span, q, lambda, w->tau, hs, c[k].fa,
+        c[k].ok = locate(w, c[k].kind, c[k].which, c[k].span, q, lambda, w->tan.tau, hs, c[k].fa,
                          c[k].fb, c[k].q, &c[k].ll, &c[k].sl);
         if (!c[k].ok) {
-            if ((turned || eig) && hs > 2 * w->po->h_min && w->retries < LOCATE_RETRIES) {
+            if ((turned || eig) && hs > 2 * w->po->h_min && w->ev.retries < LOCATE_RETRIES) {
                 /* not located in a step with a fold or a crossing in it,
                    where the trials' correctors can land on another branch:
                    the step is taken again, half as long (not for a kink of
                    the equations, a cable at its free length, which smaller
                    steps make harder for the corrector) */
                 free(buf);
-                w->cv_fresh = 0;
-                w->retries++;
+                w->ev.cv_fresh = 0;
+                w->ev.retries++;
                 return EV_RETRY;
             }
             /* reported at the point after it */
@@ -1618,8 +1657,8 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         e->located = c[k].ok;
         e->arclength = s0 + c[k].sl;
         fill_event(w, r, e, c[k].kind, c[k].which, c[k].span);
-        memcpy(w->tlo, w->tau, (w->na + 1) * sizeof *w->tlo);
-        if (w->follower && (c[k].kind == EF_TURN || c[k].kind == EF_DET) &&
+        memcpy(w->ev.tlo, w->tan.tau, (w->na + 1) * sizeof *w->ev.tlo);
+        if (w->load.follower && (c[k].kind == EF_TURN || c[k].kind == EF_DET) &&
             !follower_critical(w, e, c[k].kind, &r->pts[r->np - 2], &r->pts[r->np - 1])) {
             out = -1;
             break;
@@ -1634,7 +1673,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             out = EV_LOOP;
             break;
         }
-        if (c[k].kind == EF_TURN && w->follower) {
+        if (c[k].kind == EF_TURN && w->load.follower) {
             if (w->po->after_fold == TSG_AFTER_FOLD_JUMP) {
                 out = EV_STOP; /* no potential: nothing to snap to */
                 break;
@@ -1665,16 +1704,16 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
                 if (w->po->after_fold == TSG_AFTER_FOLD_JUMP) {
                     /* continue from the stable state it snaps to (the
                        gauge as the snap left it, chosen there) */
-                    memcpy(w->qnew, e->snap_q, nq * sizeof *w->qnew);
-                    w->lnew = e->load_factor;
+                    memcpy(w->ev.qnew, e->snap_q, nq * sizeof *w->ev.qnew);
+                    w->ev.lnew = e->load_factor;
                     r->branch++, r->branch_from = e->load_factor;
-                    if (gauge_check(w, w->qnew, NULL) < 0 ||
-                        !push_point(r, w, w->qnew, w->lnew, 0, 0) ||
-                        !tangent(w, w->qnew, w->lnew, NULL, w->tau)) {
+                    if (gauge_check(w, w->ev.qnew, NULL) < 0 ||
+                        !push_point(r, w, w->ev.qnew, w->ev.lnew, 0, 0) ||
+                        !tangent(w, w->ev.qnew, w->ev.lnew, NULL, w->tan.tau)) {
                         out = -1;
                         break;
                     }
-                    w->cv_fresh = 0;
+                    w->ev.cv_fresh = 0;
                     out = EV_JUMPED;
                     break;
                 }
@@ -1684,11 +1723,11 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
         if (e->kind == TSG_EVENT_BIFURCATION && w->po->branch_new && e->eigvec &&
             switch_branch(w, e->q, e->load_factor, e->eigvec)) {
             r->branch++, r->branch_from = e->load_factor;
-            if (!push_point(r, w, w->qnew, w->lnew, 0, w->po->h_start))
+            if (!push_point(r, w, w->ev.qnew, w->ev.lnew, 0, w->po->h_start))
                 out = -1;
             else
                 out = EV_JUMPED;
-            w->cv_fresh = 0;
+            w->ev.cv_fresh = 0;
             break;
         }
     }
@@ -1711,7 +1750,7 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             if (c[j].kind == EF_EIG || c[j].kind == EF_TURN || c[j].kind == EF_DET || !c[j].ok)
                 continue;
             for (i2 = 0; i2 < w->na; i2++)
-                d = fmax(d, fabs(c[j].q[w->act[i2]] - qf[w->act[i2]]) / w->sc[i2]);
+                d = fmax(d, fabs(c[j].q[w->vars.act[i2]] - qf[w->vars.act[i2]]) / w->vars.sc[i2]);
             if (!(d <= near))
                 continue;
             e = push_event(r, w, event_kind(c[j].kind, turned), c[j].q, c[j].ll);
@@ -1932,10 +1971,10 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
         return TSG_ENOMEM;
     gauge_set(w, gauge);
     w->o = run->o, w->po = &run->po;
-    w->radius = run->o->contact_radius * w->lmax;
-    w->start_turns = turns;
-    tsg_model_load_vector(run->m, 1.0, run->q, w->lv1);
-    memcpy(w->qref, run->q, run->nq * sizeof *run->q);
+    w->ev.radius = run->o->contact_radius * w->lmax;
+    w->ev.start_turns = turns;
+    tsg_model_load_vector(run->m, 1.0, run->q, w->load.lv1);
+    memcpy(w->load.qref, run->q, run->nq * sizeof *run->q);
     /* the start: an equilibrium at lambda = 0 */
     if (correct(w, run->q, &run->lambda, NULL, run->q, 0.0) < 0) {
         tsg_say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could "
@@ -1948,9 +1987,9 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
         /* the first step in the load alone (its corrector keeps lambda at
            the predicted load factor): the tangent at the start is not
            defined, the start's turn being free at zero load */
-        memset(w->tau, 0, (w->na + 1) * sizeof *w->tau);
-        w->tau[w->na] = 1;
-    } else if (!tangent(w, run->q, run->lambda, NULL, w->tau)) {
+        memset(w->tan.tau, 0, (w->na + 1) * sizeof *w->tan.tau);
+        w->tan.tau[w->na] = 1;
+    } else if (!tangent(w, run->q, run->lambda, NULL, w->tan.tau)) {
         tsg_say(msg, msglen, "the path cannot start: the system is singular at zero load (no "
                              "stiffness holds the start; give ties, or fix the free coordinates)");
         return TSG_ESINGULAR;
@@ -1987,7 +2026,7 @@ static int path_stop_before(path_run *run)
         return STEP_END;
     }
     /* the held coordinates must still fix the rigid motions here */
-    if (gauge_check(&run->w, run->q, run->w.tau) < 0)
+    if (gauge_check(&run->w, run->q, run->w.tan.tau) < 0)
         return path_unconverged(run, "at load factor %.10g no choice of coordinates fixes "
                                      "the rigid motions", run->lambda, 0);
     if (r->np >= run->po.max_points) {
@@ -2064,7 +2103,7 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
     int ev = step_events(w, r, &r->pts[r->np - 1], run->q, run->lambda, run->q1, l1, it, hs);
     *done = 1;
     if (ev != EV_RETRY)
-        w->retries = 0;
+        w->ev.retries = 0;
     if (ev < 0) {
         run->st = TSG_ENOMEM;
         return STEP_FAIL;
@@ -2080,15 +2119,15 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
     if (ev == EV_JUMPED) {
         /* snapped through a fold, or switched branch: q, lambda and
            the tangent are the new branch's */
-        memcpy(run->q, w->qnew, nq * sizeof *run->q);
-        run->lambda = w->lnew;
+        memcpy(run->q, w->ev.qnew, nq * sizeof *run->q);
+        run->lambda = w->ev.lnew;
         run->h = run->po.h_start;
         return STEP_ON;
     }
     if (ev == EV_FOUND) {
         memcpy(run->q, run->q1, nq * sizeof *run->q);
         run->lambda = l1;
-        memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
+        memcpy(w->tan.tau, w->tan.tau1, (w->na + 1) * sizeof *w->tan.tau);
         if (run->lambda < 0) {
             r->status = TSG_ENOCONV;
             snprintf(r->message, sizeof r->message, "the path turned back to zero load");
@@ -2109,13 +2148,13 @@ static int path_turn_loads(path_run *run)
     const size_t nq = run->nq;
     double l1;
     int it;
-    memcpy(w->qref, run->q, nq * sizeof *run->q);
-    if (!w->follower)
-        tsg_model_load_vector(run->m, 1.0, run->q, w->lv1);
+    memcpy(w->load.qref, run->q, nq * sizeof *run->q);
+    if (!w->load.follower)
+        tsg_model_load_vector(run->m, 1.0, run->q, w->load.lv1);
     memcpy(run->q1, run->q, nq * sizeof *run->q);
     l1 = run->lambda;
     it = step_resolve(w, run->m, run->active, run->q1, run->lambda);
-    if (it < 0 || !tangent(w, run->q1, l1, NULL, w->tau))
+    if (it < 0 || !tangent(w, run->q1, l1, NULL, w->tan.tau))
         return path_unconverged(run, "at load factor %.10g the turning loads took their new "
                                      "directions and Newton found no equilibrium there",
                                 run->lambda, 0);
@@ -2153,17 +2192,18 @@ static int path_load_step(path_run *run)
     }
     if ((rc = path_stop_before(run)) != STEP_ON)
         return rc;
-    lp = run->lambda + hs * w->tau[w->na];
-    if (lp > lstop && w->tau[w->na] > 0) {
-        hs = (lstop - run->lambda) / w->tau[w->na];
+    lp = run->lambda + hs * w->tan.tau[w->na];
+    if (lp > lstop && w->tan.tau[w->na] > 0) {
+        hs = (lstop - run->lambda) / w->tan.tau[w->na];
         final = 1;
     }
     memcpy(q1, q, nq * sizeof *q);
     for (i = 0; i < w->na; i++)
-        q1[w->act[i]] += hs * w->tau[i];
-    l1 = run->lambda + hs * w->tau[w->na];
-    memcpy(w->qs, q1, nq * sizeof *q1);
-    it = final ? correct(w, q1, &l1, NULL, w->qs, lstop) : correct(w, q1, &l1, w->tau, w->qs, l1);
+        q1[w->vars.act[i]] += hs * w->tan.tau[i];
+    l1 = run->lambda + hs * w->tan.tau[w->na];
+    memcpy(w->corr.qs, q1, nq * sizeof *q1);
+    it = final ? correct(w, q1, &l1, NULL, w->corr.qs, lstop)
+               : correct(w, q1, &l1, w->tan.tau, w->corr.qs, l1);
     if (it < 0) {
         run->h = 0.5 * hs;
         if (run->h < po->h_min)
@@ -2176,11 +2216,12 @@ static int path_load_step(path_run *run)
         /* the last point was corrected at lambda_end, not on the
            arclength plane: its arclength is its projection on the
            tangent (the events' brackets are measured in it) */
-        hs = w->tau[w->na] * (l1 - run->lambda);
+        hs = w->tan.tau[w->na] * (l1 - run->lambda);
         for (i = 0; i < w->na; i++)
-            hs += w->tau[i] * (q1[w->act[i]] - q[w->act[i]]) / (w->sc[i] * w->sc[i]);
+            hs += w->tan.tau[i] * (q1[w->vars.act[i]] - q[w->vars.act[i]]) /
+                  (w->vars.sc[i] * w->vars.sc[i]);
     }
-    if (!tangent(w, q1, l1, w->tau, w->tau1)) {
+    if (!tangent(w, q1, l1, w->tan.tau, w->tan.tau1)) {
         run->h = 0.5 * hs;
         return STEP_ON;
     }
@@ -2193,7 +2234,7 @@ static int path_load_step(path_run *run)
     }
     memcpy(q, q1, nq * sizeof *q);
     run->lambda = l1;
-    memcpy(w->tau, w->tau1, (w->na + 1) * sizeof *w->tau);
+    memcpy(w->tan.tau, w->tan.tau1, (w->na + 1) * sizeof *w->tan.tau);
     if (it <= po->easy_iter)
         run->h = fmin(hs * po->grow, po->h_max);
     if (final && at_step)
