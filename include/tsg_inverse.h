@@ -12,7 +12,7 @@
 #include <stddef.h>
 
 #include "tsg_model.h"
-#include "tsg_solve.h"
+#include "tsg_options.h"
 #include "tsg_status.h"
 
 #ifdef __cplusplus

@@ -254,9 +254,7 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
     if (!w.mc || !w.active || !w.idx || !w.f || !w.ws || !qc || !qt || !r || !J || !Jc || !S ||
         !dw || !wc || !wt)
         goto out;
-    w.nf = tsg_inverse_free_coords(m, w.idx);
-    for (i = 0; i < w.nf; i++)
-        w.active[w.idx[i]] = 1;
+    w.nf = tsg_model_active(m, NULL, 0, w.active, w.idx);
     for (c = 0; c < nc; c++)
         wc[c] = m->ties[ties[c]].free_length;
     memcpy(qc, q0, nq * sizeof *qc);

@@ -293,7 +293,3 @@ int stop_requested(void *user)
     return interrupted != 0;
 }
 
-volatile sig_atomic_t *stop_flag(void)
-{
-    return &interrupted;
-}

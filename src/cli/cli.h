@@ -127,10 +127,9 @@ typedef struct {
 /* Catches the stop signals (clearing the flag), saving the handlers. */
 void stop_signals_catch(stop_handlers *saved);
 void stop_signals_restore(const stop_handlers *saved);
-/* Whether a stop signal came (user unused): tsg_path_options.stop. */
+/* Whether a stop signal came (user unused): tsg_path_options.stop and
+   tsg_explore_options.stop. */
 int stop_requested(void *user);
-/* The flag the signals set: tsg_explore_options.stop. */
-volatile sig_atomic_t *stop_flag(void);
 
 /* -------------------------------------------------- output (out_files.c) */
 

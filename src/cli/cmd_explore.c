@@ -382,7 +382,7 @@ static int run(explore_args *a, const tsg_problem *problem, FILE **results,
     t->t1 = now_ms();
     bar.on = a->progress && rank == 0 && isatty(STDERR_FILENO);
     bar.t0 = bar.last = t->t1;
-    a->o.stop = stop_flag();
+    a->o.stop = stop_requested;
     stop_signals_catch(&saved);
     *results = results_stream();
     t->c0 = cpu_seconds();

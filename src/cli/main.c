@@ -5,8 +5,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <gsl/gsl_errno.h>
-
 #include "cli/cli.h"
 #ifdef TSG_HAVE_MPI
 #include "analysis/explore_mpi.h"
@@ -79,7 +77,8 @@ void cli_usage(FILE *out)
           "  --render DIR    also draw the result into DIR, as tensegrity render does\n"
           "  --output LIST   compute only these items, comma-separated (overrides the\n"
           "                  problem's \"output\"): newton3, plucker, stability,\n"
-          "                  eigenvalues, contact, steps, events; or all, or none\n"
+          "                  eigenvalues, contact, steps, events, comparison; or all,\n"
+          "                  or none\n"
           "  --max-input BYTES  read at most BYTES of the file (default 64M; k, M, G: 1024,\n"
           "                  1024^2, 1024^3; render: 1G)\n"
           "  --max-count N   accept counts (struts, ties, loads, steps) up to N (default\n"
@@ -183,7 +182,6 @@ int main(int argc, char **argv)
 {
     int rc;
 
-    gsl_set_error_handler_off();
 #ifdef TSG_HAVE_MPI
     {
         /* build/tensegrity-mpi: only rank 0 speaks (src/analysis/explore_mpi.c) */

@@ -71,8 +71,8 @@ static int parse_output(const char *list, unsigned *bits)
         }
         if (!bit)
             return usage_error(NULL, "--output: unknown item '%.*s' in '%s' (known: newton3, "
-                               "plucker, stability, eigenvalues, contact, steps, events; or "
-                               "all, or none)",
+                               "plucker, stability, eigenvalues, contact, steps, events, "
+                               "comparison; or all, or none)",
                                (int)(len < 64 ? len : 64), p, list);
         *bits |= bit;
         if (!comma)

@@ -719,7 +719,7 @@ static int read_start(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_p
 /* ------------------------------------------------------------------------ */
 /* Output list                                                               */
 
-#define OUTPUT_NAMES "newton3, plucker, stability, eigenvalues, contact, steps, events"
+#define OUTPUT_NAMES "newton3, plucker, stability, eigenvalues, contact, steps, events, comparison"
 
 /* "output": the TSG_OUTPUT_* items to compute, by name, each at most once. */
 static int read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,

@@ -8,12 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_linalg.h>
 
 #include "linalg/dense.h"
 #include "core/model_impl.h"
-#include "linalg/sparse.h"
+#include "physics/energy_sparse.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -201,8 +199,8 @@ tsg_status tsg_stab_energy(const tsg_model *m, const double *lv, const double *q
 
 /* The load vector lv plus the constraint forces of *c, at q, as applied
    forces (out: TSG_LV * n numbers). */
-static tsg_status contact_loads(const tsg_model *m, const double *lv, const double *q,
-                                const tsg_contact *c, double *out)
+static tsg_status constrained_loads(const tsg_model *m, const double *lv, const double *q,
+                                const tsg_constraint_forces *c, double *out)
 {
     size_t i, j;
     int k;
@@ -250,8 +248,8 @@ static tsg_status contact_loads(const tsg_model *m, const double *lv, const doub
     return TSG_OK;
 }
 
-tsg_status tsg_residual_contact(const tsg_model *m, const double *lv, const double *q,
-                                const tsg_contact *c, double *f, double *scale)
+tsg_status tsg_residual_constrained(const tsg_model *m, const double *lv, const double *q,
+                                    const tsg_constraint_forces *c, double *f, double *scale)
 {
     double *aug;
     tsg_status st;
@@ -260,7 +258,7 @@ tsg_status tsg_residual_contact(const tsg_model *m, const double *lv, const doub
     aug = malloc(TSG_LV * m->n * sizeof *aug);
     if (!aug)
         return TSG_ENOMEM;
-    st = contact_loads(m, lv, q, c, aug);
+    st = constrained_loads(m, lv, q, c, aug);
     if (st == TSG_OK) {
         /* the yardstick counts the loads and the constraint forces apart:
            where they cancel, the sum is no measure of the terms */
@@ -275,8 +273,9 @@ tsg_status tsg_residual_contact(const tsg_model *m, const double *lv, const doub
     return st;
 }
 
-tsg_status tsg_newton3_contact(const tsg_model *m, const double *lv, const double *q,
-                               const tsg_contact *c, double *max_dev, double *rf, double *rm)
+tsg_status tsg_newton3_constrained(const tsg_model *m, const double *lv, const double *q,
+                                   const tsg_constraint_forces *c, double *max_dev, double *rf,
+                                   double *rm)
 {
     double *aug;
     tsg_status st;
@@ -285,7 +284,7 @@ tsg_status tsg_newton3_contact(const tsg_model *m, const double *lv, const doubl
     aug = malloc(TSG_LV * m->n * sizeof *aug);
     if (!aug)
         return TSG_ENOMEM;
-    st = contact_loads(m, lv, q, c, aug);
+    st = constrained_loads(m, lv, q, c, aug);
     if (st == TSG_OK)
         st = tsg_newton3(m, aug, q, max_dev, rf, rm);
     free(aug);
@@ -642,7 +641,7 @@ struct tsg_stab_ws {
 tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
 {
     tsg_stab_ws *w = calloc(1, sizeof *w);
-    size_t j, c, nf;
+    size_t nf;
     if (!w)
         return NULL;
     w->nq = TSG_QPS * m->n;
@@ -669,11 +668,7 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
         tsg_stab_ws_free(w);
         return NULL;
     }
-    nf = 0;
-    for (j = 0; j < m->n; j++)
-        for (c = 0; c < TSG_QPS; c++)
-            if (!(m->fixed[j] & (1u << c)))
-                w->free_idx[nf++] = TSG_QPS * j + c;
+    tsg_model_active(m, NULL, 0, NULL, w->free_idx);
     return w;
 }
 
@@ -884,7 +879,7 @@ tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const dou
                                  tsg_stab_class *cls, size_t *index)
 {
     const size_t nf = w->nf;
-    size_t gauge[3], ng = 0, nr = 0, a, g;
+    size_t gauge[3], ng = 0, nr;
     const tsg_ldlt_piv piv = { w->swap, w->blk };
     double escale = 0;
     tsg_status st;
@@ -904,13 +899,7 @@ tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const dou
         return st;
     /* the free coordinates less the gauge, listed in w->swap until the
        factorisation needs it */
-    for (a = 0; a < nf; a++) {
-        int held = 0;
-        for (g = 0; g < ng; g++)
-            held |= w->free_idx[a] == gauge[g];
-        if (!held)
-            w->swap[nr++] = w->free_idx[a];
-    }
+    nr = tsg_model_active(m, gauge, ng, NULL, w->swap);
     /* in the metric of their motions: the same inertia, pivots in energies */
     if (!metric_factors(m, q, w->swap, nr, w))
         return TSG_EDOMAIN;
@@ -941,15 +930,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
         if (ng == 0)
             return TSG_ESINGULAR;
     }
-    for (j = 0; j < n; j++)
-        for (c = 0; c < TSG_QPS; c++) {
-            mask[TSG_QPS * j + c] = !(tsg_model_fixed(m, j) & (1u << c));
-            nr += mask[TSG_QPS * j + c];
-        }
-    for (c = 0; c < ng; c++) {
-        nr -= mask[gauge[c]];
-        mask[gauge[c]] = 0;
-    }
+    nr = tsg_model_active(m, gauge, ng, mask, NULL);
     if (nr == 0)
         return TSG_OK;
     st = tsg_sparse_assemble(m, lv, q, h, NULL, NULL);
@@ -979,7 +960,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
     if (st == TSG_OK) {
         /* L^-1 H L^-T: the same inertia, pivots in energies */
         tsg_sparse_congruence_blocks(h, B);
-        st = tsg_sparse_factorise(f, h, mask, 0, NULL, &pmin, &pmax);
+        st = tsg_sparse_factorise(f, &h->lower, mask, 0, NULL, &pmin, &pmax);
     }
     free(B);
     if (st == TSG_ESINGULAR || (st == TSG_OK && !(pmin > 0))) {
@@ -1101,10 +1082,8 @@ tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const dou
 {
     const size_t nf = w->nf, nq = w->nq;
     size_t kc, nr, a, b, i;
-    double escale, *Q = NULL, *Mz = NULL;
-    gsl_matrix *Hr = NULL, *V = NULL;
-    gsl_vector *e = NULL, *qrtau = NULL;
-    gsl_eigen_symmv_workspace *ew = NULL;
+    double escale, *Q = NULL, *Mz = NULL, *Hr = NULL, *V = NULL, *e = NULL, *qrtau = NULL;
+    tsg_eigen_ws *ew = NULL;
     tsg_status st;
     memset(dq, 0, nq * sizeof *dq);
     *curvature = NAN;
@@ -1116,11 +1095,11 @@ tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const dou
     nr = nf - kc;
     Q = malloc(nf * nf * sizeof *Q);
     Mz = malloc(nf * nr * sizeof *Mz);
-    Hr = gsl_matrix_alloc(nr, nr);
-    V = gsl_matrix_alloc(nr, nr);
-    e = gsl_vector_alloc(nr);
-    ew = gsl_eigen_symmv_alloc(nr);
-    qrtau = kc ? gsl_vector_alloc(kc < nf ? kc : nf) : NULL;
+    Hr = malloc(nr * nr * sizeof *Hr);
+    V = malloc(nr * nr * sizeof *V);
+    e = malloc(nr * sizeof *e);
+    ew = tsg_eigen_ws_alloc(nr);
+    qrtau = kc ? malloc((kc < nf ? kc : nf) * sizeof *qrtau) : NULL;
     st = TSG_ENOMEM;
     if (!Q || !Mz || !Hr || !V || !e || !ew || (kc && !qrtau))
         goto out;
@@ -1128,11 +1107,7 @@ tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const dou
        (the identity if there are none) */
     st = TSG_ESINGULAR;
     if (kc) {
-        gsl_matrix_view T = gsl_matrix_view_array(w->Tf, nf, kc);
-        gsl_matrix_view Qv = gsl_matrix_view_array(Q, nf, nf);
-        gsl_matrix_view R = gsl_matrix_view_array(w->tmp, nf, kc);
-        if (gsl_linalg_QR_decomp(&T.matrix, qrtau) != GSL_SUCCESS ||
-            gsl_linalg_QR_unpack(&T.matrix, qrtau, &Qv.matrix, &R.matrix) != GSL_SUCCESS)
+        if (tsg_qr(w->Tf, nf, kc, qrtau, Q, w->tmp) != 0)
             goto out;
     } else {
         for (i = 0; i < nf * nf; i++)
@@ -1153,19 +1128,17 @@ tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const dou
                 s1 += Q[i * nf + kc + a] * Mz[i * nr + b];
                 s2 += Q[i * nf + kc + b] * Mz[i * nr + a];
             }
-            gsl_matrix_set(Hr, a, b, 0.5 * (s1 + s2));
-            gsl_matrix_set(Hr, b, a, 0.5 * (s1 + s2));
+            Hr[a * nr + b] = Hr[b * nr + a] = 0.5 * (s1 + s2);
         }
-    if (gsl_eigen_symmv(Hr, e, V, ew) != GSL_SUCCESS)
+    if (tsg_symm_eigen(Hr, nr, e, V, ew) != 0)
         goto out;
-    gsl_eigen_symmv_sort(e, V, GSL_EIGEN_SORT_VAL_ASC);
-    *curvature = gsl_vector_get(e, 0);
+    *curvature = e[0];
     /* u = Z y in the metric's coordinates (into Mz's first column), then
        dq = L^-T u on the free coordinates */
     for (i = 0; i < nf; i++) {
         double sum = 0;
         for (a = 0; a < nr; a++)
-            sum += Q[i * nf + kc + a] * gsl_matrix_get(V, a, 0);
+            sum += Q[i * nf + kc + a] * V[a * nr];
         Mz[i * nr] = sum;
     }
     for (i = 0; i < nf; i++) {
@@ -1178,11 +1151,10 @@ tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const dou
 out:
     free(Q);
     free(Mz);
-    gsl_matrix_free(Hr);
-    gsl_matrix_free(V);
-    gsl_vector_free(e);
-    gsl_vector_free(qrtau);
-    if (ew)
-        gsl_eigen_symmv_free(ew);
+    free(Hr);
+    free(V);
+    free(e);
+    free(qrtau);
+    tsg_eigen_ws_free(ew);
     return st;
 }

@@ -10,7 +10,7 @@
 #define TSG_BACKEND_H
 
 #include "tsg_model.h"
-#include "tsg_solve.h"
+#include "tsg_options.h"
 
 typedef struct {
     int iterations;      /* iterations (or objective evaluations) taken */
@@ -52,6 +52,14 @@ typedef struct {
                         void *ws, double *q, tsg_backend_info *info);
 } tsg_backend;
 
+/* The largest change of coordinate i (4j + TSG_Q_*) in one Newton step:
+   max_angle_step (rad) for an angle, max_length_step longest struts (lmax)
+   for a base coordinate. */
+static inline double tsg_step_cap(const tsg_options *o, size_t i, double lmax)
+{
+    return (i % TSG_QPS) >= TSG_Q_EPS ? o->max_angle_step : o->max_length_step * lmax;
+}
+
 /* For the minimisers: the scaled variables.  For the 4n coordinates the
    scale c (1 for the angles, lmax for the base coordinates), pos[i] (the
    place of q_i among the active coordinates, -1 if it is held) and act (the
@@ -74,9 +82,17 @@ int tsg_backend_constraint(const tsg_model *model, unsigned flags, const double 
 
 extern const tsg_backend tsg_backend_newton;
 /* The same Newton iteration with the sparse Hessian and a sparse LDL^T
-   (src/solvers/newton_sparse.c, src/linalg/sparse.h): memory and cost per iteration O(n),
-   for large structures (docs/scaling.md) */
+   (src/solvers/newton_sparse.c, src/physics/energy_sparse.h): memory and cost per
+   iteration O(n), for large structures (docs/scaling.md) */
 extern const tsg_backend tsg_backend_newton_sparse;
+/* The sparse Hessian and factorisation inside a workspace of
+   tsg_backend_newton_sparse, borrowed: the stability class of a large
+   structure reuses them between Newton's solves rather than holding a
+   second copy. */
+struct tsg_sparse_hessian;
+struct tsg_sparse_factor;
+void tsg_newton_sparse_matrices(void *ws, struct tsg_sparse_hessian **h,
+                                struct tsg_sparse_factor **f);
 #ifdef TSG_HAVE_NLOPT
 /* NLopt: one backend per algorithm, sharing src/solvers/backend_nlopt.c */
 extern const tsg_backend tsg_backend_slsqp;
@@ -87,5 +103,10 @@ extern const tsg_backend tsg_backend_lbfgs;
 #ifdef TSG_HAVE_IPOPT
 extern const tsg_backend tsg_backend_ipopt;
 #endif
+
+/* The backend of a method (src/solvers/backend.c), NULL if it is built out
+   (tsg_method_available) or unknown: a minimiser's own, Newton's dense one
+   for TSG_METHOD_NEWTON. */
+const tsg_backend *tsg_backend_for(tsg_method method);
 
 #endif /* TSG_BACKEND_H */

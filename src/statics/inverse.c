@@ -144,15 +144,6 @@ tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size
     return TSG_OK;
 }
 
-size_t tsg_inverse_free_coords(const tsg_model *m, size_t *idx)
-{
-    size_t i, nf = 0;
-    for (i = 0; i < TSG_QPS * m->n; i++)
-        if (!(m->fixed[i / TSG_QPS] & (1u << (i % TSG_QPS))))
-            idx[nf++] = i;
-    return nf;
-}
-
 /* col (nf) = scale f on the free coordinates idx: a column of the map
    from a residual's change f (4n; tsg_residual's rows are energies, the
    base equations weighed by the longest strut, docs/statics.md, Weights),
@@ -259,7 +250,7 @@ tsg_status tsg_inverse_lstsq(size_t m, size_t n, double *B, const double *b, dou
         st = tsg_lapack_svd(jobz, m, n, B, s, U, VT);
         if (st != TSG_OK)
             goto out;
-        r = tsg_statics_rank(s, k, m, n, s[0], rank_eps, &tol);
+        r = tsg_svd_rank(s, k, m, n, s[0], rank_eps, &tol);
     } else {
         /* no equation (or no unknown): every unknown does nothing */
         for (i = 0; i < n; i++)
@@ -451,7 +442,7 @@ tsg_status tsg_inverse_loads(const tsg_model *m, const double *q, size_t nslots,
     dsc = malloc(nx * sizeof *dsc);
     if (!idx || !lvb || !lvp || !f0 || !f1 || !y || !dsc)
         goto out;
-    nf = tsg_inverse_free_coords(m, idx);
+    nf = tsg_model_active(m, NULL, 0, NULL, idx);
     B = malloc(tsg_inverse_room(nf * nx) * sizeof *B);
     rhs = calloc(tsg_inverse_room(nf), sizeof *rhs);
     if (!B || !rhs || (null && !(nul = malloc(nx * nx * sizeof *nul))))
@@ -569,7 +560,7 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const d
         goto out;
     if (!lv)
         lv = lvz;
-    nf = tsg_inverse_free_coords(m, idx);
+    nf = tsg_model_active(m, NULL, 0, NULL, idx);
     B = malloc(tsg_inverse_room(nf * nc) * sizeof *B);
     rhs = calloc(tsg_inverse_room(nf), sizeof *rhs);
     if (!B || !rhs)
@@ -699,7 +690,7 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
     S = malloc(tsg_inverse_room(nq * nc) * sizeof *S);
     if (!mc || !idx || !H || !df || !f1 || !S)
         goto out;
-    nf = tsg_inverse_free_coords(m, idx);
+    nf = tsg_model_active(m, NULL, 0, NULL, idx);
     Hf = malloc(tsg_inverse_room(nf * nf) * sizeof *Hf);
     piv = malloc(tsg_inverse_room(nf) * sizeof *piv);
     rhs = calloc(tsg_inverse_room(nf), sizeof *rhs);

@@ -43,9 +43,6 @@ tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const do
 tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size_t *ties,
                                   tsg_inverse_diag *d);
 
-/* The free coordinates (4j + TSG_Q_*, ascending) into idx (room for 4n);
-   returns their number. */
-size_t tsg_inverse_free_coords(const tsg_model *m, size_t *idx);
 
 /* The yardstick of the relative residual: tsg_residual's scale at q under
    lv (NULL: no load), the one the solver's ftol is relative to (lmax is

@@ -23,7 +23,7 @@ static void summary(const double *s, size_t ns, size_t a, size_t b, size_t dim,
 {
     size_t i;
     double logsum = 0;
-    info->rank = ns ? tsg_statics_rank(s, ns, a, b, s[0], rank_eps, &info->rank_tol) : 0;
+    info->rank = ns ? tsg_svd_rank(s, ns, a, b, s[0], rank_eps, &info->rank_tol) : 0;
     info->sigma_max = ns ? s[0] : 0;
     info->sigma_min = ns >= dim && dim > 0 ? s[dim - 1] : 0;
     info->det = ns >= dim ? 1 : 0;
@@ -137,7 +137,7 @@ tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
     tw = malloc(m->n * sizeof *tw);
     if (!idx || !pos || !lvz || !E || !A || !tw)
         goto out;
-    nf = tsg_inverse_free_coords(m, idx);
+    nf = tsg_model_active(m, NULL, 0, NULL, idx);
     for (i = 0; i < nq; i++)
         pos[i] = -1;
     for (i = 0; i < nf; i++)
@@ -240,7 +240,7 @@ tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
             goto out;
         if ((st = tsg_lapack_svd('A', nf, nr, Tq, s, U, vt)) != TSG_OK)
             goto out;
-        rr = tsg_statics_rank(s, nf < nr ? nf : nr, nf, nr, s[0], opt->rank_eps, NULL);
+        rr = tsg_svd_rank(s, nf < nr ? nf : nr, nf, nr, s[0], opt->rank_eps, NULL);
         free(s);
         s = NULL;
     } else {
