@@ -24,6 +24,13 @@ enum {
     TSG_LV = 8
 };
 
+/* For a general model the same numbers stand per body (tsg_model_nbodies;
+   its struts first), F the force on its base, G the sum of c times each
+   force at its point (body, c), in global axes (W_b = F . base_b + G . s_b
+   with s_b = R0 s(eps, beta)); a node body has F alone.  A force at a node
+   goes to its owner.  lv and q then have tsg_model_nbodies TSG_LV and
+   tsg_model_nq numbers wherever this header says 4n and TSG_LV n. */
+
 /* Fills lv (length TSG_LV * nstruts, output) with the model's loads scaled
    by load_factor.  TURNING loads take their direction from the state qref
    (length 4n, input; the previous step's equilibrium); qref may be NULL only
@@ -73,6 +80,31 @@ size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const dou
    upper one. */
 tsg_status tsg_constraints_hessian(const tsg_model *model, unsigned flags, const double *q,
                                    const double *mult, double *hess);
+
+/* --- Equality constraints h(q) = 0 of a general model (tsg_model_finalise,
+   docs/model.md "The general model") ---
+   tsg_model_neq(model) equations (none for a thesis model): for each node
+   of a rigid strut that another body owns, 3 equations p_S(node) -
+   p_owner(node) = 0 (strut S's point minus the owner's), in strut order,
+   the strut's base before its tip; then for each supported component of a
+   strut's tip, p_tip,c - x0_c = 0 in node order, x before y before z.
+   Before tsg_model_finalise they return TSG_EINVAL or 0 entries. */
+
+/* Values of every equation at q (h receives tsg_model_neq numbers). */
+tsg_status tsg_equality(const tsg_model *model, const double *q, double *h);
+
+/* Sparse gradient of equation i at q: at most TSG_EQ_NNZ entries; the
+   pattern depends on i alone.  Returns their number. */
+enum { TSG_EQ_NNZ = 6 };
+size_t tsg_equality_gradient(const tsg_model *model, const double *q, size_t i,
+                             size_t idx[TSG_EQ_NNZ], double val[TSG_EQ_NNZ]);
+
+/* Adds sum_i mu[i] d2h_i/dq2 to the dense row-major nq x nq matrix hess
+   (nq = tsg_model_nq), symmetric on input, as tsg_constraints_hessian does:
+   with H = d2Pi/dq2 it gives the Hessian of the Lagrangian Pi - mu . h when
+   called with -mu. */
+tsg_status tsg_equality_hessian(const tsg_model *model, const double *q, const double *mu,
+                                double *hess);
 
 /* Tie part V alone and the external work W alone (either may be NULL). */
 tsg_status tsg_energy_parts(const tsg_model *model, const double *lv, const double *q,

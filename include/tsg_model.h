@@ -165,6 +165,139 @@ size_t tsg_model_nfree(const tsg_model *model);
 /* The prism this model was built from, or NULL (borrowed from the model). */
 const tsg_prism *tsg_model_prism(const tsg_model *model);
 
+/* --- Structures from nodes and members (the general model, docs/model.md
+   "The general model") ---
+
+   A model from tsg_model_new() is given as nodes (start positions), rigid
+   struts and ties between nodes, supports per node and forces at nodes; the
+   thesis' calls above work on it too (tsg_model_add_tie's strut ends are a
+   strut's first (TSG_BASE) and second (TSG_TOP) node, tsg_model_add_load's
+   distance `at` runs from the first node, tsg_model_fix holds a strut
+   body's coordinates; slots are for thesis models only).  Indices are
+   0-based.  The add functions check their numbers (finite, positive where
+   stated) and return TSG_EINVAL at once; the topology (node indices, a member
+   on one node, zero lengths, supports, loads against rigid motions) is checked
+   by tsg_model_finalise(), with a message.  Any change after
+   tsg_model_finalise() undoes it; call it again.
+
+   A thesis model (tsg_model_alloc, tsg_model_from_prism) is the case of
+   struts whose base slides on the floor: strut j has base node 2j, supported
+   in z, and top node 2j + 1; its q is the thesis' (4 coordinates per strut,
+   q[4j + TSG_Q_*]). */
+
+/* Bits of a node's support mask: the components held at their start value. */
+enum {
+    TSG_SUPPORT_X = 1u,
+    TSG_SUPPORT_Y = 2u,
+    TSG_SUPPORT_Z = 4u,
+    TSG_SUPPORT_ALL = 7u
+};
+
+/* The strut fields of a tie given by nodes (tsg_model_add_tie_nodes). */
+#define TSG_NO_STRUT ((size_t)-1)
+
+/* A new, empty model of nodes and members; NULL if out of memory.  Free
+   with tsg_model_free(). */
+tsg_model *tsg_model_new(void);
+
+/* Appends a node at start position x[3] (finite); its index goes to *index
+   unless index is NULL.  TSG_EINVAL on a thesis model. */
+tsg_status tsg_model_add_node(tsg_model *model, const double x[3], size_t *index);
+
+/* Appends a rigid strut between nodes i and j.  length > 0 is its length;
+   length 0 means the distance of the two nodes' start positions (fixed at
+   tsg_model_finalise).  TSG_EINVAL if length is negative or not finite, or on
+   a thesis model.  Several struts may share a node (class k). */
+tsg_status tsg_model_add_strut_nodes(tsg_model *model, size_t i, size_t j, double length,
+                                     size_t *index);
+
+/* Appends a tie between nodes i and j: stiffness k > 0, free length >= 0,
+   kind TSG_TIE_SPRING or TSG_TIE_CABLE, a name (copied, truncated to 23
+   characters; NULL: none).  Its tsg_tie (tsg_model_tie) has strut1 = strut2
+   = TSG_NO_STRUT.  TSG_EINVAL for bad numbers or on a thesis model. */
+tsg_status tsg_model_add_tie_nodes(tsg_model *model, size_t i, size_t j, double k,
+                                   double free_length, tsg_tie_kind kind, const char *name,
+                                   size_t *index);
+
+/* Holds the components `mask` (TSG_SUPPORT_*) of node `node` at their start
+   values; masks accumulate.  z alone is the thesis' base, sliding in its
+   horizontal plane.  TSG_EINVAL for a bad mask or on a thesis model. */
+tsg_status tsg_model_support(tsg_model *model, size_t node, unsigned mask);
+
+/* Appends a dead force force[3] (finite, at full load) at node `node`.
+   TSG_EINVAL on a thesis model (its loads are on struts). */
+tsg_status tsg_model_add_node_load(tsg_model *model, size_t node, const double force[3]);
+
+/* Builds the bodies and the equality constraints of a model (idempotent;
+   the readers and the drivers call it).  A rigid strut is a body of 4
+   coordinates [x, y, eps, beta] when its base has a z-support, else 5
+   [x, y, z, eps, beta]; a node on no rigid strut is a body [x, y, z].  The
+   base is the strut's node with a z-support, else the one with more
+   supported components, else its first node, but the other one when the
+   chosen one already belongs to an earlier strut and the other does not.
+   Each node is owned by the first strut that contains it (or its own body);
+   each other strut on it adds 3 equations, and a supported component that
+   is no held coordinate (the tip of a strut) 1.  Supported components of a
+   base or node body are held coordinates.  A strut's chart R0 is the
+   identity unless its start direction d has |d_x| > sin(pi/4): then it is
+   the shortest-arc rotation taking e_z to d.  TSG_EINVAL, with message
+   (msglen bytes, may be NULL; 1-based numbers as in the problem format)
+   naming the member and the node, for: a node index out of range, a member
+   joining a node to itself, a strut of zero length, a strut whose two nodes
+   are both fully supported, a support or a load on a node that does not
+   exist, dead forces with a net component along a translation no support
+   prevents (the structure has no equilibrium).  TSG_ENOMEM. */
+tsg_status tsg_model_finalise(tsg_model *model, char *message, size_t msglen);
+
+/* 1 for a model of tsg_model_new(), 0 for a thesis model. */
+int tsg_model_is_general(const tsg_model *model);
+size_t tsg_model_nnodes(const tsg_model *model);
+/* Start position of node i (3 numbers, borrowed; zeros for a thesis model). */
+const double *tsg_model_node(const tsg_model *model, size_t i);
+unsigned tsg_model_supported(const tsg_model *model, size_t node);
+/* The two nodes of strut j, and of tie i, into nodes[2]. */
+void tsg_model_strut_nodes(const tsg_model *model, size_t j, size_t nodes[2]);
+void tsg_model_tie_nodes(const tsg_model *model, size_t i, size_t nodes[2]);
+size_t tsg_model_nnode_loads(const tsg_model *model);
+/* Node load i: its node into *node, its force into force[3]. */
+void tsg_model_node_load(const tsg_model *model, size_t i, size_t *node, double force[3]);
+
+/* After tsg_model_finalise (a thesis model needs none): the length of q (4n
+   for a thesis model), the number of bodies (struts first, in order, then
+   the nodes on no strut) and the number of equality constraints
+   (tsg_equality, tsg_energy.h; 0 for a thesis model). */
+size_t tsg_model_nq(const tsg_model *model);
+size_t tsg_model_nbodies(const tsg_model *model);
+size_t tsg_model_neq(const tsg_model *model);
+
+/* Body b: its first coordinate in q, its number of coordinates (3, 4 or 5),
+   whether it is a rigid strut (then b is the strut's index), and its base
+   node (a node body: its node); any output may be NULL. */
+void tsg_model_body(const tsg_model *model, size_t b, size_t *offset, size_t *ncoords,
+                    int *strut, size_t *node);
+
+/* held (tsg_model_nq flags, output): 1 where a coordinate is held (a
+   support, a fixed coordinate), 0 where it is free. */
+void tsg_model_held(const tsg_model *model, unsigned char *held);
+
+/* The state of a finalised general model at its nodes' start positions (q:
+   tsg_model_nq numbers): each base at its node, each strut along its
+   start direction in its chart (eqs. 2.37-2.39 on R0^T d), each node body at
+   its node.  TSG_EINVAL for a thesis model or before tsg_model_finalise. */
+tsg_status tsg_model_start_state(const tsg_model *model, double *q);
+
+/* The same from node positions x (3 tsg_model_nnodes numbers) instead of the
+   start positions: the inverse of tsg_model_node_positions where the
+   positions keep each strut's length (a strut takes its base's position and
+   the direction to its tip; the nodes' other copies are not read). */
+tsg_status tsg_model_state_from_nodes(const tsg_model *model, const double *x, double *q);
+
+/* Positions of every node at q (x: 3 tsg_model_nnodes numbers): as its
+   owner places it (a thesis model: bases E_j at node 2j, tops A_j at
+   2j + 1, eqs. 3.6-3.7).  A node shared by several struts is where its
+   owner puts it (the others agree at a solution of tsg_equality). */
+void tsg_model_node_positions(const tsg_model *model, const double *q, double *x);
+
 /* --- Geometry: pure functions of the model and the coordinates --- */
 
 /* Unit vector along a strut, s(eps, beta), eq. 2.36 (output s[3]). */

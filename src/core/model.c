@@ -21,12 +21,23 @@ tsg_model *tsg_model_alloc(size_t nstruts)
     m->fixed = calloc(nstruts, sizeof *m->fixed);
     m->lo = malloc(TSG_QPS * nstruts * sizeof *m->lo);
     m->hi = malloc(TSG_QPS * nstruts * sizeof *m->hi);
-    if (!m->length || !m->fixed || !m->lo || !m->hi) {
+    /* the nodes: base 2j (sliding on the floor), top 2j + 1 */
+    m->nnodes = m->cap_nodes = 2 * nstruts;
+    m->cap_struts = nstruts;
+    m->x0 = calloc(3 * m->nnodes, sizeof *m->x0);
+    m->support = calloc(m->nnodes, sizeof *m->support);
+    m->strut_node = malloc(m->nnodes * sizeof *m->strut_node);
+    if (!m->length || !m->fixed || !m->lo || !m->hi || !m->x0 || !m->support ||
+        !m->strut_node) {
         tsg_model_free(m);
         return NULL;
     }
     for (size_t i = 0; i < TSG_QPS * nstruts; i++)
         m->lo[i] = -HUGE_VAL, m->hi[i] = HUGE_VAL;
+    for (size_t i = 0; i < m->nnodes; i++) {
+        m->strut_node[i] = i;
+        m->support[i] = i % 2 ? 0 : TSG_SUPPORT_Z;
+    }
     return m;
 }
 
@@ -40,6 +51,12 @@ void tsg_model_free(tsg_model *m)
     free(m->hi);
     free(m->ties);
     free(m->loads);
+    free(m->x0);
+    free(m->support);
+    free(m->strut_node);
+    free(m->tie_node);
+    free(m->node_loads);
+    tsg_model_unfinalise(m);
     free(m);
 }
 
@@ -48,10 +65,11 @@ tsg_status tsg_model_set_length(tsg_model *m, size_t strut, double length)
     if (!m || strut >= m->n || !isfinite(length) || length <= 0)
         return TSG_EINVAL;
     m->length[strut] = length;
+    m->finalised = 0;
     return TSG_OK;
 }
 
-static int grow(void **p, size_t *cap, size_t need, size_t size)
+int tsg_grow(void **p, size_t *cap, size_t need, size_t size)
 {
     void *q;
     size_t ncap;
@@ -80,12 +98,8 @@ tsg_status tsg_model_add_tie(tsg_model *m, const tsg_tie *t)
     if (!isfinite(t->k) || t->k <= 0 || !isfinite(t->free_length) ||
         t->free_length < 0 || (t->kind != TSG_TIE_SPRING && t->kind != TSG_TIE_CABLE))
         return TSG_EINVAL;
-    if (!grow((void **)&m->ties, &m->cap_ties, m->nties + 1, sizeof *m->ties))
-        return TSG_ENOMEM;
-    m->ties[m->nties] = *t;
-    m->ties[m->nties].name[sizeof t->name - 1] = '\0';
-    m->nties++;
-    return TSG_OK;
+    return tsg_model_append_tie(m, t, m->strut_node[2 * t->strut1 + (t->end1 == TSG_TOP)],
+                                m->strut_node[2 * t->strut2 + (t->end2 == TSG_TOP)]);
 }
 
 tsg_status tsg_model_add_load(tsg_model *m, const tsg_load *l)
@@ -103,9 +117,10 @@ tsg_status tsg_model_add_load(tsg_model *m, const tsg_load *l)
     if ((l->follow != TSG_FOLLOW_STEPS && l->follow != TSG_FOLLOW_CONTINUOUS) ||
         (l->kind == TSG_LOAD_DEAD && l->follow != TSG_FOLLOW_STEPS))
         return TSG_EINVAL;
-    if (!grow((void **)&m->loads, &m->cap_loads, m->nloads + 1, sizeof *m->loads))
+    if (!tsg_grow((void **)&m->loads, &m->cap_loads, m->nloads + 1, sizeof *m->loads))
         return TSG_ENOMEM;
     m->loads[m->nloads++] = *l;
+    m->finalised = 0;
     if (l->kind == TSG_LOAD_TURNING)
         m->nturning++;
     return TSG_OK;
@@ -116,6 +131,7 @@ tsg_status tsg_model_fix(tsg_model *m, size_t strut, unsigned coords)
     if (!m || strut >= m->n || (coords & ~TSG_FIX_ALL))
         return TSG_EINVAL;
     m->fixed[strut] |= coords;
+    m->finalised = 0;
     return TSG_OK;
 }
 
@@ -130,7 +146,7 @@ tsg_status tsg_model_set_tie_kind(tsg_model *m, size_t i, tsg_tie_kind kind)
 tsg_status tsg_model_set_slot(tsg_model *m, size_t strut, double amin, double amax,
                               double bmin, double bmax)
 {
-    if (!m || strut >= m->n || isnan(amin) || isnan(amax) || isnan(bmin) || isnan(bmax) ||
+    if (!m || m->general || strut >= m->n || isnan(amin) || isnan(amax) || isnan(bmin) || isnan(bmax) ||
         amin > amax || bmin > bmax)
         return TSG_EINVAL;
     m->lo[TSG_QPS * strut + TSG_Q_A] = amin, m->hi[TSG_QPS * strut + TSG_Q_A] = amax;
@@ -375,37 +391,51 @@ void tsg_model_rigid_motion(const tsg_model *m, const double *q, double theta,
     }
 }
 
+/* A copy of the n items of `size` bytes at p (NULL when n is 0); *ok
+   becomes 0 if out of memory. */
+static void *dup(const void *p, size_t n, size_t size, int *ok)
+{
+    void *c;
+    if (!n || !p)
+        return NULL;
+    c = malloc(n * size);
+    if (!c)
+        *ok = 0;
+    else
+        memcpy(c, p, n * size);
+    return c;
+}
+
 tsg_model *tsg_model_copy(const tsg_model *m)
 {
     tsg_model *c;
+    int ok = 1;
     if (!m)
         return NULL;
-    c = tsg_model_alloc(m->n);
+    c = calloc(1, sizeof *c);
     if (!c)
         return NULL;
-    memcpy(c->length, m->length, m->n * sizeof *m->length);
-    memcpy(c->fixed, m->fixed, m->n * sizeof *m->fixed);
-    memcpy(c->lo, m->lo, TSG_QPS * m->n * sizeof *m->lo);
-    memcpy(c->hi, m->hi, TSG_QPS * m->n * sizeof *m->hi);
-    if (m->nties) {
-        c->ties = malloc(m->nties * sizeof *c->ties);
-        if (!c->ties)
-            goto fail;
-        memcpy(c->ties, m->ties, m->nties * sizeof *c->ties);
-        c->nties = c->cap_ties = m->nties;
+    *c = *m;
+    c->cap_struts = m->n, c->cap_ties = m->nties, c->cap_loads = m->nloads;
+    c->cap_nodes = m->nnodes, c->cap_node_loads = m->nnode_loads;
+    c->length = dup(m->length, m->n, sizeof *m->length, &ok);
+    c->fixed = dup(m->fixed, m->n, sizeof *m->fixed, &ok);
+    c->lo = dup(m->lo, TSG_QPS * m->n, sizeof *m->lo, &ok);
+    c->hi = dup(m->hi, TSG_QPS * m->n, sizeof *m->hi, &ok);
+    c->ties = dup(m->ties, m->nties, sizeof *m->ties, &ok);
+    c->loads = dup(m->loads, m->nloads, sizeof *m->loads, &ok);
+    c->x0 = dup(m->x0, 3 * m->nnodes, sizeof *m->x0, &ok);
+    c->support = dup(m->support, m->nnodes, sizeof *m->support, &ok);
+    c->strut_node = dup(m->strut_node, 2 * m->n, sizeof *m->strut_node, &ok);
+    c->tie_node = dup(m->tie_node, 2 * m->nties, sizeof *m->tie_node, &ok);
+    c->node_loads = dup(m->node_loads, m->nnode_loads, sizeof *m->node_loads, &ok);
+    c->finalised = 0;
+    c->bodies = NULL, c->node_body = NULL, c->node_tip = NULL, c->eqc = NULL;
+    if (ok && m->finalised && tsg_model_finalise(c, NULL, 0) != TSG_OK)
+        ok = 0;
+    if (!ok) {
+        tsg_model_free(c);
+        return NULL;
     }
-    if (m->nloads) {
-        c->loads = malloc(m->nloads * sizeof *c->loads);
-        if (!c->loads)
-            goto fail;
-        memcpy(c->loads, m->loads, m->nloads * sizeof *c->loads);
-        c->nloads = c->cap_loads = m->nloads;
-    }
-    c->nturning = m->nturning;
-    c->prism = m->prism;
-    c->has_prism = m->has_prism;
     return c;
-fail:
-    tsg_model_free(c);
-    return NULL;
 }

@@ -4,8 +4,39 @@
 
 #include "tsg_model.h"
 
+/* A body of the general model (tsg_model_finalise, docs/model.md "The
+   general model"): a rigid strut [x, y, eps, beta] on a base sliding in
+   z = z0, a rigid strut [x, y, z, eps, beta], or a node [x, y, z]. */
+typedef struct {
+    size_t off;            /* its first coordinate in q */
+    unsigned char nbase;   /* base coordinates: 2 (x, y) or 3 (x, y, z) */
+    unsigned char strut;   /* 1: a rigid strut (eps, beta follow the base) */
+    unsigned char rotated; /* 1: its chart R0 is not the identity */
+    unsigned held;         /* bit i: its coordinate off + i is held */
+    size_t node[2];        /* base node and tip node (a node body: node[0]) */
+    double z0;             /* nbase 2: the plane of the base */
+    double R0[9];          /* the chart, row-major: s = R0 s(eps, beta) */
+} tsg_body;
+
+/* An equality constraint record of the general model: TSG_EQ_SHARED, three
+   equations p(body, tip) - p(obody, otip) = 0 (a node of several rigid
+   struts); TSG_EQ_SUPPORT, one equation p(obody, otip)_comp - value = 0 (a
+   supported component that is no held coordinate). */
+enum { TSG_EQ_SHARED = 0, TSG_EQ_SUPPORT = 1 };
+typedef struct {
+    unsigned char kind, tip, otip, comp;
+    size_t body, obody, node;
+    double value;
+} tsg_eqc;
+
+/* A dead force at a node of the general model. */
+typedef struct {
+    size_t node;
+    double force[3];
+} tsg_node_load;
+
 struct tsg_model {
-    size_t n;           /* struts */
+    size_t n;           /* struts (rigid) */
     double *length;     /* n strut lengths */
     unsigned *fixed;    /* n masks of TSG_FIX_* */
     double *lo, *hi;    /* 4n bounds (slots), -inf / +inf by default */
@@ -16,6 +47,25 @@ struct tsg_model {
     size_t nturning;    /* loads of kind TSG_LOAD_TURNING */
     tsg_prism prism;    /* valid if has_prism */
     int has_prism;
+    /* nodes and members (every model: a thesis model has base node 2j with a
+       z-support and top node 2j + 1; x0 is then unused) */
+    int general;        /* built by tsg_model_new(): nodes and members */
+    size_t nnodes, cap_nodes, cap_struts;
+    double *x0;         /* 3 per node: the start positions */
+    unsigned *support;  /* per node, TSG_SUPPORT_* */
+    size_t *strut_node; /* 2 per strut: its nodes in input order */
+    size_t *tie_node;   /* 2 per tie (capacity cap_ties) */
+    tsg_node_load *node_loads;
+    size_t nnode_loads, cap_node_loads;
+    /* built by tsg_model_finalise() (finalised = 1); any change clears it */
+    int finalised;
+    tsg_body *bodies;   /* struts 0..n-1 are bodies 0..n-1, node bodies follow */
+    size_t nbodies, nq;
+    size_t *node_body;  /* per node, the body that owns it */
+    unsigned char *node_tip; /* 1 if it is that body's tip */
+    tsg_eqc *eqc;
+    size_t neqc, neq;   /* records, equations */
+    size_t bad_support; /* 1 + the first node of a support out of range, or 0 */
 };
 
 /* The scale of coordinate i (4j + TSG_Q_*) in the units of every
@@ -47,5 +97,26 @@ double tsg_model_free_max(const tsg_model *m, const double *v);
 /* The point of strut `strut` at its end `end` (p[3], output). */
 void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut,
                          tsg_end end, double p[3]);
+
+/* Grows the array *p of *cap items of `size` bytes to hold `need`
+   (doubling); 0 if out of memory (then *p is unchanged). */
+int tsg_grow(void **p, size_t *cap, size_t need, size_t size);
+
+/* Appends tie *t with its nodes i, j (checked by the caller). */
+tsg_status tsg_model_append_tie(tsg_model *m, const tsg_tie *t, size_t i, size_t j);
+
+/* Frees what tsg_model_finalise built and clears `finalised`. */
+void tsg_model_unfinalise(tsg_model *m);
+
+/* The point (body b, tip) at q: b's base, plus its length along
+   R0 s(eps, beta) at a strut's tip (a finalised general model). */
+void tsg_model_body_point(const tsg_model *m, const double *q, size_t b, int tip, double p[3]);
+
+/* The distance c of a point (body b, tip) from b's base: the strut's
+   length at its tip, else 0. */
+static inline double tsg_body_c(const tsg_model *m, size_t b, int tip)
+{
+    return tip ? m->length[b] : 0.0;
+}
 
 #endif /* TSG_MODEL_IMPL_H */

@@ -15,6 +15,8 @@ tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double
                                  double *lv)
 {
     size_t i;
+    if (m->general)
+        return tsg_model_load_vector_bodies(m, lambda, qref, lv);
     memset(lv, 0, TSG_LV * m->n * sizeof *lv);
     if (m->nturning && !qref)
         return TSG_EINVAL;
@@ -55,7 +57,7 @@ static double strut_work(const double *v, const double *qj, const strut_frame *f
 
 size_t tsg_energy_work_size(const tsg_model *m)
 {
-    return m->n * (sizeof(strut_frame) / sizeof(double));
+    return tsg_model_nbodies(m) * (sizeof(strut_frame) / sizeof(double));
 }
 
 /* Frames of every strut, computed once per evaluation into fr (n frames). */
@@ -72,7 +74,7 @@ tsg_status tsg_energy(const tsg_model *m, const double *lv, const double *q, dou
     /* small structures keep their frames on the stack; larger ones compute
        each strut's frame where it is needed (tsg_energy_work avoids that) */
     strut_frame local[TSG_ENERGY_STACK_STRUTS];
-    if (m->n <= TSG_ENERGY_STACK_STRUTS)
+    if (tsg_model_nbodies(m) <= TSG_ENERGY_STACK_STRUTS)
         return tsg_energy_work(m, lv, q, (double *)local, pi, grad, hess);
     return tsg_energy_work(m, lv, q, NULL, pi, grad, hess);
 }
@@ -138,17 +140,29 @@ static void dense_finish(const hess_sink *sink)
     dense_mirror(sink->matrix, sink->nq);
 }
 
+static void dense_add_entries(const hess_sink *sink, size_t n, const size_t *idx,
+                              const double *H)
+{
+    double *hess = sink->matrix;
+    size_t a, b;
+    for (a = 0; a < n; a++)
+        for (b = 0; b < n; b++)
+            if (idx[a] >= idx[b])
+                hess[idx[a] * sink->nq + idx[b]] += H[a * n + b];
+}
+
 /* The dense sink of the row-major nq x nq matrix hess. */
 static hess_sink dense_sink(double *hess, size_t nq)
 {
-    hess_sink s = { dense_clear, dense_sink_tie, dense_add_angles, dense_finish, hess, nq };
+    hess_sink s = { dense_clear,  dense_sink_tie, dense_add_angles, dense_finish,
+                    hess,         nq,             dense_add_entries };
     return s;
 }
 
 tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
                            double *work, double *pi, double *grad, double *hess)
 {
-    const hess_sink sink = dense_sink(hess, TSG_QPS * m->n);
+    const hess_sink sink = dense_sink(hess, tsg_model_nq(m));
     return tsg_energy_eval(m, lv, q, (strut_frame *)work, pi, grad, hess ? &sink : NULL);
 }
 
@@ -159,6 +173,8 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
     double V = 0, W = 0;
     size_t i, j;
 
+    if (m->general)
+        return tsg_energy_eval_bodies(m, lv, q, fr, pi, NULL, NULL, grad, hess);
     if (grad)
         memset(grad, 0, nq * sizeof *grad);
     if (hess)
@@ -225,12 +241,16 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
 
 size_t tsg_constraints_count(const tsg_model *m, unsigned flags)
 {
+    if (m->general)
+        return 0; /* the general model's inequalities come with its solvers */
     return ((flags & TSG_CON_TENSION) ? m->nties : 0) + ((flags & TSG_CON_GROUND) ? m->n : 0);
 }
 
 tsg_status tsg_constraints(const tsg_model *m, unsigned flags, const double *q, double *g)
 {
     size_t i, k = 0;
+    if (m->general)
+        return TSG_EINVAL;
     if (flags & TSG_CON_TENSION)
         for (i = 0; i < m->nties; i++) {
             tie_geo tg;
@@ -249,6 +269,8 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
 {
     size_t nt = (flags & TSG_CON_TENSION) ? m->nties : 0, nnz = 0, c;
     int side, a;
+    if (m->general)
+        return 0;
     if (i < nt) {
         tie_geo g;
         if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g)) {
@@ -287,6 +309,8 @@ tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, cons
                                         const double *mult, const hess_sink *sink)
 {
     size_t i, k = 0;
+    if (m->general)
+        return TSG_EINVAL;
     if (flags & TSG_CON_TENSION)
         for (i = 0; i < m->nties; i++, k++) {
             tie_geo g;
@@ -313,6 +337,8 @@ tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *
 {
     double V = 0, W = 0;
     size_t i, j;
+    if (m->general)
+        return tsg_energy_eval_bodies(m, lv, q, NULL, NULL, vout, wout, NULL, NULL);
     for (i = 0; i < m->nties; i++) {
         tie_geo g;
         double ext;
@@ -333,3 +359,10 @@ tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *
     return TSG_OK;
 }
 
+
+tsg_status tsg_equality_hessian(const tsg_model *m, const double *q, const double *mu,
+                                double *hess)
+{
+    const hess_sink sink = dense_sink(hess, tsg_model_nq(m));
+    return tsg_equality_hessian_sink(m, q, mu, &sink);
+}

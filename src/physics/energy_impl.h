@@ -214,7 +214,13 @@ struct hess_sink {
     /* after the last addition (NULL: nothing to do) */
     void (*finish)(const hess_sink *sink);
     void *matrix; /* the sink's own: the dense array, or the sparse Hessian */
-    size_t nq;    /* order of the matrix (4n) */
+    size_t nq;    /* order of the matrix (4n; tsg_model_nq) */
+    /* adds the symmetric n x n matrix H (row-major) at the coordinates
+       idx[0..n-1], which may repeat: H[a][b] goes to entry (idx[a], idx[b])
+       when idx[a] >= idx[b] (the lower triangle; a repeated coordinate's
+       pairs all land on its own entries).  The general model's kernel uses
+       only this (NULL: the sink takes thesis models only). */
+    void (*add_entries)(const hess_sink *sink, size_t n, const size_t *idx, const double *H);
 };
 
 /* Pi, its gradient and its Hessian into *sink (each may be NULL), with the
@@ -223,6 +229,23 @@ struct hess_sink {
    assembly.  The sink is cleared first.  TSG_EDOMAIN at a zero-length tie. */
 tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q,
                            strut_frame *fr, double *pi, double *grad, const hess_sink *sink);
+
+/* The same for a general model (src/physics/energy_bodies.c): fr holds
+   tsg_model_nbodies frames or is NULL; V and W apart into vout, wout unless
+   NULL.  TSG_EINVAL if the model is not finalised or the sink has no
+   add_entries. */
+tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const double *q,
+                                  strut_frame *fr, double *pi, double *vout, double *wout,
+                                  double *grad, const hess_sink *sink);
+
+/* tsg_model_load_vector of a general model (TSG_LV per body). */
+tsg_status tsg_model_load_vector_bodies(const tsg_model *m, double lambda, const double *qref,
+                                        double *lv);
+
+/* Adds sum_i mu[i] d2h_i/dq2 (tsg_equality_hessian) into *sink (not
+   cleared). */
+tsg_status tsg_equality_hessian_sink(const tsg_model *m, const double *q, const double *mu,
+                                     const hess_sink *sink);
 
 /* Adds sum_k mult[k] d2g_k/dq2 (tsg_constraints_hessian) into *sink
    (not cleared). */

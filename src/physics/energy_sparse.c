@@ -44,8 +44,10 @@ tsg_sparse_hessian *tsg_sparse_hessian_alloc(const tsg_model *m)
     strut_pair *pr = NULL;
     size_t *nb = NULL, np = 0, i, j, nnz;
     int a;
-    if (!h)
+    if (!h || m->general) {
+        free(h); /* the general model's pattern comes with its solvers */
         return NULL;
+    }
     lw = &h->lower;
     h->n = n, lw->n = nq;
     pr = malloc((m->nties ? m->nties : 1) * sizeof *pr);
@@ -186,7 +188,8 @@ static void sparse_add_angles(const hess_sink *sink, size_t j, const double hh[3
 /* The sparse sink of h. */
 static hess_sink sparse_sink(tsg_sparse_hessian *h)
 {
-    hess_sink s = { sparse_clear, sparse_add_tie, sparse_add_angles, NULL, h, h->lower.n };
+    hess_sink s = { sparse_clear, sparse_add_tie, sparse_add_angles, NULL, h, h->lower.n,
+                    NULL };
     return s;
 }
 
