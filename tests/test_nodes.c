@@ -368,7 +368,7 @@ static void test_near_pole(void)
     const double x[6][3] = { { 0, 0, 0 }, { 100, 0, 0 }, { -20, 30, 10 }, { -20, -30, -10 },
                              { 120, 30, -10 }, { 120, -30, 10 } };
     const double f[3] = { 0.3, 1, -2 };
-    double lv[TSG_LV * 5], q[16];
+    double lv[TSG_LV * 5], q[17];
     size_t i;
     for (i = 0; i < 6; i++)
         tsg_model_add_node(m, x[i], NULL);
