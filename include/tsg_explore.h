@@ -59,6 +59,17 @@ typedef struct {
        free bases by `bases` */
     double eps_min, eps_max;
     double beta_min, beta_max;
+    /* the starts near the problem's own states, after the random ones:
+       near_starts more starts (default 100; 0: none), numbered from
+       `starts` on, alternately near the problem's start state (Yin's
+       unloaded prism or the given start) and near the end of its load
+       path (tsg_solve of the problem as given; its start state again if
+       that does not converge).  The first two are those states exactly;
+       the others move every free coordinate by a uniform draw in
+       [-near_radius, near_radius] (angles in rad, bases in longest struts;
+       default 0.1) */
+    size_t near_starts;
+    double near_radius;
     tsg_bases_draw bases;   /* default TSG_BASES_AROUND */
     double base_radius;     /* TSG_BASES_AROUND: in units of the longest strut
                                (default 0.25) */
@@ -81,6 +92,10 @@ typedef struct {
     double radius;          /* strut radius of the contact check; 0: the
                                problem's solver.contact_radius (default 0.01)
                                times the longest strut (default 0) */
+    int valid_only;         /* 1: the catalogue keeps only the equilibria
+                               that are valid tensegrities (tsg_equilibrium
+                               .valid); the others are counted in
+                               tsg_catalogue_info.dropped_invalid (default 0) */
     /* stopping early: the workers call stop(stop_user) before each start
        (stop NULL: never), and a non-zero return stops them taking starts,
        as tsg_path_options.stop does; the function may read a flag that a
@@ -94,8 +109,9 @@ typedef struct {
 void tsg_explore_options_default(tsg_explore_options *options);
 
 /* The start q (length 4n, output) that tsg_explore() draws as start i
-   (0-based) of `problem` under `options`: the same numbers whatever the
-   number of threads or processes.  TSG_EINVAL for invalid options,
+   (0-based, below starts + near_starts) of `problem` under `options`: the
+   same numbers whatever the number of threads or processes (a start near
+   the load path's end solves the load path first).  TSG_EINVAL for invalid options,
    TSG_EDOMAIN if the problem's start state cannot be computed (Yin's
    equations have no solution). */
 tsg_status tsg_explore_start(const tsg_problem *problem, const tsg_explore_options *options,
@@ -139,12 +155,21 @@ typedef struct {
     size_t starts;         /* number of starts that reached it (with its
                               symmetric images, under TSG_SYMMETRY_CYCLIC) */
     size_t first_start;    /* the first start (0-based) that reached it */
+    int path_end;          /* 1 if it is the end of the problem's load path
+                              (reached from that state itself: start
+                              `starts` + 1) */
     const double *start_q; /* that start's q (4n), see tsg_explore_start() */
 } tsg_equilibrium;
 
 /* Summary of an exploration. */
 typedef struct {
-    size_t starts;         /* requested */
+    size_t starts;         /* requested: the random starts plus the
+                              near_starts near the problem's own states */
+    size_t dropped_invalid;/* equilibria found but left out as not valid
+                              (options.valid_only) */
+    int path_end_found;    /* the end of the problem's load path was
+                              computed (it converged), and is the entry
+                              whose path_end is 1 */
     size_t attempted;      /* solved (fewer than requested if stopped) */
     size_t converged;      /* reached an equilibrium */
     size_t failed[TSG_EBACKEND + 1]; /* by the status of the failed step:

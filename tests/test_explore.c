@@ -214,7 +214,9 @@ static void section2_5(void)
                  "Section 2.5: the starts of the entries add up to the converged starts");
         test_int((long)(in.converged + in.failed[TSG_ENOCONV] + in.failed[TSG_ESINGULAR] +
                         in.failed[TSG_EDOMAIN] + in.failed[TSG_EINVAL]),
-                 2000, "Section 2.5: every start converged or failed");
+                 (long)(o.starts + o.near_starts),
+                 "Section 2.5: every start, random or near the problem's states, converged or "
+                 "failed");
         test_int(in.interrupted, 0, "Section 2.5: not interrupted");
     }
     /* sorted by Pi */
@@ -741,6 +743,124 @@ out:
     tsg_problem_free(p25);
 }
 
+/* The starts near the problem's own states and --valid-only (issue: explore
+   for a newcomer).  References: the load path's end is tsg_solve's final
+   state of the same problem (an independent run of the load path); the
+   catalogue without near starts is the one of the random starts alone, so
+   near starts can only add entries; valid_only keeps exactly the entries the
+   full catalogue calls valid. */
+static void near_and_valid(void)
+{
+    tsg_problem *p = load("problems/example1.json");
+    tsg_explore_options o;
+    tsg_catalogue *c, *c0, *cv;
+    tsg_catalogue_info in, in0, inv;
+    tsg_result *r = NULL;
+    const tsg_step *last;
+    const tsg_equilibrium *end = NULL;
+    double *q;
+    size_t k, nend = 0, nvalid = 0, nq;
+    if (!p)
+        return;
+    nq = 4 * tsg_model_nstruts(tsg_problem_model_const(p));
+    if (tsg_solve(p, &r, NULL, 0) != TSG_OK || !r) {
+        test_int(1, 0, "Example 1: the load path solves");
+        tsg_problem_free(p);
+        return;
+    }
+    last = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+    tsg_explore_options_default(&o);
+    test_int((long)o.near_starts, 100, "default near starts");
+    o.starts = 20; /* few random starts: the near ones must find the path's end */
+    o.threads = 2;
+    c = explore(p, &o, "Example 1, 20 random starts and 100 near");
+    o.near_starts = 0;
+    c0 = explore(p, &o, "Example 1, 20 random starts alone");
+    cv = NULL;
+    {
+        /* valid_only on Example 2, whose catalogue has valid entries: 3 of
+           57 from 200 starts (tensegrity explore, measured) */
+        tsg_problem *p2 = load("problems/example2.json");
+        tsg_catalogue *call;
+        if (p2) {
+            o.near_starts = 100;
+            o.starts = 200;
+            call = explore(p2, &o, "Example 2, every entry");
+            o.valid_only = 1;
+            cv = explore(p2, &o, "Example 2, valid only");
+            if (call && cv) {
+                size_t all_valid = 0;
+                tsg_catalogue_info_get(cv, &inv);
+                for (k = 0; k < tsg_catalogue_count(call); k++)
+                    all_valid += tsg_catalogue_entry(call, k)->valid;
+                test_int((long)tsg_catalogue_count(cv), (long)all_valid,
+                         "valid_only keeps the valid entries of the full catalogue");
+                test_int(all_valid > 0, 1, "Example 2 has valid entries to keep");
+                test_int((long)(inv.dropped_invalid + tsg_catalogue_count(cv)),
+                         (long)tsg_catalogue_count(call), "kept plus dropped: every entry");
+            }
+            tsg_catalogue_free(call);
+            tsg_problem_free(p2);
+        }
+    }
+    if (c && c0 && cv) {
+        tsg_catalogue_info_get(cv, &inv);
+        tsg_catalogue_info_get(c, &in);
+        tsg_catalogue_info_get(c0, &in0);
+        test_int((long)in.starts, 120, "starts reported: random plus near");
+        test_int(in.path_end_found, 1, "the load path's end was computed");
+        for (k = 0; k < tsg_catalogue_count(c); k++)
+            if (tsg_catalogue_entry(c, k)->path_end)
+                end = tsg_catalogue_entry(c, k), nend++;
+        test_int((long)nend, 1, "one entry is the load path's end");
+        if (end) {
+            double dq = 0;
+            size_t i;
+            test_rel(end->pi, last->pi, 1e-12, "its Pi against tsg_solve's final state");
+            /* the catalogue stores the state up to a planar rigid motion:
+               compare what does not depend on it, the tie lengths */
+            for (i = 0; i < 9; i++)
+                dq = fmax(dq, fabs(end->tie_length[i] - last->tie_length[i]));
+            test_le(dq / 100, 1e-9, "its tie lengths against tsg_solve's, over the strut length");
+            test_int(end->stab_class, TSG_STAB_SADDLE, "its class: saddle (Table 4.6, MODEL.md)");
+        }
+        test_le((double)tsg_catalogue_count(c0), (double)tsg_catalogue_count(c),
+                "near starts add entries to the random starts' catalogue, never remove");
+        test_int(in0.path_end_found, 0, "without near starts the path's end is not computed");
+        for (k = 0; k < tsg_catalogue_count(cv); k++)
+            nvalid += tsg_catalogue_entry(cv, k)->valid;
+        test_int((long)nvalid, (long)tsg_catalogue_count(cv), "valid_only: every entry valid");
+        test_int(inv.converged > 0, 1, "valid_only: starts converged");
+    }
+    /* tsg_explore_start of the near starts: the start state, then the path's end */
+    q = malloc(nq * sizeof *q);
+    if (q) {
+        double d0 = 0, d1 = 0;
+        size_t i;
+        tsg_explore_options_default(&o);
+        o.starts = 5;
+        if (tsg_explore_start(p, &o, 6, q) == TSG_OK) {
+            for (i = 0; i < nq; i++)
+                d1 = fmax(d1, fabs(q[i] - last->q[i]));
+            test_abs(d1, 0, 0, "start starts + 1 is the load path's end, to the bit");
+        }
+        if (tsg_explore_start(p, &o, 5, q) == TSG_OK) {
+            const tsg_step *s0 = tsg_result_step(r, 0);
+            for (i = 0; i < nq; i++)
+                d0 = fmax(d0, fabs(q[i] - s0->q[i]));
+            test_abs(d0, 0, 0, "start `starts` is the problem's start state, to the bit");
+        }
+        test_int(tsg_explore_start(p, &o, 105, q), TSG_EINVAL,
+                 "a start beyond starts + near_starts is refused");
+        free(q);
+    }
+    tsg_catalogue_free(c);
+    tsg_catalogue_free(c0);
+    tsg_catalogue_free(cv);
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -750,5 +870,6 @@ int main(void)
     example3();
     ipopt_threads();
     starts_and_options();
+    near_and_valid();
     return test_summary("test_explore");
 }

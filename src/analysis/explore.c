@@ -49,6 +49,8 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->eps_max = M_PI;
     o->beta_min = -M_PI / 2;
     o->beta_max = M_PI / 2;
+    o->near_starts = 100;
+    o->near_radius = 0.1;
     o->bases = TSG_BASES_AROUND;
     o->base_radius = 0.25;
     o->method_set = 0;
@@ -88,8 +90,8 @@ static double uniform(uint64_t *x)
 /* Start i: per strut, four draws u_a, u_b, u_eps, u_beta (always all four,
    so that a strut's numbers do not depend on what is fixed), used for the
    free coordinates; the fixed ones keep q0's values. */
-static void draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,
-                       double lmax, size_t i, double *q)
+static void draw_random(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                        double lmax, size_t i, double *q)
 {
     const size_t n = tsg_model_nstruts(m);
     const double R = o->base_radius * lmax;
@@ -124,6 +126,62 @@ static void draw_start(const tsg_model *m, const tsg_explore_options *o, const d
     }
 }
 
+/* Start i >= o->starts, near the problem's own states: u = i - starts even
+   near q0 (the start state), odd near qL (the load path's end; q0 if qL is
+   NULL); u = 0 and 1 are those states, the others move each free
+   coordinate by a uniform draw in [-r, r] (r = near_radius, times lmax for
+   the bases), from the stream of start i. */
+static void draw_near(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                      const double *qL, double lmax, size_t i, double *q)
+{
+    const size_t n = tsg_model_nstruts(m), u = i - o->starts;
+    const double *c = (u % 2 == 1 && qL) ? qL : q0;
+    const double r = o->near_radius;
+    uint64_t x = stream_state(o->seed, i);
+    size_t j, k;
+    memcpy(q, c, TSG_QPS * n * sizeof *q);
+    if (u < 2)
+        return;
+    for (j = 0; j < n; j++) {
+        static const unsigned fix[TSG_QPS] = { TSG_FIX_A, TSG_FIX_B, TSG_FIX_EPS, TSG_FIX_BETA };
+        const unsigned fx = tsg_model_fixed(m, j);
+        for (k = 0; k < TSG_QPS; k++) {
+            const double d = r * (2 * uniform(&x) - 1) * (k < 2 ? lmax : 1);
+            if (!(fx & fix[k]))
+                q[TSG_QPS * j + k] += d;
+        }
+    }
+}
+
+/* Start i: random below o->starts, near the problem's states from there. */
+static void draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                       const double *qL, double lmax, size_t i, double *q)
+{
+    if (i < o->starts)
+        draw_random(m, o, q0, lmax, i, q);
+    else
+        draw_near(m, o, q0, qL, lmax, i, q);
+}
+
+/* The end of the load path of problem p into qL (nq), by tsg_solve: TSG_OK
+   if every step converged, else a status (qL untouched). */
+static tsg_status path_end(const tsg_problem *p, double *qL, size_t nq)
+{
+    tsg_result *r = NULL;
+    tsg_status st = tsg_solve(p, &r, NULL, 0);
+    if (r && st == TSG_OK && tsg_result_status(r) == TSG_OK) {
+        const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+        if (s && s->converged && s->q)
+            memcpy(qL, s->q, nq * sizeof *qL);
+        else
+            st = TSG_ENOCONV;
+    } else if (st == TSG_OK) {
+        st = TSG_ENOCONV;
+    }
+    tsg_result_free(r);
+    return st;
+}
+
 /* The problem's start state (tsg_driver_start): TSG_EINVAL if there is
    none, TSG_EDOMAIN if Yin's equations have no solution (msg says why). */
 static tsg_status start_state(const tsg_problem *p, double *q, char *msg, size_t len)
@@ -151,6 +209,15 @@ static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t 
     if (!isfinite(o->beta_min) || !isfinite(o->beta_max) || !(o->beta_min < o->beta_max) ||
         o->beta_max - o->beta_min > 2 * M_PI * (1 + 1e-15)) {
         tsg_say(msg, len, "the range of beta must be an interval of at most 2 pi");
+        return TSG_EINVAL;
+    }
+    if (o->near_starts > SIZE_MAX / 2 - o->starts) {
+        tsg_say(msg, len, "too many starts");
+        return TSG_EINVAL;
+    }
+    if (!isfinite(o->near_radius) || o->near_radius < 0) {
+        tsg_say(msg, len, "the radius of the starts near the problem's states must be a "
+                          "number >= 0");
         return TSG_EINVAL;
     }
     if (o->bases == TSG_BASES_BOX) {
@@ -198,13 +265,19 @@ tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o,
     }
     if (check_options(o, NULL, 0) != TSG_OK)
         return TSG_EINVAL;
+    if (i >= o->starts + o->near_starts)
+        return TSG_EINVAL;
     nq = TSG_QPS * tsg_model_nstruts(p->model);
-    q0 = malloc(nq * sizeof *q0);
+    q0 = malloc(2 * nq * sizeof *q0);
     if (!q0)
         return TSG_ENOMEM;
     st = start_state(p, q0, NULL, 0);
-    if (st == TSG_OK)
-        draw_start(p->model, o, q0, tsg_model_longest(p->model), i, q);
+    if (st == TSG_OK) {
+        /* the load path's end only where start i needs it */
+        const int need = i >= o->starts && (i - o->starts) % 2 == 1;
+        const int have = need && path_end(p, q0 + nq, nq) == TSG_OK;
+        draw_start(p->model, o, q0, have ? q0 + nq : NULL, tsg_model_longest(p->model), i, q);
+    }
     free(q0);
     return st;
 }
@@ -279,6 +352,7 @@ typedef struct {
     double *P;  /* 6n: bases E then tops A */
     double pi;
     size_t count, first;
+    int path_end; /* reached from the load path's end itself */
 } entry;
 
 struct tsg_explorer {
@@ -288,6 +362,8 @@ struct tsg_explorer {
     size_t n, nq, nt, stride, nfree;
     double lmax, eref;
     double *q0;            /* the problem's start state */
+    double *qL;            /* the end of its load path; NULL if not computed */
+    size_t total;          /* starts: random plus near */
     double *lv;            /* the load at factor 1 */
     unsigned char *moment; /* n: strut carries a generalized moment */
     unsigned rigid;
@@ -312,7 +388,7 @@ struct tsg_explorer {
 
 size_t tsg_explorer_nblocks(const tsg_explorer *ex)
 {
-    return (ex->o.starts + TSG_EXPLORE_BLOCK - 1) / TSG_EXPLORE_BLOCK;
+    return (ex->total + TSG_EXPLORE_BLOCK - 1) / TSG_EXPLORE_BLOCK;
 }
 
 size_t tsg_explorer_record_size(const tsg_explorer *ex)
@@ -323,7 +399,7 @@ size_t tsg_explorer_record_size(const tsg_explorer *ex)
 static size_t block_starts(const tsg_explorer *ex, size_t b)
 {
     size_t first = b * TSG_EXPLORE_BLOCK;
-    return ex->o.starts - first < TSG_EXPLORE_BLOCK ? ex->o.starts - first : TSG_EXPLORE_BLOCK;
+    return ex->total - first < TSG_EXPLORE_BLOCK ? ex->total - first : TSG_EXPLORE_BLOCK;
 }
 
 size_t tsg_explorer_block_size(const tsg_explorer *ex, size_t b)
@@ -364,6 +440,7 @@ void tsg_explorer_free(tsg_explorer *ex)
     free(ex->lv);
     free(ex->moment);
     free(ex->symk);
+    free(ex->qL);
     for (i = 0; i < ex->nent; i++) {
         free(ex->ent[i].q);
         free(ex->ent[i].P);
@@ -550,6 +627,18 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         tsg_explorer_free(ex);
         return st;
     }
+    ex->total = ex->o.starts + ex->o.near_starts;
+    if (ex->o.near_starts >= 2) {
+        /* the load path's end, for the starts near it (none converged: the
+           start state stands in) */
+        ex->qL = malloc(ex->nq * sizeof *ex->qL);
+        if (!ex->qL)
+            goto oom;
+        if (path_end(p, ex->qL, ex->nq) != TSG_OK) {
+            free(ex->qL);
+            ex->qL = NULL;
+        }
+    }
     st = copy_model(p->model, ex->q0, &ex->model);
     if (st == TSG_OK)
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
@@ -649,7 +738,7 @@ static tsg_status solve_start(tsg_explorer *ex, worker *w, size_t i, double *rec
     tsg_result *r = NULL;
     tsg_status st;
     memset(rec, 0, ex->stride * sizeof *rec);
-    draw_start(ex->model, &ex->o, ex->q0, ex->lmax, i, w->q);
+    draw_start(ex->model, &ex->o, ex->q0, ex->qL, ex->lmax, i, w->q);
     st = tsg_problem_start_q(w->p, w->q);
     if (st == TSG_OK)
         st = tsg_solve(w->p, &r, NULL, 0);
@@ -987,8 +1076,11 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
             }
         }
     }
+    /* the start that is the load path's end itself marks its entry */
+    const int from_end = ex->qL && start == ex->o.starts + 1;
     if (best <= ex->o.tol) {
         ex->ent[hit].count++;
+        ex->ent[hit].path_end |= from_end;
         return TSG_OK;
     }
     if (ex->nent == ex->cap) {
@@ -1018,6 +1110,7 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
         e->pi = pi;
         e->count = 1;
         e->first = start;
+        e->path_end = from_end;
     }
     pos = lower_bound(ex, pi);
     memmove(ex->order + pos + 1, ex->order + pos, (ex->nent - pos) * sizeof *ex->order);
@@ -1057,10 +1150,10 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
     ex->merged_blocks = b + 1;
     ex->t_merge += tsg_seconds() - t0;
     if (ex->progress &&
-        ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->o.starts
+        ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->total
                                                                    : ex->merged_blocks *
                                                                          TSG_EXPLORE_BLOCK,
-                     ex->o.starts, ex->nent, ex->user))
+                     ex->total, ex->nent, ex->user))
         tsg_explorer_stop(ex);
     return TSG_OK;
 }
@@ -1070,6 +1163,7 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
 struct tsg_catalogue {
     tsg_model *model;
     size_t count;
+    size_t dropped; /* entries left out by valid_only */
     tsg_equilibrium *eq;
     double **data; /* per entry, the arrays of eq[k] */
     tsg_catalogue_info info;
@@ -1143,7 +1237,8 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     eq->eig = eig, eq->start_q = sq;
     eq->starts = e->count;
     eq->first_start = e->first;
-    draw_start(ex->model, &ex->o, ex->q0, ex->lmax, e->first, sq);
+    draw_start(ex->model, &ex->o, ex->q0, ex->qL, ex->lmax, e->first, sq);
+    eq->path_end = e->path_end;
     memcpy(q, e->q, nq * sizeof *q);
     eq->pi = e->pi;
     eq->stab_class = TSG_STAB_UNKNOWN;
@@ -1230,6 +1325,20 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
         if (st != TSG_OK)
             goto fail;
     }
+    /* valid_only: the entries that are not valid tensegrities go */
+    if (ex->o.valid_only) {
+        size_t kept = 0;
+        for (k = 0; k < c->count; k++) {
+            if (c->eq[k].valid) {
+                c->eq[kept] = c->eq[k];
+                c->data[kept++] = c->data[k];
+            } else {
+                free(c->data[k]);
+                c->dropped++;
+            }
+        }
+        c->count = kept;
+    }
     /* sort the entries and their data together */
     {
         struct pair {
@@ -1245,11 +1354,13 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
             c->eq[k] = pr[k].eq, c->data[k] = pr[k].data;
         free(pr);
     }
-    c->info.starts = ex->o.starts;
+    c->info.starts = ex->total;
+    c->info.dropped_invalid = c->dropped;
+    c->info.path_end_found = ex->qL != NULL;
     c->info.attempted = ex->attempted;
     c->info.converged = ex->converged;
     memcpy(c->info.failed, ex->failed, sizeof ex->failed);
-    c->info.interrupted = ex->attempted < ex->o.starts;
+    c->info.interrupted = ex->attempted < ex->total;
     c->info.iterations = ex->iterations;
     c->info.seed = ex->o.seed;
     c->info.method = tsg_problem_options_const(ex->w[0].p)->method;

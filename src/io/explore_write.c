@@ -84,6 +84,24 @@ static void failures(FILE *out, const tsg_catalogue_info *in)
     fputs(")", out);
 }
 
+static void table_head(FILE *out)
+{
+    fputs("    K               Pi  stability  index  min eigenvalue   residual  newton3"
+          "   starts    first  tensegrity\n",
+          out);
+}
+
+/* Entry e (K = k + 1) as a row of the table. */
+static void table_row(FILE *out, const tsg_model *m, const tsg_equilibrium *e, size_t k)
+{
+    char why[256];
+    fprintf(out, "%5zu %16.*g  %-9s  %5zu  %14.*g  %9.2e  %7.1e %8zu %8zu  %s%s%s\n", k + 1,
+            TABLE_DIGITS + 3, e->pi, tsg_stab_class_name(e->stab_class), e->stab_index,
+            TABLE_DIGITS, e->neig ? e->eig[0] : NAN, e->residual_max, e->newton3_max, e->starts,
+            e->first_start, why_invalid(m, e, why, sizeof why),
+            e->path_end ? " (the load path's end)" : "", e->verified ? "" : " (NOT VERIFIED)");
+}
+
 tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_catalogue *c)
 {
     const tsg_model *m = tsg_catalogue_model(c);
@@ -120,6 +138,11 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
     else
         fprintf(out, "free bases within %.*g of the start's (%.*g strut lengths)\n",
                 TABLE_DIGITS, o->base_radius * in.lmax, TABLE_DIGITS, o->base_radius);
+    if (o->near_starts)
+        fprintf(out, "                 and %zu near the problem's start state and the end of its "
+                     "load path%s (within %.*g rad, %.*g strut lengths)\n",
+                o->near_starts, in.path_end_found ? "" : " (which did not converge: near the start only)",
+                TABLE_DIGITS, o->near_radius, TABLE_DIGITS, o->near_radius);
     fprintf(out, "  rigid motions: %s\n", rigid_names(in.rigid_mask, buf, sizeof buf));
     if (in.symmetry_requested)
         fprintf(out, "  symmetry:      cyclic, order %zu%s\n", in.symmetry_order,
@@ -131,24 +154,47 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
     for (k = 0; k < count; k++)
         nvalid += tsg_catalogue_entry(c, k)->valid;
     fprintf(out, "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
-                 "contact for strut radius %.*g)\n",
+                 "contact for strut radius %.*g)",
             nvalid, count, TABLE_DIGITS, in.radius);
+    if (o->valid_only)
+        fprintf(out, "; %zu not valid left out (--valid-only)", in.dropped_invalid);
+    fputc('\n', out);
+    for (k = 0; k < count; k++)
+        if (tsg_catalogue_entry(c, k)->path_end)
+            break;
+    if (k < count)
+        fprintf(out, "  load path end: K = %zu, where tensegrity solve ends\n", k + 1);
+    else if (in.path_end_found)
+        fputs("  load path end: not in the catalogue (not a valid tensegrity: --valid-only)\n",
+              out);
     if (count == 0) {
         fputs("\nNo equilibrium was found.\n", out);
         return ferror(out) ? TSG_EIO : TSG_OK;
     }
-    fputs("\n    K               Pi  stability  index  min eigenvalue   residual  newton3"
-          "   starts    first  tensegrity\n",
-          out);
-    for (k = 0; k < count; k++) {
-        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
-        char why[256];
-        fprintf(out, "%5zu %16.*g  %-9s  %5zu  %14.*g  %9.2e  %7.1e %8zu %8zu  %s%s\n", k + 1,
-                TABLE_DIGITS + 3, e->pi, tsg_stab_class_name(e->stab_class), e->stab_index,
-                TABLE_DIGITS, e->neig ? e->eig[0] : NAN, e->residual_max, e->newton3_max,
-                e->starts, e->first_start, why_invalid(m, e, why, sizeof why),
-                e->verified ? "" : " (NOT VERIFIED)");
+    /* the valid stable ones first: what a designer looks for */
+    {
+        size_t nstable = 0;
+        for (k = 0; k < count; k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+            nstable += e->valid && e->stab_class == TSG_STAB_MINIMUM;
+        }
+        if (nstable) {
+            fprintf(out, "\n  Valid stable equilibria (minima that are tensegrities): %zu\n",
+                    nstable);
+            table_head(out);
+            for (k = 0; k < count; k++) {
+                const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+                if (e->valid && e->stab_class == TSG_STAB_MINIMUM)
+                    table_row(out, m, e, k);
+            }
+        } else {
+            fputs("\n  Valid stable equilibria (minima that are tensegrities): none found\n", out);
+        }
+        fputs("\n  Every equilibrium found, by increasing Pi\n", out);
     }
+    table_head(out);
+    for (k = 0; k < count; k++)
+        table_row(out, m, tsg_catalogue_entry(c, k), k);
     fputs("\n  Coordinates of each equilibrium\n"
           "    K  strut              a            b    eps (deg)   beta (deg)          A.z\n",
           out);
@@ -226,7 +272,12 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
         fputs(", \"bases\": \"around\", \"base_radius\": ", out);
         tsg_json_num(out, o->base_radius * in.lmax);
     }
-    fputs("},\n", out);
+    fprintf(out, ", \"random_starts\": %zu, \"near_starts\": %zu, \"near_radius\": ", o->starts,
+            o->near_starts);
+    tsg_json_num(out, o->near_radius);
+    fprintf(out, ", \"path_end_found\": %s},\n", tf(in.path_end_found));
+    fprintf(out, "  \"valid_only\": %s,\n  \"dropped_invalid\": %zu,\n", tf(o->valid_only),
+            in.dropped_invalid);
     fprintf(out, "  \"max_iter\": %d,\n  \"tolerance\": ", o->max_iter);
     tsg_json_num(out, in.tol);
     fputs(",\n  \"rigid_motions\": [", out);
@@ -283,8 +334,8 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
         }
         fprintf(out, ",\n      \"struts_touch\": %s,\n      \"tie_through_strut\": %s,\n",
                 tf(e->contact.struts_touch), tf(e->contact.tie_through));
-        fprintf(out, "      \"starts\": %zu,\n      \"first_start\": %zu,\n", e->starts,
-                e->first_start);
+        fprintf(out, "      \"starts\": %zu,\n      \"first_start\": %zu,\n      \"path_end\": %s,\n",
+                e->starts, e->first_start, tf(e->path_end));
         json_rows(out, "start_q", e->start_q, n, 4, 0);
         json_rows(out, "q", e->q, n, 4, 0);
         json_rows(out, "E", e->E, n, 3, 0);
