@@ -25,11 +25,20 @@ extern "C" {
 /* Symmetry that deduplication works modulo. */
 typedef enum {
     TSG_SYMMETRY_NONE = 0,  /* distinct up to planar rigid motion only */
-    TSG_SYMMETRY_CYCLIC = 1 /* also modulo the cyclic relabelling of an n-fold
+    TSG_SYMMETRY_CYCLIC = 1, /* also modulo the cyclic relabelling of an n-fold
                                structure: strut j -> j + k with the rotation by
                                2 pi k / n about the z axis, for every k under
                                which the struts, ties, fixed coordinates and
                                loads are invariant */
+    TSG_SYMMETRY_MIRROR = 2 /* also modulo mirror images: the reflections in
+                               the vertical planes through the z axis (with
+                               strut j -> k - j) and in the floor (z -> -z),
+                               and their products with the rotations, under
+                               which the structure and its loads are
+                               invariant.  An anti-prism with twisted lateral
+                               ties is chiral (no vertical mirror), and
+                               vertical loads break the floor's: such a
+                               structure folds nothing more */
 } tsg_symmetry;
 
 /* How the bases of the starts are drawn (free base coordinates only; fixed
@@ -180,8 +189,11 @@ typedef struct {
     uint64_t seed;
     tsg_method method;
     unsigned rigid_mask;   /* rigid motions at the full load (bits: x, y, rz) */
-    size_t symmetry_order; /* order of the cyclic group used (1: none) */
-    int symmetry_requested;/* 1 if TSG_SYMMETRY_CYCLIC was asked for */
+    size_t symmetry_order; /* order of the symmetry group used (1: none) */
+    size_t mirror_order;   /* of its elements, the reflections (0 without
+                              TSG_SYMMETRY_MIRROR or a mirror symmetry) */
+    int symmetry_requested;/* 1 if TSG_SYMMETRY_CYCLIC or _MIRROR was asked
+                              for */
     double tol;
     double radius;         /* strut radius used */
     double lmax;           /* longest strut */

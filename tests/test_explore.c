@@ -861,6 +861,78 @@ static void near_and_valid(void)
     tsg_problem_free(p);
 }
 
+/* Mirror images folded (TSG_SYMMETRY_MIRROR).  References: group theory
+   and the model's invariances.  Unloaded, Example 1's prism is invariant
+   under its 3 rotations and, with no force, under the floor's reflection
+   z -> -z (V depends on the tie lengths only): a group of order 6 with 3
+   reflections; the anti-prism's twisted lateral ties are chiral, so no
+   vertical mirror.  Loaded by vertical forces, no reflection is a symmetry.
+   Folding only merges entries: the mirror catalogue is no larger than the
+   cyclic one, every Pi of the full catalogue is in it (images have the same
+   Pi), and its entries are entries of the full one. */
+static void mirror(void)
+{
+    static const char unloaded[] =
+        "{\"prism\": {\"n\": 3, \"strut_length\": 100, \"top\": {\"k\": 0.5, \"free_length\": 35},"
+        " \"bottom\": {\"k\": 0.3, \"free_length\": 52}, \"lateral\": {\"k\": 1, \"free_length\": 80}},"
+        " \"steps\": 1}";
+    tsg_problem *p = NULL, *pl = load("problems/example1.json");
+    tsg_error err;
+    tsg_explore_options o;
+    tsg_catalogue *cn, *cc, *cm, *cl;
+    tsg_catalogue_info in;
+    size_t k, l, missing = 0, foreign = 0;
+    if (tsg_read_problem_string(unloaded, sizeof unloaded - 1, "unloaded", &p, &err) != TSG_OK) {
+        test_int(1, 0, "the unloaded prism reads (%s)", err.message);
+        tsg_problem_free(pl);
+        return;
+    }
+    tsg_explore_options_default(&o);
+    o.starts = 400;
+    o.threads = 2;
+    cn = explore(p, &o, "unloaded prism, no symmetry");
+    o.symmetry = TSG_SYMMETRY_CYCLIC;
+    cc = explore(p, &o, "unloaded prism, cyclic");
+    o.symmetry = TSG_SYMMETRY_MIRROR;
+    cm = explore(p, &o, "unloaded prism, mirror");
+    cl = pl ? explore(pl, &o, "Example 1 loaded, mirror") : NULL;
+    if (cn && cc && cm) {
+        tsg_catalogue_info_get(cm, &in);
+        test_int((long)in.symmetry_order, 6, "unloaded: the group's order (3 rotations x floor)");
+        test_int((long)in.mirror_order, 3, "unloaded: its reflections (the floor's, rotated)");
+        test_le((double)tsg_catalogue_count(cm), (double)tsg_catalogue_count(cc),
+                "mirror folds at least what cyclic folds");
+        test_le((double)tsg_catalogue_count(cm) + 1, (double)tsg_catalogue_count(cn),
+                "mirror folds something on the unloaded prism");
+        for (k = 0; k < tsg_catalogue_count(cn); k++) {
+            const double pk = tsg_catalogue_entry(cn, k)->pi;
+            int found = 0;
+            for (l = 0; l < tsg_catalogue_count(cm) && !found; l++)
+                found = fabs(tsg_catalogue_entry(cm, l)->pi - pk) <= 1e-9 * (1 + fabs(pk));
+            missing += !found;
+        }
+        test_int((long)missing, 0, "every Pi of the full catalogue is in the mirror one");
+        for (l = 0; l < tsg_catalogue_count(cm); l++) {
+            const double pl2 = tsg_catalogue_entry(cm, l)->pi;
+            int found = 0;
+            for (k = 0; k < tsg_catalogue_count(cn) && !found; k++)
+                found = fabs(tsg_catalogue_entry(cn, k)->pi - pl2) <= 1e-9 * (1 + fabs(pl2));
+            foreign += !found;
+        }
+        test_int((long)foreign, 0, "every entry of the mirror catalogue is one of the full one");
+    }
+    if (cl) {
+        tsg_catalogue_info_get(cl, &in);
+        test_int((long)in.mirror_order, 0, "Example 1 loaded: chiral and vertical loads, no mirror");
+    }
+    tsg_catalogue_free(cn);
+    tsg_catalogue_free(cc);
+    tsg_catalogue_free(cm);
+    tsg_catalogue_free(cl);
+    tsg_problem_free(p);
+    tsg_problem_free(pl);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -871,5 +943,6 @@ int main(void)
     ipopt_threads();
     starts_and_options();
     near_and_valid();
+    mirror();
     return test_summary("test_explore");
 }

@@ -239,7 +239,8 @@ static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t 
         tsg_say(msg, len, "the tolerance must be a number > 0");
         return TSG_EINVAL;
     }
-    if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC) {
+    if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC &&
+        o->symmetry != TSG_SYMMETRY_MIRROR) {
         tsg_say(msg, len, "unknown symmetry");
         return TSG_EINVAL;
     }
@@ -338,6 +339,15 @@ fail:
     return st;
 }
 
+/* An element of the symmetry group: strut j -> (k + j) mod n, or with
+   refl (k - j) mod n; points mapped by M = R_z(2 pi k / n) diag(1, refl ? -1
+   : 1, zflip ? -1 : 1): a rotation about z, a reflection in a vertical plane
+   through z, a reflection in the floor, or their products. */
+typedef struct {
+    size_t k;
+    int refl, zflip;
+} sym_op;
+
 /* ------------------------------------------------------------- explorer */
 
 typedef struct {
@@ -367,7 +377,9 @@ struct tsg_explorer {
     double *lv;            /* the load at factor 1 */
     unsigned char *moment; /* n: strut carries a generalized moment */
     unsigned rigid;
-    size_t nsym, *symk;    /* the cyclic group: shifts k (symk[0] = 0) */
+    size_t nsym;           /* the symmetry group used (1: the identity) */
+    sym_op *symk;          /* its elements (symk[0] the identity) */
+    size_t nmirror;        /* of them, the reflections */
     worker *w;
     int nthreads;
     _Atomic int stop_req;
@@ -474,15 +486,27 @@ static int close_rel(double x, double y, double scale)
     return fabs(x - y) <= SYM_REL * scale;
 }
 
-/* Is the model invariant under strut j -> j + k with the rotation by
-   2 pi k / n about z?  Lengths, ties (stiffness, free length, kind),
-   fixed coordinates (a and b together, at rotated positions; no fixed
-   angle), no slots, no generalized moment, forces rotated. */
-static int symmetric_under(const tsg_explorer *ex, size_t k)
+static size_t sym_strut(const sym_op *g, size_t j, size_t n)
+{
+    return g->refl ? (g->k + n - j % n) % n : (j + g->k) % n;
+}
+
+static void sym_point(const sym_op *g, size_t n, const double *p, double *o)
+{
+    const double th = 2 * M_PI * (double)g->k / (double)n, c = cos(th), s = sin(th);
+    const double y = g->refl ? -p[1] : p[1];
+    o[0] = c * p[0] - s * y;
+    o[1] = s * p[0] + c * y;
+    o[2] = g->zflip ? -p[2] : p[2];
+}
+
+/* Is the model invariant under g?  Lengths, ties (stiffness, free length,
+   kind), fixed coordinates (a and b together, at mapped positions; no fixed
+   angle), no slots, no generalized moment, forces mapped. */
+static int symmetric_under(const tsg_explorer *ex, const sym_op *g)
 {
     const tsg_model *m = ex->model;
     const size_t n = ex->n, nt = ex->nt;
-    const double th = 2 * M_PI * (double)k / (double)n, c = cos(th), s = sin(th);
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     double fscale = 0;
     size_t j, i, l;
@@ -495,30 +519,33 @@ static int symmetric_under(const tsg_explorer *ex, size_t k)
         if (isfinite(i < TSG_QPS * n ? lo[i] : hi[i - TSG_QPS * n]))
             return 0;
     for (j = 0; j < n; j++) {
-        const size_t jj = (j + k) % n;
+        const size_t jj = sym_strut(g, j, n);
         const unsigned f = tsg_model_fixed(m, j);
         const double *v = ex->lv + TSG_LV * j, *w = ex->lv + TSG_LV * jj;
         const double *a = ex->q0 + TSG_QPS * j, *b = ex->q0 + TSG_QPS * jj;
+        double pa[3] = { a[TSG_Q_A], a[TSG_Q_B], 0 }, pm[3];
         if (!close_rel(tsg_model_length(m, j), tsg_model_length(m, jj), ex->lmax))
             return 0;
         if (f != tsg_model_fixed(m, jj) || (f != 0 && f != (TSG_FIX_A | TSG_FIX_B)))
             return 0;
-        if (f && (!close_rel(c * a[TSG_Q_A] - s * a[TSG_Q_B], b[TSG_Q_A], ex->lmax) ||
-                  !close_rel(s * a[TSG_Q_A] + c * a[TSG_Q_B], b[TSG_Q_B], ex->lmax)))
+        sym_point(g, n, pa, pm);
+        if (f && (!close_rel(pm[0], b[TSG_Q_A], ex->lmax) ||
+                  !close_rel(pm[1], b[TSG_Q_B], ex->lmax)))
             return 0;
         if (ex->moment[j])
             return 0;
         for (i = 0; i < 2; i++) {
             const double *F = v + 3 * i, *G = w + 3 * i, sc = i ? ex->lmax : 1;
-            if (!close_rel(c * F[0] - s * F[1], G[0], fscale * sc) ||
-                !close_rel(s * F[0] + c * F[1], G[1], fscale * sc) ||
-                !close_rel(F[2], G[2], fscale * sc))
+            double MF[3];
+            sym_point(g, n, F, MF);
+            if (!close_rel(MF[0], G[0], fscale * sc) || !close_rel(MF[1], G[1], fscale * sc) ||
+                !close_rel(MF[2], G[2], fscale * sc))
                 return 0;
         }
     }
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
-        const size_t s1 = (t->strut1 + k) % n, s2 = (t->strut2 + k) % n;
+        const size_t s1 = sym_strut(g, t->strut1, n), s2 = sym_strut(g, t->strut2, n);
         int found = 0;
         for (l = 0; l < nt && !found; l++) {
             const tsg_tie *u = tsg_model_tie(m, l);
@@ -659,15 +686,26 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
                 fabs(ex->lv[TSG_LV * j + TSG_LV_MBETA]) > p->options.sym_tol * big;
     }
     ex->eref = energy_scale(ex->model, ex->lv, ex->lmax);
-    ex->symk = malloc(ex->n * sizeof *ex->symk);
+    ex->symk = malloc(4 * ex->n * sizeof *ex->symk);
     if (!ex->symk)
         goto oom;
-    ex->symk[0] = 0;
+    ex->symk[0] = (sym_op){ 0, 0, 0 };
     ex->nsym = 1;
-    if (ex->o.symmetry == TSG_SYMMETRY_CYCLIC)
-        for (j = 1; j < ex->n; j++)
-            if (symmetric_under(ex, j))
-                ex->symk[ex->nsym++] = j;
+    if (ex->o.symmetry != TSG_SYMMETRY_NONE) {
+        /* the rotations; with TSG_SYMMETRY_MIRROR also the reflections and
+           the products with the floor's reflection */
+        const int mirror = ex->o.symmetry == TSG_SYMMETRY_MIRROR;
+        int refl, zflip;
+        for (zflip = 0; zflip <= mirror; zflip++)
+            for (refl = 0; refl <= mirror; refl++)
+                for (j = 0; j < ex->n; j++) {
+                    const sym_op g = { j, refl, zflip };
+                    if ((j || refl || zflip) && symmetric_under(ex, &g)) {
+                        ex->symk[ex->nsym++] = g;
+                        ex->nmirror += (refl + zflip) % 2;
+                    }
+                }
+    }
     ex->img = malloc(ex->nsym * 6 * ex->n * sizeof *ex->img);
     ex->w = calloc((size_t)ex->o.threads, sizeof *ex->w);
     if (!ex->img || !ex->w)
@@ -1018,23 +1056,18 @@ static double distance(const tsg_explorer *ex, const double *X, const double *qx
     return d;
 }
 
-/* The images of the candidate's points under the symmetry group: image g is
-   strut j moved to strut j + k_g and rotated by 2 pi k_g / n. */
+/* The images of the candidate's points under the symmetry group: image g
+   is strut j's point moved to strut sym_strut(g, j) and mapped by g. */
 static void images(tsg_explorer *ex)
 {
     const size_t n = ex->n;
     size_t g, j, e;
     for (g = 1; g < ex->nsym; g++) {
-        const double th = 2 * M_PI * (double)ex->symk[g] / (double)n, c = cos(th), s = sin(th);
         double *I = ex->img + g * 6 * n;
         for (e = 0; e < 2; e++)
-            for (j = 0; j < n; j++) {
-                const double *p = ex->img + 3 * (e * n + j);
-                double *o = I + 3 * (e * n + (j + ex->symk[g]) % n);
-                o[0] = c * p[0] - s * p[1];
-                o[1] = s * p[0] + c * p[1];
-                o[2] = p[2];
-            }
+            for (j = 0; j < n; j++)
+                sym_point(&ex->symk[g], n, ex->img + 3 * (e * n + j),
+                          I + 3 * (e * n + sym_strut(&ex->symk[g], j, n)));
     }
 }
 
@@ -1366,7 +1399,8 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.method = tsg_problem_options_const(ex->w[0].p)->method;
     c->info.rigid_mask = ex->rigid;
     c->info.symmetry_order = ex->nsym;
-    c->info.symmetry_requested = ex->o.symmetry == TSG_SYMMETRY_CYCLIC;
+    c->info.symmetry_requested = ex->o.symmetry != TSG_SYMMETRY_NONE;
+    c->info.mirror_order = ex->nmirror;
     c->info.tol = ex->o.tol;
     c->info.radius = ex->o.radius;
     c->info.lmax = ex->lmax;

@@ -144,7 +144,14 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                 o->near_starts, in.path_end_found ? "" : " (which did not converge: near the start only)",
                 TABLE_DIGITS, o->near_radius, TABLE_DIGITS, o->near_radius);
     fprintf(out, "  rigid motions: %s\n", rigid_names(in.rigid_mask, buf, sizeof buf));
-    if (in.symmetry_requested)
+    if (in.symmetry_requested && o->symmetry == TSG_SYMMETRY_MIRROR)
+        fprintf(out, "  symmetry:      mirror, order %zu, %zu reflection%s%s\n", in.symmetry_order,
+                in.mirror_order, in.mirror_order == 1 ? "" : "s",
+                in.mirror_order == 0 ? " (the structure and loads have no mirror symmetry: "
+                                       "an anti-prism is chiral, and vertical loads break the "
+                                       "floor's)"
+                                     : ": mirror images are one entry");
+    else if (in.symmetry_requested)
         fprintf(out, "  symmetry:      cyclic, order %zu%s\n", in.symmetry_order,
                 in.symmetry_order == 1 ? " (the structure and loads have no cyclic symmetry)"
                                        : "");
@@ -287,7 +294,10 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
             first = 0;
         }
     fprintf(out, "],\n  \"symmetry\": \"%s\",\n  \"symmetry_order\": %zu,\n",
-            in.symmetry_requested ? "cyclic" : "none", in.symmetry_order);
+            in.options.symmetry == TSG_SYMMETRY_MIRROR ? "mirror"
+            : in.symmetry_requested                    ? "cyclic"
+                                                       : "none",
+            in.symmetry_order);
     fputs("  \"radius\": ", out);
     tsg_json_num(out, in.radius);
     fputs(",\n  \"longest_strut\": ", out);
