@@ -97,7 +97,7 @@ check "explore --write-start 9: no file left" [ ! -e "$TMP/start9.json" ]
 # ------------------------------------------------------- option errors
 # exit 2 and a message naming the option
 for args in "--starts 0|--starts: expected a whole number" "--starts abc|--starts: expected a whole number" \
-    "--threads 0|--threads: expected a whole number from 1" "--symmetry mirror|unknown symmetry 'mirror'" \
+    "--threads 0|--threads: expected a whole number from 1" "--symmetry spiral|unknown symmetry 'spiral'" \
     "--eps-range 10,5|--eps-range: expected MIN < MAX" "--base-box 1,2,3|--base-box: expected" \
     "--tol -1|--tol: expected a number > 0" "--method bogus|unknown method" "--frob|unknown option '--frob'" \
     "--write-start 1|--write-start needs K and FILE" "--starts|needs a value" \
@@ -203,6 +203,36 @@ else
         show "$TMP/mpiint.err"
     fi
 fi
+
+# ------------------------------------------- explore for a newcomer
+# (docs/explore.md, "The starts"): the load path's end is in the catalogue
+# from the near starts alone, at tensegrity solve's Pi; --valid-only keeps
+# only valid entries, the others counted; the valid stable ones lead.
+# Reference: Example 2's load path ends in a minimum that is a tensegrity
+# (Pi 1103.20673, tests/cli/example2.out), 3 of its 57 equilibria from 300
+# starts are valid (measured with tensegrity explore, seed 1).
+cli explore problems/example2.json --starts 5 --seed 1 --threads 1 --no-progress </dev/null
+expect 0 out "" "explore with 5 random starts and the near ones: exit 0"
+pi_end=$(sed -n 's/^ *\([0-9]*\) *\([-0-9.e+]*\) .*(the load path.s end).*/\2/p' "$TMP/stdout" | head -n 1)
+pi_solve=$(sed -n 's/.*total potential Pi = \([-0-9.e+]*\).*/\1/p' tests/cli/example2.out | tail -n 1)
+check_eq "the load path's end is catalogued at solve's Pi (6 digits)" \
+    "$(printf '%.6g' "$pi_end")" "$(printf '%.6g' "$pi_solve")"
+check_grep "the report names the load path's end" "^  load path end: K = " "$TMP/stdout"
+check_grep "the valid stable equilibria lead" "^  Valid stable equilibria (minima that are tensegrities): 1$" "$TMP/stdout"
+cli explore problems/example2.json --starts 200 --seed 1 --threads 1 --no-progress --valid-only </dev/null
+expect 0 out "" "explore --valid-only: exit 0"
+check_eq "--valid-only: every row of the table valid" \
+    "$(grep -c '^ *[0-9][0-9]* .*  no: ' "$TMP/stdout")" 0
+check_grep "--valid-only: the entries left out are counted" "; 54 not valid left out (--valid-only)$" "$TMP/stdout"
+cli explore problems/example2.json --starts 20 --near 0 --seed 1 --threads 1 --no-progress --json </dev/null
+expect 0 out "" "explore --near 0: exit 0"
+check_grep "--near 0: no near starts, the path's end not computed" '"near_starts": 0, "near_radius": [0-9.e-]*, "path_end_found": false' "$TMP/stdout"
+cli explore problems/example1.json --starts 50 --symmetry mirror --threads 1 --no-progress </dev/null
+expect 0 out "" "explore --symmetry mirror: exit 0"
+check_grep "--symmetry mirror on the chiral, loaded prism: no reflection, said so" \
+    "mirror, order 3, 0 reflections (the structure and loads have no mirror symmetry" "$TMP/stdout"
+cli explore problems/example1.json --near -1 </dev/null
+expect 2 empty "--near: expected a whole number >= 0" "explore --near -1: a usage error"
 
 # ------------------------------------- every state explore reports
 # passes the independent verification (tests/check_states.c), with 20

@@ -49,6 +49,8 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->eps_max = M_PI;
     o->beta_min = -M_PI / 2;
     o->beta_max = M_PI / 2;
+    o->near_starts = 100;
+    o->near_radius = 0.1;
     o->bases = TSG_BASES_AROUND;
     o->base_radius = 0.25;
     o->method_set = 0;
@@ -88,8 +90,8 @@ static double uniform(uint64_t *x)
 /* Start i: per strut, four draws u_a, u_b, u_eps, u_beta (always all four,
    so that a strut's numbers do not depend on what is fixed), used for the
    free coordinates; the fixed ones keep q0's values. */
-static void draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,
-                       double lmax, size_t i, double *q)
+static void draw_random(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                        double lmax, size_t i, double *q)
 {
     const size_t n = tsg_model_nstruts(m);
     const double R = o->base_radius * lmax;
@@ -124,6 +126,62 @@ static void draw_start(const tsg_model *m, const tsg_explore_options *o, const d
     }
 }
 
+/* Start i >= o->starts, near the problem's own states: u = i - starts even
+   near q0 (the start state), odd near qL (the load path's end; q0 if qL is
+   NULL); u = 0 and 1 are those states, the others move each free
+   coordinate by a uniform draw in [-r, r] (r = near_radius, times lmax for
+   the bases), from the stream of start i. */
+static void draw_near(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                      const double *qL, double lmax, size_t i, double *q)
+{
+    const size_t n = tsg_model_nstruts(m), u = i - o->starts;
+    const double *c = (u % 2 == 1 && qL) ? qL : q0;
+    const double r = o->near_radius;
+    uint64_t x = stream_state(o->seed, i);
+    size_t j, k;
+    memcpy(q, c, TSG_QPS * n * sizeof *q);
+    if (u < 2)
+        return;
+    for (j = 0; j < n; j++) {
+        static const unsigned fix[TSG_QPS] = { TSG_FIX_A, TSG_FIX_B, TSG_FIX_EPS, TSG_FIX_BETA };
+        const unsigned fx = tsg_model_fixed(m, j);
+        for (k = 0; k < TSG_QPS; k++) {
+            const double d = r * (2 * uniform(&x) - 1) * (k < 2 ? lmax : 1);
+            if (!(fx & fix[k]))
+                q[TSG_QPS * j + k] += d;
+        }
+    }
+}
+
+/* Start i: random below o->starts, near the problem's states from there. */
+static void draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                       const double *qL, double lmax, size_t i, double *q)
+{
+    if (i < o->starts)
+        draw_random(m, o, q0, lmax, i, q);
+    else
+        draw_near(m, o, q0, qL, lmax, i, q);
+}
+
+/* The end of the load path of problem p into qL (nq), by tsg_solve: TSG_OK
+   if every step converged, else a status (qL untouched). */
+static tsg_status path_end(const tsg_problem *p, double *qL, size_t nq)
+{
+    tsg_result *r = NULL;
+    tsg_status st = tsg_solve(p, &r, NULL, 0);
+    if (r && st == TSG_OK && tsg_result_status(r) == TSG_OK) {
+        const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+        if (s && s->converged && s->q)
+            memcpy(qL, s->q, nq * sizeof *qL);
+        else
+            st = TSG_ENOCONV;
+    } else if (st == TSG_OK) {
+        st = TSG_ENOCONV;
+    }
+    tsg_result_free(r);
+    return st;
+}
+
 /* The problem's start state (tsg_driver_start): TSG_EINVAL if there is
    none, TSG_EDOMAIN if Yin's equations have no solution (msg says why). */
 static tsg_status start_state(const tsg_problem *p, double *q, char *msg, size_t len)
@@ -153,6 +211,15 @@ static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t 
         tsg_say(msg, len, "the range of beta must be an interval of at most 2 pi");
         return TSG_EINVAL;
     }
+    if (o->near_starts > SIZE_MAX / 2 - o->starts) {
+        tsg_say(msg, len, "too many starts");
+        return TSG_EINVAL;
+    }
+    if (!isfinite(o->near_radius) || o->near_radius < 0) {
+        tsg_say(msg, len, "the radius of the starts near the problem's states must be a "
+                          "number >= 0");
+        return TSG_EINVAL;
+    }
     if (o->bases == TSG_BASES_BOX) {
         if (!isfinite(o->box[0]) || !isfinite(o->box[1]) || !isfinite(o->box[2]) ||
             !isfinite(o->box[3]) || o->box[0] > o->box[1] || o->box[2] > o->box[3]) {
@@ -172,7 +239,8 @@ static tsg_status check_options(const tsg_explore_options *o, char *msg, size_t 
         tsg_say(msg, len, "the tolerance must be a number > 0");
         return TSG_EINVAL;
     }
-    if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC) {
+    if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC &&
+        o->symmetry != TSG_SYMMETRY_MIRROR) {
         tsg_say(msg, len, "unknown symmetry");
         return TSG_EINVAL;
     }
@@ -254,13 +322,19 @@ tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o,
     }
     if (check_options(o, NULL, 0) != TSG_OK)
         return TSG_EINVAL;
+    if (i >= o->starts + o->near_starts)
+        return TSG_EINVAL;
     nq = TSG_QPS * tsg_model_nstruts(p->model);
-    q0 = malloc(nq * sizeof *q0);
+    q0 = malloc(2 * nq * sizeof *q0);
     if (!q0)
         return TSG_ENOMEM;
     st = start_state(p, q0, NULL, 0);
-    if (st == TSG_OK)
-        draw_start(p->model, o, q0, tsg_model_longest(p->model), i, q);
+    if (st == TSG_OK) {
+        /* the load path's end only where start i needs it */
+        const int need = i >= o->starts && (i - o->starts) % 2 == 1;
+        const int have = need && path_end(p, q0 + nq, nq) == TSG_OK;
+        draw_start(p->model, o, q0, have ? q0 + nq : NULL, tsg_model_longest(p->model), i, q);
+    }
     free(q0);
     return st;
 }
@@ -321,6 +395,15 @@ fail:
     return st;
 }
 
+/* An element of the symmetry group: strut j -> (k + j) mod n, or with
+   refl (k - j) mod n; points mapped by M = R_z(2 pi k / n) diag(1, refl ? -1
+   : 1, zflip ? -1 : 1): a rotation about z, a reflection in a vertical plane
+   through z, a reflection in the floor, or their products. */
+typedef struct {
+    size_t k;
+    int refl, zflip;
+} sym_op;
+
 /* ------------------------------------------------------------- explorer */
 
 typedef struct {
@@ -335,6 +418,7 @@ typedef struct {
     double *P;  /* 6n: bases E then tops A */
     double pi;
     size_t count, first;
+    int path_end; /* reached from the load path's end itself */
 } entry;
 
 struct tsg_explorer {
@@ -344,10 +428,14 @@ struct tsg_explorer {
     size_t n, nq, nt, stride, nfree;
     double lmax, eref;
     double *q0;            /* the problem's start state */
+    double *qL;            /* the end of its load path; NULL if not computed */
+    size_t total;          /* starts: random plus near */
     double *lv;            /* the load at factor 1 */
     unsigned char *moment; /* n: strut carries a generalized moment */
     unsigned rigid;
-    size_t nsym, *symk;    /* the cyclic group: shifts k (symk[0] = 0) */
+    size_t nsym;           /* the symmetry group used (1: the identity) */
+    sym_op *symk;          /* its elements (symk[0] the identity) */
+    size_t nmirror;        /* of them, the reflections */
     worker *w;
     int nthreads;
     _Atomic int stop_req;
@@ -368,7 +456,7 @@ struct tsg_explorer {
 
 size_t tsg_explorer_nblocks(const tsg_explorer *ex)
 {
-    return (ex->o.starts + TSG_EXPLORE_BLOCK - 1) / TSG_EXPLORE_BLOCK;
+    return (ex->total + TSG_EXPLORE_BLOCK - 1) / TSG_EXPLORE_BLOCK;
 }
 
 size_t tsg_explorer_record_size(const tsg_explorer *ex)
@@ -379,7 +467,7 @@ size_t tsg_explorer_record_size(const tsg_explorer *ex)
 static size_t block_starts(const tsg_explorer *ex, size_t b)
 {
     size_t first = b * TSG_EXPLORE_BLOCK;
-    return ex->o.starts - first < TSG_EXPLORE_BLOCK ? ex->o.starts - first : TSG_EXPLORE_BLOCK;
+    return ex->total - first < TSG_EXPLORE_BLOCK ? ex->total - first : TSG_EXPLORE_BLOCK;
 }
 
 size_t tsg_explorer_block_size(const tsg_explorer *ex, size_t b)
@@ -420,6 +508,7 @@ void tsg_explorer_free(tsg_explorer *ex)
     free(ex->lv);
     free(ex->moment);
     free(ex->symk);
+    free(ex->qL);
     for (i = 0; i < ex->nent; i++) {
         free(ex->ent[i].q);
         free(ex->ent[i].P);
@@ -453,15 +542,27 @@ static int close_rel(double x, double y, double scale)
     return fabs(x - y) <= SYM_REL * scale;
 }
 
-/* Is the model invariant under strut j -> j + k with the rotation by
-   2 pi k / n about z?  Lengths, ties (stiffness, free length, kind),
-   fixed coordinates (a and b together, at rotated positions; no fixed
-   angle), no slots, no generalized moment, forces rotated. */
-static int symmetric_under(const tsg_explorer *ex, size_t k)
+static size_t sym_strut(const sym_op *g, size_t j, size_t n)
+{
+    return g->refl ? (g->k + n - j % n) % n : (j + g->k) % n;
+}
+
+static void sym_point(const sym_op *g, size_t n, const double *p, double *o)
+{
+    const double th = 2 * M_PI * (double)g->k / (double)n, c = cos(th), s = sin(th);
+    const double y = g->refl ? -p[1] : p[1];
+    o[0] = c * p[0] - s * y;
+    o[1] = s * p[0] + c * y;
+    o[2] = g->zflip ? -p[2] : p[2];
+}
+
+/* Is the model invariant under g?  Lengths, ties (stiffness, free length,
+   kind), fixed coordinates (a and b together, at mapped positions; no fixed
+   angle), no slots, no generalized moment, forces mapped. */
+static int symmetric_under(const tsg_explorer *ex, const sym_op *g)
 {
     const tsg_model *m = ex->model;
     const size_t n = ex->n, nt = ex->nt;
-    const double th = 2 * M_PI * (double)k / (double)n, c = cos(th), s = sin(th);
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     double fscale = 0;
     size_t j, i, l;
@@ -474,30 +575,33 @@ static int symmetric_under(const tsg_explorer *ex, size_t k)
         if (isfinite(i < TSG_QPS * n ? lo[i] : hi[i - TSG_QPS * n]))
             return 0;
     for (j = 0; j < n; j++) {
-        const size_t jj = (j + k) % n;
+        const size_t jj = sym_strut(g, j, n);
         const unsigned f = tsg_model_fixed(m, j);
         const double *v = ex->lv + TSG_LV * j, *w = ex->lv + TSG_LV * jj;
         const double *a = ex->q0 + TSG_QPS * j, *b = ex->q0 + TSG_QPS * jj;
+        double pa[3] = { a[TSG_Q_A], a[TSG_Q_B], 0 }, pm[3];
         if (!close_rel(tsg_model_length(m, j), tsg_model_length(m, jj), ex->lmax))
             return 0;
         if (f != tsg_model_fixed(m, jj) || (f != 0 && f != (TSG_FIX_A | TSG_FIX_B)))
             return 0;
-        if (f && (!close_rel(c * a[TSG_Q_A] - s * a[TSG_Q_B], b[TSG_Q_A], ex->lmax) ||
-                  !close_rel(s * a[TSG_Q_A] + c * a[TSG_Q_B], b[TSG_Q_B], ex->lmax)))
+        sym_point(g, n, pa, pm);
+        if (f && (!close_rel(pm[0], b[TSG_Q_A], ex->lmax) ||
+                  !close_rel(pm[1], b[TSG_Q_B], ex->lmax)))
             return 0;
         if (ex->moment[j])
             return 0;
         for (i = 0; i < 2; i++) {
             const double *F = v + 3 * i, *G = w + 3 * i, sc = i ? ex->lmax : 1;
-            if (!close_rel(c * F[0] - s * F[1], G[0], fscale * sc) ||
-                !close_rel(s * F[0] + c * F[1], G[1], fscale * sc) ||
-                !close_rel(F[2], G[2], fscale * sc))
+            double MF[3];
+            sym_point(g, n, F, MF);
+            if (!close_rel(MF[0], G[0], fscale * sc) || !close_rel(MF[1], G[1], fscale * sc) ||
+                !close_rel(MF[2], G[2], fscale * sc))
                 return 0;
         }
     }
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
-        const size_t s1 = (t->strut1 + k) % n, s2 = (t->strut2 + k) % n;
+        const size_t s1 = sym_strut(g, t->strut1, n), s2 = sym_strut(g, t->strut2, n);
         int found = 0;
         for (l = 0; l < nt && !found; l++) {
             const tsg_tie *u = tsg_model_tie(m, l);
@@ -606,6 +710,18 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         tsg_explorer_free(ex);
         return st;
     }
+    ex->total = ex->o.starts + ex->o.near_starts;
+    if (ex->o.near_starts >= 2) {
+        /* the load path's end, for the starts near it (none converged: the
+           start state stands in) */
+        ex->qL = malloc(ex->nq * sizeof *ex->qL);
+        if (!ex->qL)
+            goto oom;
+        if (path_end(p, ex->qL, ex->nq) != TSG_OK) {
+            free(ex->qL);
+            ex->qL = NULL;
+        }
+    }
     st = copy_model(p->model, ex->q0, &ex->model);
     if (st == TSG_OK)
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
@@ -626,15 +742,26 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
                 fabs(ex->lv[TSG_LV * j + TSG_LV_MBETA]) > p->options.sym_tol * big;
     }
     ex->eref = energy_scale(ex->model, ex->lv, ex->lmax);
-    ex->symk = malloc(ex->n * sizeof *ex->symk);
+    ex->symk = malloc(4 * ex->n * sizeof *ex->symk);
     if (!ex->symk)
         goto oom;
-    ex->symk[0] = 0;
+    ex->symk[0] = (sym_op){ 0, 0, 0 };
     ex->nsym = 1;
-    if (ex->o.symmetry == TSG_SYMMETRY_CYCLIC)
-        for (j = 1; j < ex->n; j++)
-            if (symmetric_under(ex, j))
-                ex->symk[ex->nsym++] = j;
+    if (ex->o.symmetry != TSG_SYMMETRY_NONE) {
+        /* the rotations; with TSG_SYMMETRY_MIRROR also the reflections and
+           the products with the floor's reflection */
+        const int mirror = ex->o.symmetry == TSG_SYMMETRY_MIRROR;
+        int refl, zflip;
+        for (zflip = 0; zflip <= mirror; zflip++)
+            for (refl = 0; refl <= mirror; refl++)
+                for (j = 0; j < ex->n; j++) {
+                    const sym_op g = { j, refl, zflip };
+                    if ((j || refl || zflip) && symmetric_under(ex, &g)) {
+                        ex->symk[ex->nsym++] = g;
+                        ex->nmirror += (refl + zflip) % 2;
+                    }
+                }
+    }
     ex->img = malloc(ex->nsym * 6 * ex->n * sizeof *ex->img);
     ex->w = calloc((size_t)ex->o.threads, sizeof *ex->w);
     if (!ex->img || !ex->w)
@@ -705,7 +832,7 @@ static tsg_status solve_start(tsg_explorer *ex, worker *w, size_t i, double *rec
     tsg_result *r = NULL;
     tsg_status st;
     memset(rec, 0, ex->stride * sizeof *rec);
-    draw_start(ex->model, &ex->o, ex->q0, ex->lmax, i, w->q);
+    draw_start(ex->model, &ex->o, ex->q0, ex->qL, ex->lmax, i, w->q);
     st = tsg_problem_start_q(w->p, w->q);
     if (st == TSG_OK)
         st = tsg_solve(w->p, &r, NULL, 0);
@@ -985,23 +1112,18 @@ static double distance(const tsg_explorer *ex, const double *X, const double *qx
     return d;
 }
 
-/* The images of the candidate's points under the symmetry group: image g is
-   strut j moved to strut j + k_g and rotated by 2 pi k_g / n. */
+/* The images of the candidate's points under the symmetry group: image g
+   is strut j's point moved to strut sym_strut(g, j) and mapped by g. */
 static void images(tsg_explorer *ex)
 {
     const size_t n = ex->n;
     size_t g, j, e;
     for (g = 1; g < ex->nsym; g++) {
-        const double th = 2 * M_PI * (double)ex->symk[g] / (double)n, c = cos(th), s = sin(th);
         double *I = ex->img + g * 6 * n;
         for (e = 0; e < 2; e++)
-            for (j = 0; j < n; j++) {
-                const double *p = ex->img + 3 * (e * n + j);
-                double *o = I + 3 * (e * n + (j + ex->symk[g]) % n);
-                o[0] = c * p[0] - s * p[1];
-                o[1] = s * p[0] + c * p[1];
-                o[2] = p[2];
-            }
+            for (j = 0; j < n; j++)
+                sym_point(&ex->symk[g], n, ex->img + 3 * (e * n + j),
+                          I + 3 * (e * n + sym_strut(&ex->symk[g], j, n)));
     }
 }
 
@@ -1043,8 +1165,11 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
             }
         }
     }
+    /* the start that is the load path's end itself marks its entry */
+    const int from_end = ex->qL && start == ex->o.starts + 1;
     if (best <= ex->o.tol) {
         ex->ent[hit].count++;
+        ex->ent[hit].path_end |= from_end;
         return TSG_OK;
     }
     if (ex->nent == ex->cap) {
@@ -1074,6 +1199,7 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
         e->pi = pi;
         e->count = 1;
         e->first = start;
+        e->path_end = from_end;
     }
     pos = lower_bound(ex, pi);
     memmove(ex->order + pos + 1, ex->order + pos, (ex->nent - pos) * sizeof *ex->order);
@@ -1113,10 +1239,10 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
     ex->merged_blocks = b + 1;
     ex->t_merge += tsg_seconds() - t0;
     if (ex->progress &&
-        ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->o.starts
+        ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->total
                                                                    : ex->merged_blocks *
                                                                          TSG_EXPLORE_BLOCK,
-                     ex->o.starts, ex->nent, ex->user))
+                     ex->total, ex->nent, ex->user))
         tsg_explorer_stop(ex);
     return TSG_OK;
 }
@@ -1126,6 +1252,7 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
 struct tsg_catalogue {
     tsg_model *model;
     size_t count;
+    size_t dropped; /* entries left out by valid_only */
     tsg_equilibrium *eq;
     double **data; /* per entry, the arrays of eq[k] */
     tsg_catalogue_info info;
@@ -1199,7 +1326,8 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     eq->eig = eig, eq->start_q = sq;
     eq->starts = e->count;
     eq->first_start = e->first;
-    draw_start(ex->model, &ex->o, ex->q0, ex->lmax, e->first, sq);
+    draw_start(ex->model, &ex->o, ex->q0, ex->qL, ex->lmax, e->first, sq);
+    eq->path_end = e->path_end;
     memcpy(q, e->q, nq * sizeof *q);
     eq->pi = e->pi;
     eq->stab_class = TSG_STAB_UNKNOWN;
@@ -1286,6 +1414,20 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
         if (st != TSG_OK)
             goto fail;
     }
+    /* valid_only: the entries that are not valid tensegrities go */
+    if (ex->o.valid_only) {
+        size_t kept = 0;
+        for (k = 0; k < c->count; k++) {
+            if (c->eq[k].valid) {
+                c->eq[kept] = c->eq[k];
+                c->data[kept++] = c->data[k];
+            } else {
+                free(c->data[k]);
+                c->dropped++;
+            }
+        }
+        c->count = kept;
+    }
     /* sort the entries and their data together */
     {
         struct pair {
@@ -1301,17 +1443,20 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
             c->eq[k] = pr[k].eq, c->data[k] = pr[k].data;
         free(pr);
     }
-    c->info.starts = ex->o.starts;
+    c->info.starts = ex->total;
+    c->info.dropped_invalid = c->dropped;
+    c->info.path_end_found = ex->qL != NULL;
     c->info.attempted = ex->attempted;
     c->info.converged = ex->converged;
     memcpy(c->info.failed, ex->failed, sizeof ex->failed);
-    c->info.interrupted = ex->attempted < ex->o.starts;
+    c->info.interrupted = ex->attempted < ex->total;
     c->info.iterations = ex->iterations;
     c->info.seed = ex->o.seed;
     c->info.method = tsg_problem_options_const(ex->w[0].p)->method;
     c->info.rigid_mask = ex->rigid;
     c->info.symmetry_order = ex->nsym;
-    c->info.symmetry_requested = ex->o.symmetry == TSG_SYMMETRY_CYCLIC;
+    c->info.symmetry_requested = ex->o.symmetry != TSG_SYMMETRY_NONE;
+    c->info.mirror_order = ex->nmirror;
     c->info.tol = ex->o.tol;
     c->info.radius = ex->o.radius;
     c->info.lmax = ex->lmax;

@@ -24,17 +24,25 @@
 static void explore_usage(FILE *out)
 {
     fputs("Usage: tensegrity explore PROBLEM.json [--starts N] [--seed S] [--threads T]\n"
-          "           [--method NAME] [--max-iter N] [--tol X] [--symmetry none|cyclic]\n"
+          "           [--method NAME] [--max-iter N] [--tol X]\n"
+          "           [--symmetry none|cyclic|mirror] [--near N] [--near-radius R] [--valid-only]\n"
           "           [--radius R] [--eps-range MIN,MAX] [--beta-range MIN,MAX]\n"
           "           [--base-radius F | --base-box AMIN,AMAX,BMIN,BMAX]\n"
           "           [--json] [--csv PREFIX] [--write-start K FILE] [--stats] [--no-progress]\n"
           "\n"
-          "Solves PROBLEM.json at its full load from N seeded random starts and writes the\n"
-          "distinct equilibria found, by increasing Pi, with their stability and whether\n"
-          "each is still a tensegrity (ties taut, tops above the floor, no contact).\n"
+          "Solves PROBLEM.json at its full load from N seeded random starts, and from starts\n"
+          "near the problem's own states (its start and the end of its load path), and\n"
+          "writes the distinct equilibria found, by increasing Pi, with their stability and\n"
+          "whether each is still a tensegrity (ties taut, tops above the floor, no\n"
+          "contact), the valid stable ones first.\n"
           "\n"
           "Options:\n"
-          "  --starts N            number of starts (default 1000)\n"
+          "  --starts N            number of random starts (default 1000)\n"
+          "  --near N              starts near the problem's start state and the end of its\n"
+          "                        load path, after the random ones (default 100; 0: none)\n"
+          "  --near-radius R       how near: free angles within R rad, free bases within R\n"
+          "                        times the longest strut (default 0.1)\n"
+          "  --valid-only          keep only the equilibria that are valid tensegrities\n"
           "  --seed S              seed of the starts, an integer >= 0 (default 1)\n"
           "  --threads T           worker threads (default: the online CPUs); the result\n"
           "                        does not depend on it\n"
@@ -44,9 +52,10 @@ static void explore_usage(FILE *out)
           "                        solver.max_iter)\n"
           "  --tol X               equilibria within X are the same (lengths over the\n"
           "                        longest strut, angles in rad; default 1e-6)\n"
-          "  --symmetry KIND       none (default), or cyclic: also the same modulo strut\n"
+          "  --symmetry KIND       none (default); cyclic: also the same modulo strut\n"
           "                        j -> j+k with the rotation 2 pi k/n, where the\n"
-          "                        structure and its loads have that symmetry\n"
+          "                        structure and its loads have that symmetry; mirror:\n"
+          "                        also mirror images (vertical planes, the floor) as one\n"
           "  --radius R            strut radius of the contact check (default: the file's\n"
           "                        solver.contact_radius, 0.01, times the longest strut)\n"
           "  --eps-range MIN,MAX   eps of the starts uniform in (MIN, MAX] degrees\n"
@@ -94,7 +103,7 @@ typedef struct {
 /* The option codes of explore (beyond the characters). */
 enum { O_STARTS = 256, O_SEED, O_THREADS, O_METHOD, O_MAXIT, O_TOL, O_SYM, O_RADIUS,
        O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG, O_GRID,
-       O_MAXIN, O_MAXCOUNT };
+       O_MAXIN, O_MAXCOUNT, O_NEAR, O_NEARR, O_VALID };
 
 static const struct option options[] = {
     { "starts", required_argument, NULL, O_STARTS },
@@ -117,6 +126,9 @@ static const struct option options[] = {
     { "no-progress", no_argument, NULL, O_NOPROG },
     { "max-input", required_argument, NULL, O_MAXIN },
     { "max-count", required_argument, NULL, O_MAXCOUNT },
+    { "near", required_argument, NULL, O_NEAR },
+    { "near-radius", required_argument, NULL, O_NEARR },
+    { "valid-only", no_argument, NULL, O_VALID },
     { "help", no_argument, NULL, 'h' },
     { NULL, 0, NULL, 0 }
 };
@@ -199,10 +211,18 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
             a->o.symmetry = TSG_SYMMETRY_NONE;
         else if (strcmp(optarg, "cyclic") == 0)
             a->o.symmetry = TSG_SYMMETRY_CYCLIC;
+        else if (strcmp(optarg, "mirror") == 0)
+            a->o.symmetry = TSG_SYMMETRY_MIRROR;
         else
             return usage_error("explore", "--symmetry: unknown symmetry '%s' (known: none, "
-                               "cyclic)", optarg);
+                               "cyclic, mirror)", optarg);
         break;
+    case O_NEAR:
+        rc = count("--near", optarg, 0, (unsigned long long)SIZE_MAX / 4, &v);
+        a->o.near_starts = (size_t)v;
+        break;
+    case O_NEARR: rc = positive("--near-radius", optarg, 1, &a->o.near_radius); break;
+    case O_VALID: a->o.valid_only = 1; break;
     case O_RADIUS: rc = positive("--radius", optarg, 0, &a->o.radius); break;
     case O_EPS: rc = angle_range("--eps-range", optarg, &a->o.eps_min, &a->o.eps_max); break;
     case O_BETA: rc = angle_range("--beta-range", optarg, &a->o.beta_min, &a->o.beta_max); break;
