@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tensegrity: static analysis of tensegrity structures.
 # `make` builds build/libtensegrity.a and build/tensegrity; `make test` installs
 # missing dependencies, builds and runs every test; `make demo` solves Example 1.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A program that embeds the library: solves a problem file and prints its
    final state.  Build against an installed library with
      cc embed.c $(pkg-config --cflags --libs tensegrity) -o embed

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Umbrella header of the tensegrity library: includes every public header.
 
    Thread safety.  The library keeps no global state of its own: every

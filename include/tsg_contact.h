@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Contact geometry of a state: the closest pair of struts and the closest
    tie-strut pair, by segment-to-segment distances between their axes, and
    whether they touch for a given strut radius.  Pure functions of (model, q):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Total potential Pi = V - W, its gradient and Hessian (eqs. 3.26-3.46), and
    the applied-load vector they take.  Pure functions: no I/O, no allocation. */
 #ifndef TSG_ENERGY_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Exploring the equilibria of a loaded structure from many starting points:
    seeded random starts, each solved at the problem's full load, the distinct
    equilibria catalogued with their stability and their validity as

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* True follower loads: the horizontal force of the thesis' Example 3 whose
    direction follows the structure continuously (tsg_load.follow =
    TSG_FOLLOW_CONTINUOUS), its residuals and their non-symmetric Jacobian.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Inverse statics of the thesis' model (the thesis' future work, Chapter
    5): the loads that make a wanted configuration an equilibrium, the tie
    free lengths that do (actuation: a fully given configuration, linear; or

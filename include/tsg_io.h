@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Problem files (JSON) in, results (text report, JSON, CSV) out.  These are
    the only functions that know the file formats (docs/problem-format.md,
    docs/output.md).  They read and write the streams they are given; the

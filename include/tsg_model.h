@@ -1,5 +1,6 @@
+/* SPDX-License-Identifier: MIT */
 /* The structure: struts on universal joints, ties between strut ends, loads
-   and fixed coordinates (thesis Chapter 3; ../shared/MODEL.md). */
+   and fixed coordinates (thesis Chapter 3; docs/model.md). */
 #ifndef TSG_MODEL_H
 #define TSG_MODEL_H
 
@@ -51,7 +52,7 @@ typedef struct {
 /* Kinds of load. */
 typedef enum {
     TSG_LOAD_DEAD = 0,   /* constant force and moments, scaled by the load factor */
-    TSG_LOAD_TURNING = 1 /* Example 3 (Section 4.5, MODEL.md): a horizontal force
+    TSG_LOAD_TURNING = 1 /* Example 3 (Section 4.5, docs/model.md): a horizontal force
                             whose direction, set before each step, is the polar
                             angle of the reference point at the previous step's
                             equilibrium plus an offset; constant within a step */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The options of the numerics: the solver methods, the predictors of the
    load steps, the output items of the verification, and every tolerance
    and limit, with their defaults and their check. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Load paths as a first-class analysis: pseudo-arclength continuation in the
    load factor with adaptive steps, and the events where a structure stops
    being a tensegrity or changes its stability, each located and explained. */

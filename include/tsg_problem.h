@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Problems: a model, its start state, the load steps and the options; and
    Yin's unloaded prism, the start of a prism with no explicit start. */
 #ifndef TSG_PROBLEM_H
@@ -54,7 +55,7 @@ const char *tsg_problem_source(const tsg_problem *problem);
 tsg_status tsg_problem_set_description(tsg_problem *problem, const char *description);
 const char *tsg_problem_description(const tsg_problem *problem);
 
-/* Yin's unloaded prism (eqs. 3.11-3.25, MODEL.md with errata 1-2), the
+/* Yin's unloaded prism (eqs. 3.11-3.25, docs/model.md with errata 1-2), the
    prestressed one, every tie in tension: eqs. 3.16-3.18 reduce to one
    decreasing function of the lateral ties' tension per length, whose root
    is bracketed and found to the last bit (src/physics/yin.c); then q (length 4n)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Pictures of a result: SVG drawings of a state (3D and plan views), SVG
    plots of the load path and a self-contained HTML viewer, all made from a
    result JSON document (docs/output.md) and described in docs/render.md.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Results of a solve along the load path: the verified states, what the
    path leaves behind (slack ties, stability changes, iterations, timing),
    the slack event and the comparison with Newton. */
@@ -142,7 +143,7 @@ const tsg_stab_change *tsg_result_change(const tsg_result *result, size_t k);
 void tsg_result_timing(const tsg_result *result, double *solve_seconds,
                        double *verify_seconds);
 /* For a minimiser's path: the equilibrium that Newton reaches along the same
-   load path, for comparison (MODEL.md erratum 8: the thesis sometimes reports
+   load path, for comparison (docs/model.md erratum 8: the thesis sometimes reports
    saddles, which minimisers do not find).  Returns 0 if there is none (the
    method was Newton, or the comparison was not made); otherwise fills the
    fields: whether Newton converged, its final state's class and index, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The solvers that follow a problem's load path (tsg_problem.h) and return
    its verified states (tsg_result.h).  Includes the headers of the
    options, the problem, the result, the stability class and the version,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The stability class of an equilibrium: what the verification of a state
    (tsg_verify.h) decides, and what results, paths and catalogues report. */
 #ifndef TSG_STABILITY_H

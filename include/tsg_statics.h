@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Statics of pin-jointed configurations of nodes and members: the
    equilibrium matrix and its SVD (self-stress states, mechanisms, Maxwell's
    rule as extended by Calladine), the stability of a prestressed

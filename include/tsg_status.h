@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Status codes returned by every tensegrity library function. */
 #ifndef TSG_STATUS_H
 #define TSG_STATUS_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Verification of a state, by code independent of the energy's gradient:
    the virtual-work residuals, the Newton's-third-law wrench balance of every
    strut in Pluecker coordinates, the reactions, and the stability class. */

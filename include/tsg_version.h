@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The version of the library and the CLI: at compile time (the macros) and
    at run time (the functions, which report the library actually loaded). */
 #ifndef TSG_VERSION_H

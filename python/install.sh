@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # `make python` (docs/python.md): installs the Python package with a copy of
 # the shared library beside it, offline (pip --no-build-isolation --no-index,
 # setuptools and numpy from Debian's python3-setuptools and python3-numpy).

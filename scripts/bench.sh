@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Benchmarks (not tests): median in-process time of each bundled problem's
 # whole load path, and median whole-process time of `tensegrity solve`.
 # Usage: make bench, or sh scripts/bench.sh [BUILD_DIR] [REPS] after

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Benchmark (not a test): every backend on every bundled problem -- the
    median in-process time of the whole load path (verification included) over
    R runs, the final state's relative residual (with the constraint forces for

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Benchmark of tensegrity explore (not a test): starts per second per core
 # for prisms of n = 3, 6 and 12 struts like the thesis' Example 1, and the
 # number of distinct equilibria against the number of starts (a saturation

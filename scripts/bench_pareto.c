@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Benchmark (not a test): run time against error of every backend over a
    sweep of tolerances (docs/benchmarks.md).
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Benchmark (not a test): the median in-process time of the whole load path
    of each problem given (read once, solved R times; the problems and lists
    taken in turn, round by round), for three output lists

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Benchmark (not a test): the library against the specialised reference
 # solver of scripts/ref_prism.c on the same load paths (docs/benchmarks.md,
 # "The reference solver"), in ROUNDS interleaved rounds -- each round runs

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Scaling in n of the Newton backends (docs/scaling.md): Example 1's prism
    with n struts (rings scaled so that Yin's unloaded prism exists for every
    n; see prism() below), 10 N down at every top in 10 load steps from Yin's

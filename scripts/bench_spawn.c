@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Benchmark helper (not a test): whole-process times of two commands in
    interleaved pairs, A B A B ..., so that a drift of the shared machine's
    speed falls on both alike.  Each run is started with posix_spawn, its

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Benchmark (not a test) of the statics module (docs/statics.md, Speed):
 
      bench_statics [REPEATS [GSL_REPEATS]]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Measuring helpers shared by the benchmarks in scripts/ (not part of the
    library, and free of it: scripts/ref_prism.c includes it too): the wall
    clock and the process's CPU time, the median (and range) of repeated

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The functions of the public API: every function declared in include/*.h.
 # Writes them one per line (with --map, as the linker's version script that
 # exports them from the shared library and hides every other symbol).

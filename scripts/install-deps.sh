@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Installs the build dependencies from Debian's packages when they are missing.
 # Called by `make demo` and `make test`; safe to run again.
 set -e

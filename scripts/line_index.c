@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The stability index from the tie lines along the thesis' load paths
    (docs/statics.md, A stability index from the tie lines): not a test.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Plot of scripts/line_index.c's CSV (docs/statics.md, A stability index
 from the tie lines): one panel per problem, against the load factor, each
 series over its largest value along the path (the platform index's

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The man page tensegrity(1), made from the CLI's own help texts so that the
 # two cannot differ: `tensegrity --help`, then `tensegrity COMMAND --help` for
 # every command the usage names whose help is its own.

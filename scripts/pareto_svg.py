@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Plot of scripts/bench_pareto.c's CSV (docs/benchmarks.md): one log-log
 panel per problem, the error of the final state (rel_distance, clamped at
 FLOOR) across, the median in-process time up, one colour and marker per

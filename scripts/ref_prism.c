@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A specialised, hand-tuned solver of the thesis' anti-prisms (Correa 2001,
    Sections 3.4-3.5 and 4.3-4.5): Yin's unloaded position, then the load path
    in N steps, each solved by Newton's method on the virtual-work residuals
@@ -28,7 +29,7 @@
    Without --reps it prints the final state (and each step's iterations and
    residual) as JSON.  Exit status 0 converged, 1 not converged, 2 usage.
 
-   The model (the thesis' eqs. 2.36, 3.6-3.10, 3.26-3.39, MODEL.md):
+   The model (the thesis' eqs. 2.36, 3.6-3.10, 3.26-3.39, docs/model.md):
    strut j has q_j = (a, b, eps, beta), unit vector
    s = (sin b, -sin e cos b, cos e cos b), base E = (a, b, 0), top
    A = E + Ls s.  Ties T_j = A_j A_{j+1}, B_j = E_j E_{j+1}, L_j = A_j E_{j+1}
@@ -92,7 +93,7 @@ typedef struct {
     const double (*per_strut)[2]; /* Me, Mb per strut (Example 2) */
     /* Example 3: a horizontal force of magnitude turn_mag at `at`, at the
        polar angle of the strut's top at the previous equilibrium plus
-       turn_off (MODEL.md erratum 6) */
+       turn_off (docs/model.md erratum 6) */
     int turning;
     double turn_mag, turn_off;
     double total_load; /* prism N: the total vertical load */
@@ -173,7 +174,7 @@ static void write_problem_json(const problem *p, double lib_ftol, FILE *out)
 
 /* ------------------------------------------------------------ Yin */
 
-/* Yin's unloaded anti-prism (eqs. 3.11-3.25, MODEL.md errata 1-2).  With
+/* Yin's unloaded anti-prism (eqs. 3.11-3.25, docs/model.md errata 1-2).  With
    c = kL (1 - L0/L), eqs. 3.16-3.17 are linear in R_B, R_T:
      c R_B - a R_T = -a R_T0,  -b R_B + c R_T = -b R_B0,
    a = 2 kT sin(gamma/2), b = 2 kB sin(gamma/2), so that
@@ -290,7 +291,7 @@ typedef struct {
     int ok;       /* 0: a tie of zero length */
 } ev;
 
-/* Strut direction s and its derivatives (eq. 2.36, MODEL.md). */
+/* Strut direction s and its derivatives (eq. 2.36, docs/model.md). */
 typedef struct {
     double s[3], e[3], b[3]; /* s, ds/deps, ds/dbeta */
 } frm;

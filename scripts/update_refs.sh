@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Regenerates the CLI golden files tests/cli/NAME.json and tests/cli/NAME.out
 # from the current build, for every problems/NAME.json, with the commands that
 # tests/cli_solve.sh compares: `tensegrity solve P --json` and `tensegrity solve P`.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The independent verification of every state a command reports, from the
    JSON document it wrote: `check_states PROBLEM.json RESULT.json` reads the
    problem and the result of `tensegrity solve --json`, `tensegrity path

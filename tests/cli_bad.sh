@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Bad input to the command line (docs/problem-format.md, "Error messages";
 # README, "Exit codes"): every bad problem file of tests/bad/ with its exit
 # code and exact message, bad command lines of solve, inputs over the

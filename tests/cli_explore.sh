@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tensegrity explore (docs/explore.md): the table, JSON and CSV, the same
 # catalogue for 1 and 2 threads (and Ipopt's on 4), the catalogue grid, a
 # written start solved again, the option errors, a stop by SIGINT, SIGTERM

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The command line as a whole (README, "Using the tool"): no arguments, an
 # unknown command, --help and --version; the command table of src/cli/main.c
 # (docs/architecture.md): every command is in the help and in the list of an

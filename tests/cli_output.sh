@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Output errors and all-or-none writes (docs/output.md): every output of
 # every command says a write error and exits 2 -- standard output into
 # /dev/full, and each file through a symbolic link to /dev/full (a target

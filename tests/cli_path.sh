@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tensegrity path (docs/path.md): a contact event, follower loads (which only
 # path solves, docs/problem-format.md), solve's report recommending path
 # only where path can follow it, a stop by SIGINT or SIGTERM that writes the

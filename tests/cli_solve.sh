@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tensegrity solve (README, docs/output.md): every bundled problem against
 # its reference outputs tests/cli/NAME.json and NAME.out (made by
 # scripts/update_refs.sh with the same commands), the exit status against

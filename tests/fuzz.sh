@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The fuzzing harness of the problem-file reader (tests/fuzz_read.c,
 # docs/testing.md), without fuzzing: it compiles against the public headers,
 # and, where clang and its libFuzzer runtime are installed, it is linked

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The property the reader must keep for any input, shared by the libFuzzer
    harness (tests/fuzz_read.c) and the regression test of the inputs it found
    (tests/test_fuzz_regress.c): tsg_read_problem_string() returns TSG_OK with a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer harness for the problem-file reader: every input must give
    TSG_OK (a problem, freed) or a clean TSG_EPARSE (tests/fuzz_check.h);
    anything else aborts, and so does any sanitizer report.  Built and run by

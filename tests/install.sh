@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # `make install` and linking against the installed library (docs/library.md).
 # `make check` has installed the build twice before this script runs:
 # into BUILD/prefix (PREFIX=that directory) and into BUILD/stage with

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The layers of src/ (docs/architecture.md): a file includes the private
 # headers of its own layer and of the layers below it, never above; and each
 # third-party library's header is included by its own file(s) only.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Shared by the shell tests (docs/testing.md); sourced, not run:
 #
 #   GROUP=cli-solve                  the name in the summary line

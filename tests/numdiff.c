@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* numdiff: compares two text files token by token, numbers within a
    tolerance and everything else exactly (cf. cminpack's cmpfiles).
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Decodes a PNG (8-bit RGB or RGBA, not interlaced, as Chromium's
 --screenshot writes) with zlib alone and prints one line:
 

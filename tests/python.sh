@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The Python package (python/, docs/python.md): its pytest tests
 # (python/tests: Example 1, its path and a seeded exploration against the
 # CLI's JSON, bad dicts with the CLI's messages, a result that did not

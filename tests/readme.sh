@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The README's excerpts against the real output, so that they cannot go
 # stale.  A fenced block preceded by the line
 #   <!-- output of: COMMAND -->

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The reference solver (scripts/ref_prism.c, docs/benchmarks.md) against the
 # library: the final states of Examples 1-3 (problems/example*.json) and of
 # the prisms of scripts/bench_scale.c with n = 10 and 1,000 struts, from

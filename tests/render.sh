@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The pictures from the command line (docs/render.md): `tensegrity render` on
 # every result of tests/cli/, `solve --render`, bad arguments and bad result
 # files with their messages and exit codes, every SVG through python3's XML

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Runs every test (docs/testing.md): the C test programs BUILD/tests/test_*,
 # then every test script tests/*.sh but this one and lib.sh -- the command
 # line per command (cli_*.sh), the pictures (render.sh), the reference

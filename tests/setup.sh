@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # scripts/install-deps.sh for a user without root and without sudo (README,
 # Quick start): it must not try to install, and must say which apt-get line an
 # administrator has to run.  Simulated with a PATH holding only a fake `id`

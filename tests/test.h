@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Minimal test harness in the style of gsl_test_rel: one PASS/FAIL line per
    check showing observed against expected, a summary line, and an exit status
    equal to the number of failures (capped at 255). */
@@ -100,7 +101,7 @@ static __attribute__((unused)) double printed_value(const char *printed, double 
 }
 
 /* A thesis number printed to some decimals: |obs - value| <= one unit in
-   its last printed digit (MODEL.md erratum 7), e.g. "73.5888" to 1e-4. */
+   its last printed digit (docs/model.md erratum 7), e.g. "73.5888" to 1e-4. */
 static __attribute__((unused)) int check_printed(double obs, const char *printed,
                                                  const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

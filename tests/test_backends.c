@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The minimiser backends (src/solvers/backend_nlopt.c, src/solvers/backend_ipopt.c), called
    through tsg_solve with options.method set, so that the caller's gauge,
    polish and cross-check are on the path:

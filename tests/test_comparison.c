@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A minimiser's comparison with Newton is an output item
    (TSG_OUTPUT_COMPARISON): on by default, it equals what a separate Newton
    solve of the same load path gives (the same final class and index, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tsg_segment_distance and tsg_contact_check against distances computed by
    hand (each case says how). */
 #include <math.h>

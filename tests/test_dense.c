@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The small dense LDL^T of src/linalg/dense.c against independent computations:
    the inertia against GSL's symmetric eigenvalues (Sylvester's law of
    inertia), the solution against the residual |A x - b|, and the

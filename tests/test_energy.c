@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Physics checks of src/physics/energy.c, src/physics/verify.c and src/physics/yin.c:
    - gradient against central differences of Pi, Hessian against central
      differences of the gradient, at irregular states of several structures
@@ -206,7 +207,7 @@ static void invariance_tests(void)
 static void yin_tests(void)
 {
     /* thesis Examples 1-3 and other prisms: Yin's state is an equilibrium of
-       the full model (MODEL.md): residual at round-off */
+       the full model (docs/model.md): residual at round-off */
     tsg_prism prisms[] = {
         { 3, 100, 0.5, 35, 0.3, 52, 1, 80 },
         { 4, 100, 0.5, 40, 0.5, 40, 0.5, 40 },

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity explore: the equilibria of Section 2.5 derived independently,
    the thesis' states of Examples 1 and 2 among those found, the same
    catalogue for any number of threads, the starts, the symmetry, the
@@ -60,7 +61,7 @@ static void check_verified(const tsg_catalogue *c, const char *label)
 
 /* ---------------- Section 2.5 ---------------- */
 
-/* The strut of Section 2.5 in closed form (MODEL.md; Fy = 0, the load at
+/* The strut of Section 2.5 in closed form (docs/model.md; Fy = 0, the load at
    the top Ls): with se = sin eps etc.,
      f_eps  = -Fz Ls se cb + M_eps,
      f_beta = Fx Ls cb - Fz Ls ce sb + M_beta,
@@ -198,7 +199,7 @@ static void section2_5(void)
         check_printed(deg(x->q[TSG_Q_BETA]), thesis[i][1], "  beta (deg)");
     }
     {
-        /* eq. 2.57 is a saddle of index 1 (test_thesis.c; MODEL.md erratum 8) */
+        /* eq. 2.57 is a saddle of index 1 (test_thesis.c; docs/model.md erratum 8) */
         const tsg_equilibrium *x = find25(c, 72.5 * M_PI / 180, -71.7 * M_PI / 180, 0.002);
         if (x)
             test_int(x->stab_class, TSG_STAB_SADDLE, "Section 2.5: eq. 2.57 is a saddle");
@@ -845,7 +846,7 @@ static void near_and_valid(void)
             for (i = 0; i < 9; i++)
                 dq = fmax(dq, fabs(end->tie_length[i] - last->tie_length[i]));
             test_le(dq / 100, 1e-9, "its tie lengths against tsg_solve's, over the strut length");
-            test_int(end->stab_class, TSG_STAB_SADDLE, "its class: saddle (Table 4.6, MODEL.md)");
+            test_int(end->stab_class, TSG_STAB_SADDLE, "its class: saddle (Table 4.6, docs/model.md)");
         }
         test_le((double)tsg_catalogue_count(c0), (double)tsg_catalogue_count(c),
                 "near starts add entries to the random starts' catalogue, never remove");

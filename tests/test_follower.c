@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* True follower loads (src/physics/follower.c, tsg_path with follow "continuous"):
    the Jacobian of the residuals against central differences, the residuals
    against verify.c's independent virtual-work residuals, a converged path,

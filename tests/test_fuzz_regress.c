@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Regression test of the inputs found by fuzzing the problem-file reader
    (`make fuzz`, tests/fuzz_read.c) and of hand-made hostile inputs: every
    file NAME.json of tests/fuzz-regress/ is read with tsg_read_problem_string() and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The rigid-motion gauge (src/physics/verify.c): how well held coordinates fix the
    planar rigid motions (tsg_rigid_gauge_quality), and tsg_solve choosing
    them again where they stop doing so.  References: determinants of the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The GSL half of src/linalg/dense.h (src/linalg/dense_gsl.c): the library
    turns GSL's aborting error handler off itself, so that this program,
    which never calls gsl_set_error_handler_off(), gets a status back from

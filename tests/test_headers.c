@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The public headers stand apart (include/): tsg_verify.h and
    tsg_contact.h bring no solver; tsg_stability.h, tsg_options.h,
    tsg_problem.h and tsg_result.h each compile on their own; and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Inverse statics (include/tsg_inverse.h): the loads that make a
    configuration an equilibrium, the free lengths that do, the sensitivity
    of an equilibrium to the free lengths and the actuation by Newton on the
@@ -163,7 +164,7 @@ static void round_trip_example2(void)
                      c ? "M_beta" : "M_eps");
     /* From the thesis' own final angles, printed to 1e-4 rad: each moment
        then balances the ties to first order within sum_j |H_ij| 1e-4 (the
-       angles truncated, MODEL.md erratum 7; H from tsg_energy at the
+       angles truncated, docs/model.md erratum 7; H from tsg_energy at the
        printed state, under no load: the moments' work is linear). */
     memcpy(q, s->q, sizeof q);
     for (j = 0; j < 4; j++)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The library's promises on output, lifetimes and entry (issue 12): results
    and paths outlive their problems; tsg_solve_stream gives the states of
    tsg_solve, in order, in constant memory, and its pieces written by

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tests of the JSON input toolkit (src/io/json_in.h) through its two
    readers: a broken file gets the same message from the problem reader
    (tsg_read_problem_string, tensegrity solve) and from the result reader

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The stability index from the tie lines (include/tsg_inverse.h): the
    quality index of m lines against hand-computed and symbolic
    determinants (six lines along and about the axes; the octahedral 3-3

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Equilibrium as constrained minimisation (src/analysis/solve.c with the NLopt and
    Ipopt backends): tension, ground and slot constraints, slack ties and
    their location along the load path, tension-only cables, the KKT
@@ -341,7 +342,7 @@ static void saddle_tests(void)
 {
     /* Example 1: Newton reproduces the thesis' symmetric saddle (index 2) at
        10 N; a minimiser along the same path finds a minimum elsewhere, and
-       the result says so (MODEL.md erratum 8) */
+       the result says so (docs/model.md erratum 8) */
     tsg_problem *p = load("problems/example1.json");
     tsg_result *r;
     tsg_newton_comparison c;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The general model of nodes and members (src/core/model_nodes.c) and its
    energy and equality constraints (src/physics/energy_bodies.c):
    - finite-difference checks of the gradient, the Hessian and the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Compute only what is asked (tsg_options.output): on every bundled problem
    the states are the same whatever the output list (the list changes what
    is verified, never the solve), items not asked are NaN or not flagged as

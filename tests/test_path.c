@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Load paths (src/analysis/path.c): pseudo-arclength continuation and its events,
    each confirmed by code independent of the path's own: the eigenvalues of
    the Hessian with the rigid motions projected out (tsg_stability), H v from
@@ -1066,7 +1067,7 @@ static void bad_options(void)
     }
 }
 
-/* Example 3's load turns in steps (the thesis' 4 steps, MODEL.md erratum
+/* Example 3's load turns in steps (the thesis' 4 steps, docs/model.md erratum
    6): the path updates the directions at each step's load factor s/4 from
    the state there, so that its last point before each update is
    tsg_solve's step s (an independent computation: Newton's fixed steps),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tests of the problem-file reader (src/io/read.c): every bad file of tests/bad
    against its expected message, the four bundled problems against the
    thesis' numbers, the options and start forms, and robustness against every

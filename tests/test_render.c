@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The pictures (src/render/, docs/render.md): the thesis' Examples 1-3 are
    solved in-process, written with tsg_write_json to a memory stream and read
    back with tsg_render_read; every SVG is parsed by the small XML checker

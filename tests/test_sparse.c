@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The sparse Hessian and the sparse Newton backend (src/physics/energy_sparse.h,
    src/solvers/newton_sparse.c): the sparse Hessian against the dense one of
    tsg_energy, entry by entry; the sparse Newton path against the dense one

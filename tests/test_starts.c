@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The starts: Yin's unloaded prism (the start of the path) on a seeded
    corpus of random prisms in five unit systems, against an independent
    solve of eqs. 3.16-3.18; and the start of each load step (the predictor),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The statics module (include/tsg_statics.h) against closed forms and
    independent computations: Maxwell-Calladine counts of prisms, the
    expanded octahedron, trusses and mechanisms (hand counts); the prisms'

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Numerical stress test, bounded in time: a seeded generator of random
    problems (n from 1 to 12, stiffness ratios from 1e-3 to 1e3, length units
    from 1e-3 to 1e3, loads from tiny to beyond collapse, 1 to 100 steps,

@@ -1,12 +1,13 @@
+/* SPDX-License-Identifier: MIT */
 /* The thesis reproduced: every number of Section 2.5, Example 1 (Section 4.3),
    Example 2 (Section 4.4) and Example 3 (Section 4.5), solved from the
    bundled problem files with Newton along the thesis' load path.
 
    Tolerances: a tabulated value is compared at its printed precision, one
-   unit in its last printed digit (MODEL.md erratum 7: some entries are
+   unit in its last printed digit (docs/model.md erratum 7: some entries are
    truncated, not rounded), unless a comment says otherwise.  Example 1 has
    free bases, so its states are compared modulo the planar rigid motion
-   that best fits the thesis' points (MODEL.md). */
+   that best fits the thesis' points (docs/model.md). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,7 +76,7 @@ static void section2_5(void)
         /* eq. 2.57 */
         check_printed(deg(s->q[TSG_Q_EPS]), "72.5", "Section 2.5 eq. 2.57: eps (deg)");
         check_printed(deg(s->q[TSG_Q_BETA]), "-71.7", "Section 2.5 eq. 2.57: beta (deg)");
-        /* eq. 2.47 at the answer, MODEL.md erratum 5 */
+        /* eq. 2.47 at the answer, docs/model.md erratum 5 */
         check_printed(s->A[0], "-0.2373", "Section 2.5 top x (m, erratum 5)");
         check_printed(s->A[1], "-0.0750", "Section 2.5 top y (m, erratum 5)");
         check_printed(s->A[2], "0.0236", "Section 2.5 top z (m, erratum 5)");
@@ -94,7 +95,7 @@ static void section2_5(void)
         /* closed form for this strut (Fy = 0): Pi = -Ls (Fx sin b + Fz cos e cos b)
            - Me e - Mb b, so Pi_ee = Fz Ls ce cb, Pi_bb = Ls (Fx sb + Fz ce cb),
            Pi_eb = -Fz Ls se sb; eq. 2.57 has det < 0: a saddle of index 1
-           (MODEL.md erratum 8) */
+           (docs/model.md erratum 8) */
         {
             const double Ls = 0.25, Fx = -2, Fz = -2, e = s->q[TSG_Q_EPS], b = s->q[TSG_Q_BETA];
             double hee = Fz * Ls * cos(e) * cos(b), hbb = Ls * (Fx * sin(b) + Fz * cos(e) * cos(b));
@@ -273,7 +274,7 @@ static void example1(void)
             }
         }
     }
-    /* the thesis' final equilibrium is a saddle (MODEL.md erratum 8): along
+    /* the thesis' final equilibrium is a saddle (docs/model.md erratum 8): along
        the path the symmetric branch loses stability between 9 N and 10 N */
     test_int(tsg_result_step(r, 9)->stab_class, TSG_STAB_MINIMUM,
              "Example 1 at 9 N: the symmetric state is a minimum");

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Answers do not depend on the choice of units: every bundled problem
    (problems/ *.json) solved, and followed with tsg_path, in its own units
    and six others -- lengths times s and forces times f, so stiffnesses

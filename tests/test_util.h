@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers shared by the C tests, on top of test.h's checks: seeded random
    numbers, reading a whole file, reading a problem file (as it is, or with
    one piece of its text replaced), solving with a check that every step

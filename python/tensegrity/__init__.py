@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Python binding of the tensegrity library (docs/python.md).
 
     import tensegrity

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Problems, and solve, path and explore over the library (include/tsg_io.h,
 tsg_solve.h, tsg_path.h, tsg_explore.h).  Results come from the library's
 own JSON writers (docs/output.md, docs/path.md, docs/explore.md), parsed with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Finding and loading the shared library libtensegrity.so.0 (once per
 process), the prototypes of the functions the binding calls, and the
 in-memory streams the library's JSON writers write to."""

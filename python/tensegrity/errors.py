@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The library's statuses as Python exceptions (include/tsg_status.h)."""
 
 

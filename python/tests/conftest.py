@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Shared by the binding's tests (run by tests/python.sh, or by hand:
 TENSEGRITY_LIB=build/libtensegrity.so.0 TSG_BUILD=build python3 -m pytest python/tests).
 

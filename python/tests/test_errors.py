@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Bad input: the reader's message, naming the field, as the CLI prints it."""
 
 import json

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Finding and loading the library once; every handle freed."""
 
 import gc

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """examples/example1.ipynb: its code cells run in the plain interpreter with
 a headless backend (no Jupyter), and print the thesis' numbers."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """path and explore against the CLI's `path --json` and `explore --json`."""
 
 from conftest import cli_json, close, problem, same

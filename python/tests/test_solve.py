@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """solve: Example 1 in a fresh interpreter to the CLI's numbers; a path that
 does not converge; method and steps."""
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Actuation by Newton on the free lengths: the free lengths of chosen ties
    (the rest lengths a robot's motors set) that bring given points of the
    structure to wanted places under given loads.  Gauss-Newton on the free

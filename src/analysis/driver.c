@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The checks on entry and the start state that the drivers share
    (src/analysis/driver.h). */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: what the drivers of src/analysis share (tsg_solve, tsg_path,
    tsg_explore): the checks on entry and the start state. */
 #ifndef TSG_DRIVER_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Exploring the equilibria of a loaded structure from many seeded starts
    (include/tsg_explore.h, docs/explore.md): the starts, their solves on
    worker threads, the merge of the distinct equilibria in start order, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the stages of tsg_explore() (src/analysis/explore.c), so that the MPI
    driver (src/analysis/explore_mpi.c) can spread the blocks of starts over processes
    and merge them on one.  The starts are cut into blocks of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity explore across processes with MPI (src/analysis/explore_mpi.h): block b
    of starts is solved by rank b mod size, with that rank's threads; rank 0
    receives the blocks and merges them in block order with its own.  Only

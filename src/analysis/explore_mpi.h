@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: tensegrity explore across processes with MPI (src/analysis/explore_mpi.c,
    compiled only into build/tensegrity-mpi with -DTSG_HAVE_MPI).  The blocks
    of starts go round-robin to the ranks; rank 0 merges them in start order,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Load paths: pseudo-arclength continuation in the load factor lambda
    (Keller), Newton on the bordered system [g(q, lambda); t . (y - y_p)] as
    the corrector, adaptive steps, and the events along the way -- a tie

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The load path (tsg_solve, tsg_solve_stream): a sequence of phases, the
    set-up (the checks on entry and the workspace), the start state, one load
    step s/N after the other by the chosen backend, each verified
@@ -306,7 +307,7 @@ static tsg_status solve_load_step(solve_run *run, size_t s, int *ended)
 }
 
 /* The comparison of a minimiser's path with Newton's (TSG_OUTPUT_COMPARISON,
-   MODEL.md erratum 8: the thesis sometimes reports saddles, which
+   docs/model.md erratum 8: the thesis sometimes reports saddles, which
    minimisers do not find): the same load path followed by Newton, and how
    its final state compares with the minimiser's. */
 static void compare_with_newton(const tsg_problem *p, tsg_result *r)

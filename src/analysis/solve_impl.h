@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the parts of tsg_solve (src/analysis/solve.c, the driver) and
    their workspace.  solve_step.c solves one load step (the predictor, the
    checks of a jump to another branch, the rigid-motion gauge),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What follows a minimiser's solve of a load step (src/analysis/solve_impl.h):
    the active constraints and bounds and the forces they exert, the test of
    a strut on its joint's pole, the polish (Newton on the KKT system of the

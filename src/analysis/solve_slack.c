@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Where the structure first loses its tensegrity status along tsg_solve's
    load path (src/analysis/solve_impl.h, tsg_result_slack_event): the first
    state with a tie newly at its free length, and the load factor where

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* One load step of tsg_solve (src/analysis/solve_impl.h): the predictor's
    start (the last equilibrium, the secant or the quadratic through the last
    ones), one attempt per start until the verified state converges, the

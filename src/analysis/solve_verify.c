@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The verification of every state tsg_solve stores (src/analysis/solve_impl.h),
    by src/physics/verify.c's code independent of the solvers: the core
    (coordinates, points, ties, bounds and a minimiser's constraints, Pi and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The helpers the commands share (src/cli/cli.h): the exit-code map, the
    messages, the number options, the input files and the stop signals. */
 #include <errno.h>

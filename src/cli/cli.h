@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: what the commands of the command line share (docs/architecture.md):
    the exit codes and the one map from a status to them, the messages and the
    usage error, the number options, the input files, the atomic output of a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity explore PROBLEM.json (docs/explore.md): solves the problem at
    its full load from many seeded starts (on threads, or over MPI ranks in
    build/tensegrity-mpi) and writes the catalogue of distinct equilibria:

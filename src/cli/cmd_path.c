@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity path PROBLEM.json (docs/path.md): follows the problem's load by
    continuation and reports the events; the CSV tables (both or neither),
    then the report or JSON on standard output.  A stop signal ends the path

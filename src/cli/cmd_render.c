@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity render RESULT.json --out DIR (docs/render.md): reads a result
    of solve --json and draws it into DIR, all files or none, then lists the
    files written on standard output. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tensegrity solve PROBLEM.json (docs/output.md): reads the problem, follows
    its load path with the states written as they come (the CSV tables into
    their files, the JSON and --steps report into spools), then writes the

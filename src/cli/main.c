@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The command line (docs/output.md): the table of commands, and main(),
    which finds the command and runs it.  Each command is one file
    (src/cli/cmd_*.c); what they share is src/cli/cli.h. */

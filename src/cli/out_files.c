@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The output of a command (src/cli/cli.h): its files, written all or none
    through temporary files renamed into place, and standard output checked
    at the end (docs/output.md). */

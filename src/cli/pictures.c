@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The pictures of solve --render DIR and render RESULT --out DIR
    (docs/render.md): which files, their directory, and their drawing as
    files of the command's set (src/cli/cli.h). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The options of solve and render (src/cli/cli.h), one set: solve draws with
    render's drawing options (solve --render DIR), both take --stats and
    --max-input, and each says which options are the other's. */

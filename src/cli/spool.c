@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The spool of a document whose head comes last (src/cli/cli.h): solve's
    JSON and --steps report, written as the states come and copied out
    behind their head once the path has ended. */

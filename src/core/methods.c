@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The names of the library's enumerations, the one list of each: the
    methods (with whether this build has their backend; the backends
    themselves are the solvers layer's, src/solvers/backend.c) and the output

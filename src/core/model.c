@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The structure model and its geometry: struts, ties, loads, fixed
    coordinates, the anti-prism generator (eqs. 3.8-3.10) and the kinematics of
    eqs. 2.36-2.39, 3.6, 3.7. */

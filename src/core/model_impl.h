@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the definition of tsg_model, shared by the library's files. */
 #ifndef TSG_MODEL_IMPL_H
 #define TSG_MODEL_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The general model: nodes, rigid struts and ties by node pair, supports
    per node, forces at nodes; tsg_model_finalise() builds its bodies (rigid
    struts of 4 or 5 coordinates, nodes of 3), their charts and the equality

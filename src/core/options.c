@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The options of the numerics: one table of names, types, ranges and
    defaults (src/core/options_impl.h), and the defaults and checks made from it. */
 #include <limits.h>

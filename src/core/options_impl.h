@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the one table of the options of tsg_options (src/core/options.c):
    every field's name, type, range and default.  tsg_options_default() fills
    from it, tsg_options_check() checks from it, the problem reader

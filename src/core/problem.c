@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Problems: a model with its start, load steps, options and source. */
 #include <math.h>
 #include <stdlib.h>

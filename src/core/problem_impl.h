@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the definition of tsg_problem. */
 #ifndef TSG_PROBLEM_IMPL_H
 #define TSG_PROBLEM_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Results: the verified states of a load path. */
 #include <stdint.h>
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the definition of tsg_result, filled by src/analysis/solve.c. */
 #ifndef TSG_RESULT_IMPL_H
 #define TSG_RESULT_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Messages of the status codes, and the private helpers of status_impl.h. */
 #include <stdarg.h>
 #include <stdio.h>

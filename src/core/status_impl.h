@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: small helpers every part of the library uses to report. */
 #ifndef TSG_STATUS_IMPL_H
 #define TSG_STATUS_IMPL_H

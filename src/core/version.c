@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The library's version and the backends built in (include/tsg_version.h). */
 #include "tsg_version.h"
 

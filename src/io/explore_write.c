@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Writing a catalogue of equilibria: the readable table, JSON and CSV
    (docs/explore.md).  Uses only the public interface of the catalogue; the
    problem file that starts from one of them is src/io/rewrite.c's. */

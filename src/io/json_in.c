@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The JSON input toolkit's values, places, messages and typed reads
    (src/io/json_in.h). */
 #include <limits.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the JSON input toolkit, the one front of the readers of problem
    files (src/io/read.c), result files (src/render/doc.c) and the problem
    rewrite of explore --write-start (src/io/rewrite.c).  It reads the text

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The parse of a JSON document (tsg_jin_parse, src/io/json_in.h): what
    JSON text or these files cannot hold is refused before or after cJSON's
    parse, and a syntax error is explained with its line:column and what was

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The text of a JSON document, from a stream or a string under a size
    limit, and the front of every reader: tsg_jin_read (src/io/json_in.h). */
 #include <errno.h>

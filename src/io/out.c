@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The primitives of every writer (src/io/out.h). */
 #include <math.h>
 #include <string.h>

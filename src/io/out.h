@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the primitives of every writer (results, paths, catalogues and
    pictures): JSON values, CSV fields, and the status of a stream at the end
    of a write.  Numbers are written with %.17g, -0 as 0; a non-finite number

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Writing load paths: JSON, CSV series and a readable report
    (docs/path.md). */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Problem files: reads the JSON problem format of docs/problem-format.md into
    a tsg_problem, on the JSON input toolkit (src/io/json_in.h).  This file and
    the rewrite of explore --write-start (src/io/rewrite.c) are the only ones

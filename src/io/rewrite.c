@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Problem files rewritten: the problem file of explore --write-start, with
    an equilibrium of the catalogue as its start (docs/explore.md).  The text
    is parsed by the JSON input toolkit as the reader parses it, edited as a

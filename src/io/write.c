@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Results out: the readable report, the JSON document and the CSV tables of
    docs/output.md, written through the public accessors only. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Small dense symmetric-indefinite LDL^T with Bunch-Kaufman partial
    pivoting (Golub and Van Loan, Matrix Computations, 4th ed., Algorithm
    4.4.4; LAPACK dsytf2, lower form).  Rows and columns are

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the dense linear algebra of the library's numerics, one
    interface for two implementations.  src/linalg/dense.c: a small
    symmetric-indefinite factorisation P A P^T = L D L^T with Bunch-Kaufman

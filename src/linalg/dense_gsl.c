@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The dense linear algebra of src/linalg/dense.h that GSL does: LU, QR, the
    SVD and the symmetric eigenproblem with vectors.  The only file that
    includes GSL's headers, and the one place where GSL's aborting error

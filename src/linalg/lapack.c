@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The LAPACK routines of src/linalg/lapack.h: the SVD
    (dgesdd), the null spaces of a matrix (dgebrd, dbdsdc, dormbr), the
    symmetric eigenproblem (dsyev) and the symmetric-definite pencil (dsygv),

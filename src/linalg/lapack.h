@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the dense linear algebra of LAPACK (src/linalg/lapack.c, the only
    file that calls it): the SVD, the null spaces of a matrix, the symmetric
    eigenproblem and the symmetric-definite pencil, for the statics module

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The operations on sparse symmetric matrices (src/linalg/sparse.h) that
    need no factorisation: an entry, the diagonal congruence. */
 #include "linalg/sparse.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: sparse symmetric matrices and their symmetric-indefinite
    factorisation, for the systems too large for dense matrices
    (docs/scaling.md): the sparse Hessian of Pi (src/physics/energy_sparse.h)

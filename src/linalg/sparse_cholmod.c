@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The sparse symmetric-indefinite factorisation of src/linalg/sparse.h with
    CHOLMOD (SuiteSparse): AMD ordering and symbolic analysis once, simplicial
    LDL^T per factorisation, and the inertia from the signs of D.  The only

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Contact geometry: segment-to-segment distances between strut axes and
    between ties and struts (include/tsg_contact.h). */
 #include <math.h>

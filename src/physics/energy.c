@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Total potential Pi = V - W (eqs. 3.26-3.39), its gradient (the negated
    virtual-work residuals of eqs. 3.43-3.46) and its Hessian, analytic.
    Pure functions of the model, the applied loads and the coordinates: no
@@ -25,7 +26,7 @@ tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double
         double *v = lv + TSG_LV * l->strut, F[3];
         int k;
         if (l->kind == TSG_LOAD_TURNING) {
-            /* Section 4.5 with MODEL.md erratum 6: direction = polar angle of
+            /* Section 4.5 with docs/model.md erratum 6: direction = polar angle of
                the reference point at the previous equilibrium + offset */
             double p[3], theta;
             tsg_model_end_point(m, qref, l->strut, l->reference, p);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Pi, its gradient and Hessian for the bodies of the general model, and
    its equality constraints (docs/model.md "The general model"): the
    thesis' eqs. 3.26-3.46 with a tie end at any point (body, c),
@@ -20,7 +21,7 @@ static void rotate(const double *R, double *v)
 }
 
 /* The frame of body b in global axes: R0 applied to s(eps, beta) and its
-   derivatives (eq. 2.36, MODEL.md); zeros for a node body. */
+   derivatives (eq. 2.36, docs/model.md); zeros for a node body. */
 static void body_frame(const tsg_model *m, const double *q, size_t b, strut_frame *f)
 {
     const tsg_body *B = &m->bodies[b];
@@ -225,7 +226,7 @@ tsg_status tsg_model_load_vector_bodies(const tsg_model *m, double lambda, const
         double *v = lv + TSG_LV * j, F[3];
         int k;
         if (l->kind == TSG_LOAD_TURNING) {
-            /* Section 4.5 with MODEL.md erratum 6 */
+            /* Section 4.5 with docs/model.md erratum 6 */
             double p[3], theta;
             tsg_model_body_point(m, qref, j, (l->reference == TSG_TOP) != flipped, p);
             theta = atan2(p[1], p[0]) + l->offset;

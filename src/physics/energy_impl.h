@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the per-strut and per-tie kernels of the energy (src/physics/energy.c),
    shared by the dense Hessian there and the sparse one (src/physics/energy_sparse.c).
    Pure functions of the model and the coordinates: no I/O, no allocation. */
@@ -11,7 +12,7 @@
 #include "tsg_energy.h"
 
 /* Strut direction s (eq. 2.36) and its first and second derivatives with
-   respect to eps and beta (MODEL.md). */
+   respect to eps and beta (docs/model.md). */
 typedef struct {
     double s[3], se[3], sb[3], see[3], seb[3], sbb[3];
 } strut_frame;
@@ -108,7 +109,7 @@ static inline int tie_geometry(const tsg_model *m, const double *q, const strut_
    energy Hessian, the derivative of eqs. 3.43-3.46; with c1 = -mu/w,
    c2 = mu/w, c3 = mu it is mu times the Hessian of its length w, since
    d2w = (dd.dd - (u.dd)(u.dd))/w + u.d2d.  The third term has only the
-   angle pairs of one strut: c s_ee, c s_eb, c s_bb of MODEL.md. */
+   angle pairs of one strut: c s_ee, c s_eb, c s_bb of docs/model.md. */
 static inline void tie_hessian_block(const tie_geo *g, double c1, double c2, double c3, int si,
                                      int sj, double B[4][4])
 {

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The sparse Hessian of Pi (src/physics/energy_sparse.h): its fixed pattern,
    built once from the ties, and the sparse sink of the energy's kernels
    (src/physics/energy_impl.h), so that the sparse and the dense Hessian come

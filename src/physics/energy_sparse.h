@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the sparse Hessian of Pi, for structures too large for the dense
    4n x 4n matrices (docs/scaling.md), and the stability class computed
    from it.

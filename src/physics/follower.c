@@ -1,6 +1,7 @@
+/* SPDX-License-Identifier: MIT */
 /* True follower loads (tsg_follower.h): the horizontal force of Section 4.5
    whose direction is the polar angle of its reference point plus an offset
-   (eq. 4.25 with MODEL.md erratum 6), taken at the current state; the load
+   (eq. 4.25 with docs/model.md erratum 6), taken at the current state; the load
    vector, the load stiffness and the residuals with their Jacobian. */
 #include <math.h>
 #include <string.h>
@@ -15,7 +16,7 @@ static int is_follower(const tsg_load *l)
 }
 
 /* Reference point p of load l at q and the direction theta of its force:
-   theta = atan2(p_y, p_x) + offset (eq. 4.25, MODEL.md erratum 6).  Returns
+   theta = atan2(p_y, p_x) + offset (eq. 4.25, docs/model.md erratum 6).  Returns
    0 if p is on the z axis. */
 static int direction(const tsg_model *m, const tsg_load *l, const double *q, double p[3],
                      double *theta)
@@ -72,7 +73,7 @@ tsg_status tsg_follower_load_vector(const tsg_model *m, double lambda, const dou
 
 /* Columns of dp/dq (eqs. 2.40-2.42) for the point at distance c along the
    strut with joint angles eps, beta: d/da = e_x, d/db = e_y,
-   d/deps = c ds/deps, d/dbeta = c ds/dbeta (MODEL.md). */
+   d/deps = c ds/deps, d/dbeta = c ds/dbeta (docs/model.md). */
 static void point_columns(double eps, double beta, double c, double D[TSG_QPS][3])
 {
     double se = sin(eps), ce = cos(eps), sb = sin(beta), cb = cos(beta);

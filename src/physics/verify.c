@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Verification of a state by code independent of the energy's derivatives:
    the virtual-work residuals written from the tie forces (eqs. 3.43-3.46),
    Pluecker coordinates (eqs. 2.14-2.30), the Newton's-third-law wrench
@@ -728,7 +729,7 @@ int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned ma
     const double *qj = q + TSG_QPS * j, Ls = m->length[j], lmax = tsg_model_longest(m);
     const double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
     const double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
-    /* dA/dq and dE/dq, rows a, b, eps, beta (MODEL.md: the top A = E + Ls s,
+    /* dA/dq and dE/dq, rows a, b, eps, beta (docs/model.md: the top A = E + Ls s,
        s = (sin beta, -sin eps cos beta, cos eps cos beta), E = (a, b, 0)) */
     const double dA[4][3] = { { 1, 0, 0 }, { 0, 1, 0 },
                               { 0, -Ls * ce * cb, -Ls * se * cb },

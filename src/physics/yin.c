@@ -1,5 +1,6 @@
+/* SPDX-License-Identifier: MIT */
 /* The unloaded anti-prism from Yin's equations (thesis Section 3.4,
-   eqs. 3.11-3.25, with MODEL.md errata 1-2), reduced to the root of one
+   eqs. 3.11-3.25, with docs/model.md errata 1-2), reduced to the root of one
    monotone function of one unknown and bracketed, so that the state is found
    whenever it exists and said not to exist only when it has been shown not
    to. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The catalogue of equilibria of `tensegrity explore` drawn as a grid of
    small 3D views (docs/render.md), each labelled with its stability class,
    index, Pi and validity.  The projection is tsg_render_project's. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The result document of the pictures (docs/render.md): read from the
    result JSON of docs/output.md on the JSON input toolkit (src/io/json_in.h),
    into structures of its own, so that the renderer knows nothing of the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The plots of the load path (docs/render.md): series of every state
    against the load factor, with their axes, the markers of the events and
    a legend that groups the curves that coincide. */

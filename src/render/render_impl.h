@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: what the parts of the renderer share (docs/architecture.md):
    the result document as read (doc.c), the SVG primitives, colours and axis
    numbers (svg.c); the state drawings (state.c), the plots (plot.c) and the

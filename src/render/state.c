@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The drawings of a state (docs/render.md): the orthographic projection
    of every picture, the frame a view is fitted into, and the SVG drawing of
    a state in 3D or in plan with its floor, axes, struts, ties, bases,

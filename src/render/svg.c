@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* SVG primitives of every drawing and plot (src/render/render_impl.h):
    numbers, attributes, XML text, the <svg>, <text> and <line> elements; the
    colour scales; the numbers of the axes. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The viewer (docs/render.md): one self-contained HTML page, the page of
    src/render/viewer.html with the document's data written into it. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The backend of each method (src/solvers/backend.h): the solvers' side of
    the method table, whose names and availability are src/core/methods.c. */
 #include <stddef.h>

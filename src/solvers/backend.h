@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the one interface every solver backend implements.  A backend
    finds the equilibrium of one load step: it moves the active coordinates of
    q (the free ones minus those held to fix a rigid-motion gauge) and leaves

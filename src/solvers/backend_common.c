@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What the minimiser backends (src/solvers/backend_nlopt.c, src/solvers/backend_ipopt.c)
    share: their scaled variables and bounds, and the sorting of the
    inequality constraints into those that move and those that must hold

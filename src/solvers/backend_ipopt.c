@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Ipopt backend: minimises Pi over the active coordinates subject to the
    bounds and to the inequalities of options->constraints, through Ipopt's C
    interface with the exact gradient, the sparse constraint Jacobian and the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* NLopt backends: minimise Pi over the active coordinates with LD_SLSQP,
    LD_MMA, LD_CCSAQ (bounds and the inequalities of options->constraints) or
    LD_LBFGS (bounds only), then recover the multipliers by least squares on

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The backtracking line search of src/solvers/line_search.h. */
 #include <stddef.h>
 

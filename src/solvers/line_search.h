@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the one backtracking line search of the library (src/solvers/
    line_search.c), shared by Newton's method (src/solvers/newton.c), the
    path's corrector and its snap-through descent (src/analysis/path_*.c) and

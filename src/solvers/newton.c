@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Newton's method on the virtual-work residuals f = -dPi/dq (eqs. 3.43-3.47)
    with the analytic Hessian, a symmetric-indefinite LDL^T (src/linalg/dense.c) of
    the scaled Hessian D H D (bases in strut lengths), a step limit and a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the one Newton iteration of src/solvers/newton.c, shared by the dense
    backend there and the sparse one (src/solvers/newton_sparse.c), which differ only
    in how they build and solve the Newton system. */

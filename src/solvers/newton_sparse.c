@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Newton on the virtual-work residuals (eqs. 3.43-3.47) with the sparse
    Hessian (src/physics/energy_sparse.h) and its sparse LDL^T (src/linalg/sparse.h): the iteration of src/solvers/newton.c
    (tsg_newton_iterate), memory and cost per iteration O(n).  The pattern's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Equilibrium matrix analysis of a pin-jointed framework (Pellegrino and
    Calladine 1986; Pellegrino 1993): the equilibrium matrix A, its rank by
    SVD, the self-stress states (null space of A), the rigid motions left by

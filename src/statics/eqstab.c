@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Stability of a prestressed framework: prestress stability, the stress
    matrix Omega (x) I_3 positive definite on the mechanisms (Connelly and
    Whiteley 1996; Pellegrino and Calladine 1986's "product forces"), and

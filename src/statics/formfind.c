@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Form-finding by force density (Schek 1974): the free nodes' coordinates
    from D_ff x_f = -D_fx x_x, D = C^T diag(q) C, with the dense LDL^T of
    src/linalg/dense.c or CHOLMOD's sparse LDL^T of src/linalg/sparse_cholmod.c; and, for

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Inverse statics of the thesis' model: the loads in given slots that make
    a configuration an equilibrium, the free lengths of chosen ties that do,
    and the sensitivity of an equilibrium to the free lengths.  Every linear

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the helpers that the inverse statics (src/statics/inverse.c),
    the tie-line index (src/statics/line_index.c) and the actuation by
    Newton on the free lengths (src/analysis/actuate.c) share: the options

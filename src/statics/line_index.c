@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A stability index from the ties' lines, after the quality index of
    parallel platforms (Lee, Duffy and Hunt 1998: |det J| of the legs'
    unitized Pluecker coordinates over its largest value in the workspace):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Prestress design: member forces in the span of the self-stress states
    (a level for one state, a combination of the basis, or the least-squares
    match of wanted forces), checked against the ties' tension, and the free

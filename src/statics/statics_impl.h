@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: the helpers that src/statics/eqmat.c, src/statics/eqstab.c,
    src/statics/formfind.c and src/statics/prestress.c share.  Their dense
    linear algebra is LAPACK's, through src/linalg/lapack.h. */
