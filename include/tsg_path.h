@@ -85,8 +85,11 @@ typedef enum {
                                      two strut radii (tsg_contact.h; radius
                                      options.contact_radius times the longest
                                      strut) */
-    TSG_EVENT_TIE_CONTACT = 6     /* a tie touches a strut it does not end on:
+    TSG_EVENT_TIE_CONTACT = 6,    /* a tie touches a strut it does not end on:
                                      within one strut radius of its axis */
+    TSG_EVENT_LIFTOFF = 7         /* solver.ground: a top the floor held
+                                     leaves it (the floor's push reaches
+                                     zero) */
 } tsg_event_kind;
 
 const char *tsg_event_kind_name(tsg_event_kind kind);
@@ -153,6 +156,9 @@ typedef struct {
                              generalized moments, that work over each turn:
                              the struts turn on without end) */
     double snap_turn_pi;  /* Pi of that state less the fold's */
+    double *top_up;       /* n, or NULL: with solver.ground, the floor's
+                             upward push on each top it holds at the event
+                             (0 for the others); NULL when it holds none */
 } tsg_event;
 
 /* One point of the path, verified like the states of tsg_solve: the
@@ -178,6 +184,10 @@ typedef struct {
                              (scaled units): the sum of the steps; a jump (a
                              snap-through, a switch of branch) adds nothing */
     size_t branch;        /* the piece of the path (tsg_event.branch) */
+    double *top_up;       /* n, or NULL: with solver.ground, the floor's
+                             upward push on each top it holds (0 for the
+                             others), part of the verified balance; NULL
+                             when the floor holds none */
 } tsg_path_point;
 
 typedef struct tsg_path_result tsg_path_result;

@@ -163,6 +163,46 @@ static void path_load(checker *c, double lambda, const double *qref, const doubl
     tsg_follower_load_vector(c->m, lambda, qref, q, c->lv);
 }
 
+/* The floor's push on each top (solver.ground) that a path's point or event
+   gives as "ground_force" (n numbers), as constraint forces: contact->top_up
+   points to up then; NULL without it. */
+static const tsg_constraint_forces *path_floor(checker *c, const cJSON *o, double *up,
+                                               tsg_constraint_forces *contact)
+{
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(o, "ground_force");
+    if (!cJSON_IsArray(g) || read_nums(g, up, c->n) != c->n)
+        return NULL;
+    memset(contact, 0, sizeof *contact);
+    contact->top_up = up;
+    return contact;
+}
+
+/* A held top (a push in "ground_force") is on the floor, and the floor only
+   pushes: its height within 1e-9 of its strut's length of zero (eps held at
+   pi/2 exactly gives round-off), its push >= 0 to the accuracy of the
+   landing's location: event_tol (the load factor's, relative) times the
+   residual's scale (a work) over the longest strut (a force): a top just
+   landed or about to lift off has a push of zero to that. */
+static void check_floor(checker *c, const double *q, const double *up, const char *what)
+{
+    double *E = malloc(6 * c->n * sizeof *E), scale = 0, tolf;
+    size_t j;
+    if (!E)
+        return;
+    tsg_model_points(c->m, q, E, E + 3 * c->n);
+    tsg_residual(c->m, c->lv, q, NULL, &scale);
+    tolf = fmax(c->o->ftol, c->o->event_tol) * scale / tsg_model_longest(c->m);
+    for (j = 0; j < c->n; j++) {
+        const double z = E[3 * c->n + 3 * j + 2], L = tsg_model_length(c->m, j);
+        if (up[j] != 0 && (!(fabs(z) <= 1e-9 * L) || !(up[j] >= -tolf))) {
+            c->bad++;
+            printf("FAIL: %s: %s: strut %zu held by the floor with its top at z = %.3g and a "
+                   "push of %.3g\n", c->label, what, j + 1, z, up[j]);
+        }
+    }
+    free(E);
+}
+
 /* A path's document: every point, event state and snap-through target. */
 static int check_path(checker *c, const cJSON *doc, const double *q0, size_t steps)
 {
@@ -172,8 +212,10 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
     double *q = calloc(c->nq, sizeof *q), *qref = calloc(c->nq, sizeof *q);
     double **refs = calloc(np + 1, sizeof *refs), *lam = calloc(np + 1, sizeof *lam);
     double *store = calloc((np + 1) * c->nq, sizeof *store);
+    double *up = calloc(c->n + 1, sizeof *up);
+    tsg_constraint_forces contact;
     size_t i = 0, k, stepwise = 0;
-    if (!q || !qref || !refs || !lam || !store)
+    if (!q || !qref || !refs || !lam || !store || !up)
         return 0;
     for (k = 0; k < tsg_model_nloads(c->m); k++)
         stepwise += tsg_model_load(c->m, k)->kind == TSG_LOAD_TURNING &&
@@ -195,7 +237,12 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         memcpy(refs[i], qref, c->nq * sizeof *qref);
         path_load(c, lam[i], qref, qi);
         snprintf(what, sizeof what, "point %zu (load factor %.10g)", i, lam[i]);
-        check(c, qi, NULL, c->o->ftol, what);
+        if (path_floor(c, p, up, &contact)) {
+            check(c, qi, &contact, c->o->ftol, what);
+            check_floor(c, qi, up, what);
+        } else {
+            check(c, qi, NULL, c->o->ftol, what);
+        }
         i++;
     }
     i = 0;
@@ -210,7 +257,7 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         path_load(c, le, ref, q);
         snprintf(what, sizeof what, "event %zu (%s at load factor %.10g)", i,
                  cJSON_IsString(kind) ? kind->valuestring : "?", le);
-        check(c, q, NULL, c->o->ftol, what);
+        check(c, q, path_floor(c, e, up, &contact), c->o->ftol, what);
         if (cJSON_IsObject(snap)) {
             read_nums(cJSON_GetObjectItemCaseSensitive(snap, "q"), q, c->nq);
             path_load(c, le, ref, q);
@@ -222,7 +269,7 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
     }
     for (i = 0; i < np; i++)
         free(refs[i]);
-    free(refs), free(lam), free(store), free(q), free(qref);
+    free(refs), free(lam), free(store), free(q), free(qref), free(up);
     return 1;
 }
 

@@ -90,4 +90,18 @@ for p in problems/*.json tests/path/*.json; do
     [ -f "$p" ] && check_states path "$p"
 done
 
+# ----------------------------------------- the floor as a constraint
+# (docs/path.md, "The floor"): with solver.ground the floor holds a top that
+# reaches it and the path goes on along the constrained branch; every point
+# passes the verification with the floor's push (check_states), which is
+# >= 0 with the top at z = 0.  Reference: SLSQP with solver.ground from the
+# path's last state stays there with the same push (tests/test_path.c).
+check_states path tests/path/example2_ground.json --to 1.1 --after-fold follow
+cli path tests/path/example2_ground.json --to 1.1 --after-fold follow </dev/null
+expect 0 out "" "Example 2 with solver.ground past its fold: the path completes (exit 0)"
+check_grep "the ground event: the floor holds the top from there" \
+    "the top of strut 3 reaches the floor (height .*); the floor holds it from here (solver.ground)" "$TMP/stdout"
+cli path tests/path/example2_ground.json --to 1.1 --after-fold follow --json </dev/null
+check_grep "the points on the floor carry its push" '"ground_force": \[0, 0, 150.63' "$TMP/stdout"
+
 summary

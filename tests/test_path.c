@@ -417,10 +417,14 @@ static void snap_targets(void)
         tsg_path_result_free(r);
     }
     tsg_problem_free(p);
-    /* with solver.ground the floor is a constraint: where a top reaches it
-       the path ends, saying so (Example 2 followed past its fold: the top
-       of strut 3 reaches the floor at 0.66939); without it, the path goes
-       on past that event */
+    /* with solver.ground the floor is a constraint along the path
+       (Example 2 followed past its fold: the top of strut 3 reaches the
+       floor at 0.66939): it holds that top from there, the path goes on
+       along the constrained branch to 1.1, and its last state is the one a
+       minimiser with the floor as a constraint (SLSQP, tsg_solve) keeps
+       from there: the same state, the same push of the floor (its
+       multiplier), the same least eigenvalue.  Without solver.ground the
+       path goes on through the floor */
     p = load("problems/example2.json");
     if (p && (r = path_to(p, 1.1, TSG_AFTER_FOLD_FOLLOW))) {
         const tsg_event *g0 = find_event(r, TSG_EVENT_GROUND, 0);
@@ -433,14 +437,67 @@ static void snap_targets(void)
         tsg_path_result_free(r);
         tsg_problem_options(p)->constraints = TSG_CON_GROUND;
         if ((r = path_to(p, 1.1, TSG_AFTER_FOLD_FOLLOW))) {
-            e = tsg_path_event(r, tsg_path_nevents(r) - 1);
-            test_int(tsg_path_status(r), TSG_ENOCONV, "example2 with solver.ground: the path "
-                     "ends (%s)", tsg_path_message(r));
-            test_int(e && e->kind == TSG_EVENT_GROUND && g && e->which == g->which, 1,
-                     "example2 with solver.ground: at the same ground event");
-            if (e && g)
-                test_rel(e->load_factor, g->load_factor, 1e-12, "example2 with solver.ground: "
+            const tsg_event *e2 = find_event(r, TSG_EVENT_GROUND, 0);
+            const tsg_path_point *last = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
+            size_t k, held = 0, bad = 0;
+            test_int(tsg_path_status(r), TSG_OK, "example2 with solver.ground: the path "
+                     "completes (%s)", tsg_path_message(r));
+            test_int(e2 && g && e2->which == g->which, 1,
+                     "example2 with solver.ground: the same ground event");
+            if (e2 && g)
+                test_rel(e2->load_factor, g->load_factor, 1e-12, "example2 with solver.ground: "
                          "at the same load factor");
+            for (k = 0; k < tsg_path_npoints(r); k++) {
+                const tsg_path_point *pt = tsg_path_point_at(r, k);
+                if (!pt->top_up)
+                    continue;
+                held++;
+                bad += !(pt->top_up[2] >= 0) || pt->top_up[0] != 0 ||
+                       !(pt->residual_max <= tsg_problem_options(p)->ftol * pt->residual_scale);
+            }
+            test_int(held >= 5, 1, "example2 with solver.ground: points on the floor (%zu)",
+                     held);
+            test_int((long)bad, 0, "... each with the floor pushing up on top 3 only, verified");
+            test_int(last && last->load_factor == 1.1 && last->top_up != NULL, 1,
+                     "... to load factor 1.1, the top still held");
+            if (last && last->top_up) {
+                /* the minimiser from the path's last state, at its load */
+                tsg_problem *pm = load("problems/example2.json");
+                tsg_result *sr = NULL;
+                char m2[256] = "";
+                if (pm) {
+                    tsg_options *om = tsg_problem_options(pm);
+                    tsg_model *mm = tsg_problem_model(pm);
+                    size_t l;
+                    om->constraints = TSG_CON_GROUND;
+                    om->method = TSG_METHOD_SLSQP;
+                    tsg_problem_set_steps(pm, 1);
+                    for (l = 0; l < tsg_model_nloads(mm); l++) {
+                        /* the load at factor 1.1: the model's own loads scaled */
+                        tsg_load *ld = (tsg_load *)tsg_model_load(mm, l);
+                        ld->moment_eps *= 1.1, ld->moment_beta *= 1.1;
+                    }
+                    tsg_problem_start_q(pm, last->q);
+                    if (tsg_method_available(TSG_METHOD_SLSQP) &&
+                        tsg_solve(pm, &sr, m2, sizeof m2) == TSG_OK && sr) {
+                        const tsg_step *s = tsg_result_step(sr, tsg_result_nsteps(sr) - 1);
+                        double dq = 0;
+                        for (l = 0; l < 16; l++)
+                            dq = fmax(dq, fabs(s->q[l] - last->q[l]) * (l % 4 < 2 ? 0.01 : 1));
+                        test_le(dq, 1e-9, "SLSQP with the floor stays at the path's last state "
+                                "(bases over the strut length, angles in rad)");
+                        test_rel(s->ground_multiplier ? s->ground_multiplier[2] : NAN, last->top_up[2], 1e-9,
+                                 "... with the floor's push on top 3 (its multiplier)");
+                        test_rel(s->eig ? s->eig[0] : NAN, last->min_eig, 1e-6,
+                                 "... and the least eigenvalue (the constrained Hessian)");
+                    } else {
+                        test_int(0, 1, "SLSQP with the floor from the path's last state (%s)",
+                                 m2);
+                    }
+                    tsg_result_free(sr);
+                    tsg_problem_free(pm);
+                }
+            }
             tsg_path_result_free(r);
         }
     }

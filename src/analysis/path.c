@@ -32,6 +32,7 @@ const char *tsg_event_kind_name(tsg_event_kind k)
     case TSG_EVENT_NO_CONVERGENCE: return "no convergence";
     case TSG_EVENT_STRUT_CONTACT: return "strut contact";
     case TSG_EVENT_TIE_CONTACT: return "tie contact";
+    case TSG_EVENT_LIFTOFF: return "lift-off";
     }
     return "unknown";
 }
@@ -57,10 +58,13 @@ void tsg_path_result_free(tsg_path_result *r)
     size_t i;
     if (!r)
         return;
-    for (i = 0; i < r->np; i++)
+    for (i = 0; i < r->np; i++) {
         free(r->pts[i].q);
+        free(r->pts[i].top_up);
+    }
     for (i = 0; i < r->ne; i++) {
         free(r->ev[i].q);
+        free(r->ev[i].top_up);
         free(r->ev[i].eigvec);
         free(r->ev[i].snap_q);
     }
@@ -103,7 +107,9 @@ const char *tsg_path_message(const tsg_path_result *r)
    component of the unit tangent, zero where the load factor turns back,
    and the determinant of the tangent stiffness over the product of its
    rows' norms (Hadamard: between -1 and 1), zero where it is singular. */
-typedef enum { EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN, EF_DET } ef_kind;
+typedef enum {
+    EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN, EF_DET, EF_LIFT, EF_CHART
+} ef_kind;
 
 /* An event function that reaches its bound between two accepted points. */
 typedef struct {
@@ -189,10 +195,28 @@ typedef struct {
     int retries;     /* times the current step was halved to locate an event */
 } pw_events;
 
+/* The floor as a constraint (solver.ground): a top that reaches it with its
+   strut turned about the joint's first axis (cos eps = 0) is held there by
+   holding eps at +-pi/2, which lays the strut on the floor and leaves it
+   free to turn in it (beta) and to slide (a, b); the path then follows the
+   model `held`, the problem's with those eps fixed, and the floor's push
+   on each held top is what balances its eps equation.  It outlives the
+   workspaces, which are made again when a top lands or lifts off. */
+typedef struct {
+    const tsg_model *orig; /* the problem's model */
+    tsg_model *held;       /* orig with the eps of the held struts fixed;
+                              NULL when none is held */
+    unsigned char *on;     /* n: the strut's top is held on the floor */
+    size_t non;            /* how many are */
+    double *up;            /* n: the floor's push on each held top (0 else) */
+    double *f0, *f1;       /* nq: residual scratch */
+} pw_floor;
+
 typedef struct {
     const tsg_model *m;
     const tsg_options *o;
     const tsg_path_options *po;
+    pw_floor *fl;    /* the floor as a constraint; NULL without solver.ground */
     size_t n, nq, na, nf;
     double lmax;     /* the longest strut */
     pw_vars vars;
@@ -386,6 +410,72 @@ static tsg_status free_residual(pw *w, const double *q, double *fmx, double *sca
     if (st == TSG_OK && !isfinite(*fmx))
         st = TSG_EDOMAIN;
     return st;
+}
+
+/* The floor's push on every held top at q under w->load.lv (evaluate()
+   sets it) into fl->up: for each held strut j, the force along +z at its
+   top that balances its eps equation, from tsg_residual_constrained (the
+   verification's residual) without and with a unit push on every held top
+   (a push on top j enters strut j's equations only).  Returns the
+   status. */
+static tsg_status floor_push(pw *w, const double *q)
+{
+    pw_floor *fl = w->fl;
+    const size_t n = w->n;
+    tsg_constraint_forces unit = { NULL, NULL, NULL };
+    tsg_status st;
+    size_t j;
+    for (j = 0; j < n; j++)
+        fl->up[j] = fl->on[j] ? 1.0 : 0.0;
+    unit.top_up = fl->up;
+    st = tsg_residual(fl->orig, w->load.lv, q, fl->f0, NULL);
+    if (st == TSG_OK)
+        st = tsg_residual_constrained(fl->orig, w->load.lv, q, &unit, fl->f1, NULL);
+    for (j = 0; j < n; j++) {
+        const size_t e = TSG_QPS * j + TSG_Q_EPS;
+        const double d = fl->f1[e] - fl->f0[e];
+        fl->up[j] = st == TSG_OK && fl->on[j] ? (d != 0 ? -fl->f0[e] / d : NAN) : 0.0;
+    }
+    return st;
+}
+
+/* The verification of a state the floor holds: the largest residual over
+   every free coordinate of the problem's model (the held eps included),
+   with the floor's pushes of floor_push() as constraint forces, into *fmx
+   and its yardstick into *scale. */
+static tsg_status floor_residual(pw *w, const double *q, double *fmx, double *scale)
+{
+    pw_floor *fl = w->fl;
+    tsg_constraint_forces cf = { NULL, NULL, NULL };
+    tsg_status st = floor_push(w, q);
+    size_t j, k;
+    cf.top_up = fl->up;
+    if (st == TSG_OK)
+        st = tsg_residual_constrained(fl->orig, w->load.lv, q, &cf, fl->f0, scale);
+    *fmx = 0;
+    for (j = 0; st == TSG_OK && j < w->n; j++)
+        for (k = 0; k < TSG_QPS; k++)
+            if (!(tsg_model_fixed(fl->orig, j) & (1u << k)))
+                *fmx = fmax(*fmx, fabs(fl->f0[TSG_QPS * j + k]));
+    if (st == TSG_OK && !isfinite(*fmx))
+        st = TSG_EDOMAIN;
+    return st;
+}
+
+/* A copy of the floor's pushes (n) for a point or an event, NULL when the
+   floor holds no top; *oom set if it cannot be allocated. */
+static double *floor_copy(const pw *w, int *oom)
+{
+    double *up;
+    if (!w->fl || !w->fl->non)
+        return NULL;
+    up = malloc(w->n * sizeof *up);
+    if (!up) {
+        *oom = 1;
+        return NULL;
+    }
+    memcpy(up, w->fl->up, w->n * sizeof *up);
+    return up;
 }
 
 /* Chooses the gauge again at q if the held coordinates fix the rigid
@@ -872,8 +962,18 @@ static tsg_path_point *push_point(tsg_path_result *r, pw *w, const double *q, do
         p->pi = NAN; /* no potential */
     else
         tsg_energy(w->m, w->load.lv, q, &p->pi, NULL, NULL);
-    if (free_residual(w, q, &p->residual_max, &p->residual_scale) != TSG_OK)
+    if ((w->fl && w->fl->non ? floor_residual(w, q, &p->residual_max, &p->residual_scale)
+                             : free_residual(w, q, &p->residual_max, &p->residual_scale)) !=
+        TSG_OK)
         p->residual_max = NAN;
+    {
+        int oom = 0;
+        p->top_up = floor_copy(w, &oom);
+        if (oom) {
+            free(p->q);
+            return NULL;
+        }
+    }
     if (spectrum(w, q, lambda, &p->index, &p->det_sign))
         p->min_eig = w->spec.eval[0];
     else
@@ -907,6 +1007,16 @@ static tsg_event *push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, con
     e->arclength = r->np ? r->pts[r->np - 1].arclength : 0;
     e->branch = r->branch;
     e->branch_from = r->branch_from;
+    if (w->fl && w->fl->non) {
+        int oom = 0;
+        evaluate(w, q, lambda, 0);
+        floor_push(w, q);
+        e->top_up = floor_copy(w, &oom);
+        if (oom) {
+            free(e->q);
+            return NULL;
+        }
+    }
     r->ne++;
     return e;
 }
@@ -975,6 +1085,13 @@ static double event_value(pw *w, ef_kind kind, size_t which, size_t span, const 
     if (kind == EF_GROUND)
         return tsg_model_length(w->m, which) * cos(q[TSG_QPS * which + TSG_Q_EPS]) *
                cos(q[TSG_QPS * which + TSG_Q_BETA]);
+    if (kind == EF_CHART) /* a held strut turning to lie along x */
+        return cos(q[TSG_QPS * which + TSG_Q_BETA]);
+    if (kind == EF_LIFT) {
+        /* the floor's push on a held top, times the longest strut: work */
+        evaluate(w, q, lambda, 0);
+        return floor_push(w, q) == TSG_OK ? w->fl->up[which] * w->lmax : NAN;
+    }
     {
         /* several eigenvalues crossing together (a symmetric pair): their
            mean, smooth through the crossing where the smallest of them is
@@ -1001,7 +1118,8 @@ static void consider_values(event_pick *pk, size_t *nc, ef_kind kind, size_t whi
 {
     if (!isfinite(a) || !isfinite(b))
         return;
-    if (kind == EF_EIG || kind == EF_TURN || kind == EF_DET ? (a > 0) == (b > 0)
+    if (kind == EF_EIG || kind == EF_TURN || kind == EF_DET || kind == EF_CHART
+            ? (a > 0) == (b > 0)
                                                             : !(a > 0 && b <= 0))
         return;
     memset(pk, 0, sizeof *pk);
@@ -1296,7 +1414,7 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
 
 /* Outcomes of step_events(). */
 enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2, EV_STOP = 3, EV_LOOP = 4, EV_NOSNAP = 5,
-       EV_FLOOR = 6, EV_RETRY = 7 };
+       EV_FLOOR = 6, EV_RETRY = 7, EV_LIFT = 8, EV_CHART = 9 };
 
 /* Whether the snap-through's target e->snap_q is physically valid: every
    top at or above the floor (to active_tol of the longest strut), no two
@@ -1505,6 +1623,8 @@ static tsg_event_kind event_kind(ef_kind kind, int turned)
     case EF_TIE: return TSG_EVENT_TIE_CONTACT;
     case EF_TURN: return TSG_EVENT_FOLD;
     case EF_DET: return TSG_EVENT_BIFURCATION;
+    case EF_LIFT: return TSG_EVENT_LIFTOFF;
+    case EF_CHART: return TSG_EVENT_NO_CONVERGENCE;
     case EF_EIG: break;
     }
     return turned ? TSG_EVENT_FOLD : TSG_EVENT_BIFURCATION;
@@ -1558,7 +1678,17 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
     for (i = 0; i < nt; i++)
         consider(w, &c[nc], &nc, EF_SLACK, i, 1, q, lambda, q1, l1, hs);
     for (i = 0; i < n; i++)
-        consider(w, &c[nc], &nc, EF_GROUND, i, 1, q, lambda, q1, l1, hs);
+        if (w->fl && w->fl->on[i]) {
+            /* on the floor: the push reaching zero, or the strut turning
+               to lie along x (cos beta = 0), where its push does no work
+               on any of the joint's angles and cannot be told (the push
+               passes through infinity there, which is no lift-off) */
+            const size_t before = nc;
+            consider(w, &c[nc], &nc, EF_CHART, i, 1, q, lambda, q1, l1, hs);
+            if (nc == before)
+                consider(w, &c[nc], &nc, EF_LIFT, i, 1, q, lambda, q1, l1, hs);
+        } else
+            consider(w, &c[nc], &nc, EF_GROUND, i, 1, q, lambda, q1, l1, hs);
     if (w->ev.radius > 0) {
         /* every contact function at both points, the geometry once each;
            those at q are the last step's at its new point, unless the path
@@ -1664,10 +1794,18 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
             out = -1;
             break;
         }
-        if (c[k].kind == EF_GROUND && (w->o->constraints & TSG_CON_GROUND)) {
-            /* solver.ground: the floor holds the top here, a constraint the
-               path does not follow (the minimisers of tsg_solve do) */
+        if (c[k].kind == EF_GROUND && w->fl) {
+            /* solver.ground: the floor holds the top from here
+               (path_events: floor_switch) */
             out = EV_FLOOR;
+            break;
+        }
+        if (c[k].kind == EF_LIFT) {
+            out = EV_LIFT; /* the top leaves the floor (floor_switch) */
+            break;
+        }
+        if (c[k].kind == EF_CHART) {
+            out = EV_CHART;
             break;
         }
         if (e->kind == TSG_EVENT_FOLD && repeated_fold(w, r, e)) {
@@ -1688,8 +1826,13 @@ static int step_events(pw *w, tsg_path_result *r, const tsg_path_point *prev, co
                 out = -1;
                 break;
             }
-            e->snap = snap_through(w, e->q, e->load_factor, e->eigvec, e->snap_q, &e->snap_pi,
-                                   &e->snap_class, &e->snap_turns, &e->snap_turn_pi);
+            /* with tops held on the floor the snap would have to keep the
+               floor as a constraint, which the descent does not: none */
+            e->snap = w->fl && w->fl->non
+                          ? 0
+                          : snap_through(w, e->q, e->load_factor, e->eigvec, e->snap_q,
+                                         &e->snap_pi, &e->snap_class, &e->snap_turns,
+                                         &e->snap_turn_pi);
             if (e->snap) {
                 for (i = 0; i < nq; i++)
                     e->snap_max_jump = fmax(e->snap_max_jump, fabs(e->snap_q[i] - e->q[i]));
@@ -1859,6 +2002,7 @@ typedef struct {
     double *q, *q1;      /* the current point; the trial point (nq each) */
     double *T;           /* 3 nq: the rigid tangents of the start */
     unsigned char *active; /* nq: step_resolve's mask */
+    pw_floor fl;         /* solver.ground: the tops the floor holds */
     double lambda, h;    /* the current load factor; the next step's length */
     size_t stepwise;     /* loads that turn in steps (at each s/N) */
     tsg_status st;       /* a failure's status (TSG_ENOMEM, ...) */
@@ -1974,6 +2118,17 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
     w->o = run->o, w->po = &run->po;
     w->ev.radius = run->o->contact_radius * w->lmax;
     w->ev.start_turns = turns;
+    if (run->o->constraints & TSG_CON_GROUND) {
+        const size_t n = tsg_model_nstruts(run->m);
+        run->fl.orig = run->m;
+        run->fl.on = calloc(n, 1);
+        run->fl.up = calloc(n, sizeof *run->fl.up);
+        run->fl.f0 = calloc(run->nq, sizeof *run->fl.f0);
+        run->fl.f1 = calloc(run->nq, sizeof *run->fl.f1);
+        if (!run->fl.on || !run->fl.up || !run->fl.f0 || !run->fl.f1)
+            return TSG_ENOMEM;
+        w->fl = &run->fl;
+    }
     tsg_model_load_vector(run->m, 1.0, run->q, w->load.lv1);
     memcpy(w->load.qref, run->q, run->nq * sizeof *run->q);
     /* the start: an equilibrium at lambda = 0 */
@@ -2072,6 +2227,13 @@ static void path_event_end(path_run *run, int ev, const tsg_event *f)
                  "fold's shape with Pi lower by %.6g, the loads working over each "
                  "turn (--after-fold follow follows the branch past the fold)",
                  f->load_factor, -f->snap_turn_pi);
+    else if (ev == EV_NOSNAP && run->fl.non)
+        snprintf(r->message, sizeof r->message,
+                 "at the fold at load factor %.10g, with tops held on the floor, the "
+                 "structure snaps through; where it comes to rest with the floor as a "
+                 "constraint is not computed by the path (tensegrity solve with a minimiser "
+                 "finds it; --after-fold follow follows the branch past the fold)",
+                 f->load_factor);
     else if (ev == EV_NOSNAP)
         snprintf(r->message, sizeof r->message,
                  "at the fold at load factor %.10g the structure snaps through, and "
@@ -2089,6 +2251,135 @@ static void path_event_end(path_run *run, int ev, const tsg_event *f)
                  "the path came back to the fold at load factor %.10g that it passed "
                  "before: it is a closed loop that does not reach load factor %.6g",
                  f->load_factor, run->po.lambda_end);
+}
+
+/* The workspace made again for the model m (the problem's, or the held
+   one), at q: the same rigid motions with their gauge chosen again, the
+   same options, the load at factor 1 and the turning loads' reference
+   kept.  Returns 0 out of memory or if no gauge fixes the motions. */
+static int pw_remake(path_run *run, const tsg_model *m, const double *q)
+{
+    pw *w = &run->w;
+    const unsigned rigid = w->rig.rigid;
+    const double radius = w->ev.radius;
+    double *lv1 = malloc(TSG_LV * w->n * sizeof *lv1), *qref = malloc(run->nq * sizeof *qref);
+    size_t gauge[3], ng;
+    int ok = 0;
+    if (!lv1 || !qref)
+        goto done;
+    memcpy(lv1, w->load.lv1, TSG_LV * w->n * sizeof *lv1);
+    memcpy(qref, w->load.qref, run->nq * sizeof *qref);
+    pw_free(w);
+    memset(w, 0, sizeof *w);
+    ng = tsg_rigid_gauge(m, q, rigid, run->T, gauge);
+    if (!pw_alloc(w, m, rigid, ng))
+        goto done;
+    gauge_set(w, gauge);
+    w->o = run->o, w->po = &run->po, w->fl = &run->fl;
+    w->ev.radius = radius;
+    memcpy(w->load.lv1, lv1, TSG_LV * w->n * sizeof *lv1);
+    memcpy(w->load.qref, qref, run->nq * sizeof *qref);
+    ok = 1;
+done:
+    free(lv1), free(qref);
+    return ok;
+}
+
+/* solver.ground at event e: a top reaches the floor (hold 1) or the floor's
+   push on a held top reaches zero (hold 0).  Holding: where the strut lies
+   turned about the joint's first axis (|cos eps| <= |cos beta|), eps is
+   held at +-pi/2 (the strut on the floor, free to turn in it); where it
+   lies along x (cos beta = 0) the joint's angles are singular there and
+   the path ends, saying so.  Then the workspace is made for the new set of
+   held tops, the state corrected at the event's load factor, stored as a
+   point (verified with the floor's pushes), and the tangent taken in the
+   direction the load factor was going.  STEP_ON, STEP_END or STEP_FAIL. */
+static int floor_switch(path_run *run, const tsg_event *e, int hold)
+{
+    pw *w = &run->w;
+    pw_floor *fl = &run->fl;
+    tsg_path_result *r = run->r;
+    const size_t j = e->which, n = tsg_model_nstruts(fl->orig);
+    const double dir = w->tan.tau[w->na] < 0 ? -1.0 : 1.0;
+    double *q = run->q, lambda = e->load_factor;
+    size_t k;
+    memcpy(q, e->q, run->nq * sizeof *q);
+    /* the step's point past the event (step_events keeps it) is not a state
+       of the constrained path: a top below the floor, or a floor that pulls */
+    if (r->np > 1 && e->point == r->np - 2) {
+        r->np--;
+        free(r->pts[r->np].q);
+        free(r->pts[r->np].top_up);
+    }
+    if (hold) {
+        const double ce = cos(q[TSG_QPS * j + TSG_Q_EPS]), cb = cos(q[TSG_QPS * j + TSG_Q_BETA]);
+        if (fabs(ce) > fabs(cb)) {
+            r->status = TSG_ENOCONV;
+            snprintf(r->message, sizeof r->message,
+                     "the top of strut %zu reaches the floor at load factor %.10g with the "
+                     "strut along x (beta = %.6g deg), where the joint's angles are singular: "
+                     "the path cannot hold it on the floor there (tensegrity solve with a "
+                     "minimiser finds where it comes to rest)",
+                     j + 1, lambda, q[TSG_QPS * j + TSG_Q_BETA] * 180 / M_PI);
+            return STEP_END;
+        }
+        q[TSG_QPS * j + TSG_Q_EPS] = copysign(M_PI / 2, sin(q[TSG_QPS * j + TSG_Q_EPS]));
+        fl->on[j] = 1;
+    } else {
+        fl->on[j] = 0;
+    }
+    for (fl->non = 0, k = 0; k < n; k++)
+        fl->non += fl->on[k];
+    tsg_model_free(fl->held);
+    fl->held = NULL;
+    if (fl->non) {
+        fl->held = tsg_model_copy(fl->orig);
+        if (!fl->held) {
+            run->st = TSG_ENOMEM;
+            return STEP_FAIL;
+        }
+        for (k = 0; k < n; k++)
+            if (fl->on[k])
+                tsg_model_fix(fl->held, k, tsg_model_fixed(fl->orig, k) | TSG_FIX_EPS);
+    }
+    run->m = fl->held ? fl->held : fl->orig;
+    if (!pw_remake(run, run->m, q)) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
+    }
+    if (correct(w, q, &lambda, NULL, q, lambda) < 0 || !tangent(w, q, lambda, NULL, w->tan.tau))
+        return path_unconverged(run, hold ? "at load factor %.10g the floor holds the top of "
+                                            "strut %.0f, and Newton found no equilibrium so"
+                                          : "at load factor %.10g the top of strut %.0f "
+                                            "lifts off the floor, and Newton found no "
+                                            "equilibrium so",
+                                lambda, (double)(j + 1));
+    {
+        /* the side where the constraint holds: a held top's push grows, a
+           released top rises (the event function, a predictor step of
+           h_min either way); the load factor's direction if they agree */
+        const ef_kind kind = hold ? EF_LIFT : EF_GROUND;
+        double f[2];
+        int side;
+        for (side = 0; side < 2; side++) {
+            const double s = (side ? -1 : 1) * run->po.h_min;
+            memcpy(run->q1, q, run->nq * sizeof *q);
+            for (k = 0; k < w->na; k++)
+                run->q1[w->vars.act[k]] += s * w->tan.tau[k];
+            f[side] = event_value(w, kind, j, 1, run->q1, lambda + s * w->tan.tau[w->na]);
+        }
+        if (f[1] > f[0] || (f[1] == f[0] && (w->tan.tau[w->na] < 0 ? -1.0 : 1.0) != dir))
+            for (k = 0; k <= w->na; k++)
+                w->tan.tau[k] = -w->tan.tau[k];
+    }
+    if (!push_point(r, w, q, lambda, 0, 0)) {
+        run->st = TSG_ENOMEM;
+        return STEP_FAIL;
+    }
+    run->lambda = lambda;
+    run->h = run->po.h_start;
+    w->ev.retries = 0;
+    return STEP_ON;
 }
 
 /* Events: every event between the point (q, lambda) and the corrected
@@ -2109,7 +2400,37 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
         run->st = TSG_ENOMEM;
         return STEP_FAIL;
     }
-    if (ev == EV_STOP || ev == EV_NOSNAP || ev == EV_FLOOR || ev == EV_LOOP) {
+    if (ev == EV_FLOOR || ev == EV_LIFT)
+        return floor_switch(run, &r->ev[r->ne - 1], ev == EV_FLOOR);
+    if (ev == EV_CHART) {
+        const tsg_event *f = &r->ev[r->ne - 1];
+        if (r->np > 1 && f->point == r->np - 2) {
+            /* the step's point past it: beyond what the angles can hold */
+            r->np--;
+            free(r->pts[r->np].q);
+            free(r->pts[r->np].top_up);
+        }
+        r->status = TSG_ENOCONV;
+        snprintf(r->message, sizeof r->message,
+                 "at load factor %.10g strut %zu, held on the floor, turns to lie along x "
+                 "(beta = 90 deg), where the joint's angles cannot carry the floor's push: "
+                 "the path ends there (tensegrity solve with a minimiser finds where it "
+                 "comes to rest)", f->load_factor, f->which + 1);
+        return STEP_END;
+    }
+    if (ev == EV_STOP || ev == EV_NOSNAP || ev == EV_LOOP) {
+        const tsg_path_point *last = &r->pts[r->np - 1];
+        size_t j;
+        for (j = 0; last->top_up && r->np > 1 && j < w->n; j++)
+            if (last->top_up[j] < -fmax(run->o->ftol, run->po.event_tol) *
+                                      last->residual_scale / w->lmax) {
+                /* the step's point past the events, where the floor would
+                   pull on a top (a lift-off the path ends before) */
+                r->np--;
+                free(r->pts[r->np].q);
+                free(r->pts[r->np].top_up);
+                break;
+            }
         path_event_end(run, ev, &r->ev[r->ne - 1]);
         return STEP_END;
     }
@@ -2253,6 +2574,8 @@ static int path_load_step(path_run *run)
 static void path_run_free(path_run *run)
 {
     pw_free(&run->w);
+    tsg_model_free(run->fl.held);
+    free(run->fl.on), free(run->fl.up), free(run->fl.f0), free(run->fl.f1);
     free(run->q), free(run->q1), free(run->T), free(run->active);
 }
 

@@ -48,7 +48,7 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
         fputs(", \"stability\": null, \"negative_eigenvalues\": null", out);
     if (e->kind == TSG_EVENT_SLACK)
         fprintf(out, ", \"tie\": \"%s\"", tsg_model_tie(m, e->which)->name);
-    if (e->kind == TSG_EVENT_GROUND)
+    if (e->kind == TSG_EVENT_GROUND || e->kind == TSG_EVENT_LIFTOFF)
         fprintf(out, ", \"strut\": %zu", e->which + 1);
     if (e->kind == TSG_EVENT_STRUT_CONTACT)
         fprintf(out, ", \"struts\": [%zu, %zu]", e->which + 1, e->other + 1);
@@ -65,6 +65,10 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     tsg_json_num(out, e->pi);
     fputs(", \"q\": ", out);
     tsg_json_nums(out, e->q, nq);
+    if (e->top_up) {
+        fputs(", \"ground_force\": ", out);
+        tsg_json_nums(out, e->top_up, nq / TSG_QPS);
+    }
     if (e->kind == TSG_EVENT_FOLD || e->kind == TSG_EVENT_BIFURCATION) {
         fputs(", \"eigenvector\": ", out);
         if (e->eigvec)
@@ -172,6 +176,11 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         tsg_json_nums(out, ten, nt);
         fputs(", \"q\": ", out);
         tsg_json_nums(out, p->q, nq);
+        if (p->top_up) {
+            /* solver.ground: the floor's push on each top it holds */
+            fputs(", \"ground_force\": ", out);
+            tsg_json_nums(out, p->top_up, n);
+        }
         fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
     }
     fputs("  ]\n}\n", out);
@@ -346,9 +355,20 @@ static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
         fprintf(out, ": tie %s reaches its free length (extension %.3g)\n",
                 tsg_model_tie(m, e->which)->name, e->value);
         break;
-    case TSG_EVENT_GROUND:
-        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)\n",
-                e->which + 1, e->value);
+    case TSG_EVENT_GROUND: {
+        /* with solver.ground the floor holds it: the points after it say
+           the floor's push */
+        const tsg_path_point *next = tsg_path_point_at(r, e->point + 1);
+        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)%s\n",
+                e->which + 1, e->value,
+                next && next->top_up && next->load_factor == e->load_factor
+                    ? "; the floor holds it from here (solver.ground)"
+                    : "");
+        break;
+    }
+    case TSG_EVENT_LIFTOFF:
+        fprintf(out, ": the top of strut %zu leaves the floor (the floor's push reaches "
+                "zero: %.3g)\n", e->which + 1, e->value);
         break;
     case TSG_EVENT_FOLD:
     case TSG_EVENT_BIFURCATION:
