@@ -59,8 +59,7 @@ static tsg_status equilibrium(act_ws *w, double *q, double *rel)
 static double offsets(const act_ws *w, const double *q, double *r, double *dmax)
 {
     double ss = 0, dm = 0;
-    size_t t;
-    int k;
+    size_t t, k;
     for (t = 0; t < w->nt; t++) {
         double p[3], d2 = 0;
         tsg_model_end_point(w->mc, q, w->tg[t].strut, w->tg[t].end, p);

@@ -759,7 +759,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
                     const sym_op g = { j, refl, zflip };
                     if ((j || refl || zflip) && symmetric_under(ex, &g)) {
                         ex->symk[ex->nsym++] = g;
-                        ex->nmirror += (refl + zflip) % 2;
+                        ex->nmirror += (size_t)((refl + zflip) % 2);
                     }
                 }
     }

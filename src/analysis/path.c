@@ -1582,7 +1582,7 @@ static double shape_distance(pw *w, const double *qa, const double *qb)
     for (i = 0; i < 2 * n; i++)
         for (j = i + 1; j < 2 * n; j++) {
             double da = 0, db = 0;
-            int k;
+            size_t k;
             for (k = 0; k < 3; k++) {
                 da += (Pa[3 * i + k] - Pa[3 * j + k]) * (Pa[3 * i + k] - Pa[3 * j + k]);
                 db += (Pb[3 * i + k] - Pb[3 * j + k]) * (Pb[3 * i + k] - Pb[3 * j + k]);

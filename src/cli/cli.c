@@ -275,7 +275,7 @@ void stop_signals_catch(stop_handlers *saved)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND; /* the second one ends the program */
+    sa.sa_flags = (int)SA_RESETHAND; /* the second one ends the program */
     for (k = 0; k < NSTOP; k++)
         sigaction(stop_signals[k], &sa, &saved->old[k]);
     interrupted = 0;

@@ -172,7 +172,7 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                  "angles in rad)\n",
             count, plural(count, "equilibrium", "equilibria"), in.tol, TABLE_DIGITS, in.lmax);
     for (k = 0; k < count; k++)
-        nvalid += tsg_catalogue_entry(c, k)->valid;
+        nvalid += (size_t)tsg_catalogue_entry(c, k)->valid;
     fprintf(out, "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
                  "contact for strut radius %.*g)",
             nvalid, count, TABLE_DIGITS, in.radius);

@@ -45,7 +45,7 @@ tsg_status tsg_line_index(size_t m, const double *lines, double length,
     const size_t ns = m < 6 ? m : 6;
     double *J = NULL, *s = NULL;
     size_t k;
-    int r;
+    size_t r;
     tsg_status st;
     if (!info)
         info = &ibuf;
