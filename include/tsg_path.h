@@ -49,6 +49,12 @@ typedef struct {
        that a signal handler sets */
     int (*stop)(void *stop_user);
     void *stop_user;
+    /* progress: after each accepted point the path calls
+       progress(load_factor, npoints, progress_user) (NULL: never), from the
+       calling thread; for a progress line with an estimate of the time
+       left (the CLI's) */
+    void (*progress)(double load_factor, size_t npoints, void *progress_user);
+    void *progress_user;
 } tsg_path_options;
 
 void tsg_path_options_default(tsg_path_options *options);

@@ -2174,6 +2174,8 @@ static int path_unconverged(path_run *run, const char *fmt, double a, double b)
 static int path_stop_before(path_run *run)
 {
     tsg_path_result *r = run->r;
+    if (run->po.progress)
+        run->po.progress(run->lambda, r->np, run->po.progress_user);
     if (run->po.stop && run->po.stop(run->po.stop_user)) {
         r->status = TSG_ENOCONV;
         r->interrupted = 1;

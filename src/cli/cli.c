@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 
@@ -294,3 +295,30 @@ int stop_requested(void *user)
     return interrupted != 0;
 }
 
+void progress_begin(progress_line *p, int verbose, int quiet)
+{
+    p->t0 = now_ms();
+    p->on = !quiet && (verbose || isatty(fileno(stderr)));
+    p->shown = 0;
+}
+
+void progress_show(progress_line *p, double fraction, const char *what)
+{
+    const double t = (now_ms() - p->t0) / 1e3;
+    if (!p->on || t < 1.0)
+        return;
+    fprintf(stderr, "\rtensegrity: %s, %.0f%% in %.1f s", what, 100 * fraction, t);
+    if (fraction > 0 && fraction < 1)
+        fprintf(stderr, ", about %.0f s left   ", t * (1 - fraction) / fraction);
+    else
+        fputs("   ", stderr);
+    fflush(stderr);
+    p->shown = 1;
+}
+
+void progress_end(progress_line *p)
+{
+    if (p->shown)
+        fputc('\n', stderr);
+    p->shown = 0;
+}

@@ -115,6 +115,20 @@ int refuse_follower(const char *file, const tsg_problem *p, const char *command)
 /* Milliseconds of CLOCK_MONOTONIC. */
 double now_ms(void);
 
+/* A progress line on standard error for a long run: shown once the run has
+   taken a second, when standard error is a terminal or with -v, with the
+   time so far and an estimate of the time left from the fraction done. */
+typedef struct {
+    double t0;   /* when the run began (now_ms) */
+    int on;      /* shown at all */
+    int shown;   /* a line is on the screen */
+} progress_line;
+void progress_begin(progress_line *p, int verbose, int quiet);
+/* fraction in [0, 1] of the run done; what: "step 3 of 10" and the like. */
+void progress_show(progress_line *p, double fraction, const char *what);
+/* Ends the line if one was shown. */
+void progress_end(progress_line *p);
+
 /* ---------------------------------------------------- stop signals (cli.c) */
 
 /* SIGINT, SIGTERM, SIGHUP (what a terminal, a batch scheduler or a closed
@@ -163,6 +177,15 @@ typedef tsg_status (*out_writer)(FILE *f, const void *what);
    Returns its size in bytes (0 on failure). */
 size_t out_write(out_set *s, const char *prefix, const char *suffix, out_writer write,
                  const void *what);
+/* `--csv -`: the table of write(what) on out (standard output, or the
+   descriptor explore keeps for it), after a line
+   "# NAME" (the file's name without the prefix) and before an empty line,
+   so that the tables of one command follow one another there.  Returns -1,
+   or the exit code after saying why. */
+int out_table_stdout(FILE *out, const char *name, out_writer write, const void *what);
+/* Whether a --csv PREFIX means standard output ("-"). */
+int out_is_stdout(const char *prefix);
+
 /* Records a failure of the set said elsewhere (the first one counts):
    exit code rc. */
 void out_failed(out_set *s, int rc);
@@ -225,6 +248,9 @@ typedef struct {
     int render_only;           /* --out was given */
     /* both */
     int stats;
+    int help;                  /* --help was given: the command prints its help */
+    int quiet, verbose;        /* -q: no report on standard output, no progress;
+                                  -v: the progress line always, and --stats */
     tsg_read_limits limits;    /* --max-input, --max-count */
     int have_max_input;
     /* the drawing options */

@@ -68,12 +68,18 @@ static void explore_usage(FILE *out)
           "                        free bases uniform in this box instead\n"
           "  --json                write the catalogue as JSON instead of the table\n"
           "  --csv PREFIX          also write PREFIX-equilibria.csv, PREFIX-struts.csv and\n"
-          "                        PREFIX-ties.csv\n"
+          "                        PREFIX-ties.csv ('-': the three tables on standard\n"
+          "                        output, instead of the table)\n"
           "  --grid FILE           also draw the catalogue as a grid of small views (SVG)\n"
           "  --write-start K FILE  write PROBLEM.json with equilibrium K (from 1) as its\n"
           "                        start and one load step, for tensegrity solve\n"
           "  --stats               print the times and the starts per second to stderr\n"
           "  --no-progress         no progress bar (drawn on stderr when it is a terminal)\n"
+          "  -q, --quiet           no table on standard output (the files, --json or\n"
+          "                        --csv - still written), no progress bar\n"
+          "  -v, --verbose         the progress bar even when stderr is not a terminal,\n"
+          "                        and --stats\n"
+          "  --                    end of the options (a file name that begins with '-')\n"
           "  --max-input BYTES     read at most BYTES of the file (default 64M)\n"
           "  --max-count N         accept counts in the file up to N (default 1000000)\n"
           "  -h, --help            print this help and exit\n"
@@ -97,14 +103,14 @@ typedef struct {
     tsg_read_limits limits;
     const char *problem, *csv_prefix, *start_file, *grid_file;
     size_t start_k; /* 1-based; 0: no --write-start */
-    int json, stats, progress;
+    int json, stats, progress, quiet, verbose;
     tsg_explore_options o;
 } explore_args;
 
 /* The option codes of explore (beyond the characters). */
 enum { O_STARTS = 256, O_SEED, O_THREADS, O_METHOD, O_MAXIT, O_TOL, O_SYM, O_RADIUS,
        O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG, O_GRID,
-       O_MAXIN, O_MAXCOUNT, O_NEAR, O_NEARR, O_VALID };
+       O_MAXIN, O_MAXCOUNT, O_NEAR, O_NEARR, O_VALID, O_QUIET, O_VERBOSE };
 
 static const struct option options[] = {
     { "starts", required_argument, NULL, O_STARTS },
@@ -130,6 +136,8 @@ static const struct option options[] = {
     { "near", required_argument, NULL, O_NEAR },
     { "near-radius", required_argument, NULL, O_NEARR },
     { "valid-only", no_argument, NULL, O_VALID },
+    { "quiet", no_argument, NULL, O_QUIET },
+    { "verbose", no_argument, NULL, O_VERBOSE },
     { "help", no_argument, NULL, 'h' },
     { NULL, 0, NULL, 0 }
 };
@@ -224,6 +232,10 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
         break;
     case O_NEARR: rc = positive("--near-radius", optarg, 1, &a->o.near_radius); break;
     case O_VALID: a->o.valid_only = 1; break;
+    case 'q':
+    case O_QUIET: a->quiet = 1, a->progress = 0; break;
+    case 'v':
+    case O_VERBOSE: a->verbose = 1, a->stats = 1; break;
     case O_RADIUS: rc = positive("--radius", optarg, 0, &a->o.radius); break;
     case O_EPS: rc = angle_range("--eps-range", optarg, &a->o.eps_min, &a->o.eps_max); break;
     case O_BETA: rc = angle_range("--beta-range", optarg, &a->o.beta_min, &a->o.beta_max); break;
@@ -286,13 +298,22 @@ static int parse_args(int argc, char **argv, explore_args *a)
     a->progress = 1;
     opterr = 0;
     optind = 0; /* glibc: start afresh */
-    while ((c = getopt_long(argc, argv, "-:h", options, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "-:hqv", options, NULL)) != -1) {
         rc = explore_option(c, argc, argv, a, &sides);
         if (rc)
             return rc < 0 ? EXIT_CONVERGED : rc;
     }
+    for (; optind < argc; optind++) { /* after "--" */
+        if (a->problem)
+            return usage_error("explore", "unexpected argument '%s'", argv[optind]);
+        a->problem = argv[optind];
+    }
     if (!a->problem)
         return usage_error("explore", "no problem file given");
+    if (a->quiet && a->verbose)
+        return usage_error("explore", "-q and -v cannot both be given");
+    if (out_is_stdout(a->csv_prefix) && a->json)
+        return usage_error("explore", "--csv - and --json both write to standard output");
     if (sides == 3)
         return usage_error("explore", "--base-radius and --base-box cannot both be given");
     return -1;
@@ -401,7 +422,7 @@ static int run(explore_args *a, const tsg_problem *problem, FILE **results,
     rank = tsg_mpi_rank();
 #endif
     t->t1 = now_ms();
-    bar.on = a->progress && rank == 0 && isatty(STDERR_FILENO);
+    bar.on = a->progress && rank == 0 && (a->verbose || isatty(STDERR_FILENO));
     bar.t0 = bar.last = t->t1;
     a->o.stop = stop_requested;
     stop_signals_catch(&saved);
@@ -414,8 +435,10 @@ static int run(explore_args *a, const tsg_problem *problem, FILE **results,
 #endif
     t->c1 = cpu_seconds();
     stop_signals_restore(&saved);
-    if (bar.on)
-        fputs("\r\033[K", stderr);
+    if (bar.on && isatty(STDERR_FILENO))
+        fputs("\r\033[K", stderr); /* the bar erased */
+    else if (bar.on)
+        fputc('\n', stderr); /* -v into a file: the bar's last line kept */
     t->t2 = now_ms();
     if (st == TSG_OK)
         return -1;
@@ -498,7 +521,7 @@ static int write_outputs(const explore_args *a, const char *text, size_t len,
         return EXIT_USAGE;
     }
     out_init(&set);
-    if (a->csv_prefix) {
+    if (a->csv_prefix && !out_is_stdout(a->csv_prefix)) {
         out_write(&set, a->csv_prefix, "-equilibria.csv", write_equilibria, cat);
         out_write(&set, a->csv_prefix, "-struts.csv", write_struts, cat);
         out_write(&set, a->csv_prefix, "-ties.csv", write_ties, cat);
@@ -510,6 +533,16 @@ static int write_outputs(const explore_args *a, const char *text, size_t len,
     rc = out_commit(&set);
     if (rc >= 0)
         return rc;
+    if (out_is_stdout(a->csv_prefix)) {
+        rc = out_table_stdout(results, "equilibria.csv", write_equilibria, cat);
+        if (rc < 0)
+            rc = out_table_stdout(results, "struts.csv", write_struts, cat);
+        if (rc < 0)
+            rc = out_table_stdout(results, "ties.csv", write_ties, cat);
+        return rc;
+    }
+    if (a->quiet && !a->json)
+        return -1;
     fwrite(buf, 1, blen, results);
     return out_flushed(results);
 }

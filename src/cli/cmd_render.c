@@ -55,6 +55,10 @@ int cmd_render(int argc, char **argv)
     size_t nfiles, bytes = 0;
     double t0, t1;
     int rc = solve_args_parse(argc, argv, &a);
+    if (rc < 0 && a.help) {
+        cli_usage(stdout);
+        return EXIT_CONVERGED;
+    }
     if (rc < 0)
         rc = check_args(&a);
     if (rc >= 0)

@@ -24,7 +24,9 @@ typedef struct {
     const tsg_problem *problem;
     out_set *files;
     FILE *csv[NCSV];
+    spool csvsp[NCSV]; /* --csv -: the tables, for standard output in turn */
     spool json, report;
+    progress_line progress;
     int rc; /* -1, or the exit code of a failure (said) */
 } solve_out;
 
@@ -54,6 +56,12 @@ static tsg_status solve_on_state(const tsg_result *r, size_t i, void *user)
     solve_out *so = user;
     tsg_status st = TSG_OK;
     size_t k;
+    {
+        const size_t n = tsg_problem_steps(so->problem);
+        char what[64];
+        snprintf(what, sizeof what, "state %zu of %zu", i, n);
+        progress_show(&so->progress, n ? (double)i / (double)n : 1.0, what);
+    }
     for (k = 0; k < NCSV && st == TSG_OK; k++) {
         if (!so->csv[k])
             continue;
@@ -62,7 +70,11 @@ static tsg_status solve_on_state(const tsg_result *r, size_t i, void *user)
             st = tsg_write_head(so->csv[k], csv_formats[k], so->problem, r);
         if (st == TSG_OK)
             st = tsg_write_state(so->csv[k], csv_formats[k], r, i);
-        if (st != TSG_OK) {
+        if (st != TSG_OK && so->csvsp[k].f) {
+            error("cannot write a state of the CSV tables: %s", tsg_strerror(st));
+            so->rc = exit_write_failed(st);
+            so->csv[k] = NULL;
+        } else if (st != TSG_OK) {
             out_close(so->files, so->csv[k], st);
             so->csv[k] = NULL;
             so->rc = so->files->rc;
@@ -148,6 +160,56 @@ static int render_solved(const solve_args *a, const tsg_problem *p, const tsg_re
     return rc;
 }
 
+static void solve_usage(FILE *out)
+{
+    fputs("Usage: tensegrity solve PROBLEM.json [--json] [--steps] [--csv PREFIX]\n"
+          "                        [--stats] [--method NAME] [--output LIST]\n"
+          "                        [--render DIR [--all] [--labels] [--overlay STATE]\n"
+          "                        [--azimuth DEG] [--elevation DEG]] [--max-input BYTES]\n"
+          "                        [--max-count N] [-q | -v] [--] PROBLEM.json\n"
+          "\n"
+          "Follows the load path of PROBLEM.json ('-' reads standard input) in its load\n"
+          "steps and writes the verified equilibria: the final state (every state with\n"
+          "--steps) as a report, or the whole result as JSON.\n"
+          "\n"
+          "Options:\n"
+          "  --json          write the whole result as JSON instead of the report\n"
+          "  --steps         report every state, not just the final one\n"
+          "  --csv PREFIX    also write PREFIX-steps.csv, PREFIX-struts.csv, PREFIX-ties.csv\n"
+          "                  ('-': the three tables on standard output, instead of the\n"
+          "                  report)\n"
+          "  --stats         print the times of reading, solving, verifying, writing to\n"
+          "                  stderr\n"
+          "  --method NAME   override the problem's solver.method; known:",
+          out);
+    fprintf(out, " %s\n", tsg_method_list());
+    fputs("  --output LIST   compute only these items, comma-separated (overrides the\n"
+          "                  problem's \"output\"): newton3, plucker, stability,\n"
+          "                  eigenvalues, contact, steps, events, comparison; or all, or\n"
+          "                  none\n"
+          "  --render DIR    also draw the result into DIR, as tensegrity render does,\n"
+          "                  with its drawing options (tensegrity --help)\n"
+          "  --max-input BYTES  read at most BYTES of the file (default 64M)\n"
+          "  --max-count N   accept counts (struts, ties, loads, steps) up to N (default\n"
+          "                  1000000)\n"
+          "  -q, --quiet     no report on standard output (the files, --json or --csv -\n"
+          "                  still written), no progress line\n"
+          "  -v, --verbose   the progress line (steps, time left) even when standard\n"
+          "                  error is not a terminal, and --stats\n"
+          "  -h, --help      print this help and exit\n"
+          "  --              end of the options (a file name that begins with '-')\n"
+          "\n"
+          "Exit status:\n"
+          "  0  every step converged\n"
+          "  1  the solve did not converge (the result is still written, saying so)\n"
+          "  2  usage error, or a file that cannot be read or written\n"
+          "  3  bad problem file (the reason is printed on stderr)\n"
+          "  4  out of memory or internal error\n"
+          "\n"
+          "The output formats are described in docs/output.md.\n",
+          out);
+}
+
 /* The checks of solve's options.  Returns -1 to go on, or the exit code. */
 static int check_args(const solve_args *a)
 {
@@ -162,6 +224,8 @@ static int check_args(const solve_args *a)
         return usage_error(NULL, "--render: empty directory name");
     if (a->csv_prefix && !a->csv_prefix[0])
         return usage_error(NULL, "--csv: empty prefix");
+    if (out_is_stdout(a->csv_prefix) && a->json)
+        return usage_error(NULL, "solve: --csv - and --json both write to standard output");
     return -1;
 }
 
@@ -187,7 +251,12 @@ static void apply_args(const solve_args *a, tsg_problem *problem)
 static int open_outputs(const solve_args *a, solve_out *so)
 {
     size_t k;
-    for (k = 0; a->csv_prefix && k < NCSV; k++)
+    for (k = 0; out_is_stdout(a->csv_prefix) && k < NCSV; k++) {
+        if (spool_open(&so->csvsp[k]) != 0)
+            return EXIT_INTERNAL;
+        so->csv[k] = so->csvsp[k].f;
+    }
+    for (k = 0; a->csv_prefix && !out_is_stdout(a->csv_prefix) && k < NCSV; k++)
         if (!(so->csv[k] = out_open(so->files, a->csv_prefix, csv_suffix[k])))
             return so->files->rc;
     if (((a->json || a->render_dir) && spool_open(&so->json) != 0) ||
@@ -204,7 +273,12 @@ static int write_outputs(const solve_args *a, const tsg_problem *problem,
     size_t k;
     int rc = -1;
     for (k = 0; k < NCSV; k++)
-        if (so->csv[k]) {
+        if (so->csv[k] && so->csvsp[k].f) {
+            if (tsg_write_tail(so->csv[k], csv_formats[k], problem, result) != TSG_OK ||
+                spool_check(&so->csvsp[k]) != 0)
+                return EXIT_USAGE;
+            so->csv[k] = NULL;
+        } else if (so->csv[k]) {
             errno = 0;
             out_close(so->files, so->csv[k],
                       tsg_write_tail(so->csv[k], csv_formats[k], problem, result));
@@ -219,6 +293,21 @@ static int write_outputs(const solve_args *a, const tsg_problem *problem,
     *run = NULL;
     if (rc >= 0)
         return rc;
+    if (out_is_stdout(a->csv_prefix)) {
+        /* --csv -: the tables in turn, each after a line with its name */
+        for (k = 0; k < NCSV && rc < 0; k++) {
+            printf("# %s\n", csv_suffix[k] + 1);
+            if (spool_copy(&so->csvsp[k], stdout) != 0)
+                rc = EXIT_USAGE;
+            else
+                putchar('\n');
+        }
+        if (rc < 0)
+            rc = out_flushed(stdout);
+        return rc >= 0 ? rc : exit_written(tsg_result_status(result));
+    }
+    if (a->quiet && !a->json)
+        return exit_written(tsg_result_status(result));
     rc = write_document(stdout, a->json ? TSG_FORMAT_JSON : TSG_FORMAT_REPORT, problem, result,
                         a->json ? &so->json : a->all_steps ? &so->report : NULL);
     if (rc < 0)
@@ -238,6 +327,10 @@ int cmd_solve(int argc, char **argv)
     double t0, t_read, t_solve;
     tsg_status st;
     int rc = solve_args_parse(argc, argv, &a);
+    if (rc < 0 && a.help) {
+        solve_usage(stdout);
+        return EXIT_CONVERGED;
+    }
     if (rc < 0)
         rc = check_args(&a);
     if (rc >= 0)
@@ -258,7 +351,9 @@ int cmd_solve(int argc, char **argv)
     rc = open_outputs(&a, &so);
     if (rc >= 0)
         goto out;
+    progress_begin(&so.progress, a.verbose, a.quiet);
     st = tsg_solve_stream(problem, solve_on_state, &so, &result, message, sizeof message);
+    progress_end(&so.progress);
     t_solve = now_ms();
     if (!result) {
         if (so.rc >= 0) {
@@ -278,6 +373,11 @@ out:
     pictures_done(run, EXIT_USAGE, 0);
     spool_close(&so.json);
     spool_close(&so.report);
+    {
+        size_t k;
+        for (k = 0; k < NCSV; k++)
+            spool_close(&so.csvsp[k]);
+    }
     tsg_result_free(result);
     tsg_problem_free(problem);
     return rc;

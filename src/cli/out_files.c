@@ -143,6 +143,25 @@ size_t out_write(out_set *s, const char *prefix, const char *suffix, out_writer 
     return out_close(s, f, write(f, what));
 }
 
+int out_is_stdout(const char *prefix)
+{
+    return prefix && strcmp(prefix, "-") == 0;
+}
+
+int out_table_stdout(FILE *out, const char *name, out_writer write, const void *what)
+{
+    tsg_status st;
+    fprintf(out, "# %s\n", name);
+    errno = 0;
+    st = write(out, what);
+    if (st != TSG_OK && st != TSG_EIO) {
+        error("cannot render %s: %s", name, tsg_strerror(st));
+        return exit_write_failed(st);
+    }
+    fputc('\n', out);
+    return out_flushed(out);
+}
+
 int out_commit(out_set *s)
 {
     size_t i;

@@ -28,6 +28,8 @@ static const struct option options[] = {
     { "elevation", required_argument, NULL, 'e' },
     { "max-input", required_argument, NULL, 'I' },
     { "max-count", required_argument, NULL, 'N' },
+    { "quiet", no_argument, NULL, 'q' },
+    { "verbose", no_argument, NULL, 'v' },
     { NULL, 0, NULL, 0 }
 };
 
@@ -118,7 +120,7 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
     optind = 0; /* glibc: start afresh */
     /* "-": positional arguments come back in order as 1, so options may
        follow them even under POSIXLY_CORRECT; ":": report missing values. */
-    while ((c = getopt_long(argc, argv, "-:hV", options, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "-:hVqv", options, NULL)) != -1) {
         rc = 0;
         switch (c) {
         case 1:
@@ -154,9 +156,9 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
             rc = parse_output(optarg, &a->output);
             a->have_output = 1, a->solve_only = 'u';
             break;
-        case 'h':
-            cli_usage(stdout);
-            return EXIT_CONVERGED;
+        case 'h': a->help = 1; return -1;
+        case 'q': a->quiet = 1; break;
+        case 'v': a->verbose = 1, a->stats = 1; break;
         case 'V': return cli_version();
         case ':': return usage_error(NULL, "option '%s' needs a value", argv[optind - 1]);
         default:
@@ -167,5 +169,12 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
         if (rc)
             return rc;
     }
+    for (; optind < argc; optind++) { /* after "--" */
+        if (a->file)
+            return usage_error(NULL, "unexpected argument '%s'", argv[optind]);
+        a->file = argv[optind];
+    }
+    if (a->quiet && a->verbose)
+        return usage_error(NULL, "-q and -v cannot both be given");
     return -1;
 }

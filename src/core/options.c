@@ -67,8 +67,8 @@ const size_t tsg_option_count = sizeof tsg_option_table / sizeof tsg_option_tabl
 
 /* The options of a path (include/tsg_path.h), with their defaults, checked
    the same way; max_points, a size_t, is the one field outside the table
-   (PATH_MAX_POINTS), and stop and stop_user, a function and its argument,
-   default to NULL. */
+   (PATH_MAX_POINTS), and stop, progress and their arguments default to
+   NULL. */
 #define PATH_MAX_POINTS 2000
 #define P_REAL(f, d, lo, hi, lo_open, hi_open)                                               \
     { #f, TSG_OPT_REAL, offsetof(tsg_path_options, f), 0, d, lo, hi, lo_open, hi_open, 0 }

@@ -1,0 +1,75 @@
+#!/bin/sh
+# SPDX-License-Identifier: MIT
+# The command line's conventions (README, "Using the tool"): every command's
+# own --help with its options and exit codes; "--" ends the options; "-" as
+# the --csv prefix means standard output; -q and -v; options in any order.
+GROUP=cli-conventions
+. "$(dirname "$0")/lib.sh"
+need_built "$BIN"
+P=problems/example1.json
+
+for cmd in solve path explore; do
+    cli "$cmd" --help </dev/null
+    expect 0 out "" "$cmd --help: exit 0"
+    check_grep "$cmd --help is its own (its usage line)" "^Usage: tensegrity $cmd " "$TMP/stdout"
+    check_grep "$cmd --help lists the exit codes" "^Exit status:" "$TMP/stdout"
+    check_grep "$cmd --help names -q, -v and --" "^  --  *end of the options" "$TMP/stdout"
+done
+cli render --help </dev/null
+expect 0 out "" "render --help: exit 0"
+check_grep "render --help names its options" "^  --out DIR" "$TMP/stdout"
+
+# "--" ends the options: the same output as without it
+"$BIN" solve "$P" >"$TMP/plain" 2>/dev/null
+cli solve -- "$P" </dev/null
+expect 0 out "" "solve -- FILE: exit 0"
+check "solve -- FILE: the same report as solve FILE" cmp -s "$TMP/plain" "$TMP/stdout"
+cli path --to 0.5 -- "$P" </dev/null
+expect 0 out "" "path --to 0.5 -- FILE: exit 0"
+cli explore --starts 5 --threads 1 --no-progress -- "$P" </dev/null
+expect 0 out "" "explore ... -- FILE: exit 0"
+# options in any order, before or after the file
+"$BIN" solve --json "$P" >"$TMP/a.json" 2>/dev/null
+"$BIN" solve "$P" --json >"$TMP/b.json" 2>/dev/null
+check "solve --json FILE and solve FILE --json: the same output" cmp -s "$TMP/a.json" "$TMP/b.json"
+
+# "-" as the --csv prefix: the tables on standard output, no file made
+mkdir -p "$TMP/cwd"
+here=$(pwd)
+for cmd in solve path explore; do
+    case $cmd in
+    solve) tables="steps.csv struts.csv ties.csv"; extra="" ;;
+    path) tables="path.csv events.csv"; extra="--to 0.5" ;;
+    explore) tables="equilibria.csv struts.csv ties.csv"; extra="--starts 5 --threads 1 --no-progress" ;;
+    esac
+    # shellcheck disable=SC2086
+    (cd "$TMP/cwd" && "$here/$BIN" "$cmd" "$here/$P" --csv - $extra >"$TMP/csv.out" 2>"$TMP/csv.err")
+    rc=$?
+    check_eq "$cmd --csv -: exit" "$rc" 0
+    want=$(for t in $tables; do printf '# %s\n' "$t"; done)
+    check_eq "$cmd --csv -: its tables on standard output, in turn" "$(grep '^# ' "$TMP/csv.out" | tr '\n' ' ')" "$(printf '%s\n' "$want" | tr '\n' ' ')"
+    check_eq "$cmd --csv -: no file made in the working directory" "$(ls -A "$TMP/cwd" | wc -l | tr -d ' ')" 0
+    cli "$cmd" "$P" --csv - --json </dev/null
+    expect 2 empty "both write to standard output" "$cmd --csv - --json: a usage error"
+done
+
+# -q: nothing on standard output but what is asked; -v: the timings (and the
+# progress line of a run longer than a second)
+for cmd in solve path explore; do
+    extra=""
+    [ "$cmd" = explore ] && extra="--starts 5 --threads 1"
+    # shellcheck disable=SC2086
+    cli "$cmd" -q "$P" $extra </dev/null
+    expect 0 empty "" "$cmd -q: exit 0, nothing on standard output"
+    # shellcheck disable=SC2086
+    cli "$cmd" -q --json "$P" $extra </dev/null
+    expect 0 out "" "$cmd -q --json: the JSON still written"
+    # shellcheck disable=SC2086
+    cli "$cmd" -v "$P" $extra </dev/null
+    expect 0 out "" "$cmd -v: exit 0"
+    check_grep "$cmd -v: the timings on stderr" "^stats: " "$TMP/stderr"
+    # shellcheck disable=SC2086
+    cli "$cmd" -q -v "$P" $extra </dev/null
+    expect 2 empty "-q and -v cannot both be given" "$cmd -q -v: a usage error"
+done
+summary
