@@ -15,7 +15,13 @@ extern "C" {
 typedef enum {
     TSG_START_UNLOADED = 0, /* Yin's unloaded prism (needs a prism model) */
     TSG_START_Q = 1,        /* explicit coordinates */
-    TSG_START_TOPS = 2      /* explicit tops and bases, by inverse kinematics */
+    TSG_START_TOPS = 2,     /* explicit tops and bases, by inverse kinematics */
+    TSG_START_NODES = 3,    /* a structure of nodes: the given nodes
+                               (tsg_model_start_state) */
+    TSG_START_SETTLE = 4    /* a structure of nodes: the self-equilibrium
+                               nearest the given nodes with no load (Newton
+                               from them with every gauge mode held), then
+                               the load path from there */
 } tsg_start_kind;
 
 /* Opaque problem: owns a model, a start, the number of load steps and the
@@ -46,6 +52,12 @@ tsg_status tsg_problem_start_q(tsg_problem *problem, const double *q);
    the first such strut (0-based). */
 tsg_status tsg_problem_start_tops(tsg_problem *problem, const double *tops,
                                   const double *bases, size_t *bad_strut);
+/* A structure of nodes and members (tsg_model_new) starts from its given
+   nodes (also what TSG_START_UNLOADED, the default, means for one) or
+   settles from them first (TSG_START_SETTLE).  TSG_EINVAL for a thesis
+   model. */
+tsg_status tsg_problem_start_nodes(tsg_problem *problem);
+tsg_status tsg_problem_start_settle(tsg_problem *problem);
 tsg_start_kind tsg_problem_start_kind(const tsg_problem *problem);
 /* Free-form texts: where the problem comes from (thesis section) and what it
    is; copied; NULL clears.  The getters return NULL when unset. */

@@ -22,11 +22,13 @@ typedef struct {
     tsg_status status;     /* TSG_OK, or why the step failed (TSG_OK for the
                               start state, equilibrium or not) */
     int iterations;        /* Newton iterations of this step */
-    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta] */
+    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta]
+                              (a general model: tsg_model_nq, by body) */
     double *E, *A;         /* 3n bases and 3n tops; NULL (with lv) for a
                               state before the last when the output list
                               leaves out TSG_OUTPUT_STEPS */
-    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h) */
+    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h; a
+                              general model: 8 per body) */
     double *tie_length;    /* nties */
     double *tie_tension;   /* nties, k (w - w0) */
     double *plucker;       /* 6 nties: unitized line coordinates [s; r1 x s]
@@ -48,7 +50,8 @@ typedef struct {
                               NULL if not computed) */
     double eig_zero;       /* the eigenvalues of magnitude at most this count
                               as zero (tsg_stab_zero); NaN if not computed */
-    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged */
+    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged
+                              (a general model: its gauge modes in 3D) */
     /* Loss of tensegrity status and the constraints of the minimisers */
     unsigned char *slack;  /* nties: 1 if the tie is at or below its free
                               length (a spring pushing, a cable carrying
@@ -78,6 +81,32 @@ typedef struct {
                               closer than a radius to a strut's axis */
     double min_height;     /* lowest top (A_z); below 0 the strut is through
                               the floor */
+    /* Structures of nodes and members (tsg_model_is_general); the
+       verification of tsg_verify_nodes (docs/solver.md "Verification of a
+       structure of nodes") */
+    double *nodes;         /* 3 nnodes: each node's position [x, y, z], in
+                              input order (a node shared by struts where its
+                              owner puts it).  Thesis models too: E_j at node
+                              2j, A_j at 2j + 1 (6n numbers).  NULL with E, A
+                              and lv for a thin state (TSG_OUTPUT_STEPS) */
+    double *strut_force;   /* nstruts: each rigid strut's axial force,
+                              compression positive, from the nodal balance
+                              (least squares); NULL for a thesis model */
+    double *node_reaction; /* 3 nnodes: the force each node's support
+                              exerts on it, global frame, 0 on unsupported
+                              components; NULL for a thesis model (its
+                              reactions are reaction_force, reaction_moment) */
+    double *multiplier;    /* tsg_model_neq: the least-squares multipliers
+                              of the equality constraints (L = Pi - mu . h;
+                              for a shared node, the force the owner exerts
+                              on the strut's end); NULL when there are none */
+    double nodal_imbalance;  /* largest component of the nodal balance left
+                                (a force); NaN for a thesis model */
+    double reaction_balance; /* |loads + reactions|: net force, or net
+                                moment over the longest strut; NaN for a
+                                thesis model */
+    double constraint_max;   /* largest |h_i| (a length); NaN for a thesis
+                                model */
     unsigned computed;     /* TSG_OUTPUT_* bits of what this state holds
                               (TSG_OUTPUT_STEPS never set); fields not computed
                               are NaN (numbers), zero (arrays, counts) or
@@ -117,6 +146,11 @@ tsg_method tsg_result_method(const tsg_result *result);
 unsigned tsg_result_rigid_mask(const tsg_result *result);
 size_t tsg_result_ngauge(const tsg_result *result);
 size_t tsg_result_gauge(const tsg_result *result, size_t i);
+/* A general model's gauge modes (tsg_rigid_info of tsg_verify.h) at the
+   last load step: their number, and (either may be NULL) their basis as
+   rows of 6 (t, w; a point x moves by lmax t + w x (x - centre)) into
+   modes and the centre into centre.  0 for a thesis model. */
+size_t tsg_result_gauge_modes(const tsg_result *result, double modes[36], double centre[3]);
 /* What the states leave behind, kept even when they are released: the
    first state with a slack tie (tsg_result_nsteps() if none), the Newton
    iterations of every state, and each change of the stability class

@@ -230,6 +230,132 @@ tsg_status tsg_stability_descent(const tsg_model *model, const double *lv, const
                                  const double *active_rows, size_t nactive, tsg_stab_ws *ws,
                                  double *dq, double *curvature);
 
+/* --- Structures of nodes and members (tsg_model_new; docs/solver.md
+   "Rigid motions in 3D", "Verification of a structure of nodes") --- */
+
+/* The rigid motions of a finalised general model at q under loads lv.  A
+   motion is 6 numbers (t, w), dimensionless: every point x moves by
+   lmax t + w x (x - centre), lmax the longest strut (1 if none), centre the
+   nodes' centroid at q. */
+typedef struct {
+    double lmax, centre[3];
+    size_t nadm;           /* admissible motions: they move no held
+                              coordinate and no supported component of a
+                              node (and so keep every constraint) */
+    double admissible[36]; /* their orthonormal basis, nadm rows of 6 */
+    size_t ngauge;         /* gauge modes: the admissible motions that leave
+                              W unchanged (translations t with F_net . t = 0;
+                              rotations about an axis parallel to every load
+                              force when no generalized moment acts) */
+    double gauge[36];      /* their orthonormal basis, ngauge rows of 6 */
+    double net_force[3];   /* F_net, the sum of the loads' forces */
+    double free_force;     /* the largest component of F_net along an
+                              admissible translation ... */
+    double free_dir[3];    /* ... and that translation (unit vector) */
+    int unbalanced;        /* 1 if free_force is not zero (beyond tol of the
+                              sum of the loads' magnitudes, or their
+                              rounding): no equilibrium exists */
+} tsg_rigid_info;
+
+/* The admissible motions (null space of the admissibility rows by the SVD,
+   relative tolerance tol: tsg_options.sym_tol), the gauge modes (their
+   intersection with the symmetries of W) and the net force along an
+   admissible translation.  TSG_EINVAL for a thesis model or one not
+   finalised; TSG_ENOMEM. */
+tsg_status tsg_rigid_analyse(const tsg_model *model, const double *lv, const double *q,
+                             double tol, tsg_rigid_info *info);
+
+/* The tangents in q (tsg_model_nq rows) of the k motions (rows of 6, as in
+   tsg_rigid_info) at q, as the columns of the nq x k row-major T. */
+void tsg_rigid_motion_tangents(const tsg_model *model, const double *q,
+                               const tsg_rigid_info *info, const double *motions, size_t k,
+                               double *T);
+
+/* The coordinates to hold so that info's gauge modes are fixed: complete
+   pivoting on the rows of their tangents (each over its coordinate's
+   scale) that belong to free position coordinates, a pivot counting as
+   zero at tol times the largest entry.  gauge receives info->ngauge
+   indices into q, increasing; returns their number, or 0 if the modes
+   cannot be fixed (degenerate, or out of memory).  If current (ncurrent
+   indices; may be NULL) is given, *quality (may be NULL) receives how well
+   it fixes them relative to the choice made, |det| of its rows over |det|
+   of the chosen rows (in [0, 1]; 1 if there is no mode). */
+size_t tsg_rigid_gauge_nodes(const tsg_model *model, const double *q,
+                             const tsg_rigid_info *info, double tol, size_t *gauge,
+                             double *quality, const size_t *current, size_t ncurrent);
+
+/* The generalized residual of a general model at q under lv: f (nq
+   numbers, may be NULL) the virtual work of the tie forces and the loads
+   on each coordinate (eqs. 3.43-3.46 at any point (body, c): the forces at
+   a point times dp/dq), held ones included, minus dPi/dq; *scale (may be
+   NULL) the yardstick of tsg_options.ftol in units of energy: the largest
+   tie tension, spring force k max(w, w0) or load force times the longest
+   strut, or lever sum G or generalized moment; *escale (may be NULL) the
+   same without the spring forces (the energy scale of tsg_stab_zero).
+   Scale f_i by the longest strut on a position (tsg_model_body: the base
+   coordinates, a node's) and by 1 on an angle to compare it with them.
+   TSG_EDOMAIN if a tie has zero length, TSG_EINVAL for a thesis model. */
+tsg_status tsg_residual_nodes(const tsg_model *model, const double *lv, const double *q,
+                              double *f, double *scale, double *escale);
+
+/* The checks of tsg_verify_nodes. */
+typedef struct {
+    double residual_max;     /* largest |f_i + (J^T mu)_i| over the free
+                                coordinates (the gauge's included), in units
+                                of energy (positions times the longest strut) */
+    double residual_scale;   /* its yardstick (tsg_residual_nodes) */
+    double energy_scale;     /* the energy scale of the stability class */
+    double constraint_max;   /* largest |h_i| (a length; 0 if none) */
+    double nodal_imbalance;  /* largest component of the nodal balance left
+                                by the least-squares strut forces and
+                                reactions (a force) */
+    double nodal_scale;      /* the largest tie tension or nodal load */
+    double reaction_balance; /* |loads + reactions|: the larger of the net
+                                force and the net moment about the nodes'
+                                centroid over the longest strut (a force) */
+    int two_force;           /* 1 if every strut is a two-force member; 0 if
+                                some carries a generalized moment (thesis
+                                joint moments), which the nodal balance leaves
+                                out (its check is then residual_max alone) */
+} tsg_node_check;
+
+/* The verification of a state q of a general model under lv, independent
+   of the solver: (1) the generalized residual (tsg_residual_nodes) plus
+   J^T mu, mu (neq numbers, may be NULL) the least-squares multipliers of
+   the equality constraints that minimise it over the free coordinates
+   (the Lagrangian Pi - mu . h), into f (nq numbers, may be NULL);
+   (2) the nodal balance at the node positions x (3 nnodes, may be NULL):
+   tie tensions and loads at the nodes (a strut's loads split to its nodes
+   by the lever rule), unknowns each rigid strut's axial force
+   strut_force (nstruts, compression positive, may be NULL) and the
+   reactions at the supported components (reaction: 3 nnodes, global
+   frame, 0 on unsupported components; may be NULL), found by least
+   squares (the SVD; the least-norm solution where the struts and supports
+   are statically indeterminate); (3) the reactions' balance with the
+   loads.  TSG_EINVAL for a thesis model, TSG_EDOMAIN if a tie has zero
+   length, TSG_ENOMEM. */
+tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const double *q,
+                            double *f, double *mu, double *x, double *strut_force,
+                            double *reaction, tsg_node_check *check);
+
+/* The stability class of a general model's state: the eigenvalues (eig:
+   up to nq numbers, ascending; *neig their count) of the Hessian of the
+   Lagrangian H + sum (-mu_i) d2h_i (mu: tsg_verify_nodes' multipliers;
+   NULL if neq = 0) in the scaled coordinates (positions over the longest
+   strut: every entry an energy) on the free coordinates, restricted to
+   the constraints' tangent space with the k gauge tangents T (nq x k,
+   tsg_rigid_motion_tangents of tsg_rigid_info.gauge) removed (Z an
+   orthonormal basis of the null space of [J D; T^T D^-1] by the SVD, a
+   singular value counting as zero at rank_tol of the largest), and the
+   class by the unit-invariant zero of tsg_stab_zero(eig_tol, E, ...),
+   E = tsg_residual_nodes' escale.  It does not depend on which
+   coordinates hold the gauge.  TSG_ENOMEM, TSG_ESINGULAR (SVD or
+   eigensolver failed), TSG_EDOMAIN. */
+tsg_status tsg_stability_nodes(const tsg_model *model, const double *lv, const double *q,
+                               const double *mu, const double *T, size_t k, double rank_tol,
+                               double eig_tol, double *eig, size_t *neig,
+                               tsg_stab_class *cls, size_t *index);
+
 #ifdef __cplusplus
 }
 #endif

@@ -367,6 +367,14 @@ static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback o
     if (!out)
         return TSG_EINVAL;
     *out = NULL;
+    if (p && p->model && tsg_model_is_general(p->model)) {
+        if (tsg_model_nfollower(p->model) > 0) {
+            tsg_say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") "
+                                 "has no potential: tsg_path follows it, tsg_solve does not");
+            return TSG_EINVAL;
+        }
+        return tsg_solve_nodes(p, streamed, on_state, user, out, msg, msglen);
+    }
     memset(&run, 0, sizeof run);
     run.p = p;
     run.on_state = on_state;

@@ -129,4 +129,12 @@ tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w,
 tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w,
                                  double lambda);
 
+/* --- src/analysis/solve_nodes.c --- */
+
+/* tsg_solve and tsg_solve_stream (streamed) on a structure of nodes and
+   members (tsg_model_is_general): the same statuses and result. */
+tsg_status tsg_solve_nodes(const tsg_problem *problem, int streamed,
+                           tsg_state_callback on_state, void *user, tsg_result **out,
+                           char *msg, size_t msglen);
+
 #endif /* TSG_SOLVE_IMPL_H */

@@ -145,6 +145,7 @@ static void core_geometry(const tsg_model *m, const tsg_options *o, const solve_
     if (s->E) {
         memcpy(s->lv, w->lv, TSG_LV * n * sizeof *s->lv);
         tsg_model_points(m, w->q, s->E, s->A);
+        tsg_model_node_positions(m, w->q, s->nodes);
     }
     tsg_model_tie_lengths(m, w->q, s->tie_length);
     for (i = 0; i < nt; i++) {
@@ -269,6 +270,7 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
             return TSG_ENOMEM;
         memcpy(s->lv, w->lv, TSG_LV * tsg_model_nstruts(m) * sizeof *s->lv);
         tsg_model_points(m, w->q, s->E, s->A);
+        tsg_model_node_positions(m, w->q, s->nodes);
     }
     st = verify_extra(m, o, w, s, rigid, want);
     if (st != TSG_OK && s->status == TSG_OK) {

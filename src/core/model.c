@@ -326,6 +326,18 @@ void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
     double dir[TIE_LENGTHS_STACK_STRUTS][3];
     const int cached = m->n <= TIE_LENGTHS_STACK_STRUTS;
     size_t i, j;
+    if (m->general) {
+        /* a tie between nodes: each where its owner puts it */
+        for (i = 0; i < m->nties; i++) {
+            const size_t a = m->tie_node[2 * i], c = m->tie_node[2 * i + 1];
+            double p[3], r[3];
+            tsg_model_body_point(m, q, m->node_body[a], m->node_tip[a], p);
+            tsg_model_body_point(m, q, m->node_body[c], m->node_tip[c], r);
+            w[i] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                        (r[2] - p[2]) * (r[2] - p[2]));
+        }
+        return;
+    }
     if (cached)
         for (j = 0; j < m->n; j++)
             tsg_strut_direction(q[TSG_QPS * j + TSG_Q_EPS], q[TSG_QPS * j + TSG_Q_BETA],

@@ -119,4 +119,11 @@ static inline double tsg_body_c(const tsg_model *m, size_t b, int tip)
     return tip ? m->length[b] : 0.0;
 }
 
+/* Per coordinate of q (tsg_model_nq numbers, any model): its scale wt
+   (lmax for a position, 1 for an angle: the D of every scaled Newton
+   matrix and residual) and, unless angle is NULL, 1 where it is an angle
+   (a strut body's eps, beta; the step limit max_angle_step) and 0 where it
+   is a position (max_length_step).  A finalised model. */
+void tsg_model_coord_scales(const tsg_model *m, double lmax, double *wt, unsigned char *angle);
+
 #endif /* TSG_MODEL_IMPL_H */

@@ -549,3 +549,26 @@ void tsg_model_node_positions(const tsg_model *m, const double *q, double *x)
     for (i = 0; i < m->nnodes; i++)
         tsg_model_body_point(m, q, m->node_body[i], m->node_tip[i], x + 3 * i);
 }
+
+void tsg_model_coord_scales(const tsg_model *m, double lmax, double *wt, unsigned char *angle)
+{
+    size_t b, i;
+    if (!m->general) {
+        for (i = 0; i < TSG_QPS * m->n; i++) {
+            wt[i] = tsg_coord_scale(i, lmax);
+            if (angle)
+                angle[i] = (i % TSG_QPS) >= TSG_Q_EPS;
+        }
+        return;
+    }
+    for (b = 0; b < m->nbodies; b++) {
+        const tsg_body *B = &m->bodies[b];
+        const size_t nc = (size_t)B->nbase + (B->strut ? 2 : 0);
+        for (i = 0; i < nc; i++) {
+            const int a = i >= B->nbase;
+            wt[B->off + i] = a ? 1.0 : lmax;
+            if (angle)
+                angle[B->off + i] = (unsigned char)a;
+        }
+    }
+}

@@ -58,6 +58,22 @@ void tsg_problem_start_unloaded(tsg_problem *p)
     p->start = TSG_START_UNLOADED;
 }
 
+tsg_status tsg_problem_start_nodes(tsg_problem *p)
+{
+    if (!p || !tsg_model_is_general(p->model))
+        return TSG_EINVAL;
+    p->start = TSG_START_NODES;
+    return TSG_OK;
+}
+
+tsg_status tsg_problem_start_settle(tsg_problem *p)
+{
+    if (!p || !tsg_model_is_general(p->model))
+        return TSG_EINVAL;
+    p->start = TSG_START_SETTLE;
+    return TSG_OK;
+}
+
 tsg_status tsg_problem_start_q(tsg_problem *p, const double *q)
 {
     size_t n = TSG_QPS * tsg_model_nstruts(p->model), i;
@@ -147,7 +163,7 @@ tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *
                                    size_t msglen)
 {
     const tsg_model *m = p->model;
-    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    const size_t n = tsg_model_nbodies(m), nt = tsg_model_nties(m);
     double *w = malloc((nt > TSG_LV * n ? nt : TSG_LV * n) * sizeof *w);
     size_t i;
     if (!w)

@@ -1,4 +1,5 @@
 /* Results: the verified states of a load path. */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -87,37 +88,67 @@ static tsg_step *free_slot(tsg_result *r)
     return free_one;
 }
 
+/* The sizes of a state's arrays: n struts, nt ties (at least 1), nq
+   coordinates, nb bodies, nf the room of the eigenvalues, nn nodes; for a
+   general model ng = 1 (its strut forces, reactions and multipliers), ne
+   equations. */
+typedef struct {
+    size_t n, ntt, nq, nb, nf, nn, ng, ne;
+} step_dims;
+
+static step_dims dims_of(const tsg_model *m)
+{
+    step_dims d;
+    const size_t nf = tsg_model_nfree(m);
+    d.n = tsg_model_nstruts(m);
+    d.ntt = tsg_model_nties(m) ? tsg_model_nties(m) : 1;
+    d.ng = tsg_model_is_general(m) != 0;
+    d.nq = tsg_model_nq(m);
+    d.nb = tsg_model_nbodies(m);
+    d.nf = d.ng ? d.nq : nf;
+    d.nf = d.nf ? d.nf : 1;
+    d.nn = d.ng ? tsg_model_nnodes(m) : 2 * d.n;
+    d.ne = tsg_model_neq(m);
+    return d;
+}
+
 /* Sizes of a state's block: the doubles that every state keeps, the slack
-   flags padded to a whole number of doubles, then E, A and lv. */
+   flags padded to a whole number of doubles, then E, A, lv and the nodes. */
 static void block_sizes(const tsg_result *r, size_t *keep, size_t *flags, size_t *points)
 {
-    size_t n = tsg_model_nstruts(r->model), nt = tsg_model_nties(r->model);
-    size_t nf = tsg_model_nfree(r->model), ntt = nt ? nt : 1;
-    *keep = TSG_QPS * n + ntt + ntt + 6 * ntt + 3 * n + 3 * n + (nf ? nf : 1) + ntt + n + 2 * n;
+    const step_dims d = dims_of(r->model);
+    const size_t n = d.n, ntt = d.ntt;
+    *keep = d.nq + ntt + ntt + 6 * ntt + 3 * n + 3 * n + d.nf + ntt + n + 2 * n +
+            d.ng * (n + 3 * d.nn + d.ne);
     *flags = (ntt + sizeof(double) - 1) / sizeof(double);
-    *points = 3 * n + 3 * n + TSG_LV * n;
+    *points = 3 * n + 3 * n + TSG_LV * d.nb + 3 * d.nn;
 }
 
 /* Points the arrays of s into its block b (s->q == b). */
 static void block_layout(const tsg_result *r, tsg_step *s, double *b, int with_points)
 {
-    size_t n = tsg_model_nstruts(r->model), nt = tsg_model_nties(r->model);
-    size_t nf = tsg_model_nfree(r->model), ntt = nt ? nt : 1, keep, flags, points;
+    const step_dims d = dims_of(r->model);
+    const size_t n = d.n, ntt = d.ntt;
+    size_t keep, flags, points;
     block_sizes(r, &keep, &flags, &points);
-    s->q = b, b += TSG_QPS * n;
+    s->q = b, b += d.nq;
     s->tie_length = b, b += ntt;
     s->tie_tension = b, b += ntt;
     s->plucker = b, b += 6 * ntt;
     s->reaction_force = b, b += 3 * n;
     s->reaction_moment = b, b += 3 * n;
-    s->eig = b, b += nf ? nf : 1;
+    s->eig = b, b += d.nf;
     s->tie_multiplier = b, b += ntt;
     s->ground_multiplier = b, b += n;
     s->slot_force = b, b += 2 * n;
+    s->strut_force = d.ng ? b : NULL, b += d.ng * n;
+    s->node_reaction = d.ng ? b : NULL, b += d.ng * 3 * d.nn;
+    s->multiplier = d.ng && d.ne ? b : NULL, b += d.ng * d.ne;
     s->slack = (unsigned char *)b, b += flags;
     s->E = with_points ? b : NULL, b += 3 * n;
     s->A = with_points ? b : NULL, b += 3 * n;
-    s->lv = with_points ? b : NULL;
+    s->lv = with_points ? b : NULL, b += TSG_LV * d.nb;
+    s->nodes = with_points ? b : NULL;
 }
 
 static tsg_step *push(tsg_result *r, int with_points)
@@ -133,6 +164,7 @@ static tsg_step *push(tsg_result *r, int with_points)
         return NULL;
     memset(s, 0, sizeof *s);
     block_sizes(r, &keep, &flags, &points);
+    s->nodal_imbalance = s->constraint_max = s->reaction_balance = NAN;
     b = calloc(keep + flags + (with_points ? points : 0), sizeof(double)); /* zeroed */
     if (!b) {
         if (r->streamed)
@@ -250,6 +282,14 @@ size_t tsg_result_ngauge(const tsg_result *r) { return r->ngauge; }
 size_t tsg_result_gauge(const tsg_result *r, size_t i)
 {
     return i < r->ngauge ? r->gauge[i] : SIZE_MAX;
+}
+size_t tsg_result_gauge_modes(const tsg_result *r, double modes[36], double centre[3])
+{
+    if (modes)
+        memcpy(modes, r->gauge_modes, 6 * r->ngauge_modes * sizeof *modes);
+    if (centre)
+        memcpy(centre, r->gauge_centre, sizeof r->gauge_centre);
+    return r->ngauge_modes;
 }
 void tsg_result_timing(const tsg_result *r, double *solve_seconds, double *verify_seconds)
 {

@@ -17,8 +17,10 @@ struct tsg_result {
     tsg_step *steps;
     size_t nsteps, cap;
     unsigned rigid_mask;
-    size_t gauge[3];
+    size_t gauge[6];        /* thesis models up to 3, general ones up to 6 */
     size_t ngauge;
+    size_t ngauge_modes;    /* a general model's gauge modes (tsg_rigid_info) */
+    double gauge_modes[36], gauge_centre[3];
     int has_yin;
     double yin[4];
     double t_solve, t_verify; /* seconds */

@@ -13,6 +13,7 @@
 #include "core/model_impl.h"
 #include "physics/energy_sparse.h"
 #include "tsg_energy.h"
+#include "physics/verify_impl.h"
 #include "tsg_verify.h"
 
 static double dot3(const double *x, const double *y)
@@ -851,10 +852,7 @@ double tsg_stab_zero(double eig_tol, double escale, double vmax, size_t nv)
     return eig_tol * escale + (double)nv * DBL_EPSILON * vmax;
 }
 
-/* Class and index from the counts of negative and zero values among nr
-   eigenvalues or pivots in the metric of the motions, zero as
-   tsg_stab_zero says; the zero count into *nzero if not NULL. */
-static tsg_stab_class classify(const double *v, size_t nr, double eig_tol, double escale,
+tsg_stab_class tsg_stab_classify(const double *v, size_t nr, double eig_tol, double escale,
                                size_t *index, size_t *nzero)
 {
     double big = 0, zero;
@@ -906,7 +904,7 @@ tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const dou
     tsg_motion_congruence(w->Li, w->swap, nr, w->H, w->nq, w->tmp, w->Hf);
     tsg_ldlt_factor(w->Hf, nr, piv);
     tsg_ldlt_pivots(w->Hf, nr, piv, w->tau);
-    *cls = classify(w->tau, nr, eig_tol, escale, index, NULL);
+    *cls = tsg_stab_classify(w->tau, nr, eig_tol, escale, index, NULL);
     return TSG_OK;
 }
 
@@ -1071,7 +1069,7 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
         return TSG_ESINGULAR;
     qsort(eig, nr, sizeof *eig, cmp_double);
     *neig = nr;
-    *cls = classify(eig, nr, eig_tol, escale, index, NULL);
+    *cls = tsg_stab_classify(eig, nr, eig_tol, escale, index, NULL);
     return TSG_OK;
 }
 

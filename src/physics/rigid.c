@@ -1,0 +1,419 @@
+/* Rigid motions of a structure of nodes and members in 3D (tsg_verify.h,
+   docs/solver.md "Rigid motions in 3D"): the six generators (three
+   translations, three rotations about the nodes' centroid) as tangents in
+   q; the admissible ones, which move no held coordinate and no supported
+   component of a node (the null space of those rows, by the SVD); of these
+   the gauge modes, which leave W unchanged (a translation t with
+   F_net . t = 0; a rotation about an axis parallel to every load force
+   when no generalized moment acts); the net force along an admissible
+   translation, for which no equilibrium exists; and the coordinates held
+   to fix the gauge, by complete pivoting on the position rows of the
+   gauge tangents. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/model_impl.h"
+#include "linalg/dense.h"
+#include "tsg_energy.h"
+#include "tsg_verify.h"
+
+static void cross(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double norm3(const double *a)
+{
+    return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+/* The tangent in q of the motion c = (t, w) (6 numbers, scaled: a point at
+   x moves by lmax t + w x (x - centre)) at q, into dq[i * stride] for the
+   tsg_model_nq coordinates i.  A base moves with its point; a strut's
+   direction s = R0 s(eps, beta) turns by w x s, so that d eps =
+   (R0^T (w x s)) . s_eps / cos^2 beta and d beta = (R0^T (w x s)) . s_beta
+   (s_eps and s_beta are orthogonal, of lengths cos beta and 1; eq. 2.36
+   differentiated). */
+static void tangent(const tsg_model *m, const double *q, const double *centre, double lmax,
+                    const double *c, double *dq, size_t stride)
+{
+    size_t b;
+    int k;
+    for (b = 0; b < m->nbodies; b++) {
+        const tsg_body *B = &m->bodies[b];
+        double p[3], r[3], v[3];
+        tsg_model_body_point(m, q, b, 0, p);
+        for (k = 0; k < 3; k++)
+            r[k] = p[k] - centre[k];
+        cross(c + 3, r, v);
+        for (k = 0; k < B->nbase; k++)
+            dq[(B->off + (size_t)k) * stride] = lmax * c[k] + v[k];
+        if (B->strut) {
+            const double e = q[B->off + B->nbase], be = q[B->off + B->nbase + 1];
+            const double *R = B->R0;
+            const double cb = cos(be), sb = sin(be), ce = cos(e), se = sin(e);
+            const double s_e[3] = { 0, -ce * cb, -se * cb };
+            const double s_b[3] = { cb, se * sb, -ce * sb };
+            double s[3], sg[3], ws[3], l[3], de;
+            tsg_strut_direction(e, be, s);
+            for (k = 0; k < 3; k++)
+                sg[k] = R[3 * k] * s[0] + R[3 * k + 1] * s[1] + R[3 * k + 2] * s[2];
+            cross(c + 3, sg, ws);
+            for (k = 0; k < 3; k++) /* R0^T (w x s) */
+                l[k] = R[k] * ws[0] + R[3 + k] * ws[1] + R[6 + k] * ws[2];
+            de = l[0] * s_e[0] + l[1] * s_e[1] + l[2] * s_e[2];
+            dq[(B->off + B->nbase) * stride] = cb * cb > DBL_EPSILON ? de / (cb * cb) : 0;
+            dq[(B->off + B->nbase + 1) * stride] = l[0] * s_b[0] + l[1] * s_b[1] + l[2] * s_b[2];
+        }
+    }
+}
+
+void tsg_rigid_motion_tangents(const tsg_model *m, const double *q, const tsg_rigid_info *ri,
+                               const double *motions, size_t k, double *T)
+{
+    size_t j;
+    for (j = 0; j < k; j++)
+        tangent(m, q, ri->centre, ri->lmax, motions + 6 * j, T + j, k);
+}
+
+/* Householder QR of the r x 6 row-major matrix C in place: its first
+   min(r, 6) rows become R (upper triangular), with the singular values of
+   C (Golub and Van Loan, Algorithm 5.2.1). */
+static void qr_rows(double *C, size_t r)
+{
+    size_t j, i, c;
+    for (j = 0; j < 6 && j < r; j++) {
+        double nrm = 0, v0, beta;
+        for (i = j; i < r; i++)
+            nrm += C[6 * i + j] * C[6 * i + j];
+        nrm = sqrt(nrm);
+        if (!(nrm > 0))
+            continue;
+        v0 = C[6 * j + j] + (C[6 * j + j] >= 0 ? nrm : -nrm);
+        /* v = (v0, C[j+1..r-1][j]); H = I - 2 v v^T / v^T v */
+        beta = v0 * v0;
+        for (i = j + 1; i < r; i++)
+            beta += C[6 * i + j] * C[6 * i + j];
+        for (c = j + 1; c < 6; c++) {
+            double d = v0 * C[6 * j + c];
+            for (i = j + 1; i < r; i++)
+                d += C[6 * i + j] * C[6 * i + c];
+            d *= 2 / beta;
+            C[6 * j + c] -= d * v0;
+            for (i = j + 1; i < r; i++)
+                C[6 * i + c] -= d * C[6 * i + j];
+        }
+        C[6 * j + j] = C[6 * j + j] >= 0 ? -nrm : nrm;
+        for (i = j + 1; i < r; i++)
+            C[6 * i + j] = 0;
+    }
+}
+
+/* The null space of the r x 6 matrix C (destroyed): the right singular
+   vectors of singular values at most tol times the largest and than 1
+   (its rows are dimensionless, of order one), as rows of 6 into basis;
+   returns its dimension. */
+static size_t null_space6(double *C, size_t r, double tol, double *basis)
+{
+    double a[36], v[36], s[6], work[6];
+    size_t i, j, k = 0;
+    qr_rows(C, r);
+    memset(a, 0, sizeof a);
+    memcpy(a, C, 6 * (r < 6 ? r : 6) * sizeof *C);
+    if (tsg_svd(a, 6, 6, v, s, work) != 0)
+        return 0;
+    for (j = 0; j < 6; j++)
+        if (!(s[j] > tol * fmax(1.0, s[0]))) {
+            for (i = 0; i < 6; i++)
+                basis[6 * k + i] = v[6 * i + j];
+            k++;
+        }
+    return k;
+}
+
+/* Appends a row to C (capacity cap rows), unless full. */
+static void add_row(double *C, size_t *r, size_t cap, const double row[6])
+{
+    if (*r < cap)
+        memcpy(C + 6 * (*r)++, row, 6 * sizeof *row);
+}
+
+/* The net force F_net of the loads lv and the largest net force along an
+   admissible translation (the null space of the admissibility rows C, r of
+   them, with no rotation: rows e_4, e_5, e_6 added), into ri. */
+static void free_translation(const tsg_model *m, const double *lv, const double *C, size_t r,
+                             double tol, double *work, tsg_rigid_info *ri)
+{
+    static const double rot[3][6] = { { 0, 0, 0, 1, 0, 0 }, { 0, 0, 0, 0, 1, 0 },
+                                      { 0, 0, 0, 0, 0, 1 } };
+    double tb[36], Fsum = 0;
+    size_t b, j, nt;
+    int k;
+    for (b = 0; b < m->nbodies; b++)
+        for (k = 0; k < 3; k++) {
+            ri->net_force[k] += lv[TSG_LV * b + TSG_LV_F + k];
+            Fsum += fabs(lv[TSG_LV * b + TSG_LV_F + k]);
+        }
+    memcpy(work, C, 6 * r * sizeof *C);
+    memcpy(work + 6 * r, rot, sizeof rot);
+    nt = null_space6(work, r + 3, tol, tb);
+    for (j = 0; j < nt; j++) {
+        const double *t = tb + 6 * j;
+        const double f = ri->net_force[0] * t[0] + ri->net_force[1] * t[1] +
+                         ri->net_force[2] * t[2];
+        if (fabs(f) > fabs(ri->free_force)) {
+            ri->free_force = f / norm3(t);
+            for (k = 0; k < 3; k++)
+                ri->free_dir[k] = t[k] / norm3(t);
+        }
+    }
+    /* against the loads' rounding bound, or tol of their sum */
+    ri->unbalanced =
+        fabs(ri->free_force) > fmax(tol, (double)(m->nbodies + 1) * DBL_EPSILON) * Fsum;
+}
+
+/* The rows of the symmetries of W into S (at most 4 rows of 6):
+   F_net . t = 0 where F_net is not zero; w parallel to d where every force
+   (each body's F and its lever sum G, over lmax) is parallel to d and no
+   generalized moment acts; w = 0 otherwise.  Returns their number. */
+static size_t symmetry_rows(const tsg_model *m, const double *lv, double tol,
+                            const tsg_rigid_info *ri, double *S)
+{
+    double big = 0, dir[3] = { 0, 0, 1 }, Fsum = 0;
+    size_t b, ns = 0;
+    int k, c, parallel = 1, moments = 0, any = 0;
+    for (b = 0; b < m->nbodies; b++) {
+        const double *v = lv + TSG_LV * b;
+        if (v[TSG_LV_MEPS] != 0 || v[TSG_LV_MBETA] != 0)
+            moments = 1;
+        for (k = 0; k < 2; k++) {
+            const double *f = v + (k ? TSG_LV_G : TSG_LV_F);
+            const double nf = norm3(f) / (k ? ri->lmax : 1);
+            Fsum += k ? 0 : fabs(f[0]) + fabs(f[1]) + fabs(f[2]);
+            if (nf > big) {
+                big = nf;
+                for (c = 0; c < 3; c++)
+                    dir[c] = f[c] / norm3(f);
+            }
+        }
+    }
+    for (b = 0; b < m->nbodies && big > 0; b++)
+        for (k = 0; k < 2; k++) {
+            const double *f = lv + TSG_LV * b + (k ? TSG_LV_G : TSG_LV_F);
+            double cr[3];
+            cross(f, dir, cr);
+            any |= norm3(f) > 0;
+            if (norm3(cr) / (k ? ri->lmax : 1) > tol * big)
+                parallel = 0;
+        }
+    memset(S, 0, 24 * sizeof *S);
+    if (norm3(ri->net_force) > tol * Fsum) {
+        for (k = 0; k < 3; k++)
+            S[k] = ri->net_force[k] / norm3(ri->net_force);
+        ns++;
+    }
+    if (moments || !parallel) {
+        for (k = 0; k < 3; k++)
+            S[6 * ns++ + 3 + k] = 1;
+    } else if (any) {
+        /* w normal to two axes normal to dir */
+        double a[3] = { 0, 0, 0 }, e1[3], e2[3], n1;
+        a[fabs(dir[0]) < 0.6 ? 0 : fabs(dir[1]) < 0.6 ? 1 : 2] = 1;
+        cross(dir, a, e1);
+        n1 = norm3(e1);
+        for (k = 0; k < 3; k++)
+            e1[k] /= n1;
+        cross(dir, e1, e2);
+        for (k = 0; k < 3; k++) {
+            S[6 * ns + 3 + k] = e1[k];
+            S[6 * (ns + 1) + 3 + k] = e2[k];
+        }
+        ns += 2;
+    }
+    return ns;
+}
+
+tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double *q, double tol,
+                             tsg_rigid_info *ri)
+{
+    static const double unit[36] = { 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
+                                     0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1 };
+    size_t nq, nn, cap, r = 0, i, j;
+    unsigned char *held = NULL;
+    double *C = NULL, *W = NULL, *T = NULL, *x = NULL, *wt = NULL;
+    int k;
+    tsg_status st = TSG_ENOMEM;
+    memset(ri, 0, sizeof *ri);
+    if (!m || !m->general || !m->finalised)
+        return TSG_EINVAL;
+    nq = m->nq, nn = m->nnodes;
+    ri->lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    cap = nq + 3 * nn;
+    held = malloc(nq ? nq : 1);
+    C = malloc((6 * cap + 6) * sizeof *C);
+    W = malloc((6 * cap + 60) * sizeof *W);
+    T = malloc((6 * nq + 1) * sizeof *T);
+    x = malloc((3 * nn + 1) * sizeof *x);
+    wt = malloc((nq + 1) * sizeof *wt);
+    if (!held || !C || !W || !T || !x || !wt)
+        goto out;
+    tsg_model_node_positions(m, q, x);
+    for (i = 0; i < nn; i++)
+        for (k = 0; k < 3; k++)
+            ri->centre[k] += x[3 * i + k] / (double)nn;
+    /* the admissibility rows, dimensionless: each held coordinate's
+       tangent row over its scale, each supported node component's velocity
+       over lmax, v_k = lmax t_k + w . (r x e_k) */
+    tsg_model_coord_scales(m, ri->lmax, wt, NULL);
+    tsg_rigid_motion_tangents(m, q, ri, unit, 6, T);
+    tsg_model_held(m, held);
+    for (i = 0; i < nq; i++)
+        if (held[i]) {
+            double row[6];
+            for (k = 0; k < 6; k++)
+                row[k] = T[6 * i + k] / wt[i];
+            add_row(C, &r, cap, row);
+        }
+    for (i = 0; i < nn; i++)
+        for (k = 0; k < 3; k++)
+            if (m->support[i] & (1u << k)) {
+                double row[6] = { 0, 0, 0, 0, 0, 0 }, rr[3], e[3] = { 0, 0, 0 }, rx[3];
+                int c;
+                for (c = 0; c < 3; c++)
+                    rr[c] = x[3 * i + c] - ri->centre[c];
+                e[k] = 1;
+                cross(rr, e, rx);
+                row[k] = 1;
+                for (c = 0; c < 3; c++)
+                    row[3 + c] = rx[c] / ri->lmax;
+                add_row(C, &r, cap, row);
+            }
+    free_translation(m, lv, C, r, tol, W, ri);
+    memcpy(W, C, 6 * r * sizeof *C);
+    ri->nadm = null_space6(W, r, tol, ri->admissible);
+    /* the gauge modes: the admissible motions that are symmetries of W,
+       the null space of the admissible ones' complement stacked on the
+       symmetry rows */
+    {
+        double A[36], G[60];
+        size_t rg;
+        memcpy(A, ri->admissible, 6 * ri->nadm * sizeof *A);
+        rg = null_space6(A, ri->nadm, tol, G);
+        rg += symmetry_rows(m, lv, tol, ri, G + 6 * rg);
+        ri->ngauge = null_space6(G, rg, tol, ri->gauge);
+    }
+    (void)j;
+    st = TSG_OK;
+out:
+    free(held), free(C), free(W), free(T), free(x), free(wt);
+    return st;
+}
+
+/* Complete pivoting on rows `rows` (nr of them) of the nq x k matrix T
+   (copied into A, nr x k): the chosen rows into pick (their indices into
+   q), the pivots' product into *det.  Returns the number of pivots above
+   tol times the largest entry. */
+static size_t pivot(const double *T, size_t k, const size_t *rows, size_t nr, double tol,
+                    size_t *pick, double *A, double *det)
+{
+    double big = 0;
+    size_t g, i, j;
+    unsigned char *used = (unsigned char *)(A + nr * k);
+    for (i = 0; i < nr; i++) {
+        used[i] = 0;
+        for (j = 0; j < k; j++) {
+            A[i * k + j] = T[rows[i] * k + j];
+            big = fmax(big, fabs(A[i * k + j]));
+        }
+    }
+    *det = 1;
+    for (g = 0; g < k; g++) {
+        double best = 0;
+        size_t bi = 0, bj = 0, c;
+        for (i = 0; i < nr; i++)
+            if (!used[i])
+                for (j = g; j < k; j++)
+                    if (fabs(A[i * k + j]) > best)
+                        best = fabs(A[i * k + j]), bi = i, bj = j;
+        if (!(best > tol * big))
+            return g;
+        /* the column to position g */
+        for (i = 0; i < nr; i++) {
+            double t = A[i * k + g];
+            A[i * k + g] = A[i * k + bj];
+            A[i * k + bj] = t;
+        }
+        used[bi] = 1;
+        pick[g] = rows[bi];
+        *det *= A[bi * k + g];
+        for (i = 0; i < nr; i++)
+            if (!used[i]) {
+                const double f = A[i * k + g] / A[bi * k + g];
+                for (c = g; c < k; c++)
+                    A[i * k + c] -= f * A[bi * k + c];
+            }
+    }
+    return k;
+}
+
+/* The free position coordinates' rows of the gauge tangents, scaled. */
+static size_t gauge_rows(const tsg_model *m, size_t nq, double lmax, double *wt,
+                         unsigned char *angle, unsigned char *held, size_t *rows)
+{
+    size_t i, nr = 0;
+    tsg_model_coord_scales(m, lmax, wt, angle);
+    tsg_model_held(m, held);
+    for (i = 0; i < nq; i++)
+        if (!held[i] && !angle[i])
+            rows[nr++] = i;
+    return nr;
+}
+
+size_t tsg_rigid_gauge_nodes(const tsg_model *m, const double *q, const tsg_rigid_info *ri,
+                             double tol, size_t *gauge, double *quality, const size_t *current,
+                             size_t ncurrent)
+{
+    const size_t nq = tsg_model_nq(m), k = ri->ngauge;
+    double *T = malloc((nq * k + 1) * sizeof *T);
+    double *A = malloc((nq * k + nq + 1) * sizeof *A), *wt = malloc((nq ? nq : 1) * sizeof *wt);
+    unsigned char *angle = malloc(nq ? nq : 1), *held = malloc(nq ? nq : 1);
+    size_t *rows = malloc((nq ? nq : 1) * sizeof *rows), ng = 0, nr, i, j, tmp[6];
+    double det = 0, detc = 0;
+    if (quality)
+        *quality = 0;
+    if (!T || !A || !wt || !angle || !held || !rows || k == 0) {
+        if (quality && k == 0)
+            *quality = 1;
+        goto out;
+    }
+    tsg_rigid_motion_tangents(m, q, ri, ri->gauge, k, T);
+    nr = gauge_rows(m, nq, ri->lmax, wt, angle, held, rows);
+    for (i = 0; i < nq; i++)
+        for (j = 0; j < k; j++)
+            T[i * k + j] /= wt[i];
+    ng = pivot(T, k, rows, nr, tol, gauge, A, &det);
+    if (ng < k) {
+        ng = 0;
+        goto out;
+    }
+    if (current && ncurrent == k) {
+        if (pivot(T, k, current, k, 0, tmp, A, &detc) < k)
+            detc = 0;
+        if (quality)
+            *quality = fabs(det) > 0 ? fmin(1.0, fabs(detc) / fabs(det)) : 0;
+    }
+    /* increasing order */
+    for (i = 1; i < ng; i++)
+        for (j = i; j > 0 && gauge[j - 1] > gauge[j]; j--) {
+            size_t t = gauge[j];
+            gauge[j] = gauge[j - 1];
+            gauge[j - 1] = t;
+        }
+out:
+    free(T), free(A), free(wt), free(angle), free(held), free(rows);
+    return ng;
+}

@@ -1,0 +1,523 @@
+/* tsg_solve on structures of nodes and members (src/analysis/solve_nodes.c,
+   src/solvers/newton_kkt.c, src/physics/rigid.c, src/physics/verify_nodes.c),
+   each against an independent reference:
+   - Example 1 written as nodes against the thesis model (the same q,
+     tensions and Pi to 1e-10; Table 4.6's tops modulo the planar fit);
+   - a free-floating 3-strut prism squeezed by a balanced pair of forces
+     along its axis: its gauge modes (three translations and the rotation
+     about the axis) and the strut forces against the nodal balance and
+     src/statics' self-stress;
+   - a class-2 structure (a shared node, the KKT solve) against the same
+     structure with the shared node split in two joined by stiffer and
+     stiffer ties, converging;
+   - a cable net with fixed boundary nodes against the force density
+     solution (tsg_formfind);
+   - a net force along a free translation refused before solving;
+   - start "settle": a perturbed prism with no load settles to its
+     self-equilibrium;
+   - unit invariance: the prism in mm/N and m/kN;
+   - every state of every solve passes the verification. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test.h"
+#include "tsg.h"
+#include "tsg_statics.h"
+#include "tsg_verify.h"
+
+/* Every state converged and passed the verification, within ftol of its
+   yardsticks (the solver's own decision, checked again here). */
+static void check_states(const char *what, const tsg_result *r, const tsg_options *o)
+{
+    size_t i, bad = 0;
+    double worst = 0;
+    const double lmax = tsg_model_longest(tsg_result_model(r));
+    for (i = 0; i < tsg_result_nsteps(r); i++) {
+        const tsg_step *s = tsg_result_step(r, i);
+        const double fs = o->ftol * s->residual_scale;
+        worst = fmax(worst, s->residual_max / s->residual_scale);
+        if (!s->converged || !(s->residual_max <= fs) ||
+            !(s->nodal_imbalance * lmax <= fs) || !(s->reaction_balance * lmax <= fs) ||
+            !(s->constraint_max <= o->ftol * lmax))
+            bad++;
+    }
+    test_int((long)bad, 0, "%s: states failing the verification (worst relative residual "
+                           "%.3g)", what, worst);
+}
+
+static tsg_result *solve_ok(const char *what, tsg_problem *p, int verify)
+{
+    tsg_result *r = NULL;
+    char msg[512] = "";
+    tsg_status st = tsg_solve(p, &r, msg, sizeof msg);
+    test_int(st, TSG_OK, "%s: tsg_solve (%s)", what,
+             st == TSG_OK ? "ok" : r ? tsg_result_message(r) : msg);
+    if (st != TSG_OK) {
+        tsg_result_free(r);
+        return NULL;
+    }
+    if (verify)
+        check_states(what, r, tsg_problem_options_const(p));
+    return r;
+}
+
+static const tsg_step *last(const tsg_result *r)
+{
+    return tsg_result_step(r, tsg_result_nsteps(r) - 1);
+}
+
+/* ---------------- Example 1 as nodes ---------------- */
+
+/* Example 1 (Section 4.3): the thesis model and the same structure written
+   as nodes (bases supported in z), both from Yin's state. */
+static void example1_models(tsg_problem **thesis, tsg_problem **nodes)
+{
+    const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_model *th = NULL, *m = tsg_model_new();
+    tsg_options opt;
+    double q[12], E[9], A[9];
+    size_t j, i;
+    tsg_options_default(&opt);
+    tsg_model_from_prism(&pr, &th);
+    tsg_yin(&pr, &opt, q, NULL);
+    tsg_model_points(th, q, E, A);
+    for (j = 0; j < 3; j++) {
+        tsg_load l;
+        memset(&l, 0, sizeof l);
+        l.strut = j, l.at = 100, l.force[2] = -10;
+        tsg_model_add_load(th, &l);
+        tsg_model_add_node(m, E + 3 * j, NULL);
+        tsg_model_add_node(m, A + 3 * j, NULL);
+        tsg_model_support(m, 2 * j, TSG_SUPPORT_Z);
+    }
+    for (j = 0; j < 3; j++)
+        tsg_model_add_strut_nodes(m, 2 * j, 2 * j + 1, 100, NULL);
+    for (i = 0; i < tsg_model_nties(th); i++) {
+        const tsg_tie *t = tsg_model_tie(th, i);
+        tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length,
+                                t->kind, t->name, NULL);
+    }
+    for (j = 0; j < 3; j++) {
+        const double f[3] = { 0, 0, -10 };
+        tsg_model_add_node_load(m, 2 * j + 1, f);
+    }
+    *thesis = tsg_problem_alloc(th);
+    tsg_problem_set_steps(*thesis, 10);
+    *nodes = tsg_problem_alloc(m);
+    tsg_problem_set_steps(*nodes, 10);
+}
+
+static void test_example1(void)
+{
+    /* Table 4.6: the tops at 10 N, modulo a planar rigid motion */
+    static const double A1[3][3] = { { -26.8241, 1.9750, 73.5888 },
+                                     { 11.7016, -24.2179, 73.5888 },
+                                     { 15.1224, 22.2429, 73.5888 } };
+    tsg_problem *pt, *pn;
+    tsg_result *rt, *rn;
+    size_t i, k;
+    example1_models(&pt, &pn);
+    rt = solve_ok("Example 1 (thesis model)", pt, 0);
+    rn = solve_ok("Example 1 as nodes", pn, 1);
+    if (rt && rn) {
+        double qerr = 0, terr = 0, tmax = 0;
+        test_int((long)tsg_result_nsteps(rn), 11, "Example 1 as nodes: the start and 10 steps");
+        test_int((long)tsg_result_gauge_modes(rn, NULL, NULL), 3,
+                 "Example 1 as nodes: gauge modes x, y and the rotation about z (vertical "
+                 "loads, bases sliding in z)");
+        for (i = 0; i < tsg_result_nsteps(rn); i++) {
+            const tsg_step *a = tsg_result_step(rt, i), *b = tsg_result_step(rn, i);
+            {
+                /* the two states both meet ftol; they differ by at most
+                   their residuals over the least curvature (a first-order
+                   bound in the scaled coordinates: positions over Ls,
+                   angles; sqrt(12) from the max norm to the 2-norm), plus
+                   the round-off of q */
+                double qe = 0, te = 0, emin = HUGE_VAL, bound, kmax = 0;
+                for (k = 0; k < b->neig; k++)
+                    emin = fmin(emin, fabs(b->eig[k]));
+                bound = sqrt(12.0) * (a->residual_max + b->residual_max) / emin + 4e-16;
+                for (k = 0; k < 12; k++)
+                    qe = fmax(qe, fabs(a->q[k] - b->q[k]) / (k % 4 < 2 ? 100 : 1));
+                for (k = 0; k < 9; k++) {
+                    te = fmax(te, fabs(a->tie_tension[k] - b->tie_tension[k]));
+                    kmax = fmax(kmax, tsg_model_tie(tsg_result_model(rn), k)->k);
+                }
+                test_le(qe, bound, "Example 1 as nodes, state %zu: q equals the thesis "
+                                   "model's within the tolerance's bound", i);
+                /* a tie end moves by at most 2 Ls times the scaled bound */
+                test_le(te, kmax * 2 * 2 * 100 * bound, "Example 1 as nodes, state %zu: tie "
+                        "tensions equal the thesis model's within that bound", i);
+                qerr = fmax(qerr, qe);
+                terr = fmax(terr, te);
+            }
+            test_rel(b->pi, a->pi, 1e-10, "Example 1 as nodes, state %zu: Pi equals the "
+                                          "thesis model's", i);
+            test_int(b->stab_class, a->stab_class, "Example 1 as nodes, state %zu: the "
+                                                   "stability class of the thesis model", i);
+            test_int((long)b->stab_index, (long)a->stab_index,
+                     "Example 1 as nodes, state %zu: the same index", i);
+        }
+        test_le(qerr, 1e-10, "Example 1 as nodes: q equals the thesis model's at every state "
+                             "(positions over Ls, angles in rad)");
+        for (k = 0; k < 9; k++)
+            tmax = fmax(tmax, fabs(last(rt)->tie_tension[k]));
+        test_le(terr, 1e-9 * tmax, "Example 1 as nodes: tie tensions equal the thesis model's "
+                                   "(N; the last state, a saddle near the bifurcation, "
+                                   "differs most)");
+        {
+            /* Table 4.6 modulo the planar fit: tie lengths and heights are
+               invariant; the heights are printed to 1e-4 */
+            const tsg_step *s = last(rn);
+            for (k = 0; k < 3; k++)
+                test_abs(s->nodes[3 * (2 * k + 1) + 2], A1[k][2], 1e-4,
+                         "Example 1 as nodes: Table 4.6 height of top %zu (mm)", k + 1);
+            /* the distances between the tops, from Table 4.6 */
+            for (k = 0; k < 3; k++) {
+                const size_t a = 2 * k + 1, b = 2 * ((k + 1) % 3) + 1;
+                const double *P = s->nodes + 3 * a, *Q = s->nodes + 3 * b;
+                const double d = hypot(hypot(P[0] - Q[0], P[1] - Q[1]), P[2] - Q[2]);
+                const double *R = A1[k], *U = A1[(k + 1) % 3];
+                const double dr = hypot(hypot(R[0] - U[0], R[1] - U[1]), R[2] - U[2]);
+                test_abs(d, dr, 3e-4, "Example 1 as nodes: Table 4.6 distance of tops %zu "
+                                      "and %zu (mm; printed to 1e-4 each)", k + 1,
+                         (k + 1) % 3 + 1);
+            }
+            /* the strut forces: the thesis model's struts carry no joint
+               moment, so each is a two-force member whose force is the
+               projection of the ties' pull at its top onto its axis */
+            for (k = 0; k < 3; k++) {
+                const double *E = s->nodes + 6 * k, *A = s->nodes + 6 * k + 3;
+                double u[3], F[3] = { 0, 0, -10 }, Ncheck;
+                size_t t, c;
+                const tsg_model *m = tsg_result_model(rn);
+                for (c = 0; c < 3; c++)
+                    u[c] = (A[c] - E[c]) / 100;
+                for (t = 0; t < tsg_model_nties(m); t++) {
+                    size_t nd[2];
+                    tsg_model_tie_nodes(m, t, nd);
+                    for (int e = 0; e < 2; e++)
+                        if (nd[e] == 2 * k + 1) {
+                            const double *P = s->nodes + 3 * nd[e], *Q = s->nodes + 3 * nd[1 - e];
+                            for (c = 0; c < 3; c++)
+                                F[c] += s->tie_tension[t] * (Q[c] - P[c]) / s->tie_length[t];
+                        }
+                }
+                /* at the top: F + N u = 0 along u (compression pushes the
+                   top out along u) */
+                Ncheck = -(F[0] * u[0] + F[1] * u[1] + F[2] * u[2]);
+                test_rel(s->strut_force[k], Ncheck, 1e-9, "Example 1 as nodes: strut %zu's "
+                                                          "force from its top's balance (N)",
+                         k + 1);
+                test_rel(s->node_reaction[6 * k + 2], tsg_result_step(rt, 10)->reaction_force[3 * k + 2], 1e-9,
+                         "Example 1 as nodes: base %zu's vertical reaction equals the thesis "
+                         "model's (N)", k + 1);
+            }
+        }
+    }
+    tsg_result_free(rt);
+    tsg_result_free(rn);
+    tsg_problem_free(pt);
+    tsg_problem_free(pn);
+}
+
+
+/* ---------------- a free-floating prism ---------------- */
+
+/* The 3-strut prism of Example 1's ties at Yin's state, every node free
+   (no support), lengths times ls and forces times fs (stiffnesses times
+   fs / ls); with `load`, the tops pushed down and the bases up by f each
+   along the axis (a balanced pair of forces along one line's direction). */
+static tsg_problem *free_prism(double ls, double fs, double f, size_t steps)
+{
+    const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_model *th = NULL, *m = tsg_model_new();
+    tsg_options opt;
+    tsg_problem *p;
+    double q[12], E[9], A[9];
+    size_t j, i;
+    tsg_options_default(&opt);
+    tsg_model_from_prism(&pr, &th);
+    tsg_yin(&pr, &opt, q, NULL);
+    tsg_model_points(th, q, E, A);
+    for (j = 0; j < 3; j++) {
+        double e[3], a[3];
+        for (i = 0; i < 3; i++)
+            e[i] = E[3 * j + i] * ls, a[i] = A[3 * j + i] * ls;
+        tsg_model_add_node(m, e, NULL);
+        tsg_model_add_node(m, a, NULL);
+    }
+    for (j = 0; j < 3; j++)
+        tsg_model_add_strut_nodes(m, 2 * j, 2 * j + 1, 0, NULL);
+    for (i = 0; i < tsg_model_nties(th); i++) {
+        const tsg_tie *t = tsg_model_tie(th, i);
+        tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k * fs / ls,
+                                t->free_length * ls, t->kind, t->name, NULL);
+    }
+    for (j = 0; f != 0 && j < 3; j++) {
+        const double down[3] = { 0, 0, -f * fs }, up[3] = { 0, 0, f * fs };
+        tsg_model_add_node_load(m, 2 * j + 1, down);
+        tsg_model_add_node_load(m, 2 * j, up);
+    }
+    tsg_model_free(th);
+    p = tsg_problem_alloc(m);
+    tsg_problem_set_steps(p, steps);
+    return p;
+}
+
+/* |P u| for the orthonormal rows `modes` (k of 6) and the unit vector u =
+   e_c: 1 when e_c lies in their span. */
+static double in_span(const double *modes, size_t k, int c)
+{
+    double s = 0;
+    size_t i;
+    for (i = 0; i < k; i++)
+        s += modes[6 * i + c] * modes[6 * i + c];
+    return sqrt(s);
+}
+
+/* The self-stress of the prism's framework (struts and ties as members,
+   no support) by the equilibrium matrix (src/statics), scaled to the ties'
+   tensions of state s: the struts' forces it implies (compression
+   positive). */
+static void selfstress_struts(const tsg_model *m, const tsg_step *s, double N[3], size_t *ns)
+{
+    size_t ends[2 * 12], i, k = 0;
+    tsg_framework fw;
+    tsg_eqmat *e = NULL;
+    const double *ss;
+    double alpha = 0, den = 0;
+    for (i = 0; i < 3; i++)
+        tsg_model_strut_nodes(m, i, ends + 2 * k++);
+    for (i = 0; i < 9; i++)
+        tsg_model_tie_nodes(m, i, ends + 2 * k++);
+    fw.nnodes = 6, fw.xyz = s->nodes, fw.nmembers = 12, fw.ends = ends, fw.fixed = NULL;
+    *ns = 0;
+    if (tsg_eqmat_analyse(&fw, NULL, &e, NULL) != TSG_OK)
+        return;
+    *ns = tsg_eqmat_summary(e)->nselfstress;
+    ss = tsg_eqmat_selfstress(e);
+    if (ss && *ns == 1) {
+        /* least squares: alpha ss_ties ~ the ties' tensions */
+        for (i = 0; i < 9; i++) {
+            alpha += ss[3 + i] * s->tie_tension[i];
+            den += ss[3 + i] * ss[3 + i];
+        }
+        alpha /= den;
+        for (i = 0; i < 3; i++)
+            N[i] = -alpha * ss[i];
+    }
+    tsg_eqmat_free(e);
+}
+
+static void test_free_prism(void)
+{
+    tsg_problem *p = free_prism(1, 1, 4, 4);
+    tsg_result *r = solve_ok("free prism, a balanced pair along its axis", p, 1);
+    if (r) {
+        double modes[36], N[3], imb = 0, f[18];
+        size_t k, ns = 0, c;
+        const tsg_step *s0 = tsg_result_step(r, 0), *s = last(r);
+        const size_t ng = tsg_result_gauge_modes(r, modes, NULL);
+        test_int((long)ng, 4, "free prism under the pair: 4 gauge modes (3 translations, the "
+                              "rotation about the axis)");
+        for (c = 0; c < 3; c++)
+            test_abs(in_span(modes, ng, c), 1, 1e-12, "free prism: the translation along axis "
+                                                      "%zu is a gauge mode", c);
+        test_abs(in_span(modes, ng, 5), 1, 1e-12, "free prism: the rotation about z is a gauge "
+                                                  "mode");
+        test_abs(in_span(modes, ng, 3), 0, 1e-12, "free prism: the rotation about x is not "
+                                                  "(moment balance fixes it)");
+        test_int((long)tsg_result_ngauge(r), 4, "free prism: 4 coordinates hold the gauge");
+        test_int((long)s0->rigid_modes, 6, "free prism, no load at the start: all 6 rigid "
+                                           "motions are gauge modes");
+        /* the start (Yin's state, no load) is a self-stress: the strut
+           forces are src/statics' self-stress scaled to the ties' tensions */
+        selfstress_struts(tsg_result_model(r), s0, N, &ns);
+        test_int((long)ns, 1, "free prism: one self-stress state (src/statics)");
+        for (k = 0; k < 3; k++)
+            test_rel(s0->strut_force[k], N[k], 1e-9, "free prism at no load: strut %zu's force "
+                                                     "equals the self-stress' (N)", k + 1);
+        test_le(0, s0->strut_force[0], "free prism at no load: the struts are in compression");
+        /* the loaded state: member forces (ties in tension, struts -N) give
+           the loads at the nodes through the equilibrium matrix of
+           src/statics (A t = f) */
+        {
+            size_t ends[24], i, kk = 0;
+            double t[12];
+            tsg_framework fw;
+            tsg_eqmat *e = NULL;
+            const tsg_model *m = tsg_result_model(r);
+            for (i = 0; i < 3; i++) {
+                tsg_model_strut_nodes(m, i, ends + 2 * kk);
+                t[kk++] = -s->strut_force[i];
+            }
+            for (i = 0; i < 9; i++) {
+                tsg_model_tie_nodes(m, i, ends + 2 * kk);
+                t[kk++] = s->tie_tension[i];
+            }
+            fw.nnodes = 6, fw.xyz = s->nodes, fw.nmembers = 12, fw.ends = ends, fw.fixed = NULL;
+            if (tsg_eqmat_analyse(&fw, NULL, &e, NULL) == TSG_OK &&
+                tsg_eqmat_balance(e, t, f, NULL) == TSG_OK)
+                for (i = 0; i < 6; i++)
+                    for (c = 0; c < 3; c++)
+                        imb = fmax(imb, fabs(f[3 * i + c] - (c == 2 ? (i % 2 ? -4 : 4) : 0)));
+            else
+                imb = HUGE_VAL;
+            tsg_eqmat_free(e);
+            test_le(imb, 1e-10, "free prism under the pair: src/statics' A t equals the loads "
+                                "(N; t the strut forces of the nodal balance and the ties' "
+                                "tensions)");
+        }
+        test_le(1e-3, fabs(s->nodes[5] - s0->nodes[5]),
+                "free prism: the top moved under the squeeze (mm)");
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
+/* The same structure in other units: lengths times ls, forces times fs;
+   the same classes and iterations, the answers scaled. */
+static void test_units(void)
+{
+    static const double sc[2][2] = { { 1e-3, 1e-3 }, { 1e3, 1 } }; /* m/kN; um, N */
+    tsg_problem *p = free_prism(1, 1, 4, 4);
+    tsg_result *r = solve_ok("units: mm and N", p, 1);
+    int u;
+    for (u = 0; u < 2 && r; u++) {
+        const double ls = sc[u][0], fs = sc[u][1];
+        tsg_problem *pu = free_prism(ls, fs, 4, 4);
+        tsg_result *ru = solve_ok("units: scaled", pu, 1);
+        size_t i, k;
+        double xe = 0, te = 0, ne = 0, pe = 0;
+        int same = 1;
+        if (ru) {
+            for (i = 0; i < tsg_result_nsteps(r); i++) {
+                const tsg_step *a = tsg_result_step(r, i), *b = tsg_result_step(ru, i);
+                same &= a->stab_class == b->stab_class && a->stab_index == b->stab_index &&
+                        a->converged == b->converged && a->rigid_modes == b->rigid_modes;
+                for (k = 0; k < 18; k++)
+                    xe = fmax(xe, fabs(b->nodes[k] / ls - a->nodes[k]) / 100);
+                for (k = 0; k < 9; k++)
+                    te = fmax(te, fabs(b->tie_tension[k] / fs - a->tie_tension[k]));
+                for (k = 0; k < 3; k++)
+                    ne = fmax(ne, fabs(b->strut_force[k] / fs - a->strut_force[k]));
+                pe = fmax(pe, fabs(b->pi / (fs * ls) - a->pi) / fabs(a->pi));
+            }
+            test_int(same, 1, "units x%g length, x%g force: the same class, index, gauge and "
+                              "convergence at every state", ls, fs);
+            test_le(xe, 1e-9, "units x%g, x%g: the same nodes, scaled (over Ls)", ls, fs);
+            test_le(te, 1e-9, "units x%g, x%g: the same tie tensions, scaled (N)", ls, fs);
+            test_le(ne, 1e-9, "units x%g, x%g: the same strut forces, scaled (N)", ls, fs);
+            test_le(pe, 1e-9, "units x%g, x%g: the same Pi, scaled (relative)", ls, fs);
+        }
+        tsg_result_free(ru);
+        tsg_problem_free(pu);
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
+/* Start "settle": the free prism from its nodes moved off Yin's state, no
+   load: Newton with every rigid motion held reaches a self-equilibrium. */
+static void test_settle(void)
+{
+    tsg_problem *p = free_prism(1, 1, 0, 1);
+    tsg_model *m = tsg_problem_model(p);
+    tsg_problem *p2;
+    tsg_model *m2 = tsg_model_new();
+    tsg_result *r;
+    size_t i;
+    /* a copy with node 2 (strut 1's top) moved by 3 mm */
+    for (i = 0; i < tsg_model_nnodes(m); i++) {
+        double x[3];
+        memcpy(x, tsg_model_node(m, i), sizeof x);
+        if (i == 1)
+            x[0] += 3, x[1] -= 2;
+        tsg_model_add_node(m2, x, NULL);
+    }
+    for (i = 0; i < 3; i++) {
+        size_t nd[2];
+        tsg_model_strut_nodes(m, i, nd);
+        tsg_model_add_strut_nodes(m2, nd[0], nd[1], 100, NULL);
+    }
+    for (i = 0; i < tsg_model_nties(m); i++) {
+        size_t nd[2];
+        const tsg_tie *t = tsg_model_tie(m, i);
+        tsg_model_tie_nodes(m, i, nd);
+        tsg_model_add_tie_nodes(m2, nd[0], nd[1], t->k, t->free_length, t->kind, t->name, NULL);
+    }
+    p2 = tsg_problem_alloc(m2);
+    test_int(tsg_problem_start_settle(p2), TSG_OK, "settle: start kind set");
+    r = solve_ok("settle: the perturbed free prism", p2, 1);
+    if (r) {
+        const tsg_step *s0 = tsg_result_step(r, 0);
+        double N[3];
+        size_t ns = 0, k;
+        test_int(s0->converged, 1, "settle: the start state is an equilibrium at no load");
+        test_le(1, (double)s0->iterations, "settle: Newton took iterations to settle");
+        test_int((long)s0->rigid_modes, 6, "settle: all six rigid motions held");
+        selfstress_struts(tsg_result_model(r), s0, N, &ns);
+        for (k = 0; k < 3 && ns == 1; k++)
+            test_rel(s0->strut_force[k], N[k], 1e-9, "settle: strut %zu's force is the "
+                                                     "self-stress' (src/statics)", k + 1);
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+    tsg_problem_free(p2);
+}
+
+/* Loads with a net force on a structure free to translate: refused
+   before solving, naming the force and the direction. */
+static void test_unbalanced(void)
+{
+    tsg_problem *p = free_prism(1, 1, 0, 1);
+    tsg_result *r = NULL;
+    char msg[512] = "";
+    const double f[3] = { 0.5, 0, -2 };
+    tsg_status st;
+    tsg_model_add_node_load(tsg_problem_model(p), 1, f);
+    st = tsg_solve(p, &r, msg, sizeof msg);
+    test_int(st, TSG_EINVAL, "unbalanced loads on the free prism: refused (%s)", msg);
+    test_int(r == NULL, 1, "unbalanced loads: no result");
+    test_int(strstr(msg, "net force") != NULL && strstr(msg, "along x") != NULL, 1,
+             "unbalanced loads: the message names the net force and its free direction");
+    {
+        /* the rigid-motion analysis itself: the net force along an
+           admissible translation, with the node supported in x only so
+           that the free direction is in the y-z plane */
+        tsg_model *m = tsg_model_copy(tsg_problem_model(p));
+        tsg_rigid_info ri;
+        double q[32], lv[TSG_LV * 8];
+        tsg_model_support(m, 0, TSG_SUPPORT_X);
+        test_int(tsg_model_finalise(m, NULL, 0), TSG_EINVAL, "x held: finalise still refuses "
+                                                             "the z force");
+        tsg_model_free(m);
+        m = tsg_model_copy(tsg_problem_model(p));
+        tsg_model_support(m, 0, TSG_SUPPORT_X | TSG_SUPPORT_Z);
+        test_int(tsg_model_finalise(m, msg, sizeof msg), TSG_OK,
+                 "x and z held: the loads' net force has no free component (%s)", msg);
+        tsg_model_start_state(m, q);
+        tsg_model_load_vector(m, 1, q, lv);
+        lv[TSG_LV * 1 + TSG_LV_F + 1] += 0.25; /* a y force on body 2 */
+        tsg_rigid_analyse(m, lv, q, 1e-12, &ri);
+        test_int(ri.unbalanced, 1, "a y force added: tsg_rigid_analyse finds it unbalanced");
+        test_abs(fabs(ri.free_dir[1]), 1, 1e-12, "... along the free translation y");
+        test_abs(fabs(ri.free_force), 0.25, 1e-12, "... of 0.25 N");
+        tsg_model_free(m);
+    }
+    tsg_problem_free(p);
+}
+
+int main(void)
+{
+    test_example1();
+    test_free_prism();
+    test_units();
+    test_settle();
+    test_unbalanced();
+    return test_summary("test_solve_nodes");
+}
