@@ -151,8 +151,9 @@ size_t tsg_model_nstruts(const tsg_model *model);
 size_t tsg_model_nties(const tsg_model *model);
 size_t tsg_model_nloads(const tsg_model *model);
 double tsg_model_length(const tsg_model *model, size_t strut);
-/* The longest strut's length (0 for a model without struts): the length
-   scale of the tolerances and step limits. */
+/* The longest strut's length: the length scale of the tolerances and step
+   limits.  A structure of nodes without struts (a cable net): its longest
+   tie at the nodes' start positions; 0 if it has none either. */
 double tsg_model_longest(const tsg_model *model);
 const tsg_tie *tsg_model_tie(const tsg_model *model, size_t i);
 const tsg_load *tsg_model_load(const tsg_model *model, size_t i);
@@ -307,7 +308,8 @@ void tsg_strut_direction(double eps, double beta, double s[3]);
    E and A receive 3n numbers each; either may be NULL. */
 void tsg_model_points(const tsg_model *model, const double *q, double *E, double *A);
 
-/* Lengths of every tie at q (w receives nties numbers). */
+/* Lengths of every tie at q (w receives nties numbers; a general model:
+   finalised, each tie between its nodes where their owners put them). */
 void tsg_model_tie_lengths(const tsg_model *model, const double *q, double *w);
 
 /* Tension of tie `tie` at length w: k (w - w0) for a spring (eq. 3.38;

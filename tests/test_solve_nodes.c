@@ -36,6 +36,8 @@ static void check_states(const char *what, const tsg_result *r, const tsg_option
     for (i = 0; i < tsg_result_nsteps(r); i++) {
         const tsg_step *s = tsg_result_step(r, i);
         const double fs = o->ftol * s->residual_scale;
+        if (i == 0 && !s->converged)
+            continue; /* the given nodes, which need not be an equilibrium */
         worst = fmax(worst, s->residual_max / s->residual_scale);
         if (!s->converged || !(s->residual_max <= fs) ||
             !(s->nodal_imbalance * lmax <= fs) || !(s->reaction_balance * lmax <= fs) ||
@@ -512,6 +514,206 @@ static void test_unbalanced(void)
     tsg_problem_free(p);
 }
 
+/* ---------------- class 2: a shared node ---------------- */
+
+/* Two struts 0-1 and 1-2 share node 1; nodes 0, 2 and the anchors 4, 5
+   pinned; a junction node 3 tied to 0, 1, 2 and lifted; node 1 tied to the
+   anchors on both sides and loaded down.  With split (x: 7 node positions),
+   node 1 is split in two, strut 2 running 6-2 and a tie of stiffness K and
+   free length 0 joining nodes 1 and 6, every node starting at x. */
+static tsg_problem *class2(double K, const double *x, size_t steps)
+{
+    const double x0[7][3] = { { 0, 0, 0 },     { 50, 5, 40 }, { 100, 0, 0 }, { 50, 30, 80 },
+                              { 50, -60, 0 }, { 50, 60, 0 }, { 50, 5, 40 } };
+    const double f3[3] = { 0.5, -1, 6 }, f1[3] = { 0, 0, -2 };
+    tsg_model *m = tsg_model_new();
+    tsg_problem *p;
+    size_t i;
+    for (i = 0; i < (K > 0 ? 7u : 6u); i++)
+        tsg_model_add_node(m, x ? x + 3 * i : x0[i], NULL);
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    /* strut 2 of the length of nodes 1-2 at the start */
+    tsg_model_add_strut_nodes(m, K > 0 ? 6 : 1, 2, sqrt(50 * 50 + 5 * 5 + 40 * 40), NULL);
+    tsg_model_support(m, 0, TSG_SUPPORT_ALL);
+    tsg_model_support(m, 2, TSG_SUPPORT_ALL);
+    tsg_model_support(m, 4, TSG_SUPPORT_ALL);
+    tsg_model_support(m, 5, TSG_SUPPORT_ALL);
+    tsg_model_add_tie_nodes(m, 1, 3, 0.8, 30, TSG_TIE_SPRING, "a", NULL);
+    tsg_model_add_tie_nodes(m, 0, 3, 0.4, 60, TSG_TIE_SPRING, "b", NULL);
+    tsg_model_add_tie_nodes(m, 2, 3, 0.4, 60, TSG_TIE_SPRING, "c", NULL);
+    tsg_model_add_tie_nodes(m, 1, 4, 0.3, 50, TSG_TIE_SPRING, "d", NULL);
+    tsg_model_add_tie_nodes(m, 1, 5, 0.3, 50, TSG_TIE_SPRING, "e", NULL);
+    if (K > 0)
+        tsg_model_add_tie_nodes(m, 1, 6, K, 0, TSG_TIE_SPRING, "joint", NULL);
+    tsg_model_add_node_load(m, 3, f3);
+    tsg_model_add_node_load(m, 1, f1);
+    p = tsg_problem_alloc(m);
+    tsg_problem_set_steps(p, steps);
+    return p;
+}
+
+static void test_class2(void)
+{
+    tsg_problem *p = class2(0, NULL, 4);
+    tsg_result *r = solve_ok("class 2 (shared node, KKT)", p, 1);
+    double prev = HUGE_VAL, d = 0, gap = 0;
+    int e;
+    if (!r) {
+        tsg_problem_free(p);
+        return;
+    }
+    test_int((long)tsg_model_neq(tsg_result_model(r)), 3, "class 2: 3 equations for the shared "
+                                                          "node");
+    test_le(1e-3, fabs(last(r)->multiplier[0]) + fabs(last(r)->multiplier[1]) +
+                      fabs(last(r)->multiplier[2]),
+            "class 2: the shared node carries a force (the multipliers, N)");
+    /* the split model, started at the KKT solution (its node 6 a hundredth
+       of a mm off node 1, so that the joint has a direction), converges to
+       it as the joint's stiffness grows: the gap is the joint force over K,
+       so each decade of K takes a decade off the difference */
+    for (e = 2; e <= 4; e++) {
+        const double K = pow(10, e);
+        double x[21];
+        tsg_problem *ps;
+        tsg_result *rs;
+        memcpy(x, last(r)->nodes, 18 * sizeof *x);
+        memcpy(x + 18, last(r)->nodes + 3, 3 * sizeof *x);
+        x[19] += 0.01;
+        ps = class2(K, x, 1);
+        /* the stiff joint's tension k w, with w a hundredth of the nodes'
+           coordinates, carries their round-off times K: the reference is
+           solved to 1e-10 */
+        tsg_problem_options(ps)->ftol = 1e-10;
+        rs = solve_ok("class 2 split by a stiff tie", ps, 1);
+        if (rs) {
+            const tsg_step *a = last(r), *b = last(rs);
+            size_t k;
+            d = 0;
+            for (k = 0; k < 18; k++)
+                d = fmax(d, fabs(a->nodes[k] - b->nodes[k]));
+            for (k = 0; k < 2; k++)
+                d = fmax(d, fabs(a->strut_force[k] - b->strut_force[k]) * 100 /
+                                fabs(a->strut_force[k]));
+            gap = b->tie_length[5];
+            test_le(d, prev * 0.15, "class 2: the split model (K = 1e%d) converges to the "
+                                    "KKT solve (nodes in mm, strut forces relative x 100)", e);
+            test_le(d, 10 * gap, "class 2: ... within ten times the joint's gap (mm)");
+            prev = d;
+        }
+        tsg_result_free(rs);
+        tsg_problem_free(ps);
+    }
+    test_le(d, 1e-3, "class 2: at K = 1e4 the split model agrees with the KKT solve to 1e-3 "
+                     "(mm; the gap is the joint force over K)");
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
+/* ---------------- a cable net against force density ---------------- */
+
+static void test_cable_net(void)
+{
+    const double x[6][3] = { { 0, 0, 0 },   { 100, 0, 10 }, { 100, 100, 0 },
+                             { 0, 100, 10 }, { 45, 55, -5 }, { 60, 40, -8 } };
+    tsg_model *m = tsg_model_new();
+    tsg_problem *p;
+    tsg_result *r;
+    size_t i;
+    for (i = 0; i < 6; i++)
+        tsg_model_add_node(m, x[i], NULL);
+    for (i = 0; i < 4; i++) {
+        tsg_model_support(m, i, TSG_SUPPORT_ALL);
+        tsg_model_add_tie_nodes(m, i, 4 + i % 2, 0.6, 50, TSG_TIE_CABLE, "c", NULL);
+        tsg_model_add_tie_nodes(m, i, 5 - i % 2, 0.2, 60, TSG_TIE_CABLE, "d", NULL);
+    }
+    tsg_model_add_tie_nodes(m, 4, 5, 1.2, 5, TSG_TIE_CABLE, "j", NULL);
+    p = tsg_problem_alloc(m);
+    r = solve_ok("cable net (no load, prestressed)", p, 1);
+    if (r) {
+        /* force density (Schek): q_k = t_k / w_k of the solved state; the
+           free nodes from D_ff x_f = -D_fx x_x must be the solved ones */
+        const tsg_step *s = last(r);
+        const tsg_model *mr = tsg_result_model(r);
+        const size_t nt = tsg_model_nties(mr);
+        size_t ends[18];
+        double q[9], xyz[18], err = 0, tmin = HUGE_VAL;
+        unsigned char fixed[6] = { 1, 1, 1, 1, 0, 0 };
+        tsg_formfind_info info;
+        for (i = 0; i < nt; i++) {
+            tsg_model_tie_nodes(mr, i, ends + 2 * i);
+            q[i] = s->tie_tension[i] / s->tie_length[i];
+            tmin = fmin(tmin, s->tie_tension[i]);
+        }
+        memcpy(xyz, s->nodes, sizeof xyz);
+        for (i = 12; i < 18; i++)
+            xyz[i] = 0; /* the free nodes come from the solve */
+        test_le(1e-3, tmin, "cable net: every cable taut at the solution (N)");
+        test_int(tsg_formfind(6, nt, ends, q, fixed, NULL, xyz, &info, NULL), TSG_OK,
+                 "cable net: tsg_formfind with the solution's force densities");
+        for (i = 12; i < 18; i++)
+            err = fmax(err, fabs(xyz[i] - s->nodes[i]));
+        test_le(err, 1e-9, "cable net: the force density solution is the solved state (mm)");
+        test_le(1e-2, fabs(s->nodes[12] - x[4][0]) + fabs(s->nodes[14] - x[4][2]),
+                "cable net: the junction moved from its start (mm; the check can fail)");
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
+/* ---------------- the class does not depend on the gauge ---------------- */
+
+/* The free prism under its pair with the gauge held at two other sets of
+   coordinates (by moving the structure so that complete pivoting picks
+   others): the same eigenvalues and class. */
+static void test_gauge_independence(void)
+{
+    tsg_problem *p = free_prism(1, 1, 4, 2);
+    tsg_result *r = solve_ok("gauge: the free prism", p, 1);
+    if (r) {
+        const tsg_step *s = last(r);
+        const tsg_model *m = tsg_result_model(r);
+        tsg_rigid_info ri;
+        const size_t nq = tsg_model_nq(m);
+        double *T = malloc(6 * nq * sizeof *T), eig[64], eig2[64], err = 0, big = 0;
+        size_t g[6], ng, k, neig = 0, neig2 = 0, idx = 0, idx2 = 0, i;
+        tsg_stab_class c1 = TSG_STAB_UNKNOWN, c2 = TSG_STAB_UNKNOWN;
+        tsg_rigid_analyse(m, s->lv, s->q, 1e-12, &ri);
+        ng = tsg_rigid_gauge_nodes(m, s->q, &ri, 1e-12, g, NULL, NULL, 0);
+        test_int((long)ng, 4, "gauge: 4 coordinates chosen");
+        tsg_rigid_motion_tangents(m, s->q, &ri, ri.gauge, ri.ngauge, T);
+        tsg_stability_nodes(m, s->lv, s->q, NULL, T, ri.ngauge, 1e-12, 1e-9, eig, &neig, &c1,
+                            &idx);
+        /* another basis of the same gauge modes (a rotation of the rows)
+           gives another Z; the eigenvalues are those of the same operator */
+        {
+            double rot[36];
+            const double c = cos(0.7), sn = sin(0.7);
+            memcpy(rot, ri.gauge, sizeof rot);
+            for (k = 0; k < 6; k++) {
+                rot[k] = c * ri.gauge[k] + sn * ri.gauge[18 + k];
+                rot[18 + k] = -sn * ri.gauge[k] + c * ri.gauge[18 + k];
+            }
+            tsg_rigid_motion_tangents(m, s->q, &ri, rot, ri.ngauge, T);
+        }
+        tsg_stability_nodes(m, s->lv, s->q, NULL, T, ri.ngauge, 1e-12, 1e-9, eig2, &neig2, &c2,
+                            &idx2);
+        test_int((long)neig2, (long)neig, "gauge: the same number of eigenvalues");
+        for (i = 0; i < neig && i < neig2; i++) {
+            err = fmax(err, fabs(eig[i] - eig2[i]));
+            big = fmax(big, fabs(eig[i]));
+        }
+        test_le(err, 1e-12 * big, "gauge: the eigenvalues do not depend on the basis of the "
+                                  "gauge modes");
+        test_int(c2, c1, "gauge: the same class");
+        test_int(c1, s->stab_class, "gauge: the class tsg_solve reported");
+        test_int((long)neig, (long)(nq - 4), "gauge: nq - 4 eigenvalues (no held coordinate, "
+                                             "4 gauge modes)");
+        free(T);
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
     test_example1();
@@ -519,5 +721,8 @@ int main(void)
     test_units();
     test_settle();
     test_unbalanced();
+    test_class2();
+    test_cable_net();
+    test_gauge_independence();
     return test_summary("test_solve_nodes");
 }

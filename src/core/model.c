@@ -228,6 +228,15 @@ double tsg_model_longest(const tsg_model *m)
     size_t j;
     for (j = 0; j < m->n; j++)
         l = fmax(l, m->length[j]);
+    if (l == 0 && m->general)
+        /* a structure of nodes without struts (a cable net): the longest
+           tie at the start positions, a length of the model all the same */
+        for (j = 0; j < m->nties; j++) {
+            const double *p = m->x0 + 3 * m->tie_node[2 * j], *r = m->x0 + 3 * m->tie_node[2 * j + 1];
+            if (m->tie_node[2 * j] < m->nnodes && m->tie_node[2 * j + 1] < m->nnodes)
+                l = fmax(l, sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                                 (r[2] - p[2]) * (r[2] - p[2])));
+        }
     return l;
 }
 const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i) { return &m->ties[i]; }
