@@ -140,9 +140,11 @@ int tsg_result_streamed(const tsg_result *result);
 /* The result's own copy of the problem's model. */
 const tsg_model *tsg_result_model(const tsg_result *result);
 tsg_method tsg_result_method(const tsg_result *result);
-/* Rigid motions found (bit 0: x translation, bit 1: y, bit 2: rotation about z)
-   and the coordinates held to fix that gauge (4j + TSG_Q_*), ngauge of them:
-   tsg_result_gauge(result, i) for i < ngauge, SIZE_MAX for any other i. */
+/* Rigid motions found (bit 0: x translation, bit 1: y, bit 2: rotation about z;
+   0 for a general model, whose modes are tsg_result_gauge_modes) and the
+   coordinates held to fix that gauge (4j + TSG_Q_*; a general model: indices
+   into its q, up to 6), ngauge of them: tsg_result_gauge(result, i) for
+   i < ngauge, SIZE_MAX for any other i. */
 unsigned tsg_result_rigid_mask(const tsg_result *result);
 size_t tsg_result_ngauge(const tsg_result *result);
 size_t tsg_result_gauge(const tsg_result *result, size_t i);

@@ -714,6 +714,84 @@ static void test_gauge_independence(void)
     tsg_problem_free(p);
 }
 
+/* The free prism and its loads turned by a rotation about an oblique axis
+   and moved: the same Pi, tensions, strut forces and classes at every state
+   (invariance under a rigid motion), whichever coordinates hold the gauge
+   in each (complete pivoting picks them from the moved tangents). */
+static void test_rigid_motion_invariance(void)
+{
+    tsg_problem *p = free_prism(1, 1, 4, 4), *p2;
+    tsg_model *m = tsg_problem_model(p), *m2 = tsg_model_new();
+    const double ax[3] = { 0.3, -0.8, 0.52 }, t[3] = { 12, -7, 33 }, th = 1.1;
+    double R[9], n[3], nn = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+    tsg_result *r, *r2;
+    size_t i, k;
+    int a, b;
+    for (a = 0; a < 3; a++)
+        n[a] = ax[a] / nn;
+    for (a = 0; a < 3; a++) /* Rodrigues */
+        for (b = 0; b < 3; b++)
+            R[3 * a + b] = (a == b ? cos(th) : 0) + (1 - cos(th)) * n[a] * n[b];
+    R[1] -= sin(th) * n[2], R[2] += sin(th) * n[1], R[3] += sin(th) * n[2];
+    R[5] -= sin(th) * n[0], R[6] -= sin(th) * n[1], R[7] += sin(th) * n[0];
+    for (i = 0; i < tsg_model_nnodes(m); i++) {
+        const double *x = tsg_model_node(m, i);
+        double y[3];
+        for (a = 0; a < 3; a++)
+            y[a] = t[a] + R[3 * a] * x[0] + R[3 * a + 1] * x[1] + R[3 * a + 2] * x[2];
+        tsg_model_add_node(m2, y, NULL);
+    }
+    for (i = 0; i < tsg_model_nstruts(m); i++) {
+        size_t nd[2];
+        tsg_model_strut_nodes(m, i, nd);
+        tsg_model_add_strut_nodes(m2, nd[0], nd[1], 100, NULL);
+    }
+    for (i = 0; i < tsg_model_nties(m); i++) {
+        size_t nd[2];
+        const tsg_tie *tt = tsg_model_tie(m, i);
+        tsg_model_tie_nodes(m, i, nd);
+        tsg_model_add_tie_nodes(m2, nd[0], nd[1], tt->k, tt->free_length, tt->kind, tt->name,
+                                NULL);
+    }
+    for (i = 0; i < tsg_model_nnode_loads(m); i++) {
+        size_t nd;
+        double f[3], g[3];
+        tsg_model_node_load(m, i, &nd, f);
+        for (a = 0; a < 3; a++)
+            g[a] = R[3 * a] * f[0] + R[3 * a + 1] * f[1] + R[3 * a + 2] * f[2];
+        tsg_model_add_node_load(m2, nd, g);
+    }
+    p2 = tsg_problem_alloc(m2);
+    tsg_problem_set_steps(p2, 4);
+    r = solve_ok("rigid motion: the free prism", p, 1);
+    r2 = solve_ok("rigid motion: the free prism turned and moved", p2, 1);
+    if (r && r2) {
+        double pe = 0, te = 0, ne = 0;
+        int same = 1, other_gauge = 0;
+        for (i = 0; i < tsg_result_nsteps(r); i++) {
+            const tsg_step *x = tsg_result_step(r, i), *y = tsg_result_step(r2, i);
+            same &= x->stab_class == y->stab_class && x->stab_index == y->stab_index;
+            pe = fmax(pe, fabs(x->pi - y->pi) / fabs(x->pi));
+            for (k = 0; k < 9; k++)
+                te = fmax(te, fabs(x->tie_tension[k] - y->tie_tension[k]));
+            for (k = 0; k < 3; k++)
+                ne = fmax(ne, fabs(x->strut_force[k] - y->strut_force[k]));
+        }
+        for (k = 0; k < tsg_result_ngauge(r); k++)
+            other_gauge |= tsg_result_gauge(r, k) != tsg_result_gauge(r2, k);
+        test_int(other_gauge, 1, "rigid motion: the gauge holds other coordinates");
+        test_int(same, 1, "rigid motion: the same class and index at every state");
+        test_le(pe, 1e-12, "rigid motion: the same Pi (relative; the loads turn with the "
+                           "structure and the pair balances, so W is invariant)");
+        test_le(te, 1e-10, "rigid motion: the same tie tensions (N)");
+        test_le(ne, 1e-10, "rigid motion: the same strut forces (N)");
+    }
+    tsg_result_free(r);
+    tsg_result_free(r2);
+    tsg_problem_free(p);
+    tsg_problem_free(p2);
+}
+
 int main(void)
 {
     test_example1();
@@ -724,5 +802,6 @@ int main(void)
     test_class2();
     test_cable_net();
     test_gauge_independence();
+    test_rigid_motion_invariance();
     return test_summary("test_solve_nodes");
 }
