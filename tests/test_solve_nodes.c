@@ -423,6 +423,46 @@ static void test_units(void)
     tsg_problem_free(p);
 }
 
+/* A copy of the general model m (struts of length 100) with every node x
+   moved to t + R x, each load force turned by R (R, t may be NULL: the
+   identity, no translation), and node `node` moved by dx more (dx may be
+   NULL). */
+static tsg_model *moved_copy(const tsg_model *m, const double *R, const double *t, size_t node,
+                             const double *dx)
+{
+    static const double I[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, zero[3] = { 0, 0, 0 };
+    tsg_model *m2 = tsg_model_new();
+    size_t i, nd[2];
+    int a;
+    R = R ? R : I, t = t ? t : zero;
+    for (i = 0; i < tsg_model_nnodes(m); i++) {
+        const double *x = tsg_model_node(m, i);
+        double y[3];
+        for (a = 0; a < 3; a++)
+            y[a] = t[a] + R[3 * a] * x[0] + R[3 * a + 1] * x[1] + R[3 * a + 2] * x[2] +
+                   (dx && i == node ? dx[a] : 0);
+        tsg_model_add_node(m2, y, NULL);
+    }
+    for (i = 0; i < tsg_model_nstruts(m); i++) {
+        tsg_model_strut_nodes(m, i, nd);
+        tsg_model_add_strut_nodes(m2, nd[0], nd[1], 100, NULL);
+    }
+    for (i = 0; i < tsg_model_nties(m); i++) {
+        const tsg_tie *tt = tsg_model_tie(m, i);
+        tsg_model_tie_nodes(m, i, nd);
+        tsg_model_add_tie_nodes(m2, nd[0], nd[1], tt->k, tt->free_length, tt->kind, tt->name,
+                                NULL);
+    }
+    for (i = 0; i < tsg_model_nnode_loads(m); i++) {
+        double f[3], g[3];
+        tsg_model_node_load(m, i, nd, f);
+        for (a = 0; a < 3; a++)
+            g[a] = R[3 * a] * f[0] + R[3 * a + 1] * f[1] + R[3 * a + 2] * f[2];
+        tsg_model_add_node_load(m2, nd[0], g);
+    }
+    return m2;
+}
+
 /* Start "settle": the free prism from its nodes moved off Yin's state, no
    load: Newton with every rigid motion held reaches a self-equilibrium. */
 static void test_settle(void)
@@ -430,28 +470,11 @@ static void test_settle(void)
     tsg_problem *p = free_prism(1, 1, 0, 1);
     tsg_model *m = tsg_problem_model(p);
     tsg_problem *p2;
-    tsg_model *m2 = tsg_model_new();
+    const double dx[3] = { 3, -2, 0 };
+    tsg_model *m2;
     tsg_result *r;
-    size_t i;
-    /* a copy with node 2 (strut 1's top) moved by 3 mm */
-    for (i = 0; i < tsg_model_nnodes(m); i++) {
-        double x[3];
-        memcpy(x, tsg_model_node(m, i), sizeof x);
-        if (i == 1)
-            x[0] += 3, x[1] -= 2;
-        tsg_model_add_node(m2, x, NULL);
-    }
-    for (i = 0; i < 3; i++) {
-        size_t nd[2];
-        tsg_model_strut_nodes(m, i, nd);
-        tsg_model_add_strut_nodes(m2, nd[0], nd[1], 100, NULL);
-    }
-    for (i = 0; i < tsg_model_nties(m); i++) {
-        size_t nd[2];
-        const tsg_tie *t = tsg_model_tie(m, i);
-        tsg_model_tie_nodes(m, i, nd);
-        tsg_model_add_tie_nodes(m2, nd[0], nd[1], t->k, t->free_length, t->kind, t->name, NULL);
-    }
+    /* a copy with node 2 (strut 1's top) moved by 3 and -2 mm */
+    m2 = moved_copy(m, NULL, NULL, 1, dx);
     p2 = tsg_problem_alloc(m2);
     test_int(tsg_problem_start_settle(p2), TSG_OK, "settle: start kind set");
     r = solve_ok("settle: the perturbed free prism", p2, 1);
@@ -721,7 +744,7 @@ static void test_gauge_independence(void)
 static void test_rigid_motion_invariance(void)
 {
     tsg_problem *p = free_prism(1, 1, 4, 4), *p2;
-    tsg_model *m = tsg_problem_model(p), *m2 = tsg_model_new();
+    tsg_model *m = tsg_problem_model(p), *m2;
     const double ax[3] = { 0.3, -0.8, 0.52 }, t[3] = { 12, -7, 33 }, th = 1.1;
     double R[9], n[3], nn = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
     tsg_result *r, *r2;
@@ -734,33 +757,7 @@ static void test_rigid_motion_invariance(void)
             R[3 * a + b] = (a == b ? cos(th) : 0) + (1 - cos(th)) * n[a] * n[b];
     R[1] -= sin(th) * n[2], R[2] += sin(th) * n[1], R[3] += sin(th) * n[2];
     R[5] -= sin(th) * n[0], R[6] -= sin(th) * n[1], R[7] += sin(th) * n[0];
-    for (i = 0; i < tsg_model_nnodes(m); i++) {
-        const double *x = tsg_model_node(m, i);
-        double y[3];
-        for (a = 0; a < 3; a++)
-            y[a] = t[a] + R[3 * a] * x[0] + R[3 * a + 1] * x[1] + R[3 * a + 2] * x[2];
-        tsg_model_add_node(m2, y, NULL);
-    }
-    for (i = 0; i < tsg_model_nstruts(m); i++) {
-        size_t nd[2];
-        tsg_model_strut_nodes(m, i, nd);
-        tsg_model_add_strut_nodes(m2, nd[0], nd[1], 100, NULL);
-    }
-    for (i = 0; i < tsg_model_nties(m); i++) {
-        size_t nd[2];
-        const tsg_tie *tt = tsg_model_tie(m, i);
-        tsg_model_tie_nodes(m, i, nd);
-        tsg_model_add_tie_nodes(m2, nd[0], nd[1], tt->k, tt->free_length, tt->kind, tt->name,
-                                NULL);
-    }
-    for (i = 0; i < tsg_model_nnode_loads(m); i++) {
-        size_t nd;
-        double f[3], g[3];
-        tsg_model_node_load(m, i, &nd, f);
-        for (a = 0; a < 3; a++)
-            g[a] = R[3 * a] * f[0] + R[3 * a + 1] * f[1] + R[3 * a + 2] * f[2];
-        tsg_model_add_node_load(m2, nd, g);
-    }
+    m2 = moved_copy(m, R, t, 0, NULL);
     p2 = tsg_problem_alloc(m2);
     tsg_problem_set_steps(p2, 4);
     r = solve_ok("rigid motion: the free prism", p, 1);
