@@ -789,6 +789,84 @@ static void test_rigid_motion_invariance(void)
     tsg_problem_free(p2);
 }
 
+/* Example 1 as nodes solved in one step from its unloaded state with the
+   bases spread 2.6 times about the origin (tests/test_gauge.c's trap for
+   the thesis model): the gauge chosen at the start holds coordinates whose
+   held values no equilibrium has, so Newton stops with their residuals
+   unbalanced; held anew where it went, the step converges.  Reference: the
+   independent verification of the state, and the tie lengths of the
+   thesis model's solve from the same start (one of the three asymmetric
+   equilibria the prism's symmetry maps onto each other). */
+static void test_regauge(void)
+{
+    const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    tsg_model *th = NULL, *m = tsg_model_new();
+    tsg_options opt;
+    tsg_problem *pt, *pn;
+    tsg_result *rt, *rn;
+    double q[12], E[9], A[9];
+    size_t j, i;
+    tsg_options_default(&opt);
+    tsg_model_from_prism(&pr, &th);
+    tsg_yin(&pr, &opt, q, NULL);
+    for (j = 0; j < 3; j++)
+        q[4 * j] *= 2.6, q[4 * j + 1] *= 2.6;
+    tsg_model_points(th, q, E, A);
+    for (j = 0; j < 3; j++) {
+        tsg_load l;
+        const double f[3] = { 0, 0, -10 };
+        memset(&l, 0, sizeof l);
+        l.strut = j, l.at = 100, l.force[2] = -10;
+        tsg_model_add_load(th, &l);
+        tsg_model_add_node(m, E + 3 * j, NULL);
+        tsg_model_add_node(m, A + 3 * j, NULL);
+        tsg_model_support(m, 2 * j, TSG_SUPPORT_Z);
+        tsg_model_add_node_load(m, 2 * j + 1, f);
+    }
+    for (j = 0; j < 3; j++)
+        tsg_model_add_strut_nodes(m, 2 * j, 2 * j + 1, 100, NULL);
+    for (i = 0; i < tsg_model_nties(th); i++) {
+        const tsg_tie *t = tsg_model_tie(th, i);
+        tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length,
+                                t->kind, t->name, NULL);
+    }
+    pt = tsg_problem_alloc(th);
+    tsg_problem_start_q(pt, q);
+    pn = tsg_problem_alloc(m);
+    rt = solve_ok("bases spread 2.6x (thesis model)", pt, 0);
+    rn = solve_ok("bases spread 2.6x (nodes): the gauge chosen again", pn, 1);
+    if (rt && rn) {
+        double d = 0, w1[9], w2[9];
+        size_t k;
+        for (k = 0; k < 9; k++) {
+            w1[k] = last(rt)->tie_length[k];
+            w2[k] = last(rn)->tie_length[k];
+        }
+        /* the same equilibrium up to the prism's symmetry: the sorted tie
+           lengths of each family */
+        for (k = 0; k < 3; k++) {
+            double *a = w1 + 3 * k, *b = w2 + 3 * k, t;
+            int x, y;
+            for (x = 0; x < 3; x++)
+                for (y = x + 1; y < 3; y++) {
+                    if (a[y] < a[x])
+                        t = a[x], a[x] = a[y], a[y] = t;
+                    if (b[y] < b[x])
+                        t = b[x], b[x] = b[y], b[y] = t;
+                }
+        }
+        for (k = 0; k < 9; k++)
+            d = fmax(d, fabs(w1[k] - w2[k]));
+        test_le(d, 1e-8, "bases spread 2.6x: the tie lengths of the thesis model's solve, up to "
+                         "the symmetry (mm)");
+    }
+    tsg_result_free(rt);
+    tsg_result_free(rn);
+    tsg_problem_free(pt);
+    tsg_problem_free(pn);
+}
+
 int main(void)
 {
     test_example1();
@@ -800,5 +878,6 @@ int main(void)
     test_cable_net();
     test_gauge_independence();
     test_rigid_motion_invariance();
+    test_regauge();
     return test_summary("test_solve_nodes");
 }

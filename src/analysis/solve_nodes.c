@@ -305,6 +305,22 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
             break;
         tsg_result_pop(w->r);
     }
+    if (!tsg_result_last(w->r)->converged && w->ngauge) {
+        /* a state that fails where the held coordinates stopped fixing the
+           gauge modes well (their residuals are then no longer implied by
+           the others'): held anew there, and solved on from that state */
+        const size_t held_before[6] = { w->gauge[0], w->gauge[1], w->gauge[2],
+                                        w->gauge[3], w->gauge[4], w->gauge[5] };
+        if ((st = choose_gauge(w, 0)) != TSG_OK)
+            return st;
+        if (memcmp(held_before, w->gauge, w->ngauge * sizeof *w->gauge) != 0) {
+            tsg_result_pop(w->r);
+            bst = newton(w, &info);
+            its += info.iterations;
+            if ((st = store_state(w, lambda, its, bst)) != TSG_OK)
+                return st;
+        }
+    }
     memcpy(w->qprev, w->qlast, nq * sizeof *w->q);
     memcpy(w->muprev, w->mulast, ne * sizeof *w->mu);
     if ((st = finish(w)) != TSG_OK)
