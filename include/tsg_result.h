@@ -24,7 +24,8 @@ typedef struct {
     int iterations;        /* Newton iterations of this step */
     double *q;             /* 4n coordinates, strut-major [a, b, eps, beta]
                               (a general model: tsg_model_nq, by body) */
-    double *E, *A;         /* 3n bases and 3n tops; NULL (with lv) for a
+    double *E, *A;         /* 3n bases and 3n tops (a general model: each
+                              strut's first and second node); NULL (with lv) for a
                               state before the last when the output list
                               leaves out TSG_OUTPUT_STEPS */
     double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h; a
@@ -34,8 +35,9 @@ typedef struct {
     double *plucker;       /* 6 nties: unitized line coordinates [s; r1 x s]
                               of each tie from its first end to its second,
                               about the global origin (eq. 2.22) */
-    double *reaction_force;  /* 3n, global frame, at each base */
-    double *reaction_moment; /* 3n, global frame, about each base */
+    double *reaction_force;  /* 3n, global frame, at each base (thesis models;
+                                zero for a general model: node_reaction) */
+    double *reaction_moment; /* 3n, global frame, about each base (likewise) */
     double pi;             /* total potential Pi = V - W */
     double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 over free coords,
                               in units of energy (tsg_residual) */

@@ -242,7 +242,7 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
 {
     static const double unit[36] = { 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
                                      0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1 };
-    size_t nq, nn, cap, r = 0, i, j;
+    size_t nq, nn, cap, r = 0, i;
     unsigned char *held = NULL;
     double *C = NULL, *W = NULL, *T = NULL, *x = NULL, *wt = NULL;
     int k;
@@ -306,7 +306,6 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
         rg += symmetry_rows(m, lv, tol, ri, G + 6 * rg);
         ri->ngauge = null_space6(G, rg, tol, ri->gauge);
     }
-    (void)j;
     st = TSG_OK;
 out:
     free(held), free(C), free(W), free(T), free(x), free(wt);
