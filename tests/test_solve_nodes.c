@@ -72,8 +72,11 @@ static const tsg_step *last(const tsg_result *r)
 /* ---------------- Example 1 as nodes ---------------- */
 
 /* Example 1 (Section 4.3): the thesis model and the same structure written
-   as nodes (bases supported in z), both from Yin's state. */
-static void example1_models(tsg_problem **thesis, tsg_problem **nodes)
+   as nodes (bases supported in z), both from Yin's state with the bases
+   spread `spread` times about the origin (1: Yin's state itself), in
+   `steps` load steps. */
+static void example1_models(double spread, size_t steps, tsg_problem **thesis,
+                            tsg_problem **nodes)
 {
     const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
     tsg_model *th = NULL, *m = tsg_model_new();
@@ -83,6 +86,8 @@ static void example1_models(tsg_problem **thesis, tsg_problem **nodes)
     tsg_options_default(&opt);
     tsg_model_from_prism(&pr, &th);
     tsg_yin(&pr, &opt, q, NULL);
+    for (j = 0; j < 3; j++)
+        q[4 * j] *= spread, q[4 * j + 1] *= spread;
     tsg_model_points(th, q, E, A);
     for (j = 0; j < 3; j++) {
         tsg_load l;
@@ -106,9 +111,11 @@ static void example1_models(tsg_problem **thesis, tsg_problem **nodes)
         tsg_model_add_node_load(m, 2 * j + 1, f);
     }
     *thesis = tsg_problem_alloc(th);
-    tsg_problem_set_steps(*thesis, 10);
+    tsg_problem_set_steps(*thesis, steps);
+    if (spread != 1)
+        tsg_problem_start_q(*thesis, q);
     *nodes = tsg_problem_alloc(m);
-    tsg_problem_set_steps(*nodes, 10);
+    tsg_problem_set_steps(*nodes, steps);
 }
 
 static void test_example1(void)
@@ -120,7 +127,7 @@ static void test_example1(void)
     tsg_problem *pt, *pn;
     tsg_result *rt, *rn;
     size_t i, k;
-    example1_models(&pt, &pn);
+    example1_models(1, 10, &pt, &pn);
     rt = solve_ok("Example 1 (thesis model)", pt, 0);
     rn = solve_ok("Example 1 as nodes", pn, 1);
     if (rt && rn) {
@@ -799,41 +806,9 @@ static void test_rigid_motion_invariance(void)
    equilibria the prism's symmetry maps onto each other). */
 static void test_regauge(void)
 {
-    const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
-    tsg_model *th = NULL, *m = tsg_model_new();
-    tsg_options opt;
     tsg_problem *pt, *pn;
     tsg_result *rt, *rn;
-    double q[12], E[9], A[9];
-    size_t j, i;
-    tsg_options_default(&opt);
-    tsg_model_from_prism(&pr, &th);
-    tsg_yin(&pr, &opt, q, NULL);
-    for (j = 0; j < 3; j++)
-        q[4 * j] *= 2.6, q[4 * j + 1] *= 2.6;
-    tsg_model_points(th, q, E, A);
-    for (j = 0; j < 3; j++) {
-        tsg_load l;
-        const double f[3] = { 0, 0, -10 };
-        memset(&l, 0, sizeof l);
-        l.strut = j, l.at = 100, l.force[2] = -10;
-        tsg_model_add_load(th, &l);
-        tsg_model_add_node(m, E + 3 * j, NULL);
-        tsg_model_add_node(m, A + 3 * j, NULL);
-        tsg_model_support(m, 2 * j, TSG_SUPPORT_Z);
-        tsg_model_add_node_load(m, 2 * j + 1, f);
-    }
-    for (j = 0; j < 3; j++)
-        tsg_model_add_strut_nodes(m, 2 * j, 2 * j + 1, 100, NULL);
-    for (i = 0; i < tsg_model_nties(th); i++) {
-        const tsg_tie *t = tsg_model_tie(th, i);
-        tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
-                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length,
-                                t->kind, t->name, NULL);
-    }
-    pt = tsg_problem_alloc(th);
-    tsg_problem_start_q(pt, q);
-    pn = tsg_problem_alloc(m);
+    example1_models(2.6, 1, &pt, &pn);
     rt = solve_ok("bases spread 2.6x (thesis model)", pt, 0);
     rn = solve_ok("bases spread 2.6x (nodes): the gauge chosen again", pn, 1);
     if (rt && rn) {
