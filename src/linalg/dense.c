@@ -124,6 +124,36 @@ void tsg_ldlt_pivots(const double *a, size_t n, tsg_ldlt_piv piv, double *d)
     }
 }
 
+int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond,
+                                double *a, tsg_ldlt_piv piv, double *d)
+{
+    double big = 0, rho = 0;
+    size_t i;
+    for (i = 0; i < n * n; i++)
+        big = tsg_max(big, fabs(a0[i]));
+    if (!(big > 0) || !isfinite(big))
+        return -1;
+    for (;;) {
+        double pmin = HUGE_VAL, pmax = 0;
+        memcpy(a, a0, n * n * sizeof *a);
+        if (rho > 0)
+            for (i = 0; i < n; i++)
+                a[i * n + i] += i < nplus ? rho : -rho;
+        tsg_ldlt_factor(a, n, piv);
+        tsg_ldlt_pivots(a, n, piv, d);
+        for (i = 0; i < n; i++) {
+            const double v = fabs(d[i]);
+            pmin = v < pmin ? v : pmin;
+            pmax = tsg_max(pmax, v);
+        }
+        if (pmax > 0 && pmin > rcond * pmax)
+            return 0;
+        rho = rho > 0 ? rho * 10 : big * sqrt(rcond);
+        if (rho > big)
+            return -1;
+    }
+}
+
 int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b)
 {
     size_t k, i;

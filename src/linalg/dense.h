@@ -42,6 +42,17 @@ void tsg_ldlt_factor(double *a, size_t n, tsg_ldlt_piv piv);
    Writes them to d (length n). */
 void tsg_ldlt_pivots(const double *a, size_t n, tsg_ldlt_piv piv, double *d);
 
+/* Factorises A0 + rho E into a (n x n; a0 is not changed), E the diagonal
+   matrix of +1 on its first nplus entries and -1 on the others, with rho = 0
+   first; where the pivots (into d, n numbers: tsg_ldlt_pivots) say it is
+   singular to rcond (the least |pivot| at most rcond times the largest), rho
+   grows tenfold from sqrt(rcond) times the largest |entry| of A0 up to that
+   entry (Levenberg on the first nplus unknowns, and on the others with the
+   other sign: the regularisation of a KKT matrix).  Returns 0, or -1 if A0
+   is zero or not finite, or singular even so. */
+int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond,
+                                double *a, tsg_ldlt_piv piv, double *d);
+
 /* Solves A x = b in place (b, length n) from the factors; returns 0, or -1 if
    a block of D is exactly singular. */
 int tsg_ldlt_solve(const double *a, size_t n, tsg_ldlt_piv piv, double *b);

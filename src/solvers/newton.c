@@ -56,7 +56,8 @@ void tsg_newton_core_release(newton_core *c)
 typedef struct {
     newton_core core;
     double *H;          /* full nq x nq Hessian */
-    double *A;          /* na x na Newton matrix */
+    double *A0;         /* na x na Newton matrix D H D */
+    double *A;          /* its factors (regularised) */
     double *d;          /* na pivots of the LDL^T */
     size_t *swap;       /* na: its pivoting record */
     unsigned char *blk; /* na */
@@ -70,6 +71,7 @@ static void newton_free(void *p)
     tsg_newton_core_release(&w->core);
     free(w->H);
     free(w->A);
+    free(w->A0);
     free(w->d);
     free(w->swap);
     free(w->blk);
@@ -83,47 +85,29 @@ static tsg_status dense_gradient(newton_core *c, const tsg_model *m, const doubl
     return tsg_energy(m, lv, q, NULL, g, NULL);
 }
 
-/* A = (D H D)_aa + mu I on the active coordinates. */
-static void newton_matrix(newton_ws *w, double mu)
+/* A0 = (D H D)_aa on the active coordinates. */
+static void newton_matrix(newton_ws *w)
 {
     const size_t na = w->core.na, nq = w->core.nq, *act = w->core.act;
     const double *d = w->core.wt;
     size_t i, j;
     for (i = 0; i < na; i++)
         for (j = 0; j < na; j++)
-            w->A[i * na + j] = w->H[act[i] * nq + act[j]] * d[act[i]] * d[act[j]] + (i == j) * mu;
+            w->A0[i * na + j] = w->H[act[i] * nq + act[j]] * d[act[i]] * d[act[j]];
 }
 
 /* Factorises A = (D H D)_aa (na x na) by LDL^T; if its pivots (the
    eigenvalues of the blocks of the LDL^T's diagonal) say it is singular to
    options->singular_rcond, adds mu I (Levenberg) with mu growing tenfold
-   from sqrt(singular_rcond) times the largest entry up to that entry. */
+   from sqrt(singular_rcond) times the largest entry up to that entry
+   (tsg_ldlt_factor_regularised). */
 static tsg_status factorise(newton_ws *w, const tsg_options *o)
 {
     const size_t na = w->core.na;
     const tsg_ldlt_piv piv = { w->swap, w->blk };
-    double big = 0, mu = 0;
-    size_t i;
-    for (i = 0; i < na * na; i++)
-        big = tsg_max(big, fabs(w->A[i]));
-    if (!(big > 0) || !isfinite(big))
-        return TSG_ESINGULAR;
-    for (;;) {
-        double pmin = HUGE_VAL, pmax = 0;
-        tsg_ldlt_factor(w->A, na, piv);
-        tsg_ldlt_pivots(w->A, na, piv, w->d);
-        for (i = 0; i < na; i++) {
-            double d = fabs(w->d[i]);
-            pmin = d < pmin ? d : pmin;
-            pmax = tsg_max(pmax, d);
-        }
-        if (pmax > 0 && pmin > o->singular_rcond * pmax)
-            return TSG_OK;
-        mu = mu > 0 ? mu * 10 : big * sqrt(o->singular_rcond);
-        if (mu > big)
-            return TSG_ESINGULAR;
-        newton_matrix(w, mu);
-    }
+    return tsg_ldlt_factor_regularised(w->A0, na, na, o->singular_rcond, w->A, piv, w->d) == 0
+               ? TSG_OK
+               : TSG_ESINGULAR;
 }
 
 /* The step for c->r from the factorisation held (the chord step, and the
@@ -155,7 +139,7 @@ static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *l
         return st;
     for (i = 0; i < c->na; i++)
         c->r[i] = -c->g[c->act[i]];
-    newton_matrix(w, 0);
+    newton_matrix(w);
     if (factorise(w, o) != TSG_OK)
         return TSG_ESINGULAR;
     return dense_resolve(c);
@@ -175,10 +159,11 @@ static void *newton_alloc(const tsg_model *m)
     }
     w->H = malloc(nq * nq * sizeof *w->H);
     w->A = malloc(nq * nq * sizeof *w->A);
+    w->A0 = malloc(nq * nq * sizeof *w->A0);
     w->d = malloc((nq ? nq : 1) * sizeof *w->d);
     w->swap = malloc((nq ? nq : 1) * sizeof *w->swap);
     w->blk = malloc(nq ? nq : 1);
-    if (!w->H || !w->A || !w->d || !w->swap || !w->blk) {
+    if (!w->H || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
         newton_free(w);
         return NULL;
     }

@@ -134,41 +134,6 @@ static tsg_status merit(const tsg_model *m, const double *lv, tsg_newton_kkt_ws 
     return TSG_OK;
 }
 
-/* Factorises K (n x n) by LDL^T; where its pivots say it is singular to
-   singular_rcond, adds rho on the (1,1) block's diagonal and -rho on the
-   (2,2) block's (the coordinates' and the multipliers'), rho growing
-   tenfold from sqrt(singular_rcond) times the largest entry up to it.
-   Kbuild rebuilds K (with rho). */
-static tsg_status factorise(tsg_newton_kkt_ws *w, size_t n, const tsg_options *o,
-                            const double *H0)
-{
-    const tsg_ldlt_piv piv = { w->swap, w->blk };
-    double big = 0, rho = 0;
-    size_t i;
-    for (i = 0; i < n * n; i++)
-        big = tsg_max(big, fabs(H0[i]));
-    if (!(big > 0) || !isfinite(big))
-        return TSG_ESINGULAR;
-    for (;;) {
-        double pmin = HUGE_VAL, pmax = 0;
-        memcpy(w->K, H0, n * n * sizeof *w->K);
-        for (i = 0; i < n; i++)
-            w->K[i * n + i] += i < w->na ? rho : -rho;
-        tsg_ldlt_factor(w->K, n, piv);
-        tsg_ldlt_pivots(w->K, n, piv, w->d);
-        for (i = 0; i < n; i++) {
-            const double d = fabs(w->d[i]);
-            pmin = d < pmin ? d : pmin;
-            pmax = tsg_max(pmax, d);
-        }
-        if (pmax > 0 && pmin > o->singular_rcond * pmax)
-            return TSG_OK;
-        rho = rho > 0 ? rho * 10 : big * sqrt(o->singular_rcond);
-        if (rho > big)
-            return TSG_ESINGULAR;
-    }
-}
-
 /* The Newton step at (q, mu) into w->dq (na) and w->dmu (ne): with
    dq = D y and dmu = -S z, [D H_L D, D J^T S; S J D, 0] [y; z] =
    [-D (g - J^T mu); -S h].  K0: scratch of (na + ne)^2 (the unfactorised
@@ -205,7 +170,9 @@ static tsg_status newton_step(const tsg_model *m, const double *lv, tsg_newton_k
     }
     for (k = 0; k < ne; k++)
         w->rhs[na + k] = -S * w->h[k];
-    if (factorise(w, n, o, K0) != TSG_OK)
+    /* regularised where singular: +rho on the coordinates, -rho on the
+       multipliers */
+    if (tsg_ldlt_factor_regularised(K0, n, na, o->singular_rcond, w->K, piv, w->d) != 0)
         return TSG_ESINGULAR;
     if (tsg_ldlt_solve(w->K, n, piv, w->rhs) != 0)
         return TSG_ESINGULAR;
