@@ -23,18 +23,22 @@ typedef struct {
     tsg_status status;     /* TSG_OK, or why the step failed (TSG_OK for the
                               start state, equilibrium or not) */
     int iterations;        /* Newton iterations of this step */
-    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta] */
-    double *E, *A;         /* 3n bases and 3n tops; NULL (with lv) for a
+    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta]
+                              (a general model: tsg_model_nq, by body) */
+    double *E, *A;         /* 3n bases and 3n tops (a general model: each
+                              strut's first and second node); NULL (with lv) for a
                               state before the last when the output list
                               leaves out TSG_OUTPUT_STEPS */
-    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h) */
+    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h; a
+                              general model: 8 per body) */
     double *tie_length;    /* nties */
     double *tie_tension;   /* nties, k (w - w0) */
     double *plucker;       /* 6 nties: unitized line coordinates [s; r1 x s]
                               of each tie from its first end to its second,
                               about the global origin (eq. 2.22) */
-    double *reaction_force;  /* 3n, global frame, at each base */
-    double *reaction_moment; /* 3n, global frame, about each base */
+    double *reaction_force;  /* 3n, global frame, at each base (thesis models;
+                                zero for a general model: node_reaction) */
+    double *reaction_moment; /* 3n, global frame, about each base (likewise) */
     double pi;             /* total potential Pi = V - W */
     double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 over free coords,
                               in units of energy (tsg_residual) */
@@ -49,7 +53,8 @@ typedef struct {
                               NULL if not computed) */
     double eig_zero;       /* the eigenvalues of magnitude at most this count
                               as zero (tsg_stab_zero); NaN if not computed */
-    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged */
+    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged
+                              (a general model: its gauge modes in 3D) */
     /* Loss of tensegrity status and the constraints of the minimisers */
     unsigned char *slack;  /* nties: 1 if the tie is at or below its free
                               length (a spring pushing, a cable carrying
@@ -79,6 +84,32 @@ typedef struct {
                               closer than a radius to a strut's axis */
     double min_height;     /* lowest top (A_z); below 0 the strut is through
                               the floor */
+    /* Structures of nodes and members (tsg_model_is_general); the
+       verification of tsg_verify_nodes (docs/solver.md "Verification of a
+       structure of nodes") */
+    double *nodes;         /* 3 nnodes: each node's position [x, y, z], in
+                              input order (a node shared by struts where its
+                              owner puts it).  Thesis models too: E_j at node
+                              2j, A_j at 2j + 1 (6n numbers).  NULL with E, A
+                              and lv for a thin state (TSG_OUTPUT_STEPS) */
+    double *strut_force;   /* nstruts: each rigid strut's axial force,
+                              compression positive, from the nodal balance
+                              (least squares); NULL for a thesis model */
+    double *node_reaction; /* 3 nnodes: the force each node's support
+                              exerts on it, global frame, 0 on unsupported
+                              components; NULL for a thesis model (its
+                              reactions are reaction_force, reaction_moment) */
+    double *multiplier;    /* tsg_model_neq: the least-squares multipliers
+                              of the equality constraints (L = Pi - mu . h;
+                              for a shared node, the force the owner exerts
+                              on the strut's end); NULL when there are none */
+    double nodal_imbalance;  /* largest component of the nodal balance left
+                                (a force); NaN for a thesis model */
+    double reaction_balance; /* |loads + reactions|: net force, or net
+                                moment over the longest strut; NaN for a
+                                thesis model */
+    double constraint_max;   /* largest |h_i| (a length); NaN for a thesis
+                                model */
     unsigned computed;     /* TSG_OUTPUT_* bits of what this state holds
                               (TSG_OUTPUT_STEPS never set); fields not computed
                               are NaN (numbers), zero (arrays, counts) or
@@ -112,12 +143,19 @@ int tsg_result_streamed(const tsg_result *result);
 /* The result's own copy of the problem's model. */
 const tsg_model *tsg_result_model(const tsg_result *result);
 tsg_method tsg_result_method(const tsg_result *result);
-/* Rigid motions found (bit 0: x translation, bit 1: y, bit 2: rotation about z)
-   and the coordinates held to fix that gauge (4j + TSG_Q_*), ngauge of them:
-   tsg_result_gauge(result, i) for i < ngauge, SIZE_MAX for any other i. */
+/* Rigid motions found (bit 0: x translation, bit 1: y, bit 2: rotation about z;
+   0 for a general model, whose modes are tsg_result_gauge_modes) and the
+   coordinates held to fix that gauge (4j + TSG_Q_*; a general model: indices
+   into its q, up to 6), ngauge of them: tsg_result_gauge(result, i) for
+   i < ngauge, SIZE_MAX for any other i. */
 unsigned tsg_result_rigid_mask(const tsg_result *result);
 size_t tsg_result_ngauge(const tsg_result *result);
 size_t tsg_result_gauge(const tsg_result *result, size_t i);
+/* A general model's gauge modes (tsg_rigid_info of tsg_verify.h) at the
+   last load step: their number, and (either may be NULL) their basis as
+   rows of 6 (t, w; a point x moves by lmax t + w x (x - centre)) into
+   modes and the centre into centre.  0 for a thesis model. */
+size_t tsg_result_gauge_modes(const tsg_result *result, double modes[36], double centre[3]);
 /* What the states leave behind, kept even when they are released: the
    first state with a slack tie (tsg_result_nsteps() if none), the Newton
    iterations of every state, and each change of the stability class

@@ -229,6 +229,15 @@ double tsg_model_longest(const tsg_model *m)
     size_t j;
     for (j = 0; j < m->n; j++)
         l = fmax(l, m->length[j]);
+    if (l == 0 && m->general)
+        /* a structure of nodes without struts (a cable net): the longest
+           tie at the start positions, a length of the model all the same */
+        for (j = 0; j < m->nties; j++) {
+            const double *p = m->x0 + 3 * m->tie_node[2 * j], *r = m->x0 + 3 * m->tie_node[2 * j + 1];
+            if (m->tie_node[2 * j] < m->nnodes && m->tie_node[2 * j + 1] < m->nnodes)
+                l = fmax(l, sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                                 (r[2] - p[2]) * (r[2] - p[2])));
+        }
     return l;
 }
 const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i) { return &m->ties[i]; }
@@ -327,6 +336,18 @@ void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
     double dir[TIE_LENGTHS_STACK_STRUTS][3];
     const int cached = m->n <= TIE_LENGTHS_STACK_STRUTS;
     size_t i, j;
+    if (m->general) {
+        /* a tie between nodes: each where its owner puts it */
+        for (i = 0; i < m->nties; i++) {
+            const size_t a = m->tie_node[2 * i], c = m->tie_node[2 * i + 1];
+            double p[3], r[3];
+            tsg_model_body_point(m, q, m->node_body[a], m->node_tip[a], p);
+            tsg_model_body_point(m, q, m->node_body[c], m->node_tip[c], r);
+            w[i] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                        (r[2] - p[2]) * (r[2] - p[2]));
+        }
+        return;
+    }
     if (cached)
         for (j = 0; j < m->n; j++)
             tsg_strut_direction(q[TSG_QPS * j + TSG_Q_EPS], q[TSG_QPS * j + TSG_Q_BETA],
