@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tsg_solve on structures of nodes and members (src/analysis/solve_nodes.c,
    src/solvers/newton_kkt.c, src/physics/rigid.c, src/physics/verify_nodes.c),
    each against an independent reference:

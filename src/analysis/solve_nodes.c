@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tsg_solve on a structure of nodes and members (tsg_model_new; docs/solver.md
    "Structures of nodes and members"): the model finalised, the loads'
    balance against the admissible translations checked before solving, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Rigid motions of a structure of nodes and members in 3D (tsg_verify.h,
    docs/solver.md "Rigid motions in 3D"): the six generators (three
    translations, three rotations about the nodes' centroid) as tangents in

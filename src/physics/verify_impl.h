@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: what the verification of thesis models (src/physics/verify.c)
    shares with that of structures of nodes (src/physics/verify_nodes.c). */
 #ifndef TSG_VERIFY_IMPL_H

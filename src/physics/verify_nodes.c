@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Verification of a state of a structure of nodes and members
    (tsg_verify.h, docs/solver.md "Verification of a structure of nodes"),
    by code independent of the energy's derivatives and of the solver:

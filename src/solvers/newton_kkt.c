@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Newton's method on a structure of nodes and members
    (src/solvers/newton_kkt.h, docs/solver.md "Newton with constraints"):
    the residuals of eqs. 3.43-3.46 at any point (body, c) and, where the

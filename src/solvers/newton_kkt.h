@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private: Newton's method on a structure of nodes and members
    (src/solvers/newton_kkt.c): on the residuals of the free coordinates less
    the gauge, and with m > 0 equality constraints on the KKT system of the
