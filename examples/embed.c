@@ -33,7 +33,8 @@ int main(int argc, char **argv)
     printf("library %s, status %s, state %zu, Pi %.17g\n", tsg_version(),
            tsg_strerror(tsg_result_status(result)), last, s->pi);
     for (j = 0; j < tsg_model_nstruts(tsg_result_model(result)); j++)
-        printf("top %zu: %.17g %.17g %.17g\n", j + 1, s->A[3 * j], s->A[3 * j + 1], s->A[3 * j + 2]);
+        printf("top %zu: %.17g %.17g %.17g\n", j + 1, s->A[3 * j], s->A[3 * j + 1],
+               s->A[3 * j + 2]);
     tsg_result_free(result);
     tsg_problem_free(problem);
     return st == TSG_OK ? 0 : 1;

@@ -25,7 +25,7 @@ double tsg_segment_distance(const double p1[3], const double q1[3], const double
 /* What tsg_contact_check() found.  Strut and tie indices are 0-based. */
 typedef struct {
     /* Struts: each is the segment from its base E_j to its top A_j. */
-    double strut_distance; /* least distance between two strut axes; INFINITY
+    double strut_distance;   /* least distance between two strut axes; INFINITY
                               when the model has fewer than two struts */
     size_t strut_a, strut_b; /* the closest pair, strut_a < strut_b (0, 0 if
                                 none) */
@@ -39,9 +39,9 @@ typedef struct {
     /* Flags for the radius r of every strut (ties are lines of no thickness):
        two struts touch when their axes come closer than 2 r; a tie passes
        through a strut when it comes closer than r to the strut's axis. */
-    int struts_touch;      /* strut_distance < 2 r */
-    int tie_through;       /* tie_distance < r */
-    int touching;          /* struts_touch || tie_through */
+    int struts_touch; /* strut_distance < 2 r */
+    int tie_through;  /* tie_distance < r */
+    int touching;     /* struts_touch || tie_through */
 } tsg_contact_report;
 
 /* Checks state q (length 4n, input) of model for contacts with strut radius

@@ -17,13 +17,7 @@ extern "C" {
      M_eps, M_beta = sums of the generalized moments.
    The external work of eqs. 3.26-3.36 is then
      W_j = F . E_j + G . s_j + M_eps eps_j + M_beta beta_j. */
-enum {
-    TSG_LV_F = 0,
-    TSG_LV_G = 3,
-    TSG_LV_MEPS = 6,
-    TSG_LV_MBETA = 7,
-    TSG_LV = 8
-};
+enum { TSG_LV_F = 0, TSG_LV_G = 3, TSG_LV_MEPS = 6, TSG_LV_MBETA = 7, TSG_LV = 8 };
 
 /* For a general model the same numbers stand per body (tsg_model_nbodies;
    its struts first), F the force on its base, G the sum of c times each
@@ -36,22 +30,22 @@ enum {
    by load_factor.  TURNING loads take their direction from the state qref
    (length 4n, input; the previous step's equilibrium); qref may be NULL only
    if the model has no TURNING load. */
-tsg_status tsg_model_load_vector(const tsg_model *model, double load_factor,
-                                 const double *qref, double *lv);
+tsg_status tsg_model_load_vector(const tsg_model *model, double load_factor, const double *qref,
+                                 double *lv);
 
 /* Total potential Pi (eq. 3.37 summed, minus W) at q (length 4n) under lv.
    If grad is not NULL it receives dPi/dq (length 4n).  If hess is not NULL
    it receives d2Pi/dq2 as a dense row-major 4n x 4n matrix.  pi may be NULL.
    Returns TSG_OK, or TSG_EDOMAIN if a tie has zero length at q. */
-tsg_status tsg_energy(const tsg_model *model, const double *lv, const double *q,
-                      double *pi, double *grad, double *hess);
+tsg_status tsg_energy(const tsg_model *model, const double *lv, const double *q, double *pi,
+                      double *grad, double *hess);
 
 /* The same with a caller's workspace `work` of tsg_energy_work_size(model)
    doubles (or NULL), so that large structures compute each strut's frame
    once per evaluation without allocating. */
 size_t tsg_energy_work_size(const tsg_model *model);
-tsg_status tsg_energy_work(const tsg_model *model, const double *lv, const double *q,
-                           double *work, double *pi, double *grad, double *hess);
+tsg_status tsg_energy_work(const tsg_model *model, const double *lv, const double *q, double *work,
+                           double *pi, double *grad, double *hess);
 
 /* --- Inequality constraints g_i(q) >= 0 for the minimisers --- */
 
@@ -65,15 +59,14 @@ size_t tsg_constraints_count(const tsg_model *model, unsigned flags);
 
 /* Values of every selected constraint at q (g receives the count).
    TSG_EDOMAIN if a tie has zero length. */
-tsg_status tsg_constraints(const tsg_model *model, unsigned flags, const double *q,
-                           double *g);
+tsg_status tsg_constraints(const tsg_model *model, unsigned flags, const double *q, double *g);
 
 /* Sparse gradient of constraint i at q: at most TSG_CON_NNZ entries, dg/dq[idx[k]]
    = val[k]; returns their number (the pattern depends on i alone, not on q:
    8 for a tie between two struts, 4 for a tie on one strut, 2 for the ground). */
 enum { TSG_CON_NNZ = 8 };
-size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const double *q,
-                               size_t i, size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
+size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const double *q, size_t i,
+                               size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
 
 /* Adds sum_i mult[i] * d2g_i/dq2 to the dense row-major 4n x 4n matrix hess,
    which must be symmetric on input (a Hessian from tsg_energy, for
@@ -108,8 +101,8 @@ tsg_status tsg_equality_hessian(const tsg_model *model, const double *q, const d
                                 double *hess);
 
 /* Tie part V alone and the external work W alone (either may be NULL). */
-tsg_status tsg_energy_parts(const tsg_model *model, const double *lv, const double *q,
-                            double *v, double *w);
+tsg_status tsg_energy_parts(const tsg_model *model, const double *lv, const double *q, double *v,
+                            double *w);
 
 #ifdef __cplusplus
 }

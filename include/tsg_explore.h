@@ -25,13 +25,13 @@ extern "C" {
 
 /* Symmetry that deduplication works modulo. */
 typedef enum {
-    TSG_SYMMETRY_NONE = 0,  /* distinct up to planar rigid motion only */
+    TSG_SYMMETRY_NONE = 0,   /* distinct up to planar rigid motion only */
     TSG_SYMMETRY_CYCLIC = 1, /* also modulo the cyclic relabelling of an n-fold
                                structure: strut j -> j + k with the rotation by
                                2 pi k / n about the z axis, for every k under
                                which the struts, ties, fixed coordinates and
                                loads are invariant */
-    TSG_SYMMETRY_MIRROR = 2 /* also modulo mirror images: the reflections in
+    TSG_SYMMETRY_MIRROR = 2  /* also modulo mirror images: the reflections in
                                the vertical planes through the z axis (with
                                strut j -> k - j) and in the floor (z -> -z),
                                and their products with the rotations, under
@@ -55,10 +55,10 @@ typedef enum {
    tsg_explore_options_default().  Angles are in radians, lengths in the
    problem's units. */
 typedef struct {
-    size_t starts;          /* number of starts N >= 1 (default 1000) */
-    uint64_t seed;          /* start i is drawn from its own stream, seeded
+    size_t starts; /* number of starts N >= 1 (default 1000) */
+    uint64_t seed; /* start i is drawn from its own stream, seeded
                                from (seed, i) (default 1) */
-    int threads;            /* worker threads >= 1; 0: the number of online
+    int threads;   /* worker threads >= 1; 0: the number of online
                                CPUs (default 0).  The catalogue does not
                                depend on it.  With Ipopt the starts' Ipopt
                                sessions run one at a time (tsg_solve), so
@@ -80,29 +80,29 @@ typedef struct {
        default 0.1) */
     size_t near_starts;
     double near_radius;
-    tsg_bases_draw bases;   /* default TSG_BASES_AROUND */
-    double base_radius;     /* TSG_BASES_AROUND: in units of the longest strut
+    tsg_bases_draw bases; /* default TSG_BASES_AROUND */
+    double base_radius;   /* TSG_BASES_AROUND: in units of the longest strut
                                (default 0.25) */
-    double box[4];          /* TSG_BASES_BOX: amin, amax, bmin, bmax */
+    double box[4];        /* TSG_BASES_BOX: amin, amax, bmin, bmax */
     /* the solve of each start */
-    int method_set;         /* 1: use `method`; 0: the problem's solver.method */
+    int method_set; /* 1: use `method`; 0: the problem's solver.method */
     tsg_method method;
-    int max_iter;           /* iteration limit per start (Newton's, or the
+    int max_iter; /* iteration limit per start (Newton's, or the
                                polish of a minimiser); 0: the problem's
                                solver.max_iter (default TSG_EXPLORE_MAX_ITER) */
     /* deduplication */
-    double tol;             /* two equilibria are the same when, after the best
+    double tol;            /* two equilibria are the same when, after the best
                                planar rigid motion (where there are rigid
                                modes) and symmetry, every base and top agree
                                to tol times the longest strut and every angle
                                of a strut carrying a generalized moment to tol
                                rad (default 1e-6) */
-    tsg_symmetry symmetry;  /* default TSG_SYMMETRY_NONE */
+    tsg_symmetry symmetry; /* default TSG_SYMMETRY_NONE */
     /* validity */
-    double radius;          /* strut radius of the contact check; 0: the
+    double radius;  /* strut radius of the contact check; 0: the
                                problem's solver.contact_radius (default 0.01)
                                times the longest strut (default 0) */
-    int valid_only;         /* 1: the catalogue keeps only the equilibria
+    int valid_only; /* 1: the catalogue keeps only the equilibria
                                that are valid tensegrities (tsg_equilibrium
                                .valid); the others are counted in
                                tsg_catalogue_info.dropped_invalid (default 0) */
@@ -125,8 +125,8 @@ void tsg_explore_options_default(tsg_explore_options *options);
    range (as tsg_explore would refuse it), with *options unchanged and
    message saying which. */
 size_t tsg_explore_options_size(void);
-tsg_status tsg_explore_options_set(tsg_explore_options *options, const char *name,
-                                   double value, char *message, size_t msglen);
+tsg_status tsg_explore_options_set(tsg_explore_options *options, const char *name, double value,
+                                   char *message, size_t msglen);
 
 /* The start q (length 4n, output) that tsg_explore() draws as start i
    (0-based, below starts + near_starts) of `problem` under `options`: the
@@ -144,32 +144,32 @@ void tsg_catalogue_free(tsg_catalogue *catalogue); /* accepts NULL */
 
 /* One distinct equilibrium.  Arrays are owned by the catalogue. */
 typedef struct {
-    const double *q;       /* 4n, strut-major [a, b, eps, beta]; angles reduced
+    const double *q;           /* 4n, strut-major [a, b, eps, beta]; angles reduced
                               to (-pi, pi], and for a strut with no generalized
                               moment and no fixed angle to the thesis' chart
                               cos beta >= 0 (docs/explore.md) */
-    const double *E, *A;   /* 3n bases and 3n tops */
+    const double *E, *A;       /* 3n bases and 3n tops */
     const double *tie_length;  /* nties */
     const double *tie_tension; /* nties, k (w - w0) (cables: k max(0, w - w0)) */
-    double pi;             /* total potential Pi = V - W at q */
+    double pi;                 /* total potential Pi = V - W at q */
     /* the verification of tsg_solve() at q (a one-step solve from q) */
     int verified;          /* 1 if that solve converged and stayed at q */
     double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 */
     double residual_scale; /* its yardstick (tsg_options.ftol) */
     double newton3_max;    /* largest Newton's-third-law deviation */
     tsg_stab_class stab_class;
-    size_t stab_index;     /* number of negative eigenvalues */
+    size_t stab_index; /* number of negative eigenvalues */
     size_t neig;
-    const double *eig;     /* neig eigenvalues of the Hessian, ascending, with
+    const double *eig; /* neig eigenvalues of the Hessian, ascending, with
                               the rigid modes projected out */
     /* validity as a tensegrity */
-    int valid;             /* taut && above_ground && !contact.touching */
-    int taut;              /* every tie's tension > 0 */
-    double min_tension;    /* the least tension (INFINITY without ties) */
-    size_t min_tension_tie;/* which tie (0-based) */
-    int above_ground;      /* every top A_z >= 0 (the bases are on the floor) */
-    double min_top_z;      /* the lowest top's height */
-    size_t lowest_strut;   /* which strut (0-based) */
+    int valid;                  /* taut && above_ground && !contact.touching */
+    int taut;                   /* every tie's tension > 0 */
+    double min_tension;         /* the least tension (INFINITY without ties) */
+    size_t min_tension_tie;     /* which tie (0-based) */
+    int above_ground;           /* every top A_z >= 0 (the bases are on the floor) */
+    double min_top_z;           /* the lowest top's height */
+    size_t lowest_strut;        /* which strut (0-based) */
     tsg_contact_report contact; /* closest strut pair and tie-strut pair */
     /* how it was reached */
     size_t starts;         /* number of starts that reached it (with its
@@ -183,31 +183,31 @@ typedef struct {
 
 /* Summary of an exploration. */
 typedef struct {
-    size_t starts;         /* requested: the random starts plus the
+    size_t starts;                   /* requested: the random starts plus the
                               near_starts near the problem's own states */
-    size_t dropped_invalid;/* equilibria found but left out as not valid
+    size_t dropped_invalid;          /* equilibria found but left out as not valid
                               (options.valid_only) */
-    int path_end_found;    /* the end of the problem's load path was
+    int path_end_found;              /* the end of the problem's load path was
                               computed (it converged), and is the entry
                               whose path_end is 1 */
-    size_t attempted;      /* solved (fewer than requested if stopped) */
-    size_t converged;      /* reached an equilibrium */
+    size_t attempted;                /* solved (fewer than requested if stopped) */
+    size_t converged;                /* reached an equilibrium */
     size_t failed[TSG_EBACKEND + 1]; /* by the status of the failed step:
                               failed[TSG_ENOCONV], [TSG_ESINGULAR],
                               [TSG_EDOMAIN], ... */
-    int interrupted;       /* 1 if stopped before every start was solved */
-    unsigned long long iterations; /* iterations of all the starts solved */
+    int interrupted;                 /* 1 if stopped before every start was solved */
+    unsigned long long iterations;   /* iterations of all the starts solved */
     uint64_t seed;
     tsg_method method;
-    unsigned rigid_mask;   /* rigid motions at the full load (bits: x, y, rz) */
-    size_t symmetry_order; /* order of the symmetry group used (1: none) */
-    size_t mirror_order;   /* of its elements, the reflections (0 without
+    unsigned rigid_mask;    /* rigid motions at the full load (bits: x, y, rz) */
+    size_t symmetry_order;  /* order of the symmetry group used (1: none) */
+    size_t mirror_order;    /* of its elements, the reflections (0 without
                               TSG_SYMMETRY_MIRROR or a mirror symmetry) */
-    int symmetry_requested;/* 1 if TSG_SYMMETRY_CYCLIC or _MIRROR was asked
+    int symmetry_requested; /* 1 if TSG_SYMMETRY_CYCLIC or _MIRROR was asked
                               for */
     double tol;
-    double radius;         /* strut radius used */
-    double lmax;           /* longest strut */
+    double radius;               /* strut radius used */
+    double lmax;                 /* longest strut */
     tsg_explore_options options; /* as given, with defaults resolved
                                     (radius, threads) and stop, stop_user
                                     NULL */

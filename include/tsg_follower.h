@@ -21,8 +21,8 @@ extern "C" {
    direction from the current state q (length 4n, input).  Returns TSG_OK,
    TSG_EINVAL if an argument is NULL, or TSG_EDOMAIN if a follower load's
    reference point is on the z axis (its polar angle is not defined). */
-tsg_status tsg_follower_load_vector(const tsg_model *model, double load_factor,
-                                    const double *qref, const double *q, double *lv);
+tsg_status tsg_follower_load_vector(const tsg_model *model, double load_factor, const double *qref,
+                                    const double *q, double *lv);
 
 /* The load stiffness of the follower loads at q (length 4n, input) and load
    factor load_factor: ADDS to the dense row-major 4n x 4n matrix K (in/out)
@@ -30,8 +30,8 @@ tsg_status tsg_follower_load_vector(const tsg_model *model, double load_factor,
    application, eqs. 3.28-3.36) through the direction of F alone,
    K[k][m] += dF/dq_m . dP/dq_k.  Not symmetric.  Returns TSG_OK, TSG_EINVAL
    or TSG_EDOMAIN (as above). */
-tsg_status tsg_follower_load_stiffness(const tsg_model *model, double load_factor,
-                                       const double *q, double *K);
+tsg_status tsg_follower_load_stiffness(const tsg_model *model, double load_factor, const double *q,
+                                       double *K);
 
 /* The residuals f = -dV/dq + Q(q) (the virtual-work residuals of eqs.
    3.43-3.46 at the current load directions; length 4n, output) and, if J is
@@ -40,9 +40,8 @@ tsg_status tsg_follower_load_stiffness(const tsg_model *model, double load_facto
    (TSG_LV * nstruts, output) receives the load vector at q; qref as for
    tsg_follower_load_vector().  Returns TSG_OK, TSG_EINVAL, or TSG_EDOMAIN (a
    tie of zero length, or a follower's polar angle undefined). */
-tsg_status tsg_follower_residual(const tsg_model *model, double load_factor,
-                                 const double *qref, const double *q, double *lv, double *f,
-                                 double *J);
+tsg_status tsg_follower_residual(const tsg_model *model, double load_factor, const double *qref,
+                                 const double *q, double *lv, double *f, double *J);
 
 #ifdef __cplusplus
 }

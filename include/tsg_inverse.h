@@ -73,25 +73,25 @@ typedef struct {
 
 /* Which loads may act: each slot is one or three unknowns. */
 typedef enum {
-    TSG_SLOT_FORCE_DIR = 0,    /* a force along dir at distance `at` from the
+    TSG_SLOT_FORCE_DIR = 0,  /* a force along dir at distance `at` from the
                                   base of the strut: one unknown, its signed
                                   magnitude along dir (dir normalised) */
-    TSG_SLOT_FORCE = 1,        /* a force of any direction at `at`: three
+    TSG_SLOT_FORCE = 1,      /* a force of any direction at `at`: three
                                   unknowns, its global components Fx, Fy, Fz */
-    TSG_SLOT_MOMENT_EPS = 2,   /* the generalized moment M_eps of the strut
+    TSG_SLOT_MOMENT_EPS = 2, /* the generalized moment M_eps of the strut
                                   (about the base x axis, eq. 3.36): one
                                   unknown */
-    TSG_SLOT_MOMENT_BETA = 3   /* M_beta (about the rotated y axis): one */
+    TSG_SLOT_MOMENT_BETA = 3 /* M_beta (about the rotated y axis): one */
 } tsg_slot_kind;
 
 typedef struct {
     tsg_slot_kind kind;
-    size_t strut;   /* 0-based */
-    double at;      /* FORCE_DIR, FORCE: distance of the point of application
+    size_t strut;  /* 0-based */
+    double at;     /* FORCE_DIR, FORCE: distance of the point of application
                        from the base along the strut, finite, >= 0 (L_F of
                        eq. 3.28; 0 the base, the strut's length its top);
                        ignored for moments */
-    double dir[3];  /* FORCE_DIR: the direction, finite and not zero; ignored
+    double dir[3]; /* FORCE_DIR: the direction, finite and not zero; ignored
                        otherwise */
 } tsg_load_slot;
 
@@ -101,34 +101,34 @@ size_t tsg_inverse_unknowns(size_t nslots, const tsg_load_slot *slots);
 
 /* What a solve of the inverse problems reports. */
 typedef struct {
-    size_t nunknowns;    /* n: the loads' unknowns, or the chosen ties */
-    size_t nequations;   /* the free coordinates: one equation each (the
+    size_t nunknowns;           /* n: the loads' unknowns, or the chosen ties */
+    size_t nequations;          /* the free coordinates: one equation each (the
                             fixed ones are carried by the supports) */
-    size_t rank;         /* of the weighted linear map, by SVD with rank_eps */
-    size_t nnull;        /* n - rank: independent combinations that do nothing */
-    int exact;           /* 1 if residual_rel <= exact_rtol: the configuration
+    size_t rank;                /* of the weighted linear map, by SVD with rank_eps */
+    size_t nnull;               /* n - rank: independent combinations that do nothing */
+    int exact;                  /* 1 if residual_rel <= exact_rtol: the configuration
                             is an equilibrium with the answer; 0: the answer
                             is the least-squares one, residual_rel says how
                             far from an equilibrium */
-    double residual_max; /* the largest |f_i| of the residual (eqs.
+    double residual_max;        /* the largest |f_i| of the residual (eqs.
                             3.43-3.46, tsg_residual) over the free
                             coordinates with the answer applied, recomputed
                             from the answer (not from the linear map): force
                             units on base coordinates, moment units on angles */
-    double residual_rel; /* the largest weighted |f_i| (rows of base
+    double residual_rel;        /* the largest weighted |f_i| (rows of base
                             coordinates times the longest strut) over
                             residual_scale */
-    double residual_scale; /* the yardstick: the largest |tension| or |applied
+    double residual_scale;      /* the yardstick: the largest |tension| or |applied
                             force| times the longest strut, or |applied
                             moment|, with the answer applied (0 if none:
                             then residual_rel is 0) */
     double residual_rel_before; /* residual_rel with no unknown applied (the
                             slots' loads zero, the chosen ties at the model's
                             free lengths), on the scale of before */
-    double sigma_max;    /* the largest singular value of the weighted map */
-    double rank_tol;     /* singular values at or below it count as zero */
-    double sigma_min_nonzero; /* the least counted nonzero (NaN if rank 0) */
-    double sigma_max_zero;    /* the largest computed one counted zero (0 if
+    double sigma_max;           /* the largest singular value of the weighted map */
+    double rank_tol;            /* singular values at or below it count as zero */
+    double sigma_min_nonzero;   /* the least counted nonzero (NaN if rank 0) */
+    double sigma_max_zero;      /* the largest computed one counted zero (0 if
                                  none): with sigma_min_nonzero, the gap that
                                  decided the rank */
 } tsg_inverse_info;
@@ -198,11 +198,10 @@ tsg_status tsg_inverse_loads(const tsg_model *model, const double *q, size_t nsl
    or a cable's free length beyond its length, that is a push ("a cable
    would have to push").  TSG_EDOMAIN: a tie of zero length at q.
    TSG_ENOCONV, TSG_ENOMEM. */
-tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q,
-                                    const double *lv, size_t nchosen, const size_t *ties,
-                                    const tsg_inverse_options *options, double *w0,
-                                    double *null, tsg_inverse_info *info,
-                                    tsg_inverse_diag *diag);
+tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q, const double *lv,
+                                    size_t nchosen, const size_t *ties,
+                                    const tsg_inverse_options *options, double *w0, double *null,
+                                    tsg_inverse_info *info, tsg_inverse_diag *diag);
 
 /* The sensitivity of the equilibrium q (under lv) to the free lengths of
    the chosen ties: dq/dw0 = -H^-1 dg/dw0, g = dPi/dq = -f (f the residual
@@ -222,30 +221,30 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q,
    TSG_EDOMAIN, TSG_ENOMEM. */
 tsg_status tsg_inverse_sensitivity(const tsg_model *model, const double *lv, const double *q,
                                    size_t nchosen, const size_t *ties,
-                                   const tsg_inverse_options *options, double *sens,
-                                   size_t *index, tsg_inverse_diag *diag);
+                                   const tsg_inverse_options *options, double *sens, size_t *index,
+                                   tsg_inverse_diag *diag);
 
 /* A wanted position of one point: the base or the top of a strut. */
 typedef struct {
-    size_t strut;    /* 0-based */
-    tsg_end end;     /* TSG_BASE or TSG_TOP */
-    double xyz[3];   /* where it is wanted (global frame) */
+    size_t strut;  /* 0-based */
+    tsg_end end;   /* TSG_BASE or TSG_TOP */
+    double xyz[3]; /* where it is wanted (global frame) */
 } tsg_point_target;
 
 typedef struct {
-    int reached;        /* 1 if every point is within target_rtol times the
+    int reached;         /* 1 if every point is within target_rtol times the
                            longest strut of its place; 0 if the iteration
                            stopped at a least-squares point (the wanted
                            positions are not reachable with these ties:
                            distance_max says how far) or did not converge */
-    int iterations;     /* Newton iterations on the free lengths */
-    int solves;         /* equilibria solved (every trial step) */
-    double distance_max;/* the largest distance of a point from its wanted
+    int iterations;      /* Newton iterations on the free lengths */
+    int solves;          /* equilibria solved (every trial step) */
+    double distance_max; /* the largest distance of a point from its wanted
                            place at the end (length units) */
-    size_t rank;        /* rank of d(points)/dw0 at the end */
-    size_t index;       /* negative eigenvalues of the Hessian at the end: 0
+    size_t rank;         /* rank of d(points)/dw0 at the end */
+    size_t index;        /* negative eigenvalues of the Hessian at the end: 0
                            if the equilibrium reached is stable */
-    double residual_rel;/* largest |f_i| of the end state over the free
+    double residual_rel; /* largest |f_i| of the end state over the free
                            coordinates, over the residual's scale (the
                            verification of tsg_solve's states) */
 } tsg_actuate_info;
@@ -281,32 +280,31 @@ typedef struct {
    structure that moves rigidly under lv (as tsg_inverse_sensitivity), a
    free length that would have to go negative.  TSG_ESINGULAR (an
    equilibrium where H is singular), TSG_EDOMAIN, TSG_ENOMEM. */
-tsg_status tsg_actuate(const tsg_model *model, const double *lv, const double *q0,
-                       size_t ntargets, const tsg_point_target *targets, size_t nchosen,
-                       const size_t *ties, const tsg_options *solver,
-                       const tsg_inverse_options *options, double *w0, double *q,
-                       double *sens, tsg_actuate_info *info, tsg_inverse_diag *diag);
+tsg_status tsg_actuate(const tsg_model *model, const double *lv, const double *q0, size_t ntargets,
+                       const tsg_point_target *targets, size_t nchosen, const size_t *ties,
+                       const tsg_options *solver, const tsg_inverse_options *options, double *w0,
+                       double *q, double *sens, tsg_actuate_info *info, tsg_inverse_diag *diag);
 
 /* ------------------------------------------------------------------ */
 /* A stability index from the ties' lines                              */
 
 typedef struct {
-    size_t nlines;     /* m: the lines (tsg_tie_line_index: the ties that have
+    size_t nlines; /* m: the lines (tsg_tie_line_index: the ties that have
                           stiffness at q, every spring and the taut cables) */
-    size_t dim;        /* k: 6 (tsg_line_index), or the motions of the
+    size_t dim;    /* k: 6 (tsg_line_index), or the motions of the
                           structure (tsg_tie_line_index: free coordinates
                           less nrigid) */
-    size_t nrigid;     /* tsg_tie_line_index: rigid motions projected out */
-    size_t rank;       /* of the matrix, by SVD with rank_eps */
+    size_t nrigid; /* tsg_tie_line_index: rigid motions projected out */
+    size_t rank;   /* of the matrix, by SVD with rank_eps */
     double rank_tol;
-    double sigma_max;  /* its largest singular value */
-    double sigma_min;  /* its k-th singular value: 0 if m < k */
-    double det;        /* the product of its k largest singular values (0 if
+    double sigma_max; /* its largest singular value */
+    double sigma_min; /* its k-th singular value: 0 if m < k */
+    double det;       /* the product of its k largest singular values (0 if
                           m < k): |det J| for m = k, sqrt(det(J J^T)) for a
                           6 x m line matrix J (Lee, Duffy et al.'s quality
                           index before its normalisation by the largest
                           value over the workspace) */
-    double det_root;   /* det^(1/k), the singular values' geometric mean */
+    double det_root;  /* det^(1/k), the singular values' geometric mean */
 } tsg_line_index_info;
 
 /* The quality index of m lines: their unitized Pluecker coordinates

@@ -27,8 +27,7 @@ typedef struct {
    parser runs out of memory: "FILE: out of memory").  The name is quoted
    with its control characters escaped (\n, \t, \xHH), so that the
    message stays on one line.  Never prints. */
-tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out,
-                            tsg_error *err);
+tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_error *err);
 
 /* Reads a problem from a string of length len (need not be NUL-terminated). */
 tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,
@@ -63,13 +62,12 @@ enum {
 
 /* Readable report of the final state (or every state with
    TSG_WRITE_ALL_STEPS).  Returns TSG_EIO on a write error. */
-tsg_status tsg_write_report(FILE *out, const tsg_problem *problem,
-                            const tsg_result *result, unsigned flags);
+tsg_status tsg_write_report(FILE *out, const tsg_problem *problem, const tsg_result *result,
+                            unsigned flags);
 
 /* The whole result as one JSON object {"status": ..., "steps": [...]}
    (docs/output.md).  Numbers are printed with %.17g; non-finite ones as null. */
-tsg_status tsg_write_json(FILE *out, const tsg_problem *problem,
-                          const tsg_result *result);
+tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_result *result);
 
 /* CSV tables: one row per step, per step and strut, per step and tie. */
 tsg_status tsg_write_csv_steps(FILE *out, const tsg_result *result);

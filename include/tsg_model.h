@@ -39,10 +39,10 @@ typedef enum { TSG_TIE_SPRING = 0, TSG_TIE_CABLE = 1 } tsg_tie_kind;
 
 /* A tie: a linear spring between two strut ends (eqs. 3.37-3.39). */
 typedef struct {
-    char name[24];      /* label such as "T1", "B2", "L3" (NUL-terminated) */
-    size_t strut1;      /* 0-based strut of the first end */
+    char name[24]; /* label such as "T1", "B2", "L3" (NUL-terminated) */
+    size_t strut1; /* 0-based strut of the first end */
     tsg_end end1;
-    size_t strut2;      /* 0-based strut of the second end */
+    size_t strut2; /* 0-based strut of the second end */
     tsg_end end2;
     double k;           /* stiffness, > 0 */
     double free_length; /* free length w0, >= 0 */
@@ -75,18 +75,18 @@ typedef enum {
 
 /* A load on one strut.  Several loads may act on the same strut. */
 typedef struct {
-    size_t strut;        /* 0-based strut */
+    size_t strut; /* 0-based strut */
     tsg_load_kind kind;
-    double force[3];     /* DEAD: global force components at full load */
-    double at;           /* distance from the base of the point of application
+    double force[3];    /* DEAD: global force components at full load */
+    double at;          /* distance from the base of the point of application
                             of the force, L_F of eq. 3.28 */
-    double moment_eps;   /* signed generalized moment along the base x axis */
-    double moment_beta;  /* signed generalized moment along the rotated y axis */
-    double magnitude;    /* TURNING: horizontal force magnitude at full load */
-    double offset;       /* TURNING: angle added to the polar angle, radians */
-    tsg_end reference;   /* TURNING: polar angle of the top (thesis tables) or
+    double moment_eps;  /* signed generalized moment along the base x axis */
+    double moment_beta; /* signed generalized moment along the rotated y axis */
+    double magnitude;   /* TURNING: horizontal force magnitude at full load */
+    double offset;      /* TURNING: angle added to the polar angle, radians */
+    tsg_end reference;  /* TURNING: polar angle of the top (thesis tables) or
                             of the base (thesis eq. 4.25) */
-    tsg_follow follow;   /* TURNING: TSG_FOLLOW_STEPS (0, the thesis) or
+    tsg_follow follow;  /* TURNING: TSG_FOLLOW_STEPS (0, the thesis) or
                             TSG_FOLLOW_CONTINUOUS (a true follower load);
                             must be TSG_FOLLOW_STEPS for a DEAD load */
 } tsg_load;
@@ -134,8 +134,8 @@ tsg_status tsg_model_set_tie_kind(tsg_model *model, size_t i, tsg_tie_kind kind)
 /* Confines the base of strut `strut` to the slot amin <= a <= amax,
    bmin <= b <= bmax (infinite values leave a side open; min <= max).  The
    minimisers enforce it as bounds; Newton reports a state outside it. */
-tsg_status tsg_model_set_slot(tsg_model *model, size_t strut, double amin, double amax,
-                              double bmin, double bmax);
+tsg_status tsg_model_set_slot(tsg_model *model, size_t strut, double amin, double amax, double bmin,
+                              double bmax);
 /* Bounds of every coordinate (4n each, -inf/+inf where none), borrowed. */
 const double *tsg_model_lower(const tsg_model *model);
 const double *tsg_model_upper(const tsg_model *model);
@@ -188,12 +188,7 @@ const tsg_prism *tsg_model_prism(const tsg_model *model);
    q[4j + TSG_Q_*]). */
 
 /* Bits of a node's support mask: the components held at their start value. */
-enum {
-    TSG_SUPPORT_X = 1u,
-    TSG_SUPPORT_Y = 2u,
-    TSG_SUPPORT_Z = 4u,
-    TSG_SUPPORT_ALL = 7u
-};
+enum { TSG_SUPPORT_X = 1u, TSG_SUPPORT_Y = 2u, TSG_SUPPORT_Z = 4u, TSG_SUPPORT_ALL = 7u };
 
 /* The strut fields of a tie given by nodes (tsg_model_add_tie_nodes). */
 #define TSG_NO_STRUT ((size_t)-1)
@@ -275,8 +270,8 @@ size_t tsg_model_neq(const tsg_model *model);
 /* Body b: its first coordinate in q, its number of coordinates (3, 4 or 5),
    whether it is a rigid strut (then b is the strut's index), and its base
    node (a node body: its node); any output may be NULL. */
-void tsg_model_body(const tsg_model *model, size_t b, size_t *offset, size_t *ncoords,
-                    int *strut, size_t *node);
+void tsg_model_body(const tsg_model *model, size_t b, size_t *offset, size_t *ncoords, int *strut,
+                    size_t *node);
 
 /* held (tsg_model_nq flags, output): 1 where a coordinate is held (a
    support, a fixed coordinate), 0 where it is free. */
@@ -320,14 +315,14 @@ double tsg_tie_tension(const tsg_tie *tie, double w);
 /* Inverse kinematics (eqs. 2.37-2.39): the angles of a strut with base
    (a, b, 0) and top `top` (3 numbers): eps = atan2(b - y, z),
    beta = atan2(x - a, z / cos eps).  TSG_EDOMAIN if top equals the base. */
-tsg_status tsg_inverse_kinematics(double a, double b, const double top[3],
-                                  double *eps, double *beta);
+tsg_status tsg_inverse_kinematics(double a, double b, const double top[3], double *eps,
+                                  double *beta);
 
 /* Applies the planar rigid motion "rotate by theta about the z axis, then
    translate by (tx, ty)" to state q, writing the new coordinates to qout
    (length 4n; may equal q).  Ties, and loads that allow it, are unchanged. */
-void tsg_model_rigid_motion(const tsg_model *model, const double *q, double theta,
-                            double tx, double ty, double *qout);
+void tsg_model_rigid_motion(const tsg_model *model, const double *q, double theta, double tx,
+                            double ty, double *qout);
 
 #ifdef __cplusplus
 }

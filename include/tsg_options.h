@@ -37,10 +37,10 @@ int tsg_method_available(tsg_method method);
 
 /* How each load step's solve is started. */
 typedef enum {
-    TSG_PREDICT_SECANT = 0, /* extrapolate the last two equilibria (from step 2
+    TSG_PREDICT_SECANT = 0,   /* extrapolate the last two equilibria (from step 2
                                on); falls back to the previous equilibrium if
                                the solve fails from there */
-    TSG_PREDICT_NONE = 1,   /* the previous equilibrium, as the thesis did */
+    TSG_PREDICT_NONE = 1,     /* the previous equilibrium, as the thesis did */
     TSG_PREDICT_QUADRATIC = 2 /* the default: extrapolate the last three
                                equilibria (from step 3 on; the secant at step
                                2) when that start has the smaller residual,
@@ -95,76 +95,76 @@ typedef struct {
     tsg_method method;
     tsg_predictor predictor;
     /* Newton on the residuals (src/solvers/newton.c) */
-    double ftol;          /* converged when max |f_i| <= ftol * fscale, where
+    double ftol;            /* converged when max |f_i| <= ftol * fscale, where
                              fscale is the largest single term of the residual
                              equations (tie force times lever, load), both in
                              units of energy (tsg_residual, tsg_verify.h) */
-    int max_iter;         /* Newton iterations per load step */
-    double ls_armijo;     /* sufficient-decrease constant of the line search */
-    double ls_shrink;     /* step reduction factor of the line search, in (0,1) */
-    double ls_min;        /* smallest step fraction before giving up */
-    double max_angle_step;/* largest change of an angle in one Newton step, rad */
-    double max_length_step;/* largest change of a base coordinate in one Newton
+    int max_iter;           /* Newton iterations per load step */
+    double ls_armijo;       /* sufficient-decrease constant of the line search */
+    double ls_shrink;       /* step reduction factor of the line search, in (0,1) */
+    double ls_min;          /* smallest step fraction before giving up */
+    double max_angle_step;  /* largest change of an angle in one Newton step, rad */
+    double max_length_step; /* largest change of a base coordinate in one Newton
                               step, as a fraction of the longest strut */
-    double singular_rcond;/* reciprocal condition below which a Newton matrix is
+    double singular_rcond;  /* reciprocal condition below which a Newton matrix is
                              treated as singular and regularised */
-    double newton_reuse;  /* a Newton step that contracted the residual norm by
+    double newton_reuse;    /* a Newton step that contracted the residual norm by
                              this factor or more lets the next step reuse its
                              factorisation (a chord step, kept only if it
                              passes the line search whole); 0: always a fresh
                              Hessian */
-    int sparse_min_struts;/* from this many struts on, Newton and the stability
+    int sparse_min_struts;  /* from this many struts on, Newton and the stability
                              class use the sparse Hessian and CHOLMOD's LDL^T
                              (docs/scaling.md) instead of dense matrices */
-    int eig_max_struts;   /* the eigenvalues (dense, O(n^3)) are computed for
+    int eig_max_struts;     /* the eigenvalues (dense, O(n^3)) are computed for
                              at most this many struts; above, the class comes
                              from the inertia alone */
     /* Unloaded position (Yin's equations, src/physics/yin.c) */
-    double yin_tol;       /* largest relative residual of eqs. 3.16-3.18 at the
+    double yin_tol;   /* largest relative residual of eqs. 3.16-3.18 at the
                              root, each against its largest term */
-    int yin_max_iter;     /* iterations of each bracketing (src/physics/yin.c) */
+    int yin_max_iter; /* iterations of each bracketing (src/physics/yin.c) */
     /* Verification (src/physics/verify.c) */
-    double eig_tol;       /* an eigenvalue or pivot of the Hessian in the metric
+    double eig_tol;   /* an eigenvalue or pivot of the Hessian in the metric
                              of the motions with |v| <= eig_tol times the
                              state's energy scale
                              (plus round-off) counts as zero (class
                              "singular"; tsg_stab_zero, tsg_verify.h) */
-    double sym_tol;       /* relative size below which a net load component
+    double sym_tol;   /* relative size below which a net load component
                              counts as zero when rigid motions are detected */
-    double gauge_tol;     /* the coordinates held to fix the rigid motions
+    double gauge_tol; /* the coordinates held to fix the rigid motions
                              (the gauge) are chosen again where they fix them
                              worse than this fraction of the best choice there
                              (tsg_rigid_gauge_quality) */
-    unsigned output;      /* TSG_OUTPUT_* bits: what the verification
+    unsigned output;  /* TSG_OUTPUT_* bits: what the verification
                              computes (default TSG_OUTPUT_ALL); without
                              TSG_OUTPUT_STABILITY and _EIGENVALUES no
                              stability class is computed */
     /* Minimisers (src/solvers/backend_nlopt.c, src/solvers/backend_ipopt.c) */
-    unsigned constraints; /* TSG_CON_TENSION | TSG_CON_GROUND (tsg_energy.h):
+    unsigned constraints;  /* TSG_CON_TENSION | TSG_CON_GROUND (tsg_energy.h):
                              inequalities the minimisers enforce */
-    double opt_tol;       /* relative tolerance handed to the minimiser (NLopt
+    double opt_tol;        /* relative tolerance handed to the minimiser (NLopt
                              xtol_rel and ftol_rel; Ipopt tol relative to the
                              residual scale) */
-    int opt_maxeval;      /* largest number of objective evaluations */
-    double kkt_tol;       /* a minimiser's result passes its cross-check when
+    int opt_maxeval;       /* largest number of objective evaluations */
+    double kkt_tol;        /* a minimiser's result passes its cross-check when
                              stationarity and complementarity are within
                              kkt_tol times the residual scale and no
                              constraint or bound is violated by more than
                              kkt_tol times the longest strut */
-    double active_tol;    /* a constraint counts as active when g <= active_tol
+    double active_tol;     /* a constraint counts as active when g <= active_tol
                              times the longest strut */
-    int polish;           /* polish a minimiser's result with Newton (1):
+    int polish;            /* polish a minimiser's result with Newton (1):
                              on the residuals when no constraint is active,
                              on the KKT system of the active set otherwise
                              (docs/solver.md) */
-    double polish_radius; /* the polish on the residuals is kept only if it
+    double polish_radius;  /* the polish on the residuals is kept only if it
                              moves no angle more than this (rad) and no base
                              more than this times the longest strut (the
                              KKT polish is kept when its Newton corrections
                              contract, docs/solver.md) */
-    double event_tol;     /* events (a tie reaching its free length) are
+    double event_tol;      /* events (a tie reaching its free length) are
                              located in the load factor to this, relative */
-    double contact_radius;/* radius of every strut for the contact check, as
+    double contact_radius; /* radius of every strut for the contact check, as
                              a fraction of the longest strut (0: no contact
                              events on a path) */
     /* Input */

@@ -42,7 +42,7 @@ typedef struct {
                             metric of the motions, over the longest strut) */
     int branch_new;      /* at a bifurcation, switch to the crossing branch */
     tsg_after_fold after_fold;
-    int snap_max_iter;   /* iterations of the snap-through minimisation */
+    int snap_max_iter; /* iterations of the snap-through minimisation */
     /* stopping early: before each step the path calls stop(stop_user)
        (stop NULL: never), and a non-zero return ends it there with the
        points so far (tsg_path_interrupted); the function may read a flag
@@ -63,8 +63,7 @@ void tsg_path_options_default(tsg_path_options *options);
    in [0, 1); easy_iter >= 0; max_corrector, max_points, snap_max_iter >= 1;
    branch_new 0 or 1; a known after_fold); else TSG_EINVAL, and message
    (may be NULL) names the field, its range and its value. */
-tsg_status tsg_path_options_check(const tsg_path_options *options, char *message,
-                                  size_t msglen);
+tsg_status tsg_path_options_check(const tsg_path_options *options, char *message, size_t msglen);
 /* For callers that do not see this struct's layout (a language binding):
    its size in bytes, and the field called `name` (as above: "lambda_end",
    "h_start", "h_max", "branch_new", "after_fold", ...; not max_points, stop
@@ -78,12 +77,12 @@ tsg_status tsg_path_options_set(tsg_path_options *options, const char *name, dou
 
 /* Kinds of event. */
 typedef enum {
-    TSG_EVENT_SLACK = 0,       /* a tie reaches its free length */
-    TSG_EVENT_GROUND = 1,      /* a top reaches the floor */
-    TSG_EVENT_FOLD = 2,        /* an eigenvalue crosses zero where the load
+    TSG_EVENT_SLACK = 0,          /* a tie reaches its free length */
+    TSG_EVENT_GROUND = 1,         /* a top reaches the floor */
+    TSG_EVENT_FOLD = 2,           /* an eigenvalue crosses zero where the load
                                   factor turns back: a limit point (follower
                                   loads: the load factor turns back) */
-    TSG_EVENT_BIFURCATION = 3, /* an eigenvalue crosses zero with the load factor
+    TSG_EVENT_BIFURCATION = 3,    /* an eigenvalue crosses zero with the load factor
                                   going on: a branch crossing (follower loads:
                                   det of the tangent stiffness changes sign) */
     TSG_EVENT_NO_CONVERGENCE = 4, /* the step fell below h_min: the path ends */
@@ -104,51 +103,51 @@ const char *tsg_event_kind_name(tsg_event_kind kind);
    listed in path order: by arclength. */
 typedef struct {
     tsg_event_kind kind;
-    double load_factor;   /* where it happens, located to event_tol */
-    size_t point;         /* the path point after which it happens */
-    double arclength;     /* where along the path (scaled units, as the
+    double load_factor;         /* where it happens, located to event_tol */
+    size_t point;               /* the path point after which it happens */
+    double arclength;           /* where along the path (scaled units, as the
                              points' arclength) */
-    size_t branch;        /* the piece of the path it lies on: 0 from the
+    size_t branch;              /* the piece of the path it lies on: 0 from the
                              start, one more past each fold (whether the path
                              snaps from it or follows it) and at each switch
                              to a crossing branch */
-    double branch_from;   /* the load factor of the fold or bifurcation where
+    double branch_from;         /* the load factor of the fold or bifurcation where
                              that piece began (NaN on piece 0) */
     tsg_stab_class state_class; /* the stability of the state at the event
                              (the Hessian on the moved coordinates; UNKNOWN
                              with follower loads) */
-    size_t state_index;   /* its number of negative eigenvalues */
-    size_t which;         /* 0-based: the tie (SLACK), the strut (GROUND),
+    size_t state_index;         /* its number of negative eigenvalues */
+    size_t which;               /* 0-based: the tie (SLACK), the strut (GROUND),
                              the first strut (STRUT_CONTACT) or the tie
                              (TIE_CONTACT) */
-    size_t other;         /* 0-based: the second strut (STRUT_CONTACT) or the
+    size_t other;               /* 0-based: the second strut (STRUT_CONTACT) or the
                              strut the tie touches (TIE_CONTACT); 0 otherwise */
-    double threshold;     /* CONTACT: the distance at which they touch (two
+    double threshold;           /* CONTACT: the distance at which they touch (two
                              radii for struts, one for a tie); value is the
                              axes' distance minus it */
-    double *q;            /* 4n: the state at the event */
-    double value;         /* the event function there (extension, height or
+    double *q;                  /* 4n: the state at the event */
+    double value;               /* the event function there (extension, height or
                              eigenvalue): zero to tolerance */
-    int located;          /* 1 if located to event_tol; 0 if the location
+    int located;                /* 1 if located to event_tol; 0 if the location
                              failed and the state is the point after it */
     /* FOLD and BIFURCATION */
-    double *eigvec;       /* 4n: the critical eigenvector, on the free
+    double *eigvec;                      /* 4n: the critical eigenvector, on the free
                              coordinates with the rigid motions projected out
                              (unit in the metric of the motions of bases and
                              tops over the longest strut; zero on fixed
                              coordinates); follower loads: a null vector of
                              the Jacobian on the moved coordinates */
-    double hv_residual;   /* |H v| / |H| at the event: H v = 0 to this
+    double hv_residual;                  /* |H v| / |H| at the event: H v = 0 to this
                              (follower loads: |J v| / |J|) */
     int det_sign_before, det_sign_after; /* sign of det H on either side
                                             (follower loads: of det(-J)) */
-    size_t index_before, index_after;   /* negative eigenvalues on either side */
-    double load_alignment; /* |dg/dlambda . v| / |dg/dlambda|: 0 at a symmetric
+    size_t index_before, index_after;    /* negative eigenvalues on either side */
+    double load_alignment;               /* |dg/dlambda . v| / |dg/dlambda|: 0 at a symmetric
                               bifurcation, not at a fold */
     /* FOLD: the snap-through */
-    int snap;             /* 1 if a stable state was found */
-    double *snap_q;       /* 4n: the stable state it jumps to, same load */
-    double snap_pi, pi;   /* Pi there and at the fold */
+    int snap;           /* 1 if a stable state was found */
+    double *snap_q;     /* 4n: the stable state it jumps to, same load */
+    double snap_pi, pi; /* Pi there and at the fold */
     tsg_stab_class snap_class;
     double snap_max_jump; /* largest coordinate change of the jump */
     int snap_valid;       /* 1 if that state is physically valid: no top
@@ -171,26 +170,26 @@ typedef struct {
    residual on every free coordinate, those of the gauge included. */
 typedef struct {
     double load_factor;
-    double *q;            /* 4n */
-    double pi;            /* NaN for a non-conservative path (no potential) */
+    double *q;                           /* 4n */
+    double pi;                           /* NaN for a non-conservative path (no potential) */
     double residual_max, residual_scale; /* over every free coordinate */
-    double min_eig;       /* smallest eigenvalue of the Hessian of Pi on the
+    double min_eig;                      /* smallest eigenvalue of the Hessian of Pi on the
                              free coordinates with the rigid motions projected
                              out, in the metric of the motions of bases and
                              tops over the longest strut squared (free of the
                              gauge and of the unit of length); NaN for a
                              non-conservative path */
-    size_t index;         /* its number of negative eigenvalues (0 for a
+    size_t index;                        /* its number of negative eigenvalues (0 for a
                              non-conservative path: not defined) */
-    int det_sign;         /* sign of det H (conservative) or of det(-df/dq),
+    int det_sign;                        /* sign of det H (conservative) or of det(-df/dq),
                              the tangent stiffness (follower loads) */
     int corrector_iter;
-    double h;             /* the arclength step that reached it */
-    double arclength;     /* the distance along the path from the start
+    double h;         /* the arclength step that reached it */
+    double arclength; /* the distance along the path from the start
                              (scaled units): the sum of the steps; a jump (a
                              snap-through, a switch of branch) adds nothing */
-    size_t branch;        /* the piece of the path (tsg_event.branch) */
-    double *top_up;       /* n, or NULL: with solver.ground, the floor's
+    size_t branch;    /* the piece of the path (tsg_event.branch) */
+    double *top_up;   /* n, or NULL: with solver.ground, the floor's
                              upward push on each top it holds (0 for the
                              others), part of the verified balance; NULL
                              when the floor holds none */

@@ -51,8 +51,8 @@ tsg_status tsg_problem_start_q(tsg_problem *problem, const double *q);
    kinematics.  TSG_EDOMAIN if a top is not at the strut's length from its
    base to options.start_length_tol; then *bad_strut (if not NULL) receives
    the first such strut (0-based). */
-tsg_status tsg_problem_start_tops(tsg_problem *problem, const double *tops,
-                                  const double *bases, size_t *bad_strut);
+tsg_status tsg_problem_start_tops(tsg_problem *problem, const double *tops, const double *bases,
+                                  size_t *bad_strut);
 /* A structure of nodes and members (tsg_model_new) starts from its given
    nodes (also what TSG_START_UNLOADED, the default, means for one) or
    settles from them first (TSG_START_SETTLE).  TSG_EINVAL for a thesis
@@ -78,8 +78,7 @@ const char *tsg_problem_description(const tsg_problem *problem);
    options->yin_max_iter iterations or eqs. 3.16-3.18 hold only to more than
    options->yin_tol relative, TSG_EINVAL for a prism of fewer than 3
    struts. */
-tsg_status tsg_yin(const tsg_prism *prism, const tsg_options *options, double *q,
-                   double yin[4]);
+tsg_status tsg_yin(const tsg_prism *prism, const tsg_options *options, double *q, double yin[4]);
 /* The same, with the reason of a failure in msg (msglen bytes; may be
    NULL): which condition fails, with its numbers. */
 tsg_status tsg_yin_explain(const tsg_prism *prism, const tsg_options *options, double *q,

@@ -30,8 +30,7 @@ typedef struct tsg_render_doc tsg_render_doc;
    cannot be read, TSG_ENOMEM, or TSG_EINVAL if in or out is NULL.
    Keys the renderer does not use are ignored; every key it uses is checked
    (types, row lengths, strut ends, tie lists that agree between states). */
-tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out,
-                           tsg_error *err);
+tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg_error *err);
 /* The largest document tsg_render_read() reads, in bytes (about 200,000
    states of a 3-strut structure); a longer stream is refused with
    TSG_EPARSE, reading one byte beyond it.  tsg_render_read_limited() takes
@@ -70,8 +69,7 @@ typedef enum {
    with `label` (copied; NUL-terminated, at most 63 bytes are kept).
    Returns TSG_OK, TSG_EINVAL (bad interval, NULL doc or label) or
    TSG_ENOMEM. */
-tsg_status tsg_render_add_marker(tsg_render_doc *doc, double from, double to,
-                                 const char *label);
+tsg_status tsg_render_add_marker(tsg_render_doc *doc, double from, double to, const char *label);
 /* Number of markers, reader's and added ones. */
 size_t tsg_render_nmarkers(const tsg_render_doc *doc);
 
@@ -142,8 +140,7 @@ const char *tsg_render_plot_name(tsg_render_plot which);
    that were not computed, breaks the line into several polylines of the
    same series), the markers, axes with ticks and labels, and a legend.
    Returns TSG_OK, TSG_EINVAL (NULL argument, unknown plot) or TSG_EIO. */
-tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc,
-                               tsg_render_plot which);
+tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_plot which);
 
 /* Writes the viewer: one self-contained HTML file (inline CSS and
    JavaScript, no external resource, works offline) with the structure in 3D

@@ -16,63 +16,63 @@ extern "C" {
 
 /* One state on the load path, verified.  Arrays are owned by the result. */
 typedef struct {
-    double load_factor;    /* s / N; 0 for the start state */
-    int converged;         /* 1 if the solver met its tolerance and the
+    double load_factor;      /* s / N; 0 for the start state */
+    int converged;           /* 1 if the solver met its tolerance and the
                               verification agrees; for the start state (index
                               0), 1 if it is an equilibrium at zero load */
-    tsg_status status;     /* TSG_OK, or why the step failed (TSG_OK for the
+    tsg_status status;       /* TSG_OK, or why the step failed (TSG_OK for the
                               start state, equilibrium or not) */
-    int iterations;        /* Newton iterations of this step */
-    double *q;             /* 4n coordinates, strut-major [a, b, eps, beta]
+    int iterations;          /* Newton iterations of this step */
+    double *q;               /* 4n coordinates, strut-major [a, b, eps, beta]
                               (a general model: tsg_model_nq, by body) */
-    double *E, *A;         /* 3n bases and 3n tops (a general model: each
+    double *E, *A;           /* 3n bases and 3n tops (a general model: each
                               strut's first and second node); NULL (with lv) for a
                               state before the last when the output list
                               leaves out TSG_OUTPUT_STEPS */
-    double *lv;            /* 8 n applied loads (TSG_LV of tsg_energy.h; a
+    double *lv;              /* 8 n applied loads (TSG_LV of tsg_energy.h; a
                               general model: 8 per body) */
-    double *tie_length;    /* nties */
-    double *tie_tension;   /* nties, k (w - w0) */
-    double *plucker;       /* 6 nties: unitized line coordinates [s; r1 x s]
+    double *tie_length;      /* nties */
+    double *tie_tension;     /* nties, k (w - w0) */
+    double *plucker;         /* 6 nties: unitized line coordinates [s; r1 x s]
                               of each tie from its first end to its second,
                               about the global origin (eq. 2.22) */
     double *reaction_force;  /* 3n, global frame, at each base (thesis models;
                                 zero for a general model: node_reaction) */
     double *reaction_moment; /* 3n, global frame, about each base (likewise) */
-    double pi;             /* total potential Pi = V - W */
-    double residual_max;   /* largest |f_i| of eqs. 3.43-3.46 over free coords,
+    double pi;               /* total potential Pi = V - W */
+    double residual_max;     /* largest |f_i| of eqs. 3.43-3.46 over free coords,
                               in units of energy (tsg_residual) */
-    double residual_scale; /* fscale of tsg_options.ftol */
-    double newton3_max;    /* largest deviation of the strut wrench balances */
+    double residual_scale;   /* fscale of tsg_options.ftol */
+    double newton3_max;      /* largest deviation of the strut wrench balances */
     tsg_stab_class stab_class;
-    size_t stab_index;     /* number of negative eigenvalues */
-    size_t neig;           /* number of eigenvalues (free coords - rigid modes) */
-    double *eig;           /* neig eigenvalues of the Hessian in the metric of
+    size_t stab_index;  /* number of negative eigenvalues */
+    size_t neig;        /* number of eigenvalues (free coords - rigid modes) */
+    double *eig;        /* neig eigenvalues of the Hessian in the metric of
                               the motions, rigid motions projected out,
                               ascending, in units of energy (tsg_verify.h;
                               NULL if not computed) */
-    double eig_zero;       /* the eigenvalues of magnitude at most this count
+    double eig_zero;    /* the eigenvalues of magnitude at most this count
                               as zero (tsg_stab_zero); NaN if not computed */
-    size_t rigid_modes;    /* planar rigid motions that leave Pi unchanged
+    size_t rigid_modes; /* planar rigid motions that leave Pi unchanged
                               (a general model: its gauge modes in 3D) */
     /* Loss of tensegrity status and the constraints of the minimisers */
-    unsigned char *slack;  /* nties: 1 if the tie is at or below its free
+    unsigned char *slack;      /* nties: 1 if the tie is at or below its free
                               length (a spring pushing, a cable carrying
                               nothing, or an active tension constraint) */
-    size_t nslack;         /* number of slack ties */
+    size_t nslack;             /* number of slack ties */
     double *tie_multiplier;    /* nties: multiplier of the tie's tension
                                   constraint, the compression the tie would have
                                   to carry at its free length (0 if inactive) */
     double *ground_multiplier; /* n: multiplier of the ground constraint of each
                                   top, the floor's push (0 if inactive) */
     double *slot_force;        /* 2n: force of the slot on each base (x, y) */
-    int constrained;       /* 1 if a minimiser enforced constraints or bounds
+    int constrained;           /* 1 if a minimiser enforced constraints or bounds
                               here; residual_max and newton3_max then include
                               the constraint forces (the KKT stationarity) */
-    size_t nactive;        /* active constraints and bounds */
-    double complementarity;/* largest |multiplier x constraint value| */
-    double infeasibility;  /* largest violation of a constraint or bound */
-    int polished;          /* 1 if Newton polished the minimiser's result */
+    size_t nactive;            /* active constraints and bounds */
+    double complementarity;    /* largest |multiplier x constraint value| */
+    double infeasibility;      /* largest violation of a constraint or bound */
+    int polished;              /* 1 if Newton polished the minimiser's result */
     /* Validity as a tensegrity beyond the ties (the thesis' software crashed
        where struts touched): tsg_contact.h, radius options.contact_radius */
     double strut_distance; /* least distance between two strut axes */
@@ -87,19 +87,19 @@ typedef struct {
     /* Structures of nodes and members (tsg_model_is_general); the
        verification of tsg_verify_nodes (docs/solver.md "Verification of a
        structure of nodes") */
-    double *nodes;         /* 3 nnodes: each node's position [x, y, z], in
+    double *nodes;           /* 3 nnodes: each node's position [x, y, z], in
                               input order (a node shared by struts where its
                               owner puts it).  Thesis models too: E_j at node
                               2j, A_j at 2j + 1 (6n numbers).  NULL with E, A
                               and lv for a thin state (TSG_OUTPUT_STEPS) */
-    double *strut_force;   /* nstruts: each rigid strut's axial force,
+    double *strut_force;     /* nstruts: each rigid strut's axial force,
                               compression positive, from the nodal balance
                               (least squares); NULL for a thesis model */
-    double *node_reaction; /* 3 nnodes: the force each node's support
+    double *node_reaction;   /* 3 nnodes: the force each node's support
                               exerts on it, global frame, 0 on unsupported
                               components; NULL for a thesis model (its
                               reactions are reaction_force, reaction_moment) */
-    double *multiplier;    /* tsg_model_neq: the least-squares multipliers
+    double *multiplier;      /* tsg_model_neq: the least-squares multipliers
                               of the equality constraints (L = Pi - mu . h;
                               for a shared node, the force the owner exerts
                               on the strut's end); NULL when there are none */
@@ -110,7 +110,7 @@ typedef struct {
                                 thesis model */
     double constraint_max;   /* largest |h_i| (a length); NaN for a thesis
                                 model */
-    unsigned computed;     /* TSG_OUTPUT_* bits of what this state holds
+    unsigned computed;       /* TSG_OUTPUT_* bits of what this state holds
                               (TSG_OUTPUT_STEPS never set); fields not computed
                               are NaN (numbers), zero (arrays, counts) or
                               TSG_STAB_UNKNOWN */
@@ -164,22 +164,21 @@ size_t tsg_result_gauge_modes(const tsg_result *result, double modes[36], double
 size_t tsg_result_first_slack(const tsg_result *result);
 long tsg_result_iterations(const tsg_result *result);
 typedef struct {
-    size_t state;               /* the state with the new class */
-    tsg_stab_class from_class;  /* that of the state before it */
+    size_t state;              /* the state with the new class */
+    tsg_stab_class from_class; /* that of the state before it */
     size_t from_index;
     double from_load_factor;
     tsg_stab_class to_class;
     size_t to_index;
     double to_load_factor;
-    int constrained;            /* 1 if either state is a constrained minimum
+    int constrained; /* 1 if either state is a constrained minimum
                                    (its class that of the constrained problem) */
 } tsg_stab_change;
 size_t tsg_result_nchanges(const tsg_result *result);
 const tsg_stab_change *tsg_result_change(const tsg_result *result, size_t k);
 /* In-process wall time (seconds) spent solving (start state and load steps)
    and verifying the stored states; either pointer may be NULL. */
-void tsg_result_timing(const tsg_result *result, double *solve_seconds,
-                       double *verify_seconds);
+void tsg_result_timing(const tsg_result *result, double *solve_seconds, double *verify_seconds);
 /* For a minimiser's path: the equilibrium that Newton reaches along the same
    load path, for comparison (docs/model.md erratum 8: the thesis sometimes reports
    saddles, which minimisers do not find).  Returns 0 if there is none (the

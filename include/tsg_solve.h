@@ -30,8 +30,7 @@ extern "C" {
    the library: Ipopt 3.11 with Debian's sequential MUMPS keeps global
    state, and concurrent solves corrupt the heap), so Ipopt solves do not
    run in parallel; Newton, the NLopt methods and the verification do. */
-tsg_status tsg_solve(const tsg_problem *problem, tsg_result **out, char *message,
-                     size_t msglen);
+tsg_status tsg_solve(const tsg_problem *problem, tsg_result **out, char *message, size_t msglen);
 
 /* tsg_solve() in constant memory, for long load paths: the same states, in
    the same order, handed to on_state (may be NULL) as they come; the
@@ -40,8 +39,8 @@ tsg_status tsg_solve(const tsg_problem *problem, tsg_result **out, char *message
    says about the whole path.  Write each state from on_state with tsg_write_state()
    (tsg_io.h), then the head and the tail from the result.  Statuses as for
    tsg_solve(), or the status on_state stopped it with (*out is then NULL). */
-tsg_status tsg_solve_stream(const tsg_problem *problem, tsg_state_callback on_state,
-                            void *user, tsg_result **out, char *message, size_t msglen);
+tsg_status tsg_solve_stream(const tsg_problem *problem, tsg_state_callback on_state, void *user,
+                            tsg_result **out, char *message, size_t msglen);
 
 #ifdef __cplusplus
 }

@@ -11,11 +11,11 @@ extern "C" {
 /* Stability of an equilibrium from the eigenvalues of the Hessian of Pi on
    the free coordinates, rigid motions projected out. */
 typedef enum {
-    TSG_STAB_MINIMUM = 0, /* every eigenvalue positive: stable */
-    TSG_STAB_SADDLE = 1,  /* `index` negative eigenvalues, none zero */
-    TSG_STAB_MAXIMUM = 2, /* every eigenvalue negative */
-    TSG_STAB_SINGULAR = 3,/* some eigenvalue zero to tolerance */
-    TSG_STAB_UNKNOWN = 4  /* not computed */
+    TSG_STAB_MINIMUM = 0,  /* every eigenvalue positive: stable */
+    TSG_STAB_SADDLE = 1,   /* `index` negative eigenvalues, none zero */
+    TSG_STAB_MAXIMUM = 2,  /* every eigenvalue negative */
+    TSG_STAB_SINGULAR = 3, /* some eigenvalue zero to tolerance */
+    TSG_STAB_UNKNOWN = 4   /* not computed */
 } tsg_stab_class;
 
 const char *tsg_stab_class_name(tsg_stab_class c);

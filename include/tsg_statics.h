@@ -89,19 +89,19 @@ typedef struct tsg_eqmat tsg_eqmat;
 
 /* The counts (docs/statics.md, Maxwell's rule). */
 typedef struct {
-    size_t nnodes;      /* j */
-    size_t nmembers;    /* b */
-    size_t nsupported;  /* c: supported components */
-    size_t nfree;       /* rows of A: 3 j - c */
-    size_t rank;        /* rank of A, by SVD with rank_eps */
-    size_t nselfstress; /* s = b - rank: independent self-stress states */
-    size_t nmechanisms; /* m = 3 j - c - rank - r: internal mechanisms */
-    size_t nrigid;      /* r: independent rigid motions that move no
+    size_t nnodes;            /* j */
+    size_t nmembers;          /* b */
+    size_t nsupported;        /* c: supported components */
+    size_t nfree;             /* rows of A: 3 j - c */
+    size_t rank;              /* rank of A, by SVD with rank_eps */
+    size_t nselfstress;       /* s = b - rank: independent self-stress states */
+    size_t nmechanisms;       /* m = 3 j - c - rank - r: internal mechanisms */
+    size_t nrigid;            /* r: independent rigid motions that move no
                            supported component */
-    long maxwell;       /* b - 3 j + c + r, which equals s - m (Maxwell's
+    long maxwell;             /* b - 3 j + c + r, which equals s - m (Maxwell's
                            rule as extended by Calladine 1978) */
-    double sigma_max;   /* largest singular value of A */
-    double rank_tol;    /* singular values at or below it count as zero */
+    double sigma_max;         /* largest singular value of A */
+    double rank_tol;          /* singular values at or below it count as zero */
     double sigma_min_nonzero; /* least singular value counted nonzero (NaN
                                  if rank = 0) */
     double sigma_max_zero;    /* largest computed singular value counted
@@ -162,8 +162,7 @@ const double *tsg_eqmat_rigid(const tsg_eqmat *e);
    be NULL) receives the largest |f| over the free components divided by
    the largest |t_k| (0 if t is zero).  TSG_EINVAL if t is NULL or not
    finite. */
-tsg_status tsg_eqmat_balance(const tsg_eqmat *e, const double *t, double *f,
-                             double *imbalance);
+tsg_status tsg_eqmat_balance(const tsg_eqmat *e, const double *t, double *f, double *imbalance);
 
 /* ------------------------------------------------------------------ */
 /* Stability of a prestressed configuration                            */
@@ -200,17 +199,17 @@ tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
 typedef struct {
     size_t nneg, nzero, npos; /* eigenvalues of Omega: negative, zero to
                                  tolerance, positive */
-    double eig_tol;          /* eig_eps * j * DBL_EPSILON * max |eigenvalue| */
-    size_t affine_rank;      /* rank of [p_i 1] (j x 4): 4 when the nodes
+    double eig_tol;           /* eig_eps * j * DBL_EPSILON * max |eigenvalue| */
+    size_t affine_rank;       /* rank of [p_i 1] (j x 4): 4 when the nodes
                                 span 3D affinely */
-    size_t conic_rank;       /* rank of the matrix of the stressed members'
+    size_t conic_rank;        /* rank of the matrix of the stressed members'
                                 u u^T (rows (ux^2, uy^2, uz^2, 2 ux uy, 2 ux uz,
                                 2 uy uz)): 6 when their directions lie on no
                                 conic at infinity */
-    int ties_in_tension;     /* every tie carries t >= 0 (a proper stress) */
-    size_t bad_tie;          /* a tie in compression, or TSG_STATICS_NONE */
-    int psd;                 /* nneg = 0 */
-    int super_stable;        /* psd, nzero = 4, affine_rank = 4, conic_rank = 6
+    int ties_in_tension;      /* every tie carries t >= 0 (a proper stress) */
+    size_t bad_tie;           /* a tie in compression, or TSG_STATICS_NONE */
+    int psd;                  /* nneg = 0 */
+    int super_stable;         /* psd, nzero = 4, affine_rank = 4, conic_rank = 6
                                 and ties_in_tension */
 } tsg_super_stability_info;
 
@@ -221,9 +220,8 @@ typedef struct {
    receives the j eigenvalues of Omega, ascending.  TSG_EINVAL if t does not
    balance at every node (diag.node, diag.value), TSG_ENOCONV, TSG_ENOMEM. */
 tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
-                                     const unsigned char *is_tie,
-                                     const tsg_statics_options *opt, double *eig,
-                                     tsg_super_stability_info *info,
+                                     const unsigned char *is_tie, const tsg_statics_options *opt,
+                                     double *eig, tsg_super_stability_info *info,
                                      tsg_statics_diag *diag);
 
 /* ------------------------------------------------------------------ */
@@ -276,10 +274,10 @@ typedef struct {
    maxcand).  TSG_EINVAL (diag) for bad indices or numbers, or when
    Omega(q0) is not positive definite on that complement; TSG_ENOCONV,
    TSG_ENOMEM. */
-tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends,
-                               const double *q0, const double *q1,
-                               const tsg_statics_options *opt, tsg_formfind_candidate *cand,
-                               size_t maxcand, size_t *ncand, tsg_statics_diag *diag);
+tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends, const double *q0,
+                               const double *q1, const tsg_statics_options *opt,
+                               tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
+                               tsg_statics_diag *diag);
 
 /* The configuration of the candidate x (as tsg_formfind_family gave it)
    from the null space of Omega(x): xyz (3 nnodes) receives three null
@@ -291,8 +289,8 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
    otherwise. */
 tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_t *ends,
                                      const double *q0, const double *q1, double x,
-                                     const tsg_statics_options *opt, double *xyz,
-                                     double *eig, tsg_statics_diag *diag);
+                                     const tsg_statics_options *opt, double *xyz, double *eig,
+                                     tsg_statics_diag *diag);
 
 /* ------------------------------------------------------------------ */
 /* Prestress design                                                    */
@@ -338,10 +336,9 @@ typedef struct {
    with no self-stress, a bad spec, a tie that would be compressed, a free
    length that would not be positive, a bad stiffness.  t and free_length
    are written only on TSG_OK. */
-tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie,
-                                const double *k, const tsg_prestress_spec *spec,
-                                const tsg_statics_options *opt, double *t,
-                                double *free_length, tsg_prestress_info *info,
+tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie, const double *k,
+                                const tsg_prestress_spec *spec, const tsg_statics_options *opt,
+                                double *t, double *free_length, tsg_prestress_info *info,
                                 tsg_statics_diag *diag);
 
 #ifdef __cplusplus

@@ -43,12 +43,11 @@ typedef struct {
    lever for an angle, measured before the projection onto the coordinate
    (which vanishes where a force points along its strut).  Returns
    TSG_EDOMAIN if a tie has zero length. */
-tsg_status tsg_residual(const tsg_model *model, const double *lv, const double *q,
-                        double *f, double *scale);
+tsg_status tsg_residual(const tsg_model *model, const double *lv, const double *q, double *f,
+                        double *scale);
 /* The same with the constraint forces of *forces (NULL: none) added. */
 tsg_status tsg_residual_constrained(const tsg_model *model, const double *lv, const double *q,
-                                    const tsg_constraint_forces *forces, double *f,
-                                    double *scale);
+                                    const tsg_constraint_forces *forces, double *f, double *scale);
 
 /* Unitized Pluecker coordinates (eq. 2.22) of the line from p to r:
    out[0..2] = (r - p)/|r - p|, out[3..5] = p x out[0..2].  TSG_EDOMAIN if
@@ -58,8 +57,7 @@ tsg_status tsg_plucker(const double p[3], const double r[3], double out[6]);
 /* Expresses the line (or wrench) `line` (6 numbers, global frame A) in the
    joint frame C of a strut with base `base` (3 numbers) and first rotation
    eps: $C = e^{-1} $A with e of eqs. 2.26-2.30, R = Rx(eps) (eq. 2.67). */
-void tsg_plucker_to_joint(const double line[6], const double base[3], double eps,
-                          double out[6]);
+void tsg_plucker_to_joint(const double line[6], const double base[3], double eps, double out[6]);
 
 /* Newton's-third-law check of every strut (Sections 2.4, 2.6, 4.3.2,
    4.4.2): the wrench of the tie forces at the strut's two ends, of the
@@ -70,9 +68,8 @@ void tsg_plucker_to_joint(const double line[6], const double base[3], double eps
    in tsg_residual's units (a force times the longest strut).
    What the support does carry is the reaction: force and moment (3n each,
    global frame, either may be NULL). */
-tsg_status tsg_newton3(const tsg_model *model, const double *lv, const double *q,
-                       double *max_dev, double *reaction_force,
-                       double *reaction_moment);
+tsg_status tsg_newton3(const tsg_model *model, const double *lv, const double *q, double *max_dev,
+                       double *reaction_force, double *reaction_moment);
 /* The same with the constraint forces of *forces (NULL: none) in the
    balance of each strut. */
 tsg_status tsg_newton3_constrained(const tsg_model *model, const double *lv, const double *q,
@@ -90,8 +87,7 @@ unsigned tsg_rigid_modes(const tsg_model *model, const double *lv, double tol);
 /* Tangents at q of the rigid motions in `mask` (in bit order), as columns of
    the 4n x k row-major matrix T (k = number of bits set).  Rotation is about
    the z axis through the origin. */
-void tsg_rigid_tangents(const tsg_model *model, const double *q, unsigned mask,
-                        double *T);
+void tsg_rigid_tangents(const tsg_model *model, const double *q, unsigned mask, double *T);
 
 /* Which coordinates to hold so that the rigid motions in `mask` are removed
    (a gauge): complete-pivoting elimination on the rows of the tangents that
@@ -153,10 +149,9 @@ tsg_status tsg_stab_energy(const tsg_model *model, const double *lv, const doubl
    free coordinates, with the rigid motions of `rigid` projected out in that
    metric (eig receives nfree - k numbers, ascending, in units of energy;
    *neig their count), and the class with tolerance eig_tol. */
-tsg_status tsg_stability(const tsg_model *model, const double *lv, const double *q,
-                         unsigned rigid, double eig_tol, tsg_stab_ws *ws,
-                         double *eig, size_t *neig, tsg_stab_class *cls,
-                         size_t *index);
+tsg_status tsg_stability(const tsg_model *model, const double *lv, const double *q, unsigned rigid,
+                         double eig_tol, tsg_stab_ws *ws, double *eig, size_t *neig,
+                         tsg_stab_class *cls, size_t *index);
 
 /* The class and index alone, without eigenvalues: the inertia (Sylvester's
    law) of the Hessian of Pi on the free coordinates less the gauge that
@@ -178,8 +173,8 @@ tsg_status tsg_stability_inertia(const tsg_model *model, const double *lv, const
    strut on the pole of its angles (cos beta = 0) moves nothing along eps:
    that pivot is held at round-off, DBL_EPSILON Ls^2 / Lmax^2.  Returns f,
    or -1 if a pivot is not positive (q not finite). */
-int tsg_motion_metric(const tsg_model *model, const double *q, size_t j, unsigned mask,
-                      double *L, double *Li);
+int tsg_motion_metric(const tsg_model *model, const double *q, size_t j, unsigned mask, double *L,
+                      double *Li);
 /* The same on the coordinates idx[0..ni) of q (ascending, so strut by
    strut): the factor and its inverse as ni x ni matrices (row-major, zero
    outside the struts' diagonal blocks; L may be NULL).  Returns 0, or -1 if
@@ -209,12 +204,11 @@ int tsg_joint_at_pole(const double *q, size_t j);
    row-major; an active bound is the row of its unit vector), in the metric
    of the motions.  The second-order test of a constrained minimum (strict
    complementarity assumed). */
-tsg_status tsg_stability_constrained(const tsg_model *model, const double *lv,
-                                     const double *q, unsigned rigid, unsigned flags,
-                                     const double *mult, const double *active_rows,
-                                     size_t nactive, double eig_tol, tsg_stab_ws *ws,
-                                     double *eig, size_t *neig, tsg_stab_class *cls,
-                                     size_t *index);
+tsg_status tsg_stability_constrained(const tsg_model *model, const double *lv, const double *q,
+                                     unsigned rigid, unsigned flags, const double *mult,
+                                     const double *active_rows, size_t nactive, double eig_tol,
+                                     tsg_stab_ws *ws, double *eig, size_t *neig,
+                                     tsg_stab_class *cls, size_t *index);
 
 /* The direction of least curvature of that constrained Hessian (the
    Hessian of the Lagrangian on the directions that keep the nactive rows,
@@ -263,14 +257,13 @@ typedef struct {
    intersection with the symmetries of W) and the net force along an
    admissible translation.  TSG_EINVAL for a thesis model or one not
    finalised; TSG_ENOMEM. */
-tsg_status tsg_rigid_analyse(const tsg_model *model, const double *lv, const double *q,
-                             double tol, tsg_rigid_info *info);
+tsg_status tsg_rigid_analyse(const tsg_model *model, const double *lv, const double *q, double tol,
+                             tsg_rigid_info *info);
 
 /* The tangents in q (tsg_model_nq rows) of the k motions (rows of 6, as in
    tsg_rigid_info) at q, as the columns of the nq x k row-major T. */
-void tsg_rigid_motion_tangents(const tsg_model *model, const double *q,
-                               const tsg_rigid_info *info, const double *motions, size_t k,
-                               double *T);
+void tsg_rigid_motion_tangents(const tsg_model *model, const double *q, const tsg_rigid_info *info,
+                               const double *motions, size_t k, double *T);
 
 /* The coordinates to hold so that info's gauge modes are fixed: complete
    pivoting on the rows of their tangents (each over its coordinate's
@@ -281,9 +274,9 @@ void tsg_rigid_motion_tangents(const tsg_model *model, const double *q,
    indices; may be NULL) is given, *quality (may be NULL) receives how well
    it fixes them relative to the choice made, |det| of its rows over |det|
    of the chosen rows (in [0, 1]; 1 if there is no mode). */
-size_t tsg_rigid_gauge_nodes(const tsg_model *model, const double *q,
-                             const tsg_rigid_info *info, double tol, size_t *gauge,
-                             double *quality, const size_t *current, size_t ncurrent);
+size_t tsg_rigid_gauge_nodes(const tsg_model *model, const double *q, const tsg_rigid_info *info,
+                             double tol, size_t *gauge, double *quality, const size_t *current,
+                             size_t ncurrent);
 
 /* The generalized residual of a general model at q under lv: f (nq
    numbers, may be NULL) the virtual work of the tie forces and the loads
@@ -296,8 +289,8 @@ size_t tsg_rigid_gauge_nodes(const tsg_model *model, const double *q,
    Scale f_i by the longest strut on a position (tsg_model_body: the base
    coordinates, a node's) and by 1 on an angle to compare it with them.
    TSG_EDOMAIN if a tie has zero length, TSG_EINVAL for a thesis model. */
-tsg_status tsg_residual_nodes(const tsg_model *model, const double *lv, const double *q,
-                              double *f, double *scale, double *escale);
+tsg_status tsg_residual_nodes(const tsg_model *model, const double *lv, const double *q, double *f,
+                              double *scale, double *escale);
 
 /* The checks of tsg_verify_nodes. */
 typedef struct {
@@ -335,9 +328,9 @@ typedef struct {
    are statically indeterminate); (3) the reactions' balance with the
    loads.  TSG_EINVAL for a thesis model, TSG_EDOMAIN if a tie has zero
    length, TSG_ENOMEM. */
-tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const double *q,
-                            double *f, double *mu, double *x, double *strut_force,
-                            double *reaction, tsg_node_check *check);
+tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const double *q, double *f,
+                            double *mu, double *x, double *strut_force, double *reaction,
+                            tsg_node_check *check);
 
 /* The stability class of a general model's state: the eigenvalues (eig:
    up to nq numbers, ascending; *neig their count) of the Hessian of the
@@ -354,8 +347,8 @@ tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const doub
    eigensolver failed), TSG_EDOMAIN. */
 tsg_status tsg_stability_nodes(const tsg_model *model, const double *lv, const double *q,
                                const double *mu, const double *T, size_t k, double rank_tol,
-                               double eig_tol, double *eig, size_t *neig,
-                               tsg_stab_class *cls, size_t *index);
+                               double eig_tol, double *eig, size_t *neig, tsg_stab_class *cls,
+                               size_t *index);
 
 #ifdef __cplusplus
 }

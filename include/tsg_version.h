@@ -14,7 +14,7 @@ extern "C" {
 #define TSG_VERSION "0.1.0"
 /* MAJOR * 1000000 + MINOR * 1000 + PATCH: 1000 for 0.1.0, for tests such as
    #if TSG_VERSION_NUMBER >= 1000 */
-#define TSG_VERSION_NUMBER \
+#define TSG_VERSION_NUMBER                                                                         \
     (TSG_VERSION_MAJOR * 1000000 + TSG_VERSION_MINOR * 1000 + TSG_VERSION_PATCH)
 
 /* The version string of the library loaded ("0.1.0"; static string). */

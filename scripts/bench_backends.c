@@ -16,7 +16,7 @@
 int main(int argc, char **argv)
 {
     static const tsg_method methods[] = { TSG_METHOD_NEWTON, TSG_METHOD_SLSQP, TSG_METHOD_MMA,
-                                          TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
+                                          TSG_METHOD_CCSAQ,  TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
     int reps, k, i;
     size_t mi;
     double *t;
@@ -69,8 +69,8 @@ int main(int argc, char **argv)
             }
             med = median(t, reps);
             if (!r) {
-                printf("%-26s %-7s %-14s %12.3f %12s %14s\n", argv[k],
-                       tsg_method_name(methods[mi]), "refused", 1e3 * med, "-", "-");
+                printf("%-26s %-7s %-14s %12.3f %12s %14s\n", argv[k], tsg_method_name(methods[mi]),
+                       "refused", 1e3 * med, "-", "-");
                 continue;
             }
             s = tsg_result_step(r, tsg_result_nsteps(r) - 1);

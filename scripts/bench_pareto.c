@@ -51,7 +51,7 @@ static const double REF_FTOL[] = { 1e-14, 2e-14, 5e-14, 1e-13 };
 #define DIFFERENT_DISTANCE 1e-3
 #define DIFFERENT_RESIDUAL 1e-6
 #define FAR_DISTANCE 0.1
-#define NTOL 13 /* 1e-2 ... 1e-14 */
+#define NTOL 13        /* 1e-2 ... 1e-14 */
 #define PRISM_LOAD 0.3 /* N at every top of the larger prisms */
 
 static const char *const files[] = { "problems/section2_5.json", "problems/example1.json",
@@ -227,8 +227,8 @@ static void run(tsg_problem *p, const char *name, const tsg_result *ref, int rep
                    tsg_model_longest(m);
             what = (dist > DIFFERENT_DISTANCE && res < DIFFERENT_RESIDUAL) || dist > FAR_DISTANCE
                        ? "different"
-                   : st == TSG_OK                                        ? "same"
-                                                                         : "not converged";
+                   : st == TSG_OK ? "same"
+                                  : "not converged";
         }
     }
     printf("%s,%zu,%s,%d,%.0e,%d,%s,%.6g,%.6g,%.3e,%.3e\n", name, tsg_model_nstruts(m),

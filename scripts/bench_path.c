@@ -141,8 +141,7 @@ int main(int argc, char **argv)
             tk[C_REPORT * reps + i] = solve_once(pb[k], report, NULL, NULL, NULL);
             tk[C_CORE * reps + i] = solve_once(pb[k], 0, NULL, NULL, NULL);
             tk[C_ALL * reps + i] = solve_once(pb[k], TSG_OUTPUT_ALL, &its[k],
-                                              &tk[C_SOLVE * reps + i],
-                                              &tk[C_VERIFY * reps + i]);
+                                              &tk[C_SOLVE * reps + i], &tk[C_VERIFY * reps + i]);
         }
     }
     printf("%-26s %6s %9s %9s %9s %9s %9s %11s %10s %14s %7s\n", "problem", "steps", "all_us",
@@ -158,10 +157,9 @@ int main(int argc, char **argv)
         char cont[32] = "-"; /* "-": tsg_path refused the problem */
         if (cont_ok[k])
             snprintf(cont, sizeof cont, "%.1f", 1e6 * m[C_CONT]);
-        printf("%-26s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %11.3f %10ld %14s %7zu\n",
-               argv[3 + k], tsg_problem_steps(pb[k]), 1e6 * m[C_ALL], 1e6 * m[C_SOLVE],
-               1e6 * m[C_VERIFY], 1e6 * m[C_REPORT], 1e6 * m[C_CORE], 1e3 * m[C_PROC], its[k],
-               cont, nev[k]);
+        printf("%-26s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %11.3f %10ld %14s %7zu\n", argv[3 + k],
+               tsg_problem_steps(pb[k]), 1e6 * m[C_ALL], 1e6 * m[C_SOLVE], 1e6 * m[C_VERIFY],
+               1e6 * m[C_REPORT], 1e6 * m[C_CORE], 1e3 * m[C_PROC], its[k], cont, nev[k]);
         tsg_problem_free(pb[k]);
     }
     printf("# the start-up and exit of the process alone (tensegrity --version): %.3f ms\n",

@@ -76,8 +76,9 @@ typedef struct {
     double path, alloc; /* seconds: the 10 steps; the workspace (analysis) */
     double path_cpu;    /* CPU seconds of the 10 steps */
     int iterations, converged;
-    double worst;       /* largest max|f_i| / (ftol * scale) over the steps */
-    char reason[sizeof(((tsg_backend_info *)0)->reason) + 32]; /* "step S: " and the backend's reason */
+    double worst; /* largest max|f_i| / (ftol * scale) over the steps */
+    char reason[sizeof(((tsg_backend_info *)0)->reason) +
+                32]; /* "step S: " and the backend's reason */
 } run_result;
 
 static int run(const tsg_backend *be, size_t n, double ftol, run_result *out)
@@ -233,12 +234,13 @@ int main(int argc, char **argv)
         if (!strcmp(argv[a], "--dense"))
             be = &tsg_backend_newton;
         else if (!strcmp(argv[a], "--solve"))
-            mode = "solve", output = TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_PLUCKER |
-                                                                   TSG_OUTPUT_STEPS |
-                                                                   TSG_OUTPUT_CONTACT);
+            mode = "solve",
+            output = TSG_OUTPUT_ALL &
+                     ~(unsigned)(TSG_OUTPUT_PLUCKER | TSG_OUTPUT_STEPS | TSG_OUTPUT_CONTACT);
         else if (!strcmp(argv[a], "--solve-core"))
             mode = "solve-core", output = 0;
-        else if (!strcmp(argv[a], "--ftol") && a + 1 < argc && sscanf(argv[a + 1], "%lf", &ftol) == 1 && ftol > 0)
+        else if (!strcmp(argv[a], "--ftol") && a + 1 < argc &&
+                 sscanf(argv[a + 1], "%lf", &ftol) == 1 && ftol > 0)
             a++;
         else
             break;

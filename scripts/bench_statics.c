@@ -96,8 +96,8 @@ static void bench_eqmat(int reps, int gsl_reps)
     printf("  counts: rank %zu, s %zu, m %zu, r %zu, b - 3j + c + r = %ld (s - m = %ld); "
            "singular values: least nonzero %.3g, largest zero %.3g, tolerance %.3g\n",
            c->rank, c->nselfstress, c->nmechanisms, c->nrigid, c->maxwell,
-           (long)c->nselfstress - (long)c->nmechanisms, c->sigma_min_nonzero,
-           c->sigma_max_zero, c->rank_tol);
+           (long)c->nselfstress - (long)c->nmechanisms, c->sigma_min_nonzero, c->sigma_max_zero,
+           c->rank_tol);
     printf("  tsg_eqmat_analyse: median %.3f s wall, %.3f s CPU over %d runs\n", median(t, reps),
            median(tc, reps), reps);
     a = malloc(nf * b * sizeof *a);
@@ -188,8 +188,8 @@ static void bench_formfind(int reps)
             err = fmax(err, fabs(xyz[3 * p + 2] - (0.3 * (x * x - y * y) + 0.2 * x * y)));
             err = fmax(err, fmax(fabs(xyz[3 * p] - x), fabs(xyz[3 * p + 1] - y)));
         }
-    printf("force density: %zu x %zu net, %zu nodes (%zu free), %zu members\n", k, k, n,
-           info.nfree, b);
+    printf("force density: %zu x %zu net, %zu nodes (%zu free), %zu members\n", k, k, n, info.nfree,
+           b);
     printf("  tsg_formfind (%s): median %.3f s wall, %.3f s CPU over %d runs; largest error "
            "against the discrete harmonic solution %.3g; relative imbalance %.3g\n",
            info.sparse ? "CHOLMOD" : "dense", median(t, reps), median(tc, reps), reps, err,

@@ -96,8 +96,8 @@ static void row(const char *name, const char *source, const tsg_model *m, double
         fprintf(stderr, "line_index: %s at %g: %s\n", name, lambda, d.what);
         return;
     }
-    printf("%s,%s,%.10g,%.10g,%.10g,%.10g,", name, source, lambda, info.sigma_min,
-           info.det_root, legs_det(m, q));
+    printf("%s,%s,%.10g,%.10g,%.10g,%.10g,", name, source, lambda, info.sigma_min, info.det_root,
+           legs_det(m, q));
     if (isnan(min_eig))
         printf(",,%zu\n", info.nlines);
     else

@@ -100,8 +100,9 @@ typedef struct {
 } problem;
 
 /* Example 2's joint moments, Table 4.9 (signed generalized moments, N mm) */
-static const double ex2_moments[4][2] = { { 450, 450 }, { -900, 450 }, { 450, 450 },
-                                          { -900, 450 } };
+static const double ex2_moments[4][2] = {
+    { 450, 450 }, { -900, 450 }, { 450, 450 }, { -900, 450 }
+};
 
 /* The thesis' examples as problems/example1.json .. example3.json define
    them (Tables 4.1, 4.7, 4.9, 4.17; mm, N, N mm). */
@@ -156,8 +157,9 @@ static void write_problem_json(const problem *p, double lib_ftol, FILE *out)
             fprintf(out, "    {\"strut\": %d, \"moment_eps\": %.17g, \"moment_beta\": %.17g}%s\n",
                     j + 1, p->per_strut[j][0], p->per_strut[j][1], j + 1 < p->n ? "," : "");
     } else if (p->turning) {
-        fprintf(out, "    {\"strut\": \"all\", \"turning_force\": {\"magnitude\": %.17g, "
-                     "\"offset_deg\": %.17g, \"reference\": \"top\"}, \"at\": %.17g}\n",
+        fprintf(out,
+                "    {\"strut\": \"all\", \"turning_force\": {\"magnitude\": %.17g, "
+                "\"offset_deg\": %.17g, \"reference\": \"top\"}, \"at\": %.17g}\n",
                 p->turn_mag, p->turn_off * 180 / M_PI, p->at);
     } else {
         fprintf(out, "    {\"strut\": \"all\", \"force\": [%.17g, %.17g, %.17g], \"at\": %.17g",
@@ -257,29 +259,29 @@ typedef struct {
     double *Dsave;    /* 2 B*B n: D, U before a block factorisation (small n) */
     int predictor;
     double ftol;
-    double floor;     /* round-off floor of max |f_i| (roundoff_floor) */
+    double floor; /* round-off floor of max |f_i| (roundoff_floor) */
     /* state */
-    double lam;       /* load factor */
-    double *lv;       /* 8 n: full-load F (3), G = at F (3), M_eps, M_beta */
-    double *q;        /* 4 n */
-    double *f;        /* nu: residual over the unknowns */
-    double *gl;       /* 2 n: G . ds/deps, G . ds/dbeta of the full load at q */
-    double *D, *U;    /* B*B n: diagonal blocks, U_j = H(j, j+1 mod n) */
-    double *Qs;       /* B*B n: the spike of the block factorisation */
+    double lam;          /* load factor */
+    double *lv;          /* 8 n: full-load F (3), G = at F (3), M_eps, M_beta */
+    double *q;           /* 4 n */
+    double *f;           /* nu: residual over the unknowns */
+    double *gl;          /* 2 n: G . ds/deps, G . ds/dbeta of the full load at q */
+    double *D, *U;       /* B*B n: diagonal blocks, U_j = H(j, j+1 mod n) */
+    double *Qs;          /* B*B n: the spike of the block factorisation */
     double *dx, *r, *qt; /* nu, nu, 4 n */
-    double *hist[3];  /* 4 n: the last equilibria, newest first */
-    double *tan[2];   /* nu: tangents at the last two equilibria */
+    double *hist[3];     /* 4 n: the last equilibria, newest first */
+    double *tan[2];      /* nu: tangents at the last two equilibria */
     /* dense */
-    int na, *act;     /* active unknowns */
-    int *gsrc;        /* na (na + 1) / 2: where the Newton matrix's lower
+    int na, *act;       /* active unknowns */
+    int *gsrc;          /* na (na + 1) / 2: where the Newton matrix's lower
                          triangle comes from in D (U follows D) */
     double *A, *A2, *v; /* na x na, its copy, na */
-    int *perm;        /* na: partial pivoting of the fallback */
-    int pivoted;      /* the dense factor is an LU with row exchanges */
-    int hq;           /* D, U hold the Hessian at the last point evaluated */
-    int fact;         /* a factorisation is held (of the Hessian at the last
+    int *perm;          /* na: partial pivoting of the fallback */
+    int pivoted;        /* the dense factor is an LU with row exchanges */
+    int hq;             /* D, U hold the Hessian at the last point evaluated */
+    int fact;           /* a factorisation is held (of the Hessian at the last
                          point factorised) */
-    double cq;        /* Newton's quadratic constant: |f_k+1| ~ cq |f_k|^2 */
+    double cq;          /* Newton's quadratic constant: |f_k+1| ~ cq |f_k|^2 */
     /* counts over a path */
     long iters, evals_h, evals_f, factors, backtracks;
 } ws;
@@ -369,8 +371,8 @@ typedef struct {
 
 /* One strut's residual (eqs. 3.43-3.46) and diagonal Hessian block from
    its gathered tie forces and stiffnesses, with free bases. */
-static inline void finish_free(ws *w, int j, const nacc *a, const frm *fr, int hess,
-                               double *fmax, double *ss, double *sc)
+static inline void finish_free(ws *w, int j, const nacc *a, const frm *fr, int hess, double *fmax,
+                               double *ss, double *sc)
 {
     const double Ls = w->p->Ls, lam = w->lam, *l = w->lv + 8 * j;
     const double ge1 = dot3(l + 3, fr->e), gb1 = dot3(l + 3, fr->b);
@@ -411,8 +413,8 @@ static inline void finish_free(ws *w, int j, const nacc *a, const frm *fr, int h
 }
 
 /* The same with the bases fixed: the angles alone. */
-static inline void finish_fixed(ws *w, int j, const nacc *a, const frm *fr, int hess,
-                                double *fmax, double *ss, double *sc)
+static inline void finish_fixed(ws *w, int j, const nacc *a, const frm *fr, int hess, double *fmax,
+                                double *ss, double *sc)
 {
     const double Ls = w->p->Ls, lam = w->lam, *l = w->lv + 8 * j;
     const double ge1 = dot3(l + 3, fr->e), gb1 = dot3(l + 3, fr->b);
@@ -486,8 +488,9 @@ static ev eval(ws *w, const double *q, int hess)
         nxt.GA[0] = -FT[0], nxt.GA[1] = -FT[1], nxt.GA[2] = -FT[2];
         /* the yardstick: each tie's generalized force on each free
            coordinate of its ends */
-        sc = amax(amax(amax(amax(sc, Ls * dot3(FT, fc.e)), Ls * dot3(FT, fc.b)),
-                       Ls * dot3(FT, fn.e)), Ls * dot3(FT, fn.b));
+        sc = amax(
+            amax(amax(amax(sc, Ls * dot3(FT, fc.e)), Ls * dot3(FT, fc.b)), Ls * dot3(FT, fn.e)),
+            Ls * dot3(FT, fn.b));
         sc = amax(amax(sc, Ls * dot3(FL, fc.e)), Ls * dot3(FL, fc.b));
         if (!fixed) {
             double FB[2], KB[3];
@@ -833,8 +836,7 @@ INL void bmul(const double *restrict A, const double *restrict X, double *restri
 }
 
 /* C -= A X, or C -= A^T X if `at` */
-INL void bsub(const double *restrict A, const double *restrict X, double *restrict C, int B,
-              int at)
+INL void bsub(const double *restrict A, const double *restrict X, double *restrict C, int B, int at)
 {
     int i, k, c;
     for (i = 0; i < B; i++) {
@@ -986,10 +988,22 @@ static void block_gauge(ws *w)
     }
 }
 
-static int block_factor4(ws *w) { return block_factor_b(w, 4); }
-static int block_factor2(ws *w) { return block_factor_b(w, 2); }
-static void block_solve4(ws *w, const double *r, double *x) { block_solve_b(w, r, x, 4); }
-static void block_solve2(ws *w, const double *r, double *x) { block_solve_b(w, r, x, 2); }
+static int block_factor4(ws *w)
+{
+    return block_factor_b(w, 4);
+}
+static int block_factor2(ws *w)
+{
+    return block_factor_b(w, 2);
+}
+static void block_solve4(ws *w, const double *r, double *x)
+{
+    block_solve_b(w, r, x, 4);
+}
+static void block_solve2(ws *w, const double *r, double *x)
+{
+    block_solve_b(w, r, x, 2);
+}
 
 /* Factorises the Hessian held in D, U; returns 0 if it is singular. */
 static int factor(ws *w)
@@ -1426,9 +1440,10 @@ static void print_state(const ws *w, const path_result *pr, const step_info *st,
     printf("{\n  \"problem\": \"%s\",\n  \"n\": %d,\n  \"steps\": %d,\n", p->name, n, p->steps);
     printf("  \"predictor\": \"%s\",\n  \"solver\": \"%s\",\n  \"ftol\": %.3g,\n",
            pred_names[w->predictor], w->dense ? "dense" : "block", w->ftol);
-    printf("  \"converged\": %s,\n  \"roundoff_floor\": %.3g,\n", pr->converged ? "true" : "false", w->floor);
-    printf("  \"yin\": {\"R_B\": %.17g, \"R_T\": %.17g, \"L\": %.17g, \"H\": %.17g},\n",
-           pr->yin[0], pr->yin[1], pr->yin[2], pr->yin[3]);
+    printf("  \"converged\": %s,\n  \"roundoff_floor\": %.3g,\n", pr->converged ? "true" : "false",
+           w->floor);
+    printf("  \"yin\": {\"R_B\": %.17g, \"R_T\": %.17g, \"L\": %.17g, \"H\": %.17g},\n", pr->yin[0],
+           pr->yin[1], pr->yin[2], pr->yin[3]);
     printf("  \"path\": [\n");
     for (s = 0; s < p->steps && (pr->converged || s < pr->failed_step); s++)
         printf("    {\"load_factor\": %.17g, \"iterations\": %d, \"converged\": %s, "
@@ -1471,8 +1486,7 @@ static void print_state(const ws *w, const path_result *pr, const step_info *st,
                 x = Aj, y = En, k = p->kL, w0 = p->L0;
             len = tie3(x, y, k, w0, F, NULL);
             printf("    {\"name\": \"%c%d\", \"length\": %.17g, \"tension\": %.17g}%s\n",
-                   "TBL"[fam], j + 1, len, k * (len - w0),
-                   fam == 2 && j + 1 == n ? "" : ",");
+                   "TBL"[fam], j + 1, len, k * (len - w0), fam == 2 && j + 1 == n ? "" : ",");
         }
     printf("  ]\n}\n");
 }
@@ -1586,9 +1600,9 @@ int main(int argc, char **argv)
                    p.name, p.n, p.steps, pred_names[w.predictor], w.dense ? "dense" : "block",
                    w.iters, w.evals_h, w.evals_f, w.factors, 1e6 * wmed, 1e6 * wmin, 1e6 * wmax,
                    1e6 * cmed, 1e6 * pmed, 1e6 * ymed,
-                   1e9 * pmed / (double)(w.iters ? w.iters : 1) / p.n, pr.final_rel,
-                   pr.worst_rel, st[p.steps - 1].scale > 0 ? w.floor / st[p.steps - 1].scale : 0,
-                   peak_mb(), pr.converged ? "" : " NOT-CONVERGED");
+                   1e9 * pmed / (double)(w.iters ? w.iters : 1) / p.n, pr.final_rel, pr.worst_rel,
+                   st[p.steps - 1].scale > 0 ? w.floor / st[p.steps - 1].scale : 0, peak_mb(),
+                   pr.converged ? "" : " NOT-CONVERGED");
         }
         if (!pr.converged)
             fprintf(stderr, "ref_prism: %s: %s at step %d (relative residual %.3g)\n", p.name,

@@ -179,8 +179,7 @@ int main(int argc, char **argv)
             if (*end || maxdiff < 0)
                 return usage();
             break;
-        default:
-            return usage();
+        default: return usage();
         }
     }
     if (argc - optind != 2)

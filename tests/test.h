@@ -17,13 +17,17 @@ static __attribute__((unused)) void test_report(int ok, const char *fmt, va_list
 {
     fputs(ok ? "PASS: " : "FAIL: ", stdout);
     vprintf(fmt, ap);
-    if (ok) test_passed++; else test_failed++;
+    if (ok)
+        test_passed++;
+    else
+        test_failed++;
 }
 
 /* Absolute tolerance: |obs - exp| <= tol. */
-static __attribute__((unused)) int test_abs(double obs, double exp, double tol, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static __attribute__((unused)) int test_abs(double obs, double exp, double tol, const char *fmt, ...)
+static __attribute__((unused)) int test_abs(double obs, double exp, double tol, const char *fmt,
+                                            ...) __attribute__((format(printf, 4, 5)));
+static __attribute__((unused)) int test_abs(double obs, double exp, double tol, const char *fmt,
+                                            ...)
 {
     int ok = isfinite(obs) && fabs(obs - exp) <= tol;
     va_list ap;
@@ -35,9 +39,10 @@ static __attribute__((unused)) int test_abs(double obs, double exp, double tol, 
 }
 
 /* Relative tolerance: |obs - exp| <= tol * max(|exp|, tiny). */
-static __attribute__((unused)) int test_rel(double obs, double exp, double tol, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static __attribute__((unused)) int test_rel(double obs, double exp, double tol, const char *fmt, ...)
+static __attribute__((unused)) int test_rel(double obs, double exp, double tol, const char *fmt,
+                                            ...) __attribute__((format(printf, 4, 5)));
+static __attribute__((unused)) int test_rel(double obs, double exp, double tol, const char *fmt,
+                                            ...)
 {
     double ref = fabs(exp) > 1e-300 ? fabs(exp) : 1e-300;
     int ok = isfinite(obs) && fabs(obs - exp) <= tol * ref;
@@ -102,11 +107,10 @@ static __attribute__((unused)) double printed_value(const char *printed, double 
 
 /* A thesis number printed to some decimals: |obs - value| <= one unit in
    its last printed digit (docs/model.md erratum 7), e.g. "73.5888" to 1e-4. */
-static __attribute__((unused)) int check_printed(double obs, const char *printed,
-                                                 const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static __attribute__((unused)) int check_printed(double obs, const char *printed,
-                                                 const char *fmt, ...)
+static __attribute__((unused)) int check_printed(double obs, const char *printed, const char *fmt,
+                                                 ...) __attribute__((format(printf, 3, 4)));
+static __attribute__((unused)) int check_printed(double obs, const char *printed, const char *fmt,
+                                                 ...)
 {
     double tol, exp = printed_value(printed, &tol);
     char label[256];

@@ -38,12 +38,12 @@
 #include "test_util.h"
 #include "tsg.h"
 
-static const tsg_method all_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
-                                            TSG_METHOD_LBFGS, TSG_METHOD_IPOPT};
+static const tsg_method all_minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
+                                             TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
 #define NALL (sizeof all_minimisers / sizeof all_minimisers[0])
 /* those that enforce inequalities */
-static const tsg_method con_minimisers[] = {TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
-                                            TSG_METHOD_IPOPT};
+static const tsg_method con_minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
+                                             TSG_METHOD_IPOPT };
 #define NCON (sizeof con_minimisers / sizeof con_minimisers[0])
 
 /* Agreement of two solutions of the same equilibrium in every coordinate
@@ -120,10 +120,12 @@ static int built_out_checks(void)
             tsg_status st;
             out++;
             snprintf(what, sizeof what, "the checks of %s", tsg_method_name(mth));
-            test_skip("backends", what,
-                      mth == TSG_METHOD_IPOPT
-                          ? "built out (Ipopt not found: apt-get install coinor-libipopt-dev; or NO_IPOPT=1)"
-                          : "built out (NLopt not found: apt-get install libnlopt-dev; or NO_NLOPT=1)");
+            test_skip(
+                "backends", what,
+                mth == TSG_METHOD_IPOPT
+                    ? "built out (Ipopt not found: apt-get install coinor-libipopt-dev; or "
+                      "NO_IPOPT=1)"
+                    : "built out (NLopt not found: apt-get install libnlopt-dev; or NO_NLOPT=1)");
             if (!p)
                 continue;
             tsg_problem_options(p)->method = mth;
@@ -166,7 +168,7 @@ static void example_checks(const char *path, size_t steps, const char *label,
                            const char *(*table)[2])
 {
     double qn[64], qs[NALL][64];
-    int have[NALL] = {0};
+    int have[NALL] = { 0 };
     tsg_problem *p;
     size_t k, l, j, c, nq;
     if (!newton_final(path, qn) || !(p = load(path)))
@@ -339,7 +341,7 @@ static void kkt_checks(const tsg_result *r, unsigned flags, tsg_method mth, cons
    step 1 (5 N) is unconstrained, step 2 holds L1 at 80 mm. */
 static tsg_problem *tension_problem(void)
 {
-    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
+    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
     tsg_model *m = NULL;
     tsg_problem *p;
     tsg_load l;
@@ -365,7 +367,7 @@ static tsg_problem *tension_problem(void)
    (eps_1 = pi/2) with every tie on it taut. */
 static tsg_problem *ground_problem(void)
 {
-    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
+    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
     tsg_model *m = NULL;
     tsg_problem *p;
     tsg_load l;
@@ -387,7 +389,7 @@ static void constrained_checks(const char *label, tsg_problem *p, unsigned flags
                                size_t expect_active, size_t expect_constrained_steps)
 {
     double q[NCON][64], mult[NCON][64];
-    int have[NCON] = {0};
+    int have[NCON] = { 0 };
     size_t k, nq, nc, i;
     int slsqp = -1, ipopt = -1;
     if (!p)
@@ -505,8 +507,8 @@ typedef struct {
     const tsg_problem *p; /* shared, read only */
     const tsg_result *ref;
     size_t nq;
-    long differ;          /* solves whose result is not bit for bit ref's */
-    double dq;            /* largest |q - q_ref| of the final states */
+    long differ; /* solves whose result is not bit for bit ref's */
+    double dq;   /* largest |q - q_ref| of the final states */
 } thread_job;
 
 static void *thread_solves(void *arg)
@@ -566,8 +568,9 @@ static void threads_check(tsg_problem *p, tsg_method method, const char *label)
     }
     test_int(started, NTHREADS, "%s, %s: %d threads started", label, tsg_method_name(method),
              NTHREADS);
-    test_int(differ, 0, "%s, %s: %d x %d concurrent solves, results that differ from the solve "
-                        "alone (%s)",
+    test_int(differ, 0,
+             "%s, %s: %d x %d concurrent solves, results that differ from the solve "
+             "alone (%s)",
              label, tsg_method_name(method), NTHREADS, NREPEAT, tsg_result_message(ref));
     test_abs(dq, 0, 0, "%s, %s: largest |q - q alone| of the final states", label,
              tsg_method_name(method));
@@ -676,7 +679,7 @@ static void error_checks(void)
             /* the backend itself, as backend.h describes it */
             const tsg_model *m = tsg_problem_model(p);
             void *ws = tsg_backend_lbfgs.alloc(m);
-            double q[12] = {0}, lv[24] = {0}, mult[9], lo[12], up[12];
+            double q[12] = { 0 }, lv[24] = { 0 }, mult[9], lo[12], up[12];
             unsigned char act[12];
             tsg_backend_info info;
             memset(&info, 0, sizeof info);
@@ -742,10 +745,10 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsi
    right for any). */
 static void ipopt_hessian_checks(void)
 {
-    tsg_prism pr = {3, 100, 0.5, 35, 0.3, 52, 1.0, 80};
-    static const double len[3] = {97.3, 104.1, 88.6};
-    static const double q[12] = {31.2, 2.4,   -0.41, -0.77, -18.1, 27.9,
-                                 0.63, -0.58, -14.6, -29.3, 0.77,  0.093};
+    tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
+    static const double len[3] = { 97.3, 104.1, 88.6 };
+    static const double q[12] = { 31.2, 2.4,   -0.41, -0.77, -18.1, 27.9,
+                                  0.63, -0.58, -14.6, -29.3, 0.77,  0.093 };
     const double obj_factor = 0.7, h = 1e-5;
     tsg_model *m = NULL;
     tsg_options o;
@@ -823,8 +826,10 @@ static void ipopt_hessian_checks(void)
 
 int main(void)
 {
-    static const char *t412[4][2] = {
-        {"-0.4689", "-0.2916"}, {"0.6311", "0.1598"}, {"0.8140", "1.2136"}, {"-1.1716", "0.5948"}};
+    static const char *t412[4][2] = { { "-0.4689", "-0.2916" },
+                                      { "0.6311", "0.1598" },
+                                      { "0.8140", "1.2136" },
+                                      { "-1.1716", "0.5948" } };
     if (!built_out_checks())
         return test_summary("backends");
     /* Example 2: the full load in one step from the unloaded prism */

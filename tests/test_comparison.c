@@ -58,8 +58,8 @@ static void check(const char *path, tsg_method method)
         test_int(0, 1, "%s: the three solves return results", path);
         goto out;
     }
-    test_int(tsg_result_newton_comparison(with, &c), 1, "%s (%s): a comparison with Newton",
-             path, tsg_method_name(method));
+    test_int(tsg_result_newton_comparison(with, &c), 1, "%s (%s): a comparison with Newton", path,
+             tsg_method_name(method));
     a = tsg_result_step(with, tsg_result_nsteps(with) - 1);
     b = tsg_result_step(newton, tsg_result_nsteps(newton) - 1);
     test_int(c.converged, tsg_result_status(newton) == TSG_OK,
@@ -74,8 +74,8 @@ static void check(const char *path, tsg_method method)
              "%s: the largest difference of a base or top between the final states", path);
     test_int(tsg_result_newton_comparison(without, NULL), 0,
              "%s: without TSG_OUTPUT_COMPARISON no comparison is made", path);
-    test_int(same_states(with, without), 1,
-             "%s: and every state is the same to the bit as with it", path);
+    test_int(same_states(with, without), 1, "%s: and every state is the same to the bit as with it",
+             path);
     test_int(tsg_result_newton_comparison(newton, NULL), 0, "%s: Newton makes none", path);
 out:
     tsg_result_free(with);

@@ -42,8 +42,9 @@ static void segments(void)
         const double p1[3] = { 0, 0, 0 }, q1[3] = { 1, 0, 0 };
         const double p2[3] = { 0, 1, 1 }, q2[3] = { 1, 2, 1 };
         d = tsg_segment_distance(p1, q1, p2, q2, NULL, NULL);
-        test_abs(d, sqrt(2), ROUNDOFF, "skew segments, the second clamped at its start: "
-                                       "sqrt 2 (hand)");
+        test_abs(d, sqrt(2), ROUNDOFF,
+                 "skew segments, the second clamped at its start: "
+                 "sqrt 2 (hand)");
     }
     {
         /* parallel, overlapping in x: distance 3 */
@@ -139,8 +140,9 @@ static void check(void)
         add_tie(m, 0, TSG_TOP, 1, TSG_TOP);
         tsg_contact_check(m, q2, 0.01, &r);
         test_abs(r.strut_distance, 0.5, ROUNDOFF, "parallel vertical struts 0.5 apart (hand)");
-        test_int(isinf(r.tie_distance), 1, "a tie between the two struts' tops: no other strut "
-                                           "(INFINITY)");
+        test_int(isinf(r.tie_distance), 1,
+                 "a tie between the two struts' tops: no other strut "
+                 "(INFINITY)");
         test_int(r.touching, 0, "  nothing touches");
     }
     tsg_model_free(m);
@@ -223,8 +225,8 @@ static void grid(void)
             test_int(tsg_contact_check(m, q, 1, &r), TSG_OK, "n = %zu%s: contact check", n,
                      pass ? " disturbed" : "");
             /* the same segment pair through the same function: bit for bit */
-            test_abs(r.strut_distance, best, 0, "n = %zu%s: least strut distance = all pairs'",
-                     n, pass ? " disturbed" : "");
+            test_abs(r.strut_distance, best, 0, "n = %zu%s: least strut distance = all pairs'", n,
+                     pass ? " disturbed" : "");
             test_int((long)(r.strut_a * 100000 + r.strut_b), (long)(ba * 100000 + bb),
                      "n = %zu%s: the same closest struts", n, pass ? " disturbed" : "");
             test_abs(r.tie_distance, tbest, 0, "n = %zu%s: least tie distance = all pairs'", n,

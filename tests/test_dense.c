@@ -65,8 +65,8 @@ static double eigen_error(const double *a, size_t n)
    matrices; the projection against GSL's QR. */
 static void eigen_tests(gsl_rng *rng)
 {
-    static double a[40 * 40], t[40 * 8], t2[40 * 8], work[2 * 40], z[40 * 40], b[40 * 40],
-        ev1[40], ev2[40];
+    static double a[40 * 40], t[40 * 8], t2[40 * 8], work[2 * 40], z[40 * 40], b[40 * 40], ev1[40],
+        ev2[40];
     const size_t sizes[] = { 1, 2, 3, 5, 9, 12, 16, 40 };
     size_t si, i, j, k;
     int kind;
@@ -122,8 +122,7 @@ static void eigen_tests(gsl_rng *rng)
         test_int(tsg_symm_eigenvalues(a, 12, wk, ev1), -1, "a NaN entry is refused");
         /* where the NaN cannot spread: a 1 x 1 and a diagonal matrix */
         test_int(tsg_symm_eigenvalues(&one, 1, wk, ev1), -1, "a 1 x 1 NaN is refused");
-        test_int(tsg_symm_eigenvalues(three, 3, wk, ev1), -1,
-                 "a NaN on a diagonal is refused");
+        test_int(tsg_symm_eigenvalues(three, 3, wk, ev1), -1, "a NaN on a diagonal is refused");
     }
     /* blocks far below the largest entry: their squares underflow, which
        must neither stall the QR steps nor turn the reflectors into NaN */
@@ -189,8 +188,7 @@ static void eigen_tests(gsl_rng *rng)
             for (i = 0; i < r; i++)
                 err = fmax(err, fabs(ev1[i] - ev2[i]));
             test_le(err / big, 1e2 * (double)n * 2.2e-16,
-                    "n %zu, %zu columns out: projected spectrum = GSL QR's, relative to |A|", n,
-                    k);
+                    "n %zu, %zu columns out: projected spectrum = GSL QR's, relative to |A|", n, k);
         }
     /* the projection does not depend on the scale of the columns: the
        same spectrum for columns scaled by 1e-170 and by 1e160 (where the
@@ -294,8 +292,7 @@ int main(void)
                 neg_d += d[i] < -1e-10 * big;
             }
             test_int((long)neg_d, (long)neg_e,
-                     "kind %d n %zu: negative pivots = negative eigenvalues (Sylvester)", kind,
-                     n);
+                     "kind %d n %zu: negative pivots = negative eigenvalues (Sylvester)", kind, n);
             test_int((long)zero_d, (long)zero_e, "kind %d n %zu: zero pivots = zero eigenvalues",
                      kind, n);
             /* P A P^T = L D L^T, rebuilt entry by entry */
@@ -375,8 +372,9 @@ int main(void)
             neg_e += ev3[i] < 0;
             x3[i] = 1e-170 * (double)(i + 1);
         }
-        test_int((long)neg_d, (long)neg_e, "a 3 x 3 of 1e-170: negative pivots = negative "
-                                           "eigenvalues");
+        test_int((long)neg_d, (long)neg_e,
+                 "a 3 x 3 of 1e-170: negative pivots = negative "
+                 "eigenvalues");
         test_int(tsg_ldlt_solve(f3, 3, p3, x3), 0, "  and it solves");
         for (i = 0; i < 3; i++) {
             double sum = 0;

@@ -69,8 +69,7 @@ static void irregular_state(const tsg_model *m, double *q)
 /* Central differences: step h in every coordinate (angles and lengths alike:
    the states are of size 1 rad and 40 mm, so h = 1e-5 keeps truncation error
    ~h^2 |Pi'''| and round-off ~eps |Pi| / h both near 1e-7 relative). */
-static void check_derivatives(const char *label, const tsg_model *m, const double *lv,
-                              double *q)
+static void check_derivatives(const char *label, const tsg_model *m, const double *lv, double *q)
 {
     const size_t nq = 4 * tsg_model_nstruts(m);
     const double h = 1e-5;
@@ -97,8 +96,7 @@ static void check_derivatives(const char *label, const tsg_model *m, const doubl
     }
     /* FD accuracy ~1e-7 relative to the largest entry: allow 1e-6 */
     test_le(gerr / gscale, 1e-6, "%s: gradient vs central differences (relative)", label);
-    test_le(herr / hscale, 1e-6, "%s: Hessian vs differences of the gradient (relative)",
-            label);
+    test_le(herr / hscale, 1e-6, "%s: Hessian vs differences of the gradient (relative)", label);
     test_le(asym / hscale, 1e-14, "%s: Hessian symmetric to round-off", label);
     /* independent residual of eqs. 3.43-3.46 = -grad Pi, to round-off, in
        tsg_residual's units (the base rows, forces, times the longest strut) */
@@ -209,10 +207,8 @@ static void yin_tests(void)
     /* thesis Examples 1-3 and other prisms: Yin's state is an equilibrium of
        the full model (docs/model.md): residual at round-off */
     tsg_prism prisms[] = {
-        { 3, 100, 0.5, 35, 0.3, 52, 1, 80 },
-        { 4, 100, 0.5, 40, 0.5, 40, 0.5, 40 },
-        { 6, 80, 0.5, 15, 0.3, 25, 0.3, 30 },
-        { 5, 1.0, 2.0, 0.3, 1.0, 0.5, 3.0, 0.8 },
+        { 3, 100, 0.5, 35, 0.3, 52, 1, 80 },       { 4, 100, 0.5, 40, 0.5, 40, 0.5, 40 },
+        { 6, 80, 0.5, 15, 0.3, 25, 0.3, 30 },      { 5, 1.0, 2.0, 0.3, 1.0, 0.5, 3.0, 0.8 },
         { 12, 250, 0.05, 40, 0.08, 60, 0.2, 200 },
     };
     size_t i;
@@ -231,8 +227,7 @@ static void yin_tests(void)
         tsg_residual(m, lv, q, f, &scale);
         for (j = 0; j < 4 * n; j++)
             fmx = fmax(fmx, fabs(f[j]));
-        test_le(fmx / scale, 1e-12, "n=%zu: Yin's state is an equilibrium (relative residual)",
-                n);
+        test_le(fmx / scale, 1e-12, "n=%zu: Yin's state is an equilibrium (relative residual)", n);
         tsg_newton3(m, lv, q, &dev, NULL, NULL);
         test_le(dev / scale, 1e-12, "n=%zu: Yin's state passes Newton's third law", n);
         tsg_model_points(m, q, NULL, A);

@@ -14,7 +14,10 @@
 #include "tsg.h"
 #include "tsg_explore.h"
 
-static double deg(double rad) { return rad * 180 / M_PI; }
+static double deg(double rad)
+{
+    return rad * 180 / M_PI;
+}
 
 static double wrap(double x)
 {
@@ -22,8 +25,7 @@ static double wrap(double x)
     return r <= -M_PI ? r + 2 * M_PI : r;
 }
 
-static tsg_catalogue *explore(const tsg_problem *p, const tsg_explore_options *o,
-                              const char *label)
+static tsg_catalogue *explore(const tsg_problem *p, const tsg_explore_options *o, const char *label)
 {
     tsg_catalogue *c = NULL;
     char msg[256] = "";
@@ -120,8 +122,9 @@ static size_t derive25(eq25 *out, size_t cap)
                 /* Hessian of Pi = -J: eigenvalue signs from det and trace */
                 double hee = -J[0], hbb = -J[3], heb = -J[1], det = hee * hbb - heb * heb;
                 out[n].e = e, out[n].b = b;
-                out[n].cls = det < 0 ? TSG_STAB_SADDLE : hee + hbb > 0 ? TSG_STAB_MINIMUM
-                                                                        : TSG_STAB_MAXIMUM;
+                out[n].cls = det < 0         ? TSG_STAB_SADDLE
+                             : hee + hbb > 0 ? TSG_STAB_MINIMUM
+                                             : TSG_STAB_MAXIMUM;
                 out[n].index = det < 0 ? 1 : hee + hbb > 0 ? 0 : 2;
                 n++;
             }
@@ -162,8 +165,9 @@ static void section2_5(void)
        (0, cos eps, sin eps)), so every zero on the torus counts once. */
     for (k = 0; k < n; k++)
         outside += cos(eq[k].b) < 0;
-    test_int((long)n, 4, "Section 2.5: zeros of the closed-form residuals on the torus "
-                         "(grid + Newton in the test)");
+    test_int((long)n, 4,
+             "Section 2.5: zeros of the closed-form residuals on the torus "
+             "(grid + Newton in the test)");
     test_int((long)outside, 0, "Section 2.5: none has cos beta < 0 (all in the thesis' chart)");
 
     tsg_explore_options_default(&o);
@@ -179,7 +183,8 @@ static void section2_5(void)
     for (k = 0; k < n; k++) {
         /* Newton converges to ftol 1e-12 relative: the angles to ~1e-12 */
         const tsg_equilibrium *x = find25(c, eq[k].e, eq[k].b, 1e-9);
-        test_int(x != NULL, 1, "Section 2.5: closed-form zero (%.4f, %.4f) deg found (tol 1e-9 rad)",
+        test_int(x != NULL, 1,
+                 "Section 2.5: closed-form zero (%.4f, %.4f) deg found (tol 1e-9 rad)",
                  deg(eq[k].e), deg(eq[k].b));
         if (!x)
             continue;
@@ -188,7 +193,8 @@ static void section2_5(void)
         test_int((long)x->stab_index, eq[k].index, "  its index");
     }
     for (i = 0; i < 4; i++) {
-        double e = strtod(thesis[i][0], NULL) * M_PI / 180, b = strtod(thesis[i][1], NULL) * M_PI / 180;
+        double e = strtod(thesis[i][0], NULL) * M_PI / 180,
+               b = strtod(thesis[i][1], NULL) * M_PI / 180;
         /* within one unit of the last printed digit, 0.1 deg */
         const tsg_equilibrium *x = find25(c, e, b, 0.1 * M_PI / 180 * (1 + 1e-9));
         test_int(x != NULL, 1, "Section 2.5: the thesis' (%s, %s) deg (%s) is found", thesis[i][0],
@@ -248,7 +254,8 @@ static void section2_5(void)
         tsg_error err;
         fclose(f);
         test_int(st, TSG_OK, "Section 2.5: write the start of entry 2 (%s)", msg);
-        test_int(buf && strstr(buf, "\"source\"") != NULL, 1, "  the written file keeps \"source\"");
+        test_int(buf && strstr(buf, "\"source\"") != NULL, 1,
+                 "  the written file keeps \"source\"");
         if (tsg_read_problem_string(buf, blen, "written", &p2, &err) == TSG_OK &&
             tsg_solve(p2, &r, NULL, 0) == TSG_OK) {
             const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
@@ -278,8 +285,8 @@ static void section2_5(void)
 /* The largest deviation of the n bases E and tops A (xyz rows) from RE and
    RA after the planar rigid motion that best fits them (planar_fit(), as
    tests/test_thesis.c compares Example 1). */
-static double fit_deviation(const double *E, const double *A, const double *RE,
-                            const double *RA, size_t n)
+static double fit_deviation(const double *E, const double *A, const double *RE, const double *RA,
+                            size_t n)
 {
     double th, tx, ty, c, s, d = 0;
     size_t j, k;
@@ -378,15 +385,18 @@ static void example1(void)
         found += d <= 1e-4 * (1 + 1e-9);
     }
     /* the thesis prints its coordinates to 1e-4 mm */
-    test_le(best, 1e-4, "Example 1 at 10 N: Table 4.6 is among the equilibria found, modulo "
-                        "planar rigid motion (largest deviation, mm)");
+    test_le(best, 1e-4,
+            "Example 1 at 10 N: Table 4.6 is among the equilibria found, modulo "
+            "planar rigid motion (largest deviation, mm)");
     test_int((long)found, 1, "Example 1: exactly one entry matches it");
     if (hit) {
         double d;
-        test_int(hit->stab_class, TSG_STAB_SADDLE, "Example 1: the thesis' state is a saddle "
-                                                   "(test_thesis.c)");
+        test_int(hit->stab_class, TSG_STAB_SADDLE,
+                 "Example 1: the thesis' state is a saddle "
+                 "(test_thesis.c)");
         test_int((long)hit->stab_index, 2, "  of index 2");
-        test_int(hit->taut && hit->above_ground, 1, "  its ties are taut, its tops above the floor");
+        test_int(hit->taut && hit->above_ground, 1,
+                 "  its ties are taut, its tops above the floor");
         /* struts 1 and 2 of Table 4.6 pass 1.87 mm apart: touching for the
            default radius 0.01 x 100 mm (diameter 2 mm) */
         d = segment_distance_search(hit->E, hit->A, hit->E + 3, hit->A + 3);
@@ -421,8 +431,9 @@ static void example1(void)
                  tsg_catalogue_count(cs), tsg_catalogue_count(c));
         for (k = 0; k < tsg_catalogue_count(cs); k++)
             sum += tsg_catalogue_entry(cs, k)->starts;
-        test_int((long)sum, (long)in0.converged, "Example 1: the classes' starts add up to the "
-                                                 "converged starts");
+        test_int((long)sum, (long)in0.converged,
+                 "Example 1: the classes' starts add up to the "
+                 "converged starts");
         tsg_catalogue_free(cs);
     }
     tsg_catalogue_free(c);
@@ -461,16 +472,18 @@ static void ipopt_threads_one(const char *path, int set_method, size_t starts, c
         test_int(tsg_catalogue_count(c4) > 0, 1, "%s: %zu equilibria found", label,
                  tsg_catalogue_count(c4));
         test_int(l1 == l4 && memcmp(j1, j4, l1) == 0, 1,
-                 "%s: the JSON of 1 and 4 threads is byte-identical (%zu and %zu bytes)", label,
-                 l1, l4);
+                 "%s: the JSON of 1 and 4 threads is byte-identical (%zu and %zu bytes)", label, l1,
+                 l4);
         check_verified(c4, label);
         if (strstr(path, "ground_strut")) {
             /* the file's own answer: the strut lies on the floor along -y
                (eps = 90 deg, beta = 0), Pi = -F.A = -(0, -1, -1).(0, -1, 0)
                = -1 N m, the least Pi of any state with A_z >= 0 */
             const tsg_equilibrium *e = tsg_catalogue_entry(c4, 0);
-            test_abs(e->q[TSG_Q_EPS], M_PI / 2, 1e-6, "%s: the least Pi lies on the floor, eps "
-                                                      "(rad)", label);
+            test_abs(e->q[TSG_Q_EPS], M_PI / 2, 1e-6,
+                     "%s: the least Pi lies on the floor, eps "
+                     "(rad)",
+                     label);
             test_abs(e->q[TSG_Q_BETA], 0, 1e-6, "%s:   beta (rad)", label);
             test_abs(e->pi, -1, 1e-9, "%s:   Pi (N m)", label);
         }
@@ -485,8 +498,9 @@ static void ipopt_threads_one(const char *path, int set_method, size_t starts, c
 static void ipopt_threads(void)
 {
     if (!tsg_method_available(TSG_METHOD_IPOPT)) {
-        test_skip("test_explore", "Ipopt's explore checks",
-                  "built out (Ipopt not found: apt-get install coinor-libipopt-dev; or NO_IPOPT=1)");
+        test_skip(
+            "test_explore", "Ipopt's explore checks",
+            "built out (Ipopt not found: apt-get install coinor-libipopt-dev; or NO_IPOPT=1)");
         return;
     }
     /* its file sets solver.method ipopt and solver.ground */
@@ -499,8 +513,10 @@ static void ipopt_threads(void)
 static void example2(void)
 {
     /* Table 4.12: eps, beta of the final state (bases fixed) */
-    static const char *Q1[4][2] = { { "-0.4689", "-0.2916" }, { "0.6311", "0.1598" },
-                                    { "0.8140", "1.2136" }, { "-1.1716", "0.5948" } };
+    static const char *Q1[4][2] = { { "-0.4689", "-0.2916" },
+                                    { "0.6311", "0.1598" },
+                                    { "0.8140", "1.2136" },
+                                    { "-1.1716", "0.5948" } };
     tsg_problem *p = load("problems/example2.json");
     tsg_explore_options o;
     tsg_catalogue *c;
@@ -519,19 +535,22 @@ static void example2(void)
         const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
         int ok = 1;
         for (j = 0; j < 4; j++)
-            ok = ok &&
-                 fabs(wrap(e->q[4 * j + TSG_Q_EPS] - strtod(Q1[j][0], NULL))) <= 1e-4 * (1 + 1e-9) &&
-                 fabs(wrap(e->q[4 * j + TSG_Q_BETA] - strtod(Q1[j][1], NULL))) <= 1e-4 * (1 + 1e-9);
+            ok =
+                ok &&
+                fabs(wrap(e->q[4 * j + TSG_Q_EPS] - strtod(Q1[j][0], NULL))) <= 1e-4 * (1 + 1e-9) &&
+                fabs(wrap(e->q[4 * j + TSG_Q_BETA] - strtod(Q1[j][1], NULL))) <= 1e-4 * (1 + 1e-9);
         if (ok)
             hit = e;
     }
-    test_int(hit != NULL, 1, "Example 2 at its final load: Table 4.12 is among the %zu "
-                             "equilibria found (each angle within 1e-4 rad, its printed precision)",
+    test_int(hit != NULL, 1,
+             "Example 2 at its final load: Table 4.12 is among the %zu "
+             "equilibria found (each angle within 1e-4 rad, its printed precision)",
              tsg_catalogue_count(c));
     if (hit) {
         for (j = 0; j < 4; j++) {
             check_printed(hit->q[4 * j + TSG_Q_EPS], Q1[j][0], "  Table 4.12 strut %zu eps", j + 1);
-            check_printed(hit->q[4 * j + TSG_Q_BETA], Q1[j][1], "  Table 4.12 strut %zu beta", j + 1);
+            check_printed(hit->q[4 * j + TSG_Q_BETA], Q1[j][1], "  Table 4.12 strut %zu beta",
+                          j + 1);
         }
         test_int(hit->stab_class, TSG_STAB_MINIMUM, "  a minimum (test_thesis.c)");
     }
@@ -545,8 +564,9 @@ static void example2(void)
         cs = explore(p, &os, "Example 2, --symmetry cyclic");
         if (cs) {
             tsg_catalogue_info_get(cs, &in);
-            test_int((long)in.symmetry_order, 1, "Example 2: the generalized moments break the "
-                                                 "cyclic symmetry (order 1)");
+            test_int((long)in.symmetry_order, 1,
+                     "Example 2: the generalized moments break the "
+                     "cyclic symmetry (order 1)");
             tsg_catalogue_free(cs);
         }
     }
@@ -605,8 +625,9 @@ static void example3(void)
         cs = explore(p, &os, "Example 3, --symmetry cyclic");
         if (cs) {
             tsg_catalogue_info_get(cs, &in);
-            test_int((long)in.symmetry_order, 6, "Example 3: fixed bases and turning forces of "
-                                                 "the symmetric start: order 6");
+            test_int((long)in.symmetry_order, 6,
+                     "Example 3: fixed bases and turning forces of "
+                     "the symmetric start: order 6");
             tsg_catalogue_free(cs);
         }
     }
@@ -649,12 +670,13 @@ static void starts_and_options(void)
        the field, refuses what tsg_explore refuses, leaves the options
        unchanged then */
     test_int(tsg_explore_options_size() == sizeof o, 1, "tsg_explore_options_size is sizeof");
-    test_int(tsg_explore_options_set(&o, "starts", 40, msg, sizeof msg) == TSG_OK &&
-                 tsg_explore_options_set(&o, "seed", 9007199254740992.0, msg, sizeof msg) == TSG_OK &&
-                 tsg_explore_options_set(&o, "threads", 2, msg, sizeof msg) == TSG_OK &&
-                 tsg_explore_options_set(&o, "method", TSG_METHOD_SLSQP, msg, sizeof msg) == TSG_OK &&
-                 tsg_explore_options_set(&o, "tol", 1e-7, msg, sizeof msg) == TSG_OK,
-             1, "set starts, seed, threads, method, tol");
+    test_int(
+        tsg_explore_options_set(&o, "starts", 40, msg, sizeof msg) == TSG_OK &&
+            tsg_explore_options_set(&o, "seed", 9007199254740992.0, msg, sizeof msg) == TSG_OK &&
+            tsg_explore_options_set(&o, "threads", 2, msg, sizeof msg) == TSG_OK &&
+            tsg_explore_options_set(&o, "method", TSG_METHOD_SLSQP, msg, sizeof msg) == TSG_OK &&
+            tsg_explore_options_set(&o, "tol", 1e-7, msg, sizeof msg) == TSG_OK,
+        1, "set starts, seed, threads, method, tol");
     test_int(o.starts == 40 && o.seed == 9007199254740992ull && o.threads == 2 &&
                  o.method_set == 1 && o.method == TSG_METHOD_SLSQP && o.tol == 1e-7,
              1, "... the fields hold 40, 2^53, 2, slsqp (method_set 1), 1e-7");
@@ -683,8 +705,9 @@ static void starts_and_options(void)
                  q[4 * j + 3] < M_PI / 2 && hypot(da, db) <= 0.25 * 100;
         }
     }
-    test_int(ok, 1, "1000 starts of Example 1: the same twice, eps in (-pi, pi], beta in "
-                    "[-pi/2, pi/2), bases within 25 mm of the unloaded prism's");
+    test_int(ok, 1,
+             "1000 starts of Example 1: the same twice, eps in (-pi, pi], beta in "
+             "[-pi/2, pi/2), bases within 25 mm of the unloaded prism's");
     tsg_explore_start(p, &o, 0, q);
     o.seed = 2;
     tsg_explore_start(p, &o, 0, q2);
@@ -726,8 +749,12 @@ static void starts_and_options(void)
         static const struct {
             const char *what;
             int field;
-        } bad[] = { { "0 starts", 0 }, { "-1 threads", 1 }, { "eps range reversed", 2 },
-                    { "tolerance 0", 3 }, { "negative radius", 4 }, { "box amin > amax", 5 },
+        } bad[] = { { "0 starts", 0 },
+                    { "-1 threads", 1 },
+                    { "eps range reversed", 2 },
+                    { "tolerance 0", 3 },
+                    { "negative radius", 4 },
+                    { "box amin > amax", 5 },
                     { "negative base radius", 6 } };
         for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
             tsg_status st;
@@ -756,8 +783,9 @@ static void starts_and_options(void)
     if (tsg_explore(p25, &o, NULL, NULL, &c, msg, sizeof msg) == TSG_OK) {
         tsg_catalogue_info in;
         tsg_catalogue_info_get(c, &in);
-        test_abs(in.radius, 0.02 * 0.25, 1e-15, "solver.contact_radius 0.02 of the 0.25 m strut "
-                                                "is the default strut radius (m)");
+        test_abs(in.radius, 0.02 * 0.25, 1e-15,
+                 "solver.contact_radius 0.02 of the 0.25 m strut "
+                 "is the default strut radius (m)");
     }
     tsg_catalogue_free(c);
     c = NULL;
@@ -846,7 +874,8 @@ static void near_and_valid(void)
             for (i = 0; i < 9; i++)
                 dq = fmax(dq, fabs(end->tie_length[i] - last->tie_length[i]));
             test_le(dq / 100, 1e-9, "its tie lengths against tsg_solve's, over the strut length");
-            test_int(end->stab_class, TSG_STAB_SADDLE, "its class: saddle (Table 4.6, docs/model.md)");
+            test_int(end->stab_class, TSG_STAB_SADDLE,
+                     "its class: saddle (Table 4.6, docs/model.md)");
         }
         test_le((double)tsg_catalogue_count(c0), (double)tsg_catalogue_count(c),
                 "near starts add entries to the random starts' catalogue, never remove");
@@ -898,7 +927,8 @@ static void mirror(void)
 {
     static const char unloaded[] =
         "{\"prism\": {\"n\": 3, \"strut_length\": 100, \"top\": {\"k\": 0.5, \"free_length\": 35},"
-        " \"bottom\": {\"k\": 0.3, \"free_length\": 52}, \"lateral\": {\"k\": 1, \"free_length\": 80}},"
+        " \"bottom\": {\"k\": 0.3, \"free_length\": 52}, \"lateral\": {\"k\": 1, \"free_length\": "
+        "80}},"
         " \"steps\": 1}";
     tsg_problem *p = NULL, *pl = load("problems/example1.json");
     tsg_error err;
@@ -947,7 +977,8 @@ static void mirror(void)
     }
     if (cl) {
         tsg_catalogue_info_get(cl, &in);
-        test_int((long)in.mirror_order, 0, "Example 1 loaded: chiral and vertical loads, no mirror");
+        test_int((long)in.mirror_order, 0,
+                 "Example 1 loaded: chiral and vertical loads, no mirror");
     }
     tsg_catalogue_free(cn);
     tsg_catalogue_free(cc);

@@ -81,7 +81,8 @@ static void jacobian_fd(void)
             big = fmax(big, fabs(J[i * NQ + k]));
         }
     }
-    test_le(err / big, 1e-7, "J = df/dq against central differences (largest error / "
+    test_le(err / big, 1e-7,
+            "J = df/dq against central differences (largest error / "
             "largest entry)");
     /* the load stiffness alone: column k of K is the change of the
        generalized load Q through the direction alone -- the load vector
@@ -108,7 +109,8 @@ static void jacobian_fd(void)
             Kbig = fmax(Kbig, fabs(K[i * NQ + k]));
         }
     }
-    test_le(Kfd_err / Kbig, 1e-7, "load stiffness K against differences of the load vector "
+    test_le(Kfd_err / Kbig, 1e-7,
+            "load stiffness K against differences of the load vector "
             "through the direction alone");
     /* not symmetric: the load has no potential */
     for (i = 0; i < NQ; i++)
@@ -122,7 +124,8 @@ static void jacobian_fd(void)
     tsg_residual(m, lv2, q, fv, &scale);
     for (i = 0; i < NQ; i++) /* tsg_residual's base rows are forces times Lmax */
         ferr = fmax(ferr, fabs(fv[i] - f[i] * (i % 4 < 2 ? tsg_model_longest(m) : 1.0)));
-    test_le(ferr / scale, 1e-12, "f = -dV/dq + Q(q) equals the virtual-work residuals of "
+    test_le(ferr / scale, 1e-12,
+            "f = -dV/dq + Q(q) equals the virtual-work residuals of "
             "verify.c (relative to their scale)");
     tsg_problem_free(p);
 }
@@ -142,8 +145,7 @@ static double qdiff(const double *a, const double *b)
 static tsg_problem *example3_follower(void)
 {
     return load_edited("problems/example3.json", "\"reference\": \"top\" }",
-                       "\"reference\": \"top\", \"follow\": \"continuous\" }",
-                       "example3 follower");
+                       "\"reference\": \"top\", \"follow\": \"continuous\" }", "example3 follower");
 }
 
 static void follower_path(void)
@@ -173,7 +175,8 @@ static void follower_path(void)
         tsg_problem_free(p);
         return;
     }
-    test_int(tsg_path_conservative(r), 0, "example3 follower: the path says it is not "
+    test_int(tsg_path_conservative(r), 0,
+             "example3 follower: the path says it is not "
              "conservative");
     for (i = 0; i < tsg_path_npoints(r); i++) {
         const tsg_path_point *pt = tsg_path_point_at(r, i);
@@ -191,9 +194,11 @@ static void follower_path(void)
         if (!isnan(pt->pi) || !isnan(pt->min_eig))
             worst = HUGE_VAL; /* no Pi and no eigenvalue may be reported */
     }
-    test_le(worst, tsg_problem_options_const(p)->ftol, "example3 follower: every point's "
+    test_le(worst, tsg_problem_options_const(p)->ftol,
+            "example3 follower: every point's "
             "relative residual within ftol (and no Pi or eigenvalue reported)");
-    test_le(worst_ind, tsg_problem_options_const(p)->ftol, "example3 follower: the same "
+    test_le(worst_ind, tsg_problem_options_const(p)->ftol,
+            "example3 follower: the same "
             "from verify.c's residuals at each point's own load directions");
     last = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
     test_abs(last->load_factor, L, 1e-12, "example3 follower: the path ends at %g", L);
@@ -214,13 +219,15 @@ static void follower_path(void)
         tsg_result_free(s);
         tsg_problem_free(ps);
         printf("# example3 at load factor %g: %3zu steps, largest angle difference from the "
-               "follower %.6g rad, times N %.6g\n", L, N[i], d[i], d[i] * (double)N[i]);
+               "follower %.6g rad, times N %.6g\n",
+               L, N[i], d[i], d[i] * (double)N[i]);
     }
     for (i = 1; i < 4; i++)
         test_rel(d[i] * (double)N[i], d[i - 1] * (double)N[i - 1], 0.1,
                  "example3: N x difference steady from %zu to %zu steps (first order in 1/N)",
                  N[i - 1], N[i]);
-    test_le(d[3], d[0] / 32, "example3: 64 times the steps bring the stepwise state more "
+    test_le(d[3], d[0] / 32,
+            "example3: 64 times the steps bring the stepwise state more "
             "than 32 times closer to the follower (rad)");
     tsg_path_result_free(r);
     tsg_problem_free(p);
@@ -253,8 +260,10 @@ static void check_null_vector(const tsg_model *m, const double *q0, const tsg_ev
             if (i % 4 >= 2)
                 fs = fmax(fs, fabs(g[i] - f0[i]) / h);
     }
-    test_le(jv / fs, 1e-6, "%s: J v = 0 by differences of the residuals (|Jv| / largest "
-            "|J_ik|)", label);
+    test_le(jv / fs, 1e-6,
+            "%s: J v = 0 by differences of the residuals (|Jv| / largest "
+            "|J_ik|)",
+            label);
 }
 
 static void follower_fold(void)
@@ -272,8 +281,7 @@ static void follower_fold(void)
         return;
     tsg_path_options_default(&po);
     test_int(tsg_path(p, &po, &r, msg, sizeof msg), TSG_ENOCONV,
-             "example3 follower to 16 N: the path ends early (%s)",
-             r ? tsg_path_message(r) : msg);
+             "example3 follower to 16 N: the path ends early (%s)", r ? tsg_path_message(r) : msg);
     for (i = 0; r && i < tsg_path_nevents(r); i++)
         if (tsg_path_event(r, i)->kind == TSG_EVENT_FOLD)
             e = tsg_path_event(r, i);
@@ -287,7 +295,8 @@ static void follower_fold(void)
         test_le(e->load_factor, 1.0, "example3 follower fold: before the thesis' 16 N ...");
         test_le(fmax(a->load_factor, b->load_factor), e->load_factor,
                 "... above the points on either side (the load factor turns back)");
-        test_le(fabs(e->value), 1e-8, "example3 follower fold: the tangent's load component "
+        test_le(fabs(e->value), 1e-8,
+                "example3 follower fold: the tangent's load component "
                 "is zero there");
         check_null_vector(m, q0, e, "example3 follower fold");
         test_int(e->snap, 0, "example3 follower fold: no snap-through without a potential");
@@ -321,12 +330,15 @@ static void follower_bifurcation(void)
     test_int(e != NULL, 1, "example3 follower, h_max 0.05: a bifurcation is reported");
     if (e) {
         test_int(e->located, 1, "example3 follower bifurcation: located");
-        test_le(fabs(e->value), 1e-8, "example3 follower bifurcation: the scaled determinant "
+        test_le(fabs(e->value), 1e-8,
+                "example3 follower bifurcation: the scaled determinant "
                 "is zero there");
-        test_int(e->det_sign_before * e->det_sign_after, -1, "example3 follower bifurcation: "
+        test_int(e->det_sign_before * e->det_sign_after, -1,
+                 "example3 follower bifurcation: "
                  "det of the tangent stiffness changes sign");
         if (fold)
-            test_le(e->load_factor, fold->load_factor, "example3 follower bifurcation: below "
+            test_le(e->load_factor, fold->load_factor,
+                    "example3 follower bifurcation: below "
                     "the fold");
         check_null_vector(tsg_problem_model_const(p), tsg_path_point_at(r, 0)->q, e,
                           "example3 follower bifurcation");

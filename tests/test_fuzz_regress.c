@@ -89,13 +89,16 @@ int main(int argc, char **argv)
         }
         err.message[0] = '\0';
         why = fuzz_check(text, len, path, &st, &err);
-        got = st == TSG_OK ? "ok" : st == TSG_EPARSE ? "parse" : st == TSG_ENOMEM ? "nomem" : "other";
+        got = st == TSG_OK       ? "ok"
+              : st == TSG_EPARSE ? "parse"
+              : st == TSG_ENOMEM ? "nomem"
+                                 : "other";
         if (why)
             printf("# %s: %s: %s\n", path, why, err.message);
         else if (st != TSG_OK)
             printf("# %s\n", err.message);
-        test_int(why == NULL && strcmp(got, want) == 0, 1, "%s (%zu bytes): %s, clean (expected %s)",
-                 path, len, got, want);
+        test_int(why == NULL && strcmp(got, want) == 0, 1,
+                 "%s (%zu bytes): %s, clean (expected %s)", path, len, got, want);
         free(text);
         free(names[i]);
     }

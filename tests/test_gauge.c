@@ -42,7 +42,8 @@ static void quality(void)
         tsg_model_free(m);
         return;
     }
-    test_int((long)tsg_rigid_gauge(m, q, 7u, T, g), 3, "three rigid motions, three held "
+    test_int((long)tsg_rigid_gauge(m, q, 7u, T, g), 3,
+             "three rigid motions, three held "
              "coordinates");
     test_rel(tsg_rigid_gauge_quality(m, q, 7u, g, 3, T), 1.0, 1e-15,
              "the chosen gauge is the best choice there (quality 1)");
@@ -92,8 +93,7 @@ static void quality(void)
 /* Example 1 (10 N at each top) solved in one step from its unloaded state
    with the bases spread by `spread` about the origin, the start then
    rotated by theta about z: the result, or NULL. */
-static tsg_result *spread_start(const char *label, double spread, double theta,
-                                tsg_problem **pout)
+static tsg_result *spread_start(const char *label, double spread, double theta, tsg_problem **pout)
 {
     tsg_problem *p = load("problems/example1.json");
     const tsg_model *m;
@@ -141,7 +141,8 @@ static void solve_regauge(void)
         const tsg_step *b = tsg_result_step(r2, tsg_result_nsteps(r2) - 1);
         double d = 0;
         size_t i;
-        test_le(relative_residual(m, a->q), 1e-12, "bases spread 2.6x: the independent "
+        test_le(relative_residual(m, a->q), 1e-12,
+                "bases spread 2.6x: the independent "
                 "residual on every free coordinate (gauge included), relative");
         /* the same tie lengths, up to their order */
         double la[9], lb[9];
@@ -151,9 +152,11 @@ static void solve_regauge(void)
         qsort(lb, 9, sizeof *lb, cmp_double);
         for (i = 0; i < 9; i++)
             d = fmax(d, fabs(la[i] - lb[i]));
-        test_le(d, 1e-8, "bases spread 2.6x: the same tie lengths as from the turned start "
+        test_le(d, 1e-8,
+                "bases spread 2.6x: the same tie lengths as from the turned start "
                 "(largest difference of the sorted lengths, mm)");
-        test_rel(a->pi, b->pi, 1e-12, "bases spread 2.6x: the same Pi as from the turned "
+        test_rel(a->pi, b->pi, 1e-12,
+                 "bases spread 2.6x: the same Pi as from the turned "
                  "start");
     }
     tsg_result_free(r1);

@@ -8,7 +8,7 @@
    what the headers declare with the library's values. */
 #include "tsg_verify.h"
 #include "tsg_contact.h"
-#if defined(TSG_SOLVE_H) || defined(TSG_OPTIONS_H) || defined(TSG_PROBLEM_H) ||              \
+#if defined(TSG_SOLVE_H) || defined(TSG_OPTIONS_H) || defined(TSG_PROBLEM_H) ||                    \
     defined(TSG_RESULT_H)
 #error "tsg_verify.h or tsg_contact.h includes the solver's headers"
 #endif

@@ -58,8 +58,7 @@ static tsg_load_slot slot(tsg_slot_kind kind, size_t strut, double at, double dx
 
 /* -dPi/dq from tsg_energy (the energy's gradient, not the residual the
    module differences) at lv: the residual of eqs. 3.43-3.46 by other code. */
-static double energy_residual_max(const tsg_model *m, const double *lv, const double *q,
-                                  double *f)
+static double energy_residual_max(const tsg_model *m, const double *lv, const double *q, double *f)
 {
     size_t i, nq = 4 * tsg_model_nstruts(m);
     double mx = 0;
@@ -97,8 +96,7 @@ static void round_trip_example1(void)
     st = tsg_inverse_loads(m, s->q, 3, sl, NULL, NULL, x, lv, NULL, &info, &d);
     test_int(st, TSG_OK, "Example 1 inverse (vertical force at each top): status (%s)", d.what);
     for (j = 0; j < 3; j++)
-        test_rel(x[j], -10, 1e-9, "Example 1 inverse: F_z at top %zu (N, the applied load)",
-                 j + 1);
+        test_rel(x[j], -10, 1e-9, "Example 1 inverse: F_z at top %zu (N, the applied load)", j + 1);
     test_int((long)info.rank, 3, "Example 1 inverse: rank 3 (each top's force acts)");
     test_int(info.exact, 1, "Example 1 inverse: exact");
     /* the tolerance: the forward solve's ftol (1e-12) of its residual scale */
@@ -136,8 +134,9 @@ static void moment_slots(tsg_load_slot *sl)
 static void round_trip_example2(void)
 {
     /* Table 4.12: the final angles (eps, beta) as the thesis prints them */
-    static const double T412[4][2] = { { -0.4689, -0.2916 }, { 0.6311, 0.1598 },
-                                       { 0.8140, 1.2136 }, { -1.1716, 0.5948 } };
+    static const double T412[4][2] = {
+        { -0.4689, -0.2916 }, { 0.6311, 0.1598 }, { 0.8140, 1.2136 }, { -1.1716, 0.5948 }
+    };
     tsg_problem *p = load("problems/example2.json");
     tsg_result *r = p ? solve(p, "Example 2") : NULL;
     tsg_load_slot sl[8];
@@ -222,8 +221,7 @@ static void round_trip_example3(void)
     for (j = 0; j < 6; j++)
         for (c = 0; c < 2; c++)
             test_abs(x[2 * j + c], s->lv[TSG_LV * j + TSG_LV_F + c], 1e-9 * 16,
-                     "Example 3 inverse: F_%c at top %zu = the applied load (N)", "xy"[c],
-                     j + 1);
+                     "Example 3 inverse: F_%c at top %zu = the applied load (N)", "xy"[c], j + 1);
     /* a full force at each top: 18 unknowns, 12 equations; a force along
        a strut is carried by its fixed base, so the null space is the six
        struts' axes and the smallest answer is the applied force less its
@@ -260,8 +258,9 @@ static void round_trip_example3(void)
                 worst_k = k;
             }
         }
-    test_le(worst, 1e-12, "Example 3 null space: every vector along the struts (|v x s|, "
-                          "worst in vector %zu)",
+    test_le(worst, 1e-12,
+            "Example 3 null space: every vector along the struts (|v x s|, "
+            "worst in vector %zu)",
             worst_k);
     test_le(energy_residual_max(m, lv, s->q, f), 1e-11 * s->residual_scale,
             "Example 3 smallest answer: -dPi/dq (tsg_energy) vanishes");
@@ -280,8 +279,8 @@ out:
    do not change. */
 static tsg_model *example2_model(double unit)
 {
-    tsg_prism pr = { 4, 100 * unit, 0.5 / unit, 40 * unit, 0.5 / unit, 40 * unit,
-                     0.5 / unit, 40 * unit };
+    tsg_prism pr = { 4,          100 * unit, 0.5 / unit, 40 * unit,
+                     0.5 / unit, 40 * unit,  0.5 / unit, 40 * unit };
     tsg_model *m = NULL;
     size_t j;
     if (tsg_model_from_prism(&pr, &m) != TSG_OK)
@@ -318,8 +317,7 @@ static void units(void)
     for (j = 0; j < 4; j++)
         sl[8 + j].at = 0.1;
     st2 = tsg_inverse_loads(mmet, qm, 12, sl, NULL, NULL, x2, NULL, n2, &i2, &d);
-    test_int(st1 == TSG_OK && st2 == TSG_OK, 1, "units: both inverse problems solved (%s)",
-             d.what);
+    test_int(st1 == TSG_OK && st2 == TSG_OK, 1, "units: both inverse problems solved (%s)", d.what);
     test_int((long)i1.rank, 8, "units: mm, rank 8 of 12 unknowns");
     test_int((long)i2.rank, (long)i1.rank, "units: m, the same rank");
     test_int((long)i2.nnull, 4, "units: 4 combinations do nothing");
@@ -392,8 +390,9 @@ static void unreachable(void)
              "least squares: the residual reported = max |dPi/dq| (tsg_energy, N mm)");
     /* and it is what the other struts' missing moments leave: Table 4.9's
        largest, 900 N mm, to the forward solve's tolerance */
-    test_rel(info.residual_max, 900, 1e-9, "least squares: residual = the largest missing "
-                                            "moment of Table 4.9 (N mm)");
+    test_rel(info.residual_max, 900, 1e-9,
+             "least squares: residual = the largest missing "
+             "moment of Table 4.9 (N mm)");
     test_rel(info.residual_rel, 900 / info.residual_scale, 1e-12,
              "least squares: relative residual = 900 N mm over its yardstick");
     /* optimality: the residual is orthogonal to each column (the energy's
@@ -528,8 +527,9 @@ static void fd_sensitivity(const tsg_model *m, const double *q, const size_t *ti
             big = fmax(big, fabs(sens[i * nc + c]));
         }
     }
-    test_le(worst, 1e-7 * big, "%s: dq/dw0 = central differences of the solve (largest "
-                               "entry %.3g rad/mm)",
+    test_le(worst, 1e-7 * big,
+            "%s: dq/dw0 = central differences of the solve (largest "
+            "entry %.3g rad/mm)",
             label, big);
 }
 
@@ -613,12 +613,14 @@ static void actuation_partial(void)
         for (j = 0; j < 2; j++)
             for (c = 0; c < 3; c++)
                 worst = fmax(worst, fabs(A[3 * j + c] - tg[j].xyz[c]));
-        test_le(worst, 1e-10 * 100, "partial actuation, two tops: the tops at their places (mm, "
-                                    "from the model's points)");
+        test_le(worst, 1e-10 * 100,
+                "partial actuation, two tops: the tops at their places (mm, "
+                "from the model's points)");
         res = energy_residual_max(mc, s0->lv, q, f);
         tsg_residual(mc, s0->lv, q, f, &scale);
-        test_le(res, 1e-12 * scale, "partial actuation, two tops: an equilibrium with those free "
-                                    "lengths (-dPi/dq, tsg_energy)");
+        test_le(res, 1e-12 * scale,
+                "partial actuation, two tops: an equilibrium with those free "
+                "lengths (-dPi/dq, tsg_energy)");
         tsg_model_free(mc);
     }
     /* one tie, four tops: not reachable; a least-squares point */
@@ -626,8 +628,9 @@ static void actuation_partial(void)
     test_int(st, TSG_OK, "partial actuation, T1 alone: status TSG_OK at a least-squares point (%s)",
              d.what);
     test_int(info.reached, 0, "partial actuation, T1 alone: not reached, and says so");
-    test_le(1e-3, info.distance_max, "partial actuation, T1 alone: the distance left is reported "
-                                     "(mm)");
+    test_le(1e-3, info.distance_max,
+            "partial actuation, T1 alone: the distance left is reported "
+            "(mm)");
     /* a least-squares point: T1 0.01 mm either way brings the tops no
        nearer (the sum of squared distances, from the solve) */
     {
@@ -648,8 +651,9 @@ static void actuation_partial(void)
             else
                 worst = fmin(worst, ss);
         }
-        test_le(base, worst, "partial actuation, T1 alone: the squared distance at the answer "
-                             "(mm^2) is below its values 0.01 mm either side");
+        test_le(base, worst,
+                "partial actuation, T1 alone: the squared distance at the answer "
+                "(mm^2) is below its values 0.01 mm either side");
         tsg_model_free(mc);
     }
 out:
@@ -665,8 +669,9 @@ static void expect(tsg_status st, tsg_status want, const tsg_inverse_diag *d, co
                    const char *label)
 {
     test_int(st, want, "bad input: %s: status %s", label, tsg_strerror(want));
-    test_int(d->what && strstr(d->what, text) != NULL, 1, "bad input: %s: message \"%s\" (got "
-                                                          "\"%s\")",
+    test_int(d->what && strstr(d->what, text) != NULL, 1,
+             "bad input: %s: message \"%s\" (got "
+             "\"%s\")",
              label, text, d->what ? d->what : "(null)");
 }
 
@@ -753,15 +758,13 @@ static void bad_input(void)
             test_le(ss->tie_tension[worst[0]], -1e-3,
                     "bad input: slack_lateral's end state has a compressed spring (N)");
             mc->ties[worst[0]].kind = TSG_TIE_CABLE;
-            expect(tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL,
-                                            &d),
+            expect(tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, &d),
                    TSG_EINVAL, &d, "cable would have to push",
                    "the most compressed tie of slack_lateral made a cable");
             /* as a spring it comes back: the model's own free length */
             mc->ties[worst[0]].kind = TSG_TIE_SPRING;
             st = tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, &d);
-            test_int(st, TSG_OK, "slack_lateral: the compressed spring's free length (%s)",
-                     d.what);
+            test_int(st, TSG_OK, "slack_lateral: the compressed spring's free length (%s)", d.what);
             test_rel(w0[0], tsg_model_tie(mc, worst[0])->free_length, 1e-9,
                      "slack_lateral: the compressed spring's free length recovered (mm)");
             tsg_model_free(mc);
@@ -774,19 +777,19 @@ static void bad_input(void)
         tsg_result *r1 = solve(p1, "Example 1 (bad input)");
         if (r1) {
             const tsg_step *s1 = last(r1);
-            expect(tsg_inverse_sensitivity(tsg_result_model(r1), s1->lv, s1->q, 1, one, NULL,
-                                           sens, NULL, &d),
+            expect(tsg_inverse_sensitivity(tsg_result_model(r1), s1->lv, s1->q, 1, one, NULL, sens,
+                                           NULL, &d),
                    TSG_EINVAL, &d, "move rigidly", "sensitivity of Example 1 (free bases)");
             tg[0].strut = 0;
             tg[0].end = TSG_TOP;
             memcpy(tg[0].xyz, s1->A, sizeof tg[0].xyz);
-            expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL,
-                               w0, q, NULL, &ai, &d),
+            expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL, w0,
+                               q, NULL, &ai, &d),
                    TSG_EINVAL, &d, "move rigidly", "actuation of Example 1 (free bases)");
             /* a top higher than its strut, on a free base */
             tg[0].xyz[2] = 101;
-            expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL,
-                               w0, q, NULL, &ai, &d),
+            expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL, w0,
+                               q, NULL, &ai, &d),
                    TSG_EINVAL, &d, "violate a strut length", "a top 101 mm high on a 100 mm strut");
         }
         tsg_result_free(r1);
@@ -796,17 +799,17 @@ static void bad_input(void)
     tg[0].end = TSG_TOP;
     memcpy(tg[0].xyz, s->A + 3, sizeof tg[0].xyz);
     tg[0].xyz[2] += 1;
-    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d),
-           TSG_EINVAL, &d, "violate a strut length", "top 2 raised 1 mm off its sphere");
+    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
+           &d, "violate a strut length", "top 2 raised 1 mm off its sphere");
     test_int((long)d.item, 0, "bad input: the raised top: diag names target 0");
     test_int((long)d.strut, 1, "bad input: the raised top: diag names strut 2");
     tg[0].end = TSG_BASE;
     memcpy(tg[0].xyz, s->E + 3, sizeof tg[0].xyz);
     tg[0].xyz[2] = 1;
-    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d),
-           TSG_EINVAL, &d, "off the floor", "base 2 wanted 1 mm above the floor");
-    expect(tsg_actuate(m, s->lv, s->q, 0, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d),
-           TSG_EINVAL, &d, "no wanted position", "no wanted position");
+    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
+           &d, "off the floor", "base 2 wanted 1 mm above the floor");
+    expect(tsg_actuate(m, s->lv, s->q, 0, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
+           &d, "no wanted position", "no wanted position");
 out:
     tsg_result_free(r);
     tsg_problem_free(p);

@@ -21,8 +21,8 @@
 #include "tsg_render.h"
 
 static const char *const problems[] = {
-    "problems/section2_5.json", "problems/example1.json",  "problems/example2.json",
-    "problems/example3.json",   "problems/cable_slack.json", "problems/slack_lateral.json",
+    "problems/section2_5.json",   "problems/example1.json",    "problems/example2.json",
+    "problems/example3.json",     "problems/cable_slack.json", "problems/slack_lateral.json",
     "problems/ground_strut.json", "problems/slots.json",
 };
 #define NPROBLEMS (sizeof problems / sizeof problems[0])
@@ -90,9 +90,9 @@ static tsg_status on_state(const tsg_result *r, size_t i, void *user)
 }
 
 /* The streamed pieces of one format against the whole-result writer. */
-static void same_document(const char *what, const char *name, tsg_format format,
-                          tsg_problem *p, const tsg_result *whole, const tsg_result *streamed,
-                          const char *states, size_t slen)
+static void same_document(const char *what, const char *name, tsg_format format, tsg_problem *p,
+                          const tsg_result *whole, const tsg_result *streamed, const char *states,
+                          size_t slen)
 {
     char *a = NULL, *b = NULL;
     size_t alen = 0, blen = 0;
@@ -116,8 +116,8 @@ static void same_document(const char *what, const char *name, tsg_format format,
     if (fb)
         fclose(fb);
     test_int(st == TSG_OK && alen == blen && memcmp(a, b, alen) == 0, 1,
-             "%s: the streamed %s is the whole result's, byte for byte (%zu and %zu bytes)",
-             name, what, alen, blen);
+             "%s: the streamed %s is the whole result's, byte for byte (%zu and %zu bytes)", name,
+             what, alen, blen);
     free(a);
     free(b);
 }
@@ -150,8 +150,8 @@ static void streaming(void)
         test_int(s2, s1, "%s: tsg_solve_stream's status is tsg_solve's", problems[k]);
         if (whole && streamed) {
             const size_t ns = tsg_result_nsteps(whole);
-            test_int((long)tsg_result_nsteps(streamed), (long)ns,
-                     "%s: as many states streamed", problems[k]);
+            test_int((long)tsg_result_nsteps(streamed), (long)ns, "%s: as many states streamed",
+                     problems[k]);
             test_int((long)seen.calls, (long)ns, "%s: one call per state", problems[k]);
             test_int(seen.in_order && seen.complete, 1,
                      "%s: the calls in order, each with its state complete", problems[k]);
@@ -161,25 +161,24 @@ static void streaming(void)
                      problems[k], seen.held_max);
             test_int(tsg_result_streamed(streamed) && !tsg_result_streamed(whole), 1,
                      "%s: tsg_result_streamed says which is which", problems[k]);
-            test_int((long)tsg_result_first_slack(streamed),
-                     (long)tsg_result_first_slack(whole), "%s: the same first slack state",
-                     problems[k]);
+            test_int((long)tsg_result_first_slack(streamed), (long)tsg_result_first_slack(whole),
+                     "%s: the same first slack state", problems[k]);
             test_int(tsg_result_iterations(streamed), tsg_result_iterations(whole),
                      "%s: the same iterations", problems[k]);
-            same_document("JSON", problems[k], TSG_FORMAT_JSON, p, whole, streamed, buf[0],
-                          len[0]);
+            same_document("JSON", problems[k], TSG_FORMAT_JSON, p, whole, streamed, buf[0], len[0]);
             same_document("report", problems[k], TSG_FORMAT_REPORT, p, whole, streamed, buf[1],
                           len[1]);
             for (j = 0; j < 3; j++)
-                same_document("CSV table", problems[k], (tsg_format)(TSG_FORMAT_CSV_STEPS + j),
-                              p, whole, streamed, buf[2 + j], len[2 + j]);
+                same_document("CSV table", problems[k], (tsg_format)(TSG_FORMAT_CSV_STEPS + j), p,
+                              whole, streamed, buf[2 + j], len[2 + j]);
             if (ns > 3) {
                 char *doc = NULL;
                 size_t dlen = 0;
                 FILE *f = open_memstream(&doc, &dlen);
                 test_int(tsg_write_json(f, p, streamed), TSG_EINVAL,
                          "%s: tsg_write_json of a streamed result that released states: "
-                         "TSG_EINVAL", problems[k]);
+                         "TSG_EINVAL",
+                         problems[k]);
                 fclose(f);
                 free(doc);
             }
@@ -206,8 +205,7 @@ static void streaming(void)
             test_int(tsg_solve_stream(p, on_state, &seen, &r, msg, sizeof msg), TSG_EIO,
                      "a callback returning TSG_EIO at state 3 stops the solve with it");
             test_int(r == NULL && seen.calls == 4, 1, "  no result, and no call after it");
-            test_int(strstr(msg, "state 3") != NULL, 1, "  the message names the state: %s",
-                     msg);
+            test_int(strstr(msg, "state 3") != NULL, 1, "  the message names the state: %s", msg);
         }
         if (seen.json)
             fclose(seen.json);
@@ -241,8 +239,9 @@ static void streaming(void)
                     d = fmax(d, fabs(a->q[j] - b->q[j]));
             test_int(seen.held_max <= 4, 1, "  at most 4 states held (%zu)", seen.held_max);
             test_int(tsg_result_step(r, 100) == NULL, 1, "  state 100 released");
-            test_abs(d, 0, 1e-9, "  its last state's angles = the 10-step path's (same "
-                                 "equilibrium, rad)");
+            test_abs(d, 0, 1e-9,
+                     "  its last state's angles = the 10-step path's (same "
+                     "equilibrium, rad)");
         }
         if (seen.json)
             fclose(seen.json);
@@ -359,7 +358,7 @@ static double out_of_range(const tsg_option_spec *o)
         return isinf(o->max) ? o->min - 1 : o->max + (o->max_open ? 0 : 1);
     if (o->type == TSG_OPT_INT)
         return o->min - 6; /* max_iter -5 */
-    return o->max + 9; /* flags 2 and up, method 14, predictor 11 */
+    return o->max + 9;     /* flags 2 and up, method 14, predictor 11 */
 }
 
 static void set_field(const tsg_option_spec *o, void *base, double x)
@@ -400,8 +399,8 @@ static void options(void)
         tsg_status s1, s2, s3;
         *po = d;
         set_field(o, po, out_of_range(o));
-        snprintf(want, sizeof want, "option %s: ",
-                 o->type == TSG_OPT_BIT ? "constraints" : o->name);
+        snprintf(want, sizeof want,
+                 "option %s: ", o->type == TSG_OPT_BIT ? "constraints" : o->name);
         msg[0] = '\0';
         s1 = tsg_solve(p, &r, msg, sizeof msg);
         test_int(s1 == TSG_EINVAL && r == NULL && strncmp(msg, want, strlen(want)) == 0, 1,
@@ -438,7 +437,8 @@ static void options(void)
             *po = d;
             po->max_angle_step = 1e-3; /* a step limit that binds */
             *(double *)(void *)((char *)po + cases[i].field) = cases[i].value;
-            test_int(tsg_solve(p, &r, msg, sizeof msg), TSG_EINVAL, "%s: TSG_EINVAL", cases[i].what);
+            test_int(tsg_solve(p, &r, msg, sizeof msg), TSG_EINVAL, "%s: TSG_EINVAL",
+                     cases[i].what);
             test_str(msg, cases[i].message, "  the message");
             tsg_result_free(r);
         }
@@ -457,7 +457,8 @@ static void options(void)
         test_int(tsg_options_check(tsg_problem_options(p), msg, sizeof msg), TSG_EINVAL,
                  "method 9: TSG_EINVAL, not a method left out of the build");
         test_int(strstr(msg, "option method: 9 is no method (0 to 5: newton,") == msg &&
-                     !strstr(msg, "left out"), 1, "  %s", msg);
+                     !strstr(msg, "left out"),
+                 1, "  %s", msg);
     }
     {
         /* the path's own options, each out of range */
@@ -492,8 +493,8 @@ static void options(void)
                 *(double *)(void *)((char *)&po + bad[i].offset) = bad[i].value;
             snprintf(want, sizeof want, "path option %s: ", bad[i].name);
             test_int(tsg_path(p, &po, &r, msg, sizeof msg) == TSG_EINVAL && r == NULL &&
-                         strncmp(msg, want, strlen(want)) == 0, 1,
-                     "path option %s out of range: TSG_EINVAL, no result: %s", bad[i].name, msg);
+                         strncmp(msg, want, strlen(want)) == 0,
+                     1, "path option %s out of range: TSG_EINVAL, no result: %s", bad[i].name, msg);
         }
         {
             tsg_path_options po;
@@ -583,7 +584,8 @@ static void options_documented(void)
     }
     test_int(ok && rows == tsg_option_count && i == tsg_option_count, 1,
              "docs/solver.md's table: %zu rows, each the options table's name, default and range "
-             "(%zu options)", rows, tsg_option_count);
+             "(%zu options)",
+             rows, tsg_option_count);
     free(doc);
 }
 
@@ -614,8 +616,8 @@ static void api_rules(void)
     test_int(tsg_problem_start_q(p, NULL), TSG_EINVAL, "tsg_problem_start_q(p, NULL): TSG_EINVAL");
     test_int(tsg_problem_set_description(p, "d") == TSG_OK &&
                  tsg_problem_set_description(p, NULL) == TSG_OK &&
-                 tsg_problem_description(p) == NULL, 1,
-             "tsg_problem_set_description(p, NULL) clears, the getter then NULL");
+                 tsg_problem_description(p) == NULL,
+             1, "tsg_problem_set_description(p, NULL) clears, the getter then NULL");
     tsg_result_free(NULL);
     test_int(tsg_solve(p, NULL, msg, sizeof msg), TSG_EINVAL, "tsg_solve(p, NULL): TSG_EINVAL");
     rr = (tsg_result *)&rr;
@@ -632,8 +634,8 @@ static void api_rules(void)
         double a = -1;
         test_int(tsg_result_step(r, ns) == NULL, 1, "tsg_result_step(r, nsteps): NULL");
         test_int(tsg_result_gauge(r, tsg_result_ngauge(r)) == SIZE_MAX &&
-                     tsg_result_gauge(r, 99) == SIZE_MAX, 1,
-                 "tsg_result_gauge(r, i >= ngauge): SIZE_MAX (it read past the array)");
+                     tsg_result_gauge(r, 99) == SIZE_MAX,
+                 1, "tsg_result_gauge(r, i >= ngauge): SIZE_MAX (it read past the array)");
         test_int(tsg_result_gauge(r, 0) < 12, 1, "  tsg_result_gauge(r, 0) a coordinate");
         test_int(tsg_result_change(r, tsg_result_nchanges(r)) == NULL, 1,
                  "tsg_result_change(r, nchanges): NULL");
@@ -642,8 +644,10 @@ static void api_rules(void)
         test_int((long)tsg_result_load_steps(r), 10, "tsg_result_load_steps: Example 1's 10");
         /* tsg_io.h */
         test_int(tsg_write_json(NULL, p, r), TSG_EINVAL, "tsg_write_json(NULL out): TSG_EINVAL");
-        test_int(tsg_write_json(out, p, NULL), TSG_EINVAL, "tsg_write_json(NULL result): TSG_EINVAL");
-        test_int(tsg_write_report(out, NULL, r, 0), TSG_OK, "tsg_write_report: problem may be NULL");
+        test_int(tsg_write_json(out, p, NULL), TSG_EINVAL,
+                 "tsg_write_json(NULL result): TSG_EINVAL");
+        test_int(tsg_write_report(out, NULL, r, 0), TSG_OK,
+                 "tsg_write_report: problem may be NULL");
         test_int(tsg_write_state(out, TSG_FORMAT_JSON, r, ns), TSG_EINVAL,
                  "tsg_write_state(state nsteps): TSG_EINVAL");
         test_int(tsg_write_head(out, (tsg_format)9, p, r), TSG_EINVAL,
@@ -663,8 +667,8 @@ static void api_rules(void)
     tsg_path_result_free(NULL);
     if (tsg_path(p, &po, &pr, NULL, 0) == TSG_OK && pr) {
         test_int(tsg_path_point_at(pr, tsg_path_npoints(pr)) == NULL &&
-                     tsg_path_event(pr, tsg_path_nevents(pr)) == NULL, 1,
-                 "tsg_path_point_at, tsg_path_event past the end: NULL");
+                     tsg_path_event(pr, tsg_path_nevents(pr)) == NULL,
+                 1, "tsg_path_point_at, tsg_path_event past the end: NULL");
         test_int(tsg_path_interrupted(pr), 0, "tsg_path_interrupted of a whole path: 0");
     }
     /* tsg_render.h */
@@ -700,7 +704,8 @@ static void api_rules(void)
                          "tsg_render_add_marker(from > to): TSG_EINVAL");
                 test_int(tsg_render_add_marker(d, 0, 1, NULL), TSG_EINVAL,
                          "  NULL label: TSG_EINVAL");
-                test_int(tsg_render_html(out, NULL), TSG_EINVAL, "tsg_render_html(NULL doc): TSG_EINVAL");
+                test_int(tsg_render_html(out, NULL), TSG_EINVAL,
+                         "tsg_render_html(NULL doc): TSG_EINVAL");
             }
             tsg_render_free(d);
             free(doc);
@@ -714,14 +719,16 @@ static void api_rules(void)
         tsg_explore_options_default(&eo);
         eo.starts = 20, eo.threads = 1;
         tsg_catalogue_free(NULL);
-        test_int(tsg_explore_start(NULL, &eo, 0, q), TSG_EINVAL, "tsg_explore_start(NULL): TSG_EINVAL");
+        test_int(tsg_explore_start(NULL, &eo, 0, q), TSG_EINVAL,
+                 "tsg_explore_start(NULL): TSG_EINVAL");
         test_int(tsg_explore(NULL, &eo, NULL, NULL, &c, NULL, 0) == TSG_EINVAL && c == NULL, 1,
                  "tsg_explore(NULL problem): TSG_EINVAL and *out NULL");
         if (tsg_explore(p, &eo, NULL, NULL, &c, NULL, 0) == TSG_OK && c) {
             test_int(tsg_catalogue_entry(c, tsg_catalogue_count(c)) == NULL, 1,
                      "tsg_catalogue_entry(count): NULL");
             test_int(tsg_write_catalogue_start(out, "{}", 2, c, tsg_catalogue_count(c), NULL, 0),
-                     TSG_EINVAL, "tsg_write_catalogue_start(k = count): TSG_EINVAL, message "
+                     TSG_EINVAL,
+                     "tsg_write_catalogue_start(k = count): TSG_EINVAL, message "
                      "may be NULL");
             tsg_catalogue_free(c);
         }
@@ -768,10 +775,10 @@ static void causes(void)
     if (tsg_read_problem_string(zero_tie, sizeof zero_tie - 1, "z", &p, &e) == TSG_OK) {
         test_int(tsg_solve(p, &r, msg, sizeof msg) == TSG_EINVAL && !r, 1,
                  "a tie of zero length in the start: tsg_solve TSG_EINVAL");
-        test_int(strstr(msg, "tie tie1 (E1-E2) has length 0 there") != NULL &&
-                     !strstr(msg, "nan"), 1, "  naming the tie: %s", msg);
-        test_int(tsg_path(p, &po, &a, msg, sizeof msg) == TSG_EINVAL && !a, 1,
-                 "  tsg_path too: %s", msg);
+        test_int(strstr(msg, "tie tie1 (E1-E2) has length 0 there") != NULL && !strstr(msg, "nan"),
+                 1, "  naming the tie: %s", msg);
+        test_int(tsg_path(p, &po, &a, msg, sizeof msg) == TSG_EINVAL && !a, 1, "  tsg_path too: %s",
+                 msg);
         tsg_problem_free(p);
     }
     {
@@ -803,8 +810,7 @@ static void causes(void)
             test_int(tsg_solve(huge, &r, msg, sizeof msg), TSG_EINVAL,
                      "a force of 1e308 (its moment about the base overflows): tsg_solve "
                      "TSG_EINVAL");
-            test_int(strstr(msg, "overflow double precision") != NULL, 1, "  saying so: %s",
-                     msg);
+            test_int(strstr(msg, "overflow double precision") != NULL, 1, "  saying so: %s", msg);
             test_int(tsg_path(huge, &po, &c, msg, sizeof msg) == TSG_EINVAL && !c, 1,
                      "  and tsg_path: %s", msg);
         }

@@ -110,8 +110,7 @@ static void hand(void)
        factor(expand(Matrix(rows).T.det(method='berkowitz')))
    gives det = (81 sqrt(3) / 4) cos(phi) h^3 rb^3 rp^3, so for unit lines
    with moments over L, |det J| = that / (prod l_k L^3). */
-static void octahedral(double rb, double rp, double h, double phi, double *lines,
-                       double *expect)
+static void octahedral(double rb, double rp, double h, double phi, double *lines, double *expect)
 {
     double prod = 1;
     size_t i, e, k = 0;
@@ -219,8 +218,9 @@ static void prism_platform(void)
         }
         tsg_line_index(6, lines, 100, NULL, sv, &info);
         if (k == 0) {
-            test_int((long)info.rank, 5, "Example 1 unloaded: struts and laterals dependent, "
-                                         "rank 5");
+            test_int((long)info.rank, 5,
+                     "Example 1 unloaded: struts and laterals dependent, "
+                     "rank 5");
             test_le(info.sigma_min, 1e-13, "Example 1 unloaded: sigma_min of the six legs");
         } else {
             test_int((long)info.rank, 6, "Example 1 at 10 N: the six legs independent");
@@ -360,8 +360,9 @@ static void independent(void)
        eigenvalue in the metric (energy per squared motion, as
        tsg_path_point.min_eig) is k lmax^2 sigma_min^2 */
     test_rel(0.5 * eig[nf - 1] * lmax * lmax, 0.5 * lmax * lmax * info.sigma_min * info.sigma_min,
-             1e-8, "Example 2: least eigenvalue of the ties' elastic stiffness = k L^2 "
-                   "sigma_min^2 (N mm)");
+             1e-8,
+             "Example 2: least eigenvalue of the ties' elastic stiffness = k L^2 "
+             "sigma_min^2 (N mm)");
     tsg_result_free(r);
 }
 
@@ -385,8 +386,9 @@ static void structure(void)
         test_int((long)i0.nrigid, 3, "Example 1 index: the 3 planar rigid motions projected out");
         test_int((long)i0.dim, 9, "Example 1 index: 12 free coordinates less 3: 9 motions");
         test_int((long)i0.nlines, 9, "Example 1 index: 9 lines");
-        test_int((long)i0.rank, 8, "Example 1 unloaded: rank 8: a first-order mechanism, held by "
-                                   "the prestress");
+        test_int((long)i0.rank, 8,
+                 "Example 1 unloaded: rank 8: a first-order mechanism, held by "
+                 "the prestress");
         test_le(i0.sigma_min, 1e-14, "Example 1 unloaded: sigma_min");
         index_of(m, s->q, sv1, &i1, &d, TSG_OK, "Example 1 at 10 N index");
         test_int((long)i1.rank, 9, "Example 1 at 10 N: rank 9");
@@ -394,8 +396,9 @@ static void structure(void)
         tsg_model_rigid_motion(m, s->q, 0.7, 13, -5, qm);
         tsg_tie_line_index(m, qm, NULL, sv2, &i2, &d);
         for (k = 0; k < 9; k++)
-            test_rel(sv2[k], sv1[k], 1e-12, "Example 1 at 10 N turned 0.7 rad and moved: "
-                                            "sigma_%zu unchanged",
+            test_rel(sv2[k], sv1[k], 1e-12,
+                     "Example 1 at 10 N turned 0.7 rad and moved: "
+                     "sigma_%zu unchanged",
                      k + 1);
         /* in metres */
         {
@@ -408,8 +411,9 @@ static void structure(void)
                 }
                 tsg_tie_line_index(mm, qs, NULL, sv3, &i3, &d);
                 for (k = 0; k < 9; k++)
-                    test_rel(sv3[k], sv1[k], 1e-12, "Example 1 at 10 N in metres: sigma_%zu "
-                                                    "unchanged",
+                    test_rel(sv3[k], sv1[k], 1e-12,
+                             "Example 1 at 10 N in metres: sigma_%zu "
+                             "unchanged",
                              k + 1);
                 test_rel(i3.det, i1.det, 1e-11, "Example 1 at 10 N in metres: det unchanged");
             }

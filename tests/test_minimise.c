@@ -41,8 +41,7 @@ static void check_kkt(const tsg_result *r, const char *label)
         comp = fmax(comp, s->complementarity / s->residual_scale);
         infeas = fmax(infeas, s->infeasibility);
     }
-    test_le(stat, 1e-6, "%s: KKT stationarity (residual with constraint forces, relative)",
-            label);
+    test_le(stat, 1e-6, "%s: KKT stationarity (residual with constraint forces, relative)", label);
     test_le(comp, 1e-6, "%s: complementarity (relative)", label);
     test_le(infeas, 1e-6, "%s: largest constraint violation", label);
 }
@@ -135,8 +134,10 @@ static void slack_tests(void)
                     most = fmax(most, s->tie_multiplier[i]);
                     bad += s->tie_multiplier[i] > 0 && !s->slack[i];
                 }
-                test_le(1e-3, most, "%s: a slack tie would have to carry compression "
-                                    "(largest multiplier)", label);
+                test_le(1e-3, most,
+                        "%s: a slack tie would have to carry compression "
+                        "(largest multiplier)",
+                        label);
                 test_int((long)bad, 0, "%s: only slack ties have multipliers", label);
             }
             test_int(s->stab_class, TSG_STAB_MINIMUM,
@@ -181,7 +182,8 @@ static void slack_tests(void)
                     ext = len[ev.tie] - tsg_model_tie(mm, ev.tie)->free_length;
                     tsg_model_free(mm);
                 }
-                test_abs(ext, 0, 1e-6, "slack_lateral: the named tie (%s) is at its free length "
+                test_abs(ext, 0, 1e-6,
+                         "slack_lateral: the named tie (%s) is at its free length "
                          "at the bisected load factor (mm)",
                          tsg_model_tie(tsg_result_model(r), ev.tie)->name);
                 (void)wlo;
@@ -288,14 +290,19 @@ static void pole_tests(void)
         if (tsg_result_status(r) == TSG_OK) {
             const tsg_step *s = last(r);
             const double cb = cos(s->q[TSG_Q_BETA]);
-            test_le(1e-8, fabs(cb), "ground_strut from the pole (%s): converged away from the "
-                    "pole (|cos beta|)", name);
-            test_int(s->stab_class, TSG_STAB_MINIMUM, "ground_strut from the pole (%s): to a "
-                     "minimum", name);
+            test_le(1e-8, fabs(cb),
+                    "ground_strut from the pole (%s): converged away from the "
+                    "pole (|cos beta|)",
+                    name);
+            test_int(s->stab_class, TSG_STAB_MINIMUM,
+                     "ground_strut from the pole (%s): to a "
+                     "minimum",
+                     name);
         } else {
             test_int(strstr(tsg_result_message(r), "pole of its joint angles") != NULL, 1,
                      "ground_strut from the pole (%s): not converged, saying it is on the pole "
-                     "(%s)", name, tsg_result_message(r));
+                     "(%s)",
+                     name, tsg_result_message(r));
         }
         tsg_result_free(r);
     }
@@ -379,12 +386,12 @@ static void saddle_tests(void)
    slots.json) reported as not converged, never as an answer. */
 static void every_backend(void)
 {
-    static const char *files[] = { "problems/section2_5.json", "problems/example1.json",
-                                   "problems/example2.json", "problems/example3.json",
+    static const char *files[] = { "problems/section2_5.json",    "problems/example1.json",
+                                   "problems/example2.json",      "problems/example3.json",
                                    "problems/slack_lateral.json", "problems/cable_slack.json",
-                                   "problems/ground_strut.json", "problems/slots.json" };
+                                   "problems/ground_strut.json",  "problems/slots.json" };
     static const tsg_method all[] = { TSG_METHOD_NEWTON, TSG_METHOD_SLSQP, TSG_METHOD_MMA,
-                                      TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
+                                      TSG_METHOD_CCSAQ,  TSG_METHOD_LBFGS, TSG_METHOD_IPOPT };
     size_t f, k, i;
     for (f = 0; f < sizeof files / sizeof files[0]; f++) {
         tsg_problem *p = load(files[f]);
@@ -409,9 +416,10 @@ static void every_backend(void)
                 double tol = all[k] != TSG_METHOD_NEWTON && !s->polished ? o->kkt_tol : o->ftol;
                 lying += s->converged && !(s->residual_max <= tol * s->residual_scale);
             }
-            test_int((long)lying, 0, "%s with %s: no state claims convergence beyond its "
-                     "tolerance (%s)", files[f], tsg_method_name(all[k]),
-                     tsg_result_message(r));
+            test_int((long)lying, 0,
+                     "%s with %s: no state claims convergence beyond its "
+                     "tolerance (%s)",
+                     files[f], tsg_method_name(all[k]), tsg_result_message(r));
             if (all[k] == own)
                 test_int(st, TSG_OK, "%s: converges with its own method %s", files[f],
                          tsg_method_name(own));
@@ -561,12 +569,12 @@ static void prism4_tests(void)
             else
                 after = fmax(after, max_dq(s, tsg_result_step(ref, i), 16));
         }
-        test_le(before, PRISM4_SAME, "%s: states to load factor 0.45 equal Newton's (max |dq|, "
-                "rad)", label);
-        test_le(after, PRISM4_SAME, "%s: states from 0.5 on equal SLSQP's (max |dq|, rad)",
+        test_le(before, PRISM4_SAME,
+                "%s: states to load factor 0.45 equal Newton's (max |dq|, "
+                "rad)",
                 label);
-        test_int(last(r)->stab_class, TSG_STAB_MINIMUM, "%s: the final state is a minimum",
-                 label);
+        test_le(after, PRISM4_SAME, "%s: states from 0.5 on equal SLSQP's (max |dq|, rad)", label);
+        test_int(last(r)->stab_class, TSG_STAB_MINIMUM, "%s: the final state is a minimum", label);
         prism4_event(r, bisected, label);
         tsg_result_free(r);
         /* one step: the event is located along Newton's path from the
@@ -621,8 +629,10 @@ static void prism4_tests(void)
             }
             ground = fmax(ground, max_dq(s, tsg_result_step(refg, i), 16));
         }
-        test_le(ground, PRISM4_SAME, "%s: every state to 0.9 converges and equals SLSQP's (max "
-                "|dq|, rad) (%s)", label, tsg_result_message(r));
+        test_le(ground, PRISM4_SAME,
+                "%s: every state to 0.9 converges and equals SLSQP's (max "
+                "|dq|, rad) (%s)",
+                label, tsg_result_message(r));
         prism4_event(r, bisected, label);
         if (tsg_result_status(r) == TSG_OK)
             test_int(last(r)->stab_class, TSG_STAB_MINIMUM, "%s: converged to a minimum", label);

@@ -28,7 +28,10 @@ static double urand(void) /* xorshift64*, uniform in [0, 1) */
     return (double)((rng_state * 2685821657736338717ull) >> 11) / 9007199254740992.0;
 }
 
-static double urange(double lo, double hi) { return lo + (hi - lo) * urand(); }
+static double urange(double lo, double hi)
+{
+    return lo + (hi - lo) * urand();
+}
 
 /* The scale of coordinate i of body layout: a length scale for a base
    coordinate, 1 for an angle. */
@@ -84,10 +87,11 @@ static void fd_energy(const char *what, const tsg_model *m, const double *lv, co
             asym = fmax(asym, fabs(H[j * nq + i] - H[i * nq + j]) * s);
         }
     }
-    test_le(gerr, 1e-6 * gmax, "%s: gradient against central differences of Pi (max err, "
-                               "in Pi's units)", what);
-    test_le(herr, 1e-6 * hmax, "%s: Hessian against central differences of the gradient",
+    test_le(gerr, 1e-6 * gmax,
+            "%s: gradient against central differences of Pi (max err, "
+            "in Pi's units)",
             what);
+    test_le(herr, 1e-6 * hmax, "%s: Hessian against central differences of the gradient", what);
     test_le(asym, 1e-14 * hmax, "%s: Hessian symmetric", what);
     test_le(1e-9, gmax, "%s: the gradient is not zero (the check can fail)", what);
     free(g), free(H), free(qq), free(gp), free(gm);
@@ -141,10 +145,11 @@ static void fd_equality(const char *what, const tsg_model *m, const double *q, d
             hmax = fmax(hmax, fabs(H[j * nq + i]) * s);
         }
     }
-    test_le(jerr, 1e-6 * jmax, "%s: constraint Jacobian against central differences "
-                               "(%zu equations)", what, ne);
-    test_le(herr, 1e-6 * hmax, "%s: sum mu_i d2h_i against central differences of J^T mu",
-            what);
+    test_le(jerr, 1e-6 * jmax,
+            "%s: constraint Jacobian against central differences "
+            "(%zu equations)",
+            what, ne);
+    test_le(herr, 1e-6 * hmax, "%s: sum mu_i d2h_i against central differences of J^T mu", what);
     test_le(1e-3, hmax, "%s: the constraint Hessian is not zero (the check can fail)", what);
     free(J), free(hp), free(hm), free(qq), free(mu), free(H), free(jp), free(jm);
 }
@@ -213,8 +218,9 @@ static void test_free_prism(void)
     size_t b, nc, off;
     test_int(tsg_model_finalise(m, msg, sizeof msg), TSG_OK, "free prism: finalise (%s)", msg);
     test_int((long)tsg_model_nbodies(m), 4, "free prism: 3 strut bodies and 1 node body");
-    test_int((long)tsg_model_nq(m), 3 * 5 + 3, "free prism: 5 coordinates per strut, 3 per "
-                                               "node");
+    test_int((long)tsg_model_nq(m), 3 * 5 + 3,
+             "free prism: 5 coordinates per strut, 3 per "
+             "node");
     test_int((long)tsg_model_neq(m), 0, "free prism: class 1, no constraint");
     for (b = 0; b < 3; b++) {
         tsg_model_body(m, b, &off, &nc, NULL, NULL);
@@ -274,8 +280,9 @@ static void test_rigid_invariance(void)
     test_le(err, 1e-12, "rigid motion: the moved nodes round-trip through q");
     tsg_energy(m, lv, q, &pi1, NULL, NULL);
     tsg_energy(m, lv, q2, &pi2, NULL, NULL);
-    test_rel(pi2, pi1, 1e-12, "rigid motion: Pi of the unloaded free prism unchanged by a 3D "
-                              "rotation and translation");
+    test_rel(pi2, pi1, 1e-12,
+             "rigid motion: Pi of the unloaded free prism unchanged by a 3D "
+             "rotation and translation");
     test_le(1e-3, pi1, "rigid motion: Pi is not zero (the check can fail)");
     tsg_model_free(m);
 }
@@ -306,8 +313,9 @@ static void test_class2(void)
     /* strut 2's base is node 3 (fully supported, more than node 2), its tip
        node 2 is strut 1's: 3 equations; node 2's y support on strut 1's tip:
        1 more */
-    test_int((long)tsg_model_neq(m), 4, "class 2: 3 equations for the shared node, 1 for the "
-                                        "supported tip");
+    test_int((long)tsg_model_neq(m), 4,
+             "class 2: 3 equations for the shared node, 1 for the "
+             "supported tip");
     test_int((long)tsg_model_nq(m), 4 + 4 + 3, "class 2: two floor struts and a node body");
     tsg_model_start_state(m, q);
     {
@@ -327,8 +335,8 @@ static void test_class2(void)
 static void test_cable_net(void)
 {
     tsg_model *m = tsg_model_new();
-    const double x[6][3] = { { 0, 0, 0 }, { 100, 0, 10 }, { 100, 100, 0 }, { 0, 100, 10 },
-                             { 45, 55, -5 }, { 60, 40, -8 } };
+    const double x[6][3] = { { 0, 0, 0 },    { 100, 0, 10 }, { 100, 100, 0 },
+                             { 0, 100, 10 }, { 45, 55, -5 }, { 60, 40, -8 } };
     const double f[3] = { 0, 0, -3 };
     char msg[256] = "";
     double lv[TSG_LV * 6], q[32];
@@ -366,8 +374,8 @@ static void test_cable_net(void)
 static void test_near_pole(void)
 {
     tsg_model *m = tsg_model_new();
-    const double x[6][3] = { { 0, 0, 0 }, { 100, 0, 0 }, { -20, 30, 10 }, { -20, -30, -10 },
-                             { 120, 30, -10 }, { 120, -30, 10 } };
+    const double x[6][3] = { { 0, 0, 0 },       { 100, 0, 0 },    { -20, 30, 10 },
+                             { -20, -30, -10 }, { 120, 30, -10 }, { 120, -30, 10 } };
     const double f[3] = { 0.3, 1, -2 };
     double lv[TSG_LV * 5], q[17];
     size_t i;
@@ -381,8 +389,9 @@ static void test_near_pole(void)
     tsg_model_add_node_load(m, 1, f);
     test_int(tsg_model_finalise(m, NULL, 0), TSG_OK, "near the pole: finalise");
     tsg_model_start_state(m, q);
-    test_abs(fabs(q[3]) + fabs(q[4]), 0, 1e-15, "near the pole: start angles 0, 0 in the "
-                                                "strut's chart");
+    test_abs(fabs(q[3]) + fabs(q[4]), 0, 1e-15,
+             "near the pole: start angles 0, 0 in the "
+             "strut's chart");
     tsg_model_load_vector(m, 1, NULL, lv);
     fd_energy("strut at its chart's origin", m, lv, q, 100);
     q[3] = 0.3, q[4] = M_PI / 2 - 0.01;
@@ -398,8 +407,8 @@ static void test_example1_nodes(void)
     const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
     tsg_model *th = NULL, *m = tsg_model_new();
     tsg_options opt;
-    double q[12], qn[12], E[9], A[9], lt[24], ln[24], pt, pn, gt[12], gn[12], Ht[144],
-        Hn[144], err = 0, gerr = 0, gmax = 0, herr = 0, hmax = 0;
+    double q[12], qn[12], E[9], A[9], lt[24], ln[24], pt, pn, gt[12], gn[12], Ht[144], Hn[144],
+        err = 0, gerr = 0, gmax = 0, herr = 0, hmax = 0;
     size_t j, i;
     char msg[256] = "";
     tsg_options_default(&opt);
@@ -420,17 +429,20 @@ static void test_example1_nodes(void)
     for (i = 0; i < tsg_model_nties(th); i++) {
         const tsg_tie *t = tsg_model_tie(th, i);
         tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
-                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length,
-                                t->kind, t->name, NULL);
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length, t->kind,
+                                t->name, NULL);
     }
     for (j = 0; j < 3; j++) {
         const double f[3] = { 0, 0, -10 };
         tsg_model_add_node_load(m, 2 * j + 1, f);
     }
-    test_int(tsg_model_finalise(m, msg, sizeof msg), TSG_OK, "Example 1 as nodes: finalise "
-                                                            "(%s)", msg);
-    test_int((long)tsg_model_nq(m), 12, "Example 1 as nodes: 4 coordinates per strut (the "
-                                        "thesis' q)");
+    test_int(tsg_model_finalise(m, msg, sizeof msg), TSG_OK,
+             "Example 1 as nodes: finalise "
+             "(%s)",
+             msg);
+    test_int((long)tsg_model_nq(m), 12,
+             "Example 1 as nodes: 4 coordinates per strut (the "
+             "thesis' q)");
     tsg_model_start_state(m, qn);
     for (i = 0; i < 12; i++)
         err = fmax(err, fabs(qn[i] - q[i]) / (i % 4 < 2 ? 100 : 1));

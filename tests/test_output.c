@@ -12,8 +12,8 @@
 #include "test_util.h"
 
 static const char *const problems[] = {
-    "problems/section2_5.json", "problems/example1.json",  "problems/example2.json",
-    "problems/example3.json",   "problems/cable_slack.json", "problems/slack_lateral.json",
+    "problems/section2_5.json",   "problems/example1.json",    "problems/example2.json",
+    "problems/example3.json",     "problems/cable_slack.json", "problems/slack_lateral.json",
     "problems/ground_strut.json", "problems/slots.json",
 };
 
@@ -70,10 +70,10 @@ int main(void)
                                  ? rp->computed == (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)
                                  : rp->computed == TSG_OUTPUT_STABILITY && rp->neig == 0;
             else if (i + 1 == tsg_result_nsteps(report))
-                report_ok &= rp->computed ==
-                             (TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_PLUCKER |
-                                                           TSG_OUTPUT_EVENTS |
-                                                           TSG_OUTPUT_COMPARISON));
+                report_ok &=
+                    rp->computed ==
+                    (TSG_OUTPUT_ALL & ~(unsigned)(TSG_OUTPUT_STEPS | TSG_OUTPUT_PLUCKER |
+                                                  TSG_OUTPUT_EVENTS | TSG_OUTPUT_COMPARISON));
             /* the inertia's class against the eigenvalues' (unconstrained
                converged states; a constrained one always uses eigenvalues) */
             if (a->converged && !a->constrained && rp->computed == TSG_OUTPUT_STABILITY &&
@@ -88,8 +88,10 @@ int main(void)
         test_abs(dq, 0, 0, "%s: the same states with output none as with all (max |dq|)",
                  problems[k]);
         test_int(core_nan, 1, "%s: output none computes nothing beyond the core", problems[k]);
-        test_int(report_ok, 1, "%s: the report's list: the class before the last state, the "
-                 "rest at the last", problems[k]);
+        test_int(report_ok, 1,
+                 "%s: the report's list: the class before the last state, the "
+                 "rest at the last",
+                 problems[k]);
         test_int(same_class, 1, "%s: class and index from the inertia = from the eigenvalues",
                  problems[k]);
         tsg_result_free(all);

@@ -84,8 +84,7 @@ static void check_eigen_event(const tsg_problem *p, const tsg_event *e, const ch
             }
         hv += s * s;
     }
-    test_le(sqrt(hv / hn), 1e-6, "%s: critical eigenvector satisfies H v = 0 (|Hv|/|H|)",
-            label);
+    test_le(sqrt(hv / hn), 1e-6, "%s: critical eigenvector satisfies H v = 0 (|Hv|/|H|)", label);
     tsg_stability(m, lv, e->q, rigid, 1e-15, ws, eig, &nev, &cls, &index);
     for (i = 0; i < nev; i++) {
         small = fmin(small, fabs(eig[i]));
@@ -107,8 +106,7 @@ static size_t index_at(const tsg_problem *p, const tsg_path_point *pt)
     tsg_stab_ws *ws = tsg_stab_ws_alloc(m);
     tsg_stab_class cls;
     tsg_model_load_vector(m, pt->load_factor, pt->q, lv);
-    tsg_stability(m, lv, pt->q, tsg_rigid_modes(m, lv, 1e-12), 1e-9, ws, eig, &nev, &cls,
-                  &index);
+    tsg_stability(m, lv, pt->q, tsg_rigid_modes(m, lv, 1e-12), 1e-9, ws, eig, &nev, &cls, &index);
     tsg_stab_ws_free(ws);
     free(lv), free(eig);
     return index;
@@ -151,8 +149,10 @@ static void one_metric(void)
         worst = fmax(worst, fabs(pt->min_eig - eig[0]) / big);
         bad_index += index != pt->index;
     }
-    test_le(worst, 1e-9, "example1: every point's least eigenvalue is tsg_stability's (%zu "
-            "points; relative to the largest)", tsg_path_npoints(r));
+    test_le(worst, 1e-9,
+            "example1: every point's least eigenvalue is tsg_stability's (%zu "
+            "points; relative to the largest)",
+            tsg_path_npoints(r));
     test_int((long)bad_index, 0, "example1: every point's index is tsg_stability's");
     tsg_stab_ws_free(ws);
     free(lv), free(eig);
@@ -171,14 +171,16 @@ static void example1_bifurcation(void)
     }
     check_points(r, "example1");
     e = find_event(r, TSG_EVENT_BIFURCATION, 0);
-    test_int(e != NULL, 1, "example1: a bifurcation before 12 N (the thesis' 10 N state is a "
-                           "saddle, tests/test_thesis.c)");
+    test_int(e != NULL, 1,
+             "example1: a bifurcation before 12 N (the thesis' 10 N state is a "
+             "saddle, tests/test_thesis.c)");
     if (e) {
         size_t before = index_at(p, tsg_path_point_at(r, e->point));
         size_t after = index_at(p, tsg_path_point_at(r, e->point + 1));
         test_le(0.9, e->load_factor, "example1: the bifurcation lies between 9 N ...");
-        test_le(e->load_factor, 1.0, "example1: ... and 10 N (thesis: a minimum at 9 N, a "
-                                     "saddle at 10 N)");
+        test_le(e->load_factor, 1.0,
+                "example1: ... and 10 N (thesis: a minimum at 9 N, a "
+                "saddle at 10 N)");
         check_eigen_event(p, e, "example1 bifurcation");
         /* a pair crosses (the structure's 3-fold symmetry): the index goes
            0 -> 2, so det does not change sign; the load does not turn and
@@ -254,13 +256,14 @@ static void example2_fold(void)
         test_le(e->load_factor, 1.5, "example2: ... and before 1.5 times it");
         check_eigen_event(p, e, "example2 fold");
         test_int((long)after - (long)before, 1,
-                 "example2: one eigenvalue crosses (projected index before %zu, after %zu)",
-                 before, after);
+                 "example2: one eigenvalue crosses (projected index before %zu, after %zu)", before,
+                 after);
         test_int(e->det_sign_before * e->det_sign_after, -1,
                  "example2: the determinant of the reduced Hessian changes sign");
         test_le(0.1, e->load_alignment, "example2: dg/dlambda . v != 0 at a fold");
         test_int(e->snap, 0, "example2: no stable state to snap to");
-        test_int(e->snap_turns, 1, "example2: the descent turned struts back to the fold's "
+        test_int(e->snap_turns, 1,
+                 "example2: the descent turned struts back to the fold's "
                  "shape");
         test_rel(e->snap_turn_pi, -2 * M_PI * 450 * e->load_factor, 1e-6,
                  "example2: Pi lower by the work of a 450 lambda N mm moment over one turn");
@@ -296,27 +299,35 @@ static void events_in_path_order(void)
         if (e->kind == TSG_EVENT_STRUT_CONTACT && e->which == 2 && e->other == 3 && contact == 99)
             contact = k;
     }
-    test_int(ordered, 1, "example2 --to 1.1 --after-fold follow: the %zu events in arclength "
-             "order", tsg_path_nevents(r));
-    test_int(fold < contact && contact < 99, 1, "example2: the contact of struts 3 and 4 "
-             "(event %zu) comes after the fold (event %zu)", contact, fold);
+    test_int(ordered, 1,
+             "example2 --to 1.1 --after-fold follow: the %zu events in arclength "
+             "order",
+             tsg_path_nevents(r));
+    test_int(fold < contact && contact < 99, 1,
+             "example2: the contact of struts 3 and 4 "
+             "(event %zu) comes after the fold (event %zu)",
+             contact, fold);
     if (fold < contact && contact < 99) {
         const tsg_event *f = tsg_path_event(r, fold), *c = tsg_path_event(r, contact);
         const tsg_model *m = tsg_problem_model_const(p);
         test_int((long)c->branch, 1, "example2: the contact lies on branch 1, past the fold");
-        test_int((long)index_of(p, c->q, c->load_factor), 1, "example2: its state has one "
+        test_int((long)index_of(p, c->q, c->load_factor), 1,
+                 "example2: its state has one "
                  "negative eigenvalue (tsg_stability): unstable");
         test_int((long)c->state_index, 1, "example2: the event says so");
-        test_le(c->load_factor, f->load_factor, "example2: the contact's load factor lies "
+        test_le(c->load_factor, f->load_factor,
+                "example2: the contact's load factor lies "
                 "below the fold's");
-        test_le(2.0, axes_distance(m, f->q, 2, 3), "example2: at the fold the axes of struts "
+        test_le(2.0, axes_distance(m, f->q, 2, 3),
+                "example2: at the fold the axes of struts "
                 "3 and 4 are more than two radii (mm) apart");
     }
     tsg_path_result_free(r);
     if ((r = path_to(p, 1.1, TSG_AFTER_FOLD_JUMP))) {
         for (k = 0, contact = 0; k < tsg_path_nevents(r); k++)
             contact += tsg_path_event(r, k)->kind == TSG_EVENT_STRUT_CONTACT;
-        test_int((long)contact, 0, "example2 --to 1.1: the contact beyond the fold is not "
+        test_int((long)contact, 0,
+                 "example2 --to 1.1: the contact beyond the fold is not "
                  "listed when the path does not follow that branch");
         tsg_path_result_free(r);
     }
@@ -364,15 +375,20 @@ static void fold_without_sign_change(void)
         for (k = 0; k < tsg_path_npoints(r); k++)
             top = fmax(top, tsg_path_point_at(r, k)->load_factor);
         test_int(e->located, 1, "example3 dead loads: the fold is located");
-        test_int((long)e->index_before, (long)e->index_after, "example3 dead loads: no "
-                 "eigenvalue changes sign across it (index %zu)", e->index_before);
-        test_le(top, e->load_factor * (1 + 1e-12), "example3 dead loads: no point of the "
-                "path has a larger load factor than the fold (%.10g)", e->load_factor);
+        test_int((long)e->index_before, (long)e->index_after,
+                 "example3 dead loads: no "
+                 "eigenvalue changes sign across it (index %zu)",
+                 e->index_before);
+        test_le(top, e->load_factor * (1 + 1e-12),
+                "example3 dead loads: no point of the "
+                "path has a larger load factor than the fold (%.10g)",
+                e->load_factor);
         check_eigen_event(p, e, "example3 dead loads fold");
         tsg_model_points(m, e->q, E, A);
         for (j = 0, top = 0; j < 6; j++)
             top = fmax(top, fabs(A[3 * j + 2]));
-        test_le(e->load_alignment, 1e-6, "example3 dead loads: dg/dlambda . v = 0 at the fold "
+        test_le(e->load_alignment, 1e-6,
+                "example3 dead loads: dg/dlambda . v = 0 at the fold "
                 "(the extended Jacobian is singular)");
         test_le(top, 4 * sqrt(DBL_EPSILON) * tsg_model_longest(m),
                 "example3 dead loads: the tops are on the floor at the fold (mm)");
@@ -440,12 +456,15 @@ static void snap_targets(void)
             const tsg_event *e2 = find_event(r, TSG_EVENT_GROUND, 0);
             const tsg_path_point *last = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
             size_t k, held = 0, bad = 0;
-            test_int(tsg_path_status(r), TSG_OK, "example2 with solver.ground: the path "
-                     "completes (%s)", tsg_path_message(r));
+            test_int(tsg_path_status(r), TSG_OK,
+                     "example2 with solver.ground: the path "
+                     "completes (%s)",
+                     tsg_path_message(r));
             test_int(e2 && g && e2->which == g->which, 1,
                      "example2 with solver.ground: the same ground event");
             if (e2 && g)
-                test_rel(e2->load_factor, g->load_factor, 1e-12, "example2 with solver.ground: "
+                test_rel(e2->load_factor, g->load_factor, 1e-12,
+                         "example2 with solver.ground: "
                          "at the same load factor");
             for (k = 0; k < tsg_path_npoints(r); k++) {
                 const tsg_path_point *pt = tsg_path_point_at(r, k);
@@ -455,8 +474,7 @@ static void snap_targets(void)
                 bad += !(pt->top_up[2] >= 0) || pt->top_up[0] != 0 ||
                        !(pt->residual_max <= tsg_problem_options(p)->ftol * pt->residual_scale);
             }
-            test_int(held >= 5, 1, "example2 with solver.ground: points on the floor (%zu)",
-                     held);
+            test_int(held >= 5, 1, "example2 with solver.ground: points on the floor (%zu)", held);
             test_int((long)bad, 0, "... each with the floor pushing up on top 3 only, verified");
             test_int(last && last->load_factor == 1.1 && last->top_up != NULL, 1,
                      "... to load factor 1.1, the top still held");
@@ -484,15 +502,16 @@ static void snap_targets(void)
                         double dq = 0;
                         for (l = 0; l < 16; l++)
                             dq = fmax(dq, fabs(s->q[l] - last->q[l]) * (l % 4 < 2 ? 0.01 : 1));
-                        test_le(dq, 1e-9, "SLSQP with the floor stays at the path's last state "
+                        test_le(dq, 1e-9,
+                                "SLSQP with the floor stays at the path's last state "
                                 "(bases over the strut length, angles in rad)");
-                        test_rel(s->ground_multiplier ? s->ground_multiplier[2] : NAN, last->top_up[2], 1e-9,
+                        test_rel(s->ground_multiplier ? s->ground_multiplier[2] : NAN,
+                                 last->top_up[2], 1e-9,
                                  "... with the floor's push on top 3 (its multiplier)");
                         test_rel(s->eig ? s->eig[0] : NAN, last->min_eig, 1e-6,
                                  "... and the least eigenvalue (the constrained Hessian)");
                     } else {
-                        test_int(0, 1, "SLSQP with the floor from the path's last state (%s)",
-                                 m2);
+                        test_int(0, 1, "SLSQP with the floor from the path's last state (%s)", m2);
                     }
                     tsg_result_free(sr);
                     tsg_problem_free(pm);
@@ -640,32 +659,38 @@ static void example1_contact(void)
         double lo = 0.9, hi = 1.0, d;
         int ok = 1, it;
         test_int(e->located, 1, "example1 contact: located to event_tol");
-        test_abs(e->threshold, 2 * radius * 100, 1e-12, "example1 contact: the threshold is "
+        test_abs(e->threshold, 2 * radius * 100, 1e-12,
+                 "example1 contact: the threshold is "
                  "two radii (mm)");
         /* confirmed at the located state by the contact geometry itself:
            the axes are two radii apart, to event_tol (1e-8 in lambda) times
            the distance's slope, about 11 mm per unit load factor (1.88 mm at
            0.99928, 1.872 mm at 1): 1.1e-7 mm, bound 2e-7 */
         d = axes_distance(m, e->q, e->which, e->other);
-        test_abs(d, 2 * radius * 100, 2e-7, "example1 contact: struts %zu and %zu are two "
-                 "radii apart at the event (mm)", e->which + 1, e->other + 1);
+        test_abs(d, 2 * radius * 100, 2e-7,
+                 "example1 contact: struts %zu and %zu are two "
+                 "radii apart at the event (mm)",
+                 e->which + 1, e->other + 1);
         {
             tsg_contact_report cr;
             tsg_contact_check(m, e->q, radius * 100 * (1 + 1e-6), &cr);
-            test_int(cr.struts_touch, 1, "example1 contact: tsg_contact_check finds them "
+            test_int(cr.struts_touch, 1,
+                     "example1 contact: tsg_contact_check finds them "
                      "touching for a radius 1e-6 larger");
             tsg_contact_check(m, e->q, radius * 100 * (1 - 1e-6), &cr);
-            test_int(cr.struts_touch, 0, "example1 contact: ... and apart for one 1e-6 "
+            test_int(cr.struts_touch, 0,
+                     "example1 contact: ... and apart for one 1e-6 "
                      "smaller");
         }
         /* by the three-fold symmetry all three pairs touch at once */
         for (k = 0; k < tsg_path_nevents(r); k++) {
             const tsg_event *f = tsg_path_event(r, k);
-            if (f->kind == TSG_EVENT_STRUT_CONTACT && fabs(f->load_factor - e->load_factor) <=
-                                                          1e-8 * e->load_factor)
+            if (f->kind == TSG_EVENT_STRUT_CONTACT &&
+                fabs(f->load_factor - e->load_factor) <= 1e-8 * e->load_factor)
                 npair++;
         }
-        test_int((long)npair, 3, "example1 contact: the three strut pairs touch at one load "
+        test_int((long)npair, 3,
+                 "example1 contact: the three strut pairs touch at one load "
                  "factor (three-fold symmetry)");
         /* an independent location: bisection in lambda of the gap of struts
            1 and 2 at tsg_solve's fixed-step Newton states (the symmetric
@@ -678,7 +703,8 @@ static void example1_contact(void)
                 else
                     hi = mid;
             }
-            test_abs(e->load_factor, 0.5 * (lo + hi), 1e-8, "example1 contact: the load "
+            test_abs(e->load_factor, 0.5 * (lo + hi), 1e-8,
+                     "example1 contact: the load "
                      "factor of a bisection along tsg_solve's states");
         } else {
             test_int(0, 1, "example1 contact: tsg_solve brackets the contact in [0.9, 1]");
@@ -708,16 +734,18 @@ static void example1_tie_contact(void)
         double E[9], A[9], d;
         tsg_model_points(m, e->q, E, A);
         d = tsg_segment_distance((t->end1 == TSG_TOP ? A : E) + 3 * t->strut1,
-                                 (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2,
-                                 E + 3 * e->other, A + 3 * e->other, NULL, NULL);
+                                 (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2, E + 3 * e->other,
+                                 A + 3 * e->other, NULL, NULL);
         test_int(e->located, 1, "example1 tie contact: located to event_tol");
         test_int(e->other != t->strut1 && e->other != t->strut2, 1,
-                 "example1 tie contact: tie %s and strut %zu (one it does not end on)",
-                 t->name, e->other + 1);
+                 "example1 tie contact: tie %s and strut %zu (one it does not end on)", t->name,
+                 e->other + 1);
         /* to event_tol (1e-8) times the distance's slope, about 3 mm per
            unit load factor (30 mm at 0.809, 29.43 mm at 1): bound 1e-7 mm */
-        test_abs(d, radius * 100, 1e-7, "example1 tie contact: tie %s is one radius from the "
-                 "axis of strut %zu at the event (mm)", t->name, e->other + 1);
+        test_abs(d, radius * 100, 1e-7,
+                 "example1 tie contact: tie %s is one radius from the "
+                 "axis of strut %zu at the event (mm)",
+                 t->name, e->other + 1);
     }
     tsg_path_result_free(r);
     tsg_problem_free(p);
@@ -801,7 +829,10 @@ static double sym_state(double lambda, double x[3], double *q)
                 double t = J[j * 3 + r];
                 J[j * 3 + r] = J[piv * 3 + r], J[piv * 3 + r] = t;
             }
-            { double t = d[j]; d[j] = d[piv], d[piv] = t; }
+            {
+                double t = d[j];
+                d[j] = d[piv], d[piv] = t;
+            }
             for (r = j + 1; r < 3; r++) {
                 double f = J[r * 3 + j] / J[j * 3 + j];
                 int c;
@@ -884,7 +915,8 @@ static void bifurcation_accuracy(void)
             break;
     }
     ref = b;
-    test_le(sym_state(ref, x, q) / 642, 1e-13, "symmetric model: its state at the reference "
+    test_le(sym_state(ref, x, q) / 642, 1e-13,
+            "symmetric model: its state at the reference "
             "is stationary (largest gradient over the residual's scale, 642 N mm)");
     {
         /* the state is an equilibrium of the whole model too */
@@ -895,20 +927,24 @@ static void bifurcation_accuracy(void)
         tsg_residual(m, lv, q, f, &sc);
         for (j = 0; j < 12; j++)
             mx = fmax(mx, fabs(f[j]));
-        test_le(mx / sc, 1e-13, "symmetric model: its state is an equilibrium of the whole "
+        test_le(mx / sc, 1e-13,
+                "symmetric model: its state is an equilibrium of the whole "
                 "model (tsg_residual, relative)");
     }
     test_le(spread, 1e-9, "symmetric model: the crossing pair is equal there (spread)");
-    test_abs(ref, 0.959476067, 5e-10, "symmetric model: the bifurcation %.13f confirms the "
-             "bisection along tsg_solve's states", ref);
+    test_abs(ref, 0.959476067, 5e-10,
+             "symmetric model: the bifurcation %.13f confirms the "
+             "bisection along tsg_solve's states",
+             ref);
     for (k = 0; k < 3; k++) {
         tsg_path_result *r = path_to(p, ends[k], TSG_AFTER_FOLD_JUMP);
         const tsg_event *e = r ? find_event(r, TSG_EVENT_BIFURCATION, 0) : NULL;
-        test_int(e != NULL && e->located, 1, "example1 --to %g: the bifurcation, located",
-                 ends[k]);
+        test_int(e != NULL && e->located, 1, "example1 --to %g: the bifurcation, located", ends[k]);
         if (e)
-            test_abs(e->load_factor, ref, 1e-10, "example1 --to %g: the bifurcation's load "
-                     "factor", ends[k]);
+            test_abs(e->load_factor, ref, 1e-10,
+                     "example1 --to %g: the bifurcation's load "
+                     "factor",
+                     ends[k]);
         tsg_path_result_free(r);
     }
     tsg_problem_free(p);
@@ -936,11 +972,15 @@ static void bifurcation_accuracy(void)
             p = tsg_problem_alloc(m);
             if (p && (r = path_to(p, 1.2, TSG_AFTER_FOLD_JUMP))) {
                 e = find_event(r, TSG_EVENT_BIFURCATION, 0);
-                test_int(e != NULL && e->located, 1, "example1 in units of %g mm: the "
-                         "bifurcation, located", 1 / s[k]);
+                test_int(e != NULL && e->located, 1,
+                         "example1 in units of %g mm: the "
+                         "bifurcation, located",
+                         1 / s[k]);
                 if (e)
-                    test_abs(e->load_factor, ref, 1e-10, "example1 in units of %g mm: its "
-                             "load factor", 1 / s[k]);
+                    test_abs(e->load_factor, ref, 1e-10,
+                             "example1 in units of %g mm: its "
+                             "load factor",
+                             1 / s[k]);
             }
             tsg_path_result_free(r);
             tsg_problem_free(p);
@@ -992,27 +1032,34 @@ static void example1_new_branch(void)
         tsg_problem *ps;
         /* where the pair's mean vanishes on the symmetric branch of a model
            of its own (bifurcation_accuracy()): 0.9594760667248 */
-        test_abs(e->load_factor, 0.9594760667248, 1e-10, "example1 --branch new: the "
+        test_abs(e->load_factor, 0.9594760667248, 1e-10,
+                 "example1 --branch new: the "
                  "bifurcation is where the symmetric branch has it (docs/path.md)");
-        test_le(fabs(b->load_factor - e->load_factor), 0.01, "example1 --branch new: the new "
-                "branch starts next to it (load factor %.8g)", b->load_factor);
+        test_le(fabs(b->load_factor - e->load_factor), 0.01,
+                "example1 --branch new: the new "
+                "branch starts next to it (load factor %.8g)",
+                b->load_factor);
         /* a different equilibrium: the symmetric branch has three equal
            heights (to round-off, 1e-10 mm), the new one does not */
         tsg_model_points(m, b->q, NULL, A);
         for (i = 0; i < 3; i++)
             spread = fmax(spread, fabs(A[3 * i + 2] - A[3 * ((i + 1) % 3) + 2]));
-        test_le(1e-3, spread, "example1 --branch new: the tops' heights differ (mm): the "
+        test_le(1e-3, spread,
+                "example1 --branch new: the tops' heights differ (mm): the "
                 "symmetry is broken");
-        test_le(b->residual_max / b->residual_scale, 1e-10, "example1 --branch new: its "
+        test_le(b->residual_max / b->residual_scale, 1e-10,
+                "example1 --branch new: its "
                 "relative residual (an equilibrium)");
         eigenvalues_at(m, b->load_factor, b->q, eig, &index);
-        test_int((long)index, 1, "example1 --branch new: index 1 (tsg_stability): one of the "
+        test_int((long)index, 1,
+                 "example1 --branch new: index 1 (tsg_stability): one of the "
                  "crossing pair negative, as the D3 normal form says");
         ratio = eig[0] / eig[1];
         want = b->load_factor > e->load_factor ? -3.0 : -1.0 / 3.0;
         /* leading order: the correction is of the order of the branch's
            amplitude, (load factor - 0.9595) / 0.9595 = 2e-3 here */
-        test_rel(ratio, want, 0.05, "example1 --branch new: the pair's eigenvalues are -mu "
+        test_rel(ratio, want, 0.05,
+                 "example1 --branch new: the pair's eigenvalues are -mu "
                  "and 3 mu (ratio, leading order)");
         /* mu itself: the pair's eigenvalue on the symmetric branch at the
            same load, from tsg_solve's fixed-step Newton state */
@@ -1020,8 +1067,10 @@ static void example1_new_branch(void)
         if (ps && tsg_solve(ps, &s, NULL, 0) == TSG_OK) {
             const tsg_step *st = tsg_result_step(s, tsg_result_nsteps(s) - 1);
             double mu = 0.5 * (st->eig[0] + st->eig[1]);
-            test_rel(eig[0] + eig[1], 2 * mu, 0.05, "example1 --branch new: their sum is "
-                     "2 mu, mu = %.4g the symmetric branch's pair at that load", mu);
+            test_rel(eig[0] + eig[1], 2 * mu, 0.05,
+                     "example1 --branch new: their sum is "
+                     "2 mu, mu = %.4g the symmetric branch's pair at that load",
+                     mu);
         } else {
             test_int(0, 1, "example1 --branch new: tsg_solve's symmetric state at that load");
         }
@@ -1224,7 +1273,8 @@ static void gauge_paths(void)
         tsg_path(p, &po, &r, msg, sizeof msg);
         test_int(r != NULL, 1, "%s: a path (%s)", files[i], r ? tsg_path_message(r) : msg);
         if (r)
-            test_le(worst_residual(p, r), 1e-11, "%s: the worst independent residual of its "
+            test_le(worst_residual(p, r), 1e-11,
+                    "%s: the worst independent residual of its "
                     "%zu points and %zu events' states, every free coordinate, relative",
                     files[i], tsg_path_npoints(r), tsg_path_nevents(r));
         tsg_path_result_free(r);
@@ -1313,16 +1363,23 @@ static void balanced_pairs(void)
         test_int(r != NULL && tsg_path_npoints(r) > 1, 1, "pair of %g N apart: a path (%s)",
                  sizes[k], r ? tsg_path_message(r) : msg);
         if (r && tsg_path_npoints(r) > 1) {
-            test_int(tsg_path_point_at(r, 1)->load_factor > 0, 1, "pair of %g N apart: the "
-                     "first step goes along the load (load factor %.3g)", sizes[k],
-                     tsg_path_point_at(r, 1)->load_factor);
-            test_le(worst_residual(p, r), 1e-11, "pair of %g N apart: every state verified "
-                    "(relative residual, every free coordinate)", sizes[k]);
+            test_int(tsg_path_point_at(r, 1)->load_factor > 0, 1,
+                     "pair of %g N apart: the "
+                     "first step goes along the load (load factor %.3g)",
+                     sizes[k], tsg_path_point_at(r, 1)->load_factor);
+            test_le(worst_residual(p, r), 1e-11,
+                    "pair of %g N apart: every state verified "
+                    "(relative residual, every free coordinate)",
+                    sizes[k]);
             if (k < 2) {
-                test_int(tsg_path_status(r), TSG_OK, "pair of %g N apart: the path reaches "
-                         "load factor 1 (%s)", sizes[k], tsg_path_message(r));
-                test_le(solve_difference(p, r, NULL), 1e-8, "pair of %g N apart: the end state "
-                        "is tsg_solve's (tie lengths over the longest strut)", sizes[k]);
+                test_int(tsg_path_status(r), TSG_OK,
+                         "pair of %g N apart: the path reaches "
+                         "load factor 1 (%s)",
+                         sizes[k], tsg_path_message(r));
+                test_le(solve_difference(p, r, NULL), 1e-8,
+                        "pair of %g N apart: the end state "
+                        "is tsg_solve's (tie lengths over the longest strut)",
+                        sizes[k]);
             }
         }
         tsg_path_result_free(r);
@@ -1348,7 +1405,8 @@ static void balanced_pairs(void)
             const double *q0 = tsg_path_point_at(r, 0)->q;
             double lv[24], zero[24] = { 0 }, qt[12], w[3], pa, pb, h = 1e-5;
             int i;
-            test_int(tsg_path_start_turn(r, &turn), 1, "pair along x: the start is free to "
+            test_int(tsg_path_start_turn(r, &turn), 1,
+                     "pair along x: the start is free to "
                      "turn at zero load, not under the load");
             test_abs(fmod(turn + 2 * M_PI, 2 * M_PI) * 180 / M_PI, 240, 1e-6,
                      "pair along x: the start turns to where the pair pulls the tops apart "
@@ -1364,11 +1422,13 @@ static void balanced_pairs(void)
                most): its derivative at the maximum is zero to the central
                differences' error, h^2 x 198 N mm = 2e-8 N mm, and the
                round-off of the work over h, 1e-13 x 198 / 1e-5 = 2e-6 */
-            test_abs((w[2] - w[0]) / (2 * h), 0, 1e-5, "pair along x: the load's moment "
+            test_abs((w[2] - w[0]) / (2 * h), 0, 1e-5,
+                     "pair along x: the load's moment "
                      "about z at the turned start (N mm)");
             test_le(w[0], w[1], "pair along x: the turned start is where the work is largest");
             test_le(worst_residual(p, r), 1e-11, "pair along x: every state verified");
-            test_le(solve_difference(p, r, q0), 1e-8, "pair along x: the end state is "
+            test_le(solve_difference(p, r, q0), 1e-8,
+                    "pair along x: the end state is "
                     "tsg_solve's from the turned start (tie lengths over the longest strut)");
         }
         tsg_path_result_free(r);

@@ -40,13 +40,14 @@ static void check_states(const char *what, const tsg_result *r, const tsg_option
         if (i == 0 && !s->converged)
             continue; /* the given nodes, which need not be an equilibrium */
         worst = fmax(worst, s->residual_max / s->residual_scale);
-        if (!s->converged || !(s->residual_max <= fs) ||
-            !(s->nodal_imbalance * lmax <= fs) || !(s->reaction_balance * lmax <= fs) ||
-            !(s->constraint_max <= o->ftol * lmax))
+        if (!s->converged || !(s->residual_max <= fs) || !(s->nodal_imbalance * lmax <= fs) ||
+            !(s->reaction_balance * lmax <= fs) || !(s->constraint_max <= o->ftol * lmax))
             bad++;
     }
-    test_int((long)bad, 0, "%s: states failing the verification (worst relative residual "
-                           "%.3g)", what, worst);
+    test_int((long)bad, 0,
+             "%s: states failing the verification (worst relative residual "
+             "%.3g)",
+             what, worst);
 }
 
 static tsg_result *solve_ok(const char *what, tsg_problem *p, int verify)
@@ -55,7 +56,9 @@ static tsg_result *solve_ok(const char *what, tsg_problem *p, int verify)
     char msg[512] = "";
     tsg_status st = tsg_solve(p, &r, msg, sizeof msg);
     test_int(st, TSG_OK, "%s: tsg_solve (%s)", what,
-             st == TSG_OK ? "ok" : r ? tsg_result_message(r) : msg);
+             st == TSG_OK ? "ok"
+             : r          ? tsg_result_message(r)
+                          : msg);
     if (st != TSG_OK) {
         tsg_result_free(r);
         return NULL;
@@ -76,8 +79,7 @@ static const tsg_step *last(const tsg_result *r)
    as nodes (bases supported in z), both from Yin's state with the bases
    spread `spread` times about the origin (1: Yin's state itself), in
    `steps` load steps. */
-static void example1_models(double spread, size_t steps, tsg_problem **thesis,
-                            tsg_problem **nodes)
+static void example1_models(double spread, size_t steps, tsg_problem **thesis, tsg_problem **nodes)
 {
     const tsg_prism pr = { 3, 100, 0.5, 35, 0.3, 52, 1.0, 80 };
     tsg_model *th = NULL, *m = tsg_model_new();
@@ -104,8 +106,8 @@ static void example1_models(double spread, size_t steps, tsg_problem **thesis,
     for (i = 0; i < tsg_model_nties(th); i++) {
         const tsg_tie *t = tsg_model_tie(th, i);
         tsg_model_add_tie_nodes(m, 2 * t->strut1 + (t->end1 == TSG_TOP),
-                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length,
-                                t->kind, t->name, NULL);
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length, t->kind,
+                                t->name, NULL);
     }
     for (j = 0; j < 3; j++) {
         const double f[3] = { 0, 0, -10 };
@@ -155,28 +157,38 @@ static void test_example1(void)
                     te = fmax(te, fabs(a->tie_tension[k] - b->tie_tension[k]));
                     kmax = fmax(kmax, tsg_model_tie(tsg_result_model(rn), k)->k);
                 }
-                test_le(qe, bound, "Example 1 as nodes, state %zu: q equals the thesis "
-                                   "model's within the tolerance's bound", i);
+                test_le(qe, bound,
+                        "Example 1 as nodes, state %zu: q equals the thesis "
+                        "model's within the tolerance's bound",
+                        i);
                 /* a tie end moves by at most 2 Ls times the scaled bound */
-                test_le(te, kmax * 2 * 2 * 100 * bound, "Example 1 as nodes, state %zu: tie "
-                        "tensions equal the thesis model's within that bound", i);
+                test_le(te, kmax * 2 * 2 * 100 * bound,
+                        "Example 1 as nodes, state %zu: tie "
+                        "tensions equal the thesis model's within that bound",
+                        i);
                 qerr = fmax(qerr, qe);
                 terr = fmax(terr, te);
             }
-            test_rel(b->pi, a->pi, 1e-10, "Example 1 as nodes, state %zu: Pi equals the "
-                                          "thesis model's", i);
-            test_int(b->stab_class, a->stab_class, "Example 1 as nodes, state %zu: the "
-                                                   "stability class of the thesis model", i);
+            test_rel(b->pi, a->pi, 1e-10,
+                     "Example 1 as nodes, state %zu: Pi equals the "
+                     "thesis model's",
+                     i);
+            test_int(b->stab_class, a->stab_class,
+                     "Example 1 as nodes, state %zu: the "
+                     "stability class of the thesis model",
+                     i);
             test_int((long)b->stab_index, (long)a->stab_index,
                      "Example 1 as nodes, state %zu: the same index", i);
         }
-        test_le(qerr, 1e-10, "Example 1 as nodes: q equals the thesis model's at every state "
-                             "(positions over Ls, angles in rad)");
+        test_le(qerr, 1e-10,
+                "Example 1 as nodes: q equals the thesis model's at every state "
+                "(positions over Ls, angles in rad)");
         for (k = 0; k < 9; k++)
             tmax = fmax(tmax, fabs(last(rt)->tie_tension[k]));
-        test_le(terr, 1e-9 * tmax, "Example 1 as nodes: tie tensions equal the thesis model's "
-                                   "(N; the last state, a saddle near the bifurcation, "
-                                   "differs most)");
+        test_le(terr, 1e-9 * tmax,
+                "Example 1 as nodes: tie tensions equal the thesis model's "
+                "(N; the last state, a saddle near the bifurcation, "
+                "differs most)");
         {
             /* Table 4.6 modulo the planar fit: tie lengths and heights are
                invariant; the heights are printed to 1e-4 */
@@ -191,9 +203,10 @@ static void test_example1(void)
                 const double d = hypot(hypot(P[0] - Q[0], P[1] - Q[1]), P[2] - Q[2]);
                 const double *R = A1[k], *U = A1[(k + 1) % 3];
                 const double dr = hypot(hypot(R[0] - U[0], R[1] - U[1]), R[2] - U[2]);
-                test_abs(d, dr, 3e-4, "Example 1 as nodes: Table 4.6 distance of tops %zu "
-                                      "and %zu (mm; printed to 1e-4 each)", k + 1,
-                         (k + 1) % 3 + 1);
+                test_abs(d, dr, 3e-4,
+                         "Example 1 as nodes: Table 4.6 distance of tops %zu "
+                         "and %zu (mm; printed to 1e-4 each)",
+                         k + 1, (k + 1) % 3 + 1);
             }
             /* the strut forces: the thesis model's struts carry no joint
                moment, so each is a two-force member whose force is the
@@ -218,12 +231,15 @@ static void test_example1(void)
                 /* at the top: F + N u = 0 along u (compression pushes the
                    top out along u) */
                 Ncheck = -(F[0] * u[0] + F[1] * u[1] + F[2] * u[2]);
-                test_rel(s->strut_force[k], Ncheck, 1e-9, "Example 1 as nodes: strut %zu's "
-                                                          "force from its top's balance (N)",
+                test_rel(s->strut_force[k], Ncheck, 1e-9,
+                         "Example 1 as nodes: strut %zu's "
+                         "force from its top's balance (N)",
                          k + 1);
-                test_rel(s->node_reaction[6 * k + 2], tsg_result_step(rt, 10)->reaction_force[3 * k + 2], 1e-9,
+                test_rel(s->node_reaction[6 * k + 2],
+                         tsg_result_step(rt, 10)->reaction_force[3 * k + 2], 1e-9,
                          "Example 1 as nodes: base %zu's vertical reaction equals the thesis "
-                         "model's (N)", k + 1);
+                         "model's (N)",
+                         k + 1);
             }
         }
     }
@@ -232,7 +248,6 @@ static void test_example1(void)
     tsg_problem_free(pt);
     tsg_problem_free(pn);
 }
-
 
 /* ---------------- a free-floating prism ---------------- */
 
@@ -332,25 +347,33 @@ static void test_free_prism(void)
         size_t k, ns = 0, c;
         const tsg_step *s0 = tsg_result_step(r, 0), *s = last(r);
         const size_t ng = tsg_result_gauge_modes(r, modes, NULL);
-        test_int((long)ng, 4, "free prism under the pair: 4 gauge modes (3 translations, the "
-                              "rotation about the axis)");
+        test_int((long)ng, 4,
+                 "free prism under the pair: 4 gauge modes (3 translations, the "
+                 "rotation about the axis)");
         for (c = 0; c < 3; c++)
-            test_abs(in_span(modes, ng, c), 1, 1e-12, "free prism: the translation along axis "
-                                                      "%zu is a gauge mode", c);
-        test_abs(in_span(modes, ng, 5), 1, 1e-12, "free prism: the rotation about z is a gauge "
-                                                  "mode");
-        test_abs(in_span(modes, ng, 3), 0, 1e-12, "free prism: the rotation about x is not "
-                                                  "(moment balance fixes it)");
+            test_abs(in_span(modes, ng, c), 1, 1e-12,
+                     "free prism: the translation along axis "
+                     "%zu is a gauge mode",
+                     c);
+        test_abs(in_span(modes, ng, 5), 1, 1e-12,
+                 "free prism: the rotation about z is a gauge "
+                 "mode");
+        test_abs(in_span(modes, ng, 3), 0, 1e-12,
+                 "free prism: the rotation about x is not "
+                 "(moment balance fixes it)");
         test_int((long)tsg_result_ngauge(r), 4, "free prism: 4 coordinates hold the gauge");
-        test_int((long)s0->rigid_modes, 6, "free prism, no load at the start: all 6 rigid "
-                                           "motions are gauge modes");
+        test_int((long)s0->rigid_modes, 6,
+                 "free prism, no load at the start: all 6 rigid "
+                 "motions are gauge modes");
         /* the start (Yin's state, no load) is a self-stress: the strut
            forces are src/statics' self-stress scaled to the ties' tensions */
         selfstress_struts(tsg_result_model(r), s0, N, &ns);
         test_int((long)ns, 1, "free prism: one self-stress state (src/statics)");
         for (k = 0; k < 3; k++)
-            test_rel(s0->strut_force[k], N[k], 1e-9, "free prism at no load: strut %zu's force "
-                                                     "equals the self-stress' (N)", k + 1);
+            test_rel(s0->strut_force[k], N[k], 1e-9,
+                     "free prism at no load: strut %zu's force "
+                     "equals the self-stress' (N)",
+                     k + 1);
         test_le(0, s0->strut_force[0], "free prism at no load: the struts are in compression");
         /* the loaded state: member forces (ties in tension, struts -N) give
            the loads at the nodes through the equilibrium matrix of
@@ -378,9 +401,10 @@ static void test_free_prism(void)
             else
                 imb = HUGE_VAL;
             tsg_eqmat_free(e);
-            test_le(imb, 1e-10, "free prism under the pair: src/statics' A t equals the loads "
-                                "(N; t the strut forces of the nodal balance and the ties' "
-                                "tensions)");
+            test_le(imb, 1e-10,
+                    "free prism under the pair: src/statics' A t equals the loads "
+                    "(N; t the strut forces of the nodal balance and the ties' "
+                    "tensions)");
         }
         test_le(1e-3, fabs(s->nodes[5] - s0->nodes[5]),
                 "free prism: the top moved under the squeeze (mm)");
@@ -417,8 +441,10 @@ static void test_units(void)
                     ne = fmax(ne, fabs(b->strut_force[k] / fs - a->strut_force[k]));
                 pe = fmax(pe, fabs(b->pi / (fs * ls) - a->pi) / fabs(a->pi));
             }
-            test_int(same, 1, "units x%g length, x%g force: the same class, index, gauge and "
-                              "convergence at every state", ls, fs);
+            test_int(same, 1,
+                     "units x%g length, x%g force: the same class, index, gauge and "
+                     "convergence at every state",
+                     ls, fs);
             test_le(xe, 1e-9, "units x%g, x%g: the same nodes, scaled (over Ls)", ls, fs);
             test_le(te, 1e-9, "units x%g, x%g: the same tie tensions, scaled (N)", ls, fs);
             test_le(ne, 1e-9, "units x%g, x%g: the same strut forces, scaled (N)", ls, fs);
@@ -458,8 +484,7 @@ static tsg_model *moved_copy(const tsg_model *m, const double *R, const double *
     for (i = 0; i < tsg_model_nties(m); i++) {
         const tsg_tie *tt = tsg_model_tie(m, i);
         tsg_model_tie_nodes(m, i, nd);
-        tsg_model_add_tie_nodes(m2, nd[0], nd[1], tt->k, tt->free_length, tt->kind, tt->name,
-                                NULL);
+        tsg_model_add_tie_nodes(m2, nd[0], nd[1], tt->k, tt->free_length, tt->kind, tt->name, NULL);
     }
     for (i = 0; i < tsg_model_nnode_loads(m); i++) {
         double f[3], g[3];
@@ -495,8 +520,10 @@ static void test_settle(void)
         test_int((long)s0->rigid_modes, 6, "settle: all six rigid motions held");
         selfstress_struts(tsg_result_model(r), s0, N, &ns);
         for (k = 0; k < 3 && ns == 1; k++)
-            test_rel(s0->strut_force[k], N[k], 1e-9, "settle: strut %zu's force is the "
-                                                     "self-stress' (src/statics)", k + 1);
+            test_rel(s0->strut_force[k], N[k], 1e-9,
+                     "settle: strut %zu's force is the "
+                     "self-stress' (src/statics)",
+                     k + 1);
     }
     tsg_result_free(r);
     tsg_problem_free(p);
@@ -526,8 +553,9 @@ static void test_unbalanced(void)
         tsg_rigid_info ri;
         double q[32], lv[TSG_LV * 8];
         tsg_model_support(m, 0, TSG_SUPPORT_X);
-        test_int(tsg_model_finalise(m, NULL, 0), TSG_EINVAL, "x held: finalise still refuses "
-                                                             "the z force");
+        test_int(tsg_model_finalise(m, NULL, 0), TSG_EINVAL,
+                 "x held: finalise still refuses "
+                 "the z force");
         tsg_model_free(m);
         m = tsg_model_copy(tsg_problem_model(p));
         tsg_model_support(m, 0, TSG_SUPPORT_X | TSG_SUPPORT_Z);
@@ -554,7 +582,7 @@ static void test_unbalanced(void)
    free length 0 joining nodes 1 and 6, every node starting at x. */
 static tsg_problem *class2(double K, const double *x, size_t steps)
 {
-    const double x0[7][3] = { { 0, 0, 0 },     { 50, 5, 40 }, { 100, 0, 0 }, { 50, 30, 80 },
+    const double x0[7][3] = { { 0, 0, 0 },    { 50, 5, 40 }, { 100, 0, 0 }, { 50, 30, 80 },
                               { 50, -60, 0 }, { 50, 60, 0 }, { 50, 5, 40 } };
     const double f3[3] = { 0.5, -1, 6 }, f1[3] = { 0, 0, -2 };
     tsg_model *m = tsg_model_new();
@@ -593,10 +621,12 @@ static void test_class2(void)
         tsg_problem_free(p);
         return;
     }
-    test_int((long)tsg_model_neq(tsg_result_model(r)), 3, "class 2: 3 equations for the shared "
-                                                          "node");
-    test_le(1e-3, fabs(last(r)->multiplier[0]) + fabs(last(r)->multiplier[1]) +
-                      fabs(last(r)->multiplier[2]),
+    test_int((long)tsg_model_neq(tsg_result_model(r)), 3,
+             "class 2: 3 equations for the shared "
+             "node");
+    test_le(1e-3,
+            fabs(last(r)->multiplier[0]) + fabs(last(r)->multiplier[1]) +
+                fabs(last(r)->multiplier[2]),
             "class 2: the shared node carries a force (the multipliers, N)");
     /* the split model, started at the KKT solution (its node 6 a hundredth
        of a mm off node 1, so that the joint has a direction), converges to
@@ -626,16 +656,19 @@ static void test_class2(void)
                 d = fmax(d, fabs(a->strut_force[k] - b->strut_force[k]) * 100 /
                                 fabs(a->strut_force[k]));
             gap = b->tie_length[5];
-            test_le(d, prev * 0.15, "class 2: the split model (K = 1e%d) converges to the "
-                                    "KKT solve (nodes in mm, strut forces relative x 100)", e);
+            test_le(d, prev * 0.15,
+                    "class 2: the split model (K = 1e%d) converges to the "
+                    "KKT solve (nodes in mm, strut forces relative x 100)",
+                    e);
             test_le(d, 10 * gap, "class 2: ... within ten times the joint's gap (mm)");
             prev = d;
         }
         tsg_result_free(rs);
         tsg_problem_free(ps);
     }
-    test_le(d, 1e-3, "class 2: at K = 1e4 the split model agrees with the KKT solve to 1e-3 "
-                     "(mm; the gap is the joint force over K)");
+    test_le(d, 1e-3,
+            "class 2: at K = 1e4 the split model agrees with the KKT solve to 1e-3 "
+            "(mm; the gap is the joint force over K)");
     tsg_result_free(r);
     tsg_problem_free(p);
 }
@@ -644,7 +677,7 @@ static void test_class2(void)
 
 static void test_cable_net(void)
 {
-    const double x[6][3] = { { 0, 0, 0 },   { 100, 0, 10 }, { 100, 100, 0 },
+    const double x[6][3] = { { 0, 0, 0 },    { 100, 0, 10 }, { 100, 100, 0 },
                              { 0, 100, 10 }, { 45, 55, -5 }, { 60, 40, -8 } };
     tsg_model *m = tsg_model_new();
     tsg_problem *p;
@@ -712,8 +745,7 @@ static void test_gauge_independence(void)
         ng = tsg_rigid_gauge_nodes(m, s->q, &ri, 1e-12, g, NULL, NULL, 0);
         test_int((long)ng, 4, "gauge: 4 coordinates chosen");
         tsg_rigid_motion_tangents(m, s->q, &ri, ri.gauge, ri.ngauge, T);
-        tsg_stability_nodes(m, s->lv, s->q, NULL, T, ri.ngauge, 1e-12, 1e-9, eig, &neig, &c1,
-                            &idx);
+        tsg_stability_nodes(m, s->lv, s->q, NULL, T, ri.ngauge, 1e-12, 1e-9, eig, &neig, &c1, &idx);
         /* another basis of the same gauge modes (a rotation of the rows)
            gives another Z; the eigenvalues are those of the same operator */
         {
@@ -733,12 +765,14 @@ static void test_gauge_independence(void)
             err = fmax(err, fabs(eig[i] - eig2[i]));
             big = fmax(big, fabs(eig[i]));
         }
-        test_le(err, 1e-12 * big, "gauge: the eigenvalues do not depend on the basis of the "
-                                  "gauge modes");
+        test_le(err, 1e-12 * big,
+                "gauge: the eigenvalues do not depend on the basis of the "
+                "gauge modes");
         test_int(c2, c1, "gauge: the same class");
         test_int(c1, s->stab_class, "gauge: the class tsg_solve reported");
-        test_int((long)neig, (long)(nq - 4), "gauge: nq - 4 eigenvalues (no held coordinate, "
-                                             "4 gauge modes)");
+        test_int((long)neig, (long)(nq - 4),
+                 "gauge: nq - 4 eigenvalues (no held coordinate, "
+                 "4 gauge modes)");
         free(T);
     }
     tsg_result_free(r);
@@ -786,8 +820,9 @@ static void test_rigid_motion_invariance(void)
             other_gauge |= tsg_result_gauge(r, k) != tsg_result_gauge(r2, k);
         test_int(other_gauge, 1, "rigid motion: the gauge holds other coordinates");
         test_int(same, 1, "rigid motion: the same class and index at every state");
-        test_le(pe, 1e-12, "rigid motion: the same Pi (relative; the loads turn with the "
-                           "structure and the pair balances, so W is invariant)");
+        test_le(pe, 1e-12,
+                "rigid motion: the same Pi (relative; the loads turn with the "
+                "structure and the pair balances, so W is invariant)");
         test_le(te, 1e-10, "rigid motion: the same tie tensions (N)");
         test_le(ne, 1e-10, "rigid motion: the same strut forces (N)");
     }
@@ -834,8 +869,9 @@ static void test_regauge(void)
         }
         for (k = 0; k < 9; k++)
             d = fmax(d, fabs(w1[k] - w2[k]));
-        test_le(d, 1e-8, "bases spread 2.6x: the tie lengths of the thesis model's solve, up to "
-                         "the symmetry (mm)");
+        test_le(d, 1e-8,
+                "bases spread 2.6x: the tie lengths of the thesis model's solve, up to "
+                "the symmetry (mm)");
     }
     tsg_result_free(rt);
     tsg_result_free(rn);

@@ -88,7 +88,8 @@ static void compare_hessians(const tsg_model *m, const double *lv, const double 
             dneg = hessian_negative(m, lv, q, all, &rel_min);
             tsg_sparse_factorise(f, &h->lower, all, 0, NULL, NULL, NULL);
             tsg_sparse_inertia(f, 0, &neg, NULL);
-            test_int((long)neg, (long)dneg, "%s: negative LDL^T pivots = negative eigenvalues "
+            test_int((long)neg, (long)dneg,
+                     "%s: negative LDL^T pivots = negative eigenvalues "
                      "(GSL) of the indefinite Hessian (least |eigenvalue| %.2g of the largest)",
                      what, rel_min);
         }
@@ -144,8 +145,10 @@ static void compare_congruence(const tsg_model *m, const double *lv, const doubl
             big = fmax(big, fabs(sum));
             diff = fmax(diff, fabs(tsg_sparse_entry(&h->lower, i, j) - sum));
         }
-    test_abs(diff, 0, 1e-13 * big, "%s: block congruence B H B^T = the dense product, every "
-             "entry", what);
+    test_abs(diff, 0, 1e-13 * big,
+             "%s: block congruence B H B^T = the dense product, every "
+             "entry",
+             what);
 out:
     tsg_sparse_hessian_free(h);
     free(H);
@@ -223,8 +226,8 @@ static void hessian_checks(void)
             add_loads(m, j);
         /* an irregular state: Yin's (or zero) moved by up to 10 mm and 0.2 rad */
         for (i = 0; i < nq; i++)
-            q[i] = (n == 1 ? 0 : q[i]) + (i % TSG_QPS < TSG_Q_EPS ? urange(-10, 10)
-                                                                    : urange(-0.2, 0.2));
+            q[i] = (n == 1 ? 0 : q[i]) +
+                   (i % TSG_QPS < TSG_Q_EPS ? urange(-10, 10) : urange(-0.2, 0.2));
         if (n == 5) /* the cable slack: its ends together */
             q[TSG_QPS * 1 + TSG_Q_A] = q[0] + 1, q[TSG_QPS * 1 + TSG_Q_B] = q[1];
         tsg_model_load_vector(m, 1.0, q, lv);
@@ -246,9 +249,8 @@ typedef struct {
     size_t gauge[3], ng;
 } gauge_state;
 
-static void active_mask(const tsg_model *m, const double *lv, const double *q,
-                        const tsg_options *o, size_t step, gauge_state *gs, double *T,
-                        unsigned char *active)
+static void active_mask(const tsg_model *m, const double *lv, const double *q, const tsg_options *o,
+                        size_t step, gauge_state *gs, double *T, unsigned char *active)
 {
     size_t i, j;
     unsigned rigid = tsg_rigid_modes(m, lv, o->sym_tol);
@@ -312,21 +314,23 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
         sd = tsg_backend_newton.solve(m, lv, active, o, wd, qd, &id);
         ss = tsg_backend_newton_sparse.solve(m, lv, active, o, ws, qs, &is);
         test_int(ss, sd, "%s step %zu: sparse Newton's status = dense Newton's", file, s);
-        test_int(is.iterations, id.iterations, "%s step %zu: the same number of iterations",
-                 file, s);
+        test_int(is.iterations, id.iterations, "%s step %zu: the same number of iterations", file,
+                 s);
         for (i = 0; i < nq; i++)
             dq = fmax(dq, fabs(qs[i] - qd[i]) * (i % TSG_QPS < TSG_Q_EPS ? 1 / lmax : 1));
         /* the same iteration on the same equations, the linear solves
            differing by round-off: the converged states agree far inside the
            tolerance ftol (relative to the forces) */
-        test_abs(dq, 0, 1e-9, "%s step %zu: states agree (angles rad, bases / strut length)",
-                 file, s);
+        test_abs(dq, 0, 1e-9, "%s step %zu: states agree (angles rad, bases / strut length)", file,
+                 s);
         if (fr && tsg_residual(m, lv, qs, fr, &scale) == TSG_OK) {
             for (i = 0; i < nq; i++)
                 if (active[i])
                     fmax_ = fmax(fmax_, fabs(fr[i]));
-            test_le(fmax_, o->ftol * scale, "%s step %zu: sparse residual (tsg_residual) within "
-                    "ftol x scale", file, s);
+            test_le(fmax_, o->ftol * scale,
+                    "%s step %zu: sparse residual (tsg_residual) within "
+                    "ftol x scale",
+                    file, s);
         }
         free(fr);
         /* inertia of the sparse LDL^T at the sparse equilibrium */
@@ -342,12 +346,16 @@ static void path_checks(const char *file, size_t *mins, size_t *saddles)
                 size_t neig, index;
                 tsg_stab_class cls;
                 tsg_stability(m, lv, qs, gs.mask, o->eig_tol, sw, eig, &neig, &cls, &index);
-                test_int((long)neg, (long)index, "%s step %zu: negative pivots = "
-                         "tsg_stability's index", file, s);
+                test_int((long)neg, (long)index,
+                         "%s step %zu: negative pivots = "
+                         "tsg_stability's index",
+                         file, s);
             }
             if (rel_min > o->eig_tol)
-                test_int((long)zero, 0, "%s step %zu: no zero pivot (least |eigenvalue| %.3g "
-                         "of the largest)", file, s, rel_min);
+                test_int((long)zero, 0,
+                         "%s step %zu: no zero pivot (least |eigenvalue| %.3g "
+                         "of the largest)",
+                         file, s, rel_min);
             if (neg_dense == 0)
                 ++*mins;
             else
@@ -412,10 +420,8 @@ static void large_prism(size_t n)
                 fmx = fmax(fmx, fabs(fr[i]) / (o.ftol * scale));
         worst = fmax(worst, fmx);
     }
-    test_int((long)failed, 0, "n = %zu: every one of 10 load steps converges (sparse Newton)",
-             n);
-    test_le(worst, 1, "n = %zu: largest residual (tsg_residual) / (ftol x scale) over the path",
-            n);
+    test_int((long)failed, 0, "n = %zu: every one of 10 load steps converges (sparse Newton)", n);
+    test_le(worst, 1, "n = %zu: largest residual (tsg_residual) / (ftol x scale) over the path", n);
 out:
     tsg_backend_newton_sparse.free(ws);
     tsg_model_free(m);
@@ -448,13 +454,14 @@ static void singular_checks(void)
         tsg_yin(tsg_model_prism(m), o, q, NULL);
         tsg_model_load_vector(m, 0.1, q, lv);
         st = ws ? be[b]->solve(m, lv, active, o, ws, q, &info) : TSG_ENOMEM;
-        test_int(st, TSG_OK, "%s without a gauge (singular Newton matrix): converges",
-                 be[b]->name);
+        test_int(st, TSG_OK, "%s without a gauge (singular Newton matrix): converges", be[b]->name);
         tsg_residual(m, lv, q, f, &scale);
         for (i = 0; i < 12; i++)
             fmx = fmax(fmx, fabs(f[i]));
-        test_le(fmx, o->ftol * scale, "%s without a gauge: residual (tsg_residual) within "
-                "ftol x scale", be[b]->name);
+        test_le(fmx, o->ftol * scale,
+                "%s without a gauge: residual (tsg_residual) within "
+                "ftol x scale",
+                be[b]->name);
         be[b]->free(ws);
     }
     tsg_problem_free(p);

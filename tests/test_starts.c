@@ -42,8 +42,7 @@ static double residual_at(const tsg_prism *pr, double RT, double *RB_out, double
     const double RB = 0.5 * (RB0 + sqrt(RB0 * RB0 + 4 * c));
     const double L = lateral_length(pr, RB, RT, h2);
     *RB_out = RB;
-    return pr->k_lateral * (1 - pr->free_lateral / L) * RB -
-           2 * pr->k_top * (RT - RT0) * sg;
+    return pr->k_lateral * (1 - pr->free_lateral / L) * RB - 2 * pr->k_top * (RT - RT0) * sg;
 }
 
 /* Yin's prism with every tie in tension by a dense scan in R_T from R_T0
@@ -117,8 +116,7 @@ static void random_prism(tsg_prism *pr)
     pr->n = 3 + (size_t)(urand() * 6);
     pr->strut_length = 50 + 100 * urand();
     pr->k_top = 0.1 + 0.9 * urand(), pr->free_top = (0.1 + 0.5 * urand()) * pr->strut_length;
-    pr->k_bottom = 0.1 + 0.9 * urand(),
-    pr->free_bottom = (0.1 + 0.5 * urand()) * pr->strut_length;
+    pr->k_bottom = 0.1 + 0.9 * urand(), pr->free_bottom = (0.1 + 0.5 * urand()) * pr->strut_length;
     pr->k_lateral = 0.1 + 0.9 * urand(),
     pr->free_lateral = (0.3 + 0.7 * urand()) * pr->strut_length;
 }
@@ -195,22 +193,26 @@ static void yin_corpus(void)
                 if (d > 1e-9) {
                     off++;
                     printf("# prism %zu (x%g, x%g): R_B %.12g R_T %.12g against the reference's "
-                           "%.12g %.12g\n", i, s, f, y[0] / s, y[1] / s, ref[0], ref[1]);
+                           "%.12g %.12g\n",
+                           i, s, f, y[0] / s, y[1] / s, ref[0], ref[1]);
                 }
                 if (!start_converged(&pr, &rel)) {
                     unconverged++;
                     printf("# prism %zu (x%g, x%g): the unloaded state fails the convergence "
-                           "test (relative residual %.3g)\n", i, s, f, rel);
+                           "test (relative residual %.3g)\n",
+                           i, s, f, rel);
                 }
                 worst_res = fmax(worst_res, rel);
             } else if (st == TSG_OK) {
                 false_found++;
                 printf("# prism %zu (x%g, x%g): Yin's state found where the reference finds "
-                       "none\n", i, s, f);
+                       "none\n",
+                       i, s, f);
             } else if (roots) {
                 missed++;
                 printf("# prism %zu (x%g, x%g): no state found (%s) where the reference finds R_B "
-                       "%.6g R_T %.6g\n", i, s, f, why, ref[0] * s, ref[1] * s);
+                       "%.6g R_T %.6g\n",
+                       i, s, f, why, ref[0] * s, ref[1] * s);
             } else if (!why[0] || st != TSG_EDOMAIN) {
                 no_reason++;
             }
@@ -218,19 +220,27 @@ static void yin_corpus(void)
         }
     }
     printf("# Yin corpus: %zu prisms, %zu with an unloaded tensegrity state (reference), "
-           "found in %zu of %zu runs over 5 unit systems\n", nprisms, exist, found, 5 * exist);
-    test_le(10, (double)exist, "Yin corpus: prisms with an unloaded state (%zu of %zu: the "
-            "corpus has both kinds)", exist, nprisms);
+           "found in %zu of %zu runs over 5 unit systems\n",
+           nprisms, exist, found, 5 * exist);
+    test_le(10, (double)exist,
+            "Yin corpus: prisms with an unloaded state (%zu of %zu: the "
+            "corpus has both kinds)",
+            exist, nprisms);
     test_le(10, (double)(nprisms - exist), "Yin corpus: prisms without one");
-    test_int((long)multiple, 0, "Yin corpus: the reference's scan meets at most one root "
+    test_int((long)multiple, 0,
+             "Yin corpus: the reference's scan meets at most one root "
              "(eqs. 3.16-3.18 reduce to one decreasing function)");
     test_int((long)missed, 0, "Yin corpus: found wherever the reference finds a state");
     test_int((long)false_found, 0, "Yin corpus: found nowhere else");
     test_int((long)no_reason, 0, "Yin corpus: every refusal says why (TSG_EDOMAIN)");
-    test_le(worst, 1e-9, "Yin corpus: R_B, R_T, L, H against the reference's (relative to the "
-            "strut; %zu off)", off);
-    test_int((long)unconverged, 0, "Yin corpus: every unloaded state passes the tool's "
-             "convergence test at state 0 (ftol 1e-12; worst %.3g)", worst_res);
+    test_le(worst, 1e-9,
+            "Yin corpus: R_B, R_T, L, H against the reference's (relative to the "
+            "strut; %zu off)",
+            off);
+    test_int((long)unconverged, 0,
+             "Yin corpus: every unloaded state passes the tool's "
+             "convergence test at state 0 (ftol 1e-12; worst %.3g)",
+             worst_res);
 }
 
 /* The issue's prism: an unloaded state exists with R_B about 40.33 and R_T
@@ -261,23 +271,29 @@ static const struct {
     size_t jump; /* the step where the start led to another branch */
 } predictor_cases[] = {
     { "{\"prism\": {\"n\": 6, \"strut_length\": 131.63, \"top\": {\"k\": 0.9844, \"free_length\": "
-    "45.988}, \"bottom\": {\"k\": 0.3561, \"free_length\": 70.293}, \"lateral\": {\"k\": 0.1592, "
-    "\"free_length\": 101.509}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
-    "\"all\", \"force\": [0, 0, -3.514], \"at\": 131.63}]}", 2 },
+      "45.988}, \"bottom\": {\"k\": 0.3561, \"free_length\": 70.293}, \"lateral\": {\"k\": 0.1592, "
+      "\"free_length\": 101.509}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
+      "\"all\", \"force\": [0, 0, -3.514], \"at\": 131.63}]}",
+      2 },
     { "{\"prism\": {\"n\": 3, \"strut_length\": 72.25, \"top\": {\"k\": 0.2108, \"free_length\": "
-    "10.821}, \"bottom\": {\"k\": 0.4704, \"free_length\": 32.042}, \"lateral\": {\"k\": 0.4649, "
-    "\"free_length\": 38.082}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
-    "\"all\", \"force\": [0, 0, -12.283], \"at\": 72.25}]}", 4 },
+      "10.821}, \"bottom\": {\"k\": 0.4704, \"free_length\": 32.042}, \"lateral\": {\"k\": 0.4649, "
+      "\"free_length\": 38.082}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
+      "\"all\", \"force\": [0, 0, -12.283], \"at\": 72.25}]}",
+      4 },
     { "{\"prism\": {\"n\": 4, \"strut_length\": 73.12, \"top\": {\"k\": 0.9082, \"free_length\": "
-    "22.135}, \"bottom\": {\"k\": 0.5573, \"free_length\": 17.84}, \"lateral\": {\"k\": 0.1272, "
-    "\"free_length\": 25.852}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": 1, "
-    "\"force\": [10.293, -9.723, -0.198], \"at\": 73.12}], \"fixed\": [{\"strut\": \"all\", "
-    "\"coords\": [\"a\", \"b\"]}]}", 2 },
+      "22.135}, \"bottom\": {\"k\": 0.5573, \"free_length\": 17.84}, \"lateral\": {\"k\": 0.1272, "
+      "\"free_length\": 25.852}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
+      "1, "
+      "\"force\": [10.293, -9.723, -0.198], \"at\": 73.12}], \"fixed\": [{\"strut\": \"all\", "
+      "\"coords\": [\"a\", \"b\"]}]}",
+      2 },
     { "{\"prism\": {\"n\": 6, \"strut_length\": 95.39, \"top\": {\"k\": 0.5114, \"free_length\": "
-    "31.527}, \"bottom\": {\"k\": 0.3567, \"free_length\": 21.617}, \"lateral\": {\"k\": 0.9355, "
-    "\"free_length\": 71.198}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": 1, "
-    "\"force\": [4.234, -13.994, -12.613], \"at\": 95.39}], \"fixed\": [{\"strut\": \"all\", "
-    "\"coords\": [\"a\", \"b\"]}]}", 10 },
+      "31.527}, \"bottom\": {\"k\": 0.3567, \"free_length\": 21.617}, \"lateral\": {\"k\": 0.9355, "
+      "\"free_length\": 71.198}}, \"steps\": 10, \"start\": \"unloaded\", \"loads\": [{\"strut\": "
+      "1, "
+      "\"force\": [4.234, -13.994, -12.613], \"at\": 95.39}], \"fixed\": [{\"strut\": \"all\", "
+      "\"coords\": [\"a\", \"b\"]}]}",
+      10 },
 };
 
 /* Steps of the reference per step of the problem. */
@@ -285,8 +301,7 @@ static const struct {
 
 /* The problem of text solved with predictor pred in `steps` steps; *pp
    receives the problem, which the result borrows (NULL if unreadable). */
-static tsg_result *solve_text(const char *text, tsg_predictor pred, size_t steps,
-                              tsg_problem **pp)
+static tsg_result *solve_text(const char *text, tsg_predictor pred, size_t steps, tsg_problem **pp)
 {
     tsg_result *r = NULL;
     tsg_error err;
@@ -330,16 +345,18 @@ static void predictor_branches(void)
         }
         /* the first two turn back before the last step (a fold: neither
            converges beyond it) */
-        test_le((double)predictor_cases[c].jump, (double)last, "predictor case %zu: both "
+        test_le((double)predictor_cases[c].jump, (double)last,
+                "predictor case %zu: both "
                 "converge up to step %zu, where the start once led off the branch, or beyond "
-                "(to step %zu)", c + 1, predictor_cases[c].jump, last);
+                "(to step %zu)",
+                c + 1, predictor_cases[c].jump, last);
         /* both converged to ftol; the same equilibrium agrees to 1e-10 of a
            strut here, a branch jump is 1e-3 or more */
-        test_le(d, 1e-6, "predictor case %zu: the default predictor's states are those of the "
-                "branch followed in %d times smaller steps (bases and tops / strut)", c + 1,
-                FINE);
-        test_int((long)bad_class, 0, "predictor case %zu: with the same class and index",
-                 c + 1);
+        test_le(d, 1e-6,
+                "predictor case %zu: the default predictor's states are those of the "
+                "branch followed in %d times smaller steps (bases and tops / strut)",
+                c + 1, FINE);
+        test_int((long)bad_class, 0, "predictor case %zu: with the same class and index", c + 1);
         tsg_result_free(a);
         tsg_result_free(ref);
         tsg_problem_free(pa);

@@ -32,8 +32,8 @@ typedef struct {
     size_t ends[2 * MAXB];
     unsigned char fixed[3 * MAXN];
     unsigned char tie[MAXB];
-    int kind[MAXB];     /* builder-specific family of each member */
-    double qref[MAXB];  /* closed-form force densities, where known */
+    int kind[MAXB];    /* builder-specific family of each member */
+    double qref[MAXB]; /* closed-form force densities, where known */
 } frame;
 
 static tsg_framework fw_of(const frame *f)
@@ -194,7 +194,8 @@ static void move(frame *f, const double ax[3], double th, double s, const double
         for (r = 0; r < 3; r++)
             p[r] = f->xyz[3 * i + r];
         for (r = 0; r < 3; r++)
-            f->xyz[3 * i + r] = s * (R[3 * r] * p[0] + R[3 * r + 1] * p[1] + R[3 * r + 2] * p[2]) + d[r];
+            f->xyz[3 * i + r] =
+                s * (R[3 * r] * p[0] + R[3 * r + 1] * p[1] + R[3 * r + 2] * p[2]) + d[r];
     }
 }
 
@@ -360,7 +361,8 @@ static void check_bases(const frame *f, const tsg_eqmat *e, const char *what)
         for (k = 0; k < b; k++) {
             double L = member_length(f, k);
             for (cc = 0; cc < 3; cc++) {
-                double u = (f->xyz[3 * f->ends[2 * k + 1] + cc] - f->xyz[3 * f->ends[2 * k] + cc]) / L;
+                double u =
+                    (f->xyz[3 * f->ends[2 * k + 1] + cc] - f->xyz[3 * f->ends[2 * k] + cc]) / L;
                 g[3 * f->ends[2 * k + 1] + cc] += S[a * b + k] * u;
                 g[3 * f->ends[2 * k] + cc] -= S[a * b + k] * u;
             }
@@ -388,8 +390,7 @@ static void check_bases(const frame *f, const tsg_eqmat *e, const char *what)
             if (f->fixed[i])
                 worst_fix = fmax(worst_fix, fabs(v[i]));
         for (a2 = 0; a2 <= a; a2++) {
-            const double *w =
-                a2 < c->nmechanisms ? M + a2 * n3 : R + (a2 - c->nmechanisms) * n3;
+            const double *w = a2 < c->nmechanisms ? M + a2 * n3 : R + (a2 - c->nmechanisms) * n3;
             double d = 0;
             for (i = 0; i < n3; i++)
                 d += v[i] * w[i];
@@ -398,12 +399,10 @@ static void check_bases(const frame *f, const tsg_eqmat *e, const char *what)
     }
     /* all of these are round-off of orthonormal SVD vectors: a few tens of
        eps for these sizes */
-    test_le(worst_bal, 1e-14, "%s: every self-stress state balances (|A t|, a loop here)",
-            what);
+    test_le(worst_bal, 1e-14, "%s: every self-stress state balances (|A t|, a loop here)", what);
     test_le(worst_rate, 1e-14,
             "%s: every mechanism and rigid motion has zero elongation rate (|A^T v|)", what);
-    test_int(worst_fix == 0, 1, "%s: mechanisms and rigid motions are zero at the supports",
-             what);
+    test_int(worst_fix == 0, 1, "%s: mechanisms and rigid motions are zero at the supports", what);
     test_le(worst_orth, 1e-14,
             "%s: the bases are orthonormal, mechanisms orthogonal to rigid motions", what);
 }
@@ -582,8 +581,8 @@ static void test_stability(void)
             t[k] = f.qref[k] * member_length(&f, k);
         test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d), TSG_OK,
                  "%zu-prism: prestress stability of tnsgrt's self-stress", n);
-        test_int(pi.prestress_stable, 1, "%zu-prism: prestress stable (least eigenvalue %.6g)",
-                 n, pi.eig_min);
+        test_int(pi.prestress_stable, 1, "%zu-prism: prestress stable (least eigenvalue %.6g)", n,
+                 pi.eig_min);
         /* the trace of M^T K M: the sum of the quadratic forms of the modes */
         for (a = 0; a < m; a++) {
             trace += eig[a];
@@ -614,13 +613,12 @@ static void test_stability(void)
                 "%zu-prism: eigenvalues of Omega = (2 s_k / s_1)(s_k +- s_1) (relative)", n);
         printf("    %zu-prism: Omega's four least |eigenvalues| up to %.3g, the next %.3g, zero "
                "tolerance %.3g\n",
-               n, fmax(fmax(fabs(eig[0]), fabs(eig[1])), fmax(fabs(eig[2]), fabs(eig[3]))),
-               eig[4], si.eig_tol);
+               n, fmax(fmax(fabs(eig[0]), fabs(eig[1])), fmax(fabs(eig[2]), fabs(eig[3]))), eig[4],
+               si.eig_tol);
         test_int((long)si.nzero, 4, "%zu-prism: Omega has nullity d + 1 = 4", n);
         test_int((long)si.nneg, 0, "%zu-prism: Omega is positive semidefinite", n);
         test_int((long)si.affine_rank, 4, "%zu-prism: the nodes span 3D affinely", n);
-        test_int((long)si.conic_rank, 6, "%zu-prism: member directions on no conic at infinity",
-                 n);
+        test_int((long)si.conic_rank, 6, "%zu-prism: member directions on no conic at infinity", n);
         test_int(si.super_stable, 1,
                  "%zu-prism: super stable (Connelly and Terrell 1995: every minimal prism)", n);
         /* the stress reversed: ties compressed, Omega negative semidefinite */
@@ -660,11 +658,13 @@ static void test_stability(void)
             big = fmax(big, fabs(mine[i]));
         for (i = 0; i < f.n; i++)
             err = fmax(err, fabs(mine[i] - eig[i]));
-        test_le(err / big, 1e-13,
-                "expanded octahedron: eigenvalues of Omega, LAPACK = src/linalg/dense.c (relative)");
+        test_le(
+            err / big, 1e-13,
+            "expanded octahedron: eigenvalues of Omega, LAPACK = src/linalg/dense.c (relative)");
         test_int((long)si.nzero, 4, "expanded octahedron: nullity of Omega 4");
-        test_int(si.super_stable, 1, "expanded octahedron: super stable (psd %d, affine %zu, "
-                                     "conic %zu)",
+        test_int(si.super_stable, 1,
+                 "expanded octahedron: super stable (psd %d, affine %zu, "
+                 "conic %zu)",
                  si.psd, si.affine_rank, si.conic_rank);
         test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d), TSG_OK,
                  "expanded octahedron: prestress stability");
@@ -783,8 +783,8 @@ static void test_formfind(void)
     {
         /* one free node joined to four fixed ones: the weighted mean
            x = sum q_k x_k / sum q_k */
-        double xyz[15] = { NAN, NAN, NAN, 1.2, -0.4, 2.0, -0.7, 1.9, 0.3, 2.6, 2.2, -1.1,
-                           0.1, -1.5, -0.8 };
+        double xyz[15] = { NAN, NAN, NAN, 1.2,  -0.4, 2.0,  -0.7, 1.9,
+                           0.3, 2.6, 2.2, -1.1, 0.1,  -1.5, -0.8 };
         const double q[4] = { 1.3, 0.7, 2.1, 0.4 };
         const size_t ends[8] = { 0, 1, 2, 0, 0, 3, 4, 0 };
         const unsigned char fix[5] = { 0, 1, 1, 1, 1 };
@@ -804,16 +804,18 @@ static void test_formfind(void)
     err = net_error(9, 0.37, 1.7, 0.6, 2000, none, &st, &info);
     test_int(st == TSG_OK && !info.sparse && info.nneg == 0, 1,
              "9 x 9 net, dense: TSG_OK, positive definite");
-    test_le(err, 1e-14, "9 x 9 net (dense LDL^T): the discrete harmonic z = c (qy x^2 - qx y^2) + "
-                        "c2 x y, relative");
+    test_le(err, 1e-14,
+            "9 x 9 net (dense LDL^T): the discrete harmonic z = c (qy x^2 - qx y^2) + "
+            "c2 x y, relative");
     test_le(info.imbalance, 1e-13, "9 x 9 net: the result balances (relative imbalance)");
     err = net_error(41, 0.07, 1.7, 0.6, 100, none, &st, &info);
     test_int(st == TSG_OK && info.sparse && info.nneg == 0, 1,
              "41 x 41 net, sparse (CHOLMOD): TSG_OK, positive definite");
     test_le(err, 1e-13, "41 x 41 net (CHOLMOD): the discrete harmonic solution, relative");
     err = net_error(41, 0.07, 1.7, 0.6, 100, far, &st, &info);
-    test_le(err, 1e-11, "41 x 41 net moved by (1234.5, -678.25, 91.125): the same shape moved "
-                        "(relative to z, which the offsets exceed by 10^5)");
+    test_le(err, 1e-11,
+            "41 x 41 net moved by (1234.5, -678.25, 91.125): the same shape moved "
+            "(relative to z, which the offsets exceed by 10^5)");
     {
         /* a chain fixed - a - b - fixed with densities (1, -3, 1): D_ff =
            [[-2, 3], [3, -2]] (eigenvalues 1 and -5), indefinite: solved, by
@@ -981,8 +983,9 @@ static void test_family(void)
         test_int(st, TSG_OK, "%zu-prism family: TSG_OK", n);
         for (k = 1; 2 * k < n; k++)
             want += 2;
-        test_int((long)nc, (long)want, "%zu-prism family: candidates x = +-2 sin(pi k / n), "
-                                       "1 <= k < n/2",
+        test_int((long)nc, (long)want,
+                 "%zu-prism family: candidates x = +-2 sin(pi k / n), "
+                 "1 <= k < n/2",
                  n);
         for (k = 0; k < nc && k < 32; k++) {
             size_t kk = k < nc / 2 ? nc / 2 - k : k - nc / 2 + 1;
@@ -992,16 +995,14 @@ static void test_family(void)
             npsd += (size_t)cand[k].psd;
         }
         test_int(ok && npsd == 2, 1,
-                 "%zu-prism family: every x to 1e-12, nullity 4, psd exactly at +-2 sin(pi/n)",
-                 n);
+                 "%zu-prism family: every x to 1e-12, nullity 4, psd exactly at +-2 sin(pi/n)", n);
         for (k = 0; k < nc && !(cand[k].psd && cand[k].x > 0); k++)
             ;
         if (k < nc) {
             test_rel(cand[k].x, 2 * sin(M_PI / (double)n), 1e-13,
-                     "%zu-prism: super stable densities vertical / ring = 2 sin(pi/n) (tnsgrt)",
-                     n);
-            st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[k].x, NULL, shape,
-                                           eig, &d);
+                     "%zu-prism: super stable densities vertical / ring = 2 sin(pi/n) (tnsgrt)", n);
+            st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[k].x, NULL, shape, eig,
+                                           &d);
             test_int(st, TSG_OK, "%zu-prism: the shape from the null space", n);
             test_le(affine_fit(shape, f.xyz, f.n), 1e-12,
                     "%zu-prism: the shape is an affine image of tnsgrt's prism (twist pi/2 - "
@@ -1027,8 +1028,7 @@ static void test_family(void)
         test_int((long)npsd, 1, "expanded octahedron family: one positive semidefinite candidate");
         test_rel(cand[at].x, 1.5, 1e-13, "expanded octahedron: struts -3/2 the ties' density");
         test_int((long)cand[at].nullity, 4, "expanded octahedron: nullity 4");
-        st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[at].x, NULL, shape, eig,
-                                       &d);
+        st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[at].x, NULL, shape, eig, &d);
         test_int(st, TSG_OK, "expanded octahedron: the shape (%s)", d.what);
         test_le(affine_fit(shape, f.xyz, f.n), 1e-12,
                 "expanded octahedron: an affine image of the struts L/2 apart configuration");
@@ -1082,8 +1082,8 @@ static void test_invariance(void)
         test_int(c->rank == c2->rank && c->nmechanisms == c2->nmechanisms, 1,
                  "%s: rank and counts unchanged by rotation, translation and unit", name);
         for (k = 0; k < c->rank; k++)
-            err = fmax(err, fabs(tsg_eqmat_singular_values(e)[k] -
-                                 tsg_eqmat_singular_values(e2)[k]));
+            err =
+                fmax(err, fabs(tsg_eqmat_singular_values(e)[k] - tsg_eqmat_singular_values(e2)[k]));
         test_le(err, 1e-14, "%s: singular values of A unchanged (A is dimensionless)", name);
         err = 0;
         for (k = 0; k < f.b; k++)
@@ -1096,7 +1096,8 @@ static void test_invariance(void)
         memset(P, 0, n3 * n3 * sizeof *P);
         for (a = 0; a < c->nmechanisms; a++) {
             double v[3 * MAXN];
-            const double *m = tsg_eqmat_mechanisms(e) + a * n3, *m2 = tsg_eqmat_mechanisms(e2) + a * n3;
+            const double *m = tsg_eqmat_mechanisms(e) + a * n3,
+                         *m2 = tsg_eqmat_mechanisms(e2) + a * n3;
             for (i = 0; i < f.n; i++)
                 for (j = 0; j < 3; j++)
                     v[3 * i + j] = R[3 * j] * m[3 * i] + R[3 * j + 1] * m[3 * i + 1] +
@@ -1135,8 +1136,8 @@ static void test_invariance(void)
    tie resultant F must be along the bar (the bar's force balances it);
    returns the largest component of F across the bar over the largest
    tension, and the largest |k (L - w0) - t| over tie tensions into *dt. */
-static double design_check(const frame *f, const double *t, const double *w0,
-                           const double *kk, double *dt)
+static double design_check(const frame *f, const double *t, const double *w0, const double *kk,
+                           double *dt)
 {
     double F[3 * MAXN], tmax = 0, worst = 0;
     size_t k, i, c;
@@ -1206,10 +1207,9 @@ static void test_design(void)
         for (k = 0; k < f.b; k++)
             if (f.tie[k])
                 tmax = fmax(tmax, t[k]);
-        test_rel(tmax, 100, 1e-15, "%s: the largest tie tension is the level",
-                 unit ? "mm" : "m");
-        test_le(info.imbalance, 1e-14,
-                "%s: the forces balance (A t = 0, relative)", unit ? "mm" : "m");
+        test_rel(tmax, 100, 1e-15, "%s: the largest tie tension is the level", unit ? "mm" : "m");
+        test_le(info.imbalance, 1e-14, "%s: the forces balance (A t = 0, relative)",
+                unit ? "mm" : "m");
         bal = design_check(&f, t, w0, kk, &dt);
         test_le(bal, 1e-13,
                 "%s: with the free lengths, every node's tie resultant lies along its bar "
@@ -1219,8 +1219,8 @@ static void test_design(void)
                 unit ? "mm" : "m");
         for (k = 0; k < f.b; k++)
             if (!f.tie[k])
-                test_int(isnan(w0[k]), 1, "%s: rigid bar %zu has no free length",
-                         unit ? "mm" : "m", k);
+                test_int(isnan(w0[k]), 1, "%s: rigid bar %zu has no free length", unit ? "mm" : "m",
+                         k);
         if (!unit)
             memcpy(w0m, w0, sizeof w0m);
         else {

@@ -20,7 +20,10 @@
 /* Evaluation limit of the minimisers here, to bound the test's time. */
 #define STRESS_MAXEVAL 500
 
-static double logu(double lo, double hi) { return lo * pow(hi / lo, urand()); }
+static double logu(double lo, double hi)
+{
+    return lo * pow(hi / lo, urand());
+}
 
 static double seconds(void)
 {
@@ -58,7 +61,8 @@ static tsg_problem *random_problem_in(char *desc, size_t len, double us, double 
             memset(&t, 0, sizeof t);
             snprintf(t.name, sizeof t.name, "X%zu", i + 1);
             t.strut1 = (size_t)(urand() * n), t.strut2 = (size_t)(urand() * n);
-            t.end1 = urand() < 0.5 ? TSG_TOP : TSG_BASE, t.end2 = urand() < 0.5 ? TSG_TOP : TSG_BASE;
+            t.end1 = urand() < 0.5 ? TSG_TOP : TSG_BASE,
+            t.end2 = urand() < 0.5 ? TSG_TOP : TSG_BASE;
             if (t.strut1 == t.strut2 && t.end1 == t.end2)
                 continue;
             t.k = stiff * logu(0.1, 10), t.free_length = urand() * 80 * unit;
@@ -144,13 +148,13 @@ static size_t unit_invariance(size_t nproblems, size_t *nstates)
                 const tsg_step *a = tsg_result_step(r, k), *b = tsg_result_step(rq, k);
                 /* the class of a state that is no equilibrium means nothing */
                 if (a->converged != b->converged ||
-                    (a->converged && (a->stab_class != b->stab_class ||
-                                      a->stab_index != b->stab_index))) {
+                    (a->converged &&
+                     (a->stab_class != b->stab_class || a->stab_index != b->stab_index))) {
                     if (!differ)
                         printf("#   state %zu: converged %d / %d, %s %zu / %s %zu (residual "
-                               "%.3g / %.3g of the scale)\n", k, a->converged, b->converged,
-                               tsg_stab_class_name(a->stab_class), a->stab_index,
-                               tsg_stab_class_name(b->stab_class), b->stab_index,
+                               "%.3g / %.3g of the scale)\n",
+                               k, a->converged, b->converged, tsg_stab_class_name(a->stab_class),
+                               a->stab_index, tsg_stab_class_name(b->stab_class), b->stab_index,
                                a->residual_max / a->residual_scale,
                                b->residual_max / b->residual_scale);
                     differ = 1;
@@ -172,10 +176,11 @@ static size_t unit_invariance(size_t nproblems, size_t *nstates)
 }
 
 /* Invariants of one result. */
-static void check_result(const tsg_result *r, tsg_status st, const tsg_options *o,
-                         const char *desc, size_t *bad, size_t *ok, size_t *noconv)
+static void check_result(const tsg_result *r, tsg_status st, const tsg_options *o, const char *desc,
+                         size_t *bad, size_t *ok, size_t *noconv)
 {
-    size_t i, k, n = tsg_model_nstruts(tsg_result_model(r)), nt = tsg_model_nties(tsg_result_model(r));
+    size_t i, k, n = tsg_model_nstruts(tsg_result_model(r)),
+                 nt = tsg_model_nties(tsg_result_model(r));
     int problem = 0, minimiser = tsg_result_method(r) != TSG_METHOD_NEWTON;
     for (i = 1; i < tsg_result_nsteps(r); i++) {
         const tsg_step *s = tsg_result_step(r, i);
@@ -184,8 +189,8 @@ static void check_result(const tsg_result *r, tsg_status st, const tsg_options *
         /* a converged state is finite and verified */
         /* the tolerance a state is verified to: Newton's ftol, or for a
            minimiser's state that Newton did not polish, the KKT check's */
-        if (!(s->residual_max <= (minimiser && !s->polished ? o->kkt_tol : o->ftol) *
-                                     s->residual_scale))
+        if (!(s->residual_max <=
+              (minimiser && !s->polished ? o->kkt_tol : o->ftol) * s->residual_scale))
             problem = 1;
         for (k = 0; k < 4 * n; k++)
             if (!isfinite(s->q[k]))
@@ -202,9 +207,9 @@ static void check_result(const tsg_result *r, tsg_status st, const tsg_options *
         const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
         (*bad)++;
         printf("# bad result: %s (%s): last state residual %.3g scale %.3g pi %g n3 %g "
-               "constrained %d polished %d method %s\n", desc, tsg_result_message(r),
-               s->residual_max, s->residual_scale, s->pi, s->newton3_max, s->constrained,
-               s->polished, tsg_method_name(tsg_result_method(r)));
+               "constrained %d polished %d method %s\n",
+               desc, tsg_result_message(r), s->residual_max, s->residual_scale, s->pi,
+               s->newton3_max, s->constrained, s->polished, tsg_method_name(tsg_result_method(r)));
     } else if (st == TSG_OK) {
         (*ok)++;
     } else {
@@ -281,7 +286,8 @@ int main(void)
         tsg_problem_free(p);
     }
     printf("# %zu random problems: Newton converged on %zu, said it did not on %zu, "
-           "refused %zu (%.2f s)\n", nproblems, ok, noconv, refused, ntime);
+           "refused %zu (%.2f s)\n",
+           nproblems, ok, noconv, refused, ntime);
     {
         static const char *names[] = { "slsqp", "mma", "ccsaq", "lbfgs", "ipopt" };
         size_t k;
@@ -292,13 +298,14 @@ int main(void)
     }
     {
         size_t nstates, differ = unit_invariance(100, &nstates);
-        printf("# 100 random problems in random units: %zu converged states compared\n",
-               nstates);
-        test_int((long)differ, 0, "random problems in random units (lengths and forces x1e-6 "
+        printf("# 100 random problems in random units: %zu converged states compared\n", nstates);
+        test_int((long)differ, 0,
+                 "random problems in random units (lengths and forces x1e-6 "
                  "to x1e6): the same convergence, class and index at every state");
     }
-    test_int((long)bad, 0, "random problems: no 'converged' state with a residual above its "
-                           "tolerance or a non-finite number");
+    test_int((long)bad, 0,
+             "random problems: no 'converged' state with a residual above its "
+             "tolerance or a non-finite number");
     test_int((long)nan_json, 0, "random problems: no NaN or Inf in the JSON output");
     test_le(0.25 * (double)nproblems, (double)ok,
             "random problems: Newton converges on a good share (at least a quarter)");

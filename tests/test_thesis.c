@@ -24,10 +24,10 @@
    1e-4 rad.  Used for the tops of the loaded final states only. */
 #define FSOLVE_TOLX 1e-6
 
-static int check_solved_point(double obs, const char *printed, double strut_length,
-                              const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int check_solved_point(double obs, const char *printed, double strut_length,
-                              const char *fmt, ...)
+static int check_solved_point(double obs, const char *printed, double strut_length, const char *fmt,
+                              ...) __attribute__((format(printf, 4, 5)));
+static int check_solved_point(double obs, const char *printed, double strut_length, const char *fmt,
+                              ...)
 {
     double unit, exp = printed_value(printed, &unit), tol = unit + FSOLVE_TOLX * strut_length;
     char label[256];
@@ -35,8 +35,7 @@ static int check_solved_point(double obs, const char *printed, double strut_leng
     va_start(ap, fmt);
     vsnprintf(label, sizeof label, fmt, ap);
     va_end(ap);
-    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s (+ fsolve TolX x Ls)", label,
-                    printed);
+    return test_abs(obs, exp, tol * (1 + 1e-9), "%s = %s (+ fsolve TolX x Ls)", label, printed);
 }
 
 static const tsg_step *last(const tsg_result *r)
@@ -44,7 +43,10 @@ static const tsg_step *last(const tsg_result *r)
     return tsg_result_step(r, tsg_result_nsteps(r) - 1);
 }
 
-static double deg(double rad) { return rad * 180 / M_PI; }
+static double deg(double rad)
+{
+    return rad * 180 / M_PI;
+}
 
 /* Every stored state verified: residual and Newton's third law at round-off
    (relative 1e-10; the thesis reports its own below 1e-4). */
@@ -100,7 +102,8 @@ static void section2_5(void)
             const double Ls = 0.25, Fx = -2, Fz = -2, e = s->q[TSG_Q_EPS], b = s->q[TSG_Q_BETA];
             double hee = Fz * Ls * cos(e) * cos(b), hbb = Ls * (Fx * sin(b) + Fz * cos(e) * cos(b));
             double heb = -Fz * Ls * sin(e) * sin(b), det = hee * hbb - heb * heb;
-            test_le(det, -1e-3, "Section 2.5: closed-form Hessian determinant at eq. 2.57 (N^2 m^2)");
+            test_le(det, -1e-3,
+                    "Section 2.5: closed-form Hessian determinant at eq. 2.57 (N^2 m^2)");
             test_int(s->stab_class, TSG_STAB_SADDLE, "Section 2.5: eq. 2.57 is a saddle");
             test_int((long)s->stab_index, 1, "Section 2.5: of index 1");
             /* the eigenvalues are those of D H D, D = diag(1 / cos beta, 1)
@@ -126,8 +129,8 @@ static void section2_5(void)
             if (!r)
                 continue;
             s = last(r);
-            check_printed(deg(s->q[TSG_Q_EPS]), table[i][2],
-                          "Table 2.1 start (%s, %s): eps (deg)", table[i][0], table[i][1]);
+            check_printed(deg(s->q[TSG_Q_EPS]), table[i][2], "Table 2.1 start (%s, %s): eps (deg)",
+                          table[i][0], table[i][1]);
             check_printed(deg(s->q[TSG_Q_BETA]), table[i][3],
                           "Table 2.1 start (%s, %s): beta (deg)", table[i][0], table[i][1]);
             tsg_result_free(r);
@@ -204,8 +207,8 @@ static void example1(void)
                           j + 1, c);
     for (j = 0; j < 3; j++)
         for (c = 0; c < 3; c++)
-            check_printed(Af[3 * j + c], A1[j][c], "Example 1 Table 4.6 (fitted): A%zu[%zu]",
-                          j + 1, c);
+            check_printed(Af[3 * j + c], A1[j][c], "Example 1 Table 4.6 (fitted): A%zu[%zu]", j + 1,
+                          c);
     /* Section 4.3.2, strut 2 in the last position (tie order T1-T3, B1-B3, L1-L3) */
     {
         const double *w = s->tie_length, *t = s->tie_tension;
@@ -261,8 +264,7 @@ static void example1(void)
                 mom[k][2] = r2[0] * Fs[k][1] - r2[1] * Fs[k][0];
                 for (c = 0; c < 3; c++)
                     test_abs(mom[k][c], strtod(refs[k][c], NULL), 1e-2,
-                             "Example 1 eq. 4.1: %s [%zu] (N mm) = %s", names[k], c,
-                             refs[k][c]);
+                             "Example 1 eq. 4.1: %s [%zu] (N mm) = %s", names[k], c, refs[k][c]);
             }
             /* the balance vanishes to the solver's tolerance: the residual
                is within ftol (1e-12) of its scale, and this sum is a moment
@@ -292,10 +294,11 @@ static void example1(void)
        one is reported is round-off: struts 1 and 2 are as close as the
        reported pair, to 1e-9 relative (segment distance from the state's
        points) */
-    test_abs(tsg_segment_distance(s->E, s->A, s->E + 3, s->A + 3, NULL, NULL) /
-                 s->strut_distance,
-             1, 1e-9, "Example 1 at 10 N: struts 1 and 2 are among the closest (pair %zu-%zu "
-             "reported)", s->strut_pair[0] + 1, s->strut_pair[1] + 1);
+    test_abs(tsg_segment_distance(s->E, s->A, s->E + 3, s->A + 3, NULL, NULL) / s->strut_distance,
+             1, 1e-9,
+             "Example 1 at 10 N: struts 1 and 2 are among the closest (pair %zu-%zu "
+             "reported)",
+             s->strut_pair[0] + 1, s->strut_pair[1] + 1);
     test_int(s->touching, 1, "Example 1 at 10 N: flagged as touching for a 1 mm strut radius");
     check_verified(r, "Example 1");
     tsg_result_free(r);
@@ -310,12 +313,17 @@ static void example2(void)
                                     { "-29.1701", "-29.1701", "64.7280" },
                                     { "29.1701", "-29.1701", "64.7280" },
                                     { "29.1701", "29.1701", "64.7280" } };
-    static const char *E0[4][2] = { { "41.2528", "0" }, { "0", "41.2528" },
-                                    { "-41.2528", "0" }, { "0", "-41.2528" } };
-    static const char *Q0[4][2] = { { "-0.4234", "-0.7813" }, { "0.8275", "-0.2960" },
-                                    { "0.4234", "0.7813" }, { "-0.8275", "0.2960" } };
-    static const char *Q1[4][2] = { { "-0.4689", "-0.2916" }, { "0.6311", "0.1598" },
-                                    { "0.8140", "1.2136" }, { "-1.1716", "0.5948" } };
+    static const char *E0[4][2] = {
+        { "41.2528", "0" }, { "0", "41.2528" }, { "-41.2528", "0" }, { "0", "-41.2528" }
+    };
+    static const char *Q0[4][2] = { { "-0.4234", "-0.7813" },
+                                    { "0.8275", "-0.2960" },
+                                    { "0.4234", "0.7813" },
+                                    { "-0.8275", "0.2960" } };
+    static const char *Q1[4][2] = { { "-0.4689", "-0.2916" },
+                                    { "0.6311", "0.1598" },
+                                    { "0.8140", "1.2136" },
+                                    { "-1.1716", "0.5948" } };
     static const char *A1[4][3] = { { "12.5079", "43.2859", "85.4404" },
                                     { "15.9151", "-16.9992", "79.7083" },
                                     { "52.4370", "-25.4176", "24.0035" },
@@ -327,7 +335,8 @@ static void example2(void)
         { "-0.297", "-0.704", "-0.646", "0", "26.6442", "-29.0214" },
         { "0.7071", "0.7071", "0", "0", "0", "29.1701" },
         { "-0.7071", "0.7071", "0", "0", "0", "-29.1701" },
-        { "0.8768", "0.2648", "0.4014", "-16.5576", "0", "36.1708" } };
+        { "0.8768", "0.2648", "0.4014", "-16.5576", "0", "36.1708" }
+    };
     /* Table 4.15, the same lines in the joint frame C of strut 4 */
     static const char *T415[6][6] = {
         { "-0.628", "-0.662", "0.408", "54.8493", "-74.918", "-37.105" },
@@ -335,7 +344,8 @@ static void example2(void)
         { "-0.2965", "0.3217", "-0.8992", "-26.644", "25.824", "18.025" },
         { "0.7071", "0.2748", "0.6515", "0", "0", "0" },
         { "-0.7071", "0.2748", "0.6515", "0", "0", "0" },
-        { "0.8768", "-0.2669", "0.4", "0", "0", "0" } };
+        { "0.8768", "-0.2669", "0.4", "0", "0", "0" }
+    };
     /* eq. 4.21 tensions, same order */
     static const char *F421[6] = { "14.6319", "10.5692", "4.9205", "9.1702", "9.1702", "9.9022" };
     /* ties of strut 4 in the model's order (T1-T4, B1-B4, L1-L4) and the sign
@@ -406,30 +416,29 @@ static void example2(void)
 
 static void example3(void)
 {
-    static const char *E0[6][2] = { { "39.9154", "0" }, { "19.9577", "34.5677" },
-                                    { "-19.9577", "34.5677" }, { "-39.9154", "0" },
+    static const char *E0[6][2] = { { "39.9154", "0" },         { "19.9577", "34.5677" },
+                                    { "-19.9577", "34.5677" },  { "-39.9154", "0" },
                                     { "-19.9577", "-34.5677" }, { "19.9577", "-34.5677" } };
-    static const char *A0[6][3] = { { "-13.9169", "24.1047", "54.0468" },
-                                    { "-27.83", "0", "54.0468" },
-                                    { "-13.916", "-24.1047", "54.0468" },
-                                    { "13.9169", "-24.1047", "54.0468" },
-                                    { "27.8338", "0", "54.0468" },
-                                    { "13.9169", "24.1047", "54.0468" } };
+    static const char *A0[6][3] = {
+        { "-13.9169", "24.1047", "54.0468" }, { "-27.83", "0", "54.0468" },
+        { "-13.916", "-24.1047", "54.0468" }, { "13.9169", "-24.1047", "54.0468" },
+        { "27.8338", "0", "54.0468" },        { "13.9169", "24.1047", "54.0468" }
+    };
     static const char *Q0[6][2] = { { "-0.4195", "-0.7381" }, { "0.5690", "-0.6402" },
-                                    { "0.8264", "0.0756" }, { "0.4195", "0.7381" },
-                                    { "-0.5690", "0.6402" }, { "-0.8264", "-0.0756" } };
-    static const char *T420[6][3] = { { "2.0944", "3.4641", "2" }, { "3.1416", "0", "4" },
-                                      { "-2.0944", "-3.4641", "2" }, { "-1.0472", "-3.4641", "-2" },
-                                      { "0", "0", "-4" }, { "1.0472", "3.4641", "-2" } };
+                                    { "0.8264", "0.0756" },   { "0.4195", "0.7381" },
+                                    { "-0.5690", "0.6402" },  { "-0.8264", "-0.0756" } };
+    static const char *T420[6][3] = {
+        { "2.0944", "3.4641", "2" },    { "3.1416", "0", "4" }, { "-2.0944", "-3.4641", "2" },
+        { "-1.0472", "-3.4641", "-2" }, { "0", "0", "-4" },     { "1.0472", "3.4641", "-2" }
+    };
     static const char *Q1[6][2] = { { "0.5952", "-0.7978" }, { "0.9542", "-0.0189" },
-                                    { "0.6329", "0.7712" }, { "-0.5952", "0.7978" },
+                                    { "0.6329", "0.7712" },  { "-0.5952", "0.7978" },
                                     { "-0.9542", "0.0189" }, { "-0.6329", "-0.7712" } };
-    static const char *A1[6][3] = { { "-17.3515", "-31.3202", "46.2553" },
-                                    { "18.4484", "-30.6870", "46.2553" },
-                                    { "35.7999", "0.6333", "46.2553" },
-                                    { "17.3515", "31.3202", "46.2553" },
-                                    { "-18.4484", "30.6870", "46.2553" },
-                                    { "-35.7999", "-0.6333", "46.2553" } };
+    static const char *A1[6][3] = {
+        { "-17.3515", "-31.3202", "46.2553" }, { "18.4484", "-30.6870", "46.2553" },
+        { "35.7999", "0.6333", "46.2553" },    { "17.3515", "31.3202", "46.2553" },
+        { "-18.4484", "30.6870", "46.2553" },  { "-35.7999", "-0.6333", "46.2553" }
+    };
     tsg_problem *p = load("problems/example3.json");
     tsg_result *r;
     const tsg_step *s0, *s1, *s;
@@ -514,8 +523,7 @@ static void predictor_invariance(void)
                 size_t nq = 4 * tsg_model_nstruts(tsg_problem_model(p));
                 for (k = 0; k < tsg_result_nsteps(r); k++)
                     for (i = 0; i < nq; i++) {
-                        double a = tsg_result_step(r, k)->q[i],
-                               b = tsg_result_step(ref, k)->q[i];
+                        double a = tsg_result_step(r, k)->q[i], b = tsg_result_step(ref, k)->q[i];
                         worst = fmax(worst, fabs(a - b) / fmax(1, fabs(a)));
                     }
             } else {
@@ -523,7 +531,8 @@ static void predictor_invariance(void)
             }
             test_le(worst, 1e-9,
                     "%s: %s and the thesis' start (previous state, fresh steps) agree at "
-                    "every step", files[f], runs[run].name);
+                    "every step",
+                    files[f], runs[run].name);
             tsg_result_free(r);
         }
         tsg_result_free(ref);

@@ -23,7 +23,7 @@
    moments x1), the issue's Example 1 "scaled by 100" (lengths and forces
    x100, stiffnesses x1), and the scales where Newton failed at step 1
    (lengths x1e-6 and x1e5, forces x1). */
-static const double units[][2] = { { 1e-3, 1.0 }, { 1e3, 1.0 }, { 1e3, 1e-3 },
+static const double units[][2] = { { 1e-3, 1.0 }, { 1e3, 1.0 },  { 1e3, 1e-3 },
                                    { 1e2, 1e2 },  { 1e-6, 1.0 }, { 1e5, 1.0 } };
 
 static void scale_number(cJSON *v, double factor)
@@ -35,8 +35,7 @@ static void scale_number(cJSON *v, double factor)
 static void scale_array(cJSON *a, double factor)
 {
     cJSON *e;
-    cJSON_ArrayForEach(e, a)
-        scale_number(e, factor);
+    cJSON_ArrayForEach(e, a) scale_number(e, factor);
 }
 
 /* The problem of doc with lengths times s and forces times f, in place:
@@ -56,33 +55,34 @@ static void scale_problem(cJSON *doc, double s, double f)
     }
     cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "struts"))
         scale_number(cJSON_GetObjectItem(e, "length"), s);
-    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "ties")) {
+    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "ties"))
+    {
         scale_number(cJSON_GetObjectItem(e, "k"), f / s);
         scale_number(cJSON_GetObjectItem(e, "free_length"), s);
     }
-    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "loads")) {
+    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "loads"))
+    {
         scale_array(cJSON_GetObjectItem(e, "force"), f);
         scale_number(cJSON_GetObjectItem(e, "at"), s);
         scale_number(cJSON_GetObjectItem(e, "moment_eps"), f * s);
         scale_number(cJSON_GetObjectItem(e, "moment_beta"), f * s);
-        scale_number(cJSON_GetObjectItem(cJSON_GetObjectItem(e, "turning_force"), "magnitude"),
-                     f);
+        scale_number(cJSON_GetObjectItem(cJSON_GetObjectItem(e, "turning_force"), "magnitude"), f);
     }
-    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "slots")) {
+    cJSON_ArrayForEach(e, cJSON_GetObjectItem(doc, "slots"))
+    {
         scale_array(cJSON_GetObjectItem(e, "a"), s);
         scale_array(cJSON_GetObjectItem(e, "b"), s);
     }
     st = cJSON_GetObjectItem(doc, "start");
     if (cJSON_IsObject(st)) {
         cJSON *row;
-        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "q")) {
+        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "q"))
+        {
             scale_number(cJSON_GetArrayItem(row, 0), s);
             scale_number(cJSON_GetArrayItem(row, 1), s);
         }
-        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "tops"))
-            scale_array(row, s);
-        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "bases"))
-            scale_array(row, s);
+        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "tops")) scale_array(row, s);
+        cJSON_ArrayForEach(row, cJSON_GetObjectItem(st, "bases")) scale_array(row, s);
     }
 }
 
@@ -133,8 +133,8 @@ static void compare_solve(const char *file, double s, double f, const tsg_result
     double shape = 0, eig = 0, pi = 0;
     tsg_slack_event ea, eb;
     int ha, hb;
-    test_int(tsg_result_status(r), tsg_result_status(ref), "%s (x%g, x%g): overall status",
-             file, s, f);
+    test_int(tsg_result_status(r), tsg_result_status(ref), "%s (x%g, x%g): overall status", file, s,
+             f);
     test_int((long)tsg_result_nsteps(r), (long)tsg_result_nsteps(ref),
              "%s (x%g, x%g): number of states", file, s, f);
     test_int((long)tsg_result_rigid_mask(r), (long)tsg_result_rigid_mask(ref),
@@ -143,7 +143,7 @@ static void compare_solve(const char *file, double s, double f, const tsg_result
         test_int((long)tsg_result_gauge(r, i), (long)tsg_result_gauge(ref, i),
                  "%s (x%g, x%g): gauge coordinate %zu", file, s, f, i + 1);
     nstates = tsg_result_nsteps(r) < tsg_result_nsteps(ref) ? tsg_result_nsteps(r)
-                                                           : tsg_result_nsteps(ref);
+                                                            : tsg_result_nsteps(ref);
     for (i = 0; i < nstates; i++) {
         const tsg_step *a = tsg_result_step(ref, i), *b = tsg_result_step(r, i);
         double emax = 0, pscale = fabs(a->residual_scale);
@@ -151,9 +151,9 @@ static void compare_solve(const char *file, double s, double f, const tsg_result
             a->stab_index != b->stab_index) {
             bad_class++;
             printf("# %s (x%g, x%g) state %zu: converged %d / %d, class %s / %s, index %zu / "
-                   "%zu\n", file, s, f, i, a->converged, b->converged,
-                   tsg_stab_class_name(a->stab_class), tsg_stab_class_name(b->stab_class),
-                   a->stab_index, b->stab_index);
+                   "%zu\n",
+                   file, s, f, i, a->converged, b->converged, tsg_stab_class_name(a->stab_class),
+                   tsg_stab_class_name(b->stab_class), a->stab_index, b->stab_index);
         }
         if (a->nslack != b->nslack)
             bad_slack++;
@@ -174,25 +174,33 @@ static void compare_solve(const char *file, double s, double f, const tsg_result
         if (pscale > 0)
             pi = fmax(pi, fabs(b->pi / (f * s) - a->pi) / pscale);
     }
-    test_int((long)bad_class, 0, "%s (x%g, x%g): the same convergence, class and index at "
-             "every state", file, s, f);
-    test_int((long)bad_slack, 0, "%s (x%g, x%g): the same slack ties at every state", file, s,
-             f);
-    test_le(shape, SHAPE_TOL, "%s (x%g, x%g): the same shape scaled (tie lengths, heights / "
-            "s, relative to the longest strut)", file, s, f);
-    test_le(eig, SHAPE_TOL, "%s (x%g, x%g): the same eigenvalues scaled (/ f s, relative to "
-            "the largest)", file, s, f);
-    test_le(pi, SHAPE_TOL, "%s (x%g, x%g): the same Pi scaled (/ f s, relative to the "
-            "residual scale)", file, s, f);
+    test_int((long)bad_class, 0,
+             "%s (x%g, x%g): the same convergence, class and index at "
+             "every state",
+             file, s, f);
+    test_int((long)bad_slack, 0, "%s (x%g, x%g): the same slack ties at every state", file, s, f);
+    test_le(shape, SHAPE_TOL,
+            "%s (x%g, x%g): the same shape scaled (tie lengths, heights / "
+            "s, relative to the longest strut)",
+            file, s, f);
+    test_le(eig, SHAPE_TOL,
+            "%s (x%g, x%g): the same eigenvalues scaled (/ f s, relative to "
+            "the largest)",
+            file, s, f);
+    test_le(pi, SHAPE_TOL,
+            "%s (x%g, x%g): the same Pi scaled (/ f s, relative to the "
+            "residual scale)",
+            file, s, f);
     ha = tsg_result_slack_event(ref, &ea);
     hb = tsg_result_slack_event(r, &eb);
     test_int(hb, ha, "%s (x%g, x%g): a slack event or none alike", file, s, f);
     if (ha && hb) {
-        test_int((long)eb.tie, (long)ea.tie, "%s (x%g, x%g): the same tie goes slack", file, s,
-                 f);
+        test_int((long)eb.tie, (long)ea.tie, "%s (x%g, x%g): the same tie goes slack", file, s, f);
         test_int(eb.located, ea.located, "%s (x%g, x%g): located alike", file, s, f);
-        test_abs(eb.load_factor, ea.load_factor, EVENT_TOL, "%s (x%g, x%g): at the same load "
-                 "factor", file, s, f);
+        test_abs(eb.load_factor, ea.load_factor, EVENT_TOL,
+                 "%s (x%g, x%g): at the same load "
+                 "factor",
+                 file, s, f);
     }
 }
 
@@ -254,8 +262,8 @@ static size_t unmatched(const tsg_path_result *ref, const tsg_path_result *r, do
         if (!found) {
             bad++;
             printf("# %s: path event %s at load factor %.10g (located %d, which %zu) has no "
-                   "match\n", what, tsg_event_kind_name(b->kind), b->load_factor, b->located,
-                   b->which);
+                   "match\n",
+                   what, tsg_event_kind_name(b->kind), b->load_factor, b->located, b->which);
         }
     }
     return bad;
@@ -271,7 +279,8 @@ static void compare_path(const char *file, double s, double f, const tsg_path_re
     snprintf(what, sizeof what, "%s (x%g, x%g)", file, s, f);
     if (isfinite(lc))
         printf("# %s: the paths are compared before load factor %.6g, where the Hessian is "
-               "first singular\n", what, lc);
+               "first singular\n",
+               what, lc);
     else
         test_int(tsg_path_status(r), tsg_path_status(ref), "%s: path status", what);
     test_int((long)(unmatched(ref, r, lc, what) + unmatched(r, ref, lc, what)), 0,
@@ -393,11 +402,14 @@ static void stiff_ties(void)
             wrong += neg != s->stab_index;
             least = fmin(least, rel);
         }
-        test_int((long)singular, 0, "example1 unloaded with top ties k = %g: a minimum, not "
-                 "singular (%zu states; GSL's least |eigenvalue| %.2g of the largest)", ks[i],
-                 nstates, least);
-        test_int((long)wrong, 0, "example1 unloaded with top ties k = %g: the index is GSL's count of "
-                 "negative eigenvalues at every state", ks[i]);
+        test_int((long)singular, 0,
+                 "example1 unloaded with top ties k = %g: a minimum, not "
+                 "singular (%zu states; GSL's least |eigenvalue| %.2g of the largest)",
+                 ks[i], nstates, least);
+        test_int((long)wrong, 0,
+                 "example1 unloaded with top ties k = %g: the index is GSL's count of "
+                 "negative eigenvalues at every state",
+                 ks[i]);
         tsg_result_free(r);
         tsg_problem_free(p);
         cJSON_Delete(doc);

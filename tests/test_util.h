@@ -28,7 +28,10 @@
    below). */
 static uint64_t test_rng = 0x9e3779b97f4a7c15ull;
 
-static __attribute__((unused)) void test_seed(uint64_t seed) { test_rng = seed; }
+static __attribute__((unused)) void test_seed(uint64_t seed)
+{
+    test_rng = seed;
+}
 
 /* Uniform in [0, 1): the top 53 bits of the scrambled state. */
 static __attribute__((unused)) double urand(void)
@@ -166,9 +169,9 @@ static __attribute__((unused)) tsg_result *solve_checked(tsg_problem *p, const c
    cross-covariance): a state with free bases is compared with a reference
    modulo that motion.  Moves a point (x, y) to (c x - s y + tx, s x + c y +
    ty), c = cos theta, s = sin theta. */
-static __attribute__((unused)) void planar_fit(const double *E, const double *A,
-                                               const double *RE, const double *RA, size_t n,
-                                               double *theta, double *tx, double *ty)
+static __attribute__((unused)) void planar_fit(const double *E, const double *A, const double *RE,
+                                               const double *RA, size_t n, double *theta,
+                                               double *tx, double *ty)
 {
     double cx = 0, cy = 0, rx = 0, ry = 0, sxx = 0, sxy = 0;
     size_t j, k;
@@ -200,8 +203,7 @@ static __attribute__((unused)) void planar_fit(const double *E, const double *A,
    largest.  0 with *rel_min = NaN if there is no active coordinate or no
    memory. */
 static __attribute__((unused)) size_t hessian_negative(const tsg_model *m, const double *lv,
-                                                       const double *q,
-                                                       const unsigned char *active,
+                                                       const double *q, const unsigned char *active,
                                                        double *rel_min)
 {
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);

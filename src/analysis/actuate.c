@@ -17,16 +17,16 @@
 #include "tsg_verify.h"
 
 typedef struct {
-    tsg_model *mc;          /* the model's copy whose free lengths move */
+    tsg_model *mc; /* the model's copy whose free lengths move */
     const double *lv;
     const tsg_options *so;
-    unsigned char *active;  /* nq: the free coordinates */
-    void *ws;               /* the Newton backend's workspace */
+    unsigned char *active; /* nq: the free coordinates */
+    void *ws;              /* the Newton backend's workspace */
     size_t nq, nf, nt, nc;
-    size_t *idx;            /* nf free coordinates */
+    size_t *idx; /* nf free coordinates */
     const tsg_point_target *tg;
     const size_t *ties;
-    double *f;              /* nq residual scratch */
+    double *f; /* nq residual scratch */
     int solves;
 } act_ws;
 
@@ -116,8 +116,8 @@ static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
         double L, base[3], dist = 0;
         int known;
         if (j >= m->n || (tg[t].end != TSG_BASE && tg[t].end != TSG_TOP)) {
-            tsg_inverse_say(d, "wanted position names no strut end (index or end out of range)",
-                            t, j, (double)j);
+            tsg_inverse_say(d, "wanted position names no strut end (index or end out of range)", t,
+                            j, (double)j);
             return TSG_EINVAL;
         }
         for (k = 0; k < 3; k++)
@@ -143,8 +143,8 @@ static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
                 return TSG_EINVAL;
             }
             if (known && hypot(tg[t].xyz[0] - base[0], tg[t].xyz[1] - base[1]) > rtol * L) {
-                tsg_inverse_say(d, "wanted base is not where its fixed coordinates hold it", t,
-                                j, hypot(tg[t].xyz[0] - base[0], tg[t].xyz[1] - base[1]));
+                tsg_inverse_say(d, "wanted base is not where its fixed coordinates hold it", t, j,
+                                hypot(tg[t].xyz[0] - base[0], tg[t].xyz[1] - base[1]));
                 return TSG_EINVAL;
             }
             continue;
@@ -160,14 +160,16 @@ static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
                 dist += (tg[t].xyz[k] - base[k]) * (tg[t].xyz[k] - base[k]);
             dist = sqrt(dist);
             if (fabs(dist - L) > rtol * L) {
-                tsg_inverse_say(d, "wanted positions violate a strut length (the top is not "
-                                   "at the strut's length from its base)",
+                tsg_inverse_say(d,
+                                "wanted positions violate a strut length (the top is not "
+                                "at the strut's length from its base)",
                                 t, j, dist);
                 return TSG_EINVAL;
             }
         } else if (fabs(tg[t].xyz[2]) > L * (1 + rtol)) {
-            tsg_inverse_say(d, "wanted positions violate a strut length (the top is higher "
-                               "than the strut is long)",
+            tsg_inverse_say(d,
+                            "wanted positions violate a strut length (the top is higher "
+                            "than the strut is long)",
                             t, j, tg[t].xyz[2]);
             return TSG_EINVAL;
         }
@@ -178,8 +180,7 @@ static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
 tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, size_t nt,
                        const tsg_point_target *tg, size_t nc, const size_t *ties,
                        const tsg_options *solver, const tsg_inverse_options *opt, double *w0,
-                       double *q, double *sens, tsg_actuate_info *info,
-                       tsg_inverse_diag *diag)
+                       double *q, double *sens, tsg_actuate_info *info, tsg_inverse_diag *diag)
 {
     tsg_inverse_options obuf;
     tsg_options sbuf;
@@ -210,8 +211,8 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
         tsg_options_default(&sbuf);
         solver = &sbuf;
     } else if (tsg_options_check(solver, msg, sizeof msg) != TSG_OK) {
-        tsg_inverse_say(diag, "solver options out of range (tsg_options_check)",
-                        TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+        tsg_inverse_say(diag, "solver options out of range (tsg_options_check)", TSG_INVERSE_NONE,
+                        TSG_INVERSE_NONE, NAN);
         return TSG_EINVAL;
     }
     if ((st = tsg_inverse_check_ties(m, nc, ties, diag)) != TSG_OK ||
@@ -231,8 +232,9 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
     w.tg = tg;
     w.ties = ties;
     if (tsg_rigid_modes(m, w.lv, opt->rank_eps * (double)nq * DBL_EPSILON) != 0) {
-        tsg_inverse_say(diag, "the structure can move rigidly under this load (free bases): "
-                              "wanted positions fix no placement; fix base coordinates first",
+        tsg_inverse_say(diag,
+                        "the structure can move rigidly under this load (free bases): "
+                        "wanted positions fix no placement; fix base coordinates first",
                         TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
         st = TSG_EINVAL;
         goto out;
@@ -272,15 +274,15 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
             break;
         }
         if (it >= opt->max_iter) {
-            tsg_inverse_say(diag, "the wanted positions were not reached within max_iter "
-                                  "iterations",
+            tsg_inverse_say(diag,
+                            "the wanted positions were not reached within max_iter "
+                            "iterations",
                             TSG_INVERSE_NONE, TSG_INVERSE_NONE, dmax);
             st = TSG_ENOCONV;
             goto done;
         }
         /* the Gauss-Newton step: J dw = -r in least squares, the smallest */
-        if ((st = tsg_inverse_sensitivity(w.mc, w.lv, qc, nc, ties, opt, S, NULL, diag)) !=
-            TSG_OK)
+        if ((st = tsg_inverse_sensitivity(w.mc, w.lv, qc, nc, ties, opt, S, NULL, diag)) != TSG_OK)
             goto done;
         points_jacobian(&w, qc, S, J);
         memcpy(Jc, J, 3 * nt * nc * sizeof *Jc);
@@ -321,8 +323,9 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
             if (t < opt->ls_min) {
                 for (c = 0; c < nc; c++)
                     w.mc->ties[ties[c]].free_length = wc[c];
-                tsg_inverse_say(diag, "no step on the free lengths brings the points nearer "
-                                      "(an equilibrium lost, or a fold, on the way)",
+                tsg_inverse_say(diag,
+                                "no step on the free lengths brings the points nearer "
+                                "(an equilibrium lost, or a fold, on the way)",
                                 TSG_INVERSE_NONE, TSG_INVERSE_NONE, dmax);
                 st = TSG_ENOCONV;
                 goto done;
@@ -337,8 +340,8 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
                 goto done;
             /* nearer, up to what positions to the tolerance resolve of
                the squared distance */
-            if (st == TSG_OK && (ss_new = offsets(&w, qt, r, &dnew)) <
-                                    ss + 2 * sqrt(ss) * opt->target_rtol * lmax)
+            if (st == TSG_OK &&
+                (ss_new = offsets(&w, qt, r, &dnew)) < ss + 2 * sqrt(ss) * opt->target_rtol * lmax)
                 break;
         }
         memcpy(wc, wt, nc * sizeof *wc);

@@ -24,8 +24,7 @@ tsg_status tsg_driver_check(const tsg_problem *p, char *msg, size_t len)
     return TSG_OK;
 }
 
-tsg_status tsg_driver_start(const tsg_problem *p, double *q, double yin[4], char *msg,
-                            size_t len)
+tsg_status tsg_driver_start(const tsg_problem *p, double *q, double yin[4], char *msg, size_t len)
 {
     if (p->start == TSG_START_UNLOADED) {
         const tsg_prism *pr = tsg_model_prism(p->model);

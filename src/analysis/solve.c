@@ -62,8 +62,8 @@ static int alloc_min(solve_min *mn, const tsg_model *m, const tsg_options *o, in
     mn->dsaddle = calloc(nq, sizeof *mn->dsaddle);
     mn->saddle_mu = calloc(nc + nq, sizeof *mn->saddle_mu);
     return mn->mult && mn->g && mn->lower && mn->upper && mn->tie_extra && mn->top_up &&
-           mn->base_force && mn->rows && mn->rowref && mn->qsave && mn->qsaddle &&
-           mn->dsaddle && mn->saddle_mu;
+           mn->base_force && mn->rows && mn->rowref && mn->qsave && mn->qsaddle && mn->dsaddle &&
+           mn->saddle_mu;
 }
 
 /* The stability class: dense eigenvalues for at most eig_max_struts, the
@@ -122,9 +122,9 @@ static tsg_status solve_ws_alloc(solve_ws *w, const tsg_model *m, const tsg_opti
     pr->pts = calloc(12 * n, sizeof *pr->pts);
     pr->gstart = calloc(nq, sizeof *pr->gstart);
     w->bws = w->be->alloc(m);
-    if (!w->lv || !w->q || !w->f || !w->T || !w->active || !w->ework || !pr->qprev ||
-        !pr->qprev2 || !pr->qlast || !pr->qstart || !pr->qaside || !pr->qhalf || !pr->lvhalf ||
-        !pr->pts || !pr->gstart || !w->bws || !alloc_stab(w, m, o, large))
+    if (!w->lv || !w->q || !w->f || !w->T || !w->active || !w->ework || !pr->qprev || !pr->qprev2 ||
+        !pr->qlast || !pr->qstart || !pr->qaside || !pr->qhalf || !pr->lvhalf || !pr->pts ||
+        !pr->gstart || !w->bws || !alloc_stab(w, m, o, large))
         return TSG_ENOMEM;
     return TSG_OK;
 }
@@ -134,14 +134,14 @@ static tsg_status solve_ws_alloc(solve_ws *w, const tsg_model *m, const tsg_opti
 /* One solve: the problem, its result, the workspace. */
 typedef struct {
     const tsg_problem *p;
-    const tsg_model *m;       /* the problem's model */
+    const tsg_model *m; /* the problem's model */
     const tsg_options *o;
     tsg_result *r;
     solve_ws w;
     tsg_state_callback on_state;
     void *user;
-    unsigned gauge_mask;      /* the rigid motions the gauge was chosen for */
-    int stopped;              /* on_state (or its summary) stopped the solve */
+    unsigned gauge_mask; /* the rigid motions the gauge was chosen for */
+    int stopped;         /* on_state (or its summary) stopped the solve */
 } solve_run;
 
 /* The checks tsg_solve makes on entry beyond every driver's
@@ -155,8 +155,9 @@ static tsg_status solve_check(const tsg_problem *p, const tsg_backend **be, char
         return TSG_EINVAL;
     o = &p->options;
     if (tsg_model_nfollower(p->model) > 0) {
-        tsg_say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") has no "
-                             "potential: tsg_path follows it, tsg_solve does not");
+        tsg_say(msg, msglen,
+                "a follower load (turning_force \"follow\": \"continuous\") has no "
+                "potential: tsg_path follows it, tsg_solve does not");
         return TSG_EINVAL;
     }
     *be = tsg_backend_for(o->method); /* a known method (tsg_options_check) */
@@ -166,14 +167,16 @@ static tsg_status solve_check(const tsg_problem *p, const tsg_backend **be, char
         return TSG_EBACKEND;
     }
     if (o->method == TSG_METHOD_LBFGS && o->constraints) {
-        tsg_say(msg, msglen, "lbfgs cannot enforce inequality constraints (solver.tension, "
-                             "solver.ground); use slsqp, mma, ccsaq or ipopt");
+        tsg_say(msg, msglen,
+                "lbfgs cannot enforce inequality constraints (solver.tension, "
+                "solver.ground); use slsqp, mma, ccsaq or ipopt");
         return TSG_EINVAL;
     }
     if (o->method == TSG_METHOD_NEWTON && o->constraints) {
-        tsg_say(msg, msglen, "solver.tension and solver.ground need a minimiser (slsqp, mma, "
-                             "ccsaq or ipopt): newton follows the residuals and cannot enforce "
-                             "inequalities");
+        tsg_say(msg, msglen,
+                "solver.tension and solver.ground need a minimiser (slsqp, mma, "
+                "ccsaq or ipopt): newton follows the residuals and cannot enforce "
+                "inequalities");
         return TSG_EINVAL;
     }
     return TSG_OK;
@@ -225,8 +228,8 @@ static tsg_status solve_start(solve_run *run, char *msg, size_t msglen)
     if (st == TSG_OK)
         st = tsg_model_load_vector(run->m, 0.0, w->q, w->lv);
     if (st == TSG_OK)
-        st = tsg_solve_store(r, o, w, 0.0, tsg_rigid_modes(run->m, w->lv, o->sym_tol), 0,
-                             TSG_OK, 0);
+        st =
+            tsg_solve_store(r, o, w, 0.0, tsg_rigid_modes(run->m, w->lv, o->sym_tol), 0, TSG_OK, 0);
     if (st != TSG_OK)
         return st;
     s0 = tsg_result_last(r);
@@ -246,18 +249,17 @@ static void step_failure(solve_run *run, size_t s, double lambda, const tsg_back
     const int minimiser = run->w.minimiser;
     int len;
     r->status = TSG_ENOCONV;
-    len = snprintf(r->message, sizeof r->message,
-                   "step %zu of %zu (load factor %.6g) did not converge: %s; reached "
-                   "residual %.3g (tolerance %.3g)",
-                   s, run->p->steps, lambda,
-                   info->reason[0] ? info->reason
-                   : last->status == TSG_EDOMAIN
-                       ? "the state leaves a base's slot or breaks a constraint"
-                   : minimiser && last->status == TSG_ENOCONV
-                       ? "the minimiser's state fails the KKT check"
-                       : tsg_strerror(last->status),
-                   last->residual_max,
-                   (minimiser && !last->polished ? o->kkt_tol : o->ftol) * last->residual_scale);
+    len = snprintf(
+        r->message, sizeof r->message,
+        "step %zu of %zu (load factor %.6g) did not converge: %s; reached "
+        "residual %.3g (tolerance %.3g)",
+        s, run->p->steps, lambda,
+        info->reason[0]               ? info->reason
+        : last->status == TSG_EDOMAIN ? "the state leaves a base's slot or breaks a constraint"
+        : minimiser && last->status == TSG_ENOCONV ? "the minimiser's state fails the KKT check"
+                                                   : tsg_strerror(last->status),
+        last->residual_max,
+        (minimiser && !last->polished ? o->kkt_tol : o->ftol) * last->residual_scale);
     if (len > 0 && (size_t)len < sizeof r->message &&
         last->complementarity > o->kkt_tol * last->residual_scale)
         len += snprintf(r->message + len, sizeof r->message - (size_t)len,
@@ -357,8 +359,8 @@ static void compare_with_newton(const tsg_problem *p, tsg_result *r)
    result keeps only the window of states it still needs
    (src/core/result.c), and on_state (may be NULL) sees each state as it
    is complete. */
-static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback on_state,
-                        void *user, tsg_result **out, char *msg, size_t msglen)
+static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback on_state, void *user,
+                        tsg_result **out, char *msg, size_t msglen)
 {
     solve_run run;
     tsg_status st;
@@ -370,8 +372,9 @@ static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback o
     *out = NULL;
     if (p && p->model && tsg_model_is_general(p->model)) {
         if (tsg_model_nfollower(p->model) > 0) {
-            tsg_say(msg, msglen, "a follower load (turning_force \"follow\": \"continuous\") "
-                                 "has no potential: tsg_path follows it, tsg_solve does not");
+            tsg_say(msg, msglen,
+                    "a follower load (turning_force \"follow\": \"continuous\") "
+                    "has no potential: tsg_path follows it, tsg_solve does not");
             return TSG_EINVAL;
         }
         return tsg_solve_nodes(p, streamed, on_state, user, out, msg, msglen);

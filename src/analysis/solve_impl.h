@@ -36,19 +36,19 @@ typedef struct {
                                is not allocated (allocated when needed) */
     tsg_sparse_hessian *sh; /* the sparse Hessian and its factorisation */
     tsg_sparse_factor *sf;
-    int sborrowed;          /* sh, sf are the Newton backend's (bws) */
-    unsigned char *smask;   /* 4n */
+    int sborrowed;        /* sh, sf are the Newton backend's (bws) */
+    unsigned char *smask; /* 4n */
 } solve_stab;
 
 /* A minimiser's constraints, multipliers and polish
    (src/analysis/solve_minimiser.c). */
 typedef struct {
-    double *mult, *g;          /* multipliers and values of the constraints */
-    double *lower, *upper;     /* 4n: multipliers of the bounds */
+    double *mult, *g;                        /* multipliers and values of the constraints */
+    double *lower, *upper;                   /* 4n: multipliers of the bounds */
     double *tie_extra, *top_up, *base_force; /* the forces they exert
                                   (tsg_constraint_forces): nties, n, 2n */
-    double *rows;              /* (nconstraints + 4n) x 4n: active rows */
-    size_t *rowref;            /* what each row is: constraint k, or nc + i
+    double *rows;                            /* (nconstraints + 4n) x 4n: active rows */
+    size_t *rowref;                          /* what each row is: constraint k, or nc + i
                                   for the lower bound of q_i, nc + 4n + i its
                                   upper */
     size_t nactive;
@@ -63,20 +63,20 @@ typedef struct {
 
 typedef struct {
     /* the solvers */
-    const tsg_backend *be;  /* the method's backend */
-    void *bws;              /* its workspace */
-    const tsg_backend *nb;  /* Newton's backend: dense, or sparse for large n */
-    void *pws;              /* its workspace, to polish a minimiser's result and
+    const tsg_backend *be; /* the method's backend */
+    void *bws;             /* its workspace */
+    const tsg_backend *nb; /* Newton's backend: dense, or sparse for large n */
+    void *pws;             /* its workspace, to polish a minimiser's result and
                                locate slack events (allocated when needed) */
-    int minimiser;          /* the method is a minimiser */
+    int minimiser;         /* the method is a minimiser */
     /* the current state: q under lv */
-    double *lv, *q;         /* 8n, 4n */
-    double *f;              /* 4n: its residual (scratch) */
-    unsigned char *active;  /* 4n: the coordinates the step moves */
-    double *T;              /* 4n x 3: rigid tangents (tsg_rigid_gauge) */
-    double *ework;          /* tsg_energy_work's frames */
-    double scale_hint;      /* the residual yardstick of the last stored state */
-    int f_valid;            /* f holds tsg_residual at (q, lv), of scale f_scale
+    double *lv, *q;        /* 8n, 4n */
+    double *f;             /* 4n: its residual (scratch) */
+    unsigned char *active; /* 4n: the coordinates the step moves */
+    double *T;             /* 4n x 3: rigid tangents (tsg_rigid_gauge) */
+    double *ework;         /* tsg_energy_work's frames */
+    double scale_hint;     /* the residual yardstick of the last stored state */
+    int f_valid;           /* f holds tsg_residual at (q, lv), of scale f_scale
                                (Newton's confirmation of convergence) */
     double f_scale;
     solve_pred pred;
@@ -94,8 +94,8 @@ void tsg_solve_hold_gauge(const tsg_result *r, solve_ws *w);
    predictor's start, the solve, the checks of its branch and gauge; the
    state is stored in r (not yet finished) and left in w->q.  info receives
    the last solve's account. */
-tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s,
-                          double lambda, unsigned rigid, tsg_backend_info *info);
+tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s, double lambda,
+                          unsigned rigid, tsg_backend_info *info);
 
 /* --- src/analysis/solve_minimiser.c --- */
 
@@ -118,24 +118,21 @@ size_t tsg_solve_forced_rows_first(const tsg_model *m, const tsg_options *o, sol
 /* Verifies w->q under w->lv and stores it as a new state of r at
    load_factor (`last`: the last state of the path, which gets every output
    item), timed in r->t_verify. */
-tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w,
-                           double load_factor, unsigned rigid, int iterations,
-                           tsg_status step_status, int last);
+tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w, double load_factor,
+                           unsigned rigid, int iterations, tsg_status step_status, int last);
 
 /* --- src/analysis/solve_slack.c --- */
 
 /* After the step at lambda: if its state is the first with a slack tie, the
    slack event (r->slack_event), located along Newton's path when the
    output list has TSG_OUTPUT_EVENTS.  TSG_OK or TSG_ENOMEM. */
-tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w,
-                                 double lambda);
+tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w, double lambda);
 
 /* --- src/analysis/solve_nodes.c --- */
 
 /* tsg_solve and tsg_solve_stream (streamed) on a structure of nodes and
    members (tsg_model_is_general): the same statuses and result. */
-tsg_status tsg_solve_nodes(const tsg_problem *problem, int streamed,
-                           tsg_state_callback on_state, void *user, tsg_result **out,
-                           char *msg, size_t msglen);
+tsg_status tsg_solve_nodes(const tsg_problem *problem, int streamed, tsg_state_callback on_state,
+                           void *user, tsg_result **out, char *msg, size_t msglen);
 
 #endif /* TSG_SOLVE_IMPL_H */

@@ -50,8 +50,9 @@ static void row_name(const tsg_model *m, unsigned flags, size_t ref, char *buf, 
    upper bound), and where it is kept. */
 static double *row_multiplier(solve_min *mn, size_t nc, size_t nq, size_t ref)
 {
-    return ref < nc ? &mn->mult[ref] : ref < nc + nq ? &mn->lower[ref - nc]
-                                                     : &mn->upper[ref - nc - nq];
+    return ref < nc        ? &mn->mult[ref]
+           : ref < nc + nq ? &mn->lower[ref - nc]
+                           : &mn->upper[ref - nc - nq];
 }
 
 /* The gradient of constraint k at q into row (4n numbers). */
@@ -218,10 +219,12 @@ static int pole_check(const tsg_model *m, const tsg_options *o, solve_ws *w, tsg
         const double mc = -sin(e) * rm[3 * j + 1] + cos(e) * rm[3 * j + 2];
         if (!tsg_joint_at_pole(w->q, j) || !(fabs(mc) > o->ftol * scale))
             continue;
-        add_reason(info, "strut %zu lies on the pole of its joint angles (beta = %.6g deg) "
+        add_reason(info,
+                   "strut %zu lies on the pole of its joint angles (beta = %.6g deg) "
                    "with its joint carrying a moment of %.3g about its cross axis: turning "
                    "the joint's ring, which costs nothing, turns the strut, so the state is "
-                   "no minimum", j + 1, w->q[TSG_QPS * j + TSG_Q_BETA] * 180 / M_PI, mc);
+                   "no minimum",
+                   j + 1, w->q[TSG_QPS * j + TSG_Q_BETA] * 180 / M_PI, mc);
         *bst = TSG_ENOCONV;
         found = 1;
         break;
@@ -240,17 +243,17 @@ typedef struct {
     const tsg_options *o;
     solve_ws *w;
     size_t nq, nc, na, nr, N;
-    double lmax, scale;     /* the longest strut; the residual's yardstick */
-    size_t *act;            /* nq (na used) */
-    size_t *swap;           /* N: the LDL^T's pivoting */
-    unsigned char *blk;     /* N */
-    unsigned char *in_set;  /* nc + 2 nq: the rows that are active */
-    double *mu, *force;     /* nr: multipliers, force of a unit multiplier */
-    double *K, *F;          /* N x N, N: the KKT system */
-    double *H, *grad;       /* nq x nq, nq */
-    double *neg, *gv;       /* nc: -multipliers, constraint values */
-    double *frows, *eig;    /* nr x nq: the rows that carry a force; nq */
-    double f1;              /* the stationarity at the end (residual units) */
+    double lmax, scale;    /* the longest strut; the residual's yardstick */
+    size_t *act;           /* nq (na used) */
+    size_t *swap;          /* N: the LDL^T's pivoting */
+    unsigned char *blk;    /* N */
+    unsigned char *in_set; /* nc + 2 nq: the rows that are active */
+    double *mu, *force;    /* nr: multipliers, force of a unit multiplier */
+    double *K, *F;         /* N x N, N: the KKT system */
+    double *H, *grad;      /* nq x nq, nq */
+    double *neg, *gv;      /* nc: -multipliers, constraint values */
+    double *frows, *eig;   /* nr x nq: the rows that carry a force; nq */
+    double f1;             /* the stationarity at the end (residual units) */
 } kkt_ws;
 
 static void kkt_free(kkt_ws *k)
@@ -281,8 +284,8 @@ static int kkt_alloc(kkt_ws *k, const tsg_model *m, const tsg_options *o, solve_
     k->frows = malloc((k->nr ? k->nr : 1) * k->nq * sizeof *k->frows);
     k->eig = malloc(k->nq * sizeof *k->eig);
     k->in_set = calloc(k->nc + 2 * k->nq + 1, 1);
-    if (!k->act || !k->mu || !k->force || !k->H || !k->grad || !k->neg || !k->gv ||
-        !k->frows || !k->eig || !k->in_set)
+    if (!k->act || !k->mu || !k->force || !k->H || !k->grad || !k->neg || !k->gv || !k->frows ||
+        !k->eig || !k->in_set)
         return 0;
     for (i = 0; i < k->nq; i++)
         if (w->active[i])
@@ -391,8 +394,10 @@ static int kkt_newton(kkt_ws *k, char *why, size_t len)
             return 0;
         done = k->f1 <= o->ftol * k->scale && f2 <= o->ftol * k->lmax;
         if (!done && it == o->max_iter) {
-            snprintf(why, len, "Newton did not converge in %d iterations (stationarity %.3g of "
-                     "the residual scale)", o->max_iter, k->f1 / k->scale);
+            snprintf(why, len,
+                     "Newton did not converge in %d iterations (stationarity %.3g of "
+                     "the residual scale)",
+                     o->max_iter, k->f1 / k->scale);
             return 0;
         }
         if (done)
@@ -436,8 +441,10 @@ static int kkt_signs(kkt_ws *k, char *why, size_t len)
             continue;
         }
         row_name(k->m, k->o->constraints, k->w->mn.rowref[r], name, sizeof name);
-        snprintf(why, len, "the multiplier of %s comes out negative (%.3g): the active set is "
-                 "wrong", name, k->mu[r]);
+        snprintf(why, len,
+                 "the multiplier of %s comes out negative (%.3g): the active set is "
+                 "wrong",
+                 name, k->mu[r]);
         return 0;
     }
     return 1;
@@ -513,13 +520,14 @@ static int kkt_second_order(kkt_ws *k, unsigned rigid, char *why, size_t len)
         return 0;
     if (index == 0)
         return 1;
-    snprintf(why, len, "the KKT point it reaches is not a minimum (the Hessian of the "
+    snprintf(why, len,
+             "the KKT point it reaches is not a minimum (the Hessian of the "
              "Lagrangian has %zu negative curvature%s along the constraints that carry "
-             "a force)", index, index == 1 ? "" : "s");
+             "a force)",
+             index, index == 1 ? "" : "s");
     /* the saddle and the direction that leaves it (tsg_solve_leave_saddle) */
-    w->mn.stalled = tsg_stability_descent(m, w->lv, w->q, rigid, o->constraints, k->gv,
-                                          k->frows, ns, sw, w->mn.dsaddle,
-                                          &w->mn.saddle_curv) == TSG_OK &&
+    w->mn.stalled = tsg_stability_descent(m, w->lv, w->q, rigid, o->constraints, k->gv, k->frows,
+                                          ns, sw, w->mn.dsaddle, &w->mn.saddle_curv) == TSG_OK &&
                     w->mn.saddle_curv < 0;
     if (w->mn.stalled) {
         memcpy(w->mn.qsaddle, w->q, k->nq * sizeof *w->q);
@@ -582,8 +590,8 @@ out:
 /* No constraint binds: the minimum is an equilibrium of the residuals, and
    Newton brings it to round-off; kept only if it stays within
    polish_radius.  The multipliers are zero after it. */
-static void newton_polish(const tsg_model *m, const tsg_options *o, solve_ws *w,
-                          tsg_status *bst, tsg_backend_info *info)
+static void newton_polish(const tsg_model *m, const tsg_options *o, solve_ws *w, tsg_status *bst,
+                          tsg_backend_info *info)
 {
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);
     const size_t nc = tsg_constraints_count(m, o->constraints);
@@ -600,8 +608,10 @@ static void newton_polish(const tsg_model *m, const tsg_options *o, solve_ws *w,
             info->iterations += pinfo.iterations;
             *bst = TSG_OK;
         } else {
-            add_reason(info, "the Newton polish was not kept: it moved %.3g, more than "
-                       "polish_radius %.3g", moved, o->polish_radius);
+            add_reason(info,
+                       "the Newton polish was not kept: it moved %.3g, more than "
+                       "polish_radius %.3g",
+                       moved, o->polish_radius);
         }
     } else {
         add_reason(info, "the Newton polish was not kept: %s",

@@ -24,7 +24,7 @@
 typedef struct {
     const tsg_problem *p;
     const tsg_options *o;
-    const tsg_model *m;       /* the result's finalised copy */
+    const tsg_model *m; /* the result's finalised copy */
     tsg_result *r;
     tsg_newton_kkt_ws *nw;
     size_t nq, ne;
@@ -60,8 +60,8 @@ static tsg_status run_alloc(nodes_run *w)
     w->f = calloc(nq + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
-    if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast ||
-        !w->muprev || !w->T || !w->f || !w->held || !w->active)
+    if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
+        !w->T || !w->f || !w->held || !w->active)
         return TSG_ENOMEM;
     tsg_model_held(w->m, w->held);
     return TSG_OK;
@@ -77,8 +77,7 @@ static tsg_status choose_gauge(nodes_run *w, int force)
     tsg_status st = tsg_rigid_analyse(w->m, w->lv, w->q, w->o->sym_tol, &w->ri);
     if (st != TSG_OK)
         return st;
-    ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge,
-                               w->ngauge);
+    ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge, w->ngauge);
     if (ng != w->ri.ngauge)
         return TSG_ESINGULAR;
     if (force || ng != w->ngauge || quality < w->o->gauge_tol) {
@@ -161,8 +160,7 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
    constraints, the nodal balance and the reactions' balance, each within
    ftol (of the residual's yardstick, a length over the longest strut, a
    force over the yardstick over the longest strut). */
-static tsg_status store_state(nodes_run *w, double lambda, int iterations,
-                              tsg_status step_status)
+static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_status step_status)
 {
     const tsg_options *o = w->o;
     const double lmax = tsg_model_longest(w->m) > 0 ? tsg_model_longest(w->m) : 1;
@@ -180,8 +178,8 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations,
     state_geometry(w, s);
     st = tsg_energy(w->m, w->lv, w->q, &s->pi, NULL, NULL);
     if (st == TSG_OK)
-        st = tsg_verify_nodes(w->m, w->lv, w->q, w->f, s->multiplier,
-                              s->nodes, s->strut_force, s->node_reaction, &c);
+        st = tsg_verify_nodes(w->m, w->lv, w->q, w->f, s->multiplier, s->nodes, s->strut_force,
+                              s->node_reaction, &c);
     if (st == TSG_OK) {
         s->residual_max = c.residual_max;
         s->residual_scale = c.residual_scale;
@@ -248,8 +246,9 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
     for (i = 0; i < tsg_model_nties(m); i++)
         if (!(w->f[i] > 0)) {
             tsg_model_tie_nodes(m, i, nodes);
-            tsg_say(msg, msglen, "the start state is outside the model: tie %zu (nodes %zu and "
-                                 "%zu) has length 0 there (its ends coincide)",
+            tsg_say(msg, msglen,
+                    "the start state is outside the model: tie %zu (nodes %zu and "
+                    "%zu) has length 0 there (its ends coincide)",
                     i + 1, nodes[0] + 1, nodes[1] + 1);
             return TSG_EINVAL;
         }
@@ -271,8 +270,7 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
         tsg_step *s0 = tsg_result_last(w->r);
         s0->status = TSG_OK;
         s0->converged = s0->converged || (s0->residual_max <= w->o->ftol * s0->residual_scale &&
-                                          s0->constraint_max <= w->o->ftol *
-                                                                    tsg_model_longest(m));
+                                          s0->constraint_max <= w->o->ftol * tsg_model_longest(m));
     }
     return finish(w);
 }
@@ -328,8 +326,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
         return st;
     if (!tsg_result_last(w->r)->converged) {
         char what[80];
-        snprintf(what, sizeof what, "step %zu of %zu (load factor %.6g)", s, w->p->steps,
-                 lambda);
+        snprintf(what, sizeof what, "step %zu of %zu (load factor %.6g)", s, w->p->steps, lambda);
         failure(w, what, &info);
         *ended = 1;
     }
@@ -348,18 +345,22 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
     if (tsg_model_finalise(m, msg, msglen) != TSG_OK)
         return TSG_EINVAL;
     if (o->method != TSG_METHOD_NEWTON) {
-        tsg_say(msg, msglen, "method %s does not take a structure of nodes and members yet: "
-                             "use newton", tsg_method_name(o->method));
+        tsg_say(msg, msglen,
+                "method %s does not take a structure of nodes and members yet: "
+                "use newton",
+                tsg_method_name(o->method));
         return TSG_EINVAL;
     }
     if (o->constraints) {
-        tsg_say(msg, msglen, "solver.tension and solver.ground need a minimiser, which does not "
-                             "take a structure of nodes and members yet");
+        tsg_say(msg, msglen,
+                "solver.tension and solver.ground need a minimiser, which does not "
+                "take a structure of nodes and members yet");
         return TSG_EINVAL;
     }
     if (p->start == TSG_START_Q || p->start == TSG_START_TOPS) {
-        tsg_say(msg, msglen, "a structure of nodes and members starts from its nodes (or "
-                             "settles from them), not from thesis coordinates or tops");
+        tsg_say(msg, msglen,
+                "a structure of nodes and members starts from its nodes (or "
+                "settles from them), not from thesis coordinates or tops");
         return TSG_EINVAL;
     }
     /* the loads at full load against the admissible translations */
@@ -377,8 +378,8 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
                 "loads: the net force (%.6g, %.6g, %.6g) has a component %.6g along the "
                 "translation (%.6g, %.6g, %.6g), which no support prevents: no equilibrium "
                 "exists",
-                ri.net_force[0], ri.net_force[1], ri.net_force[2], ri.free_force,
-                ri.free_dir[0], ri.free_dir[1], ri.free_dir[2]);
+                ri.net_force[0], ri.net_force[1], ri.net_force[2], ri.free_force, ri.free_dir[0],
+                ri.free_dir[1], ri.free_dir[2]);
         st = TSG_EINVAL;
     }
     free(q), free(lv);
@@ -419,8 +420,8 @@ tsg_status tsg_solve_nodes(const tsg_problem *p, int streamed, tsg_state_callbac
         if (st == TSG_ENOMEM)
             tsg_say(msg, msglen, "out of memory");
         else if (w.stopped)
-            tsg_say(msg, msglen, "stopped at state %zu by the state callback: %s",
-                    w.r->nsteps - 1, tsg_strerror(st));
+            tsg_say(msg, msglen, "stopped at state %zu by the state callback: %s", w.r->nsteps - 1,
+                    tsg_strerror(st));
         else if (msg && msglen && !msg[0])
             tsg_say(msg, msglen, "%s", tsg_strerror(st));
         tsg_result_free(w.r);

@@ -51,7 +51,7 @@ typedef struct {
     const unsigned char *taut;  /* the ties taut there */
     double *qa, *qt, *len, *lv; /* 4n, 4n, nties, 8n */
     double lo, hi, flo, fhi, x, fx, tol;
-    size_t which, wx;           /* the least extended ties at lo and at x */
+    size_t which, wx; /* the least extended ties at lo and at x */
 } slack_search;
 
 /* Newton at load factor x from qa into qt (the loads that turn in steps
@@ -145,9 +145,8 @@ static int falsi(slack_search *s)
    length along Newton's unconstrained path from qlo: the first state with a
    tie at or below its free length brackets the event (follow_to_slack),
    which regula falsi then locates to event_tol (falsi). */
-static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
-                         const double *qlo, double lo, double hi, const unsigned char *taut,
-                         tsg_slack_event *ev)
+static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w, const double *qlo,
+                         double lo, double hi, const unsigned char *taut, tsg_slack_event *ev)
 {
     const size_t nq = TSG_QPS * tsg_model_nstruts(m), nt = tsg_model_nties(m);
     slack_search s;
@@ -178,8 +177,7 @@ static void locate_slack(const tsg_model *m, const tsg_options *o, solve_ws *w,
     free(s.lv);
 }
 
-tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w,
-                                 double lambda)
+tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w, double lambda)
 {
     const tsg_model *m = r->model;
     const size_t nt = tsg_model_nties(m);

@@ -72,8 +72,7 @@ static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_w
 
 /* The distance of two states: the largest move of a base or a top, over
    the longest strut (the same whatever the turns of the angles). */
-static double state_distance(const tsg_model *m, solve_ws *w, const double *q1,
-                             const double *q2)
+static double state_distance(const tsg_model *m, solve_ws *w, const double *q1, const double *q2)
 {
     const size_t n = tsg_model_nstruts(m);
     double *E1 = w->pred.pts, *A1 = E1 + 3 * n, *E2 = A1 + 3 * n, *A2 = E2 + 3 * n, d = 0;
@@ -91,8 +90,7 @@ static double state_distance(const tsg_model *m, solve_ws *w, const double *q1,
    state's, or the solve moved it further from the start than the
    extrapolation moved the start from the last equilibrium (the step's
    expected change). */
-static int branch_suspect(const tsg_model *m, const tsg_result *r, solve_ws *w,
-                          const tsg_step *cur)
+static int branch_suspect(const tsg_model *m, const tsg_result *r, solve_ws *w, const tsg_step *cur)
 {
     const tsg_step *prev = tsg_result_step(r, r->nsteps - 2);
     if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
@@ -145,8 +143,7 @@ static int fallback_better(const tsg_model *m, const tsg_options *o, solve_ws *w
    the iterations, the state stores all of them so far.  A minimiser that
    stalls next to a saddle is started again once off it (tsg_solve_leave_saddle). */
 static tsg_status attempt(tsg_result *r, const tsg_problem *p, solve_ws *w, double lambda,
-                          unsigned rigid, const double *gradient, int *its,
-                          tsg_backend_info *info)
+                          unsigned rigid, const double *gradient, int *its, tsg_backend_info *info)
 {
     const tsg_model *m = r->model;
     const tsg_options *o = &p->options;
@@ -190,9 +187,10 @@ void tsg_solve_hold_gauge(const tsg_result *r, solve_ws *w)
    docs/solver.md). */
 static int predictor_order(const tsg_options *o, const solve_ws *w, size_t s)
 {
-    return o->predictor == TSG_PREDICT_NONE ? 0
+    return o->predictor == TSG_PREDICT_NONE                                   ? 0
            : s >= 3 && o->predictor == TSG_PREDICT_QUADRATIC && !w->minimiser ? 2
-           : s >= 2 ? 1 : 0;
+           : s >= 2                                                           ? 1
+                                                                              : 0;
 }
 
 /* Load step s from the predictor's start (the quadratic extrapolation of
@@ -205,8 +203,7 @@ static int predictor_order(const tsg_options *o, const solve_ws *w, size_t s)
    equilibrium, as the thesis did; the state reached from there replaces it
    if fallback_better says so. */
 static tsg_status from_predictor(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s,
-                                 double lambda, unsigned rigid, int *its,
-                                 tsg_backend_info *info)
+                                 double lambda, unsigned rigid, int *its, tsg_backend_info *info)
 {
     const tsg_model *m = r->model;
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);
@@ -238,8 +235,8 @@ static tsg_status from_predictor(tsg_result *r, const tsg_problem *p, solve_ws *
         }
         unstore(r, w);
     }
-    if (aside && !fallback_better(m, &p->options, w, cur, (double)(s - 1) / (double)p->steps,
-                                  lambda)) {
+    if (aside &&
+        !fallback_better(m, &p->options, w, cur, (double)(s - 1) / (double)p->steps, lambda)) {
         /* the last equilibrium leads to the same state, or to none nearer
            the branch: the state set aside stands (its solve confirms it at
            once) */
@@ -250,8 +247,8 @@ static tsg_status from_predictor(tsg_result *r, const tsg_problem *p, solve_ws *
     return TSG_OK;
 }
 
-tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s,
-                          double lambda, unsigned rigid, tsg_backend_info *info)
+tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s, double lambda,
+                          unsigned rigid, tsg_backend_info *info)
 {
     const tsg_model *m = r->model;
     const tsg_options *o = &p->options;

@@ -39,8 +39,8 @@ static const tsg_constraint_forces *state_forces(const solve_ws *w, const tsg_st
 }
 
 /* Pluecker coordinates of every tie and the contact distances of s. */
-static void extra_geometry(const tsg_model *m, const tsg_options *o, const solve_ws *w,
-                           tsg_step *s, unsigned want)
+static void extra_geometry(const tsg_model *m, const tsg_options *o, const solve_ws *w, tsg_step *s,
+                           unsigned want)
 {
     size_t i, c;
     if (want & TSG_OUTPUT_PLUCKER) {
@@ -48,8 +48,7 @@ static void extra_geometry(const tsg_model *m, const tsg_options *o, const solve
             const tsg_tie *t = tsg_model_tie(m, i);
             const double *P1 = t->end1 == TSG_TOP ? s->A : s->E;
             const double *P2 = t->end2 == TSG_TOP ? s->A : s->E;
-            if (tsg_plucker(P1 + 3 * t->strut1, P2 + 3 * t->strut2, s->plucker + 6 * i) !=
-                TSG_OK)
+            if (tsg_plucker(P1 + 3 * t->strut1, P2 + 3 * t->strut2, s->plucker + 6 * i) != TSG_OK)
                 for (c = 0; c < 6; c++)
                     s->plucker[6 * i + c] = NAN;
         }
@@ -81,8 +80,8 @@ static tsg_status extra_stability(const tsg_model *m, const tsg_options *o, solv
         return TSG_OK;
     if (w->stab.sh && !s->constrained && !((want & TSG_OUTPUT_EIGENVALUES) && w->stab.sws)) {
         /* a large structure: the class from the sparse inertia */
-        st = tsg_sparse_stability(m, w->lv, w->q, rigid, o->eig_tol, w->stab.sh, w->stab.sf,
-                                  w->T, w->stab.smask, &s->stab_class, &s->stab_index);
+        st = tsg_sparse_stability(m, w->lv, w->q, rigid, o->eig_tol, w->stab.sh, w->stab.sf, w->T,
+                                  w->stab.smask, &s->stab_class, &s->stab_index);
         if (st == TSG_OK)
             s->computed |= TSG_OUTPUT_STABILITY;
         return st;
@@ -98,8 +97,8 @@ static tsg_status extra_stability(const tsg_model *m, const tsg_options *o, solv
         st = tsg_stability(m, w->lv, w->q, rigid, o->eig_tol, w->stab.sws, s->eig, &s->neig,
                            &s->stab_class, &s->stab_index);
     else
-        st = tsg_stability_inertia(m, w->lv, w->q, rigid, o->eig_tol, w->stab.sws,
-                                   &s->stab_class, &s->stab_index);
+        st = tsg_stability_inertia(m, w->lv, w->q, rigid, o->eig_tol, w->stab.sws, &s->stab_class,
+                                   &s->stab_index);
     if (st != TSG_OK)
         return st;
     s->computed |= TSG_OUTPUT_STABILITY;
@@ -117,16 +116,16 @@ static tsg_status extra_stability(const tsg_model *m, const tsg_options *o, solv
 
 /* The items of `want` that the state s (already verified in its core by
    verify_state) does not hold yet. */
-static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_ws *w,
-                               tsg_step *s, unsigned rigid, unsigned want)
+static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_ws *w, tsg_step *s,
+                               unsigned rigid, unsigned want)
 {
     tsg_constraint_forces forces;
     tsg_status st;
     want &= ~s->computed;
     extra_geometry(m, o, w, s, want);
     if (want & TSG_OUTPUT_NEWTON3) {
-        st = tsg_newton3_constrained(m, w->lv, w->q, state_forces(w, s, &forces),
-                                     &s->newton3_max, s->reaction_force, s->reaction_moment);
+        st = tsg_newton3_constrained(m, w->lv, w->q, state_forces(w, s, &forces), &s->newton3_max,
+                                     s->reaction_force, s->reaction_moment);
         if (st != TSG_OK)
             return st;
         s->computed |= TSG_OUTPUT_NEWTON3;
@@ -136,8 +135,7 @@ static tsg_status verify_extra(const tsg_model *m, const tsg_options *o, solve_w
 
 /* The state's coordinates, points (when it keeps them), ties and slack
    flags, and lowest top. */
-static void core_geometry(const tsg_model *m, const tsg_options *o, const solve_ws *w,
-                          tsg_step *s)
+static void core_geometry(const tsg_model *m, const tsg_options *o, const solve_ws *w, tsg_step *s)
 {
     const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
     const double act = o->active_tol * tsg_model_longest(m);
@@ -157,9 +155,9 @@ static void core_geometry(const tsg_model *m, const tsg_options *o, const solve_
     }
     s->min_height = HUGE_VAL;
     for (j = 0; j < n; j++) /* A_z = Ls cos eps cos beta (eq. 3.7) */
-        s->min_height = fmin(s->min_height, tsg_model_length(m, j) *
-                                                cos(w->q[TSG_QPS * j + TSG_Q_EPS]) *
-                                                cos(w->q[TSG_QPS * j + TSG_Q_BETA]));
+        s->min_height =
+            fmin(s->min_height, tsg_model_length(m, j) * cos(w->q[TSG_QPS * j + TSG_Q_EPS]) *
+                                    cos(w->q[TSG_QPS * j + TSG_Q_BETA]));
 }
 
 /* How far the state lies outside its bounds (slots), and a minimiser's
@@ -234,8 +232,7 @@ static void core_residual(const tsg_model *m, const tsg_options *o, solve_ws *w,
     s->status = step_status;
     s->converged = step_status == TSG_OK && isfinite(s->residual_max) &&
                    s->residual_max <= tol * s->residual_scale &&
-                   s->complementarity <= o->kkt_tol * s->residual_scale &&
-                   s->infeasibility <= feas;
+                   s->complementarity <= o->kkt_tol * s->residual_scale && s->infeasibility <= feas;
     if (step_status == TSG_OK && !s->converged)
         s->status = s->infeasibility > feas ? TSG_EDOMAIN : TSG_ENOCONV;
 }
@@ -244,9 +241,8 @@ static void core_residual(const tsg_model *m, const tsg_options *o, solve_ws *w,
    new state of r: its core (core_geometry, core_constraints, core_residual:
    whether it converged), then the items of wanted(o, last), where a state
    that did not converge is always the last. */
-static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
-                               double load_factor, unsigned rigid, int iterations,
-                               tsg_status step_status, int last)
+static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w, double load_factor,
+                               unsigned rigid, int iterations, tsg_status step_status, int last)
 {
     const tsg_model *m = r->model;
     /* a state before the last keeps its bases, tops and loads only if every
@@ -283,9 +279,8 @@ static tsg_status verify_state(tsg_result *r, const tsg_options *o, solve_ws *w,
     return TSG_OK;
 }
 
-tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w,
-                           double load_factor, unsigned rigid, int iterations,
-                           tsg_status step_status, int last)
+tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w, double load_factor,
+                           unsigned rigid, int iterations, tsg_status step_status, int last)
 {
     double t0 = tsg_seconds();
     tsg_status st = verify_state(r, o, w, load_factor, rigid, iterations, step_status, last);

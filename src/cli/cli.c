@@ -106,8 +106,10 @@ static int read_whole(const char *arg, const number_spec *spec, unsigned long lo
     errno = 0;
     v = strtoull(arg, &end, 10);
     if (spec->suffix && end != arg && end[0] && !end[1]) {
-        scale = end[0] == 'k' ? 1ull << 10 : end[0] == 'M' ? 1ull << 20
-                : end[0] == 'G' ? 1ull << 30 : 0;
+        scale = end[0] == 'k'   ? 1ull << 10
+                : end[0] == 'M' ? 1ull << 20
+                : end[0] == 'G' ? 1ull << 30
+                                : 0;
         if (scale)
             end++;
     }
@@ -156,7 +158,10 @@ int parse_number(const char *cmd, const char *opt, const char *arg, const number
 int parse_limit(const char *opt, const char *arg, size_t *out)
 {
     static const number_spec limit = {
-        .whole = 1, .wmin = 1, .wmax = SIZE_MAX, .suffix = 1,
+        .whole = 1,
+        .wmin = 1,
+        .wmax = SIZE_MAX,
+        .suffix = 1,
         .expected = "a whole number >= 1 (a suffix k, M or G multiplies it by 1024, 1024^2 or "
                     "1024^3)"
     };
@@ -252,7 +257,8 @@ int refuse_follower(const char *file, const tsg_problem *p, const char *command)
     if (tsg_model_nfollower(tsg_problem_model_const(p)) == 0)
         return -1;
     error("%s: %s cannot solve a follower load (turning_force \"follow\": \"continuous\"): "
-          "it has no potential; use tensegrity path", file, command);
+          "it has no potential; use tensegrity path",
+          file, command);
     return EXIT_USAGE;
 }
 

@@ -76,13 +76,13 @@ int unknown_method(const char *name);
 
 /* How the value of a number option is read. */
 typedef struct {
-    int whole;                        /* 1: a whole number, digits only */
-    unsigned long long wmin, wmax;    /* whole: its range */
-    int suffix;                       /* whole: k, M or G multiply it by 1024^1..3 */
-    size_t count;                     /* real: this many numbers, comma-separated */
-    double min, max;                  /* real: the range of each */
-    int above_min;                    /* real: min itself is out (> min) */
-    const char *expected;             /* "expected EXPECTED, got 'ARG'"; NULL: said
+    int whole;                     /* 1: a whole number, digits only */
+    unsigned long long wmin, wmax; /* whole: its range */
+    int suffix;                    /* whole: k, M or G multiply it by 1024^1..3 */
+    size_t count;                  /* real: this many numbers, comma-separated */
+    double min, max;               /* real: the range of each */
+    int above_min;                 /* real: min itself is out (> min) */
+    const char *expected;          /* "expected EXPECTED, got 'ARG'"; NULL: said
                                          from the range */
 } number_spec;
 
@@ -119,9 +119,9 @@ double now_ms(void);
    taken a second, when standard error is a terminal or with -v, with the
    time so far and an estimate of the time left from the fraction done. */
 typedef struct {
-    double t0;   /* when the run began (now_ms) */
-    int on;      /* shown at all */
-    int shown;   /* a line is on the screen */
+    double t0; /* when the run began (now_ms) */
+    int on;    /* shown at all */
+    int shown; /* a line is on the screen */
 } progress_line;
 void progress_begin(progress_line *p, int verbose, int quiet);
 /* fraction in [0, 1] of the run done; what: "step 3 of 10" and the like. */
@@ -235,23 +235,23 @@ void spool_close(spool *sp);
    they share --stats, --max-input and the drawing options, and each names
    the other's options when it refuses them. */
 typedef struct {
-    const char *file;          /* the problem (solve) or the result (render) */
+    const char *file; /* the problem (solve) or the result (render) */
     /* solve */
     int json, all_steps, have_method, have_output;
-    tsg_method method;         /* --method */
-    unsigned output;           /* --output LIST: its TSG_OUTPUT_* bits */
-    const char *csv_prefix;    /* --csv PREFIX; NULL: no CSV */
-    const char *render_dir;    /* --render DIR; NULL: no pictures */
-    int solve_only;            /* the last option of solve only (its letter) */
+    tsg_method method;      /* --method */
+    unsigned output;        /* --output LIST: its TSG_OUTPUT_* bits */
+    const char *csv_prefix; /* --csv PREFIX; NULL: no CSV */
+    const char *render_dir; /* --render DIR; NULL: no pictures */
+    int solve_only;         /* the last option of solve only (its letter) */
     /* render */
-    const char *out_dir;       /* --out DIR */
-    int render_only;           /* --out was given */
+    const char *out_dir; /* --out DIR */
+    int render_only;     /* --out was given */
     /* both */
     int stats;
-    int help;                  /* --help was given: the command prints its help */
-    int quiet, verbose;        /* -q: no report on standard output, no progress;
+    int help;               /* --help was given: the command prints its help */
+    int quiet, verbose;     /* -q: no report on standard output, no progress;
                                   -v: the progress line always, and --stats */
-    tsg_read_limits limits;    /* --max-input, --max-count */
+    tsg_read_limits limits; /* --max-input, --max-count */
     int have_max_input;
     /* the drawing options */
     int all, labels, have_overlay, have_view;
@@ -275,8 +275,8 @@ const char *solve_args_name(int c);
    of a.  *bytes adds up their sizes.  Returns -1, or the exit code; then
    pictures_done ends the run. */
 typedef struct pictures pictures;
-int pictures_draw(const solve_args *a, const char *dir, const tsg_render_doc *doc,
-                  out_set *set, pictures **run, size_t *bytes);
+int pictures_draw(const solve_args *a, const char *dir, const tsg_render_doc *doc, out_set *set,
+                  pictures **run, size_t *bytes);
 /* After the set's out_commit (rc its result, -1 for success): removes the
    directories pictures_draw made if the set failed, else prints the names
    written if `list`; frees run (NULL is a no-op).  Returns the number of

@@ -108,44 +108,66 @@ typedef struct {
 } explore_args;
 
 /* The option codes of explore (beyond the characters). */
-enum { O_STARTS = 256, O_SEED, O_THREADS, O_METHOD, O_MAXIT, O_TOL, O_SYM, O_RADIUS,
-       O_EPS, O_BETA, O_BRAD, O_BOX, O_JSON, O_CSV, O_WSTART, O_STATS, O_NOPROG, O_GRID,
-       O_MAXIN, O_MAXCOUNT, O_NEAR, O_NEARR, O_VALID, O_QUIET, O_VERBOSE };
-
-static const struct option options[] = {
-    { "starts", required_argument, NULL, O_STARTS },
-    { "seed", required_argument, NULL, O_SEED },
-    { "threads", required_argument, NULL, O_THREADS },
-    { "method", required_argument, NULL, O_METHOD },
-    { "max-iter", required_argument, NULL, O_MAXIT },
-    { "tol", required_argument, NULL, O_TOL },
-    { "symmetry", required_argument, NULL, O_SYM },
-    { "radius", required_argument, NULL, O_RADIUS },
-    { "eps-range", required_argument, NULL, O_EPS },
-    { "beta-range", required_argument, NULL, O_BETA },
-    { "base-radius", required_argument, NULL, O_BRAD },
-    { "base-box", required_argument, NULL, O_BOX },
-    { "json", no_argument, NULL, O_JSON },
-    { "csv", required_argument, NULL, O_CSV },
-    { "grid", required_argument, NULL, O_GRID },
-    { "write-start", required_argument, NULL, O_WSTART },
-    { "stats", no_argument, NULL, O_STATS },
-    { "no-progress", no_argument, NULL, O_NOPROG },
-    { "max-input", required_argument, NULL, O_MAXIN },
-    { "max-count", required_argument, NULL, O_MAXCOUNT },
-    { "near", required_argument, NULL, O_NEAR },
-    { "near-radius", required_argument, NULL, O_NEARR },
-    { "valid-only", no_argument, NULL, O_VALID },
-    { "quiet", no_argument, NULL, O_QUIET },
-    { "verbose", no_argument, NULL, O_VERBOSE },
-    { "help", no_argument, NULL, 'h' },
-    { NULL, 0, NULL, 0 }
+enum {
+    O_STARTS = 256,
+    O_SEED,
+    O_THREADS,
+    O_METHOD,
+    O_MAXIT,
+    O_TOL,
+    O_SYM,
+    O_RADIUS,
+    O_EPS,
+    O_BETA,
+    O_BRAD,
+    O_BOX,
+    O_JSON,
+    O_CSV,
+    O_WSTART,
+    O_STATS,
+    O_NOPROG,
+    O_GRID,
+    O_MAXIN,
+    O_MAXCOUNT,
+    O_NEAR,
+    O_NEARR,
+    O_VALID,
+    O_QUIET,
+    O_VERBOSE
 };
+
+static const struct option options[] = { { "starts", required_argument, NULL, O_STARTS },
+                                         { "seed", required_argument, NULL, O_SEED },
+                                         { "threads", required_argument, NULL, O_THREADS },
+                                         { "method", required_argument, NULL, O_METHOD },
+                                         { "max-iter", required_argument, NULL, O_MAXIT },
+                                         { "tol", required_argument, NULL, O_TOL },
+                                         { "symmetry", required_argument, NULL, O_SYM },
+                                         { "radius", required_argument, NULL, O_RADIUS },
+                                         { "eps-range", required_argument, NULL, O_EPS },
+                                         { "beta-range", required_argument, NULL, O_BETA },
+                                         { "base-radius", required_argument, NULL, O_BRAD },
+                                         { "base-box", required_argument, NULL, O_BOX },
+                                         { "json", no_argument, NULL, O_JSON },
+                                         { "csv", required_argument, NULL, O_CSV },
+                                         { "grid", required_argument, NULL, O_GRID },
+                                         { "write-start", required_argument, NULL, O_WSTART },
+                                         { "stats", no_argument, NULL, O_STATS },
+                                         { "no-progress", no_argument, NULL, O_NOPROG },
+                                         { "max-input", required_argument, NULL, O_MAXIN },
+                                         { "max-count", required_argument, NULL, O_MAXCOUNT },
+                                         { "near", required_argument, NULL, O_NEAR },
+                                         { "near-radius", required_argument, NULL, O_NEARR },
+                                         { "valid-only", no_argument, NULL, O_VALID },
+                                         { "quiet", no_argument, NULL, O_QUIET },
+                                         { "verbose", no_argument, NULL, O_VERBOSE },
+                                         { "help", no_argument, NULL, 'h' },
+                                         { NULL, 0, NULL, 0 } };
 
 /* A whole number from min to max of option opt into *out.  Returns 0, or
    EXIT_USAGE after the message. */
-static int count(const char *opt, const char *arg, unsigned long long min,
-                 unsigned long long max, unsigned long long *out)
+static int count(const char *opt, const char *arg, unsigned long long min, unsigned long long max,
+                 unsigned long long *out)
 {
     const number_spec spec = { .whole = 1, .wmin = min, .wmax = max };
     return parse_number("explore", opt, arg, &spec, out, NULL);
@@ -175,8 +197,10 @@ static int angle_range(const char *opt, const char *arg, double *lo, double *hi)
     if (rc)
         return rc;
     if (!(r[0] < r[1] && r[1] - r[0] <= 360))
-        return usage_error("explore", "%s: expected MIN < MAX at most 360 degrees apart, got "
-                           "'%s'", opt, arg);
+        return usage_error("explore",
+                           "%s: expected MIN < MAX at most 360 degrees apart, got "
+                           "'%s'",
+                           opt, arg);
     *lo = r[0] * M_PI / 180, *hi = r[1] * M_PI / 180;
     return 0;
 }
@@ -223,8 +247,10 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
         else if (strcmp(optarg, "mirror") == 0)
             a->o.symmetry = TSG_SYMMETRY_MIRROR;
         else
-            return usage_error("explore", "--symmetry: unknown symmetry '%s' (known: none, "
-                               "cyclic, mirror)", optarg);
+            return usage_error("explore",
+                               "--symmetry: unknown symmetry '%s' (known: none, "
+                               "cyclic, mirror)",
+                               optarg);
         break;
     case O_NEAR:
         rc = count("--near", optarg, 0, (unsigned long long)SIZE_MAX / 4, &v);
@@ -246,8 +272,10 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
     case O_BOX:
         rc = numbers("--base-box", optarg, 4, "AMIN,AMAX,BMIN,BMAX", a->o.box);
         if (!rc && (a->o.box[0] > a->o.box[1] || a->o.box[2] > a->o.box[3]))
-            return usage_error("explore", "--base-box: expected AMIN <= AMAX and BMIN <= BMAX, "
-                               "got '%s'", optarg);
+            return usage_error("explore",
+                               "--base-box: expected AMIN <= AMAX and BMIN <= BMAX, "
+                               "got '%s'",
+                               optarg);
         a->o.bases = TSG_BASES_BOX;
         *sides |= 2;
         break;
@@ -275,9 +303,7 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
     case O_NOPROG: a->progress = 0; break;
     case O_MAXIN: rc = parse_limit("--max-input", optarg, &a->limits.max_bytes); break;
     case O_MAXCOUNT: rc = parse_limit("--max-count", optarg, &a->limits.max_count); break;
-    case 'h':
-        explore_usage(stdout);
-        return -1;
+    case 'h': explore_usage(stdout); return -1;
     case ':': return usage_error("explore", "option '%s' needs a value", argv[optind - 1]);
     default:
         if (optopt)
@@ -339,8 +365,7 @@ static int explore_progress(size_t done, size_t total, size_t found, void *user)
     for (k = 0; k < width; k++)
         fputc(k < fill ? '#' : '-', stderr);
     fprintf(stderr, "] %3d%% %zu/%zu starts, %zu equilibria, %.1f s\033[K",
-            (int)(100.0 * (double)done / (double)total), done, total, found,
-            (t - bar->t0) / 1e3);
+            (int)(100.0 * (double)done / (double)total), done, total, found, (t - bar->t0) / 1e3);
     fflush(stderr);
     return 0;
 }
@@ -410,8 +435,8 @@ static int read_shared(const explore_args *a, char **text, size_t *len, tsg_prob
 /* The exploration, with the progress bar and the stop signals; results
    becomes the stream for the results.  *cat is NULL on MPI ranks other
    than 0.  Returns -1, or the exit code after the message. */
-static int run(explore_args *a, const tsg_problem *problem, FILE **results,
-               tsg_catalogue **cat, explore_times *t)
+static int run(explore_args *a, const tsg_problem *problem, FILE **results, tsg_catalogue **cat,
+               explore_times *t)
 {
     struct explore_bar bar;
     stop_handlers saved;
@@ -590,8 +615,8 @@ int cmd_explore(int argc, char **argv)
         tsg_catalogue_info_get(cat, &info);
         rc = EXIT_CONVERGED;
         if (info.interrupted) {
-            error("interrupted: the catalogue covers the %zu of %zu starts solved",
-                  info.attempted, info.starts);
+            error("interrupted: the catalogue covers the %zu of %zu starts solved", info.attempted,
+                  info.starts);
             rc = EXIT_NOCONV;
         }
         if (a.stats)

@@ -66,8 +66,7 @@ typedef struct {
 
 /* One of two words: *first 1 for `one`, 0 for `other`.  Returns 0, or
    EXIT_USAGE after the message. */
-static int either(const char *opt, const char *arg, const char *one, const char *other,
-                  int *first)
+static int either(const char *opt, const char *arg, const char *one, const char *other, int *first)
 {
     if (strcmp(arg, one) && strcmp(arg, other))
         return usage_error(NULL, "%s: expected '%s' or '%s', got '%s'", opt, one, other, arg);
@@ -79,23 +78,20 @@ static int either(const char *opt, const char *arg, const char *one, const char 
    code (0 after --help). */
 static int parse_args(int argc, char **argv, path_args *a)
 {
-    static const struct option options[] = {
-        { "json", no_argument, NULL, 'j' },
-        { "csv", required_argument, NULL, 'c' },
-        { "to", required_argument, NULL, 't' },
-        { "branch", required_argument, NULL, 'b' },
-        { "after-fold", required_argument, NULL, 'f' },
-        { "h-max", required_argument, NULL, 'H' },
-        { "stats", no_argument, NULL, 'S' },
-        { "help", no_argument, NULL, 'h' },
-        { "max-input", required_argument, NULL, 'I' },
-        { "max-count", required_argument, NULL, 'N' },
-        { "quiet", no_argument, NULL, 'q' },
-        { "verbose", no_argument, NULL, 'v' },
-        { NULL, 0, NULL, 0 }
-    };
-    static const number_spec positive = { .count = 1, .min = 0, .max = HUGE_VAL,
-                                          .above_min = 1 };
+    static const struct option options[] = { { "json", no_argument, NULL, 'j' },
+                                             { "csv", required_argument, NULL, 'c' },
+                                             { "to", required_argument, NULL, 't' },
+                                             { "branch", required_argument, NULL, 'b' },
+                                             { "after-fold", required_argument, NULL, 'f' },
+                                             { "h-max", required_argument, NULL, 'H' },
+                                             { "stats", no_argument, NULL, 'S' },
+                                             { "help", no_argument, NULL, 'h' },
+                                             { "max-input", required_argument, NULL, 'I' },
+                                             { "max-count", required_argument, NULL, 'N' },
+                                             { "quiet", no_argument, NULL, 'q' },
+                                             { "verbose", no_argument, NULL, 'v' },
+                                             { NULL, 0, NULL, 0 } };
+    static const number_spec positive = { .count = 1, .min = 0, .max = HUGE_VAL, .above_min = 1 };
     int c, rc, k = 0;
     double v = 0;
     memset(a, 0, sizeof *a);
@@ -137,9 +133,7 @@ static int parse_args(int argc, char **argv, path_args *a)
             rc = either("--after-fold", optarg, "jump", "follow", &k);
             a->po.after_fold = k ? TSG_AFTER_FOLD_JUMP : TSG_AFTER_FOLD_FOLLOW;
             break;
-        case 'h':
-            path_usage(stdout);
-            return EXIT_CONVERGED;
+        case 'h': path_usage(stdout); return EXIT_CONVERGED;
         case ':': return usage_error(NULL, "option '%s' needs a value", argv[optind - 1]);
         default: return usage_error(NULL, "path: unknown option '%s'", argv[optind - 1]);
         }
@@ -214,8 +208,8 @@ static void path_progress(double lambda, size_t npoints, void *user)
 {
     const path_args *a = user;
     char what[96];
-    snprintf(what, sizeof what, "load factor %.4g of %.4g, %zu points", lambda,
-             a->po.lambda_end, npoints);
+    snprintf(what, sizeof what, "load factor %.4g of %.4g, %zu points", lambda, a->po.lambda_end,
+             npoints);
     progress_show(a->progress, fmin(1.0, fmax(0.0, lambda / a->po.lambda_end)), what);
 }
 

@@ -31,8 +31,8 @@ typedef struct {
 } solve_out;
 
 /* One state into a spool: TSG_OK, or TSG_EIO after saying why. */
-static tsg_status spool_state(solve_out *so, spool *sp, tsg_format format,
-                              const tsg_result *r, size_t i)
+static tsg_status spool_state(solve_out *so, spool *sp, tsg_format format, const tsg_result *r,
+                              size_t i)
 {
     tsg_status st;
     if (!sp->f)
@@ -90,8 +90,8 @@ static tsg_status solve_on_state(const tsg_result *r, size_t i, void *user)
 /* The whole document of `format` to out: its head, the spooled states (or
    the result's last state, sp NULL) and its tail.  Returns -1, or the exit
    code after saying why (a write error of out is left to the caller). */
-static int write_document(FILE *out, tsg_format format, const tsg_problem *p,
-                          const tsg_result *r, spool *sp)
+static int write_document(FILE *out, tsg_format format, const tsg_problem *p, const tsg_result *r,
+                          spool *sp)
 {
     tsg_status st = tsg_write_head(out, format, p, r);
     if (st == TSG_OK && sp && spool_copy(sp, out) != 0)
@@ -115,9 +115,11 @@ static void print_stats(const tsg_result *r, double read_ms, double write_ms)
 {
     double solve_s, verify_s;
     tsg_result_timing(r, &solve_s, &verify_s);
-    fprintf(stderr, "stats: read %.3f ms, solve %.3f ms, verify %.3f ms, write %.3f ms, "
-            "%zu states, %ld iterations\n", read_ms, 1e3 * solve_s, 1e3 * verify_s, write_ms,
-            tsg_result_nsteps(r), tsg_result_iterations(r));
+    fprintf(stderr,
+            "stats: read %.3f ms, solve %.3f ms, verify %.3f ms, write %.3f ms, "
+            "%zu states, %ld iterations\n",
+            read_ms, 1e3 * solve_s, 1e3 * verify_s, write_ms, tsg_result_nsteps(r),
+            tsg_result_iterations(r));
 }
 
 /* solve --render DIR: the result goes through its JSON document (the
@@ -217,7 +219,7 @@ static int check_args(const solve_args *a)
         return usage_error(NULL, "solve: no problem file given");
     if (a->render_only)
         return usage_error(NULL, "solve: --out is an option of render (solve draws with "
-                           "--render DIR)");
+                                 "--render DIR)");
     if (!a->render_dir && (a->all || a->labels || a->have_overlay || a->have_view))
         return usage_error(NULL, "solve: the drawing options need --render DIR");
     if (a->render_dir && !a->render_dir[0])
@@ -267,8 +269,8 @@ static int open_outputs(const solve_args *a, solve_out *so)
 
 /* The files of a finished solve (the tails of the CSV tables, the
    pictures) and standard output.  Returns the exit code. */
-static int write_outputs(const solve_args *a, const tsg_problem *problem,
-                         const tsg_result *result, solve_out *so, pictures **run)
+static int write_outputs(const solve_args *a, const tsg_problem *problem, const tsg_result *result,
+                         solve_out *so, pictures **run)
 {
     size_t k;
     int rc = -1;
@@ -309,7 +311,9 @@ static int write_outputs(const solve_args *a, const tsg_problem *problem,
     if (a->quiet && !a->json)
         return exit_written(tsg_result_status(result));
     rc = write_document(stdout, a->json ? TSG_FORMAT_JSON : TSG_FORMAT_REPORT, problem, result,
-                        a->json ? &so->json : a->all_steps ? &so->report : NULL);
+                        a->json        ? &so->json
+                        : a->all_steps ? &so->report
+                                       : NULL);
     if (rc < 0)
         rc = out_flushed(stdout);
     return rc >= 0 ? rc : exit_written(tsg_result_status(result));

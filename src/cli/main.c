@@ -14,9 +14,9 @@
 /* The commands, in the order of the help. */
 static const struct command {
     const char *name;
-    const char *synopsis;  /* after "tensegrity NAME ", for the help */
-    const char *file;      /* what the command reads, for "the command comes first" */
-    int options_before;    /* its options may come before it (tensegrity --json solve P) */
+    const char *synopsis; /* after "tensegrity NAME ", for the help */
+    const char *file;     /* what the command reads, for "the command comes first" */
+    int options_before;   /* its options may come before it (tensegrity --json solve P) */
     int (*run)(int argc, char **argv);
 } commands[] = {
     { "solve",
@@ -138,9 +138,7 @@ static int command_after_options(int argc, char **argv, int *rc)
             *rc = EXIT_CONVERGED;
             return 0;
         case 'V': *rc = cli_version(); return 0;
-        case ':':
-            *rc = usage_error(NULL, "option '%s' needs a value", argv[optind - 1]);
-            return 0;
+        case ':': *rc = usage_error(NULL, "option '%s' needs a value", argv[optind - 1]); return 0;
         case '?':
             *rc = optopt ? usage_error(NULL, "unknown option '-%c'", optopt)
                          : usage_error(NULL, "unknown option '%s'", argv[optind - 1]);

@@ -154,8 +154,8 @@ static size_t dir_length(const char *dir)
     return dlen;
 }
 
-int pictures_draw(const solve_args *a, const char *dir, const tsg_render_doc *doc,
-                  out_set *set, pictures **out, size_t *bytes)
+int pictures_draw(const solve_args *a, const char *dir, const tsg_render_doc *doc, out_set *set,
+                  pictures **out, size_t *bytes)
 {
     size_t i, dlen = dir_length(dir);
     pictures *run = calloc(1, sizeof *run);

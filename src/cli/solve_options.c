@@ -10,28 +10,26 @@
 
 #include "cli/cli.h"
 
-static const struct option options[] = {
-    { "json", no_argument, NULL, 'j' },
-    { "steps", no_argument, NULL, 's' },
-    { "csv", required_argument, NULL, 'c' },
-    { "stats", no_argument, NULL, 'S' },
-    { "method", required_argument, NULL, 'm' },
-    { "output", required_argument, NULL, 'u' },
-    { "help", no_argument, NULL, 'h' },
-    { "version", no_argument, NULL, 'V' },
-    { "render", required_argument, NULL, 'R' },
-    { "out", required_argument, NULL, 'o' },
-    { "all", no_argument, NULL, 'a' },
-    { "labels", no_argument, NULL, 'l' },
-    { "overlay", required_argument, NULL, 'O' },
-    { "azimuth", required_argument, NULL, 'z' },
-    { "elevation", required_argument, NULL, 'e' },
-    { "max-input", required_argument, NULL, 'I' },
-    { "max-count", required_argument, NULL, 'N' },
-    { "quiet", no_argument, NULL, 'q' },
-    { "verbose", no_argument, NULL, 'v' },
-    { NULL, 0, NULL, 0 }
-};
+static const struct option options[] = { { "json", no_argument, NULL, 'j' },
+                                         { "steps", no_argument, NULL, 's' },
+                                         { "csv", required_argument, NULL, 'c' },
+                                         { "stats", no_argument, NULL, 'S' },
+                                         { "method", required_argument, NULL, 'm' },
+                                         { "output", required_argument, NULL, 'u' },
+                                         { "help", no_argument, NULL, 'h' },
+                                         { "version", no_argument, NULL, 'V' },
+                                         { "render", required_argument, NULL, 'R' },
+                                         { "out", required_argument, NULL, 'o' },
+                                         { "all", no_argument, NULL, 'a' },
+                                         { "labels", no_argument, NULL, 'l' },
+                                         { "overlay", required_argument, NULL, 'O' },
+                                         { "azimuth", required_argument, NULL, 'z' },
+                                         { "elevation", required_argument, NULL, 'e' },
+                                         { "max-input", required_argument, NULL, 'I' },
+                                         { "max-count", required_argument, NULL, 'N' },
+                                         { "quiet", no_argument, NULL, 'q' },
+                                         { "verbose", no_argument, NULL, 'v' },
+                                         { NULL, 0, NULL, 0 } };
 
 const struct option *solve_args_options(void)
 {
@@ -73,7 +71,8 @@ static int parse_output(const char *list, unsigned *bits)
             bit = tsg_output_from_name(name);
         }
         if (!bit)
-            return usage_error(NULL, "--output: unknown item '%.*s' in '%s' (known: newton3, "
+            return usage_error(NULL,
+                               "--output: unknown item '%.*s' in '%s' (known: newton3, "
                                "plucker, stability, eigenvalues, contact, steps, events, "
                                "comparison; or all, or none)",
                                (int)(len < 64 ? len : 64), p, list);
@@ -88,12 +87,15 @@ static int parse_output(const char *list, unsigned *bits)
    Returns 0, or EXIT_USAGE after the message. */
 static int draw_option(int c, const char *arg, solve_args *a)
 {
-    static const number_spec state = { .whole = 1, .wmin = 0, .wmax = SIZE_MAX,
-                                       .expected = "a state number (0 = the start)" };
-    static const number_spec azimuth = { .count = 1, .min = -HUGE_VAL, .max = HUGE_VAL,
-                                         .expected = "a number of degrees" };
-    static const number_spec elevation = { .count = 1, .min = -90, .max = 90,
-                                           .expected = "a number of degrees from -90 to 90" };
+    static const number_spec state = {
+        .whole = 1, .wmin = 0, .wmax = SIZE_MAX, .expected = "a state number (0 = the start)"
+    };
+    static const number_spec azimuth = {
+        .count = 1, .min = -HUGE_VAL, .max = HUGE_VAL, .expected = "a number of degrees"
+    };
+    static const number_spec elevation = {
+        .count = 1, .min = -90, .max = 90, .expected = "a number of degrees from -90 to 90"
+    };
     unsigned long long v = 0;
     int rc;
     if (c == 'O') {

@@ -16,15 +16,11 @@ static const struct {
 } methods[] = {
     { TSG_METHOD_NEWTON, "newton", 1 },
 #ifdef TSG_HAVE_NLOPT
-    { TSG_METHOD_SLSQP, "slsqp", 1 },
-    { TSG_METHOD_MMA, "mma", 1 },
-    { TSG_METHOD_CCSAQ, "ccsaq", 1 },
-    { TSG_METHOD_LBFGS, "lbfgs", 1 },
+    { TSG_METHOD_SLSQP, "slsqp", 1 },   { TSG_METHOD_MMA, "mma", 1 },
+    { TSG_METHOD_CCSAQ, "ccsaq", 1 },   { TSG_METHOD_LBFGS, "lbfgs", 1 },
 #else
-    { TSG_METHOD_SLSQP, "slsqp", 0 },
-    { TSG_METHOD_MMA, "mma", 0 },
-    { TSG_METHOD_CCSAQ, "ccsaq", 0 },
-    { TSG_METHOD_LBFGS, "lbfgs", 0 },
+    { TSG_METHOD_SLSQP, "slsqp", 0 },   { TSG_METHOD_MMA, "mma", 0 },
+    { TSG_METHOD_CCSAQ, "ccsaq", 0 },   { TSG_METHOD_LBFGS, "lbfgs", 0 },
 #endif
 #ifdef TSG_HAVE_IPOPT
     { TSG_METHOD_IPOPT, "ipopt", 1 },
@@ -82,8 +78,8 @@ int tsg_method_available(tsg_method method)
 #define OUTPUT_7 "comparison"
 static const char *const output_names[] = { OUTPUT_0, OUTPUT_1, OUTPUT_2, OUTPUT_3,
                                             OUTPUT_4, OUTPUT_5, OUTPUT_6, OUTPUT_7 };
-#define OUTPUT_LIST                                                                            \
-    OUTPUT_0 ", " OUTPUT_1 ", " OUTPUT_2 ", " OUTPUT_3 ", " OUTPUT_4 ", " OUTPUT_5 ", " OUTPUT_6 \
+#define OUTPUT_LIST                                                                                \
+    OUTPUT_0 ", " OUTPUT_1 ", " OUTPUT_2 ", " OUTPUT_3 ", " OUTPUT_4 ", " OUTPUT_5 ", " OUTPUT_6   \
              ", " OUTPUT_7
 
 const char *tsg_output_name(unsigned bit)

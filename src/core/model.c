@@ -28,8 +28,7 @@ tsg_model *tsg_model_alloc(size_t nstruts)
     m->x0 = calloc(3 * m->nnodes, sizeof *m->x0);
     m->support = calloc(m->nnodes, sizeof *m->support);
     m->strut_node = malloc(m->nnodes * sizeof *m->strut_node);
-    if (!m->length || !m->fixed || !m->lo || !m->hi || !m->x0 || !m->support ||
-        !m->strut_node) {
+    if (!m->length || !m->fixed || !m->lo || !m->hi || !m->x0 || !m->support || !m->strut_node) {
         tsg_model_free(m);
         return NULL;
     }
@@ -91,13 +90,12 @@ tsg_status tsg_model_add_tie(tsg_model *m, const tsg_tie *t)
 {
     if (!m || !t || t->strut1 >= m->n || t->strut2 >= m->n)
         return TSG_EINVAL;
-    if ((t->end1 != TSG_BASE && t->end1 != TSG_TOP) ||
-        (t->end2 != TSG_BASE && t->end2 != TSG_TOP))
+    if ((t->end1 != TSG_BASE && t->end1 != TSG_TOP) || (t->end2 != TSG_BASE && t->end2 != TSG_TOP))
         return TSG_EINVAL;
     if (t->strut1 == t->strut2 && t->end1 == t->end2)
         return TSG_EINVAL;
-    if (!isfinite(t->k) || t->k <= 0 || !isfinite(t->free_length) ||
-        t->free_length < 0 || (t->kind != TSG_TIE_SPRING && t->kind != TSG_TIE_CABLE))
+    if (!isfinite(t->k) || t->k <= 0 || !isfinite(t->free_length) || t->free_length < 0 ||
+        (t->kind != TSG_TIE_SPRING && t->kind != TSG_TIE_CABLE))
         return TSG_EINVAL;
     return tsg_model_append_tie(m, t, m->strut_node[2 * t->strut1 + (t->end1 == TSG_TOP)],
                                 m->strut_node[2 * t->strut2 + (t->end2 == TSG_TOP)]);
@@ -110,8 +108,8 @@ tsg_status tsg_model_add_load(tsg_model *m, const tsg_load *l)
     if (l->kind != TSG_LOAD_DEAD && l->kind != TSG_LOAD_TURNING)
         return TSG_EINVAL;
     if (!isfinite(l->force[0]) || !isfinite(l->force[1]) || !isfinite(l->force[2]) ||
-        !isfinite(l->at) || l->at < 0 || !isfinite(l->moment_eps) ||
-        !isfinite(l->moment_beta) || !isfinite(l->magnitude) || !isfinite(l->offset))
+        !isfinite(l->at) || l->at < 0 || !isfinite(l->moment_eps) || !isfinite(l->moment_beta) ||
+        !isfinite(l->magnitude) || !isfinite(l->offset))
         return TSG_EINVAL;
     if (l->reference != TSG_BASE && l->reference != TSG_TOP)
         return TSG_EINVAL;
@@ -144,19 +142,25 @@ tsg_status tsg_model_set_tie_kind(tsg_model *m, size_t i, tsg_tie_kind kind)
     return TSG_OK;
 }
 
-tsg_status tsg_model_set_slot(tsg_model *m, size_t strut, double amin, double amax,
-                              double bmin, double bmax)
+tsg_status tsg_model_set_slot(tsg_model *m, size_t strut, double amin, double amax, double bmin,
+                              double bmax)
 {
-    if (!m || m->general || strut >= m->n || isnan(amin) || isnan(amax) || isnan(bmin) || isnan(bmax) ||
-        amin > amax || bmin > bmax)
+    if (!m || m->general || strut >= m->n || isnan(amin) || isnan(amax) || isnan(bmin) ||
+        isnan(bmax) || amin > amax || bmin > bmax)
         return TSG_EINVAL;
     m->lo[TSG_QPS * strut + TSG_Q_A] = amin, m->hi[TSG_QPS * strut + TSG_Q_A] = amax;
     m->lo[TSG_QPS * strut + TSG_Q_B] = bmin, m->hi[TSG_QPS * strut + TSG_Q_B] = bmax;
     return TSG_OK;
 }
 
-const double *tsg_model_lower(const tsg_model *m) { return m->lo; }
-const double *tsg_model_upper(const tsg_model *m) { return m->hi; }
+const double *tsg_model_lower(const tsg_model *m)
+{
+    return m->lo;
+}
+const double *tsg_model_upper(const tsg_model *m)
+{
+    return m->hi;
+}
 
 tsg_status tsg_model_from_prism(const tsg_prism *p, tsg_model **out)
 {
@@ -211,9 +215,18 @@ tsg_status tsg_model_from_prism(const tsg_prism *p, tsg_model **out)
     return TSG_OK;
 }
 
-size_t tsg_model_nstruts(const tsg_model *m) { return m->n; }
-size_t tsg_model_nties(const tsg_model *m) { return m->nties; }
-size_t tsg_model_nloads(const tsg_model *m) { return m->nloads; }
+size_t tsg_model_nstruts(const tsg_model *m)
+{
+    return m->n;
+}
+size_t tsg_model_nties(const tsg_model *m)
+{
+    return m->nties;
+}
+size_t tsg_model_nloads(const tsg_model *m)
+{
+    return m->nloads;
+}
 size_t tsg_model_nfollower(const tsg_model *m)
 {
     size_t i, k = 0;
@@ -221,7 +234,10 @@ size_t tsg_model_nfollower(const tsg_model *m)
         k += m->loads[i].kind == TSG_LOAD_TURNING && m->loads[i].follow == TSG_FOLLOW_CONTINUOUS;
     return k;
 }
-double tsg_model_length(const tsg_model *m, size_t j) { return m->length[j]; }
+double tsg_model_length(const tsg_model *m, size_t j)
+{
+    return m->length[j];
+}
 
 double tsg_model_longest(const tsg_model *m)
 {
@@ -233,25 +249,38 @@ double tsg_model_longest(const tsg_model *m)
         /* a structure of nodes without struts (a cable net): the longest
            tie at the start positions, a length of the model all the same */
         for (j = 0; j < m->nties; j++) {
-            const double *p = m->x0 + 3 * m->tie_node[2 * j], *r = m->x0 + 3 * m->tie_node[2 * j + 1];
+            const double *p = m->x0 + 3 * m->tie_node[2 * j],
+                         *r = m->x0 + 3 * m->tie_node[2 * j + 1];
             if (m->tie_node[2 * j] < m->nnodes && m->tie_node[2 * j + 1] < m->nnodes)
                 l = fmax(l, sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
                                  (r[2] - p[2]) * (r[2] - p[2])));
         }
     return l;
 }
-const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i) { return &m->ties[i]; }
-const tsg_load *tsg_model_load(const tsg_model *m, size_t i) { return &m->loads[i]; }
-unsigned tsg_model_fixed(const tsg_model *m, size_t j) { return m->fixed[j]; }
-const tsg_prism *tsg_model_prism(const tsg_model *m) { return m->has_prism ? &m->prism : NULL; }
+const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i)
+{
+    return &m->ties[i];
+}
+const tsg_load *tsg_model_load(const tsg_model *m, size_t i)
+{
+    return &m->loads[i];
+}
+unsigned tsg_model_fixed(const tsg_model *m, size_t j)
+{
+    return m->fixed[j];
+}
+const tsg_prism *tsg_model_prism(const tsg_model *m)
+{
+    return m->has_prism ? &m->prism : NULL;
+}
 
 size_t tsg_model_nfree(const tsg_model *m)
 {
     return tsg_model_active(m, NULL, 0, NULL, NULL);
 }
 
-size_t tsg_model_active(const tsg_model *m, const size_t *held, size_t nheld,
-                        unsigned char *mask, size_t *list)
+size_t tsg_model_active(const tsg_model *m, const size_t *held, size_t nheld, unsigned char *mask,
+                        size_t *list)
 {
     const size_t nq = TSG_QPS * m->n;
     size_t i, g, na = 0;
@@ -318,8 +347,8 @@ static void point_along(const double *qj, double c, const double s[3], double p[
     p[2] = c * s[2];
 }
 
-void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut,
-                         tsg_end end, double p[3])
+void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut, tsg_end end,
+                         double p[3])
 {
     const double *qj = q + TSG_QPS * strut;
     double s[3];
@@ -350,8 +379,7 @@ void tsg_model_tie_lengths(const tsg_model *m, const double *q, double *w)
     }
     if (cached)
         for (j = 0; j < m->n; j++)
-            tsg_strut_direction(q[TSG_QPS * j + TSG_Q_EPS], q[TSG_QPS * j + TSG_Q_BETA],
-                                dir[j]);
+            tsg_strut_direction(q[TSG_QPS * j + TSG_Q_EPS], q[TSG_QPS * j + TSG_Q_BETA], dir[j]);
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
         double p[3], r[3];
@@ -376,8 +404,8 @@ double tsg_tie_tension(const tsg_tie *t, double w)
 }
 
 /* eqs. 2.37-2.39 */
-tsg_status tsg_inverse_kinematics(double a, double b, const double top[3],
-                                  double *eps, double *beta)
+tsg_status tsg_inverse_kinematics(double a, double b, const double top[3], double *eps,
+                                  double *beta)
 {
     double dx = top[0] - a, dy = b - top[1], z = top[2], e;
     if (dx == 0 && dy == 0 && z == 0)
@@ -389,8 +417,8 @@ tsg_status tsg_inverse_kinematics(double a, double b, const double top[3],
     return TSG_OK;
 }
 
-void tsg_model_rigid_motion(const tsg_model *m, const double *q, double theta,
-                            double tx, double ty, double *qout)
+void tsg_model_rigid_motion(const tsg_model *m, const double *q, double theta, double tx, double ty,
+                            double *qout)
 {
     double c = cos(theta), s = sin(theta);
     size_t j;

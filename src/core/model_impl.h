@@ -37,20 +37,20 @@ typedef struct {
 } tsg_node_load;
 
 struct tsg_model {
-    size_t n;           /* struts (rigid) */
-    double *length;     /* n strut lengths */
-    unsigned *fixed;    /* n masks of TSG_FIX_* */
-    double *lo, *hi;    /* 4n bounds (slots), -inf / +inf by default */
+    size_t n;        /* struts (rigid) */
+    double *length;  /* n strut lengths */
+    unsigned *fixed; /* n masks of TSG_FIX_* */
+    double *lo, *hi; /* 4n bounds (slots), -inf / +inf by default */
     tsg_tie *ties;
     size_t nties, cap_ties;
     tsg_load *loads;
     size_t nloads, cap_loads;
-    size_t nturning;    /* loads of kind TSG_LOAD_TURNING */
-    tsg_prism prism;    /* valid if has_prism */
+    size_t nturning; /* loads of kind TSG_LOAD_TURNING */
+    tsg_prism prism; /* valid if has_prism */
     int has_prism;
     /* nodes and members (every model: a thesis model has base node 2j with a
        z-support and top node 2j + 1; x0 is then unused) */
-    int general;        /* built by tsg_model_new(): nodes and members */
+    int general; /* built by tsg_model_new(): nodes and members */
     size_t nnodes, cap_nodes, cap_struts;
     double *x0;         /* 3 per node: the start positions */
     unsigned *support;  /* per node, TSG_SUPPORT_* */
@@ -60,9 +60,9 @@ struct tsg_model {
     size_t nnode_loads, cap_node_loads;
     /* built by tsg_model_finalise() (finalised = 1); any change clears it */
     int finalised;
-    tsg_body *bodies;   /* struts 0..n-1 are bodies 0..n-1, node bodies follow */
+    tsg_body *bodies; /* struts 0..n-1 are bodies 0..n-1, node bodies follow */
     size_t nbodies, nq;
-    size_t *node_body;  /* per node, the body that owns it */
+    size_t *node_body;       /* per node, the body that owns it */
     unsigned char *node_tip; /* 1 if it is that body's tip */
     tsg_eqc *eqc;
     size_t neqc, neq;   /* records, equations */
@@ -88,16 +88,16 @@ static inline int tsg_model_coord_free(const tsg_model *m, size_t i)
    (the gauge that fixes the rigid motions, tsg_rigid_gauge; NULL when
    nheld is 0).  mask (4n flags) and list (their indices, increasing) each
    receive them unless NULL.  Returns their number. */
-size_t tsg_model_active(const tsg_model *m, const size_t *held, size_t nheld,
-                        unsigned char *mask, size_t *list);
+size_t tsg_model_active(const tsg_model *m, const size_t *held, size_t nheld, unsigned char *mask,
+                        size_t *list);
 
 /* The largest |v_i| over the free coordinates of v (4n numbers; NaNs are
    passed over, as fmax does). */
 double tsg_model_free_max(const tsg_model *m, const double *v);
 
 /* The point of strut `strut` at its end `end` (p[3], output). */
-void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut,
-                         tsg_end end, double p[3]);
+void tsg_model_end_point(const tsg_model *m, const double *q, size_t strut, tsg_end end,
+                         double p[3]);
 
 /* Grows the array *p of *cap items of `size` bytes to hold `need`
    (doubling); 0 if out of memory (then *p is unchanged). */

@@ -48,8 +48,7 @@ tsg_status tsg_model_add_node(tsg_model *m, const double x[3], size_t *index)
     return TSG_OK;
 }
 
-tsg_status tsg_model_add_strut_nodes(tsg_model *m, size_t i, size_t j, double length,
-                                     size_t *index)
+tsg_status tsg_model_add_strut_nodes(tsg_model *m, size_t i, size_t j, double length, size_t *index)
 {
     size_t cap;
     if (!m || !m->general || !isfinite(length) || length < 0)
@@ -113,14 +112,13 @@ tsg_status tsg_model_append_tie(tsg_model *m, const tsg_tie *t, size_t i, size_t
     return TSG_OK;
 }
 
-tsg_status tsg_model_add_tie_nodes(tsg_model *m, size_t i, size_t j, double k,
-                                   double free_length, tsg_tie_kind kind, const char *name,
-                                   size_t *index)
+tsg_status tsg_model_add_tie_nodes(tsg_model *m, size_t i, size_t j, double k, double free_length,
+                                   tsg_tie_kind kind, const char *name, size_t *index)
 {
     tsg_tie t;
     tsg_status st;
-    if (!m || !m->general || !isfinite(k) || k <= 0 || !isfinite(free_length) ||
-        free_length < 0 || (kind != TSG_TIE_SPRING && kind != TSG_TIE_CABLE))
+    if (!m || !m->general || !isfinite(k) || k <= 0 || !isfinite(free_length) || free_length < 0 ||
+        (kind != TSG_TIE_SPRING && kind != TSG_TIE_CABLE))
         return TSG_EINVAL;
     memset(&t, 0, sizeof t);
     if (name)
@@ -211,8 +209,8 @@ static tsg_status check_members(tsg_model *m, char *msg, size_t len)
     const size_t nn = m->nnodes;
     size_t j, i;
     if (m->bad_support)
-        return fail(msg, len, m, "support on node %zu: no such node (%zu nodes)",
-                    m->bad_support, nn);
+        return fail(msg, len, m, "support on node %zu: no such node (%zu nodes)", m->bad_support,
+                    nn);
     for (j = 0; j < m->n; j++) {
         const size_t a = m->strut_node[2 * j], b = m->strut_node[2 * j + 1];
         if (a >= nn || b >= nn)
@@ -222,8 +220,8 @@ static tsg_status check_members(tsg_model *m, char *msg, size_t len)
             return fail(msg, len, m, "strut %zu: joins node %zu to itself", j + 1, a + 1);
         if ((m->support[a] & TSG_SUPPORT_ALL) == TSG_SUPPORT_ALL &&
             (m->support[b] & TSG_SUPPORT_ALL) == TSG_SUPPORT_ALL)
-            return fail(msg, len, m, "strut %zu: both its nodes %zu and %zu fully supported",
-                        j + 1, a + 1, b + 1);
+            return fail(msg, len, m, "strut %zu: both its nodes %zu and %zu fully supported", j + 1,
+                        a + 1, b + 1);
         if (m->general && m->length[j] == 0) {
             const double *p = m->x0 + 3 * a, *r = m->x0 + 3 * b;
             m->length[j] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
@@ -268,8 +266,7 @@ static tsg_status build_bodies(tsg_model *m)
            first; the other one if that one is taken and the other not */
         if (!(sa & TSG_SUPPORT_Z) && (st & TSG_SUPPORT_Z))
             t = na, na = nt, nt = t;
-        else if (!((sa & TSG_SUPPORT_Z) && !(st & TSG_SUPPORT_Z)) &&
-                 popcount3(st) > popcount3(sa))
+        else if (!((sa & TSG_SUPPORT_Z) && !(st & TSG_SUPPORT_Z)) && popcount3(st) > popcount3(sa))
             t = na, na = nt, nt = t;
         if (m->node_body[na] != (size_t)-1 && m->node_body[nt] == (size_t)-1)
             t = na, na = nt, nt = t;
@@ -422,11 +419,26 @@ tsg_status tsg_model_finalise(tsg_model *m, char *msg, size_t len)
     return TSG_OK;
 }
 
-int tsg_model_is_general(const tsg_model *m) { return m->general; }
-size_t tsg_model_nnodes(const tsg_model *m) { return m->nnodes; }
-const double *tsg_model_node(const tsg_model *m, size_t i) { return m->x0 + 3 * i; }
-unsigned tsg_model_supported(const tsg_model *m, size_t i) { return m->support[i]; }
-size_t tsg_model_nnode_loads(const tsg_model *m) { return m->nnode_loads; }
+int tsg_model_is_general(const tsg_model *m)
+{
+    return m->general;
+}
+size_t tsg_model_nnodes(const tsg_model *m)
+{
+    return m->nnodes;
+}
+const double *tsg_model_node(const tsg_model *m, size_t i)
+{
+    return m->x0 + 3 * i;
+}
+unsigned tsg_model_supported(const tsg_model *m, size_t i)
+{
+    return m->support[i];
+}
+size_t tsg_model_nnode_loads(const tsg_model *m)
+{
+    return m->nnode_loads;
+}
 
 void tsg_model_strut_nodes(const tsg_model *m, size_t j, size_t nodes[2])
 {
@@ -446,9 +458,18 @@ void tsg_model_node_load(const tsg_model *m, size_t i, size_t *node, double forc
         memcpy(force, m->node_loads[i].force, 3 * sizeof *force);
 }
 
-size_t tsg_model_nq(const tsg_model *m) { return m->general ? m->nq : TSG_QPS * m->n; }
-size_t tsg_model_nbodies(const tsg_model *m) { return m->general ? m->nbodies : m->n; }
-size_t tsg_model_neq(const tsg_model *m) { return m->general ? m->neq : 0; }
+size_t tsg_model_nq(const tsg_model *m)
+{
+    return m->general ? m->nq : TSG_QPS * m->n;
+}
+size_t tsg_model_nbodies(const tsg_model *m)
+{
+    return m->general ? m->nbodies : m->n;
+}
+size_t tsg_model_neq(const tsg_model *m)
+{
+    return m->general ? m->neq : 0;
+}
 
 void tsg_model_body(const tsg_model *m, size_t b, size_t *offset, size_t *ncoords, int *strut,
                     size_t *node)

@@ -17,13 +17,34 @@
 
 /* Shorthands for the rows: a real in (0, 1), > 0, >= 0 (infinity included),
    [0, 1); an integer >= 1; a flag; a bit of an unsigned field. */
-#define UNIT(f, d) { #f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, 1, 1, 1, 1 }
-#define POSITIVE(f, d) { #f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, HUGE_VAL, 1, 1, 1 }
-#define NONNEG(f, d) { #f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, HUGE_VAL, 0, 0, 1 }
-#define UNIT0(f, d) { #f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, 1, 0, 1, 1 }
-#define COUNT(f, d) { #f, TSG_OPT_INT, offsetof(tsg_options, f), 0, d, 1, INTMAX, 0, 0, 1 }
-#define FLAG(f, d) { #f, TSG_OPT_FLAG, offsetof(tsg_options, f), 0, d, 0, 1, 0, 0, 1 }
-#define BIT(key, f, b, d) { key, TSG_OPT_BIT, offsetof(tsg_options, f), b, d, 0, 1, 0, 0, 1 }
+#define UNIT(f, d)                                                                                 \
+    {                                                                                              \
+#f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, 1, 1, 1, 1                            \
+    }
+#define POSITIVE(f, d)                                                                             \
+    {                                                                                              \
+#f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, HUGE_VAL, 1, 1, 1                     \
+    }
+#define NONNEG(f, d)                                                                               \
+    {                                                                                              \
+#f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, HUGE_VAL, 0, 0, 1                     \
+    }
+#define UNIT0(f, d)                                                                                \
+    {                                                                                              \
+#f, TSG_OPT_REAL, offsetof(tsg_options, f), 0, d, 0, 1, 0, 1, 1                            \
+    }
+#define COUNT(f, d)                                                                                \
+    {                                                                                              \
+#f, TSG_OPT_INT, offsetof(tsg_options, f), 0, d, 1, INTMAX, 0, 0, 1                        \
+    }
+#define FLAG(f, d)                                                                                 \
+    {                                                                                              \
+#f, TSG_OPT_FLAG, offsetof(tsg_options, f), 0, d, 0, 1, 0, 0, 1                            \
+    }
+#define BIT(key, f, b, d)                                                                          \
+    {                                                                                              \
+        key, TSG_OPT_BIT, offsetof(tsg_options, f), b, d, 0, 1, 0, 0, 1                            \
+    }
 
 /* Every field of tsg_options, in the order of docs/solver.md's table.
    Relative tolerances and line-search factors lie in (0, 1), step limits
@@ -31,8 +52,8 @@
 const tsg_option_spec tsg_option_table[] = {
     { "method", TSG_OPT_METHOD, offsetof(tsg_options, method), 0, TSG_METHOD_NEWTON, 0,
       TSG_METHOD_IPOPT, 0, 0, 1 },
-    { "predictor", TSG_OPT_PREDICTOR, offsetof(tsg_options, predictor), 0,
-      TSG_PREDICT_QUADRATIC, 0, TSG_PREDICT_QUADRATIC, 0, 0, 1 },
+    { "predictor", TSG_OPT_PREDICTOR, offsetof(tsg_options, predictor), 0, TSG_PREDICT_QUADRATIC, 0,
+      TSG_PREDICT_QUADRATIC, 0, 0, 1 },
     UNIT(ftol, 1e-12),
     COUNT(max_iter, 100),
     UNIT(ls_armijo, 1e-4),
@@ -60,8 +81,8 @@ const tsg_option_spec tsg_option_table[] = {
     POSITIVE(polish_radius, 1e-4),
     UNIT(event_tol, 1e-10),
     UNIT0(contact_radius, 0.01),
-    { "output", TSG_OPT_OUTPUT, offsetof(tsg_options, output), 0, TSG_OUTPUT_ALL, 0,
-      TSG_OUTPUT_ALL, 0, 0, 0 },
+    { "output", TSG_OPT_OUTPUT, offsetof(tsg_options, output), 0, TSG_OUTPUT_ALL, 0, TSG_OUTPUT_ALL,
+      0, 0, 0 },
 };
 const size_t tsg_option_count = sizeof tsg_option_table / sizeof tsg_option_table[0];
 
@@ -70,10 +91,14 @@ const size_t tsg_option_count = sizeof tsg_option_table / sizeof tsg_option_tabl
    (PATH_MAX_POINTS), and stop, progress and their arguments default to
    NULL. */
 #define PATH_MAX_POINTS 2000
-#define P_REAL(f, d, lo, hi, lo_open, hi_open)                                               \
-    { #f, TSG_OPT_REAL, offsetof(tsg_path_options, f), 0, d, lo, hi, lo_open, hi_open, 0 }
-#define P_INT(f, d, lo, hi)                                                                   \
-    { #f, TSG_OPT_INT, offsetof(tsg_path_options, f), 0, d, lo, hi, 0, 0, 0 }
+#define P_REAL(f, d, lo, hi, lo_open, hi_open)                                                     \
+    {                                                                                              \
+#f, TSG_OPT_REAL, offsetof(tsg_path_options, f), 0, d, lo, hi, lo_open, hi_open, 0         \
+    }
+#define P_INT(f, d, lo, hi)                                                                        \
+    {                                                                                              \
+#f, TSG_OPT_INT, offsetof(tsg_path_options, f), 0, d, lo, hi, 0, 0, 0                      \
+    }
 static const tsg_option_spec path_table[] = {
     P_REAL(lambda_end, 1, 0, HUGE_VAL, 1, 1),
     P_REAL(h_start, 0.05, 0, HUGE_VAL, 1, 1),
@@ -202,12 +227,12 @@ static tsg_status check_table(const tsg_option_spec *table, size_t n, const void
             /* the bits of one field are consecutive rows: the field is
                checked at its last, against all of them */
             bits |= o->bit;
-            if (i + 1 < n && table[i + 1].type == TSG_OPT_BIT &&
-                table[i + 1].offset == o->offset)
+            if (i + 1 < n && table[i + 1].type == TSG_OPT_BIT && table[i + 1].offset == o->offset)
                 continue;
             if (*(const unsigned *)(const void *)f & ~bits) {
-                tsg_say(msg, len, "%s constraints: bits 0x%x set, of which only 0x%x "
-                                  "(TSG_CON_TENSION, TSG_CON_GROUND) are known",
+                tsg_say(msg, len,
+                        "%s constraints: bits 0x%x set, of which only 0x%x "
+                        "(TSG_CON_TENSION, TSG_CON_GROUND) are known",
                         what, *(const unsigned *)(const void *)f, bits);
                 return TSG_EINVAL;
             }
@@ -217,8 +242,9 @@ static tsg_status check_table(const tsg_option_spec *table, size_t n, const void
         case TSG_OPT_PREDICTOR: x = (double)*(const tsg_predictor *)(const void *)f; break;
         case TSG_OPT_OUTPUT:
             if (*(const unsigned *)(const void *)f & ~(unsigned)TSG_OUTPUT_ALL) {
-                tsg_say(msg, len, "%s output: bits 0x%x set, of which only 0x%x are known "
-                                  "(TSG_OUTPUT_*)",
+                tsg_say(msg, len,
+                        "%s output: bits 0x%x set, of which only 0x%x are known "
+                        "(TSG_OUTPUT_*)",
                         what, *(const unsigned *)(const void *)f, (unsigned)TSG_OUTPUT_ALL);
                 return TSG_EINVAL;
             }
@@ -234,11 +260,13 @@ static tsg_status check_table(const tsg_option_spec *table, size_t n, const void
             continue;
         snprintf(got, sizeof got, "%.17g", x);
         if (o->type == TSG_OPT_METHOD)
-            tsg_say(msg, len, "%s method: %s is no method (0 to %d: %s)", what, got,
-                    (int)o->max, tsg_method_list());
+            tsg_say(msg, len, "%s method: %s is no method (0 to %d: %s)", what, got, (int)o->max,
+                    tsg_method_list());
         else if (o->type == TSG_OPT_PREDICTOR)
-            tsg_say(msg, len, "%s predictor: %s is no predictor (0 secant, 1 none, "
-                              "2 quadratic)", what, got);
+            tsg_say(msg, len,
+                    "%s predictor: %s is no predictor (0 secant, 1 none, "
+                    "2 quadratic)",
+                    what, got);
         else if (o->type == TSG_OPT_FLAG)
             tsg_say(msg, len, "%s %s: expected 0 or 1, got %s", what, o->name, got);
         else {

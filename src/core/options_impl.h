@@ -22,14 +22,14 @@ typedef enum {
 } tsg_opt_type;
 
 typedef struct {
-    const char *name;   /* the field of tsg_options, and the key of "solver" */
+    const char *name; /* the field of tsg_options, and the key of "solver" */
     tsg_opt_type type;
-    size_t offset;      /* of the field in tsg_options */
-    unsigned bit;       /* TSG_OPT_BIT: its bit */
-    double def;         /* the default (flags and bits 0 or 1, enums their value) */
-    double min, max;    /* the range (REAL, INT) */
+    size_t offset;   /* of the field in tsg_options */
+    unsigned bit;    /* TSG_OPT_BIT: its bit */
+    double def;      /* the default (flags and bits 0 or 1, enums their value) */
+    double min, max; /* the range (REAL, INT) */
     int min_open, max_open;
-    int in_solver;      /* 1: a key of the problem file's "solver" */
+    int in_solver; /* 1: a key of the problem file's "solver" */
 } tsg_option_spec;
 
 extern const tsg_option_spec tsg_option_table[];

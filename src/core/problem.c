@@ -38,13 +38,34 @@ void tsg_problem_free(tsg_problem *p)
     free(p);
 }
 
-tsg_model *tsg_problem_model(tsg_problem *p) { return p->model; }
-const tsg_model *tsg_problem_model_const(const tsg_problem *p) { return p->model; }
-tsg_options *tsg_problem_options(tsg_problem *p) { return &p->options; }
-const tsg_options *tsg_problem_options_const(const tsg_problem *p) { return &p->options; }
-size_t tsg_problem_steps(const tsg_problem *p) { return p->steps; }
-tsg_start_kind tsg_problem_start_kind(const tsg_problem *p) { return p->start; }
-const char *tsg_problem_source(const tsg_problem *p) { return p->source; }
+tsg_model *tsg_problem_model(tsg_problem *p)
+{
+    return p->model;
+}
+const tsg_model *tsg_problem_model_const(const tsg_problem *p)
+{
+    return p->model;
+}
+tsg_options *tsg_problem_options(tsg_problem *p)
+{
+    return &p->options;
+}
+const tsg_options *tsg_problem_options_const(const tsg_problem *p)
+{
+    return &p->options;
+}
+size_t tsg_problem_steps(const tsg_problem *p)
+{
+    return p->steps;
+}
+tsg_start_kind tsg_problem_start_kind(const tsg_problem *p)
+{
+    return p->start;
+}
+const char *tsg_problem_source(const tsg_problem *p)
+{
+    return p->source;
+}
 
 tsg_status tsg_problem_set_steps(tsg_problem *p, size_t steps)
 {
@@ -123,8 +144,8 @@ tsg_status tsg_problem_start_tops(tsg_problem *p, const double *tops, const doub
         }
         q[TSG_QPS * j + TSG_Q_A] = b[2 * j];
         q[TSG_QPS * j + TSG_Q_B] = b[2 * j + 1];
-        tsg_inverse_kinematics(b[2 * j], b[2 * j + 1], t + 3 * j,
-                               &q[TSG_QPS * j + TSG_Q_EPS], &q[TSG_QPS * j + TSG_Q_BETA]);
+        tsg_inverse_kinematics(b[2 * j], b[2 * j + 1], t + 3 * j, &q[TSG_QPS * j + TSG_Q_EPS],
+                               &q[TSG_QPS * j + TSG_Q_BETA]);
     }
     free(p->tops), free(p->bases), free(p->q0);
     p->tops = t, p->bases = b, p->q0 = q;
@@ -158,10 +179,12 @@ tsg_status tsg_problem_set_description(tsg_problem *p, const char *description)
     return set_text(&p->description, description);
 }
 
-const char *tsg_problem_description(const tsg_problem *p) { return p->description; }
+const char *tsg_problem_description(const tsg_problem *p)
+{
+    return p->description;
+}
 
-tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg,
-                                   size_t msglen)
+tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg, size_t msglen)
 {
     const tsg_model *m = p->model;
     const size_t n = tsg_model_nbodies(m), nt = tsg_model_nties(m);
@@ -173,9 +196,10 @@ tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *
     for (i = 0; i < nt; i++)
         if (!(w[i] > 0)) {
             const tsg_tie *t = tsg_model_tie(m, i);
-            tsg_say(msg, msglen, "the start state is outside the model: tie %s (%c%zu-%c%zu) "
-                                 "has length %g there (its ends coincide), so its direction "
-                                 "and the residuals of eqs. 3.43-3.46 are undefined",
+            tsg_say(msg, msglen,
+                    "the start state is outside the model: tie %s (%c%zu-%c%zu) "
+                    "has length %g there (its ends coincide), so its direction "
+                    "and the residuals of eqs. 3.43-3.46 are undefined",
                     t->name, t->end1 == TSG_TOP ? 'A' : 'E', t->strut1 + 1,
                     t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1, w[i]);
             free(w);
@@ -185,9 +209,11 @@ tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *
         for (i = 0; i < TSG_LV * n; i++)
             if (!isfinite(w[i])) {
                 const size_t c = i % TSG_LV;
-                tsg_say(msg, msglen, "the loads on strut %zu overflow double precision: at load "
-                                     "factor 1 %s is beyond 1.8e308", i / TSG_LV + 1,
-                        c < TSG_LV_G    ? "the sum of its forces"
+                tsg_say(msg, msglen,
+                        "the loads on strut %zu overflow double precision: at load "
+                        "factor 1 %s is beyond 1.8e308",
+                        i / TSG_LV + 1,
+                        c < TSG_LV_G      ? "the sum of its forces"
                         : c < TSG_LV_MEPS ? "the sum of its forces times their distances from "
                                             "the base"
                                           : "a generalized moment");

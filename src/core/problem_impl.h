@@ -9,9 +9,9 @@ struct tsg_problem {
     tsg_model *model;
     size_t steps;
     tsg_start_kind start;
-    double *q0;     /* TSG_START_Q / TSG_START_TOPS: 4n start coordinates */
-    double *tops;   /* TSG_START_TOPS: 3n */
-    double *bases;  /* TSG_START_TOPS: 2n */
+    double *q0;    /* TSG_START_Q / TSG_START_TOPS: 4n start coordinates */
+    double *tops;  /* TSG_START_TOPS: 3n */
+    double *bases; /* TSG_START_TOPS: 2n */
     char *source;
     char *description;
     tsg_options options;
@@ -23,7 +23,6 @@ struct tsg_problem {
    and the loads at load factor 1 finite in double precision (a force times
    its lever beyond 1.8e308 overflows).  TSG_OK, TSG_ENOMEM, or TSG_EINVAL
    with the message naming the tie or saying that the loads overflow. */
-tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg,
-                                   size_t msglen);
+tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg, size_t msglen);
 
 #endif /* TSG_PROBLEM_IMPL_H */

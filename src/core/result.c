@@ -254,32 +254,62 @@ tsg_status tsg_result_finish_state(tsg_result *r, tsg_state_callback on_state, v
     return on_state ? on_state(r, i, user) : TSG_OK;
 }
 
-tsg_status tsg_result_status(const tsg_result *r) { return r->status; }
+tsg_status tsg_result_status(const tsg_result *r)
+{
+    return r->status;
+}
 const char *tsg_result_message(const tsg_result *r)
 {
     return r->message[0] ? r->message : tsg_strerror(r->status);
 }
-size_t tsg_result_nsteps(const tsg_result *r) { return r->nsteps; }
-size_t tsg_result_load_steps(const tsg_result *r) { return r->load_steps; }
+size_t tsg_result_nsteps(const tsg_result *r)
+{
+    return r->nsteps;
+}
+size_t tsg_result_load_steps(const tsg_result *r)
+{
+    return r->load_steps;
+}
 const tsg_step *tsg_result_step(const tsg_result *r, size_t i)
 {
     return slot_of(r, i);
 }
-int tsg_result_streamed(const tsg_result *r) { return r->streamed; }
+int tsg_result_streamed(const tsg_result *r)
+{
+    return r->streamed;
+}
 size_t tsg_result_first_slack(const tsg_result *r)
 {
     return r->first_slack == SIZE_MAX ? r->nsteps : r->first_slack;
 }
-long tsg_result_iterations(const tsg_result *r) { return r->iterations; }
-size_t tsg_result_nchanges(const tsg_result *r) { return r->nchanges; }
+long tsg_result_iterations(const tsg_result *r)
+{
+    return r->iterations;
+}
+size_t tsg_result_nchanges(const tsg_result *r)
+{
+    return r->nchanges;
+}
 const tsg_stab_change *tsg_result_change(const tsg_result *r, size_t k)
 {
     return k < r->nchanges ? &r->changes[k] : NULL;
 }
-const tsg_model *tsg_result_model(const tsg_result *r) { return r->model; }
-tsg_method tsg_result_method(const tsg_result *r) { return r->method; }
-unsigned tsg_result_rigid_mask(const tsg_result *r) { return r->rigid_mask; }
-size_t tsg_result_ngauge(const tsg_result *r) { return r->ngauge; }
+const tsg_model *tsg_result_model(const tsg_result *r)
+{
+    return r->model;
+}
+tsg_method tsg_result_method(const tsg_result *r)
+{
+    return r->method;
+}
+unsigned tsg_result_rigid_mask(const tsg_result *r)
+{
+    return r->rigid_mask;
+}
+size_t tsg_result_ngauge(const tsg_result *r)
+{
+    return r->ngauge;
+}
 size_t tsg_result_gauge(const tsg_result *r, size_t i)
 {
     return i < r->ngauge ? r->gauge[i] : SIZE_MAX;

@@ -11,16 +11,16 @@
 #define TSG_RESULT_WINDOW 4
 
 struct tsg_result {
-    tsg_model *model;       /* a copy of the problem's model, owned */
+    tsg_model *model; /* a copy of the problem's model, owned */
     tsg_method method;
     tsg_status status;
     char message[512];
     tsg_step *steps;
     size_t nsteps, cap;
     unsigned rigid_mask;
-    size_t gauge[6];        /* thesis models up to 3, general ones up to 6 */
+    size_t gauge[6]; /* thesis models up to 3, general ones up to 6 */
     size_t ngauge;
-    size_t ngauge_modes;    /* a general model's gauge modes (tsg_rigid_info) */
+    size_t ngauge_modes; /* a general model's gauge modes (tsg_rigid_info) */
     double gauge_modes[36], gauge_centre[3];
     int has_yin;
     double yin[4];
@@ -35,10 +35,10 @@ struct tsg_result {
        the last two and the first slack one are not */
     int streamed;
     size_t held[TSG_RESULT_WINDOW];
-    size_t load_steps;      /* the problem's steps N */
+    size_t load_steps; /* the problem's steps N */
     /* what every state leaves behind, kept when it is released */
-    size_t first_slack;     /* the first state with a slack tie; SIZE_MAX: none */
-    long iterations;        /* of every state */
+    size_t first_slack; /* the first state with a slack tie; SIZE_MAX: none */
+    long iterations;    /* of every state */
     tsg_stab_change *changes;
     size_t nchanges, capchanges;
 };

@@ -125,8 +125,8 @@ void tsg_ldlt_pivots(const double *a, size_t n, tsg_ldlt_piv piv, double *d)
     }
 }
 
-int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond,
-                                double *a, tsg_ldlt_piv piv, double *d)
+int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond, double *a,
+                                tsg_ldlt_piv piv, double *d)
 {
     double big = 0, rho = 0;
     size_t i;

@@ -28,7 +28,7 @@ static inline double tsg_max(double a, double b)
    block of D that starts at k (1 or 2; 0 for the second row of a 2x2
    block). */
 typedef struct {
-    size_t *swap; /* n */
+    size_t *swap;       /* n */
     unsigned char *blk; /* n */
 } tsg_ldlt_piv;
 
@@ -51,8 +51,8 @@ void tsg_ldlt_pivots(const double *a, size_t n, tsg_ldlt_piv piv, double *d);
    entry (Levenberg on the first nplus unknowns, and on the others with the
    other sign: the regularisation of a KKT matrix).  Returns 0, or -1 if A0
    is zero or not finite, or singular even so. */
-int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond,
-                                double *a, tsg_ldlt_piv piv, double *d);
+int tsg_ldlt_factor_regularised(const double *a0, size_t n, size_t nplus, double rcond, double *a,
+                                tsg_ldlt_piv piv, double *d);
 
 /* Solves A x = b in place (b, length n) from the factors; returns 0, or -1 if
    a block of D is exactly singular. */

@@ -53,8 +53,7 @@ int tsg_qr(double *t, size_t m, size_t k, double *tau, double *q, double *r)
     gsl_vector_view tv = gsl_vector_view_array(tau, m < k ? m : k);
     gsl_ready();
     return gsl_linalg_QR_decomp(&T.matrix, &tv.vector) == GSL_SUCCESS &&
-                   gsl_linalg_QR_unpack(&T.matrix, &tv.vector, &Q.matrix, &R.matrix) ==
-                       GSL_SUCCESS
+                   gsl_linalg_QR_unpack(&T.matrix, &tv.vector, &Q.matrix, &R.matrix) == GSL_SUCCESS
                ? 0
                : -1;
 }
@@ -66,8 +65,7 @@ int tsg_svd(double *a, size_t m, size_t n, double *v, double *s, double *work)
     gsl_vector_view S = gsl_vector_view_array(s, n);
     gsl_vector_view W = gsl_vector_view_array(work, n);
     gsl_ready();
-    return gsl_linalg_SV_decomp(&U.matrix, &V.matrix, &S.vector, &W.vector) == GSL_SUCCESS ? 0
-                                                                                          : -1;
+    return gsl_linalg_SV_decomp(&U.matrix, &V.matrix, &S.vector, &W.vector) == GSL_SUCCESS ? 0 : -1;
 }
 
 struct tsg_eigen_ws {

@@ -16,9 +16,9 @@
 
 typedef size_t fortran_len; /* gfortran >= 8: the hidden length is a size_t */
 
-void dgesdd_(const char *jobz, const int *m, const int *n, double *a, const int *lda,
-             double *s, double *u, const int *ldu, double *vt, const int *ldvt,
-             double *work, const int *lwork, int *iwork, int *info, fortran_len ljobz);
+void dgesdd_(const char *jobz, const int *m, const int *n, double *a, const int *lda, double *s,
+             double *u, const int *ldu, double *vt, const int *ldvt, double *work, const int *lwork,
+             int *iwork, int *info, fortran_len ljobz);
 void dgebrd_(const int *m, const int *n, double *a, const int *lda, double *d, double *e,
              double *tauq, double *taup, double *work, const int *lwork, int *info);
 void dbdsdc_(const char *uplo, const char *compq, const int *n, double *d, double *e, double *u,
@@ -28,12 +28,11 @@ void dormbr_(const char *vect, const char *side, const char *trans, const int *m
              const int *k, const double *a, const int *lda, const double *tau, double *c,
              const int *ldc, double *work, const int *lwork, int *info, fortran_len lvect,
              fortran_len lside, fortran_len ltrans);
-void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
-            double *w, double *work, const int *lwork, int *info, fortran_len ljobz,
-            fortran_len luplo);
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w,
+            double *work, const int *lwork, int *info, fortran_len ljobz, fortran_len luplo);
 void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
-            const int *lda, double *b, const int *ldb, double *w, double *work,
-            const int *lwork, int *info, fortran_len ljobz, fortran_len luplo);
+            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
+            int *info, fortran_len ljobz, fortran_len luplo);
 
 /* A size LAPACK's int can hold (with m * n below SIZE_MAX). */
 static int fits(size_t m, size_t n)
@@ -47,8 +46,8 @@ static int query_size(double w)
     return w < INT_MAX - 1 ? (int)w + 1 : INT_MAX;
 }
 
-size_t tsg_svd_rank(const double *s, size_t k, size_t m, size_t n, double smax,
-                    double rank_eps, double *tol)
+size_t tsg_svd_rank(const double *s, size_t k, size_t m, size_t n, double smax, double rank_eps,
+                    double *tol)
 {
     double t = rank_eps * (double)(m > n ? m : n) * DBL_EPSILON * smax;
     size_t r = 0;

@@ -46,7 +46,7 @@ tsg_status tsg_lapack_sygv(size_t n, double *a, double *b, double *w);
    above rank_eps * max(m, n) * DBL_EPSILON * smax (smax: the largest
    singular value that sets the scale, usually s[0]); *tol (may be NULL)
    receives the threshold. */
-size_t tsg_svd_rank(const double *s, size_t k, size_t m, size_t n, double smax,
-                    double rank_eps, double *tol);
+size_t tsg_svd_rank(const double *s, size_t k, size_t m, size_t n, double smax, double rank_eps,
+                    double *tol);
 
 #endif /* TSG_LAPACK_H */

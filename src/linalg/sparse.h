@@ -87,7 +87,6 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x);
    (Sylvester's law); the zero count is a pivot test, not an eigenvalue
    test.  Meaningless after a factorisation that met an exactly zero pivot
    (*pmin = 0 there). */
-void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
-                        size_t *zero);
+void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg, size_t *zero);
 
 #endif /* TSG_SPARSE_H */

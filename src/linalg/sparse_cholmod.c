@@ -78,13 +78,13 @@ struct tsg_sparse_factor {
     cholmod_common c;
     int started;
     size_t nq;
-    int *perm;             /* nq: row k of P A P^T is row perm[k] of A */
-    int *map;              /* nnz: where entry k of h's lower triangle goes in A */
-    cholmod_sparse *A;     /* P A P^T, upper triangle */
-    cholmod_factor *L;     /* symbolic, then numeric LDL^T of P A P^T */
+    int *perm;                    /* nq: row k of P A P^T is row perm[k] of A */
+    int *map;                     /* nnz: where entry k of h's lower triangle goes in A */
+    cholmod_sparse *A;            /* P A P^T, upper triangle */
+    cholmod_factor *L;            /* symbolic, then numeric LDL^T of P A P^T */
     cholmod_dense *B, *X, *Y, *E; /* right-hand side, solution, workspaces */
-    unsigned char *active; /* nq: the mask of the last factorisation */
-    int zero_pivot;        /* the last factorisation met D(k,k) = 0 */
+    unsigned char *active;        /* nq: the mask of the last factorisation */
+    int zero_pivot;               /* the last factorisation met D(k,k) = 0 */
 };
 
 void tsg_sparse_factor_free(tsg_sparse_factor *f)
@@ -110,8 +110,8 @@ void tsg_sparse_factor_free(tsg_sparse_factor *f)
    elimination tree) into f->perm. */
 static int find_ordering(tsg_sparse_factor *f, const tsg_sparse_matrix *h)
 {
-    cholmod_sparse *A = cholmod_allocate_sparse(h->n, h->n, h->nnz, 1, 1, -1, CHOLMOD_PATTERN,
-                                                &f->c);
+    cholmod_sparse *A =
+        cholmod_allocate_sparse(h->n, h->n, h->nnz, 1, 1, -1, CHOLMOD_PATTERN, &f->c);
     cholmod_factor *L;
     if (!A)
         return 0;
@@ -317,8 +317,7 @@ tsg_status tsg_sparse_solve(tsg_sparse_factor *f, const double *b, double *x)
     return TSG_OK;
 }
 
-void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg,
-                        size_t *zero)
+void tsg_sparse_inertia(const tsg_sparse_factor *f, double zero_tol, size_t *neg, size_t *zero)
 {
     const int *lp = f->L->p, *perm = f->perm;
     const double *lx = f->L->x;

@@ -120,10 +120,8 @@ static void segments(const tsg_model *m, const double *q, segment *sg)
         strut_ends(m, q, j, sg[j].p, sg[j].r);
     for (l = 0; l < nt; l++) {
         const tsg_tie *t = tsg_model_tie(m, l);
-        memcpy(sg[n + l].p, t->end1 == TSG_TOP ? sg[t->strut1].r : sg[t->strut1].p,
-               sizeof sg[0].p);
-        memcpy(sg[n + l].r, t->end2 == TSG_TOP ? sg[t->strut2].r : sg[t->strut2].p,
-               sizeof sg[0].r);
+        memcpy(sg[n + l].p, t->end1 == TSG_TOP ? sg[t->strut1].r : sg[t->strut1].p, sizeof sg[0].p);
+        memcpy(sg[n + l].r, t->end2 == TSG_TOP ? sg[t->strut2].r : sg[t->strut2].p, sizeof sg[0].r);
     }
 }
 
@@ -141,8 +139,8 @@ static void visit(const tsg_model *m, const segment *sg, size_t i, size_t j,
     } else if (j < n) {
         const tsg_tie *t = tsg_model_tie(m, i - n);
         if (j != t->strut1 && j != t->strut2) /* the struts the tie ends on */
-            keep(tsg_segment_distance(sg[i].p, sg[i].r, sg[j].p, sg[j].r, NULL, NULL), i - n,
-                 j, &rep->tie_distance, &rep->tie, &rep->tie_strut);
+            keep(tsg_segment_distance(sg[i].p, sg[i].r, sg[j].p, sg[j].r, NULL, NULL), i - n, j,
+                 &rep->tie_distance, &rep->tie, &rep->tie_strut);
     }
 }
 
@@ -196,12 +194,12 @@ static int grid_pairs(const tsg_model *m, const segment *sg, tsg_contact_report 
         if (!(h > 0) || !isfinite(lo[k]) || !isfinite(hi[k]) ||
             (hi[k] - lo[k] + c) / h >= (double)(1u << 20))
             return 0; /* cells numbered in 20 bits per axis */
-    /* the cells of segment i's grown box: [min - lo, max - lo + c] once
+            /* the cells of segment i's grown box: [min - lo, max - lo + c] once
        shifted by lo - c/2 */
-#define CELL_RANGE(i, k, c0, c1)                                                             \
-    do {                                                                                     \
-        c0 = (uint64_t)((fmin(sg[i].p[k], sg[i].r[k]) - lo[k]) / h);                         \
-        c1 = (uint64_t)((fmax(sg[i].p[k], sg[i].r[k]) - lo[k] + c) / h);                     \
+#define CELL_RANGE(i, k, c0, c1)                                                                   \
+    do {                                                                                           \
+        c0 = (uint64_t)((fmin(sg[i].p[k], sg[i].r[k]) - lo[k]) / h);                               \
+        c1 = (uint64_t)((fmax(sg[i].p[k], sg[i].r[k]) - lo[k] + c) / h);                           \
     } while (0)
     for (i = 0; i < ns; i++) {
         size_t cells = 1;

@@ -12,8 +12,7 @@
    tsg_energy() (18 doubles each). */
 #define TSG_ENERGY_STACK_STRUTS 64
 
-tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double *qref,
-                                 double *lv)
+tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double *qref, double *lv)
 {
     size_t i;
     if (m->general)
@@ -51,9 +50,8 @@ tsg_status tsg_model_load_vector(const tsg_model *m, double lambda, const double
 /* External work of strut j, eqs. 3.26-3.36: W = F.E + G.s + Me eps + Mb beta. */
 static double strut_work(const double *v, const double *qj, const strut_frame *f)
 {
-    return v[TSG_LV_F] * qj[TSG_Q_A] + v[TSG_LV_F + 1] * qj[TSG_Q_B] +
-           dot3(v + TSG_LV_G, f->s) + v[TSG_LV_MEPS] * qj[TSG_Q_EPS] +
-           v[TSG_LV_MBETA] * qj[TSG_Q_BETA];
+    return v[TSG_LV_F] * qj[TSG_Q_A] + v[TSG_LV_F + 1] * qj[TSG_Q_B] + dot3(v + TSG_LV_G, f->s) +
+           v[TSG_LV_MEPS] * qj[TSG_Q_EPS] + v[TSG_LV_MBETA] * qj[TSG_Q_BETA];
 }
 
 size_t tsg_energy_work_size(const tsg_model *m)
@@ -141,8 +139,7 @@ static void dense_finish(const hess_sink *sink)
     dense_mirror(sink->matrix, sink->nq);
 }
 
-static void dense_add_entries(const hess_sink *sink, size_t n, const size_t *idx,
-                              const double *H)
+static void dense_add_entries(const hess_sink *sink, size_t n, const size_t *idx, const double *H)
 {
     double *hess = sink->matrix;
     size_t a, b;
@@ -155,20 +152,20 @@ static void dense_add_entries(const hess_sink *sink, size_t n, const size_t *idx
 /* The dense sink of the row-major nq x nq matrix hess. */
 static hess_sink dense_sink(double *hess, size_t nq)
 {
-    hess_sink s = { dense_clear,  dense_sink_tie, dense_add_angles, dense_finish,
-                    hess,         nq,             dense_add_entries };
+    hess_sink s = { dense_clear, dense_sink_tie,   dense_add_angles, dense_finish, hess,
+                    nq,          dense_add_entries };
     return s;
 }
 
-tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q,
-                           double *work, double *pi, double *grad, double *hess)
+tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q, double *work,
+                           double *pi, double *grad, double *hess)
 {
     const hess_sink sink = dense_sink(hess, tsg_model_nq(m));
     return tsg_energy_eval(m, lv, q, (strut_frame *)work, pi, grad, hess ? &sink : NULL);
 }
 
-tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q,
-                           strut_frame *fr, double *pi, double *grad, const hess_sink *hess)
+tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q, strut_frame *fr,
+                           double *pi, double *grad, const hess_sink *hess)
 {
     const size_t n = m->n, nq = TSG_QPS * n;
     double V = 0, W = 0;
@@ -260,8 +257,8 @@ tsg_status tsg_constraints(const tsg_model *m, unsigned flags, const double *q, 
         }
     if (flags & TSG_CON_GROUND)
         for (i = 0; i < m->n; i++) /* A_z of eq. 3.7 */
-            g[k++] = m->length[i] * cos(q[TSG_QPS * i + TSG_Q_EPS]) *
-                     cos(q[TSG_QPS * i + TSG_Q_BETA]);
+            g[k++] =
+                m->length[i] * cos(q[TSG_QPS * i + TSG_Q_EPS]) * cos(q[TSG_QPS * i + TSG_Q_BETA]);
     return TSG_OK;
 }
 
@@ -333,8 +330,8 @@ tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, cons
     return TSG_OK;
 }
 
-tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *q,
-                            double *vout, double *wout)
+tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *q, double *vout,
+                            double *wout)
 {
     double V = 0, W = 0;
     size_t i, j;
@@ -360,9 +357,7 @@ tsg_status tsg_energy_parts(const tsg_model *m, const double *lv, const double *
     return TSG_OK;
 }
 
-
-tsg_status tsg_equality_hessian(const tsg_model *m, const double *q, const double *mu,
-                                double *hess)
+tsg_status tsg_equality_hessian(const tsg_model *m, const double *q, const double *mu, double *hess)
 {
     const hess_sink sink = dense_sink(hess, tsg_model_nq(m));
     return tsg_equality_hessian_sink(m, q, mu, &sink);

@@ -41,13 +41,13 @@ static void body_frame(const tsg_model *m, const double *q, size_t b, strut_fram
    column per coordinate it depends on: the base's unit vectors (2 or 3),
    then, if c != 0, c R0 s_eps and c R0 s_beta (eqs. 2.40-2.42). */
 typedef struct {
-    int n;            /* columns */
-    int ang;          /* the eps column's place in idx, or -1 */
-    size_t idx[5];    /* their coordinates in q */
+    int n;         /* columns */
+    int ang;       /* the eps column's place in idx, or -1 */
+    size_t idx[5]; /* their coordinates in q */
     double D[5][3];
     double c;
     const strut_frame *f;
-    strut_frame fl;   /* the frame when no cache is given */
+    strut_frame fl; /* the frame when no cache is given */
     double p[3];
 } body_pt;
 
@@ -300,8 +300,8 @@ tsg_status tsg_equality(const tsg_model *m, const double *q, double *h)
     return TSG_OK;
 }
 
-size_t tsg_equality_gradient(const tsg_model *m, const double *q, size_t i,
-                             size_t idx[TSG_EQ_NNZ], double val[TSG_EQ_NNZ])
+size_t tsg_equality_gradient(const tsg_model *m, const double *q, size_t i, size_t idx[TSG_EQ_NNZ],
+                             double val[TSG_EQ_NNZ])
 {
     int c, side, a;
     size_t nnz = 0;

@@ -38,13 +38,13 @@ static inline double dot3(const double *x, const double *y)
    numbers q_a of the first end's strut (a = 0..3) then the second's
    (a = 4..7). */
 typedef struct {
-    size_t js[2];          /* the struts of the first and second end */
-    double cs[2];          /* distance of each end from its base (0 or Ls) */
+    size_t js[2]; /* the struts of the first and second end */
+    double cs[2]; /* distance of each end from its base (0 or Ls) */
     const strut_frame *f[2];
-    strut_frame fl[2];     /* frames when no cache is given */
-    double w;              /* length */
-    double u[3];           /* unit vector from the first end to the second */
-    double v[8];           /* dw/dq = u . dd/dq, d = r - p (r the second end) */
+    strut_frame fl[2]; /* frames when no cache is given */
+    double w;          /* length */
+    double u[3];       /* unit vector from the first end to the second */
+    double v[8];       /* dw/dq = u . dd/dq, d = r - p (r the second end) */
 } tie_geo;
 
 /* Fills *g for tie t at q, with the strut frames fr (n of them) or, if fr
@@ -228,8 +228,8 @@ struct hess_sink {
    frames of every strut computed into fr (n frames) or, if fr is NULL, where
    they are needed: the one loop behind tsg_energy_work and the sparse
    assembly.  The sink is cleared first.  TSG_EDOMAIN at a zero-length tie. */
-tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q,
-                           strut_frame *fr, double *pi, double *grad, const hess_sink *sink);
+tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q, strut_frame *fr,
+                           double *pi, double *grad, const hess_sink *sink);
 
 /* The same for a general model (src/physics/energy_bodies.c): fr holds
    tsg_model_nbodies frames or is NULL; V and W apart into vout, wout unless

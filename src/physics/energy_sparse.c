@@ -55,8 +55,7 @@ tsg_sparse_hessian *tsg_sparse_hessian_alloc(const tsg_model *m)
     nb = calloc(n, sizeof *nb); /* distinct neighbours numbered above each strut */
     h->tie_rank = malloc((m->nties ? m->nties : 1) * sizeof *h->tie_rank);
     lw->colptr = malloc((nq + 1) * sizeof *lw->colptr);
-    h->frames = malloc((tsg_energy_work_size(m) ? tsg_energy_work_size(m) : 1) *
-                       sizeof *h->frames);
+    h->frames = malloc((tsg_energy_work_size(m) ? tsg_energy_work_size(m) : 1) * sizeof *h->frames);
     if (!pr || !nb || !h->tie_rank || !lw->colptr || !h->frames)
         goto fail;
     for (i = 0; i < m->nties; i++) {
@@ -169,8 +168,8 @@ static void sparse_add_tie(const hess_sink *sink, size_t tie, const tie_geo *g, 
         const int swap = g->js[0] < g->js[1];
         const size_t lo = swap ? g->js[0] : g->js[1];
         for (a = 0; a < TSG_QPS; a++) {
-            double *v = h->lower.val + h->lower.colptr[TSG_QPS * lo + (size_t)a] +
-                        (TSG_QPS - a) + TSG_QPS * rank;
+            double *v = h->lower.val + h->lower.colptr[TSG_QPS * lo + (size_t)a] + (TSG_QPS - a) +
+                        TSG_QPS * rank;
             for (b = 0; b < TSG_QPS; b++)
                 v[b] += swap ? B01[a][b] : B01[b][a];
         }
@@ -189,8 +188,7 @@ static void sparse_add_angles(const hess_sink *sink, size_t j, const double hh[3
 /* The sparse sink of h. */
 static hess_sink sparse_sink(tsg_sparse_hessian *h)
 {
-    hess_sink s = { sparse_clear, sparse_add_tie, sparse_add_angles, NULL, h, h->lower.n,
-                    NULL };
+    hess_sink s = { sparse_clear, sparse_add_tie, sparse_add_angles, NULL, h, h->lower.n, NULL };
     return s;
 }
 
@@ -202,8 +200,7 @@ tsg_status tsg_sparse_assemble(const tsg_model *m, const double *lv, const doubl
 }
 
 tsg_status tsg_sparse_add_constraints(const tsg_model *m, unsigned flags, const double *q,
-                                      const double *mult, double factor,
-                                      tsg_sparse_hessian *h)
+                                      const double *mult, double factor, tsg_sparse_hessian *h)
 {
     const hess_sink sink = sparse_sink(h);
     size_t k;
@@ -241,21 +238,20 @@ void tsg_sparse_congruence_blocks(tsg_sparse_hessian *h, const double *B)
         const double *Bj = B + 16 * j;
         /* the neighbours' blocks follow the diagonal block's lower triangle
            in each column 4j + c (tsg_sparse_hessian_alloc) */
-        const size_t nb = ((size_t)(a->colptr[TSG_QPS * j + 1] - a->colptr[TSG_QPS * j]) -
-                           TSG_QPS) / TSG_QPS;
+        const size_t nb =
+            ((size_t)(a->colptr[TSG_QPS * j + 1] - a->colptr[TSG_QPS * j]) - TSG_QPS) / TSG_QPS;
         double X[16];
         /* the diagonal block, both triangles from the lower one */
         for (c = 0; c < TSG_QPS; c++)
             for (r = c; r < TSG_QPS; r++)
-                X[r * 4 + c] = X[c * 4 + r] =
-                    a->val[(size_t)a->colptr[TSG_QPS * j + c] + (r - c)];
+                X[r * 4 + c] = X[c * 4 + r] = a->val[(size_t)a->colptr[TSG_QPS * j + c] + (r - c)];
         block_product(Bj, X, Bj);
         for (c = 0; c < TSG_QPS; c++)
             for (r = c; r < TSG_QPS; r++)
                 a->val[(size_t)a->colptr[TSG_QPS * j + c] + (r - c)] = X[r * 4 + c];
         for (b = 0; b < nb; b++) {
-            const size_t i = (size_t)a->rowind[(size_t)a->colptr[TSG_QPS * j] + TSG_QPS +
-                                               TSG_QPS * b] / TSG_QPS;
+            const size_t i =
+                (size_t)a->rowind[(size_t)a->colptr[TSG_QPS * j] + TSG_QPS + TSG_QPS * b] / TSG_QPS;
             for (c = 0; c < TSG_QPS; c++)
                 for (r = 0; r < TSG_QPS; r++)
                     X[r * 4 + c] = a->val[(size_t)a->colptr[TSG_QPS * j + c] + (TSG_QPS - c) +
@@ -263,8 +259,8 @@ void tsg_sparse_congruence_blocks(tsg_sparse_hessian *h, const double *B)
             block_product(B + 16 * i, X, Bj);
             for (c = 0; c < TSG_QPS; c++)
                 for (r = 0; r < TSG_QPS; r++)
-                    a->val[(size_t)a->colptr[TSG_QPS * j + c] + (TSG_QPS - c) + TSG_QPS * b +
-                           r] = X[r * 4 + c];
+                    a->val[(size_t)a->colptr[TSG_QPS * j + c] + (TSG_QPS - c) + TSG_QPS * b + r] =
+                        X[r * 4 + c];
         }
     }
 }

@@ -30,7 +30,7 @@ typedef struct tsg_sparse_hessian {
        of its two struts and numbered above it, of the other one (-1 if both
        ends are on one strut) */
     int *tie_rank;
-    double *frames;          /* workspace: the strut frames of one evaluation */
+    double *frames; /* workspace: the strut frames of one evaluation */
 } tsg_sparse_hessian;
 
 /* Builds the pattern for the model's ties.  Returns NULL if out of memory or
@@ -52,8 +52,7 @@ tsg_status tsg_sparse_assemble(const tsg_model *model, const double *lv, const d
    constraint, tsg_constraints_count of them): the Hessian of a Lagrangian.
    TSG_EDOMAIN if a tie with a nonzero multiplier has zero length. */
 tsg_status tsg_sparse_add_constraints(const tsg_model *model, unsigned flags, const double *q,
-                                      const double *mult, double factor,
-                                      tsg_sparse_hessian *h);
+                                      const double *mult, double factor, tsg_sparse_hessian *h);
 
 /* Replaces the values by those of B H B^T with a block-diagonal B, one
    4 x 4 block per strut (B: 16 n numbers, row-major blocks, each

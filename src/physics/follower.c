@@ -30,8 +30,7 @@ static int direction(const tsg_model *m, const tsg_load *l, const double *q, dou
 
 /* Adds load l's share of the load vector (eqs. 3.26-3.36: F, G = L_F F and
    the moments) at force F, times sign. */
-static void add_share(const tsg_load *l, const double F[3], double lambda, double sign,
-                      double *lv)
+static void add_share(const tsg_load *l, const double F[3], double lambda, double sign, double *lv)
 {
     double *v = lv + TSG_LV * l->strut;
     int k;

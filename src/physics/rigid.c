@@ -149,7 +149,8 @@ static void add_row(double *C, size_t *r, size_t cap, const double row[6])
 static void free_translation(const tsg_model *m, const double *lv, const double *C, size_t r,
                              double tol, double *work, tsg_rigid_info *ri)
 {
-    static const double rot[3][6] = { { 0, 0, 0, 1, 0, 0 }, { 0, 0, 0, 0, 1, 0 },
+    static const double rot[3][6] = { { 0, 0, 0, 1, 0, 0 },
+                                      { 0, 0, 0, 0, 1, 0 },
                                       { 0, 0, 0, 0, 0, 1 } };
     double tb[36], Fsum = 0;
     size_t b, j, nt;
@@ -164,8 +165,8 @@ static void free_translation(const tsg_model *m, const double *lv, const double 
     nt = null_space6(work, r + 3, tol, tb);
     for (j = 0; j < nt; j++) {
         const double *t = tb + 6 * j;
-        const double f = ri->net_force[0] * t[0] + ri->net_force[1] * t[1] +
-                         ri->net_force[2] * t[2];
+        const double f =
+            ri->net_force[0] * t[0] + ri->net_force[1] * t[1] + ri->net_force[2] * t[2];
         if (fabs(f) > fabs(ri->free_force)) {
             ri->free_force = f / norm3(t);
             for (k = 0; k < 3; k++)

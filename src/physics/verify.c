@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 #include "linalg/dense.h"
 #include "core/model_impl.h"
 #include "physics/energy_sparse.h"
@@ -58,7 +57,7 @@ static strut_geo *geometry(const tsg_model *m, const double *q, strut_geo *local
         g[j].end[TSG_BASE][0] = qj[TSG_Q_A];
         g[j].end[TSG_BASE][1] = qj[TSG_Q_B];
         g[j].end[TSG_BASE][2] = 0;
-        g[j].end[TSG_TOP][0] = qj[TSG_Q_A] + Ls * g[j].sb;           /* eq. 3.7 */
+        g[j].end[TSG_TOP][0] = qj[TSG_Q_A] + Ls * g[j].sb; /* eq. 3.7 */
         g[j].end[TSG_TOP][1] = qj[TSG_Q_B] - Ls * g[j].se * g[j].cb;
         g[j].end[TSG_TOP][2] = Ls * g[j].ce * g[j].cb;
     }
@@ -193,8 +192,7 @@ tsg_status tsg_residual(const tsg_model *m, const double *lv, const double *q, d
     return residual(m, lv, q, f, scale, NULL);
 }
 
-tsg_status tsg_stab_energy(const tsg_model *m, const double *lv, const double *q,
-                           double *escale)
+tsg_status tsg_stab_energy(const tsg_model *m, const double *lv, const double *q, double *escale)
 {
     return residual(m, lv, q, NULL, NULL, escale);
 }
@@ -202,7 +200,7 @@ tsg_status tsg_stab_energy(const tsg_model *m, const double *lv, const double *q
 /* The load vector lv plus the constraint forces of *c, at q, as applied
    forces (out: TSG_LV * n numbers). */
 static tsg_status constrained_loads(const tsg_model *m, const double *lv, const double *q,
-                                const tsg_constraint_forces *c, double *out)
+                                    const tsg_constraint_forces *c, double *out)
 {
     size_t i, j;
     int k;
@@ -308,8 +306,7 @@ tsg_status tsg_plucker(const double p[3], const double r[3], double out[6])
 }
 
 /* eqs. 2.29-2.30 with R = Rx(eps) of eq. 2.67: $C = [R^T s; R^T (s0 - E x s)] */
-void tsg_plucker_to_joint(const double line[6], const double base[3], double eps,
-                          double out[6])
+void tsg_plucker_to_joint(const double line[6], const double base[3], double eps, double out[6])
 {
     double ce = cos(eps), se = sin(eps), m[3], exs[3];
     int k;
@@ -326,8 +323,7 @@ void tsg_plucker_to_joint(const double line[6], const double base[3], double eps
 
 /* Adds t * (Pluecker line of the tie from the strut's end toward the other end)
    to the wrench wr (about the global origin). */
-static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_first,
-                                 double wr[6])
+static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_first, double wr[6])
 {
     const double *p1 = g[t->strut1].end[t->end1], *p2 = g[t->strut2].end[t->end2];
     double line[6], w;
@@ -343,8 +339,8 @@ static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_
     return TSG_OK;
 }
 
-tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q,
-                       double *max_dev, double *rf, double *rm)
+tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q, double *max_dev,
+                       double *rf, double *rm)
 {
     strut_geo local[GEO_STACK_STRUTS], *g = geometry(m, q, local);
     const double lmax = tsg_model_longest(m);
@@ -624,19 +620,19 @@ double tsg_rigid_gauge_quality(const tsg_model *m, const double *q, unsigned mas
 struct tsg_stab_ws {
     size_t nq, nf;
     size_t *free_idx;
-    double *H;     /* nq x nq */
-    double *ework; /* tsg_energy_work's frames */
-    double *Hf;    /* nf x nf */
-    double *T;     /* nq x 3 */
-    double *Tf;    /* nf x nf: rigid tangents and active rows, free coords */
-    double *tmp;   /* nf x nf */
-    double *tau;   /* nf */
-    double *L, *Li; /* nf x nf: the metric's Cholesky factor and its inverse
+    double *H;       /* nq x nq */
+    double *ework;   /* tsg_energy_work's frames */
+    double *Hf;      /* nf x nf */
+    double *T;       /* nq x 3 */
+    double *Tf;      /* nf x nf: rigid tangents and active rows, free coords */
+    double *tmp;     /* nf x nf */
+    double *tau;     /* nf */
+    double *L, *Li;  /* nf x nf: the metric's Cholesky factor and its inverse
                        on the coordinates classified (metric_factors) */
     size_t *b0, *b1; /* nf: each coordinate's strut block [b0, b1) there */
     double *negmult; /* constraints: -mult */
     size_t ncons_max;
-    size_t *swap;  /* nf: LDL^T pivoting (tsg_stability_inertia) */
+    size_t *swap;       /* nf: LDL^T pivoting (tsg_stability_inertia) */
     unsigned char *blk; /* nf */
 };
 
@@ -665,8 +661,8 @@ tsg_stab_ws *tsg_stab_ws_alloc(const tsg_model *m)
     w->negmult = malloc((w->ncons_max ? w->ncons_max : 1) * sizeof *w->negmult);
     w->swap = malloc((nf ? nf : 1) * sizeof *w->swap);
     w->blk = malloc(nf ? nf : 1);
-    if (!w->free_idx || !w->H || !w->ework || !w->Hf || !w->T || !w->Tf || !w->tmp ||
-        !w->tau || !w->L || !w->Li || !w->b0 || !w->b1 || !w->negmult || !w->swap || !w->blk) {
+    if (!w->free_idx || !w->H || !w->ework || !w->Hf || !w->T || !w->Tf || !w->tmp || !w->tau ||
+        !w->L || !w->Li || !w->b0 || !w->b1 || !w->negmult || !w->swap || !w->blk) {
         tsg_stab_ws_free(w);
         return NULL;
     }
@@ -702,20 +698,22 @@ static int cmp_double(const void *x, const void *y)
     return (a > b) - (a < b);
 }
 
-tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q,
-                         unsigned rigid, double eig_tol, tsg_stab_ws *w, double *eig,
-                         size_t *neig, tsg_stab_class *cls, size_t *index)
+tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q, unsigned rigid,
+                         double eig_tol, tsg_stab_ws *w, double *eig, size_t *neig,
+                         tsg_stab_class *cls, size_t *index)
 {
-    return tsg_stability_constrained(m, lv, q, rigid, 0, NULL, NULL, 0, eig_tol, w, eig, neig,
-                                     cls, index);
+    return tsg_stability_constrained(m, lv, q, rigid, 0, NULL, NULL, 0, eig_tol, w, eig, neig, cls,
+                                     index);
 }
 
 /* The class of nr values (eigenvalues or pivots) of which nneg are
    negative and nzero zero. */
 static tsg_stab_class class_of(size_t nneg, size_t nzero, size_t nr)
 {
-    return nzero ? TSG_STAB_SINGULAR
-                 : nneg == 0 ? TSG_STAB_MINIMUM : nneg == nr ? TSG_STAB_MAXIMUM : TSG_STAB_SADDLE;
+    return nzero        ? TSG_STAB_SINGULAR
+           : nneg == 0  ? TSG_STAB_MINIMUM
+           : nneg == nr ? TSG_STAB_MAXIMUM
+                        : TSG_STAB_SADDLE;
 }
 
 int tsg_joint_at_pole(const double *q, size_t j)
@@ -724,15 +722,16 @@ int tsg_joint_at_pole(const double *q, size_t j)
     return cb * cb < DBL_EPSILON;
 }
 
-int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned mask,
-                      double *L, double *Li)
+int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned mask, double *L,
+                      double *Li)
 {
     const double *qj = q + TSG_QPS * j, Ls = m->length[j], lmax = tsg_model_longest(m);
     const double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
     const double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
     /* dA/dq and dE/dq, rows a, b, eps, beta (docs/model.md: the top A = E + Ls s,
        s = (sin beta, -sin eps cos beta, cos eps cos beta), E = (a, b, 0)) */
-    const double dA[4][3] = { { 1, 0, 0 }, { 0, 1, 0 },
+    const double dA[4][3] = { { 1, 0, 0 },
+                              { 0, 1, 0 },
                               { 0, -Ls * ce * cb, -Ls * se * cb },
                               { Ls * cb, Ls * se * sb, -Ls * ce * sb } };
     const double dE[4][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
@@ -854,7 +853,7 @@ double tsg_stab_zero(double eig_tol, double escale, double vmax, size_t nv)
 }
 
 tsg_stab_class tsg_stab_classify(const double *v, size_t nr, double eig_tol, double escale,
-                               size_t *index, size_t *nzero)
+                                 size_t *index, size_t *nzero)
 {
     double big = 0, zero;
     size_t a, nneg = 0, nz = 0;
@@ -985,8 +984,8 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
    (tsg_stab_energy).  TSG_OK with *kc >= nf when no direction is left. */
 static tsg_status constrained_setup(const tsg_model *m, const double *lv, const double *q,
                                     unsigned rigid, unsigned flags, const double *mult,
-                                    const double *rows, size_t nactive, tsg_stab_ws *w,
-                                    size_t *kc, double *escale)
+                                    const double *rows, size_t nactive, tsg_stab_ws *w, size_t *kc,
+                                    double *escale)
 {
     const size_t nf = w->nf, nq = w->nq;
     size_t k = 0, a, c, i;
@@ -1039,8 +1038,8 @@ static tsg_status constrained_setup(const tsg_model *m, const double *lv, const 
 tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const double *q,
                                      unsigned rigid, unsigned flags, const double *mult,
                                      const double *rows, size_t nactive, double eig_tol,
-                                     tsg_stab_ws *w, double *eig, size_t *neig,
-                                     tsg_stab_class *cls, size_t *index)
+                                     tsg_stab_ws *w, double *eig, size_t *neig, tsg_stab_class *cls,
+                                     size_t *index)
 {
     const size_t nf = w->nf;
     size_t kc, nr, a, b;
@@ -1062,8 +1061,8 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
         /* trailing block, symmetrised against round-off, packed nr x nr */
         for (a = 0; a < nr; a++)
             for (b = 0; b < nr; b++)
-                w->tmp[a * nr + b] = 0.5 * (w->Hf[(kc + a) * nf + kc + b] +
-                                            w->Hf[(kc + b) * nf + kc + a]);
+                w->tmp[a * nr + b] =
+                    0.5 * (w->Hf[(kc + a) * nf + kc + b] + w->Hf[(kc + b) * nf + kc + a]);
         memcpy(w->Hf, w->tmp, nr * nr * sizeof *w->Hf);
     }
     if (tsg_symm_eigenvalues(w->Hf, nr, w->tmp, eig) != 0)
@@ -1076,8 +1075,8 @@ tsg_status tsg_stability_constrained(const tsg_model *m, const double *lv, const
 
 tsg_status tsg_stability_descent(const tsg_model *m, const double *lv, const double *q,
                                  unsigned rigid, unsigned flags, const double *mult,
-                                 const double *rows, size_t nactive, tsg_stab_ws *w,
-                                 double *dq, double *curvature)
+                                 const double *rows, size_t nactive, tsg_stab_ws *w, double *dq,
+                                 double *curvature)
 {
     const size_t nf = w->nf, nq = w->nq;
     size_t kc, nr, a, b, i;

@@ -189,9 +189,8 @@ static void equality_jacobian(const tsg_model *m, const double *q, double *J)
 /* The generalized residual with the least-squares multipliers: mu
    minimises |D (f + J^T mu)| over the free coordinates, D the coordinate
    scales; f receives f + J^T mu. */
-static tsg_status residual_with_multipliers(const tsg_model *m, const double *q,
-                                            const double *wt, const unsigned char *held,
-                                            double *f, double *mu)
+static tsg_status residual_with_multipliers(const tsg_model *m, const double *q, const double *wt,
+                                            const unsigned char *held, double *f, double *mu)
 {
     const size_t nq = m->nq, ne = m->neq;
     size_t nf = 0, i, k, r;
@@ -256,8 +255,8 @@ static int node_loads(const tsg_model *m, const double *lv, double *P)
    N (x_i - x_j) / L on node i) and the reactions at supported components;
    by least squares.  *imbalance: the largest |component| of the balance
    left. */
-static tsg_status nodal_balance(const tsg_model *m, const double *x, const double *P,
-                                double *N, double *R, double *imbalance)
+static tsg_status nodal_balance(const tsg_model *m, const double *x, const double *P, double *N,
+                                double *R, double *imbalance)
 {
     const size_t nn = m->nnodes, ns = m->n, rows = 3 * nn;
     size_t nc = 0, i, k, col, j;
@@ -290,8 +289,8 @@ static tsg_status nodal_balance(const tsg_model *m, const double *x, const doubl
                 A[(3 * i + k) * (ns + nc) + col++] = 1;
     for (i = 0; i < rows; i++)
         b[i] = -P[i];
-    if (lsq(A, rows, ns + nc, b, (double)(rows > ns + nc ? rows : ns + nc) * DBL_EPSILON,
-            sol) != 0) {
+    if (lsq(A, rows, ns + nc, b, (double)(rows > ns + nc ? rows : ns + nc) * DBL_EPSILON, sol) !=
+        0) {
         free(A), free(b), free(sol);
         return TSG_ENOMEM;
     }

@@ -64,9 +64,8 @@ static double phi(const yin_params *p, double mu)
    bisecting where the secant leaves the bracket or is not finite, until
    the bracket holds two adjacent doubles (or f is exactly zero).  Returns
    the number of iterations, or -1 if max_iter were not enough. */
-static int bracket_root(const yin_params *p, double (*f)(const yin_params *, double),
-                        double lo, double flo, double hi, double fhi, int max_iter,
-                        double *root)
+static int bracket_root(const yin_params *p, double (*f)(const yin_params *, double), double lo,
+                        double flo, double hi, double fhi, int max_iter, double *root)
 {
     int it, side = 0;
     for (it = 0; it < max_iter; it++) {
@@ -110,8 +109,8 @@ static double yin_residual(const yin_params *p, double RB, double RT, double L)
     return fmax(r1 > 0 ? r1 : 0, fmax(r2 > 0 ? r2 : 0, r3));
 }
 
-tsg_status tsg_yin_explain(const tsg_prism *pr, const tsg_options *o, double *q,
-                           double yin[4], char *msg, size_t msglen)
+tsg_status tsg_yin_explain(const tsg_prism *pr, const tsg_options *o, double *q, double yin[4],
+                           char *msg, size_t msglen)
 {
     const double n = pr ? (double)pr->n : 0;
     const double gamma = 2 * M_PI / n;        /* eq. 3.15 */
@@ -141,8 +140,8 @@ tsg_status tsg_yin_explain(const tsg_prism *pr, const tsg_options *o, double *q,
                 p.Ls, height2(&p, 0));
         return TSG_EDOMAIN;
     }
-    if (bracket_root(&p, height2, 0, height2(&p, 0), mu_max, -HUGE_VAL, o->yin_max_iter,
-                     &mu_h) < 0) {
+    if (bracket_root(&p, height2, 0, height2(&p, 0), mu_max, -HUGE_VAL, o->yin_max_iter, &mu_h) <
+        0) {
         tsg_say(msg, msglen, "the bracket of eq. 3.22's H = 0 did not close in %d iterations",
                 o->yin_max_iter);
         return TSG_ENOCONV;

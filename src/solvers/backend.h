@@ -36,9 +36,9 @@ typedef struct {
        zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the
        Lagrangian L = Pi - sum mult_i g_i - sum lower_i (x_i - lo_i)
        - sum upper_i (hi_i - x_i). */
-    double *mult;        /* tsg_constraints_count(model, options->constraints) */
-    double *lower_mult;  /* 4n: multipliers of the lower bounds (0 where inactive) */
-    double *upper_mult;  /* 4n: multipliers of the upper bounds */
+    double *mult;       /* tsg_constraints_count(model, options->constraints) */
+    double *lower_mult; /* 4n: multipliers of the lower bounds (0 where inactive) */
+    double *upper_mult; /* 4n: multipliers of the upper bounds */
 } tsg_backend_info;
 
 typedef struct {
@@ -48,9 +48,8 @@ typedef struct {
     void (*free)(void *ws);
     /* TSG_OK when converged to options->ftol; TSG_ENOCONV (or TSG_ESINGULAR,
        TSG_EDOMAIN) with q holding the best state reached otherwise */
-    tsg_status (*solve)(const tsg_model *model, const double *lv,
-                        const unsigned char *active, const tsg_options *options,
-                        void *ws, double *q, tsg_backend_info *info);
+    tsg_status (*solve)(const tsg_model *model, const double *lv, const unsigned char *active,
+                        const tsg_options *options, void *ws, double *q, tsg_backend_info *info);
 } tsg_backend;
 
 /* The largest change of coordinate i (4j + TSG_Q_*) in one Newton step:
@@ -69,8 +68,8 @@ static inline double tsg_step_cap(const tsg_options *o, size_t i, double lmax)
    HUGE_VAL where there is none).  c, pos, act, qc: 4n each; x, xlo, xhi:
    na.  Returns na. */
 size_t tsg_backend_scale(const tsg_model *model, const unsigned char *active, const double *q,
-                         double lmax, double *c, long *pos, size_t *act, double *qc,
-                         double *x, double *xlo, double *xhi);
+                         double lmax, double *c, long *pos, size_t *act, double *qc, double *x,
+                         double *xlo, double *xhi);
 
 /* Sorts inequality constraint k (value g at q) for a minimiser: 1 if it
    moves with an active coordinate (its gradient's nonzeros are left in idx

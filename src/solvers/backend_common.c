@@ -11,8 +11,8 @@
 #include "tsg_energy.h"
 
 size_t tsg_backend_scale(const tsg_model *m, const unsigned char *active, const double *q,
-                         double lmax, double *c, long *pos, size_t *act, double *qc,
-                         double *x, double *xlo, double *xhi)
+                         double lmax, double *c, long *pos, size_t *act, double *qc, double *x,
+                         double *xlo, double *xhi)
 {
     const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);
@@ -38,9 +38,9 @@ size_t tsg_backend_scale(const tsg_model *m, const unsigned char *active, const 
     return na;
 }
 
-int tsg_backend_constraint(const tsg_model *m, unsigned flags, const double *q, size_t k,
-                           double g, const unsigned char *active, double tol, size_t *idx,
-                           double *val, size_t *nnz, char *reason, size_t len)
+int tsg_backend_constraint(const tsg_model *m, unsigned flags, const double *q, size_t k, double g,
+                           const unsigned char *active, double tol, size_t *idx, double *val,
+                           size_t *nnz, char *reason, size_t len)
 {
     size_t e;
     int live = 0;
@@ -51,8 +51,8 @@ int tsg_backend_constraint(const tsg_model *m, unsigned flags, const double *q, 
         return 1;
     if (g < -tol) {
         snprintf(reason, len,
-                 "constraint %zu is violated (%.3g) and moves with held coordinates only",
-                 k + 1, g);
+                 "constraint %zu is violated (%.3g) and moves with held coordinates only", k + 1,
+                 g);
         return -1;
     }
     return 0;

@@ -73,8 +73,8 @@ static void ipopt_load(void)
 {
     void *h = dlopen(TSG_IPOPT_SONAME, TSG_DLOPEN_FLAGS);
     if (!h) {
-        snprintf(ipopt_api.error, sizeof ipopt_api.error, "cannot load %s: %s",
-                 TSG_IPOPT_SONAME, dlerror());
+        snprintf(ipopt_api.error, sizeof ipopt_api.error, "cannot load %s: %s", TSG_IPOPT_SONAME,
+                 dlerror());
         return;
     }
     /* POSIX: a function pointer is read through dlsym's void * */
@@ -126,9 +126,9 @@ typedef struct {
     double *x, *xlo, *xhi, *zl, *zu; /* na */
     double *gl, *gu, *gx, *lam;      /* ncon (gx: values at the end) */
     double *q, *grad, *f, *gall;     /* nq, nq, nq, ncon_all */
-    tsg_sparse_hessian *H;           /* the Hessian's sparse lower triangle (src/physics/energy_sparse.h) */
-    size_t nnz_hess;                 /* its entries in active rows and columns */
-    double *cmult;                   /* ncon_all: multipliers handed to tsg_constraints_hessian */
+    tsg_sparse_hessian *H; /* the Hessian's sparse lower triangle (src/physics/energy_sparse.h) */
+    size_t nnz_hess;       /* its entries in active rows and columns */
+    double *cmult;         /* ncon_all: multipliers handed to tsg_constraints_hessian */
     int iterations;
     int domain_errors; /* evaluations that hit a zero-length tie */
 } ipopt_ws;
@@ -304,7 +304,8 @@ static Bool eval_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, N
     (void)n, (void)new_x, (void)m, (void)new_lambda, (void)nele;
     if (!val) {
         for (c = 0; c < w->nq; c++)
-            for (k = (size_t)h->lower.colptr[c]; w->pos[c] >= 0 && k < (size_t)h->lower.colptr[c + 1]; k++)
+            for (k = (size_t)h->lower.colptr[c];
+                 w->pos[c] >= 0 && k < (size_t)h->lower.colptr[c + 1]; k++)
                 if (w->pos[h->lower.rowind[k]] >= 0) {
                     irow[s] = (Index)w->pos[h->lower.rowind[k]];
                     jcol[s++] = (Index)w->pos[c];
@@ -324,7 +325,8 @@ static Bool eval_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, N
         return FALSE;
     }
     for (c = 0; c < w->nq; c++)
-        for (k = (size_t)h->lower.colptr[c]; w->pos[c] >= 0 && k < (size_t)h->lower.colptr[c + 1]; k++)
+        for (k = (size_t)h->lower.colptr[c]; w->pos[c] >= 0 && k < (size_t)h->lower.colptr[c + 1];
+             k++)
             if (w->pos[h->lower.rowind[k]] >= 0)
                 val[s++] = h->lower.val[k] * w->c[h->lower.rowind[k]] * w->c[c];
     return TRUE;
@@ -346,44 +348,26 @@ static Bool count_iterations(Index alg_mod, Index iter_count, Number obj_value, 
 static const char *status_words(enum ApplicationReturnStatus s)
 {
     switch (s) {
-    case Solve_Succeeded:
-        return "Solve_Succeeded: Optimal Solution Found";
-    case Solved_To_Acceptable_Level:
-        return "Solved_To_Acceptable_Level";
+    case Solve_Succeeded: return "Solve_Succeeded: Optimal Solution Found";
+    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
     case Infeasible_Problem_Detected:
         return "Infeasible_Problem_Detected: converged to a point of local infeasibility";
-    case Search_Direction_Becomes_Too_Small:
-        return "Search_Direction_Becomes_Too_Small";
-    case Diverging_Iterates:
-        return "Diverging_Iterates: problem might be unbounded";
-    case User_Requested_Stop:
-        return "User_Requested_Stop";
-    case Feasible_Point_Found:
-        return "Feasible_Point_Found";
-    case Maximum_Iterations_Exceeded:
-        return "Maximum_Iterations_Exceeded";
-    case Restoration_Failed:
-        return "Restoration_Failed";
-    case Error_In_Step_Computation:
-        return "Error_In_Step_Computation";
-    case Maximum_CpuTime_Exceeded:
-        return "Maximum_CpuTime_Exceeded";
-    case Not_Enough_Degrees_Of_Freedom:
-        return "Not_Enough_Degrees_Of_Freedom";
-    case Invalid_Problem_Definition:
-        return "Invalid_Problem_Definition";
-    case Invalid_Option:
-        return "Invalid_Option";
-    case Invalid_Number_Detected:
-        return "Invalid_Number_Detected";
-    case Unrecoverable_Exception:
-        return "Unrecoverable_Exception";
-    case NonIpopt_Exception_Thrown:
-        return "NonIpopt_Exception_Thrown";
-    case Insufficient_Memory:
-        return "Insufficient_Memory";
-    case Internal_Error:
-        return "Internal_Error";
+    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates: return "Diverging_Iterates: problem might be unbounded";
+    case User_Requested_Stop: return "User_Requested_Stop";
+    case Feasible_Point_Found: return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed: return "Restoration_Failed";
+    case Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Invalid_Option: return "Invalid_Option";
+    case Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Insufficient_Memory: return "Insufficient_Memory";
+    case Internal_Error: return "Internal_Error";
     }
     return "unknown return status";
 }
@@ -405,8 +389,8 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->iterations = 0, w->domain_errors = 0;
     w->lmax = tsg_model_longest(m);
-    w->na = tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo,
-                              w->xhi);
+    w->na =
+        tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo, w->xhi);
     /* live constraints and the Jacobian structure (at the start state: the
        pattern does not depend on q) */
     w->ncon = 0, w->nnz_jac = 0;
@@ -434,7 +418,8 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     /* the Hessian's entries in active rows and columns */
     w->nnz_hess = 0;
     for (i = 0; i < nq; i++)
-        for (k = (size_t)w->H->lower.colptr[i]; active[i] && k < (size_t)w->H->lower.colptr[i + 1]; k++)
+        for (k = (size_t)w->H->lower.colptr[i]; active[i] && k < (size_t)w->H->lower.colptr[i + 1];
+             k++)
             w->nnz_hess += active[w->H->lower.rowind[k]] != 0;
     st = tsg_stab_energy(m, lv, w->q, &w->pscale);
     if (st != TSG_OK) {
@@ -482,8 +467,8 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     if (w->na > 0) {
         pthread_mutex_lock(&ipopt_session);
         p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)w->ncon, w->gl, w->gu,
-                               (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f,
-                               eval_g, eval_grad_f, eval_jac_g, eval_h);
+                               (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f, eval_g,
+                               eval_grad_f, eval_jac_g, eval_h);
         if (!p) {
             pthread_mutex_unlock(&ipopt_session);
             snprintf(info->reason, sizeof info->reason,
@@ -552,8 +537,7 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     info->residual_max = fmx;
 
     switch (res) {
-    case Solve_Succeeded:
-        return TSG_OK;
+    case Solve_Succeeded: return TSG_OK;
     case Solved_To_Acceptable_Level:
         snprintf(info->reason, sizeof info->reason,
                  "Ipopt: Solved_To_Acceptable_Level (not to tol %.3g)", o->opt_tol);
@@ -672,7 +656,7 @@ out:
     return st;
 }
 
-const tsg_backend tsg_backend_ipopt = {"ipopt", ipopt_ws_alloc, ipopt_ws_free, ipopt_solve};
+const tsg_backend tsg_backend_ipopt = { "ipopt", ipopt_ws_alloc, ipopt_ws_free, ipopt_solve };
 
 #else
 

@@ -498,8 +498,8 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->nevals = 0, w->fail = TSG_OK;
     w->lmax = tsg_model_longest(m);
-    w->na = tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo,
-                              w->xhi);
+    w->na =
+        tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo, w->xhi);
     /* live constraints: those that involve an active coordinate; the others
        are constants, which must hold at the start */
     w->ncon = 0;
@@ -509,8 +509,8 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
             size_t idx[TSG_CON_NNZ], nnz;
             double val[TSG_CON_NNZ];
             int live = tsg_backend_constraint(m, o->constraints, w->q, k, w->gall[k], active,
-                                              o->active_tol * w->lmax, idx, val, &nnz,
-                                              info->reason, sizeof info->reason);
+                                              o->active_tol * w->lmax, idx, val, &nnz, info->reason,
+                                              sizeof info->reason);
             if (live < 0)
                 return TSG_ENOCONV;
             if (live) {
@@ -633,10 +633,10 @@ static tsg_status lbfgs_solve(const tsg_model *m, const double *lv, const unsign
     return nlopt_solve("LD_LBFGS", NLOPT_LD_LBFGS, m, lv, active, o, ws, q, info);
 }
 
-const tsg_backend tsg_backend_slsqp = {"slsqp", nlopt_ws_alloc, nlopt_ws_free, slsqp_solve};
-const tsg_backend tsg_backend_mma = {"mma", nlopt_ws_alloc, nlopt_ws_free, mma_solve};
-const tsg_backend tsg_backend_ccsaq = {"ccsaq", nlopt_ws_alloc, nlopt_ws_free, ccsaq_solve};
-const tsg_backend tsg_backend_lbfgs = {"lbfgs", nlopt_ws_alloc, nlopt_ws_free, lbfgs_solve};
+const tsg_backend tsg_backend_slsqp = { "slsqp", nlopt_ws_alloc, nlopt_ws_free, slsqp_solve };
+const tsg_backend tsg_backend_mma = { "mma", nlopt_ws_alloc, nlopt_ws_free, mma_solve };
+const tsg_backend tsg_backend_ccsaq = { "ccsaq", nlopt_ws_alloc, nlopt_ws_free, ccsaq_solve };
+const tsg_backend tsg_backend_lbfgs = { "lbfgs", nlopt_ws_alloc, nlopt_ws_free, lbfgs_solve };
 
 #else
 

@@ -19,8 +19,7 @@
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
-int tsg_newton_core_init(newton_core *c, const newton_linear *la, void *ctx,
-                         const tsg_model *m)
+int tsg_newton_core_init(newton_core *c, const newton_linear *la, void *ctx, const tsg_model *m)
 {
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);
     const double lmax = tsg_model_longest(m);
@@ -127,9 +126,8 @@ static tsg_status dense_resolve(newton_core *c)
     return TSG_OK;
 }
 
-static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *lv,
-                             const double *q, const unsigned char *active,
-                             const tsg_options *o)
+static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *lv, const double *q,
+                             const unsigned char *active, const tsg_options *o)
 {
     newton_ws *w = c->ctx;
     size_t i;
@@ -174,8 +172,8 @@ static void *newton_alloc(const tsg_model *m)
 /* Merit 1/2 |D f|^2 over the active coordinates, with f = -grad Pi (from
    the gradient `given` at q, when not NULL) and D f in units of energy
    (tsg_residual); also the largest |D f|_i. */
-static tsg_status merit(const tsg_model *m, const double *lv, const double *q,
-                        const double *given, newton_core *w, double *phi, double *fmax_out)
+static tsg_status merit(const tsg_model *m, const double *lv, const double *q, const double *given,
+                        newton_core *w, double *phi, double *fmax_out)
 {
     double s = 0, mx = 0;
     size_t i;
@@ -350,9 +348,8 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     }
 }
 
-static tsg_status newton_solve(const tsg_model *m, const double *lv,
-                               const unsigned char *active, const tsg_options *o, void *ws,
-                               double *q, tsg_backend_info *info)
+static tsg_status newton_solve(const tsg_model *m, const double *lv, const unsigned char *active,
+                               const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
 {
     return tsg_newton_iterate(&((newton_ws *)ws)->core, m, lv, active, o, q, info);
 }

@@ -20,9 +20,8 @@ typedef struct {
        (D H D)_aa y = D r, dx = D y with D = c->wt, regularised on D H D as
        options->singular_rcond says.  TSG_ESINGULAR if singular even so;
        TSG_EDOMAIN, TSG_ENOMEM passed on. */
-    tsg_status (*step)(newton_core *c, const tsg_model *model, const double *lv,
-                       const double *q, const unsigned char *active,
-                       const tsg_options *options);
+    tsg_status (*step)(newton_core *c, const tsg_model *model, const double *lv, const double *q,
+                       const unsigned char *active, const tsg_options *options);
     /* The step c->dx for the current c->r (filled by the caller) from the
        factorisation of the last call of step(): the chord step.  TSG_OK, or
        TSG_ESINGULAR. */
@@ -31,7 +30,7 @@ typedef struct {
 
 struct newton_core {
     const newton_linear *la;
-    void *ctx;          /* the backend's own workspace */
+    void *ctx; /* the backend's own workspace */
     size_t nq, na;
     double *wt;         /* nq: the longest strut for a base coordinate, 1 for
                            an angle: D of D H D and
@@ -56,7 +55,7 @@ void tsg_newton_core_release(newton_core *c);
    step reuses the last factorisation (a chord step) if that step alone
    passes the line search's test. */
 tsg_status tsg_newton_iterate(newton_core *c, const tsg_model *model, const double *lv,
-                              const unsigned char *active, const tsg_options *options,
-                              double *q, tsg_backend_info *info);
+                              const unsigned char *active, const tsg_options *options, double *q,
+                              tsg_backend_info *info);
 
 #endif /* TSG_NEWTON_IMPL_H */

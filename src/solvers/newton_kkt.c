@@ -31,8 +31,8 @@ struct tsg_newton_kkt_ws {
     double *K, *d;        /* (na + ne)^2, na + ne */
     size_t *swap;
     unsigned char *blk;
-    double *rhs;          /* na + ne */
-    double *dq, *dmu;     /* na, ne */
+    double *rhs;             /* na + ne */
+    double *dq, *dmu;        /* na, ne */
     double *qt, *mut, *mneg; /* trial state (nq, ne), -mu (ne) */
 };
 
@@ -74,9 +74,9 @@ tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
     w->qt = malloc((nq + 1) * sizeof *w->qt);
     w->mut = malloc((ne + 1) * sizeof *w->mut);
     w->mneg = malloc((ne + 1) * sizeof *w->mneg);
-    if (!w->H || !w->J || !w->h || !w->g || !w->f || !w->wt || !w->angle || !w->held ||
-        !w->act || !w->K || !w->d || !w->swap || !w->blk || !w->rhs || !w->dq || !w->dmu ||
-        !w->qt || !w->mut || !w->mneg) {
+    if (!w->H || !w->J || !w->h || !w->g || !w->f || !w->wt || !w->angle || !w->held || !w->act ||
+        !w->K || !w->d || !w->swap || !w->blk || !w->rhs || !w->dq || !w->dmu || !w->qt ||
+        !w->mut || !w->mneg) {
         tsg_newton_kkt_free(w);
         return NULL;
     }
@@ -105,8 +105,8 @@ static void constraints_at(const tsg_model *m, tsg_newton_kkt_ws *w, const doubl
 /* The merit 1/2 |(D (g - J^T mu), S h)|^2 over the active coordinates and
    every constraint at (q, mu), and the largest scaled component; w->g,
    w->J, w->h hold the gradient and constraints at q. */
-static tsg_status merit(const tsg_model *m, const double *lv, tsg_newton_kkt_ws *w,
-                        const double *q, const double *mu, double S, double *phi, double *fmx)
+static tsg_status merit(const tsg_model *m, const double *lv, tsg_newton_kkt_ws *w, const double *q,
+                        const double *mu, double S, double *phi, double *fmx)
 {
     double s = 0, mx = 0;
     size_t i, k;
@@ -140,8 +140,8 @@ static tsg_status merit(const tsg_model *m, const double *lv, tsg_newton_kkt_ws 
    [-D (g - J^T mu); -S h].  K0: scratch of (na + ne)^2 (the unfactorised
    matrix). */
 static tsg_status newton_step(const tsg_model *m, const double *lv, tsg_newton_kkt_ws *w,
-                              const double *q, const double *mu, double S,
-                              const tsg_options *o, double *K0)
+                              const double *q, const double *mu, double S, const tsg_options *o,
+                              double *K0)
 {
     const size_t na = w->na, ne = w->ne, n = na + ne, nq = w->nq;
     const tsg_ldlt_piv piv = { w->swap, w->blk };
@@ -209,8 +209,8 @@ static int trial(void *user, double t)
 
 /* The independent residual with the solver's multipliers on every free
    coordinate, gauge included: 1 if it is within tol. */
-static int confirmed(const tsg_model *m, const double *lv, tsg_newton_kkt_ws *w,
-                     const double *q, const double *mu, double tol, double *scale)
+static int confirmed(const tsg_model *m, const double *lv, tsg_newton_kkt_ws *w, const double *q,
+                     const double *mu, double tol, double *scale)
 {
     size_t i, k;
     if (tsg_residual_nodes(m, lv, q, w->f, scale, NULL) != TSG_OK)
@@ -287,8 +287,7 @@ tsg_status tsg_newton_kkt(const tsg_model *m, const double *lv, const unsigned c
         if (st != TSG_OK)
             goto out;
         for (i = 0; i < w->na; i++) {
-            const double cap = w->angle[w->act[i]] ? o->max_angle_step
-                                                   : o->max_length_step * lmax;
+            const double cap = w->angle[w->act[i]] ? o->max_angle_step : o->max_length_step * lmax;
             if (!isfinite(w->dq[i])) {
                 snprintf(info->reason, sizeof info->reason, "non-finite Newton step");
                 st = TSG_ESINGULAR;

@@ -31,7 +31,7 @@ void tsg_newton_kkt_free(tsg_newton_kkt_ws *ws);
    included.  q (nq) and mu (neq) are updated in place.  TSG_OK, TSG_ENOCONV
    (info->reason says why), TSG_ESINGULAR, TSG_EDOMAIN. */
 tsg_status tsg_newton_kkt(const tsg_model *model, const double *lv, const unsigned char *active,
-                          const tsg_options *options, tsg_newton_kkt_ws *ws, double *q,
-                          double *mu, tsg_backend_info *info);
+                          const tsg_options *options, tsg_newton_kkt_ws *ws, double *q, double *mu,
+                          tsg_backend_info *info);
 
 #endif /* TSG_NEWTON_KKT_H */

@@ -79,9 +79,8 @@ static tsg_status sparse_resolve(newton_core *c)
     return TSG_OK;
 }
 
-static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *lv,
-                              const double *q, const unsigned char *active,
-                              const tsg_options *o)
+static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *lv, const double *q,
+                              const unsigned char *active, const tsg_options *o)
 {
     sparse_ws *w = c->ctx;
     size_t i;
@@ -113,7 +112,8 @@ static void *sparse_alloc(const tsg_model *m)
     if (!w)
         return NULL;
     if (!tsg_newton_core_init(&w->core, &sparse_linear, w, m) ||
-        !(w->h = tsg_sparse_hessian_alloc(m)) || !(w->fac = tsg_sparse_factor_alloc(&w->h->lower)) ||
+        !(w->h = tsg_sparse_hessian_alloc(m)) ||
+        !(w->fac = tsg_sparse_factor_alloc(&w->h->lower)) ||
         !(w->rfull = malloc(nq * sizeof *w->rfull))) {
         sparse_free(w);
         return NULL;
@@ -121,9 +121,8 @@ static void *sparse_alloc(const tsg_model *m)
     return w;
 }
 
-static tsg_status sparse_solve(const tsg_model *m, const double *lv,
-                               const unsigned char *active, const tsg_options *o, void *ws,
-                               double *q, tsg_backend_info *info)
+static tsg_status sparse_solve(const tsg_model *m, const double *lv, const unsigned char *active,
+                               const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
 {
     return tsg_newton_iterate(&((sparse_ws *)ws)->core, m, lv, active, o, q, info);
 }

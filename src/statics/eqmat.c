@@ -13,18 +13,18 @@
 #include "statics/statics_impl.h"
 
 struct tsg_eqmat {
-    tsg_framework fw;      /* points at the copies below */
-    double *xyz;           /* 3 j */
-    size_t *ends;          /* 2 b */
-    unsigned char *fixed;  /* 3 j */
+    tsg_framework fw;     /* points at the copies below */
+    double *xyz;          /* 3 j */
+    size_t *ends;         /* 2 b */
+    unsigned char *fixed; /* 3 j */
     tsg_eqmat_counts c;
-    double *A;             /* nfree x b, row-major */
-    size_t *rows;          /* nfree */
-    double *len;           /* b */
-    double *sv;            /* min(nfree, b) */
-    double *selfstress;    /* s x b */
-    double *mech;          /* m x 3j */
-    double *rigid;         /* r x 3j */
+    double *A;          /* nfree x b, row-major */
+    size_t *rows;       /* nfree */
+    double *len;        /* b */
+    double *sv;         /* min(nfree, b) */
+    double *selfstress; /* s x b */
+    double *mech;       /* m x 3j */
+    double *rigid;      /* r x 3j */
 };
 
 void tsg_statics_options_default(tsg_statics_options *o)
@@ -106,16 +106,15 @@ const tsg_statics_options *tsg_statics_opts(const tsg_statics_options *opt,
         return NULL;
     }
     if (!(opt->balance_rtol > 0) || !isfinite(opt->balance_rtol)) {
-        tsg_statics_say(d, "options: balance_rtol must be a finite number > 0",
-                        TSG_STATICS_NONE, TSG_STATICS_NONE, opt->balance_rtol);
+        tsg_statics_say(d, "options: balance_rtol must be a finite number > 0", TSG_STATICS_NONE,
+                        TSG_STATICS_NONE, opt->balance_rtol);
         return NULL;
     }
     return opt;
 }
 
-double tsg_statics_balance(size_t nnodes, const double *xyz, size_t nmembers,
-                           const size_t *ends, const double *t, const unsigned char *fixed,
-                           double *f)
+double tsg_statics_balance(size_t nnodes, const double *xyz, size_t nmembers, const size_t *ends,
+                           const double *t, const unsigned char *fixed, double *f)
 {
     double tmax = 0, worst = 0;
     size_t k, c;
@@ -194,8 +193,8 @@ static tsg_status copy_framework(tsg_eqmat *e, const tsg_framework *fw, tsg_stat
         return TSG_EINVAL;
     }
     if (!fw->xyz) {
-        tsg_statics_say(d, "no coordinates given (xyz is NULL)", TSG_STATICS_NONE,
-                        TSG_STATICS_NONE, NAN);
+        tsg_statics_say(d, "no coordinates given (xyz is NULL)", TSG_STATICS_NONE, TSG_STATICS_NONE,
+                        NAN);
         return TSG_EINVAL;
     }
     if (N > SIZE_MAX / 24) {
@@ -207,8 +206,8 @@ static tsg_status copy_framework(tsg_eqmat *e, const tsg_framework *fw, tsg_stat
         return st;
     for (i = 0; i < 3 * N; i++)
         if (!isfinite(fw->xyz[i])) {
-            tsg_statics_say(d, "node coordinate is not a finite number", TSG_STATICS_NONE,
-                            i / 3, fw->xyz[i]);
+            tsg_statics_say(d, "node coordinate is not a finite number", TSG_STATICS_NONE, i / 3,
+                            fw->xyz[i]);
             return TSG_EINVAL;
         }
     e->xyz = malloc(3 * N * sizeof *e->xyz);
@@ -227,8 +226,8 @@ static tsg_status copy_framework(tsg_eqmat *e, const tsg_framework *fw, tsg_stat
         double d0 = pj[0] - pi[0], d1 = pj[1] - pi[1], d2 = pj[2] - pi[2];
         e->len[k] = sqrt(d0 * d0 + d1 * d1 + d2 * d2);
         if (!(e->len[k] > 0) || !isfinite(e->len[k])) {
-            tsg_statics_say(d, "member of zero length (its nodes coincide)", k,
-                            e->ends[2 * k], e->len[k]);
+            tsg_statics_say(d, "member of zero length (its nodes coincide)", k, e->ends[2 * k],
+                            e->len[k]);
             return TSG_EINVAL;
         }
     }
@@ -303,10 +302,10 @@ static tsg_status decompose(tsg_eqmat *e, const tsg_statics_options *o, double *
             for (r = 0; r < nf; r++)
                 for (i = 0; i < b; i++)
                     a[r + nf * i] = e->A[r * b + i];
-        st = b >= nf ? tsg_lapack_nullspaces(b, nf, a, o->rank_eps, e->sv, &rank,
-                                             &e->c.rank_tol, &left, &right)
-                     : tsg_lapack_nullspaces(nf, b, a, o->rank_eps, e->sv, &rank,
-                                             &e->c.rank_tol, &left, &right);
+        st = b >= nf ? tsg_lapack_nullspaces(b, nf, a, o->rank_eps, e->sv, &rank, &e->c.rank_tol,
+                                             &left, &right)
+                     : tsg_lapack_nullspaces(nf, b, a, o->rank_eps, e->sv, &rank, &e->c.rank_tol,
+                                             &left, &right);
         if (st != TSG_OK)
             goto out;
         e->c.sigma_max = e->sv[0];
@@ -628,8 +627,8 @@ tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options 
         tsg_eqmat_free(e);
         return st;
     }
-    e->c.maxwell = (long)fw->nmembers - 3 * (long)fw->nnodes + (long)e->c.nsupported +
-                   (long)e->c.nrigid;
+    e->c.maxwell =
+        (long)fw->nmembers - 3 * (long)fw->nnodes + (long)e->c.nsupported + (long)e->c.nrigid;
     e->c.rigid_residual = rigid_residual(e);
     *out = e;
     return TSG_OK;
@@ -680,8 +679,7 @@ const double *tsg_eqmat_rigid(const tsg_eqmat *e)
     return e ? e->rigid : NULL;
 }
 
-tsg_status tsg_eqmat_balance(const tsg_eqmat *e, const double *t, double *f,
-                             double *imbalance)
+tsg_status tsg_eqmat_balance(const tsg_eqmat *e, const double *t, double *f, double *imbalance)
 {
     double *g = f, imb;
     size_t k, b, n3;

@@ -16,24 +16,22 @@
 /* Checks t (finite) and returns its imbalance over the components not in
    `fixed` (NULL: every component), or NaN if t is bad; *tmax receives the
    largest |t|. */
-static double stress_imbalance(const tsg_framework *fw, const double *t,
-                               const unsigned char *fixed, double *tmax, tsg_statics_diag *d,
-                               tsg_status *st)
+static double stress_imbalance(const tsg_framework *fw, const double *t, const unsigned char *fixed,
+                               double *tmax, tsg_statics_diag *d, tsg_status *st)
 {
     double *f, imb;
     size_t k;
     *st = TSG_OK;
     *tmax = 0;
     if (!t && fw->nmembers > 0) {
-        tsg_statics_say(d, "no member forces given (t is NULL)", TSG_STATICS_NONE,
-                        TSG_STATICS_NONE, NAN);
+        tsg_statics_say(d, "no member forces given (t is NULL)", TSG_STATICS_NONE, TSG_STATICS_NONE,
+                        NAN);
         *st = TSG_EINVAL;
         return NAN;
     }
     for (k = 0; k < fw->nmembers; k++) {
         if (!isfinite(t[k])) {
-            tsg_statics_say(d, "member force is not a finite number", k, TSG_STATICS_NONE,
-                            t[k]);
+            tsg_statics_say(d, "member force is not a finite number", k, TSG_STATICS_NONE, t[k]);
             *st = TSG_EINVAL;
             return NAN;
         }
@@ -51,8 +49,7 @@ static double stress_imbalance(const tsg_framework *fw, const double *t,
 
 tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
                                          const tsg_statics_options *opt, double *eig,
-                                         tsg_prestress_stability_info *info,
-                                         tsg_statics_diag *diag)
+                                         tsg_prestress_stability_info *info, tsg_statics_diag *diag)
 {
     const tsg_framework *fw;
     const double *len, *M;
@@ -161,9 +158,8 @@ static tsg_status rank_of(double *a, size_t rows, size_t cols, double rank_eps, 
 }
 
 tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
-                                     const unsigned char *is_tie,
-                                     const tsg_statics_options *opt, double *eig,
-                                     tsg_super_stability_info *info,
+                                     const unsigned char *is_tie, const tsg_statics_options *opt,
+                                     double *eig, tsg_super_stability_info *info,
                                      tsg_statics_diag *diag)
 {
     const tsg_framework *fw;
@@ -277,8 +273,8 @@ tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
             res.bad_tie = k;
         }
     res.psd = res.nneg == 0;
-    res.super_stable = res.psd && res.nzero == 4 && res.affine_rank == 4 &&
-                       res.conic_rank == 6 && res.ties_in_tension;
+    res.super_stable = res.psd && res.nzero == 4 && res.affine_rank == 4 && res.conic_rank == 6 &&
+                       res.ties_in_tension;
     if (info)
         *info = res;
     st = TSG_OK;

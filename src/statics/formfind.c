@@ -27,8 +27,7 @@ static tsg_status check_densities(size_t nmembers, const double *q, const char *
     }
     for (k = 0; k < nmembers; k++)
         if (!isfinite(q[k])) {
-            tsg_statics_say(d, "force density is not a finite number", k, TSG_STATICS_NONE,
-                            q[k]);
+            tsg_statics_say(d, "force density is not a finite number", k, TSG_STATICS_NONE, q[k]);
             return TSG_EINVAL;
         }
     return TSG_OK;
@@ -36,8 +35,8 @@ static tsg_status check_densities(size_t nmembers, const double *q, const char *
 
 /* The dense solve: D_ff (n x n, row-major, both triangles; destroyed) times
    x = rhs (3 right-hand sides of n, direction-major), in place in rhs. */
-static tsg_status solve_dense(double *D, size_t n, double *rhs, double zero_rel,
-                              size_t *nneg, size_t *nzero)
+static tsg_status solve_dense(double *D, size_t n, double *rhs, double zero_rel, size_t *nneg,
+                              size_t *nzero)
 {
     size_t *swap = malloc(n * sizeof *swap), i;
     unsigned char *blk = malloc(n);
@@ -77,8 +76,8 @@ out:
    first, rows increasing, duplicates merged) from the members between free
    nodes, CHOLMOD's LDL^T, three solves in place in rhs. */
 static tsg_status solve_sparse(size_t nmembers, const size_t *ends, const double *q,
-                               const size_t *fidx, size_t n, const double *diag,
-                               double *rhs, double zero_rel, size_t *nneg, size_t *nzero)
+                               const size_t *fidx, size_t n, const double *diag, double *rhs,
+                               double zero_rel, size_t *nneg, size_t *nzero)
 {
     tsg_sparse_matrix h;
     tsg_sparse_factor *f = NULL;
@@ -205,8 +204,8 @@ tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, cons
         return TSG_EINVAL;
     if (nnodes == 0 || nnodes > SIZE_MAX / 24 || !xyz || !fixed_node) {
         tsg_statics_say(diag,
-                        nnodes == 0 ? "no nodes"
-                        : !xyz      ? "no coordinates given (xyz is NULL)"
+                        nnodes == 0   ? "no nodes"
+                        : !xyz        ? "no coordinates given (xyz is NULL)"
                         : !fixed_node ? "no fixed nodes given (fixed_node is NULL)"
                                       : "too many nodes",
                         TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
@@ -276,8 +275,7 @@ tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, cons
                 D[i * n + i] = dg[i];
             st = solve_dense(D, n, rhs, zero_rel, &res.nneg, &res.nzero);
         } else {
-            st = solve_sparse(nmembers, ends, q, fidx, n, dg, rhs, zero_rel, &res.nneg,
-                              &res.nzero);
+            st = solve_sparse(nmembers, ends, q, fidx, n, dg, rhs, zero_rel, &res.nneg, &res.nzero);
         }
     }
     if (st == TSG_ESINGULAR)
@@ -367,11 +365,11 @@ out:
    where 1 + x mu = 0. */
 typedef struct {
     size_t N, rho, kappa;
-    double *Y;     /* N x rho, column-major */
-    double *K;     /* N x kappa */
-    double *mu;    /* rho, ascending */
-    double *V;     /* rho x rho: the pencil's eigenvectors (columns) */
-    double *tol;   /* rho: the perturbation bound of each mu */
+    double *Y;   /* N x rho, column-major */
+    double *K;   /* N x kappa */
+    double *mu;  /* rho, ascending */
+    double *V;   /* rho x rho: the pencil's eigenvectors (columns) */
+    double *tol; /* rho: the perturbation bound of each mu */
 } pencil;
 
 static void pencil_free(pencil *p)
@@ -384,8 +382,7 @@ static void pencil_free(pencil *p)
 }
 
 /* B = Y^T W Y (rho x rho) for the N x N W. */
-static void project(const double *W, const double *Y, size_t N, size_t rho, double *tmp,
-                    double *B)
+static void project(const double *W, const double *Y, size_t N, size_t rho, double *tmp, double *B)
 {
     size_t i, j, l;
     for (j = 0; j < rho; j++) /* tmp = W Y */
@@ -451,8 +448,8 @@ static tsg_status pencil_alloc(size_t N, size_t nmembers, const size_t *ends, co
     f1 = frobenius(W1, N * N);
     if (!(f0 > 0) || !(f1 > 0)) {
         st = TSG_EINVAL;
-        tsg_statics_say(d, f0 > 0 ? "q1 is zero" : "q0 is zero", TSG_STATICS_NONE,
-                        TSG_STATICS_NONE, NAN);
+        tsg_statics_say(d, f0 > 0 ? "q1 is zero" : "q0 is zero", TSG_STATICS_NONE, TSG_STATICS_NONE,
+                        NAN);
         goto out;
     }
     /* the shared null space: that of [Omega0 / f0; Omega1 / f1] */
@@ -510,16 +507,15 @@ static tsg_status pencil_alloc(size_t N, size_t nmembers, const size_t *ends, co
     memcpy(p->V, A1, p->rho * p->rho * sizeof *A1);
     st = tsg_lapack_sygv(p->rho, p->V, A0, p->mu);
     if (st == TSG_EINVAL)
-        tsg_statics_say(d, "Omega(q0) is not positive definite (LAPACK dsygv)",
-                        TSG_STATICS_NONE, TSG_STATICS_NONE, lmin);
+        tsg_statics_say(d, "Omega(q0) is not positive definite (LAPACK dsygv)", TSG_STATICS_NONE,
+                        TSG_STATICS_NONE, lmin);
     if (st != TSG_OK)
         goto out;
     /* the perturbation bound of a symmetric-definite pencil's eigenvalue
        (Stewart and Sun, Matrix Perturbation Theory, VI.3):
        |d mu| <~ eps (|A1| + |mu| |A0|) / lambda_min(A0) */
     for (i = 0; i < p->rho; i++)
-        p->tol[i] = o->eig_eps * (double)p->rho * DBL_EPSILON *
-                    (n1 + fabs(p->mu[i]) * lmax) / lmin;
+        p->tol[i] = o->eig_eps * (double)p->rho * DBL_EPSILON * (n1 + fabs(p->mu[i]) * lmax) / lmin;
     st = TSG_OK;
 out:
     tsg_statics_say_failure(d, st);
@@ -566,10 +562,10 @@ static int cluster_is_zero(const pencil *p, const size_t *first, size_t g)
     return fabs(cluster_mean(p, first, g)) <= p->tol[first[g]];
 }
 
-tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends,
-                               const double *q0, const double *q1,
-                               const tsg_statics_options *opt, tsg_formfind_candidate *cand,
-                               size_t maxcand, size_t *ncand, tsg_statics_diag *diag)
+tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends, const double *q0,
+                               const double *q1, const tsg_statics_options *opt,
+                               tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
+                               tsg_statics_diag *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -604,8 +600,7 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
             size_t mult = first[g + 1] - first[g];
             double mu = cluster_mean(&p, first, g);
             tsg_formfind_candidate c;
-            if (cluster_is_zero(&p, first, g) || (i == 0) != (mu > 0) ||
-                p.kappa + mult < NULLITY)
+            if (cluster_is_zero(&p, first, g) || (i == 0) != (mu > 0) || p.kappa + mult < NULLITY)
                 continue;
             c.x = -1 / mu;
             c.nullity = p.kappa + mult;
@@ -625,8 +620,8 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
 
 tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_t *ends,
                                      const double *q0, const double *q1, double x,
-                                     const tsg_statics_options *opt, double *xyz,
-                                     double *eig, tsg_statics_diag *diag)
+                                     const tsg_statics_options *opt, double *xyz, double *eig,
+                                     tsg_statics_diag *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -639,9 +634,9 @@ tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_
     if (!o)
         return TSG_EINVAL;
     if (!xyz || !isfinite(x) || x == 0) {
-        tsg_statics_say(diag, !xyz ? "no room for the shape (xyz is NULL)"
-                                   : "x is not a finite nonzero number",
-                        TSG_STATICS_NONE, TSG_STATICS_NONE, x);
+        tsg_statics_say(
+            diag, !xyz ? "no room for the shape (xyz is NULL)" : "x is not a finite nonzero number",
+            TSG_STATICS_NONE, TSG_STATICS_NONE, x);
         return TSG_EINVAL;
     }
     st = pencil_alloc(nnodes, nmembers, ends, q0, q1, o, &p, diag);

@@ -35,8 +35,7 @@ void tsg_inverse_options_default(tsg_inverse_options *o)
 /* ------------------------------------------------------------------ */
 /* Helpers shared by the module                                        */
 
-void tsg_inverse_say(tsg_inverse_diag *d, const char *what, size_t item, size_t strut,
-                     double value)
+void tsg_inverse_say(tsg_inverse_diag *d, const char *what, size_t item, size_t strut, double value)
 {
     if (!d)
         return;
@@ -102,20 +101,19 @@ tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const do
 {
     size_t i;
     if (!q) {
-        tsg_inverse_say(d, "no configuration given (q is NULL)", TSG_INVERSE_NONE,
-                        TSG_INVERSE_NONE, NAN);
+        tsg_inverse_say(d, "no configuration given (q is NULL)", TSG_INVERSE_NONE, TSG_INVERSE_NONE,
+                        NAN);
         return TSG_EINVAL;
     }
     for (i = 0; i < TSG_QPS * m->n; i++)
         if (!isfinite(q[i])) {
-            tsg_inverse_say(d, "a coordinate of the configuration is not finite",
-                            TSG_INVERSE_NONE, i / TSG_QPS, q[i]);
+            tsg_inverse_say(d, "a coordinate of the configuration is not finite", TSG_INVERSE_NONE,
+                            i / TSG_QPS, q[i]);
             return TSG_EINVAL;
         }
     for (i = 0; lv && i < TSG_LV * m->n; i++)
         if (!isfinite(lv[i])) {
-            tsg_inverse_say(d, "a given load is not finite", TSG_INVERSE_NONE, i / TSG_LV,
-                            lv[i]);
+            tsg_inverse_say(d, "a given load is not finite", TSG_INVERSE_NONE, i / TSG_LV, lv[i]);
             return TSG_EINVAL;
         }
     return TSG_OK;
@@ -157,8 +155,8 @@ static void weighted_column(const double *f, const size_t *idx, size_t nf, doubl
         col[r] = scale * f[idx[r]];
 }
 
-tsg_status tsg_inverse_yardstick(const tsg_model *m, const double *q, const double *lv,
-                                 double lmax, double *scale)
+tsg_status tsg_inverse_yardstick(const tsg_model *m, const double *q, const double *lv, double lmax,
+                                 double *scale)
 {
     /* the solver's own yardstick (tsg_residual's scale), so that a state
        the solver calls converged reads as an exact equilibrium here */
@@ -364,8 +362,9 @@ static tsg_status check_slots(const tsg_model *m, size_t nslots, const tsg_load_
             }
         }
         if (slot_is_force(s->kind) && (!(s->at >= 0) || !isfinite(s->at))) {
-            tsg_inverse_say(d, "force slot: its distance from the base (at) must be a finite "
-                               "number >= 0",
+            tsg_inverse_say(d,
+                            "force slot: its distance from the base (at) must be a finite "
+                            "number >= 0",
                             i, s->strut, s->at);
             return TSG_EINVAL;
         }
@@ -381,21 +380,15 @@ static void add_unit_load(const tsg_load_slot *s, int comp, double p, double *lv
     double d[3] = { 0, 0, 0 };
     int k;
     switch (s->kind) {
-    case TSG_SLOT_MOMENT_EPS:
-        v[TSG_LV_MEPS] += p;
-        return;
-    case TSG_SLOT_MOMENT_BETA:
-        v[TSG_LV_MBETA] += p;
-        return;
+    case TSG_SLOT_MOMENT_EPS: v[TSG_LV_MEPS] += p; return;
+    case TSG_SLOT_MOMENT_BETA: v[TSG_LV_MBETA] += p; return;
     case TSG_SLOT_FORCE_DIR: {
         double n = sqrt(s->dir[0] * s->dir[0] + s->dir[1] * s->dir[1] + s->dir[2] * s->dir[2]);
         for (k = 0; k < 3; k++)
             d[k] = s->dir[k] / n;
         break;
     }
-    default: /* TSG_SLOT_FORCE */
-        d[comp] = 1;
-        break;
+    default: /* TSG_SLOT_FORCE */ d[comp] = 1; break;
     }
     /* a force F at distance at: F and its arm G = at F (tsg_energy.h) */
     for (k = 0; k < 3; k++) {
@@ -406,8 +399,8 @@ static void add_unit_load(const tsg_load_slot *s, int comp, double p, double *lv
 
 tsg_status tsg_inverse_loads(const tsg_model *m, const double *q, size_t nslots,
                              const tsg_load_slot *slots, const double *lv_base,
-                             const tsg_inverse_options *opt, double *x, double *lv,
-                             double *null, tsg_inverse_info *info, tsg_inverse_diag *diag)
+                             const tsg_inverse_options *opt, double *x, double *lv, double *null,
+                             tsg_inverse_info *info, tsg_inverse_diag *diag)
 {
     tsg_inverse_options obuf;
     tsg_inverse_info ibuf;
@@ -517,9 +510,9 @@ out:
 /* Actuation: free lengths from a configuration                        */
 
 tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const double *lv,
-                                    size_t nc, const size_t *ties,
-                                    const tsg_inverse_options *opt, double *w0, double *null,
-                                    tsg_inverse_info *info, tsg_inverse_diag *diag)
+                                    size_t nc, const size_t *ties, const tsg_inverse_options *opt,
+                                    double *w0, double *null, tsg_inverse_info *info,
+                                    tsg_inverse_diag *diag)
 {
     tsg_inverse_options obuf;
     tsg_inverse_info ibuf;
@@ -535,8 +528,8 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const d
     memset(info, 0, sizeof *info);
     tsg_inverse_say(diag, "", TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
     if (!m || !w0) {
-        tsg_inverse_say(diag, "no model or no room for the free lengths (NULL)",
-                        TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+        tsg_inverse_say(diag, "no model or no room for the free lengths (NULL)", TSG_INVERSE_NONE,
+                        TSG_INVERSE_NONE, NAN);
         return TSG_EINVAL;
     }
     if (!(opt = tsg_inverse_opts(opt, &obuf, diag)))
@@ -556,8 +549,7 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const d
     wnew = malloc(nc * sizeof *wnew);
     wl = malloc(tsg_inverse_room(m->nties) * sizeof *wl);
     nul = null ? malloc(nc * nc * sizeof *nul) : NULL;
-    if (!mc || !idx || (!lv && !lvz) || !f0 || !f1 || !df || !dw || !wnew || !wl ||
-        (null && !nul))
+    if (!mc || !idx || (!lv && !lvz) || !f0 || !f1 || !df || !dw || !wnew || !wl || (null && !nul))
         goto out;
     if (!lv)
         lv = lvz;
@@ -604,8 +596,9 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const d
            k (w - w0), may not be a push beyond the equilibrium's tolerance */
         if (t->kind == TSG_TIE_CABLE &&
             t->k * (wnew[c] - wl[ties[c]]) * lmax > opt->exact_rtol * s0) {
-            tsg_inverse_say(diag, "a cable would have to push (its free length would exceed "
-                                  "its length)",
+            tsg_inverse_say(diag,
+                            "a cable would have to push (its free length would exceed "
+                            "its length)",
                             c, TSG_INVERSE_NONE, wnew[c]);
             st = TSG_EINVAL;
             goto out;
@@ -642,9 +635,8 @@ out:
 /* ------------------------------------------------------------------ */
 /* Sensitivity of an equilibrium to the free lengths                   */
 
-tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const double *q,
-                                   size_t nc, const size_t *ties,
-                                   const tsg_inverse_options *opt, double *sens,
+tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const double *q, size_t nc,
+                                   const size_t *ties, const tsg_inverse_options *opt, double *sens,
                                    size_t *index, tsg_inverse_diag *diag)
 {
     tsg_inverse_options obuf;
@@ -658,8 +650,8 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
     tsg_status st;
     tsg_inverse_say(diag, "", TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
     if (!m || !sens) {
-        tsg_inverse_say(diag, "no model or no room for the sensitivities (NULL)",
-                        TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+        tsg_inverse_say(diag, "no model or no room for the sensitivities (NULL)", TSG_INVERSE_NONE,
+                        TSG_INVERSE_NONE, NAN);
         return TSG_EINVAL;
     }
     if (!(opt = tsg_inverse_opts(opt, &obuf, diag)))
@@ -676,9 +668,10 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
     /* rigid motions that leave Pi unchanged make H singular: the net load
        components below round-off of the largest count as zero */
     if (tsg_rigid_modes(m, lv, opt->rank_eps * (double)nq * DBL_EPSILON) != 0) {
-        tsg_inverse_say(diag, "the structure can move rigidly under this load (free bases): "
-                              "its shape's sensitivity is defined only up to that motion; "
-                              "fix base coordinates first",
+        tsg_inverse_say(diag,
+                        "the structure can move rigidly under this load (free bases): "
+                        "its shape's sensitivity is defined only up to that motion; "
+                        "fix base coordinates first",
                         TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
         st = TSG_EINVAL;
         goto out;
@@ -714,8 +707,9 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
         neg += piv[a] < 0;
     }
     if (nf > 0 && !(dmin > opt->rank_eps * (double)nf * DBL_EPSILON * dmax)) {
-        tsg_inverse_say(diag, "the Hessian is singular at the configuration (a fold or a "
-                              "bifurcation): the sensitivity does not exist there",
+        tsg_inverse_say(diag,
+                        "the Hessian is singular at the configuration (a fold or a "
+                        "bifurcation): the sensitivity does not exist there",
                         TSG_INVERSE_NONE, TSG_INVERSE_NONE, dmax > 0 ? dmin / dmax : 0);
         st = TSG_ESINGULAR;
         goto out;
@@ -731,8 +725,8 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
             rhs[a] = df[idx[a]];
         if (tsg_ldlt_solve(Hf, nf, P, rhs) != 0) {
             st = TSG_ESINGULAR;
-            tsg_inverse_say(diag, "the Hessian is singular at the configuration",
-                            TSG_INVERSE_NONE, TSG_INVERSE_NONE, 0);
+            tsg_inverse_say(diag, "the Hessian is singular at the configuration", TSG_INVERSE_NONE,
+                            TSG_INVERSE_NONE, 0);
             goto out;
         }
         for (a = 0; a < nf; a++)

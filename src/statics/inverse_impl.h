@@ -44,12 +44,11 @@ tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const do
 tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size_t *ties,
                                   tsg_inverse_diag *d);
 
-
 /* The yardstick of the relative residual: tsg_residual's scale at q under
    lv (NULL: no load), the one the solver's ftol is relative to (lmax is
    not used).  TSG_EDOMAIN if a tie has zero length. */
-tsg_status tsg_inverse_yardstick(const tsg_model *m, const double *q, const double *lv,
-                                 double lmax, double *scale);
+tsg_status tsg_inverse_yardstick(const tsg_model *m, const double *q, const double *lv, double lmax,
+                                 double *scale);
 
 /* The twists of the four coordinates of strut j at q (thesis Section 2.4):
    tw[c] = (omega, v0), so that a point r of the strut moves by v0 + omega x

@@ -19,8 +19,8 @@
 
 /* info from the descending singular values s (ns of them) of an a x b
    matrix whose index is over its dim largest. */
-static void summary(const double *s, size_t ns, size_t a, size_t b, size_t dim,
-                    double rank_eps, tsg_line_index_info *info)
+static void summary(const double *s, size_t ns, size_t a, size_t b, size_t dim, double rank_eps,
+                    tsg_line_index_info *info)
 {
     size_t i;
     double logsum = 0;
@@ -32,13 +32,11 @@ static void summary(const double *s, size_t ns, size_t a, size_t b, size_t dim,
         info->det *= s[i];
         logsum += log(s[i]);
     }
-    info->det_root = ns >= dim && dim > 0 && info->sigma_min > 0 ? exp(logsum / (double)dim)
-                                                                  : 0;
+    info->det_root = ns >= dim && dim > 0 && info->sigma_min > 0 ? exp(logsum / (double)dim) : 0;
 }
 
 tsg_status tsg_line_index(size_t m, const double *lines, double length,
-                          const tsg_inverse_options *opt, double *sv,
-                          tsg_line_index_info *info)
+                          const tsg_inverse_options *opt, double *sv, tsg_line_index_info *info)
 {
     tsg_inverse_options obuf;
     tsg_line_index_info ibuf;
@@ -97,9 +95,8 @@ static double reciprocal(const double l[6], const double t[6])
     return l[0] * t[3] + l[1] * t[4] + l[2] * t[5] + l[3] * t[0] + l[4] * t[1] + l[5] * t[2];
 }
 
-tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
-                              const tsg_inverse_options *opt, double *sv,
-                              tsg_line_index_info *info, tsg_inverse_diag *diag)
+tsg_status tsg_tie_line_index(const tsg_model *m, const double *q, const tsg_inverse_options *opt,
+                              double *sv, tsg_line_index_info *info, tsg_inverse_diag *diag)
 {
     tsg_inverse_options obuf;
     tsg_line_index_info ibuf;
@@ -168,8 +165,8 @@ tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
         const double *p2 = (t->end2 == TSG_TOP ? A : E) + 3 * t->strut2;
         double line[6], *row = C + nl * nf;
         if (tsg_plucker(p1, p2, line) != TSG_OK) {
-            tsg_inverse_say(diag, "a tie has zero length at the configuration", i,
-                            TSG_INVERSE_NONE, 0);
+            tsg_inverse_say(diag, "a tie has zero length at the configuration", i, TSG_INVERSE_NONE,
+                            0);
             st = TSG_EDOMAIN;
             goto out;
         }
@@ -210,8 +207,9 @@ tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
             if (a == b) {
                 /* a coordinate that moves nothing the others do not */
                 if (!(sum > opt->rank_eps * DBL_EPSILON * G[a * nf + a])) {
-                    tsg_inverse_say(diag, "a strut's coordinates move nothing along one of "
-                                          "them (the pole of its angles, cos beta = 0)",
+                    tsg_inverse_say(diag,
+                                    "a strut's coordinates move nothing along one of "
+                                    "them (the pole of its angles, cos beta = 0)",
                                     TSG_INVERSE_NONE, idx[a] / TSG_QPS, sum);
                     st = TSG_EDOMAIN;
                     goto out;
@@ -251,8 +249,9 @@ tsg_status tsg_tie_line_index(const tsg_model *m, const double *q,
     }
     k = nf - rr;
     if (k == 0) {
-        tsg_inverse_say(diag, "the structure has no motion to index (every coordinate fixed "
-                              "or rigid)",
+        tsg_inverse_say(diag,
+                        "the structure has no motion to index (every coordinate fixed "
+                        "or rigid)",
                         TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
         st = TSG_EINVAL;
         goto out;

@@ -16,8 +16,8 @@
 /* The least-squares match: alpha minimising |S^T alpha - target| over the
    finite entries of target (the smallest such alpha: the pseudo-inverse by
    SVD with the rank rule), t = S^T alpha. */
-static tsg_status match(const double *S, size_t s, size_t b, const double *target,
-                        double rank_eps, double *t, double *residual, tsg_statics_diag *d)
+static tsg_status match(const double *S, size_t s, size_t b, const double *target, double rank_eps,
+                        double *t, double *residual, tsg_statics_diag *d)
 {
     size_t nsel = 0, k, i, j, r, kmin;
     double *M = NULL, *sv = NULL, *U = NULL, *vt = NULL, *y = NULL, *alpha = NULL, ss = 0;
@@ -26,8 +26,8 @@ static tsg_status match(const double *S, size_t s, size_t b, const double *targe
         if (isfinite(target[k]))
             nsel++;
     if (nsel == 0) {
-        tsg_statics_say(d, "MATCH: no finite target force", TSG_STATICS_NONE,
-                        TSG_STATICS_NONE, NAN);
+        tsg_statics_say(d, "MATCH: no finite target force", TSG_STATICS_NONE, TSG_STATICS_NONE,
+                        NAN);
         return TSG_EINVAL;
     }
     kmin = nsel < s ? nsel : s;
@@ -83,8 +83,8 @@ out:
 
 /* The forces of the spec into t (nmembers). */
 static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
-                         const tsg_prestress_spec *spec, const tsg_statics_options *o,
-                         double *t, double *residual, tsg_statics_diag *d)
+                         const tsg_prestress_spec *spec, const tsg_statics_options *o, double *t,
+                         double *residual, tsg_statics_diag *d)
 {
     const tsg_eqmat_counts *c = tsg_eqmat_summary(e);
     const double *S = tsg_eqmat_selfstress(e);
@@ -101,8 +101,8 @@ static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
             return TSG_EINVAL;
         }
         if (!(spec->level > 0) || !isfinite(spec->level)) {
-            tsg_statics_say(d, "LEVEL: the level must be a finite number > 0",
-                            TSG_STATICS_NONE, TSG_STATICS_NONE, spec->level);
+            tsg_statics_say(d, "LEVEL: the level must be a finite number > 0", TSG_STATICS_NONE,
+                            TSG_STATICS_NONE, spec->level);
             return TSG_EINVAL;
         }
         v = S + spec->state * b;
@@ -148,8 +148,8 @@ static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
         return TSG_OK;
     case TSG_PRESTRESS_MATCH:
         if (!spec->target) {
-            tsg_statics_say(d, "MATCH: no target forces given (target is NULL)",
-                            TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
+            tsg_statics_say(d, "MATCH: no target forces given (target is NULL)", TSG_STATICS_NONE,
+                            TSG_STATICS_NONE, NAN);
             return TSG_EINVAL;
         }
         return match(S, s, b, spec->target, o->rank_eps, t, residual, d);
@@ -159,10 +159,9 @@ static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
     return TSG_EINVAL;
 }
 
-tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie,
-                                const double *k, const tsg_prestress_spec *spec,
-                                const tsg_statics_options *opt, double *t,
-                                double *free_length, tsg_prestress_info *info,
+tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie, const double *k,
+                                const tsg_prestress_spec *spec, const tsg_statics_options *opt,
+                                double *t, double *free_length, tsg_prestress_info *info,
                                 tsg_statics_diag *diag)
 {
     const tsg_framework *fw;
@@ -179,8 +178,10 @@ tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie,
     if (!o)
         return TSG_EINVAL;
     if (!e || !spec || !t) {
-        tsg_statics_say(diag, !e ? "no analysis given" : !spec ? "no prestress spec given"
-                                                             : "no room for the forces (t is NULL)",
+        tsg_statics_say(diag,
+                        !e      ? "no analysis given"
+                        : !spec ? "no prestress spec given"
+                                : "no room for the forces (t is NULL)",
                         TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
         return TSG_EINVAL;
     }

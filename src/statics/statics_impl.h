@@ -34,9 +34,8 @@ const tsg_statics_options *tsg_statics_opts(const tsg_statics_options *opt,
    length contribute nothing); returns the largest |f| over the components
    not marked in fixed (3 nnodes flags, NULL: none) divided by the largest
    |t| (0 if t = 0). */
-double tsg_statics_balance(size_t nnodes, const double *xyz, size_t nmembers,
-                           const size_t *ends, const double *t, const unsigned char *fixed,
-                           double *f);
+double tsg_statics_balance(size_t nnodes, const double *xyz, size_t nmembers, const size_t *ends,
+                           const double *t, const unsigned char *fixed, double *f);
 
 /* The force density matrix Omega = C^T diag(q) C of nnodes x nnodes,
    column-major, into w (zeroed first): Omega_ii += q_k, Omega_jj += q_k,
