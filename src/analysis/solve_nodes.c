@@ -103,7 +103,7 @@ static void state_geometry(const nodes_run *w, tsg_step *s)
     const tsg_model *m = w->m;
     const double act = w->o->active_tol * tsg_model_longest(m);
     size_t i, j, nodes[2];
-    int k;
+    size_t k;
     memcpy(s->q, w->q, w->nq * sizeof *s->q);
     memcpy(s->lv, w->lv, TSG_LV * tsg_model_nbodies(m) * sizeof *s->lv);
     tsg_model_node_positions(m, w->q, s->nodes);

@@ -127,7 +127,7 @@ tsg_status tsg_model_add_load(tsg_model *m, const tsg_load *l)
 
 tsg_status tsg_model_fix(tsg_model *m, size_t strut, unsigned coords)
 {
-    if (!m || strut >= m->n || (coords & ~TSG_FIX_ALL))
+    if (!m || strut >= m->n || (coords & ~(unsigned)TSG_FIX_ALL))
         return TSG_EINVAL;
     m->fixed[strut] |= coords;
     m->finalised = 0;

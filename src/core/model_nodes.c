@@ -133,7 +133,7 @@ tsg_status tsg_model_add_tie_nodes(tsg_model *m, size_t i, size_t j, double k, d
 
 tsg_status tsg_model_support(tsg_model *m, size_t node, unsigned mask)
 {
-    if (!m || !m->general || (mask & ~TSG_SUPPORT_ALL))
+    if (!m || !m->general || (mask & ~(unsigned)TSG_SUPPORT_ALL))
         return TSG_EINVAL;
     if (node >= m->nnodes) {
         /* remembered so that tsg_model_finalise names it */
@@ -347,7 +347,7 @@ static tsg_status build_constraints(tsg_model *m)
                 e->kind = TSG_EQ_SUPPORT;
                 e->node = i, e->comp = (unsigned char)c;
                 e->obody = e->body = m->node_body[i], e->otip = e->tip = 1;
-                e->value = m->x0[3 * i + c];
+                e->value = m->x0[3 * i + (size_t)c];
                 m->neq++;
             }
     }

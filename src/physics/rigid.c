@@ -43,7 +43,7 @@ static void tangent(const tsg_model *m, const double *q, const double *centre, d
                     const double *c, double *dq, size_t stride)
 {
     size_t b;
-    int k;
+    size_t k;
     for (b = 0; b < m->nbodies; b++) {
         const tsg_body *B = &m->bodies[b];
         double p[3], r[3], v[3];
@@ -154,7 +154,7 @@ static void free_translation(const tsg_model *m, const double *lv, const double 
                                       { 0, 0, 0, 0, 0, 1 } };
     double tb[36], Fsum = 0;
     size_t b, j, nt;
-    int k;
+    size_t k;
     for (b = 0; b < m->nbodies; b++)
         for (k = 0; k < 3; k++) {
             ri->net_force[k] += lv[TSG_LV * b + TSG_LV_F + k];
@@ -187,7 +187,8 @@ static size_t symmetry_rows(const tsg_model *m, const double *lv, double tol,
 {
     double big = 0, dir[3] = { 0, 0, 1 }, Fsum = 0;
     size_t b, ns = 0;
-    int k, c, parallel = 1, moments = 0, any = 0;
+    size_t k, c;
+    int parallel = 1, moments = 0, any = 0;
     for (b = 0; b < m->nbodies; b++) {
         const double *v = lv + TSG_LV * b;
         if (v[TSG_LV_MEPS] != 0 || v[TSG_LV_MBETA] != 0)
@@ -247,7 +248,7 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
     size_t nq, nn, cap, r = 0, i;
     unsigned char *held = NULL;
     double *C = NULL, *W = NULL, *T = NULL, *x = NULL, *wt = NULL;
-    int k;
+    size_t k;
     tsg_status st = TSG_ENOMEM;
     memset(ri, 0, sizeof *ri);
     if (!m || !m->general || !m->finalised)
@@ -284,7 +285,7 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
         for (k = 0; k < 3; k++)
             if (m->support[i] & (1u << k)) {
                 double row[6] = { 0, 0, 0, 0, 0, 0 }, rr[3], e[3] = { 0, 0, 0 }, rx[3];
-                int c;
+                size_t c;
                 for (c = 0; c < 3; c++)
                     rr[c] = x[3 * i + c] - ri->centre[c];
                 e[k] = 1;

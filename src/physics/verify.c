@@ -129,7 +129,7 @@ static tsg_status residual(const tsg_model *m, const double *lv, const double *q
         const double *v = lv + TSG_LV * j;
         const unsigned fx = m->fixed[j];
         double Q[4];
-        int c;
+        size_t c;
         generalized_force(&g[j], v + TSG_LV_G, 1.0, Q);
         Q[TSG_Q_A] = v[TSG_LV_F];
         Q[TSG_Q_B] = v[TSG_LV_F + 1];
@@ -156,7 +156,8 @@ static tsg_status residual(const tsg_model *m, const double *lv, const double *q
         const double lever[2] = { t->end1 == TSG_TOP ? m->length[t->strut1] : 0,
                                   t->end2 == TSG_TOP ? m->length[t->strut2] : 0 };
         double u[3], w, ten, spring;
-        int k, c, side;
+        size_t k, c;
+        int side;
         for (k = 0; k < 3; k++)
             u[k] = p2[k] - p1[k];
         w = sqrt(dot3(u, u));
@@ -203,7 +204,7 @@ static tsg_status constrained_loads(const tsg_model *m, const double *lv, const 
                                     const tsg_constraint_forces *c, double *out)
 {
     size_t i, j;
-    int k;
+    size_t k;
     memcpy(out, lv, TSG_LV * m->n * sizeof *out);
     if (!c)
         return TSG_OK;
@@ -296,7 +297,7 @@ tsg_status tsg_plucker(const double p[3], const double r[3], double out[6])
 {
     double d[3] = { r[0] - p[0], r[1] - p[1], r[2] - p[2] };
     double len = sqrt(dot3(d, d));
-    int k;
+    size_t k;
     if (!(len > 0))
         return TSG_EDOMAIN;
     for (k = 0; k < 3; k++)
@@ -309,7 +310,7 @@ tsg_status tsg_plucker(const double p[3], const double r[3], double out[6])
 void tsg_plucker_to_joint(const double line[6], const double base[3], double eps, double out[6])
 {
     double ce = cos(eps), se = sin(eps), m[3], exs[3];
-    int k;
+    size_t k;
     cross3(base, line, exs);
     for (k = 0; k < 3; k++)
         m[k] = line[3 + k] - exs[k];
@@ -327,7 +328,7 @@ static tsg_status add_tie_wrench(const strut_geo *g, const tsg_tie *t, int from_
 {
     const double *p1 = g[t->strut1].end[t->end1], *p2 = g[t->strut2].end[t->end2];
     double line[6], w;
-    int k;
+    size_t k;
     tsg_status st;
     w = sqrt((p2[0] - p1[0]) * (p2[0] - p1[0]) + (p2[1] - p1[1]) * (p2[1] - p1[1]) +
              (p2[2] - p1[2]) * (p2[2] - p1[2]));
@@ -369,7 +370,7 @@ tsg_status tsg_newton3(const tsg_model *m, const double *lv, const double *q, do
         double wr[6] = { 0 }, E[3] = { qj[TSG_Q_A], qj[TSG_Q_B], 0 }, s[3], c[6];
         double ce = g[j].ce, se = g[j].se, tmp[3];
         double axis_y[3] = { 0, ce, se }, axis_z[3] = { 0, -se, ce }, mr[3];
-        int k;
+        size_t k;
         memcpy(wr, wall + 6 * j, sizeof wr);
         /* external forces: sum [F_k; (E + l_k s) x F_k] = [F; E x F + s x G] */
         s[0] = g[j].sb, s[1] = -g[j].se * g[j].cb, s[2] = g[j].ce * g[j].cb;

@@ -38,7 +38,7 @@ static double norm3(const double *a)
 /* R0 v into g (global axes). */
 static void to_global(const double *R, const double *v, double *g)
 {
-    int k;
+    size_t k;
     for (k = 0; k < 3; k++)
         g[k] = R[3 * k] * v[0] + R[3 * k + 1] * v[1] + R[3 * k + 2] * v[2];
 }
@@ -60,7 +60,7 @@ static void add_point_force(const tsg_model *m, const double *q, size_t b, int t
                             const double F[3], double *f)
 {
     const tsg_body *B = &m->bodies[b];
-    int k;
+    size_t k;
     for (k = 0; k < B->nbase; k++)
         f[B->off + (size_t)k] += F[k];
     if (B->strut && tip) {
@@ -78,7 +78,7 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double sc = 0, es = 0;
     size_t i, b;
-    int k;
+    size_t k;
     if (!m->general || !m->finalised)
         return TSG_EINVAL;
     if (f)
