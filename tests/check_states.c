@@ -447,6 +447,99 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
     return 1;
 }
 
+/* A structure of nodes (a solve's document): at every converged state, the
+   balance of every node from the document alone -- its ties' tensions
+   along the ties, its struts' axial forces (compression positive) along
+   the struts, the loads of the problem times the load factor, and the
+   reactions at the supported nodes -- checked against the solver's promise
+   on the nodal balance, ftol times the residual's scale over the longest
+   strut (a force; docs/solver.md). */
+static int check_nodes(checker *c, const cJSON *doc)
+{
+    const tsg_model *m = c->m;
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
+    const cJSON *steps = cJSON_GetObjectItemCaseSensitive(doc, "steps"), *s;
+    size_t idx = 0;
+    if (!x || !b)
+        return free(x), free(b), 0;
+    cJSON_ArrayForEach(s, steps) {
+        const cJSON *e;
+        const double lambda = num(s, "load_factor");
+        const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
+        double worst = 0;
+        size_t i, k, nd[2];
+        int comp;
+        char what[64];
+        idx++;
+        if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
+            continue;
+        memset(b, 0, 3 * nn * sizeof *b);
+        read_nums(cJSON_GetObjectItemCaseSensitive(s, "nodes"), x, 3 * nn);
+        for (i = 0; i < tsg_model_nnode_loads(m); i++) {
+            double F[3];
+            tsg_model_node_load(m, i, &k, F);
+            for (comp = 0; comp < 3; comp++)
+                b[3 * k + comp] += lambda * F[comp];
+        }
+        i = 0;
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "ties")) {
+            const double t = num(e, "tension");
+            double d[3], w;
+            if (i >= nt)
+                break;
+            tsg_model_tie_nodes(m, i++, nd);
+            for (comp = 0; comp < 3; comp++)
+                d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
+            w = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            for (comp = 0; comp < 3; comp++) {
+                b[3 * nd[0] + comp] += t * d[comp] / w;
+                b[3 * nd[1] + comp] -= t * d[comp] / w;
+            }
+        }
+        i = 0;
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts")) {
+            const double N = num(e, "force");
+            double d[3], L;
+            if (i >= n)
+                break;
+            tsg_model_strut_nodes(m, i++, nd);
+            for (comp = 0; comp < 3; comp++)
+                d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
+            L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            for (comp = 0; comp < 3; comp++) { /* compression pushes the ends apart */
+                b[3 * nd[0] + comp] -= N * d[comp] / L;
+                b[3 * nd[1] + comp] += N * d[comp] / L;
+            }
+        }
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "reactions")) {
+            double R[3] = { 0, 0, 0 };
+            const double node = num(e, "node");
+            if (!(node >= 1 && node <= (double)nn))
+                continue;
+            read_nums(cJSON_GetObjectItemCaseSensitive(e, "force"), R, 3);
+            for (comp = 0; comp < 3; comp++)
+                b[3 * ((size_t)node - 1) + comp] += R[comp];
+        }
+        for (i = 0; i < 3 * nn; i++)
+            worst = fmax(worst, fabs(b[i]));
+        c->checked++;
+        snprintf(what, sizeof what, "state %zu", idx - 1);
+        if (!(worst <= tol)) {
+            c->bad++;
+            printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst,
+                   tol);
+        }
+        if (tol > 0 && worst / tol >= c->worst) {
+            c->worst = worst / tol;
+            snprintf(c->worst_at, sizeof c->worst_at, "%s", what);
+        }
+    }
+    free(x), free(b);
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     tsg_problem *p = NULL;
@@ -479,6 +572,27 @@ int main(int argc, char **argv)
     memset(&c, 0, sizeof c);
     c.m = tsg_problem_model_const(p);
     c.o = tsg_problem_options_const(p);
+    snprintf(label, sizeof label, "%s (%s)", argv[2], argv[1]);
+    c.label = label;
+    if (tsg_model_is_general(c.m)) {
+        /* a structure of nodes: the nodal balance of a solve's states */
+        if (cJSON_GetObjectItemCaseSensitive(doc, "points") ||
+            cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
+            fprintf(stderr, "check_states: %s: only solve's states of a structure of nodes "
+                            "are checked\n", argv[2]);
+            return 2;
+        }
+        printf("%s: %s: %zu states, the nodal balance of each within tolerance (largest "
+               "%.3g of it, at %s)\n", c.bad ? "FAIL" : "PASS", label, c.checked, c.worst,
+               c.checked ? c.worst_at : "none");
+        if (c.bad)
+            test_failed++;
+        else
+            test_passed++;
+        cJSON_Delete(doc);
+        tsg_problem_free(p);
+        return test_summary("check_states");
+    }
     c.n = tsg_model_nstruts(c.m);
     c.nq = TSG_QPS * c.n;
     c.nt = tsg_model_nties(c.m);

@@ -14,6 +14,7 @@
 #include "tsg_energy.h"
 #include "core/options_impl.h"
 #include "io/json_in.h"
+#include "io/read_impl.h"
 #include "tsg_io.h"
 
 /* Name used in messages when the caller gives none. */
@@ -777,6 +778,11 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
 
     if (!tsg_jin_is_object(doc))
         return tsg_jin_fail(r, &root, "expected a JSON object, got %s", tsg_jin_type_name(doc));
+    /* the node format (src/io/read_nodes.c): a document with "nodes" */
+    if (tsg_read_is_node_format(doc))
+        return tsg_read_node_document(r, doc, out);
+    if (!tsg_read_no_node_keys(r, doc))
+        return 0;
     if (!tsg_jin_keys(r, doc, &root, TSG_JIN_KEYS(top_keys)))
         return 0;
     vso = tsg_jin_member(doc, "source"), vde = tsg_jin_member(doc, "description");
@@ -833,6 +839,43 @@ static int interpret(tsg_jin_reader *r, const tsg_jin_value *root, const void *a
 {
     (void)arg;
     return read_document(r, root, out);
+}
+
+/* What the node format's reader (src/io/read_nodes.c) shares with this one
+   (src/io/read_impl.h). */
+int tsg_read_library(tsg_jin_reader *r, const tsg_jin_place *at, tsg_status st)
+{
+    return library(r, at, st);
+}
+
+int tsg_read_tie_kind(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                      tsg_tie_kind *kind)
+{
+    return read_tie_kind(r, v, at, kind);
+}
+
+int tsg_read_tie_name(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                      char name[16])
+{
+    return read_tie_name(r, v, at, name);
+}
+
+int tsg_read_tie_names_distinct(tsg_jin_reader *r, const tsg_model *m, size_t first,
+                                const unsigned char *named, const tsg_jin_place *ties)
+{
+    return check_tie_names(r, m, first, named, ties);
+}
+
+int tsg_read_solver(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                    tsg_options *o)
+{
+    return read_solver(r, v, at, o);
+}
+
+int tsg_read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                    tsg_options *o)
+{
+    return read_output(r, v, at, o);
 }
 
 void tsg_read_limits_default(tsg_read_limits *limits)

@@ -3,6 +3,7 @@
    docs/output.md, written through the public accessors only. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "tsg_energy.h"
@@ -73,7 +74,10 @@ static void gauge_list(FILE *out, const tsg_result *r, int quoted)
     size_t i, ng = tsg_result_ngauge(r);
     for (i = 0; i < ng; i++) {
         char name[32];
-        coord_name(name, sizeof name, tsg_result_gauge(r, i));
+        if (tsg_model_is_general(tsg_result_model(r)))
+            snprintf(name, sizeof name, "q%zu", tsg_result_gauge(r, i) + 1);
+        else
+            coord_name(name, sizeof name, tsg_result_gauge(r, i));
         list_item(out, i, name, quoted);
     }
 }
@@ -135,11 +139,17 @@ static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
         char e1[32], e2[32];
-        end_name(e1, sizeof e1, t->strut1, t->end1);
-        end_name(e2, sizeof e2, t->strut2, t->end2);
         fputs("        {\"name\": ", out);
         tsg_json_str(out, t->name);
-        fprintf(out, ", \"ends\": [\"%s\", \"%s\"], \"length\": ", e1, e2);
+        if (tsg_model_is_general(m)) {
+            size_t nd[2];
+            tsg_model_tie_nodes(m, i, nd);
+            fprintf(out, ", \"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
+        } else {
+            end_name(e1, sizeof e1, t->strut1, t->end1);
+            end_name(e2, sizeof e2, t->strut2, t->end2);
+            fprintf(out, ", \"ends\": [\"%s\", \"%s\"], \"length\": ", e1, e2);
+        }
         tsg_json_num(out, s->tie_length[i]);
         fputs(", \"free_length\": ", out);
         tsg_json_num(out, t->free_length);
@@ -193,6 +203,61 @@ static void json_field(FILE *out, const char *key, double x)
     fputs(",\n", out);
 }
 
+/* The "computed" list of a state. */
+static void json_computed(FILE *out, const tsg_step *s)
+{
+    unsigned bit;
+    int first = 1;
+    fputs("      \"computed\": [", out);
+    for (bit = 1; bit < TSG_OUTPUT_ALL; bit <<= 1)
+        if (s->computed & bit) {
+            fputs(first ? "" : ", ", out);
+            tsg_json_str(out, tsg_output_name(bit));
+            first = 0;
+        }
+    fputs("],\n", out);
+}
+
+/* A state of a structure of nodes (docs/output.md, "States of a structure
+   of nodes"): its nodes, the struts' axial forces, the ties, the reactions
+   at the supported nodes and the nodal verification. */
+static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
+{
+    const size_t n = tsg_model_nstruts(m), nn = tsg_model_nnodes(m);
+    size_t j, listed = 0;
+    tsg_json_rows(out, "nodes", s->nodes, nn, 3);
+    fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
+    for (j = 0; j < n; j++) {
+        size_t nd[2];
+        tsg_model_strut_nodes(m, j, nd);
+        fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
+        tsg_json_num(out, tsg_model_length(m, j));
+        fputs(", \"force\": ", out);
+        tsg_json_num(out, s->strut_force[j]);
+        fputs(j + 1 < n ? "},\n" : "}\n", out);
+    }
+    fputs(n ? "      ],\n" : "],\n", out);
+    json_ties(out, m, s);
+    fputs("      \"reactions\": [", out);
+    for (j = 0; j < nn; j++)
+        if (tsg_model_supported(m, j)) {
+            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n",
+                    j + 1);
+            tsg_json_nums(out, s->node_reaction + 3 * j, 3);
+            fputs("}", out);
+        }
+    fputs(listed ? "\n      ],\n" : "],\n", out);
+    json_field(out, "residual_max", s->residual_max);
+    json_field(out, "residual_scale", s->residual_scale);
+    json_field(out, "nodal_imbalance", s->nodal_imbalance);
+    json_field(out, "reaction_balance", s->reaction_balance);
+    json_field(out, "constraint_max", s->constraint_max);
+    fprintf(out, "      \"slack_ties\": %zu,\n", s->nslack);
+    json_computed(out, s);
+    json_field(out, "min_height", s->min_height);
+    json_stability(out, s);
+}
+
 /* One element of "steps", without the comma or newline that follow it. */
 static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
 {
@@ -204,6 +269,11 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
     tsg_json_str(out, tsg_strerror(s->status));
     fprintf(out, ",\n      \"iterations\": %d,\n", s->iterations);
     json_field(out, "pi", s->pi);
+    if (tsg_model_is_general(m)) {
+        json_step_nodes(out, m, s);
+        fputs("    }", out);
+        return;
+    }
     tsg_json_rows(out, "q", s->q, n, TSG_QPS);
     tsg_json_rows(out, "E", s->E, n, 3);
     tsg_json_rows(out, "A", s->A, n, 3);
@@ -217,18 +287,7 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
             "      \"active_constraints\": %zu,\n      \"polished\": %s,\n",
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
-    {
-        unsigned bit;
-        int first = 1;
-        fputs("      \"computed\": [", out);
-        for (bit = 1; bit < TSG_OUTPUT_ALL; bit <<= 1)
-            if (s->computed & bit) {
-                fputs(first ? "" : ", ", out);
-                tsg_json_str(out, tsg_output_name(bit));
-                first = 0;
-            }
-        fputs("],\n", out);
-    }
+    json_computed(out, s);
     fprintf(out, "      \"contact\": {\"strut_distance\": ");
     tsg_json_num(out, s->strut_distance);
     fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
@@ -589,6 +648,20 @@ static void rep_vs_newton(FILE *out, const tsg_result *r)
     }
 }
 
+/* The structure line of a structure of nodes. */
+static void rep_structure_nodes(FILE *out, const tsg_model *m)
+{
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m),
+                 nl = tsg_model_nnode_loads(m), neq = tsg_model_neq(m);
+    size_t i, ns = 0;
+    for (i = 0; i < nn; i++)
+        ns += tsg_model_supported(m, i) != 0;
+    fprintf(out, "  structure:     %zu node%s (%zu supported), %zu strut%s, %zu tie%s, %zu load%s "
+            "at nodes; %zu coordinates, %zu constraint%s\n", nn, plural((long)nn), ns, n,
+            plural((long)n), nt, plural((long)nt), nl, plural((long)nl), tsg_model_nq(m), neq,
+            plural((long)neq));
+}
+
 static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
 {
     const tsg_model *m = tsg_result_model(r);
@@ -601,6 +674,9 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
     fprintf(out, "  problem:       %s\n", source ? source : "(no source given)");
     if (p && tsg_problem_description(p))
         fprintf(out, "  description:   %s\n", tsg_problem_description(p));
+    if (tsg_model_is_general(m))
+        rep_structure_nodes(out, m);
+    else
     fprintf(out, "  structure:     %zu strut%s, %zu tie%s, %zu load%s; %zu of %zu coordinates "
             "free\n", n, plural((long)n), nt, plural((long)nt), nl, plural((long)nl),
             tsg_model_nfree(m), TSG_QPS * n);
@@ -645,9 +721,15 @@ static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
     for (i = 0; i < nt; i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
         char e1[32], e2[32], ends[80];
-        end_name(e1, sizeof e1, t->strut1, t->end1);
-        end_name(e2, sizeof e2, t->strut2, t->end2);
-        snprintf(ends, sizeof ends, "%s-%s", e1, e2);
+        if (tsg_model_is_general(m)) {
+            size_t nd[2];
+            tsg_model_tie_nodes(m, i, nd);
+            snprintf(ends, sizeof ends, "%zu-%zu", nd[0] + 1, nd[1] + 1);
+        } else {
+            end_name(e1, sizeof e1, t->strut1, t->end1);
+            end_name(e2, sizeof e2, t->strut2, t->end2);
+            snprintf(ends, sizeof ends, "%s-%s", e1, e2);
+        }
         fprintf(out, "  %-7s %-7s", t->name, ends);
         rep_num(out, s->tie_length[i], zero);
         rep_num(out, t->free_length, zero);
@@ -701,6 +783,97 @@ static void rep_stability(FILE *out, const tsg_step *s)
     fputc('\n', out);
 }
 
+/* A table of rows of ncols numbers (x, row after row), the first column
+   the label's number (ids, 1-based) and a text (texts, may be NULL). */
+static void rep_table(FILE *out, const char *title, const char *const labels[2],
+                      const char *const *cols, size_t ncols, const double *x, size_t nrows,
+                      const size_t *ids, char (*texts)[24])
+{
+    double zero = 0;
+    size_t i, j;
+    for (j = 0; j < nrows; j++)
+        zero = fmax(zero, zero_level(x + ncols * j, ncols, 1));
+    fprintf(out, "\n  %s\n", title);
+    rep_heading(out, labels, cols, ncols);
+    for (j = 0; j < nrows; j++) {
+        fprintf(out, "  %-7zu", ids[j] + 1);
+        if (texts)
+            fprintf(out, " %-7s", texts[j]);
+        for (i = 0; i < ncols; i++)
+            rep_num(out, x[ncols * j + i], zero);
+        fputc('\n', out);
+    }
+}
+
+/* "xyz", "z", ...: the components a support holds. */
+static void support_text(unsigned mask, char text[24])
+{
+    size_t k = 0;
+    if (mask & TSG_SUPPORT_X)
+        text[k++] = 'x';
+    if (mask & TSG_SUPPORT_Y)
+        text[k++] = 'y';
+    if (mask & TSG_SUPPORT_Z)
+        text[k++] = 'z';
+    text[k] = '\0';
+}
+
+/* The tables of a state of a structure of nodes: nodes, struts with their
+   axial forces, ties, the reactions at the supported nodes, and the nodal
+   verification. */
+static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
+{
+    static const char *const node_labels[2] = { "node", NULL };
+    static const char *const strut_labels[2] = { "strut", "nodes" };
+    static const char *const react_labels[2] = { "node", "fix" };
+    static const char *const xyz_cols[] = { "x", "y", "z" };
+    static const char *const strut_cols[] = { "length", "force" };
+    static const char *const react_cols[] = { "force.x", "force.y", "force.z" };
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m);
+    size_t *ids = malloc((nn + n + 1) * sizeof *ids);
+    double *x = malloc((3 * nn + 2 * n + 1) * sizeof *x);
+    char (*texts)[24] = malloc((nn + n + 1) * sizeof *texts);
+    size_t i, k;
+    if (!ids || !x || !texts) {
+        fputs("\n  (out of memory for the tables of this state)\n", out);
+        free(ids), free(x), free(texts);
+        return;
+    }
+    if (s->nodes) {
+        for (i = 0; i < nn; i++)
+            ids[i] = i;
+        rep_table(out, "Nodes", node_labels, xyz_cols, 3, s->nodes, nn, ids, NULL);
+    } else
+        fputs("\n  Nodes: not kept for this state (output list without \"steps\")\n", out);
+    if (n) {
+        for (i = 0; i < n; i++) {
+            size_t nd[2];
+            tsg_model_strut_nodes(m, i, nd);
+            ids[i] = i;
+            snprintf(texts[i], sizeof texts[i], "%zu-%zu", nd[0] + 1, nd[1] + 1);
+            x[2 * i] = tsg_model_length(m, i);
+            x[2 * i + 1] = s->strut_force[i];
+        }
+        rep_table(out, "Struts (axial force, compression positive)", strut_labels, strut_cols,
+                  2, x, n, ids, texts);
+    }
+    rep_ties(out, m, s);
+    for (i = 0, k = 0; i < nn; i++)
+        if (tsg_model_supported(m, i)) {
+            ids[k] = i;
+            support_text(tsg_model_supported(m, i), texts[k]);
+            memcpy(x + 3 * k, s->node_reaction + 3 * i, 3 * sizeof *x);
+            k++;
+        }
+    if (k)
+        rep_table(out, "Reactions at the supported nodes (the force the support exerts)",
+                  react_labels, react_cols, 3, x, k, ids, texts);
+    fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); nodal imbalance %.4g; "
+            "reactions against the loads %.4g; constraints %.4g\n", s->residual_max,
+            s->residual_scale, s->nodal_imbalance, s->reaction_balance, s->constraint_max);
+    free(ids), free(x), free(texts);
+}
+
 static void rep_state(FILE *out, const tsg_result *r, size_t index)
 {
     static const char *const coord_cols[] = { "a", "b", "eps (rad)", "beta (rad)",
@@ -725,6 +898,11 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
         fprintf(out, "  NOT CONVERGED after %d iteration%s (%s)", s->iterations,
                 plural(s->iterations), tsg_strerror(s->status));
     fprintf(out, "; total potential Pi = %.*g\n", REPORT_DIGITS, s->pi);
+    if (tsg_model_is_general(m)) {
+        rep_state_nodes(out, m, s);
+        rep_stability(out, s);
+        return;
+    }
     rep_strut_table(out, "Coordinates", coord_cols, 6, s, n, coordinate_row);
     if (s->E)
         rep_strut_table(out, "Bases E and tops A", point_cols, 6, s, n, point_row);

@@ -1,0 +1,422 @@
+/* SPDX-License-Identifier: MIT */
+/* Problem files of the node format (docs/problem-format.md, "The node
+   format"): nodes, struts and ties between nodes, supports and forces at
+   nodes, into a model of tsg_model_new() and its problem, on the JSON input
+   toolkit (src/io/json_in.h).  src/io/read.c dispatches a document with
+   "nodes" here, and gives the pieces both formats share (src/io/read_impl.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/read_impl.h"
+#include "tsg_model.h"
+
+static const char *const node_top_keys[] = { "source", "description", "nodes", "struts",
+                                             "ties", "tie_model", "supports", "loads",
+                                             "steps", "start", "solver", "output" };
+static const char *const strut_keys[] = { "nodes", "length" };
+static const char *const tie_keys[] = { "nodes", "k", "free_length", "name", "kind" };
+static const char *const support_keys[] = { "node", "fix" };
+static const char *const load_keys[] = { "node", "force" };
+
+/* Keys of the thesis format and what the node format has instead. */
+static const struct {
+    const char *key, *instead;
+} thesis_only[] = {
+    { "prism", "give every node in \"nodes\" and the members between them" },
+    { "fixed", "hold a node's components with \"supports\"" },
+    { "slots", "slots are for the thesis format only" },
+    { "ends", "a tie joins \"nodes\": [i, j]" },
+    { "strut", "a load acts at a \"node\"" },
+    { "at", "a load acts at a \"node\"" },
+    { "moment_eps", "joint moments are for the thesis format only" },
+    { "moment_beta", "joint moments are for the thesis format only" },
+    { "turning_force", "turning loads are for the thesis format only" },
+};
+
+/* A key of the thesis format in an object of the node format: refused with
+   what to write instead; 1 if there is none. */
+static int no_thesis_key(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at)
+{
+    size_t i;
+    for (i = 0; i < sizeof thesis_only / sizeof thesis_only[0]; i++)
+        if (tsg_jin_member(obj, thesis_only[i].key))
+            return tsg_jin_fail(r, at,
+                                "\"%s\" belongs to the thesis format, and this file (with "
+                                "top-level \"nodes\") is in the node format: %s",
+                                thesis_only[i].key, thesis_only[i].instead);
+    return 1;
+}
+
+/* An object of the node format with only the keys of its table. */
+static int node_object(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                       const void *table, size_t n, size_t stride)
+{
+    return tsg_jin_object(r, v, at) && no_thesis_key(r, v, at) &&
+           tsg_jin_keys(r, v, at, table, n, stride);
+}
+
+/* A node number (from 1) of a structure of nn nodes: *node 0-based. */
+static int read_node_number(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                            size_t nn, size_t *node)
+{
+    char got[TSG_JIN_VALUE_TEXT];
+    double d = tsg_jin_is_number(v) ? tsg_jin_number(v) : NAN;
+    if (!isfinite(d) || floor(d) != d) {
+        char expected[TSG_JIN_VALUE_TEXT];
+        snprintf(expected, sizeof expected, "a node number (1 to %zu)", nn);
+        return tsg_jin_expected(r, at, expected, v);
+    }
+    tsg_jin_number_text(d, got, sizeof got);
+    if (d < 1)
+        return tsg_jin_fail(r, at, "node %s does not exist (nodes are numbered from 1)", got);
+    if (d > (double)nn)
+        return tsg_jin_fail(r, at, "node %s does not exist (the structure has %zu node%s)", got,
+                            nn, nn == 1 ? "" : "s");
+    *node = (size_t)d - 1;
+    return 1;
+}
+
+/* "nodes": [i, j] of a member: two distinct nodes. */
+static int read_member_nodes(tsg_jin_reader *r, const tsg_jin_value *obj,
+                             const tsg_jin_place *at, const char *what, size_t nn,
+                             size_t ends[2])
+{
+    tsg_jin_place pn = tsg_jin_at_key(at, "nodes"), p0 = tsg_jin_at_index(&pn, 0),
+                  p1 = tsg_jin_at_index(&pn, 1);
+    const tsg_jin_value *v = tsg_jin_require(r, obj, at, "nodes");
+    if (!v)
+        return 0;
+    if (!tsg_jin_is_array(v))
+        return tsg_jin_expected(r, &pn, "2 node numbers [i, j]", v);
+    if (tsg_jin_length(v) != 2)
+        return tsg_jin_fail(r, &pn, "expected 2 node numbers [i, j], got an array of %zu",
+                            tsg_jin_length(v));
+    if (!read_node_number(r, tsg_jin_first(v), &p0, nn, &ends[0]) ||
+        !read_node_number(r, tsg_jin_next(tsg_jin_first(v)), &p1, nn, &ends[1]))
+        return 0;
+    if (ends[0] == ends[1])
+        return tsg_jin_fail(r, &pn, "a %s cannot join node %zu to itself", what, ends[0] + 1);
+    return 1;
+}
+
+/* An array of entries, each read by `one`. */
+typedef int (*entry_fn)(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                        size_t i, tsg_model *m, void *arg);
+
+static int read_entries(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                        const char *what, tsg_model *m, entry_fn one, void *arg)
+{
+    const tsg_jin_value *e;
+    size_t i = 0;
+    if (!tsg_jin_is_array(v)) {
+        char expected[64];
+        snprintf(expected, sizeof expected, "an array of %s", what);
+        return tsg_jin_expected(r, at, expected, v);
+    }
+    if (!tsg_jin_within_count(r, v, at, what))
+        return 0;
+    for (e = tsg_jin_first(v); e; e = tsg_jin_next(e), i++) {
+        tsg_jin_place p = tsg_jin_at_index(at, i);
+        if (!one(r, e, &p, i, m, arg))
+            return 0;
+    }
+    return 1;
+}
+
+static int read_node(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                     size_t i, tsg_model *m, void *arg)
+{
+    double x[3];
+    (void)i, (void)arg;
+    return tsg_jin_vector(r, e, at, 3, "[x, y, z]", x) &&
+           tsg_read_library(r, at, tsg_model_add_node(m, x, NULL));
+}
+
+static int read_strut(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                      size_t i, tsg_model *m, void *arg)
+{
+    tsg_jin_place pl = tsg_jin_at_key(at, "length");
+    const tsg_jin_value *vl;
+    size_t ends[2];
+    double length = 0;
+    (void)i, (void)arg;
+    if (!node_object(r, e, at, TSG_JIN_KEYS(strut_keys)) ||
+        !read_member_nodes(r, e, at, "strut", tsg_model_nnodes(m), ends))
+        return 0;
+    if ((vl = tsg_jin_member(e, "length")) != NULL &&
+        !tsg_jin_real(r, vl, &pl, TSG_JIN_POSITIVE, &length))
+        return 0;
+    {
+        const double *a = tsg_model_node(m, ends[0]), *b = tsg_model_node(m, ends[1]);
+        if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2])
+            return tsg_jin_fail(r, at, "a strut of zero length: its nodes %zu and %zu are at "
+                                       "the same place in \"nodes\"",
+                                ends[0] + 1, ends[1] + 1);
+    }
+    return tsg_read_library(r, at, tsg_model_add_strut_nodes(m, ends[0], ends[1], length, NULL));
+}
+
+/* What read_tie needs beyond the model: the default kind and which ties
+   were named. */
+typedef struct {
+    tsg_tie_kind kind;
+    unsigned char *named;
+} tie_arg;
+
+static int read_tie(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                    size_t i, tsg_model *m, void *arg)
+{
+    tie_arg *ta = arg;
+    tsg_jin_place pk = tsg_jin_at_key(at, "k"), pw = tsg_jin_at_key(at, "free_length"),
+                  pn = tsg_jin_at_key(at, "name"), pkd = tsg_jin_at_key(at, "kind");
+    const tsg_jin_value *vk, *vw, *vn, *vkd;
+    tsg_tie_kind kind = ta->kind;
+    size_t ends[2];
+    double k = 0, w = 0;
+    char name[16];
+    if (!node_object(r, e, at, TSG_JIN_KEYS(tie_keys)) ||
+        !read_member_nodes(r, e, at, "tie", tsg_model_nnodes(m), ends) ||
+        !(vk = tsg_jin_require(r, e, at, "k")) || !(vw = tsg_jin_require(r, e, at, "free_length")) ||
+        !tsg_jin_real(r, vk, &pk, TSG_JIN_POSITIVE, &k) ||
+        !tsg_jin_real(r, vw, &pw, TSG_JIN_NONNEGATIVE, &w))
+        return 0;
+    if ((vn = tsg_jin_member(e, "name")) != NULL) {
+        if (!tsg_read_tie_name(r, vn, &pn, name))
+            return 0;
+        ta->named[i] = 1;
+    } else {
+        snprintf(name, sizeof name, "tie%zu", i + 1);
+    }
+    if ((vkd = tsg_jin_member(e, "kind")) != NULL && !tsg_read_tie_kind(r, vkd, &pkd, &kind))
+        return 0;
+    return tsg_read_library(r, at, tsg_model_add_tie_nodes(m, ends[0], ends[1], k, w, kind, name,
+                                                           NULL));
+}
+
+/* "fix": a non-empty list of distinct "x", "y", "z". */
+static int read_fix(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                    unsigned *mask)
+{
+    static const char *const words[3] = { "x", "y", "z" };
+    static const char expected[] = "a list of the components to hold (\"x\", \"y\", \"z\")";
+    const tsg_jin_value *e;
+    size_t i = 0, c;
+    *mask = 0;
+    if (!tsg_jin_is_array(v))
+        return tsg_jin_expected(r, at, expected, v);
+    if (!tsg_jin_first(v))
+        return tsg_jin_fail(r, at, "expected at least one of \"x\", \"y\", \"z\", got an empty "
+                                   "list");
+    for (e = tsg_jin_first(v); e; e = tsg_jin_next(e), i++) {
+        tsg_jin_place p = tsg_jin_at_index(at, i);
+        if (!tsg_jin_word(r, e, &p, words, 3, &c))
+            return 0;
+        if (*mask & (1u << c))
+            return tsg_jin_fail(r, &p, "component \"%s\" is listed twice", words[c]);
+        *mask |= 1u << c;
+    }
+    return 1;
+}
+
+static int read_support(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                        size_t i, tsg_model *m, void *arg)
+{
+    tsg_jin_place pn = tsg_jin_at_key(at, "node"), pf = tsg_jin_at_key(at, "fix");
+    const tsg_jin_value *vn, *vf;
+    size_t node;
+    unsigned mask;
+    (void)i, (void)arg;
+    return node_object(r, e, at, TSG_JIN_KEYS(support_keys)) &&
+           (vn = tsg_jin_require(r, e, at, "node")) && (vf = tsg_jin_require(r, e, at, "fix")) &&
+           read_node_number(r, vn, &pn, tsg_model_nnodes(m), &node) &&
+           read_fix(r, vf, &pf, &mask) &&
+           tsg_read_library(r, at, tsg_model_support(m, node, mask));
+}
+
+static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                     size_t i, tsg_model *m, void *arg)
+{
+    tsg_jin_place pn = tsg_jin_at_key(at, "node"), pf = tsg_jin_at_key(at, "force");
+    const tsg_jin_value *vn, *vf;
+    size_t node;
+    double f[3];
+    (void)i, (void)arg;
+    return node_object(r, e, at, TSG_JIN_KEYS(load_keys)) &&
+           (vn = tsg_jin_require(r, e, at, "node")) && (vf = tsg_jin_require(r, e, at, "force")) &&
+           read_node_number(r, vn, &pn, tsg_model_nnodes(m), &node) &&
+           tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", f) &&
+           tsg_read_library(r, at, tsg_model_add_node_load(m, node, f));
+}
+
+/* tsg_model_finalise's refusal as a message of the file: its text begins
+   with the member it names ("strut 2: ...", "tie 1: ...", "load 3: ...",
+   "loads: ..."), which becomes the place. */
+static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root)
+{
+    static const struct {
+        const char *word, *key;
+    } members[] = { { "strut", "struts" }, { "tie", "ties" }, { "load", "loads" } };
+    char msg[400] = "";
+    const char *rest = msg;
+    tsg_jin_place pk, pi;
+    const tsg_jin_place *at = root;
+    size_t k, n = 0;
+    int used = 0;
+    tsg_status st = tsg_model_finalise(m, msg, sizeof msg);
+    if (st == TSG_OK)
+        return 1;
+    if (st == TSG_ENOMEM)
+        return tsg_jin_nomem(r);
+    if (strncmp(msg, "loads: ", 7) == 0) {
+        pk = tsg_jin_at_key(root, "loads"), at = &pk, rest = msg + 7;
+    } else {
+        for (k = 0; k < sizeof members / sizeof members[0]; k++) {
+            const size_t len = strlen(members[k].word);
+            if (strncmp(msg, members[k].word, len) == 0 &&
+                sscanf(msg + len, " %zu: %n", &n, &used) == 1 && used > 0 && n >= 1) {
+                pk = tsg_jin_at_key(root, members[k].key), pi = tsg_jin_at_index(&pk, n - 1);
+                at = &pi, rest = msg + len + used;
+                break;
+            }
+        }
+    }
+    return tsg_jin_fail(r, at, "%s", rest);
+}
+
+/* "start": "nodes" (the given nodes, the default) or "settle". */
+static int read_start(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                      tsg_problem *p)
+{
+    static const char *const words[2] = { "nodes", "settle" };
+    size_t k = 0;
+    if (v && !tsg_jin_word(r, v, at, words, 2, &k))
+        return 0;
+    return tsg_read_library(r, at, k ? tsg_problem_start_settle(p) : tsg_problem_start_nodes(p));
+}
+
+int tsg_read_is_node_format(const tsg_jin_value *doc)
+{
+    return tsg_jin_is_object(doc) && tsg_jin_member(doc, "nodes") != NULL;
+}
+
+/* The structure of a node-format document into m. */
+static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg_jin_place *root,
+                          tsg_tie_kind kind, tsg_model *m)
+{
+    tsg_jin_place pn = tsg_jin_at_key(root, "nodes"), pst = tsg_jin_at_key(root, "struts"),
+                  pti = tsg_jin_at_key(root, "ties"), psu = tsg_jin_at_key(root, "supports"),
+                  plo = tsg_jin_at_key(root, "loads");
+    const tsg_jin_value *vn = tsg_jin_member(doc, "nodes"), *vst = tsg_jin_member(doc, "struts"),
+                        *vti = tsg_jin_member(doc, "ties"), *vsu = tsg_jin_member(doc, "supports"),
+                        *vlo = tsg_jin_member(doc, "loads");
+    tie_arg ta;
+    int ok;
+    if (!read_entries(r, vn, &pn, "nodes", m, read_node, NULL))
+        return 0;
+    if (!tsg_jin_first(vn))
+        return tsg_jin_fail(r, &pn, "expected at least one node [x, y, z], got an empty list");
+    if (vst && !read_entries(r, vst, &pst, "struts", m, read_strut, NULL))
+        return 0;
+    ta.kind = kind;
+    ta.named = calloc(vti && tsg_jin_is_array(vti) ? tsg_jin_length(vti) + 1 : 1, 1);
+    if (!ta.named)
+        return tsg_jin_nomem(r);
+    ok = !vti || (read_entries(r, vti, &pti, "ties", m, read_tie, &ta) &&
+                  tsg_read_tie_names_distinct(r, m, 0, ta.named, &pti));
+    free(ta.named);
+    return ok && (!vsu || read_entries(r, vsu, &psu, "supports", m, read_support, NULL)) &&
+           (!vlo || read_entries(r, vlo, &plo, "loads", m, read_load, NULL)) &&
+           finalise(r, m, root);
+}
+
+int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)
+{
+    tsg_jin_place root = tsg_jin_top();
+    tsg_jin_place pso = tsg_jin_at_key(&root, "source"), pde = tsg_jin_at_key(&root, "description"),
+                  ptm = tsg_jin_at_key(&root, "tie_model"), psp = tsg_jin_at_key(&root, "steps"),
+                  psa = tsg_jin_at_key(&root, "start"), psv = tsg_jin_at_key(&root, "solver"),
+                  pou = tsg_jin_at_key(&root, "output");
+    const tsg_jin_value *vso = tsg_jin_member(doc, "source"),
+                        *vde = tsg_jin_member(doc, "description"),
+                        *vtm = tsg_jin_member(doc, "tie_model"), *vsp = tsg_jin_member(doc, "steps"),
+                        *vsa = tsg_jin_member(doc, "start"), *vsv = tsg_jin_member(doc, "solver"),
+                        *vou = tsg_jin_member(doc, "output");
+    const char *source = NULL, *description = NULL;
+    tsg_tie_kind kind = TSG_TIE_SPRING;
+    tsg_model *m;
+    tsg_problem *p;
+    long steps = 1;
+    if (!no_thesis_key(r, doc, &root) || !tsg_jin_keys(r, doc, &root, TSG_JIN_KEYS(node_top_keys)))
+        return 0;
+    if ((vso && !tsg_jin_text(r, vso, &pso, &source)) ||
+        (vde && !tsg_jin_text(r, vde, &pde, &description)) ||
+        (vtm && !tsg_read_tie_kind(r, vtm, &ptm, &kind)) ||
+        (vsp && !tsg_jin_count(r, vsp, &psp, 1, "", &steps)))
+        return 0;
+    if (!(m = tsg_model_new()))
+        return tsg_jin_nomem(r);
+    if (!read_structure(r, doc, &root, kind, m)) {
+        tsg_model_free(m);
+        return 0;
+    }
+    if (!(p = tsg_problem_alloc(m))) /* owns the model, or freed it */
+        return tsg_jin_nomem(r);
+    if (!tsg_read_library(r, &pso, tsg_problem_set_source(p, source)) ||
+        !tsg_read_library(r, &pde, tsg_problem_set_description(p, description)) ||
+        !tsg_read_library(r, &psp, tsg_problem_set_steps(p, (size_t)steps)) ||
+        (vsv && !tsg_read_solver(r, vsv, &psv, tsg_problem_options(p))) ||
+        (vou && !tsg_read_output(r, vou, &pou, tsg_problem_options(p))) ||
+        !read_start(r, vsa, &psa, p)) {
+        tsg_problem_free(p);
+        return 0;
+    }
+    *out = p;
+    return 1;
+}
+
+/* Keys of the node format and what the thesis format has instead. */
+static const struct {
+    const char *key, *instead;
+} node_only[] = {
+    { "supports", "the thesis format holds coordinates with \"fixed\"" },
+    { "node", "a load of the thesis format acts on a \"strut\"" },
+    { "nodes", "the thesis format joins strut ends, \"ends\": [\"A1\", \"E2\"]" },
+};
+
+/* A key of the node format in obj, part of a thesis-format document. */
+static int no_node_key(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at)
+{
+    size_t i;
+    for (i = 0; tsg_jin_is_object(obj) && i < sizeof node_only / sizeof node_only[0]; i++)
+        if (tsg_jin_member(obj, node_only[i].key))
+            return tsg_jin_fail(r, at,
+                                "\"%s\" belongs to the node format, which a file without "
+                                "top-level \"nodes\" (the node positions) is not in: %s",
+                                node_only[i].key, node_only[i].instead);
+    return 1;
+}
+
+int tsg_read_no_node_keys(tsg_jin_reader *r, const tsg_jin_value *doc)
+{
+    static const char *const lists[] = { "struts", "ties", "loads" };
+    tsg_jin_place root = tsg_jin_top();
+    size_t k, i;
+    if (!tsg_jin_is_object(doc))
+        return 1;
+    if (!no_node_key(r, doc, &root))
+        return 0;
+    for (k = 0; k < sizeof lists / sizeof lists[0]; k++) {
+        const tsg_jin_value *v = tsg_jin_member(doc, lists[k]), *e;
+        tsg_jin_place pl = tsg_jin_at_key(&root, lists[k]);
+        if (!v || !tsg_jin_is_array(v))
+            continue;
+        for (e = tsg_jin_first(v), i = 0; e; e = tsg_jin_next(e), i++) {
+            tsg_jin_place p = tsg_jin_at_index(&pl, i);
+            if (!no_node_key(r, e, &p))
+                return 0;
+        }
+    }
+    return 1;
+}
