@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The node problem format (src/io/read_nodes.c): Example 1 written as nodes,
    tests/nodes/example1_nodes.json, read and solved, against the thesis format's
    problems/example1.json solved the same way (the same structure: the
