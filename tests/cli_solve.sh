@@ -125,8 +125,13 @@ check_grep "a path that does not converge: JSON status \"not converged\"" \
 # ---------------------------------------- every state solve reports
 # passes the independent verification, for the bundled problems and
 # issue 12's cases (tests/path/)
-for p in problems/*.json tests/path/*.json; do
+for p in problems/*.json tests/path/*.json tests/nodes/*.json; do
     [ -f "$p" ] && check_states solve "$p"
+done
+# the structures of nodes and members (tests/nodes/): each solves (exit 0)
+for p in tests/nodes/*.json; do
+    cli solve "$p" </dev/null
+    expect 0 out "" "solve $p (a structure of nodes and members): exit 0"
 done
 
 # A spring tie in compression is not a tensegrity state, and the report says

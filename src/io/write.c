@@ -608,7 +608,9 @@ static void rep_stability_changes(FILE *out, const tsg_result *r)
                 : from0      ? "left zero"
                 : to0        ? "reached zero"
                              : "crossed zero");
-        if (c->constrained)
+        if (tsg_model_is_general(tsg_result_model(r)))
+            fputs(" (tensegrity path does not follow structures of nodes yet)\n", out);
+        else if (c->constrained)
             fputs(" (constrained states: tensegrity path follows the unconstrained "
                   "equilibria)\n", out);
         else if (s0 && s0->stab_class == TSG_STAB_SINGULAR)
@@ -683,9 +685,19 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
     fprintf(out, "  load path:     %zu step%s to load factor 1, method %s\n", nsteps,
             plural((long)nsteps), tsg_method_name(tsg_result_method(r)));
     fputs("  rigid motions: ", out);
-    if (!tsg_result_rigid_mask(r))
-        fputs("none", out);
-    rigid_list(out, r, 0);
+    if (tsg_model_is_general(m)) {
+        /* a structure of nodes: its gauge modes in 3D (translations and
+           rotations that leave Pi unchanged) */
+        const size_t nm = tsg_result_gauge_modes(r, NULL, NULL);
+        if (nm)
+            fprintf(out, "%zu (translations and rotations that leave Pi unchanged)", nm);
+        else
+            fputs("none", out);
+    } else {
+        if (!tsg_result_rigid_mask(r))
+            fputs("none", out);
+        rigid_list(out, r, 0);
+    }
     if (tsg_result_ngauge(r)) {
         fputs("; gauge held: ", out);
         gauge_list(out, r, 0);
