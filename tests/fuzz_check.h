@@ -17,9 +17,8 @@
    if the outcome is clean, else what is wrong (static string).  *status
    receives the reader's status and err the message; the problem, if any, is
    freed here. */
-static __attribute__((unused)) const char *fuzz_check(const char *text, size_t len,
-                                                      const char *name, tsg_status *status,
-                                                      tsg_error *err)
+static __attribute__((unused)) const char *
+fuzz_check(const char *text, size_t len, const char *name, tsg_status *status, tsg_error *err)
 {
     /* a sentinel: the reader must set *out on success and on failure */
     tsg_problem *problem = (tsg_problem *)&problem;

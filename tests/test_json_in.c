@@ -77,8 +77,9 @@ static void check_broken_texts(void)
         { "{\"a\": \"x\\u0000\"}", 0,
           "broken.json:1:9: invalid JSON: a string holds \\u0000 (a NUL character), which "
           "tensegrity's problem and result files cannot carry" },
-        { "{\"a\": 1}\0{}", 11, "broken.json:1:9: invalid JSON: a NUL byte (0x00), which JSON text "
-                                "cannot hold" },
+        { "{\"a\": 1}\0{}", 11,
+          "broken.json:1:9: invalid JSON: a NUL byte (0x00), which JSON text "
+          "cannot hold" },
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -135,8 +136,10 @@ static void check_truncations(void)
             printf("  cut at %zu:\n    problem reader: %s\n    result reader:  %s\n", cut,
                    ep.message, er.message);
     }
-    test_int((long)same, (long)tried, "Example 1's result cut at every 97th byte (%zu bytes): "
-             "both readers fail with the same message at each cut", len);
+    test_int((long)same, (long)tried,
+             "Example 1's result cut at every 97th byte (%zu bytes): "
+             "both readers fail with the same message at each cut",
+             len);
     free(json);
     tsg_result_free(r);
     tsg_problem_free(p);

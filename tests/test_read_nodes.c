@@ -40,12 +40,16 @@ static void test_example1_nodes(void)
             }
             same_class &= a->stab_class == b->stab_class && a->stab_index == b->stab_index;
         }
-        test_le(xerr, 1e-9, "Example 1 as nodes: every node of every state equals the thesis "
-                            "format's E_j, A_j (relative to the strut length)");
-        test_le(terr, 1e-9 * tmax, "Example 1 as nodes: every tension equals the thesis "
-                                   "format's (N; largest tension %.6g)", tmax);
-        test_int(same_class, 1, "Example 1 as nodes: the stability class and index of every "
-                                "state are the thesis format's");
+        test_le(xerr, 1e-9,
+                "Example 1 as nodes: every node of every state equals the thesis "
+                "format's E_j, A_j (relative to the strut length)");
+        test_le(terr, 1e-9 * tmax,
+                "Example 1 as nodes: every tension equals the thesis "
+                "format's (N; largest tension %.6g)",
+                tmax);
+        test_int(same_class, 1,
+                 "Example 1 as nodes: the stability class and index of every "
+                 "state are the thesis format's");
         {
             /* the bases' vertical reactions: the thesis model's reaction
                forces at its bases (Newton's third law per strut) */
@@ -53,7 +57,8 @@ static void test_example1_nodes(void)
             for (k = 0; k < 3; k++)
                 test_rel(b->node_reaction[6 * k + 2], a->reaction_force[3 * k + 2], 1e-9,
                          "Example 1 as nodes: base %zu's reaction equals the thesis "
-                         "format's (N)", k + 1);
+                         "format's (N)",
+                         k + 1);
         }
     }
     if (rn) {
@@ -61,8 +66,9 @@ static void test_example1_nodes(void)
         char *text = NULL;
         size_t len = 0;
         FILE *f = open_memstream(&text, &len);
-        test_int(f && tsg_write_json(f, pn, rn) == TSG_OK, 1, "tsg_write_json of Example 1 as "
-                                                              "nodes");
+        test_int(f && tsg_write_json(f, pn, rn) == TSG_OK, 1,
+                 "tsg_write_json of Example 1 as "
+                 "nodes");
         if (f)
             fclose(f);
         test_int(text && strstr(text, "\"nodes\": [\n") != NULL, 1, "its states hold \"nodes\"");

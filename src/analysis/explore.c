@@ -49,8 +49,8 @@ tsg_status tsg_explore_copy_model(const tsg_model *m, const double *q0, tsg_mode
         st = tsg_model_set_length(c, j, tsg_model_length(m, j));
         if (st == TSG_OK && tsg_model_fixed(m, j))
             st = tsg_model_fix(c, j, tsg_model_fixed(m, j));
-        if (st == TSG_OK && (isfinite(lo[a]) || isfinite(hi[a]) || isfinite(lo[b]) ||
-                             isfinite(hi[b])))
+        if (st == TSG_OK &&
+            (isfinite(lo[a]) || isfinite(hi[a]) || isfinite(lo[b]) || isfinite(hi[b])))
             st = tsg_model_set_slot(c, j, lo[a], hi[a], lo[b], hi[b]);
     }
     for (i = 0; i < tsg_model_nties(m) && st == TSG_OK; i++)
@@ -159,8 +159,8 @@ static double energy_scale(const tsg_model *m, const double *lv, double lmax)
         e += tsg_model_tie(m, i)->k * lmax * lmax;
     for (j = 0; j < tsg_model_nstruts(m); j++) {
         const double *v = lv + TSG_LV * j;
-        e += lmax * (fabs(v[0]) + fabs(v[1]) + fabs(v[2])) + fabs(v[3]) + fabs(v[4]) +
-             fabs(v[5]) + fabs(v[TSG_LV_MEPS]) + fabs(v[TSG_LV_MBETA]);
+        e += lmax * (fabs(v[0]) + fabs(v[1]) + fabs(v[2])) + fabs(v[3]) + fabs(v[4]) + fabs(v[5]) +
+             fabs(v[TSG_LV_MEPS]) + fabs(v[TSG_LV_MBETA]);
     }
     return e > 0 ? e : 1;
 }
@@ -237,9 +237,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->stride = REC_Q + ex->nq;
     ex->lmax = tsg_model_longest(p->model);
     if (ex->o.radius == 0) /* the file's solver.contact_radius, or its default */
-        ex->o.radius = (p->options.contact_radius > 0 ? p->options.contact_radius
-                                                      : defaults.contact_radius) *
-                       ex->lmax;
+        ex->o.radius =
+            (p->options.contact_radius > 0 ? p->options.contact_radius : defaults.contact_radius) *
+            ex->lmax;
     if (ex->o.threads == 0) {
         long c = sysconf(_SC_NPROCESSORS_ONLN);
         ex->o.threads = c < 1 ? 1 : c > MAX_THREADS ? MAX_THREADS : (int)c;
@@ -284,9 +284,8 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         for (k = 0; k < TSG_LV * ex->n; k++)
             big = fmax(big, fabs(ex->lv[k]));
         for (j = 0; j < ex->n; j++)
-            ex->moment[j] =
-                fabs(ex->lv[TSG_LV * j + TSG_LV_MEPS]) > p->options.sym_tol * big ||
-                fabs(ex->lv[TSG_LV * j + TSG_LV_MBETA]) > p->options.sym_tol * big;
+            ex->moment[j] = fabs(ex->lv[TSG_LV * j + TSG_LV_MEPS]) > p->options.sym_tol * big ||
+                            fabs(ex->lv[TSG_LV * j + TSG_LV_MBETA]) > p->options.sym_tol * big;
     }
     ex->eref = energy_scale(ex->model, ex->lv, ex->lmax);
     ex->symk = malloc(4 * ex->n * sizeof *ex->symk);
@@ -391,10 +390,10 @@ typedef struct {
     size_t total;                /* starts in my blocks */
     size_t ring;
     double **buf;
-    size_t *done;                /* per ring slot: records written */
-    size_t next;                 /* next of my starts to hand out (0..total) */
-    size_t released;             /* my blocks consumed */
-    size_t inflight;             /* chunks being solved */
+    size_t *done;    /* per ring slot: records written */
+    size_t next;     /* next of my starts to hand out (0..total) */
+    size_t released; /* my blocks consumed */
+    size_t inflight; /* chunks being solved */
     tsg_status err;
     pthread_mutex_t mu;
     pthread_cond_t cv;
@@ -580,8 +579,8 @@ static tsg_status merge_consumer(tsg_explorer *ex, size_t block, const double *r
 }
 
 tsg_status tsg_explore(const tsg_problem *p, const tsg_explore_options *o,
-                       tsg_explore_progress progress, void *user, tsg_catalogue **out,
-                       char *msg, size_t msglen)
+                       tsg_explore_progress progress, void *user, tsg_catalogue **out, char *msg,
+                       size_t msglen)
 {
     tsg_explorer *ex = NULL;
     tsg_status st;

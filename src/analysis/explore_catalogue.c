@@ -44,7 +44,10 @@ void tsg_catalogue_free(tsg_catalogue *c)
     free(c);
 }
 
-size_t tsg_catalogue_count(const tsg_catalogue *c) { return c ? c->count : 0; }
+size_t tsg_catalogue_count(const tsg_catalogue *c)
+{
+    return c ? c->count : 0;
+}
 
 const tsg_equilibrium *tsg_catalogue_entry(const tsg_catalogue *c, size_t k)
 {
@@ -56,7 +59,10 @@ void tsg_catalogue_info_get(const tsg_catalogue *c, tsg_catalogue_info *info)
     *info = c->info;
 }
 
-const tsg_model *tsg_catalogue_model(const tsg_catalogue *c) { return c->model; }
+const tsg_model *tsg_catalogue_model(const tsg_catalogue *c)
+{
+    return c->model;
+}
 
 void tsg_catalogue_timing(const tsg_catalogue *c, double *solve, double *merge, double *verify)
 {
@@ -80,8 +86,7 @@ static int by_pi(const void *a, const void *b)
 
 /* Verifies entry e with a one-step solve from its state (stability on) and
    fills *eq, whose arrays live in data. */
-static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium *eq,
-                               double *data)
+static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium *eq, double *data)
 {
     const size_t n = ex->n, nq = ex->nq, nt = ex->nt;
     tsg_problem *p = ex->w[0].p;
@@ -156,8 +161,7 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     return TSG_OK;
 }
 
-tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
-                               size_t msglen)
+tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg, size_t msglen)
 {
     tsg_catalogue *c = calloc(1, sizeof *c);
     const size_t per = ex->nq + 6 * ex->n + 2 * ex->nt + ex->nq + ex->nq;

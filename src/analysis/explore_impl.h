@@ -51,8 +51,7 @@ void tsg_explorer_set_progress(tsg_explorer *ex, tsg_explore_progress progress, 
 
 /* After every block is merged: verifies and sorts the entries.  On TSG_OK
    *out owns the catalogue. */
-tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *message,
-                               size_t msglen);
+tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *message, size_t msglen);
 
 /* Asks the run to stop (as options->stop does). */
 void tsg_explorer_stop(tsg_explorer *ex);

@@ -68,8 +68,8 @@ int tsg_explore_symmetric_under(const tsg_explorer *ex, const sym_op *g)
         if (f != tsg_model_fixed(m, jj) || (f != 0 && f != (TSG_FIX_A | TSG_FIX_B)))
             return 0;
         sym_point(g, n, pa, pm);
-        if (f && (!close_rel(pm[0], b[TSG_Q_A], ex->lmax) ||
-                  !close_rel(pm[1], b[TSG_Q_B], ex->lmax)))
+        if (f &&
+            (!close_rel(pm[0], b[TSG_Q_A], ex->lmax) || !close_rel(pm[1], b[TSG_Q_B], ex->lmax)))
             return 0;
         if (ex->moment[j])
             return 0;
@@ -88,10 +88,10 @@ int tsg_explore_symmetric_under(const tsg_explorer *ex, const sym_op *g)
         int found = 0;
         for (l = 0; l < nt && !found; l++) {
             const tsg_tie *u = tsg_model_tie(m, l);
-            int same = u->strut1 == s1 && u->end1 == t->end1 && u->strut2 == s2 &&
-                       u->end2 == t->end2;
-            int swapped = u->strut1 == s2 && u->end1 == t->end2 && u->strut2 == s1 &&
-                          u->end2 == t->end1;
+            int same =
+                u->strut1 == s1 && u->end1 == t->end1 && u->strut2 == s2 && u->end2 == t->end2;
+            int swapped =
+                u->strut1 == s2 && u->end1 == t->end2 && u->strut2 == s1 && u->end2 == t->end1;
             found = (same || swapped) && u->kind == t->kind && close_rel(u->k, t->k, t->k) &&
                     close_rel(u->free_length, t->free_length, ex->lmax);
         }
@@ -182,9 +182,10 @@ double tsg_explore_distance(const tsg_explorer *ex, const double *X, const doubl
     if (qx)
         for (j = 0; j < ex->n; j++)
             if (ex->moment[j]) {
-                d = fmax(d, fabs(wrap(qx[TSG_QPS * j + TSG_Q_EPS] - y->q[TSG_QPS * j + TSG_Q_EPS])));
-                d = fmax(d, fabs(wrap(qx[TSG_QPS * j + TSG_Q_BETA] -
-                                      y->q[TSG_QPS * j + TSG_Q_BETA])));
+                d = fmax(d,
+                         fabs(wrap(qx[TSG_QPS * j + TSG_Q_EPS] - y->q[TSG_QPS * j + TSG_Q_EPS])));
+                d = fmax(d,
+                         fabs(wrap(qx[TSG_QPS * j + TSG_Q_BETA] - y->q[TSG_QPS * j + TSG_Q_BETA])));
             }
     return d;
 }
@@ -315,11 +316,10 @@ tsg_status tsg_explorer_merge(tsg_explorer *ex, size_t b, const double *rec)
     }
     ex->merged_blocks = b + 1;
     ex->t_merge += tsg_seconds() - t0;
-    if (ex->progress &&
-        ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex) ? ex->total
-                                                                   : ex->merged_blocks *
-                                                                         TSG_EXPLORE_BLOCK,
-                     ex->total, ex->nent, ex->user))
+    if (ex->progress && ex->progress(ex->merged_blocks == tsg_explorer_nblocks(ex)
+                                         ? ex->total
+                                         : ex->merged_blocks * TSG_EXPLORE_BLOCK,
+                                     ex->total, ex->nent, ex->user))
         tsg_explorer_stop(ex);
     return TSG_OK;
 }

@@ -94,8 +94,8 @@ tsg_status tsg_mpi_share_text(char **text, size_t *len)
    ranks, each until its end message. */
 typedef struct {
     int size;
-    size_t next;  /* the next block to merge */
-    double *buf;  /* one block */
+    size_t next;          /* the next block to merge */
+    double *buf;          /* one block */
     unsigned char *ended; /* per rank: its end message has come */
 } root_state;
 
@@ -111,8 +111,8 @@ static tsg_status receive_upto(tsg_explorer *ex, root_state *rs, size_t upto)
         if (MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &ms) != MPI_SUCCESS)
             return TSG_EIO;
         if (ms.MPI_TAG == TAG_END) {
-            if (MPI_Recv(NULL, 0, MPI_DOUBLE, from, TAG_END, MPI_COMM_WORLD,
-                         MPI_STATUS_IGNORE) != MPI_SUCCESS)
+            if (MPI_Recv(NULL, 0, MPI_DOUBLE, from, TAG_END, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
+                MPI_SUCCESS)
                 return TSG_EIO;
             rs->ended[from] = 1; /* stopped: its later blocks were not begun */
             continue;
@@ -155,8 +155,8 @@ static tsg_status root_consume(tsg_explorer *ex, size_t block, const double *rec
 static tsg_status send_consume(tsg_explorer *ex, size_t block, const double *rec, void *user)
 {
     (void)user;
-    return MPI_Send((void *)rec, (int)tsg_explorer_block_size(ex, block), MPI_DOUBLE, 0,
-                    TAG_BLOCK, MPI_COMM_WORLD) == MPI_SUCCESS
+    return MPI_Send((void *)rec, (int)tsg_explorer_block_size(ex, block), MPI_DOUBLE, 0, TAG_BLOCK,
+                    MPI_COMM_WORLD) == MPI_SUCCESS
                ? TSG_OK
                : TSG_EIO;
 }
@@ -213,8 +213,8 @@ tsg_status tsg_explore_mpi(const tsg_problem *p, const tsg_explore_options *o,
         (void)progress;
         (void)user;
         st = tsg_explorer_run(ex, (size_t)rank, (size_t)size, send_consume, NULL);
-        if (st == TSG_OK && MPI_Send(NULL, 0, MPI_DOUBLE, 0, TAG_END, MPI_COMM_WORLD) !=
-                                MPI_SUCCESS)
+        if (st == TSG_OK &&
+            MPI_Send(NULL, 0, MPI_DOUBLE, 0, TAG_END, MPI_COMM_WORLD) != MPI_SUCCESS)
             st = TSG_EIO;
         if (st != TSG_OK) {
             tsg_explorer_free(ex);

@@ -54,8 +54,8 @@ typedef struct {
 
 /* A distinct equilibrium while merging: its first start's state. */
 typedef struct {
-    double *q;  /* 4n, canonical */
-    double *P;  /* 6n: bases E then tops A */
+    double *q; /* 4n, canonical */
+    double *P; /* 6n: bases E then tops A */
     double pi;
     size_t count, first;
     int path_end; /* reached from the load path's end itself */
@@ -64,7 +64,7 @@ typedef struct {
 struct tsg_explorer {
     tsg_explore_options o; /* resolved: threads, radius */
     const tsg_problem *src;
-    tsg_model *model;      /* copy with the dead loads, for merging */
+    tsg_model *model; /* copy with the dead loads, for merging */
     size_t n, nq, nt, stride, nfree;
     double lmax, eref;
     double *q0;            /* the problem's start state */
@@ -73,27 +73,26 @@ struct tsg_explorer {
     double *lv;            /* the load at factor 1 */
     unsigned char *moment; /* n: strut carries a generalized moment */
     unsigned rigid;
-    size_t nsym;           /* the symmetry group used (1: the identity) */
-    sym_op *symk;          /* its elements (symk[0] the identity) */
-    size_t nmirror;        /* of them, the reflections */
+    size_t nsym;    /* the symmetry group used (1: the identity) */
+    sym_op *symk;   /* its elements (symk[0] the identity) */
+    size_t nmirror; /* of them, the reflections */
     worker *w;
     int nthreads;
     _Atomic int stop_req;
     /* merging */
     entry *ent;
     size_t nent, cap;
-    size_t *order;         /* entries by increasing pi */
+    size_t *order; /* entries by increasing pi */
     size_t merged_blocks, attempted, converged;
     unsigned long long iterations;
     size_t failed[TSG_EBACKEND + 1];
-    double *img;           /* nsym x 6n points of the candidate's images */
-    double *cq;            /* candidate q */
-    double *pw;            /* 6n points */
+    double *img; /* nsym x 6n points of the candidate's images */
+    double *cq;  /* candidate q */
+    double *pw;  /* 6n points */
     tsg_explore_progress progress;
     void *user;
     double t_run0, t_merge;
 };
-
 
 /* Start i of the exploration into q (explore_starts.c). */
 void tsg_explore_draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,

@@ -196,8 +196,9 @@ tsg_status tsg_explore_check_options(const tsg_explore_options *o, char *msg, si
         return TSG_EINVAL;
     }
     if (!isfinite(o->near_radius) || o->near_radius < 0) {
-        tsg_say(msg, len, "the radius of the starts near the problem's states must be a "
-                          "number >= 0");
+        tsg_say(msg, len,
+                "the radius of the starts near the problem's states must be a "
+                "number >= 0");
         return TSG_EINVAL;
     }
     if (o->bases == TSG_BASES_BOX) {
@@ -206,8 +207,7 @@ tsg_status tsg_explore_check_options(const tsg_explore_options *o, char *msg, si
             tsg_say(msg, len, "the box of the bases must have amin <= amax and bmin <= bmax");
             return TSG_EINVAL;
         }
-    } else if (o->bases != TSG_BASES_AROUND || !isfinite(o->base_radius) ||
-               o->base_radius < 0) {
+    } else if (o->bases != TSG_BASES_AROUND || !isfinite(o->base_radius) || o->base_radius < 0) {
         tsg_say(msg, len, "the radius of the bases must be a number >= 0 (in strut lengths)");
         return TSG_EINVAL;
     }
@@ -243,8 +243,10 @@ tsg_status tsg_explore_options_set(tsg_explore_options *o, const char *name, dou
     static const struct {
         const char *name;
         double max;
-    } counts[] = { { "starts", 9007199254740992.0 }, { "seed", 9007199254740992.0 },
-                   { "threads", MAX_THREADS }, { "method", TSG_METHOD_IPOPT },
+    } counts[] = { { "starts", 9007199254740992.0 },
+                   { "seed", 9007199254740992.0 },
+                   { "threads", MAX_THREADS },
+                   { "method", TSG_METHOD_IPOPT },
                    { "max_iter", 2147483647.0 } };
     tsg_explore_options saved;
     tsg_status st;

@@ -62,26 +62,44 @@ void tsg_path_result_free(tsg_path_result *r)
     free(r);
 }
 
-size_t tsg_path_npoints(const tsg_path_result *r) { return r->np; }
+size_t tsg_path_npoints(const tsg_path_result *r)
+{
+    return r->np;
+}
 const tsg_path_point *tsg_path_point_at(const tsg_path_result *r, size_t i)
 {
     return i < r->np ? &r->pts[i] : NULL;
 }
-size_t tsg_path_nevents(const tsg_path_result *r) { return r->ne; }
+size_t tsg_path_nevents(const tsg_path_result *r)
+{
+    return r->ne;
+}
 const tsg_event *tsg_path_event(const tsg_path_result *r, size_t i)
 {
     return i < r->ne ? &r->ev[i] : NULL;
 }
-const tsg_model *tsg_path_model(const tsg_path_result *r) { return r->model; }
-tsg_status tsg_path_status(const tsg_path_result *r) { return r->status; }
-int tsg_path_conservative(const tsg_path_result *r) { return !r->follower; }
+const tsg_model *tsg_path_model(const tsg_path_result *r)
+{
+    return r->model;
+}
+tsg_status tsg_path_status(const tsg_path_result *r)
+{
+    return r->status;
+}
+int tsg_path_conservative(const tsg_path_result *r)
+{
+    return !r->follower;
+}
 int tsg_path_start_turn(const tsg_path_result *r, double *theta)
 {
     if (theta)
         *theta = r->start_turn;
     return r->start_turns;
 }
-int tsg_path_interrupted(const tsg_path_result *r) { return r->interrupted; }
+int tsg_path_interrupted(const tsg_path_result *r)
+{
+    return r->interrupted;
+}
 const char *tsg_path_message(const tsg_path_result *r)
 {
     return r->message[0] ? r->message : tsg_strerror(r->status);
@@ -294,8 +312,10 @@ static tsg_status path_setup(path_run *run, const tsg_problem *p, const tsg_path
     for (i = 0; i < run->nq; i++)
         if (isfinite(tsg_model_lower(run->m)[i]) || isfinite(tsg_model_upper(run->m)[i])) {
             /* a slot is a bound: the path would go through its walls */
-            tsg_say(msg, msglen, "strut %zu's base is in a slot: tensegrity path does not "
-                    "follow bounds (tensegrity solve with a minimiser does)", i / TSG_QPS + 1);
+            tsg_say(msg, msglen,
+                    "strut %zu's base is in a slot: tensegrity path does not "
+                    "follow bounds (tensegrity solve with a minimiser does)",
+                    i / TSG_QPS + 1);
             return TSG_EINVAL;
         }
     for (i = 0; i < tsg_model_nloads(run->m); i++) {
@@ -309,8 +329,7 @@ static tsg_status path_setup(path_run *run, const tsg_problem *p, const tsg_path
    turned to where the load leaves it if it turns freely at zero load only
    (align_start; *turns set).  TSG_EINVAL if a net horizontal force meets
    bases free to slide that way. */
-static tsg_status path_rigid(path_run *run, unsigned *rigid, int *turns, char *msg,
-                             size_t msglen)
+static tsg_status path_rigid(path_run *run, unsigned *rigid, int *turns, char *msg, size_t msglen)
 {
     const size_t n = tsg_model_nstruts(run->m), nq = run->nq;
     double *lv1 = calloc(2 * TSG_LV * n, sizeof *lv1), *zero = lv1 + TSG_LV * n;
@@ -326,7 +345,8 @@ static tsg_status path_rigid(path_run *run, unsigned *rigid, int *turns, char *m
     rigid0 = tsg_rigid_modes(run->m, zero, run->o->sym_tol);
     if (rigid0 & ~*rigid & 3u) {
         /* a net horizontal force on a structure free to slide that way */
-        tsg_say(msg, msglen, "the load has a net force along %s and every base is free to "
+        tsg_say(msg, msglen,
+                "the load has a net force along %s and every base is free to "
                 "slide that way: there is no equilibrium under any load",
                 rigid0 & ~*rigid & 1u ? "x" : "y");
         st = TSG_EINVAL;
@@ -335,8 +355,8 @@ static tsg_status path_rigid(path_run *run, unsigned *rigid, int *turns, char *m
            start is a branch point (every turn of it an equilibrium), and
            the path leaves it along the load alone from the turn where the
            load's moment about z vanishes */
-        run->r->start_turn = align_start(run->m, run->o, lv1, zero, run->q, run->q1,
-                                         run->T + nq, run->T + 2 * nq);
+        run->r->start_turn =
+            align_start(run->m, run->o, lv1, zero, run->q, run->q1, run->T + nq, run->T + 2 * nq);
         run->r->start_turns = *turns = 1;
     }
     free(lv1);
@@ -382,8 +402,9 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
     memcpy(w->load.qref, run->q, run->nq * sizeof *run->q);
     /* the start: an equilibrium at lambda = 0 */
     if (tsg_path_correct(w, run->q, &run->lambda, NULL, run->q, 0.0) < 0) {
-        tsg_say(msg, msglen, "the start is not an equilibrium at zero load, and Newton could "
-                             "not make it one");
+        tsg_say(msg, msglen,
+                "the start is not an equilibrium at zero load, and Newton could "
+                "not make it one");
         return TSG_ENOCONV;
     }
     if (!tsg_path_push_point(run->r, w, run->q, run->lambda, 0, 0))
@@ -395,8 +416,9 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
         memset(w->tan.tau, 0, (w->na + 1) * sizeof *w->tan.tau);
         w->tan.tau[w->na] = 1;
     } else if (!tsg_path_tangent(w, run->q, run->lambda, NULL, w->tan.tau)) {
-        tsg_say(msg, msglen, "the path cannot start: the system is singular at zero load (no "
-                             "stiffness holds the start; give ties, or fix the free coordinates)");
+        tsg_say(msg, msglen,
+                "the path cannot start: the system is singular at zero load (no "
+                "stiffness holds the start; give ties, or fix the free coordinates)");
         return TSG_ESINGULAR;
     }
     run->h = run->po.h_start;
@@ -428,8 +450,10 @@ static int path_stop_before(path_run *run)
     if (run->po.stop && run->po.stop(run->po.stop_user)) {
         r->status = TSG_ENOCONV;
         r->interrupted = 1;
-        snprintf(r->message, sizeof r->message, "INTERRUPTED at load factor %.10g: the "
-                 "path is kept up to there", run->lambda);
+        snprintf(r->message, sizeof r->message,
+                 "INTERRUPTED at load factor %.10g: the "
+                 "path is kept up to there",
+                 run->lambda);
         return STEP_END;
     }
     /* the held coordinates must still fix the rigid motions here */
@@ -440,9 +464,10 @@ static int path_stop_before(path_run *run)
                                     run->lambda, 0);
     if (r->np >= run->po.max_points) {
         r->status = TSG_ENOCONV;
-        snprintf(r->message, sizeof r->message, "the path reached %zu points at load "
-                 "factor %.6g without reaching %.6g", run->po.max_points, run->lambda,
-                 run->po.lambda_end);
+        snprintf(r->message, sizeof r->message,
+                 "the path reached %zu points at load "
+                 "factor %.6g without reaching %.6g",
+                 run->po.max_points, run->lambda, run->po.lambda_end);
         return STEP_END;
     }
     return STEP_ON;
@@ -459,13 +484,15 @@ static void path_event_end(path_run *run, int ev, const tsg_event *f)
                  "a fold of the follower load at load factor %.10g: past it there is "
                  "no nearby equilibrium, and without a potential the state the "
                  "structure snaps to is a question of its dynamics (--after-fold "
-                 "follow goes on along the branch)", f->load_factor);
+                 "follow goes on along the branch)",
+                 f->load_factor);
     else if (ev == EV_NOSNAP && f->snap)
         snprintf(r->message, sizeof r->message,
                  "at the fold at load factor %.10g the structure snaps through to a "
                  "stable state that is not physically valid (%s%.4g%s): the path "
                  "does not go on from it (--after-fold follow follows the branch "
-                 "past the fold%s)", f->load_factor,
+                 "past the fold%s)",
+                 f->load_factor,
                  f->snap_min_z < 0 ? "its lowest top is below the floor, at z = "
                                    : "its lowest top at z = ",
                  f->snap_min_z, f->snap_touching ? "; struts touch" : "",
@@ -540,15 +567,16 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
                  "at load factor %.10g strut %zu, held on the floor, turns to lie along x "
                  "(beta = 90 deg), where the joint's angles cannot carry the floor's push: "
                  "the path ends there (tensegrity solve with a minimiser finds where it "
-                 "comes to rest)", f->load_factor, f->which + 1);
+                 "comes to rest)",
+                 f->load_factor, f->which + 1);
         return STEP_END;
     }
     if (ev == EV_STOP || ev == EV_NOSNAP || ev == EV_LOOP) {
         const tsg_path_point *last = &r->pts[r->np - 1];
         size_t j;
         for (j = 0; last->top_up && r->np > 1 && j < w->n; j++)
-            if (last->top_up[j] < -fmax(run->o->ftol, run->po.event_tol) *
-                                      last->residual_scale / w->lmax) {
+            if (last->top_up[j] <
+                -fmax(run->o->ftol, run->po.event_tol) * last->residual_scale / w->lmax) {
                 /* the step's point past the events, where the floor would
                    pull on a top (a lift-off the path ends before) */
                 r->np--;
@@ -722,8 +750,7 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     st = path_setup(&run, p, po, msg, msglen);
     if (st == TSG_OK)
         st = path_start(&run, msg, msglen);
-    while (st == TSG_OK && rc == STEP_ON &&
-           run.lambda < run.po.lambda_end * (1 - run.po.event_tol))
+    while (st == TSG_OK && rc == STEP_ON && run.lambda < run.po.lambda_end * (1 - run.po.event_tol))
         rc = path_load_step(&run);
     if (st == TSG_OK && rc == STEP_FAIL)
         st = run.st;

@@ -82,8 +82,7 @@ void tsg_path_pw_free(pw *w)
    those; tsg_path_gauge_set() says which). */
 int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
 {
-    const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nf = tsg_model_nfree(m),
-                 na = nf - ng;
+    const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nf = tsg_model_nfree(m), na = nf - ng;
     size_t i;
     w->m = m, w->n = n, w->nq = nq, w->na = na, w->nf = nf;
     w->rig.rigid = rigid, w->rig.ng = ng;
@@ -146,13 +145,12 @@ int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
     if (!w->ev.cv || !w->load.qref || !w->tan.tturn || !w->load.K || !w->corr.perma ||
         !w->ev.cand || !w->ev.qnew || !w->ev.pe || !w->ev.pa || !w->ev.tl || !w->corr.qs2 ||
         !w->ev.shp || !w->ev.qlo || !w->ev.tlo || !w->ev.tau1s || !w->vars.act || !w->vars.sc ||
-        !w->load.lv1 || !w->load.lv || !w->load.zero || !w->corr.g || !w->corr.g0 ||
-        !w->corr.g1 || !w->corr.H || !w->corr.J || !w->corr.rhs || !w->corr.dy ||
-        !w->corr.perm || !w->spec.Ha || !w->spec.evec || !w->spec.eval || !w->spec.ew ||
-        !w->corr.qs || !w->corr.qt || !w->corr.qt2 || !w->tan.tau || !w->tan.tau1 ||
-        !w->tan.taus || !w->vars.fr || !w->rig.T || !w->vars.scf || !w->spec.Hs ||
-        !w->spec.Li || !w->vars.b0 || !w->vars.b1 || !w->spec.Zq || !w->spec.Mz ||
-        !w->spec.vec || !w->rig.Tq || !w->rig.Rq || (ng && !w->rig.qrtau))
+        !w->load.lv1 || !w->load.lv || !w->load.zero || !w->corr.g || !w->corr.g0 || !w->corr.g1 ||
+        !w->corr.H || !w->corr.J || !w->corr.rhs || !w->corr.dy || !w->corr.perm || !w->spec.Ha ||
+        !w->spec.evec || !w->spec.eval || !w->spec.ew || !w->corr.qs || !w->corr.qt ||
+        !w->corr.qt2 || !w->tan.tau || !w->tan.tau1 || !w->tan.taus || !w->vars.fr || !w->rig.T ||
+        !w->vars.scf || !w->spec.Hs || !w->spec.Li || !w->vars.b0 || !w->vars.b1 || !w->spec.Zq ||
+        !w->spec.Mz || !w->spec.vec || !w->rig.Tq || !w->rig.Rq || (ng && !w->rig.qrtau))
         return 0;
     w->lmax = tsg_model_longest(m);
     tsg_model_active(m, NULL, 0, NULL, w->vars.fr);

@@ -107,7 +107,7 @@ static void consider_values(event_pick *pk, size_t *nc, ef_kind kind, size_t whi
         return;
     if (kind == EF_EIG || kind == EF_TURN || kind == EF_DET || kind == EF_CHART
             ? (a > 0) == (b > 0)
-                                                            : !(a > 0 && b <= 0))
+            : !(a > 0 && b <= 0))
         return;
     memset(pk, 0, sizeof *pk);
     pk->s = h * a / (a - b), pk->kind = kind, pk->which = which, pk->fa = a, pk->fb = b;
@@ -115,9 +115,8 @@ static void consider_values(event_pick *pk, size_t *nc, ef_kind kind, size_t whi
     (*nc)++;
 }
 
-static void consider(pw *w, event_pick *pk, size_t *nc, ef_kind kind, size_t which,
-                     size_t span, const double *q0, double l0, const double *q1, double l1,
-                     double h)
+static void consider(pw *w, event_pick *pk, size_t *nc, ef_kind kind, size_t which, size_t span,
+                     const double *q0, double l0, const double *q1, double l1, double h)
 {
     size_t before = *nc;
     consider_values(pk, nc, kind, which, tsg_path_event_value(w, kind, which, span, q0, l0),
@@ -154,9 +153,9 @@ static int cluster(const pw *w, size_t which, size_t span)
    (Illinois) on the arclength, each trial corrected onto the path.  The
    state at the event goes to qout, its load factor to *lout.  Returns 1 if
    located to event_tol. */
-static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *q0,
-                  double l0, const double *tau0, double h1, double f0, double f1, double *qout,
-                  double *lout, double *sout)
+static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *q0, double l0,
+                  const double *tau0, double h1, double f0, double f1, double *qout, double *lout,
+                  double *sout)
 {
     /* the bracket's near end (s0) is kept as a state on the path with its own
        tangent: each trial is predicted from there, so the correction is small
@@ -416,9 +415,8 @@ static int by_located_arclength(const void *x, const void *y)
    q1 kept for the next step.  Returns how many; *eig 1 if the last is an
    eigenvalue crossing zero (or, with follower loads, the tangent stiffness
    singular). */
-static size_t step_candidates(pw *w, const tsg_path_point *prev, const double *q,
-                              double lambda, const double *q1, double l1, double hs,
-                              int turned, int *eig)
+static size_t step_candidates(pw *w, const tsg_path_point *prev, const double *q, double lambda,
+                              const double *q1, double l1, double hs, int turned, int *eig)
 {
     const tsg_model *m = w->m;
     const size_t n = w->n, nt = tsg_model_nties(m);
@@ -449,8 +447,8 @@ static size_t step_candidates(pw *w, const tsg_path_point *prev, const double *q
         contact_all(w, q1, vb);
         for (i = 0; i < n; i++)
             for (j = i + 1; j < n; j++)
-                consider_values(&c[nc], &nc, EF_STRUTS, i * n + j, va[i * n + j],
-                                vb[i * n + j], hs);
+                consider_values(&c[nc], &nc, EF_STRUTS, i * n + j, va[i * n + j], vb[i * n + j],
+                                hs);
         for (i = 0; i < nt; i++)
             for (j = 0; j < n; j++)
                 if (j != tsg_model_tie(m, i)->strut1 && j != tsg_model_tie(m, i)->strut2)
@@ -546,8 +544,7 @@ static int step_locate(pw *w, const tsg_path_result *r, const double *q, double 
    a fold passed before, a fold or bifurcation the path jumps from, a
    stop).  *kend the candidate that ended it (nc if none).  Returns the
    outcome, as step_events'. */
-static int step_record(pw *w, tsg_path_result *r, size_t nc, int turned, double s0,
-                       size_t *kend)
+static int step_record(pw *w, tsg_path_result *r, size_t nc, int turned, double s0, size_t *kend)
 {
     event_pick *c = w->ev.cand;
     size_t k;
@@ -621,8 +618,8 @@ static int step_record(pw *w, tsg_path_result *r, size_t nc, int turned, double 
    tsg_path_repeated_fold() compares folds; the arclength, measured through
    each location's own sequence of trials, agrees only to the steps'
    curvature).  Returns out, or -1 out of memory. */
-static int step_coincident(pw *w, tsg_path_result *r, size_t k, size_t nc, int turned,
-                           double s0, int out)
+static int step_coincident(pw *w, tsg_path_result *r, size_t k, size_t nc, int turned, double s0,
+                           int out)
 {
     const event_pick *c = w->ev.cand;
     const tsg_event *f = &r->ev[r->ne - 1];

@@ -52,8 +52,7 @@ static int descend(pw *w, double lambda, double *qout, double *pi_out, tsg_stab_
         }
         /* in the scaled coordinates, with u_k = S^-1 v_k orthonormal:
            d = -S sum_k u_k (u_k . S g) / (e_k + shift), every e_k + shift > 0 */
-        shift =
-            w->spec.eval[0] < w->o->eig_tol * big ? -w->spec.eval[0] + w->o->eig_tol * big : 0;
+        shift = w->spec.eval[0] < w->o->eig_tol * big ? -w->spec.eval[0] + w->o->eig_tol * big : 0;
         memset(d, 0, nf * sizeof *d);
         for (k = 0; k < na; k++) {
             double ug = 0;

@@ -19,8 +19,8 @@
 
 struct tsg_path_result {
     tsg_model *model; /* a copy of the problem's, owned */
-    int follower;  /* follower loads: not conservative */
-    int interrupted; /* options.stop ended it */
+    int follower;     /* follower loads: not conservative */
+    int interrupted;  /* options.stop ended it */
     tsg_status status;
     char message[512];
     tsg_path_point *pts;
@@ -40,7 +40,15 @@ struct tsg_path_result {
    and the determinant of the tangent stiffness over the product of its
    rows' norms (Hadamard: between -1 and 1), zero where it is singular. */
 typedef enum {
-    EF_SLACK, EF_GROUND, EF_EIG, EF_STRUTS, EF_TIE, EF_TURN, EF_DET, EF_LIFT, EF_CHART
+    EF_SLACK,
+    EF_GROUND,
+    EF_EIG,
+    EF_STRUTS,
+    EF_TIE,
+    EF_TURN,
+    EF_DET,
+    EF_LIFT,
+    EF_CHART
 } ef_kind;
 
 /* An event function that reaches its bound between two accepted points. */
@@ -48,82 +56,82 @@ typedef struct {
     double s, fa, fb; /* arclength estimate; the values at the two ends */
     ef_kind kind;
     size_t which;
-    size_t span;      /* EF_EIG: the mean of eigenvalues which..which+span-1 */
-    int ok;           /* located to event_tol */
-    double sl, ll;    /* where: its arclength from the step's start, load factor */
-    double *q;        /* the state there (nq, in the step's buffer) */
+    size_t span;   /* EF_EIG: the mean of eigenvalues which..which+span-1 */
+    int ok;        /* located to event_tol */
+    double sl, ll; /* where: its arclength from the step's start, load factor */
+    double *q;     /* the state there (nq, in the step's buffer) */
 } event_pick;
 
 /* The continuation's workspace, allocated once per path (tsg_path_pw_alloc), in
    parts: the coordinates, the rigid motions, the load, the corrector, the
    tangents, the spectrum and the events. */
 typedef struct {
-    size_t *act;   /* na active (free, not gauge) coordinates */
-    double *sc;    /* na scales: 1 for angles, the longest strut for bases */
-    size_t *fr;    /* nf free coordinates: the active ones and the gauge,
+    size_t *act;     /* na active (free, not gauge) coordinates */
+    double *sc;      /* na scales: 1 for angles, the longest strut for bases */
+    size_t *fr;      /* nf free coordinates: the active ones and the gauge,
                       whose residuals are verified too */
-    double *scf;   /* nf scales of the free coordinates (as sc) */
+    double *scf;     /* nf scales of the free coordinates (as sc) */
     size_t *b0, *b1; /* nf: the first and one past the last free coordinate
                         of each one's strut (the metric's blocks) */
 } pw_vars;
 
 typedef struct {
-    unsigned rigid;   /* the rigid motions of the load (tsg_rigid_modes) */
+    unsigned rigid;      /* the rigid motions of the load (tsg_rigid_modes) */
     size_t gauge[3], ng; /* the coordinates held to fix them */
-    double *T;       /* 3 nq: the rigid tangents (tsg_rigid_gauge's workspace) */
-    double *Tq, *Rq;   /* 3 nf each: the scaled tangents' QR, and R */
-    double *qrtau; /* ng */
+    double *T;           /* 3 nq: the rigid tangents (tsg_rigid_gauge's workspace) */
+    double *Tq, *Rq;     /* 3 nf each: the scaled tangents' QR, and R */
+    double *qrtau;       /* ng */
 } pw_rigid;
 
 typedef struct {
-    double *lv1;   /* the load at factor 1 */
+    double *lv1; /* the load at factor 1 */
     double *lv, *zero;
-    double *qref;    /* the start: where loads that turn in steps are held */
-    int follower;    /* follower loads: no potential, non-symmetric Jacobian */
-    double *K;       /* nq^2: the follower's load stiffness */
+    double *qref; /* the start: where loads that turn in steps are held */
+    int follower; /* follower loads: no potential, non-symmetric Jacobian */
+    double *K;    /* nq^2: the follower's load stiffness */
 } pw_load;
 
 typedef struct {
     double *g, *g0, *g1, *H;
-    double *J, *rhs, *dy; /* (na + 1)^2, na + 1, na + 1 */
-    size_t *perm;  /* na + 1: the LU of the bordered matrix */
-    size_t *perma; /* na: LU of the Jacobian on the moved coordinates */
+    double *J, *rhs, *dy;  /* (na + 1)^2, na + 1, na + 1 */
+    size_t *perm;          /* na + 1: the LU of the bordered matrix */
+    size_t *perma;         /* na: LU of the Jacobian on the moved coordinates */
     double *qs, *qt, *qt2; /* state scratch (nq) */
-    double *qs2;   /* the corrector's state before a step */
+    double *qs2;           /* the corrector's state before a step */
 } pw_corr;
 
 typedef struct {
     double *tau, *tau1, *taus; /* tangents (na + 1), scaled */
-    double *tturn;   /* na + 1: the tangent at a trial point of a fold */
+    double *tturn;             /* na + 1: the tangent at a trial point of a fold */
 } pw_tan;
 
 typedef struct {
     double *Ha, *evec, *eval; /* na^2, na^2, na */
-    double *Hs;    /* nf^2: the Hessian on the free coordinates in the
+    double *Hs;               /* nf^2: the Hessian on the free coordinates in the
                       metric's coordinates (tsg_path_spectrum()) */
-    double *Li;    /* nf^2: L^-1, L the Cholesky factor of that metric */
-    double *Zq;    /* nf^2: Q of the QR of the scaled rigid tangents; its last
+    double *Li;               /* nf^2: L^-1, L the Cholesky factor of that metric */
+    double *Zq;               /* nf^2: Q of the QR of the scaled rigid tangents; its last
                       na columns Z span their orthogonal complement */
-    double *Mz;    /* nf na: Hs Z */
-    double *vec;   /* nf na: the eigenvectors of tsg_path_spectrum(), S Z y (physical
+    double *Mz;               /* nf na: Hs Z */
+    double *vec;              /* nf na: the eigenvectors of tsg_path_spectrum(), S Z y (physical
                       units, orthogonal to the rigid motions in the scaled
                       metric) */
-    tsg_eigen_ws *ew; /* of order na */
+    tsg_eigen_ws *ew;         /* of order na */
 } pw_spec;
 
 typedef struct {
-    double *tl;    /* tie lengths */
-    double *shp;   /* 12 n: the bases and tops of two states (shape_distance) */
+    double *tl;                /* tie lengths */
+    double *shp;               /* 12 n: the bases and tops of two states (shape_distance) */
     double *qlo, *tlo, *tau1s; /* locate: the bracket's near end, its tangent */
-    double *pe, *pa; /* bases and tops (3n each), for the contact events */
-    double *cv;      /* 3 (n^2 + nties n): the contact functions at the path
+    double *pe, *pa;           /* bases and tops (3n each), for the contact events */
+    double *cv;                /* 3 (n^2 + nties n): the contact functions at the path
                         point, at the new point, at a trial of locate() */
-    int cv_fresh;    /* the first block is that of the current path point */
-    event_pick *cand; /* candidate events of one step */
-    double *qnew, lnew; /* the state the path goes on from after a jump */
-    double radius;   /* strut radius: contact_radius times the longest strut */
-    int start_turns; /* the structure turns freely at zero load, not under it */
-    int retries;     /* times the current step was halved to locate an event */
+    int cv_fresh;              /* the first block is that of the current path point */
+    event_pick *cand;          /* candidate events of one step */
+    double *qnew, lnew;        /* the state the path goes on from after a jump */
+    double radius;             /* strut radius: contact_radius times the longest strut */
+    int start_turns;           /* the structure turns freely at zero load, not under it */
+    int retries;               /* times the current step was halved to locate an event */
 } pw_events;
 
 /* The floor as a constraint (solver.ground): a top that reaches it with its
@@ -147,9 +155,9 @@ typedef struct {
     const tsg_model *m;
     const tsg_options *o;
     const tsg_path_options *po;
-    pw_floor *fl;    /* the floor as a constraint; NULL without solver.ground */
+    pw_floor *fl; /* the floor as a constraint; NULL without solver.ground */
     size_t n, nq, na, nf;
-    double lmax;     /* the longest strut */
+    double lmax; /* the longest strut */
     pw_vars vars;
     pw_rigid rig;
     pw_load load;
@@ -160,8 +168,18 @@ typedef struct {
 } pw;
 
 /* Outcomes of tsg_path_step_events(). */
-enum { EV_NONE = 0, EV_FOUND = 1, EV_JUMPED = 2, EV_STOP = 3, EV_LOOP = 4, EV_NOSNAP = 5,
-       EV_FLOOR = 6, EV_RETRY = 7, EV_LIFT = 8, EV_CHART = 9 };
+enum {
+    EV_NONE = 0,
+    EV_FOUND = 1,
+    EV_JUMPED = 2,
+    EV_STOP = 3,
+    EV_LOOP = 4,
+    EV_NOSNAP = 5,
+    EV_FLOOR = 6,
+    EV_RETRY = 7,
+    EV_LIFT = 8,
+    EV_CHART = 9
+};
 
 /* One run of tsg_path: what its phases share.  The workspace of the
    corrector, the spectrum and the events is w (pw above); this holds the
@@ -174,18 +192,17 @@ typedef struct {
     tsg_path_result *r;
     pw w;
     size_t nq;
-    double *q, *q1;      /* the current point; the trial point (nq each) */
-    double *T;           /* 3 nq: the rigid tangents of the start */
+    double *q, *q1;        /* the current point; the trial point (nq each) */
+    double *T;             /* 3 nq: the rigid tangents of the start */
     unsigned char *active; /* nq: tsg_path_step_resolve's mask */
-    pw_floor fl;         /* solver.ground: the tops the floor holds */
-    double lambda, h;    /* the current load factor; the next step's length */
-    size_t stepwise;     /* loads that turn in steps (at each s/N) */
-    tsg_status st;       /* a failure's status (TSG_ENOMEM, ...) */
+    pw_floor fl;           /* solver.ground: the tops the floor holds */
+    double lambda, h;      /* the current load factor; the next step's length */
+    size_t stepwise;       /* loads that turn in steps (at each s/N) */
+    tsg_status st;         /* a failure's status (TSG_ENOMEM, ...) */
 } path_run;
 
 /* What one load step leaves the driver to do. */
 enum { STEP_ON, STEP_END, STEP_FAIL };
-
 
 /* --- src/analysis/path_corrector.c --- */
 

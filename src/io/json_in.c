@@ -22,19 +22,46 @@ void tsg_error_set(tsg_error *err, const char *fmt, ...)
 
 /* ------------------------------------------------------------------ values */
 
-int tsg_jin_is_object(const tsg_jin_value *v) { return cJSON_IsObject(v); }
-int tsg_jin_is_array(const tsg_jin_value *v) { return cJSON_IsArray(v); }
-int tsg_jin_is_string(const tsg_jin_value *v) { return cJSON_IsString(v); }
-int tsg_jin_is_number(const tsg_jin_value *v) { return cJSON_IsNumber(v); }
-int tsg_jin_is_bool(const tsg_jin_value *v) { return cJSON_IsBool(v); }
-int tsg_jin_is_null(const tsg_jin_value *v) { return cJSON_IsNull(v); }
+int tsg_jin_is_object(const tsg_jin_value *v)
+{
+    return cJSON_IsObject(v);
+}
+int tsg_jin_is_array(const tsg_jin_value *v)
+{
+    return cJSON_IsArray(v);
+}
+int tsg_jin_is_string(const tsg_jin_value *v)
+{
+    return cJSON_IsString(v);
+}
+int tsg_jin_is_number(const tsg_jin_value *v)
+{
+    return cJSON_IsNumber(v);
+}
+int tsg_jin_is_bool(const tsg_jin_value *v)
+{
+    return cJSON_IsBool(v);
+}
+int tsg_jin_is_null(const tsg_jin_value *v)
+{
+    return cJSON_IsNull(v);
+}
 const char *tsg_jin_string(const tsg_jin_value *v)
 {
     return cJSON_IsString(v) ? v->valuestring : NULL;
 }
-double tsg_jin_number(const tsg_jin_value *v) { return cJSON_IsNumber(v) ? v->valuedouble : NAN; }
-const tsg_jin_value *tsg_jin_first(const tsg_jin_value *v) { return v ? v->child : NULL; }
-const tsg_jin_value *tsg_jin_next(const tsg_jin_value *v) { return v ? v->next : NULL; }
+double tsg_jin_number(const tsg_jin_value *v)
+{
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+const tsg_jin_value *tsg_jin_first(const tsg_jin_value *v)
+{
+    return v ? v->child : NULL;
+}
+const tsg_jin_value *tsg_jin_next(const tsg_jin_value *v)
+{
+    return v ? v->next : NULL;
+}
 const char *tsg_jin_key(const tsg_jin_value *member)
 {
     return member->string ? member->string : "";
@@ -317,8 +344,8 @@ int tsg_jin_real_or_null(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_ji
     return 1;
 }
 
-int tsg_jin_integer(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                    long min, long max, const char *why, long *out)
+int tsg_jin_integer(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, long min,
+                    long max, const char *why, long *out)
 {
     char got[TSG_JIN_VALUE_TEXT];
     double d = cJSON_IsNumber(v) ? v->valuedouble : 0;
@@ -326,8 +353,8 @@ int tsg_jin_integer(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pla
     if (!cJSON_IsNumber(v) || !isfinite(d) || floor(d) != d || d < (double)min)
         return tsg_jin_fail(r, at, "expected an integer >= %ld%s, got %s", min, why, got);
     if (d > (double)max)
-        return tsg_jin_fail(r, at, "expected an integer <= %ld (the largest accepted), got %s",
-                            max, got);
+        return tsg_jin_fail(r, at, "expected an integer <= %ld (the largest accepted), got %s", max,
+                            got);
     *out = (long)d;
     return 1;
 }
@@ -340,9 +367,10 @@ int tsg_jin_count(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place
     double d = cJSON_IsNumber(v) ? v->valuedouble : 0;
     if (cJSON_IsNumber(v) && isfinite(d) && d > (double)max && floor(d) == d) {
         tsg_jin_describe(v, got, sizeof got);
-        return tsg_jin_fail(r, at, "expected an integer <= %ld (the reader's limit on counts: "
-                                   "tsg_read_limits.max_count; tensegrity --max-count N raises "
-                                   "it), got %s",
+        return tsg_jin_fail(r, at,
+                            "expected an integer <= %ld (the reader's limit on counts: "
+                            "tsg_read_limits.max_count; tensegrity --max-count N raises "
+                            "it), got %s",
                             max, got);
     }
     return tsg_jin_integer(r, v, at, min, max, why, out);
@@ -354,8 +382,9 @@ int tsg_jin_within_count(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_ji
     size_t n = tsg_jin_length(v);
     if (n <= r->max_count)
         return 1;
-    return tsg_jin_fail(r, at, "%zu %s, more than %zu (the reader's limit on counts: "
-                               "tsg_read_limits.max_count; tensegrity --max-count N raises it)",
+    return tsg_jin_fail(r, at,
+                        "%zu %s, more than %zu (the reader's limit on counts: "
+                        "tsg_read_limits.max_count; tensegrity --max-count N raises it)",
                         n, what, r->max_count);
 }
 
@@ -367,8 +396,7 @@ int tsg_jin_bool(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
     return 1;
 }
 
-int tsg_jin_text(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                 const char **s)
+int tsg_jin_text(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, const char **s)
 {
     if (!cJSON_IsString(v))
         return tsg_jin_expected(r, at, "a string", v);
@@ -389,7 +417,10 @@ int tsg_jin_word(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
     expected[0] = '\0';
     for (i = 0; i < n && used < sizeof expected; i++) {
         int k = snprintf(expected + used, sizeof expected - used, "%s\"%s\"",
-                         i == 0 ? "" : i + 1 < n ? ", " : " or ", words[i]);
+                         i == 0      ? ""
+                         : i + 1 < n ? ", "
+                                     : " or ",
+                         words[i]);
         if (k > 0)
             used += (size_t)k;
     }
@@ -398,8 +429,8 @@ int tsg_jin_word(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
 
 /* v is an array of n entries; else "expected EXPECTED, got ..." with the
    length of an array of another length. */
-static int array_of(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                    size_t n, const char *expected)
+static int array_of(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, size_t n,
+                    const char *expected)
 {
     if (cJSON_IsArray(v) && tsg_jin_length(v) == n)
         return 1;
@@ -408,8 +439,8 @@ static int array_of(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pla
     return tsg_jin_fail(r, at, "expected %s, got an array of %zu", expected, tsg_jin_length(v));
 }
 
-int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                   size_t n, const char *form, double *out)
+int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, size_t n,
+                   const char *form, double *out)
 {
     char expected[TSG_JIN_VALUE_TEXT];
     const cJSON *e;
@@ -425,8 +456,8 @@ int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_plac
     return 1;
 }
 
-int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                 size_t rows, size_t cols, const char *form, double *out)
+int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, size_t rows,
+                 size_t cols, const char *form, double *out)
 {
     char expected[TSG_JIN_VALUE_TEXT];
     const cJSON *e;
@@ -442,8 +473,7 @@ int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
     return 1;
 }
 
-int tsg_jin_no_strut(tsg_jin_reader *r, const tsg_jin_place *at, const char *which,
-                     size_t nstruts)
+int tsg_jin_no_strut(tsg_jin_reader *r, const tsg_jin_place *at, const char *which, size_t nstruts)
 {
     if (strcmp(which, "0") == 0)
         return tsg_jin_fail(r, at, "strut 0 does not exist (struts are numbered from 1)");

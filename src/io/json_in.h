@@ -62,7 +62,7 @@ tsg_jin_place tsg_jin_top(void);
 
 /* The state of one read: where messages go, and the first failure. */
 typedef struct {
-    const char *name;  /* the document's name for messages */
+    const char *name; /* the document's name for messages */
     tsg_error *err;
     tsg_status status; /* TSG_OK until the first failure */
     size_t max_count;  /* the largest count the document may ask for
@@ -104,7 +104,7 @@ const char *tsg_jin_type_name(const tsg_jin_value *v);
 
 /* Key tables are arrays whose elements start with the key (const char *):
    tsg_jin_keys(r, obj, at, TSG_JIN_KEYS(table)). */
-#define TSG_JIN_KEYS(table) \
+#define TSG_JIN_KEYS(table)                                                                        \
     (const void *)(table), sizeof(table) / sizeof((table)[0]), sizeof((table)[0])
 /* Index of key in such a table of n entries of `stride` bytes, or n. */
 size_t tsg_jin_key_find(const char *key, const void *table, size_t n, size_t stride);
@@ -135,8 +135,8 @@ int tsg_jin_real(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
 int tsg_jin_real_or_null(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                          double *x);
 /* An integral number from min to max; why (may be "") explains min. */
-int tsg_jin_integer(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                    long min, long max, const char *why, long *out);
+int tsg_jin_integer(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, long min,
+                    long max, const char *why, long *out);
 /* A count the document asks for: an integer from min to r->max_count. */
 int tsg_jin_count(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, long min,
                   const char *why, long *out);
@@ -154,12 +154,12 @@ int tsg_jin_word(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
                  const char *const *words, size_t n, size_t *which);
 /* An array of exactly n numbers into out; form names them, as in
    "[x, y, z]". */
-int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                   size_t n, const char *form, double *out);
+int tsg_jin_vector(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, size_t n,
+                   const char *form, double *out);
 /* An array of `rows` rows of `cols` numbers, one row per strut, into out
    (rows * cols). */
-int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                 size_t rows, size_t cols, const char *form, double *out);
+int tsg_jin_rows(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at, size_t rows,
+                 size_t cols, const char *form, double *out);
 /* A strut end in the thesis' notation: "A<j>" is the top of strut j, "E<j>"
    its base (j from 1 to nstruts, no leading zeros): *strut = j - 1, *top 1
    for A, 0 for E. */
@@ -167,29 +167,28 @@ int tsg_jin_strut_end(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_p
                       size_t nstruts, size_t *strut, int *top);
 /* "strut WHICH does not exist (...)": a strut number beyond the nstruts
    struts, or 0. */
-int tsg_jin_no_strut(tsg_jin_reader *r, const tsg_jin_place *at, const char *which,
-                     size_t nstruts);
+int tsg_jin_no_strut(tsg_jin_reader *r, const tsg_jin_place *at, const char *which, size_t nstruts);
 
 /* ------------------------------------------------------------ documents */
 
 /* Where a document comes from, and what it is called in messages. */
 typedef struct {
-    int from_stream;        /* 1: all of `in` (NULL is refused, TSG_EINVAL) */
+    int from_stream; /* 1: all of `in` (NULL is refused, TSG_EINVAL) */
     FILE *in;
-    const char *text;       /* 0: text[0..len) (need not end in a NUL; may
+    const char *text; /* 0: text[0..len) (need not end in a NUL; may
                                be NULL if len is 0) */
     size_t len;
-    const char *name;       /* NULL: default_name */
+    const char *name; /* NULL: default_name */
     const char *default_name;
-    const char *what;       /* "problem", for "no place for the problem" */
-    size_t max_bytes;       /* the largest text (SIZE_MAX: none) */
-    size_t max_count;       /* tsg_jin_reader.max_count */
+    const char *what; /* "problem", for "no place for the problem" */
+    size_t max_bytes; /* the largest text (SIZE_MAX: none) */
+    size_t max_count; /* tsg_jin_reader.max_count */
 } tsg_jin_source;
 
 /* Interprets the parsed document `root` (a JSON value of any type) into
    out, with failures recorded in r; returns 1 on success. */
-typedef int (*tsg_jin_interpret)(tsg_jin_reader *r, const tsg_jin_value *root,
-                                 const void *arg, void *out);
+typedef int (*tsg_jin_interpret)(tsg_jin_reader *r, const tsg_jin_value *root, const void *arg,
+                                 void *out);
 
 /* Reads one document: its text (more than max_bytes is refused,
    TSG_EPARSE, "NAME: the input is larger than ..."), the checks of the
@@ -200,8 +199,8 @@ typedef int (*tsg_jin_interpret)(tsg_jin_reader *r, const tsg_jin_value *root,
    line.  The caller sets what `out` points to beforehand.  Returns TSG_OK
    or the status of the first failure: TSG_EPARSE (any fault of the
    document), TSG_EIO (the stream cannot be read), TSG_ENOMEM, TSG_EINVAL. */
-tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret,
-                        const void *arg, void *out, tsg_error *err);
+tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret, const void *arg,
+                        void *out, tsg_error *err);
 
 /* The parse of text (len bytes and a NUL after them) into *root (free with
    tsg_jin_free), refusing what JSON text or these files cannot hold: an

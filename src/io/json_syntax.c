@@ -21,13 +21,13 @@ static int blank(unsigned char c)
 
 /* What a lexical scan of the text up to some position found. */
 typedef struct {
-    int in_string;          /* the position is inside a string literal */
-    size_t string_start;    /* where that string opened */
-    int key;                /* that string (or the last one) is a key */
-    size_t depth;           /* arrays and objects open at the position */
+    int in_string;                  /* the position is inside a string literal */
+    size_t string_start;            /* where that string opened */
+    int key;                        /* that string (or the last one) is a key */
+    size_t depth;                   /* arrays and objects open at the position */
     char open[CJSON_NESTING_LIMIT]; /* '[' or '{' of each, innermost last */
-    int seen;               /* a token precedes the position */
-    char prev;              /* the last character of that token */
+    int seen;                       /* a token precedes the position */
+    char prev;                      /* the last character of that token */
 } lex_state;
 
 static int inner_is_object(const lex_state *s)
@@ -141,19 +141,24 @@ static int check_text(tsg_jin_reader *r, const char *text, size_t len)
     int in_string = 0;
     while (i < len) {
         if (t[i] < 0x20 && in_string)
-            return syntax_fail(r, text, i, "a raw control character (byte 0x%02X) in a "
-                               "string, which JSON requires escaped (\\u%04X)", t[i], t[i]);
+            return syntax_fail(r, text, i,
+                               "a raw control character (byte 0x%02X) in a "
+                               "string, which JSON requires escaped (\\u%04X)",
+                               t[i], t[i]);
         if (t[i] >= 0x80) {
             size_t n = utf8_length(t + i, len - i);
             if (!n)
-                return syntax_fail(r, text, i, "byte 0x%02X is not valid UTF-8 (JSON text is "
-                                   "UTF-8)", t[i]);
+                return syntax_fail(r, text, i,
+                                   "byte 0x%02X is not valid UTF-8 (JSON text is "
+                                   "UTF-8)",
+                                   t[i]);
             i += n;
             continue;
         }
         if (t[i] == '\\' && in_string) {
             if (len - i >= 6 && memcmp(text + i, "\\u0000", 6) == 0)
-                return syntax_fail(r, text, i, "a string holds \\u0000 (a NUL character), "
+                return syntax_fail(r, text, i,
+                                   "a string holds \\u0000 (a NUL character), "
                                    "which tensegrity's problem and result files cannot "
                                    "carry");
             i += 2;
@@ -218,8 +223,9 @@ static int syntax_error(tsg_jin_reader *r, const char *text, size_t len, size_t 
         syntax_fail(r, text, pos, "arrays and objects nested deeper than %d levels",
                     CJSON_NESTING_LIMIT);
     else if (s->depth == 0)
-        syntax_fail(r, text, pos, s->seen ? "unexpected %s after the end of the top-level value"
-                                          : "expected a JSON object, got %s",
+        syntax_fail(r, text, pos,
+                    s->seen ? "unexpected %s after the end of the top-level value"
+                            : "expected a JSON object, got %s",
                     what);
     else if (s->prev == ',' && (text[pos] == ']' || text[pos] == '}'))
         syntax_fail(r, text, pos, "trailing comma before '%c'", text[pos]);
@@ -267,7 +273,8 @@ int tsg_jin_parse(tsg_jin_reader *r, const char *text, size_t len, tsg_jin_value
        it, but JSON text cannot hold one ("newton\0xyz" is not "newton") */
     nul = memchr(text, '\0', len);
     if (nul)
-        return syntax_fail(r, text, (size_t)(nul - text), "a NUL byte (0x00), which JSON text "
+        return syntax_fail(r, text, (size_t)(nul - text),
+                           "a NUL byte (0x00), which JSON text "
                            "cannot hold");
     *root = parse(text, len, &end, &oom);
     if (!*root && oom)

@@ -90,16 +90,17 @@ static tsg_status text_string(const char *text, size_t len, const char *name, ch
 /* The message of an input over the limit. */
 static void too_large(tsg_error *err, const char *name, size_t max_bytes)
 {
-    tsg_error_set(err, "%s: the input is larger than %zu bytes, the reader's limit "
-                       "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
+    tsg_error_set(err,
+                  "%s: the input is larger than %zu bytes, the reader's limit "
+                  "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
                   name, max_bytes);
 }
 
 /* All of `in` (read_stream, at most max_bytes) into *out (free()) and
    *len; TSG_EINVAL, TSG_ENOMEM, TSG_EIO or TSG_EPARSE (over the limit)
    with the message. */
-static tsg_status text_stream(FILE *in, const char *name, size_t max_bytes, char **out,
-                              size_t *len, tsg_error *err)
+static tsg_status text_stream(FILE *in, const char *name, size_t max_bytes, char **out, size_t *len,
+                              tsg_error *err)
 {
     tsg_status st;
     *out = NULL;
@@ -114,8 +115,7 @@ static tsg_status text_stream(FILE *in, const char *name, size_t max_bytes, char
         too_large(err, name, max_bytes);
     else if (st != TSG_OK) {
         int e = errno;
-        tsg_error_set(err, "%s: cannot read the file: %s", name,
-                      e ? strerror(e) : "read error");
+        tsg_error_set(err, "%s: cannot read the file: %s", name, e ? strerror(e) : "read error");
     }
     return st;
 }
@@ -147,8 +147,8 @@ static char *escaped_name(const char *name)
     return e;
 }
 
-tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret,
-                        const void *arg, void *out, tsg_error *err)
+tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret, const void *arg,
+                        void *out, tsg_error *err)
 {
     tsg_error scratch;
     tsg_jin_reader r;

@@ -12,9 +12,9 @@
 #include "io/read_impl.h"
 #include "tsg_model.h"
 
-static const char *const node_top_keys[] = { "source", "description", "nodes", "struts",
-                                             "ties", "tie_model", "supports", "loads",
-                                             "steps", "start", "solver", "output" };
+static const char *const node_top_keys[] = { "source", "description", "nodes",    "struts",
+                                             "ties",   "tie_model",   "supports", "loads",
+                                             "steps",  "start",       "solver",   "output" };
 static const char *const strut_keys[] = { "nodes", "length" };
 static const char *const tie_keys[] = { "nodes", "k", "free_length", "name", "kind" };
 static const char *const support_keys[] = { "node", "fix" };
@@ -72,16 +72,15 @@ static int read_node_number(tsg_jin_reader *r, const tsg_jin_value *v, const tsg
     if (d < 1)
         return tsg_jin_fail(r, at, "node %s does not exist (nodes are numbered from 1)", got);
     if (d > (double)nn)
-        return tsg_jin_fail(r, at, "node %s does not exist (the structure has %zu node%s)", got,
-                            nn, nn == 1 ? "" : "s");
+        return tsg_jin_fail(r, at, "node %s does not exist (the structure has %zu node%s)", got, nn,
+                            nn == 1 ? "" : "s");
     *node = (size_t)d - 1;
     return 1;
 }
 
 /* "nodes": [i, j] of a member: two distinct nodes. */
-static int read_member_nodes(tsg_jin_reader *r, const tsg_jin_value *obj,
-                             const tsg_jin_place *at, const char *what, size_t nn,
-                             size_t ends[2])
+static int read_member_nodes(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at,
+                             const char *what, size_t nn, size_t ends[2])
 {
     tsg_jin_place pn = tsg_jin_at_key(at, "nodes"), p0 = tsg_jin_at_index(&pn, 0),
                   p1 = tsg_jin_at_index(&pn, 1);
@@ -125,8 +124,8 @@ static int read_entries(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin
     return 1;
 }
 
-static int read_node(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
-                     size_t i, tsg_model *m, void *arg)
+static int read_node(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
+                     tsg_model *m, void *arg)
 {
     double x[3];
     (void)i, (void)arg;
@@ -134,8 +133,8 @@ static int read_node(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pl
            tsg_read_library(r, at, tsg_model_add_node(m, x, NULL));
 }
 
-static int read_strut(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
-                      size_t i, tsg_model *m, void *arg)
+static int read_strut(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
+                      tsg_model *m, void *arg)
 {
     tsg_jin_place pl = tsg_jin_at_key(at, "length");
     const tsg_jin_value *vl;
@@ -151,8 +150,9 @@ static int read_strut(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_p
     {
         const double *a = tsg_model_node(m, ends[0]), *b = tsg_model_node(m, ends[1]);
         if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2])
-            return tsg_jin_fail(r, at, "a strut of zero length: its nodes %zu and %zu are at "
-                                       "the same place in \"nodes\"",
+            return tsg_jin_fail(r, at,
+                                "a strut of zero length: its nodes %zu and %zu are at "
+                                "the same place in \"nodes\"",
                                 ends[0] + 1, ends[1] + 1);
     }
     return tsg_read_library(r, at, tsg_model_add_strut_nodes(m, ends[0], ends[1], length, NULL));
@@ -165,8 +165,8 @@ typedef struct {
     unsigned char *named;
 } tie_arg;
 
-static int read_tie(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
-                    size_t i, tsg_model *m, void *arg)
+static int read_tie(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
+                    tsg_model *m, void *arg)
 {
     tie_arg *ta = arg;
     tsg_jin_place pk = tsg_jin_at_key(at, "k"), pw = tsg_jin_at_key(at, "free_length"),
@@ -178,7 +178,8 @@ static int read_tie(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pla
     char name[16];
     if (!node_object(r, e, at, TSG_JIN_KEYS(tie_keys)) ||
         !read_member_nodes(r, e, at, "tie", tsg_model_nnodes(m), ends) ||
-        !(vk = tsg_jin_require(r, e, at, "k")) || !(vw = tsg_jin_require(r, e, at, "free_length")) ||
+        !(vk = tsg_jin_require(r, e, at, "k")) ||
+        !(vw = tsg_jin_require(r, e, at, "free_length")) ||
         !tsg_jin_real(r, vk, &pk, TSG_JIN_POSITIVE, &k) ||
         !tsg_jin_real(r, vw, &pw, TSG_JIN_NONNEGATIVE, &w))
         return 0;
@@ -191,8 +192,8 @@ static int read_tie(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pla
     }
     if ((vkd = tsg_jin_member(e, "kind")) != NULL && !tsg_read_tie_kind(r, vkd, &pkd, &kind))
         return 0;
-    return tsg_read_library(r, at, tsg_model_add_tie_nodes(m, ends[0], ends[1], k, w, kind, name,
-                                                           NULL));
+    return tsg_read_library(r, at,
+                            tsg_model_add_tie_nodes(m, ends[0], ends[1], k, w, kind, name, NULL));
 }
 
 /* "fix": a non-empty list of distinct "x", "y", "z". */
@@ -207,8 +208,9 @@ static int read_fix(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pla
     if (!tsg_jin_is_array(v))
         return tsg_jin_expected(r, at, expected, v);
     if (!tsg_jin_first(v))
-        return tsg_jin_fail(r, at, "expected at least one of \"x\", \"y\", \"z\", got an empty "
-                                   "list");
+        return tsg_jin_fail(r, at,
+                            "expected at least one of \"x\", \"y\", \"z\", got an empty "
+                            "list");
     for (e = tsg_jin_first(v); e; e = tsg_jin_next(e), i++) {
         tsg_jin_place p = tsg_jin_at_index(at, i);
         if (!tsg_jin_word(r, e, &p, words, 3, &c))
@@ -231,12 +233,11 @@ static int read_support(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin
     return node_object(r, e, at, TSG_JIN_KEYS(support_keys)) &&
            (vn = tsg_jin_require(r, e, at, "node")) && (vf = tsg_jin_require(r, e, at, "fix")) &&
            read_node_number(r, vn, &pn, tsg_model_nnodes(m), &node) &&
-           read_fix(r, vf, &pf, &mask) &&
-           tsg_read_library(r, at, tsg_model_support(m, node, mask));
+           read_fix(r, vf, &pf, &mask) && tsg_read_library(r, at, tsg_model_support(m, node, mask));
 }
 
-static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
-                     size_t i, tsg_model *m, void *arg)
+static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
+                     tsg_model *m, void *arg)
 {
     tsg_jin_place pn = tsg_jin_at_key(at, "node"), pf = tsg_jin_at_key(at, "force");
     const tsg_jin_value *vn, *vf;
@@ -340,9 +341,9 @@ int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_prob
                   pou = tsg_jin_at_key(&root, "output");
     const tsg_jin_value *vso = tsg_jin_member(doc, "source"),
                         *vde = tsg_jin_member(doc, "description"),
-                        *vtm = tsg_jin_member(doc, "tie_model"), *vsp = tsg_jin_member(doc, "steps"),
-                        *vsa = tsg_jin_member(doc, "start"), *vsv = tsg_jin_member(doc, "solver"),
-                        *vou = tsg_jin_member(doc, "output");
+                        *vtm = tsg_jin_member(doc, "tie_model"),
+                        *vsp = tsg_jin_member(doc, "steps"), *vsa = tsg_jin_member(doc, "start"),
+                        *vsv = tsg_jin_member(doc, "solver"), *vou = tsg_jin_member(doc, "output");
     const char *source = NULL, *description = NULL;
     tsg_tie_kind kind = TSG_TIE_SPRING;
     tsg_model *m;

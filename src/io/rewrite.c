@@ -67,8 +67,7 @@ static cJSON *dead_loads(const cJSON *loads, const tsg_model *m, int *ok)
 /* text (len bytes, the problem file as it was read) parsed as the problem
    reader parses it, into *root (an object; cJSON_Delete()).  TSG_EPARSE,
    with the reader's message in msg, or TSG_ENOMEM. */
-static tsg_status parse_object(const char *text, size_t len, cJSON **root, char *msg,
-                               size_t msglen)
+static tsg_status parse_object(const char *text, size_t len, cJSON **root, char *msg, size_t msglen)
 {
     char *copy = len < (size_t)-1 ? malloc(len + 1) : NULL;
     tsg_jin_place top = tsg_jin_top();

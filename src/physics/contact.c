@@ -194,7 +194,7 @@ static int grid_pairs(const tsg_model *m, const segment *sg, tsg_contact_report 
         if (!(h > 0) || !isfinite(lo[k]) || !isfinite(hi[k]) ||
             (hi[k] - lo[k] + c) / h >= (double)(1u << 20))
             return 0; /* cells numbered in 20 bits per axis */
-            /* the cells of segment i's grown box: [min - lo, max - lo + c] once
+                      /* the cells of segment i's grown box: [min - lo, max - lo + c] once
        shifted by lo - c/2 */
 #define CELL_RANGE(i, k, c0, c1)                                                                   \
     do {                                                                                           \

@@ -231,7 +231,8 @@ static tsg_status residual_with_multipliers(const tsg_model *m, const double *q,
 static int node_loads(const tsg_model *m, const double *lv, double *P)
 {
     size_t b;
-    int k, moments = 0;
+    size_t k;
+    int moments = 0;
     for (b = 0; b < m->nbodies; b++) {
         const tsg_body *B = &m->bodies[b];
         const double *v = lv + TSG_LV * b;
