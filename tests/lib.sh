@@ -70,7 +70,7 @@ summary() {
 need() { # TOOL PACKAGE WHAT
     command -v "$1" >/dev/null 2>&1 && return 0
     case $1 in
-    python3 | chromium | mpirun | mpicc | */chromium)
+    python3 | chromium | mpirun | mpicc | clang-format | */chromium)
         if [ "${CI:-}" = true ]; then
             fail "$GROUP: $3: $1 is missing, and CI=true: .ci/run installs it (apt-get install $2)"
             return 1
