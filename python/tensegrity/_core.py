@@ -123,6 +123,52 @@ class Problem:
                              % (name, e), _lib.TSG_EPARSE) from None
         return cls(text, name)
 
+    @classmethod
+    def from_arrays(cls, nodes, struts, ties, k=None, free_length=None, supports=None,
+                    loads=None, name="<arrays>", **keys):
+        """A structure of nodes and members from arrays (docs/python.md):
+        `nodes` (N x 3 positions), `struts` (S x 2 node indices), `ties`
+        (T x 2 node indices) with `k` and `free_length` (one number each, or
+        one per tie), `supports` ({node: "xyz"}: the components held) and
+        `loads` (N x 3 forces, or {node: (fx, fy, fz)}).  Node indices are
+        0-based here, as in numpy; the problem file's are 1-based.  Other
+        keys of the node format (tie_model, steps, start, solver, source,
+        description, units) pass through `keys`.  The library reads the
+        result as a node-format problem, with every check of the reader."""
+        def rows(a, width, what):
+            out = [list(map(float, r)) if width == 3 else [int(x) for x in r] for r in a]
+            if any(len(r) != width for r in out):
+                raise InputError("TSG_EPARSE", "%s: %s: expected rows of %d numbers"
+                                 % (name, what, width), _lib.TSG_EPARSE)
+            return out
+        def per_tie(v, what, n):
+            if v is None:
+                raise InputError("TSG_EPARSE", "%s: %s: missing (one number, or one per tie)"
+                                 % (name, what), _lib.TSG_EPARSE)
+            try:
+                vals = [float(x) for x in v]
+            except TypeError:
+                vals = [float(v)] * n
+            if len(vals) != n:
+                raise InputError("TSG_EPARSE", "%s: %s: %d numbers for %d ties"
+                                 % (name, what, len(vals), n), _lib.TSG_EPARSE)
+            return vals
+        pts = rows(nodes, 3, "nodes")
+        pairs = rows(ties, 2, "ties")
+        kk, w0 = per_tie(k, "k", len(pairs)), per_tie(free_length, "free_length", len(pairs))
+        d = {"nodes": pts,
+             "struts": [{"nodes": [i + 1, j + 1]} for i, j in rows(struts, 2, "struts")],
+             "ties": [{"nodes": [i + 1, j + 1], "k": a, "free_length": b}
+                      for (i, j), a, b in zip(pairs, kk, w0)]}
+        if supports:
+            d["supports"] = [{"node": int(n) + 1, "fix": list(c)} for n, c in supports.items()]
+        if loads is not None:
+            items = loads.items() if isinstance(loads, dict) else enumerate(loads)
+            d["loads"] = [{"node": int(n) + 1, "force": [float(x) for x in f]}
+                          for n, f in items if any(float(x) != 0 for x in f)]
+        d.update(keys)
+        return cls.from_dict(d, name)
+
     def close(self):
         """Frees the library's problem (again: nothing)."""
         if getattr(self, "_handle", None) is not None:
