@@ -61,6 +61,22 @@ static size_t read_nums(const cJSON *a, double *x, size_t k)
     return c;
 }
 
+/* The coordinates q of a state, point, event or equilibrium: n rows
+   [a, b, eps, beta], the one shape of every document (docs/output.md,
+   path.md, explore.md); another shape counts as a failure. */
+static void read_q(checker *c, const cJSON *a, double *x, const char *where)
+{
+    const cJSON *row;
+    int ok = cJSON_IsArray(a) && (size_t)cJSON_GetArraySize(a) == c->n;
+    if (ok)
+        cJSON_ArrayForEach(row, a) ok &= cJSON_IsArray(row) && cJSON_GetArraySize(row) == TSG_QPS;
+    if (!ok) {
+        printf("FAIL: %s: %s: q is not %zu rows [a, b, eps, beta]\n", c->label, where, c->n);
+        c->bad++;
+    }
+    read_nums(a, x, c->nq);
+}
+
 static double num(const cJSON *o, const char *key)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
@@ -116,7 +132,7 @@ static int check_solve(checker *c, const cJSON *doc, const double *q0)
         const double lambda = num(s, "load_factor");
         tsg_contact contact = { extra, up, slot };
         char what[64];
-        read_nums(cJSON_GetObjectItemCaseSensitive(s, "q"), q, c->nq);
+        read_q(c, cJSON_GetObjectItemCaseSensitive(s, "q"), q, "a state");
         if (cJSON_IsArray(loads)) {
             const cJSON *l;
             j = 0;
@@ -182,7 +198,7 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         char what[64];
         double *qi = store + i * c->nq;
         lam[i] = num(p, "load_factor");
-        read_nums(cJSON_GetObjectItemCaseSensitive(p, "q"), qi, c->nq);
+        read_q(c, cJSON_GetObjectItemCaseSensitive(p, "q"), qi, "a point");
         /* a step's load factor s/N listed twice: the second point has the
            turning loads at the directions of the first */
         if (stepwise && i > 1 && lam[i] == lam[i - 1] &&
@@ -205,13 +221,13 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         double after = num(e, "after_point");
         const double *ref = after >= 0 && after < (double)np ? refs[(size_t)after] : q0;
         char what[96];
-        read_nums(cJSON_GetObjectItemCaseSensitive(e, "q"), q, c->nq);
+        read_q(c, cJSON_GetObjectItemCaseSensitive(e, "q"), q, "an event or equilibrium");
         path_load(c, le, ref, q);
         snprintf(what, sizeof what, "event %zu (%s at load factor %.10g)", i,
                  cJSON_IsString(kind) ? kind->valuestring : "?", le);
         check(c, q, NULL, c->o->ftol, what);
         if (cJSON_IsObject(snap)) {
-            read_nums(cJSON_GetObjectItemCaseSensitive(snap, "q"), q, c->nq);
+            read_q(c, cJSON_GetObjectItemCaseSensitive(snap, "q"), q, "a snap-through target");
             path_load(c, le, ref, q);
             snprintf(what, sizeof what, "the snap-through target of event %zu (load factor "
                      "%.10g)", i, le);
@@ -389,7 +405,7 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
         size_t nforces;
         if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "verified")))
             continue;
-        read_nums(cJSON_GetObjectItemCaseSensitive(e, "q"), q, c->nq);
+        read_q(c, cJSON_GetObjectItemCaseSensitive(e, "q"), q, "an event or equilibrium");
         nforces = minimiser ? fit_contact(c, q, &contact, extra, up, slot) : 0;
         snprintf(what, sizeof what, "equilibrium %.0f%s", num(e, "index"),
                  nforces ? " (constraint forces fitted)" : "");

@@ -11,6 +11,10 @@ ATOL = 1e-12
 def compare_paths(got, ref):
     same("status", got["status"], ref["status"])
     same("number of points", len(got["points"]), len(ref["points"]))
+    # q has one shape in every document: n rows [a, b, eps, beta]
+    n = len(ref["points"][0]["top_z"])
+    same("a point's q is n x 4", got["points"][0]["q"].shape, (n, 4))
+    same("the CLI's point q is n rows of 4", [len(r) for r in ref["points"][0]["q"]], [4] * n)
     for i, (g, r) in enumerate(zip(got["points"], ref["points"])):
         close("point %d load factor" % i, g["load_factor"], r["load_factor"], RTOL, ATOL)
         close("point %d q" % i, g["q"], r["q"], RTOL, ATOL)

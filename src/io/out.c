@@ -67,6 +67,17 @@ void tsg_json_rows(FILE *out, const char *key, const double *x, size_t n, size_t
     fputs("      ],\n", out);
 }
 
+void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride)
+{
+    size_t j;
+    fputc('[', out);
+    for (j = 0; j < n; j++) {
+        fputs(j ? ", " : "", out);
+        tsg_json_nums(out, x + stride * j, stride);
+    }
+    fputc(']', out);
+}
+
 /* ------------------------------------------------------------------- CSV */
 
 void tsg_csv_num(FILE *out, double x)

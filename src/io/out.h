@@ -22,6 +22,8 @@ void tsg_json_str(FILE *out, const char *s);
    `"key": [` and n rows of `stride` numbers, one row per line, then `],`;
    or `"key": null,` for x NULL (a state that does not keep them). */
 void tsg_json_rows(FILE *out, const char *key, const double *x, size_t n, size_t stride);
+/* The same rows on one line: [[x0, ...], [...], ...], n rows of `stride`. */
+void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride);
 
 /* ------------------------------------------------------------------- CSV */
 

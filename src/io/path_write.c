@@ -63,7 +63,7 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     fputs(", \"pi\": ", out);
     tsg_json_num(out, e->pi);
     fputs(", \"q\": ", out);
-    tsg_json_nums(out, e->q, nq);
+    tsg_json_matrix(out, e->q, nq / TSG_QPS, TSG_QPS);
     if (e->kind == TSG_EVENT_FOLD || e->kind == TSG_EVENT_BIFURCATION) {
         fputs(", \"eigenvector\": ", out);
         if (e->eigvec)
@@ -92,7 +92,7 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
             tsg_json_num(out, e->snap_min_z);
             fprintf(out, ", \"touching\": %s", e->snap_touching ? "true" : "false");
             fputs(", \"q\": ", out);
-            tsg_json_nums(out, e->snap_q, nq);
+            tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
             fputs("}", out);
         } else {
             fputs("null", out);
@@ -170,7 +170,7 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         fputs(", \"tie_tension\": ", out);
         tsg_json_nums(out, ten, nt);
         fputs(", \"q\": ", out);
-        tsg_json_nums(out, p->q, nq);
+        tsg_json_matrix(out, p->q, n, TSG_QPS);
         fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
     }
     fputs("  ]\n}\n", out);
