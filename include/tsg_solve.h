@@ -217,6 +217,12 @@ tsg_status tsg_problem_set_source(tsg_problem *problem, const char *source);
 const char *tsg_problem_source(const tsg_problem *problem);
 tsg_status tsg_problem_set_description(tsg_problem *problem, const char *description);
 const char *tsg_problem_description(const tsg_problem *problem);
+/* The units of the problem's numbers (the file's "units"), names for the
+   outputs only: nothing is converted, and no answer depends on them.  The
+   name is copied; NULL clears; the getter returns NULL when unset. */
+typedef enum { TSG_UNIT_LENGTH = 0, TSG_UNIT_FORCE = 1 } tsg_unit;
+tsg_status tsg_problem_set_unit(tsg_problem *problem, tsg_unit which, const char *name);
+const char *tsg_problem_unit(const tsg_problem *problem, tsg_unit which);
 
 /* Stability of an equilibrium from the eigenvalues of the Hessian of Pi on
    the free coordinates, rigid motions projected out. */

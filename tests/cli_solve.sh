@@ -14,7 +14,7 @@ GROUP=cli-solve
 need_built "$BIN" "$NUMDIFF" "$BUILD/check_states"
 
 H_STEPS="step,load_factor,converged,iterations,pi,residual_max,newton3_max,stability,index,min_eigenvalue"
-H_STRUTS="step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz"
+H_STRUTS="step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz,axial_force"
 H_TIES="step,load_factor,tie,name,end1,end2,length,free_length,tension,s0,s1,s2,s3,s4,s5"
 
 need python3 python3 "the JSON syntax of solve --json (python3)" || :
@@ -142,5 +142,41 @@ check_eq "the ties flagged IN COMPRESSION at the last state" \
 check_grep "the summary says the spring ties push" "spring ties IN COMPRESSION in that state" "$TMP/stdout"
 check_eq "slack_lateral.json with solver.tension: no tie flagged in compression" \
     "$(grep -c 'IN COMPRESSION' tests/cli/slack_lateral.out)" 0
+
+# ---------------------------------------- units and strut axial forces
+# The file's "units" (docs/problem-format.md) name the numbers in the report,
+# the JSON and the CSV headers, and change no number: Example 1 with units
+# gives the JSON of Example 1 but for its "units" line.
+sed 's/^  "steps": 10,/  "steps": 10, "units": {"length": "mm", "force": "N"},/' \
+    problems/example1.json >"$TMP/units.json"
+cli solve "$TMP/units.json" </dev/null
+expect 0 out "" "a problem with units: solve exits 0"
+check_grep "the report names the units" \
+    '^  units:         length mm, force N (moments and energies N mm)$' "$TMP/stdout"
+cli solve "$TMP/units.json" --json </dev/null
+check_grep "the JSON carries the units" '^  "units": {"length": "mm", "force": "N"},$' "$TMP/stdout"
+grep -v '^  "units": ' "$TMP/stdout" >"$TMP/units-json.txt"
+grep -v '^  "units": ' tests/cli/example1.json >"$TMP/units-ref.txt"
+check "units change no number: the JSON equals tests/cli/example1.json but for units" \
+    cmp -s "$TMP/units-json.txt" "$TMP/units-ref.txt"
+# Example 1's last state: each strut's base carries 10 N up (the three 10 N
+# loads, by the cyclic symmetry), and no horizontal force, so its axial force
+# is 10 A.z / L = 10 x 73.588765731715128 / 100 (A.z of that state, L = 100):
+# 7.3588765731715, to 1e-9 relative
+ax=$(python3 -c 'import json,sys
+d=json.load(open(sys.argv[1])); s=d["steps"][-1]
+print(" ".join("%.15g" % r["axial_force"] for r in s["reactions"]))' "$TMP/stdout" 2>/dev/null)
+for a in $ax; do
+    judge_ok=$(awk -v a="$a" 'BEGIN { e = 7.3588765731715128; d = a - e; if (d < 0) d = -d; print (d <= 1e-9 * e) ? 1 : 0 }')
+    if [ "$judge_ok" = 1 ]; then pass "Example 1 axial force (observed $a, expected 7.35887657317, 1e-9 relative)"
+    else fail "Example 1 axial force (observed $a, expected 7.35887657317, 1e-9 relative)"; fi
+done
+[ -n "$ax" ] || fail "Example 1 axial forces: none read from the JSON"
+rm -rf "$TMP/ucsv" && mkdir "$TMP/ucsv"
+cli solve "$TMP/units.json" --csv "$TMP/ucsv/u" </dev/null
+check_eq "CSV struts header with units" "$(head -1 "$TMP/ucsv/u-struts.csv")" \
+    "step,load_factor,strut,a [mm],b [mm],eps [rad],beta [rad],Ex [mm],Ey [mm],Ez [mm],Ax [mm],Ay [mm],Az [mm],reaction_fx [N],reaction_fy [N],reaction_fz [N],reaction_mx [N mm],reaction_my [N mm],reaction_mz [N mm],axial_force [N]"
+check_eq "CSV ties header with units" "$(head -1 "$TMP/ucsv/u-ties.csv")" \
+    "step,load_factor,tie,name,end1,end2,length [mm],free_length [mm],tension [N],s0,s1,s2,s3 [mm],s4 [mm],s5 [mm]"
 
 summary

@@ -453,7 +453,7 @@ static void test_inline_errors(void)
     } cases[] = {
         { "{\"lo\\nads\": 1}",
           "inline.json: (top level): unknown key \"lo\\u000aads\" (known keys: source, "
-          "description, prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output)" },
+          "description, prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, units)" },
         { "{\"struts\": [{\"length\": 1}, {\"length\": 1}], \"start\": {\"q\": [[0,0,0,0],[1,0,0,0]]},"
           " \"ties\": [{\"name\": \"tie2\", \"ends\": [\"A1\", \"A2\"], \"k\": 1, \"free_length\": 0},"
           " {\"ends\": [\"E1\", \"E2\"], \"k\": 1, \"free_length\": 0}]}",
@@ -470,7 +470,7 @@ static void test_inline_errors(void)
           "inline.json: steps: expected an integer <= 1000000 (the reader's limit on counts: tsg_read_limits.max_count; tensegrity --max-count N raises it), got 10000000" },
         { "{\"Source\": \"x\"}",
           "inline.json: (top level): unknown key \"Source\" (known keys: source, description, "
-          "prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output)" },
+          "prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, units)" },
         { "{\"struts\": [{\"length\": 1}], \"solver\": {\"method\": 1}}",
           "inline.json: solver.method: expected a method name (known methods: newton, slsqp, mma, ccsaq, lbfgs, ipopt), got 1" },
         { "{\"struts\": [{\"length\": 1}], \"start\": {}}",

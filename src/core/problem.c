@@ -58,6 +58,8 @@ void tsg_problem_free(tsg_problem *p)
     free(p->bases);
     free(p->source);
     free(p->description);
+    free(p->units[0]);
+    free(p->units[1]);
     free(p);
 }
 
@@ -166,6 +168,18 @@ tsg_status tsg_problem_set_description(tsg_problem *p, const char *description)
 }
 
 const char *tsg_problem_description(const tsg_problem *p) { return p->description; }
+
+tsg_status tsg_problem_set_unit(tsg_problem *p, tsg_unit which, const char *name)
+{
+    if (!p || (unsigned)which > TSG_UNIT_FORCE)
+        return TSG_EINVAL;
+    return set_text(&p->units[which], name);
+}
+
+const char *tsg_problem_unit(const tsg_problem *p, tsg_unit which)
+{
+    return p && (unsigned)which <= TSG_UNIT_FORCE ? p->units[which] : NULL;
+}
 
 tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg,
                                    size_t msglen)

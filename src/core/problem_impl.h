@@ -13,6 +13,7 @@ struct tsg_problem {
     double *bases;  /* TSG_START_TOPS: 2n */
     char *source;
     char *description;
+    char *units[2]; /* TSG_UNIT_LENGTH, TSG_UNIT_FORCE: NULL when not given */
     tsg_options options;
 };
 

@@ -259,6 +259,8 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     o = &in.options;
     fputs("{\n  \"source\": ", out);
     tsg_json_str(out, p ? tsg_problem_source(p) : NULL);
+    fputs(",\n  \"units\": ", out);
+    tsg_json_units(out, p);
     fprintf(out, ",\n  \"method\": \"%s\",\n", tsg_method_name(in.method));
     fprintf(out, "  \"struts\": %zu,\n  \"ties_count\": %zu,\n", n, nt);
     fprintf(out, "  \"load_factor\": 1,\n  \"seed\": %llu,\n", (unsigned long long)in.seed);

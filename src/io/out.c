@@ -1,5 +1,6 @@
 /* The primitives of every writer (src/io/out.h). */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "io/out.h"
@@ -76,6 +77,50 @@ void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride)
         tsg_json_nums(out, x + stride * j, stride);
     }
     fputc(']', out);
+}
+
+void tsg_json_units(FILE *out, const tsg_problem *problem)
+{
+    const char *len = tsg_problem_unit(problem, TSG_UNIT_LENGTH),
+               *force = tsg_problem_unit(problem, TSG_UNIT_FORCE);
+    if (!len || !force) {
+        fputs("null", out);
+        return;
+    }
+    fputs("{\"length\": ", out);
+    tsg_json_str(out, len);
+    fputs(", \"force\": ", out);
+    tsg_json_str(out, force);
+    fputc('}', out);
+}
+
+void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim dim)
+{
+    const char *l = tsg_problem_unit(problem, TSG_UNIT_LENGTH),
+               *f = tsg_problem_unit(problem, TSG_UNIT_FORCE);
+    buf[0] = '\0';
+    if (!l || !f)
+        return;
+    switch (dim) {
+    case TSG_DIM_NONE: break;
+    case TSG_DIM_LENGTH: snprintf(buf, len, "%s", l); break;
+    case TSG_DIM_FORCE: snprintf(buf, len, "%s", f); break;
+    case TSG_DIM_ENERGY: snprintf(buf, len, "%s %s", f, l); break;
+    case TSG_DIM_ANGLE: snprintf(buf, len, "rad"); break;
+    }
+}
+
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
+                    size_t n)
+{
+    size_t i;
+    char unit[40];
+    for (i = 0; i < n; i++) {
+        tsg_unit_text(unit, sizeof unit, problem, cols[i].dim);
+        fprintf(out, "%s%s%s%s%s", i ? "," : "", cols[i].name, unit[0] ? " [" : "", unit,
+                unit[0] ? "]" : "");
+    }
+    fputc('\n', out);
 }
 
 /* ------------------------------------------------------------------- CSV */

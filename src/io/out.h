@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "tsg_solve.h"
 #include "tsg_status.h"
 
 /* ------------------------------------------------------------------ JSON */
@@ -25,6 +26,10 @@ void tsg_json_rows(FILE *out, const char *key, const double *x, size_t n, size_t
 /* The same rows on one line: [[x0, ...], [...], ...], n rows of `stride`. */
 void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride);
 
+/* The problem's "units" as {"length": "mm", "force": "N"}, or null when
+   the problem gives none (or problem is NULL). */
+void tsg_json_units(FILE *out, const tsg_problem *problem);
+
 /* ------------------------------------------------------------------- CSV */
 
 /* ",x", or "," for a non-finite x. */
@@ -33,6 +38,26 @@ void tsg_csv_num(FILE *out, double x);
 void tsg_csv_nums(FILE *out, const double *x, size_t n);
 /* ",text", quoted when it holds a comma, a quote or a newline. */
 void tsg_csv_text(FILE *out, const char *s);
+
+/* What a column or a number is measured in (the problem's "units"). */
+typedef enum {
+    TSG_DIM_NONE = 0, /* a count, a ratio, a flag, a name */
+    TSG_DIM_LENGTH,   /* units.length */
+    TSG_DIM_FORCE,    /* units.force */
+    TSG_DIM_ENERGY,   /* force times length: moments, Pi, residuals */
+    TSG_DIM_ANGLE     /* radians */
+} tsg_dim;
+/* The unit of dim, "mm", "N", "N mm", "rad", into buf (len >= 40); "" when
+   the problem gives no units (or dim is TSG_DIM_NONE). */
+void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim dim);
+/* A CSV header: the names, comma-separated, each followed by " [UNIT]"
+   when the problem gives units, then a newline. */
+typedef struct {
+    const char *name;
+    tsg_dim dim;
+} tsg_csv_column;
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
+                    size_t n);
 
 /* ---------------------------------------------------------------- status */
 

@@ -5,6 +5,8 @@
 #include <stdlib.h>
 
 #include "io/out.h"
+#include "tsg_energy.h"
+#include "tsg_follower.h"
 #include "tsg_path.h"
 
 /* Heights of the tops, tie lengths and tensions of state q. */
@@ -110,7 +112,9 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
 {
     const tsg_model *m = tsg_path_model(r);
     size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n, i;
-    double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
+    double *z = malloc((n + 2 * nt + 1 + 6 * n + TSG_LV * n) * sizeof *z), *len = z + n,
+           *ten = len + nt, *E = ten + nt + 1, *A = E + 3 * n, *lv = A + 3 * n;
+    size_t j;
     if (!z)
         return TSG_ENOMEM;
     fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": ",
@@ -134,10 +138,23 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
                           ? "pseudo-arclength continuation, Newton on the residuals with the "
                             "bordered Hessian of Pi (LU); stability from the Hessian's eigenvalues"
                           : follower_note);
-    fputs(",\n  \"ties\": [", out);
+    fputs(",\n  \"units\": ", out);
+    tsg_json_units(out, problem);
+    fprintf(out, ",\n  \"struts\": %zu,\n  \"ties\": [", n);
     for (i = 0; i < nt; i++) {
         fputs(i ? ", " : "", out);
         tsg_json_str(out, tsg_model_tie(m, i)->name);
+    }
+    fputs("],\n  \"tie_ends\": [", out);
+    for (i = 0; i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        fprintf(out, "%s[\"%c%zu\", \"%c%zu\"]", i ? ", " : "", t->end1 == TSG_TOP ? 'A' : 'E',
+                t->strut1 + 1, t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1);
+    }
+    fputs("],\n  \"free_lengths\": [", out);
+    for (i = 0; i < nt; i++) {
+        fputs(i ? ", " : "", out);
+        tsg_json_num(out, tsg_model_tie(m, i)->free_length);
     }
     fputs("],\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
@@ -171,6 +188,26 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         tsg_json_nums(out, ten, nt);
         fputs(", \"q\": ", out);
         tsg_json_matrix(out, p->q, n, TSG_QPS);
+        tsg_model_points(m, p->q, E, A);
+        fputs(", \"E\": ", out);
+        tsg_json_matrix(out, E, n, 3);
+        fputs(", \"A\": ", out);
+        tsg_json_matrix(out, A, n, 3);
+        /* the loads at this point, turning ones in the point's own directions */
+        fputs(", \"loads\": ", out);
+        if (tsg_follower_load_vector(m, p->load_factor, p->q, p->q, lv) == TSG_OK) {
+            fputc('[', out);
+            for (j = 0; j < n; j++) {
+                fputs(j ? ", {\"force\": " : "{\"force\": ", out);
+                tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_F, 3);
+                fputs(", \"moment_arm_force\": ", out);
+                tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_G, 3);
+                fputc('}', out);
+            }
+            fputc(']', out);
+        } else {
+            fputs("null", out);
+        }
         fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
     }
     fputs("  ]\n}\n", out);

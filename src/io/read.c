@@ -50,6 +50,43 @@ static int read_tie_kind(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_ji
     return 1;
 }
 
+/* "units": {"length": NAME, "force": NAME}, both given.  A name is 1 to
+   UNIT_MAX bytes of text without spaces, control characters, commas,
+   quotes, brackets or < > &, so that it can stand in a CSV header, an axis
+   label and the report as it is. */
+#define UNIT_MAX 16
+static const char *const unit_keys[] = { "length", "force" };
+
+static int read_units(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                      tsg_problem *problem)
+{
+    size_t k;
+    if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(unit_keys)))
+        return 0;
+    for (k = 0; k < 2; k++) {
+        tsg_jin_place p = tsg_jin_at_key(at, unit_keys[k]);
+        const tsg_jin_value *u = tsg_jin_require(r, v, at, unit_keys[k]);
+        const char *name, *c;
+        size_t len;
+        if (!u || !tsg_jin_text(r, u, &p, &name))
+            return 0;
+        len = strlen(name);
+        for (c = name; *c && !((unsigned char)*c <= ' ' || *c == 0x7f || strchr(",;\"'[](){}<>&\\", *c)); c++)
+            ;
+        if (len == 0 || len > UNIT_MAX || *c) {
+            char got[TSG_JIN_VALUE_TEXT];
+            tsg_jin_describe(u, got, sizeof got);
+            return tsg_jin_fail(r, &p, "expected a unit name such as \"%s\" (1 to %d characters, "
+                                "no spaces, commas, quotes, brackets or < > &), got %s",
+                                k ? "N" : "mm", UNIT_MAX, got);
+        }
+        if (!library(r, &p, tsg_problem_set_unit(problem, k ? TSG_UNIT_FORCE : TSG_UNIT_LENGTH,
+                                                 name)))
+            return 0;
+    }
+    return 1;
+}
+
 /* Stiffness and free length of one tie family of a prism. */
 static int read_family(tsg_jin_reader *r, const tsg_jin_value *prism, const tsg_jin_place *at,
                        const char *key, double *k, double *w)
@@ -753,7 +790,7 @@ static int read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_
 
 static const char *const top_keys[] = { "source", "description", "prism", "struts",
                                         "tie_model", "ties", "loads", "fixed", "slots",
-                                        "steps", "start", "solver", "output" };
+                                        "steps", "start", "solver", "output", "units" };
 
 static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)
 {
@@ -764,7 +801,7 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
          pfi = tsg_jin_at_key(&root, "fixed"), psp = tsg_jin_at_key(&root, "steps"),
          psa = tsg_jin_at_key(&root, "start"), psv = tsg_jin_at_key(&root, "solver"),
          ptm = tsg_jin_at_key(&root, "tie_model"), psl = tsg_jin_at_key(&root, "slots"),
-         pou = tsg_jin_at_key(&root, "output");
+         pou = tsg_jin_at_key(&root, "output"), pun = tsg_jin_at_key(&root, "units");
     const tsg_jin_value *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv, *vtm, *vsl,
         *vou;
     tsg_tie_kind kind = TSG_TIE_SPRING;
@@ -816,6 +853,8 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
          library(r, &psp, tsg_problem_set_steps(problem, (size_t)steps)) &&
          (!vsv || read_solver(r, vsv, &psv, tsg_problem_options(problem))) &&
          (!vou || read_output(r, vou, &pou, tsg_problem_options(problem))) &&
+         (!tsg_jin_member(doc, "units") ||
+          read_units(r, tsg_jin_member(doc, "units"), &pun, problem)) &&
          read_start(r, vsa, &psa, &root, problem);
     if (!ok) {
         tsg_model_free(model);

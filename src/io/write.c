@@ -154,6 +154,26 @@ static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
     fputs(nt ? "      ],\n" : "],\n", out);
 }
 
+/* The axial force of strut j: the component of its base reaction along the
+   strut, from the base E to the top A, compression positive (the support
+   pushes the strut towards its top); NaN when the state holds no reactions
+   or no points. */
+static double axial_force(const tsg_step *s, size_t j)
+{
+    const double *E, *A, *R;
+    double d[3], len2 = 0, dot = 0;
+    int k;
+    if (!s->E || !s->A || !(s->computed & TSG_OUTPUT_NEWTON3))
+        return NAN;
+    E = s->E + 3 * j, A = s->A + 3 * j, R = s->reaction_force + 3 * j;
+    for (k = 0; k < 3; k++) {
+        d[k] = A[k] - E[k];
+        len2 += d[k] * d[k];
+        dot += R[k] * d[k];
+    }
+    return len2 > 0 ? dot / sqrt(len2) : NAN;
+}
+
 static void json_reactions(FILE *out, const tsg_step *s, size_t n)
 {
     size_t j;
@@ -163,6 +183,8 @@ static void json_reactions(FILE *out, const tsg_step *s, size_t n)
         json_item(out, s, TSG_OUTPUT_NEWTON3, s->reaction_force + 3 * j, 3);
         fputs(", \"moment\": ", out);
         json_item(out, s, TSG_OUTPUT_NEWTON3, s->reaction_moment + 3 * j, 3);
+        fputs(", \"axial_force\": ", out);
+        tsg_json_num(out, axial_force(s, j));
         fputs(", \"ground_force\": ", out);
         tsg_json_num(out, s->ground_multiplier[j]);
         fputs(", \"slot_force\": ", out);
@@ -263,6 +285,8 @@ static void json_head(FILE *out, const tsg_problem *problem, const tsg_result *r
     tsg_json_str(out, problem ? tsg_problem_source(problem) : NULL);
     fputs(",\n  \"description\": ", out);
     tsg_json_str(out, problem ? tsg_problem_description(problem) : NULL);
+    fputs(",\n  \"units\": ", out);
+    tsg_json_units(out, problem);
     fprintf(out, ",\n  \"struts\": %zu,\n  \"ties_count\": %zu,\n  \"rigid_motions\": [",
             tsg_model_nstruts(m), tsg_model_nties(m));
     rigid_list(out, result, 1);
@@ -373,7 +397,7 @@ static void rep_heading(FILE *out, const char *const *labels, const char *const 
 /* Fills row (ncols numbers) for strut j of state s. */
 typedef void (*row_fn)(const tsg_step *s, size_t j, double *row);
 
-#define MAX_COLS 6
+#define MAX_COLS 7
 
 /* A table with one row per strut: a pass for the round-off level, then the
    rows. */
@@ -423,6 +447,7 @@ static void point_row(const tsg_step *s, size_t j, double *row)
 static void reaction_row(const tsg_step *s, size_t j, double *row)
 {
     pair_row(s->reaction_force, s->reaction_moment, j, row);
+    row[6] = axial_force(s, j);
 }
 
 static void load_row(const tsg_step *s, size_t j, double *row)
@@ -618,7 +643,12 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
         fprintf(out, "  unloaded prism (Yin): R_B = %.*g, R_T = %.*g, L = %.*g, H = %.*g\n",
                 REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2],
                 REPORT_DIGITS, yin[3]);
-    fputs("  units:         those of the problem file\n", out);
+    if (tsg_problem_unit(p, TSG_UNIT_LENGTH))
+        fprintf(out, "  units:         length %s, force %s (moments and energies %s %s)\n",
+                tsg_problem_unit(p, TSG_UNIT_LENGTH), tsg_problem_unit(p, TSG_UNIT_FORCE),
+                tsg_problem_unit(p, TSG_UNIT_FORCE), tsg_problem_unit(p, TSG_UNIT_LENGTH));
+    else
+        fputs("  units:         those of the problem file\n", out);
     rep_tensegrity(out, r);
     rep_stability_changes(out, r);
     rep_vs_newton(out, r);
@@ -707,7 +737,7 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
     static const char *const point_cols[] = { "E.x", "E.y", "E.z", "A.x", "A.y", "A.z" };
     static const char *const load_cols[] = { "F.x", "F.y", "F.z", "M_eps", "M_beta" };
     static const char *const react_cols[] = { "force.x", "force.y", "force.z",
-                                              "moment.x", "moment.y", "moment.z" };
+                                              "moment.x", "moment.y", "moment.z", "axial" };
     const tsg_model *m = tsg_result_model(r);
     const tsg_step *s = tsg_result_step(r, index);
     size_t n = tsg_model_nstruts(m);
@@ -735,8 +765,9 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
                         load_cols, 5, s, n, load_row);
     rep_ties(out, m, s);
     if (s->computed & TSG_OUTPUT_NEWTON3) {
-        rep_strut_table(out, "Reactions at the bases (global frame; moment about the base)",
-                        react_cols, 6, s, n, reaction_row);
+        rep_strut_table(out, "Reactions at the bases (global frame; moment about the base); "
+                        "axial: strut force along E-A, compression positive",
+                        react_cols, 7, s, n, reaction_row);
         fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
                 "max deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
     } else
@@ -790,14 +821,44 @@ static void csv_row_start(FILE *out, size_t index, const tsg_step *s)
     tsg_csv_num(out, s->load_factor);
 }
 
-static const char *const csv_headers[3] = {
-    "step,load_factor,converged,iterations,pi,residual_max,newton3_max,"
-    "stability,index,min_eigenvalue\n",
-    "step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,"
-    "reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz\n",
-    "step,load_factor,tie,name,end1,end2,length,free_length,tension,"
-    "s0,s1,s2,s3,s4,s5\n"
+#define L_ TSG_DIM_LENGTH
+#define F_ TSG_DIM_FORCE
+#define W_ TSG_DIM_ENERGY
+#define N_ TSG_DIM_NONE
+static const tsg_csv_column csv_steps_cols[] = {
+    { "step", N_ }, { "load_factor", N_ }, { "converged", N_ }, { "iterations", N_ },
+    { "pi", W_ }, { "residual_max", W_ }, { "newton3_max", W_ }, { "stability", N_ },
+    { "index", N_ }, { "min_eigenvalue", W_ }
 };
+static const tsg_csv_column csv_struts_cols[] = {
+    { "step", N_ }, { "load_factor", N_ }, { "strut", N_ }, { "a", L_ }, { "b", L_ },
+    { "eps", TSG_DIM_ANGLE }, { "beta", TSG_DIM_ANGLE }, { "Ex", L_ }, { "Ey", L_ },
+    { "Ez", L_ }, { "Ax", L_ }, { "Ay", L_ }, { "Az", L_ }, { "reaction_fx", F_ },
+    { "reaction_fy", F_ }, { "reaction_fz", F_ }, { "reaction_mx", W_ },
+    { "reaction_my", W_ }, { "reaction_mz", W_ }, { "axial_force", F_ }
+};
+static const tsg_csv_column csv_ties_cols[] = {
+    { "step", N_ }, { "load_factor", N_ }, { "tie", N_ }, { "name", N_ }, { "end1", N_ },
+    { "end2", N_ }, { "length", L_ }, { "free_length", L_ }, { "tension", F_ },
+    { "s0", N_ }, { "s1", N_ }, { "s2", N_ }, { "s3", L_ }, { "s4", L_ }, { "s5", L_ }
+};
+#undef L_
+#undef F_
+#undef W_
+#undef N_
+
+static void csv_head(FILE *out, tsg_format format, const tsg_problem *problem)
+{
+    if (format == TSG_FORMAT_CSV_STEPS)
+        tsg_csv_header(out, problem, csv_steps_cols,
+                       sizeof csv_steps_cols / sizeof csv_steps_cols[0]);
+    else if (format == TSG_FORMAT_CSV_STRUTS)
+        tsg_csv_header(out, problem, csv_struts_cols,
+                       sizeof csv_struts_cols / sizeof csv_struts_cols[0]);
+    else
+        tsg_csv_header(out, problem, csv_ties_cols,
+                       sizeof csv_ties_cols / sizeof csv_ties_cols[0]);
+}
 
 static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
 {
@@ -836,6 +897,7 @@ static void csv_struts_rows(FILE *out, const tsg_result *result, size_t i)
                 tsg_csv_nums(out, s->reaction_moment + 3 * j, 3);
             } else
                 fputs(",,,,,,", out);
+            tsg_csv_num(out, axial_force(s, j));
             fputc('\n', out);
         }
     }
@@ -878,7 +940,7 @@ tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *probl
     switch (format) {
     case TSG_FORMAT_REPORT: rep_header(out, problem, result); break;
     case TSG_FORMAT_JSON: json_head(out, problem, result); break;
-    default: fputs(csv_headers[format - TSG_FORMAT_CSV_STEPS], out); break;
+    default: csv_head(out, format, problem); break;
     }
     return tsg_write_status(out);
 }
