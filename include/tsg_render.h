@@ -52,6 +52,11 @@ void tsg_render_free(tsg_render_doc *doc);
 size_t tsg_render_nsteps(const tsg_render_doc *doc);
 size_t tsg_render_nstruts(const tsg_render_doc *doc);
 size_t tsg_render_nties(const tsg_render_doc *doc);
+/* What the document is: a result of solve (its states), a path of path
+   (its points are the states) or a catalogue of explore (its equilibria are
+   the states, drawn by tsg_render_doc_catalogue_svg). */
+typedef enum { TSG_RENDER_RESULT = 0, TSG_RENDER_PATH = 1, TSG_RENDER_CATALOGUE = 2 } tsg_render_kind;
+tsg_render_kind tsg_render_doc_kind(const tsg_render_doc *doc);
 
 /* Event markers of the load-path plots: an interval of load factor
    [from, to] (from == to for a point event) with a short label, drawn on
@@ -87,6 +92,9 @@ typedef struct {
                              coordinate axes with ticks instead of the 3D
                              axis triad */
     int labels;           /* 1: label the strut ends A1.., E1.. */
+    int forces;           /* 1: label each tie with its tension and each
+                             strut with its axial force (when the result
+                             gives them) */
     int overlay;          /* 1: draw state overlay_step faint under the state */
     size_t overlay_step;  /* the state drawn faint when overlay is 1 */
     double width, height; /* size of the drawing in SVG user units (px) */
@@ -127,12 +135,13 @@ typedef enum {
                              lowest top z (thesis Fig. 4.7) */
     TSG_PLOT_TIES = 1,    /* length of every tie, free lengths dotted (Fig. 4.8) */
     TSG_PLOT_Z = 2,       /* z of each strut's top (Fig. 4.13) */
-    TSG_PLOT_EIGEN = 3    /* smallest eigenvalue of the Hessian of Pi, points
+    TSG_PLOT_EIGEN = 3,   /* smallest eigenvalue of the Hessian of Pi, points
                              coloured by stability class */
+    TSG_PLOT_TENSIONS = 4 /* tension of every tie, zero marked (slack) */
 } tsg_render_plot;
-#define TSG_RENDER_NPLOTS 4
+#define TSG_RENDER_NPLOTS 5
 
-/* Short name of a plot ("heights", "ties", "z", "eigen"; static), the
+/* Short name of a plot ("heights", "ties", "z", "eigen", "tensions"; static), the
    CLI's file name plot-NAME.svg; "unknown" for a bad value. */
 const char *tsg_render_plot_name(tsg_render_plot which);
 
@@ -153,12 +162,25 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc,
    TSG_EIO. */
 tsg_status tsg_render_html(FILE *out, const tsg_render_doc *doc);
 
-/* The catalogue of `tensegrity explore` (include/tsg_explore.h) as one SVG
-   grid of small 3D views (view NULL: tsg_render_view_default()), each scaled
-   to its cell, in catalogue order (by Pi), labelled with its class, index,
-   Pi, validity and the number of starts that reached it; ties coloured when
-   taut and grey dashed when slack.  Elements: one <g class="equilibrium">
-   per entry, holding one line.strut per strut and one line.tie per tie. */
+/* A catalogue document (the output of `tensegrity explore --json`,
+   tsg_render_doc_kind() TSG_RENDER_CATALOGUE) as one SVG grid of small 3D
+   views (view NULL: tsg_render_view_default()), in catalogue order (by Pi),
+   all on one scale (the <svg>'s data-scale), each with its floor and bases;
+   what lies below the floor is drawn dashed in red under a translucent
+   floor.  Each cell is labelled with its class, index, Pi, the number of
+   starts that reached it and, when it is not a valid tensegrity, why (a tie
+   that pushes, a top below the floor, struts that touch, a tie through a
+   strut).  Ties orange when taut, grey dashed when slack.  Elements: one
+   <g class="equilibrium" data-index data-class data-pi data-valid> per
+   entry, holding one line.strut per strut and one line.tie per tie (the
+   part above the floor; line.below-floor the rest).  TSG_EINVAL for a
+   document that is not a catalogue. */
+tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
+                                        const tsg_render_view *view);
+
+/* The same grid from the library's catalogue (include/tsg_explore.h): its
+   JSON document (tsg_write_catalogue_json) read back and drawn, so that
+   `explore --grid` and `render CATALOGUE.json` draw the same picture. */
 struct tsg_catalogue;
 tsg_status tsg_render_catalogue_svg(FILE *out, const struct tsg_catalogue *catalogue,
                                     const tsg_render_view *view);

@@ -57,7 +57,7 @@ for f in tests/cli/*.json; do
     last=$(printf '%03d' $((nsteps - 1)))
     out=$TMP/$name
     cli render "$f" --out "$out"
-    want="state-$last-3d.svg state-$last-plan.svg plot-heights.svg plot-ties.svg plot-z.svg plot-eigen.svg viewer.html"
+    want="state-$last-3d.svg state-$last-plan.svg plot-heights.svg plot-ties.svg plot-z.svg plot-eigen.svg plot-tensions.svg viewer.html"
     {
         [ "$rc" -eq 0 ] || { echo "exit status $rc"; cat "$TMP/stderr"; }
         for w in $want; do
@@ -65,11 +65,11 @@ for f in tests/cli/*.json; do
             grep -qx "$out/$w" "$TMP/stdout" || echo "stdout does not list $out/$w"
         done
         got=$(ls -A "$out" 2>/dev/null | wc -l)
-        [ "$got" -eq 7 ] || echo "$got files in $out, expected 7: $(ls -A "$out" | tr '\n' ' ')"
+        [ "$got" -eq 8 ] || echo "$got files in $out, expected 8: $(ls -A "$out" | tr '\n' ' ')"
         svg_check "$out" "$n"
     } >"$TMP/why"
     judge "render $f --out DIR" \
-        "render $f --out DIR: the 7 files of state $last, every SVG well-formed XML with $n struts"
+        "render $f --out DIR: the 8 files of state $last, every SVG well-formed XML with $n struts"
 
     # --all --labels --overlay 0: a 3D and a plan drawing of every state
     cli render "$f" --out "$out-all" --all --labels --overlay 0 --azimuth 20 --elevation 10
@@ -103,10 +103,10 @@ cli render "$TMP/ex1.json" --out "$TMP/rendered"
     for w in $(ls "$TMP/rendered"); do
         cmp -s "$TMP/rendered/$w" "$TMP/solved/$w" || echo "$w differs from render of solve --json"
     done
-    [ "$(ls "$TMP/solved" | wc -l)" -eq 7 ] || echo "solve --render wrote $(ls "$TMP/solved" | wc -l) files"
+    [ "$(ls "$TMP/solved" | wc -l)" -eq 8 ] || echo "solve --render wrote $(ls "$TMP/solved" | wc -l) files"
 } >"$TMP/why"
 judge "solve $p --render DIR" \
-    "solve $p --render DIR: the report unchanged, the 7 files identical to render of solve --json"
+    "solve $p --render DIR: the report unchanged, the 8 files identical to render of solve --json"
 cli render - --out "$TMP/stdin" <"$TMP/ex1.json"
 if [ "$rc" -eq 0 ] && cmp -s "$TMP/stdin/viewer.html" "$TMP/rendered/viewer.html"; then
     pass "render - reads the result from standard input"
@@ -197,6 +197,164 @@ if [ -e "$TMP/x" ]; then fail "a bad result created $TMP/x"; else pass "bad resu
 cli --help
 check_grep "--help shows the render command" "tensegrity render RESULT.json --out DIR" "$TMP/stdout"
 
+# ------------------------------------- (c2) path results: states, plots, viewer
+# Bundled problems that tensegrity path follows, drawn from their
+# path --json: the 8 files of the last point, well-formed SVG, in the 3D and
+# plan drawings one load arrow per strut whose loads have a nonzero force and
+# one moment arrow per strut whose loads have a nonzero moment at that point
+# (counted in the JSON), the events marked in the plots, and marker labels that do
+# not overprint one another and stay inside the plot (their boxes bounded by
+# 6.6 px per character of 11 px type, plot.c's MARK_CHAR_W).
+marker_check() { # SVG
+    [ "$have_python" = 1 ] || return 0
+    python3 - "$1" <<'EOF'
+import sys
+import xml.etree.ElementTree as ET
+ns = "{http://www.w3.org/2000/svg}"
+root = ET.parse(sys.argv[1]).getroot()
+area = [g for g in root.iter(ns + "g") if g.get("class") == "plot-area"][0]
+left, top = float(area.get("data-left")), float(area.get("data-top"))
+right, bottom = left + float(area.get("data-width")), top + float(area.get("data-height"))
+boxes = []
+for t in root.iter(ns + "text"):
+    if t.get("class") != "marker-label":
+        continue
+    x, y, w = float(t.get("x")), float(t.get("y")), 6.6 * len(t.text)
+    a = {"end": x - w, "start": x}.get(t.get("text-anchor"), x - w / 2)
+    boxes.append((a, a + w, y - 11, y + 3, t.text))
+for i, b in enumerate(boxes):
+    if b[0] < left or b[1] > right or b[2] < top or b[3] > bottom:
+        print("label %r outside the plot area" % b[4])
+    for c in boxes[:i]:
+        if b[0] < c[1] and c[0] < b[1] and b[2] < c[3] and c[2] < b[3]:
+            print("labels %r and %r overlap" % (c[4], b[4]))
+EOF
+}
+sed 's/^  "steps": 10,/  "steps": 10, "units": {"length": "mm", "force": "N"},/' \
+    problems/example1.json >"$TMP/units1.json"
+for p in problems/example1.json problems/example2.json problems/cable_slack.json "$TMP/units1.json"; do
+    name=path-$(basename "$p" .json)
+    "$BIN" path "$p" --json >"$TMP/$name.json" </dev/null 2>/dev/null
+    npts=$(grep -c '^    {"load_factor": ' "$TMP/$name.json")
+    n=$(grep -m1 '^  "struts": ' "$TMP/$name.json" | tr -dc 0-9)
+    last=$(printf '%03d' $((npts - 1)))
+    out=$TMP/$name
+    cli render "$TMP/$name.json" --out "$out"
+    {
+        [ "$rc" -eq 0 ] || { echo "exit status $rc"; cat "$TMP/stderr"; }
+        for w in state-$last-3d.svg state-$last-plan.svg plot-heights.svg plot-ties.svg \
+            plot-z.svg plot-eigen.svg plot-tensions.svg viewer.html; do
+            [ -s "$out/$w" ] || echo "missing $out/$w"
+        done
+        svg_check "$out" "$n"
+        counts=$(python3 -c 'import json, sys
+p = json.load(open(sys.argv[1]))["points"][-1]["loads"]
+print(sum(any(x != 0 for x in l["force"]) for l in p),
+      sum(l["moment_eps"] != 0 or l["moment_beta"] != 0 for l in p))' "$TMP/$name.json")
+        set -- $counts
+        for v in 3d plan; do
+            a=$(grep -c '<g class="load-arrow"' "$out/state-$last-$v.svg")
+            m=$(grep -c '<g class="moment-arrow"' "$out/state-$last-$v.svg")
+            [ "$a" -eq "$1" ] || echo "state-$last-$v.svg: $a load arrows, expected $1"
+            [ "$m" -eq "$2" ] || echo "state-$last-$v.svg: $m moment arrows, expected $2"
+            [ "$(($1 + $2))" -gt 0 ] || echo "the problem has no loads at its last point"
+        done
+        nev=$(grep -c '{"kind": ' "$TMP/$name.json")
+        for pl in heights ties z eigen tensions; do
+            if [ "$nev" -gt 0 ] && ! grep -q 'data-kind="event"' "$out/plot-$pl.svg"; then
+                echo "plot-$pl.svg: the $nev events are not marked"
+            fi
+            marker_check "$out/plot-$pl.svg"
+        done
+    } >"$TMP/why"
+    judge "render of path $p" \
+        "render of path $p: $npts points, the 8 files of point $last, well-formed SVG, load and moment arrows ($counts) in 3D and plan, events marked, marker labels apart and inside their plots"
+done
+# Example 1's path: a bifurcation at 0.9595 and three strut contacts at
+# 0.98846 (docs/path.md): two markers, the three contacts in one label
+check_eq "Example 1 path: one marker per load factor of its events" \
+    "$(grep -c 'data-kind="event"' "$TMP/path-example1/plot-ties.svg")" 2
+check_grep "Example 1 path: the three contacts at one load factor share one label" \
+    'strut contact ×3<' "$TMP/path-example1/plot-ties.svg"
+# the units of the file in the axis labels
+check_grep "units in the tension plot's axis label" '>tie tension \[N\]<' "$TMP/path-units1/plot-tensions.svg"
+check_grep "units in the length plot's axis label" '>tie length \[mm\]<' "$TMP/path-units1/plot-ties.svg"
+check_grep "units in the eigenvalue plot's axis label" '>smallest eigenvalue \[N mm\]<' "$TMP/path-units1/plot-eigen.svg"
+# solve's result: a reaction arrow per strut, with the axial force in its tooltip
+check_eq "solve result: a reaction arrow per strut in the 3D drawing" \
+    "$(grep -c '<g class="reaction-arrow"' "$TMP/example1/state-010-3d.svg")" 3
+
+# ------------------------------------- (c3) an explore catalogue, from its file
+# explore --json of Example 1 (300 seeded starts) drawn by render: one cell per
+# equilibrium, each with its floor, one base, one line.strut per strut and
+# one line.tie per tie; one scale for every cell (the <svg>'s data-scale);
+# every entry that is not valid says why in its cell, every valid one says
+# nothing; an entry with a top below the floor says so and draws the part
+# below it (data-below); explore --grid draws the same bytes.
+cli explore problems/example1.json --starts 300 --seed 7 --json --grid "$TMP/grid.svg" </dev/null
+cp "$TMP/stdout" "$TMP/catalogue.json"
+cli render "$TMP/catalogue.json" --out "$TMP/cat"
+{
+    [ "$rc" -eq 0 ] || { echo "exit status $rc"; cat "$TMP/stderr"; }
+    [ "$(cat "$TMP/stdout")" = "$TMP/cat/catalogue.svg" ] || echo "stdout: $(cat "$TMP/stdout")"
+    cmp -s "$TMP/cat/catalogue.svg" "$TMP/grid.svg" || echo "explore --grid and render of explore --json differ"
+    [ "$have_python" = 1 ] && python3 - "$TMP/catalogue.json" "$TMP/cat/catalogue.svg" <<'EOF'
+import json, sys
+import xml.etree.ElementTree as ET
+cat = json.load(open(sys.argv[1]))
+ns = "{http://www.w3.org/2000/svg}"
+root = ET.parse(sys.argv[2]).getroot()
+cells = [g for g in root if g.tag == ns + "g" and g.get("class") == "equilibrium"]
+n, nt = cat["struts"], cat["ties_count"]
+if len(cells) != cat["count"]:
+    print("%d cells, expected %d" % (len(cells), cat["count"]))
+if not root.get("data-scale"):
+    print("no data-scale on the svg")
+for e, g in zip(cat["equilibria"], cells):
+    k = e["index"]
+    struts = [x for x in g if x.tag == ns + "line" and x.get("class") == "strut"]
+    ties = [x for x in g if x.tag == ns + "line" and x.get("class") == "tie"]
+    floors = [x for x in g if x.tag == ns + "path" and x.get("class") == "floor"]
+    bases = [x for x in g if x.tag == ns + "path" and x.get("class") == "base"]
+    if (len(struts), len(ties), len(floors), len(bases)) != (n, nt, 1, n):
+        print("cell %d: %d struts, %d ties, %d floors, %d bases (expected %d, %d, 1, %d)"
+              % (k, len(struts), len(ties), len(floors), len(bases), n, nt, n))
+    if g.get("data-valid") != ("1" if e["valid"] else "0"):
+        print("cell %d: data-valid %s, the catalogue says %s" % (k, g.get("data-valid"), e["valid"]))
+    reasons = [x.text for x in g.iter(ns + "text") if "reason" in (x.get("class") or "").split()]
+    if e["valid"] and reasons:
+        print("cell %d: valid, but reasons %s" % (k, reasons))
+    if not e["valid"] and not reasons:
+        print("cell %d: not valid and no reason given" % k)
+    if not e["taut"] and not any(("tie %s pushes" % e["min_tension_tie"]) in r for r in reasons):
+        print("cell %d: tie %s pushes, not said (%s)" % (k, e["min_tension_tie"], reasons))
+    below = [x for x in g if x.get("data-below") == "1"]
+    if not e["above_ground"]:
+        if not any("below the floor" in r for r in reasons):
+            print("cell %d: a top below the floor, not said (%s)" % (k, reasons))
+        if not below:
+            print("cell %d: a top below the floor (z = %g) and nothing drawn below it" % (k, e["min_top_z"]))
+    elif e["min_top_z"] > 0 and below:
+        print("cell %d: above the floor, yet %d parts drawn below it" % (k, len(below)))
+EOF
+} >"$TMP/why"
+judge "render of an explore catalogue" \
+    "render of explore --json (Example 1, 300 starts): catalogue.svg, the bytes of explore --grid, one cell per equilibrium with its floor, bases, struts and ties, one scale, the reasons of every entry that is not valid, what lies below the floor drawn below it"
+cli render "$TMP/catalogue.json" --out "$TMP/cat-all" --all
+ncat=$(json_count count "$TMP/catalogue.json")
+check_eq "render --all of a catalogue: the grid and a 3D and a plan drawing per equilibrium" \
+    "$(ls "$TMP/cat-all" | wc -l)" "$((2 * ncat + 1))"
+
+# -------------------------------------------- (c4) member forces on request
+cli render tests/cli/example1.json --out "$TMP/forces" --forces
+check_eq "--forces: one label per tie and per strut in the 3D drawing" \
+    "$(grep -c '<text class="force-label"' "$TMP/forces/state-010-3d.svg")" 12
+check_grep "--forces: a strut's axial force (7.359, 10 A.z / L of Example 1)" \
+    '<text class="force-label" data-strut="1"[^>]*>7.359 axial<' "$TMP/forces/state-010-3d.svg"
+cli solve problems/example1.json --forces </dev/null
+expect_error 2 "tensegrity: solve: the drawing options need --render DIR
+Try 'tensegrity --help'." "solve --forces without --render"
+
 # -------------------------------------------------- (d) the viewer in Chromium
 browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
     profile=$(mktemp -d "$TMP/chromium.XXXXXX")
@@ -207,7 +365,7 @@ browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
 if ! need "$CHROMIUM" "chromium, or CHROMIUM=PATH" "the viewer in headless Chromium"; then
     :
 else
-    for f in tests/cli/*.json; do
+    for f in tests/cli/*.json "$TMP"/path-*.json; do
         [ -f "$f" ] || continue
         name=$(basename "$f" .json)
         page=$TMP/$name/viewer.html
@@ -237,6 +395,40 @@ else
             grep 'Uncaught\|CONSOLE' "$TMP/browser.err" | sed -n '1,5s/^/    /p'
         else
             pass "$name viewer: no script error in Chromium's log"
+        fi
+    done
+    # every label of the new pictures measured in the page (getBBox):
+    # inside its panel, none overlapping another, no free-length label on a
+    # curve (tests/label_boxes.js)
+    for svgf in path-example1/plot-ties.svg path-example1/plot-tensions.svg \
+        path-example1/plot-heights.svg path-example1/plot-z.svg path-example1/plot-eigen.svg \
+        path-units1/plot-ties.svg path-cable_slack/plot-tensions.svg \
+        path-cable_slack/plot-ties.svg forces/state-010-3d.svg forces/state-010-plan.svg \
+        cat/catalogue.svg; do
+        [ -f "$TMP/$svgf" ] || { fail "label check: $svgf was not drawn"; continue; }
+        {
+            printf '<!DOCTYPE html><html><head><meta charset="utf-8"><title>%s</title></head><body>\n' "$svgf"
+            sed '1{/^<?xml/d}' "$TMP/$svgf"
+            printf '<script>\n'
+            cat tests/label_boxes.js
+            printf '</script></body></html>\n'
+        } >"$TMP/labels.html"
+        browser --dump-dom "file://$TMP/labels.html" >"$TMP/labels.dom" 2>"$TMP/browser.err"
+        sed -n '/<pre id="label-result"/,/<\/pre>/p' "$TMP/labels.dom" |
+            sed -e 's/.*<pre id="label-result"[^>]*>//' -e 's/<\/pre>.*//' \
+                -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g' >"$TMP/labels.txt"
+        if ! grep -q '^PASS\|^FAIL' "$TMP/labels.txt"; then
+            fail "label check of $svgf: the page did not report"
+            show_log "$TMP/browser.err"
+        fi
+        while IFS= read -r line; do
+            case $line in
+            PASS:*) pass "labels (Chromium):${line#PASS:}" ;;
+            FAIL:*) fail "labels (Chromium):${line#FAIL:}" ;;
+            esac
+        done <"$TMP/labels.txt"
+        if grep -q 'Uncaught\|CONSOLE.*[Ee]rror' "$TMP/browser.err"; then
+            fail "label check of $svgf: Chromium logged a script error"
         fi
     done
     # screenshots: the viewer, a 3D drawing and a plot, each not blank

@@ -15,6 +15,8 @@
 #include "test_util.h"
 #include "tsg.h"
 #include "tsg_render.h"
+#include "render/render_impl.h"
+#include "tsg_energy.h"
 
 /* Coordinates are printed with %.3f (docs/render.md): a drawn coordinate is
    within half a unit of the last digit of the exact one, plus the round-off
@@ -665,7 +667,8 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
 {
     const tsg_model *m = tsg_result_model(r);
     size_t ns = tsg_result_nsteps(r), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
-    size_t want = which == TSG_PLOT_HEIGHTS ? 3 : which == TSG_PLOT_TIES ? nt
+    size_t want = which == TSG_PLOT_HEIGHTS ? 3
+                  : which == TSG_PLOT_TIES || which == TSG_PLOT_TENSIONS ? nt
                   : which == TSG_PLOT_Z ? n : 1;
     size_t i, k, series = 0, bad_count = 0;
     double *xs = malloc(ns * sizeof *xs), *ys = malloc(ns * sizeof *ys), dev = 0;
@@ -728,6 +731,11 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
                 break;
             case TSG_PLOT_EIGEN:
                 value = st->eig && st->neig ? st->eig[0] : NAN; /* ascending */
+                break;
+            case TSG_PLOT_TENSIONS: /* the series is named after its tie */
+                for (j = 0; j < nt && strcmp(tsg_model_tie(m, j)->name, sname ? sname : "") != 0; j++)
+                    ;
+                value = j < nt ? st->tie_tension[j] : NAN;
                 break;
             }
             dev = max_dev(dev, xs[k], left + w * (st->load_factor - x0) / (x1 - x0));
@@ -830,6 +838,188 @@ static void check_viewer(const char *name, const tsg_result *r, const tsg_render
 
 /* ----------------------------------------------------------- the examples */
 
+/* ------------------------------------------------ loads and reactions */
+
+/* The screen point an arrow points at: the first point of the path of its
+   head ("M X Y ..."), or the centre of the circle of a force seen end on. */
+static int arrow_head(const xml_doc *x, size_t g, double *X, double *Y)
+{
+    size_t i;
+    for (i = g + 1; i < x->n; i++) {
+        const char *d = xml_attr(&x->el[i], "d");
+        if (strcmp(x->el[i].name, "path") == 0 && d)
+            return sscanf(d, "M%lf %lf", X, Y) == 2;
+        if (strcmp(x->el[i].name, "circle") == 0) {
+            *X = attr_num(&x->el[i], "cx"), *Y = attr_num(&x->el[i], "cy");
+            return 1;
+        }
+        if (strcmp(x->el[i].name, "g") == 0)
+            return 0;
+    }
+    return 0;
+}
+
+/* The last state's 3D drawing against the solver's result: one load arrow
+   per strut whose loads have a force, pointing at E + L u (L = G . F / |F|^2
+   of the step's load vector, the point of a single force; u the strut's
+   unit vector; written out here from docs/render.md), one reaction arrow per
+   strut pointing at its base E, their data-f* the result's forces, and
+   data-axial the component of the reaction along E-A (docs/output.md). */
+static void check_arrows(const char *name, const tsg_result *r, const tsg_render_doc *doc)
+{
+    const tsg_model *m = tsg_result_model(r);
+    size_t ns = tsg_result_nsteps(r), n = tsg_model_nstruts(m), i, j, nload = 0, nreact = 0;
+    const tsg_step *st = tsg_result_step(r, ns - 1);
+    size_t want_load = 0, want_react = 0;
+    double dev = 0, fdev = 0, adev = 0, scale, ox, oy;
+    tsg_render_view view;
+    xml_doc x;
+    job jb;
+    char label[96];
+    snprintf(label, sizeof label, "%s arrows of state %zu", name, ns - 1);
+    tsg_render_view_default(&view);
+    jb.doc = doc, jb.step = ns - 1, jb.view = &view, jb.kind = 0;
+    if (!render_svg(&jb, &x, label))
+        return;
+    scale = attr_num(&x.el[0], "data-scale");
+    ox = attr_num(&x.el[0], "data-offset-x");
+    oy = attr_num(&x.el[0], "data-offset-y");
+    for (j = 0; j < n; j++) {
+        const double *F = st->lv + TSG_LV * j + TSG_LV_F, *R = st->reaction_force + 3 * j;
+        want_load += F[0] != 0 || F[1] != 0 || F[2] != 0;
+        want_react += R[0] != 0 || R[1] != 0 || R[2] != 0;
+    }
+    for (i = 0; i < x.n; i++) {
+        int load = has_class(&x.el[i], "load-arrow"), react = has_class(&x.el[i], "reaction-arrow");
+        double X, Y, h, v, p[3], d[3], len = 0, L, f2 = 0, fg = 0, ax = 0;
+        const double *E, *A, *F, *G, *R;
+        int k;
+        if (strcmp(x.el[i].name, "g") != 0 || (!load && !react))
+            continue;
+        j = (size_t)attr_num(&x.el[i], "data-strut") - 1;
+        if (j >= n || !arrow_head(&x, i, &X, &Y)) {
+            dev = HUGE_VAL;
+            continue;
+        }
+        E = st->E + 3 * j, A = st->A + 3 * j;
+        F = st->lv + TSG_LV * j + TSG_LV_F, G = st->lv + TSG_LV * j + TSG_LV_G;
+        R = st->reaction_force + 3 * j;
+        for (k = 0; k < 3; k++) {
+            d[k] = A[k] - E[k];
+            len += d[k] * d[k];
+            f2 += F[k] * F[k];
+            fg += F[k] * G[k];
+            ax += R[k] * d[k];
+        }
+        len = sqrt(len);
+        L = load ? fg / f2 : 0;
+        for (k = 0; k < 3; k++)
+            p[k] = E[k] + L * d[k] / len;
+        doc_projection(view.azimuth_deg, view.elevation_deg, p, &h, &v);
+        dev = max_dev(dev, X, ox + scale * h);
+        dev = max_dev(dev, Y, oy - scale * v);
+        fdev = fmax(fdev, fabs(attr_num(&x.el[i], "data-fz") - (load ? F[2] : R[2])));
+        fdev = fmax(fdev, fabs(attr_num(&x.el[i], "data-fx") - (load ? F[0] : R[0])));
+        if (react)
+            adev = fmax(adev, fabs(attr_num(&x.el[i], "data-axial") - ax / len));
+        nload += load, nreact += react;
+    }
+    test_int((long)nload, (long)want_load, "%s: one load arrow per strut with a force", label);
+    test_int((long)nreact, (long)want_react, "%s: one reaction arrow per strut with a reaction",
+             label);
+    test_abs(dev, 0, PX_TOL, "%s: load arrows at E + (G.F/|F|^2) u, reactions at E (px)", label);
+    test_abs(fdev, 0, 0, "%s: data-fx, data-fz the result's forces (%%.17g)", label);
+    test_abs(adev, 0, 1e-12 * 100, "%s: data-axial = R . (A - E) / |A - E|", label);
+    xml_free(&x);
+}
+
+/* ------------------------------------------------------- a path result */
+
+/* Example 1's path (tsg_path, to load factor 1), written by
+   tsg_write_path_json and read back: one state per point, its bases and
+   tops those of the model at the point's q (tsg_model_points, to 1e-12), the
+   tensions those of the path; one marker per load factor of its events
+   (docs/path.md: a bifurcation near 0.9595 and three strut contacts at one
+   load factor near 0.98846), the three contacts sharing one label. */
+static void check_path(void)
+{
+    tsg_problem *p = load("problems/example1.json");
+    tsg_path_options po;
+    tsg_path_result *pr = NULL;
+    tsg_render_doc *doc = NULL;
+    tsg_error err;
+    char msg[256] = "", *buf = NULL;
+    size_t len = 0, i, k, n, nt;
+    double dev = 0, tdev = 0, *E, *A;
+    FILE *f;
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    tsg_path(p, &po, &pr, msg, sizeof msg);
+    test_int(pr != NULL, 1, "example1 path: followed (%s)", pr ? tsg_path_message(pr) : msg);
+    if (!pr) {
+        tsg_problem_free(p);
+        return;
+    }
+    f = open_memstream(&buf, &len);
+    test_int(f && tsg_write_path_json(f, p, pr) == TSG_OK, 1, "example1 path: JSON written");
+    if (f)
+        fclose(f);
+    err.message[0] = '\0';
+    if (buf)
+        tsg_render_read_string(buf, len, "path.json", &doc, &err);
+    test_int(doc != NULL, 1, "example1 path: read back as a picture document (%s)",
+             doc ? "ok" : err.message);
+    if (doc) {
+        const tsg_model *m = tsg_path_model(pr);
+        n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+        E = malloc(6 * n * sizeof *E), A = E + 3 * n;
+        test_int(tsg_render_doc_kind(doc), TSG_RENDER_PATH, "example1 path: a path document");
+        test_int((long)tsg_render_nsteps(doc), (long)tsg_path_npoints(pr),
+                 "example1 path: one state per point");
+        for (i = 0; E && i < tsg_path_npoints(pr) && i < doc->nsteps; i++) {
+            const tsg_path_point *pt = tsg_path_point_at(pr, i);
+            tsg_model_points(m, pt->q, E, A);
+            for (k = 0; k < 3 * n; k++) {
+                dev = fmax(dev, fabs(doc->steps[i].E[k] - E[k]));
+                dev = fmax(dev, fabs(doc->steps[i].A[k] - A[k]));
+            }
+            tsg_model_tie_lengths(m, pt->q, E); /* nt <= 3n here: 9 ties, 3 struts */
+            for (k = 0; k < nt && k < 3 * n; k++)
+                tdev = fmax(tdev, fabs(doc->steps[i].length[k] - E[k]));
+        }
+        free(E);
+        test_abs(dev, 0, 1e-12 * 100, "example1 path: bases and tops of every point (mm, "
+                 "1e-12 of the strut length)");
+        test_abs(tdev, 0, 1e-12 * 100, "example1 path: tie lengths of every point (mm)");
+        {
+            /* the event markers come first, then the stability changes */
+            const rmarker *ev[4] = { NULL, NULL, NULL, NULL };
+            size_t nev = 0, nstab = 0;
+            for (k = 0; k < doc->nmarkers; k++) {
+                if (doc->markers[k].kind == TSG_MARK_EVENT && nev < 4)
+                    ev[nev++] = &doc->markers[k];
+                nstab += doc->markers[k].kind == TSG_MARK_STABILITY;
+            }
+            test_int((long)nev, 2, "example1 path: one event marker per load factor of its "
+                     "4 events");
+            test_int(nev == 2 && strcmp(ev[1]->label, "strut contact \xC3\x97" "3") == 0, 1,
+                     "example1 path: the three contacts share the label \"strut contact x3\" "
+                     "(observed \"%s\")", nev > 1 ? ev[1]->label : "");
+            test_int(nev == 2 && fabs(ev[0]->from - 0.9594760667) < 1e-9
+                     && strcmp(ev[0]->label, "bifurcation") == 0, 1,
+                     "example1 path: the first marker the bifurcation at 0.9594760667 "
+                     "(docs/path.md)");
+            test_int((long)nstab, 1, "example1 path: one stability marker (minimum to saddle "
+                     "between two points)");
+        }
+    }
+    tsg_render_free(doc);
+    free(buf);
+    tsg_path_result_free(pr);
+    tsg_problem_free(p);
+}
+
 static void check_example(const char *path, const char *name)
 {
     tsg_problem *p = load(path);
@@ -859,6 +1049,7 @@ static void check_example(const char *path, const char *name)
         for (w = 0; w < TSG_RENDER_NPLOTS; w++)
             check_plot(name, r, doc, (tsg_render_plot)w);
         check_viewer(name, r, doc);
+        check_arrows(name, r, doc);
         if (strcmp(name, "example1") == 0) {
             /* README: a minimum up to 9 N, a saddle at 10 N */
             test_int((long)tsg_render_nmarkers(doc), 1, "example1: one stability marker "
@@ -1134,5 +1325,6 @@ int main(void)
     check_example("problems/example2.json", "example2");
     check_example("problems/example3.json", "example3");
     check_example("problems/section2_5.json", "section2_5");
+    check_path();
     return test_summary("test_render");
 }

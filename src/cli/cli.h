@@ -228,7 +228,7 @@ typedef struct {
     tsg_read_limits limits;    /* --max-input, --max-count */
     int have_max_input;
     /* the drawing options */
-    int all, labels, have_overlay, have_view;
+    int all, labels, forces, have_overlay, have_view;
     size_t overlay;
     double azimuth, elevation;
 } solve_args;

@@ -10,10 +10,11 @@
 
 #include "cli/cli.h"
 
-/* One file of the pictures: a drawing of a state, a plot or the viewer. */
+/* One file of the pictures: a drawing of a state, a plot, the viewer or a
+   catalogue's grid. */
 struct picture {
     char name[48]; /* file name inside the directory */
-    int kind;      /* 0 a drawing of a state, 1 a plot, 2 the viewer */
+    int kind;      /* 0 a drawing of a state, 1 a plot, 2 the viewer, 3 the grid */
     size_t step;
     tsg_render_view view;
     tsg_render_plot plot;
@@ -24,6 +25,7 @@ static tsg_status draw_picture(FILE *f, const tsg_render_doc *doc, const struct 
     switch (p->kind) {
     case 0: return tsg_render_state_svg(f, doc, p->step, &p->view);
     case 1: return tsg_render_plot_svg(f, doc, p->plot);
+    case 3: return tsg_render_doc_catalogue_svg(f, doc, &p->view);
     default: return tsg_render_html(f, doc);
     }
 }
@@ -105,19 +107,24 @@ struct pictures {
    Returns -1, or the exit code. */
 static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, pictures *run)
 {
-    size_t nsteps = tsg_render_nsteps(doc), first = a->all ? 0 : nsteps - 1;
-    size_t i, k = 0;
+    /* a catalogue: its grid, and with --all a drawing of each equilibrium */
+    const int catalogue = tsg_render_doc_kind(doc) == TSG_RENDER_CATALOGUE;
+    size_t nsteps = tsg_render_nsteps(doc), first = a->all || catalogue ? 0 : nsteps - 1;
+    size_t i, k = 0, last = catalogue && !a->all ? 0 : nsteps;
     struct picture *pic;
     if (a->have_overlay && a->overlay >= nsteps) {
-        error("--overlay %zu: the result has states 0 to %zu", a->overlay, nsteps - 1);
+        if (nsteps == 0)
+            error("--overlay %zu: the catalogue has no equilibrium", a->overlay);
+        else
+            error("--overlay %zu: the result has states 0 to %zu", a->overlay, nsteps - 1);
         return EXIT_USAGE;
     }
-    pic = calloc(2 * (nsteps - first) + TSG_RENDER_NPLOTS + 1, sizeof *pic);
+    pic = calloc(2 * nsteps + TSG_RENDER_NPLOTS + 1, sizeof *pic);
     if (!pic) {
         error("%s", tsg_strerror(TSG_ENOMEM));
         return EXIT_INTERNAL;
     }
-    for (i = first; i < nsteps; i++) {
+    for (i = first; i < last; i++) {
         struct picture *p3 = &pic[k++], *pp = &pic[k++];
         p3->kind = pp->kind = 0;
         p3->step = pp->step = i;
@@ -128,8 +135,19 @@ static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, picture
         p3->view.elevation_deg = a->elevation;
         tsg_render_view_plan(&pp->view);
         p3->view.labels = pp->view.labels = a->labels;
+        p3->view.forces = pp->view.forces = a->forces;
         p3->view.overlay = pp->view.overlay = a->have_overlay;
         p3->view.overlay_step = pp->view.overlay_step = a->overlay;
+    }
+    if (catalogue) {
+        pic[k].kind = 3;
+        tsg_render_view_default(&pic[k].view);
+        pic[k].view.azimuth_deg = a->azimuth;
+        pic[k].view.elevation_deg = a->elevation;
+        snprintf(pic[k++].name, sizeof pic[0].name, "catalogue.svg");
+        run->pic = pic;
+        run->n = k;
+        return -1;
     }
     for (i = 0; i < TSG_RENDER_NPLOTS; i++) {
         pic[k].kind = 1;

@@ -22,6 +22,7 @@ static const struct option options[] = {
     { "out", required_argument, NULL, 'o' },
     { "all", no_argument, NULL, 'a' },
     { "labels", no_argument, NULL, 'l' },
+    { "forces", no_argument, NULL, 'f' },
     { "overlay", required_argument, NULL, 'O' },
     { "azimuth", required_argument, NULL, 'z' },
     { "elevation", required_argument, NULL, 'e' },
@@ -141,6 +142,7 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
             break;
         case 'a': a->all = 1; break;
         case 'l': a->labels = 1; break;
+        case 'f': a->forces = 1; break;
         case 'O':
         case 'z':
         case 'e': rc = draw_option(c, optarg, a); break;

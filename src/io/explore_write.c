@@ -305,7 +305,9 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
             fputs(", ", out);
         tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
-    fputs("]\n}\n", out);
+    fputs("],\n  ", out);
+    tsg_json_tie_structure(out, m);
+    fputs("\n}\n", out);
     return tsg_write_status(out);
 }
 

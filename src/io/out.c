@@ -94,6 +94,23 @@ void tsg_json_units(FILE *out, const tsg_problem *problem)
     fputc('}', out);
 }
 
+void tsg_json_tie_structure(FILE *out, const tsg_model *m)
+{
+    size_t i, nt = tsg_model_nties(m);
+    fputs("\"tie_ends\": [", out);
+    for (i = 0; i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        fprintf(out, "%s[\"%c%zu\", \"%c%zu\"]", i ? ", " : "", t->end1 == TSG_TOP ? 'A' : 'E',
+                t->strut1 + 1, t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1);
+    }
+    fputs("],\n  \"free_lengths\": [", out);
+    for (i = 0; i < nt; i++) {
+        fputs(i ? ", " : "", out);
+        tsg_json_num(out, tsg_model_tie(m, i)->free_length);
+    }
+    fputc(']', out);
+}
+
 void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim dim)
 {
     const char *l = tsg_problem_unit(problem, TSG_UNIT_LENGTH),

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "tsg_model.h"
 #include "tsg_solve.h"
 #include "tsg_status.h"
 
@@ -29,6 +30,11 @@ void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride);
 /* The problem's "units" as {"length": "mm", "force": "N"}, or null when
    the problem gives none (or problem is NULL). */
 void tsg_json_units(FILE *out, const tsg_problem *problem);
+
+/* The ties' ends and free lengths of a path or a catalogue, members of the
+   top level: `"tie_ends": [["A1", "A2"], ...],\n  "free_lengths": [...]`
+   (without a comma after). */
+void tsg_json_tie_structure(FILE *out, const tsg_model *m);
 
 /* ------------------------------------------------------------------- CSV */
 

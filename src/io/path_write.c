@@ -145,18 +145,9 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         fputs(i ? ", " : "", out);
         tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
-    fputs("],\n  \"tie_ends\": [", out);
-    for (i = 0; i < nt; i++) {
-        const tsg_tie *t = tsg_model_tie(m, i);
-        fprintf(out, "%s[\"%c%zu\", \"%c%zu\"]", i ? ", " : "", t->end1 == TSG_TOP ? 'A' : 'E',
-                t->strut1 + 1, t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1);
-    }
-    fputs("],\n  \"free_lengths\": [", out);
-    for (i = 0; i < nt; i++) {
-        fputs(i ? ", " : "", out);
-        tsg_json_num(out, tsg_model_tie(m, i)->free_length);
-    }
-    fputs("],\n  \"events\": [\n", out);
+    fputs("],\n  ", out);
+    tsg_json_tie_structure(out, m);
+    fputs(",\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
         json_event(out, m, tsg_path_event(r, i), nq, tsg_path_conservative(r));
         fputs(i + 1 < tsg_path_nevents(r) ? ",\n" : "\n", out);
@@ -202,6 +193,10 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
                 tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_F, 3);
                 fputs(", \"moment_arm_force\": ", out);
                 tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_G, 3);
+                fputs(", \"moment_eps\": ", out);
+                tsg_json_num(out, lv[TSG_LV * j + TSG_LV_MEPS]);
+                fputs(", \"moment_beta\": ", out);
+                tsg_json_num(out, lv[TSG_LV * j + TSG_LV_MBETA]);
                 fputc('}', out);
             }
             fputc(']', out);

@@ -30,6 +30,12 @@ static void step_free(rstep *s)
     free(s->length);
     free(s->free_length);
     free(s->tension);
+    free(s->F);
+    free(s->G);
+    free(s->Meps);
+    free(s->Mbeta);
+    free(s->R);
+    free(s->axial);
 }
 
 void tsg_render_free(tsg_render_doc *doc)
@@ -42,6 +48,8 @@ void tsg_render_free(tsg_render_doc *doc)
     free(doc->status);
     free(doc->message);
     free(doc->method);
+    free(doc->unit_length);
+    free(doc->unit_force);
     if (doc->ties)
         for (i = 0; i < doc->nties; i++)
             free(doc->ties[i].name);
@@ -51,6 +59,12 @@ void tsg_render_free(tsg_render_doc *doc)
             step_free(&doc->steps[i]);
     free(doc->steps);
     free(doc->markers);
+    if (doc->entries)
+        for (i = 0; i < doc->nsteps; i++) {
+            free(doc->entries[i].min_tension_tie);
+            free(doc->entries[i].tie_strut_tie);
+        }
+    free(doc->entries);
     free(doc);
 }
 
@@ -58,6 +72,12 @@ size_t tsg_render_nsteps(const tsg_render_doc *doc) { return doc ? doc->nsteps :
 size_t tsg_render_nstruts(const tsg_render_doc *doc) { return doc ? doc->n : 0; }
 size_t tsg_render_nties(const tsg_render_doc *doc) { return doc ? doc->nties : 0; }
 size_t tsg_render_nmarkers(const tsg_render_doc *doc) { return doc ? doc->nmarkers : 0; }
+tsg_render_kind tsg_render_doc_kind(const tsg_render_doc *doc)
+{
+    return !doc ? TSG_RENDER_RESULT : doc->entries ? TSG_RENDER_CATALOGUE
+                                     : doc->path  ? TSG_RENDER_PATH
+                                                  : TSG_RENDER_RESULT;
+}
 
 static tsg_status add_marker(tsg_render_doc *doc, double from, double to,
                              tsg_render_mark_kind kind, const char *label)
@@ -242,6 +262,98 @@ static int read_points(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin
     return rows && tsg_jin_rows(r, rows, &p, n, 3, "[x, y, z]", x);
 }
 
+/* An array of exactly k numbers or nulls (NaN) into x. */
+static int read_nums_or_null(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                             size_t k, double *x)
+{
+    const tsg_jin_value *c;
+    size_t i;
+    if (!tsg_jin_is_array(v) || tsg_jin_length(v) != k) {
+        char what[48];
+        snprintf(what, sizeof what, "an array of %zu numbers or nulls", k);
+        return tsg_jin_expected(r, at, what, v);
+    }
+    for (i = 0, c = tsg_jin_first(v); c; i++, c = tsg_jin_next(c)) {
+        tsg_jin_place p = tsg_jin_at_index(at, i);
+        if (!tsg_jin_real_or_null(r, c, &p, &x[i]))
+            return 0;
+    }
+    return 1;
+}
+
+/* A member of each per-strut object: key, its count of numbers (1: a
+   number, k > 1: an array of k), where it goes (n k numbers, allocated by
+   read_strut_objects), and whether it must be there (absent or null
+   otherwise: NaN). */
+typedef struct {
+    const char *key;
+    size_t k;
+    double **dst;
+    int required;
+} strut_field;
+
+/* The optional per-strut objects of key (a state's "loads" or
+   "reactions"), their fields into the arrays of f; absent or null: every
+   array stays NULL. */
+static int read_strut_objects(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                              const char *key, size_t n, const strut_field *f, size_t nf)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, key);
+    const tsg_jin_value *a = tsg_jin_get(r, v, at, key), *o;
+    size_t j, i, c;
+    if (r->status != TSG_OK)
+        return 0;
+    if (!a || tsg_jin_is_null(a))
+        return 1;
+    if (!tsg_jin_is_array(a) || tsg_jin_length(a) != n) {
+        char what[64];
+        snprintf(what, sizeof what, "an array of %zu objects (one per strut) or null", n);
+        return tsg_jin_expected(r, &p, what, a);
+    }
+    for (i = 0; i < nf; i++)
+        if (!(*f[i].dst = malloc(f[i].k * n * sizeof **f[i].dst)))
+            return tsg_jin_nomem(r);
+    for (j = 0, o = tsg_jin_first(a); o; j++, o = tsg_jin_next(o)) {
+        tsg_jin_place pj = tsg_jin_at_index(&p, j);
+        if (!tsg_jin_object(r, o, &pj))
+            return 0;
+        for (i = 0; i < nf; i++) {
+            tsg_jin_place pf = tsg_jin_at_key(&pj, f[i].key);
+            double *x = *f[i].dst + f[i].k * j;
+            const tsg_jin_value *m = f[i].required ? tsg_jin_require(r, o, &pj, f[i].key)
+                                                   : tsg_jin_get(r, o, &pj, f[i].key);
+            if (r->status != TSG_OK)
+                return 0;
+            for (c = 0; c < f[i].k; c++)
+                x[c] = NAN;
+            if (!m || (!f[i].required && tsg_jin_is_null(m)))
+                continue;
+            if (f[i].k == 1 ? !tsg_jin_real_or_null(r, m, &pf, x)
+                            : !read_nums_or_null(r, m, &pf, f[i].k, x))
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* A state's or a point's loads: the sum of the forces, of the moment arms
+   times them, and the generalized moments, per strut. */
+static int read_loads(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                      size_t n, rstep *st)
+{
+    const strut_field f[] = { { "force", 3, &st->F, 1 }, { "moment_arm_force", 3, &st->G, 0 },
+                              { "moment_eps", 1, &st->Meps, 0 },
+                              { "moment_beta", 1, &st->Mbeta, 0 } };
+    return read_strut_objects(r, at, v, "loads", n, f, sizeof f / sizeof f[0]);
+}
+
+static int read_reactions(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                          size_t n, rstep *st)
+{
+    const strut_field f[] = { { "force", 3, &st->R, 1 }, { "axial_force", 1, &st->axial, 0 } };
+    return read_strut_objects(r, at, v, "reactions", n, f, sizeof f / sizeof f[0]);
+}
+
 static int read_step(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
                      tsg_render_doc *doc, size_t si)
 {
@@ -272,7 +384,354 @@ static int read_step(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_v
            (x = tsg_jin_require(r, v, at, "ties")) != NULL &&
            read_ties(r, &pt, x, doc, si, st) &&
            (x = tsg_jin_require(r, v, at, "stability")) != NULL &&
-           read_stability(r, &ps, x, st);
+           read_stability(r, &ps, x, st) &&
+           read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st);
+}
+
+/* ----------------------------------------------------- a path document */
+
+int tsg_doc_read_ties(tsg_jin_reader *r, const tsg_jin_value *root, const char *names_key,
+                      tsg_render_doc *doc, double **w0)
+{
+    tsg_jin_place top = tsg_jin_top(), pt = tsg_jin_at_key(&top, names_key),
+                  pe = tsg_jin_at_key(&top, "tie_ends"), pw = tsg_jin_at_key(&top, "free_lengths");
+    const tsg_jin_value *names = tsg_jin_require(r, root, &top, names_key), *ends, *w, *c, *e;
+    size_t i;
+    *w0 = NULL;
+    if (!names)
+        return 0;
+    if (!tsg_jin_is_array(names))
+        return tsg_jin_expected(r, &pt, "an array of tie names", names);
+    doc->nties = tsg_jin_length(names);
+    doc->ties = calloc(doc->nties ? doc->nties : 1, sizeof *doc->ties);
+    *w0 = malloc((doc->nties ? doc->nties : 1) * sizeof **w0);
+    if (!doc->ties || !*w0)
+        return tsg_jin_nomem(r);
+    if (!tsg_jin_get(r, root, &top, "tie_ends") && r->status == TSG_OK)
+        return tsg_jin_fail(r, &top, "missing \"tie_ends\": draw the output of this version's "
+                            "tensegrity, which gives the ties' ends");
+    ends = tsg_jin_require(r, root, &top, "tie_ends");
+    w = ends ? tsg_jin_require(r, root, &top, "free_lengths") : NULL;
+    if (!w)
+        return 0;
+    if (!tsg_jin_is_array(ends) || tsg_jin_length(ends) != doc->nties)
+        return tsg_jin_expected(r, &pe, "one pair of strut ends per tie", ends);
+    if (!tsg_jin_vector(r, w, &pw, doc->nties, "[free length per tie]", *w0))
+        return 0;
+    for (i = 0, c = tsg_jin_first(names), e = tsg_jin_first(ends); c;
+         i++, c = tsg_jin_next(c), e = tsg_jin_next(e)) {
+        tsg_jin_place pn = tsg_jin_at_index(&pt, i), pi = tsg_jin_at_index(&pe, i);
+        int k;
+        if (!read_string(r, &pn, c, 0, &doc->ties[i].name))
+            return 0;
+        if (!tsg_jin_is_array(e) || tsg_jin_length(e) != 2)
+            return tsg_jin_expected(r, &pi, "two strut ends such as [\"A1\", \"E2\"]", e);
+        for (k = 0; k < 2; k++) {
+            tsg_jin_place pk = tsg_jin_at_index(&pi, (size_t)k);
+            if (!tsg_jin_strut_end(r, k ? tsg_jin_next(tsg_jin_first(e)) : tsg_jin_first(e),
+                                   &pk, doc->n, &doc->ties[i].strut[k], &doc->ties[i].top[k]))
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* The arrays a state, a point or an equilibrium needs, allocated. */
+static int alloc_step(tsg_jin_reader *r, rstep *st, size_t n, size_t nt)
+{
+    st->E = malloc(3 * n * sizeof *st->E);
+    st->A = malloc(3 * n * sizeof *st->A);
+    st->length = malloc((nt ? nt : 1) * sizeof *st->length);
+    st->free_length = malloc((nt ? nt : 1) * sizeof *st->free_length);
+    st->tension = malloc((nt ? nt : 1) * sizeof *st->tension);
+    st->status = malloc(sizeof "success");
+    if (!st->E || !st->A || !st->length || !st->free_length || !st->tension || !st->status)
+        return tsg_jin_nomem(r);
+    strcpy(st->status, "success");
+    return 1;
+}
+
+/* Point si of a path document: a converged state on the path. */
+static int read_point(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                      tsg_render_doc *doc, size_t si, const double *w0)
+{
+    rstep *st = &doc->steps[si];
+    size_t n = doc->n, nt = doc->nties;
+    tsg_jin_place pl = tsg_jin_at_key(at, "tie_length"), pt = tsg_jin_at_key(at, "tie_tension"),
+                  pi = tsg_jin_at_key(at, "index");
+    const tsg_jin_value *x;
+    long index = -1;
+    if (!tsg_jin_is_object(v))
+        return tsg_jin_expected(r, at, "an object (a point of the path)", v);
+    if (!alloc_step(r, st, n, nt))
+        return 0;
+    st->converged = 1; /* the path keeps converged points only */
+    st->newton3_max = NAN;
+    memcpy(st->free_length, w0, nt * sizeof *w0);
+    if (!read_member_number(r, at, v, "load_factor", 0, &st->load_factor)
+        || !read_member_number(r, at, v, "pi", 1, &st->pi)
+        || !read_member_number(r, at, v, "residual_max", 1, &st->residual_max)
+        || !read_member_number(r, at, v, "min_eigenvalue", 1, &st->min_eig))
+        return 0;
+    if (!tsg_jin_get(r, v, at, "E") && r->status == TSG_OK)
+        return tsg_jin_fail(r, at, "missing \"E\": draw the output of this version's "
+                            "tensegrity path --json, which gives each point's bases and tops");
+    if (!read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A)
+        || !(x = tsg_jin_require(r, v, at, "tie_length"))
+        || !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length)
+        || !(x = tsg_jin_require(r, v, at, "tie_tension"))
+        || !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
+        return 0;
+    /* the stability class from the count of negative eigenvalues (null:
+       a follower load, no potential) */
+    x = tsg_jin_get(r, v, at, "index");
+    if (r->status != TSG_OK)
+        return 0;
+    if (x && !tsg_jin_is_null(x) && !tsg_jin_integer(r, x, &pi, 0, RESULT_MAX_COUNT, "", &index))
+        return 0;
+    st->stab_index = index < 0 ? 0 : index;
+    st->stab = index < 0 ? TSG_DOC_STAB_UNKNOWN : index == 0 ? 0 : 1;
+    st->neig = isfinite(st->min_eig) ? 1 : 0;
+    return read_loads(r, at, v, n, st);
+}
+
+/* The events of a path as markers at their load factors; events at the
+   same load factor (to 1e-9 of the path's span) share one marker, whose
+   label names each kind once with its count ("strut contact x3"). */
+static int event_markers(tsg_jin_reader *r, const tsg_jin_value *events, tsg_render_doc *doc)
+{
+    const tsg_jin_value *e, *f;
+    double lo = HUGE_VAL, hi = -HUGE_VAL, tol;
+    size_t i, k, ne;
+    char *done;
+    for (i = 0; i < doc->nsteps; i++)
+        lo = fmin(lo, doc->steps[i].load_factor), hi = fmax(hi, doc->steps[i].load_factor);
+    tol = 1e-9 * fmax(hi - lo, 1e-300);
+    if (!events || !tsg_jin_is_array(events))
+        return 1;
+    ne = tsg_jin_length(events);
+    done = calloc(ne ? ne : 1, 1);
+    if (!done)
+        return tsg_jin_nomem(r);
+    for (i = 0, e = tsg_jin_first(events); e; i++, e = tsg_jin_next(e)) {
+        const tsg_jin_value *kv = tsg_jin_member(e, "kind"), *lv = tsg_jin_member(e, "load_factor");
+        char label[LABEL_MAX];
+        size_t used = 0;
+        double at;
+        if (done[i] || !tsg_jin_is_string(kv) || !tsg_jin_is_number(lv))
+            continue;
+        at = tsg_jin_number(lv);
+        label[0] = '\0';
+        /* each kind at this load factor once, in the order of the path */
+        for (k = i, f = e; f; k++, f = tsg_jin_next(f)) {
+            const tsg_jin_value *kf = tsg_jin_member(f, "kind"), *lf = tsg_jin_member(f, "load_factor");
+            size_t count = 0, m;
+            const tsg_jin_value *g;
+            if (done[k] || !tsg_jin_is_string(kf) || !tsg_jin_is_number(lf)
+                || fabs(tsg_jin_number(lf) - at) > tol)
+                continue;
+            for (m = k, g = f; g; m++, g = tsg_jin_next(g)) {
+                const tsg_jin_value *kg = tsg_jin_member(g, "kind"),
+                                    *lg = tsg_jin_member(g, "load_factor");
+                if (!done[m] && tsg_jin_is_string(kg) && tsg_jin_is_number(lg)
+                    && fabs(tsg_jin_number(lg) - at) <= tol
+                    && strcmp(tsg_jin_string(kg), tsg_jin_string(kf)) == 0) {
+                    done[m] = 1;
+                    count++;
+                }
+            }
+            if (used < sizeof label) {
+                int w = count > 1 ? snprintf(label + used, sizeof label - used, "%s%s \xC3\x97%zu",
+                                             used ? ", " : "", tsg_jin_string(kf), count)
+                                  : snprintf(label + used, sizeof label - used, "%s%s",
+                                             used ? ", " : "", tsg_jin_string(kf));
+                if (w > 0)
+                    used += (size_t)w;
+            }
+        }
+        if (add_marker(doc, at, at, TSG_MARK_EVENT, label) != TSG_OK) {
+            free(done);
+            return tsg_jin_nomem(r);
+        }
+    }
+    free(done);
+    return 1;
+}
+
+static int read_path_document(tsg_jin_reader *r, const tsg_jin_value *root, tsg_render_doc *doc)
+{
+    tsg_jin_place top = tsg_jin_top(), pn = tsg_jin_at_key(&top, "struts"),
+                  pp = tsg_jin_at_key(&top, "points");
+    const tsg_jin_value *points = tsg_jin_member(root, "points"), *s, *x;
+    double *w0;
+    long n = 0;
+    size_t i;
+    int ok;
+    doc->path = 1;
+    if (!(x = tsg_jin_get(r, root, &top, "struts")) && r->status == TSG_OK)
+        return tsg_jin_fail(r, &top, "missing \"struts\": draw the output of this version's "
+                            "tensegrity path --json, which gives the structure");
+    if (!x || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n))
+        return 0;
+    doc->n = (size_t)n;
+    if (!tsg_jin_is_array(points) || tsg_jin_length(points) == 0)
+        return tsg_jin_expected(r, &pp, "a non-empty array of points", points);
+    ok = tsg_doc_read_ties(r, root, "ties", doc, &w0);
+    if (ok) {
+        doc->steps = calloc(tsg_jin_length(points), sizeof *doc->steps);
+        ok = doc->steps ? 1 : tsg_jin_nomem(r);
+    }
+    for (i = 0, s = ok ? tsg_jin_first(points) : NULL; s && ok; i++, s = tsg_jin_next(s)) {
+        tsg_jin_place p = tsg_jin_at_index(&pp, i);
+        doc->nsteps = i + 1;
+        ok = read_point(r, &p, s, doc, i, w0);
+    }
+    free(w0);
+    return ok && event_markers(r, tsg_jin_member(root, "events"), doc);
+}
+
+/* ------------------------------------------------ a catalogue document */
+
+/* A boolean member key of obj (absent: def). */
+static int read_flag(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                     const char *key, int def, int *b)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, key);
+    const tsg_jin_value *v = tsg_jin_get(r, obj, at, key);
+    *b = def;
+    return r->status == TSG_OK && (!v || tsg_jin_bool(r, v, &p, b));
+}
+
+/* A whole number member key of obj (absent or null: def). */
+static int read_whole(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                      const char *key, long def, long *x)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, key);
+    const tsg_jin_value *v = tsg_jin_get(r, obj, at, key);
+    *x = def;
+    return r->status == TSG_OK &&
+           (!v || tsg_jin_is_null(v) || tsg_jin_integer(r, v, &p, 0, RESULT_MAX_COUNT, "", x));
+}
+
+/* Equilibrium si of a catalogue: a state at the catalogue's load factor,
+   with what the catalogue says of its validity. */
+static int read_equilibrium(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                            tsg_render_doc *doc, size_t si, const double *w0, double lf)
+{
+    rstep *st = &doc->steps[si];
+    rentry *en = &doc->entries[si];
+    size_t n = doc->n, nt = doc->nties, k = 0;
+    tsg_jin_place pl = tsg_jin_at_key(at, "tie_length"), pt = tsg_jin_at_key(at, "tie_tension"),
+                  ps = tsg_jin_at_key(at, "stability"), pp = tsg_jin_at_key(at, "strut_pair"),
+                  pq = tsg_jin_at_key(at, "tie_strut_pair");
+    const tsg_jin_value *x;
+    if (!tsg_jin_is_object(v))
+        return tsg_jin_expected(r, at, "an object (an equilibrium)", v);
+    if (!alloc_step(r, st, n, nt))
+        return 0;
+    st->converged = 1;
+    st->load_factor = lf;
+    st->newton3_max = NAN;
+    memcpy(st->free_length, w0, nt * sizeof *w0);
+    st->min_eig = NAN;
+    if (!read_member_number(r, at, v, "pi", 1, &st->pi)
+        || !read_member_number(r, at, v, "residual_max", 1, &st->residual_max)
+        || !read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max)
+        || !read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A)
+        || !(x = tsg_jin_require(r, v, at, "tie_length"))
+        || !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length)
+        || !(x = tsg_jin_require(r, v, at, "tie_tension"))
+        || !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension)
+        || !(x = tsg_jin_require(r, v, at, "stability"))
+        || !tsg_jin_word(r, x, &ps, tsg_doc_stab_names, TSG_DOC_NSTAB, &k)
+        || !read_whole(r, at, v, "negative_eigenvalues", 0, &st->stab_index))
+        return 0;
+    st->stab = (int)k;
+    en->strut_pair[0] = en->strut_pair[1] = 0;
+    if (!read_flag(r, at, v, "valid", 1, &en->valid) || !read_flag(r, at, v, "taut", 1, &en->taut)
+        || !read_flag(r, at, v, "above_ground", 1, &en->above_ground)
+        || !read_flag(r, at, v, "struts_touch", 0, &en->struts_touch)
+        || !read_flag(r, at, v, "tie_through_strut", 0, &en->tie_through)
+        || !read_member_number(r, at, v, "min_tension", 1, &en->min_tension)
+        || !read_member_number(r, at, v, "min_top_z", 1, &en->min_top_z)
+        || !read_member_number(r, at, v, "strut_distance", 1, &en->strut_distance)
+        || !read_member_number(r, at, v, "tie_distance", 1, &en->tie_distance)
+        || !read_whole(r, at, v, "lowest_strut", 0, &en->lowest_strut)
+        || !read_whole(r, at, v, "starts", 0, &en->starts))
+        return 0;
+    x = tsg_jin_get(r, v, at, "min_tension_tie");
+    if (r->status != TSG_OK || (x && !read_string(r, &pt, x, 1, &en->min_tension_tie)))
+        return 0;
+    x = tsg_jin_get(r, v, at, "strut_pair");
+    if (r->status != TSG_OK)
+        return 0;
+    if (x && tsg_jin_is_array(x) && tsg_jin_length(x) == 2) {
+        tsg_jin_place p0 = tsg_jin_at_index(&pp, 0), p1 = tsg_jin_at_index(&pp, 1);
+        if (!tsg_jin_integer(r, tsg_jin_first(x), &p0, 1, RESULT_MAX_COUNT, "", &en->strut_pair[0])
+            || !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
+                                &en->strut_pair[1]))
+            return 0;
+    }
+    x = tsg_jin_get(r, v, at, "tie_strut_pair");
+    if (r->status != TSG_OK)
+        return 0;
+    en->tie_strut = 0;
+    if (x && tsg_jin_is_array(x) && tsg_jin_length(x) == 2) {
+        tsg_jin_place p0 = tsg_jin_at_index(&pq, 0), p1 = tsg_jin_at_index(&pq, 1);
+        if (!read_string(r, &p0, tsg_jin_first(x), 1, &en->tie_strut_tie)
+            || !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
+                                &en->tie_strut))
+            return 0;
+    }
+    return 1;
+}
+
+static int read_catalogue_document(tsg_jin_reader *r, const tsg_jin_value *root,
+                                   tsg_render_doc *doc)
+{
+    tsg_jin_place top = tsg_jin_top(), pn = tsg_jin_at_key(&top, "struts"),
+                  pe = tsg_jin_at_key(&top, "equilibria");
+    const tsg_jin_value *eq = tsg_jin_member(root, "equilibria"), *s, *x;
+    double *w0 = NULL, lf = 1;
+    long n = 0;
+    size_t i, count;
+    int ok;
+    if (!(x = tsg_jin_require(r, root, &top, "struts"))
+        || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n)
+        || !read_member_number(r, &top, root, "load_factor", 1, &lf))
+        return 0;
+    if (!isfinite(lf))
+        lf = 1;
+    doc->n = (size_t)n;
+    count = tsg_jin_length(eq);
+    ok = tsg_doc_read_ties(r, root, "tie_names", doc, &w0);
+    if (ok) {
+        doc->steps = calloc(count ? count : 1, sizeof *doc->steps);
+        doc->entries = calloc(count ? count : 1, sizeof *doc->entries);
+        ok = doc->steps && doc->entries ? 1 : tsg_jin_nomem(r);
+    }
+    for (i = 0, s = ok ? tsg_jin_first(eq) : NULL; s && ok; i++, s = tsg_jin_next(s)) {
+        tsg_jin_place p = tsg_jin_at_index(&pe, i);
+        doc->nsteps = i + 1;
+        ok = read_equilibrium(r, &p, s, doc, i, w0, lf);
+    }
+    free(w0);
+    return ok;
+}
+
+/* The result's "units" {"length", "force"}, if given, into the document. */
+static int read_units(tsg_jin_reader *r, const tsg_jin_value *root, tsg_render_doc *doc)
+{
+    tsg_jin_place top = tsg_jin_top(), pu = tsg_jin_at_key(&top, "units");
+    const tsg_jin_value *u = tsg_jin_get(r, root, &top, "units");
+    if (r->status != TSG_OK)
+        return 0;
+    if (!u || tsg_jin_is_null(u))
+        return 1;
+    if (!tsg_jin_is_object(u))
+        return tsg_jin_expected(r, &pu, "an object {\"length\", \"force\"} or null", u);
+    return read_member_string(r, &pu, u, "length", 0, &doc->unit_length)
+           && read_member_string(r, &pu, u, "force", 0, &doc->unit_force);
 }
 
 /* One marker per change of the stability class between consecutive states. */
@@ -317,6 +776,25 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
     doc = calloc(1, sizeof *doc);
     if (!doc)
         return tsg_jin_nomem(r);
+    if (!read_units(r, root, doc))
+        goto fail;
+    if (!steps && tsg_jin_is_array(tsg_jin_member(root, "equilibria"))) {
+        if (!read_member_string(r, &top, root, "source", 1, &doc->source)
+            || !read_member_string(r, &top, root, "method", 1, &doc->method)
+            || !read_catalogue_document(r, root, doc))
+            goto fail;
+        *(tsg_render_doc **)out = doc;
+        return 1;
+    }
+    if (!steps && tsg_jin_is_array(tsg_jin_member(root, "points"))) {
+        if (!read_member_string(r, &top, root, "source", 1, &doc->source)
+            || !read_member_string(r, &top, root, "status", 1, &doc->status)
+            || !read_member_string(r, &top, root, "message", 1, &doc->message)
+            || !read_path_document(r, root, doc) || !stability_markers(r, doc))
+            goto fail;
+        *(tsg_render_doc **)out = doc;
+        return 1;
+    }
     if (!read_member_string(r, &top, root, "source", 1, &doc->source)
         || !read_member_string(r, &top, root, "description", 1, &doc->description)
         || !read_member_string(r, &top, root, "status", 1, &doc->status)
@@ -404,6 +882,34 @@ double tsg_doc_max_tension(const tsg_render_doc *doc)
             if (doc->steps[s].tension[i] > m)
                 m = doc->steps[s].tension[i];
     return m > 0 ? m : 1;
+}
+
+double tsg_doc_max_force(const tsg_render_doc *doc)
+{
+    double m = 0;
+    size_t s, j;
+    for (s = 0; s < doc->nsteps; s++)
+        for (j = 0; j < doc->n; j++) {
+            const rstep *st = &doc->steps[s];
+            if (st->F)
+                m = fmax(m, hypot(hypot(st->F[3 * j], st->F[3 * j + 1]), st->F[3 * j + 2]));
+            if (st->R && isfinite(st->R[3 * j]))
+                m = fmax(m, hypot(hypot(st->R[3 * j], st->R[3 * j + 1]), st->R[3 * j + 2]));
+        }
+    return m;
+}
+
+void tsg_doc_axis_label(const tsg_render_doc *doc, char *buf, size_t len, const char *label,
+                        int dim)
+{
+    if (!doc->unit_length || !doc->unit_force || dim < 1 || dim > 3)
+        snprintf(buf, len, "%s", label);
+    else if (dim == 1)
+        snprintf(buf, len, "%s [%s]", label, doc->unit_length);
+    else if (dim == 2)
+        snprintf(buf, len, "%s [%s]", label, doc->unit_force);
+    else
+        snprintf(buf, len, "%s [%s %s]", label, doc->unit_force, doc->unit_length);
 }
 
 void tsg_doc_floor(const tsg_render_doc *doc, tsg_doc_floor_rect *f)

@@ -102,11 +102,17 @@ static void draw_axes(FILE *out, const axes *ax, const char *xlabel, const char 
     fputs("</text>\n</g>\n", out);
 }
 
+#define MARK_LINE 14 /* px between stacked marker labels */
+#define MARK_FONT 11
+
 /* The markers: a shaded band over [from, to] (a line if from == to) with
-   its label at the top of the plot area. */
+   its label at the top of the plot area.  A label that would overprint an
+   earlier one goes one line lower, until it is clear of every one. */
 static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
 {
     size_t m;
+    tsg_svg_rect *placed = malloc((doc->nmarkers ? doc->nmarkers : 1) * sizeof *placed);
+    size_t nplaced = 0;
     for (m = 0; m < doc->nmarkers; m++) {
         const rmarker *mk = &doc->markers[m];
         double X0 = plot_X(ax, mk->from), X1 = plot_X(ax, mk->to), Xm = 0.5 * (X0 + X1);
@@ -136,14 +142,68 @@ static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
                near the left edge, else centred on it */
             const int right = Xm > PLOT_LEFT + 0.75 * PLOT_AREA_W;
             const int left = !right && Xm < PLOT_LEFT + 0.25 * PLOT_AREA_W;
-            char attrs[96];
-            snprintf(attrs, sizeof attrs, "font-size=\"11\" fill=\"%s\" text-anchor=\"%s\"", edge,
-                     right ? "end" : left ? "start" : "middle");
-            tsg_svg_text(out, right ? X0 - 4 : left ? X1 + 4 : Xm, PLOT_TOP + 15, attrs,
-                         mk->label);
+            char attrs[128];
+            const char anchor = right ? 'e' : left ? 's' : 'm';
+            double X = right ? X0 - 4 : left ? X1 + 4 : Xm, Y = PLOT_TOP + 15;
+            tsg_svg_rect box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
+            while (placed && !tsg_svg_rect_clear(placed, nplaced, &box)) {
+                Y += MARK_LINE;
+                box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
+            }
+            if (placed)
+                placed[nplaced++] = box;
+            snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
+                     "text-anchor=\"%s\"", edge, right ? "end" : left ? "start" : "middle");
+            tsg_svg_text(out, X, Y, attrs, mk->label);
         }
         fputs("</g>\n", out);
     }
+    free(placed);
+}
+
+/* Whether segment (x1, y1)-(x2, y2) meets box b (Liang-Barsky clipping). */
+static int segment_meets(const tsg_svg_rect *b, double x1, double y1, double x2, double y2)
+{
+    double t0 = 0, t1 = 1, dx = x2 - x1, dy = y2 - y1;
+    double p[4] = { -dx, dx, -dy, dy }, q[4] = { x1 - b->x0, b->x1 - x1, y1 - b->y0, b->y1 - y1 };
+    int k;
+    for (k = 0; k < 4; k++) {
+        if (p[k] == 0) {
+            if (q[k] < 0)
+                return 0;
+        } else {
+            double t = q[k] / p[k];
+            if (p[k] < 0)
+                t0 = fmax(t0, t);
+            else
+                t1 = fmin(t1, t);
+            if (t0 > t1)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* Whether box b meets any curve of the plot (the polylines of draw_series
+   through the points of each series), or a dot of them. */
+static int box_meets_curves(const tsg_render_doc *doc, const axes *ax, const series *s, size_t ns,
+                            const tsg_svg_rect *b)
+{
+    size_t i, k;
+    for (i = 0; i < ns; i++)
+        for (k = 0; k < doc->nsteps; k++) {
+            double X = plot_X(ax, doc->steps[k].load_factor), Y = plot_Y(ax, s[i].y[k]);
+            tsg_svg_rect dot = { X - 3, X + 3, Y - 3, Y + 3 };
+            if (!isfinite(s[i].y[k]))
+                continue;
+            if (!tsg_svg_rect_clear(&dot, 1, b))
+                return 1;
+            if (k + 1 < doc->nsteps && isfinite(s[i].y[k + 1])
+                && segment_meets(b, X, Y, plot_X(ax, doc->steps[k + 1].load_factor),
+                                 plot_Y(ax, s[i].y[k + 1])))
+                return 1;
+        }
+    return 0;
 }
 
 /* Groups the series that coincide (within COINCIDE_REL of the axis span). */
@@ -343,9 +403,10 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
 {
     axes ax;
     double ylo = HUGE_VAL, yhi = -HUGE_VAL, xlo = HUGE_VAL, xhi = -HUGE_VAL, height, bottom;
-    size_t i, k, legend_len = 0;
+    size_t i, k, legend_len = 0, nplaced = 0;
     char *legend = NULL;
     FILE *legend_mem;
+    tsg_svg_rect *placed;
     for (k = 0; k < doc->nsteps; k++) {
         xlo = fmin(xlo, doc->steps[k].load_factor);
         xhi = fmax(xhi, doc->steps[k].load_factor);
@@ -403,17 +464,52 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     fputs(">\n", out);
     draw_markers(out, doc, &ax);
     draw_axes(out, &ax, "load factor", p->ylabel);
+    placed = malloc((p->nrefs + 1) * sizeof *placed);
     for (i = 0; i < p->nrefs; i++) {
-        double Y = plot_Y(&ax, p->refs[i].value);
+        /* the label above or below its line, at the right end, the left end
+           or the middle: the first place clear of every curve and of the
+           labels placed before (else the first place) */
+        static const double where[6][2] = { { 1, -4 }, { 1, 13 }, { 0, -4 },
+                                            { 0, 13 }, { 0.5, -4 }, { 0.5, 13 } };
+        double Y = plot_Y(&ax, p->refs[i].value), LX = 0, LY = 0;
+        char anchor = 'e';
+        int w;
+        for (w = 0; w < 6; w++) {
+            double x = where[w][0];
+            tsg_svg_rect box;
+            anchor = x == 1 ? 'e' : x == 0 ? 's' : 'm';
+            LX = x == 1 ? PLOT_LEFT + PLOT_AREA_W - 4 : x == 0 ? PLOT_LEFT + 4
+                                                                  : PLOT_LEFT + 0.5 * PLOT_AREA_W;
+            LY = Y + where[w][1];
+            box = tsg_svg_text_box(p->refs[i].label, 10, LX, LY, anchor);
+            if (box.y0 >= PLOT_TOP && box.y1 <= PLOT_TOP + PLOT_AREA_H
+                && !box_meets_curves(doc, &ax, p->s, p->ns, &box)
+                && (!placed || tsg_svg_rect_clear(placed, nplaced, &box))) {
+                if (placed)
+                    placed[nplaced++] = box;
+                break;
+            }
+        }
+        if (w == 6) {
+            anchor = 'e', LX = PLOT_LEFT + PLOT_AREA_W - 4, LY = Y - 4;
+            if (placed)
+                placed[nplaced++] = tsg_svg_text_box(p->refs[i].label, 10, LX, LY, anchor);
+        }
         fputs("<g class=\"free-length\"", out);
         tsg_svg_attr_g17(out, "data-value", p->refs[i].value);
         fputs(">\n", out);
         tsg_svg_line(out, PLOT_LEFT, Y, PLOT_LEFT + PLOT_AREA_W, Y,
                      "stroke=\"#6b7680\" stroke-width=\"1.2\" stroke-dasharray=\"2 3\"");
-        tsg_svg_text(out, PLOT_LEFT + PLOT_AREA_W - 4, Y - 4,
-                     "font-size=\"10\" fill=\"#4a5560\" text-anchor=\"end\"", p->refs[i].label);
+        tsg_svg_text(out, LX, LY, anchor == 'e'   ? "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"end\""
+                                  : anchor == 's' ? "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"start\""
+                                                  : "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"middle\"",
+                     p->refs[i].label);
         fputs("</g>\n", out);
     }
+    free(placed);
     draw_series(out, doc, &ax, p->s, p->ns, p->class_points);
     if (p->ns == 0 && p->empty)
         tsg_svg_text(out, PLOT_LEFT + 0.5 * PLOT_AREA_W, PLOT_TOP + 0.5 * PLOT_AREA_H,
@@ -432,6 +528,7 @@ const char *tsg_render_plot_name(tsg_render_plot which)
     case TSG_PLOT_TIES: return "ties";
     case TSG_PLOT_Z: return "z";
     case TSG_PLOT_EIGEN: return "eigen";
+    case TSG_PLOT_TENSIONS: return "tensions";
     }
     return "unknown";
 }
@@ -444,7 +541,8 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     double *y = NULL;
     size_t ns = 0, nrefs = 0, i, j, k, N;
     tsg_status st;
-    if (!out || !doc || (unsigned)which >= TSG_RENDER_NPLOTS)
+    char ylabel[96];
+    if (!out || !doc || (unsigned)which >= TSG_RENDER_NPLOTS || doc->nsteps == 0)
         return TSG_EINVAL;
     N = doc->nsteps;
     memset(&p, 0, sizeof p);
@@ -453,6 +551,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     case TSG_PLOT_TIES: ns = doc->nties; break;
     case TSG_PLOT_Z: ns = doc->n; break;
     case TSG_PLOT_EIGEN: ns = 1; break;
+    case TSG_PLOT_TENSIONS: ns = doc->nties; break;
     }
     s = calloc(ns ? ns : 1, sizeof *s);
     y = malloc((ns ? ns : 1) * N * sizeof *y);
@@ -466,7 +565,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     switch (which) {
     case TSG_PLOT_HEIGHTS:
         p.title = "Height of the structure against the load factor";
-        p.ylabel = "height of the tops (z)";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "height of the tops (z)", 1);
         snprintf(s[0].label, sizeof s[0].label, "highest top");
         snprintf(s[1].label, sizeof s[1].label, "mean of the tops");
         snprintf(s[2].label, sizeof s[2].label, "lowest top");
@@ -481,7 +580,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_TIES:
         p.title = "Tie lengths against the load factor";
-        p.ylabel = "tie length";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "tie length", 1);
         p.empty = "the structure has no ties";
         for (i = 0; i < ns; i++) {
             snprintf(s[i].label, sizeof s[i].label, "%.40s", doc->ties[i].name);
@@ -502,7 +601,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_Z:
         p.title = "Height z of each strut's top against the load factor";
-        p.ylabel = "z of the top";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "z of the top", 1);
         for (i = 0; i < ns; i++) {
             snprintf(s[i].label, sizeof s[i].label, "A%zu (strut %zu)", i + 1, i + 1);
             for (k = 0; k < N; k++)
@@ -511,7 +610,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_EIGEN:
         p.title = "Smallest eigenvalue of the Hessian of Pi";
-        p.ylabel = "smallest eigenvalue";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "smallest eigenvalue", 3);
         p.class_points = 1;
         p.include_zero = 1;
         p.empty = "no eigenvalues were computed";
@@ -523,7 +622,19 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         if (k == N)
             ns = 0;
         break;
+    case TSG_PLOT_TENSIONS:
+        p.title = "Tie tensions against the load factor";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "tie tension", 2);
+        p.include_zero = 1; /* the zero line: a tie at or below it is slack */
+        p.empty = "the structure has no ties";
+        for (i = 0; i < ns; i++) {
+            snprintf(s[i].label, sizeof s[i].label, "%.40s", doc->ties[i].name);
+            for (k = 0; k < N; k++)
+                s[i].y[k] = doc->steps[k].tension[i];
+        }
+        break;
     }
+    p.ylabel = ylabel;
     p.s = s, p.ns = ns, p.refs = refs, p.nrefs = nrefs;
     st = write_plot(out, doc, which, &p);
 out:

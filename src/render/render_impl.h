@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "io/json_in.h"
 #include "tsg_render.h"
 
 /* ------------------------------------------------- the document (doc.c) */
@@ -33,7 +34,23 @@ typedef struct {
     long stab_index;
     size_t neig;
     double min_eig;                         /* NaN if no eigenvalue */
+    /* optional: NULL when the document does not give them */
+    double *F, *G;   /* 3n each: the sum of the loads on each strut and of
+                        their moment arms times them (docs/output.md) */
+    double *Meps, *Mbeta; /* n each: the generalized moments about the joint
+                             axes (NaN when not given) */
+    double *R;       /* 3n: the base reactions (NaN where not computed) */
+    double *axial;   /* n: the strut axial forces, compression positive */
 } rstep;
+
+/* What a catalogue says of an equilibrium (docs/explore.md): whether it is
+   a valid tensegrity and, if not, why. */
+typedef struct {
+    int valid, taut, above_ground, struts_touch, tie_through;
+    double min_tension, min_top_z, strut_distance, tie_distance;
+    char *min_tension_tie, *tie_strut_tie; /* NULL if not given */
+    long lowest_strut, strut_pair[2], tie_strut, starts;
+} rentry;
 
 typedef struct {
     double from, to;
@@ -43,6 +60,9 @@ typedef struct {
 
 struct tsg_render_doc {
     char *source, *description, *status, *message, *method; /* NULL if absent */
+    char *unit_length, *unit_force; /* the result's "units", NULL if none */
+    int path;                       /* 1: read from a path document (points) */
+    rentry *entries;                /* a catalogue (equilibria): one per step */
     size_t n, nties, nsteps;
     rtie *ties;
     rstep *steps;
@@ -55,6 +75,18 @@ struct tsg_render_doc {
 #define TSG_DOC_STAB_UNKNOWN 4
 extern const char *const tsg_doc_stab_names[TSG_DOC_NSTAB];
 
+/* The names, ends and free lengths of the ties of a path or a catalogue
+   document (names under names_key) into doc->ties and *w0 (nties). */
+int tsg_doc_read_ties(tsg_jin_reader *r, const tsg_jin_value *root, const char *names_key,
+                      tsg_render_doc *doc, double **w0);
+
+/* The largest |force| of any load or reaction of any state (0 if none). */
+double tsg_doc_max_force(const tsg_render_doc *doc);
+/* "LABEL [UNIT]" of a quantity measured in length (dim 1), force (2) or
+   force times length (3), or LABEL alone when the document has no units. */
+void tsg_doc_axis_label(const tsg_render_doc *doc, char *buf, size_t len, const char *label,
+                        int dim);
+
 /* The largest tension of any tie in any state (1 if none is positive). */
 double tsg_doc_max_tension(const tsg_render_doc *doc);
 
@@ -64,6 +96,23 @@ typedef struct {
     double x0, x1, y0, y1, grid;
 } tsg_doc_floor_rect;
 void tsg_doc_floor(const tsg_render_doc *doc, tsg_doc_floor_rect *f);
+
+/* The arrows of the loads, moments and reactions (state.c), shared by the
+   drawings and the viewer.  World length per unit of force (or moment) so
+   that the largest, big, is a fixed share of the floor; 0 if big is not
+   positive. */
+double tsg_arrow_scale(const tsg_doc_floor_rect *floor, double big);
+/* The load arrow of strut j (kind 0: the sum of its forces, its head at the
+   point of the strut where the sum of their moment arms puts it, L = G . F
+   / |F|^2 from the base) or its reaction arrow (kind 1, its head at the
+   base), ws world length per unit of force.  0 if there is no such force. */
+int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3],
+                    double head[3]);
+/* The moment vector of strut j's loads, M_eps along x plus M_beta along the
+   joint's second axis; 0 if there is none.  tsg_max_moment: the largest
+   |M| of the document. */
+int tsg_moment_vector(const rstep *st, size_t j, double M[3]);
+double tsg_max_moment(const tsg_render_doc *doc);
 
 /* ------------------------------------------------- SVG primitives (svg.c) */
 
@@ -94,6 +143,20 @@ void tsg_svg_text_fit(FILE *out, double x, double y, const char *attrs, const ch
                       size_t max_chars);
 void tsg_svg_line(FILE *out, double x1, double y1, double x2, double y2, const char *attrs);
 
+/* Label placement: a text's box, and whether a box is clear of others.
+   The width is an upper bound for the sans-serif faces of browsers: 0.6
+   times the font size per character (UTF-8 characters, not bytes). */
+typedef struct {
+    double x0, x1, y0, y1;
+} tsg_svg_rect;
+double tsg_svg_text_width(const char *s, double font_px);
+/* The box of a text of that font at (x, y) with SVG's text-anchor
+   (anchor 'e' end, 's' start, 'm' middle): from the baseline up a font
+   size, down a quarter of it. */
+tsg_svg_rect tsg_svg_text_box(const char *s, double font_px, double x, double y, char anchor);
+/* 1 if r overlaps none of placed[0..n). */
+int tsg_svg_rect_clear(const tsg_svg_rect *placed, size_t n, const tsg_svg_rect *r);
+
 /* The tension colour scale: tension / (largest tension of the document),
    clamped to [0, 1], interpolated linearly in sRGB between these stops
    (matplotlib's "plasma" at 0, 0.25, 0.5, 0.75 and 0.9: dark blue for a
@@ -110,6 +173,9 @@ void tsg_svg_tension_colour(double t, double tmax, char buf[8]);
 #define SLACK_DASH "6 4"
 #define STRUT_COLOUR "#2f3b45"
 #define OVERLAY_COLOUR "#9aa3ab"
+#define LOAD_COLOUR "#2ca02c"     /* load arrows */
+#define REACTION_COLOUR "#1f77b4" /* base reaction arrows */
+#define MOMENT_COLOUR "#9467bd"   /* moment arrows (double head) */
 /* Colours of the stability classes, in tsg_doc_stab_names order. */
 extern const char *const tsg_svg_stab_colours[TSG_DOC_NSTAB];
 

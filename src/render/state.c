@@ -86,12 +86,124 @@ static void to_screen(const frame *fr, const double p[3], double *X, double *Y, 
         *depth = q[2];
 }
 
-/* Fits every base and top of every state and the floor into the drawing
-   area. */
+/* ------------------------------------------------- the arrows' geometry */
+
+#define ARROW_SHARE 0.22 /* the largest force drawn as this share of the floor */
+
+/* World length per unit of force (moment: per unit of moment) of the
+   arrows: the largest of the document is ARROW_SHARE of the floor long;
+   0 if there is none. */
+double tsg_arrow_scale(const tsg_doc_floor_rect *floor, double big)
+{
+    return big > 0 ? ARROW_SHARE * fmax(floor->x1 - floor->x0, floor->y1 - floor->y0) / big : 0;
+}
+
+/* The load arrow of strut j (kind 0) or its reaction arrow (kind 1): the
+   tail and the head (the point the force acts on: for the loads, the point
+   of the strut where the sum of their moment arms puts their sum, L = G . F
+   / |F|^2 from the base along E-A, the point of a single force; for the
+   reaction, the base).  Returns 0 if there is no such force. */
+int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3],
+                    double head[3])
+{
+    const double *E = st->E + 3 * j, *A = st->A + 3 * j;
+    const double *F = kind ? (st->R ? st->R + 3 * j : NULL) : (st->F ? st->F + 3 * j : NULL);
+    double f2, d[3], len, L;
+    int k;
+    if (!F || !isfinite(F[0]) || !isfinite(F[1]) || !isfinite(F[2]))
+        return 0;
+    f2 = F[0] * F[0] + F[1] * F[1] + F[2] * F[2];
+    if (!(f2 > 0) || !(ws > 0))
+        return 0;
+    for (k = 0; k < 3; k++)
+        d[k] = A[k] - E[k];
+    len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    L = 0;
+    if (!kind) {
+        const double *G = st->G ? st->G + 3 * j : NULL;
+        L = G && isfinite(G[0]) ? (G[0] * F[0] + G[1] * F[1] + G[2] * F[2]) / f2 : len;
+    }
+    for (k = 0; k < 3; k++) {
+        head[k] = E[k] + (len > 0 ? L * d[k] / len : 0);
+        tail[k] = head[k] - ws * F[k];
+    }
+    return 1;
+}
+
+/* The generalized moments of strut j's loads as one moment vector at its
+   base, M = M_eps x + M_beta b, along the joint's axes: the base x axis and
+   the rotated axis b = (0, cos eps, sin eps), which is perpendicular to x
+   and to the strut, b = (0, u_z, -u_y) / |(0, u_z, -u_y)| for the strut's
+   direction u (MODEL.md, "Loads").  Returns 0 if there is none. */
+int tsg_moment_vector(const rstep *st, size_t j, double M[3])
+{
+    const double *E = st->E + 3 * j, *A = st->A + 3 * j;
+    double me = st->Meps ? st->Meps[j] : NAN, mb = st->Mbeta ? st->Mbeta[j] : NAN;
+    double uy = A[1] - E[1], uz = A[2] - E[2], nb = hypot(uy, uz);
+    if (!isfinite(me))
+        me = 0;
+    if (!isfinite(mb))
+        mb = 0;
+    if (me == 0 && mb == 0)
+        return 0;
+    M[0] = me;
+    M[1] = nb > 0 ? mb * uz / nb : 0;
+    M[2] = nb > 0 ? -mb * uy / nb : 0;
+    return 1;
+}
+
+double tsg_max_moment(const tsg_render_doc *doc)
+{
+    double m = 0, M[3];
+    size_t s, j;
+    for (s = 0; s < doc->nsteps; s++)
+        for (j = 0; j < doc->n; j++)
+            if (tsg_moment_vector(&doc->steps[s], j, M))
+                m = fmax(m, sqrt(M[0] * M[0] + M[1] * M[1] + M[2] * M[2]));
+    return m;
+}
+
+/* Every point a picture of state st may draw: its bases, tops and the ends
+   of its arrows, passed to fn. */
+static void arrow_points(const tsg_render_doc *doc, const rstep *st, const tsg_doc_floor_rect *floor,
+                         void (*fn)(void *, const double *), void *arg)
+{
+    double wf = tsg_arrow_scale(floor, tsg_doc_max_force(doc)), wm = tsg_arrow_scale(floor, tsg_max_moment(doc));
+    double t[3], h[3], M[3];
+    size_t j;
+    int kind, k;
+    for (j = 0; j < doc->n; j++) {
+        for (kind = 0; kind < 2; kind++)
+            if (tsg_force_arrow(st, j, kind, wf, t, h))
+                fn(arg, t);
+        if (tsg_moment_vector(st, j, M)) {
+            for (k = 0; k < 3; k++)
+                h[k] = st->E[3 * j + k] + wm * M[k];
+            fn(arg, h);
+        }
+    }
+}
+
+typedef struct {
+    const tsg_render_view *view;
+    double hmin, hmax, vmin, vmax;
+} extent;
+
+static void extend(void *arg, const double *x)
+{
+    extent *e = arg;
+    double q[3];
+    tsg_render_project(e->view, x, q);
+    e->hmin = fmin(e->hmin, q[0]), e->hmax = fmax(e->hmax, q[0]);
+    e->vmin = fmin(e->vmin, q[1]), e->vmax = fmax(e->vmax, q[1]);
+}
+
+/* Fits every base and top of every state, the ends of their arrows and the
+   floor into the drawing area. */
 static void fit_frame(const tsg_render_doc *doc, const tsg_render_view *view, frame *fr)
 {
-    double hmin = HUGE_VAL, hmax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, q[3], p[3];
-    double aw, ah, hs, vs;
+    extent e = { view, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL };
+    double p[3], aw, ah, hs, vs;
     size_t s, j;
     int k;
     fr->view = *view;
@@ -100,29 +212,26 @@ static void fit_frame(const tsg_render_doc *doc, const tsg_render_view *view, fr
     fr->right = view->width - STATE_LEGEND;
     fr->top = STATE_TITLE + STATE_MARGIN / 2;
     fr->bottom = view->height - STATE_MARGIN - (view->plan ? PLAN_AXIS - 10 : 0);
-    for (s = 0; s < doc->nsteps; s++)
-        for (j = 0; j < 2 * doc->n; j++) {
-            const double *x = j < doc->n ? &doc->steps[s].E[3 * j]
-                                         : &doc->steps[s].A[3 * (j - doc->n)];
-            tsg_render_project(view, x, q);
-            hmin = fmin(hmin, q[0]), hmax = fmax(hmax, q[0]);
-            vmin = fmin(vmin, q[1]), vmax = fmax(vmax, q[1]);
+    for (s = 0; s < doc->nsteps; s++) {
+        for (j = 0; j < doc->n; j++) {
+            extend(&e, &doc->steps[s].E[3 * j]);
+            extend(&e, &doc->steps[s].A[3 * j]);
         }
+        arrow_points(doc, &doc->steps[s], &fr->floor, extend, &e);
+    }
     for (k = 0; k < 4; k++) {
         p[0] = k & 1 ? fr->floor.x1 : fr->floor.x0;
         p[1] = k & 2 ? fr->floor.y1 : fr->floor.y0;
         p[2] = 0;
-        tsg_render_project(view, p, q);
-        hmin = fmin(hmin, q[0]), hmax = fmax(hmax, q[0]);
-        vmin = fmin(vmin, q[1]), vmax = fmax(vmax, q[1]);
+        extend(&e, p);
     }
     aw = fr->right - fr->left;
     ah = fr->bottom - fr->top;
-    hs = hmax - hmin > 0 ? hmax - hmin : 1;
-    vs = vmax - vmin > 0 ? vmax - vmin : 1;
+    hs = e.hmax - e.hmin > 0 ? e.hmax - e.hmin : 1;
+    vs = e.vmax - e.vmin > 0 ? e.vmax - e.vmin : 1;
     fr->scale = fmin(aw / hs, ah / vs);
-    fr->ox = fr->left + 0.5 * aw - fr->scale * 0.5 * (hmin + hmax);
-    fr->oy = fr->top + 0.5 * ah + fr->scale * 0.5 * (vmin + vmax);
+    fr->ox = fr->left + 0.5 * aw - fr->scale * 0.5 * (e.hmin + e.hmax);
+    fr->oy = fr->top + 0.5 * ah + fr->scale * 0.5 * (e.vmin + e.vmax);
 }
 
 /* ---------------------------------------------------------- state drawing */
@@ -349,6 +458,205 @@ static void draw_bases(FILE *out, const frame *fr, const rstep *st, size_t n)
     fputs("</g>\n", out);
 }
 
+/* ------------------------------------------------------ loads, reactions */
+
+#define ARROW_HEAD 9 /* px */
+
+/* An arrow from world point tail to world point head, drawn as a line and
+   a head in screen space; a force seen end-on (shorter than a head) as a
+   circle with a dot. */
+static void draw_arrow(FILE *out, const frame *fr, const double tail[3], const double head[3],
+                       const char *colour)
+{
+    double X1, Y1, X2, Y2, dx, dy, len;
+    char attrs[96];
+    to_screen(fr, tail, &X1, &Y1, NULL);
+    to_screen(fr, head, &X2, &Y2, NULL);
+    dx = X2 - X1, dy = Y2 - Y1, len = hypot(dx, dy);
+    if (len < ARROW_HEAD) {
+        fputs("<circle", out);
+        tsg_svg_attr_px(out, "cx", X2);
+        tsg_svg_attr_px(out, "cy", Y2);
+        fprintf(out, " r=\"6\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\"/>\n", colour);
+        fputs("<circle", out);
+        tsg_svg_attr_px(out, "cx", X2);
+        tsg_svg_attr_px(out, "cy", Y2);
+        fprintf(out, " r=\"1.8\" fill=\"%s\"/>\n", colour);
+        return;
+    }
+    dx /= len, dy /= len;
+    snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"2.2\"", colour);
+    tsg_svg_line(out, X1, Y1, X2 - dx * ARROW_HEAD, Y2 - dy * ARROW_HEAD, attrs);
+    fputs("<path d=\"M", out);
+    tsg_svg_px(out, X2), fputc(' ', out), tsg_svg_px(out, Y2);
+    fputs(" L", out);
+    tsg_svg_px(out, X2 - dx * ARROW_HEAD - dy * 4.5), fputc(' ', out);
+    tsg_svg_px(out, Y2 - dy * ARROW_HEAD + dx * 4.5);
+    fputs(" L", out);
+    tsg_svg_px(out, X2 - dx * ARROW_HEAD + dy * 4.5), fputc(' ', out);
+    tsg_svg_px(out, Y2 - dy * ARROW_HEAD - dx * 4.5);
+    fprintf(out, " Z\" fill=\"%s\"/>\n", colour);
+}
+
+/* "(x, y, z) UNIT" of a force for a tooltip. */
+static void force_text(FILE *out, const double *F, const char *unit)
+{
+    fputc('(', out);
+    tsg_svg_num(out, F[0], 6), fputs(", ", out), tsg_svg_num(out, F[1], 6), fputs(", ", out);
+    tsg_svg_num(out, F[2], 6);
+    fputc(')', out);
+    if (unit) {
+        fputc(' ', out);
+        tsg_svg_xml(out, unit);
+    }
+}
+
+/* The loads on each strut (force_arrow) and the base reactions, as arrows
+   pointing at the point they act on, on one scale for the document. */
+static void draw_forces(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st)
+{
+    double ws = tsg_arrow_scale(&fr->floor, tsg_doc_max_force(doc)), T[3], P[3];
+    size_t j;
+    int kind;
+    for (kind = 0; kind < 2; kind++)
+        for (j = 0; j < doc->n; j++) {
+            const double *F;
+            if (!tsg_force_arrow(st, j, kind, ws, T, P))
+                continue;
+            F = kind ? st->R + 3 * j : st->F + 3 * j;
+            fprintf(out, "<g class=\"%s\" data-strut=\"%zu\"",
+                    kind ? "reaction-arrow" : "load-arrow", j + 1);
+            tsg_svg_attr_g17(out, "data-fx", F[0]);
+            tsg_svg_attr_g17(out, "data-fy", F[1]);
+            tsg_svg_attr_g17(out, "data-fz", F[2]);
+            if (kind && st->axial)
+                tsg_svg_attr_g17(out, "data-axial", st->axial[j]);
+            if (kind)
+                fprintf(out, "><title>reaction at E%zu: ", j + 1);
+            else
+                fprintf(out, "><title>load on strut %zu: ", j + 1);
+            force_text(out, F, doc->unit_force);
+            if (kind && st->axial && isfinite(st->axial[j])) {
+                fputs("; axial force ", out);
+                tsg_svg_num(out, st->axial[j], 6);
+                if (doc->unit_force) {
+                    fputc(' ', out);
+                    tsg_svg_xml(out, doc->unit_force);
+                }
+                fputs(" (compression positive)", out);
+            }
+            fputs("</title>\n", out);
+            draw_arrow(out, fr, T, P, kind ? REACTION_COLOUR : LOAD_COLOUR);
+            fputs("</g>\n", out);
+        }
+}
+
+/* The moments of the loads as double-headed arrows (the right-hand rule's
+   vector) from each base, the largest of the document ARROW_SHARE of the
+   floor long. */
+static void draw_moments(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st)
+{
+    double ws = tsg_arrow_scale(&fr->floor, tsg_max_moment(doc)), M[3], H[3], H2[3];
+    size_t j;
+    int k;
+    if (!(ws > 0))
+        return;
+    for (j = 0; j < doc->n; j++) {
+        const double *E = st->E + 3 * j;
+        if (!tsg_moment_vector(st, j, M))
+            continue;
+        for (k = 0; k < 3; k++) {
+            H[k] = E[k] + ws * M[k];
+            H2[k] = E[k] + (ws * M[k]) * 0.82;
+        }
+        fprintf(out, "<g class=\"moment-arrow\" data-strut=\"%zu\"", j + 1);
+        tsg_svg_attr_g17(out, "data-moment-eps", st->Meps ? st->Meps[j] : NAN);
+        tsg_svg_attr_g17(out, "data-moment-beta", st->Mbeta ? st->Mbeta[j] : NAN);
+        fprintf(out, "><title>moment of the loads on strut %zu: M_eps ", j + 1);
+        tsg_svg_num(out, st->Meps ? st->Meps[j] : 0, 6);
+        fputs(", M_beta ", out);
+        tsg_svg_num(out, st->Mbeta ? st->Mbeta[j] : 0, 6);
+        if (doc->unit_force && doc->unit_length) {
+            fputc(' ', out);
+            tsg_svg_xml(out, doc->unit_force);
+            fputc(' ', out);
+            tsg_svg_xml(out, doc->unit_length);
+        }
+        fputs("</title>\n", out);
+        draw_arrow(out, fr, E, H, MOMENT_COLOUR);
+        draw_arrow(out, fr, E, H2, MOMENT_COLOUR);
+        fputs("</g>\n", out);
+    }
+}
+
+#define FORCE_FONT 10
+
+/* The member forces on request: each tie's tension and each strut's axial
+   force (when the document gives it) beside the member, at the first of
+   the points along it (its middle, then further out) where the label is
+   clear of every label placed before and inside the drawing area. */
+static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *doc,
+                              const rstep *st)
+{
+    static const double along[] = { 0.5, 0.38, 0.62, 0.28, 0.72, 0.2, 0.8, 0.12, 0.88 };
+    const size_t nalong = sizeof along / sizeof along[0];
+    const char *u = doc->unit_force ? doc->unit_force : "";
+    tsg_svg_rect *placed = malloc((doc->n + doc->nties + 1) * sizeof *placed);
+    size_t i, k, nplaced = 0;
+    char buf[64], num[32];
+    if (!placed)
+        return; /* the labels are an extra: a drawing without them */
+    fputs("<g class=\"force-labels\" font-size=\"10\" fill=\"#1d252c\" stroke=\"#ffffff\" "
+          "stroke-width=\"3\" paint-order=\"stroke\" text-anchor=\"middle\">\n", out);
+    for (i = 0; i < doc->nties + doc->n; i++) {
+        const double *p, *q;
+        double X1, Y1, X2, Y2, X = 0, Y = 0, lift;
+        tsg_svg_rect box;
+        int strut = i >= doc->nties;
+        size_t j = strut ? i - doc->nties : i;
+        if (strut) {
+            if (!st->axial || !isfinite(st->axial[j]))
+                continue;
+            p = st->E + 3 * j, q = st->A + 3 * j;
+            snprintf(num, sizeof num, "%.4g", st->axial[j]);
+        } else {
+            end_point(st, doc->ties[j].strut[0], doc->ties[j].top[0], &p);
+            end_point(st, doc->ties[j].strut[1], doc->ties[j].top[1], &q);
+            snprintf(num, sizeof num, "%.4g", st->tension[j]);
+        }
+        snprintf(buf, sizeof buf, "%s%s%.16s%s", num, u[0] ? " " : "", u, strut ? " axial" : "");
+        to_screen(fr, p, &X1, &Y1, NULL);
+        to_screen(fr, q, &X2, &Y2, NULL);
+        for (lift = 0;; lift += FORCE_FONT + 2) {
+            for (k = 0; k < nalong; k++) {
+                X = X1 + along[k] * (X2 - X1);
+                Y = Y1 + along[k] * (Y2 - Y1) - 3 - lift;
+                box = tsg_svg_text_box(buf, FORCE_FONT, X, Y, 'm');
+                if (tsg_svg_rect_clear(placed, nplaced, &box) && box.x0 >= 0
+                    && box.x1 <= fr->view.width - STATE_LEGEND && box.y0 >= STATE_TITLE)
+                    break;
+            }
+            if (k < nalong || lift > fr->view.height)
+                break;
+        }
+        placed[nplaced++] = box;
+        fprintf(out, "<text class=\"force-label\" data-%s=\"", strut ? "strut" : "tie");
+        if (strut)
+            fprintf(out, "%zu\"", j + 1);
+        else {
+            tsg_svg_xml(out, doc->ties[j].name);
+            fputc('"', out);
+        }
+        tsg_svg_attr_px(out, "x", X);
+        tsg_svg_attr_px(out, "y", Y);
+        fputc('>', out);
+        tsg_svg_xml(out, buf);
+        fputs("</text>\n", out);
+    }
+    fputs("</g>\n", out);
+    free(placed);
+}
+
 static void draw_labels(FILE *out, const frame *fr, const rstep *st, size_t n)
 {
     size_t j;
@@ -443,7 +751,47 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         tsg_svg_text(out, x + 38, y + 13, "fill=\"#4a5560\"", buf);
         y += 36;
     }
-    snprintf(buf, sizeof buf, "floor grid: %.6g", fr->floor.grid);
+    {
+        /* the arrows, each kind once if the document has it, with the
+           force (moment) that the longest arrow stands for */
+        const char *fu = doc->unit_force ? doc->unit_force : "";
+        double fbig = tsg_doc_max_force(doc), mbig = tsg_max_moment(doc);
+        double wf = tsg_arrow_scale(&fr->floor, fbig), t3[3], h3[3];
+        int loads = 0, reactions = 0;
+        size_t j;
+        for (k = 0; k < doc->nsteps; k++)
+            for (j = 0; j < doc->n; j++) {
+                loads |= tsg_force_arrow(&doc->steps[k], j, 0, wf, t3, h3);
+                reactions |= tsg_force_arrow(&doc->steps[k], j, 1, wf, t3, h3);
+            }
+        if (fbig > 0 && loads) {
+            tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" LOAD_COLOUR "\" stroke-width=\"2.2\"");
+            tsg_svg_text(out, x + 38, y, "", "load");
+            y += 22;
+        }
+        if (fbig > 0 && reactions) {
+            tsg_svg_line(out, x, y - 4, x + 28, y - 4,
+                         "stroke=\"" REACTION_COLOUR "\" stroke-width=\"2.2\"");
+            tsg_svg_text(out, x + 38, y, "", "base reaction");
+            y += 22;
+        }
+        if (fbig > 0 && (loads || reactions)) {
+            snprintf(buf, sizeof buf, "longest arrow %.4g%s%.16s", fbig, fu[0] ? " " : "", fu);
+            tsg_svg_text(out, x, y, "fill=\"#4a5560\"", buf);
+            y += 18;
+        }
+        if (mbig > 0) {
+            tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" MOMENT_COLOUR "\" stroke-width=\"2.2\"");
+            tsg_svg_text(out, x + 38, y, "", "load moment");
+            y += 16;
+            snprintf(buf, sizeof buf, "longest %.4g%s%.16s%s%.16s", mbig, fu[0] ? " " : "", fu,
+                     doc->unit_length ? " " : "", doc->unit_length ? doc->unit_length : "");
+            tsg_svg_text(out, x + 38, y, "fill=\"#4a5560\"", buf);
+            y += 22;
+        }
+    }
+    snprintf(buf, sizeof buf, "floor grid: %.6g%s%.16s", fr->floor.grid,
+             doc->unit_length ? " " : "", doc->unit_length ? doc->unit_length : "");
     tsg_svg_text(out, x, y + 4, "fill=\"#4a5560\"", buf);
     fputs("</g>\n", out);
 }
@@ -588,6 +936,10 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
     draw_bases(out, &fr, st, doc->n);
     draw_structure(out, doc, st, &fr, tmax, items);
     free(items);
+    draw_forces(out, &fr, doc, st);
+    draw_moments(out, &fr, doc, st);
+    if (view->forces)
+        draw_force_labels(out, &fr, doc, st);
     if (view->labels)
         draw_labels(out, &fr, st, doc->n);
     if (!view->plan)

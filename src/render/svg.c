@@ -239,3 +239,34 @@ void tsg_svg_tick_label(char *buf, size_t len, double x, int decimals)
     snprintf(buf, len, "%.*f", decimals, x + 0.0);
 }
 
+
+/* ---------------------------------------------------------- label boxes */
+
+double tsg_svg_text_width(const char *s, double font_px)
+{
+    size_t chars = 0;
+    for (; *s; s++)
+        chars += ((unsigned char)*s & 0xC0) != 0x80;
+    return 0.6 * font_px * (double)chars;
+}
+
+tsg_svg_rect tsg_svg_text_box(const char *s, double font_px, double x, double y, char anchor)
+{
+    tsg_svg_rect r;
+    double w = tsg_svg_text_width(s, font_px);
+    r.x0 = anchor == 'e' ? x - w : anchor == 's' ? x : x - 0.5 * w;
+    r.x1 = r.x0 + w;
+    r.y0 = y - font_px;
+    r.y1 = y + 0.25 * font_px;
+    return r;
+}
+
+int tsg_svg_rect_clear(const tsg_svg_rect *placed, size_t n, const tsg_svg_rect *r)
+{
+    size_t k;
+    for (k = 0; k < n; k++)
+        if (r->x0 < placed[k].x1 && placed[k].x0 < r->x1 && r->y0 < placed[k].y1
+            && placed[k].y0 < r->y1)
+            return 0;
+    return 1;
+}

@@ -99,6 +99,16 @@ static void data_document(FILE *out, const tsg_render_doc *doc)
     js_str(out, doc->message);
     fputs(",\n\"method\": ", out);
     js_str(out, doc->method);
+    fputs(",\n\"units\": ", out);
+    if (doc->unit_length && doc->unit_force) {
+        fputs("{\"length\": ", out);
+        js_str(out, doc->unit_length);
+        fputs(", \"force\": ", out);
+        js_str(out, doc->unit_force);
+        fputc('}', out);
+    } else {
+        fputs("null", out);
+    }
     fprintf(out, ",\n\"struts\": %zu,\n\"ties\": [", doc->n);
     for (i = 0; i < doc->nties; i++) {
         const rtie *t = &doc->ties[i];
@@ -133,6 +143,8 @@ static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
     }
     fputs("],\n\"slack_colour\": \"" SLACK_COLOUR "\", \"slack_dash\": \"" SLACK_DASH "\",\n",
           out);
+    fputs("\"arrow_colours\": {\"load\": \"" LOAD_COLOUR "\", \"reaction\": \"" REACTION_COLOUR
+          "\", \"moment\": \"" MOMENT_COLOUR "\"},\n", out);
     fputs("\"stab_colours\": {", out);
     for (k = 0; k < TSG_DOC_NSTAB; k++)
         fprintf(out, "%s\"%s\": \"%s\"", k ? ", " : "", tsg_doc_stab_names[k],
@@ -156,11 +168,54 @@ static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
     fputs("],\n", out);
 }
 
+/* The arrows of state st (docs/render.md): per load, reaction and moment
+   its kind, strut, tail, head and value, on the drawings' scales. */
+static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, double wf,
+                      double wm)
+{
+    static const char *const kinds[3] = { "load", "reaction", "moment" };
+    double t[3], h[3], M[3];
+    size_t j, count = 0;
+    int kind, k;
+    fputs(",\n \"arrows\": [", out);
+    for (kind = 0; kind < 3; kind++)
+        for (j = 0; j < doc->n; j++) {
+            const double *value;
+            if (kind < 2 && !tsg_force_arrow(st, j, kind, wf, t, h))
+                continue;
+            if (kind == 2) {
+                if (!(wm > 0) || !tsg_moment_vector(st, j, M))
+                    continue;
+                for (k = 0; k < 3; k++)
+                    t[k] = st->E[3 * j + k], h[k] = t[k] + wm * M[k];
+            }
+            value = kind == 0 ? st->F + 3 * j : kind == 1 ? st->R + 3 * j : M;
+            fprintf(out, "%s{\"kind\": \"%s\", \"strut\": %zu, \"tail\": ", count++ ? "," : "",
+                    kinds[kind], j);
+            js_nums(out, t, 3);
+            fputs(", \"head\": ", out);
+            js_nums(out, h, 3);
+            fputs(", \"value\": ", out);
+            js_nums(out, value, 3);
+            fputc('}', out);
+        }
+    fputs("], \"axial\": ", out);
+    if (st->axial)
+        js_nums(out, st->axial, doc->n);
+    else
+        fputs("null", out);
+}
+
 /* The markers and the states. */
 static void data_states(FILE *out, const tsg_render_doc *doc, double tmax)
 {
     char colour[8];
     size_t i, s, k;
+    tsg_doc_floor_rect floor;
+    double wf, wm;
+    tsg_doc_floor(doc, &floor);
+    wf = tsg_arrow_scale(&floor, tsg_doc_max_force(doc));
+    wm = tsg_arrow_scale(&floor, tsg_max_moment(doc));
     fputs("\"markers\": [", out);
     for (k = 0; k < doc->nmarkers; k++) {
         const rmarker *m = &doc->markers[k];
@@ -204,7 +259,9 @@ static void data_states(FILE *out, const tsg_render_doc *doc, double tmax)
             tsg_svg_tension_colour(st->tension[i], tmax, colour);
             fprintf(out, "%s\"%s\"", i ? "," : "", colour);
         }
-        fputs("]}", out);
+        fputc(']', out);
+        js_arrows(out, doc, st, wf, wm);
+        fputc('}', out);
     }
     fputs("]\n};\n", out);
 }
@@ -221,7 +278,7 @@ static void viewer_data(FILE *out, const tsg_render_doc *doc)
 tsg_status tsg_render_html(FILE *out, const tsg_render_doc *doc)
 {
     const char *at;
-    if (!out || !doc)
+    if (!out || !doc || doc->nsteps == 0)
         return TSG_EINVAL;
     at = strstr(viewer_page, DATA_LINE);
     if (!at)
