@@ -153,6 +153,16 @@ const char *tsg_render_plot_name(tsg_render_plot which);
 tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc,
                                tsg_render_plot which);
 
+/* The plot people publish of a load path: the load factor (y) against the
+   displacement (x) of one strut end since the first state: strut (0-based),
+   top 1 for its top A, 0 for its base E; component 0, 1, 2 for x, y, z, 3
+   for the length of the displacement.  Points coloured by stability class,
+   the markers as horizontal bands at their load factors, the x axis in the
+   document's length unit.  TSG_EINVAL for a strut or component out of
+   range or an empty document. */
+tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
+                                    int component);
+
 /* Writes the viewer: one self-contained HTML file (inline CSS and
    JavaScript, no external resource, works offline) with the structure in 3D
    (drag to rotate, wheel to zoom), a slider and a play button over the

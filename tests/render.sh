@@ -355,6 +355,53 @@ cli solve problems/example1.json --forces </dev/null
 expect_error 2 "tensegrity: solve: the drawing options need --render DIR
 Try 'tensegrity --help'." "solve --forces without --render"
 
+# ------------------------------------------ (c5) a node's displacement plot
+# --node A2 --component z: the load factor against the displacement of A2
+# along z since the first point, one dot per point at (A2.z - A2.z of point
+# 0, load factor) of the path's JSON through the plot-area axes (to 0.5e-3
+# px, the %.3f printing); the events as horizontal markers at their load
+# factors; the x axis in the file's length unit.
+cli render "$TMP/path-units1.json" --out "$TMP/node" --node A2 --component z
+check_grep "--node A2 --component z: plot-node-A2-z.svg written" "plot-node-A2-z.svg" "$TMP/stdout"
+if [ "$have_python" = 1 ] && [ -f "$TMP/node/plot-node-A2-z.svg" ]; then
+    got=$(python3 - "$TMP/path-units1.json" "$TMP/node/plot-node-A2-z.svg" <<'EOF'
+import json, sys
+import xml.etree.ElementTree as ET
+path = json.load(open(sys.argv[1]))
+ns = "{http://www.w3.org/2000/svg}"
+root = ET.parse(sys.argv[2]).getroot()
+area = [g for g in root.iter(ns + "g") if g.get("class") == "plot-area"][0]
+f = {k: float(area.get("data-" + k)) for k in ("left", "top", "width", "height", "x-min", "x-max", "y-min", "y-max")}
+pts = path["points"]
+z0 = pts[0]["A"][1][2]
+want = [(f["left"] + f["width"] * (p["A"][1][2] - z0 - f["x-min"]) / (f["x-max"] - f["x-min"]),
+         f["top"] + f["height"] * (f["y-max"] - p["load_factor"]) / (f["y-max"] - f["y-min"])) for p in pts]
+dots = [(float(c.get("cx")), float(c.get("cy"))) for g in root.iter(ns + "g") if g.get("class") == "points"
+        for c in g.iter(ns + "circle")]
+dev = max(max(abs(a - c), abs(b - d)) for (a, b), (c, d) in zip(want, dots)) if len(dots) == len(want) else float("inf")
+events = sorted({round(e["load_factor"], 9) for e in path["events"]})
+marks = sorted({round(float(g.get("data-from")), 9) for g in root.iter(ns + "g")
+                if g.get("class") == "marker" and g.get("data-kind") == "event"})
+label = [t.text for t in root.iter(ns + "text") if t.get("class") == "axis-label"]
+print("%d dots of %d points, max deviation %.2g px; event markers at %s (events at %s); x label %s"
+      % (len(dots), len(want), dev, marks, events, label[0] if label else None))
+sys.exit(0 if dev <= 0.5e-3 + 1e-9 and marks == events and label and label[0].endswith("[mm]") else 1)
+EOF
+)
+    if [ $? -eq 0 ]; then pass "--node A2: $got"; else fail "--node A2: $got"; fi
+fi
+cli render "$TMP/path-units1.json" --out "$TMP/node2" --node A4
+expect_error 2 "tensegrity: --node A4: the result has 3 struts" "--node A4 of a 3-strut result"
+cli render "$TMP/path-units1.json" --out "$TMP/node2" --node B2
+expect_error 2 "tensegrity: --node: expected a strut end such as A2 (the top of strut 2) or E2 (its base), got 'B2'
+Try 'tensegrity --help'." "--node B2"
+cli render "$TMP/path-units1.json" --out "$TMP/node2" --node A2 --component w
+expect_error 2 "tensegrity: --component: expected x, y, z or total, got 'w'
+Try 'tensegrity --help'." "--component w"
+cli render "$TMP/path-units1.json" --out "$TMP/node2" --component x
+expect_error 2 "tensegrity: --component: give the node with --node (such as --node A2)" "--component without --node"
+if [ -e "$TMP/node2" ]; then fail "a refused --node created $TMP/node2"; else pass "a refused --node writes nothing"; fi
+
 # -------------------------------------------------- (d) the viewer in Chromium
 browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
     profile=$(mktemp -d "$TMP/chromium.XXXXXX")
@@ -404,6 +451,7 @@ else
         path-example1/plot-heights.svg path-example1/plot-z.svg path-example1/plot-eigen.svg \
         path-units1/plot-ties.svg path-cable_slack/plot-tensions.svg \
         path-cable_slack/plot-ties.svg forces/state-010-3d.svg forces/state-010-plan.svg \
+        node/plot-node-A2-z.svg \
         cat/catalogue.svg; do
         [ -f "$TMP/$svgf" ] || { fail "label check: $svgf was not drawn"; continue; }
         {

@@ -1013,6 +1013,18 @@ static void check_path(void)
             test_int((long)nstab, 1, "example1 path: one stability marker (minimum to saddle "
                      "between two points)");
         }
+        {
+            FILE *null = fopen("/dev/null", "w");
+            if (null) {
+                test_int(tsg_render_node_plot_svg(null, doc, 1, 1, 2), TSG_OK,
+                         "example1 path: the node plot of A2 along z");
+                test_int(tsg_render_node_plot_svg(null, doc, 3, 1, 2), TSG_EINVAL,
+                         "example1 path: a node plot of strut 4 of 3: TSG_EINVAL");
+                test_int(tsg_render_node_plot_svg(null, doc, 1, 1, 4), TSG_EINVAL,
+                         "example1 path: a node plot of component 4: TSG_EINVAL");
+                fclose(null);
+            }
+        }
     }
     tsg_render_free(doc);
     free(buf);

@@ -229,6 +229,8 @@ typedef struct {
     int have_max_input;
     /* the drawing options */
     int all, labels, forces, have_overlay, have_view;
+    int have_node, node_top, node_component, have_component; /* --node, --component */
+    size_t node_strut;
     size_t overlay;
     double azimuth, elevation;
 } solve_args;

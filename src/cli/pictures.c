@@ -14,7 +14,8 @@
    catalogue's grid. */
 struct picture {
     char name[48]; /* file name inside the directory */
-    int kind;      /* 0 a drawing of a state, 1 a plot, 2 the viewer, 3 the grid */
+    int kind;      /* 0 a drawing of a state, 1 a plot, 2 the viewer, 3 the grid,
+                      4 the node plot (--node) */
     size_t step;
     tsg_render_view view;
     tsg_render_plot plot;
@@ -26,6 +27,7 @@ static tsg_status draw_picture(FILE *f, const tsg_render_doc *doc, const struct 
     case 0: return tsg_render_state_svg(f, doc, p->step, &p->view);
     case 1: return tsg_render_plot_svg(f, doc, p->plot);
     case 3: return tsg_render_doc_catalogue_svg(f, doc, &p->view);
+    case 4: return tsg_render_node_plot_svg(f, doc, p->step, p->view.labels, (int)p->plot);
     default: return tsg_render_html(f, doc);
     }
 }
@@ -119,7 +121,16 @@ static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, picture
             error("--overlay %zu: the result has states 0 to %zu", a->overlay, nsteps - 1);
         return EXIT_USAGE;
     }
-    pic = calloc(2 * nsteps + TSG_RENDER_NPLOTS + 1, sizeof *pic);
+    if (a->have_component && !a->have_node) {
+        error("--component: give the node with --node (such as --node A2)");
+        return EXIT_USAGE;
+    }
+    if (a->have_node && a->node_strut >= tsg_render_nstruts(doc)) {
+        error("--node %c%zu: the result has %zu strut%s", a->node_top ? 'A' : 'E',
+              a->node_strut + 1, tsg_render_nstruts(doc), tsg_render_nstruts(doc) == 1 ? "" : "s");
+        return EXIT_USAGE;
+    }
+    pic = calloc(2 * nsteps + TSG_RENDER_NPLOTS + 2, sizeof *pic);
     if (!pic) {
         error("%s", tsg_strerror(TSG_ENOMEM));
         return EXIT_INTERNAL;
@@ -154,6 +165,16 @@ static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, picture
         pic[k].plot = (tsg_render_plot)i;
         snprintf(pic[k++].name, sizeof pic[0].name, "plot-%s.svg",
                  tsg_render_plot_name((tsg_render_plot)i));
+    }
+    if (a->have_node) {
+        static const char *const comps[4] = { "x", "y", "z", "total" };
+        int c = a->have_component ? a->node_component : 2;
+        pic[k].kind = 4;
+        pic[k].step = a->node_strut;
+        pic[k].view.labels = a->node_top; /* the end: 1 the top */
+        pic[k].plot = (tsg_render_plot)c;
+        snprintf(pic[k++].name, sizeof pic[0].name, "plot-node-%c%zu-%s.svg",
+                 a->node_top ? 'A' : 'E', a->node_strut + 1, comps[c]);
     }
     pic[k].kind = 2;
     snprintf(pic[k++].name, sizeof pic[0].name, "viewer.html");

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
@@ -23,6 +24,8 @@ static const struct option options[] = {
     { "all", no_argument, NULL, 'a' },
     { "labels", no_argument, NULL, 'l' },
     { "forces", no_argument, NULL, 'f' },
+    { "node", required_argument, NULL, 'n' },
+    { "component", required_argument, NULL, 'C' },
     { "overlay", required_argument, NULL, 'O' },
     { "azimuth", required_argument, NULL, 'z' },
     { "elevation", required_argument, NULL, 'e' },
@@ -143,6 +146,29 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
         case 'a': a->all = 1; break;
         case 'l': a->labels = 1; break;
         case 'f': a->forces = 1; break;
+        case 'n': {
+            /* a strut end, A3 or E3 */
+            char *end = NULL;
+            unsigned long j = 0;
+            if ((optarg[0] == 'A' || optarg[0] == 'E') && optarg[1] >= '1' && optarg[1] <= '9')
+                j = strtoul(optarg + 1, &end, 10);
+            if (!end || *end || j == 0 || j > SIZE_MAX / 2)
+                return usage_error(NULL, "--node: expected a strut end such as A2 (the top of "
+                                   "strut 2) or E2 (its base), got '%s'", optarg);
+            a->have_node = 1, a->node_top = optarg[0] == 'A', a->node_strut = (size_t)j - 1;
+            break;
+        }
+        case 'C': {
+            static const char *const comps[4] = { "x", "y", "z", "total" };
+            int k;
+            for (k = 0; k < 4 && strcmp(optarg, comps[k]) != 0; k++)
+                ;
+            if (k == 4)
+                return usage_error(NULL, "--component: expected x, y, z or total, got '%s'",
+                                   optarg);
+            a->node_component = k, a->have_component = 1;
+            break;
+        }
         case 'O':
         case 'z':
         case 'e': rc = draw_option(c, optarg, a); break;

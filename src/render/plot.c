@@ -44,7 +44,15 @@ typedef struct {
 
 typedef struct {
     double xmin, xmax, xstep, ymin, ymax, ystep;
+    const double *xs;    /* the x of each state; NULL: its load factor */
+    int load_on_y;       /* the load factor is the y axis: markers are horizontal */
 } axes;
+
+/* The x of state k on the plot. */
+static double state_x(const axes *ax, const tsg_render_doc *doc, size_t k)
+{
+    return ax->xs ? ax->xs[k] : doc->steps[k].load_factor;
+}
 
 static double plot_X(const axes *ax, double x)
 {
@@ -110,11 +118,56 @@ static void draw_axes(FILE *out, const axes *ax, const char *xlabel, const char 
    earlier one goes one line lower, until it is clear of every one. */
 static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
 {
-    size_t m;
+    size_t k;
     tsg_svg_rect *placed = malloc((doc->nmarkers ? doc->nmarkers : 1) * sizeof *placed);
     size_t nplaced = 0;
-    for (m = 0; m < doc->nmarkers; m++) {
-        const rmarker *mk = &doc->markers[m];
+    /* the stability bands first, so that they do not cover the events'
+       lines and labels; in each pass the markers in document order (k
+       counts the markers of both passes) */
+    for (k = 0; ax->load_on_y && k < 2 * doc->nmarkers; k++) {
+        /* the load factor on the y axis: a band (or a line) across the plot
+           over [from, to], its label at the left edge, moved right past the
+           labels it would meet */
+        const rmarker *mk = &doc->markers[k % doc->nmarkers];
+        if ((mk->kind == TSG_MARK_STABILITY) != (k < doc->nmarkers))
+            continue;
+        double Y0 = plot_Y(ax, mk->to), Y1 = plot_Y(ax, mk->from), X = PLOT_LEFT + 4, Y;
+        const char *fill = mk->kind == TSG_MARK_STABILITY ? "#f9d5d3" : "#d6e4f5";
+        const char *edge = mk->kind == TSG_MARK_STABILITY ? "#d62728" : "#4e79a7";
+        tsg_svg_rect box;
+        char attrs[128];
+        Y0 = fmax(Y0, PLOT_TOP), Y1 = fmin(Y1, PLOT_TOP + PLOT_AREA_H);
+        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"",
+                mk->kind == TSG_MARK_STABILITY ? "stability" : "event");
+        tsg_svg_attr_g17(out, "data-from", mk->from);
+        tsg_svg_attr_g17(out, "data-to", mk->to);
+        fputs(">\n", out);
+        if (Y1 - Y0 >= 1) {
+            fputs("<rect", out);
+            tsg_svg_box(out, PLOT_LEFT, Y0, PLOT_AREA_W, Y1 - Y0);
+            fprintf(out, " fill=\"%s\" opacity=\"0.7\"/>\n", fill);
+        } else {
+            snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.5\" "
+                     "stroke-dasharray=\"5 3\"", edge);
+            tsg_svg_line(out, PLOT_LEFT, Y0, PLOT_LEFT + PLOT_AREA_W, Y0, attrs);
+        }
+        Y = Y0 - 3 < PLOT_TOP + MARK_FONT ? Y1 + MARK_FONT + 2 : Y0 - 3;
+        box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, 's');
+        while (placed && !tsg_svg_rect_clear(placed, nplaced, &box)) {
+            X += 12;
+            box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, 's');
+        }
+        if (placed)
+            placed[nplaced++] = box;
+        snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
+                 "text-anchor=\"start\"", edge);
+        tsg_svg_text(out, X, Y, attrs, mk->label);
+        fputs("</g>\n", out);
+    }
+    for (k = 0; !ax->load_on_y && k < 2 * doc->nmarkers; k++) {
+        const rmarker *mk = &doc->markers[k % doc->nmarkers];
+        if ((mk->kind == TSG_MARK_STABILITY) != (k < doc->nmarkers))
+            continue;
         double X0 = plot_X(ax, mk->from), X1 = plot_X(ax, mk->to), Xm = 0.5 * (X0 + X1);
         const char *fill = mk->kind == TSG_MARK_STABILITY ? "#f9d5d3" : "#d6e4f5";
         const char *edge = mk->kind == TSG_MARK_STABILITY ? "#d62728" : "#4e79a7";
@@ -192,14 +245,14 @@ static int box_meets_curves(const tsg_render_doc *doc, const axes *ax, const ser
     size_t i, k;
     for (i = 0; i < ns; i++)
         for (k = 0; k < doc->nsteps; k++) {
-            double X = plot_X(ax, doc->steps[k].load_factor), Y = plot_Y(ax, s[i].y[k]);
+            double X = plot_X(ax, state_x(ax, doc, k)), Y = plot_Y(ax, s[i].y[k]);
             tsg_svg_rect dot = { X - 3, X + 3, Y - 3, Y + 3 };
             if (!isfinite(s[i].y[k]))
                 continue;
             if (!tsg_svg_rect_clear(&dot, 1, b))
                 return 1;
             if (k + 1 < doc->nsteps && isfinite(s[i].y[k + 1])
-                && segment_meets(b, X, Y, plot_X(ax, doc->steps[k + 1].load_factor),
+                && segment_meets(b, X, Y, plot_X(ax, state_x(ax, doc, k + 1)),
                                  plot_Y(ax, s[i].y[k + 1])))
                 return 1;
         }
@@ -260,7 +313,7 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
                 fputc(' ', out);
             }
             if (have) {
-                tsg_svg_px(out, plot_X(ax, doc->steps[k].load_factor));
+                tsg_svg_px(out, plot_X(ax, state_x(ax, doc, k)));
                 fputc(',', out);
                 tsg_svg_px(out, plot_Y(ax, s[i].y[k]));
             } else if (open) {
@@ -273,7 +326,7 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
             if (!isfinite(s[i].y[k]))
                 continue;
             fputs("<circle", out);
-            tsg_svg_attr_px(out, "cx", plot_X(ax, doc->steps[k].load_factor));
+            tsg_svg_attr_px(out, "cx", plot_X(ax, state_x(ax, doc, k)));
             tsg_svg_attr_px(out, "cy", plot_Y(ax, s[i].y[k]));
             if (class_points)
                 fprintf(out, " r=\"4\" fill=\"%s\" stroke=\"#ffffff\" stroke-width=\"1\" "
@@ -396,6 +449,9 @@ typedef struct {
     size_t nrefs;
     int class_points, include_zero;
     const char *empty; /* text when there is no series */
+    const double *xs;   /* the x of each state (NULL: the load factor) */
+    const char *xlabel; /* NULL: "load factor" */
+    int load_on_y;      /* the series are the load factor (node plots) */
 } plot_spec;
 
 static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_plot which,
@@ -407,9 +463,10 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     char *legend = NULL;
     FILE *legend_mem;
     tsg_svg_rect *placed;
+    ax.xs = p->xs, ax.load_on_y = p->load_on_y;
     for (k = 0; k < doc->nsteps; k++) {
-        xlo = fmin(xlo, doc->steps[k].load_factor);
-        xhi = fmax(xhi, doc->steps[k].load_factor);
+        xlo = fmin(xlo, state_x(&ax, doc, k));
+        xhi = fmax(xhi, state_x(&ax, doc, k));
         for (i = 0; i < p->ns; i++)
             if (isfinite(p->s[i].y[k]))
                 ylo = fmin(ylo, p->s[i].y[k]), yhi = fmax(yhi, p->s[i].y[k]);
@@ -420,8 +477,14 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
         ylo = fmin(ylo, 0), yhi = fmax(yhi, 0);
     if (!(ylo <= yhi))
         ylo = 0, yhi = 1;
-    for (k = 0; k < doc->nmarkers; k++)
-        xlo = fmin(xlo, doc->markers[k].from), xhi = fmax(xhi, doc->markers[k].to);
+    for (k = 0; k < doc->nmarkers; k++) {
+        if (p->load_on_y)
+            ylo = fmin(ylo, doc->markers[k].from), yhi = fmax(yhi, doc->markers[k].to);
+        else
+            xlo = fmin(xlo, doc->markers[k].from), xhi = fmax(xhi, doc->markers[k].to);
+    }
+    if (!(xlo < xhi))
+        xlo -= 1, xhi += 1; /* a node that does not move */
     tsg_svg_nice_range(xlo, xhi, &ax.xmin, &ax.xmax, &ax.xstep);
     tsg_svg_nice_range(ylo, yhi, &ax.ymin, &ax.ymax, &ax.ystep);
     group_series(p->s, p->ns, doc->nsteps, ax.ymax - ax.ymin);
@@ -437,7 +500,7 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     }
     height = fmax(PLOT_HEIGHT, bottom + 16);
     tsg_svg_open(out, PLOT_WIDTH, height, "tsg-plot");
-    fprintf(out, " data-plot=\"%s\">\n<title>", tsg_render_plot_name(which));
+    fprintf(out, " data-plot=\"%s\">\n<title>", p->load_on_y ? "node" : tsg_render_plot_name(which));
     tsg_svg_xml(out, p->title);
     fputs("</title>\n", out);
     fputs("<desc>Drawn by tensegrity render (docs/render.md). X = data-left + data-width "
@@ -463,7 +526,7 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     tsg_svg_attr_g17(out, "data-y-max", ax.ymax);
     fputs(">\n", out);
     draw_markers(out, doc, &ax);
-    draw_axes(out, &ax, "load factor", p->ylabel);
+    draw_axes(out, &ax, p->xlabel ? p->xlabel : "load factor", p->ylabel);
     placed = malloc((p->nrefs + 1) * sizeof *placed);
     for (i = 0; i < p->nrefs; i++) {
         /* the label above or below its line, at the right end, the left end
@@ -644,3 +707,44 @@ out:
     return st;
 }
 
+
+tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
+                                    int component)
+{
+    static const char *const comp[4] = { "x", "y", "z", "total" };
+    plot_spec p;
+    series s;
+    double *y, *x;
+    char title[96], xlabel[96], what[64];
+    size_t k;
+    tsg_status st;
+    if (!out || !doc || doc->nsteps == 0 || strut >= doc->n || component < 0 || component > 3)
+        return TSG_EINVAL;
+    y = malloc(2 * doc->nsteps * sizeof *y);
+    if (!y)
+        return TSG_ENOMEM;
+    x = y + doc->nsteps;
+    /* the displacement from the first state, one component or its length */
+    for (k = 0; k < doc->nsteps; k++) {
+        const double *p0 = (top ? doc->steps[0].A : doc->steps[0].E) + 3 * strut;
+        const double *pk = (top ? doc->steps[k].A : doc->steps[k].E) + 3 * strut;
+        double d[3] = { pk[0] - p0[0], pk[1] - p0[1], pk[2] - p0[2] };
+        x[k] = component < 3 ? d[component] : sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        y[k] = doc->steps[k].load_factor;
+    }
+    memset(&p, 0, sizeof p);
+    memset(&s, 0, sizeof s);
+    snprintf(s.label, sizeof s.label, "%c%zu", top ? 'A' : 'E', strut + 1);
+    s.y = y;
+    snprintf(title, sizeof title, "Load factor against the displacement of %c%zu (%s)",
+             top ? 'A' : 'E', strut + 1, comp[component]);
+    snprintf(what, sizeof what, component < 3 ? "displacement of %c%zu along %s"
+                                              : "displacement of %c%zu (length)",
+             top ? 'A' : 'E', strut + 1, comp[component]);
+    tsg_doc_axis_label(doc, xlabel, sizeof xlabel, what, 1);
+    p.title = title, p.ylabel = "load factor", p.xlabel = xlabel;
+    p.s = &s, p.ns = 1, p.xs = x, p.load_on_y = 1, p.class_points = 1;
+    st = write_plot(out, doc, TSG_PLOT_HEIGHTS, &p);
+    free(y);
+    return st;
+}
