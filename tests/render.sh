@@ -403,6 +403,21 @@ expect_error 2 "tensegrity: --component: give the node with --node (such as --no
 if [ -e "$TMP/node2" ]; then fail "a refused --node created $TMP/node2"; else pass "a refused --node writes nothing"; fi
 
 # -------------------------------------------------- (d) the viewer in Chromium
+# The lines of <pre id="ID"> in a page dumped by --dump-dom, entities decoded.
+page_lines() { # ID DOM
+    sed -n "/<pre id=\"$1\"/,/<\/pre>/p" "$2" |
+        sed -e "s/.*<pre id=\"$1\"[^>]*>//" -e 's/<\/pre>.*//' \
+            -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g'
+}
+# Each PASS: or FAIL: line of FILE as a check of this script, after WHAT.
+page_checks() { # WHAT FILE
+    while IFS= read -r line; do
+        case $line in
+        PASS:*) pass "$1:${line#PASS:}" ;;
+        FAIL:*) fail "$1:${line#FAIL:}" ;;
+        esac
+    done <"$2"
+}
 browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
     profile=$(mktemp -d "$TMP/chromium.XXXXXX")
     timeout 90 "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-background-networking \
@@ -421,17 +436,10 @@ else
             >"$TMP/dom.html" 2>"$TMP/browser.err"
         brc=$?
         # the self-test's lines, as checks of this script
-        sed -n '/<pre id="selftest-result"/,/<\/pre>/p' "$TMP/dom.html" |
-            sed -e 's/<pre id="selftest-result"[^>]*>//' -e 's/<\/pre>.*//' \
-                -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g' >"$TMP/selftest"
+        page_lines selftest-result "$TMP/dom.html" >"$TMP/selftest"
         fails=$(grep -c '^FAIL' "$TMP/selftest")
         passes=$(grep -c '^PASS' "$TMP/selftest")
-        while IFS= read -r line; do
-            case $line in
-            PASS:*) pass "$name viewer (Chromium):${line#PASS:}" ;;
-            FAIL:*) fail "$name viewer (Chromium):${line#FAIL:}" ;;
-            esac
-        done <"$TMP/selftest"
+        page_checks "$name viewer (Chromium)" "$TMP/selftest"
         if [ "$brc" -ne 0 ] || [ "$passes" -lt 10 ] || ! grep -q 'data-fail="0"' "$TMP/dom.html"; then
             fail "$name viewer: the self-test did not run to the end (Chromium exit $brc, $passes passed, $fails failed)"
             show_log "$TMP/browser.err"
@@ -462,19 +470,12 @@ else
             printf '</script></body></html>\n'
         } >"$TMP/labels.html"
         browser --dump-dom "file://$TMP/labels.html" >"$TMP/labels.dom" 2>"$TMP/browser.err"
-        sed -n '/<pre id="label-result"/,/<\/pre>/p' "$TMP/labels.dom" |
-            sed -e 's/.*<pre id="label-result"[^>]*>//' -e 's/<\/pre>.*//' \
-                -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g' >"$TMP/labels.txt"
+        page_lines label-result "$TMP/labels.dom" >"$TMP/labels.txt"
         if ! grep -q '^PASS\|^FAIL' "$TMP/labels.txt"; then
             fail "label check of $svgf: the page did not report"
             show_log "$TMP/browser.err"
         fi
-        while IFS= read -r line; do
-            case $line in
-            PASS:*) pass "labels (Chromium):${line#PASS:}" ;;
-            FAIL:*) fail "labels (Chromium):${line#FAIL:}" ;;
-            esac
-        done <"$TMP/labels.txt"
+        page_checks "labels (Chromium)" "$TMP/labels.txt"
         if grep -q 'Uncaught\|CONSOLE.*[Ee]rror' "$TMP/browser.err"; then
             fail "label check of $svgf: Chromium logged a script error"
         fi

@@ -118,97 +118,79 @@ static void draw_axes(FILE *out, const axes *ax, const char *xlabel, const char 
    earlier one goes one line lower, until it is clear of every one. */
 static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
 {
-    size_t k;
     tsg_svg_rect *placed = malloc((doc->nmarkers ? doc->nmarkers : 1) * sizeof *placed);
-    size_t nplaced = 0;
+    size_t k, nplaced = 0;
     /* the stability bands first, so that they do not cover the events'
        lines and labels; in each pass the markers in document order (k
        counts the markers of both passes) */
-    for (k = 0; ax->load_on_y && k < 2 * doc->nmarkers; k++) {
-        /* the load factor on the y axis: a band (or a line) across the plot
-           over [from, to], its label at the left edge, moved right past the
-           labels it would meet */
+    for (k = 0; k < 2 * doc->nmarkers; k++) {
         const rmarker *mk = &doc->markers[k % doc->nmarkers];
-        if ((mk->kind == TSG_MARK_STABILITY) != (k < doc->nmarkers))
-            continue;
-        double Y0 = plot_Y(ax, mk->to), Y1 = plot_Y(ax, mk->from), X = PLOT_LEFT + 4, Y;
-        const char *fill = mk->kind == TSG_MARK_STABILITY ? "#f9d5d3" : "#d6e4f5";
-        const char *edge = mk->kind == TSG_MARK_STABILITY ? "#d62728" : "#4e79a7";
+        const int stab = mk->kind == TSG_MARK_STABILITY, across = ax->load_on_y;
+        const char *fill = stab ? "#f9d5d3" : "#d6e4f5", *edge = stab ? "#d62728" : "#4e79a7";
+        double a, b, mid, X, Y;
+        char attrs[128], anchor;
         tsg_svg_rect box;
-        char attrs[128];
-        Y0 = fmax(Y0, PLOT_TOP), Y1 = fmin(Y1, PLOT_TOP + PLOT_AREA_H);
-        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"",
-                mk->kind == TSG_MARK_STABILITY ? "stability" : "event");
+        if (stab != (k < doc->nmarkers))
+            continue;
+        /* [a, b]: the band along the load factor's axis, clipped to the plot
+           area (the load factor across the plot for a node plot, where it is
+           the y axis: a horizontal band) */
+        if (across) {
+            a = plot_Y(ax, mk->to), b = plot_Y(ax, mk->from);
+            mid = 0.5 * (a + b);
+            a = fmax(a, PLOT_TOP), b = fmin(b, PLOT_TOP + PLOT_AREA_H);
+        } else {
+            a = plot_X(ax, mk->from), b = plot_X(ax, mk->to);
+            mid = 0.5 * (a + b);
+            a = fmax(a, PLOT_LEFT), b = fmin(b, PLOT_LEFT + PLOT_AREA_W);
+        }
+        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"", stab ? "stability" : "event");
         tsg_svg_attr_g17(out, "data-from", mk->from);
         tsg_svg_attr_g17(out, "data-to", mk->to);
         fputs(">\n", out);
-        if (Y1 - Y0 >= 1) {
+        if (b - a >= 1) {
             fputs("<rect", out);
-            tsg_svg_box(out, PLOT_LEFT, Y0, PLOT_AREA_W, Y1 - Y0);
+            if (across)
+                tsg_svg_box(out, PLOT_LEFT, a, PLOT_AREA_W, b - a);
+            else
+                tsg_svg_box(out, a, PLOT_TOP, b - a, PLOT_AREA_H);
             fprintf(out, " fill=\"%s\" opacity=\"0.7\"/>\n", fill);
         } else {
             snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.5\" "
                      "stroke-dasharray=\"5 3\"", edge);
-            tsg_svg_line(out, PLOT_LEFT, Y0, PLOT_LEFT + PLOT_AREA_W, Y0, attrs);
+            if (across)
+                tsg_svg_line(out, PLOT_LEFT, mid, PLOT_LEFT + PLOT_AREA_W, mid, attrs);
+            else
+                tsg_svg_line(out, mid, PLOT_TOP, mid, PLOT_TOP + PLOT_AREA_H, attrs);
         }
-        Y = Y0 - 3 < PLOT_TOP + MARK_FONT ? Y1 + MARK_FONT + 2 : Y0 - 3;
-        box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, 's');
+        /* the label: across, at the left edge above the band (below it at
+           the top), moved right past the labels it would meet; along, at
+           the top, left of a band near the right edge, right of one near the
+           left edge, else centred on it, moved down past the labels it
+           would meet */
+        if (across) {
+            anchor = 's', X = PLOT_LEFT + 4;
+            Y = a - 3 < PLOT_TOP + MARK_FONT ? b + MARK_FONT + 2 : a - 3;
+        } else {
+            const int right = mid > PLOT_LEFT + 0.75 * PLOT_AREA_W;
+            const int left = !right && mid < PLOT_LEFT + 0.25 * PLOT_AREA_W;
+            anchor = right ? 'e' : left ? 's' : 'm';
+            X = right ? a - 4 : left ? b + 4 : mid, Y = PLOT_TOP + 15;
+        }
+        box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
         while (placed && !tsg_svg_rect_clear(placed, nplaced, &box)) {
-            X += 12;
-            box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, 's');
+            if (across)
+                X += 12;
+            else
+                Y += MARK_LINE;
+            box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
         }
         if (placed)
             placed[nplaced++] = box;
         snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
-                 "text-anchor=\"start\"", edge);
+                 "text-anchor=\"%s\"", edge, anchor == 'e' ? "end" : anchor == 's' ? "start"
+                                                                           : "middle");
         tsg_svg_text(out, X, Y, attrs, mk->label);
-        fputs("</g>\n", out);
-    }
-    for (k = 0; !ax->load_on_y && k < 2 * doc->nmarkers; k++) {
-        const rmarker *mk = &doc->markers[k % doc->nmarkers];
-        if ((mk->kind == TSG_MARK_STABILITY) != (k < doc->nmarkers))
-            continue;
-        double X0 = plot_X(ax, mk->from), X1 = plot_X(ax, mk->to), Xm = 0.5 * (X0 + X1);
-        const char *fill = mk->kind == TSG_MARK_STABILITY ? "#f9d5d3" : "#d6e4f5";
-        const char *edge = mk->kind == TSG_MARK_STABILITY ? "#d62728" : "#4e79a7";
-        if (X0 < PLOT_LEFT)
-            X0 = PLOT_LEFT;
-        if (X1 > PLOT_LEFT + PLOT_AREA_W)
-            X1 = PLOT_LEFT + PLOT_AREA_W;
-        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"",
-                mk->kind == TSG_MARK_STABILITY ? "stability" : "event");
-        tsg_svg_attr_g17(out, "data-from", mk->from);
-        tsg_svg_attr_g17(out, "data-to", mk->to);
-        fputs(">\n", out);
-        if (X1 - X0 >= 1) {
-            fputs("<rect", out);
-            tsg_svg_box(out, X0, PLOT_TOP, X1 - X0, PLOT_AREA_H);
-            fprintf(out, " fill=\"%s\" opacity=\"0.7\"/>\n", fill);
-        } else {
-            char attrs[96];
-            snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.5\" "
-                     "stroke-dasharray=\"5 3\"", edge);
-            tsg_svg_line(out, Xm, PLOT_TOP, Xm, PLOT_TOP + PLOT_AREA_H, attrs);
-        }
-        {
-            /* the label: left of a band near the right edge, right of one
-               near the left edge, else centred on it */
-            const int right = Xm > PLOT_LEFT + 0.75 * PLOT_AREA_W;
-            const int left = !right && Xm < PLOT_LEFT + 0.25 * PLOT_AREA_W;
-            char attrs[128];
-            const char anchor = right ? 'e' : left ? 's' : 'm';
-            double X = right ? X0 - 4 : left ? X1 + 4 : Xm, Y = PLOT_TOP + 15;
-            tsg_svg_rect box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
-            while (placed && !tsg_svg_rect_clear(placed, nplaced, &box)) {
-                Y += MARK_LINE;
-                box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
-            }
-            if (placed)
-                placed[nplaced++] = box;
-            snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
-                     "text-anchor=\"%s\"", edge, right ? "end" : left ? "start" : "middle");
-            tsg_svg_text(out, X, Y, attrs, mk->label);
-        }
         fputs("</g>\n", out);
     }
     free(placed);
