@@ -163,6 +163,8 @@ check "units change no number: the JSON equals tests/cli/example1.json but for u
 # loads, by the cyclic symmetry), and no horizontal force, so its axial force
 # is 10 A.z / L = 10 x 73.588765731715128 / 100 (A.z of that state, L = 100):
 # 7.3588765731715, to 1e-9 relative
+ax=
+if need python3 python3 "the axial forces read from the JSON (python3)"; then
 ax=$(python3 -c 'import json,sys
 d=json.load(open(sys.argv[1])); s=d["steps"][-1]
 print(" ".join("%.15g" % r["axial_force"] for r in s["reactions"]))' "$TMP/stdout" 2>/dev/null)
@@ -172,6 +174,7 @@ for a in $ax; do
     else fail "Example 1 axial force (observed $a, expected 7.35887657317, 1e-9 relative)"; fi
 done
 [ -n "$ax" ] || fail "Example 1 axial forces: none read from the JSON"
+fi
 rm -rf "$TMP/ucsv" && mkdir "$TMP/ucsv"
 cli solve "$TMP/units.json" --csv "$TMP/ucsv/u" </dev/null
 check_eq "CSV struts header with units" "$(head -1 "$TMP/ucsv/u-struts.csv")" \

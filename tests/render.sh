@@ -247,10 +247,17 @@ for p in problems/example1.json problems/example2.json problems/cable_slack.json
             [ -s "$out/$w" ] || echo "missing $out/$w"
         done
         svg_check "$out" "$n"
-        counts=$(python3 -c 'import json, sys
+        # the arrows expected, counted in the JSON (python3; without it, one
+        # load arrow per strut, which every one of these problems but
+        # Example 2 has)
+        if [ "$have_python" = 1 ]; then
+            counts=$(python3 -c 'import json, sys
 p = json.load(open(sys.argv[1]))["points"][-1]["loads"]
 print(sum(any(x != 0 for x in l["force"]) for l in p),
       sum(l["moment_eps"] != 0 or l["moment_beta"] != 0 for l in p))' "$TMP/$name.json")
+        else
+            case $p in *example2*) counts="0 $n" ;; *cable_slack*) counts="1 0" ;; *) counts="$n 0" ;; esac
+        fi
         set -- $counts
         for v in 3d plan; do
             a=$(grep -c '<g class="load-arrow"' "$out/state-$last-$v.svg")
