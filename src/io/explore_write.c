@@ -315,6 +315,8 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     o = &in.options;
     fputs("{\n  \"source\": ", out);
     tsg_json_str(out, p ? tsg_problem_source(p) : NULL);
+    fputs(",\n  \"units\": ", out);
+    tsg_json_units(out, p);
     fprintf(out, ",\n  \"method\": \"%s\",\n", tsg_method_name(in.method));
     fprintf(out, "  \"struts\": %zu,\n  \"ties_count\": %zu,\n", n, nt);
     fprintf(out, "  \"load_factor\": 1,\n  \"seed\": %llu,\n", (unsigned long long)in.seed);
@@ -367,7 +369,9 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
             fputs(", ", out);
         tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
-    fputs("]\n}\n", out);
+    fputs("],\n  ", out);
+    tsg_json_tie_structure(out, m);
+    fputs("\n}\n", out);
     return tsg_write_status(out);
 }
 

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The primitives of every writer (src/io/out.h). */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "io/out.h"
@@ -66,6 +67,78 @@ void tsg_json_rows(FILE *out, const char *key, const double *x, size_t n, size_t
         fputs(j + 1 < n ? ",\n" : "\n", out);
     }
     fputs("      ],\n", out);
+}
+
+void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride)
+{
+    size_t j;
+    fputc('[', out);
+    for (j = 0; j < n; j++) {
+        fputs(j ? ", " : "", out);
+        tsg_json_nums(out, x + stride * j, stride);
+    }
+    fputc(']', out);
+}
+
+void tsg_json_units(FILE *out, const tsg_problem *problem)
+{
+    const char *len = tsg_problem_unit(problem, TSG_UNIT_LENGTH),
+               *force = tsg_problem_unit(problem, TSG_UNIT_FORCE);
+    if (!len || !force) {
+        fputs("null", out);
+        return;
+    }
+    fputs("{\"length\": ", out);
+    tsg_json_str(out, len);
+    fputs(", \"force\": ", out);
+    tsg_json_str(out, force);
+    fputc('}', out);
+}
+
+void tsg_json_tie_structure(FILE *out, const tsg_model *m)
+{
+    size_t i, nt = tsg_model_nties(m);
+    fputs("\"tie_ends\": [", out);
+    for (i = 0; i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        fprintf(out, "%s[\"%c%zu\", \"%c%zu\"]", i ? ", " : "", t->end1 == TSG_TOP ? 'A' : 'E',
+                t->strut1 + 1, t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1);
+    }
+    fputs("],\n  \"free_lengths\": [", out);
+    for (i = 0; i < nt; i++) {
+        fputs(i ? ", " : "", out);
+        tsg_json_num(out, tsg_model_tie(m, i)->free_length);
+    }
+    fputc(']', out);
+}
+
+void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim dim)
+{
+    const char *l = tsg_problem_unit(problem, TSG_UNIT_LENGTH),
+               *f = tsg_problem_unit(problem, TSG_UNIT_FORCE);
+    buf[0] = '\0';
+    if (!l || !f)
+        return;
+    switch (dim) {
+    case TSG_DIM_NONE: break;
+    case TSG_DIM_LENGTH: snprintf(buf, len, "%s", l); break;
+    case TSG_DIM_FORCE: snprintf(buf, len, "%s", f); break;
+    case TSG_DIM_ENERGY: snprintf(buf, len, "%s %s", f, l); break;
+    case TSG_DIM_ANGLE: snprintf(buf, len, "rad"); break;
+    }
+}
+
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
+                    size_t n)
+{
+    size_t i;
+    char unit[40];
+    for (i = 0; i < n; i++) {
+        tsg_unit_text(unit, sizeof unit, problem, cols[i].dim);
+        fprintf(out, "%s%s%s%s%s", i ? "," : "", cols[i].name, unit[0] ? " [" : "", unit,
+                unit[0] ? "]" : "");
+    }
+    fputc('\n', out);
 }
 
 /* ------------------------------------------------------------------- CSV */

@@ -10,6 +10,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "tsg_model.h"
+#include "tsg_solve.h"
 #include "tsg_status.h"
 
 /* ------------------------------------------------------------------ JSON */
@@ -23,6 +25,17 @@ void tsg_json_str(FILE *out, const char *s);
    `"key": [` and n rows of `stride` numbers, one row per line, then `],`;
    or `"key": null,` for x NULL (a state that does not keep them). */
 void tsg_json_rows(FILE *out, const char *key, const double *x, size_t n, size_t stride);
+/* The same rows on one line: [[x0, ...], [...], ...], n rows of `stride`. */
+void tsg_json_matrix(FILE *out, const double *x, size_t n, size_t stride);
+
+/* The problem's "units" as {"length": "mm", "force": "N"}, or null when
+   the problem gives none (or problem is NULL). */
+void tsg_json_units(FILE *out, const tsg_problem *problem);
+
+/* The ties' ends and free lengths of a path or a catalogue, members of the
+   top level: `"tie_ends": [["A1", "A2"], ...],\n  "free_lengths": [...]`
+   (without a comma after). */
+void tsg_json_tie_structure(FILE *out, const tsg_model *m);
 
 /* ------------------------------------------------------------------- CSV */
 
@@ -32,6 +45,26 @@ void tsg_csv_num(FILE *out, double x);
 void tsg_csv_nums(FILE *out, const double *x, size_t n);
 /* ",text", quoted when it holds a comma, a quote or a newline. */
 void tsg_csv_text(FILE *out, const char *s);
+
+/* What a column or a number is measured in (the problem's "units"). */
+typedef enum {
+    TSG_DIM_NONE = 0, /* a count, a ratio, a flag, a name */
+    TSG_DIM_LENGTH,   /* units.length */
+    TSG_DIM_FORCE,    /* units.force */
+    TSG_DIM_ENERGY,   /* force times length: moments, Pi, residuals */
+    TSG_DIM_ANGLE     /* radians */
+} tsg_dim;
+/* The unit of dim, "mm", "N", "N mm", "rad", into buf (len >= 40); "" when
+   the problem gives no units (or dim is TSG_DIM_NONE). */
+void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim dim);
+/* A CSV header: the names, comma-separated, each followed by " [UNIT]"
+   when the problem gives units, then a newline. */
+typedef struct {
+    const char *name;
+    tsg_dim dim;
+} tsg_csv_column;
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
+                    size_t n);
 
 /* ---------------------------------------------------------------- status */
 

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 
 #include "io/out.h"
+#include "tsg_energy.h"
+#include "tsg_follower.h"
 #include "tsg_path.h"
 
 /* Heights of the tops, tie lengths and tensions of state q. */
@@ -64,7 +66,7 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     fputs(", \"pi\": ", out);
     tsg_json_num(out, e->pi);
     fputs(", \"q\": ", out);
-    tsg_json_nums(out, e->q, nq);
+    tsg_json_matrix(out, e->q, nq / TSG_QPS, TSG_QPS);
     if (e->top_up) {
         fputs(", \"ground_force\": ", out);
         tsg_json_nums(out, e->top_up, nq / TSG_QPS);
@@ -97,7 +99,7 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
             tsg_json_num(out, e->snap_min_z);
             fprintf(out, ", \"touching\": %s", e->snap_touching ? "true" : "false");
             fputs(", \"q\": ", out);
-            tsg_json_nums(out, e->snap_q, nq);
+            tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
             fputs("}", out);
         } else {
             fputs("null", out);
@@ -115,7 +117,9 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
 {
     const tsg_model *m = tsg_path_model(r);
     size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n, i;
-    double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
+    double *z = malloc((n + 2 * nt + 1 + 6 * n + TSG_LV * n) * sizeof *z), *len = z + n,
+           *ten = len + nt, *E = ten + nt + 1, *A = E + 3 * n, *lv = A + 3 * n;
+    size_t j;
     if (!z)
         return TSG_ENOMEM;
     fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": ",
@@ -139,12 +143,16 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
                           ? "pseudo-arclength continuation, Newton on the residuals with the "
                             "bordered Hessian of Pi (LU); stability from the Hessian's eigenvalues"
                           : follower_note);
-    fputs(",\n  \"ties\": [", out);
+    fputs(",\n  \"units\": ", out);
+    tsg_json_units(out, problem);
+    fprintf(out, ",\n  \"struts\": %zu,\n  \"ties\": [", n);
     for (i = 0; i < nt; i++) {
         fputs(i ? ", " : "", out);
         tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
-    fputs("],\n  \"events\": [\n", out);
+    fputs("],\n  ", out);
+    tsg_json_tie_structure(out, m);
+    fputs(",\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
         json_event(out, m, tsg_path_event(r, i), nq, tsg_path_conservative(r));
         fputs(i + 1 < tsg_path_nevents(r) ? ",\n" : "\n", out);
@@ -175,7 +183,31 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         fputs(", \"tie_tension\": ", out);
         tsg_json_nums(out, ten, nt);
         fputs(", \"q\": ", out);
-        tsg_json_nums(out, p->q, nq);
+        tsg_json_matrix(out, p->q, n, TSG_QPS);
+        tsg_model_points(m, p->q, E, A);
+        fputs(", \"E\": ", out);
+        tsg_json_matrix(out, E, n, 3);
+        fputs(", \"A\": ", out);
+        tsg_json_matrix(out, A, n, 3);
+        /* the loads at this point, turning ones in the point's own directions */
+        fputs(", \"loads\": ", out);
+        if (tsg_follower_load_vector(m, p->load_factor, p->q, p->q, lv) == TSG_OK) {
+            fputc('[', out);
+            for (j = 0; j < n; j++) {
+                fputs(j ? ", {\"force\": " : "{\"force\": ", out);
+                tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_F, 3);
+                fputs(", \"moment_arm_force\": ", out);
+                tsg_json_nums(out, lv + TSG_LV * j + TSG_LV_G, 3);
+                fputs(", \"moment_eps\": ", out);
+                tsg_json_num(out, lv[TSG_LV * j + TSG_LV_MEPS]);
+                fputs(", \"moment_beta\": ", out);
+                tsg_json_num(out, lv[TSG_LV * j + TSG_LV_MBETA]);
+                fputc('}', out);
+            }
+            fputc(']', out);
+        } else {
+            fputs("null", out);
+        }
         if (p->top_up) {
             /* solver.ground: the floor's push on each top it holds */
             fputs(", \"ground_force\": ", out);

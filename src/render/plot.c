@@ -45,7 +45,15 @@ typedef struct {
 
 typedef struct {
     double xmin, xmax, xstep, ymin, ymax, ystep;
+    const double *xs;    /* the x of each state; NULL: its load factor */
+    int load_on_y;       /* the load factor is the y axis: markers are horizontal */
 } axes;
+
+/* The x of state k on the plot. */
+static double state_x(const axes *ax, const tsg_render_doc *doc, size_t k)
+{
+    return ax->xs ? ax->xs[k] : doc->steps[k].load_factor;
+}
 
 static double plot_X(const axes *ax, double x)
 {
@@ -103,48 +111,135 @@ static void draw_axes(FILE *out, const axes *ax, const char *xlabel, const char 
     fputs("</text>\n</g>\n", out);
 }
 
+#define MARK_LINE 14 /* px between stacked marker labels */
+#define MARK_FONT 11
+
 /* The markers: a shaded band over [from, to] (a line if from == to) with
-   its label at the top of the plot area. */
+   its label at the top of the plot area.  A label that would overprint an
+   earlier one goes one line lower, until it is clear of every one. */
 static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
 {
-    size_t m;
-    for (m = 0; m < doc->nmarkers; m++) {
-        const rmarker *mk = &doc->markers[m];
-        double X0 = plot_X(ax, mk->from), X1 = plot_X(ax, mk->to), Xm = 0.5 * (X0 + X1);
-        const char *fill = mk->kind == TSG_MARK_STABILITY ? "#f9d5d3" : "#d6e4f5";
-        const char *edge = mk->kind == TSG_MARK_STABILITY ? "#d62728" : "#4e79a7";
-        if (X0 < PLOT_LEFT)
-            X0 = PLOT_LEFT;
-        if (X1 > PLOT_LEFT + PLOT_AREA_W)
-            X1 = PLOT_LEFT + PLOT_AREA_W;
-        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"",
-                mk->kind == TSG_MARK_STABILITY ? "stability" : "event");
+    tsg_svg_rect *placed = malloc((doc->nmarkers ? doc->nmarkers : 1) * sizeof *placed);
+    size_t k, nplaced = 0;
+    /* the stability bands first, so that they do not cover the events'
+       lines and labels; in each pass the markers in document order (k
+       counts the markers of both passes) */
+    for (k = 0; k < 2 * doc->nmarkers; k++) {
+        const rmarker *mk = &doc->markers[k % doc->nmarkers];
+        const int stab = mk->kind == TSG_MARK_STABILITY, across = ax->load_on_y;
+        const char *fill = stab ? "#f9d5d3" : "#d6e4f5", *edge = stab ? "#d62728" : "#4e79a7";
+        double a, b, mid, X, Y;
+        char attrs[128], anchor;
+        tsg_svg_rect box;
+        if (stab != (k < doc->nmarkers))
+            continue;
+        /* [a, b]: the band along the load factor's axis, clipped to the plot
+           area (the load factor across the plot for a node plot, where it is
+           the y axis: a horizontal band) */
+        if (across) {
+            a = plot_Y(ax, mk->to), b = plot_Y(ax, mk->from);
+            mid = 0.5 * (a + b);
+            a = fmax(a, PLOT_TOP), b = fmin(b, PLOT_TOP + PLOT_AREA_H);
+        } else {
+            a = plot_X(ax, mk->from), b = plot_X(ax, mk->to);
+            mid = 0.5 * (a + b);
+            a = fmax(a, PLOT_LEFT), b = fmin(b, PLOT_LEFT + PLOT_AREA_W);
+        }
+        fprintf(out, "<g class=\"marker\" data-kind=\"%s\"", stab ? "stability" : "event");
         tsg_svg_attr_g17(out, "data-from", mk->from);
         tsg_svg_attr_g17(out, "data-to", mk->to);
         fputs(">\n", out);
-        if (X1 - X0 >= 1) {
+        if (b - a >= 1) {
             fputs("<rect", out);
-            tsg_svg_box(out, X0, PLOT_TOP, X1 - X0, PLOT_AREA_H);
+            if (across)
+                tsg_svg_box(out, PLOT_LEFT, a, PLOT_AREA_W, b - a);
+            else
+                tsg_svg_box(out, a, PLOT_TOP, b - a, PLOT_AREA_H);
             fprintf(out, " fill=\"%s\" opacity=\"0.7\"/>\n", fill);
         } else {
-            char attrs[96];
             snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.5\" "
                      "stroke-dasharray=\"5 3\"", edge);
-            tsg_svg_line(out, Xm, PLOT_TOP, Xm, PLOT_TOP + PLOT_AREA_H, attrs);
+            if (across)
+                tsg_svg_line(out, PLOT_LEFT, mid, PLOT_LEFT + PLOT_AREA_W, mid, attrs);
+            else
+                tsg_svg_line(out, mid, PLOT_TOP, mid, PLOT_TOP + PLOT_AREA_H, attrs);
         }
-        {
-            /* the label: left of a band near the right edge, right of one
-               near the left edge, else centred on it */
-            const int right = Xm > PLOT_LEFT + 0.75 * PLOT_AREA_W;
-            const int left = !right && Xm < PLOT_LEFT + 0.25 * PLOT_AREA_W;
-            char attrs[96];
-            snprintf(attrs, sizeof attrs, "font-size=\"11\" fill=\"%s\" text-anchor=\"%s\"", edge,
-                     right ? "end" : left ? "start" : "middle");
-            tsg_svg_text(out, right ? X0 - 4 : left ? X1 + 4 : Xm, PLOT_TOP + 15, attrs,
-                         mk->label);
+        /* the label: across, at the left edge above the band (below it at
+           the top), moved right past the labels it would meet; along, at
+           the top, left of a band near the right edge, right of one near the
+           left edge, else centred on it, moved down past the labels it
+           would meet */
+        if (across) {
+            anchor = 's', X = PLOT_LEFT + 4;
+            Y = a - 3 < PLOT_TOP + MARK_FONT ? b + MARK_FONT + 2 : a - 3;
+        } else {
+            const int right = mid > PLOT_LEFT + 0.75 * PLOT_AREA_W;
+            const int left = !right && mid < PLOT_LEFT + 0.25 * PLOT_AREA_W;
+            anchor = right ? 'e' : left ? 's' : 'm';
+            X = right ? a - 4 : left ? b + 4 : mid, Y = PLOT_TOP + 15;
         }
+        box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
+        while (placed && !tsg_svg_rect_clear(placed, nplaced, &box)) {
+            if (across)
+                X += 12;
+            else
+                Y += MARK_LINE;
+            box = tsg_svg_text_box(mk->label, MARK_FONT, X, Y, anchor);
+        }
+        if (placed)
+            placed[nplaced++] = box;
+        snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
+                 "text-anchor=\"%s\"", edge, anchor == 'e' ? "end" : anchor == 's' ? "start"
+                                                                           : "middle");
+        tsg_svg_text(out, X, Y, attrs, mk->label);
         fputs("</g>\n", out);
     }
+    free(placed);
+}
+
+/* Whether segment (x1, y1)-(x2, y2) meets box b (Liang-Barsky clipping). */
+static int segment_meets(const tsg_svg_rect *b, double x1, double y1, double x2, double y2)
+{
+    double t0 = 0, t1 = 1, dx = x2 - x1, dy = y2 - y1;
+    double p[4] = { -dx, dx, -dy, dy }, q[4] = { x1 - b->x0, b->x1 - x1, y1 - b->y0, b->y1 - y1 };
+    int k;
+    for (k = 0; k < 4; k++) {
+        if (p[k] == 0) {
+            if (q[k] < 0)
+                return 0;
+        } else {
+            double t = q[k] / p[k];
+            if (p[k] < 0)
+                t0 = fmax(t0, t);
+            else
+                t1 = fmin(t1, t);
+            if (t0 > t1)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* Whether box b meets any curve of the plot (the polylines of draw_series
+   through the points of each series), or a dot of them. */
+static int box_meets_curves(const tsg_render_doc *doc, const axes *ax, const series *s, size_t ns,
+                            const tsg_svg_rect *b)
+{
+    size_t i, k;
+    for (i = 0; i < ns; i++)
+        for (k = 0; k < doc->nsteps; k++) {
+            double X = plot_X(ax, state_x(ax, doc, k)), Y = plot_Y(ax, s[i].y[k]);
+            tsg_svg_rect dot = { X - 3, X + 3, Y - 3, Y + 3 };
+            if (!isfinite(s[i].y[k]))
+                continue;
+            if (!tsg_svg_rect_clear(&dot, 1, b))
+                return 1;
+            if (k + 1 < doc->nsteps && isfinite(s[i].y[k + 1])
+                && segment_meets(b, X, Y, plot_X(ax, state_x(ax, doc, k + 1)),
+                                 plot_Y(ax, s[i].y[k + 1])))
+                return 1;
+        }
+    return 0;
 }
 
 /* Groups the series that coincide (within COINCIDE_REL of the axis span). */
@@ -201,7 +296,7 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
                 fputc(' ', out);
             }
             if (have) {
-                tsg_svg_px(out, plot_X(ax, doc->steps[k].load_factor));
+                tsg_svg_px(out, plot_X(ax, state_x(ax, doc, k)));
                 fputc(',', out);
                 tsg_svg_px(out, plot_Y(ax, s[i].y[k]));
             } else if (open) {
@@ -214,7 +309,7 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
             if (!isfinite(s[i].y[k]))
                 continue;
             fputs("<circle", out);
-            tsg_svg_attr_px(out, "cx", plot_X(ax, doc->steps[k].load_factor));
+            tsg_svg_attr_px(out, "cx", plot_X(ax, state_x(ax, doc, k)));
             tsg_svg_attr_px(out, "cy", plot_Y(ax, s[i].y[k]));
             if (class_points)
                 fprintf(out, " r=\"4\" fill=\"%s\" stroke=\"#ffffff\" stroke-width=\"1\" "
@@ -337,6 +432,9 @@ typedef struct {
     size_t nrefs;
     int class_points, include_zero;
     const char *empty; /* text when there is no series */
+    const double *xs;   /* the x of each state (NULL: the load factor) */
+    const char *xlabel; /* NULL: "load factor" */
+    int load_on_y;      /* the series are the load factor (node plots) */
 } plot_spec;
 
 static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_plot which,
@@ -344,12 +442,14 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
 {
     axes ax;
     double ylo = HUGE_VAL, yhi = -HUGE_VAL, xlo = HUGE_VAL, xhi = -HUGE_VAL, height, bottom;
-    size_t i, k, legend_len = 0;
+    size_t i, k, legend_len = 0, nplaced = 0;
     char *legend = NULL;
     FILE *legend_mem;
+    tsg_svg_rect *placed;
+    ax.xs = p->xs, ax.load_on_y = p->load_on_y;
     for (k = 0; k < doc->nsteps; k++) {
-        xlo = fmin(xlo, doc->steps[k].load_factor);
-        xhi = fmax(xhi, doc->steps[k].load_factor);
+        xlo = fmin(xlo, state_x(&ax, doc, k));
+        xhi = fmax(xhi, state_x(&ax, doc, k));
         for (i = 0; i < p->ns; i++)
             if (isfinite(p->s[i].y[k]))
                 ylo = fmin(ylo, p->s[i].y[k]), yhi = fmax(yhi, p->s[i].y[k]);
@@ -360,8 +460,14 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
         ylo = fmin(ylo, 0), yhi = fmax(yhi, 0);
     if (!(ylo <= yhi))
         ylo = 0, yhi = 1;
-    for (k = 0; k < doc->nmarkers; k++)
-        xlo = fmin(xlo, doc->markers[k].from), xhi = fmax(xhi, doc->markers[k].to);
+    for (k = 0; k < doc->nmarkers; k++) {
+        if (p->load_on_y)
+            ylo = fmin(ylo, doc->markers[k].from), yhi = fmax(yhi, doc->markers[k].to);
+        else
+            xlo = fmin(xlo, doc->markers[k].from), xhi = fmax(xhi, doc->markers[k].to);
+    }
+    if (!(xlo < xhi))
+        xlo -= 1, xhi += 1; /* a node that does not move */
     tsg_svg_nice_range(xlo, xhi, &ax.xmin, &ax.xmax, &ax.xstep);
     tsg_svg_nice_range(ylo, yhi, &ax.ymin, &ax.ymax, &ax.ystep);
     group_series(p->s, p->ns, doc->nsteps, ax.ymax - ax.ymin);
@@ -377,7 +483,7 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     }
     height = fmax(PLOT_HEIGHT, bottom + 16);
     tsg_svg_open(out, PLOT_WIDTH, height, "tsg-plot");
-    fprintf(out, " data-plot=\"%s\">\n<title>", tsg_render_plot_name(which));
+    fprintf(out, " data-plot=\"%s\">\n<title>", p->load_on_y ? "node" : tsg_render_plot_name(which));
     tsg_svg_xml(out, p->title);
     fputs("</title>\n", out);
     fputs("<desc>Drawn by tensegrity render (docs/render.md). X = data-left + data-width "
@@ -403,18 +509,53 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     tsg_svg_attr_g17(out, "data-y-max", ax.ymax);
     fputs(">\n", out);
     draw_markers(out, doc, &ax);
-    draw_axes(out, &ax, "load factor", p->ylabel);
+    draw_axes(out, &ax, p->xlabel ? p->xlabel : "load factor", p->ylabel);
+    placed = malloc((p->nrefs + 1) * sizeof *placed);
     for (i = 0; i < p->nrefs; i++) {
-        double Y = plot_Y(&ax, p->refs[i].value);
+        /* the label above or below its line, at the right end, the left end
+           or the middle: the first place clear of every curve and of the
+           labels placed before (else the first place) */
+        static const double where[6][2] = { { 1, -4 }, { 1, 13 }, { 0, -4 },
+                                            { 0, 13 }, { 0.5, -4 }, { 0.5, 13 } };
+        double Y = plot_Y(&ax, p->refs[i].value), LX = 0, LY = 0;
+        char anchor = 'e';
+        int w;
+        for (w = 0; w < 6; w++) {
+            double x = where[w][0];
+            tsg_svg_rect box;
+            anchor = x == 1 ? 'e' : x == 0 ? 's' : 'm';
+            LX = x == 1 ? PLOT_LEFT + PLOT_AREA_W - 4 : x == 0 ? PLOT_LEFT + 4
+                                                                  : PLOT_LEFT + 0.5 * PLOT_AREA_W;
+            LY = Y + where[w][1];
+            box = tsg_svg_text_box(p->refs[i].label, 10, LX, LY, anchor);
+            if (box.y0 >= PLOT_TOP && box.y1 <= PLOT_TOP + PLOT_AREA_H
+                && !box_meets_curves(doc, &ax, p->s, p->ns, &box)
+                && (!placed || tsg_svg_rect_clear(placed, nplaced, &box))) {
+                if (placed)
+                    placed[nplaced++] = box;
+                break;
+            }
+        }
+        if (w == 6) {
+            anchor = 'e', LX = PLOT_LEFT + PLOT_AREA_W - 4, LY = Y - 4;
+            if (placed)
+                placed[nplaced++] = tsg_svg_text_box(p->refs[i].label, 10, LX, LY, anchor);
+        }
         fputs("<g class=\"free-length\"", out);
         tsg_svg_attr_g17(out, "data-value", p->refs[i].value);
         fputs(">\n", out);
         tsg_svg_line(out, PLOT_LEFT, Y, PLOT_LEFT + PLOT_AREA_W, Y,
                      "stroke=\"#6b7680\" stroke-width=\"1.2\" stroke-dasharray=\"2 3\"");
-        tsg_svg_text(out, PLOT_LEFT + PLOT_AREA_W - 4, Y - 4,
-                     "font-size=\"10\" fill=\"#4a5560\" text-anchor=\"end\"", p->refs[i].label);
+        tsg_svg_text(out, LX, LY, anchor == 'e'   ? "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"end\""
+                                  : anchor == 's' ? "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"start\""
+                                                  : "class=\"free-length-label\" font-size=\"10\" "
+                                                     "fill=\"#4a5560\" text-anchor=\"middle\"",
+                     p->refs[i].label);
         fputs("</g>\n", out);
     }
+    free(placed);
     draw_series(out, doc, &ax, p->s, p->ns, p->class_points);
     if (p->ns == 0 && p->empty)
         tsg_svg_text(out, PLOT_LEFT + 0.5 * PLOT_AREA_W, PLOT_TOP + 0.5 * PLOT_AREA_H,
@@ -433,6 +574,7 @@ const char *tsg_render_plot_name(tsg_render_plot which)
     case TSG_PLOT_TIES: return "ties";
     case TSG_PLOT_Z: return "z";
     case TSG_PLOT_EIGEN: return "eigen";
+    case TSG_PLOT_TENSIONS: return "tensions";
     }
     return "unknown";
 }
@@ -445,7 +587,8 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     double *y = NULL;
     size_t ns = 0, nrefs = 0, i, j, k, N;
     tsg_status st;
-    if (!out || !doc || (unsigned)which >= TSG_RENDER_NPLOTS)
+    char ylabel[96];
+    if (!out || !doc || (unsigned)which >= TSG_RENDER_NPLOTS || doc->nsteps == 0)
         return TSG_EINVAL;
     N = doc->nsteps;
     memset(&p, 0, sizeof p);
@@ -454,6 +597,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     case TSG_PLOT_TIES: ns = doc->nties; break;
     case TSG_PLOT_Z: ns = doc->n; break;
     case TSG_PLOT_EIGEN: ns = 1; break;
+    case TSG_PLOT_TENSIONS: ns = doc->nties; break;
     }
     s = calloc(ns ? ns : 1, sizeof *s);
     y = malloc((ns ? ns : 1) * N * sizeof *y);
@@ -467,7 +611,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     switch (which) {
     case TSG_PLOT_HEIGHTS:
         p.title = "Height of the structure against the load factor";
-        p.ylabel = "height of the tops (z)";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "height of the tops (z)", 1);
         snprintf(s[0].label, sizeof s[0].label, "highest top");
         snprintf(s[1].label, sizeof s[1].label, "mean of the tops");
         snprintf(s[2].label, sizeof s[2].label, "lowest top");
@@ -482,7 +626,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_TIES:
         p.title = "Tie lengths against the load factor";
-        p.ylabel = "tie length";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "tie length", 1);
         p.empty = "the structure has no ties";
         for (i = 0; i < ns; i++) {
             snprintf(s[i].label, sizeof s[i].label, "%.40s", doc->ties[i].name);
@@ -503,7 +647,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_Z:
         p.title = "Height z of each strut's top against the load factor";
-        p.ylabel = "z of the top";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "z of the top", 1);
         for (i = 0; i < ns; i++) {
             snprintf(s[i].label, sizeof s[i].label, "A%zu (strut %zu)", i + 1, i + 1);
             for (k = 0; k < N; k++)
@@ -512,7 +656,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         break;
     case TSG_PLOT_EIGEN:
         p.title = "Smallest eigenvalue of the Hessian of Pi";
-        p.ylabel = "smallest eigenvalue";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "smallest eigenvalue", 3);
         p.class_points = 1;
         p.include_zero = 1;
         p.empty = "no eigenvalues were computed";
@@ -524,7 +668,19 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         if (k == N)
             ns = 0;
         break;
+    case TSG_PLOT_TENSIONS:
+        p.title = "Tie tensions against the load factor";
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "tie tension", 2);
+        p.include_zero = 1; /* the zero line: a tie at or below it is slack */
+        p.empty = "the structure has no ties";
+        for (i = 0; i < ns; i++) {
+            snprintf(s[i].label, sizeof s[i].label, "%.40s", doc->ties[i].name);
+            for (k = 0; k < N; k++)
+                s[i].y[k] = doc->steps[k].tension[i];
+        }
+        break;
     }
+    p.ylabel = ylabel;
     p.s = s, p.ns = ns, p.refs = refs, p.nrefs = nrefs;
     st = write_plot(out, doc, which, &p);
 out:
@@ -534,3 +690,44 @@ out:
     return st;
 }
 
+
+tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
+                                    int component)
+{
+    static const char *const comp[4] = { "x", "y", "z", "total" };
+    plot_spec p;
+    series s;
+    double *y, *x;
+    char title[96], xlabel[96], what[64];
+    size_t k;
+    tsg_status st;
+    if (!out || !doc || doc->nsteps == 0 || strut >= doc->n || component < 0 || component > 3)
+        return TSG_EINVAL;
+    y = malloc(2 * doc->nsteps * sizeof *y);
+    if (!y)
+        return TSG_ENOMEM;
+    x = y + doc->nsteps;
+    /* the displacement from the first state, one component or its length */
+    for (k = 0; k < doc->nsteps; k++) {
+        const double *p0 = (top ? doc->steps[0].A : doc->steps[0].E) + 3 * strut;
+        const double *pk = (top ? doc->steps[k].A : doc->steps[k].E) + 3 * strut;
+        double d[3] = { pk[0] - p0[0], pk[1] - p0[1], pk[2] - p0[2] };
+        x[k] = component < 3 ? d[component] : sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        y[k] = doc->steps[k].load_factor;
+    }
+    memset(&p, 0, sizeof p);
+    memset(&s, 0, sizeof s);
+    snprintf(s.label, sizeof s.label, "%c%zu", top ? 'A' : 'E', strut + 1);
+    s.y = y;
+    snprintf(title, sizeof title, "Load factor against the displacement of %c%zu (%s)",
+             top ? 'A' : 'E', strut + 1, comp[component]);
+    snprintf(what, sizeof what, component < 3 ? "displacement of %c%zu along %s"
+                                              : "displacement of %c%zu (length)",
+             top ? 'A' : 'E', strut + 1, comp[component]);
+    tsg_doc_axis_label(doc, xlabel, sizeof xlabel, what, 1);
+    p.title = title, p.ylabel = "load factor", p.xlabel = xlabel;
+    p.s = &s, p.ns = 1, p.xs = x, p.load_on_y = 1, p.class_points = 1;
+    st = write_plot(out, doc, TSG_PLOT_HEIGHTS, &p);
+    free(y);
+    return st;
+}
