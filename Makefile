@@ -29,7 +29,7 @@ LDLIBS  += -ldl
 endif
 endif
 OPT     ?= -O3 -g
-CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes \
+CFLAGS  += $(OPT) -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wconversion \
            -Wmissing-prototypes -D_DEFAULT_SOURCE -Iinclude \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 # CHOLMOD (src/linalg/sparse_cholmod.c) is compiled against its header and loaded
@@ -134,8 +134,10 @@ bench-scale: $(BUILD)/bench_scale
 # linked with it; tests/ref_prism.sh checks it against the library.
 # `make bench-ref` times the two side by side (not a test): BENCH_REF_ROUNDS
 # interleaved rounds, prisms of BENCH_REF_N struts.
+# (its sizes are ints, as in the hand-tuned code it stands for: built without
+# -Wconversion's sign checks)
 $(BUILD)/ref_prism: scripts/ref_prism.c scripts/bench_util.h $(BUILD)/flags | $(BUILD)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< -lm
+	$(CC) $(CFLAGS) -Wno-sign-conversion $(LDFLAGS) -o $@ $< -lm
 
 BENCH_REF_ROUNDS ?= 7
 BENCH_REF_N ?= 1000 10000 100000

@@ -55,7 +55,11 @@ size_t tsg_render_nties(const tsg_render_doc *doc);
 /* What the document is: a result of solve (its states), a path of path
    (its points are the states) or a catalogue of explore (its equilibria are
    the states, drawn by tsg_render_doc_catalogue_svg). */
-typedef enum { TSG_RENDER_RESULT = 0, TSG_RENDER_PATH = 1, TSG_RENDER_CATALOGUE = 2 } tsg_render_kind;
+typedef enum {
+    TSG_RENDER_RESULT = 0,
+    TSG_RENDER_PATH = 1,
+    TSG_RENDER_CATALOGUE = 2
+} tsg_render_kind;
 tsg_render_kind tsg_render_doc_kind(const tsg_render_doc *doc);
 
 /* Event markers of the load-path plots: an interval of load factor

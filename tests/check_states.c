@@ -42,7 +42,7 @@ typedef struct {
     double *lv, *f;
     const char *label;
     size_t checked, bad;
-    double worst;      /* the largest residual over its tolerance */
+    double worst; /* the largest residual over its tolerance */
     char worst_at[160];
 } checker;
 
@@ -52,7 +52,8 @@ static size_t read_nums(const cJSON *a, double *x, size_t k)
 {
     size_t c = 0;
     const cJSON *it;
-    cJSON_ArrayForEach(it, a) {
+    cJSON_ArrayForEach(it, a)
+    {
         if (cJSON_IsArray(it)) {
             c += read_nums(it, x + c, k - c);
         } else if (c < k) {
@@ -86,8 +87,8 @@ static double num(const cJSON *o, const char *key)
 
 /* Checks the state q under the loads c->lv (with the constraint forces of
    *contact, or NULL) to tol times the residual's scale; `what` names it. */
-static void check(checker *c, const double *q, const tsg_constraint_forces *contact,
-                  double tol, const char *what)
+static void check(checker *c, const double *q, const tsg_constraint_forces *contact, double tol,
+                  const char *what)
 {
     double scale = 0, fmx = 0, ratio;
     size_t j, k;
@@ -103,7 +104,8 @@ static void check(checker *c, const double *q, const tsg_constraint_forces *cont
         c->bad++;
         if (c->bad <= 5)
             printf("FAIL: %s: %s: residual %.3g on the free coordinates, tolerance %.3g "
-                   "(relative %.3g)\n", c->label, what, fmx, tol * scale, fmx / scale);
+                   "(relative %.3g)\n",
+                   c->label, what, fmx, tol * scale, fmx / scale);
     }
     if (!(ratio <= c->worst)) {
         c->worst = ratio;
@@ -124,7 +126,8 @@ static int check_solve(checker *c, const cJSON *doc, const double *q0)
     if (!q || !qprev || !extra || !up || !slot)
         return 0;
     memcpy(qprev, q0, c->nq * sizeof *q0);
-    cJSON_ArrayForEach(s, steps) {
+    cJSON_ArrayForEach(s, steps)
+    {
         const cJSON *loads = cJSON_GetObjectItemCaseSensitive(s, "loads");
         const cJSON *ties = cJSON_GetObjectItemCaseSensitive(s, "ties");
         const cJSON *re = cJSON_GetObjectItemCaseSensitive(s, "reactions");
@@ -137,11 +140,11 @@ static int check_solve(checker *c, const cJSON *doc, const double *q0)
         if (cJSON_IsArray(loads)) {
             const cJSON *l;
             j = 0;
-            cJSON_ArrayForEach(l, loads) {
+            cJSON_ArrayForEach(l, loads)
+            {
                 double *v = c->lv + TSG_LV * j++;
                 read_nums(cJSON_GetObjectItemCaseSensitive(l, "force"), v + TSG_LV_F, 3);
-                read_nums(cJSON_GetObjectItemCaseSensitive(l, "moment_arm_force"),
-                          v + TSG_LV_G, 3);
+                read_nums(cJSON_GetObjectItemCaseSensitive(l, "moment_arm_force"), v + TSG_LV_G, 3);
                 v[TSG_LV_MEPS] = num(l, "moment_eps");
                 v[TSG_LV_MBETA] = num(l, "moment_beta");
             }
@@ -155,7 +158,8 @@ static int check_solve(checker *c, const cJSON *doc, const double *q0)
             j = 0;
             cJSON_ArrayForEach(t, ties) extra[j++] = -num(t, "multiplier");
             j = 0;
-            cJSON_ArrayForEach(r, re) {
+            cJSON_ArrayForEach(r, re)
+            {
                 up[j] = num(r, "ground_force");
                 read_nums(cJSON_GetObjectItemCaseSensitive(r, "slot_force"), slot + 2 * j, 2);
                 j++;
@@ -213,7 +217,8 @@ static void check_floor(checker *c, const double *q, const double *up, const cha
         if (up[j] != 0 && (!(fabs(z) <= 1e-9 * L) || !(up[j] >= -tolf))) {
             c->bad++;
             printf("FAIL: %s: %s: strut %zu held by the floor with its top at z = %.3g and a "
-                   "push of %.3g\n", c->label, what, j + 1, z, up[j]);
+                   "push of %.3g\n",
+                   c->label, what, j + 1, z, up[j]);
         }
     }
     free(E);
@@ -237,7 +242,8 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         stepwise += tsg_model_load(c->m, k)->kind == TSG_LOAD_TURNING &&
                     tsg_model_load(c->m, k)->follow == TSG_FOLLOW_STEPS;
     memcpy(qref, q0, c->nq * sizeof *q0);
-    cJSON_ArrayForEach(p, pts) {
+    cJSON_ArrayForEach(p, pts)
+    {
         char what[64];
         double *qi = store + i * c->nq;
         lam[i] = num(p, "load_factor");
@@ -262,7 +268,8 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         i++;
     }
     i = 0;
-    cJSON_ArrayForEach(e, evs) {
+    cJSON_ArrayForEach(e, evs)
+    {
         const cJSON *kind = cJSON_GetObjectItemCaseSensitive(e, "kind");
         const cJSON *snap = cJSON_GetObjectItemCaseSensitive(e, "snap");
         const double le = num(e, "load_factor");
@@ -277,8 +284,10 @@ static int check_path(checker *c, const cJSON *doc, const double *q0, size_t ste
         if (cJSON_IsObject(snap)) {
             read_q(c, cJSON_GetObjectItemCaseSensitive(snap, "q"), q, "a snap-through target");
             path_load(c, le, ref, q);
-            snprintf(what, sizeof what, "the snap-through target of event %zu (load factor "
-                     "%.10g)", i, le);
+            snprintf(what, sizeof what,
+                     "the snap-through target of event %zu (load factor "
+                     "%.10g)",
+                     i, le);
             check(c, q, NULL, c->o->ftol, what);
         }
         i++;
@@ -447,7 +456,8 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
     if (!q || !extra || !up || !slot)
         return 0;
     tsg_model_load_vector(c->m, lambda, q0, c->lv);
-    cJSON_ArrayForEach(e, eqs) {
+    cJSON_ArrayForEach(e, eqs)
+    {
         char what[64];
         tsg_constraint_forces contact;
         size_t nforces;
@@ -480,13 +490,14 @@ static int check_nodes(checker *c, const cJSON *doc)
     size_t idx = 0;
     if (!x || !b)
         return free(x), free(b), 0;
-    cJSON_ArrayForEach(s, steps) {
+    cJSON_ArrayForEach(s, steps)
+    {
         const cJSON *e;
         const double lambda = num(s, "load_factor");
         const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
         double worst = 0;
         size_t i, k, nd[2];
-        int comp;
+        size_t comp;
         char what[64];
         idx++;
         if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
@@ -500,7 +511,8 @@ static int check_nodes(checker *c, const cJSON *doc)
                 b[3 * k + comp] += lambda * F[comp];
         }
         i = 0;
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "ties")) {
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "ties"))
+        {
             const double t = num(e, "tension");
             double d[3], w;
             if (i >= nt)
@@ -515,7 +527,8 @@ static int check_nodes(checker *c, const cJSON *doc)
             }
         }
         i = 0;
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts")) {
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts"))
+        {
             const double N = num(e, "force");
             double d[3], L;
             if (i >= n)
@@ -529,7 +542,8 @@ static int check_nodes(checker *c, const cJSON *doc)
                 b[3 * nd[1] + comp] += N * d[comp] / L;
             }
         }
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "reactions")) {
+        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "reactions"))
+        {
             double R[3] = { 0, 0, 0 };
             const double node = num(e, "node");
             if (!(node >= 1 && node <= (double)nn))
@@ -544,8 +558,7 @@ static int check_nodes(checker *c, const cJSON *doc)
         snprintf(what, sizeof what, "state %zu", idx - 1);
         if (!(worst <= tol)) {
             c->bad++;
-            printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst,
-                   tol);
+            printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst, tol);
         }
         if (tol > 0 && worst / tol >= c->worst) {
             c->worst = worst / tol;
@@ -594,13 +607,15 @@ int main(int argc, char **argv)
         /* a structure of nodes: the nodal balance of a solve's states */
         if (cJSON_GetObjectItemCaseSensitive(doc, "points") ||
             cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
-            fprintf(stderr, "check_states: %s: only solve's states of a structure of nodes "
-                            "are checked\n", argv[2]);
+            fprintf(stderr,
+                    "check_states: %s: only solve's states of a structure of nodes "
+                    "are checked\n",
+                    argv[2]);
             return 2;
         }
         printf("%s: %s: %zu states, the nodal balance of each within tolerance (largest "
-               "%.3g of it, at %s)\n", c.bad ? "FAIL" : "PASS", label, c.checked, c.worst,
-               c.checked ? c.worst_at : "none");
+               "%.3g of it, at %s)\n",
+               c.bad ? "FAIL" : "PASS", label, c.checked, c.worst, c.checked ? c.worst_at : "none");
         if (c.bad)
             test_failed++;
         else
@@ -640,11 +655,12 @@ int main(int argc, char **argv)
     }
     if (c.bad == 0)
         printf("PASS: %s: %zu states, every residual on every free coordinate within "
-               "tolerance (largest %.3g of it, at %s)\n", label, c.checked, c.worst,
-               c.checked ? c.worst_at : "none");
+               "tolerance (largest %.3g of it, at %s)\n",
+               label, c.checked, c.worst, c.checked ? c.worst_at : "none");
     else
         printf("FAIL: %s: %zu of %zu states beyond tolerance (the worst %.3g times it, at "
-               "%s)\n", label, c.bad, c.checked, c.worst, c.worst_at);
+               "%s)\n",
+               label, c.bad, c.checked, c.worst, c.worst_at);
     if (c.bad)
         test_failed++;
     else

@@ -185,8 +185,8 @@ static void example_checks(const char *path, size_t steps, const char *label,
         if (!r)
             continue;
         s = last(r);
-        test_int(tsg_result_nsteps(r), (long)steps + 1, "%s, %s: every load step stored", label,
-                 tsg_method_name(mth));
+        test_int((long)tsg_result_nsteps(r), (long)steps + 1, "%s, %s: every load step stored",
+                 label, tsg_method_name(mth));
         test_le(max_diff(s->q, qn, nq), SAME_STATE,
                 "%s, %s: final state equals Newton's in every coordinate (max |dq|)", label,
                 tsg_method_name(mth));

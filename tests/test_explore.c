@@ -844,7 +844,7 @@ static void near_and_valid(void)
                 size_t all_valid = 0;
                 tsg_catalogue_info_get(cv, &inv);
                 for (k = 0; k < tsg_catalogue_count(call); k++)
-                    all_valid += tsg_catalogue_entry(call, k)->valid;
+                    all_valid += (size_t)tsg_catalogue_entry(call, k)->valid;
                 test_int((long)tsg_catalogue_count(cv), (long)all_valid,
                          "valid_only keeps the valid entries of the full catalogue");
                 test_int(all_valid > 0, 1, "Example 2 has valid entries to keep");
@@ -881,7 +881,7 @@ static void near_and_valid(void)
                 "near starts add entries to the random starts' catalogue, never remove");
         test_int(in0.path_end_found, 0, "without near starts the path's end is not computed");
         for (k = 0; k < tsg_catalogue_count(cv); k++)
-            nvalid += tsg_catalogue_entry(cv, k)->valid;
+            nvalid += (size_t)tsg_catalogue_entry(cv, k)->valid;
         test_int((long)nvalid, (long)tsg_catalogue_count(cv), "valid_only: every entry valid");
         test_int(inv.converged > 0, 1, "valid_only: starts converged");
     }

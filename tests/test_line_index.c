@@ -177,7 +177,7 @@ static void platform(void)
     }
     /* units: every length x 1000, the reference length too */
     for (k = 0; k < 6; k++) {
-        int a;
+        size_t a;
         for (a = 0; a < 6; a++)
             moved[6 * k + a] = lines[6 * k + a] * (a < 3 ? 1 : 1000);
     }

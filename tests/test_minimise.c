@@ -682,7 +682,7 @@ int main(void)
 {
     size_t k, built = 0;
     for (k = 0; k < NMIN; k++)
-        built += tsg_method_available(minimisers[k]);
+        built += (size_t)tsg_method_available(minimisers[k]);
     if (built < NMIN) {
         tsg_problem *p = load("problems/ground_strut.json");
         tsg_result *r = NULL;

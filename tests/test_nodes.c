@@ -253,7 +253,7 @@ static void test_rigid_invariance(void)
     double lv[TSG_LV * 8], q[64], q2[64], x[21], y[21], R[9], pi1, pi2, x2[21], err = 0;
     const double ax[3] = { 0.3, -0.8, 0.52 }, t[3] = { 12, -7, 33 }, th = 1.1;
     size_t i;
-    int r, c;
+    size_t r, c;
     tsg_model_finalise(m, NULL, 0);
     tsg_model_start_state(m, q);
     perturb(m, q, 0.05, 100);

@@ -41,8 +41,7 @@ static int well_formed_failure(tsg_status st, const tsg_problem *p, const tsg_er
 {
     size_t n = strlen(name);
     return st == TSG_EPARSE && p == NULL && strncmp(e->message, name, n) == 0 &&
-           e->message[n] == ':' && strchr(e->message, '\n') == NULL &&
-           strlen(e->message) > n + 2;
+           e->message[n] == ':' && strchr(e->message, '\n') == NULL && strlen(e->message) > n + 2;
 }
 
 static tsg_status read_string(const char *text, tsg_problem **p, tsg_error *e)
@@ -155,8 +154,8 @@ static void check_prism_ties(const char *file, const tsg_model *m, size_t n, con
             if (strcmp(t->name, name) != 0 || t->strut1 != j || t->end1 != end1[f] ||
                 t->strut2 != (j + 1) % n || t->end2 != end2[f] || t->k != k[f] ||
                 t->free_length != w[f]) {
-                printf("# %s: tie %s is %s %zu-%zu k %g w %g\n", file, name, t->name,
-                       t->strut1, t->strut2, t->k, t->free_length);
+                printf("# %s: tie %s is %s %zu-%zu k %g w %g\n", file, name, t->name, t->strut1,
+                       t->strut2, t->k, t->free_length);
                 bad++;
             }
         }
@@ -334,8 +333,10 @@ static void test_struts_ties_q_solver(void)
     static const char text[] =
         "{\"struts\": [{\"length\": 2}, {\"length\": 3}],"
         " \"ties\": [{\"ends\": [\"A1\", \"E2\"], \"k\": 2, \"free_length\": 1},"
-        "            {\"name\": \"diag\", \"ends\": [\"E1\", \"A2\"], \"k\": 3, \"free_length\": 0}],"
-        " \"fixed\": [{\"strut\": 2, \"coords\": [\"eps\"]}, {\"strut\": 2, \"coords\": [\"beta\", \"a\"]}],"
+        "            {\"name\": \"diag\", \"ends\": [\"E1\", \"A2\"], \"k\": 3, \"free_length\": "
+        "0}],"
+        " \"fixed\": [{\"strut\": 2, \"coords\": [\"eps\"]}, {\"strut\": 2, \"coords\": [\"beta\", "
+        "\"a\"]}],"
         " \"loads\": [{\"strut\": \"all\", \"moment_beta\": 1.5},"
         "             {\"strut\": 2, \"turning_force\": {\"magnitude\": -4, \"offset_deg\": -90,"
         "              \"reference\": \"base\"}, \"at\": 1}],"
@@ -400,7 +401,8 @@ static void test_prism_extra_tie(void)
 {
     static const char text[] =
         "{\"prism\": {\"n\": 3, \"strut_length\": 100, \"top\": {\"k\": 0.5, \"free_length\": 35},"
-        " \"bottom\": {\"k\": 0.3, \"free_length\": 52}, \"lateral\": {\"k\": 1, \"free_length\": 80}},"
+        " \"bottom\": {\"k\": 0.3, \"free_length\": 52}, \"lateral\": {\"k\": 1, \"free_length\": "
+        "80}},"
         " \"ties\": [{\"ends\": [\"A1\", \"E1\"], \"k\": 4, \"free_length\": 90}]}";
     tsg_problem *p = NULL;
     tsg_error e;
@@ -454,9 +456,12 @@ static void test_inline_errors(void)
     } cases[] = {
         { "{\"lo\\nads\": 1}",
           "inline.json: (top level): unknown key \"lo\\u000aads\" (known keys: source, "
-          "description, prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, units)" },
-        { "{\"struts\": [{\"length\": 1}, {\"length\": 1}], \"start\": {\"q\": [[0,0,0,0],[1,0,0,0]]},"
-          " \"ties\": [{\"name\": \"tie2\", \"ends\": [\"A1\", \"A2\"], \"k\": 1, \"free_length\": 0},"
+          "description, prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, "
+          "output, units)" },
+        { "{\"struts\": [{\"length\": 1}, {\"length\": 1}], \"start\": {\"q\": "
+          "[[0,0,0,0],[1,0,0,0]]},"
+          " \"ties\": [{\"name\": \"tie2\", \"ends\": [\"A1\", \"A2\"], \"k\": 1, \"free_length\": "
+          "0},"
           " {\"ends\": [\"E1\", \"E2\"], \"k\": 1, \"free_length\": 0}]}",
           "inline.json: ties[1]: the default name \"tie2\" is already used by ties[0]; give this "
           "tie a \"name\"" },
@@ -468,16 +473,20 @@ static void test_inline_errors(void)
         { "{\"struts\": [{\"length\": 1}], \"start\": {\"tops\": [[0, 0, 1]], \"bases\": [[0]]}}",
           "inline.json: start.bases[0]: expected 2 numbers [a, b], got an array of 1" },
         { "{\"struts\": [{\"length\": 1}], \"steps\": 1e7}",
-          "inline.json: steps: expected an integer <= 1000000 (the reader's limit on counts: tsg_read_limits.max_count; tensegrity --max-count N raises it), got 10000000" },
+          "inline.json: steps: expected an integer <= 1000000 (the reader's limit on counts: "
+          "tsg_read_limits.max_count; tensegrity --max-count N raises it), got 10000000" },
         { "{\"Source\": \"x\"}",
           "inline.json: (top level): unknown key \"Source\" (known keys: source, description, "
-          "prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, units)" },
+          "prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, "
+          "units)" },
         { "{\"struts\": [{\"length\": 1}], \"solver\": {\"method\": 1}}",
-          "inline.json: solver.method: expected a method name (known methods: newton, slsqp, mma, ccsaq, lbfgs, ipopt), got 1" },
+          "inline.json: solver.method: expected a method name (known methods: newton, slsqp, mma, "
+          "ccsaq, lbfgs, ipopt), got 1" },
         { "{\"struts\": [{\"length\": 1}], \"start\": {}}",
           "inline.json: start: missing \"q\" or \"tops\"" },
         { "{\n  \"a\": [1, 2,\n", "inline.json:3:1: invalid JSON: unexpected end of input" },
-        { "{\"struts\": [{\"length\": 1}], \"ties\": [{\"name\": \"a b\", \"ends\": [\"A1\", \"E1\"],"
+        { "{\"struts\": [{\"length\": 1}], \"ties\": [{\"name\": \"a b\", \"ends\": [\"A1\", "
+          "\"E1\"],"
           " \"k\": 1, \"free_length\": 0}]}",
           "inline.json: ties[0].name: expected a name of printable ASCII characters other than "
           "space, comma, double quote and backslash, got \"a b\"" },
@@ -489,7 +498,8 @@ static void test_inline_errors(void)
         tsg_status st = read_string(cases[i].text, &p, &e);
         test_int(well_formed_failure(st, p, &e, "inline.json"), 1, "inline error %zu fails cleanly",
                  i + 1);
-        test_str(st == TSG_OK ? "" : e.message, cases[i].message, "inline error %zu message", i + 1);
+        test_str(st == TSG_OK ? "" : e.message, cases[i].message, "inline error %zu message",
+                 i + 1);
         if (st == TSG_OK)
             tsg_problem_free(p);
     }
@@ -578,8 +588,7 @@ static void *failing_malloc(size_t n)
 
 /* Reads text (len bytes) as a problem (render 0) or a result document
    (render 1) with the parser's allocation number k failing (k < 0: none). */
-static tsg_status read_failing_at(long k, int render, const char *text, size_t len,
-                                  tsg_error *e)
+static tsg_status read_failing_at(long k, int render, const char *text, size_t len, tsg_error *e)
 {
     tsg_status st;
     hook_calls = 0, hook_fail_at = k;
@@ -612,8 +621,10 @@ static void every_allocation_fails(const char *what, int render, const char *tex
         else if (other++ == 0)
             printf("  allocation %ld failed: status %d, %s\n", k, (int)st, e.message);
     }
-    test_int(total > 0 && other == 0, 1, "%s: each of the parse's %ld allocations failed in "
-             "turn says \"doc.json: out of memory\" (%ld times)", what, total, enomem);
+    test_int(total > 0 && other == 0, 1,
+             "%s: each of the parse's %ld allocations failed in "
+             "turn says \"doc.json: out of memory\" (%ld times)",
+             what, total, enomem);
 }
 
 static void test_parser_out_of_memory(void)
@@ -673,30 +684,30 @@ static void test_limits(void)
         test_int(tsg_read_problem_limited(f, "zeros", &lim, &p, &e), TSG_EPARSE,
                  "an endless stream of zeros with a limit of 1000 bytes: TSG_EPARSE");
         test_int((long)served, 1001, "  having read 1001 bytes of it");
-        test_str(e.message, "zeros: the input is larger than 1000 bytes, the reader's limit "
-                            "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
+        test_str(e.message,
+                 "zeros: the input is larger than 1000 bytes, the reader's limit "
+                 "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
                  "  the message names the limit");
         served = 0;
         test_int(tsg_read_problem(f, "zeros", &p, &e), TSG_EPARSE,
                  "  with the default limit: TSG_EPARSE");
-        test_int((long)served, (long)TSG_READ_MAX_BYTES + 1, "  having read the limit and one byte");
+        test_int((long)served, (long)TSG_READ_MAX_BYTES + 1,
+                 "  having read the limit and one byte");
         fclose(f);
     }
     lim.max_bytes = sizeof many_steps - 2;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p,
-                                             &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
              TSG_EPARSE, "a string one byte over max_bytes: TSG_EPARSE");
     lim.max_bytes = sizeof many_steps - 1;
     lim.max_count = 1999;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p,
-                                             &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
              TSG_EPARSE, "steps 2000 with max_count 1999: TSG_EPARSE");
-    test_str(e.message, "s: steps: expected an integer <= 1999 (the reader's limit on counts: "
-                        "tsg_read_limits.max_count; tensegrity --max-count N raises it), got 2000",
+    test_str(e.message,
+             "s: steps: expected an integer <= 1999 (the reader's limit on counts: "
+             "tsg_read_limits.max_count; tensegrity --max-count N raises it), got 2000",
              "  the message names the limit");
     lim.max_count = 2000;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p,
-                                             &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
              TSG_OK, "  and with max_count 2000 (and max_bytes its length): read");
     test_int(p ? (long)tsg_problem_steps(p) : 0, 2000, "  with its 2000 steps");
     tsg_problem_free(p);
@@ -782,12 +793,8 @@ static void test_mutations(const char *file, uint64_t *seed)
             size_t at = xorshift64(seed) % n;
             char c = interesting[xorshift64(seed) % (sizeof interesting - 1)];
             switch (xorshift64(seed) % 4) {
-            case 0: /* any byte */
-                buf[at] = (char)(xorshift64(seed) & 0xFF);
-                break;
-            case 1: /* a byte that matters to JSON */
-                buf[at] = c;
-                break;
+            case 0: /* any byte */ buf[at] = (char)(xorshift64(seed) & 0xFF); break;
+            case 1: /* a byte that matters to JSON */ buf[at] = c; break;
             case 2: /* delete */
                 memmove(buf + at, buf + at + 1, n - at - 1);
                 n--;
@@ -802,8 +809,9 @@ static void test_mutations(const char *file, uint64_t *seed)
         bad += !read_cleanly(buf, n, file, &acc);
         accepted += (size_t)acc;
     }
-    test_int((long)bad, 0, "%s: %d seeded mutants give TSG_EPARSE with a message, or TSG_OK "
-                           "(%zu accepted)",
+    test_int((long)bad, 0,
+             "%s: %d seeded mutants give TSG_EPARSE with a message, or TSG_OK "
+             "(%zu accepted)",
              file, MUTANTS_PER_FILE, accepted);
     free(buf);
     free(text);

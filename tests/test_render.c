@@ -71,21 +71,36 @@ static int xml_fail(xml_doc *d, const char *text, size_t pos, const char *what)
     return 0;
 }
 
-static int name_start(int c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == ':'; }
-static int name_char(int c) { return name_start(c) || (c >= '0' && c <= '9') || c == '-' || c == '.'; }
-static int xml_space(int c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+static int name_start(int c)
+{
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == ':';
+}
+static int name_char(int c)
+{
+    return name_start(c) || (c >= '0' && c <= '9') || c == '-' || c == '.';
+}
+static int xml_space(int c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 
 static size_t utf8_valid(const unsigned char *s)
 {
     size_t n, i;
     uint32_t c;
-    if (s[0] < 0x80) return 1;
-    if ((s[0] & 0xE0) == 0xC0) n = 2, c = s[0] & 0x1F;
-    else if ((s[0] & 0xF0) == 0xE0) n = 3, c = s[0] & 0x0F;
-    else if ((s[0] & 0xF8) == 0xF0) n = 4, c = s[0] & 0x07;
-    else return 0;
+    if (s[0] < 0x80)
+        return 1;
+    if ((s[0] & 0xE0) == 0xC0)
+        n = 2, c = s[0] & 0x1F;
+    else if ((s[0] & 0xF0) == 0xE0)
+        n = 3, c = s[0] & 0x0F;
+    else if ((s[0] & 0xF8) == 0xF0)
+        n = 4, c = s[0] & 0x07;
+    else
+        return 0;
     for (i = 1; i < n; i++) {
-        if ((s[i] & 0xC0) != 0x80) return 0;
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
         c = (c << 6) | (s[i] & 0x3F);
     }
     if ((n == 2 && c < 0x80) || (n == 3 && c < 0x800) || (n == 4 && c < 0x10000) || c > 0x10FFFF)
@@ -110,8 +125,14 @@ static int xml_decode(xml_doc *d, const char *text, size_t a, size_t b, int in_a
         if (c < 0x20 && !xml_space(c))
             return xml_fail(d, text, i, "control character");
         if (c == '&') {
-            static const struct { const char *ref; char ch; } ents[] = {
-                { "&amp;", '&' }, { "&lt;", '<' }, { "&gt;", '>' }, { "&quot;", '"' }, { "&apos;", '\'' } };
+            static const struct {
+                const char *ref;
+                char ch;
+            } ents[] = { { "&amp;", '&' },
+                         { "&lt;", '<' },
+                         { "&gt;", '>' },
+                         { "&quot;", '"' },
+                         { "&apos;", '\'' } };
             size_t k, len = 0;
             for (k = 0; k < 5; k++) {
                 len = strlen(ents[k].ref);
@@ -127,8 +148,8 @@ static int xml_decode(xml_doc *d, const char *text, size_t a, size_t b, int in_a
                 char *end;
                 int hex = text[i + 2] == 'x';
                 unsigned long v = strtoul(text + i + 2 + hex, &end, hex ? 16 : 10);
-                if (end == text + i + 2 + hex || *end != ';' || (size_t)(end - text) >= b || v == 0
-                    || v > 0x10FFFF)
+                if (end == text + i + 2 + hex || *end != ';' || (size_t)(end - text) >= b ||
+                    v == 0 || v > 0x10FFFF)
                     return xml_fail(d, text, i, "bad character reference");
                 if (v < 0x80) {
                     buf[o++] = (char)v;
@@ -198,8 +219,8 @@ static int xml_parse(const char *text, xml_doc *d)
                 b++;
             if (depth == 0)
                 return xml_fail(d, text, pos, "end tag without a start tag");
-            if (strlen(d->el[stack[depth - 1]].name) != b - a
-                || strncmp(d->el[stack[depth - 1]].name, text + a, b - a) != 0)
+            if (strlen(d->el[stack[depth - 1]].name) != b - a ||
+                strncmp(d->el[stack[depth - 1]].name, text + a, b - a) != 0)
                 return xml_fail(d, text, pos, "end tag does not match the open element");
             while (b < len && xml_space(text[b]))
                 b++;
@@ -270,7 +291,8 @@ static int xml_parse(const char *text, xml_doc *d)
                 if (vb >= len)
                     return xml_fail(d, text, pos, "unterminated attribute value");
                 for (k = 0; k < e->nattr; k++)
-                    if (strlen(e->attr[k][0]) == nb - na && strncmp(e->attr[k][0], text + na, nb - na) == 0)
+                    if (strlen(e->attr[k][0]) == nb - na &&
+                        strncmp(e->attr[k][0], text + na, nb - na) == 0)
                         return xml_fail(d, text, na, "attribute given twice");
                 if (e->nattr == XML_MAX_ATTRS)
                     return xml_fail(d, text, na, "too many attributes for the checker");
@@ -408,8 +430,7 @@ static char *result_json(const tsg_problem *p, const tsg_result *r, size_t *len)
 /* docs/render.md: h = x cos az + y sin az, v = -x sin el sin az + y sin el
    cos az + z cos el; X = offset_x + scale h, Y = offset_y - scale v.  Written
    out here from the documented formula, not taken from src/render/state.c. */
-static void doc_projection(double az_deg, double el_deg, const double p[3], double *h,
-                           double *v)
+static void doc_projection(double az_deg, double el_deg, const double p[3], double *h, double *v)
 {
     double az = az_deg * PI_ / 180, el = el_deg * PI_ / 180;
     *h = p[0] * cos(az) + p[1] * sin(az);
@@ -424,8 +445,11 @@ static void doc_projection(double az_deg, double el_deg, const double p[3], doub
 static int colour_error(double t, double tmax, const char *colour)
 {
     static const double at[5] = { 0, 0.25, 0.5, 0.75, 1 };
-    static const int rgb[5][3] = { { 0x0d, 0x08, 0x87 }, { 0x6a, 0x00, 0xa8 }, { 0xb1, 0x2a, 0x90 },
-                                   { 0xe1, 0x64, 0x62 }, { 0xfc, 0xa6, 0x36 } };
+    static const int rgb[5][3] = { { 0x0d, 0x08, 0x87 },
+                                   { 0x6a, 0x00, 0xa8 },
+                                   { 0xb1, 0x2a, 0x90 },
+                                   { 0xe1, 0x64, 0x62 },
+                                   { 0xfc, 0xa6, 0x36 } };
     double f = t / tmax;
     unsigned c[3];
     int k, i, err = 0;
@@ -452,8 +476,8 @@ static double max_dev(double dev, double a, double b)
 /* --------------------------------------------------------- the drawings */
 
 /* Struts and ties of a 3D (or plan) drawing against the result's E, A. */
-static void check_state(const char *name, const tsg_result *r, const tsg_render_doc *doc,
-                        size_t s, double az, double el, int plan)
+static void check_state(const char *name, const tsg_result *r, const tsg_render_doc *doc, size_t s,
+                        double az, double el, int plan)
 {
     const tsg_model *m = tsg_result_model(r);
     const tsg_step *st = tsg_result_step(r, s);
@@ -515,9 +539,12 @@ static void check_state(const char *name, const tsg_result *r, const tsg_render_
             dev = max_dev(dev, attr_num(e, "y2"), oy - scale * v);
         }
     }
-    test_abs(dev, 0, PX_TOL, plan ? "%s: strut ends at (offset + scale A.x, offset - scale A.y), "
-             "max deviation in px (tol: %%.3f printing)" : "%s: strut ends at the projection of "
-             "E and A of the result, max deviation in px (tol: %%.3f printing)", label);
+    test_abs(dev, 0, PX_TOL,
+             plan ? "%s: strut ends at (offset + scale A.x, offset - scale A.y), "
+                    "max deviation in px (tol: %%.3f printing)"
+                  : "%s: strut ends at the projection of "
+                    "E and A of the result, max deviation in px (tol: %%.3f printing)",
+             label);
 
     /* the ties: the named tie between its two ends, its tension, dashed if slack */
     for (i = 0; i < tsg_result_nsteps(r); i++)
@@ -548,25 +575,32 @@ static void check_state(const char *name, const tsg_result *r, const tsg_render_
             dev = max_dev(dev, attr_num(e, "y2"), oy - scale * v);
         }
         /* data-tension is %.6g: relative 5e-6 */
-        tdev = fmax(tdev, fabs(attr_num(e, "data-tension") - st->tie_tension[j])
-                              / fmax(fabs(st->tie_tension[j]), 1e-300));
+        tdev = fmax(tdev, fabs(attr_num(e, "data-tension") - st->tie_tension[j]) /
+                              fmax(fabs(st->tie_tension[j]), 1e-300));
         if (!(st->tie_tension[j] > 0))
             nslack++;
         if (xml_attr(e, "stroke-dasharray"))
-            ndashed += !(st->tie_tension[j] > 0) ? 1 : 1000; /* a dashed tie in tension counts big */
+            ndashed +=
+                !(st->tie_tension[j] > 0) ? 1 : 1000; /* a dashed tie in tension counts big */
         if (st->tie_tension[j] > 0) {
             int ce = colour_error(st->tie_tension[j], tmax, xml_attr(e, "stroke"));
             cerr = ce > cerr ? ce : cerr;
         }
     }
     if (nt > 0) {
-        test_abs(dev, 0, PX_TOL, "%s: tie ends at the projection of their strut ends, max "
-                 "deviation in px (tol: %%.3f printing)", label);
-        test_le(tdev, 5e-6, "%s: data-tension against the result's tensions, max relative "
-                "deviation (%%.6g printing)", label);
+        test_abs(dev, 0, PX_TOL,
+                 "%s: tie ends at the projection of their strut ends, max "
+                 "deviation in px (tol: %%.3f printing)",
+                 label);
+        test_le(tdev, 5e-6,
+                "%s: data-tension against the result's tensions, max relative "
+                "deviation (%%.6g printing)",
+                label);
         test_int((long)ndashed, (long)nslack, "%s: dashed ties = slack ties (tension <= 0)", label);
-        test_le(cerr, 1, "%s: tie colours against the scale of docs/render.md (largest tension "
-                "%.6g of the path), largest channel error", label, tmax);
+        test_le(cerr, 1,
+                "%s: tie colours against the scale of docs/render.md (largest tension "
+                "%.6g of the path), largest channel error",
+                label, tmax);
     }
     xml_free(&x);
 }
@@ -600,9 +634,10 @@ static void check_frame_overlay_labels(const char *name, const tsg_result *r,
     scale = attr_num(&b.el[0], "data-scale");
     ox = attr_num(&b.el[0], "data-offset-x");
     oy = attr_num(&b.el[0], "data-offset-y");
-    test_int(scale == attr_num(&a.el[0], "data-scale") && ox == attr_num(&a.el[0], "data-offset-x")
-             && oy == attr_num(&a.el[0], "data-offset-y"), 1,
-             "%s: states 0 and %zu are drawn in the same frame (scale %.6g, offsets %.6g, %.6g)",
+    test_int(scale == attr_num(&a.el[0], "data-scale") &&
+                 ox == attr_num(&a.el[0], "data-offset-x") &&
+                 oy == attr_num(&a.el[0], "data-offset-y"),
+             1, "%s: states 0 and %zu are drawn in the same frame (scale %.6g, offsets %.6g, %.6g)",
              name, ns - 1, scale, ox, oy);
     test_int((long)count_class(&b, "line", "overlay-strut"), (long)n,
              "%s: the overlay draws the %zu struts of state 0", label, n);
@@ -668,9 +703,10 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
 {
     const tsg_model *m = tsg_result_model(r);
     size_t ns = tsg_result_nsteps(r), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
-    size_t want = which == TSG_PLOT_HEIGHTS ? 3
+    size_t want = which == TSG_PLOT_HEIGHTS                              ? 3
                   : which == TSG_PLOT_TIES || which == TSG_PLOT_TENSIONS ? nt
-                  : which == TSG_PLOT_Z ? n : 1;
+                  : which == TSG_PLOT_Z                                  ? n
+                                                                         : 1;
     size_t i, k, series = 0, bad_count = 0;
     double *xs = malloc(ns * sizeof *xs), *ys = malloc(ns * sizeof *ys), dev = 0;
     double left, top, w, h, x0, x1, y0, y1;
@@ -723,18 +759,18 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
                 value = series == 0 ? hi : series == 1 ? sum / (double)n : lo;
                 break;
             case TSG_PLOT_TIES: /* the series is named after its tie */
-                for (j = 0; j < nt && strcmp(tsg_model_tie(m, j)->name, sname ? sname : "") != 0; j++)
+                for (j = 0; j < nt && strcmp(tsg_model_tie(m, j)->name, sname ? sname : "") != 0;
+                     j++)
                     ;
                 value = j < nt ? st->tie_length[j] : NAN;
                 break;
-            case TSG_PLOT_Z:
-                value = st->A[3 * series + 2];
-                break;
+            case TSG_PLOT_Z: value = st->A[3 * series + 2]; break;
             case TSG_PLOT_EIGEN:
                 value = st->eig && st->neig ? st->eig[0] : NAN; /* ascending */
                 break;
             case TSG_PLOT_TENSIONS: /* the series is named after its tie */
-                for (j = 0; j < nt && strcmp(tsg_model_tie(m, j)->name, sname ? sname : "") != 0; j++)
+                for (j = 0; j < nt && strcmp(tsg_model_tie(m, j)->name, sname ? sname : "") != 0;
+                     j++)
                     ;
                 value = j < nt ? st->tie_tension[j] : NAN;
                 break;
@@ -747,8 +783,10 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
     test_int((long)series, (long)want, "%s: one <polyline class=\"series\"> per series", label);
     test_int((long)bad_count, 0, "%s: series with other than one point per state (%zu states)",
              label, ns);
-    test_abs(dev, 0, PX_TOL, "%s: points at (load factor, value) of the result through the "
-             "axes, max deviation in px (tol: %%.3f printing)", label);
+    test_abs(dev, 0, PX_TOL,
+             "%s: points at (load factor, value) of the result through the "
+             "axes, max deviation in px (tol: %%.3f printing)",
+             label);
     if (which == TSG_PLOT_EIGEN) {
         /* a marker per change of the stability class, over the two load factors */
         size_t changes = 0, markers = 0, placed = 0;
@@ -758,16 +796,20 @@ static void check_plot(const char *name, const tsg_result *r, const tsg_render_d
                 continue;
             changes++;
             for (i = 0; i < x.n; i++)
-                if (strcmp(x.el[i].name, "g") == 0 && has_class(&x.el[i], "marker")
-                    && attr_num(&x.el[i], "data-from") == a->load_factor
-                    && attr_num(&x.el[i], "data-to") == b->load_factor)
+                if (strcmp(x.el[i].name, "g") == 0 && has_class(&x.el[i], "marker") &&
+                    attr_num(&x.el[i], "data-from") == a->load_factor &&
+                    attr_num(&x.el[i], "data-to") == b->load_factor)
                     placed++;
         }
         markers = count_class(&x, "g", "marker");
-        test_int((long)markers, (long)changes, "%s: one marker per change of the stability "
-                 "class between consecutive states", label);
-        test_int((long)placed, (long)changes, "%s: each marker spans the two load factors of "
-                 "its change", label);
+        test_int((long)markers, (long)changes,
+                 "%s: one marker per change of the stability "
+                 "class between consecutive states",
+                 label);
+        test_int((long)placed, (long)changes,
+                 "%s: each marker spans the two load factors of "
+                 "its change",
+                 label);
     }
     xml_free(&x);
     free(xs);
@@ -812,13 +854,16 @@ static void check_viewer(const char *name, const tsg_result *r, const tsg_render
     test_int(st, TSG_OK, "%s viewer.html: rendered", name);
     if (!html)
         return;
-    test_int(strncmp(html, "<!DOCTYPE html>", 15) == 0, 1, "%s viewer.html starts with "
-             "<!DOCTYPE html>", name);
+    test_int(strncmp(html, "<!DOCTYPE html>", 15) == 0, 1,
+             "%s viewer.html starts with "
+             "<!DOCTYPE html>",
+             name);
     test_int((long)count_str(html, "<script"), (long)count_str(html, "</script>"),
-             "%s viewer.html: as many <script as </script> (%zu)", name, count_str(html, "</script>"));
-    test_int((long)(count_str(html, "http://") + count_str(html, "https://")
-                    - count_str(html, "http://www.w3.org/2000/svg")), 0,
-             "%s viewer.html: no URL but the SVG namespace (nothing is loaded)", name);
+             "%s viewer.html: as many <script as </script> (%zu)", name,
+             count_str(html, "</script>"));
+    test_int((long)(count_str(html, "http://") + count_str(html, "https://") -
+                    count_str(html, "http://www.w3.org/2000/svg")),
+             0, "%s viewer.html: no URL but the SVG namespace (nothing is loaded)", name);
     data = viewer_data(html);
     test_int(data != NULL, 1, "%s viewer.html: the TSG_DATA literal parses as JSON", name);
     steps = cJSON_GetObjectItem(data, "steps");
@@ -831,8 +876,10 @@ static void check_viewer(const char *name, const tsg_result *r, const tsg_render
             dev = fmax(dev, c ? fabs(c->valuedouble - ref) / fmax(fabs(ref), 1) : HUGE_VAL);
         }
     /* 10 significant digits (docs/render.md) */
-    test_le(dev, 1e-9, "%s viewer.html: the final tops against the result (relative, "
-            "10 digits)", name);
+    test_le(dev, 1e-9,
+            "%s viewer.html: the final tops against the result (relative, "
+            "10 digits)",
+            name);
     cJSON_Delete(data);
     free(html);
 }
@@ -923,7 +970,7 @@ static void check_arrows(const char *name, const tsg_result *r, const tsg_render
         fdev = fmax(fdev, fabs(attr_num(&x.el[i], "data-fx") - (load ? F[0] : R[0])));
         if (react)
             adev = fmax(adev, fabs(attr_num(&x.el[i], "data-axial") - ax / len));
-        nload += load, nreact += react;
+        nload += (size_t)load, nreact += (size_t)react;
     }
     test_int((long)nload, (long)want_load, "%s: one load arrow per strut with a force", label);
     test_int((long)nreact, (long)want_react, "%s: one reaction arrow per strut with a reaction",
@@ -990,7 +1037,8 @@ static void check_path(void)
                 tdev = fmax(tdev, fabs(doc->steps[i].length[k] - E[k]));
         }
         free(E);
-        test_abs(dev, 0, 1e-12 * 100, "example1 path: bases and tops of every point (mm, "
+        test_abs(dev, 0, 1e-12 * 100,
+                 "example1 path: bases and tops of every point (mm, "
                  "1e-12 of the strut length)");
         test_abs(tdev, 0, 1e-12 * 100, "example1 path: tie lengths of every point (mm)");
         {
@@ -1002,16 +1050,22 @@ static void check_path(void)
                     ev[nev++] = &doc->markers[k];
                 nstab += doc->markers[k].kind == TSG_MARK_STABILITY;
             }
-            test_int((long)nev, 2, "example1 path: one event marker per load factor of its "
+            test_int((long)nev, 2,
+                     "example1 path: one event marker per load factor of its "
                      "4 events");
-            test_int(nev == 2 && strcmp(ev[1]->label, "strut contact \xC3\x97" "3") == 0, 1,
+            test_int(nev == 2 && strcmp(ev[1]->label, "strut contact \xC3\x97"
+                                                      "3") == 0,
+                     1,
                      "example1 path: the three contacts share the label \"strut contact x3\" "
-                     "(observed \"%s\")", nev > 1 ? ev[1]->label : "");
-            test_int(nev == 2 && fabs(ev[0]->from - 0.9594760667) < 1e-9
-                     && strcmp(ev[0]->label, "bifurcation") == 0, 1,
+                     "(observed \"%s\")",
+                     nev > 1 ? ev[1]->label : "");
+            test_int(nev == 2 && fabs(ev[0]->from - 0.9594760667) < 1e-9 &&
+                         strcmp(ev[0]->label, "bifurcation") == 0,
+                     1,
                      "example1 path: the first marker the bifurcation at 0.9594760667 "
                      "(docs/path.md)");
-            test_int((long)nstab, 1, "example1 path: one stability marker (minimum to saddle "
+            test_int((long)nstab, 1,
+                     "example1 path: one stability marker (minimum to saddle "
                      "between two points)");
         }
         {
@@ -1065,7 +1119,8 @@ static void check_example(const char *path, const char *name)
         check_arrows(name, r, doc);
         if (strcmp(name, "example1") == 0) {
             /* README: a minimum up to 9 N, a saddle at 10 N */
-            test_int((long)tsg_render_nmarkers(doc), 1, "example1: one stability marker "
+            test_int((long)tsg_render_nmarkers(doc), 1,
+                     "example1: one stability marker "
                      "(minimum up to 0.9, saddle at 1: README, tests/test_thesis.c)");
         }
     }
@@ -1087,9 +1142,12 @@ static const char slack_doc[] =
     "   \"E\": [[10, 0, 0], [-5, 8.66, 0], [-5, -8.66, 0]],\n"
     "   \"A\": [[0, 10, 50], [-8.66, -5, 50], [8.66, -5, 50]],\n"
     "   \"ties\": [\n"
-    "    {\"name\": \"T1\", \"ends\": [\"A1\", \"A2\"], \"length\": 17.3, \"free_length\": 15, \"tension\": 2},\n"
-    "    {\"name\": \"T2\", \"ends\": [\"A2\", \"A3\"], \"length\": 17.3, \"free_length\": 18, \"tension\": -0.5},\n"
-    "    {\"name\": \"T<3>\", \"ends\": [\"A3\", \"E1\"], \"length\": 17.3, \"free_length\": 17.3, \"tension\": 0}],\n"
+    "    {\"name\": \"T1\", \"ends\": [\"A1\", \"A2\"], \"length\": 17.3, \"free_length\": 15, "
+    "\"tension\": 2},\n"
+    "    {\"name\": \"T2\", \"ends\": [\"A2\", \"A3\"], \"length\": 17.3, \"free_length\": 18, "
+    "\"tension\": -0.5},\n"
+    "    {\"name\": \"T<3>\", \"ends\": [\"A3\", \"E1\"], \"length\": 17.3, \"free_length\": 17.3, "
+    "\"tension\": 0}],\n"
     "   \"stability\": {\"class\": \"minimum\", \"index\": 0, \"eigenvalues\": [1, 2]}}]}\n";
 
 static void check_slack(void)
@@ -1102,8 +1160,8 @@ static void check_slack(void)
     size_t i, dashed = 0, plain = 0, slack_ok = 0;
     char *html;
     tsg_status st;
-    test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, &err),
-             TSG_OK, "slack.json (hand-made, tensions 2, -0.5, 0) reads (%s)", err.message);
+    test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, &err), TSG_OK,
+             "slack.json (hand-made, tensions 2, -0.5, 0) reads (%s)", err.message);
     if (!doc)
         return;
     tsg_render_view_default(&view);
@@ -1125,7 +1183,8 @@ static void check_slack(void)
         }
         test_int((long)dashed, 2, "slack.json: the two ties with tension <= 0 are dashed");
         test_int((long)plain, 1, "slack.json: the tie in tension is solid");
-        test_int((long)slack_ok, 3, "slack.json: T1 solid; T2 (-0.5) and T<3> (0) class "
+        test_int((long)slack_ok, 3,
+                 "slack.json: T1 solid; T2 (-0.5) and T<3> (0) class "
                  "\"tie slack\" and dashed");
         xml_free(&x);
     }
@@ -1133,14 +1192,18 @@ static void check_slack(void)
     html = render_text(&jb, &st);
     if (html) {
         /* the template's own: the data script, the error catcher, the start check */
-        test_int((long)count_str(html, "</script>"), 3, "slack.json viewer: a source holding "
+        test_int((long)count_str(html, "</script>"), 3,
+                 "slack.json viewer: a source holding "
                  "</script> does not add a script end tag");
         test_int(strstr(html, "alert(1)</") == NULL && strstr(html, "<!--\"") == NULL, 1,
                  "slack.json viewer: no '</' or '<!--' of the source reaches the page");
         {
             cJSON *data = viewer_data(html), *src = cJSON_GetObjectItem(data, "source");
-            test_int(cJSON_IsString(src) && strcmp(src->valuestring, "</script><script>"
-                     "alert(1)</script> & <!--") == 0, 1, "slack.json viewer: the escaped "
+            test_int(cJSON_IsString(src) &&
+                         strcmp(src->valuestring, "</script><script>"
+                                                  "alert(1)</script> & <!--") == 0,
+                     1,
+                     "slack.json viewer: the escaped "
                      "source reads back unchanged");
             cJSON_Delete(data);
         }
@@ -1148,7 +1211,8 @@ static void check_slack(void)
     }
     /* a marker added by a later feature is drawn on every plot */
     test_int(tsg_render_add_marker(doc, 0, 0, "limit point"), TSG_OK, "add a point marker");
-    test_int(tsg_render_add_marker(doc, 1, 0, "bad"), TSG_EINVAL, "a marker with from > to is "
+    test_int(tsg_render_add_marker(doc, 1, 0, "bad"), TSG_EINVAL,
+             "a marker with from > to is "
              "TSG_EINVAL");
     jb.kind = 1, jb.plot = TSG_PLOT_Z;
     if (render_svg(&jb, &x, "slack.json plot-z.svg with a marker")) {
@@ -1168,7 +1232,8 @@ static void check_bad(void)
         const char *text, *message;
     } cases[] = {
         { "", "bad.json: (top level): the file is empty (expected a JSON object)" },
-        { "[1, 2]", "bad.json: (top level): expected a JSON object (a result of tensegrity solve --json), got an array" },
+        { "[1, 2]", "bad.json: (top level): expected a JSON object (a result of tensegrity solve "
+                    "--json), got an array" },
         { "{\n  \"struts\": 3,\n  \"steps\": [\n    {\"load_factor\": 0",
           "bad.json:4:22: invalid JSON: unexpected end of input" },
         { "{\"struts\": 3, \"ties_count\": 0, \"steps\": []} x",
@@ -1179,35 +1244,47 @@ static void check_bad(void)
           "bad.json: steps: expected at least one state, got an empty list" },
         { "{\"struts\": 0, \"ties_count\": 0, \"steps\": []}",
           "bad.json: struts: expected an integer >= 1, got 0" },
-        { "{\"struts\": 2, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
+        { "{\"struts\": 2, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
           "\"status\": \"success\", \"E\": [[0, 0, 0], [1, 0]]}]}",
           "bad.json: steps[0].E[1]: expected 3 numbers [x, y, z], got an array of 2" },
-        { "{\"struts\": 4, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
+        { "{\"struts\": 4, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
           "\"status\": \"success\", \"E\": [[0,0,0],[1,0,0],[2,0,0],[3,0,0]], "
           "\"A\": [[0,0,1],[1,0,1],[2,0,1]]}]}",
           "bad.json: steps[0].A: expected 4 rows [x, y, z] (one per strut), got an array of 3" },
-        { "{\"struts\": 1, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
+        { "{\"struts\": 1, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
           "\"status\": \"success\", \"E\": [[0,0,0]], \"A\": [[0,null,1]]}]}",
           "bad.json: steps[0].A[0][1]: expected a number, got null" },
-        { "{\"struts\": 1, \"ties_count\": 1, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
-          "\"status\": \"success\", \"E\": [[0,0,0]], \"A\": [[0,0,1]], \"ties\": [{\"name\": \"T1\", "
+        { "{\"struts\": 1, \"ties_count\": 1, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
+          "\"status\": \"success\", \"E\": [[0,0,0]], \"A\": [[0,0,1]], \"ties\": [{\"name\": "
+          "\"T1\", "
           "\"ends\": [\"A1\", \"E5\"]}]}]}",
-          "bad.json: steps[0].ties[0].ends[1]: strut 5 does not exist (the structure has 1 strut)" },
-        { "{\"struts\": 1, \"ties_count\": 2, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
+          "bad.json: steps[0].ties[0].ends[1]: strut 5 does not exist (the structure has 1 "
+          "strut)" },
+        { "{\"struts\": 1, \"ties_count\": 2, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
           "\"status\": \"success\", \"E\": [[0,0,0]], \"A\": [[0,0,1]], \"ties\": []}]}",
           "bad.json: steps[0].ties: expected 2 ties (ties_count), got 0" },
-        { "{\"struts\": 1, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": true, "
+        { "{\"struts\": 1, \"ties_count\": 0, \"steps\": [{\"load_factor\": 0, \"converged\": "
+          "true, "
           "\"status\": \"success\", \"E\": [[0,0,0]], \"A\": [[0,0,1]], \"ties\": [], "
           "\"stability\": {\"class\": \"stable\", \"index\": 0}}]}",
           "bad.json: steps[0].stability.class: expected \"minimum\", \"saddle\", \"maximum\", "
           "\"singular\" or \"unknown\", got \"stable\"" },
         { "{\"struts\": 1, \"ties_count\": 1, \"steps\": ["
           "{\"load_factor\": 0, \"converged\": true, \"status\": \"success\", \"E\": [[0,0,0]], "
-          "\"A\": [[0,0,1]], \"ties\": [{\"name\": \"T1\", \"ends\": [\"A1\", \"E1\"], \"length\": 1, "
-          "\"free_length\": 1, \"tension\": 0}], \"stability\": {\"class\": \"minimum\", \"index\": 0}},"
+          "\"A\": [[0,0,1]], \"ties\": [{\"name\": \"T1\", \"ends\": [\"A1\", \"E1\"], \"length\": "
+          "1, "
+          "\"free_length\": 1, \"tension\": 0}], \"stability\": {\"class\": \"minimum\", "
+          "\"index\": 0}},"
           "{\"load_factor\": 1, \"converged\": true, \"status\": \"success\", \"E\": [[0,0,0]], "
-          "\"A\": [[0,0,1]], \"ties\": [{\"name\": \"X1\", \"ends\": [\"A1\", \"E1\"], \"length\": 1, "
-          "\"free_length\": 1, \"tension\": 0}], \"stability\": {\"class\": \"minimum\", \"index\": 0}}]}",
+          "\"A\": [[0,0,1]], \"ties\": [{\"name\": \"X1\", \"ends\": [\"A1\", \"E1\"], \"length\": "
+          "1, "
+          "\"free_length\": 1, \"tension\": 0}], \"stability\": {\"class\": \"minimum\", "
+          "\"index\": 0}}]}",
           "bad.json: steps[1].ties[0].name: expected \"T1\" as in steps[0], got \"X1\"" },
         { "{\"struts\": 1, \"struts\": 2}", "bad.json: (top level): key \"struts\" appears twice" },
     };
@@ -1215,11 +1292,13 @@ static void check_bad(void)
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         tsg_render_doc *doc = (tsg_render_doc *)&doc; /* must come back NULL */
         tsg_error err;
-        tsg_status st = tsg_render_read_string(cases[i].text, strlen(cases[i].text), "bad.json",
-                                               &doc, &err);
+        tsg_status st =
+            tsg_render_read_string(cases[i].text, strlen(cases[i].text), "bad.json", &doc, &err);
         int ok = st == TSG_EPARSE && doc == NULL && strcmp(err.message, cases[i].message) == 0;
-        test_int(ok, 1, "bad result %zu: TSG_EPARSE and the message\n"
-                 "      got:      %s\n      expected: %s\n     ", i, err.message, cases[i].message);
+        test_int(ok, 1,
+                 "bad result %zu: TSG_EPARSE and the message\n"
+                 "      got:      %s\n      expected: %s\n     ",
+                 i, err.message, cases[i].message);
         tsg_render_free(doc);
     }
 }
@@ -1243,12 +1322,13 @@ static void check_truncations(void)
         tsg_render_doc *doc = NULL;
         tsg_error err;
         tried++;
-        if (tsg_render_read_string(json, cut, "cut.json", &doc, &err) == TSG_EPARSE && !doc
-            && strncmp(err.message, "cut.json", 8) == 0)
+        if (tsg_render_read_string(json, cut, "cut.json", &doc, &err) == TSG_EPARSE && !doc &&
+            strncmp(err.message, "cut.json", 8) == 0)
             rejected++;
         tsg_render_free(doc);
     }
-    test_int((long)rejected, (long)tried, "example1 result cut at every 211th byte: each "
+    test_int((long)rejected, (long)tried,
+             "example1 result cut at every 211th byte: each "
              "rejected with TSG_EPARSE and a message naming the file");
     free(json);
     tsg_result_free(r);
@@ -1287,7 +1367,8 @@ static void check_api(void)
     tsg_render_view_plan(&view);
     tsg_render_project(&view, p, q);
     test_int(q[0] == p[0] && q[1] == p[1] && q[2] == p[2], 1,
-             "the plan view maps (x, y, z) to (x, y, z) exactly (%.17g, %.17g, %.17g)", q[0], q[1], q[2]);
+             "the plan view maps (x, y, z) to (x, y, z) exactly (%.17g, %.17g, %.17g)", q[0], q[1],
+             q[2]);
 
     test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), NULL, NULL, &err), TSG_EINVAL,
              "no place for the document: TSG_EINVAL");

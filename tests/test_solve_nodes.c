@@ -295,7 +295,7 @@ static tsg_problem *free_prism(double ls, double fs, double f, size_t steps)
 
 /* |P u| for the orthonormal rows `modes` (k of 6) and the unit vector u =
    e_c: 1 when e_c lies in their span. */
-static double in_span(const double *modes, size_t k, int c)
+static double in_span(const double *modes, size_t k, size_t c)
 {
     double s = 0;
     size_t i;

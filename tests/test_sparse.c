@@ -411,7 +411,7 @@ static void large_prism(size_t n)
         tsg_backend_info info;
         double scale, fmx = 0;
         memset(&info, 0, sizeof info);
-        tsg_model_load_vector(m, s / 10.0, q, lv);
+        tsg_model_load_vector(m, (double)s / 10.0, q, lv);
         active_mask(m, lv, q, &o, s, &gs, T, active);
         failed += tsg_backend_newton_sparse.solve(m, lv, active, &o, ws, q, &info) != TSG_OK;
         tsg_residual(m, lv, q, fr, &scale);

@@ -60,7 +60,7 @@ static tsg_problem *random_problem_in(char *desc, size_t len, double us, double 
             tsg_tie t;
             memset(&t, 0, sizeof t);
             snprintf(t.name, sizeof t.name, "X%zu", i + 1);
-            t.strut1 = (size_t)(urand() * n), t.strut2 = (size_t)(urand() * n);
+            t.strut1 = (size_t)(urand() * (double)n), t.strut2 = (size_t)(urand() * (double)n);
             t.end1 = urand() < 0.5 ? TSG_TOP : TSG_BASE,
             t.end2 = urand() < 0.5 ? TSG_TOP : TSG_BASE;
             if (t.strut1 == t.strut2 && t.end1 == t.end2)
@@ -159,7 +159,7 @@ static size_t unit_invariance(size_t nproblems, size_t *nstates)
                                b->residual_max / b->residual_scale);
                     differ = 1;
                 }
-                *nstates += a->converged;
+                *nstates += (size_t)a->converged;
             }
         }
         if (differ) {

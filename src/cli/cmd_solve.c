@@ -221,7 +221,7 @@ static int check_args(const solve_args *a)
         return usage_error(NULL, "solve: --out is an option of render (solve draws with "
                                  "--render DIR)");
     if (!a->render_dir && (a->all || a->labels || a->forces || a->have_node || a->have_component ||
-                            a->have_overlay || a->have_view))
+                           a->have_overlay || a->have_view))
         return usage_error(NULL, "solve: the drawing options need --render DIR");
     if (a->render_dir && !a->render_dir[0])
         return usage_error(NULL, "--render: empty directory name");

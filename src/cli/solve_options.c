@@ -11,31 +11,29 @@
 
 #include "cli/cli.h"
 
-static const struct option options[] = {
-    { "json", no_argument, NULL, 'j' },
-    { "steps", no_argument, NULL, 's' },
-    { "csv", required_argument, NULL, 'c' },
-    { "stats", no_argument, NULL, 'S' },
-    { "method", required_argument, NULL, 'm' },
-    { "output", required_argument, NULL, 'u' },
-    { "help", no_argument, NULL, 'h' },
-    { "version", no_argument, NULL, 'V' },
-    { "render", required_argument, NULL, 'R' },
-    { "out", required_argument, NULL, 'o' },
-    { "all", no_argument, NULL, 'a' },
-    { "labels", no_argument, NULL, 'l' },
-    { "forces", no_argument, NULL, 'f' },
-    { "node", required_argument, NULL, 'n' },
-    { "component", required_argument, NULL, 'C' },
-    { "overlay", required_argument, NULL, 'O' },
-    { "azimuth", required_argument, NULL, 'z' },
-    { "elevation", required_argument, NULL, 'e' },
-    { "max-input", required_argument, NULL, 'I' },
-    { "max-count", required_argument, NULL, 'N' },
-    { "quiet", no_argument, NULL, 'q' },
-    { "verbose", no_argument, NULL, 'v' },
-    { NULL, 0, NULL, 0 }
-};
+static const struct option options[] = { { "json", no_argument, NULL, 'j' },
+                                         { "steps", no_argument, NULL, 's' },
+                                         { "csv", required_argument, NULL, 'c' },
+                                         { "stats", no_argument, NULL, 'S' },
+                                         { "method", required_argument, NULL, 'm' },
+                                         { "output", required_argument, NULL, 'u' },
+                                         { "help", no_argument, NULL, 'h' },
+                                         { "version", no_argument, NULL, 'V' },
+                                         { "render", required_argument, NULL, 'R' },
+                                         { "out", required_argument, NULL, 'o' },
+                                         { "all", no_argument, NULL, 'a' },
+                                         { "labels", no_argument, NULL, 'l' },
+                                         { "forces", no_argument, NULL, 'f' },
+                                         { "node", required_argument, NULL, 'n' },
+                                         { "component", required_argument, NULL, 'C' },
+                                         { "overlay", required_argument, NULL, 'O' },
+                                         { "azimuth", required_argument, NULL, 'z' },
+                                         { "elevation", required_argument, NULL, 'e' },
+                                         { "max-input", required_argument, NULL, 'I' },
+                                         { "max-count", required_argument, NULL, 'N' },
+                                         { "quiet", no_argument, NULL, 'q' },
+                                         { "verbose", no_argument, NULL, 'v' },
+                                         { NULL, 0, NULL, 0 } };
 
 const struct option *solve_args_options(void)
 {
@@ -160,8 +158,10 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
             if ((optarg[0] == 'A' || optarg[0] == 'E') && optarg[1] >= '1' && optarg[1] <= '9')
                 j = strtoul(optarg + 1, &end, 10);
             if (!end || *end || j == 0 || j > SIZE_MAX / 2)
-                return usage_error(NULL, "--node: expected a strut end such as A2 (the top of "
-                                   "strut 2) or E2 (its base), got '%s'", optarg);
+                return usage_error(NULL,
+                                   "--node: expected a strut end such as A2 (the top of "
+                                   "strut 2) or E2 (its base), got '%s'",
+                                   optarg);
             a->have_node = 1, a->node_top = optarg[0] == 'A', a->node_strut = (size_t)j - 1;
             break;
         }

@@ -198,8 +198,7 @@ const char *tsg_problem_unit(const tsg_problem *p, tsg_unit which)
     return p && (unsigned)which <= TSG_UNIT_FORCE ? p->units[which] : NULL;
 }
 
-tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg,
-                                   size_t msglen)
+tsg_status tsg_problem_check_start(const tsg_problem *p, const double *q, char *msg, size_t msglen)
 {
     const tsg_model *m = p->model;
     const size_t n = tsg_model_nbodies(m), nt = tsg_model_nties(m);

@@ -14,7 +14,10 @@
 /* Significant digits of the table (JSON and CSV use %.17g). */
 #define TABLE_DIGITS 6
 
-static double deg(double rad) { return rad * 180 / M_PI; }
+static double deg(double rad)
+{
+    return rad * 180 / M_PI;
+}
 
 static const char *rigid_names(unsigned mask, char *buf, size_t len)
 {
@@ -32,21 +35,20 @@ static const char *rigid_names(unsigned mask, char *buf, size_t len)
 
 /* What makes entry e not a tensegrity ("no: slack T2; strut 3 below the
    floor"), or "yes". */
-static const char *why_invalid(const tsg_model *m, const tsg_equilibrium *e, char *buf,
-                               size_t len)
+static const char *why_invalid(const tsg_model *m, const tsg_equilibrium *e, char *buf, size_t len)
 {
     size_t used;
     const char *sep = " ";
     if (e->valid)
         return "yes";
     used = (size_t)snprintf(buf, len, "no:");
-#define WHY(...)                                                                              \
-    do {                                                                                      \
-        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0, \
-                                 "%s", sep);                                                  \
-        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0, \
-                                 __VA_ARGS__);                                                \
-        sep = "; ";                                                                           \
+#define WHY(...)                                                                                   \
+    do {                                                                                           \
+        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0,     \
+                                 "%s", sep);                                                       \
+        used += (size_t)snprintf(buf + (used < len ? used : len), used < len ? len - used : 0,     \
+                                 __VA_ARGS__);                                                     \
+        sep = "; ";                                                                                \
     } while (0)
     if (!e->taut)
         WHY("slack %s", tsg_model_tie(m, e->min_tension_tie)->name);
@@ -149,12 +151,14 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                 o->box[0], TABLE_DIGITS, o->box[1], TABLE_DIGITS, o->box[2], TABLE_DIGITS,
                 o->box[3]);
     else
-        fprintf(out, "free bases within %.*g of the start's (%.*g strut lengths)\n",
-                TABLE_DIGITS, o->base_radius * in.lmax, TABLE_DIGITS, o->base_radius);
+        fprintf(out, "free bases within %.*g of the start's (%.*g strut lengths)\n", TABLE_DIGITS,
+                o->base_radius * in.lmax, TABLE_DIGITS, o->base_radius);
     if (o->near_starts)
-        fprintf(out, "                 and %zu near the problem's start state and the end of its "
-                     "load path%s (within %.*g rad, %.*g strut lengths)\n",
-                o->near_starts, in.path_end_found ? "" : " (which did not converge: near the start only)",
+        fprintf(out,
+                "                 and %zu near the problem's start state and the end of its "
+                "load path%s (within %.*g rad, %.*g strut lengths)\n",
+                o->near_starts,
+                in.path_end_found ? "" : " (which did not converge: near the start only)",
                 TABLE_DIGITS, o->near_radius, TABLE_DIGITS, o->near_radius);
     fprintf(out, "  rigid motions: %s\n", rigid_names(in.rigid_mask, buf, sizeof buf));
     if (in.symmetry_requested && o->symmetry == TSG_SYMMETRY_MIRROR)
@@ -166,15 +170,16 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                                      : ": mirror images are one entry");
     else if (in.symmetry_requested)
         fprintf(out, "  symmetry:      cyclic, order %zu%s\n", in.symmetry_order,
-                in.symmetry_order == 1 ? " (the structure and loads have no cyclic symmetry)"
-                                       : "");
-    fprintf(out, "  distinct:      %zu %s (to %.3g: lengths over the longest strut %.*g, "
-                 "angles in rad)\n",
+                in.symmetry_order == 1 ? " (the structure and loads have no cyclic symmetry)" : "");
+    fprintf(out,
+            "  distinct:      %zu %s (to %.3g: lengths over the longest strut %.*g, "
+            "angles in rad)\n",
             count, plural(count, "equilibrium", "equilibria"), in.tol, TABLE_DIGITS, in.lmax);
     for (k = 0; k < count; k++)
         nvalid += (size_t)tsg_catalogue_entry(c, k)->valid;
-    fprintf(out, "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
-                 "contact for strut radius %.*g)",
+    fprintf(out,
+            "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
+            "contact for strut radius %.*g)",
             nvalid, count, TABLE_DIGITS, in.radius);
     if (o->valid_only)
         fprintf(out, "; %zu not valid left out (--valid-only)", in.dropped_invalid);
@@ -238,8 +243,10 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
 
 /* ------------------------------------------------------------ JSON */
 
-
-static const char *tf(int b) { return b ? "true" : "false"; }
+static const char *tf(int b)
+{
+    return b ? "true" : "false";
+}
 
 /* Equilibrium k (from 0) of the catalogue's "equilibria" in the JSON, with
    its leading comma after the first. */
@@ -256,19 +263,21 @@ static void json_equilibrium(FILE *out, const tsg_catalogue *c, size_t k)
     tsg_json_num(out, e->residual_scale);
     fputs(",\n      \"newton3_max\": ", out);
     tsg_json_num(out, e->newton3_max);
-    fprintf(out, ",\n      \"stability\": \"%s\",\n      \"negative_eigenvalues\": %zu,\n"
-                 "      \"eigenvalues\": ",
+    fprintf(out,
+            ",\n      \"stability\": \"%s\",\n      \"negative_eigenvalues\": %zu,\n"
+            "      \"eigenvalues\": ",
             tsg_stab_class_name(e->stab_class), e->stab_index);
     tsg_json_nums(out, e->eig, e->neig);
-    fprintf(out, ",\n      \"valid\": %s,\n      \"taut\": %s,\n      \"min_tension\": ",
-            tf(e->valid), tf(e->taut));
+    fprintf(out,
+            ",\n      \"valid\": %s,\n      \"taut\": %s,\n      \"min_tension\": ", tf(e->valid),
+            tf(e->taut));
     tsg_json_num(out, e->min_tension);
     fputs(",\n      \"min_tension_tie\": ", out);
     tsg_json_str(out, nt ? tsg_model_tie(m, e->min_tension_tie)->name : NULL);
     fprintf(out, ",\n      \"above_ground\": %s,\n      \"min_top_z\": ", tf(e->above_ground));
     tsg_json_num(out, e->min_top_z);
-    fprintf(out, ",\n      \"lowest_strut\": %zu,\n      \"strut_distance\": ",
-            e->lowest_strut + 1);
+    fprintf(out,
+            ",\n      \"lowest_strut\": %zu,\n      \"strut_distance\": ", e->lowest_strut + 1);
     tsg_json_num(out, e->contact.strut_distance);
     fputs(",\n      \"strut_pair\": ", out);
     if (isfinite(e->contact.strut_distance))
@@ -320,8 +329,8 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     fprintf(out, ",\n  \"method\": \"%s\",\n", tsg_method_name(in.method));
     fprintf(out, "  \"struts\": %zu,\n  \"ties_count\": %zu,\n", n, nt);
     fprintf(out, "  \"load_factor\": 1,\n  \"seed\": %llu,\n", (unsigned long long)in.seed);
-    fprintf(out, "  \"starts\": %zu,\n  \"attempted\": %zu,\n  \"converged\": %zu,\n",
-            in.starts, in.attempted, in.converged);
+    fprintf(out, "  \"starts\": %zu,\n  \"attempted\": %zu,\n  \"converged\": %zu,\n", in.starts,
+            in.attempted, in.converged);
     fputs("  \"failed\": {", out);
     failed_list(out, &in, 1);
     fprintf(out, "},\n  \"interrupted\": %s,\n", tf(in.interrupted));

@@ -128,8 +128,7 @@ void tsg_unit_text(char *buf, size_t len, const tsg_problem *problem, tsg_dim di
     }
 }
 
-void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
-                    size_t n)
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols, size_t n)
 {
     size_t i;
     char unit[40];

@@ -63,8 +63,7 @@ typedef struct {
     const char *name;
     tsg_dim dim;
 } tsg_csv_column;
-void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols,
-                    size_t n);
+void tsg_csv_header(FILE *out, const tsg_problem *problem, const tsg_csv_column *cols, size_t n);
 
 /* ---------------------------------------------------------------- status */
 

@@ -124,8 +124,8 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         return TSG_ENOMEM;
     fprintf(out, "{\n  \"status\": \"%s\",\n  \"message\": ",
             tsg_path_status(r) == TSG_OK ? "complete"
-            : tsg_path_interrupted(r)   ? "interrupted"
-                                        : "ended early");
+            : tsg_path_interrupted(r)    ? "interrupted"
+                                         : "ended early");
     tsg_json_str(out, tsg_path_message(r));
     fputs(",\n  \"source\": ", out);
     tsg_json_str(out, problem ? tsg_problem_source(problem) : NULL);
@@ -227,8 +227,7 @@ tsg_status tsg_write_path_csv(FILE *out, const tsg_path_result *r)
     double *z = malloc((n + 2 * nt + 1) * sizeof *z), *len = z + n, *ten = len + nt;
     if (!z)
         return TSG_ENOMEM;
-    fputs("point,load_factor,pi,min_eigenvalue,index,det_sign,conservative,arclength,branch",
-          out);
+    fputs("point,load_factor,pi,min_eigenvalue,index,det_sign,conservative,arclength,branch", out);
     for (k = 0; k < n; k++)
         fprintf(out, ",A%zu_z", k + 1);
     for (k = 0; k < nt; k++)
@@ -263,7 +262,8 @@ tsg_status tsg_write_path_events_csv(FILE *out, const tsg_path_result *r)
     const tsg_model *m = tsg_path_model(r);
     size_t i;
     fputs("event,kind,load_factor,after_point,tie_or_strut,value,hv_residual,"
-          "load_alignment,snap_max_jump,arclength,branch,stability,negative_eigenvalues\n", out);
+          "load_alignment,snap_max_jump,arclength,branch,stability,negative_eigenvalues\n",
+          out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
         const tsg_event *e = tsg_path_event(r, i);
         fprintf(out, "%zu,%s", i, tsg_event_kind_name(e->kind));
@@ -318,12 +318,10 @@ static void branch_line(FILE *out, const tsg_path_result *r, const tsg_event *e)
     } else
         fputs("on the branch from the start", out);
     if (conservative)
-        fprintf(out, "; %s (%zu negative eigenvalue%s)", e->state_class == TSG_STAB_MINIMUM
-                                                             ? "stable"
-                                                             : e->state_class ==
-                                                                       TSG_STAB_SINGULAR
-                                                                   ? "singular"
-                                                                   : "unstable",
+        fprintf(out, "; %s (%zu negative eigenvalue%s)",
+                e->state_class == TSG_STAB_MINIMUM    ? "stable"
+                : e->state_class == TSG_STAB_SINGULAR ? "singular"
+                                                      : "unstable",
                 e->state_index, e->state_index == 1 ? "" : "s");
     fputc('\n', out);
 }
@@ -342,23 +340,27 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
         return;
     }
     if (e->index_before == e->index_after && e->kind == TSG_EVENT_FOLD)
-        fprintf(out, ": the load factor turns back, an eigenvalue touching zero "
+        fprintf(out,
+                ": the load factor turns back, an eigenvalue touching zero "
                 "without changing sign (negative ones %zu, det sign %+d); |Hv|/|H| = "
-                "%.2g, load alignment %.2g\n", e->index_before, e->det_sign_before,
-                e->hv_residual, e->load_alignment);
+                "%.2g, load alignment %.2g\n",
+                e->index_before, e->det_sign_before, e->hv_residual, e->load_alignment);
     else
-        fprintf(out, ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign "
+        fprintf(out,
+                ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign "
                 "%+d -> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
                 e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
                 e->hv_residual, e->load_alignment);
     if (e->kind == TSG_EVENT_FOLD) {
         if (e->snap)
-            fprintf(out, "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
-                    "coordinate jump %.4g%s\n", tsg_stab_class_name(e->snap_class), e->pi,
-                    e->snap_pi, e->snap_max_jump,
+            fprintf(out,
+                    "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
+                    "coordinate jump %.4g%s\n",
+                    tsg_stab_class_name(e->snap_class), e->pi, e->snap_pi, e->snap_max_jump,
                     e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
         else if (e->snap_turns)
-            fprintf(out, "                 no stable state to snap to: struts turn through "
+            fprintf(out,
+                    "                 no stable state to snap to: struts turn through "
                     "full turns back to this shape, Pi lower by %.6g each time\n",
                     -e->snap_turn_pi);
         else
@@ -366,8 +368,8 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
         if (e->snap && !e->snap_valid) {
             fputs("                 ", out);
             if (e->snap_min_z < 0)
-                fprintf(out, "its lowest top is below the floor, at z = %.6g%s",
-                        e->snap_min_z, e->snap_touching ? "; " : "");
+                fprintf(out, "its lowest top is below the floor, at z = %.6g%s", e->snap_min_z,
+                        e->snap_touching ? "; " : "");
             if (e->snap_touching)
                 fputs("struts touch or a tie passes through a strut", out);
             fputc('\n', out);
@@ -380,8 +382,7 @@ static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
 {
     const tsg_model *m = tsg_path_model(r);
     fprintf(out, "  %-14s %s load factor %.10g", tsg_event_kind_name(e->kind),
-            e->located || e->kind == TSG_EVENT_NO_CONVERGENCE ? "at" : "before",
-            e->load_factor);
+            e->located || e->kind == TSG_EVENT_NO_CONVERGENCE ? "at" : "before", e->load_factor);
     switch (e->kind) {
     case TSG_EVENT_SLACK:
         fprintf(out, ": tie %s reaches its free length (extension %.3g)\n",
@@ -391,39 +392,37 @@ static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
         /* with solver.ground the floor holds it: the points after it say
            the floor's push */
         const tsg_path_point *next = tsg_path_point_at(r, e->point + 1);
-        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)%s\n",
-                e->which + 1, e->value,
+        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)%s\n", e->which + 1,
+                e->value,
                 next && next->top_up && next->load_factor == e->load_factor
                     ? "; the floor holds it from here (solver.ground)"
                     : "");
         break;
     }
     case TSG_EVENT_LIFTOFF:
-        fprintf(out, ": the top of strut %zu leaves the floor (the floor's push reaches "
-                "zero: %.3g)\n", e->which + 1, e->value);
+        fprintf(out,
+                ": the top of strut %zu leaves the floor (the floor's push reaches "
+                "zero: %.3g)\n",
+                e->which + 1, e->value);
         break;
     case TSG_EVENT_FOLD:
-    case TSG_EVENT_BIFURCATION:
-        rep_fold(out, r, e);
-        break;
-    case TSG_EVENT_NO_CONVERGENCE:
-        fputs(": the path ends here\n", out);
-        break;
+    case TSG_EVENT_BIFURCATION: rep_fold(out, r, e); break;
+    case TSG_EVENT_NO_CONVERGENCE: fputs(": the path ends here\n", out); break;
     case TSG_EVENT_STRUT_CONTACT:
         fprintf(out, ": struts %zu and %zu touch (axes %.6g apart, two radii; off by %.3g)\n",
                 e->which + 1, e->other + 1, e->threshold + e->value, e->value);
         break;
     case TSG_EVENT_TIE_CONTACT:
-        fprintf(out, ": tie %s touches strut %zu (%.6g from its axis, one radius; off by "
-                "%.3g)\n", tsg_model_tie(m, e->which)->name, e->other + 1,
-                e->threshold + e->value, e->value);
+        fprintf(out,
+                ": tie %s touches strut %zu (%.6g from its axis, one radius; off by "
+                "%.3g)\n",
+                tsg_model_tie(m, e->which)->name, e->other + 1, e->threshold + e->value, e->value);
         break;
     }
     branch_line(out, r, e);
 }
 
-tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
-                                 const tsg_path_result *r)
+tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem, const tsg_path_result *r)
 {
     size_t i, np = tsg_path_npoints(r), ne = tsg_path_nevents(r);
     fputs("Tensegrity load path\n", out);
@@ -432,19 +431,21 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
     fprintf(out, "  points:   %zu, from load factor %.6g to %.6g\n", np,
             np ? tsg_path_point_at(r, 0)->load_factor : 0,
             np ? tsg_path_point_at(r, np - 1)->load_factor : 0);
-    fprintf(out, "  status:   %s\n", tsg_path_status(r) == TSG_OK ? "complete"
-                                                                 : tsg_path_message(r));
+    fprintf(out, "  status:   %s\n",
+            tsg_path_status(r) == TSG_OK ? "complete" : tsg_path_message(r));
     if (!tsg_path_conservative(r))
         fprintf(out, "  load:     %s\n", follower_note);
     {
         double turn;
         if (tsg_path_start_turn(r, &turn) && turn != 0)
-            fprintf(out, "  start:    free to turn about z at zero load, not under the load: "
+            fprintf(out,
+                    "  start:    free to turn about z at zero load, not under the load: "
                     "turned by %.6g deg about z, where the load's moment about z vanishes\n",
                     turn * 180 / M_PI);
         else if (tsg_path_start_turn(r, &turn))
             fputs("  start:    free to turn about z at zero load, not under the load: as given "
-                  "(the load's moment about z vanishes there)\n", out);
+                  "(the load's moment about z vanishes there)\n",
+                  out);
     }
     fprintf(out, "\n  Events (%zu)\n", ne);
     for (i = 0; i < ne; i++)
@@ -453,16 +454,16 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem,
         fputs("\n  point  load factor  det sign  residual max  corrector  step\n", out);
         for (i = 0; i < np; i++) {
             const tsg_path_point *p = tsg_path_point_at(r, i);
-            fprintf(out, "  %5zu  %11.6g  %8d  %12.3g  %9d  %.3g\n", i, p->load_factor,
-                    p->det_sign, p->residual_max, p->corrector_iter, p->h);
+            fprintf(out, "  %5zu  %11.6g  %8d  %12.3g  %9d  %.3g\n", i, p->load_factor, p->det_sign,
+                    p->residual_max, p->corrector_iter, p->h);
         }
         return tsg_write_status(out);
     }
     fputs("\n  point  load factor           Pi   min eigenvalue  index  corrector  step\n", out);
     for (i = 0; i < np; i++) {
         const tsg_path_point *p = tsg_path_point_at(r, i);
-        fprintf(out, "  %5zu  %11.6g  %11.6g  %15.6g  %5zu  %9d  %.3g\n", i, p->load_factor,
-                p->pi, p->min_eig, p->index, p->corrector_iter, p->h);
+        fprintf(out, "  %5zu  %11.6g  %11.6g  %15.6g  %5zu  %9d  %.3g\n", i, p->load_factor, p->pi,
+                p->min_eig, p->index, p->corrector_iter, p->h);
     }
     return tsg_write_status(out);
 }

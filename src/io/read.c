@@ -73,17 +73,19 @@ static int read_units(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_p
         if (!u || !tsg_jin_text(r, u, &p, &name))
             return 0;
         len = strlen(name);
-        for (c = name; *c && !((unsigned char)*c <= ' ' || *c == 0x7f || strchr(",;\"'[](){}<>&\\", *c)); c++)
+        for (c = name;
+             *c && !((unsigned char)*c <= ' ' || *c == 0x7f || strchr(",;\"'[](){}<>&\\", *c)); c++)
             ;
         if (len == 0 || len > UNIT_MAX || *c) {
             char got[TSG_JIN_VALUE_TEXT];
             tsg_jin_describe(u, got, sizeof got);
-            return tsg_jin_fail(r, &p, "expected a unit name such as \"%s\" (1 to %d characters, "
+            return tsg_jin_fail(r, &p,
+                                "expected a unit name such as \"%s\" (1 to %d characters, "
                                 "no spaces, commas, quotes, brackets or < > &), got %s",
                                 k ? "N" : "mm", UNIT_MAX, got);
         }
-        if (!library(r, &p, tsg_problem_set_unit(problem, k ? TSG_UNIT_FORCE : TSG_UNIT_LENGTH,
-                                                 name)))
+        if (!library(r, &p,
+                     tsg_problem_set_unit(problem, k ? TSG_UNIT_FORCE : TSG_UNIT_LENGTH, name)))
             return 0;
     }
     return 1;
@@ -187,9 +189,9 @@ static int read_tie_name(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_ji
     for (i = 0; i < len; i++)
         if (!name_char((unsigned char)s[i]))
             return tsg_jin_expected(r, at,
-                                 "a name of printable ASCII characters other than space, "
-                                 "comma, double quote and backslash",
-                                 v);
+                                    "a name of printable ASCII characters other than space, "
+                                    "comma, double quote and backslash",
+                                    v);
     memcpy(name, s, len + 1);
     return 1;
 }
@@ -244,9 +246,10 @@ static int check_tie_names(tsg_jin_reader *r, const tsg_model *m, size_t first_i
         if (t[dup].named)
             tsg_jin_fail(r, &pn, "the name \"%s\" is already used by %s", t[dup].name, by);
         else
-            tsg_jin_fail(r, &p, "the default name \"%s\" is already used by %s; give this tie a "
-                        "\"name\"",
-                 t[dup].name, by);
+            tsg_jin_fail(r, &p,
+                         "the default name \"%s\" is already used by %s; give this tie a "
+                         "\"name\"",
+                         t[dup].name, by);
     }
     free(t);
     return dup == n;
@@ -286,9 +289,10 @@ static int read_ties(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
         }
         if (ok && (!tsg_jin_is_array(ends) || tsg_jin_length(ends) != 2)) {
             if (tsg_jin_is_array(ends))
-                ok = tsg_jin_fail(r, &pe, "expected 2 strut ends such as [\"A1\", \"E2\"], got an "
+                ok = tsg_jin_fail(r, &pe,
+                                  "expected 2 strut ends such as [\"A1\", \"E2\"], got an "
                                   "array of %zu",
-                          tsg_jin_length(ends));
+                                  tsg_jin_length(ends));
             else
                 ok = tsg_jin_expected(r, &pe, "2 strut ends such as [\"A1\", \"E2\"]", ends);
         }
@@ -297,7 +301,7 @@ static int read_ties(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
              read_end(r, tsg_jin_next(tsg_jin_first(ends)), &p1, nstruts, &tie.strut2, &tie.end2);
         if (ok && tie.strut1 == tie.strut2 && tie.end1 == tie.end2)
             ok = tsg_jin_fail(r, &pe, "a tie cannot join a point (%c%zu) to itself",
-                      tie.end1 == TSG_TOP ? 'A' : 'E', tie.strut1 + 1);
+                              tie.end1 == TSG_TOP ? 'A' : 'E', tie.strut1 + 1);
         tie.kind = default_kind;
         if (ok && tsg_jin_member(e, "kind")) {
             tsg_jin_place pkd = tsg_jin_at_key(&p, "kind");
@@ -315,8 +319,8 @@ static int read_ties(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
 /* ------------------------------------------------------------------------ */
 /* Loads and fixed coordinates                                               */
 
-static const char *const load_keys[] = { "strut", "force", "at", "moment_eps", "moment_beta",
-                                         "turning_force" };
+static const char *const load_keys[] = { "strut",      "force",       "at",
+                                         "moment_eps", "moment_beta", "turning_force" };
 static const char *const turning_keys[] = { "magnitude", "offset_deg", "reference", "follow" };
 static const char *const fixed_keys[] = { "strut", "coords" };
 
@@ -370,7 +374,7 @@ static int read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin
                         tsg_load *load)
 {
     tsg_jin_place pm = tsg_jin_at_key(at, "magnitude"), po = tsg_jin_at_key(at, "offset_deg"),
-         pr = tsg_jin_at_key(at, "reference"), pf = tsg_jin_at_key(at, "follow");
+                  pr = tsg_jin_at_key(at, "reference"), pf = tsg_jin_at_key(at, "follow");
     const tsg_jin_value *vm, *vo, *vr, *vf;
     double degrees = 0;
     if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(turning_keys)) ||
@@ -419,8 +423,9 @@ static int read_load(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
     vt = tsg_jin_member(v, "turning_force");
     vme = tsg_jin_member(v, "moment_eps"), vmb = tsg_jin_member(v, "moment_beta");
     if (!vf && !vt && !vme && !vmb)
-        return tsg_jin_fail(r, at, "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
-                           "or \"moment_beta\"");
+        return tsg_jin_fail(r, at,
+                            "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
+                            "or \"moment_beta\"");
     if (vf && vt)
         return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
     if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load.force)) ||
@@ -487,9 +492,10 @@ static int read_coords(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_
         c = tsg_jin_key_find(tsg_jin_string(e), TSG_JIN_KEYS(coord_names));
         tsg_jin_quote(tsg_jin_string(e), got, sizeof got);
         if (c == sizeof coord_names / sizeof coord_names[0])
-            return tsg_jin_fail(r, &p, "unknown coordinate %s (expected \"a\", \"b\", \"eps\" or "
-                               "\"beta\")",
-                        got);
+            return tsg_jin_fail(r, &p,
+                                "unknown coordinate %s (expected \"a\", \"b\", \"eps\" or "
+                                "\"beta\")",
+                                got);
         if (*mask & coord_names[c].mask)
             return tsg_jin_fail(r, &p, "coordinate %s is listed twice", got);
         *mask |= coord_names[c].mask;
@@ -607,8 +613,7 @@ static int read_option(tsg_jin_reader *r, const tsg_option_spec *o, const tsg_ji
         return 1;
     }
     case TSG_OPT_FLAG:
-    case TSG_OPT_BIT:
-    {
+    case TSG_OPT_BIT: {
         int b = 0;
         if (!tsg_jin_bool(r, v, at, &b))
             return 0;
@@ -629,7 +634,7 @@ static int read_option(tsg_jin_reader *r, const tsg_option_spec *o, const tsg_ji
             return tsg_jin_fail(r, at, "unknown method %s (known methods: %s)", got,
                                 tsg_method_list());
         return tsg_jin_fail(r, at, "expected a method name (known methods: %s), got %s",
-                    tsg_method_list(), got);
+                            tsg_method_list(), got);
     case TSG_OPT_PREDICTOR: {
         tsg_predictor p;
         for (p = TSG_PREDICT_SECANT; p <= TSG_PREDICT_QUADRATIC; p++)
@@ -699,10 +704,11 @@ static int fail_top(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_proble
                     tops[3 * j + 1] - (bases ? bases[2 * j + 1] : 0), tops[3 * j + 2] };
     double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     tsg_jin_place p = tsg_jin_at_index(at, j);
-    return tsg_jin_fail(r, &p, "the top is %.6g from its base, but strut %zu has length %.6g "
-                       "(allowed difference %.3g: solver.start_length_tol %.3g times "
-                       "the length)",
-                len, j + 1, L, tol * L, tol);
+    return tsg_jin_fail(r, &p,
+                        "the top is %.6g from its base, but strut %zu has length %.6g "
+                        "(allowed difference %.3g: solver.start_length_tol %.3g times "
+                        "the length)",
+                        len, j + 1, L, tol * L, tol);
 }
 
 static int read_start(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
@@ -790,20 +796,20 @@ static int read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_
 /* ------------------------------------------------------------------------ */
 /* The document                                                              */
 
-static const char *const top_keys[] = { "source", "description", "prism", "struts",
-                                        "tie_model", "ties", "loads", "fixed", "slots",
-                                        "steps", "start", "solver", "output", "units" };
+static const char *const top_keys[] = { "source", "description", "prism",  "struts", "tie_model",
+                                        "ties",   "loads",       "fixed",  "slots",  "steps",
+                                        "start",  "solver",      "output", "units" };
 
 static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)
 {
     tsg_jin_place root = tsg_jin_top();
     tsg_jin_place pso = tsg_jin_at_key(&root, "source"), pde = tsg_jin_at_key(&root, "description"),
-         ppr = tsg_jin_at_key(&root, "prism"), pst = tsg_jin_at_key(&root, "struts"),
-         pti = tsg_jin_at_key(&root, "ties"), plo = tsg_jin_at_key(&root, "loads"),
-         pfi = tsg_jin_at_key(&root, "fixed"), psp = tsg_jin_at_key(&root, "steps"),
-         psa = tsg_jin_at_key(&root, "start"), psv = tsg_jin_at_key(&root, "solver"),
-         ptm = tsg_jin_at_key(&root, "tie_model"), psl = tsg_jin_at_key(&root, "slots"),
-         pou = tsg_jin_at_key(&root, "output"), pun = tsg_jin_at_key(&root, "units");
+                  ppr = tsg_jin_at_key(&root, "prism"), pst = tsg_jin_at_key(&root, "struts"),
+                  pti = tsg_jin_at_key(&root, "ties"), plo = tsg_jin_at_key(&root, "loads"),
+                  pfi = tsg_jin_at_key(&root, "fixed"), psp = tsg_jin_at_key(&root, "steps"),
+                  psa = tsg_jin_at_key(&root, "start"), psv = tsg_jin_at_key(&root, "solver"),
+                  ptm = tsg_jin_at_key(&root, "tie_model"), psl = tsg_jin_at_key(&root, "slots"),
+                  pou = tsg_jin_at_key(&root, "output"), pun = tsg_jin_at_key(&root, "units");
     const tsg_jin_value *vso, *vde, *vpr, *vst, *vti, *vlo, *vfi, *vsp, *vsa, *vsv, *vtm, *vsl,
         *vou;
     tsg_tie_kind kind = TSG_TIE_SPRING;
@@ -846,8 +852,7 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
             ok = library(r, &ptm, tsg_model_set_tie_kind(model, i, kind));
     }
     ok = ok && (!vti || read_ties(r, vti, &pti, model, kind)) &&
-         (!vlo || read_loads(r, vlo, &plo, model)) &&
-         (!vfi || read_fixed(r, vfi, &pfi, model)) &&
+         (!vlo || read_loads(r, vlo, &plo, model)) && (!vfi || read_fixed(r, vfi, &pfi, model)) &&
          (!vsl || read_slots(r, vsl, &psl, model)) &&
          (!vsp || tsg_jin_count(r, vsp, &psp, 1, "", &steps));
     if (ok) {
@@ -924,8 +929,7 @@ void tsg_read_limits_default(tsg_read_limits *limits)
 }
 
 /* The limits given, or the defaults for NULL. */
-static const tsg_read_limits *limits_or_default(const tsg_read_limits *given,
-                                                tsg_read_limits *def)
+static const tsg_read_limits *limits_or_default(const tsg_read_limits *given, tsg_read_limits *def)
 {
     tsg_read_limits_default(def);
     return given ? given : def;
@@ -933,8 +937,8 @@ static const tsg_read_limits *limits_or_default(const tsg_read_limits *given,
 
 /* Reads the problem from all of `in` (from_stream) or from text[0..len). */
 static tsg_status read_problem(int from_stream, FILE *in, const char *text, size_t len,
-                               const char *name, const tsg_read_limits *limits,
-                               tsg_problem **out, tsg_error *err)
+                               const char *name, const tsg_read_limits *limits, tsg_problem **out,
+                               tsg_error *err)
 {
     tsg_read_limits def;
     tsg_jin_source src;

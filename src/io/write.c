@@ -263,8 +263,7 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     fputs("      \"reactions\": [", out);
     for (j = 0; j < nn; j++)
         if (tsg_model_supported(m, j)) {
-            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n",
-                    j + 1);
+            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
             tsg_json_nums(out, s->node_reaction + 3 * j, 3);
             fputs("}", out);
         }
@@ -305,7 +304,8 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
     json_field(out, "residual_max", s->residual_max);
     json_field(out, "residual_scale", s->residual_scale);
     json_field(out, "newton3_max", s->newton3_max);
-    fprintf(out, "      \"slack_ties\": %zu,\n      \"constrained\": %s,\n"
+    fprintf(out,
+            "      \"slack_ties\": %zu,\n      \"constrained\": %s,\n"
             "      \"active_constraints\": %zu,\n      \"polished\": %s,\n",
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
@@ -317,9 +317,10 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
     tsg_json_num(out, s->tie_distance);
     fputs(", \"tie\": ", out);
     tsg_json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
-    fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ",
-            s->tie_strut[1] + 1,
-            !(s->computed & TSG_OUTPUT_CONTACT) ? "null" : s->touching ? "true" : "false");
+    fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ", s->tie_strut[1] + 1,
+            !(s->computed & TSG_OUTPUT_CONTACT) ? "null"
+            : s->touching                       ? "true"
+                                                : "false");
     tsg_json_num(out, s->min_height);
     fputs("},\n", out);
     json_field(out, "complementarity", s->complementarity);
@@ -442,8 +443,7 @@ static double zero_level(const double *x, size_t n, size_t stride)
     return REPORT_ZERO * big;
 }
 
-static void rep_heading(FILE *out, const char *const *labels, const char *const *cols,
-                        size_t n)
+static void rep_heading(FILE *out, const char *const *labels, const char *const *cols, size_t n)
 {
     size_t i;
     fprintf(out, "  %-7s", labels[0]);
@@ -461,8 +461,8 @@ typedef void (*row_fn)(const tsg_step *s, size_t j, double *row);
 
 /* A table with one row per strut: a pass for the round-off level, then the
    rows. */
-static void rep_strut_table(FILE *out, const char *title, const char *const *cols,
-                            size_t ncols, const tsg_step *s, size_t n, row_fn fill)
+static void rep_strut_table(FILE *out, const char *title, const char *const *cols, size_t ncols,
+                            const tsg_step *s, size_t n, row_fn fill)
 {
     static const char *const labels[2] = { "strut", NULL };
     double row[MAX_COLS], zero = 0;
@@ -572,8 +572,10 @@ static void rep_failure(FILE *out, const tsg_problem *p, const tsg_result *r)
     }
     fputs(".\n", out);
     if (index > 1)
-        fprintf(out, "  Steps 1 to %zu converged; the state shown last is what step %zu "
-                "reached.\n", index - 1, index);
+        fprintf(out,
+                "  Steps 1 to %zu converged; the state shown last is what step %zu "
+                "reached.\n",
+                index - 1, index);
     else
         fputs("  No load step converged; the state shown last is what step 1 reached.\n", out);
     fprintf(out, "  Solver: %s\n", tsg_result_message(r));
@@ -598,11 +600,13 @@ static void rep_tensegrity(FILE *out, const tsg_result *r)
         if (compressed_springs(m, s))
             fputs("                 spring ties IN COMPRESSION in that state: the spring "
                   "model lets a tie push, which no cable can (\"tie_model\": \"cable\" "
-                  "is the physical model: docs/problem-format.md)\n", out);
+                  "is the physical model: docs/problem-format.md)\n",
+                  out);
         {
             tsg_slack_event ev;
             if (tsg_result_slack_event(r, &ev) && ev.located)
-                fprintf(out, "                 %s reaches its free length first, at load "
+                fprintf(out,
+                        "                 %s reaches its free length first, at load "
                         "factor %.10g (located along Newton's path)\n",
                         tsg_model_tie(m, ev.tie)->name, ev.load_factor);
         }
@@ -624,11 +628,12 @@ static void rep_stability_changes(FILE *out, const tsg_result *r)
         const int from0 = c->from_class == TSG_STAB_SINGULAR;
         const int to0 = c->to_class == TSG_STAB_SINGULAR;
         fputs(k ? "                 " : "  stability:     ", out);
-        fprintf(out, "%s (index %zu) at load factor %.*g, %s (index %zu) at %.*g: an "
+        fprintf(out,
+                "%s (index %zu) at load factor %.*g, %s (index %zu) at %.*g: an "
                 "eigenvalue %s between them",
                 tsg_stab_class_name(c->from_class), c->from_index, REPORT_DIGITS,
-                c->from_load_factor, tsg_stab_class_name(c->to_class), c->to_index,
-                REPORT_DIGITS, c->to_load_factor,
+                c->from_load_factor, tsg_stab_class_name(c->to_class), c->to_index, REPORT_DIGITS,
+                c->to_load_factor,
                 from0 && to0 ? "changed at zero"
                 : from0      ? "left zero"
                 : to0        ? "reached zero"
@@ -637,10 +642,12 @@ static void rep_stability_changes(FILE *out, const tsg_result *r)
             fputs(" (tensegrity path does not follow structures of nodes yet)\n", out);
         else if (c->constrained)
             fputs(" (constrained states: tensegrity path follows the unconstrained "
-                  "equilibria)\n", out);
+                  "equilibria)\n",
+                  out);
         else if (s0 && s0->stab_class == TSG_STAB_SINGULAR)
             fputs(" (tensegrity path cannot locate it: the start state is singular, no "
-                  "stiffness holds it)\n", out);
+                  "stiffness holds it)\n",
+                  out);
         else if (s0 && s0->stab_class != TSG_STAB_UNKNOWN)
             fputs(" (tensegrity path locates it)\n", out);
         else
@@ -655,23 +662,26 @@ static void rep_vs_newton(FILE *out, const tsg_result *r)
     tsg_newton_comparison c;
     if (tsg_result_newton_comparison(r, &c)) {
         if (!c.converged)
-            fprintf(out, "  vs Newton:     Newton along the same load path did not converge "
+            fprintf(out,
+                    "  vs Newton:     Newton along the same load path did not converge "
                     "(its last equilibrium: %s, index %zu, at load factor %.*g)\n",
-                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
-                    c.load_factor);
+                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS, c.load_factor);
         else if (isnan(c.max_difference))
-            fprintf(out, "  vs Newton:     not compared: the last states are at different "
+            fprintf(out,
+                    "  vs Newton:     not compared: the last states are at different "
                     "load factors (Newton's, a %s of index %zu, at %.*g)\n",
-                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS,
-                    c.load_factor);
+                    tsg_stab_class_name(c.stab_class), c.stab_index, REPORT_DIGITS, c.load_factor);
         else if (c.max_difference <= REPORT_SAME_STATE)
-            fprintf(out, "  vs Newton:     the same equilibrium as Newton along the same "
-                    "load path (bases and tops within %.3g)\n", c.max_difference);
-        else
-            fprintf(out, "  vs Newton:     NOT the equilibrium Newton reaches along the same "
-                    "load path: Newton's is a %s (index %zu); a base or top differs by "
-                    "%.4g\n", tsg_stab_class_name(c.stab_class), c.stab_index,
+            fprintf(out,
+                    "  vs Newton:     the same equilibrium as Newton along the same "
+                    "load path (bases and tops within %.3g)\n",
                     c.max_difference);
+        else
+            fprintf(out,
+                    "  vs Newton:     NOT the equilibrium Newton reaches along the same "
+                    "load path: Newton's is a %s (index %zu); a base or top differs by "
+                    "%.4g\n",
+                    tsg_stab_class_name(c.stab_class), c.stab_index, c.max_difference);
     }
 }
 
@@ -683,10 +693,11 @@ static void rep_structure_nodes(FILE *out, const tsg_model *m)
     size_t i, ns = 0;
     for (i = 0; i < nn; i++)
         ns += tsg_model_supported(m, i) != 0;
-    fprintf(out, "  structure:     %zu node%s (%zu supported), %zu strut%s, %zu tie%s, %zu load%s "
-            "at nodes; %zu coordinates, %zu constraint%s\n", nn, plural((long)nn), ns, n,
-            plural((long)n), nt, plural((long)nt), nl, plural((long)nl), tsg_model_nq(m), neq,
-            plural((long)neq));
+    fprintf(out,
+            "  structure:     %zu node%s (%zu supported), %zu strut%s, %zu tie%s, %zu load%s "
+            "at nodes; %zu coordinates, %zu constraint%s\n",
+            nn, plural((long)nn), ns, n, plural((long)n), nt, plural((long)nt), nl,
+            plural((long)nl), tsg_model_nq(m), neq, plural((long)neq));
 }
 
 static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
@@ -704,9 +715,11 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
     if (tsg_model_is_general(m))
         rep_structure_nodes(out, m);
     else
-    fprintf(out, "  structure:     %zu strut%s, %zu tie%s, %zu load%s; %zu of %zu coordinates "
-            "free\n", n, plural((long)n), nt, plural((long)nt), nl, plural((long)nl),
-            tsg_model_nfree(m), TSG_QPS * n);
+        fprintf(out,
+                "  structure:     %zu strut%s, %zu tie%s, %zu load%s; %zu of %zu coordinates "
+                "free\n",
+                n, plural((long)n), nt, plural((long)nt), nl, plural((long)nl), tsg_model_nfree(m),
+                TSG_QPS * n);
     fprintf(out, "  load path:     %zu step%s to load factor 1, method %s\n", nsteps,
             plural((long)nsteps), tsg_method_name(tsg_result_method(r)));
     fputs("  rigid motions: ", out);
@@ -730,8 +743,8 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
     fputc('\n', out);
     if (tsg_result_yin(r, yin))
         fprintf(out, "  unloaded prism (Yin): R_B = %.*g, R_T = %.*g, L = %.*g, H = %.*g\n",
-                REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2],
-                REPORT_DIGITS, yin[3]);
+                REPORT_DIGITS, yin[0], REPORT_DIGITS, yin[1], REPORT_DIGITS, yin[2], REPORT_DIGITS,
+                yin[3]);
     if (tsg_problem_unit(p, TSG_UNIT_LENGTH))
         fprintf(out, "  units:         length %s, force %s (moments and energies %s %s)\n",
                 tsg_problem_unit(p, TSG_UNIT_LENGTH), tsg_problem_unit(p, TSG_UNIT_FORCE),
@@ -780,20 +793,26 @@ static void rep_ties(FILE *out, const tsg_model *m, const tsg_step *s)
             /* a spring tie shorter than its free length pushes: a cable
                cannot, so the state is not a tensegrity's */
             fputs("  IN COMPRESSION: a cable cannot push (\"tie_model\": \"cable\" is the "
-                  "physical model)", out);
+                  "physical model)",
+                  out);
             slack++;
         } else if (s->slack[i]) {
             fputs("  SLACK", out);
             if (s->tie_multiplier[i] > 0)
-                fprintf(out, " (held at its free length; it would have to carry a "
-                             "compression of %.*g)", REPORT_DIGITS, s->tie_multiplier[i]);
+                fprintf(out,
+                        " (held at its free length; it would have to carry a "
+                        "compression of %.*g)",
+                        REPORT_DIGITS, s->tie_multiplier[i]);
             slack++;
         }
         fputc('\n', out);
     }
     if (slack)
-        fprintf(out, "  %zu tie%s SLACK (at or below the free length)%s: not a tensegrity in "
-                "this state\n", slack, plural((long)slack), compressed_springs(m, s)
+        fprintf(out,
+                "  %zu tie%s SLACK (at or below the free length)%s: not a tensegrity in "
+                "this state\n",
+                slack, plural((long)slack),
+                compressed_springs(m, s)
                     ? ", the spring ties among them IN COMPRESSION, pushing as no cable can"
                     : "");
 }
@@ -806,9 +825,11 @@ static void rep_stability(FILE *out, const tsg_step *s)
         fputs("  stability:     not computed\n", out);
         return;
     }
-    fprintf(out, "  stability:     %s, index %zu (negative eigenvalues), %zu rigid mode%s "
-            "projected out\n", tsg_stab_class_name(s->stab_class), s->stab_index,
-            s->rigid_modes, plural((long)s->rigid_modes));
+    fprintf(out,
+            "  stability:     %s, index %zu (negative eigenvalues), %zu rigid mode%s "
+            "projected out\n",
+            tsg_stab_class_name(s->stab_class), s->stab_index, s->rigid_modes,
+            plural((long)s->rigid_modes));
     if (!has_eigenvalues(s))
         return;
     /* 0 for exactly the eigenvalues the class counts as zero */
@@ -874,7 +895,7 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m);
     size_t *ids = malloc((nn + n + 1) * sizeof *ids);
     double *x = malloc((3 * nn + 2 * n + 1) * sizeof *x);
-    char (*texts)[24] = malloc((nn + n + 1) * sizeof *texts);
+    char(*texts)[24] = malloc((nn + n + 1) * sizeof *texts);
     size_t i, k;
     if (!ids || !x || !texts) {
         fputs("\n  (out of memory for the tables of this state)\n", out);
@@ -896,8 +917,8 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
             x[2 * i] = tsg_model_length(m, i);
             x[2 * i + 1] = s->strut_force[i];
         }
-        rep_table(out, "Struts (axial force, compression positive)", strut_labels, strut_cols,
-                  2, x, n, ids, texts);
+        rep_table(out, "Struts (axial force, compression positive)", strut_labels, strut_cols, 2, x,
+                  n, ids, texts);
     }
     rep_ties(out, m, s);
     for (i = 0, k = 0; i < nn; i++)
@@ -910,20 +931,22 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     if (k)
         rep_table(out, "Reactions at the supported nodes (the force the support exerts)",
                   react_labels, react_cols, 3, x, k, ids, texts);
-    fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); nodal imbalance %.4g; "
-            "reactions against the loads %.4g; constraints %.4g\n", s->residual_max,
-            s->residual_scale, s->nodal_imbalance, s->reaction_balance, s->constraint_max);
+    fprintf(out,
+            "\n  verification:  residual max %.4g (scale %.4g); nodal imbalance %.4g; "
+            "reactions against the loads %.4g; constraints %.4g\n",
+            s->residual_max, s->residual_scale, s->nodal_imbalance, s->reaction_balance,
+            s->constraint_max);
     free(ids), free(x), free(texts);
 }
 
 static void rep_state(FILE *out, const tsg_result *r, size_t index)
 {
-    static const char *const coord_cols[] = { "a", "b", "eps (rad)", "beta (rad)",
-                                              "eps (deg)", "beta (deg)" };
+    static const char *const coord_cols[] = { "a",          "b",         "eps (rad)",
+                                              "beta (rad)", "eps (deg)", "beta (deg)" };
     static const char *const point_cols[] = { "E.x", "E.y", "E.z", "A.x", "A.y", "A.z" };
     static const char *const load_cols[] = { "F.x", "F.y", "F.z", "M_eps", "M_beta" };
-    static const char *const react_cols[] = { "force.x", "force.y", "force.z",
-                                              "moment.x", "moment.y", "moment.z", "axial" };
+    static const char *const react_cols[] = { "force.x",  "force.y",  "force.z", "moment.x",
+                                              "moment.y", "moment.z", "axial" };
     const tsg_model *m = tsg_result_model(r);
     const tsg_step *s = tsg_result_step(r, index);
     size_t n = tsg_model_nstruts(m);
@@ -933,7 +956,8 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
     fputs(" ==\n", out);
     if (index == 0)
         fputs(s->converged ? "  an equilibrium of the unloaded structure"
-                           : "  not an equilibrium (where the path begins)", out);
+                           : "  not an equilibrium (where the path begins)",
+              out);
     else if (s->converged)
         fprintf(out, "  converged in %d iteration%s", s->iterations, plural(s->iterations));
     else
@@ -950,41 +974,50 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
         rep_strut_table(out, "Bases E and tops A", point_cols, 6, s, n, point_row);
     else
         fputs("\n  Bases E and tops A: not kept for this state (output list without "
-              "\"steps\")\n", out);
+              "\"steps\")\n",
+              out);
     if (tsg_model_nloads(m) && s->lv)
-        rep_strut_table(out, "Applied loads (F: sum of forces; M: generalized moments)",
-                        load_cols, 5, s, n, load_row);
+        rep_strut_table(out, "Applied loads (F: sum of forces; M: generalized moments)", load_cols,
+                        5, s, n, load_row);
     rep_ties(out, m, s);
     if (s->computed & TSG_OUTPUT_NEWTON3) {
-        rep_strut_table(out, "Reactions at the bases (global frame; moment about the base); "
+        rep_strut_table(out,
+                        "Reactions at the bases (global frame; moment about the base); "
                         "axial: strut force along E-A, compression positive",
                         react_cols, 7, s, n, reaction_row);
-        fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
-                "max deviation %.4g\n", s->residual_max, s->residual_scale, s->newton3_max);
+        fprintf(out,
+                "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
+                "max deviation %.4g\n",
+                s->residual_max, s->residual_scale, s->newton3_max);
     } else
-        fprintf(out, "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
-                "and reactions not computed (output list)\n", s->residual_max,
-                s->residual_scale);
+        fprintf(out,
+                "\n  verification:  residual max %.4g (scale %.4g); Newton's third law "
+                "and reactions not computed (output list)\n",
+                s->residual_max, s->residual_scale);
     fputs("  contact:       ", out);
     if (!(s->computed & TSG_OUTPUT_CONTACT))
         fputs("not computed (output list)\n", out);
     else {
-    if (isfinite(s->strut_distance))
-        fprintf(out, "struts %zu and %zu %.4g apart", s->strut_pair[0] + 1, s->strut_pair[1] + 1,
-                s->strut_distance);
-    if (isfinite(s->tie_distance))
-        fprintf(out, "%stie %s %.4g from strut %zu", isfinite(s->strut_distance) ? "; " : "",
-                tsg_model_tie(m, s->tie_strut[0])->name, s->tie_distance, s->tie_strut[1] + 1);
-    if (!isfinite(s->strut_distance) && !isfinite(s->tie_distance))
-        fputs("nothing to compare", out);
-    fputs(s->touching ? ": TOUCHING (closer than the strut radius): not a valid tensegrity\n"
-                      : "\n", out);
+        if (isfinite(s->strut_distance))
+            fprintf(out, "struts %zu and %zu %.4g apart", s->strut_pair[0] + 1,
+                    s->strut_pair[1] + 1, s->strut_distance);
+        if (isfinite(s->tie_distance))
+            fprintf(out, "%stie %s %.4g from strut %zu", isfinite(s->strut_distance) ? "; " : "",
+                    tsg_model_tie(m, s->tie_strut[0])->name, s->tie_distance, s->tie_strut[1] + 1);
+        if (!isfinite(s->strut_distance) && !isfinite(s->tie_distance))
+            fputs("nothing to compare", out);
+        fputs(s->touching ? ": TOUCHING (closer than the strut radius): not a valid tensegrity\n"
+                          : "\n",
+              out);
     }
     if (s->min_height < 0)
-        fprintf(out, "  floor:         a top is %.4g BELOW the floor: the strut passes through "
-                "it\n", -s->min_height);
+        fprintf(out,
+                "  floor:         a top is %.4g BELOW the floor: the strut passes through "
+                "it\n",
+                -s->min_height);
     if (s->constrained)
-        fprintf(out, "  constraints:   %zu active; the residual and Newton's third law include "
+        fprintf(out,
+                "  constraints:   %zu active; the residual and Newton's third law include "
                 "their forces (KKT stationarity); complementarity %.4g, infeasibility %.4g\n",
                 s->nactive, s->complementarity, s->infeasibility);
     else if (s->polished)
@@ -1016,22 +1049,35 @@ static void csv_row_start(FILE *out, size_t index, const tsg_step *s)
 #define F_ TSG_DIM_FORCE
 #define W_ TSG_DIM_ENERGY
 #define N_ TSG_DIM_NONE
-static const tsg_csv_column csv_steps_cols[] = {
-    { "step", N_ }, { "load_factor", N_ }, { "converged", N_ }, { "iterations", N_ },
-    { "pi", W_ }, { "residual_max", W_ }, { "newton3_max", W_ }, { "stability", N_ },
-    { "index", N_ }, { "min_eigenvalue", W_ }
-};
-static const tsg_csv_column csv_struts_cols[] = {
-    { "step", N_ }, { "load_factor", N_ }, { "strut", N_ }, { "a", L_ }, { "b", L_ },
-    { "eps", TSG_DIM_ANGLE }, { "beta", TSG_DIM_ANGLE }, { "Ex", L_ }, { "Ey", L_ },
-    { "Ez", L_ }, { "Ax", L_ }, { "Ay", L_ }, { "Az", L_ }, { "reaction_fx", F_ },
-    { "reaction_fy", F_ }, { "reaction_fz", F_ }, { "reaction_mx", W_ },
-    { "reaction_my", W_ }, { "reaction_mz", W_ }, { "axial_force", F_ }
-};
+static const tsg_csv_column csv_steps_cols[] = { { "step", N_ },        { "load_factor", N_ },
+                                                 { "converged", N_ },   { "iterations", N_ },
+                                                 { "pi", W_ },          { "residual_max", W_ },
+                                                 { "newton3_max", W_ }, { "stability", N_ },
+                                                 { "index", N_ },       { "min_eigenvalue", W_ } };
+static const tsg_csv_column csv_struts_cols[] = { { "step", N_ },
+                                                  { "load_factor", N_ },
+                                                  { "strut", N_ },
+                                                  { "a", L_ },
+                                                  { "b", L_ },
+                                                  { "eps", TSG_DIM_ANGLE },
+                                                  { "beta", TSG_DIM_ANGLE },
+                                                  { "Ex", L_ },
+                                                  { "Ey", L_ },
+                                                  { "Ez", L_ },
+                                                  { "Ax", L_ },
+                                                  { "Ay", L_ },
+                                                  { "Az", L_ },
+                                                  { "reaction_fx", F_ },
+                                                  { "reaction_fy", F_ },
+                                                  { "reaction_fz", F_ },
+                                                  { "reaction_mx", W_ },
+                                                  { "reaction_my", W_ },
+                                                  { "reaction_mz", W_ },
+                                                  { "axial_force", F_ } };
 static const tsg_csv_column csv_ties_cols[] = {
-    { "step", N_ }, { "load_factor", N_ }, { "tie", N_ }, { "name", N_ }, { "end1", N_ },
-    { "end2", N_ }, { "length", L_ }, { "free_length", L_ }, { "tension", F_ },
-    { "s0", N_ }, { "s1", N_ }, { "s2", N_ }, { "s3", L_ }, { "s4", L_ }, { "s5", L_ }
+    { "step", N_ }, { "load_factor", N_ }, { "tie", N_ },         { "name", N_ },    { "end1", N_ },
+    { "end2", N_ }, { "length", L_ },      { "free_length", L_ }, { "tension", F_ }, { "s0", N_ },
+    { "s1", N_ },   { "s2", N_ },          { "s3", L_ },          { "s4", L_ },      { "s5", L_ }
 };
 #undef L_
 #undef F_
@@ -1047,8 +1093,7 @@ static void csv_head(FILE *out, tsg_format format, const tsg_problem *problem)
         tsg_csv_header(out, problem, csv_struts_cols,
                        sizeof csv_struts_cols / sizeof csv_struts_cols[0]);
     else
-        tsg_csv_header(out, problem, csv_ties_cols,
-                       sizeof csv_ties_cols / sizeof csv_ties_cols[0]);
+        tsg_csv_header(out, problem, csv_ties_cols, sizeof csv_ties_cols / sizeof csv_ties_cols[0]);
 }
 
 static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
@@ -1138,8 +1183,7 @@ tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *probl
 
 tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *result, size_t i)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_TIES ||
-        !tsg_result_step(result, i))
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_TIES || !tsg_result_step(result, i))
         return TSG_EINVAL;
     switch (format) {
     case TSG_FORMAT_REPORT: rep_state(out, result, i); break;

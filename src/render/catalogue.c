@@ -20,10 +20,10 @@
 #define CELL_W 240.0
 #define CELL_H 290.0
 #define CELL_PAD 14.0
-#define LABEL_H 82.0     /* the text under the view: 2 lines and 3 reasons */
-#define REASON_CHARS 38  /* characters of 10 px type in a cell's width */
+#define LABEL_H 82.0    /* the text under the view: 2 lines and 3 reasons */
+#define REASON_CHARS 38 /* characters of 10 px type in a cell's width */
 #define GRID_COLUMNS 4
-#define FLOOR_PAD 0.12   /* the floor reaches this share of the span beyond the points */
+#define FLOOR_PAD 0.12 /* the floor reaches this share of the span beyond the points */
 #define BELOW_COLOUR "#c0392b"
 
 /* The floor of one equilibrium: the rectangle in z = 0 around its bases
@@ -159,7 +159,9 @@ static void draw_member(FILE *out, const tsg_render_doc *doc, const rstep *st, s
                 below ? BELOW_COLOUR : STRUT_COLOUR, below ? " stroke-dasharray=\"5 3\"" : "");
     else
         fprintf(out, " stroke=\"%s\" stroke-width=\"1.2\"%s/>\n",
-                below ? BELOW_COLOUR : slack ? SLACK_COLOUR : "#e08a1e",
+                below   ? BELOW_COLOUR
+                : slack ? SLACK_COLOUR
+                        : "#e08a1e",
                 below || slack ? " stroke-dasharray=\"4 3\"" : "");
 }
 
@@ -169,7 +171,8 @@ static size_t reasons(const tsg_render_doc *doc, const rentry *en, char lines[4]
 {
     size_t k = 0;
     char num[32];
-    const char *u = doc->unit_force ? doc->unit_force : "", *l = doc->unit_length ? doc->unit_length : "";
+    const char *u = doc->unit_force ? doc->unit_force : "",
+               *l = doc->unit_length ? doc->unit_length : "";
     if (!en->taut) {
         snprintf(num, sizeof num, "%.4g", en->min_tension);
         snprintf(lines[k++], 96, "tie %.24s pushes: tension %s%s%.16s",
@@ -277,12 +280,15 @@ tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
                  en->starts == 1 ? "" : "s", en->valid ? "valid" : "NOT VALID");
         tsg_svg_text(out, x0 + CELL_W / 2, y0 + CELL_H - CELL_PAD - LABEL_H + 32,
                      "class=\"cell-label\" font-size=\"11\" text-anchor=\"middle\" "
-                     "fill=\"#555555\"", buf);
+                     "fill=\"#555555\"",
+                     buf);
         nr = en->valid ? 0 : reasons(doc, en, lines);
         for (j = 0; j < nr && j < 3; j++)
-            tsg_svg_text_fit(out, x0 + CELL_W / 2, y0 + CELL_H - CELL_PAD - LABEL_H + 48 + 14 * (double)j,
+            tsg_svg_text_fit(out, x0 + CELL_W / 2,
+                             y0 + CELL_H - CELL_PAD - LABEL_H + 48 + 14 * (double)j,
                              "class=\"cell-label reason\" font-size=\"10\" text-anchor=\"middle\" "
-                             "fill=\"" BELOW_COLOUR "\"", lines[j], REASON_CHARS);
+                             "fill=\"" BELOW_COLOUR "\"",
+                             lines[j], REASON_CHARS);
         fputs("</g>\n", out);
     }
     fputs("</svg>\n", out);

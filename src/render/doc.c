@@ -20,8 +20,8 @@
 #define RESULT_MAX_COUNT 1000000000L
 
 /* The stability classes of docs/output.md, in tsg_stab_class order. */
-const char *const tsg_doc_stab_names[TSG_DOC_NSTAB] = { "minimum", "saddle", "maximum",
-                                                        "singular", "unknown" };
+const char *const tsg_doc_stab_names[TSG_DOC_NSTAB] = { "minimum", "saddle", "maximum", "singular",
+                                                        "unknown" };
 
 static void step_free(rstep *s)
 {
@@ -69,19 +69,32 @@ void tsg_render_free(tsg_render_doc *doc)
     free(doc);
 }
 
-size_t tsg_render_nsteps(const tsg_render_doc *doc) { return doc ? doc->nsteps : 0; }
-size_t tsg_render_nstruts(const tsg_render_doc *doc) { return doc ? doc->n : 0; }
-size_t tsg_render_nties(const tsg_render_doc *doc) { return doc ? doc->nties : 0; }
-size_t tsg_render_nmarkers(const tsg_render_doc *doc) { return doc ? doc->nmarkers : 0; }
+size_t tsg_render_nsteps(const tsg_render_doc *doc)
+{
+    return doc ? doc->nsteps : 0;
+}
+size_t tsg_render_nstruts(const tsg_render_doc *doc)
+{
+    return doc ? doc->n : 0;
+}
+size_t tsg_render_nties(const tsg_render_doc *doc)
+{
+    return doc ? doc->nties : 0;
+}
+size_t tsg_render_nmarkers(const tsg_render_doc *doc)
+{
+    return doc ? doc->nmarkers : 0;
+}
 tsg_render_kind tsg_render_doc_kind(const tsg_render_doc *doc)
 {
-    return !doc ? TSG_RENDER_RESULT : doc->entries ? TSG_RENDER_CATALOGUE
-                                     : doc->path  ? TSG_RENDER_PATH
-                                                  : TSG_RENDER_RESULT;
+    return !doc           ? TSG_RENDER_RESULT
+           : doc->entries ? TSG_RENDER_CATALOGUE
+           : doc->path    ? TSG_RENDER_PATH
+                          : TSG_RENDER_RESULT;
 }
 
-static tsg_status add_marker(tsg_render_doc *doc, double from, double to,
-                             tsg_render_mark_kind kind, const char *label)
+static tsg_status add_marker(tsg_render_doc *doc, double from, double to, tsg_render_mark_kind kind,
+                             const char *label)
 {
     rmarker *m;
     if (doc->nmarkers == doc->capmarkers) {
@@ -97,8 +110,7 @@ static tsg_status add_marker(tsg_render_doc *doc, double from, double to,
     return TSG_OK;
 }
 
-tsg_status tsg_render_add_marker(tsg_render_doc *doc, double from, double to,
-                                 const char *label)
+tsg_status tsg_render_add_marker(tsg_render_doc *doc, double from, double to, const char *label)
 {
     if (!doc || !label || !isfinite(from) || !isfinite(to) || from > to)
         return TSG_EINVAL;
@@ -131,8 +143,8 @@ static int read_member_string(tsg_jin_reader *r, const tsg_jin_place *at, const 
                               const char *key, int nullable, char **s)
 {
     tsg_jin_place p = tsg_jin_at_key(at, key);
-    const tsg_jin_value *v = nullable ? tsg_jin_get(r, obj, at, key)
-                                      : tsg_jin_require(r, obj, at, key);
+    const tsg_jin_value *v =
+        nullable ? tsg_jin_get(r, obj, at, key) : tsg_jin_require(r, obj, at, key);
     return r->status == TSG_OK && read_string(r, &p, v, nullable, s);
 }
 
@@ -141,8 +153,8 @@ static int read_member_number(tsg_jin_reader *r, const tsg_jin_place *at, const 
                               const char *key, int nullable, double *x)
 {
     tsg_jin_place p = tsg_jin_at_key(at, key);
-    const tsg_jin_value *v = nullable ? tsg_jin_get(r, obj, at, key)
-                                      : tsg_jin_require(r, obj, at, key);
+    const tsg_jin_value *v =
+        nullable ? tsg_jin_get(r, obj, at, key) : tsg_jin_require(r, obj, at, key);
     if (r->status != TSG_OK)
         return 0;
     return nullable ? tsg_jin_real_or_null(r, v, &p, x) : tsg_jin_real(r, v, &p, TSG_JIN_ANY, x);
@@ -178,20 +190,21 @@ static int read_tie(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_va
         return tsg_jin_expected(r, &pe, "two strut ends such as [\"A1\", \"E2\"]", x);
     for (k = 0; k < 2; k++) {
         tsg_jin_place p = tsg_jin_at_index(&pe, (size_t)k);
-        if (!tsg_jin_strut_end(r, k ? tsg_jin_next(tsg_jin_first(x)) : tsg_jin_first(x), &p,
-                               doc->n, &strut[k], &top[k]))
+        if (!tsg_jin_strut_end(r, k ? tsg_jin_next(tsg_jin_first(x)) : tsg_jin_first(x), &p, doc->n,
+                               &strut[k], &top[k]))
             return 0;
     }
     if (si == 0) {
         for (k = 0; k < 2; k++)
             rt->strut[k] = strut[k], rt->top[k] = top[k];
-    } else if (strut[0] != rt->strut[0] || strut[1] != rt->strut[1] || top[0] != rt->top[0]
-               || top[1] != rt->top[1]) {
-        return tsg_jin_fail(r, &pe, "expected [\"%c%zu\", \"%c%zu\"] as in steps[0], got "
+    } else if (strut[0] != rt->strut[0] || strut[1] != rt->strut[1] || top[0] != rt->top[0] ||
+               top[1] != rt->top[1]) {
+        return tsg_jin_fail(r, &pe,
+                            "expected [\"%c%zu\", \"%c%zu\"] as in steps[0], got "
                             "[\"%c%zu\", \"%c%zu\"]",
                             rt->top[0] ? 'A' : 'E', rt->strut[0] + 1, rt->top[1] ? 'A' : 'E',
-                            rt->strut[1] + 1, top[0] ? 'A' : 'E', strut[0] + 1,
-                            top[1] ? 'A' : 'E', strut[1] + 1);
+                            rt->strut[1] + 1, top[0] ? 'A' : 'E', strut[0] + 1, top[1] ? 'A' : 'E',
+                            strut[1] + 1);
     }
     return read_member_number(r, at, tie, "length", 0, &st->length[i]) &&
            read_member_number(r, at, tie, "free_length", 0, &st->free_length[i]) &&
@@ -339,10 +352,11 @@ static int read_strut_objects(tsg_jin_reader *r, const tsg_jin_place *at, const 
 
 /* A state's or a point's loads: the sum of the forces, of the moment arms
    times them, and the generalized moments, per strut. */
-static int read_loads(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
-                      size_t n, rstep *st)
+static int read_loads(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v, size_t n,
+                      rstep *st)
 {
-    const strut_field f[] = { { "force", 3, &st->F, 1 }, { "moment_arm_force", 3, &st->G, 0 },
+    const strut_field f[] = { { "force", 3, &st->F, 1 },
+                              { "moment_arm_force", 3, &st->G, 0 },
                               { "moment_eps", 1, &st->Meps, 0 },
                               { "moment_beta", 1, &st->Mbeta, 0 } };
     return read_strut_objects(r, at, v, "loads", n, f, sizeof f / sizeof f[0]);
@@ -382,10 +396,8 @@ static int read_step(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_v
            read_member_number(r, at, v, "residual_max", 1, &st->residual_max) &&
            read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max) &&
            read_points(r, at, v, "E", n, st->E) && read_points(r, at, v, "A", n, st->A) &&
-           (x = tsg_jin_require(r, v, at, "ties")) != NULL &&
-           read_ties(r, &pt, x, doc, si, st) &&
-           (x = tsg_jin_require(r, v, at, "stability")) != NULL &&
-           read_stability(r, &ps, x, st) &&
+           (x = tsg_jin_require(r, v, at, "ties")) != NULL && read_ties(r, &pt, x, doc, si, st) &&
+           (x = tsg_jin_require(r, v, at, "stability")) != NULL && read_stability(r, &ps, x, st) &&
            read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st);
 }
 
@@ -409,7 +421,8 @@ int tsg_doc_read_ties(tsg_jin_reader *r, const tsg_jin_value *root, const char *
     if (!doc->ties || !*w0)
         return tsg_jin_nomem(r);
     if (!tsg_jin_get(r, root, &top, "tie_ends") && r->status == TSG_OK)
-        return tsg_jin_fail(r, &top, "missing \"tie_ends\": draw the output of this version's "
+        return tsg_jin_fail(r, &top,
+                            "missing \"tie_ends\": draw the output of this version's "
                             "tensegrity, which gives the ties' ends");
     ends = tsg_jin_require(r, root, &top, "tie_ends");
     w = ends ? tsg_jin_require(r, root, &top, "free_lengths") : NULL;
@@ -429,8 +442,8 @@ int tsg_doc_read_ties(tsg_jin_reader *r, const tsg_jin_value *root, const char *
             return tsg_jin_expected(r, &pi, "two strut ends such as [\"A1\", \"E2\"]", e);
         for (k = 0; k < 2; k++) {
             tsg_jin_place pk = tsg_jin_at_index(&pi, (size_t)k);
-            if (!tsg_jin_strut_end(r, k ? tsg_jin_next(tsg_jin_first(e)) : tsg_jin_first(e),
-                                   &pk, doc->n, &doc->ties[i].strut[k], &doc->ties[i].top[k]))
+            if (!tsg_jin_strut_end(r, k ? tsg_jin_next(tsg_jin_first(e)) : tsg_jin_first(e), &pk,
+                                   doc->n, &doc->ties[i].strut[k], &doc->ties[i].top[k]))
                 return 0;
         }
     }
@@ -469,19 +482,20 @@ static int read_point(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_
     st->converged = 1; /* the path keeps converged points only */
     st->newton3_max = NAN;
     memcpy(st->free_length, w0, nt * sizeof *w0);
-    if (!read_member_number(r, at, v, "load_factor", 0, &st->load_factor)
-        || !read_member_number(r, at, v, "pi", 1, &st->pi)
-        || !read_member_number(r, at, v, "residual_max", 1, &st->residual_max)
-        || !read_member_number(r, at, v, "min_eigenvalue", 1, &st->min_eig))
+    if (!read_member_number(r, at, v, "load_factor", 0, &st->load_factor) ||
+        !read_member_number(r, at, v, "pi", 1, &st->pi) ||
+        !read_member_number(r, at, v, "residual_max", 1, &st->residual_max) ||
+        !read_member_number(r, at, v, "min_eigenvalue", 1, &st->min_eig))
         return 0;
     if (!tsg_jin_get(r, v, at, "E") && r->status == TSG_OK)
-        return tsg_jin_fail(r, at, "missing \"E\": draw the output of this version's "
+        return tsg_jin_fail(r, at,
+                            "missing \"E\": draw the output of this version's "
                             "tensegrity path --json, which gives each point's bases and tops");
-    if (!read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A)
-        || !(x = tsg_jin_require(r, v, at, "tie_length"))
-        || !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length)
-        || !(x = tsg_jin_require(r, v, at, "tie_tension"))
-        || !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
+    if (!read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
+        !(x = tsg_jin_require(r, v, at, "tie_length")) ||
+        !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
+        !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
+        !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
         return 0;
     /* the stability class from the count of negative eigenvalues (null:
        a follower load, no potential) */
@@ -525,18 +539,19 @@ static int event_markers(tsg_jin_reader *r, const tsg_jin_value *events, tsg_ren
         label[0] = '\0';
         /* each kind at this load factor once, in the order of the path */
         for (k = i, f = e; f; k++, f = tsg_jin_next(f)) {
-            const tsg_jin_value *kf = tsg_jin_member(f, "kind"), *lf = tsg_jin_member(f, "load_factor");
+            const tsg_jin_value *kf = tsg_jin_member(f, "kind"),
+                                *lf = tsg_jin_member(f, "load_factor");
             size_t count = 0, m;
             const tsg_jin_value *g;
-            if (done[k] || !tsg_jin_is_string(kf) || !tsg_jin_is_number(lf)
-                || fabs(tsg_jin_number(lf) - at) > tol)
+            if (done[k] || !tsg_jin_is_string(kf) || !tsg_jin_is_number(lf) ||
+                fabs(tsg_jin_number(lf) - at) > tol)
                 continue;
             for (m = k, g = f; g; m++, g = tsg_jin_next(g)) {
                 const tsg_jin_value *kg = tsg_jin_member(g, "kind"),
                                     *lg = tsg_jin_member(g, "load_factor");
-                if (!done[m] && tsg_jin_is_string(kg) && tsg_jin_is_number(lg)
-                    && fabs(tsg_jin_number(lg) - at) <= tol
-                    && strcmp(tsg_jin_string(kg), tsg_jin_string(kf)) == 0) {
+                if (!done[m] && tsg_jin_is_string(kg) && tsg_jin_is_number(lg) &&
+                    fabs(tsg_jin_number(lg) - at) <= tol &&
+                    strcmp(tsg_jin_string(kg), tsg_jin_string(kf)) == 0) {
                     done[m] = 1;
                     count++;
                 }
@@ -570,7 +585,8 @@ static int read_path_document(tsg_jin_reader *r, const tsg_jin_value *root, tsg_
     int ok;
     doc->path = 1;
     if (!(x = tsg_jin_get(r, root, &top, "struts")) && r->status == TSG_OK)
-        return tsg_jin_fail(r, &top, "missing \"struts\": draw the output of this version's "
+        return tsg_jin_fail(r, &top,
+                            "missing \"struts\": draw the output of this version's "
                             "tensegrity path --json, which gives the structure");
     if (!x || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n))
         return 0;
@@ -635,30 +651,31 @@ static int read_equilibrium(tsg_jin_reader *r, const tsg_jin_place *at, const ts
     st->newton3_max = NAN;
     memcpy(st->free_length, w0, nt * sizeof *w0);
     st->min_eig = NAN;
-    if (!read_member_number(r, at, v, "pi", 1, &st->pi)
-        || !read_member_number(r, at, v, "residual_max", 1, &st->residual_max)
-        || !read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max)
-        || !read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A)
-        || !(x = tsg_jin_require(r, v, at, "tie_length"))
-        || !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length)
-        || !(x = tsg_jin_require(r, v, at, "tie_tension"))
-        || !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension)
-        || !(x = tsg_jin_require(r, v, at, "stability"))
-        || !tsg_jin_word(r, x, &ps, tsg_doc_stab_names, TSG_DOC_NSTAB, &k)
-        || !read_whole(r, at, v, "negative_eigenvalues", 0, &st->stab_index))
+    if (!read_member_number(r, at, v, "pi", 1, &st->pi) ||
+        !read_member_number(r, at, v, "residual_max", 1, &st->residual_max) ||
+        !read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max) ||
+        !read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
+        !(x = tsg_jin_require(r, v, at, "tie_length")) ||
+        !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
+        !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
+        !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension) ||
+        !(x = tsg_jin_require(r, v, at, "stability")) ||
+        !tsg_jin_word(r, x, &ps, tsg_doc_stab_names, TSG_DOC_NSTAB, &k) ||
+        !read_whole(r, at, v, "negative_eigenvalues", 0, &st->stab_index))
         return 0;
     st->stab = (int)k;
     en->strut_pair[0] = en->strut_pair[1] = 0;
-    if (!read_flag(r, at, v, "valid", 1, &en->valid) || !read_flag(r, at, v, "taut", 1, &en->taut)
-        || !read_flag(r, at, v, "above_ground", 1, &en->above_ground)
-        || !read_flag(r, at, v, "struts_touch", 0, &en->struts_touch)
-        || !read_flag(r, at, v, "tie_through_strut", 0, &en->tie_through)
-        || !read_member_number(r, at, v, "min_tension", 1, &en->min_tension)
-        || !read_member_number(r, at, v, "min_top_z", 1, &en->min_top_z)
-        || !read_member_number(r, at, v, "strut_distance", 1, &en->strut_distance)
-        || !read_member_number(r, at, v, "tie_distance", 1, &en->tie_distance)
-        || !read_whole(r, at, v, "lowest_strut", 0, &en->lowest_strut)
-        || !read_whole(r, at, v, "starts", 0, &en->starts))
+    if (!read_flag(r, at, v, "valid", 1, &en->valid) ||
+        !read_flag(r, at, v, "taut", 1, &en->taut) ||
+        !read_flag(r, at, v, "above_ground", 1, &en->above_ground) ||
+        !read_flag(r, at, v, "struts_touch", 0, &en->struts_touch) ||
+        !read_flag(r, at, v, "tie_through_strut", 0, &en->tie_through) ||
+        !read_member_number(r, at, v, "min_tension", 1, &en->min_tension) ||
+        !read_member_number(r, at, v, "min_top_z", 1, &en->min_top_z) ||
+        !read_member_number(r, at, v, "strut_distance", 1, &en->strut_distance) ||
+        !read_member_number(r, at, v, "tie_distance", 1, &en->tie_distance) ||
+        !read_whole(r, at, v, "lowest_strut", 0, &en->lowest_strut) ||
+        !read_whole(r, at, v, "starts", 0, &en->starts))
         return 0;
     x = tsg_jin_get(r, v, at, "min_tension_tie");
     if (r->status != TSG_OK || (x && !read_string(r, &pt, x, 1, &en->min_tension_tie)))
@@ -668,9 +685,10 @@ static int read_equilibrium(tsg_jin_reader *r, const tsg_jin_place *at, const ts
         return 0;
     if (x && tsg_jin_is_array(x) && tsg_jin_length(x) == 2) {
         tsg_jin_place p0 = tsg_jin_at_index(&pp, 0), p1 = tsg_jin_at_index(&pp, 1);
-        if (!tsg_jin_integer(r, tsg_jin_first(x), &p0, 1, RESULT_MAX_COUNT, "", &en->strut_pair[0])
-            || !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
-                                &en->strut_pair[1]))
+        if (!tsg_jin_integer(r, tsg_jin_first(x), &p0, 1, RESULT_MAX_COUNT, "",
+                             &en->strut_pair[0]) ||
+            !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
+                             &en->strut_pair[1]))
             return 0;
     }
     x = tsg_jin_get(r, v, at, "tie_strut_pair");
@@ -679,9 +697,9 @@ static int read_equilibrium(tsg_jin_reader *r, const tsg_jin_place *at, const ts
     en->tie_strut = 0;
     if (x && tsg_jin_is_array(x) && tsg_jin_length(x) == 2) {
         tsg_jin_place p0 = tsg_jin_at_index(&pq, 0), p1 = tsg_jin_at_index(&pq, 1);
-        if (!read_string(r, &p0, tsg_jin_first(x), 1, &en->tie_strut_tie)
-            || !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
-                                &en->tie_strut))
+        if (!read_string(r, &p0, tsg_jin_first(x), 1, &en->tie_strut_tie) ||
+            !tsg_jin_integer(r, tsg_jin_next(tsg_jin_first(x)), &p1, 1, RESULT_MAX_COUNT, "",
+                             &en->tie_strut))
             return 0;
     }
     return 1;
@@ -697,9 +715,9 @@ static int read_catalogue_document(tsg_jin_reader *r, const tsg_jin_value *root,
     long n = 0;
     size_t i, count;
     int ok;
-    if (!(x = tsg_jin_require(r, root, &top, "struts"))
-        || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n)
-        || !read_member_number(r, &top, root, "load_factor", 1, &lf))
+    if (!(x = tsg_jin_require(r, root, &top, "struts")) ||
+        !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n) ||
+        !read_member_number(r, &top, root, "load_factor", 1, &lf))
         return 0;
     if (!isfinite(lf))
         lf = 1;
@@ -731,8 +749,8 @@ static int read_units(tsg_jin_reader *r, const tsg_jin_value *root, tsg_render_d
         return 1;
     if (!tsg_jin_is_object(u))
         return tsg_jin_expected(r, &pu, "an object {\"length\", \"force\"} or null", u);
-    return read_member_string(r, &pu, u, "length", 0, &doc->unit_length)
-           && read_member_string(r, &pu, u, "force", 0, &doc->unit_force);
+    return read_member_string(r, &pu, u, "length", 0, &doc->unit_length) &&
+           read_member_string(r, &pu, u, "force", 0, &doc->unit_force);
 }
 
 /* One marker per change of the stability class between consecutive states. */
@@ -746,8 +764,7 @@ static int stability_markers(tsg_jin_reader *r, tsg_render_doc *doc)
             continue;
         snprintf(label, sizeof label, "%s \xE2\x86\x92 %s", tsg_doc_stab_names[a->stab],
                  tsg_doc_stab_names[b->stab]);
-        if (add_marker(doc, a->load_factor, b->load_factor, TSG_MARK_STABILITY, label)
-            != TSG_OK)
+        if (add_marker(doc, a->load_factor, b->load_factor, TSG_MARK_STABILITY, label) != TSG_OK)
             return tsg_jin_nomem(r);
     }
     return 1;
@@ -755,8 +772,7 @@ static int stability_markers(tsg_jin_reader *r, tsg_render_doc *doc)
 
 /* The interpreter of tsg_jin_read: the parsed result document into
    *(tsg_render_doc **)out. */
-static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const void *arg,
-                         void *out)
+static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const void *arg, void *out)
 {
     tsg_jin_place top = tsg_jin_top(), pn = tsg_jin_at_key(&top, "struts"),
                   pt = tsg_jin_at_key(&top, "ties_count"), ps = tsg_jin_at_key(&top, "steps");
@@ -769,10 +785,11 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
         return tsg_jin_expected(r, &top, "a JSON object (a result of tensegrity solve --json)",
                                 root);
     steps = tsg_jin_get(r, root, &top, "steps");
-    if (r->status == TSG_OK && !tsg_jin_is_array(steps)
-        && (tsg_jin_get(r, root, &top, "prism") || tsg_jin_get(r, root, &top, "loads")
-            || tsg_jin_is_array(tsg_jin_get(r, root, &top, "struts"))))
-        return tsg_jin_fail(r, &top, "this is a problem file, not a result: draw the output of "
+    if (r->status == TSG_OK && !tsg_jin_is_array(steps) &&
+        (tsg_jin_get(r, root, &top, "prism") || tsg_jin_get(r, root, &top, "loads") ||
+         tsg_jin_is_array(tsg_jin_get(r, root, &top, "struts"))))
+        return tsg_jin_fail(r, &top,
+                            "this is a problem file, not a result: draw the output of "
                             "tensegrity solve FILE --json (or use solve FILE --render DIR)");
     doc = calloc(1, sizeof *doc);
     if (!doc)
@@ -780,32 +797,32 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
     if (!read_units(r, root, doc))
         goto fail;
     if (!steps && tsg_jin_is_array(tsg_jin_member(root, "equilibria"))) {
-        if (!read_member_string(r, &top, root, "source", 1, &doc->source)
-            || !read_member_string(r, &top, root, "method", 1, &doc->method)
-            || !read_catalogue_document(r, root, doc))
+        if (!read_member_string(r, &top, root, "source", 1, &doc->source) ||
+            !read_member_string(r, &top, root, "method", 1, &doc->method) ||
+            !read_catalogue_document(r, root, doc))
             goto fail;
         *(tsg_render_doc **)out = doc;
         return 1;
     }
     if (!steps && tsg_jin_is_array(tsg_jin_member(root, "points"))) {
-        if (!read_member_string(r, &top, root, "source", 1, &doc->source)
-            || !read_member_string(r, &top, root, "status", 1, &doc->status)
-            || !read_member_string(r, &top, root, "message", 1, &doc->message)
-            || !read_path_document(r, root, doc) || !stability_markers(r, doc))
+        if (!read_member_string(r, &top, root, "source", 1, &doc->source) ||
+            !read_member_string(r, &top, root, "status", 1, &doc->status) ||
+            !read_member_string(r, &top, root, "message", 1, &doc->message) ||
+            !read_path_document(r, root, doc) || !stability_markers(r, doc))
             goto fail;
         *(tsg_render_doc **)out = doc;
         return 1;
     }
-    if (!read_member_string(r, &top, root, "source", 1, &doc->source)
-        || !read_member_string(r, &top, root, "description", 1, &doc->description)
-        || !read_member_string(r, &top, root, "status", 1, &doc->status)
-        || !read_member_string(r, &top, root, "message", 1, &doc->message)
-        || !read_member_string(r, &top, root, "method", 1, &doc->method))
+    if (!read_member_string(r, &top, root, "source", 1, &doc->source) ||
+        !read_member_string(r, &top, root, "description", 1, &doc->description) ||
+        !read_member_string(r, &top, root, "status", 1, &doc->status) ||
+        !read_member_string(r, &top, root, "message", 1, &doc->message) ||
+        !read_member_string(r, &top, root, "method", 1, &doc->method))
         goto fail;
-    if (!(x = tsg_jin_require(r, root, &top, "struts"))
-        || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n)
-        || !(x = tsg_jin_require(r, root, &top, "ties_count"))
-        || !tsg_jin_integer(r, x, &pt, 0, RESULT_MAX_COUNT, "", &nt))
+    if (!(x = tsg_jin_require(r, root, &top, "struts")) ||
+        !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n) ||
+        !(x = tsg_jin_require(r, root, &top, "ties_count")) ||
+        !tsg_jin_integer(r, x, &pt, 0, RESULT_MAX_COUNT, "", &nt))
         goto fail;
     doc->n = (size_t)n, doc->nties = (size_t)nt;
     steps = tsg_jin_require(r, root, &top, "steps");

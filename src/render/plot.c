@@ -22,8 +22,8 @@
 #define PLOT_AREA_H 350
 #define PLOT_LEGEND_X (PLOT_LEFT + PLOT_AREA_W + 24)
 #define LEGEND_LINE 17
-#define LEGEND_CHARS 26 /* characters of 11 px type in a line of the legend */
-#define LEGEND_NAMES 6  /* names of coinciding series listed */
+#define LEGEND_CHARS 26   /* characters of 11 px type in a line of the legend */
+#define LEGEND_NAMES 6    /* names of coinciding series listed */
 #define COINCIDE_REL 1e-9 /* series this close (relative to the axis) are one curve */
 
 /* Categorical colours (Tableau 10). */
@@ -34,8 +34,8 @@ static const char *const dashes[] = { "", "7 3", "2 3", "9 3 2 3" };
 
 typedef struct {
     char label[64];
-    double *y;        /* nsteps values; NaN: missing */
-    size_t group;     /* the first series that coincides with this one */
+    double *y;    /* nsteps values; NaN: missing */
+    size_t group; /* the first series that coincides with this one */
 } series;
 
 typedef struct {
@@ -45,8 +45,8 @@ typedef struct {
 
 typedef struct {
     double xmin, xmax, xstep, ymin, ymax, ystep;
-    const double *xs;    /* the x of each state; NULL: its load factor */
-    int load_on_y;       /* the load factor is the y axis: markers are horizontal */
+    const double *xs; /* the x of each state; NULL: its load factor */
+    int load_on_y;    /* the load factor is the y axis: markers are horizontal */
 } axes;
 
 /* The x of state k on the plot. */
@@ -102,7 +102,8 @@ static void draw_axes(FILE *out, const axes *ax, const char *xlabel, const char 
     tsg_svg_text(out, PLOT_LEFT + 0.5 * PLOT_AREA_W, PLOT_TOP + PLOT_AREA_H + 40,
                  "class=\"axis-label\" font-size=\"13\" text-anchor=\"middle\"", xlabel);
     fputs("<text class=\"axis-label\" font-size=\"13\" text-anchor=\"middle\" transform=\""
-          "translate(", out);
+          "translate(",
+          out);
     tsg_svg_px(out, 20);
     fputc(' ', out);
     tsg_svg_px(out, PLOT_TOP + 0.5 * PLOT_AREA_H);
@@ -157,8 +158,10 @@ static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
                 tsg_svg_box(out, a, PLOT_TOP, b - a, PLOT_AREA_H);
             fprintf(out, " fill=\"%s\" opacity=\"0.7\"/>\n", fill);
         } else {
-            snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.5\" "
-                     "stroke-dasharray=\"5 3\"", edge);
+            snprintf(attrs, sizeof attrs,
+                     "stroke=\"%s\" stroke-width=\"1.5\" "
+                     "stroke-dasharray=\"5 3\"",
+                     edge);
             if (across)
                 tsg_svg_line(out, PLOT_LEFT, mid, PLOT_LEFT + PLOT_AREA_W, mid, attrs);
             else
@@ -188,9 +191,13 @@ static void draw_markers(FILE *out, const tsg_render_doc *doc, const axes *ax)
         }
         if (placed)
             placed[nplaced++] = box;
-        snprintf(attrs, sizeof attrs, "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
-                 "text-anchor=\"%s\"", edge, anchor == 'e' ? "end" : anchor == 's' ? "start"
-                                                                           : "middle");
+        snprintf(attrs, sizeof attrs,
+                 "class=\"marker-label\" font-size=\"11\" fill=\"%s\" "
+                 "text-anchor=\"%s\"",
+                 edge,
+                 anchor == 'e'   ? "end"
+                 : anchor == 's' ? "start"
+                                 : "middle");
         tsg_svg_text(out, X, Y, attrs, mk->label);
         fputs("</g>\n", out);
     }
@@ -234,9 +241,9 @@ static int box_meets_curves(const tsg_render_doc *doc, const axes *ax, const ser
                 continue;
             if (!tsg_svg_rect_clear(&dot, 1, b))
                 return 1;
-            if (k + 1 < doc->nsteps && isfinite(s[i].y[k + 1])
-                && segment_meets(b, X, Y, plot_X(ax, state_x(ax, doc, k + 1)),
-                                 plot_Y(ax, s[i].y[k + 1])))
+            if (k + 1 < doc->nsteps && isfinite(s[i].y[k + 1]) &&
+                segment_meets(b, X, Y, plot_X(ax, state_x(ax, doc, k + 1)),
+                              plot_Y(ax, s[i].y[k + 1])))
                 return 1;
         }
     return 0;
@@ -288,9 +295,10 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
             if (have && !open) {
                 fputs("<polyline class=\"series\" data-series=\"", out);
                 tsg_svg_xml(out, s[i].label);
-                fprintf(out, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
-                        "stroke-linejoin=\"round\"%s%s%s points=\"", colour,
-                        dash[0] ? " stroke-dasharray=\"" : "", dash, dash[0] ? "\"" : "");
+                fprintf(out,
+                        "\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
+                        "stroke-linejoin=\"round\"%s%s%s points=\"",
+                        colour, dash[0] ? " stroke-dasharray=\"" : "", dash, dash[0] ? "\"" : "");
                 open = 1;
             } else if (have) {
                 fputc(' ', out);
@@ -312,8 +320,10 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
             tsg_svg_attr_px(out, "cx", plot_X(ax, state_x(ax, doc, k)));
             tsg_svg_attr_px(out, "cy", plot_Y(ax, s[i].y[k]));
             if (class_points)
-                fprintf(out, " r=\"4\" fill=\"%s\" stroke=\"#ffffff\" stroke-width=\"1\" "
-                        "data-class=\"%s\"/>", tsg_svg_stab_colours[doc->steps[k].stab],
+                fprintf(out,
+                        " r=\"4\" fill=\"%s\" stroke=\"#ffffff\" stroke-width=\"1\" "
+                        "data-class=\"%s\"/>",
+                        tsg_svg_stab_colours[doc->steps[k].stab],
                         tsg_doc_stab_names[doc->steps[k].stab]);
             else
                 fprintf(out, " r=\"2.6\" fill=\"%s\"/>", colour);
@@ -325,8 +335,8 @@ static void draw_series(FILE *out, const tsg_render_doc *doc, const axes *ax, co
 /* The legend: one entry per group of coinciding series, the reference
    lines, the stability classes of the points, the markers.  Returns the
    bottom of the legend. */
-static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const series *s,
-                               size_t ns, size_t nrefs, int class_points)
+static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const series *s, size_t ns,
+                               size_t nrefs, int class_points)
 {
     double x = PLOT_LEGEND_X, y = PLOT_TOP + 4;
     size_t i, j, k;
@@ -381,7 +391,8 @@ static double draw_plot_legend(FILE *out, const tsg_render_doc *doc, const serie
     }
     if (nrefs > 0) {
         y += 4;
-        tsg_svg_line(out, x, y - 4, x + 24, y - 4, "stroke=\"#6b7680\" stroke-width=\"1.2\" "
+        tsg_svg_line(out, x, y - 4, x + 24, y - 4,
+                     "stroke=\"#6b7680\" stroke-width=\"1.2\" "
                      "stroke-dasharray=\"2 3\"");
         tsg_svg_text(out, x + 32, y, "", "free length");
         y += LEGEND_LINE;
@@ -431,7 +442,7 @@ typedef struct {
     reference *refs;
     size_t nrefs;
     int class_points, include_zero;
-    const char *empty; /* text when there is no series */
+    const char *empty;  /* text when there is no series */
     const double *xs;   /* the x of each state (NULL: the load factor) */
     const char *xlabel; /* NULL: "load factor" */
     int load_on_y;      /* the series are the load factor (node plots) */
@@ -483,14 +494,17 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
     }
     height = fmax(PLOT_HEIGHT, bottom + 16);
     tsg_svg_open(out, PLOT_WIDTH, height, "tsg-plot");
-    fprintf(out, " data-plot=\"%s\">\n<title>", p->load_on_y ? "node" : tsg_render_plot_name(which));
+    fprintf(out, " data-plot=\"%s\">\n<title>",
+            p->load_on_y ? "node" : tsg_render_plot_name(which));
     tsg_svg_xml(out, p->title);
     fputs("</title>\n", out);
     fputs("<desc>Drawn by tensegrity render (docs/render.md). X = data-left + data-width "
           "(x - data-x-min) / (data-x-max - data-x-min), Y = data-top + data-height "
-          "(data-y-max - y) / (data-y-max - data-y-min).</desc>\n", out);
+          "(data-y-max - y) / (data-y-max - data-y-min).</desc>\n",
+          out);
     fputs("<rect class=\"background\" x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" "
-          "fill=\"#ffffff\"/>\n", out);
+          "fill=\"#ffffff\"/>\n",
+          out);
     fputs("<g class=\"title\" fill=\"#1d252c\">\n", out);
     tsg_svg_text(out, 16, 24, "font-size=\"17\" font-weight=\"bold\"", p->title);
     if (doc->source)
@@ -515,7 +529,7 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
         /* the label above or below its line, at the right end, the left end
            or the middle: the first place clear of every curve and of the
            labels placed before (else the first place) */
-        static const double where[6][2] = { { 1, -4 }, { 1, 13 }, { 0, -4 },
+        static const double where[6][2] = { { 1, -4 }, { 1, 13 },   { 0, -4 },
                                             { 0, 13 }, { 0.5, -4 }, { 0.5, 13 } };
         double Y = plot_Y(&ax, p->refs[i].value), LX = 0, LY = 0;
         char anchor = 'e';
@@ -524,13 +538,14 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
             double x = where[w][0];
             tsg_svg_rect box;
             anchor = x == 1 ? 'e' : x == 0 ? 's' : 'm';
-            LX = x == 1 ? PLOT_LEFT + PLOT_AREA_W - 4 : x == 0 ? PLOT_LEFT + 4
-                                                                  : PLOT_LEFT + 0.5 * PLOT_AREA_W;
+            LX = x == 1   ? PLOT_LEFT + PLOT_AREA_W - 4
+                 : x == 0 ? PLOT_LEFT + 4
+                          : PLOT_LEFT + 0.5 * PLOT_AREA_W;
             LY = Y + where[w][1];
             box = tsg_svg_text_box(p->refs[i].label, 10, LX, LY, anchor);
-            if (box.y0 >= PLOT_TOP && box.y1 <= PLOT_TOP + PLOT_AREA_H
-                && !box_meets_curves(doc, &ax, p->s, p->ns, &box)
-                && (!placed || tsg_svg_rect_clear(placed, nplaced, &box))) {
+            if (box.y0 >= PLOT_TOP && box.y1 <= PLOT_TOP + PLOT_AREA_H &&
+                !box_meets_curves(doc, &ax, p->s, p->ns, &box) &&
+                (!placed || tsg_svg_rect_clear(placed, nplaced, &box))) {
                 if (placed)
                     placed[nplaced++] = box;
                 break;
@@ -546,12 +561,13 @@ static tsg_status write_plot(FILE *out, const tsg_render_doc *doc, tsg_render_pl
         fputs(">\n", out);
         tsg_svg_line(out, PLOT_LEFT, Y, PLOT_LEFT + PLOT_AREA_W, Y,
                      "stroke=\"#6b7680\" stroke-width=\"1.2\" stroke-dasharray=\"2 3\"");
-        tsg_svg_text(out, LX, LY, anchor == 'e'   ? "class=\"free-length-label\" font-size=\"10\" "
-                                                     "fill=\"#4a5560\" text-anchor=\"end\""
-                                  : anchor == 's' ? "class=\"free-length-label\" font-size=\"10\" "
-                                                     "fill=\"#4a5560\" text-anchor=\"start\""
-                                                  : "class=\"free-length-label\" font-size=\"10\" "
-                                                     "fill=\"#4a5560\" text-anchor=\"middle\"",
+        tsg_svg_text(out, LX, LY,
+                     anchor == 'e'   ? "class=\"free-length-label\" font-size=\"10\" "
+                                       "fill=\"#4a5560\" text-anchor=\"end\""
+                     : anchor == 's' ? "class=\"free-length-label\" font-size=\"10\" "
+                                       "fill=\"#4a5560\" text-anchor=\"start\""
+                                     : "class=\"free-length-label\" font-size=\"10\" "
+                                       "fill=\"#4a5560\" text-anchor=\"middle\"",
                      p->refs[i].label);
         fputs("</g>\n", out);
     }
@@ -690,7 +706,6 @@ out:
     return st;
 }
 
-
 tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
                                     int component)
 {
@@ -721,8 +736,8 @@ tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t
     s.y = y;
     snprintf(title, sizeof title, "Load factor against the displacement of %c%zu (%s)",
              top ? 'A' : 'E', strut + 1, comp[component]);
-    snprintf(what, sizeof what, component < 3 ? "displacement of %c%zu along %s"
-                                              : "displacement of %c%zu (length)",
+    snprintf(what, sizeof what,
+             component < 3 ? "displacement of %c%zu along %s" : "displacement of %c%zu (length)",
              top ? 'A' : 'E', strut + 1, comp[component]);
     tsg_doc_axis_label(doc, xlabel, sizeof xlabel, what, 1);
     p.title = title, p.ylabel = "load factor", p.xlabel = xlabel;

@@ -34,14 +34,14 @@ typedef struct {
     int stab;                               /* index into tsg_doc_stab_names */
     long stab_index;
     size_t neig;
-    double min_eig;                         /* NaN if no eigenvalue */
+    double min_eig; /* NaN if no eigenvalue */
     /* optional: NULL when the document does not give them */
-    double *F, *G;   /* 3n each: the sum of the loads on each strut and of
+    double *F, *G;        /* 3n each: the sum of the loads on each strut and of
                         their moment arms times them (docs/output.md) */
     double *Meps, *Mbeta; /* n each: the generalized moments about the joint
                              axes (NaN when not given) */
-    double *R;       /* 3n: the base reactions (NaN where not computed) */
-    double *axial;   /* n: the strut axial forces, compression positive */
+    double *R;            /* 3n: the base reactions (NaN where not computed) */
+    double *axial;        /* n: the strut axial forces, compression positive */
 } rstep;
 
 /* What a catalogue says of an equilibrium (docs/explore.md): whether it is
@@ -61,9 +61,9 @@ typedef struct {
 
 struct tsg_render_doc {
     char *source, *description, *status, *message, *method; /* NULL if absent */
-    char *unit_length, *unit_force; /* the result's "units", NULL if none */
-    int path;                       /* 1: read from a path document (points) */
-    rentry *entries;                /* a catalogue (equilibria): one per step */
+    char *unit_length, *unit_force;                         /* the result's "units", NULL if none */
+    int path;        /* 1: read from a path document (points) */
+    rentry *entries; /* a catalogue (equilibria): one per step */
     size_t n, nties, nsteps;
     rtie *ties;
     rstep *steps;
@@ -107,8 +107,7 @@ double tsg_arrow_scale(const tsg_doc_floor_rect *floor, double big);
    point of the strut where the sum of their moment arms puts it, L = G . F
    / |F|^2 from the base) or its reaction arrow (kind 1, its head at the
    base), ws world length per unit of force.  0 if there is no such force. */
-int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3],
-                    double head[3]);
+int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3], double head[3]);
 /* The moment vector of strut j's loads, M_eps along x plus M_beta along the
    joint's second axis; 0 if there is none.  tsg_max_moment: the largest
    |M| of the document. */

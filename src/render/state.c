@@ -75,7 +75,7 @@ typedef struct {
 #define STATE_TITLE 64   /* band for the title lines */
 #define STATE_LEGEND 190 /* band on the right for the legend */
 #define STATE_MARGIN 20
-#define PLAN_AXIS 44     /* room for the plan view's tick labels */
+#define PLAN_AXIS 44 /* room for the plan view's tick labels */
 
 static void to_screen(const frame *fr, const double p[3], double *X, double *Y, double *depth)
 {
@@ -104,8 +104,7 @@ double tsg_arrow_scale(const tsg_doc_floor_rect *floor, double big)
    of the strut where the sum of their moment arms puts their sum, L = G . F
    / |F|^2 from the base along E-A, the point of a single force; for the
    reaction, the base).  Returns 0 if there is no such force. */
-int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3],
-                    double head[3])
+int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3], double head[3])
 {
     const double *E = st->E + 3 * j, *A = st->A + 3 * j;
     const double *F = kind ? (st->R ? st->R + 3 * j : NULL) : (st->F ? st->F + 3 * j : NULL);
@@ -166,13 +165,16 @@ double tsg_max_moment(const tsg_render_doc *doc)
 
 /* Every point a picture of state st may draw: its bases, tops and the ends
    of its arrows, passed to fn. */
-static void arrow_points(const tsg_render_doc *doc, const rstep *st, const tsg_doc_floor_rect *floor,
-                         void (*fn)(void *, const double *), void *arg)
+static void arrow_points(const tsg_render_doc *doc, const rstep *st,
+                         const tsg_doc_floor_rect *floor, void (*fn)(void *, const double *),
+                         void *arg)
 {
-    double wf = tsg_arrow_scale(floor, tsg_doc_max_force(doc)), wm = tsg_arrow_scale(floor, tsg_max_moment(doc));
+    double wf = tsg_arrow_scale(floor, tsg_doc_max_force(doc)),
+           wm = tsg_arrow_scale(floor, tsg_max_moment(doc));
     double t[3], h[3], M[3];
     size_t j;
-    int kind, k;
+    int kind;
+    size_t k;
     for (j = 0; j < doc->n; j++) {
         for (kind = 0; kind < 2; kind++)
             if (tsg_force_arrow(st, j, kind, wf, t, h))
@@ -244,8 +246,7 @@ static void end_point(const rstep *st, size_t strut, int top, const double **p)
 
 /* A line of the floor's grid from a to b, at `at` along its axis: darker
    on the axis itself. */
-static void floor_line(FILE *out, const frame *fr, const double a[3], const double b[3],
-                       double at)
+static void floor_line(FILE *out, const frame *fr, const double a[3], const double b[3], double at)
 {
     double X1, Y1, X2, Y2;
     to_screen(fr, a, &X1, &Y1, NULL);
@@ -311,10 +312,14 @@ static void draw_plan_axes(FILE *out, const frame *fr)
         tsg_svg_tick_label(buf, sizeof buf, p[1], d);
         tsg_svg_text(out, X0 - 8, Y + 4, "text-anchor=\"end\"", buf);
     }
-    tsg_svg_text(out, 0.5 * (X0 + X1), Y0 + 34, "text-anchor=\"middle\" font-size=\"13\" "
-                 "font-style=\"italic\"", "x");
-    tsg_svg_text(out, X0 - 8 - 7 * (d + 3), 0.5 * (Y0 + Y1), "text-anchor=\"middle\" "
-                 "font-size=\"13\" font-style=\"italic\"", "y");
+    tsg_svg_text(out, 0.5 * (X0 + X1), Y0 + 34,
+                 "text-anchor=\"middle\" font-size=\"13\" "
+                 "font-style=\"italic\"",
+                 "x");
+    tsg_svg_text(out, X0 - 8 - 7 * (d + 3), 0.5 * (Y0 + Y1),
+                 "text-anchor=\"middle\" "
+                 "font-size=\"13\" font-style=\"italic\"",
+                 "y");
     fputs("</g>\n", out);
 }
 
@@ -363,8 +368,7 @@ static void draw_strut(FILE *out, const frame *fr, const rstep *st, size_t j, in
     double X1, Y1, X2, Y2;
     to_screen(fr, e, &X1, &Y1, NULL);
     to_screen(fr, a, &X2, &Y2, NULL);
-    fprintf(out, "<line class=\"%s\" data-strut=\"%zu\"", faint ? "overlay-strut" : "strut",
-            j + 1);
+    fprintf(out, "<line class=\"%s\" data-strut=\"%zu\"", faint ? "overlay-strut" : "strut", j + 1);
     tsg_svg_attr_px(out, "x1", X1);
     tsg_svg_attr_px(out, "y1", Y1);
     tsg_svg_attr_px(out, "x2", X2);
@@ -421,7 +425,8 @@ static void draw_tie(FILE *out, const frame *fr, const tsg_render_doc *doc, cons
     }
     if (slack)
         fputs(" stroke=\"" SLACK_COLOUR "\" stroke-width=\"2\" stroke-dasharray=\"" SLACK_DASH
-              "\">", out);
+              "\">",
+              out);
     else {
         tsg_svg_tension_colour(tension, tmax, colour);
         fprintf(out, " stroke=\"%s\" stroke-width=\"2.5\">", colour);
@@ -608,7 +613,8 @@ static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *
     if (!placed)
         return; /* the labels are an extra: a drawing without them */
     fputs("<g class=\"force-labels\" font-size=\"10\" fill=\"#1d252c\" stroke=\"#ffffff\" "
-          "stroke-width=\"3\" paint-order=\"stroke\" text-anchor=\"middle\">\n", out);
+          "stroke-width=\"3\" paint-order=\"stroke\" text-anchor=\"middle\">\n",
+          out);
     for (i = 0; i < doc->nties + doc->n; i++) {
         const double *p, *q;
         double X1, Y1, X2, Y2, X = 0, Y = 0, lift;
@@ -633,8 +639,8 @@ static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *
                 X = X1 + along[k] * (X2 - X1);
                 Y = Y1 + along[k] * (Y2 - Y1) - 3 - lift;
                 box = tsg_svg_text_box(buf, FORCE_FONT, X, Y, 'm');
-                if (tsg_svg_rect_clear(placed, nplaced, &box) && box.x0 >= 0
-                    && box.x1 <= fr->view.width - STATE_LEGEND && box.y0 >= STATE_TITLE)
+                if (tsg_svg_rect_clear(placed, nplaced, &box) && box.x0 >= 0 &&
+                    box.x1 <= fr->view.width - STATE_LEGEND && box.y0 >= STATE_TITLE)
                     break;
             }
             if (k < nalong || lift > fr->view.height)
@@ -665,7 +671,8 @@ static void draw_labels(FILE *out, const frame *fr, const rstep *st, size_t n)
     char buf[32];
     fputs("<g class=\"labels\" font-size=\"12\" font-weight=\"bold\" fill=\"#1d252c\" "
           "stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\" "
-          "stroke-linejoin=\"round\">\n", out);
+          "stroke-linejoin=\"round\">\n",
+          out);
     for (j = 0; j < n; j++) {
         to_screen(fr, &st->A[3 * j], &X, &Y, NULL);
         snprintf(buf, sizeof buf, "A%zu", j + 1);
@@ -678,8 +685,8 @@ static void draw_labels(FILE *out, const frame *fr, const rstep *st, size_t n)
 }
 
 /* The legend of a state drawing: the tension scale and the symbols. */
-static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame *fr,
-                              double tmax, int overlay, size_t overlay_step)
+static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame *fr, double tmax,
+                              int overlay, size_t overlay_step)
 {
     double x = fr->view.width - STATE_LEGEND + 24, y = STATE_TITLE + 4, h = 150, w = 16;
     double a, b, step, t;
@@ -713,7 +720,8 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         tsg_svg_text(out, x, y + h + 16, "fill=\"#4a5560\"", buf);
         y += h + 40;
     }
-    tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" STRUT_COLOUR "\" stroke-width=\"7\" "
+    tsg_svg_line(out, x, y - 4, x + 28, y - 4,
+                 "stroke=\"" STRUT_COLOUR "\" stroke-width=\"7\" "
                  "stroke-linecap=\"round\"");
     tsg_svg_text(out, x + 38, y, "", "strut");
     y += 22;
@@ -723,7 +731,8 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         tsg_svg_line(out, x, y - 4, x + 28, y - 4, buf);
         tsg_svg_text(out, x + 38, y, "", "tie in tension");
         y += 22;
-        tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" SLACK_COLOUR "\" stroke-width=\"2\" "
+        tsg_svg_line(out, x, y - 4, x + 28, y - 4,
+                     "stroke=\"" SLACK_COLOUR "\" stroke-width=\"2\" "
                      "stroke-dasharray=\"" SLACK_DASH "\"");
         tsg_svg_text(out, x + 38, y, "", "slack tie");
         tsg_svg_text(out, x + 38, y + 13, "fill=\"#4a5560\"", "(tension \xE2\x89\xA4 0)");
@@ -766,7 +775,8 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
                 reactions |= tsg_force_arrow(&doc->steps[k], j, 1, wf, t3, h3);
             }
         if (fbig > 0 && loads) {
-            tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" LOAD_COLOUR "\" stroke-width=\"2.2\"");
+            tsg_svg_line(out, x, y - 4, x + 28, y - 4,
+                         "stroke=\"" LOAD_COLOUR "\" stroke-width=\"2.2\"");
             tsg_svg_text(out, x + 38, y, "", "load");
             y += 22;
         }
@@ -782,7 +792,8 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
             y += 18;
         }
         if (mbig > 0) {
-            tsg_svg_line(out, x, y - 4, x + 28, y - 4, "stroke=\"" MOMENT_COLOUR "\" stroke-width=\"2.2\"");
+            tsg_svg_line(out, x, y - 4, x + 28, y - 4,
+                         "stroke=\"" MOMENT_COLOUR "\" stroke-width=\"2.2\"");
             tsg_svg_text(out, x + 38, y, "", "load moment");
             y += 16;
             snprintf(buf, sizeof buf, "longest %.4g%s%.16s%s%.16s", mbig, fu[0] ? " " : "", fu,
@@ -809,10 +820,10 @@ static void stability_text(const rstep *st, char *buf, size_t len)
 
 static int view_ok(const tsg_render_view *v)
 {
-    return isfinite(v->azimuth_deg) && isfinite(v->elevation_deg) && v->elevation_deg >= -90
-           && v->elevation_deg <= 90 && isfinite(v->width) && isfinite(v->height)
-           && v->width >= 2 * STATE_LEGEND && v->height >= 2 * STATE_TITLE && v->width <= 1e5
-           && v->height <= 1e5;
+    return isfinite(v->azimuth_deg) && isfinite(v->elevation_deg) && v->elevation_deg >= -90 &&
+           v->elevation_deg <= 90 && isfinite(v->width) && isfinite(v->height) &&
+           v->width >= 2 * STATE_LEGEND && v->height >= 2 * STATE_TITLE && v->width <= 1e5 &&
+           v->height <= 1e5;
 }
 
 /* The <svg> element of a state drawing, its title and description, the
@@ -840,9 +851,11 @@ static void state_head(FILE *out, const tsg_render_doc *doc, size_t step,
     fputs("</title>\n<desc>Drawn by tensegrity render (docs/render.md). Orthographic "
           "projection: h = x cos(az) + y sin(az), v = -x sin(el) sin(az) + y sin(el) cos(az) "
           "+ z cos(el); X = data-offset-x + data-scale h, Y = data-offset-y - data-scale v."
-          "</desc>\n", out);
+          "</desc>\n",
+          out);
     fputs("<rect class=\"background\" x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" "
-          "fill=\"#ffffff\"/>\n", out);
+          "fill=\"#ffffff\"/>\n",
+          out);
 
     /* title lines */
     fputs("<g class=\"title\" fill=\"#1d252c\">\n", out);
@@ -853,8 +866,10 @@ static void state_head(FILE *out, const tsg_render_doc *doc, size_t step,
         snprintf(buf, sizeof buf, "plan view (x right, y up) \xC2\xB7 %s \xC2\xB7 %s",
                  st->converged ? "converged" : "NOT CONVERGED", stab);
     else
-        snprintf(buf, sizeof buf, "3D view, azimuth %.4g\xC2\xB0, elevation %.4g\xC2\xB0 "
-                 "\xC2\xB7 %s \xC2\xB7 %s", view->azimuth_deg, view->elevation_deg,
+        snprintf(buf, sizeof buf,
+                 "3D view, azimuth %.4g\xC2\xB0, elevation %.4g\xC2\xB0 "
+                 "\xC2\xB7 %s \xC2\xB7 %s",
+                 view->azimuth_deg, view->elevation_deg,
                  st->converged ? "converged" : "NOT CONVERGED", stab);
     tsg_svg_text(out, 16, 42,
                  st->converged ? "font-size=\"12\"" : "font-size=\"12\" fill=\"#b00020\"", buf);
@@ -866,8 +881,8 @@ static void state_head(FILE *out, const tsg_render_doc *doc, size_t step,
 
 /* The struts and ties of state st by the painter's algorithm: far first,
    by the depth of the midpoint; items has room for all of them. */
-static void draw_structure(FILE *out, const tsg_render_doc *doc, const rstep *st,
-                           const frame *fr, double tmax, item *items)
+static void draw_structure(FILE *out, const tsg_render_doc *doc, const rstep *st, const frame *fr,
+                           double tmax, item *items)
 {
     size_t i, nitems = 0;
     for (i = 0; i < doc->n; i++) {
@@ -911,8 +926,8 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
         tsg_render_view_default(&def);
         view = &def;
     }
-    if (!out || !doc || step >= doc->nsteps || !view_ok(view)
-        || (view->overlay && view->overlay_step >= doc->nsteps))
+    if (!out || !doc || step >= doc->nsteps || !view_ok(view) ||
+        (view->overlay && view->overlay_step >= doc->nsteps))
         return TSG_EINVAL;
     items = malloc((doc->n + doc->nties) * sizeof *items);
     if (!items)
@@ -950,4 +965,3 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
     fputs("</svg>\n", out);
     return tsg_write_status(out);
 }
-

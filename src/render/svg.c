@@ -61,8 +61,8 @@ size_t tsg_svg_utf8_len(const unsigned char *s)
             return 0;
         c = (c << 6) | (s[i] & 0x3F);
     }
-    if ((n == 2 && c < 0x80) || (n == 3 && c < 0x800) || (n == 4 && c < 0x10000)
-        || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF))
+    if ((n == 2 && c < 0x80) || (n == 3 && c < 0x800) || (n == 4 && c < 0x10000) || c > 0x10FFFF ||
+        (c >= 0xD800 && c <= 0xDFFF))
         return 0;
     return n;
 }
@@ -111,8 +111,10 @@ void tsg_svg_open(FILE *out, double w, double h, const char *cls)
     tsg_svg_px(out, w);
     fputc(' ', out);
     tsg_svg_px(out, h);
-    fprintf(out, "\" class=\"%s\" font-family=\"DejaVu Sans, Liberation Sans, Arial, "
-            "Helvetica, sans-serif\"", cls);
+    fprintf(out,
+            "\" class=\"%s\" font-family=\"DejaVu Sans, Liberation Sans, Arial, "
+            "Helvetica, sans-serif\"",
+            cls);
 }
 
 void tsg_svg_text(FILE *out, double x, double y, const char *attrs, const char *text)
@@ -126,7 +128,7 @@ void tsg_svg_text(FILE *out, double x, double y, const char *attrs, const char *
 }
 
 void tsg_svg_text_fit(FILE *out, double x, double y, const char *attrs, const char *text,
-                         size_t max_chars)
+                      size_t max_chars)
 {
     const unsigned char *p = (const unsigned char *)text;
     size_t chars = 0, bytes = 0, n;
@@ -169,11 +171,8 @@ void tsg_svg_line(FILE *out, double x1, double y1, double x2, double y2, const c
 /* --------------------------------------------------- colours and numbers */
 
 const tsg_svg_stop tsg_svg_tension_stops[TSG_SVG_NSTOPS] = {
-    { 0.00, { 0x0d, 0x08, 0x87 } },
-    { 0.25, { 0x6a, 0x00, 0xa8 } },
-    { 0.50, { 0xb1, 0x2a, 0x90 } },
-    { 0.75, { 0xe1, 0x64, 0x62 } },
-    { 1.00, { 0xfc, 0xa6, 0x36 } },
+    { 0.00, { 0x0d, 0x08, 0x87 } }, { 0.25, { 0x6a, 0x00, 0xa8 } }, { 0.50, { 0xb1, 0x2a, 0x90 } },
+    { 0.75, { 0xe1, 0x64, 0x62 } }, { 1.00, { 0xfc, 0xa6, 0x36 } },
 };
 
 /* Colours of the stability classes, in tsg_doc_stab_names order. */
@@ -240,7 +239,6 @@ void tsg_svg_tick_label(char *buf, size_t len, double x, int decimals)
     snprintf(buf, len, "%.*f", decimals, x + 0.0);
 }
 
-
 /* ---------------------------------------------------------- label boxes */
 
 double tsg_svg_text_width(const char *s, double font_px)
@@ -266,8 +264,8 @@ int tsg_svg_rect_clear(const tsg_svg_rect *placed, size_t n, const tsg_svg_rect 
 {
     size_t k;
     for (k = 0; k < n; k++)
-        if (r->x0 < placed[k].x1 && placed[k].x0 < r->x1 && r->y0 < placed[k].y1
-            && placed[k].y0 < r->y1)
+        if (r->x0 < placed[k].x1 && placed[k].x0 < r->x1 && r->y0 < placed[k].y1 &&
+            placed[k].y0 < r->y1)
             return 0;
     return 1;
 }

@@ -142,10 +142,10 @@ static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
         tsg_svg_tension_colour(tsg_svg_tension_stops[k].at * tmax, tmax, colour);
         fprintf(out, "%s[%.3f,\"%s\"]", k ? "," : "", tsg_svg_tension_stops[k].at, colour);
     }
-    fputs("],\n\"slack_colour\": \"" SLACK_COLOUR "\", \"slack_dash\": \"" SLACK_DASH "\",\n",
-          out);
+    fputs("],\n\"slack_colour\": \"" SLACK_COLOUR "\", \"slack_dash\": \"" SLACK_DASH "\",\n", out);
     fputs("\"arrow_colours\": {\"load\": \"" LOAD_COLOUR "\", \"reaction\": \"" REACTION_COLOUR
-          "\", \"moment\": \"" MOMENT_COLOUR "\"},\n", out);
+          "\", \"moment\": \"" MOMENT_COLOUR "\"},\n",
+          out);
     fputs("\"stab_colours\": {", out);
     for (k = 0; k < TSG_DOC_NSTAB; k++)
         fprintf(out, "%s\"%s\": \"%s\"", k ? ", " : "", tsg_doc_stab_names[k],
@@ -162,22 +162,24 @@ static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
     for (k = 0; k < sizeof check_views / sizeof check_views[0]; k++) {
         view.azimuth_deg = check_views[k][0], view.elevation_deg = check_views[k][1];
         tsg_render_project(&view, p, q);
-        fprintf(out, "%s\n{\"azimuth\": %.17g, \"elevation\": %.17g, \"p\": [%.17g,%.17g,%.17g], "
-                "\"q\": [%.17g,%.17g,%.17g]}", k ? "," : "", view.azimuth_deg,
-                view.elevation_deg, p[0], p[1], p[2], q[0], q[1], q[2]);
+        fprintf(out,
+                "%s\n{\"azimuth\": %.17g, \"elevation\": %.17g, \"p\": [%.17g,%.17g,%.17g], "
+                "\"q\": [%.17g,%.17g,%.17g]}",
+                k ? "," : "", view.azimuth_deg, view.elevation_deg, p[0], p[1], p[2], q[0], q[1],
+                q[2]);
     }
     fputs("],\n", out);
 }
 
 /* The arrows of state st (docs/render.md): per load, reaction and moment
    its kind, strut, tail, head and value, on the drawings' scales. */
-static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, double wf,
-                      double wm)
+static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, double wf, double wm)
 {
     static const char *const kinds[3] = { "load", "reaction", "moment" };
     double t[3], h[3], M[3];
     size_t j, count = 0;
-    int kind, k;
+    int kind;
+    size_t k;
     fputs(",\n \"arrows\": [", out);
     for (kind = 0; kind < 3; kind++)
         for (j = 0; j < doc->n; j++) {
@@ -289,4 +291,3 @@ tsg_status tsg_render_html(FILE *out, const tsg_render_doc *doc)
     fputs(at + strlen(DATA_LINE), out);
     return tsg_write_status(out);
 }
-
