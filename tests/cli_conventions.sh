@@ -17,7 +17,9 @@ for cmd in solve path explore; do
 done
 cli render --help </dev/null
 expect 0 out "" "render --help: exit 0"
+check_grep "render --help is its own (its usage line)" "^Usage: tensegrity render " "$TMP/stdout"
 check_grep "render --help names its options" "^  --out DIR" "$TMP/stdout"
+check_grep "render --help lists the exit codes" "^Exit status:" "$TMP/stdout"
 
 # "--" ends the options: the same output as without it
 "$BIN" solve "$P" >"$TMP/plain" 2>/dev/null

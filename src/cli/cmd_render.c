@@ -8,6 +8,46 @@
 
 #include "cli/cli.h"
 
+static void render_usage(FILE *out)
+{
+    fputs("Usage: tensegrity render RESULT.json --out DIR [--all] [--labels] [--forces]\n"
+          "                         [--node END [--component C]] [--overlay STATE]\n"
+          "                         [--azimuth DEG] [--elevation DEG] [--stats]\n"
+          "                         [--max-input BYTES] [-q | -v] [--] RESULT.json\n"
+          "\n"
+          "Draws a result of tensegrity solve --json, path --json or explore --json\n"
+          "('-' reads standard input) into DIR, all files or none, and prints the names\n"
+          "written (docs/render.md).\n"
+          "\n"
+          "Options:\n"
+          "  --out DIR       write the pictures into DIR (created if missing): the final\n"
+          "                  state's state-NNN-3d.svg and state-NNN-plan.svg, plot-*.svg,\n"
+          "                  viewer.html (a catalogue: catalogue.svg)\n"
+          "  --all           draw every state (every equilibrium of a catalogue), not only\n"
+          "                  the final one\n"
+          "  --labels        label the strut ends A1.., E1..\n"
+          "  --forces        label each tie's tension and each strut's axial force\n"
+          "  --node END      also plot the load factor against the displacement of strut\n"
+          "                  end END (A2: the top of strut 2, E2: its base)\n"
+          "  --component C   the node plot's component: x, y, z (default) or total\n"
+          "  --overlay STATE draw state STATE (0 = the start) faint under each state\n"
+          "  --azimuth DEG   3D view direction (default -37.5; 0 looks along +y)\n"
+          "  --elevation DEG 3D view elevation, -90 to 90 (default 30)\n"
+          "  --stats         print the times of reading and drawing to stderr\n"
+          "  --max-input BYTES  read at most BYTES of the file (default 1G)\n"
+          "  -q, --quiet     do not list the files written\n"
+          "  -v, --verbose   --stats\n"
+          "  -h, --help      print this help and exit\n"
+          "  --              end of the options (a file name that begins with '-')\n"
+          "\n"
+          "Exit status:\n"
+          "  0  the pictures are written\n"
+          "  2  usage error, or a file that cannot be read or written\n"
+          "  3  bad result file (the reason is printed on stderr)\n"
+          "  4  out of memory or internal error\n",
+          out);
+}
+
 /* The checks of render's options.  Returns -1 to go on, or the exit code. */
 static int check_args(const solve_args *a)
 {
@@ -56,7 +96,7 @@ int cmd_render(int argc, char **argv)
     double t0, t1;
     int rc = solve_args_parse(argc, argv, &a);
     if (rc < 0 && a.help) {
-        cli_usage(stdout);
+        render_usage(stdout);
         return EXIT_CONVERGED;
     }
     if (rc < 0)
@@ -74,7 +114,7 @@ int cmd_render(int argc, char **argv)
         out_abort(&set);
     else
         rc = out_commit(&set);
-    nfiles = pictures_done(run, rc, 1); /* the names written, once they are all in place */
+    nfiles = pictures_done(run, rc, !a.quiet); /* the names written, once they are all in place */
     if (rc < 0)
         rc = out_flushed(stdout);
     if (rc < 0 && a.stats)
