@@ -104,4 +104,30 @@ check_grep "the ground event: the floor holds the top from there" \
 cli path tests/path/example2_ground.json --to 1.1 --after-fold follow --json </dev/null
 check_grep "the points on the floor carry its push" '"ground_force": \[0, 0, 150.63' "$TMP/stdout"
 
+# ----------------------------------------- reactions along the path
+# each point carries the base reactions from the wrench balance and each
+# strut's axial force (docs/path.md); reference: solve's final state of
+# Example 1, an independent run (the same equilibrium to the solvers'
+# tolerances), 7.35888 N per strut = 10 N x A.z / L (Table 4.6); and render
+# draws them as reaction arrows
+if [ "$have_python" = 1 ]; then
+    "$BIN" path problems/example1.json --json >"$TMP/p.json" 2>/dev/null
+    "$BIN" solve problems/example1.json --json >"$TMP/s.json" 2>/dev/null
+    python3 - "$TMP/p.json" "$TMP/s.json" >"$TMP/react.out" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))["points"][-1]["reactions"]
+s = json.load(open(sys.argv[2]))["steps"][-1]["reactions"]
+err = max(abs(a["axial_force"] - b["axial_force"]) / abs(b["axial_force"]) for a, b in zip(p, s))
+print("%s: path's final axial forces against solve's (observed relative %.3g, expected <= 1e-8; %.6g N)"
+      % ("PASS" if err <= 1e-8 else "FAIL", err, p[0]["axial_force"]))
+PY
+    adopt "path reactions against solve" "$TMP/react.out"
+    mkdir -p "$TMP/pic"
+    "$BIN" render "$TMP/p.json" --out "$TMP/pic" >/dev/null 2>&1
+    check_eq "render of a path result: reaction arrows in the final 3D state" \
+        "$(cat "$TMP"/pic/state-*-3d.svg | grep -o 'class="reaction-arrow"' | wc -l | tr -d ' ')" 3
+else
+    skip "path reactions against solve" "python3 not found (apt-get install python3)"
+fi
+
 summary

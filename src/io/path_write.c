@@ -9,6 +9,7 @@
 #include "tsg_energy.h"
 #include "tsg_follower.h"
 #include "tsg_path.h"
+#include "tsg_verify.h"
 
 /* Heights of the tops, tie lengths and tensions of state q. */
 static void series(const tsg_model *m, const double *q, double *z, double *len, double *ten)
@@ -117,8 +118,9 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
 {
     const tsg_model *m = tsg_path_model(r);
     size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nq = TSG_QPS * n, i;
-    double *z = malloc((n + 2 * nt + 1 + 6 * n + TSG_LV * n) * sizeof *z), *len = z + n,
-           *ten = len + nt, *E = ten + nt + 1, *A = E + 3 * n, *lv = A + 3 * n;
+    double *z = malloc((n + 2 * nt + 1 + 12 * n + TSG_LV * n) * sizeof *z), *len = z + n,
+           *ten = len + nt, *E = ten + nt + 1, *A = E + 3 * n, *lv = A + 3 * n,
+           *RF = lv + TSG_LV * n, *RM = RF + 3 * n;
     size_t j;
     if (!z)
         return TSG_ENOMEM;
@@ -207,6 +209,37 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
             fputc(']', out);
         } else {
             fputs("null", out);
+        }
+        /* the reactions at the bases from the wrench balance of each strut
+           (tsg_newton3, the verification's), with the floor's push on a
+           held top, and each strut's axial force: the base reaction along
+           E-A, compression positive (as solve's) */
+        fputs(", \"reactions\": ", out);
+        {
+            tsg_constraint_forces cf = { NULL, p->top_up, NULL };
+            double dev;
+            if (tsg_follower_load_vector(m, p->load_factor, p->q, p->q, lv) == TSG_OK &&
+                tsg_newton3_constrained(m, lv, p->q, p->top_up ? &cf : NULL, &dev, RF, RM) ==
+                    TSG_OK) {
+                fputc('[', out);
+                for (j = 0; j < n; j++) {
+                    double u[3], L = 0, ax = 0;
+                    size_t c;
+                    for (c = 0; c < 3; c++)
+                        u[c] = A[3 * j + c] - E[3 * j + c], L += u[c] * u[c];
+                    L = sqrt(L);
+                    for (c = 0; c < 3; c++)
+                        ax += L > 0 ? RF[3 * j + c] * u[c] / L : 0;
+                    fputs(j ? ", {\"force\": " : "{\"force\": ", out);
+                    tsg_json_nums(out, RF + 3 * j, 3);
+                    fputs(", \"axial_force\": ", out);
+                    tsg_json_num(out, ax);
+                    fputc('}', out);
+                }
+                fputc(']', out);
+            } else {
+                fputs("null", out);
+            }
         }
         if (p->top_up) {
             /* solver.ground: the floor's push on each top it holds */

@@ -507,7 +507,7 @@ static int read_point(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_
     st->stab_index = index < 0 ? 0 : index;
     st->stab = index < 0 ? TSG_DOC_STAB_UNKNOWN : index == 0 ? 0 : 1;
     st->neig = isfinite(st->min_eig) ? 1 : 0;
-    return read_loads(r, at, v, n, st);
+    return read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st);
 }
 
 /* The events of a path as markers at their load factors; events at the
