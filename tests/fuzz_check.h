@@ -28,9 +28,15 @@ fuzz_check(const char *text, size_t len, const char *name, tsg_status *status, t
         int empty;
         if (problem == (tsg_problem *)&problem)
             return "TSG_OK without setting the problem";
-        empty = !problem || tsg_model_nstruts(tsg_problem_model_const(problem)) < 1;
+        /* a thesis problem has a strut at least; a structure of nodes may
+           have none (a cable net), but then nodes */
+        empty = !problem ||
+                (tsg_model_is_general(tsg_problem_model_const(problem))
+                     ? tsg_model_nnodes(tsg_problem_model_const(problem)) < 1
+                     : tsg_model_nstruts(tsg_problem_model_const(problem)) < 1);
         tsg_problem_free(problem);
-        return empty ? "TSG_OK without a problem of at least one strut" : NULL;
+        return empty ? "TSG_OK without a problem of at least one strut (or, of nodes, one node)"
+                     : NULL;
     }
     if (problem)
         return "the problem not set to NULL on failure";
