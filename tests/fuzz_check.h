@@ -30,10 +30,9 @@ fuzz_check(const char *text, size_t len, const char *name, tsg_status *status, t
             return "TSG_OK without setting the problem";
         /* a thesis problem has a strut at least; a structure of nodes may
            have none (a cable net), but then nodes */
-        empty = !problem ||
-                (tsg_model_is_general(tsg_problem_model_const(problem))
-                     ? tsg_model_nnodes(tsg_problem_model_const(problem)) < 1
-                     : tsg_model_nstruts(tsg_problem_model_const(problem)) < 1);
+        empty = !problem || (tsg_model_is_general(tsg_problem_model_const(problem))
+                                 ? tsg_model_nnodes(tsg_problem_model_const(problem)) < 1
+                                 : tsg_model_nstruts(tsg_problem_model_const(problem)) < 1);
         tsg_problem_free(problem);
         return empty ? "TSG_OK without a problem of at least one strut (or, of nodes, one node)"
                      : NULL;
