@@ -107,6 +107,13 @@ const char *tsg_path_message(const tsg_path_result *r)
 
 /* ------------------------------------------------------------- storage */
 
+void tsg_path_pop_point(tsg_path_result *r)
+{
+    r->np--;
+    free(r->pts[r->np].q);
+    free(r->pts[r->np].top_up);
+}
+
 tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, double lambda,
                                     int iters, double h)
 {
@@ -558,9 +565,7 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
         const tsg_event *f = &r->ev[r->ne - 1];
         if (r->np > 1 && f->point == r->np - 2) {
             /* the step's point past it: beyond what the angles can hold */
-            r->np--;
-            free(r->pts[r->np].q);
-            free(r->pts[r->np].top_up);
+            tsg_path_pop_point(r);
         }
         r->status = TSG_ENOCONV;
         snprintf(r->message, sizeof r->message,
@@ -579,9 +584,7 @@ static int path_events(path_run *run, double l1, int it, double hs, int *done)
                 -fmax(run->o->ftol, run->po.event_tol) * last->residual_scale / w->lmax) {
                 /* the step's point past the events, where the floor would
                    pull on a top (a lift-off the path ends before) */
-                r->np--;
-                free(r->pts[r->np].q);
-                free(r->pts[r->np].top_up);
+                tsg_path_pop_point(r);
                 break;
             }
         path_event_end(run, ev, &r->ev[r->ne - 1]);

@@ -139,11 +139,8 @@ int tsg_path_floor_switch(path_run *run, const tsg_event *e, int hold)
     memcpy(q, e->q, run->nq * sizeof *q);
     /* the step's point past the event (tsg_path_step_events keeps it) is not a state
        of the constrained path: a top below the floor, or a floor that pulls */
-    if (r->np > 1 && e->point == r->np - 2) {
-        r->np--;
-        free(r->pts[r->np].q);
-        free(r->pts[r->np].top_up);
-    }
+    if (r->np > 1 && e->point == r->np - 2)
+        tsg_path_pop_point(r);
     if (hold) {
         const double ce = cos(q[TSG_QPS * j + TSG_Q_EPS]), cb = cos(q[TSG_QPS * j + TSG_Q_BETA]);
         if (fabs(ce) > fabs(cb)) {

@@ -302,6 +302,9 @@ int tsg_path_repeated_fold(pw *w, const tsg_path_result *r, const tsg_event *e);
 /* --- src/analysis/path.c --- */
 
 /* Stores (q, lambda) as a new point of r, verified; NULL out of memory. */
+/* Drops the last point of r (the step's point past an event that is no
+   state of the path), freeing its arrays. */
+void tsg_path_pop_point(tsg_path_result *r);
 tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, double lambda,
                                     int iters, double h);
 
