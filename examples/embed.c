@@ -12,11 +12,11 @@ int main(int argc, char **argv)
     FILE *in = fopen(path, "r");
     tsg_problem *problem = NULL;
     tsg_result *result = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     char msg[256];
     size_t j, last;
-    if (!in || tsg_read_problem(in, path, &problem, &err) != TSG_OK) {
-        fprintf(stderr, "embed: %s\n", in ? err.message : "cannot open the problem file");
+    if (!in || tsg_read_problem(in, path, &problem, err, sizeof err) != TSG_OK) {
+        fprintf(stderr, "embed: %s\n", in ? err : "cannot open the problem file");
         if (in)
             fclose(in);
         return 2;

@@ -13,25 +13,22 @@
 extern "C" {
 #endif
 
-/* Where and why a problem file was rejected. */
-typedef struct {
-    char message[512]; /* "FILE: PLACE: PROBLEM", one line, no newline */
-} tsg_error;
-
 /* Reads a problem from `in` (the whole stream), named `name` in messages.
    On TSG_OK *out owns a new problem (tsg_problem_free()).  On failure *out is
-   NULL and err->message names the file, the place in it (a JSON path such as
+   NULL and message (msglen bytes; may be NULL / 0; TSG_MESSAGE_MAX
+   holds any in full) names the file, the place in it (a JSON path such as
    loads[2].strut, or line:column for syntax errors) and what is wrong:
    TSG_EPARSE for any fault of the file (also one larger than the limits
    below), TSG_EIO if it cannot be read, TSG_ENOMEM (also when the JSON
    parser runs out of memory: "FILE: out of memory").  The name is quoted
    with its control characters escaped (\n, \t, \xHH), so that the
    message stays on one line.  Never prints. */
-tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_error *err);
+tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, char *message,
+                            size_t msglen);
 
 /* Reads a problem from a string of length len (need not be NUL-terminated). */
 tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,
-                                   tsg_problem **out, tsg_error *err);
+                                   tsg_problem **out, char *message, size_t msglen);
 
 /* What a reader accepts, against inputs that would exhaust the memory: the
    two readers above take the defaults. */
@@ -50,10 +47,10 @@ void tsg_read_limits_default(tsg_read_limits *limits);
 /* tsg_read_problem and tsg_read_problem_string under `limits` (NULL: the
    defaults). */
 tsg_status tsg_read_problem_limited(FILE *in, const char *name, const tsg_read_limits *limits,
-                                    tsg_problem **out, tsg_error *err);
+                                    tsg_problem **out, char *message, size_t msglen);
 tsg_status tsg_read_problem_string_limited(const char *text, size_t len, const char *name,
                                            const tsg_read_limits *limits, tsg_problem **out,
-                                           tsg_error *err);
+                                           char *message, size_t msglen);
 
 /* Writing.  Flags select what goes out. */
 enum {

@@ -23,26 +23,28 @@ typedef struct tsg_render_doc tsg_render_doc;
 /* Reads a result JSON document (docs/output.md) from `in` (the whole stream,
    borrowed, not closed), named `name` in messages (NULL: "<result>").
    On TSG_OK *out owns a new document (free with tsg_render_free()).  On
-   failure *out is NULL and err (may be NULL) receives one line
+   failure *out is NULL and message (msglen bytes; may be NULL / 0)
+   receives one line
    "FILE: PLACE: PROBLEM" (PLACE a JSON path such as steps[3].A, or
    "FILE:LINE:COLUMN: invalid JSON: PROBLEM" for a syntax error), and the
    status is TSG_EPARSE for any fault of the document, TSG_EIO if the stream
    cannot be read, TSG_ENOMEM, or TSG_EINVAL if in or out is NULL.
    Keys the renderer does not use are ignored; every key it uses is checked
    (types, row lengths, strut ends, tie lists that agree between states). */
-tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg_error *err);
+tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, char *message,
+                           size_t msglen);
 /* The largest document tsg_render_read() reads, in bytes (about 200,000
    states of a 3-strut structure); a longer stream is refused with
    TSG_EPARSE, reading one byte beyond it.  tsg_render_read_limited() takes
    another limit (SIZE_MAX: none). */
 #define TSG_RENDER_MAX_BYTES ((size_t)1 << 30)
 tsg_status tsg_render_read_limited(FILE *in, const char *name, size_t max_bytes,
-                                   tsg_render_doc **out, tsg_error *err);
+                                   tsg_render_doc **out, char *message, size_t msglen);
 
 /* As tsg_render_read(), from the len bytes at text (need not be
    NUL-terminated; copied). */
 tsg_status tsg_render_read_string(const char *text, size_t len, const char *name,
-                                  tsg_render_doc **out, tsg_error *err);
+                                  tsg_render_doc **out, char *message, size_t msglen);
 
 /* Frees a document; accepts NULL. */
 void tsg_render_free(tsg_render_doc *doc);

@@ -29,6 +29,13 @@ typedef enum {
     TSG_EBACKEND   /* the requested solver backend is not built in */
 } tsg_status;
 
+/* Why a call failed.  Every function that can fail for a reason a user
+   must read takes `char *message, size_t msglen` as its last two
+   arguments (either may be NULL / 0: no message): on every error status it
+   writes one line there, NUL-terminated, no newline, truncated to msglen.
+   A buffer of TSG_MESSAGE_MAX bytes holds every message in full. */
+#define TSG_MESSAGE_MAX 512
+
 /* Static, human-readable description of a status (never NULL, never to be
    freed). */
 const char *tsg_strerror(tsg_status status);

@@ -31,10 +31,10 @@ int main(int argc, char **argv)
     for (k = 2; k < argc; k++) {
         FILE *f = fopen(argv[k], "r");
         tsg_problem *p = NULL;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         tsg_result *ref = NULL;
         tsg_method own;
-        if (!f || tsg_read_problem(f, argv[k], &p, &err) != TSG_OK) {
+        if (!f || tsg_read_problem(f, argv[k], &p, err, sizeof err) != TSG_OK) {
             fprintf(stderr, "bench_backends: cannot read %s\n", argv[k]);
             if (f)
                 fclose(f);

@@ -93,11 +93,11 @@ static tsg_problem *read_file(const char *path)
 {
     FILE *f = fopen(path, "r");
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     if (!f)
         return NULL;
-    if (tsg_read_problem(f, path, &p, &err) != TSG_OK) {
-        fprintf(stderr, "bench_pareto: %s\n", err.message);
+    if (tsg_read_problem(f, path, &p, err, sizeof err) != TSG_OK) {
+        fprintf(stderr, "bench_pareto: %s\n", err);
         p = NULL;
     }
     fclose(f);

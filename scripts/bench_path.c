@@ -96,8 +96,8 @@ int main(int argc, char **argv)
         return 1;
     for (k = 0; k < np; k++) {
         FILE *f = fopen(argv[3 + k], "r");
-        tsg_error err;
-        if (!f || tsg_read_problem(f, argv[3 + k], &pb[k], &err) != TSG_OK) {
+        char err[TSG_MESSAGE_MAX] = "";
+        if (!f || tsg_read_problem(f, argv[3 + k], &pb[k], err, sizeof err) != TSG_OK) {
             fprintf(stderr, "bench_path: cannot read %s\n", argv[3 + k]);
             pb[k] = NULL;
         }

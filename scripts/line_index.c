@@ -45,13 +45,13 @@ static tsg_problem *load(const char *path)
 {
     FILE *f = fopen(path, "r");
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     if (!f) {
         fprintf(stderr, "line_index: cannot open %s\n", path);
         return NULL;
     }
-    if (tsg_read_problem(f, path, &p, &err) != TSG_OK)
-        fprintf(stderr, "line_index: %s\n", err.message);
+    if (tsg_read_problem(f, path, &p, err, sizeof err) != TSG_OK)
+        fprintf(stderr, "line_index: %s\n", err);
     fclose(f);
     return p;
 }

@@ -572,7 +572,7 @@ static int check_nodes(checker *c, const cJSON *doc)
 int main(int argc, char **argv)
 {
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     checker c;
     cJSON *doc;
     char *text, label[512];
@@ -585,7 +585,7 @@ int main(int argc, char **argv)
         return 2;
     }
     f = fopen(argv[1], "r");
-    if (!f || tsg_read_problem(f, argv[1], &p, &err) != TSG_OK) {
+    if (!f || tsg_read_problem(f, argv[1], &p, err, sizeof err) != TSG_OK) {
         fprintf(stderr, "check_states: cannot read the problem %s\n", argv[1]);
         return 2;
     }

@@ -15,15 +15,16 @@
 
 /* Reads text (len bytes, not NUL-terminated) as the file `name`.  Returns NULL
    if the outcome is clean, else what is wrong (static string).  *status
-   receives the reader's status and err the message; the problem, if any, is
+   receives the reader's status and err (errlen bytes) the message; the problem, if any, is
    freed here. */
-static __attribute__((unused)) const char *
-fuzz_check(const char *text, size_t len, const char *name, tsg_status *status, tsg_error *err)
+static __attribute__((unused)) const char *fuzz_check(const char *text, size_t len,
+                                                      const char *name, tsg_status *status,
+                                                      char *err, size_t errlen)
 {
     /* a sentinel: the reader must set *out on success and on failure */
     tsg_problem *problem = (tsg_problem *)&problem;
     size_t nlen = strlen(name);
-    *status = tsg_read_problem_string(text, len, name, &problem, err);
+    *status = tsg_read_problem_string(text, len, name, &problem, err, errlen);
     if (*status == TSG_OK) {
         int empty;
         if (problem == (tsg_problem *)&problem)
@@ -43,11 +44,11 @@ fuzz_check(const char *text, size_t len, const char *name, tsg_status *status, t
         return NULL;
     if (*status != TSG_EPARSE)
         return "a status other than TSG_OK, TSG_EPARSE and TSG_ENOMEM";
-    if (strncmp(err->message, name, nlen) != 0 || err->message[nlen] != ':')
+    if (strncmp(err, name, nlen) != 0 || err[nlen] != ':')
         return "a message that does not start with the file's name and a colon";
-    if (strlen(err->message) <= nlen + 2)
+    if (strlen(err) <= nlen + 2)
         return "a message with nothing after the file's name";
-    if (strchr(err->message, '\n'))
+    if (strchr(err, '\n'))
         return "a message of more than one line";
     return NULL;
 }

@@ -15,11 +15,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     tsg_status st;
-    tsg_error err;
-    const char *why = fuzz_check((const char *)data, size, "fuzz.json", &st, &err);
+    char err[TSG_MESSAGE_MAX] = "";
+    const char *why = fuzz_check((const char *)data, size, "fuzz.json", &st, err, sizeof err);
     if (why) {
         fprintf(stderr, "fuzz_read: %s (status %d, message \"%s\")\n", why, (int)st,
-                st == TSG_OK ? "" : err.message);
+                st == TSG_OK ? "" : err);
         abort();
     }
     return 0;

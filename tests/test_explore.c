@@ -251,12 +251,12 @@ static void section2_5(void)
         tsg_status st = tsg_write_catalogue_start(f, text, len, c, 1, msg, sizeof msg);
         tsg_problem *p2 = NULL;
         tsg_result *r = NULL;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         fclose(f);
         test_int(st, TSG_OK, "Section 2.5: write the start of entry 2 (%s)", msg);
         test_int(buf && strstr(buf, "\"source\"") != NULL, 1,
                  "  the written file keeps \"source\"");
-        if (tsg_read_problem_string(buf, blen, "written", &p2, &err) == TSG_OK &&
+        if (tsg_read_problem_string(buf, blen, "written", &p2, err, sizeof err) == TSG_OK &&
             tsg_solve(p2, &r, NULL, 0) == TSG_OK) {
             const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
             const tsg_equilibrium *x = tsg_catalogue_entry(c, 1);
@@ -267,7 +267,7 @@ static void section2_5(void)
             test_le(d, 1e-12, "  tensegrity solve of it stays at entry 2 (largest change)");
             test_int(s->iterations, 0, "  in 0 Newton iterations");
         } else {
-            test_int(0, 1, "  the written problem reads and solves (%s)", err.message);
+            test_int(0, 1, "  the written problem reads and solves (%s)", err);
         }
         tsg_result_free(r);
         tsg_problem_free(p2);
@@ -595,12 +595,12 @@ static void example3(void)
         FILE *f = open_memstream(&buf, &blen);
         tsg_problem *p2 = NULL;
         tsg_result *r = NULL;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         tsg_write_catalogue_start(f, text, len, c, 0, msg, sizeof msg);
         fclose(f);
         test_int(buf && strstr(buf, "turning_force") == NULL, 1,
                  "Example 3: the written start has the turning loads as dead forces");
-        if (tsg_read_problem_string(buf, blen, "written", &p2, &err) == TSG_OK &&
+        if (tsg_read_problem_string(buf, blen, "written", &p2, err, sizeof err) == TSG_OK &&
             tsg_solve(p2, &r, NULL, 0) == TSG_OK) {
             const tsg_step *s = tsg_result_step(r, 1);
             const tsg_equilibrium *x = tsg_catalogue_entry(c, 0);
@@ -609,7 +609,7 @@ static void example3(void)
                 d = fmax(d, fabs(s->q[i] - x->q[i]));
             test_le(d, 1e-9, "Example 3: tensegrity solve of the written start stays at entry 1");
         } else {
-            test_int(0, 1, "Example 3: the written start reads and solves (%s)", err.message);
+            test_int(0, 1, "Example 3: the written start reads and solves (%s)", err);
         }
         tsg_result_free(r);
         tsg_problem_free(p2);
@@ -931,13 +931,14 @@ static void mirror(void)
         "80}},"
         " \"steps\": 1}";
     tsg_problem *p = NULL, *pl = load("problems/example1.json");
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     tsg_explore_options o;
     tsg_catalogue *cn, *cc, *cm, *cl;
     tsg_catalogue_info in;
     size_t k, l, missing = 0, foreign = 0;
-    if (tsg_read_problem_string(unloaded, sizeof unloaded - 1, "unloaded", &p, &err) != TSG_OK) {
-        test_int(1, 0, "the unloaded prism reads (%s)", err.message);
+    if (tsg_read_problem_string(unloaded, sizeof unloaded - 1, "unloaded", &p, err, sizeof err) !=
+        TSG_OK) {
+        test_int(1, 0, "the unloaded prism reads (%s)", err);
         tsg_problem_free(pl);
         return;
     }

@@ -74,7 +74,7 @@ int main(int argc, char **argv)
         size_t len;
         char *text;
         tsg_status st = TSG_OK;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         const char *why, *got;
         snprintf(path, sizeof path, "%s/%s", DIR_NAME, names[i]);
         if (!test_int(expected(DIR_NAME "/expected.txt", names[i], want, sizeof want) != NULL, 1,
@@ -87,16 +87,16 @@ int main(int argc, char **argv)
             free(names[i]);
             continue;
         }
-        err.message[0] = '\0';
-        why = fuzz_check(text, len, path, &st, &err);
+        err[0] = '\0';
+        why = fuzz_check(text, len, path, &st, err, sizeof err);
         got = st == TSG_OK       ? "ok"
               : st == TSG_EPARSE ? "parse"
               : st == TSG_ENOMEM ? "nomem"
                                  : "other";
         if (why)
-            printf("# %s: %s: %s\n", path, why, err.message);
+            printf("# %s: %s: %s\n", path, why, err);
         else if (st != TSG_OK)
-            printf("# %s\n", err.message);
+            printf("# %s\n", err);
         test_int(why == NULL && strcmp(got, want) == 0, 1,
                  "%s (%zu bytes): %s, clean (expected %s)", path, len, got, want);
         free(text);

@@ -674,10 +674,10 @@ static void api_rules(void)
     /* tsg_render.h */
     {
         tsg_render_doc *d = (tsg_render_doc *)&d;
-        tsg_error e;
-        test_int(tsg_render_read(NULL, "x", &d, &e) == TSG_EINVAL && d == NULL, 1,
+        char e[TSG_MESSAGE_MAX] = "";
+        test_int(tsg_render_read(NULL, "x", &d, e, sizeof e) == TSG_EINVAL && d == NULL, 1,
                  "tsg_render_read(NULL stream): TSG_EINVAL and *out NULL");
-        test_int(tsg_render_read_string("{}", 2, "x", NULL, &e), TSG_EINVAL,
+        test_int(tsg_render_read_string("{}", 2, "x", NULL, e, sizeof e), TSG_EINVAL,
                  "tsg_render_read_string(out NULL): TSG_EINVAL");
         tsg_render_free(NULL);
         test_str(tsg_render_plot_name((tsg_render_plot)99), "unknown", "tsg_render_plot_name(99)");
@@ -689,7 +689,7 @@ static void api_rules(void)
             tsg_write_json(f, p, r);
             fclose(f);
             d = NULL;
-            if (tsg_render_read_string(doc, dlen, NULL, &d, &e) == TSG_OK) {
+            if (tsg_render_read_string(doc, dlen, NULL, &d, e, sizeof e) == TSG_OK) {
                 tsg_render_view_default(&v);
                 test_int(tsg_render_state_svg(out, d, tsg_render_nsteps(d), NULL), TSG_EINVAL,
                          "tsg_render_state_svg(step nsteps): TSG_EINVAL");
@@ -769,10 +769,10 @@ static void causes(void)
     tsg_result *r = NULL;
     tsg_path_options po;
     tsg_path_result *a = NULL, *b = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     char msg[256] = "";
     tsg_path_options_default(&po);
-    if (tsg_read_problem_string(zero_tie, sizeof zero_tie - 1, "z", &p, &e) == TSG_OK) {
+    if (tsg_read_problem_string(zero_tie, sizeof zero_tie - 1, "z", &p, e, sizeof e) == TSG_OK) {
         test_int(tsg_solve(p, &r, msg, sizeof msg) == TSG_EINVAL && !r, 1,
                  "a tie of zero length in the start: tsg_solve TSG_EINVAL");
         test_int(strstr(msg, "tie tie1 (E1-E2) has length 0 there") != NULL && !strstr(msg, "nan"),

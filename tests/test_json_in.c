@@ -19,13 +19,13 @@
 /* Reads text (len bytes) with both readers as "broken.json": the status and
    message of each.  Returns 1 if both fail with TSG_EPARSE and nothing
    built. */
-static int read_both(const char *text, size_t len, const char *name, tsg_error *problem,
-                     tsg_error *result)
+static int read_both(const char *text, size_t len, const char *name, char *problem,
+                     char *result) /* TSG_MESSAGE_MAX bytes each */
 {
     tsg_problem *p = (tsg_problem *)problem; /* must come back NULL */
     tsg_render_doc *d = (tsg_render_doc *)result;
-    tsg_status sp = tsg_read_problem_string(text, len, name, &p, problem);
-    tsg_status sr = tsg_render_read_string(text, len, name, &d, result);
+    tsg_status sp = tsg_read_problem_string(text, len, name, &p, problem, TSG_MESSAGE_MAX);
+    tsg_status sr = tsg_render_read_string(text, len, name, &d, result, TSG_MESSAGE_MAX);
     int ok = sp == TSG_EPARSE && sr == TSG_EPARSE && !p && !d;
     if (sp == TSG_OK)
         tsg_problem_free(p);
@@ -84,26 +84,24 @@ static void check_broken_texts(void)
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         size_t len = cases[i].len ? cases[i].len : strlen(cases[i].text);
-        tsg_error ep, er;
-        memset(&ep, 0, sizeof ep);
-        memset(&er, 0, sizeof er);
-        test_int(read_both(cases[i].text, len, "broken.json", &ep, &er), 1,
+        char ep[TSG_MESSAGE_MAX] = "", er[TSG_MESSAGE_MAX] = "";
+        memset(ep, 0, sizeof ep);
+        memset(er, 0, sizeof er);
+        test_int(read_both(cases[i].text, len, "broken.json", ep, er), 1,
                  "broken text %zu: both readers fail with TSG_EPARSE and build nothing", i + 1);
-        test_str(ep.message, cases[i].message, "broken text %zu: the problem reader's message",
-                 i + 1);
-        test_str(er.message, cases[i].message, "broken text %zu: the result reader's message",
-                 i + 1);
+        test_str(ep, cases[i].message, "broken text %zu: the problem reader's message", i + 1);
+        test_str(er, cases[i].message, "broken text %zu: the result reader's message", i + 1);
     }
     {
         /* nesting deeper than the parser takes: the same message, whatever
            it is */
         char deep[2001];
-        tsg_error ep, er;
+        char ep[TSG_MESSAGE_MAX] = "", er[TSG_MESSAGE_MAX] = "";
         memset(deep, '[', sizeof deep - 1);
         deep[sizeof deep - 1] = '\0';
-        test_int(read_both(deep, strlen(deep), "deep.json", &ep, &er), 1,
+        test_int(read_both(deep, strlen(deep), "deep.json", ep, er), 1,
                  "2000 nested arrays: both readers fail with TSG_EPARSE");
-        test_str(er.message, ep.message, "2000 nested arrays: the same message");
+        test_str(er, ep, "2000 nested arrays: the same message");
     }
 }
 
@@ -128,13 +126,12 @@ static void check_truncations(void)
         fclose(m);
     }
     for (cut = 0; json && cut + 2 < len; cut += 97) {
-        tsg_error ep, er;
+        char ep[TSG_MESSAGE_MAX] = "", er[TSG_MESSAGE_MAX] = "";
         tried++;
-        if (read_both(json, cut, "cut.json", &ep, &er) && strcmp(ep.message, er.message) == 0)
+        if (read_both(json, cut, "cut.json", ep, er) && strcmp(ep, er) == 0)
             same++;
         else if (tried - same == 1)
-            printf("  cut at %zu:\n    problem reader: %s\n    result reader:  %s\n", cut,
-                   ep.message, er.message);
+            printf("  cut at %zu:\n    problem reader: %s\n    result reader:  %s\n", cut, ep, er);
     }
     test_int((long)same, (long)tried,
              "Example 1's result cut at every 97th byte (%zu bytes): "

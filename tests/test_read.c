@@ -36,17 +36,17 @@ static const char *const good_files[] = { "problems/section2_5.json", "problems/
                                           "problems/example2.json", "problems/example3.json" };
 
 /* What every failure must look like: one line "NAME...", nothing built. */
-static int well_formed_failure(tsg_status st, const tsg_problem *p, const tsg_error *e,
-                               const char *name)
+static int well_formed_failure(tsg_status st, const tsg_problem *p, const char *e, const char *name)
 {
     size_t n = strlen(name);
-    return st == TSG_EPARSE && p == NULL && strncmp(e->message, name, n) == 0 &&
-           e->message[n] == ':' && strchr(e->message, '\n') == NULL && strlen(e->message) > n + 2;
+    return st == TSG_EPARSE && p == NULL && strncmp(e, name, n) == 0 && e[n] == ':' &&
+           strchr(e, '\n') == NULL && strlen(e) > n + 2;
 }
 
-static tsg_status read_string(const char *text, tsg_problem **p, tsg_error *e)
+/* e: TSG_MESSAGE_MAX bytes */
+static tsg_status read_string(const char *text, tsg_problem **p, char *e)
 {
-    return tsg_read_problem_string(text, strlen(text), "inline.json", p, e);
+    return tsg_read_problem_string(text, strlen(text), "inline.json", p, e, TSG_MESSAGE_MAX);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -73,7 +73,7 @@ static void test_bad_files(void)
     for (line = strtok_r(table, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
         char *file = line, *code, *msg, path[512];
         tsg_problem *p = (tsg_problem *)&path; /* must be set to NULL */
-        tsg_error e;
+        char e[TSG_MESSAGE_MAX] = "";
         tsg_status st;
         FILE *f;
         if (line[0] == '#' || line[0] == '\0')
@@ -91,11 +91,11 @@ static void test_bad_files(void)
         f = fopen(path, "rb");
         if (!test_int(f != NULL, 1, "%s can be opened", path))
             continue;
-        st = tsg_read_problem(f, path, &p, &e);
+        st = tsg_read_problem(f, path, &p, e, sizeof e);
         fclose(f);
         test_int(st, TSG_EPARSE, "%s: status TSG_EPARSE", file);
         test_int(p == NULL, 1, "%s: *out is NULL", file);
-        test_str(st == TSG_OK ? "" : e.message, msg, "%s: message", file);
+        test_str(st == TSG_OK ? "" : e, msg, "%s: message", file);
         if (st == TSG_OK)
             tsg_problem_free(p);
     }
@@ -126,13 +126,13 @@ static void test_bad_files(void)
 static tsg_problem *read_good(const char *path)
 {
     tsg_problem *p = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     FILE *f = fopen(path, "rb");
-    tsg_status st = f ? tsg_read_problem(f, path, &p, &e) : TSG_EIO;
+    tsg_status st = f ? tsg_read_problem(f, path, &p, e, sizeof e) : TSG_EIO;
     if (f)
         fclose(f);
     if (!test_int(st, TSG_OK, "%s reads", path))
-        printf("# %s\n", st == TSG_EIO && !f ? "cannot open" : e.message);
+        printf("# %s\n", st == TSG_EIO && !f ? "cannot open" : e);
     return st == TSG_OK ? p : NULL;
 }
 
@@ -344,12 +344,12 @@ static void test_struts_ties_q_solver(void)
         " \"solver\": {\"ftol\": 1e-9, \"max_iter\": 7, \"polish\": false, \"method\": \"newton\","
         "            \"max_length_step\": 2, \"yin_max_iter\": 12, \"ls_shrink\": 0.25}}";
     tsg_problem *p = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     const tsg_model *m;
     const tsg_options *o;
-    tsg_status st = read_string(text, &p, &e);
+    tsg_status st = read_string(text, &p, e);
     if (!test_int(st, TSG_OK, "struts, ties, q start and solver options read")) {
-        printf("# %s\n", e.message);
+        printf("# %s\n", e);
         return;
     }
     m = tsg_problem_model_const(p);
@@ -405,10 +405,10 @@ static void test_prism_extra_tie(void)
         "80}},"
         " \"ties\": [{\"ends\": [\"A1\", \"E1\"], \"k\": 4, \"free_length\": 90}]}";
     tsg_problem *p = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     const tsg_model *m;
-    if (!test_int(read_string(text, &p, &e), TSG_OK, "prism with an extra tie reads")) {
-        printf("# %s\n", e.message);
+    if (!test_int(read_string(text, &p, e), TSG_OK, "prism with an extra tie reads")) {
+        printf("# %s\n", e);
         return;
     }
     m = tsg_problem_model_const(p);
@@ -428,23 +428,23 @@ static void test_tops_tolerance(void)
         "{\"struts\": [{\"length\": 0.25}], \"start\": {\"tops\": [[0, 0, 0.26]]},"
         " \"solver\": {\"start_length_tol\": 0.05}}";
     tsg_problem *p = NULL;
-    tsg_error e;
-    tsg_status st = read_string(strict, &p, &e);
-    test_int(well_formed_failure(st, p, &e, "inline.json"), 1,
+    char e[TSG_MESSAGE_MAX] = "";
+    tsg_status st = read_string(strict, &p, e);
+    test_int(well_formed_failure(st, p, e, "inline.json"), 1,
              "a top 4%% off the strut length is rejected by default");
-    test_str(e.message,
+    test_str(e,
              "inline.json: start.tops[0]: the top is 0.26 from its base, but strut 1 has "
              "length 0.25 (allowed difference 0.00125: solver.start_length_tol 0.005 times the "
              "length)",
              "its message names the strut");
-    st = read_string(loose, &p, &e);
+    st = read_string(loose, &p, e);
     test_int(st, TSG_OK, "and accepted with solver.start_length_tol 0.05");
     if (st == TSG_OK) {
         test_int(tsg_problem_start_kind(p), TSG_START_TOPS, "tops start without bases");
         test_abs(p->bases[0] + p->bases[1], 0, 0, "bases default to the origin");
         tsg_problem_free(p);
     } else {
-        printf("# %s\n", e.message);
+        printf("# %s\n", e);
     }
 }
 
@@ -494,12 +494,11 @@ static void test_inline_errors(void)
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         tsg_problem *p = NULL;
-        tsg_error e;
-        tsg_status st = read_string(cases[i].text, &p, &e);
-        test_int(well_formed_failure(st, p, &e, "inline.json"), 1, "inline error %zu fails cleanly",
+        char e[TSG_MESSAGE_MAX] = "";
+        tsg_status st = read_string(cases[i].text, &p, e);
+        test_int(well_formed_failure(st, p, e, "inline.json"), 1, "inline error %zu fails cleanly",
                  i + 1);
-        test_str(st == TSG_OK ? "" : e.message, cases[i].message, "inline error %zu message",
-                 i + 1);
+        test_str(st == TSG_OK ? "" : e, cases[i].message, "inline error %zu message", i + 1);
         if (st == TSG_OK)
             tsg_problem_free(p);
     }
@@ -507,13 +506,13 @@ static void test_inline_errors(void)
         /* a long key is cut in the message */
         char text[2048], key[1024];
         tsg_problem *p = NULL;
-        tsg_error e;
+        char e[TSG_MESSAGE_MAX] = "";
         memset(key, 'x', sizeof key - 1);
         key[sizeof key - 1] = '\0';
         snprintf(text, sizeof text, "{\"%s\": 1}", key);
-        test_int(well_formed_failure(read_string(text, &p, &e), p, &e, "inline.json"), 1,
+        test_int(well_formed_failure(read_string(text, &p, e), p, e, "inline.json"), 1,
                  "a 1023-character unknown key fails cleanly");
-        test_le((double)strlen(e.message), 256, "and its message stays short");
+        test_le((double)strlen(e), 256, "and its message stays short");
     }
 }
 
@@ -522,7 +521,7 @@ static void test_api(void)
 {
     static const char bad[] = "{\"steps\": 0}";
     tsg_problem *p = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     size_t len;
     char *text = slurp(good_files[1], &len), *exact;
     FILE *f;
@@ -532,38 +531,38 @@ static void test_api(void)
     exact = malloc(len);
     if (exact) {
         memcpy(exact, text, len);
-        test_int(tsg_read_problem_string(exact, len, "exact", &p, &e), TSG_OK,
+        test_int(tsg_read_problem_string(exact, len, "exact", &p, e, sizeof e), TSG_OK,
                  "text of exactly len bytes, no NUL after it");
         tsg_problem_free(p);
         free(exact);
     }
-    test_int(tsg_read_problem_string(bad, strlen(bad), "x", &p, NULL), TSG_EPARSE,
-             "err may be NULL");
+    test_int(tsg_read_problem_string(bad, strlen(bad), "x", &p, NULL, 0), TSG_EPARSE,
+             "the message may be NULL");
     test_int(p == NULL, 1, "and *out is NULL");
-    test_int(tsg_read_problem_string(bad, strlen(bad), NULL, &p, &e), TSG_EPARSE,
+    test_int(tsg_read_problem_string(bad, strlen(bad), NULL, &p, e, sizeof e), TSG_EPARSE,
              "name may be NULL");
-    test_str(e.message, "(input): (top level): missing \"prism\" or \"struts\"",
+    test_str(e, "(input): (top level): missing \"prism\" or \"struts\"",
              "messages then name \"(input)\"");
-    test_int(tsg_read_problem_string(bad, strlen(bad), "x", NULL, &e), TSG_EINVAL,
+    test_int(tsg_read_problem_string(bad, strlen(bad), "x", NULL, e, sizeof e), TSG_EINVAL,
              "out NULL is TSG_EINVAL");
-    test_int(tsg_read_problem(NULL, "x", &p, &e), TSG_EINVAL, "stream NULL is TSG_EINVAL");
-    test_int(tsg_read_problem_string(NULL, 0, "none", &p, &e), TSG_EPARSE,
+    test_int(tsg_read_problem(NULL, "x", &p, e, sizeof e), TSG_EINVAL, "stream NULL is TSG_EINVAL");
+    test_int(tsg_read_problem_string(NULL, 0, "none", &p, e, sizeof e), TSG_EPARSE,
              "NULL text of length 0 is an empty file");
     /* a stream that cannot be read */
     f = fopen("/dev/null", "w");
     if (f) {
-        p = (tsg_problem *)&e;
-        test_int(tsg_read_problem(f, "write-only", &p, &e), TSG_EIO,
+        p = (tsg_problem *)e;
+        test_int(tsg_read_problem(f, "write-only", &p, e, sizeof e), TSG_EIO,
                  "a write-only stream gives TSG_EIO");
         test_int(p == NULL, 1, "and *out is NULL");
-        test_int(strncmp(e.message, "write-only: cannot read", 23) == 0, 1,
-                 "and the message says so: %s", e.message);
+        test_int(strncmp(e, "write-only: cannot read", 23) == 0, 1, "and the message says so: %s",
+                 e);
         fclose(f);
     }
     /* a stream from memory (the CLI's "-" reads stdin the same way) */
     f = fmemopen(text, len, "r");
     if (f) {
-        test_int(tsg_read_problem(f, "memory", &p, &e), TSG_OK, "a memory stream reads");
+        test_int(tsg_read_problem(f, "memory", &p, e, sizeof e), TSG_OK, "a memory stream reads");
         tsg_problem_free(p);
         fclose(f);
     }
@@ -588,17 +587,18 @@ static void *failing_malloc(size_t n)
 
 /* Reads text (len bytes) as a problem (render 0) or a result document
    (render 1) with the parser's allocation number k failing (k < 0: none). */
-static tsg_status read_failing_at(long k, int render, const char *text, size_t len, tsg_error *e)
+static tsg_status read_failing_at(long k, int render, const char *text, size_t len,
+                                  char *e) /* TSG_MESSAGE_MAX bytes */
 {
     tsg_status st;
     hook_calls = 0, hook_fail_at = k;
     if (render) {
         tsg_render_doc *d = NULL;
-        st = tsg_render_read_string(text, len, "doc.json", &d, e);
+        st = tsg_render_read_string(text, len, "doc.json", &d, e, TSG_MESSAGE_MAX);
         tsg_render_free(d);
     } else {
         tsg_problem *p = NULL;
-        st = tsg_read_problem_string(text, len, "doc.json", &p, e);
+        st = tsg_read_problem_string(text, len, "doc.json", &p, e, TSG_MESSAGE_MAX);
         tsg_problem_free(p);
     }
     hook_fail_at = -1;
@@ -612,14 +612,14 @@ static void every_allocation_fails(const char *what, int render, const char *tex
 {
     long k, enomem = 0, other = 0, total = -1;
     for (k = 0; text && total < 0 && k < 100000; k++) {
-        tsg_error e;
-        tsg_status st = read_failing_at(k, render, text, len, &e);
+        char e[TSG_MESSAGE_MAX] = "";
+        tsg_status st = read_failing_at(k, render, text, len, e);
         if (st == TSG_OK)
             total = k; /* no allocation failed: every one has been tried */
-        else if (st == TSG_ENOMEM && strcmp(e.message, "doc.json: out of memory") == 0)
+        else if (st == TSG_ENOMEM && strcmp(e, "doc.json: out of memory") == 0)
             enomem++;
         else if (other++ == 0)
-            printf("  allocation %ld failed: status %d, %s\n", k, (int)st, e.message);
+            printf("  allocation %ld failed: status %d, %s\n", k, (int)st, e);
     }
     test_int(total > 0 && other == 0, 1,
              "%s: each of the parse's %ld allocations failed in "
@@ -671,7 +671,7 @@ static void test_limits(void)
         "{\"k\": 1, \"free_length\": 80}}, \"steps\": 2000}";
     tsg_read_limits lim;
     tsg_problem *p = NULL;
-    tsg_error e;
+    char e[TSG_MESSAGE_MAX] = "";
     size_t served = 0;
     cookie_io_functions_t zeros = { zeros_read, NULL, NULL, NULL };
     FILE *f = fopencookie(&served, "r", zeros);
@@ -681,33 +681,36 @@ static void test_limits(void)
     lim.max_bytes = 1000;
     if (f) {
         setvbuf(f, NULL, _IONBF, 0); /* every byte read is asked of zeros_read */
-        test_int(tsg_read_problem_limited(f, "zeros", &lim, &p, &e), TSG_EPARSE,
+        test_int(tsg_read_problem_limited(f, "zeros", &lim, &p, e, sizeof e), TSG_EPARSE,
                  "an endless stream of zeros with a limit of 1000 bytes: TSG_EPARSE");
         test_int((long)served, 1001, "  having read 1001 bytes of it");
-        test_str(e.message,
+        test_str(e,
                  "zeros: the input is larger than 1000 bytes, the reader's limit "
                  "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
                  "  the message names the limit");
         served = 0;
-        test_int(tsg_read_problem(f, "zeros", &p, &e), TSG_EPARSE,
+        test_int(tsg_read_problem(f, "zeros", &p, e, sizeof e), TSG_EPARSE,
                  "  with the default limit: TSG_EPARSE");
         test_int((long)served, (long)TSG_READ_MAX_BYTES + 1,
                  "  having read the limit and one byte");
         fclose(f);
     }
     lim.max_bytes = sizeof many_steps - 2;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, e,
+                                             sizeof e),
              TSG_EPARSE, "a string one byte over max_bytes: TSG_EPARSE");
     lim.max_bytes = sizeof many_steps - 1;
     lim.max_count = 1999;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, e,
+                                             sizeof e),
              TSG_EPARSE, "steps 2000 with max_count 1999: TSG_EPARSE");
-    test_str(e.message,
+    test_str(e,
              "s: steps: expected an integer <= 1999 (the reader's limit on counts: "
              "tsg_read_limits.max_count; tensegrity --max-count N raises it), got 2000",
              "  the message names the limit");
     lim.max_count = 2000;
-    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, &e),
+    test_int(tsg_read_problem_string_limited(many_steps, sizeof many_steps - 1, "s", &lim, &p, e,
+                                             sizeof e),
              TSG_OK, "  and with max_count 2000 (and max_bytes its length): read");
     test_int(p ? (long)tsg_problem_steps(p) : 0, 2000, "  with its 2000 steps");
     tsg_problem_free(p);
@@ -718,11 +721,11 @@ static void test_name_escaped(void)
 {
     static const char bad[] = "{\"steps\": 0}";
     tsg_problem *p = NULL;
-    tsg_error e;
-    tsg_read_problem_string(bad, strlen(bad), "a\nb\tc\\d\x01.json", &p, &e);
-    test_str(e.message, "a\\nb\\tc\\\\d\\x01.json: (top level): missing \"prism\" or \"struts\"",
+    char e[TSG_MESSAGE_MAX] = "";
+    tsg_read_problem_string(bad, strlen(bad), "a\nb\tc\\d\x01.json", &p, e, sizeof e);
+    test_str(e, "a\\nb\\tc\\\\d\\x01.json: (top level): missing \"prism\" or \"struts\"",
              "a name with a newline, a tab, a backslash and 0x01, escaped");
-    test_int(strchr(e.message, '\n') == NULL, 1, "  no newline in the message");
+    test_int(strchr(e, '\n') == NULL, 1, "  no newline in the message");
 }
 
 /* ------------------------------------------------------------------------ */
@@ -744,12 +747,12 @@ static uint64_t xorshift64(uint64_t *s)
 static int read_cleanly(const char *text, size_t len, const char *name, int *accepted)
 {
     tsg_status st;
-    tsg_error e;
-    const char *wrong = fuzz_check(text, len, name, &st, &e);
+    char e[TSG_MESSAGE_MAX] = "";
+    const char *wrong = fuzz_check(text, len, name, &st, e, sizeof e);
     *accepted = st == TSG_OK;
     if (wrong || st == TSG_ENOMEM) {
         printf("# %s: status %d (%s), message \"%s\"\n", name, (int)st,
-               wrong ? wrong : "out of memory", st == TSG_OK ? "" : e.message);
+               wrong ? wrong : "out of memory", st == TSG_OK ? "" : e);
         return 0;
     }
     return 1;

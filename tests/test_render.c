@@ -995,7 +995,7 @@ static void check_path(void)
     tsg_path_options po;
     tsg_path_result *pr = NULL;
     tsg_render_doc *doc = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     char msg[256] = "", *buf = NULL;
     size_t len = 0, i, k, n, nt;
     double dev = 0, tdev = 0, *E, *A;
@@ -1013,11 +1013,11 @@ static void check_path(void)
     test_int(f && tsg_write_path_json(f, p, pr) == TSG_OK, 1, "example1 path: JSON written");
     if (f)
         fclose(f);
-    err.message[0] = '\0';
+    err[0] = '\0';
     if (buf)
-        tsg_render_read_string(buf, len, "path.json", &doc, &err);
+        tsg_render_read_string(buf, len, "path.json", &doc, err, sizeof err);
     test_int(doc != NULL, 1, "example1 path: read back as a picture document (%s)",
-             doc ? "ok" : err.message);
+             doc ? "ok" : err);
     if (doc) {
         const tsg_model *m = tsg_path_model(pr);
         n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
@@ -1092,7 +1092,7 @@ static void check_example(const char *path, const char *name)
     tsg_problem *p = load(path);
     tsg_result *r = NULL;
     tsg_render_doc *doc = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     char msg[256] = "", *json;
     size_t len = 0, ns, w;
     if (!p)
@@ -1104,8 +1104,8 @@ static void check_example(const char *path, const char *name)
         return;
     }
     json = result_json(p, r, &len);
-    test_int(json && tsg_render_read_string(json, len, name, &doc, &err) == TSG_OK, 1,
-             "%s: the result JSON reads back (%s)", name, doc ? "ok" : err.message);
+    test_int(json && tsg_render_read_string(json, len, name, &doc, err, sizeof err) == TSG_OK, 1,
+             "%s: the result JSON reads back (%s)", name, doc ? "ok" : err);
     if (doc) {
         ns = tsg_result_nsteps(r);
         test_int((long)tsg_render_nsteps(doc), (long)ns, "%s: states read", name);
@@ -1153,15 +1153,16 @@ static const char slack_doc[] =
 static void check_slack(void)
 {
     tsg_render_doc *doc = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     tsg_render_view view;
     xml_doc x;
     job jb;
     size_t i, dashed = 0, plain = 0, slack_ok = 0;
     char *html;
     tsg_status st;
-    test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, &err), TSG_OK,
-             "slack.json (hand-made, tensions 2, -0.5, 0) reads (%s)", err.message);
+    test_int(
+        tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, err, sizeof err),
+        TSG_OK, "slack.json (hand-made, tensions 2, -0.5, 0) reads (%s)", err);
     if (!doc)
         return;
     tsg_render_view_default(&view);
@@ -1291,14 +1292,14 @@ static void check_bad(void)
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         tsg_render_doc *doc = (tsg_render_doc *)&doc; /* must come back NULL */
-        tsg_error err;
-        tsg_status st =
-            tsg_render_read_string(cases[i].text, strlen(cases[i].text), "bad.json", &doc, &err);
-        int ok = st == TSG_EPARSE && doc == NULL && strcmp(err.message, cases[i].message) == 0;
+        char err[TSG_MESSAGE_MAX] = "";
+        tsg_status st = tsg_render_read_string(cases[i].text, strlen(cases[i].text), "bad.json",
+                                               &doc, err, sizeof err);
+        int ok = st == TSG_EPARSE && doc == NULL && strcmp(err, cases[i].message) == 0;
         test_int(ok, 1,
                  "bad result %zu: TSG_EPARSE and the message\n"
                  "      got:      %s\n      expected: %s\n     ",
-                 i, err.message, cases[i].message);
+                 i, err, cases[i].message);
         tsg_render_free(doc);
     }
 }
@@ -1320,10 +1321,10 @@ static void check_truncations(void)
     json = result_json(p, r, &len);
     for (cut = 0; json && cut + 2 < len; cut += 211) {
         tsg_render_doc *doc = NULL;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         tried++;
-        if (tsg_render_read_string(json, cut, "cut.json", &doc, &err) == TSG_EPARSE && !doc &&
-            strncmp(err.message, "cut.json", 8) == 0)
+        if (tsg_render_read_string(json, cut, "cut.json", &doc, err, sizeof err) == TSG_EPARSE &&
+            !doc && strncmp(err, "cut.json", 8) == 0)
             rejected++;
         tsg_render_free(doc);
     }
@@ -1340,7 +1341,7 @@ static void check_api(void)
 {
     tsg_render_doc *doc = NULL;
     tsg_render_view view;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     FILE *ro;
     double p[3] = { 1.5, -2.25, 3.125 }, q[3], h, v;
     double views[][2] = { { -37.5, 30 }, { 0, 0 }, { 90, 45 }, { 200.5, -60 }, { -720, 89 } };
@@ -1370,16 +1371,18 @@ static void check_api(void)
              "the plan view maps (x, y, z) to (x, y, z) exactly (%.17g, %.17g, %.17g)", q[0], q[1],
              q[2]);
 
-    test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), NULL, NULL, &err), TSG_EINVAL,
-             "no place for the document: TSG_EINVAL");
-    test_int(tsg_render_read(NULL, "x", &doc, &err), TSG_EINVAL, "no stream: TSG_EINVAL");
+    test_int(tsg_render_read_string(slack_doc, strlen(slack_doc), NULL, NULL, err, sizeof err),
+             TSG_EINVAL, "no place for the document: TSG_EINVAL");
+    test_int(tsg_render_read(NULL, "x", &doc, err, sizeof err), TSG_EINVAL,
+             "no stream: TSG_EINVAL");
     ro = fopen("/dev/null", "w");
     if (ro) {
-        test_int(tsg_render_read(ro, "write-only", &doc, &err), TSG_EIO,
-                 "a stream that cannot be read: TSG_EIO (%s)", err.message);
+        test_int(tsg_render_read(ro, "write-only", &doc, err, sizeof err), TSG_EIO,
+                 "a stream that cannot be read: TSG_EIO (%s)", err);
         fclose(ro);
     }
-    if (tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, &err) != TSG_OK)
+    if (tsg_render_read_string(slack_doc, strlen(slack_doc), "slack.json", &doc, err, sizeof err) !=
+        TSG_OK)
         return;
     tsg_render_view_default(&view);
     jb.doc = doc, jb.view = &view, jb.kind = 0, jb.step = 1;

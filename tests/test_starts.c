@@ -304,9 +304,10 @@ static const struct {
 static tsg_result *solve_text(const char *text, tsg_predictor pred, size_t steps, tsg_problem **pp)
 {
     tsg_result *r = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     *pp = NULL;
-    if (tsg_read_problem_string(text, strlen(text), "predictor case", pp, &err) != TSG_OK)
+    if (tsg_read_problem_string(text, strlen(text), "predictor case", pp, err, sizeof err) !=
+        TSG_OK)
         return NULL;
     tsg_problem_options(*pp)->predictor = pred;
     tsg_problem_options(*pp)->output |= TSG_OUTPUT_STEPS;

@@ -94,12 +94,12 @@ static tsg_problem *scaled_problem(const char *path, double s, double f)
     char *text = slurp(path, &len), *out = NULL;
     cJSON *doc = text ? cJSON_Parse(text) : NULL;
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     if (doc) {
         scale_problem(doc, s, f);
         out = cJSON_PrintUnformatted(doc);
     }
-    if (!out || tsg_read_problem_string(out, strlen(out), path, &p, &err) != TSG_OK)
+    if (!out || tsg_read_problem_string(out, strlen(out), path, &p, err, sizeof err) != TSG_OK)
         p = NULL;
     if (p)
         tsg_problem_options(p)->output = TSG_OUTPUT_ALL | TSG_OUTPUT_STEPS;
@@ -377,7 +377,7 @@ static void stiff_ties(void)
         cJSON *doc = text ? cJSON_Parse(text) : NULL;
         tsg_problem *p = NULL;
         tsg_result *r = NULL;
-        tsg_error err;
+        char err[TSG_MESSAGE_MAX] = "";
         size_t singular = 0, wrong = 0, nstates = 0;
         double least = HUGE_VAL;
         if (doc) {
@@ -387,7 +387,8 @@ static void stiff_ties(void)
             cJSON_SetNumberValue(cJSON_GetObjectItem(doc, "steps"), 1);
             out = cJSON_PrintUnformatted(doc);
         }
-        if (out && tsg_read_problem_string(out, strlen(out), "stiff", &p, &err) == TSG_OK) {
+        if (out &&
+            tsg_read_problem_string(out, strlen(out), "stiff", &p, err, sizeof err) == TSG_OK) {
             tsg_problem_options(p)->output = TSG_OUTPUT_ALL | TSG_OUTPUT_STEPS;
             tsg_solve(p, &r, NULL, 0);
         }

@@ -103,13 +103,13 @@ static __attribute__((unused)) tsg_problem *load(const char *path)
 {
     FILE *f = fopen(path, "r");
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     if (!f) {
         test_int(0, 1, "open %s: %s", path, strerror(errno));
         return NULL;
     }
-    if (tsg_read_problem(f, path, &p, &err) != TSG_OK) {
-        test_int(0, 1, "read %s: %s", path, err.message);
+    if (tsg_read_problem(f, path, &p, err, sizeof err) != TSG_OK) {
+        test_int(0, 1, "read %s: %s", path, err);
         p = NULL;
     }
     fclose(f);
@@ -126,7 +126,7 @@ static __attribute__((unused)) tsg_problem *load_edited(const char *path, const 
     size_t len, olen = strlen(old), nlen = strlen(new);
     char *text = slurp(path, &len), *at, *changed = NULL;
     tsg_problem *p = NULL;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     if (!text) {
         test_int(0, 1, "read %s: %s", path, strerror(errno));
         return NULL;
@@ -138,8 +138,9 @@ static __attribute__((unused)) tsg_problem *load_edited(const char *path, const 
         memcpy(changed, text, head);
         memcpy(changed + head, new, nlen);
         memcpy(changed + head + nlen, at + olen, len - head - olen + 1);
-        if (tsg_read_problem_string(changed, len - olen + nlen, name, &p, &err) != TSG_OK) {
-            test_int(0, 1, "read %s with %s in place of %s: %s", path, new, old, err.message);
+        if (tsg_read_problem_string(changed, len - olen + nlen, name, &p, err, sizeof err) !=
+            TSG_OK) {
+            test_int(0, 1, "read %s with %s in place of %s: %s", path, new, old, err);
             p = NULL;
         }
     }

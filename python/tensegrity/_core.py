@@ -94,9 +94,9 @@ class Problem:
 
     def _read(self, text):
         handle = ctypes.c_void_p()
-        err = ctypes.create_string_buffer(_lib.ERROR_SIZE)
+        err = ctypes.create_string_buffer(MESSAGE_SIZE)
         st = self._lib.tsg_read_problem_string(text, len(text), self.name.encode("utf-8"),
-                                               ctypes.byref(handle), err)
+                                               ctypes.byref(handle), err, MESSAGE_SIZE)
         if st != 0:
             raise _error(st, err.value.decode("utf-8", "replace"))
         _live["problem"] += 1

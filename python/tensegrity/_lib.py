@@ -30,7 +30,8 @@ _PROTOTYPES = {
     "tsg_method_from_name": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]),
     "tsg_method_list": (ctypes.c_char_p, []),
     "tsg_read_problem_string": (ctypes.c_int, [ctypes.c_char_p, ctypes.c_size_t,
-                                               ctypes.c_char_p, ctypes.POINTER(P), P]),
+                                               ctypes.c_char_p, ctypes.POINTER(P),
+                                               ctypes.c_char_p, ctypes.c_size_t]),
     "tsg_problem_free": (None, [P]),
     "tsg_problem_set_steps": (ctypes.c_int, [P, ctypes.c_size_t]),
     "tsg_solve": (ctypes.c_int, [P, ctypes.POINTER(P), ctypes.c_char_p, ctypes.c_size_t]),
@@ -55,9 +56,6 @@ _PROTOTYPES = {
     "tsg_write_catalogue_json": (ctypes.c_int, [P, P, P]),
 }
 
-# The size of tsg_error (include/tsg_io.h: one char message[512]); the
-# binding only reads the message, a NUL-terminated string at its start.
-ERROR_SIZE = 512
 
 
 class LibraryNotFound(OSError):

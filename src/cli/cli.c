@@ -230,14 +230,14 @@ int read_input(const char *path, size_t max_bytes, char **text, size_t *len)
 int parse_problem(const char *path, const char *text, size_t len, const tsg_read_limits *limits,
                   tsg_problem **out)
 {
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     tsg_status st;
-    memset(&err, 0, sizeof err);
+    memset(err, 0, sizeof err);
     st = tsg_read_problem_string_limited(text, len, strcmp(path, "-") == 0 ? "<stdin>" : path,
-                                         limits, out, &err);
+                                         limits, out, err, sizeof err);
     if (st == TSG_OK)
         return -1;
-    error("%s", err.message[0] ? err.message : tsg_strerror(st));
+    error("%s", err[0] ? err : tsg_strerror(st));
     return exit_code(st);
 }
 

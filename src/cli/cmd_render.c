@@ -69,7 +69,7 @@ static int read_result(const solve_args *a, tsg_render_doc **doc)
 {
     int is_stdin = strcmp(a->file, "-") == 0;
     FILE *in = is_stdin ? stdin : fopen(a->file, "r");
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     tsg_status st;
     if (!in) {
         error("%s: %s", a->file, strerror(errno));
@@ -77,12 +77,12 @@ static int read_result(const solve_args *a, tsg_render_doc **doc)
     }
     st = tsg_render_read_limited(in, is_stdin ? "<stdin>" : a->file,
                                  a->have_max_input ? a->limits.max_bytes : TSG_RENDER_MAX_BYTES,
-                                 doc, &err);
+                                 doc, err, sizeof err);
     if (!is_stdin)
         fclose(in);
     if (st == TSG_OK)
         return -1;
-    error("%s", err.message[0] ? err.message : tsg_strerror(st));
+    error("%s", err[0] ? err : tsg_strerror(st));
     return exit_code(st);
 }
 

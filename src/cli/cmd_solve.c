@@ -131,7 +131,7 @@ static int render_solved(const solve_args *a, const tsg_problem *p, const tsg_re
     spool doc;
     tsg_render_doc *rd = NULL;
     size_t bytes = 0;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     tsg_status st;
     int rc;
     if (spool_open(&doc) != 0)
@@ -145,16 +145,16 @@ static int render_solved(const solve_args *a, const tsg_problem *p, const tsg_re
         spool_close(&doc);
         return rc;
     }
-    memset(&err, 0, sizeof err);
+    memset(err, 0, sizeof err);
     if (doc.on_disk) {
         rewind(doc.f);
-        st = tsg_render_read(doc.f, "<result>", &rd, &err);
+        st = tsg_render_read(doc.f, "<result>", &rd, err, sizeof err);
     } else {
-        st = tsg_render_read_string(doc.buf, doc.len, "<result>", &rd, &err);
+        st = tsg_render_read_string(doc.buf, doc.len, "<result>", &rd, err, sizeof err);
     }
     spool_close(&doc);
     if (st != TSG_OK) {
-        error("internal error: the result does not read back: %s", err.message);
+        error("internal error: the result does not read back: %s", err);
         return EXIT_INTERNAL;
     }
     rc = pictures_draw(a, a->render_dir, rd, set, run, &bytes);

@@ -10,15 +10,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "core/status_impl.h"
 #include "io/json_in.h"
-
-void tsg_error_set(tsg_error *err, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
-    va_end(ap);
-}
 
 /* ------------------------------------------------------------------ values */
 
@@ -123,7 +116,7 @@ static size_t place_write(const tsg_jin_place *p, char *buf, size_t len)
 
 int tsg_jin_fail(tsg_jin_reader *r, const tsg_jin_place *at, const char *fmt, ...)
 {
-    char place[sizeof r->err->message], problem[sizeof r->err->message];
+    char place[TSG_MESSAGE_MAX], problem[TSG_MESSAGE_MAX];
     va_list ap;
     if (r->status != TSG_OK)
         return 0;
@@ -133,7 +126,7 @@ int tsg_jin_fail(tsg_jin_reader *r, const tsg_jin_place *at, const char *fmt, ..
     va_start(ap, fmt);
     vsnprintf(problem, sizeof problem, fmt, ap);
     va_end(ap);
-    tsg_error_set(r->err, "%s: %s: %s", r->name, place, problem);
+    tsg_say(r->msg, r->msglen, "%s: %s: %s", r->name, place, problem);
     r->status = TSG_EPARSE;
     return 0;
 }
@@ -142,7 +135,7 @@ int tsg_jin_nomem(tsg_jin_reader *r)
 {
     if (r->status != TSG_OK)
         return 0;
-    tsg_error_set(r->err, "%s: out of memory", r->name);
+    tsg_say(r->msg, r->msglen, "%s: out of memory", r->name);
     r->status = TSG_ENOMEM;
     return 0;
 }
@@ -266,7 +259,7 @@ int tsg_jin_keys(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_plac
 {
     const cJSON *m;
     for (m = obj->child; m; m = m->next) {
-        char got[TSG_JIN_VALUE_TEXT], known[sizeof r->err->message];
+        char got[TSG_JIN_VALUE_TEXT], known[TSG_MESSAGE_MAX];
         size_t i, used = 0;
         if (tsg_jin_key_find(tsg_jin_key(m), table, n, stride) == n) {
             tsg_jin_quote(tsg_jin_key(m), got, sizeof got);
@@ -407,7 +400,7 @@ int tsg_jin_text(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place 
 int tsg_jin_word(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                  const char *const *words, size_t n, size_t *which)
 {
-    char expected[sizeof r->err->message];
+    char expected[TSG_MESSAGE_MAX];
     size_t i, used = 0;
     for (i = 0; cJSON_IsString(v) && i < n; i++)
         if (strcmp(v->valuestring, words[i]) == 0) {

@@ -16,9 +16,6 @@
 #include "tsg_io.h"
 #include "tsg_status.h"
 
-/* Writes the formatted message into err->message (truncated). */
-void tsg_error_set(tsg_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
 /* ---------------------------------------------------- values and places */
 
 /* A parsed JSON value; borrowed from its document. */
@@ -62,8 +59,9 @@ tsg_jin_place tsg_jin_top(void);
 
 /* The state of one read: where messages go, and the first failure. */
 typedef struct {
-    const char *name; /* the document's name for messages */
-    tsg_error *err;
+    const char *name;  /* the document's name for messages */
+    char *msg;         /* the caller's message buffer (may be NULL) */
+    size_t msglen;     /* its size in bytes (0: no message) */
     tsg_status status; /* TSG_OK until the first failure */
     size_t max_count;  /* the largest count the document may ask for
                           (tsg_read_limits.max_count) */
@@ -193,14 +191,14 @@ typedef int (*tsg_jin_interpret)(tsg_jin_reader *r, const tsg_jin_value *root, c
 /* Reads one document: its text (more than max_bytes is refused,
    TSG_EPARSE, "NAME: the input is larger than ..."), the checks of the
    text and the parse (tsg_jin_parse), then interpret(r, root, arg, out).
-   Before that err (a scratch one if NULL) is cleared, and a NULL `out` is
+   Before that msg (may be NULL, msglen 0) is cleared, and a NULL `out` is
    refused: "NAME: no place for the WHAT" (TSG_EINVAL).  NAME is the name
    with its control characters escaped, so that every message stays on one
    line.  The caller sets what `out` points to beforehand.  Returns TSG_OK
    or the status of the first failure: TSG_EPARSE (any fault of the
    document), TSG_EIO (the stream cannot be read), TSG_ENOMEM, TSG_EINVAL. */
 tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret, const void *arg,
-                        void *out, tsg_error *err);
+                        void *out, char *msg, size_t msglen);
 
 /* The parse of text (len bytes and a NUL after them) into *root (free with
    tsg_jin_free), refusing what JSON text or these files cannot hold: an

@@ -11,6 +11,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "core/status_impl.h"
 #include "io/json_in.h"
 
 /* cJSON skips every byte <= ' ' between tokens. */
@@ -94,14 +95,14 @@ static int syntax_fail(tsg_jin_reader *r, const char *text, size_t pos, const ch
     __attribute__((format(printf, 4, 5)));
 static int syntax_fail(tsg_jin_reader *r, const char *text, size_t pos, const char *fmt, ...)
 {
-    char problem[sizeof r->err->message];
+    char problem[TSG_MESSAGE_MAX];
     size_t line, column;
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(problem, sizeof problem, fmt, ap);
     va_end(ap);
     line_column(text, pos, &line, &column);
-    tsg_error_set(r->err, "%s:%zu:%zu: invalid JSON: %s", r->name, line, column, problem);
+    tsg_say(r->msg, r->msglen, "%s:%zu:%zu: invalid JSON: %s", r->name, line, column, problem);
     r->status = TSG_EPARSE;
     return 0;
 }

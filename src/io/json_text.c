@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/status_impl.h"
 #include "io/json_in.h"
 
 /* First buffer size; it doubles as needed. */
@@ -66,18 +67,18 @@ static tsg_status read_stream(FILE *in, size_t max_bytes, char **out, size_t *ou
 
 /* A NUL-terminated copy of text[0..len) (text may be NULL only if len is
    0) into *out (free()); TSG_EINVAL or TSG_ENOMEM with the message. */
-static tsg_status text_string(const char *text, size_t len, const char *name, char **out,
-                              tsg_error *err)
+static tsg_status text_string(const char *text, size_t len, const char *name, char **out, char *msg,
+                              size_t msglen)
 {
     char *copy;
     *out = NULL;
     if (!text && len > 0) {
-        tsg_error_set(err, "%s: no text", name);
+        tsg_say(msg, msglen, "%s: no text", name);
         return TSG_EINVAL;
     }
     copy = len < SIZE_MAX ? malloc(len + 1) : NULL;
     if (!copy) {
-        tsg_error_set(err, "%s: out of memory", name);
+        tsg_say(msg, msglen, "%s: out of memory", name);
         return TSG_ENOMEM;
     }
     if (len > 0)
@@ -88,34 +89,34 @@ static tsg_status text_string(const char *text, size_t len, const char *name, ch
 }
 
 /* The message of an input over the limit. */
-static void too_large(tsg_error *err, const char *name, size_t max_bytes)
+static void too_large(char *msg, size_t msglen, const char *name, size_t max_bytes)
 {
-    tsg_error_set(err,
-                  "%s: the input is larger than %zu bytes, the reader's limit "
-                  "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
-                  name, max_bytes);
+    tsg_say(msg, msglen,
+            "%s: the input is larger than %zu bytes, the reader's limit "
+            "(tsg_read_limits.max_bytes; tensegrity --max-input BYTES raises it)",
+            name, max_bytes);
 }
 
 /* All of `in` (read_stream, at most max_bytes) into *out (free()) and
    *len; TSG_EINVAL, TSG_ENOMEM, TSG_EIO or TSG_EPARSE (over the limit)
    with the message. */
 static tsg_status text_stream(FILE *in, const char *name, size_t max_bytes, char **out, size_t *len,
-                              tsg_error *err)
+                              char *msg, size_t msglen)
 {
     tsg_status st;
     *out = NULL;
     if (!in) {
-        tsg_error_set(err, "%s: no input stream", name);
+        tsg_say(msg, msglen, "%s: no input stream", name);
         return TSG_EINVAL;
     }
     st = read_stream(in, max_bytes, out, len);
     if (st == TSG_ENOMEM)
-        tsg_error_set(err, "%s: out of memory", name);
+        tsg_say(msg, msglen, "%s: out of memory", name);
     else if (st == TSG_EPARSE)
-        too_large(err, name, max_bytes);
+        too_large(msg, msglen, name, max_bytes);
     else if (st != TSG_OK) {
         int e = errno;
-        tsg_error_set(err, "%s: cannot read the file: %s", name, e ? strerror(e) : "read error");
+        tsg_say(msg, msglen, "%s: cannot read the file: %s", name, e ? strerror(e) : "read error");
     }
     return st;
 }
@@ -148,37 +149,36 @@ static char *escaped_name(const char *name)
 }
 
 tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret, const void *arg,
-                        void *out, tsg_error *err)
+                        void *out, char *msg, size_t msglen)
 {
-    tsg_error scratch;
     tsg_jin_reader r;
     tsg_jin_value *root = NULL;
     char *copy = NULL, *shown;
     size_t len = src->len;
     tsg_status st;
-    if (!err)
-        err = &scratch;
-    err->message[0] = '\0';
+    if (msg && msglen)
+        msg[0] = '\0';
     shown = escaped_name(src->name ? src->name : src->default_name);
     if (!shown) {
-        tsg_error_set(err, "%s: out of memory", src->default_name);
+        tsg_say(msg, msglen, "%s: out of memory", src->default_name);
         return TSG_ENOMEM;
     }
     if (!out) {
-        tsg_error_set(err, "%s: no place for the %s", shown, src->what);
+        tsg_say(msg, msglen, "%s: no place for the %s", shown, src->what);
         free(shown);
         return TSG_EINVAL;
     }
     if (src->from_stream) {
-        st = text_stream(src->in, shown, src->max_bytes, &copy, &len, err);
+        st = text_stream(src->in, shown, src->max_bytes, &copy, &len, msg, msglen);
     } else if (len > src->max_bytes) {
-        too_large(err, shown, src->max_bytes);
+        too_large(msg, msglen, shown, src->max_bytes);
         st = TSG_EPARSE;
     } else {
-        st = text_string(src->text, len, shown, &copy, err);
+        st = text_string(src->text, len, shown, &copy, msg, msglen);
     }
     if (st == TSG_OK) {
-        r.name = shown, r.err = err, r.status = TSG_OK, r.max_count = src->max_count;
+        r.name = shown, r.msg = msg, r.msglen = msglen, r.status = TSG_OK,
+        r.max_count = src->max_count;
         if (tsg_jin_parse(&r, copy, len, &root))
             interpret(&r, root, arg, out);
         tsg_jin_free(root);

@@ -938,7 +938,7 @@ static const tsg_read_limits *limits_or_default(const tsg_read_limits *given, ts
 /* Reads the problem from all of `in` (from_stream) or from text[0..len). */
 static tsg_status read_problem(int from_stream, FILE *in, const char *text, size_t len,
                                const char *name, const tsg_read_limits *limits, tsg_problem **out,
-                               tsg_error *err)
+                               char *message, size_t msglen)
 {
     tsg_read_limits def;
     tsg_jin_source src;
@@ -949,29 +949,30 @@ static tsg_status read_problem(int from_stream, FILE *in, const char *text, size
     src.from_stream = from_stream, src.in = in, src.text = text, src.len = len;
     src.name = name, src.default_name = READ_DEFAULT_NAME, src.what = "problem";
     src.max_bytes = limits->max_bytes, src.max_count = limits->max_count;
-    return tsg_jin_read(&src, interpret, NULL, out, err);
+    return tsg_jin_read(&src, interpret, NULL, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_string_limited(const char *text, size_t len, const char *name,
                                            const tsg_read_limits *limits, tsg_problem **out,
-                                           tsg_error *err)
+                                           char *message, size_t msglen)
 {
-    return read_problem(0, NULL, text, len, name, limits, out, err);
+    return read_problem(0, NULL, text, len, name, limits, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_limited(FILE *in, const char *name, const tsg_read_limits *limits,
-                                    tsg_problem **out, tsg_error *err)
+                                    tsg_problem **out, char *message, size_t msglen)
 {
-    return read_problem(1, in, NULL, 0, name, limits, out, err);
+    return read_problem(1, in, NULL, 0, name, limits, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,
-                                   tsg_problem **out, tsg_error *err)
+                                   tsg_problem **out, char *message, size_t msglen)
 {
-    return tsg_read_problem_string_limited(text, len, name, NULL, out, err);
+    return tsg_read_problem_string_limited(text, len, name, NULL, out, message, msglen);
 }
 
-tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, tsg_error *err)
+tsg_status tsg_read_problem(FILE *in, const char *name, tsg_problem **out, char *message,
+                            size_t msglen)
 {
-    return tsg_read_problem_limited(in, name, NULL, out, err);
+    return tsg_read_problem_limited(in, name, NULL, out, message, msglen);
 }

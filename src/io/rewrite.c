@@ -72,7 +72,7 @@ static tsg_status parse_object(const char *text, size_t len, cJSON **root, char 
     char *copy = len < (size_t)-1 ? malloc(len + 1) : NULL;
     tsg_jin_place top = tsg_jin_top();
     tsg_jin_reader r;
-    tsg_error err;
+    char err[TSG_MESSAGE_MAX] = "";
     *root = NULL;
     if (!copy) {
         tsg_say(msg, msglen, "out of memory");
@@ -80,7 +80,8 @@ static tsg_status parse_object(const char *text, size_t len, cJSON **root, char 
     }
     memcpy(copy, text, len);
     copy[len] = '\0';
-    r.name = "(input)", r.err = &err, r.status = TSG_OK, r.max_count = (size_t)-1;
+    r.name = "(input)", r.msg = err, r.msglen = sizeof err, r.status = TSG_OK,
+    r.max_count = (size_t)-1;
     if (tsg_jin_parse(&r, copy, len, root) && !cJSON_IsObject(*root))
         tsg_jin_expected(&r, &top, "a JSON object", *root);
     free(copy);
@@ -88,7 +89,7 @@ static tsg_status parse_object(const char *text, size_t len, cJSON **root, char 
         return TSG_OK;
     cJSON_Delete(*root);
     *root = NULL;
-    tsg_say(msg, msglen, "%s", r.status == TSG_ENOMEM ? "out of memory" : err.message);
+    tsg_say(msg, msglen, "%s", r.status == TSG_ENOMEM ? "out of memory" : err);
     return r.status;
 }
 

@@ -302,7 +302,6 @@ tsg_status tsg_render_catalogue_svg(FILE *out, const tsg_catalogue *cat,
     char *text = NULL;
     size_t len = 0;
     tsg_render_doc *doc = NULL;
-    tsg_error err;
     tsg_status st;
     FILE *mem;
     if (!out || !cat)
@@ -314,7 +313,7 @@ tsg_status tsg_render_catalogue_svg(FILE *out, const tsg_catalogue *cat,
     if (fclose(mem) != 0 && st == TSG_OK)
         st = TSG_ENOMEM;
     if (st == TSG_OK)
-        st = tsg_render_read_string(text, len, "<catalogue>", &doc, &err);
+        st = tsg_render_read_string(text, len, "<catalogue>", &doc, NULL, 0);
     free(text);
     if (st == TSG_OK)
         st = tsg_render_doc_catalogue_svg(out, doc, view);

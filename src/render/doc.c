@@ -860,7 +860,7 @@ fail:
 /* Reads a result document from all of `in` (from_stream) or text[0..len). */
 static tsg_status read_result(int from_stream, FILE *in, const char *text, size_t len,
                               const char *name, size_t max_bytes, tsg_render_doc **out,
-                              tsg_error *err)
+                              char *message, size_t msglen)
 {
     tsg_jin_source src;
     if (out)
@@ -869,24 +869,25 @@ static tsg_status read_result(int from_stream, FILE *in, const char *text, size_
     src.from_stream = from_stream, src.in = in, src.text = text, src.len = len;
     src.name = name, src.default_name = READ_DEFAULT_NAME, src.what = "document";
     src.max_bytes = max_bytes, src.max_count = RESULT_MAX_COUNT;
-    return tsg_jin_read(&src, read_document, NULL, out, err);
+    return tsg_jin_read(&src, read_document, NULL, out, message, msglen);
 }
 
 tsg_status tsg_render_read_string(const char *text, size_t len, const char *name,
-                                  tsg_render_doc **out, tsg_error *err)
+                                  tsg_render_doc **out, char *message, size_t msglen)
 {
-    return read_result(0, NULL, text, len, name, SIZE_MAX, out, err);
+    return read_result(0, NULL, text, len, name, SIZE_MAX, out, message, msglen);
 }
 
 tsg_status tsg_render_read_limited(FILE *in, const char *name, size_t max_bytes,
-                                   tsg_render_doc **out, tsg_error *err)
+                                   tsg_render_doc **out, char *message, size_t msglen)
 {
-    return read_result(1, in, NULL, 0, name, max_bytes, out, err);
+    return read_result(1, in, NULL, 0, name, max_bytes, out, message, msglen);
 }
 
-tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, tsg_error *err)
+tsg_status tsg_render_read(FILE *in, const char *name, tsg_render_doc **out, char *message,
+                           size_t msglen)
 {
-    return tsg_render_read_limited(in, name, TSG_RENDER_MAX_BYTES, out, err);
+    return tsg_render_read_limited(in, name, TSG_RENDER_MAX_BYTES, out, message, msglen);
 }
 
 /* ------------------------------------------------------------- extent */
