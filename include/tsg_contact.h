@@ -44,11 +44,14 @@ typedef struct {
     int touching;     /* struts_touch || tie_through */
 } tsg_contact_report;
 
-/* Checks state q (length 4n, input) of model for contacts with strut radius
-   `radius` (>= 0, finite) and fills *report (output).  Returns TSG_OK, or
+/* Checks state q (tsg_model_nq numbers, input; 4n for a thesis model) of
+   model (a thesis model, or one of nodes and members: its segments from
+   the node positions, members that share a node not compared) for
+   contacts with strut radius `radius` (>= 0, finite) and fills *report
+   (output).  Returns TSG_OK, or
    TSG_EINVAL if an argument is NULL or radius is negative or not finite,
    TSG_ENOMEM if a large structure's workspace cannot be allocated.  Cost:
-   O(n^2 + nties n) segment distances below 48 struts (no allocation); from
+   O(n^2 + nties n) segment distances below 48 struts (no allocation for a thesis model); from
    48 on, the pairs that share a cell of a grid whose cells hold every
    segment's box grown by the longest strut, which for structures whose
    parts are local (a prism) is O(n log n), with the same result (the

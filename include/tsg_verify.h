@@ -332,6 +332,24 @@ tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const doub
                             double *mu, double *x, double *strut_force, double *reaction,
                             tsg_node_check *check);
 
+/* Newton's third law per strut of a general model (Sections 2.4 and 2.6
+   in node form): each rigid strut as a free body, the wrench of what acts
+   at its two nodes -- the tie tensions along the ties' Pluecker lines, the
+   loads (a strut's split to its nodes by the lever rule), the reactions,
+   and at a node shared with other struts their axial forces along their
+   lines -- about its first node; zero for a two-force member in
+   equilibrium.  x: node positions (3 nnodes), strut_force (nstruts,
+   compression positive) and reaction (3 nnodes): those of
+   tsg_verify_nodes.  *max_dev: the largest component over all struts, a
+   force times the longest strut or a moment (tsg_residual's units); NaN
+   when some strut carries a generalized moment (no two-force member: the
+   check does not apply).  For a strut whose nodes are neither supported
+   nor shared it uses no number of the least squares.  TSG_EINVAL (NULL
+   argument, thesis or unfinalised model), TSG_EDOMAIN (a tie of zero
+   length), TSG_ENOMEM. */
+tsg_status tsg_newton3_nodes(const tsg_model *model, const double *lv, const double *x,
+                             const double *strut_force, const double *reaction, double *max_dev);
+
 /* The stability class of a general model's state: the eigenvalues (eig:
    up to nq numbers, ascending; *neig their count) of the Hessian of the
    Lagrangian H + sum (-mu_i) d2h_i (mu: tsg_verify_nodes' multipliers;

@@ -68,6 +68,21 @@ static __attribute__((unused)) int test_le(double obs, double bound, const char 
     return ok;
 }
 
+/* Lower bound: obs >= bound (and finite): a check that something fails
+   or moves when it must. */
+static __attribute__((unused)) int test_ge(double obs, double bound, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static __attribute__((unused)) int test_ge(double obs, double bound, const char *fmt, ...)
+{
+    int ok = isfinite(obs) && obs >= bound;
+    va_list ap;
+    va_start(ap, fmt);
+    test_report(ok, fmt, ap);
+    va_end(ap);
+    printf(" (observed %.4g, at least %.4g)\n", obs, bound);
+    return ok;
+}
+
 /* Integer or boolean equality. */
 static __attribute__((unused)) int test_int(long obs, long exp, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -158,6 +158,60 @@ static void check(void)
     tsg_model_free(m);
 }
 
+/* The same state written as nodes and members (node 2j the base of strut j,
+   2j + 1 its top, the ties between the same ends; tsg_model_new): the
+   general model's contact check takes its segments from the node
+   positions, which the chart's angles reproduce to round-off, and must
+   report the thesis model's distances (to 1e-12 of the ring's radius) and,
+   in a disturbed state, where every distance differs, the same pairs. */
+static void general_twin(const tsg_model *m, const double *q, const tsg_contact_report *thesis,
+                         int disturbed)
+{
+    const size_t n = tsg_model_nstruts(m);
+    tsg_model *g = tsg_model_new();
+    double *qg = NULL, scale = 0;
+    size_t j, l;
+    tsg_contact_report r;
+    for (j = 0; j < n && g; j++) {
+        double E[3], A[3];
+        tsg_model_end_point(m, q, j, TSG_BASE, E);
+        tsg_model_end_point(m, q, j, TSG_TOP, A);
+        tsg_model_add_node(g, E, NULL);
+        tsg_model_add_node(g, A, NULL);
+        tsg_model_support(g, 2 * j, TSG_SUPPORT_Z);
+        tsg_model_add_strut_nodes(g, 2 * j, 2 * j + 1, 0, NULL);
+        scale = fmax(scale, hypot(E[0], E[1]));
+    }
+    for (l = 0; g && l < tsg_model_nties(m); l++) {
+        const tsg_tie *t = tsg_model_tie(m, l);
+        tsg_model_add_tie_nodes(g, 2 * t->strut1 + (t->end1 == TSG_TOP),
+                                2 * t->strut2 + (t->end2 == TSG_TOP), t->k, t->free_length, t->kind,
+                                t->name, NULL);
+    }
+    if (!g || tsg_model_finalise(g, NULL, 0) != TSG_OK ||
+        !(qg = malloc(tsg_model_nq(g) * sizeof *qg)) || tsg_model_start_state(g, qg) != TSG_OK ||
+        tsg_contact_check(g, qg, 1, &r) != TSG_OK) {
+        test_int(0, 1, "n = %zu as nodes: the model and its contact check", n);
+    } else {
+        test_abs(r.strut_distance, thesis->strut_distance, 1e-12 * scale,
+                 "n = %zu%s as nodes: least strut distance = the thesis model's", n,
+                 disturbed ? " disturbed" : "");
+        test_abs(r.tie_distance, thesis->tie_distance, 1e-12 * scale,
+                 "n = %zu%s as nodes: least tie distance = the thesis model's", n,
+                 disturbed ? " disturbed" : "");
+        if (disturbed) {
+            test_int((long)(r.strut_a * 100000 + r.strut_b),
+                     (long)(thesis->strut_a * 100000 + thesis->strut_b),
+                     "n = %zu disturbed as nodes: the same closest struts", n);
+            test_int((long)(r.tie * 100000 + r.tie_strut),
+                     (long)(thesis->tie * 100000 + thesis->tie_strut),
+                     "n = %zu disturbed as nodes: the same tie and strut", n);
+        }
+    }
+    free(qg);
+    tsg_model_free(g);
+}
+
 /* Large structures take their candidate pairs from a grid: the same report
    as measuring every pair (computed here with tsg_segment_distance), on
    prisms from 48 to 400 struts in Yin-like and in randomly disturbed
@@ -233,6 +287,7 @@ static void grid(void)
                      pass ? " disturbed" : "");
             test_int((long)(r.tie * 100000 + r.tie_strut), (long)(tl * 100000 + ts),
                      "n = %zu%s: the same tie and strut", n, pass ? " disturbed" : "");
+            general_twin(m, q, &r, pass);
         }
         tsg_model_free(m);
         free(q);

@@ -17,6 +17,8 @@
    - start "settle": a perturbed prism with no load settles to its
      self-equilibrium;
    - unit invariance: the prism in mm/N and m/kN;
+   - Newton's third law per strut (Pluecker coordinates) and the contact
+     distances against the thesis model's;
    - every state of every solve passes the verification. */
 #include <math.h>
 #include <stdlib.h>
@@ -879,6 +881,81 @@ static void test_regauge(void)
     tsg_problem_free(pn);
 }
 
+/* ---------------- Newton's third law per strut and contact ---------------- */
+
+/* The strut wrench balance (tsg_newton3_nodes) and the contact distances of
+   node states: Example 1 as nodes against the thesis model's contact check
+   (which computes the struts' ends from q by eqs. 3.6-3.7, not from the
+   nodes), the balance at every state against its yardstick, a perturbed
+   state against the balance (the check fails), and the class-2 structure's
+   shared node. */
+static void test_newton3_contact(void)
+{
+    tsg_problem *pt, *pn, *pc = class2(0, NULL, 4);
+    tsg_result *rt, *rn, *rc;
+    size_t i;
+    example1_models(1, 10, &pt, &pn);
+    rt = solve_ok("Example 1 (thesis model)", pt, 0);
+    rn = solve_ok("Example 1 as nodes", pn, 1);
+    rc = solve_ok("class 2", pc, 1);
+    if (rt && rn) {
+        double dd = 0, dt = 0, n3 = 0;
+        for (i = 0; i < tsg_result_nsteps(rn); i++) {
+            const tsg_step *a = tsg_result_step(rt, i), *b = tsg_result_step(rn, i);
+            /* the two states agree to 1e-10 Ls in q (test_example1): the
+               distances to that times a few Ls */
+            dd = fmax(dd, fabs(a->strut_distance - b->strut_distance));
+            dt = fmax(dt, fabs(a->tie_distance - b->tie_distance));
+            n3 = fmax(n3, b->newton3_max / b->residual_scale);
+            test_int(b->touching, a->touching,
+                     "Example 1 as nodes, state %zu: touching as the thesis model", i);
+        }
+        test_le(dd, 1e-7,
+                "Example 1 as nodes: least strut-strut distance equals the thesis model's at "
+                "every state (mm)");
+        test_le(dt, 1e-7,
+                "Example 1 as nodes: least tie-strut distance equals the thesis model's at "
+                "every state (mm)");
+        test_le(n3, 1e-10,
+                "Example 1 as nodes: every strut's wrench balance in Pluecker coordinates, "
+                "relative to the residual's yardstick (ftol 1e-12)");
+        {
+            /* node 2 (strut 1's top) moved 1 mm along x, the strut forces
+               and reactions kept: the ties at it pull differently and the
+               balance fails by about k x 1 mm x Ls */
+            const tsg_step *s = last(rn);
+            const tsg_model *m = tsg_result_model(rn);
+            double x[18], dev = NAN, dev0 = NAN;
+            memcpy(x, s->nodes, sizeof x);
+            tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, &dev0);
+            x[3] += 1;
+            test_int(tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, &dev), TSG_OK,
+                     "tsg_newton3_nodes on a perturbed state: TSG_OK");
+            test_ge(dev, 1e-4 * s->residual_scale,
+                    "a top moved by 1 mm: the wrench balance fails (relative deviation "
+                    "above 1e-4)");
+            test_ge(dev, 1e4 * dev0, "... by more than 1e4 times the equilibrium's");
+            test_int(tsg_newton3_nodes(tsg_result_model(rt), s->lv, x, s->strut_force,
+                                       s->node_reaction, &dev),
+                     TSG_EINVAL, "tsg_newton3_nodes refuses a thesis model");
+        }
+    }
+    if (rc) {
+        const tsg_step *s = last(rc);
+        test_le(s->newton3_max, 1e-10 * s->residual_scale,
+                "class 2: the wrench balance of both struts, the other's force at the shared "
+                "node included");
+        test_int(isinf(s->strut_distance) != 0, 1,
+                 "class 2: struts joined at a node are not compared (no strut pair left)");
+    }
+    tsg_result_free(rt);
+    tsg_result_free(rn);
+    tsg_result_free(rc);
+    tsg_problem_free(pt);
+    tsg_problem_free(pn);
+    tsg_problem_free(pc);
+}
+
 int main(void)
 {
     test_example1();
@@ -891,5 +968,6 @@ int main(void)
     test_gauge_independence();
     test_rigid_motion_invariance();
     test_regauge();
+    test_newton3_contact();
     return test_summary("test_solve_nodes");
 }

@@ -18,6 +18,7 @@
 #include "core/problem_impl.h"
 #include "core/status_impl.h"
 #include "solvers/newton_kkt.h"
+#include "tsg_contact.h"
 #include "tsg_energy.h"
 #include "tsg_solve.h"
 
@@ -154,6 +155,36 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
     return TSG_OK;
 }
 
+/* The output items of s beyond the verification: Newton's third law per
+   strut in Pluecker coordinates (tsg_newton3_nodes, from the nodal
+   balance's strut forces and reactions) and the contact distances. */
+static tsg_status state_balance_contact(const nodes_run *w, tsg_step *s)
+{
+    const tsg_model *m = w->m;
+    const unsigned want = w->o->output;
+    tsg_status st = TSG_OK;
+    if (want & TSG_OUTPUT_NEWTON3) {
+        st = tsg_newton3_nodes(m, w->lv, s->nodes, s->strut_force, s->node_reaction,
+                               &s->newton3_max);
+        if (st != TSG_OK)
+            return st;
+        s->computed |= TSG_OUTPUT_NEWTON3;
+    }
+    if (want & TSG_OUTPUT_CONTACT) {
+        tsg_contact_report cr;
+        st = tsg_contact_check(m, w->q, w->o->contact_radius * tsg_model_longest(m), &cr);
+        if (st != TSG_OK)
+            return st;
+        s->strut_distance = cr.strut_distance;
+        s->strut_pair[0] = cr.strut_a, s->strut_pair[1] = cr.strut_b;
+        s->tie_distance = cr.tie_distance;
+        s->tie_strut[0] = cr.tie, s->tie_strut[1] = cr.tie_strut;
+        s->touching = cr.touching;
+        s->computed |= TSG_OUTPUT_CONTACT;
+    }
+    return TSG_OK;
+}
+
 /* Verifies w->q under w->lv (tsg_verify_nodes) and stores it as a new state
    at load factor lambda; whether it converged: the solver's status, the
    independent residual with the verification's multipliers, the
@@ -189,6 +220,8 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
         w->scale_hint = c.residual_scale;
         st = state_stability(w, s, s->multiplier);
     }
+    if (st == TSG_OK)
+        st = state_balance_contact(w, s);
     if (step_status == TSG_OK && st != TSG_OK)
         step_status = st;
     ftol_force = o->ftol * s->residual_scale / lmax;

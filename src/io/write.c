@@ -243,6 +243,28 @@ static void json_computed(FILE *out, const tsg_step *s)
 /* A state of a structure of nodes (docs/output.md, "States of a structure
    of nodes"): its nodes, the struts' axial forces, the ties, the reactions
    at the supported nodes and the nodal verification. */
+/* The contact distances of s (TSG_OUTPUT_CONTACT), with the lowest node
+   when min_height (the thesis states' place for it). */
+static void json_contact(FILE *out, const tsg_model *m, const tsg_step *s, int min_height)
+{
+    fprintf(out, "      \"contact\": {\"strut_distance\": ");
+    tsg_json_num(out, s->strut_distance);
+    fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
+            s->strut_pair[1] + 1);
+    tsg_json_num(out, s->tie_distance);
+    fputs(", \"tie\": ", out);
+    tsg_json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
+    fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s", s->tie_strut[1] + 1,
+            !(s->computed & TSG_OUTPUT_CONTACT) ? "null"
+            : s->touching                       ? "true"
+                                                : "false");
+    if (min_height) {
+        fputs(", \"min_height\": ", out);
+        tsg_json_num(out, s->min_height);
+    }
+    fputs("},\n", out);
+}
+
 static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 {
     const size_t n = tsg_model_nstruts(m), nn = tsg_model_nnodes(m);
@@ -273,9 +295,11 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     json_field(out, "nodal_imbalance", s->nodal_imbalance);
     json_field(out, "reaction_balance", s->reaction_balance);
     json_field(out, "constraint_max", s->constraint_max);
+    json_field(out, "newton3_max", s->newton3_max);
     fprintf(out, "      \"slack_ties\": %zu,\n", s->nslack);
     json_computed(out, s);
     json_field(out, "min_height", s->min_height);
+    json_contact(out, m, s, 0);
     json_stability(out, s);
 }
 
@@ -310,19 +334,7 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
             s->nslack, s->constrained ? "true" : "false", s->nactive,
             s->polished ? "true" : "false");
     json_computed(out, s);
-    fprintf(out, "      \"contact\": {\"strut_distance\": ");
-    tsg_json_num(out, s->strut_distance);
-    fprintf(out, ", \"struts\": [%zu, %zu], \"tie_distance\": ", s->strut_pair[0] + 1,
-            s->strut_pair[1] + 1);
-    tsg_json_num(out, s->tie_distance);
-    fputs(", \"tie\": ", out);
-    tsg_json_str(out, tsg_model_nties(m) ? tsg_model_tie(m, s->tie_strut[0])->name : NULL);
-    fprintf(out, ", \"tie_strut\": %zu, \"touching\": %s, \"min_height\": ", s->tie_strut[1] + 1,
-            !(s->computed & TSG_OUTPUT_CONTACT) ? "null"
-            : s->touching                       ? "true"
-                                                : "false");
-    tsg_json_num(out, s->min_height);
-    fputs("},\n", out);
+    json_contact(out, m, s, 1);
     json_field(out, "complementarity", s->complementarity);
     json_field(out, "infeasibility", s->infeasibility);
     json_stability(out, s);

@@ -107,40 +107,72 @@ static void keep(double d, size_t a, size_t b, double *best, size_t *ba, size_t 
     }
 }
 
-/* The segments of a state: struts 0..n-1 (base to top), then ties. */
+/* The segments of a state: struts 0..n-1 (first node to second: base to
+   top for a thesis strut), then ties; each with its two nodes (a thesis
+   strut j has base node 2j and top node 2j + 1), so that members that meet
+   at a node by construction are not compared. */
 typedef struct {
     double p[3], r[3];
+    size_t np, nr;
 } segment;
 
-static void segments(const tsg_model *m, const double *q, segment *sg)
+static tsg_status segments(const tsg_model *m, const double *q, segment *sg)
 {
     const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
-    size_t j, l;
-    for (j = 0; j < n; j++)
+    size_t j, l, nodes[2];
+    if (tsg_model_is_general(m)) {
+        double *x = malloc((3 * tsg_model_nnodes(m) + 1) * sizeof *x);
+        if (!x)
+            return TSG_ENOMEM;
+        tsg_model_node_positions(m, q, x);
+        for (j = 0; j < n + nt; j++) {
+            if (j < n)
+                tsg_model_strut_nodes(m, j, nodes);
+            else
+                tsg_model_tie_nodes(m, j - n, nodes);
+            memcpy(sg[j].p, x + 3 * nodes[0], sizeof sg[0].p);
+            memcpy(sg[j].r, x + 3 * nodes[1], sizeof sg[0].r);
+            sg[j].np = nodes[0], sg[j].nr = nodes[1];
+        }
+        free(x);
+        return TSG_OK;
+    }
+    for (j = 0; j < n; j++) {
         strut_ends(m, q, j, sg[j].p, sg[j].r);
+        sg[j].np = 2 * j, sg[j].nr = 2 * j + 1;
+    }
     for (l = 0; l < nt; l++) {
         const tsg_tie *t = tsg_model_tie(m, l);
         memcpy(sg[n + l].p, t->end1 == TSG_TOP ? sg[t->strut1].r : sg[t->strut1].p, sizeof sg[0].p);
         memcpy(sg[n + l].r, t->end2 == TSG_TOP ? sg[t->strut2].r : sg[t->strut2].p, sizeof sg[0].r);
+        sg[n + l].np = 2 * t->strut1 + (t->end1 == TSG_TOP);
+        sg[n + l].nr = 2 * t->strut2 + (t->end2 == TSG_TOP);
     }
+    return TSG_OK;
 }
 
-/* Strut-strut pair (i, j), i < j, or tie-strut pair (tie l = i - n, strut j). */
+/* Whether segments a and b meet at a node by construction. */
+static int share_node(const segment *a, const segment *b)
+{
+    return a->np == b->np || a->np == b->nr || a->nr == b->np || a->nr == b->nr;
+}
+
+/* Strut-strut pair (i, j), i < j, or tie-strut pair (tie l = i - n,
+   strut j); members that share a node (the struts a tie ends on, struts
+   joined at a node of a class-k structure) are not compared. */
 static void visit(const tsg_model *m, const segment *sg, size_t i, size_t j,
                   tsg_contact_report *rep)
 {
     const size_t n = tsg_model_nstruts(m);
     if (i < n) {
-        if (j < n && i != j) {
+        if (j < n && i != j && !share_node(sg + i, sg + j)) {
             size_t a = i < j ? i : j, b = i < j ? j : i;
             keep(tsg_segment_distance(sg[a].p, sg[a].r, sg[b].p, sg[b].r, NULL, NULL), a, b,
                  &rep->strut_distance, &rep->strut_a, &rep->strut_b);
         }
-    } else if (j < n) {
-        const tsg_tie *t = tsg_model_tie(m, i - n);
-        if (j != t->strut1 && j != t->strut2) /* the struts the tie ends on */
-            keep(tsg_segment_distance(sg[i].p, sg[i].r, sg[j].p, sg[j].r, NULL, NULL), i - n, j,
-                 &rep->tie_distance, &rep->tie, &rep->tie_strut);
+    } else if (j < n && !share_node(sg + i, sg + j)) {
+        keep(tsg_segment_distance(sg[i].p, sg[i].r, sg[j].p, sg[j].r, NULL, NULL), i - n, j,
+             &rep->tie_distance, &rep->tie, &rep->tie_strut);
     }
 }
 
@@ -262,7 +294,11 @@ tsg_status tsg_contact_check(const tsg_model *m, const double *q, double radius,
     sg = n + nt <= sizeof local / sizeof local[0] ? local : malloc((n + nt) * sizeof *sg);
     if (!sg)
         return TSG_ENOMEM;
-    segments(m, q, sg);
+    if (segments(m, q, sg) != TSG_OK) {
+        if (sg != local)
+            free(sg);
+        return TSG_ENOMEM;
+    }
     if (n < CONTACT_GRID_MIN || !grid_pairs(m, sg, rep)) {
         memset(rep, 0, sizeof *rep);
         rep->strut_distance = INFINITY;

@@ -536,3 +536,99 @@ out:
     free(w), free(Z), free(HZ), free(Hz);
     return st;
 }
+
+/* Adds scale times the Pluecker line from p toward r (tsg_plucker: [u; p x u])
+   to the wrench w (about the origin); 0 if p and r coincide. */
+static int add_line(const double *p, const double *r, double scale, double *w)
+{
+    double line[6];
+    size_t k;
+    if (tsg_plucker(p, r, line) != TSG_OK)
+        return 0;
+    for (k = 0; k < 6; k++)
+        w[k] += scale * line[k];
+    return 1;
+}
+
+/* Adds the point force F at p ([F; p x F]) to the wrench w. */
+static void add_point(const double *p, const double *F, double *w)
+{
+    w[0] += F[0], w[1] += F[1], w[2] += F[2];
+    w[3] += p[1] * F[2] - p[2] * F[1];
+    w[4] += p[2] * F[0] - p[0] * F[2];
+    w[5] += p[0] * F[1] - p[1] * F[0];
+}
+
+tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double *x,
+                             const double *strut_force, const double *reaction, double *max_dev)
+{
+    const size_t nn = m ? m->nnodes : 0;
+    const double lmax = m && tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    double *W, *P, dev = 0;
+    size_t i, j, k, e;
+    int moments;
+    if (!m || !lv || !x || !strut_force || !reaction || !max_dev || !m->general || !m->finalised)
+        return TSG_EINVAL;
+    *max_dev = NAN;
+    W = calloc(6 * nn + 1, sizeof *W);
+    P = calloc(3 * nn + 1, sizeof *P);
+    if (!W || !P) {
+        free(W), free(P);
+        return TSG_ENOMEM;
+    }
+    /* the wrench of what acts on each node but its struts: the tie forces
+       along the ties' lines (eq. 2.22 with the tension, as Table 4.14),
+       the loads (lever-rule shares of each strut's) and the reactions, as
+       point forces */
+    for (i = 0; i < m->nties; i++) {
+        const size_t a = m->tie_node[2 * i], c = m->tie_node[2 * i + 1];
+        const double *pa = x + 3 * a, *pc = x + 3 * c;
+        const double w =
+            sqrt((pc[0] - pa[0]) * (pc[0] - pa[0]) + (pc[1] - pa[1]) * (pc[1] - pa[1]) +
+                 (pc[2] - pa[2]) * (pc[2] - pa[2]));
+        const double t = tsg_tie_tension(&m->ties[i], w);
+        if (!add_line(pa, pc, t, W + 6 * a) || !add_line(pc, pa, t, W + 6 * c)) {
+            free(W), free(P);
+            return TSG_EDOMAIN;
+        }
+    }
+    moments = node_loads(m, lv, P);
+    for (i = 0; i < nn; i++) {
+        add_point(x + 3 * i, P + 3 * i, W + 6 * i);
+        add_point(x + 3 * i, reaction + 3 * i, W + 6 * i);
+    }
+    /* each strut S: the wrench of everything at its two nodes except its
+       own axial force, the other struts' at a shared node included (a
+       compression N_T pushes the node along T's line away from T's other
+       node); zero for a two-force member in equilibrium, in Pluecker
+       coordinates about S's first node */
+    for (j = 0; j < m->n && !moments; j++) {
+        const size_t *sn = m->strut_node + 2 * j;
+        double ws[6] = { 0 }, mb[3];
+        for (e = 0; e < 2; e++) {
+            const size_t i0 = sn[e];
+            size_t t;
+            for (k = 0; k < 6; k++)
+                ws[k] += W[6 * i0 + k];
+            for (t = 0; t < m->n; t++) {
+                const size_t *tn = m->strut_node + 2 * t;
+                if (t == j || (tn[0] != i0 && tn[1] != i0))
+                    continue;
+                add_line(x + 3 * (tn[0] == i0 ? tn[1] : tn[0]), x + 3 * i0, strut_force[t], ws);
+            }
+        }
+        /* the moment about the first node: M - x_a x F */
+        {
+            const double *pa = x + 3 * sn[0];
+            mb[0] = ws[3] - (pa[1] * ws[2] - pa[2] * ws[1]);
+            mb[1] = ws[4] - (pa[2] * ws[0] - pa[0] * ws[2]);
+            mb[2] = ws[5] - (pa[0] * ws[1] - pa[1] * ws[0]);
+        }
+        for (k = 0; k < 3; k++)
+            dev = fmax(dev, fmax(lmax * fabs(ws[k]), fabs(mb[k])));
+    }
+    free(W), free(P);
+    if (!moments)
+        *max_dev = dev;
+    return TSG_OK;
+}
