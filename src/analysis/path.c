@@ -114,8 +114,7 @@ void tsg_path_pop_point(tsg_path_result *r)
     free(r->pts[r->np].top_up);
 }
 
-tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, double lambda,
-                                    int iters, double h)
+tsg_path_point *tsg_path_point_slot(tsg_path_result *r, const double *q, size_t nq)
 {
     tsg_path_point *p;
     if (r->np == r->capp) {
@@ -127,10 +126,19 @@ tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, 
     }
     p = &r->pts[r->np];
     memset(p, 0, sizeof *p);
-    p->q = malloc(w->nq * sizeof *p->q);
+    p->q = malloc((nq ? nq : 1) * sizeof *p->q);
     if (!p->q)
         return NULL;
-    memcpy(p->q, q, w->nq * sizeof *q);
+    memcpy(p->q, q, nq * sizeof *q);
+    return p;
+}
+
+tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, double lambda,
+                                    int iters, double h)
+{
+    tsg_path_point *p = tsg_path_point_slot(r, q, w->nq);
+    if (!p)
+        return NULL;
     p->load_factor = lambda;
     p->corrector_iter = iters;
     p->h = h;
@@ -163,7 +171,7 @@ tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, 
     return p;
 }
 
-tsg_event *tsg_path_push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, const double *q,
+tsg_event *tsg_path_event_slot(tsg_path_result *r, tsg_event_kind kind, const double *q, size_t nq,
                                double lambda)
 {
     tsg_event *e;
@@ -176,16 +184,25 @@ tsg_event *tsg_path_push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, c
     }
     e = &r->ev[r->ne];
     memset(e, 0, sizeof *e);
-    e->q = malloc(w->nq * sizeof *e->q);
+    e->q = malloc((nq ? nq : 1) * sizeof *e->q);
     if (!e->q)
         return NULL;
-    memcpy(e->q, q, w->nq * sizeof *q);
+    memcpy(e->q, q, nq * sizeof *q);
     e->kind = kind;
     e->load_factor = lambda;
     e->point = r->np ? r->np - 1 : 0;
     e->arclength = r->np ? r->pts[r->np - 1].arclength : 0;
     e->branch = r->branch;
     e->branch_from = r->branch_from;
+    return e;
+}
+
+tsg_event *tsg_path_push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, const double *q,
+                               double lambda)
+{
+    tsg_event *e = tsg_path_event_slot(r, kind, q, w->nq, lambda);
+    if (!e)
+        return NULL;
     if (w->fl && w->fl->non) {
         int oom = 0;
         tsg_path_evaluate(w, q, lambda, 0);
@@ -750,6 +767,8 @@ tsg_status tsg_path(const tsg_problem *p, const tsg_path_options *po, tsg_path_r
     if (!out)
         return TSG_EINVAL;
     *out = NULL;
+    if (p && po && p->model && tsg_model_is_general(p->model))
+        return tsg_path_nodes(p, po, out, msg, msglen);
     st = path_setup(&run, p, po, msg, msglen);
     if (st == TSG_OK)
         st = path_start(&run, msg, msglen);

@@ -301,6 +301,14 @@ int tsg_path_repeated_fold(pw *w, const tsg_path_result *r, const tsg_event *e);
 
 /* --- src/analysis/path.c --- */
 
+/* A new point (an event) of r after its last, zeroed but for its copy of
+   q (nq numbers) and, for an event, kind, load factor and place on the
+   path; the caller fills it and counts it in r->np (r->ne).  NULL out of
+   memory. */
+tsg_path_point *tsg_path_point_slot(tsg_path_result *r, const double *q, size_t nq);
+tsg_event *tsg_path_event_slot(tsg_path_result *r, tsg_event_kind kind, const double *q, size_t nq,
+                               double lambda);
+
 /* Stores (q, lambda) as a new point of r, verified; NULL out of memory. */
 /* Drops the last point of r (the step's point past an event that is no
    state of the path), freeing its arrays. */
@@ -315,5 +323,11 @@ tsg_event *tsg_path_push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, c
 /* The path stopped without converging at the current point (fmt with a
    and b); STEP_END, or STEP_FAIL out of memory. */
 int tsg_path_unconverged(path_run *run, const char *fmt, double a, double b);
+
+/* --- src/analysis/path_nodes.c --- */
+
+/* tsg_path on a structure of nodes and members (tsg_model_is_general). */
+tsg_status tsg_path_nodes(const tsg_problem *p, const tsg_path_options *po, tsg_path_result **out,
+                          char *msg, size_t msglen);
 
 #endif /* TSG_PATH_IMPL_H */

@@ -135,4 +135,11 @@ tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *
 tsg_status tsg_solve_nodes(const tsg_problem *problem, int streamed, tsg_state_callback on_state,
                            void *user, tsg_result **out, char *msg, size_t msglen);
 
+/* The loads of the finalised general model m at full load against the
+   translations no support prevents: TSG_EINVAL with msg naming the net
+   force and the free direction if no equilibrium exists (also tsg_path's
+   check), TSG_ENOMEM, else TSG_OK. */
+tsg_status tsg_nodes_check_loads(const tsg_model *m, const tsg_options *o, char *msg,
+                                 size_t msglen);
+
 #endif /* TSG_SOLVE_IMPL_H */

@@ -333,13 +333,37 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
     return TSG_OK;
 }
 
+tsg_status tsg_nodes_check_loads(const tsg_model *m, const tsg_options *o, char *msg, size_t msglen)
+{
+    tsg_rigid_info ri;
+    double *q, *lv;
+    tsg_status st;
+    q = malloc((tsg_model_nq(m) + 1) * sizeof *q);
+    lv = malloc((TSG_LV * tsg_model_nbodies(m) + 1) * sizeof *lv);
+    st = q && lv ? TSG_OK : TSG_ENOMEM;
+    if (st == TSG_OK)
+        st = tsg_model_start_state(m, q);
+    if (st == TSG_OK)
+        st = tsg_model_load_vector(m, 1.0, q, lv);
+    if (st == TSG_OK)
+        st = tsg_rigid_analyse(m, lv, q, o->sym_tol, &ri);
+    if (st == TSG_OK && ri.unbalanced) {
+        tsg_say(msg, msglen,
+                "loads: the net force (%.6g, %.6g, %.6g) has a component %.6g along the "
+                "translation (%.6g, %.6g, %.6g), which no support prevents: no equilibrium "
+                "exists",
+                ri.net_force[0], ri.net_force[1], ri.net_force[2], ri.free_force, ri.free_dir[0],
+                ri.free_dir[1], ri.free_dir[2]);
+        st = TSG_EINVAL;
+    }
+    free(q), free(lv);
+    return st;
+}
+
 /* The checks on entry of a general problem, on its finalised copy m. */
 static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, size_t msglen)
 {
     const tsg_options *o = &p->options;
-    tsg_rigid_info ri;
-    double *q, *lv;
-    tsg_status st;
     if (tsg_options_check(o, msg, msglen) != TSG_OK)
         return TSG_EINVAL;
     if (tsg_model_finalise(m, msg, msglen) != TSG_OK)
@@ -364,26 +388,7 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
         return TSG_EINVAL;
     }
     /* the loads at full load against the admissible translations */
-    q = malloc((tsg_model_nq(m) + 1) * sizeof *q);
-    lv = malloc((TSG_LV * tsg_model_nbodies(m) + 1) * sizeof *lv);
-    st = q && lv ? TSG_OK : TSG_ENOMEM;
-    if (st == TSG_OK)
-        st = tsg_model_start_state(m, q);
-    if (st == TSG_OK)
-        st = tsg_model_load_vector(m, 1.0, q, lv);
-    if (st == TSG_OK)
-        st = tsg_rigid_analyse(m, lv, q, o->sym_tol, &ri);
-    if (st == TSG_OK && ri.unbalanced) {
-        tsg_say(msg, msglen,
-                "loads: the net force (%.6g, %.6g, %.6g) has a component %.6g along the "
-                "translation (%.6g, %.6g, %.6g), which no support prevents: no equilibrium "
-                "exists",
-                ri.net_force[0], ri.net_force[1], ri.net_force[2], ri.free_force, ri.free_dir[0],
-                ri.free_dir[1], ri.free_dir[2]);
-        st = TSG_EINVAL;
-    }
-    free(q), free(lv);
-    return st;
+    return tsg_nodes_check_loads(m, o, msg, msglen);
 }
 
 tsg_status tsg_solve_nodes(const tsg_problem *p, int streamed, tsg_state_callback on_state,

@@ -11,15 +11,24 @@
 #include "tsg_path.h"
 #include "tsg_verify.h"
 
-/* Heights of the tops, tie lengths and tensions of state q. */
+/* Heights of the tops (a structure of nodes: of each strut's second
+   node), tie lengths and tensions of state q. */
 static void series(const tsg_model *m, const double *q, double *z, double *len, double *ten)
 {
     size_t n = tsg_model_nstruts(m), j, i;
-    double *A = malloc(3 * n * sizeof *A);
+    const int general = tsg_model_is_general(m);
+    double *A = malloc((general ? 3 * tsg_model_nnodes(m) : 3 * n) * sizeof *A + 1);
     if (A) {
-        tsg_model_points(m, q, NULL, A);
-        for (j = 0; j < n; j++)
-            z[j] = A[3 * j + 2];
+        if (general)
+            tsg_model_node_positions(m, q, A);
+        else
+            tsg_model_points(m, q, NULL, A);
+        for (j = 0; j < n; j++) {
+            size_t nd[2] = { j, j };
+            if (general)
+                tsg_model_strut_nodes(m, j, nd);
+            z[j] = A[3 * nd[1] + 2];
+        }
         free(A);
     }
     tsg_model_tie_lengths(m, q, len);
@@ -27,12 +36,67 @@ static void series(const tsg_model *m, const double *q, double *z, double *len, 
         ten[i] = tsg_tie_tension(tsg_model_tie(m, i), len[i]);
 }
 
+/* What a path on a structure of nodes and members does and does not. */
+static const char nodes_note[] =
+    "structure of nodes and members: pseudo-arclength continuation on its coordinates and the "
+    "multipliers of its equality constraints, Newton on the bordered KKT system (LU); "
+    "stability from the Hessian of the Lagrangian on the constraints' tangent space; events "
+    "slack, fold and bifurcation (floor and contact events, the snap-through after a fold and "
+    "the switch to a crossing branch are located for thesis-format problems only)";
+
 /* What a path with follower loads is and is not (tsg_path_conservative). */
 static const char follower_note[] =
     "non-conservative (follower load): Newton on the residuals with their non-symmetric "
     "Jacobian (LU); no potential, so no Pi and no stability class (the eigenvalues of a "
     "non-symmetric stiffness, or of its symmetric part, are no static test of stability: "
     "that needs the structure's masses); det sign of the tangent stiffness per point";
+
+/* A state of a structure of nodes at load factor lambda (docs/path.md):
+   its nodes, each strut's axial force (compression positive), the
+   reactions at the supported nodes, from the verification
+   (tsg_verify_nodes, the numbers solve's states carry), its nodal
+   imbalance, and q as a flat list. */
+static void json_node_state(FILE *out, const tsg_model *m, const double *q, double lambda)
+{
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nq = tsg_model_nq(m);
+    const size_t nlv = TSG_LV * tsg_model_nbodies(m), ne = tsg_model_neq(m);
+    double *x = malloc((6 * nn + n + nlv + ne + 1) * sizeof *x), *R = x ? x + 3 * nn : NULL,
+           *N = R ? R + 3 * nn : NULL, *lv = N ? N + n : NULL, *mu = lv ? lv + nlv : NULL;
+    tsg_node_check c;
+    size_t j, listed = 0;
+    fputs(", \"q\": ", out);
+    tsg_json_nums(out, q, nq);
+    if (!x || tsg_model_load_vector(m, lambda, q, lv) != TSG_OK ||
+        tsg_verify_nodes(m, lv, q, NULL, mu, x, N, R, &c) != TSG_OK) {
+        fputs(", \"nodes\": null, \"struts\": null, \"reactions\": null", out);
+        free(x);
+        return;
+    }
+    fputs(", \"nodes\": ", out);
+    tsg_json_matrix(out, x, nn, 3);
+    fputs(", \"struts\": [", out);
+    for (j = 0; j < n; j++) {
+        size_t nd[2];
+        tsg_model_strut_nodes(m, j, nd);
+        fprintf(out, "%s{\"nodes\": [%zu, %zu], \"force\": ", j ? ", " : "", nd[0] + 1, nd[1] + 1);
+        tsg_json_num(out, N[j]);
+        fputc('}', out);
+    }
+    fputs("], \"reactions\": [", out);
+    for (j = 0; j < nn; j++)
+        if (tsg_model_supported(m, j)) {
+            fprintf(out, "%s{\"node\": %zu, \"force\": ", listed++ ? ", " : "", j + 1);
+            tsg_json_nums(out, R + 3 * j, 3);
+            fputc('}', out);
+        }
+    fputs("], \"nodal_imbalance\": ", out);
+    tsg_json_num(out, c.nodal_imbalance);
+    fputs(", \"reaction_balance\": ", out);
+    tsg_json_num(out, c.reaction_balance);
+    fputs(", \"residual_scale\": ", out);
+    tsg_json_num(out, c.residual_scale);
+    free(x);
+}
 
 static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t nq,
                        int conservative)
@@ -66,8 +130,13 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     tsg_json_num(out, e->value);
     fputs(", \"pi\": ", out);
     tsg_json_num(out, e->pi);
-    fputs(", \"q\": ", out);
-    tsg_json_matrix(out, e->q, nq / TSG_QPS, TSG_QPS);
+    if (tsg_model_is_general(m)) {
+        json_node_state(out, m, e->q, e->load_factor);
+        nq = tsg_model_nq(m);
+    } else {
+        fputs(", \"q\": ", out);
+        tsg_json_matrix(out, e->q, nq / TSG_QPS, TSG_QPS);
+    }
     if (e->top_up) {
         fputs(", \"ground_force\": ", out);
         tsg_json_nums(out, e->top_up, nq / TSG_QPS);
@@ -141,7 +210,8 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
     }
     fprintf(out, ",\n  \"conservative\": %s,\n  \"solver\": ",
             tsg_path_conservative(r) ? "true" : "false");
-    tsg_json_str(out, tsg_path_conservative(r)
+    tsg_json_str(out, tsg_model_is_general(m) ? nodes_note
+                      : tsg_path_conservative(r)
                           ? "pseudo-arclength continuation, Newton on the residuals with the "
                             "bordered Hessian of Pi (LU); stability from the Hessian's eigenvalues"
                           : follower_note);
@@ -153,7 +223,23 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         tsg_json_str(out, tsg_model_tie(m, i)->name);
     }
     fputs("],\n  ", out);
-    tsg_json_tie_structure(out, m);
+    if (tsg_model_is_general(m)) {
+        /* a structure of nodes: each tie's nodes (1-based) */
+        fputs("\"tie_nodes\": [", out);
+        for (i = 0; i < nt; i++) {
+            size_t nd[2];
+            tsg_model_tie_nodes(m, i, nd);
+            fprintf(out, "%s[%zu, %zu]", i ? ", " : "", nd[0] + 1, nd[1] + 1);
+        }
+        fputs("],\n  \"free_lengths\": [", out);
+        for (i = 0; i < nt; i++) {
+            fputs(i ? ", " : "", out);
+            tsg_json_num(out, tsg_model_tie(m, i)->free_length);
+        }
+        fputc(']', out);
+    } else {
+        tsg_json_tie_structure(out, m);
+    }
     fputs(",\n  \"events\": [\n", out);
     for (i = 0; i < tsg_path_nevents(r); i++) {
         json_event(out, m, tsg_path_event(r, i), nq, tsg_path_conservative(r));
@@ -184,6 +270,11 @@ tsg_status tsg_write_path_json(FILE *out, const tsg_problem *problem, const tsg_
         tsg_json_nums(out, len, nt);
         fputs(", \"tie_tension\": ", out);
         tsg_json_nums(out, ten, nt);
+        if (tsg_model_is_general(m)) {
+            json_node_state(out, m, p->q, p->load_factor);
+            fputs(i + 1 < tsg_path_npoints(r) ? "},\n" : "}\n", out);
+            continue;
+        }
         fputs(", \"q\": ", out);
         tsg_json_matrix(out, p->q, n, TSG_QPS);
         tsg_model_points(m, p->q, E, A);
@@ -375,15 +466,18 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
     if (e->index_before == e->index_after && e->kind == TSG_EVENT_FOLD)
         fprintf(out,
                 ": the load factor turns back, an eigenvalue touching zero "
-                "without changing sign (negative ones %zu, det sign %+d); |Hv|/|H| = "
-                "%.2g, load alignment %.2g\n",
-                e->index_before, e->det_sign_before, e->hv_residual, e->load_alignment);
+                "without changing sign (negative ones %zu, det sign %+d)",
+                e->index_before, e->det_sign_before);
     else
         fprintf(out,
                 ": an eigenvalue crosses zero (negative ones %zu -> %zu, det sign "
-                "%+d -> %+d); |Hv|/|H| = %.2g, load alignment %.2g\n",
-                e->index_before, e->index_after, e->det_sign_before, e->det_sign_after,
-                e->hv_residual, e->load_alignment);
+                "%+d -> %+d)",
+                e->index_before, e->index_after, e->det_sign_before, e->det_sign_after);
+    if (isfinite(e->hv_residual)) /* not computed on a structure of nodes */
+        fprintf(out, "; |Hv|/|H| = %.2g, load alignment %.2g", e->hv_residual, e->load_alignment);
+    fputc('\n', out);
+    if (e->kind == TSG_EVENT_FOLD && tsg_model_is_general(tsg_path_model(r)))
+        return; /* no snap-through computed: the path's message says so */
     if (e->kind == TSG_EVENT_FOLD) {
         if (e->snap)
             fprintf(out,
@@ -468,6 +562,8 @@ tsg_status tsg_write_path_report(FILE *out, const tsg_problem *problem, const ts
             tsg_path_status(r) == TSG_OK ? "complete" : tsg_path_message(r));
     if (!tsg_path_conservative(r))
         fprintf(out, "  load:     %s\n", follower_note);
+    if (tsg_model_is_general(tsg_path_model(r)))
+        fprintf(out, "  solver:   %s\n", nodes_note);
     {
         double turn;
         if (tsg_path_start_turn(r, &turn) && turn != 0)
