@@ -473,96 +473,123 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
     return 1;
 }
 
-/* A structure of nodes (a solve's document): at every converged state, the
-   balance of every node from the document alone -- its ties' tensions
-   along the ties, its struts' axial forces (compression positive) along
-   the struts, the loads of the problem times the load factor, and the
-   reactions at the supported nodes -- checked against the solver's promise
-   on the nodal balance, ftol times the residual's scale over the longest
-   strut (a force; docs/solver.md). */
-static int check_nodes(checker *c, const cJSON *doc)
+/* The balance of every node of one state s of a structure of nodes from
+   the document alone -- its ties' tensions along the ties (solve: "ties"
+   [{"tension"}], path: "tie_tension" [...]), its struts' axial forces
+   (compression positive) along the struts, the loads of the problem times
+   the load factor, and the reactions at the supported nodes -- checked
+   against the solver's promise on the nodal balance, ftol times the
+   residual's scale over the longest strut (a force; docs/solver.md). */
+static void check_node_state(checker *c, const cJSON *s, const char *what, double *x, double *b)
 {
     const tsg_model *m = c->m;
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    const double lambda = num(s, "load_factor");
+    const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
+    const cJSON *e, *tt = cJSON_GetObjectItemCaseSensitive(s, "tie_tension");
+    const cJSON *ties = tt ? tt : cJSON_GetObjectItemCaseSensitive(s, "ties");
+    double worst = 0;
+    size_t i, k, nd[2], comp;
+    memset(b, 0, 3 * nn * sizeof *b);
+    read_nums(cJSON_GetObjectItemCaseSensitive(s, "nodes"), x, 3 * nn);
+    for (i = 0; i < tsg_model_nnode_loads(m); i++) {
+        double F[3];
+        tsg_model_node_load(m, i, &k, F);
+        for (comp = 0; comp < 3; comp++)
+            b[3 * k + comp] += lambda * F[comp];
+    }
+    i = 0;
+    cJSON_ArrayForEach(e, ties)
+    {
+        const double t = tt ? e->valuedouble : num(e, "tension");
+        double d[3], w;
+        if (i >= nt)
+            break;
+        tsg_model_tie_nodes(m, i++, nd);
+        for (comp = 0; comp < 3; comp++)
+            d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
+        w = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (comp = 0; comp < 3; comp++) {
+            b[3 * nd[0] + comp] += t * d[comp] / w;
+            b[3 * nd[1] + comp] -= t * d[comp] / w;
+        }
+    }
+    i = 0;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts"))
+    {
+        const double N = num(e, "force");
+        double d[3], L;
+        if (i >= n)
+            break;
+        tsg_model_strut_nodes(m, i++, nd);
+        for (comp = 0; comp < 3; comp++)
+            d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
+        L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (comp = 0; comp < 3; comp++) { /* compression pushes the ends apart */
+            b[3 * nd[0] + comp] -= N * d[comp] / L;
+            b[3 * nd[1] + comp] += N * d[comp] / L;
+        }
+    }
+    cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "reactions"))
+    {
+        double R[3] = { 0, 0, 0 };
+        const double node = num(e, "node");
+        if (!(node >= 1 && node <= (double)nn))
+            continue;
+        read_nums(cJSON_GetObjectItemCaseSensitive(e, "force"), R, 3);
+        for (comp = 0; comp < 3; comp++)
+            b[3 * ((size_t)node - 1) + comp] += R[comp];
+    }
+    for (i = 0; i < 3 * nn; i++)
+        worst = fmax(worst, fabs(b[i]));
+    c->checked++;
+    if (!(worst <= tol)) {
+        c->bad++;
+        printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst, tol);
+    }
+    if (tol > 0 && worst / tol >= c->worst) {
+        c->worst = worst / tol;
+        snprintf(c->worst_at, sizeof c->worst_at, "%s", what);
+    }
+}
+
+/* A structure of nodes: every converged state of a solve's document, or
+   every point and every located event state of a path's (each verified
+   by the path), by check_node_state. */
+static int check_nodes(checker *c, const cJSON *doc)
+{
+    const size_t nn = tsg_model_nnodes(c->m);
     double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
-    const cJSON *steps = cJSON_GetObjectItemCaseSensitive(doc, "steps"), *s;
+    const cJSON *points = cJSON_GetObjectItemCaseSensitive(doc, "points"), *s;
     size_t idx = 0;
+    char what[64];
     if (!x || !b)
         return free(x), free(b), 0;
-    cJSON_ArrayForEach(s, steps)
-    {
-        const cJSON *e;
-        const double lambda = num(s, "load_factor");
-        const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
-        double worst = 0;
-        size_t i, k, nd[2];
-        size_t comp;
-        char what[64];
-        idx++;
-        if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
-            continue;
-        memset(b, 0, 3 * nn * sizeof *b);
-        read_nums(cJSON_GetObjectItemCaseSensitive(s, "nodes"), x, 3 * nn);
-        for (i = 0; i < tsg_model_nnode_loads(m); i++) {
-            double F[3];
-            tsg_model_node_load(m, i, &k, F);
-            for (comp = 0; comp < 3; comp++)
-                b[3 * k + comp] += lambda * F[comp];
-        }
-        i = 0;
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "ties"))
+    if (points) {
+        cJSON_ArrayForEach(s, points)
         {
-            const double t = num(e, "tension");
-            double d[3], w;
-            if (i >= nt)
-                break;
-            tsg_model_tie_nodes(m, i++, nd);
-            for (comp = 0; comp < 3; comp++)
-                d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
-            w = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            for (comp = 0; comp < 3; comp++) {
-                b[3 * nd[0] + comp] += t * d[comp] / w;
-                b[3 * nd[1] + comp] -= t * d[comp] / w;
-            }
+            snprintf(what, sizeof what, "point %zu", idx++);
+            check_node_state(c, s, what, x, b);
         }
-        i = 0;
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts"))
+        idx = 0;
+        cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "events"))
         {
-            const double N = num(e, "force");
-            double d[3], L;
-            if (i >= n)
-                break;
-            tsg_model_strut_nodes(m, i++, nd);
-            for (comp = 0; comp < 3; comp++)
-                d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
-            L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            for (comp = 0; comp < 3; comp++) { /* compression pushes the ends apart */
-                b[3 * nd[0] + comp] -= N * d[comp] / L;
-                b[3 * nd[1] + comp] += N * d[comp] / L;
-            }
-        }
-        cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "reactions"))
-        {
-            double R[3] = { 0, 0, 0 };
-            const double node = num(e, "node");
-            if (!(node >= 1 && node <= (double)nn))
+            idx++;
+            if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "located")) ||
+                !cJSON_GetObjectItemCaseSensitive(s, "nodes"))
                 continue;
-            read_nums(cJSON_GetObjectItemCaseSensitive(e, "force"), R, 3);
-            for (comp = 0; comp < 3; comp++)
-                b[3 * ((size_t)node - 1) + comp] += R[comp];
+            snprintf(what, sizeof what, "event %zu", idx - 1);
+            check_node_state(c, s, what, x, b);
         }
-        for (i = 0; i < 3 * nn; i++)
-            worst = fmax(worst, fabs(b[i]));
-        c->checked++;
-        snprintf(what, sizeof what, "state %zu", idx - 1);
-        if (!(worst <= tol)) {
-            c->bad++;
-            printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst, tol);
-        }
-        if (tol > 0 && worst / tol >= c->worst) {
-            c->worst = worst / tol;
-            snprintf(c->worst_at, sizeof c->worst_at, "%s", what);
+    } else {
+        cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "steps"))
+        {
+            idx++;
+            if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
+                continue;
+            snprintf(what, sizeof what, "state %zu", idx - 1);
+            check_node_state(c, s, what, x, b);
         }
     }
     free(x), free(b);
@@ -604,12 +631,12 @@ int main(int argc, char **argv)
     snprintf(label, sizeof label, "%s (%s)", argv[2], argv[1]);
     c.label = label;
     if (tsg_model_is_general(c.m)) {
-        /* a structure of nodes: the nodal balance of a solve's states */
-        if (cJSON_GetObjectItemCaseSensitive(doc, "points") ||
-            cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
+        /* a structure of nodes: the nodal balance of a solve's states and
+           of a path's points and events */
+        if (cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
             fprintf(stderr,
-                    "check_states: %s: only solve's states of a structure of nodes "
-                    "are checked\n",
+                    "check_states: %s: only solve's and path's states of a structure of "
+                    "nodes are checked\n",
                     argv[2]);
             return 2;
         }

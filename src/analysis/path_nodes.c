@@ -1058,6 +1058,7 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
     }
     memcpy(w->mu, w->muv, w->ne * sizeof *w->mu);
     w->lambda = 0;
+    w->scale = c.residual_scale > 0 ? c.residual_scale : 1; /* the yardstick of S */
     /* the load's gauge from here on */
     if (np_gauge(w, w->lv1, w->q, 1) < 0) {
         tsg_say(msg, msglen, "no choice of coordinates fixes the rigid motions of the load");

@@ -131,6 +131,19 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     fputs(", \"pi\": ", out);
     tsg_json_num(out, e->pi);
     if (tsg_model_is_general(m)) {
+        const size_t nt = tsg_model_nties(m);
+        double *len = malloc((2 * nt + 1) * sizeof *len), *ten = len ? len + nt : NULL;
+        if (len) {
+            size_t i;
+            tsg_model_tie_lengths(m, e->q, len);
+            for (i = 0; i < nt; i++)
+                ten[i] = tsg_tie_tension(tsg_model_tie(m, i), len[i]);
+            fputs(", \"tie_length\": ", out);
+            tsg_json_nums(out, len, nt);
+            fputs(", \"tie_tension\": ", out);
+            tsg_json_nums(out, ten, nt);
+            free(len);
+        }
         json_node_state(out, m, e->q, e->load_factor);
         nq = tsg_model_nq(m);
     } else {
