@@ -130,4 +130,54 @@ else
     skip "path reactions against solve" "python3 not found (apt-get install python3)"
 fi
 
+# -------------------------------------- structures of nodes and members
+# (docs/path.md, "Structures of nodes and members"): path follows each
+# bundled node structure (a fold ends it: no snap-through is computed
+# there, exit 1; followed past it with --after-fold follow), and every
+# point and event it reports passes the independent nodal balance of
+# tests/check_states.c (the document's nodes, strut forces, tensions and
+# reactions against the problem's loads).  References of the numbers:
+# tests/test_path_nodes.c.
+for p in tests/nodes/*.json; do
+    cli path "$p" --after-fold follow --json </dev/null
+    expect_le1=$rc
+    {
+        [ "$expect_le1" -le 1 ] || echo "exit status $expect_le1, expected 0 or 1: $(head -n 2 "$TMP/stderr")"
+    } >"$TMP/why"
+    judge "path $p --after-fold follow: states reported" \
+        "path $p --after-fold follow: states reported (observed exit $expect_le1, expected 0 or 1)"
+    check_states path "$p" --after-fold follow
+done
+cli path tests/nodes/free_prism.json </dev/null
+expect 0 out "" "path on a free-floating prism of nodes: exit 0"
+check_grep "path on a structure of nodes: the report says what is located there" \
+    '^  solver:   structure of nodes and members: .*floor and contact events.*thesis-format problems only' \
+    "$TMP/stdout"
+cli path tests/nodes/class2.json </dev/null
+expect 1 out "" "path class2 (a shared node: 3 constraints) ends at its fold: exit 1"
+check_grep "path class2: the fold located, and the message says why the path ends there" \
+    '^  status:   a fold at load factor 0.6064605.*snap-through.*thesis-format problems only' \
+    "$TMP/stdout"
+cli path tests/nodes/free_prism.json --branch new </dev/null
+expect 3 empty "is done for thesis-format problems only" \
+    "path --branch new on a structure of nodes: refused, exit 3"
+cli path tests/nodes/free_prism.json --json </dev/null
+if [ "$have_python" = 1 ]; then
+    cp "$TMP/stdout" "$TMP/np.json"
+    : >"$TMP/why"
+    cli solve tests/nodes/free_prism.json --json </dev/null
+    python3 -c 'import json, sys
+p = json.load(open(sys.argv[1]))["points"][-1]
+s = json.load(open(sys.argv[2]))["steps"][-1]
+dx = max(abs(a - b) for u, v in zip(p["nodes"], s["nodes"]) for a, b in zip(u, v))
+df = max(abs(a["force"] - b["force"]) for a, b in zip(p["struts"], s["struts"]))
+print("%.3g %.3g" % (dx, df))
+sys.exit(0 if p["load_factor"] == 1 and dx <= 1e-9 * 100 and df <= 1e-9 * 10 else 1)' \
+        "$TMP/np.json" "$TMP/stdout" >"$TMP/diff" 2>&1 || cp "$TMP/diff" "$TMP/why"
+    judge "path free_prism --json: the last point's nodes and strut forces equal solve's last state" \
+        "path free_prism --json: the last point's nodes (to 1e-9 of the 100 mm struts) and strut forces (to 1e-9 N) equal solve's last state (observed node and force differences $(cat "$TMP/diff"))"
+else
+    skip "path free_prism against solve" "python3 not found (apt-get install python3)"
+fi
+
 summary

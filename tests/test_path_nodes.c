@@ -1,0 +1,298 @@
+/* SPDX-License-Identifier: MIT */
+/* tsg_path on structures of nodes and members (src/analysis/path_nodes.c),
+   each against an independent reference:
+   - Example 1 written as nodes (tests/nodes/example1_nodes.json) along its
+     path against the thesis format's path of problems/example1.json (the
+     thesis' strut j is nodes 2j-1, 2j): the same load factors, every node
+     to 1e-10 of the strut length, every tension to 1e-10 of the largest,
+     the smallest eigenvalue (the same metric: the displacements of every
+     base and top) to 1e-8 relative, and its bifurcation at the same load
+     factor to 1e-10;
+   - problems/slack_lateral.json written as nodes: the thesis format's
+     slack events and fold at the same load factors to 1e-10;
+   - the end state of a node model's path equals tsg_solve's last state of
+     the same problem to 1e-9 (the free-floating prism, the cable net);
+   - a fold of a class-2 structure with a shared node (an equality
+     constraint, tests/nodes/class2.json): the located load factor against
+     the vertex of the parabola through the three points of largest load
+     factor of the same branch followed in short steps (a finite-difference
+     estimate of the limit point, error O(h^2)); every point verified;
+   - what the path does not do on a structure of nodes is refused with
+     TSG_EINVAL. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test.h"
+#include "test_util.h"
+#include "tsg.h"
+
+static tsg_path_result *run_path(tsg_problem *p, const tsg_path_options *po, const char *label)
+{
+    tsg_path_result *r = NULL;
+    char msg[512] = "";
+    tsg_status st = tsg_path(p, po, &r, msg, sizeof msg);
+    if (!r)
+        printf("  %s: tsg_path failed: %s (%s)\n", label, tsg_strerror(st), msg);
+    return r;
+}
+
+/* Node positions of every point (3 nnodes) of a path result. */
+static void nodes_at(const tsg_path_result *r, const double *q, double *x)
+{
+    tsg_model_node_positions(tsg_path_model(r), q, x);
+}
+
+static void test_example1(void)
+{
+    tsg_problem *pt = load("problems/example1.json"), *pn = load("tests/nodes/example1_nodes.json");
+    tsg_path_options po;
+    tsg_path_result *rt, *rn;
+    size_t i, k, np, nbif_t = 0, nbif_n = 0;
+    double xerr = 0, lerr = 0, terr = 0, tmax = 0, eerr = 0, xt[18], xn[18];
+    tsg_path_options_default(&po);
+    rt = pt ? run_path(pt, &po, "example1") : NULL;
+    rn = pn ? run_path(pn, &po, "example1_nodes") : NULL;
+    if (!rt || !rn) {
+        test_int(0, 1, "Example 1: both paths computed");
+        goto out;
+    }
+    np = tsg_path_npoints(rt);
+    test_int(tsg_path_status(rn), TSG_OK, "Example 1 as nodes: the path reaches load factor 1");
+    test_int((long)tsg_path_npoints(rn), (long)np,
+             "Example 1 as nodes: as many points as the thesis format's path (the same steps)");
+    for (i = 0; i < np && i < tsg_path_npoints(rn); i++) {
+        const tsg_path_point *a = tsg_path_point_at(rt, i), *b = tsg_path_point_at(rn, i);
+        const tsg_model *mt = tsg_path_model(rt), *mn = tsg_path_model(rn);
+        double lt[9], ln[9];
+        nodes_at(rt, a->q, xt);
+        nodes_at(rn, b->q, xn);
+        for (k = 0; k < 18; k++)
+            xerr = fmax(xerr, fabs(xt[k] - xn[k]) / 100);
+        lerr = fmax(lerr, fabs(a->load_factor - b->load_factor));
+        tsg_model_tie_lengths(mt, a->q, lt);
+        tsg_model_tie_lengths(mn, b->q, ln);
+        for (k = 0; k < 9; k++) {
+            double ta = tsg_tie_tension(tsg_model_tie(mt, k), lt[k]);
+            double tb = tsg_tie_tension(tsg_model_tie(mn, k), ln[k]);
+            terr = fmax(terr, fabs(ta - tb));
+            tmax = fmax(tmax, fabs(ta));
+        }
+        eerr = fmax(eerr, fabs(a->min_eig - b->min_eig) / fabs(a->min_eig));
+        test_int((long)b->index, (long)a->index, "Example 1 as nodes: point %zu's index", i);
+    }
+    test_le(lerr, 1e-10, "Example 1 as nodes: every point's load factor equals the thesis path's");
+    test_le(xerr, 1e-10,
+            "Example 1 as nodes: every node of every point equals the thesis path's E_j, A_j "
+            "(relative to the strut length)");
+    test_le(terr, 1e-10 * tmax, "Example 1 as nodes: every tension equals the thesis path's (N)");
+    test_le(eerr, 1e-8,
+            "Example 1 as nodes: the smallest eigenvalue (the metric of the node "
+            "displacements) equals the thesis path's, relative");
+    for (i = 0; i < tsg_path_nevents(rt); i++) {
+        const tsg_event *a = tsg_path_event(rt, i);
+        if (a->kind != TSG_EVENT_BIFURCATION)
+            continue;
+        nbif_t++;
+        for (k = 0; k < tsg_path_nevents(rn); k++) {
+            const tsg_event *b = tsg_path_event(rn, k);
+            if (b->kind != TSG_EVENT_BIFURCATION)
+                continue;
+            nbif_n++;
+            test_rel(b->load_factor, a->load_factor, 1e-10,
+                     "Example 1 as nodes: the bifurcation's load factor is the thesis path's");
+            test_int(b->located, 1, "Example 1 as nodes: the bifurcation is located");
+            test_int((long)b->index_after, (long)a->index_after,
+                     "Example 1 as nodes: negative eigenvalues past the bifurcation");
+            nodes_at(rt, a->q, xt);
+            nodes_at(rn, b->q, xn);
+            xerr = 0;
+            for (k = 0; k < 18; k++)
+                xerr = fmax(xerr, fabs(xt[k] - xn[k]) / 100);
+            /* at a bifurcation the Hessian is singular in the crossing's
+               directions: a state known to ftol of its residual is known
+               there only to ftol over the crossing eigenvalue, which is
+               zero to event_tol; the load factor is the event's answer,
+               the state agrees to about 1e-8 of the strut length */
+            test_le(xerr, 1e-7,
+                    "Example 1 as nodes: the state at the bifurcation is the thesis "
+                    "path's (relative to the strut length; ill-conditioned there)");
+            break;
+        }
+    }
+    test_int((long)nbif_n, (long)nbif_t,
+             "Example 1 as nodes: as many bifurcations as the thesis path (its contact events "
+             "are the thesis format's only)");
+out:
+    tsg_path_result_free(rt), tsg_path_result_free(rn);
+    tsg_problem_free(pt), tsg_problem_free(pn);
+}
+
+static void test_slack_fold(void)
+{
+    tsg_problem *pt = load("problems/slack_lateral.json"),
+                *pn = load("tests/nodes/slack_lateral_nodes.json");
+    tsg_path_options po;
+    tsg_path_result *rt, *rn;
+    size_t i, j = 0, nt = 0;
+    tsg_path_options_default(&po);
+    rt = pt ? run_path(pt, &po, "slack_lateral") : NULL;
+    rn = pn ? run_path(pn, &po, "slack_lateral_nodes") : NULL;
+    if (!rt || !rn) {
+        test_int(0, 1, "slack_lateral: both paths computed");
+        goto out;
+    }
+    /* the thesis path's events up to its fold, where the node path ends
+       (no snap-through on a structure of nodes) */
+    for (i = 0; i < tsg_path_nevents(rt); i++) {
+        const tsg_event *a = tsg_path_event(rt, i), *b;
+        nt++;
+        if (j >= tsg_path_nevents(rn)) {
+            test_int((long)j, (long)i + 1, "slack_lateral as nodes: event %zu is there", i);
+            break;
+        }
+        b = tsg_path_event(rn, j++);
+        test_int(b->kind, a->kind, "slack_lateral as nodes: event %zu is a %s", i,
+                 tsg_event_kind_name(a->kind));
+        test_rel(b->load_factor, a->load_factor, 1e-10,
+                 "slack_lateral as nodes: event %zu (%s) at the thesis path's load factor", i,
+                 tsg_event_kind_name(a->kind));
+        if (a->kind == TSG_EVENT_SLACK)
+            test_int((long)b->which, (long)a->which, "slack_lateral as nodes: event %zu's tie", i);
+        if (a->kind == TSG_EVENT_FOLD)
+            break;
+    }
+    test_int((long)tsg_path_nevents(rn), (long)nt,
+             "slack_lateral as nodes: the thesis path's events up to the fold, and no other");
+    test_int(tsg_path_status(rn), TSG_ENOCONV,
+             "slack_lateral as nodes: the path ends at the fold (no snap-through computed)");
+out:
+    tsg_path_result_free(rt), tsg_path_result_free(rn);
+    tsg_problem_free(pt), tsg_problem_free(pn);
+}
+
+static void test_end_equals_solve(const char *file)
+{
+    tsg_problem *p = load(file);
+    tsg_path_options po;
+    tsg_path_result *r;
+    tsg_result *s;
+    double x[3 * 64], err = 0;
+    size_t k, nn;
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    r = run_path(p, &po, file);
+    s = solve_checked(p, file);
+    if (r && s) {
+        const tsg_path_point *e = tsg_path_point_at(r, tsg_path_npoints(r) - 1);
+        const tsg_step *last = tsg_result_step(s, tsg_result_nsteps(s) - 1);
+        const double L = tsg_model_longest(tsg_path_model(r));
+        nn = tsg_model_nnodes(tsg_path_model(r));
+        test_int(tsg_path_status(r), TSG_OK, "%s: the path reaches load factor 1", file);
+        test_abs(e->load_factor, 1, 0, "%s: the path's last load factor", file);
+        if (nn <= 64) {
+            nodes_at(r, e->q, x);
+            for (k = 0; k < 3 * nn; k++)
+                err = fmax(err, fabs(x[k] - last->nodes[k]) / L);
+            test_le(err, 1e-9,
+                    "%s: the path's end equals solve's last state (every node, relative to "
+                    "the longest strut)",
+                    file);
+        }
+    } else {
+        test_int(0, 1, "%s: path and solve computed", file);
+    }
+    tsg_path_result_free(r);
+    tsg_result_free(s);
+    tsg_problem_free(p);
+}
+
+static void test_fold_class2(void)
+{
+    tsg_problem *p = load("tests/nodes/class2.json");
+    tsg_path_options po;
+    tsg_path_result *r0, *r1;
+    size_t i, best = 0;
+    double fold = NAN, worst = 0;
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    r0 = run_path(p, &po, "class2");
+    po.after_fold = TSG_AFTER_FOLD_FOLLOW;
+    po.h_max = 5e-4;
+    po.max_points = 2000; /* past the fold, not the whole branch */
+    r1 = run_path(p, &po, "class2, followed in short steps");
+    if (!r0 || !r1) {
+        test_int(0, 1, "class2: both paths computed");
+        goto out;
+    }
+    test_int(tsg_path_nevents(r0) >= 1 && tsg_path_event(r0, 0)->kind == TSG_EVENT_FOLD, 1,
+             "class2: the path meets a fold");
+    if (tsg_path_nevents(r0) >= 1)
+        fold = tsg_path_event(r0, 0)->load_factor;
+    for (i = 0; i < tsg_path_npoints(r1); i++) {
+        const tsg_path_point *pt = tsg_path_point_at(r1, i);
+        worst = fmax(worst, pt->residual_max / pt->residual_scale);
+        if (pt->branch == 0 && pt->load_factor > tsg_path_point_at(r1, best)->load_factor)
+            best = i;
+    }
+    test_le(worst, p ? tsg_problem_options_const(p)->ftol : 0,
+            "class2: every point's verified residual within ftol of its yardstick");
+    if (best > 0 && best + 1 < tsg_path_npoints(r1)) {
+        /* the parabola lambda(s) through the three points of largest load
+           factor (arclength s), its vertex */
+        const tsg_path_point *a = tsg_path_point_at(r1, best - 1), *b = tsg_path_point_at(r1, best),
+                             *c = tsg_path_point_at(r1, best + 1);
+        const double s0 = a->arclength, s1 = b->arclength, s2 = c->arclength;
+        const double d1 = (b->load_factor - a->load_factor) / (s1 - s0);
+        const double d2 = (c->load_factor - b->load_factor) / (s2 - s1);
+        const double c2 = (d2 - d1) / (s2 - s0), c1 = d1 - c2 * (s0 + s1);
+        const double sv = -c1 / (2 * c2);
+        const double vertex = a->load_factor + d1 * (sv - s0) + c2 * (sv - s0) * (sv - s1);
+        /* steps of 5e-4 in arclength; the parabola's error in the vertex
+           is of the order of the step squared times the change of the
+           curvature: 7e-7 relative with steps of 2e-3, so 1e-7 at 5e-4 */
+        test_rel(fold, vertex, 1e-7,
+                 "class2: the fold's load factor against the vertex of the parabola through "
+                 "the three highest points of the followed branch");
+        test_le(b->load_factor, fold * (1 + 1e-10),
+                "class2: no point of the followed branch lies beyond the fold's load factor");
+    } else {
+        test_int(0, 1, "class2: the followed branch turns back");
+    }
+out:
+    tsg_path_result_free(r0), tsg_path_result_free(r1);
+    tsg_problem_free(p);
+}
+
+static void test_refusals(void)
+{
+    tsg_problem *p = load("tests/nodes/free_prism.json");
+    tsg_path_options po;
+    tsg_path_result *r = NULL;
+    char msg[512] = "";
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    po.branch_new = 1;
+    test_int(tsg_path(p, &po, &r, msg, sizeof msg), TSG_EINVAL,
+             "a node model's path refuses branch_new (the switch of branch is the thesis "
+             "format's): %s",
+             msg);
+    test_int(r == NULL, 1, "no result on a refusal");
+    tsg_problem_free(p);
+}
+
+int main(void)
+{
+    test_example1();
+    test_slack_fold();
+    test_end_equals_solve("tests/nodes/free_prism.json");
+    test_end_equals_solve("tests/nodes/cable_net.json");
+    test_end_equals_solve("tests/nodes/example1_nodes.json");
+    test_fold_class2();
+    test_refusals();
+    return test_summary("test_path_nodes");
+}
