@@ -140,13 +140,6 @@ static int cluster(const pw *w, size_t which, size_t span)
     return w->spec.eval[which + span - 1] - w->spec.eval[which] <= w->o->eig_tol * big;
 }
 
-/* Corrector iterations allowed while locating, as a multiple of max_corrector,
-   regula falsi iterations, and how many times a step with a fold or a
-   crossing in it is halved when one of its events is not located. */
-#define LOCATE_RETRIES 4
-#define LOCATE_CORRECTOR_FACTOR 8
-#define LOCATE_MAX_ITER 200
-
 /* Locates the zero of an event function between the path point (q0, l0),
    with tangent tau0, and the point an arclength h1 further, where the
    function has the values f0 and f1 of opposite signs: regula falsi

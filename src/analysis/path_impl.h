@@ -167,6 +167,13 @@ typedef struct {
     pw_events ev;
 } pw;
 
+/* Corrector iterations allowed while locating, as a multiple of max_corrector,
+   regula falsi iterations, and how many times a step with a fold or a
+   crossing in it is halved when one of its events is not located. */
+#define LOCATE_RETRIES 4
+#define LOCATE_CORRECTOR_FACTOR 8
+#define LOCATE_MAX_ITER 200
+
 /* Outcomes of tsg_path_step_events(). */
 enum {
     EV_NONE = 0,

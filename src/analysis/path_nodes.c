@@ -39,11 +39,6 @@
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
-/* Regula falsi iterations of a location, and the corrector iterations
-   allowed there as a multiple of max_corrector (as path_events.c). */
-#define NP_LOCATE_MAX_ITER 200
-#define NP_LOCATE_CORRECTOR_FACTOR 8
-
 /* Event functions of a node model's path. */
 enum { NE_SLACK, NE_EIG, NE_TURN };
 
@@ -764,7 +759,7 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
     memcpy(pk->q, w->q1, nq * sizeof *pk->q);
     memcpy(pk->mu, w->mu1, ne * sizeof *pk->mu);
     pk->l = lam1, pk->s = h1;
-    for (it = 0; it < NP_LOCATE_MAX_ITER; it++) {
+    for (it = 0; it < LOCATE_MAX_ITER; it++) {
         double s = (s0 * f1 - s1 * f0) / (f1 - f0), lam, lpred, f, dc = 0;
         if (!(s > s0 && s < s1) || off_branch)
             s = off_branch ? s0 + 0.5 * (s_off - s0) : 0.5 * (s0 + s1);
@@ -777,7 +772,7 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
         memcpy(w->q1, w->qp, nq * sizeof *w->q1);
         memcpy(w->mu1, w->mup, ne * sizeof *w->mu1);
         if (np_correct(w, w->q1, w->mu1, &lam, tlo, w->qp, lpred,
-                       NP_LOCATE_CORRECTOR_FACTOR * w->po.max_corrector) < 0)
+                       LOCATE_CORRECTOR_FACTOR * w->po.max_corrector) < 0)
             break;
         /* a correction longer than the prediction's step went to another
            branch: a trial nearer the bracket's near end */
@@ -904,7 +899,8 @@ static int np_events(np_run *w, const tsg_path_point *prev, double l1, double hs
             np_locate(w, &w->cand[i], hs) && np_verified(w, w->cand[i].q, w->cand[i].l, NULL);
         memcpy(w->q1, q1, nq * sizeof *q1);
         memcpy(w->mu1, mu1, ne * sizeof *mu1);
-        if (!w->cand[i].ok && (w->cand[i].kind != NE_SLACK) && *retries < 4) {
+        if (!w->cand[i].ok && w->cand[i].kind != NE_SLACK && hs > 2 * w->po.h_min &&
+            *retries < LOCATE_RETRIES) {
             /* a fold or crossing not located: the step again, shorter */
             (*retries)++;
             free(q1);
