@@ -138,7 +138,7 @@ fi
 # tests/check_states.c (the document's nodes, strut forces, tensions and
 # reactions against the problem's loads).  References of the numbers:
 # tests/test_path_nodes.c.
-for p in tests/nodes/*.json; do
+for p in tests/nodes/*.json tests/path/nodes/*.json; do
     cli path "$p" --after-fold follow --json </dev/null
     expect_le1=$rc
     {

@@ -132,7 +132,7 @@ out:
 static void test_slack_fold(void)
 {
     tsg_problem *pt = load("problems/slack_lateral.json"),
-                *pn = load("tests/nodes/slack_lateral_nodes.json");
+                *pn = load("tests/path/nodes/slack_lateral_nodes.json");
     tsg_path_options po;
     tsg_path_result *rt, *rn;
     size_t i, j = 0, nt = 0;
