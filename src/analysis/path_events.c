@@ -140,6 +140,37 @@ static int cluster(const pw *w, size_t which, size_t span)
     return w->spec.eval[which + span - 1] - w->spec.eval[which] <= w->o->eig_tol * big;
 }
 
+double tsg_path_bracket_trial(const path_bracket *b, int off_branch, double s_off)
+{
+    double s = (b->s0 * b->f1 - b->s1 * b->f0) / (b->f1 - b->f0);
+    if (!(s > b->s0 && s < b->s1) || off_branch)
+        s = off_branch ? b->s0 + 0.5 * (s_off - b->s0) : 0.5 * (b->s0 + b->s1);
+    return s;
+}
+
+int tsg_path_bracket_take(path_bracket *b, double s, double f, double lam)
+{
+    if ((f > 0) == (b->f0 > 0)) {
+        b->s0 = s, b->f0 = f, b->lam0 = lam;
+        if (b->side == -1)
+            b->f1 *= 0.5;
+        b->side = -1;
+        return 1;
+    }
+    b->s1 = s, b->f1 = f, b->lam1 = lam;
+    if (b->side == 1)
+        b->f0 *= 0.5;
+    b->side = 1;
+    return 0;
+}
+
+int tsg_path_bracket_located(const path_bracket *b, double lam, double f, double tol)
+{
+    return (fabs(b->lam1 - b->lam0) <= tol * fmax(1.0, fabs(lam)) &&
+            b->s1 - b->s0 <= tol * fmax(1.0, b->s1)) ||
+           f == 0;
+}
+
 /* Locates the zero of an event function between the path point (q0, l0),
    with tangent tau0, and the point an arclength h1 further, where the
    function has the values f0 and f1 of opposite signs: regula falsi
@@ -153,9 +184,9 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
     /* the bracket's near end (s0) is kept as a state on the path with its own
        tangent: each trial is predicted from there, so the correction is small
        and stays on the branch even next to a bifurcation */
-    double s0 = 0, s1 = h1, lam0 = l0, lam1 = l0 + h1 * tau0[w->na];
+    path_bracket b = { 0, h1, f0, f1, l0, l0 + h1 * tau0[w->na], 0 };
     double *qlo = w->ev.qlo, *tlo = w->ev.tlo, s_off = 0;
-    int side = 0, it, off_branch = 0;
+    int it, off_branch = 0;
     size_t i;
     memcpy(qlo, q0, w->nq * sizeof *q0);
     memcpy(tlo, tau0, (w->na + 1) * sizeof *tau0);
@@ -163,14 +194,12 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
     *lout = l0;
     *sout = 0;
     for (it = 0; it < LOCATE_MAX_ITER; it++) {
-        double s = (s0 * f1 - s1 * f0) / (f1 - f0), lam, f, lpred;
-        if (!(s > s0 && s < s1) || off_branch)
-            s = off_branch ? s0 + 0.5 * (s_off - s0) : 0.5 * (s0 + s1);
+        double s = tsg_path_bracket_trial(&b, off_branch, s_off), lam, f, lpred;
         off_branch = 0;
         memcpy(w->corr.qs, qlo, w->nq * sizeof *qlo);
         for (i = 0; i < w->na; i++)
-            w->corr.qs[w->vars.act[i]] += (s - s0) * tlo[i];
-        lam = lam0 + (s - s0) * tlo[w->na];
+            w->corr.qs[w->vars.act[i]] += (s - b.s0) * tlo[i];
+        lam = b.lam0 + (s - b.s0) * tlo[w->na];
         memcpy(w->corr.qt, w->corr.qs, w->nq * sizeof *w->corr.qt);
         /* near a bifurcation the bordered matrix is nearly singular and
            Newton converges linearly: allow it more iterations here */
@@ -187,7 +216,7 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
                 dc += (w->corr.qt[w->vars.act[i]] - w->corr.qs[w->vars.act[i]]) *
                       (w->corr.qt[w->vars.act[i]] - w->corr.qs[w->vars.act[i]]) /
                       (w->vars.sc[i] * w->vars.sc[i]);
-            if (sqrt(dc) > s - s0) {
+            if (sqrt(dc) > s - b.s0) {
                 off_branch = 1, s_off = s;
                 continue;
             }
@@ -207,26 +236,13 @@ static int locate(pw *w, ef_kind kind, size_t which, size_t span, const double *
         memcpy(qout, w->corr.qt, w->nq * sizeof *w->corr.qt);
         *lout = lam;
         *sout = s;
-        if ((f > 0) == (f0 > 0)) {
-            s0 = s, f0 = f, lam0 = lam;
+        if (tsg_path_bracket_take(&b, s, f, lam)) {
             memcpy(qlo, w->corr.qt, w->nq * sizeof *qlo);
-            if (!tsg_path_tangent(w, qlo, lam0, tlo, w->ev.tau1s))
+            if (!tsg_path_tangent(w, qlo, b.lam0, tlo, w->ev.tau1s))
                 return 0;
             memcpy(tlo, w->ev.tau1s, (w->na + 1) * sizeof *tlo);
-            if (side == -1)
-                f1 *= 0.5;
-            side = -1;
-        } else {
-            s1 = s, f1 = f, lam1 = lam;
-            if (side == 1)
-                f0 *= 0.5;
-            side = 1;
         }
-        /* located in the load factor and in the arclength: at a fold the
-           load factor is stationary and would be met long before the state */
-        if ((fabs(lam1 - lam0) <= w->po->event_tol * fmax(1.0, fabs(lam)) &&
-             s1 - s0 <= w->po->event_tol * fmax(1.0, s1)) ||
-            f == 0)
+        if (tsg_path_bracket_located(&b, lam, f, w->po->event_tol))
             return 1;
     }
     return 0;

@@ -174,6 +174,30 @@ typedef struct {
 #define LOCATE_CORRECTOR_FACTOR 8
 #define LOCATE_MAX_ITER 200
 
+/* The bracket of an event's location on the arclength (regula falsi,
+   Illinois): its ends s0 (near: a state on the path, with its own
+   tangent) and s1, the event function's values f0 and f1 there (of
+   opposite signs), their load factors, and the end moved last (side: -1
+   near, 1 far, 0 none). */
+typedef struct {
+    double s0, s1, f0, f1, lam0, lam1;
+    int side;
+} path_bracket;
+
+/* The next trial: the secant's zero, or the middle where that falls
+   outside; off_branch: halfway to s_off, a trial that left the branch. */
+double tsg_path_bracket_trial(const path_bracket *b, int off_branch, double s_off);
+
+/* The trial s with value f at load factor lam replaces the end of its
+   sign (Illinois: the other end's value halved when the same end moves
+   twice); 1 if that is the near end (the caller moves its state there). */
+int tsg_path_bracket_take(path_bracket *b, double s, double f, double lam);
+
+/* Located: the bracket within tol (event_tol) in the load factor and in
+   the arclength (at a fold the load factor is stationary and would be met
+   long before the state), or the function zero at the last trial. */
+int tsg_path_bracket_located(const path_bracket *b, double lam, double f, double tol);
+
 /* Outcomes of tsg_path_step_events(). */
 enum {
     EV_NONE = 0,

@@ -743,10 +743,10 @@ static double np_event_value(np_run *w, int kind, size_t which, size_t span, con
 static int np_locate(np_run *w, np_pick *pk, double h1)
 {
     const size_t nq = w->nq, ne = w->ne, L = nq + ne + 1;
-    double s0 = 0, s1 = h1, lam0 = w->lambda, lam1 = w->lambda + h1 * w->tau[nq + ne];
-    double f0 = pk->fa, f1 = pk->fb, *tlo = w->tau1, s_off = 0;
+    path_bracket b = { 0, h1, pk->fa, pk->fb, w->lambda, w->lambda + h1 * w->tau[nq + ne], 0 };
+    double *tlo = w->tau1, s_off = 0;
     double *tkeep = malloc(L * sizeof *tkeep);
-    int side = 0, it, off_branch = 0, ok = 0;
+    int it, off_branch = 0, ok = 0;
     size_t i;
     if (!tkeep)
         return 0;
@@ -758,17 +758,15 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
     memcpy(tlo, w->tau, L * sizeof *tlo);
     memcpy(pk->q, w->q1, nq * sizeof *pk->q);
     memcpy(pk->mu, w->mu1, ne * sizeof *pk->mu);
-    pk->l = lam1, pk->s = h1;
+    pk->l = b.lam1, pk->s = h1;
     for (it = 0; it < LOCATE_MAX_ITER; it++) {
-        double s = (s0 * f1 - s1 * f0) / (f1 - f0), lam, lpred, f, dc = 0;
-        if (!(s > s0 && s < s1) || off_branch)
-            s = off_branch ? s0 + 0.5 * (s_off - s0) : 0.5 * (s0 + s1);
+        double s = tsg_path_bracket_trial(&b, off_branch, s_off), lam, lpred, f, dc = 0;
         off_branch = 0;
         for (i = 0; i < nq; i++)
-            w->qp[i] = w->qa[i] + (s - s0) * tlo[i];
+            w->qp[i] = w->qa[i] + (s - b.s0) * tlo[i];
         for (i = 0; i < ne; i++)
-            w->mup[i] = w->mua[i] + (s - s0) * tlo[nq + i];
-        lpred = lam = lam0 + (s - s0) * tlo[nq + ne];
+            w->mup[i] = w->mua[i] + (s - b.s0) * tlo[nq + i];
+        lpred = lam = b.lam0 + (s - b.s0) * tlo[nq + ne];
         memcpy(w->q1, w->qp, nq * sizeof *w->q1);
         memcpy(w->mu1, w->mup, ne * sizeof *w->mu1);
         if (np_correct(w, w->q1, w->mu1, &lam, tlo, w->qp, lpred,
@@ -781,7 +779,7 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
             const size_t a = w->act[i];
             dc += (w->q1[a] - w->qp[a]) * (w->q1[a] - w->qp[a]) / (w->wt[a] * w->wt[a]);
         }
-        if (sqrt(dc) > s - s0) {
+        if (sqrt(dc) > s - b.s0) {
             off_branch = 1, s_off = s;
             continue;
         }
@@ -791,25 +789,14 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
         memcpy(pk->q, w->q1, nq * sizeof *pk->q);
         memcpy(pk->mu, w->mu1, ne * sizeof *pk->mu);
         pk->l = lam, pk->s = s, pk->value = f;
-        if ((f > 0) == (f0 > 0)) {
-            s0 = s, f0 = f, lam0 = lam;
+        if (tsg_path_bracket_take(&b, s, f, lam)) {
             memcpy(w->qa, w->q1, nq * sizeof *w->qa);
             memcpy(w->mua, w->mu1, ne * sizeof *w->mua);
-            if (!np_tangent(w, w->qa, w->mua, lam0, tlo, w->tt))
+            if (!np_tangent(w, w->qa, w->mua, b.lam0, tlo, w->tt))
                 break;
             memcpy(tlo, w->tt, L * sizeof *tlo);
-            if (side == -1)
-                f1 *= 0.5;
-            side = -1;
-        } else {
-            s1 = s, f1 = f, lam1 = lam;
-            if (side == 1)
-                f0 *= 0.5;
-            side = 1;
         }
-        if ((fabs(lam1 - lam0) <= w->po.event_tol * fmax(1.0, fabs(lam)) &&
-             s1 - s0 <= w->po.event_tol * fmax(1.0, s1)) ||
-            f == 0) {
+        if (tsg_path_bracket_located(&b, lam, f, w->po.event_tol)) {
             ok = 1;
             break;
         }
