@@ -11,7 +11,10 @@
    - problems/slack_lateral.json written as nodes: the thesis format's
      slack events and fold at the same load factors to 1e-10;
    - the end state of a node model's path equals tsg_solve's last state of
-     the same problem to 1e-9 (the free-floating prism, the cable net);
+     the same problem to 1e-9, with the same stability index (the
+     free-floating prism, the cable net, Example 1 as nodes);
+   - the same problem in metres gives the same events at the same load
+     factors and the nodes x 1e-3;
    - a fold of a class-2 structure with a shared node (an equality
      constraint, tests/nodes/class2.json): the located load factor against
      the vertex of the parabola through the three points of largest load
@@ -172,6 +175,46 @@ out:
     tsg_problem_free(pt), tsg_problem_free(pn);
 }
 
+/* The unit of length: the same problem in metres (lengths x 1e-3, spring
+   constants x 1e3) gives the same events at the same load factors, the
+   same tensions and the nodes x 1e-3 (BRIEF: answers do not depend on the
+   choice of units). */
+static void test_units(void)
+{
+    tsg_problem *pa = load("tests/path/nodes/slack_lateral_nodes.json"),
+                *pb = load("tests/path/nodes/slack_lateral_nodes_m.json");
+    tsg_path_options po;
+    tsg_path_result *ra, *rb;
+    size_t i, k;
+    double lerr = 0, xerr = 0, xa[18], xb[18];
+    tsg_path_options_default(&po);
+    ra = pa ? run_path(pa, &po, "mm") : NULL;
+    rb = pb ? run_path(pb, &po, "m") : NULL;
+    if (!ra || !rb) {
+        test_int(0, 1, "units: both paths computed");
+        goto out;
+    }
+    test_int((long)tsg_path_nevents(rb), (long)tsg_path_nevents(ra),
+             "units: in metres as many events as in millimetres");
+    for (i = 0; i < tsg_path_nevents(ra) && i < tsg_path_nevents(rb); i++) {
+        const tsg_event *a = tsg_path_event(ra, i), *b = tsg_path_event(rb, i);
+        test_int(b->kind, a->kind, "units: event %zu is a %s in both", i,
+                 tsg_event_kind_name(a->kind));
+        lerr = fmax(lerr, fabs(a->load_factor - b->load_factor));
+        nodes_at(ra, a->q, xa);
+        nodes_at(rb, b->q, xb);
+        for (k = 0; k < 18; k++)
+            xerr = fmax(xerr, fabs(xa[k] * 1e-3 - xb[k]) / 0.1);
+    }
+    test_le(lerr, 1e-10, "units: every event at the same load factor in metres");
+    test_le(xerr, 1e-9,
+            "units: every event's nodes in metres are those in millimetres x 1e-3 "
+            "(relative to the strut length)");
+out:
+    tsg_path_result_free(ra), tsg_path_result_free(rb);
+    tsg_problem_free(pa), tsg_problem_free(pb);
+}
+
 static void test_end_equals_solve(const char *file)
 {
     tsg_problem *p = load(file);
@@ -192,6 +235,10 @@ static void test_end_equals_solve(const char *file)
         nn = tsg_model_nnodes(tsg_path_model(r));
         test_int(tsg_path_status(r), TSG_OK, "%s: the path reaches load factor 1", file);
         test_abs(e->load_factor, 1, 0, "%s: the path's last load factor", file);
+        /* the class by another code and metric: tsg_stability_nodes (the
+           scaled coordinates), solve's; the inertia does not depend on it */
+        test_int((long)e->index, (long)last->stab_index,
+                 "%s: the path's last index equals solve's stability index", file);
         if (nn <= 64) {
             nodes_at(r, e->q, x);
             for (k = 0; k < 3 * nn; k++)
@@ -289,6 +336,7 @@ int main(void)
 {
     test_example1();
     test_slack_fold();
+    test_units();
     test_end_equals_solve("tests/nodes/free_prism.json");
     test_end_equals_solve("tests/nodes/cable_net.json");
     test_end_equals_solve("tests/nodes/example1_nodes.json");
