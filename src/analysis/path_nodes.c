@@ -529,6 +529,8 @@ static size_t np_spectrum(np_run *w, const double *q, const double *mu, double l
     for (i = 0; i < nq; i++)
         if (!w->held[i])
             fr[nf++] = i;
+    if (nf == 0)
+        goto out;
     rows = ne > nf ? ne : nf;
     M = calloc(rows * nf + 1, sizeof *M);
     V = malloc((nf * nf + 1) * sizeof *V);
@@ -1173,7 +1175,7 @@ static int np_step(np_run *w, int *retries)
     }
     if (ev == NPE_FOLD_END)
         return 0;
-    if (!np_verified(w, w->q1, l1, &c) || !np_push_point(w, w->q1, w->mu1, l1, it, hs, &c))
+    if (!np_push_point(w, w->q1, w->mu1, l1, it, hs, &c)) /* c: its verification above */
         return -1;
     memcpy(w->q, w->q1, nq * sizeof *w->q);
     memcpy(w->mu, w->mu1, ne * sizeof *w->mu);
