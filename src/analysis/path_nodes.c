@@ -1063,9 +1063,10 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
         it = np_correct(w, w->q1, w->mu1, &w->lambda, NULL, NULL, l1, w->o->max_iter);
         if (it < 0 || !np_verified(w, w->q1, l1, &c)) {
             tsg_say(msg, msglen,
-                    "the path cannot start: the load fixes rigid motions that are free at "
-                    "zero load, and Newton found no equilibrium at load factor %.6g from the "
-                    "start",
+                    "the path cannot start: Newton found no equilibrium at load factor %.6g "
+                    "from the start (its first step, in the load alone, where the load fixes "
+                    "rigid motions that are free without it; a singular system there is a part "
+                    "of the structure that no member or support holds)",
                     l1);
             return TSG_ENOCONV;
         }
