@@ -31,6 +31,50 @@
 #include "test_util.h"
 #include "tsg.h"
 
+/* |D H D (v / D)| / (|D H D| |v / D|) on the free coordinates at event e:
+   H the Hessian of Pi from tsg_energy (not the path's spectrum), D the
+   coordinate scales (the longest strut on a position, 1 on an angle), v
+   the event's critical eigenvector; zero where H v = 0. */
+static double hv_ratio(const tsg_path_result *r, const tsg_event *e)
+{
+    const tsg_model *m = tsg_path_model(r);
+    const size_t nq = tsg_model_nq(m), nb = tsg_model_nbodies(m);
+    const double L = tsg_model_longest(m);
+    double *H = calloc(nq * nq, sizeof *H), *lv = calloc(TSG_LV * nb, sizeof *lv);
+    double *D = calloc(nq, sizeof *D), hn = 0, hv = 0, vn = 0, out = NAN;
+    unsigned char *held = calloc(nq, 1);
+    size_t i, j, b, off, nc, node;
+    int strut;
+    if (!H || !lv || !D || !held || !e->eigvec)
+        goto done;
+    for (b = 0; b < nb; b++) {
+        tsg_model_body(m, b, &off, &nc, &strut, &node);
+        for (i = 0; i < nc; i++)
+            D[off + i] = strut && i + 2 >= nc ? 1 : L;
+    }
+    tsg_model_held(m, held);
+    if (tsg_model_load_vector(m, e->load_factor, e->q, lv) != TSG_OK ||
+        tsg_energy(m, lv, e->q, NULL, NULL, H) != TSG_OK)
+        goto done;
+    for (i = 0; i < nq; i++) {
+        double sum = 0;
+        if (held[i])
+            continue;
+        for (j = 0; j < nq; j++)
+            if (!held[j]) {
+                const double h = D[i] * H[i * nq + j] * D[j];
+                sum += h * e->eigvec[j] / D[j];
+                hn += h * h;
+            }
+        hv += sum * sum;
+        vn += (e->eigvec[i] / D[i]) * (e->eigvec[i] / D[i]);
+    }
+    out = sqrt(hv) / (sqrt(hn) * sqrt(vn));
+done:
+    free(H), free(lv), free(D), free(held);
+    return out;
+}
+
 static tsg_path_result *run_path(tsg_problem *p, const tsg_path_options *po, const char *label)
 {
     tsg_path_result *r = NULL;
@@ -106,6 +150,9 @@ static void test_example1(void)
             test_rel(b->load_factor, a->load_factor, 1e-10,
                      "Example 1 as nodes: the bifurcation's load factor is the thesis path's");
             test_int(b->located, 1, "Example 1 as nodes: the bifurcation is located");
+            test_le(hv_ratio(rn, b), 1e-6,
+                    "Example 1 as nodes: H v = 0 at the bifurcation (H from tsg_energy, v its "
+                    "critical eigenvector; relative, scaled coordinates)");
             test_int((long)b->index_after, (long)a->index_after,
                      "Example 1 as nodes: negative eigenvalues past the bifurcation");
             nodes_at(rt, a->q, xt);
@@ -163,8 +210,15 @@ static void test_slack_fold(void)
                  tsg_event_kind_name(a->kind));
         if (a->kind == TSG_EVENT_SLACK)
             test_int((long)b->which, (long)a->which, "slack_lateral as nodes: event %zu's tie", i);
-        if (a->kind == TSG_EVENT_FOLD)
+        if (a->kind == TSG_EVENT_FOLD) {
+            test_le(hv_ratio(rn, b), 1e-6,
+                    "slack_lateral as nodes: H v = 0 at the fold (H from tsg_energy, v its "
+                    "critical eigenvector; relative, scaled coordinates)");
+            test_rel(b->load_alignment, a->load_alignment, 1e-6,
+                     "slack_lateral as nodes: the fold's load alignment is the thesis path's "
+                     "(the same metric)");
             break;
+        }
     }
     test_int((long)tsg_path_nevents(rn), (long)nt,
              "slack_lateral as nodes: the thesis path's events up to the fold, and no other");

@@ -513,8 +513,96 @@ static void np_node_jacobian(const np_run *w, const double *q, double *X)
    coordinates S W^T y the metric is the identity, H becomes S^-1 W^T V^T H
    V W S^-1 and the gauge tangents S W^T V^T T, projected out by
    tsg_project_out.  Returns their number (0 if not computed). */
+static size_t np_spectrum_at(np_run *w, const double *q, const double *mu, double lambda,
+                             tsg_stab_class *cls, size_t *index, tsg_event *e, size_t crit);
+
 static size_t np_spectrum(np_run *w, const double *q, const double *mu, double lambda,
                           tsg_stab_class *cls, size_t *index)
+{
+    return np_spectrum_at(w, q, mu, lambda, cls, index, NULL, 0);
+}
+
+/* The critical eigenvector of a fold or bifurcation e (eigenvalue crit of
+   the projected Hessian Hz = Z^T Hh Z, Z the complement of the gauge
+   tangents Th by their QR, in the metric's coordinates): u = Z y, unit in
+   the metric of the node displacements, into e->eigvec in q (P u, P the
+   map from the metric's coordinates to the free coordinates, zero on the
+   held ones); |Hh u| / |Hh| (the Frobenius norm) into e->hv_residual and
+   |g1 . u| / |g1| (dg/dlambda in the metric's coordinates: 0 at a
+   symmetric bifurcation, not at a fold) into e->load_alignment.  Hh (nb x
+   nb) and Th (nb x k) are destroyed; P is nf x nb.  0 if out of memory or
+   a factorisation failed. */
+static int np_critical(np_run *w, tsg_event *e, size_t crit, double *Hh, double *Th,
+                       const double *P, const size_t *fr, size_t nf, size_t nb, size_t k)
+{
+    const size_t nz = nb - k;
+    double *Q = malloc((nb * nb + 1) * sizeof *Q), *R = malloc((nb * (k ? k : 1) + 1) * sizeof *R);
+    double *tau = malloc((k + 1) * sizeof *tau), *Hz = malloc((nz * nz + 1) * sizeof *Hz);
+    double *ev = malloc((nz * nz + 1) * sizeof *ev), *val = malloc((nz + 1) * sizeof *val);
+    double *u = malloc((2 * nb + 1) * sizeof *u), *t = u ? u + nb : NULL;
+    double hn = 0, hu = 0, gl = 0, gu = 0;
+    tsg_eigen_ws *ws = tsg_eigen_ws_alloc(nz);
+    size_t i, j, a, c;
+    int ok = 0;
+    e->eigvec = calloc(w->nq + 1, sizeof *e->eigvec);
+    if (!Q || !R || !tau || !Hz || !ev || !val || !u || !ws || !e->eigvec || crit >= nz)
+        goto out;
+    if (k && tsg_qr(Th, nb, k, tau, Q, R) != 0)
+        goto out;
+    if (!k)
+        for (i = 0; i < nb; i++)
+            for (j = 0; j < nb; j++)
+                Q[i * nb + j] = i == j;
+    for (i = 0; i < nz; i++)
+        for (j = 0; j <= i; j++) {
+            double sum = 0;
+            for (a = 0; a < nb; a++)
+                for (c = 0; c < nb; c++)
+                    sum += Q[a * nb + k + i] * Hh[a * nb + c] * Q[c * nb + k + j];
+            Hz[i * nz + j] = Hz[j * nz + i] = sum;
+        }
+    if (tsg_symm_eigen(Hz, nz, val, ev, ws) != 0)
+        goto out;
+    for (a = 0; a < nb; a++) {
+        double sum = 0;
+        for (i = 0; i < nz; i++)
+            sum += Q[a * nb + k + i] * ev[i * nz + crit];
+        u[a] = sum;
+    }
+    for (a = 0; a < nb; a++) {
+        double sum = 0, g = 0;
+        for (c = 0; c < nb; c++) {
+            sum += Hh[a * nb + c] * u[c];
+            hn += Hh[a * nb + c] * Hh[a * nb + c];
+        }
+        hu += sum * sum;
+        for (i = 0; i < nf; i++)
+            g += P[i * nb + a] * w->g1[fr[i]];
+        t[a] = g;
+        gl += g * g;
+        gu += g * u[a];
+    }
+    for (i = 0; i < nf; i++) {
+        double sum = 0;
+        for (a = 0; a < nb; a++)
+            sum += P[i * nb + a] * u[a];
+        e->eigvec[fr[i]] = sum;
+    }
+    e->hv_residual = hn > 0 ? sqrt(hu / hn) : NAN;
+    e->load_alignment = gl > 0 ? fabs(gu) / sqrt(gl) : 0;
+    ok = 1;
+out:
+    if (!ok) {
+        free(e->eigvec);
+        e->eigvec = NULL;
+    }
+    free(Q), free(R), free(tau), free(Hz), free(ev), free(val), free(u);
+    tsg_eigen_ws_free(ws);
+    return ok;
+}
+
+static size_t np_spectrum_at(np_run *w, const double *q, const double *mu, double lambda,
+                             tsg_stab_class *cls, size_t *index, tsg_event *e, size_t crit)
 {
     const size_t nq = w->nq, ne = w->ne, k = w->ri.ngauge, n3 = 3 * w->nn;
     size_t nf = 0, nb = 0, i, j, a, c, rows, neg = 0, zero = 0, nr;
@@ -613,6 +701,14 @@ static size_t np_spectrum(np_run *w, const double *q, const double *mu, double l
                 }
                 Th[j * k + c] = sum;
             }
+    }
+    if (e) {
+        /* the critical eigenvector of an event: from the projected matrix
+           formed explicitly (Hh and Th are not needed after) */
+        res = np_critical(w, e, crit, Hh, Th, tmp, fr, nf, nb, k) ? nb - k : 0;
+        goto out;
+    }
+    if (k) {
         tsg_project_out(Hh, nb, Th, k, wk);
         for (i = 0; i < nb - k; i++)
             for (j = 0; j < nb - k; j++)
@@ -920,6 +1016,16 @@ static int np_events(np_run *w, const tsg_path_point *prev, double l1, double hs
             e->arclength = prev->arclength + hs;
         }
         if (kind != TSG_EVENT_SLACK) {
+            /* the critical eigenvalue: the first of those that cross, or
+               at a fold with none changing sign the one nearest zero */
+            size_t crit = pk->kind == NE_EIG ? pk->which : 0, idx, neig;
+            tsg_stab_class c2;
+            const double *emu = pk->ok ? pk->mu : mu1;
+            neig = np_spectrum(w, e->q, emu, e->load_factor, &c2, &idx);
+            for (idx = 0; pk->kind == NE_TURN && idx < neig; idx++)
+                if (fabs(w->eig[idx]) < fabs(w->eig[crit]))
+                    crit = idx;
+            np_spectrum_at(w, e->q, emu, e->load_factor, &c2, &idx, e, crit);
             e->det_sign_before = prev->det_sign;
             e->index_before = prev->index;
             e->index_after = index1;
