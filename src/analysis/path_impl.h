@@ -167,6 +167,37 @@ typedef struct {
     pw_events ev;
 } pw;
 
+/* Corrector iterations allowed while locating, as a multiple of max_corrector,
+   regula falsi iterations, and how many times a step with a fold or a
+   crossing in it is halved when one of its events is not located. */
+#define LOCATE_RETRIES 4
+#define LOCATE_CORRECTOR_FACTOR 8
+#define LOCATE_MAX_ITER 200
+
+/* The bracket of an event's location on the arclength (regula falsi,
+   Illinois): its ends s0 (near: a state on the path, with its own
+   tangent) and s1, the event function's values f0 and f1 there (of
+   opposite signs), their load factors, and the end moved last (side: -1
+   near, 1 far, 0 none). */
+typedef struct {
+    double s0, s1, f0, f1, lam0, lam1;
+    int side;
+} path_bracket;
+
+/* The next trial: the secant's zero, or the middle where that falls
+   outside; off_branch: halfway to s_off, a trial that left the branch. */
+double tsg_path_bracket_trial(const path_bracket *b, int off_branch, double s_off);
+
+/* The trial s with value f at load factor lam replaces the end of its
+   sign (Illinois: the other end's value halved when the same end moves
+   twice); 1 if that is the near end (the caller moves its state there). */
+int tsg_path_bracket_take(path_bracket *b, double s, double f, double lam);
+
+/* Located: the bracket within tol (event_tol) in the load factor and in
+   the arclength (at a fold the load factor is stationary and would be met
+   long before the state), or the function zero at the last trial. */
+int tsg_path_bracket_located(const path_bracket *b, double lam, double f, double tol);
+
 /* Outcomes of tsg_path_step_events(). */
 enum {
     EV_NONE = 0,
@@ -301,6 +332,14 @@ int tsg_path_repeated_fold(pw *w, const tsg_path_result *r, const tsg_event *e);
 
 /* --- src/analysis/path.c --- */
 
+/* A new point (an event) of r after its last, zeroed but for its copy of
+   q (nq numbers) and, for an event, kind, load factor and place on the
+   path; the caller fills it and counts it in r->np (r->ne).  NULL out of
+   memory. */
+tsg_path_point *tsg_path_point_slot(tsg_path_result *r, const double *q, size_t nq);
+tsg_event *tsg_path_event_slot(tsg_path_result *r, tsg_event_kind kind, const double *q, size_t nq,
+                               double lambda);
+
 /* Stores (q, lambda) as a new point of r, verified; NULL out of memory. */
 /* Drops the last point of r (the step's point past an event that is no
    state of the path), freeing its arrays. */
@@ -315,5 +354,11 @@ tsg_event *tsg_path_push_event(tsg_path_result *r, pw *w, tsg_event_kind kind, c
 /* The path stopped without converging at the current point (fmt with a
    and b); STEP_END, or STEP_FAIL out of memory. */
 int tsg_path_unconverged(path_run *run, const char *fmt, double a, double b);
+
+/* --- src/analysis/path_nodes.c --- */
+
+/* tsg_path on a structure of nodes and members (tsg_model_is_general). */
+tsg_status tsg_path_nodes(const tsg_problem *p, const tsg_path_options *po, tsg_path_result **out,
+                          char *msg, size_t msglen);
 
 #endif /* TSG_PATH_IMPL_H */
