@@ -20,8 +20,7 @@
 extern "C" {
 #endif
 
-/* "No index": the value of the index fields of tsg_inverse_diag when they
-   do not apply. */
+/* "No index". */
 #define TSG_INVERSE_NONE ((size_t)-1)
 
 /* Every tolerance and limit of this module, with defaults from
@@ -56,17 +55,14 @@ typedef struct {
 /* Fills *options with the defaults (NULL: nothing). */
 void tsg_inverse_options_default(tsg_inverse_options *options);
 
-/* Why a function refused, for messages: the slot, tie, target or line at
-   fault (0-based index into the caller's array, TSG_INVERSE_NONE if none),
-   the strut concerned (0-based, TSG_INVERSE_NONE if none), the number at
-   fault (NaN if none) and a static text (never NULL after a call; "" on
-   success). */
-typedef struct {
-    size_t item;
-    size_t strut;
-    double value;
-    const char *what;
-} tsg_inverse_diag;
+/* Errors.  A function that can fail returns tsg_status and takes
+   `char *message, size_t msglen` last (either may be NULL / 0): on any
+   status but TSG_OK it writes one line there saying why, naming the slot,
+   chosen tie, target or tie at fault and the strut concerned 1-based, as
+   the problem files number them (the index into the caller's array plus
+   one: "slot 2" is slots[1]), and the number at fault, for instance
+   "a chosen tie would need a negative free length (chosen tie 1,
+   -20600)".  On TSG_OK it writes "". */
 
 /* ------------------------------------------------------------------ */
 /* Loads from a configuration                                          */
@@ -162,8 +158,8 @@ typedef struct {
              at q, orthonormal in the weighted norm | D^-1 x |, each with
              its largest |entry| positive.
      info    out (may be NULL).
-     diag    out (may be NULL).
-   TSG_EINVAL (diag: item = the slot, strut): no slot (nslots = 0: "no
+     message, msglen  out (may be NULL / 0): why it refused.
+   TSG_EINVAL (the message names the slot and strut): no slot (nslots = 0: "no
    allowed load"), a NULL array, a strut out of range, an unknown kind, a bad
    `at` or dir, a coordinate or base load that is not finite, bad options.
    TSG_EDOMAIN: a tie has zero length at q.  TSG_ENOCONV: the SVD did not
@@ -171,7 +167,7 @@ typedef struct {
 tsg_status tsg_inverse_loads(const tsg_model *model, const double *q, size_t nslots,
                              const tsg_load_slot *slots, const double *lv_base,
                              const tsg_inverse_options *options, double *x, double *lv,
-                             double *null, tsg_inverse_info *info, tsg_inverse_diag *diag);
+                             double *null, tsg_inverse_info *info, char *message, size_t msglen);
 
 /* ------------------------------------------------------------------ */
 /* Actuation: free lengths from a configuration                        */
@@ -190,9 +186,9 @@ tsg_status tsg_inverse_loads(const tsg_model *model, const double *q, size_t nsl
      w0      out: nchosen free lengths.
      null    out (may be NULL): room for nchosen^2; info->nnull rows of
              free-length changes that do nothing (orthonormal).
-     info, diag  out (may be NULL).
-   w0 and null are written only on TSG_OK.  Refuses with TSG_EINVAL (diag:
-   item = the index into ties, value): no tie chosen, a tie index out of
+     info    out (may be NULL).
+   w0 and null are written only on TSG_OK.  Refuses with TSG_EINVAL (the
+   message names the chosen tie, its place in ties, and the number): no tie chosen, a tie index out of
    range or repeated, bad numbers or options; and when the answer needs a
    negative free length ("a chosen tie would need a negative free length")
    or a cable's free length beyond its length, that is a push ("a cable
@@ -201,7 +197,7 @@ tsg_status tsg_inverse_loads(const tsg_model *model, const double *q, size_t nsl
 tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q, const double *lv,
                                     size_t nchosen, const size_t *ties,
                                     const tsg_inverse_options *options, double *w0, double *null,
-                                    tsg_inverse_info *info, tsg_inverse_diag *diag);
+                                    tsg_inverse_info *info, char *message, size_t msglen);
 
 /* The sensitivity of the equilibrium q (under lv) to the free lengths of
    the chosen ties: dq/dw0 = -H^-1 dg/dw0, g = dPi/dq = -f (f the residual
@@ -213,7 +209,7 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q, con
    [i nchosen + c], zero on fixed coordinates; written only on TSG_OK).
    *index (may be NULL)
    receives the number of negative eigenvalues of H (Sylvester's law from
-   its LDL^T): 0 at a stable equilibrium.  TSG_EINVAL (diag): bad ties, or
+   its LDL^T): 0 at a stable equilibrium.  TSG_EINVAL (the message says which): bad ties, or
    the structure moves rigidly under lv (tsg_rigid_modes: the shape's
    sensitivity is then defined only up to that motion; fix a gauge first).
    TSG_ESINGULAR: H is singular on the free coordinates (a pivot within
@@ -222,7 +218,7 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *model, const double *q, con
 tsg_status tsg_inverse_sensitivity(const tsg_model *model, const double *lv, const double *q,
                                    size_t nchosen, const size_t *ties,
                                    const tsg_inverse_options *options, double *sens, size_t *index,
-                                   tsg_inverse_diag *diag);
+                                   char *message, size_t msglen);
 
 /* A wanted position of one point: the base or the top of a strut. */
 typedef struct {
@@ -267,12 +263,13 @@ typedef struct {
      q       out: 4n, the equilibrium at the end (may equal q0).
      sens    out (may be NULL): 4n x nchosen, dq/dw0 at the end, as
              tsg_inverse_sensitivity.
-     info, diag  out (may be NULL).
+     info    out (may be NULL).
    TSG_OK when reached or at a least-squares point (info->reached says
    which); TSG_ENOCONV when the iteration limit or the step's shortening
    ended it, or no equilibrium was found at the start.  Once the iteration
    has started, w0 and q hold its last accepted state whatever the status
-   (on TSG_ENOMEM they may not).  Refuses with TSG_EINVAL (diag): no target or
+   (on TSG_ENOMEM they may not).  Refuses with TSG_EINVAL (the message names the target or chosen
+   tie and the strut): no target or
    no tie, bad indices or numbers, a wanted base off the floor, a wanted top
    farther from its base than its strut's length ("wanted positions violate
    a strut length": with a fixed base or a wanted base, |top - base| must be
@@ -283,7 +280,8 @@ typedef struct {
 tsg_status tsg_actuate(const tsg_model *model, const double *lv, const double *q0, size_t ntargets,
                        const tsg_point_target *targets, size_t nchosen, const size_t *ties,
                        const tsg_options *solver, const tsg_inverse_options *options, double *w0,
-                       double *q, double *sens, tsg_actuate_info *info, tsg_inverse_diag *diag);
+                       double *q, double *sens, tsg_actuate_info *info, char *message,
+                       size_t msglen);
 
 /* ------------------------------------------------------------------ */
 /* A stability index from the ties' lines                              */
@@ -344,13 +342,13 @@ tsg_status tsg_line_index(size_t nlines, const double *lines, double length,
    under the planar rigid motions of the model and under a change of
    units.  model: borrowed.  q: 4n (input).  options: NULL for the
    defaults.  sv (may be NULL): min(m, k) singular values, descending.
-   info, diag (may be NULL): the summary, and why it refused.  TSG_EINVAL (diag):
+   info (may be NULL): the summary; message: why it refused.  TSG_EINVAL:
    no tie, bad numbers; TSG_EDOMAIN: a tie of zero length, or a strut whose
    coordinates move nothing along one of them (the pole of its angles, cos
    beta = 0); TSG_ENOCONV, TSG_ENOMEM. */
 tsg_status tsg_tie_line_index(const tsg_model *model, const double *q,
                               const tsg_inverse_options *options, double *sv,
-                              tsg_line_index_info *info, tsg_inverse_diag *diag);
+                              tsg_line_index_info *info, char *message, size_t msglen);
 
 #ifdef __cplusplus
 }

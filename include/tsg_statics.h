@@ -23,8 +23,16 @@ extern "C" {
    Every tolerance is relative (docs/statics.md, Tolerances), so no answer
    depends on the units of length or force. */
 
-/* "No index": the value of the index fields of tsg_statics_diag and of the
-   info structs when they do not apply. */
+/* Errors.  A function that can fail returns tsg_status and takes
+   `char *message, size_t msglen` last (either may be NULL / 0): on any
+   status but TSG_OK it writes one line there saying why, naming the member
+   and node at fault 1-based, as the problem format numbers them (not
+   0-based as the arrays here), and the number at fault, for instance
+   "a tie would be compressed by this prestress (member 7, -0.433013)".
+   On TSG_OK it writes "". */
+
+/* "No index": the value of the index fields of the info structs when they
+   do not apply. */
 #define TSG_STATICS_NONE ((size_t)-1)
 
 /* Every tolerance and limit of this module, with defaults from
@@ -53,16 +61,6 @@ typedef struct {
 
 /* Fills *options with the defaults. */
 void tsg_statics_options_default(tsg_statics_options *options);
-
-/* Why a function refused, for messages: which member or node (0-based,
-   TSG_STATICS_NONE if none), the number at fault (NaN if none) and a
-   static text (never NULL; "" on success). */
-typedef struct {
-    size_t member;
-    size_t node;
-    double value;
-    const char *what;
-} tsg_statics_diag;
 
 /* A configuration: node coordinates, members and supports.  The arrays are
    the caller's (read only). */
@@ -119,14 +117,14 @@ typedef struct {
    memory, O(min(nfree, b)^2 max(nfree, b)) time.  opt
    NULL: the defaults.  On TSG_OK *out owns a new analysis (free with
    tsg_eqmat_free(), which accepts NULL); it holds copies of the framework's
-   arrays.  TSG_EINVAL (diag says which member or node): a NULL array where
+   arrays.  TSG_EINVAL (the message names the member or node): a NULL array where
    one is needed, a node index out of range, a member joining a node to
    itself, a coordinate that is not finite, a member of zero length.
    TSG_ENOCONV if the SVD did not converge, TSG_ESINGULAR if the rank
    decisions of A and of the rigid motions contradict each other (the
    configuration is within rank_eps of a change of rank), TSG_ENOMEM. */
 tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options *opt,
-                             tsg_eqmat **out, tsg_statics_diag *diag);
+                             tsg_eqmat **out, char *message, size_t msglen);
 void tsg_eqmat_free(tsg_eqmat *e);
 
 /* The accessors return NULL for a NULL e. */
@@ -184,12 +182,12 @@ typedef struct {
 /* t: nmembers member forces, a self-stress (A t = 0 to balance_rtol).
    eig (may be NULL) receives the m eigenvalues of M^T (Omega (x) I_3) M,
    ascending, for the orthonormal mechanism modes M (units: force per
-   length).  TSG_EINVAL if t is not a self-stress (diag.value: the
+   length).  TSG_EINVAL if t is not a self-stress (the message gives the
    imbalance), TSG_ENOCONV, TSG_ENOMEM. */
 tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
                                          const tsg_statics_options *opt, double *eig,
-                                         tsg_prestress_stability_info *info,
-                                         tsg_statics_diag *diag);
+                                         tsg_prestress_stability_info *info, char *message,
+                                         size_t msglen);
 
 /* Super stability (Connelly 1982): the force density matrix
    Omega = C^T diag(q) C (nnodes x nnodes, q = t / L) of a free-standing
@@ -218,11 +216,12 @@ typedef struct {
    of the free-standing structure).  is_tie (nmembers flags, may be NULL: no
    ties) marks the members that must be in tension.  eig (may be NULL)
    receives the j eigenvalues of Omega, ascending.  TSG_EINVAL if t does not
-   balance at every node (diag.node, diag.value), TSG_ENOCONV, TSG_ENOMEM. */
+   balance at every node (the message names the node and its
+   imbalance), TSG_ENOCONV, TSG_ENOMEM. */
 tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
                                      const unsigned char *is_tie, const tsg_statics_options *opt,
-                                     double *eig, tsg_super_stability_info *info,
-                                     tsg_statics_diag *diag);
+                                     double *eig, tsg_super_stability_info *info, char *message,
+                                     size_t msglen);
 
 /* ------------------------------------------------------------------ */
 /* Form-finding by force density (Schek 1974)                          */
@@ -247,12 +246,12 @@ typedef struct {
    solved if regular, with info->nneg saying it is indefinite.
    TSG_ESINGULAR: D_ff singular (info->nzero; a set of free nodes joined to
    no fixed node, or densities that cancel) or the result does not balance
-   to balance_rtol; TSG_EINVAL (diag): bad indices or numbers;
+   to balance_rtol; TSG_EINVAL (the message says which): bad indices or numbers;
    TSG_EBACKEND: more than dense_max free nodes and CHOLMOD cannot be
    loaded; TSG_ENOMEM.  info may be NULL. */
 tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, const double *q,
                         const unsigned char *fixed_node, const tsg_statics_options *opt,
-                        double *xyz, tsg_formfind_info *info, tsg_statics_diag *diag);
+                        double *xyz, tsg_formfind_info *info, char *message, size_t msglen);
 
 /* Free-standing structures: the one-parameter family of force densities
    q(x) = q0 + x q1 (for instance q0 = 1 on the ties and 0 on the struts,
@@ -271,13 +270,13 @@ typedef struct {
 
 /* Writes the candidates, x ascending, to cand (room for maxcand; may be
    NULL if maxcand = 0); *ncand receives how many there are (it may exceed
-   maxcand).  TSG_EINVAL (diag) for bad indices or numbers, or when
+   maxcand).  TSG_EINVAL (the message says which) for bad indices or numbers, or when
    Omega(q0) is not positive definite on that complement; TSG_ENOCONV,
    TSG_ENOMEM. */
 tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends, const double *q0,
                                const double *q1, const tsg_statics_options *opt,
                                tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
-                               tsg_statics_diag *diag);
+                               char *message, size_t msglen);
 
 /* The configuration of the candidate x (as tsg_formfind_family gave it)
    from the null space of Omega(x): xyz (3 nnodes) receives three null
@@ -290,7 +289,7 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
 tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_t *ends,
                                      const double *q0, const double *q1, double x,
                                      const tsg_statics_options *opt, double *xyz, double *eig,
-                                     tsg_statics_diag *diag);
+                                     char *message, size_t msglen);
 
 /* ------------------------------------------------------------------ */
 /* Prestress design                                                    */
@@ -323,6 +322,11 @@ typedef struct {
     double match_residual; /* MATCH: RMS of t - target over the matched
                               members; 0 otherwise */
     double max_tension;    /* the largest tie tension (NaN with no tie) */
+    size_t member;         /* the member at fault (0-based) when the design is
+                              refused (TSG_EINVAL: a compressed tie, a free
+                              length not positive, a bad stiffness), else
+                              TSG_STATICS_NONE; on a refusal it is the only
+                              field written */
 } tsg_prestress_info;
 
 /* Member forces t (nmembers, out) of the wanted prestress, and the free
@@ -332,14 +336,15 @@ typedef struct {
    rigid members (k = INFINITY).  is_tie (nmembers flags, may be NULL: none)
    marks ties, which must end in tension; k (nmembers, may be NULL when
    free_length is NULL) the stiffnesses, ties' finite.  Refuses with
-   TSG_EINVAL (diag.what says which; diag.member, diag.value): a framework
+   TSG_EINVAL (the message says which, with the member and the number;
+   info->member the member, 0-based): a framework
    with no self-stress, a bad spec, a tie that would be compressed, a free
    length that would not be positive, a bad stiffness.  t and free_length
    are written only on TSG_OK. */
 tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie, const double *k,
                                 const tsg_prestress_spec *spec, const tsg_statics_options *opt,
                                 double *t, double *free_length, tsg_prestress_info *info,
-                                tsg_statics_diag *diag);
+                                char *message, size_t msglen);
 
 #ifdef __cplusplus
 }

@@ -69,7 +69,7 @@ static void bench_eqmat(int reps, int gsl_reps)
     int r;
     tsg_framework fw;
     tsg_eqmat *e = NULL;
-    tsg_statics_diag d;
+    char d[256];
     const tsg_eqmat_counts *c;
     double *a, *s, *U, *VT;
     tower(xyz, ends, &b);
@@ -81,8 +81,8 @@ static void bench_eqmat(int reps, int gsl_reps)
     for (r = 0; r < reps; r++) {
         double t0 = now(), c0 = cpu();
         tsg_eqmat_free(e);
-        if (tsg_eqmat_analyse(&fw, NULL, &e, &d) != TSG_OK) {
-            fprintf(stderr, "bench_statics: tsg_eqmat_analyse failed: %s\n", d.what);
+        if (tsg_eqmat_analyse(&fw, NULL, &e, d, sizeof d) != TSG_OK) {
+            fprintf(stderr, "bench_statics: tsg_eqmat_analyse failed: %s\n", d);
             exit(1);
         }
         t[r] = now() - t0;
@@ -151,7 +151,7 @@ static void bench_formfind(int reps)
     size_t *ends = malloc(2 * b * sizeof *ends), i, j, m = 0;
     unsigned char *fix = malloc(n);
     tsg_formfind_info info;
-    tsg_statics_diag d;
+    char d[256];
     int r;
     for (j = 0; j < k; j++)
         for (i = 0; i < k; i++) {
@@ -174,8 +174,8 @@ static void bench_formfind(int reps)
             }
         t0 = now();
         c0 = cpu();
-        if (tsg_formfind(n, b, ends, q, fix, NULL, xyz, &info, &d) != TSG_OK) {
-            fprintf(stderr, "bench_statics: tsg_formfind failed: %s\n", d.what);
+        if (tsg_formfind(n, b, ends, q, fix, NULL, xyz, &info, d, sizeof d) != TSG_OK) {
+            fprintf(stderr, "bench_statics: tsg_formfind failed: %s\n", d);
             exit(1);
         }
         t[r] = now() - t0;

@@ -91,9 +91,9 @@ static void row(const char *name, const char *source, const tsg_model *m, double
                 const double *q, double min_eig, long neg)
 {
     tsg_line_index_info info;
-    tsg_inverse_diag d;
-    if (tsg_tie_line_index(m, q, NULL, NULL, &info, &d) != TSG_OK) {
-        fprintf(stderr, "line_index: %s at %g: %s\n", name, lambda, d.what);
+    char d[256];
+    if (tsg_tie_line_index(m, q, NULL, NULL, &info, d, sizeof d) != TSG_OK) {
+        fprintf(stderr, "line_index: %s at %g: %s\n", name, lambda, d);
         return;
     }
     printf("%s,%s,%.10g,%.10g,%.10g,%.10g,", name, source, lambda, info.sigma_min, info.det_root,

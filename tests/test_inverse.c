@@ -81,7 +81,7 @@ static void round_trip_example1(void)
     tsg_result *r = p ? solve(p, "Example 1") : NULL;
     tsg_load_slot sl[3];
     tsg_inverse_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double x[9], lv[24], f[MAXQ];
     size_t j, c;
     tsg_status st;
@@ -93,8 +93,8 @@ static void round_trip_example1(void)
     m = tsg_result_model(r);
     for (j = 0; j < 3; j++)
         sl[j] = slot(TSG_SLOT_FORCE_DIR, j, 100, 0, 0, 1);
-    st = tsg_inverse_loads(m, s->q, 3, sl, NULL, NULL, x, lv, NULL, &info, &d);
-    test_int(st, TSG_OK, "Example 1 inverse (vertical force at each top): status (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 3, sl, NULL, NULL, x, lv, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 1 inverse (vertical force at each top): status (%s)", d);
     for (j = 0; j < 3; j++)
         test_rel(x[j], -10, 1e-9, "Example 1 inverse: F_z at top %zu (N, the applied load)", j + 1);
     test_int((long)info.rank, 3, "Example 1 inverse: rank 3 (each top's force acts)");
@@ -106,8 +106,8 @@ static void round_trip_example1(void)
     /* three unknowns per top: the horizontal components come back zero */
     for (j = 0; j < 3; j++)
         sl[j] = slot(TSG_SLOT_FORCE, j, 100, 0, 0, 0);
-    st = tsg_inverse_loads(m, s->q, 3, sl, NULL, NULL, x, NULL, NULL, &info, &d);
-    test_int(st, TSG_OK, "Example 1 inverse (full force at each top): status (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 3, sl, NULL, NULL, x, NULL, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 1 inverse (full force at each top): status (%s)", d);
     test_int((long)info.rank, 9, "Example 1 inverse, full forces: rank 9 of 12 equations");
     for (j = 0; j < 3; j++)
         for (c = 0; c < 3; c++)
@@ -141,7 +141,7 @@ static void round_trip_example2(void)
     tsg_result *r = p ? solve(p, "Example 2") : NULL;
     tsg_load_slot sl[8];
     tsg_inverse_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double x[8], q[16], H[256];
     size_t j, c, i;
     tsg_status st;
@@ -152,8 +152,8 @@ static void round_trip_example2(void)
     s = last(r);
     m = tsg_result_model(r);
     moment_slots(sl);
-    st = tsg_inverse_loads(m, s->q, 8, sl, NULL, NULL, x, NULL, NULL, &info, &d);
-    test_int(st, TSG_OK, "Example 2 inverse (M_eps, M_beta of each strut): status (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 8, sl, NULL, NULL, x, NULL, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 2 inverse (M_eps, M_beta of each strut): status (%s)", d);
     test_int((long)info.rank, 8, "Example 2 inverse: rank 8, a unique answer");
     test_int(info.exact, 1, "Example 2 inverse: exact");
     for (j = 0; j < 4; j++)
@@ -169,8 +169,8 @@ static void round_trip_example2(void)
     for (j = 0; j < 4; j++)
         for (c = 0; c < 2; c++)
             q[4 * j + 2 + c] = T412[j][c];
-    st = tsg_inverse_loads(m, q, 8, sl, NULL, NULL, x, NULL, NULL, &info, &d);
-    test_int(st, TSG_OK, "Example 2 inverse from Table 4.12's angles: status (%s)", d.what);
+    st = tsg_inverse_loads(m, q, 8, sl, NULL, NULL, x, NULL, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 2 inverse from Table 4.12's angles: status (%s)", d);
     {
         double zero[32] = { 0 };
         tsg_energy(m, zero, q, NULL, NULL, H);
@@ -200,7 +200,7 @@ static void round_trip_example3(void)
     tsg_result *r = p ? solve(p, "Example 3") : NULL;
     tsg_load_slot sl[12];
     tsg_inverse_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double x[18], null[18 * 18], lv[48], f[MAXQ];
     size_t j, c, k, worst_k = 0;
     tsg_status st;
@@ -215,8 +215,8 @@ static void round_trip_example3(void)
         sl[2 * j] = slot(TSG_SLOT_FORCE_DIR, j, 80, 1, 0, 0);
         sl[2 * j + 1] = slot(TSG_SLOT_FORCE_DIR, j, 80, 0, 1, 0);
     }
-    st = tsg_inverse_loads(m, s->q, 12, sl, NULL, NULL, x, NULL, NULL, &info, &d);
-    test_int(st, TSG_OK, "Example 3 inverse (F_x, F_y at each top): status (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 12, sl, NULL, NULL, x, NULL, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 3 inverse (F_x, F_y at each top): status (%s)", d);
     test_int((long)info.rank, 12, "Example 3 inverse: rank 12, a unique answer");
     for (j = 0; j < 6; j++)
         for (c = 0; c < 2; c++)
@@ -229,8 +229,8 @@ static void round_trip_example3(void)
        Euclidean one) */
     for (j = 0; j < 6; j++)
         sl[j] = slot(TSG_SLOT_FORCE, j, 80, 0, 0, 0);
-    st = tsg_inverse_loads(m, s->q, 6, sl, NULL, NULL, x, lv, null, &info, &d);
-    test_int(st, TSG_OK, "Example 3 inverse (full force at each top): status (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 6, sl, NULL, NULL, x, lv, null, &info, d, sizeof d);
+    test_int(st, TSG_OK, "Example 3 inverse (full force at each top): status (%s)", d);
     test_int((long)info.nnull, 6, "Example 3 inverse, full forces: 6 combinations do nothing");
     test_int(info.exact, 1, "Example 3 inverse, full forces: exact");
     for (j = 0; j < 6; j++) {
@@ -297,7 +297,7 @@ static void units(void)
     tsg_model *mm = example2_model(1), *mmet = example2_model(1e-3);
     tsg_load_slot sl[12];
     tsg_inverse_info i1, i2;
-    tsg_inverse_diag d;
+    char d[256];
     double x1[12], x2[12], qm[16], n1[144], n2[144];
     size_t j, k;
     tsg_status st1, st2;
@@ -313,11 +313,11 @@ static void units(void)
     moment_slots(sl);
     for (j = 0; j < 4; j++)
         sl[8 + j] = slot(TSG_SLOT_FORCE_DIR, j, 100, 1, 1, 0);
-    st1 = tsg_inverse_loads(mm, s->q, 12, sl, NULL, NULL, x1, NULL, n1, &i1, &d);
+    st1 = tsg_inverse_loads(mm, s->q, 12, sl, NULL, NULL, x1, NULL, n1, &i1, d, sizeof d);
     for (j = 0; j < 4; j++)
         sl[8 + j].at = 0.1;
-    st2 = tsg_inverse_loads(mmet, qm, 12, sl, NULL, NULL, x2, NULL, n2, &i2, &d);
-    test_int(st1 == TSG_OK && st2 == TSG_OK, 1, "units: both inverse problems solved (%s)", d.what);
+    st2 = tsg_inverse_loads(mmet, qm, 12, sl, NULL, NULL, x2, NULL, n2, &i2, d, sizeof d);
+    test_int(st1 == TSG_OK && st2 == TSG_OK, 1, "units: both inverse problems solved (%s)", d);
     test_int((long)i1.rank, 8, "units: mm, rank 8 of 12 unknowns");
     test_int((long)i2.rank, (long)i1.rank, "units: m, the same rank");
     test_int((long)i2.nnull, 4, "units: 4 combinations do nothing");
@@ -364,7 +364,7 @@ static void unreachable(void)
     tsg_result *r = p ? solve(p, "Example 2 (least squares)") : NULL;
     tsg_load_slot sl[2];
     tsg_inverse_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double x[2], lv[32], f[MAXQ], fe[MAXQ], dot[2] = { 0, 0 }, fw = 0, colw[2] = { 0, 0 };
     size_t i, c;
     tsg_status st;
@@ -377,8 +377,8 @@ static void unreachable(void)
     /* only strut 1's two moments: 2 unknowns against 8 equations */
     sl[0] = slot(TSG_SLOT_MOMENT_EPS, 0, 0, 0, 0, 0);
     sl[1] = slot(TSG_SLOT_MOMENT_BETA, 0, 0, 0, 0, 0);
-    st = tsg_inverse_loads(m, s->q, 2, sl, NULL, NULL, x, lv, NULL, &info, &d);
-    test_int(st, TSG_OK, "least squares: status TSG_OK with the residual reported (%s)", d.what);
+    st = tsg_inverse_loads(m, s->q, 2, sl, NULL, NULL, x, lv, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "least squares: status TSG_OK with the residual reported (%s)", d);
     test_int(info.exact, 0, "least squares: not exact (no such loads hold the state)");
     test_int((long)info.rank, 2, "least squares: rank 2");
     /* strut 1's own equations are met exactly (its moments appear only
@@ -442,7 +442,7 @@ static void actuation_full(void)
     tsg_result *r = p ? solve(p, "Example 2, T1 and L3 changed") : NULL;
     const size_t two[2] = { 0, 10 }, top[4] = { 0, 1, 2, 3 };
     tsg_inverse_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double w0[4];
     tsg_status st;
     const tsg_step *s;
@@ -452,8 +452,8 @@ static void actuation_full(void)
         goto out;
     s = last(r);
     m0 = tsg_problem_model_const(p0); /* the thesis' free lengths, 40 mm */
-    st = tsg_inverse_free_lengths(m0, s->q, s->lv, 2, two, NULL, w0, NULL, &info, &d);
-    test_int(st, TSG_OK, "actuation: T1 and L3 from the configuration: status (%s)", d.what);
+    st = tsg_inverse_free_lengths(m0, s->q, s->lv, 2, two, NULL, w0, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "actuation: T1 and L3 from the configuration: status (%s)", d);
     test_rel(w0[0], 38, 1e-9, "actuation: T1's free length recovered (mm)");
     test_rel(w0[1], 42, 1e-9, "actuation: L3's free length recovered (mm)");
     test_int(info.exact, 1, "actuation: exact");
@@ -462,16 +462,16 @@ static void actuation_full(void)
     /* the four top ties: T1 changed, T2-T4 not; L3's change left in the
        model (its free length 40 is wrong): no top free lengths hold the
        state exactly */
-    st = tsg_inverse_free_lengths(m0, s->q, s->lv, 4, top, NULL, w0, NULL, &info, &d);
-    test_int(st, TSG_OK, "actuation: the four top ties, L3 left wrong: status (%s)", d.what);
+    st = tsg_inverse_free_lengths(m0, s->q, s->lv, 4, top, NULL, w0, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "actuation: the four top ties, L3 left wrong: status (%s)", d);
     test_int(info.exact, 0, "actuation: the four top ties alone cannot hold it (least squares)");
     test_le(1e-6, info.residual_rel, "actuation: the relative residual says so");
     {
         /* with L3 right in the model, the four top ties come back */
         tsg_model *mc = tsg_model_copy(m0);
         mc->ties[10].free_length = 42;
-        st = tsg_inverse_free_lengths(mc, s->q, s->lv, 4, top, NULL, w0, NULL, &info, &d);
-        test_int(st, TSG_OK, "actuation: the four top ties, L3 right: status (%s)", d.what);
+        st = tsg_inverse_free_lengths(mc, s->q, s->lv, 4, top, NULL, w0, NULL, &info, d, sizeof d);
+        test_int(st, TSG_OK, "actuation: the four top ties, L3 right: status (%s)", d);
         for (c = 0; c < 4; c++)
             test_rel(w0[c], c == 0 ? 38 : 40, 1e-9, "actuation: T%zu's free length (mm)", c + 1);
         tsg_model_free(mc);
@@ -540,14 +540,15 @@ static void sensitivity(void)
     const size_t two[2] = { 0, 10 };
     double sens[16 * 2];
     size_t index = 99;
-    tsg_inverse_diag d;
+    char d[256];
     tsg_status st;
     const tsg_step *s;
     if (!r)
         goto out;
     s = last(r);
-    st = tsg_inverse_sensitivity(tsg_result_model(r), s->lv, s->q, 2, two, NULL, sens, &index, &d);
-    test_int(st, TSG_OK, "sensitivity: status (%s)", d.what);
+    st = tsg_inverse_sensitivity(tsg_result_model(r), s->lv, s->q, 2, two, NULL, sens, &index, d,
+                                 sizeof d);
+    test_int(st, TSG_OK, "sensitivity: status (%s)", d);
     test_int((long)index, 0, "sensitivity: Example 2's final state is stable (no negative pivot)");
     fd_sensitivity(tsg_result_model(r), s->q, two, 2, sens, "sensitivity at Example 2's end");
 out:
@@ -565,7 +566,7 @@ static void actuation_partial(void)
     const size_t two[2] = { 0, 10 }, top[4] = { 0, 1, 2, 3 };
     tsg_point_target tg[4];
     tsg_actuate_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double w0[4], q[16], sens[16 * 4], dev;
     size_t j, c;
     tsg_status st;
@@ -582,8 +583,8 @@ static void actuation_partial(void)
         for (c = 0; c < 3; c++)
             tg[j].xyz[c] = s->A[3 * j + c];
     }
-    st = tsg_actuate(m0, s0->lv, s0->q, 4, tg, 2, two, NULL, NULL, w0, q, sens, &info, &d);
-    test_int(st, TSG_OK, "partial actuation: status (%s)", d.what);
+    st = tsg_actuate(m0, s0->lv, s0->q, 4, tg, 2, two, NULL, NULL, w0, q, sens, &info, d, sizeof d);
+    test_int(st, TSG_OK, "partial actuation: status (%s)", d);
     test_int(info.reached, 1, "partial actuation: the wanted tops reached");
     test_le(info.distance_max, 1e-10 * 100, "partial actuation: largest distance left (mm)");
     /* the tops pin the state to 1e-10 of the strut, the free lengths to
@@ -600,8 +601,8 @@ static void actuation_partial(void)
     fd_sensitivity(tsg_result_model(r), q, two, 2, sens, "partial actuation's sensitivity");
     /* two tops, four top ties: 6 equations of rank 4 (each top on its
        sphere) for 4 unknowns */
-    st = tsg_actuate(m0, s0->lv, s0->q, 2, tg, 4, top, NULL, NULL, w0, q, NULL, &info, &d);
-    test_int(st, TSG_OK, "partial actuation, two tops by four ties: status (%s)", d.what);
+    st = tsg_actuate(m0, s0->lv, s0->q, 2, tg, 4, top, NULL, NULL, w0, q, NULL, &info, d, sizeof d);
+    test_int(st, TSG_OK, "partial actuation, two tops by four ties: status (%s)", d);
     test_int(info.reached, 1, "partial actuation, two tops: reached");
     {
         double A[12], worst = 0, res, scale;
@@ -624,9 +625,9 @@ static void actuation_partial(void)
         tsg_model_free(mc);
     }
     /* one tie, four tops: not reachable; a least-squares point */
-    st = tsg_actuate(m0, s0->lv, s0->q, 4, tg, 1, two, NULL, NULL, w0, q, NULL, &info, &d);
+    st = tsg_actuate(m0, s0->lv, s0->q, 4, tg, 1, two, NULL, NULL, w0, q, NULL, &info, d, sizeof d);
     test_int(st, TSG_OK, "partial actuation, T1 alone: status TSG_OK at a least-squares point (%s)",
-             d.what);
+             d);
     test_int(info.reached, 0, "partial actuation, T1 alone: not reached, and says so");
     test_le(1e-3, info.distance_max,
             "partial actuation, T1 alone: the distance left is reported "
@@ -665,14 +666,13 @@ out:
 
 /* ---------------- bad input ---------------- */
 
-static void expect(tsg_status st, tsg_status want, const tsg_inverse_diag *d, const char *text,
+/* The status and the message: want, and the message holds text. */
+static void expect(tsg_status st, tsg_status want, const char *msg, const char *text,
                    const char *label)
 {
     test_int(st, want, "bad input: %s: status %s", label, tsg_strerror(want));
-    test_int(d->what && strstr(d->what, text) != NULL, 1,
-             "bad input: %s: message \"%s\" (got "
-             "\"%s\")",
-             label, text, d->what ? d->what : "(null)");
+    test_int(strstr(msg, text) != NULL, 1, "bad input: %s: message \"%s\" (got \"%s\")", label,
+             text, msg);
 }
 
 static void bad_input(void)
@@ -681,7 +681,7 @@ static void bad_input(void)
     tsg_result *r = p ? solve(p, "Example 2 (bad input)") : NULL;
     tsg_load_slot sl[1];
     tsg_inverse_options o;
-    tsg_inverse_diag d;
+    char d[256];
     tsg_point_target tg[1];
     double x[3], w0[2], q[16], sens[32];
     const size_t one[1] = { 0 }, dup[2] = { 3, 3 }, far[1] = { 12 };
@@ -694,46 +694,50 @@ static void bad_input(void)
         goto out;
     s = last(r);
     m = tsg_result_model(r);
-    expect(tsg_inverse_loads(m, s->q, 0, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "no allowed load", "no load slot");
+    expect(tsg_inverse_loads(m, s->q, 0, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "no allowed load", "no load slot");
     sl[0] = slot(TSG_SLOT_MOMENT_EPS, 4, 0, 0, 0, 0);
-    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "names no strut", "slot on strut 5 of 4");
-    test_int((long)d.item, 0, "bad input: slot on strut 5: diag names slot 0");
+    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "names no strut", "slot on strut 5 of 4");
+    expect(TSG_EINVAL, TSG_EINVAL, d, "(slot 1, strut 5)",
+           "slot on strut 5 of 4: slot 1 and strut 5 named");
     sl[0] = slot(TSG_SLOT_FORCE_DIR, 0, 100, 0, 0, 0);
-    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "direction must be finite and not zero", "force slot with a zero direction");
+    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "direction must be finite and not zero",
+           "force slot with a zero direction");
     sl[0] = slot(TSG_SLOT_FORCE, 0, -1, 0, 0, 0);
-    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "(at) must be a finite number >= 0", "force slot at -1 mm");
+    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "(at) must be a finite number >= 0", "force slot at -1 mm");
     sl[0] = slot((tsg_slot_kind)7, 0, 0, 0, 0, 0);
-    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "unknown kind", "slot of kind 7");
+    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "unknown kind", "slot of kind 7");
     memcpy(q, s->q, sizeof q);
     q[5] = NAN;
     sl[0] = slot(TSG_SLOT_MOMENT_EPS, 0, 0, 0, 0, 0);
-    expect(tsg_inverse_loads(m, q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "not finite", "a coordinate NaN");
+    expect(tsg_inverse_loads(m, q, 1, sl, NULL, NULL, x, NULL, NULL, NULL, d, sizeof d), TSG_EINVAL,
+           d, "not finite", "a coordinate NaN");
     tsg_inverse_options_default(&o);
     o.exact_rtol = -1;
-    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, &o, x, NULL, NULL, NULL, &d), TSG_EINVAL, &d,
-           "exact_rtol", "options: exact_rtol -1");
+    expect(tsg_inverse_loads(m, s->q, 1, sl, NULL, &o, x, NULL, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "exact_rtol", "options: exact_rtol -1");
     /* free lengths */
-    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 0, one, NULL, w0, NULL, NULL, &d), TSG_EINVAL,
-           &d, "no tie chosen", "no tie chosen");
-    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 2, dup, NULL, w0, NULL, NULL, &d), TSG_EINVAL,
-           &d, "tie chosen twice", "T4 chosen twice");
-    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 1, far, NULL, w0, NULL, NULL, &d), TSG_EINVAL,
-           &d, "does not exist", "tie 13 of 12");
+    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 0, one, NULL, w0, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "no tie chosen", "no tie chosen");
+    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 2, dup, NULL, w0, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "tie chosen twice", "T4 chosen twice");
+    expect(tsg_inverse_free_lengths(m, s->q, s->lv, 1, far, NULL, w0, NULL, NULL, d, sizeof d),
+           TSG_EINVAL, d, "does not exist", "tie 13 of 12");
     /* T1 a thousand times softer: the tension it carries at the state
        (eq. 4.21's order of 10 N) would need it stretched by 2 10^4 mm,
        beyond its 60 mm length */
     {
         tsg_model *mc = tsg_model_copy(m);
         mc->ties[0].k = 0.5e-3;
-        expect(tsg_inverse_free_lengths(mc, s->q, s->lv, 1, one, NULL, w0, NULL, NULL, &d),
-               TSG_EINVAL, &d, "negative free length", "T1 a thousand times softer");
-        test_le(d.value, 0, "bad input: T1 softer: the free length it would need (mm)");
+        expect(tsg_inverse_free_lengths(mc, s->q, s->lv, 1, one, NULL, w0, NULL, NULL, d, sizeof d),
+               TSG_EINVAL, d, "negative free length", "T1 a thousand times softer");
+        /* the number it names: w - t / k, t about 10 N at 60 mm: -2.06e4 mm */
+        expect(TSG_EINVAL, TSG_EINVAL, d, "(chosen tie 1, -2",
+               "T1 softer: chosen tie 1 and the negative free length named");
         tsg_model_free(mc);
     }
     /* slack_lateral.json followed by Newton (springs that push) to 14 N
@@ -758,13 +762,15 @@ static void bad_input(void)
             test_le(ss->tie_tension[worst[0]], -1e-3,
                     "bad input: slack_lateral's end state has a compressed spring (N)");
             mc->ties[worst[0]].kind = TSG_TIE_CABLE;
-            expect(tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, &d),
-                   TSG_EINVAL, &d, "cable would have to push",
+            expect(tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, d,
+                                            sizeof d),
+                   TSG_EINVAL, d, "cable would have to push",
                    "the most compressed tie of slack_lateral made a cable");
             /* as a spring it comes back: the model's own free length */
             mc->ties[worst[0]].kind = TSG_TIE_SPRING;
-            st = tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, &d);
-            test_int(st, TSG_OK, "slack_lateral: the compressed spring's free length (%s)", d.what);
+            st = tsg_inverse_free_lengths(mc, ss->q, ss->lv, 1, worst, NULL, w0, NULL, NULL, d,
+                                          sizeof d);
+            test_int(st, TSG_OK, "slack_lateral: the compressed spring's free length (%s)", d);
             test_rel(w0[0], tsg_model_tie(mc, worst[0])->free_length, 1e-9,
                      "slack_lateral: the compressed spring's free length recovered (mm)");
             tsg_model_free(mc);
@@ -778,19 +784,19 @@ static void bad_input(void)
         if (r1) {
             const tsg_step *s1 = last(r1);
             expect(tsg_inverse_sensitivity(tsg_result_model(r1), s1->lv, s1->q, 1, one, NULL, sens,
-                                           NULL, &d),
-                   TSG_EINVAL, &d, "move rigidly", "sensitivity of Example 1 (free bases)");
+                                           NULL, d, sizeof d),
+                   TSG_EINVAL, d, "move rigidly", "sensitivity of Example 1 (free bases)");
             tg[0].strut = 0;
             tg[0].end = TSG_TOP;
             memcpy(tg[0].xyz, s1->A, sizeof tg[0].xyz);
             expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL, w0,
-                               q, NULL, &ai, &d),
-                   TSG_EINVAL, &d, "move rigidly", "actuation of Example 1 (free bases)");
+                               q, NULL, &ai, d, sizeof d),
+                   TSG_EINVAL, d, "move rigidly", "actuation of Example 1 (free bases)");
             /* a top higher than its strut, on a free base */
             tg[0].xyz[2] = 101;
             expect(tsg_actuate(tsg_result_model(r1), s1->lv, s1->q, 1, tg, 1, one, NULL, NULL, w0,
-                               q, NULL, &ai, &d),
-                   TSG_EINVAL, &d, "violate a strut length", "a top 101 mm high on a 100 mm strut");
+                               q, NULL, &ai, d, sizeof d),
+                   TSG_EINVAL, d, "violate a strut length", "a top 101 mm high on a 100 mm strut");
         }
         tsg_result_free(r1);
     }
@@ -799,17 +805,17 @@ static void bad_input(void)
     tg[0].end = TSG_TOP;
     memcpy(tg[0].xyz, s->A + 3, sizeof tg[0].xyz);
     tg[0].xyz[2] += 1;
-    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
-           &d, "violate a strut length", "top 2 raised 1 mm off its sphere");
-    test_int((long)d.item, 0, "bad input: the raised top: diag names target 0");
-    test_int((long)d.strut, 1, "bad input: the raised top: diag names strut 2");
+    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, d, sizeof d),
+           TSG_EINVAL, d, "violate a strut length", "top 2 raised 1 mm off its sphere");
+    expect(TSG_EINVAL, TSG_EINVAL, d, "(target 1, strut 2, ",
+           "the raised top: target 1 and strut 2 named");
     tg[0].end = TSG_BASE;
     memcpy(tg[0].xyz, s->E + 3, sizeof tg[0].xyz);
     tg[0].xyz[2] = 1;
-    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
-           &d, "off the floor", "base 2 wanted 1 mm above the floor");
-    expect(tsg_actuate(m, s->lv, s->q, 0, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, &d), TSG_EINVAL,
-           &d, "no wanted position", "no wanted position");
+    expect(tsg_actuate(m, s->lv, s->q, 1, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, d, sizeof d),
+           TSG_EINVAL, d, "off the floor", "base 2 wanted 1 mm above the floor");
+    expect(tsg_actuate(m, s->lv, s->q, 0, tg, 1, one, NULL, NULL, w0, q, NULL, &ai, d, sizeof d),
+           TSG_EINVAL, d, "no wanted position", "no wanted position");
 out:
     tsg_result_free(r);
     tsg_problem_free(p);

@@ -236,10 +236,10 @@ out:
 
 /* tsg_tie_line_index with its status checked against want. */
 static void index_of(const tsg_model *m, const double *q, double *sv, tsg_line_index_info *info,
-                     tsg_inverse_diag *d, tsg_status want, const char *label)
+                     char *d, size_t dlen, tsg_status want, const char *label)
 {
-    tsg_status st = tsg_tie_line_index(m, q, NULL, sv, info, d);
-    test_int(st, want, "%s: status %s (%s)", label, tsg_strerror(want), d->what);
+    tsg_status st = tsg_tie_line_index(m, q, NULL, sv, info, d, dlen);
+    test_int(st, want, "%s: status %s (%s)", label, tsg_strerror(want), d);
 }
 
 static tsg_result *solve_file(const char *path, size_t steps)
@@ -269,12 +269,12 @@ static void independent(void)
     double C[12 * 8], G[64], Lc[64], Li[64], M[64], work[24], eig[8], sv[8], lmax = 100;
     size_t free_[8], nf = 0, i, a, b, c;
     tsg_line_index_info info;
-    tsg_inverse_diag d;
+    char d[256];
     if (!r)
         return;
     s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
     m = tsg_result_model(r);
-    index_of(m, s->q, sv, &info, &d, TSG_OK, "Example 2 index");
+    index_of(m, s->q, sv, &info, d, sizeof d, TSG_OK, "Example 2 index");
     for (i = 0; i < 16; i++)
         if (!(tsg_model_fixed(m, i / 4) & (1u << (i % 4))))
             free_[nf++] = i;
@@ -371,7 +371,7 @@ static void structure(void)
     tsg_result *r = solve_file("problems/example1.json", 0);
     tsg_model *mm = NULL;
     tsg_line_index_info i0, i1, i2, i3;
-    tsg_inverse_diag d;
+    char d[256];
     double sv0[12], sv1[12], sv2[12], sv3[12], qm[12], qs[12];
     size_t k;
     if (!r)
@@ -382,7 +382,7 @@ static void structure(void)
         const tsg_model *m = tsg_result_model(r);
         /* unloaded: the self-stress makes the 9 x 9 tie matrix singular
            (C^T t = 0 with every tension positive) */
-        index_of(m, s0->q, sv0, &i0, &d, TSG_OK, "Example 1 unloaded index");
+        index_of(m, s0->q, sv0, &i0, d, sizeof d, TSG_OK, "Example 1 unloaded index");
         test_int((long)i0.nrigid, 3, "Example 1 index: the 3 planar rigid motions projected out");
         test_int((long)i0.dim, 9, "Example 1 index: 12 free coordinates less 3: 9 motions");
         test_int((long)i0.nlines, 9, "Example 1 index: 9 lines");
@@ -390,11 +390,11 @@ static void structure(void)
                  "Example 1 unloaded: rank 8: a first-order mechanism, held by "
                  "the prestress");
         test_le(i0.sigma_min, 1e-14, "Example 1 unloaded: sigma_min");
-        index_of(m, s->q, sv1, &i1, &d, TSG_OK, "Example 1 at 10 N index");
+        index_of(m, s->q, sv1, &i1, d, sizeof d, TSG_OK, "Example 1 at 10 N index");
         test_int((long)i1.rank, 9, "Example 1 at 10 N: rank 9");
         /* a planar rigid motion of the state */
         tsg_model_rigid_motion(m, s->q, 0.7, 13, -5, qm);
-        tsg_tie_line_index(m, qm, NULL, sv2, &i2, &d);
+        tsg_tie_line_index(m, qm, NULL, sv2, &i2, d, sizeof d);
         for (k = 0; k < 9; k++)
             test_rel(sv2[k], sv1[k], 1e-12,
                      "Example 1 at 10 N turned 0.7 rad and moved: "
@@ -409,7 +409,7 @@ static void structure(void)
                     qs[4 * k] *= 1e-3;
                     qs[4 * k + 1] *= 1e-3;
                 }
-                tsg_tie_line_index(mm, qs, NULL, sv3, &i3, &d);
+                tsg_tie_line_index(mm, qs, NULL, sv3, &i3, d, sizeof d);
                 for (k = 0; k < 9; k++)
                     test_rel(sv3[k], sv1[k], 1e-12,
                              "Example 1 at 10 N in metres: sigma_%zu "
@@ -430,13 +430,13 @@ static void slack(void)
     tsg_result *r = solve_file("problems/cable_slack.json", 0);
     const tsg_step *s;
     tsg_line_index_info info;
-    tsg_inverse_diag d;
+    char d[256];
     double sv[12];
     if (!r)
         return;
     s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
     test_le(1, (double)s->nslack, "cable_slack at 20 N: slack cables");
-    index_of(tsg_result_model(r), s->q, sv, &info, &d, TSG_OK, "cable_slack index");
+    index_of(tsg_result_model(r), s->q, sv, &info, d, sizeof d, TSG_OK, "cable_slack index");
     test_int((long)info.nlines, 9 - (long)s->nslack, "cable_slack: lines = the taut cables");
     tsg_result_free(r);
 }
@@ -444,15 +444,15 @@ static void slack(void)
 static void bad(void)
 {
     tsg_model *m = tsg_model_alloc(2);
-    tsg_inverse_diag d;
+    char d[256];
     tsg_line_index_info info;
     double q[8] = { 0, 0, 0.1, 0.2, 10, 0, -0.1, 0.3 };
     tsg_model_set_length(m, 0, 1);
     tsg_model_set_length(m, 1, 1);
-    index_of(m, q, NULL, &info, &d, TSG_EINVAL, "index of a structure with no tie");
-    test_int(d.what && strstr(d.what, "no tie") != NULL, 1, "no tie: message (%s)", d.what);
+    index_of(m, q, NULL, &info, d, sizeof d, TSG_EINVAL, "index of a structure with no tie");
+    test_int(strstr(d, "no tie") != NULL, 1, "no tie: message (%s)", d);
     q[2] = NAN;
-    index_of(m, q, NULL, &info, &d, TSG_EINVAL, "index at a NaN coordinate");
+    index_of(m, q, NULL, &info, d, sizeof d, TSG_EINVAL, "index at a NaN coordinate");
     tsg_model_free(m);
 }
 

@@ -321,7 +321,7 @@ static void selfstress_struts(const tsg_model *m, const tsg_step *s, double N[3]
         tsg_model_tie_nodes(m, i, ends + 2 * k++);
     fw.nnodes = 6, fw.xyz = s->nodes, fw.nmembers = 12, fw.ends = ends, fw.fixed = NULL;
     *ns = 0;
-    if (tsg_eqmat_analyse(&fw, NULL, &e, NULL) != TSG_OK)
+    if (tsg_eqmat_analyse(&fw, NULL, &e, NULL, 0) != TSG_OK)
         return;
     *ns = tsg_eqmat_summary(e)->nselfstress;
     ss = tsg_eqmat_selfstress(e);
@@ -393,7 +393,7 @@ static void test_free_prism(void)
                 t[kk++] = s->tie_tension[i];
             }
             fw.nnodes = 6, fw.xyz = s->nodes, fw.nmembers = 12, fw.ends = ends, fw.fixed = NULL;
-            if (tsg_eqmat_analyse(&fw, NULL, &e, NULL) == TSG_OK &&
+            if (tsg_eqmat_analyse(&fw, NULL, &e, NULL, 0) == TSG_OK &&
                 tsg_eqmat_balance(e, t, f, NULL) == TSG_OK)
                 for (i = 0; i < 6; i++)
                     for (c = 0; c < 3; c++)
@@ -712,7 +712,7 @@ static void test_cable_net(void)
         for (i = 12; i < 18; i++)
             xyz[i] = 0; /* the free nodes come from the solve */
         test_le(1e-3, tmin, "cable net: every cable taut at the solution (N)");
-        test_int(tsg_formfind(6, nt, ends, q, fixed, NULL, xyz, &info, NULL), TSG_OK,
+        test_int(tsg_formfind(6, nt, ends, q, fixed, NULL, xyz, &info, NULL, 0), TSG_OK,
                  "cable net: tsg_formfind with the solution's force densities");
         for (i = 12; i < 18; i++)
             err = fmax(err, fabs(xyz[i] - s->nodes[i]));

@@ -36,6 +36,15 @@ typedef struct {
     double qref[MAXB]; /* closed-form force densities, where known */
 } frame;
 
+/* The last number of a message "... (member K, VALUE)": VALUE. */
+static double last_number(const char *msg)
+{
+    const char *p = strrchr(msg, ' ');
+    if (p && p[1] == '(')
+        p++;
+    return p ? strtod(p + 1, NULL) : NAN;
+}
+
 static tsg_framework fw_of(const frame *f)
 {
     tsg_framework w;
@@ -228,8 +237,8 @@ static tsg_eqmat *counts(const frame *f, size_t s, size_t m, size_t r, const cha
 {
     tsg_framework w = fw_of(f);
     tsg_eqmat *e = NULL;
-    tsg_statics_diag d;
-    tsg_status st = tsg_eqmat_analyse(&w, NULL, &e, &d);
+    char d[256];
+    tsg_status st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
     const tsg_eqmat_counts *c;
     if (!test_int(st, TSG_OK, "%s: tsg_eqmat_analyse", what))
         return NULL;
@@ -296,7 +305,7 @@ static void test_near_singular(void)
     tsg_framework w;
     tsg_eqmat *e = NULL;
     tsg_statics_options o;
-    tsg_statics_diag d;
+    char d[256];
     const tsg_eqmat_counts *c;
     size_t i;
     prism(&f, 3, 1.37, 1.37, 2.385);
@@ -306,7 +315,7 @@ static void test_near_singular(void)
         f.xyz[3 * i + 1] = sin(th) * x + cos(th) * y;
     }
     w = fw_of(&f);
-    if (tsg_eqmat_analyse(&w, NULL, &e, &d) == TSG_OK) {
+    if (tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d) == TSG_OK) {
         c = tsg_eqmat_summary(e);
         test_int((long)(c->nselfstress * 10 + c->nmechanisms), 0,
                  "3-prism 1e-7 rad off its twist: s = 0, m = 0 (s %zu, m %zu)", c->nselfstress,
@@ -318,7 +327,7 @@ static void test_near_singular(void)
     tsg_eqmat_free(e);
     tsg_statics_options_default(&o);
     o.rank_eps = 1e9;
-    if (tsg_eqmat_analyse(&w, &o, &e, &d) == TSG_OK) {
+    if (tsg_eqmat_analyse(&w, &o, &e, d, sizeof d) == TSG_OK) {
         c = tsg_eqmat_summary(e);
         test_int((long)(c->nselfstress * 10 + c->nmechanisms), 11,
                  "with rank_eps = 1e9 (threshold %.3g) it counts as zero: s = 1, m = 1",
@@ -566,7 +575,7 @@ static void test_stability(void)
     tsg_eqmat *e;
     tsg_prestress_stability_info pi;
     tsg_super_stability_info si;
-    tsg_statics_diag d;
+    char d[256];
     double t[MAXB], eig[3 * MAXN];
     size_t n, k;
     for (n = 3; n <= 8; n++) {
@@ -579,7 +588,7 @@ static void test_stability(void)
             continue;
         for (k = 0; k < f.b; k++)
             t[k] = f.qref[k] * member_length(&f, k);
-        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d), TSG_OK,
+        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d), TSG_OK,
                  "%zu-prism: prestress stability of tnsgrt's self-stress", n);
         test_int(pi.prestress_stable, 1, "%zu-prism: prestress stable (least eigenvalue %.6g)", n,
                  pi.eig_min);
@@ -597,7 +606,7 @@ static void test_stability(void)
            4 qr s_k^2 +- 2 qv s_k, with tnsgrt's qr = 1 / (2 s_1), qv = 1:
            (2 s_k / s_1) (s_k +- s_1): four zeros (k = 0 twice, k = 1 and
            n - 1 once), the rest positive */
-        test_int(tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, &d), TSG_OK,
+        test_int(tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, d, sizeof d), TSG_OK,
                  "%zu-prism: super stability", n);
         for (k = 0; k < n; k++) {
             double sk = fabs(sin(M_PI * (double)k / (double)n));
@@ -624,10 +633,10 @@ static void test_stability(void)
         /* the stress reversed: ties compressed, Omega negative semidefinite */
         for (k = 0; k < f.b; k++)
             t[k] = -t[k];
-        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d);
+        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d);
         test_int(pi.prestress_stable, 0,
                  "%zu-prism, stress reversed: not prestress stable (least %.6g)", n, pi.eig_min);
-        tsg_eqmat_super_stability(e, t, f.tie, NULL, NULL, &si, &d);
+        tsg_eqmat_super_stability(e, t, f.tie, NULL, NULL, &si, d, sizeof d);
         test_int(si.super_stable == 0 && si.ties_in_tension == 0 && si.nneg == 2 * n - 4, 1,
                  "%zu-prism, stress reversed: not super stable (%zu negative eigenvalues, a tie "
                  "compressed)",
@@ -644,7 +653,7 @@ static void test_stability(void)
         size_t i;
         for (k = 0; k < f.b; k++)
             t[k] = f.qref[k] * member_length(&f, k);
-        test_int(tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, &d), TSG_OK,
+        test_int(tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, d, sizeof d), TSG_OK,
                  "expanded octahedron: super stability");
         memset(W, 0, sizeof W);
         for (k = 0; k < f.b; k++) {
@@ -666,7 +675,7 @@ static void test_stability(void)
                  "expanded octahedron: super stable (psd %d, affine %zu, "
                  "conic %zu)",
                  si.psd, si.affine_rank, si.conic_rank);
-        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d), TSG_OK,
+        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d), TSG_OK,
                  "expanded octahedron: prestress stability");
         test_rel(eig[0], stress_form(&f, t, tsg_eqmat_mechanisms(e)), 1e-13,
                  "expanded octahedron: the mechanism's eigenvalue = sum q |dv|^2");
@@ -680,22 +689,23 @@ static void test_stability(void)
     e = counts(&f, 1, 2, 0, "collinear bars");
     if (e) {
         t[0] = t[1] = 7.5;
-        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d);
+        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d);
         test_rel(eig[0], 7.5 / 1.1 + 7.5 / 1.285, 1e-14, "pretensioned string: eigenvalue 1");
         test_rel(eig[1], 7.5 / 1.1 + 7.5 / 1.285, 1e-14, "pretensioned string: eigenvalue 2");
         test_int(pi.prestress_stable == 1 && pi.first_order_rigid == 0, 1,
                  "pretensioned string: prestress stable, not first-order rigid");
         t[0] = t[1] = -7.5;
-        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d);
+        tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d);
         test_int(pi.prestress_stable, 0, "compressed pair of collinear bars: unstable");
         t[0] = 7.5;
         t[1] = 7;
-        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, &d), TSG_EINVAL,
+        test_int(tsg_eqmat_prestress_stability(e, t, NULL, eig, &pi, d, sizeof d), TSG_EINVAL,
                  "unequal forces on the collinear bars are refused: not a self-stress");
-        test_rel(d.value, 0.5 / 7.5, 1e-14, "the refusal reports the imbalance");
+        /* the message ends with the imbalance |7.5 - 7| / 7.5, to its 6 digits */
+        test_rel(last_number(d), 0.5 / 7.5, 1e-6, "the refusal reports the imbalance (%s)", d);
         /* a supported self-stress is not free-standing: super stability refuses */
         t[0] = t[1] = 7.5;
-        test_int(tsg_eqmat_super_stability(e, t, NULL, NULL, NULL, &si, &d), TSG_EINVAL,
+        test_int(tsg_eqmat_super_stability(e, t, NULL, NULL, NULL, &si, d, sizeof d), TSG_EINVAL,
                  "super stability refuses a self-stress carried by reactions");
     }
     tsg_eqmat_free(e);
@@ -707,10 +717,10 @@ static void test_stability(void)
     if (e) {
         for (k = 0; k < f.b; k++)
             t[k] = f.qref[k] * member_length(&f, k);
-        tsg_eqmat_prestress_stability(e, t, NULL, NULL, &pi, &d);
+        tsg_eqmat_prestress_stability(e, t, NULL, NULL, &pi, d, sizeof d);
         test_int(pi.first_order_rigid == 1 && pi.prestress_stable == 1, 1,
                  "braced square: first-order rigid");
-        tsg_eqmat_super_stability(e, t, f.tie, NULL, NULL, &si, &d);
+        tsg_eqmat_super_stability(e, t, f.tie, NULL, NULL, &si, d, sizeof d);
         test_int(si.nzero == 3 && si.affine_rank == 3 && !si.super_stable, 1,
                  "braced square: Omega nullity %zu (d + 1 in the plane), affine rank %zu: not "
                  "super stable in 3D",
@@ -739,7 +749,7 @@ static double net_error(size_t k, double h, double qx, double qy, size_t dense_m
     size_t *ends = malloc(2 * b * sizeof *ends), i, j, m = 0;
     unsigned char *fix = malloc(n);
     tsg_statics_options o;
-    tsg_statics_diag d;
+    char d[256];
     tsg_statics_options_default(&o);
     o.dense_max = dense_max;
     for (j = 0; j < k; j++)
@@ -755,7 +765,7 @@ static double net_error(size_t k, double h, double qx, double qy, size_t dense_m
             if (j + 1 < k)
                 ends[2 * m] = p, ends[2 * m + 1] = p + k, q[m++] = qy;
         }
-    *st = tsg_formfind(n, b, ends, q, fix, &o, xyz, info, &d);
+    *st = tsg_formfind(n, b, ends, q, fix, &o, xyz, info, d, sizeof d);
     for (j = 0; j < k; j++)
         for (i = 0; i < k; i++) {
             size_t p = j * k + i;
@@ -776,7 +786,7 @@ static double net_error(size_t k, double h, double qx, double qy, size_t dense_m
 static void test_formfind(void)
 {
     tsg_formfind_info info;
-    tsg_statics_diag d;
+    char d[256];
     tsg_status st;
     const double none[3] = { 0, 0, 0 }, far[3] = { 1234.5, -678.25, 91.125 };
     double err;
@@ -795,7 +805,7 @@ static void test_formfind(void)
                 ref[c] += q[k2] * xyz[3 * (k2 + 1) + c];
             ref[c] /= sq;
         }
-        st = tsg_formfind(5, 4, ends, q, fix, NULL, xyz, &info, &d);
+        st = tsg_formfind(5, 4, ends, q, fix, NULL, xyz, &info, d, sizeof d);
         for (c = 0; c < 3; c++)
             worst = fmax(worst, fabs(xyz[c] - ref[c]));
         test_int(st, TSG_OK, "force density, one free node: TSG_OK");
@@ -826,7 +836,7 @@ static void test_formfind(void)
         const unsigned char fix[4] = { 0, 0, 1, 1 };
         double worst = 0;
         size_t c;
-        st = tsg_formfind(4, 3, ends, q, fix, NULL, xyz, &info, &d);
+        st = tsg_formfind(4, 3, ends, q, fix, NULL, xyz, &info, d, sizeof d);
         test_int(st == TSG_OK && info.nneg == 1, 1,
                  "indefinite D_ff: solved, one negative pivot reported");
         for (c = 0; c < 3; c++) {
@@ -867,7 +877,7 @@ static void test_formfind(void)
                     xyz[pass][3 * p] = (double)i, xyz[pass][3 * p + 1] = (double)j;
                     xyz[pass][3 * p + 2] = fix[p] ? sin((double)(i + 2 * j)) : 0;
                 }
-            sts[pass] = tsg_formfind(n, b, ends, q, fix, &o, xyz[pass], &info, &d);
+            sts[pass] = tsg_formfind(n, b, ends, q, fix, &o, xyz[pass], &info, d, sizeof d);
             nneg[pass] = info.nneg;
         }
         for (i = 0; i < 3 * n; i++) {
@@ -887,7 +897,7 @@ static void test_formfind(void)
         const double q[2] = { 1, -1 };
         const size_t ends[4] = { 0, 1, 0, 2 };
         const unsigned char fix[3] = { 0, 1, 1 };
-        st = tsg_formfind(3, 2, ends, q, fix, NULL, xyz, &info, &d);
+        st = tsg_formfind(3, 2, ends, q, fix, NULL, xyz, &info, d, sizeof d);
         test_int(st == TSG_ESINGULAR && xyz[0] == 5 && info.nzero == 1, 1,
                  "cancelling densities: TSG_ESINGULAR, the coordinates left as they were");
     }
@@ -902,7 +912,7 @@ static void test_formfind(void)
             tsg_statics_options o;
             tsg_statics_options_default(&o);
             o.dense_max = k2 ? 0 : 10;
-            st = tsg_formfind(4, 2, ends, q, fix, &o, xyz, &info, &d);
+            st = tsg_formfind(4, 2, ends, q, fix, &o, xyz, &info, d, sizeof d);
             test_int(st, TSG_ESINGULAR, "a free pair joined to no fixed node (%s): singular",
                      k2 ? "CHOLMOD" : "dense");
         }
@@ -912,9 +922,11 @@ static void test_formfind(void)
         const double q[1] = { 1 };
         double xyz[6] = { 0, 0, 0, 1, 1, 1 };
         const unsigned char fix[2] = { 0, 1 };
-        st = tsg_formfind(2, 1, bad, q, fix, NULL, xyz, &info, &d);
-        test_int(st == TSG_EINVAL && d.member == 0 && d.node == 7, 1,
-                 "force density: a member end out of range is refused (%s)", d.what);
+        st = tsg_formfind(2, 1, bad, q, fix, NULL, xyz, &info, d, sizeof d);
+        test_int(st == TSG_EINVAL && strstr(d, "(member 1, node 8)") != NULL, 1,
+                 "force density: a member end out of range is refused, member 1 and node 8 "
+                 "named (%s)",
+                 d);
     }
 }
 
@@ -959,7 +971,7 @@ static double affine_fit(const double *s, const double *p, size_t n)
 static void test_family(void)
 {
     tsg_formfind_candidate cand[32];
-    tsg_statics_diag d;
+    char d[256];
     double q0[MAXB], q1[MAXB], shape[3 * MAXN], eig[MAXN];
     size_t n, k, nc;
     frame f;
@@ -979,7 +991,7 @@ static void test_family(void)
             q0[k] = f.kind[k] < 2 ? 1 : 0;
             q1[k] = f.kind[k] == 2 ? 1 : f.kind[k] == 3 ? -1 : 0;
         }
-        st = tsg_formfind_family(f.n, f.b, f.ends, q0, q1, NULL, cand, 32, &nc, &d);
+        st = tsg_formfind_family(f.n, f.b, f.ends, q0, q1, NULL, cand, 32, &nc, d, sizeof d);
         test_int(st, TSG_OK, "%zu-prism family: TSG_OK", n);
         for (k = 1; 2 * k < n; k++)
             want += 2;
@@ -1001,8 +1013,8 @@ static void test_family(void)
         if (k < nc) {
             test_rel(cand[k].x, 2 * sin(M_PI / (double)n), 1e-13,
                      "%zu-prism: super stable densities vertical / ring = 2 sin(pi/n) (tnsgrt)", n);
-            st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[k].x, NULL, shape, eig,
-                                           &d);
+            st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[k].x, NULL, shape, eig, d,
+                                           sizeof d);
             test_int(st, TSG_OK, "%zu-prism: the shape from the null space", n);
             test_le(affine_fit(shape, f.xyz, f.n), 1e-12,
                     "%zu-prism: the shape is an affine image of tnsgrt's prism (twist pi/2 - "
@@ -1018,7 +1030,7 @@ static void test_family(void)
         q0[k] = f.tie[k] ? 1 : 0;
         q1[k] = f.tie[k] ? 0 : -1;
     }
-    st = tsg_formfind_family(f.n, f.b, f.ends, q0, q1, NULL, cand, 32, &nc, &d);
+    st = tsg_formfind_family(f.n, f.b, f.ends, q0, q1, NULL, cand, 32, &nc, d, sizeof d);
     test_int(st, TSG_OK, "expanded octahedron family: TSG_OK");
     {
         size_t npsd = 0, at = 0;
@@ -1028,16 +1040,18 @@ static void test_family(void)
         test_int((long)npsd, 1, "expanded octahedron family: one positive semidefinite candidate");
         test_rel(cand[at].x, 1.5, 1e-13, "expanded octahedron: struts -3/2 the ties' density");
         test_int((long)cand[at].nullity, 4, "expanded octahedron: nullity 4");
-        st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[at].x, NULL, shape, eig, &d);
-        test_int(st, TSG_OK, "expanded octahedron: the shape (%s)", d.what);
+        st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, cand[at].x, NULL, shape, eig, d,
+                                       sizeof d);
+        test_int(st, TSG_OK, "expanded octahedron: the shape (%s)", d);
         test_le(affine_fit(shape, f.xyz, f.n), 1e-12,
                 "expanded octahedron: an affine image of the struts L/2 apart configuration");
-        st = tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, 1.4, NULL, shape, eig, &d);
-        test_int(st, TSG_EINVAL, "x = 1.4 is not a candidate: refused (%s)", d.what);
+        st =
+            tsg_formfind_family_shape(f.n, f.b, f.ends, q0, q1, 1.4, NULL, shape, eig, d, sizeof d);
+        test_int(st, TSG_EINVAL, "x = 1.4 is not a candidate: refused (%s)", d);
     }
     /* q0 on the struts only: not definite */
-    st = tsg_formfind_family(f.n, f.b, f.ends, q1, q0, NULL, cand, 32, &nc, &d);
-    test_int(st, TSG_EINVAL, "family with q0 negative semidefinite: refused (%s)", d.what);
+    st = tsg_formfind_family(f.n, f.b, f.ends, q1, q0, NULL, cand, 32, &nc, d, sizeof d);
+    test_int(st, TSG_EINVAL, "family with q0 negative semidefinite: refused (%s)", d);
 }
 
 /* ------------------------------------------------------------------ */
@@ -1053,7 +1067,7 @@ static void test_invariance(void)
         tsg_eqmat *e, *e2;
         const tsg_eqmat_counts *c, *c2;
         tsg_super_stability_info si;
-        tsg_statics_diag dg;
+        char dg[256];
         const char *name = which ? "expanded octahedron" : "4-prism on the floor";
         double err = 0, t[MAXB], eig[MAXN], eig2[MAXN], P[3 * MAXN * 3 * MAXN], R[9];
         size_t k, i, j, a, n3;
@@ -1114,8 +1128,8 @@ static void test_invariance(void)
         if (which) {
             for (k = 0; k < f.b; k++)
                 t[k] = f.qref[k] * member_length(&f, k);
-            tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, &dg);
-            tsg_eqmat_super_stability(e2, t, f.tie, NULL, eig2, &si, &dg);
+            tsg_eqmat_super_stability(e, t, f.tie, NULL, eig, &si, dg, sizeof dg);
+            tsg_eqmat_super_stability(e2, t, f.tie, NULL, eig2, &si, dg, sizeof dg);
             err = 0;
             for (i = 0; i < f.n; i++)
                 err = fmax(err, fabs(1000 * eig2[i] - eig[i]));
@@ -1179,7 +1193,8 @@ static void test_design(void)
     tsg_eqmat *e;
     tsg_prestress_spec spec;
     tsg_prestress_info info;
-    tsg_statics_diag d;
+    char d[256];
+    char want[64];
     double t[MAXB], w0[MAXB], kk[MAXB], bal, dt, tmax;
     size_t k;
     tsg_status st;
@@ -1201,7 +1216,7 @@ static void test_design(void)
         spec.kind = TSG_PRESTRESS_LEVEL;
         spec.state = 0;
         spec.level = 100;
-        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, &d);
+        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, d, sizeof d);
         test_int(st, TSG_OK, "%s: LEVEL 100 N", unit ? "mm" : "m");
         tmax = 0;
         for (k = 0; k < f.b; k++)
@@ -1241,7 +1256,7 @@ static void test_design(void)
             kk[k] = f.tie[k] ? 5000 : 2e5;
         spec.kind = TSG_PRESTRESS_LEVEL;
         spec.level = 250;
-        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, &d);
+        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, d, sizeof d);
         test_int(st, TSG_OK, "4-prism with elastic bars: LEVEL 250");
         for (k = 0; k < f.b; k++)
             if (!f.tie[k])
@@ -1257,7 +1272,7 @@ static void test_design(void)
                 target[k] = f.tie[k] ? 3 * f.qref[k] * member_length(&f, k) : NAN;
             spec.kind = TSG_PRESTRESS_MATCH;
             spec.target = target;
-            st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, &d);
+            st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, d, sizeof d);
             test_int(st, TSG_OK, "4-prism: MATCH closed-form tie forces");
             for (k = 0; k < f.b; k++) {
                 ref = fmax(ref, fabs(t[k] - 3 * f.qref[k] * member_length(&f, k)));
@@ -1270,18 +1285,23 @@ static void test_design(void)
            positive: the real ties pull); a stiffness too low */
         f.tie[f.b - 1] = 1;
         spec.kind = TSG_PRESTRESS_LEVEL;
-        st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, &d);
-        test_int(st == TSG_EINVAL && d.member == f.b - 1 && d.value < 0, 1,
-                 "a tie that the self-stress compresses is refused and named: member %zu, "
-                 "force %.6g (%s)",
-                 d.member, d.value, d.what);
+        st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, d, sizeof d);
+        snprintf(want, sizeof want, "(member %zu, -", f.b);
+        test_int(st == TSG_EINVAL && info.member == f.b - 1 && strstr(d, want) != NULL, 1,
+                 "a tie that the self-stress compresses is refused and named: info.member %zu, "
+                 "message holds \"%s\" (%s)",
+                 info.member, want, d);
         f.tie[f.b - 1] = 0;
         for (k = 0; k < f.b; k++)
             kk[k] = f.tie[k] ? 1 : INFINITY;
-        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, &d);
-        test_int(st == TSG_EINVAL && d.member < f.b && f.tie[d.member], 1,
-                 "k = 1 N/m and 250 N: a free length below zero is refused (member %zu: %s)",
-                 d.member, d.what);
+        st = tsg_prestress_design(e, f.tie, kk, &spec, NULL, t, w0, &info, d, sizeof d);
+        snprintf(want, sizeof want, "(member %zu, -", info.member + 1);
+        test_int(st == TSG_EINVAL && info.member < f.b && f.tie[info.member] &&
+                     strstr(d, want) != NULL,
+                 1,
+                 "k = 1 N/m and 250 N: a free length below zero is refused (info.member %zu, "
+                 "message holds \"%s\": %s)",
+                 info.member, want, d);
         tsg_eqmat_free(e);
     }
 
@@ -1296,7 +1316,7 @@ static void test_design(void)
         double err = 0;
         spec.kind = TSG_PRESTRESS_COMBINATION;
         spec.coef = coef;
-        st = tsg_prestress_design(e, NULL, NULL, &spec, NULL, t, NULL, &info, &d);
+        st = tsg_prestress_design(e, NULL, NULL, &spec, NULL, t, NULL, &info, d, sizeof d);
         for (k = 0; k < f.b; k++)
             err = fmax(err, fabs(t[k] - 0.3 * S[k] + 0.7 * S[f.b + k]));
         test_int(st, TSG_OK, "COMBINATION of two states");
@@ -1309,9 +1329,9 @@ static void test_design(void)
     e = counts(&f, 0, 0, 6, "tetrahedron");
     if (e) {
         spec.kind = TSG_PRESTRESS_LEVEL;
-        st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, &d);
-        test_int(st == TSG_EINVAL && strstr(d.what, "no self-stress") != NULL, 1,
-                 "a configuration with no self-stress is refused (%s)", d.what);
+        st = tsg_prestress_design(e, f.tie, NULL, &spec, NULL, t, NULL, &info, d, sizeof d);
+        test_int(st == TSG_EINVAL && strstr(d, "no self-stress") != NULL, 1,
+                 "a configuration with no self-stress is refused (%s)", d);
     }
     tsg_eqmat_free(e);
 }
@@ -1324,40 +1344,40 @@ static void test_bad_input(void)
     frame f;
     tsg_framework w;
     tsg_eqmat *e = (tsg_eqmat *)&f;
-    tsg_statics_diag d;
+    char d[256];
     tsg_statics_options o;
     tsg_status st;
     prism(&f, 3, 1.37, 1.37, 2.385);
     w = fw_of(&f);
     f.ends[7] = f.ends[6];
-    st = tsg_eqmat_analyse(&w, NULL, &e, &d);
-    test_int(st == TSG_EINVAL && e == NULL && d.member == 3, 1,
-             "a member joining a node to itself: refused, member 3 named (%s)", d.what);
+    st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
+    test_int(st == TSG_EINVAL && e == NULL && strstr(d, "(member 4, node ") != NULL, 1,
+             "a member joining a node to itself: refused, member 4 and its node named (%s)", d);
     prism(&f, 3, 1.37, 1.37, 2.385);
     f.ends[9] = 6;
-    st = tsg_eqmat_analyse(&w, NULL, &e, &d);
-    test_int(st == TSG_EINVAL && d.member == 4 && d.node == 6, 1,
-             "a node index out of range: refused, member 4 and node 6 named (%s)", d.what);
+    st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
+    test_int(st == TSG_EINVAL && strstr(d, "(member 5, node 7)") != NULL, 1,
+             "a node index out of range: refused, member 5 and node 7 named (%s)", d);
     prism(&f, 3, 1.37, 1.37, 2.385);
     memcpy(f.xyz + 3, f.xyz, 3 * sizeof *f.xyz);
-    st = tsg_eqmat_analyse(&w, NULL, &e, &d);
-    test_int(st == TSG_EINVAL && d.member == 0, 1,
-             "a member of zero length: refused, member 0 named (%s)", d.what);
+    st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
+    test_int(st == TSG_EINVAL && strstr(d, "(member 1") != NULL, 1,
+             "a member of zero length: refused, member 1 named (%s)", d);
     prism(&f, 3, 1.37, 1.37, 2.385);
     f.xyz[4] = NAN;
-    st = tsg_eqmat_analyse(&w, NULL, &e, &d);
-    test_int(st == TSG_EINVAL && d.node == 1, 1, "a NaN coordinate: refused, node 1 named (%s)",
-             d.what);
+    st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
+    test_int(st == TSG_EINVAL && strstr(d, "node 2") != NULL, 1,
+             "a NaN coordinate: refused, node 2 named (%s)", d);
     f.xyz[4] = 0;
     tsg_statics_options_default(&o);
     o.rank_eps = -1;
-    st = tsg_eqmat_analyse(&w, &o, &e, &d);
-    test_int(st, TSG_EINVAL, "a negative rank_eps: refused (%s)", d.what);
-    st = tsg_eqmat_analyse(NULL, NULL, &e, &d);
-    test_int(st, TSG_EINVAL, "no framework: refused (%s)", d.what);
+    st = tsg_eqmat_analyse(&w, &o, &e, d, sizeof d);
+    test_int(st, TSG_EINVAL, "a negative rank_eps: refused (%s)", d);
+    st = tsg_eqmat_analyse(NULL, NULL, &e, d, sizeof d);
+    test_int(st, TSG_EINVAL, "no framework: refused (%s)", d);
     w.nnodes = 0;
-    st = tsg_eqmat_analyse(&w, NULL, &e, &d);
-    test_int(st, TSG_EINVAL, "no nodes: refused (%s)", d.what);
+    st = tsg_eqmat_analyse(&w, NULL, &e, d, sizeof d);
+    test_int(st, TSG_EINVAL, "no nodes: refused (%s)", d);
     tsg_eqmat_free(NULL); /* accepts NULL */
 }
 

@@ -102,8 +102,8 @@ static void points_jacobian(const act_ws *w, const double *q, const double *sens
    or away from its fixed place, a top not at its strut's length from a
    known base (fixed or wanted) or higher than that length, a point wanted
    twice. */
-static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
-                                const tsg_point_target *tg, double rtol, tsg_inverse_diag *d)
+static tsg_status check_target_list(const tsg_model *m, const double *q0, size_t nt,
+                                    const tsg_point_target *tg, double rtol, tsg_inverse_why *d)
 {
     size_t t, u;
     int k;
@@ -177,10 +177,21 @@ static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
     return TSG_OK;
 }
 
-tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, size_t nt,
-                       const tsg_point_target *tg, size_t nc, const size_t *ties,
-                       const tsg_options *solver, const tsg_inverse_options *opt, double *w0,
-                       double *q, double *sens, tsg_actuate_info *info, tsg_inverse_diag *diag)
+/* check_target_list, its refusal naming the target. */
+static tsg_status check_targets(const tsg_model *m, const double *q0, size_t nt,
+                                const tsg_point_target *tg, double rtol, tsg_inverse_why *d)
+{
+    tsg_status st = check_target_list(m, q0, nt, tg, rtol, d);
+    if (st != TSG_OK)
+        d->item_name = "target";
+    return st;
+}
+
+static tsg_status tsg_actuate_why(const tsg_model *m, const double *lv, const double *q0, size_t nt,
+                                  const tsg_point_target *tg, size_t nc, const size_t *ties,
+                                  const tsg_options *solver, const tsg_inverse_options *opt,
+                                  double *w0, double *q, double *sens, tsg_actuate_info *info,
+                                  tsg_inverse_why *diag)
 {
     tsg_inverse_options obuf;
     tsg_options sbuf;
@@ -282,7 +293,8 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
             goto done;
         }
         /* the Gauss-Newton step: J dw = -r in least squares, the smallest */
-        if ((st = tsg_inverse_sensitivity(w.mc, w.lv, qc, nc, ties, opt, S, NULL, diag)) != TSG_OK)
+        if ((st = tsg_inverse_sensitivity_why(w.mc, w.lv, qc, nc, ties, opt, S, NULL, diag)) !=
+            TSG_OK)
             goto done;
         points_jacobian(&w, qc, S, J);
         memcpy(Jc, J, 3 * nt * nc * sizeof *Jc);
@@ -351,7 +363,7 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
         it++;
     }
     /* the end state: its sensitivity, stability and verification */
-    if ((st = tsg_inverse_sensitivity(w.mc, w.lv, qc, nc, ties, opt, S, &info->index, diag)) !=
+    if ((st = tsg_inverse_sensitivity_why(w.mc, w.lv, qc, nc, ties, opt, S, &info->index, diag)) !=
         TSG_OK)
         goto done;
     points_jacobian(&w, qc, S, J);
@@ -397,5 +409,19 @@ out:
     free(dw);
     free(wc);
     free(wt);
+    return st;
+}
+
+tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, size_t nt,
+                       const tsg_point_target *tg, size_t nc, const size_t *ties,
+                       const tsg_options *solver, const tsg_inverse_options *opt, double *w0,
+                       double *q, double *sens, tsg_actuate_info *info, char *message,
+                       size_t msglen)
+{
+    tsg_inverse_why d;
+    tsg_status st;
+    d.item_name = "chosen tie";
+    st = tsg_actuate_why(m, lv, q0, nt, tg, nc, ties, solver, opt, w0, q, sens, info, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
     return st;
 }

@@ -6,6 +6,7 @@
    and Maxwell's rule as extended by Calladine (1978); and the module's
    shared helpers (src/statics/statics_impl.h). */
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,8 +41,7 @@ void tsg_statics_options_default(tsg_statics_options *o)
 /* ------------------------------------------------------------------ */
 /* Helpers shared by the module                                        */
 
-void tsg_statics_say(tsg_statics_diag *d, const char *what, size_t member, size_t node,
-                     double value)
+void tsg_statics_say(tsg_statics_why *d, const char *what, size_t member, size_t node, double value)
 {
     if (!d)
         return;
@@ -51,7 +51,7 @@ void tsg_statics_say(tsg_statics_diag *d, const char *what, size_t member, size_
     d->value = value;
 }
 
-void tsg_statics_say_failure(tsg_statics_diag *d, tsg_status st)
+void tsg_statics_say_failure(tsg_statics_why *d, tsg_status st)
 {
     if (st == TSG_ENOMEM)
         tsg_statics_say(d, "out of memory", TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
@@ -60,8 +60,30 @@ void tsg_statics_say_failure(tsg_statics_diag *d, tsg_status st)
                         TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
 }
 
+void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, size_t msglen)
+{
+    char parts[128] = "";
+    size_t at;
+    if (!message || msglen == 0)
+        return;
+    if (st == TSG_OK) {
+        message[0] = '\0';
+        return;
+    }
+    if (d->member != TSG_STATICS_NONE)
+        snprintf(parts, sizeof parts, "member %zu", d->member + 1);
+    at = strlen(parts);
+    if (d->node != TSG_STATICS_NONE)
+        snprintf(parts + at, sizeof parts - at, "%snode %zu", at ? ", " : "", d->node + 1);
+    at = strlen(parts);
+    if (!isnan(d->value))
+        snprintf(parts + at, sizeof parts - at, "%s%.6g", at ? ", " : "", d->value);
+    snprintf(message, msglen, "%s%s%s%s", d->what && d->what[0] ? d->what : tsg_strerror(st),
+             parts[0] ? " (" : "", parts, parts[0] ? ")" : "");
+}
+
 tsg_status tsg_statics_check_members(size_t nnodes, size_t nmembers, const size_t *ends,
-                                     tsg_statics_diag *d)
+                                     tsg_statics_why *d)
 {
     size_t k;
     if (nmembers > 0 && !ends) {
@@ -89,7 +111,7 @@ tsg_status tsg_statics_check_members(size_t nnodes, size_t nmembers, const size_
 }
 
 const tsg_statics_options *tsg_statics_opts(const tsg_statics_options *opt,
-                                            tsg_statics_options *buf, tsg_statics_diag *d)
+                                            tsg_statics_options *buf, tsg_statics_why *d)
 {
     if (!opt) {
         tsg_statics_options_default(buf);
@@ -183,7 +205,7 @@ void tsg_eqmat_free(tsg_eqmat *e)
 }
 
 /* Copies the framework into e and checks it. */
-static tsg_status copy_framework(tsg_eqmat *e, const tsg_framework *fw, tsg_statics_diag *d)
+static tsg_status copy_framework(tsg_eqmat *e, const tsg_framework *fw, tsg_statics_why *d)
 {
     const size_t N = fw->nnodes, b = fw->nmembers;
     size_t i, k;
@@ -569,8 +591,8 @@ static double rigid_residual(const tsg_eqmat *e)
     return worst;
 }
 
-tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options *opt,
-                             tsg_eqmat **out, tsg_statics_diag *diag)
+static tsg_status tsg_eqmat_analyse_why(const tsg_framework *fw, const tsg_statics_options *opt,
+                                        tsg_eqmat **out, tsg_statics_why *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -632,6 +654,16 @@ tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options 
     e->c.rigid_residual = rigid_residual(e);
     *out = e;
     return TSG_OK;
+}
+
+tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options *opt,
+                             tsg_eqmat **out, char *message, size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_eqmat_analyse_why(fw, opt, out, &d);
+    tsg_statics_tell(&d, st, message, msglen);
+    return st;
 }
 
 const tsg_eqmat_counts *tsg_eqmat_summary(const tsg_eqmat *e)

@@ -17,7 +17,7 @@
    `fixed` (NULL: every component), or NaN if t is bad; *tmax receives the
    largest |t|. */
 static double stress_imbalance(const tsg_framework *fw, const double *t, const unsigned char *fixed,
-                               double *tmax, tsg_statics_diag *d, tsg_status *st)
+                               double *tmax, tsg_statics_why *d, tsg_status *st)
 {
     double *f, imb;
     size_t k;
@@ -47,9 +47,10 @@ static double stress_imbalance(const tsg_framework *fw, const double *t, const u
     return imb;
 }
 
-tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
-                                         const tsg_statics_options *opt, double *eig,
-                                         tsg_prestress_stability_info *info, tsg_statics_diag *diag)
+static tsg_status tsg_eqmat_prestress_stability_why(const tsg_eqmat *e, const double *t,
+                                                    const tsg_statics_options *opt, double *eig,
+                                                    tsg_prestress_stability_info *info,
+                                                    tsg_statics_why *diag)
 {
     const tsg_framework *fw;
     const double *len, *M;
@@ -141,6 +142,18 @@ out:
     return st;
 }
 
+tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
+                                         const tsg_statics_options *opt, double *eig,
+                                         tsg_prestress_stability_info *info, char *message,
+                                         size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_eqmat_prestress_stability_why(e, t, opt, eig, info, &d);
+    tsg_statics_tell(&d, st, message, msglen);
+    return st;
+}
+
 /* The rank of the rows x cols column-major a (destroyed) by the rank rule;
    cols <= 6. */
 static tsg_status rank_of(double *a, size_t rows, size_t cols, double rank_eps, size_t *rank)
@@ -157,10 +170,11 @@ static tsg_status rank_of(double *a, size_t rows, size_t cols, double rank_eps, 
     return st;
 }
 
-tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
-                                     const unsigned char *is_tie, const tsg_statics_options *opt,
-                                     double *eig, tsg_super_stability_info *info,
-                                     tsg_statics_diag *diag)
+static tsg_status tsg_eqmat_super_stability_why(const tsg_eqmat *e, const double *t,
+                                                const unsigned char *is_tie,
+                                                const tsg_statics_options *opt, double *eig,
+                                                tsg_super_stability_info *info,
+                                                tsg_statics_why *diag)
 {
     const tsg_framework *fw;
     const double *len;
@@ -285,5 +299,17 @@ out:
     free(w);
     free(P);
     free(Q);
+    return st;
+}
+
+tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
+                                     const unsigned char *is_tie, const tsg_statics_options *opt,
+                                     double *eig, tsg_super_stability_info *info, char *message,
+                                     size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_eqmat_super_stability_why(e, t, is_tie, opt, eig, info, &d);
+    tsg_statics_tell(&d, st, message, msglen);
     return st;
 }

@@ -18,7 +18,7 @@
 
 /* Checks the force densities q (nmembers finite numbers). */
 static tsg_status check_densities(size_t nmembers, const double *q, const char *name,
-                                  tsg_statics_diag *d)
+                                  tsg_statics_why *d)
 {
     size_t k;
     if (!q && nmembers > 0) {
@@ -187,9 +187,10 @@ out:
     return st;
 }
 
-tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, const double *q,
-                        const unsigned char *fixed_node, const tsg_statics_options *opt,
-                        double *xyz, tsg_formfind_info *info, tsg_statics_diag *diag)
+static tsg_status tsg_formfind_why(size_t nnodes, size_t nmembers, const size_t *ends,
+                                   const double *q, const unsigned char *fixed_node,
+                                   const tsg_statics_options *opt, double *xyz,
+                                   tsg_formfind_info *info, tsg_statics_why *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -351,6 +352,17 @@ out:
     return st;
 }
 
+tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, const double *q,
+                        const unsigned char *fixed_node, const tsg_statics_options *opt,
+                        double *xyz, tsg_formfind_info *info, char *message, size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_formfind_why(nnodes, nmembers, ends, q, fixed_node, opt, xyz, info, &d);
+    tsg_statics_tell(&d, st, message, msglen);
+    return st;
+}
+
 /* ------------------------------------------------------------------ */
 /* Free-standing structures: the family Omega(q0) + x Omega(q1)        */
 
@@ -412,7 +424,7 @@ static double frobenius(const double *a, size_t n)
 
 static tsg_status pencil_alloc(size_t N, size_t nmembers, const size_t *ends, const double *q0,
                                const double *q1, const tsg_statics_options *o, pencil *p,
-                               tsg_statics_diag *d)
+                               tsg_statics_why *d)
 {
     double *W0 = NULL, *W1 = NULL, *S = NULL, *sv = NULL, *U = NULL, *VT = NULL, *tmp = NULL;
     double *A0 = NULL, *A1 = NULL, *l0 = NULL, f0, f1, lmin, lmax, n1;
@@ -562,10 +574,11 @@ static int cluster_is_zero(const pencil *p, const size_t *first, size_t g)
     return fabs(cluster_mean(p, first, g)) <= p->tol[first[g]];
 }
 
-tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends, const double *q0,
-                               const double *q1, const tsg_statics_options *opt,
-                               tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
-                               tsg_statics_diag *diag)
+static tsg_status tsg_formfind_family_why(size_t nnodes, size_t nmembers, const size_t *ends,
+                                          const double *q0, const double *q1,
+                                          const tsg_statics_options *opt,
+                                          tsg_formfind_candidate *cand, size_t maxcand,
+                                          size_t *ncand, tsg_statics_why *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -618,10 +631,22 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
     return TSG_OK;
 }
 
-tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_t *ends,
-                                     const double *q0, const double *q1, double x,
-                                     const tsg_statics_options *opt, double *xyz, double *eig,
-                                     tsg_statics_diag *diag)
+tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *ends, const double *q0,
+                               const double *q1, const tsg_statics_options *opt,
+                               tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
+                               char *message, size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_formfind_family_why(nnodes, nmembers, ends, q0, q1, opt, cand, maxcand, ncand, &d);
+    tsg_statics_tell(&d, st, message, msglen);
+    return st;
+}
+
+static tsg_status tsg_formfind_family_shape_why(size_t nnodes, size_t nmembers, const size_t *ends,
+                                                const double *q0, const double *q1, double x,
+                                                const tsg_statics_options *opt, double *xyz,
+                                                double *eig, tsg_statics_why *diag)
 {
     tsg_statics_options buf;
     const tsg_statics_options *o;
@@ -740,5 +765,17 @@ out:
     free(W);
     free(q);
     pencil_free(&p);
+    return st;
+}
+
+tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_t *ends,
+                                     const double *q0, const double *q1, double x,
+                                     const tsg_statics_options *opt, double *xyz, double *eig,
+                                     char *message, size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_formfind_family_shape_why(nnodes, nmembers, ends, q0, q1, x, opt, xyz, eig, &d);
+    tsg_statics_tell(&d, st, message, msglen);
     return st;
 }

@@ -8,6 +8,7 @@
    analysis); and the module's shared helpers (inverse_impl.h). */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,7 +36,7 @@ void tsg_inverse_options_default(tsg_inverse_options *o)
 /* ------------------------------------------------------------------ */
 /* Helpers shared by the module                                        */
 
-void tsg_inverse_say(tsg_inverse_diag *d, const char *what, size_t item, size_t strut, double value)
+void tsg_inverse_say(tsg_inverse_why *d, const char *what, size_t item, size_t strut, double value)
 {
     if (!d)
         return;
@@ -45,7 +46,7 @@ void tsg_inverse_say(tsg_inverse_diag *d, const char *what, size_t item, size_t 
     d->value = value;
 }
 
-void tsg_inverse_say_failure(tsg_inverse_diag *d, tsg_status st)
+void tsg_inverse_say_failure(tsg_inverse_why *d, tsg_status st)
 {
     if (d && d->what && d->what[0])
         return; /* the first cause said stays */
@@ -59,13 +60,35 @@ void tsg_inverse_say_failure(tsg_inverse_diag *d, tsg_status st)
                         TSG_INVERSE_NONE, NAN);
 }
 
+void tsg_inverse_tell(const tsg_inverse_why *d, tsg_status st, char *message, size_t msglen)
+{
+    char parts[160] = "";
+    size_t at;
+    if (!message || msglen == 0)
+        return;
+    if (st == TSG_OK) {
+        message[0] = '\0';
+        return;
+    }
+    if (d->item != TSG_INVERSE_NONE)
+        snprintf(parts, sizeof parts, "%s %zu", d->item_name ? d->item_name : "item", d->item + 1);
+    at = strlen(parts);
+    if (d->strut != TSG_INVERSE_NONE)
+        snprintf(parts + at, sizeof parts - at, "%sstrut %zu", at ? ", " : "", d->strut + 1);
+    at = strlen(parts);
+    if (!isnan(d->value))
+        snprintf(parts + at, sizeof parts - at, "%s%.6g", at ? ", " : "", d->value);
+    snprintf(message, msglen, "%s%s%s%s", d->what && d->what[0] ? d->what : tsg_strerror(st),
+             parts[0] ? " (" : "", parts, parts[0] ? ")" : "");
+}
+
 static int in_open_unit(double v)
 {
     return v > 0 && v < 1;
 }
 
 const tsg_inverse_options *tsg_inverse_opts(const tsg_inverse_options *opt,
-                                            tsg_inverse_options *buf, tsg_inverse_diag *d)
+                                            tsg_inverse_options *buf, tsg_inverse_why *d)
 {
     const char *bad = NULL;
     double v = NAN;
@@ -97,7 +120,7 @@ const tsg_inverse_options *tsg_inverse_opts(const tsg_inverse_options *opt,
 }
 
 tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const double *lv,
-                                   tsg_inverse_diag *d)
+                                   tsg_inverse_why *d)
 {
     size_t i;
     if (!q) {
@@ -120,7 +143,7 @@ tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const do
 }
 
 tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size_t *ties,
-                                  tsg_inverse_diag *d)
+                                  tsg_inverse_why *d)
 {
     size_t c, e;
     if (nchosen == 0 || !ties) {
@@ -131,12 +154,12 @@ tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size
     for (c = 0; c < nchosen; c++) {
         if (ties[c] >= m->nties) {
             tsg_inverse_say(d, "chosen tie does not exist (index out of range)", c,
-                            TSG_INVERSE_NONE, (double)ties[c]);
+                            TSG_INVERSE_NONE, (double)ties[c] + 1);
             return TSG_EINVAL;
         }
         for (e = 0; e < c; e++)
             if (ties[e] == ties[c]) {
-                tsg_inverse_say(d, "tie chosen twice", c, TSG_INVERSE_NONE, (double)ties[c]);
+                tsg_inverse_say(d, "tie chosen twice", c, TSG_INVERSE_NONE, (double)ties[c] + 1);
                 return TSG_EINVAL;
             }
     }
@@ -333,7 +356,7 @@ static int slot_is_force(tsg_slot_kind kind)
 }
 
 static tsg_status check_slots(const tsg_model *m, size_t nslots, const tsg_load_slot *slots,
-                              tsg_inverse_diag *d)
+                              tsg_inverse_why *d)
 {
     size_t i;
     if (nslots == 0 || !slots) {
@@ -344,8 +367,7 @@ static tsg_status check_slots(const tsg_model *m, size_t nslots, const tsg_load_
     for (i = 0; i < nslots; i++) {
         const tsg_load_slot *s = &slots[i];
         if (s->strut >= m->n) {
-            tsg_inverse_say(d, "load slot names no strut (index out of range)", i, s->strut,
-                            (double)s->strut);
+            tsg_inverse_say(d, "load slot names no strut (index out of range)", i, s->strut, NAN);
             return TSG_EINVAL;
         }
         if (s->kind != TSG_SLOT_FORCE_DIR && s->kind != TSG_SLOT_FORCE &&
@@ -397,10 +419,10 @@ static void add_unit_load(const tsg_load_slot *s, int comp, double p, double *lv
     }
 }
 
-tsg_status tsg_inverse_loads(const tsg_model *m, const double *q, size_t nslots,
-                             const tsg_load_slot *slots, const double *lv_base,
-                             const tsg_inverse_options *opt, double *x, double *lv, double *null,
-                             tsg_inverse_info *info, tsg_inverse_diag *diag)
+static tsg_status tsg_inverse_loads_why(const tsg_model *m, const double *q, size_t nslots,
+                                        const tsg_load_slot *slots, const double *lv_base,
+                                        const tsg_inverse_options *opt, double *x, double *lv,
+                                        double *null, tsg_inverse_info *info, tsg_inverse_why *diag)
 {
     tsg_inverse_options obuf;
     tsg_inverse_info ibuf;
@@ -506,13 +528,27 @@ out:
     return st;
 }
 
+tsg_status tsg_inverse_loads(const tsg_model *m, const double *q, size_t nslots,
+                             const tsg_load_slot *slots, const double *lv_base,
+                             const tsg_inverse_options *opt, double *x, double *lv, double *null,
+                             tsg_inverse_info *info, char *message, size_t msglen)
+{
+    tsg_inverse_why d;
+    tsg_status st;
+    d.item_name = "slot";
+    st = tsg_inverse_loads_why(m, q, nslots, slots, lv_base, opt, x, lv, null, info, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
+    return st;
+}
+
 /* ------------------------------------------------------------------ */
 /* Actuation: free lengths from a configuration                        */
 
-tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const double *lv,
-                                    size_t nc, const size_t *ties, const tsg_inverse_options *opt,
-                                    double *w0, double *null, tsg_inverse_info *info,
-                                    tsg_inverse_diag *diag)
+static tsg_status tsg_inverse_free_lengths_why(const tsg_model *m, const double *q,
+                                               const double *lv, size_t nc, const size_t *ties,
+                                               const tsg_inverse_options *opt, double *w0,
+                                               double *null, tsg_inverse_info *info,
+                                               tsg_inverse_why *diag)
 {
     tsg_inverse_options obuf;
     tsg_inverse_info ibuf;
@@ -632,12 +668,26 @@ out:
     return st;
 }
 
+tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const double *lv,
+                                    size_t nc, const size_t *ties, const tsg_inverse_options *opt,
+                                    double *w0, double *null, tsg_inverse_info *info, char *message,
+                                    size_t msglen)
+{
+    tsg_inverse_why d;
+    tsg_status st;
+    d.item_name = "chosen tie";
+    st = tsg_inverse_free_lengths_why(m, q, lv, nc, ties, opt, w0, null, info, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
+    return st;
+}
+
 /* ------------------------------------------------------------------ */
 /* Sensitivity of an equilibrium to the free lengths                   */
 
-tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const double *q, size_t nc,
-                                   const size_t *ties, const tsg_inverse_options *opt, double *sens,
-                                   size_t *index, tsg_inverse_diag *diag)
+tsg_status tsg_inverse_sensitivity_why(const tsg_model *m, const double *lv, const double *q,
+                                       size_t nc, const size_t *ties,
+                                       const tsg_inverse_options *opt, double *sens, size_t *index,
+                                       tsg_inverse_why *diag)
 {
     tsg_inverse_options obuf;
     const size_t nq = m ? TSG_QPS * m->n : 0;
@@ -748,5 +798,17 @@ out:
     free(S);
     free(P.swap);
     free(P.blk);
+    return st;
+}
+
+tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const double *q, size_t nc,
+                                   const size_t *ties, const tsg_inverse_options *opt, double *sens,
+                                   size_t *index, char *message, size_t msglen)
+{
+    tsg_inverse_why d;
+    tsg_status st;
+    d.item_name = "chosen tie";
+    st = tsg_inverse_sensitivity_why(m, lv, q, nc, ties, opt, sens, index, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
     return st;
 }

@@ -20,29 +20,48 @@ static inline size_t tsg_inverse_room(size_t n)
     return n ? n : 1;
 }
 
-/* Sets *d (if not NULL) to what, item, strut, value. */
-void tsg_inverse_say(tsg_inverse_diag *d, const char *what, size_t item, size_t strut,
-                     double value);
+/* Why a function refused, while it runs: the slot, tie, target or line at
+   fault (0-based index into the caller's array, TSG_INVERSE_NONE if none)
+   and what it is called (item_name: "slot", "chosen tie", ...), the strut
+   concerned (0-based, TSG_INVERSE_NONE if none), the number at fault (NaN
+   if none) and a static text ("" until a cause is said).  The public
+   functions turn it into their one-line message with tsg_inverse_tell. */
+typedef struct {
+    size_t item;
+    const char *item_name;
+    size_t strut;
+    double value;
+    const char *what;
+} tsg_inverse_why;
+
+/* Sets *d (if not NULL) to what, item, strut, value (not item_name). */
+void tsg_inverse_say(tsg_inverse_why *d, const char *what, size_t item, size_t strut, double value);
 
 /* The message of a failure that is not the input's (TSG_ENOMEM,
    TSG_ENOCONV of LAPACK, TSG_EDOMAIN of a tie of zero length) unless *d
    already says why; nothing otherwise. */
-void tsg_inverse_say_failure(tsg_inverse_diag *d, tsg_status st);
+void tsg_inverse_say_failure(tsg_inverse_why *d, tsg_status st);
+
+/* The one-line message of status st into message (msglen bytes; either
+   may be NULL / 0): "" on TSG_OK, else d's text (tsg_strerror(st) if it
+   has none) followed by what it names, 1-based as the problem format
+   numbers them: "TEXT (slot K, strut S, VALUE)". */
+void tsg_inverse_tell(const tsg_inverse_why *d, tsg_status st, char *message, size_t msglen);
 
 /* Checks the options (NULL: the defaults, into *buf) and returns the ones
    to use, or NULL with *d set when a field is out of range. */
 const tsg_inverse_options *tsg_inverse_opts(const tsg_inverse_options *opt,
-                                            tsg_inverse_options *buf, tsg_inverse_diag *d);
+                                            tsg_inverse_options *buf, tsg_inverse_why *d);
 
 /* TSG_EINVAL with *d set unless the 4n coordinates q and, if not NULL, the
    TSG_LV n loads lv are finite (a NULL q is refused too). */
 tsg_status tsg_inverse_check_state(const tsg_model *m, const double *q, const double *lv,
-                                   tsg_inverse_diag *d);
+                                   tsg_inverse_why *d);
 
 /* TSG_EINVAL with *d set unless the nchosen tie indices are in range and
    distinct (nchosen >= 1, ties not NULL). */
 tsg_status tsg_inverse_check_ties(const tsg_model *m, size_t nchosen, const size_t *ties,
-                                  tsg_inverse_diag *d);
+                                  tsg_inverse_why *d);
 
 /* The yardstick of the relative residual: tsg_residual's scale at q under
    lv (NULL: no load), the one the solver's ftol is relative to (lmax is
@@ -81,5 +100,12 @@ tsg_status tsg_inverse_dfree(tsg_model *mc, size_t tie, const double *lv, const 
    TSG_ENOCONV, TSG_ENOMEM. */
 tsg_status tsg_inverse_lstsq(size_t m, size_t n, double *B, const double *b, double rank_eps,
                              double *y, double *null, tsg_inverse_info *info);
+
+/* tsg_inverse_sensitivity with its refusal in *d (for tsg_actuate, whose
+   message it becomes). */
+tsg_status tsg_inverse_sensitivity_why(const tsg_model *m, const double *lv, const double *q,
+                                       size_t nc, const size_t *ties,
+                                       const tsg_inverse_options *opt, double *sens, size_t *index,
+                                       tsg_inverse_why *diag);
 
 #endif /* TSG_INVERSE_IMPL_H */

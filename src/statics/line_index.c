@@ -95,8 +95,9 @@ static double reciprocal(const double l[6], const double t[6])
     return l[0] * t[3] + l[1] * t[4] + l[2] * t[5] + l[3] * t[0] + l[4] * t[1] + l[5] * t[2];
 }
 
-tsg_status tsg_tie_line_index(const tsg_model *m, const double *q, const tsg_inverse_options *opt,
-                              double *sv, tsg_line_index_info *info, tsg_inverse_diag *diag)
+static tsg_status tsg_tie_line_index_why(const tsg_model *m, const double *q,
+                                         const tsg_inverse_options *opt, double *sv,
+                                         tsg_line_index_info *info, tsg_inverse_why *diag)
 {
     tsg_inverse_options obuf;
     tsg_line_index_info ibuf;
@@ -305,5 +306,16 @@ out:
     free(C);
     free(Ch);
     free(s);
+    return st;
+}
+
+tsg_status tsg_tie_line_index(const tsg_model *m, const double *q, const tsg_inverse_options *opt,
+                              double *sv, tsg_line_index_info *info, char *message, size_t msglen)
+{
+    tsg_inverse_why d;
+    tsg_status st;
+    d.item_name = "tie";
+    st = tsg_tie_line_index_why(m, q, opt, sv, info, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
     return st;
 }

@@ -17,7 +17,7 @@
    finite entries of target (the smallest such alpha: the pseudo-inverse by
    SVD with the rank rule), t = S^T alpha. */
 static tsg_status match(const double *S, size_t s, size_t b, const double *target, double rank_eps,
-                        double *t, double *residual, tsg_statics_diag *d)
+                        double *t, double *residual, tsg_statics_why *d)
 {
     size_t nsel = 0, k, i, j, r, kmin;
     double *M = NULL, *sv = NULL, *U = NULL, *vt = NULL, *y = NULL, *alpha = NULL, ss = 0;
@@ -84,7 +84,7 @@ out:
 /* The forces of the spec into t (nmembers). */
 static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
                          const tsg_prestress_spec *spec, const tsg_statics_options *o, double *t,
-                         double *residual, tsg_statics_diag *d)
+                         double *residual, tsg_statics_why *d)
 {
     const tsg_eqmat_counts *c = tsg_eqmat_summary(e);
     const double *S = tsg_eqmat_selfstress(e);
@@ -159,10 +159,11 @@ static tsg_status forces(const tsg_eqmat *e, const unsigned char *is_tie,
     return TSG_EINVAL;
 }
 
-tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie, const double *k,
-                                const tsg_prestress_spec *spec, const tsg_statics_options *opt,
-                                double *t, double *free_length, tsg_prestress_info *info,
-                                tsg_statics_diag *diag)
+static tsg_status tsg_prestress_design_why(const tsg_eqmat *e, const unsigned char *is_tie,
+                                           const double *k, const tsg_prestress_spec *spec,
+                                           const tsg_statics_options *opt, double *t,
+                                           double *free_length, tsg_prestress_info *info,
+                                           tsg_statics_why *diag)
 {
     const tsg_framework *fw;
     const tsg_eqmat_counts *c;
@@ -213,6 +214,7 @@ tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie,
     for (m = 0; m < b; m++)
         tmax = fmax(tmax, fabs(tt[m]));
     res.max_tension = NAN;
+    res.member = TSG_STATICS_NONE;
     st = TSG_EINVAL;
     for (m = 0; is_tie && m < b; m++) {
         if (!is_tie[m])
@@ -266,5 +268,19 @@ out:
     free(tt);
     free(w0);
     free(f);
+    return st;
+}
+
+tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie, const double *k,
+                                const tsg_prestress_spec *spec, const tsg_statics_options *opt,
+                                double *t, double *free_length, tsg_prestress_info *info,
+                                char *message, size_t msglen)
+{
+    tsg_statics_why d;
+    tsg_status st;
+    st = tsg_prestress_design_why(e, is_tie, k, spec, opt, t, free_length, info, &d);
+    if (info && st != TSG_OK)
+        info->member = d.member;
+    tsg_statics_tell(&d, st, message, msglen);
     return st;
 }

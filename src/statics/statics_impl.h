@@ -10,24 +10,41 @@
 #include "linalg/lapack.h"
 #include "tsg_statics.h"
 
+/* Why a function refused, while it runs: which member or node (0-based,
+   TSG_STATICS_NONE if none), the number at fault (NaN if none) and a
+   static text ("" until a cause is said).  The public functions turn it
+   into their one-line message with tsg_statics_tell. */
+typedef struct {
+    size_t member;
+    size_t node;
+    double value;
+    const char *what;
+} tsg_statics_why;
+
 /* Sets *d (if not NULL) to what, member, node, value. */
-void tsg_statics_say(tsg_statics_diag *d, const char *what, size_t member, size_t node,
+void tsg_statics_say(tsg_statics_why *d, const char *what, size_t member, size_t node,
                      double value);
 
 /* The message of a failure that is not the input's: "out of memory" for
    TSG_ENOMEM, LAPACK's iteration for TSG_ENOCONV; nothing otherwise. */
-void tsg_statics_say_failure(tsg_statics_diag *d, tsg_status st);
+void tsg_statics_say_failure(tsg_statics_why *d, tsg_status st);
+
+/* The one-line message of status st into message (msglen bytes; either
+   may be NULL / 0): "" on TSG_OK, else d's text (tsg_strerror(st) if it
+   has none) followed by what it names, 1-based as the problem format
+   numbers them: "TEXT (member K, node N, VALUE)". */
+void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, size_t msglen);
 
 /* Checks members against nnodes: ends non-NULL when nmembers > 0, every
    index below nnodes, no member joining a node to itself.  TSG_EINVAL with
    *d set, or TSG_OK. */
 tsg_status tsg_statics_check_members(size_t nnodes, size_t nmembers, const size_t *ends,
-                                     tsg_statics_diag *d);
+                                     tsg_statics_why *d);
 
 /* Checks the options (NULL: the defaults, into *buf) and returns the ones
    to use, or NULL with *d set when a field is out of range. */
 const tsg_statics_options *tsg_statics_opts(const tsg_statics_options *opt,
-                                            tsg_statics_options *buf, tsg_statics_diag *d);
+                                            tsg_statics_options *buf, tsg_statics_why *d);
 
 /* The nodal resultant f = A t (3 nnodes, out) of the member forces t at
    every component, node by node from the coordinates (members of zero
