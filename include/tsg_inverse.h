@@ -14,6 +14,7 @@
 
 #include "tsg_model.h"
 #include "tsg_options.h"
+#include "tsg_statics.h"
 #include "tsg_status.h"
 
 #ifdef __cplusplus
@@ -168,6 +169,50 @@ tsg_status tsg_inverse_loads(const tsg_model *model, const double *q, size_t nsl
                              const tsg_load_slot *slots, const double *lv_base,
                              const tsg_inverse_options *options, double *x, double *lv,
                              double *null, tsg_inverse_info *info, char *message, size_t msglen);
+
+/* ------------------------------------------------------------------ */
+/* Loads from a configuration of nodes and members                     */
+
+/* A load that may act on a structure of nodes: at `node` (0-based) along
+   dir (not zero: one unknown, its signed magnitude along dir normalised),
+   or, with dir = (0, 0, 0), of any direction (three unknowns, Fx, Fy, Fz).
+   A component that a support holds adds nothing (its reaction carries
+   it). */
+typedef struct {
+    size_t node;
+    double dir[3];
+} tsg_node_slot;
+
+/* The number of unknowns of the slots (1 per directed slot, 3 per free
+   one); 0 for nslots = 0 or slots NULL. */
+size_t tsg_node_slot_unknowns(size_t nslots, const tsg_node_slot *slots);
+
+/* The loads in the slots, and the forces of the members whose force is not
+   given, that make the analysed configuration e (tsg_eqmat_analyse) an
+   equilibrium with the given member forces and the loads f_base that act
+   anyway: the balance A t + f = 0 at every free component (tsg_statics.h's
+   A, tension positive) is linear in the unknowns y = (t_u, x), so they
+   solve min | A_u t_u + S x + A_g t_g + f_base | by SVD with the rank rule
+   (rank_eps), the smallest | y | among many (every unknown is a force: the
+   answer does not depend on the units).  Exact when an equilibrium exists
+   (info->exact: residual_rel <= exact_rtol), least squares otherwise.
+     t_given  nmembers forces: a number for the members whose force is known
+              (the ties', from their laws at the configuration), NaN for
+              the unknown ones (rigid struts).
+     f_base   3 nnodes loads that act anyway (NULL: none).
+     x        out: tsg_node_slot_unknowns() numbers, in slot order.
+     t        out: nmembers, t_given with the unknown forces filled in.
+     info     out (may be NULL): the counts, the rank and the residual
+              recomputed node by node (tsg_eqmat_balance) with the answer
+              applied, over the largest force (given, found or applied).
+   x and t are written only on TSG_OK.  TSG_EINVAL (the message names the
+   slot, 1-based): no slot ("no allowed load"), a slot on no node, a
+   direction or a number that is not finite, bad options.  TSG_ENOCONV,
+   TSG_ENOMEM. */
+tsg_status tsg_inverse_node_loads(const tsg_eqmat *e, const double *t_given, size_t nslots,
+                                  const tsg_node_slot *slots, const double *f_base,
+                                  const tsg_inverse_options *options, double *x, double *t,
+                                  tsg_inverse_info *info, char *message, size_t msglen);
 
 /* ------------------------------------------------------------------ */
 /* Actuation: free lengths from a configuration                        */

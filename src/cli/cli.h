@@ -14,7 +14,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "io/statics_io.h"
 #include "tsg.h"
+#include "tsg_inverse.h"
 #include "tsg_render.h"
 
 /* ---------------------------------------------------- commands (cmd_*.c) */
@@ -25,6 +27,10 @@ int cmd_solve(int argc, char **argv);
 int cmd_path(int argc, char **argv);
 int cmd_explore(int argc, char **argv);
 int cmd_render(int argc, char **argv);
+int cmd_analyse(int argc, char **argv);
+int cmd_formfind(int argc, char **argv);
+int cmd_design(int argc, char **argv);
+int cmd_inverse(int argc, char **argv);
 
 /* The global help (main.c): the synopsis of every command, solve's and
    render's options, the exit codes. */
@@ -284,5 +290,92 @@ int pictures_draw(const solve_args *a, const char *dir, const tsg_render_doc *do
    written if `list`; frees run (NULL is a no-op).  Returns the number of
    files. */
 size_t pictures_done(pictures *run, int rc, int list);
+
+/* ------------------------------ the statics commands (statics_common.c) */
+
+/* The options every statics command (analyse, formfind, design, inverse)
+   takes. */
+typedef struct {
+    const char *cmd;  /* the command's name */
+    const char *file; /* the problem */
+    const char *csv_prefix, *write_problem;
+    int json, quiet;
+    tsg_read_limits limits;
+} statics_args;
+
+/* Fills *a from argv (argv[0] is the command); --write-problem only when
+   write_problem is set; usage prints the command's help.  Returns -1 to go
+   on, or the exit code (0 after --help). */
+int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(FILE *),
+                       statics_args *a);
+
+/* A problem of the node format as a framework of the statics module:
+   members are the struts (first, in order) and then the ties. */
+typedef struct {
+    const char *file; /* its name in messages */
+    char *text;       /* the file's text, for --write-problem */
+    size_t len;
+    tsg_problem *p;
+    const tsg_model *m;
+    tsg_statics_input in; /* the keys "prestress", "formfind", "inverse" */
+    size_t nn, ns, nt, nb;
+    double *xyz;           /* 3 nn: the nodes */
+    size_t *ends;          /* 2 nb */
+    unsigned char *fixed;  /* 3 nn: supported components */
+    unsigned char *is_tie; /* nb */
+    double *k;             /* nb: the ties' stiffness, INFINITY for the struts */
+    tsg_framework fw;
+} statics_problem;
+
+/* Reads a->file (node format only) and its statics keys into *sp.
+   Returns -1, or the exit code after the message. */
+int statics_load(const statics_args *a, statics_problem *sp);
+void statics_free(statics_problem *sp);
+/* "strut 2" or "tie T1" for member k, into buf (>= 48 bytes). */
+const char *statics_member(const statics_problem *sp, size_t k, char *buf, size_t len);
+/* The library's message msg with "member K" said as the problem names it
+   ("strut 2", "tie T1"): "tensegrity: FILE: MESSAGE".  Returns exit_code(st). */
+int statics_fail(const statics_problem *sp, const char *msg, tsg_status st);
+/* The struts' lengths against their nodes' distance (design, inverse: the
+   geometry is wanted as given): -1, or EXIT_PROBLEM after
+   "FILE: struts[j]: wanted positions violate a strut length ...". */
+int statics_check_lengths(const statics_problem *sp);
+
+/* What a statics command writes: the JSON document and the report
+   (standard output), the CSV tables (PREFIX-SUFFIX) and the problem file
+   of --write-problem (NULL: none). */
+typedef struct {
+    out_writer json, report, problem;
+    const char *csv_suffix[3];
+    out_writer csv[3];
+} statics_writers;
+
+/* The files (the CSV tables and the problem: all or none), then the JSON
+   or the report on standard output.  Returns the exit code: rc_done (0, or
+   1 for an answer that is not exact) when everything is written. */
+int statics_write(const statics_args *a, const statics_writers *w, const void *what, int rc_done);
+
+/* JSON and report helpers: the problem file's name and the command as the
+   document's first members; the members' table. */
+void statics_json_head(FILE *f, const statics_problem *sp, const char *command);
+void statics_json_members(FILE *f, const statics_problem *sp, const double *force,
+                          const double *free_length);
+/* The members' table, as CSV (a header and a row per member: member, kind,
+   node1, node2, length, force, free_length, force_density; a NULL column
+   is left empty) or as the report's lines. */
+tsg_status statics_members_csv(FILE *f, const statics_problem *sp, const double *length,
+                               const double *force, const double *free_length, const double *q);
+void statics_members_report(FILE *f, const statics_problem *sp, const double *length,
+                            const double *force, const double *free_length);
+/* The wanted prestress of the problem's "prestress" (design, analyse) as
+   a spec for the analysis e; *target (free()) holds MATCH's member forces.
+   Returns -1, or EXIT_PROBLEM after "FILE: prestress...: PROBLEM". */
+int statics_prestress(const statics_problem *sp, const tsg_eqmat *e, tsg_prestress_spec *spec,
+                      double **target);
+
+/* The counts of the equilibrium matrix as JSON members ("counts": {...})
+   and as the report's lines. */
+void statics_json_counts(FILE *f, const tsg_eqmat_counts *c);
+void statics_report_counts(FILE *f, const tsg_eqmat_counts *c);
 
 #endif /* TSG_CLI_H */

@@ -35,6 +35,22 @@ static const struct command {
       "RESULT.json --out DIR [--all] [--labels]\n"
       "                        [--overlay STATE] [--azimuth DEG] [--elevation DEG]\n",
       "RESULT.json", 1, cmd_render },
+    { "analyse",
+      "PROBLEM.json [--json] [--csv PREFIX]\n"
+      "                        (equilibrium matrix, self-stress, mechanisms, stability)\n",
+      "PROBLEM.json", 0, cmd_analyse },
+    { "formfind",
+      "PROBLEM.json [--json] [--csv PREFIX] [--write-problem FILE]\n"
+      "                        (force density form-finding)\n",
+      "PROBLEM.json", 0, cmd_formfind },
+    { "design",
+      "PROBLEM.json [--json] [--csv PREFIX] [--write-problem FILE]\n"
+      "                        (free lengths from a geometry and a prestress)\n",
+      "PROBLEM.json", 0, cmd_design },
+    { "inverse",
+      "PROBLEM.json [--json] [--csv PREFIX] [--write-problem FILE]\n"
+      "                        (the loads that hold a wanted configuration)\n",
+      "PROBLEM.json", 0, cmd_inverse },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -12,9 +12,11 @@
 #include "io/read_impl.h"
 #include "tsg_model.h"
 
-static const char *const node_top_keys[] = { "source", "description", "nodes",    "struts",
-                                             "ties",   "tie_model",   "supports", "loads",
-                                             "steps",  "start",       "solver",   "output" };
+static const char *const node_top_keys[] = { "source", "description", "nodes", "struts", "ties",
+                                             "tie_model", "supports", "loads", "steps", "start",
+                                             "solver", "output",
+                                             /* the statics commands' (src/io/read_statics.c) */
+                                             "prestress", "formfind", "inverse" };
 static const char *const strut_keys[] = { "nodes", "length" };
 static const char *const tie_keys[] = { "nodes", "k", "free_length", "name", "kind" };
 static const char *const support_keys[] = { "node", "fix" };
