@@ -190,9 +190,9 @@ size_t tsg_node_slot_unknowns(size_t nslots, const tsg_node_slot *slots);
 /* The loads in the slots, and the forces of the members whose force is not
    given, that make the analysed configuration e (tsg_eqmat_analyse) an
    equilibrium with the given member forces and the loads f_base that act
-   anyway: the balance A t + f = 0 at every free component (tsg_statics.h's
-   A, tension positive) is linear in the unknowns y = (t_u, x), so they
-   solve min | A_u t_u + S x + A_g t_g + f_base | by SVD with the rank rule
+   anyway: the balance A t = f at every free component (tsg_statics.h's A,
+   tension positive, f the external loads) is linear in the unknowns
+   y = (t_u, x), so they solve min | A_u t_u - S x + A_g t_g - f_base | by SVD with the rank rule
    (rank_eps), the smallest | y | among many (every unknown is a force: the
    answer does not depend on the units).  Exact when an equilibrium exists
    (info->exact: residual_rel <= exact_rtol), least squares otherwise.

@@ -236,7 +236,7 @@ int cmd_inverse(int argc, char **argv)
         const double *dv = sp.in.slots[i].dir;
         const double n = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
         for (c = 0; c < 3; c++)
-            d.load[3 * i + c] = n > 0 ? x[k] * dv[c] / n : x[k + c];
+            d.load[3 * i + c] = (n > 0 ? x[k] * dv[c] / n : x[k + c]) + 0.0; /* no -0 */
         k += n > 0 ? 1 : 3;
     }
     d.sp = &sp, d.e = e, d.x = x, d.t = t;

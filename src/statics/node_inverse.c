@@ -3,7 +3,9 @@
    given slots (a force along a direction at a node, or of any direction)
    and the forces of the members whose force is not given (rigid struts)
    that balance the given member forces (the ties', from their laws at the
-   configuration) at every free component: A_u t_u + S x = -(A_g t_g + f),
+   configuration) at every free component: A_u t_u - S x = f - A_g t_g
+   (A t = f: tsg_statics.h's balance of the member forces against the
+   external loads),
    the equilibrium matrix's balance (Pellegrino and Calladine 1986), by the
    minimum-norm least squares of src/statics/inverse.c (docs/statics.md,
    Inverse analysis of node structures). */
@@ -99,7 +101,7 @@ static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t n
         rowof[c] = (size_t)-1;
     for (r = 0; r < nf; r++)
         rowof[rows[r]] = r;
-    /* B = [A_u | S] column-major (nf x ny); rhs = -(A_g t_g + f_base) */
+    /* B = [A_u | -S] column-major (nf x ny); rhs = f_base - A_g t_g */
     for (k = 0, i = 0; k < b; k++) {
         if (isnan(t_given[k])) {
             ucol[i] = k;
@@ -113,7 +115,7 @@ static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t n
         }
     }
     for (r = 0; f_base && r < nf; r++) {
-        rhs[r] -= f_base[rows[r]];
+        rhs[r] += f_base[rows[r]];
         scale = fmax(scale, fabs(f_base[rows[r]]));
     }
     for (i = 0, c = nu; i < nslots; i++) {
@@ -123,10 +125,10 @@ static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t n
         for (k = 0; k < 3; k++) {
             if (n > 0) {
                 if (rowof[base + k] != (size_t)-1)
-                    B[rowof[base + k] + nf * c] = dv[k] / n;
+                    B[rowof[base + k] + nf * c] = -dv[k] / n;
             } else {
                 if (rowof[base + k] != (size_t)-1)
-                    B[rowof[base + k] + nf * (c + k)] = 1;
+                    B[rowof[base + k] + nf * (c + k)] = -1;
             }
         }
         c += n > 0 ? 1 : 3;
@@ -148,13 +150,13 @@ static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t n
         const double *dv = slots[i].dir;
         const double n = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
         for (k = 0; k < 3; k++)
-            f[3 * slots[i].node + k] += n > 0 ? x[c] * dv[k] / n : x[c + k];
+            f[3 * slots[i].node + k] -= n > 0 ? x[c] * dv[k] / n : x[c + k];
         for (k = 0; k < (n > 0 ? 1u : 3u); k++)
             scale = fmax(scale, fabs(x[c + k]));
         c += n > 0 ? 1 : 3;
     }
     for (r = 0; r < nf; r++)
-        worst = fmax(worst, fabs(f[rows[r]] + (f_base ? f_base[rows[r]] : 0)));
+        worst = fmax(worst, fabs(f[rows[r]] - (f_base ? f_base[rows[r]] : 0)));
     memcpy(t, tt, b * sizeof *t);
     info->nunknowns = ny;
     info->nequations = nf;
