@@ -1,0 +1,208 @@
+#!/bin/sh
+# SPDX-License-Identifier: MIT
+# The statics commands (docs/statics.md, "The commands"): analyse, formfind,
+# design and inverse on structures of nodes, each checked against a
+# closed form or an independent run, and the round trips that the issue
+# asks for: what design, formfind and inverse write with --write-problem,
+# solve holds where they found it; and bad input (message and exit code).
+#
+#   sh tests/cli_statics.sh [BUILD]       (run by tests/run.sh)
+
+GROUP=cli-statics
+. "$(dirname "$0")/lib.sh"
+need_built "$BIN"
+need python3 python3 "the statics commands' JSON checks" || summary
+
+# The largest distance of a node of solve's final state ($1, solve --json)
+# from its place in the problem ($2): solve starts at the problem's nodes
+# ("start": "nodes"), so this is how far it moved.
+moved() {
+    python3 - "$1" "$2" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["steps"][-1]["nodes"]
+p = json.load(open(sys.argv[2]))["nodes"]
+print("%.3g" % max(abs(a - b) for u, v in zip(s, p) for a, b in zip(u, v)))
+PY
+}
+
+# PASS if the number OBSERVED is at most BOUND (both printed).
+check_le() { # LABEL OBSERVED BOUND
+    if python3 -c "import sys; sys.exit(0 if float('$2') <= float('$3') else 1)" 2>/dev/null; then
+        pass "$1 (observed $2, bound $3)"
+    else
+        fail "$1 (observed $2, bound $3)"
+    fi
+}
+
+# The tolerance of the round trips: 1e-10 mm on structures 100 mm across
+# (1e-12 relative).  The problems written hold the nodes to 17 digits
+# (1e-14 mm) and the designed or found forces balance to 1e-15 relative;
+# solve starts at those nodes, where Newton's residual already meets its
+# ftol, so it should not move at all; a move of 1e-10 mm would be the
+# solver leaving an equilibrium by a hundred times its own round-off.
+TOL=1e-10
+
+# ------------------------------------------------------------- analyse
+cli analyse tests/statics/prism_design.json --json </dev/null
+expect 0 out "" "analyse the unloaded prism: exit 0"
+cp "$TMP/stdout" "$TMP/analyse.json"
+# Maxwell-Calladine for the free 3-prism: j = 6, b = 12, c = 0, r = 6, so
+# b - 3j + c + r = 0 = s - m, and s = 1 (the minimal prism's unique
+# self-stress, tnsgrt; docs/statics.md's table): m = 1
+check_eq "analyse: the 3-prism's counts rank, s, m, r, b - 3j + c + r" \
+    "$(python3 -c "import json; c = json.load(open('$TMP/analyse.json'))['counts']; print(c['rank'], c['selfstress'], c['mechanisms'], c['rigid'], c['maxwell'])")" \
+    "11 1 1 6 0"
+# every minimal prism is super stable (Connelly and Terrell 1995): Omega
+# positive semidefinite with nullity 4; prestress stable on its mechanism
+check_eq "analyse: the prism is prestress stable and super stable (Connelly and Terrell 1995)" \
+    "$(python3 -c "import json; d = json.load(open('$TMP/analyse.json')); s = d['super_stability']; print(d['prestress_stability']['stable'], s['super_stable'], s['nzero'], s['nneg'])")" \
+    "yes True 4 0"
+cli analyse tests/statics/prism_design.json </dev/null
+check_grep "analyse's report: Maxwell's rule holds" "Maxwell-Calladine: b - 3j + c + r = 0 = s - m (holds)" "$TMP/stdout"
+cli analyse tests/statics/prism_design.json -q --csv "$TMP/an" </dev/null
+expect 0 empty "" "analyse -q --csv: exit 0, nothing on standard output"
+check_eq "analyse --csv: the three tables" \
+    "$(ls "$TMP" | grep '^an-' | tr '\n' ' ')" "an-mechanisms.csv an-members.csv an-selfstress.csv "
+
+# -------------------------------------------------------------- design
+# the prism's own self-stress scaled to a largest tie tension of 5 N: the
+# ratio of the tensions is the thesis' unloaded state's (Yin's, eqs.
+# 3.11-3.25: T 0.5 (39.5638 - 35), L 1 (85.9319 - 80)), so T1 = 5 times
+# that ratio
+cli design tests/statics/prism_design.json --json --write-problem "$TMP/designed.json" </dev/null
+expect 0 out "" "design the prism's prestress: exit 0"
+cp "$TMP/stdout" "$TMP/design.json"
+check_le "design: T1's tension against Yin's ratio 5 (0.5 (w - 35)) / (w_L - 80), relative" \
+    "$(python3 -c "
+import json, math
+d = json.load(open('$TMP/design.json'))
+m = {x['member']: x for x in d['members']}
+n = json.load(open('tests/statics/prism_design.json'))['nodes']
+def dist(i, j): return math.dist(n[i - 1], n[j - 1])
+want = 5 * 0.5 * (dist(2, 4) - 35) / (1 * (dist(2, 3) - 80))
+print('%.3g' % abs(m['tie T1']['force'] / want - 1))")" 1e-12
+cli solve "$TMP/designed.json" --json </dev/null
+expect 0 out "" "solve the designed problem (no load): exit 0"
+check_le "design then solve with no load: the largest node move (mm)" \
+    "$(moved "$TMP/stdout" "$TMP/designed.json")" $TOL
+
+# ------------------------------------------------------------ formfind
+# free-standing prism: the family's positive semidefinite x is 2 sin(pi/3)
+# (docs/statics.md: the closed-form spectrum of the prism's Omega)
+cli formfind tests/statics/prism_formfind.json --json --write-problem "$TMP/ff.json" </dev/null
+expect 0 out "" "formfind the free-standing prism: exit 0"
+cp "$TMP/stdout" "$TMP/formfind.json"
+check_le "formfind: x against 2 sin(pi/3)" \
+    "$(python3 -c "import json, math; print('%.3g' % abs(json.load(open('$TMP/formfind.json'))['x'] - 2 * math.sin(math.pi / 3)))")" 1e-12
+cli solve "$TMP/ff.json" --json </dev/null
+expect 0 out "" "solve the form-found prism: exit 0"
+check_le "formfind --write-problem then solve: the largest node move (mm)" \
+    "$(moved "$TMP/stdout" "$TMP/ff.json")" $TOL
+# the cable net with a fixed boundary: by the symmetry of its corners the
+# junctions sit at x = y = 50; their heights solve the 2 x 2 system
+# (2 qc + 2 qd + qj) z5 - qj z6 = qd (z2 + z4) + qc (z1 + z3) and its twin
+cli formfind tests/statics/net_formfind.json --json --write-problem "$TMP/net.json" </dev/null
+expect 0 out "" "formfind the cable net: exit 0"
+cp "$TMP/stdout" "$TMP/netff.json"
+check_le "formfind: the cable net's junctions against the 2 x 2 closed form (mm)" \
+    "$(python3 -c "
+import json
+d = json.load(open('$TMP/netff.json'))['nodes']
+qc, qd, qj = 0.1, 0.05, 0.1
+z = [p[2] for p in d]
+a = 2 * qc + 2 * qd + qj
+r5 = qc * (z[0] + z[2]) + qd * (z[1] + z[3])
+r6 = qd * (z[0] + z[2]) + qc * (z[1] + z[3])
+det = a * a - qj * qj
+z5, z6 = (a * r5 + qj * r6) / det, (a * r6 + qj * r5) / det
+print('%.3g' % max(abs(d[4][0] - 50), abs(d[4][1] - 50), abs(d[5][0] - 50), abs(d[5][1] - 50), abs(d[4][2] - z5), abs(d[5][2] - z6)))")" 1e-12
+cli solve "$TMP/net.json" --json </dev/null
+expect 0 out "" "solve the form-found cable net: exit 0"
+check_le "formfind (fixed nodes) --write-problem then solve: the largest node move (mm)" \
+    "$(moved "$TMP/stdout" "$TMP/net.json")" $TOL
+
+# ------------------------------------------------------------- inverse
+# solve Example 1 as nodes (10 N down at each top), give its final nodes to
+# inverse with a vertical load allowed at each top: the loads come back
+cli solve tests/nodes/example1_nodes.json --json </dev/null
+expect 0 out "" "solve Example 1 as nodes: exit 0"
+python3 - "$TMP/stdout" tests/nodes/example1_nodes.json "$TMP/wanted.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["steps"][-1]
+p = json.load(open(sys.argv[2]))
+w = {k: p[k] for k in ("source", "nodes", "struts", "ties", "supports")}
+w["nodes"] = s["nodes"]
+w["inverse"] = {"loads": [{"node": n, "direction": [0, 0, 1]} for n in (2, 4, 6)]}
+json.dump(w, open(sys.argv[3], "w"), indent=1)
+PY
+cli inverse "$TMP/wanted.json" --json --write-problem "$TMP/held.json" </dev/null
+expect 0 out "" "inverse of Example 1's final state: exit 0 (exact)"
+cp "$TMP/stdout" "$TMP/inverse.json"
+check_le "inverse: the loads back, against the applied (0, 0, -10) N, relative" \
+    "$(python3 -c "
+import json
+d = json.load(open('$TMP/inverse.json'))
+print('%.3g' % max(abs(f - g) / 10 for l in d['loads'] for f, g in zip(l['force'], (0, 0, -10))))")" 1e-9
+cli solve "$TMP/held.json" --json </dev/null
+expect 0 out "" "solve the problem inverse wrote: exit 0"
+check_le "inverse --write-problem then solve: the largest node move from the wanted nodes (mm)" \
+    "$(moved "$TMP/stdout" "$TMP/wanted.json")" $TOL
+# only a horizontal load at one top: no equilibrium; the least-squares one,
+# exit 1, said
+python3 -c "
+import json
+w = json.load(open('$TMP/wanted.json'))
+w['inverse'] = {'loads': [{'node': 2, 'direction': [1, 0, 0]}]}
+json.dump(w, open('$TMP/ls.json', 'w'))"
+cli inverse "$TMP/ls.json" </dev/null
+expect 1 out "" "inverse with too few loads: exit 1 (least squares)"
+check_grep "inverse with too few loads: the report says it is not exact" "^NOT exact" "$TMP/stdout"
+
+# ----------------------------------------------------------- bad input
+bad() { # RC PATTERN LABEL JSON-EDIT(python on d) COMMAND [SOURCE]
+    python3 -c "
+import json
+d = json.load(open('${6:-tests/statics/prism_design.json}'))
+$4
+json.dump(d, open('$TMP/bad.json', 'w'))"
+    cli "$5" "$TMP/bad.json" --csv "$TMP/badout" </dev/null
+    expect "$1" empty "$2" "$3"
+    check "$3: no file written" test ! -e "$TMP/badout-members.csv"
+}
+bad 3 "bad.json: prestress: the configuration has no self-stress state" \
+    "design of a prism without tie L3 (s = 0): exit 3" "d['ties'].pop()" design
+bad 3 "bad.json: struts\[0\]: wanted positions violate a strut length" \
+    "design with strut 1 given 90 long between nodes 100 apart: exit 3" \
+    "d['struts'][0]['length'] = 90" design
+bad 3 "bad.json: prestress.level: expected a number > 0, got -1" \
+    "design with a negative level: exit 3" "d['prestress'] = {'level': -1}" design
+bad 3 'bad.json: prestress.tensions.X9: no tie is named "X9"' \
+    "design matching a tie that does not exist: exit 3" "d['prestress'] = {'tensions': {'X9': 1}}" design
+bad 3 "bad.json: prestress.state: state 2 does not exist (the configuration has 1 self-stress state)" \
+    "design with state 2 of 1: exit 3" "d['prestress'] = {'level': 1, 'state': 2}" design
+bad 3 "a tie would be compressed by this prestress (tie T1, " \
+    "design matching a compressed tie: exit 3, the tie named" \
+    "d['prestress'] = {'tensions': {'T1': -1}}" design
+bad 3 "bad.json: formfind: missing" "formfind without densities: exit 3" "" formfind
+bad 3 "bad.json: formfind.ties\[0\]: expected a number >= 0, got -1" \
+    "formfind with a tie pushing: exit 3" "d['formfind'] = {'ties': [-1] + [1] * 8, 'struts': -1}" formfind
+bad 3 "bad.json: inverse: missing: no allowed load" "inverse without \"inverse\": exit 3" "" inverse
+bad 3 "bad.json: inverse.loads: no allowed load" "inverse with no allowed load: exit 3" \
+    "d['inverse'] = {'loads': []}" inverse
+bad 3 "bad.json: inverse.loads\[0\].node: expected" "inverse with a load on node 9 of 6: exit 3" \
+    "d['inverse'] = {'loads': [{'node': 9}]}" inverse
+bad 3 "bad.json: inverse.loads\[0\].direction: a direction cannot be zero" \
+    "inverse with a zero direction: exit 3" "d['inverse'] = {'loads': [{'node': 2, 'direction': [0, 0, 0]}]}" inverse
+bad 3 "bad.json: struts\[1\]: wanted positions violate a strut length" \
+    "inverse with strut 2 given 101 long (a wanted position off its sphere): exit 3" \
+    "d['struts'][1]['length'] = 101; d['inverse'] = {'loads': [{'node': 2}]}" inverse
+cli analyse problems/example1.json </dev/null
+expect 3 empty "analyse reads the node format" "analyse of a thesis-format file: exit 3"
+cli design tests/statics/prism_design.json --bogus </dev/null
+expect 2 empty "unknown option '--bogus'" "design --bogus: a usage error"
+cli analyse tests/statics/prism_design.json --write-problem "$TMP/x.json" </dev/null
+expect 2 empty "unknown option '--write-problem'" "analyse has no --write-problem: a usage error"
+# solve reads the files with the statics keys (they are ignored there)
+cli solve tests/statics/prism_formfind.json </dev/null
+expect 0 out "" "solve reads a problem with \"formfind\": exit 0"
+summary
