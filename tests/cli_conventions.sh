@@ -15,6 +15,34 @@ for cmd in solve path explore; do
     check_grep "$cmd --help lists the exit codes" "^Exit status:" "$TMP/stdout"
     check_grep "$cmd --help names -q, -v and --" "^  --  *end of the options" "$TMP/stdout"
 done
+# the statics commands (docs/statics.md): their own help, "--", -q
+for cmd in analyse formfind design inverse; do
+    cli "$cmd" --help </dev/null
+    expect 0 out "" "$cmd --help: exit 0"
+    check_grep "$cmd --help is its own (its usage line)" "^Usage: tensegrity $cmd " "$TMP/stdout"
+    check_grep "$cmd --help lists the exit codes" "^Exit status:" "$TMP/stdout"
+    check_grep "$cmd --help names -q and --" "^  --  *end of the options" "$TMP/stdout"
+    check_grep "$cmd --help names --csv" "^  --csv PREFIX" "$TMP/stdout"
+done
+for cmd in formfind design inverse; do
+    cli "$cmd" --help </dev/null
+    check_grep "$cmd --help names --write-problem" "^  --write-problem FILE" "$TMP/stdout"
+done
+for cmd in analyse formfind design inverse; do
+    case $cmd in
+    analyse | design) SP=tests/statics/prism_design.json ;;
+    formfind) SP=tests/statics/prism_formfind.json ;;
+    inverse) SP=tests/statics/prism_inverse.json ;;
+    esac
+    "$BIN" "$cmd" "$SP" >"$TMP/plain" 2>/dev/null
+    cli "$cmd" -- "$SP" </dev/null
+    expect 0 out "" "$cmd -- FILE: exit 0"
+    check "$cmd -- FILE: the same report as $cmd FILE" cmp -s "$TMP/plain" "$TMP/stdout"
+    cli "$cmd" -q "$SP" </dev/null
+    expect 0 empty "" "$cmd -q: exit 0, nothing on standard output"
+    cli "$cmd" -q --json "$SP" </dev/null
+    expect 0 out "" "$cmd -q --json: the JSON still written"
+done
 cli render --help </dev/null
 expect 0 out "" "render --help: exit 0"
 check_grep "render --help is its own (its usage line)" "^Usage: tensegrity render " "$TMP/stdout"
