@@ -189,7 +189,8 @@ bad 3 "bad.json: formfind.ties\[0\]: expected a number >= 0, got -1" \
 bad 3 "bad.json: inverse: missing: no allowed load" "inverse without \"inverse\": exit 3" "" inverse
 bad 3 "bad.json: inverse.loads: no allowed load" "inverse with no allowed load: exit 3" \
     "d['inverse'] = {'loads': []}" inverse
-bad 3 "bad.json: inverse.loads\[0\].node: expected" "inverse with a load on node 9 of 6: exit 3" \
+bad 3 "bad.json: inverse.loads\[0\].node: node 9 does not exist (the structure has 6 nodes)" \
+    "inverse with a load on node 9 of 6: exit 3" \
     "d['inverse'] = {'loads': [{'node': 9}]}" inverse
 bad 3 "bad.json: inverse.loads\[0\].direction: a direction cannot be zero" \
     "inverse with a zero direction: exit 3" "d['inverse'] = {'loads': [{'node': 2, 'direction': [0, 0, 0]}]}" inverse

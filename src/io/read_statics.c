@@ -204,8 +204,11 @@ static int read_inverse(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin
         if (!tsg_jin_object(r, e, &p) || !tsg_jin_keys(r, e, &p, TSG_JIN_KEYS(slot_keys)) ||
             !(vn = tsg_jin_require(r, e, &p, "node")))
             return 0;
-        if (!tsg_jin_integer(r, vn, &pn, 1, (long)nn, " (nodes are numbered from 1)", &node))
+        if (!tsg_jin_integer(r, vn, &pn, 1, 2147483647L, " (nodes are numbered from 1)", &node))
             return 0;
+        if ((size_t)node > nn)
+            return tsg_jin_fail(r, &pn, "node %ld does not exist (the structure has %zu node%s)",
+                                node, nn, nn == 1 ? "" : "s");
         in->slots[i].node = (size_t)node - 1;
         if ((vd = tsg_jin_get(r, e, &p, "direction")) != NULL) {
             double *d = in->slots[i].dir;
