@@ -27,7 +27,7 @@ expect 2 empty "unknown command" "unknown command: exit 2"
 # The command table: the commands as docs/output.md, docs/path.md,
 # docs/explore.md and docs/render.md describe them, in the order of the help.
 COMMANDS="solve path explore render"
-LIST="solve, path, explore, render"
+LIST="solve, path, explore, render, analyse, formfind, design, inverse"
 cli --help </dev/null
 for c in $COMMANDS; do
     check_grep "--help has a synopsis line of $c" "^\(Usage:\| *\) tensegrity $c " "$TMP/stdout"

@@ -110,8 +110,8 @@ static tsg_status formfind_report(FILE *f, const void *what)
     size_t i;
     fprintf(f, "tensegrity formfind: %s\n", d->sp->file);
     if (d->family) {
-        fputs("Free-standing: densities q_ties + x q_struts; x with a configuration spanning "
-              "3D:\n",
+        fputs("Free-standing: densities q + x q1 (\"formfind\" and its \"family\", or the "
+              "struts'\n  densities scaled by x); the x with a configuration spanning 3D:\n",
               f);
         for (i = 0; i < d->ncand; i++)
             fprintf(f, "  x = %.12g  nullity %zu%s\n", d->cand[i].x, d->cand[i].nullity,
@@ -302,7 +302,7 @@ int cmd_formfind(int argc, char **argv)
                 best = i, best_pulls = pulls;
         }
         if (best == (size_t)-1) {
-            error("%s: formfind: no x of the family q_ties + x q_struts makes the force density "
+            error("%s: formfind: no x of the family q + x q1 makes the force density "
                   "matrix positive semidefinite with nullity 4 (%zu candidate%s): no "
                   "free-standing configuration spanning 3D with these densities",
                   sp.file, d.ncand, d.ncand == 1 ? "" : "s");
