@@ -14,6 +14,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "io/out.h"
 #include "io/statics_io.h"
 #include "tsg.h"
 #include "tsg_inverse.h"
@@ -372,6 +373,13 @@ void statics_members_report(FILE *f, const statics_problem *sp, const double *le
    Returns -1, or EXIT_PROBLEM after "FILE: prestress...: PROBLEM". */
 int statics_prestress(const statics_problem *sp, const tsg_eqmat *e, tsg_prestress_spec *spec,
                       double **target);
+
+/* n vectors v (3 each) at nodes (0-based; NULL: node i for row i), as the
+   CSV table "node,NAME1,NAME2,NAME3" (names[0..3) measured in dim) or as
+   the report's lines "  node K  X  Y  Z". */
+tsg_status statics_vectors_csv(FILE *f, const statics_problem *sp, const char *const names[3],
+                               tsg_dim dim, size_t n, const size_t *node, const double *v);
+void statics_vectors_report(FILE *f, size_t n, const size_t *node, const double *v);
 
 /* The counts of the equilibrium matrix as JSON members ("counts": {...})
    and as the report's lines. */

@@ -124,9 +124,7 @@ static tsg_status formfind_report(FILE *f, const void *what)
         fprintf(f, "Fixed nodes: D_ff solved (%s LDL^T), %zu negative pivot%s\n",
                 d->sparse ? "sparse" : "dense", d->nneg, d->nneg == 1 ? "" : "s");
     fprintf(f, "  nodal imbalance %.3g of the largest member force\nNodes:\n", d->imbalance);
-    for (i = 0; i < d->sp->nn; i++)
-        fprintf(f, "  node %-4zu %16.9g %16.9g %16.9g\n", i + 1, d->xyz[3 * i], d->xyz[3 * i + 1],
-                d->xyz[3 * i + 2]);
+    statics_vectors_report(f, d->sp->nn, NULL, d->xyz);
     fputs("Members (force = q L; free length w0 = L - q L / k):\n", f);
     statics_members_report(f, d->sp, d->len, d->t, d->w0);
     return tsg_write_status(f);
@@ -134,19 +132,9 @@ static tsg_status formfind_report(FILE *f, const void *what)
 
 static tsg_status formfind_nodes_csv(FILE *f, const void *what)
 {
-    static const tsg_csv_column cols[] = { { "node", TSG_DIM_NONE },
-                                           { "x", TSG_DIM_LENGTH },
-                                           { "y", TSG_DIM_LENGTH },
-                                           { "z", TSG_DIM_LENGTH } };
+    static const char *const names[3] = { "x", "y", "z" };
     const formfind_out *d = what;
-    size_t i;
-    tsg_csv_header(f, d->sp->p, cols, 4);
-    for (i = 0; i < d->sp->nn; i++) {
-        fprintf(f, "%zu", i + 1);
-        tsg_csv_nums(f, d->xyz + 3 * i, 3);
-        fputc('\n', f);
-    }
-    return tsg_write_status(f);
+    return statics_vectors_csv(f, d->sp, names, TSG_DIM_LENGTH, d->sp->nn, NULL, d->xyz);
 }
 
 static tsg_status formfind_members_csv(FILE *f, const void *what)

@@ -58,6 +58,7 @@ typedef struct {
     const tsg_eqmat *e;
     const double *x; /* the slots' unknowns */
     double *load;    /* nslots x 3: each slot's force */
+    size_t *node;    /* nslots: each slot's node */
     const double *t; /* member forces */
     tsg_inverse_info info;
 } inverse_out;
@@ -112,9 +113,7 @@ static tsg_status inverse_report(FILE *f, const void *what)
                 "with no load in the slots)\n",
                 d->info.residual_max, d->info.residual_rel, d->info.residual_rel_before);
     fputs("Loads found:\n", f);
-    for (i = 0; i < in->nslots; i++)
-        fprintf(f, "  node %-4zu %16.9g %16.9g %16.9g\n", in->slots[i].node + 1, d->load[3 * i],
-                d->load[3 * i + 1], d->load[3 * i + 2]);
+    statics_vectors_report(f, in->nslots, d->node, d->load);
     fputs("Member forces (tension positive):\n", f);
     statics_members_report(f, d->sp, tsg_eqmat_lengths(d->e), d->t, NULL);
     return tsg_write_status(f);
@@ -122,19 +121,9 @@ static tsg_status inverse_report(FILE *f, const void *what)
 
 static tsg_status inverse_loads_csv(FILE *f, const void *what)
 {
-    static const tsg_csv_column cols[] = { { "node", TSG_DIM_NONE },
-                                           { "fx", TSG_DIM_FORCE },
-                                           { "fy", TSG_DIM_FORCE },
-                                           { "fz", TSG_DIM_FORCE } };
+    static const char *const names[3] = { "fx", "fy", "fz" };
     const inverse_out *d = what;
-    size_t i;
-    tsg_csv_header(f, d->sp->p, cols, 4);
-    for (i = 0; i < d->sp->in.nslots; i++) {
-        fprintf(f, "%zu", d->sp->in.slots[i].node + 1);
-        tsg_csv_nums(f, d->load + 3 * i, 3);
-        fputc('\n', f);
-    }
-    return tsg_write_status(f);
+    return statics_vectors_csv(f, d->sp, names, TSG_DIM_FORCE, d->sp->in.nslots, d->node, d->load);
 }
 
 static tsg_status inverse_members_csv(FILE *f, const void *what)
@@ -210,7 +199,8 @@ int cmd_inverse(int argc, char **argv)
     x = malloc((3 * sp.in.nslots + 1) * sizeof *x);
     t = malloc((sp.nb + 1) * sizeof *t);
     d.load = calloc(3 * sp.in.nslots + 1, sizeof *d.load);
-    if (!tg || !fb || !x || !t || !d.load) {
+    d.node = malloc((sp.in.nslots + 1) * sizeof *d.node);
+    if (!tg || !fb || !x || !t || !d.load || !d.node) {
         error("%s", tsg_strerror(TSG_ENOMEM));
         rc = EXIT_INTERNAL;
         goto out;
@@ -234,6 +224,7 @@ int cmd_inverse(int argc, char **argv)
     }
     for (i = 0, k = 0; i < sp.in.nslots; i++) {
         const double *dv = sp.in.slots[i].dir;
+        d.node[i] = sp.in.slots[i].node;
         const double n = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
         for (c = 0; c < 3; c++)
             d.load[3 * i + c] = (n > 0 ? x[k] * dv[c] / n : x[k + c]) + 0.0; /* no -0 */
@@ -247,6 +238,7 @@ out:
     free(x);
     free(t);
     free(d.load);
+    free(d.node);
     tsg_eqmat_free(e);
     statics_free(&sp);
     return rc;

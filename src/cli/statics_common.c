@@ -345,3 +345,27 @@ void statics_report_counts(FILE *f, const tsg_eqmat_counts *c)
             c->maxwell == (long)c->nselfstress - (long)c->nmechanisms ? "holds" : "FAILS",
             c->sigma_max, c->sigma_min_nonzero, c->sigma_max_zero, c->rank_tol);
 }
+
+tsg_status statics_vectors_csv(FILE *f, const statics_problem *sp, const char *const names[3],
+                               tsg_dim dim, size_t n, const size_t *node, const double *v)
+{
+    const tsg_csv_column cols[4] = {
+        { "node", TSG_DIM_NONE }, { names[0], dim }, { names[1], dim }, { names[2], dim }
+    };
+    size_t i;
+    tsg_csv_header(f, sp->p, cols, 4);
+    for (i = 0; i < n; i++) {
+        fprintf(f, "%zu", (node ? node[i] : i) + 1);
+        tsg_csv_nums(f, v + 3 * i, 3);
+        fputc('\n', f);
+    }
+    return tsg_write_status(f);
+}
+
+void statics_vectors_report(FILE *f, size_t n, const size_t *node, const double *v)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        fprintf(f, "  node %-4zu %16.9g %16.9g %16.9g\n", (node ? node[i] : i) + 1, v[3 * i],
+                v[3 * i + 1], v[3 * i + 2]);
+}

@@ -60,9 +60,10 @@ void tsg_statics_say_failure(tsg_statics_why *d, tsg_status st)
                         TSG_STATICS_NONE, TSG_STATICS_NONE, NAN);
 }
 
-void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, size_t msglen)
+void tsg_statics_line(char *message, size_t msglen, tsg_status st, const char *what,
+                      const char *name1, size_t i1, const char *name2, size_t i2, double value)
 {
-    char parts[128] = "";
+    char parts[160] = "";
     size_t at;
     if (!message || msglen == 0)
         return;
@@ -70,16 +71,21 @@ void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, si
         message[0] = '\0';
         return;
     }
-    if (d->member != TSG_STATICS_NONE)
-        snprintf(parts, sizeof parts, "member %zu", d->member + 1);
+    if (i1 != TSG_STATICS_NONE)
+        snprintf(parts, sizeof parts, "%s %zu", name1, i1 + 1);
     at = strlen(parts);
-    if (d->node != TSG_STATICS_NONE)
-        snprintf(parts + at, sizeof parts - at, "%snode %zu", at ? ", " : "", d->node + 1);
+    if (i2 != TSG_STATICS_NONE)
+        snprintf(parts + at, sizeof parts - at, "%s%s %zu", at ? ", " : "", name2, i2 + 1);
     at = strlen(parts);
-    if (!isnan(d->value))
-        snprintf(parts + at, sizeof parts - at, "%s%.6g", at ? ", " : "", d->value);
-    snprintf(message, msglen, "%s%s%s%s", d->what && d->what[0] ? d->what : tsg_strerror(st),
+    if (!isnan(value))
+        snprintf(parts + at, sizeof parts - at, "%s%.6g", at ? ", " : "", value);
+    snprintf(message, msglen, "%s%s%s%s", what && what[0] ? what : tsg_strerror(st),
              parts[0] ? " (" : "", parts, parts[0] ? ")" : "");
+}
+
+void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, size_t msglen)
+{
+    tsg_statics_line(message, msglen, st, d->what, "member", d->member, "node", d->node, d->value);
 }
 
 tsg_status tsg_statics_check_members(size_t nnodes, size_t nmembers, const size_t *ends,

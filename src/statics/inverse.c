@@ -62,24 +62,8 @@ void tsg_inverse_say_failure(tsg_inverse_why *d, tsg_status st)
 
 void tsg_inverse_tell(const tsg_inverse_why *d, tsg_status st, char *message, size_t msglen)
 {
-    char parts[160] = "";
-    size_t at;
-    if (!message || msglen == 0)
-        return;
-    if (st == TSG_OK) {
-        message[0] = '\0';
-        return;
-    }
-    if (d->item != TSG_INVERSE_NONE)
-        snprintf(parts, sizeof parts, "%s %zu", d->item_name ? d->item_name : "item", d->item + 1);
-    at = strlen(parts);
-    if (d->strut != TSG_INVERSE_NONE)
-        snprintf(parts + at, sizeof parts - at, "%sstrut %zu", at ? ", " : "", d->strut + 1);
-    at = strlen(parts);
-    if (!isnan(d->value))
-        snprintf(parts + at, sizeof parts - at, "%s%.6g", at ? ", " : "", d->value);
-    snprintf(message, msglen, "%s%s%s%s", d->what && d->what[0] ? d->what : tsg_strerror(st),
-             parts[0] ? " (" : "", parts, parts[0] ? ")" : "");
+    tsg_statics_line(message, msglen, st, d->what, d->item_name ? d->item_name : "item", d->item,
+                     "strut", d->strut, d->value);
 }
 
 static int in_open_unit(double v)

@@ -35,6 +35,12 @@ void tsg_statics_say_failure(tsg_statics_why *d, tsg_status st);
    numbers them: "TEXT (member K, node N, VALUE)". */
 void tsg_statics_tell(const tsg_statics_why *d, tsg_status st, char *message, size_t msglen);
 
+/* The line of both: "" on TSG_OK, else what (tsg_strerror(st) if empty)
+   and, in parentheses, "NAME1 I1+1", "NAME2 I2+1" (each left out when
+   TSG_STATICS_NONE) and value (left out when NaN). */
+void tsg_statics_line(char *message, size_t msglen, tsg_status st, const char *what,
+                      const char *name1, size_t i1, const char *name2, size_t i2, double value);
+
 /* Checks members against nnodes: ends non-NULL when nmembers > 0, every
    index below nnodes, no member joining a node to itself.  TSG_EINVAL with
    *d set, or TSG_OK. */
