@@ -95,7 +95,6 @@ static tsg_status inverse_report(FILE *f, const void *what)
 {
     const inverse_out *d = what;
     const tsg_statics_input *in = &d->sp->in;
-    size_t i;
     fprintf(f, "tensegrity inverse: %s\n", d->sp->file);
     fprintf(f,
             "%zu unknowns (strut forces and loads) on %zu equations, rank %zu, %zu combinations "
