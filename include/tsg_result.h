@@ -55,6 +55,13 @@ typedef struct {
                               as zero (tsg_stab_zero); NaN if not computed */
     size_t rigid_modes; /* planar rigid motions that leave Pi unchanged
                               (a general model: its gauge modes in 3D) */
+    double line_index;  /* the tie-line stability index at q: sigma_min of
+                              tsg_tie_line_index (tsg_inverse.h), the least
+                              singular value of the ties' elongations over the
+                              longest strut per unit motion (0: the ties have a
+                              first-order mechanism); computed with the
+                              stability class on thesis models by the dense
+                              path, NaN otherwise (docs/statics.md) */
     /* Loss of tensegrity status and the constraints of the minimisers */
     unsigned char *slack;      /* nties: 1 if the tie is at or below its free
                               length (a spring pushing, a cable carrying

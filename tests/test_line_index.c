@@ -456,8 +456,57 @@ static void bad(void)
     tsg_model_free(m);
 }
 
+/* The index as a field of every state of tsg_solve (tsg_step.line_index)
+   against tsg_tie_line_index called here on the state's q: the same
+   number wherever the stability class was computed (every state with
+   "output": all, Example 2's steps; the states between Example 1's are
+   the start and the steps), NaN where it was not; and NaN for a model of
+   nodes, whose coordinates the index does not know (the free prism). */
+static void state_field(void)
+{
+    static const char *const files[] = { "problems/example1.json", "problems/example2.json" };
+    size_t f, i, nchecked = 0;
+    for (f = 0; f < 2; f++) {
+        tsg_result *r = solve_file(files[f], 0);
+        double worst = 0;
+        int nan_ok = 1;
+        if (!r)
+            continue;
+        for (i = 0; i < tsg_result_nsteps(r); i++) {
+            const tsg_step *s = tsg_result_step(r, i);
+            tsg_line_index_info info;
+            if (!(s->computed & TSG_OUTPUT_STABILITY)) {
+                nan_ok &= isnan(s->line_index);
+                continue;
+            }
+            if (tsg_tie_line_index(tsg_result_model(r), s->q, NULL, NULL, &info, NULL, 0) !=
+                TSG_OK) {
+                nan_ok &= isnan(s->line_index);
+                continue;
+            }
+            worst =
+                fmax(worst, fabs(s->line_index - info.sigma_min) / fmax(info.sigma_min, DBL_MIN));
+            nchecked++;
+        }
+        test_le(worst, 1e-14, "%s: tsg_step.line_index against tsg_tie_line_index at each state",
+                files[f]);
+        test_int(nan_ok, 1, "%s: line_index NaN where the class was not computed", files[f]);
+        tsg_result_free(r);
+    }
+    test_int(nchecked >= 2, 1, "states with the index checked: %zu", nchecked);
+    {
+        tsg_result *r = solve_file("tests/nodes/free_prism.json", 0);
+        if (r) {
+            test_int(isnan(tsg_result_step(r, tsg_result_nsteps(r) - 1)->line_index), 1,
+                     "a model of nodes: line_index NaN (the index is of the thesis' model)");
+            tsg_result_free(r);
+        }
+    }
+}
+
 int main(void)
 {
+    state_field();
     hand();
     platform();
     prism_platform();

@@ -13,6 +13,7 @@
 #include "core/status_impl.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
+#include "tsg_inverse.h"
 
 /* The TSG_OUTPUT_* items a state gets: `last` for the last stored state. */
 static unsigned wanted(const tsg_options *o, int last)
@@ -67,6 +68,19 @@ static void extra_geometry(const tsg_model *m, const tsg_options *o, const solve
     }
 }
 
+/* The tie-line index of a thesis model's state (tsg_tie_line_index's
+   sigma_min), beside its stability class; NaN where it refuses (no tie, a
+   strut at the pole of its angles) and for a general model, whose
+   coordinates it does not know. */
+static void line_index(const tsg_model *m, const double *q, tsg_step *s)
+{
+    tsg_line_index_info info;
+    s->line_index = NAN;
+    if (!tsg_model_is_general(m) && tsg_model_nties(m) > 0 &&
+        tsg_tie_line_index(m, q, NULL, NULL, &info, NULL, 0) == TSG_OK)
+        s->line_index = info.sigma_min;
+}
+
 /* The stability class of s (and its eigenvalues when they are asked or the
    state is constrained): the sparse inertia for a large structure, the
    constrained Hessian's eigenvalues, the eigenvalues, or the inertia of the
@@ -102,6 +116,7 @@ static tsg_status extra_stability(const tsg_model *m, const tsg_options *o, solv
     if (st != TSG_OK)
         return st;
     s->computed |= TSG_OUTPUT_STABILITY;
+    line_index(m, w->q, s);
     if (s->neig) {
         /* the zero of the class, for the reader of the eigenvalues */
         double escale = 0, big = 0;

@@ -165,7 +165,7 @@ static tsg_step *push(tsg_result *r, int with_points)
         return NULL;
     memset(s, 0, sizeof *s);
     block_sizes(r, &keep, &flags, &points);
-    s->nodal_imbalance = s->constraint_max = s->reaction_balance = NAN;
+    s->nodal_imbalance = s->constraint_max = s->reaction_balance = s->line_index = NAN;
     b = calloc(keep + flags + (with_points ? points : 0), sizeof(double)); /* zeroed */
     if (!b) {
         if (r->streamed)

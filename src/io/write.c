@@ -214,7 +214,9 @@ static void json_stability(FILE *out, const tsg_step *s)
         tsg_json_nums(out, s->eig, s->neig);
     else
         fputs("null", out);
-    fprintf(out, ", \"rigid_modes\": %zu}\n", s->rigid_modes);
+    fprintf(out, ", \"rigid_modes\": %zu, \"line_index\": ", s->rigid_modes);
+    tsg_json_num(out, s->line_index);
+    fputs("}\n", out);
 }
 
 /* `"key": number,` on a line of its own. */
@@ -830,6 +832,11 @@ static void rep_stability(FILE *out, const tsg_step *s)
             "projected out\n",
             tsg_stab_class_name(s->stab_class), s->stab_index, s->rigid_modes,
             plural((long)s->rigid_modes));
+    if (isfinite(s->line_index))
+        fprintf(out,
+                "  tie-line index: %.6g (least singular value of the ties' elongations per "
+                "unit motion)\n",
+                s->line_index);
     if (!has_eigenvalues(s))
         return;
     /* 0 for exactly the eigenvalues the class counts as zero */
