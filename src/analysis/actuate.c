@@ -418,7 +418,7 @@ tsg_status tsg_actuate(const tsg_model *m, const double *lv, const double *q0, s
                        double *q, double *sens, tsg_actuate_info *info, char *message,
                        size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "chosen tie";
     st = tsg_actuate_why(m, lv, q0, nt, tg, nc, ties, solver, opt, w0, q, sens, info, &d);

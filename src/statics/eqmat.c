@@ -665,7 +665,7 @@ static tsg_status tsg_eqmat_analyse_why(const tsg_framework *fw, const tsg_stati
 tsg_status tsg_eqmat_analyse(const tsg_framework *fw, const tsg_statics_options *opt,
                              tsg_eqmat **out, char *message, size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_eqmat_analyse_why(fw, opt, out, &d);
     tsg_statics_tell(&d, st, message, msglen);

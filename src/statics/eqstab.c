@@ -147,7 +147,7 @@ tsg_status tsg_eqmat_prestress_stability(const tsg_eqmat *e, const double *t,
                                          tsg_prestress_stability_info *info, char *message,
                                          size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_eqmat_prestress_stability_why(e, t, opt, eig, info, &d);
     tsg_statics_tell(&d, st, message, msglen);
@@ -307,7 +307,7 @@ tsg_status tsg_eqmat_super_stability(const tsg_eqmat *e, const double *t,
                                      double *eig, tsg_super_stability_info *info, char *message,
                                      size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_eqmat_super_stability_why(e, t, is_tie, opt, eig, info, &d);
     tsg_statics_tell(&d, st, message, msglen);

@@ -356,7 +356,7 @@ tsg_status tsg_formfind(size_t nnodes, size_t nmembers, const size_t *ends, cons
                         const unsigned char *fixed_node, const tsg_statics_options *opt,
                         double *xyz, tsg_formfind_info *info, char *message, size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_formfind_why(nnodes, nmembers, ends, q, fixed_node, opt, xyz, info, &d);
     tsg_statics_tell(&d, st, message, msglen);
@@ -636,7 +636,7 @@ tsg_status tsg_formfind_family(size_t nnodes, size_t nmembers, const size_t *end
                                tsg_formfind_candidate *cand, size_t maxcand, size_t *ncand,
                                char *message, size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_formfind_family_why(nnodes, nmembers, ends, q0, q1, opt, cand, maxcand, ncand, &d);
     tsg_statics_tell(&d, st, message, msglen);
@@ -773,7 +773,7 @@ tsg_status tsg_formfind_family_shape(size_t nnodes, size_t nmembers, const size_
                                      const tsg_statics_options *opt, double *xyz, double *eig,
                                      char *message, size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_formfind_family_shape_why(nnodes, nmembers, ends, q0, q1, x, opt, xyz, eig, &d);
     tsg_statics_tell(&d, st, message, msglen);

@@ -517,7 +517,7 @@ tsg_status tsg_inverse_loads(const tsg_model *m, const double *q, size_t nslots,
                              const tsg_inverse_options *opt, double *x, double *lv, double *null,
                              tsg_inverse_info *info, char *message, size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "slot";
     st = tsg_inverse_loads_why(m, q, nslots, slots, lv_base, opt, x, lv, null, info, &d);
@@ -657,7 +657,7 @@ tsg_status tsg_inverse_free_lengths(const tsg_model *m, const double *q, const d
                                     double *w0, double *null, tsg_inverse_info *info, char *message,
                                     size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "chosen tie";
     st = tsg_inverse_free_lengths_why(m, q, lv, nc, ties, opt, w0, null, info, &d);
@@ -789,7 +789,7 @@ tsg_status tsg_inverse_sensitivity(const tsg_model *m, const double *lv, const d
                                    const size_t *ties, const tsg_inverse_options *opt, double *sens,
                                    size_t *index, char *message, size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "chosen tie";
     st = tsg_inverse_sensitivity_why(m, lv, q, nc, ties, opt, sens, index, &d);

@@ -312,7 +312,7 @@ out:
 tsg_status tsg_tie_line_index(const tsg_model *m, const double *q, const tsg_inverse_options *opt,
                               double *sv, tsg_line_index_info *info, char *message, size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "tie";
     st = tsg_tie_line_index_why(m, q, opt, sv, info, &d);

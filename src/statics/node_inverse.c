@@ -183,7 +183,7 @@ tsg_status tsg_inverse_node_loads(const tsg_eqmat *e, const double *t_given, siz
                                   const tsg_inverse_options *opt, double *x, double *t,
                                   tsg_inverse_info *info, char *message, size_t msglen)
 {
-    tsg_inverse_why d;
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "slot";
     st = node_loads(e, t_given, nslots, slots, f_base, opt, x, t, info, &d);

@@ -276,7 +276,7 @@ tsg_status tsg_prestress_design(const tsg_eqmat *e, const unsigned char *is_tie,
                                 double *t, double *free_length, tsg_prestress_info *info,
                                 char *message, size_t msglen)
 {
-    tsg_statics_why d;
+    tsg_statics_why d = { TSG_STATICS_NONE, TSG_STATICS_NONE, NAN, "" };
     tsg_status st;
     st = tsg_prestress_design_why(e, is_tie, k, spec, opt, t, free_length, info, &d);
     if (info && st != TSG_OK)
