@@ -51,6 +51,20 @@ typedef enum {
     TSG_BASES_BOX = 1     /* a uniform in [box[0], box[1]], b in [box[2], box[3]] */
 } tsg_bases_draw;
 
+/* How the directions of the struts of the starts are drawn (free angles
+   only; fixed ones keep the problem's start values). */
+typedef enum {
+    TSG_DIRECTIONS_AUTO = 0,   /* the thesis format: TSG_DIRECTIONS_ANGLES; a
+                                  structure of nodes: TSG_DIRECTIONS_SPHERE */
+    TSG_DIRECTIONS_ANGLES = 1, /* eps, beta uniform in their ranges (eps_min ..
+                                  beta_max), in each strut's chart: the
+                                  thesis' draw, denser towards the chart's
+                                  poles beta = +-pi/2 */
+    TSG_DIRECTIONS_SPHERE = 2  /* uniform on the unit sphere, given as the
+                                  chart's angles (eqs. 2.37-2.39 on R0^T d);
+                                  the angle ranges are not used */
+} tsg_directions;
+
 /* Everything tsg_explore() takes besides the problem; defaults from
    tsg_explore_options_default().  Angles are in radians, lengths in the
    problem's units. */
@@ -80,10 +94,14 @@ typedef struct {
        default 0.1) */
     size_t near_starts;
     double near_radius;
-    tsg_bases_draw bases; /* default TSG_BASES_AROUND */
-    double base_radius;   /* TSG_BASES_AROUND: in units of the longest strut
+    tsg_bases_draw bases;      /* default TSG_BASES_AROUND; a structure of nodes:
+                               every free base or node coordinate, z within
+                               base_radius times the longest strut of the
+                               start's (TSG_BASES_BOX: x, y in the box) */
+    double base_radius;        /* TSG_BASES_AROUND: in units of the longest strut
                                (default 0.25) */
-    double box[4];        /* TSG_BASES_BOX: amin, amax, bmin, bmax */
+    double box[4];             /* TSG_BASES_BOX: amin, amax, bmin, bmax */
+    tsg_directions directions; /* default TSG_DIRECTIONS_AUTO */
     /* the solve of each start */
     int method_set; /* 1: use `method`; 0: the problem's solver.method */
     tsg_method method;
@@ -179,7 +197,30 @@ typedef struct {
                               (reached from that state itself: start
                               `starts` + 1) */
     const double *start_q; /* that start's q (4n), see tsg_explore_start() */
+    /* a structure of nodes (tsg_model_is_general; docs/explore.md): q and
+       start_q have nq numbers (tsg_model_nq), E and A are each strut's first
+       and second node, and these hold what tsg_solve's states hold; NULL (nq
+       4n) for the thesis format */
+    size_t nq;
+    const double *nodes;         /* 3 nnodes: [x, y, z] per node, input order */
+    const double *strut_force;   /* nstruts: axial force, compression positive */
+    const double *node_reaction; /* 3 nnodes: the support's force (0 where none) */
+    double nodal_imbalance;      /* tsg_verify_nodes' checks at the verified */
+    double reaction_balance;     /* state (NaN for the thesis format, whose */
+    double constraint_max;       /* newton3_max is NaN for a structure of nodes) */
 } tsg_equilibrium;
+
+/* The bits of tsg_catalogue_info.rigid_mask of a structure of nodes: the
+   translations and the rotations (about the nodes' centroid) that the
+   supports allow. */
+enum {
+    TSG_MOTION_X = 1u,
+    TSG_MOTION_Y = 2u,
+    TSG_MOTION_Z = 4u,
+    TSG_MOTION_RX = 8u,
+    TSG_MOTION_RY = 16u,
+    TSG_MOTION_RZ = 32u
+};
 
 /* Summary of an exploration. */
 typedef struct {
@@ -199,7 +240,10 @@ typedef struct {
     unsigned long long iterations;   /* iterations of all the starts solved */
     uint64_t seed;
     tsg_method method;
-    unsigned rigid_mask;    /* rigid motions at the full load (bits: x, y, rz) */
+    unsigned rigid_mask;    /* rigid motions at the full load (bits: x, y, rz);
+                              a structure of nodes: the admissible motions
+                              the merge aligns over (bits x, y, z, rx, ry,
+                              rz: TSG_MOTION_*; docs/explore.md) */
     size_t symmetry_order;  /* order of the symmetry group used (1: none) */
     size_t mirror_order;    /* of its elements, the reflections (0 without
                               TSG_SYMMETRY_MIRROR or a mirror symmetry) */

@@ -44,7 +44,8 @@ tsg_status tsg_problem_set_steps(tsg_problem *problem, size_t steps);
 size_t tsg_problem_steps(const tsg_problem *problem);
 /* Start from Yin's unloaded position. */
 void tsg_problem_start_unloaded(tsg_problem *problem);
-/* Start from q (length 4n, copied). */
+/* Start from q (length 4n, copied; a structure of nodes: tsg_model_nq of
+   its finalised model, the state of those coordinates). */
 tsg_status tsg_problem_start_q(tsg_problem *problem, const double *q);
 /* Start from the tops (3n numbers) and bases (2n numbers, a_j b_j; NULL puts
    every base at the origin), both copied; the angles follow by inverse

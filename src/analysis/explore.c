@@ -33,12 +33,26 @@
 tsg_status tsg_explore_copy_model(const tsg_model *m, const double *q0, tsg_model **out)
 {
     const size_t n = tsg_model_nstruts(m);
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    tsg_model *c = tsg_model_alloc(n);
-    double *E = malloc(3 * n * sizeof *E), *A = malloc(3 * n * sizeof *A);
+    const double *lo, *hi;
+    tsg_model *c;
+    double *E, *A;
     tsg_status st = TSG_OK;
     size_t j, i;
     *out = NULL;
+    if (tsg_model_is_general(m)) {
+        /* a structure of nodes has no turning load: a finalised copy */
+        c = tsg_model_copy(m);
+        st = !c ? TSG_ENOMEM : tsg_model_finalise(c, NULL, 0);
+        if (st != TSG_OK) {
+            tsg_model_free(c);
+            return st;
+        }
+        *out = c;
+        return TSG_OK;
+    }
+    lo = tsg_model_lower(m), hi = tsg_model_upper(m);
+    c = tsg_model_alloc(n);
+    E = malloc(3 * n * sizeof *E), A = malloc(3 * n * sizeof *A);
     if (!c || !E || !A) {
         st = TSG_ENOMEM;
         goto fail;
@@ -150,14 +164,14 @@ void tsg_explorer_free(tsg_explorer *ex)
 }
 
 /* An energy scale of the model at the full load: every tie stretched by the
-   longest strut, every load through the longest strut. */
+   longest strut, every load through the longest strut (per body). */
 static double energy_scale(const tsg_model *m, const double *lv, double lmax)
 {
     double e = 0;
     size_t i, j;
     for (i = 0; i < tsg_model_nties(m); i++)
         e += tsg_model_tie(m, i)->k * lmax * lmax;
-    for (j = 0; j < tsg_model_nstruts(m); j++) {
+    for (j = 0; j < tsg_model_nbodies(m); j++) {
         const double *v = lv + TSG_LV * j;
         e += lmax * (fabs(v[0]) + fabs(v[1]) + fabs(v[2])) + fabs(v[3]) + fabs(v[4]) + fabs(v[5]) +
              fabs(v[TSG_LV_MEPS]) + fabs(v[TSG_LV_MBETA]);
@@ -174,7 +188,7 @@ static tsg_status make_worker(tsg_explorer *ex, const tsg_problem *src, worker *
         return st;
     w->p = tsg_problem_alloc(m); /* takes m, frees it on failure */
     w->q = malloc(ex->nq * sizeof *w->q);
-    w->lv = malloc(TSG_LV * ex->n * sizeof *w->lv);
+    w->lv = malloc(TSG_LV * ex->nb * sizeof *w->lv);
     if (!w->p || !w->q || !w->lv)
         return TSG_ENOMEM;
     po = tsg_problem_options(w->p);
@@ -220,7 +234,9 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         opt = &d;
     }
     st = tsg_explore_check_options(opt, msg, msglen);
-    if (st == TSG_OK)
+    if (st == TSG_OK && p->model && tsg_model_is_general(p->model))
+        st = tsg_options_check(&p->options, msg, msglen) == TSG_OK ? TSG_OK : TSG_EINVAL;
+    else if (st == TSG_OK)
         st = tsg_driver_check(p, msg, msglen);
     if (st != TSG_OK)
         return st;
@@ -230,12 +246,28 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         goto oom;
     ex->o = *opt;
     ex->src = p;
+    ex->general = tsg_model_is_general(p->model);
+    if (ex->general) {
+        /* the finalised copy first: it gives the coordinates */
+        tsg_model *c = tsg_model_copy(p->model);
+        if (!c)
+            goto oom;
+        ex->model = c;
+        if (tsg_model_finalise(c, msg, msglen) != TSG_OK) {
+            tsg_explorer_free(ex);
+            return TSG_EINVAL;
+        }
+    }
     ex->n = tsg_model_nstruts(p->model);
-    ex->nq = TSG_QPS * ex->n;
+    ex->nq = ex->general ? tsg_model_nq(ex->model) : TSG_QPS * ex->n;
+    ex->nb = ex->general ? tsg_model_nbodies(ex->model) : ex->n;
+    ex->np = ex->general ? tsg_model_nnodes(ex->model) : 2 * ex->n;
     ex->nt = tsg_model_nties(p->model);
     ex->nfree = tsg_model_nfree(p->model);
     ex->stride = REC_Q + ex->nq;
-    ex->lmax = tsg_model_longest(p->model);
+    ex->lmax = tsg_model_longest(ex->general ? ex->model : p->model);
+    if (!(ex->lmax > 0))
+        ex->lmax = 1;      /* no member has a length: lengths unscaled */
     if (ex->o.radius == 0) /* the file's solver.contact_radius, or its default */
         ex->o.radius =
             (p->options.contact_radius > 0 ? p->options.contact_radius : defaults.contact_radius) *
@@ -245,14 +277,16 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         ex->o.threads = c < 1 ? 1 : c > MAX_THREADS ? MAX_THREADS : (int)c;
     }
     atomic_init(&ex->stop_req, 0);
-    ex->q0 = malloc(ex->nq * sizeof *ex->q0);
-    ex->lv = malloc(TSG_LV * ex->n * sizeof *ex->lv);
-    ex->moment = calloc(ex->n, 1);
-    ex->cq = malloc(ex->nq * sizeof *ex->cq);
-    ex->pw = malloc(6 * ex->n * sizeof *ex->pw);
+    ex->q0 = malloc((ex->nq + 1) * sizeof *ex->q0);
+    ex->lv = malloc((TSG_LV * ex->nb + 1) * sizeof *ex->lv);
+    ex->moment = calloc(ex->n + 1, 1);
+    ex->cq = malloc((ex->nq + 1) * sizeof *ex->cq);
+    ex->pw = malloc((3 * ex->np + 1) * sizeof *ex->pw);
     if (!ex->q0 || !ex->lv || !ex->moment || !ex->cq || !ex->pw)
         goto oom;
-    st = tsg_explore_start_state(p, ex->q0, msg, msglen);
+    /* a structure of nodes starts from its given nodes */
+    st = ex->general ? tsg_model_start_state(ex->model, ex->q0)
+                     : tsg_explore_start_state(p, ex->q0, msg, msglen);
     if (st != TSG_OK) {
         tsg_explorer_free(ex);
         return st;
@@ -269,15 +303,21 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
             ex->qL = NULL;
         }
     }
-    st = tsg_explore_copy_model(p->model, ex->q0, &ex->model);
+    if (!ex->general)
+        st = tsg_explore_copy_model(p->model, ex->q0, &ex->model);
     if (st == TSG_OK)
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
+    if (st == TSG_OK && ex->general)
+        st = tsg_explore_nodes_setup(ex);
+    if (st == TSG_OK && ex->general && ex->o.symmetry == TSG_SYMMETRY_MIRROR)
+        st = tsg_explore_nodes_mirror(ex);
     if (st != TSG_OK) {
         tsg_explorer_free(ex);
         tsg_say(msg, msglen, "%s", tsg_strerror(st));
         return st;
     }
-    ex->rigid = tsg_rigid_modes(ex->model, ex->lv, p->options.sym_tol);
+    if (!ex->general)
+        ex->rigid = tsg_rigid_modes(ex->model, ex->lv, p->options.sym_tol);
     {
         double big = 0;
         size_t k;
@@ -288,12 +328,15 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
                             fabs(ex->lv[TSG_LV * j + TSG_LV_MBETA]) > p->options.sym_tol * big;
     }
     ex->eref = energy_scale(ex->model, ex->lv, ex->lmax);
-    ex->symk = malloc(4 * ex->n * sizeof *ex->symk);
+    ex->symk = malloc(4 * (ex->n + 1) * sizeof *ex->symk);
     if (!ex->symk)
         goto oom;
     ex->symk[0] = (sym_op){ 0, 0, 0 };
-    ex->nsym = 1;
-    if (ex->o.symmetry != TSG_SYMMETRY_NONE) {
+    if (ex->nsym == 0)
+        ex->nsym = 1;
+    /* a structure of nodes: its mirror only (tsg_explore_nodes_mirror); no
+       relabelling is searched */
+    if (ex->o.symmetry != TSG_SYMMETRY_NONE && !ex->general) {
         /* the rotations; with TSG_SYMMETRY_MIRROR also the reflections and
            the products with the floor's reflection */
         const int mirror = ex->o.symmetry == TSG_SYMMETRY_MIRROR;
@@ -308,7 +351,7 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
                     }
                 }
     }
-    ex->img = malloc(ex->nsym * 6 * ex->n * sizeof *ex->img);
+    ex->img = malloc((ex->nsym * 3 * ex->np + 1) * sizeof *ex->img);
     ex->w = calloc((size_t)ex->o.threads, sizeof *ex->w);
     if (!ex->img || !ex->w)
         goto oom;

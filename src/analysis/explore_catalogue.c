@@ -89,10 +89,11 @@ static int by_pi(const void *a, const void *b)
 static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium *eq, double *data)
 {
     const size_t n = ex->n, nq = ex->nq, nt = ex->nt;
+    const size_t nn = ex->general ? tsg_model_nnodes(ex->model) : 0;
     tsg_problem *p = ex->w[0].p;
     tsg_options *po = tsg_problem_options(p);
     double *q = data, *E = q + nq, *A = E + 3 * n, *tl = A + 3 * n, *tt = tl + nt;
-    double *eig = tt + nt, *sq = eig + nq;
+    double *eig = tt + nt, *sq = eig + nq, *X = sq + nq, *sf = X + 3 * nn, *re = sf + n;
     tsg_result *r = NULL;
     const tsg_step *s;
     tsg_status st;
@@ -100,6 +101,14 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     memset(eq, 0, sizeof *eq);
     eq->q = q, eq->E = E, eq->A = A, eq->tie_length = tl, eq->tie_tension = tt;
     eq->eig = eig, eq->start_q = sq;
+    eq->nq = nq;
+    if (ex->general) {
+        eq->nodes = X, eq->strut_force = sf, eq->node_reaction = re;
+        tsg_model_node_positions(ex->model, e->q, X);
+        for (j = 0; j < n; j++)
+            sf[j] = NAN;
+        memset(re, 0, 3 * nn * sizeof *re);
+    }
     eq->starts = e->count;
     eq->first_start = e->first;
     tsg_explore_draw_start(ex->model, &ex->o, ex->q0, ex->qL, ex->lmax, e->first, sq);
@@ -108,6 +117,7 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
     eq->pi = e->pi;
     eq->stab_class = TSG_STAB_UNKNOWN;
     eq->residual_max = eq->residual_scale = eq->newton3_max = NAN;
+    eq->nodal_imbalance = eq->reaction_balance = eq->constraint_max = NAN;
     po->output = TSG_OUTPUT_ALL & ~(unsigned)TSG_OUTPUT_COMPARISON; /* not catalogued */
     st = tsg_problem_start_q(p, q);
     if (st == TSG_OK)
@@ -130,13 +140,33 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
         eq->residual_scale = s->residual_scale;
         eq->newton3_max = s->newton3_max;
         eq->stab_class = s->stab_class;
+        if (ex->general && eq->verified) {
+            /* what tsg_solve's state holds (src/analysis/solve_nodes.c) */
+            memcpy(X, s->nodes, 3 * nn * sizeof *X);
+            memcpy(sf, s->strut_force, n * sizeof *sf);
+            memcpy(re, s->node_reaction, 3 * nn * sizeof *re);
+        }
+        if (ex->general) {
+            eq->nodal_imbalance = s->nodal_imbalance;
+            eq->reaction_balance = s->reaction_balance;
+            eq->constraint_max = s->constraint_max;
+        }
         eq->stab_index = s->stab_index;
         eq->neig = s->neig;
         if (s->eig)
             memcpy(eig, s->eig, s->neig * sizeof *eig);
         tsg_result_free(r);
     }
-    tsg_model_points(ex->model, q, E, A);
+    if (ex->general) {
+        size_t nd[2];
+        for (j = 0; j < n; j++) {
+            tsg_model_strut_nodes(ex->model, j, nd);
+            memcpy(E + 3 * j, X + 3 * nd[0], 3 * sizeof *E);
+            memcpy(A + 3 * j, X + 3 * nd[1], 3 * sizeof *A);
+        }
+    } else {
+        tsg_model_points(ex->model, q, E, A);
+    }
     tsg_model_tie_lengths(ex->model, q, tl);
     eq->min_tension = INFINITY;
     for (i = 0; i < nt; i++) {
@@ -154,9 +184,19 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
             eq->lowest_strut = j;
         }
     eq->above_ground = eq->min_top_z >= 0;
-    st = tsg_contact_check(ex->model, q, ex->o.radius, &eq->contact);
-    if (st != TSG_OK)
-        return st;
+    if (ex->general) {
+        /* a structure of nodes has no floor (docs/explore.md); its lowest
+           node is reported */
+        eq->above_ground = 1;
+        eq->min_top_z = INFINITY;
+        for (i = 0; i < nn; i++)
+            eq->min_top_z = fmin(eq->min_top_z, X[3 * i + 2]);
+        tsg_explore_contact_nodes(ex->model, X, ex->o.radius, &eq->contact);
+    } else {
+        st = tsg_contact_check(ex->model, q, ex->o.radius, &eq->contact);
+        if (st != TSG_OK)
+            return st;
+    }
     eq->valid = eq->taut && eq->above_ground && !eq->contact.touching;
     return TSG_OK;
 }
@@ -164,7 +204,8 @@ static tsg_status verify_entry(tsg_explorer *ex, const entry *e, tsg_equilibrium
 tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg, size_t msglen)
 {
     tsg_catalogue *c = calloc(1, sizeof *c);
-    const size_t per = ex->nq + 6 * ex->n + 2 * ex->nt + ex->nq + ex->nq;
+    const size_t nn = ex->general ? tsg_model_nnodes(ex->model) : 0;
+    const size_t per = ex->nq + 6 * ex->n + 2 * ex->nt + ex->nq + ex->nq + 6 * nn + ex->n + 1;
     double t0 = tsg_seconds();
     tsg_status st = TSG_OK;
     size_t k;
@@ -236,6 +277,8 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.radius = ex->o.radius;
     c->info.lmax = ex->lmax;
     c->info.options = ex->o;
+    if (c->info.options.directions == TSG_DIRECTIONS_AUTO)
+        c->info.options.directions = ex->general ? TSG_DIRECTIONS_SPHERE : TSG_DIRECTIONS_ANGLES;
     c->info.options.stop = NULL;
     c->info.options.stop_user = NULL;
     c->t_verify = tsg_seconds() - t0;

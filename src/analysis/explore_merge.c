@@ -115,6 +115,8 @@ static double wrap(double x)
 void tsg_explore_canonical(const tsg_explorer *ex, double *q)
 {
     size_t j;
+    if (ex->general)
+        return; /* its states are compared by their nodes alone */
     for (j = 0; j < ex->n; j++) {
         double *e = q + TSG_QPS * j + TSG_Q_EPS, *b = q + TSG_QPS * j + TSG_Q_BETA;
         const unsigned f = tsg_model_fixed(ex->model, j);
@@ -134,7 +136,10 @@ void tsg_explore_canonical(const tsg_explorer *ex, double *q)
 /* Bases and tops of q into P (6n: E then A). */
 void tsg_explore_points(const tsg_explorer *ex, const double *q, double *P)
 {
-    tsg_model_points(ex->model, q, P, P + 3 * ex->n);
+    if (ex->general)
+        tsg_model_node_positions(ex->model, q, P);
+    else
+        tsg_model_points(ex->model, q, P, P + 3 * ex->n);
 }
 
 /* Distance of the candidate (points X, coordinates qx; qx may be NULL when
@@ -149,6 +154,8 @@ double tsg_explore_distance(const tsg_explorer *ex, const double *X, const doubl
     const double *Y = y->P;
     double c = 1, s = 0, tx = 0, ty = 0, cx = 0, cy = 0, d = 0;
     size_t i, j;
+    if (ex->general)
+        return tsg_explore_distance_nodes(ex, X, Y);
     if (ex->rigid & 4u) {
         /* Procrustes in the plane (as tests/test_thesis.c planar_fit) */
         double rx = 0, ry = 0, sxx = 0, sxy = 0, th;
@@ -196,6 +203,10 @@ static void images(tsg_explorer *ex)
 {
     const size_t n = ex->n;
     size_t g, j, e;
+    if (ex->general) {
+        tsg_explore_images_nodes(ex);
+        return;
+    }
     for (g = 1; g < ex->nsym; g++) {
         double *I = ex->img + g * 6 * n;
         for (e = 0; e < 2; e++)
@@ -235,7 +246,7 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
         if (fabs(y->pi - pi) > win)
             continue;
         for (g = 0; g < ex->nsym; g++) {
-            double d = tsg_explore_distance(ex, ex->img + g * 6 * ex->n, g == 0 ? q : NULL, y);
+            double d = tsg_explore_distance(ex, ex->img + g * 3 * ex->np, g == 0 ? q : NULL, y);
             /* the closest; between equally close ones the first found */
             if (d < best || (d == best && ex->order[k] < hit)) {
                 best = d;
@@ -266,14 +277,14 @@ static tsg_status merge_one(tsg_explorer *ex, size_t start, const double *rec)
     {
         entry *e = &ex->ent[ex->nent];
         e->q = malloc(ex->nq * sizeof *e->q);
-        e->P = malloc(6 * ex->n * sizeof *e->P);
+        e->P = malloc(3 * ex->np * sizeof *e->P);
         if (!e->q || !e->P) {
             free(e->q);
             free(e->P);
             return TSG_ENOMEM;
         }
         memcpy(e->q, q, ex->nq * sizeof *e->q);
-        memcpy(e->P, ex->img, 6 * ex->n * sizeof *e->P);
+        memcpy(e->P, ex->img, 3 * ex->np * sizeof *e->P);
         e->pi = pi;
         e->count = 1;
         e->first = start;

@@ -52,10 +52,14 @@ typedef struct {
     double *lv;
 } worker;
 
+/* The rigid motions that the merge of a structure of nodes aligns over
+   (explore_nodes.c). */
+enum { ALIGN_NONE, ALIGN_TRANSLATE, ALIGN_AXIS, ALIGN_ALL };
+
 /* A distinct equilibrium while merging: its first start's state. */
 typedef struct {
-    double *q; /* 4n, canonical */
-    double *P; /* 6n: bases E then tops A */
+    double *q; /* nq, canonical */
+    double *P; /* 3 np: bases E then tops A (a structure of nodes: its nodes) */
     double pi;
     size_t count, first;
     int path_end; /* reached from the load path's end itself */
@@ -66,6 +70,15 @@ struct tsg_explorer {
     const tsg_problem *src;
     tsg_model *model; /* copy with the dead loads, for merging */
     size_t n, nq, nt, stride, nfree;
+    int general;     /* a structure of nodes (tsg_model_is_general) */
+    size_t nb;       /* bodies (n for the thesis format) */
+    size_t np;       /* points compared per state: 2n (E, A) or the nodes */
+    int align;       /* a structure of nodes: ALIGN_* */
+    double axis[3];  /* ALIGN_AXIS: the axis of the turns */
+    int along_axis;  /* ALIGN_AXIS: the supports allow moving along it */
+    double trans[9]; /* ALIGN_TRANSLATE: the translations, orthonormal */
+    size_t ntrans;
+    double mirror_n[3], mirror_c[3]; /* the mirror plane (nsym 2) */
     double lmax, eref;
     double *q0;            /* the problem's start state */
     double *qL;            /* the end of its load path; NULL if not computed */
@@ -86,9 +99,9 @@ struct tsg_explorer {
     size_t merged_blocks, attempted, converged;
     unsigned long long iterations;
     size_t failed[TSG_EBACKEND + 1];
-    double *img; /* nsym x 6n points of the candidate's images */
+    double *img; /* nsym x 3 np coordinates of the candidate's images */
     double *cq;  /* candidate q */
-    double *pw;  /* 6n points */
+    double *pw;  /* 3 np coordinates */
     tsg_explore_progress progress;
     void *user;
     double t_run0, t_merge;
@@ -126,5 +139,20 @@ void tsg_explore_points(const tsg_explorer *ex, const double *q, double *P);
 /* The distance of two states up to the symmetry group (explore_merge.c). */
 double tsg_explore_distance(const tsg_explorer *ex, const double *X, const double *qx,
                             const entry *y);
+
+/* A structure of nodes (explore_nodes.c): the admissible rigid motions at
+   the start state under the full load, the alignment and the mask of
+   tsg_catalogue_info.rigid_mask; */
+tsg_status tsg_explore_nodes_setup(tsg_explorer *ex);
+/* the mirror of TSG_SYMMETRY_MIRROR, if the structure has one (nsym 2); */
+tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex);
+/* the mirror image of the candidate's nodes (img) into img + 3 np; */
+void tsg_explore_images_nodes(tsg_explorer *ex);
+/* the largest difference of a node coordinate of X and Y (np nodes each)
+   over the longest strut after the best alignment of X onto Y; */
+double tsg_explore_distance_nodes(const tsg_explorer *ex, const double *X, const double *Y);
+/* the contact of the struts and ties at node positions x. */
+void tsg_explore_contact_nodes(const tsg_model *m, const double *x, double radius,
+                               tsg_contact_report *rep);
 
 #endif /* TSG_EXPLORE_PARTS_H */

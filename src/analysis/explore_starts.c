@@ -14,6 +14,7 @@
 #include "analysis/driver.h"
 #include "analysis/explore_impl.h"
 #include "analysis/explore_parts.h"
+#include "core/model_impl.h" /* a structure's bodies and charts */
 #include "core/status_impl.h"
 #include "core/problem_impl.h" /* the problem's model and options */
 #include "tsg_energy.h"
@@ -33,6 +34,7 @@ void tsg_explore_options_default(tsg_explore_options *o)
     o->near_radius = 0.1;
     o->bases = TSG_BASES_AROUND;
     o->base_radius = 0.25;
+    o->directions = TSG_DIRECTIONS_AUTO;
     o->method_set = 0;
     o->method = TSG_METHOD_NEWTON;
     o->max_iter = TSG_EXPLORE_MAX_ITER;
@@ -67,6 +69,36 @@ static double uniform(uint64_t *x)
     return (double)(mix64(*x) >> 11) * 0x1.0p-53;
 }
 
+/* A strut direction from two draws: eps, beta uniform in their ranges
+   ((eps_min, eps_max] and [beta_min, beta_max)), or, with sphere, the unit
+   vector of height 2 u - 1 and azimuth 2 pi u' (uniform on the sphere,
+   Archimedes) in the chart R0 (row-major; NULL: the identity) by eqs.
+   2.37-2.39 on R0^T d. */
+static void draw_direction(const tsg_explore_options *o, int sphere, const double *R0, double ue,
+                           double uB, double *eps, double *beta)
+{
+    if (!sphere) {
+        *eps = o->eps_max - (o->eps_max - o->eps_min) * ue;
+        *beta = o->beta_min + (o->beta_max - o->beta_min) * uB;
+    } else {
+        const double z = 2 * ue - 1, r = sqrt(fmax(0, 1 - z * z)), phi = 2 * M_PI * uB;
+        const double d[3] = { r * cos(phi), r * sin(phi), z };
+        double l[3];
+        int k;
+        for (k = 0; k < 3; k++)
+            l[k] = R0 ? R0[k] * d[0] + R0[3 + k] * d[1] + R0[6 + k] * d[2] : d[k];
+        *eps = atan2(-l[1], l[2]);
+        *beta = atan2(l[0], hypot(l[1], l[2]));
+    }
+}
+
+/* Whether the starts of model m draw directions on the sphere. */
+static int sphere_draw(const tsg_model *m, const tsg_explore_options *o)
+{
+    return o->directions == TSG_DIRECTIONS_SPHERE ||
+           (o->directions == TSG_DIRECTIONS_AUTO && tsg_model_is_general(m));
+}
+
 /* Start i: per strut, four draws u_a, u_b, u_eps, u_beta (always all four,
    so that a strut's numbers do not depend on what is fixed), used for the
    free coordinates; the fixed ones keep q0's values. */
@@ -98,11 +130,82 @@ static void draw_random(const tsg_model *m, const tsg_explore_options *o, const 
         } else if (!(fx & TSG_FIX_B)) {
             d[TSG_Q_B] = s[TSG_Q_B] + R * (2 * ub - 1);
         }
-        /* (eps_min, eps_max] and [beta_min, beta_max) */
-        if (!(fx & TSG_FIX_EPS))
-            d[TSG_Q_EPS] = o->eps_max - (o->eps_max - o->eps_min) * ue;
-        if (!(fx & TSG_FIX_BETA))
-            d[TSG_Q_BETA] = o->beta_min + (o->beta_max - o->beta_min) * uB;
+        {
+            double eps, beta;
+            draw_direction(o, sphere_draw(m, o), NULL, ue, uB, &eps, &beta);
+            if (!(fx & TSG_FIX_EPS))
+                d[TSG_Q_EPS] = eps;
+            if (!(fx & TSG_FIX_BETA))
+                d[TSG_Q_BETA] = beta;
+        }
+    }
+}
+
+/* Start i of a structure of nodes: per body, in order, the draws of its
+   base or node, u_x, u_y and (a base off the floor, a node) u_z, then for a
+   strut u_eps, u_beta -- always all of them, so that a body's numbers do
+   not depend on what is held -- used for the free coordinates: x, y as the
+   thesis' bases (around: the disc of radius base_radius times the longest
+   strut about the start's, or an interval where one is held; box: the
+   box), z uniform within that radius of the start's; the direction by
+   draw_direction in the strut's chart.  Held coordinates keep q0's values.
+   A thesis strut's body draws as draw_random does. */
+static void draw_random_nodes(const tsg_model *m, const tsg_explore_options *o, const double *q0,
+                              double lmax, size_t i, double *q)
+{
+    const double R = o->base_radius * lmax;
+    const int sphere = sphere_draw(m, o);
+    uint64_t x = stream_state(o->seed, i);
+    size_t b;
+    memcpy(q, q0, m->nq * sizeof *q);
+    for (b = 0; b < m->nbodies; b++) {
+        const tsg_body *B = &m->bodies[b];
+        const double *s = q0 + B->off;
+        double *d = q + B->off;
+        const unsigned hx = B->held & 1u, hy = B->held & 2u;
+        double ua = uniform(&x), ub = uniform(&x);
+        double uz = B->nbase == 3 ? uniform(&x) : 0;
+        if (o->bases == TSG_BASES_BOX) {
+            if (!hx)
+                d[0] = o->box[0] + (o->box[1] - o->box[0]) * ua;
+            if (!hy)
+                d[1] = o->box[2] + (o->box[3] - o->box[2]) * ub;
+        } else if (!hx && !hy) {
+            double r = R * sqrt(ua), phi = 2 * M_PI * ub;
+            d[0] = s[0] + r * cos(phi);
+            d[1] = s[1] + r * sin(phi);
+        } else if (!hx) {
+            d[0] = s[0] + R * (2 * ua - 1);
+        } else if (!hy) {
+            d[1] = s[1] + R * (2 * ub - 1);
+        }
+        if (B->nbase == 3 && !(B->held & 4u))
+            d[2] = s[2] + R * (2 * uz - 1);
+        if (B->strut) {
+            double ue = uniform(&x), uB = uniform(&x), eps, beta;
+            draw_direction(o, sphere, B->rotated ? B->R0 : NULL, ue, uB, &eps, &beta);
+            if (!(B->held & (1u << B->nbase)))
+                d[B->nbase] = eps;
+            if (!(B->held & (2u << B->nbase)))
+                d[B->nbase + 1] = beta;
+        }
+    }
+}
+
+/* Start u >= 2 near c of a structure of nodes: every free coordinate moved
+   by a uniform draw in [-r, r] (times lmax for a position), one draw per
+   coordinate in order, as draw_near does. */
+static void draw_near_nodes(const tsg_model *m, double r, double lmax, uint64_t x, double *q)
+{
+    size_t b, k;
+    for (b = 0; b < m->nbodies; b++) {
+        const tsg_body *B = &m->bodies[b];
+        const size_t nc = (size_t)B->nbase + (B->strut ? 2 : 0);
+        for (k = 0; k < nc; k++) {
+            const double d = r * (2 * uniform(&x) - 1) * (k < B->nbase ? lmax : 1);
+            if (!(B->held & (1u << k)))
+                q[B->off + k] += d;
+        }
     }
 }
 
@@ -119,9 +222,13 @@ static void draw_near(const tsg_model *m, const tsg_explore_options *o, const do
     const double r = o->near_radius;
     uint64_t x = stream_state(o->seed, i);
     size_t j, k;
-    memcpy(q, c, TSG_QPS * n * sizeof *q);
+    memcpy(q, c, tsg_model_nq(m) * sizeof *q);
     if (u < 2)
         return;
+    if (tsg_model_is_general(m)) {
+        draw_near_nodes(m, r, lmax, x, q);
+        return;
+    }
     for (j = 0; j < n; j++) {
         static const unsigned fix[TSG_QPS] = { TSG_FIX_A, TSG_FIX_B, TSG_FIX_EPS, TSG_FIX_BETA };
         const unsigned fx = tsg_model_fixed(m, j);
@@ -137,7 +244,9 @@ static void draw_near(const tsg_model *m, const tsg_explore_options *o, const do
 void tsg_explore_draw_start(const tsg_model *m, const tsg_explore_options *o, const double *q0,
                             const double *qL, double lmax, size_t i, double *q)
 {
-    if (i < o->starts)
+    if (i < o->starts && tsg_model_is_general(m))
+        draw_random_nodes(m, o, q0, lmax, i, q);
+    else if (i < o->starts)
         draw_random(m, o, q0, lmax, i, q);
     else
         draw_near(m, o, q0, qL, lmax, i, q);
@@ -219,6 +328,11 @@ tsg_status tsg_explore_check_options(const tsg_explore_options *o, char *msg, si
         tsg_say(msg, len, "the tolerance must be a number > 0");
         return TSG_EINVAL;
     }
+    if (o->directions != TSG_DIRECTIONS_AUTO && o->directions != TSG_DIRECTIONS_ANGLES &&
+        o->directions != TSG_DIRECTIONS_SPHERE) {
+        tsg_say(msg, len, "unknown draw of the strut directions");
+        return TSG_EINVAL;
+    }
     if (o->symmetry != TSG_SYMMETRY_NONE && o->symmetry != TSG_SYMMETRY_CYCLIC &&
         o->symmetry != TSG_SYMMETRY_MIRROR) {
         tsg_say(msg, len, "unknown symmetry");
@@ -293,6 +407,7 @@ tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o,
                              double *q)
 {
     tsg_explore_options d;
+    tsg_model *m = NULL;
     double *q0;
     size_t nq;
     tsg_status st;
@@ -306,18 +421,27 @@ tsg_status tsg_explore_start(const tsg_problem *p, const tsg_explore_options *o,
         return TSG_EINVAL;
     if (i >= o->starts + o->near_starts)
         return TSG_EINVAL;
-    nq = TSG_QPS * tsg_model_nstruts(p->model);
-    q0 = malloc(2 * nq * sizeof *q0);
-    if (!q0)
+    if (tsg_model_is_general(p->model)) {
+        /* the finalised copy gives the coordinates; the start: the nodes */
+        st = tsg_explore_copy_model(p->model, NULL, &m);
+        if (st != TSG_OK)
+            return st == TSG_ENOMEM ? st : TSG_EINVAL;
+    }
+    nq = tsg_model_nq(m ? m : p->model);
+    q0 = malloc((2 * nq + 1) * sizeof *q0);
+    if (!q0) {
+        tsg_model_free(m);
         return TSG_ENOMEM;
-    st = tsg_explore_start_state(p, q0, NULL, 0);
+    }
+    st = m ? tsg_model_start_state(m, q0) : tsg_explore_start_state(p, q0, NULL, 0);
     if (st == TSG_OK) {
         /* the load path's end only where start i needs it */
         const int need = i >= o->starts && (i - o->starts) % 2 == 1;
         const int have = need && tsg_explore_path_end(p, q0 + nq, nq) == TSG_OK;
-        tsg_explore_draw_start(p->model, o, q0, have ? q0 + nq : NULL, tsg_model_longest(p->model),
-                               i, q);
+        tsg_explore_draw_start(m ? m : p->model, o, q0, have ? q0 + nq : NULL,
+                               tsg_model_longest(m ? m : p->model), i, q);
     }
+    tsg_model_free(m);
     free(q0);
     return st;
 }

@@ -236,10 +236,16 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
 {
     const tsg_model *m = w->m;
     tsg_backend_info info;
-    tsg_status st = tsg_model_start_state(m, w->q), bst = TSG_OK;
+    tsg_status st = TSG_OK, bst = TSG_OK;
     size_t i, nodes[2];
     int its = 0;
     memset(&info, 0, sizeof info);
+    /* a start state of the coordinates (tsg_problem_start_q: explore's
+       starts), else the given nodes */
+    if (w->p->start == TSG_START_Q)
+        memcpy(w->q, w->p->q0, w->nq * sizeof *w->q);
+    else
+        st = tsg_model_start_state(m, w->q);
     if (st != TSG_OK)
         return st;
     tsg_model_tie_lengths(m, w->q, w->f);
@@ -357,10 +363,10 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
                 "take a structure of nodes and members yet");
         return TSG_EINVAL;
     }
-    if (p->start == TSG_START_Q || p->start == TSG_START_TOPS) {
+    if (p->start == TSG_START_TOPS || (p->start == TSG_START_Q && !p->q0)) {
         tsg_say(msg, msglen,
                 "a structure of nodes and members starts from its nodes (or "
-                "settles from them), not from thesis coordinates or tops");
+                "settles from them, or from a state of its coordinates), not from tops");
         return TSG_EINVAL;
     }
     /* the loads at full load against the admissible translations */

@@ -28,6 +28,7 @@ static void explore_usage(FILE *out)
           "           [--method NAME] [--max-iter N] [--tol X]\n"
           "           [--symmetry none|cyclic|mirror] [--near N] [--near-radius R] [--valid-only]\n"
           "           [--radius R] [--eps-range MIN,MAX] [--beta-range MIN,MAX]\n"
+          "           [--directions angles|sphere]\n"
           "           [--base-radius F | --base-box AMIN,AMAX,BMIN,BMAX]\n"
           "           [--json] [--csv PREFIX] [--write-start K FILE] [--stats] [--no-progress]\n"
           "\n"
@@ -56,12 +57,18 @@ static void explore_usage(FILE *out)
           "  --symmetry KIND       none (default); cyclic: also the same modulo strut\n"
           "                        j -> j+k with the rotation 2 pi k/n, where the\n"
           "                        structure and its loads have that symmetry; mirror:\n"
-          "                        also mirror images (vertical planes, the floor) as one\n"
+          "                        also mirror images (vertical planes, the floor) as one;\n"
+          "                        a structure of nodes: mirror only, its nodes keeping\n"
+          "                        their numbers\n"
           "  --radius R            strut radius of the contact check (default: the file's\n"
           "                        solver.contact_radius, 0.01, times the longest strut)\n"
           "  --eps-range MIN,MAX   eps of the starts uniform in (MIN, MAX] degrees\n"
           "                        (default -180,180)\n"
           "  --beta-range MIN,MAX  beta uniform in [MIN, MAX) degrees (default -90,90)\n"
+          "  --directions KIND     angles: eps, beta of the starts uniform in those ranges\n"
+          "                        (the default for the thesis format); sphere: strut\n"
+          "                        directions uniform on the sphere (the default for a\n"
+          "                        structure of nodes)\n"
           "  --base-radius F       free bases uniform within F times the longest strut of\n"
           "                        the start's bases (default 0.25)\n"
           "  --base-box AMIN,AMAX,BMIN,BMAX\n"
@@ -133,7 +140,8 @@ enum {
     O_NEARR,
     O_VALID,
     O_QUIET,
-    O_VERBOSE
+    O_VERBOSE,
+    O_DIRS
 };
 
 static const struct option options[] = { { "starts", required_argument, NULL, O_STARTS },
@@ -148,6 +156,7 @@ static const struct option options[] = { { "starts", required_argument, NULL, O_
                                          { "beta-range", required_argument, NULL, O_BETA },
                                          { "base-radius", required_argument, NULL, O_BRAD },
                                          { "base-box", required_argument, NULL, O_BOX },
+                                         { "directions", required_argument, NULL, O_DIRS },
                                          { "json", no_argument, NULL, O_JSON },
                                          { "csv", required_argument, NULL, O_CSV },
                                          { "grid", required_argument, NULL, O_GRID },
@@ -250,6 +259,15 @@ static int explore_option(int c, int argc, char **argv, explore_args *a, int *si
             return usage_error("explore",
                                "--symmetry: unknown symmetry '%s' (known: none, "
                                "cyclic, mirror)",
+                               optarg);
+        break;
+    case O_DIRS:
+        if (strcmp(optarg, "angles") == 0)
+            a->o.directions = TSG_DIRECTIONS_ANGLES;
+        else if (strcmp(optarg, "sphere") == 0)
+            a->o.directions = TSG_DIRECTIONS_SPHERE;
+        else
+            return usage_error("explore", "--directions: unknown draw '%s' (known: angles, sphere)",
                                optarg);
         break;
     case O_NEAR:

@@ -100,9 +100,12 @@ tsg_status tsg_problem_start_settle(tsg_problem *p)
 
 tsg_status tsg_problem_start_q(tsg_problem *p, const double *q)
 {
-    size_t n = TSG_QPS * tsg_model_nstruts(p->model), i;
+    /* a structure of nodes: its generalised coordinates (finalised model) */
+    size_t n = tsg_model_is_general(p->model) ? tsg_model_nq(p->model)
+                                              : TSG_QPS * tsg_model_nstruts(p->model),
+           i;
     double *c;
-    if (!q)
+    if (!q || (n == 0 && tsg_model_is_general(p->model)))
         return TSG_EINVAL;
     for (i = 0; i < n; i++)
         if (!isfinite(q[i]))

@@ -19,12 +19,17 @@ static double deg(double rad)
     return rad * 180 / M_PI;
 }
 
-static const char *rigid_names(unsigned mask, char *buf, size_t len)
+/* The names of the rigid motions of tsg_catalogue_info.rigid_mask: x, y, rz
+   (the thesis format), or x, y, z, rx, ry, rz (a structure of nodes). */
+static const char *const rigid_thesis[3] = { "x", "y", "rz" };
+static const char *const rigid_nodes[6] = { "x", "y", "z", "rx", "ry", "rz" };
+
+static const char *rigid_names(unsigned mask, int general, char *buf, size_t len)
 {
-    static const char *names[3] = { "x", "y", "rz" };
+    const char *const *names = general ? rigid_nodes : rigid_thesis;
     size_t k, used = 0;
     buf[0] = '\0';
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < (general ? 6u : 3u); k++)
         if (mask & (1u << k))
             used += (size_t)snprintf(buf + used, used < len ? len - used : 0, "%s%s",
                                      used ? ", " : "", names[k]);
@@ -99,11 +104,14 @@ static void failures(FILE *out, const tsg_catalogue_info *in)
     fputs(")", out);
 }
 
-static void table_head(FILE *out)
+/* The head of the table; a structure of nodes shows its nodal imbalance
+   where the thesis format shows Newton's third law. */
+static void table_head(FILE *out, int general)
 {
-    fputs("    K               Pi  stability  index  min eigenvalue   residual  newton3"
-          "   starts    first  tensegrity\n",
-          out);
+    fprintf(out,
+            "    K               Pi  stability  index  min eigenvalue   residual  %s"
+            "   starts    first  tensegrity\n",
+            general ? "  nodal" : "newton3");
 }
 
 /* Entry e (K = k + 1) as a row of the table. */
@@ -112,9 +120,10 @@ static void table_row(FILE *out, const tsg_model *m, const tsg_equilibrium *e, s
     char why[256];
     fprintf(out, "%5zu %16.*g  %-9s  %5zu  %14.*g  %9.2e  %7.1e %8zu %8zu  %s%s%s\n", k + 1,
             TABLE_DIGITS + 3, e->pi, tsg_stab_class_name(e->stab_class), e->stab_index,
-            TABLE_DIGITS, e->neig ? e->eig[0] : NAN, e->residual_max, e->newton3_max, e->starts,
-            e->first_start, why_invalid(m, e, why, sizeof why),
-            e->path_end ? " (the load path's end)" : "", e->verified ? "" : " (NOT VERIFIED)");
+            TABLE_DIGITS, e->neig ? e->eig[0] : NAN, e->residual_max,
+            e->nodes ? e->nodal_imbalance : e->newton3_max, e->starts, e->first_start,
+            why_invalid(m, e, why, sizeof why), e->path_end ? " (the load path's end)" : "",
+            e->verified ? "" : " (NOT VERIFIED)");
 }
 
 tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_catalogue *c)
@@ -127,14 +136,25 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
     char buf[256];
     size_t k, j, nvalid = 0;
 
+    const int general = tsg_model_is_general(m);
     tsg_catalogue_info_get(c, &in);
     o = &in.options;
     fputs("Tensegrity equilibria explored\n", out);
     if (p && tsg_problem_source(p))
         fprintf(out, "  problem:       %s\n", tsg_problem_source(p));
-    fprintf(out, "  structure:     %zu %s, %zu %s, %zu %s; %zu of %zu coordinates free\n", n,
-            plural(n, "strut", "struts"), nt, plural(nt, "tie", "ties"), tsg_model_nloads(m),
-            plural(tsg_model_nloads(m), "load", "loads"), tsg_model_nfree(m), 4 * n);
+    if (general) {
+        const size_t nn = tsg_model_nnodes(m), nl = tsg_model_nloads(m) + tsg_model_nnode_loads(m);
+        fprintf(out,
+                "  structure:     %zu %s, %zu %s, %zu %s, %zu %s; %zu coordinates, %zu "
+                "constraint%s\n",
+                nn, plural(nn, "node", "nodes"), n, plural(n, "strut", "struts"), nt,
+                plural(nt, "tie", "ties"), nl, plural(nl, "load", "loads"), tsg_model_nq(m),
+                tsg_model_neq(m), tsg_model_neq(m) == 1 ? "" : "s");
+    } else {
+        fprintf(out, "  structure:     %zu %s, %zu %s, %zu %s; %zu of %zu coordinates free\n", n,
+                plural(n, "strut", "struts"), nt, plural(nt, "tie", "ties"), tsg_model_nloads(m),
+                plural(tsg_model_nloads(m), "load", "loads"), tsg_model_nfree(m), 4 * n);
+    }
     fputs("  load:          load factor 1 (the problem's full load)\n", out);
     fprintf(out, "  starts:        %zu (seed %llu), method %s: ", in.starts,
             (unsigned long long)in.seed, tsg_method_name(in.method));
@@ -143,10 +163,21 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
     if (in.interrupted)
         fprintf(out, "  INTERRUPTED:   %zu of %zu starts solved; the catalogue covers those\n",
                 in.attempted, in.starts);
-    fprintf(out, "  drawn from:    eps uniform in (%.*g, %.*g] deg, beta in [%.*g, %.*g) deg; ",
-            TABLE_DIGITS, deg(o->eps_min), TABLE_DIGITS, deg(o->eps_max), TABLE_DIGITS,
-            deg(o->beta_min), TABLE_DIGITS, deg(o->beta_max));
-    if (o->bases == TSG_BASES_BOX)
+    if (o->directions == TSG_DIRECTIONS_SPHERE)
+        fputs("  drawn from:    strut directions uniform on the sphere; ", out);
+    else
+        fprintf(out, "  drawn from:    eps uniform in (%.*g, %.*g] deg, beta in [%.*g, %.*g) deg; ",
+                TABLE_DIGITS, deg(o->eps_min), TABLE_DIGITS, deg(o->eps_max), TABLE_DIGITS,
+                deg(o->beta_min), TABLE_DIGITS, deg(o->beta_max));
+    if (general && o->bases == TSG_BASES_BOX)
+        fprintf(out, "free x in [%.*g, %.*g], y in [%.*g, %.*g], z within %.*g of the start's\n",
+                TABLE_DIGITS, o->box[0], TABLE_DIGITS, o->box[1], TABLE_DIGITS, o->box[2],
+                TABLE_DIGITS, o->box[3], TABLE_DIGITS, o->base_radius * in.lmax);
+    else if (general)
+        fprintf(out,
+                "free base and node coordinates within %.*g of the start's (%.*g strut lengths)\n",
+                TABLE_DIGITS, o->base_radius * in.lmax, TABLE_DIGITS, o->base_radius);
+    else if (o->bases == TSG_BASES_BOX)
         fprintf(out, "free bases in a in [%.*g, %.*g], b in [%.*g, %.*g]\n", TABLE_DIGITS,
                 o->box[0], TABLE_DIGITS, o->box[1], TABLE_DIGITS, o->box[2], TABLE_DIGITS,
                 o->box[3]);
@@ -160,7 +191,10 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                 o->near_starts,
                 in.path_end_found ? "" : " (which did not converge: near the start only)",
                 TABLE_DIGITS, o->near_radius, TABLE_DIGITS, o->near_radius);
-    fprintf(out, "  rigid motions: %s\n", rigid_names(in.rigid_mask, buf, sizeof buf));
+    fprintf(out, "  rigid motions: %s%s\n", rigid_names(in.rigid_mask, general, buf, sizeof buf),
+            general && in.rigid_mask ? " (those the supports allow: each state aligned on the "
+                                       "others by the best of them)"
+                                     : "");
     if (in.symmetry_requested && o->symmetry == TSG_SYMMETRY_MIRROR)
         fprintf(out, "  symmetry:      mirror, order %zu, %zu reflection%s%s\n", in.symmetry_order,
                 in.mirror_order, in.mirror_order == 1 ? "" : "s",
@@ -168,6 +202,10 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                                        "an anti-prism is chiral, and vertical loads break the "
                                        "floor's)"
                                      : ": mirror images are one entry");
+    else if (in.symmetry_requested && general)
+        fputs("  symmetry:      cyclic: not searched on a structure of nodes (no relabelling; "
+              "--symmetry mirror merges mirror images)\n",
+              out);
     else if (in.symmetry_requested)
         fprintf(out, "  symmetry:      cyclic, order %zu%s\n", in.symmetry_order,
                 in.symmetry_order == 1 ? " (the structure and loads have no cyclic symmetry)" : "");
@@ -178,8 +216,10 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
     for (k = 0; k < count; k++)
         nvalid += (size_t)tsg_catalogue_entry(c, k)->valid;
     fprintf(out,
-            "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
-            "contact for strut radius %.*g)",
+            general ? "  valid:         %zu of %zu (ties taut, no contact for strut radius %.*g; "
+                      "a structure of nodes has no floor)"
+                    : "  valid:         %zu of %zu (ties taut, tops at or above the floor, no "
+                      "contact for strut radius %.*g)",
             nvalid, count, TABLE_DIGITS, in.radius);
     if (o->valid_only)
         fprintf(out, "; %zu not valid left out (--valid-only)", in.dropped_invalid);
@@ -206,7 +246,7 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
         if (nstable) {
             fprintf(out, "\n  Valid stable equilibria (minima that are tensegrities): %zu\n",
                     nstable);
-            table_head(out);
+            table_head(out, general);
             for (k = 0; k < count; k++) {
                 const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
                 if (e->valid && e->stab_class == TSG_STAB_MINIMUM)
@@ -219,20 +259,34 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
                             : "\n  Every equilibrium found, by increasing Pi\n",
               out);
     }
-    table_head(out);
+    table_head(out, general);
     for (k = 0; k < count; k++)
         table_row(out, m, tsg_catalogue_entry(c, k), k);
-    fputs("\n  Coordinates of each equilibrium\n"
-          "    K  strut              a            b    eps (deg)   beta (deg)          A.z\n",
-          out);
-    for (k = 0; k < count; k++) {
-        const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
-        for (j = 0; j < n; j++)
-            fprintf(out, "%5zu  %5zu %14.*g %12.*g %12.*g %12.*g %12.*g\n", k + 1, j + 1,
-                    TABLE_DIGITS, e->q[4 * j + TSG_Q_A] + 0.0, TABLE_DIGITS,
-                    e->q[4 * j + TSG_Q_B] + 0.0, TABLE_DIGITS, deg(e->q[4 * j + TSG_Q_EPS]) + 0.0,
-                    TABLE_DIGITS, deg(e->q[4 * j + TSG_Q_BETA]) + 0.0, TABLE_DIGITS,
-                    e->A[3 * j + 2] + 0.0);
+    if (general) {
+        const size_t nn = tsg_model_nnodes(m);
+        fputs("\n  Nodes of each equilibrium\n"
+              "    K   node              x            y            z\n",
+              out);
+        for (k = 0; k < count; k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+            for (j = 0; j < nn; j++)
+                fprintf(out, "%5zu  %5zu %14.*g %12.*g %12.*g\n", k + 1, j + 1, TABLE_DIGITS,
+                        e->nodes[3 * j] + 0.0, TABLE_DIGITS, e->nodes[3 * j + 1] + 0.0,
+                        TABLE_DIGITS, e->nodes[3 * j + 2] + 0.0);
+        }
+    } else {
+        fputs("\n  Coordinates of each equilibrium\n"
+              "    K  strut              a            b    eps (deg)   beta (deg)          A.z\n",
+              out);
+        for (k = 0; k < count; k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+            for (j = 0; j < n; j++)
+                fprintf(out, "%5zu  %5zu %14.*g %12.*g %12.*g %12.*g %12.*g\n", k + 1, j + 1,
+                        TABLE_DIGITS, e->q[4 * j + TSG_Q_A] + 0.0, TABLE_DIGITS,
+                        e->q[4 * j + TSG_Q_B] + 0.0, TABLE_DIGITS,
+                        deg(e->q[4 * j + TSG_Q_EPS]) + 0.0, TABLE_DIGITS,
+                        deg(e->q[4 * j + TSG_Q_BETA]) + 0.0, TABLE_DIGITS, e->A[3 * j + 2] + 0.0);
+        }
     }
     fputs("\nK numbers the equilibria by increasing Pi; 'starts' counts the starts that "
           "reached each, 'first' is the first of them (tensegrity explore --write-start K "
@@ -246,6 +300,58 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
 static const char *tf(int b)
 {
     return b ? "true" : "false";
+}
+
+/* The keys of a state of a structure of nodes, as tensegrity solve writes
+   them (src/io/write.c, docs/output.md): nodes, struts with their axial
+   forces, ties with their tensions, the reactions at the supported nodes,
+   and tsg_verify_nodes' checks; each with its leading comma. */
+static void json_nodes(FILE *out, const tsg_model *m, const tsg_equilibrium *e)
+{
+    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nn = tsg_model_nnodes(m);
+    size_t j, nd[2], listed = 0;
+    fputs(",\n", out);
+    tsg_json_rows(out, "nodes", e->nodes, nn, 3);
+    fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
+    for (j = 0; j < n; j++) {
+        tsg_model_strut_nodes(m, j, nd);
+        fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
+        tsg_json_num(out, tsg_model_length(m, j));
+        fputs(", \"force\": ", out);
+        tsg_json_num(out, e->strut_force[j]);
+        fputs(j + 1 < n ? "},\n" : "}\n", out);
+    }
+    fputs(n ? "      ],\n" : "],\n", out);
+    fputs(nt ? "      \"ties\": [\n" : "      \"ties\": [", out);
+    for (j = 0; j < nt; j++) {
+        const tsg_tie *t = tsg_model_tie(m, j);
+        tsg_model_tie_nodes(m, j, nd);
+        fputs("        {\"name\": ", out);
+        tsg_json_str(out, t->name);
+        fprintf(out, ", \"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
+        tsg_json_num(out, e->tie_length[j]);
+        fputs(", \"free_length\": ", out);
+        tsg_json_num(out, t->free_length);
+        fputs(", \"tension\": ", out);
+        tsg_json_num(out, e->tie_tension[j]);
+        fprintf(out, ", \"kind\": \"%s\"}%s\n", t->kind == TSG_TIE_CABLE ? "cable" : "spring",
+                j + 1 < nt ? "," : "");
+    }
+    fputs(nt ? "      ],\n" : "],\n", out);
+    fputs("      \"reactions\": [", out);
+    for (j = 0; j < nn; j++)
+        if (tsg_model_supported(m, j)) {
+            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
+            tsg_json_nums(out, e->node_reaction + 3 * j, 3);
+            fputs("}", out);
+        }
+    fputs(listed ? "\n      ],\n" : "],\n", out);
+    fputs("      \"nodal_imbalance\": ", out);
+    tsg_json_num(out, e->nodal_imbalance);
+    fputs(",\n      \"reaction_balance\": ", out);
+    tsg_json_num(out, e->reaction_balance);
+    fputs(",\n      \"constraint_max\": ", out);
+    tsg_json_num(out, e->constraint_max);
 }
 
 /* Equilibrium k (from 0) of the catalogue's "equilibria" in the JSON, with
@@ -298,14 +404,25 @@ static void json_equilibrium(FILE *out, const tsg_catalogue *c, size_t k)
             tf(e->contact.struts_touch), tf(e->contact.tie_through));
     fprintf(out, "      \"starts\": %zu,\n      \"first_start\": %zu,\n      \"path_end\": %s,\n",
             e->starts, e->first_start, tf(e->path_end));
-    tsg_json_rows(out, "start_q", e->start_q, n, 4);
-    tsg_json_rows(out, "q", e->q, n, 4);
+    if (e->nodes) {
+        /* a structure of nodes: its coordinates, as many as the model has */
+        fputs("      \"start_q\": ", out);
+        tsg_json_nums(out, e->start_q, e->nq);
+        fputs(",\n      \"q\": ", out);
+        tsg_json_nums(out, e->q, e->nq);
+        fputs(",\n", out);
+    } else {
+        tsg_json_rows(out, "start_q", e->start_q, n, 4);
+        tsg_json_rows(out, "q", e->q, n, 4);
+    }
     tsg_json_rows(out, "E", e->E, n, 3);
     tsg_json_rows(out, "A", e->A, n, 3);
     fputs("      \"tie_length\": ", out);
     tsg_json_nums(out, e->tie_length, nt);
     fputs(",\n      \"tie_tension\": ", out);
     tsg_json_nums(out, e->tie_tension, nt);
+    if (e->nodes)
+        json_nodes(out, m, e);
     fputs("\n    }", out);
 }
 
@@ -317,7 +434,7 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     tsg_catalogue_info in;
     const tsg_explore_options *o;
     size_t k, i;
-    static const char *rn[3] = { "x", "y", "rz" };
+    const int general = tsg_model_is_general(m);
     int first;
 
     tsg_catalogue_info_get(c, &in);
@@ -328,13 +445,21 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     tsg_json_units(out, p);
     fprintf(out, ",\n  \"method\": \"%s\",\n", tsg_method_name(in.method));
     fprintf(out, "  \"struts\": %zu,\n  \"ties_count\": %zu,\n", n, nt);
+    if (general)
+        fprintf(out, "  \"nodes_count\": %zu,\n  \"coordinates\": %zu,\n", tsg_model_nnodes(m),
+                tsg_model_nq(m));
     fprintf(out, "  \"load_factor\": 1,\n  \"seed\": %llu,\n", (unsigned long long)in.seed);
     fprintf(out, "  \"starts\": %zu,\n  \"attempted\": %zu,\n  \"converged\": %zu,\n", in.starts,
             in.attempted, in.converged);
     fputs("  \"failed\": {", out);
     failed_list(out, &in, 1);
     fprintf(out, "},\n  \"interrupted\": %s,\n", tf(in.interrupted));
-    fputs("  \"distribution\": {\"eps\": ", out);
+    fputs("  \"distribution\": {", out);
+    if (o->directions == TSG_DIRECTIONS_SPHERE)
+        fputs("\"directions\": \"sphere\", ", out);
+    else if (general)
+        fputs("\"directions\": \"angles\", ", out);
+    fputs("\"eps\": ", out);
     tsg_json_nums(out, &o->eps_min, 2);
     fputs(", \"beta\": ", out);
     tsg_json_nums(out, &o->beta_min, 2);
@@ -354,9 +479,9 @@ tsg_status tsg_write_catalogue_json(FILE *out, const tsg_problem *p, const tsg_c
     fprintf(out, "  \"max_iter\": %d,\n  \"tolerance\": ", o->max_iter);
     tsg_json_num(out, in.tol);
     fputs(",\n  \"rigid_motions\": [", out);
-    for (k = 0, first = 1; k < 3; k++)
+    for (k = 0, first = 1; k < (general ? 6u : 3u); k++)
         if (in.rigid_mask & (1u << k)) {
-            fprintf(out, "%s\"%s\"", first ? "" : ", ", rn[k]);
+            fprintf(out, "%s\"%s\"", first ? "" : ", ", (general ? rigid_nodes : rigid_thesis)[k]);
             first = 0;
         }
     fprintf(out, "],\n  \"symmetry\": \"%s\",\n  \"symmetry_order\": %zu,\n",
@@ -416,8 +541,25 @@ tsg_status tsg_write_catalogue_csv_equilibria(FILE *out, const tsg_catalogue *c)
 
 tsg_status tsg_write_catalogue_csv_struts(FILE *out, const tsg_catalogue *c)
 {
-    const size_t n = tsg_model_nstruts(tsg_catalogue_model(c));
-    size_t k, j;
+    const tsg_model *m = tsg_catalogue_model(c);
+    const size_t n = tsg_model_nstruts(m);
+    size_t k, j, nd[2];
+    if (tsg_model_is_general(m)) {
+        /* a structure of nodes: each strut's nodes, axial force and ends */
+        fputs("index,strut,node1,node2,force,x1,y1,z1,x2,y2,z2\n", out);
+        for (k = 0; k < tsg_catalogue_count(c); k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(c, k);
+            for (j = 0; j < n; j++) {
+                tsg_model_strut_nodes(m, j, nd);
+                fprintf(out, "%zu,%zu,%zu,%zu", k + 1, j + 1, nd[0] + 1, nd[1] + 1);
+                tsg_csv_num(out, e->strut_force[j]);
+                tsg_csv_nums(out, e->E + 3 * j, 3);
+                tsg_csv_nums(out, e->A + 3 * j, 3);
+                fputc('\n', out);
+            }
+        }
+        return tsg_write_status(out);
+    }
     fputs("index,strut,a,b,eps,beta,Ax,Ay,Az,start_a,start_b,start_eps,start_beta\n", out);
     for (k = 0; k < tsg_catalogue_count(c); k++) {
         const tsg_equilibrium *e = tsg_catalogue_entry(c, k);

@@ -92,6 +92,34 @@ static tsg_status parse_object(const char *text, size_t len, cJSON **root, char 
     return r.status;
 }
 
+/* A structure of nodes: "nodes" replaced by the equilibrium's, every strut
+   given its model length (so that it stays the same whatever the nodes),
+   "start" the nodes and "steps" 1.  0 if out of memory. */
+static int nodes_start(cJSON *root, const tsg_model *m, const tsg_equilibrium *e)
+{
+    const size_t nn = tsg_model_nnodes(m);
+    cJSON *rows = cJSON_CreateArray(), *struts = cJSON_GetObjectItemCaseSensitive(root, "struts");
+    size_t i;
+    int ok = rows != NULL;
+    for (i = 0; i < nn && ok; i++)
+        ok = cJSON_AddItemToArray(rows, cJSON_CreateDoubleArray(e->nodes + 3 * i, 3));
+    if (!ok) {
+        cJSON_Delete(rows);
+        return 0;
+    }
+    ok = set_key(root, "nodes", rows);
+    for (i = 0; ok && cJSON_IsArray(struts) && i < tsg_model_nstruts(m); i++) {
+        cJSON *s = cJSON_GetArrayItem(struts, (int)i);
+        if (cJSON_IsObject(s))
+            ok = set_key(s, "length", cJSON_CreateNumber(tsg_model_length(m, i)));
+    }
+    if (ok)
+        ok = set_key(root, "start", cJSON_CreateString("nodes"));
+    if (ok)
+        ok = set_key(root, "steps", cJSON_CreateNumber(1));
+    return ok;
+}
+
 tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
                                      const tsg_catalogue *c, size_t k, char *msg, size_t msglen)
 {
@@ -112,6 +140,10 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
     st = parse_object(text, len, &root, msg, msglen);
     if (st != TSG_OK)
         return st;
+    if (e->nodes) {
+        ok = nodes_start(root, m, e);
+        goto print;
+    }
     start = cJSON_CreateObject();
     rows = cJSON_CreateArray();
     ok = start && rows;
@@ -137,6 +169,7 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
     }
     cJSON_Delete(rows);
     cJSON_Delete(start);
+print:
     printed = ok ? cJSON_Print(root) : NULL;
     cJSON_Delete(root);
     if (!printed) {
