@@ -69,8 +69,12 @@ static tsg_status run_alloc(nodes_run *w)
 
 /* The gauge modes at q under w->lv and the coordinates that hold them,
    chosen again when their number changed or the held set fixes them worse
-   than gauge_tol of the best choice; then the active coordinates. */
-static tsg_status choose_gauge(nodes_run *w, int force)
+   than gauge_tol of the best choice; then the active coordinates.  With
+   hold 0 (a state that is stored, not solved) modes that no coordinate can
+   hold are no error: none is held (the turn about the line of collinear
+   floor bases moves no position coordinate, and is a gauge mode of no
+   load). */
+static tsg_status choose_gauge(nodes_run *w, int force, int hold)
 {
     double quality = 0;
     size_t g[6], ng, i;
@@ -78,8 +82,10 @@ static tsg_status choose_gauge(nodes_run *w, int force)
     if (st != TSG_OK)
         return st;
     ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge, w->ngauge);
-    if (ng != w->ri.ngauge)
+    if (ng != w->ri.ngauge && hold)
         return TSG_ESINGULAR;
+    if (ng != w->ri.ngauge)
+        ng = 0;
     if (force || ng != w->ngauge || quality < w->o->gauge_tol) {
         memcpy(w->gauge, g, ng * sizeof *g);
         w->ngauge = ng;
@@ -259,7 +265,7 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
             return TSG_EINVAL;
         }
     memset(w->lv, 0, TSG_LV * tsg_model_nbodies(m) * sizeof *w->lv);
-    if ((st = choose_gauge(w, 1)) != TSG_OK)
+    if ((st = choose_gauge(w, 1, w->p->start == TSG_START_SETTLE)) != TSG_OK)
         return st;
     if (w->p->start == TSG_START_SETTLE) {
         bst = newton(w, &info);
@@ -294,7 +300,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
     memcpy(w->mulast, w->mu, ne * sizeof *w->mu);
     st = tsg_model_load_vector(w->m, lambda, w->qlast, w->lv);
     if (st == TSG_OK)
-        st = choose_gauge(w, 0);
+        st = choose_gauge(w, 0, 1);
     if (st != TSG_OK)
         return st;
     for (order = s >= 2 && w->o->predictor != TSG_PREDICT_NONE ? 1 : 0; order >= 0; order--) {
@@ -316,7 +322,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
            the others'): held anew there, and solved on from that state */
         const size_t held_before[6] = { w->gauge[0], w->gauge[1], w->gauge[2],
                                         w->gauge[3], w->gauge[4], w->gauge[5] };
-        if ((st = choose_gauge(w, 0)) != TSG_OK)
+        if ((st = choose_gauge(w, 0, 1)) != TSG_OK)
             return st;
         if (memcmp(held_before, w->gauge, w->ngauge * sizeof *w->gauge) != 0) {
             tsg_result_pop(w->r);

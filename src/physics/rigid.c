@@ -299,16 +299,13 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
     memcpy(W, C, 6 * r * sizeof *C);
     ri->nadm = null_space6(W, r, tol, ri->admissible);
     /* the gauge modes: the admissible motions that are symmetries of W,
-       the null space of the admissible ones' complement stacked on the
-       symmetry rows */
-    {
-        double A[36], G[60];
-        size_t rg;
-        memcpy(A, ri->admissible, 6 * ri->nadm * sizeof *A);
-        rg = null_space6(A, ri->nadm, tol, G);
-        rg += symmetry_rows(m, lv, tol, ri, G + 6 * rg);
-        ri->ngauge = null_space6(G, rg, tol, ri->gauge);
-    }
+       the null space of the admissibility rows stacked on the symmetry
+       rows (not of the admissible basis' complement: where a motion is
+       nearly admissible -- floor bases nearly collinear, the turn about
+       their line -- that basis mixes it into the others, and the
+       intersection would lose a mode the symmetry rows alone exclude) */
+    memcpy(W, C, 6 * r * sizeof *C);
+    ri->ngauge = null_space6(W, r + symmetry_rows(m, lv, tol, ri, W + 6 * r), tol, ri->gauge);
     st = TSG_OK;
 out:
     free(held), free(C), free(W), free(T), free(x), free(wt);
