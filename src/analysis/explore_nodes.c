@@ -58,13 +58,15 @@ static tsg_status rotation_rank(const tsg_rigid_info *ri, double tol, size_t *ra
 
 tsg_status tsg_explore_nodes_setup(tsg_explorer *ex)
 {
-    const double tol = ex->src->options.sym_tol;
     tsg_rigid_info ri;
     size_t rank, k;
-    tsg_status st = tsg_rigid_analyse(ex->model, ex->lv, ex->q0, tol, &ri);
+    tsg_status st = tsg_rigid_analyse(ex->model, ex->lv, ex->q0, ex->src->options.sym_tol, &ri);
     if (st != TSG_OK)
         return st;
-    st = rotation_rank(&ri, tol, &rank, ex->axis);
+    /* the rank and the pure motions to SYM_REL: the admissible basis is
+       exact to far less, and a nearly admissible motion mixes into it by
+       far more (rigid.c) */
+    st = rotation_rank(&ri, SYM_REL, &rank, ex->axis);
     if (st != TSG_OK)
         return st;
     /* the smallest of: no motion, translations, the turns about one axis
@@ -79,10 +81,10 @@ tsg_status tsg_explore_nodes_setup(tsg_explorer *ex)
     for (k = 0; k < 3; k++) {
         double v[6] = { 0 };
         v[k] = 1;
-        if (in_span(ri.admissible, ri.nadm, v) > 1 - 1e-6)
+        if (in_span(ri.admissible, ri.nadm, v) > 1 - sqrt(SYM_REL))
             ex->rigid |= 1u << k;
         v[k] = 0, v[3 + k] = 1;
-        if (in_span(ri.admissible, ri.nadm, v) > 1 - 1e-6)
+        if (in_span(ri.admissible, ri.nadm, v) > 1 - sqrt(SYM_REL))
             ex->rigid |= 8u << k;
     }
     if (ex->align == ALIGN_TRANSLATE) {
@@ -92,7 +94,7 @@ tsg_status tsg_explore_nodes_setup(tsg_explorer *ex)
         ex->ntrans = ri.nadm;
     } else if (ex->align == ALIGN_AXIS) {
         const double v[6] = { ex->axis[0], ex->axis[1], ex->axis[2], 0, 0, 0 };
-        ex->along_axis = in_span(ri.admissible, ri.nadm, v) > 1 - 1e-6;
+        ex->along_axis = in_span(ri.admissible, ri.nadm, v) > 1 - sqrt(SYM_REL);
     }
     return TSG_OK;
 }
