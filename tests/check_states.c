@@ -473,7 +473,8 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
     return 1;
 }
 
-/* A structure of nodes (a solve's document): at every converged state, the
+/* A structure of nodes (a solve's document, or explore's: its verified
+   equilibria, at load factor 1): at every converged state, the
    balance of every node from the document alone -- its ties' tensions
    along the ties, its struts' axial forces (compression positive) along
    the struts, the loads of the problem times the load factor, and the
@@ -486,21 +487,22 @@ static int check_nodes(checker *c, const cJSON *doc)
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
-    const cJSON *steps = cJSON_GetObjectItemCaseSensitive(doc, "steps"), *s;
+    const cJSON *cat = cJSON_GetObjectItemCaseSensitive(doc, "equilibria"), *s;
+    const cJSON *steps = cat ? cat : cJSON_GetObjectItemCaseSensitive(doc, "steps");
     size_t idx = 0;
     if (!x || !b)
         return free(x), free(b), 0;
     cJSON_ArrayForEach(s, steps)
     {
         const cJSON *e;
-        const double lambda = num(s, "load_factor");
+        const double lambda = cat ? 1 : num(s, "load_factor");
         const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
         double worst = 0;
         size_t i, k, nd[2];
         size_t comp;
         char what[64];
         idx++;
-        if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
+        if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, cat ? "verified" : "converged")))
             continue;
         memset(b, 0, 3 * nn * sizeof *b);
         read_nums(cJSON_GetObjectItemCaseSensitive(s, "nodes"), x, 3 * nn);
@@ -555,7 +557,7 @@ static int check_nodes(checker *c, const cJSON *doc)
         for (i = 0; i < 3 * nn; i++)
             worst = fmax(worst, fabs(b[i]));
         c->checked++;
-        snprintf(what, sizeof what, "state %zu", idx - 1);
+        snprintf(what, sizeof what, cat ? "equilibrium %zu" : "state %zu", cat ? idx : idx - 1);
         if (!(worst <= tol)) {
             c->bad++;
             printf("FAIL: %s: %s: nodal imbalance %.3g beyond %.3g\n", c->label, what, worst, tol);
@@ -604,12 +606,12 @@ int main(int argc, char **argv)
     snprintf(label, sizeof label, "%s (%s)", argv[2], argv[1]);
     c.label = label;
     if (tsg_model_is_general(c.m)) {
-        /* a structure of nodes: the nodal balance of a solve's states */
-        if (cJSON_GetObjectItemCaseSensitive(doc, "points") ||
-            cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
+        /* a structure of nodes: the nodal balance of a solve's states and
+           of explore's equilibria */
+        if (cJSON_GetObjectItemCaseSensitive(doc, "points") || !check_nodes(&c, doc)) {
             fprintf(stderr,
-                    "check_states: %s: only solve's states of a structure of nodes "
-                    "are checked\n",
+                    "check_states: %s: only solve's states and explore's equilibria of a "
+                    "structure of nodes are checked\n",
                     argv[2]);
             return 2;
         }

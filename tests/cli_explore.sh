@@ -235,10 +235,51 @@ check_grep "--symmetry mirror on the chiral, loaded prism: no reflection, said s
 cli explore problems/example1.json --near -1 </dev/null
 expect 2 empty "--near: expected a whole number >= 0" "explore --near -1: a usage error"
 
+# ------------------------------------------- structures of nodes
+# (docs/explore.md, "Structures of nodes"): the free-floating prism of
+# tests/nodes/free_prism.json; the same JSON for 1 and 2 threads; solve's
+# final state is the entry marked the load path's end, at solve's Pi; the
+# node keys in each entry; --write-start K solves to entry K's Pi
+FP=tests/nodes/free_prism.json
+cli explore "$FP" --starts 100 --threads 1 --json </dev/null
+expect 0 out "" "explore $FP: exit 0"
+cp "$TMP/stdout" "$TMP/nodes1.json"
+cli explore "$FP" --starts 100 --threads 2 --json </dev/null
+check "explore $FP --json: byte-identical for 1 and 2 threads" cmp -s "$TMP/nodes1.json" "$TMP/stdout"
+cli solve "$FP" --json </dev/null
+cp "$TMP/stdout" "$TMP/nodes_solve.json"
+cli explore "$FP" --starts 100 --write-start 2 "$TMP/nodes_start2.json" </dev/null
+expect 0 out "" "explore $FP --write-start 2 FILE: exit 0"
+cli solve "$TMP/nodes_start2.json" --json </dev/null
+cp "$TMP/stdout" "$TMP/nodes_solve2.json"
+if need python3 python3 "the node catalogue's keys and Pi (python3)"; then
+    got=$(python3 -c 'import json, sys
+c = json.load(open(sys.argv[1])); s = json.load(open(sys.argv[2]))
+t = json.load(open(sys.argv[3]))
+end = [e for e in c["equilibria"] if e["path_end"]]
+pi = s["steps"][-1]["pi"]
+keys = all(k in e for e in c["equilibria"] for k in ("nodes", "struts", "ties", "reactions"))
+forces = all("force" in x for e in c["equilibria"] for x in e["struts"])
+tens = all("tension" in x for e in c["equilibria"] for x in e["ties"])
+k2 = c["equilibria"][1]["pi"]; p2 = t["steps"][-1]["pi"]
+print("%d end, Pi %s; keys %s; K = 2 solved again %s" % (len(end),
+      abs(end[0]["pi"] - pi) <= 1e-9 * abs(pi) if end else None, keys and forces and tens,
+      abs(p2 - k2) <= 1e-9 * max(1, abs(k2))))' "$TMP/nodes1.json" "$TMP/nodes_solve.json" \
+        "$TMP/nodes_solve2.json" 2>&1)
+    check_eq "explore $FP: one entry is solve's end, at its Pi (1e-9); nodes, strut forces, tensions, reactions in every entry; --write-start 2 solves to entry 2's Pi (1e-9)" \
+        "$got" "1 end, Pi True; keys True; K = 2 solved again True"
+fi
+cli explore "$FP" --starts 100 --symmetry mirror --threads 1 </dev/null
+expect 0 out "" "explore $FP --symmetry mirror: exit 0"
+check_grep "--symmetry mirror on the free prism: its mirror found" \
+    "mirror, order 2, 1 reflection: mirror images are one entry" "$TMP/stdout"
+cli explore "$FP" --directions cube </dev/null
+expect 2 empty "--directions: unknown draw 'cube'" "explore --directions cube: a usage error"
+
 # ------------------------------------- every state explore reports
 # passes the independent verification (tests/check_states.c), with 20
 # seeded starts on one thread
-for p in problems/*.json tests/path/*.json; do
+for p in problems/*.json tests/path/*.json tests/nodes/*.json; do
     [ -f "$p" ] && check_states explore "$p" --starts 20 --seed 1 --threads 1
 done
 
