@@ -252,6 +252,10 @@ typedef struct {
     double tol;
     double radius;               /* strut radius used */
     double lmax;                 /* longest strut */
+    int symmetry_cut;            /* a structure of nodes: the search of its
+                                    relabellings stopped at a limit (some
+                                    images may be kept apart;
+                                    docs/explore.md) */
     tsg_explore_options options; /* as given, with defaults resolved
                                     (radius, threads) and stop, stop_user
                                     NULL */

@@ -9,7 +9,8 @@
      its nodal balance from its strut forces and tensions, tsg_verify_nodes at
      its state; no two entries congruent with the same handedness (the merge
      modulo rigid motion, checked by invariants, not by the alignment);
-     --symmetry mirror merges exactly the mirror pairs;
+     --symmetry cyclic and mirror leave one entry per class of the full
+     catalogue under the prism's turns (and mirror), counted by invariants;
    - the same catalogue with 1 and 2 threads, bit for bit;
    - a translated copy gives the same catalogue; a turned and translated copy
      the same Pi and class for every equilibrium that several starts reach;
@@ -59,10 +60,23 @@ static tsg_catalogue *explore(const tsg_problem *p, size_t starts, size_t near, 
    over lmax^2, each over lmax: zero when Y is X moved by a proper rigid
    motion; *mirror receives the same with Y's volumes negated (zero for a
    mirror image). */
+static double congruence_perm(const double *X0, const double *Y, size_t nn, double lmax,
+                              const size_t *perm, double *mirror);
+
 static double congruence(const double *X, const double *Y, size_t nn, double lmax, double *mirror)
 {
-    double d = 0, dv = 0, dm = 0;
+    return congruence_perm(X, Y, nn, lmax, NULL, mirror);
+}
+
+/* The same with X's nodes renumbered: node perm[i] of the renumbered X is
+   X's node i (perm NULL: none). */
+static double congruence_perm(const double *X0, const double *Y, size_t nn, double lmax,
+                              const size_t *perm, double *mirror)
+{
+    double d = 0, dv = 0, dm = 0, *X = malloc(3 * nn * sizeof *X);
     size_t i, j, k, l, c;
+    for (i = 0; i < nn; i++)
+        memcpy(X + 3 * (perm ? perm[i] : i), X0 + 3 * i, 3 * sizeof *X);
     for (i = 0; i < nn; i++)
         for (j = i + 1; j < nn; j++) {
             double a = 0, b = 0;
@@ -92,8 +106,31 @@ static double congruence(const double *X, const double *Y, size_t nn, double lma
             dv = fmax(dv, fabs(v[0] - v[1]));
             dm = fmax(dm, fabs(v[0] + v[1]));
         }
+    free(X);
     *mirror = fmax(d, dm);
     return fmax(d, dv);
+}
+
+/* The classes of catalogue c's entries under the renumberings perms
+   (nperm of nn each) and, if mirror, their mirror images: the entries
+   less those equivalent (invariants to 1e-7) to an earlier one. */
+static size_t classes(const tsg_catalogue *c, const size_t *perms, size_t nperm, int mirror)
+{
+    const size_t nn = tsg_model_nnodes(tsg_catalogue_model(c));
+    const double lmax = tsg_model_longest(tsg_catalogue_model(c));
+    size_t k, l, g, count = 0;
+    for (k = 0; k < tsg_catalogue_count(c); k++) {
+        int dup = 0;
+        for (l = 0; l < k && !dup; l++)
+            for (g = 0; g < nperm && !dup; g++) {
+                double mir, d = congruence_perm(tsg_catalogue_entry(c, k)->nodes,
+                                                tsg_catalogue_entry(c, l)->nodes, nn, lmax,
+                                                perms + g * nn, &mir);
+                dup = d <= 1e-7 || (mirror && mir <= 1e-7);
+            }
+        count += !dup;
+    }
+    return count;
 }
 
 /* Pi = V - W at node positions x, from the model's ties and node loads
@@ -212,9 +249,11 @@ static void check_entries(const tsg_problem *p, const tsg_catalogue *c, const ch
 static void test_free_prism(void)
 {
     tsg_problem *p = load("tests/nodes/free_prism.json");
-    tsg_catalogue *c, *cm;
+    /* the prism's turns by a third: strut j's nodes to strut j + 1's */
+    static const size_t cyc[18] = { 0, 1, 2, 3, 4, 5, 2, 3, 4, 5, 0, 1, 4, 5, 0, 1, 2, 3 };
+    tsg_catalogue *c, *cm, *cc;
     tsg_result *r;
-    size_t k, l, hit = (size_t)-1, dup = 0, pairs = 0, nn;
+    size_t k, l, hit = (size_t)-1, dup = 0, nn;
     double best = INFINITY, lmax;
     if (!p)
         return;
@@ -255,22 +294,38 @@ static void test_free_prism(void)
             double mir, d = congruence(tsg_catalogue_entry(c, k)->nodes,
                                        tsg_catalogue_entry(c, l)->nodes, nn, lmax, &mir);
             dup += d <= 1e-7;
-            pairs += mir <= 1e-7;
         }
     test_int((long)dup, 0,
              "free prism: no two entries are the same state moved rigidly (invariants to 1e-7)");
+    /* modulo the structure's symmetries: the classes of the full catalogue
+       under the prism's turns by a third (node renumberings), and with
+       the mirror images, counted by invariants */
+    cc = explore(p, 300, 20, 2, TSG_DIRECTIONS_AUTO, TSG_SYMMETRY_CYCLIC, "free prism, cyclic");
     cm = explore(p, 300, 20, 2, TSG_DIRECTIONS_AUTO, TSG_SYMMETRY_MIRROR, "free prism, mirror");
+    if (cc) {
+        tsg_catalogue_info in;
+        tsg_catalogue_info_get(cc, &in);
+        test_int((long)in.symmetry_order, 3,
+                 "free prism: --symmetry cyclic finds its 3 renumberings (the turns by a "
+                 "third; ties T and B differ, and so do the loads of tops and bases)");
+        test_int((long)tsg_catalogue_count(cc), (long)classes(c, cyc, 3, 0),
+                 "free prism: the cyclic catalogue has one entry per class of the full one "
+                 "under the turns by a third");
+        check_entries(p, cc, "free prism, cyclic");
+    }
     if (cm) {
         tsg_catalogue_info in;
         tsg_catalogue_info_get(cm, &in);
-        test_int((long)in.symmetry_order, 2,
-                 "free prism: --symmetry mirror finds its mirror (no load off the axis, no "
-                 "support)");
-        test_int((long)tsg_catalogue_count(cm), (long)(tsg_catalogue_count(c) - pairs),
-                 "free prism: the mirror catalogue is the full one less its %zu mirror pairs",
-                 pairs);
+        test_int((long)in.symmetry_order, 6,
+                 "free prism: --symmetry mirror finds the 3 renumberings, each also "
+                 "mirrored (no load off the axis, no support)");
+        test_int((long)in.mirror_order, 3, "free prism: ... 3 of them mirrored");
+        test_int((long)tsg_catalogue_count(cm), (long)classes(c, cyc, 3, 1),
+                 "free prism: the mirror catalogue has one entry per class of the full one "
+                 "under the turns by a third and the mirror");
         check_entries(p, cm, "free prism, mirror");
     }
+    tsg_catalogue_free(cc);
     tsg_catalogue_free(cm);
     tsg_catalogue_free(c);
     tsg_result_free(r);
@@ -554,6 +609,20 @@ static void test_example1(void)
         printf("# Example 1, 2100 starts: %zu equilibria in the thesis format, %zu as nodes, "
                "%zu of these with a Pi of the thesis format's\n",
                tsg_catalogue_count(ct), tsg_catalogue_count(cn), both);
+    }
+    tsg_catalogue_free(cn), tsg_catalogue_free(ct);
+    /* its relabellings are the thesis format's turns about the axis */
+    cn = explore(pn, 50, 0, 1, TSG_DIRECTIONS_ANGLES, TSG_SYMMETRY_CYCLIC, "Example 1 as nodes");
+    ct =
+        explore(pt, 50, 0, 1, TSG_DIRECTIONS_AUTO, TSG_SYMMETRY_CYCLIC, "Example 1, thesis format");
+    if (cn && ct) {
+        tsg_catalogue_info a, b;
+        tsg_catalogue_info_get(cn, &a);
+        tsg_catalogue_info_get(ct, &b);
+        test_int((long)a.symmetry_order, (long)b.symmetry_order,
+                 "Example 1 as nodes, --symmetry cyclic: as many relabellings as the thesis "
+                 "format's turns (%zu)",
+                 b.symmetry_order);
     }
     tsg_catalogue_free(cn), tsg_catalogue_free(ct);
     tsg_problem_free(pt), tsg_problem_free(pn);

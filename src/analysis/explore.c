@@ -150,6 +150,8 @@ void tsg_explorer_free(tsg_explorer *ex)
     free(ex->lv);
     free(ex->moment);
     free(ex->symk);
+    free(ex->perm);
+    free(ex->pmirror);
     free(ex->qL);
     for (i = 0; i < ex->nent; i++) {
         free(ex->ent[i].q);
@@ -309,8 +311,8 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
     if (st == TSG_OK && ex->general)
         st = tsg_explore_nodes_setup(ex);
-    if (st == TSG_OK && ex->general && ex->o.symmetry == TSG_SYMMETRY_MIRROR)
-        st = tsg_explore_nodes_mirror(ex);
+    if (st == TSG_OK && ex->general && ex->o.symmetry != TSG_SYMMETRY_NONE)
+        st = tsg_explore_nodes_symmetry(ex);
     if (st != TSG_OK) {
         tsg_explorer_free(ex);
         tsg_say(msg, msglen, "%s", tsg_strerror(st));
@@ -334,8 +336,8 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
     ex->symk[0] = (sym_op){ 0, 0, 0 };
     if (ex->nsym == 0)
         ex->nsym = 1;
-    /* a structure of nodes: its mirror only (tsg_explore_nodes_mirror); no
-       relabelling is searched */
+    /* a structure of nodes: its relabellings and mirror
+       (tsg_explore_nodes_symmetry) */
     if (ex->o.symmetry != TSG_SYMMETRY_NONE && !ex->general) {
         /* the rotations; with TSG_SYMMETRY_MIRROR also the reflections and
            the products with the floor's reflection */

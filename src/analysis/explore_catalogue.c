@@ -273,6 +273,7 @@ tsg_status tsg_explorer_finish(tsg_explorer *ex, tsg_catalogue **out, char *msg,
     c->info.symmetry_order = ex->nsym;
     c->info.symmetry_requested = ex->o.symmetry != TSG_SYMMETRY_NONE;
     c->info.mirror_order = ex->nmirror;
+    c->info.symmetry_cut = ex->relabel_cut;
     c->info.tol = ex->o.tol;
     c->info.radius = ex->o.radius;
     c->info.lmax = ex->lmax;

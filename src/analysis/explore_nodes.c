@@ -6,6 +6,7 @@
    contact of the members.  The starts are in explore_starts.c, the merging
    in explore_merge.c. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -228,8 +229,9 @@ double tsg_explore_distance_nodes(const tsg_explorer *ex, const double *X, const
    state of the same Pi, and an equilibrium onto an equilibrium; any other
    such reflection differs from it by an admissible rigid motion, which the
    alignment takes.  None where a generalized moment acts (it turns with
-   the strut's chart) or no such plane exists. */
-tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex)
+   the strut's chart) or no such plane exists.  Returns whether there is
+   one (n, c into ex), or -1 if out of memory. */
+static int find_mirror(tsg_explorer *ex)
 {
     const tsg_model *m = ex->model;
     const size_t nn = tsg_model_nnodes(m), nb = tsg_model_nbodies(m);
@@ -237,9 +239,9 @@ tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex)
     double *a = calloc(3 * cap, sizeof *a), V[9], s[3], work[3];
     const double *fixed0 = NULL;
     size_t rows = 0, b, i, k;
-    int ok = 1;
+    int ok = 1, found = 0;
     if (!a)
-        return TSG_ENOMEM;
+        return -1;
 #define ROW(v0, v1, v2)                                                                            \
     do {                                                                                           \
         const double r_[3] = { (v0), (v1), (v2) },                                                 \
@@ -270,7 +272,6 @@ tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex)
         }
     }
 #undef ROW
-    ex->nsym = 1;
     if (ok && tsg_svd(a, rows > 3 ? rows : 3, 3, V, s, work) == 0 &&
         !(s[2] > SYM_REL * sqrt(3.0))) {
         for (k = 0; k < 3; k++)
@@ -279,25 +280,287 @@ tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex)
             memcpy(ex->mirror_c, fixed0, sizeof ex->mirror_c);
         else
             centroid(tsg_model_node(m, 0), nn, ex->mirror_c);
-        ex->nsym = 2;
-        ex->nmirror = 1;
+        found = 1;
     }
     free(a);
+    return found;
+}
+
+/* ------------------------------------------------------- relabellings */
+
+/* The members at each node, with the class of each member (struts of one
+   length, ties of one stiffness, free length and kind: one class) and the
+   class of each node (its supports, the start values they hold, its load),
+   for the search of the relabellings. */
+typedef struct {
+    size_t nn, nm;
+    size_t *first;  /* nn + 1: node i's members are at[first[i] .. first[i+1]) */
+    size_t *other;  /* 2 nm: the member's other node */
+    size_t *mclass; /* 2 nm: the member's class */
+    size_t *nclass; /* nn */
+    size_t *order;  /* nn: the order of the search (breadth first) */
+    size_t *parent; /* nn: the node of order[k]'s member found first, or SIZE_MAX */
+    size_t *sigma, *inv;
+    size_t *found; /* up to SYM_MAX_ORDER permutations of nn */
+    size_t nfound;
+    unsigned long steps;
+} relabel;
+
+/* Node i of model m: its load (the sum of its node loads) into F. */
+static void node_force(const tsg_model *m, size_t i, double F[3])
+{
+    size_t l, node, k;
+    double f[3];
+    F[0] = F[1] = F[2] = 0;
+    for (l = 0; l < tsg_model_nnode_loads(m); l++) {
+        tsg_model_node_load(m, l, &node, f);
+        if (node == i)
+            for (k = 0; k < 3; k++)
+                F[k] += f[k];
+    }
+}
+
+static int same(double a, double b, double scale)
+{
+    return fabs(a - b) <= SYM_REL * scale;
+}
+
+/* Whether (a, b) is a member of class c; its slot's index if so. */
+static int has_member(const relabel *R, size_t a, size_t b, size_t c)
+{
+    size_t k;
+    for (k = R->first[a]; k < R->first[a + 1]; k++)
+        if (R->other[k] == b && R->mclass[k] == c)
+            return 1;
+    return 0;
+}
+
+/* Whether node v may go to a, given the nodes mapped before it. */
+static int fits(const relabel *R, size_t v, size_t a)
+{
+    size_t k;
+    if (R->inv[a] != SIZE_MAX || R->nclass[a] != R->nclass[v] ||
+        R->first[a + 1] - R->first[a] != R->first[v + 1] - R->first[v])
+        return 0;
+    for (k = R->first[v]; k < R->first[v + 1]; k++) {
+        const size_t u = R->other[k];
+        if (R->sigma[u] != SIZE_MAX && !has_member(R, a, R->sigma[u], R->mclass[k]))
+            return 0;
+    }
+    return 1;
+}
+
+/* Depth-first over the search order from position pos: every relabelling
+   is stored until SYM_MAX_ORDER of them, or SYM_MAX_STEPS nodes tried. */
+static void search(relabel *R, size_t pos)
+{
+    size_t v, a, k;
+    if (R->nfound >= SYM_MAX_ORDER || R->steps >= SYM_MAX_STEPS)
+        return;
+    if (pos == R->nn) {
+        /* the identity is found[0] already */
+        for (k = 0; k < R->nn && R->sigma[k] == k; k++)
+            ;
+        if (k < R->nn)
+            memcpy(R->found + R->nfound++ * R->nn, R->sigma, R->nn * sizeof *R->sigma);
+        return;
+    }
+    v = R->order[pos];
+    /* a node met through a member goes where that member goes; a new
+       component's first node anywhere its class allows */
+    for (k = 0; k < (R->parent[v] == SIZE_MAX
+                         ? R->nn
+                         : R->first[R->sigma[R->parent[v]] + 1] - R->first[R->sigma[R->parent[v]]]);
+         k++) {
+        a = R->parent[v] == SIZE_MAX ? k : R->other[R->first[R->sigma[R->parent[v]]] + k];
+        R->steps++;
+        if (!fits(R, v, a))
+            continue;
+        R->sigma[v] = a, R->inv[a] = v;
+        search(R, pos + 1);
+        R->sigma[v] = SIZE_MAX, R->inv[a] = SIZE_MAX;
+        if (R->nfound >= SYM_MAX_ORDER || R->steps >= SYM_MAX_STEPS)
+            return;
+    }
+}
+
+/* The relabellings of the nodes that map every member onto a member of its
+   class and every node onto one of its class: with the same state moved to
+   the new numbers, a state of the same Pi, an equilibrium onto an
+   equilibrium.  Only where every load is a node load (a strut's load or
+   moment would need its strut's image) and the structure has at most
+   SYM_MAX_NODES nodes.  Into R->found (the identity first). */
+static tsg_status find_relabellings(const tsg_explorer *ex, relabel *R)
+{
+    const tsg_model *m = ex->model;
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    const size_t nm = n + nt;
+    double *F = NULL, fscale = 0;
+    size_t i, j, k, c, nd[2], head = 0, tail = 0;
+    memset(R, 0, sizeof *R);
+    R->nn = nn, R->nm = nm;
+    R->found = malloc((SYM_MAX_ORDER * nn + 1) * sizeof *R->found);
+    if (!R->found)
+        return TSG_ENOMEM;
+    for (i = 0; i < nn; i++)
+        R->found[i] = i;
+    R->nfound = 1;
+    if (tsg_model_nloads(m) > 0 || nn > SYM_MAX_NODES || nm > 4 * SYM_MAX_NODES || nn == 0)
+        return TSG_OK;
+    R->first = calloc(nn + 1, sizeof *R->first);
+    R->other = malloc((2 * nm + 1) * sizeof *R->other);
+    R->mclass = malloc((2 * nm + 1) * sizeof *R->mclass);
+    R->nclass = malloc(nn * sizeof *R->nclass);
+    R->order = malloc(nn * sizeof *R->order);
+    R->parent = malloc(nn * sizeof *R->parent);
+    R->sigma = malloc(nn * sizeof *R->sigma);
+    R->inv = malloc(nn * sizeof *R->inv);
+    F = malloc(3 * nn * sizeof *F);
+    if (!R->first || !R->other || !R->mclass || !R->nclass || !R->order || !R->parent ||
+        !R->sigma || !R->inv || !F) {
+        free(F);
+        return TSG_ENOMEM;
+    }
+    /* the members at each node (counting sort by node) */
+    for (j = 0; j < nm; j++) {
+        if (j < n)
+            tsg_model_strut_nodes(m, j, nd);
+        else
+            tsg_model_tie_nodes(m, j - n, nd);
+        R->first[nd[0] + 1]++, R->first[nd[1] + 1]++;
+    }
+    for (i = 0; i < nn; i++)
+        R->first[i + 1] += R->first[i];
+    for (i = 0; i < nn; i++)
+        R->sigma[i] = R->first[i]; /* fill pointers */
+    for (j = 0; j < nm; j++) {
+        size_t cls = j;
+        if (j < n)
+            tsg_model_strut_nodes(m, j, nd);
+        else
+            tsg_model_tie_nodes(m, j - n, nd);
+        /* the class: the first member of the same kind and numbers */
+        for (k = 0; k < j; k++) {
+            if ((k < n) != (j < n))
+                continue;
+            if (j < n ? same(tsg_model_length(m, k), tsg_model_length(m, j), ex->lmax)
+                      : (tsg_model_tie(m, k - n)->kind == tsg_model_tie(m, j - n)->kind &&
+                         same(tsg_model_tie(m, k - n)->k, tsg_model_tie(m, j - n)->k,
+                              tsg_model_tie(m, j - n)->k) &&
+                         same(tsg_model_tie(m, k - n)->free_length,
+                              tsg_model_tie(m, j - n)->free_length, ex->lmax))) {
+                cls = k;
+                break;
+            }
+        }
+        for (c = 0; c < 2; c++) {
+            const size_t at = R->sigma[nd[c]]++;
+            R->other[at] = nd[1 - c];
+            R->mclass[at] = cls;
+        }
+    }
+    /* the class of each node: its supports, their start values, its load */
+    for (i = 0; i < nn; i++) {
+        node_force(m, i, F + 3 * i);
+        for (k = 0; k < 3; k++)
+            fscale = fmax(fscale, fabs(F[3 * i + k]));
+    }
+    for (i = 0; i < nn; i++) {
+        const unsigned sp = tsg_model_supported(m, i);
+        R->nclass[i] = i;
+        for (j = 0; j < i; j++) {
+            int eq = tsg_model_supported(m, j) == sp;
+            for (k = 0; k < 3 && eq; k++)
+                eq = same(F[3 * i + k], F[3 * j + k], fscale) &&
+                     (!(sp & (1u << k)) ||
+                      same(tsg_model_node(m, i)[k], tsg_model_node(m, j)[k], ex->lmax));
+            if (eq) {
+                R->nclass[i] = j;
+                break;
+            }
+        }
+    }
+    free(F);
+    /* breadth first, each node after a neighbour where it has one */
+    for (i = 0; i < nn; i++)
+        R->sigma[i] = R->inv[i] = R->parent[i] = SIZE_MAX;
+    for (i = 0; i < nn; i++) {
+        if (R->inv[i] != SIZE_MAX)
+            continue;
+        R->inv[i] = 1, R->order[tail++] = i;
+        while (head < tail) {
+            const size_t v = R->order[head++];
+            for (k = R->first[v]; k < R->first[v + 1]; k++)
+                if (R->inv[R->other[k]] == SIZE_MAX) {
+                    R->inv[R->other[k]] = 1;
+                    R->parent[R->other[k]] = v;
+                    R->order[tail++] = R->other[k];
+                }
+        }
+    }
+    for (i = 0; i < nn; i++)
+        R->inv[i] = SIZE_MAX;
+    search(R, 0);
+    return TSG_OK;
+}
+
+static void relabel_free(relabel *R)
+{
+    free(R->first), free(R->other), free(R->mclass), free(R->nclass), free(R->order);
+    free(R->parent), free(R->sigma), free(R->inv), free(R->found);
+}
+
+tsg_status tsg_explore_nodes_symmetry(tsg_explorer *ex)
+{
+    const size_t nn = ex->np;
+    relabel R;
+    tsg_status st;
+    size_t g;
+    int mirror = 0;
+    if (ex->o.symmetry == TSG_SYMMETRY_MIRROR && (mirror = find_mirror(ex)) < 0)
+        return TSG_ENOMEM;
+    st = find_relabellings(ex, &R);
+    if (st != TSG_OK) {
+        relabel_free(&R);
+        return st;
+    }
+    /* the identity first, each relabelling, and with the mirror each of
+       them mirrored */
+    ex->nsym = R.nfound * (mirror ? 2 : 1);
+    ex->perm = malloc((ex->nsym * nn + 1) * sizeof *ex->perm);
+    ex->pmirror = calloc(ex->nsym + 1, 1);
+    if (!ex->perm || !ex->pmirror) {
+        relabel_free(&R);
+        return TSG_ENOMEM;
+    }
+    for (g = 0; g < ex->nsym; g++) {
+        memcpy(ex->perm + g * nn, R.found + (g % R.nfound) * nn, nn * sizeof *ex->perm);
+        ex->pmirror[g] = g >= R.nfound;
+        ex->nmirror += ex->pmirror[g];
+    }
+    ex->nrelabel = R.nfound;
+    ex->relabel_cut = R.nfound >= SYM_MAX_ORDER || R.steps >= SYM_MAX_STEPS;
+    relabel_free(&R);
     return TSG_OK;
 }
 
 void tsg_explore_images_nodes(tsg_explorer *ex)
 {
     const double *n = ex->mirror_n, *c = ex->mirror_c;
-    double *I = ex->img + 3 * ex->np;
-    size_t i, k;
-    if (ex->nsym < 2)
-        return;
-    for (i = 0; i < ex->np; i++) {
-        const double *x = ex->img + 3 * i;
-        const double p = (x[0] - c[0]) * n[0] + (x[1] - c[1]) * n[1] + (x[2] - c[2]) * n[2];
-        for (k = 0; k < 3; k++)
-            I[3 * i + k] = x[k] - 2 * p * n[k];
+    const double *X = ex->img;
+    size_t g, i, k;
+    for (g = 1; g < ex->nsym; g++) {
+        double *I = ex->img + g * 3 * ex->np;
+        const size_t *s = ex->perm + g * ex->np;
+        for (i = 0; i < ex->np; i++) {
+            const double *x = X + 3 * i;
+            double *y = I + 3 * s[i];
+            const double p =
+                ex->pmirror[g] ? (x[0] - c[0]) * n[0] + (x[1] - c[1]) * n[1] + (x[2] - c[2]) * n[2]
+                               : 0;
+            for (k = 0; k < 3; k++)
+                y[k] = x[k] - 2 * p * n[k];
+        }
     }
 }
 

@@ -31,6 +31,16 @@
    less (Pi is stationary there); this only spares most coordinate
    comparisons. */
 #define PI_WINDOW 1e-8
+/* The relabellings of a structure of nodes (explore_nodes.c): at most
+   SYM_MAX_ORDER of them kept (each costs an alignment per comparison), the
+   search stopped after SYM_MAX_STEPS nodes tried (a structure with many
+   interchangeable parts has more relabellings than can be listed), and not
+   made on more than SYM_MAX_NODES nodes (its classes take a time quadratic
+   in the nodes and members).  Past any of them the catalogue may keep some
+   relabelled images apart, which the report says. */
+#define SYM_MAX_ORDER 64
+#define SYM_MAX_STEPS 1000000ul
+#define SYM_MAX_NODES 500
 
 /* Record of one start in a block: outcome, iterations, Pi, then 4n q. */
 enum { REC_OUTCOME = 0, REC_ITER = 1, REC_PI = 2, REC_Q = 3 };
@@ -78,7 +88,11 @@ struct tsg_explorer {
     int along_axis;  /* ALIGN_AXIS: the supports allow moving along it */
     double trans[9]; /* ALIGN_TRANSLATE: the translations, orthonormal */
     size_t ntrans;
-    double mirror_n[3], mirror_c[3]; /* the mirror plane (nsym 2) */
+    double mirror_n[3], mirror_c[3]; /* the mirror plane */
+    size_t *perm;                    /* nsym x np: element g maps node i to perm[g np + i] */
+    unsigned char *pmirror;          /* nsym: element g also mirrors */
+    size_t nrelabel;                 /* the relabellings found (the identity included) */
+    int relabel_cut;                 /* their search stopped at a limit */
     double lmax, eref;
     double *q0;            /* the problem's start state */
     double *qL;            /* the end of its load path; NULL if not computed */
@@ -144,9 +158,11 @@ double tsg_explore_distance(const tsg_explorer *ex, const double *X, const doubl
    the start state under the full load, the alignment and the mask of
    tsg_catalogue_info.rigid_mask; */
 tsg_status tsg_explore_nodes_setup(tsg_explorer *ex);
-/* the mirror of TSG_SYMMETRY_MIRROR, if the structure has one (nsym 2); */
-tsg_status tsg_explore_nodes_mirror(tsg_explorer *ex);
-/* the mirror image of the candidate's nodes (img) into img + 3 np; */
+/* the symmetry group: the relabellings of the nodes (TSG_SYMMETRY_CYCLIC
+   and _MIRROR) and, with TSG_SYMMETRY_MIRROR, the mirror if the structure
+   has one, each relabelling with and without it (nsym, perm, pmirror); */
+tsg_status tsg_explore_nodes_symmetry(tsg_explorer *ex);
+/* the images of the candidate's nodes (img) under the group, after it; */
 void tsg_explore_images_nodes(tsg_explorer *ex);
 /* the largest difference of a node coordinate of X and Y (np nodes each)
    over the longest strut after the best alignment of X onto Y; */

@@ -195,17 +195,25 @@ tsg_status tsg_write_catalogue_table(FILE *out, const tsg_problem *p, const tsg_
             general && in.rigid_mask ? " (those the supports allow: each state aligned on the "
                                        "others by the best of them)"
                                      : "");
-    if (in.symmetry_requested && o->symmetry == TSG_SYMMETRY_MIRROR)
+    if (in.symmetry_requested && general)
+        fprintf(out,
+                "  symmetry:      %s, order %zu: %zu relabelling%s of the nodes (members, supports "
+                "and loads onto their like)%s%s\n",
+                o->symmetry == TSG_SYMMETRY_MIRROR ? "mirror" : "cyclic", in.symmetry_order,
+                in.symmetry_order - in.mirror_order,
+                in.symmetry_order - in.mirror_order == 1 ? "" : "s",
+                o->symmetry != TSG_SYMMETRY_MIRROR ? ""
+                : in.mirror_order                  ? ", each also mirrored"
+                                  : ", no mirror (a force or support off every plane)",
+                in.symmetry_cut ? " (the search stopped at its limit: some images may be apart)"
+                                : "");
+    else if (in.symmetry_requested && o->symmetry == TSG_SYMMETRY_MIRROR)
         fprintf(out, "  symmetry:      mirror, order %zu, %zu reflection%s%s\n", in.symmetry_order,
                 in.mirror_order, in.mirror_order == 1 ? "" : "s",
                 in.mirror_order == 0 ? " (the structure and loads have no mirror symmetry: "
                                        "an anti-prism is chiral, and vertical loads break the "
                                        "floor's)"
                                      : ": mirror images are one entry");
-    else if (in.symmetry_requested && general)
-        fputs("  symmetry:      cyclic: not searched on a structure of nodes (no relabelling; "
-              "--symmetry mirror merges mirror images)\n",
-              out);
     else if (in.symmetry_requested)
         fprintf(out, "  symmetry:      cyclic, order %zu%s\n", in.symmetry_order,
                 in.symmetry_order == 1 ? " (the structure and loads have no cyclic symmetry)" : "");
