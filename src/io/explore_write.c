@@ -316,20 +316,11 @@ static const char *tf(int b)
    and tsg_verify_nodes' checks; each with its leading comma. */
 static void json_nodes(FILE *out, const tsg_model *m, const tsg_equilibrium *e)
 {
-    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m), nn = tsg_model_nnodes(m);
-    size_t j, nd[2], listed = 0;
+    const size_t nt = tsg_model_nties(m);
+    size_t j, nd[2];
     fputs(",\n", out);
-    tsg_json_rows(out, "nodes", e->nodes, nn, 3);
-    fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
-    for (j = 0; j < n; j++) {
-        tsg_model_strut_nodes(m, j, nd);
-        fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
-        tsg_json_num(out, tsg_model_length(m, j));
-        fputs(", \"force\": ", out);
-        tsg_json_num(out, e->strut_force[j]);
-        fputs(j + 1 < n ? "},\n" : "}\n", out);
-    }
-    fputs(n ? "      ],\n" : "],\n", out);
+    tsg_json_rows(out, "nodes", e->nodes, tsg_model_nnodes(m), 3);
+    tsg_json_strut_forces(out, m, e->strut_force);
     fputs(nt ? "      \"ties\": [\n" : "      \"ties\": [", out);
     for (j = 0; j < nt; j++) {
         const tsg_tie *t = tsg_model_tie(m, j);
@@ -346,14 +337,7 @@ static void json_nodes(FILE *out, const tsg_model *m, const tsg_equilibrium *e)
                 j + 1 < nt ? "," : "");
     }
     fputs(nt ? "      ],\n" : "],\n", out);
-    fputs("      \"reactions\": [", out);
-    for (j = 0; j < nn; j++)
-        if (tsg_model_supported(m, j)) {
-            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
-            tsg_json_nums(out, e->node_reaction + 3 * j, 3);
-            fputs("}", out);
-        }
-    fputs(listed ? "\n      ],\n" : "],\n", out);
+    tsg_json_reactions(out, m, e->node_reaction);
     fputs("      \"nodal_imbalance\": ", out);
     tsg_json_num(out, e->nodal_imbalance);
     fputs(",\n      \"reaction_balance\": ", out);

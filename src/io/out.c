@@ -184,3 +184,32 @@ tsg_status tsg_write_error(FILE *out)
 {
     return ferror(out) ? TSG_EIO : TSG_OK;
 }
+
+void tsg_json_strut_forces(FILE *out, const tsg_model *m, const double *force)
+{
+    const size_t n = tsg_model_nstruts(m);
+    size_t j, nd[2];
+    fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
+    for (j = 0; j < n; j++) {
+        tsg_model_strut_nodes(m, j, nd);
+        fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
+        tsg_json_num(out, tsg_model_length(m, j));
+        fputs(", \"force\": ", out);
+        tsg_json_num(out, force[j]);
+        fputs(j + 1 < n ? "},\n" : "}\n", out);
+    }
+    fputs(n ? "      ],\n" : "],\n", out);
+}
+
+void tsg_json_reactions(FILE *out, const tsg_model *m, const double *reaction)
+{
+    size_t j, listed = 0;
+    fputs("      \"reactions\": [", out);
+    for (j = 0; j < tsg_model_nnodes(m); j++)
+        if (tsg_model_supported(m, j)) {
+            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
+            tsg_json_nums(out, reaction + 3 * j, 3);
+            fputs("}", out);
+        }
+    fputs(listed ? "\n      ],\n" : "],\n", out);
+}

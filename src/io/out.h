@@ -37,6 +37,14 @@ void tsg_json_units(FILE *out, const tsg_problem *problem);
    (without a comma after). */
 void tsg_json_tie_structure(FILE *out, const tsg_model *m);
 
+/* A structure of nodes' state, members on lines of their own at six
+   spaces, each followed by a comma: "struts" with each strut's nodes
+   (from 1), length and axial force (force: nstruts numbers), and
+   "reactions", one {"node", "force"} per supported node (reaction: 3
+   numbers per node). */
+void tsg_json_strut_forces(FILE *out, const tsg_model *m, const double *force);
+void tsg_json_reactions(FILE *out, const tsg_model *m, const double *reaction);
+
 /* ------------------------------------------------------------------- CSV */
 
 /* ",x", or "," for a non-finite x. */

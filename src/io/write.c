@@ -245,29 +245,10 @@ static void json_computed(FILE *out, const tsg_step *s)
    at the supported nodes and the nodal verification. */
 static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 {
-    const size_t n = tsg_model_nstruts(m), nn = tsg_model_nnodes(m);
-    size_t j, listed = 0;
-    tsg_json_rows(out, "nodes", s->nodes, nn, 3);
-    fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
-    for (j = 0; j < n; j++) {
-        size_t nd[2];
-        tsg_model_strut_nodes(m, j, nd);
-        fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
-        tsg_json_num(out, tsg_model_length(m, j));
-        fputs(", \"force\": ", out);
-        tsg_json_num(out, s->strut_force[j]);
-        fputs(j + 1 < n ? "},\n" : "}\n", out);
-    }
-    fputs(n ? "      ],\n" : "],\n", out);
+    tsg_json_rows(out, "nodes", s->nodes, tsg_model_nnodes(m), 3);
+    tsg_json_strut_forces(out, m, s->strut_force);
     json_ties(out, m, s);
-    fputs("      \"reactions\": [", out);
-    for (j = 0; j < nn; j++)
-        if (tsg_model_supported(m, j)) {
-            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
-            tsg_json_nums(out, s->node_reaction + 3 * j, 3);
-            fputs("}", out);
-        }
-    fputs(listed ? "\n      ],\n" : "],\n", out);
+    tsg_json_reactions(out, m, s->node_reaction);
     json_field(out, "residual_max", s->residual_max);
     json_field(out, "residual_scale", s->residual_scale);
     json_field(out, "nodal_imbalance", s->nodal_imbalance);
