@@ -138,7 +138,8 @@ void tsg_explore_options_default(tsg_explore_options *options);
 /* For callers that do not see this struct's layout (a language binding):
    its size in bytes, and the field called `name` set to value: "starts",
    "seed" (a whole number up to 2^53), "threads", "method" (a tsg_method;
-   sets method_set), "max_iter", "tol", "radius" or "base_radius".
+   sets method_set), "directions" (a tsg_directions), "max_iter", "tol",
+   "radius" or "base_radius".
    TSG_EINVAL for an unknown name, a fraction for a count or a value out of
    range (as tsg_explore would refuse it), with *options unchanged and
    message saying which. */
@@ -146,7 +147,8 @@ size_t tsg_explore_options_size(void);
 tsg_status tsg_explore_options_set(tsg_explore_options *options, const char *name, double value,
                                    char *message, size_t msglen);
 
-/* The start q (length 4n, output) that tsg_explore() draws as start i
+/* The start q (length 4n, output; a structure of nodes: tsg_model_nq of its
+   finalised model) that tsg_explore() draws as start i
    (0-based, below starts + near_starts) of `problem` under `options`: the
    same numbers whatever the number of threads or processes (a start near
    the load path's end solves the load path first).  TSG_EINVAL for invalid options,
@@ -162,7 +164,8 @@ void tsg_catalogue_free(tsg_catalogue *catalogue); /* accepts NULL */
 
 /* One distinct equilibrium.  Arrays are owned by the catalogue. */
 typedef struct {
-    const double *q;           /* 4n, strut-major [a, b, eps, beta]; angles reduced
+    const double *q;           /* 4n (a structure of nodes: nq, below), strut-major
+                              [a, b, eps, beta]; angles reduced
                               to (-pi, pi], and for a strut with no generalized
                               moment and no fixed angle to the thesis' chart
                               cos beta >= 0 (docs/explore.md) */

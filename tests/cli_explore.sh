@@ -271,8 +271,8 @@ print("%d end, Pi %s; keys %s; K = 2 solved again %s" % (len(end),
 fi
 cli explore "$FP" --starts 100 --symmetry mirror --threads 1 </dev/null
 expect 0 out "" "explore $FP --symmetry mirror: exit 0"
-check_grep "--symmetry mirror on the free prism: its mirror found" \
-    "mirror, order 2, 1 reflection: mirror images are one entry" "$TMP/stdout"
+check_grep "--symmetry mirror on the free prism: its 3 turns by a third, each also mirrored" \
+    "mirror, order 6: 3 relabellings of the nodes (members, supports and loads onto their like), each also mirrored" "$TMP/stdout"
 cli explore "$FP" --directions cube </dev/null
 expect 2 empty "--directions: unknown draw 'cube'" "explore --directions cube: a usage error"
 

@@ -670,8 +670,24 @@ static void test_collinear_bases(void)
     tsg_problem_free(pt), tsg_problem_free(pn);
 }
 
+/* The draw of the directions by name (tsg_explore_options_set, as a
+   language binding sets it): 2 is the sphere, 3 no draw. */
+static void test_options(void)
+{
+    tsg_explore_options o;
+    tsg_explore_options_default(&o);
+    test_int(o.directions, TSG_DIRECTIONS_AUTO, "explore options: directions default AUTO");
+    test_int(tsg_explore_options_set(&o, "directions", 2, NULL, 0), TSG_OK,
+             "explore options: \"directions\" 2 accepted");
+    test_int(o.directions, TSG_DIRECTIONS_SPHERE, "explore options: ... it is the sphere");
+    test_int(tsg_explore_options_set(&o, "directions", 3, NULL, 0), TSG_EINVAL,
+             "explore options: \"directions\" 3 refused");
+    test_int(o.directions, TSG_DIRECTIONS_SPHERE, "explore options: ... and left unchanged");
+}
+
 int main(void)
 {
+    test_options();
     test_free_prism();
     test_threads();
     test_moved();

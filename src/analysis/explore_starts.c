@@ -361,6 +361,7 @@ tsg_status tsg_explore_options_set(tsg_explore_options *o, const char *name, dou
                    { "seed", 9007199254740992.0 },
                    { "threads", MAX_THREADS },
                    { "method", TSG_METHOD_IPOPT },
+                   { "directions", TSG_DIRECTIONS_SPHERE },
                    { "max_iter", 2147483647.0 } };
     tsg_explore_options saved;
     tsg_status st;
@@ -385,6 +386,8 @@ tsg_status tsg_explore_options_set(tsg_explore_options *o, const char *name, dou
         o->threads = (int)value;
     else if (strcmp(name, "method") == 0)
         o->method = (tsg_method)value, o->method_set = 1;
+    else if (strcmp(name, "directions") == 0)
+        o->directions = (tsg_directions)value;
     else if (strcmp(name, "max_iter") == 0)
         o->max_iter = (int)value;
     else if (strcmp(name, "tol") == 0)
