@@ -480,12 +480,12 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
    the load factor, and the reactions at the supported nodes -- checked
    against the solver's promise on the nodal balance, ftol times the
    residual's scale over the longest strut (a force; docs/solver.md). */
-static void check_node_state(checker *c, const cJSON *s, const char *what, double *x, double *b)
+static void check_node_state(checker *c, const cJSON *s, double lambda, const char *what, double *x,
+                             double *b)
 {
     const tsg_model *m = c->m;
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
-    const double lambda = num(s, "load_factor");
     const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
     const cJSON *e, *tt = cJSON_GetObjectItemCaseSensitive(s, "tie_tension");
     const cJSON *ties = tt ? tt : cJSON_GetObjectItemCaseSensitive(s, "ties");
@@ -554,14 +554,16 @@ static void check_node_state(checker *c, const cJSON *s, const char *what, doubl
     }
 }
 
-/* A structure of nodes: every converged state of a solve's document, or
+/* A structure of nodes: every converged state of a solve's document,
    every point and every located event state of a path's (each verified
-   by the path), by check_node_state. */
+   by the path), or every verified equilibrium of explore's catalogue (at
+   load factor 1), by check_node_state. */
 static int check_nodes(checker *c, const cJSON *doc)
 {
     const size_t nn = tsg_model_nnodes(c->m);
     double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
     const cJSON *points = cJSON_GetObjectItemCaseSensitive(doc, "points"), *s;
+    const cJSON *cat = cJSON_GetObjectItemCaseSensitive(doc, "equilibria");
     size_t idx = 0;
     char what[64];
     if (!x || !b)
@@ -570,7 +572,7 @@ static int check_nodes(checker *c, const cJSON *doc)
         cJSON_ArrayForEach(s, points)
         {
             snprintf(what, sizeof what, "point %zu", idx++);
-            check_node_state(c, s, what, x, b);
+            check_node_state(c, s, num(s, "load_factor"), what, x, b);
         }
         idx = 0;
         cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "events"))
@@ -580,7 +582,17 @@ static int check_nodes(checker *c, const cJSON *doc)
                 !cJSON_GetObjectItemCaseSensitive(s, "nodes"))
                 continue;
             snprintf(what, sizeof what, "event %zu", idx - 1);
-            check_node_state(c, s, what, x, b);
+            check_node_state(c, s, num(s, "load_factor"), what, x, b);
+        }
+    } else if (cat) {
+        /* explore's verified equilibria, at load factor 1 */
+        cJSON_ArrayForEach(s, cat)
+        {
+            idx++;
+            if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "verified")))
+                continue;
+            snprintf(what, sizeof what, "equilibrium %zu", idx);
+            check_node_state(c, s, 1, what, x, b);
         }
     } else {
         cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "steps"))
@@ -589,7 +601,7 @@ static int check_nodes(checker *c, const cJSON *doc)
             if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
                 continue;
             snprintf(what, sizeof what, "state %zu", idx - 1);
-            check_node_state(c, s, what, x, b);
+            check_node_state(c, s, num(s, "load_factor"), what, x, b);
         }
     }
     free(x), free(b);
@@ -631,13 +643,10 @@ int main(int argc, char **argv)
     snprintf(label, sizeof label, "%s (%s)", argv[2], argv[1]);
     c.label = label;
     if (tsg_model_is_general(c.m)) {
-        /* a structure of nodes: the nodal balance of a solve's states and
-           of a path's points and events */
-        if (cJSON_GetObjectItemCaseSensitive(doc, "equilibria") || !check_nodes(&c, doc)) {
-            fprintf(stderr,
-                    "check_states: %s: only solve's and path's states of a structure of "
-                    "nodes are checked\n",
-                    argv[2]);
+        /* a structure of nodes: the nodal balance of a solve's states, of
+           a path's points and events and of explore's equilibria */
+        if (!check_nodes(&c, doc)) {
+            fprintf(stderr, "check_states: out of memory\n");
             return 2;
         }
         printf("%s: %s: %zu states, the nodal balance of each within tolerance (largest "

@@ -31,6 +31,16 @@
    less (Pi is stationary there); this only spares most coordinate
    comparisons. */
 #define PI_WINDOW 1e-8
+/* The relabellings of a structure of nodes (explore_nodes.c): at most
+   SYM_MAX_ORDER of them kept (each costs an alignment per comparison), the
+   search stopped after SYM_MAX_STEPS nodes tried (a structure with many
+   interchangeable parts has more relabellings than can be listed), and not
+   made on more than SYM_MAX_NODES nodes (its classes take a time quadratic
+   in the nodes and members).  Past any of them the catalogue may keep some
+   relabelled images apart, which the report says. */
+#define SYM_MAX_ORDER 64
+#define SYM_MAX_STEPS 1000000ul
+#define SYM_MAX_NODES 500
 
 /* Record of one start in a block: outcome, iterations, Pi, then 4n q. */
 enum { REC_OUTCOME = 0, REC_ITER = 1, REC_PI = 2, REC_Q = 3 };
@@ -52,10 +62,14 @@ typedef struct {
     double *lv;
 } worker;
 
+/* The rigid motions that the merge of a structure of nodes aligns over
+   (explore_nodes.c). */
+enum { ALIGN_NONE, ALIGN_TRANSLATE, ALIGN_AXIS, ALIGN_ALL };
+
 /* A distinct equilibrium while merging: its first start's state. */
 typedef struct {
-    double *q; /* 4n, canonical */
-    double *P; /* 6n: bases E then tops A */
+    double *q; /* nq, canonical */
+    double *P; /* 3 np: bases E then tops A (a structure of nodes: its nodes) */
     double pi;
     size_t count, first;
     int path_end; /* reached from the load path's end itself */
@@ -66,6 +80,19 @@ struct tsg_explorer {
     const tsg_problem *src;
     tsg_model *model; /* copy with the dead loads, for merging */
     size_t n, nq, nt, stride, nfree;
+    int general;     /* a structure of nodes (tsg_model_is_general) */
+    size_t nb;       /* bodies (n for the thesis format) */
+    size_t np;       /* points compared per state: 2n (E, A) or the nodes */
+    int align;       /* a structure of nodes: ALIGN_* */
+    double axis[3];  /* ALIGN_AXIS: the axis of the turns */
+    int along_axis;  /* ALIGN_AXIS: the supports allow moving along it */
+    double trans[9]; /* ALIGN_TRANSLATE: the translations, orthonormal */
+    size_t ntrans;
+    double mirror_n[3], mirror_c[3]; /* the mirror plane */
+    size_t *perm;                    /* nsym x np: element g maps node i to perm[g np + i] */
+    unsigned char *pmirror;          /* nsym: element g also mirrors */
+    size_t nrelabel;                 /* the relabellings found (the identity included) */
+    int relabel_cut;                 /* their search stopped at a limit */
     double lmax, eref;
     double *q0;            /* the problem's start state */
     double *qL;            /* the end of its load path; NULL if not computed */
@@ -86,9 +113,9 @@ struct tsg_explorer {
     size_t merged_blocks, attempted, converged;
     unsigned long long iterations;
     size_t failed[TSG_EBACKEND + 1];
-    double *img; /* nsym x 6n points of the candidate's images */
+    double *img; /* nsym x 3 np coordinates of the candidate's images */
     double *cq;  /* candidate q */
-    double *pw;  /* 6n points */
+    double *pw;  /* 3 np coordinates */
     tsg_explore_progress progress;
     void *user;
     double t_run0, t_merge;
@@ -126,5 +153,22 @@ void tsg_explore_points(const tsg_explorer *ex, const double *q, double *P);
 /* The distance of two states up to the symmetry group (explore_merge.c). */
 double tsg_explore_distance(const tsg_explorer *ex, const double *X, const double *qx,
                             const entry *y);
+
+/* A structure of nodes (explore_nodes.c): the admissible rigid motions at
+   the start state under the full load, the alignment and the mask of
+   tsg_catalogue_info.rigid_mask; */
+tsg_status tsg_explore_nodes_setup(tsg_explorer *ex);
+/* the symmetry group: the relabellings of the nodes (TSG_SYMMETRY_CYCLIC
+   and _MIRROR) and, with TSG_SYMMETRY_MIRROR, the mirror if the structure
+   has one, each relabelling with and without it (nsym, perm, pmirror); */
+tsg_status tsg_explore_nodes_symmetry(tsg_explorer *ex);
+/* the images of the candidate's nodes (img) under the group, after it; */
+void tsg_explore_images_nodes(tsg_explorer *ex);
+/* the largest difference of a node coordinate of X and Y (np nodes each)
+   over the longest strut after the best alignment of X onto Y; */
+double tsg_explore_distance_nodes(const tsg_explorer *ex, const double *X, const double *Y);
+/* the contact of the struts and ties at node positions x. */
+void tsg_explore_contact_nodes(const tsg_model *m, const double *x, double radius,
+                               tsg_contact_report *rep);
 
 #endif /* TSG_EXPLORE_PARTS_H */

@@ -70,8 +70,12 @@ static tsg_status run_alloc(nodes_run *w)
 
 /* The gauge modes at q under w->lv and the coordinates that hold them,
    chosen again when their number changed or the held set fixes them worse
-   than gauge_tol of the best choice; then the active coordinates. */
-static tsg_status choose_gauge(nodes_run *w, int force)
+   than gauge_tol of the best choice; then the active coordinates.  With
+   hold 0 (a state that is stored, not solved) modes that no coordinate can
+   hold are no error: none is held (the turn about the line of collinear
+   floor bases moves no position coordinate, and is a gauge mode of no
+   load). */
+static tsg_status choose_gauge(nodes_run *w, int force, int hold)
 {
     double quality = 0;
     size_t g[6], ng, i;
@@ -79,8 +83,10 @@ static tsg_status choose_gauge(nodes_run *w, int force)
     if (st != TSG_OK)
         return st;
     ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge, w->ngauge);
-    if (ng != w->ri.ngauge)
+    if (ng != w->ri.ngauge && hold)
         return TSG_ESINGULAR;
+    if (ng != w->ri.ngauge)
+        ng = 0;
     if (force || ng != w->ngauge || quality < w->o->gauge_tol) {
         memcpy(w->gauge, g, ng * sizeof *g);
         w->ngauge = ng;
@@ -269,10 +275,16 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
 {
     const tsg_model *m = w->m;
     tsg_backend_info info;
-    tsg_status st = tsg_model_start_state(m, w->q), bst = TSG_OK;
+    tsg_status st = TSG_OK, bst = TSG_OK;
     size_t i, nodes[2];
     int its = 0;
     memset(&info, 0, sizeof info);
+    /* a start state of the coordinates (tsg_problem_start_q: explore's
+       starts), else the given nodes */
+    if (w->p->start == TSG_START_Q)
+        memcpy(w->q, w->p->q0, w->nq * sizeof *w->q);
+    else
+        st = tsg_model_start_state(m, w->q);
     if (st != TSG_OK)
         return st;
     tsg_model_tie_lengths(m, w->q, w->f);
@@ -286,7 +298,7 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
             return TSG_EINVAL;
         }
     memset(w->lv, 0, TSG_LV * tsg_model_nbodies(m) * sizeof *w->lv);
-    if ((st = choose_gauge(w, 1)) != TSG_OK)
+    if ((st = choose_gauge(w, 1, w->p->start == TSG_START_SETTLE)) != TSG_OK)
         return st;
     if (w->p->start == TSG_START_SETTLE) {
         bst = newton(w, &info);
@@ -321,7 +333,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
     memcpy(w->mulast, w->mu, ne * sizeof *w->mu);
     st = tsg_model_load_vector(w->m, lambda, w->qlast, w->lv);
     if (st == TSG_OK)
-        st = choose_gauge(w, 0);
+        st = choose_gauge(w, 0, 1);
     if (st != TSG_OK)
         return st;
     for (order = s >= 2 && w->o->predictor != TSG_PREDICT_NONE ? 1 : 0; order >= 0; order--) {
@@ -343,7 +355,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
            the others'): held anew there, and solved on from that state */
         const size_t held_before[6] = { w->gauge[0], w->gauge[1], w->gauge[2],
                                         w->gauge[3], w->gauge[4], w->gauge[5] };
-        if ((st = choose_gauge(w, 0)) != TSG_OK)
+        if ((st = choose_gauge(w, 0, 1)) != TSG_OK)
             return st;
         if (memcmp(held_before, w->gauge, w->ngauge * sizeof *w->gauge) != 0) {
             tsg_result_pop(w->r);
@@ -414,10 +426,10 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
                 "take a structure of nodes and members yet");
         return TSG_EINVAL;
     }
-    if (p->start == TSG_START_Q || p->start == TSG_START_TOPS) {
+    if (p->start == TSG_START_TOPS || (p->start == TSG_START_Q && !p->q0)) {
         tsg_say(msg, msglen,
                 "a structure of nodes and members starts from its nodes (or "
-                "settles from them), not from thesis coordinates or tops");
+                "settles from them, or from a state of its coordinates), not from tops");
         return TSG_EINVAL;
     }
     /* the loads at full load against the admissible translations */
