@@ -311,13 +311,15 @@ static tsg_status solve_load_step(solve_run *run, size_t s, int *ended)
 /* The comparison of a minimiser's path with Newton's (TSG_OUTPUT_COMPARISON,
    docs/model.md erratum 8: the thesis sometimes reports saddles, which
    minimisers do not find): the same load path followed by Newton, and how
-   its final state compares with the minimiser's. */
+   its final state compares with the minimiser's (by the bases and tops, or
+   on a structure of nodes and members by its nodes). */
 static void compare_with_newton(const tsg_problem *p, tsg_result *r)
 {
     tsg_problem np = *p; /* shallow: the same model and start, read only */
     tsg_result *nr = NULL;
     const tsg_step *a, *b;
-    size_t i, nq = TSG_QPS * tsg_model_nstruts(p->model);
+    const int general = tsg_model_is_general(p->model);
+    size_t i, nq = general ? 0 : TSG_QPS * tsg_model_nstruts(p->model);
     const double *lo = tsg_model_lower(p->model), *hi = tsg_model_upper(p->model);
     for (i = 0; i < nq; i++)
         if (isfinite(lo[i]) || isfinite(hi[i]))
@@ -344,7 +346,11 @@ static void compare_with_newton(const tsg_problem *p, tsg_result *r)
     r->comparison.max_difference = 0;
     /* the same physical state whatever turns the angles took: compare the
        bases and tops */
-    if (a->load_factor == b->load_factor)
+    if (a->load_factor == b->load_factor && general)
+        for (i = 0; i < 3 * tsg_model_nnodes(p->model); i++)
+            r->comparison.max_difference =
+                fmax(r->comparison.max_difference, fabs(a->nodes[i] - b->nodes[i]));
+    else if (a->load_factor == b->load_factor)
         for (i = 0; i < 3 * tsg_model_nstruts(p->model); i++)
             r->comparison.max_difference =
                 fmax(r->comparison.max_difference,
@@ -377,7 +383,11 @@ static tsg_status solve(const tsg_problem *p, int streamed, tsg_state_callback o
                     "has no potential: tsg_path follows it, tsg_solve does not");
             return TSG_EINVAL;
         }
-        return tsg_solve_nodes(p, streamed, on_state, user, out, msg, msglen);
+        st = tsg_solve_nodes(p, streamed, on_state, user, out, msg, msglen);
+        if (*out && p->options.method != TSG_METHOD_NEWTON &&
+            (p->options.output & TSG_OUTPUT_COMPARISON))
+            compare_with_newton(p, *out);
+        return st;
     }
     memset(&run, 0, sizeof run);
     run.p = p;

@@ -4,7 +4,9 @@
    balance against the admissible translations checked before solving, the
    start (the given nodes, or settled from them with no load), then one load
    step s/N after the other by Newton (src/solvers/newton_kkt.c: the KKT
-   system where the topology has equality constraints), the gauge of the
+   system where the topology has equality constraints) or by a minimiser
+   (src/solvers/backend.h: SLSQP and Ipopt with the equalities, MMA, CCSAQ
+   and L-BFGS where there is none) polished by that Newton, the gauge of the
    rigid motions chosen by src/physics/rigid.c and chosen again where it
    degenerates, every state verified by src/physics/verify_nodes.c and
    stored with its nodes, strut forces and reactions. */
@@ -27,6 +29,12 @@ typedef struct {
     const tsg_model *m; /* the result's finalised copy */
     tsg_result *r;
     tsg_newton_kkt_ws *nw;
+    const tsg_backend *be;                              /* a minimiser's backend; NULL for Newton */
+    void *bws;                                          /* its workspace */
+    double *mult, *lower, *upper, *qsave, *musave, *wt; /* a minimiser's multipliers
+                              (inequalities, bounds), the state before the polish,
+                              the coordinate scales */
+    int polished; /* the minimiser's last state was polished by Newton */
     size_t nq, ne;
     double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T, *f;
     unsigned char *held, *active;
@@ -41,6 +49,9 @@ typedef struct {
 static void run_free(nodes_run *w)
 {
     tsg_newton_kkt_free(w->nw);
+    if (w->be)
+        w->be->free(w->bws);
+    free(w->mult), free(w->lower), free(w->upper), free(w->qsave), free(w->musave), free(w->wt);
     free(w->q), free(w->mu), free(w->lv), free(w->qlast), free(w->qprev), free(w->mulast);
     free(w->muprev), free(w->T), free(w->f), free(w->held), free(w->active);
 }
@@ -64,6 +75,19 @@ static tsg_status run_alloc(nodes_run *w)
         !w->T || !w->f || !w->held || !w->active)
         return TSG_ENOMEM;
     tsg_model_held(w->m, w->held);
+    if (w->be) {
+        const size_t nc = tsg_constraints_count(w->m, TSG_CON_TENSION | TSG_CON_GROUND);
+        w->bws = w->be->alloc(w->m);
+        w->mult = calloc(nc + 1, sizeof *w->mult);
+        w->lower = calloc(nq + 1, sizeof *w->lower);
+        w->upper = calloc(nq + 1, sizeof *w->upper);
+        w->qsave = calloc(nq + 1, sizeof *w->qsave);
+        w->musave = calloc(ne + 1, sizeof *w->musave);
+        w->wt = calloc(nq + 1, sizeof *w->wt);
+        if (!w->bws || !w->mult || !w->lower || !w->upper || !w->qsave || !w->musave || !w->wt)
+            return TSG_ENOMEM;
+        tsg_model_coord_scales(w->m, tsg_model_longest(w->m), w->wt, NULL);
+    }
     return TSG_OK;
 }
 
@@ -159,11 +183,13 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
    independent residual with the verification's multipliers, the
    constraints, the nodal balance and the reactions' balance, each within
    ftol (of the residual's yardstick, a length over the longest strut, a
-   force over the yardstick over the longest strut). */
+   force over the yardstick over the longest strut); kkt_tol for a
+   minimiser's state that Newton did not polish. */
 static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_status step_status)
 {
     const tsg_options *o = w->o;
     const double lmax = tsg_model_longest(w->m) > 0 ? tsg_model_longest(w->m) : 1;
+    const double tol = !w->be || w->polished ? o->ftol : o->kkt_tol;
     double t0 = tsg_seconds(), ftol_force;
     tsg_node_check c;
     tsg_step *s = tsg_result_push(w->r);
@@ -191,10 +217,11 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
     }
     if (step_status == TSG_OK && st != TSG_OK)
         step_status = st;
-    ftol_force = o->ftol * s->residual_scale / lmax;
+    ftol_force = tol * s->residual_scale / lmax;
+    s->polished = w->be && w->polished;
     s->status = step_status;
-    s->converged = step_status == TSG_OK && s->residual_max <= o->ftol * s->residual_scale &&
-                   s->constraint_max <= o->ftol * lmax &&
+    s->converged = step_status == TSG_OK && s->residual_max <= tol * s->residual_scale &&
+                   s->constraint_max <= tol * lmax &&
                    (!c.two_force || s->nodal_imbalance <= ftol_force) &&
                    (!c.two_force || s->reaction_balance <= ftol_force);
     if (step_status == TSG_OK && !s->converged)
@@ -216,6 +243,61 @@ static tsg_status newton(nodes_run *w, tsg_backend_info *info)
     memset(info, 0, sizeof *info);
     info->scale = w->scale_hint;
     return tsg_newton_kkt(w->m, w->lv, w->active, w->o, w->nw, w->q, w->mu, info);
+}
+
+/* The polish of a minimiser's state (w->q, with its equalities'
+   multipliers w->mu) by Newton on the KKT system, as for the thesis models
+   with no constraint active (docs/solver.md): kept if Newton converges and
+   moves no coordinate further than polish_radius (rad, or longest struts);
+   otherwise the minimiser's state stays, and info->reason says why. */
+static void polish(nodes_run *w, tsg_status *st, tsg_backend_info *info)
+{
+    const size_t nq = w->nq, ne = w->ne;
+    tsg_backend_info pinfo;
+    double moved = 0;
+    size_t i;
+    size_t used;
+    tsg_status pst;
+    memcpy(w->qsave, w->q, nq * sizeof *w->q);
+    memcpy(w->musave, w->mu, ne * sizeof *w->mu);
+    pst = newton(w, &pinfo);
+    for (i = 0; i < nq; i++)
+        moved = fmax(moved, fabs(w->q[i] - w->qsave[i]) / w->wt[i]);
+    if (pst == TSG_OK && moved <= w->o->polish_radius) {
+        w->polished = 1;
+        info->iterations += pinfo.iterations;
+        *st = TSG_OK;
+        return;
+    }
+    memcpy(w->q, w->qsave, nq * sizeof *w->q);
+    memcpy(w->mu, w->musave, ne * sizeof *w->mu);
+    used = strlen(info->reason);
+    if (pst == TSG_OK)
+        snprintf(info->reason + used, sizeof info->reason - used,
+                 "%sthe Newton polish was not kept: it moved %.3g, more than polish_radius %.3g",
+                 used ? "; " : "", moved, w->o->polish_radius);
+    else
+        snprintf(info->reason + used, sizeof info->reason - used,
+                 "%sthe Newton polish was not kept: %s", used ? "; " : "",
+                 pinfo.reason[0] ? pinfo.reason : tsg_strerror(pst));
+}
+
+/* One solve of the current loads from w->q, w->mu: Newton, or the method's
+   minimiser (the equalities' multipliers into w->mu) and, if polish is on,
+   the Newton polish of its state. */
+static tsg_status solve_loads(nodes_run *w, tsg_backend_info *info)
+{
+    tsg_status st;
+    w->polished = 0;
+    if (!w->be)
+        return newton(w, info);
+    memset(info, 0, sizeof *info);
+    info->mult = w->mult, info->lower_mult = w->lower, info->upper_mult = w->upper;
+    info->eq_mult = w->mu;
+    st = w->be->solve(w->m, w->lv, w->active, w->o, w->bws, w->q, info);
+    if ((st == TSG_OK || st == TSG_ENOCONV) && w->o->polish)
+        polish(w, &st, info);
+    return st;
 }
 
 /* The message of a state that did not converge (the last stored). */
@@ -256,7 +338,7 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
     if ((st = choose_gauge(w, 1)) != TSG_OK)
         return st;
     if (w->p->start == TSG_START_SETTLE) {
-        bst = newton(w, &info);
+        bst = solve_loads(w, &info);
         its = info.iterations;
     }
     if ((st = store_state(w, 0.0, its, bst)) != TSG_OK)
@@ -269,7 +351,8 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
         /* the given nodes need not be an equilibrium */
         tsg_step *s0 = tsg_result_last(w->r);
         s0->status = TSG_OK;
-        s0->converged = s0->converged || (s0->residual_max <= w->o->ftol * s0->residual_scale &&
+        s0->converged =
+            (!w->be && s0->converged) || (s0->residual_max <= w->o->ftol * s0->residual_scale &&
                                           s0->constraint_max <= w->o->ftol * tsg_model_longest(m));
     }
     return finish(w);
@@ -296,7 +379,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
             w->q[i] = order ? 2 * w->qlast[i] - w->qprev[i] : w->qlast[i];
         for (i = 0; i < ne; i++)
             w->mu[i] = order ? 2 * w->mulast[i] - w->muprev[i] : w->mulast[i];
-        bst = newton(w, &info);
+        bst = solve_loads(w, &info);
         its += info.iterations;
         if ((st = store_state(w, lambda, its, bst)) != TSG_OK)
             return st;
@@ -314,7 +397,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
             return st;
         if (memcmp(held_before, w->gauge, w->ngauge * sizeof *w->gauge) != 0) {
             tsg_result_pop(w->r);
-            bst = newton(w, &info);
+            bst = solve_loads(w, &info);
             its += info.iterations;
             if ((st = store_state(w, lambda, its, bst)) != TSG_OK)
                 return st;
@@ -344,11 +427,12 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
         return TSG_EINVAL;
     if (tsg_model_finalise(m, msg, msglen) != TSG_OK)
         return TSG_EINVAL;
-    if (o->method != TSG_METHOD_NEWTON) {
+    if (o->method != TSG_METHOD_NEWTON && o->method != TSG_METHOD_SLSQP &&
+        o->method != TSG_METHOD_IPOPT && tsg_model_neq(m) > 0) {
         tsg_say(msg, msglen,
-                "method %s does not take a structure of nodes and members yet: "
-                "use newton",
-                tsg_method_name(o->method));
+                "method %s takes no equality constraint, and this structure has %zu (a node "
+                "shared by struts, a supported strut tip): use slsqp, ipopt or newton",
+                tsg_method_name(o->method), tsg_model_neq(m));
         return TSG_EINVAL;
     }
     if (o->constraints) {
@@ -406,6 +490,7 @@ tsg_status tsg_solve_nodes(const tsg_problem *p, int streamed, tsg_state_callbac
     if (st != TSG_OK)
         return st;
     w.p = p, w.o = &p->options, w.m = w.r->model;
+    w.be = p->options.method == TSG_METHOD_NEWTON ? NULL : tsg_backend_for(p->options.method);
     w.nq = tsg_model_nq(w.m), w.ne = tsg_model_neq(w.m);
     w.on_state = on_state, w.user = user;
     w.r->method = p->options.method;

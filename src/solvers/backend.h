@@ -6,7 +6,15 @@
    active coordinates subject to the bounds tsg_model_lower/upper and to the
    inequalities options->constraints (tsg_constraints*, tsg_energy.h); they
    report the multipliers.  The caller cross-checks every result (KKT,
-   residuals) and decides whether it counts as converged. */
+   residuals) and decides whether it counts as converged.
+
+   On a structure of nodes and members (tsg_model_is_general) q has
+   tsg_model_nq numbers wherever this header says 4n, the coordinate scales
+   are tsg_model_coord_scales' (per body), there are no bounds, and the
+   model's equality constraints h(q) = 0 (tsg_equality: shared nodes,
+   supported strut tips) hold at the end: SLSQP and Ipopt enforce them;
+   MMA, CCSAQ and L-BFGS take no equality and refuse a model that has one
+   (TSG_EINVAL, reason saying so). */
 #ifndef TSG_BACKEND_H
 #define TSG_BACKEND_H
 
@@ -39,6 +47,9 @@ typedef struct {
     double *mult;       /* tsg_constraints_count(model, options->constraints) */
     double *lower_mult; /* 4n: multipliers of the lower bounds (0 where inactive) */
     double *upper_mult; /* 4n: multipliers of the upper bounds */
+    double *eq_mult;    /* tsg_model_neq (general models): the multipliers mu
+                           of the equalities, L = Pi - mu . h (the sign of
+                           newton_kkt.h; either sign) */
 } tsg_backend_info;
 
 typedef struct {
@@ -60,16 +71,28 @@ static inline double tsg_step_cap(const tsg_options *o, size_t i, double lmax)
     return (i % TSG_QPS) >= TSG_Q_EPS ? o->max_angle_step : o->max_length_step * lmax;
 }
 
+/* The bounds of the coordinates into lo, hi (4n each): a thesis model's
+   slots (tsg_model_lower, tsg_model_upper); none (-HUGE_VAL, HUGE_VAL) on a
+   general model. */
+void tsg_backend_bounds(const tsg_model *model, double *lo, double *hi);
+
 /* For the minimisers: the scaled variables.  For the 4n coordinates the
-   scale c (1 for the angles, lmax for the base coordinates), pos[i] (the
-   place of q_i among the active coordinates, -1 if it is held) and act (the
-   active ones in order, na of them); qc is q moved into the bounds, and
-   x = qc / c over the active ones with its bounds xlo, xhi (-HUGE_VAL,
-   HUGE_VAL where there is none).  c, pos, act, qc: 4n each; x, xlo, xhi:
-   na.  Returns na. */
+   scale c (tsg_model_coord_scales: 1 for the angles, lmax for the
+   positions), pos[i] (the place of q_i among the active coordinates, -1 if
+   it is held) and act (the active ones in order, na of them); qc is q moved
+   into the bounds lo, hi (tsg_backend_bounds), and x = qc / c over the
+   active ones with its bounds xlo, xhi (-HUGE_VAL, HUGE_VAL where there is
+   none).  c, pos, act, qc: 4n each; x, xlo, xhi: na.  Returns na. */
 size_t tsg_backend_scale(const tsg_model *model, const unsigned char *active, const double *q,
-                         double lmax, double *c, long *pos, size_t *act, double *qc, double *x,
-                         double *xlo, double *xhi);
+                         const double *lo, const double *hi, double lmax, double *c, long *pos,
+                         size_t *act, double *qc, double *x, double *xlo, double *xhi);
+
+/* Sorts equality i (value h at q) for a minimiser, as
+   tsg_backend_constraint sorts an inequality: 1 if it moves with an active
+   coordinate; 0 if only held coordinates move it and it holds (|h| <= tol);
+   -1 if it cannot hold, with the reason in reason (len bytes). */
+int tsg_backend_equality(const tsg_model *model, const double *q, size_t i, double h,
+                         const unsigned char *active, double tol, char *reason, size_t len);
 
 /* Sorts inequality constraint k (value g at q) for a minimiser: 1 if it
    moves with an active coordinate (its gradient's nonzeros are left in idx
@@ -79,6 +102,16 @@ size_t tsg_backend_scale(const tsg_model *model, const unsigned char *active, co
 int tsg_backend_constraint(const tsg_model *model, unsigned flags, const double *q, size_t k,
                            double g, const unsigned char *active, double tol, size_t *idx,
                            double *val, size_t *nnz, char *reason, size_t len);
+
+/* The energy scale P of the minimisers' objective Pi / P at q
+   (tsg_stab_energy; tsg_residual_nodes' escale on a general model). */
+tsg_status tsg_backend_energy_scale(const tsg_model *model, const double *lv, const double *q,
+                                    double *scale);
+
+/* The independent residual at q into f (4n) and its yardstick
+   (tsg_residual; tsg_residual_nodes on a general model). */
+tsg_status tsg_backend_residual(const tsg_model *model, const double *lv, const double *q,
+                                double *f, double *scale);
 
 extern const tsg_backend tsg_backend_newton;
 /* The same Newton iteration with the sparse Hessian and a sparse LDL^T

@@ -5,20 +5,34 @@
    (src/solvers/backend.h). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "core/model_impl.h"
 #include "solvers/backend.h"
 #include "tsg_energy.h"
+#include "tsg_verify.h"
+
+void tsg_backend_bounds(const tsg_model *m, double *lo, double *hi)
+{
+    const size_t nq = tsg_model_nq(m);
+    size_t i;
+    if (tsg_model_is_general(m)) {
+        for (i = 0; i < nq; i++)
+            lo[i] = -HUGE_VAL, hi[i] = HUGE_VAL;
+        return;
+    }
+    memcpy(lo, tsg_model_lower(m), nq * sizeof *lo);
+    memcpy(hi, tsg_model_upper(m), nq * sizeof *hi);
+}
 
 size_t tsg_backend_scale(const tsg_model *m, const unsigned char *active, const double *q,
-                         double lmax, double *c, long *pos, size_t *act, double *qc, double *x,
-                         double *xlo, double *xhi)
+                         const double *lo, const double *hi, double lmax, double *c, long *pos,
+                         size_t *act, double *qc, double *x, double *xlo, double *xhi)
 {
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
-    const size_t nq = TSG_QPS * tsg_model_nstruts(m);
+    const size_t nq = tsg_model_nq(m);
     size_t i, na = 0;
+    tsg_model_coord_scales(m, lmax, c, NULL);
     for (i = 0; i < nq; i++) {
-        c[i] = tsg_coord_scale(i, lmax);
         pos[i] = -1;
         if (active[i]) {
             pos[i] = (long)na;
@@ -56,4 +70,38 @@ int tsg_backend_constraint(const tsg_model *m, unsigned flags, const double *q, 
         return -1;
     }
     return 0;
+}
+
+int tsg_backend_equality(const tsg_model *m, const double *q, size_t i, double h,
+                         const unsigned char *active, double tol, char *reason, size_t len)
+{
+    size_t idx[TSG_EQ_NNZ], e, nnz;
+    double val[TSG_EQ_NNZ];
+    nnz = tsg_equality_gradient(m, q, i, idx, val);
+    for (e = 0; e < nnz; e++)
+        if (active[idx[e]])
+            return 1;
+    if (fabs(h) > tol) {
+        snprintf(reason, len,
+                 "equality constraint %zu is violated (%.3g) and moves with held coordinates only",
+                 i + 1, h);
+        return -1;
+    }
+    return 0;
+}
+
+tsg_status tsg_backend_energy_scale(const tsg_model *m, const double *lv, const double *q,
+                                    double *scale)
+{
+    if (tsg_model_is_general(m))
+        return tsg_residual_nodes(m, lv, q, NULL, NULL, scale);
+    return tsg_stab_energy(m, lv, q, scale);
+}
+
+tsg_status tsg_backend_residual(const tsg_model *m, const double *lv, const double *q, double *f,
+                                double *scale)
+{
+    if (tsg_model_is_general(m))
+        return tsg_residual_nodes(m, lv, q, f, scale, NULL);
+    return tsg_residual(m, lv, q, f, scale);
 }

@@ -16,6 +16,13 @@
    more than Ipopt's primal infeasibility (Ipopt's default relaxes every bound
    by 1e-8, far more than options->active_tol).
 
+   A structure of nodes and members (backend.h): its equality constraints
+   h_k / Lmax = 0 follow the inequalities as constraints with both bounds 0,
+   their multipliers mu_k = -lambda_k P / Lmax (the Lagrangian Pi - mu . h);
+   the Hessian of the Lagrangian is dense there (tsg_energy and
+   tsg_equality_hessian: the sparse Hessian does not take a general model),
+   its lower triangle over the active coordinates.
+
    Ipopt prints nothing: print_level 0, the banner off ("sb"), and no
    options file read from the working directory. */
 #ifdef TSG_HAVE_IPOPT
@@ -110,23 +117,30 @@ static void ipopt_load(void)
 #include "tsg_verify.h"
 
 typedef struct {
-    size_t nq, ncon_all;
+    size_t nq, ncon_all, neq;
     /* per solve */
     const tsg_model *model;
     const double *lv;
     unsigned flags;
     size_t na, ncon, nnz_jac;
-    size_t *act;    /* na active indices into q */
-    long *pos;      /* nq: position among the active ones, or -1 */
-    size_t *con;    /* ncon live constraints (indices into all of them) */
-    size_t *jstart; /* ncon + 1: first Jacobian entry of each live one */
-    size_t *jq;     /* nnz: the coordinate (index into q) of each entry */
-    double *c;      /* nq: q_i = c_i x_i */
+    size_t neqa;     /* live equalities: Ipopt's constraints ncon .. ncon + neqa - 1 */
+    size_t *eq;      /* neqa live equalities (indices into all of them) */
+    double *h;       /* neq: equality values */
+    double *eqmu;    /* neq: multipliers handed to tsg_equality_hessian */
+    double *lo, *hi; /* nq: the bounds (tsg_backend_bounds) */
+    double *Hd;      /* general models: the dense nq x nq Hessian */
+    size_t *act;     /* na active indices into q */
+    long *pos;       /* nq: position among the active ones, or -1 */
+    size_t *con;     /* ncon live constraints (indices into all of them) */
+    size_t *jstart;  /* ncon + 1: first Jacobian entry of each live one */
+    size_t *jq;      /* nnz: the coordinate (index into q) of each entry */
+    double *c;       /* nq: q_i = c_i x_i */
     double lmax, pscale;
     double *x, *xlo, *xhi, *zl, *zu; /* na */
     double *gl, *gu, *gx, *lam;      /* ncon (gx: values at the end) */
     double *q, *grad, *f, *gall;     /* nq, nq, nq, ncon_all */
-    tsg_sparse_hessian *H; /* the Hessian's sparse lower triangle (src/physics/energy_sparse.h) */
+    tsg_sparse_hessian *H; /* the Hessian's sparse lower triangle (src/physics/energy_sparse.h);
+                              NULL on a general model (Hd) */
     size_t nnz_hess;       /* its entries in active rows and columns */
     double *cmult;         /* ncon_all: multipliers handed to tsg_constraints_hessian */
     int iterations;
@@ -159,41 +173,56 @@ static void ipopt_ws_free(void *p)
     free(w->gall);
     tsg_sparse_hessian_free(w->H);
     free(w->cmult);
+    free(w->eq);
+    free(w->h);
+    free(w->eqmu);
+    free(w->lo);
+    free(w->hi);
+    free(w->Hd);
     free(w);
 }
 
 static void *ipopt_ws_alloc(const tsg_model *m)
 {
     ipopt_ws *w = calloc(1, sizeof *w);
-    size_t nq, nc;
+    size_t nq, nc, ne;
+    const int general = tsg_model_is_general(m);
     if (!w)
         return NULL;
-    nq = w->nq = TSG_QPS * tsg_model_nstruts(m);
+    nq = w->nq = tsg_model_nq(m);
     nc = w->ncon_all = tsg_constraints_count(m, TSG_CON_TENSION | TSG_CON_GROUND);
+    ne = w->neq = tsg_model_neq(m);
     w->act = malloc(nq * sizeof *w->act);
     w->pos = malloc(nq * sizeof *w->pos);
     w->con = malloc((nc + 1) * sizeof *w->con);
-    w->jstart = malloc((nc + 1) * sizeof *w->jstart);
-    w->jq = malloc((nc * TSG_CON_NNZ + 1) * sizeof *w->jq);
+    w->jstart = malloc((nc + ne + 1) * sizeof *w->jstart);
+    w->jq = malloc((nc * TSG_CON_NNZ + ne * TSG_EQ_NNZ + 1) * sizeof *w->jq);
     w->c = malloc(nq * sizeof *w->c);
     w->x = malloc(nq * sizeof *w->x);
     w->xlo = malloc(nq * sizeof *w->xlo);
     w->xhi = malloc(nq * sizeof *w->xhi);
     w->zl = malloc(nq * sizeof *w->zl);
     w->zu = malloc(nq * sizeof *w->zu);
-    w->gl = malloc((nc + 1) * sizeof *w->gl);
-    w->gu = malloc((nc + 1) * sizeof *w->gu);
-    w->gx = malloc((nc + 1) * sizeof *w->gx);
-    w->lam = malloc((nc + 1) * sizeof *w->lam);
+    w->gl = malloc((nc + ne + 1) * sizeof *w->gl);
+    w->gu = malloc((nc + ne + 1) * sizeof *w->gu);
+    w->gx = malloc((nc + ne + 1) * sizeof *w->gx);
+    w->lam = malloc((nc + ne + 1) * sizeof *w->lam);
     w->q = malloc(nq * sizeof *w->q);
     w->grad = malloc(nq * sizeof *w->grad);
     w->f = malloc(nq * sizeof *w->f);
     w->gall = malloc((nc + 1) * sizeof *w->gall);
-    w->H = tsg_sparse_hessian_alloc(m);
+    w->H = general ? NULL : tsg_sparse_hessian_alloc(m);
+    w->Hd = general ? malloc((nq * nq + 1) * sizeof *w->Hd) : NULL;
     w->cmult = calloc(nc + 1, sizeof *w->cmult);
-    if (!w->act || !w->pos || !w->con || !w->jstart || !w->jq || !w->c || !w->x || !w->xlo ||
-        !w->xhi || !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q || !w->grad ||
-        !w->f || !w->gall || !w->H || !w->cmult) {
+    w->eq = malloc((ne + 1) * sizeof *w->eq);
+    w->h = malloc((ne + 1) * sizeof *w->h);
+    w->eqmu = calloc(ne + 1, sizeof *w->eqmu);
+    w->lo = malloc(nq * sizeof *w->lo);
+    w->hi = malloc(nq * sizeof *w->hi);
+    if ((general ? !w->Hd : !w->H) || !w->eq || !w->h || !w->eqmu || !w->lo || !w->hi || !w->act ||
+        !w->pos || !w->con || !w->jstart || !w->jq || !w->c || !w->x || !w->xlo || !w->xhi ||
+        !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q || !w->grad || !w->f ||
+        !w->gall || !w->cmult) {
         ipopt_ws_free(w);
         return NULL;
     }
@@ -237,26 +266,32 @@ static Bool eval_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr d
     return TRUE;
 }
 
-/* Constraints g_k / Lmax of the live ones. */
+/* Constraints g_k / Lmax of the live ones, then the live equalities
+   h_k / Lmax. */
 static Bool eval_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr data)
 {
     ipopt_ws *w = data;
     size_t k;
     (void)n, (void)new_x, (void)m;
-    if (w->ncon == 0)
+    if (w->ncon == 0 && w->neqa == 0)
         return TRUE;
     to_q(w, x);
-    if (tsg_constraints(w->model, w->flags, w->q, w->gall) != TSG_OK) {
+    if (w->ncon > 0 && tsg_constraints(w->model, w->flags, w->q, w->gall) != TSG_OK) {
         w->domain_errors++;
         return FALSE;
     }
     for (k = 0; k < w->ncon; k++)
         g[k] = w->gall[w->con[k]] / w->lmax;
+    if (w->neqa > 0)
+        tsg_equality(w->model, w->q, w->h);
+    for (k = 0; k < w->neqa; k++)
+        g[w->ncon + k] = w->h[w->eq[k]] / w->lmax;
     return TRUE;
 }
 
-/* Jacobian in triplets: the pattern of tsg_constraint_gradient (which depends
-   on the constraint alone) restricted to the active coordinates. */
+/* Jacobian in triplets: the pattern of tsg_constraint_gradient and
+   tsg_equality_gradient (which depends on the constraint alone) restricted
+   to the active coordinates. */
 static Bool eval_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index *irow,
                        Index *jcol, Number *val, UserDataPtr data)
 {
@@ -264,7 +299,7 @@ static Bool eval_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Inde
     size_t k, e, s;
     (void)n, (void)new_x, (void)m, (void)nele;
     if (!val) {
-        for (k = 0; k < w->ncon; k++)
+        for (k = 0; k < w->ncon + w->neqa; k++)
             for (s = w->jstart[k]; s < w->jstart[k + 1]; s++) {
                 irow[s] = (Index)k;
                 jcol[s] = (Index)w->pos[w->jq[s]];
@@ -272,10 +307,12 @@ static Bool eval_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Inde
         return TRUE;
     }
     to_q(w, x);
-    for (k = 0; k < w->ncon; k++) {
+    for (k = 0; k < w->ncon + w->neqa; k++) {
         size_t idx[TSG_CON_NNZ];
         double v[TSG_CON_NNZ];
-        size_t nnz = tsg_constraint_gradient(w->model, w->flags, w->q, w->con[k], idx, v);
+        size_t nnz = k < w->ncon
+                         ? tsg_constraint_gradient(w->model, w->flags, w->q, w->con[k], idx, v)
+                         : tsg_equality_gradient(w->model, w->q, w->eq[k - w->ncon], idx, v);
         for (s = w->jstart[k]; s < w->jstart[k + 1]; s++)
             val[s] = 0;
         for (e = 0; e < nnz; e++)
@@ -285,6 +322,48 @@ static Bool eval_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Inde
                     break;
                 }
     }
+    return TRUE;
+}
+
+/* eval_h on a general model: the dense lower triangle over the active
+   coordinates, row by row, of obj_factor / P d2Pi (tsg_energy) plus
+   sum (lambda_k / Lmax) d2g_k over the live inequalities
+   (tsg_constraints_hessian) and d2h_k over the live equalities
+   (tsg_equality_hessian), in x. */
+static Bool eval_h_dense(ipopt_ws *w, const Number *x, Number obj_factor, const Number *lambda,
+                         Index *irow, Index *jcol, Number *val)
+{
+    const size_t nq = w->nq;
+    size_t i, j, k, s = 0;
+    if (!val) {
+        for (i = 0; i < w->na; i++)
+            for (j = 0; j <= i; j++) {
+                irow[s] = (Index)i;
+                jcol[s++] = (Index)j;
+            }
+        return TRUE;
+    }
+    to_q(w, x);
+    if (tsg_energy(w->model, w->lv, w->q, NULL, NULL, w->Hd) != TSG_OK) {
+        w->domain_errors++;
+        return FALSE;
+    }
+    for (i = 0; i < nq * nq; i++)
+        w->Hd[i] *= obj_factor / w->pscale;
+    for (k = 0; k < w->ncon; k++)
+        w->cmult[w->con[k]] = lambda[k] / w->lmax;
+    memset(w->eqmu, 0, (w->neq + 1) * sizeof *w->eqmu);
+    for (k = 0; k < w->neqa; k++)
+        w->eqmu[w->eq[k]] = lambda[w->ncon + k] / w->lmax;
+    if ((w->ncon > 0 &&
+         tsg_constraints_hessian(w->model, w->flags, w->q, w->cmult, w->Hd) != TSG_OK) ||
+        (w->neqa > 0 && tsg_equality_hessian(w->model, w->q, w->eqmu, w->Hd) != TSG_OK)) {
+        w->domain_errors++;
+        return FALSE;
+    }
+    for (i = 0; i < w->na; i++)
+        for (j = 0; j <= i; j++)
+            val[s++] = w->Hd[w->act[i] * nq + w->act[j]] * w->c[w->act[i]] * w->c[w->act[j]];
     return TRUE;
 }
 
@@ -302,6 +381,8 @@ static Bool eval_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, N
     const tsg_sparse_hessian *h = w->H;
     size_t c, k, s = 0;
     (void)n, (void)new_x, (void)m, (void)new_lambda, (void)nele;
+    if (w->Hd)
+        return eval_h_dense(w, x, obj_factor, lambda, irow, jcol, val);
     if (!val) {
         for (c = 0; c < w->nq; c++)
             for (k = (size_t)h->lower.colptr[c];
@@ -389,8 +470,9 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->iterations = 0, w->domain_errors = 0;
     w->lmax = tsg_model_longest(m);
-    w->na =
-        tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo, w->xhi);
+    tsg_backend_bounds(m, w->lo, w->hi);
+    w->na = tsg_backend_scale(m, active, q, w->lo, w->hi, w->lmax, w->c, w->pos, w->act, w->q, w->x,
+                              w->xlo, w->xhi);
     /* live constraints and the Jacobian structure (at the start state: the
        pattern does not depend on q) */
     w->ncon = 0, w->nnz_jac = 0;
@@ -414,14 +496,37 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
         w->gu[w->ncon] = HUGE_VAL;
         w->con[w->ncon++] = k;
     }
-    w->jstart[w->ncon] = w->nnz_jac;
+    /* the live equalities, after them, with both bounds 0 */
+    w->neqa = 0;
+    if (w->neq > 0)
+        tsg_equality(m, w->q, w->h);
+    for (k = 0; k < w->neq; k++) {
+        size_t idx[TSG_EQ_NNZ], nnz, e;
+        double val[TSG_EQ_NNZ];
+        int live =
+            tsg_backend_equality(m, w->q, k, w->h[k], active, o->active_tol * w->lmax, reason, len);
+        if (live < 0)
+            return TSG_ENOCONV;
+        if (!live)
+            continue;
+        w->jstart[w->ncon + w->neqa] = w->nnz_jac;
+        nnz = tsg_equality_gradient(m, w->q, k, idx, val);
+        for (e = 0; e < nnz; e++)
+            if (active[idx[e]])
+                w->jq[w->nnz_jac++] = idx[e];
+        w->gl[w->ncon + w->neqa] = w->gu[w->ncon + w->neqa] = 0;
+        w->eq[w->neqa++] = k;
+    }
+    w->jstart[w->ncon + w->neqa] = w->nnz_jac;
     /* the Hessian's entries in active rows and columns */
     w->nnz_hess = 0;
-    for (i = 0; i < nq; i++)
+    if (w->Hd)
+        w->nnz_hess = w->na * (w->na + 1) / 2;
+    for (i = 0; i < nq && !w->Hd; i++)
         for (k = (size_t)w->H->lower.colptr[i]; active[i] && k < (size_t)w->H->lower.colptr[i + 1];
              k++)
             w->nnz_hess += active[w->H->lower.rowind[k]] != 0;
-    st = tsg_stab_energy(m, lv, w->q, &w->pscale);
+    st = tsg_backend_energy_scale(m, lv, w->q, &w->pscale);
     if (st != TSG_OK) {
         snprintf(reason, len, "the start state is outside the model");
         return st;
@@ -435,10 +540,11 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
                               const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
 {
     ipopt_ws *w = ws;
-    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
+    const double *lo = w->lo, *hi = w->hi;
     const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
     double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
+    double *eqmult = info->eq_mult;
     enum ApplicationReturnStatus res = Solve_Succeeded;
     IpoptProblem p;
     size_t i, k;
@@ -448,6 +554,9 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
 
     memset(info, 0, sizeof *info);
     info->mult = mult, info->lower_mult = lmult, info->upper_mult = umult;
+    info->eq_mult = eqmult;
+    if (eqmult)
+        memset(eqmult, 0, w->neq * sizeof *eqmult);
     if (mult)
         memset(mult, 0, nall * sizeof *mult);
     if (lmult)
@@ -466,8 +575,8 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
 
     if (w->na > 0) {
         pthread_mutex_lock(&ipopt_session);
-        p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)w->ncon, w->gl, w->gu,
-                               (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f, eval_g,
+        p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)(w->ncon + w->neqa), w->gl,
+                               w->gu, (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f, eval_g,
                                eval_grad_f, eval_jac_g, eval_h);
         if (!p) {
             pthread_mutex_unlock(&ipopt_session);
@@ -496,7 +605,7 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     to_q(w, w->x);
     st = tsg_energy(m, lv, w->q, NULL, w->grad, NULL);
     if (st == TSG_OK)
-        st = tsg_residual(m, lv, w->q, w->f, &scale);
+        st = tsg_backend_residual(m, lv, w->q, w->f, &scale);
     if (st != TSG_OK) {
         snprintf(info->reason, sizeof info->reason,
                  "Ipopt: %s; the final state is outside the model", status_words(res));
@@ -518,6 +627,9 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
         if (mult && w->gall[ck] <= o->active_tol * w->lmax)
             mult[ck] = fmax(0.0, -w->lam[k] * w->pscale / w->lmax);
     }
+    for (k = 0; k < w->neqa && w->na > 0; k++)
+        if (eqmult)
+            eqmult[w->eq[k]] = -w->lam[w->ncon + k] * w->pscale / w->lmax;
     for (i = 0; i < w->na; i++) {
         size_t a = w->act[i];
         int at_bound = 0;
@@ -600,8 +712,8 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsi
     irow = malloc((nh + nj + 1) * sizeof *irow);
     jcol = malloc((nh + nj + 1) * sizeof *jcol);
     val = malloc((nh + nj + 1) * sizeof *val);
-    lam = malloc((w->ncon + 1) * sizeof *lam);
-    gv = malloc((w->ncon + w->na + 1) * sizeof *gv);
+    lam = calloc(w->ncon + w->neqa + 1, sizeof *lam);
+    gv = malloc((w->ncon + w->neqa + w->na + 1) * sizeof *gv);
     if (!irow || !jcol || !val || !lam || !gv) {
         st = TSG_ENOMEM;
         goto out;
@@ -610,7 +722,7 @@ tsg_status tsg_ipopt_lagrangian(const tsg_model *m, const double *lv, const unsi
         lam[k] = lambda[w->con[k]];
     st = TSG_EDOMAIN;
     if (!eval_f((Index)w->na, w->x, TRUE, &f, w) ||
-        !eval_g((Index)w->na, w->x, TRUE, (Index)w->ncon, gv, w))
+        !eval_g((Index)w->na, w->x, TRUE, (Index)(w->ncon + w->neqa), gv, w))
         goto out;
     L = obj_factor * f;
     for (k = 0; k < w->ncon; k++)

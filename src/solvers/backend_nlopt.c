@@ -39,7 +39,14 @@
    coordinates (constraints with g_k <= active_tol Lmax and bounds within
    active_tol c_i), negative ones set to 0; the KKT check is the caller's.
 
-   The start is moved into the bounds if it lies outside. */
+   The start is moved into the bounds if it lies outside.
+
+   A structure of nodes and members (backend.h): its equality constraints
+   h_k / Lmax = 0 go to SLSQP as NLopt's equality constraints (tolerance
+   options->active_tol), are kept by the projection beside the active
+   inequalities, and get multipliers of either sign in the least squares
+   (the Lagrangian Pi - mu . h); MMA, CCSAQ and L-BFGS take no equality
+   constraint and refuse a model that has one. */
 #ifdef TSG_HAVE_NLOPT
 
 #include <math.h>
@@ -67,17 +74,22 @@
 #define NLOPT_SVD_DROP 1e-12
 
 typedef struct {
-    /* sizes of the model: coordinates, constraints of every kind */
-    size_t nq, ncon_all, big;
+    /* sizes of the model: coordinates, constraints of every kind,
+       equalities */
+    size_t nq, ncon_all, neq, big;
     /* per solve */
     const tsg_model *model;
     const double *lv;
-    unsigned flags;  /* options->constraints */
-    size_t na, ncon; /* active coordinates, live constraints */
-    size_t *act;     /* na active indices into q */
-    long *pos;       /* nq: position of q_i among the active ones, or -1 */
-    size_t *con;     /* ncon live constraints (indices into all of them) */
-    double *c;       /* nq: q_i = c_i x_i */
+    unsigned flags;             /* options->constraints */
+    size_t na, ncon;            /* active coordinates, live constraints */
+    size_t neqa;                /* live equalities */
+    size_t *eq;                 /* neqa live equalities (indices into all of them) */
+    double *h, *eqtol, *eqmult; /* neq: equality values, tolerances, multipliers */
+    double *lo, *hi;            /* nq: the bounds (tsg_backend_bounds) */
+    size_t *act;                /* na active indices into q */
+    long *pos;                  /* nq: position of q_i among the active ones, or -1 */
+    size_t *con;                /* ncon live constraints (indices into all of them) */
+    double *c;                  /* nq: q_i = c_i x_i */
     double lmax, pscale;
     double *x, *xbest, *xlo, *xhi, *ctol; /* na (ctol: ncon_all) */
     double *q, *grad, *f;                 /* nq scratch */
@@ -91,7 +103,8 @@ typedef struct {
     double *A, *V, *S, *work, *b, *y, *cnorm;
     size_t *col; /* what each column is: constraint k, or ncon_all + i
                     for the lower bound of q_i, or ncon_all + nq + i
-                    for its upper bound */
+                    for its upper bound, or ncon_all + 2 nq + k for
+                    equality k */
     size_t *var; /* projection: the coordinates it may move */
 } nlopt_ws;
 
@@ -125,18 +138,26 @@ static void nlopt_ws_free(void *p)
     free(w->cnorm);
     free(w->col);
     free(w->var);
+    free(w->eq);
+    free(w->h);
+    free(w->eqtol);
+    free(w->eqmult);
+    free(w->lo);
+    free(w->hi);
     free(w);
 }
 
 static void *nlopt_ws_alloc(const tsg_model *m)
 {
     nlopt_ws *w = calloc(1, sizeof *w);
-    size_t nq, nc, big;
+    size_t nq, nc, ne, big;
     if (!w)
         return NULL;
-    nq = w->nq = TSG_QPS * tsg_model_nstruts(m);
+    nq = w->nq = tsg_model_nq(m);
     nc = w->ncon_all = tsg_constraints_count(m, TSG_CON_TENSION | TSG_CON_GROUND);
-    big = w->big = nc + 2 * nq; /* every constraint and both bounds of every coordinate */
+    ne = w->neq = tsg_model_neq(m);
+    /* every constraint, both bounds of every coordinate, every equality */
+    big = w->big = nc + 2 * nq + ne;
     w->act = malloc(nq * sizeof *w->act);
     w->pos = malloc(nq * sizeof *w->pos);
     w->con = malloc((nc + 1) * sizeof *w->con);
@@ -162,9 +183,16 @@ static void *nlopt_ws_alloc(const tsg_model *m)
     w->cnorm = malloc(big * sizeof *w->cnorm);
     w->col = malloc(big * sizeof *w->col);
     w->var = malloc(nq * sizeof *w->var);
-    if (!w->act || !w->pos || !w->con || !w->c || !w->x || !w->xbest || !w->xlo || !w->xhi ||
-        !w->ctol || !w->q || !w->grad || !w->f || !w->gall || !w->mult || !w->lmult || !w->umult ||
-        !w->A || !w->V || !w->S || !w->work || !w->b || !w->y || !w->cnorm || !w->col || !w->var) {
+    w->eq = malloc((ne + 1) * sizeof *w->eq);
+    w->h = malloc((ne + 1) * sizeof *w->h);
+    w->eqtol = malloc((ne + 1) * sizeof *w->eqtol);
+    w->eqmult = calloc(ne + 1, sizeof *w->eqmult);
+    w->lo = malloc(nq * sizeof *w->lo);
+    w->hi = malloc(nq * sizeof *w->hi);
+    if (!w->eq || !w->h || !w->eqtol || !w->eqmult || !w->lo || !w->hi || !w->act || !w->pos ||
+        !w->con || !w->c || !w->x || !w->xbest || !w->xlo || !w->xhi || !w->ctol || !w->q ||
+        !w->grad || !w->f || !w->gall || !w->mult || !w->lmult || !w->umult || !w->A || !w->V ||
+        !w->S || !w->work || !w->b || !w->y || !w->cnorm || !w->col || !w->var) {
         nlopt_ws_free(w);
         return NULL;
     }
@@ -225,6 +253,36 @@ static void nlopt_constraints(unsigned m, double *r, unsigned n, const double *x
     }
 }
 
+/* The gradient of equality k at w->q in x over the active coordinates,
+   over Lmax, into the dense row (n numbers, zeroed first). */
+static void equality_row(nlopt_ws *w, size_t k, double *row, size_t n)
+{
+    size_t idx[TSG_EQ_NNZ], e, nnz;
+    double val[TSG_EQ_NNZ];
+    memset(row, 0, n * sizeof *row);
+    nnz = tsg_equality_gradient(w->model, w->q, k, idx, val);
+    for (e = 0; e < nnz; e++)
+        if (w->pos[idx[e]] >= 0)
+            row[w->pos[idx[e]]] += val[e] * w->c[idx[e]] / w->lmax;
+}
+
+/* The live equalities as NLopt's r_k = h_k / Lmax = 0, with the dense
+   Jacobian at gx[k n + i]. */
+static void nlopt_equalities(unsigned m, double *r, unsigned n, const double *x, double *gx,
+                             void *data)
+{
+    nlopt_ws *w = data;
+    size_t k;
+    (void)m;
+    to_q(w, x);
+    tsg_equality(w->model, w->q, w->h);
+    for (k = 0; k < w->neqa; k++) {
+        r[k] = w->h[w->eq[k]] / w->lmax;
+        if (gx)
+            equality_row(w, w->eq[k], gx + k * n, n);
+    }
+}
+
 /* Least squares min |M y - b| for the m x p matrix M (row-major, in w->A)
    and b (w->b) by the SVD, singular values below NLOPT_SVD_DROP of the
    largest dropped; y (p) receives the minimum-norm solution.  Uses w->V,
@@ -270,46 +328,61 @@ static void lsq_svd(nlopt_ws *w, size_t m, size_t p, double *y)
     }
 }
 
-static int at_lower(const nlopt_ws *w, const tsg_options *o, const double *lo, size_t j)
+static int at_lower(const nlopt_ws *w, const tsg_options *o, size_t j)
 {
-    return isfinite(lo[j]) && w->q[j] - lo[j] <= o->active_tol * w->c[j];
+    return isfinite(w->lo[j]) && w->q[j] - w->lo[j] <= o->active_tol * w->c[j];
 }
 
-static int at_upper(const nlopt_ws *w, const tsg_options *o, const double *hi, size_t j)
+static int at_upper(const nlopt_ws *w, const tsg_options *o, size_t j)
 {
-    return isfinite(hi[j]) && hi[j] - w->q[j] <= o->active_tol * w->c[j];
+    return isfinite(w->hi[j]) && w->hi[j] - w->q[j] <= o->active_tol * w->c[j];
+}
+
+/* The sparse gradient of the row of column code ce (an inequality or an
+   equality, see nlopt_ws.col) at w->q; returns its number of entries. */
+static size_t row_gradient(nlopt_ws *w, size_t ce, size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ])
+{
+    if (ce < w->ncon_all)
+        return tsg_constraint_gradient(w->model, w->flags, w->q, ce, idx, val);
+    return tsg_equality_gradient(w->model, w->q, ce - w->ncon_all - 2 * w->nq, idx, val);
 }
 
 /* Moves w->x (and w->q) onto the live constraints with g_k <= active_tol
-   Lmax, g_k = 0, by min-norm Gauss-Newton steps in x over the active
-   coordinates that are not at a bound, then back into the bounds. */
+   Lmax, g_k = 0, and the live equalities, by min-norm Gauss-Newton steps in
+   x over the active coordinates that are not at a bound, then back into
+   the bounds. */
 static void project(nlopt_ws *w, const tsg_options *o)
 {
-    const double *lo = tsg_model_lower(w->model), *hi = tsg_model_upper(w->model);
     size_t it, i, k, e, nv, nr;
-    if (w->ncon == 0)
+    if (w->ncon == 0 && w->neqa == 0)
         return;
     to_q(w, w->x);
     nv = 0;
     for (i = 0; i < w->na; i++) {
         size_t j = w->act[i];
-        if (!at_lower(w, o, lo, j) && !at_upper(w, o, hi, j))
+        if (!at_lower(w, o, j) && !at_upper(w, o, j))
             w->var[nv++] = i;
     }
     for (it = 0; it < NLOPT_PROJECT_STEPS && nv > 0; it++) {
-        tsg_constraints(w->model, w->flags, w->q, w->gall);
         nr = 0;
+        if (w->ncon > 0)
+            tsg_constraints(w->model, w->flags, w->q, w->gall);
         for (k = 0; k < w->ncon; k++)
             if (w->gall[w->con[k]] <= o->active_tol * w->lmax)
                 w->col[nr++] = w->con[k];
+        if (w->neqa > 0)
+            tsg_equality(w->model, w->q, w->h);
+        for (k = 0; k < w->neqa; k++)
+            w->col[nr++] = w->ncon_all + 2 * w->nq + w->eq[k];
         if (nr == 0)
             return;
         memset(w->A, 0, nr * nv * sizeof *w->A);
         for (k = 0; k < nr; k++) {
             size_t idx[TSG_CON_NNZ];
             double val[TSG_CON_NNZ];
-            size_t nnz = tsg_constraint_gradient(w->model, w->flags, w->q, w->col[k], idx, val);
-            w->b[k] = -w->gall[w->col[k]] / w->lmax;
+            const size_t ce = w->col[k], nnz = row_gradient(w, ce, idx, val);
+            w->b[k] =
+                -(ce < w->ncon_all ? w->gall[ce] : w->h[ce - w->ncon_all - 2 * w->nq]) / w->lmax;
             for (e = 0; e < nnz; e++) {
                 long p = w->pos[idx[e]];
                 size_t v;
@@ -332,17 +405,17 @@ static void project(nlopt_ws *w, const tsg_options *o)
 
 /* The multipliers at w->q, by least squares on the stationarity condition
    over the active coordinates,
-       dPi/dq_i = sum_k mult_k dg_k/dq_i + lower_i - upper_i,
-   with the constraints active to active_tol and the bounds within it;
-   negative ones are set to 0.  Rows are scaled by c_i (the x variables) and
+       dPi/dq_i = sum_k mult_k dg_k/dq_i + lower_i - upper_i + sum_k mu_k dh_k/dq_i,
+   with the constraints active to active_tol, the bounds within it and the
+   live equalities; negative ones are set to 0 (not the equalities' mu,
+   into w->eqmult).  Rows are scaled by c_i (the x variables) and
    columns to unit norm.  Fills w->grad, w->gall, w->mult, w->lmult,
    w->umult.  Returns the KKT residual in x, relative to P: the largest
    stationarity residual |dL/dx_i| / P and constraint violation
-   max(0, -g_k) / Lmax; *fmx receives the largest |dPi/dq_i| over the active
+   max(0, -g_k) / Lmax or |h_k| / Lmax; *fmx receives the largest |dPi/dq_i| over the active
    coordinates not at a bound.  HUGE_VAL if Pi cannot be evaluated. */
 static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
 {
-    const double *lo = tsg_model_lower(w->model), *hi = tsg_model_upper(w->model);
     const size_t na = w->na, nq = w->nq, nall = tsg_constraints_count(w->model, w->flags);
     size_t i, k, e, ncol = 0;
     double res = 0;
@@ -351,11 +424,14 @@ static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
     memset(w->mult, 0, (nall + 1) * sizeof *w->mult);
     memset(w->lmult, 0, nq * sizeof *w->lmult);
     memset(w->umult, 0, nq * sizeof *w->umult);
+    memset(w->eqmult, 0, (w->neq + 1) * sizeof *w->eqmult);
     if (tsg_energy(w->model, w->lv, w->q, NULL, w->grad, NULL) != TSG_OK)
         return HUGE_VAL;
     *fmx = 0;
     if (nall > 0)
         tsg_constraints(w->model, w->flags, w->q, w->gall);
+    if (w->neq > 0)
+        tsg_equality(w->model, w->q, w->h);
     /* the columns: active constraints, then active bounds */
     for (k = 0; k < w->ncon; k++) {
         double g = w->gall[w->con[k]];
@@ -366,12 +442,16 @@ static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
     for (i = 0; i < na; i++) {
         size_t j = w->act[i];
         int bound = 0;
-        if (at_lower(w, o, lo, j))
+        if (at_lower(w, o, j))
             w->col[ncol++] = w->ncon_all + j, bound = 1;
-        if (at_upper(w, o, hi, j))
+        if (at_upper(w, o, j))
             w->col[ncol++] = w->ncon_all + nq + j, bound = 1;
         if (!bound)
             *fmx = fmax(*fmx, fabs(w->grad[j]));
+    }
+    for (k = 0; k < w->neqa; k++) {
+        res = fmax(res, fabs(w->h[w->eq[k]]) / w->lmax);
+        w->col[ncol++] = w->ncon_all + 2 * nq + w->eq[k];
     }
     for (i = 0; i < na; i++)
         w->f[i] = w->grad[w->act[i]] * w->c[w->act[i]]; /* dPi/dx_i */
@@ -379,10 +459,10 @@ static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
         memset(w->A, 0, na * ncol * sizeof *w->A);
         for (e = 0; e < ncol; e++) {
             size_t ce = w->col[e];
-            if (ce < w->ncon_all) {
+            if (ce < w->ncon_all || ce >= w->ncon_all + 2 * nq) {
                 size_t idx[TSG_CON_NNZ];
                 double val[TSG_CON_NNZ];
-                size_t nnz = tsg_constraint_gradient(w->model, w->flags, w->q, ce, idx, val);
+                size_t nnz = row_gradient(w, ce, idx, val);
                 for (k = 0; k < nnz; k++)
                     if (w->pos[idx[k]] >= 0)
                         w->A[(size_t)w->pos[idx[k]] * ncol + e] += val[k] * w->c[idx[k]];
@@ -409,7 +489,9 @@ static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
         for (e = 0; e < ncol; e++) {
             size_t ce = w->col[e];
             double v = fmax(0.0, w->y[e] / w->cnorm[e]);
-            if (ce < w->ncon_all)
+            if (ce >= w->ncon_all + 2 * nq)
+                w->eqmult[ce - w->ncon_all - 2 * nq] = w->y[e] / w->cnorm[e];
+            else if (ce < w->ncon_all)
                 w->mult[ce] = v;
             else if (ce < w->ncon_all + nq)
                 w->lmult[ce - w->ncon_all] = v;
@@ -419,13 +501,15 @@ static double kkt(nlopt_ws *w, const tsg_options *o, double *fmx)
         /* dL/dx = dPi/dx - sum mult dg/dx - lower + upper */
         for (e = 0; e < ncol; e++) {
             size_t ce = w->col[e];
-            if (ce < w->ncon_all) {
+            if (ce < w->ncon_all || ce >= w->ncon_all + 2 * nq) {
                 size_t idx[TSG_CON_NNZ];
                 double val[TSG_CON_NNZ];
-                size_t nnz = tsg_constraint_gradient(w->model, w->flags, w->q, ce, idx, val);
+                const double mu =
+                    ce < w->ncon_all ? w->mult[ce] : w->eqmult[ce - w->ncon_all - 2 * nq];
+                size_t nnz = row_gradient(w, ce, idx, val);
                 for (k = 0; k < nnz; k++)
                     if (w->pos[idx[k]] >= 0)
-                        w->f[w->pos[idx[k]]] -= w->mult[ce] * val[k] * w->c[idx[k]];
+                        w->f[w->pos[idx[k]]] -= mu * val[k] * w->c[idx[k]];
             } else if (ce < w->ncon_all + nq) {
                 size_t j = ce - w->ncon_all;
                 w->f[w->pos[j]] -= w->lmult[j] * w->c[j];
@@ -454,7 +538,9 @@ static nlopt_result nlopt_run(nlopt_ws *w, const char *name, nlopt_algorithm alg
         nlopt_set_xtol_rel(w->opt, o->opt_tol) < 0 || nlopt_set_ftol_rel(w->opt, o->opt_tol) < 0 ||
         nlopt_set_maxeval(w->opt, maxeval) < 0 ||
         (w->ncon > 0 && nlopt_add_inequality_mconstraint(w->opt, (unsigned)w->ncon,
-                                                         nlopt_constraints, w, w->ctol) < 0)) {
+                                                         nlopt_constraints, w, w->ctol) < 0) ||
+        (w->neqa > 0 && nlopt_add_equality_mconstraint(w->opt, (unsigned)w->neqa, nlopt_equalities,
+                                                       w, w->eqtol) < 0)) {
         const char *msg = nlopt_get_errmsg(w->opt);
         snprintf(reason, len, "NLopt %s rejected the problem%s%s", name, msg ? ": " : "",
                  msg ? msg : "");
@@ -481,6 +567,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     const size_t nq = w->nq;
     const size_t nall = tsg_constraints_count(m, o->constraints);
     double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
+    double *eqmult = info->eq_mult;
     double best = HUGE_VAL, fmx = 0, scale;
     nlopt_result res = NLOPT_SUCCESS, fail_res = NLOPT_SUCCESS;
     char runmsg[sizeof info->reason] = "";
@@ -490,16 +577,25 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
 
     memset(info, 0, sizeof *info);
     info->mult = mult, info->lower_mult = lmult, info->upper_mult = umult;
+    info->eq_mult = eqmult;
     if (alg == NLOPT_LD_LBFGS && o->constraints != 0) {
         snprintf(info->reason, sizeof info->reason,
                  "lbfgs cannot enforce inequality constraints; use slsqp, mma, ccsaq or ipopt");
         return TSG_EINVAL;
     }
+    if (alg != NLOPT_LD_SLSQP && w->neq > 0) {
+        snprintf(info->reason, sizeof info->reason,
+                 "%s cannot enforce equality constraints (this structure has %zu: shared nodes "
+                 "or supported strut tips); use slsqp or ipopt",
+                 name, w->neq);
+        return TSG_EINVAL;
+    }
     w->model = m, w->lv = lv, w->flags = o->constraints;
     w->nevals = 0, w->fail = TSG_OK;
     w->lmax = tsg_model_longest(m);
-    w->na =
-        tsg_backend_scale(m, active, q, w->lmax, w->c, w->pos, w->act, w->q, w->x, w->xlo, w->xhi);
+    tsg_backend_bounds(m, w->lo, w->hi);
+    w->na = tsg_backend_scale(m, active, q, w->lo, w->hi, w->lmax, w->c, w->pos, w->act, w->q, w->x,
+                              w->xlo, w->xhi);
     /* live constraints: those that involve an active coordinate; the others
        are constants, which must hold at the start */
     w->ncon = 0;
@@ -519,9 +615,24 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
             }
         }
     }
+    /* live equalities likewise */
+    w->neqa = 0;
+    if (w->neq > 0) {
+        tsg_equality(m, w->q, w->h);
+        for (k = 0; k < w->neq; k++) {
+            int live = tsg_backend_equality(m, w->q, k, w->h[k], active, o->active_tol * w->lmax,
+                                            info->reason, sizeof info->reason);
+            if (live < 0)
+                return TSG_ENOCONV;
+            if (live) {
+                w->eq[w->neqa] = k;
+                w->eqtol[w->neqa++] = o->active_tol;
+            }
+        }
+    }
     st = tsg_energy(m, lv, w->q, NULL, w->grad, NULL);
     if (st == TSG_OK)
-        st = tsg_stab_energy(m, lv, w->q, &w->pscale);
+        st = tsg_backend_energy_scale(m, lv, w->q, &w->pscale);
     if (st != TSG_OK) {
         snprintf(info->reason, sizeof info->reason, "the start state is outside the model");
         return st;
@@ -572,7 +683,7 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
     memcpy(w->x, w->xbest, w->na * sizeof *w->x);
     to_q(w, w->x);
     kkt(w, o, &fmx);
-    st = tsg_residual(m, lv, w->q, w->f, &scale);
+    st = tsg_backend_residual(m, lv, w->q, w->f, &scale);
     if (st != TSG_OK) {
         snprintf(info->reason, sizeof info->reason, "the final state is outside the model");
         return st;
@@ -586,6 +697,8 @@ static tsg_status nlopt_solve(const char *name, nlopt_algorithm alg, const tsg_m
         memcpy(lmult, w->lmult, nq * sizeof *lmult);
     if (umult)
         memcpy(umult, w->umult, nq * sizeof *umult);
+    if (eqmult)
+        memcpy(eqmult, w->eqmult, w->neq * sizeof *eqmult);
     if (succeeded || w->na == 0)
         return TSG_OK;
     switch (fail_res) {
