@@ -1,0 +1,369 @@
+/* SPDX-License-Identifier: MIT */
+/* The minimisers on structures of nodes and members (src/analysis/solve_nodes.c,
+   src/solvers/backend_nlopt.c, src/solvers/backend_ipopt.c), each against an
+   independent reference:
+   - an independent second solve on every bundled general problem
+     (the four in tests/nodes/): each minimiser that takes the structure
+     (SLSQP and Ipopt with its equality constraints, MMA, CCSAQ and L-BFGS
+     where it has none) follows the load path; every state it reports passes
+     the verification (tsg_verify_nodes) and is a minimum; and at every load
+     step that starts from an equilibrium, Newton on the KKT system from the
+     minimiser's previous state at the same load, where it reaches a
+     minimum, reaches the minimiser's state: every node within 1e-9 of the
+     longest strut (a structure with gauge modes: every distance between
+     two nodes, which does not depend on the gauge).  SLSQP and Ipopt are
+     compared with the Newton polish off as well (their own states): Ipopt
+     to 1e-9, SLSQP to 1e-5 (NLopt's SLSQP stops 2e-6 of the longest strut
+     short on Example 1, its states passing the verification at kkt_tol);
+   - the methods that take no equality constraint refuse a structure with
+     one (class 2) with TSG_EINVAL and a message naming the method;
+   - units: the same problem with lengths x1000 and forces x9.81 gives the
+     same answers scaled, for a minimiser. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test.h"
+#include "test_util.h"
+#include "tsg.h"
+
+/* The bundled problems, the load steps of the second solve (0: the
+   file's) and the steps at which a minimiser may go down into another
+   minimum than Newton reaches from the same start (second_solve).  class2.json in 16 steps rather than its 4: at 4 the minimisers
+   leave the branch at load factor 0.5, from the state at 0.25 (Pi 108.35)
+   for another minimum (Pi 67.27, the branch the settled start follows),
+   where Newton from the same state stays on it (Pi 60.29, the state the
+   path in 16 steps reaches continuously): a minimiser goes down into
+   whichever basin the start lies in at the new load, and at a step of a
+   quarter of the load this bistable structure has two.  In 16 steps,
+   from the minimum at 0.0625 (Pi 140.46) the minimisers go down at 0.125
+   to Pi 129.66, on the branch Newton's own path takes from 0.1875 on,
+   where Newton from the same state reaches Pi 131.56 (Newton's path is at
+   a saddle there, Pi 133.21: the minimum through 0.0625 ends in a fold
+   before 0.125). */
+static const struct {
+    const char *path;
+    size_t steps, lower;
+} problems[] = { { "tests/nodes/example1_nodes.json", 0, 0 },
+                 { "tests/nodes/free_prism.json", 0, 0 },
+                 { "tests/nodes/class2.json", 16, 1 },
+                 { "tests/nodes/cable_net.json", 0, 0 } };
+
+/* Two states further apart than this (node_difference) are two
+   equilibria, not one reached to two tolerances. */
+#define OTHER_EQUILIBRIUM 1e-3
+
+/* A copy of the general model m with the nodes at x (3 per node; NULL: m's
+   own), every length times ls, every force times fs, every node load
+   times lambda more, supports and tie kinds and names kept.  NULL if out of
+   memory. */
+static tsg_model *scaled_copy(const tsg_model *m, const double *x, double ls, double fs,
+                              double lambda)
+{
+    tsg_model *c = tsg_model_new();
+    size_t i, nodes[2];
+    int ok = c != NULL;
+    for (i = 0; ok && i < tsg_model_nnodes(m); i++) {
+        const double *p = x ? x + 3 * i : tsg_model_node(m, i);
+        const double y[3] = { ls * p[0], ls * p[1], ls * p[2] };
+        ok = tsg_model_add_node(c, y, NULL) == TSG_OK;
+    }
+    for (i = 0; ok && i < tsg_model_nnodes(m); i++)
+        if (tsg_model_supported(m, i))
+            ok = tsg_model_support(c, i, tsg_model_supported(m, i)) == TSG_OK;
+    for (i = 0; ok && i < tsg_model_nstruts(m); i++) {
+        tsg_model_strut_nodes(m, i, nodes);
+        ok = tsg_model_add_strut_nodes(c, nodes[0], nodes[1], ls * tsg_model_length(m, i), NULL) ==
+             TSG_OK;
+    }
+    for (i = 0; ok && i < tsg_model_nties(m); i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        tsg_model_tie_nodes(m, i, nodes);
+        ok = tsg_model_add_tie_nodes(c, nodes[0], nodes[1], t->k * fs / ls, t->free_length * ls,
+                                     t->kind, t->name, NULL) == TSG_OK;
+    }
+    for (i = 0; ok && i < tsg_model_nnode_loads(m); i++) {
+        size_t node;
+        double f[3];
+        int k;
+        tsg_model_node_load(m, i, &node, f);
+        for (k = 0; k < 3; k++)
+            f[k] *= fs * lambda;
+        ok = tsg_model_add_node_load(c, node, f) == TSG_OK;
+    }
+    if (!ok) {
+        tsg_model_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* How far apart the node sets a and b (3 nn numbers each) are, over lmax:
+   the largest difference of a node's position, or with gauged (1: the
+   structure has gauge modes, and the two may differ by a rigid motion) of
+   a distance between two nodes. */
+static double node_difference(const double *a, const double *b, size_t nn, double lmax, int gauged)
+{
+    double d = 0;
+    size_t i, j, k;
+    for (i = 0; i < nn; i++) {
+        if (!gauged) {
+            for (k = 0; k < 3; k++)
+                d = fmax(d, fabs(a[3 * i + k] - b[3 * i + k]));
+            continue;
+        }
+        for (j = 0; j < i; j++) {
+            double da = 0, db = 0;
+            for (k = 0; k < 3; k++) {
+                da += (a[3 * i + k] - a[3 * j + k]) * (a[3 * i + k] - a[3 * j + k]);
+                db += (b[3 * i + k] - b[3 * j + k]) * (b[3 * i + k] - b[3 * j + k]);
+            }
+            d = fmax(d, fabs(sqrt(da) - sqrt(db)));
+        }
+    }
+    return d / lmax;
+}
+
+/* The minimiser's path r of problem p: every state after the start
+   converged, passed the verification (within ftol of its yardsticks,
+   kkt_tol for a state Newton did not polish) and is a minimum. */
+static void check_minimiser_states(const char *what, const tsg_problem *p, const tsg_result *r)
+{
+    const tsg_options *o = tsg_problem_options_const(p);
+    const double lmax = tsg_model_longest(tsg_result_model(r));
+    size_t i, bad = 0, notmin = 0;
+    double worst = 0;
+    for (i = 1; i < tsg_result_nsteps(r); i++) {
+        const tsg_step *s = tsg_result_step(r, i);
+        const double tol = s->polished ? o->ftol : o->kkt_tol, fs = tol * s->residual_scale;
+        worst = fmax(worst, s->residual_max / s->residual_scale);
+        if (!s->converged || !(s->residual_max <= fs) || !(s->nodal_imbalance * lmax <= fs) ||
+            !(s->reaction_balance * lmax <= fs) || !(s->constraint_max <= tol * lmax))
+            bad++;
+        notmin += s->stab_class != TSG_STAB_MINIMUM;
+    }
+    test_int((long)bad, 0, "%s: states failing the verification (worst relative residual %.3g)",
+             what, worst);
+    test_int((long)notmin, 0, "%s: states that are no minimum", what);
+}
+
+/* The second solve of the minimiser's path r of problem p: at every load
+   step s whose start, the minimiser's state s - 1, is an equilibrium,
+   Newton from that state's nodes at the load of step s (one step of the
+   same structure built anew); where it reaches a minimum, its nodes
+   against the minimiser's state s.  Returns the number of steps so
+   compared; *worst receives the largest difference (node_difference).
+   A step where the two are further apart than OTHER_EQUILIBRIUM and the
+   minimiser's Pi is the lower is another minimum, which the minimiser
+   went down into: counted in *lower, not compared. */
+static size_t second_solve(const tsg_problem *p, const tsg_result *r, double *worst, size_t *lower)
+{
+    const tsg_model *m = tsg_problem_model_const(p);
+    const size_t n = tsg_problem_steps(p), nn = tsg_model_nnodes(m);
+    const int gauged = tsg_result_gauge_modes(r, NULL, NULL) > 0;
+    size_t s, compared = 0;
+    *worst = 0, *lower = 0;
+    for (s = 1; s < tsg_result_nsteps(r); s++) {
+        const tsg_step *prev = tsg_result_step(r, s - 1), *cur = tsg_result_step(r, s);
+        tsg_model *c;
+        tsg_problem *np;
+        tsg_result *nr = NULL;
+        if (!prev->converged)
+            continue; /* the given nodes, which need not be an equilibrium */
+        c = scaled_copy(m, prev->nodes, 1, 1, (double)s / (double)n);
+        np = c ? tsg_problem_alloc(c) : NULL;
+        if (!np)
+            continue;
+        tsg_problem_options(np)->output = tsg_problem_options_const(p)->output;
+        if (tsg_solve(np, &nr, NULL, 0) == TSG_OK) {
+            const tsg_step *b = tsg_result_step(nr, tsg_result_nsteps(nr) - 1);
+            if (b->stab_class == TSG_STAB_MINIMUM) {
+                const double d =
+                    node_difference(cur->nodes, b->nodes, nn, tsg_model_longest(m), gauged);
+                if (d > OTHER_EQUILIBRIUM && cur->pi < b->pi) {
+                    printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest "
+                           "struts from Newton's (Pi %.10g), and lower\n",
+                           s, cur->pi, d, b->pi);
+                    (*lower)++;
+                } else {
+                    if (d > OTHER_EQUILIBRIUM)
+                        printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest "
+                               "struts from Newton's (Pi %.10g)\n",
+                               s, cur->pi, d, b->pi);
+                    *worst = fmax(*worst, d);
+                    compared++;
+                }
+            }
+        }
+        tsg_result_free(nr);
+        tsg_problem_free(np);
+    }
+    return compared;
+}
+
+static void test_second_solve(void)
+{
+    static const tsg_method methods[] = { TSG_METHOD_SLSQP, TSG_METHOD_IPOPT, TSG_METHOD_MMA,
+                                          TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS };
+    size_t f, k;
+    for (f = 0; f < sizeof problems / sizeof *problems; f++)
+        for (k = 0; k < sizeof methods / sizeof *methods; k++) {
+            int polish;
+            if (!tsg_method_available(methods[k]))
+                continue;
+            for (polish = 1; polish >= 0; polish--) {
+                tsg_problem *p = load(problems[f].path);
+                tsg_result *r = NULL;
+                char what[160], msg[512] = "";
+                tsg_status st;
+                size_t compared, steps, lower;
+                double worst;
+                if (!p)
+                    continue;
+                if (problems[f].steps)
+                    tsg_problem_set_steps(p, problems[f].steps);
+                steps = tsg_problem_steps(p);
+                if ((tsg_model_neq(tsg_problem_model_const(p)) > 0 &&
+                     methods[k] != TSG_METHOD_SLSQP && methods[k] != TSG_METHOD_IPOPT) ||
+                    (!polish && methods[k] != TSG_METHOD_SLSQP && methods[k] != TSG_METHOD_IPOPT)) {
+                    tsg_problem_free(p);
+                    continue;
+                }
+                tsg_problem_options(p)->method = methods[k];
+                tsg_problem_options(p)->polish = polish;
+                snprintf(what, sizeof what, "%s in %zu steps, %s%s", problems[f].path, steps,
+                         tsg_method_name(methods[k]), polish ? "" : " unpolished");
+                st = tsg_solve(p, &r, msg, sizeof msg);
+                test_int(st, TSG_OK, "%s: the load path converges (%s)", what,
+                         st == TSG_OK ? "ok"
+                         : r          ? tsg_result_message(r)
+                                      : msg);
+                if (r) {
+                    check_minimiser_states(what, p, r);
+                    compared = second_solve(p, r, &worst, &lower);
+                    /* every step but the first may start from the given
+                       nodes (not an equilibrium) or lead Newton to a saddle
+                       (Example 1's last step, the squeezed free prism's
+                       first: a compressive dead pair across its axis) */
+                    test_int(compared + lower + 1 >= steps, 1,
+                             "%s: steps compared with Newton from the same start (%zu of %zu)",
+                             what, compared, steps);
+                    test_int((long)lower, (long)problems[f].lower,
+                             "%s: steps to a lower minimum than Newton's from the same start",
+                             what);
+                    test_le(worst, !polish && methods[k] == TSG_METHOD_SLSQP ? 1e-5 : 1e-9,
+                            "%s: the minimiser's states against Newton's (nodes over the longest "
+                            "strut)",
+                            what);
+                }
+                tsg_result_free(r);
+                tsg_problem_free(p);
+            }
+        }
+}
+
+/* MMA, CCSAQ and L-BFGS take no equality constraint: the class-2
+   structure (a node shared by two struts) is refused, naming the method. */
+static void test_refused(void)
+{
+    static const tsg_method methods[] = { TSG_METHOD_MMA, TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS };
+    size_t k;
+    for (k = 0; k < sizeof methods / sizeof *methods; k++) {
+        tsg_problem *p = load("tests/nodes/class2.json");
+        tsg_result *r = NULL;
+        char msg[512] = "";
+        tsg_status st;
+        if (!p || !tsg_method_available(methods[k])) {
+            tsg_problem_free(p);
+            continue;
+        }
+        tsg_problem_options(p)->method = methods[k];
+        st = tsg_solve(p, &r, msg, sizeof msg);
+        test_int(st, TSG_EINVAL, "class 2 with %s: refused (%s)", tsg_method_name(methods[k]), msg);
+        test_int(strstr(msg, tsg_method_name(methods[k])) != NULL &&
+                     strstr(msg, "equality constraint") != NULL,
+                 1, "class 2 with %s: the message names the method and the reason",
+                 tsg_method_name(methods[k]));
+        test_int(r == NULL, 1, "class 2 with %s: no result", tsg_method_name(methods[k]));
+        tsg_result_free(r);
+        tsg_problem_free(p);
+    }
+}
+
+/* Units: the problem with every length x1000 (mm to um) and every force
+   x9.81 (kgf to N) gives, for a minimiser, the same nodes x1000, tensions
+   and strut forces x9.81, Pi x9810 and the same classes; compared over the
+   longest strut, the largest tension and |Pi| (relative 1e-9). */
+static void test_units(const char *path, tsg_method method)
+{
+    const double ls = 1000, fs = 9.81;
+    tsg_problem *p = load(path), *pu = NULL;
+    tsg_result *r = NULL, *ru = NULL;
+    size_t i, k;
+    if (!p || !tsg_method_available(method)) {
+        tsg_problem_free(p);
+        return;
+    }
+    pu = tsg_problem_alloc(scaled_copy(tsg_problem_model_const(p), NULL, ls, fs, 1));
+    if (pu) {
+        *tsg_problem_options(pu) = *tsg_problem_options_const(p);
+        tsg_problem_set_steps(pu, tsg_problem_steps(p));
+        tsg_problem_options(pu)->method = method;
+    }
+    tsg_problem_options(p)->method = method;
+    test_int(tsg_solve(p, &r, NULL, 0), TSG_OK, "units, %s with %s: solved", path,
+             tsg_method_name(method));
+    test_int(pu ? tsg_solve(pu, &ru, NULL, 0) : TSG_ENOMEM, TSG_OK,
+             "units, %s with %s: solved with lengths x%g, forces x%g", path,
+             tsg_method_name(method), ls, fs);
+    if (r && ru && tsg_result_nsteps(r) == tsg_result_nsteps(ru)) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        const double lmax = tsg_model_longest(m);
+        double xe = 0, te = 0, pe = 0, tmax = 0;
+        int same = 1;
+        for (i = 0; i < tsg_result_nsteps(r); i++) {
+            const tsg_step *a = tsg_result_step(r, i), *b = tsg_result_step(ru, i);
+            same &= a->stab_class == b->stab_class && a->stab_index == b->stab_index &&
+                    a->converged == b->converged;
+            for (k = 0; k < 3 * tsg_model_nnodes(m); k++)
+                xe = fmax(xe, fabs(b->nodes[k] / ls - a->nodes[k]) / lmax);
+            for (k = 0; k < tsg_model_nties(m); k++) {
+                te = fmax(te, fabs(b->tie_tension[k] / fs - a->tie_tension[k]));
+                tmax = fmax(tmax, fabs(a->tie_tension[k]));
+            }
+            for (k = 0; k < tsg_model_nstruts(m); k++) {
+                te = fmax(te, fabs(b->strut_force[k] / fs - a->strut_force[k]));
+                tmax = fmax(tmax, fabs(a->strut_force[k]));
+            }
+            pe = fmax(pe, fabs(b->pi / (fs * ls) - a->pi) / fabs(a->pi));
+        }
+        test_int(same, 1, "units, %s with %s: the same class, index and convergence at every state",
+                 path, tsg_method_name(method));
+        test_le(xe, 1e-9, "units, %s with %s: the same nodes, scaled (over the longest strut)",
+                path, tsg_method_name(method));
+        test_le(te / tmax, 1e-9,
+                "units, %s with %s: the same tensions and strut forces, scaled (over the "
+                "largest)",
+                path, tsg_method_name(method));
+        test_le(pe, 1e-9, "units, %s with %s: the same Pi, scaled (relative)", path,
+                tsg_method_name(method));
+    } else {
+        test_int(0, 1, "units, %s with %s: both results with as many states", path,
+                 tsg_method_name(method));
+    }
+    tsg_result_free(r);
+    tsg_result_free(ru);
+    tsg_problem_free(p);
+    tsg_problem_free(pu);
+}
+
+int main(void)
+{
+    test_second_solve();
+    test_refused();
+    test_units("tests/nodes/class2.json", TSG_METHOD_SLSQP);
+    test_units("tests/nodes/class2.json", TSG_METHOD_IPOPT);
+    test_units("tests/nodes/cable_net.json", TSG_METHOD_MMA);
+    return test_summary("test_minimise_nodes");
+}
