@@ -133,6 +133,32 @@ for p in tests/nodes/*.json; do
     cli solve "$p" </dev/null
     expect 0 out "" "solve $p (a structure of nodes and members): exit 0"
 done
+# ... and by the minimisers (docs/solver.md, "Structures of nodes and
+# members"): SLSQP and Ipopt on the class-2 structure (its shared node three
+# equality constraints) and on Example 1 as nodes (class 1, no constraint),
+# as MMA, CCSAQ and L-BFGS are; every state they report passes the
+# independent residual; MMA, CCSAQ and L-BFGS refuse the class-2 structure
+# (exit 3, naming the method and the reason)
+for m in slsqp ipopt mma ccsaq lbfgs; do
+    cli solve tests/nodes/example1_nodes.json --method "$m" -q </dev/null
+    if [ "$rc" -eq 2 ] && grep -q "not built in" "$TMP/stderr"; then
+        skip "solve a structure of nodes --method $m" "built out"
+        continue
+    fi
+    expect 0 empty "" "solve example1_nodes.json --method $m: exit 0"
+    check_states solve tests/nodes/example1_nodes.json --method "$m"
+    cli solve tests/nodes/class2.json --method "$m" </dev/null
+    case $m in
+    slsqp | ipopt)
+        expect 0 out "" "solve class2.json --method $m (equality constraints): exit 0"
+        check_states solve tests/nodes/class2.json --method "$m"
+        ;;
+    *)
+        expect 3 empty "method $m takes no equality constraint, and this structure has 3" \
+            "solve class2.json --method $m: refused, exit 3"
+        ;;
+    esac
+done
 
 # A spring tie in compression is not a tensegrity state, and the report says
 # so loudly, naming the physical model (README, "Problem files"): the pinned
