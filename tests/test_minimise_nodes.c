@@ -358,10 +358,58 @@ static void test_units(const char *path, tsg_method method)
     tsg_problem_free(pu);
 }
 
+/* The comparison with Newton (TSG_OUTPUT_COMPARISON) on structures of
+   nodes, by the nodes: the cable net's paths end at one equilibrium (the
+   second solve above: 1e-9 of the longest strut); the squeezed free prism's
+   Newton path ends at a saddle of index 2 (the two rotations across the
+   axis under the dead compressive pair), far from the minimiser's minimum,
+   the prism turned over. */
+static void test_comparison(void)
+{
+    static const struct {
+        const char *path;
+        int same;
+    } cases[] = { { "tests/nodes/cable_net.json", 1 }, { "tests/nodes/free_prism.json", 0 } };
+    size_t i;
+    for (i = 0; i < 2; i++) {
+        tsg_problem *p = load(cases[i].path);
+        tsg_result *r = NULL;
+        tsg_newton_comparison c;
+        if (!p || !tsg_method_available(TSG_METHOD_SLSQP)) {
+            tsg_problem_free(p);
+            continue;
+        }
+        tsg_problem_options(p)->method = TSG_METHOD_SLSQP;
+        test_int(tsg_solve(p, &r, NULL, 0), TSG_OK, "comparison, %s: solved by slsqp",
+                 cases[i].path);
+        test_int(r && tsg_result_newton_comparison(r, &c), 1,
+                 "comparison, %s: the result holds the comparison with Newton", cases[i].path);
+        if (r && tsg_result_newton_comparison(r, &c)) {
+            test_int(c.converged, 1, "comparison, %s: Newton's path converged", cases[i].path);
+            if (cases[i].same) {
+                test_le(c.max_difference / tsg_model_longest(tsg_problem_model_const(p)), 1e-9,
+                        "comparison, %s: the same final nodes (over the longest strut)",
+                        cases[i].path);
+            } else {
+                test_int(c.stab_class, TSG_STAB_SADDLE, "comparison, %s: Newton's is a saddle",
+                         cases[i].path);
+                test_int((long)c.stab_index, 2, "comparison, %s: of index 2", cases[i].path);
+                test_le(1, c.max_difference / tsg_model_longest(tsg_problem_model_const(p)),
+                        "comparison, %s: a node differs by more than a longest strut "
+                        "(observed: the bound)",
+                        cases[i].path);
+            }
+        }
+        tsg_result_free(r);
+        tsg_problem_free(p);
+    }
+}
+
 int main(void)
 {
     test_second_solve();
     test_refused();
+    test_comparison();
     test_units("tests/nodes/class2.json", TSG_METHOD_SLSQP);
     test_units("tests/nodes/class2.json", TSG_METHOD_IPOPT);
     test_units("tests/nodes/cable_net.json", TSG_METHOD_MMA);

@@ -660,6 +660,7 @@ static void rep_stability_changes(FILE *out, const tsg_result *r)
 static void rep_vs_newton(FILE *out, const tsg_result *r)
 {
     tsg_newton_comparison c;
+    const char *what = tsg_model_is_general(tsg_result_model(r)) ? "nodes" : "bases and tops";
     if (tsg_result_newton_comparison(r, &c)) {
         if (!c.converged)
             fprintf(out,
@@ -674,14 +675,15 @@ static void rep_vs_newton(FILE *out, const tsg_result *r)
         else if (c.max_difference <= REPORT_SAME_STATE)
             fprintf(out,
                     "  vs Newton:     the same equilibrium as Newton along the same "
-                    "load path (bases and tops within %.3g)\n",
-                    c.max_difference);
+                    "load path (%s within %.3g)\n",
+                    what, c.max_difference);
         else
             fprintf(out,
                     "  vs Newton:     NOT the equilibrium Newton reaches along the same "
-                    "load path: Newton's is a %s (index %zu); a base or top differs by "
-                    "%.4g\n",
-                    tsg_stab_class_name(c.stab_class), c.stab_index, c.max_difference);
+                    "load path: Newton's is a %s (index %zu); %s differs by %.4g\n",
+                    tsg_stab_class_name(c.stab_class), c.stab_index,
+                    tsg_model_is_general(tsg_result_model(r)) ? "a node" : "a base or top",
+                    c.max_difference);
     }
 }
 
