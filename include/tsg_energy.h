@@ -52,7 +52,9 @@ tsg_status tsg_energy_work(const tsg_model *model, const double *lv, const doubl
 /* Which constraints: TSG_CON_TENSION, one per tie, g = w - w0 (the tie is at
    least its free length: tensegrity status); TSG_CON_GROUND, one per strut,
    g = A_z = Ls cos eps cos beta (the strut stays above the floor).  They are
-   numbered ties first (in tie order), then struts. */
+   numbered ties first (in tie order), then struts.  On a general model the
+   ground constraints are one per node not supported in z, g = its z (the
+   floor z = 0), in node order. */
 enum { TSG_CON_TENSION = 1u, TSG_CON_GROUND = 2u };
 
 size_t tsg_constraints_count(const tsg_model *model, unsigned flags);
@@ -63,8 +65,10 @@ tsg_status tsg_constraints(const tsg_model *model, unsigned flags, const double 
 
 /* Sparse gradient of constraint i at q: at most TSG_CON_NNZ entries, dg/dq[idx[k]]
    = val[k]; returns their number (the pattern depends on i alone, not on q:
-   8 for a tie between two struts, 4 for a tie on one strut, 2 for the ground). */
-enum { TSG_CON_NNZ = 8 };
+   8 for a tie between two struts, 4 for a tie on one strut, 2 for the ground;
+   on a general model up to 10 for a tie between two free struts' tips, 3 for
+   a node on the floor). */
+enum { TSG_CON_NNZ = 10 };
 size_t tsg_constraint_gradient(const tsg_model *model, unsigned flags, const double *q, size_t i,
                                size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
 

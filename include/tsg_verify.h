@@ -332,6 +332,35 @@ tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const doub
                             double *mu, double *x, double *strut_force, double *reaction,
                             tsg_node_check *check);
 
+/* tsg_stability_nodes of a constrained state: the inequalities of flags
+   with cmult[k] != 0 (cmult: tsg_constraints_count(model, flags) numbers,
+   the multipliers of those that hold the structure, 0 for the others; NULL:
+   none) are held as the equalities are, their rows beside J and
+   - sum cmult d2g in the Hessian of the Lagrangian. */
+tsg_status tsg_stability_nodes_constrained(const tsg_model *model, const double *lv,
+                                           const double *q, const double *mu, unsigned flags,
+                                           const double *cmult, const double *T, size_t k,
+                                           double rank_tol, double eig_tol, double *eig,
+                                           size_t *neig, tsg_stab_class *cls, size_t *index);
+
+/* The forces a minimiser's inequality constraints (tsg_energy.h) exert on a
+   state of a general model: tie_extra (nties, or NULL) the tension added to
+   each tie (a tie held at its free length by TSG_CON_TENSION carries minus
+   its multiplier), node_up (nnodes, or NULL) the floor's upward push on each
+   node (TSG_CON_GROUND: its multiplier). */
+typedef struct {
+    const double *tie_extra;
+    const double *node_up;
+} tsg_node_forces;
+
+/* tsg_verify_nodes with the constraint forces cf (NULL: none) in the
+   residual and the nodal balance: the KKT stationarity of a constrained
+   state; the floor's push is added to the reactions (reaction, z). */
+tsg_status tsg_verify_nodes_constrained(const tsg_model *model, const double *lv, const double *q,
+                                        const tsg_node_forces *cf, double *f, double *mu, double *x,
+                                        double *strut_force, double *reaction,
+                                        tsg_node_check *check);
+
 /* The stability class of a general model's state: the eigenvalues (eig:
    up to nq numbers, ascending; *neig their count) of the Hessian of the
    Lagrangian H + sum (-mu_i) d2h_i (mu: tsg_verify_nodes' multipliers;

@@ -17,6 +17,11 @@
      short on Example 1, its states passing the verification at kkt_tol);
    - the methods that take no equality constraint refuse a structure with
      one (class 2) with TSG_EINVAL and a message naming the method;
+   - solver.tension: the class-2 structure's tie held at its free length
+     against the same structure with that tie a strut of that length (the
+     multiplier its compression); the constraints' gradients and Hessian
+     against finite differences;
+   - the comparison with Newton (newton_comparison) by the nodes;
    - units: the same problem with lengths x1000 and forces x9.81 gives the
      same answers scaled, for a minimiser. */
 #include <math.h>
@@ -56,10 +61,11 @@ static const struct {
 
 /* A copy of the general model m with the nodes at x (3 per node; NULL: m's
    own), every length times ls, every force times fs, every node load
-   times lambda more, supports and tie kinds and names kept.  NULL if out of
-   memory. */
-static tsg_model *scaled_copy(const tsg_model *m, const double *x, double ls, double fs,
-                              double lambda)
+   times lambda more, supports and tie kinds and names kept, and tie
+   `as_strut` (none if out of range) made a rigid strut of its free length,
+   the last strut.  NULL if out of memory. */
+static tsg_model *copy_as(const tsg_model *m, const double *x, double ls, double fs, double lambda,
+                          size_t as_strut)
 {
     tsg_model *c = tsg_model_new();
     size_t i, nodes[2];
@@ -80,8 +86,12 @@ static tsg_model *scaled_copy(const tsg_model *m, const double *x, double ls, do
     for (i = 0; ok && i < tsg_model_nties(m); i++) {
         const tsg_tie *t = tsg_model_tie(m, i);
         tsg_model_tie_nodes(m, i, nodes);
-        ok = tsg_model_add_tie_nodes(c, nodes[0], nodes[1], t->k * fs / ls, t->free_length * ls,
-                                     t->kind, t->name, NULL) == TSG_OK;
+        if (i == as_strut)
+            ok = tsg_model_add_strut_nodes(c, nodes[0], nodes[1], ls * t->free_length, NULL) ==
+                 TSG_OK;
+        else
+            ok = tsg_model_add_tie_nodes(c, nodes[0], nodes[1], t->k * fs / ls, t->free_length * ls,
+                                         t->kind, t->name, NULL) == TSG_OK;
     }
     for (i = 0; ok && i < tsg_model_nnode_loads(m); i++) {
         size_t node;
@@ -97,6 +107,12 @@ static tsg_model *scaled_copy(const tsg_model *m, const double *x, double ls, do
         return NULL;
     }
     return c;
+}
+
+static tsg_model *scaled_copy(const tsg_model *m, const double *x, double ls, double fs,
+                              double lambda)
+{
+    return copy_as(m, x, ls, fs, lambda, (size_t)-1);
 }
 
 /* How far apart the node sets a and b (3 nn numbers each) are, over lmax:
@@ -405,11 +421,178 @@ static void test_comparison(void)
     }
 }
 
+/* solver.tension on a structure of nodes: the class-2 structure in 16
+   steps, whose tie a (nodes 2-4, free length 10) would push from load
+   factor 0.0625 to 0.75 (a spring, tests/nodes/class2.json), with SLSQP and
+   Ipopt: every state verified with the constraint forces and a minimum
+   (on the tangent space of the held tie), tie a held at its free length
+   with a positive multiplier at those 12 states.  Reference: a tie held at
+   its free length by a compressive force is a strut of that length; the
+   structure with tie a a rigid strut of length 10, solved by Newton from
+   the minimiser's state before at the same load (where that one held tie a
+   too), reaches the same nodes (1e-9 of the longest strut) with that
+   strut's axial force (compression positive) the multiplier (1e-9 of the
+   largest tension); but at 0.125, where the minimisers go down to Pi
+   129.66 and Newton reaches Pi 131.62 (the fold of test_second_solve). */
+static void test_tension(tsg_method method)
+{
+    tsg_problem *p = load("tests/nodes/class2.json");
+    tsg_result *r = NULL;
+    char what[96];
+    size_t s, held = 0, compared = 0, lower = 0;
+    double xe = 0, fe = 0, tmax = 0;
+    if (!p || !tsg_method_available(method)) {
+        tsg_problem_free(p);
+        return;
+    }
+    snprintf(what, sizeof what, "tension, class2.json in 16 steps with %s",
+             tsg_method_name(method));
+    tsg_problem_set_steps(p, 16);
+    tsg_problem_options(p)->method = method;
+    tsg_problem_options(p)->constraints = TSG_CON_TENSION;
+    test_int(tsg_solve(p, &r, NULL, 0), TSG_OK, "%s: solved", what);
+    if (r) {
+        const tsg_model *m = tsg_problem_model_const(p);
+        const double lmax = tsg_model_longest(m);
+        check_minimiser_states(what, p, r);
+        for (s = 1; s < tsg_result_nsteps(r); s++) {
+            const tsg_step *prev = tsg_result_step(r, s - 1), *cur = tsg_result_step(r, s);
+            size_t i;
+            for (i = 0; i < tsg_model_nties(m); i++)
+                tmax = fmax(tmax, fabs(cur->tie_tension[i]));
+            if (!(cur->tie_multiplier[0] > 0))
+                continue;
+            held++;
+            if (prev->converged && prev->tie_multiplier[0] > 0) {
+                tsg_model *c = copy_as(m, prev->nodes, 1, 1, (double)s / 16, 0);
+                tsg_problem *np = c ? tsg_problem_alloc(c) : NULL;
+                tsg_result *nr = NULL;
+                if (np && tsg_solve(np, &nr, NULL, 0) == TSG_OK) {
+                    const tsg_step *b = tsg_result_step(nr, tsg_result_nsteps(nr) - 1);
+                    const double d =
+                        node_difference(cur->nodes, b->nodes, tsg_model_nnodes(m), lmax, 0);
+                    if (d > OTHER_EQUILIBRIUM && cur->pi < b->pi) {
+                        printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest "
+                               "struts from Newton's (Pi %.10g), and lower\n",
+                               s, cur->pi, d, b->pi);
+                        lower++;
+                    } else {
+                        xe = fmax(xe, d);
+                        fe = fmax(fe, fabs(b->strut_force[tsg_model_nstruts(m)] -
+                                           cur->tie_multiplier[0]));
+                        compared++;
+                    }
+                }
+                tsg_result_free(nr);
+                tsg_problem_free(np);
+            }
+        }
+        test_int((long)held, 12, "%s: states with tie a held at its free length", what);
+        test_int((long)compared, 10,
+                 "%s: of them compared with tie a a strut (the first starts from the given "
+                 "nodes, the second goes down to a lower minimum)",
+                 what);
+        test_int((long)lower, 1, "%s: steps to a lower minimum than Newton's from the same start",
+                 what);
+        test_le(xe, 1e-9, "%s: the same nodes as with tie a a strut (over the longest strut)",
+                what);
+        test_le(fe / tmax, 1e-9,
+                "%s: tie a's multiplier is that strut's compression (over the largest tension)",
+                what);
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
+/* The general model's inequality constraints (src/physics/energy_bodies.c)
+   against central differences at the free prism's start moved by seeded
+   random amounts (up to 2 mm, 0.2 rad) off its symmetry: tsg_constraints'
+   values differenced against tsg_constraint_gradient, and that gradient
+   differenced against tsg_constraints_hessian, for a random multiplier
+   per constraint (seeded); relative to the largest entry, 1e-7 (the
+   differences' truncation, h = 1e-5 in the scaled coordinates). */
+static void test_constraint_derivatives(void)
+{
+    tsg_problem *p = load("tests/nodes/free_prism.json");
+    tsg_model *m = p ? tsg_problem_model(p) : NULL;
+    const unsigned flags = TSG_CON_TENSION | TSG_CON_GROUND;
+    double *q, *g0, *g1, *H, *mult, *gr0, *gr1, ge = 0, gmax = 0, he = 0, hmax = 0;
+    size_t nq, nc, i, k, e;
+    if (!m || tsg_model_finalise(m, NULL, 0) != TSG_OK) {
+        test_int(0, 1, "constraint derivatives: the free prism finalised");
+        tsg_problem_free(p);
+        return;
+    }
+    nq = tsg_model_nq(m), nc = tsg_constraints_count(m, flags);
+    test_int((long)nc, 9 + 6, "constraint derivatives: 9 ties and 6 nodes off the floor support");
+    q = calloc(nq, sizeof *q), g0 = calloc(nc, sizeof *g0), g1 = calloc(nc, sizeof *g1);
+    H = calloc(nq * nq, sizeof *H), mult = calloc(nc, sizeof *mult);
+    gr0 = calloc(nq, sizeof *gr0), gr1 = calloc(nq, sizeof *gr1);
+    if (!q || !g0 || !g1 || !H || !mult || !gr0 || !gr1)
+        goto out;
+    tsg_model_start_state(m, q);
+    test_seed(14);
+    for (i = 0; i < nq; i++)
+        q[i] += urange(-0.2, 0.2) * (i % 5 >= 3 ? 1 : 10); /* off the symmetric start */
+    for (k = 0; k < nc; k++)
+        mult[k] = urange(0.5, 2);
+    tsg_constraints_hessian(m, flags, q, mult, H);
+    for (i = 0; i < nq; i++) {
+        const double h = 1e-5;
+        double save = q[i];
+        q[i] = save + h;
+        tsg_constraints(m, flags, q, g1);
+        memset(gr1, 0, nq * sizeof *gr1);
+        for (k = 0; k < nc; k++) {
+            size_t idx[TSG_CON_NNZ], nnz;
+            double val[TSG_CON_NNZ];
+            nnz = tsg_constraint_gradient(m, flags, q, k, idx, val);
+            for (e = 0; e < nnz; e++)
+                gr1[idx[e]] += mult[k] * val[e];
+        }
+        q[i] = save - h;
+        tsg_constraints(m, flags, q, g0);
+        memset(gr0, 0, nq * sizeof *gr0);
+        for (k = 0; k < nc; k++) {
+            size_t idx[TSG_CON_NNZ], nnz;
+            double val[TSG_CON_NNZ];
+            nnz = tsg_constraint_gradient(m, flags, q, k, idx, val);
+            for (e = 0; e < nnz; e++)
+                gr0[idx[e]] += mult[k] * val[e];
+        }
+        q[i] = save;
+        for (k = 0; k < nc; k++) {
+            size_t idx[TSG_CON_NNZ], nnz;
+            double val[TSG_CON_NNZ], an = 0;
+            nnz = tsg_constraint_gradient(m, flags, q, k, idx, val);
+            for (e = 0; e < nnz; e++)
+                if (idx[e] == i)
+                    an += val[e];
+            ge = fmax(ge, fabs((g1[k] - g0[k]) / (2 * h) - an));
+            gmax = fmax(gmax, fabs(an));
+        }
+        for (k = 0; k < nq; k++) {
+            he = fmax(he, fabs((gr1[k] - gr0[k]) / (2 * h) - H[k * nq + i]));
+            hmax = fmax(hmax, fabs(H[k * nq + i]));
+        }
+    }
+    test_le(ge / gmax, 1e-7,
+            "constraint derivatives: the gradients against differences of the values (relative)");
+    test_le(he / hmax, 1e-7,
+            "constraint derivatives: the Hessian against differences of the gradients (relative)");
+out:
+    free(q), free(g0), free(g1), free(H), free(mult), free(gr0), free(gr1);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
+    test_constraint_derivatives();
     test_second_solve();
     test_refused();
     test_comparison();
+    test_tension(TSG_METHOD_SLSQP);
+    test_tension(TSG_METHOD_IPOPT);
     test_units("tests/nodes/class2.json", TSG_METHOD_SLSQP);
     test_units("tests/nodes/class2.json", TSG_METHOD_IPOPT);
     test_units("tests/nodes/cable_net.json", TSG_METHOD_MMA);

@@ -160,6 +160,12 @@ static tsg_status solve_check(const tsg_problem *p, const tsg_backend **be, char
                 "potential: tsg_path follows it, tsg_solve does not");
         return TSG_EINVAL;
     }
+    return tsg_solve_check_method(o, be, msg, msglen);
+}
+
+tsg_status tsg_solve_check_method(const tsg_options *o, const tsg_backend **be, char *msg,
+                                  size_t msglen)
+{
     *be = tsg_backend_for(o->method); /* a known method (tsg_options_check) */
     if (!*be) {
         tsg_say(msg, msglen, "method %s is not built in: this build of tensegrity left out %s",

@@ -128,6 +128,15 @@ tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w, dou
    output list has TSG_OUTPUT_EVENTS.  TSG_OK or TSG_ENOMEM. */
 tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w, double lambda);
 
+/* --- src/analysis/solve.c --- */
+
+/* The checks of the method on entry, thesis model or not: its backend
+   into *be (TSG_EBACKEND if it is built out), the inequalities of
+   solver.tension and solver.ground with a method that cannot take them
+   (Newton, L-BFGS: TSG_EINVAL).  The reason in msg. */
+tsg_status tsg_solve_check_method(const tsg_options *o, const tsg_backend **be, char *msg,
+                                  size_t msglen);
+
 /* --- src/analysis/solve_nodes.c --- */
 
 /* tsg_solve and tsg_solve_stream (streamed) on a structure of nodes and

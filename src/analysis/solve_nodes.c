@@ -34,7 +34,13 @@ typedef struct {
     double *mult, *lower, *upper, *qsave, *musave, *wt; /* a minimiser's multipliers
                               (inequalities, bounds), the state before the polish,
                               the coordinate scales */
-    int polished; /* the minimiser's last state was polished by Newton */
+    int polished;   /* the minimiser's last state was polished by Newton */
+    size_t nc;      /* a minimiser's inequality constraints (solver.tension, ground) */
+    size_t nactive; /* those active at the last state */
+    double *g, *tie_extra, *node_up; /* their values, the forces they exert
+                                        (tsg_node_forces: nties, nnodes) */
+    double *hold;                    /* the multipliers of those that hold the
+                                        structure, for the stability class */
     size_t nq, ne;
     double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T, *f;
     unsigned char *held, *active;
@@ -52,6 +58,7 @@ static void run_free(nodes_run *w)
     if (w->be)
         w->be->free(w->bws);
     free(w->mult), free(w->lower), free(w->upper), free(w->qsave), free(w->musave), free(w->wt);
+    free(w->g), free(w->tie_extra), free(w->node_up), free(w->hold);
     free(w->q), free(w->mu), free(w->lv), free(w->qlast), free(w->qprev), free(w->mulast);
     free(w->muprev), free(w->T), free(w->f), free(w->held), free(w->active);
 }
@@ -77,6 +84,13 @@ static tsg_status run_alloc(nodes_run *w)
     tsg_model_held(w->m, w->held);
     if (w->be) {
         const size_t nc = tsg_constraints_count(w->m, TSG_CON_TENSION | TSG_CON_GROUND);
+        w->nc = tsg_constraints_count(w->m, w->o->constraints);
+        w->g = calloc(nc + 1, sizeof *w->g);
+        w->hold = calloc(nc + 1, sizeof *w->hold);
+        w->tie_extra = calloc(tsg_model_nties(w->m) + 1, sizeof *w->tie_extra);
+        w->node_up = calloc(tsg_model_nnodes(w->m) + 1, sizeof *w->node_up);
+        if (!w->g || !w->hold || !w->tie_extra || !w->node_up)
+            return TSG_ENOMEM;
         w->bws = w->be->alloc(w->m);
         w->mult = calloc(nc + 1, sizeof *w->mult);
         w->lower = calloc(nq + 1, sizeof *w->lower);
@@ -155,19 +169,30 @@ static void state_geometry(const nodes_run *w, tsg_step *s)
 }
 
 /* The stability class of s from the Hessian of the Lagrangian on the
-   constraints' tangent space, the gauge modes removed. */
+   constraints' tangent space, the gauge modes removed; on a minimiser's
+   constrained state, the tangent space of the equalities and of the active
+   inequalities that carry a force (the multiplier times the longest strut
+   above kkt_tol times the residual scale, as for the thesis models: one
+   active with none does not hold the structure). */
 static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
 {
     const tsg_options *o = w->o;
+    const double lmax = tsg_model_longest(w->m);
     double escale = 0, big = 0;
     size_t i;
     tsg_status st;
     if (!(o->output & (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)) ||
         tsg_model_nstruts(w->m) > (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0))
         return TSG_OK;
+    for (i = 0; s->constrained && i < w->nc; i++)
+        w->hold[i] =
+            w->g[i] <= o->active_tol * lmax && w->mult[i] * lmax > o->kkt_tol * s->residual_scale
+                ? w->mult[i]
+                : 0;
     tsg_rigid_motion_tangents(w->m, w->q, &w->ri, w->ri.gauge, w->ri.ngauge, w->T);
-    st = tsg_stability_nodes(w->m, w->lv, w->q, mu, w->T, w->ri.ngauge, o->sym_tol, o->eig_tol,
-                             s->eig, &s->neig, &s->stab_class, &s->stab_index);
+    st = tsg_stability_nodes_constrained(
+        w->m, w->lv, w->q, mu, w->o->constraints, s->constrained ? w->hold : NULL, w->T,
+        w->ri.ngauge, o->sym_tol, o->eig_tol, s->eig, &s->neig, &s->stab_class, &s->stab_index);
     if (st != TSG_OK)
         return st;
     s->computed |= TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES;
@@ -178,18 +203,55 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
     return TSG_OK;
 }
 
+/* A minimiser's constraints at w->q (their values w->g and multipliers
+   w->mult) into s: the tie multipliers, how many are active (within
+   active_tol of the longest strut), the largest violation and
+   |multiplier x value|; and the forces they exert, w->tie_extra (minus a
+   tension constraint's multiplier) and w->node_up (a ground constraint's,
+   at its node: those not supported in z, in node order, tsg_energy.h). */
+static void store_constraints(nodes_run *w, tsg_step *s)
+{
+    const tsg_model *m = w->m;
+    const unsigned flags = w->be ? w->o->constraints : 0;
+    const size_t nt = tsg_model_nties(m), ntc = (flags & TSG_CON_TENSION) ? nt : 0;
+    const double act = w->o->active_tol * tsg_model_longest(m);
+    size_t i, k = ntc;
+    if (w->nc == 0 || tsg_constraints(m, flags, w->q, w->g) != TSG_OK)
+        return;
+    memset(w->tie_extra, 0, nt * sizeof *w->tie_extra);
+    memset(w->node_up, 0, tsg_model_nnodes(m) * sizeof *w->node_up);
+    for (i = 0; i < ntc; i++) {
+        s->tie_multiplier[i] = w->mult[i];
+        w->tie_extra[i] = -w->mult[i];
+    }
+    for (i = 0; (flags & TSG_CON_GROUND) && i < tsg_model_nnodes(m); i++)
+        if (!(tsg_model_supported(m, i) & TSG_SUPPORT_Z))
+            w->node_up[i] = w->mult[k++];
+    s->nactive = 0;
+    for (k = 0; k < w->nc; k++) {
+        s->nactive += w->g[k] <= act;
+        s->infeasibility = fmax(s->infeasibility, -w->g[k]);
+        s->complementarity = fmax(s->complementarity, fabs(w->mult[k] * w->g[k]));
+    }
+    s->constrained = s->nactive > 0;
+}
+
 /* Verifies w->q under w->lv (tsg_verify_nodes) and stores it as a new state
    at load factor lambda; whether it converged: the solver's status, the
    independent residual with the verification's multipliers, the
    constraints, the nodal balance and the reactions' balance, each within
    ftol (of the residual's yardstick, a length over the longest strut, a
    force over the yardstick over the longest strut); kkt_tol for a
-   minimiser's state that Newton did not polish. */
+   minimiser's state that Newton did not polish.  A minimiser's
+   constrained state is verified with the forces its active constraints
+   exert (tsg_verify_nodes_constrained: the KKT stationarity), its
+   complementarity and violation within kkt_tol. */
 static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_status step_status)
 {
     const tsg_options *o = w->o;
     const double lmax = tsg_model_longest(w->m) > 0 ? tsg_model_longest(w->m) : 1;
     const double tol = !w->be || w->polished ? o->ftol : o->kkt_tol;
+    const tsg_node_forces forces = { w->tie_extra, w->node_up };
     double t0 = tsg_seconds(), ftol_force;
     tsg_node_check c;
     tsg_step *s = tsg_result_push(w->r);
@@ -204,8 +266,11 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
     state_geometry(w, s);
     st = tsg_energy(w->m, w->lv, w->q, &s->pi, NULL, NULL);
     if (st == TSG_OK)
-        st = tsg_verify_nodes(w->m, w->lv, w->q, w->f, s->multiplier, s->nodes, s->strut_force,
-                              s->node_reaction, &c);
+        store_constraints(w, s);
+    if (st == TSG_OK)
+        st = tsg_verify_nodes_constrained(w->m, w->lv, w->q, s->constrained ? &forces : NULL, w->f,
+                                          s->multiplier, s->nodes, s->strut_force, s->node_reaction,
+                                          &c);
     if (st == TSG_OK) {
         s->residual_max = c.residual_max;
         s->residual_scale = c.residual_scale;
@@ -223,7 +288,9 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
     s->converged = step_status == TSG_OK && s->residual_max <= tol * s->residual_scale &&
                    s->constraint_max <= tol * lmax &&
                    (!c.two_force || s->nodal_imbalance <= ftol_force) &&
-                   (!c.two_force || s->reaction_balance <= ftol_force);
+                   (!c.two_force || s->reaction_balance <= ftol_force) &&
+                   s->complementarity <= o->kkt_tol * s->residual_scale &&
+                   s->infeasibility <= o->kkt_tol * lmax;
     if (step_status == TSG_OK && !s->converged)
         s->status = TSG_ENOCONV;
     w->r->t_verify += tsg_seconds() - t0;
@@ -282,9 +349,25 @@ static void polish(nodes_run *w, tsg_status *st, tsg_backend_info *info)
                  pinfo.reason[0] ? pinfo.reason : tsg_strerror(pst));
 }
 
+/* Whether a minimiser's inequality constraint is active at w->q (within
+   active_tol of the longest strut). */
+static int any_active(nodes_run *w)
+{
+    const double act = w->o->active_tol * tsg_model_longest(w->m);
+    size_t k;
+    if (w->nc == 0 || tsg_constraints(w->m, w->o->constraints, w->q, w->g) != TSG_OK)
+        return 0;
+    for (k = 0; k < w->nc; k++)
+        if (w->g[k] <= act)
+            return 1;
+    return 0;
+}
+
 /* One solve of the current loads from w->q, w->mu: Newton, or the method's
-   minimiser (the equalities' multipliers into w->mu) and, if polish is on,
-   the Newton polish of its state. */
+   minimiser (the equalities' multipliers into w->mu) and, if polish is on
+   and no inequality constraint is active, the Newton polish of its state
+   (on an active set the minimiser's own state stays: the KKT polish of the
+   thesis models does not take a structure of nodes yet). */
 static tsg_status solve_loads(nodes_run *w, tsg_backend_info *info)
 {
     tsg_status st;
@@ -295,7 +378,7 @@ static tsg_status solve_loads(nodes_run *w, tsg_backend_info *info)
     info->mult = w->mult, info->lower_mult = w->lower, info->upper_mult = w->upper;
     info->eq_mult = w->mu;
     st = w->be->solve(w->m, w->lv, w->active, w->o, w->bws, w->q, info);
-    if ((st == TSG_OK || st == TSG_ENOCONV) && w->o->polish)
+    if ((st == TSG_OK || st == TSG_ENOCONV) && w->o->polish && !any_active(w))
         polish(w, &st, info);
     return st;
 }
@@ -420,6 +503,7 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
 static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, size_t msglen)
 {
     const tsg_options *o = &p->options;
+    const tsg_backend *be;
     tsg_rigid_info ri;
     double *q, *lv;
     tsg_status st;
@@ -427,18 +511,14 @@ static tsg_status check_entry(const tsg_problem *p, tsg_model *m, char *msg, siz
         return TSG_EINVAL;
     if (tsg_model_finalise(m, msg, msglen) != TSG_OK)
         return TSG_EINVAL;
+    if ((st = tsg_solve_check_method(o, &be, msg, msglen)) != TSG_OK)
+        return st;
     if (o->method != TSG_METHOD_NEWTON && o->method != TSG_METHOD_SLSQP &&
         o->method != TSG_METHOD_IPOPT && tsg_model_neq(m) > 0) {
         tsg_say(msg, msglen,
                 "method %s takes no equality constraint, and this structure has %zu (a node "
                 "shared by struts, a supported strut tip): use slsqp, ipopt or newton",
                 tsg_method_name(o->method), tsg_model_neq(m));
-        return TSG_EINVAL;
-    }
-    if (o->constraints) {
-        tsg_say(msg, msglen,
-                "solver.tension and solver.ground need a minimiser, which does not "
-                "take a structure of nodes and members yet");
         return TSG_EINVAL;
     }
     if (p->start == TSG_START_Q || p->start == TSG_START_TOPS) {

@@ -240,7 +240,7 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
 size_t tsg_constraints_count(const tsg_model *m, unsigned flags)
 {
     if (m->general)
-        return 0; /* the general model's inequalities come with its solvers */
+        return tsg_constraints_count_bodies(m, flags);
     return ((flags & TSG_CON_TENSION) ? m->nties : 0) + ((flags & TSG_CON_GROUND) ? m->n : 0);
 }
 
@@ -248,7 +248,7 @@ tsg_status tsg_constraints(const tsg_model *m, unsigned flags, const double *q, 
 {
     size_t i, k = 0;
     if (m->general)
-        return TSG_EINVAL;
+        return tsg_constraints_bodies(m, flags, q, g);
     if (flags & TSG_CON_TENSION)
         for (i = 0; i < m->nties; i++) {
             tie_geo tg;
@@ -268,7 +268,7 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
     size_t nt = (flags & TSG_CON_TENSION) ? m->nties : 0, nnz = 0, c;
     int side, a;
     if (m->general)
-        return 0;
+        return tsg_constraint_gradient_bodies(m, flags, q, i, idx, val);
     if (i < nt) {
         tie_geo g;
         if (!tie_geometry(m, q, NULL, &m->ties[i], 1, &g)) {
@@ -299,7 +299,7 @@ size_t tsg_constraint_gradient(const tsg_model *m, unsigned flags, const double 
 tsg_status tsg_constraints_hessian(const tsg_model *m, unsigned flags, const double *q,
                                    const double *mult, double *hess)
 {
-    const hess_sink sink = dense_sink(hess, TSG_QPS * m->n);
+    const hess_sink sink = dense_sink(hess, tsg_model_nq(m));
     return tsg_constraints_hessian_sink(m, flags, q, mult, &sink);
 }
 
@@ -308,7 +308,7 @@ tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, cons
 {
     size_t i, k = 0;
     if (m->general)
-        return TSG_EINVAL;
+        return tsg_constraints_hessian_bodies(m, flags, q, mult, sink);
     if (flags & TSG_CON_TENSION)
         for (i = 0; i < m->nties; i++, k++) {
             tie_geo g;

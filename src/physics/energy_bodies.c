@@ -98,6 +98,60 @@ static void add_angle_terms(double *H, int n, int a0, double sc, const strut_fra
     H[(a0 + 1) * n + a0 + 1] += sc * dot3(x, f->sbb);
 }
 
+/* Tie i between its two points (body, c) at q: d = r - p from its first
+   node to its second, its length w and direction u, and the columns of
+   dd/dq (-dp/dq of the first end, +dr/dq of the second: idx, Dc, n of
+   them) with v = u . Dc = dw/dq; the columns only if deriv and w > 0. */
+typedef struct {
+    body_pt P[2];
+    double d[3], u[3], w, v[10], Dc[10][3];
+    size_t idx[10];
+    int n;
+} tie_pts;
+
+static void tie_points(const tsg_model *m, const double *q, const strut_frame *fr, size_t i,
+                       int deriv, tie_pts *t)
+{
+    const size_t na = m->tie_node[2 * i], nb = m->tie_node[2 * i + 1];
+    int k, a, side;
+    point_eval(m, q, fr, m->node_body[na], m->node_tip[na], &t->P[0]);
+    point_eval(m, q, fr, m->node_body[nb], m->node_tip[nb], &t->P[1]);
+    for (k = 0; k < 3; k++)
+        t->d[k] = t->P[1].p[k] - t->P[0].p[k];
+    t->w = sqrt(dot3(t->d, t->d));
+    t->n = 0;
+    if (!deriv || !(t->w > 0))
+        return;
+    for (k = 0; k < 3; k++)
+        t->u[k] = t->d[k] / t->w;
+    for (side = 0; side < 2; side++)
+        for (a = 0; a < t->P[side].n; a++, t->n++) {
+            t->idx[t->n] = t->P[side].idx[a];
+            for (k = 0; k < 3; k++)
+                t->Dc[t->n][k] = side ? t->P[side].D[a][k] : -t->P[side].D[a][k];
+            t->v[t->n] = dot3(t->u, t->Dc[t->n]);
+        }
+}
+
+/* Adds c1 v v^T + c2 Dc^T Dc + c3 u . d2d/dq2 (d2d: the angle block
+   c R0 s_** of each end) of tie t to the sink: the Hessian of 1/2 k
+   (w - w0)^2 with c1 = k - t/w, c2 = t/w, c3 = t (t the tension), and of
+   mult w with c1 = -mult/w, c2 = mult/w, c3 = mult. */
+static void tie_hessian(const tie_pts *t, double c1, double c2, double c3, const hess_sink *sink)
+{
+    double H[100];
+    const int n = t->n;
+    int a, c, side;
+    for (a = 0; a < n; a++)
+        for (c = 0; c < n; c++)
+            H[a * n + c] = c1 * t->v[a] * t->v[c] + c2 * dot3(t->Dc[a], t->Dc[c]);
+    for (side = 0; side < 2; side++)
+        if (t->P[side].ang >= 0)
+            add_angle_terms(H, n, (side ? t->P[0].n : 0) + t->P[side].ang,
+                            (side ? c3 : -c3) * t->P[side].c, t->P[side].f, t->u);
+    sink->add_entries(sink, (size_t)n, t->idx, H);
+}
+
 /* Pi = V - W of the general model (V and W each to *vout, *wout if not
    NULL) with its gradient and Hessian into *sink; fr: nbodies frames or
    NULL.  The tie energy of eqs. 3.37-3.39 with d = r - p between two points
@@ -124,47 +178,22 @@ tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const do
 
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
-        const size_t na = m->tie_node[2 * i], nb = m->tie_node[2 * i + 1];
-        body_pt P[2];
-        double d[3], u[3], w, ext, ten, v[10], Dc[10][3], H[100];
-        size_t idx[10];
-        int k, a, c, side, n = 0;
-        point_eval(m, q, fr, m->node_body[na], m->node_tip[na], &P[0]);
-        point_eval(m, q, fr, m->node_body[nb], m->node_tip[nb], &P[1]);
-        for (k = 0; k < 3; k++)
-            d[k] = P[1].p[k] - P[0].p[k];
-        w = sqrt(dot3(d, d));
-        ext = tie_extension(t, w);
+        tie_pts tp;
+        double ext, ten;
+        int a;
+        tie_points(m, q, fr, i, grad || hess, &tp);
+        ext = tie_extension(t, tp.w);
         V += 0.5 * t->k * ext * ext;
-        if ((!grad && !hess) || tie_slack(t, w))
+        if ((!grad && !hess) || tie_slack(t, tp.w))
             continue;
-        if (!(w > 0))
+        if (!(tp.w > 0))
             return TSG_EDOMAIN;
-        for (k = 0; k < 3; k++)
-            u[k] = d[k] / w;
         ten = t->k * ext;
-        /* the columns of dd/dq: -dp/dq of the first end, +dr/dq of the second */
-        for (side = 0; side < 2; side++)
-            for (a = 0; a < P[side].n; a++, n++) {
-                idx[n] = P[side].idx[a];
-                for (k = 0; k < 3; k++)
-                    Dc[n][k] = side ? P[side].D[a][k] : -P[side].D[a][k];
-                v[n] = dot3(u, Dc[n]);
-            }
         if (grad)
-            for (a = 0; a < n; a++)
-                grad[idx[a]] += ten * v[a];
-        if (hess) {
-            const double tw = ten / w, c1 = t->k - tw;
-            for (a = 0; a < n; a++)
-                for (c = 0; c < n; c++)
-                    H[a * n + c] = c1 * v[a] * v[c] + tw * dot3(Dc[a], Dc[c]);
-            for (side = 0; side < 2; side++)
-                if (P[side].ang >= 0)
-                    add_angle_terms(H, n, (side ? P[0].n : 0) + P[side].ang,
-                                    (side ? ten : -ten) * P[side].c, P[side].f, u);
-            hess->add_entries(hess, (size_t)n, idx, H);
-        }
+            for (a = 0; a < tp.n; a++)
+                grad[tp.idx[a]] += ten * tp.v[a];
+        if (hess)
+            tie_hessian(&tp, t->k - ten / tp.w, ten / tp.w, ten, hess);
     }
 
     for (b = 0; b < m->nbodies; b++) {
@@ -346,6 +375,132 @@ tsg_status tsg_equality_hessian_sink(const tsg_model *m, const double *q, const 
                 continue; /* linear in q */
             ec[c] = 1;
             add_angle_terms(H, 2, 0, sg * mu[i] * P.c, P.f, ec);
+            sink->add_entries(sink, 2, P.idx + P.ang, H);
+        }
+    }
+    if (sink->finish)
+        sink->finish(sink);
+    return TSG_OK;
+}
+
+/* --- inequality constraints g(q) >= 0 of a general model (tsg_energy.h) --- */
+
+/* Whether node i rests on the floor constraint (TSG_CON_GROUND): every
+   node not supported in z. */
+static int on_floor(const tsg_model *m, size_t i)
+{
+    return !(m->support[i] & TSG_SUPPORT_Z);
+}
+
+size_t tsg_constraints_count_bodies(const tsg_model *m, unsigned flags)
+{
+    size_t i, n = (flags & TSG_CON_TENSION) ? m->nties : 0;
+    if (flags & TSG_CON_GROUND)
+        for (i = 0; i < m->nnodes; i++)
+            n += (size_t)on_floor(m, i);
+    return n;
+}
+
+/* Constraint k of flags: a tie (*tie set) or a node on the floor (*node). */
+static void which_constraint(const tsg_model *m, unsigned flags, size_t k, size_t *tie,
+                             size_t *node)
+{
+    const size_t nt = (flags & TSG_CON_TENSION) ? m->nties : 0;
+    size_t i;
+    *tie = *node = (size_t)-1;
+    if (k < nt) {
+        *tie = k;
+        return;
+    }
+    k -= nt;
+    for (i = 0; i < m->nnodes; i++)
+        if (on_floor(m, i) && k-- == 0) {
+            *node = i;
+            return;
+        }
+}
+
+tsg_status tsg_constraints_bodies(const tsg_model *m, unsigned flags, const double *q, double *g)
+{
+    size_t i, k = 0;
+    if (!m->finalised)
+        return TSG_EINVAL;
+    if (flags & TSG_CON_TENSION)
+        for (i = 0; i < m->nties; i++) {
+            tie_pts tp;
+            tie_points(m, q, NULL, i, 0, &tp);
+            g[k++] = tp.w - m->ties[i].free_length;
+        }
+    if (flags & TSG_CON_GROUND)
+        for (i = 0; i < m->nnodes; i++)
+            if (on_floor(m, i)) {
+                double p[3];
+                tsg_model_body_point(m, q, m->node_body[i], m->node_tip[i], p);
+                g[k++] = p[2];
+            }
+    return TSG_OK;
+}
+
+size_t tsg_constraint_gradient_bodies(const tsg_model *m, unsigned flags, const double *q, size_t k,
+                                      size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ])
+{
+    size_t tie, node, nnz = 0, c;
+    int a;
+    if (!m->finalised)
+        return 0;
+    which_constraint(m, flags, k, &tie, &node);
+    if (tie != (size_t)-1) {
+        /* dw/dq = u . dd/dq; both ends on one body add up */
+        tie_pts tp;
+        tie_points(m, q, NULL, tie, 1, &tp);
+        for (a = 0; a < tp.n; a++) {
+            for (c = 0; c < nnz && idx[c] != tp.idx[a]; c++)
+                ;
+            if (c == nnz)
+                idx[nnz] = tp.idx[a], val[nnz++] = 0;
+            val[c] += tp.v[a];
+        }
+        return nnz;
+    }
+    if (node != (size_t)-1) {
+        /* dp_z/dq: the base's z (if it moves) and c R0 s_eps, s_beta's z */
+        body_pt P;
+        point_eval(m, q, NULL, m->node_body[node], m->node_tip[node], &P);
+        for (a = 0; a < P.n; a++)
+            if (P.D[a][2] != 0 || a >= (P.ang >= 0 ? P.ang : P.n)) {
+                idx[nnz] = P.idx[a];
+                val[nnz++] = P.D[a][2];
+            }
+        return nnz;
+    }
+    return 0;
+}
+
+tsg_status tsg_constraints_hessian_bodies(const tsg_model *m, unsigned flags, const double *q,
+                                          const double *mult, const hess_sink *sink)
+{
+    const size_t nc = tsg_constraints_count_bodies(m, flags);
+    size_t k, tie, node;
+    if (!m->finalised || !sink->add_entries)
+        return TSG_EINVAL;
+    for (k = 0; k < nc; k++) {
+        if (mult[k] == 0)
+            continue;
+        which_constraint(m, flags, k, &tie, &node);
+        if (tie != (size_t)-1) {
+            tie_pts tp;
+            tie_points(m, q, NULL, tie, 1, &tp);
+            if (!(tp.w > 0))
+                return TSG_EDOMAIN;
+            tie_hessian(&tp, -mult[k] / tp.w, mult[k] / tp.w, mult[k], sink);
+        } else if (node != (size_t)-1) {
+            const double ez[3] = { 0, 0, 1 };
+            double H[4] = { 0, 0, 0, 0 };
+            body_pt P;
+            point_eval(m, q, NULL, m->node_body[node], m->node_tip[node], &P);
+            if (P.ang < 0)
+                continue; /* linear in q */
+            add_angle_terms(H, 2, 0, mult[k] * P.c, P.f, ez);
             sink->add_entries(sink, 2, P.idx + P.ang, H);
         }
     }

@@ -253,4 +253,14 @@ tsg_status tsg_equality_hessian_sink(const tsg_model *m, const double *q, const 
 tsg_status tsg_constraints_hessian_sink(const tsg_model *m, unsigned flags, const double *q,
                                         const double *mult, const hess_sink *sink);
 
+/* The inequality constraints of a general model (src/physics/energy_bodies.c;
+   tsg_constraints_count, tsg_constraints, tsg_constraint_gradient and
+   tsg_constraints_hessian_sink on one). */
+size_t tsg_constraints_count_bodies(const tsg_model *m, unsigned flags);
+tsg_status tsg_constraints_bodies(const tsg_model *m, unsigned flags, const double *q, double *g);
+size_t tsg_constraint_gradient_bodies(const tsg_model *m, unsigned flags, const double *q, size_t k,
+                                      size_t idx[TSG_CON_NNZ], double val[TSG_CON_NNZ]);
+tsg_status tsg_constraints_hessian_bodies(const tsg_model *m, unsigned flags, const double *q,
+                                          const double *mult, const hess_sink *sink);
+
 #endif /* TSG_ENERGY_IMPL_H */

@@ -72,8 +72,24 @@ static void add_point_force(const tsg_model *m, const double *q, size_t b, int t
     }
 }
 
-tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double *q, double *f,
-                              double *scale, double *escale)
+/* The tension of tie i of length w, with the constraint forces cf (may be
+   NULL) added. */
+static double tension(const tsg_model *m, const tsg_node_forces *cf, size_t i, double w)
+{
+    return tsg_tie_tension(&m->ties[i], w) + (cf && cf->tie_extra ? cf->tie_extra[i] : 0);
+}
+
+/* The floor's upward push on node i (cf may be NULL). */
+static double floor_push(const tsg_node_forces *cf, size_t i)
+{
+    return cf && cf->node_up ? cf->node_up[i] : 0;
+}
+
+/* tsg_residual_nodes with the constraint forces cf (may be NULL): each as
+   a force at its point. */
+static tsg_status residual_nodes(const tsg_model *m, const double *lv, const double *q,
+                                 const tsg_node_forces *cf, double *f, double *scale,
+                                 double *escale)
 {
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double sc = 0, es = 0;
@@ -95,7 +111,7 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
         w = norm3(u);
         if (!(w > 0))
             return TSG_EDOMAIN;
-        ten = tsg_tie_tension(t, w);
+        ten = tension(m, cf, i, w);
         for (k = 0; k < 3; k++) {
             u[k] /= w;
             Fa[k] = ten * u[k];
@@ -126,11 +142,24 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
         es = fmax(es, fmax(norm3(v + TSG_LV_F) * lmax, norm3(v + TSG_LV_G)));
         es = fmax(es, fmax(fabs(v[TSG_LV_MEPS]), fabs(v[TSG_LV_MBETA])));
     }
+    for (i = 0; i < m->nnodes; i++)
+        if (floor_push(cf, i) != 0) {
+            const double F[3] = { 0, 0, floor_push(cf, i) };
+            if (f)
+                add_point_force(m, q, m->node_body[i], m->node_tip[i], F, f);
+            es = fmax(es, fabs(F[2]) * lmax);
+        }
     if (scale)
         *scale = fmax(sc, es);
     if (escale)
         *escale = es;
     return TSG_OK;
+}
+
+tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double *q, double *f,
+                              double *scale, double *escale)
+{
+    return residual_nodes(m, lv, q, NULL, f, scale, escale);
 }
 
 /* Least squares min |A x - b| for the r x c matrix A (destroyed, row-major)
@@ -321,6 +350,13 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
                             double *mu, double *x, double *strut_force, double *reaction,
                             tsg_node_check *out)
 {
+    return tsg_verify_nodes_constrained(m, lv, q, NULL, f, mu, x, strut_force, reaction, out);
+}
+
+tsg_status tsg_verify_nodes_constrained(const tsg_model *m, const double *lv, const double *q,
+                                        const tsg_node_forces *cf, double *f, double *mu, double *x,
+                                        double *strut_force, double *reaction, tsg_node_check *out)
+{
     const size_t nq = m->nq, nn = m->nnodes;
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double *wt = NULL, *ff = NULL, *mm = NULL, *xx = NULL, *P = NULL, *R = NULL, *h = NULL;
@@ -344,7 +380,7 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
     tsg_model_coord_scales(m, lmax, wt, NULL);
     tsg_model_held(m, held);
     /* 1: the generalized residual, constraint forces by least squares */
-    st = tsg_residual_nodes(m, lv, q, ff, &out->residual_scale, &out->energy_scale);
+    st = residual_nodes(m, lv, q, cf, ff, &out->residual_scale, &out->energy_scale);
     if (st == TSG_OK)
         st = residual_with_multipliers(m, q, wt, held, ff, mm);
     if (st != TSG_OK)
@@ -364,7 +400,7 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
         for (k = 0; k < 3; k++)
             u[k] = xx[3 * c + k] - xx[3 * a + k];
         w = norm3(u);
-        t = tsg_tie_tension(&m->ties[i], w);
+        t = tension(m, cf, i, w);
         for (k = 0; k < 3; k++) {
             P[3 * a + k] += t * u[k] / w;
             P[3 * c + k] -= t * u[k] / w;
@@ -372,11 +408,16 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
         out->nodal_scale = fmax(out->nodal_scale, fabs(t));
     }
     out->two_force = !node_loads(m, lv, P);
+    for (i = 0; i < nn; i++)
+        P[3 * i + 2] += floor_push(cf, i);
     for (i = 0; i < 3 * nn; i++)
         out->nodal_scale = fmax(out->nodal_scale, fabs(P[i]));
     st = nodal_balance(m, xx, P, strut_force, R, &out->nodal_imbalance);
     if (st != TSG_OK)
         goto out;
+    /* the floor's push is a reaction too */
+    for (i = 0; i < nn; i++)
+        R[3 * i + 2] += floor_push(cf, i);
     /* 3: the reactions' balance with the loads: total force, and total
        moment about the centroid over lmax */
     {
@@ -419,7 +460,21 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
                                double eig_tol, double *eig, size_t *neig, tsg_stab_class *cls,
                                size_t *index)
 {
-    const size_t nq = m->nq, ne = m->neq;
+    return tsg_stability_nodes_constrained(m, lv, q, mu, 0, NULL, T, k, rank_tol, eig_tol, eig,
+                                           neig, cls, index);
+}
+
+tsg_status tsg_stability_nodes_constrained(const tsg_model *m, const double *lv, const double *q,
+                                           const double *mu, unsigned flags, const double *cmult,
+                                           const double *T, size_t k, double rank_tol,
+                                           double eig_tol, double *eig, size_t *neig,
+                                           tsg_stab_class *cls, size_t *index)
+{
+    const size_t nc = cmult ? tsg_constraints_count(m, flags) : 0;
+    size_t ncr = 0, *held_rows = NULL; /* the inequalities held, cmult != 0 */
+    double *cneg = NULL;
+    const size_t nq = m->nq, ne0 = m->neq;
+    size_t ne = ne0;
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double *H = NULL, *wt = NULL, *J = NULL, *M = NULL, *V = NULL, *s = NULL, *w = NULL;
     double *Z = NULL, *HZ = NULL, *Hz = NULL, escale = 0, *mneg = NULL;
@@ -437,14 +492,23 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
     held = malloc(nq + 1);
     fr = malloc((nq + 1) * sizeof *fr);
     mneg = malloc((ne + 1) * sizeof *mneg);
-    if (!H || !wt || !J || !held || !fr || !mneg)
+    cneg = malloc((nc + 1) * sizeof *cneg);
+    held_rows = malloc((nc + 1) * sizeof *held_rows);
+    if (!H || !wt || !J || !held || !fr || !mneg || !cneg || !held_rows)
         goto out;
+    for (i = 0; i < nc; i++) {
+        cneg[i] = -cmult[i];
+        if (cmult[i] != 0)
+            held_rows[ncr++] = i;
+    }
     st = tsg_energy(m, lv, q, NULL, NULL, H);
     if (st == TSG_OK && ne) {
         for (i = 0; i < ne; i++)
             mneg[i] = -mu[i];
         st = tsg_equality_hessian(m, q, mneg, H); /* H_L = H - sum mu d2h */
     }
+    if (st == TSG_OK && ncr)
+        st = tsg_constraints_hessian(m, flags, q, cneg, H); /* - sum mult d2g */
     if (st == TSG_OK)
         st = tsg_residual_nodes(m, lv, q, NULL, NULL, &escale);
     if (st != TSG_OK)
@@ -458,6 +522,7 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
     /* the rows whose null space is the tangent space less the gauge, in the
        scaled coordinates y = D^-1 dq: J D / lmax, and the gauge tangents
        D^-1 T */
+    ne = ne0 + ncr; /* the held inequalities are rows as the equalities */
     nr = ne + k;
     rows = nr > nf ? nr : nf;
     M = calloc(rows * nf + 1, sizeof *M);
@@ -466,11 +531,20 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
     w = malloc((3 * nf + 1) * sizeof *w);
     if (!M || !V || !s || !w)
         goto out;
-    if (ne)
+    if (ne0)
         equality_jacobian(m, q, J);
-    for (i = 0; i < ne; i++)
+    for (i = 0; i < ne0; i++)
         for (a = 0; a < nf; a++)
             M[i * nf + a] = J[i * nq + fr[a]] * wt[fr[a]] / lmax;
+    for (i = 0; i < ncr; i++) {
+        size_t idx[TSG_CON_NNZ], nnz, e;
+        double val[TSG_CON_NNZ];
+        nnz = tsg_constraint_gradient(m, flags, q, held_rows[i], idx, val);
+        for (e = 0; e < nnz; e++)
+            for (a = 0; a < nf; a++)
+                if (fr[a] == idx[e])
+                    M[(ne0 + i) * nf + a] += val[e] * wt[fr[a]] / lmax;
+    }
     for (j = 0; j < k; j++)
         for (a = 0; a < nf; a++)
             M[(ne + j) * nf + a] = T[fr[a] * k + j] / wt[fr[a]];
@@ -533,6 +607,6 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
     st = TSG_OK;
 out:
     free(H), free(wt), free(J), free(held), free(fr), free(mneg), free(M), free(V), free(s);
-    free(w), free(Z), free(HZ), free(Hz);
+    free(w), free(Z), free(HZ), free(Hz), free(cneg), free(held_rows);
     return st;
 }
