@@ -585,6 +585,58 @@ out:
     tsg_problem_free(p);
 }
 
+/* solver.ground on a structure of nodes: Example 1 as nodes
+   (tests/nodes/example1_nodes.json) and in the thesis format
+   (problems/example1.json), both with SLSQP and the floor: at 10 N the
+   tops come down onto the floor (docs/solver.md, "Minima and saddles");
+   the thesis model's path (its own constraints, polished by Newton on the
+   active set: an independent code path) against the node model's, every
+   state: the nodes (the thesis' E_j, A_j are nodes 2j - 1, 2j), over the
+   longest strut, and the floor's push at each top (the node model's
+   reaction in z, the thesis model's ground multiplier; at 10 N each top
+   rests on the floor under its own 10 N), over the largest;
+   to kkt_tol, the tolerance of the node model's unpolished constrained
+   states. */
+static void test_ground(void)
+{
+    tsg_problem *pt = load("problems/example1.json"), *pn = load("tests/nodes/example1_nodes.json");
+    tsg_result *rt = NULL, *rn = NULL;
+    size_t i, k, j, nfloor = 0;
+    double xe = 0, fe = 0, fmx = 0;
+    if (!pt || !pn || !tsg_method_available(TSG_METHOD_SLSQP)) {
+        tsg_problem_free(pt), tsg_problem_free(pn);
+        return;
+    }
+    tsg_problem_options(pt)->method = tsg_problem_options(pn)->method = TSG_METHOD_SLSQP;
+    tsg_problem_options(pt)->constraints = tsg_problem_options(pn)->constraints = TSG_CON_GROUND;
+    test_int(tsg_solve(pt, &rt, NULL, 0), TSG_OK, "ground, Example 1 (thesis format): solved");
+    test_int(tsg_solve(pn, &rn, NULL, 0), TSG_OK, "ground, Example 1 as nodes: solved");
+    if (rt && rn && tsg_result_nsteps(rt) == tsg_result_nsteps(rn)) {
+        check_minimiser_states("ground, Example 1 as nodes", pn, rn);
+        for (i = 0; i < tsg_result_nsteps(rt); i++) {
+            const tsg_step *a = tsg_result_step(rt, i), *b = tsg_result_step(rn, i);
+            for (k = 0; k < 18; k++)
+                xe = fmax(xe, fabs(a->nodes[k] - b->nodes[k]) / 100);
+            for (j = 0; j < 3; j++) {
+                fe =
+                    fmax(fe, fabs(a->ground_multiplier[j] - b->node_reaction[3 * (2 * j + 1) + 2]));
+                fmx = fmax(fmx, fabs(a->ground_multiplier[j]));
+                nfloor += i + 1 == tsg_result_nsteps(rt) && a->ground_multiplier[j] > 0;
+            }
+        }
+        test_int((long)nfloor, 3, "ground, Example 1: tops on the floor at 10 N (thesis format)");
+        test_le(xe, tsg_problem_options_const(pn)->kkt_tol,
+                "ground, Example 1: the nodes of the two formats (over the strut length)");
+        test_le(fe / fmx, tsg_problem_options_const(pn)->kkt_tol,
+                "ground, Example 1: the floor's push at each top of the two formats (over the "
+                "largest)");
+    } else {
+        test_int(0, 1, "ground, Example 1: both results with as many states");
+    }
+    tsg_result_free(rt), tsg_result_free(rn);
+    tsg_problem_free(pt), tsg_problem_free(pn);
+}
+
 int main(void)
 {
     test_constraint_derivatives();
@@ -593,6 +645,7 @@ int main(void)
     test_comparison();
     test_tension(TSG_METHOD_SLSQP);
     test_tension(TSG_METHOD_IPOPT);
+    test_ground();
     test_units("tests/nodes/class2.json", TSG_METHOD_SLSQP);
     test_units("tests/nodes/class2.json", TSG_METHOD_IPOPT);
     test_units("tests/nodes/cable_net.json", TSG_METHOD_MMA);
