@@ -477,9 +477,12 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
    balance of every node from the document alone -- its ties' tensions
    along the ties, its struts' axial forces (compression positive) along
    the struts, the loads of the problem times the load factor, and the
-   reactions at the supported nodes -- checked against the solver's promise
-   on the nodal balance, ftol times the residual's scale over the longest
-   strut (a force; docs/solver.md). */
+   reactions at the supported nodes (and the floor's push where a
+   minimiser's solver.ground holds a node) -- checked against the solver's
+   promise on the nodal balance, ftol times the residual's scale over the
+   longest strut (a force; docs/solver.md), kkt_tol for a minimiser's (a
+   state Newton did not polish holds to that).  A tie a minimiser holds at
+   its free length (solver.tension) carries minus its multiplier. */
 static int check_nodes(checker *c, const cJSON *doc)
 {
     const tsg_model *m = c->m;
@@ -487,6 +490,8 @@ static int check_nodes(checker *c, const cJSON *doc)
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
     const cJSON *steps = cJSON_GetObjectItemCaseSensitive(doc, "steps"), *s;
+    const cJSON *method = cJSON_GetObjectItemCaseSensitive(doc, "method");
+    const int minimiser = !(cJSON_IsString(method) && !strcmp(method->valuestring, "newton"));
     size_t idx = 0;
     if (!x || !b)
         return free(x), free(b), 0;
@@ -494,7 +499,8 @@ static int check_nodes(checker *c, const cJSON *doc)
     {
         const cJSON *e;
         const double lambda = num(s, "load_factor");
-        const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
+        const double tol =
+            (minimiser ? c->o->kkt_tol : c->o->ftol) * num(s, "residual_scale") / lmax;
         double worst = 0;
         size_t i, k, nd[2];
         size_t comp;
@@ -513,7 +519,8 @@ static int check_nodes(checker *c, const cJSON *doc)
         i = 0;
         cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "ties"))
         {
-            const double t = num(e, "tension");
+            const cJSON *mu = cJSON_GetObjectItemCaseSensitive(e, "multiplier");
+            const double t = num(e, "tension") - (cJSON_IsNumber(mu) ? mu->valuedouble : 0);
             double d[3], w;
             if (i >= nt)
                 break;

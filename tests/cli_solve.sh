@@ -159,6 +159,35 @@ for m in slsqp ipopt mma ccsaq lbfgs; do
         ;;
     esac
 done
+# solver.tension and solver.ground on structures of nodes: the class-2
+# structure in 16 steps, its tie a held at its free length from 0.0625 to
+# 0.75, and Example 1 as nodes on the floor (its tops come down onto it at
+# 10 N): every state passes the independent nodal balance (the held tie
+# carrying minus its multiplier, the floor pushing up at the nodes it holds,
+# listed among the reactions); Newton refuses them (exit 3)
+sed 's/^  "steps": 4$/  "steps": 16, "solver": {"tension": true}/' tests/nodes/class2.json \
+    >"$TMP/class2_tension.json"
+sed 's/^  "steps": 10$/  "steps": 10, "solver": {"ground": true}/' \
+    tests/nodes/example1_nodes.json >"$TMP/nodes_ground.json"
+for m in slsqp ipopt; do
+    cli solve "$TMP/class2_tension.json" --method "$m" --steps </dev/null
+    if [ "$rc" -eq 2 ] && grep -q "not built in" "$TMP/stderr"; then
+        skip "solver.tension on a structure of nodes --method $m" "built out"
+        continue
+    fi
+    expect 0 out "" "solve class2.json with solver.tension --method $m --steps: exit 0"
+    check_grep "class2.json with solver.tension --method $m: tie a held at its free length" \
+        '^  a .*SLACK (held at its free length' "$TMP/stdout"
+    check_states solve "$TMP/class2_tension.json" --method "$m"
+    cli solve "$TMP/nodes_ground.json" --method "$m" </dev/null
+    expect 0 out "" "solve example1_nodes.json with solver.ground --method $m: exit 0"
+    check_eq "example1_nodes.json with solver.ground --method $m: three tops on the floor" \
+        "$(grep -c '^  [246]  *floor ' "$TMP/stdout")" 3
+    check_states solve "$TMP/nodes_ground.json" --method "$m"
+done
+cli solve "$TMP/class2_tension.json" --method newton </dev/null
+expect 3 empty "solver.tension and solver.ground need a minimiser" \
+    "solve a structure of nodes with solver.tension --method newton: refused, exit 3"
 
 # A spring tie in compression is not a tensegrity state, and the report says
 # so loudly, naming the physical model (README, "Problem files"): the pinned

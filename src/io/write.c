@@ -262,7 +262,7 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     json_ties(out, m, s);
     fputs("      \"reactions\": [", out);
     for (j = 0; j < nn; j++)
-        if (tsg_model_supported(m, j)) {
+        if (tsg_model_supported(m, j) || s->node_reaction[3 * j + 2] != 0) {
             fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
             tsg_json_nums(out, s->node_reaction + 3 * j, 3);
             fputs("}", out);
@@ -924,9 +924,13 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     }
     rep_ties(out, m, s);
     for (i = 0, k = 0; i < nn; i++)
-        if (tsg_model_supported(m, i)) {
+        if (tsg_model_supported(m, i) || s->node_reaction[3 * i + 2] != 0) {
+            /* a node on the floor of solver.ground: its push */
             ids[k] = i;
-            support_text(tsg_model_supported(m, i), texts[k]);
+            if (tsg_model_supported(m, i))
+                support_text(tsg_model_supported(m, i), texts[k]);
+            else
+                snprintf(texts[k], sizeof texts[k], "floor");
             memcpy(x + 3 * k, s->node_reaction + 3 * i, 3 * sizeof *x);
             k++;
         }
