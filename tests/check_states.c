@@ -44,6 +44,8 @@ typedef struct {
     size_t checked, bad;
     double worst; /* the largest residual over its tolerance */
     char worst_at[160];
+    int minimiser; /* a structure of nodes solved by a minimiser: its
+                      states (unpolished) hold to kkt_tol, not ftol */
 } checker;
 
 /* Reads an array of k numbers (nested arrays flattened) into x; returns the
@@ -477,16 +479,20 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
    the document alone -- its ties' tensions along the ties (solve: "ties"
    [{"tension"}], path: "tie_tension" [...]), its struts' axial forces
    (compression positive) along the struts, the loads of the problem times
-   the load factor, and the reactions at the supported nodes -- checked
+   the load factor, and the reactions at the supported nodes (and the
+   floor's push where a minimiser's solver.ground holds a node) -- checked
    against the solver's promise on the nodal balance, ftol times the
-   residual's scale over the longest strut (a force; docs/solver.md). */
+   residual's scale over the longest strut (a force; docs/solver.md), or
+   kkt_tol for a minimiser's solve (a state Newton did not polish holds to
+   that). */
 static void check_node_state(checker *c, const cJSON *s, double lambda, const char *what, double *x,
                              double *b)
 {
     const tsg_model *m = c->m;
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
-    const double tol = c->o->ftol * num(s, "residual_scale") / lmax;
+    const double tol =
+        (c->minimiser ? c->o->kkt_tol : c->o->ftol) * num(s, "residual_scale") / lmax;
     const cJSON *e, *tt = cJSON_GetObjectItemCaseSensitive(s, "tie_tension");
     const cJSON *ties = tt ? tt : cJSON_GetObjectItemCaseSensitive(s, "ties");
     double worst = 0;
@@ -502,7 +508,11 @@ static void check_node_state(checker *c, const cJSON *s, double lambda, const ch
     i = 0;
     cJSON_ArrayForEach(e, ties)
     {
-        const double t = tt ? e->valuedouble : num(e, "tension");
+        /* a tie a minimiser holds at its free length (solver.tension)
+           carries minus its multiplier */
+        const cJSON *mu = tt ? NULL : cJSON_GetObjectItemCaseSensitive(e, "multiplier");
+        const double t =
+            (tt ? e->valuedouble : num(e, "tension")) - (cJSON_IsNumber(mu) ? mu->valuedouble : 0);
         double d[3], w;
         if (i >= nt)
             break;
@@ -595,6 +605,8 @@ static int check_nodes(checker *c, const cJSON *doc)
             check_node_state(c, s, 1, what, x, b);
         }
     } else {
+        const cJSON *method = cJSON_GetObjectItemCaseSensitive(doc, "method");
+        c->minimiser = cJSON_IsString(method) && strcmp(method->valuestring, "newton") != 0;
         cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "steps"))
         {
             idx++;

@@ -927,16 +927,16 @@ static void test_newton3_contact(void)
             const tsg_model *m = tsg_result_model(rn);
             double x[18], dev = NAN, dev0 = NAN;
             memcpy(x, s->nodes, sizeof x);
-            tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, &dev0);
+            tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, NULL, &dev0);
             x[3] += 1;
-            test_int(tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, &dev), TSG_OK,
-                     "tsg_newton3_nodes on a perturbed state: TSG_OK");
+            test_int(tsg_newton3_nodes(m, s->lv, x, s->strut_force, s->node_reaction, NULL, &dev),
+                     TSG_OK, "tsg_newton3_nodes on a perturbed state: TSG_OK");
             test_ge(dev, 1e-4 * s->residual_scale,
                     "a top moved by 1 mm: the wrench balance fails (relative deviation "
                     "above 1e-4)");
             test_ge(dev, 1e4 * dev0, "... by more than 1e4 times the equilibrium's");
             test_int(tsg_newton3_nodes(tsg_result_model(rt), s->lv, x, s->strut_force,
-                                       s->node_reaction, &dev),
+                                       s->node_reaction, NULL, &dev),
                      TSG_EINVAL, "tsg_newton3_nodes refuses a thesis model");
         }
     }

@@ -206,7 +206,7 @@ void tsg_json_reactions(FILE *out, const tsg_model *m, const double *reaction)
     size_t j, listed = 0;
     fputs("      \"reactions\": [", out);
     for (j = 0; j < tsg_model_nnodes(m); j++)
-        if (tsg_model_supported(m, j)) {
+        if (tsg_model_supported(m, j) || reaction[3 * j + 2] != 0) {
             fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
             tsg_json_nums(out, reaction + 3 * j, 3);
             fputs("}", out);

@@ -655,6 +655,7 @@ static void rep_stability_changes(FILE *out, const tsg_result *r)
 static void rep_vs_newton(FILE *out, const tsg_result *r)
 {
     tsg_newton_comparison c;
+    const char *what = tsg_model_is_general(tsg_result_model(r)) ? "nodes" : "bases and tops";
     if (tsg_result_newton_comparison(r, &c)) {
         if (!c.converged)
             fprintf(out,
@@ -669,14 +670,15 @@ static void rep_vs_newton(FILE *out, const tsg_result *r)
         else if (c.max_difference <= REPORT_SAME_STATE)
             fprintf(out,
                     "  vs Newton:     the same equilibrium as Newton along the same "
-                    "load path (bases and tops within %.3g)\n",
-                    c.max_difference);
+                    "load path (%s within %.3g)\n",
+                    what, c.max_difference);
         else
             fprintf(out,
                     "  vs Newton:     NOT the equilibrium Newton reaches along the same "
-                    "load path: Newton's is a %s (index %zu); a base or top differs by "
-                    "%.4g\n",
-                    tsg_stab_class_name(c.stab_class), c.stab_index, c.max_difference);
+                    "load path: Newton's is a %s (index %zu); %s differs by %.4g\n",
+                    tsg_stab_class_name(c.stab_class), c.stab_index,
+                    tsg_model_is_general(tsg_result_model(r)) ? "a node" : "a base or top",
+                    c.max_difference);
     }
 }
 
@@ -922,9 +924,13 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     }
     rep_ties(out, m, s);
     for (i = 0, k = 0; i < nn; i++)
-        if (tsg_model_supported(m, i)) {
+        if (tsg_model_supported(m, i) || s->node_reaction[3 * i + 2] != 0) {
+            /* a node on the floor of solver.ground: its push */
             ids[k] = i;
-            support_text(tsg_model_supported(m, i), texts[k]);
+            if (tsg_model_supported(m, i))
+                support_text(tsg_model_supported(m, i), texts[k]);
+            else
+                snprintf(texts[k], sizeof texts[k], "floor");
             memcpy(x + 3 * k, s->node_reaction + 3 * i, 3 * sizeof *x);
             k++;
         }
