@@ -73,6 +73,14 @@ tsg_status tsg_write_json(FILE *out, const tsg_problem *problem, const tsg_resul
 tsg_status tsg_write_csv_steps(FILE *out, const tsg_result *result);
 tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result);
 tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result);
+/* The CSV tables of a structure of nodes (tsg_model_is_general): one row
+   per step and node, per step and member (struts, then ties), per step and
+   supported node.  The struts and ties tables above are a thesis model's,
+   these a structure of nodes': each returns TSG_EINVAL for the other kind
+   of model (the steps table is both's). */
+tsg_status tsg_write_csv_nodes(FILE *out, const tsg_result *result);
+tsg_status tsg_write_csv_members(FILE *out, const tsg_result *result);
+tsg_status tsg_write_csv_reactions(FILE *out, const tsg_result *result);
 
 /* The writers above need every state of the result, and return TSG_EINVAL
    for a streamed result (tsg_solve_stream) that released some, or for a
@@ -88,11 +96,14 @@ tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result);
    head and tail flush.  problem may be NULL (the report then leaves out
    what it would take from it). */
 typedef enum {
-    TSG_FORMAT_REPORT = 0,     /* tsg_write_report */
-    TSG_FORMAT_JSON = 1,       /* tsg_write_json */
-    TSG_FORMAT_CSV_STEPS = 2,  /* tsg_write_csv_steps */
-    TSG_FORMAT_CSV_STRUTS = 3, /* tsg_write_csv_struts */
-    TSG_FORMAT_CSV_TIES = 4    /* tsg_write_csv_ties */
+    TSG_FORMAT_REPORT = 0,       /* tsg_write_report */
+    TSG_FORMAT_JSON = 1,         /* tsg_write_json */
+    TSG_FORMAT_CSV_STEPS = 2,    /* tsg_write_csv_steps */
+    TSG_FORMAT_CSV_STRUTS = 3,   /* tsg_write_csv_struts */
+    TSG_FORMAT_CSV_TIES = 4,     /* tsg_write_csv_ties */
+    TSG_FORMAT_CSV_NODES = 5,    /* tsg_write_csv_nodes */
+    TSG_FORMAT_CSV_MEMBERS = 6,  /* tsg_write_csv_members */
+    TSG_FORMAT_CSV_REACTIONS = 7 /* tsg_write_csv_reactions */
 } tsg_format;
 tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result);

@@ -21,11 +21,26 @@
 #include "tsg_render.h"
 
 static const char *const problems[] = {
-    "problems/section2_5.json",   "problems/example1.json",    "problems/example2.json",
-    "problems/example3.json",     "problems/cable_slack.json", "problems/slack_lateral.json",
-    "problems/ground_strut.json", "problems/slots.json",
+    "problems/section2_5.json",    "problems/example1.json",    "problems/example2.json",
+    "problems/example3.json",      "problems/cable_slack.json", "problems/slack_lateral.json",
+    "problems/ground_strut.json",  "problems/slots.json",       "tests/nodes/class2.json",
+    "tests/nodes/free_prism.json",
 };
 #define NPROBLEMS (sizeof problems / sizeof problems[0])
+
+/* The CSV tables of a result: the thesis' steps, struts, ties, or a
+   structure of nodes' steps, nodes, members, reactions (docs/output.md). */
+#define NCSV 4
+static size_t csv_tables(const tsg_result *r, tsg_format f[NCSV])
+{
+    if (!tsg_model_is_general(tsg_result_model(r))) {
+        f[0] = TSG_FORMAT_CSV_STEPS, f[1] = TSG_FORMAT_CSV_STRUTS, f[2] = TSG_FORMAT_CSV_TIES;
+        return 3;
+    }
+    f[0] = TSG_FORMAT_CSV_STEPS, f[1] = TSG_FORMAT_CSV_NODES, f[2] = TSG_FORMAT_CSV_MEMBERS;
+    f[3] = TSG_FORMAT_CSV_REACTIONS;
+    return 4;
+}
 
 /* A document written into memory by `write`; NULL on failure. */
 typedef tsg_status (*doc_writer)(FILE *out, const void *a, const void *b);
@@ -58,7 +73,7 @@ static tsg_status path_json_of(FILE *out, const void *p, const void *r)
 
 /* What the callback of tsg_solve_stream sees and writes. */
 typedef struct {
-    FILE *json, *report, *csv[3];
+    FILE *json, *report, *csv[NCSV];
     size_t calls, next, held_max;
     int in_order, complete;
     size_t stop_at; /* return TSG_EIO at this state (SIZE_MAX: never) */
@@ -81,10 +96,14 @@ static tsg_status on_state(const tsg_result *r, size_t i, void *user)
         return TSG_EIO;
     tsg_write_state(s->json, TSG_FORMAT_JSON, r, i);
     tsg_write_state(s->report, TSG_FORMAT_REPORT, r, i);
-    for (k = 0; k < 3; k++) {
-        if (i == 0)
-            tsg_write_head(s->csv[k], (tsg_format)(TSG_FORMAT_CSV_STEPS + k), NULL, r);
-        tsg_write_state(s->csv[k], (tsg_format)(TSG_FORMAT_CSV_STEPS + k), r, i);
+    {
+        tsg_format f[NCSV];
+        size_t nt = csv_tables(r, f);
+        for (k = 0; k < nt; k++) {
+            if (i == 0)
+                tsg_write_head(s->csv[k], f[k], NULL, r);
+            tsg_write_state(s->csv[k], f[k], r, i);
+        }
     }
     return TSG_OK;
 }
@@ -105,6 +124,9 @@ static void same_document(const char *what, const char *name, tsg_format format,
         case TSG_FORMAT_CSV_STEPS: st = tsg_write_csv_steps(fa, whole); break;
         case TSG_FORMAT_CSV_STRUTS: st = tsg_write_csv_struts(fa, whole); break;
         case TSG_FORMAT_CSV_TIES: st = tsg_write_csv_ties(fa, whole); break;
+        case TSG_FORMAT_CSV_NODES: st = tsg_write_csv_nodes(fa, whole); break;
+        case TSG_FORMAT_CSV_MEMBERS: st = tsg_write_csv_members(fa, whole); break;
+        case TSG_FORMAT_CSV_REACTIONS: st = tsg_write_csv_reactions(fa, whole); break;
         }
         if (format == TSG_FORMAT_REPORT || format == TSG_FORMAT_JSON)
             tsg_write_head(fb, format, p, streamed);
@@ -128,8 +150,8 @@ static void streaming(void)
     for (k = 0; k < NPROBLEMS; k++) {
         tsg_problem *p = load(problems[k]);
         tsg_result *whole = NULL, *streamed = NULL;
-        char *buf[5] = { NULL };
-        size_t len[5] = { 0 };
+        char *buf[2 + NCSV] = { NULL };
+        size_t len[2 + NCSV] = { 0 };
         stream_seen seen;
         tsg_status s1, s2;
         if (!p)
@@ -139,13 +161,13 @@ static void streaming(void)
         seen.stop_at = SIZE_MAX;
         seen.json = open_memstream(&buf[0], &len[0]);
         seen.report = open_memstream(&buf[1], &len[1]);
-        for (j = 0; j < 3; j++)
+        for (j = 0; j < NCSV; j++)
             seen.csv[j] = open_memstream(&buf[2 + j], &len[2 + j]);
         s1 = tsg_solve(p, &whole, NULL, 0);
         s2 = tsg_solve_stream(p, on_state, &seen, &streamed, NULL, 0);
         fclose(seen.json);
         fclose(seen.report);
-        for (j = 0; j < 3; j++)
+        for (j = 0; j < NCSV; j++)
             fclose(seen.csv[j]);
         test_int(s2, s1, "%s: tsg_solve_stream's status is tsg_solve's", problems[k]);
         if (whole && streamed) {
@@ -168,9 +190,23 @@ static void streaming(void)
             same_document("JSON", problems[k], TSG_FORMAT_JSON, p, whole, streamed, buf[0], len[0]);
             same_document("report", problems[k], TSG_FORMAT_REPORT, p, whole, streamed, buf[1],
                           len[1]);
-            for (j = 0; j < 3; j++)
-                same_document("CSV table", problems[k], (tsg_format)(TSG_FORMAT_CSV_STEPS + j), p,
-                              whole, streamed, buf[2 + j], len[2 + j]);
+            {
+                tsg_format f[NCSV], other = tsg_model_is_general(tsg_result_model(whole))
+                                                ? TSG_FORMAT_CSV_STRUTS
+                                                : TSG_FORMAT_CSV_NODES;
+                size_t nt = csv_tables(whole, f);
+                FILE *sink = fopen("/dev/null", "w");
+                for (j = 0; j < nt; j++)
+                    same_document("CSV table", problems[k], f[j], p, whole, streamed, buf[2 + j],
+                                  len[2 + j]);
+                /* the thesis' struts table of a structure of nodes (it
+                   has no a, b, eps, beta) and the nodes table of a thesis
+                   model are refused */
+                test_int(sink ? tsg_write_head(sink, other, p, whole) : TSG_EIO, TSG_EINVAL,
+                         "%s: the other kind of model's CSV table: TSG_EINVAL", problems[k]);
+                if (sink)
+                    fclose(sink);
+            }
             if (ns > 3) {
                 char *doc = NULL;
                 size_t dlen = 0;
@@ -183,7 +219,7 @@ static void streaming(void)
                 free(doc);
             }
         }
-        for (j = 0; j < 5; j++)
+        for (j = 0; j < 2 + NCSV; j++)
             free(buf[j]);
         tsg_result_free(whole);
         tsg_result_free(streamed);

@@ -11,11 +11,23 @@
 
 #include "cli/cli.h"
 
-/* The CSV tables of --csv PREFIX: PREFIX-steps.csv, ... */
-static const char *const csv_suffix[] = { "-steps.csv", "-struts.csv", "-ties.csv" };
-static const tsg_format csv_formats[] = { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_STRUTS,
-                                          TSG_FORMAT_CSV_TIES };
-#define NCSV (sizeof csv_suffix / sizeof csv_suffix[0])
+/* The CSV tables of --csv PREFIX: PREFIX-steps.csv, ... (docs/output.md):
+   a thesis model's, and a structure of nodes' (tsg_model_is_general). */
+#define NCSV 4
+typedef struct {
+    size_t n;
+    const char *suffix[NCSV];
+    tsg_format format[NCSV];
+} csv_tables;
+static const csv_tables thesis_tables = { 3,
+                                          { "-steps.csv", "-struts.csv", "-ties.csv" },
+                                          { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_STRUTS,
+                                            TSG_FORMAT_CSV_TIES } };
+static const csv_tables node_tables = {
+    4,
+    { "-steps.csv", "-nodes.csv", "-members.csv", "-reactions.csv" },
+    { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_NODES, TSG_FORMAT_CSV_MEMBERS, TSG_FORMAT_CSV_REACTIONS }
+};
 
 /* What solve writes as the states come, from tsg_solve_stream's callback:
    the CSV tables into their files, the JSON states (for --json and
@@ -23,6 +35,7 @@ static const tsg_format csv_formats[] = { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_S
 typedef struct {
     const tsg_problem *problem;
     out_set *files;
+    const csv_tables *tables; /* the model's tables */
     FILE *csv[NCSV];
     spool csvsp[NCSV]; /* --csv -: the tables, for standard output in turn */
     spool json, report;
@@ -62,14 +75,14 @@ static tsg_status solve_on_state(const tsg_result *r, size_t i, void *user)
         snprintf(what, sizeof what, "state %zu of %zu", i, n);
         progress_show(&so->progress, n ? (double)i / (double)n : 1.0, what);
     }
-    for (k = 0; k < NCSV && st == TSG_OK; k++) {
+    for (k = 0; k < so->tables->n && st == TSG_OK; k++) {
         if (!so->csv[k])
             continue;
         errno = 0;
         if (i == 0)
-            st = tsg_write_head(so->csv[k], csv_formats[k], so->problem, r);
+            st = tsg_write_head(so->csv[k], so->tables->format[k], so->problem, r);
         if (st == TSG_OK)
-            st = tsg_write_state(so->csv[k], csv_formats[k], r, i);
+            st = tsg_write_state(so->csv[k], so->tables->format[k], r, i);
         if (st != TSG_OK && so->csvsp[k].f) {
             error("cannot write a state of the CSV tables: %s", tsg_strerror(st));
             so->rc = exit_write_failed(st);
@@ -178,8 +191,9 @@ static void solve_usage(FILE *out)
           "  --json          write the whole result as JSON instead of the report\n"
           "  --steps         report every state, not just the final one\n"
           "  --csv PREFIX    also write PREFIX-steps.csv, PREFIX-struts.csv, PREFIX-ties.csv\n"
-          "                  ('-': the three tables on standard output, instead of the\n"
-          "                  report)\n"
+          "                  (a structure of nodes: PREFIX-steps.csv, PREFIX-nodes.csv,\n"
+          "                  PREFIX-members.csv, PREFIX-reactions.csv; '-': the tables on\n"
+          "                  standard output, instead of the report)\n"
           "  --stats         print the times of reading, solving, verifying, writing to\n"
           "                  stderr\n"
           "  --method NAME   override the problem's solver.method; known:",
@@ -254,13 +268,15 @@ static void apply_args(const solve_args *a, tsg_problem *problem)
 static int open_outputs(const solve_args *a, solve_out *so)
 {
     size_t k;
-    for (k = 0; out_is_stdout(a->csv_prefix) && k < NCSV; k++) {
+    so->tables =
+        tsg_model_is_general(tsg_problem_model_const(so->problem)) ? &node_tables : &thesis_tables;
+    for (k = 0; out_is_stdout(a->csv_prefix) && k < so->tables->n; k++) {
         if (spool_open(&so->csvsp[k]) != 0)
             return EXIT_INTERNAL;
         so->csv[k] = so->csvsp[k].f;
     }
-    for (k = 0; a->csv_prefix && !out_is_stdout(a->csv_prefix) && k < NCSV; k++)
-        if (!(so->csv[k] = out_open(so->files, a->csv_prefix, csv_suffix[k])))
+    for (k = 0; a->csv_prefix && !out_is_stdout(a->csv_prefix) && k < so->tables->n; k++)
+        if (!(so->csv[k] = out_open(so->files, a->csv_prefix, so->tables->suffix[k])))
             return so->files->rc;
     if (((a->json || a->render_dir) && spool_open(&so->json) != 0) ||
         (!a->json && a->all_steps && spool_open(&so->report) != 0))
@@ -275,16 +291,16 @@ static int write_outputs(const solve_args *a, const tsg_problem *problem, const 
 {
     size_t k;
     int rc = -1;
-    for (k = 0; k < NCSV; k++)
+    for (k = 0; k < so->tables->n; k++)
         if (so->csv[k] && so->csvsp[k].f) {
-            if (tsg_write_tail(so->csv[k], csv_formats[k], problem, result) != TSG_OK ||
+            if (tsg_write_tail(so->csv[k], so->tables->format[k], problem, result) != TSG_OK ||
                 spool_check(&so->csvsp[k]) != 0)
                 return EXIT_USAGE;
             so->csv[k] = NULL;
         } else if (so->csv[k]) {
             errno = 0;
             out_close(so->files, so->csv[k],
-                      tsg_write_tail(so->csv[k], csv_formats[k], problem, result));
+                      tsg_write_tail(so->csv[k], so->tables->format[k], problem, result));
             so->csv[k] = NULL;
         }
     if (a->render_dir && so->files->rc < 0)
@@ -298,8 +314,8 @@ static int write_outputs(const solve_args *a, const tsg_problem *problem, const 
         return rc;
     if (out_is_stdout(a->csv_prefix)) {
         /* --csv -: the tables in turn, each after a line with its name */
-        for (k = 0; k < NCSV && rc < 0; k++) {
-            printf("# %s\n", csv_suffix[k] + 1);
+        for (k = 0; k < so->tables->n && rc < 0; k++) {
+            printf("# %s\n", so->tables->suffix[k] + 1);
             if (spool_copy(&so->csvsp[k], stdout) != 0)
                 rc = EXIT_USAGE;
             else

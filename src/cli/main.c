@@ -74,6 +74,7 @@ void cli_usage(FILE *out)
           "  --json          write the whole result as JSON instead of the report\n"
           "  --steps         report every state, not just the final one\n"
           "  --csv PREFIX    also write PREFIX-steps.csv, PREFIX-struts.csv, PREFIX-ties.csv\n"
+          "                  (a structure of nodes: -steps, -nodes, -members, -reactions)\n"
           "  --stats         print the times of reading, solving, verifying, writing to stderr\n"
           "  --render DIR    also draw the result into DIR, as tensegrity render does\n"
           "  --output LIST   compute only these items, comma-separated (overrides the\n"

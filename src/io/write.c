@@ -93,6 +93,55 @@ static const tsg_step *failed_step(const tsg_result *r, size_t *index)
     return tsg_result_step(r, n - 1);
 }
 
+/* "xyz", "z", ...: the components a support holds (text: 4 bytes or
+   more). */
+static void support_text(unsigned mask, char *text)
+{
+    size_t k = 0;
+    if (mask & TSG_SUPPORT_X)
+        text[k++] = 'x';
+    if (mask & TSG_SUPPORT_Y)
+        text[k++] = 'y';
+    if (mask & TSG_SUPPORT_Z)
+        text[k++] = 'z';
+    text[k] = '\0';
+}
+
+/* The dead force on node i of a structure of nodes at load factor lf (the
+   sum of its loads times lf, as the energy applies them) into F[3];
+   0 if the node carries no load. */
+static int node_load(const tsg_model *m, double lf, size_t i, double F[3])
+{
+    size_t l, node, nl = tsg_model_nnode_loads(m);
+    int k, loaded = 0;
+    F[0] = F[1] = F[2] = 0;
+    for (l = 0; l < nl; l++) {
+        double f[3];
+        tsg_model_node_load(m, l, &node, f);
+        if (node != i)
+            continue;
+        for (k = 0; k < 3; k++)
+            F[k] += lf * f[k];
+        loaded = 1;
+    }
+    return loaded;
+}
+
+/* The node positions displacements are measured from: those of the start
+   state (state 0) when it is held, else the model's start positions
+   (NULL: then node i is tsg_model_node(m, i)). */
+static const double *start_nodes(const tsg_result *r)
+{
+    const tsg_step *s0 = tsg_result_step(r, 0);
+    return s0 ? s0->nodes : NULL;
+}
+
+/* Node i's position in the reference of start_nodes. */
+static const double *start_node(const tsg_result *r, const double *x0, size_t i)
+{
+    return x0 ? x0 + 3 * i : tsg_model_node(tsg_result_model(r), i);
+}
+
 static int has_eigenvalues(const tsg_step *s)
 {
     return s->eig && (s->computed & TSG_OUTPUT_EIGENVALUES);
@@ -246,7 +295,7 @@ static void json_computed(FILE *out, const tsg_step *s)
 static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 {
     const size_t n = tsg_model_nstruts(m), nn = tsg_model_nnodes(m);
-    size_t j, listed = 0;
+    size_t j, k, listed = 0;
     tsg_json_rows(out, "nodes", s->nodes, nn, 3);
     fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
     for (j = 0; j < n; j++) {
@@ -263,10 +312,25 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     fputs("      \"reactions\": [", out);
     for (j = 0; j < nn; j++)
         if (tsg_model_supported(m, j)) {
-            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
+            char fix[4];
+            support_text(tsg_model_supported(m, j), fix);
+            fprintf(out, "%s        {\"node\": %zu, \"fix\": [", listed++ ? ",\n" : "\n", j + 1);
+            for (k = 0; fix[k]; k++)
+                fprintf(out, "%s\"%c\"", k ? ", " : "", fix[k]);
+            fputs("], \"force\": ", out);
             tsg_json_nums(out, s->node_reaction + 3 * j, 3);
             fputs("}", out);
         }
+    fputs(listed ? "\n      ],\n" : "],\n", out);
+    fputs("      \"loads\": [", out);
+    for (j = 0, listed = 0; j < nn; j++) {
+        double F[3];
+        if (!node_load(m, s->load_factor, j, F))
+            continue;
+        fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
+        tsg_json_nums(out, F, 3);
+        fputs("}", out);
+    }
     fputs(listed ? "\n      ],\n" : "],\n", out);
     json_field(out, "residual_max", s->residual_max);
     json_field(out, "residual_scale", s->residual_scale);
@@ -868,34 +932,25 @@ static void rep_table(FILE *out, const char *title, const char *const labels[2],
     }
 }
 
-/* "xyz", "z", ...: the components a support holds. */
-static void support_text(unsigned mask, char text[24])
-{
-    size_t k = 0;
-    if (mask & TSG_SUPPORT_X)
-        text[k++] = 'x';
-    if (mask & TSG_SUPPORT_Y)
-        text[k++] = 'y';
-    if (mask & TSG_SUPPORT_Z)
-        text[k++] = 'z';
-    text[k] = '\0';
-}
-
-/* The tables of a state of a structure of nodes: nodes, struts with their
-   axial forces, ties, the reactions at the supported nodes, and the nodal
-   verification. */
-static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
+/* The tables of a state of a structure of nodes: nodes with their
+   displacements from the start state, struts with their axial forces, ties,
+   the loads at the nodes, the reactions at the supported nodes, and the
+   nodal verification. */
+static void rep_state_nodes(FILE *out, const tsg_result *r, const tsg_step *s)
 {
     static const char *const node_labels[2] = { "node", NULL };
     static const char *const strut_labels[2] = { "strut", "nodes" };
     static const char *const react_labels[2] = { "node", "fix" };
-    static const char *const xyz_cols[] = { "x", "y", "z" };
+    static const char *const node_cols[] = { "x", "y", "z", "dx", "dy", "dz" };
     static const char *const strut_cols[] = { "length", "force" };
+    static const char *const load_cols[] = { "F.x", "F.y", "F.z" };
     static const char *const react_cols[] = { "force.x", "force.y", "force.z" };
+    const tsg_model *m = tsg_result_model(r);
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m);
     size_t *ids = malloc((nn + n + 1) * sizeof *ids);
-    double *x = malloc((3 * nn + 2 * n + 1) * sizeof *x);
+    double *x = malloc((6 * nn + 2 * n + 1) * sizeof *x);
     char(*texts)[24] = malloc((nn + n + 1) * sizeof *texts);
+    const double *x0 = start_nodes(r);
     size_t i, k;
     if (!ids || !x || !texts) {
         fputs("\n  (out of memory for the tables of this state)\n", out);
@@ -903,9 +958,15 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
         return;
     }
     if (s->nodes) {
-        for (i = 0; i < nn; i++)
+        for (i = 0; i < nn; i++) {
             ids[i] = i;
-        rep_table(out, "Nodes", node_labels, xyz_cols, 3, s->nodes, nn, ids, NULL);
+            for (k = 0; k < 3; k++) {
+                x[6 * i + k] = s->nodes[3 * i + k];
+                x[6 * i + 3 + k] = s->nodes[3 * i + k] - start_node(r, x0, i)[k];
+            }
+        }
+        rep_table(out, "Nodes (d: the displacement from the start state)", node_labels, node_cols,
+                  6, x, nn, ids, NULL);
     } else
         fputs("\n  Nodes: not kept for this state (output list without \"steps\")\n", out);
     if (n) {
@@ -921,6 +982,11 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
                   n, ids, texts);
     }
     rep_ties(out, m, s);
+    for (i = 0, k = 0; i < nn; i++)
+        if (node_load(m, s->load_factor, i, x + 3 * k))
+            ids[k++] = i;
+    if (k)
+        rep_table(out, "Applied loads at the nodes", node_labels, load_cols, 3, x, k, ids, NULL);
     for (i = 0, k = 0; i < nn; i++)
         if (tsg_model_supported(m, i)) {
             ids[k] = i;
@@ -965,7 +1031,7 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
                 plural(s->iterations), tsg_strerror(s->status));
     fprintf(out, "; total potential Pi = %.*g\n", REPORT_DIGITS, s->pi);
     if (tsg_model_is_general(m)) {
-        rep_state_nodes(out, m, s);
+        rep_state_nodes(out, r, s);
         rep_stability(out, s);
         return;
     }
@@ -1079,21 +1145,75 @@ static const tsg_csv_column csv_ties_cols[] = {
     { "end2", N_ }, { "length", L_ },      { "free_length", L_ }, { "tension", F_ }, { "s0", N_ },
     { "s1", N_ },   { "s2", N_ },          { "s3", L_ },          { "s4", L_ },      { "s5", L_ }
 };
+/* The tables of a structure of nodes (docs/output.md, "The CSV tables of
+   a structure of nodes"): steps with the nodal verification in place of
+   Newton's third law, nodes, members, reactions. */
+static const tsg_csv_column csv_steps_nodes_cols[] = { { "step", N_ },
+                                                       { "load_factor", N_ },
+                                                       { "converged", N_ },
+                                                       { "iterations", N_ },
+                                                       { "pi", W_ },
+                                                       { "residual_max", W_ },
+                                                       { "nodal_imbalance", F_ },
+                                                       { "reaction_balance", F_ },
+                                                       { "constraint_max", L_ },
+                                                       { "stability", N_ },
+                                                       { "index", N_ },
+                                                       { "min_eigenvalue", W_ } };
+static const tsg_csv_column csv_nodes_cols[] = {
+    { "step", N_ }, { "load_factor", N_ }, { "node", N_ }, { "x", L_ }, { "y", L_ },
+    { "z", L_ },    { "dx", L_ },          { "dy", L_ },   { "dz", L_ }
+};
+static const tsg_csv_column csv_members_cols[] = {
+    { "step", N_ },        { "load_factor", N_ }, { "kind", N_ },    { "member", N_ },
+    { "name", N_ },        { "node1", N_ },       { "node2", N_ },   { "length", L_ },
+    { "free_length", L_ }, { "force", F_ },       { "tension", F_ }, { "slack", N_ }
+};
+static const tsg_csv_column csv_reactions_cols[] = { { "step", N_ }, { "load_factor", N_ },
+                                                     { "node", N_ }, { "fix", N_ },
+                                                     { "fx", F_ },   { "fy", F_ },
+                                                     { "fz", F_ } };
 #undef L_
 #undef F_
 #undef W_
 #undef N_
 
-static void csv_head(FILE *out, tsg_format format, const tsg_problem *problem)
+#define NCOLS(c) (sizeof c / sizeof c[0])
+
+/* Whether a table of `format` is one of the model's: the thesis' struts and
+   ties tables for a thesis model, the nodes, members and reactions tables
+   for a structure of nodes; the steps table for both. */
+static int csv_fits(tsg_format format, const tsg_model *m)
 {
-    if (format == TSG_FORMAT_CSV_STEPS)
-        tsg_csv_header(out, problem, csv_steps_cols,
-                       sizeof csv_steps_cols / sizeof csv_steps_cols[0]);
-    else if (format == TSG_FORMAT_CSV_STRUTS)
-        tsg_csv_header(out, problem, csv_struts_cols,
-                       sizeof csv_struts_cols / sizeof csv_struts_cols[0]);
-    else
-        tsg_csv_header(out, problem, csv_ties_cols, sizeof csv_ties_cols / sizeof csv_ties_cols[0]);
+    const int nodes = format == TSG_FORMAT_CSV_NODES || format == TSG_FORMAT_CSV_MEMBERS ||
+                      format == TSG_FORMAT_CSV_REACTIONS;
+    const int thesis = format == TSG_FORMAT_CSV_STRUTS || format == TSG_FORMAT_CSV_TIES;
+    return tsg_model_is_general(m) ? !thesis : !nodes;
+}
+
+static void csv_head(FILE *out, tsg_format format, const tsg_problem *problem, const tsg_model *m)
+{
+    switch (format) {
+    case TSG_FORMAT_CSV_STEPS:
+        if (tsg_model_is_general(m))
+            tsg_csv_header(out, problem, csv_steps_nodes_cols, NCOLS(csv_steps_nodes_cols));
+        else
+            tsg_csv_header(out, problem, csv_steps_cols, NCOLS(csv_steps_cols));
+        break;
+    case TSG_FORMAT_CSV_STRUTS:
+        tsg_csv_header(out, problem, csv_struts_cols, NCOLS(csv_struts_cols));
+        break;
+    case TSG_FORMAT_CSV_TIES:
+        tsg_csv_header(out, problem, csv_ties_cols, NCOLS(csv_ties_cols));
+        break;
+    case TSG_FORMAT_CSV_NODES:
+        tsg_csv_header(out, problem, csv_nodes_cols, NCOLS(csv_nodes_cols));
+        break;
+    case TSG_FORMAT_CSV_MEMBERS:
+        tsg_csv_header(out, problem, csv_members_cols, NCOLS(csv_members_cols));
+        break;
+    default: tsg_csv_header(out, problem, csv_reactions_cols, NCOLS(csv_reactions_cols)); break;
+    }
 }
 
 static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
@@ -1104,7 +1224,12 @@ static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
         fprintf(out, ",%d,%d", s->converged ? 1 : 0, s->iterations);
         tsg_csv_num(out, s->pi);
         tsg_csv_num(out, s->residual_max);
-        tsg_csv_num(out, s->newton3_max);
+        if (tsg_model_is_general(tsg_result_model(result))) {
+            tsg_csv_num(out, s->nodal_imbalance);
+            tsg_csv_num(out, s->reaction_balance);
+            tsg_csv_num(out, s->constraint_max);
+        } else
+            tsg_csv_num(out, s->newton3_max);
         fprintf(out, ",%s,%zu", tsg_stab_class_name(s->stab_class), s->stab_index);
         if (s->eig && s->neig > 0)
             tsg_csv_num(out, s->eig[0]);
@@ -1166,24 +1291,97 @@ static void csv_ties_rows(FILE *out, const tsg_result *result, size_t i)
     }
 }
 
+/* One row per node: its position and its displacement from the start
+   state (empty for a state that keeps no nodes). */
+static void csv_nodes_rows(FILE *out, const tsg_result *result, size_t i)
+{
+    const tsg_step *s = tsg_result_step(result, i);
+    const double *x0 = start_nodes(result);
+    size_t j, k, nn = tsg_model_nnodes(tsg_result_model(result));
+    for (j = 0; j < nn; j++) {
+        csv_row_start(out, i, s);
+        fprintf(out, ",%zu", j + 1);
+        if (!s->nodes) {
+            fputs(",,,,,,\n", out);
+            continue;
+        }
+        tsg_csv_nums(out, s->nodes + 3 * j, 3);
+        for (k = 0; k < 3; k++)
+            tsg_csv_num(out, s->nodes[3 * j + k] - start_node(result, x0, j)[k]);
+        fputc('\n', out);
+    }
+}
+
+/* One row per member, the struts first: kind, its number among its kind,
+   name (ties), nodes, length, free length (ties), force (struts,
+   compression positive) or tension (ties), slack (ties: 1 or 0). */
+static void csv_members_rows(FILE *out, const tsg_result *result, size_t i)
+{
+    const tsg_model *m = tsg_result_model(result);
+    const tsg_step *s = tsg_result_step(result, i);
+    size_t j, nd[2], n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    for (j = 0; j < n; j++) {
+        tsg_model_strut_nodes(m, j, nd);
+        csv_row_start(out, i, s);
+        fprintf(out, ",strut,%zu,,%zu,%zu", j + 1, nd[0] + 1, nd[1] + 1);
+        tsg_csv_num(out, tsg_model_length(m, j));
+        fputc(',', out);
+        tsg_csv_num(out, s->strut_force[j]);
+        fputs(",,\n", out);
+    }
+    for (j = 0; j < nt; j++) {
+        tsg_model_tie_nodes(m, j, nd);
+        csv_row_start(out, i, s);
+        fprintf(out, ",tie,%zu", j + 1);
+        tsg_csv_text(out, tsg_model_tie(m, j)->name);
+        fprintf(out, ",%zu,%zu", nd[0] + 1, nd[1] + 1);
+        tsg_csv_num(out, s->tie_length[j]);
+        tsg_csv_num(out, tsg_model_tie(m, j)->free_length);
+        fputc(',', out);
+        tsg_csv_num(out, s->tie_tension[j]);
+        fprintf(out, ",%d\n", s->slack[j] ? 1 : 0);
+    }
+}
+
+/* One row per supported node: the components held and the force the
+   support exerts. */
+static void csv_reactions_rows(FILE *out, const tsg_result *result, size_t i)
+{
+    const tsg_model *m = tsg_result_model(result);
+    const tsg_step *s = tsg_result_step(result, i);
+    size_t j, nn = tsg_model_nnodes(m);
+    for (j = 0; j < nn; j++) {
+        char fix[4];
+        if (!tsg_model_supported(m, j))
+            continue;
+        support_text(tsg_model_supported(m, j), fix);
+        csv_row_start(out, i, s);
+        fprintf(out, ",%zu,%s", j + 1, fix);
+        tsg_csv_nums(out, s->node_reaction + 3 * j, 3);
+        fputc('\n', out);
+    }
+}
+
 /* ------------------------------------------------------ the front ends */
 
 tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_TIES)
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+        !csv_fits(format, tsg_result_model(result)))
         return TSG_EINVAL;
     switch (format) {
     case TSG_FORMAT_REPORT: rep_header(out, problem, result); break;
     case TSG_FORMAT_JSON: json_head(out, problem, result); break;
-    default: csv_head(out, format, problem); break;
+    default: csv_head(out, format, problem, tsg_result_model(result)); break;
     }
     return tsg_write_status(out);
 }
 
 tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *result, size_t i)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_TIES || !tsg_result_step(result, i))
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+        !csv_fits(format, tsg_result_model(result)) || !tsg_result_step(result, i))
         return TSG_EINVAL;
     switch (format) {
     case TSG_FORMAT_REPORT: rep_state(out, result, i); break;
@@ -1197,6 +1395,9 @@ tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *resul
     case TSG_FORMAT_CSV_STEPS: csv_steps_rows(out, result, i); break;
     case TSG_FORMAT_CSV_STRUTS: csv_struts_rows(out, result, i); break;
     case TSG_FORMAT_CSV_TIES: csv_ties_rows(out, result, i); break;
+    case TSG_FORMAT_CSV_NODES: csv_nodes_rows(out, result, i); break;
+    case TSG_FORMAT_CSV_MEMBERS: csv_members_rows(out, result, i); break;
+    case TSG_FORMAT_CSV_REACTIONS: csv_reactions_rows(out, result, i); break;
     }
     return tsg_write_error(out);
 }
@@ -1204,7 +1405,8 @@ tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *resul
 tsg_status tsg_write_tail(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_TIES)
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+        !csv_fits(format, tsg_result_model(result)))
         return TSG_EINVAL;
     if (format == TSG_FORMAT_REPORT)
         rep_tail(out, problem, result);
@@ -1257,4 +1459,19 @@ tsg_status tsg_write_csv_struts(FILE *out, const tsg_result *result)
 tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result)
 {
     return write_whole(out, TSG_FORMAT_CSV_TIES, NULL, result, 0);
+}
+
+tsg_status tsg_write_csv_nodes(FILE *out, const tsg_result *result)
+{
+    return write_whole(out, TSG_FORMAT_CSV_NODES, NULL, result, 0);
+}
+
+tsg_status tsg_write_csv_members(FILE *out, const tsg_result *result)
+{
+    return write_whole(out, TSG_FORMAT_CSV_MEMBERS, NULL, result, 0);
+}
+
+tsg_status tsg_write_csv_reactions(FILE *out, const tsg_result *result)
+{
+    return write_whole(out, TSG_FORMAT_CSV_REACTIONS, NULL, result, 0);
 }
