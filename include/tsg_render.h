@@ -48,10 +48,14 @@ tsg_status tsg_render_read_string(const char *text, size_t len, const char *name
 void tsg_render_free(tsg_render_doc *doc);
 
 /* Number of states (steps[] of the document, state 0 first; >= 1), struts
-   (>= 1) and ties (>= 0). */
+   (>= 1; a structure of nodes >= 0) and ties (>= 0). */
 size_t tsg_render_nsteps(const tsg_render_doc *doc);
 size_t tsg_render_nstruts(const tsg_render_doc *doc);
 size_t tsg_render_nties(const tsg_render_doc *doc);
+/* Number of nodes of a structure of nodes (docs/output.md, "States of a
+   structure of nodes": its states give "nodes"; it may have no strut), 0
+   for a document of the thesis' model. */
+size_t tsg_render_nnodes(const tsg_render_doc *doc);
 /* What the document is: a result of solve (its states), a path of path
    (its points are the states) or a catalogue of explore (its equilibria are
    the states, drawn by tsg_render_doc_catalogue_svg). */
@@ -164,6 +168,12 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
    range or an empty document. */
 tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
                                     int component);
+/* The same plot for node `node` (0-based) of a structure of nodes
+   (tsg_render_nnodes() > 0), whose points are its nodes; the plot above is
+   a thesis model's, each refuses the other's document with TSG_EINVAL, as
+   a node or component out of range. */
+tsg_status tsg_render_node_displacement_svg(FILE *out, const tsg_render_doc *doc, size_t node,
+                                            int component);
 
 /* Writes the viewer: one self-contained HTML file (inline CSS and
    JavaScript, no external resource, works offline) with the structure in 3D

@@ -255,7 +255,9 @@ typedef struct {
     int have_max_input;
     /* the drawing options */
     int all, labels, forces, have_overlay, have_view;
-    int have_node, node_top, node_component, have_component; /* --node, --component */
+    int have_node, node_top, node_component, have_component; /* --node, --component;
+                                                                node_top -1: node_strut is
+                                                                a node's index */
     size_t node_strut;
     size_t overlay;
     double azimuth, elevation;

@@ -28,7 +28,10 @@ static tsg_status draw_picture(FILE *f, const tsg_render_doc *doc, const struct 
     case 0: return tsg_render_state_svg(f, doc, p->step, &p->view);
     case 1: return tsg_render_plot_svg(f, doc, p->plot);
     case 3: return tsg_render_doc_catalogue_svg(f, doc, &p->view);
-    case 4: return tsg_render_node_plot_svg(f, doc, p->step, p->view.labels, (int)p->plot);
+    case 4:
+        return p->view.labels < 0
+                   ? tsg_render_node_displacement_svg(f, doc, p->step, (int)p->plot)
+                   : tsg_render_node_plot_svg(f, doc, p->step, p->view.labels, (int)p->plot);
     default: return tsg_render_html(f, doc);
     }
 }
@@ -126,7 +129,24 @@ static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, picture
         error("--component: give the node with --node (such as --node A2)");
         return EXIT_USAGE;
     }
-    if (a->have_node && a->node_strut >= tsg_render_nstruts(doc)) {
+    if (a->have_node && tsg_render_nnodes(doc) && a->node_top >= 0) {
+        error("--node %c%zu: the result is a structure of nodes: give a node number (such as "
+              "--node 2)",
+              a->node_top ? 'A' : 'E', a->node_strut + 1);
+        return EXIT_USAGE;
+    }
+    if (a->have_node && a->node_top < 0 && !tsg_render_nnodes(doc)) {
+        error("--node %zu: a node number is for a structure of nodes; give a strut end (such "
+              "as --node A2)",
+              a->node_strut + 1);
+        return EXIT_USAGE;
+    }
+    if (a->have_node && a->node_top < 0 && a->node_strut >= tsg_render_nnodes(doc)) {
+        error("--node %zu: the result has %zu node%s", a->node_strut + 1, tsg_render_nnodes(doc),
+              tsg_render_nnodes(doc) == 1 ? "" : "s");
+        return EXIT_USAGE;
+    }
+    if (a->have_node && a->node_top >= 0 && a->node_strut >= tsg_render_nstruts(doc)) {
         error("--node %c%zu: the result has %zu strut%s", a->node_top ? 'A' : 'E',
               a->node_strut + 1, tsg_render_nstruts(doc), tsg_render_nstruts(doc) == 1 ? "" : "s");
         return EXIT_USAGE;
@@ -172,10 +192,14 @@ static int plan_pictures(const solve_args *a, const tsg_render_doc *doc, picture
         int c = a->have_component ? a->node_component : 2;
         pic[k].kind = 4;
         pic[k].step = a->node_strut;
-        pic[k].view.labels = a->node_top; /* the end: 1 the top */
+        pic[k].view.labels = a->node_top; /* the end: 1 the top; -1 a node */
         pic[k].plot = (tsg_render_plot)c;
-        snprintf(pic[k++].name, sizeof pic[0].name, "plot-node-%c%zu-%s.svg",
-                 a->node_top ? 'A' : 'E', a->node_strut + 1, comps[c]);
+        if (a->node_top < 0)
+            snprintf(pic[k++].name, sizeof pic[0].name, "plot-node-%zu-%s.svg", a->node_strut + 1,
+                     comps[c]);
+        else
+            snprintf(pic[k++].name, sizeof pic[0].name, "plot-node-%c%zu-%s.svg",
+                     a->node_top ? 'A' : 'E', a->node_strut + 1, comps[c]);
     }
     pic[k].kind = 2;
     snprintf(pic[k++].name, sizeof pic[0].name, "viewer.html");

@@ -152,17 +152,22 @@ int solve_args_parse(int argc, char **argv, solve_args *a)
         case 'l': a->labels = 1; break;
         case 'f': a->forces = 1; break;
         case 'n': {
-            /* a strut end, A3 or E3 */
+            /* a strut end, A3 or E3, or a node of a structure of nodes, 3
+               (node_top -1) */
             char *end = NULL;
             unsigned long j = 0;
+            const int number = optarg[0] >= '1' && optarg[0] <= '9';
             if ((optarg[0] == 'A' || optarg[0] == 'E') && optarg[1] >= '1' && optarg[1] <= '9')
                 j = strtoul(optarg + 1, &end, 10);
+            else if (number)
+                j = strtoul(optarg, &end, 10);
             if (!end || *end || j == 0 || j > SIZE_MAX / 2)
                 return usage_error(NULL,
                                    "--node: expected a strut end such as A2 (the top of "
                                    "strut 2) or E2 (its base), got '%s'",
                                    optarg);
-            a->have_node = 1, a->node_top = optarg[0] == 'A', a->node_strut = (size_t)j - 1;
+            a->have_node = 1, a->node_top = number ? -1 : optarg[0] == 'A';
+            a->node_strut = (size_t)j - 1;
             break;
         }
         case 'C': {

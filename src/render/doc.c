@@ -37,6 +37,9 @@ static void step_free(rstep *s)
     free(s->Mbeta);
     free(s->R);
     free(s->axial);
+    free(s->X);
+    free(s->NF);
+    free(s->NR);
 }
 
 void tsg_render_free(tsg_render_doc *doc)
@@ -55,6 +58,8 @@ void tsg_render_free(tsg_render_doc *doc)
         for (i = 0; i < doc->nties; i++)
             free(doc->ties[i].name);
     free(doc->ties);
+    free(doc->strut_nodes);
+    free(doc->fix);
     if (doc->steps)
         for (i = 0; i < doc->nsteps; i++)
             step_free(&doc->steps[i]);
@@ -80,6 +85,10 @@ size_t tsg_render_nstruts(const tsg_render_doc *doc)
 size_t tsg_render_nties(const tsg_render_doc *doc)
 {
     return doc ? doc->nties : 0;
+}
+size_t tsg_render_nnodes(const tsg_render_doc *doc)
+{
+    return doc && doc->nodes ? doc->nnodes : 0;
 }
 size_t tsg_render_nmarkers(const tsg_render_doc *doc)
 {
@@ -379,6 +388,21 @@ static int read_step(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_v
     const tsg_jin_value *x;
     if (!tsg_jin_is_object(v))
         return tsg_jin_expected(r, at, "an object (a state)", v);
+    if (doc->nodes) {
+        /* a structure of nodes: its own arrays, from its state's keys */
+        if (!read_member_number(r, at, v, "load_factor", 0, &st->load_factor))
+            return 0;
+        x = tsg_jin_require(r, v, at, "converged");
+        if (!x || !tsg_jin_bool(r, x, &pc, &st->converged))
+            return 0;
+        return read_member_string(r, at, v, "status", 0, &st->status) &&
+               read_member_number(r, at, v, "pi", 1, &st->pi) &&
+               read_member_number(r, at, v, "residual_max", 1, &st->residual_max) &&
+               read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max) &&
+               tsg_doc_read_node_state(r, at, v, doc, si) &&
+               (x = tsg_jin_require(r, v, at, "stability")) != NULL &&
+               read_stability(r, &ps, x, st);
+    }
     st->E = malloc(3 * n * sizeof *st->E);
     st->A = malloc(3 * n * sizeof *st->A);
     st->length = malloc((nt ? nt : 1) * sizeof *st->length);
@@ -399,6 +423,280 @@ static int read_step(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_v
            (x = tsg_jin_require(r, v, at, "ties")) != NULL && read_ties(r, &pt, x, doc, si, st) &&
            (x = tsg_jin_require(r, v, at, "stability")) != NULL && read_stability(r, &ps, x, st) &&
            read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st);
+}
+
+/* ------------------------------------------ a state of a structure of nodes */
+
+/* The member "nodes" [i, j] of obj (1-based, up to nn) into nd (0-based). */
+static int read_node_pair(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                          size_t nn, size_t nd[2])
+{
+    tsg_jin_place p = tsg_jin_at_key(at, "nodes");
+    const tsg_jin_value *x = tsg_jin_require(r, obj, at, "nodes"), *c;
+    size_t k;
+    if (!x)
+        return 0;
+    if (!tsg_jin_is_array(x) || tsg_jin_length(x) != 2)
+        return tsg_jin_expected(r, &p, "two node numbers [i, j]", x);
+    for (k = 0, c = tsg_jin_first(x); c; k++, c = tsg_jin_next(c)) {
+        tsg_jin_place pk = tsg_jin_at_index(&p, k);
+        long i;
+        if (!tsg_jin_integer(r, c, &pk, 1, (long)nn, " (nodes are numbered from 1)", &i))
+            return 0;
+        nd[k] = (size_t)i - 1;
+    }
+    return 1;
+}
+
+/* The member "node" of obj (1-based, up to nn) into *node (0-based). */
+static int read_node_number(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                            size_t nn, size_t *node)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, "node");
+    const tsg_jin_value *x = tsg_jin_require(r, obj, at, "node");
+    long i;
+    if (!x || !tsg_jin_integer(r, x, &p, 1, (long)nn, " (nodes are numbered from 1)", &i))
+        return 0;
+    *node = (size_t)i - 1;
+    return 1;
+}
+
+/* An array member key of obj, or (optional) absent or null: *a NULL. */
+static int read_array(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                      const char *key, int optional, const char *what, const tsg_jin_value **a)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, key);
+    *a = optional ? tsg_jin_get(r, obj, at, key) : tsg_jin_require(r, obj, at, key);
+    if (r->status != TSG_OK)
+        return 0;
+    if (optional && (!*a || tsg_jin_is_null(*a))) {
+        *a = NULL;
+        return 1;
+    }
+    return tsg_jin_is_array(*a) ? 1 : tsg_jin_expected(r, &p, what, *a);
+}
+
+/* The count of array a at p: state 0 sets *count, a later state must have
+   as many. */
+static int same_count(tsg_jin_reader *r, const tsg_jin_place *p, const tsg_jin_value *a, size_t si,
+                      size_t *count, const char *what)
+{
+    if (si == 0) {
+        *count = tsg_jin_length(a);
+        return 1;
+    }
+    if (tsg_jin_length(a) != *count)
+        return tsg_jin_fail(r, p, "expected %zu %s as in steps[0], got %zu", *count, what,
+                            tsg_jin_length(a));
+    return 1;
+}
+
+/* "nodes": a row [x, y, z] per node. */
+static int read_node_rows(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                          tsg_render_doc *doc, size_t si, rstep *st)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, "nodes");
+    const tsg_jin_value *a, *c;
+    size_t i;
+    if (!read_array(r, at, v, "nodes", 0, "an array of rows [x, y, z], one per node", &a) ||
+        !same_count(r, &p, a, si, &doc->nnodes, "nodes"))
+        return 0;
+    if (doc->nnodes == 0)
+        return tsg_jin_fail(r, &p, "expected at least one node, got an empty list");
+    if (si == 0 && !(doc->fix = calloc(doc->nnodes, sizeof *doc->fix)))
+        return tsg_jin_nomem(r);
+    if (!(st->X = malloc(3 * doc->nnodes * sizeof *st->X)))
+        return tsg_jin_nomem(r);
+    for (i = 0, c = tsg_jin_first(a); c; i++, c = tsg_jin_next(c)) {
+        tsg_jin_place pi = tsg_jin_at_index(&p, i);
+        if (!tsg_jin_vector(r, c, &pi, 3, "[x, y, z]", st->X + 3 * i))
+            return 0;
+    }
+    return 1;
+}
+
+/* "struts": {"nodes": [i, j], "force"} per strut; E and A from the nodes. */
+static int read_node_struts(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                            tsg_render_doc *doc, size_t si, rstep *st)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, "struts");
+    const tsg_jin_value *a, *c;
+    size_t j, k, n;
+    if (!read_array(r, at, v, "struts", 0, "an array of struts {\"nodes\": [i, j], \"force\"}",
+                    &a) ||
+        !same_count(r, &p, a, si, &doc->n, "struts"))
+        return 0;
+    n = doc->n;
+    if (si == 0 && !(doc->strut_nodes = malloc((2 * n + 1) * sizeof *doc->strut_nodes)))
+        return tsg_jin_nomem(r);
+    st->E = malloc((3 * n + 1) * sizeof *st->E);
+    st->A = malloc((3 * n + 1) * sizeof *st->A);
+    st->axial = malloc((n + 1) * sizeof *st->axial);
+    if (!st->E || !st->A || !st->axial)
+        return tsg_jin_nomem(r);
+    for (j = 0, c = tsg_jin_first(a); c; j++, c = tsg_jin_next(c)) {
+        tsg_jin_place pj = tsg_jin_at_index(&p, j), pn = tsg_jin_at_key(&pj, "nodes");
+        size_t nd[2];
+        if (!tsg_jin_object(r, c, &pj) || !read_node_pair(r, &pj, c, doc->nnodes, nd) ||
+            !read_member_number(r, &pj, c, "force", 1, &st->axial[j]))
+            return 0;
+        if (si == 0)
+            doc->strut_nodes[2 * j] = nd[0], doc->strut_nodes[2 * j + 1] = nd[1];
+        else if (nd[0] != doc->strut_nodes[2 * j] || nd[1] != doc->strut_nodes[2 * j + 1])
+            return tsg_jin_fail(r, &pn, "expected [%zu, %zu] as in steps[0], got [%zu, %zu]",
+                                doc->strut_nodes[2 * j] + 1, doc->strut_nodes[2 * j + 1] + 1,
+                                nd[0] + 1, nd[1] + 1);
+        for (k = 0; k < 3; k++) {
+            st->E[3 * j + k] = st->X[3 * nd[0] + k];
+            st->A[3 * j + k] = st->X[3 * nd[1] + k];
+        }
+    }
+    return 1;
+}
+
+/* "ties": {"name", "nodes", "length", "free_length", "tension"} per tie. */
+static int read_node_ties(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                          tsg_render_doc *doc, size_t si, rstep *st)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, "ties");
+    const tsg_jin_value *a, *c;
+    size_t i, nt;
+    if (!read_array(r, at, v, "ties", 0, "an array of ties", &a) ||
+        !same_count(r, &p, a, si, &doc->nties, "ties"))
+        return 0;
+    nt = doc->nties;
+    if (si == 0 && !(doc->ties = calloc(nt + 1, sizeof *doc->ties)))
+        return tsg_jin_nomem(r);
+    st->length = malloc((nt + 1) * sizeof *st->length);
+    st->free_length = malloc((nt + 1) * sizeof *st->free_length);
+    st->tension = malloc((nt + 1) * sizeof *st->tension);
+    if (!st->length || !st->free_length || !st->tension)
+        return tsg_jin_nomem(r);
+    for (i = 0, c = tsg_jin_first(a); c; i++, c = tsg_jin_next(c)) {
+        tsg_jin_place pi = tsg_jin_at_index(&p, i), pn = tsg_jin_at_key(&pi, "name"),
+                      pe = tsg_jin_at_key(&pi, "nodes");
+        rtie *t = &doc->ties[i];
+        char *name = NULL;
+        size_t nd[2];
+        if (!tsg_jin_object(r, c, &pi) || !read_member_string(r, &pi, c, "name", 0, &name))
+            return 0;
+        if (si == 0) {
+            t->name = name;
+        } else {
+            int same = strcmp(name, t->name) == 0;
+            free(name);
+            if (!same) {
+                char got[TSG_JIN_VALUE_TEXT];
+                tsg_jin_describe(tsg_jin_member(c, "name"), got, sizeof got);
+                return tsg_jin_fail(r, &pn, "expected \"%s\" as in steps[0], got %s", t->name, got);
+            }
+        }
+        if (!read_node_pair(r, &pi, c, doc->nnodes, nd))
+            return 0;
+        if (si == 0)
+            t->node[0] = nd[0], t->node[1] = nd[1];
+        else if (nd[0] != t->node[0] || nd[1] != t->node[1])
+            return tsg_jin_fail(r, &pe, "expected [%zu, %zu] as in steps[0], got [%zu, %zu]",
+                                t->node[0] + 1, t->node[1] + 1, nd[0] + 1, nd[1] + 1);
+        if (!read_member_number(r, &pi, c, "length", 0, &st->length[i]) ||
+            !read_member_number(r, &pi, c, "free_length", 0, &st->free_length[i]) ||
+            !read_member_number(r, &pi, c, "tension", 0, &st->tension[i]))
+            return 0;
+    }
+    return 1;
+}
+
+/* The components a support holds: "fix" ["x", "y", "z"] (a subset, each
+   once), or RFIX_GIVEN when absent. */
+static int read_fix(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *obj,
+                    unsigned *mask)
+{
+    static const char *const words[3] = { "x", "y", "z" };
+    tsg_jin_place p = tsg_jin_at_key(at, "fix");
+    const tsg_jin_value *a, *c;
+    size_t k;
+    *mask = 0;
+    if (!read_array(r, at, obj, "fix", 1, "an array of components such as [\"x\", \"z\"]", &a))
+        return 0;
+    if (!a) {
+        *mask = RFIX_GIVEN;
+        return 1;
+    }
+    for (k = 0, c = tsg_jin_first(a); c; k++, c = tsg_jin_next(c)) {
+        tsg_jin_place pk = tsg_jin_at_index(&p, k);
+        size_t w;
+        if (!tsg_jin_word(r, c, &pk, words, 3, &w))
+            return 0;
+        if (*mask & (1u << w))
+            return tsg_jin_fail(r, &pk, "\"%s\" appears twice", words[w]);
+        *mask |= 1u << w;
+    }
+    if (!*mask)
+        return tsg_jin_fail(r, &p, "expected at least one component, got an empty list");
+    return 1;
+}
+
+/* "reactions" ({"node", "fix", "force"} per supported node) or "loads"
+   ({"node", "force"} per loaded node), optional, into F (3 nnodes, NaN
+   where none; several entries of one node add up).  The reactions of
+   state 0 set the supports; a later state's must be at supported nodes. */
+static int read_node_forces(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                            const char *key, tsg_render_doc *doc, size_t si, double **F)
+{
+    tsg_jin_place p = tsg_jin_at_key(at, key);
+    const int reactions = strcmp(key, "reactions") == 0;
+    const tsg_jin_value *a, *c;
+    size_t i, k, nn = doc->nnodes;
+    if (!read_array(r, at, v, key, 1, "an array of {\"node\", \"force\"} or null", &a))
+        return 0;
+    if (!(*F = malloc(3 * nn * sizeof **F)))
+        return tsg_jin_nomem(r);
+    for (i = 0; i < 3 * nn; i++)
+        (*F)[i] = NAN;
+    for (i = 0, c = a ? tsg_jin_first(a) : NULL; c; i++, c = tsg_jin_next(c)) {
+        tsg_jin_place pi = tsg_jin_at_index(&p, i), pf = tsg_jin_at_key(&pi, "force");
+        const tsg_jin_value *f;
+        double x[3];
+        size_t node;
+        if (!tsg_jin_object(r, c, &pi) || !read_node_number(r, &pi, c, nn, &node) ||
+            !(f = tsg_jin_require(r, c, &pi, "force")) || !read_nums_or_null(r, f, &pf, 3, x))
+            return 0;
+        if (reactions && si == 0) {
+            unsigned mask;
+            if (!read_fix(r, &pi, c, &mask))
+                return 0;
+            doc->fix[node] |= mask;
+        } else if (reactions && !doc->fix[node]) {
+            tsg_jin_place pn = tsg_jin_at_key(&pi, "node");
+            return tsg_jin_fail(r, &pn, "node %zu has no support in steps[0]", node + 1);
+        }
+        for (k = 0; k < 3; k++)
+            (*F)[3 * node + k] = isnan((*F)[3 * node + k]) ? x[k] : (*F)[3 * node + k] + x[k];
+    }
+    return 1;
+}
+
+int tsg_doc_read_node_state(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                            tsg_render_doc *doc, size_t si)
+{
+    rstep *st = &doc->steps[si];
+    doc->nodes = 1;
+    return read_node_rows(r, at, v, doc, si, st) && read_node_struts(r, at, v, doc, si, st) &&
+           read_node_ties(r, at, v, doc, si, st) &&
+           read_node_forces(r, at, v, "reactions", doc, si, &st->NR) &&
+           read_node_forces(r, at, v, "loads", doc, si, &st->NF);
+}
+
+void tsg_doc_tie_ends(const tsg_render_doc *doc, const rstep *st, size_t i, const double **p,
+                      const double **q)
+{
+    const rtie *t = &doc->ties[i];
+    if (doc->nodes) {
+        *p = st->X + 3 * t->node[0], *q = st->X + 3 * t->node[1];
+        return;
+    }
+    *p = t->top[0] ? &st->A[3 * t->strut[0]] : &st->E[3 * t->strut[0]];
+    *q = t->top[1] ? &st->A[3 * t->strut[1]] : &st->E[3 * t->strut[1]];
 }
 
 /* ----------------------------------------------------- a path document */
@@ -819,8 +1117,12 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
         !read_member_string(r, &top, root, "message", 1, &doc->message) ||
         !read_member_string(r, &top, root, "method", 1, &doc->method))
         goto fail;
+    /* a structure of nodes: its states give its nodes (docs/output.md),
+       and it may have no strut */
+    doc->nodes = tsg_jin_is_array(steps) && tsg_jin_is_object(tsg_jin_first(steps)) &&
+                 tsg_jin_member(tsg_jin_first(steps), "nodes") != NULL;
     if (!(x = tsg_jin_require(r, root, &top, "struts")) ||
-        !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n) ||
+        !tsg_jin_integer(r, x, &pn, doc->nodes ? 0 : 1, RESULT_MAX_COUNT, "", &n) ||
         !(x = tsg_jin_require(r, root, &top, "ties_count")) ||
         !tsg_jin_integer(r, x, &pt, 0, RESULT_MAX_COUNT, "", &nt))
         goto fail;
@@ -836,9 +1138,10 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
         tsg_jin_fail(r, &ps, "expected at least one state, got an empty list");
         goto fail;
     }
-    doc->ties = calloc(doc->nties ? doc->nties : 1, sizeof *doc->ties);
+    /* a structure of nodes: the ties of state 0 (tsg_doc_read_node_state) */
+    doc->ties = doc->nodes ? NULL : calloc(doc->nties ? doc->nties : 1, sizeof *doc->ties);
     doc->steps = calloc(tsg_jin_length(steps), sizeof *doc->steps);
-    if (!doc->ties || !doc->steps) {
+    if ((!doc->nodes && !doc->ties) || !doc->steps) {
         tsg_jin_nomem(r);
         goto fail;
     }
@@ -847,6 +1150,13 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *root, const voi
         doc->nsteps = i + 1; /* so that tsg_render_free() frees step i */
         if (!read_step(r, &p, s, doc, i))
             goto fail;
+    }
+    if (doc->nodes && (doc->n != (size_t)n || doc->nties != (size_t)nt)) {
+        tsg_jin_fail(r, &top,
+                     "\"struts\" %ld and \"ties_count\" %ld, but the states have %zu "
+                     "struts and %zu ties",
+                     n, nt, doc->n, doc->nties);
+        goto fail;
     }
     if (!stability_markers(r, doc))
         goto fail;
@@ -906,7 +1216,15 @@ double tsg_doc_max_force(const tsg_render_doc *doc)
 {
     double m = 0;
     size_t s, j;
-    for (s = 0; s < doc->nsteps; s++)
+    for (s = 0; s < doc->nsteps && doc->nodes; s++)
+        for (j = 0; j < doc->nnodes; j++) {
+            const rstep *st = &doc->steps[s];
+            if (isfinite(st->NF[3 * j]))
+                m = fmax(m, hypot(hypot(st->NF[3 * j], st->NF[3 * j + 1]), st->NF[3 * j + 2]));
+            if (isfinite(st->NR[3 * j]))
+                m = fmax(m, hypot(hypot(st->NR[3 * j], st->NR[3 * j + 1]), st->NR[3 * j + 2]));
+        }
+    for (s = 0; s < doc->nsteps && !doc->nodes; s++)
         for (j = 0; j < doc->n; j++) {
             const rstep *st = &doc->steps[s];
             if (st->F)
@@ -934,18 +1252,25 @@ void tsg_doc_floor(const tsg_render_doc *doc, tsg_doc_floor_rect *f)
 {
     double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL, span, pad;
     size_t s, j;
-    for (s = 0; s < doc->nsteps; s++)
-        for (j = 0; j < doc->n; j++) {
-            const double *e = &doc->steps[s].E[3 * j], *a = &doc->steps[s].A[3 * j];
-            xmin = fmin(xmin, fmin(e[0], a[0]));
-            xmax = fmax(xmax, fmax(e[0], a[0]));
-            ymin = fmin(ymin, fmin(e[1], a[1]));
-            ymax = fmax(ymax, fmax(e[1], a[1]));
+    double zmin = HUGE_VAL, zmax = -HUGE_VAL;
+    for (s = 0; s < doc->nsteps; s++) {
+        /* every base and top, or every node of a structure of nodes */
+        const size_t np = doc->nodes ? doc->nnodes : 2 * doc->n;
+        for (j = 0; j < np; j++) {
+            const double *e = doc->nodes ? &doc->steps[s].X[3 * j]
+                              : j % 2    ? &doc->steps[s].A[3 * (j / 2)]
+                                         : &doc->steps[s].E[3 * (j / 2)];
+            xmin = fmin(xmin, e[0]), xmax = fmax(xmax, e[0]);
+            ymin = fmin(ymin, e[1]), ymax = fmax(ymax, e[1]);
+            zmin = fmin(zmin, e[2]), zmax = fmax(zmax, e[2]);
         }
+    }
     span = fmax(xmax - xmin, ymax - ymin);
     if (!(span > 0)) {
-        /* one point: use the strut's height as the size */
-        double z = fabs(doc->steps[0].A[2]) + fabs(doc->steps[0].E[2]);
+        /* one point, or points on a vertical line: use the height and
+           the distance from the floor as the size */
+        double z = doc->nodes ? fmax(zmax - zmin, fmax(fabs(zmin), fabs(zmax)))
+                              : fabs(doc->steps[0].A[2]) + fabs(doc->steps[0].E[2]);
         span = z > 0 ? z : 1;
     }
     pad = 0.12 * span;

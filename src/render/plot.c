@@ -611,7 +611,7 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     switch (which) {
     case TSG_PLOT_HEIGHTS: ns = 3; break;
     case TSG_PLOT_TIES: ns = doc->nties; break;
-    case TSG_PLOT_Z: ns = doc->n; break;
+    case TSG_PLOT_Z: ns = doc->nodes ? doc->nnodes : doc->n; break;
     case TSG_PLOT_EIGEN: ns = 1; break;
     case TSG_PLOT_TENSIONS: ns = doc->nties; break;
     }
@@ -627,17 +627,21 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
     switch (which) {
     case TSG_PLOT_HEIGHTS:
         p.title = "Height of the structure against the load factor";
-        tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "height of the tops (z)", 1);
-        snprintf(s[0].label, sizeof s[0].label, "highest top");
-        snprintf(s[1].label, sizeof s[1].label, "mean of the tops");
-        snprintf(s[2].label, sizeof s[2].label, "lowest top");
+        /* the struts' tops; a structure of nodes: its nodes */
+        tsg_doc_axis_label(doc, ylabel, sizeof ylabel,
+                           doc->nodes ? "height of the nodes (z)" : "height of the tops (z)", 1);
+        snprintf(s[0].label, sizeof s[0].label, doc->nodes ? "highest node" : "highest top");
+        snprintf(s[1].label, sizeof s[1].label,
+                 doc->nodes ? "mean of the nodes" : "mean of the tops");
+        snprintf(s[2].label, sizeof s[2].label, doc->nodes ? "lowest node" : "lowest top");
         for (k = 0; k < N; k++) {
+            const size_t np = doc->nodes ? doc->nnodes : doc->n;
+            const double *z = doc->nodes ? doc->steps[k].X : doc->steps[k].A;
             double hi = -HUGE_VAL, lo = HUGE_VAL, sum = 0;
-            for (j = 0; j < doc->n; j++) {
-                double z = doc->steps[k].A[3 * j + 2];
-                hi = fmax(hi, z), lo = fmin(lo, z), sum += z;
+            for (j = 0; j < np; j++) {
+                hi = fmax(hi, z[3 * j + 2]), lo = fmin(lo, z[3 * j + 2]), sum += z[3 * j + 2];
             }
-            s[0].y[k] = hi, s[1].y[k] = sum / (double)doc->n, s[2].y[k] = lo;
+            s[0].y[k] = hi, s[1].y[k] = sum / (double)np, s[2].y[k] = lo;
         }
         break;
     case TSG_PLOT_TIES:
@@ -662,6 +666,16 @@ tsg_status tsg_render_plot_svg(FILE *out, const tsg_render_doc *doc, tsg_render_
         }
         break;
     case TSG_PLOT_Z:
+        if (doc->nodes) {
+            p.title = "Height z of each node against the load factor";
+            tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "z of the node", 1);
+            for (i = 0; i < ns; i++) {
+                snprintf(s[i].label, sizeof s[i].label, "node %zu", i + 1);
+                for (k = 0; k < N; k++)
+                    s[i].y[k] = doc->steps[k].X[3 * i + 2];
+            }
+            break;
+        }
         p.title = "Height z of each strut's top against the load factor";
         tsg_doc_axis_label(doc, ylabel, sizeof ylabel, "z of the top", 1);
         for (i = 0; i < ns; i++) {
@@ -706,43 +720,68 @@ out:
     return st;
 }
 
-tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
-                                    int component)
+/* The load factor against the displacement of one point from the first
+   state: the base or top of a strut (node NULL), or a node of a structure
+   of nodes (*node). */
+static tsg_status point_plot(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
+                             const size_t *node, int component)
 {
     static const char *const comp[4] = { "x", "y", "z", "total" };
     plot_spec p;
     series s;
     double *y, *x;
-    char title[96], xlabel[96], what[64];
+    char title[96], xlabel[96], what[64], name[32];
     size_t k;
     tsg_status st;
-    if (!out || !doc || doc->nsteps == 0 || strut >= doc->n || component < 0 || component > 3)
-        return TSG_EINVAL;
     y = malloc(2 * doc->nsteps * sizeof *y);
     if (!y)
         return TSG_ENOMEM;
     x = y + doc->nsteps;
     /* the displacement from the first state, one component or its length */
     for (k = 0; k < doc->nsteps; k++) {
-        const double *p0 = (top ? doc->steps[0].A : doc->steps[0].E) + 3 * strut;
-        const double *pk = (top ? doc->steps[k].A : doc->steps[k].E) + 3 * strut;
+        const double *p0 = node ? doc->steps[0].X + 3 * *node
+                                : (top ? doc->steps[0].A : doc->steps[0].E) + 3 * strut;
+        const double *pk = node ? doc->steps[k].X + 3 * *node
+                                : (top ? doc->steps[k].A : doc->steps[k].E) + 3 * strut;
         double d[3] = { pk[0] - p0[0], pk[1] - p0[1], pk[2] - p0[2] };
         x[k] = component < 3 ? d[component] : sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         y[k] = doc->steps[k].load_factor;
     }
     memset(&p, 0, sizeof p);
     memset(&s, 0, sizeof s);
-    snprintf(s.label, sizeof s.label, "%c%zu", top ? 'A' : 'E', strut + 1);
+    if (node)
+        snprintf(name, sizeof name, "node %zu", *node + 1);
+    else
+        snprintf(name, sizeof name, "%c%zu", top ? 'A' : 'E', strut + 1);
+    snprintf(s.label, sizeof s.label, "%s", name);
     s.y = y;
-    snprintf(title, sizeof title, "Load factor against the displacement of %c%zu (%s)",
-             top ? 'A' : 'E', strut + 1, comp[component]);
+    snprintf(title, sizeof title, "Load factor against the displacement of %s (%s)", name,
+             comp[component]);
     snprintf(what, sizeof what,
-             component < 3 ? "displacement of %c%zu along %s" : "displacement of %c%zu (length)",
-             top ? 'A' : 'E', strut + 1, comp[component]);
+             component < 3 ? "displacement of %s along %s" : "displacement of %s (length)", name,
+             comp[component]);
     tsg_doc_axis_label(doc, xlabel, sizeof xlabel, what, 1);
     p.title = title, p.ylabel = "load factor", p.xlabel = xlabel;
     p.s = &s, p.ns = 1, p.xs = x, p.load_on_y = 1, p.class_points = 1;
     st = write_plot(out, doc, TSG_PLOT_HEIGHTS, &p);
     free(y);
     return st;
+}
+
+tsg_status tsg_render_node_plot_svg(FILE *out, const tsg_render_doc *doc, size_t strut, int top,
+                                    int component)
+{
+    if (!out || !doc || doc->nsteps == 0 || doc->nodes || strut >= doc->n || component < 0 ||
+        component > 3)
+        return TSG_EINVAL;
+    return point_plot(out, doc, strut, top, NULL, component);
+}
+
+tsg_status tsg_render_node_displacement_svg(FILE *out, const tsg_render_doc *doc, size_t node,
+                                            int component)
+{
+    if (!out || !doc || doc->nsteps == 0 || !doc->nodes || node >= doc->nnodes || component < 0 ||
+        component > 3)
+        return TSG_EINVAL;
+    return point_plot(out, doc, 0, 0, &node, component);
 }

@@ -21,7 +21,13 @@ typedef struct {
     char *name;
     size_t strut[2]; /* 0-based */
     int top[2];      /* 1: the top A, 0: the base E */
+    size_t node[2];  /* a structure of nodes: its nodes (0-based) */
 } rtie;
+
+/* The bits of a supported node's components (doc->fix), as the result's
+   "fix" lists them; RFIX_GIVEN when the document lists a reaction at the
+   node without saying which components are held. */
+enum { RFIX_X = 1u, RFIX_Y = 2u, RFIX_Z = 4u, RFIX_GIVEN = 8u };
 
 /* One state of the path, as much of it as the pictures use. */
 typedef struct {
@@ -42,6 +48,11 @@ typedef struct {
                              axes (NaN when not given) */
     double *R;            /* 3n: the base reactions (NaN where not computed) */
     double *axial;        /* n: the strut axial forces, compression positive */
+    /* a structure of nodes (doc->nodes): E and A are each strut's first
+       and second node */
+    double *X;  /* 3 nnodes: the nodes' positions */
+    double *NF; /* 3 nnodes: the load at each node (NaN where none) */
+    double *NR; /* 3 nnodes: the reaction at each node (NaN where none) */
 } rstep;
 
 /* What a catalogue says of an equilibrium (docs/explore.md): whether it is
@@ -62,8 +73,14 @@ typedef struct {
 struct tsg_render_doc {
     char *source, *description, *status, *message, *method; /* NULL if absent */
     char *unit_length, *unit_force;                         /* the result's "units", NULL if none */
-    int path;        /* 1: read from a path document (points) */
-    rentry *entries; /* a catalogue (equilibria): one per step */
+    int path;  /* 1: read from a path document (points) */
+    int nodes; /* 1: a structure of nodes (docs/output.md, "States of a
+                        structure of nodes"): n struts (maybe 0) between
+                        nodes, ties between nodes, supports at nodes */
+    size_t nnodes;
+    size_t *strut_nodes; /* 2n: each strut's nodes (0-based) */
+    unsigned *fix;       /* nnodes: RFIX_* of each node's support, 0 if none */
+    rentry *entries;     /* a catalogue (equilibria): one per step */
     size_t n, nties, nsteps;
     rtie *ties;
     rstep *steps;
@@ -80,6 +97,23 @@ extern const char *const tsg_doc_stab_names[TSG_DOC_NSTAB];
    document (names under names_key) into doc->ties and *w0 (nties). */
 int tsg_doc_read_ties(tsg_jin_reader *r, const tsg_jin_value *root, const char *names_key,
                       tsg_render_doc *doc, double **w0);
+
+/* The keys of a state of a structure of nodes (docs/output.md, "States of
+   a structure of nodes") in the object v at `at` -- a state of solve, and
+   so a point of a path or an equilibrium of a catalogue that carries the
+   same keys -- into doc->steps[si] (allocated, zeroed, doc->nsteps > si):
+   "nodes", "struts" (nodes, force), "ties" (name, nodes, length,
+   free_length, tension), the optional "reactions" (node, fix, force) and
+   "loads" (node, force); E and A of each strut from its nodes.  State 0
+   sets the structure (doc->nnodes, n, nties, the members' nodes, the
+   supports); a later state must agree with it.  Sets doc->nodes.  Returns
+   1, or 0 with the failure recorded. */
+int tsg_doc_read_node_state(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *v,
+                            tsg_render_doc *doc, size_t si);
+
+/* The two ends of tie i in state st: its nodes, or its strut ends. */
+void tsg_doc_tie_ends(const tsg_render_doc *doc, const rstep *st, size_t i, const double **p,
+                      const double **q);
 
 /* The largest |force| of any load or reaction of any state (0 if none). */
 double tsg_doc_max_force(const tsg_render_doc *doc);
@@ -108,6 +142,18 @@ double tsg_arrow_scale(const tsg_doc_floor_rect *floor, double big);
    / |F|^2 from the base) or its reaction arrow (kind 1, its head at the
    base), ws world length per unit of force.  0 if there is no such force. */
 int tsg_force_arrow(const rstep *st, size_t j, int kind, double ws, double tail[3], double head[3]);
+/* The load arrow (kind 0) or reaction arrow (kind 1) of node `node` of a
+   structure of nodes, its head at the node, ws world length per unit of
+   force; 0 if there is no such force. */
+int tsg_node_arrow(const rstep *st, size_t node, int kind, double ws, double tail[3],
+                   double head[3]);
+/* The drawing of tsg_render_state_svg() of any state st of the document's
+   structure: one of doc->steps, or a state read by
+   tsg_doc_read_node_state() from another document's point or entry (a
+   path, a catalogue), numbered `step` in its title; the frame is fitted
+   to the document's states (the overlay is one of them). */
+tsg_status tsg_render_rstep_svg(FILE *out, const tsg_render_doc *doc, const rstep *st, size_t step,
+                                const tsg_render_view *view);
 /* The moment vector of strut j's loads, M_eps along x plus M_beta along the
    joint's second axis; 0 if there is none.  tsg_max_moment: the largest
    |M| of the document. */

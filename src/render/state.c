@@ -163,8 +163,29 @@ double tsg_max_moment(const tsg_render_doc *doc)
     return m;
 }
 
-/* Every point a picture of state st may draw: its bases, tops and the ends
-   of its arrows, passed to fn. */
+int tsg_node_arrow(const rstep *st, size_t node, int kind, double ws, double tail[3],
+                   double head[3])
+{
+    const double *F = kind ? st->NR : st->NF, *x = st->X + 3 * node;
+    double f2;
+    int k;
+    if (!F || !st->X)
+        return 0;
+    F += 3 * node;
+    if (!isfinite(F[0]) || !isfinite(F[1]) || !isfinite(F[2]))
+        return 0;
+    f2 = F[0] * F[0] + F[1] * F[1] + F[2] * F[2];
+    if (!(f2 > 0) || !(ws > 0))
+        return 0;
+    for (k = 0; k < 3; k++) {
+        head[k] = x[k];
+        tail[k] = x[k] - ws * F[k];
+    }
+    return 1;
+}
+
+/* Every point a picture of state st may draw: its bases, tops (its nodes)
+   and the ends of its arrows, passed to fn. */
 static void arrow_points(const tsg_render_doc *doc, const rstep *st,
                          const tsg_doc_floor_rect *floor, void (*fn)(void *, const double *),
                          void *arg)
@@ -175,6 +196,12 @@ static void arrow_points(const tsg_render_doc *doc, const rstep *st,
     size_t j;
     int kind;
     size_t k;
+    for (j = 0; doc->nodes && j < doc->nnodes; j++) {
+        fn(arg, st->X + 3 * j);
+        for (kind = 0; kind < 2; kind++)
+            if (tsg_node_arrow(st, j, kind, wf, t, h))
+                fn(arg, t);
+    }
     for (j = 0; j < doc->n; j++) {
         for (kind = 0; kind < 2; kind++)
             if (tsg_force_arrow(st, j, kind, wf, t, h))
@@ -238,11 +265,6 @@ static void fit_frame(const tsg_render_doc *doc, const tsg_render_view *view, fr
 }
 
 /* ---------------------------------------------------------- state drawing */
-
-static void end_point(const rstep *st, size_t strut, int top, const double **p)
-{
-    *p = top ? &st->A[3 * strut] : &st->E[3 * strut];
-}
 
 /* A line of the floor's grid from a to b, at `at` along its axis: darker
    on the axis itself. */
@@ -362,10 +384,62 @@ static int item_cmp(const void *a, const void *b)
     return x->index < y->index ? -1 : x->index > y->index;
 }
 
-static void draw_strut(FILE *out, const frame *fr, const rstep *st, size_t j, int faint)
+/* "(x, y, z)" of a point for a tooltip. */
+static void point_text(FILE *out, const double *p)
+{
+    fputc('(', out);
+    tsg_svg_num(out, p[0], 6), fputs(", ", out), tsg_svg_num(out, p[1], 6), fputs(", ", out);
+    tsg_svg_num(out, p[2], 6);
+    fputc(')', out);
+}
+
+/* A strut of a structure of nodes: from its first node to its second, its
+   nodes and axial force in the tooltip (the nodes are drawn by
+   draw_nodes). */
+static void draw_node_strut(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st,
+                            size_t j, int faint)
+{
+    const size_t *nd = doc->strut_nodes + 2 * j;
+    double X1, Y1, X2, Y2;
+    to_screen(fr, st->E + 3 * j, &X1, &Y1, NULL);
+    to_screen(fr, st->A + 3 * j, &X2, &Y2, NULL);
+    fprintf(out, "<line class=\"%s\" data-strut=\"%zu\" data-nodes=\"%zu %zu\"",
+            faint ? "overlay-strut" : "strut", j + 1, nd[0] + 1, nd[1] + 1);
+    tsg_svg_attr_px(out, "x1", X1);
+    tsg_svg_attr_px(out, "y1", Y1);
+    tsg_svg_attr_px(out, "x2", X2);
+    tsg_svg_attr_px(out, "y2", Y2);
+    if (faint) {
+        fputs(" stroke=\"" OVERLAY_COLOUR "\" stroke-width=\"5\" stroke-linecap=\"round\"/>\n",
+              out);
+        return;
+    }
+    fputs(" stroke=\"" STRUT_COLOUR "\" stroke-width=\"7\" stroke-linecap=\"round\">", out);
+    fprintf(out, "<title>strut %zu: node %zu ", j + 1, nd[0] + 1);
+    point_text(out, st->E + 3 * j);
+    fprintf(out, " to node %zu ", nd[1] + 1);
+    point_text(out, st->A + 3 * j);
+    if (st->axial && isfinite(st->axial[j])) {
+        fputs(", axial force ", out);
+        tsg_svg_num(out, st->axial[j], 6);
+        if (doc->unit_force) {
+            fputc(' ', out);
+            tsg_svg_xml(out, doc->unit_force);
+        }
+        fputs(" (compression positive)", out);
+    }
+    fputs("</title></line>\n", out);
+}
+
+static void draw_strut(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st,
+                       size_t j, int faint)
 {
     const double *e = &st->E[3 * j], *a = &st->A[3 * j];
     double X1, Y1, X2, Y2;
+    if (doc->nodes) {
+        draw_node_strut(out, fr, doc, st, j, faint);
+        return;
+    }
     to_screen(fr, e, &X1, &Y1, NULL);
     to_screen(fr, a, &X2, &Y2, NULL);
     fprintf(out, "<line class=\"%s\" data-strut=\"%zu\"", faint ? "overlay-strut" : "strut", j + 1);
@@ -401,8 +475,8 @@ static void draw_tie(FILE *out, const frame *fr, const tsg_render_doc *doc, cons
     double X1, Y1, X2, Y2, tension = st->tension[i];
     char colour[8];
     int slack = !(tension > 0);
-    end_point(st, t->strut[0], t->top[0], &p);
-    end_point(st, t->strut[1], t->top[1], &r);
+    char ends[64];
+    tsg_doc_tie_ends(doc, st, i, &p, &r);
     to_screen(fr, p, &X1, &Y1, NULL);
     to_screen(fr, r, &X2, &Y2, NULL);
     if (faint)
@@ -411,8 +485,15 @@ static void draw_tie(FILE *out, const frame *fr, const tsg_render_doc *doc, cons
         fprintf(out, "<line class=\"tie%s\"", slack ? " slack" : "");
     fputs(" data-tie=\"", out);
     tsg_svg_xml(out, t->name);
-    fprintf(out, "\" data-ends=\"%c%zu %c%zu\"", t->top[0] ? 'A' : 'E', t->strut[0] + 1,
-            t->top[1] ? 'A' : 'E', t->strut[1] + 1);
+    if (doc->nodes) {
+        fprintf(out, "\" data-nodes=\"%zu %zu\"", t->node[0] + 1, t->node[1] + 1);
+        snprintf(ends, sizeof ends, "nodes %zu-%zu", t->node[0] + 1, t->node[1] + 1);
+    } else {
+        fprintf(out, "\" data-ends=\"%c%zu %c%zu\"", t->top[0] ? 'A' : 'E', t->strut[0] + 1,
+                t->top[1] ? 'A' : 'E', t->strut[1] + 1);
+        snprintf(ends, sizeof ends, "%c%zu-%c%zu", t->top[0] ? 'A' : 'E', t->strut[0] + 1,
+                 t->top[1] ? 'A' : 'E', t->strut[1] + 1);
+    }
     fprintf(out, " data-tension=\"%.6g\"", tension + 0.0);
     tsg_svg_attr_px(out, "x1", X1);
     tsg_svg_attr_px(out, "y1", Y1);
@@ -433,8 +514,7 @@ static void draw_tie(FILE *out, const frame *fr, const tsg_render_doc *doc, cons
     }
     fputs("<title>", out);
     tsg_svg_xml(out, t->name);
-    fprintf(out, " (%c%zu-%c%zu): tension ", t->top[0] ? 'A' : 'E', t->strut[0] + 1,
-            t->top[1] ? 'A' : 'E', t->strut[1] + 1);
+    fprintf(out, " (%s): tension ", ends);
     tsg_svg_num(out, tension, 6);
     fputs(slack ? " (slack)" : "", out);
     fputs(", length ", out);
@@ -460,6 +540,102 @@ static void draw_bases(FILE *out, const frame *fr, const rstep *st, size_t n)
             fputs(" l-7 11 h14 z\"", out);
         }
         fputs(" fill=\"#c7ced5\" stroke=\"" STRUT_COLOUR "\" stroke-width=\"1.2\"/>\n", out);
+    }
+    fputs("</g>\n", out);
+}
+
+/* The support symbol of a node held in `fix` (RFIX_*) at screen point
+   (X, Y), below the node: a hatched triangle for a node held in x, y and z
+   (a pin), a triangle on two rollers for one held in z alone (sliding in
+   its horizontal plane, the thesis' base), a square with the letters of
+   the components held for any other set. */
+static void support_symbol(FILE *out, double X, double Y, unsigned fix)
+{
+#define SUPPORT_LINE "stroke=\"" STRUT_COLOUR "\" stroke-width=\"1.2\""
+    const char *fill = "fill=\"#c7ced5\" " SUPPORT_LINE;
+    if (fix == (RFIX_X | RFIX_Y | RFIX_Z) || fix == RFIX_Z) {
+        fputs("<path d=\"M", out);
+        tsg_svg_px(out, X), fputc(' ', out), tsg_svg_px(out, Y);
+        fprintf(out, " l-8 13 h16 z\" %s/>\n", fill);
+        if (fix == RFIX_Z) {
+            int k;
+            for (k = -1; k <= 1; k += 2) {
+                fputs("<circle", out);
+                tsg_svg_attr_px(out, "cx", X + 4.5 * k);
+                tsg_svg_attr_px(out, "cy", Y + 16);
+                fprintf(out, " r=\"2.6\" %s/>\n", fill);
+            }
+            tsg_svg_line(out, X - 11, Y + 19.5, X + 11, Y + 19.5, SUPPORT_LINE);
+        } else {
+            int k;
+            tsg_svg_line(out, X - 11, Y + 13, X + 11, Y + 13,
+                         "stroke=\"" STRUT_COLOUR "\" stroke-width=\"1.5\"");
+            for (k = 0; k < 4; k++)
+                tsg_svg_line(out, X - 9 + 6 * k, Y + 13, X - 13 + 6 * k, Y + 18,
+                             "stroke=\"" STRUT_COLOUR "\" stroke-width=\"1\"");
+        }
+        return;
+    }
+    {
+        char letters[8];
+        size_t k = 0;
+        if (fix & RFIX_X)
+            letters[k++] = 'x';
+        if (fix & RFIX_Y)
+            letters[k++] = 'y';
+        if (fix & RFIX_Z)
+            letters[k++] = 'z';
+        if (!k)
+            letters[k++] = '?'; /* a reaction without its components */
+        letters[k] = '\0';
+        fputs("<rect", out);
+        tsg_svg_box(out, X - 6, Y - 6, 12, 12);
+        fputs(" fill=\"none\" " SUPPORT_LINE "/>\n", out);
+        tsg_svg_text(out, X + 8, Y + 14, "font-size=\"10\" fill=\"" STRUT_COLOUR "\"", letters);
+    }
+}
+
+/* The supports of a structure of nodes: one <g class="support"> per
+   supported node, with the components it holds. */
+static void draw_supports(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st)
+{
+    size_t i;
+    double X, Y;
+    fputs("<g class=\"supports\">\n", out);
+    for (i = 0; i < doc->nnodes; i++) {
+        const unsigned f = doc->fix[i];
+        if (!f)
+            continue;
+        to_screen(fr, st->X + 3 * i, &X, &Y, NULL);
+        fprintf(out, "<g class=\"support\" data-node=\"%zu\" data-fix=\"%s%s%s%s\">", i + 1,
+                f & RFIX_X ? "x" : "", f & RFIX_Y ? "y" : "", f & RFIX_Z ? "z" : "",
+                f & (RFIX_X | RFIX_Y | RFIX_Z) ? "" : "?");
+        fprintf(out, "<title>node %zu: support holding %s%s%s%s</title>\n", i + 1,
+                f & RFIX_X ? "x" : "", f & RFIX_Y ? "y" : "", f & RFIX_Z ? "z" : "",
+                f & (RFIX_X | RFIX_Y | RFIX_Z) ? "" : "(components not given)");
+        support_symbol(out, X, Y, f);
+        fputs("</g>\n", out);
+    }
+    fputs("</g>\n", out);
+}
+
+/* The nodes of a structure of nodes as small circles, over the members. */
+static void draw_nodes(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st)
+{
+    size_t i;
+    double X, Y;
+    fputs("<g class=\"nodes\">\n", out);
+    for (i = 0; i < doc->nnodes; i++) {
+        to_screen(fr, st->X + 3 * i, &X, &Y, NULL);
+        fprintf(out, "<circle class=\"node\" data-node=\"%zu\"", i + 1);
+        tsg_svg_attr_px(out, "cx", X);
+        tsg_svg_attr_px(out, "cy", Y);
+        fprintf(out,
+                " r=\"3.5\" fill=\"#ffffff\" stroke=\"" STRUT_COLOUR
+                "\" stroke-width=\"1.8\"><title>node %zu ",
+                i + 1);
+        point_text(out, st->X + 3 * i);
+        fputs("</title></circle>\n", out);
     }
     fputs("</g>\n", out);
 }
@@ -524,7 +700,25 @@ static void draw_forces(FILE *out, const frame *fr, const tsg_render_doc *doc, c
     double ws = tsg_arrow_scale(&fr->floor, tsg_doc_max_force(doc)), T[3], P[3];
     size_t j;
     int kind;
-    for (kind = 0; kind < 2; kind++)
+    for (kind = 0; kind < 2 && doc->nodes; kind++)
+        for (j = 0; j < doc->nnodes; j++) {
+            /* a structure of nodes: the load at each node, the reaction at
+               each supported node */
+            const double *F = (kind ? st->NR : st->NF) + 3 * j;
+            if (!tsg_node_arrow(st, j, kind, ws, T, P))
+                continue;
+            fprintf(out, "<g class=\"%s\" data-node=\"%zu\"",
+                    kind ? "reaction-arrow" : "load-arrow", j + 1);
+            tsg_svg_attr_g17(out, "data-fx", F[0]);
+            tsg_svg_attr_g17(out, "data-fy", F[1]);
+            tsg_svg_attr_g17(out, "data-fz", F[2]);
+            fprintf(out, "><title>%s node %zu: ", kind ? "reaction at" : "load on", j + 1);
+            force_text(out, F, doc->unit_force);
+            fputs("</title>\n", out);
+            draw_arrow(out, fr, T, P, kind ? REACTION_COLOUR : LOAD_COLOUR);
+            fputs("</g>\n", out);
+        }
+    for (kind = 0; kind < 2 && !doc->nodes; kind++)
         for (j = 0; j < doc->n; j++) {
             const double *F;
             if (!tsg_force_arrow(st, j, kind, ws, T, P))
@@ -627,8 +821,7 @@ static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *
             p = st->E + 3 * j, q = st->A + 3 * j;
             snprintf(num, sizeof num, "%.4g", st->axial[j]);
         } else {
-            end_point(st, doc->ties[j].strut[0], doc->ties[j].top[0], &p);
-            end_point(st, doc->ties[j].strut[1], doc->ties[j].top[1], &q);
+            tsg_doc_tie_ends(doc, st, j, &p, &q);
             snprintf(num, sizeof num, "%.4g", st->tension[j]);
         }
         snprintf(buf, sizeof buf, "%s%s%.16s%s", num, u[0] ? " " : "", u, strut ? " axial" : "");
@@ -664,16 +857,22 @@ static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *
     free(placed);
 }
 
-static void draw_labels(FILE *out, const frame *fr, const rstep *st, size_t n)
+static void draw_labels(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st)
 {
-    size_t j;
+    size_t j, n = doc->n;
     double X, Y;
     char buf[32];
     fputs("<g class=\"labels\" font-size=\"12\" font-weight=\"bold\" fill=\"#1d252c\" "
           "stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\" "
           "stroke-linejoin=\"round\">\n",
           out);
-    for (j = 0; j < n; j++) {
+    for (j = 0; doc->nodes && j < doc->nnodes; j++) {
+        /* a structure of nodes: the node numbers */
+        to_screen(fr, st->X + 3 * j, &X, &Y, NULL);
+        snprintf(buf, sizeof buf, "%zu", j + 1);
+        tsg_svg_text(out, X + 7, Y - 7, "class=\"label\"", buf);
+    }
+    for (j = 0; !doc->nodes && j < n; j++) {
         to_screen(fr, &st->A[3 * j], &X, &Y, NULL);
         snprintf(buf, sizeof buf, "A%zu", j + 1);
         tsg_svg_text(out, X + 7, Y - 7, "class=\"label\"", buf);
@@ -738,7 +937,26 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         tsg_svg_text(out, x + 38, y + 13, "fill=\"#4a5560\"", "(tension \xE2\x89\xA4 0)");
         y += 36;
     }
-    if (fr->view.plan) {
+    if (doc->nodes) {
+        /* a structure of nodes: each kind of support it has, once */
+        static const unsigned kinds[3] = { RFIX_X | RFIX_Y | RFIX_Z, RFIX_Z, 0 };
+        static const char *const names[3] = { "support (x, y, z held)",
+                                              "support sliding in its plane (z held)",
+                                              "support (the components held)" };
+        int m;
+        for (m = 0; m < 3; m++) {
+            unsigned other = 0;
+            for (k = 0; k < doc->nnodes; k++)
+                if (doc->fix[k] && (m < 2 ? doc->fix[k] == kinds[m]
+                                          : doc->fix[k] != kinds[0] && doc->fix[k] != kinds[1]))
+                    other = doc->fix[k];
+            if (!other)
+                continue;
+            support_symbol(out, x + 14, y - 12, m < 2 ? kinds[m] : other);
+            tsg_svg_text(out, x + 38, y, "", names[m]);
+            y += 28;
+        }
+    } else if (fr->view.plan) {
         fputs("<path", out);
         fputs(" d=\"M", out);
         tsg_svg_px(out, x + 9), fputc(' ', out), tsg_svg_px(out, y - 9);
@@ -748,9 +966,11 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         tsg_svg_px(out, x + 14), fputc(' ', out), tsg_svg_px(out, y - 11);
         fputs(" l-7 11 h14 z\"", out);
     }
-    fputs(" fill=\"#c7ced5\" stroke=\"" STRUT_COLOUR "\" stroke-width=\"1.2\"/>\n", out);
-    tsg_svg_text(out, x + 38, y, "", "base");
-    y += 22;
+    if (!doc->nodes) {
+        fputs(" fill=\"#c7ced5\" stroke=\"" STRUT_COLOUR "\" stroke-width=\"1.2\"/>\n", out);
+        tsg_svg_text(out, x + 38, y, "", "base");
+        y += 22;
+    }
     if (overlay) {
         tsg_svg_line(out, x, y - 4, x + 28, y - 4,
                      "stroke=\"" OVERLAY_COLOUR "\" stroke-width=\"5\" "
@@ -769,11 +989,16 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         double wf = tsg_arrow_scale(&fr->floor, fbig), t3[3], h3[3];
         int loads = 0, reactions = 0;
         size_t j;
-        for (k = 0; k < doc->nsteps; k++)
+        for (k = 0; k < doc->nsteps; k++) {
             for (j = 0; j < doc->n; j++) {
                 loads |= tsg_force_arrow(&doc->steps[k], j, 0, wf, t3, h3);
                 reactions |= tsg_force_arrow(&doc->steps[k], j, 1, wf, t3, h3);
             }
+            for (j = 0; doc->nodes && j < doc->nnodes; j++) {
+                loads |= tsg_node_arrow(&doc->steps[k], j, 0, wf, t3, h3);
+                reactions |= tsg_node_arrow(&doc->steps[k], j, 1, wf, t3, h3);
+            }
+        }
         if (fbig > 0 && loads) {
             tsg_svg_line(out, x, y - 4, x + 28, y - 4,
                          "stroke=\"" LOAD_COLOUR "\" stroke-width=\"2.2\"");
@@ -783,7 +1008,7 @@ static void draw_state_legend(FILE *out, const tsg_render_doc *doc, const frame 
         if (fbig > 0 && reactions) {
             tsg_svg_line(out, x, y - 4, x + 28, y - 4,
                          "stroke=\"" REACTION_COLOUR "\" stroke-width=\"2.2\"");
-            tsg_svg_text(out, x + 38, y, "", "base reaction");
+            tsg_svg_text(out, x + 38, y, "", doc->nodes ? "reaction" : "base reaction");
             y += 22;
         }
         if (fbig > 0 && (loads || reactions)) {
@@ -828,10 +1053,9 @@ static int view_ok(const tsg_render_view *v)
 
 /* The <svg> element of a state drawing, its title and description, the
    background and the title lines. */
-static void state_head(FILE *out, const tsg_render_doc *doc, size_t step,
+static void state_head(FILE *out, const tsg_render_doc *doc, const rstep *st, size_t step,
                        const tsg_render_view *view, const frame *fr, double tmax)
 {
-    const rstep *st = &doc->steps[step];
     char buf[256], stab[64];
     tsg_svg_open(out, view->width, view->height, "tsg-state");
     fprintf(out, " data-view=\"%s\" data-step=\"%zu\"", view->plan ? "plan" : "3d", step);
@@ -895,8 +1119,7 @@ static void draw_structure(FILE *out, const tsg_render_doc *doc, const rstep *st
     for (i = 0; i < doc->nties; i++) {
         const double *p, *r;
         double q1[3], q2[3];
-        end_point(st, doc->ties[i].strut[0], doc->ties[i].top[0], &p);
-        end_point(st, doc->ties[i].strut[1], doc->ties[i].top[1], &r);
+        tsg_doc_tie_ends(doc, st, i, &p, &r);
         tsg_render_project(&fr->view, p, q1);
         tsg_render_project(&fr->view, r, q2);
         items[nitems].kind = 1, items[nitems].index = i;
@@ -906,7 +1129,7 @@ static void draw_structure(FILE *out, const tsg_render_doc *doc, const rstep *st
     fputs("<g class=\"structure\">\n", out);
     for (i = 0; i < nitems; i++) {
         if (items[i].kind == 0)
-            draw_strut(out, fr, st, items[i].index, 0);
+            draw_strut(out, fr, doc, st, items[i].index, 0);
         else
             draw_tie(out, fr, doc, st, items[i].index, tmax, 0);
     }
@@ -916,8 +1139,15 @@ static void draw_structure(FILE *out, const tsg_render_doc *doc, const rstep *st
 tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t step,
                                 const tsg_render_view *view)
 {
+    if (!doc || step >= doc->nsteps)
+        return TSG_EINVAL;
+    return tsg_render_rstep_svg(out, doc, &doc->steps[step], step, view);
+}
+
+tsg_status tsg_render_rstep_svg(FILE *out, const tsg_render_doc *doc, const rstep *st, size_t step,
+                                const tsg_render_view *view)
+{
     tsg_render_view def;
-    const rstep *st;
     frame fr;
     item *items;
     size_t i;
@@ -926,16 +1156,15 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
         tsg_render_view_default(&def);
         view = &def;
     }
-    if (!out || !doc || step >= doc->nsteps || !view_ok(view) ||
+    if (!out || !doc || !st || doc->nsteps == 0 || !view_ok(view) ||
         (view->overlay && view->overlay_step >= doc->nsteps))
         return TSG_EINVAL;
-    items = malloc((doc->n + doc->nties) * sizeof *items);
+    items = malloc((doc->n + doc->nties + 1) * sizeof *items);
     if (!items)
         return TSG_ENOMEM;
-    st = &doc->steps[step];
     fit_frame(doc, view, &fr);
     tmax = tsg_doc_max_tension(doc);
-    state_head(out, doc, step, view, &fr, tmax);
+    state_head(out, doc, st, step, view, &fr, tmax);
     draw_floor(out, &fr);
     if (view->plan)
         draw_plan_axes(out, &fr);
@@ -946,18 +1175,23 @@ tsg_status tsg_render_state_svg(FILE *out, const tsg_render_doc *doc, size_t ste
         for (i = 0; i < doc->nties; i++)
             draw_tie(out, &fr, doc, ov, i, tmax, 1);
         for (i = 0; i < doc->n; i++)
-            draw_strut(out, &fr, ov, i, 1);
+            draw_strut(out, &fr, doc, ov, i, 1);
         fputs("</g>\n", out);
     }
-    draw_bases(out, &fr, st, doc->n);
+    if (doc->nodes)
+        draw_supports(out, &fr, doc, st);
+    else
+        draw_bases(out, &fr, st, doc->n);
     draw_structure(out, doc, st, &fr, tmax, items);
     free(items);
+    if (doc->nodes)
+        draw_nodes(out, &fr, doc, st);
     draw_forces(out, &fr, doc, st);
     draw_moments(out, &fr, doc, st);
     if (view->forces)
         draw_force_labels(out, &fr, doc, st);
     if (view->labels)
-        draw_labels(out, &fr, st, doc->n);
+        draw_labels(out, &fr, doc, st);
     if (!view->plan)
         draw_triad(out, &fr);
     draw_state_legend(out, doc, &fr, tmax, view->overlay && view->overlay_step != step,

@@ -89,7 +89,7 @@ static void js_nums(FILE *out, const double *x, size_t n)
 /* The data's document part: its texts and ties. */
 static void data_document(FILE *out, const tsg_render_doc *doc)
 {
-    size_t i;
+    size_t i, k;
     fputs("var TSG_DATA = {\n\"source\": ", out);
     js_str(out, doc->source);
     fputs(",\n\"description\": ", out);
@@ -115,10 +115,23 @@ static void data_document(FILE *out, const tsg_render_doc *doc)
         const rtie *t = &doc->ties[i];
         fputs(i ? ",\n{\"name\": " : "\n{\"name\": ", out);
         js_str(out, t->name);
-        fprintf(out, ", \"e\": [[%zu,%d],[%zu,%d]]}", t->strut[0], t->top[0], t->strut[1],
-                t->top[1]);
+        if (doc->nodes) /* a structure of nodes: the tie's nodes (0-based) */
+            fprintf(out, ", \"n\": [%zu,%zu]}", t->node[0], t->node[1]);
+        else
+            fprintf(out, ", \"e\": [[%zu,%d],[%zu,%d]]}", t->strut[0], t->top[0], t->strut[1],
+                    t->top[1]);
     }
     fputs("],\n", out);
+    if (doc->nodes) {
+        /* its nodes, and the supports: [node (0-based), "xyz"] */
+        fprintf(out, "\"nodes\": %zu,\n\"supports\": [", doc->nnodes);
+        for (i = 0, k = 0; i < doc->nnodes; i++)
+            if (doc->fix[i])
+                fprintf(out, "%s[%zu,\"%s%s%s\"]", k++ ? "," : "", i,
+                        doc->fix[i] & RFIX_X ? "x" : "", doc->fix[i] & RFIX_Y ? "y" : "",
+                        doc->fix[i] & RFIX_Z ? "z" : "");
+        fputs("],\n", out);
+    }
 }
 
 /* The colour scales, the floor and the default view, with the projection
@@ -127,7 +140,8 @@ static void data_document(FILE *out, const tsg_render_doc *doc)
 static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
 {
     static const double check_views[][2] = { { -37.5, 30 }, { 123.4, -20.5 }, { 0, 90 } };
-    const double *p = doc->steps[doc->nsteps - 1].A;
+    /* a structure of nodes, which may have no strut: its first node */
+    const double *p = doc->nodes ? doc->steps[doc->nsteps - 1].X : doc->steps[doc->nsteps - 1].A;
     tsg_render_view view;
     tsg_doc_floor_rect f;
     double q[3];
@@ -181,6 +195,20 @@ static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, dou
     int kind;
     size_t k;
     fputs(",\n \"arrows\": [", out);
+    for (kind = 0; kind < 2 && doc->nodes; kind++)
+        for (j = 0; j < doc->nnodes; j++) {
+            /* a structure of nodes: the load and the reaction at a node */
+            if (!tsg_node_arrow(st, j, kind, wf, t, h))
+                continue;
+            fprintf(out, "%s{\"kind\": \"%s\", \"node\": %zu, \"tail\": ", count++ ? "," : "",
+                    kinds[kind], j);
+            js_nums(out, t, 3);
+            fputs(", \"head\": ", out);
+            js_nums(out, h, 3);
+            fputs(", \"value\": ", out);
+            js_nums(out, (kind ? st->NR : st->NF) + 3 * j, 3);
+            fputc('}', out);
+        }
     for (kind = 0; kind < 3; kind++)
         for (j = 0; j < doc->n; j++) {
             const double *value;
@@ -251,6 +279,10 @@ static void data_states(FILE *out, const tsg_render_doc *doc, double tmax)
         js_points(out, st->E, doc->n);
         fputs(",\n \"A\": ", out);
         js_points(out, st->A, doc->n);
+        if (doc->nodes) {
+            fputs(",\n \"N\": ", out);
+            js_points(out, st->X, doc->nnodes);
+        }
         fputs(",\n \"length\": ", out);
         js_nums(out, st->length, doc->nties);
         fputs(", \"free_length\": ", out);
