@@ -6,8 +6,9 @@
      (text.free-length-label) lies inside the plot area (g.plot-area's
      data-left, -top, -width, -height), no two of them overlap, and no
      free-length label meets a curve (a segment of a polyline.series);
-   - state drawings: no two member-force labels (text.force-label) overlap,
-     and each lies inside the picture;
+   - state drawings: no two member-force labels (text.force-label) or node
+     numbers of a structure of nodes (text.node-label) overlap, and each
+     lies inside the picture;
    - the catalogue: each cell's labels (text.cell-label) lie inside the
      cell's rectangle and do not overlap. */
 (function () {
@@ -64,11 +65,13 @@
                    (hit ? ' sits on a curve' : ' clear of every curve'));
       });
     }
-    var forces = all('text.force-label');
+    /* a structure of nodes: its node numbers (--labels) with the forces */
+    var forces = all('text.force-label, text.node-label');
     if (forces.length) {
       var vb = svg.viewBox.baseVal;
       group(forces, { x0: 0, y0: 0, x1: vb.width || Number(svg.getAttribute('width')),
-                      y1: vb.height || Number(svg.getAttribute('height')) }, 'force label');
+                      y1: vb.height || Number(svg.getAttribute('height')) },
+            all('text.node-label').length ? 'force or node label' : 'force label');
     }
     all('g.equilibrium').forEach(function (g) {
       var cell = g.querySelector('rect.cell');

@@ -790,6 +790,37 @@ static void draw_moments(FILE *out, const frame *fr, const tsg_render_doc *doc, 
 }
 
 #define FORCE_FONT 10
+#define NODE_FONT 12 /* the node numbers of --labels */
+
+/* Where the number of each node of a structure of nodes goes with
+   --labels: the first of the four corners beside the node (upper right,
+   upper left, lower right, lower left) clear of the numbers placed before
+   it, else the upper right.  boxes (nnodes) receives each number's box,
+   XY (2 nnodes) its position (text-anchor start). */
+static void place_node_labels(const frame *fr, const tsg_render_doc *doc, const rstep *st,
+                              tsg_svg_rect *boxes, double *XY)
+{
+    size_t i;
+    int c;
+    char buf[32];
+    for (i = 0; i < doc->nnodes; i++) {
+        double X, Y, w;
+        to_screen(fr, st->X + 3 * i, &X, &Y, NULL);
+        snprintf(buf, sizeof buf, "%zu", i + 1);
+        w = tsg_svg_text_width(buf, NODE_FONT);
+        for (c = 0; c < 4; c++) {
+            XY[2 * i] = c % 2 ? X - 7 - w : X + 7;
+            XY[2 * i + 1] = c < 2 ? Y - 7 : Y + 7 + NODE_FONT;
+            boxes[i] = tsg_svg_text_box(buf, NODE_FONT, XY[2 * i], XY[2 * i + 1], 's');
+            if (tsg_svg_rect_clear(boxes, i, &boxes[i]))
+                break;
+        }
+        if (c == 4) {
+            XY[2 * i] = X + 7, XY[2 * i + 1] = Y - 7;
+            boxes[i] = tsg_svg_text_box(buf, NODE_FONT, XY[2 * i], XY[2 * i + 1], 's');
+        }
+    }
+}
 
 /* The member forces on request: each tie's tension and each strut's axial
    force (when the document gives it) beside the member, at the first of
@@ -801,11 +832,19 @@ static void draw_force_labels(FILE *out, const frame *fr, const tsg_render_doc *
     static const double along[] = { 0.5, 0.38, 0.62, 0.28, 0.72, 0.2, 0.8, 0.12, 0.88 };
     const size_t nalong = sizeof along / sizeof along[0];
     const char *u = doc->unit_force ? doc->unit_force : "";
-    tsg_svg_rect *placed = malloc((doc->n + doc->nties + 1) * sizeof *placed);
+    const size_t nn = doc->nodes && fr->view.labels ? doc->nnodes : 0;
+    tsg_svg_rect *placed = malloc((doc->n + doc->nties + nn + 1) * sizeof *placed);
+    double *XY = malloc((2 * nn + 1) * sizeof *XY);
     size_t i, k, nplaced = 0;
     char buf[64], num[32];
-    if (!placed)
+    if (!placed || !XY) {
+        free(placed), free(XY);
         return; /* the labels are an extra: a drawing without them */
+    }
+    /* a structure of nodes with --labels: clear of the node numbers */
+    place_node_labels(fr, doc, st, placed, XY);
+    nplaced = nn;
+    free(XY);
     fputs("<g class=\"force-labels\" font-size=\"10\" fill=\"#1d252c\" stroke=\"#ffffff\" "
           "stroke-width=\"3\" paint-order=\"stroke\" text-anchor=\"middle\">\n",
           out);
@@ -866,11 +905,19 @@ static void draw_labels(FILE *out, const frame *fr, const tsg_render_doc *doc, c
           "stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\" "
           "stroke-linejoin=\"round\">\n",
           out);
-    for (j = 0; doc->nodes && j < doc->nnodes; j++) {
-        /* a structure of nodes: the node numbers */
-        to_screen(fr, st->X + 3 * j, &X, &Y, NULL);
-        snprintf(buf, sizeof buf, "%zu", j + 1);
-        tsg_svg_text(out, X + 7, Y - 7, "class=\"label\"", buf);
+    if (doc->nodes) {
+        /* a structure of nodes: the node numbers, where the force labels
+           leave room for them */
+        tsg_svg_rect *boxes = malloc((doc->nnodes + 1) * sizeof *boxes);
+        double *XY = malloc((2 * doc->nnodes + 1) * sizeof *XY);
+        if (boxes && XY) {
+            place_node_labels(fr, doc, st, boxes, XY);
+            for (j = 0; j < doc->nnodes; j++) {
+                snprintf(buf, sizeof buf, "%zu", j + 1);
+                tsg_svg_text(out, XY[2 * j], XY[2 * j + 1], "class=\"label node-label\"", buf);
+            }
+        }
+        free(boxes), free(XY);
     }
     for (j = 0; !doc->nodes && j < n; j++) {
         to_screen(fr, &st->A[3 * j], &X, &Y, NULL);
