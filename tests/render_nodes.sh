@@ -177,6 +177,80 @@ PY
     fi
 done
 
+# A path and a catalogue of a structure of nodes carry the node state's keys
+# per point and per equilibrium (docs/render.md): documents made of the
+# class2 result's states are drawn as the result is -- the structure, the
+# supports and the nodes of the path's last point byte for byte as the
+# result's last state (the same states, so the same frame) -- and the
+# catalogue's grid holds each equilibrium's struts, ties and supports.
+python3 - "$TMP/class2.json" "$TMP/path.json" "$TMP/cat.json" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+keys = ("nodes", "struts", "ties", "reactions", "loads")
+points = []
+for s in doc["steps"]:
+    p = {k: s[k] for k in keys}
+    p.update(load_factor=s["load_factor"], pi=s["pi"], residual_max=s["residual_max"],
+             min_eigenvalue=min(s["stability"]["eigenvalues"]), index=s["stability"]["index"])
+    points.append(p)
+json.dump({"source": doc["source"], "status": "converged", "struts": doc["struts"],
+           "points": points, "events": [{"kind": "slack", "load_factor": 0.25}]},
+          open(sys.argv[2], "w"))
+eqs = []
+for s in doc["steps"][1:]:
+    e = {k: s[k] for k in keys}
+    e.update(pi=s["pi"], residual_max=s["residual_max"], stability=s["stability"]["class"],
+             negative_eigenvalues=s["stability"]["index"], valid=True, starts=1)
+    eqs.append(e)
+json.dump({"source": doc["source"], "struts": doc["struts"], "load_factor": 1, "equilibria": eqs},
+          open(sys.argv[3], "w"))
+PY
+cli render "$TMP/path.json" --out "$TMP/path" --all </dev/null
+path_rc=$rc
+cli render "$TMP/class2.json" --out "$TMP/class2-plain" --all </dev/null
+cli render "$TMP/cat.json" --out "$TMP/cat" </dev/null
+cat_rc=$rc
+python3 - "$TMP" "$path_rc" "$cat_rc" >"$TMP/pc.out" 2>&1 <<'PY'
+import json, re, sys, xml.etree.ElementTree as ET
+d, path_rc, cat_rc = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+bad = []
+if path_rc != 0 or cat_rc != 0:
+    bad.append("render exit status: path %d, catalogue %d" % (path_rc, cat_rc))
+else:
+    doc = json.load(open(d + "/class2.json"))
+    last = len(doc["steps"]) - 1
+    def groups(f):
+        t = open(f).read()
+        return [re.search(r'<g class="%s">.*?\n</g>\n' % g, t, re.S).group(0)
+                for g in ("supports", "structure", "nodes")]
+    for view in ("plan", "3d"):
+        a = groups("%s/path/state-%03d-%s.svg" % (d, last, view))
+        b = groups("%s/class2-plain/state-%03d-%s.svg" % (d, last, view))
+        if a != b:
+            bad.append("the path's last point (%s) is not drawn as the result's last state" % view)
+    NS = "{http://www.w3.org/2000/svg}"
+    root = ET.parse(d + "/cat/catalogue.svg").getroot()
+    cells = [g for g in root.iter(NS + "g") if g.get("class") == "equilibrium"]
+    if len(cells) != len(doc["steps"]) - 1:
+        bad.append("catalogue: %d cells, expected %d" % (len(cells), len(doc["steps"]) - 1))
+    for g in cells:
+        n = [e.get("class") for e in g.iter(NS + "line")]
+        sup = [e for e in g.iter(NS + "path") if e.get("class") == "support"]
+        if n.count("strut") != 2 or n.count("tie") + n.count("tie slack") + n.count("below-floor") < 5 or len(sup) != 4:
+            bad.append("catalogue cell %s: %d struts, %d ties, %d supports" % (g.get("data-index"), n.count("strut"), n.count("tie"), len(sup)))
+for b in bad:
+    print(b)
+print("the path's last point drawn as the result's last state; %s" % ("catalogue cells with 2 struts, 5 ties, 4 supports" if not bad else ""))
+sys.exit(1 if bad else 0)
+PY
+if [ $? -eq 0 ]; then
+    pass "a path and a catalogue of a structure of nodes: $(tail -n 1 "$TMP/pc.out")"
+else
+    fail "a path and a catalogue of a structure of nodes"
+    show "$TMP/pc.out"
+    show "$TMP/stderr"
+fi
+
 # --node: a node number for a structure of nodes, a strut end for the thesis' model
 cli render "$TMP/class2.json" --out "$TMP/bad1" --node A1 </dev/null
 if [ "$rc" -eq 2 ] && grep -q 'a structure of nodes: give a node number' "$TMP/stderr" &&

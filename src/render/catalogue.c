@@ -26,15 +26,26 @@
 #define FLOOR_PAD 0.12 /* the floor reaches this share of the span beyond the points */
 #define BELOW_COLOUR "#c0392b"
 
+/* The points of an equilibrium: its bases and tops, or the nodes of a
+   structure of nodes; point j of them. */
+static size_t entry_npoints(const tsg_render_doc *doc)
+{
+    return doc->nodes ? doc->nnodes : 2 * doc->n;
+}
+static const double *entry_point(const tsg_render_doc *doc, const rstep *st, size_t j)
+{
+    return doc->nodes ? st->X + 3 * j : j < doc->n ? st->E + 3 * j : st->A + 3 * (j - doc->n);
+}
+
 /* The floor of one equilibrium: the rectangle in z = 0 around its bases
    and tops, FLOOR_PAD of their span beyond them. */
-static void entry_floor(const rstep *st, size_t n, double f[4])
+static void entry_floor(const tsg_render_doc *doc, const rstep *st, double f[4])
 {
     double span;
     size_t j;
     f[0] = f[2] = HUGE_VAL, f[1] = f[3] = -HUGE_VAL;
-    for (j = 0; j < 2 * n; j++) {
-        const double *p = j < n ? st->E + 3 * j : st->A + 3 * (j - n);
+    for (j = 0; j < entry_npoints(doc); j++) {
+        const double *p = entry_point(doc, st, j);
         f[0] = fmin(f[0], p[0]), f[1] = fmax(f[1], p[0]);
         f[2] = fmin(f[2], p[1]), f[3] = fmax(f[3], p[1]);
     }
@@ -45,18 +56,20 @@ static void entry_floor(const rstep *st, size_t n, double f[4])
 
 /* The projected extent [hmin, hmax, vmin, vmax] of an equilibrium and its
    floor. */
-static void entry_extent(const tsg_render_view *view, const rstep *st, size_t n, double ext[4])
+static void entry_extent(const tsg_render_view *view, const tsg_render_doc *doc, const rstep *st,
+                         double ext[4])
 {
     double f[4], p[3], q[3];
+    const size_t np = entry_npoints(doc);
     size_t j;
     int k;
-    entry_floor(st, n, f);
+    entry_floor(doc, st, f);
     ext[0] = ext[2] = HUGE_VAL, ext[1] = ext[3] = -HUGE_VAL;
-    for (j = 0; j < 2 * n + 4; j++) {
-        if (j < 2 * n) {
-            tsg_render_project(view, j < n ? st->E + 3 * j : st->A + 3 * (j - n), q);
+    for (j = 0; j < np + 4; j++) {
+        if (j < np) {
+            tsg_render_project(view, entry_point(doc, st, j), q);
         } else {
-            k = (int)(j - 2 * n);
+            k = (int)(j - np);
             p[0] = f[k & 1], p[1] = f[2 + (k >> 1)], p[2] = 0;
             tsg_render_project(view, p, q);
         }
@@ -114,13 +127,10 @@ static void line_px(FILE *out, const cell_frame *c, const double *u, const doubl
 static void member_ends(const tsg_render_doc *doc, const rstep *st, size_t i, const double **a,
                         const double **b)
 {
-    if (i < doc->n) {
+    if (i < doc->n)
         *a = st->E + 3 * i, *b = st->A + 3 * i;
-    } else {
-        const rtie *t = &doc->ties[i - doc->n];
-        *a = (t->top[0] ? st->A : st->E) + 3 * t->strut[0];
-        *b = (t->top[1] ? st->A : st->E) + 3 * t->strut[1];
-    }
+    else
+        tsg_doc_tie_ends(doc, st, i - doc->n, a, b);
 }
 
 /* Member i's element: `line.strut` or `line.tie` for the part above the
@@ -216,7 +226,7 @@ tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
     /* one scale for every cell: the largest that fits each equilibrium and
        its floor into its cell */
     for (k = 0; k < count; k++) {
-        entry_extent(&view, &doc->steps[k], doc->n, ext);
+        entry_extent(&view, doc, &doc->steps[k], ext);
         s = fmin(s, fmin(area_w / fmax(ext[1] - ext[0], 1e-300),
                          area_h / fmax(ext[3] - ext[2], 1e-300)));
     }
@@ -235,7 +245,7 @@ tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
         char lines[4][96];
         size_t nr;
         cell_frame c;
-        entry_extent(&view, st, doc->n, ext);
+        entry_extent(&view, doc, st, ext);
         c.view = &view, c.s = s;
         c.cx = x0 + CELL_W / 2 - s * (ext[0] + ext[1]) / 2;
         c.cy = y0 + CELL_PAD + area_h / 2 + s * (ext[2] + ext[3]) / 2;
@@ -249,7 +259,7 @@ tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
         /* below the floor first, then the floor over it, then the rest */
         for (i = 0; i < doc->n + doc->nties; i++)
             draw_member(out, doc, st, i, &c, 1);
-        entry_floor(st, doc->n, f);
+        entry_floor(doc, st, f);
         fputs("<path class=\"floor\" d=\"", out);
         for (j = 0; j < 4; j++) {
             static const int corner[4][2] = { { 0, 2 }, { 1, 2 }, { 1, 3 }, { 0, 3 } };
@@ -260,7 +270,17 @@ tsg_status tsg_render_doc_catalogue_svg(FILE *out, const tsg_render_doc *doc,
             tsg_svg_px(out, X), fputc(' ', out), tsg_svg_px(out, Y);
         }
         fputs("Z\" fill=\"#e9edf0\" fill-opacity=\"0.8\" stroke=\"#b8c0c8\"/>\n", out);
-        for (j = 0; j < doc->n; j++) {
+        for (j = 0; doc->nodes && j < doc->nnodes; j++) {
+            /* a structure of nodes: its supported nodes */
+            double X, Y;
+            if (!doc->fix[j])
+                continue;
+            cell_xy(&c, st->X + 3 * j, &X, &Y);
+            fprintf(out, "<path class=\"support\" data-node=\"%zu\" d=\"M", j + 1);
+            tsg_svg_px(out, X), fputc(' ', out), tsg_svg_px(out, Y);
+            fputs(" l-4 7 h8 z\" fill=\"#c7ced5\" stroke=\"" STRUT_COLOUR "\"/>\n", out);
+        }
+        for (j = 0; !doc->nodes && j < doc->n; j++) {
             double X, Y;
             cell_xy(&c, st->E + 3 * j, &X, &Y);
             fprintf(out, "<path class=\"base\" data-strut=\"%zu\" d=\"M", j + 1);

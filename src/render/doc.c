@@ -775,26 +775,37 @@ static int read_point(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_
     long index = -1;
     if (!tsg_jin_is_object(v))
         return tsg_jin_expected(r, at, "an object (a point of the path)", v);
-    if (!alloc_step(r, st, n, nt))
+    if (doc->nodes) {
+        /* a structure of nodes: the point's node state (its arrays) */
+        if (!(st->status = malloc(sizeof "success")))
+            return tsg_jin_nomem(r);
+        strcpy(st->status, "success");
+    } else if (!alloc_step(r, st, n, nt))
         return 0;
     st->converged = 1; /* the path keeps converged points only */
     st->newton3_max = NAN;
-    memcpy(st->free_length, w0, nt * sizeof *w0);
+    if (!doc->nodes)
+        memcpy(st->free_length, w0, nt * sizeof *w0);
     if (!read_member_number(r, at, v, "load_factor", 0, &st->load_factor) ||
         !read_member_number(r, at, v, "pi", 1, &st->pi) ||
         !read_member_number(r, at, v, "residual_max", 1, &st->residual_max) ||
         !read_member_number(r, at, v, "min_eigenvalue", 1, &st->min_eig))
         return 0;
-    if (!tsg_jin_get(r, v, at, "E") && r->status == TSG_OK)
-        return tsg_jin_fail(r, at,
-                            "missing \"E\": draw the output of this version's "
-                            "tensegrity path --json, which gives each point's bases and tops");
-    if (!read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
-        !(x = tsg_jin_require(r, v, at, "tie_length")) ||
-        !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
-        !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
-        !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
-        return 0;
+    if (doc->nodes) {
+        if (!tsg_doc_read_node_state(r, at, v, doc, si))
+            return 0;
+    } else {
+        if (!tsg_jin_get(r, v, at, "E") && r->status == TSG_OK)
+            return tsg_jin_fail(r, at,
+                                "missing \"E\": draw the output of this version's "
+                                "tensegrity path --json, which gives each point's bases and tops");
+        if (!read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
+            !(x = tsg_jin_require(r, v, at, "tie_length")) ||
+            !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
+            !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
+            !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
+            return 0;
+    }
     /* the stability class from the count of negative eigenvalues (null:
        a follower load, no potential) */
     x = tsg_jin_get(r, v, at, "index");
@@ -805,7 +816,7 @@ static int read_point(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_
     st->stab_index = index < 0 ? 0 : index;
     st->stab = index < 0 ? TSG_DOC_STAB_UNKNOWN : index == 0 ? 0 : 1;
     st->neig = isfinite(st->min_eig) ? 1 : 0;
-    return read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st);
+    return doc->nodes || (read_loads(r, at, v, n, st) && read_reactions(r, at, v, n, st));
 }
 
 /* The events of a path as markers at their load factors; events at the
@@ -886,12 +897,17 @@ static int read_path_document(tsg_jin_reader *r, const tsg_jin_value *root, tsg_
         return tsg_jin_fail(r, &top,
                             "missing \"struts\": draw the output of this version's "
                             "tensegrity path --json, which gives the structure");
-    if (!x || !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n))
+    /* a structure of nodes: its points carry the node state's keys, which
+       give the structure (tsg_doc_read_node_state); it may have no strut */
+    doc->nodes = tsg_jin_is_array(points) && tsg_jin_is_object(tsg_jin_first(points)) &&
+                 tsg_jin_member(tsg_jin_first(points), "nodes") != NULL;
+    if (!x || !tsg_jin_integer(r, x, &pn, doc->nodes ? 0 : 1, RESULT_MAX_COUNT, "", &n))
         return 0;
     doc->n = (size_t)n;
     if (!tsg_jin_is_array(points) || tsg_jin_length(points) == 0)
         return tsg_jin_expected(r, &pp, "a non-empty array of points", points);
-    ok = tsg_doc_read_ties(r, root, "ties", doc, &w0);
+    w0 = NULL;
+    ok = doc->nodes ? 1 : tsg_doc_read_ties(r, root, "ties", doc, &w0);
     if (ok) {
         doc->steps = calloc(tsg_jin_length(points), sizeof *doc->steps);
         ok = doc->steps ? 1 : tsg_jin_nomem(r);
@@ -902,6 +918,8 @@ static int read_path_document(tsg_jin_reader *r, const tsg_jin_value *root, tsg_
         ok = read_point(r, &p, s, doc, i, w0);
     }
     free(w0);
+    if (ok && doc->nodes && doc->n != (size_t)n)
+        return tsg_jin_fail(r, &pn, "expected the points' %zu struts, got %ld", doc->n, n);
     return ok && event_markers(r, tsg_jin_member(root, "events"), doc);
 }
 
@@ -942,22 +960,32 @@ static int read_equilibrium(tsg_jin_reader *r, const tsg_jin_place *at, const ts
     const tsg_jin_value *x;
     if (!tsg_jin_is_object(v))
         return tsg_jin_expected(r, at, "an object (an equilibrium)", v);
-    if (!alloc_step(r, st, n, nt))
+    if (doc->nodes) {
+        /* a structure of nodes: the entry's node state (its arrays) */
+        if (!(st->status = malloc(sizeof "success")))
+            return tsg_jin_nomem(r);
+        strcpy(st->status, "success");
+    } else if (!alloc_step(r, st, n, nt))
         return 0;
     st->converged = 1;
     st->load_factor = lf;
     st->newton3_max = NAN;
-    memcpy(st->free_length, w0, nt * sizeof *w0);
+    if (!doc->nodes)
+        memcpy(st->free_length, w0, nt * sizeof *w0);
     st->min_eig = NAN;
     if (!read_member_number(r, at, v, "pi", 1, &st->pi) ||
         !read_member_number(r, at, v, "residual_max", 1, &st->residual_max) ||
-        !read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max) ||
-        !read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
-        !(x = tsg_jin_require(r, v, at, "tie_length")) ||
-        !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
-        !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
-        !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension) ||
-        !(x = tsg_jin_require(r, v, at, "stability")) ||
+        !read_member_number(r, at, v, "newton3_max", 1, &st->newton3_max))
+        return 0;
+    if (doc->nodes
+            ? !tsg_doc_read_node_state(r, at, v, doc, si)
+            : !read_points(r, at, v, "E", n, st->E) || !read_points(r, at, v, "A", n, st->A) ||
+                  !(x = tsg_jin_require(r, v, at, "tie_length")) ||
+                  !tsg_jin_vector(r, x, &pl, nt, "[length per tie]", st->length) ||
+                  !(x = tsg_jin_require(r, v, at, "tie_tension")) ||
+                  !tsg_jin_vector(r, x, &pt, nt, "[tension per tie]", st->tension))
+        return 0;
+    if (!(x = tsg_jin_require(r, v, at, "stability")) ||
         !tsg_jin_word(r, x, &ps, tsg_doc_stab_names, TSG_DOC_NSTAB, &k) ||
         !read_whole(r, at, v, "negative_eigenvalues", 0, &st->stab_index))
         return 0;
@@ -1013,15 +1041,19 @@ static int read_catalogue_document(tsg_jin_reader *r, const tsg_jin_value *root,
     long n = 0;
     size_t i, count;
     int ok;
+    /* a structure of nodes: its equilibria carry the node state's keys,
+       which give the structure (tsg_doc_read_node_state) */
+    doc->nodes =
+        tsg_jin_is_object(tsg_jin_first(eq)) && tsg_jin_member(tsg_jin_first(eq), "nodes") != NULL;
     if (!(x = tsg_jin_require(r, root, &top, "struts")) ||
-        !tsg_jin_integer(r, x, &pn, 1, RESULT_MAX_COUNT, "", &n) ||
+        !tsg_jin_integer(r, x, &pn, doc->nodes ? 0 : 1, RESULT_MAX_COUNT, "", &n) ||
         !read_member_number(r, &top, root, "load_factor", 1, &lf))
         return 0;
     if (!isfinite(lf))
         lf = 1;
     doc->n = (size_t)n;
     count = tsg_jin_length(eq);
-    ok = tsg_doc_read_ties(r, root, "tie_names", doc, &w0);
+    ok = doc->nodes ? 1 : tsg_doc_read_ties(r, root, "tie_names", doc, &w0);
     if (ok) {
         doc->steps = calloc(count ? count : 1, sizeof *doc->steps);
         doc->entries = calloc(count ? count : 1, sizeof *doc->entries);
@@ -1033,6 +1065,8 @@ static int read_catalogue_document(tsg_jin_reader *r, const tsg_jin_value *root,
         ok = read_equilibrium(r, &p, s, doc, i, w0, lf);
     }
     free(w0);
+    if (ok && doc->nodes && doc->n != (size_t)n)
+        return tsg_jin_fail(r, &pn, "expected the equilibria's %zu struts, got %ld", doc->n, n);
     return ok;
 }
 
