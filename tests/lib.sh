@@ -9,7 +9,8 @@
 #
 # Sets BUILD, BIN (the CLI), NUMDIFF, VG (the valgrind prefix under
 # VALGRIND=1, else empty), FIRST (the first problems/*.json) and TMP (a
-# temporary directory, removed on exit).
+# temporary directory, removed on exit); defines, among the helpers below,
+# page_lines, page_checks and browser for pages in headless Chromium.
 # Every check prints one line, "PASS: LABEL" or "FAIL: LABEL", and where it
 # compares values, the observed against the expected; a FAIL shows what went
 # wrong indented below it.  A check that cannot run because a tool is
@@ -299,4 +300,29 @@ interrupt() { # SIGNAL SECONDS ARGS...
     kill -"$_sig" "$ipid" 2>/dev/null
     wait "$ipid"
     rc=$?
+}
+
+# ------------------------------------------------ pages in headless Chromium
+# The lines of <pre id="ID"> in a page dumped by --dump-dom, entities decoded.
+page_lines() { # ID DOM
+    sed -n "/<pre id=\"$1\"/,/<\/pre>/p" "$2" |
+        sed -e "s/.*<pre id=\"$1\"[^>]*>//" -e 's/<\/pre>.*//' \
+            -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g'
+}
+# Each PASS: or FAIL: line of FILE as a check of this script, after WHAT.
+page_checks() { # WHAT FILE
+    while IFS= read -r line; do
+        case $line in
+        PASS:*) pass "$1:${line#PASS:}" ;;
+        FAIL:*) fail "$1:${line#FAIL:}" ;;
+        esac
+    done <"$2"
+}
+# Headless Chromium ($CHROMIUM, default /usr/bin/chromium) with a fresh
+# profile, at most 90 s.
+browser() { # ARGS...
+    profile=$(mktemp -d "$TMP/chromium.XXXXXX")
+    timeout 90 "${CHROMIUM:-/usr/bin/chromium}" --headless --no-sandbox --disable-gpu --disable-background-networking \
+        --disable-component-update --disable-sync --no-first-run --user-data-dir="$profile" \
+        --enable-logging=stderr --v=0 "$@"
 }

@@ -411,27 +411,7 @@ expect_error 2 "tensegrity: --component: give the node with --node (such as --no
 if [ -e "$TMP/node2" ]; then fail "a refused --node created $TMP/node2"; else pass "a refused --node writes nothing"; fi
 
 # -------------------------------------------------- (d) the viewer in Chromium
-# The lines of <pre id="ID"> in a page dumped by --dump-dom, entities decoded.
-page_lines() { # ID DOM
-    sed -n "/<pre id=\"$1\"/,/<\/pre>/p" "$2" |
-        sed -e "s/.*<pre id=\"$1\"[^>]*>//" -e 's/<\/pre>.*//' \
-            -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g'
-}
-# Each PASS: or FAIL: line of FILE as a check of this script, after WHAT.
-page_checks() { # WHAT FILE
-    while IFS= read -r line; do
-        case $line in
-        PASS:*) pass "$1:${line#PASS:}" ;;
-        FAIL:*) fail "$1:${line#FAIL:}" ;;
-        esac
-    done <"$2"
-}
-browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
-    profile=$(mktemp -d "$TMP/chromium.XXXXXX")
-    timeout 90 "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-background-networking \
-        --disable-component-update --disable-sync --no-first-run --user-data-dir="$profile" \
-        --enable-logging=stderr --v=0 "$@"
-}
+# page_lines, page_checks, browser: tests/lib.sh
 if ! need "$CHROMIUM" "chromium, or CHROMIUM=PATH" "the viewer in headless Chromium"; then
     :
 else

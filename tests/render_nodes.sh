@@ -27,18 +27,6 @@ CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
 need_built "$BIN" || summary
 need python3 python3 "the pictures' elements against the problem and the result (python3)" || summary
 
-browser() { # ARGS...: headless Chromium with a fresh profile, at most 90 s
-    profile=$(mktemp -d "$TMP/chromium.XXXXXX")
-    timeout 90 "$CHROMIUM" --headless --no-sandbox --disable-gpu --disable-background-networking \
-        --disable-component-update --disable-sync --no-first-run --user-data-dir="$profile" \
-        --enable-logging=stderr --v=0 "$@"
-}
-# The lines of <pre id=ID> in the DOM Chromium dumped.
-page_lines() { # ID DOM
-    sed -n "/<pre id=\"$1\"/,/<\/pre>/p" "$2" |
-        sed -e "s/.*<pre id=\"$1\"[^>]*>//" -e 's/<\/pre>.*//' \
-            -e 's/&gt;/>/g' -e 's/&lt;/</g' -e 's/&quot;/"/g' -e 's/&amp;/\&/g'
-}
 have_chromium=0
 need "$CHROMIUM" "chromium, or CHROMIUM=PATH" "the viewer and the labels in headless Chromium" &&
     have_chromium=1

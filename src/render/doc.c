@@ -169,16 +169,13 @@ static int read_member_number(tsg_jin_reader *r, const tsg_jin_place *at, const 
     return nullable ? tsg_jin_real_or_null(r, v, &p, x) : tsg_jin_real(r, v, &p, TSG_JIN_ANY, x);
 }
 
-/* Tie i of a state: its name and ends, which must be those of steps[0]. */
-static int read_tie(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *tie,
-                    tsg_render_doc *doc, size_t si, size_t i, rstep *st)
+/* The object of tie i of state si and its name, which state 0 sets and a
+   later state must repeat. */
+static int read_tie_name(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *tie,
+                         size_t si, rtie *rt)
 {
-    rtie *rt = &doc->ties[i];
-    tsg_jin_place pn = tsg_jin_at_key(at, "name"), pe = tsg_jin_at_key(at, "ends");
-    const tsg_jin_value *x;
+    tsg_jin_place pn = tsg_jin_at_key(at, "name");
     char *name = NULL;
-    size_t strut[2];
-    int top[2], k;
     if (!tsg_jin_object(r, tie, at) || !read_member_string(r, at, tie, "name", 0, &name))
         return 0;
     if (si == 0) {
@@ -192,6 +189,20 @@ static int read_tie(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_va
             return tsg_jin_fail(r, &pn, "expected \"%s\" as in steps[0], got %s", rt->name, got);
         }
     }
+    return 1;
+}
+
+/* Tie i of a state: its name and ends, which must be those of steps[0]. */
+static int read_tie(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_jin_value *tie,
+                    tsg_render_doc *doc, size_t si, size_t i, rstep *st)
+{
+    rtie *rt = &doc->ties[i];
+    tsg_jin_place pe = tsg_jin_at_key(at, "ends");
+    const tsg_jin_value *x;
+    size_t strut[2];
+    int top[2], k;
+    if (!read_tie_name(r, at, tie, si, rt))
+        return 0;
     x = tsg_jin_require(r, tie, at, "ends");
     if (!x)
         return 0;
@@ -573,25 +584,10 @@ static int read_node_ties(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_
     if (!st->length || !st->free_length || !st->tension)
         return tsg_jin_nomem(r);
     for (i = 0, c = tsg_jin_first(a); c; i++, c = tsg_jin_next(c)) {
-        tsg_jin_place pi = tsg_jin_at_index(&p, i), pn = tsg_jin_at_key(&pi, "name"),
-                      pe = tsg_jin_at_key(&pi, "nodes");
+        tsg_jin_place pi = tsg_jin_at_index(&p, i), pe = tsg_jin_at_key(&pi, "nodes");
         rtie *t = &doc->ties[i];
-        char *name = NULL;
         size_t nd[2];
-        if (!tsg_jin_object(r, c, &pi) || !read_member_string(r, &pi, c, "name", 0, &name))
-            return 0;
-        if (si == 0) {
-            t->name = name;
-        } else {
-            int same = strcmp(name, t->name) == 0;
-            free(name);
-            if (!same) {
-                char got[TSG_JIN_VALUE_TEXT];
-                tsg_jin_describe(tsg_jin_member(c, "name"), got, sizeof got);
-                return tsg_jin_fail(r, &pn, "expected \"%s\" as in steps[0], got %s", t->name, got);
-            }
-        }
-        if (!read_node_pair(r, &pi, c, doc->nnodes, nd))
+        if (!read_tie_name(r, &pi, c, si, t) || !read_node_pair(r, &pi, c, doc->nnodes, nd))
             return 0;
         if (si == 0)
             t->node[0] = nd[0], t->node[1] = nd[1];

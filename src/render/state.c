@@ -393,56 +393,20 @@ static void point_text(FILE *out, const double *p)
     fputc(')', out);
 }
 
-/* A strut of a structure of nodes: from its first node to its second, its
-   nodes and axial force in the tooltip (the nodes are drawn by
-   draw_nodes). */
-static void draw_node_strut(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st,
-                            size_t j, int faint)
-{
-    const size_t *nd = doc->strut_nodes + 2 * j;
-    double X1, Y1, X2, Y2;
-    to_screen(fr, st->E + 3 * j, &X1, &Y1, NULL);
-    to_screen(fr, st->A + 3 * j, &X2, &Y2, NULL);
-    fprintf(out, "<line class=\"%s\" data-strut=\"%zu\" data-nodes=\"%zu %zu\"",
-            faint ? "overlay-strut" : "strut", j + 1, nd[0] + 1, nd[1] + 1);
-    tsg_svg_attr_px(out, "x1", X1);
-    tsg_svg_attr_px(out, "y1", Y1);
-    tsg_svg_attr_px(out, "x2", X2);
-    tsg_svg_attr_px(out, "y2", Y2);
-    if (faint) {
-        fputs(" stroke=\"" OVERLAY_COLOUR "\" stroke-width=\"5\" stroke-linecap=\"round\"/>\n",
-              out);
-        return;
-    }
-    fputs(" stroke=\"" STRUT_COLOUR "\" stroke-width=\"7\" stroke-linecap=\"round\">", out);
-    fprintf(out, "<title>strut %zu: node %zu ", j + 1, nd[0] + 1);
-    point_text(out, st->E + 3 * j);
-    fprintf(out, " to node %zu ", nd[1] + 1);
-    point_text(out, st->A + 3 * j);
-    if (st->axial && isfinite(st->axial[j])) {
-        fputs(", axial force ", out);
-        tsg_svg_num(out, st->axial[j], 6);
-        if (doc->unit_force) {
-            fputc(' ', out);
-            tsg_svg_xml(out, doc->unit_force);
-        }
-        fputs(" (compression positive)", out);
-    }
-    fputs("</title></line>\n", out);
-}
-
+/* A strut from its base E to its top A, the top as a joint; a strut of a
+   structure of nodes from its first node to its second (the nodes are drawn
+   by draw_nodes), its nodes and axial force in the tooltip. */
 static void draw_strut(FILE *out, const frame *fr, const tsg_render_doc *doc, const rstep *st,
                        size_t j, int faint)
 {
     const double *e = &st->E[3 * j], *a = &st->A[3 * j];
     double X1, Y1, X2, Y2;
-    if (doc->nodes) {
-        draw_node_strut(out, fr, doc, st, j, faint);
-        return;
-    }
     to_screen(fr, e, &X1, &Y1, NULL);
     to_screen(fr, a, &X2, &Y2, NULL);
     fprintf(out, "<line class=\"%s\" data-strut=\"%zu\"", faint ? "overlay-strut" : "strut", j + 1);
+    if (doc->nodes)
+        fprintf(out, " data-nodes=\"%zu %zu\"", doc->strut_nodes[2 * j] + 1,
+                doc->strut_nodes[2 * j + 1] + 1);
     tsg_svg_attr_px(out, "x1", X1);
     tsg_svg_attr_px(out, "y1", Y1);
     tsg_svg_attr_px(out, "x2", X2);
@@ -453,6 +417,23 @@ static void draw_strut(FILE *out, const frame *fr, const tsg_render_doc *doc, co
         return;
     }
     fputs(" stroke=\"" STRUT_COLOUR "\" stroke-width=\"7\" stroke-linecap=\"round\">", out);
+    if (doc->nodes) {
+        fprintf(out, "<title>strut %zu: node %zu ", j + 1, doc->strut_nodes[2 * j] + 1);
+        point_text(out, e);
+        fprintf(out, " to node %zu ", doc->strut_nodes[2 * j + 1] + 1);
+        point_text(out, a);
+        if (st->axial && isfinite(st->axial[j])) {
+            fputs(", axial force ", out);
+            tsg_svg_num(out, st->axial[j], 6);
+            if (doc->unit_force) {
+                fputc(' ', out);
+                tsg_svg_xml(out, doc->unit_force);
+            }
+            fputs(" (compression positive)", out);
+        }
+        fputs("</title></line>\n", out);
+        return;
+    }
     fprintf(out, "<title>strut %zu: base E%zu (", j + 1, j + 1);
     tsg_svg_num(out, e[0], 6), fputs(", ", out), tsg_svg_num(out, e[1], 6), fputs(", ", out);
     tsg_svg_num(out, e[2], 6);

@@ -185,6 +185,21 @@ static void data_scales(FILE *out, const tsg_render_doc *doc, double tmax)
     fputs("],\n", out);
 }
 
+/* One arrow of the data, the count-th: its kind, what it acts on (key
+   "strut" or "node", index), tail, head and value. */
+static void js_arrow(FILE *out, size_t count, const char *kind, const char *key, size_t index,
+                     const double *t, const double *h, const double *value)
+{
+    fprintf(out, "%s{\"kind\": \"%s\", \"%s\": %zu, \"tail\": ", count ? "," : "", kind, key,
+            index);
+    js_nums(out, t, 3);
+    fputs(", \"head\": ", out);
+    js_nums(out, h, 3);
+    fputs(", \"value\": ", out);
+    js_nums(out, value, 3);
+    fputc('}', out);
+}
+
 /* The arrows of state st (docs/render.md): per load, reaction and moment
    its kind, strut, tail, head and value, on the drawings' scales. */
 static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, double wf, double wm)
@@ -196,19 +211,11 @@ static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, dou
     size_t k;
     fputs(",\n \"arrows\": [", out);
     for (kind = 0; kind < 2 && doc->nodes; kind++)
-        for (j = 0; j < doc->nnodes; j++) {
+        for (j = 0; j < doc->nnodes; j++)
             /* a structure of nodes: the load and the reaction at a node */
-            if (!tsg_node_arrow(st, j, kind, wf, t, h))
-                continue;
-            fprintf(out, "%s{\"kind\": \"%s\", \"node\": %zu, \"tail\": ", count++ ? "," : "",
-                    kinds[kind], j);
-            js_nums(out, t, 3);
-            fputs(", \"head\": ", out);
-            js_nums(out, h, 3);
-            fputs(", \"value\": ", out);
-            js_nums(out, (kind ? st->NR : st->NF) + 3 * j, 3);
-            fputc('}', out);
-        }
+            if (tsg_node_arrow(st, j, kind, wf, t, h))
+                js_arrow(out, count++, kinds[kind], "node", j, t, h,
+                         (kind ? st->NR : st->NF) + 3 * j);
     for (kind = 0; kind < 3; kind++)
         for (j = 0; j < doc->n; j++) {
             const double *value;
@@ -221,14 +228,7 @@ static void js_arrows(FILE *out, const tsg_render_doc *doc, const rstep *st, dou
                     t[k] = st->E[3 * j + k], h[k] = t[k] + wm * M[k];
             }
             value = kind == 0 ? st->F + 3 * j : kind == 1 ? st->R + 3 * j : M;
-            fprintf(out, "%s{\"kind\": \"%s\", \"strut\": %zu, \"tail\": ", count++ ? "," : "",
-                    kinds[kind], j);
-            js_nums(out, t, 3);
-            fputs(", \"head\": ", out);
-            js_nums(out, h, 3);
-            fputs(", \"value\": ", out);
-            js_nums(out, value, 3);
-            fputc('}', out);
+            js_arrow(out, count++, kinds[kind], "strut", j, t, h, value);
         }
     fputs("], \"axial\": ", out);
     if (st->axial)
