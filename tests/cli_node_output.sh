@@ -19,7 +19,7 @@ GROUP=cli-node-output
 need_built "$BIN" || summary
 need python3 python3 "the CSV tables against the JSON (python3)" || summary
 
-H_STEPS='step,load_factor,converged,iterations,pi,residual_max,nodal_imbalance,reaction_balance,constraint_max,stability,index,min_eigenvalue'
+H_STEPS='step,load_factor,converged,iterations,pi,residual_max,newton3_max,nodal_imbalance,reaction_balance,constraint_max,stability,index,min_eigenvalue'
 H_NODES='step,load_factor,node,x,y,z,dx,dy,dz'
 H_MEMBERS='step,load_factor,kind,member,name,node1,node2,length,free_length,force,tension,slack'
 H_REACTIONS='step,load_factor,node,fix,fx,fy,fz'
@@ -91,9 +91,10 @@ big = max([1e-300] + [abs(c) for s in steps for r in s["reactions"] + s["loads"]
                       for c in r["force"]])
 for i, s in enumerate(steps):
     st = R["steps"][i]
-    for k in ("residual_max", "nodal_imbalance", "reaction_balance", "constraint_max", "pi"):
+    for k in ("residual_max", "newton3_max", "nodal_imbalance", "reaction_balance",
+              "constraint_max", "pi"):
         checked += 1
-        if not same(num(st[k]), s[k]):
+        if not same(num(st[k]), s.get(k)):
             bad.append("steps %d %s: %s, JSON %r" % (i, k, st[k], s[k]))
     if st["stability"] != s["stability"]["class"] or int(st["index"]) != s["stability"]["index"]:
         bad.append("steps %d: stability %s %s" % (i, st["stability"], st["index"]))

@@ -74,9 +74,9 @@ static void test_example1_nodes(void)
         test_int(text && strstr(text, "\"nodes\": [\n") != NULL, 1, "its states hold \"nodes\"");
         test_int(text && strstr(text, "{\"nodes\": [1, 2], \"length\": 100, \"force\": ") != NULL,
                  1, "its states hold each strut's nodes and force");
-        test_int(text && strstr(text, "{\"node\": 5, \"force\": [") != NULL, 1,
+        test_int(text && strstr(text, "{\"node\": 5, \"fix\": [\"z\"], \"force\": [") != NULL, 1,
                  "its states hold the reaction at the supported node 5");
-        test_int(text && strstr(text, "{\"node\": 2, \"force\"") == NULL, 1,
+        test_int(text && strstr(text, "{\"node\": 2, \"fix\"") == NULL, 1,
                  "and none at the unsupported node 2");
         free(text);
     }

@@ -1146,7 +1146,7 @@ static const tsg_csv_column csv_ties_cols[] = {
     { "s1", N_ },   { "s2", N_ },          { "s3", L_ },          { "s4", L_ },      { "s5", L_ }
 };
 /* The tables of a structure of nodes (docs/output.md, "The CSV tables of
-   a structure of nodes"): steps with the nodal verification in place of
+   a structure of nodes"): steps with the nodal verification after
    Newton's third law, nodes, members, reactions. */
 static const tsg_csv_column csv_steps_nodes_cols[] = { { "step", N_ },
                                                        { "load_factor", N_ },
@@ -1154,6 +1154,7 @@ static const tsg_csv_column csv_steps_nodes_cols[] = { { "step", N_ },
                                                        { "iterations", N_ },
                                                        { "pi", W_ },
                                                        { "residual_max", W_ },
+                                                       { "newton3_max", W_ },
                                                        { "nodal_imbalance", F_ },
                                                        { "reaction_balance", F_ },
                                                        { "constraint_max", L_ },
@@ -1224,12 +1225,12 @@ static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
         fprintf(out, ",%d,%d", s->converged ? 1 : 0, s->iterations);
         tsg_csv_num(out, s->pi);
         tsg_csv_num(out, s->residual_max);
+        tsg_csv_num(out, s->newton3_max);
         if (tsg_model_is_general(tsg_result_model(result))) {
             tsg_csv_num(out, s->nodal_imbalance);
             tsg_csv_num(out, s->reaction_balance);
             tsg_csv_num(out, s->constraint_max);
-        } else
-            tsg_csv_num(out, s->newton3_max);
+        }
         fprintf(out, ",%s,%zu", tsg_stab_class_name(s->stab_class), s->stab_index);
         if (s->eig && s->neig > 0)
             tsg_csv_num(out, s->eig[0]);
