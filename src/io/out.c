@@ -207,7 +207,16 @@ void tsg_json_reactions(FILE *out, const tsg_model *m, const double *reaction)
     fputs("      \"reactions\": [", out);
     for (j = 0; j < tsg_model_nnodes(m); j++)
         if (tsg_model_supported(m, j) || reaction[3 * j + 2] != 0) {
-            fprintf(out, "%s        {\"node\": %zu, \"force\": ", listed++ ? ",\n" : "\n", j + 1);
+            const unsigned fix = tsg_model_supported(m, j);
+            fprintf(out, "%s        {\"node\": %zu, \"fix\": [", listed++ ? ",\n" : "\n", j + 1);
+            if (!fix)
+                fputs("\"floor\"", out); /* the floor of solver.ground pushes it */
+            fprintf(out, "%s%s%s%s%s", fix & TSG_SUPPORT_X ? "\"x\"" : "",
+                    (fix & TSG_SUPPORT_X) && (fix & (TSG_SUPPORT_Y | TSG_SUPPORT_Z)) ? ", " : "",
+                    fix & TSG_SUPPORT_Y ? "\"y\"" : "",
+                    (fix & TSG_SUPPORT_Y) && (fix & TSG_SUPPORT_Z) ? ", " : "",
+                    fix & TSG_SUPPORT_Z ? "\"z\"" : "");
+            fputs("], \"force\": ", out);
             tsg_json_nums(out, reaction + 3 * j, 3);
             fputs("}", out);
         }

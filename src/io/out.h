@@ -40,7 +40,8 @@ void tsg_json_tie_structure(FILE *out, const tsg_model *m);
 /* A structure of nodes' state, members on lines of their own at six
    spaces, each followed by a comma: "struts" with each strut's nodes
    (from 1), length and axial force (force: nstruts numbers), and
-   "reactions", one {"node", "force"} per supported node and per node
+   "reactions", one {"node", "fix", "force"} per supported node ("fix"
+   its held components, ["x", "z"]) and ("fix": ["floor"]) per node
    that the floor of solver.ground pushes up (reaction: 3 numbers per
    node). */
 void tsg_json_strut_forces(FILE *out, const tsg_model *m, const double *force);
