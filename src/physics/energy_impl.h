@@ -224,6 +224,11 @@ struct hess_sink {
     void (*add_entries)(const hess_sink *sink, size_t n, const size_t *idx, const double *H);
 };
 
+/* The add_entries of the sparse sink (src/physics/energy_bodies_sparse.c):
+   each entry found in the pattern of the tsg_sparse_hessian sink->matrix by
+   a binary search of its column. */
+void tsg_sparse_add_entries(const hess_sink *sink, size_t n, const size_t *idx, const double *H);
+
 /* Pi, its gradient and its Hessian into *sink (each may be NULL), with the
    frames of every strut computed into fr (n frames) or, if fr is NULL, where
    they are needed: the one loop behind tsg_energy_work and the sparse

@@ -46,8 +46,8 @@ tsg_sparse_hessian *tsg_sparse_hessian_alloc(const tsg_model *m)
     size_t *nb = NULL, np = 0, i, j, nnz;
     int a;
     if (!h || m->general) {
-        free(h); /* the general model's pattern comes with its solvers */
-        return NULL;
+        free(h); /* the general model's pattern: src/physics/energy_bodies_sparse.c */
+        return h ? tsg_sparse_hessian_alloc_bodies(m) : NULL;
     }
     lw = &h->lower;
     h->n = n, lw->n = nq;
@@ -188,7 +188,8 @@ static void sparse_add_angles(const hess_sink *sink, size_t j, const double hh[3
 /* The sparse sink of h. */
 static hess_sink sparse_sink(tsg_sparse_hessian *h)
 {
-    hess_sink s = { sparse_clear, sparse_add_tie, sparse_add_angles, NULL, h, h->lower.n, NULL };
+    hess_sink s = { sparse_clear, sparse_add_tie,        sparse_add_angles, NULL, h,
+                    h->lower.n,   tsg_sparse_add_entries };
     return s;
 }
 

@@ -33,16 +33,25 @@ typedef struct tsg_sparse_hessian {
     double *frames; /* workspace: the strut frames of one evaluation */
 } tsg_sparse_hessian;
 
-/* Builds the pattern for the model's ties.  Returns NULL if out of memory or
+/* Builds the pattern for the model's ties: a thesis model's as above, a
+   general model's (finalised) that of tsg_sparse_hessian_alloc_bodies.  Returns NULL if out of memory or
    if the pattern has more entries than an int can count.  The model must
    outlive the result and keep its ties.  Free with tsg_sparse_hessian_free(),
    which accepts NULL. */
 tsg_sparse_hessian *tsg_sparse_hessian_alloc(const tsg_model *model);
 void tsg_sparse_hessian_free(tsg_sparse_hessian *h);
 
-/* Fills h's values with d2Pi/dq2 at q (length 4n) under the loads lv
-   (TSG_LV * n, tsg_model_load_vector), the same numbers as tsg_energy's dense
-   Hessian.  grad (length 4n) receives dPi/dq and pi receives Pi if not NULL.
+/* The pattern of a finalised general model (src/physics/energy_bodies_sparse.c):
+   each body's coordinates among themselves and with those of every body
+   joined to it by a tie; n is then the number of struts, tie_rank NULL, and
+   its order tsg_model_nq.  tsg_sparse_assemble fills it with the Hessian of
+   tsg_energy (the same kernel); tsg_sparse_congruence_blocks does not take
+   it. */
+tsg_sparse_hessian *tsg_sparse_hessian_alloc_bodies(const tsg_model *model);
+
+/* Fills h's values with d2Pi/dq2 at q (length 4n, tsg_model_nq of a general
+   model) under the loads lv (TSG_LV per body, tsg_model_load_vector), the
+   same numbers as tsg_energy's dense Hessian.  grad (length of q) receives dPi/dq and pi receives Pi if not NULL.
    Returns TSG_OK, or TSG_EDOMAIN if a tie has zero length at q. */
 tsg_status tsg_sparse_assemble(const tsg_model *model, const double *lv, const double *q,
                                tsg_sparse_hessian *h, double *pi, double *grad);
