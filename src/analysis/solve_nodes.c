@@ -58,7 +58,8 @@ static tsg_status run_alloc(nodes_run *w)
     w->mulast = calloc(ne + 1, sizeof *w->mulast);
     w->muprev = calloc(ne + 1, sizeof *w->muprev);
     w->T = calloc(6 * nq + 1, sizeof *w->T);
-    w->f = calloc(nq + 1, sizeof *w->f);
+    /* the residual (nq), and the tie lengths at the start (nties) */
+    w->f = calloc((nq > tsg_model_nties(w->m) ? nq : tsg_model_nties(w->m)) + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
     if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
