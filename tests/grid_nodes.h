@@ -4,11 +4,10 @@
    scripts/bench_nodes.c, docs/scaling.md): nx x ny copies of Example 1's
    prism (tests/nodes/example1_nodes.json: Yin's unloaded position, eqs.
    3.11-3.25, its bases supported in z, sliding on the floor) on a square
-   lattice of spacing GRID_PITCH, each top node tied to the nearest top node
-   of the next prism along x and along y, and each base likewise, by
-   connectors of stiffness GRID_K_LINK whose free length is their start
+   lattice of spacing GRID_PITCH, each prism tied to the next along x and
+   along y by three connectors (one between tops, two between bases) of stiffness GRID_K_LINK whose free length is their start
    length: the start is an equilibrium of the whole grid (each prism's own,
-   the connectors at zero tension).  12 members per prism and 2
+   the connectors at zero tension).  12 members per prism and 3
    connectors per pair of neighbours.  Loads: `load` down at every
    top node.  Class 1 (no shared node, no supported tip), so no equality
    constraints; the rigid motions x, y and the rotation about z are left to
@@ -24,6 +23,7 @@
 
 #define GRID_PITCH 90.0
 #define GRID_K_LINK 0.5
+#define GRID_LINKS 3 /* connectors per pair of neighbours */
 
 /* Example 1's nodes at Yin's unloaded position: bases 0, 2, 4, tops 1, 3,
    5 (tests/nodes/example1_nodes.json). */
@@ -39,7 +39,7 @@ static const double grid_prism_nodes[6][3] = {
 /* Members of a grid of nx x ny prisms. */
 static inline size_t grid_members(size_t nx, size_t ny)
 {
-    return 12 * nx * ny + 2 * ((nx - 1) * ny + nx * (ny - 1));
+    return 12 * nx * ny + GRID_LINKS * ((nx - 1) * ny + nx * (ny - 1));
 }
 
 static inline double grid_dist(const double *a, const double *b)
@@ -53,10 +53,11 @@ static inline double grid_dist(const double *a, const double *b)
 static inline tsg_model *grid_model(size_t nx, size_t ny, double load)
 {
     /* the connectors, (corner of this prism, corner of the next): along x
-       the tops 5 -> 1 and the bases 0 -> 2, along y the tops 1 -> 3 and the
-       bases 2 -> 4, near neighbours at the start */
-    static const size_t link_x[2][2] = { { 5, 1 }, { 0, 2 } };
-    static const size_t link_y[2][2] = { { 1, 3 }, { 2, 4 } };
+       the tops 5 -> 1 and the bases 0 -> 2, 0 -> 4, along y the tops 1 -> 3
+       and the bases 2 -> 4, 2 -> 0: three lines, not concurrent, fix the
+       planar motion of one prism relative to the next */
+    static const size_t link_x[GRID_LINKS][2] = { { 5, 1 }, { 0, 2 }, { 0, 4 } };
+    static const size_t link_y[GRID_LINKS][2] = { { 1, 3 }, { 2, 4 }, { 2, 0 } };
     tsg_model *m = tsg_model_new();
     size_t i, j, c, e;
     double *x;
@@ -94,7 +95,7 @@ static inline tsg_model *grid_model(size_t nx, size_t ny, double load)
                     (load != 0 && tsg_model_add_node_load(m, t, down) != TSG_OK))
                     goto fail;
             }
-            for (e = 0; e < 2; e++) {
+            for (e = 0; e < GRID_LINKS; e++) {
                 if (i + 1 < nx) {
                     const size_t a = o + link_x[e][0], z = o + 6 + link_x[e][1];
                     if (tsg_model_add_tie_nodes(m, a, z, GRID_K_LINK,

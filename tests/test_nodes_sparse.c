@@ -4,17 +4,25 @@
    - the sparse Hessian of a general model (src/physics/energy_bodies_sparse.c)
      against the dense Hessian of tsg_energy, entry by entry, on every
      problem of tests/nodes/ at a perturbed loaded state and on a generated
-     grid of prisms (tests/grid_nodes.h); the pattern holds every nonzero. */
+     grid of prisms (tests/grid_nodes.h); the pattern holds every nonzero;
+   - Newton's sparse step (src/solvers/newton_kkt_sparse.c) against the dense
+     KKT Newton (src/solvers/newton_kkt.c) on a small grid: the same
+     iterates, iteration by iteration, to round-off;
+   - tsg_solve on a grid through the sparse and the dense path: the same
+     states, tensions and reactions to round-off. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/model_impl.h"
 #include "grid_nodes.h"
 #include "physics/energy_sparse.h"
+#include "solvers/newton_kkt.h"
 #include "test.h"
 #include "tsg.h"
+#include "tsg_verify.h"
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull; /* fixed seed */
 
@@ -111,8 +119,131 @@ static void test_hessian(void)
     }
 }
 
+/* Newton from the start of a 3 x 2 grid at half its load, limited to k =
+   1, 2, ... iterations, with the dense and the sparse step: the iterates
+   agree to round-off (the two factorisations solve the same linear system;
+   neither regularises here). */
+static void test_newton_iterates(void)
+{
+    tsg_model *m = grid_model(3, 2, 5);
+    tsg_options o, os;
+    tsg_rigid_info ri;
+    char msg[256] = "";
+    size_t nq, i, gauge[6], ng;
+    double *q0, *qd, *qs, *lv, *wt, quality = 0;
+    unsigned char *held, *active;
+    tsg_newton_kkt_ws *wd, *ws;
+    int k, conv_d = -1, conv_s = -1;
+    tsg_options_default(&o);
+    os = o;
+    tsg_model_finalise(m, msg, sizeof msg);
+    nq = tsg_model_nq(m);
+    q0 = malloc(nq * sizeof *q0), qd = malloc(nq * sizeof *qd), qs = malloc(nq * sizeof *qs);
+    lv = malloc(TSG_LV * tsg_model_nbodies(m) * sizeof *lv);
+    held = malloc(nq), active = malloc(nq), wt = malloc(nq * sizeof *wt);
+    tsg_model_coord_scales(m, tsg_model_longest(m), wt, NULL); /* lmax, or 1 on an angle */
+    tsg_model_start_state(m, q0);
+    tsg_model_load_vector(m, 0.5, q0, lv);
+    tsg_model_held(m, held);
+    tsg_rigid_analyse(m, lv, q0, o.sym_tol, &ri);
+    ng = tsg_rigid_gauge_nodes(m, q0, &ri, o.sym_tol, gauge, &quality, NULL, 0);
+    test_int((long)ng, 3, "grid 3 x 2: gauge modes (x, y, rotation about z)");
+    for (i = 0; i < nq; i++)
+        active[i] = !held[i];
+    for (i = 0; i < ng; i++)
+        active[gauge[i]] = 0;
+    wd = tsg_newton_kkt_alloc(m);
+    ws = tsg_newton_kkt_alloc_for(m, &os);
+    test_int(tsg_newton_kkt_sparse(m, &os), 1, "grid 3 x 2: the sparse step chosen");
+    o.sparse_min_struts = (int)tsg_model_nbodies(m) + 1;
+    test_int(tsg_newton_kkt_sparse(m, &o), 0,
+             "grid 3 x 2 (%zu bodies, sparse_min_struts %d): the dense step chosen",
+             tsg_model_nbodies(m), o.sparse_min_struts);
+    os.sparse_min_struts = (int)tsg_model_nbodies(m);
+    for (k = 1; k <= 8 && wd && ws; k++) {
+        tsg_backend_info id, is;
+        double diff = 0, step = 0, mu = 0;
+        tsg_status sd, ss;
+        memset(&id, 0, sizeof id), memset(&is, 0, sizeof is);
+        memcpy(qd, q0, nq * sizeof *qd), memcpy(qs, q0, nq * sizeof *qs);
+        o.max_iter = os.max_iter = k;
+        sd = tsg_newton_kkt(m, lv, active, &o, wd, qd, &mu, &id);
+        ss = tsg_newton_kkt(m, lv, active, &os, ws, qs, &mu, &is);
+        for (i = 0; i < nq; i++) {
+            diff = fmax(diff, fabs(qs[i] - qd[i]) / wt[i]);
+            step = fmax(step, fabs(qd[i] - q0[i]) / wt[i]);
+        }
+        test_int(ss, sd, "at most %d iterations: status of the sparse step as the dense (%s)", k,
+                 is.reason);
+        test_int(is.iterations, id.iterations, "at most %d iterations: iterations taken", k);
+        /* round-off of the two factorisations' solves, amplified over the
+           iterations (observed up to 5e-12) */
+        test_abs(diff, 0, 1e-11 * (step > 1 ? step : 1),
+                 "at most %d iterations: max |q_sparse - q_dense| (scaled; moved %.3g)", k, step);
+        if (sd == TSG_OK && conv_d < 0)
+            conv_d = id.iterations;
+        if (ss == TSG_OK && conv_s < 0)
+            conv_s = is.iterations;
+    }
+    test_int(conv_s, conv_d, "grid 3 x 2: converged at the same iteration");
+    test_int(conv_d > 1, 1, "grid 3 x 2: Newton took more than one iteration (%d)", conv_d);
+    tsg_newton_kkt_free(wd), tsg_newton_kkt_free(ws);
+    free(q0), free(qd), free(qs), free(lv), free(held), free(active), free(wt);
+    tsg_model_free(m);
+}
+
+/* tsg_solve of a 3 x 3 grid under 10 load steps, the sparse path
+   (sparse_min_struts 1) against the dense one: every state's nodes,
+   tensions, strut forces and reactions agree to round-off, and every state
+   converged. */
+static void test_solve_paths(void)
+{
+    tsg_result *r[2] = { NULL, NULL };
+    int path;
+    for (path = 0; path < 2; path++) {
+        tsg_problem *p = tsg_problem_alloc(grid_model(3, 3, 5));
+        char msg[512] = "";
+        tsg_problem_options(p)->sparse_min_struts = path ? 1 : 1000000;
+        tsg_problem_set_steps(p, 10);
+        test_int(tsg_solve(p, &r[path], msg, sizeof msg), TSG_OK,
+                 "grid 3 x 3, %s path: solved (%s)", path ? "sparse" : "dense", msg);
+        tsg_problem_free(p);
+    }
+    if (r[0] && r[1]) {
+        const tsg_model *m = tsg_result_model(r[0]);
+        const size_t nn = tsg_model_nnodes(m), nt = tsg_model_nties(m), ns = tsg_model_nstruts(m);
+        size_t i, k, bad = 0;
+        double dx = 0, dt = 0, dn = 0, dr = 0, moved = 0;
+        test_int((long)tsg_result_nsteps(r[1]), (long)tsg_result_nsteps(r[0]), "states");
+        for (i = 0; i < tsg_result_nsteps(r[0]) && i < tsg_result_nsteps(r[1]); i++) {
+            const tsg_step *a = tsg_result_step(r[0], i), *b = tsg_result_step(r[1], i);
+            bad += !a->converged || !b->converged;
+            for (k = 0; k < 3 * nn; k++) {
+                dx = fmax(dx, fabs(a->nodes[k] - b->nodes[k]));
+                moved = fmax(moved, fabs(a->nodes[k] - tsg_result_step(r[0], 0)->nodes[k]));
+                dr = fmax(dr, fabs(a->node_reaction[k] - b->node_reaction[k]));
+            }
+            for (k = 0; k < nt; k++)
+                dt = fmax(dt, fabs(a->tie_tension[k] - b->tie_tension[k]));
+            for (k = 0; k < ns; k++)
+                dn = fmax(dn, fabs(a->strut_force[k] - b->strut_force[k]));
+        }
+        test_int((long)bad, 0, "states not converged on either path");
+        test_le(moved, 1e9, "the nodes moved (largest %.3g) under the load", moved);
+        /* both converged to ftol 1e-12 of the residual's yardstick along
+           the same iterates: they differ by round-off (observed 7e-13) */
+        test_abs(dx, 0, 1e-10, "largest node difference (strut length 100)");
+        test_abs(dt, 0, 1e-10, "largest tension difference (tensions ~10)");
+        test_abs(dn, 0, 1e-10, "largest strut force difference");
+        test_abs(dr, 0, 1e-10, "largest reaction difference");
+    }
+    tsg_result_free(r[0]), tsg_result_free(r[1]);
+}
+
 int main(void)
 {
     test_hessian();
+    test_newton_iterates();
+    test_solve_paths();
     return test_summary("test_nodes_sparse");
 }

@@ -49,7 +49,7 @@ static void run_free(nodes_run *w)
 static tsg_status run_alloc(nodes_run *w)
 {
     const size_t nq = w->nq, ne = w->ne, nb = tsg_model_nbodies(w->m);
-    w->nw = tsg_newton_kkt_alloc(w->m);
+    w->nw = tsg_newton_kkt_alloc_for(w->m, w->o);
     w->q = calloc(nq + 1, sizeof *w->q);
     w->mu = calloc(ne + 1, sizeof *w->mu);
     w->lv = calloc(TSG_LV * nb + 1, sizeof *w->lv);

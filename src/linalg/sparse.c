@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: MIT */
-/* The operations on sparse symmetric matrices (src/linalg/sparse.h) that
-   need no factorisation: an entry, the diagonal congruence. */
+/* The operations on sparse symmetric matrices (src/linalg/sparse.h) above
+   the factorisation: an entry, the diagonal congruence, the regularised
+   factorisation of Newton's methods. */
+#include <math.h>
+
 #include "linalg/sparse.h"
 
 double tsg_sparse_entry(const tsg_sparse_matrix *a, size_t row, size_t col)
@@ -23,4 +26,23 @@ void tsg_sparse_congruence(tsg_sparse_matrix *a, const double *d)
     for (c = 0; c < a->n; c++)
         for (k = a->colptr[c]; k < a->colptr[c + 1]; k++)
             a->val[k] *= d[c] * d[a->rowind[k]];
+}
+
+tsg_status tsg_sparse_factorise_regularised(tsg_sparse_factor *f, const tsg_sparse_matrix *a,
+                                            const unsigned char *active, double rcond)
+{
+    double big = 0, mu = 0, pmin, pmax;
+    tsg_status st = tsg_sparse_factorise(f, a, active, 0, &big, &pmin, &pmax);
+    for (;;) {
+        if (st == TSG_ENOMEM)
+            return st;
+        if (st == TSG_OK && pmax > 0 && pmin > rcond * pmax)
+            return TSG_OK;
+        if (!(big > 0) || !isfinite(big))
+            return TSG_ESINGULAR;
+        mu = mu > 0 ? mu * 10 : big * sqrt(rcond);
+        if (mu > big)
+            return TSG_ESINGULAR;
+        st = tsg_sparse_factorise(f, a, active, mu, NULL, &pmin, &pmax);
+    }
 }

@@ -74,6 +74,16 @@ tsg_status tsg_sparse_factorise(tsg_sparse_factor *f, const tsg_sparse_matrix *a
                                 const unsigned char *active, double shift, double *big,
                                 double *pmin, double *pmax);
 
+/* The factorisation of Newton's methods, regularised as the dense
+   tsg_ldlt_factor_regularised (src/linalg/dense.h) is: if the ratio of the
+   least to the largest |pivot| on the active coordinates is at or below
+   rcond (or a pivot is zero), A + mu I with mu growing tenfold from
+   sqrt(rcond) times the largest |entry| up to that entry.  TSG_OK,
+   TSG_ESINGULAR (a zero or non-finite matrix, or singular even so),
+   TSG_ENOMEM. */
+tsg_status tsg_sparse_factorise_regularised(tsg_sparse_factor *f, const tsg_sparse_matrix *a,
+                                            const unsigned char *active, double rcond);
+
 /* Solves A x = b with the last factorisation (b and x of length n; they may
    be the same array).  TSG_ESINGULAR if the solve fails or is not finite,
    TSG_ENOMEM. */

@@ -4,8 +4,9 @@
    the residuals of eqs. 3.43-3.46 at any point (body, c) and, where the
    topology needs them, the equality constraints h(q) = 0 with their
    multipliers, on the KKT matrix [H_L, J^T; J, 0] scaled to units of
-   energy, factorised by the dense Bunch-Kaufman LDL^T of src/linalg/dense.c,
-   with the step limits and the backtracking line search of the thesis
+   energy, factorised by the dense Bunch-Kaufman LDL^T of src/linalg/dense.c
+   (or, without constraints on a large structure, the sparse step of
+   src/solvers/newton_kkt_sparse.c), with the step limits and the backtracking line search of the thesis
    models' Newton (src/solvers/newton.c). */
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +17,7 @@
 #include "linalg/dense.h"
 #include "solvers/line_search.h"
 #include "solvers/newton_kkt.h"
+#include "solvers/newton_kkt_sparse.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -31,9 +33,11 @@ struct tsg_newton_kkt_ws {
     double *K, *d;        /* (na + ne)^2, na + ne */
     size_t *swap;
     unsigned char *blk;
-    double *rhs;             /* na + ne */
-    double *dq, *dmu;        /* na, ne */
-    double *qt, *mut, *mneg; /* trial state (nq, ne), -mu (ne) */
+    double *rhs;                 /* na + ne */
+    double *dq, *dmu;            /* na, ne */
+    double *qt, *mut, *mneg;     /* trial state (nq, ne), -mu (ne) */
+    tsg_kkt_sparse *sp;          /* the sparse step, or NULL (H, K unused then) */
+    const unsigned char *active; /* nq: the mask of the current solve */
 };
 
 void tsg_newton_kkt_free(tsg_newton_kkt_ws *w)
@@ -43,10 +47,12 @@ void tsg_newton_kkt_free(tsg_newton_kkt_ws *w)
     free(w->H), free(w->J), free(w->h), free(w->g), free(w->f), free(w->wt), free(w->angle);
     free(w->held), free(w->act), free(w->K), free(w->d), free(w->swap), free(w->blk);
     free(w->rhs), free(w->dq), free(w->dmu), free(w->qt), free(w->mut), free(w->mneg);
+    tsg_kkt_sparse_free(w->sp);
     free(w);
 }
 
-tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
+/* The workspace, with the sparse step if `sparse`. */
+static tsg_newton_kkt_ws *kkt_alloc(const tsg_model *m, int sparse)
 {
     tsg_newton_kkt_ws *w = calloc(1, sizeof *w);
     size_t nq, ne, n;
@@ -55,7 +61,11 @@ tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
     nq = w->nq = tsg_model_nq(m);
     ne = w->ne = tsg_model_neq(m);
     n = nq + ne;
-    w->H = malloc((nq * nq + 1) * sizeof *w->H);
+    if (sparse && !(w->sp = tsg_kkt_sparse_alloc(m))) {
+        free(w);
+        return NULL;
+    }
+    w->H = malloc((sparse ? 1 : nq * nq + 1) * sizeof *w->H);
     w->J = malloc((ne * nq + 1) * sizeof *w->J);
     w->h = malloc((ne + 1) * sizeof *w->h);
     w->g = malloc((nq + 1) * sizeof *w->g);
@@ -64,7 +74,7 @@ tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
     w->angle = malloc(nq + 1);
     w->held = malloc(nq + 1);
     w->act = malloc((nq + 1) * sizeof *w->act);
-    w->K = malloc((n * n + 1) * sizeof *w->K);
+    w->K = malloc((sparse ? 1 : n * n + 1) * sizeof *w->K);
     w->d = malloc((n + 1) * sizeof *w->d);
     w->swap = malloc((n + 1) * sizeof *w->swap);
     w->blk = malloc(n + 1);
@@ -83,6 +93,22 @@ tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
     tsg_model_coord_scales(m, tsg_model_longest(m), w->wt, w->angle);
     tsg_model_held(m, w->held);
     return w;
+}
+
+tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *m)
+{
+    return kkt_alloc(m, 0);
+}
+
+int tsg_newton_kkt_sparse(const tsg_model *m, const tsg_options *o)
+{
+    return tsg_model_neq(m) == 0 &&
+           tsg_model_nbodies(m) >= (size_t)(o->sparse_min_struts > 0 ? o->sparse_min_struts : 1);
+}
+
+tsg_newton_kkt_ws *tsg_newton_kkt_alloc_for(const tsg_model *m, const tsg_options *o)
+{
+    return kkt_alloc(m, tsg_newton_kkt_sparse(m, o));
 }
 
 /* The constraint values and dense Jacobian at q. */
@@ -146,7 +172,11 @@ static tsg_status newton_step(const tsg_model *m, const double *lv, tsg_newton_k
     const size_t na = w->na, ne = w->ne, n = na + ne, nq = w->nq;
     const tsg_ldlt_piv piv = { w->swap, w->blk };
     size_t i, j, k;
-    tsg_status st = tsg_energy(m, lv, q, NULL, w->g, w->H);
+    tsg_status st;
+    if (w->sp)
+        return tsg_kkt_sparse_step(w->sp, m, lv, q, w->wt, w->active, w->act, na, o->singular_rcond,
+                                   w->g, w->dq);
+    st = tsg_energy(m, lv, q, NULL, w->g, w->H);
     if (st != TSG_OK)
         return st;
     constraints_at(m, w, q);
@@ -239,6 +269,7 @@ tsg_status tsg_newton_kkt(const tsg_model *m, const double *lv, const unsigned c
     info->residual_valid = 0;
     info->reason[0] = '\0';
     w->na = 0;
+    w->active = active;
     for (i = 0; i < w->nq; i++)
         if (active[i])
             w->act[w->na++] = i;
@@ -252,7 +283,7 @@ tsg_status tsg_newton_kkt(const tsg_model *m, const double *lv, const unsigned c
     if (!(scale > 0))
         scale = 1; /* no tie force and no load: every state is an equilibrium */
     S = scale / lmax;
-    K0 = malloc(((w->na + w->ne) * (w->na + w->ne) + 1) * sizeof *K0);
+    K0 = malloc((w->sp ? 1 : (w->na + w->ne) * (w->na + w->ne) + 1) * sizeof *K0);
     if (!K0)
         return TSG_ENOMEM;
     st = merit(m, lv, w, q, mu, S, &phi, &fmx);

@@ -15,12 +15,24 @@ typedef struct tsg_newton_kkt_ws tsg_newton_kkt_ws;
 tsg_newton_kkt_ws *tsg_newton_kkt_alloc(const tsg_model *model);
 void tsg_newton_kkt_free(tsg_newton_kkt_ws *ws);
 
+/* 1 if Newton on the model takes the sparse step: no equality constraints
+   and at least options->sparse_min_struts bodies (struts and nodes on no
+   strut; docs/scaling.md). */
+int tsg_newton_kkt_sparse(const tsg_model *model, const tsg_options *options);
+
+/* The workspace for the model as options choose: with the sparse step of
+   src/solvers/newton_kkt_sparse.c (memory O(size)) where
+   tsg_newton_kkt_sparse says so, else dense.  NULL if out of memory (or
+   CHOLMOD cannot be loaded). */
+tsg_newton_kkt_ws *tsg_newton_kkt_alloc_for(const tsg_model *model, const tsg_options *options);
+
 /* Newton on F(q, mu) = (dPi/dq - J^T mu on the active coordinates, h) = 0:
    the matrix K = [D H_L D, D J^T S; S J D, 0] (H_L = H - sum mu d2h, D the
    coordinate scales: the longest strut on a position, 1 on an angle, S the
    residual's yardstick over the longest strut), factorised by the dense
    Bunch-Kaufman LDL^T (regularised on its (1,1) block as
-   options->singular_rcond says), the step limits max_angle_step and
+   options->singular_rcond says; without constraints in a sparse workspace
+   of tsg_newton_kkt_alloc_for, CHOLMOD's LDL^T of D H D regularised alike), the step limits max_angle_step and
    max_length_step, and a backtracking line search on 1/2 |(D F_q, S h)|^2.
    Without constraints it is Newton on the residuals with the same scaling,
    limits and line search as for thesis models (without chord steps).

@@ -38,28 +38,6 @@ static tsg_status sparse_gradient(newton_core *c, const tsg_model *m, const doub
     return tsg_energy_work(m, lv, q, w->h->frames, NULL, g, NULL);
 }
 
-/* The factorisation of D H D with src/solvers/newton.c's regularisation: if the pivot ratio
-   is at or below options->singular_rcond (or a pivot is zero), adds mu I on
-   the active coordinates with mu growing tenfold from sqrt(singular_rcond)
-   times the largest entry up to that entry. */
-static tsg_status factorise(sparse_ws *w, const unsigned char *active, const tsg_options *o)
-{
-    double big = 0, mu = 0, pmin, pmax;
-    tsg_status st = tsg_sparse_factorise(w->fac, &w->h->lower, active, 0, &big, &pmin, &pmax);
-    for (;;) {
-        if (st == TSG_ENOMEM)
-            return st;
-        if (st == TSG_OK && pmax > 0 && pmin > o->singular_rcond * pmax)
-            return TSG_OK;
-        if (!(big > 0) || !isfinite(big))
-            return TSG_ESINGULAR;
-        mu = mu > 0 ? mu * 10 : big * sqrt(o->singular_rcond);
-        if (mu > big)
-            return TSG_ESINGULAR;
-        st = tsg_sparse_factorise(w->fac, &w->h->lower, active, mu, NULL, &pmin, &pmax);
-    }
-}
-
 /* The step for c->r from the factorisation held (the chord step, and the
    end of a fresh one): dx = D y with (D H D) y = D r. */
 static tsg_status sparse_resolve(newton_core *c)
@@ -90,7 +68,8 @@ static tsg_status sparse_step(newton_core *c, const tsg_model *m, const double *
     tsg_sparse_congruence(&w->h->lower, c->wt); /* D H D */
     for (i = 0; i < c->na; i++)
         c->r[i] = -c->g[c->act[i]];
-    st = factorise(w, active, o);
+    /* regularised as src/solvers/newton.c does */
+    st = tsg_sparse_factorise_regularised(w->fac, &w->h->lower, active, o->singular_rcond);
     if (st != TSG_OK)
         return st;
     return sparse_resolve(c);
