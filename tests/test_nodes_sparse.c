@@ -9,7 +9,11 @@
      KKT Newton (src/solvers/newton_kkt.c) on a small grid: the same
      iterates, iteration by iteration, to round-off;
    - tsg_solve on a grid through the sparse and the dense path: the same
-     states, tensions and reactions to round-off. */
+     states, tensions and reactions to round-off;
+   - the block least squares of the nodal balance (src/linalg/lsq.c)
+     against the dense SVD of the whole matrix, on random block matrices
+     with dependent columns and on the grid's equilibrium matrix, whose
+     solution the verification reports as strut forces and reactions. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,6 +22,7 @@
 
 #include "core/model_impl.h"
 #include "grid_nodes.h"
+#include "linalg/lsq.h"
 #include "physics/energy_sparse.h"
 #include "solvers/newton_kkt.h"
 #include "test.h"
@@ -192,6 +197,59 @@ static void test_newton_iterates(void)
     tsg_model_free(m);
 }
 
+/* The nodal balance of a grid state by the dense SVD of its whole
+   equilibrium matrix (3 nnodes rows; a column per strut, u / l at its first
+   node and -u / l at its second, and per supported z of a base node), b the
+   tie forces and loads at the nodes: its least-norm solution against the
+   strut forces and reactions the verification reported (computed block by
+   block). */
+static void nodal_balance_dense(const tsg_model *m, const tsg_step *s)
+{
+    const size_t nn = tsg_model_nnodes(m), ns = tsg_model_nstruts(m), nc = nn / 2;
+    const size_t rows = 3 * nn, cols = ns + nc;
+    double *A = calloc(rows * cols, sizeof *A), *b = calloc(rows, sizeof *b);
+    double *x = malloc(cols * sizeof *x), dn = 0, dr = 0, big = 0;
+    size_t i, j, k, nodes[2];
+    for (j = 0; j < ns; j++) {
+        double u[3], l;
+        tsg_model_strut_nodes(m, j, nodes);
+        for (k = 0; k < 3; k++)
+            u[k] = s->nodes[3 * nodes[0] + k] - s->nodes[3 * nodes[1] + k];
+        l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (k = 0; k < 3; k++) {
+            A[(3 * nodes[0] + k) * cols + j] = u[k] / l;
+            A[(3 * nodes[1] + k) * cols + j] = -u[k] / l;
+        }
+    }
+    for (i = 0; i < nc; i++) /* the bases: even nodes of each prism */
+        A[(3 * (2 * i) + 2) * cols + ns + i] = 1;
+    for (i = 0; i < tsg_model_nties(m); i++) {
+        double u[3], w;
+        tsg_model_tie_nodes(m, i, nodes);
+        for (k = 0; k < 3; k++)
+            u[k] = s->nodes[3 * nodes[1] + k] - s->nodes[3 * nodes[0] + k];
+        w = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (k = 0; k < 3; k++) {
+            b[3 * nodes[0] + k] -= s->tie_tension[i] * u[k] / w;
+            b[3 * nodes[1] + k] += s->tie_tension[i] * u[k] / w;
+        }
+    }
+    for (i = 1; i < nn; i += 2) /* the loads at the tops */
+        b[3 * i + 2] -= -5 * s->load_factor;
+    test_int(tsg_lsq_dense(A, rows, cols, b, (double)rows * 2.220446049250313e-16, x), 0,
+             "grid: dense least squares of the nodal balance");
+    for (j = 0; j < ns; j++) {
+        dn = fmax(dn, fabs(x[j] - s->strut_force[j]));
+        big = fmax(big, fabs(x[j]));
+    }
+    for (i = 0; i < nc; i++)
+        dr = fmax(dr, fabs(x[ns + i] - s->node_reaction[3 * (2 * i) + 2]));
+    test_abs(dn, 0, 1e-12 * big, "grid: strut forces, blocks against the dense SVD (largest %.4g)",
+             big);
+    test_abs(dr, 0, 1e-12 * big, "grid: reactions, blocks against the dense SVD");
+    free(A), free(b), free(x);
+}
+
 /* tsg_solve of a 3 x 3 grid under 10 load steps, the sparse path
    (sparse_min_struts 1) against the dense one: every state's nodes,
    tensions, strut forces and reactions agree to round-off, and every state
@@ -236,12 +294,61 @@ static void test_solve_paths(void)
         test_abs(dt, 0, 1e-10, "largest tension difference (tensions ~10)");
         test_abs(dn, 0, 1e-10, "largest strut force difference");
         test_abs(dr, 0, 1e-10, "largest reaction difference");
+        nodal_balance_dense(tsg_result_model(r[1]),
+                            tsg_result_step(r[1], tsg_result_nsteps(r[1]) - 1));
     }
     tsg_result_free(r[0]), tsg_result_free(r[1]);
 }
 
+/* tsg_lsq_blocks against tsg_lsq_dense on the assembled matrix: 8 blocks
+   of 5 rows, 30 columns of 1 to 4 entries each in one block (rows may
+   repeat), some columns duplicated (the least-norm solution splits their
+   share), one empty; the least-norm solutions agree to round-off. */
+static void test_lsq_random(void)
+{
+    enum { R = 40, C = 30, NB = 8 };
+    size_t colptr[C + 1], rowind[4 * C], i, j, k, e = 0, trial;
+    double val[4 * C], A[R * C], b[R], xs[C], xd[C];
+    for (trial = 0; trial < 5; trial++) {
+        double diff = 0, size = 0;
+        e = 0;
+        memset(A, 0, sizeof A);
+        for (j = 0; j < C; j++) {
+            const size_t blk = (size_t)((urand() + 1) * 0.5 * NB) % NB;
+            const size_t ne = j == 7 ? 0 : 1 + (size_t)((urand() + 1) * 2) % 4;
+            colptr[j] = e;
+            if (j % 6 == 5) { /* a copy of the column before */
+                for (k = colptr[j - 1]; k < colptr[j]; k++)
+                    rowind[e] = rowind[k], val[e++] = val[k];
+                continue;
+            }
+            for (k = 0; k < ne; k++) {
+                rowind[e] = 5 * blk + (size_t)((urand() + 1) * 2.5) % 5;
+                val[e++] = urand();
+            }
+        }
+        colptr[C] = e;
+        for (j = 0; j < C; j++)
+            for (k = colptr[j]; k < colptr[j + 1]; k++)
+                A[rowind[k] * C + j] += val[k];
+        for (i = 0; i < R; i++)
+            b[i] = urand();
+        test_int(tsg_lsq_blocks(R, C, colptr, rowind, val, b, 1e-13, xs), 0,
+                 "random %zu: blocks solved", trial);
+        test_int(tsg_lsq_dense(A, R, C, b, 1e-13, xd), 0, "random %zu: dense solved", trial);
+        for (j = 0; j < C; j++) {
+            diff = fmax(diff, fabs(xs[j] - xd[j]));
+            size = fmax(size, fabs(xd[j]));
+        }
+        test_abs(diff, 0, 1e-10 * fmax(size, 1),
+                 "random %zu: least-norm solutions, blocks against dense (largest |x| %.3g)", trial,
+                 size);
+    }
+}
+
 int main(void)
 {
+    test_lsq_random();
     test_hessian();
     test_newton_iterates();
     test_solve_paths();

@@ -10,7 +10,7 @@
      (a strut's loads split to its two nodes by the lever rule), unknowns
      the rigid struts' axial forces (compression positive) and the
      reactions at supported components, by least squares (the equilibrium
-     matrix of the struts and supports); its largest imbalance, and the
+     matrix of the struts and supports, block by block: src/linalg/lsq.h); its largest imbalance, and the
      balance of the reactions with the loads (force and moment);
    - the stability class from the Hessian of the Lagrangian on the
      constraints' tangent space with the gauge modes removed. */
@@ -21,6 +21,7 @@
 
 #include "core/model_impl.h"
 #include "linalg/dense.h"
+#include "linalg/lsq.h"
 #include "physics/verify_impl.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
@@ -133,45 +134,6 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
     return TSG_OK;
 }
 
-/* Least squares min |A x - b| for the r x c matrix A (destroyed, row-major)
-   by the SVD, singular values below tol times the largest dropped (the
-   least-norm solution); x receives c numbers.  Returns 0, -1 if out of
-   memory or the SVD fails. */
-static int lsq(const double *A, size_t r, size_t c, const double *b, double tol, double *x)
-{
-    const size_t rows = r > c ? r : c;
-    double *U = calloc(rows * c + 1, sizeof *U), *V = malloc((c * c + 1) * sizeof *V);
-    double *s = malloc((c + 1) * sizeof *s), *w = malloc((c + 1) * sizeof *w);
-    size_t i, j;
-    int rc = -1;
-    if (!U || !V || !s || !w)
-        goto out;
-    memcpy(U, A, r * c * sizeof *A);
-    if (c == 0) {
-        rc = 0;
-        goto out;
-    }
-    if (tsg_svd(U, rows, c, V, s, w) != 0)
-        goto out;
-    for (j = 0; j < c; j++) {
-        /* w_j = (u_j . b) / s_j */
-        double d = 0;
-        for (i = 0; i < r; i++)
-            d += U[i * c + j] * b[i];
-        w[j] = s[j] > tol * s[0] && s[j] > 0 ? d / s[j] : 0;
-    }
-    for (i = 0; i < c; i++) {
-        double d = 0;
-        for (j = 0; j < c; j++)
-            d += V[i * c + j] * w[j];
-        x[i] = d;
-    }
-    rc = 0;
-out:
-    free(U), free(V), free(s), free(w);
-    return rc;
-}
-
 /* The dense Jacobian of the equality constraints (neq x nq) at q. */
 static void equality_jacobian(const tsg_model *m, const double *q, double *J)
 {
@@ -212,7 +174,7 @@ static tsg_status residual_with_multipliers(const tsg_model *m, const double *q,
             bb[nf++] = -wt[i] * f[i];
         }
     r = nf;
-    if (lsq(A, r, ne, bb, (double)(r > ne ? r : ne) * DBL_EPSILON, mu) != 0) {
+    if (tsg_lsq_dense(A, r, ne, bb, (double)(r > ne ? r : ne) * DBL_EPSILON, mu) != 0) {
         free(J), free(A), free(bb);
         return TSG_ENOMEM;
     }
@@ -254,54 +216,66 @@ static int node_loads(const tsg_model *m, const double *lv, double *P)
 /* The nodal balance at node positions x: P (3 nnodes) the tie forces and
    loads at the nodes; unknowns the strut forces N (compression positive:
    N (x_i - x_j) / L on node i) and the reactions at supported components;
-   by least squares.  *imbalance: the largest |component| of the balance
-   left. */
+   by least squares on the equilibrium matrix's columns, block by block
+   (tsg_lsq_blocks: exact, and O(size) when each group of struts joined by
+   shared nodes is small, as in a class-1 structure).  *imbalance: the
+   largest |component| of the balance left. */
 static tsg_status nodal_balance(const tsg_model *m, const double *x, const double *P, double *N,
                                 double *R, double *imbalance)
 {
     const size_t nn = m->nnodes, ns = m->n, rows = 3 * nn;
-    size_t nc = 0, i, k, col, j;
-    double *A, *b, *sol, big = 0;
+    size_t nc = 0, i, k, col, j, e;
+    size_t *colptr, *rowind;
+    double *val, *b, *sol, big = 0;
     for (i = 0; i < nn; i++)
         for (k = 0; k < 3; k++)
             nc += (m->support[i] >> k) & 1u;
-    A = calloc(rows * (ns + nc) + 1, sizeof *A);
+    colptr = malloc((ns + nc + 1) * sizeof *colptr);
+    rowind = malloc((6 * ns + nc + 1) * sizeof *rowind);
+    val = malloc((6 * ns + nc + 1) * sizeof *val);
     b = malloc((rows + 1) * sizeof *b);
     sol = malloc((ns + nc + 1) * sizeof *sol);
-    if (!A || !b || !sol) {
-        free(A), free(b), free(sol);
+    if (!colptr || !rowind || !val || !b || !sol) {
+        free(colptr), free(rowind), free(val), free(b), free(sol);
         return TSG_ENOMEM;
     }
-    for (j = 0; j < ns; j++) {
+    /* column j < ns: strut j, u / l at its first node, -u / l at its
+       second; then one unit column per supported component */
+    for (j = 0, e = 0; j < ns; j++) {
         const size_t a = m->strut_node[2 * j], c = m->strut_node[2 * j + 1];
         double u[3];
+        colptr[j] = e;
         for (k = 0; k < 3; k++)
             u[k] = x[3 * a + k] - x[3 * c + k];
         const double l = norm3(u);
         for (k = 0; k < 3; k++) {
-            A[(3 * a + k) * (ns + nc) + j] = u[k] / l;
-            A[(3 * c + k) * (ns + nc) + j] = -u[k] / l;
+            rowind[e] = 3 * a + k, val[e++] = u[k] / l;
+            rowind[e] = 3 * c + k, val[e++] = -u[k] / l;
         }
     }
     col = ns;
     for (i = 0; i < nn; i++)
         for (k = 0; k < 3; k++)
-            if ((m->support[i] >> k) & 1u)
-                A[(3 * i + k) * (ns + nc) + col++] = 1;
+            if ((m->support[i] >> k) & 1u) {
+                colptr[col++] = e;
+                rowind[e] = 3 * i + k, val[e++] = 1;
+            }
+    colptr[col] = e;
     for (i = 0; i < rows; i++)
         b[i] = -P[i];
-    if (lsq(A, rows, ns + nc, b, (double)(rows > ns + nc ? rows : ns + nc) * DBL_EPSILON, sol) !=
-        0) {
-        free(A), free(b), free(sol);
+    if (tsg_lsq_blocks(rows, ns + nc, colptr, rowind, val, b,
+                       (double)(rows > ns + nc ? rows : ns + nc) * DBL_EPSILON, sol) != 0) {
+        free(colptr), free(rowind), free(val), free(b), free(sol);
         return TSG_ENOMEM;
     }
-    /* the balance left, recomputed from the coordinates */
-    for (i = 0; i < rows; i++) {
-        double v = P[i];
-        for (j = 0; j < ns + nc; j++)
-            v += A[i * (ns + nc) + j] * sol[j];
-        big = fmax(big, fabs(v));
-    }
+    /* the balance left, recomputed from the coordinates: P + A sol into b */
+    for (i = 0; i < rows; i++)
+        b[i] = P[i];
+    for (j = 0; j < ns + nc; j++)
+        for (e = colptr[j]; e < colptr[j + 1]; e++)
+            b[rowind[e]] += val[e] * sol[j];
+    for (i = 0; i < rows; i++)
+        big = fmax(big, fabs(b[i]));
     *imbalance = big;
     if (N)
         memcpy(N, sol, ns * sizeof *N);
@@ -313,7 +287,7 @@ static tsg_status nodal_balance(const tsg_model *m, const double *x, const doubl
                 if ((m->support[i] >> k) & 1u)
                     R[3 * i + k] = sol[col++];
     }
-    free(A), free(b), free(sol);
+    free(colptr), free(rowind), free(val), free(b), free(sol);
     return TSG_OK;
 }
 
