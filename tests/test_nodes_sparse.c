@@ -13,7 +13,12 @@
    - the block least squares of the nodal balance (src/linalg/lsq.c)
      against the dense SVD of the whole matrix, on random block matrices
      with dependent columns and on the grid's equilibrium matrix, whose
-     solution the verification reports as strut forces and reactions. */
+     solution the verification reports as strut forces and reactions;
+   - the stability class from the sparse inertia with the gauge held
+     (src/physics/verify_nodes_sparse.c) against the dense eigenvalues of
+     tsg_stability_nodes, state by state, on the grid (minima) and on
+     Example 1's prism as nodes under 10 N per top, whose last state is a
+     saddle of index 2. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -250,32 +255,41 @@ static void nodal_balance_dense(const tsg_model *m, const tsg_step *s)
     free(A), free(b), free(x);
 }
 
-/* tsg_solve of a 3 x 3 grid under 10 load steps, the sparse path
-   (sparse_min_struts 1) against the dense one: every state's nodes,
-   tensions, strut forces and reactions agree to round-off, and every state
-   converged. */
-static void test_solve_paths(void)
+/* tsg_solve of an nx x ny grid under 10 load steps, the sparse path
+   (sparse_min_struts 1, eig_max_struts 1) against the dense one: every
+   state's nodes, tensions, strut forces and reactions agree to round-off,
+   every state converged, and the classes agree: on a 1 x 1 grid (Example 1
+   as nodes) at 10 N per top the dense eigenvalues make the last state a
+   saddle (index 2), the others minima. */
+static void test_solve_paths(size_t nx, size_t ny, double load)
 {
     tsg_result *r[2] = { NULL, NULL };
     int path;
     for (path = 0; path < 2; path++) {
-        tsg_problem *p = tsg_problem_alloc(grid_model(3, 3, 5));
+        tsg_problem *p = tsg_problem_alloc(grid_model(nx, ny, load));
         char msg[512] = "";
+        /* the sparse path: Newton and the class (eig_max_struts 1) */
         tsg_problem_options(p)->sparse_min_struts = path ? 1 : 1000000;
+        if (path)
+            tsg_problem_options(p)->eig_max_struts = 1;
         tsg_problem_set_steps(p, 10);
         test_int(tsg_solve(p, &r[path], msg, sizeof msg), TSG_OK,
-                 "grid 3 x 3, %s path: solved (%s)", path ? "sparse" : "dense", msg);
+                 "grid %zu x %zu, %g per top, %s path: solved (%s)", nx, ny, load,
+                 path ? "sparse" : "dense", msg);
         tsg_problem_free(p);
     }
     if (r[0] && r[1]) {
         const tsg_model *m = tsg_result_model(r[0]);
         const size_t nn = tsg_model_nnodes(m), nt = tsg_model_nties(m), ns = tsg_model_nstruts(m);
-        size_t i, k, bad = 0;
+        size_t i, k, bad = 0, cls = 0, saddles = 0;
         double dx = 0, dt = 0, dn = 0, dr = 0, moved = 0;
         test_int((long)tsg_result_nsteps(r[1]), (long)tsg_result_nsteps(r[0]), "states");
         for (i = 0; i < tsg_result_nsteps(r[0]) && i < tsg_result_nsteps(r[1]); i++) {
             const tsg_step *a = tsg_result_step(r[0], i), *b = tsg_result_step(r[1], i);
             bad += !a->converged || !b->converged;
+            cls += a->stab_class != b->stab_class || a->stab_index != b->stab_index ||
+                   !(b->computed & TSG_OUTPUT_STABILITY) || b->neig != 0;
+            saddles += a->stab_class == TSG_STAB_SADDLE;
             for (k = 0; k < 3 * nn; k++) {
                 dx = fmax(dx, fabs(a->nodes[k] - b->nodes[k]));
                 moved = fmax(moved, fabs(a->nodes[k] - tsg_result_step(r[0], 0)->nodes[k]));
@@ -287,6 +301,9 @@ static void test_solve_paths(void)
                 dn = fmax(dn, fabs(a->strut_force[k] - b->strut_force[k]));
         }
         test_int((long)bad, 0, "states not converged on either path");
+        test_int((long)cls, 0,
+                 "states whose sparse class (inertia) differs from the dense one (eigenvalues)");
+        test_int((long)saddles, nx == 1 ? 1 : 0, "saddles among the dense classes");
         test_le(moved, 1e9, "the nodes moved (largest %.3g) under the load", moved);
         /* both converged to ftol 1e-12 of the residual's yardstick along
            the same iterates: they differ by round-off (observed 7e-13) */
@@ -294,8 +311,9 @@ static void test_solve_paths(void)
         test_abs(dt, 0, 1e-10, "largest tension difference (tensions ~10)");
         test_abs(dn, 0, 1e-10, "largest strut force difference");
         test_abs(dr, 0, 1e-10, "largest reaction difference");
-        nodal_balance_dense(tsg_result_model(r[1]),
-                            tsg_result_step(r[1], tsg_result_nsteps(r[1]) - 1));
+        if (nx > 1)
+            nodal_balance_dense(tsg_result_model(r[1]),
+                                tsg_result_step(r[1], tsg_result_nsteps(r[1]) - 1));
     }
     tsg_result_free(r[0]), tsg_result_free(r[1]);
 }
@@ -351,6 +369,7 @@ int main(void)
     test_lsq_random();
     test_hessian();
     test_newton_iterates();
-    test_solve_paths();
+    test_solve_paths(3, 3, 5);
+    test_solve_paths(1, 1, 10); /* Example 1: a saddle at the last step */
     return test_summary("test_nodes_sparse");
 }

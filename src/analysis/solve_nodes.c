@@ -17,6 +17,7 @@
 #include "core/model_impl.h"
 #include "core/problem_impl.h"
 #include "core/status_impl.h"
+#include "physics/energy_sparse.h"
 #include "solvers/newton_kkt.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
@@ -132,6 +133,23 @@ static void state_geometry(const nodes_run *w, tsg_step *s)
         s->min_height = fmin(s->min_height, s->nodes[3 * i + 2]);
 }
 
+/* Above eig_max_struts: the class alone, from the inertia of the sparse
+   Hessian with the gauge held (the sparse Newton's matrices); none where
+   Newton is dense (a structure with equality constraints). */
+static tsg_status state_stability_sparse(nodes_run *w, tsg_step *s)
+{
+    struct tsg_sparse_hessian *h;
+    tsg_sparse_factor *f;
+    tsg_status st;
+    if (!tsg_newton_kkt_matrices(w->nw, &h, &f))
+        return TSG_OK;
+    st = tsg_sparse_stability_nodes(w->m, w->lv, w->q, w->active, w->o->eig_tol, h, f,
+                                    &s->stab_class, &s->stab_index);
+    if (st == TSG_OK)
+        s->computed |= TSG_OUTPUT_STABILITY;
+    return st;
+}
+
 /* The stability class of s from the Hessian of the Lagrangian on the
    constraints' tangent space, the gauge modes removed. */
 static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
@@ -140,9 +158,10 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
     double escale = 0, big = 0;
     size_t i;
     tsg_status st;
-    if (!(o->output & (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)) ||
-        tsg_model_nstruts(w->m) > (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0))
+    if (!(o->output & (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)))
         return TSG_OK;
+    if (tsg_model_nstruts(w->m) > (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0))
+        return state_stability_sparse(w, s);
     tsg_rigid_motion_tangents(w->m, w->q, &w->ri, w->ri.gauge, w->ri.ngauge, w->T);
     st = tsg_stability_nodes(w->m, w->lv, w->q, mu, w->T, w->ri.ngauge, o->sym_tol, o->eig_tol,
                              s->eig, &s->neig, &s->stab_class, &s->stab_index);

@@ -84,4 +84,17 @@ tsg_status tsg_sparse_stability(const tsg_model *model, const double *lv, const 
                                 tsg_sparse_factor *f, double *T, unsigned char *mask,
                                 tsg_stab_class *cls, size_t *index);
 
+/* The same for a finalised general model without equality constraints
+   (src/physics/verify_nodes_sparse.c): the inertia of D H D (D the
+   coordinate scales) on the coordinates `active` (nq flags: the free ones
+   less those that hold the gauge), h a pattern of
+   tsg_sparse_hessian_alloc and f a factorisation analysed for it; the
+   energy scale that of tsg_residual_nodes.  The zero count is a pivot
+   test.  TSG_EINVAL with constraints (their class is the dense
+   tsg_stability_nodes'), TSG_EDOMAIN, TSG_ENOMEM. */
+tsg_status tsg_sparse_stability_nodes(const tsg_model *model, const double *lv, const double *q,
+                                      const unsigned char *active, double eig_tol,
+                                      tsg_sparse_hessian *h, tsg_sparse_factor *f,
+                                      tsg_stab_class *cls, size_t *index);
+
 #endif /* TSG_ENERGY_SPARSE_H */

@@ -709,7 +709,7 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q, 
 
 /* The class of nr values (eigenvalues or pivots) of which nneg are
    negative and nzero zero. */
-static tsg_stab_class class_of(size_t nneg, size_t nzero, size_t nr)
+tsg_stab_class tsg_stab_class_of(size_t nneg, size_t nzero, size_t nr)
 {
     return nzero        ? TSG_STAB_SINGULAR
            : nneg == 0  ? TSG_STAB_MINIMUM
@@ -870,7 +870,7 @@ tsg_stab_class tsg_stab_classify(const double *v, size_t nr, double eig_tol, dou
     *index = nneg;
     if (nzero)
         *nzero = nz;
-    return class_of(nneg, nz, nr);
+    return tsg_stab_class_of(nneg, nz, nr);
 }
 
 tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const double *q,
@@ -972,7 +972,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
        relative test */
     tsg_sparse_inertia(f, tsg_stab_zero(eig_tol, escale, pmax, nr) / pmax, &neg, &zero);
     *index = neg;
-    *cls = class_of(neg, zero, nr);
+    *cls = tsg_stab_class_of(neg, zero, nr);
     return TSG_OK;
 }
 

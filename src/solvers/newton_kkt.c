@@ -111,6 +111,15 @@ tsg_newton_kkt_ws *tsg_newton_kkt_alloc_for(const tsg_model *m, const tsg_option
     return kkt_alloc(m, tsg_newton_kkt_sparse(m, o));
 }
 
+int tsg_newton_kkt_matrices(tsg_newton_kkt_ws *w, struct tsg_sparse_hessian **h,
+                            tsg_sparse_factor **f)
+{
+    if (!w->sp)
+        return 0;
+    *h = tsg_kkt_sparse_hessian(w->sp, f);
+    return 1;
+}
+
 /* The constraint values and dense Jacobian at q. */
 static void constraints_at(const tsg_model *m, tsg_newton_kkt_ws *w, const double *q)
 {

@@ -6,7 +6,10 @@
 #ifndef TSG_NEWTON_KKT_H
 #define TSG_NEWTON_KKT_H
 
+#include "linalg/sparse.h"
 #include "solvers/backend.h"
+
+struct tsg_sparse_hessian;
 
 typedef struct tsg_newton_kkt_ws tsg_newton_kkt_ws;
 
@@ -25,6 +28,12 @@ int tsg_newton_kkt_sparse(const tsg_model *model, const tsg_options *options);
    tsg_newton_kkt_sparse says so, else dense.  NULL if out of memory (or
    CHOLMOD cannot be loaded). */
 tsg_newton_kkt_ws *tsg_newton_kkt_alloc_for(const tsg_model *model, const tsg_options *options);
+
+/* The sparse Hessian and factorisation of a workspace with the sparse step
+   into *h, *f (their values those of the last step), for the stability
+   class of the state (tsg_sparse_stability_nodes); 0 for a dense one. */
+int tsg_newton_kkt_matrices(tsg_newton_kkt_ws *ws, struct tsg_sparse_hessian **h,
+                            tsg_sparse_factor **f);
 
 /* Newton on F(q, mu) = (dPi/dq - J^T mu on the active coordinates, h) = 0:
    the matrix K = [D H_L D, D J^T S; S J D, 0] (H_L = H - sum mu d2h, D the
