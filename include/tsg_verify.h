@@ -307,6 +307,14 @@ typedef struct {
     double reaction_balance; /* |loads + reactions|: the larger of the net
                                 force and the net moment about the nodes'
                                 centroid over the longest strut (a force) */
+    double reaction_lever;   /* how much of the nodal imbalance the reaction
+                                balance can sum: it is the sum over the nodes
+                                of the imbalance left at each (force) and of
+                                its moment over the longest strut, so with
+                                every node within e it is within e times
+                                sqrt(3) max(nnodes, sum |x_i - centroid| /
+                                longest), this number: its tolerance is the
+                                nodal balance's times it */
     int two_force;           /* 1 if every strut is a two-force member; 0 if
                                 some carries a generalized moment (thesis
                                 joint moments), which the nodal balance leaves

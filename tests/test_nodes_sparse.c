@@ -18,7 +18,12 @@
      (src/physics/verify_nodes_sparse.c) against the dense eigenvalues of
      tsg_stability_nodes, state by state, on the grid (minima) and on
      Example 1's prism as nodes under 10 N per top, whose last state is a
-     saddle of index 2. */
+     saddle of index 2;
+   - the balance of the reactions with the loads, a sum over every node, is
+     held to the nodal balance's tolerance times tsg_node_check's
+     reaction_lever (recomputed here from the nodes): a strip of 31 x 2
+     prisms solved at ftol 1e-9 converges in every state (it failed at step
+     3 when the sum was held to one node's tolerance). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -364,8 +369,53 @@ static void test_lsq_random(void)
     }
 }
 
+/* The strip of 31 x 2 prisms at ftol 1e-9: every state converged, and the
+   last state's reaction lever is sqrt(3) max(nnodes, sum |x_i - c| / 100)
+   over its nodes (c their centroid, 100 the strut length). */
+static void test_reaction_lever(void)
+{
+    tsg_problem *p = tsg_problem_alloc(grid_model(31, 2, 5));
+    tsg_result *r = NULL;
+    char msg[512] = "";
+    size_t i, k, bad = 0;
+    tsg_problem_options(p)->ftol = 1e-9;
+    tsg_problem_set_steps(p, 10);
+    test_int(tsg_solve(p, &r, msg, sizeof msg), TSG_OK, "strip 31 x 2 at ftol 1e-9: solved (%s)",
+             msg);
+    for (i = 0; r && i < tsg_result_nsteps(r); i++)
+        bad += !tsg_result_step(r, i)->converged;
+    test_int((long)bad, 0, "strip 31 x 2 at ftol 1e-9: states not converged");
+    if (r) {
+        const tsg_model *m = tsg_result_model(r);
+        const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+        const size_t nn = tsg_model_nnodes(m);
+        double c[3] = { 0, 0, 0 }, arm = 0, lv[TSG_LV * 1000], f[4 * 1000], mu[1];
+        tsg_node_check chk;
+        for (i = 0; i < nn; i++)
+            for (k = 0; k < 3; k++)
+                c[k] += s->nodes[3 * i + k] / (double)nn;
+        for (i = 0; i < nn; i++) {
+            double d2 = 0;
+            for (k = 0; k < 3; k++)
+                d2 += (s->nodes[3 * i + k] - c[k]) * (s->nodes[3 * i + k] - c[k]);
+            arm += sqrt(d2);
+        }
+        tsg_model_load_vector(m, 1.0, s->q, lv);
+        test_int(tsg_verify_nodes(m, lv, s->q, f, mu, NULL, NULL, NULL, &chk), TSG_OK,
+                 "strip: verified");
+        test_rel(chk.reaction_lever, sqrt(3.0) * fmax((double)nn, arm / 100), 1e-12,
+                 "strip: reaction lever (nnodes %zu, sum of arms over the strut %.4g)", nn,
+                 arm / 100);
+        test_le(chk.reaction_balance, 1e-9 * s->residual_scale / 100 * chk.reaction_lever,
+                "strip: reaction balance within its tolerance");
+    }
+    tsg_result_free(r);
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
+    test_reaction_lever();
     test_lsq_random();
     test_hessian();
     test_newton_iterates();

@@ -210,7 +210,8 @@ static tsg_status state_balance_contact(const nodes_run *w, tsg_step *s)
    independent residual with the verification's multipliers, the
    constraints, the nodal balance and the reactions' balance, each within
    ftol (of the residual's yardstick, a length over the longest strut, a
-   force over the yardstick over the longest strut). */
+   force over the yardstick over the longest strut; the reactions' balance,
+   a sum over the nodes, that force times tsg_node_check.reaction_lever). */
 static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_status step_status)
 {
     const tsg_options *o = w->o;
@@ -249,7 +250,7 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
     s->converged = step_status == TSG_OK && s->residual_max <= o->ftol * s->residual_scale &&
                    s->constraint_max <= o->ftol * lmax &&
                    (!c.two_force || s->nodal_imbalance <= ftol_force) &&
-                   (!c.two_force || s->reaction_balance <= ftol_force);
+                   (!c.two_force || s->reaction_balance <= ftol_force * c.reaction_lever);
     if (step_status == TSG_OK && !s->converged)
         s->status = TSG_ENOCONV;
     w->r->t_verify += tsg_seconds() - t0;

@@ -354,7 +354,7 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
     /* 3: the reactions' balance with the loads: total force, and total
        moment about the centroid over lmax */
     {
-        double Fl[3] = { 0, 0, 0 }, Ml[3] = { 0, 0, 0 }, c0[3] = { 0, 0, 0 };
+        double Fl[3] = { 0, 0, 0 }, Ml[3] = { 0, 0, 0 }, c0[3] = { 0, 0, 0 }, arm = 0;
         for (i = 0; i < nn; i++)
             for (k = 0; k < 3; k++)
                 c0[k] += xx[3 * i + k] / (double)nn;
@@ -369,11 +369,13 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
                 r[k] = xx[3 * i + k] - c0[k];
                 Fl[k] += F[k];
             }
+            arm += norm3(r);
             Ml[0] += r[1] * F[2] - r[2] * F[1];
             Ml[1] += r[2] * F[0] - r[0] * F[2];
             Ml[2] += r[0] * F[1] - r[1] * F[0];
         }
         out->reaction_balance = fmax(norm3(Fl), norm3(Ml) / lmax);
+        out->reaction_lever = sqrt(3.0) * fmax((double)nn, arm / lmax);
     }
 out:
     free(wt), free(P), free(h), free(held);
