@@ -92,7 +92,7 @@ INCDIR  ?= $(PREFIX)/include
 MANDIR  ?= $(PREFIX)/share/man
 PCDIR   ?= $(LIBDIR)/pkgconfig
 
-.PHONY: all deps demo test check bench bench-scale bench-ref asan clean FORCE mpi install python
+.PHONY: all deps demo test check bench bench-scale bench-nodes bench-ref asan clean FORCE mpi install python
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states \
      $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.1 $(BUILD)/tensegrity.pc
@@ -266,6 +266,18 @@ $(BUILD)/fuzz_read: tests/fuzz_read.c tests/fuzz_check.h $(BUILD)/libtensegrity.
 
 $(BUILD)/bench_scale: scripts/bench_scale.c $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+# Scaling in size of tsg_solve on a structure of nodes and members
+# (scripts/bench_nodes.c, docs/scaling.md): a grid of prisms of about 1,000,
+# 10,000 and 100,000 members, square and as a strip, one process per size.
+NODES_M ?= 1000 10000 100000
+bench-nodes: $(BUILD)/bench_nodes
+	@echo " members  grid    bodies   coords reps iters    wall_ms     cpu_ms us/mem/it solve_cpu_ms verify_ms conv  peak_MB"
+	@for m in $(NODES_M); do r=5; [ $$m -ge 10000 ] && r=3; [ $$m -ge 100000 ] && r=1; ./$(BUILD)/bench_nodes $$m $$r; done
+	@for m in $(NODES_M); do r=5; [ $$m -ge 10000 ] && r=3; [ $$m -ge 100000 ] && r=1; ./$(BUILD)/bench_nodes --strip $$m $$r; done
+
+$(BUILD)/bench_nodes: scripts/bench_nodes.c tests/grid_nodes.h scripts/bench_util.h $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
 
 # Benchmark (not a test) of the statics module (scripts/bench_statics.c,
 # docs/statics.md): equilibrium-matrix analysis of 1,000 members, force
