@@ -84,6 +84,15 @@ tsg_status tsg_sparse_stability(const tsg_model *model, const double *lv, const 
                                 tsg_sparse_factor *f, double *T, unsigned char *mask,
                                 tsg_stab_class *cls, size_t *index);
 
+/* The class and index of nr active coordinates from the factorisation f
+   that returned st with least and largest |pivot| pmin, pmax: a zero or
+   exactly singular matrix TSG_STAB_SINGULAR, else the inertia with a pivot
+   zero at tsg_stab_zero(eig_tol, escale, pmax, nr).  Returns st if it is
+   another failure, else TSG_OK. */
+tsg_status tsg_sparse_class(const tsg_sparse_factor *f, tsg_status st, double pmin, double pmax,
+                            double eig_tol, double escale, size_t nr, tsg_stab_class *cls,
+                            size_t *index);
+
 /* The same for a finalised general model without equality constraints
    (src/physics/verify_nodes_sparse.c): the inertia of D H D (D the
    coordinate scales) on the coordinates `active` (nq flags: the free ones

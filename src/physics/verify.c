@@ -919,7 +919,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
                                 tsg_stab_class *cls, size_t *index)
 {
     const size_t n = m->n;
-    size_t gauge[3], ng = 0, nr = 0, j, c, neg = 0, zero = 0;
+    size_t gauge[3], ng = 0, nr = 0, j, c;
     double pmin = 0, pmax = 0, escale = 0, *B = NULL;
     tsg_status st;
     *index = 0;
@@ -962,6 +962,14 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
         st = tsg_sparse_factorise(f, &h->lower, mask, 0, NULL, &pmin, &pmax);
     }
     free(B);
+    return tsg_sparse_class(f, st, pmin, pmax, eig_tol, escale, nr, cls, index);
+}
+
+tsg_status tsg_sparse_class(const tsg_sparse_factor *f, tsg_status st, double pmin, double pmax,
+                            double eig_tol, double escale, size_t nr, tsg_stab_class *cls,
+                            size_t *index)
+{
+    size_t neg = 0, zero = 0;
     if (st == TSG_ESINGULAR || (st == TSG_OK && !(pmin > 0))) {
         *cls = TSG_STAB_SINGULAR; /* a zero matrix, or an exactly zero pivot */
         return TSG_OK;

@@ -15,7 +15,6 @@
 
 #include "core/model_impl.h"
 #include "physics/energy_sparse.h"
-#include "physics/verify_impl.h"
 #include "tsg_verify.h"
 
 tsg_status tsg_sparse_stability_nodes(const tsg_model *m, const double *lv, const double *q,
@@ -26,7 +25,7 @@ tsg_status tsg_sparse_stability_nodes(const tsg_model *m, const double *lv, cons
     const size_t nq = m->nq;
     const double lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double pmin = 0, pmax = 0, escale = 0, *wt;
-    size_t nr = 0, i, neg = 0, zero = 0;
+    size_t nr = 0, i;
     tsg_status st;
     *index = 0;
     *cls = TSG_STAB_UNKNOWN;
@@ -49,14 +48,5 @@ tsg_status tsg_sparse_stability_nodes(const tsg_model *m, const double *lv, cons
         st = tsg_sparse_factorise(f, &h->lower, active, 0, NULL, &pmin, &pmax);
     }
     free(wt);
-    if (st == TSG_ESINGULAR || (st == TSG_OK && !(pmin > 0))) {
-        *cls = TSG_STAB_SINGULAR; /* a zero matrix, or an exactly zero pivot */
-        return TSG_OK;
-    }
-    if (st != TSG_OK)
-        return st;
-    tsg_sparse_inertia(f, tsg_stab_zero(eig_tol, escale, pmax, nr) / pmax, &neg, &zero);
-    *index = neg;
-    *cls = tsg_stab_class_of(neg, zero, nr);
-    return TSG_OK;
+    return tsg_sparse_class(f, st, pmin, pmax, eig_tol, escale, nr, cls, index);
 }
