@@ -272,7 +272,7 @@ $(BUILD)/bench_scale: scripts/bench_scale.c $(BUILD)/libtensegrity.a $(HEADERS)
 # 10,000 and 100,000 members, square and as a strip, one process per size.
 NODES_M ?= 1000 10000 100000
 bench-nodes: $(BUILD)/bench_nodes
-	@echo " members  grid    bodies   coords reps iters    wall_ms     cpu_ms us/mem/it solve_cpu_ms verify_ms conv  peak_MB"
+	@echo " members  grid    bodies  coords reps iters    wall_ms     cpu_ms us/mem/it  solve_ms verify_ms conv  peak_MB"
 	@for m in $(NODES_M); do r=5; [ $$m -ge 10000 ] && r=3; [ $$m -ge 100000 ] && r=1; ./$(BUILD)/bench_nodes $$m $$r; done
 	@for m in $(NODES_M); do r=5; [ $$m -ge 10000 ] && r=3; [ $$m -ge 100000 ] && r=1; ./$(BUILD)/bench_nodes --strip $$m $$r; done
 
