@@ -19,6 +19,7 @@
 #include "core/model_impl.h"
 #include "core/problem_impl.h"
 #include "core/status_impl.h"
+#include "physics/energy_sparse.h"
 #include "solvers/newton_kkt.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
@@ -67,7 +68,7 @@ static void run_free(nodes_run *w)
 static tsg_status run_alloc(nodes_run *w)
 {
     const size_t nq = w->nq, ne = w->ne, nb = tsg_model_nbodies(w->m);
-    w->nw = tsg_newton_kkt_alloc(w->m);
+    w->nw = tsg_newton_kkt_alloc_for(w->m, w->o);
     w->q = calloc(nq + 1, sizeof *w->q);
     w->mu = calloc(ne + 1, sizeof *w->mu);
     w->lv = calloc(TSG_LV * nb + 1, sizeof *w->lv);
@@ -76,7 +77,8 @@ static tsg_status run_alloc(nodes_run *w)
     w->mulast = calloc(ne + 1, sizeof *w->mulast);
     w->muprev = calloc(ne + 1, sizeof *w->muprev);
     w->T = calloc(6 * nq + 1, sizeof *w->T);
-    w->f = calloc(nq + 1, sizeof *w->f);
+    /* the residual (nq), and the tie lengths at the start (nties) */
+    w->f = calloc((nq > tsg_model_nties(w->m) ? nq : tsg_model_nties(w->m)) + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
     if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
@@ -175,6 +177,23 @@ static void state_geometry(const nodes_run *w, tsg_step *s)
         s->min_height = fmin(s->min_height, s->nodes[3 * i + 2]);
 }
 
+/* Above eig_max_struts: the class alone, from the inertia of the sparse
+   Hessian with the gauge held (the sparse Newton's matrices); none where
+   Newton is dense (a structure with equality constraints). */
+static tsg_status state_stability_sparse(nodes_run *w, tsg_step *s)
+{
+    struct tsg_sparse_hessian *h;
+    tsg_sparse_factor *f;
+    tsg_status st;
+    if (!tsg_newton_kkt_matrices(w->nw, &h, &f))
+        return TSG_OK;
+    st = tsg_sparse_stability_nodes(w->m, w->lv, w->q, w->active, w->o->eig_tol, h, f,
+                                    &s->stab_class, &s->stab_index);
+    if (st == TSG_OK)
+        s->computed |= TSG_OUTPUT_STABILITY;
+    return st;
+}
+
 /* The stability class of s from the Hessian of the Lagrangian on the
    constraints' tangent space, the gauge modes removed; on a minimiser's
    constrained state, the tangent space of the equalities and of the active
@@ -188,9 +207,12 @@ static tsg_status state_stability(nodes_run *w, tsg_step *s, const double *mu)
     double escale = 0, big = 0;
     size_t i;
     tsg_status st;
-    if (!(o->output & (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)) ||
-        tsg_model_nstruts(w->m) > (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0))
+    if (!(o->output & (TSG_OUTPUT_STABILITY | TSG_OUTPUT_EIGENVALUES)))
         return TSG_OK;
+    if (tsg_model_nstruts(w->m) > (size_t)(o->eig_max_struts > 0 ? o->eig_max_struts : 0))
+        /* a large structure: the inertia of the sparse LDL^T; a minimiser's
+           constrained state has no sparse class (not computed) */
+        return s->constrained ? TSG_OK : state_stability_sparse(w, s);
     for (i = 0; s->constrained && i < w->nc; i++)
         w->hold[i] =
             w->g[i] <= o->active_tol * lmax && w->mult[i] * lmax > o->kkt_tol * s->residual_scale
@@ -278,11 +300,12 @@ static void store_constraints(nodes_run *w, tsg_step *s)
    independent residual with the verification's multipliers, the
    constraints, the nodal balance and the reactions' balance, each within
    ftol (of the residual's yardstick, a length over the longest strut, a
-   force over the yardstick over the longest strut); kkt_tol for a
-   minimiser's state that Newton did not polish.  A minimiser's
-   constrained state is verified with the forces its active constraints
-   exert (tsg_verify_nodes_constrained: the KKT stationarity), its
-   complementarity and violation within kkt_tol. */
+   force over the yardstick over the longest strut; the reactions' balance,
+   a sum over the nodes, that force times tsg_node_check.reaction_lever);
+   kkt_tol for a minimiser's state that Newton did not polish.  A
+   minimiser's constrained state is verified with the forces its active
+   constraints exert (tsg_verify_nodes_constrained: the KKT stationarity),
+   its complementarity and violation within kkt_tol. */
 static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_status step_status)
 {
     const tsg_options *o = w->o;
@@ -327,7 +350,7 @@ static tsg_status store_state(nodes_run *w, double lambda, int iterations, tsg_s
     s->converged = step_status == TSG_OK && s->residual_max <= tol * s->residual_scale &&
                    s->constraint_max <= tol * lmax &&
                    (!c.two_force || s->nodal_imbalance <= ftol_force) &&
-                   (!c.two_force || s->reaction_balance <= ftol_force) &&
+                   (!c.two_force || s->reaction_balance <= ftol_force * c.reaction_lever) &&
                    s->complementarity <= o->kkt_tol * s->residual_scale &&
                    s->infeasibility <= o->kkt_tol * lmax;
     if (step_status == TSG_OK && !s->converged)

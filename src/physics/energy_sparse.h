@@ -33,16 +33,25 @@ typedef struct tsg_sparse_hessian {
     double *frames; /* workspace: the strut frames of one evaluation */
 } tsg_sparse_hessian;
 
-/* Builds the pattern for the model's ties.  Returns NULL if out of memory or
+/* Builds the pattern for the model's ties: a thesis model's as above, a
+   general model's (finalised) that of tsg_sparse_hessian_alloc_bodies.  Returns NULL if out of memory or
    if the pattern has more entries than an int can count.  The model must
    outlive the result and keep its ties.  Free with tsg_sparse_hessian_free(),
    which accepts NULL. */
 tsg_sparse_hessian *tsg_sparse_hessian_alloc(const tsg_model *model);
 void tsg_sparse_hessian_free(tsg_sparse_hessian *h);
 
-/* Fills h's values with d2Pi/dq2 at q (length 4n) under the loads lv
-   (TSG_LV * n, tsg_model_load_vector), the same numbers as tsg_energy's dense
-   Hessian.  grad (length 4n) receives dPi/dq and pi receives Pi if not NULL.
+/* The pattern of a finalised general model (src/physics/energy_bodies_sparse.c):
+   each body's coordinates among themselves and with those of every body
+   joined to it by a tie; n is then the number of struts, tie_rank NULL, and
+   its order tsg_model_nq.  tsg_sparse_assemble fills it with the Hessian of
+   tsg_energy (the same kernel); tsg_sparse_congruence_blocks does not take
+   it. */
+tsg_sparse_hessian *tsg_sparse_hessian_alloc_bodies(const tsg_model *model);
+
+/* Fills h's values with d2Pi/dq2 at q (length 4n, tsg_model_nq of a general
+   model) under the loads lv (TSG_LV per body, tsg_model_load_vector), the
+   same numbers as tsg_energy's dense Hessian.  grad (length of q) receives dPi/dq and pi receives Pi if not NULL.
    Returns TSG_OK, or TSG_EDOMAIN if a tie has zero length at q. */
 tsg_status tsg_sparse_assemble(const tsg_model *model, const double *lv, const double *q,
                                tsg_sparse_hessian *h, double *pi, double *grad);
@@ -74,5 +83,27 @@ tsg_status tsg_sparse_stability(const tsg_model *model, const double *lv, const 
                                 unsigned rigid, double eig_tol, tsg_sparse_hessian *h,
                                 tsg_sparse_factor *f, double *T, unsigned char *mask,
                                 tsg_stab_class *cls, size_t *index);
+
+/* The class and index of nr active coordinates from the factorisation f
+   that returned st with least and largest |pivot| pmin, pmax: a zero or
+   exactly singular matrix TSG_STAB_SINGULAR, else the inertia with a pivot
+   zero at tsg_stab_zero(eig_tol, escale, pmax, nr).  Returns st if it is
+   another failure, else TSG_OK. */
+tsg_status tsg_sparse_class(const tsg_sparse_factor *f, tsg_status st, double pmin, double pmax,
+                            double eig_tol, double escale, size_t nr, tsg_stab_class *cls,
+                            size_t *index);
+
+/* The same for a finalised general model without equality constraints
+   (src/physics/verify_nodes_sparse.c): the inertia of D H D (D the
+   coordinate scales) on the coordinates `active` (nq flags: the free ones
+   less those that hold the gauge), h a pattern of
+   tsg_sparse_hessian_alloc and f a factorisation analysed for it; the
+   energy scale that of tsg_residual_nodes.  The zero count is a pivot
+   test.  TSG_EINVAL with constraints (their class is the dense
+   tsg_stability_nodes'), TSG_EDOMAIN, TSG_ENOMEM. */
+tsg_status tsg_sparse_stability_nodes(const tsg_model *model, const double *lv, const double *q,
+                                      const unsigned char *active, double eig_tol,
+                                      tsg_sparse_hessian *h, tsg_sparse_factor *f,
+                                      tsg_stab_class *cls, size_t *index);
 
 #endif /* TSG_ENERGY_SPARSE_H */

@@ -709,7 +709,7 @@ tsg_status tsg_stability(const tsg_model *m, const double *lv, const double *q, 
 
 /* The class of nr values (eigenvalues or pivots) of which nneg are
    negative and nzero zero. */
-static tsg_stab_class class_of(size_t nneg, size_t nzero, size_t nr)
+tsg_stab_class tsg_stab_class_of(size_t nneg, size_t nzero, size_t nr)
 {
     return nzero        ? TSG_STAB_SINGULAR
            : nneg == 0  ? TSG_STAB_MINIMUM
@@ -870,7 +870,7 @@ tsg_stab_class tsg_stab_classify(const double *v, size_t nr, double eig_tol, dou
     *index = nneg;
     if (nzero)
         *nzero = nz;
-    return class_of(nneg, nz, nr);
+    return tsg_stab_class_of(nneg, nz, nr);
 }
 
 tsg_status tsg_stability_inertia(const tsg_model *m, const double *lv, const double *q,
@@ -919,7 +919,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
                                 tsg_stab_class *cls, size_t *index)
 {
     const size_t n = m->n;
-    size_t gauge[3], ng = 0, nr = 0, j, c, neg = 0, zero = 0;
+    size_t gauge[3], ng = 0, nr = 0, j, c;
     double pmin = 0, pmax = 0, escale = 0, *B = NULL;
     tsg_status st;
     *index = 0;
@@ -962,6 +962,14 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
         st = tsg_sparse_factorise(f, &h->lower, mask, 0, NULL, &pmin, &pmax);
     }
     free(B);
+    return tsg_sparse_class(f, st, pmin, pmax, eig_tol, escale, nr, cls, index);
+}
+
+tsg_status tsg_sparse_class(const tsg_sparse_factor *f, tsg_status st, double pmin, double pmax,
+                            double eig_tol, double escale, size_t nr, tsg_stab_class *cls,
+                            size_t *index)
+{
+    size_t neg = 0, zero = 0;
     if (st == TSG_ESINGULAR || (st == TSG_OK && !(pmin > 0))) {
         *cls = TSG_STAB_SINGULAR; /* a zero matrix, or an exactly zero pivot */
         return TSG_OK;
@@ -972,7 +980,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
        relative test */
     tsg_sparse_inertia(f, tsg_stab_zero(eig_tol, escale, pmax, nr) / pmax, &neg, &zero);
     *index = neg;
-    *cls = class_of(neg, zero, nr);
+    *cls = tsg_stab_class_of(neg, zero, nr);
     return TSG_OK;
 }
 
