@@ -147,14 +147,17 @@ const double *tsg_model_upper(const tsg_model *model);
    non-positive lengths or stiffnesses, or negative free lengths. */
 tsg_status tsg_model_from_prism(const tsg_prism *prism, tsg_model **out);
 
-/* Accessors.  Indices are 0-based and must be in range. */
+/* Accessors.  Indices are 0-based and must be in range.  nstruts counts
+   the rigid struts (the elastic ones of a structure of nodes:
+   tsg_model_nbars). */
 size_t tsg_model_nstruts(const tsg_model *model);
 size_t tsg_model_nties(const tsg_model *model);
 size_t tsg_model_nloads(const tsg_model *model);
 double tsg_model_length(const tsg_model *model, size_t strut);
 /* The longest strut's length: the length scale of the tolerances and step
-   limits.  A structure of nodes without struts (a cable net): its longest
-   tie at the nodes' start positions; 0 if it has none either. */
+   limits.  A structure of nodes without rigid struts (a cable net): its
+   longest tie or elastic strut at the nodes' start positions; 0 if it has
+   none either. */
 double tsg_model_longest(const tsg_model *model);
 const tsg_tie *tsg_model_tie(const tsg_model *model, size_t i);
 const tsg_load *tsg_model_load(const tsg_model *model, size_t i);
@@ -216,6 +219,38 @@ tsg_status tsg_model_add_tie_nodes(tsg_model *model, size_t i, size_t j, double 
                                    double free_length, tsg_tie_kind kind, const char *name,
                                    size_t *index);
 
+/* Appends an elastic strut (a "bar") between nodes i and j: a linear
+   spring of stiffness k > 0 and free length >= 0 that takes tension and
+   compression alike, V = k (w - free_length)^2 / 2 at length w.  It is no
+   body: its nodes are node bodies [x, y, z] unless a rigid strut holds
+   them.  Rigid and elastic struts share one numbering, their order of
+   addition (tsg_model_strut_place, tsg_model_bar_place), which the
+   messages of tsg_model_finalise and the results use; *index (unless NULL)
+   receives the bar's own index b.  TSG_EINVAL for bad numbers or on a
+   thesis model. */
+tsg_status tsg_model_add_bar_nodes(tsg_model *model, size_t i, size_t j, double k,
+                                   double free_length, size_t *index);
+size_t tsg_model_nbars(const tsg_model *model);
+/* Bar b: its nodes into nodes[2], its stiffness and free length (outputs
+   may be NULL). */
+void tsg_model_bar(const tsg_model *model, size_t b, size_t nodes[2], double *k,
+                   double *free_length);
+/* The place (0-based) of rigid strut j, and of bar b, among all struts in
+   their order of addition. */
+size_t tsg_model_strut_place(const tsg_model *model, size_t j);
+size_t tsg_model_bar_place(const tsg_model *model, size_t b);
+/* The axial force of bar b (compression positive) with its nodes at
+   positions x (3 nnodes): -k (w - free_length). */
+double tsg_model_bar_force(const tsg_model *model, size_t b, const double *x);
+
+/* Gravity: every strut, rigid or elastic, weighs strut_weight (>= 0, finite)
+   along -z, a dead force at its middle (for a rigid strut statically the
+   same as half at each end; an elastic strut's half at each of its nodes is
+   exact), which grows with the load factor like the node loads.  TSG_EINVAL
+   on a thesis model. */
+tsg_status tsg_model_set_gravity(tsg_model *model, double strut_weight);
+double tsg_model_gravity(const tsg_model *model);
+
 /* Holds the components `mask` (TSG_SUPPORT_*) of node `node` at their start
    values; masks accumulate.  z alone is the thesis' base, sliding in its
    horizontal plane.  TSG_EINVAL for a bad mask or on a thesis model. */
@@ -242,7 +277,8 @@ tsg_status tsg_model_add_node_load(tsg_model *model, size_t node, const double f
    naming the member and the node, for: a node index out of range, a member
    joining a node to itself, a strut of zero length, a strut whose two nodes
    are both fully supported, a support or a load on a node that does not
-   exist, dead forces with a net component along a translation no support
+   exist, a node that belongs to no member (no strut and no tie: nothing
+   holds it), dead forces with a net component along a translation no support
    prevents (the structure has no equilibrium).  TSG_ENOMEM. */
 tsg_status tsg_model_finalise(tsg_model *model, char *message, size_t msglen);
 

@@ -92,9 +92,11 @@ typedef struct {
                               owner puts it).  Thesis models too: E_j at node
                               2j, A_j at 2j + 1 (6n numbers).  NULL with E, A
                               and lv for a thin state (TSG_OUTPUT_STEPS) */
-    double *strut_force;     /* nstruts: each rigid strut's axial force,
-                              compression positive, from the nodal balance
-                              (least squares); NULL for a thesis model */
+    double *strut_force;     /* nstruts + nbars: each rigid strut's axial
+                              force, compression positive, from the nodal
+                              balance (least squares), then each elastic
+                              strut's (tsg_model_bar_force); NULL for a
+                              thesis model */
     double *node_reaction;   /* 3 nnodes: the force each node's support
                               exerts on it, global frame, 0 on unsupported
                               components; NULL for a thesis model (its

@@ -320,8 +320,10 @@ typedef struct {
    (the Lagrangian Pi - mu . h), into f (nq numbers, may be NULL);
    (2) the nodal balance at the node positions x (3 nnodes, may be NULL):
    tie tensions and loads at the nodes (a strut's loads split to its nodes
-   by the lever rule), unknowns each rigid strut's axial force
-   strut_force (nstruts, compression positive, may be NULL) and the
+   by the lever rule) and the elastic struts' forces, unknowns each rigid
+   strut's axial force strut_force (nstruts + nbars, compression positive,
+   may be NULL: the rigid struts' from the balance, then the elastic
+   struts' from their law at x) and the
    reactions at the supported components (reaction: 3 nnodes, global
    frame, 0 on unsupported components; may be NULL), found by least
    squares (the SVD; the least-norm solution where the struts and supports

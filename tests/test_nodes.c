@@ -9,6 +9,8 @@
    - Pi unchanged under a rigid 3D motion of an unloaded free structure;
    - Example 1 written as nodes: the same q, Pi, gradient and Hessian as the
      thesis model at Yin's state, to round-off;
+   - elastic struts and gravity: derivatives against finite differences,
+     gravity's work against the struts' middles' heights;
    - the bodies built by tsg_model_finalise and its messages on bad input. */
 #include <math.h>
 #include <stdint.h>
@@ -493,6 +495,69 @@ static void test_thesis_layout(void)
     tsg_model_free(th);
 }
 
+/* Elastic struts and gravity: the free prism with two elastic struts
+   between strut tips (nodes 1-5, compressed at the start) and a cable
+   junction (node 8, on elastic struts only: a node body), each strut's
+   weight 0.8 along -z, the bottom nodes held in z against it.
+   - gradient and Hessian against finite differences at a perturbed state;
+   - gravity's work independently: W(q1) - W(q2) = -w sum over the 5
+     struts of the change of their middles' heights (z_i + z_j) / 2, from
+     the node positions. */
+static void test_bars_gravity(void)
+{
+    tsg_model *m = free_prism(0);
+    const double x8[3] = { 10, -40, 60 };
+    const double w = 0.8;
+    char msg[256] = "";
+    double lv[TSG_LV * 8], q[64], q2[64], X1[3 * 8], X2[3 * 8], W1 = 0, W2 = 0, expect = 0;
+    size_t i, b, node[2];
+    tsg_model_add_node(m, x8, NULL);
+    test_int(tsg_model_add_bar_nodes(m, 0, 4, 2.0, 90, NULL), TSG_OK, "an elastic strut 1-5");
+    test_int(tsg_model_add_bar_nodes(m, 7, 3, 1.5, 30, NULL), TSG_OK, "an elastic strut 8-4");
+    test_int(tsg_model_add_bar_nodes(m, 7, 5, 1.5, 30, NULL), TSG_OK, "an elastic strut 8-6");
+    test_int(tsg_model_set_gravity(m, w), TSG_OK, "gravity 0.8 per strut");
+    for (i = 0; i < 3; i++)
+        tsg_model_support(m, i, TSG_SUPPORT_Z);
+    test_int(tsg_model_finalise(m, msg, sizeof msg), TSG_OK, "bars and gravity: finalise (%s)",
+             msg);
+    test_int((long)tsg_model_nq(m), 3 * 4 + 3 + 3,
+             "bars and gravity: 3 floor struts (4 coordinates), node 7 and the junction node 8 "
+             "(3 each)");
+    test_int((long)tsg_model_bar_place(m, 0), 3, "the first elastic strut is strut 4");
+    test_int((long)tsg_model_strut_place(m, 2), 2, "the third rigid strut is strut 3");
+    tsg_model_start_state(m, q);
+    tsg_model_load_vector(m, 1, NULL, lv);
+    perturb(m, q, 0.05, 100);
+    fd_energy("elastic struts and gravity", m, lv, q, 100);
+    memcpy(q2, q, sizeof q2);
+    perturb(m, q2, 0.05, 100);
+    tsg_model_node_positions(m, q, X1);
+    tsg_model_node_positions(m, q2, X2);
+    tsg_energy_parts(m, lv, q, NULL, &W1);
+    tsg_energy_parts(m, lv, q2, NULL, &W2);
+    for (b = 0; b < tsg_model_nstruts(m) + tsg_model_nbars(m); b++) {
+        if (b < tsg_model_nstruts(m))
+            tsg_model_strut_nodes(m, b, node);
+        else
+            tsg_model_bar(m, b - tsg_model_nstruts(m), node, NULL, NULL);
+        expect += -w * 0.5 *
+                  ((X1[3 * node[0] + 2] + X1[3 * node[1] + 2]) -
+                   (X2[3 * node[0] + 2] + X2[3 * node[1] + 2]));
+    }
+    test_rel(W1 - W2, expect, 1e-10,
+             "gravity's work between two states: -w times the change of the struts' middles' "
+             "heights");
+    {
+        /* the elastic strut's force: -k (w - free length) at the nodes */
+        const double *p = X1, *r = X1 + 12;
+        const double len = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                                (r[2] - p[2]) * (r[2] - p[2]));
+        test_rel(tsg_model_bar_force(m, 0, X1), -2.0 * (len - 90), 1e-14,
+                 "tsg_model_bar_force: -k (w - free length)");
+    }
+    tsg_model_free(m);
+}
+
 /* Bad input: each with its message. */
 static void expect_bad(tsg_model *m, const char *what, const char *needle)
 {
@@ -549,6 +614,38 @@ static void test_bad_input(void)
     m = two_nodes(0);
     tsg_model_add_node_load(m, 7, f);
     expect_bad(m, "a load on a missing node", "load 1: node 8 out of range");
+    m = two_nodes(10);
+    {
+        const double c[3] = { 5, 5, 5 };
+        tsg_model_add_node(m, c, NULL);
+    }
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    expect_bad(m, "a node on no member", "node 3: belongs to no strut and no tie");
+    m = two_nodes(10);
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    tsg_model_add_bar_nodes(m, 1, 1, 1, 10, NULL);
+    expect_bad(m, "an elastic strut on one node", "strut 2: joins node 2 to itself");
+    m = two_nodes(10);
+    tsg_model_add_bar_nodes(m, 0, 2, 1, 10, NULL);
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    expect_bad(m, "an elastic strut to a missing node", "strut 1: node 3 out of range");
+    m = two_nodes(10);
+    tsg_model_add_bar_nodes(m, 0, 1, 1, 10, NULL);
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    tsg_model_support(m, 0, TSG_SUPPORT_ALL);
+    tsg_model_support(m, 1, TSG_SUPPORT_ALL);
+    expect_bad(m, "a rigid strut after an elastic one, both nodes pinned",
+               "strut 2: both its nodes 1 and 2 fully supported");
+    m = two_nodes(10);
+    tsg_model_add_strut_nodes(m, 0, 1, 0, NULL);
+    tsg_model_support(m, 0, TSG_SUPPORT_X | TSG_SUPPORT_Y);
+    tsg_model_set_gravity(m, 2);
+    expect_bad(m, "gravity on a structure free along z", "net force -2 along z");
+    m = two_nodes(0);
+    test_int(tsg_model_set_gravity(m, -1), TSG_EINVAL, "a negative strut weight: refused at once");
+    test_int(tsg_model_add_bar_nodes(m, 0, 1, 0, 1, NULL), TSG_EINVAL,
+             "an elastic strut of zero stiffness: refused at once");
+    tsg_model_free(m);
     m = two_nodes(0);
     test_int(tsg_model_add_strut_nodes(m, 0, 1, -1, NULL), TSG_EINVAL,
              "a negative strut length: refused at once");
@@ -566,6 +663,7 @@ int main(void)
     test_cable_net();
     test_near_pole();
     test_example1_nodes();
+    test_bars_gravity();
     test_bad_input();
     return test_summary("nodes");
 }

@@ -86,8 +86,81 @@ static void test_example1_nodes(void)
     tsg_problem_free(pn);
 }
 
+/* Elastic struts under gravity against an independent computation: a
+   tripod of three elastic struts (k = 2, free length 50) from pinned nodes
+   at radius 30 in z = 0 to the apex (0, 0, 40), the apex held in x and y,
+   10 N down at the apex, each strut weighing 4 N.  The apex carries the
+   load and half of each strut's weight, so at its height z (strut length
+   l = sqrt(30^2 + z^2)) 3 k (50 - l) z / l = 10 + 3 * 4 / 2, solved here
+   by bisection on the branch of the start (z in [20, 40]; the balance has
+   a second root below, past the snap-through); each strut's compression is k (50 - l), and the supports
+   carry the whole load, 10 + 3 * 4 = 22 N up. */
+static void test_elastic_gravity(void)
+{
+    static const char text[] =
+        "{\"source\": \"closed form\", \"nodes\": [[30, 0, 0], [-15, 25.98076211353316, 0],"
+        " [-15, -25.98076211353316, 0], [0, 0, 40]],"
+        " \"struts\": [{\"nodes\": [1, 4], \"k\": 2, \"free_length\": 50},"
+        " {\"nodes\": [2, 4], \"k\": 2, \"free_length\": 50},"
+        " {\"nodes\": [3, 4], \"k\": 2, \"free_length\": 50}],"
+        " \"supports\": [{\"node\": 1, \"fix\": [\"x\", \"y\", \"z\"]},"
+        " {\"node\": 2, \"fix\": [\"x\", \"y\", \"z\"]},"
+        " {\"node\": 3, \"fix\": [\"x\", \"y\", \"z\"]},"
+        " {\"node\": 4, \"fix\": [\"x\", \"y\"]}],"
+        " \"loads\": [{\"node\": 4, \"force\": [0, 0, -10]}],"
+        " \"gravity\": {\"strut_weight\": 4}, \"steps\": 2}";
+    char msg[TSG_MESSAGE_MAX] = "";
+    tsg_problem *p = NULL;
+    tsg_result *r;
+    double lo = 20, hi = 40, z,
+           l; /* the branch from the start: 16 - f falls from > 0 at 20 to -16 at 40 */
+    int it;
+    for (it = 0; it < 200; it++) {
+        const double mid = 0.5 * (lo + hi), lm = sqrt(900 + mid * mid);
+        if (6 * (50 - lm) * mid / lm - 16 > 0)
+            lo = mid; /* the struts push more than the load: the apex is higher */
+        else
+            hi = mid;
+    }
+    z = 0.5 * (lo + hi), l = sqrt(900 + z * z);
+    test_int(tsg_read_problem_string(text, sizeof text - 1, "tripod.json", &p, msg, sizeof msg),
+             TSG_OK, "elastic struts with gravity: read (%s)", msg);
+    if (!p)
+        return;
+    test_int((long)tsg_model_nbars(tsg_problem_model_const(p)), 3,
+             "a strut with k and free_length is elastic");
+    r = solve_checked(p, "elastic tripod under gravity");
+    if (r) {
+        const tsg_step *s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+        size_t j;
+        test_rel(s->nodes[11], z, 1e-10, "the apex's height (bisection of the balance)");
+        for (j = 0; j < 3; j++)
+            test_rel(s->strut_force[j], 2 * (50 - l), 1e-10,
+                     "strut %zu's compression k (50 - l) (N)", j + 1);
+        test_rel(s->node_reaction[2] + s->node_reaction[5] + s->node_reaction[8], 22, 1e-12,
+                 "the supports push up by 10 + 3 * 4 (N)");
+        test_le(s->nodal_imbalance, 1e-10, "the nodal balance with the struts' forces");
+        {
+            char *out = NULL, expect[128];
+            size_t len = 0;
+            FILE *f = open_memstream(&out, &len);
+            if (f) {
+                tsg_write_json(f, p, r);
+                fclose(f);
+            }
+            snprintf(expect, sizeof expect, "{\"nodes\": [2, 4], \"length\": ");
+            test_int(out && strstr(out, expect) && strstr(out, "\"elastic\": true}") != NULL, 1,
+                     "the JSON lists them as struts: length, force and \"elastic\"");
+            free(out);
+        }
+        tsg_result_free(r);
+    }
+    tsg_problem_free(p);
+}
+
 int main(void)
 {
     test_example1_nodes();
+    test_elastic_gravity();
     return test_summary("test_read_nodes");
 }

@@ -56,6 +56,7 @@ void tsg_model_free(tsg_model *m)
     free(m->strut_node);
     free(m->tie_node);
     free(m->node_loads);
+    free(m->bars);
     tsg_model_unfinalise(m);
     free(m);
 }
@@ -239,22 +240,30 @@ double tsg_model_length(const tsg_model *m, size_t j)
     return m->length[j];
 }
 
+double tsg_model_start_distance(const tsg_model *m, size_t a, size_t b)
+{
+    const double *p = m->x0 + 3 * a, *r = m->x0 + 3 * b;
+    if (a >= m->nnodes || b >= m->nnodes)
+        return 0;
+    return sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                (r[2] - p[2]) * (r[2] - p[2]));
+}
+
 double tsg_model_longest(const tsg_model *m)
 {
     double l = 0;
     size_t j;
     for (j = 0; j < m->n; j++)
         l = fmax(l, m->length[j]);
-    if (l == 0 && m->general)
-        /* a structure of nodes without struts (a cable net): the longest
-           tie at the start positions, a length of the model all the same */
-        for (j = 0; j < m->nties; j++) {
-            const double *p = m->x0 + 3 * m->tie_node[2 * j],
-                         *r = m->x0 + 3 * m->tie_node[2 * j + 1];
-            if (m->tie_node[2 * j] < m->nnodes && m->tie_node[2 * j + 1] < m->nnodes)
-                l = fmax(l, sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
-                                 (r[2] - p[2]) * (r[2] - p[2])));
-        }
+    if (l == 0 && m->general) {
+        /* a structure of nodes without rigid struts (a cable net): the
+           longest tie or elastic strut at the start positions, a length of
+           the model all the same */
+        for (j = 0; j < m->nbars; j++)
+            l = fmax(l, tsg_model_start_distance(m, m->bars[j].node[0], m->bars[j].node[1]));
+        for (j = 0; j < m->nties; j++)
+            l = fmax(l, tsg_model_start_distance(m, m->tie_node[2 * j], m->tie_node[2 * j + 1]));
+    }
     return l;
 }
 const tsg_tie *tsg_model_tie(const tsg_model *m, size_t i)
@@ -479,6 +488,8 @@ tsg_model *tsg_model_copy(const tsg_model *m)
     c->strut_node = dup(m->strut_node, 2 * m->n, sizeof *m->strut_node, &ok);
     c->tie_node = dup(m->tie_node, 2 * m->nties, sizeof *m->tie_node, &ok);
     c->node_loads = dup(m->node_loads, m->nnode_loads, sizeof *m->node_loads, &ok);
+    c->cap_bars = m->nbars;
+    c->bars = dup(m->bars, m->nbars, sizeof *m->bars, &ok);
     c->finalised = 0;
     c->bodies = NULL, c->node_body = NULL, c->node_tip = NULL, c->eqc = NULL;
     if (ok && m->finalised && tsg_model_finalise(c, NULL, 0) != TSG_OK)

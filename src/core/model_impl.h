@@ -30,6 +30,16 @@ typedef struct {
     double value;
 } tsg_eqc;
 
+/* An elastic strut of the general model (tsg_model_add_bar_nodes): a
+   linear spring in tension and compression between two nodes; `before` is
+   the number of rigid struts added before it (its place among all struts
+   is before plus its own index). */
+typedef struct {
+    size_t node[2];
+    double k, free_length;
+    size_t before;
+} tsg_bar;
+
 /* A dead force at a node of the general model. */
 typedef struct {
     size_t node;
@@ -58,6 +68,9 @@ struct tsg_model {
     size_t *tie_node;   /* 2 per tie (capacity cap_ties) */
     tsg_node_load *node_loads;
     size_t nnode_loads, cap_node_loads;
+    tsg_bar *bars; /* elastic struts */
+    size_t nbars, cap_bars;
+    double strut_weight; /* gravity: each strut's weight along -z (>= 0) */
     /* built by tsg_model_finalise() (finalised = 1); any change clears it */
     int finalised;
     tsg_body *bodies; /* struts 0..n-1 are bodies 0..n-1, node bodies follow */
@@ -105,6 +118,10 @@ int tsg_grow(void **p, size_t *cap, size_t need, size_t size);
 
 /* Appends tie *t with its nodes i, j (checked by the caller). */
 tsg_status tsg_model_append_tie(tsg_model *m, const tsg_tie *t, size_t i, size_t j);
+
+/* The distance of nodes a and b of a general model at their start
+   positions; 0 if either is out of range. */
+double tsg_model_start_distance(const tsg_model *m, size_t a, size_t b);
 
 /* Frees what tsg_model_finalise built and clears `finalised`. */
 void tsg_model_unfinalise(tsg_model *m);

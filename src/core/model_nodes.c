@@ -131,6 +131,83 @@ tsg_status tsg_model_add_tie_nodes(tsg_model *m, size_t i, size_t j, double k, d
     return st;
 }
 
+tsg_status tsg_model_add_bar_nodes(tsg_model *m, size_t i, size_t j, double k, double free_length,
+                                   size_t *index)
+{
+    tsg_bar *b;
+    if (!m || !m->general || !isfinite(k) || k <= 0 || !isfinite(free_length) || free_length < 0)
+        return TSG_EINVAL;
+    if (!tsg_grow((void **)&m->bars, &m->cap_bars, m->nbars + 1, sizeof *m->bars))
+        return TSG_ENOMEM;
+    b = &m->bars[m->nbars];
+    b->node[0] = i, b->node[1] = j;
+    b->k = k, b->free_length = free_length;
+    b->before = m->n;
+    if (index)
+        *index = m->nbars;
+    m->nbars++;
+    m->finalised = 0;
+    return TSG_OK;
+}
+
+size_t tsg_model_nbars(const tsg_model *m)
+{
+    return m->nbars;
+}
+
+void tsg_model_bar(const tsg_model *m, size_t b, size_t nodes[2], double *k, double *free_length)
+{
+    if (nodes)
+        nodes[0] = m->bars[b].node[0], nodes[1] = m->bars[b].node[1];
+    if (k)
+        *k = m->bars[b].k;
+    if (free_length)
+        *free_length = m->bars[b].free_length;
+}
+
+size_t tsg_model_bar_place(const tsg_model *m, size_t b)
+{
+    return m->bars[b].before + b;
+}
+
+size_t tsg_model_strut_place(const tsg_model *m, size_t j)
+{
+    /* the bars added before strut j: those with before <= j (before grows
+       with b) */
+    size_t lo = 0, hi = m->nbars;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (m->bars[mid].before <= j)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return j + lo;
+}
+
+double tsg_model_bar_force(const tsg_model *m, size_t b, const double *x)
+{
+    const tsg_bar *B = &m->bars[b];
+    const double *p = x + 3 * B->node[0], *r = x + 3 * B->node[1];
+    const double w = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                          (r[2] - p[2]) * (r[2] - p[2]));
+    return -B->k * (w - B->free_length);
+}
+
+tsg_status tsg_model_set_gravity(tsg_model *m, double strut_weight)
+{
+    if (!m || !m->general || !isfinite(strut_weight) || strut_weight < 0)
+        return TSG_EINVAL;
+    m->strut_weight = strut_weight;
+    m->finalised = 0;
+    return TSG_OK;
+}
+
+double tsg_model_gravity(const tsg_model *m)
+{
+    return m->strut_weight;
+}
+
 tsg_status tsg_model_support(tsg_model *m, size_t node, unsigned mask)
 {
     if (!m || !m->general || (mask & ~(unsigned)TSG_SUPPORT_ALL))
@@ -203,50 +280,89 @@ static tsg_status fail(char *msg, size_t len, tsg_model *m, const char *fmt, ...
     return TSG_EINVAL;
 }
 
-/* The topology and numbers of the members, with messages (1-based). */
+/* The nodes a, b of a member: in range and distinct.  what: "strut" or
+   "tie", number: its 1-based number. */
+static tsg_status check_pair(tsg_model *m, const char *what, size_t number, size_t a, size_t b,
+                             char *msg, size_t len)
+{
+    const size_t nn = m->nnodes;
+    if (a >= nn || b >= nn)
+        return fail(msg, len, m, "%s %zu: node %zu out of range (%zu nodes)", what, number,
+                    (a >= nn ? a : b) + 1, nn);
+    if (a == b)
+        return fail(msg, len, m, "%s %zu: joins node %zu to itself", what, number, a + 1);
+    return TSG_OK;
+}
+
+/* The topology and numbers of the members, with messages (1-based; a
+   strut's number is its place among the rigid and elastic struts). */
 static tsg_status check_members(tsg_model *m, char *msg, size_t len)
 {
     const size_t nn = m->nnodes;
     size_t j, i;
+    tsg_status st;
     if (m->bad_support)
         return fail(msg, len, m, "support on node %zu: no such node (%zu nodes)", m->bad_support,
                     nn);
     for (j = 0; j < m->n; j++) {
         const size_t a = m->strut_node[2 * j], b = m->strut_node[2 * j + 1];
-        if (a >= nn || b >= nn)
-            return fail(msg, len, m, "strut %zu: node %zu out of range (%zu nodes)", j + 1,
-                        (a >= nn ? a : b) + 1, nn);
-        if (a == b)
-            return fail(msg, len, m, "strut %zu: joins node %zu to itself", j + 1, a + 1);
+        const size_t number = (m->general ? tsg_model_strut_place(m, j) : j) + 1;
+        if ((st = check_pair(m, "strut", number, a, b, msg, len)) != TSG_OK)
+            return st;
         if ((m->support[a] & TSG_SUPPORT_ALL) == TSG_SUPPORT_ALL &&
             (m->support[b] & TSG_SUPPORT_ALL) == TSG_SUPPORT_ALL)
-            return fail(msg, len, m, "strut %zu: both its nodes %zu and %zu fully supported", j + 1,
-                        a + 1, b + 1);
+            return fail(msg, len, m, "strut %zu: both its nodes %zu and %zu fully supported",
+                        number, a + 1, b + 1);
         if (m->general && m->length[j] == 0) {
-            const double *p = m->x0 + 3 * a, *r = m->x0 + 3 * b;
-            m->length[j] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
-                                (r[2] - p[2]) * (r[2] - p[2]));
+            m->length[j] = tsg_model_start_distance(m, a, b);
             if (!(m->length[j] > 0)) {
                 m->length[j] = 0;
                 return fail(msg, len, m, "strut %zu: zero length (nodes %zu and %zu coincide)",
-                            j + 1, a + 1, b + 1);
+                            number, a + 1, b + 1);
             }
         }
         if (!(m->length[j] > 0))
-            return fail(msg, len, m, "strut %zu: zero length", j + 1);
+            return fail(msg, len, m, "strut %zu: zero length", number);
     }
-    for (i = 0; i < m->nties; i++) {
-        const size_t a = m->tie_node[2 * i], b = m->tie_node[2 * i + 1];
-        if (a >= nn || b >= nn)
-            return fail(msg, len, m, "tie %zu: node %zu out of range (%zu nodes)", i + 1,
-                        (a >= nn ? a : b) + 1, nn);
-        if (a == b)
-            return fail(msg, len, m, "tie %zu: joins node %zu to itself", i + 1, a + 1);
+    for (j = 0; j < m->nbars; j++) {
+        const size_t a = m->bars[j].node[0], b = m->bars[j].node[1];
+        const size_t number = tsg_model_bar_place(m, j) + 1;
+        if ((st = check_pair(m, "strut", number, a, b, msg, len)) != TSG_OK)
+            return st;
+        if (!(tsg_model_start_distance(m, a, b) > 0))
+            return fail(msg, len, m,
+                        "strut %zu: zero length (nodes %zu and %zu coincide at the start)", number,
+                        a + 1, b + 1);
     }
+    for (i = 0; i < m->nties; i++)
+        if ((st = check_pair(m, "tie", i + 1, m->tie_node[2 * i], m->tie_node[2 * i + 1], msg,
+                             len)) != TSG_OK)
+            return st;
     for (i = 0; i < m->nnode_loads; i++)
         if (m->node_loads[i].node >= nn)
             return fail(msg, len, m, "load %zu: node %zu out of range (%zu nodes)", i + 1,
                         m->node_loads[i].node + 1, nn);
+    if (m->general) {
+        /* every node on some member: a node on none has no stiffness at all
+           (its coordinates would be free and unresisted) */
+        unsigned char *on = calloc(nn ? nn : 1, 1);
+        if (!on)
+            return TSG_ENOMEM;
+        for (j = 0; j < m->n; j++)
+            on[m->strut_node[2 * j]] = on[m->strut_node[2 * j + 1]] = 1;
+        for (j = 0; j < m->nbars; j++)
+            on[m->bars[j].node[0]] = on[m->bars[j].node[1]] = 1;
+        for (i = 0; i < m->nties; i++)
+            on[m->tie_node[2 * i]] = on[m->tie_node[2 * i + 1]] = 1;
+        for (i = 0; i < nn && on[i]; i++)
+            ;
+        free(on);
+        if (i < nn)
+            return fail(msg, len, m,
+                        "node %zu: belongs to no strut and no tie, so nothing holds it (a "
+                        "node must be on some member)",
+                        i + 1);
+    }
     return TSG_OK;
 }
 
@@ -382,6 +498,12 @@ static tsg_status check_balance(tsg_model *m, char *msg, size_t len)
             for (c = 0; c < 3; c++)
                 F[c] += m->loads[i].force[c], A[c] += fabs(m->loads[i].force[c]);
         }
+    if (m->strut_weight > 0) {
+        /* gravity: every strut's weight along -z */
+        const double ns = (double)(m->n + m->nbars);
+        nterm += m->n + m->nbars;
+        F[2] -= ns * m->strut_weight, A[2] += ns * m->strut_weight;
+    }
     for (c = 0; c < 3; c++)
         if (!(blocked & (1u << c)) && fabs(F[c]) > (double)nterm * DBL_EPSILON * A[c])
             return fail(msg, len, m,

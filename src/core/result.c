@@ -94,7 +94,7 @@ static tsg_step *free_slot(tsg_result *r)
    general model ng = 1 (its strut forces, reactions and multipliers), ne
    equations. */
 typedef struct {
-    size_t n, ntt, nq, nb, nf, nn, ng, ne;
+    size_t n, ntt, nq, nb, nf, nn, ng, ne, nbar;
 } step_dims;
 
 static step_dims dims_of(const tsg_model *m)
@@ -110,6 +110,7 @@ static step_dims dims_of(const tsg_model *m)
     d.nf = d.nf ? d.nf : 1;
     d.nn = d.ng ? tsg_model_nnodes(m) : 2 * d.n;
     d.ne = tsg_model_neq(m);
+    d.nbar = d.ng ? tsg_model_nbars(m) : 0;
     return d;
 }
 
@@ -120,7 +121,7 @@ static void block_sizes(const tsg_result *r, size_t *keep, size_t *flags, size_t
     const step_dims d = dims_of(r->model);
     const size_t n = d.n, ntt = d.ntt;
     *keep = d.nq + ntt + ntt + 6 * ntt + 3 * n + 3 * n + d.nf + ntt + n + 2 * n +
-            d.ng * (n + 3 * d.nn + d.ne);
+            d.ng * (n + d.nbar + 3 * d.nn + d.ne);
     *flags = (ntt + sizeof(double) - 1) / sizeof(double);
     *points = 3 * n + 3 * n + TSG_LV * d.nb + 3 * d.nn;
 }
@@ -142,7 +143,7 @@ static void block_layout(const tsg_result *r, tsg_step *s, double *b, int with_p
     s->tie_multiplier = b, b += ntt;
     s->ground_multiplier = b, b += n;
     s->slot_force = b, b += 2 * n;
-    s->strut_force = d.ng ? b : NULL, b += d.ng * n;
+    s->strut_force = d.ng ? b : NULL, b += d.ng * (n + d.nbar);
     s->node_reaction = d.ng ? b : NULL, b += d.ng * 3 * d.nn;
     s->multiplier = d.ng && d.ne ? b : NULL, b += d.ng * d.ne;
     s->slack = (unsigned char *)b, b += flags;

@@ -12,10 +12,12 @@
 #include "io/read_impl.h"
 #include "tsg_model.h"
 
-static const char *const node_top_keys[] = { "source", "description", "nodes",    "struts",
-                                             "ties",   "tie_model",   "supports", "loads",
-                                             "steps",  "start",       "solver",   "output" };
-static const char *const strut_keys[] = { "nodes", "length" };
+static const char *const node_top_keys[] = { "source",  "description", "nodes",    "struts",
+                                             "ties",    "tie_model",   "supports", "loads",
+                                             "gravity", "steps",       "start",    "solver",
+                                             "output",  "tables" };
+static const char *const strut_keys[] = { "nodes", "length", "k", "free_length" };
+static const char *const gravity_keys[] = { "strut_weight" };
 static const char *const tie_keys[] = { "nodes", "k", "free_length", "name", "kind" };
 static const char *const support_keys[] = { "node", "fix" };
 static const char *const load_keys[] = { "node", "force" };
@@ -133,29 +135,52 @@ static int read_node(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pl
            tsg_read_library(r, at, tsg_model_add_node(m, x, NULL));
 }
 
+/* A strut between nodes ends[2] of m: none of zero length at the start. */
+static int strut_not_zero(tsg_jin_reader *r, const tsg_jin_place *at, const tsg_model *m,
+                          const size_t ends[2])
+{
+    const double *a = tsg_model_node(m, ends[0]), *b = tsg_model_node(m, ends[1]);
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2])
+        return tsg_jin_fail(r, at,
+                            "a strut of zero length: its nodes %zu and %zu are at "
+                            "the same place in \"nodes\"",
+                            ends[0] + 1, ends[1] + 1);
+    return 1;
+}
+
+/* A strut: rigid (its length the nodes' distance unless "length" is
+   given) or, with "k" and "free_length", elastic. */
 static int read_strut(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
                       tsg_model *m, void *arg)
 {
-    tsg_jin_place pl = tsg_jin_at_key(at, "length");
-    const tsg_jin_value *vl;
+    tsg_jin_place pl = tsg_jin_at_key(at, "length"), pk = tsg_jin_at_key(at, "k"),
+                  pw = tsg_jin_at_key(at, "free_length");
+    const tsg_jin_value *vl, *vk, *vw;
     size_t ends[2];
-    double length = 0;
+    double length = 0, k = 0, w = 0;
     (void)i, (void)arg;
     if (!node_object(r, e, at, TSG_JIN_KEYS(strut_keys)) ||
         !read_member_nodes(r, e, at, "strut", tsg_model_nnodes(m), ends))
         return 0;
-    if ((vl = tsg_jin_member(e, "length")) != NULL &&
-        !tsg_jin_real(r, vl, &pl, TSG_JIN_POSITIVE, &length))
-        return 0;
-    {
-        const double *a = tsg_model_node(m, ends[0]), *b = tsg_model_node(m, ends[1]);
-        if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2])
-            return tsg_jin_fail(r, at,
-                                "a strut of zero length: its nodes %zu and %zu are at "
-                                "the same place in \"nodes\"",
-                                ends[0] + 1, ends[1] + 1);
+    vl = tsg_jin_member(e, "length"), vk = tsg_jin_member(e, "k");
+    vw = tsg_jin_member(e, "free_length");
+    if (vk || vw) {
+        if (vl)
+            return tsg_jin_fail(r, &pl,
+                                "an elastic strut (with \"k\" and \"free_length\") has "
+                                "no fixed length: give \"length\" for a rigid strut, or "
+                                "\"k\" and \"free_length\"");
+        if (!(vk = tsg_jin_require(r, e, at, "k")) ||
+            !(vw = tsg_jin_require(r, e, at, "free_length")) ||
+            !tsg_jin_real(r, vk, &pk, TSG_JIN_POSITIVE, &k) ||
+            !tsg_jin_real(r, vw, &pw, TSG_JIN_NONNEGATIVE, &w) || !strut_not_zero(r, at, m, ends))
+            return 0;
+        return tsg_read_library(r, at, tsg_model_add_bar_nodes(m, ends[0], ends[1], k, w, NULL));
     }
-    return tsg_read_library(r, at, tsg_model_add_strut_nodes(m, ends[0], ends[1], length, NULL));
+    if (vl && !tsg_jin_real(r, vl, &pl, TSG_JIN_POSITIVE, &length))
+        return 0;
+    return strut_not_zero(r, at, m, ends) &&
+           tsg_read_library(r, at, tsg_model_add_strut_nodes(m, ends[0], ends[1], length, NULL));
 }
 
 /* What read_tie needs beyond the model: the default kind and which ties
@@ -258,7 +283,9 @@ static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root)
 {
     static const struct {
         const char *word, *key;
-    } members[] = { { "strut", "struts" }, { "tie", "ties" }, { "load", "loads" } };
+    } members[] = {
+        { "strut", "struts" }, { "tie", "ties" }, { "load", "loads" }, { "node", "nodes" }
+    };
     char msg[400] = "";
     const char *rest = msg;
     tsg_jin_place pk, pi;
@@ -279,11 +306,27 @@ static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root)
                 sscanf(msg + len, " %zu: %n", &n, &used) == 1 && used > 0 && n >= 1) {
                 pk = tsg_jin_at_key(root, members[k].key), pi = tsg_jin_at_index(&pk, n - 1);
                 at = &pi, rest = msg + len + used;
+                if (strcmp(members[k].word, "node") == 0)
+                    /* the node's own message names it: "node 3 belongs ..." */
+                    return tsg_jin_fail(r, at, "node %zu %s", n, rest);
                 break;
             }
         }
     }
     return tsg_jin_fail(r, at, "%s", rest);
+}
+
+/* "gravity": {"strut_weight": w}, w >= 0. */
+static int read_gravity(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                        tsg_model *m)
+{
+    tsg_jin_place pw = tsg_jin_at_key(at, "strut_weight");
+    const tsg_jin_value *vw;
+    double w;
+    return node_object(r, v, at, TSG_JIN_KEYS(gravity_keys)) &&
+           (vw = tsg_jin_require(r, v, at, "strut_weight")) &&
+           tsg_jin_real(r, vw, &pw, TSG_JIN_NONNEGATIVE, &w) &&
+           tsg_read_library(r, at, tsg_model_set_gravity(m, w));
 }
 
 /* "start": "nodes" (the given nodes, the default) or "settle". */
@@ -308,10 +351,10 @@ static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg
 {
     tsg_jin_place pn = tsg_jin_at_key(root, "nodes"), pst = tsg_jin_at_key(root, "struts"),
                   pti = tsg_jin_at_key(root, "ties"), psu = tsg_jin_at_key(root, "supports"),
-                  plo = tsg_jin_at_key(root, "loads");
+                  plo = tsg_jin_at_key(root, "loads"), pgr = tsg_jin_at_key(root, "gravity");
     const tsg_jin_value *vn = tsg_jin_member(doc, "nodes"), *vst = tsg_jin_member(doc, "struts"),
                         *vti = tsg_jin_member(doc, "ties"), *vsu = tsg_jin_member(doc, "supports"),
-                        *vlo = tsg_jin_member(doc, "loads");
+                        *vlo = tsg_jin_member(doc, "loads"), *vgr = tsg_jin_member(doc, "gravity");
     tie_arg ta;
     int ok;
     if (!read_entries(r, vn, &pn, "nodes", m, read_node, NULL))
@@ -329,7 +372,7 @@ static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg
     free(ta.named);
     return ok && (!vsu || read_entries(r, vsu, &psu, "supports", m, read_support, NULL)) &&
            (!vlo || read_entries(r, vlo, &plo, "loads", m, read_load, NULL)) &&
-           finalise(r, m, root);
+           (!vgr || read_gravity(r, vgr, &pgr, m)) && finalise(r, m, root);
 }
 
 int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)

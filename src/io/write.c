@@ -243,19 +243,48 @@ static void json_computed(FILE *out, const tsg_step *s)
 /* A state of a structure of nodes (docs/output.md, "States of a structure
    of nodes"): its nodes, the struts' axial forces, the ties, the reactions
    at the supported nodes and the nodal verification. */
+/* Strut `place` of a structure of nodes (rigid and elastic struts in their
+   order of addition, *next_bar the first bar not yet passed): its nodes,
+   its length in the state (a rigid strut's own, an elastic strut's at
+   s->nodes, NaN without them), its axial force and whether it is elastic. */
+static int strut_at_place(const tsg_model *m, const tsg_step *s, size_t place, size_t *next_bar,
+                          size_t nd[2], double *length, double *force)
+{
+    const size_t n = tsg_model_nstruts(m);
+    const size_t b = *next_bar;
+    if (b < tsg_model_nbars(m) && tsg_model_bar_place(m, b) == place) {
+        tsg_model_bar(m, b, nd, NULL, NULL);
+        *length = NAN;
+        if (s->nodes) {
+            const double *p = s->nodes + 3 * nd[0], *r = s->nodes + 3 * nd[1];
+            *length = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                           (r[2] - p[2]) * (r[2] - p[2]));
+        }
+        *force = s->strut_force[n + b];
+        (*next_bar)++;
+        return 1;
+    }
+    tsg_model_strut_nodes(m, place - b, nd);
+    *length = tsg_model_length(m, place - b);
+    *force = s->strut_force[place - b];
+    return 0;
+}
+
 static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 {
-    const size_t n = tsg_model_nstruts(m), nn = tsg_model_nnodes(m);
-    size_t j, listed = 0;
+    const size_t n = tsg_model_nstruts(m) + tsg_model_nbars(m), nn = tsg_model_nnodes(m);
+    size_t j, listed = 0, bar = 0;
     tsg_json_rows(out, "nodes", s->nodes, nn, 3);
     fputs(n ? "      \"struts\": [\n" : "      \"struts\": [", out);
     for (j = 0; j < n; j++) {
         size_t nd[2];
-        tsg_model_strut_nodes(m, j, nd);
+        double length, force;
+        const int elastic = strut_at_place(m, s, j, &bar, nd, &length, &force);
         fprintf(out, "        {\"nodes\": [%zu, %zu], \"length\": ", nd[0] + 1, nd[1] + 1);
-        tsg_json_num(out, tsg_model_length(m, j));
+        tsg_json_num(out, length);
         fputs(", \"force\": ", out);
-        tsg_json_num(out, s->strut_force[j]);
+        tsg_json_num(out, force);
+        fputs(elastic ? ", \"elastic\": true" : "", out);
         fputs(j + 1 < n ? "},\n" : "}\n", out);
     }
     fputs(n ? "      ],\n" : "],\n", out);
@@ -688,16 +717,22 @@ static void rep_vs_newton(FILE *out, const tsg_result *r)
 /* The structure line of a structure of nodes. */
 static void rep_structure_nodes(FILE *out, const tsg_model *m)
 {
-    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m),
-                 nl = tsg_model_nnode_loads(m), neq = tsg_model_neq(m);
+    const size_t nn = tsg_model_nnodes(m), nb = tsg_model_nbars(m), n = tsg_model_nstruts(m) + nb,
+                 nt = tsg_model_nties(m), nl = tsg_model_nnode_loads(m), neq = tsg_model_neq(m);
     size_t i, ns = 0;
+    char elastic[48] = "", gravity[64] = "";
     for (i = 0; i < nn; i++)
         ns += tsg_model_supported(m, i) != 0;
+    if (nb)
+        snprintf(elastic, sizeof elastic, " (%zu elastic)", nb);
+    if (tsg_model_gravity(m) > 0)
+        snprintf(gravity, sizeof gravity, ", each strut's weight %.*g", REPORT_DIGITS,
+                 tsg_model_gravity(m));
     fprintf(out,
-            "  structure:     %zu node%s (%zu supported), %zu strut%s, %zu tie%s, %zu load%s "
-            "at nodes; %zu coordinates, %zu constraint%s\n",
-            nn, plural((long)nn), ns, n, plural((long)n), nt, plural((long)nt), nl,
-            plural((long)nl), tsg_model_nq(m), neq, plural((long)neq));
+            "  structure:     %zu node%s (%zu supported), %zu strut%s%s, %zu tie%s, %zu load%s "
+            "at nodes%s; %zu coordinates, %zu constraint%s\n",
+            nn, plural((long)nn), ns, n, plural((long)n), elastic, nt, plural((long)nt), nl,
+            plural((long)nl), gravity, tsg_model_nq(m), neq, plural((long)neq));
 }
 
 static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
@@ -892,8 +927,8 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     static const char *const xyz_cols[] = { "x", "y", "z" };
     static const char *const strut_cols[] = { "length", "force" };
     static const char *const react_cols[] = { "force.x", "force.y", "force.z" };
-    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m);
-    size_t *ids = malloc((nn + n + 1) * sizeof *ids);
+    const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m) + tsg_model_nbars(m);
+    size_t *ids = malloc((nn + n + 1) * sizeof *ids), bar = 0;
     double *x = malloc((3 * nn + 2 * n + 1) * sizeof *x);
     char(*texts)[24] = malloc((nn + n + 1) * sizeof *texts);
     size_t i, k;
@@ -911,11 +946,10 @@ static void rep_state_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
     if (n) {
         for (i = 0; i < n; i++) {
             size_t nd[2];
-            tsg_model_strut_nodes(m, i, nd);
+            const int elastic = strut_at_place(m, s, i, &bar, nd, x + 2 * i, x + 2 * i + 1);
             ids[i] = i;
-            snprintf(texts[i], sizeof texts[i], "%zu-%zu", nd[0] + 1, nd[1] + 1);
-            x[2 * i] = tsg_model_length(m, i);
-            x[2 * i + 1] = s->strut_force[i];
+            snprintf(texts[i], sizeof texts[i], "%zu-%zu%s", nd[0] + 1, nd[1] + 1,
+                     elastic ? " (el.)" : "");
         }
         rep_table(out, "Struts (axial force, compression positive)", strut_labels, strut_cols, 2, x,
                   n, ids, texts);

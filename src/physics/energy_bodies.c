@@ -98,12 +98,72 @@ static void add_angle_terms(double *H, int n, int a0, double sc, const strut_fra
     H[(a0 + 1) * n + a0 + 1] += sc * dot3(x, f->sbb);
 }
 
+/* The energy of one spring member t (a tie, or an elastic strut as a
+   spring tie) between nodes na and nb: V added to *V, its gradient and
+   Hessian (eqs. 3.37-3.39 with d = r - p between two points (body, c):
+   dw/dq = u . dd/dq, d2V = (k - t/w) (u.dd)(u.dd)^T + (t/w) dd^T dd
+   + t u . d2d, d2d the angle block c R0 s_** of each end). */
+static tsg_status member_term(const tsg_model *m, const double *q, const strut_frame *fr,
+                              const tsg_tie *t, size_t na, size_t nb, double *V, double *grad,
+                              const hess_sink *hess)
+{
+    body_pt P[2];
+    double d[3], u[3], w, ext, ten, v[10], Dc[10][3], H[100];
+    size_t idx[10];
+    int k, a, c, side, n = 0;
+    point_eval(m, q, fr, m->node_body[na], m->node_tip[na], &P[0]);
+    point_eval(m, q, fr, m->node_body[nb], m->node_tip[nb], &P[1]);
+    for (k = 0; k < 3; k++)
+        d[k] = P[1].p[k] - P[0].p[k];
+    w = sqrt(dot3(d, d));
+    ext = tie_extension(t, w);
+    *V += 0.5 * t->k * ext * ext;
+    if ((!grad && !hess) || tie_slack(t, w))
+        return TSG_OK;
+    if (!(w > 0))
+        return TSG_EDOMAIN;
+    for (k = 0; k < 3; k++)
+        u[k] = d[k] / w;
+    ten = t->k * ext;
+    /* the columns of dd/dq: -dp/dq of the first end, +dr/dq of the second */
+    for (side = 0; side < 2; side++)
+        for (a = 0; a < P[side].n; a++, n++) {
+            idx[n] = P[side].idx[a];
+            for (k = 0; k < 3; k++)
+                Dc[n][k] = side ? P[side].D[a][k] : -P[side].D[a][k];
+            v[n] = dot3(u, Dc[n]);
+        }
+    if (grad)
+        for (a = 0; a < n; a++)
+            grad[idx[a]] += ten * v[a];
+    if (hess) {
+        const double tw = ten / w, c1 = t->k - tw;
+        for (a = 0; a < n; a++)
+            for (c = 0; c < n; c++)
+                H[a * n + c] = c1 * v[a] * v[c] + tw * dot3(Dc[a], Dc[c]);
+        for (side = 0; side < 2; side++)
+            if (P[side].ang >= 0)
+                add_angle_terms(H, n, (side ? P[0].n : 0) + P[side].ang,
+                                (side ? ten : -ten) * P[side].c, P[side].f, u);
+        hess->add_entries(hess, (size_t)n, idx, H);
+    }
+    return TSG_OK;
+}
+
+/* An elastic strut as the spring tie of its energy. */
+static tsg_tie bar_spring(const tsg_bar *b)
+{
+    tsg_tie t;
+    memset(&t, 0, sizeof t);
+    t.k = b->k, t.free_length = b->free_length, t.kind = TSG_TIE_SPRING;
+    return t;
+}
+
 /* Pi = V - W of the general model (V and W each to *vout, *wout if not
    NULL) with its gradient and Hessian into *sink; fr: nbodies frames or
-   NULL.  The tie energy of eqs. 3.37-3.39 with d = r - p between two points
-   (body, c): dw/dq = u . dd/dq, d2V = (k - t/w) (u.dd)(u.dd)^T
-   + (t/w) dd^T dd + t u . d2d, d2d the angle block c R0 s_** of each end.
-   The work of eqs. 3.26-3.36 per body: W_b = F . base + G . s + M_eps eps
+   NULL.  The energy of the ties and of the elastic struts, springs in
+   tension and compression (member_term, eqs. 3.37-3.39).  The work of
+   eqs. 3.26-3.36 per body: W_b = F . base + G . s + M_eps eps
    + M_beta beta (a floor base's constant F_z z0 left out, as the thesis
    does). */
 tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const double *q,
@@ -112,6 +172,7 @@ tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const do
 {
     double V = 0, W = 0;
     size_t i, b;
+    tsg_status st;
     if (!m->finalised || (hess && !hess->add_entries))
         return TSG_EINVAL;
     if (grad)
@@ -122,49 +183,15 @@ tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const do
         for (b = 0; b < m->nbodies; b++)
             body_frame(m, q, b, &fr[b]);
 
-    for (i = 0; i < m->nties; i++) {
-        const tsg_tie *t = &m->ties[i];
-        const size_t na = m->tie_node[2 * i], nb = m->tie_node[2 * i + 1];
-        body_pt P[2];
-        double d[3], u[3], w, ext, ten, v[10], Dc[10][3], H[100];
-        size_t idx[10];
-        int k, a, c, side, n = 0;
-        point_eval(m, q, fr, m->node_body[na], m->node_tip[na], &P[0]);
-        point_eval(m, q, fr, m->node_body[nb], m->node_tip[nb], &P[1]);
-        for (k = 0; k < 3; k++)
-            d[k] = P[1].p[k] - P[0].p[k];
-        w = sqrt(dot3(d, d));
-        ext = tie_extension(t, w);
-        V += 0.5 * t->k * ext * ext;
-        if ((!grad && !hess) || tie_slack(t, w))
-            continue;
-        if (!(w > 0))
-            return TSG_EDOMAIN;
-        for (k = 0; k < 3; k++)
-            u[k] = d[k] / w;
-        ten = t->k * ext;
-        /* the columns of dd/dq: -dp/dq of the first end, +dr/dq of the second */
-        for (side = 0; side < 2; side++)
-            for (a = 0; a < P[side].n; a++, n++) {
-                idx[n] = P[side].idx[a];
-                for (k = 0; k < 3; k++)
-                    Dc[n][k] = side ? P[side].D[a][k] : -P[side].D[a][k];
-                v[n] = dot3(u, Dc[n]);
-            }
-        if (grad)
-            for (a = 0; a < n; a++)
-                grad[idx[a]] += ten * v[a];
-        if (hess) {
-            const double tw = ten / w, c1 = t->k - tw;
-            for (a = 0; a < n; a++)
-                for (c = 0; c < n; c++)
-                    H[a * n + c] = c1 * v[a] * v[c] + tw * dot3(Dc[a], Dc[c]);
-            for (side = 0; side < 2; side++)
-                if (P[side].ang >= 0)
-                    add_angle_terms(H, n, (side ? P[0].n : 0) + P[side].ang,
-                                    (side ? ten : -ten) * P[side].c, P[side].f, u);
-            hess->add_entries(hess, (size_t)n, idx, H);
-        }
+    for (i = 0; i < m->nties; i++)
+        if ((st = member_term(m, q, fr, &m->ties[i], m->tie_node[2 * i], m->tie_node[2 * i + 1], &V,
+                              grad, hess)) != TSG_OK)
+            return st;
+    for (i = 0; i < m->nbars; i++) {
+        const tsg_tie t = bar_spring(&m->bars[i]);
+        if ((st = member_term(m, q, fr, &t, m->bars[i].node[0], m->bars[i].node[1], &V, grad,
+                              hess)) != TSG_OK)
+            return st;
     }
 
     for (b = 0; b < m->nbodies; b++) {
@@ -208,6 +235,21 @@ tsg_status tsg_energy_eval_bodies(const tsg_model *m, const double *lv, const do
     return TSG_OK;
 }
 
+/* lambda F at node `node`, the point (body, c) of its owner: F . base
+   + (c F) . s into the body's load vector. */
+static void add_node_force(const tsg_model *m, size_t node, double lambda, const double F[3],
+                           double *lv)
+{
+    const size_t b = m->node_body[node];
+    const double c = m->bodies[b].strut ? tsg_body_c(m, b, m->node_tip[node]) : 0;
+    double *v = lv + TSG_LV * b;
+    int k;
+    for (k = 0; k < 3; k++) {
+        v[TSG_LV_F + k] += lambda * F[k];
+        v[TSG_LV_G + k] += c * lambda * F[k];
+    }
+}
+
 tsg_status tsg_model_load_vector_bodies(const tsg_model *m, double lambda, const double *qref,
                                         double *lv)
 {
@@ -244,15 +286,21 @@ tsg_status tsg_model_load_vector_bodies(const tsg_model *m, double lambda, const
         v[TSG_LV_MEPS] += lambda * l->moment_eps;
         v[TSG_LV_MBETA] += lambda * l->moment_beta;
     }
-    for (i = 0; i < m->nnode_loads; i++) {
-        /* a force at node (body, c): F . base + (c F) . s */
-        const size_t node = m->node_loads[i].node, b = m->node_body[node];
-        const double c = m->bodies[b].strut ? tsg_body_c(m, b, m->node_tip[node]) : 0;
-        double *v = lv + TSG_LV * b;
-        int k;
-        for (k = 0; k < 3; k++) {
-            v[TSG_LV_F + k] += lambda * m->node_loads[i].force[k];
-            v[TSG_LV_G + k] += c * lambda * m->node_loads[i].force[k];
+    for (i = 0; i < m->nnode_loads; i++)
+        add_node_force(m, m->node_loads[i].node, lambda, m->node_loads[i].force, lv);
+    if (m->strut_weight > 0) {
+        /* gravity: each strut's weight at its middle; a rigid strut's, a
+           force at c = L / 2 from its base; an elastic strut's, half at
+           each node (its middle's work, exact) */
+        const double half[3] = { 0, 0, -0.5 * m->strut_weight };
+        for (i = 0; i < m->n; i++) {
+            double *v = lv + TSG_LV * i;
+            v[TSG_LV_F + 2] -= lambda * m->strut_weight;
+            v[TSG_LV_G + 2] -= 0.5 * m->length[i] * lambda * m->strut_weight;
+        }
+        for (i = 0; i < m->nbars; i++) {
+            add_node_force(m, m->bars[i].node[0], lambda, half, lv);
+            add_node_force(m, m->bars[i].node[1], lambda, half, lv);
         }
     }
     return TSG_OK;

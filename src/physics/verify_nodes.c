@@ -83,10 +83,15 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
         return TSG_EINVAL;
     if (f)
         memset(f, 0, m->nq * sizeof *f);
-    /* ties: tension t along u, from each end toward the other (eq. 3.38) */
-    for (i = 0; i < m->nties; i++) {
-        const tsg_tie *t = &m->ties[i];
-        const size_t na = m->tie_node[2 * i], nc = m->tie_node[2 * i + 1];
+    /* ties and elastic struts: tension t along u, from each end toward the
+       other (eq. 3.38; an elastic strut's t is negative in compression) */
+    for (i = 0; i < m->nties + m->nbars; i++) {
+        const int tie = i < m->nties;
+        const tsg_bar *bar = tie ? NULL : &m->bars[i - m->nties];
+        const size_t na = tie ? m->tie_node[2 * i] : bar->node[0],
+                     nc = tie ? m->tie_node[2 * i + 1] : bar->node[1];
+        const double k_i = tie ? m->ties[i].k : bar->k,
+                     w0 = tie ? m->ties[i].free_length : bar->free_length;
         double p[3], r[3], u[3], w, ten, Fa[3], Fc[3];
         tsg_model_body_point(m, q, m->node_body[na], m->node_tip[na], p);
         tsg_model_body_point(m, q, m->node_body[nc], m->node_tip[nc], r);
@@ -95,7 +100,7 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
         w = norm3(u);
         if (!(w > 0))
             return TSG_EDOMAIN;
-        ten = tsg_tie_tension(t, w);
+        ten = tie ? tsg_tie_tension(&m->ties[i], w) : k_i * (w - w0);
         for (k = 0; k < 3; k++) {
             u[k] /= w;
             Fa[k] = ten * u[k];
@@ -105,7 +110,7 @@ tsg_status tsg_residual_nodes(const tsg_model *m, const double *lv, const double
             add_point_force(m, q, m->node_body[na], m->node_tip[na], Fa, f);
             add_point_force(m, q, m->node_body[nc], m->node_tip[nc], Fc, f);
         }
-        sc = fmax(sc, t->k * fmax(w, t->free_length) * lmax);
+        sc = fmax(sc, k_i * fmax(w, w0) * lmax);
         es = fmax(es, fabs(ten) * lmax);
     }
     /* loads: W_b = F . base + G . s + M_eps eps + M_beta beta (eqs.
@@ -358,13 +363,19 @@ tsg_status tsg_verify_nodes(const tsg_model *m, const double *lv, const double *
         out->constraint_max = fmax(out->constraint_max, fabs(h[i]));
     /* 2: the nodal balance */
     tsg_model_node_positions(m, q, xx);
-    for (i = 0; i < m->nties; i++) {
-        const size_t a = m->tie_node[2 * i], c = m->tie_node[2 * i + 1];
+    for (i = 0; i < m->nties + m->nbars; i++) {
+        /* a tie's tension, an elastic strut's -force (its own law at the
+           node positions, not the energy's) */
+        const int tie = i < m->nties;
+        const size_t a = tie ? m->tie_node[2 * i] : m->bars[i - m->nties].node[0],
+                     c = tie ? m->tie_node[2 * i + 1] : m->bars[i - m->nties].node[1];
         double u[3], w, t;
         for (k = 0; k < 3; k++)
             u[k] = xx[3 * c + k] - xx[3 * a + k];
         w = norm3(u);
-        t = tsg_tie_tension(&m->ties[i], w);
+        t = tie ? tsg_tie_tension(&m->ties[i], w) : -tsg_model_bar_force(m, i - m->nties, xx);
+        if (!tie && strut_force)
+            strut_force[m->n + i - m->nties] = -t;
         for (k = 0; k < 3; k++) {
             P[3 * a + k] += t * u[k] / w;
             P[3 * c + k] -= t * u[k] / w;
