@@ -52,6 +52,26 @@ tsg_status tsg_read_problem_string_limited(const char *text, size_t len, const c
                                            const tsg_read_limits *limits, tsg_problem **out,
                                            char *message, size_t msglen);
 
+/* The CSV tables a node-format problem names ("tables": {"nodes":
+   "nodes.csv", ...}, docs/problem-format.md): the library opens no file, so
+   the caller's open() gives the table at `path` (as written in the problem)
+   as a stream, or NULL with its one-line reason in message (msglen bytes);
+   the reader reads it to its end and hands it back to close().  arg is the
+   caller's. */
+typedef struct {
+    FILE *(*open)(void *arg, const char *path, char *message, size_t msglen);
+    void (*close)(void *arg, FILE *table);
+    void *arg;
+} tsg_table_opener;
+
+/* tsg_read_problem_string_limited, with the tables the problem names opened
+   by *tables (NULL: a problem that names tables is refused, TSG_EPARSE).  A
+   table's fault is reported "TABLE: line N, column COL: PROBLEM" (TSG_EPARSE);
+   one that cannot be opened "FILE: tables.KEY: REASON" (TSG_EIO). */
+tsg_status tsg_read_problem_tables(const char *text, size_t len, const char *name,
+                                   const tsg_read_limits *limits, const tsg_table_opener *tables,
+                                   tsg_problem **out, char *message, size_t msglen);
+
 /* Writing.  Flags select what goes out. */
 enum {
     TSG_WRITE_ALL_STEPS = 1 /* every step, not just the final state (report) */

@@ -31,6 +31,22 @@ else
     fail "tests/bad/expected.txt is missing"
 fi
 
+# ------------------------------------------ bad CSV tables of node problems
+# the same for tests/bad_tables/*.json, whose CSV tables lie beside them
+# (the command opens a problem's tables relative to its folder)
+if [ -f tests/bad_tables/expected.txt ]; then
+    while IFS=$tab read -r file code msg; do
+        case $file in '' | '#'*) continue ;; esac
+        cli solve "tests/bad_tables/$file" </dev/null
+        expect_error "$code" "tensegrity: $msg" "bad tables tests/bad_tables/$file"
+    done <tests/bad_tables/expected.txt
+    n_listed=$(grep -c '\.json' tests/bad_tables/expected.txt)
+    n_files=$(ls tests/bad_tables/*.json | wc -l)
+    [ "$n_listed" -eq "$n_files" ] || fail "tests/bad_tables: $n_files files, $n_listed in expected.txt"
+else
+    fail "tests/bad_tables/expected.txt is missing"
+fi
+
 # ------------------------------------------------------ bad command lines
 cli solve </dev/null
 expect 2 empty "no problem file" "solve without a file: exit 2"

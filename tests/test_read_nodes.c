@@ -158,8 +158,85 @@ static void test_elastic_gravity(void)
     tsg_problem_free(p);
 }
 
+/* The opener of the tests: a table's path from the folder arg. */
+static FILE *open_in(void *arg, const char *path, char *msg, size_t msglen)
+{
+    char full[512];
+    FILE *f;
+    snprintf(full, sizeof full, "%s/%s", (const char *)arg, path);
+    f = fopen(full, "r");
+    if (!f)
+        snprintf(msg, msglen, "%s: cannot open", full);
+    return f;
+}
+
+static void close_in(void *arg, FILE *f)
+{
+    (void)arg;
+    fclose(f);
+}
+
+/* Example 1 as nodes from CSV tables (tests/tables/example1.json: a nodes,
+   a members, a supports and a loads table, with a comment line, CRLF line
+   ends, a blank line, spaces and quoted names) solves exactly as the same
+   structure from JSON (tests/nodes/example1_nodes.json): every state's
+   nodes, tensions, strut forces and reactions equal, to 0 (the same model
+   built in the same order).  A reader without an opener refuses the
+   tables. */
+static void test_tables(void)
+{
+    tsg_table_opener op = { open_in, close_in, (void *)"tests/tables" };
+    tsg_problem *pj = load("tests/nodes/example1_nodes.json"), *pc = NULL;
+    char msg[TSG_MESSAGE_MAX] = "";
+    size_t len = 0;
+    char *text = slurp("tests/tables/example1.json", &len);
+    tsg_status st =
+        text ? tsg_read_problem_tables(text, len, "example1.json", NULL, &op, &pc, msg, sizeof msg)
+             : TSG_EIO;
+    test_int(st, TSG_OK, "Example 1 from CSV tables: read (%s)", msg);
+    if (text) {
+        tsg_problem *none = NULL;
+        test_int(tsg_read_problem_string(text, len, "example1.json", &none, msg, sizeof msg),
+                 TSG_EPARSE, "a reader without an opener refuses the tables");
+        test_int(strstr(msg, "tables: this reader opens no file") != NULL, 1, "... saying so (%s)",
+                 msg);
+    }
+    if (pj && pc) {
+        tsg_result *rj = solve_checked(pj, "Example 1 from JSON"),
+                   *rc = solve_checked(pc, "Example 1 from CSV");
+        if (rj && rc && tsg_result_nsteps(rj) == tsg_result_nsteps(rc)) {
+            double d = 0;
+            size_t i, k;
+            const tsg_model *m = tsg_result_model(rj);
+            for (i = 0; i < tsg_result_nsteps(rj); i++) {
+                const tsg_step *a = tsg_result_step(rj, i), *b = tsg_result_step(rc, i);
+                for (k = 0; k < 3 * tsg_model_nnodes(m); k++)
+                    d = fmax(d, fmax(fabs(a->nodes[k] - b->nodes[k]),
+                                     fabs(a->node_reaction[k] - b->node_reaction[k])));
+                for (k = 0; k < tsg_model_nties(m); k++)
+                    d = fmax(d, fabs(a->tie_tension[k] - b->tie_tension[k]));
+                for (k = 0; k < tsg_model_nstruts(m); k++)
+                    d = fmax(d, fabs(a->strut_force[k] - b->strut_force[k]));
+            }
+            test_abs(d, 0, 0,
+                     "CSV against JSON: every node, tension, strut force and reaction of every "
+                     "state the same (largest difference)");
+            test_str(tsg_model_tie(tsg_result_model(rc), 8)->name, "L3",
+                     "the quoted name of the members table's last tie");
+        } else {
+            test_int(0, 1, "both solves give states, as many");
+        }
+        tsg_result_free(rj);
+        tsg_result_free(rc);
+    }
+    free(text);
+    tsg_problem_free(pj);
+    tsg_problem_free(pc);
+}
+
 int main(void)
 {
+    test_tables();
     test_example1_nodes();
     test_elastic_gravity();
     return test_summary("test_read_nodes");

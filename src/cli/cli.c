@@ -227,14 +227,45 @@ int read_input(const char *path, size_t max_bytes, char **text, size_t *len)
     return -1;
 }
 
+/* A CSV table a problem names (tsg_table_opener; arg: the problem's path):
+   a relative path is taken from the problem file's folder (the working
+   folder for standard input), an absolute one as it is. */
+static FILE *open_table(void *arg, const char *path, char *msg, size_t msglen)
+{
+    const char *problem = arg, *slash = strrchr(problem, '/');
+    const size_t dir =
+        path[0] != '/' && slash && strcmp(problem, "-") != 0 ? (size_t)(slash - problem) + 1 : 0;
+    char *full = malloc(dir + strlen(path) + 1);
+    FILE *f;
+    if (!full) {
+        snprintf(msg, msglen, "%s", tsg_strerror(TSG_ENOMEM));
+        return NULL;
+    }
+    memcpy(full, problem, dir);
+    strcpy(full + dir, path);
+    f = fopen(full, "r");
+    if (!f)
+        snprintf(msg, msglen, "%s: %s", full, strerror(errno));
+    free(full);
+    return f;
+}
+
+static void close_table(void *arg, FILE *table)
+{
+    (void)arg;
+    fclose(table);
+}
+
 int parse_problem(const char *path, const char *text, size_t len, const tsg_read_limits *limits,
                   tsg_problem **out)
 {
     char err[TSG_MESSAGE_MAX] = "";
+    tsg_table_opener tables;
     tsg_status st;
     memset(err, 0, sizeof err);
-    st = tsg_read_problem_string_limited(text, len, strcmp(path, "-") == 0 ? "<stdin>" : path,
-                                         limits, out, err, sizeof err);
+    tables.open = open_table, tables.close = close_table, tables.arg = (void *)path;
+    st = tsg_read_problem_tables(text, len, strcmp(path, "-") == 0 ? "<stdin>" : path, limits,
+                                 &tables, out, err, sizeof err);
     if (st == TSG_OK)
         return -1;
     error("%s", err[0] ? err : tsg_strerror(st));

@@ -131,6 +131,20 @@ int tsg_jin_fail(tsg_jin_reader *r, const tsg_jin_place *at, const char *fmt, ..
     return 0;
 }
 
+int tsg_jin_fail_text(tsg_jin_reader *r, const char *fmt, ...)
+{
+    char problem[TSG_MESSAGE_MAX];
+    va_list ap;
+    if (r->status != TSG_OK)
+        return 0;
+    va_start(ap, fmt);
+    vsnprintf(problem, sizeof problem, fmt, ap);
+    va_end(ap);
+    tsg_say(r->msg, r->msglen, "%s", problem);
+    r->status = TSG_EPARSE;
+    return 0;
+}
+
 int tsg_jin_nomem(tsg_jin_reader *r)
 {
     if (r->status != TSG_OK)

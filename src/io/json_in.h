@@ -65,12 +65,18 @@ typedef struct {
     tsg_status status; /* TSG_OK until the first failure */
     size_t max_count;  /* the largest count the document may ask for
                           (tsg_read_limits.max_count) */
+    size_t max_bytes;  /* the largest document (tsg_read_limits.max_bytes;
+                          the tables a problem names each have as much) */
 } tsg_jin_reader;
 
 /* Records "NAME: PLACE: PROBLEM" (TSG_EPARSE) unless a failure is already
    recorded.  These return 0, so that readers can `return tsg_jin_fail(...)`. */
 int tsg_jin_fail(tsg_jin_reader *r, const tsg_jin_place *at, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+/* Records the message as it is (TSG_EPARSE; no NAME or PLACE before it):
+   a problem's other files, its CSV tables, name their own places. */
+int tsg_jin_fail_text(tsg_jin_reader *r, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 /* "expected EXPECTED, got VALUE" (tsg_jin_describe). */
 int tsg_jin_expected(tsg_jin_reader *r, const tsg_jin_place *at, const char *expected,
                      const tsg_jin_value *v);

@@ -178,7 +178,7 @@ tsg_status tsg_jin_read(const tsg_jin_source *src, tsg_jin_interpret interpret, 
     }
     if (st == TSG_OK) {
         r.name = shown, r.msg = msg, r.msglen = msglen, r.status = TSG_OK,
-        r.max_count = src->max_count;
+        r.max_count = src->max_count, r.max_bytes = src->max_bytes;
         if (tsg_jin_parse(&r, copy, len, &root))
             interpret(&r, root, arg, out);
         tsg_jin_free(root);

@@ -800,7 +800,8 @@ static const char *const top_keys[] = { "source", "description", "prism",  "stru
                                         "ties",   "loads",       "fixed",  "slots",  "steps",
                                         "start",  "solver",      "output", "units" };
 
-static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)
+static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc,
+                         const tsg_table_opener *tables, tsg_problem **out)
 {
     tsg_jin_place root = tsg_jin_top();
     tsg_jin_place pso = tsg_jin_at_key(&root, "source"), pde = tsg_jin_at_key(&root, "description"),
@@ -823,7 +824,7 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
         return tsg_jin_fail(r, &root, "expected a JSON object, got %s", tsg_jin_type_name(doc));
     /* the node format (src/io/read_nodes.c): a document with "nodes" */
     if (tsg_read_is_node_format(doc))
-        return tsg_read_node_document(r, doc, out);
+        return tsg_read_node_document(r, doc, tables, out);
     if (!tsg_read_no_node_keys(r, doc))
         return 0;
     if (!tsg_jin_keys(r, doc, &root, TSG_JIN_KEYS(top_keys)))
@@ -881,8 +882,7 @@ static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_proble
    *(tsg_problem **)out. */
 static int interpret(tsg_jin_reader *r, const tsg_jin_value *root, const void *arg, void *out)
 {
-    (void)arg;
-    return read_document(r, root, out);
+    return read_document(r, root, arg, out);
 }
 
 /* What the node format's reader (src/io/read_nodes.c) shares with this one
@@ -937,8 +937,9 @@ static const tsg_read_limits *limits_or_default(const tsg_read_limits *given, ts
 
 /* Reads the problem from all of `in` (from_stream) or from text[0..len). */
 static tsg_status read_problem(int from_stream, FILE *in, const char *text, size_t len,
-                               const char *name, const tsg_read_limits *limits, tsg_problem **out,
-                               char *message, size_t msglen)
+                               const char *name, const tsg_read_limits *limits,
+                               const tsg_table_opener *tables, tsg_problem **out, char *message,
+                               size_t msglen)
 {
     tsg_read_limits def;
     tsg_jin_source src;
@@ -949,20 +950,27 @@ static tsg_status read_problem(int from_stream, FILE *in, const char *text, size
     src.from_stream = from_stream, src.in = in, src.text = text, src.len = len;
     src.name = name, src.default_name = READ_DEFAULT_NAME, src.what = "problem";
     src.max_bytes = limits->max_bytes, src.max_count = limits->max_count;
-    return tsg_jin_read(&src, interpret, NULL, out, message, msglen);
+    return tsg_jin_read(&src, interpret, tables, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_string_limited(const char *text, size_t len, const char *name,
                                            const tsg_read_limits *limits, tsg_problem **out,
                                            char *message, size_t msglen)
 {
-    return read_problem(0, NULL, text, len, name, limits, out, message, msglen);
+    return read_problem(0, NULL, text, len, name, limits, NULL, out, message, msglen);
+}
+
+tsg_status tsg_read_problem_tables(const char *text, size_t len, const char *name,
+                                   const tsg_read_limits *limits, const tsg_table_opener *tables,
+                                   tsg_problem **out, char *message, size_t msglen)
+{
+    return read_problem(0, NULL, text, len, name, limits, tables, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_limited(FILE *in, const char *name, const tsg_read_limits *limits,
                                     tsg_problem **out, char *message, size_t msglen)
 {
-    return read_problem(1, in, NULL, 0, name, limits, out, message, msglen);
+    return read_problem(1, in, NULL, 0, name, limits, NULL, out, message, msglen);
 }
 
 tsg_status tsg_read_problem_string(const char *text, size_t len, const char *name,

@@ -36,12 +36,34 @@ int tsg_read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pla
 /* ----------------------------------------- from src/io/read_nodes.c */
 
 /* A document is in the node format when its top-level object has
-   "nodes". */
+   "nodes" or "tables". */
 int tsg_read_is_node_format(const tsg_jin_value *doc);
-/* The node format's document into *out. */
-int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out);
+/* The node format's document into *out; tables (may be NULL) opens the CSV
+   tables it names. */
+int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc,
+                           const tsg_table_opener *tables, tsg_problem **out);
 /* A document of the thesis format (no "nodes") that uses a key of the
    node format is refused with a message that says so. */
 int tsg_read_no_node_keys(tsg_jin_reader *r, const tsg_jin_value *doc);
+
+/* ---------------------------------------- from src/io/read_tables.c */
+
+/* Where the entries of a node-format problem came from, for the messages of
+   tsg_model_finalise that name one ("strut 3: ..."): a CSV table (file
+   non-NULL; line[c][i] the line of entry i + 1) or the JSON (file NULL). */
+enum { TSG_FROM_NODES, TSG_FROM_STRUTS, TSG_FROM_TIES, TSG_FROM_LOADS, TSG_FROM_N };
+typedef struct {
+    const char *file[TSG_FROM_N];
+    size_t *line[TSG_FROM_N];
+    size_t n[TSG_FROM_N], cap[TSG_FROM_N];
+} tsg_table_origins;
+
+/* The table `key` of "tables" ("nodes", "members", "supports" or "loads";
+   path its string, at its place) opened by op, into m (kind: the ties' kind
+   of "tie_model"); the lines of its entries into o. */
+int tsg_read_table(tsg_jin_reader *r, const char *key, const char *path, const tsg_jin_place *at,
+                   const tsg_table_opener *op, tsg_tie_kind kind, tsg_model *m,
+                   tsg_table_origins *o);
+void tsg_table_origins_free(tsg_table_origins *o);
 
 #endif /* TSG_READ_IMPL_H */

@@ -277,15 +277,19 @@ static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pl
 }
 
 /* tsg_model_finalise's refusal as a message of the file: its text begins
-   with the member it names ("strut 2: ...", "tie 1: ...", "load 3: ...",
-   "loads: ..."), which becomes the place. */
-static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root)
+   with the entry it names ("strut 2: ...", "tie 1: ...", "load 3: ...",
+   "node 4: ...", "loads: ..."), which becomes the place: its element of
+   the JSON, or its line of the CSV table it came from (o). */
+static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root,
+                    const tsg_table_origins *o)
 {
     static const struct {
         const char *word, *key;
-    } members[] = {
-        { "strut", "struts" }, { "tie", "ties" }, { "load", "loads" }, { "node", "nodes" }
-    };
+        int from;
+    } members[] = { { "strut", "struts", TSG_FROM_STRUTS },
+                    { "tie", "ties", TSG_FROM_TIES },
+                    { "load", "loads", TSG_FROM_LOADS },
+                    { "node", "nodes", TSG_FROM_NODES } };
     char msg[400] = "";
     const char *rest = msg;
     tsg_jin_place pk, pi;
@@ -298,15 +302,22 @@ static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root)
     if (st == TSG_ENOMEM)
         return tsg_jin_nomem(r);
     if (strncmp(msg, "loads: ", 7) == 0) {
+        if (o->file[TSG_FROM_LOADS])
+            return tsg_jin_fail_text(r, "%s: %s", o->file[TSG_FROM_LOADS], msg + 7);
         pk = tsg_jin_at_key(root, "loads"), at = &pk, rest = msg + 7;
     } else {
         for (k = 0; k < sizeof members / sizeof members[0]; k++) {
             const size_t len = strlen(members[k].word);
+            const int c = members[k].from;
             if (strncmp(msg, members[k].word, len) == 0 &&
                 sscanf(msg + len, " %zu: %n", &n, &used) == 1 && used > 0 && n >= 1) {
+                rest = msg + len + used;
+                if (o->file[c] && n <= o->n[c])
+                    return tsg_jin_fail_text(r, "%s: line %zu: %s %zu %s", o->file[c],
+                                             o->line[c][n - 1], members[k].word, n, rest);
                 pk = tsg_jin_at_key(root, members[k].key), pi = tsg_jin_at_index(&pk, n - 1);
-                at = &pi, rest = msg + len + used;
-                if (strcmp(members[k].word, "node") == 0)
+                at = &pi;
+                if (c == TSG_FROM_NODES)
                     /* the node's own message names it: "node 3 belongs ..." */
                     return tsg_jin_fail(r, at, "node %zu %s", n, rest);
                 break;
@@ -342,25 +353,83 @@ static int read_start(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_p
 
 int tsg_read_is_node_format(const tsg_jin_value *doc)
 {
-    return tsg_jin_is_object(doc) && tsg_jin_member(doc, "nodes") != NULL;
+    return tsg_jin_is_object(doc) &&
+           (tsg_jin_member(doc, "nodes") != NULL || tsg_jin_member(doc, "tables") != NULL);
 }
 
-/* The structure of a node-format document into m. */
+static const char *const table_keys[] = { "nodes", "members", "supports", "loads" };
+
+/* The paths of "tables" (v, may be NULL) into path[4] (NULL where absent),
+   in the order of table_keys; none may come from the JSON as well. */
+static int read_table_paths(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg_jin_value *v,
+                            const tsg_jin_place *at, const tsg_table_opener *op,
+                            const char *path[4])
+{
+    static const char *const json_keys[4][2] = {
+        { "nodes", NULL }, { "struts", "ties" }, { "supports", NULL }, { "loads", NULL }
+    };
+    size_t k, j;
+    memset(path, 0, 4 * sizeof *path);
+    if (!v)
+        return 1;
+    if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(table_keys)))
+        return 0;
+    for (k = 0; k < 4; k++) {
+        tsg_jin_place pk = tsg_jin_at_key(at, table_keys[k]);
+        const tsg_jin_value *e = tsg_jin_member(v, table_keys[k]);
+        if (!e)
+            continue;
+        if (!tsg_jin_text(r, e, &pk, &path[k]))
+            return 0;
+        for (j = 0; j < 2; j++)
+            if (json_keys[k][j] && tsg_jin_member(doc, json_keys[k][j]))
+                return tsg_jin_fail(r, &pk,
+                                    "the %s come from one place: the table, or \"%s\" in "
+                                    "this file, not both",
+                                    table_keys[k], json_keys[k][j]);
+    }
+    if (!op)
+        return tsg_jin_fail(r, at,
+                            "this reader opens no file: a problem with CSV tables is read by "
+                            "tsg_read_problem_tables (the tensegrity command opens them, "
+                            "relative to the problem file)");
+    return 1;
+}
+
+/* The structure of a node-format document into m: each part from the JSON
+   or from its CSV table (tables). */
 static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg_jin_place *root,
-                          tsg_tie_kind kind, tsg_model *m)
+                          tsg_tie_kind kind, const tsg_table_opener *op, tsg_model *m,
+                          tsg_table_origins *o)
 {
     tsg_jin_place pn = tsg_jin_at_key(root, "nodes"), pst = tsg_jin_at_key(root, "struts"),
                   pti = tsg_jin_at_key(root, "ties"), psu = tsg_jin_at_key(root, "supports"),
-                  plo = tsg_jin_at_key(root, "loads"), pgr = tsg_jin_at_key(root, "gravity");
+                  plo = tsg_jin_at_key(root, "loads"), pgr = tsg_jin_at_key(root, "gravity"),
+                  pta = tsg_jin_at_key(root, "tables"), pt[4];
     const tsg_jin_value *vn = tsg_jin_member(doc, "nodes"), *vst = tsg_jin_member(doc, "struts"),
                         *vti = tsg_jin_member(doc, "ties"), *vsu = tsg_jin_member(doc, "supports"),
                         *vlo = tsg_jin_member(doc, "loads"), *vgr = tsg_jin_member(doc, "gravity");
+    const char *path[4];
     tie_arg ta;
+    size_t k;
     int ok;
-    if (!read_entries(r, vn, &pn, "nodes", m, read_node, NULL))
+    if (!read_table_paths(r, doc, tsg_jin_member(doc, "tables"), &pta, op, path))
         return 0;
-    if (!tsg_jin_first(vn))
-        return tsg_jin_fail(r, &pn, "expected at least one node [x, y, z], got an empty list");
+    for (k = 0; k < 4; k++)
+        pt[k] = tsg_jin_at_key(&pta, table_keys[k]);
+    if (path[0]) {
+        if (!tsg_read_table(r, "nodes", path[0], &pt[0], op, kind, m, o))
+            return 0;
+    } else {
+        if (!vn)
+            return tsg_jin_fail(r, root, "missing \"nodes\" (or a nodes table in \"tables\")");
+        if (!read_entries(r, vn, &pn, "nodes", m, read_node, NULL))
+            return 0;
+        if (!tsg_jin_first(vn))
+            return tsg_jin_fail(r, &pn, "expected at least one node [x, y, z], got an empty list");
+    }
+    if (path[1] && !tsg_read_table(r, "members", path[1], &pt[1], op, kind, m, o))
+        return 0;
     if (vst && !read_entries(r, vst, &pst, "struts", m, read_strut, NULL))
         return 0;
     ta.kind = kind;
@@ -370,12 +439,15 @@ static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg
     ok = !vti || (read_entries(r, vti, &pti, "ties", m, read_tie, &ta) &&
                   tsg_read_tie_names_distinct(r, m, 0, ta.named, &pti));
     free(ta.named);
-    return ok && (!vsu || read_entries(r, vsu, &psu, "supports", m, read_support, NULL)) &&
+    return ok && (!path[2] || tsg_read_table(r, "supports", path[2], &pt[2], op, kind, m, o)) &&
+           (!vsu || read_entries(r, vsu, &psu, "supports", m, read_support, NULL)) &&
+           (!path[3] || tsg_read_table(r, "loads", path[3], &pt[3], op, kind, m, o)) &&
            (!vlo || read_entries(r, vlo, &plo, "loads", m, read_load, NULL)) &&
-           (!vgr || read_gravity(r, vgr, &pgr, m)) && finalise(r, m, root);
+           (!vgr || read_gravity(r, vgr, &pgr, m)) && finalise(r, m, root, o);
 }
 
-int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_problem **out)
+int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc,
+                           const tsg_table_opener *tables, tsg_problem **out)
 {
     tsg_jin_place root = tsg_jin_top();
     tsg_jin_place pso = tsg_jin_at_key(&root, "source"), pde = tsg_jin_at_key(&root, "description"),
@@ -401,9 +473,16 @@ int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc, tsg_prob
         return 0;
     if (!(m = tsg_model_new()))
         return tsg_jin_nomem(r);
-    if (!read_structure(r, doc, &root, kind, m)) {
-        tsg_model_free(m);
-        return 0;
+    {
+        tsg_table_origins o;
+        int ok;
+        memset(&o, 0, sizeof o);
+        ok = read_structure(r, doc, &root, kind, tables, m, &o);
+        tsg_table_origins_free(&o);
+        if (!ok) {
+            tsg_model_free(m);
+            return 0;
+        }
     }
     if (!(p = tsg_problem_alloc(m))) /* owns the model, or freed it */
         return tsg_jin_nomem(r);

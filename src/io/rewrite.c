@@ -81,7 +81,7 @@ static tsg_status parse_object(const char *text, size_t len, cJSON **root, char 
     memcpy(copy, text, len);
     copy[len] = '\0';
     r.name = "(input)", r.msg = err, r.msglen = sizeof err, r.status = TSG_OK,
-    r.max_count = (size_t)-1;
+    r.max_count = (size_t)-1, r.max_bytes = (size_t)-1;
     if (tsg_jin_parse(&r, copy, len, root) && !cJSON_IsObject(*root))
         tsg_jin_expected(&r, &top, "a JSON object", *root);
     free(copy);
