@@ -475,7 +475,8 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
 
 /* A structure of nodes (a solve's document): at every converged state, the
    balance of every node from the document alone -- its ties' tensions
-   along the ties, its struts' axial forces (compression positive) along
+   along the ties, its struts' axial forces (rigid and elastic, compression
+   positive; half of a strut's weight at each end under gravity) along
    the struts, the loads of the problem times the load factor, and the
    reactions at the supported nodes -- checked against the solver's promise
    on the nodal balance, ftol times the residual's scale over the longest
@@ -529,11 +530,17 @@ static int check_nodes(checker *c, const cJSON *doc)
         i = 0;
         cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts"))
         {
-            const double N = num(e, "force");
-            double d[3], L;
-            if (i >= n)
+            /* rigid and elastic struts alike, by the nodes the document
+               gives; gravity: half of each strut's weight at each end */
+            const double N = num(e, "force"), wg = lambda * tsg_model_gravity(m);
+            double d[3], L, ends[2] = { 0, 0 };
+            if (i++ >= n + tsg_model_nbars(m))
                 break;
-            tsg_model_strut_nodes(m, i++, nd);
+            read_nums(cJSON_GetObjectItemCaseSensitive(e, "nodes"), ends, 2);
+            if (!(ends[0] >= 1 && ends[0] <= (double)nn && ends[1] >= 1 && ends[1] <= (double)nn))
+                continue;
+            nd[0] = (size_t)ends[0] - 1, nd[1] = (size_t)ends[1] - 1;
+            b[3 * nd[0] + 2] -= 0.5 * wg, b[3 * nd[1] + 2] -= 0.5 * wg;
             for (comp = 0; comp < 3; comp++)
                 d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
             L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

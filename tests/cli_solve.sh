@@ -134,6 +134,45 @@ for p in tests/nodes/*.json; do
     expect 0 out "" "solve $p (a structure of nodes and members): exit 0"
 done
 
+# the bundled structures of nodes (problems/nodes/) and the grid of
+# scripts/grid.py (1116 members): each solves (exit 0), converges at every
+# step and passes the independent verification (check_states)
+grid=
+if need python3 python3 "the grid of scripts/grid.py (python3)"; then
+    python3 scripts/grid.py >"$TMP/grid.json" && grid="$TMP/grid.json"
+fi
+for p in problems/nodes/*.json $grid; do
+    cli solve "$p" </dev/null
+    expect 0 out "" "solve $p (a bundled structure of nodes): exit 0"
+    check_grep "$p: converged at every step" '^  status:        converged at every step$' \
+        "$TMP/stdout"
+    check_states solve "$p"
+done
+# closed form: the expanded octahedron with equal ties settles with its
+# parallel strut pairs half a strut length apart (Skelton and de Oliveira
+# 2009, Section 2.4), to 1e-9 relative, from the settled state (load factor
+# 0) of the JSON; the pairs parallel to 1e-12
+if need python3 python3 "the octahedron's settled state read from the JSON (python3)"; then
+    cli solve problems/nodes/octahedron.json --json </dev/null
+    oct=$(python3 -c 'import json, math, sys
+d = json.load(open(sys.argv[1])); s = d["steps"][0]; X = s["nodes"]
+sub = lambda a, b: [x - y for x, y in zip(a, b)]
+dot = lambda a, b: sum(x * y for x, y in zip(a, b))
+worst = par = 0
+for p in range(3):
+    a0, a1, b0, b1 = X[4 * p], X[4 * p + 1], X[4 * p + 2], X[4 * p + 3]
+    u = sub(a1, a0); L = math.sqrt(dot(u, u)); u = [c / L for c in u]
+    v = sub(b1, b0); v = [c / math.sqrt(dot(v, v)) for c in v]
+    w = sub([(x + y) / 2 for x, y in zip(b0, b1)], [(x + y) / 2 for x, y in zip(a0, a1)])
+    w = sub(w, [dot(w, u) * c for c in u])
+    worst = max(worst, abs(math.sqrt(dot(w, w)) / (L / 2) - 1)); par = max(par, 1 - abs(dot(u, v)))
+print("%d %.3g %.3g" % (s["load_factor"] == 0 and s["converged"] and worst <= 1e-9 and par <= 1e-12, worst, par))' "$TMP/stdout" 2>/dev/null)
+    case $oct in
+    1\ *) pass "octahedron settled: parallel struts L/2 apart (observed relative error and non-parallelism ${oct#1 }, bound 1e-9, 1e-12)" ;;
+    *) fail "octahedron settled: parallel struts L/2 apart (observed '$oct', bound 1e-9 relative)" ;;
+    esac
+fi
+
 # A spring tie in compression is not a tensegrity state, and the report says
 # so loudly, naming the physical model (README, "Problem files"): the pinned
 # prism of slack_lateral.json on springs, without solver.tension, to 14 N;
