@@ -41,7 +41,8 @@ typedef struct {
     size_t max_count; /* the largest count the file may ask for (default
                          TSG_READ_MAX_COUNT): a prism's n, "steps", and the
                          entries of "struts", "ties", "loads", "fixed" and
-                         "slots" */
+                         "slots" (and the rows of each CSV table, each of
+                         which may have max_bytes too) */
 } tsg_read_limits;
 void tsg_read_limits_default(tsg_read_limits *limits);
 /* tsg_read_problem and tsg_read_problem_string under `limits` (NULL: the

@@ -313,7 +313,7 @@ static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root,
                 sscanf(msg + len, " %zu: %n", &n, &used) == 1 && used > 0 && n >= 1) {
                 rest = msg + len + used;
                 if (o->file[c] && n <= o->n[c])
-                    return tsg_jin_fail_text(r, "%s: line %zu: %s %zu %s", o->file[c],
+                    return tsg_jin_fail_text(r, "%s: line %zu: %s %zu: %s", o->file[c],
                                              o->line[c][n - 1], members[k].word, n, rest);
                 pk = tsg_jin_at_key(root, members[k].key), pi = tsg_jin_at_index(&pk, n - 1);
                 at = &pi;

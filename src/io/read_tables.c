@@ -379,6 +379,18 @@ static int read_nodes_table(table *t, tsg_model *m, tsg_table_origins *o)
 
 enum { M_KIND, M_I, M_J, M_K, M_W, M_LENGTH, M_NAME };
 
+/* The strut of row i between nodes a and b does not start of zero length. */
+static int strut_not_zero(const table *t, size_t i, const tsg_model *m, size_t a, size_t b)
+{
+    const double *p = tsg_model_node(m, a), *r = tsg_model_node(m, b);
+    if (p[0] == r[0] && p[1] == r[1] && p[2] == r[2])
+        return tsg_jin_fail_text(t->r,
+                                 "%s: line %zu: a strut of zero length: its nodes %zu and %zu are "
+                                 "at the same place",
+                                 t->file, t->line[i], a + 1, b + 1);
+    return 1;
+}
+
 static int read_members_table(table *t, tsg_tie_kind dflt, tsg_model *m, tsg_table_origins *o)
 {
     static const char *const kinds[] = { "strut", "tie", "cable", "spring" };
@@ -402,14 +414,9 @@ static int read_members_table(table *t, tsg_tie_kind dflt, tsg_model *m, tsg_tab
                                      t->file, t->line[i], kd ? "tie" : "strut", a + 1);
         if (kd == 0 && !has_k && !has_w) {
             /* a rigid strut */
-            const double *p = tsg_model_node(m, a), *r = tsg_model_node(m, b);
-            if (has_l && !cell_number(t, i, M_LENGTH, "length", TSG_JIN_POSITIVE, &length))
+            if ((has_l && !cell_number(t, i, M_LENGTH, "length", TSG_JIN_POSITIVE, &length)) ||
+                !strut_not_zero(t, i, m, a, b))
                 return 0;
-            if (p[0] == r[0] && p[1] == r[1] && p[2] == r[2])
-                return tsg_jin_fail_text(t->r,
-                                         "%s: line %zu: a strut of zero length: its nodes %zu and "
-                                         "%zu are at the same place",
-                                         t->file, t->line[i], a + 1, b + 1);
             if (!origin_add(t->r, o, TSG_FROM_STRUTS, t->line[i]) ||
                 !row_library(t, i, tsg_model_add_strut_nodes(m, a, b, length, NULL)))
                 return 0;
@@ -430,13 +437,8 @@ static int read_members_table(table *t, tsg_tie_kind dflt, tsg_model *m, tsg_tab
             !cell_number(t, i, M_W, "free_length", TSG_JIN_NONNEGATIVE, &w))
             return 0;
         if (kd == 0) {
-            const double *p = tsg_model_node(m, a), *r = tsg_model_node(m, b);
-            if (p[0] == r[0] && p[1] == r[1] && p[2] == r[2])
-                return tsg_jin_fail_text(t->r,
-                                         "%s: line %zu: a strut of zero length: its nodes %zu and "
-                                         "%zu are at the same place",
-                                         t->file, t->line[i], a + 1, b + 1);
-            if (!origin_add(t->r, o, TSG_FROM_STRUTS, t->line[i]) ||
+            if (!strut_not_zero(t, i, m, a, b) ||
+                !origin_add(t->r, o, TSG_FROM_STRUTS, t->line[i]) ||
                 !row_library(t, i, tsg_model_add_bar_nodes(m, a, b, k, w, NULL)))
                 return 0;
             continue;
