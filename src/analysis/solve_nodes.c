@@ -28,7 +28,8 @@ typedef struct {
     tsg_result *r;
     tsg_newton_kkt_ws *nw;
     size_t nq, ne;
-    double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T, *f;
+    double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T;
+    double *f; /* nq (a residual), or nties at the start (the tie lengths) */
     unsigned char *held, *active;
     tsg_rigid_info ri;
     size_t gauge[6], ngauge;
@@ -57,7 +58,8 @@ static tsg_status run_alloc(nodes_run *w)
     w->mulast = calloc(ne + 1, sizeof *w->mulast);
     w->muprev = calloc(ne + 1, sizeof *w->muprev);
     w->T = calloc(6 * nq + 1, sizeof *w->T);
-    w->f = calloc(nq + 1, sizeof *w->f);
+    /* the residual (nq) and, at the start, the tie lengths (nties) */
+    w->f = calloc((nq > tsg_model_nties(w->m) ? nq : tsg_model_nties(w->m)) + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
     if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
