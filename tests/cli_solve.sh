@@ -135,18 +135,16 @@ for p in tests/nodes/*.json; do
 done
 
 # the bundled structures of nodes (problems/nodes/) and the grid of
-# scripts/grid.py (1116 members): each solves (exit 0), converges at every
+# scripts/grid.py (1104 members): each solves (exit 0), converges at every
 # step and passes the independent verification (check_states)
 grid=
 if need python3 python3 "the grid of scripts/grid.py (python3)"; then
     python3 scripts/grid.py >"$TMP/grid.json" && grid="$TMP/grid.json"
 fi
 for p in problems/nodes/*.json $grid; do
-    cli solve "$p" </dev/null
+    check_states solve "$p" # runs solve --json, whose exit and document stay
     expect 0 out "" "solve $p (a bundled structure of nodes): exit 0"
-    check_grep "$p: converged at every step" '^  status:        converged at every step$' \
-        "$TMP/stdout"
-    check_states solve "$p"
+    check_grep "$p: converged at every step" '^  "status": "converged",$' "$TMP/stdout"
 done
 # closed form: the expanded octahedron with equal ties settles with its
 # parallel strut pairs half a strut length apart (Skelton and de Oliveira
