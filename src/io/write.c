@@ -131,6 +131,33 @@ static void json_loads(FILE *out, const tsg_step *s, size_t n)
     fputs("      ],\n", out);
 }
 
+/* Strut `place` of a structure of nodes (rigid and elastic struts in their
+   order of addition, *next_bar the first bar not yet passed): its nodes,
+   its length in the state (a rigid strut's own, an elastic strut's at
+   s->nodes, NaN without them), its axial force and whether it is elastic. */
+static int strut_at_place(const tsg_model *m, const tsg_step *s, size_t place, size_t *next_bar,
+                          size_t nd[2], double *length, double *force)
+{
+    const size_t n = tsg_model_nstruts(m);
+    const size_t b = *next_bar;
+    if (b < tsg_model_nbars(m) && tsg_model_bar_place(m, b) == place) {
+        tsg_model_bar(m, b, nd, NULL, NULL);
+        *length = NAN;
+        if (s->nodes) {
+            const double *p = s->nodes + 3 * nd[0], *r = s->nodes + 3 * nd[1];
+            *length = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
+                           (r[2] - p[2]) * (r[2] - p[2]));
+        }
+        *force = s->strut_force[n + b];
+        (*next_bar)++;
+        return 1;
+    }
+    tsg_model_strut_nodes(m, place - b, nd);
+    *length = tsg_model_length(m, place - b);
+    *force = s->strut_force[place - b];
+    return 0;
+}
+
 static void json_ties(FILE *out, const tsg_model *m, const tsg_step *s)
 {
     size_t i, nt = tsg_model_nties(m);
@@ -243,33 +270,6 @@ static void json_computed(FILE *out, const tsg_step *s)
 /* A state of a structure of nodes (docs/output.md, "States of a structure
    of nodes"): its nodes, the struts' axial forces, the ties, the reactions
    at the supported nodes and the nodal verification. */
-/* Strut `place` of a structure of nodes (rigid and elastic struts in their
-   order of addition, *next_bar the first bar not yet passed): its nodes,
-   its length in the state (a rigid strut's own, an elastic strut's at
-   s->nodes, NaN without them), its axial force and whether it is elastic. */
-static int strut_at_place(const tsg_model *m, const tsg_step *s, size_t place, size_t *next_bar,
-                          size_t nd[2], double *length, double *force)
-{
-    const size_t n = tsg_model_nstruts(m);
-    const size_t b = *next_bar;
-    if (b < tsg_model_nbars(m) && tsg_model_bar_place(m, b) == place) {
-        tsg_model_bar(m, b, nd, NULL, NULL);
-        *length = NAN;
-        if (s->nodes) {
-            const double *p = s->nodes + 3 * nd[0], *r = s->nodes + 3 * nd[1];
-            *length = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
-                           (r[2] - p[2]) * (r[2] - p[2]));
-        }
-        *force = s->strut_force[n + b];
-        (*next_bar)++;
-        return 1;
-    }
-    tsg_model_strut_nodes(m, place - b, nd);
-    *length = tsg_model_length(m, place - b);
-    *force = s->strut_force[place - b];
-    return 0;
-}
-
 static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 {
     const size_t n = tsg_model_nstruts(m) + tsg_model_nbars(m), nn = tsg_model_nnodes(m);
