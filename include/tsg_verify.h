@@ -328,8 +328,10 @@ typedef struct {
    (the Lagrangian Pi - mu . h), into f (nq numbers, may be NULL);
    (2) the nodal balance at the node positions x (3 nnodes, may be NULL):
    tie tensions and loads at the nodes (a strut's loads split to its nodes
-   by the lever rule), unknowns each rigid strut's axial force
-   strut_force (nstruts, compression positive, may be NULL) and the
+   by the lever rule) and the elastic struts' forces, unknowns each rigid
+   strut's axial force strut_force (nstruts + nbars, compression positive,
+   may be NULL: the rigid struts' from the balance, then the elastic
+   struts' from their law at x) and the
    reactions at the supported components (reaction: 3 nnodes, global
    frame, 0 on unsupported components; may be NULL), found by least
    squares (the SVD; the least-norm solution where the struts and supports
@@ -346,7 +348,7 @@ tsg_status tsg_verify_nodes(const tsg_model *model, const double *lv, const doub
    loads (a strut's split to its nodes by the lever rule), the reactions,
    and at a node shared with other struts their axial forces along their
    lines -- about its first node; zero for a two-force member in
-   equilibrium.  x: node positions (3 nnodes), strut_force (nstruts,
+   equilibrium.  x: node positions (3 nnodes), strut_force (nstruts + nbars,
    compression positive) and reaction (3 nnodes): those of
    tsg_verify_nodes (the floor's push of a constrained state among the
    reactions); tie_extra (nties, or NULL: none) the tension a minimiser's

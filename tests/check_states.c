@@ -479,8 +479,9 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
    the document alone -- its ties' tensions along the ties (solve: "ties"
    [{"tension"}], path: "tie_tension" [...]), its struts' axial forces
    (compression positive) along the struts, the loads of the problem times
-   the load factor, and the reactions at the supported nodes (and the
-   floor's push where a minimiser's solver.ground holds a node) -- checked
+   the load factor (and half of each strut's weight at each end under
+   gravity), and the reactions at the supported nodes (and the floor's
+   push where a minimiser's solver.ground holds a node) -- checked
    against the solver's promise on the nodal balance, ftol times the
    residual's scale over the longest strut (a force; docs/solver.md), or
    kkt_tol for a minimiser's solve (a state Newton did not polish holds to
@@ -528,11 +529,26 @@ static void check_node_state(checker *c, const cJSON *s, double lambda, const ch
     i = 0;
     cJSON_ArrayForEach(e, cJSON_GetObjectItemCaseSensitive(s, "struts"))
     {
-        const double N = num(e, "force");
-        double d[3], L;
-        if (i >= n)
+        /* rigid and elastic struts alike, by the nodes the document gives
+           (else the model's i-th rigid strut's); gravity: half of each
+           strut's weight at each end */
+        const double N = num(e, "force"), wg = lambda * tsg_model_gravity(m);
+        const cJSON *en = cJSON_GetObjectItemCaseSensitive(e, "nodes");
+        double d[3], L, ends[2] = { 0, 0 };
+        if (i >= n + tsg_model_nbars(m))
             break;
-        tsg_model_strut_nodes(m, i++, nd);
+        if (en) {
+            read_nums(en, ends, 2);
+            if (!(ends[0] >= 1 && ends[0] <= (double)nn && ends[1] >= 1 && ends[1] <= (double)nn))
+                continue;
+            nd[0] = (size_t)ends[0] - 1, nd[1] = (size_t)ends[1] - 1;
+            i++;
+        } else if (i < n) {
+            tsg_model_strut_nodes(m, i++, nd);
+        } else {
+            break;
+        }
+        b[3 * nd[0] + 2] -= 0.5 * wg, b[3 * nd[1] + 2] -= 0.5 * wg;
         for (comp = 0; comp < 3; comp++)
             d[comp] = x[3 * nd[1] + comp] - x[3 * nd[0] + comp];
         L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

@@ -44,7 +44,8 @@ typedef struct {
     double *hold;                    /* the multipliers of those that hold the
                                         structure, for the stability class */
     size_t nq, ne;
-    double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T, *f;
+    double *q, *mu, *lv, *qlast, *qprev, *mulast, *muprev, *T;
+    double *f; /* nq (a residual), or nties at the start (the tie lengths) */
     unsigned char *held, *active;
     tsg_rigid_info ri;
     size_t gauge[6], ngauge;

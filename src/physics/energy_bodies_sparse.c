@@ -51,15 +51,17 @@ tsg_sparse_hessian *tsg_sparse_hessian_alloc_bodies(const tsg_model *m)
     lw = &h->lower;
     h->n = m->n, lw->n = nq;
     nfr = tsg_energy_work_size(m);
-    pr = malloc((m->nties ? m->nties : 1) * sizeof *pr);
+    pr = malloc((m->nties + m->nbars + 1) * sizeof *pr);
     ext = calloc(nb + 1, sizeof *ext); /* rows of the neighbours above each body */
     lw->colptr = malloc((nq + 1) * sizeof *lw->colptr);
     h->frames = malloc((nfr ? nfr : 1) * sizeof *h->frames);
     if (!pr || !ext || !lw->colptr || !h->frames)
         goto fail;
-    for (i = 0; i < m->nties; i++) {
-        const size_t b0 = m->node_body[m->tie_node[2 * i]];
-        const size_t b1 = m->node_body[m->tie_node[2 * i + 1]];
+    for (i = 0; i < m->nties + m->nbars; i++) {
+        /* the bodies a tie or an elastic strut joins */
+        const size_t *nd = i < m->nties ? m->tie_node + 2 * i : m->bars[i - m->nties].node;
+        const size_t b0 = m->node_body[nd[0]];
+        const size_t b1 = m->node_body[nd[1]];
         if (b0 == b1)
             continue;                  /* within one body's diagonal block */
         pr[np].lo = b0 < b1 ? b0 : b1; /* bodies are numbered in the order of q */
