@@ -7,12 +7,16 @@
      minus the gradient;
    - Pi unchanged by planar rigid motions where the loads allow, and the
      rigid tangents in the Hessian's null space at an equilibrium;
-   - Yin's unloaded prism an equilibrium of the full model to round-off. */
+   - Yin's unloaded prism an equilibrium of the full model to round-off;
+   - the gradient and Hessian on the active coordinates (tsg_energy_active,
+     which leaves out the ties on inactive coordinates only) the same
+     numbers as tsg_energy's there. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/energy_impl.h"
 #include "test_util.h"
 #include "tsg.h"
 
@@ -242,11 +246,64 @@ static void yin_tests(void)
     }
 }
 
+/* tsg_energy_active against tsg_energy on the same states: the bases fixed
+   (the bottom ties, base to base, then lie on inactive coordinates only and
+   are left out) and a random further mask.  It makes the same additions in
+   the same order, so the numbers are equal, not close: tolerance 0. */
+static void active_tests(void)
+{
+    size_t sizes[] = { 3, 4, 6 }, i, a, b;
+    for (i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
+        int pass;
+        for (pass = 0; pass < 2; pass++) {
+            tsg_model *m = irregular_prism(sizes[i], 1);
+            const size_t n = tsg_model_nstruts(m), nq = 4 * n;
+            double *q = malloc(nq * sizeof *q), *lv = malloc(TSG_LV * n * sizeof *lv);
+            double *g = malloc(nq * sizeof *g), *H = malloc(nq * nq * sizeof *H);
+            double *ga = malloc(nq * sizeof *ga), *Ha = malloc(nq * nq * sizeof *Ha);
+            strut_frame *fr = malloc(n * sizeof *fr);
+            unsigned char *active = malloc(nq);
+            unsigned char *tie_on = malloc(tsg_model_nties(m));
+            size_t *pos = malloc(nq * sizeof *pos), *act = malloc(nq * sizeof *act), na = 0;
+            double gd = 0, hd = 0, gs = 0;
+            irregular_state(m, q);
+            tsg_model_load_vector(m, 0.7, q, lv);
+            for (a = 0; a < nq; a++) {
+                active[a] = a % 4 >= 2 && (pass == 0 || urange(0, 1) < 0.7);
+                pos[a] = active[a] ? na : TSG_INACTIVE;
+                if (active[a])
+                    act[na++] = a;
+            }
+            tsg_energy(m, lv, q, NULL, g, H);
+            tsg_energy_active_ties(m, active, tie_on);
+            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, ga, NULL);
+            for (a = 0; a < na; a++) {
+                gd = fmax(gd, fabs(ga[act[a]] - g[act[a]]));
+                gs = fmax(gs, fabs(g[act[a]]));
+            }
+            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, ga, Ha);
+            for (a = 0; a < na; a++) {
+                gd = fmax(gd, fabs(ga[act[a]] - g[act[a]]));
+                for (b = 0; b < na; b++)
+                    hd = fmax(hd, fabs(Ha[a * na + b] - H[act[a] * nq + act[b]]));
+            }
+            test_le(gd, 0.0, "n=%zu, %s: active gradient (largest %.3g) equals tsg_energy's", n,
+                    pass ? "random mask" : "bases fixed", gs);
+            test_le(hd, 0.0, "n=%zu, %s: active Hessian (%zu x %zu) equals tsg_energy's", n,
+                    pass ? "random mask" : "bases fixed", na, na);
+            free(q), free(lv), free(g), free(H), free(ga), free(Ha), free(fr), free(active);
+            free(pos), free(act), free(tie_on);
+            tsg_model_free(m);
+        }
+    }
+}
+
 int main(void)
 {
     test_seed(0x9e3779b97f4a7c15ull);
     derivative_tests();
     invariance_tests();
     yin_tests();
+    active_tests();
     return test_summary("energy");
 }

@@ -164,15 +164,28 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
     return tsg_energy_eval(m, lv, q, (strut_frame *)work, pi, grad, hess ? &sink : NULL);
 }
 
-tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q, strut_frame *fr,
-                           double *pi, double *grad, const hess_sink *hess)
+void tsg_energy_active_ties(const tsg_model *m, const unsigned char *active, unsigned char *tie_on)
+{
+    size_t i;
+    for (i = 0; i < m->nties; i++) {
+        const tsg_tie *t = &m->ties[i];
+        const unsigned char *a1 = active + TSG_QPS * t->strut1, *a2 = active + TSG_QPS * t->strut2;
+        tie_on[i] = m->general || a1[TSG_Q_A] || a1[TSG_Q_B] || a2[TSG_Q_A] || a2[TSG_Q_B] ||
+                    (t->end1 == TSG_TOP && (a1[TSG_Q_EPS] || a1[TSG_Q_BETA])) ||
+                    (t->end2 == TSG_TOP && (a2[TSG_Q_EPS] || a2[TSG_Q_BETA]));
+    }
+}
+
+/* tsg_energy_eval of a thesis model; with tie_on (not NULL; then pi is
+   NULL) the ties i with tie_on[i] == 0 are left out. */
+static tsg_status thesis_eval(const tsg_model *m, const double *lv, const double *q,
+                              strut_frame *fr, double *pi, double *grad, const hess_sink *hess,
+                              const unsigned char *tie_on)
 {
     const size_t n = m->n, nq = TSG_QPS * n;
     double V = 0, W = 0;
     size_t i, j;
 
-    if (m->general)
-        return tsg_energy_eval_bodies(m, lv, q, fr, pi, NULL, NULL, grad, hess);
     if (grad)
         memset(grad, 0, nq * sizeof *grad);
     if (hess)
@@ -187,6 +200,8 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
         tie_geo g;
         double ext, ten;
         int side, a;
+        if (tie_on && !tie_on[i])
+            continue;
         if (!tie_geometry(m, q, fr, t, grad || hess, &g))
             return TSG_EDOMAIN;
         ext = tie_extension(t, g.w);
@@ -233,6 +248,105 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
     if (pi)
         *pi = V - W;
     return TSG_OK;
+}
+
+tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q, strut_frame *fr,
+                           double *pi, double *grad, const hess_sink *hess)
+{
+    if (m->general)
+        return tsg_energy_eval_bodies(m, lv, q, fr, pi, NULL, NULL, grad, hess);
+    return thesis_eval(m, lv, q, fr, pi, grad, hess, NULL);
+}
+
+/* The sink of tsg_energy_active: the row-major na x na matrix of the
+   active coordinates, its lower triangle filled as the dense sink fills
+   that of the whole matrix (the same additions in the same order, pos
+   being increasing) and mirrored at the end. */
+typedef struct {
+    double *a;
+    const size_t *pos;
+    size_t na;
+} active_matrix;
+
+static void active_clear(const hess_sink *sink)
+{
+    const active_matrix *am = sink->matrix;
+    memset(am->a, 0, am->na * am->na * sizeof *am->a);
+}
+
+static void active_add(const active_matrix *am, size_t r, size_t c, double v)
+{
+    const size_t pr = am->pos[r], pc = am->pos[c];
+    if (pr != TSG_INACTIVE && pc != TSG_INACTIVE)
+        am->a[pr * am->na + pc] += v;
+}
+
+static void active_add_angles(const hess_sink *sink, size_t j, const double h[3])
+{
+    const size_t e = TSG_QPS * j + TSG_Q_EPS, b = TSG_QPS * j + TSG_Q_BETA;
+    active_add(sink->matrix, e, e, h[0]);
+    active_add(sink->matrix, b, e, h[1]);
+    active_add(sink->matrix, b, b, h[2]);
+}
+
+/* The active ones among the first n coordinates of strut j: their
+   numbers within the strut into loc and places into at; how many. */
+static int active_of(const size_t *pos, size_t j, int n, int loc[4], size_t at[4])
+{
+    int a, k = 0;
+    for (a = 0; a < n; a++)
+        if (pos[TSG_QPS * j + (size_t)a] != TSG_INACTIVE)
+            loc[k] = a, at[k++] = pos[TSG_QPS * j + (size_t)a];
+    return k;
+}
+
+static void active_sink_tie(const hess_sink *sink, size_t tie, const tie_geo *g, double c1,
+                            double c2, double c3)
+{
+    const active_matrix *am = sink->matrix;
+    double B[4][4];
+    int loc[2][4], nloc[2], si, sj, a, b;
+    size_t at[2][4];
+    (void)tie;
+    for (si = 0; si < 2; si++)
+        nloc[si] = active_of(am->pos, g->js[si], tie_block_size(g, si), loc[si], at[si]);
+    for (si = 0; si < 2; si++)
+        for (sj = 0; sj < 2; sj++) {
+            const int same = g->js[si] == g->js[sj];
+            if (g->js[si] < g->js[sj] || !nloc[si] || !nloc[sj])
+                continue; /* above the diagonal, or on inactive coordinates only */
+            tie_hessian_block(g, c1, c2, c3, si, sj, B);
+            for (a = 0; a < nloc[si]; a++)
+                for (b = 0; b < nloc[sj] && (!same || loc[sj][b] <= loc[si][a]); b++)
+                    am->a[at[si][a] * am->na + at[sj][b]] += B[loc[si][a]][loc[sj][b]];
+        }
+}
+
+static void active_add_entries(const hess_sink *sink, size_t n, const size_t *idx, const double *H)
+{
+    size_t a, b;
+    for (a = 0; a < n; a++)
+        for (b = 0; b < n; b++)
+            if (idx[a] >= idx[b])
+                active_add(sink->matrix, idx[a], idx[b], H[a * n + b]);
+}
+
+static void active_finish(const hess_sink *sink)
+{
+    const active_matrix *am = sink->matrix;
+    dense_mirror(am->a, am->na);
+}
+
+tsg_status tsg_energy_active(const tsg_model *m, const double *lv, const double *q,
+                             const unsigned char *tie_on, const size_t *pos, size_t na,
+                             strut_frame *fr, double *grad, double *hess)
+{
+    active_matrix am = { hess, pos, na };
+    const hess_sink sink = { active_clear, active_sink_tie,   active_add_angles, active_finish, &am,
+                             na,           active_add_entries };
+    if (m->general)
+        return tsg_energy_eval_bodies(m, lv, q, fr, NULL, NULL, NULL, grad, hess ? &sink : NULL);
+    return thesis_eval(m, lv, q, fr, NULL, grad, hess ? &sink : NULL, tie_on);
 }
 
 /* --- inequality constraints (tsg_energy.h) --- */

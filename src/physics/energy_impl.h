@@ -231,6 +231,27 @@ struct hess_sink {
 tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q, strut_frame *fr,
                            double *pi, double *grad, const hess_sink *sink);
 
+/* The place in the active coordinates of a coordinate that is not one
+   (tsg_energy_active). */
+#define TSG_INACTIVE ((size_t)-1)
+
+/* For Newton's method on the active coordinates (pos[i] the place of
+   coordinate i among them, in increasing order, or TSG_INACTIVE; na of
+   them): the gradient into grad (nq numbers, exact on the active
+   coordinates; on the others without the ties left out) and, unless hess
+   is NULL, the Hessian on the active coordinates into hess (row-major
+   na x na, whole), the same numbers as tsg_energy's there.  The ties i
+   with tie_on[i] == 0 are left out (tsg_energy_active_ties).  fr as in
+   tsg_energy_eval. */
+tsg_status tsg_energy_active(const tsg_model *m, const double *lv, const double *q,
+                             const unsigned char *tie_on, const size_t *pos, size_t na,
+                             strut_frame *fr, double *grad, double *hess);
+/* tie_on[i] (tsg_model_nties of them) = 0 where tie i of a thesis model
+   has no active coordinate (active[i] != 0 for coordinate i): a or b of a
+   base end, any of a top end's; such a tie (a bottom tie with the bases
+   fixed) adds to the gradient and Hessian on inactive coordinates only.
+   1 for every tie of a general model. */
+void tsg_energy_active_ties(const tsg_model *m, const unsigned char *active, unsigned char *tie_on);
 /* The same for a general model (src/physics/energy_bodies.c): fr holds
    tsg_model_nbodies frames or is NULL; V and W apart into vout, wout unless
    NULL.  TSG_EINVAL if the model is not finalised or the sink has no

@@ -14,6 +14,7 @@
 
 #include "core/model_impl.h"
 #include "linalg/dense.h"
+#include "physics/energy_impl.h"
 #include "solvers/line_search.h"
 #include "solvers/newton_impl.h"
 #include "tsg_energy.h"
@@ -32,18 +33,22 @@ int tsg_newton_core_init(newton_core *c, const newton_linear *la, void *ctx, con
     for (i = 0; c->wt && i < nq; i++)
         c->wt[i] = tsg_coord_scale(i, lmax);
     c->act = malloc((nq ? nq : 1) * sizeof *c->act);
+    c->pos = malloc((nq ? nq : 1) * sizeof *c->pos);
+    c->tie_on = malloc(tsg_model_nties(m) ? tsg_model_nties(m) : 1);
     c->g = malloc((nq ? nq : 1) * sizeof *c->g);
     c->r = malloc((nq ? nq : 1) * sizeof *c->r);
     c->dx = malloc((nq ? nq : 1) * sizeof *c->dx);
     c->qtrial = malloc((nq ? nq : 1) * sizeof *c->qtrial);
     c->f = malloc((nq ? nq : 1) * sizeof *c->f);
-    return c->wt && c->act && c->g && c->r && c->dx && c->qtrial && c->f;
+    return c->wt && c->act && c->pos && c->tie_on && c->g && c->r && c->dx && c->qtrial && c->f;
 }
 
 void tsg_newton_core_release(newton_core *c)
 {
     free(c->wt);
     free(c->act);
+    free(c->pos);
+    free(c->tie_on);
     free(c->g);
     free(c->r);
     free(c->dx);
@@ -52,10 +57,11 @@ void tsg_newton_core_release(newton_core *c)
 }
 
 /* The dense backend: the LDL^T of src/linalg/dense.c on the na x na Newton
-   matrix D H D. */
+   matrix D H D, assembled on the active coordinates alone
+   (tsg_energy_active). */
 typedef struct {
     newton_core core;
-    double *H;          /* full nq x nq Hessian */
+    strut_frame *fr;    /* the frames of one evaluation */
     double *A0;         /* na x na Newton matrix D H D */
     double *A;          /* its factors (regularised) */
     double *d;          /* na pivots of the LDL^T */
@@ -69,7 +75,7 @@ static void newton_free(void *p)
     if (!w)
         return;
     tsg_newton_core_release(&w->core);
-    free(w->H);
+    free(w->fr);
     free(w->A);
     free(w->A0);
     free(w->d);
@@ -81,19 +87,19 @@ static void newton_free(void *p)
 static tsg_status dense_gradient(newton_core *c, const tsg_model *m, const double *lv,
                                  const double *q, double *g)
 {
-    (void)c;
-    return tsg_energy(m, lv, q, NULL, g, NULL);
+    newton_ws *w = c->ctx;
+    return tsg_energy_active(m, lv, q, c->tie_on, c->pos, c->na, w->fr, g, NULL);
 }
 
-/* A0 = (D H D)_aa on the active coordinates. */
+/* A0 = (D H D)_aa from H_aa in A0. */
 static void newton_matrix(newton_ws *w)
 {
-    const size_t na = w->core.na, nq = w->core.nq, *act = w->core.act;
+    const size_t na = w->core.na, *act = w->core.act;
     const double *d = w->core.wt;
     size_t i, j;
     for (i = 0; i < na; i++)
         for (j = 0; j < na; j++)
-            w->A0[i * na + j] = w->H[act[i] * nq + act[j]] * d[act[i]] * d[act[j]];
+            w->A0[i * na + j] = w->A0[i * na + j] * d[act[i]] * d[act[j]];
 }
 
 /* Factorises A = (D H D)_aa (na x na) by LDL^T; if its pivots (the
@@ -133,7 +139,7 @@ static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *l
     size_t i;
     tsg_status st;
     (void)active;
-    st = tsg_energy(m, lv, q, NULL, c->g, w->H);
+    st = tsg_energy_active(m, lv, q, c->tie_on, c->pos, c->na, w->fr, c->g, w->A0);
     if (st != TSG_OK)
         return st;
     for (i = 0; i < c->na; i++)
@@ -156,13 +162,13 @@ static void *newton_alloc(const tsg_model *m)
         newton_free(w);
         return NULL;
     }
-    w->H = malloc(nq * nq * sizeof *w->H);
+    w->fr = malloc((tsg_model_nbodies(m) ? tsg_model_nbodies(m) : 1) * sizeof *w->fr);
     w->A = malloc(nq * nq * sizeof *w->A);
     w->A0 = malloc(nq * nq * sizeof *w->A0);
     w->d = malloc((nq ? nq : 1) * sizeof *w->d);
     w->swap = malloc((nq ? nq : 1) * sizeof *w->swap);
     w->blk = malloc(nq ? nq : 1);
-    if (!w->H || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
+    if (!w->fr || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
         newton_free(w);
         return NULL;
     }
@@ -239,10 +245,13 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     info->iterations = 0;
     info->residual_max = info->scale = 0;
     info->reason[0] = '\0';
-    for (i = 0; i < nq; i++)
+    for (i = 0; i < nq; i++) {
+        w->pos[i] = active[i] ? na : TSG_INACTIVE;
         if (active[i])
             w->act[na++] = i;
+    }
     w->na = na;
+    tsg_energy_active_ties(m, active, w->tie_on);
     lmax = tsg_model_longest(m);
 
     st = merit(m, lv, q, info->gradient, w, &phi, &fmx);

@@ -32,13 +32,15 @@ struct newton_core {
     const newton_linear *la;
     void *ctx; /* the backend's own workspace */
     size_t nq, na;
-    double *wt;         /* nq: the longest strut for a base coordinate, 1 for
+    double *wt;            /* nq: the longest strut for a base coordinate, 1 for
                            an angle: D of D H D and
                            the weights of the residual (tsg_residual) */
-    size_t *act;        /* na active indices into q */
-    double *g;          /* nq: gradient */
-    double *r, *dx;     /* active residual and step (nq each, na used) */
-    double *qtrial, *f; /* trial state, residual scratch (nq each) */
+    size_t *act;           /* na active indices into q */
+    size_t *pos;           /* nq: each coordinate's place in act, or TSG_INACTIVE */
+    unsigned char *tie_on; /* per tie: 1 if one of its coordinates is active */
+    double *g;             /* nq: gradient */
+    double *r, *dx;        /* active residual and step (nq each, na used) */
+    double *qtrial, *f;    /* trial state, residual scratch (nq each) */
 };
 
 /* Allocates the arrays of *c for the model's 4n coordinates (0 if out of
