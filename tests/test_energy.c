@@ -276,12 +276,12 @@ static void active_tests(void)
             }
             tsg_energy(m, lv, q, NULL, g, H);
             tsg_energy_active_ties(m, active, tie_on);
-            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, ga, NULL);
+            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, 0, ga, NULL);
             for (a = 0; a < na; a++) {
                 gd = fmax(gd, fabs(ga[act[a]] - g[act[a]]));
                 gs = fmax(gs, fabs(g[act[a]]));
             }
-            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, ga, Ha);
+            tsg_energy_active(m, lv, q, tie_on, pos, na, fr, 1, ga, Ha); /* fr at q */
             for (a = 0; a < na; a++) {
                 gd = fmax(gd, fabs(ga[act[a]] - g[act[a]]));
                 for (b = 0; b < na; b++)

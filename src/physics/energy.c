@@ -177,10 +177,11 @@ void tsg_energy_active_ties(const tsg_model *m, const unsigned char *active, uns
 }
 
 /* tsg_energy_eval of a thesis model; with tie_on (not NULL; then pi is
-   NULL) the ties i with tie_on[i] == 0 are left out. */
+   NULL) the ties i with tie_on[i] == 0 are left out; `held`: fr holds the
+   frames at q already. */
 static tsg_status thesis_eval(const tsg_model *m, const double *lv, const double *q,
                               strut_frame *fr, double *pi, double *grad, const hess_sink *hess,
-                              const unsigned char *tie_on)
+                              const unsigned char *tie_on, int held)
 {
     const size_t n = m->n, nq = TSG_QPS * n;
     double V = 0, W = 0;
@@ -190,7 +191,7 @@ static tsg_status thesis_eval(const tsg_model *m, const double *lv, const double
         memset(grad, 0, nq * sizeof *grad);
     if (hess)
         hess->clear(hess);
-    if (fr)
+    if (fr && !held)
         all_frames(m, q, fr);
 
     /* ties: V = sum 1/2 k (w - w0)^2 (eqs. 3.37-3.39); a slack cable stores
@@ -255,7 +256,7 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
 {
     if (m->general)
         return tsg_energy_eval_bodies(m, lv, q, fr, pi, NULL, NULL, grad, hess);
-    return thesis_eval(m, lv, q, fr, pi, grad, hess, NULL);
+    return thesis_eval(m, lv, q, fr, pi, grad, hess, NULL, 0);
 }
 
 /* The sink of tsg_energy_active: the row-major na x na matrix of the
@@ -339,14 +340,14 @@ static void active_finish(const hess_sink *sink)
 
 tsg_status tsg_energy_active(const tsg_model *m, const double *lv, const double *q,
                              const unsigned char *tie_on, const size_t *pos, size_t na,
-                             strut_frame *fr, double *grad, double *hess)
+                             strut_frame *fr, int held, double *grad, double *hess)
 {
     active_matrix am = { hess, pos, na };
     const hess_sink sink = { active_clear, active_sink_tie,   active_add_angles, active_finish, &am,
                              na,           active_add_entries };
     if (m->general)
         return tsg_energy_eval_bodies(m, lv, q, fr, NULL, NULL, NULL, grad, hess ? &sink : NULL);
-    return thesis_eval(m, lv, q, fr, NULL, grad, hess ? &sink : NULL, tie_on);
+    return thesis_eval(m, lv, q, fr, NULL, grad, hess ? &sink : NULL, tie_on, held);
 }
 
 /* --- inequality constraints (tsg_energy.h) --- */

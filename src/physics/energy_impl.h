@@ -241,11 +241,12 @@ tsg_status tsg_energy_eval(const tsg_model *m, const double *lv, const double *q
    coordinates; on the others without the ties left out) and, unless hess
    is NULL, the Hessian on the active coordinates into hess (row-major
    na x na, whole), the same numbers as tsg_energy's there.  The ties i
-   with tie_on[i] == 0 are left out (tsg_energy_active_ties).  fr as in
-   tsg_energy_eval. */
+   with tie_on[i] == 0 are left out (tsg_energy_active_ties).  fr (not
+   NULL) receives the frames at q, or holds them already if `held` (a
+   thesis model; a general one computes them anew). */
 tsg_status tsg_energy_active(const tsg_model *m, const double *lv, const double *q,
                              const unsigned char *tie_on, const size_t *pos, size_t na,
-                             strut_frame *fr, double *grad, double *hess);
+                             strut_frame *fr, int held, double *grad, double *hess);
 /* tie_on[i] (tsg_model_nties of them) = 0 where tie i of a thesis model
    has no active coordinate (active[i] != 0 for coordinate i): a or b of a
    base end, any of a top end's; such a tie (a bottom tie with the bases

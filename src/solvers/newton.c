@@ -61,7 +61,9 @@ void tsg_newton_core_release(newton_core *c)
    (tsg_energy_active). */
 typedef struct {
     newton_core core;
-    strut_frame *fr;    /* the frames of one evaluation */
+    strut_frame *fr; /* the frames of the last evaluation, at frq */
+    double *frq;     /* nq: where fr was computed (valid if fr_valid) */
+    int fr_valid;
     double *A0;         /* na x na Newton matrix D H D */
     double *A;          /* its factors (regularised) */
     double *d;          /* na pivots of the LDL^T */
@@ -76,6 +78,7 @@ static void newton_free(void *p)
         return;
     tsg_newton_core_release(&w->core);
     free(w->fr);
+    free(w->frq);
     free(w->A);
     free(w->A0);
     free(w->d);
@@ -84,11 +87,28 @@ static void newton_free(void *p)
     free(w);
 }
 
+/* The gradient and, unless H is NULL, the active Hessian at q, with the
+   frames of the last evaluation when it was at q (a step at the point of
+   the line search's last trial). */
+static tsg_status dense_eval(newton_ws *w, const tsg_model *m, const double *lv, const double *q,
+                             double *g, double *H)
+{
+    const size_t nq = w->core.nq;
+    const int held = w->fr_valid && memcmp(q, w->frq, nq * sizeof *q) == 0;
+    tsg_status st;
+    w->fr_valid = 0;
+    st = tsg_energy_active(m, lv, q, w->core.tie_on, w->core.pos, w->core.na, w->fr, held, g, H);
+    if (st == TSG_OK) {
+        memcpy(w->frq, q, nq * sizeof *q);
+        w->fr_valid = 1;
+    }
+    return st;
+}
+
 static tsg_status dense_gradient(newton_core *c, const tsg_model *m, const double *lv,
                                  const double *q, double *g)
 {
-    newton_ws *w = c->ctx;
-    return tsg_energy_active(m, lv, q, c->tie_on, c->pos, c->na, w->fr, g, NULL);
+    return dense_eval(c->ctx, m, lv, q, g, NULL);
 }
 
 /* A0 = (D H D)_aa from H_aa in A0. */
@@ -139,7 +159,7 @@ static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *l
     size_t i;
     tsg_status st;
     (void)active;
-    st = tsg_energy_active(m, lv, q, c->tie_on, c->pos, c->na, w->fr, c->g, w->A0);
+    st = dense_eval(w, m, lv, q, c->g, w->A0);
     if (st != TSG_OK)
         return st;
     for (i = 0; i < c->na; i++)
@@ -163,12 +183,13 @@ static void *newton_alloc(const tsg_model *m)
         return NULL;
     }
     w->fr = malloc((tsg_model_nbodies(m) ? tsg_model_nbodies(m) : 1) * sizeof *w->fr);
+    w->frq = malloc((nq ? nq : 1) * sizeof *w->frq);
     w->A = malloc(nq * nq * sizeof *w->A);
     w->A0 = malloc(nq * nq * sizeof *w->A0);
     w->d = malloc((nq ? nq : 1) * sizeof *w->d);
     w->swap = malloc((nq ? nq : 1) * sizeof *w->swap);
     w->blk = malloc(nq ? nq : 1);
-    if (!w->fr || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
+    if (!w->fr || !w->frq || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
         newton_free(w);
         return NULL;
     }
