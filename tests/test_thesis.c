@@ -540,8 +540,31 @@ static void predictor_invariance(void)
     }
 }
 
+/* The last state of each example's path, with the default options, at a
+   relative residual within 10x of round-off (issue 17's target: 1e-13;
+   scripts/ref_prism.c, a solver of the thesis' equations alone, reaches
+   2e-16 to 8e-15 there, docs/benchmarks.md): Newton polishes the last
+   state with one more step from its factorisation.  At the default ftol
+   alone Example 1 stopped at 3.7e-13. */
+static void final_residual(void)
+{
+    static const char *files[] = { "problems/example1.json", "problems/example2.json",
+                                   "problems/example3.json" };
+    size_t f;
+    for (f = 0; f < 3; f++) {
+        tsg_problem *p = load(files[f]);
+        tsg_result *r = p ? solve_checked(p, files[f]) : NULL;
+        const tsg_step *s = r ? last(r) : NULL;
+        test_le(s ? s->residual_max / s->residual_scale : HUGE_VAL, 1e-13,
+                "%s: the last state's relative residual within 10x of round-off", files[f]);
+        tsg_result_free(r);
+        tsg_problem_free(p);
+    }
+}
+
 int main(void)
 {
+    final_residual();
     predictor_invariance();
     section2_5();
     example1();

@@ -52,9 +52,10 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
 }
 
 /* One backend solve of the current step, with the multiplier buffers;
-   gradient (may be NULL): dPi/dq at w->q, if the caller has it. */
+   gradient (may be NULL): dPi/dq at w->q, if the caller has it; `last`: the
+   path's last step, whose state Newton polishes (tsg_backend_info). */
 static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_ws *w,
-                               const double *gradient, tsg_backend_info *info)
+                               const double *gradient, int last, tsg_backend_info *info)
 {
     size_t nc = tsg_constraints_count(m, o->constraints), nq = TSG_QPS * tsg_model_nstruts(m);
     memset(info, 0, sizeof *info);
@@ -67,6 +68,7 @@ static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_w
     info->scale = w->scale_hint; /* the last verified state's yardstick */
     info->residual = w->f;
     info->gradient = gradient;
+    info->polish = last;
     return w->be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
@@ -147,9 +149,10 @@ static tsg_status attempt(tsg_result *r, const tsg_problem *p, solve_ws *w, doub
 {
     const tsg_model *m = r->model;
     const tsg_options *o = &p->options;
+    const int last = r->nsteps == tsg_problem_steps(p);
     tsg_status bst;
     memcpy(w->pred.qstart, w->q, TSG_QPS * tsg_model_nstruts(m) * sizeof *w->q);
-    bst = backend_step(m, o, w, gradient, info);
+    bst = backend_step(m, o, w, gradient, last, info);
     /* Newton's residual at q serves the verification; a minimiser's
        state is checked (and maybe polished) anew */
     w->f_valid = !w->minimiser && bst == TSG_OK && info->residual_valid;
@@ -159,13 +162,13 @@ static tsg_status attempt(tsg_result *r, const tsg_problem *p, solve_ws *w, doub
         tsg_solve_minimiser_result(m, o, w, rigid, &bst, info);
         if (w->mn.stalled && tsg_solve_leave_saddle(m, o, w)) {
             *its += info->iterations;
-            bst = backend_step(m, o, w, NULL, info);
+            bst = backend_step(m, o, w, NULL, last, info);
             w->mn.stalled = 0;
             tsg_solve_minimiser_result(m, o, w, rigid, &bst, info);
         }
     }
     *its += info->iterations;
-    return tsg_solve_store(r, o, w, lambda, rigid, *its, bst, r->nsteps == tsg_problem_steps(p));
+    return tsg_solve_store(r, o, w, lambda, rigid, *its, bst, last);
 }
 
 /* Takes back the last stored state, to try the step again. */

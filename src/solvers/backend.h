@@ -32,6 +32,12 @@ typedef struct {
        loads, 4n numbers, which the Newton backends take instead of
        computing it again. */
     const double *gradient;
+    /* Set by the caller before solve(): once converged, the Newton backends
+       take one more step from the factorisation held (a chord step) and
+       keep it if it lowers the independent residual over the free
+       coordinates: the round-off floor for about the cost of one residual
+       (the last state of a load path). */
+    int polish;
     /* Set by the caller before solve(): buffers the minimisers fill (Newton
        zeroes them).  Signs: every multiplier >= 0 at a KKT point, with the
        Lagrangian L = Pi - sum mult_i g_i - sum lower_i (x_i - lo_i)

@@ -251,6 +251,38 @@ static int trial(void *user, double t)
     return c->chord ? -1 : 0;
 }
 
+/* After convergence at q, with w->g the gradient there, w->f the
+   independent residual (largest over the free coordinates fall): the chord
+   step from the factorisation held, kept (q, w->f, *fmx, *scale updated)
+   if it lowers that residual, still within options->ftol.  w->r and w->qtrial are scratch.  Returns 1
+   if it was kept. */
+static int polish(newton_core *w, const tsg_model *m, const double *lv, const tsg_options *o,
+                  double *q, double fall, double *fmx, double *scale)
+{
+    const size_t nq = w->nq;
+    double sc, fnew, mx = 0, *f = w->r;
+    size_t i;
+    for (i = 0; i < w->na; i++)
+        w->r[i] = -w->g[w->act[i]];
+    if (w->la->resolve(w) != TSG_OK)
+        return 0;
+    memcpy(w->qtrial, q, nq * sizeof *q);
+    for (i = 0; i < w->na; i++)
+        w->qtrial[w->act[i]] += w->dx[i];
+    if (tsg_residual(m, lv, w->qtrial, f, &sc) != TSG_OK)
+        return 0;
+    fnew = tsg_model_free_max(m, f);
+    if (!(fnew < fall && fnew <= o->ftol * sc))
+        return 0;
+    for (i = 0; i < w->na; i++)
+        mx = fmax(mx, fabs(f[w->act[i]]));
+    memcpy(q, w->qtrial, nq * sizeof *q);
+    memcpy(w->f, f, nq * sizeof *f);
+    *fmx = mx;
+    *scale = sc;
+    return 1;
+}
+
 tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *lv,
                               const unsigned char *active, const tsg_options *o, double *q,
                               tsg_backend_info *info)
@@ -307,6 +339,12 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
             info->scale = scale;
             fall = tsg_model_free_max(m, w->f);
             if (na == 0 || (fmx <= o->ftol * scale && fall <= o->ftol * scale)) {
+                if (info->polish && factorised && na > 0 &&
+                    polish(w, m, lv, o, q, fall, &fmx, &scale)) {
+                    info->iterations = it + 1;
+                    info->residual_max = fmx;
+                    info->scale = scale;
+                }
                 if (info->residual) {
                     memcpy(info->residual, w->f, nq * sizeof *w->f);
                     info->residual_valid = 1;
