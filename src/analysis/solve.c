@@ -119,7 +119,7 @@ static tsg_status solve_ws_alloc(solve_ws *w, const tsg_model *m, const tsg_opti
     pr->qaside = calloc(nq, sizeof *pr->qaside);
     pr->qhalf = calloc(nq, sizeof *pr->qhalf);
     pr->lvhalf = calloc(TSG_LV * n, sizeof *pr->lvhalf);
-    pr->pts = calloc(12 * n, sizeof *pr->pts);
+    pr->pts = calloc(18 * n, sizeof *pr->pts);
     pr->gstart = calloc(nq, sizeof *pr->gstart);
     w->bws = w->be->alloc(m);
     if (!w->lv || !w->q || !w->f || !w->T || !w->active || !w->ework || !pr->qprev || !pr->qprev2 ||

@@ -25,7 +25,7 @@ typedef struct {
     double *qstart;         /* the start of the attempt being made */
     double *qaside;         /* a state set aside as a suspected branch jump */
     double *qhalf, *lvhalf; /* the branch followed in half steps: 4n, 8n */
-    double *pts;            /* 12 n: bases and tops of two states */
+    double *pts;            /* 18 n: bases and tops of three states */
     double *gstart;         /* dPi/dq at the quadratic start */
 } solve_pred;
 

@@ -72,18 +72,32 @@ static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_w
     return w->be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
 }
 
+/* The largest move of a base or a top between the points P1 and P2 (6 n
+   numbers each, bases then tops: tsg_model_points), over the longest
+   strut. */
+static double points_distance(const tsg_model *m, const double *P1, const double *P2)
+{
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    double d = 0;
+    size_t i;
+    for (i = 0; i < n6; i++)
+        d = fmax(d, fabs(P1[i] - P2[i]));
+    return d / tsg_model_longest(m);
+}
+
+/* The points of q into P (6 n numbers: bases then tops). */
+static const double *points(const tsg_model *m, const double *q, double *P)
+{
+    tsg_model_points(m, q, P, P + 3 * tsg_model_nstruts(m));
+    return P;
+}
+
 /* The distance of two states: the largest move of a base or a top, over
    the longest strut (the same whatever the turns of the angles). */
 static double state_distance(const tsg_model *m, solve_ws *w, const double *q1, const double *q2)
 {
-    const size_t n = tsg_model_nstruts(m);
-    double *E1 = w->pred.pts, *A1 = E1 + 3 * n, *E2 = A1 + 3 * n, *A2 = E2 + 3 * n, d = 0;
-    size_t i;
-    tsg_model_points(m, q1, E1, A1);
-    tsg_model_points(m, q2, E2, A2);
-    for (i = 0; i < 3 * n; i++)
-        d = fmax(d, fmax(fabs(E1[i] - E2[i]), fabs(A1[i] - A2[i])));
-    return d / tsg_model_longest(m);
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    return points_distance(m, points(m, q1, w->pred.pts), points(m, q2, w->pred.pts + n6));
 }
 
 /* Whether the state cur, reached from the extrapolated start w->pred.qstart,
@@ -95,11 +109,14 @@ static double state_distance(const tsg_model *m, solve_ws *w, const double *q1, 
 static int branch_suspect(const tsg_model *m, const tsg_result *r, solve_ws *w, const tsg_step *cur)
 {
     const tsg_step *prev = tsg_result_step(r, r->nsteps - 2);
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    const double *start;
     if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
         (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
         return 1;
-    return state_distance(m, w, cur->q, w->pred.qstart) >
-           state_distance(m, w, w->pred.qstart, w->pred.qlast);
+    start = points(m, w->pred.qstart, w->pred.pts + 2 * n6);
+    return points_distance(m, points(m, cur->q, w->pred.pts), start) >
+           points_distance(m, start, points(m, w->pred.qlast, w->pred.pts + n6));
 }
 
 /* The state the branch through the last equilibrium w->pred.qlast reaches at
