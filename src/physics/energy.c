@@ -167,10 +167,14 @@ tsg_status tsg_energy_work(const tsg_model *m, const double *lv, const double *q
 void tsg_energy_active_ties(const tsg_model *m, const unsigned char *active, unsigned char *tie_on)
 {
     size_t i;
+    if (m->general) {
+        memset(tie_on, 1, tsg_model_nties(m));
+        return;
+    }
     for (i = 0; i < m->nties; i++) {
         const tsg_tie *t = &m->ties[i];
         const unsigned char *a1 = active + TSG_QPS * t->strut1, *a2 = active + TSG_QPS * t->strut2;
-        tie_on[i] = m->general || a1[TSG_Q_A] || a1[TSG_Q_B] || a2[TSG_Q_A] || a2[TSG_Q_B] ||
+        tie_on[i] = a1[TSG_Q_A] || a1[TSG_Q_B] || a2[TSG_Q_A] || a2[TSG_Q_B] ||
                     (t->end1 == TSG_TOP && (a1[TSG_Q_EPS] || a1[TSG_Q_BETA])) ||
                     (t->end2 == TSG_TOP && (a2[TSG_Q_EPS] || a2[TSG_Q_BETA]));
     }

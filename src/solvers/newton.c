@@ -254,8 +254,9 @@ static int trial(void *user, double t)
 /* After convergence at q, with w->g the gradient there, w->f the
    independent residual (largest over the free coordinates fall): the chord
    step from the factorisation held, kept (q, w->f, *fmx, *scale updated)
-   if it lowers that residual, still within options->ftol.  w->r and w->qtrial are scratch.  Returns 1
-   if it was kept. */
+   if it lowers that residual, still within options->ftol.  w->r (read by
+   resolve() before the residual goes there) and w->qtrial are scratch.
+   Returns 1 if it was kept. */
 static int polish(newton_core *w, const tsg_model *m, const double *lv, const tsg_options *o,
                   double *q, double fall, double *fmx, double *scale)
 {
