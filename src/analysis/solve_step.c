@@ -52,9 +52,10 @@ static int start_residual_smaller(const tsg_model *m, solve_ws *w, size_t nq)
 }
 
 /* One backend solve of the current step, with the multiplier buffers;
-   gradient (may be NULL): dPi/dq at w->q, if the caller has it. */
+   gradient (may be NULL): dPi/dq at w->q, if the caller has it; `last`: the
+   path's last step, whose state Newton polishes (tsg_backend_info). */
 static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_ws *w,
-                               const double *gradient, tsg_backend_info *info)
+                               const double *gradient, int last, tsg_backend_info *info)
 {
     size_t nc = tsg_constraints_count(m, o->constraints), nq = TSG_QPS * tsg_model_nstruts(m);
     memset(info, 0, sizeof *info);
@@ -67,21 +68,36 @@ static tsg_status backend_step(const tsg_model *m, const tsg_options *o, solve_w
     info->scale = w->scale_hint; /* the last verified state's yardstick */
     info->residual = w->f;
     info->gradient = gradient;
+    info->polish = last;
     return w->be->solve(m, w->lv, w->active, o, w->bws, w->q, info);
+}
+
+/* The largest move of a base or a top between the points P1 and P2 (6 n
+   numbers each, bases then tops: tsg_model_points), over the longest
+   strut. */
+static double points_distance(const tsg_model *m, const double *P1, const double *P2)
+{
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    double d = 0;
+    size_t i;
+    for (i = 0; i < n6; i++)
+        d = fmax(d, fabs(P1[i] - P2[i]));
+    return d / tsg_model_longest(m);
+}
+
+/* The points of q into P (6 n numbers: bases then tops). */
+static const double *points(const tsg_model *m, const double *q, double *P)
+{
+    tsg_model_points(m, q, P, P + 3 * tsg_model_nstruts(m));
+    return P;
 }
 
 /* The distance of two states: the largest move of a base or a top, over
    the longest strut (the same whatever the turns of the angles). */
 static double state_distance(const tsg_model *m, solve_ws *w, const double *q1, const double *q2)
 {
-    const size_t n = tsg_model_nstruts(m);
-    double *E1 = w->pred.pts, *A1 = E1 + 3 * n, *E2 = A1 + 3 * n, *A2 = E2 + 3 * n, d = 0;
-    size_t i;
-    tsg_model_points(m, q1, E1, A1);
-    tsg_model_points(m, q2, E2, A2);
-    for (i = 0; i < 3 * n; i++)
-        d = fmax(d, fmax(fabs(E1[i] - E2[i]), fabs(A1[i] - A2[i])));
-    return d / tsg_model_longest(m);
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    return points_distance(m, points(m, q1, w->pred.pts), points(m, q2, w->pred.pts + n6));
 }
 
 /* Whether the state cur, reached from the extrapolated start w->pred.qstart,
@@ -93,11 +109,14 @@ static double state_distance(const tsg_model *m, solve_ws *w, const double *q1, 
 static int branch_suspect(const tsg_model *m, const tsg_result *r, solve_ws *w, const tsg_step *cur)
 {
     const tsg_step *prev = tsg_result_step(r, r->nsteps - 2);
+    const size_t n6 = 6 * tsg_model_nstruts(m);
+    const double *start;
     if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
         (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
         return 1;
-    return state_distance(m, w, cur->q, w->pred.qstart) >
-           state_distance(m, w, w->pred.qstart, w->pred.qlast);
+    start = points(m, w->pred.qstart, w->pred.pts + 2 * n6);
+    return points_distance(m, points(m, cur->q, w->pred.pts), start) >
+           points_distance(m, start, points(m, w->pred.qlast, w->pred.pts + n6));
 }
 
 /* The state the branch through the last equilibrium w->pred.qlast reaches at
@@ -147,9 +166,10 @@ static tsg_status attempt(tsg_result *r, const tsg_problem *p, solve_ws *w, doub
 {
     const tsg_model *m = r->model;
     const tsg_options *o = &p->options;
+    const int last = r->nsteps == tsg_problem_steps(p);
     tsg_status bst;
     memcpy(w->pred.qstart, w->q, TSG_QPS * tsg_model_nstruts(m) * sizeof *w->q);
-    bst = backend_step(m, o, w, gradient, info);
+    bst = backend_step(m, o, w, gradient, last, info);
     /* Newton's residual at q serves the verification; a minimiser's
        state is checked (and maybe polished) anew */
     w->f_valid = !w->minimiser && bst == TSG_OK && info->residual_valid;
@@ -159,13 +179,13 @@ static tsg_status attempt(tsg_result *r, const tsg_problem *p, solve_ws *w, doub
         tsg_solve_minimiser_result(m, o, w, rigid, &bst, info);
         if (w->mn.stalled && tsg_solve_leave_saddle(m, o, w)) {
             *its += info->iterations;
-            bst = backend_step(m, o, w, NULL, info);
+            bst = backend_step(m, o, w, NULL, last, info);
             w->mn.stalled = 0;
             tsg_solve_minimiser_result(m, o, w, rigid, &bst, info);
         }
     }
     *its += info->iterations;
-    return tsg_solve_store(r, o, w, lambda, rigid, *its, bst, r->nsteps == tsg_problem_steps(p));
+    return tsg_solve_store(r, o, w, lambda, rigid, *its, bst, last);
 }
 
 /* Takes back the last stored state, to try the step again. */

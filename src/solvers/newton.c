@@ -14,6 +14,7 @@
 
 #include "core/model_impl.h"
 #include "linalg/dense.h"
+#include "physics/energy_impl.h"
 #include "solvers/line_search.h"
 #include "solvers/newton_impl.h"
 #include "tsg_energy.h"
@@ -32,18 +33,22 @@ int tsg_newton_core_init(newton_core *c, const newton_linear *la, void *ctx, con
     for (i = 0; c->wt && i < nq; i++)
         c->wt[i] = tsg_coord_scale(i, lmax);
     c->act = malloc((nq ? nq : 1) * sizeof *c->act);
+    c->pos = malloc((nq ? nq : 1) * sizeof *c->pos);
+    c->tie_on = malloc(tsg_model_nties(m) ? tsg_model_nties(m) : 1);
     c->g = malloc((nq ? nq : 1) * sizeof *c->g);
     c->r = malloc((nq ? nq : 1) * sizeof *c->r);
     c->dx = malloc((nq ? nq : 1) * sizeof *c->dx);
     c->qtrial = malloc((nq ? nq : 1) * sizeof *c->qtrial);
     c->f = malloc((nq ? nq : 1) * sizeof *c->f);
-    return c->wt && c->act && c->g && c->r && c->dx && c->qtrial && c->f;
+    return c->wt && c->act && c->pos && c->tie_on && c->g && c->r && c->dx && c->qtrial && c->f;
 }
 
 void tsg_newton_core_release(newton_core *c)
 {
     free(c->wt);
     free(c->act);
+    free(c->pos);
+    free(c->tie_on);
     free(c->g);
     free(c->r);
     free(c->dx);
@@ -52,10 +57,13 @@ void tsg_newton_core_release(newton_core *c)
 }
 
 /* The dense backend: the LDL^T of src/linalg/dense.c on the na x na Newton
-   matrix D H D. */
+   matrix D H D, assembled on the active coordinates alone
+   (tsg_energy_active). */
 typedef struct {
     newton_core core;
-    double *H;          /* full nq x nq Hessian */
+    strut_frame *fr; /* the frames of the last evaluation, at frq */
+    double *frq;     /* nq: where fr was computed (valid if fr_valid) */
+    int fr_valid;
     double *A0;         /* na x na Newton matrix D H D */
     double *A;          /* its factors (regularised) */
     double *d;          /* na pivots of the LDL^T */
@@ -69,7 +77,8 @@ static void newton_free(void *p)
     if (!w)
         return;
     tsg_newton_core_release(&w->core);
-    free(w->H);
+    free(w->fr);
+    free(w->frq);
     free(w->A);
     free(w->A0);
     free(w->d);
@@ -78,22 +87,39 @@ static void newton_free(void *p)
     free(w);
 }
 
+/* The gradient and, unless H is NULL, the active Hessian at q, with the
+   frames of the last evaluation when it was at q (a step at the point of
+   the line search's last trial). */
+static tsg_status dense_eval(newton_ws *w, const tsg_model *m, const double *lv, const double *q,
+                             double *g, double *H)
+{
+    const size_t nq = w->core.nq;
+    const int held = w->fr_valid && memcmp(q, w->frq, nq * sizeof *q) == 0;
+    tsg_status st;
+    w->fr_valid = 0;
+    st = tsg_energy_active(m, lv, q, w->core.tie_on, w->core.pos, w->core.na, w->fr, held, g, H);
+    if (st == TSG_OK) {
+        memcpy(w->frq, q, nq * sizeof *q);
+        w->fr_valid = 1;
+    }
+    return st;
+}
+
 static tsg_status dense_gradient(newton_core *c, const tsg_model *m, const double *lv,
                                  const double *q, double *g)
 {
-    (void)c;
-    return tsg_energy(m, lv, q, NULL, g, NULL);
+    return dense_eval(c->ctx, m, lv, q, g, NULL);
 }
 
-/* A0 = (D H D)_aa on the active coordinates. */
+/* A0 = (D H D)_aa from H_aa in A0. */
 static void newton_matrix(newton_ws *w)
 {
-    const size_t na = w->core.na, nq = w->core.nq, *act = w->core.act;
+    const size_t na = w->core.na, *act = w->core.act;
     const double *d = w->core.wt;
     size_t i, j;
     for (i = 0; i < na; i++)
         for (j = 0; j < na; j++)
-            w->A0[i * na + j] = w->H[act[i] * nq + act[j]] * d[act[i]] * d[act[j]];
+            w->A0[i * na + j] = w->A0[i * na + j] * d[act[i]] * d[act[j]];
 }
 
 /* Factorises A = (D H D)_aa (na x na) by LDL^T; if its pivots (the
@@ -133,7 +159,7 @@ static tsg_status dense_step(newton_core *c, const tsg_model *m, const double *l
     size_t i;
     tsg_status st;
     (void)active;
-    st = tsg_energy(m, lv, q, NULL, c->g, w->H);
+    st = dense_eval(w, m, lv, q, c->g, w->A0);
     if (st != TSG_OK)
         return st;
     for (i = 0; i < c->na; i++)
@@ -156,13 +182,14 @@ static void *newton_alloc(const tsg_model *m)
         newton_free(w);
         return NULL;
     }
-    w->H = malloc(nq * nq * sizeof *w->H);
+    w->fr = malloc((tsg_model_nbodies(m) ? tsg_model_nbodies(m) : 1) * sizeof *w->fr);
+    w->frq = malloc((nq ? nq : 1) * sizeof *w->frq);
     w->A = malloc(nq * nq * sizeof *w->A);
     w->A0 = malloc(nq * nq * sizeof *w->A0);
     w->d = malloc((nq ? nq : 1) * sizeof *w->d);
     w->swap = malloc((nq ? nq : 1) * sizeof *w->swap);
     w->blk = malloc(nq ? nq : 1);
-    if (!w->H || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
+    if (!w->fr || !w->frq || !w->A || !w->A0 || !w->d || !w->swap || !w->blk) {
         newton_free(w);
         return NULL;
     }
@@ -224,6 +251,39 @@ static int trial(void *user, double t)
     return c->chord ? -1 : 0;
 }
 
+/* After convergence at q, with w->g the gradient there, w->f the
+   independent residual (largest over the free coordinates fall): the chord
+   step from the factorisation held, kept (q, w->f, *fmx, *scale updated)
+   if it lowers that residual, still within options->ftol.  w->r (read by
+   resolve() before the residual goes there) and w->qtrial are scratch.
+   Returns 1 if it was kept. */
+static int polish(newton_core *w, const tsg_model *m, const double *lv, const tsg_options *o,
+                  double *q, double fall, double *fmx, double *scale)
+{
+    const size_t nq = w->nq;
+    double sc, fnew, mx = 0, *f = w->r;
+    size_t i;
+    for (i = 0; i < w->na; i++)
+        w->r[i] = -w->g[w->act[i]];
+    if (w->la->resolve(w) != TSG_OK)
+        return 0;
+    memcpy(w->qtrial, q, nq * sizeof *q);
+    for (i = 0; i < w->na; i++)
+        w->qtrial[w->act[i]] += w->dx[i];
+    if (tsg_residual(m, lv, w->qtrial, f, &sc) != TSG_OK)
+        return 0;
+    fnew = tsg_model_free_max(m, f);
+    if (!(fnew < fall && fnew <= o->ftol * sc))
+        return 0;
+    for (i = 0; i < w->na; i++)
+        mx = fmax(mx, fabs(f[w->act[i]]));
+    memcpy(q, w->qtrial, nq * sizeof *q);
+    memcpy(w->f, f, nq * sizeof *f);
+    *fmx = mx;
+    *scale = sc;
+    return 1;
+}
+
 tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *lv,
                               const unsigned char *active, const tsg_options *o, double *q,
                               tsg_backend_info *info)
@@ -239,10 +299,13 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
     info->iterations = 0;
     info->residual_max = info->scale = 0;
     info->reason[0] = '\0';
-    for (i = 0; i < nq; i++)
+    for (i = 0; i < nq; i++) {
+        w->pos[i] = active[i] ? na : TSG_INACTIVE;
         if (active[i])
             w->act[na++] = i;
+    }
     w->na = na;
+    tsg_energy_active_ties(m, active, w->tie_on);
     lmax = tsg_model_longest(m);
 
     st = merit(m, lv, q, info->gradient, w, &phi, &fmx);
@@ -277,6 +340,12 @@ tsg_status tsg_newton_iterate(newton_core *w, const tsg_model *m, const double *
             info->scale = scale;
             fall = tsg_model_free_max(m, w->f);
             if (na == 0 || (fmx <= o->ftol * scale && fall <= o->ftol * scale)) {
+                if (info->polish && factorised && na > 0 &&
+                    polish(w, m, lv, o, q, fall, &fmx, &scale)) {
+                    info->iterations = it + 1;
+                    info->residual_max = fmx;
+                    info->scale = scale;
+                }
                 if (info->residual) {
                     memcpy(info->residual, w->f, nq * sizeof *w->f);
                     info->residual_valid = 1;
