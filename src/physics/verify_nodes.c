@@ -627,6 +627,7 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
     const size_t nn = m ? m->nnodes : 0;
     const double lmax = m && tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
     double *W, *P, dev = 0;
+    size_t *at, *on;
     size_t i, j, k, e;
     int moments;
     if (!m || !lv || !x || !strut_force || !reaction || !max_dev || !m->general || !m->finalised)
@@ -634,10 +635,19 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
     *max_dev = NAN;
     W = calloc(6 * nn + 1, sizeof *W);
     P = calloc(3 * nn + 1, sizeof *P);
-    if (!W || !P) {
-        free(W), free(P);
+    at = calloc(nn + 2, sizeof *at);
+    on = malloc((2 * m->n + 1) * sizeof *on);
+    if (!W || !P || !at || !on) {
+        free(W), free(P), free(at), free(on);
         return TSG_ENOMEM;
     }
+    /* the struts at each node: on[at[i] .. at[i + 1]) */
+    for (j = 0; j < 2 * m->n; j++)
+        at[m->strut_node[j] + 2]++;
+    for (i = 0; i < nn; i++)
+        at[i + 2] += at[i + 1];
+    for (j = 0; j < 2 * m->n; j++)
+        on[at[m->strut_node[j] + 1]++] = j / 2;
     /* the wrench of what acts on each node but its struts: the tie forces
        along the ties' lines (eq. 2.22 with the tension, as Table 4.14),
        the loads (lever-rule shares of each strut's) and the reactions, as
@@ -650,7 +660,7 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
                  (pc[2] - pa[2]) * (pc[2] - pa[2]));
         const double t = tsg_tie_tension(&m->ties[i], w) + (tie_extra ? tie_extra[i] : 0);
         if (!add_line(pa, pc, t, W + 6 * a) || !add_line(pc, pa, t, W + 6 * c)) {
-            free(W), free(P);
+            free(W), free(P), free(at), free(on);
             return TSG_EDOMAIN;
         }
     }
@@ -661,7 +671,7 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
         const double t = -strut_force[m->n + i];
         if (!add_line(x + 3 * a, x + 3 * c, t, W + 6 * a) ||
             !add_line(x + 3 * c, x + 3 * a, t, W + 6 * c)) {
-            free(W), free(P);
+            free(W), free(P), free(at), free(on);
             return TSG_EDOMAIN;
         }
     }
@@ -680,12 +690,12 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
         double ws[6] = { 0 }, mb[3];
         for (e = 0; e < 2; e++) {
             const size_t i0 = sn[e];
-            size_t t;
+            size_t a;
             for (k = 0; k < 6; k++)
                 ws[k] += W[6 * i0 + k];
-            for (t = 0; t < m->n; t++) {
-                const size_t *tn = m->strut_node + 2 * t;
-                if (t == j || (tn[0] != i0 && tn[1] != i0))
+            for (a = at[i0]; a < at[i0 + 1]; a++) {
+                const size_t t = on[a], *tn = m->strut_node + 2 * t;
+                if (t == j)
                     continue;
                 add_line(x + 3 * (tn[0] == i0 ? tn[1] : tn[0]), x + 3 * i0, strut_force[t], ws);
             }
@@ -700,7 +710,7 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
         for (k = 0; k < 3; k++)
             dev = fmax(dev, fmax(lmax * fabs(ws[k]), fabs(mb[k])));
     }
-    free(W), free(P);
+    free(W), free(P), free(at), free(on);
     if (!moments)
         *max_dev = dev;
     return TSG_OK;
