@@ -86,7 +86,7 @@ need() { # TOOL PACKAGE WHAT
 VG=
 if [ "${VALGRIND:-0}" = 1 ]; then
     if command -v valgrind >/dev/null 2>&1; then
-        VG="valgrind --error-exitcode=99 --leak-check=full -q"
+        VG="valgrind --error-exitcode=99 --leak-check=full -q --suppressions=$(pwd)/tests/valgrind.supp"
     else
         skip "valgrind (VALGRIND=1), the checks run without it" \
             "valgrind not found (apt-get install valgrind)"
