@@ -2,19 +2,25 @@
 /* The minimisers on structures of nodes and members (src/analysis/solve_nodes.c,
    src/solvers/backend_nlopt.c, src/solvers/backend_ipopt.c), each against an
    independent reference:
-   - an independent second solve on every bundled general problem
-     (the four in tests/nodes/): each minimiser that takes the structure
-     (SLSQP and Ipopt with its equality constraints, MMA, CCSAQ and L-BFGS
-     where it has none) follows the load path; every state it reports passes
-     the verification (tsg_verify_nodes) and is a minimum; and at every load
-     step that starts from an equilibrium, Newton on the KKT system from the
-     minimiser's previous state at the same load, where it reaches a
-     minimum, reaches the minimiser's state: every node within 1e-9 of the
-     longest strut (a structure with gauge modes: every distance between
-     two nodes, which does not depend on the gauge).  SLSQP and Ipopt are
-     compared with the Newton polish off as well (their own states): Ipopt
-     to 1e-9, SLSQP to 1e-5 (NLopt's SLSQP stops 2e-6 of the longest strut
-     short on Example 1, its states passing the verification at kkt_tol);
+   - an independent second solve on every bundled general problem (every
+     file of tests/nodes/ and problems/nodes/, globbed): each minimiser
+     that takes the structure (SLSQP and Ipopt with its equality
+     constraints, MMA, CCSAQ and L-BFGS where it has none) follows the load
+     path; every state it reports passes the verification
+     (tsg_verify_nodes) and is a minimum; at every load step that starts
+     from an equilibrium, Newton on the KKT system from the minimiser's
+     previous state at the same load, where it reaches a minimum, reaches
+     the minimiser's state; and Newton's own path, at every state where it
+     is a minimum, is the minimiser's.  Compared: every node within 1e-9 of
+     the longest strut (a structure with gauge modes: every distance
+     between two nodes, which does not depend on the gauge), every tie's
+     tension, strut's force and support's reaction within 1e-9 of the
+     largest of them.  SLSQP and Ipopt are compared with the Newton polish
+     off as well (their own states): Ipopt to 1e-9, SLSQP to 1e-5 (NLopt's
+     SLSQP stops 2e-6 of the longest strut short on Example 1, its states
+     passing the verification at kkt_tol).  What a file needs apart (more
+     steps, a step to another minimum, a method that reaches none) is in
+     notes[] with its reason, which the output prints;
    - the methods that take no equality constraint refuse a structure with
      one (class 2) with TSG_EINVAL and a message naming the method;
    - solver.tension: the class-2 structure's tie held at its free length
@@ -24,6 +30,7 @@
    - the comparison with Newton (newton_comparison) by the nodes;
    - units: the same problem with lengths x1000 and forces x9.81 gives the
      same answers scaled, for a minimiser. */
+#include <glob.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,35 +40,74 @@
 #include "test_util.h"
 #include "tsg.h"
 
-/* The bundled problems, the load steps of the second solve (0: the
-   file's) and the steps at which a minimiser may go down into another
-   minimum than Newton reaches from the same start (second_solve).  class2.json in 16 steps rather than its 4: at 4 the minimisers
+/* The second solve runs on every file of these directories (globbed: a
+   file added there is covered). */
+static const char *const problem_dirs[] = { "tests/nodes", "problems/nodes" };
+
+/* What a file needs beside its own settings, and why (the test prints it):
+   the load steps of the second solve (0: the file's), the steps at which a
+   minimiser goes down into another minimum than Newton reaches from the
+   same start (second_solve), and the methods (bits 1 << tsg_method) that
+   reach no minimum on it, which must say so (TSG_ENOCONV, the last state
+   not converged) and are then not compared.  A file not listed has none;
+   every file's minimiser path is compared with Newton's own path where
+   Newton's states are minima, and must lie on it.
+   class2.json in 16 steps rather than its 4: at 4 the minimisers
    leave the branch at load factor 0.5, from the state at 0.25 (Pi 108.35)
    for another minimum (Pi 67.27, the branch the settled start follows),
    where Newton from the same state stays on it (Pi 60.29, the state the
    path in 16 steps reaches continuously): a minimiser goes down into
    whichever basin the start lies in at the new load, and at a step of a
-   quarter of the load this bistable structure has two.  In 16 steps,
+   quarter of the load this bistable structure has two (Ipopt lands in
+   the other, Newton from its state at 0.25 in the first).  In 16 steps,
    from the minimum at 0.0625 (Pi 140.46) the minimisers go down at 0.125
    to Pi 129.66, on the branch Newton's own path takes from 0.1875 on,
    where Newton from the same state reaches Pi 131.56 (Newton's path is at
    a saddle there, Pi 133.21: the minimum through 0.0625 ends in a fold
-   before 0.125). */
+   before 0.125).
+   tower2.json: the minimum through load factor 0.8 ends in a fold at
+   0.8825 (its least eigenvalue 15.1 at 0.875, 2.87 at 0.88, 3.4e-4 at
+   0.8825, in 400 steps, where Newton then stops); the last step, 0.8 to
+   1, crosses it, and the minimisers and Newton's own path (its predictor)
+   land in the same minimum beyond it (Pi 380.60, compared), which Newton
+   from the state at 0.8 with no predictor does not reach in max_iter
+   (not compared).
+   octahedron.json: the settled start is at the symmetric orientation
+   where the squeeze does no work to first order along the two rotations
+   across the loads' line (Newton from it reaches the saddle of index 2);
+   MMA and CCSAQ, whose separable convex approximations follow the
+   gradient, are still by that saddle after opt_maxeval evaluations (Pi
+   1653.8 against the saddle's 1654.0), where SLSQP, Ipopt and L-BFGS turn the
+   octahedron over to the minimum (Pi 1374.5). */
 static const struct {
     const char *path;
     size_t steps, lower;
-} problems[] = { { "tests/nodes/example1_nodes.json", 0, 0 },
-                 { "tests/nodes/free_prism.json", 0, 0 },
-                 { "tests/nodes/class2.json", 16, 1 },
-                 { "tests/nodes/cable_net.json", 0, 0 } };
+    unsigned stall;
+    const char *why;
+} notes[] = {
+    { "tests/nodes/class2.json", 16, 1, 0,
+      "the minimum through load factor 0.0625 ends in a fold before 0.125: the minimisers go "
+      "down from it to the branch Newton's path takes from 0.1875 on (docs/solver.md)" },
+    { "problems/nodes/class2.json", 16, 1, 0,
+      "in 16 steps, not its 4: at a step of a quarter of the load this bistable structure has "
+      "two minima, and from one state a minimiser and Newton may each land in either; in 16, "
+      "the fold of tests/nodes/class2.json (docs/solver.md)" },
+    { "problems/nodes/tower2.json", 0, 0, 0,
+      "the last step crosses a fold at load factor 0.8825: Newton from the state at 0.8 with "
+      "no predictor does not reach the minimum beyond it (Newton's own path does)" },
+    { "problems/nodes/octahedron.json", 0, 0, 1u << TSG_METHOD_MMA | 1u << TSG_METHOD_CCSAQ,
+      "MMA and CCSAQ stay by the saddle of index 2 where the squeeze starts (the symmetric "
+      "orientation) and reach no minimum in opt_maxeval evaluations" },
+};
 
 /* Two states further apart than this (node_difference) are two
    equilibria, not one reached to two tolerances. */
 #define OTHER_EQUILIBRIUM 1e-3
 
 /* A copy of the general model m with the nodes at x (3 per node; NULL: m's
-   own), every length times ls, every force times fs, every node load
-   times lambda more, supports and tie kinds and names kept, and tie
+   own), every length times ls, every force times fs, every node load and
+   the struts' weight times lambda more, supports, elastic struts and tie
+   kinds and names kept, and tie
    `as_strut` (none if out of range) made a rigid strut of its free length,
    the last strut.  NULL if out of memory. */
 static tsg_model *copy_as(const tsg_model *m, const double *x, double ls, double fs, double lambda,
@@ -93,6 +139,11 @@ static tsg_model *copy_as(const tsg_model *m, const double *x, double ls, double
             ok = tsg_model_add_tie_nodes(c, nodes[0], nodes[1], t->k * fs / ls, t->free_length * ls,
                                          t->kind, t->name, NULL) == TSG_OK;
     }
+    for (i = 0; ok && i < tsg_model_nbars(m); i++) {
+        double k, w0;
+        tsg_model_bar(m, i, nodes, &k, &w0);
+        ok = tsg_model_add_bar_nodes(c, nodes[0], nodes[1], k * fs / ls, w0 * ls, NULL) == TSG_OK;
+    }
     for (i = 0; ok && i < tsg_model_nnode_loads(m); i++) {
         size_t node;
         double f[3];
@@ -102,6 +153,8 @@ static tsg_model *copy_as(const tsg_model *m, const double *x, double ls, double
             f[k] *= fs * lambda;
         ok = tsg_model_add_node_load(c, node, f) == TSG_OK;
     }
+    if (ok && tsg_model_gravity(m) > 0)
+        ok = tsg_model_set_gravity(c, tsg_model_gravity(m) * fs * lambda) == TSG_OK;
     if (!ok) {
         tsg_model_free(c);
         return NULL;
@@ -164,119 +217,274 @@ static void check_minimiser_states(const char *what, const tsg_problem *p, const
     test_int((long)notmin, 0, "%s: states that are no minimum", what);
 }
 
+/* How far apart the forces of states a and b of model m are, over the
+   largest of a's: every tie's tension, every strut's axial force and every
+   support's reaction (each does not depend on the gauge: the gauge modes
+   are motions that no support resists).  0 where a state holds none. */
+static double force_difference(const tsg_step *a, const tsg_step *b, const tsg_model *m)
+{
+    const size_t nt = tsg_model_nties(m), ns = tsg_model_nstruts(m) + tsg_model_nbars(m),
+                 nn = tsg_model_nnodes(m);
+    double d = 0, big = 0;
+    size_t i;
+    for (i = 0; i < nt; i++) {
+        d = fmax(d, fabs(a->tie_tension[i] - b->tie_tension[i]));
+        big = fmax(big, fabs(a->tie_tension[i]));
+    }
+    for (i = 0; a->strut_force && b->strut_force && i < ns; i++) {
+        d = fmax(d, fabs(a->strut_force[i] - b->strut_force[i]));
+        big = fmax(big, fabs(a->strut_force[i]));
+    }
+    for (i = 0; a->node_reaction && b->node_reaction && i < 3 * nn; i++) {
+        d = fmax(d, fabs(a->node_reaction[i] - b->node_reaction[i]));
+        big = fmax(big, fabs(a->node_reaction[i]));
+    }
+    return big > 0 ? d / big : d;
+}
+
+/* What the comparisons of one minimiser's path found: states compared,
+   the largest differences of the nodes (node_difference) and of the forces
+   (force_difference), and the states not compared because the minimiser
+   went down into a lower minimum (second_solve) or the two paths are on
+   two branches (path_against_newton). */
+typedef struct {
+    size_t compared, lower, apart;
+    double dx, df;
+} comparison;
+
+/* States a (the minimiser's) and b (Newton's, a minimum) of model m at
+   load step s: within OTHER_EQUILIBRIUM of each other (node_difference),
+   the same equilibrium, compared into *c; further apart, another one,
+   said (b is `whose`).  Returns their node_difference. */
+static double compare_states(const tsg_step *a, const tsg_step *b, const tsg_model *m, int gauged,
+                             size_t s, const char *whose, comparison *c)
+{
+    const double d =
+        node_difference(a->nodes, b->nodes, tsg_model_nnodes(m), tsg_model_longest(m), gauged);
+    if (d > OTHER_EQUILIBRIUM) {
+        printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest struts from "
+               "%s (Pi %.10g)%s\n",
+               s, a->pi, d, whose, b->pi, a->pi < b->pi ? ", and lower" : "");
+        return d;
+    }
+    c->dx = fmax(c->dx, d);
+    c->df = fmax(c->df, force_difference(a, b, m));
+    c->compared++;
+    return d;
+}
+
 /* The second solve of the minimiser's path r of problem p: at every load
    step s whose start, the minimiser's state s - 1, is an equilibrium,
    Newton from that state's nodes at the load of step s (one step of the
-   same structure built anew); where it reaches a minimum, its nodes
-   against the minimiser's state s.  Returns the number of steps so
-   compared; *worst receives the largest difference (node_difference).
-   A step where the two are further apart than OTHER_EQUILIBRIUM and the
-   minimiser's Pi is the lower is another minimum, which the minimiser
-   went down into: counted in *lower, not compared. */
-static size_t second_solve(const tsg_problem *p, const tsg_result *r, double *worst, size_t *lower)
+   same structure built anew, its own gauge); where it reaches a minimum,
+   its state against the minimiser's state s.  A step where the two are
+   further apart than OTHER_EQUILIBRIUM and the minimiser's Pi is the lower
+   is another minimum, which the minimiser went down into: counted in
+   c->lower, not compared (one that is not the lower is compared, and
+   fails). */
+static void second_solve(const tsg_problem *p, const tsg_result *r, comparison *c)
 {
     const tsg_model *m = tsg_problem_model_const(p);
-    const size_t n = tsg_problem_steps(p), nn = tsg_model_nnodes(m);
+    const size_t n = tsg_problem_steps(p);
     const int gauged = tsg_result_gauge_modes(r, NULL, NULL) > 0;
-    size_t s, compared = 0;
-    *worst = 0, *lower = 0;
+    size_t s;
+    memset(c, 0, sizeof *c);
     for (s = 1; s < tsg_result_nsteps(r); s++) {
         const tsg_step *prev = tsg_result_step(r, s - 1), *cur = tsg_result_step(r, s);
-        tsg_model *c;
+        tsg_model *cm;
         tsg_problem *np;
         tsg_result *nr = NULL;
         if (!prev->converged)
             continue; /* the given nodes, which need not be an equilibrium */
-        c = scaled_copy(m, prev->nodes, 1, 1, (double)s / (double)n);
-        np = c ? tsg_problem_alloc(c) : NULL;
+        cm = scaled_copy(m, prev->nodes, 1, 1, (double)s / (double)n);
+        np = cm ? tsg_problem_alloc(cm) : NULL;
         if (!np)
             continue;
         tsg_problem_options(np)->output = tsg_problem_options_const(p)->output;
-        if (tsg_solve(np, &nr, NULL, 0) == TSG_OK) {
+        if (tsg_solve(np, &nr, NULL, 0) != TSG_OK) {
+            printf("  step %zu: not compared: Newton from the same start does not converge (%s)\n",
+                   s, nr ? tsg_result_message(nr) : "no result");
+        } else {
             const tsg_step *b = tsg_result_step(nr, tsg_result_nsteps(nr) - 1);
-            if (b->stab_class == TSG_STAB_MINIMUM) {
-                const double d =
-                    node_difference(cur->nodes, b->nodes, nn, tsg_model_longest(m), gauged);
-                if (d > OTHER_EQUILIBRIUM && cur->pi < b->pi) {
-                    printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest "
-                           "struts from Newton's (Pi %.10g), and lower\n",
-                           s, cur->pi, d, b->pi);
-                    (*lower)++;
-                } else {
-                    if (d > OTHER_EQUILIBRIUM)
-                        printf("  step %zu: the minimiser's minimum (Pi %.10g) lies %.3g longest "
-                               "struts from Newton's (Pi %.10g)\n",
-                               s, cur->pi, d, b->pi);
-                    *worst = fmax(*worst, d);
-                    compared++;
-                }
+            double d;
+            if (b->stab_class != TSG_STAB_MINIMUM)
+                printf("  step %zu: not compared: Newton from the same start reaches a %s of index "
+                       "%zu (Pi %.10g), the minimiser a minimum (Pi %.10g)\n",
+                       s, tsg_stab_class_name(b->stab_class), b->stab_index, b->pi, cur->pi);
+            else if ((d = compare_states(cur, b, m, gauged, s, "Newton's from the same start", c)) >
+                     OTHER_EQUILIBRIUM) {
+                if (cur->pi < b->pi)
+                    c->lower++;
+                else
+                    c->dx = fmax(c->dx, d); /* another minimum, and higher: a failure */
             }
         }
         tsg_result_free(nr);
         tsg_problem_free(np);
     }
-    return compared;
+}
+
+/* Newton's own path of the file `path` in `steps` load steps against the
+   minimiser's path r, state by state: where both converged and Newton's
+   state is a minimum (a minimiser stops at no saddle), the two states
+   compared (compare_states); those further apart are on two branches,
+   counted in c->apart.  Returns Newton's result (the caller frees it; NULL
+   if the file cannot be read). */
+static tsg_result *path_against_newton(const char *path, size_t steps, const tsg_result *r,
+                                       comparison *c)
+{
+    tsg_problem *p = load(path);
+    tsg_result *nr = NULL;
+    size_t s, saddles = 0;
+    memset(c, 0, sizeof *c);
+    if (!p)
+        return NULL;
+    tsg_problem_set_steps(p, steps);
+    tsg_problem_options(p)->method = TSG_METHOD_NEWTON;
+    tsg_solve(p, &nr, NULL, 0);
+    for (s = 0; nr && s < tsg_result_nsteps(r) && s < tsg_result_nsteps(nr); s++) {
+        const tsg_step *a = tsg_result_step(r, s), *b = tsg_result_step(nr, s);
+        if (!a->converged || !b->converged)
+            continue;
+        if (b->stab_class != TSG_STAB_MINIMUM) {
+            saddles++;
+            continue;
+        }
+        if (compare_states(a, b, tsg_result_model(r), tsg_result_gauge_modes(r, NULL, NULL) > 0, s,
+                           "Newton's path", c) > OTHER_EQUILIBRIUM)
+            c->apart++;
+    }
+    if (saddles)
+        printf("  %zu state(s) of Newton's path not compared: not minima (a minimiser stops at "
+               "none)\n",
+               saddles);
+    tsg_problem_free(p);
+    return nr;
+}
+
+/* The index in notes[] of the file `path`, or -1. */
+static int note_of(const char *path)
+{
+    size_t i;
+    for (i = 0; i < sizeof notes / sizeof *notes; i++)
+        if (strcmp(notes[i].path, path) == 0)
+            return (int)i;
+    return -1;
+}
+
+/* One file with one minimiser, polished by Newton or not: the path, its
+   verification, the second solve and Newton's own path. */
+static void second_solve_file(const char *path, tsg_method method, int polish)
+{
+    const int note = note_of(path);
+    const size_t lower = note >= 0 ? notes[note].lower : 0;
+    const int stall = note >= 0 && (notes[note].stall >> method & 1u);
+    /* Ipopt and the polished states to 1e-9; SLSQP alone 1e-5 (NLopt's
+       SLSQP stops 2e-6 of the longest strut short on Example 1, its states
+       passing the verification at kkt_tol) */
+    const double tol = !polish && method == TSG_METHOD_SLSQP ? 1e-5 : 1e-9;
+    tsg_problem *p = load(path);
+    tsg_result *r = NULL, *nr = NULL;
+    char what[200], msg[512] = "";
+    tsg_status st;
+    size_t steps;
+    comparison c, cp;
+    if (!p)
+        return;
+    if (note >= 0 && notes[note].steps)
+        tsg_problem_set_steps(p, notes[note].steps);
+    steps = tsg_problem_steps(p);
+    if (tsg_model_finalise(tsg_problem_model(p), NULL, 0) == TSG_OK &&
+        tsg_model_neq(tsg_problem_model_const(p)) > 0 && method != TSG_METHOD_SLSQP &&
+        method != TSG_METHOD_IPOPT) {
+        tsg_problem_free(p); /* test_refused */
+        return;
+    }
+    tsg_problem_options(p)->method = method;
+    tsg_problem_options(p)->polish = polish;
+    snprintf(what, sizeof what, "%s in %zu steps, %s%s", path, steps, tsg_method_name(method),
+             polish ? "" : " unpolished");
+    if (note >= 0)
+        printf("  %s: %s\n", what, notes[note].why);
+    st = tsg_solve(p, &r, msg, sizeof msg);
+    if (stall && st != TSG_OK) {
+        const tsg_step *last = r ? tsg_result_step(r, tsg_result_nsteps(r) - 1) : NULL;
+        test_int(st == TSG_ENOCONV && last && !last->converged &&
+                     strstr(tsg_result_message(r), "did not converge") != NULL,
+                 1, "%s: reaches no minimum, and says so (%s)", what,
+                 r ? tsg_result_message(r) : msg);
+        tsg_result_free(r);
+        tsg_problem_free(p);
+        return;
+    }
+    test_int(st, TSG_OK, "%s: the load path converges (%s)", what,
+             st == TSG_OK ? "ok"
+             : r          ? tsg_result_message(r)
+                          : msg);
+    if (!r) {
+        tsg_problem_free(p);
+        return;
+    }
+    check_minimiser_states(what, p, r);
+    second_solve(p, r, &c);
+    /* every step but the first may start from the given nodes (not an
+       equilibrium) or lead Newton to a saddle (Example 1's last step, the
+       squeezed free prism's first: a compressive dead pair across its
+       axis) */
+    test_int(c.compared + c.lower + 1 >= steps, 1,
+             "%s: steps compared with Newton from the same start (%zu of %zu)", what, c.compared,
+             steps);
+    test_int((long)c.lower, (long)lower,
+             "%s: steps to a lower minimum than Newton's from the same start", what);
+    test_le(c.dx, tol,
+            "%s: the minimiser's states against Newton's from the same start (nodes over the "
+            "longest strut)",
+            what);
+    test_le(c.df, tol,
+            "%s: the minimiser's states against Newton's from the same start (tensions, strut "
+            "forces and reactions over the largest)",
+            what);
+    nr = path_against_newton(path, steps, r, &cp);
+    test_int(nr != NULL && tsg_result_status(nr) == TSG_OK, 1, "%s: Newton's own path converges",
+             what);
+    test_int((long)cp.apart, 0, "%s: states on another branch than Newton's path (%zu compared)",
+             what, cp.compared);
+    test_le(cp.dx, tol,
+            "%s: the minimiser's states against Newton's path (nodes over the longest strut)",
+            what);
+    test_le(cp.df, tol,
+            "%s: the minimiser's states against Newton's path (tensions, strut forces and "
+            "reactions over the largest)",
+            what);
+    tsg_result_free(nr);
+    tsg_result_free(r);
+    tsg_problem_free(p);
 }
 
 static void test_second_solve(void)
 {
     static const tsg_method methods[] = { TSG_METHOD_SLSQP, TSG_METHOD_IPOPT, TSG_METHOD_MMA,
                                           TSG_METHOD_CCSAQ, TSG_METHOD_LBFGS };
-    size_t f, k;
-    for (f = 0; f < sizeof problems / sizeof *problems; f++)
-        for (k = 0; k < sizeof methods / sizeof *methods; k++) {
-            int polish;
-            if (!tsg_method_available(methods[k]))
-                continue;
-            for (polish = 1; polish >= 0; polish--) {
-                tsg_problem *p = load(problems[f].path);
-                tsg_result *r = NULL;
-                char what[160], msg[512] = "";
-                tsg_status st;
-                size_t compared, steps, lower;
-                double worst;
-                if (!p)
-                    continue;
-                if (problems[f].steps)
-                    tsg_problem_set_steps(p, problems[f].steps);
-                steps = tsg_problem_steps(p);
-                if ((tsg_model_neq(tsg_problem_model_const(p)) > 0 &&
-                     methods[k] != TSG_METHOD_SLSQP && methods[k] != TSG_METHOD_IPOPT) ||
-                    (!polish && methods[k] != TSG_METHOD_SLSQP && methods[k] != TSG_METHOD_IPOPT)) {
-                    tsg_problem_free(p);
-                    continue;
-                }
-                tsg_problem_options(p)->method = methods[k];
-                tsg_problem_options(p)->polish = polish;
-                snprintf(what, sizeof what, "%s in %zu steps, %s%s", problems[f].path, steps,
-                         tsg_method_name(methods[k]), polish ? "" : " unpolished");
-                st = tsg_solve(p, &r, msg, sizeof msg);
-                test_int(st, TSG_OK, "%s: the load path converges (%s)", what,
-                         st == TSG_OK ? "ok"
-                         : r          ? tsg_result_message(r)
-                                      : msg);
-                if (r) {
-                    check_minimiser_states(what, p, r);
-                    compared = second_solve(p, r, &worst, &lower);
-                    /* every step but the first may start from the given
-                       nodes (not an equilibrium) or lead Newton to a saddle
-                       (Example 1's last step, the squeezed free prism's
-                       first: a compressive dead pair across its axis) */
-                    test_int(compared + lower + 1 >= steps, 1,
-                             "%s: steps compared with Newton from the same start (%zu of %zu)",
-                             what, compared, steps);
-                    test_int((long)lower, (long)problems[f].lower,
-                             "%s: steps to a lower minimum than Newton's from the same start",
-                             what);
-                    test_le(worst, !polish && methods[k] == TSG_METHOD_SLSQP ? 1e-5 : 1e-9,
-                            "%s: the minimiser's states against Newton's (nodes over the longest "
-                            "strut)",
-                            what);
-                }
-                tsg_result_free(r);
-                tsg_problem_free(p);
-            }
+    size_t d, f, k;
+    for (d = 0; d < sizeof problem_dirs / sizeof *problem_dirs; d++) {
+        char pattern[64];
+        glob_t g;
+        snprintf(pattern, sizeof pattern, "%s/*.json", problem_dirs[d]);
+        if (glob(pattern, 0, NULL, &g) != 0) {
+            test_int(0, 1, "second solve: the problems %s", pattern);
+            continue;
         }
+        printf("  second solve: %zu problems in %s\n", (size_t)g.gl_pathc, problem_dirs[d]);
+        for (f = 0; f < g.gl_pathc; f++)
+            for (k = 0; k < sizeof methods / sizeof *methods; k++) {
+                if (!tsg_method_available(methods[k]))
+                    continue;
+                second_solve_file(g.gl_pathv[f], methods[k], 1);
+                if (methods[k] == TSG_METHOD_SLSQP || methods[k] == TSG_METHOD_IPOPT)
+                    second_solve_file(g.gl_pathv[f], methods[k], 0);
+            }
+        globfree(&g);
+    }
 }
 
 /* MMA, CCSAQ and L-BFGS take no equality constraint: the class-2
