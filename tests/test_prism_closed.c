@@ -237,6 +237,53 @@ static tsg_model *build(const design *d, double perturb, int sliding, tsg_tie_ki
     return m;
 }
 
+/* The node-format text (docs/problem-format.md) of the prism model m with
+   ties of `kind`, settled ("start": "settle") in one step, into buf (len
+   bytes); 0 if it does not fit. */
+static int to_json(const tsg_model *m, tsg_tie_kind kind, char *buf, size_t len)
+{
+    size_t at = 0, i, nodes[2];
+    const char *sep;
+    int w;
+#define PUT(...)                                                                                   \
+    do {                                                                                           \
+        w = snprintf(buf + at, len - at, __VA_ARGS__);                                             \
+        if (w < 0 || (size_t)w >= len - at)                                                        \
+            return 0;                                                                              \
+        at += (size_t)w;                                                                           \
+    } while (0)
+    PUT("{\"source\": \"tests/test_prism_closed.c\", \"start\": \"settle\", \"steps\": 1, "
+        "\"tie_model\": \"%s\",\n \"nodes\": [",
+        kind == TSG_TIE_CABLE ? "cable" : "spring");
+    for (i = 0; i < tsg_model_nnodes(m); i++) {
+        const double *x = tsg_model_node(m, i);
+        PUT("%s[%.17g, %.17g, %.17g]", i ? ", " : "", x[0], x[1], x[2]);
+    }
+    PUT("],\n \"struts\": [");
+    for (i = 0; i < tsg_model_nstruts(m); i++) {
+        tsg_model_strut_nodes(m, i, nodes);
+        PUT("%s{\"nodes\": [%zu, %zu], \"length\": %.17g}", i ? ", " : "", nodes[0] + 1,
+            nodes[1] + 1, tsg_model_length(m, i));
+    }
+    PUT("],\n \"ties\": [");
+    for (i = 0; i < tsg_model_nties(m); i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        tsg_model_tie_nodes(m, i, nodes);
+        PUT("%s{\"name\": \"%s\", \"nodes\": [%zu, %zu], \"k\": %.17g, \"free_length\": "
+            "%.17g}",
+            i ? ", " : "", t->name, nodes[0] + 1, nodes[1] + 1, t->k, t->free_length);
+    }
+    PUT("],\n \"supports\": [");
+    for (i = 0, sep = ""; i < tsg_model_nnodes(m); i++)
+        if (tsg_model_supported(m, i)) {
+            PUT("%s{\"node\": %zu, \"fix\": [\"z\"]}", sep, i + 1);
+            sep = ", ";
+        }
+    PUT("]}\n");
+#undef PUT
+    return 1;
+}
+
 /* The prism d built with the tie families k, l0 (build) settled from a
    perturbed start, every state against the closed forms: the twist of
    every top node pi/2 - pi/n, and the ratios of the tensions in the
@@ -244,26 +291,37 @@ static tsg_model *build(const design *d, double perturb, int sliding, tsg_tie_ki
    ties' length l_v, the struts' l_s); with `designed` (l0 = l - t / k at
    the design), that geometry the design's. */
 static void check_settled(const design *d, int sliding, tsg_tie_kind kind, const double k[3],
-                          const double l0[3], int designed)
+                          const double l0[3], int designed, int json)
 {
     const size_t n = d->n;
     const double perturb = 0.02;
     tsg_model *m = build(d, perturb, sliding, kind, k, l0);
-    tsg_problem *p = m ? tsg_problem_alloc(m) : NULL;
+    tsg_problem *p = NULL;
     tsg_result *r = NULL;
-    char what[160];
+    char what[200], text[16384], msg[TSG_MESSAGE_MAX] = "";
     size_t s, i;
-    snprintf(what, sizeof what, "%zu-prism, %s, %s, %s ties", n,
+    snprintf(what, sizeof what, "%zu-prism, %s, %s, %s ties%s", n,
              designed ? (d->rt == d->rb ? "designed, rho 1" : "designed, rho 1.5")
                       : "free lengths not designed",
              sliding ? "bottom sliding in z = 0" : "free-floating",
-             kind == TSG_TIE_CABLE ? "cable" : "spring");
+             kind == TSG_TIE_CABLE ? "cable" : "spring",
+             json ? ", read as a node-format file" : "");
+    if (m && json) {
+        /* through the reader: the text of the same model, "start": "settle" */
+        if (!to_json(m, kind, text, sizeof text) ||
+            tsg_read_problem_string(text, strlen(text), what, &p, msg, sizeof msg) != TSG_OK)
+            test_int(0, 1, "%s: read (%s)", what, msg);
+        tsg_model_free(m);
+    } else if (m) {
+        p = tsg_problem_alloc(m);
+        if (p)
+            tsg_problem_start_settle(p), tsg_problem_set_steps(p, 1);
+    }
     if (!p) {
         test_int(0, 1, "%s: built", what);
         return;
     }
-    tsg_problem_start_settle(p);
-    tsg_problem_set_steps(p, 1);
+    test_int(tsg_problem_start_kind(p), TSG_START_SETTLE, "%s: starts by settling", what);
     {
         /* the start is off the closed form: its twist */
         double x0[6 * NMAX], e0 = 0;
@@ -407,11 +465,11 @@ int main(void)
         designed_ties(&wide, ku, lu);
         lu[0] *= 1.04, lu[1] *= 0.96, lu[2] *= 1.02;
         designed_ties(&eq, k, l0);
-        check_settled(&eq, 0, TSG_TIE_SPRING, k, l0, 1);
+        check_settled(&eq, 0, TSG_TIE_SPRING, k, l0, 1, 0);
         designed_ties(&wide, k, l0);
-        check_settled(&wide, 1, TSG_TIE_CABLE, k, l0, 1);
-        check_settled(&wide, 0, TSG_TIE_CABLE, ku, lu, 0);
-        check_settled(&wide, 1, TSG_TIE_SPRING, ku, lu, 0);
+        check_settled(&wide, 1, TSG_TIE_CABLE, k, l0, 1, 0);
+        check_settled(&wide, 0, TSG_TIE_CABLE, ku, lu, 0, 0);
+        check_settled(&wide, 1, TSG_TIE_SPRING, ku, lu, 0, 1);
     }
     return test_summary("test_prism_closed");
 }
