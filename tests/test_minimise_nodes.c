@@ -66,9 +66,9 @@ static const char *const problem_dirs[] = { "tests/nodes", "problems/nodes" };
    a saddle there, Pi 133.21: the minimum through 0.0625 ends in a fold
    before 0.125).
    tower2.json: the minimum through load factor 0.8 ends in a fold at
-   0.8825 (its least eigenvalue 15.1 at 0.875, 2.87 at 0.88, 3.4e-4 at
-   0.8825, in 400 steps, where Newton then stops); the last step, 0.8 to
-   1, crosses it, and the minimisers and Newton's own path (its predictor)
+   0.8803 (tensegrity path locates it at 0.880270457; solved in 400
+   steps, its least eigenvalue is 15.1 at 0.875 and 2.87 at 0.88, and
+   Newton stops at 0.8825); the last step, 0.8 to 1, crosses it, and the minimisers and Newton's own path (its predictor)
    land in the same minimum beyond it (Pi 380.60, compared), which Newton
    from the state at 0.8 with no predictor does not reach in max_iter
    (not compared).
@@ -93,7 +93,7 @@ static const struct {
       "two minima, and from one state a minimiser and Newton may each land in either; in 16, "
       "the fold of tests/nodes/class2.json (docs/solver.md)" },
     { "problems/nodes/tower2.json", 0, 0, 0,
-      "the last step crosses a fold at load factor 0.8825: Newton from the state at 0.8 with "
+      "the last step crosses a fold at load factor 0.8803: Newton from the state at 0.8 with "
       "no predictor does not reach the minimum beyond it (Newton's own path does)" },
     { "problems/nodes/octahedron.json", 0, 0, 1u << TSG_METHOD_MMA | 1u << TSG_METHOD_CCSAQ,
       "MMA and CCSAQ stay by the saddle of index 2 where the squeeze starts (the symmetric "
@@ -324,25 +324,16 @@ static void second_solve(const tsg_problem *p, const tsg_result *r, comparison *
     }
 }
 
-/* Newton's own path of the file `path` in `steps` load steps against the
-   minimiser's path r, state by state: where both converged and Newton's
-   state is a minimum (a minimiser stops at no saddle), the two states
-   compared (compare_states); those further apart are on two branches,
-   counted in c->apart.  Returns Newton's result (the caller frees it; NULL
-   if the file cannot be read). */
-static tsg_result *path_against_newton(const char *path, size_t steps, const tsg_result *r,
-                                       comparison *c)
+/* Newton's own path nr against the minimiser's path r of the same
+   problem, state by state: where both converged and Newton's state is a
+   minimum (a minimiser stops at no saddle), the two states compared
+   (compare_states); those further apart are on two branches, counted in
+   c->apart. */
+static void path_against_newton(const tsg_result *nr, const tsg_result *r, comparison *c)
 {
-    tsg_problem *p = load(path);
-    tsg_result *nr = NULL;
     size_t s, saddles = 0;
     memset(c, 0, sizeof *c);
-    if (!p)
-        return NULL;
-    tsg_problem_set_steps(p, steps);
-    tsg_problem_options(p)->method = TSG_METHOD_NEWTON;
-    tsg_solve(p, &nr, NULL, 0);
-    for (s = 0; nr && s < tsg_result_nsteps(r) && s < tsg_result_nsteps(nr); s++) {
+    for (s = 0; s < tsg_result_nsteps(r) && s < tsg_result_nsteps(nr); s++) {
         const tsg_step *a = tsg_result_step(r, s), *b = tsg_result_step(nr, s);
         if (!a->converged || !b->converged)
             continue;
@@ -358,8 +349,6 @@ static tsg_result *path_against_newton(const char *path, size_t steps, const tsg
         printf("  %zu state(s) of Newton's path not compared: not minima (a minimiser stops at "
                "none)\n",
                saddles);
-    tsg_problem_free(p);
-    return nr;
 }
 
 /* The index in notes[] of the file `path`, or -1. */
@@ -372,9 +361,20 @@ static int note_of(const char *path)
     return -1;
 }
 
+/* The file `path` in the load steps its note gives (or its own), with its
+   options; NULL, and a failed check, if it cannot be read. */
+static tsg_problem *load_noted(const char *path)
+{
+    const int note = note_of(path);
+    tsg_problem *p = load(path);
+    if (p && note >= 0 && notes[note].steps)
+        tsg_problem_set_steps(p, notes[note].steps);
+    return p;
+}
+
 /* One file with one minimiser, polished by Newton or not: the path, its
-   verification, the second solve and Newton's own path. */
-static void second_solve_file(const char *path, tsg_method method, int polish)
+   verification, the second solve and Newton's own path nr (NULL: none). */
+static void second_solve_file(const char *path, tsg_method method, int polish, const tsg_result *nr)
 {
     const int note = note_of(path);
     const size_t lower = note >= 0 ? notes[note].lower : 0;
@@ -383,16 +383,14 @@ static void second_solve_file(const char *path, tsg_method method, int polish)
        SLSQP stops 2e-6 of the longest strut short on Example 1, its states
        passing the verification at kkt_tol) */
     const double tol = !polish && method == TSG_METHOD_SLSQP ? 1e-5 : 1e-9;
-    tsg_problem *p = load(path);
-    tsg_result *r = NULL, *nr = NULL;
+    tsg_problem *p = load_noted(path);
+    tsg_result *r = NULL;
     char what[200], msg[512] = "";
     tsg_status st;
     size_t steps;
     comparison c, cp;
     if (!p)
         return;
-    if (note >= 0 && notes[note].steps)
-        tsg_problem_set_steps(p, notes[note].steps);
     steps = tsg_problem_steps(p);
     if (tsg_model_finalise(tsg_problem_model(p), NULL, 0) == TSG_OK &&
         tsg_model_neq(tsg_problem_model_const(p)) > 0 && method != TSG_METHOD_SLSQP &&
@@ -444,19 +442,19 @@ static void second_solve_file(const char *path, tsg_method method, int polish)
             "%s: the minimiser's states against Newton's from the same start (tensions, strut "
             "forces and reactions over the largest)",
             what);
-    nr = path_against_newton(path, steps, r, &cp);
-    test_int(nr != NULL && tsg_result_status(nr) == TSG_OK, 1, "%s: Newton's own path converges",
-             what);
-    test_int((long)cp.apart, 0, "%s: states on another branch than Newton's path (%zu compared)",
-             what, cp.compared);
-    test_le(cp.dx, tol,
-            "%s: the minimiser's states against Newton's path (nodes over the longest strut)",
-            what);
-    test_le(cp.df, tol,
-            "%s: the minimiser's states against Newton's path (tensions, strut forces and "
-            "reactions over the largest)",
-            what);
-    tsg_result_free(nr);
+    if (nr) {
+        path_against_newton(nr, r, &cp);
+        test_int((long)cp.apart, 0,
+                 "%s: states on another branch than Newton's path (%zu compared)", what,
+                 cp.compared);
+        test_le(cp.dx, tol,
+                "%s: the minimiser's states against Newton's path (nodes over the longest strut)",
+                what);
+        test_le(cp.df, tol,
+                "%s: the minimiser's states against Newton's path (tensions, strut forces and "
+                "reactions over the largest)",
+                what);
+    }
     tsg_result_free(r);
     tsg_problem_free(p);
 }
@@ -475,14 +473,27 @@ static void test_second_solve(void)
             continue;
         }
         printf("  second solve: %zu problems in %s\n", (size_t)g.gl_pathc, problem_dirs[d]);
-        for (f = 0; f < g.gl_pathc; f++)
+        for (f = 0; f < g.gl_pathc; f++) {
+            /* Newton's own path, once per file */
+            tsg_problem *p = load_noted(g.gl_pathv[f]);
+            tsg_result *nr = NULL;
+            char msg[512] = "";
+            if (p) {
+                tsg_problem_options(p)->method = TSG_METHOD_NEWTON;
+                test_int(tsg_solve(p, &nr, msg, sizeof msg), TSG_OK,
+                         "%s in %zu steps: Newton's own path converges (%s)", g.gl_pathv[f],
+                         tsg_problem_steps(p), nr ? tsg_result_message(nr) : msg);
+            }
             for (k = 0; k < sizeof methods / sizeof *methods; k++) {
                 if (!tsg_method_available(methods[k]))
                     continue;
-                second_solve_file(g.gl_pathv[f], methods[k], 1);
+                second_solve_file(g.gl_pathv[f], methods[k], 1, nr);
                 if (methods[k] == TSG_METHOD_SLSQP || methods[k] == TSG_METHOD_IPOPT)
-                    second_solve_file(g.gl_pathv[f], methods[k], 0);
+                    second_solve_file(g.gl_pathv[f], methods[k], 0, nr);
             }
+            tsg_result_free(nr);
+            tsg_problem_free(p);
+        }
         globfree(&g);
     }
 }
