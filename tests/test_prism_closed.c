@@ -46,7 +46,9 @@
    And with free lengths off the design (not known to be an equilibrium
    anywhere in particular), the closed forms hold in whatever geometry the
    settle reaches: the twist, every node of a ring at one radius, tnsgrt's
-   densities and the tensions' ratios in that state's radii and lengths.
+   densities and the tensions' ratios in that state's radii and lengths;
+   near the start by Newton, some 30% away from it by SLSQP and Ipopt
+   (free-floating and sliding, two structures that settle alike).
    Asserted, at every state: the twist of every top node to 1e-10 rad; the
    radii, the height and the vertical ties' length to 1e-10 relative (the
    design's, or one radius per ring); the force densities over the struts'
@@ -291,7 +293,7 @@ static int to_json(const tsg_model *m, tsg_tie_kind kind, char *buf, size_t len)
    ties' length l_v, the struts' l_s); with `designed` (l0 = l - t / k at
    the design), that geometry the design's. */
 static void check_settled(const design *d, int sliding, tsg_tie_kind kind, const double k[3],
-                          const double l0[3], int designed, int json)
+                          const double l0[3], int designed, int json, tsg_method method)
 {
     const size_t n = d->n;
     const double perturb = 0.02;
@@ -300,12 +302,17 @@ static void check_settled(const design *d, int sliding, tsg_tie_kind kind, const
     tsg_result *r = NULL;
     char what[200], text[16384], msg[TSG_MESSAGE_MAX] = "";
     size_t s, i;
-    snprintf(what, sizeof what, "%zu-prism, %s, %s, %s ties%s", n,
+    snprintf(what, sizeof what, "%zu-prism, %s, %s, %s ties%s, %s", n,
              designed ? (d->rt == d->rb ? "designed, rho 1" : "designed, rho 1.5")
                       : "free lengths not designed",
              sliding ? "bottom sliding in z = 0" : "free-floating",
-             kind == TSG_TIE_CABLE ? "cable" : "spring",
-             json ? ", read as a node-format file" : "");
+             kind == TSG_TIE_CABLE ? "cable" : "spring", json ? ", read as a node-format file" : "",
+             tsg_method_name(method));
+    if (!tsg_method_available(method)) {
+        test_skip("test_prism_closed", what, "the method is not built in");
+        tsg_model_free(m);
+        return;
+    }
     if (m && json) {
         /* through the reader: the text of the same model, "start": "settle" */
         if (!to_json(m, kind, text, sizeof text) ||
@@ -322,6 +329,7 @@ static void check_settled(const design *d, int sliding, tsg_tie_kind kind, const
         return;
     }
     test_int(tsg_problem_start_kind(p), TSG_START_SETTLE, "%s: starts by settling", what);
+    tsg_problem_options(p)->method = method;
     {
         /* the start is off the closed form: its twist */
         double x0[6 * NMAX], e0 = 0;
@@ -456,6 +464,8 @@ int main(void)
            known beforehand, the closed forms are checked in the one it
            has */
         double ku[3], lu[3];
+        const double kf[3] = { 0.1, 0.1, 0.05 },
+                     lf[3] = { 0.6 * wide.ring_b, 0.5 * wide.ring_t, 0.75 * wide.lv };
         double k[3], l0[3];
         char what[64];
         snprintf(what, sizeof what, "%zu-prism, rho 1", ns[i]);
@@ -465,11 +475,19 @@ int main(void)
         designed_ties(&wide, ku, lu);
         lu[0] *= 1.04, lu[1] *= 0.96, lu[2] *= 1.02;
         designed_ties(&eq, k, l0);
-        check_settled(&eq, 0, TSG_TIE_SPRING, k, l0, 1, 0);
+        check_settled(&eq, 0, TSG_TIE_SPRING, k, l0, 1, 0, TSG_METHOD_NEWTON);
         designed_ties(&wide, k, l0);
-        check_settled(&wide, 1, TSG_TIE_CABLE, k, l0, 1, 0);
-        check_settled(&wide, 0, TSG_TIE_CABLE, ku, lu, 0, 0);
-        check_settled(&wide, 1, TSG_TIE_SPRING, ku, lu, 0, 1);
+        check_settled(&wide, 1, TSG_TIE_CABLE, k, l0, 1, 0, TSG_METHOD_NEWTON);
+        check_settled(&wide, 0, TSG_TIE_CABLE, ku, lu, 0, 0, TSG_METHOD_NEWTON);
+        check_settled(&wide, 1, TSG_TIE_SPRING, ku, lu, 0, 1, TSG_METHOD_NEWTON);
+        /* far from the start: free lengths 0.6 (bottom ring), 0.5 (top
+           ring) and 0.75 (verticals) of the wide design's, stiffnesses
+           0.1, 0.1 and 0.05 N/mm; the settled radii and height some 30%
+           off the start's.  Settled by the minimisers (Newton's line
+           search on the residual, from so far, stops short on some of
+           these starts, and says so) */
+        check_settled(&wide, 0, TSG_TIE_CABLE, kf, lf, 0, 0, TSG_METHOD_SLSQP);
+        check_settled(&wide, 1, TSG_TIE_SPRING, kf, lf, 0, 0, TSG_METHOD_IPOPT);
     }
     return test_summary("test_prism_closed");
 }
