@@ -279,7 +279,13 @@ tsg_status tsg_model_add_node_load(tsg_model *model, size_t node, const double f
    are both fully supported, a support or a load on a node that does not
    exist, a node that belongs to no member (no strut and no tie: nothing
    holds it), dead forces with a net component along a translation no support
-   prevents (the structure has no equilibrium).  TSG_ENOMEM. */
+   prevents (the structure has no equilibrium), a load on a strut
+   (tsg_model_add_load; message "strut load K: ...", K its 1-based index
+   among tsg_model_load) whose `at` exceeds the strut's length, or whose
+   joint moments (moment_eps, moment_beta) are not about the thesis' joint:
+   they need the strut's first node to be its own base, supported in z (a
+   body [x, y, eps, beta]), and its chart the identity (docs/model.md
+   "Loads on struts").  TSG_ENOMEM. */
 tsg_status tsg_model_finalise(tsg_model *model, char *message, size_t msglen);
 
 /* 1 for a model of tsg_model_new(), 0 for a thesis model. */

@@ -315,10 +315,13 @@ typedef struct {
                                 sqrt(3) max(nnodes, sum |x_i - centroid| /
                                 longest), this number: its tolerance is the
                                 nodal balance's times it */
-    int two_force;           /* 1 if every strut is a two-force member; 0 if
-                                some carries a generalized moment (thesis
-                                joint moments), which the nodal balance leaves
-                                out (its check is then residual_max alone) */
+    int two_force;           /* 1 if the nodal balance holds every load: a
+                                strut's joint moments (thesis generalized
+                                moments) as the pair of forces at its nodes
+                                with the couple's virtual work (docs/model.md
+                                "Loads on struts"); 0 if some strut carries a
+                                moment left out (at its chart's pole, cos beta
+                                = 0), its check then residual_max alone */
 } tsg_node_check;
 
 /* The verification of a state q of a general model under lv, independent
@@ -328,7 +331,8 @@ typedef struct {
    (the Lagrangian Pi - mu . h), into f (nq numbers, may be NULL);
    (2) the nodal balance at the node positions x (3 nnodes, may be NULL):
    tie tensions and loads at the nodes (a strut's loads split to its nodes
-   by the lever rule) and the elastic struts' forces, unknowns each rigid
+   by the lever rule, its joint moments as a pair of forces normal to it)
+   and the elastic struts' forces, unknowns each rigid
    strut's axial force strut_force (nstruts + nbars, compression positive,
    may be NULL: the rigid struts' from the balance, then the elastic
    struts' from their law at x) and the

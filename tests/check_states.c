@@ -475,6 +475,61 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
     return 1;
 }
 
+/* The loads on the rigid struts (tsg_model_load) of a structure of nodes at
+   its nodes, from the problem and the node positions x alone, into b: a
+   force at `at` from the strut's first node split by the lever rule (at / L
+   of it to the second node, the rest to the first); a turning force's
+   direction the polar angle of its reference node (the second node for
+   "top") at xref, the positions its directions are set at, plus the
+   offset (Section 4.5, docs/model.md erratum 6); the joint moments M_eps,
+   M_beta as the pair of forces P at the second node and -P at the first
+   with L P . s_eps = M_eps, L P . s_beta = M_beta, P . s = 0 (docs/model.md
+   "Loads on struts"), with eps and beta the state's own where the document
+   gives its q (qs, tsg_model_nq numbers; a strut with a joint moment is a
+   body [x, y, eps, beta] in the thesis' chart), else from the strut's
+   direction by eqs. 2.37-2.39 (cos beta >= 0: the branch of a state whose
+   |beta| stays below pi/2). */
+static void strut_loads(const tsg_model *m, double lambda, const double *x, const double *xref,
+                        const double *qs, double *b)
+{
+    size_t i, k, nd[2];
+    for (i = 0; i < tsg_model_nloads(m); i++) {
+        const tsg_load *l = tsg_model_load(m, i);
+        const double L = tsg_model_length(m, l->strut);
+        double F[3], d[3], w;
+        tsg_model_strut_nodes(m, l->strut, nd);
+        for (k = 0; k < 3; k++)
+            F[k] = lambda * l->force[k];
+        if (l->kind == TSG_LOAD_TURNING) {
+            const double *r = xref + 3 * nd[l->reference == TSG_TOP ? 1 : 0];
+            const double th = atan2(r[1], r[0]) + l->offset;
+            F[0] = lambda * l->magnitude * cos(th), F[1] = lambda * l->magnitude * sin(th);
+            F[2] = 0;
+        }
+        for (k = 0; k < 3; k++) {
+            b[3 * nd[1] + k] += F[k] * l->at / L;
+            b[3 * nd[0] + k] += F[k] * (1 - l->at / L);
+            d[k] = x[3 * nd[1] + k] - x[3 * nd[0] + k];
+        }
+        w = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (l->moment_eps != 0 || l->moment_beta != 0) {
+            size_t off = 0, nc = 0;
+            double eps = atan2(-d[1], d[2]), beta = atan2(d[0], hypot(d[1], d[2]));
+            tsg_model_body(m, l->strut, &off, &nc, NULL, NULL);
+            if (qs && nc == 4)
+                eps = qs[off + 2], beta = qs[off + 3];
+            const double ce = cos(eps), se = sin(eps), cb = cos(beta), sb = sin(beta);
+            const double s_e[3] = { 0, -ce * cb, -se * cb }, s_b[3] = { cb, se * sb, -ce * sb };
+            for (k = 0; k < 3; k++) {
+                const double P =
+                    lambda * (l->moment_eps * s_e[k] / (cb * cb) + l->moment_beta * s_b[k]) / w;
+                b[3 * nd[1] + k] += P;
+                b[3 * nd[0] + k] -= P;
+            }
+        }
+    }
+}
+
 /* The balance of every node of one state s of a structure of nodes from
    the document alone -- its ties' tensions along the ties (solve: "ties"
    [{"tension"}], path: "tie_tension" [...]), its struts' axial forces
@@ -486,8 +541,8 @@ static int check_explore(checker *c, const cJSON *doc, const double *q0)
    residual's scale over the longest strut (a force; docs/solver.md), or
    kkt_tol for a minimiser's solve (a state Newton did not polish holds to
    that). */
-static void check_node_state(checker *c, const cJSON *s, double lambda, const char *what, double *x,
-                             double *b)
+static void check_node_state(checker *c, const cJSON *s, double lambda, const double *xref,
+                             const char *what, double *x, double *b)
 {
     const tsg_model *m = c->m;
     const size_t nn = tsg_model_nnodes(m), n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
@@ -505,6 +560,16 @@ static void check_node_state(checker *c, const cJSON *s, double lambda, const ch
         tsg_model_node_load(m, i, &k, F);
         for (comp = 0; comp < 3; comp++)
             b[3 * k + comp] += lambda * F[comp];
+    }
+    if (tsg_model_nloads(m)) {
+        /* the state's q, where the document gives it */
+        const cJSON *qj = cJSON_GetObjectItemCaseSensitive(s, "q");
+        const size_t nq = tsg_model_nq(m);
+        double *qs = qj ? malloc((nq + 1) * sizeof *qs) : NULL;
+        if (qs && read_nums(qj, qs, nq) != nq)
+            free(qs), qs = NULL;
+        strut_loads(m, lambda, x, xref ? xref : x, qs, b);
+        free(qs);
     }
     i = 0;
     cJSON_ArrayForEach(e, ties)
@@ -587,18 +652,24 @@ static void check_node_state(checker *c, const cJSON *s, double lambda, const ch
 static int check_nodes(checker *c, const cJSON *doc)
 {
     const size_t nn = tsg_model_nnodes(c->m);
-    double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b);
+    double *x = calloc(3 * nn + 1, sizeof *x), *b = calloc(3 * nn + 1, sizeof *b),
+           *xprev = calloc(3 * nn + 1, sizeof *xprev);
     const cJSON *points = cJSON_GetObjectItemCaseSensitive(doc, "points"), *s;
     const cJSON *cat = cJSON_GetObjectItemCaseSensitive(doc, "equilibria");
     size_t idx = 0;
     char what[64];
-    if (!x || !b)
-        return free(x), free(b), 0;
+    if (!x || !b || !xprev)
+        return free(x), free(b), free(xprev), 0;
+    /* the turning loads' directions: a solve's from the state before
+       (tsg_solve's previous equilibrium), explore's from the start; a
+       path's at the point itself (tsg_path follows no turning load of a
+       structure of nodes) */
+    memcpy(xprev, tsg_model_node(c->m, 0), 3 * nn * sizeof *xprev);
     if (points) {
         cJSON_ArrayForEach(s, points)
         {
             snprintf(what, sizeof what, "point %zu", idx++);
-            check_node_state(c, s, num(s, "load_factor"), what, x, b);
+            check_node_state(c, s, num(s, "load_factor"), NULL, what, x, b);
         }
         idx = 0;
         cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "events"))
@@ -608,7 +679,7 @@ static int check_nodes(checker *c, const cJSON *doc)
                 !cJSON_GetObjectItemCaseSensitive(s, "nodes"))
                 continue;
             snprintf(what, sizeof what, "event %zu", idx - 1);
-            check_node_state(c, s, num(s, "load_factor"), what, x, b);
+            check_node_state(c, s, num(s, "load_factor"), NULL, what, x, b);
         }
     } else if (cat) {
         /* explore's verified equilibria, at load factor 1 */
@@ -618,7 +689,7 @@ static int check_nodes(checker *c, const cJSON *doc)
             if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "verified")))
                 continue;
             snprintf(what, sizeof what, "equilibrium %zu", idx);
-            check_node_state(c, s, 1, what, x, b);
+            check_node_state(c, s, 1, xprev, what, x, b);
         }
     } else {
         const cJSON *method = cJSON_GetObjectItemCaseSensitive(doc, "method");
@@ -626,13 +697,16 @@ static int check_nodes(checker *c, const cJSON *doc)
         cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(doc, "steps"))
         {
             idx++;
-            if (!cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged")))
-                continue;
-            snprintf(what, sizeof what, "state %zu", idx - 1);
-            check_node_state(c, s, num(s, "load_factor"), what, x, b);
+            if (cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(s, "converged"))) {
+                snprintf(what, sizeof what, "state %zu", idx - 1);
+                check_node_state(c, s, num(s, "load_factor"), xprev, what, x, b);
+            } else {
+                read_nums(cJSON_GetObjectItemCaseSensitive(s, "nodes"), x, 3 * nn);
+            }
+            memcpy(xprev, x, 3 * nn * sizeof *x);
         }
     }
-    free(x), free(b);
+    free(x), free(b), free(xprev);
     return 1;
 }
 

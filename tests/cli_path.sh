@@ -139,6 +139,9 @@ fi
 # reactions against the problem's loads).  References of the numbers:
 # tests/test_path_nodes.c.
 for p in tests/nodes/*.json tests/path/nodes/*.json; do
+    # Example 3 as nodes: its turning loads are followed by path for
+    # thesis-format problems only (path refuses it, exit 3)
+    case $p in */example3_nodes.json) continue ;; esac
     cli path "$p" --after-fold follow --json </dev/null
     expect_le1=$rc
     {

@@ -471,6 +471,60 @@ static tsg_status build_constraints(tsg_model *m)
     return TSG_OK;
 }
 
+/* The loads on the rigid struts of a general model (tsg_model_add_load):
+   a point of application `at` within the strut's length; generalized
+   joint moments (moment_eps, moment_beta: eqs. 3.28 and 3.36, the couple
+   of eqs. 2.69-2.71) only where the thesis defines them, on a strut whose
+   first node is its own base supported in z (a body [x, y, eps, beta]) and
+   whose chart is the identity: eps and beta are then the thesis' joint
+   angles, about the x axis through that node and the y axis turned by eps
+   (docs/model.md "Loads"). */
+static tsg_status check_strut_loads(tsg_model *m, char *msg, size_t len)
+{
+    size_t i;
+    for (i = 0; m->general && i < m->nloads; i++) {
+        const tsg_load *l = &m->loads[i];
+        const size_t j = l->strut, first = m->strut_node[2 * j];
+        const size_t number = tsg_model_strut_place(m, j) + 1;
+        const tsg_body *B = &m->bodies[j];
+        if (l->at > m->length[j])
+            return fail(msg, len, m,
+                        "strut load %zu: its point at %.17g from node %zu is beyond the length "
+                        "%.17g of strut %zu",
+                        i + 1, l->at, first + 1, m->length[j], number);
+        if (l->moment_eps == 0 && l->moment_beta == 0)
+            continue;
+        if (!(m->support[first] & TSG_SUPPORT_Z))
+            return fail(msg, len, m,
+                        "strut load %zu: the joint moments of strut %zu act about the joint at "
+                        "its first node %zu, which must be supported in z (the thesis' base); "
+                        "node %zu is not, and the moments of a strut whose base moves in z are "
+                        "not defined",
+                        i + 1, number, first + 1, first + 1);
+        if (B->node[0] != first)
+            return fail(msg, len, m,
+                        "strut load %zu: the joint moments of strut %zu act about its first "
+                        "node %zu, but its base is its second node %zu (more supported, or the "
+                        "first is on an earlier strut): give the strut with its base first",
+                        i + 1, number, first + 1, B->node[0] + 1);
+        if (B->nbase != 2)
+            return fail(msg, len, m,
+                        "strut load %zu: the joint moments of strut %zu act about the joint at "
+                        "its first node %zu, which is the joint of strut %zu before it: a joint "
+                        "moment needs a base on no earlier strut",
+                        i + 1, number, first + 1,
+                        tsg_model_strut_place(m, m->node_body[first]) + 1);
+        if (B->rotated)
+            return fail(msg, len, m,
+                        "strut load %zu: strut %zu starts within 45 degrees of the x axis, "
+                        "where its coordinates are not the thesis' joint angles eps and beta "
+                        "(its chart is turned, docs/model.md), so its joint moments are not "
+                        "defined",
+                        i + 1, number);
+    }
+    return TSG_OK;
+}
+
 /* A translation along axis c moves every node: it is prevented by a
    support on component c of any node (a held base or node coordinate or a
    supported tip), a fixed base coordinate, or the z of a floor base.  Dead
@@ -535,7 +589,8 @@ tsg_status tsg_model_finalise(tsg_model *m, char *msg, size_t len)
     }
     build_bodies(m);
     build_constraints(m);
-    if ((st = check_balance(m, msg, len)) != TSG_OK)
+    if ((st = check_strut_loads(m, msg, len)) != TSG_OK ||
+        (st = check_balance(m, msg, len)) != TSG_OK)
         return st;
     m->finalised = 1;
     return TSG_OK;

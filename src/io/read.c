@@ -370,8 +370,8 @@ static int read_either(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_
     return 1;
 }
 
-static int read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
-                        tsg_load *load)
+int tsg_read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                     tsg_load *load)
 {
     tsg_jin_place pm = tsg_jin_at_key(at, "magnitude"), po = tsg_jin_at_key(at, "offset_deg"),
                   pr = tsg_jin_at_key(at, "reference"), pf = tsg_jin_at_key(at, "follow");
@@ -429,7 +429,7 @@ static int read_load(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
     if (vf && vt)
         return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
     if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load.force)) ||
-        (vt && !read_turning(r, vt, &pt, &load)) ||
+        (vt && !tsg_read_turning(r, vt, &pt, &load)) ||
         (va && !tsg_jin_real(r, va, &pa, TSG_JIN_NONNEGATIVE, &at_value)) ||
         (vme && !tsg_jin_real(r, vme, &pme, TSG_JIN_ANY, &load.moment_eps)) ||
         (vmb && !tsg_jin_real(r, vmb, &pmb, TSG_JIN_ANY, &load.moment_beta)))

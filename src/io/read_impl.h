@@ -27,6 +27,10 @@ int tsg_read_tie_name(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_p
    (model tie first + i) was given its name; ties is their array's place. */
 int tsg_read_tie_names_distinct(tsg_jin_reader *r, const tsg_model *m, size_t first,
                                 const unsigned char *named, const tsg_jin_place *ties);
+/* "turning_force": {"magnitude", "offset_deg", "reference"?, "follow"?}
+   into *load (kind TSG_LOAD_TURNING, its offset in radians). */
+int tsg_read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                     tsg_load *load);
 /* "solver" and "output" into the problem's options. */
 int tsg_read_solver(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                     tsg_options *o);

@@ -21,35 +21,46 @@ static const char *const strut_keys[] = { "nodes", "length", "k", "free_length" 
 static const char *const gravity_keys[] = { "strut_weight" };
 static const char *const tie_keys[] = { "nodes", "k", "free_length", "name", "kind" };
 static const char *const support_keys[] = { "node", "fix" };
-static const char *const load_keys[] = { "node", "force" };
+static const char *const load_keys[] = { "node",       "force",       "strut",        "at",
+                                         "moment_eps", "moment_beta", "turning_force" };
 
-/* Keys of the thesis format and what the node format has instead. */
+/* Keys of the thesis format and what the node format has instead; the
+   last five (on_strut) are those of a load on a strut, which the node
+   format's loads take too. */
 static const struct {
     const char *key, *instead;
+    int on_strut;
 } thesis_only[] = {
-    { "prism", "give every node in \"nodes\" and the members between them" },
-    { "fixed", "hold a node's components with \"supports\"" },
-    { "slots", "slots are for the thesis format only" },
-    { "ends", "a tie joins \"nodes\": [i, j]" },
-    { "strut", "a load acts at a \"node\"" },
-    { "at", "a load acts at a \"node\"" },
-    { "moment_eps", "joint moments are for the thesis format only" },
-    { "moment_beta", "joint moments are for the thesis format only" },
-    { "turning_force", "turning loads are for the thesis format only" },
+    { "prism", "give every node in \"nodes\" and the members between them", 0 },
+    { "fixed", "hold a node's components with \"supports\"", 0 },
+    { "slots", "slots are for the thesis format only", 0 },
+    { "ends", "a tie joins \"nodes\": [i, j]", 0 },
+    { "strut", "a load acts at a \"node\" or on a \"strut\" in \"loads\"", 1 },
+    { "at", "a load acts at a \"node\" or on a \"strut\" in \"loads\"", 1 },
+    { "moment_eps", "joint moments are loads on a \"strut\" in \"loads\"", 1 },
+    { "moment_beta", "joint moments are loads on a \"strut\" in \"loads\"", 1 },
+    { "turning_force", "turning loads are loads on a \"strut\" in \"loads\"", 1 },
 };
 
 /* A key of the thesis format in an object of the node format: refused with
-   what to write instead; 1 if there is none. */
-static int no_thesis_key(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at)
+   what to write instead (a load's keys on a strut allowed if load); 1 if
+   there is none. */
+static int no_thesis_key_in(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at,
+                            int load)
 {
     size_t i;
     for (i = 0; i < sizeof thesis_only / sizeof thesis_only[0]; i++)
-        if (tsg_jin_member(obj, thesis_only[i].key))
+        if (!(load && thesis_only[i].on_strut) && tsg_jin_member(obj, thesis_only[i].key))
             return tsg_jin_fail(r, at,
                                 "\"%s\" belongs to the thesis format, and this file (with "
                                 "top-level \"nodes\") is in the node format: %s",
                                 thesis_only[i].key, thesis_only[i].instead);
     return 1;
+}
+
+static int no_thesis_key(tsg_jin_reader *r, const tsg_jin_value *obj, const tsg_jin_place *at)
+{
+    return no_thesis_key_in(r, obj, at, 0);
 }
 
 /* An object of the node format with only the keys of its table. */
@@ -262,19 +273,165 @@ static int read_support(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin
            read_fix(r, vf, &pf, &mask) && tsg_read_library(r, at, tsg_model_support(m, node, mask));
 }
 
-static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
-                     tsg_model *m, void *arg)
+/* The file's load of each of the model's loads on struts (tsg_model_load
+   i came from "loads"[from[i]]), for tsg_model_finalise's messages. */
+typedef struct {
+    size_t *from;
+    size_t n, cap;
+} load_origins;
+
+/* A force at a node: {"node": i, "force": [fx, fy, fz]}. */
+static int read_node_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                          tsg_model *m)
 {
+    static const char *const strut_only[] = { "at", "moment_eps", "moment_beta", "turning_force" };
     tsg_jin_place pn = tsg_jin_at_key(at, "node"), pf = tsg_jin_at_key(at, "force");
-    const tsg_jin_value *vn, *vf;
-    size_t node;
+    const tsg_jin_value *vn = tsg_jin_member(e, "node"), *vf;
+    size_t node, k;
     double f[3];
-    (void)i, (void)arg;
-    return node_object(r, e, at, TSG_JIN_KEYS(load_keys)) &&
-           (vn = tsg_jin_require(r, e, at, "node")) && (vf = tsg_jin_require(r, e, at, "force")) &&
+    for (k = 0; k < sizeof strut_only / sizeof strut_only[0]; k++)
+        if (tsg_jin_member(e, strut_only[k]))
+            return tsg_jin_fail(r, at,
+                                "\"%s\" belongs to a load on a \"strut\"; a load at a "
+                                "\"node\" is a \"force\" [fx, fy, fz] there",
+                                strut_only[k]);
+    return (vf = tsg_jin_require(r, e, at, "force")) &&
            read_node_number(r, vn, &pn, tsg_model_nnodes(m), &node) &&
            tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", f) &&
            tsg_read_library(r, at, tsg_model_add_node_load(m, node, f));
+}
+
+/* The rigid strut at place `place` (0-based, among all struts in the
+   file's order) into *j; 0 if that strut is elastic. */
+static int rigid_at_place(const tsg_model *m, size_t place, size_t *j)
+{
+    size_t lo = 0, hi = tsg_model_nstruts(m);
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (tsg_model_strut_place(m, mid) < place)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *j = lo;
+    return lo < tsg_model_nstruts(m) && tsg_model_strut_place(m, lo) == place;
+}
+
+/* The length of rigid strut j: its "length", else its nodes' distance in
+   "nodes" (as tsg_model_finalise computes it). */
+static double strut_length(const tsg_model *m, size_t j)
+{
+    size_t nd[2];
+    const double *p, *q;
+    if (tsg_model_length(m, j) > 0)
+        return tsg_model_length(m, j);
+    tsg_model_strut_nodes(m, j, nd);
+    p = tsg_model_node(m, nd[0]), q = tsg_model_node(m, nd[1]);
+    return sqrt((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                (q[2] - p[2]) * (q[2] - p[2]));
+}
+
+/* A load on a strut, as in the thesis format's "loads": "strut" (a number
+   from 1 in "struts", or "all": every rigid strut), "force" at "at" from
+   its first node (default: its second node), "moment_eps", "moment_beta"
+   (about the joint at its first node, tsg_model_finalise checks where),
+   "turning_force". */
+static int read_strut_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
+                           size_t i, tsg_model *m, load_origins *lo)
+{
+    tsg_jin_place ps = tsg_jin_at_key(at, "strut"), pf = tsg_jin_at_key(at, "force"),
+                  pa = tsg_jin_at_key(at, "at"), pt = tsg_jin_at_key(at, "turning_force"),
+                  pme = tsg_jin_at_key(at, "moment_eps"), pmb = tsg_jin_at_key(at, "moment_beta");
+    const tsg_jin_value *vs = tsg_jin_member(e, "strut"), *vf = tsg_jin_member(e, "force"),
+                        *va = tsg_jin_member(e, "at"), *vt = tsg_jin_member(e, "turning_force"),
+                        *vme = tsg_jin_member(e, "moment_eps"),
+                        *vmb = tsg_jin_member(e, "moment_beta");
+    const size_t nall = tsg_model_nstruts(m) + tsg_model_nbars(m);
+    size_t first = 0, last = tsg_model_nstruts(m), j;
+    double at_value = 0;
+    tsg_load load;
+    memset(&load, 0, sizeof load);
+    load.kind = TSG_LOAD_DEAD;
+    load.reference = TSG_TOP;
+    if (tsg_jin_is_string(vs) && strcmp(tsg_jin_string(vs), "all") == 0) {
+        if (last == 0)
+            return tsg_jin_fail(r, &ps, "\"all\" names the rigid struts, and there is none");
+    } else {
+        double d = tsg_jin_is_number(vs) ? tsg_jin_number(vs) : NAN;
+        char got[TSG_JIN_VALUE_TEXT];
+        if (!isfinite(d) || floor(d) != d) {
+            char expected[TSG_JIN_VALUE_TEXT];
+            snprintf(expected, sizeof expected, "a strut number (1 to %zu) or \"all\"", nall);
+            return tsg_jin_expected(r, &ps, expected, vs);
+        }
+        tsg_jin_number_text(d, got, sizeof got);
+        if (d < 1 || d > (double)nall)
+            return tsg_jin_no_strut(r, &ps, got, nall);
+        if (!rigid_at_place(m, (size_t)d - 1, &first))
+            return tsg_jin_fail(r, &ps,
+                                "strut %s is elastic: loads on a strut act on a rigid one; give "
+                                "the force at its nodes",
+                                got);
+        last = first + 1;
+    }
+    if (!vf && !vt && !vme && !vmb)
+        return tsg_jin_fail(r, at,
+                            "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
+                            "or \"moment_beta\"");
+    if (vf && vt)
+        return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
+    if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load.force)) ||
+        (vt && !tsg_read_turning(r, vt, &pt, &load)) ||
+        (va && !tsg_jin_real(r, va, &pa, TSG_JIN_NONNEGATIVE, &at_value)) ||
+        (vme && !tsg_jin_real(r, vme, &pme, TSG_JIN_ANY, &load.moment_eps)) ||
+        (vmb && !tsg_jin_real(r, vmb, &pmb, TSG_JIN_ANY, &load.moment_beta)))
+        return 0;
+    for (j = first; j < last; j++) {
+        const double length = strut_length(m, j);
+        load.strut = j;
+        load.at = va ? at_value : length;
+        if (load.at > length) {
+            char got[TSG_JIN_VALUE_TEXT], max[TSG_JIN_VALUE_TEXT];
+            size_t nd[2];
+            tsg_model_strut_nodes(m, j, nd);
+            tsg_jin_number_text(load.at, got, sizeof got);
+            tsg_jin_number_text(length, max, sizeof max);
+            return tsg_jin_fail(r, &pa,
+                                "expected a distance from strut %zu's first node %zu from 0 to "
+                                "%s (the strut's length), got %s",
+                                tsg_model_strut_place(m, j) + 1, nd[0] + 1, max, got);
+        }
+        if (lo->n == lo->cap) {
+            const size_t cap = lo->cap ? 2 * lo->cap : 16;
+            size_t *f = realloc(lo->from, cap * sizeof *f);
+            if (!f)
+                return tsg_jin_nomem(r);
+            lo->from = f, lo->cap = cap;
+        }
+        lo->from[lo->n++] = i;
+        if (!tsg_read_library(r, at, tsg_model_add_load(m, &load)))
+            return 0;
+    }
+    return 1;
+}
+
+static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at, size_t i,
+                     tsg_model *m, void *arg)
+{
+    const int node = e && tsg_jin_is_object(e) && tsg_jin_member(e, "node") != NULL;
+    const int strut = e && tsg_jin_is_object(e) && tsg_jin_member(e, "strut") != NULL;
+    if (!tsg_jin_object(r, e, at) || !no_thesis_key_in(r, e, at, 1) ||
+        !tsg_jin_keys(r, e, at, TSG_JIN_KEYS(load_keys)))
+        return 0;
+    if (node && strut)
+        return tsg_jin_fail(r, at,
+                            "a load acts at a \"node\" or on a \"strut\", not both: give two "
+                            "loads");
+    if (!node && !strut)
+        return tsg_jin_fail(r, at,
+                            "missing \"node\" (a force at a node) or \"strut\" (a load on a "
+                            "strut)");
+    return node ? read_node_load(r, e, at, m) : read_strut_load(r, e, at, i, m, arg);
 }
 
 /* tsg_model_finalise's refusal as a message of the file: its text begins
@@ -282,7 +439,7 @@ static int read_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_pl
    "node 4: ...", "loads: ..."), which becomes the place: its element of
    the JSON, or its line of the CSV table it came from (o). */
 static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root,
-                    const tsg_table_origins *o)
+                    const tsg_table_origins *o, const load_origins *lo)
 {
     static const struct {
         const char *word, *key;
@@ -302,6 +459,11 @@ static int finalise(tsg_jin_reader *r, tsg_model *m, const tsg_jin_place *root,
         return 1;
     if (st == TSG_ENOMEM)
         return tsg_jin_nomem(r);
+    if (sscanf(msg, "strut load %zu: %n", &n, &used) == 1 && used > 0 && n >= 1 && n <= lo->n) {
+        /* a load on a strut: its element of "loads" (never a table's) */
+        pk = tsg_jin_at_key(root, "loads"), pi = tsg_jin_at_index(&pk, lo->from[n - 1]);
+        return tsg_jin_fail(r, &pi, "%s", msg + used);
+    }
     if (strncmp(msg, "loads: ", 7) == 0) {
         if (o->file[TSG_FROM_LOADS])
             return tsg_jin_fail_text(r, "%s: %s", o->file[TSG_FROM_LOADS], msg + 7);
@@ -401,7 +563,7 @@ static int read_table_paths(tsg_jin_reader *r, const tsg_jin_value *doc, const t
    or from its CSV table (tables). */
 static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg_jin_place *root,
                           tsg_tie_kind kind, const tsg_table_opener *op, tsg_model *m,
-                          tsg_table_origins *o)
+                          tsg_table_origins *o, load_origins *lo)
 {
     tsg_jin_place pn = tsg_jin_at_key(root, "nodes"), pst = tsg_jin_at_key(root, "struts"),
                   pti = tsg_jin_at_key(root, "ties"), psu = tsg_jin_at_key(root, "supports"),
@@ -443,8 +605,8 @@ static int read_structure(tsg_jin_reader *r, const tsg_jin_value *doc, const tsg
     return ok && (!path[2] || tsg_read_table(r, "supports", path[2], &pt[2], op, kind, m, o)) &&
            (!vsu || read_entries(r, vsu, &psu, "supports", m, read_support, NULL)) &&
            (!path[3] || tsg_read_table(r, "loads", path[3], &pt[3], op, kind, m, o)) &&
-           (!vlo || read_entries(r, vlo, &plo, "loads", m, read_load, NULL)) &&
-           (!vgr || read_gravity(r, vgr, &pgr, m)) && finalise(r, m, root, o);
+           (!vlo || read_entries(r, vlo, &plo, "loads", m, read_load, lo)) &&
+           (!vgr || read_gravity(r, vgr, &pgr, m)) && finalise(r, m, root, o, lo);
 }
 
 int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc,
@@ -476,10 +638,12 @@ int tsg_read_node_document(tsg_jin_reader *r, const tsg_jin_value *doc,
         return tsg_jin_nomem(r);
     {
         tsg_table_origins o;
+        load_origins lo = { NULL, 0, 0 };
         int ok;
         memset(&o, 0, sizeof o);
-        ok = read_structure(r, doc, &root, kind, tables, m, &o);
+        ok = read_structure(r, doc, &root, kind, tables, m, &o, &lo);
         tsg_table_origins_free(&o);
+        free(lo.from);
         if (!ok) {
             tsg_model_free(m);
             return 0;

@@ -221,10 +221,20 @@ static tsg_status residual_with_multipliers(const tsg_model *m, const double *q,
 
 /* The loads of lv at the nodes (P, 3 nnodes, added): a node body's F at
    its node; a strut's W = F . base + G . s is that of G / L at its tip and
-   F - G / L at its base (the lever rule, exact for a rigid bar).  Returns
-   1 if some strut carries a generalized moment (then not a two-force
-   member: its moment is left out here). */
-static int node_loads(const tsg_model *m, const double *lv, double *P)
+   F - G / L at its base (the lever rule, exact for a rigid bar).  A strut's
+   generalized moments M_eps, M_beta on its chart's angles (eq. 3.36, the
+   couple of eqs. 2.69-2.71) are, given q, the pair of forces P_c at its
+   tip and -P_c at its base with L P_c . R0 s_eps = M_eps,
+   L P_c . R0 s_beta = M_beta and P_c . s = 0: since s_eps, s_beta and s
+   are orthogonal with |s_eps| = cos beta and |s_beta| = 1 (eq. 2.36
+   differentiated), P_c = M_eps R0 s_eps / (L cos^2 beta) + M_beta R0 s_beta
+   / L.  It does the couple's virtual work on every coordinate and has no
+   net force, so the struts' forces and the reactions balance it as the
+   thesis' joint does (its component along the strut, a spin, acts on no
+   coordinate).  Returns 1 if some strut carries a moment that is left out
+   (q NULL, or a strut at its chart's pole, cos beta = 0): not a two-force
+   member then. */
+static int node_loads(const tsg_model *m, const double *lv, const double *q, double *P)
 {
     size_t b;
     size_t k;
@@ -237,11 +247,25 @@ static int node_loads(const tsg_model *m, const double *lv, double *P)
                 P[3 * B->node[0] + k] += v[TSG_LV_F + k];
             continue;
         }
-        moments |= v[TSG_LV_MEPS] != 0 || v[TSG_LV_MBETA] != 0;
         for (k = 0; k < 3; k++) {
             const double tip = v[TSG_LV_G + k] / m->length[b];
             P[3 * B->node[1] + k] += tip;
             P[3 * B->node[0] + k] += v[TSG_LV_F + k] - tip;
+        }
+        if (v[TSG_LV_MEPS] != 0 || v[TSG_LV_MBETA] != 0) {
+            const double cb = q ? cos(q[B->off + B->nbase + 1]) : 0;
+            double se[3], sb[3];
+            if (cb == 0) {
+                moments = 1;
+                continue;
+            }
+            angle_axes(B, q, se, sb);
+            for (k = 0; k < 3; k++) {
+                const double pc =
+                    (v[TSG_LV_MEPS] * se[k] / (cb * cb) + v[TSG_LV_MBETA] * sb[k]) / m->length[b];
+                P[3 * B->node[1] + k] += pc;
+                P[3 * B->node[0] + k] -= pc;
+            }
         }
     }
     return moments;
@@ -392,7 +416,7 @@ tsg_status tsg_verify_nodes_constrained(const tsg_model *m, const double *lv, co
         }
         out->nodal_scale = fmax(out->nodal_scale, fabs(t));
     }
-    out->two_force = !node_loads(m, lv, P);
+    out->two_force = !node_loads(m, lv, q, P);
     for (i = 0; i < nn; i++)
         P[3 * i + 2] += floor_push(cf, i);
     for (i = 0; i < 3 * nn; i++)
@@ -413,7 +437,7 @@ tsg_status tsg_verify_nodes_constrained(const tsg_model *m, const double *lv, co
         /* the loads alone at the nodes (P less the ties, which balance in
            pairs) */
         memset(P, 0, 3 * nn * sizeof *P);
-        node_loads(m, lv, P);
+        node_loads(m, lv, q, P);
         for (i = 0; i < nn; i++) {
             double F[3], r[3];
             for (k = 0; k < 3; k++) {
@@ -675,7 +699,7 @@ tsg_status tsg_newton3_nodes(const tsg_model *m, const double *lv, const double 
             return TSG_EDOMAIN;
         }
     }
-    moments = node_loads(m, lv, P);
+    moments = node_loads(m, lv, NULL, P);
     for (i = 0; i < nn; i++) {
         add_point(x + 3 * i, P + 3 * i, W + 6 * i);
         add_point(x + 3 * i, reaction + 3 * i, W + 6 * i);
