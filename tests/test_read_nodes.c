@@ -374,9 +374,10 @@ out:
 
 /* Loads on struts refused, each with its place and message: a joint moment
    on a strut whose first node is not supported in z (a free-floating
-   strut), one whose first node is another strut's base, a point beyond the
-   strut's length, a strut number out of range, an elastic strut, a load at
-   a node and on a strut at once, a node load with a strut's key. */
+   strut), one whose base is its second node, a point beyond the strut's
+   length, a strut number out of range, an elastic strut, a load at a node
+   and on a strut at once, a node load with a strut's key, a strut along x
+   (a turned chart), one whose first node is an earlier strut's base. */
 static void test_bad_strut_loads(void)
 {
     static const struct {
@@ -427,6 +428,41 @@ static void test_bad_strut_loads(void)
         test_int(strncmp(msg, cases[i].expect, strlen(cases[i].expect)) == 0, 1,
                  "bad strut load %zu: the message (%s)", i + 1, msg);
         tsg_problem_free(p);
+    }
+    {
+        /* a strut that starts within 45 degrees of the x axis (a turned
+           chart), and one whose first node is the base of an earlier strut
+           and its second another's */
+        static const char *const docs[2][2] = {
+            { "{\"nodes\": [[0, 0, 0], [60, 0, 10], [0, 30, 0]],"
+              " \"struts\": [{\"nodes\": [1, 2]}],"
+              " \"ties\": [{\"nodes\": [2, 3], \"k\": 1, \"free_length\": 10}],"
+              " \"supports\": [{\"node\": 1, \"fix\": [\"x\", \"y\", \"z\"]},"
+              " {\"node\": 3, \"fix\": [\"x\", \"y\", \"z\"]}],"
+              " \"loads\": [{\"strut\": 1, \"moment_eps\": 1}]}",
+              "t.json: loads[0]: strut 1 starts within 45 degrees of the x axis, where its "
+              "coordinates are not the thesis' joint angles eps and beta" },
+            { "{\"nodes\": [[0, 0, 0], [0, 0, 60], [30, 0, 0], [30, 0, 60]],"
+              " \"struts\": [{\"nodes\": [1, 2]}, {\"nodes\": [3, 4]}, {\"nodes\": [1, 3]}],"
+              " \"ties\": [{\"nodes\": [2, 4], \"k\": 1, \"free_length\": 10}],"
+              " \"supports\": [{\"node\": 1, \"fix\": [\"x\", \"y\", \"z\"]},"
+              " {\"node\": 3, \"fix\": [\"z\"]}],"
+              " \"loads\": [{\"node\": 2, \"force\": [0, 0, -1]},"
+              " {\"strut\": 3, \"moment_beta\": 1}]}",
+              "t.json: loads[1]: the joint moments of strut 3 act about the joint at its first "
+              "node 1, which is the joint of strut 1 before it: a joint moment needs a base on "
+              "no earlier strut" },
+        };
+        for (i = 0; i < 2; i++) {
+            char msg[TSG_MESSAGE_MAX] = "";
+            tsg_problem *p = NULL;
+            test_int(tsg_read_problem_string(docs[i][0], strlen(docs[i][0]), "t.json", &p, msg,
+                                             sizeof msg),
+                     TSG_EPARSE, "bad strut load %zu: refused", i + 8);
+            test_int(strncmp(msg, docs[i][1], strlen(docs[i][1])) == 0, 1,
+                     "bad strut load %zu: the message (%s)", i + 8, msg);
+            tsg_problem_free(p);
+        }
     }
 }
 
