@@ -158,6 +158,86 @@ cli inverse "$TMP/ls.json" </dev/null
 expect 1 out "" "inverse with too few loads: exit 1 (least squares)"
 check_grep "inverse with too few loads: the report says it is not exact" "^NOT exact" "$TMP/stdout"
 
+# ------------------------------------------------ design, elastic struts
+# struts 1 and 2 elastic (k = 50): design gives them the free lengths that
+# make their designed forces, w0 = L - t / k, here L + |t| / 50 with the
+# same self-stress as the rigid prism (the state depends on the geometry
+# only: strut forces -5.81856 N at a largest tie tension of 5 N)
+cli design tests/statics/prism_elastic.json --json --write-problem "$TMP/el.json" </dev/null
+expect 0 out "" "design the prism with two elastic struts: exit 0"
+cp "$TMP/stdout" "$TMP/eldesign.json"
+check_le "design: the elastic struts' free lengths against L - t / k (mm)" \
+    "$(python3 -c "
+import json, math
+d = json.load(open('$TMP/eldesign.json'))
+r = json.load(open('$TMP/design.json'))
+n = json.load(open('tests/statics/prism_elastic.json'))['nodes']
+rigid = {x['member']: x['force'] for x in r['members']}
+err = 0
+for x in d['members'][:2]:
+    L = math.dist(n[x['nodes'][0] - 1], n[x['nodes'][1] - 1])
+    err = max(err, abs(x['free_length'] - (L - rigid[x['member']] / 50)))
+print('%.3g' % err)")" 1e-12
+check_eq "design: strut 3 (rigid) has no free length, struts 1 and 2 are elastic" \
+    "$(python3 -c "
+import json
+d = json.load(open('$TMP/eldesign.json'))['members']
+print([('free_length' in x, x.get('elastic', False)) for x in d[:3]])")" \
+    "[(True, True), (True, True), (False, False)]"
+cli solve "$TMP/el.json" --json </dev/null
+expect 0 out "" "solve the designed problem with elastic struts (no load): exit 0"
+check_le "design (elastic struts) then solve with no load: the largest node move (mm)" \
+    "$(moved "$TMP/stdout" "$TMP/el.json")" $TOL
+# the same problem with the bars' placeholder free lengths (100 mm, the
+# designed ties kept): solve moves, so the check above can fail
+python3 -c "
+import json
+d = json.load(open('$TMP/el.json'))
+for s in d['struts'][:2]: s['free_length'] = 100
+json.dump(d, open('$TMP/el100.json', 'w'))"
+cli solve "$TMP/el100.json" --json </dev/null
+check "design (elastic struts): without the bars' designed free lengths solve moves (> 1e-3 mm)" \
+    python3 -c "import sys; sys.exit(0 if float('$(moved "$TMP/stdout" "$TMP/el100.json")') > 1e-3 else 1)"
+
+# ----------------------------------------------------- --csv - and -v
+# --csv -: the tables on standard output, each after "# NAME", instead of
+# the report; the same bytes as the files of --csv PREFIX
+for cmd in analyse formfind design inverse; do
+    case $cmd in
+    analyse | design) SP=tests/statics/prism_design.json ;;
+    formfind) SP=tests/statics/prism_formfind.json ;;
+    inverse) SP=tests/statics/prism_inverse.json ;;
+    esac
+    rm -f "$TMP"/cs-*
+    "$BIN" "$cmd" "$SP" -q --csv "$TMP/cs" >/dev/null 2>&1
+    cli "$cmd" "$SP" --csv - </dev/null
+    expect 0 out "" "$cmd --csv -: exit 0"
+    for f in "$TMP"/cs-*; do
+        name=${f#"$TMP"/cs-}
+        python3 - "$TMP/stdout" "$name" "$f" >"$TMP/cmp" <<'PY'
+import sys
+text = open(sys.argv[1]).read()
+head = "# %s\n" % sys.argv[2]
+i = text.find(head)
+want = open(sys.argv[3]).read()
+print("same" if i >= 0 and text[i + len(head):].startswith(want + "\n") else "differs")
+PY
+        check_eq "$cmd --csv -: the table $name as the file writes it" "$(cat "$TMP/cmp")" same
+    done
+    check "$cmd --csv -: no report on standard output" sh -c "! grep -q '^tensegrity $cmd:' '$TMP/stdout'"
+    cli "$cmd" "$SP" --csv - --json </dev/null
+    expect 2 empty "--csv - and --json both write to standard output" "$cmd --csv - --json: a usage error"
+    cli "$cmd" "$SP" -v </dev/null
+    expect 0 out "" "$cmd -v: exit 0"
+    check_grep "$cmd -v: the members' force densities" " force density" "$TMP/stdout"
+    cli "$cmd" "$SP" -q -v </dev/null
+    expect 2 empty "-q and -v" "$cmd -q -v: a usage error"
+done
+cli analyse tests/statics/prism_design.json -v </dev/null
+# 12 singular values of the 18 x 12 matrix, the last one zero (s = 1)
+check_eq "analyse -v: every singular value (12 of the 18 x 12 matrix)" \
+    "$(grep '^  every singular value:' "$TMP/stdout" | wc -w)" 15
+
 # ----------------------------------------------------------- bad input
 bad() { # RC PATTERN LABEL JSON-EDIT(python on d) COMMAND [SOURCE]
     python3 -c "

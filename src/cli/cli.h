@@ -299,10 +299,14 @@ size_t pictures_done(pictures *run, int rc, int list);
 /* The options every statics command (analyse, formfind, design, inverse)
    takes. */
 typedef struct {
-    const char *cmd;  /* the command's name */
-    const char *file; /* the problem */
-    const char *csv_prefix, *write_problem;
-    int json, quiet;
+    const char *cmd;                        /* the command's name */
+    const char *file;                       /* the problem */
+    const char *csv_prefix, *write_problem; /* csv_prefix "-": the tables on
+                                               standard output, instead of the
+                                               report */
+    int json, quiet, verbose;               /* -v: the whole report (every singular value and
+                                 eigenvalue, the members' force densities, the
+                                 whole sensitivity) */
     tsg_read_limits limits;
 } statics_args;
 
@@ -313,20 +317,27 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
                        statics_args *a);
 
 /* A problem of the node format as a framework of the statics module:
-   members are the struts (first, in order) and then the ties. */
+   members are the struts (first, rigid and elastic in the file's order)
+   and then the ties. */
 typedef struct {
     const char *file; /* its name in messages */
     char *text;       /* the file's text, for --write-problem */
     size_t len;
     tsg_problem *p;
     const tsg_model *m;
-    tsg_statics_input in; /* the keys "prestress", "formfind", "inverse" */
-    size_t nn, ns, nt, nb;
+    tsg_statics_input in;  /* the keys "prestress", "formfind", "inverse" */
+    int verbose;           /* -v */
+    size_t nn, ns, nt, nb; /* nodes, struts (rigid and elastic), ties, members */
+    size_t nbars;          /* the elastic struts among the ns */
+    size_t *rigid;         /* ns: strut k's index among the rigid struts
+                              (tsg_model_length), (size_t)-1 if elastic */
     double *xyz;           /* 3 nn: the nodes */
     size_t *ends;          /* 2 nb */
     unsigned char *fixed;  /* 3 nn: supported components */
     unsigned char *is_tie; /* nb */
-    double *k;             /* nb: the ties' stiffness, INFINITY for the struts */
+    double *k;             /* nb: the stiffness of the ties and elastic struts,
+                              INFINITY for the rigid struts */
+    double *w0;            /* nb: their free lengths, NaN for the rigid struts */
     tsg_framework fw;
 } statics_problem;
 

@@ -16,7 +16,7 @@
 
 static void analyse_usage(FILE *out)
 {
-    fputs("Usage: tensegrity analyse PROBLEM.json [--json] [--csv PREFIX] [-q]\n"
+    fputs("Usage: tensegrity analyse PROBLEM.json [--json] [--csv PREFIX] [-q | -v]\n"
           "                          [--max-input BYTES] [--max-count N] [--] PROBLEM.json\n"
           "\n"
           "Equilibrium matrix analysis of the problem's nodes and members (node format,\n"
@@ -31,8 +31,11 @@ static void analyse_usage(FILE *out)
           "Options:\n"
           "  --json             write the analysis as JSON instead of the report\n"
           "  --csv PREFIX       also write PREFIX-members.csv, PREFIX-selfstress.csv and\n"
-          "                     PREFIX-mechanisms.csv\n"
+          "                     PREFIX-mechanisms.csv ('-': the tables on standard output,\n"
+          "                     instead of the report)\n"
           "  -q, --quiet        no report on standard output\n"
+          "  -v, --verbose      the whole report: every singular value and eigenvalue,\n"
+          "                     the members' force densities\n"
           "  --max-input BYTES  read at most BYTES of the file (default 64M)\n"
           "  --max-count N      accept counts in the file up to N (default 1000000)\n"
           "  -h, --help         print this help and exit\n"
@@ -127,12 +130,13 @@ static tsg_status analyse_json(FILE *f, const void *what)
     return tsg_write_status(f);
 }
 
-static void report_eigs(FILE *f, const double *x, size_t n)
+/* The first 8 numbers of x (all of them with -v). */
+static void report_eigs(FILE *f, const double *x, size_t n, int verbose)
 {
     size_t i;
-    for (i = 0; i < n && i < 8; i++)
+    for (i = 0; i < n && (verbose || i < 8); i++)
         fprintf(f, " %.6g", x[i]);
-    if (n > 8)
+    if (n > 8 && !verbose)
         fprintf(f, " ... (%zu in all)", n);
     fputc('\n', f);
 }
@@ -145,6 +149,11 @@ static tsg_status analyse_report(FILE *f, const void *what)
     size_t i, k;
     fprintf(f, "tensegrity analyse: %s\n", d->sp->file);
     statics_report_counts(f, c);
+    if (d->sp->verbose) {
+        fputs("  every singular value:", f);
+        report_eigs(f, tsg_eqmat_singular_values(d->e),
+                    c->nfree < c->nmembers ? c->nfree : c->nmembers, 1);
+    }
     for (i = 0; i < c->nselfstress; i++) {
         const double *s = tsg_eqmat_selfstress(d->e) + i * c->nmembers;
         fprintf(f, "Self-stress state %zu (orthonormal; tension positive):\n", i + 1);
@@ -169,7 +178,7 @@ static tsg_status analyse_report(FILE *f, const void *what)
                 " (least eigenvalue of the stress matrix on the mechanisms %.6g, zero "
                 "tolerance %.3g)\n  eigenvalues:",
                 d->ps.eig_min, d->ps.eig_tol);
-        report_eigs(f, d->ps_eig, d->ps.nmechanisms);
+        report_eigs(f, d->ps_eig, d->ps.nmechanisms, d->sp->verbose);
     } else
         fputs(" (no mechanism to test)\n", f);
     if (d->have_ss) {
@@ -180,7 +189,7 @@ static tsg_status analyse_report(FILE *f, const void *what)
                 d->ss.super_stable ? "yes" : "no", d->ss.nneg, d->ss.nzero, d->ss.npos,
                 d->ss.eig_tol, d->ss.affine_rank, d->ss.conic_rank,
                 d->ss.ties_in_tension ? "in tension" : "not all in tension");
-        report_eigs(f, d->ss_eig, c->nnodes);
+        report_eigs(f, d->ss_eig, c->nnodes, d->sp->verbose);
     } else
         fprintf(f, "Super stability: not decided (%s)\n", d->ss_why);
     fputs("Prestress (member forces, tension positive):\n", f);

@@ -18,7 +18,7 @@
 static void design_usage(FILE *out)
 {
     fputs("Usage: tensegrity design PROBLEM.json [--json] [--csv PREFIX]\n"
-          "                         [--write-problem FILE] [-q] [--max-input BYTES]\n"
+          "                         [--write-problem FILE] [-q | -v] [--max-input BYTES]\n"
           "                         [--max-count N] [--] PROBLEM.json\n"
           "\n"
           "Prestress design (docs/statics.md): the ties' free lengths that make the\n"
@@ -26,14 +26,18 @@ static void design_usage(FILE *out)
           "\"prestress\" (docs/problem-format.md): {\"level\": T, \"state\": k} (state k\n"
           "scaled to a largest tie tension T), {\"combination\": [c1, ...]} or\n"
           "{\"tensions\": {\"T1\": t1, ...}} (the self-stress nearest those tensions).\n"
-          "The problem must be in the node format; the struts are rigid.\n"
+          "The problem must be in the node format.  Elastic struts (with \"k\" and\n"
+          "\"free_length\") get the free lengths that give them their designed forces.\n"
           "\n"
           "Options:\n"
           "  --json                write the design as JSON instead of the report\n"
           "  --csv PREFIX          also write PREFIX-members.csv\n"
+          "                        ('-': the tables on standard output, instead\n"
+          "                        of the report)\n"
           "  --write-problem FILE  write the problem with the designed free lengths\n"
           "                        (solve reads it and stays at the geometry)\n"
           "  -q, --quiet           no report on standard output\n"
+          "  -v, --verbose         the whole report (the members' force densities too)\n"
           "  --max-input BYTES     read at most BYTES of the file (default 64M)\n"
           "  --max-count N         accept counts in the file up to N (default 1000000)\n"
           "  -h, --help            print this help and exit\n"
@@ -152,8 +156,9 @@ static tsg_status design_report(FILE *f, const void *what)
         fprintf(f, "  RMS misfit to the wanted tensions %.6g\n", d->info.match_residual);
     fprintf(f,
             "  largest tie tension %.9g; nodal imbalance %.3g of the largest force\n"
-            "Free lengths that hold the geometry with no load (w0 = L - t / k; struts rigid):\n",
-            d->info.max_tension, d->info.imbalance);
+            "Free lengths that hold the geometry with no load (w0 = L - t / k; %s):\n",
+            d->info.max_tension, d->info.imbalance,
+            d->sp->nbars ? "elastic struts too, rigid ones none" : "struts rigid");
     statics_members_report(f, d->sp, tsg_eqmat_lengths(d->e), d->t, d->w0);
     return tsg_write_status(f);
 }
@@ -177,6 +182,7 @@ static tsg_status design_problem(FILE *f, const void *what)
         w[i] = d->w0[d->sp->ns + i];
     memset(&ed, 0, sizeof ed);
     ed.free_length = w;
+    ed.strut_free_length = d->sp->nbars ? d->w0 : NULL;
     st = tsg_write_problem_edited(f, d->sp->text, d->sp->len, &ed);
     free(w);
     return st;

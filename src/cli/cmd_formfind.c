@@ -21,7 +21,7 @@
 static void formfind_usage(FILE *out)
 {
     fputs("Usage: tensegrity formfind PROBLEM.json [--json] [--csv PREFIX]\n"
-          "                           [--write-problem FILE] [-q] [--max-input BYTES]\n"
+          "                           [--write-problem FILE] [-q | -v] [--max-input BYTES]\n"
           "                           [--max-count N] [--] PROBLEM.json\n"
           "\n"
           "Force density form-finding (docs/statics.md) of the problem's topology with\n"
@@ -32,14 +32,18 @@ static void formfind_usage(FILE *out)
           "by the x at which a configuration spanning 3D exists (the force density\n"
           "matrix positive semidefinite with nullity 4): the candidates are listed and the\n"
           "shape is the affine image of that null space nearest the given nodes.  The\n"
-          "ties' free lengths that hold it follow from their k: w0 = L - q L / k.\n"
+          "free lengths of the ties (and elastic struts) that hold it follow from their\n"
+          "k: w0 = L - q L / k.\n"
           "\n"
           "Options:\n"
           "  --json                write the result as JSON instead of the report\n"
           "  --csv PREFIX          also write PREFIX-nodes.csv and PREFIX-members.csv\n"
+          "                        ('-': the tables on standard output, instead\n"
+          "                        of the report)\n"
           "  --write-problem FILE  write the problem at the shape found, with those free\n"
           "                        lengths (solve reads it and stays there)\n"
           "  -q, --quiet           no report on standard output\n"
+          "  -v, --verbose         the whole report (the members' force densities too)\n"
           "  --max-input BYTES     read at most BYTES of the file (default 64M)\n"
           "  --max-count N         accept counts in the file up to N (default 1000000)\n"
           "  -h, --help            print this help and exit\n"
@@ -151,6 +155,7 @@ static tsg_status formfind_problem(FILE *f, const void *what)
     memset(&ed, 0, sizeof ed);
     ed.nodes = d->xyz;
     ed.free_length = d->w0 + d->sp->ns;
+    ed.strut_free_length = d->sp->nbars ? d->w0 : NULL;
     st = tsg_write_problem_edited(f, d->sp->text, d->sp->len, &ed);
     return st;
 }
@@ -313,7 +318,7 @@ int cmd_formfind(int argc, char **argv)
         d.len[k] = sqrt((r[0] - p[0]) * (r[0] - p[0]) + (r[1] - p[1]) * (r[1] - p[1]) +
                         (r[2] - p[2]) * (r[2] - p[2]));
         d.t[k] = d.q[k] * d.len[k];
-        d.w0[k] = sp.is_tie[k] ? d.len[k] - d.t[k] / sp.k[k] : NAN;
+        d.w0[k] = isfinite(sp.k[k]) ? d.len[k] - d.t[k] / sp.k[k] : NAN;
     }
     if (d.family) { /* the check of the shape: its balance, node by node */
         tsg_framework fw = sp.fw;
@@ -333,8 +338,8 @@ int cmd_formfind(int argc, char **argv)
             goto out;
         }
     }
-    for (k = sp.ns; a.write_problem && k < sp.nb; k++)
-        if (!(d.w0[k] > 0)) {
+    for (k = 0; a.write_problem && k < sp.nb; k++)
+        if (isfinite(sp.k[k]) && !(d.w0[k] > 0)) {
             error("%s: formfind: %s: its free length would be %.9g, not positive (its force "
                   "density %.9g is not below its stiffness %.9g): no problem file to write",
                   sp.file, statics_member(&sp, k, who, sizeof who), d.w0[k], d.q[k], sp.k[k]);

@@ -20,7 +20,7 @@
 static void inverse_usage(FILE *out)
 {
     fputs("Usage: tensegrity inverse PROBLEM.json [--json] [--csv PREFIX]\n"
-          "                          [--write-problem FILE] [-q] [--max-input BYTES]\n"
+          "                          [--write-problem FILE] [-q | -v] [--max-input BYTES]\n"
           "                          [--max-count N] [--] PROBLEM.json\n"
           "\n"
           "Inverse analysis (docs/statics.md): the loads that make the problem's nodes\n"
@@ -34,9 +34,12 @@ static void inverse_usage(FILE *out)
           "Options:\n"
           "  --json                write the result as JSON instead of the report\n"
           "  --csv PREFIX          also write PREFIX-loads.csv and PREFIX-members.csv\n"
+          "                        ('-': the tables on standard output, instead\n"
+          "                        of the report)\n"
           "  --write-problem FILE  write the problem with the loads found added, in one\n"
           "                        step (solve reads it and stays at the configuration)\n"
           "  -q, --quiet           no report on standard output\n"
+          "  -v, --verbose         the whole report (the members' force densities too)\n"
           "  --max-input BYTES     read at most BYTES of the file (default 64M)\n"
           "  --max-count N         accept counts in the file up to N (default 1000000)\n"
           "  -h, --help            print this help and exit\n"
@@ -204,10 +207,11 @@ int cmd_inverse(int argc, char **argv)
         rc = EXIT_INTERNAL;
         goto out;
     }
-    for (k = 0; k < sp.nb; k++)
-        tg[k] = k < sp.ns
-                    ? NAN
-                    : tsg_tie_tension(tsg_model_tie(sp.m, k - sp.ns), tsg_eqmat_lengths(e)[k]);
+    for (k = 0; k < sp.nb; k++) /* elastic struts: k (L - w0), tension or compression */
+        tg[k] = k >= sp.ns
+                    ? tsg_tie_tension(tsg_model_tie(sp.m, k - sp.ns), tsg_eqmat_lengths(e)[k])
+                : isfinite(sp.k[k]) ? sp.k[k] * (tsg_eqmat_lengths(e)[k] - sp.w0[k])
+                                    : NAN;
     for (i = 0; i < tsg_model_nnode_loads(sp.m); i++) {
         size_t node;
         double f[3];

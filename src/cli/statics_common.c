@@ -23,6 +23,7 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
                                              { "max-input", required_argument, NULL, 'I' },
                                              { "max-count", required_argument, NULL, 'N' },
                                              { "quiet", no_argument, NULL, 'q' },
+                                             { "verbose", no_argument, NULL, 'v' },
                                              { NULL, 0, NULL, 0 } };
     const char *cmd = argv[0];
     int c, rc;
@@ -31,7 +32,7 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
     tsg_read_limits_default(&a->limits);
     opterr = 0;
     optind = 0; /* glibc: start afresh */
-    while ((c = getopt_long(argc, argv, "-:hq", options, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "-:hqv", options, NULL)) != -1) {
         rc = 0;
         switch (c) {
         case 1:
@@ -41,13 +42,12 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
             break;
         case 'j': a->json = 1; break;
         case 'q': a->quiet = 1; break;
+        case 'v': a->verbose = 1; break;
         case 'I': rc = parse_limit("--max-input", optarg, &a->limits.max_bytes); break;
         case 'N': rc = parse_limit("--max-count", optarg, &a->limits.max_count); break;
         case 'c':
             if (!optarg[0])
                 return usage_error(cmd, "--csv: empty prefix");
-            if (out_is_stdout(optarg))
-                return usage_error(cmd, "--csv: '-' is not supported here: give a prefix");
             a->csv_prefix = optarg;
             break;
         case 'w':
@@ -71,6 +71,10 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
     }
     if (!a->file)
         return usage_error(cmd, "no problem file given");
+    if (out_is_stdout(a->csv_prefix) && a->json)
+        return usage_error(cmd, "--csv - and --json both write to standard output");
+    if (a->quiet && a->verbose)
+        return usage_error(cmd, "-q and -v: choose one (no report, or the whole report)");
     return -1;
 }
 
@@ -105,8 +109,10 @@ int statics_load(const statics_args *a, statics_problem *sp)
         error("%s", msg[0] ? msg : tsg_strerror(st));
         return st == TSG_EPARSE ? EXIT_PROBLEM : exit_code(st);
     }
+    sp->verbose = a->verbose;
     sp->nn = tsg_model_nnodes(sp->m);
-    sp->ns = tsg_model_nstruts(sp->m);
+    sp->nbars = tsg_model_nbars(sp->m);
+    sp->ns = tsg_model_nstruts(sp->m) + sp->nbars;
     sp->nt = tsg_model_nties(sp->m);
     sp->nb = sp->ns + sp->nt;
     sp->xyz = malloc(3 * sp->nn * sizeof *sp->xyz);
@@ -114,7 +120,9 @@ int statics_load(const statics_args *a, statics_problem *sp)
     sp->ends = malloc((2 * sp->nb + 1) * sizeof *sp->ends);
     sp->is_tie = calloc(sp->nb + 1, 1);
     sp->k = malloc((sp->nb + 1) * sizeof *sp->k);
-    if (!sp->xyz || !sp->fixed || !sp->ends || !sp->is_tie || !sp->k) {
+    sp->w0 = malloc((sp->nb + 1) * sizeof *sp->w0);
+    sp->rigid = malloc((sp->ns + 1) * sizeof *sp->rigid);
+    if (!sp->xyz || !sp->fixed || !sp->ends || !sp->is_tie || !sp->k || !sp->w0 || !sp->rigid) {
         error("%s", tsg_strerror(TSG_ENOMEM));
         return EXIT_INTERNAL;
     }
@@ -124,16 +132,28 @@ int statics_load(const statics_args *a, statics_problem *sp)
         for (j = 0; j < 3; j++)
             sp->fixed[3 * i + j] = (s >> j) & 1u;
     }
-    for (j = 0; j < sp->ns; j++) {
+    /* the struts in the file's order, rigid and elastic (their shared
+       numbering, tsg_model_strut_place and tsg_model_bar_place) */
+    for (j = 0; j < sp->ns - sp->nbars; j++) {
+        const size_t at = tsg_model_strut_place(sp->m, j);
         tsg_model_strut_nodes(sp->m, j, nodes);
-        sp->ends[2 * j] = nodes[0], sp->ends[2 * j + 1] = nodes[1];
-        sp->k[j] = INFINITY;
+        sp->ends[2 * at] = nodes[0], sp->ends[2 * at + 1] = nodes[1];
+        sp->k[at] = INFINITY;
+        sp->w0[at] = NAN;
+        sp->rigid[at] = j;
+    }
+    for (j = 0; j < sp->nbars; j++) {
+        const size_t at = tsg_model_bar_place(sp->m, j);
+        tsg_model_bar(sp->m, j, nodes, &sp->k[at], &sp->w0[at]);
+        sp->ends[2 * at] = nodes[0], sp->ends[2 * at + 1] = nodes[1];
+        sp->rigid[at] = (size_t)-1;
     }
     for (i = 0; i < sp->nt; i++) {
         tsg_model_tie_nodes(sp->m, i, nodes);
         sp->ends[2 * (sp->ns + i)] = nodes[0], sp->ends[2 * (sp->ns + i) + 1] = nodes[1];
         sp->is_tie[sp->ns + i] = 1;
         sp->k[sp->ns + i] = tsg_model_tie(sp->m, i)->k;
+        sp->w0[sp->ns + i] = tsg_model_tie(sp->m, i)->free_length;
     }
     sp->fw.nnodes = sp->nn;
     sp->fw.xyz = sp->xyz;
@@ -153,6 +173,8 @@ void statics_free(statics_problem *sp)
     free(sp->ends);
     free(sp->is_tie);
     free(sp->k);
+    free(sp->w0);
+    free(sp->rigid);
     memset(sp, 0, sizeof *sp);
 }
 
@@ -187,8 +209,10 @@ int statics_check_lengths(const statics_problem *sp)
     tsg_inverse_options_default(&o);
     for (j = 0; j < sp->ns; j++) {
         const double *a = sp->xyz + 3 * sp->ends[2 * j], *b = sp->xyz + 3 * sp->ends[2 * j + 1];
-        const double L = tsg_model_length(sp->m, j);
-        double d2 = 0, dist;
+        double d2 = 0, dist, L;
+        if (sp->rigid[j] == (size_t)-1)
+            continue; /* elastic: its length is the nodes' distance */
+        L = tsg_model_length(sp->m, sp->rigid[j]);
         for (c = 0; c < 3; c++)
             d2 += (b[c] - a[c]) * (b[c] - a[c]);
         dist = sqrt(d2);
@@ -210,13 +234,21 @@ int statics_write(const statics_args *a, const statics_writers *w, const void *w
     tsg_status ws;
     int rc;
     out_init(&set);
-    for (k = 0; a->csv_prefix && k < 3 && w->csv[k]; k++)
+    for (k = 0; a->csv_prefix && !out_is_stdout(a->csv_prefix) && k < 3 && w->csv[k]; k++)
         out_write(&set, a->csv_prefix, w->csv_suffix[k], w->csv[k], what);
     if (a->write_problem && w->problem)
         out_write(&set, a->write_problem, NULL, w->problem, what);
     rc = out_commit(&set);
     if (rc >= 0)
         return rc;
+    if (out_is_stdout(a->csv_prefix)) {
+        /* --csv -: the tables in turn, each after a line with its name,
+           instead of the report (as solve writes them) */
+        for (k = 0; k < 3 && w->csv[k]; k++)
+            if ((rc = out_table_stdout(stdout, w->csv_suffix[k] + 1, w->csv[k], what)) >= 0)
+                return rc;
+        return rc_done;
+    }
     if (a->quiet && !a->json)
         return rc_done;
     ws = a->json ? w->json(stdout, what) : w->report(stdout, what);
@@ -255,7 +287,9 @@ void statics_json_members(FILE *f, const statics_problem *sp, const double *forc
             fputs(", \"force\": ", f);
             tsg_json_num(f, force[k]);
         }
-        if (free_length && sp->is_tie[k]) {
+        if (!sp->is_tie[k] && isfinite(sp->k[k]))
+            fputs(", \"elastic\": true", f);
+        if (free_length && isfinite(sp->k[k])) {
             fputs(", \"free_length\": ", f);
             tsg_json_num(f, free_length[k]);
         }
@@ -282,7 +316,7 @@ tsg_status statics_members_csv(FILE *f, const statics_problem *sp, const double 
                 sp->ends[2 * k + 1] + 1);
         tsg_csv_num(f, length ? length[k] : NAN);
         tsg_csv_num(f, force ? force[k] : NAN);
-        tsg_csv_num(f, free_length && sp->is_tie[k] ? free_length[k] : NAN);
+        tsg_csv_num(f, free_length && isfinite(sp->k[k]) ? free_length[k] : NAN);
         tsg_csv_num(f, q ? q[k] : NAN);
         fputc('\n', f);
     }
@@ -294,9 +328,12 @@ void statics_members_report(FILE *f, const statics_problem *sp, const double *le
 {
     char who[48], nodes[32];
     size_t k;
+    const int density = sp->verbose && force;
     fprintf(f, "  %-14s %-9s %14s", "member", "nodes", "length");
     if (force)
         fprintf(f, " %14s", "force");
+    if (density)
+        fprintf(f, " %14s", "force density");
     if (free_length)
         fprintf(f, " %14s", "free length");
     fputc('\n', f);
@@ -305,7 +342,9 @@ void statics_members_report(FILE *f, const statics_problem *sp, const double *le
         fprintf(f, "  %-14s %-9s %14.9g", statics_member(sp, k, who, sizeof who), nodes, length[k]);
         if (force)
             fprintf(f, " %14.9g", force[k]);
-        if (free_length && sp->is_tie[k])
+        if (density)
+            fprintf(f, " %14.9g", force[k] / length[k]);
+        if (free_length && isfinite(sp->k[k]))
             fprintf(f, " %14.9g", free_length[k]);
         fputc('\n', f);
     }

@@ -60,7 +60,8 @@ static int read_densities(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_j
 static int read_pair(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                      const tsg_model *m, int family, double **qs, double **qt)
 {
-    const size_t ns = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    /* the struts rigid and elastic, in the file's order */
+    const size_t ns = tsg_model_nstruts(m) + tsg_model_nbars(m), nt = tsg_model_nties(m);
     tsg_jin_place pt = tsg_jin_at_key(at, "ties"), ps = tsg_jin_at_key(at, "struts");
     const tsg_jin_value *vt, *vs;
     if (!tsg_jin_object(r, v, at) ||

@@ -47,14 +47,18 @@ void tsg_statics_input_free(tsg_statics_input *in);
 
 /* What --write-problem changes in the original problem text. */
 typedef struct {
-    const double *nodes;       /* 3 nnodes new positions, or NULL: keep */
-    const double *free_length; /* nties new free lengths, or NULL: keep */
-    size_t nloads;             /* loads to write instead of the file's ... */
-    const size_t *load_node;   /* ... at these nodes (0-based) ... */
-    const double *load_force;  /* ... with these forces (3 each); */
-    int replace_loads;         /* 1: write those loads (0 of them: none) */
-    int steps;                 /* > 0: "steps" becomes this */
-    const char *source;        /* the new "source" line, or NULL: keep */
+    const double *nodes;             /* 3 nnodes new positions, or NULL: keep */
+    const double *free_length;       /* nties new free lengths, or NULL: keep */
+    const double *strut_free_length; /* nstruts (rigid and elastic, in the file's
+                                        order) new free lengths of the elastic
+                                        ones, NaN where none (a rigid strut), or
+                                        NULL: keep */
+    size_t nloads;                   /* loads to write instead of the file's ... */
+    const size_t *load_node;         /* ... at these nodes (0-based) ... */
+    const double *load_force;        /* ... with these forces (3 each); */
+    int replace_loads;               /* 1: write those loads (0 of them: none) */
+    int steps;                       /* > 0: "steps" becomes this */
+    const char *source;              /* the new "source" line, or NULL: keep */
 } tsg_problem_edit;
 
 /* The problem file of text (len bytes, node format) with the edits and

@@ -59,6 +59,16 @@ static int edit_tree(cJSON *doc, const tsg_problem_edit *e)
             i++;
         }
     }
+    if (e->strut_free_length) {
+        i = 0;
+        cJSON_ArrayForEach(item, cJSON_GetObjectItemCaseSensitive(doc, "struts"))
+        {
+            if (e->strut_free_length[i] == e->strut_free_length[i] && /* not NaN */
+                !put(item, "free_length", cJSON_CreateNumber(e->strut_free_length[i])))
+                return 0;
+            i++;
+        }
+    }
     if (e->replace_loads) {
         cJSON *loads = cJSON_CreateArray();
         if (!loads)
