@@ -214,6 +214,63 @@ tsg_status tsg_inverse_node_loads(const tsg_eqmat *e, const double *t_given, siz
                                   const tsg_inverse_options *options, double *x, double *t,
                                   tsg_inverse_info *info, char *message, size_t msglen);
 
+/* What tsg_inverse_node_free_lengths reports. */
+typedef struct {
+    tsg_inverse_info fit; /* the balance's least squares, as
+                             tsg_inverse_node_loads reports it: exact when the
+                             chosen free lengths make the configuration an
+                             equilibrium, else residual_rel says how far */
+    int have_sens;        /* 1 if sens was computed (asked for, and exact) */
+    size_t sens_rank;     /* rank of the linearised system (free components
+                             plus rigid members) */
+    size_t sens_nnull;    /* its null space: rigid motions the supports
+                             leave, mechanisms the prestress does not stiffen;
+                             the sensitivity given is orthogonal to it */
+    double sens_residual; /* the relative residual of the linearised system
+                             (0 to round-off unless a change of free length
+                             excites a null mode: a fold) */
+} tsg_node_actuate_info;
+
+/* Actuation of a configuration of nodes: the free lengths of the chosen
+   members (ties, or elastic struts) that make the analysed configuration e
+   (tsg_eqmat_analyse, every node where it is wanted) an equilibrium under
+   the loads f_base.  The configuration is prescribed, so the balance A t =
+   f is linear in the member forces: the chosen members' forces and the
+   rigid struts' are the unknowns (the smallest in least squares among
+   many, as tsg_inverse_node_loads), the others are given, and each free
+   length follows from its law, w0 = L - t / k (eq. 3.37).  Exact when
+   the chosen free lengths can hold the configuration (info->fit.exact),
+   least squares with the residual reported otherwise.
+     k        nmembers stiffnesses: finite for the ties and elastic struts,
+              INFINITY for the rigid struts.
+     t_given  nmembers forces of the members that are not chosen (the
+              ties' and elastic struts' from their laws at the
+              configuration), NaN for the rigid struts; the chosen
+              members' entries are not read.
+     nchosen, chosen  the chosen members (0-based, finite k, no repeats).
+     cable    nmembers flags (NULL: none): a cable cannot push.
+     f_base   3 nnodes loads that act (NULL: none).
+     w0       out: nchosen free lengths.
+     t        out: nmembers forces.
+     sens     out (may be NULL): 3 nnodes x nchosen row-major, entry
+              (3i + a, c) at [(3i + a) nchosen + c]: d(node i's component
+              a)/d(free length c) at the equilibrium (the balance linearised
+              with the rigid struts' lengths held: material and geometric
+              stiffness, Guest 2006), zero on supported components; written
+              when the configuration is an equilibrium (info->have_sens).
+     info     out (may be NULL).
+   TSG_EINVAL (the message names the chosen tie by its place in chosen,
+   1-based): no member chosen ("no tie chosen"), one out of range, rigid or
+   repeated, bad numbers or options; a chosen tie that would need a negative
+   free length (its tension beyond k L); a cable that would have to push.
+   TSG_ENOCONV (the SVD), TSG_ENOMEM. */
+tsg_status tsg_inverse_node_free_lengths(const tsg_eqmat *e, const double *k, const double *t_given,
+                                         size_t nchosen, const size_t *chosen,
+                                         const unsigned char *cable, const double *f_base,
+                                         const tsg_inverse_options *options, double *w0, double *t,
+                                         double *sens, tsg_node_actuate_info *info, char *message,
+                                         size_t msglen);
+
 /* ------------------------------------------------------------------ */
 /* Actuation: free lengths from a configuration                        */
 

@@ -299,14 +299,16 @@ size_t pictures_done(pictures *run, int rc, int list);
 /* The options every statics command (analyse, formfind, design, inverse)
    takes. */
 typedef struct {
-    const char *cmd;                        /* the command's name */
-    const char *file;                       /* the problem */
-    const char *csv_prefix, *write_problem; /* csv_prefix "-": the tables on
-                                               standard output, instead of the
-                                               report */
-    int json, quiet, verbose;               /* -v: the whole report (every singular value and
-                                 eigenvalue, the members' force densities, the
-                                 whole sensitivity) */
+    const char *cmd;  /* the command's name */
+    const char *file; /* the problem */
+    /* csv_prefix "-": the tables on standard output, instead of the report */
+    const char *csv_prefix, *write_problem;
+    /* -v: the whole report (every singular value and eigenvalue, the
+       members' force densities, the whole sensitivity) */
+    int json, quiet, verbose;
+    /* the command reads the thesis format too (statics_load then reads
+       its statics keys only) */
+    int thesis_ok;
     tsg_read_limits limits;
 } statics_args;
 
@@ -327,6 +329,8 @@ typedef struct {
     const tsg_model *m;
     tsg_statics_input in;  /* the keys "prestress", "formfind", "inverse" */
     int verbose;           /* -v */
+    int thesis;            /* a thesis-format problem (thesis_ok): file, text,
+                              len, p, m, in only */
     size_t nn, ns, nt, nb; /* nodes, struts (rigid and elastic), ties, members */
     size_t nbars;          /* the elastic struts among the ns */
     size_t *rigid;         /* ns: strut k's index among the rigid struts
@@ -345,6 +349,15 @@ typedef struct {
    Returns -1, or the exit code after the message. */
 int statics_load(const statics_args *a, statics_problem *sp);
 void statics_free(statics_problem *sp);
+/* The loads that act at full load (3 nn into f): the node loads and each
+   strut's weight, half at each of its nodes. */
+void statics_loads(const statics_problem *sp, double *f);
+/* inverse's "actuate" (src/cli/cmd_actuate.c): the free lengths of the
+   chosen ties, on a structure of nodes (the configuration prescribed: the
+   linear balance) and on the thesis format (the wanted points: Newton on
+   the free lengths).  Return the exit code. */
+int actuate_nodes(const statics_args *a, const statics_problem *sp);
+int actuate_thesis(const statics_args *a, const statics_problem *sp);
 /* "strut 2" or "tie T1" for member k, into buf (>= 48 bytes). */
 const char *statics_member(const statics_problem *sp, size_t k, char *buf, size_t len);
 /* The library's message msg with "member K" said as the problem names it

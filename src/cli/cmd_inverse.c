@@ -179,11 +179,28 @@ int cmd_inverse(int argc, char **argv)
     if (rc >= 0)
         return rc;
     memset(&d, 0, sizeof d);
+    a.thesis_ok = 1;
     rc = statics_load(&a, &sp);
+    if (rc < 0 && sp.thesis) {
+        if (sp.in.have_actuate)
+            rc = actuate_thesis(&a, &sp);
+        else {
+            error("%s: inverse: the thesis format takes \"inverse\": {\"actuate\": {\"ties\": "
+                  "[...], \"targets\": [...]}} (the loads that hold a configuration are for the "
+                  "node format, docs/statics.md)",
+                  sp.file);
+            rc = EXIT_PROBLEM;
+        }
+        goto out;
+    }
     if (rc < 0)
         rc = statics_check_lengths(&sp);
     if (rc >= 0)
         goto out;
+    if (sp.in.have_actuate) {
+        rc = actuate_nodes(&a, &sp);
+        goto out;
+    }
     if (!sp.in.have_inverse) {
         error("%s: inverse: missing: no allowed load; give the loads that may act, "
               "\"inverse\": {\"loads\": [{\"node\": i}, ...]} (docs/problem-format.md)",
@@ -212,13 +229,7 @@ int cmd_inverse(int argc, char **argv)
                     ? tsg_tie_tension(tsg_model_tie(sp.m, k - sp.ns), tsg_eqmat_lengths(e)[k])
                 : isfinite(sp.k[k]) ? sp.k[k] * (tsg_eqmat_lengths(e)[k] - sp.w0[k])
                                     : NAN;
-    for (i = 0; i < tsg_model_nnode_loads(sp.m); i++) {
-        size_t node;
-        double f[3];
-        tsg_model_node_load(sp.m, i, &node, f);
-        for (c = 0; c < 3; c++)
-            fb[3 * node + c] += f[c];
-    }
+    statics_loads(&sp, fb);
     st = tsg_inverse_node_loads(e, tg, sp.in.nslots, sp.in.slots, fb, NULL, x, t, &d.info, msg,
                                 sizeof msg);
     if (st != TSG_OK) {

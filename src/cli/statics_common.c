@@ -97,6 +97,18 @@ int statics_load(const statics_args *a, statics_problem *sp)
     if (rc >= 0)
         return rc;
     sp->m = tsg_problem_model_const(sp->p);
+    if (!tsg_model_is_general(sp->m) && a->thesis_ok) {
+        /* the thesis format: its statics keys only (no framework) */
+        sp->thesis = 1;
+        sp->verbose = a->verbose;
+        st = tsg_statics_input_read(sp->text, sp->len, file_name(a->file), sp->m, &sp->in, msg,
+                                    sizeof msg);
+        if (st != TSG_OK) {
+            error("%s", msg[0] ? msg : tsg_strerror(st));
+            return st == TSG_EPARSE ? EXIT_PROBLEM : exit_code(st);
+        }
+        return -1;
+    }
     if (!tsg_model_is_general(sp->m)) {
         error("%s: %s reads the node format (a file with top-level \"nodes\", "
               "docs/problem-format.md), not the thesis format",
@@ -161,6 +173,25 @@ int statics_load(const statics_args *a, statics_problem *sp)
     sp->fw.ends = sp->ends;
     sp->fw.fixed = sp->fixed;
     return -1;
+}
+
+void statics_loads(const statics_problem *sp, double *f)
+{
+    const double w = tsg_model_gravity(sp->m);
+    size_t i, c, node;
+    double force[3];
+    memset(f, 0, 3 * sp->nn * sizeof *f);
+    for (i = 0; i < tsg_model_nnode_loads(sp->m); i++) {
+        tsg_model_node_load(sp->m, i, &node, force);
+        for (c = 0; c < 3; c++)
+            f[3 * node + c] += force[c];
+    }
+    /* a strut's weight: half at each of its nodes (statically the same as
+       at its middle, docs/problem-format.md) */
+    for (i = 0; w > 0 && i < sp->ns; i++) {
+        f[3 * sp->ends[2 * i] + 2] -= w / 2;
+        f[3 * sp->ends[2 * i + 1] + 2] -= w / 2;
+    }
 }
 
 void statics_free(statics_problem *sp)

@@ -798,7 +798,7 @@ static int read_output(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_
 
 static const char *const top_keys[] = { "source", "description", "prism",  "struts", "tie_model",
                                         "ties",   "loads",       "fixed",  "slots",  "steps",
-                                        "start",  "solver",      "output", "units" };
+                                        "start",  "solver",      "output", "units",  "inverse" };
 
 static int read_document(tsg_jin_reader *r, const tsg_jin_value *doc,
                          const tsg_table_opener *tables, tsg_problem **out)

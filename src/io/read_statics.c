@@ -15,7 +15,9 @@
 static const char *const prestress_keys[] = { "level", "state", "combination", "tensions" };
 static const char *const formfind_keys[] = { "ties", "struts", "family" };
 static const char *const family_keys[] = { "ties", "struts" };
-static const char *const inverse_keys[] = { "loads" };
+static const char *const inverse_keys[] = { "loads", "actuate" };
+static const char *const actuate_keys[] = { "ties", "targets" };
+static const char *const target_keys[] = { "strut", "end", "at" };
 static const char *const slot_keys[] = { "node", "direction" };
 
 typedef struct {
@@ -176,15 +178,127 @@ static int read_prestress(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_j
     return 1;
 }
 
+/* "actuate": {"ties": [NAME or NUMBER, ...], "targets": [...]}: the chosen
+   ties (by name, or numbered from 1 among the ties) and, for the thesis
+   format, the wanted points; a structure of nodes is wanted at its
+   "nodes". */
+static int read_actuate(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                        const tsg_model *m, tsg_statics_input *in)
+{
+    tsg_jin_place pt = tsg_jin_at_key(at, "ties"), pg = tsg_jin_at_key(at, "targets");
+    const tsg_jin_value *vt, *vg, *e;
+    const size_t nt = tsg_model_nties(m), n = tsg_model_nstruts(m);
+    const int general = tsg_model_is_general(m);
+    size_t i, u;
+    if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(actuate_keys)) ||
+        !(vt = tsg_jin_require(r, v, at, "ties")))
+        return 0;
+    if (!tsg_jin_is_array(vt))
+        return tsg_jin_expected(r, &pt, "an array of the chosen ties (names or numbers)", vt);
+    if (!tsg_jin_first(vt))
+        return tsg_jin_fail(r, &pt,
+                            "no tie chosen: give the ties whose free lengths may change, by "
+                            "name or number");
+    if (!tsg_jin_within_count(r, vt, &pt, "ties"))
+        return 0;
+    in->nact = tsg_jin_length(vt);
+    if (!(in->act_ties = calloc(in->nact, sizeof *in->act_ties)))
+        return tsg_jin_nomem(r);
+    for (e = tsg_jin_first(vt), i = 0; e; e = tsg_jin_next(e), i++) {
+        tsg_jin_place p = tsg_jin_at_index(&pt, i);
+        size_t k;
+        if (tsg_jin_is_string(e)) {
+            const char *name = tsg_jin_string(e);
+            for (k = 0; k < nt && strcmp(tsg_model_tie(m, k)->name, name) != 0; k++)
+                ;
+            if (k == nt) {
+                char q[TSG_JIN_VALUE_TEXT];
+                tsg_jin_quote(name, q, sizeof q);
+                return tsg_jin_fail(r, &p, "no tie is named %s", q);
+            }
+        } else {
+            long num;
+            if (!tsg_jin_integer(r, e, &p, 1, 2147483647L,
+                                 " (a tie's name, or its number among the ties from 1)", &num))
+                return 0;
+            if ((size_t)num > nt)
+                return tsg_jin_fail(r, &p, "tie %ld does not exist (the structure has %zu tie%s)",
+                                    num, nt, nt == 1 ? "" : "s");
+            k = (size_t)num - 1;
+        }
+        for (u = 0; u < i; u++)
+            if (in->act_ties[u] == k)
+                return tsg_jin_fail(r, &p, "tie %s chosen twice", tsg_model_tie(m, k)->name);
+        in->act_ties[i] = k;
+    }
+    vg = tsg_jin_get(r, v, at, "targets");
+    if (general) {
+        if (vg)
+            return tsg_jin_fail(r, &pg,
+                                "a structure of nodes is wanted at its \"nodes\": leave "
+                                "\"targets\" out (they are for the thesis format)");
+        in->have_actuate = 1;
+        return 1;
+    }
+    if (!vg)
+        return tsg_jin_fail(r, at,
+                            "missing: \"targets\", the wanted points [{\"strut\": j, \"end\": "
+                            "\"top\", \"at\": [x, y, z]}, ...]");
+    if (!tsg_jin_is_array(vg) || !tsg_jin_first(vg))
+        return tsg_jin_expected(r, &pg, "an array of at least one wanted point", vg);
+    if (!tsg_jin_within_count(r, vg, &pg, "targets"))
+        return 0;
+    in->ntargets = tsg_jin_length(vg);
+    if (!(in->targets = calloc(in->ntargets, sizeof *in->targets)))
+        return tsg_jin_nomem(r);
+    for (e = tsg_jin_first(vg), i = 0; e; e = tsg_jin_next(e), i++) {
+        tsg_jin_place p = tsg_jin_at_index(&pg, i), ps = tsg_jin_at_key(&p, "strut"),
+                      pe = tsg_jin_at_key(&p, "end"), pa = tsg_jin_at_key(&p, "at");
+        const tsg_jin_value *vs, *ve, *va;
+        long j;
+        if (!tsg_jin_object(r, e, &p) || !tsg_jin_keys(r, e, &p, TSG_JIN_KEYS(target_keys)) ||
+            !(vs = tsg_jin_require(r, e, &p, "strut")) || !(va = tsg_jin_require(r, e, &p, "at")) ||
+            !tsg_jin_integer(r, vs, &ps, 1, 2147483647L, " (struts are numbered from 1)", &j))
+            return 0;
+        if ((size_t)j > n)
+            return tsg_jin_fail(r, &ps, "strut %ld does not exist (the structure has %zu strut%s)",
+                                j, n, n == 1 ? "" : "s");
+        in->targets[i].strut = (size_t)j - 1;
+        in->targets[i].end = TSG_TOP;
+        if ((ve = tsg_jin_get(r, e, &p, "end")) != NULL) {
+            const char *end = tsg_jin_is_string(ve) ? tsg_jin_string(ve) : "";
+            if (strcmp(end, "top") == 0)
+                in->targets[i].end = TSG_TOP;
+            else if (strcmp(end, "base") == 0)
+                in->targets[i].end = TSG_BASE;
+            else
+                return tsg_jin_expected(r, &pe, "\"top\" or \"base\"", ve);
+        }
+        if (!tsg_jin_vector(r, va, &pa, 3, "[x, y, z]", in->targets[i].xyz))
+            return 0;
+    }
+    in->have_actuate = 1;
+    return 1;
+}
+
 static int read_inverse(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                         const tsg_model *m, tsg_statics_input *in)
 {
-    tsg_jin_place pl = tsg_jin_at_key(at, "loads");
-    const tsg_jin_value *vl, *e;
+    tsg_jin_place pl = tsg_jin_at_key(at, "loads"), pa = tsg_jin_at_key(at, "actuate");
+    const tsg_jin_value *vl, *va, *e;
     const size_t nn = tsg_model_nnodes(m);
     size_t i;
-    if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(inverse_keys)) ||
-        !(vl = tsg_jin_require(r, v, at, "loads")))
+    if (!tsg_jin_object(r, v, at) || !tsg_jin_keys(r, v, at, TSG_JIN_KEYS(inverse_keys)))
+        return 0;
+    va = tsg_jin_get(r, v, at, "actuate");
+    vl = tsg_jin_get(r, v, at, "loads");
+    if (va && vl)
+        return tsg_jin_fail(r, at,
+                            "give \"loads\" (the loads that hold the configuration) or "
+                            "\"actuate\" (the free lengths that do), not both");
+    if (va)
+        return read_actuate(r, va, &pa, m, in);
+    if (!(vl = tsg_jin_require(r, v, at, "loads")))
         return 0;
     if (!tsg_jin_is_array(vl))
         return tsg_jin_expected(r, &pl, "an array of the loads that may act", vl);
@@ -271,5 +385,7 @@ void tsg_statics_input_free(tsg_statics_input *in)
     free(in->f_strut);
     free(in->f_tie);
     free(in->slots);
+    free(in->act_ties);
+    free(in->targets);
     memset(in, 0, sizeof *in);
 }

@@ -34,6 +34,12 @@ typedef struct {
     int have_inverse;
     tsg_node_slot *slots;
     size_t nslots;
+    /* "inverse"."actuate" (instead of "loads") */
+    int have_actuate;
+    size_t *act_ties; /* nact chosen ties, 0-based among the ties */
+    size_t nact;
+    tsg_point_target *targets; /* the thesis format: ntargets wanted points */
+    size_t ntargets;
 } tsg_statics_input;
 
 /* Reads the keys of text (len bytes, the file `name`, already read as the
@@ -67,5 +73,15 @@ typedef struct {
    already: not expected), TSG_ENOMEM, TSG_EIO. */
 tsg_status tsg_write_problem_edited(FILE *out, const char *text, size_t len,
                                     const tsg_problem_edit *edit);
+
+/* The thesis-format problem of text (len bytes, model m as read from it)
+   with every tie's free length from free_length (nties): the structure
+   written as explicit "struts" and "ties" (the prism's families cannot
+   give their ties different free lengths), the start as {"q": q_start}
+   (4 n: the start the original problem's path took), the statics keys
+   left out; the loads, steps and solver settings as they were.
+   TSG_EPARSE, TSG_ENOMEM, TSG_EIO. */
+tsg_status tsg_write_thesis_edited(FILE *out, const char *text, size_t len, const tsg_model *m,
+                                   const double *free_length, const double *q_start);
 
 #endif /* TSG_STATICS_IO_H */

@@ -113,3 +113,80 @@ tsg_status tsg_write_problem_edited(FILE *out, const char *text, size_t len,
     cJSON_free(printed);
     return tsg_write_status(out);
 }
+
+tsg_status tsg_write_thesis_edited(FILE *out, const char *text, size_t len, const tsg_model *m,
+                                   const double *free_length, const double *q_start)
+{
+    static const char *const gone[] = { "prestress", "formfind", "inverse", "prism",
+                                        "struts",    "ties",     "start" };
+    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
+    cJSON *doc = cJSON_ParseWithLength(text, len), *struts, *ties, *start, *q;
+    char *printed;
+    size_t i;
+    int ok;
+    if (!doc)
+        return cJSON_GetErrorPtr() ? TSG_EPARSE : TSG_ENOMEM;
+    for (i = 0; i < sizeof gone / sizeof gone[0]; i++)
+        cJSON_DeleteItemFromObjectCaseSensitive(doc, gone[i]);
+    struts = cJSON_CreateArray();
+    ties = cJSON_CreateArray();
+    start = cJSON_CreateObject();
+    q = cJSON_CreateArray();
+    if (start && q && cJSON_AddItemToObject(start, "q", q))
+        q = cJSON_GetObjectItemCaseSensitive(start, "q"); /* owned by start */
+    else {
+        cJSON_Delete(q);
+        q = NULL;
+    }
+    ok = struts && ties && start && q;
+    for (i = 0; ok && i < n; i++) {
+        cJSON *s = cJSON_CreateObject(), *row = cJSON_CreateDoubleArray(q_start + 4 * i, 4);
+        if (!row || !cJSON_AddItemToArray(q, row)) {
+            cJSON_Delete(row);
+            ok = 0;
+        }
+        if (!s || !cJSON_AddItemToArray(struts, s)) {
+            cJSON_Delete(s);
+            ok = 0;
+        }
+        ok = ok && cJSON_AddNumberToObject(s, "length", tsg_model_length(m, i));
+    }
+    for (i = 0; ok && i < nt; i++) {
+        const tsg_tie *t = tsg_model_tie(m, i);
+        cJSON *o = cJSON_CreateObject(), *ends = cJSON_CreateArray();
+        char e1[32], e2[32];
+        snprintf(e1, sizeof e1, "%c%zu", t->end1 == TSG_TOP ? 'A' : 'E', t->strut1 + 1);
+        snprintf(e2, sizeof e2, "%c%zu", t->end2 == TSG_TOP ? 'A' : 'E', t->strut2 + 1);
+        ok = o && ends && cJSON_AddItemToArray(ties, o) &&
+             cJSON_AddStringToObject(o, "name", t->name) && cJSON_AddItemToObject(o, "ends", ends);
+        if (!ok) {
+            if (ends)
+                cJSON_Delete(ends);
+            break;
+        }
+        ok = cJSON_AddItemToArray(ends, cJSON_CreateString(e1)) &&
+             cJSON_AddItemToArray(ends, cJSON_CreateString(e2)) &&
+             cJSON_AddNumberToObject(o, "k", t->k) &&
+             cJSON_AddNumberToObject(o, "free_length", free_length[i]) &&
+             cJSON_AddStringToObject(o, "kind", t->kind == TSG_TIE_CABLE ? "cable" : "spring");
+    }
+    if (!ok) {
+        cJSON_Delete(struts);
+        cJSON_Delete(ties);
+        cJSON_Delete(start);
+        cJSON_Delete(doc);
+        return TSG_ENOMEM;
+    }
+    if (!put(doc, "struts", struts) || !put(doc, "ties", ties) || !put(doc, "start", start)) {
+        cJSON_Delete(doc);
+        return TSG_ENOMEM;
+    }
+    printed = cJSON_Print(doc);
+    cJSON_Delete(doc);
+    if (!printed)
+        return TSG_ENOMEM;
+    fputs(printed, out);
+    fputc('\n', out);
+    cJSON_free(printed);
+    return tsg_write_status(out);
+}

@@ -24,9 +24,11 @@ size_t tsg_node_slot_unknowns(size_t nslots, const tsg_node_slot *slots)
     return n;
 }
 
+/* The balance's least squares; slots may be none when allow_none (the
+   actuation: the unknowns are member forces only). */
 static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t nslots,
                              const tsg_node_slot *slots, const double *f_base,
-                             const tsg_inverse_options *opt, double *x, double *t,
+                             const tsg_inverse_options *opt, int allow_none, double *x, double *t,
                              tsg_inverse_info *info, tsg_inverse_why *d)
 {
     tsg_inverse_options obuf;
@@ -50,7 +52,7 @@ static tsg_status node_loads(const tsg_eqmat *e, const double *t_given, size_t n
     }
     if (!(opt = tsg_inverse_opts(opt, &obuf, d)))
         return TSG_EINVAL;
-    if (nslots == 0 || !slots) {
+    if (!allow_none && (nslots == 0 || !slots)) {
         tsg_inverse_say(d, "no allowed load: give at least one load slot", TSG_INVERSE_NONE,
                         TSG_INVERSE_NONE, NAN);
         return TSG_EINVAL;
@@ -186,7 +188,216 @@ tsg_status tsg_inverse_node_loads(const tsg_eqmat *e, const double *t_given, siz
     tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
     tsg_status st;
     d.item_name = "slot";
-    st = node_loads(e, t_given, nslots, slots, f_base, opt, x, t, info, &d);
+    st = node_loads(e, t_given, nslots, slots, f_base, opt, 0, x, t, info, &d);
+    tsg_inverse_tell(&d, st, message, msglen);
+    return st;
+}
+
+/* The sensitivity of the configuration of nodes to the chosen members'
+   free lengths at an equilibrium (t the member forces, k the stiffnesses,
+   INFINITY for the rigid members): the balance A(x) t = f linearised, with
+   the rigid members' forces tau as unknowns and their lengths held,
+       K dx + A_R dtau = sum_c k_c A_c dw_c,   A_R^T dx = 0,
+   K = sum_m [k_m u u^T + (t_m / L_m)(I - u u^T)] on each member's end
+   differences (the material stiffness of the elastic members and the
+   geometric stiffness of every member; Guest 2006), on the free
+   components.  The symmetric system [K, s A_R; s A_R^T, 0] (s the largest
+   diagonal of K, so that every block is a stiffness and the rank rule is
+   free of units) is solved in the minimum-norm least squares: with rigid
+   motions (or mechanisms the prestress does not stiffen) in its null space,
+   the sensitivity orthogonal to them. */
+static tsg_status node_sensitivity(const tsg_eqmat *e, const double *k, const double *t, size_t nc,
+                                   const size_t *chosen, const tsg_inverse_options *opt,
+                                   double *sens, tsg_node_actuate_info *ai)
+{
+    const tsg_framework *fw = tsg_eqmat_framework(e);
+    const size_t *rows = tsg_eqmat_rows(e);
+    const double *A = tsg_eqmat_matrix(e), *len = tsg_eqmat_lengths(e);
+    const size_t nf = tsg_eqmat_summary(e)->nfree, b = fw->nmembers, n3 = 3 * fw->nnodes;
+    size_t nr = 0, n, m, r, c, a, q, i, j, *rowof = NULL, *rcol = NULL;
+    double *M = NULL, *Mc = NULL, *rhs = NULL, *y = NULL, s = 0, worst = 0;
+    tsg_inverse_info li;
+    tsg_status st = TSG_ENOMEM;
+    for (m = 0; m < b; m++)
+        nr += isfinite(k[m]) ? 0u : 1u;
+    n = nf + nr;
+    rowof = malloc(tsg_inverse_room(n3) * sizeof *rowof);
+    rcol = malloc(tsg_inverse_room(nr) * sizeof *rcol);
+    M = calloc(tsg_inverse_room(n * n), sizeof *M);
+    Mc = malloc(tsg_inverse_room(n * n) * sizeof *Mc);
+    rhs = malloc(tsg_inverse_room(n) * sizeof *rhs);
+    y = malloc(tsg_inverse_room(n) * sizeof *y);
+    if (!rowof || !rcol || !M || !Mc || !rhs || !y)
+        goto out;
+    for (c = 0; c < n3; c++)
+        rowof[c] = (size_t)-1;
+    for (r = 0; r < nf; r++)
+        rowof[rows[r]] = r;
+    /* K, column-major n x n (symmetric) */
+    for (m = 0; m < b; m++) {
+        const double *pi = fw->xyz + 3 * fw->ends[2 * m], *pj = fw->xyz + 3 * fw->ends[2 * m + 1];
+        const double km = isfinite(k[m]) ? k[m] : 0, g = t[m] / len[m];
+        double u[3], Km[9];
+        for (a = 0; a < 3; a++)
+            u[a] = (pj[a] - pi[a]) / len[m];
+        for (a = 0; a < 3; a++)
+            for (q = 0; q < 3; q++)
+                Km[3 * a + q] = km * u[a] * u[q] + g * ((a == q ? 1.0 : 0.0) - u[a] * u[q]);
+        for (i = 0; i < 2; i++)
+            for (j = 0; j < 2; j++)
+                for (a = 0; a < 3; a++)
+                    for (q = 0; q < 3; q++) {
+                        const size_t ra = rowof[3 * fw->ends[2 * m + i] + a],
+                                     cq = rowof[3 * fw->ends[2 * m + j] + q];
+                        if (ra != (size_t)-1 && cq != (size_t)-1)
+                            M[ra + n * cq] += (i == j ? 1.0 : -1.0) * Km[3 * a + q];
+                    }
+    }
+    for (r = 0; r < nf; r++)
+        s = fmax(s, fabs(M[r + n * r]));
+    if (!(s > 0))
+        s = 1;
+    for (m = 0, c = 0; m < b; m++)
+        if (!isfinite(k[m])) {
+            rcol[c] = m;
+            for (r = 0; r < nf; r++)
+                M[r + n * (nf + c)] = M[(nf + c) + n * r] = s * A[r * b + m];
+            c++;
+        }
+    for (i = 0; i < n3 * nc; i++)
+        sens[i] = 0;
+    ai->sens_rank = n, ai->sens_nnull = 0, ai->sens_residual = 0;
+    for (c = 0; c < nc; c++) {
+        double big = 0, res = 0;
+        memcpy(Mc, M, n * n * sizeof *Mc);
+        for (r = 0; r < n; r++)
+            rhs[r] = r < nf ? k[chosen[c]] * A[r * b + chosen[c]] : 0;
+        if ((st = tsg_inverse_lstsq(n, n, Mc, rhs, opt->rank_eps, y, NULL, &li)) != TSG_OK)
+            goto out;
+        ai->sens_rank = li.rank, ai->sens_nnull = li.nnull;
+        /* the residual of the linear system: 0 unless the change of the
+           free length is not in its range (a fold, an unstiffened mechanism) */
+        for (r = 0; r < n; r++) {
+            double row = -rhs[r];
+            for (q = 0; q < n; q++)
+                row += M[r + n * q] * y[q];
+            res = fmax(res, fabs(row));
+            big = fmax(big, fabs(rhs[r]));
+        }
+        worst = fmax(worst, big > 0 ? res / big : 0);
+        for (r = 0; r < nf; r++)
+            sens[rows[r] * nc + c] = y[r];
+    }
+    ai->sens_residual = worst;
+    st = TSG_OK;
+out:
+    free(rowof);
+    free(rcol);
+    free(M);
+    free(Mc);
+    free(rhs);
+    free(y);
+    return st;
+}
+
+static tsg_status node_free_lengths(const tsg_eqmat *e, const double *k, const double *t_given,
+                                    size_t nc, const size_t *chosen, const unsigned char *cable,
+                                    const double *f_base, const tsg_inverse_options *opt,
+                                    double *w0, double *t, double *sens, tsg_node_actuate_info *ai,
+                                    tsg_inverse_why *d)
+{
+    tsg_inverse_options obuf;
+    const tsg_framework *fw;
+    const double *len;
+    double *tg = NULL, dummy = 0;
+    size_t b, c, u, m;
+    tsg_status st;
+    memset(ai, 0, sizeof *ai);
+    tsg_inverse_say(d, "", TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+    if (!e || !k || !t_given || !w0 || !t) {
+        tsg_inverse_say(d, "no analysis, stiffnesses, member forces or room for the answer (NULL)",
+                        TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+        return TSG_EINVAL;
+    }
+    if (!(opt = tsg_inverse_opts(opt, &obuf, d)))
+        return TSG_EINVAL;
+    fw = tsg_eqmat_framework(e);
+    len = tsg_eqmat_lengths(e);
+    b = fw->nmembers;
+    if (nc == 0 || !chosen) {
+        tsg_inverse_say(d, "no tie chosen: give the ties whose free lengths may change",
+                        TSG_INVERSE_NONE, TSG_INVERSE_NONE, NAN);
+        return TSG_EINVAL;
+    }
+    for (c = 0; c < nc; c++) {
+        if (chosen[c] >= b) {
+            tsg_inverse_say(d, "chosen member out of range", c, TSG_INVERSE_NONE,
+                            (double)chosen[c] + 1);
+            return TSG_EINVAL;
+        }
+        if (!(k[chosen[c]] > 0) || !isfinite(k[chosen[c]])) {
+            tsg_inverse_say(d, "a chosen member has no finite stiffness (a rigid strut)", c,
+                            TSG_INVERSE_NONE, k[chosen[c]]);
+            return TSG_EINVAL;
+        }
+        for (u = 0; u < c; u++)
+            if (chosen[u] == chosen[c]) {
+                tsg_inverse_say(d, "a member chosen twice", c, TSG_INVERSE_NONE,
+                                (double)chosen[c] + 1);
+                return TSG_EINVAL;
+            }
+    }
+    if (!(tg = malloc(tsg_inverse_room(b) * sizeof *tg))) {
+        st = TSG_ENOMEM;
+        goto out;
+    }
+    memcpy(tg, t_given, b * sizeof *tg);
+    for (c = 0; c < nc; c++)
+        tg[chosen[c]] = NAN;
+    st = node_loads(e, tg, 0, NULL, f_base, opt, 1, &dummy, t, &ai->fit, d);
+    if (st != TSG_OK)
+        goto out;
+    for (c = 0; c < nc; c++) {
+        m = chosen[c];
+        w0[c] = len[m] - t[m] / k[m];
+        if (cable && cable[m] && t[m] < -opt->exact_rtol * ai->fit.residual_scale) {
+            tsg_inverse_say(d, "a cable would have to push", c, TSG_INVERSE_NONE, t[m]);
+            st = TSG_EINVAL;
+            goto out;
+        }
+        if (w0[c] < 0) {
+            tsg_inverse_say(d, "a chosen tie would need a negative free length", c,
+                            TSG_INVERSE_NONE, w0[c]);
+            st = TSG_EINVAL;
+            goto out;
+        }
+    }
+    /* the sensitivity of an equilibrium: where the configuration is one */
+    if (sens && ai->fit.exact) {
+        if ((st = node_sensitivity(e, k, t, nc, chosen, opt, sens, ai)) != TSG_OK)
+            goto out;
+        ai->have_sens = 1;
+    }
+    st = TSG_OK;
+out:
+    tsg_inverse_say_failure(d, st);
+    free(tg);
+    return st;
+}
+
+tsg_status tsg_inverse_node_free_lengths(const tsg_eqmat *e, const double *k, const double *t_given,
+                                         size_t nchosen, const size_t *chosen,
+                                         const unsigned char *cable, const double *f_base,
+                                         const tsg_inverse_options *opt, double *w0, double *t,
+                                         double *sens, tsg_node_actuate_info *info, char *message,
+                                         size_t msglen)
+{
+    tsg_inverse_why d = { TSG_INVERSE_NONE, NULL, TSG_INVERSE_NONE, NAN, "" };
+    tsg_node_actuate_info ibuf;
+    tsg_status st;
+    d.item_name = "chosen tie";
+    st = node_free_lengths(e, k, t_given, nchosen, chosen, cable, f_base, opt, w0, t, sens,
+                           info ? info : &ibuf, &d);
     tsg_inverse_tell(&d, st, message, msglen);
     return st;
 }
