@@ -238,6 +238,152 @@ cli analyse tests/statics/prism_design.json -v </dev/null
 check_eq "analyse -v: every singular value (12 of the 18 x 12 matrix)" \
     "$(grep '^  every singular value:' "$TMP/stdout" | wc -w)" 15
 
+# ------------------------------------------------------------- actuate
+# "inverse": {"actuate": ...}: the free lengths of chosen ties.  Nodes:
+# Example 1's final state (10 N down at each top, solved above as nodes)
+# wanted, with T1 and L3 mistuned to 36 and 81 mm: the free lengths that
+# hold it come back as the ones solve used, 35 and 80 mm
+python3 - tests/nodes/example1_nodes.json "$TMP/wanted.json" "$TMP/act.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+p["nodes"] = json.load(open(sys.argv[2]))["nodes"]
+for t in p["ties"]:
+    t["free_length"] += {"T1": 1, "L3": 1}.get(t["name"], 0)
+p["inverse"] = {"actuate": {"ties": ["T1", "L3"]}}
+json.dump(p, open(sys.argv[3], "w"), indent=1)
+PY
+cli inverse "$TMP/act.json" --json --write-problem "$TMP/act_w.json" </dev/null
+expect 0 out "" "actuate Example 1's final nodes by T1 and L3: exit 0 (exact)"
+cp "$TMP/stdout" "$TMP/actuate.json"
+check_le "actuate (nodes): T1, L3 back as 35, 80 mm, relative" \
+    "$(python3 -c "
+import json
+d = json.load(open('$TMP/actuate.json'))['free_lengths']
+print('%.3g' % max(abs(x['free_length'] / w - 1) for x, w in zip(d, (35, 80))))")" 1e-9
+cli solve "$TMP/act_w.json" --json </dev/null
+expect 0 out "" "solve the problem actuate wrote (nodes): exit 0"
+check_le "actuate (nodes) --write-problem then solve: the largest node move over the strut (100 mm)" \
+    "$(python3 -c "print('%.3g' % (float('$(moved "$TMP/stdout" "$TMP/act.json")') / 100))")" 1e-9
+# the sensitivity against central differences of solve (h = 1e-3 mm) on the
+# same prism with its bases pinned (no rigid motion left: the sensitivity
+# is unique): central differences err by O(h^2), measured 3.2e-7 at h =
+# 1e-2 and 3.2e-9 at 1e-3 for entries up to 1.67, so 1e-7 bounds it
+python3 - tests/nodes/example1_nodes.json "$TMP" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+p["supports"] = [{"node": n, "fix": ["x", "y", "z"]} for n in (1, 3, 5)]
+json.dump(p, open(sys.argv[2] + "/pin.json", "w"))
+PY
+cli solve "$TMP/pin.json" --json </dev/null
+cp "$TMP/stdout" "$TMP/pin_s.json"
+python3 - "$TMP" <<'PY'
+import json, sys
+d = sys.argv[1]
+p = json.load(open(d + "/pin.json"))
+p["nodes"] = json.load(open(d + "/pin_s.json"))["steps"][-1]["nodes"]
+json.dump(p, open(d + "/pin0.json", "w"))
+for name in ("T1", "L3"):
+    for sign, tag in ((1, "p"), (-1, "m")):
+        q = json.loads(json.dumps(p))
+        for t in q["ties"]:
+            if t["name"] == name:
+                t["free_length"] += sign * 1e-3
+        json.dump(q, open("%s/fd_%s%s.json" % (d, name, tag), "w"))
+p["inverse"] = {"actuate": {"ties": ["T1", "L3"]}}
+json.dump(p, open(d + "/pin_act.json", "w"))
+PY
+for f in T1p T1m L3p L3m; do
+    "$BIN" solve "$TMP/fd_$f.json" --json >"$TMP/fd_$f.out" 2>/dev/null
+done
+cli inverse "$TMP/pin_act.json" --json </dev/null
+expect 0 out "" "actuate the pinned prism: exit 0"
+cp "$TMP/stdout" "$TMP/pin_act.out"
+check_le "actuate (nodes): the sensitivity against central differences of solve" \
+    "$(python3 -c "
+import json
+S = json.load(open('$TMP/pin_act.out'))['sensitivity']['matrix']
+err = 0
+for c, name in enumerate(('T1', 'L3')):
+    xp = json.load(open('$TMP/fd_%sp.out' % name))['steps'][-1]['nodes']
+    xm = json.load(open('$TMP/fd_%sm.out' % name))['steps'][-1]['nodes']
+    for i in range(6):
+        for a in range(3):
+            err = max(err, abs((xp[i][a] - xm[i][a]) / 2e-3 - S[3 * i + a][c]))
+print('%.3g' % err)")" 1e-7
+check_eq "actuate (nodes): the pinned prism's sensitivity has no null mode" \
+    "$(python3 -c "import json; print(json.load(open('$TMP/pin_act.out'))['sensitivity']['nnull'])")" 0
+cli inverse "$TMP/pin_act.json" -v </dev/null
+check_eq "actuate -v: the whole sensitivity, a row per node component" \
+    "$(grep -c '^  node [1-6] [xyz] ' "$TMP/stdout")" 18
+# L3 mistuned but only T1 chosen: no free length of T1 holds the nodes
+python3 -c "
+import json
+d = json.load(open('$TMP/act.json'))
+d['inverse'] = {'actuate': {'ties': ['T1']}}
+json.dump(d, open('$TMP/act1.json', 'w'))"
+cli inverse "$TMP/act1.json" </dev/null
+expect 1 out "" "actuate by T1 alone with L3 mistuned: exit 1 (did not get there)"
+check_grep "actuate by T1 alone: the report says so, with the residual" "^NOT reached: .* leave a residual of " "$TMP/stdout"
+
+# Thesis format: Example 2 with T1 = 38 and L3 = 42 mm solved forward (its
+# ties written out, from the same unloaded start); its tops wanted of
+# Example 2 as the thesis gives it (40 mm), T1 and L3 chosen: Newton on the
+# free lengths finds 38 and 42, and the problem written, solved along its
+# load path from that start, puts the tops there
+cli solve problems/example2.json --json </dev/null
+cp "$TMP/stdout" "$TMP/e2.json"
+python3 - problems/example2.json "$TMP/e2.json" "$TMP/e2fwd.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+q0 = json.load(open(sys.argv[2]))["steps"][0]["q"]
+n, ties = 4, []
+for fam, key, e1, e2 in (("T", "top", "A", "A"), ("B", "bottom", "E", "E"), ("L", "lateral", "A", "E")):
+    for j in range(1, n + 1):
+        name = "%s%d" % (fam, j)
+        w = {"T1": 38, "L3": 42}.get(name, p["prism"][key]["free_length"])
+        ties.append({"name": name, "ends": ["%s%d" % (e1, j), "%s%d" % (e2, j % n + 1)],
+                     "k": p["prism"][key]["k"], "free_length": w})
+f = {k: v for k, v in p.items() if k != "prism"}
+f.update(struts=[{"length": 100}] * n, ties=ties, start={"q": q0})
+json.dump(f, open(sys.argv[3], "w"), indent=1)
+PY
+cli solve "$TMP/e2fwd.json" --json </dev/null
+expect 0 out "" "solve Example 2 with T1 = 38, L3 = 42 mm: exit 0"
+python3 - problems/example2.json "$TMP/stdout" "$TMP/e2act.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+A = json.load(open(sys.argv[2]))["steps"][-1]["A"]
+p["inverse"] = {"actuate": {"ties": ["T1", "L3"],
+                            "targets": [{"strut": j + 1, "end": "top", "at": a} for j, a in enumerate(A)]}}
+json.dump(p, open(sys.argv[3], "w"), indent=1)
+PY
+cli inverse "$TMP/e2act.json" --json --write-problem "$TMP/e2w.json" </dev/null
+expect 0 out "" "actuate Example 2's tops by T1 and L3 (thesis format): exit 0 (reached)"
+cp "$TMP/stdout" "$TMP/e2act.out"
+check_le "actuate (thesis): T1, L3 back as 38, 42 mm, relative" \
+    "$(python3 -c "
+import json
+d = json.load(open('$TMP/e2act.out'))['free_lengths']
+print('%.3g' % max(abs(x['free_length'] / w - 1) for x, w in zip(d, (38, 42))))")" 1e-9
+cli solve "$TMP/e2w.json" --json </dev/null
+expect 0 out "" "solve the problem actuate wrote (thesis format): exit 0"
+check_le "actuate (thesis) --write-problem then solve: the tops' largest distance from the wanted over the strut (100 mm)" \
+    "$(python3 -c "
+import json
+A = json.load(open('$TMP/stdout'))['steps'][-1]['A']
+T = [t['at'] for t in json.load(open('$TMP/e2act.json'))['inverse']['actuate']['targets']]
+print('%.3g' % (max(abs(a - b) for u, v in zip(A, T) for a, b in zip(u, v)) / 100))")" 1e-9
+# the four tops by T1 alone: not reachable (docs/statics.md: a least-squares
+# point about 1 mm away), exit 1, said with the distance reached
+python3 -c "
+import json
+d = json.load(open('$TMP/e2act.json'))
+d['inverse']['actuate']['ties'] = ['T1']
+json.dump(d, open('$TMP/e2act1.json', 'w'))"
+cli inverse "$TMP/e2act1.json" </dev/null
+expect 1 out "" "actuate Example 2's tops by T1 alone: exit 1 (not reached)"
+check_grep "actuate by T1 alone (thesis): the report says so, with the distance" "^NOT reached after .* no nearer than " "$TMP/stdout"
+
 # ----------------------------------------------------------- bad input
 bad() { # RC PATTERN LABEL JSON-EDIT(python on d) COMMAND [SOURCE]
     python3 -c "
@@ -277,6 +423,33 @@ bad 3 "bad.json: inverse.loads\[0\].direction: a direction cannot be zero" \
 bad 3 "bad.json: struts\[1\]: wanted positions violate a strut length" \
     "inverse with strut 2 given 101 long (a wanted position off its sphere): exit 3" \
     "d['struts'][1]['length'] = 101; d['inverse'] = {'loads': [{'node': 2}]}" inverse
+bad 3 'bad.json: inverse.actuate.ties\[1\]: no tie is named "X9"' \
+    "actuate a tie that does not exist: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1', 'X9']}}" inverse
+bad 3 "bad.json: inverse.actuate.ties\[0\]: tie 10 does not exist (the structure has 9 ties)" \
+    "actuate tie 10 of 9: exit 3" "d['inverse'] = {'actuate': {'ties': [10]}}" inverse
+bad 3 "bad.json: inverse.actuate.ties: no tie chosen" \
+    "actuate with no tie chosen: exit 3" "d['inverse'] = {'actuate': {'ties': []}}" inverse
+bad 3 "bad.json: inverse.actuate.ties\[1\]: tie T1 chosen twice" \
+    "actuate with T1 chosen twice: exit 3" "d['inverse'] = {'actuate': {'ties': ['T1', 1]}}" inverse
+bad 3 "bad.json: inverse.actuate.targets: a structure of nodes is wanted at its \"nodes\"" \
+    "actuate a structure of nodes with targets: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1'], 'targets': []}}" inverse
+bad 3 "bad.json: inverse: give \"loads\" .* or \"actuate\" .*, not both" \
+    "inverse with loads and actuate: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1']}, 'loads': [{'node': 2}]}" inverse
+bad 3 "bad.json: inverse.actuate: missing: \"targets\"" \
+    "actuate of the thesis format without targets: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1']}}" inverse problems/example2.json
+bad 3 "bad.json: inverse.actuate.targets\[0\].strut: strut 5 does not exist (the structure has 4 struts)" \
+    "actuate a point of strut 5 of 4: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1'], 'targets': [{'strut': 5, 'at': [0, 0, 100]}]}}" inverse problems/example2.json
+bad 3 "wanted positions violate a strut length" \
+    "actuate a top 101 mm from its fixed base: exit 3" \
+    "d['inverse'] = {'actuate': {'ties': ['T1'], 'targets': [{'strut': 1, 'at': [0, 0, 101]}]}}" inverse problems/example2.json
+bad 3 "bad.json: inverse: the thesis format takes" \
+    "inverse loads on the thesis format: exit 3" \
+    "d['inverse'] = {'loads': [{'node': 2}]}" inverse problems/example2.json
 cli analyse problems/example1.json </dev/null
 expect 3 empty "analyse reads the node format" "analyse of a thesis-format file: exit 3"
 cli design tests/statics/prism_design.json --bogus </dev/null
