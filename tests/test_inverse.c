@@ -822,6 +822,81 @@ out:
     tsg_problem_free(p1);
 }
 
+/* tsg_inverse_node_free_lengths on a closed form: a node between two fixed
+   ones on the x axis (0 -- 1 -- 2, spacing L), joined by two ties a
+   (k1, chosen) and b (k2, free length wb), a force f along x at node 1.
+   The balance of node 1 gives t_a = t_b + f with t_b = k2 (L - wb), so
+   w_a = L - (k2 (L - wb) + f) / k1; linearised, (k1 + k2) dx1 = k1 dw_a:
+   dx1/dw_a = k1 / (k1 + k2), and no motion across the axis (its geometric
+   stiffness (t_a + t_b) / L is positive).  Refused: a force that needs a
+   tension beyond k1 L (a negative free length), and a cable asked to
+   push. */
+static void node_actuation(void)
+{
+    const double L = 2, k1 = 3, k2 = 5, wb = 1.5, f = 0.7;
+    const double xyz[9] = { 0, 0, 0, L, 0, 0, 2 * L, 0, 0 };
+    const size_t ends[4] = { 0, 1, 1, 2 }, chosen[1] = { 0 };
+    const unsigned char fixed[9] = { 1, 1, 1, 0, 0, 0, 1, 1, 1 };
+    const double k[2] = { k1, k2 };
+    const unsigned char cable[2] = { 1, 1 };
+    double tg[2] = { NAN, k2 * (L - wb) }, fb[9] = { 0 }, w0[1], t[2], sens[9];
+    tsg_framework fw;
+    tsg_eqmat *e = NULL;
+    tsg_node_actuate_info ai;
+    char msg[256];
+    tsg_status st;
+    size_t i;
+    double across = 0;
+    memset(&fw, 0, sizeof fw);
+    fw.nnodes = 3, fw.xyz = xyz, fw.nmembers = 2, fw.ends = ends, fw.fixed = fixed;
+    if (!test_int(tsg_eqmat_analyse(&fw, NULL, &e, msg, sizeof msg), TSG_OK,
+                  "node actuation: the two ties analysed"))
+        return;
+    fb[3] = f;
+    st = tsg_inverse_node_free_lengths(e, k, tg, 1, chosen, NULL, fb, NULL, w0, t, sens, &ai, msg,
+                                       sizeof msg);
+    test_int(st, TSG_OK, "node actuation: status (%s)", msg);
+    test_int(ai.fit.exact, 1, "node actuation: exact");
+    /* closed form above */
+    test_rel(w0[0], L - (k2 * (L - wb) + f) / k1, 1e-14,
+             "node actuation: w_a = L - (t_b + f) / k1");
+    test_rel(t[0], k2 * (L - wb) + f, 1e-14, "node actuation: t_a = t_b + f");
+    test_int(ai.have_sens, 1, "node actuation: the sensitivity computed");
+    test_rel(sens[3], k1 / (k1 + k2), 1e-14, "node actuation: dx1/dw_a = k1 / (k1 + k2)");
+    for (i = 0; i < 9; i++)
+        if (i != 3)
+            across = fmax(across, fabs(sens[i]));
+    test_le(across, 1e-15, "node actuation: no motion across the axis or at the supports");
+    test_int((long)ai.sens_nnull, 0, "node actuation: no null mode");
+    /* a force that needs t_a > k1 L: a negative free length */
+    fb[3] = k1 * L;
+    st = tsg_inverse_node_free_lengths(e, k, tg, 1, chosen, NULL, fb, NULL, w0, t, NULL, &ai, msg,
+                                       sizeof msg);
+    test_int(st, TSG_EINVAL, "node actuation: a negative free length refused");
+    test_int(strstr(msg, "a chosen tie would need a negative free length (chosen tie 1") != NULL, 1,
+             "node actuation: the message names it (%s)", msg);
+    /* a force that makes t_a negative: a cable cannot push */
+    fb[3] = -2 * k2 * (L - wb);
+    st = tsg_inverse_node_free_lengths(e, k, tg, 1, chosen, cable, fb, NULL, w0, t, NULL, &ai, msg,
+                                       sizeof msg);
+    test_int(st, TSG_EINVAL, "node actuation: a cable that would push refused (%s)", msg);
+    /* ... which a spring can: t_a = -t_b, w_a = L + t_b / k1 */
+    st = tsg_inverse_node_free_lengths(e, k, tg, 1, chosen, NULL, fb, NULL, w0, t, NULL, &ai, msg,
+                                       sizeof msg);
+    test_rel(w0[0], L + k2 * (L - wb) / k1, 1e-14, "node actuation: a spring pushes, w_a > L");
+    /* no tie chosen, a rigid member chosen */
+    st = tsg_inverse_node_free_lengths(e, k, tg, 0, chosen, NULL, fb, NULL, w0, t, NULL, &ai, msg,
+                                       sizeof msg);
+    test_int(st, TSG_EINVAL, "node actuation: no tie chosen refused (%s)", msg);
+    {
+        const double kr[2] = { INFINITY, k2 };
+        st = tsg_inverse_node_free_lengths(e, kr, tg, 1, chosen, NULL, fb, NULL, w0, t, NULL, &ai,
+                                           msg, sizeof msg);
+        test_int(st, TSG_EINVAL, "node actuation: a rigid member chosen refused (%s)", msg);
+    }
+    tsg_eqmat_free(e);
+}
+
 int main(void)
 {
     round_trip_example1();
@@ -833,5 +908,6 @@ int main(void)
     sensitivity();
     actuation_partial();
     bad_input();
+    node_actuation();
     return test_summary("inverse");
 }
