@@ -457,7 +457,7 @@ static void test_inline_errors(void)
         { "{\"lo\\nads\": 1}",
           "inline.json: (top level): unknown key \"lo\\u000aads\" (known keys: source, "
           "description, prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, "
-          "output, units)" },
+          "output, units, inverse)" },
         { "{\"struts\": [{\"length\": 1}, {\"length\": 1}], \"start\": {\"q\": "
           "[[0,0,0,0],[1,0,0,0]]},"
           " \"ties\": [{\"name\": \"tie2\", \"ends\": [\"A1\", \"A2\"], \"k\": 1, \"free_length\": "
@@ -478,7 +478,7 @@ static void test_inline_errors(void)
         { "{\"Source\": \"x\"}",
           "inline.json: (top level): unknown key \"Source\" (known keys: source, description, "
           "prism, struts, tie_model, ties, loads, fixed, slots, steps, start, solver, output, "
-          "units)" },
+          "units, inverse)" },
         { "{\"struts\": [{\"length\": 1}], \"solver\": {\"method\": 1}}",
           "inline.json: solver.method: expected a method name (known methods: newton, slsqp, mma, "
           "ccsaq, lbfgs, ipopt), got 1" },
