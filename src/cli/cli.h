@@ -301,8 +301,14 @@ size_t pictures_done(pictures *run, int rc, int list);
 typedef struct {
     const char *cmd;  /* the command's name */
     const char *file; /* the problem */
+    /* csv_prefix "-": the tables on standard output, instead of the report */
     const char *csv_prefix, *write_problem;
-    int json, quiet;
+    /* -v: the whole report (every singular value and eigenvalue, the
+       members' force densities, the whole sensitivity) */
+    int json, quiet, verbose;
+    /* the command reads the thesis format too (statics_load then reads
+       its statics keys only) */
+    int thesis_ok;
     tsg_read_limits limits;
 } statics_args;
 
@@ -313,20 +319,29 @@ int statics_args_parse(int argc, char **argv, int write_problem, void (*usage)(F
                        statics_args *a);
 
 /* A problem of the node format as a framework of the statics module:
-   members are the struts (first, in order) and then the ties. */
+   members are the struts (first, rigid and elastic in the file's order)
+   and then the ties. */
 typedef struct {
     const char *file; /* its name in messages */
     char *text;       /* the file's text, for --write-problem */
     size_t len;
     tsg_problem *p;
     const tsg_model *m;
-    tsg_statics_input in; /* the keys "prestress", "formfind", "inverse" */
-    size_t nn, ns, nt, nb;
+    tsg_statics_input in;  /* the keys "prestress", "formfind", "inverse" */
+    int verbose;           /* -v */
+    int thesis;            /* a thesis-format problem (thesis_ok): file, text,
+                              len, p, m, in only */
+    size_t nn, ns, nt, nb; /* nodes, struts (rigid and elastic), ties, members */
+    size_t nbars;          /* the elastic struts among the ns */
+    size_t *rigid;         /* ns: strut k's index among the rigid struts
+                              (tsg_model_length), (size_t)-1 if elastic */
     double *xyz;           /* 3 nn: the nodes */
     size_t *ends;          /* 2 nb */
     unsigned char *fixed;  /* 3 nn: supported components */
     unsigned char *is_tie; /* nb */
-    double *k;             /* nb: the ties' stiffness, INFINITY for the struts */
+    double *k;             /* nb: the stiffness of the ties and elastic struts,
+                              INFINITY for the rigid struts */
+    double *w0;            /* nb: their free lengths, NaN for the rigid struts */
     tsg_framework fw;
 } statics_problem;
 
@@ -334,6 +349,15 @@ typedef struct {
    Returns -1, or the exit code after the message. */
 int statics_load(const statics_args *a, statics_problem *sp);
 void statics_free(statics_problem *sp);
+/* The loads that act at full load (3 nn into f): the node loads and each
+   strut's weight, half at each of its nodes. */
+void statics_loads(const statics_problem *sp, double *f);
+/* inverse's "actuate" (src/cli/cmd_actuate.c): the free lengths of the
+   chosen ties, on a structure of nodes (the configuration prescribed: the
+   linear balance) and on the thesis format (the wanted points: Newton on
+   the free lengths).  Return the exit code. */
+int actuate_nodes(const statics_args *a, const statics_problem *sp);
+int actuate_thesis(const statics_args *a, const statics_problem *sp);
 /* "strut 2" or "tie T1" for member k, into buf (>= 48 bytes). */
 const char *statics_member(const statics_problem *sp, size_t k, char *buf, size_t len);
 /* The library's message msg with "member K" said as the problem names it

@@ -20,7 +20,7 @@
 static void inverse_usage(FILE *out)
 {
     fputs("Usage: tensegrity inverse PROBLEM.json [--json] [--csv PREFIX]\n"
-          "                          [--write-problem FILE] [-q] [--max-input BYTES]\n"
+          "                          [--write-problem FILE] [-q | -v] [--max-input BYTES]\n"
           "                          [--max-count N] [--] PROBLEM.json\n"
           "\n"
           "Inverse analysis (docs/statics.md): the loads that make the problem's nodes\n"
@@ -31,23 +31,37 @@ static void inverse_usage(FILE *out)
           "carry what they must.  Exact when such loads exist, else the least-squares\n"
           "ones with the residual reported; the smallest among many.\n"
           "\n"
+          "Actuation: \"inverse\": {\"actuate\": {\"ties\": [\"T1\", 3, ...]}} gives the free\n"
+          "lengths of the chosen ties (names, or numbers from 1) that hold the wanted\n"
+          "configuration under the problem's loads, and the sensitivity of the shape to\n"
+          "each.  Node format: the nodes are wanted (the balance is linear; exact, or\n"
+          "least squares).  Thesis format: \"targets\": [{\"strut\": j, \"end\": \"top\",\n"
+          "\"at\": [x, y, z]}, ...] are wanted; Newton on the free lengths from the\n"
+          "problem's solved final state.  CSV: PREFIX-free_lengths.csv,\n"
+          "PREFIX-sensitivity.csv (and PREFIX-members.csv for nodes).\n"
+          "\n"
           "Options:\n"
           "  --json                write the result as JSON instead of the report\n"
           "  --csv PREFIX          also write PREFIX-loads.csv and PREFIX-members.csv\n"
+          "                        ('-': the tables on standard output, instead\n"
+          "                        of the report)\n"
           "  --write-problem FILE  write the problem with the loads found added, in one\n"
           "                        step (solve reads it and stays at the configuration)\n"
           "  -q, --quiet           no report on standard output\n"
+          "  -v, --verbose         the whole report (the members' force densities too)\n"
           "  --max-input BYTES     read at most BYTES of the file (default 64M)\n"
           "  --max-count N         accept counts in the file up to N (default 1000000)\n"
           "  -h, --help            print this help and exit\n"
           "  --                    end of the options\n"
           "\n"
           "Exit status:\n"
-          "  0  the loads found make the configuration an equilibrium\n"
-          "  1  no loads in the slots do: the least-squares ones are written, with the\n"
-          "     residual (or the SVD did not converge)\n"
+          "  0  the loads (free lengths) found make the configuration an equilibrium\n"
+          "  1  none in the slots (of the chosen ties) do: the least-squares ones are\n"
+          "     written, with the residual or the distance reached (or the SVD, the\n"
+          "     Newton iteration or the problem's own load path did not converge)\n"
           "  2  usage error, or a file that cannot be read or written\n"
           "  3  bad problem file (no allowed load, wanted positions that violate a strut\n"
+          "     length, a chosen tie that does not exist, no tie chosen, a negative free\n"
           "     length)\n"
           "  4  out of memory or internal error\n",
           out);
@@ -176,11 +190,28 @@ int cmd_inverse(int argc, char **argv)
     if (rc >= 0)
         return rc;
     memset(&d, 0, sizeof d);
+    a.thesis_ok = 1;
     rc = statics_load(&a, &sp);
+    if (rc < 0 && sp.thesis) {
+        if (sp.in.have_actuate)
+            rc = actuate_thesis(&a, &sp);
+        else {
+            error("%s: inverse: the thesis format takes \"inverse\": {\"actuate\": {\"ties\": "
+                  "[...], \"targets\": [...]}} (the loads that hold a configuration are for the "
+                  "node format, docs/statics.md)",
+                  sp.file);
+            rc = EXIT_PROBLEM;
+        }
+        goto out;
+    }
     if (rc < 0)
         rc = statics_check_lengths(&sp);
     if (rc >= 0)
         goto out;
+    if (sp.in.have_actuate) {
+        rc = actuate_nodes(&a, &sp);
+        goto out;
+    }
     if (!sp.in.have_inverse) {
         error("%s: inverse: missing: no allowed load; give the loads that may act, "
               "\"inverse\": {\"loads\": [{\"node\": i}, ...]} (docs/problem-format.md)",
@@ -204,17 +235,12 @@ int cmd_inverse(int argc, char **argv)
         rc = EXIT_INTERNAL;
         goto out;
     }
-    for (k = 0; k < sp.nb; k++)
-        tg[k] = k < sp.ns
-                    ? NAN
-                    : tsg_tie_tension(tsg_model_tie(sp.m, k - sp.ns), tsg_eqmat_lengths(e)[k]);
-    for (i = 0; i < tsg_model_nnode_loads(sp.m); i++) {
-        size_t node;
-        double f[3];
-        tsg_model_node_load(sp.m, i, &node, f);
-        for (c = 0; c < 3; c++)
-            fb[3 * node + c] += f[c];
-    }
+    for (k = 0; k < sp.nb; k++) /* elastic struts: k (L - w0), tension or compression */
+        tg[k] = k >= sp.ns
+                    ? tsg_tie_tension(tsg_model_tie(sp.m, k - sp.ns), tsg_eqmat_lengths(e)[k])
+                : isfinite(sp.k[k]) ? sp.k[k] * (tsg_eqmat_lengths(e)[k] - sp.w0[k])
+                                    : NAN;
+    statics_loads(&sp, fb);
     st = tsg_inverse_node_loads(e, tg, sp.in.nslots, sp.in.slots, fb, NULL, x, t, &d.info, msg,
                                 sizeof msg);
     if (st != TSG_OK) {
