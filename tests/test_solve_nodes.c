@@ -28,6 +28,7 @@
 #include "tsg.h"
 #include "tsg_statics.h"
 #include "tsg_verify.h"
+#include "physics/rigid_cache.h"
 
 /* Every state converged and passed the verification, within ftol of its
    yardsticks (the solver's own decision, checked again here). */
@@ -960,6 +961,94 @@ static void test_newton3_contact(void)
     tsg_problem_free(pc);
 }
 
+/* ---------------- the gauge modes along a load path ---------------- */
+
+/* The largest distance of the k orthonormal rows a (of 6) from the span of
+   the k orthonormal rows b: |a_i - sum_j (a_i . b_j) b_j|. */
+static double span_distance(const double *a, const double *b, size_t k)
+{
+    double worst = 0;
+    size_t i, j, l;
+    for (i = 0; i < k; i++) {
+        double r[6], n = 0;
+        memcpy(r, a + 6 * i, sizeof r);
+        for (j = 0; j < k; j++) {
+            double d = 0;
+            for (l = 0; l < 6; l++)
+                d += a[6 * i + l] * b[6 * j + l];
+            for (l = 0; l < 6; l++)
+                r[l] -= d * b[6 * j + l];
+        }
+        for (l = 0; l < 6; l++)
+            n += r[l] * r[l];
+        worst = fmax(worst, sqrt(n));
+    }
+    return worst;
+}
+
+/* tsg_rigid_gauge_cached along Example 1 as nodes (src/physics/rigid_cache.h)
+   against tsg_rigid_analyse at every state: the same number of gauge modes
+   and the same span (to 1e-12: sym_tol, the null space's own tolerance), the
+   SVD skipped from the second loaded state on (the loads' lines, vertical,
+   and the bases' sliding plane do not change: the rotation about z stays a
+   gauge mode exactly), a fresh call the very modes of tsg_rigid_analyse
+   (the same SVD, bit for bit), and a new SVD when a lateral force turns the
+   loads' lines (1 mode left: the translation normal to the net force in
+   the floor's plane). */
+static void test_rigid_cache(void)
+{
+    tsg_problem *pt, *pn;
+    tsg_result *rn;
+    example1_models(1, 10, &pt, &pn);
+    rn = solve_ok("gauge cache: Example 1 as nodes", pn, 0);
+    if (rn) {
+        const tsg_model *m = tsg_result_model(rn);
+        tsg_rigid_cache *c = tsg_rigid_cache_alloc(m);
+        tsg_rigid_info ri, rc;
+        double dist = 0, lv[TSG_LV * 3];
+        size_t i, nsvd = 0, nmodes_bad = 0;
+        int reused = 0, same = 1;
+        test_int(c != NULL, 1, "gauge cache: allocated");
+        for (i = 0; c && i < tsg_result_nsteps(rn); i++) {
+            const tsg_step *s = tsg_result_step(rn, i);
+            tsg_rigid_analyse(m, s->lv, s->q, 1e-12, &ri);
+            tsg_rigid_gauge_cached(m, s->lv, s->q, 1e-12, 0, c, &rc, &reused);
+            nsvd += !reused;
+            nmodes_bad += rc.ngauge != ri.ngauge;
+            if (rc.ngauge == ri.ngauge)
+                dist = fmax(dist, span_distance(rc.gauge, ri.gauge, ri.ngauge));
+        }
+        test_int((long)nmodes_bad, 0,
+                 "gauge cache: the number of gauge modes of tsg_rigid_analyse at every state");
+        test_le(dist, 1e-12, "gauge cache: the modes span those of tsg_rigid_analyse");
+        test_int((long)nsvd, 2,
+                 "gauge cache: 2 SVDs in the 11 states (the start with no load, the first "
+                 "loaded state), the other 9 reuse them");
+        if (c) {
+            const tsg_step *s = last(rn);
+            tsg_rigid_analyse(m, s->lv, s->q, 1e-12, &ri);
+            tsg_rigid_gauge_cached(m, s->lv, s->q, 1e-12, 1, c, &rc, &reused);
+            test_int(reused, 0, "gauge cache: fresh: the SVD done");
+            same = rc.ngauge == ri.ngauge &&
+                   memcmp(rc.gauge, ri.gauge, sizeof ri.gauge) == 0 &&
+                   memcmp(rc.centre, ri.centre, sizeof ri.centre) == 0;
+            test_int(same, 1, "gauge cache: fresh: the modes of tsg_rigid_analyse bit for bit");
+            memcpy(lv, s->lv, sizeof lv);
+            lv[TSG_LV * 1 + TSG_LV_F + 0] += 2; /* 2 N along x on strut 2 */
+            tsg_rigid_analyse(m, lv, s->q, 1e-12, &ri);
+            tsg_rigid_gauge_cached(m, lv, s->q, 1e-12, 0, c, &rc, &reused);
+            test_int(reused, 0, "gauge cache: a lateral force: a new SVD");
+            test_int((long)rc.ngauge, 1,
+                     "gauge cache: a lateral force: 1 gauge mode (y, normal to the net force)");
+            test_int((long)ri.ngauge, 1, "gauge cache: tsg_rigid_analyse agrees: 1 mode");
+        }
+        tsg_rigid_cache_free(c);
+    }
+    tsg_result_free(rn);
+    tsg_problem_free(pt);
+    tsg_problem_free(pn);
+}
+
 int main(void)
 {
     test_example1();
@@ -972,6 +1061,7 @@ int main(void)
     test_gauge_independence();
     test_rigid_motion_invariance();
     test_regauge();
+    test_rigid_cache();
     test_newton3_contact();
     return test_summary("test_solve_nodes");
 }

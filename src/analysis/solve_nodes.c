@@ -20,6 +20,7 @@
 #include "core/problem_impl.h"
 #include "core/status_impl.h"
 #include "physics/energy_sparse.h"
+#include "physics/rigid_cache.h"
 #include "solvers/newton_kkt.h"
 #include "tsg_contact.h"
 #include "tsg_energy.h"
@@ -48,6 +49,7 @@ typedef struct {
     double *f; /* nq (a residual), or nties at the start (the tie lengths) */
     unsigned char *held, *active;
     tsg_rigid_info ri;
+    tsg_rigid_cache *rc; /* ri along the load path (choose_gauge) */
     size_t gauge[6], ngauge;
     double scale_hint;
     tsg_state_callback on_state;
@@ -58,6 +60,7 @@ typedef struct {
 static void run_free(nodes_run *w)
 {
     tsg_newton_kkt_free(w->nw);
+    tsg_rigid_cache_free(w->rc);
     if (w->be)
         w->be->free(w->bws);
     free(w->mult), free(w->lower), free(w->upper), free(w->qsave), free(w->musave), free(w->wt);
@@ -70,6 +73,7 @@ static tsg_status run_alloc(nodes_run *w)
 {
     const size_t nq = w->nq, ne = w->ne, nb = tsg_model_nbodies(w->m);
     w->nw = tsg_newton_kkt_alloc_for(w->m, w->o);
+    w->rc = tsg_rigid_cache_alloc(w->m);
     w->q = calloc(nq + 1, sizeof *w->q);
     w->mu = calloc(ne + 1, sizeof *w->mu);
     w->lv = calloc(TSG_LV * nb + 1, sizeof *w->lv);
@@ -82,7 +86,7 @@ static tsg_status run_alloc(nodes_run *w)
     w->f = calloc((nq > tsg_model_nties(w->m) ? nq : tsg_model_nties(w->m)) + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
-    if (!w->nw || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
+    if (!w->nw || !w->rc || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
         !w->T || !w->f || !w->held || !w->active)
         return TSG_ENOMEM;
     tsg_model_held(w->m, w->held);
@@ -120,10 +124,21 @@ static tsg_status choose_gauge(nodes_run *w, int force, int hold)
 {
     double quality = 0;
     size_t g[6], ng, i;
-    tsg_status st = tsg_rigid_analyse(w->m, w->lv, w->q, w->o->sym_tol, &w->ri);
-    if (st != TSG_OK)
-        return st;
-    ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge, w->ngauge);
+    int fresh = force, reused = 0;
+    tsg_status st;
+    /* the modes of the last SVD where they provably still are the gauge
+       modes (src/physics/rigid_cache.h); from a fresh SVD wherever the
+       held coordinates are chosen anew, so that the choice is the one
+       the SVD's basis gives */
+    do {
+        st = tsg_rigid_gauge_cached(w->m, w->lv, w->q, w->o->sym_tol, fresh, w->rc, &w->ri,
+                                    &reused);
+        if (st != TSG_OK)
+            return st;
+        ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge,
+                                   w->ngauge);
+        fresh = 1;
+    } while (reused && (ng != w->ri.ngauge || ng != w->ngauge || quality < w->o->gauge_tol));
     if (ng != w->ri.ngauge && hold)
         return TSG_ESINGULAR;
     if (ng != w->ri.ngauge)

@@ -17,6 +17,7 @@
 
 #include "core/model_impl.h"
 #include "linalg/dense.h"
+#include "physics/rigid_cache.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
@@ -117,8 +118,9 @@ static void qr_rows(double *C, size_t r)
 /* The null space of the r x 6 matrix C (destroyed): the right singular
    vectors of singular values at most tol times the largest and than 1
    (its rows are dimensionless, of order one), as rows of 6 into basis;
-   returns its dimension. */
-static size_t null_space6(double *C, size_t r, double tol, double *basis)
+   returns its dimension.  sv (may be NULL) receives the 6 singular values,
+   decreasing. */
+static size_t null_space6(double *C, size_t r, double tol, double *basis, double *sv)
 {
     double a[36], v[36], s[6], work[6];
     size_t i, j, k = 0;
@@ -127,6 +129,8 @@ static size_t null_space6(double *C, size_t r, double tol, double *basis)
     memcpy(a, C, 6 * (r < 6 ? r : 6) * sizeof *C);
     if (tsg_svd(a, 6, 6, v, s, work) != 0)
         return 0;
+    if (sv)
+        memcpy(sv, s, sizeof s);
     for (j = 0; j < 6; j++)
         if (!(s[j] > tol * fmax(1.0, s[0]))) {
             for (i = 0; i < 6; i++)
@@ -143,6 +147,20 @@ static void add_row(double *C, size_t *r, size_t cap, const double row[6])
         memcpy(C + 6 * (*r)++, row, 6 * sizeof *row);
 }
 
+/* The net force F_net of the loads lv into ri->net_force (added to it);
+   returns the sum of the loads' force magnitudes (their 1-norms). */
+static double net_force(const tsg_model *m, const double *lv, tsg_rigid_info *ri)
+{
+    double Fsum = 0;
+    size_t b, k;
+    for (b = 0; b < m->nbodies; b++)
+        for (k = 0; k < 3; k++) {
+            ri->net_force[k] += lv[TSG_LV * b + TSG_LV_F + k];
+            Fsum += fabs(lv[TSG_LV * b + TSG_LV_F + k]);
+        }
+    return Fsum;
+}
+
 /* The net force F_net of the loads lv and the largest net force along an
    admissible translation (the null space of the admissibility rows C, r of
    them, with no rotation: rows e_4, e_5, e_6 added), into ri. */
@@ -152,17 +170,12 @@ static void free_translation(const tsg_model *m, const double *lv, const double 
     static const double rot[3][6] = { { 0, 0, 0, 1, 0, 0 },
                                       { 0, 0, 0, 0, 1, 0 },
                                       { 0, 0, 0, 0, 0, 1 } };
-    double tb[36], Fsum = 0;
-    size_t b, j, nt;
+    double tb[36], Fsum = net_force(m, lv, ri);
+    size_t j, nt;
     size_t k;
-    for (b = 0; b < m->nbodies; b++)
-        for (k = 0; k < 3; k++) {
-            ri->net_force[k] += lv[TSG_LV * b + TSG_LV_F + k];
-            Fsum += fabs(lv[TSG_LV * b + TSG_LV_F + k]);
-        }
     memcpy(work, C, 6 * r * sizeof *C);
     memcpy(work + 6 * r, rot, sizeof rot);
-    nt = null_space6(work, r + 3, tol, tb);
+    nt = null_space6(work, r + 3, tol, tb, NULL);
     for (j = 0; j < nt; j++) {
         const double *t = tb + 6 * j;
         const double f =
@@ -240,40 +253,30 @@ static size_t symmetry_rows(const tsg_model *m, const double *lv, double tol,
     return ns;
 }
 
-tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double *q, double tol,
-                             tsg_rigid_info *ri)
+/* The node positions at q into x, their centroid into ri->centre
+   (ri->lmax set), and the admissibility rows into C (capacity nq + 3 nn
+   rows), dimensionless: each held coordinate's tangent row over its scale,
+   each supported node component's velocity over lmax, v_k = lmax t_k +
+   w . (r x e_k).  Returns their number.  held, wt (nq), T (6 nq) are
+   scratch. */
+static size_t admissibility_rows(const tsg_model *m, const double *q, tsg_rigid_info *ri,
+                                 unsigned char *held, double *wt, double *T, double *x, double *C)
 {
     static const double unit[36] = { 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
                                      0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1 };
-    size_t nq, nn, cap, r = 0, i;
-    unsigned char *held = NULL;
-    double *C = NULL, *W = NULL, *T = NULL, *x = NULL, *wt = NULL;
-    size_t k;
-    tsg_status st = TSG_ENOMEM;
-    memset(ri, 0, sizeof *ri);
-    if (!m || !m->general || !m->finalised)
-        return TSG_EINVAL;
-    nq = m->nq, nn = m->nnodes;
-    ri->lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
-    cap = nq + 3 * nn;
-    held = malloc(nq ? nq : 1);
-    C = malloc((6 * cap + 6) * sizeof *C);
-    W = malloc((6 * cap + 60) * sizeof *W);
-    T = malloc((6 * nq + 1) * sizeof *T);
-    x = malloc((3 * nn + 1) * sizeof *x);
-    wt = malloc((nq + 1) * sizeof *wt);
-    if (!held || !C || !W || !T || !x || !wt)
-        goto out;
+    const size_t nq = m->nq, nn = m->nnodes, cap = nq + 3 * nn;
+    size_t r = 0, i, k;
     tsg_model_node_positions(m, q, x);
+    memset(ri->centre, 0, sizeof ri->centre);
     for (i = 0; i < nn; i++)
         for (k = 0; k < 3; k++)
             ri->centre[k] += x[3 * i + k] / (double)nn;
-    /* the admissibility rows, dimensionless: each held coordinate's
-       tangent row over its scale, each supported node component's velocity
-       over lmax, v_k = lmax t_k + w . (r x e_k) */
     tsg_model_coord_scales(m, ri->lmax, wt, NULL);
-    tsg_rigid_motion_tangents(m, q, ri, unit, 6, T);
     tsg_model_held(m, held);
+    for (i = 0; i < nq && !held[i]; i++)
+        ;
+    if (i < nq) /* the tangents, for the held coordinates' rows */
+        tsg_rigid_motion_tangents(m, q, ri, unit, 6, T);
     for (i = 0; i < nq; i++)
         if (held[i]) {
             double row[6];
@@ -295,9 +298,34 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
                     row[3 + c] = rx[c] / ri->lmax;
                 add_row(C, &r, cap, row);
             }
+    return r;
+}
+
+tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double *q, double tol,
+                             tsg_rigid_info *ri)
+{
+    size_t nq, nn, cap, r;
+    unsigned char *held = NULL;
+    double *C = NULL, *W = NULL, *T = NULL, *x = NULL, *wt = NULL;
+    tsg_status st = TSG_ENOMEM;
+    memset(ri, 0, sizeof *ri);
+    if (!m || !m->general || !m->finalised)
+        return TSG_EINVAL;
+    nq = m->nq, nn = m->nnodes;
+    ri->lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    cap = nq + 3 * nn;
+    held = malloc(nq ? nq : 1);
+    C = malloc((6 * cap + 6) * sizeof *C);
+    W = malloc((6 * cap + 60) * sizeof *W);
+    T = malloc((6 * nq + 1) * sizeof *T);
+    x = malloc((3 * nn + 1) * sizeof *x);
+    wt = malloc((nq + 1) * sizeof *wt);
+    if (!held || !C || !W || !T || !x || !wt)
+        goto out;
+    r = admissibility_rows(m, q, ri, held, wt, T, x, C);
     free_translation(m, lv, C, r, tol, W, ri);
     memcpy(W, C, 6 * r * sizeof *C);
-    ri->nadm = null_space6(W, r, tol, ri->admissible);
+    ri->nadm = null_space6(W, r, tol, ri->admissible, NULL);
     /* the gauge modes: the admissible motions that are symmetries of W,
        the null space of the admissibility rows stacked on the symmetry
        rows (not of the admissible basis' complement: where a motion is
@@ -305,11 +333,144 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
        their line -- that basis mixes it into the others, and the
        intersection would lose a mode the symmetry rows alone exclude) */
     memcpy(W, C, 6 * r * sizeof *C);
-    ri->ngauge = null_space6(W, r + symmetry_rows(m, lv, tol, ri, W + 6 * r), tol, ri->gauge);
+    ri->ngauge =
+        null_space6(W, r + symmetry_rows(m, lv, tol, ri, W + 6 * r), tol, ri->gauge, NULL);
     st = TSG_OK;
 out:
     free(held), free(C), free(W), free(T), free(x), free(wt);
     return st;
+}
+
+/* The gauge modes along a load path (src/physics/rigid_cache.h). */
+struct tsg_rigid_cache {
+    size_t cap;          /* rows of A, A0, W */
+    unsigned char *held; /* nq */
+    double *wt, *T, *x;  /* nq, 6 nq, 3 nn */
+    double *A, *A0, *W;  /* the rows [C; S] now, at the last SVD, scratch */
+    size_t r0;           /* the rows of A0; 0 if there was no SVD yet */
+    double sv0[6];       /* A0's singular values, decreasing */
+    size_t k0;           /* its null space: k0 modes ... */
+    double gauge0[36];   /* ... (rows of 6, about centre0) */
+    double centre0[3];
+};
+
+tsg_rigid_cache *tsg_rigid_cache_alloc(const tsg_model *m)
+{
+    tsg_rigid_cache *c;
+    size_t nq, nn;
+    if (!m || !m->general || !m->finalised)
+        return NULL;
+    nq = m->nq, nn = m->nnodes;
+    c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->cap = nq + 3 * nn + 4; /* the admissibility rows and at most 4 symmetry rows */
+    c->held = malloc(nq + 1);
+    c->wt = malloc((nq + 1) * sizeof *c->wt);
+    c->T = malloc((6 * nq + 1) * sizeof *c->T);
+    c->x = malloc((3 * nn + 1) * sizeof *c->x);
+    c->A = malloc(6 * c->cap * sizeof *c->A);
+    c->A0 = malloc(6 * c->cap * sizeof *c->A0);
+    c->W = malloc(6 * c->cap * sizeof *c->W);
+    if (!c->held || !c->wt || !c->T || !c->x || !c->A || !c->A0 || !c->W) {
+        tsg_rigid_cache_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void tsg_rigid_cache_free(tsg_rigid_cache *c)
+{
+    if (!c)
+        return;
+    free(c->held), free(c->wt), free(c->T), free(c->x), free(c->A), free(c->A0), free(c->W);
+    free(c);
+}
+
+/* Whether the modes of the last SVD (c->gauge0 about c->centre0), moved to
+   the centre ri->centre and made orthonormal (Gram-Schmidt) into ri->gauge,
+   are the null space of the r rows c->A to the tolerance of null_space6
+   (see tsg_rigid_gauge_cached).  1 if so. */
+static int cached_modes_hold(tsg_rigid_cache *c, size_t r, double tol, tsg_rigid_info *ri)
+{
+    const size_t k = c->k0;
+    double d2 = 0, d, res2 = 0, dc[3], n;
+    size_t i, j, l;
+    if (r != c->r0)
+        return 0;
+    for (i = 0; i < 6 * r; i++)
+        d2 += (c->A[i] - c->A0[i]) * (c->A[i] - c->A0[i]);
+    d = sqrt(d2);
+    /* Weyl: every singular value of A is within d of A0's; A0's nonzero
+       ones stay above the zero threshold */
+    if (k < 6 && !(c->sv0[5 - k] - d > tol * fmax(1.0, c->sv0[0] + d)))
+        return 0;
+    /* a point x moves by lmax t + w x (x - c0) = lmax t' + w x (x - c) with
+       t' = t + w x (c - c0) / lmax */
+    for (l = 0; l < 3; l++)
+        dc[l] = (ri->centre[l] - c->centre0[l]) / ri->lmax;
+    for (j = 0; j < k; j++) {
+        double *g = ri->gauge + 6 * j, wx[3];
+        memcpy(g, c->gauge0 + 6 * j, 6 * sizeof *g);
+        cross(g + 3, dc, wx);
+        for (l = 0; l < 3; l++)
+            g[l] += wx[l];
+        for (i = 0; i < j; i++) {
+            const double *h = ri->gauge + 6 * i;
+            double p = 0;
+            for (l = 0; l < 6; l++)
+                p += g[l] * h[l];
+            for (l = 0; l < 6; l++)
+                g[l] -= p * h[l];
+        }
+        n = 0;
+        for (l = 0; l < 6; l++)
+            n += g[l] * g[l];
+        n = sqrt(n);
+        if (!(n > 0)) /* the move made the modes dependent */
+            return 0;
+        for (l = 0; l < 6; l++)
+            g[l] /= n;
+    }
+    /* the modes are null vectors of A: ||A G||_F bounds its k smallest
+       singular values, so that null_space6 would count k zeros */
+    for (i = 0; i < r; i++)
+        for (j = 0; j < k; j++) {
+            double v = 0;
+            for (l = 0; l < 6; l++)
+                v += c->A[6 * i + l] * ri->gauge[6 * j + l];
+            res2 += v * v;
+        }
+    return sqrt(res2) <= tol * fmax(1.0, c->sv0[0] - d);
+}
+
+tsg_status tsg_rigid_gauge_cached(const tsg_model *m, const double *lv, const double *q,
+                                  double tol, int fresh, tsg_rigid_cache *c, tsg_rigid_info *ri,
+                                  int *reused)
+{
+    size_t r;
+    *reused = 0;
+    memset(ri, 0, sizeof *ri);
+    if (!m || !m->general || !m->finalised || !c)
+        return TSG_EINVAL;
+    ri->lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    r = admissibility_rows(m, q, ri, c->held, c->wt, c->T, c->x, c->A);
+    (void)net_force(m, lv, ri);
+    r += symmetry_rows(m, lv, tol, ri, c->A + 6 * r);
+    if (!fresh && c->r0 > 0 && cached_modes_hold(c, r, tol, ri)) {
+        ri->ngauge = c->k0;
+        *reused = 1;
+        return TSG_OK;
+    }
+    /* the SVD, as in tsg_rigid_analyse */
+    memcpy(c->A0, c->A, 6 * r * sizeof *c->A);
+    memcpy(c->W, c->A, 6 * r * sizeof *c->A);
+    memset(ri->gauge, 0, sizeof ri->gauge);
+    ri->ngauge = null_space6(c->W, r, tol, ri->gauge, c->sv0);
+    c->r0 = r, c->k0 = ri->ngauge;
+    memcpy(c->gauge0, ri->gauge, sizeof ri->gauge);
+    memcpy(c->centre0, ri->centre, sizeof ri->centre);
+    return TSG_OK;
 }
 
 /* Complete pivoting on rows `rows` (nr of them) of the nq x k matrix T

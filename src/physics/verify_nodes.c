@@ -451,6 +451,61 @@ tsg_status tsg_stability_nodes(const tsg_model *m, const double *lv, const doubl
                                            neig, cls, index);
 }
 
+/* The null space of the nr x nf row-major M (nr < nf) by the singular
+   values of its rows: a right singular vector of M counts as null if its
+   singular value is at most rank_tol times the largest and than 1 (and
+   each of the nf - nr beyond the rank of nr rows).  Its orthonormal basis
+   into the columns of Z (nf x nf row-major, the first *nz columns used).
+   0, or -1 (out of memory, or the SVD failed). */
+static int null_space_wide(const double *M, size_t nr, size_t nf, double rank_tol, double *Z,
+                           size_t *nz)
+{
+    double *t = malloc((nf * nr + 1) * sizeof *t), *Q = malloc((nf * nf + 1) * sizeof *Q);
+    double *R = malloc((nf * nr + 1) * sizeof *R), *A = malloc((nr * nr + 1) * sizeof *A);
+    double *W = malloc((nr * nr + 1) * sizeof *W), *sv = malloc((nr + 1) * sizeof *sv);
+    double *tau = malloc((nr + 1) * sizeof *tau), *work = malloc((nr + 1) * sizeof *work);
+    size_t i, j, a, c;
+    int rc = -1;
+    *nz = 0;
+    if (!t || !Q || !R || !A || !W || !sv || !tau || !work)
+        goto out;
+    if (nr == 0) {
+        for (a = 0; a < nf; a++)
+            for (j = 0; j < nf; j++)
+                Z[a * nf + j] = a == j;
+        *nz = nf;
+        rc = 0;
+        goto out;
+    }
+    for (a = 0; a < nf; a++) /* t = M^T */
+        for (i = 0; i < nr; i++)
+            t[a * nr + i] = M[i * nf + a];
+    if (tsg_qr(t, nf, nr, tau, Q, R) != 0)
+        goto out;
+    for (i = 0; i < nr; i++) /* A = R^T, the top nr x nr of R transposed */
+        for (j = 0; j < nr; j++)
+            A[i * nr + j] = R[j * nr + i];
+    if (tsg_svd(A, nr, nr, W, sv, work) != 0)
+        goto out;
+    for (j = 0; j < nr; j++)
+        if (!(sv[j] > rank_tol * fmax(sv[0], 1.0))) {
+            for (a = 0; a < nf; a++) { /* (Q1 W)_j */
+                double d = 0;
+                for (c = 0; c < nr; c++)
+                    d += Q[a * nf + c] * W[c * nr + j];
+                Z[a * nf + *nz] = d;
+            }
+            (*nz)++;
+        }
+    for (j = nr; j < nf; j++, (*nz)++)
+        for (a = 0; a < nf; a++)
+            Z[a * nf + *nz] = Q[a * nf + j];
+    rc = 0;
+out:
+    free(t), free(Q), free(R), free(A), free(W), free(sv), free(tau), free(work);
+    return rc;
+}
+
 tsg_status tsg_stability_nodes_constrained(const tsg_model *m, const double *lv, const double *q,
                                            const double *mu, unsigned flags, const double *cmult,
                                            const double *T, size_t k, double rank_tol,
@@ -535,21 +590,33 @@ tsg_status tsg_stability_nodes_constrained(const tsg_model *m, const double *lv,
     for (j = 0; j < k; j++)
         for (a = 0; a < nf; a++)
             M[(ne + j) * nf + a] = T[fr[a] * k + j] / wt[fr[a]];
-    if (nf && tsg_svd(M, rows, nf, V, s, w) != 0) {
-        st = TSG_ESINGULAR;
-        goto out;
-    }
-    /* Z: the right singular vectors of (numerically) zero singular values,
-       beyond the rank of the nr rows */
     Z = malloc((nf * nf + 1) * sizeof *Z);
     if (!Z)
         goto out;
-    for (j = 0; j < nf; j++)
-        if (j >= nr || !(s[j] > rank_tol * fmax(s[0], 1.0))) {
-            for (a = 0; a < nf; a++)
-                Z[a * nf + nz] = V[a * nf + j];
-            nz++;
+    if (nr < nf) {
+        /* fewer rows than coordinates: M^T = Q [R; 0] (Householder), so
+           that M = R^T Q1^T = U S (Q1 W)^T with R^T = U S W^T (the SVD of
+           the nr x nr R^T): the right singular vectors of M are Q1 W, of
+           the singular values of R, and Q2, of zeros -- M's SVD at a
+           fraction of its cost (Golub and Van Loan, Section 5.4.5) */
+        if (null_space_wide(M, nr, nf, rank_tol, Z, &nz) != 0) {
+            st = TSG_ESINGULAR;
+            goto out;
         }
+    } else {
+        if (nf && tsg_svd(M, rows, nf, V, s, w) != 0) {
+            st = TSG_ESINGULAR;
+            goto out;
+        }
+        /* Z: the right singular vectors of (numerically) zero singular
+           values */
+        for (j = 0; j < nf; j++)
+            if (!(s[j] > rank_tol * fmax(s[0], 1.0))) {
+                for (a = 0; a < nf; a++)
+                    Z[a * nf + nz] = V[a * nf + j];
+                nz++;
+            }
+    }
     /* Hz = Z^T (D H_L D) Z, energies */
     HZ = malloc((nf * nz + 1) * sizeof *HZ);
     Hz = malloc((nz * nz + 1) * sizeof *Hz);
