@@ -617,26 +617,39 @@ tsg_status tsg_stability_nodes_constrained(const tsg_model *m, const double *lv,
                 nz++;
             }
     }
-    /* Hz = Z^T (D H_L D) Z, energies */
-    HZ = malloc((nf * nz + 1) * sizeof *HZ);
+    /* Hz = Z^T (D H_L D) Z, energies; D H_L D on the free coordinates
+       into HZ first, and Hz = it where there is no row (Z = I) */
+    HZ = malloc((nf * (nf > nz ? nf : nz) + 1) * sizeof *HZ);
     Hz = malloc((nz * nz + 1) * sizeof *Hz);
     if (!HZ || !Hz)
         goto out;
     for (a = 0; a < nf; a++)
-        for (j = 0; j < nz; j++) {
-            double d = 0;
-            size_t c;
-            for (c = 0; c < nf; c++)
-                d += H[fr[a] * nq + fr[c]] * wt[fr[a]] * wt[fr[c]] * Z[c * nf + j];
-            HZ[a * nz + j] = d;
+        for (j = 0; j < nf; j++)
+            HZ[a * nf + j] = H[fr[a] * nq + fr[j]] * wt[fr[a]] * wt[fr[j]];
+    if (nr == 0)
+        memcpy(Hz, HZ, nf * nf * sizeof *Hz);
+    else {
+        double *HD = H; /* H is not needed any more: (D H_L D) Z into it */
+        size_t c;
+        for (a = 0; a < nf; a++) {
+            for (j = 0; j < nz; j++)
+                HD[a * nz + j] = 0;
+            for (c = 0; c < nf; c++) {
+                const double h = HZ[a * nf + c];
+                for (j = 0; j < nz; j++)
+                    HD[a * nz + j] += h * Z[c * nf + j];
+            }
         }
-    for (i = 0; i < nz; i++)
-        for (j = 0; j < nz; j++) {
-            double d = 0;
-            for (a = 0; a < nf; a++)
-                d += Z[a * nf + i] * HZ[a * nz + j];
-            Hz[i * nz + j] = d;
-        }
+        for (i = 0; i < nz; i++)
+            for (j = 0; j < nz; j++)
+                Hz[i * nz + j] = 0;
+        for (a = 0; a < nf; a++)
+            for (i = 0; i < nz; i++) {
+                const double z = Z[a * nf + i];
+                for (j = 0; j < nz; j++)
+                    Hz[i * nz + j] += z * HD[a * nz + j];
+            }
+    }
     for (i = 0; i < nz; i++) /* symmetric to round-off: its mean */
         for (j = 0; j < i; j++)
             Hz[i * nz + j] = Hz[j * nz + i] = 0.5 * (Hz[i * nz + j] + Hz[j * nz + i]);
