@@ -92,7 +92,7 @@ INCDIR  ?= $(PREFIX)/include
 MANDIR  ?= $(PREFIX)/share/man
 PCDIR   ?= $(LIBDIR)/pkgconfig
 
-.PHONY: all deps demo test check bench bench-scale bench-nodes bench-ref asan clean FORCE mpi install python
+.PHONY: all deps demo test check bench bench-scale bench-nodes bench-ordering bench-ref asan clean FORCE mpi install python
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states \
      $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.1 $(BUILD)/tensegrity.pc
@@ -278,6 +278,15 @@ bench-nodes: $(BUILD)/bench_nodes
 
 $(BUILD)/bench_nodes: scripts/bench_nodes.c tests/grid_nodes.h scripts/bench_util.h $(BUILD)/libtensegrity.a $(HEADERS)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a $(LDLIBS)
+
+# The fill-reducing orderings of the sparse LDL^T on those grids
+# (scripts/bench_ordering.c, docs/scaling.md "Orderings"); links CHOLMOD.
+bench-ordering: $(BUILD)/bench_ordering
+	@for nx in 8 24 75; do ./$(BUILD)/bench_ordering $$nx; done
+	@for nx in 31 304; do ./$(BUILD)/bench_ordering --strip $$nx; done
+
+$(BUILD)/bench_ordering: scripts/bench_ordering.c tests/grid_nodes.h scripts/bench_util.h $(BUILD)/libtensegrity.a $(HEADERS)
+	$(CC) $(CFLAGS) -Isrc $(LDFLAGS) -o $@ $< $(BUILD)/libtensegrity.a -lcholmod $(LDLIBS)
 
 # Benchmark (not a test) of the statics module (scripts/bench_statics.c,
 # docs/statics.md): equilibrium-matrix analysis of 1,000 members, force

@@ -9,8 +9,8 @@
    solver.eig_max_struts is 1, so that the class comes from the sparse
    inertia at every size: with its default, 200, the grids up to 200
    struts take the dense eigenvalues of tsg_stability_nodes, O(nq^3) per
-   state (about 12 s per state at the 1,000-member grid's 768
-   coordinates).
+   state (about 210 million instructions, the eigenvalues, at the
+   1,000-member grid's 768 coordinates).
 
      bench_nodes [--strip] [--ftol X] MEMBERS [REPEATS]
 
