@@ -90,8 +90,9 @@ int main(int argc, char **argv)
                 cholmod_factorize(A, L, &cc);
                 t[r] = cpu() - t1;
             }
-            printf("%-8s %-11s %8.1f %9.3f %11.4f %s\n", names[o], sup ? "supernodal" : "simplicial",
-                   L ? cc.lnz / (double)nq : 0, t0, L ? median(t, reps) : 0,
+            printf("%-8s %-11s %8.1f %9.3f %11.4f %s\n", names[o],
+                   sup ? "supernodal" : "simplicial", L ? cc.lnz / (double)nq : 0, t0,
+                   L ? median(t, reps) : 0,
                    L && cc.status == CHOLMOD_OK && L->minor == nq ? "ok" : "FAILED");
             cholmod_free_factor(&L, &cc);
             cholmod_free_sparse(&A, &cc);

@@ -1029,8 +1029,7 @@ static void test_rigid_cache(void)
             tsg_rigid_analyse(m, s->lv, s->q, 1e-12, &ri);
             tsg_rigid_gauge_cached(m, s->lv, s->q, 1e-12, 1, c, &rc, &reused);
             test_int(reused, 0, "gauge cache: fresh: the SVD done");
-            same = rc.ngauge == ri.ngauge &&
-                   memcmp(rc.gauge, ri.gauge, sizeof ri.gauge) == 0 &&
+            same = rc.ngauge == ri.ngauge && memcmp(rc.gauge, ri.gauge, sizeof ri.gauge) == 0 &&
                    memcmp(rc.centre, ri.centre, sizeof ri.centre) == 0;
             test_int(same, 1, "gauge cache: fresh: the modes of tsg_rigid_analyse bit for bit");
             memcpy(lv, s->lv, sizeof lv);

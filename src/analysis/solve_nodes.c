@@ -86,8 +86,8 @@ static tsg_status run_alloc(nodes_run *w)
     w->f = calloc((nq > tsg_model_nties(w->m) ? nq : tsg_model_nties(w->m)) + 1, sizeof *w->f);
     w->held = calloc(nq + 1, 1);
     w->active = calloc(nq + 1, 1);
-    if (!w->nw || !w->rc || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast || !w->muprev ||
-        !w->T || !w->f || !w->held || !w->active)
+    if (!w->nw || !w->rc || !w->q || !w->mu || !w->lv || !w->qlast || !w->qprev || !w->mulast ||
+        !w->muprev || !w->T || !w->f || !w->held || !w->active)
         return TSG_ENOMEM;
     tsg_model_held(w->m, w->held);
     if (w->be) {
@@ -131,8 +131,8 @@ static tsg_status choose_gauge(nodes_run *w, int force, int hold)
        held coordinates are chosen anew, so that the choice is the one
        the SVD's basis gives */
     do {
-        st = tsg_rigid_gauge_cached(w->m, w->lv, w->q, w->o->sym_tol, fresh, w->rc, &w->ri,
-                                    &reused);
+        st =
+            tsg_rigid_gauge_cached(w->m, w->lv, w->q, w->o->sym_tol, fresh, w->rc, &w->ri, &reused);
         if (st != TSG_OK)
             return st;
         ng = tsg_rigid_gauge_nodes(w->m, w->q, &w->ri, w->o->sym_tol, g, &quality, w->gauge,

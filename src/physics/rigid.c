@@ -333,8 +333,7 @@ tsg_status tsg_rigid_analyse(const tsg_model *m, const double *lv, const double 
        their line -- that basis mixes it into the others, and the
        intersection would lose a mode the symmetry rows alone exclude) */
     memcpy(W, C, 6 * r * sizeof *C);
-    ri->ngauge =
-        null_space6(W, r + symmetry_rows(m, lv, tol, ri, W + 6 * r), tol, ri->gauge, NULL);
+    ri->ngauge = null_space6(W, r + symmetry_rows(m, lv, tol, ri, W + 6 * r), tol, ri->gauge, NULL);
     st = TSG_OK;
 out:
     free(held), free(C), free(W), free(T), free(x), free(wt);
@@ -444,9 +443,8 @@ static int cached_modes_hold(tsg_rigid_cache *c, size_t r, double tol, tsg_rigid
     return sqrt(res2) <= tol * fmax(1.0, c->sv0[0] - d);
 }
 
-tsg_status tsg_rigid_gauge_cached(const tsg_model *m, const double *lv, const double *q,
-                                  double tol, int fresh, tsg_rigid_cache *c, tsg_rigid_info *ri,
-                                  int *reused)
+tsg_status tsg_rigid_gauge_cached(const tsg_model *m, const double *lv, const double *q, double tol,
+                                  int fresh, tsg_rigid_cache *c, tsg_rigid_info *ri, int *reused)
 {
     size_t r;
     *reused = 0;
