@@ -43,6 +43,15 @@ typedef struct {
     int branch_new;      /* at a bifurcation, switch to the crossing branch */
     tsg_after_fold after_fold;
     int snap_max_iter; /* iterations of the snap-through minimisation */
+    /* large structures (docs/path.md, "Large structures"): from this many
+       struts on (conservative loads), the Hessian is sparse, the bordered
+       systems are solved by block elimination on its LDL^T with iterative
+       refinement, and the stability index comes from the LDL^T's inertia;
+       below it, dense matrices (default 20: the measured crossover) */
+    int sparse_min_struts;
+    int refine_max;   /* the refinement steps of one sparse bordered solve */
+    int inverse_iter; /* the inverse iterations of the sparse path's
+                         eigenvalue nearest zero (eigen-events) */
     /* stopping early: before each step the path calls stop(stop_user)
        (stop NULL: never), and a non-zero return ends it there with the
        points so far (tsg_path_interrupted); the function may read a flag
@@ -60,7 +69,8 @@ typedef struct {
 void tsg_path_options_default(tsg_path_options *options);
 /* TSG_OK if every field lies in its range (lambda_end, h_start, h_min,
    h_max, max_change and nudge > 0 with h_min <= h_max; grow > 1; event_tol
-   in [0, 1); easy_iter >= 0; max_corrector, max_points, snap_max_iter >= 1;
+   in [0, 1); easy_iter >= 0; max_corrector, max_points, snap_max_iter,
+   sparse_min_struts, refine_max, inverse_iter >= 1;
    branch_new 0 or 1; a known after_fold); else TSG_EINVAL, and message
    (may be NULL) names the field, its range and its value. */
 tsg_status tsg_path_options_check(const tsg_path_options *options, char *message, size_t msglen);

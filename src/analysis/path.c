@@ -162,7 +162,8 @@ tsg_path_point *tsg_path_push_point(tsg_path_result *r, pw *w, const double *q, 
         }
     }
     if (tsg_path_spectrum(w, q, lambda, &p->index, &p->det_sign))
-        p->min_eig = w->spec.eval[0];
+        /* with sparse matrices the inertia alone (docs/path.md) */
+        p->min_eig = w->sp.on ? NAN : w->spec.eval[0];
     else
         p->min_eig = NAN;
     if (w->load.follower)
@@ -405,11 +406,12 @@ static tsg_status path_start(path_run *run, char *msg, size_t msglen)
     if (st != TSG_OK)
         return st;
     ng = tsg_rigid_gauge(run->m, run->q, rigid, run->T, gauge);
-    if (!tsg_path_pw_alloc(w, run->m, rigid, ng))
+    if (!tsg_path_pw_alloc(w, run->m, rigid, ng, tsg_path_use_sparse(run->m, &run->po)))
         return TSG_ENOMEM;
     tsg_path_gauge_set(w, gauge);
     w->o = run->o, w->po = &run->po;
-    w->ev.radius = run->o->contact_radius * w->lmax;
+    /* no contact events with sparse matrices (docs/path.md) */
+    w->ev.radius = w->sp.on ? 0 : run->o->contact_radius * w->lmax;
     w->ev.start_turns = turns;
     if (run->o->constraints & TSG_CON_GROUND) {
         const size_t n = tsg_model_nstruts(run->m);
@@ -510,6 +512,12 @@ static void path_event_end(path_run *run, int ev, const tsg_event *f)
                  "structure snaps to is a question of its dynamics (--after-fold "
                  "follow goes on along the branch)",
                  f->load_factor);
+    else if (ev == EV_NOSNAP && run->w.sp.on)
+        snprintf(r->message, sizeof r->message,
+                 "the path ends at the fold at load factor %.10g: the snap-through is "
+                 "not computed for a structure of %zu struts (path option "
+                 "sparse_min_struts %d; --after-fold follow follows the branch past the fold)",
+                 f->load_factor, tsg_model_nstruts(run->m), run->po.sparse_min_struts);
     else if (ev == EV_NOSNAP && f->snap)
         snprintf(r->message, sizeof r->message,
                  "at the fold at load factor %.10g the structure snaps through to a "

@@ -75,15 +75,19 @@ void tsg_path_pw_free(pw *w)
     free(w->tan.tturn);
     free(w->load.K);
     free(w->corr.perma);
+    tsg_path_sparse_free(w);
 }
 
 /* The workspace of a path on model m whose rigid motions `rigid` are fixed
    by ng held coordinates (the moved coordinates are the free ones less
    those; tsg_path_gauge_set() says which). */
-int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
+int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng, int sparse)
 {
     const size_t n = tsg_model_nstruts(m), nq = TSG_QPS * n, nf = tsg_model_nfree(m), na = nf - ng;
+    /* the dense matrices' orders: 1 (unused) with sparse matrices */
+    const size_t dq = sparse ? 1 : nq, df = sparse ? 1 : nf, da = sparse ? 1 : na;
     size_t i;
+    memset(&w->sp, 0, sizeof w->sp);
     w->m = m, w->n = n, w->nq = nq, w->na = na, w->nf = nf;
     w->rig.rigid = rigid, w->rig.ng = ng;
     w->vars.act = malloc((na ? na : 1) * sizeof *w->vars.act);
@@ -96,33 +100,33 @@ int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
     w->corr.g = calloc(nq, sizeof *w->corr.g);
     w->corr.g0 = calloc(nq, sizeof *w->corr.g0);
     w->corr.g1 = calloc(nq, sizeof *w->corr.g1);
-    w->corr.H = calloc(nq * nq, sizeof *w->corr.H);
-    w->corr.J = calloc((na + 1) * (na + 1), sizeof *w->corr.J);
+    w->corr.H = calloc(dq * dq, sizeof *w->corr.H);
+    w->corr.J = calloc((da + 1) * (da + 1), sizeof *w->corr.J);
     w->corr.rhs = calloc(na + 1, sizeof *w->corr.rhs);
     w->corr.dy = calloc(na + 1, sizeof *w->corr.dy);
     w->corr.perm = calloc(na + 1, sizeof *w->corr.perm);
-    w->spec.Ha = calloc(na ? na * na : 1, sizeof *w->spec.Ha);
+    w->spec.Ha = calloc(na ? da * da : 1, sizeof *w->spec.Ha);
     w->vars.scf = calloc(nf ? nf : 1, sizeof *w->vars.scf);
-    w->spec.Hs = calloc(nf ? nf * nf : 1, sizeof *w->spec.Hs);
-    w->spec.Li = calloc(nf ? nf * nf : 1, sizeof *w->spec.Li);
+    w->spec.Hs = calloc(nf ? df * df : 1, sizeof *w->spec.Hs);
+    w->spec.Li = calloc(nf ? df * df : 1, sizeof *w->spec.Li);
     w->vars.b0 = calloc(nf ? nf : 1, sizeof *w->vars.b0);
     w->vars.b1 = calloc(nf ? nf : 1, sizeof *w->vars.b1);
-    w->spec.Zq = calloc(nf ? nf * nf : 1, sizeof *w->spec.Zq);
-    w->spec.Mz = calloc(nf && na ? nf * na : 1, sizeof *w->spec.Mz);
-    w->spec.vec = calloc(nf && na ? nf * na : 1, sizeof *w->spec.vec);
+    w->spec.Zq = calloc(nf ? df * df : 1, sizeof *w->spec.Zq);
+    w->spec.Mz = calloc(nf && na ? df * da : 1, sizeof *w->spec.Mz);
+    w->spec.vec = calloc(nf && na ? df * da : 1, sizeof *w->spec.vec);
     w->rig.Tq = calloc(3 * (nf ? nf : 1), sizeof *w->rig.Tq);
     w->rig.Rq = calloc(3 * (nf ? nf : 1), sizeof *w->rig.Rq);
     w->rig.qrtau = ng ? calloc(ng, sizeof *w->rig.qrtau) : NULL;
-    w->spec.evec = calloc(na ? na * na : 1, sizeof *w->spec.evec);
+    w->spec.evec = calloc(na ? da * da : 1, sizeof *w->spec.evec);
     w->spec.eval = calloc(na ? na : 1, sizeof *w->spec.eval);
-    w->spec.ew = tsg_eigen_ws_alloc(na ? na : 1);
+    w->spec.ew = tsg_eigen_ws_alloc(na ? da : 1);
     w->corr.qs = calloc(nq, sizeof *w->corr.qs);
     w->corr.qt = calloc(nq, sizeof *w->corr.qt);
     w->corr.qt2 = calloc(nq, sizeof *w->corr.qt2);
     w->tan.tau = calloc(na + 1, sizeof *w->tan.tau);
     w->tan.tau1 = calloc(na + 1, sizeof *w->tan.tau1);
     w->tan.taus = calloc(na + 1, sizeof *w->tan.taus);
-    w->ev.tl = calloc(tsg_model_nties(m) + 1, sizeof *w->ev.tl);
+    w->ev.tl = calloc(2 * (tsg_model_nties(m) + 1), sizeof *w->ev.tl);
     w->corr.qs2 = calloc(nq, sizeof *w->corr.qs2);
     w->ev.shp = calloc(12 * n, sizeof *w->ev.shp);
     w->ev.qlo = calloc(nq, sizeof *w->ev.qlo);
@@ -131,10 +135,11 @@ int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
     w->ev.pe = calloc(3 * n, sizeof *w->ev.pe);
     w->ev.pa = calloc(3 * n, sizeof *w->ev.pa);
     {
-        /* ties, tops, strut pairs, tie-strut pairs and one eigenvalue */
-        size_t nt = tsg_model_nties(m), ncand = nt + n + n * n + nt * n + 1;
-        w->ev.cand = calloc(ncand, sizeof *w->ev.cand);
-        w->ev.cv = calloc(3 * (n * n + nt * n), sizeof *w->ev.cv);
+        /* ties, tops, strut pairs, tie-strut pairs and one eigenvalue (no
+           contact events with sparse matrices: docs/path.md) */
+        size_t nt = tsg_model_nties(m), npair = sparse ? 0 : n * n + nt * n;
+        w->ev.cand = calloc(nt + n + npair + 1, sizeof *w->ev.cand);
+        w->ev.cv = calloc(npair ? 3 * npair : 1, sizeof *w->ev.cv);
     }
     w->ev.qnew = calloc(nq, sizeof *w->ev.qnew);
     w->load.qref = calloc(nq, sizeof *w->load.qref);
@@ -151,6 +156,8 @@ int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng)
         !w->corr.qt2 || !w->tan.tau || !w->tan.tau1 || !w->tan.taus || !w->vars.fr || !w->rig.T ||
         !w->vars.scf || !w->spec.Hs || !w->spec.Li || !w->vars.b0 || !w->vars.b1 || !w->spec.Zq ||
         !w->spec.Mz || !w->spec.vec || !w->rig.Tq || !w->rig.Rq || (ng && !w->rig.qrtau))
+        return 0;
+    if (sparse && !tsg_path_sparse_alloc(w))
         return 0;
     w->lmax = tsg_model_longest(m);
     tsg_model_active(m, NULL, 0, NULL, w->vars.fr);
@@ -184,6 +191,7 @@ void tsg_path_gauge_set(pw *w, const size_t *gauge)
         w->vars.act[na] = c;
         w->vars.sc[na++] = (c % TSG_QPS) >= TSG_Q_EPS ? 1.0 : w->lmax;
     }
+    tsg_path_sparse_gauge(w);
 }
 
 /* The largest residual (tsg_residual, written from the tie forces: the
@@ -294,7 +302,10 @@ tsg_status tsg_path_evaluate(pw *w, const double *q, double lambda, int hess)
         return st;
     for (k = 0; k < TSG_LV * w->n; k++)
         w->load.lv[k] = lambda * w->load.lv1[k];
-    st = tsg_energy(w->m, w->load.lv, q, NULL, w->corr.g, hess ? w->corr.H : NULL);
+    if (hess && w->sp.on) /* the sparse Hessian, scaled (path_sparse.c) */
+        st = tsg_path_sparse_hessian(w, q);
+    else
+        st = tsg_energy(w->m, w->load.lv, q, NULL, w->corr.g, hess ? w->corr.H : NULL);
     if (st == TSG_OK)
         st = tsg_energy(w->m, w->load.lv1, q, NULL, w->corr.g1, NULL);
     if (st == TSG_OK)
@@ -371,6 +382,8 @@ static int bordered_solve(pw *w, const double *row)
     const size_t na = w->na, N = na + 1;
     size_t i, j;
     int sg;
+    if (w->sp.on)
+        return tsg_path_sparse_bordered(w, row, w->corr.rhs, w->corr.dy);
     for (i = 0; i < na; i++) {
         for (j = 0; j < na; j++)
             w->corr.J[i * N + j] = w->corr.H[w->vars.act[i] * w->nq + w->vars.act[j]];
@@ -532,12 +545,15 @@ int tsg_path_step_resolve(pw *w, const tsg_model *m, unsigned char *active, doub
     memset(active, 0, w->nq);
     for (k = 0; k < w->na; k++)
         active[w->vars.act[k]] = 1;
-    ws = tsg_backend_newton.alloc(m);
-    if (!ws)
-        return -1;
-    memset(&info, 0, sizeof info);
-    st = tsg_backend_newton.solve(m, w->load.lv, active, w->o, ws, q, &info);
-    tsg_backend_newton.free(ws);
+    {
+        const tsg_backend *be = w->sp.on ? &tsg_backend_newton_sparse : &tsg_backend_newton;
+        ws = be->alloc(m);
+        if (!ws)
+            return -1;
+        memset(&info, 0, sizeof info);
+        st = be->solve(m, w->load.lv, active, w->o, ws, q, &info);
+        be->free(ws);
+    }
     /* verified on every free coordinate, the gauge's too */
     if (st == TSG_OK &&
         (tsg_path_free_residual(w, q, &fmx, &scale) != TSG_OK || !(fmx <= w->o->ftol * scale)))
@@ -579,6 +595,8 @@ int tsg_path_spectrum(pw *w, const double *q, double lambda, size_t *index, int 
     const size_t na = w->na, nf = w->nf, k = w->rig.ng, nq = w->nq;
     size_t i, j, a, b, neg = 0, zero = 0;
     double big = 0, escale = 0, zero_at;
+    if (w->sp.on) /* the inertia of the sparse LDL^T (path_sparse.c) */
+        return tsg_path_sparse_spectrum(w, q, lambda, index, det_sign);
     /* a follower load has no potential: the Jacobian is not symmetric and
        its spectrum is no test of stability (no eigenvalue events) */
     if (na == 0 || w->load.follower || tsg_path_evaluate(w, q, lambda, 1) != TSG_OK)
@@ -667,5 +685,16 @@ void tsg_path_state_stability(pw *w, const double *q, double lambda, tsg_stab_cl
     *index = 0;
     if (w->load.follower || !tsg_path_spectrum(w, q, lambda, index, &ds))
         return;
+    if (w->sp.on && ds != 0) {
+        /* the pivots' zero test misses an eigenvalue that is zero where a
+           pivot is not (at a located fold): the eigenvalue nearest zero
+           by inverse iteration, zero by the class's test (tsg_stab_zero) */
+        double escale = 0, rho = tsg_path_sparse_eig(w, NULL, NULL, NULL);
+        if (isfinite(rho) && tsg_stab_energy(w->m, w->load.lv, q, &escale) == TSG_OK &&
+            fabs(rho) <= tsg_stab_zero(w->o->eig_tol, escale, w->sp.pmax, w->na)) {
+            *index -= rho < 0 && *index > 0;
+            ds = 0;
+        }
+    }
     *cls = ds == 0 ? TSG_STAB_SINGULAR : *index ? TSG_STAB_SADDLE : TSG_STAB_MINIMUM;
 }

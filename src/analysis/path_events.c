@@ -89,6 +89,14 @@ double tsg_path_event_value(pw *w, ef_kind kind, size_t which, size_t span, cons
         double sum = 0;
         if (!tsg_path_spectrum(w, q, lambda, &index, &ds) || which + span > w->na)
             return NAN;
+        if (w->sp.on) {
+            /* sparse: eigenvalue `which` is negative where more than
+               `which` pivots are (the inertia), and its size is that of
+               the eigenvalue nearest zero, which it is next to the
+               crossing; one eigenvalue at a time (span 1: cluster()) */
+            double rho = fabs(tsg_path_sparse_eig(w, NULL, NULL, NULL));
+            return index > which ? -rho : rho;
+        }
         for (k = 0; k < span; k++)
             sum += w->spec.eval[which + k];
         return sum / (double)span;
@@ -135,6 +143,11 @@ static int cluster(const pw *w, size_t which, size_t span)
 {
     double big = 0;
     size_t i;
+    if (w->sp.on)
+        /* no pairs: the Hessian with the gauge held splits a symmetry's
+           pair (docs/path.md, "Large structures"), so each crossing is
+           located by itself */
+        return 0;
     for (i = 0; i < w->na; i++)
         big = fmax(big, fabs(w->spec.eval[i]));
     return w->spec.eval[which + span - 1] - w->spec.eval[which] <= w->o->eig_tol * big;
@@ -262,6 +275,16 @@ static void eigen_details(pw *w, tsg_event *e, size_t k, const tsg_path_point *b
     e->eigvec = calloc(w->nq, sizeof *e->eigvec);
     if (!e->eigvec || !tsg_path_spectrum(w, e->q, e->load_factor, &index, &ds))
         return;
+    e->det_sign_before = before->det_sign;
+    e->det_sign_after = after->det_sign;
+    e->index_before = before->index;
+    e->index_after = after->index;
+    if (w->sp.on) {
+        /* the eigenvalue nearest zero of S H_aa S (inverse iteration) and
+           its vector, unit in the scaled coordinates */
+        e->value = tsg_path_sparse_eig(w, e->eigvec, &e->hv_residual, &e->load_alignment);
+        return;
+    }
     e->value = w->spec.eval[k];
     for (i = 0; i < nf; i++)
         e->eigvec[w->vars.fr[i]] = w->spec.vec[i * na + k];
@@ -371,7 +394,9 @@ static void fill_event(pw *w, tsg_path_result *r, tsg_event *e, ef_kind kind, si
     } else if (kind == EF_TURN && !w->load.follower) {
         size_t index, k, best = 0;
         int ds;
-        if (tsg_path_spectrum(w, e->q, e->load_factor, &index, &ds)) {
+        if (w->sp.on)
+            eigen_details(w, e, 0, &r->pts[r->np - 2], &r->pts[r->np - 1]);
+        else if (tsg_path_spectrum(w, e->q, e->load_factor, &index, &ds)) {
             for (k = 1; k < w->na; k++)
                 if (fabs(w->spec.eval[k]) < fabs(w->spec.eval[best]))
                     best = k;
@@ -432,8 +457,17 @@ static size_t step_candidates(pw *w, const tsg_path_point *prev, const double *q
     event_pick *c = w->ev.cand;
     size_t nc = 0, i, j, index1;
     int ds1;
-    for (i = 0; i < nt; i++)
-        consider(w, &c[nc], &nc, EF_SLACK, i, 1, q, lambda, q1, l1, hs);
+    {
+        /* the tie lengths once at each end (tsg_path_event_value's per
+           tie, all at once) */
+        double *ta = w->ev.tl, *tb = w->ev.tl + nt + 1;
+        tsg_model_tie_lengths(m, q, ta);
+        tsg_model_tie_lengths(m, q1, tb);
+        for (i = 0; i < nt; i++) {
+            const double w0 = tsg_model_tie(m, i)->free_length;
+            consider_values(&c[nc], &nc, EF_SLACK, i, ta[i] - w0, tb[i] - w0, hs);
+        }
+    }
     for (i = 0; i < n; i++)
         if (w->fl && w->fl->on[i]) {
             /* on the floor: the push reaching zero, or the strut turning
@@ -492,7 +526,8 @@ static size_t step_candidates(pw *w, const tsg_path_point *prev, const double *q
         consider_values(&c[nc], &nc, EF_TURN, 0, w->tan.tau[w->na], w->tan.tau1[w->na], hs);
     }
     /* the path goes on from q1 unless an event below makes it jump */
-    memcpy(w->ev.cv, w->ev.cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->ev.cv);
+    if (w->ev.radius > 0)
+        memcpy(w->ev.cv, w->ev.cv + n * n + nt * n, (n * n + nt * n) * sizeof *w->ev.cv);
     w->ev.cv_fresh = w->ev.radius > 0;
     return nc;
 }

@@ -105,7 +105,7 @@ static int pw_remake(path_run *run, const tsg_model *m, const double *q)
     tsg_path_pw_free(w);
     memset(w, 0, sizeof *w);
     ng = tsg_rigid_gauge(m, q, rigid, run->T, gauge);
-    if (!tsg_path_pw_alloc(w, m, rigid, ng))
+    if (!tsg_path_pw_alloc(w, m, rigid, ng, tsg_path_use_sparse(m, &run->po)))
         goto done;
     tsg_path_gauge_set(w, gauge);
     w->o = run->o, w->po = &run->po, w->fl = &run->fl;

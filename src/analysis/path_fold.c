@@ -195,7 +195,8 @@ int tsg_path_fold_snap(pw *w, tsg_path_result *r, tsg_event *e)
         return -1;
     /* with tops held on the floor the snap would have to keep the
        floor as a constraint, which the descent does not: none */
-    e->snap = w->fl && w->fl->non
+    /* with sparse matrices (a large structure) no descent: docs/path.md */
+    e->snap = (w->fl && w->fl->non) || w->sp.on
                   ? 0
                   : snap_through(w, e->q, e->load_factor, e->eigvec, e->snap_q, &e->snap_pi,
                                  &e->snap_class, &e->snap_turns, &e->snap_turn_pi);

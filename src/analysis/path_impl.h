@@ -12,6 +12,7 @@
 #include <stddef.h>
 
 #include "linalg/dense.h"
+#include "physics/energy_sparse.h"
 #include "tsg_model.h"
 #include "tsg_path.h"
 #include "tsg_problem.h"
@@ -120,7 +121,7 @@ typedef struct {
 } pw_spec;
 
 typedef struct {
-    double *tl;                /* tie lengths */
+    double *tl;                /* 2 (nties + 1): tie lengths at two states */
     double *shp;               /* 12 n: the bases and tops of two states (shape_distance) */
     double *qlo, *tlo, *tau1s; /* locate: the bracket's near end, its tangent */
     double *pe, *pa;           /* bases and tops (3n each), for the contact events */
@@ -151,6 +152,23 @@ typedef struct {
     double *f0, *f1;       /* nq: residual scratch */
 } pw_floor;
 
+/* A large structure (tsg_path_options.sparse_min_struts, path_sparse.c):
+   the Hessian on the moved coordinates in their scales, S H S (S = the
+   scales vars.sc: 1 for angles, the longest strut for bases), sparse, and
+   its LDL^T; the dense matrices of pw_corr and pw_spec are not allocated. */
+typedef struct {
+    int on;
+    tsg_sparse_hessian *h; /* S H S at the last tsg_path_evaluate with hess */
+    tsg_sparse_factor *f;
+    unsigned char *mask; /* nq: the moved coordinates */
+    double *s;           /* nq: their scales, 1 elsewhere */
+    double *c, *a, *x, *y, *res, *u, *dx; /* nq each: S dg/dlambda, (H~ + mu)^-1 c,
+                                             scratch, the inverse iteration's vector */
+    int fact;            /* f holds h's LDL^T (with shift mu) */
+    int fact_st;         /* its status: 0 ok, 1 an exactly zero pivot, -1 failed */
+    double mu, big, pmin, pmax;
+} pw_sparse;
+
 typedef struct {
     const tsg_model *m;
     const tsg_options *o;
@@ -165,6 +183,7 @@ typedef struct {
     pw_tan tan;
     pw_spec spec;
     pw_events ev;
+    pw_sparse sp;
 } pw;
 
 /* Corrector iterations allowed while locating, as a multiple of max_corrector,
@@ -241,8 +260,13 @@ enum { STEP_ON, STEP_END, STEP_FAIL };
 void tsg_path_pw_free(pw *w);
 
 /* The workspace of a path on model m whose rigid motions `rigid` are fixed
-   by ng held coordinates; 0 out of memory. */
-int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng);
+   by ng held coordinates, with sparse matrices if `sparse` (pw_sparse);
+   0 out of memory. */
+int tsg_path_pw_alloc(pw *w, const tsg_model *m, unsigned rigid, size_t ng, int sparse);
+
+/* Whether a path on m with options po takes the sparse matrices:
+   conservative loads and at least po->sparse_min_struts struts. */
+int tsg_path_use_sparse(const tsg_model *m, const tsg_path_options *po);
 
 /* Holds the coordinates gauge[0..ng) and moves the other free ones. */
 void tsg_path_gauge_set(pw *w, const size_t *gauge);
@@ -290,6 +314,44 @@ int tsg_path_spectrum(pw *w, const double *q, double lambda, size_t *index, int 
 /* The stability class of q at lambda (conservative loads only). */
 void tsg_path_state_stability(pw *w, const double *q, double lambda, tsg_stab_class *cls,
                               size_t *index);
+
+/* --- src/analysis/path_sparse.c --- */
+
+/* The sparse part of the workspace (pw_sparse) for w->m, its pattern and
+   symbolic analysis; 0 out of memory or if the factorisation cannot be
+   set up.  tsg_path_sparse_free frees it (w->sp only). */
+int tsg_path_sparse_alloc(pw *w);
+void tsg_path_sparse_free(pw *w);
+
+/* The mask and scales of the moved coordinates (after the gauge is set). */
+void tsg_path_sparse_gauge(pw *w);
+
+/* The Hessian at (q, lv = w->load.lv) into w->sp.h, scaled (S H S), and
+   the gradient into w->corr.g; the factor is stale until the next solve. */
+tsg_status tsg_path_sparse_hessian(pw *w, const double *q);
+
+/* The bordered system [H_aa g1_a; row] dy = rhs (na + 1, physical units)
+   by block elimination on the LDL^T of S H_aa S with iterative
+   refinement; 1 on success. */
+int tsg_path_sparse_bordered(pw *w, const double *row, const double *rhs, double *dy);
+
+/* The inertia of the Hessian on the moved coordinates at (q, lambda):
+   *index, *det_sign (0: a pivot zero by the stability class's test); 0 if
+   not computed.  Leaves the factor of the Hessian there (shift 0). */
+int tsg_path_sparse_spectrum(pw *w, const double *q, double lambda, size_t *index, int *det_sign);
+
+/* After tsg_path_sparse_spectrum: the eigenvalue of S H_aa S nearest zero
+   by inverse iteration on its LDL^T (energy units), its unit eigenvector
+   (physical units, S u) into vec (nq; NULL: not wanted), |H~ u| / |H~|_F
+   into *hv and |c . u| / |c| (c = S dg/dlambda) into *align (either may be
+   NULL).  NaN if it cannot be computed. */
+double tsg_path_sparse_eig(pw *w, double *vec, double *hv, double *align);
+
+/* After tsg_path_sparse_spectrum: the k (1 or 2) eigenvalues of S H_aa S
+   nearest zero, ascending, into rho by block inverse iteration with
+   Rayleigh-Ritz (the pair of a symmetry: the irreducible representations
+   of a dihedral group have dimension 1 or 2); 0 if not computed. */
+int tsg_path_sparse_eigs(pw *w, size_t k, double *rho);
 
 /* --- src/analysis/path_floor.c --- */
 

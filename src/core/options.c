@@ -114,6 +114,9 @@ static const tsg_option_spec path_table[] = {
     { "branch_new", TSG_OPT_FLAG, offsetof(tsg_path_options, branch_new), 0, 0, 0, 1, 0, 0, 0 },
     P_INT(after_fold, TSG_AFTER_FOLD_JUMP, TSG_AFTER_FOLD_JUMP, TSG_AFTER_FOLD_FOLLOW),
     P_INT(snap_max_iter, 500, 1, INTMAX),
+    P_INT(sparse_min_struts, 20, 1, INTMAX),
+    P_INT(refine_max, 4, 1, INTMAX),
+    P_INT(inverse_iter, 50, 1, INTMAX),
 };
 #define NPATH (sizeof path_table / sizeof path_table[0])
 

@@ -3,6 +3,7 @@
    the factorisation: an entry, the diagonal congruence, the regularised
    factorisation of Newton's methods. */
 #include <math.h>
+#include <string.h>
 
 #include "linalg/sparse.h"
 
@@ -45,4 +46,18 @@ tsg_status tsg_sparse_factorise_regularised(tsg_sparse_factor *f, const tsg_spar
             return TSG_ESINGULAR;
         st = tsg_sparse_factorise(f, a, active, mu, NULL, &pmin, &pmax);
     }
+}
+
+void tsg_sparse_symv(const tsg_sparse_matrix *a, const double *x, double *y)
+{
+    size_t c;
+    int k;
+    memset(y, 0, a->n * sizeof *y);
+    for (c = 0; c < a->n; c++)
+        for (k = a->colptr[c]; k < a->colptr[c + 1]; k++) {
+            const size_t r = (size_t)a->rowind[k];
+            y[r] += a->val[k] * x[c];
+            if (r != c)
+                y[c] += a->val[k] * x[r];
+        }
 }

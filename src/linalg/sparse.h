@@ -45,6 +45,10 @@ double tsg_sparse_entry(const tsg_sparse_matrix *a, size_t row, size_t col);
    law). */
 void tsg_sparse_congruence(tsg_sparse_matrix *a, const double *d);
 
+/* y = A x for the full symmetric matrix of a (x and y of length n, not the
+   same array). */
+void tsg_sparse_symv(const tsg_sparse_matrix *a, const double *x, double *y);
+
 /* --- The factorisation (src/linalg/sparse_cholmod.c) --- */
 
 typedef struct tsg_sparse_factor tsg_sparse_factor;
