@@ -92,7 +92,7 @@ INCDIR  ?= $(PREFIX)/include
 MANDIR  ?= $(PREFIX)/share/man
 PCDIR   ?= $(LIBDIR)/pkgconfig
 
-.PHONY: all deps demo test check bench bench-scale bench-nodes bench-ref asan clean FORCE mpi install python
+.PHONY: all deps demo test check bench bench-scale bench-path-scale bench-nodes bench-ref asan clean FORCE mpi install python
 
 all: $(BUILD)/tensegrity $(TEST_BIN) $(BUILD)/numdiff $(BUILD)/check_states \
      $(BUILD)/$(SO_FILE) $(BUILD)/tensegrity.1 $(BUILD)/tensegrity.pc
@@ -124,6 +124,12 @@ bench: all $(BUILD)/bench_path $(BUILD)/bench_backends
 # per n so that the peak memory is per size; the dense backend up to n = 300.
 SCALE_N ?= 3 10 100 1000 10000 100000
 SCALE_DENSE_N ?= 3 10 30 100 300
+# Benchmark (not a test) of `tensegrity path` on large prisms
+# (scripts/bench_path_scale.sh, docs/path.md "Large structures").
+PATH_SCALE_N ?= 300 1000 10000
+bench-path-scale: $(BUILD)/tensegrity
+	@sh scripts/bench_path_scale.sh $(BUILD) $(PATH_SCALE_N)
+
 bench-scale: $(BUILD)/bench_scale
 	@echo "       n backend       reps iters  path_ms_wall path_ms_cpu iter_ms ns/strut/it setup_ms  res/tol  peak_MB"
 	@for n in $(SCALE_N); do r=5; [ $$n -ge 10000 ] && r=3; ./$(BUILD)/bench_scale $$n $$r; done
