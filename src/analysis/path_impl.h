@@ -164,6 +164,8 @@ typedef struct {
     double *s;           /* nq: their scales, 1 elsewhere */
     double *c, *a, *x, *y, *res, *u, *dx; /* nq each: S dg/dlambda, (H~ + mu)^-1 c,
                                              scratch, the inverse iteration's vector */
+    double *qh, *lvh;    /* nq, TSG_LV n: the state and load h was assembled at */
+    int held;            /* h is the Hessian at (qh, lvh) */
     int fact;            /* f holds h's LDL^T (with shift mu) */
     int fact_st;         /* its status: 0 ok, 1 an exactly zero pivot, -1 failed */
     double mu, big, pmin, pmax;

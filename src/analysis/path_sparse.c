@@ -45,6 +45,8 @@ void tsg_path_sparse_free(pw *w)
     free(sp->res);
     free(sp->u);
     free(sp->dx);
+    free(sp->qh);
+    free(sp->lvh);
     memset(sp, 0, sizeof *sp);
 }
 
@@ -64,8 +66,10 @@ int tsg_path_sparse_alloc(pw *w)
     sp->res = calloc(nq, sizeof *sp->res);
     sp->u = calloc(nq, sizeof *sp->u);
     sp->dx = calloc(nq, sizeof *sp->dx);
+    sp->qh = calloc(nq, sizeof *sp->qh);
+    sp->lvh = calloc(TSG_LV * w->n, sizeof *sp->lvh);
     return sp->h && sp->f && sp->mask && sp->s && sp->c && sp->a && sp->x && sp->y && sp->res &&
-           sp->u && sp->dx;
+           sp->u && sp->dx && sp->qh && sp->lvh;
 }
 
 void tsg_path_sparse_gauge(pw *w)
@@ -75,6 +79,7 @@ void tsg_path_sparse_gauge(pw *w)
     if (!sp->on)
         return;
     memset(sp->mask, 0, w->nq);
+    sp->held = 0; /* other scales: assembled again */
     for (i = 0; i < w->nq; i++)
         sp->s[i] = 1;
     for (i = 0; i < w->na; i++)
@@ -85,9 +90,22 @@ void tsg_path_sparse_gauge(pw *w)
 tsg_status tsg_path_sparse_hessian(pw *w, const double *q)
 {
     pw_sparse *sp = &w->sp;
-    tsg_status st = tsg_sparse_assemble(w->m, w->load.lv, q, sp->h, NULL, w->corr.g);
-    if (st == TSG_OK)
+    const size_t nlv = TSG_LV * w->n;
+    tsg_status st;
+    if (sp->held && memcmp(q, sp->qh, w->nq * sizeof *q) == 0 &&
+        memcmp(w->load.lv, sp->lvh, nlv * sizeof *sp->lvh) == 0)
+        /* the Hessian (and its factor) of this state and load already:
+           the tangent, the inertia and the events of an accepted point
+           ask for it again */
+        return tsg_energy(w->m, w->load.lv, q, NULL, w->corr.g, NULL);
+    sp->held = 0;
+    st = tsg_sparse_assemble(w->m, w->load.lv, q, sp->h, NULL, w->corr.g);
+    if (st == TSG_OK) {
         tsg_sparse_congruence(&sp->h->lower, sp->s);
+        memcpy(sp->qh, q, w->nq * sizeof *q);
+        memcpy(sp->lvh, w->load.lv, nlv * sizeof *sp->lvh);
+        sp->held = 1;
+    }
     sp->fact = 0;
     return st;
 }
