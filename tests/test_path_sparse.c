@@ -95,8 +95,8 @@ static void compare(tsg_problem *p, tsg_after_fold af, double to, const char *la
             }
     if (np > tsg_path_npoints(rd))
         np = tsg_path_npoints(rd);
-    test_int((int)tsg_path_npoints(rs), (int)np, "%s: the same number of points (%zu dense)",
-             label, tsg_path_npoints(rd));
+    test_int((int)tsg_path_npoints(rs), (int)np, "%s: the same number of points (%zu dense)", label,
+             tsg_path_npoints(rd));
     test_int((int)tsg_path_nevents(rs), (int)ne, "%s: the same number of events", label);
     for (i = 0; i < np && i < tsg_path_npoints(rs); i++) {
         const tsg_path_point *a = tsg_path_point_at(rd, i), *b = tsg_path_point_at(rs, i);

@@ -160,14 +160,14 @@ typedef struct {
     int on;
     tsg_sparse_hessian *h; /* S H S at the last tsg_path_evaluate with hess */
     tsg_sparse_factor *f;
-    unsigned char *mask; /* nq: the moved coordinates */
-    double *s;           /* nq: their scales, 1 elsewhere */
+    unsigned char *mask;                  /* nq: the moved coordinates */
+    double *s;                            /* nq: their scales, 1 elsewhere */
     double *c, *a, *x, *y, *res, *u, *dx; /* nq each: S dg/dlambda, (H~ + mu)^-1 c,
                                              scratch, the inverse iteration's vector */
-    double *qh, *lvh;    /* nq, TSG_LV n: the state and load h was assembled at */
-    int held;            /* h is the Hessian at (qh, lvh) */
-    int fact;            /* f holds h's LDL^T (with shift mu) */
-    int fact_st;         /* its status: 0 ok, 1 an exactly zero pivot, -1 failed */
+    double *qh, *lvh;                     /* nq, TSG_LV n: the state and load h was assembled at */
+    int held;                             /* h is the Hessian at (qh, lvh) */
+    int fact;                             /* f holds h's LDL^T (with shift mu) */
+    int fact_st;                          /* its status: 0 ok, 1 an exactly zero pivot, -1 failed */
     double mu, big, pmin, pmax;
 } pw_sparse;
 

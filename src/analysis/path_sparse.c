@@ -120,8 +120,8 @@ static int factorise(pw *w, int shifted)
     tsg_status st;
     if (!sp->fact || (!shifted && sp->mu != 0)) {
         sp->mu = 0;
-        st = tsg_sparse_factorise(sp->f, &sp->h->lower, sp->mask, 0, &sp->big, &sp->pmin,
-                                  &sp->pmax);
+        st =
+            tsg_sparse_factorise(sp->f, &sp->h->lower, sp->mask, 0, &sp->big, &sp->pmin, &sp->pmax);
         sp->fact = 1;
         sp->fact_st = st == TSG_OK ? (sp->pmin > 0 ? 0 : 1) : -1;
     }
