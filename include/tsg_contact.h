@@ -51,14 +51,21 @@ typedef struct {
    (output).  Returns TSG_OK, or
    TSG_EINVAL if an argument is NULL or radius is negative or not finite,
    TSG_ENOMEM if a large structure's workspace cannot be allocated.  Cost:
-   O(n^2 + nties n) segment distances below 48 struts (no allocation for a thesis model); from
-   48 on, the pairs that share a cell of a grid whose cells hold every
-   segment's box grown by the longest strut, which for structures whose
-   parts are local (a prism) is O(n log n), with the same result (the
-   exact least distances: the grid falls back to every pair when it cannot
-   prove them). */
+   O(n^2 + nties n) segment distances below 48 struts (no allocation for a
+   thesis model); from 48 on, the pairs that a tree of bounding capsules
+   cannot rule out (src/physics/contact.c): O(n log n) for structures
+   whose parts are local or nearly parallel to their neighbours (a prism of
+   any radius, a grid, a tower), with the same result as every pair, bit
+   for bit. */
 tsg_status tsg_contact_check(const tsg_model *model, const double *q, double radius,
                              tsg_contact_report *report);
+
+/* The same for a structure of nodes and members (tsg_model_is_general)
+   at node positions x (3 tsg_model_nnodes numbers, input) instead of a
+   state.  Returns TSG_OK, TSG_EINVAL as above or if the model is a thesis
+   model, TSG_ENOMEM. */
+tsg_status tsg_contact_check_nodes(const tsg_model *model, const double *x, double radius,
+                                   tsg_contact_report *report);
 
 #ifdef __cplusplus
 }

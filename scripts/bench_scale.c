@@ -6,7 +6,7 @@
    interface (src/solvers/backend.h) with the rigid-motion gauge and the default
    (secant) predictor of tsg_solve.
 
-     bench_scale [--dense | --solve | --solve-core] [--ftol X] N [REPEATS]
+     bench_scale [--dense | --solve | --solve-core | --full | --contact] [--ftol X] N [REPEATS]
 
    Prints one line for this N: the median over REPEATS runs (default 1) of
    the time of the 10-step load path (wall clock and CPU) and of a Newton
@@ -23,7 +23,14 @@
    check is quadratic in n here, while in a prism whose radius grows with n
    it is not (include/tsg_contact.h)), and
    --solve-core the same with the core of the verification alone (output
-   list empty).  With BENCH_SCALE_DEBUG set in the environment, the
+   list empty), and --full with the default report's whole list, the
+   contact check included.  The tsg_solve modes add two columns: the
+   verification's share of tsg_solve's time (tsg_result_timing: the
+   verification of every state over solving plus verifying, median over
+   the repeats) and, for --full, the CPU time of one contact check of the
+   last state (median of 5 after the repeats' solves).  --contact times the
+   contact check alone at Yin's unloaded state (CPU, median over REPEATS)
+   and prints the least strut and tie distances it found.  With BENCH_SCALE_DEBUG set in the environment, the
    tsg_solve modes also print each state and tsg_solve's own split between
    solving and verifying (tsg_result_timing) on standard error.
 
@@ -76,7 +83,9 @@ typedef struct {
     double path, alloc; /* seconds: the 10 steps; the workspace (analysis) */
     double path_cpu;    /* CPU seconds of the 10 steps */
     int iterations, converged;
-    double worst; /* largest max|f_i| / (ftol * scale) over the steps */
+    double worst;             /* largest max|f_i| / (ftol * scale) over the steps */
+    double solve_s, verify_s; /* tsg_result_timing */
+    double contact_cpu;       /* --full: one contact check of the last state */
     char reason[sizeof(((tsg_backend_info *)0)->reason) +
                 32]; /* "step S: " and the backend's reason */
 } run_result;
@@ -176,6 +185,33 @@ done:
     return ok;
 }
 
+/* The contact check alone at Yin's unloaded state of the prism: CPU
+   seconds, median over reps, and what it found. */
+static int run_contact(size_t n, int reps)
+{
+    tsg_model *m = prism(n);
+    double *q = malloc(4 * n * sizeof *q), *t = malloc((size_t)reps * sizeof *t);
+    tsg_options o;
+    tsg_contact_report cr;
+    int r, ok = 0;
+    tsg_options_default(&o);
+    if (m && q && t && !tsg_yin(tsg_model_prism(m), &o, q, NULL)) {
+        for (r = 0; r < reps; r++) {
+            double c0 = cpu();
+            tsg_contact_check(m, q, o.contact_radius * tsg_model_longest(m), &cr);
+            t[r] = cpu() - c0;
+        }
+        /* n repeats contact_ms (CPU) strut_distance pair tie_distance pair */
+        printf("%8zu contact %3d %11.3f %.17g %zu %zu %.17g %zu %zu %8.1f\n", n, reps,
+               1e3 * median(t, reps), cr.strut_distance, cr.strut_a, cr.strut_b, cr.tie_distance,
+               cr.tie, cr.tie_strut, peak_mb());
+        ok = 1;
+    }
+    tsg_model_free(m);
+    free(q), free(t);
+    return ok;
+}
+
 /* The whole tsg_solve() of the same prism with the output list `output`. */
 static int run_solve(size_t n, double ftol, unsigned output, run_result *out)
 {
@@ -200,10 +236,23 @@ static int run_solve(size_t n, double ftol, unsigned output, run_result *out)
         return 0;
     }
     out->converged = tsg_result_status(r) == TSG_OK;
-    if (getenv("BENCH_SCALE_DEBUG")) {
-        double ts, tv;
-        tsg_result_timing(r, &ts, &tv);
-        fprintf(stderr, "tsg_solve: solve %.3f s, verify %.3f s\n", ts, tv);
+    tsg_result_timing(r, &out->solve_s, &out->verify_s);
+    if (getenv("BENCH_SCALE_DEBUG"))
+        fprintf(stderr, "tsg_solve: solve %.3f s, verify %.3f s\n", out->solve_s, out->verify_s);
+    if (output & TSG_OUTPUT_CONTACT) {
+        /* the check of tsg_solve's verification (src/analysis/solve_verify.c)
+           on the last state, alone */
+        const tsg_step *last = tsg_result_step(r, tsg_result_nsteps(r) - 1);
+        double c[5];
+        int k;
+        tsg_contact_report cr;
+        for (k = 0; k < 5; k++) {
+            double c1 = cpu();
+            tsg_contact_check(m, last->q,
+                              tsg_problem_options(p)->contact_radius * tsg_model_longest(m), &cr);
+            c[k] = cpu() - c1;
+        }
+        out->contact_cpu = median(c, 5);
     }
     if (!out->converged)
         snprintf(out->reason, sizeof out->reason, "%s", tsg_result_message(r));
@@ -228,7 +277,7 @@ int main(int argc, char **argv)
     unsigned output = 0;
     int a = 1, reps = 1, r;
     size_t n;
-    double ftol = 1e-9, *path, *pcpu, *iter, alloc = 0, worst = 0;
+    double ftol = 1e-9, *path, *pcpu, *iter, *vshare, *ccpu, alloc = 0, worst = 0;
     run_result res;
     for (; a < argc && argv[a][0] == '-'; a++)
         if (!strcmp(argv[a], "--dense"))
@@ -239,24 +288,34 @@ int main(int argc, char **argv)
                      ~(unsigned)(TSG_OUTPUT_PLUCKER | TSG_OUTPUT_STEPS | TSG_OUTPUT_CONTACT);
         else if (!strcmp(argv[a], "--solve-core"))
             mode = "solve-core", output = 0;
+        else if (!strcmp(argv[a], "--full"))
+            mode = "full", output = TSG_OUTPUT_ALL & ~(unsigned)TSG_OUTPUT_STEPS;
+        else if (!strcmp(argv[a], "--contact"))
+            mode = "contact";
         else if (!strcmp(argv[a], "--ftol") && a + 1 < argc &&
                  sscanf(argv[a + 1], "%lf", &ftol) == 1 && ftol > 0)
             a++;
         else
             break;
     if (a >= argc || sscanf(argv[a], "%zu", &n) != 1 || n < 3) {
-        fprintf(stderr, "usage: bench_scale [--dense | --solve | --solve-core] [--ftol X] N "
-                        "[REPEATS]  (N >= 3)\n");
+        fprintf(stderr,
+                "usage: bench_scale [--dense | --solve | --solve-core | --full | --contact] "
+                "[--ftol X] N "
+                "[REPEATS]  (N >= 3)\n");
         return 2;
     }
     if (a + 1 < argc)
         reps = atoi(argv[a + 1]);
     if (reps < 1)
         reps = 1;
+    if (mode && !strcmp(mode, "contact"))
+        return run_contact(n, reps) ? 0 : 1;
     path = malloc((size_t)reps * sizeof *path);
     iter = malloc((size_t)reps * sizeof *iter);
     pcpu = malloc((size_t)reps * sizeof *pcpu);
-    if (!path || !iter || !pcpu)
+    vshare = malloc((size_t)reps * sizeof *vshare);
+    ccpu = malloc((size_t)reps * sizeof *ccpu);
+    if (!path || !iter || !pcpu || !vshare || !ccpu)
         return 2;
     for (r = 0; r < reps; r++) {
         if (mode ? !run_solve(n, ftol, output, &res) : !run(be, n, ftol, &res)) {
@@ -267,6 +326,8 @@ int main(int argc, char **argv)
         pcpu[r] = res.path_cpu;
         iter[r] = res.path_cpu / (res.iterations ? res.iterations : 1);
         alloc = r ? fmin(alloc, res.alloc) : res.alloc;
+        vshare[r] = res.verify_s / fmax(res.solve_s + res.verify_s, 1e-300);
+        ccpu[r] = res.contact_cpu;
         worst = fmax(worst, res.worst);
         if (!res.converged)
             fprintf(stderr, "bench_scale: n = %zu: not converged: %s\n", n, res.reason);
@@ -281,9 +342,14 @@ int main(int argc, char **argv)
                mode ? mode : be->name, reps, res.iterations, 1e3 * mpath, 1e3 * mcpu, 1e3 * miter,
                1e9 * miter / (double)n, 1e3 * alloc, worst, peak_mb(),
                res.converged ? "" : "  NOT CONVERGED");
+        if (mode) /* verify / (solve + verify); the contact check's CPU ms */
+            printf("%8zu %-13s verify share %.3f  contact %.3f ms\n", n, mode, median(vshare, reps),
+                   1e3 * median(ccpu, reps));
     }
     free(path);
     free(pcpu);
+    free(vshare);
+    free(ccpu);
     free(iter);
     return res.converged ? 0 : 1;
 }

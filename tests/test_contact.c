@@ -3,11 +3,13 @@
    hand (each case says how). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "test.h"
 #include "tsg.h"
 #include "tsg_contact.h"
 #include "core/model_impl.h" /* tsg_model_end_point */
+#include "grid_nodes.h"
 
 /* Exact in binary floating point or to round-off of a few operations. */
 #define ROUNDOFF 1e-14
@@ -294,10 +296,264 @@ static void grid(void)
     }
 }
 
+/* Every pair of a structure of nodes and members at node positions x,
+   measured here with tsg_segment_distance (struts i < j, then each tie
+   against each strut; members on a common node skipped), the lowest pair
+   kept among equal distances: the reference of the tree's search. */
+static void all_pairs_nodes(const tsg_model *g, const double *x, tsg_contact_report *r)
+{
+    const size_t n = tsg_model_nstruts(g), nt = tsg_model_nties(g);
+    size_t i, j, a[2], b[2];
+    r->strut_distance = r->tie_distance = INFINITY;
+    r->strut_a = r->strut_b = r->tie = r->tie_strut = 0;
+    for (i = 0; i < n + nt; i++) {
+        if (i < n)
+            tsg_model_strut_nodes(g, i, a);
+        else
+            tsg_model_tie_nodes(g, i - n, a);
+        for (j = i < n ? i + 1 : 0; j < n; j++) {
+            double d;
+            tsg_model_strut_nodes(g, j, b);
+            if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1])
+                continue;
+            d = tsg_segment_distance(x + 3 * a[0], x + 3 * a[1], x + 3 * b[0], x + 3 * b[1], NULL,
+                                     NULL);
+            if (i < n && d < r->strut_distance)
+                r->strut_distance = d, r->strut_a = i, r->strut_b = j;
+            else if (i >= n && d < r->tie_distance)
+                r->tie_distance = d, r->tie = i - n, r->tie_strut = j;
+        }
+    }
+}
+
+/* tsg_contact_check (from the state) and tsg_contact_check_nodes (from
+   the node positions of that state) against all_pairs_nodes: the same
+   segment pairs through the same function, so equal bit for bit. */
+static void compare_nodes(tsg_model *g, const char *what)
+{
+    double *q = malloc(tsg_model_nq(g) * sizeof *q);
+    double *x = malloc(3 * tsg_model_nnodes(g) * sizeof *x);
+    tsg_contact_report ref, r, rx;
+    if (!q || !x || tsg_model_start_state(g, q) != TSG_OK) {
+        test_int(0, 1, "%s: the start state", what);
+        free(q), free(x);
+        return;
+    }
+    tsg_model_node_positions(g, q, x);
+    all_pairs_nodes(g, x, &ref);
+    test_int(tsg_contact_check(g, q, 1, &r), TSG_OK, "%s: tsg_contact_check", what);
+    test_int(tsg_contact_check_nodes(g, x, 1, &rx), TSG_OK, "%s: tsg_contact_check_nodes", what);
+    test_abs(r.strut_distance, ref.strut_distance, 0, "%s: least strut distance = all pairs'",
+             what);
+    test_int((long)(r.strut_a * 100000 + r.strut_b), (long)(ref.strut_a * 100000 + ref.strut_b),
+             "%s: the same closest struts", what);
+    test_abs(r.tie_distance, ref.tie_distance, 0, "%s: least tie distance = all pairs'", what);
+    test_int((long)(r.tie * 100000 + r.tie_strut), (long)(ref.tie * 100000 + ref.tie_strut),
+             "%s: the same tie and strut", what);
+    test_abs(rx.strut_distance, r.strut_distance, 0, "%s: from node positions, the same", what);
+    test_abs(rx.tie_distance, r.tie_distance, 0, "%s: from node positions, the same tie distance",
+             what);
+    free(q), free(x);
+}
+
+static double urand(unsigned *seed)
+{
+    return (double)rand_r(seed) / RAND_MAX;
+}
+
+/* Random structures of nodes and members (seeded), thousands of struts,
+   against every pair: (a) struts of random direction and length up to
+   100 in a cube of side 1000, every 7th strut starting at the previous
+   one's end (members on a common node), ties between random nodes near in
+   number, some up to 2000 nodes apart (long ties across the cube); (b) the
+   dense ring of scripts/bench_scale.c as nodes: 2000 struts 100 long on
+   rings of radius 30 (2 pi 30 / 2000 = 0.094 apart, nearly parallel),
+   ring and lateral ties, every node moved at random by up to 0.05; (c) a
+   grid of 12 x 12 prisms (tests/grid_nodes.h) with every node moved by up
+   to 5. */
+static void random_nodes(void)
+{
+    unsigned seed = 20261217;
+    size_t j, k;
+    {
+        const size_t n = 2000, nt = 2000;
+        tsg_model *g = tsg_model_new();
+        size_t prev = 0;
+        for (j = 0; j < n && g; j++) {
+            double p[3], r[3], u[3], l = 1 + 99 * urand(&seed), un = 0;
+            size_t a, b;
+            for (k = 0; k < 3; k++) {
+                u[k] = urand(&seed) - 0.5;
+                un += u[k] * u[k];
+            }
+            un = sqrt(un);
+            for (k = 0; k < 3; k++)
+                p[k] = 1000 * urand(&seed);
+            if (j % 7 == 6)
+                memcpy(p, tsg_model_node(g, prev), sizeof p);
+            for (k = 0; k < 3; k++)
+                r[k] = p[k] + l * u[k] / un;
+            if (j % 7 == 6)
+                a = prev;
+            else
+                tsg_model_add_node(g, p, &a);
+            tsg_model_add_node(g, r, &b);
+            tsg_model_add_strut_nodes(g, a, b, 0, NULL);
+            prev = b;
+        }
+        for (j = 0; g && j < nt; j++) {
+            const size_t nn = tsg_model_nnodes(g);
+            const size_t a = (size_t)rand_r(&seed) % nn;
+            const size_t span = j % 10 == 0 ? 2000 : 12;
+            const size_t b = (a + 1 + (size_t)rand_r(&seed) % span) % nn;
+            tsg_model_add_tie_nodes(g, a, b, 1, 1, TSG_TIE_SPRING, NULL, NULL);
+        }
+        if (!g || tsg_model_finalise(g, NULL, 0) != TSG_OK)
+            test_int(0, 1, "random segments: the model");
+        else
+            compare_nodes(g, "2000 random struts, 2000 ties");
+        tsg_model_free(g);
+    }
+    {
+        const size_t n = 2000;
+        const double R = 30, L = 100, tw = M_PI / 2 - M_PI / (double)n;
+        const double h = sqrt(L * L - 4 * R * R * sin(tw / 2) * sin(tw / 2));
+        tsg_model *g = tsg_model_new();
+        for (j = 0; j < n && g; j++) {
+            const double th = 2 * M_PI * (double)j / (double)n;
+            double p[3] = { R * cos(th), R * sin(th), 0 };
+            double r[3] = { R * cos(th + tw), R * sin(th + tw), h };
+            for (k = 0; k < 3; k++) {
+                p[k] += 0.1 * (urand(&seed) - 0.5);
+                r[k] += 0.1 * (urand(&seed) - 0.5);
+            }
+            tsg_model_add_node(g, p, NULL); /* node 2j */
+            tsg_model_add_node(g, r, NULL); /* node 2j + 1 */
+            tsg_model_add_strut_nodes(g, 2 * j, 2 * j + 1, 0, NULL);
+        }
+        for (j = 0; j < n && g; j++) {
+            const size_t j1 = (j + 1) % n;
+            tsg_model_add_tie_nodes(g, 2 * j, 2 * j1, 1, 1, TSG_TIE_SPRING, NULL, NULL);
+            tsg_model_add_tie_nodes(g, 2 * j + 1, 2 * j1 + 1, 1, 1, TSG_TIE_SPRING, NULL, NULL);
+            tsg_model_add_tie_nodes(g, 2 * j + 1, 2 * j1, 1, 1, TSG_TIE_SPRING, NULL, NULL);
+        }
+        if (!g || tsg_model_finalise(g, NULL, 0) != TSG_OK)
+            test_int(0, 1, "dense ring: the model");
+        else
+            compare_nodes(g, "dense ring of 2000 struts, disturbed");
+        tsg_model_free(g);
+    }
+    {
+        tsg_model *g = grid_model(12, 12, 0), *h = tsg_model_new();
+        /* the same members on moved nodes */
+        for (j = 0; g && h && j < tsg_model_nnodes(g); j++) {
+            double p[3];
+            for (k = 0; k < 3; k++)
+                p[k] = tsg_model_node(g, j)[k] + 10 * (urand(&seed) - 0.5);
+            tsg_model_add_node(h, p, NULL);
+        }
+        for (j = 0; g && h && j < tsg_model_nstruts(g); j++) {
+            size_t nd[2];
+            tsg_model_strut_nodes(g, j, nd);
+            tsg_model_add_strut_nodes(h, nd[0], nd[1], 0, NULL);
+        }
+        for (j = 0; g && h && j < tsg_model_nties(g); j++) {
+            size_t nd[2];
+            tsg_model_tie_nodes(g, j, nd);
+            tsg_model_add_tie_nodes(h, nd[0], nd[1], 1, 1, TSG_TIE_SPRING, NULL, NULL);
+        }
+        if (!g || !h || tsg_model_finalise(g, NULL, 0) != TSG_OK ||
+            tsg_model_finalise(h, NULL, 0) != TSG_OK) {
+            test_int(0, 1, "grid of prisms: the models");
+        } else {
+            compare_nodes(g, "grid of 12 x 12 prisms (tests/grid_nodes.h)");
+            compare_nodes(h, "grid of 12 x 12 prisms, disturbed");
+        }
+        tsg_model_free(g);
+        tsg_model_free(h);
+    }
+}
+
+/* The prism family of scripts/bench_scale.c (thesis model, ring radius
+   kept at n = 3's while n grows: every strut within a few widths of
+   hundreds of others) at 2000 struts in Yin's state and disturbed, against
+   every pair as in grid() (the same function, bit for bit). */
+static void dense_prism(void)
+{
+    const size_t n = 2000;
+    const double s = sin(M_PI / 3) / sin(M_PI / (double)n);
+    tsg_prism pr = { n, 100, 0.5 * s, 35 / s, 0.3 * s, 52 / s, 1, 80 };
+    tsg_model *m = NULL;
+    tsg_options o;
+    double *q = malloc(4 * n * sizeof *q);
+    unsigned seed = 17;
+    int pass;
+    size_t j, i, l;
+    tsg_options_default(&o);
+    if (!q || tsg_model_from_prism(&pr, &m) != TSG_OK || tsg_yin(tsg_model_prism(m), &o, q, NULL)) {
+        test_int(0, 1, "dense prism of %zu struts and Yin's state", n);
+        free(q);
+        tsg_model_free(m);
+        return;
+    }
+    for (pass = 0; pass < 2; pass++) {
+        tsg_contact_report r, ref;
+        if (pass)
+            for (j = 0; j < 4 * n; j++)
+                q[j] += (j % 4 < 2 ? 0.05 : 1e-4) * (urand(&seed) - 0.5);
+        ref.strut_distance = ref.tie_distance = INFINITY;
+        ref.strut_a = ref.strut_b = ref.tie = ref.tie_strut = 0;
+        for (i = 0; i < n; i++) {
+            double Ei[3], Ai[3];
+            tsg_model_end_point(m, q, i, TSG_BASE, Ei);
+            tsg_model_end_point(m, q, i, TSG_TOP, Ai);
+            for (j = i + 1; j < n; j++) {
+                double Ej[3], Aj[3], d;
+                tsg_model_end_point(m, q, j, TSG_BASE, Ej);
+                tsg_model_end_point(m, q, j, TSG_TOP, Aj);
+                d = tsg_segment_distance(Ei, Ai, Ej, Aj, NULL, NULL);
+                if (d < ref.strut_distance)
+                    ref.strut_distance = d, ref.strut_a = i, ref.strut_b = j;
+            }
+        }
+        for (l = 0; l < tsg_model_nties(m); l++) {
+            const tsg_tie *t = tsg_model_tie(m, l);
+            double P[3], Q[3];
+            tsg_model_end_point(m, q, t->strut1, t->end1, P);
+            tsg_model_end_point(m, q, t->strut2, t->end2, Q);
+            for (j = 0; j < n; j++) {
+                double Ej[3], Aj[3], d;
+                if (j == t->strut1 || j == t->strut2)
+                    continue;
+                tsg_model_end_point(m, q, j, TSG_BASE, Ej);
+                tsg_model_end_point(m, q, j, TSG_TOP, Aj);
+                d = tsg_segment_distance(P, Q, Ej, Aj, NULL, NULL);
+                if (d < ref.tie_distance)
+                    ref.tie_distance = d, ref.tie = l, ref.tie_strut = j;
+            }
+        }
+        test_int(tsg_contact_check(m, q, 1, &r), TSG_OK, "dense prism %zu%s: contact check", n,
+                 pass ? " disturbed" : "");
+        test_abs(r.strut_distance, ref.strut_distance, 0,
+                 "dense prism %zu%s: least strut distance = all pairs'", n,
+                 pass ? " disturbed" : "");
+        test_int((long)(r.strut_a * 100000 + r.strut_b), (long)(ref.strut_a * 100000 + ref.strut_b),
+                 "dense prism %zu%s: the same struts", n, pass ? " disturbed" : "");
+        test_abs(r.tie_distance, ref.tie_distance, 0,
+                 "dense prism %zu%s: least tie distance = all pairs'", n, pass ? " disturbed" : "");
+        test_int((long)(r.tie * 100000 + r.tie_strut), (long)(ref.tie * 100000 + ref.tie_strut),
+                 "dense prism %zu%s: the same tie and strut", n, pass ? " disturbed" : "");
+    }
+    free(q);
+    tsg_model_free(m);
+}
+
 int main(void)
 {
     segments();
     check();
     grid();
+    random_nodes();
+    dense_prism();
     return test_summary("test_contact");
 }

@@ -569,37 +569,12 @@ void tsg_explore_images_nodes(tsg_explorer *ex)
 void tsg_explore_contact_nodes(const tsg_model *m, const double *x, double radius,
                                tsg_contact_report *rep)
 {
-    const size_t n = tsg_model_nstruts(m), nt = tsg_model_nties(m);
-    size_t i, j, a[2], b[2];
-    memset(rep, 0, sizeof *rep);
-    rep->strut_distance = rep->tie_distance = INFINITY;
-    for (i = 0; i < n; i++) {
-        tsg_model_strut_nodes(m, i, a);
-        for (j = i + 1; j < n; j++) {
-            double d;
-            tsg_model_strut_nodes(m, j, b);
-            if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1])
-                continue; /* struts on a common node meet there */
-            d = tsg_segment_distance(x + 3 * a[0], x + 3 * a[1], x + 3 * b[0], x + 3 * b[1], NULL,
-                                     NULL);
-            if (d < rep->strut_distance)
-                rep->strut_distance = d, rep->strut_a = i, rep->strut_b = j;
-        }
+    /* tsg_contact_check_nodes fails only for want of memory (m is a
+       structure of nodes, radius valid): the contact is then unknown, and
+       the state is not taken as free of it */
+    if (tsg_contact_check_nodes(m, x, radius, rep) != TSG_OK) {
+        memset(rep, 0, sizeof *rep);
+        rep->strut_distance = rep->tie_distance = NAN;
+        rep->touching = 1;
     }
-    for (i = 0; i < nt; i++) {
-        tsg_model_tie_nodes(m, i, a);
-        for (j = 0; j < n; j++) {
-            double d;
-            tsg_model_strut_nodes(m, j, b);
-            if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1])
-                continue; /* the tie ends on the strut */
-            d = tsg_segment_distance(x + 3 * a[0], x + 3 * a[1], x + 3 * b[0], x + 3 * b[1], NULL,
-                                     NULL);
-            if (d < rep->tie_distance)
-                rep->tie_distance = d, rep->tie = i, rep->tie_strut = j;
-        }
-    }
-    rep->struts_touch = rep->strut_distance < 2 * radius;
-    rep->tie_through = rep->tie_distance < radius;
-    rep->touching = rep->struts_touch || rep->tie_through;
 }
