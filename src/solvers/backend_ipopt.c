@@ -111,6 +111,13 @@ static void ipopt_load(void)
 #define SetIntermediateCallback ipopt_api.intermediate
 #define IpoptSolve ipopt_api.solve
 
+#ifndef TSG_IPOPT_WARM_MULT
+#define TSG_IPOPT_WARM_MULT 0
+#endif
+#ifndef TSG_IPOPT_EXTRA_OPTIONS
+#define TSG_IPOPT_EXTRA_OPTIONS 1
+#endif
+
 #include "solvers/backend.h"
 #include "physics/energy_sparse.h"
 #include "tsg_energy.h"
@@ -145,6 +152,16 @@ typedef struct {
     double *cmult;         /* ncon_all: multipliers handed to tsg_constraints_hessian */
     int iterations;
     int domain_errors; /* evaluations that hit a zero-length tie */
+    /* The Ipopt problem, made by the first solve and kept for the next ones
+       (the load steps of a path) while their shape is the same: the
+       dimensions, active coordinates, live constraints, bounds and
+       options it was made with (k*). */
+    IpoptProblem prob;
+    size_t kna, kncon, kneqa, knnzj, knnzh;
+    size_t *kact, *kcon, *keq;
+    double *kxlo, *kxhi, ktol;
+    int kmaxit;
+    int warm; /* lam, zl, zu hold the last solve's multipliers, for a warm start */
 } ipopt_ws;
 
 static void ipopt_ws_free(void *p)
@@ -152,6 +169,16 @@ static void ipopt_ws_free(void *p)
     ipopt_ws *w = p;
     if (!w)
         return;
+    if (w->prob) {
+        pthread_mutex_lock(&ipopt_session);
+        FreeIpoptProblem(w->prob);
+        pthread_mutex_unlock(&ipopt_session);
+    }
+    free(w->kact);
+    free(w->kcon);
+    free(w->keq);
+    free(w->kxlo);
+    free(w->kxhi);
     free(w->act);
     free(w->pos);
     free(w->con);
@@ -219,6 +246,15 @@ static void *ipopt_ws_alloc(const tsg_model *m)
     w->eqmu = calloc(ne + 1, sizeof *w->eqmu);
     w->lo = malloc(nq * sizeof *w->lo);
     w->hi = malloc(nq * sizeof *w->hi);
+    w->kact = malloc((nq + 1) * sizeof *w->kact);
+    w->kcon = malloc((nc + 1) * sizeof *w->kcon);
+    w->keq = malloc((ne + 1) * sizeof *w->keq);
+    w->kxlo = malloc((nq + 1) * sizeof *w->kxlo);
+    w->kxhi = malloc((nq + 1) * sizeof *w->kxhi);
+    if (!w->kact || !w->kcon || !w->keq || !w->kxlo || !w->kxhi) {
+        ipopt_ws_free(w);
+        return NULL;
+    }
     if ((general ? !w->Hd : !w->H) || !w->eq || !w->h || !w->eqmu || !w->lo || !w->hi || !w->act ||
         !w->pos || !w->con || !w->jstart || !w->jq || !w->c || !w->x || !w->xlo || !w->xhi ||
         !w->zl || !w->zu || !w->gl || !w->gu || !w->gx || !w->lam || !w->q || !w->grad || !w->f ||
@@ -536,6 +572,56 @@ static tsg_status setup(ipopt_ws *w, const tsg_model *m, const double *lv,
     return TSG_OK;
 }
 
+/* Whether w->prob was made for the problem that setup() has just described
+   and for o's tolerance and iteration limit: Ipopt fixes the dimensions,
+   bounds and options of a problem when it is made. */
+static int same_problem(const ipopt_ws *w, const tsg_options *o)
+{
+    return w->prob && w->kna == w->na && w->kncon == w->ncon && w->kneqa == w->neqa &&
+           w->knnzj == w->nnz_jac && w->knnzh == w->nnz_hess && w->ktol == o->opt_tol &&
+           w->kmaxit == o->opt_maxeval && !memcmp(w->kact, w->act, w->na * sizeof *w->act) &&
+           !memcmp(w->kcon, w->con, w->ncon * sizeof *w->con) &&
+           !memcmp(w->keq, w->eq, w->neqa * sizeof *w->eq) &&
+           !memcmp(w->kxlo, w->xlo, w->na * sizeof *w->xlo) &&
+           !memcmp(w->kxhi, w->xhi, w->na * sizeof *w->xhi);
+}
+
+/* Makes w->prob for the problem setup() has described, with its options,
+   and records what it was made for.  Under ipopt_session. */
+static tsg_status new_problem(ipopt_ws *w, const tsg_options *o, char *reason, size_t len)
+{
+    int ok;
+    w->prob = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)(w->ncon + w->neqa), w->gl,
+                                 w->gu, (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f, eval_g,
+                                 eval_grad_f, eval_jac_g, eval_h);
+    if (!w->prob) {
+        snprintf(reason, len, "Ipopt rejected the problem (CreateIpoptProblem)");
+        return TSG_EBACKEND;
+    }
+    ok = AddIpoptStrOption(w->prob, "option_file_name", "") &&
+         AddIpoptIntOption(w->prob, "print_level", 0) && AddIpoptStrOption(w->prob, "sb", "yes") &&
+         AddIpoptStrOption(w->prob, "hessian_approximation", "exact") &&
+         AddIpoptNumOption(w->prob, "tol", o->opt_tol) &&
+         AddIpoptIntOption(w->prob, "max_iter", o->opt_maxeval) &&
+         AddIpoptNumOption(w->prob, "bound_relax_factor", 0.0) && TSG_IPOPT_EXTRA_OPTIONS;
+    SetIntermediateCallback(w->prob, count_iterations);
+    if (!ok) {
+        FreeIpoptProblem(w->prob);
+        w->prob = NULL;
+        snprintf(reason, len, "Ipopt rejected an option");
+        return TSG_EBACKEND;
+    }
+    w->kna = w->na, w->kncon = w->ncon, w->kneqa = w->neqa;
+    w->knnzj = w->nnz_jac, w->knnzh = w->nnz_hess;
+    w->ktol = o->opt_tol, w->kmaxit = o->opt_maxeval;
+    memcpy(w->kact, w->act, w->na * sizeof *w->act);
+    memcpy(w->kcon, w->con, w->ncon * sizeof *w->con);
+    memcpy(w->keq, w->eq, w->neqa * sizeof *w->eq);
+    memcpy(w->kxlo, w->xlo, w->na * sizeof *w->xlo);
+    memcpy(w->kxhi, w->xhi, w->na * sizeof *w->xhi);
+    return TSG_OK;
+}
+
 static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsigned char *active,
                               const tsg_options *o, void *ws, double *q, tsg_backend_info *info)
 {
@@ -546,11 +632,9 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
     double *mult = info->mult, *lmult = info->lower_mult, *umult = info->upper_mult;
     double *eqmult = info->eq_mult;
     enum ApplicationReturnStatus res = Solve_Succeeded;
-    IpoptProblem p;
     size_t i, k;
     double scale, fmx = 0, obj;
     tsg_status st;
-    int ok;
 
     memset(info, 0, sizeof *info);
     info->mult = mult, info->lower_mult = lmult, info->upper_mult = umult;
@@ -575,30 +659,27 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
 
     if (w->na > 0) {
         pthread_mutex_lock(&ipopt_session);
-        p = CreateIpoptProblem((Index)w->na, w->xlo, w->xhi, (Index)(w->ncon + w->neqa), w->gl,
-                               w->gu, (Index)w->nnz_jac, (Index)w->nnz_hess, 0, eval_f, eval_g,
-                               eval_grad_f, eval_jac_g, eval_h);
-        if (!p) {
-            pthread_mutex_unlock(&ipopt_session);
-            snprintf(info->reason, sizeof info->reason,
-                     "Ipopt rejected the problem (CreateIpoptProblem)");
-            return TSG_EBACKEND;
+        if (!same_problem(w, o)) {
+            if (w->prob)
+                FreeIpoptProblem(w->prob);
+            w->prob = NULL;
+            w->warm = 0;
+            st = new_problem(w, o, info->reason, sizeof info->reason);
+            if (st != TSG_OK) {
+                pthread_mutex_unlock(&ipopt_session);
+                return st;
+            }
         }
-        ok = AddIpoptStrOption(p, "option_file_name", "") &&
-             AddIpoptIntOption(p, "print_level", 0) && AddIpoptStrOption(p, "sb", "yes") &&
-             AddIpoptStrOption(p, "hessian_approximation", "exact") &&
-             AddIpoptNumOption(p, "tol", o->opt_tol) &&
-             AddIpoptIntOption(p, "max_iter", o->opt_maxeval) &&
-             AddIpoptNumOption(p, "bound_relax_factor", 0.0);
-        SetIntermediateCallback(p, count_iterations);
-        if (!ok) {
-            FreeIpoptProblem(p);
+        /* the multipliers of the last step as the start of this one's
+           (docs/benchmarks.md, "Ipopt across load steps") */
+        if (!AddIpoptStrOption(w->prob, "warm_start_init_point",
+                               w->warm && TSG_IPOPT_WARM_MULT ? "yes" : "no")) {
             pthread_mutex_unlock(&ipopt_session);
             snprintf(info->reason, sizeof info->reason, "Ipopt rejected an option");
             return TSG_EBACKEND;
         }
-        res = IpoptSolve(p, w->x, w->gx, &obj, w->lam, w->zl, w->zu, w);
-        FreeIpoptProblem(p);
+        res = IpoptSolve(w->prob, w->x, w->gx, &obj, w->lam, w->zl, w->zu, w);
+        w->warm = res == Solve_Succeeded || res == Solved_To_Acceptable_Level;
         pthread_mutex_unlock(&ipopt_session);
     }
     info->iterations = w->iterations;
