@@ -24,7 +24,18 @@
    its lower triangle over the active coordinates.
 
    Ipopt prints nothing: print_level 0, the banner off ("sb"), and no
-   options file read from the working directory. */
+   options file read from the working directory.
+
+   Across load steps: the workspace keeps the Ipopt problem (and with it
+   Ipopt's application, options and registered options) from one solve to
+   the next while the dimensions, active coordinates, live constraints,
+   bounds, tol and max_iter are the same, and makes a new one when any of
+   them changes; each step's loads reach the callbacks through the user
+   data (the workspace), its start x from q.  min_refinement_steps = 0:
+   Ipopt refines a linear solve only when its residual asks for it
+   (residual_ratio_max) instead of at least once, one MUMPS solve less per
+   iteration; the multipliers' warm start (warm_start_init_point) did not
+   pay (docs/benchmarks.md, "Ipopt across load steps"). */
 #ifdef TSG_HAVE_IPOPT
 
 #include <math.h>
@@ -111,13 +122,6 @@ static void ipopt_load(void)
 #define SetIntermediateCallback ipopt_api.intermediate
 #define IpoptSolve ipopt_api.solve
 
-#ifndef TSG_IPOPT_WARM_MULT
-#define TSG_IPOPT_WARM_MULT 0
-#endif
-#ifndef TSG_IPOPT_EXTRA_OPTIONS
-#define TSG_IPOPT_EXTRA_OPTIONS 1
-#endif
-
 #include "solvers/backend.h"
 #include "physics/energy_sparse.h"
 #include "tsg_energy.h"
@@ -161,7 +165,6 @@ typedef struct {
     size_t *kact, *kcon, *keq;
     double *kxlo, *kxhi, ktol;
     int kmaxit;
-    int warm; /* lam, zl, zu hold the last solve's multipliers, for a warm start */
 } ipopt_ws;
 
 static void ipopt_ws_free(void *p)
@@ -603,7 +606,8 @@ static tsg_status new_problem(ipopt_ws *w, const tsg_options *o, char *reason, s
          AddIpoptStrOption(w->prob, "hessian_approximation", "exact") &&
          AddIpoptNumOption(w->prob, "tol", o->opt_tol) &&
          AddIpoptIntOption(w->prob, "max_iter", o->opt_maxeval) &&
-         AddIpoptNumOption(w->prob, "bound_relax_factor", 0.0) && TSG_IPOPT_EXTRA_OPTIONS;
+         AddIpoptNumOption(w->prob, "bound_relax_factor", 0.0) &&
+         AddIpoptIntOption(w->prob, "min_refinement_steps", 0);
     SetIntermediateCallback(w->prob, count_iterations);
     if (!ok) {
         FreeIpoptProblem(w->prob);
@@ -663,23 +667,13 @@ static tsg_status ipopt_solve(const tsg_model *m, const double *lv, const unsign
             if (w->prob)
                 FreeIpoptProblem(w->prob);
             w->prob = NULL;
-            w->warm = 0;
             st = new_problem(w, o, info->reason, sizeof info->reason);
             if (st != TSG_OK) {
                 pthread_mutex_unlock(&ipopt_session);
                 return st;
             }
         }
-        /* the multipliers of the last step as the start of this one's
-           (docs/benchmarks.md, "Ipopt across load steps") */
-        if (!AddIpoptStrOption(w->prob, "warm_start_init_point",
-                               w->warm && TSG_IPOPT_WARM_MULT ? "yes" : "no")) {
-            pthread_mutex_unlock(&ipopt_session);
-            snprintf(info->reason, sizeof info->reason, "Ipopt rejected an option");
-            return TSG_EBACKEND;
-        }
         res = IpoptSolve(w->prob, w->x, w->gx, &obj, w->lam, w->zl, w->zu, w);
-        w->warm = res == Solve_Succeeded || res == Solved_To_Acceptable_Level;
         pthread_mutex_unlock(&ipopt_session);
     }
     info->iterations = w->iterations;
