@@ -15,7 +15,7 @@
    residual is checked against what it claims (stderr).
 
    Sweep: Newton with ftol = 1e-2 ... 1e-14; every minimiser with opt_tol =
-   1e-2 ... 1e-14, the Newton polish on and off.  kkt_tol is set to 1 so that
+   1e-2 ... 1e-14, the Newton polish on and off.  kkt_tol is set to 0.999 so that
    the cross-check never stops a loose minimiser's path: the errors below
    measure what it reached.  Timed runs compute no eigenvalues (no "stability" in the output list).
 
@@ -35,7 +35,9 @@
    to one): reported as "different", not as an error.  "stopped": the path
    did not reach full load; "refused": tsg_solve() returned no result.
 
-   Usage: bench_pareto [REPS]  (CSV on stdout, the references on stderr) */
+   Usage: bench_pareto [REPS [METHOD]]  (CSV on stdout, the references on
+   stderr); with METHOD (a minimiser's name, e.g. ipopt) Newton's sweep and
+   that minimiser's alone. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -203,20 +205,23 @@ static void run(tsg_problem *p, const char *name, const tsg_result *ref, int rep
     const tsg_step *s, *b = tsg_result_step(ref, tsg_result_nsteps(ref) - 1);
     double t_all = 0, dist = NAN, res = NAN;
     const char *what;
+    char msg[256] = "";
     int i;
     for (i = 0; i < reps && (i < MIN_REPS || t_all < BUDGET); i++) {
         double t0 = now(), solve_s = 0;
         tsg_result_free(r);
         r = NULL;
-        st = tsg_solve(p, &r, NULL, 0);
+        st = tsg_solve(p, &r, msg, sizeof msg);
         t[i] = now() - t0;
         t_all += t[i];
-        tsg_result_timing(r, &solve_s, NULL);
+        if (r) /* a refused problem has no result (and no timing) */
+            tsg_result_timing(r, &solve_s, NULL);
         ts[i] = solve_s;
     }
     reps = i;
     if (!r) {
         what = "refused";
+        fprintf(stderr, "# %s: %s refused: %s\n", name, tsg_method_name(o->method), msg);
     } else {
         s = tsg_result_step(r, tsg_result_nsteps(r) - 1);
         res = s->residual_max / s->residual_scale;
@@ -238,6 +243,10 @@ static void run(tsg_problem *p, const char *name, const tsg_result *ref, int rep
     tsg_result_free(r);
 }
 
+/* The one minimiser to sweep (bench_pareto's METHOD), or every one. */
+static int only_one;
+static tsg_method only_method;
+
 static void bench(tsg_problem *p, const char *name, int reps, double *t, double *ts)
 {
     static const tsg_method minimisers[] = { TSG_METHOD_SLSQP, TSG_METHOD_MMA, TSG_METHOD_CCSAQ,
@@ -256,9 +265,9 @@ static void bench(tsg_problem *p, const char *name, int reps, double *t, double 
         run(p, name, ref, reps, t, ts, 0, o->ftol);
     }
     o->ftol = saved.ftol;
-    o->kkt_tol = 1;
+    o->kkt_tol = 0.999; /* the largest it takes (it must be < 1): never stops a path */
     for (mi = 0; mi < sizeof minimisers / sizeof minimisers[0]; mi++) {
-        if (!tsg_method_available(minimisers[mi]))
+        if (!tsg_method_available(minimisers[mi]) || (only_one && minimisers[mi] != only_method))
             continue;
         o->method = minimisers[mi];
         for (polish = 0; polish <= 1; polish++) {
@@ -280,6 +289,13 @@ int main(int argc, char **argv)
     size_t i;
     if (reps < 1)
         reps = 1;
+    if (argc > 2) {
+        if (tsg_method_from_name(argv[2], &only_method) != TSG_OK) {
+            fprintf(stderr, "bench_pareto: unknown method %s\n", argv[2]);
+            return 2;
+        }
+        only_one = 1;
+    }
     t = malloc((size_t)reps * sizeof *t);
     ts = malloc((size_t)reps * sizeof *ts);
     if (!t || !ts) {
