@@ -164,6 +164,17 @@ typedef struct {
                              contract, docs/solver.md) */
     double event_tol;      /* events (a tie reaching its free length) are
                              located in the load factor to this, relative */
+    double snap_min_step;  /* a load step suspected of leaving the branch of
+                             the state before is followed along that branch
+                             in sub-steps, halved down to this fraction of
+                             the load step; where the smallest fails, the
+                             branch ends (a snap-through, tsg_result_snap) */
+    double snap_ratio;     /* a sub-step of that branch stays on it when it
+                             converges no further from its start, the secant
+                             through the last two states, than this times
+                             the secant's own move (or polish_radius): the
+                             secant of a longer sub-step before misses the
+                             turn of the branch near a fold */
     double contact_radius; /* radius of every strut for the contact check, as
                              a fraction of the longest strut (0: no contact
                              events on a path) */

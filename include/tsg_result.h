@@ -91,6 +91,9 @@ typedef struct {
                               closer than a radius to a strut's axis */
     double min_height;     /* lowest top (A_z); below 0 the strut is through
                               the floor */
+    int snap_through;      /* 1 if the branch of the state before ends within
+                              this load step (a fold): the structure snapped
+                              through to this state (tsg_result_snap) */
     /* Structures of nodes and members (tsg_model_is_general); the
        verification of tsg_verify_nodes (docs/solver.md "Verification of a
        structure of nodes") */
@@ -218,6 +221,33 @@ typedef struct {
                            step's own) */
 } tsg_slack_event;
 int tsg_result_slack_event(const tsg_result *result, tsg_slack_event *out);
+
+/* Where the structure loses its branch: a load step whose state is not on
+   the branch of the equilibrium before it (it moved much further than the
+   secant through the last two equilibria expected, or its stability class
+   changed), and that branch, followed from the equilibrium before by
+   Newton in sub-steps down to options.snap_min_step of the load step,
+   ends between two load factors (a fold): the structure snaps through to
+   another equilibrium, the one stored at the step (docs/solver.md
+   "Snap-through").  Beside slack ties and contact, one of the ways a
+   tensegrity loses its status.  k < tsg_result_nsnaps(); NULL otherwise. */
+typedef struct {
+    size_t step;             /* the state after the snap (the step's own) */
+    double from_load_factor; /* the load step: the state before */
+    double to_load_factor;   /* and this state's */
+    double lo, hi;           /* the branch ends between these: the last
+                                sub-step that converged on it and the next,
+                                which did not (the fold lies between) */
+    double jump;             /* the largest move of a node (a thesis model: a
+                                base or top) from the branch's last state at
+                                lo to the state stored (length units) */
+    double pi_before;        /* Pi of the branch's last state, at lo */
+    double pi_after;         /* Pi of the state stored, at to_load_factor */
+    tsg_stab_class to_class; /* that state's class and index */
+    size_t to_index;
+} tsg_snap_event;
+size_t tsg_result_nsnaps(const tsg_result *result);
+const tsg_snap_event *tsg_result_snap(const tsg_result *result, size_t k);
 
 /* Yin's R_B, R_T, L, H of the unloaded prism (eqs. 3.16-3.22); returns 0 if
    the start was not the unloaded prism. */

@@ -19,7 +19,7 @@ GROUP=cli-node-output
 need_built "$BIN" || summary
 need python3 python3 "the CSV tables against the JSON (python3)" || summary
 
-H_STEPS='step,load_factor,converged,iterations,pi,residual_max,newton3_max,nodal_imbalance,reaction_balance,constraint_max,stability,index,min_eigenvalue'
+H_STEPS='step,load_factor,converged,iterations,pi,residual_max,newton3_max,nodal_imbalance,reaction_balance,constraint_max,stability,index,min_eigenvalue,snap_through'
 H_NODES='step,load_factor,node,x,y,z,dx,dy,dz'
 H_MEMBERS='step,load_factor,kind,member,name,node1,node2,length,free_length,force,tension,slack'
 H_REACTIONS='step,load_factor,node,fix,fx,fy,fz'

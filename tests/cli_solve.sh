@@ -14,7 +14,7 @@ GROUP=cli-solve
 . "$(dirname "$0")/lib.sh"
 need_built "$BIN" "$NUMDIFF" "$BUILD/check_states"
 
-H_STEPS="step,load_factor,converged,iterations,pi,residual_max,newton3_max,stability,index,min_eigenvalue"
+H_STEPS="step,load_factor,converged,iterations,pi,residual_max,newton3_max,stability,index,min_eigenvalue,snap_through"
 H_STRUTS="step,load_factor,strut,a,b,eps,beta,Ex,Ey,Ez,Ax,Ay,Az,reaction_fx,reaction_fy,reaction_fz,reaction_mx,reaction_my,reaction_mz,axial_force"
 H_TIES="step,load_factor,tie,name,end1,end2,length,free_length,tension,s0,s1,s2,s3,s4,s5"
 
@@ -279,5 +279,28 @@ check_eq "CSV struts header with units" "$(head -1 "$TMP/ucsv/u-struts.csv")" \
     "step,load_factor,strut,a [mm],b [mm],eps [rad],beta [rad],Ex [mm],Ey [mm],Ez [mm],Ax [mm],Ay [mm],Az [mm],reaction_fx [N],reaction_fy [N],reaction_fz [N],reaction_mx [N mm],reaction_my [N mm],reaction_mz [N mm],axial_force [N]"
 check_eq "CSV ties header with units" "$(head -1 "$TMP/ucsv/u-ties.csv")" \
     "step,load_factor,tie,name,end1,end2,length [mm],free_length [mm],tension [N],s0,s1,s2,s3 [mm],s4 [mm],s5 [mm]"
+
+
+# a snap-through (docs/solver.md "Snap-through"): the class-2 structure's
+# branch ends at the fold that tensegrity path locates at 0.606460537,
+# between the steps at 0.5 and 0.75; the report's line, the state's mark,
+# the JSON event and the CSV column say so
+cli solve problems/nodes/class2.json --steps </dev/null
+check_eq "class2: solve exits 0 (every step converged)" "$rc" 0
+check_grep "class2: the report's snap-through line" \
+    '^  snap-through:  between load factors 0.5 and 0.75 (the branch ends near 0.6074): the branch of the state before ends between load factors 0.605469 and 0.609375' \
+    "$TMP/stdout"
+check_grep "class2: the status says there is one" \
+    '^  status:        converged at every step, with 1 snap-through' "$TMP/stdout"
+check_eq "class2: one state marked SNAP-THROUGH" "$(grep -c '^  SNAP-THROUGH:  ' "$TMP/stdout")" 1
+cli solve problems/nodes/class2.json --json </dev/null
+check_grep "class2: the JSON event" \
+    '"snap_throughs": \[{"step": 3, "from_load_factor": 0.5, "to_load_factor": 0.75, "branch_ends": \[0.60546875, 0.609375\]' \
+    "$TMP/stdout"
+check_eq "class2: one JSON state with snap_through true" \
+    "$(grep -c '"snap_through": true' "$TMP/stdout")" 1
+cli solve problems/nodes/class2.json --csv - </dev/null
+check_eq "class2: the CSV steps column snap_through (1 at step 3 only)" \
+    "$(grep -E '^[0-9]+,' "$TMP/stdout" | head -5 | awk -F, '{ printf "%s", $NF }')" "00010"
 
 summary

@@ -128,6 +128,47 @@ tsg_status tsg_solve_store(tsg_result *r, const tsg_options *o, solve_ws *w, dou
    output list has TSG_OUTPUT_EVENTS.  TSG_OK or TSG_ENOMEM. */
 tsg_status tsg_solve_slack_event(tsg_result *r, const tsg_options *o, solve_ws *w, double lambda);
 
+/* --- src/analysis/solve_snap.c --- */
+
+/* A branch of equilibria to follow in sub-steps: its states (nx numbers
+   each), Newton at a load factor, and the distance of two states. */
+typedef struct {
+    size_t nx;
+    void *ctx; /* the callbacks' own */
+    /* Newton at load factor lambda from x, its solution into x: 1 if it
+       converged, 0 if not, -1 out of memory */
+    int (*solve)(void *ctx, double lambda, double *x);
+    /* the distance of two states over the longest strut (the largest move
+       of a node, or of a base or top) */
+    double (*distance)(void *ctx, const double *x1, const double *x2);
+} tsg_branch;
+
+/* Where a followed branch went: ended (1) between the load factors lo (the
+   last sub-step that converged on it) and hi (the next, which did not);
+   the solves it took. */
+typedef struct {
+    int ended;
+    double lo, hi;
+    int solves;
+    int unknown; /* Newton failed at the start itself: nothing is known (x is
+                    x0) */
+} tsg_branch_end;
+
+/* Follows the branch through the equilibrium x0 at lam0 (xbefore at
+   lam_before, the equilibrium before it on the branch, for the secant;
+   NULL: none) towards lam1 > lam0 in sub-steps, from x0 solved again at
+   lam0 under the sub-steps' loads (end->unknown if that fails), the first
+   half the step,
+   each from the secant through the last two states; a sub-step that does
+   not converge, or lands further from its start than ratio times the
+   secant's move (and than radius), is halved, down to min_step times lam1 - lam0:
+   where that smallest fails the branch ends (end->ended).  The branch's
+   last state (at lam1, or at end->lo) into x (nx).  TSG_OK or
+   TSG_ENOMEM. */
+tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double lam_before,
+                             const double *x0, double lam0, double lam1, double min_step,
+                             double ratio, double radius, double *x, tsg_branch_end *end);
+
 /* --- src/analysis/solve.c --- */
 
 /* The checks of the method on entry, thesis model or not: its backend

@@ -32,6 +32,8 @@ typedef struct {
     tsg_result *r;
     tsg_newton_kkt_ws *nw;
     const tsg_backend *be;                              /* a minimiser's backend; NULL for Newton */
+    const tsg_backend *snap_be; /* Newton's path: the minimiser of its snap-throughs, once
+                                   allocated (its workspace bws) */
     void *bws;                                          /* its workspace */
     double *mult, *lower, *upper, *qsave, *musave, *wt; /* a minimiser's multipliers
                               (inequalities, bounds), the state before the polish,
@@ -60,11 +62,15 @@ static void run_free(nodes_run *w)
     tsg_newton_kkt_free(w->nw);
     if (w->be)
         w->be->free(w->bws);
+    else if (w->snap_be)
+        w->snap_be->free(w->bws);
     free(w->mult), free(w->lower), free(w->upper), free(w->qsave), free(w->musave), free(w->wt);
     free(w->g), free(w->tie_extra), free(w->node_up), free(w->hold);
     free(w->q), free(w->mu), free(w->lv), free(w->qlast), free(w->qprev), free(w->mulast);
     free(w->muprev), free(w->T), free(w->f), free(w->held), free(w->active);
 }
+
+static tsg_status alloc_minimiser(nodes_run *w);
 
 static tsg_status run_alloc(nodes_run *w)
 {
@@ -86,26 +92,31 @@ static tsg_status run_alloc(nodes_run *w)
         !w->T || !w->f || !w->held || !w->active)
         return TSG_ENOMEM;
     tsg_model_held(w->m, w->held);
-    if (w->be) {
-        const size_t nc = tsg_constraints_count(w->m, TSG_CON_TENSION | TSG_CON_GROUND);
-        w->nc = tsg_constraints_count(w->m, w->o->constraints);
-        w->g = calloc(nc + 1, sizeof *w->g);
-        w->hold = calloc(nc + 1, sizeof *w->hold);
-        w->tie_extra = calloc(tsg_model_nties(w->m) + 1, sizeof *w->tie_extra);
-        w->node_up = calloc(tsg_model_nnodes(w->m) + 1, sizeof *w->node_up);
-        if (!w->g || !w->hold || !w->tie_extra || !w->node_up)
-            return TSG_ENOMEM;
-        w->bws = w->be->alloc(w->m);
-        w->mult = calloc(nc + 1, sizeof *w->mult);
-        w->lower = calloc(nq + 1, sizeof *w->lower);
-        w->upper = calloc(nq + 1, sizeof *w->upper);
-        w->qsave = calloc(nq + 1, sizeof *w->qsave);
-        w->musave = calloc(ne + 1, sizeof *w->musave);
-        w->wt = calloc(nq + 1, sizeof *w->wt);
-        if (!w->bws || !w->mult || !w->lower || !w->upper || !w->qsave || !w->musave || !w->wt)
-            return TSG_ENOMEM;
-        tsg_model_coord_scales(w->m, tsg_model_longest(w->m), w->wt, NULL);
-    }
+    return w->be ? alloc_minimiser(w) : TSG_OK;
+}
+
+/* A minimiser's part of the workspace, for w->be. */
+static tsg_status alloc_minimiser(nodes_run *w)
+{
+    const size_t nq = w->nq, ne = w->ne;
+    const size_t nc = tsg_constraints_count(w->m, TSG_CON_TENSION | TSG_CON_GROUND);
+    w->nc = tsg_constraints_count(w->m, w->o->constraints);
+    w->g = calloc(nc + 1, sizeof *w->g);
+    w->hold = calloc(nc + 1, sizeof *w->hold);
+    w->tie_extra = calloc(tsg_model_nties(w->m) + 1, sizeof *w->tie_extra);
+    w->node_up = calloc(tsg_model_nnodes(w->m) + 1, sizeof *w->node_up);
+    if (!w->g || !w->hold || !w->tie_extra || !w->node_up)
+        return TSG_ENOMEM;
+    w->bws = w->be->alloc(w->m);
+    w->mult = calloc(nc + 1, sizeof *w->mult);
+    w->lower = calloc(nq + 1, sizeof *w->lower);
+    w->upper = calloc(nq + 1, sizeof *w->upper);
+    w->qsave = calloc(nq + 1, sizeof *w->qsave);
+    w->musave = calloc(ne + 1, sizeof *w->musave);
+    w->wt = calloc(nq + 1, sizeof *w->wt);
+    if (!w->bws || !w->mult || !w->lower || !w->upper || !w->qsave || !w->musave || !w->wt)
+        return TSG_ENOMEM;
+    tsg_model_coord_scales(w->m, tsg_model_longest(w->m), w->wt, NULL);
     return TSG_OK;
 }
 
@@ -511,6 +522,226 @@ static tsg_status start(nodes_run *w, char *msg, size_t msglen, int *ended)
     return finish(w);
 }
 
+/* The branch of a structure of nodes for tsg_branch_follow: states
+   [q, mu] (the coordinates and the equalities' multipliers), Newton on the
+   KKT system under the loads at the load factor (turning ones held from
+   the last equilibrium), distances by the nodes; pa, pb: 3 nnodes each. */
+typedef struct {
+    nodes_run *w;
+    double *pa, *pb;
+} snap_ctx;
+
+static int snap_solve(void *ctx, double lambda, double *x)
+{
+    snap_ctx *c = ctx;
+    nodes_run *w = c->w;
+    tsg_backend_info info;
+    tsg_status st;
+    if (tsg_model_load_vector(w->m, lambda, w->qlast, w->lv) != TSG_OK)
+        return 0;
+    memcpy(w->q, x, w->nq * sizeof *x);
+    memcpy(w->mu, x + w->nq, w->ne * sizeof *x);
+    st = newton(w, &info);
+    memcpy(x, w->q, w->nq * sizeof *x);
+    memcpy(x + w->nq, w->mu, w->ne * sizeof *x);
+    return st == TSG_ENOMEM ? -1 : st == TSG_OK;
+}
+
+/* The largest move of a node between the states q1 and q2 (pa, pb: 3
+   nnodes each), over the longest strut. */
+static double nodes_distance(const tsg_model *m, const double *q1, const double *q2, double *pa,
+                             double *pb)
+{
+    const size_t n3 = 3 * tsg_model_nnodes(m);
+    double d = 0;
+    size_t i;
+    tsg_model_node_positions(m, q1, pa);
+    tsg_model_node_positions(m, q2, pb);
+    for (i = 0; i < n3; i++)
+        d = fmax(d, fabs(pa[i] - pb[i]));
+    return d / tsg_model_longest(m);
+}
+
+static double snap_distance(void *ctx, const double *x1, const double *x2)
+{
+    snap_ctx *c = ctx;
+    return nodes_distance(c->w->m, x1, x2, c->pa, c->pb);
+}
+
+/* Whether the converged state cur at load step s may have left the branch
+   of the last equilibrium w->qlast (prev): its stability class or index
+   differs, or (from step 2 on) its nodes lie further from the secant
+   2 q_{s-1} - q_{s-2} than that secant moved from the last equilibrium
+   (the step's expected change) and than polish_radius.  start: nq, scratch. */
+static int left_branch_suspect(nodes_run *w, snap_ctx *c, size_t s, const tsg_step *prev,
+                               const tsg_step *cur, double *start)
+{
+    size_t i;
+    if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
+        (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
+        return 1;
+    if (s < 2 || prev->snap_through)
+        return 0; /* no secant: none before, or across a snap */
+    for (i = 0; i < w->nq; i++)
+        start[i] = 2 * w->qlast[i] - w->qprev[i];
+    return nodes_distance(w->m, cur->q, start, c->pa, c->pb) >
+           fmax(nodes_distance(w->m, start, w->qlast, c->pa, c->pb), w->o->polish_radius);
+}
+
+/* The step solved again at lambda from the state `from` ([q, mu]), that
+   state replacing the last stored; *its and info take its solve. */
+static tsg_status solve_again(nodes_run *w, const double *from, double lambda, int *its,
+                              tsg_backend_info *info)
+{
+    tsg_status bst;
+    memcpy(w->q, from, w->nq * sizeof *w->q);
+    memcpy(w->mu, from + w->nq, w->ne * sizeof *w->mu);
+    tsg_result_pop(w->r);
+    bst = solve_loads(w, info);
+    *its += info->iterations;
+    return store_state(w, lambda, *its, bst);
+}
+
+/* The structure's snap on Newton's path: the step solved again at lambda
+   from the state `from` (the branch's last) by a minimiser that takes
+   equality constraints (SLSQP, else Ipopt; none built: nothing done), whose
+   descent of Pi is the snap, its state polished by Newton.  A minimiser's
+   path needs none (solve_again is its descent). */
+static tsg_status snap_descent(nodes_run *w, const double *from, double lambda, int *its,
+                               tsg_backend_info *info)
+{
+    tsg_status st;
+    if (w->be)
+        return TSG_OK;
+    if (!w->snap_be) {
+        const tsg_backend *be = tsg_backend_for(TSG_METHOD_SLSQP);
+        if (!be)
+            be = tsg_backend_for(TSG_METHOD_IPOPT);
+        if (!be)
+            return TSG_OK;
+        w->be = w->snap_be = be;
+        st = alloc_minimiser(w);
+        w->be = NULL;
+        if (st != TSG_OK)
+            return st;
+    }
+    w->be = w->snap_be;
+    st = solve_again(w, from, lambda, its, info);
+    w->be = NULL;
+    return st;
+}
+
+/* After load step s at lambda, the state stored and w->q, w->mu its: if
+   the state did not converge, or is suspect (left_branch_suspect), the
+   branch of the last equilibrium followed to lambda in sub-steps
+   (tsg_branch_follow).  If it ends before, the step is a snap-through (an
+   event of the result): a state that converged stays the one reached; one
+   that did not is solved again from the branch's last state, by the
+   method, then on Newton's path by a minimiser (snap_descent): the
+   structure's own snap (if that fails too, the event says so with no state
+   after it).  If the branch reaches another state at lambda than the
+   step's converged one, the step is solved again from the branch's state,
+   which replaces it if the solve confirms it there (within polish_radius:
+   a minimiser leaves a branch state that is no minimum, and its own state
+   then stands).  On return w->lv holds the step's loads, w->q and w->mu
+   the stored state; info the last solve's account. */
+static tsg_status snap_check(nodes_run *w, size_t s, double lambda, int *its,
+                             tsg_backend_info *info)
+{
+    const tsg_model *m = w->m;
+    const size_t nq = w->nq, ne = w->ne, nx = nq + ne, n3 = 3 * tsg_model_nnodes(m);
+    const double lam_prev = (double)(s - 1) / (double)w->p->steps;
+    const tsg_step *prev = tsg_result_step(w->r, w->r->nsteps - 2);
+    tsg_step *cur = tsg_result_last(w->r);
+    const int failed = !cur->converged;
+    double *buf, *x, *x0, *xb, *cq, *start;
+    snap_ctx c;
+    tsg_branch b;
+    tsg_branch_end end;
+    tsg_status st = TSG_OK;
+    if (!prev || !prev->converged || cur->constrained || prev->constrained)
+        return TSG_OK;
+    buf = malloc((4 * nx + 2 * n3 + nq + 1) * sizeof *buf);
+    if (!buf)
+        return TSG_ENOMEM;
+    x = buf, x0 = x + nx, xb = x0 + nx, cq = xb + nx, start = cq + nx;
+    c.w = w, c.pa = start + nq, c.pb = c.pa + n3;
+    if (!failed && !left_branch_suspect(w, &c, s, prev, cur, start)) {
+        free(buf);
+        return TSG_OK;
+    }
+    /* the state reached, and the branch's last two */
+    memcpy(cq, w->q, nq * sizeof *cq);
+    memcpy(cq + nq, w->mu, ne * sizeof *cq);
+    memcpy(x0, w->qlast, nq * sizeof *x0);
+    memcpy(x0 + nq, w->mulast, ne * sizeof *x0);
+    memcpy(xb, w->qprev, nq * sizeof *xb);
+    memcpy(xb + nq, w->muprev, ne * sizeof *xb);
+    b.nx = nx, b.ctx = &c, b.solve = snap_solve, b.distance = snap_distance;
+    /* the secant through the state before the last, if it is an
+       equilibrium (the start need not be) on the branch (not across a
+       snap) */
+    st = tsg_branch_follow(&b,
+                           s >= 2 && (s >= 3 || tsg_result_step(w->r, 0)->converged) && !prev->snap_through
+                               ? xb
+                               : NULL,
+                           (double)(s - 2) / (double)w->p->steps, x0, lam_prev, lambda,
+                           w->o->snap_min_step, w->o->snap_ratio, w->o->polish_radius, x, &end);
+    if (st == TSG_OK)
+        st = tsg_model_load_vector(m, lambda, w->qlast, w->lv);
+    if (st == TSG_OK && end.ended) {
+        tsg_snap_event e;
+        memset(&e, 0, sizeof e);
+        if (failed) {
+            /* the structure's snap: from the branch's last state */
+            st = solve_again(w, x, lambda, its, info);
+            if (st == TSG_OK && !tsg_result_last(w->r)->converged)
+                st = snap_descent(w, x, lambda, its, info);
+            cur = tsg_result_last(w->r);
+        }
+        e.step = w->r->nsteps - 1;
+        e.from_load_factor = lam_prev, e.to_load_factor = lambda;
+        e.lo = end.lo, e.hi = end.hi;
+        e.jump = e.pi_before = e.pi_after = NAN;
+        e.to_class = TSG_STAB_UNKNOWN;
+        if (st == TSG_OK && cur->converged) {
+            e.jump = nodes_distance(m, x, cur->q, c.pa, c.pb) * tsg_model_longest(m);
+            e.pi_after = cur->pi;
+            e.to_class = cur->stab_class, e.to_index = cur->stab_index;
+            cur->snap_through = 1;
+        }
+        if (st == TSG_OK && tsg_model_load_vector(m, end.lo, w->qlast, w->lv) == TSG_OK)
+            (void)tsg_energy(m, w->lv, x, &e.pi_before, NULL, NULL);
+        if (st == TSG_OK)
+            st = tsg_result_add_snap(w->r, &e);
+        if (st == TSG_OK)
+            st = tsg_model_load_vector(m, lambda, w->qlast, w->lv);
+    } else if (st == TSG_OK && !failed && !end.unknown &&
+               nodes_distance(m, x, cq, c.pa, c.pb) > w->o->polish_radius) {
+        /* the branch goes on to another state: that state stored instead
+           if the method's solve stays there (a minimiser leaves a state
+           that is no minimum), else the state reached stands */
+        tsg_status bst;
+        memcpy(w->q, x, nq * sizeof *w->q);
+        memcpy(w->mu, x + nq, ne * sizeof *w->mu);
+        bst = solve_loads(w, info);
+        *its += info->iterations;
+        if (bst == TSG_OK && nodes_distance(m, w->q, x, c.pa, c.pb) <= w->o->polish_radius) {
+            tsg_result_pop(w->r);
+            st = store_state(w, lambda, *its, bst);
+        } else {
+            memcpy(w->q, cq, nq * sizeof *w->q);
+            memcpy(w->mu, cq + nq, ne * sizeof *w->mu);
+        }
+    } else {
+        /* the same state, or nothing known of the branch: the state stands */
+        memcpy(w->q, cq, nq * sizeof *w->q);
+        memcpy(w->mu, cq + nq, ne * sizeof *w->mu);
+    }
+    free(buf);
+    return st;
+}
+
 /* Load step s at lambda from the last equilibrium: the secant start (from
    step 2 on), then the last equilibrium itself if that does not converge. */
 static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
@@ -556,6 +787,8 @@ static tsg_status load_step(nodes_run *w, size_t s, double lambda, int *ended)
                 return st;
         }
     }
+    if ((st = snap_check(w, s, lambda, &its, &info)) != TSG_OK)
+        return st;
     memcpy(w->qprev, w->qlast, nq * sizeof *w->q);
     memcpy(w->muprev, w->mulast, ne * sizeof *w->mu);
     if ((st = finish(w)) != TSG_OK)

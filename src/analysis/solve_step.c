@@ -6,6 +6,7 @@
    equilibrium, and the gauge chosen anew where it stopped fixing the rigid
    motions. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "analysis/solve_impl.h"
@@ -267,6 +268,165 @@ static tsg_status from_predictor(tsg_result *r, const tsg_problem *p, solve_ws *
     return TSG_OK;
 }
 
+/* The branch of the thesis' model for tsg_branch_follow: states q, Newton
+   (the method's own, or the one that polishes a minimiser's states) under
+   the loads at the load factor (turning ones held from the last
+   equilibrium), distances by the bases and tops. */
+typedef struct {
+    const tsg_model *m;
+    const tsg_options *o;
+    solve_ws *w;
+    void *nws; /* Newton's workspace */
+} snap_ctx;
+
+static int snap_solve(void *ctx, double lambda, double *x)
+{
+    snap_ctx *c = ctx;
+    tsg_backend_info info;
+    if (tsg_model_load_vector(c->m, lambda, c->w->pred.qlast, c->w->pred.lvhalf) != TSG_OK)
+        return 0;
+    memset(&info, 0, sizeof info);
+    info.scale = c->w->scale_hint;
+    return c->w->nb->solve(c->m, c->w->pred.lvhalf, c->w->active, c->o, c->nws, x, &info) ==
+           TSG_OK;
+}
+
+static double snap_distance(void *ctx, const double *x1, const double *x2)
+{
+    snap_ctx *c = ctx;
+    return state_distance(c->m, c->w, x1, x2);
+}
+
+/* Whether Newton can follow the branch: no base held in a slot (bounds
+   that only a minimiser keeps). */
+static int newton_can_follow(const tsg_model *m)
+{
+    const double *lo = tsg_model_lower(m), *hi = tsg_model_upper(m);
+    size_t i;
+    for (i = 0; i < TSG_QPS * tsg_model_nstruts(m); i++)
+        if (isfinite(lo[i]) || isfinite(hi[i]))
+            return 0;
+    return 1;
+}
+
+/* Whether the converged state cur at load step s may have left the branch
+   of the last equilibrium w->pred.qlast (prev): its stability class or
+   index differs, or it lies further from the secant through the last two
+   equilibria, 2 q_{s-1} - q_{s-2} (from step 2 on), than that secant
+   moved from the last one (the step's expected change) and than
+   polish_radius.  w->pred.qhalf is scratch. */
+static int left_branch_suspect(const tsg_model *m, const tsg_options *o, solve_ws *w, size_t s,
+                               const tsg_step *prev, const tsg_step *cur)
+{
+    const size_t nq = TSG_QPS * tsg_model_nstruts(m);
+    size_t i;
+    if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
+        (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
+        return 1;
+    if (s < 2 || prev->snap_through)
+        return 0; /* no secant: none before, or across a snap */
+    for (i = 0; i < nq; i++)
+        w->pred.qhalf[i] = 2 * w->pred.qlast[i] - w->pred.qprev[i];
+    return state_distance(m, w, cur->q, w->pred.qhalf) >
+           fmax(state_distance(m, w, w->pred.qhalf, w->pred.qlast), o->polish_radius);
+}
+
+/* After load step s at lambda: if its state did not converge, or is
+   suspect (left_branch_suspect), the branch of the last equilibrium
+   followed to lambda in sub-steps (tsg_branch_follow).  If it ends before,
+   the step is a snap-through (an event of the result): a state that
+   converged stays the one reached; one that did not is solved again from
+   the branch's last state (the method's descent: a minimiser's is the
+   structure's snap; if it fails too, the event says so with no state
+   after it).  If the branch reaches another state at lambda than a
+   minimiser's converged one, the step is solved again from the branch's
+   state, which replaces it if the minimiser stays there (within
+   polish_radius: it leaves a branch state that is no minimum, and its own
+   state then stands); Newton's steps keep the branch by branch_suspect and
+   fallback_better, as they did. */
+static tsg_status snap_check(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s,
+                             double lambda, unsigned rigid, int *its, tsg_backend_info *info)
+{
+    const tsg_model *m = r->model;
+    const tsg_options *o = &p->options;
+    const size_t nq = TSG_QPS * tsg_model_nstruts(m);
+    const double lam_prev = (double)(s - 1) / (double)p->steps;
+    const tsg_step *prev = tsg_result_step(r, r->nsteps - 2);
+    tsg_step *cur = tsg_result_last(r);
+    const int failed = !cur->converged;
+    snap_ctx c = { m, o, w, NULL };
+    tsg_branch b = { nq, NULL, snap_solve, snap_distance };
+    tsg_branch_end end;
+    double *x;
+    tsg_status st;
+    if (!prev || !prev->converged || cur->constrained || prev->constrained ||
+        !newton_can_follow(m) || (!failed && !left_branch_suspect(m, o, w, s, prev, cur)))
+        return TSG_OK;
+    /* Newton's own workspace, apart from the method's (whose factorisation
+       the next step may reuse) */
+    if (!(c.nws = w->pws ? w->pws : (w->pws = w->nb->alloc(m))))
+        return TSG_ENOMEM;
+    b.ctx = &c;
+    x = malloc(nq * sizeof *x);
+    if (!x)
+        return TSG_ENOMEM;
+    /* the secant through the state before the last, if it is an
+       equilibrium (the start need not be) on the branch (not across a
+       snap) */
+    st = tsg_branch_follow(&b,
+                           s >= 2 && (s >= 3 || tsg_result_step(r, 0)->converged) && !prev->snap_through
+                               ? w->pred.qprev
+                               : NULL,
+                           (double)(s - 2) / (double)p->steps, w->pred.qlast, lam_prev, lambda,
+                           o->snap_min_step, o->snap_ratio, o->polish_radius, x, &end);
+    memcpy(w->pred.qaside, cur->q, nq * sizeof *cur->q);
+    if (st == TSG_OK && end.unknown) {
+        /* nothing known of the branch: the state stands */
+    } else if (st == TSG_OK && end.ended) {
+        tsg_snap_event e;
+        memset(&e, 0, sizeof e);
+        if (failed) {
+            /* the structure's snap: from the branch's last state */
+            unstore(r, w);
+            memcpy(w->q, x, nq * sizeof *x);
+            st = attempt(r, p, w, lambda, rigid, NULL, its, info);
+        }
+        cur = st == TSG_OK ? tsg_result_last(r) : NULL;
+        e.step = r->nsteps - 1;
+        e.from_load_factor = lam_prev, e.to_load_factor = lambda;
+        e.lo = end.lo, e.hi = end.hi;
+        e.jump = e.pi_before = e.pi_after = NAN;
+        e.to_class = TSG_STAB_UNKNOWN;
+        if (cur && cur->converged) {
+            e.jump = state_distance(m, w, x, cur->q) * tsg_model_longest(m);
+            e.pi_after = cur->pi;
+            e.to_class = cur->stab_class, e.to_index = cur->stab_index;
+            cur->snap_through = 1;
+        }
+        if (cur && tsg_model_load_vector(m, end.lo, w->pred.qlast, w->pred.lvhalf) == TSG_OK)
+            (void)tsg_energy(m, w->pred.lvhalf, x, &e.pi_before, NULL, NULL);
+        if (cur)
+            st = tsg_result_add_snap(r, &e);
+    } else if (st == TSG_OK && !failed && w->minimiser &&
+               state_distance(m, w, x, cur->q) > o->polish_radius) {
+        /* the branch goes on to another state: the step again from it if
+           the method's solve stays there (a minimiser leaves a state that
+           is no minimum), else the state reached stands */
+        tsg_backend_info binfo;
+        memcpy(w->q, x, nq * sizeof *x);
+        if (backend_step(m, o, w, NULL, 0, &binfo) == TSG_OK &&
+            state_distance(m, w, w->q, x) <= o->polish_radius) {
+            unstore(r, w);
+            memcpy(w->q, x, nq * sizeof *x);
+            st = attempt(r, p, w, lambda, rigid, NULL, its, info);
+        } else {
+            memcpy(w->q, w->pred.qaside, nq * sizeof *w->q);
+        }
+    }
+    free(x);
+    return st;
+}
+
 tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size_t s, double lambda,
                           unsigned rigid, tsg_backend_info *info)
 {
@@ -294,6 +454,9 @@ tsg_status tsg_solve_step(tsg_result *r, const tsg_problem *p, solve_ws *w, size
         if (st != TSG_OK)
             return st;
     }
+    st = snap_check(r, p, w, s, lambda, rigid, &its, info);
+    if (st != TSG_OK)
+        return st;
     memcpy(w->pred.qprev2, w->pred.qprev, nq * sizeof *w->q);
     memcpy(w->pred.qprev, w->pred.qlast, nq * sizeof *w->q);
     return TSG_OK;

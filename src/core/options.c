@@ -80,6 +80,8 @@ const tsg_option_spec tsg_option_table[] = {
     FLAG(polish, 1),
     POSITIVE(polish_radius, 1e-4),
     UNIT(event_tol, 1e-10),
+    UNIT(snap_min_step, 0.015625),
+    POSITIVE(snap_ratio, 2),
     UNIT0(contact_radius, 0.01),
     { "output", TSG_OPT_OUTPUT, offsetof(tsg_options, output), 0, TSG_OUTPUT_ALL, 0, TSG_OUTPUT_ALL,
       0, 0, 0 },

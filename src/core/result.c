@@ -49,6 +49,7 @@ void tsg_result_free(tsg_result *r)
             step_free(&r->steps[i]);
     free(r->steps);
     free(r->changes);
+    free(r->snaps);
     tsg_model_free(r->model);
     free(r);
 }
@@ -253,6 +254,28 @@ tsg_status tsg_result_finish_state(tsg_result *r, tsg_state_callback on_state, v
         c->constrained = a->constrained || s->constrained;
     }
     return on_state ? on_state(r, i, user) : TSG_OK;
+}
+
+tsg_status tsg_result_add_snap(tsg_result *r, const tsg_snap_event *e)
+{
+    if (r->nsnaps == r->capsnaps) {
+        size_t cap = r->capsnaps ? 2 * r->capsnaps : 4;
+        tsg_snap_event *grown = realloc(r->snaps, cap * sizeof *grown);
+        if (!grown)
+            return TSG_ENOMEM;
+        r->snaps = grown, r->capsnaps = cap;
+    }
+    r->snaps[r->nsnaps++] = *e;
+    return TSG_OK;
+}
+
+size_t tsg_result_nsnaps(const tsg_result *r)
+{
+    return r->nsnaps;
+}
+const tsg_snap_event *tsg_result_snap(const tsg_result *r, size_t k)
+{
+    return k < r->nsnaps ? &r->snaps[k] : NULL;
 }
 
 tsg_status tsg_result_status(const tsg_result *r)

@@ -41,6 +41,8 @@ struct tsg_result {
     long iterations;    /* of every state */
     tsg_stab_change *changes;
     size_t nchanges, capchanges;
+    tsg_snap_event *snaps; /* the snap-throughs along the path */
+    size_t nsnaps, capsnaps;
 };
 
 /* Allocates an empty result for a copy of model with room for cap states,
@@ -59,6 +61,8 @@ void tsg_result_pop(tsg_result *r);
 /* Gives the last state its E, A and lv (zeroed) after all, if it has none:
    TSG_OK or TSG_ENOMEM (the state then stays as it was). */
 tsg_status tsg_result_thicken_last(tsg_result *r);
+/* Appends a snap-through event: TSG_OK or TSG_ENOMEM. */
+tsg_status tsg_result_add_snap(tsg_result *r, const tsg_snap_event *e);
 /* The last stored state (NULL if none), writable. */
 tsg_step *tsg_result_last(tsg_result *r);
 /* The last state is complete: adds it to the summary (first slack state,

@@ -397,6 +397,7 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
     tsg_json_str(out, tsg_strerror(s->status));
     fprintf(out, ",\n      \"iterations\": %d,\n", s->iterations);
     json_field(out, "pi", s->pi);
+    fprintf(out, "      \"snap_through\": %s,\n", s->snap_through ? "true" : "false");
     if (tsg_model_is_general(m)) {
         json_step_nodes(out, m, s);
         fputs("    }", out);
@@ -494,6 +495,31 @@ static void json_head(FILE *out, const tsg_problem *problem, const tsg_result *r
             fputs("null", out);
         }
     }
+    fputs(",\n  \"snap_throughs\": [", out);
+    {
+        size_t k;
+        for (k = 0; k < tsg_result_nsnaps(result); k++) {
+            const tsg_snap_event *e = tsg_result_snap(result, k);
+            fprintf(out, "%s{\"step\": %zu, \"from_load_factor\": ", k ? ", " : "", e->step);
+            tsg_json_num(out, e->from_load_factor);
+            fputs(", \"to_load_factor\": ", out);
+            tsg_json_num(out, e->to_load_factor);
+            fputs(", \"branch_ends\": [", out);
+            tsg_json_num(out, e->lo);
+            fputs(", ", out);
+            tsg_json_num(out, e->hi);
+            fputs("], \"jump\": ", out);
+            tsg_json_num(out, e->jump);
+            fputs(", \"pi_before\": ", out);
+            tsg_json_num(out, e->pi_before);
+            fputs(", \"pi_after\": ", out);
+            tsg_json_num(out, e->pi_after);
+            fputs(", \"class\": ", out);
+            tsg_json_str(out, tsg_stab_class_name(e->to_class));
+            fprintf(out, ", \"index\": %zu}", e->to_index);
+        }
+    }
+    fputs("]", out);
     fputs(",\n  \"newton_comparison\": ", out);
     {
         tsg_newton_comparison c;
@@ -676,6 +702,44 @@ static void rep_failure(FILE *out, const tsg_problem *p, const tsg_result *r)
     fprintf(out, "  Solver: %s\n", tsg_result_message(r));
 }
 
+/* The snap-through event of state `index`, or NULL. */
+static const tsg_snap_event *snap_of(const tsg_result *r, size_t index)
+{
+    size_t k;
+    for (k = 0; k < tsg_result_nsnaps(r); k++)
+        if (tsg_result_snap(r, k)->step == index)
+            return tsg_result_snap(r, k);
+    return NULL;
+}
+
+/* What a snap-through event says, after its first words. */
+static void rep_snap_text(FILE *out, const tsg_model *m, const tsg_snap_event *e)
+{
+    fprintf(out,
+            "the branch of the state before ends between load factors %.*g and %.*g (a fold); "
+            "the structure snaps through to a %s (index %zu), %s moving by up to %.4g, "
+            "Pi %.*g -> %.*g\n",
+            REPORT_DIGITS, e->lo, REPORT_DIGITS, e->hi, tsg_stab_class_name(e->to_class),
+            e->to_index, tsg_model_is_general(m) ? "a node" : "a base or top", e->jump,
+            REPORT_DIGITS, e->pi_before, REPORT_DIGITS, e->pi_after);
+}
+
+/* The report's "snap-through:" lines: each load step whose branch ended
+   within it. */
+static void rep_snaps(FILE *out, const tsg_result *r)
+{
+    const tsg_model *m = tsg_result_model(r);
+    size_t k;
+    for (k = 0; k < tsg_result_nsnaps(r); k++) {
+        const tsg_snap_event *e = tsg_result_snap(r, k);
+        fprintf(out,
+                "%sbetween load factors %.*g and %.*g (the branch ends near %.4g): ",
+                k ? "                 " : "  snap-through:  ", REPORT_DIGITS, e->from_load_factor,
+                REPORT_DIGITS, e->to_load_factor, 0.5 * (e->lo + e->hi));
+        rep_snap_text(out, m, e);
+    }
+}
+
 /* The report's "tensegrity:" line: the first state with a slack tie, and
    where the first tie reaches its free length. */
 static void rep_tensegrity(FILE *out, const tsg_result *r)
@@ -855,9 +919,15 @@ static void rep_header(FILE *out, const tsg_problem *p, const tsg_result *r)
     else
         fputs("  units:         those of the problem file\n", out);
     rep_tensegrity(out, r);
+    rep_snaps(out, r);
     rep_stability_changes(out, r);
     rep_vs_newton(out, r);
-    if (tsg_result_status(r) == TSG_OK) {
+    if (tsg_result_status(r) == TSG_OK && tsg_result_nsnaps(r)) {
+        fprintf(out,
+                "  status:        converged at every step, with %zu snap-through%s (the "
+                "structure leaves its branch)\n",
+                tsg_result_nsnaps(r), plural((long)tsg_result_nsnaps(r)));
+    } else if (tsg_result_status(r) == TSG_OK) {
         fputs("  status:        converged at every step\n", out);
     } else {
         fprintf(out, "  status:        %s\n\n", overall_status(r));
@@ -1077,6 +1147,10 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
         fprintf(out, "  NOT CONVERGED after %d iteration%s (%s)", s->iterations,
                 plural(s->iterations), tsg_strerror(s->status));
     fprintf(out, "; total potential Pi = %.*g\n", REPORT_DIGITS, s->pi);
+    if (s->snap_through && snap_of(r, index)) {
+        fputs("  SNAP-THROUGH:  ", out);
+        rep_snap_text(out, m, snap_of(r, index));
+    }
     if (tsg_model_is_general(m)) {
         rep_state_nodes(out, r, s);
         rep_stability(out, s);
@@ -1166,7 +1240,8 @@ static const tsg_csv_column csv_steps_cols[] = { { "step", N_ },        { "load_
                                                  { "converged", N_ },   { "iterations", N_ },
                                                  { "pi", W_ },          { "residual_max", W_ },
                                                  { "newton3_max", W_ }, { "stability", N_ },
-                                                 { "index", N_ },       { "min_eigenvalue", W_ } };
+                                                 { "index", N_ },       { "min_eigenvalue", W_ },
+                                                 { "snap_through", N_ } };
 static const tsg_csv_column csv_struts_cols[] = { { "step", N_ },
                                                   { "load_factor", N_ },
                                                   { "strut", N_ },
@@ -1207,7 +1282,8 @@ static const tsg_csv_column csv_steps_nodes_cols[] = { { "step", N_ },
                                                        { "constraint_max", L_ },
                                                        { "stability", N_ },
                                                        { "index", N_ },
-                                                       { "min_eigenvalue", W_ } };
+                                                       { "min_eigenvalue", W_ },
+                                                       { "snap_through", N_ } };
 static const tsg_csv_column csv_nodes_cols[] = {
     { "step", N_ }, { "load_factor", N_ }, { "node", N_ }, { "x", L_ }, { "y", L_ },
     { "z", L_ },    { "dx", L_ },          { "dy", L_ },   { "dz", L_ }
@@ -1283,7 +1359,7 @@ static void csv_steps_rows(FILE *out, const tsg_result *result, size_t i)
             tsg_csv_num(out, s->eig[0]);
         else
             fputc(',', out);
-        fputc('\n', out);
+        fprintf(out, ",%d\n", s->snap_through ? 1 : 0);
     }
 }
 
