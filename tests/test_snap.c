@@ -49,8 +49,8 @@ static tsg_result *solve_with(tsg_problem *p, tsg_method method, tsg_status *st)
    to `to`, whose bracket holds `fold` and is no wider than the smallest
    sub-step (snap_min_step of the load step); its state a converged
    minimum marked snap_through, its jump and Pi finite. */
-static void check_one_snap(const char *what, const tsg_problem *p, const tsg_result *r,
-                           size_t step, double from, double to, double fold)
+static void check_one_snap(const char *what, const tsg_problem *p, const tsg_result *r, size_t step,
+                           double from, double to, double fold)
 {
     const tsg_options *o = tsg_problem_options_const(p);
     const tsg_snap_event *e;
@@ -72,8 +72,8 @@ static void check_one_snap(const char *what, const tsg_problem *p, const tsg_res
     s = tsg_result_step(r, step);
     test_int(s && s->converged && s->snap_through && s->stab_class == TSG_STAB_MINIMUM, 1,
              "%s: the state after the snap converged, a minimum, marked snap_through", what);
-    test_int(isfinite(e->jump) && e->jump > 0 && isfinite(e->pi_before) && isfinite(e->pi_after),
-             1, "%s: the jump (%.4g) and Pi before and after (%.6g -> %.6g) given", what, e->jump,
+    test_int(isfinite(e->jump) && e->jump > 0 && isfinite(e->pi_before) && isfinite(e->pi_after), 1,
+             "%s: the jump (%.4g) and Pi before and after (%.6g -> %.6g) given", what, e->jump,
              e->pi_before, e->pi_after);
     for (i = 0; i < tsg_result_nsteps(r); i++)
         marked += tsg_result_step(r, i)->snap_through != 0;
@@ -153,8 +153,8 @@ static void test_slack_lateral(void)
             const tsg_snap_event *e = tsg_result_snap(r, 0);
             test_int((int)tsg_result_nsnaps(r), 1, "%s: one snap-through", what);
             if (e) {
-                test_le(e->lo, FOLD_SLACK_LATERAL, "%s: the bracket's lower end at or below the fold",
-                        what);
+                test_le(e->lo, FOLD_SLACK_LATERAL,
+                        "%s: the bracket's lower end at or below the fold", what);
                 test_ge(e->hi, FOLD_SLACK_LATERAL,
                         "%s: the bracket's upper end at or above the fold", what);
             }

@@ -157,7 +157,8 @@ typedef struct {
 /* Follows the branch through the equilibrium x0 at lam0 (xbefore at
    lam_before, the equilibrium before it on the branch, for the secant;
    NULL: none) towards lam1 > lam0 in sub-steps, from x0 solved again at
-   lam0 under the sub-steps' loads (end->unknown if that fails), the first
+   lam0 under the sub-steps' loads unless same_loads says they are x0's
+   own (end->unknown if that fails), the first
    half the step,
    each from the secant through the last two states; a sub-step that does
    not converge, or lands further from its start than ratio times the
@@ -167,7 +168,8 @@ typedef struct {
    TSG_ENOMEM. */
 tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double lam_before,
                              const double *x0, double lam0, double lam1, double min_step,
-                             double ratio, double radius, double *x, tsg_branch_end *end);
+                             double ratio, double radius, int same_loads, double *x,
+                             tsg_branch_end *end);
 
 /* --- src/analysis/solve.c --- */
 

@@ -31,10 +31,10 @@ typedef struct {
     const tsg_model *m; /* the result's finalised copy */
     tsg_result *r;
     tsg_newton_kkt_ws *nw;
-    const tsg_backend *be;                              /* a minimiser's backend; NULL for Newton */
+    const tsg_backend *be;      /* a minimiser's backend; NULL for Newton */
     const tsg_backend *snap_be; /* Newton's path: the minimiser of its snap-throughs, once
                                    allocated (its workspace bws) */
-    void *bws;                                          /* its workspace */
+    void *bws;                  /* its workspace */
     double *mult, *lower, *upper, *qsave, *musave, *wt; /* a minimiser's multipliers
                               (inequalities, bounds), the state before the polish,
                               the coordinate scales */
@@ -568,17 +568,31 @@ static double snap_distance(void *ctx, const double *x1, const double *x2)
     return nodes_distance(c->w->m, x1, x2, c->pa, c->pb);
 }
 
+/* Whether the stability of prev and cur (both known) differ as they do
+   across a fold: by an odd number of negative eigenvalues (the
+   determinant's sign changes), or either singular.  An even change (two
+   eigenvalues crossing at a symmetric bifurcation, Example 1's last step)
+   keeps the determinant's sign, which a simple fold does not. */
+static int class_crossed(const tsg_step *prev, const tsg_step *cur)
+{
+    if (prev->stab_class == TSG_STAB_UNKNOWN || cur->stab_class == TSG_STAB_UNKNOWN)
+        return 0;
+    if (prev->stab_class == TSG_STAB_SINGULAR || cur->stab_class == TSG_STAB_SINGULAR)
+        return prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index;
+    return (prev->stab_index + cur->stab_index) % 2 == 1;
+}
+
 /* Whether the converged state cur at load step s may have left the branch
-   of the last equilibrium w->qlast (prev): its stability class or index
-   differs, or (from step 2 on) its nodes lie further from the secant
-   2 q_{s-1} - q_{s-2} than that secant moved from the last equilibrium
-   (the step's expected change) and than polish_radius.  start: nq, scratch. */
+   of the last equilibrium w->qlast (prev): its stability index changed as
+   across a fold (class_crossed), or (from step 2 on) its nodes lie further
+   from the secant 2 q_{s-1} - q_{s-2} than that secant moved from the last
+   equilibrium (the step's expected change) and than polish_radius.
+   start: nq, scratch. */
 static int left_branch_suspect(nodes_run *w, snap_ctx *c, size_t s, const tsg_step *prev,
                                const tsg_step *cur, double *start)
 {
     size_t i;
-    if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
-        (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
+    if (class_crossed(prev, cur))
         return 1;
     if (s < 2 || prev->snap_through)
         return 0; /* no secant: none before, or across a snap */
@@ -659,6 +673,7 @@ static tsg_status snap_check(nodes_run *w, size_t s, double lambda, int *its,
     tsg_branch b;
     tsg_branch_end end;
     tsg_status st = TSG_OK;
+    int same;
     if (!prev || !prev->converged || cur->constrained || prev->constrained)
         return TSG_OK;
     buf = malloc((4 * nx + 2 * n3 + nq + 1) * sizeof *buf);
@@ -678,15 +693,19 @@ static tsg_status snap_check(nodes_run *w, size_t s, double lambda, int *its,
     memcpy(xb, w->qprev, nq * sizeof *xb);
     memcpy(xb + nq, w->muprev, ne * sizeof *xb);
     b.nx = nx, b.ctx = &c, b.solve = snap_solve, b.distance = snap_distance;
+    /* whether the sub-steps' loads at lam_prev are the last equilibrium's
+       own (not so for loads that turn in steps) */
+    same = prev->lv && tsg_model_load_vector(m, lam_prev, w->qlast, w->lv) == TSG_OK &&
+           memcmp(prev->lv, w->lv, TSG_LV * tsg_model_nbodies(m) * sizeof *prev->lv) == 0;
     /* the secant through the state before the last, if it is an
        equilibrium (the start need not be) on the branch (not across a
        snap) */
-    st = tsg_branch_follow(&b,
-                           s >= 2 && (s >= 3 || tsg_result_step(w->r, 0)->converged) && !prev->snap_through
-                               ? xb
-                               : NULL,
-                           (double)(s - 2) / (double)w->p->steps, x0, lam_prev, lambda,
-                           w->o->snap_min_step, w->o->snap_ratio, w->o->polish_radius, x, &end);
+    st = tsg_branch_follow(
+        &b,
+        s >= 2 && (s >= 3 || tsg_result_step(w->r, 0)->converged) && !prev->snap_through ? xb
+                                                                                         : NULL,
+        (double)(s - 2) / (double)w->p->steps, x0, lam_prev, lambda, w->o->snap_min_step,
+        w->o->snap_ratio, w->o->polish_radius, same, x, &end);
     if (st == TSG_OK)
         st = tsg_model_load_vector(m, lambda, w->qlast, w->lv);
     if (st == TSG_OK && end.ended) {

@@ -33,7 +33,8 @@ static double sub_start(const tsg_branch *b, const double *xa, double la, const 
 
 tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double lam_before,
                              const double *x0, double lam0, double lam1, double min_step,
-                             double ratio, double radius, double *x, tsg_branch_end *end)
+                             double ratio, double radius, int same_loads, double *x,
+                             tsg_branch_end *end)
 {
     const size_t nx = b->nx;
     const double full = lam1 - lam0, hmin = min_step * full;
@@ -47,11 +48,12 @@ tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double 
     memcpy(x, x0, nx * sizeof *x);
     if (have_b)
         memcpy(xb, xbefore, nx * sizeof *xb);
-    /* the branch's own start: x0 under the loads of the sub-steps (loads
-       that turn in steps take their directions from x0, where x0 had them
-       from the state before it); if that moves it, the state before lies
-       on another branch of loads, and gives no secant */
-    {
+    /* the branch's own start: x0 under the loads of the sub-steps, unless
+       they are x0's own (loads that turn in steps take their directions
+       from x0, where x0 had them from the state before it); if that moves
+       it, the state before lies on another branch of loads, and gives no
+       secant */
+    if (!same_loads) {
         const int rc = b->solve(b->ctx, lam0, x);
         end->solves++;
         if (rc < 0 || rc == 0) {

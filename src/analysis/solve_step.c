@@ -287,8 +287,7 @@ static int snap_solve(void *ctx, double lambda, double *x)
         return 0;
     memset(&info, 0, sizeof info);
     info.scale = c->w->scale_hint;
-    return c->w->nb->solve(c->m, c->w->pred.lvhalf, c->w->active, c->o, c->nws, x, &info) ==
-           TSG_OK;
+    return c->w->nb->solve(c->m, c->w->pred.lvhalf, c->w->active, c->o, c->nws, x, &info) == TSG_OK;
 }
 
 static double snap_distance(void *ctx, const double *x1, const double *x2)
@@ -309,19 +308,32 @@ static int newton_can_follow(const tsg_model *m)
     return 1;
 }
 
+/* Whether the stability of prev and cur (both known) differ as they do
+   across a fold: by an odd number of negative eigenvalues (the
+   determinant's sign changes), or either singular.  An even change (two
+   eigenvalues crossing at a symmetric bifurcation, Example 1's last step)
+   keeps the determinant's sign, which a simple fold does not. */
+static int class_crossed(const tsg_step *prev, const tsg_step *cur)
+{
+    if (prev->stab_class == TSG_STAB_UNKNOWN || cur->stab_class == TSG_STAB_UNKNOWN)
+        return 0;
+    if (prev->stab_class == TSG_STAB_SINGULAR || cur->stab_class == TSG_STAB_SINGULAR)
+        return prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index;
+    return (prev->stab_index + cur->stab_index) % 2 == 1;
+}
+
 /* Whether the converged state cur at load step s may have left the branch
-   of the last equilibrium w->pred.qlast (prev): its stability class or
-   index differs, or it lies further from the secant through the last two
-   equilibria, 2 q_{s-1} - q_{s-2} (from step 2 on), than that secant
-   moved from the last one (the step's expected change) and than
-   polish_radius.  w->pred.qhalf is scratch. */
+   of the last equilibrium w->pred.qlast (prev): its stability index
+   changed as across a fold (class_crossed), or it lies further from the
+   secant through the last two equilibria, 2 q_{s-1} - q_{s-2} (from step
+   2 on), than that secant moved from the last one (the step's expected
+   change) and than polish_radius.  w->pred.qhalf is scratch. */
 static int left_branch_suspect(const tsg_model *m, const tsg_options *o, solve_ws *w, size_t s,
                                const tsg_step *prev, const tsg_step *cur)
 {
     const size_t nq = TSG_QPS * tsg_model_nstruts(m);
     size_t i;
-    if (prev->stab_class != TSG_STAB_UNKNOWN && cur->stab_class != TSG_STAB_UNKNOWN &&
-        (prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index))
+    if (class_crossed(prev, cur))
         return 1;
     if (s < 2 || prev->snap_through)
         return 0; /* no secant: none before, or across a snap */
@@ -358,6 +370,7 @@ static tsg_status snap_check(tsg_result *r, const tsg_problem *p, solve_ws *w, s
     tsg_branch b = { nq, NULL, snap_solve, snap_distance };
     tsg_branch_end end;
     double *x;
+    int same;
     tsg_status st;
     if (!prev || !prev->converged || cur->constrained || prev->constrained ||
         !newton_can_follow(m) || (!failed && !left_branch_suspect(m, o, w, s, prev, cur)))
@@ -370,15 +383,21 @@ static tsg_status snap_check(tsg_result *r, const tsg_problem *p, solve_ws *w, s
     x = malloc(nq * sizeof *x);
     if (!x)
         return TSG_ENOMEM;
+    /* whether the sub-steps' loads at lam_prev are the last equilibrium's
+       own (not so for loads that turn in steps) */
+    same = prev->lv &&
+           tsg_model_load_vector(m, lam_prev, w->pred.qlast, w->pred.lvhalf) == TSG_OK &&
+           memcmp(prev->lv, w->pred.lvhalf, TSG_LV * tsg_model_nbodies(m) * sizeof *prev->lv) == 0;
     /* the secant through the state before the last, if it is an
        equilibrium (the start need not be) on the branch (not across a
        snap) */
     st = tsg_branch_follow(&b,
-                           s >= 2 && (s >= 3 || tsg_result_step(r, 0)->converged) && !prev->snap_through
+                           s >= 2 && (s >= 3 || tsg_result_step(r, 0)->converged) &&
+                                   !prev->snap_through
                                ? w->pred.qprev
                                : NULL,
                            (double)(s - 2) / (double)p->steps, w->pred.qlast, lam_prev, lambda,
-                           o->snap_min_step, o->snap_ratio, o->polish_radius, x, &end);
+                           o->snap_min_step, o->snap_ratio, o->polish_radius, same, x, &end);
     memcpy(w->pred.qaside, cur->q, nq * sizeof *cur->q);
     if (st == TSG_OK && end.unknown) {
         /* nothing known of the branch: the state stands */

@@ -732,8 +732,7 @@ static void rep_snaps(FILE *out, const tsg_result *r)
     size_t k;
     for (k = 0; k < tsg_result_nsnaps(r); k++) {
         const tsg_snap_event *e = tsg_result_snap(r, k);
-        fprintf(out,
-                "%sbetween load factors %.*g and %.*g (the branch ends near %.4g): ",
+        fprintf(out, "%sbetween load factors %.*g and %.*g (the branch ends near %.4g): ",
                 k ? "                 " : "  snap-through:  ", REPORT_DIGITS, e->from_load_factor,
                 REPORT_DIGITS, e->to_load_factor, 0.5 * (e->lo + e->hi));
         rep_snap_text(out, m, e);
@@ -1236,12 +1235,11 @@ static void csv_row_start(FILE *out, size_t index, const tsg_step *s)
 #define F_ TSG_DIM_FORCE
 #define W_ TSG_DIM_ENERGY
 #define N_ TSG_DIM_NONE
-static const tsg_csv_column csv_steps_cols[] = { { "step", N_ },        { "load_factor", N_ },
-                                                 { "converged", N_ },   { "iterations", N_ },
-                                                 { "pi", W_ },          { "residual_max", W_ },
-                                                 { "newton3_max", W_ }, { "stability", N_ },
-                                                 { "index", N_ },       { "min_eigenvalue", W_ },
-                                                 { "snap_through", N_ } };
+static const tsg_csv_column csv_steps_cols[] = {
+    { "step", N_ },  { "load_factor", N_ },    { "converged", N_ },   { "iterations", N_ },
+    { "pi", W_ },    { "residual_max", W_ },   { "newton3_max", W_ }, { "stability", N_ },
+    { "index", N_ }, { "min_eigenvalue", W_ }, { "snap_through", N_ }
+};
 static const tsg_csv_column csv_struts_cols[] = { { "step", N_ },
                                                   { "load_factor", N_ },
                                                   { "strut", N_ },
