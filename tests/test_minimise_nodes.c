@@ -42,17 +42,18 @@
    path in 16 steps reaches continuously): a minimiser goes down into
    whichever basin the start lies in at the new load, and at a step of a
    quarter of the load this bistable structure has two.  In 16 steps,
-   from the minimum at 0.0625 (Pi 140.46) the minimisers go down at 0.125
-   to Pi 129.66, on the branch Newton's own path takes from 0.1875 on,
-   where Newton from the same state reaches Pi 131.56 (Newton's path is at
-   a saddle there, Pi 133.21: the minimum through 0.0625 ends in a fold
-   before 0.125). */
+   from the minimum at 0.0625 (Pi 140.46) the minimisers went down at
+   0.125 to Pi 129.66, where Newton from the same state reaches Pi 131.56;
+   the check of the branch (docs/solver.md "Snap-through") now keeps them
+   on the branch through 0.0625, the minimum Pi 131.56 at 0.125, to the
+   fold at 0.6065 (tensegrity path's), where they snap through: no step
+   goes to a lower minimum, and the snap's step is not compared. */
 static const struct {
     const char *path;
     size_t steps, lower;
 } problems[] = { { "tests/nodes/example1_nodes.json", 0, 0 },
                  { "tests/nodes/free_prism.json", 0, 0 },
-                 { "tests/nodes/class2.json", 16, 1 },
+                 { "tests/nodes/class2.json", 16, 0 },
                  { "tests/nodes/cable_net.json", 0, 0 } };
 
 /* Two states further apart than this (node_difference) are two
@@ -261,8 +262,10 @@ static void test_second_solve(void)
                     /* every step but the first may start from the given
                        nodes (not an equilibrium) or lead Newton to a saddle
                        (Example 1's last step, the squeezed free prism's
-                       first: a compressive dead pair across its axis) */
-                    test_int(compared + lower + 1 >= steps, 1,
+                       first: a compressive dead pair across its axis), and
+                       but a snap-through (past the fold, Newton from the
+                       state before finds nothing nearby) */
+                    test_int(compared + lower + 1 + tsg_result_nsnaps(r) >= steps, 1,
                              "%s: steps compared with Newton from the same start (%zu of %zu)",
                              what, compared, steps);
                     test_int((long)lower, (long)problems[f].lower,

@@ -616,6 +616,12 @@ static tsg_status solve_again(nodes_run *w, const double *from, double lambda, i
     return store_state(w, lambda, *its, bst);
 }
 
+/* Whether the state's class is known and no minimum. */
+static int no_minimum(const tsg_step *s)
+{
+    return s->stab_class != TSG_STAB_UNKNOWN && s->stab_class != TSG_STAB_MINIMUM;
+}
+
 /* The structure's snap on Newton's path: the step solved again at lambda
    from the state `from` (the branch's last) by a minimiser that takes
    equality constraints (SLSQP, else Ipopt; none built: nothing done), whose
@@ -748,6 +754,10 @@ static tsg_status snap_check(nodes_run *w, size_t s, double lambda, int *its,
         if (bst == TSG_OK && nodes_distance(m, w->q, x, c.pa, c.pb) <= w->o->polish_radius) {
             tsg_result_pop(w->r);
             st = store_state(w, lambda, *its, bst);
+            if (st == TSG_OK && w->be && no_minimum(tsg_result_last(w->r)))
+                /* a stationary point that is no minimum, where a minimiser
+                   stops: its own state stands */
+                st = solve_again(w, cq, lambda, its, info);
         } else {
             memcpy(w->q, cq, nq * sizeof *w->q);
             memcpy(w->mu, cq + nq, ne * sizeof *w->mu);

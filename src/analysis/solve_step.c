@@ -438,6 +438,15 @@ static tsg_status snap_check(tsg_result *r, const tsg_problem *p, solve_ws *w, s
             unstore(r, w);
             memcpy(w->q, x, nq * sizeof *x);
             st = attempt(r, p, w, lambda, rigid, NULL, its, info);
+            cur = st == TSG_OK ? tsg_result_last(r) : NULL;
+            if (cur && (!cur->converged || (cur->stab_class != TSG_STAB_UNKNOWN &&
+                                            cur->stab_class != TSG_STAB_MINIMUM))) {
+                /* a stationary point that is no minimum, where the
+                   minimiser stops: its own state stands */
+                unstore(r, w);
+                memcpy(w->q, w->pred.qaside, nq * sizeof *w->q);
+                st = attempt(r, p, w, lambda, rigid, NULL, its, info);
+            }
         } else {
             memcpy(w->q, w->pred.qaside, nq * sizeof *w->q);
         }
