@@ -60,11 +60,12 @@ static const char *const problem_dirs[] = { "tests/nodes", "problems/nodes" };
    whichever basin the start lies in at the new load, and at a step of a
    quarter of the load this bistable structure has two (Ipopt lands in
    the other, Newton from its state at 0.25 in the first).  In 16 steps,
-   from the minimum at 0.0625 (Pi 140.46) the minimisers go down at 0.125
-   to Pi 129.66, on the branch Newton's own path takes from 0.1875 on,
-   where Newton from the same state reaches Pi 131.56 (Newton's path is at
-   a saddle there, Pi 133.21: the minimum through 0.0625 ends in a fold
-   before 0.125).
+   from the minimum at 0.0625 (Pi 140.46) the minimisers went down at
+   0.125 to Pi 129.66, where Newton from the same state reaches Pi 131.56;
+   the check of the branch (docs/solver.md "Snap-through") now keeps them
+   on the branch through 0.0625, the minimum Pi 131.56 at 0.125, to the
+   fold at 0.6065 (tensegrity path's), where they snap through: no step
+   goes to a lower minimum, and the snap's step is not compared.
    tower2.json: the minimum through load factor 0.8 ends in a fold at
    0.8803 (tensegrity path locates it at 0.880270457; solved in 400
    steps, its least eigenvalue is 15.1 at 0.875 and 2.87 at 0.88, and
@@ -85,10 +86,10 @@ static const struct {
     unsigned stall;
     const char *why;
 } notes[] = {
-    { "tests/nodes/class2.json", 16, 1, 0,
-      "the minimum through load factor 0.0625 ends in a fold before 0.125: the minimisers go "
-      "down from it to the branch Newton's path takes from 0.1875 on (docs/solver.md)" },
-    { "problems/nodes/class2.json", 16, 1, 0,
+    { "tests/nodes/class2.json", 16, 0, 0,
+      "in 16 steps: the branch through load factor 0.0625 ends in a fold at 0.6065, where the "
+      "minimisers snap through (the snap's step not compared; docs/solver.md)" },
+    { "problems/nodes/class2.json", 16, 0, 0,
       "in 16 steps, not its 4: at a step of a quarter of the load this bistable structure has "
       "two minima, and from one state a minimiser and Newton may each land in either; in 16, "
       "the fold of tests/nodes/class2.json (docs/solver.md)" },
@@ -428,8 +429,9 @@ static void second_solve_file(const char *path, tsg_method method, int polish, c
     /* every step but the first may start from the given nodes (not an
        equilibrium) or lead Newton to a saddle (Example 1's last step, the
        squeezed free prism's first: a compressive dead pair across its
-       axis) */
-    test_int(c.compared + c.lower + 1 >= steps, 1,
+       axis), and but a snap-through (past the fold, Newton from the state
+       before finds nothing nearby) */
+    test_int(c.compared + c.lower + 1 + tsg_result_nsnaps(r) >= steps, 1,
              "%s: steps compared with Newton from the same start (%zu of %zu)", what, c.compared,
              steps);
     test_int((long)c.lower, (long)lower,
