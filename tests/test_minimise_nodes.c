@@ -84,19 +84,24 @@ static const struct {
     const char *path;
     size_t steps, lower;
     unsigned stall;
+    size_t refused;
     const char *why;
 } notes[] = {
-    { "tests/nodes/class2.json", 16, 0, 0,
+    { "tests/nodes/example2_nodes.json", 0, 0, 0, 9,
+      "Newton's second solve starts from each state's nodes, where strut 3 lies within 45 "
+      "degrees of the x axis: its joint moments are then refused (its chart is turned, "
+      "docs/model.md); Newton's own path is compared" },
+    { "tests/nodes/class2.json", 16, 0, 0, 0,
       "in 16 steps: the branch through load factor 0.0625 ends in a fold at 0.6065, where the "
       "minimisers snap through (the snap's step not compared; docs/solver.md)" },
-    { "problems/nodes/class2.json", 16, 0, 0,
+    { "problems/nodes/class2.json", 16, 0, 0, 0,
       "in 16 steps, not its 4: at a step of a quarter of the load this bistable structure has "
       "two minima, and from one state a minimiser and Newton may each land in either; in 16, "
       "the fold of tests/nodes/class2.json (docs/solver.md)" },
-    { "problems/nodes/tower2.json", 0, 0, 0,
+    { "problems/nodes/tower2.json", 0, 0, 0, 0,
       "the last step crosses a fold at load factor 0.8803: Newton from the state at 0.8 with "
       "no predictor does not reach the minimum beyond it (Newton's own path does)" },
-    { "problems/nodes/octahedron.json", 0, 0, 1u << TSG_METHOD_MMA | 1u << TSG_METHOD_CCSAQ,
+    { "problems/nodes/octahedron.json", 0, 0, 1u << TSG_METHOD_MMA | 1u << TSG_METHOD_CCSAQ, 0,
       "MMA and CCSAQ stay by the saddle of index 2 where the squeeze starts (the symmetric "
       "orientation) and reach no minimum in opt_maxeval evaluations" },
 };
@@ -107,7 +112,8 @@ static const struct {
 
 /* A copy of the general model m with the nodes at x (3 per node; NULL: m's
    own), every length times ls, every force times fs, every node load and
-   the struts' weight times lambda more, supports, elastic struts and tie
+   the struts' weight and every load on a strut times lambda more, supports,
+   elastic struts and tie
    kinds and names kept, and tie
    `as_strut` (none if out of range) made a rigid strut of its free length,
    the last strut.  NULL if out of memory. */
@@ -153,6 +159,19 @@ static tsg_model *copy_as(const tsg_model *m, const double *x, double ls, double
         for (k = 0; k < 3; k++)
             f[k] *= fs * lambda;
         ok = tsg_model_add_node_load(c, node, f) == TSG_OK;
+    }
+    for (i = 0; ok && i < tsg_model_nloads(m); i++) {
+        /* loads on struts: a force (or turning force) at a distance along
+           the strut, joint moments (force times length) */
+        tsg_load l = *tsg_model_load(m, i);
+        int k;
+        for (k = 0; k < 3; k++)
+            l.force[k] *= fs * lambda;
+        l.at *= ls;
+        l.moment_eps *= fs * ls * lambda;
+        l.moment_beta *= fs * ls * lambda;
+        l.magnitude *= fs * lambda;
+        ok = tsg_model_add_load(c, &l) == TSG_OK;
     }
     if (ok && tsg_model_gravity(m) > 0)
         ok = tsg_model_set_gravity(c, tsg_model_gravity(m) * fs * lambda) == TSG_OK;
@@ -249,7 +268,7 @@ static double force_difference(const tsg_step *a, const tsg_step *b, const tsg_m
    went down into a lower minimum (second_solve) or the two paths are on
    two branches (path_against_newton). */
 typedef struct {
-    size_t compared, lower, apart;
+    size_t compared, lower, apart, refused;
     double dx, df;
 } comparison;
 
@@ -295,6 +314,7 @@ static void second_solve(const tsg_problem *p, const tsg_result *r, comparison *
         tsg_model *cm;
         tsg_problem *np;
         tsg_result *nr = NULL;
+        char msg[TSG_MESSAGE_MAX] = "";
         if (!prev->converged)
             continue; /* the given nodes, which need not be an equilibrium */
         cm = scaled_copy(m, prev->nodes, 1, 1, (double)s / (double)n);
@@ -302,9 +322,13 @@ static void second_solve(const tsg_problem *p, const tsg_result *r, comparison *
         if (!np)
             continue;
         tsg_problem_options(np)->output = tsg_problem_options_const(p)->output;
-        if (tsg_solve(np, &nr, NULL, 0) != TSG_OK) {
+        if (tsg_solve(np, &nr, msg, sizeof msg) == TSG_EINVAL) {
+            c->refused++;
+            printf("  step %zu: not compared: Newton from the same start refuses it (%s)\n", s,
+                   msg);
+        } else if (nr == NULL || tsg_result_status(nr) != TSG_OK) {
             printf("  step %zu: not compared: Newton from the same start does not converge (%s)\n",
-                   s, nr ? tsg_result_message(nr) : "no result");
+                   s, nr ? tsg_result_message(nr) : msg);
         } else {
             const tsg_step *b = tsg_result_step(nr, tsg_result_nsteps(nr) - 1);
             double d;
@@ -431,7 +455,9 @@ static void second_solve_file(const char *path, tsg_method method, int polish, c
        squeezed free prism's first: a compressive dead pair across its
        axis), and but a snap-through (past the fold, Newton from the state
        before finds nothing nearby) */
-    test_int(c.compared + c.lower + 1 + tsg_result_nsnaps(r) >= steps, 1,
+    test_int((long)c.refused, note >= 0 ? (long)notes[note].refused : 0,
+             "%s: second solves refused (a load the start's chart cannot take)", what);
+    test_int(c.compared + c.lower + c.refused + 1 + tsg_result_nsnaps(r) >= steps, 1,
              "%s: steps compared with Newton from the same start (%zu of %zu)", what, c.compared,
              steps);
     test_int((long)c.lower, (long)lower,
