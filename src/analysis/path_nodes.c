@@ -29,8 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis/path_impl.h"
-#include "analysis/solve_impl.h"
+#include "analysis/path_nodes_impl.h"
 #include "core/model_impl.h"
 #include "core/problem_impl.h"
 #include "core/status_impl.h"
@@ -38,55 +37,6 @@
 #include "solvers/newton_kkt.h"
 #include "tsg_energy.h"
 #include "tsg_verify.h"
-
-/* Event functions of a node model's path. */
-enum { NE_SLACK, NE_EIG, NE_TURN };
-
-typedef struct {
-    double s;     /* arclength from the step's start where it lies */
-    int kind;     /* NE_* */
-    size_t which; /* the tie (NE_SLACK), the first eigenvalue (NE_EIG) */
-    size_t span;  /* NE_EIG: the mean of eigenvalues which..which+span-1 */
-    double fa, fb;
-    int ok;          /* located to event_tol */
-    double l, value; /* its load factor and the function's value there */
-    double *q, *mu;  /* the state there */
-} np_pick;
-
-typedef struct {
-    const tsg_problem *p;
-    const tsg_options *o;
-    tsg_path_options po;
-    tsg_path_result *r;
-    const tsg_model *m;        /* r->model, finalised */
-    tsg_newton_kkt_ws *nw;     /* the start's Newton */
-    size_t nq, ne, nt, na, nn; /* coordinates, constraints, ties, moved, nodes */
-    size_t N;                  /* na + ne + 1: the bordered system's order */
-    double lmax, scale;        /* longest strut; the residual's yardstick */
-    unsigned char *held, *active;
-    size_t *act; /* na moved coordinates */
-    double *wt;  /* nq coordinate scales */
-    double *lv, *lv1, *zero;
-    double *g, *g1, *g0, *H, *J, *h, *mneg, *f;
-    double *K, *rhs, *dy;
-    size_t *perm;
-    /* tangents, full length (nq + ne + 1: q, mu, lambda; zero on the
-       coordinates not moved) */
-    double *tau, *tau1, *tt;
-    double *q, *mu, lambda; /* the current point */
-    double *q1, *mu1;       /* the trial point */
-    double *qs, *mus;       /* the corrector's state before a step */
-    double *qp, *mup;       /* a prediction */
-    double *qa, *mua;       /* the near end of a location's bracket */
-    double *x, *sf, *rf, *muv, *fv;
-    double *eig, *T, *tl, *u, *el; /* el: the unit vector of lambda (full) */
-    tsg_rigid_info ri;             /* the load's rigid motions */
-    size_t gauge[6], ng;
-    np_pick *cand;
-    double *candbuf;
-    size_t ncand;
-    double h_step;
-} np_run;
 
 static void np_free(np_run *w)
 {
@@ -171,7 +121,7 @@ static tsg_status np_alloc(np_run *w)
    the held set fixes them worse than gauge_tol of the best choice; then the
    moved coordinates.  Returns 1 if the moved set changed, 0 if not, -1 if
    no choice of coordinates fixes the gauge modes. */
-static int np_gauge(np_run *w, const double *lv, const double *q, int force)
+int tsg_npath_gauge(np_run *w, const double *lv, const double *q, int force)
 {
     double quality = 0;
     size_t g[6], ng, i, na = 0;
@@ -202,7 +152,7 @@ static int np_gauge(np_run *w, const double *lv, const double *q, int force)
    Hessian of the Lagrangian H_L with the multipliers mu) at q there;
    dg/dlambda = grad(q, load 1) - grad(q, no load) into g1 (Pi is linear in
    the load); the constraints h and their dense Jacobian J at q. */
-static tsg_status np_evaluate(np_run *w, const double *q, const double *mu, double lambda, int hess)
+tsg_status tsg_npath_evaluate(np_run *w, const double *q, const double *mu, double lambda, int hess)
 {
     size_t k, j;
     tsg_status st = tsg_model_load_vector(w->m, lambda, q, w->lv);
@@ -237,7 +187,7 @@ static tsg_status np_evaluate(np_run *w, const double *q, const double *mu, doub
     return st;
 }
 
-/* The largest scaled residual at the last np_evaluate: (g - J^T mu)_a
+/* The largest scaled residual at the last tsg_npath_evaluate: (g - J^T mu)_a
    times its coordinate's scale over the moved coordinates, and h times
    S = scale / lmax (both energies). */
 static double np_residual(const np_run *w, const double *mu)
@@ -257,7 +207,7 @@ static double np_residual(const np_run *w, const double *mu)
     return isfinite(mx) ? mx : HUGE_VAL;
 }
 
-/* The bordered system at the last np_evaluate with the arclength row
+/* The bordered system at the last tsg_npath_evaluate with the arclength row
    `row` (full length: t_q on the coordinates, t_lambda last, physical
    units) and the right-hand side w->rhs (scaled: the moved coordinates'
    rows times their scales, the constraints' times S, then the row's),
@@ -306,7 +256,7 @@ static int np_bordered(np_run *w, const double *row)
 /* The scaled norm of a full-length vector (the moved coordinates over
    their scales, the load factor; the multipliers are not part of the
    metric: they follow from q and lambda). */
-static double np_norm(const np_run *w, const double *v)
+double tsg_npath_norm(const np_run *w, const double *v)
 {
     double s = v[w->nq + w->ne] * v[w->nq + w->ne];
     size_t i;
@@ -330,19 +280,19 @@ static double np_along(const np_run *w, const double *t, const double *q, double
 
 /* The unit tangent at (q, mu, lambda) into tau (full length; may be
    prev), oriented along prev (NULL: increasing lambda).  0 if singular. */
-static int np_tangent(np_run *w, const double *q, const double *mu, double lambda,
+int tsg_npath_tangent(np_run *w, const double *q, const double *mu, double lambda,
                       const double *prev, double *tau)
 {
     const size_t L = w->nq + w->ne + 1;
     double nrm;
     size_t i;
-    if (np_evaluate(w, q, mu, lambda, 1) != TSG_OK)
+    if (tsg_npath_evaluate(w, q, mu, lambda, 1) != TSG_OK)
         return 0;
     memset(w->rhs, 0, w->N * sizeof *w->rhs);
     w->rhs[w->N - 1] = 1;
     if (!np_bordered(w, prev ? prev : w->el))
         return 0;
-    nrm = np_norm(w, w->dy);
+    nrm = tsg_npath_norm(w, w->dy);
     if (!(nrm > 0) || !isfinite(nrm))
         return 0;
     for (i = 0; i < L; i++)
@@ -376,21 +326,21 @@ static int np_confirmed(np_run *w, const double *q, const double *mu)
    NULL, or lambda = lp; damped (halved while the residual grows), each
    change of a coordinate at most max_change of its scale.  Returns the
    iterations, or -1. */
-static int np_correct(np_run *w, double *q, double *mu, double *lambda, const double *t,
+int tsg_npath_correct(np_run *w, double *q, double *mu, double *lambda, const double *t,
                       const double *qp, double lp, int max_it)
 {
     const tsg_options *o = w->o;
     const size_t nq = w->nq, ne = w->ne;
     size_t i;
     int it;
-    if (np_evaluate(w, q, mu, *lambda, 0) != TSG_OK ||
+    if (tsg_npath_evaluate(w, q, mu, *lambda, 0) != TSG_OK ||
         tsg_residual_nodes(w->m, w->lv, q, NULL, &w->scale, NULL) != TSG_OK)
         return -1;
     if (!(w->scale > 0))
         w->scale = 1;
     for (it = 0; it <= max_it; it++) {
         double rmax, c;
-        if (np_evaluate(w, q, mu, *lambda, 1) != TSG_OK)
+        if (tsg_npath_evaluate(w, q, mu, *lambda, 1) != TSG_OK)
             return -1;
         rmax = np_residual(w, mu);
         c = t ? np_along(w, t, q, *lambda, qp, lp) : *lambda - lp;
@@ -432,7 +382,7 @@ static int np_correct(np_run *w, double *q, double *mu, double *lambda, const do
                 for (i = 0; i < ne; i++)
                     mu[i] = w->mus[i] + s * w->dy[nq + i];
                 *lambda = lam0 + s * w->dy[nq + ne];
-                if (np_evaluate(w, q, mu, *lambda, 0) == TSG_OK && np_residual(w, mu) <= rmax)
+                if (tsg_npath_evaluate(w, q, mu, *lambda, 0) == TSG_OK && np_residual(w, mu) <= rmax)
                     break;
                 s *= o->ls_shrink;
                 if (s < o->ls_min)
@@ -450,7 +400,7 @@ static int np_correct(np_run *w, double *q, double *mu, double *lambda, const do
    over the longest strut, a force over the yardstick over it).  Its
    strut forces, reactions and multipliers stay in w->sf, w->rf, w->muv;
    *chk (may be NULL) the numbers.  1 if it holds. */
-static int np_verified(np_run *w, const double *q, double lambda, tsg_node_check *chk)
+int tsg_npath_verified(np_run *w, const double *q, double lambda, tsg_node_check *chk)
 {
     tsg_node_check c;
     double ftol_force;
@@ -513,13 +463,10 @@ static void np_node_jacobian(const np_run *w, const double *q, double *X)
    coordinates S W^T y the metric is the identity, H becomes S^-1 W^T V^T H
    V W S^-1 and the gauge tangents S W^T V^T T, projected out by
    tsg_project_out.  Returns their number (0 if not computed). */
-static size_t np_spectrum_at(np_run *w, const double *q, const double *mu, double lambda,
-                             tsg_stab_class *cls, size_t *index, tsg_event *e, size_t crit);
-
-static size_t np_spectrum(np_run *w, const double *q, const double *mu, double lambda,
+size_t tsg_npath_spectrum(np_run *w, const double *q, const double *mu, double lambda,
                           tsg_stab_class *cls, size_t *index)
 {
-    return np_spectrum_at(w, q, mu, lambda, cls, index, NULL, 0);
+    return tsg_npath_spectrum_at(w, q, mu, lambda, cls, index, NULL, 0);
 }
 
 /* The critical eigenvector of a fold or bifurcation e (eigenvalue crit of
@@ -601,7 +548,7 @@ out:
     return ok;
 }
 
-static size_t np_spectrum_at(np_run *w, const double *q, const double *mu, double lambda,
+size_t tsg_npath_spectrum_at(np_run *w, const double *q, const double *mu, double lambda,
                              tsg_stab_class *cls, size_t *index, tsg_event *e, size_t crit)
 {
     const size_t nq = w->nq, ne = w->ne, k = w->ri.ngauge, n3 = 3 * w->nn;
@@ -612,7 +559,7 @@ static size_t np_spectrum_at(np_run *w, const double *q, const double *mu, doubl
     double big = 0, escale = 0, zero_at;
     size_t res = 0;
     *cls = TSG_STAB_UNKNOWN, *index = 0;
-    if (!fr || !X || np_evaluate(w, q, mu, lambda, 1) != TSG_OK)
+    if (!fr || !X || tsg_npath_evaluate(w, q, mu, lambda, 1) != TSG_OK)
         goto out;
     for (i = 0; i < nq; i++)
         if (!w->held[i])
@@ -752,7 +699,7 @@ out:
 /* A verified point (q, mu, lambda) of the path: Pi, the verification's
    residual and yardstick, the smallest eigenvalue, the index and the sign
    of the determinant; 0 if out of memory. */
-static int np_push_point(np_run *w, const double *q, const double *mu, double lambda, int iters,
+int tsg_npath_push_point(np_run *w, const double *q, const double *mu, double lambda, int iters,
                          double h, const tsg_node_check *c)
 {
     tsg_path_point *p = tsg_path_point_slot(w->r, q, w->nq);
@@ -770,7 +717,7 @@ static int np_push_point(np_run *w, const double *q, const double *mu, double la
         p->pi = NAN;
     p->residual_max = c->residual_max;
     p->residual_scale = c->residual_scale;
-    neig = np_spectrum(w, q, mu, lambda, &cls, &p->index);
+    neig = tsg_npath_spectrum(w, q, mu, lambda, &cls, &p->index);
     p->min_eig = neig ? w->eig[0] : NAN;
     p->det_sign = !neig || cls == TSG_STAB_SINGULAR ? 0 : p->index % 2 ? -1 : 1;
     w->r->np++;
@@ -778,13 +725,13 @@ static int np_push_point(np_run *w, const double *q, const double *mu, double la
 }
 
 /* An event at (q, mu, lambda) after the last point; NULL if out of memory. */
-static tsg_event *np_push_event(np_run *w, tsg_event_kind kind, const double *q, const double *mu,
+tsg_event *tsg_npath_push_event(np_run *w, tsg_event_kind kind, const double *q, const double *mu,
                                 double lambda)
 {
     tsg_event *e = tsg_path_event_slot(w->r, kind, q, w->nq, lambda);
     if (!e)
         return NULL;
-    np_spectrum(w, q, mu, lambda, &e->state_class, &e->state_index);
+    tsg_npath_spectrum(w, q, mu, lambda, &e->state_class, &e->state_index);
     tsg_model_load_vector(w->m, lambda, q, w->lv);
     if (tsg_energy(w->m, w->lv, q, &e->pi, NULL, NULL) != TSG_OK)
         e->pi = NAN;
@@ -795,265 +742,13 @@ static tsg_event *np_push_event(np_run *w, tsg_event_kind kind, const double *q,
 
 /* Ends the path at the current point with a loss-of-convergence event and
    the message fmt (with a and b); 0 if out of memory. */
-static int np_unconverged(np_run *w, const char *fmt, double a, double b)
+int tsg_npath_unconverged(np_run *w, const char *fmt, double a, double b)
 {
-    if (!np_push_event(w, TSG_EVENT_NO_CONVERGENCE, w->q, w->mu, w->lambda))
+    if (!tsg_npath_push_event(w, TSG_EVENT_NO_CONVERGENCE, w->q, w->mu, w->lambda))
         return 0;
     w->r->status = TSG_ENOCONV;
     snprintf(w->r->message, sizeof w->r->message, fmt, a, b);
     return 1;
-}
-
-/* ------------------------------------------------------------- events */
-
-/* The value of event function (kind, which, span) at (q, mu, lambda);
-   NE_TURN: the load component of the tangent there oriented along t. */
-static double np_event_value(np_run *w, int kind, size_t which, size_t span, const double *q,
-                             const double *mu, double lambda, const double *t)
-{
-    if (kind == NE_SLACK) {
-        tsg_model_tie_lengths(w->m, q, w->tl);
-        return w->tl[which] - tsg_model_tie(w->m, which)->free_length;
-    }
-    if (kind == NE_TURN)
-        return np_tangent(w, q, mu, lambda, t, w->tt) ? w->tt[w->nq + w->ne] : NAN;
-    {
-        /* several eigenvalues crossing together (a symmetric pair): their
-           mean, as the thesis models' path (path_events.c) */
-        tsg_stab_class cls;
-        size_t index, k, neig = np_spectrum(w, q, mu, lambda, &cls, &index);
-        double sum = 0;
-        if (which + span > neig)
-            return NAN;
-        for (k = 0; k < span; k++)
-            sum += w->eig[which + k];
-        return sum / (double)span;
-    }
-}
-
-/* Locates the zero of an event function between the point (w->q, w->mu,
-   w->lambda) with tangent w->tau and the trial an arclength h1 further,
-   where the function has the values f0 and f1 of opposite signs: regula
-   falsi (Illinois) on the arclength, each trial predicted from the
-   bracket's near end (kept as a state on the path with its own tangent)
-   and corrected onto the path.  The state at the event into pk.  1 if
-   located to event_tol (in the load factor and in the arclength). */
-static int np_locate(np_run *w, np_pick *pk, double h1)
-{
-    const size_t nq = w->nq, ne = w->ne, L = nq + ne + 1;
-    path_bracket b = { 0, h1, pk->fa, pk->fb, w->lambda, w->lambda + h1 * w->tau[nq + ne], 0 };
-    double *tlo = w->tau1, s_off = 0;
-    double *tkeep = malloc(L * sizeof *tkeep);
-    int it, off_branch = 0, ok = 0;
-    size_t i;
-    if (!tkeep)
-        return 0;
-    /* tau1 (the trial's tangent) is kept aside: the bracket's near-end
-       tangent uses its storage */
-    memcpy(tkeep, w->tau1, L * sizeof *tkeep);
-    memcpy(w->qa, w->q, nq * sizeof *w->q);
-    memcpy(w->mua, w->mu, ne * sizeof *w->mu);
-    memcpy(tlo, w->tau, L * sizeof *tlo);
-    memcpy(pk->q, w->q1, nq * sizeof *pk->q);
-    memcpy(pk->mu, w->mu1, ne * sizeof *pk->mu);
-    pk->l = b.lam1, pk->s = h1;
-    for (it = 0; it < LOCATE_MAX_ITER; it++) {
-        double s = tsg_path_bracket_trial(&b, off_branch, s_off), lam, lpred, f, dc = 0;
-        off_branch = 0;
-        for (i = 0; i < nq; i++)
-            w->qp[i] = w->qa[i] + (s - b.s0) * tlo[i];
-        for (i = 0; i < ne; i++)
-            w->mup[i] = w->mua[i] + (s - b.s0) * tlo[nq + i];
-        lpred = lam = b.lam0 + (s - b.s0) * tlo[nq + ne];
-        memcpy(w->q1, w->qp, nq * sizeof *w->q1);
-        memcpy(w->mu1, w->mup, ne * sizeof *w->mu1);
-        if (np_correct(w, w->q1, w->mu1, &lam, tlo, w->qp, lpred,
-                       LOCATE_CORRECTOR_FACTOR * w->po.max_corrector) < 0)
-            break;
-        /* a correction longer than the prediction's step went to another
-           branch: a trial nearer the bracket's near end */
-        dc = (lam - lpred) * (lam - lpred);
-        for (i = 0; i < w->na; i++) {
-            const size_t a = w->act[i];
-            dc += (w->q1[a] - w->qp[a]) * (w->q1[a] - w->qp[a]) / (w->wt[a] * w->wt[a]);
-        }
-        if (sqrt(dc) > s - b.s0) {
-            off_branch = 1, s_off = s;
-            continue;
-        }
-        f = np_event_value(w, pk->kind, pk->which, pk->span, w->q1, w->mu1, lam, tlo);
-        if (!isfinite(f))
-            break;
-        memcpy(pk->q, w->q1, nq * sizeof *pk->q);
-        memcpy(pk->mu, w->mu1, ne * sizeof *pk->mu);
-        pk->l = lam, pk->s = s, pk->value = f;
-        if (tsg_path_bracket_take(&b, s, f, lam)) {
-            memcpy(w->qa, w->q1, nq * sizeof *w->qa);
-            memcpy(w->mua, w->mu1, ne * sizeof *w->mua);
-            if (!np_tangent(w, w->qa, w->mua, b.lam0, tlo, w->tt))
-                break;
-            memcpy(tlo, w->tt, L * sizeof *tlo);
-        }
-        if (tsg_path_bracket_located(&b, lam, f, w->po.event_tol)) {
-            ok = 1;
-            break;
-        }
-    }
-    memcpy(w->tau1, tkeep, L * sizeof *tkeep);
-    free(tkeep);
-    return ok;
-}
-
-/* Compares event function values a and b at the step's ends: a bound
-   reached (from positive to zero or below: a slack tie) or, for an
-   eigenvalue and the tangent's load component, a sign change either way;
-   if so a candidate. */
-static void np_consider(np_run *w, int kind, size_t which, size_t span, double a, double b,
-                        double h)
-{
-    np_pick *pk;
-    if (!isfinite(a) || !isfinite(b))
-        return;
-    if (kind == NE_SLACK ? !(a > 0 && b <= 0) : (a > 0) == (b > 0))
-        return;
-    pk = &w->cand[w->ncand];
-    pk->q = w->candbuf + w->ncand * (w->nq + w->ne);
-    pk->mu = pk->q + w->nq;
-    w->ncand++;
-    pk->kind = kind, pk->which = which, pk->span = span, pk->fa = a, pk->fb = b;
-    pk->s = h * a / (a - b);
-    pk->ok = 0;
-}
-
-static int by_arclength(const void *x, const void *y)
-{
-    const np_pick *a = x, *b = y;
-    if (a->s != b->s)
-        return (a->s > b->s) - (a->s < b->s);
-    if (a->kind != b->kind)
-        return (a->kind > b->kind) - (a->kind < b->kind);
-    return (a->which > b->which) - (a->which < b->which);
-}
-
-/* Outcomes of np_events. */
-enum { NPE_NONE, NPE_FOUND, NPE_FOLD_END, NPE_RETRY, NPE_OOM };
-
-/* The events of the step from the current point (index prev) to the trial
-   (w->q1, w->mu1, l1) an arclength hs further with its tangent w->tau1:
-   slack ties, an eigenvalue crossing zero (a fold where the load factor
-   turns back in the step, a bifurcation where it goes on), and a fold
-   where the load factor turns back with no eigenvalue changing sign; each
-   located and stored in path order. */
-static int np_events(np_run *w, const tsg_path_point *prev, double l1, double hs, int *retries)
-{
-    const size_t nq = w->nq, ne = w->ne;
-    const int turned = (w->tau[nq + ne] > 0) != (w->tau1[nq + ne] > 0);
-    tsg_stab_class cls;
-    size_t i, index1 = 0, neig1;
-    int eig = 0, rc = NPE_NONE;
-    double *q1 = malloc((nq + ne + 1) * sizeof *q1), *mu1 = q1 ? q1 + nq : NULL;
-    if (!q1)
-        return NPE_OOM;
-    memcpy(q1, w->q1, nq * sizeof *q1);
-    memcpy(mu1, w->mu1, ne * sizeof *mu1);
-    w->ncand = 0;
-    for (i = 0; i < w->nt; i++)
-        np_consider(w, NE_SLACK, i, 1,
-                    np_event_value(w, NE_SLACK, i, 1, w->q, w->mu, w->lambda, NULL),
-                    np_event_value(w, NE_SLACK, i, 1, q1, mu1, l1, NULL), hs);
-    neig1 = np_spectrum(w, q1, mu1, l1, &cls, &index1);
-    if (neig1 && prev->det_sign != 0 && index1 != prev->index) {
-        /* the eigenvalues that cross: numbers prev->index.. going negative,
-           or numbers index1.. coming back positive, together by their mean */
-        const size_t lo = index1 > prev->index ? prev->index : index1;
-        const size_t span = index1 > prev->index ? index1 - prev->index : prev->index - index1;
-        const size_t before = w->ncand;
-        np_consider(w, NE_EIG, lo, span,
-                    np_event_value(w, NE_EIG, lo, span, w->q, w->mu, w->lambda, NULL),
-                    np_event_value(w, NE_EIG, lo, span, q1, mu1, l1, NULL), hs);
-        eig = w->ncand > before;
-    }
-    if (turned && !eig)
-        /* the load factor turns back with no eigenvalue changing sign: a
-           fold all the same (the limit point test of AUTO and MATCONT) */
-        np_consider(w, NE_TURN, 0, 1, w->tau[nq + ne], w->tau1[nq + ne], hs);
-    for (i = 0; i < w->ncand; i++) {
-        /* every location starts from the step's start; the trial is put
-           back after each */
-        w->cand[i].ok =
-            np_locate(w, &w->cand[i], hs) && np_verified(w, w->cand[i].q, w->cand[i].l, NULL);
-        memcpy(w->q1, q1, nq * sizeof *q1);
-        memcpy(w->mu1, mu1, ne * sizeof *mu1);
-        if (!w->cand[i].ok && w->cand[i].kind != NE_SLACK && hs > 2 * w->po.h_min &&
-            *retries < LOCATE_RETRIES) {
-            /* a fold or crossing not located: the step again, shorter */
-            (*retries)++;
-            free(q1);
-            return NPE_RETRY;
-        }
-    }
-    *retries = 0;
-    qsort(w->cand, w->ncand, sizeof *w->cand, by_arclength);
-    for (i = 0; i < w->ncand && rc != NPE_FOLD_END; i++) {
-        np_pick *pk = &w->cand[i];
-        const int fold = pk->kind == NE_TURN || (pk->kind == NE_EIG && turned);
-        const tsg_event_kind kind = pk->kind == NE_SLACK ? TSG_EVENT_SLACK
-                                    : fold               ? TSG_EVENT_FOLD
-                                                         : TSG_EVENT_BIFURCATION;
-        tsg_event *e = np_push_event(w, kind, pk->q, pk->mu, pk->l);
-        if (!e) {
-            free(q1);
-            return NPE_OOM;
-        }
-        e->which = pk->kind == NE_SLACK ? pk->which : 0;
-        e->value = pk->value;
-        e->located = pk->ok;
-        e->arclength = prev->arclength + pk->s;
-        if (!pk->ok) { /* the state is the point after it */
-            memcpy(e->q, q1, nq * sizeof *q1);
-            e->load_factor = l1;
-            e->value = pk->fb;
-            e->arclength = prev->arclength + hs;
-        }
-        if (kind != TSG_EVENT_SLACK) {
-            /* the critical eigenvalue: the first of those that cross, or
-               at a fold with none changing sign the one nearest zero */
-            size_t crit = pk->kind == NE_EIG ? pk->which : 0, idx, neig;
-            tsg_stab_class c2;
-            const double *emu = pk->ok ? pk->mu : mu1;
-            neig = np_spectrum(w, e->q, emu, e->load_factor, &c2, &idx);
-            for (idx = 0; pk->kind == NE_TURN && idx < neig; idx++)
-                if (fabs(w->eig[idx]) < fabs(w->eig[crit]))
-                    crit = idx;
-            np_spectrum_at(w, e->q, emu, e->load_factor, &c2, &idx, e, crit);
-            e->det_sign_before = prev->det_sign;
-            e->index_before = prev->index;
-            e->index_after = index1;
-            e->det_sign_after = cls == TSG_STAB_SINGULAR ? 0 : index1 % 2 ? -1 : 1;
-        }
-        if (fold && w->po.after_fold != TSG_AFTER_FOLD_FOLLOW) {
-            w->r->status = TSG_ENOCONV;
-            snprintf(w->r->message, sizeof w->r->message,
-                     "a fold at load factor %.10g: past it there is no nearby equilibrium; the "
-                     "snap-through to a stable state is computed for thesis-format problems "
-                     "only (it needs a minimiser, which does not take a structure of nodes "
-                     "and members yet), so the path ends here (--after-fold follow follows the "
-                     "branch past the fold)",
-                     e->load_factor);
-            rc = NPE_FOLD_END;
-        } else {
-            rc = NPE_FOUND;
-            if (fold) {
-                /* past it the path is a new piece, followed */
-                w->r->branch++;
-                w->r->branch_from = e->load_factor;
-            }
-        }
-    }
-    memcpy(w->q1, q1, nq * sizeof *q1);
-    memcpy(w->mu1, mu1, ne * sizeof *mu1);
-    free(q1);
-    return rc;
 }
 
 /* ------------------------------------------------------------ the driver */
@@ -1133,14 +828,14 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
     if (tsg_model_load_vector(w->m, 1.0, w->q, w->lv1) != TSG_OK)
         return TSG_EINVAL;
     memset(w->zero, 0, TSG_LV * tsg_model_nbodies(w->m) * sizeof *w->zero);
-    if (np_gauge(w, w->zero, w->q, 1) < 0) {
+    if (tsg_npath_gauge(w, w->zero, w->q, 1) < 0) {
         tsg_say(msg, msglen, "no choice of coordinates fixes the rigid motions of the start");
         return TSG_ESINGULAR;
     }
     ng0 = w->ng;
     memset(&info, 0, sizeof info);
     st = tsg_newton_kkt(w->m, w->zero, w->active, w->o, w->nw, w->q, w->mu, &info);
-    if (st != TSG_OK || !np_verified(w, w->q, 0.0, &c)) {
+    if (st != TSG_OK || !tsg_npath_verified(w, w->q, 0.0, &c)) {
         tsg_say(msg, msglen,
                 "the start is not an equilibrium at zero load, and Newton could not make it "
                 "one (%s)",
@@ -1151,11 +846,11 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
     w->lambda = 0;
     w->scale = c.residual_scale > 0 ? c.residual_scale : 1; /* the yardstick of S */
     /* the load's gauge from here on */
-    if (np_gauge(w, w->lv1, w->q, 1) < 0) {
+    if (tsg_npath_gauge(w, w->lv1, w->q, 1) < 0) {
         tsg_say(msg, msglen, "no choice of coordinates fixes the rigid motions of the load");
         return TSG_ESINGULAR;
     }
-    if (!np_push_point(w, w->q, w->mu, 0.0, info.iterations, 0, &c))
+    if (!tsg_npath_push_point(w, w->q, w->mu, 0.0, info.iterations, 0, &c))
         return TSG_ENOMEM;
     if (w->ng < ng0) {
         /* free at zero load, fixed by the load: the start is a branch
@@ -1166,8 +861,8 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
         memcpy(w->q1, w->q, w->nq * sizeof *w->q);
         memcpy(w->mu1, w->mu, w->ne * sizeof *w->mu);
         w->lambda = l1; /* the Hessian there, where the load holds them */
-        it = np_correct(w, w->q1, w->mu1, &w->lambda, NULL, NULL, l1, w->o->max_iter);
-        if (it < 0 || !np_verified(w, w->q1, l1, &c)) {
+        it = tsg_npath_correct(w, w->q1, w->mu1, &w->lambda, NULL, NULL, l1, w->o->max_iter);
+        if (it < 0 || !tsg_npath_verified(w, w->q1, l1, &c)) {
             tsg_say(msg, msglen,
                     "the path cannot start: Newton found no equilibrium at load factor %.6g "
                     "from the start (its first step, in the load alone, where the load fixes "
@@ -1179,10 +874,10 @@ static tsg_status np_start(np_run *w, char *msg, size_t msglen)
         memcpy(w->q, w->q1, w->nq * sizeof *w->q);
         memcpy(w->mu, w->mu1, w->ne * sizeof *w->mu);
         w->lambda = l1;
-        if (!np_push_point(w, w->q, w->mu, l1, it, l1, &c))
+        if (!tsg_npath_push_point(w, w->q, w->mu, l1, it, l1, &c))
             return TSG_ENOMEM;
     }
-    if (!np_tangent(w, w->q, w->mu, w->lambda, NULL, w->tau)) {
+    if (!tsg_npath_tangent(w, w->q, w->mu, w->lambda, NULL, w->tau)) {
         tsg_say(msg, msglen,
                 "the path cannot start: the system is singular at load factor %.6g (no "
                 "stiffness holds the start; give ties, or supports)",
@@ -1203,7 +898,7 @@ static void np_tangent_regauge(np_run *w, double *t)
     for (i = 0; i < w->nq; i++)
         if (!w->active[i])
             t[i] = 0;
-    nrm = np_norm(w, t);
+    nrm = tsg_npath_norm(w, t);
     if (nrm > 0)
         for (i = 0; i < w->nq + w->ne + 1; i++)
             t[i] /= nrm;
@@ -1237,9 +932,9 @@ static int np_step(np_run *w, int *retries)
                  po->max_points, w->lambda, po->lambda_end);
         return 0;
     }
-    gauge = np_gauge(w, w->lv1, w->q, 0);
+    gauge = tsg_npath_gauge(w, w->lv1, w->q, 0);
     if (gauge < 0)
-        return np_unconverged(w,
+        return tsg_npath_unconverged(w,
                               "at load factor %.10g no choice of coordinates fixes the rigid "
                               "motions",
                               w->lambda, 0)
@@ -1257,13 +952,13 @@ static int np_step(np_run *w, int *retries)
         w->mu1[i] = w->mu[i] + hs * w->tau[nq + i];
     l1 = w->lambda + hs * w->tau[L - 1];
     memcpy(w->qp, w->q1, nq * sizeof *w->qp);
-    it = final ? np_correct(w, w->q1, w->mu1, &l1, NULL, NULL, lstop, po->max_corrector)
-               : np_correct(w, w->q1, w->mu1, &l1, w->tau, w->qp, l1, po->max_corrector);
-    if (it < 0 || !np_verified(w, w->q1, l1, &c) ||
-        !np_tangent(w, w->q1, w->mu1, l1, w->tau, w->tau1)) {
+    it = final ? tsg_npath_correct(w, w->q1, w->mu1, &l1, NULL, NULL, lstop, po->max_corrector)
+               : tsg_npath_correct(w, w->q1, w->mu1, &l1, w->tau, w->qp, l1, po->max_corrector);
+    if (it < 0 || !tsg_npath_verified(w, w->q1, l1, &c) ||
+        !tsg_npath_tangent(w, w->q1, w->mu1, l1, w->tau, w->tau1)) {
         w->h_step = 0.5 * hs;
         if (w->h_step < po->h_min)
-            return np_unconverged(w,
+            return tsg_npath_unconverged(w,
                                   "the step fell below %.3g at load factor %.10g: Newton's "
                                   "corrector does not converge beyond it",
                                   po->h_min, w->lambda)
@@ -1273,7 +968,7 @@ static int np_step(np_run *w, int *retries)
     }
     if (final) /* corrected at lambda_end: its arclength is its projection */
         hs = np_along(w, w->tau, w->q1, l1, w->q, w->lambda);
-    ev = np_events(w, &w->r->pts[w->r->np - 1], l1, hs, retries);
+    ev = tsg_npath_events(w, &w->r->pts[w->r->np - 1], l1, hs, retries);
     if (ev == NPE_OOM)
         return -1;
     if (ev == NPE_RETRY) {
@@ -1282,7 +977,7 @@ static int np_step(np_run *w, int *retries)
     }
     if (ev == NPE_FOLD_END)
         return 0;
-    if (!np_push_point(w, w->q1, w->mu1, l1, it, hs, &c)) /* c: its verification above */
+    if (!tsg_npath_push_point(w, w->q1, w->mu1, l1, it, hs, &c)) /* c: its verification above */
         return -1;
     memcpy(w->q, w->q1, nq * sizeof *w->q);
     memcpy(w->mu, w->mu1, ne * sizeof *w->mu);
