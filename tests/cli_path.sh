@@ -132,8 +132,8 @@ fi
 
 # -------------------------------------- structures of nodes and members
 # (docs/path.md, "Structures of nodes and members"): path follows each
-# bundled node structure (a fold ends it: no snap-through is computed
-# there, exit 1; followed past it with --after-fold follow), and every
+# bundled node structure followed past its folds with --after-fold follow
+# (the default snaps through: class2 below), and every
 # point and event it reports passes the independent nodal balance of
 # tests/check_states.c (the document's nodes, strut forces, tensions and
 # reactions against the problem's loads).  References of the numbers:
@@ -154,9 +154,9 @@ check_grep "path on a structure of nodes: the report says what is located there"
     '^  solver:   structure of nodes and members: .*floor and contact events.*thesis-format problems only' \
     "$TMP/stdout"
 cli path tests/nodes/class2.json </dev/null
-expect 1 out "" "path class2 (a shared node: 3 constraints) ends at its fold: exit 1"
-check_grep "path class2: the fold located, and the message says why the path ends there" \
-    '^  status:   a fold at load factor 0.6064605.*snap-through.*thesis-format problems only' \
+expect 0 out "" "path class2 (a shared node: 3 constraints) snaps through at its fold and completes: exit 0"
+check_grep "path class2: the fold located, and the snap-through to a minimum reported" \
+    '^                 snap-through to a minimum, Pi 44.79.* -> 37.81.*, largest node displacement' \
     "$TMP/stdout"
 cli path tests/nodes/free_prism.json --branch new </dev/null
 expect 3 empty "is done for thesis-format problems only" \

@@ -179,13 +179,18 @@ out:
     tsg_problem_free(pt), tsg_problem_free(pn);
 }
 
+/* slack_lateral as nodes against the thesis format's path of the same
+   problem (the thesis path and its snap-through, src/analysis/path_fold.c,
+   are the reference: another model, another minimiser): every event, the
+   fold's snap-through (Pi, the state, a minimum) and the path after it. */
 static void test_slack_fold(void)
 {
     tsg_problem *pt = load("problems/slack_lateral.json"),
                 *pn = load("tests/path/nodes/slack_lateral_nodes.json");
     tsg_path_options po;
     tsg_path_result *rt, *rn;
-    size_t i, j = 0, nt = 0;
+    size_t i, k;
+    double xt[18], xn[18], xerr;
     tsg_path_options_default(&po);
     rt = pt ? run_path(pt, &po, "slack_lateral") : NULL;
     rn = pn ? run_path(pn, &po, "slack_lateral_nodes") : NULL;
@@ -193,37 +198,77 @@ static void test_slack_fold(void)
         test_int(0, 1, "slack_lateral: both paths computed");
         goto out;
     }
-    /* the thesis path's events up to its fold, where the node path ends
-       (no snap-through on a structure of nodes) */
-    for (i = 0; i < tsg_path_nevents(rt); i++) {
-        const tsg_event *a = tsg_path_event(rt, i), *b;
-        nt++;
-        if (j >= tsg_path_nevents(rn)) {
-            test_int((long)j, (long)i + 1, "slack_lateral as nodes: event %zu is there", i);
-            break;
-        }
-        b = tsg_path_event(rn, j++);
+    test_int(tsg_path_status(rn), TSG_OK,
+             "slack_lateral as nodes: the path snaps through at its fold and reaches load "
+             "factor 1, as the thesis format's");
+    test_int((long)tsg_path_nevents(rn), (long)tsg_path_nevents(rt),
+             "slack_lateral as nodes: as many events as the thesis path (slack x 3, the fold, "
+             "slack x 2 after the snap-through)");
+    for (i = 0; i < tsg_path_nevents(rt) && i < tsg_path_nevents(rn); i++) {
+        const tsg_event *a = tsg_path_event(rt, i), *b = tsg_path_event(rn, i);
         test_int(b->kind, a->kind, "slack_lateral as nodes: event %zu is a %s", i,
                  tsg_event_kind_name(a->kind));
         test_rel(b->load_factor, a->load_factor, 1e-10,
                  "slack_lateral as nodes: event %zu (%s) at the thesis path's load factor", i,
                  tsg_event_kind_name(a->kind));
+        test_int((long)b->branch, (long)a->branch, "slack_lateral as nodes: event %zu's branch",
+                 i);
         if (a->kind == TSG_EVENT_SLACK)
             test_int((long)b->which, (long)a->which, "slack_lateral as nodes: event %zu's tie", i);
-        if (a->kind == TSG_EVENT_FOLD) {
-            test_le(hv_ratio(rn, b), 1e-6,
-                    "slack_lateral as nodes: H v = 0 at the fold (H from tsg_energy, v its "
-                    "critical eigenvector; relative, scaled coordinates)");
-            test_rel(b->load_alignment, a->load_alignment, 1e-6,
-                     "slack_lateral as nodes: the fold's load alignment is the thesis path's "
-                     "(the same metric)");
-            break;
-        }
+        if (a->kind != TSG_EVENT_FOLD)
+            continue;
+        test_le(hv_ratio(rn, b), 1e-6,
+                "slack_lateral as nodes: H v = 0 at the fold (H from tsg_energy, v its "
+                "critical eigenvector; relative, scaled coordinates)");
+        test_rel(b->load_alignment, a->load_alignment, 1e-6,
+                 "slack_lateral as nodes: the fold's load alignment is the thesis path's "
+                 "(the same metric)");
+        test_int(b->snap && a->snap, 1,
+                 "slack_lateral as nodes: both paths snap through from the fold");
+        if (!b->snap || !a->snap)
+            continue;
+        test_int(b->snap_class, TSG_STAB_MINIMUM,
+                 "slack_lateral as nodes: the snap-through reaches a minimum");
+        test_int(b->snap_valid, 1, "slack_lateral as nodes: ... physically valid");
+        /* Pi at a minimum is stationary: the two minimisers' states agree
+           to ftol, Pi to its square */
+        test_rel(b->snap_pi, a->snap_pi, 1e-10,
+                 "slack_lateral as nodes: Pi after the snap-through is the thesis path's "
+                 "(the thesis model's descent-Newton, path_fold.c)");
+        test_le(b->snap_pi - b->pi, -1,
+                "slack_lateral as nodes: Pi drops in the snap-through (N mm)");
+        nodes_at(rt, a->snap_q, xt);
+        nodes_at(rn, b->snap_q, xn);
+        xerr = 0;
+        for (k = 0; k < 18; k++)
+            xerr = fmax(xerr, fabs(xt[k] - xn[k]) / 100);
+        test_le(xerr, 1e-9,
+                "slack_lateral as nodes: the state it snaps to is the thesis path's (every "
+                "node, relative to the strut length)");
+        /* the largest node displacement of the jump against the nodes */
+        xerr = 0;
+        nodes_at(rn, b->q, xt);
+        for (k = 0; k < 6; k++)
+            xerr = fmax(xerr, sqrt((xt[3 * k] - xn[3 * k]) * (xt[3 * k] - xn[3 * k]) +
+                                   (xt[3 * k + 1] - xn[3 * k + 1]) * (xt[3 * k + 1] - xn[3 * k + 1]) +
+                                   (xt[3 * k + 2] - xn[3 * k + 2]) * (xt[3 * k + 2] - xn[3 * k + 2])));
+        test_rel(b->snap_max_jump, xerr, 1e-12,
+                 "slack_lateral as nodes: the snap's largest jump is its largest node "
+                 "displacement (mm)");
     }
-    test_int((long)tsg_path_nevents(rn), (long)nt,
-             "slack_lateral as nodes: the thesis path's events up to the fold, and no other");
-    test_int(tsg_path_status(rn), TSG_ENOCONV,
-             "slack_lateral as nodes: the path ends at the fold (no snap-through computed)");
+    {
+        const tsg_path_point *a = tsg_path_point_at(rt, tsg_path_npoints(rt) - 1),
+                             *b = tsg_path_point_at(rn, tsg_path_npoints(rn) - 1);
+        nodes_at(rt, a->q, xt);
+        nodes_at(rn, b->q, xn);
+        xerr = 0;
+        for (k = 0; k < 18; k++)
+            xerr = fmax(xerr, fabs(xt[k] - xn[k]) / 100);
+        test_abs(b->load_factor, 1, 0, "slack_lateral as nodes: the last load factor");
+        test_le(xerr, 1e-9,
+                "slack_lateral as nodes: the last state after the snap-through is the thesis "
+                "path's (every node, relative to the strut length)");
+    }
 out:
     tsg_path_result_free(rt), tsg_path_result_free(rn);
     tsg_problem_free(pt), tsg_problem_free(pn);
@@ -368,6 +413,86 @@ out:
     tsg_problem_free(p);
 }
 
+/* The snap-through of the class-2 structure at its fold: a minimum by
+   tsg_verify_nodes and tsg_stability_nodes (solve's stability class, not
+   the path's spectrum), Pi lower than at the fold, and the path on to load
+   factor 1 (its end against tsg_solve's fixed steps, whose step from 0.5
+   to 0.75 lands on the branch it snaps to: test_end_equals_solve). */
+static void test_snap_class2(void)
+{
+    tsg_problem *p = load("tests/nodes/class2.json");
+    tsg_path_options po;
+    tsg_path_result *r;
+    const tsg_event *e;
+    if (!p)
+        return;
+    tsg_path_options_default(&po);
+    r = run_path(p, &po, "class2");
+    if (!r || tsg_path_nevents(r) < 1) {
+        test_int(0, 1, "class2: the path and its fold computed");
+        goto out;
+    }
+    e = tsg_path_event(r, 0);
+    test_int(tsg_path_status(r), TSG_OK,
+             "class2: the path snaps through at its fold and reaches load factor 1");
+    test_int(e->kind, TSG_EVENT_FOLD, "class2: the first event is the fold");
+    test_int(e->snap, 1, "class2: a stable state to snap to is found");
+    if (e->snap) {
+        const tsg_model *m = tsg_path_model(r);
+        const size_t nq = tsg_model_nq(m), nn = tsg_model_nnodes(m);
+        const size_t nb = tsg_model_nbodies(m), ns = tsg_model_nstruts(m);
+        double *lv = calloc(TSG_LV * nb + 1, sizeof *lv), *f = calloc(nq + 1, sizeof *f);
+        double *mu = calloc(tsg_model_neq(m) + 1, sizeof *mu), *x = calloc(3 * nn, sizeof *x);
+        double *sf = calloc(ns + 1, sizeof *sf), *rf = calloc(3 * nn, sizeof *rf);
+        double *eig = calloc(nq + 1, sizeof *eig);
+        tsg_node_check c;
+        tsg_stab_class cls = TSG_STAB_UNKNOWN;
+        size_t neig = 0, index = 99, k;
+        const tsg_path_point *after = NULL;
+        test_int(e->snap_class, TSG_STAB_MINIMUM, "class2: the path says it snaps to a minimum");
+        test_int(e->snap_valid, 1,
+                 "class2: the state it snaps to is physically valid (no node below the floor, "
+                 "no contact)");
+        test_le(e->snap_pi - e->pi, -1, "class2: Pi drops in the snap-through");
+        if (lv && f && mu && x && sf && rf && eig &&
+            tsg_model_load_vector(m, e->load_factor, e->snap_q, lv) == TSG_OK &&
+            tsg_verify_nodes(m, lv, e->snap_q, f, mu, x, sf, rf, &c) == TSG_OK) {
+            test_le(c.residual_max, tsg_problem_options_const(p)->ftol * c.residual_scale,
+                    "class2: the state it snaps to is an equilibrium at the fold's load "
+                    "(tsg_verify_nodes, every free coordinate)");
+            test_le(c.constraint_max, 1e-9 * tsg_model_longest(m),
+                    "class2: ... its struts keep their lengths and share node 2");
+            test_int(tsg_stability_nodes(m, lv, e->snap_q, mu, NULL, 0, 1e-12,
+                                         tsg_problem_options_const(p)->eig_tol, eig, &neig, &cls,
+                                         &index),
+                     TSG_OK, "class2: tsg_stability_nodes at the state it snaps to");
+            test_int(cls, TSG_STAB_MINIMUM,
+                     "class2: the state it snaps to is a minimum by tsg_stability_nodes");
+            test_int((long)index, 0, "class2: ... index 0");
+        } else {
+            test_int(0, 1, "class2: the state it snaps to verified");
+        }
+        for (k = 0; k < tsg_path_npoints(r); k++)
+            if (tsg_path_point_at(r, k)->branch == 1) {
+                after = tsg_path_point_at(r, k);
+                break;
+            }
+        test_int(after != NULL, 1, "class2: the path goes on past the fold (branch 1)");
+        if (after) {
+            double d = 0;
+            for (k = 0; k < nq; k++)
+                d = fmax(d, fabs(after->q[k] - e->snap_q[k]));
+            test_abs(after->load_factor, e->load_factor, 0,
+                     "class2: the first point past the fold is at the fold's load factor");
+            test_abs(d, 0, 0, "class2: ... and is the state it snaps to");
+        }
+        free(lv), free(f), free(mu), free(x), free(sf), free(rf), free(eig);
+    }
+out:
+    tsg_path_result_free(r);
+    tsg_problem_free(p);
+}
+
 static void test_refusals(void)
 {
     tsg_problem *p = load("tests/nodes/free_prism.json");
@@ -395,6 +520,8 @@ int main(void)
     test_end_equals_solve("tests/nodes/cable_net.json");
     test_end_equals_solve("tests/nodes/example1_nodes.json");
     test_fold_class2();
+    test_snap_class2();
+    test_end_equals_solve("tests/nodes/class2.json");
     test_refusals();
     return test_summary("test_path_nodes");
 }

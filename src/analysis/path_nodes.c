@@ -20,10 +20,11 @@
    Hessian of the Lagrangian on the constraints' tangent space with the
    gauge modes removed (tsg_stability_nodes) crossing zero with the load
    going on (bifurcation), each located by regula falsi on the arclength to
-   event_tol as the thesis models' (src/analysis/path_events.c).  The floor
-   and contact events, the snap-through after a fold and the switch to a
-   crossing branch are the thesis models' only: after a fold the path
-   ends there unless after_fold is FOLLOW. */
+   event_tol as the thesis models' (src/analysis/path_events.c); after a
+   fold, unless after_fold is FOLLOW, the snap-through to a stable state
+   (a minimiser with the equality constraints) and the path on from there
+   (src/analysis/path_nodes_events.c).  The floor and contact events and
+   the switch to a crossing branch are the thesis models' only. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -977,6 +978,20 @@ static int np_step(np_run *w, int *retries)
     }
     if (ev == NPE_FOLD_END)
         return 0;
+    if (ev == NPE_JUMPED) {
+        /* snapped through: on from the stable state reached (w->q, w->mu
+           at w->lambda, stored as a point), toward increasing load */
+        if (tsg_npath_gauge(w, w->lv1, w->q, 0) < 0 ||
+            !tsg_npath_tangent(w, w->q, w->mu, w->lambda, NULL, w->tau))
+            return tsg_npath_unconverged(w,
+                                         "the path cannot go on from the state it snapped to "
+                                         "at load factor %.10g: the system is singular there",
+                                         w->lambda, 0)
+                       ? 0
+                       : -1;
+        w->h_step = po->h_start;
+        return 1;
+    }
     if (!tsg_npath_push_point(w, w->q1, w->mu1, l1, it, hs, &c)) /* c: its verification above */
         return -1;
     memcpy(w->q, w->q1, nq * sizeof *w->q);

@@ -16,7 +16,170 @@
 #include "linalg/dense.h"
 #include "solvers/newton_kkt.h"
 #include "tsg_energy.h"
+#include "solvers/backend.h"
+#include "tsg_contact.h"
 #include "tsg_verify.h"
+
+/* ------------------------------------------------------- the snap-through */
+
+/* The minimiser of the snap-through: the problem's method if it is SLSQP or
+   Ipopt (the two that take equality constraints), else SLSQP, else Ipopt;
+   NULL if neither is built in. */
+static const tsg_backend *np_minimiser(const tsg_options *o)
+{
+    if ((o->method == TSG_METHOD_SLSQP || o->method == TSG_METHOD_IPOPT) &&
+        tsg_method_available(o->method))
+        return tsg_backend_for(o->method);
+    if (tsg_method_available(TSG_METHOD_SLSQP))
+        return tsg_backend_for(TSG_METHOD_SLSQP);
+    if (tsg_method_available(TSG_METHOD_IPOPT))
+        return tsg_backend_for(TSG_METHOD_IPOPT);
+    return NULL;
+}
+
+/* The largest difference, over the longest strut, of the distances between
+   any two nodes at qa and at qb (node positions xa, xb: 3 nnodes each, the
+   caller's): zero when they differ by a rigid motion. */
+static double np_shape_distance(const np_run *w, const double *qa, const double *qb, double *xa,
+                                double *xb)
+{
+    double d = 0;
+    size_t i, j, k;
+    tsg_model_node_positions(w->m, qa, xa);
+    tsg_model_node_positions(w->m, qb, xb);
+    for (i = 0; i < w->nn; i++)
+        for (j = i + 1; j < w->nn; j++) {
+            double da = 0, db = 0;
+            for (k = 0; k < 3; k++) {
+                da += (xa[3 * i + k] - xa[3 * j + k]) * (xa[3 * i + k] - xa[3 * j + k]);
+                db += (xb[3 * i + k] - xb[3 * j + k]) * (xb[3 * i + k] - xb[3 * j + k]);
+            }
+            d = fmax(d, fabs(sqrt(da) - sqrt(db)));
+        }
+    return d / w->lmax;
+}
+
+/* Whether node i lies over the floor of a structure of nodes: not
+   supported in z, and at or above z = 0 (to active_tol of the longest
+   strut) at the start -- the floor of solver.ground (every node not
+   supported in z, z >= 0) for the nodes that start on its side of it (a
+   net given hanging below its supports at z = 0 has no floor under it). */
+int tsg_npath_floor_node(const np_run *w, size_t i)
+{
+    return !(tsg_model_supported(w->m, i) & TSG_SUPPORT_Z) &&
+           tsg_model_node(w->m, i)[2] >= -w->o->active_tol * w->lmax;
+}
+
+/* One minimisation of Pi at load factor lambda from q (in/out), its
+   equalities' multipliers into mu, by the minimiser be (workspace ws) on
+   the moved coordinates, then Newton on the KKT system from there (the
+   polish of solve's minimiser states); 1 if it ends at a verified
+   equilibrium whose stability class is a minimum, with its verification in
+   *c and Pi in *pi, its class in *cls. */
+static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda, double *q,
+                       double *mu, tsg_node_check *c, double *pi, tsg_stab_class *cls)
+{
+    tsg_backend_info info;
+    size_t index;
+    tsg_status st;
+    if (tsg_model_load_vector(w->m, lambda, q, w->lv) != TSG_OK)
+        return 0;
+    memset(&info, 0, sizeof info);
+    info.eq_mult = mu;
+    st = be->solve(w->m, w->lv, w->active, w->o, ws, q, &info);
+    if (st != TSG_OK && st != TSG_ENOCONV)
+        return 0;
+    memset(&info, 0, sizeof info);
+    if (tsg_newton_kkt(w->m, w->lv, w->active, w->o, w->nw, q, mu, &info) != TSG_OK ||
+        !tsg_npath_verified(w, q, lambda, c))
+        return 0;
+    if (tsg_npath_spectrum(w, q, mu, lambda, cls, &index) == 0 || *cls != TSG_STAB_MINIMUM)
+        return 0;
+    tsg_model_load_vector(w->m, lambda, q, w->lv);
+    return tsg_energy(w->m, w->lv, q, pi, NULL, NULL) == TSG_OK;
+}
+
+/* The snap-through from the fold e (its state e->q, its critical vector
+   e->eigvec): from e->q nudged by po.nudge along the critical vector, first
+   to the side where Pi is lower, a minimisation of Pi at the fold's load
+   (np_minimise: SLSQP or Ipopt, with the equality constraints, then Newton
+   on the KKT system and the stability class); if that side leads to no
+   minimum away from the fold's shape (next to a fold Pi is flat to third
+   order along the vector, and a minimum within the nudge of the fold's
+   shape is the stable state just before it), the other side.  The target
+   into e->snap_q (and its multipliers into w->mup, its verification into
+   *c), with its Pi, class, largest node displacement, lowest node over the
+   floor (tsg_npath_floor_node) and contacts (tsg_contact_check, radius
+   contact_radius times the longest strut); e->snap_valid if no node over
+   the floor went below it and nothing touches.  0 if no minimiser is built
+   in or none was found (e->snap 0), 1 if found, -1 out of memory. */
+int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
+{
+    const size_t nq = w->nq, ne = w->ne, nn = w->nn;
+    const tsg_backend *be = np_minimiser(w->o);
+    const double d = w->po.nudge, lf = e->load_factor;
+    double *qt = malloc((2 * nq + 6 * nn + ne + 1) * sizeof *qt), *qm = qt ? qt + nq : NULL;
+    double *xa = qm ? qm + nq : NULL, *xb = xa ? xa + 3 * nn : NULL, *mu0 = xb ? xb + 3 * nn : NULL;
+    double pip = NAN, pim = NAN;
+    void *ws = NULL;
+    size_t i;
+    int side, found = 0;
+    e->snap_q = malloc((nq + 1) * sizeof *e->snap_q);
+    if (!qt || !e->snap_q) {
+        free(qt);
+        return -1;
+    }
+    if (!be || !e->eigvec) {
+        free(qt);
+        return 0;
+    }
+    ws = be->alloc ? be->alloc(w->m) : NULL;
+    if (be->alloc && !ws) {
+        free(qt);
+        return -1;
+    }
+    memcpy(mu0, w->mu1, ne * sizeof *mu0); /* the multipliers near the fold */
+    tsg_model_load_vector(w->m, lf, e->q, w->lv);
+    for (i = 0; i < nq; i++) {
+        qt[i] = e->q[i] + d * e->eigvec[i];
+        qm[i] = e->q[i] - d * e->eigvec[i];
+    }
+    if (tsg_energy(w->m, w->lv, qt, &pip, NULL, NULL) != TSG_OK ||
+        tsg_energy(w->m, w->lv, qm, &pim, NULL, NULL) != TSG_OK)
+        pip = pim = 0;
+    for (side = 0; side < 2 && !found; side++) {
+        const double sg = (pip < pim) == (side == 0) ? 1 : -1;
+        for (i = 0; i < nq; i++)
+            e->snap_q[i] = e->q[i] + sg * d * e->eigvec[i];
+        memcpy(w->mup, mu0, ne * sizeof *w->mup);
+        found = np_minimise(w, be, ws, lf, e->snap_q, w->mup, c, &e->snap_pi, &e->snap_class) &&
+                np_shape_distance(w, e->snap_q, e->q, xa, xb) > d;
+    }
+    if (be->free)
+        be->free(ws);
+    e->snap = found;
+    if (found) {
+        tsg_contact_report cr;
+        const double radius = w->o->contact_radius * w->lmax;
+        tsg_model_node_positions(w->m, e->q, xa);
+        tsg_model_node_positions(w->m, e->snap_q, xb);
+        e->snap_max_jump = 0;
+        e->snap_min_z = HUGE_VAL;
+        for (i = 0; i < nn; i++) {
+            const double dx = xb[3 * i] - xa[3 * i], dy = xb[3 * i + 1] - xa[3 * i + 1];
+            const double dz = xb[3 * i + 2] - xa[3 * i + 2];
+            e->snap_max_jump = fmax(e->snap_max_jump, sqrt(dx * dx + dy * dy + dz * dz));
+            if (tsg_npath_floor_node(w, i))
+                e->snap_min_z = fmin(e->snap_min_z, xb[3 * i + 2]);
+        }
+        e->snap_touching = radius > 0 &&
+                           tsg_contact_check(w->m, e->snap_q, radius, &cr) == TSG_OK &&
+                           cr.touching;
+        e->snap_valid = !(e->snap_min_z < -w->o->active_tol * w->lmax) && !e->snap_touching;
+    }
+    free(qt);
+    return found;
+}
 
 /* ------------------------------------------------------------- events */
 
@@ -206,7 +369,7 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
     }
     *retries = 0;
     qsort(w->cand, w->ncand, sizeof *w->cand, by_arclength);
-    for (i = 0; i < w->ncand && rc != NPE_FOLD_END; i++) {
+    for (i = 0; i < w->ncand && rc != NPE_FOLD_END && rc != NPE_JUMPED; i++) {
         np_pick *pk = &w->cand[i];
         const int fold = pk->kind == NE_TURN || (pk->kind == NE_EIG && turned);
         const tsg_event_kind kind = pk->kind == NE_SLACK ? TSG_EVENT_SLACK
@@ -244,14 +407,53 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
             e->det_sign_after = cls == TSG_STAB_SINGULAR ? 0 : index1 % 2 ? -1 : 1;
         }
         if (fold && w->po.after_fold != TSG_AFTER_FOLD_FOLLOW) {
+            /* the snap-through: the path goes on from the stable state it
+               reaches, or ends at the fold */
+            tsg_node_check c;
+            const int sn = pk->ok ? tsg_npath_snap(w, e, &c) : 0;
+            if (sn < 0) {
+                free(q1);
+                return NPE_OOM;
+            }
+            w->r->branch++;
+            w->r->branch_from = e->load_factor;
+            if (sn > 0 && e->snap_valid) {
+                if (!tsg_npath_push_point(w, e->snap_q, w->mup, e->load_factor, 0, 0, &c)) {
+                    free(q1);
+                    return NPE_OOM;
+                }
+                memcpy(w->q, e->snap_q, nq * sizeof *w->q);
+                memcpy(w->mu, w->mup, ne * sizeof *w->mu);
+                w->lambda = e->load_factor;
+                rc = NPE_JUMPED;
+                break;
+            }
             w->r->status = TSG_ENOCONV;
-            snprintf(w->r->message, sizeof w->r->message,
-                     "a fold at load factor %.10g: past it there is no nearby equilibrium; the "
-                     "snap-through to a stable state is computed for thesis-format problems "
-                     "only (it needs a minimiser, which does not take a structure of nodes "
-                     "and members yet), so the path ends here (--after-fold follow follows the "
-                     "branch past the fold)",
-                     e->load_factor);
+            if (!pk->ok)
+                snprintf(w->r->message, sizeof w->r->message,
+                         "a fold before load factor %.10g, not located: no snap-through from "
+                         "it, so the path ends here",
+                         e->load_factor);
+            else if (!np_minimiser(w->o))
+                snprintf(w->r->message, sizeof w->r->message,
+                         "a fold at load factor %.10g: past it there is no nearby equilibrium, "
+                         "and the snap-through needs a minimiser with equality constraints "
+                         "(SLSQP or Ipopt), neither of which is built in, so the path ends here "
+                         "(--after-fold follow follows the branch past the fold)",
+                         e->load_factor);
+            else if (sn > 0)
+                snprintf(w->r->message, sizeof w->r->message,
+                         "a fold at load factor %.10g: the stable state the structure snaps to "
+                         "is not physically valid (%s), so the path ends here",
+                         e->load_factor,
+                         e->snap_touching ? "struts touch or a tie passes through a strut"
+                                          : "a node goes below the floor");
+            else
+                snprintf(w->r->message, sizeof w->r->message,
+                         "a fold at load factor %.10g: past it there is no nearby equilibrium, "
+                         "and no stable state was found to snap to, so the path ends here "
+                         "(--after-fold follow follows the branch past the fold)",
+                         e->load_factor);
             rc = NPE_FOLD_END;
         } else {
             rc = NPE_FOUND;

@@ -62,7 +62,7 @@ typedef struct {
 } np_run;
 
 /* Outcomes of tsg_npath_events. */
-enum { NPE_NONE, NPE_FOUND, NPE_FOLD_END, NPE_RETRY, NPE_OOM };
+enum { NPE_NONE, NPE_FOUND, NPE_FOLD_END, NPE_JUMPED, NPE_RETRY, NPE_OOM };
 
 /* The gauge of the load lv at q (chosen again when force, or when it
    degenerates) and the moved coordinates: 1 if they changed, 0 if not, -1
@@ -108,5 +108,13 @@ int tsg_npath_unconverged(np_run *w, const char *fmt, double a, double b);
 /* The events of the step from the point prev to the trial (w->q1, w->mu1,
    l1) an arclength hs further (path_nodes_events.c): NPE_*. */
 int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs, int *retries);
+
+/* Whether node i lies over the floor (not supported in z, at or above
+   z = 0 at the start; path_nodes_events.c). */
+int tsg_npath_floor_node(const np_run *w, size_t i);
+/* The snap-through from the fold e into e->snap (path_nodes_events.c): 1
+   found (its multipliers in w->mup, its verification in *c), 0 not, -1 out
+   of memory. */
+int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c);
 
 #endif /* TSG_PATH_NODES_IMPL_H */

@@ -41,8 +41,9 @@ static const char nodes_note[] =
     "structure of nodes and members: pseudo-arclength continuation on its coordinates and the "
     "multipliers of its equality constraints, Newton on the bordered KKT system (LU); "
     "stability from the Hessian of the Lagrangian on the constraints' tangent space; events "
-    "slack, fold and bifurcation (floor and contact events, the snap-through after a fold and "
-    "the switch to a crossing branch are located for thesis-format problems only)";
+    "slack, fold and bifurcation, and after a fold the snap-through (SLSQP or Ipopt with the "
+    "equality constraints, then Newton on the KKT system; floor and contact events and the "
+    "switch to a crossing branch are located for thesis-format problems only)";
 
 /* What a path with follower loads is and is not (tsg_path_conservative). */
 static const char follower_note[] =
@@ -182,7 +183,20 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
             tsg_json_num(out, e->snap_min_z);
             fprintf(out, ", \"touching\": %s", e->snap_touching ? "true" : "false");
             fputs(", \"q\": ", out);
-            tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
+            if (tsg_model_is_general(m)) {
+                /* q flat, and the nodes there */
+                const size_t nn = tsg_model_nnodes(m);
+                double *x = malloc((3 * nn + 1) * sizeof *x);
+                tsg_json_nums(out, e->snap_q, nq);
+                if (x) {
+                    tsg_model_node_positions(m, e->snap_q, x);
+                    fputs(", \"nodes\": ", out);
+                    tsg_json_matrix(out, x, nn, 3);
+                    free(x);
+                }
+            } else {
+                tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
+            }
             fputs("}", out);
         } else {
             fputs("null", out);
@@ -489,15 +503,17 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
     if (isfinite(e->hv_residual)) /* not computed on a structure of nodes */
         fprintf(out, "; |Hv|/|H| = %.2g, load alignment %.2g", e->hv_residual, e->load_alignment);
     fputc('\n', out);
-    if (e->kind == TSG_EVENT_FOLD && tsg_model_is_general(tsg_path_model(r)))
-        return; /* no snap-through computed: the path's message says so */
+    if (e->kind == TSG_EVENT_FOLD && tsg_model_is_general(tsg_path_model(r)) && !e->snap_q)
+        return; /* no snap-through tried (followed past): the path's message says so */
     if (e->kind == TSG_EVENT_FOLD) {
         if (e->snap)
             fprintf(out,
                     "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
-                    "coordinate jump %.4g%s\n",
-                    tsg_stab_class_name(e->snap_class), e->pi, e->snap_pi, e->snap_max_jump,
-                    e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
+                    "%s %.4g%s\n",
+                    tsg_stab_class_name(e->snap_class), e->pi, e->snap_pi,
+                    tsg_model_is_general(tsg_path_model(r)) ? "node displacement"
+                                                            : "coordinate jump",
+                    e->snap_max_jump, e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
         else if (e->snap_turns)
             fprintf(out,
                     "                 no stable state to snap to: struts turn through "
@@ -508,7 +524,8 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
         if (e->snap && !e->snap_valid) {
             fputs("                 ", out);
             if (e->snap_min_z < 0)
-                fprintf(out, "its lowest top is below the floor, at z = %.6g%s", e->snap_min_z,
+                fprintf(out, "its lowest %s is below the floor, at z = %.6g%s",
+                        tsg_model_is_general(tsg_path_model(r)) ? "node" : "top", e->snap_min_z,
                         e->snap_touching ? "; " : "");
             if (e->snap_touching)
                 fputs("struts touch or a tie passes through a strut", out);
