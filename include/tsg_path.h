@@ -40,6 +40,14 @@ typedef struct {
     double nudge;        /* snap-through: the fold state is nudged this far
                             along the critical eigenvector (unit in the
                             metric of the motions, over the longest strut) */
+    double snap_overload; /* snap-through on a structure of nodes and
+                            members: the minimiser runs at the fold's load
+                            factor times 1 + snap_overload, past the fold,
+                            where no equilibrium lies near the fold's state
+                            (at the fold's load Pi is flat to third order
+                            there, and a minimiser stops in that flat
+                            valley); Newton then brings its state back to
+                            the fold's load */
     int branch_new;      /* at a bifurcation, switch to the crossing branch */
     tsg_after_fold after_fold;
     int snap_max_iter; /* iterations of the snap-through minimisation */
@@ -59,7 +67,7 @@ typedef struct {
 
 void tsg_path_options_default(tsg_path_options *options);
 /* TSG_OK if every field lies in its range (lambda_end, h_start, h_min,
-   h_max, max_change and nudge > 0 with h_min <= h_max; grow > 1; event_tol
+   h_max, max_change, nudge and snap_overload > 0 with h_min <= h_max; grow > 1; event_tol
    in [0, 1); easy_iter >= 0; max_corrector, max_points, snap_max_iter >= 1;
    branch_new 0 or 1; a known after_fold); else TSG_EINVAL, and message
    (may be NULL) names the field, its range and its value. */

@@ -513,6 +513,7 @@ static void options(void)
             { "max_change", offsetof(tsg_path_options, max_change), 0, NAN },
             { "event_tol", offsetof(tsg_path_options, event_tol), 0, -1e-9 },
             { "nudge", offsetof(tsg_path_options, nudge), 0, 0 },
+            { "snap_overload", offsetof(tsg_path_options, snap_overload), 0, -1 },
             { "branch_new", offsetof(tsg_path_options, branch_new), 1, 2 },
             { "after_fold", offsetof(tsg_path_options, after_fold), 1, 7 },
             { "snap_max_iter", offsetof(tsg_path_options, snap_max_iter), 1, 0 },

@@ -522,6 +522,9 @@ int main(void)
     test_fold_class2();
     test_snap_class2();
     test_end_equals_solve("tests/nodes/class2.json");
+    /* its fold at 0.88 snapped through, the rest of the path against solve's
+       fixed steps (which jump over the fold onto the same branch) */
+    test_end_equals_solve("problems/nodes/tower2.json");
     test_refusals();
     return test_summary("test_path_nodes");
 }

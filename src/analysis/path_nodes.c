@@ -955,6 +955,18 @@ static int np_step(np_run *w, int *retries)
     memcpy(w->qp, w->q1, nq * sizeof *w->qp);
     it = final ? tsg_npath_correct(w, w->q1, w->mu1, &l1, NULL, NULL, lstop, po->max_corrector)
                : tsg_npath_correct(w, w->q1, w->mu1, &l1, w->tau, w->qp, l1, po->max_corrector);
+    if (!final && it >= 0 && l1 > lstop && w->tau[L - 1] > 0) {
+        /* corrected past the end (the path bends up): the last step
+           instead, predicted to lambda_end and corrected there */
+        hs = (lstop - w->lambda) / w->tau[L - 1];
+        final = 1;
+        for (i = 0; i < nq; i++)
+            w->q1[i] = w->q[i] + hs * w->tau[i];
+        for (i = 0; i < ne; i++)
+            w->mu1[i] = w->mu[i] + hs * w->tau[nq + i];
+        l1 = lstop;
+        it = tsg_npath_correct(w, w->q1, w->mu1, &l1, NULL, NULL, lstop, po->max_corrector);
+    }
     if (it < 0 || !tsg_npath_verified(w, w->q1, l1, &c) ||
         !tsg_npath_tangent(w, w->q1, w->mu1, l1, w->tau, w->tau1)) {
         w->h_step = 0.5 * hs;

@@ -70,10 +70,11 @@ int tsg_npath_floor_node(const np_run *w, size_t i)
            tsg_model_node(w->m, i)[2] >= -w->o->active_tol * w->lmax;
 }
 
-/* One minimisation of Pi at load factor lambda from q (in/out), its
-   equalities' multipliers into mu, by the minimiser be (workspace ws) on
-   the moved coordinates, then Newton on the KKT system from there (the
-   polish of solve's minimiser states); 1 if it ends at a verified
+/* One minimisation of Pi at load factor lambda (1 + po.snap_overload),
+   past the fold, from q (in/out), its equalities' multipliers into mu, by
+   the minimiser be (workspace ws) on the moved coordinates, then Newton on
+   the KKT system from there at lambda (the polish of solve's minimiser
+   states); 1 if it ends at a verified
    equilibrium whose stability class is a minimum, with its verification in
    *c and Pi in *pi, its class in *cls. */
 static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda, double *q,
@@ -82,7 +83,7 @@ static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda
     tsg_backend_info info;
     size_t index;
     tsg_status st;
-    if (tsg_model_load_vector(w->m, lambda, q, w->lv) != TSG_OK)
+    if (tsg_model_load_vector(w->m, lambda * (1 + w->po.snap_overload), q, w->lv) != TSG_OK)
         return 0;
     memset(&info, 0, sizeof info);
     info.eq_mult = mu;
@@ -90,7 +91,8 @@ static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda
     if (st != TSG_OK && st != TSG_ENOCONV)
         return 0;
     memset(&info, 0, sizeof info);
-    if (tsg_newton_kkt(w->m, w->lv, w->active, w->o, w->nw, q, mu, &info) != TSG_OK ||
+    if (tsg_model_load_vector(w->m, lambda, q, w->lv) != TSG_OK ||
+        tsg_newton_kkt(w->m, w->lv, w->active, w->o, w->nw, q, mu, &info) != TSG_OK ||
         !tsg_npath_verified(w, q, lambda, c))
         return 0;
     if (tsg_npath_spectrum(w, q, mu, lambda, cls, &index) == 0 || *cls != TSG_STAB_MINIMUM)
@@ -101,9 +103,9 @@ static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda
 
 /* The snap-through from the fold e (its state e->q, its critical vector
    e->eigvec): from e->q nudged by po.nudge along the critical vector, first
-   to the side where Pi is lower, a minimisation of Pi at the fold's load
-   (np_minimise: SLSQP or Ipopt, with the equality constraints, then Newton
-   on the KKT system and the stability class); if that side leads to no
+   to the side where Pi is lower, a minimisation of Pi just past the fold's
+   load (np_minimise: SLSQP or Ipopt, with the equality constraints, then
+   Newton on the KKT system at the fold's load and the stability class); if that side leads to no
    minimum away from the fold's shape (next to a fold Pi is flat to third
    order along the vector, and a minimum within the nudge of the fold's
    shape is the stable state just before it), the other side.  The target
@@ -111,7 +113,8 @@ static int np_minimise(np_run *w, const tsg_backend *be, void *ws, double lambda
    *c), with its Pi, class, largest node displacement, lowest node over the
    floor (tsg_npath_floor_node) and contacts (tsg_contact_check, radius
    contact_radius times the longest strut); e->snap_valid if no node over
-   the floor went below it and nothing touches.  0 if no minimiser is built
+   the floor went below it and nothing touches that did not touch at the
+   fold.  0 if no minimiser is built
    in or none was found (e->snap 0), 1 if found, -1 out of memory. */
 int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
 {
@@ -160,6 +163,7 @@ int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
     e->snap = found;
     if (found) {
         tsg_contact_report cr;
+        int fold_touching;
         const double radius = w->o->contact_radius * w->lmax;
         tsg_model_node_positions(w->m, e->q, xa);
         tsg_model_node_positions(w->m, e->snap_q, xb);
@@ -175,7 +179,12 @@ int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
         e->snap_touching = radius > 0 &&
                            tsg_contact_check(w->m, e->snap_q, radius, &cr) == TSG_OK &&
                            cr.touching;
-        e->snap_valid = !(e->snap_min_z < -w->o->active_tol * w->lmax) && !e->snap_touching;
+        /* a contact the fold's state had already (a structure given with
+           its members closer than the radius) does not make it invalid */
+        fold_touching = e->snap_touching &&
+                        tsg_contact_check(w->m, e->q, radius, &cr) == TSG_OK && cr.touching;
+        e->snap_valid = !(e->snap_min_z < -w->o->active_tol * w->lmax) &&
+                        !(e->snap_touching && !fold_touching);
     }
     free(qt);
     return found;

@@ -111,6 +111,7 @@ static const tsg_option_spec path_table[] = {
     /* 0: the problem's solver.event_tol, the one tolerance of events */
     P_REAL(event_tol, 0, 0, 1, 0, 1),
     P_REAL(nudge, 1e-3, 0, HUGE_VAL, 1, 1),
+    P_REAL(snap_overload, 1e-3, 0, HUGE_VAL, 1, 1),
     { "branch_new", TSG_OPT_FLAG, offsetof(tsg_path_options, branch_new), 0, 0, 0, 1, 0, 0, 0 },
     P_INT(after_fold, TSG_AFTER_FOLD_JUMP, TSG_AFTER_FOLD_JUMP, TSG_AFTER_FOLD_FOLLOW),
     P_INT(snap_max_iter, 500, 1, INTMAX),
