@@ -151,7 +151,7 @@ done
 cli path tests/nodes/free_prism.json </dev/null
 expect 0 out "" "path on a free-floating prism of nodes: exit 0"
 check_grep "path on a structure of nodes: the report says what is located there" \
-    '^  solver:   structure of nodes and members: .*floor and contact events.*thesis-format problems only' \
+    '^  solver:   structure of nodes and members: .*slack, floor .*, strut and tie contact, fold and bifurcation, and after a fold the snap-through' \
     "$TMP/stdout"
 cli path tests/nodes/class2.json </dev/null
 expect 0 out "" "path class2 (a shared node: 3 constraints) snaps through at its fold and completes: exit 0"

@@ -493,6 +493,125 @@ out:
     tsg_problem_free(p);
 }
 
+/* The node index of a thesis event's member in the node format (strut j
+   is nodes 2j, 2j + 1, 0-based): the top of strut j for a ground event. */
+static size_t thesis_node(const tsg_event *e)
+{
+    return e->kind == TSG_EVENT_GROUND ? 2 * e->which + 1 : e->which;
+}
+
+/* tests/path/cable4_snap.json as nodes against the thesis format's path:
+   the fold and its snap-through target below the floor (not physically
+   valid: the path ends there), and followed past the fold every contact
+   and floor event of the thesis path, the same members at the same load
+   factor (to 1e-10), each state at its threshold (the distance recomputed
+   by tsg_segment_distance from the nodes; a node's z), and
+   tsg_contact_check finding the contact for a radius 1e-6 larger and not
+   for one 1e-6 smaller. */
+static void test_floor_contact(void)
+{
+    tsg_problem *pt = load("tests/path/cable4_snap.json"),
+                *pn = load("tests/path/nodes/cable4_snap_nodes.json");
+    tsg_path_options po;
+    tsg_path_result *rt = NULL, *rn = NULL, *ft = NULL, *fn = NULL;
+    size_t i, k, matched = 0, nfloor = 0, ncontact = 0;
+    double x[24];
+    if (!pt || !pn)
+        goto out;
+    tsg_path_options_default(&po);
+    rt = run_path(pt, &po, "cable4_snap");
+    rn = run_path(pn, &po, "cable4_snap_nodes");
+    po.after_fold = TSG_AFTER_FOLD_FOLLOW;
+    ft = run_path(pt, &po, "cable4_snap, followed");
+    fn = run_path(pn, &po, "cable4_snap_nodes, followed");
+    if (!rt || !rn || !ft || !fn || tsg_path_nevents(rt) < 1 || tsg_path_nevents(rn) < 1) {
+        test_int(0, 1, "cable4: the four paths computed, with their fold");
+        goto out;
+    }
+    {
+        const tsg_event *a = tsg_path_event(rt, 0), *b = tsg_path_event(rn, 0);
+        test_int(b->kind, TSG_EVENT_FOLD, "cable4 as nodes: the first event is the fold");
+        test_rel(b->load_factor, a->load_factor, 1e-10,
+                 "cable4 as nodes: the fold at the thesis path's load factor");
+        test_int(b->snap && !b->snap_valid, 1,
+                 "cable4 as nodes: a minimum to snap to, not physically valid");
+        test_rel(b->snap_pi, a->snap_pi, 1e-10,
+                 "cable4 as nodes: Pi of the snap target is the thesis path's");
+        test_rel(b->snap_min_z, a->snap_min_z, 1e-9,
+                 "cable4 as nodes: its lowest node is the thesis path's lowest top (mm, below "
+                 "the floor)");
+        test_int(tsg_path_status(rn), TSG_ENOCONV,
+                 "cable4 as nodes: the path ends at the fold, as the thesis path");
+    }
+    for (i = 0; i < tsg_path_nevents(ft); i++) {
+        const tsg_event *a = tsg_path_event(ft, i);
+        if (a->kind != TSG_EVENT_GROUND && a->kind != TSG_EVENT_STRUT_CONTACT &&
+            a->kind != TSG_EVENT_TIE_CONTACT)
+            continue;
+        for (k = 0; k < tsg_path_nevents(fn); k++) {
+            const tsg_event *b = tsg_path_event(fn, k);
+            if (b->kind == a->kind && b->which == thesis_node(a) && b->other == a->other &&
+                fabs(b->load_factor - a->load_factor) <= 1e-10 * fmax(1, fabs(a->load_factor)))
+                break;
+        }
+        test_int(k < tsg_path_nevents(fn), 1,
+                 "cable4 as nodes, followed: the thesis path's %s of %zu (and %zu) at load "
+                 "factor %.10g is there, at the same load factor to 1e-10",
+                 tsg_event_kind_name(a->kind), a->which + 1, a->other + 1, a->load_factor);
+        matched += k < tsg_path_nevents(fn);
+    }
+    for (k = 0; k < tsg_path_nevents(fn); k++) {
+        const tsg_event *b = tsg_path_event(fn, k);
+        const tsg_model *m = tsg_path_model(fn);
+        const double L = tsg_model_longest(m);
+        tsg_contact_report lo, hi;
+        size_t na[2], nb[2];
+        if (b->kind != TSG_EVENT_GROUND && b->kind != TSG_EVENT_STRUT_CONTACT &&
+            b->kind != TSG_EVENT_TIE_CONTACT)
+            continue;
+        tsg_model_node_positions(m, b->q, x);
+        if (b->kind == TSG_EVENT_GROUND) {
+            nfloor++;
+            test_le(fabs(x[3 * b->which + 2]), 1e-9 * L,
+                    "cable4 as nodes: at ground event %zu node %zu is on the floor (|z|, mm)", k,
+                    b->which + 1);
+            continue;
+        }
+        ncontact++;
+        if (b->kind == TSG_EVENT_STRUT_CONTACT)
+            tsg_model_strut_nodes(m, b->which, na);
+        else
+            tsg_model_tie_nodes(m, b->which, na);
+        tsg_model_strut_nodes(m, b->other, nb);
+        test_abs(tsg_segment_distance(x + 3 * na[0], x + 3 * na[1], x + 3 * nb[0], x + 3 * nb[1],
+                                      NULL, NULL),
+                 b->threshold, 1e-9 * L,
+                 "cable4 as nodes: at %s event %zu the axes' distance (tsg_segment_distance) "
+                 "is the threshold (mm)",
+                 tsg_event_kind_name(b->kind), k);
+        {
+            const double r = b->threshold / (b->kind == TSG_EVENT_STRUT_CONTACT ? 2 : 1);
+            const int st = b->kind == TSG_EVENT_STRUT_CONTACT;
+            test_int(tsg_contact_check(m, b->q, r * (1 + 1e-6), &hi) == TSG_OK &&
+                         (st ? hi.struts_touch : hi.tie_through) &&
+                         tsg_contact_check(m, b->q, r * (1 - 1e-6), &lo) == TSG_OK &&
+                         !(st ? lo.struts_touch : lo.tie_through),
+                     1,
+                     "cable4 as nodes: tsg_contact_check finds the contact of event %zu (%s) "
+                     "for a radius 1e-6 larger, not for one 1e-6 smaller",
+                     k, st ? "struts touch" : "a tie through a strut");
+        }
+    }
+    test_int((long)(nfloor + ncontact), (long)matched,
+             "cable4 as nodes, followed: its floor and contact events are the thesis path's, "
+             "and no other");
+    test_ge((double)nfloor, 4, "cable4 as nodes, followed: the four tops reach the floor");
+out:
+    tsg_path_result_free(rt), tsg_path_result_free(rn);
+    tsg_path_result_free(ft), tsg_path_result_free(fn);
+    tsg_problem_free(pt), tsg_problem_free(pn);
+}
+
 static void test_refusals(void)
 {
     tsg_problem *p = load("tests/nodes/free_prism.json");
@@ -521,6 +640,7 @@ int main(void)
     test_end_equals_solve("tests/nodes/example1_nodes.json");
     test_fold_class2();
     test_snap_class2();
+    test_floor_contact();
     test_end_equals_solve("tests/nodes/class2.json");
     /* its fold at 0.88 snapped through, the rest of the path against solve's
        fixed steps (which jump over the fold onto the same branch) */

@@ -23,8 +23,11 @@
    event_tol as the thesis models' (src/analysis/path_events.c); after a
    fold, unless after_fold is FOLLOW, the snap-through to a stable state
    (a minimiser with the equality constraints) and the path on from there
-   (src/analysis/path_nodes_events.c).  The floor and contact events and
-   the switch to a crossing branch are the thesis models' only. */
+   (src/analysis/path_nodes_events.c); a node not supported in z reaching
+   the floor z = 0 (ground) and two struts, or a tie and a strut, coming
+   within the contact radius (strut and tie contact), located in the same
+   way.  The switch to a crossing branch and the floor as a constraint
+   (solver.ground) are the thesis models' only. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,7 +52,7 @@ static void np_free(np_run *w)
     free(w->mu1), free(w->qs), free(w->mus), free(w->qp), free(w->mup), free(w->qa), free(w->mua);
     free(w->x), free(w->sf), free(w->rf), free(w->muv), free(w->fv), free(w->eig), free(w->T);
     free(w->tl), free(w->u), free(w->el);
-    free(w->cand), free(w->candbuf);
+    free(w->cand), free(w->candbuf), free(w->xe), free(w->xe1);
 }
 
 static tsg_status np_alloc(np_run *w)
@@ -102,12 +105,15 @@ static tsg_status np_alloc(np_run *w)
     w->el = calloc(NN, sizeof *w->el);
     w->cand = calloc(nc, sizeof *w->cand);
     w->candbuf = calloc(nc * (nq + ne) + 1, sizeof *w->candbuf);
+    w->capcand = nc;
+    w->xe = calloc(3 * nn + 1, sizeof *w->xe);
+    w->xe1 = calloc(3 * nn + 1, sizeof *w->xe1);
     if (!w->nw || !w->held || !w->active || !w->act || !w->wt || !w->lv || !w->lv1 || !w->zero ||
         !w->g || !w->g1 || !w->g0 || !w->H || !w->J || !w->h || !w->mneg || !w->f || !w->K ||
         !w->rhs || !w->dy || !w->perm || !w->tau || !w->tau1 || !w->tt || !w->q || !w->mu ||
         !w->q1 || !w->mu1 || !w->qs || !w->mus || !w->qp || !w->mup || !w->qa || !w->mua || !w->x ||
         !w->sf || !w->rf || !w->muv || !w->fv || !w->eig || !w->T || !w->tl || !w->u || !w->el ||
-        !w->cand || !w->candbuf)
+        !w->cand || !w->candbuf || !w->xe || !w->xe1)
         return TSG_ENOMEM;
     w->el[NN - 1] = 1;
     tsg_model_held(w->m, w->held);
@@ -767,8 +773,9 @@ static tsg_status np_check(np_run *w, tsg_model *m, char *msg, size_t msglen)
     if (o->constraints) {
         tsg_say(msg, msglen,
                 "solver.tension and solver.ground are not followed by tensegrity path on a "
-                "structure of nodes and members (the floor and its events are the thesis "
-                "format's only)");
+                "structure of nodes and members (the floor as a constraint is the thesis "
+                "format's only; without solver.ground a node reaching the floor is a ground "
+                "event, and the path goes on through it)");
         return TSG_EINVAL;
     }
     if (w->po.branch_new) {
@@ -1028,6 +1035,7 @@ tsg_status tsg_path_nodes(const tsg_problem *p, const tsg_path_options *po, tsg_
     np_run w;
     tsg_model *m = tsg_model_copy(p->model);
     tsg_status st;
+    size_t i;
     int rc = 1, retries = 0;
     memset(&w, 0, sizeof w);
     *out = NULL;
@@ -1052,6 +1060,10 @@ tsg_status tsg_path_nodes(const tsg_problem *p, const tsg_path_options *po, tsg_
     w.nq = tsg_model_nq(m), w.ne = tsg_model_neq(m), w.nt = tsg_model_nties(m);
     w.nn = tsg_model_nnodes(m);
     w.lmax = tsg_model_longest(m) > 0 ? tsg_model_longest(m) : 1;
+    w.radius = p->options.contact_radius * w.lmax;
+    for (i = 0; i < w.nn; i++)
+        if (tsg_model_supported(m, i) & TSG_SUPPORT_Z)
+            w.floor = 1;
     st = np_alloc(&w);
     if (st == TSG_OK)
         st = np_start(&w, msg, msglen);

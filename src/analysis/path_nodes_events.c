@@ -59,14 +59,16 @@ static double np_shape_distance(const np_run *w, const double *qa, const double 
     return d / w->lmax;
 }
 
-/* Whether node i lies over the floor of a structure of nodes: not
-   supported in z, and at or above z = 0 (to active_tol of the longest
-   strut) at the start -- the floor of solver.ground (every node not
-   supported in z, z >= 0) for the nodes that start on its side of it (a
-   net given hanging below its supports at z = 0 has no floor under it). */
+/* Whether node i lies over the floor of a structure of nodes: some node
+   of the structure is supported in z (else its height is a choice of the
+   gauge, and there is no floor), node i is not, and it starts at or above
+   z = 0 (to active_tol of the longest strut) -- the floor of solver.ground
+   (every node not supported in z, z >= 0) for the nodes that start on its
+   side of it (a net given hanging below its supports at z = 0 has no floor
+   under it). */
 int tsg_npath_floor_node(const np_run *w, size_t i)
 {
-    return !(tsg_model_supported(w->m, i) & TSG_SUPPORT_Z) &&
+    return w->floor && !(tsg_model_supported(w->m, i) & TSG_SUPPORT_Z) &&
            tsg_model_node(w->m, i)[2] >= -w->o->active_tol * w->lmax;
 }
 
@@ -192,6 +194,42 @@ int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
 
 /* ------------------------------------------------------------- events */
 
+/* The endpoints of strut j (tie j with tie) at node positions x into p, r. */
+static void np_segment(const np_run *w, const double *x, int tie, size_t j, const double **p,
+                       const double **r)
+{
+    size_t nd[2];
+    if (tie)
+        tsg_model_tie_nodes(w->m, j, nd);
+    else
+        tsg_model_strut_nodes(w->m, j, nd);
+    *p = x + 3 * nd[0], *r = x + 3 * nd[1];
+}
+
+/* Whether strut (or tie, tie) a and strut b meet at a node by
+   construction: such members are not compared (as tsg_contact_check). */
+static int np_share(const np_run *w, int tie, size_t a, size_t b)
+{
+    size_t na[2], nb[2];
+    if (tie)
+        tsg_model_tie_nodes(w->m, a, na);
+    else
+        tsg_model_strut_nodes(w->m, a, na);
+    tsg_model_strut_nodes(w->m, b, nb);
+    return na[0] == nb[0] || na[0] == nb[1] || na[1] == nb[0] || na[1] == nb[1];
+}
+
+/* The contact event function of struts (or tie, with tie) a and strut b at
+   node positions x: their axes' least distance (tsg_segment_distance) less
+   two strut radii (a tie: one). */
+static double np_contact_value(const np_run *w, const double *x, int tie, size_t a, size_t b)
+{
+    const double *p1, *r1, *p2, *r2;
+    np_segment(w, x, tie, a, &p1, &r1);
+    np_segment(w, x, 0, b, &p2, &r2);
+    return tsg_segment_distance(p1, r1, p2, r2, NULL, NULL) - (tie ? 1 : 2) * w->radius;
+}
+
 /* The value of event function (kind, which, span) at (q, mu, lambda);
    NE_TURN: the load component of the tangent there oriented along t. */
 static double np_event_value(np_run *w, int kind, size_t which, size_t span, const double *q,
@@ -203,6 +241,11 @@ static double np_event_value(np_run *w, int kind, size_t which, size_t span, con
     }
     if (kind == NE_TURN)
         return tsg_npath_tangent(w, q, mu, lambda, t, w->tt) ? w->tt[w->nq + w->ne] : NAN;
+    if (kind == NE_FLOOR || kind == NE_STRUT || kind == NE_TIE) {
+        tsg_model_node_positions(w->m, q, w->xe1);
+        return kind == NE_FLOOR ? w->xe1[3 * which + 2]
+                                : np_contact_value(w, w->xe1, kind == NE_TIE, which, span);
+    }
     {
         /* several eigenvalues crossing together (a symmetric pair): their
            mean, as the thesis models' path (path_events.c) */
@@ -291,24 +334,91 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
 }
 
 /* Compares event function values a and b at the step's ends: a bound
-   reached (from positive to zero or below: a slack tie) or, for an
-   eigenvalue and the tangent's load component, a sign change either way;
-   if so a candidate. */
-static void np_consider(np_run *w, int kind, size_t which, size_t span, double a, double b,
-                        double h)
+   reached (from positive to zero or below: a slack tie, a node on the
+   floor, a contact) or, for an eigenvalue and the tangent's load
+   component, a sign change either way; if so a candidate (the room for
+   them grown as needed; their states' storage is assigned by
+   np_candidate_states).  0 if out of memory. */
+static int np_consider(np_run *w, int kind, size_t which, size_t span, double a, double b,
+                       double h)
 {
     np_pick *pk;
     if (!isfinite(a) || !isfinite(b))
-        return;
-    if (kind == NE_SLACK ? !(a > 0 && b <= 0) : (a > 0) == (b > 0))
-        return;
-    pk = &w->cand[w->ncand];
-    pk->q = w->candbuf + w->ncand * (w->nq + w->ne);
-    pk->mu = pk->q + w->nq;
-    w->ncand++;
+        return 1;
+    if (kind == NE_EIG || kind == NE_TURN ? (a > 0) == (b > 0) : !(a > 0 && b <= 0))
+        return 1;
+    if (w->ncand == w->capcand) {
+        const size_t cap = 2 * w->capcand;
+        np_pick *c = realloc(w->cand, cap * sizeof *c);
+        double *buf;
+        if (!c)
+            return 0;
+        w->cand = c;
+        buf = realloc(w->candbuf, (cap * (w->nq + w->ne) + 1) * sizeof *buf);
+        if (!buf)
+            return 0;
+        w->candbuf = buf;
+        w->capcand = cap;
+    }
+    pk = &w->cand[w->ncand++];
     pk->kind = kind, pk->which = which, pk->span = span, pk->fa = a, pk->fb = b;
     pk->s = h * a / (a - b);
     pk->ok = 0;
+    return 1;
+}
+
+/* Each candidate's state storage in w->candbuf. */
+static void np_candidate_states(np_run *w)
+{
+    size_t i;
+    for (i = 0; i < w->ncand; i++) {
+        w->cand[i].q = w->candbuf + i * (w->nq + w->ne);
+        w->cand[i].mu = w->cand[i].q + w->nq;
+    }
+}
+
+/* The floor and contact candidates of the step from (w->q) to the trial q1:
+   every node over the floor (tsg_npath_floor_node) whose height reaches
+   zero, and, where the trial has members closer than the radius
+   (tsg_contact_check, which finds the least distances of large structures
+   without visiting every pair), every pair of struts, and of a tie and a
+   strut, not meeting at a node, whose distance reaches its threshold.  0 if
+   out of memory. */
+static int np_consider_floor_contact(np_run *w, const double *q1, double hs)
+{
+    const size_t nn = w->nn, ns = tsg_model_nstruts(w->m), nt = w->nt;
+    tsg_contact_report cr;
+    size_t i, j;
+    int tie;
+    tsg_model_node_positions(w->m, w->q, w->xe);
+    tsg_model_node_positions(w->m, q1, w->xe1);
+    for (i = 0; i < nn; i++)
+        if (tsg_npath_floor_node(w, i) &&
+            !np_consider(w, NE_FLOOR, i, 0, w->xe[3 * i + 2], w->xe1[3 * i + 2], hs))
+            return 0;
+    if (!(w->radius > 0))
+        return 1;
+    {
+        const tsg_status st = tsg_contact_check(w->m, q1, w->radius, &cr);
+        if (st == TSG_ENOMEM)
+            return 0;
+        if (st != TSG_OK || !cr.touching)
+            return 1;
+    }
+    for (tie = 0; tie < 2; tie++)
+        for (i = 0; i < (tie ? nt : ns); i++)
+            for (j = tie ? 0 : i + 1; j < ns; j++) {
+                double a, b;
+                if (np_share(w, tie, i, j))
+                    continue;
+                b = np_contact_value(w, w->xe1, tie, i, j);
+                if (b > 0)
+                    continue;
+                a = np_contact_value(w, w->xe, tie, i, j);
+                if (!np_consider(w, tie ? NE_TIE : NE_STRUT, i, j, a, b, hs))
+                    return 0;
+            }
+    return 1;
 }
 
 static int by_arclength(const void *x, const void *y)
@@ -334,7 +444,7 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
     const int turned = (w->tau[nq + ne] > 0) != (w->tau1[nq + ne] > 0);
     tsg_stab_class cls;
     size_t i, index1 = 0, neig1;
-    int eig = 0, rc = NPE_NONE;
+    int eig = 0, rc = NPE_NONE, ok = 1;
     double *q1 = malloc((nq + ne + 1) * sizeof *q1), *mu1 = q1 ? q1 + nq : NULL;
     if (!q1)
         return NPE_OOM;
@@ -342,9 +452,10 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
     memcpy(mu1, w->mu1, ne * sizeof *mu1);
     w->ncand = 0;
     for (i = 0; i < w->nt; i++)
-        np_consider(w, NE_SLACK, i, 1,
-                    np_event_value(w, NE_SLACK, i, 1, w->q, w->mu, w->lambda, NULL),
-                    np_event_value(w, NE_SLACK, i, 1, q1, mu1, l1, NULL), hs);
+        ok = ok && np_consider(w, NE_SLACK, i, 1,
+                               np_event_value(w, NE_SLACK, i, 1, w->q, w->mu, w->lambda, NULL),
+                               np_event_value(w, NE_SLACK, i, 1, q1, mu1, l1, NULL), hs);
+    ok = ok && np_consider_floor_contact(w, q1, hs);
     neig1 = tsg_npath_spectrum(w, q1, mu1, l1, &cls, &index1);
     if (neig1 && prev->det_sign != 0 && index1 != prev->index) {
         /* the eigenvalues that cross: numbers prev->index.. going negative,
@@ -352,15 +463,20 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
         const size_t lo = index1 > prev->index ? prev->index : index1;
         const size_t span = index1 > prev->index ? index1 - prev->index : prev->index - index1;
         const size_t before = w->ncand;
-        np_consider(w, NE_EIG, lo, span,
-                    np_event_value(w, NE_EIG, lo, span, w->q, w->mu, w->lambda, NULL),
-                    np_event_value(w, NE_EIG, lo, span, q1, mu1, l1, NULL), hs);
+        ok = ok && np_consider(w, NE_EIG, lo, span,
+                               np_event_value(w, NE_EIG, lo, span, w->q, w->mu, w->lambda, NULL),
+                               np_event_value(w, NE_EIG, lo, span, q1, mu1, l1, NULL), hs);
         eig = w->ncand > before;
     }
     if (turned && !eig)
         /* the load factor turns back with no eigenvalue changing sign: a
            fold all the same (the limit point test of AUTO and MATCONT) */
-        np_consider(w, NE_TURN, 0, 1, w->tau[nq + ne], w->tau1[nq + ne], hs);
+        ok = ok && np_consider(w, NE_TURN, 0, 1, w->tau[nq + ne], w->tau1[nq + ne], hs);
+    if (!ok) {
+        free(q1);
+        return NPE_OOM;
+    }
+    np_candidate_states(w);
     for (i = 0; i < w->ncand; i++) {
         /* every location starts from the step's start; the trial is put
            back after each */
@@ -368,7 +484,8 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
             np_locate(w, &w->cand[i], hs) && tsg_npath_verified(w, w->cand[i].q, w->cand[i].l, NULL);
         memcpy(w->q1, q1, nq * sizeof *q1);
         memcpy(w->mu1, mu1, ne * sizeof *mu1);
-        if (!w->cand[i].ok && w->cand[i].kind != NE_SLACK && hs > 2 * w->po.h_min &&
+        if (!w->cand[i].ok && (w->cand[i].kind == NE_EIG || w->cand[i].kind == NE_TURN) &&
+            hs > 2 * w->po.h_min &&
             *retries < LOCATE_RETRIES) {
             /* a fold or crossing not located: the step again, shorter */
             (*retries)++;
@@ -381,15 +498,23 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
     for (i = 0; i < w->ncand && rc != NPE_FOLD_END && rc != NPE_JUMPED; i++) {
         np_pick *pk = &w->cand[i];
         const int fold = pk->kind == NE_TURN || (pk->kind == NE_EIG && turned);
-        const tsg_event_kind kind = pk->kind == NE_SLACK ? TSG_EVENT_SLACK
-                                    : fold               ? TSG_EVENT_FOLD
-                                                         : TSG_EVENT_BIFURCATION;
+        const tsg_event_kind kind = pk->kind == NE_SLACK   ? TSG_EVENT_SLACK
+                                    : pk->kind == NE_FLOOR ? TSG_EVENT_GROUND
+                                    : pk->kind == NE_STRUT ? TSG_EVENT_STRUT_CONTACT
+                                    : pk->kind == NE_TIE   ? TSG_EVENT_TIE_CONTACT
+                                    : fold                 ? TSG_EVENT_FOLD
+                                                           : TSG_EVENT_BIFURCATION;
+        const int critical = kind == TSG_EVENT_FOLD || kind == TSG_EVENT_BIFURCATION;
         tsg_event *e = tsg_npath_push_event(w, kind, pk->q, pk->mu, pk->l);
         if (!e) {
             free(q1);
             return NPE_OOM;
         }
-        e->which = pk->kind == NE_SLACK ? pk->which : 0;
+        e->which = critical ? 0 : pk->which;
+        if (pk->kind == NE_STRUT || pk->kind == NE_TIE) {
+            e->other = pk->span;
+            e->threshold = (pk->kind == NE_TIE ? 1 : 2) * w->radius;
+        }
         e->value = pk->value;
         e->located = pk->ok;
         e->arclength = prev->arclength + pk->s;
@@ -399,7 +524,7 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
             e->value = pk->fb;
             e->arclength = prev->arclength + hs;
         }
-        if (kind != TSG_EVENT_SLACK) {
+        if (critical) {
             /* the critical eigenvalue: the first of those that cross, or
                at a fold with none changing sign the one nearest zero */
             size_t crit = pk->kind == NE_EIG ? pk->which : 0, idx, neig;

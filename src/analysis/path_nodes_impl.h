@@ -13,13 +13,23 @@
 #include "tsg_verify.h"
 
 /* Event functions of a node model's path. */
-enum { NE_SLACK, NE_EIG, NE_TURN };
+enum {
+    NE_SLACK, /* a tie's length less its free length */
+    NE_EIG,   /* the mean of eigenvalues crossing zero */
+    NE_TURN,  /* the tangent's load component */
+    NE_FLOOR, /* a node's height over the floor (tsg_npath_floor_node) */
+    NE_STRUT, /* two struts' axes' distance less two strut radii */
+    NE_TIE    /* a tie's distance from a strut's axis less one radius */
+};
 
 typedef struct {
     double s;     /* arclength from the step's start where it lies */
     int kind;     /* NE_* */
-    size_t which; /* the tie (NE_SLACK), the first eigenvalue (NE_EIG) */
-    size_t span;  /* NE_EIG: the mean of eigenvalues which..which+span-1 */
+    size_t which; /* the tie (NE_SLACK, NE_TIE), the first eigenvalue
+                     (NE_EIG), the node (NE_FLOOR), the first strut
+                     (NE_STRUT) */
+    size_t span;  /* NE_EIG: the mean of eigenvalues which..which+span-1;
+                     NE_STRUT, NE_TIE: the (second) strut */
     double fa, fb;
     int ok;          /* located to event_tol */
     double l, value; /* its load factor and the function's value there */
@@ -57,7 +67,11 @@ typedef struct {
     size_t gauge[6], ng;
     np_pick *cand;
     double *candbuf;
-    size_t ncand;
+    size_t ncand, capcand; /* candidates of a step, and room for them */
+    double *xe, *xe1;      /* node positions at the step's two ends (3 nn) */
+    double radius;         /* the strut radius of the contact events (0: none) */
+    int floor;             /* some node is supported in z: the structure's
+                              height is no gauge choice, and z = 0 a floor */
     double h_step;
 } np_run;
 

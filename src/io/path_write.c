@@ -41,9 +41,10 @@ static const char nodes_note[] =
     "structure of nodes and members: pseudo-arclength continuation on its coordinates and the "
     "multipliers of its equality constraints, Newton on the bordered KKT system (LU); "
     "stability from the Hessian of the Lagrangian on the constraints' tangent space; events "
-    "slack, fold and bifurcation, and after a fold the snap-through (SLSQP or Ipopt with the "
-    "equality constraints, then Newton on the KKT system; floor and contact events and the "
-    "switch to a crossing branch are located for thesis-format problems only)";
+    "slack, floor (a node not supported in z reaching z = 0), strut and tie contact, fold and "
+    "bifurcation, and after a fold the snap-through (SLSQP or Ipopt with the equality "
+    "constraints, then Newton on the KKT system); the switch to a crossing branch and the "
+    "floor as a constraint (solver.ground) are the thesis format's only";
 
 /* What a path with follower loads is and is not (tsg_path_conservative). */
 static const char follower_note[] =
@@ -117,9 +118,10 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     if (e->kind == TSG_EVENT_SLACK)
         fprintf(out, ", \"tie\": \"%s\"", tsg_model_tie(m, e->which)->name);
     if (e->kind == TSG_EVENT_GROUND || e->kind == TSG_EVENT_LIFTOFF)
-        fprintf(out, ", \"strut\": %zu", e->which + 1);
-    if (e->kind == TSG_EVENT_STRUT_CONTACT)
-        fprintf(out, ", \"struts\": [%zu, %zu]", e->which + 1, e->other + 1);
+        fprintf(out, ", \"%s\": %zu", tsg_model_is_general(m) ? "node" : "strut", e->which + 1);
+    if (e->kind == TSG_EVENT_STRUT_CONTACT) /* a node state has its own "struts" */
+        fprintf(out, ", \"%s\": [%zu, %zu]", tsg_model_is_general(m) ? "strut_pair" : "struts",
+                e->which + 1, e->other + 1);
     if (e->kind == TSG_EVENT_TIE_CONTACT)
         fprintf(out, ", \"tie\": \"%s\", \"strut\": %zu", tsg_model_tie(m, e->which)->name,
                 e->other + 1);
@@ -549,8 +551,8 @@ static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
         /* with solver.ground the floor holds it: the points after it say
            the floor's push */
         const tsg_path_point *next = tsg_path_point_at(r, e->point + 1);
-        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)%s\n", e->which + 1,
-                e->value,
+        fprintf(out, ": %s %zu reaches the floor (height %.3g)%s\n",
+                tsg_model_is_general(m) ? "node" : "the top of strut", e->which + 1, e->value,
                 next && next->top_up && next->load_factor == e->load_factor
                     ? "; the floor holds it from here (solver.ground)"
                     : "");
