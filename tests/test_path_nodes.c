@@ -9,7 +9,14 @@
      base and top) to 1e-8 relative, and its bifurcation at the same load
      factor to 1e-10;
    - problems/slack_lateral.json written as nodes: the thesis format's
-     slack events and fold at the same load factors to 1e-10;
+     slack events and fold at the same load factors to 1e-10, the
+     snap-through to the thesis path's state and the events after it;
+   - the snap-through of the class-2 structure: a minimum by
+     tsg_verify_nodes and tsg_stability_nodes, and the path on to load
+     factor 1, where solve's fixed steps end (so for the two-stage tower);
+   - tests/path/cable4_snap.json written as nodes: the snap target below
+     the floor, and followed past the fold the thesis format's floor and
+     contact events, each state at its threshold;
    - the end state of a node model's path equals tsg_solve's last state of
      the same problem to 1e-9, with the same stability index (the
      free-floating prism, the cable net, Example 1 as nodes);
