@@ -23,21 +23,21 @@ typedef enum {
 
 /* Options of a path; tsg_path_options_default() fills every field. */
 typedef struct {
-    double lambda_end;   /* the load factor where the path ends (default 1;
+    double lambda_end;    /* the load factor where the path ends (default 1;
                             more than 1 extends the problem's load) */
-    double h_start;      /* first arclength step (scaled units: load factor,
+    double h_start;       /* first arclength step (scaled units: load factor,
                             angles in rad, base coordinates in longest struts) */
-    double h_min, h_max; /* step limits; a step below h_min ends the path */
-    double grow;         /* step growth after an easy step (> 1) */
-    int easy_iter;       /* a corrector taking at most this many iterations is easy */
-    int max_corrector;   /* corrector iterations before the step is halved */
-    double max_change;   /* largest change of an angle (rad) or base coordinate
+    double h_min, h_max;  /* step limits; a step below h_min ends the path */
+    double grow;          /* step growth after an easy step (> 1) */
+    int easy_iter;        /* a corrector taking at most this many iterations is easy */
+    int max_corrector;    /* corrector iterations before the step is halved */
+    double max_change;    /* largest change of an angle (rad) or base coordinate
                             (longest struts) in one step before it is halved */
-    size_t max_points;   /* largest number of points on the path */
-    double event_tol;    /* events located in the load factor to this,
+    size_t max_points;    /* largest number of points on the path */
+    double event_tol;     /* events located in the load factor to this,
                             relative; 0 (the default): the problem's
                             solver.event_tol, the one tolerance of events */
-    double nudge;        /* snap-through: the fold state is nudged this far
+    double nudge;         /* snap-through: the fold state is nudged this far
                             along the critical eigenvector (unit in the
                             metric of the motions, over the longest strut) */
     double snap_overload; /* snap-through on a structure of nodes and
@@ -48,7 +48,7 @@ typedef struct {
                             there, and a minimiser stops in that flat
                             valley); Newton then brings its state back to
                             the fold's load */
-    int branch_new;      /* at a bifurcation, switch to the crossing branch */
+    int branch_new;       /* at a bifurcation, switch to the crossing branch */
     tsg_after_fold after_fold;
     int snap_max_iter; /* iterations of the snap-through minimisation */
     /* stopping early: before each step the path calls stop(stop_user)

@@ -218,8 +218,7 @@ static void test_slack_fold(void)
         test_rel(b->load_factor, a->load_factor, 1e-10,
                  "slack_lateral as nodes: event %zu (%s) at the thesis path's load factor", i,
                  tsg_event_kind_name(a->kind));
-        test_int((long)b->branch, (long)a->branch, "slack_lateral as nodes: event %zu's branch",
-                 i);
+        test_int((long)b->branch, (long)a->branch, "slack_lateral as nodes: event %zu's branch", i);
         if (a->kind == TSG_EVENT_SLACK)
             test_int((long)b->which, (long)a->which, "slack_lateral as nodes: event %zu's tie", i);
         if (a->kind != TSG_EVENT_FOLD)
@@ -256,9 +255,10 @@ static void test_slack_fold(void)
         xerr = 0;
         nodes_at(rn, b->q, xt);
         for (k = 0; k < 6; k++)
-            xerr = fmax(xerr, sqrt((xt[3 * k] - xn[3 * k]) * (xt[3 * k] - xn[3 * k]) +
-                                   (xt[3 * k + 1] - xn[3 * k + 1]) * (xt[3 * k + 1] - xn[3 * k + 1]) +
-                                   (xt[3 * k + 2] - xn[3 * k + 2]) * (xt[3 * k + 2] - xn[3 * k + 2])));
+            xerr =
+                fmax(xerr, sqrt((xt[3 * k] - xn[3 * k]) * (xt[3 * k] - xn[3 * k]) +
+                                (xt[3 * k + 1] - xn[3 * k + 1]) * (xt[3 * k + 1] - xn[3 * k + 1]) +
+                                (xt[3 * k + 2] - xn[3 * k + 2]) * (xt[3 * k + 2] - xn[3 * k + 2])));
         test_rel(b->snap_max_jump, xerr, 1e-12,
                  "slack_lateral as nodes: the snap's largest jump is its largest node "
                  "displacement (mm)");

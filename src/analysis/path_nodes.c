@@ -389,7 +389,8 @@ int tsg_npath_correct(np_run *w, double *q, double *mu, double *lambda, const do
                 for (i = 0; i < ne; i++)
                     mu[i] = w->mus[i] + s * w->dy[nq + i];
                 *lambda = lam0 + s * w->dy[nq + ne];
-                if (tsg_npath_evaluate(w, q, mu, *lambda, 0) == TSG_OK && np_residual(w, mu) <= rmax)
+                if (tsg_npath_evaluate(w, q, mu, *lambda, 0) == TSG_OK &&
+                    np_residual(w, mu) <= rmax)
                     break;
                 s *= o->ls_shrink;
                 if (s < o->ls_min)
@@ -942,10 +943,11 @@ static int np_step(np_run *w, int *retries)
     }
     gauge = tsg_npath_gauge(w, w->lv1, w->q, 0);
     if (gauge < 0)
-        return tsg_npath_unconverged(w,
-                              "at load factor %.10g no choice of coordinates fixes the rigid "
-                              "motions",
-                              w->lambda, 0)
+        return tsg_npath_unconverged(
+                   w,
+                   "at load factor %.10g no choice of coordinates fixes the rigid "
+                   "motions",
+                   w->lambda, 0)
                    ? 0
                    : -1;
     if (gauge > 0)
@@ -979,9 +981,9 @@ static int np_step(np_run *w, int *retries)
         w->h_step = 0.5 * hs;
         if (w->h_step < po->h_min)
             return tsg_npath_unconverged(w,
-                                  "the step fell below %.3g at load factor %.10g: Newton's "
-                                  "corrector does not converge beyond it",
-                                  po->h_min, w->lambda)
+                                         "the step fell below %.3g at load factor %.10g: Newton's "
+                                         "corrector does not converge beyond it",
+                                         po->h_min, w->lambda)
                        ? 0
                        : -1;
         return 1;

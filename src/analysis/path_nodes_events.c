@@ -178,15 +178,14 @@ int tsg_npath_snap(np_run *w, tsg_event *e, tsg_node_check *c)
             if (tsg_npath_floor_node(w, i))
                 e->snap_min_z = fmin(e->snap_min_z, xb[3 * i + 2]);
         }
-        e->snap_touching = radius > 0 &&
-                           tsg_contact_check(w->m, e->snap_q, radius, &cr) == TSG_OK &&
-                           cr.touching;
+        e->snap_touching =
+            radius > 0 && tsg_contact_check(w->m, e->snap_q, radius, &cr) == TSG_OK && cr.touching;
         /* a contact the fold's state had already (a structure given with
            its members closer than the radius) does not make it invalid */
-        fold_touching = e->snap_touching &&
-                        tsg_contact_check(w->m, e->q, radius, &cr) == TSG_OK && cr.touching;
-        e->snap_valid = !(e->snap_min_z < -w->o->active_tol * w->lmax) &&
-                        !(e->snap_touching && !fold_touching);
+        fold_touching =
+            e->snap_touching && tsg_contact_check(w->m, e->q, radius, &cr) == TSG_OK && cr.touching;
+        e->snap_valid =
+            !(e->snap_min_z < -w->o->active_tol * w->lmax) && !(e->snap_touching && !fold_touching);
     }
     free(qt);
     return found;
@@ -297,7 +296,7 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
         memcpy(w->q1, w->qp, nq * sizeof *w->q1);
         memcpy(w->mu1, w->mup, ne * sizeof *w->mu1);
         if (tsg_npath_correct(w, w->q1, w->mu1, &lam, tlo, w->qp, lpred,
-                       LOCATE_CORRECTOR_FACTOR * w->po.max_corrector) < 0)
+                              LOCATE_CORRECTOR_FACTOR * w->po.max_corrector) < 0)
             break;
         /* a correction longer than the prediction's step went to another
            branch: a trial nearer the bracket's near end */
@@ -339,8 +338,7 @@ static int np_locate(np_run *w, np_pick *pk, double h1)
    component, a sign change either way; if so a candidate (the room for
    them grown as needed; their states' storage is assigned by
    np_candidate_states).  0 if out of memory. */
-static int np_consider(np_run *w, int kind, size_t which, size_t span, double a, double b,
-                       double h)
+static int np_consider(np_run *w, int kind, size_t which, size_t span, double a, double b, double h)
 {
     np_pick *pk;
     if (!isfinite(a) || !isfinite(b))
@@ -431,7 +429,6 @@ static int by_arclength(const void *x, const void *y)
     return (a->which > b->which) - (a->which < b->which);
 }
 
-
 /* The events of the step from the current point (index prev) to the trial
    (w->q1, w->mu1, l1) an arclength hs further with its tangent w->tau1:
    slack ties, an eigenvalue crossing zero (a fold where the load factor
@@ -480,13 +477,12 @@ int tsg_npath_events(np_run *w, const tsg_path_point *prev, double l1, double hs
     for (i = 0; i < w->ncand; i++) {
         /* every location starts from the step's start; the trial is put
            back after each */
-        w->cand[i].ok =
-            np_locate(w, &w->cand[i], hs) && tsg_npath_verified(w, w->cand[i].q, w->cand[i].l, NULL);
+        w->cand[i].ok = np_locate(w, &w->cand[i], hs) &&
+                        tsg_npath_verified(w, w->cand[i].q, w->cand[i].l, NULL);
         memcpy(w->q1, q1, nq * sizeof *q1);
         memcpy(w->mu1, mu1, ne * sizeof *mu1);
         if (!w->cand[i].ok && (w->cand[i].kind == NE_EIG || w->cand[i].kind == NE_TURN) &&
-            hs > 2 * w->po.h_min &&
-            *retries < LOCATE_RETRIES) {
+            hs > 2 * w->po.h_min && *retries < LOCATE_RETRIES) {
             /* a fold or crossing not located: the step again, shorter */
             (*retries)++;
             free(q1);

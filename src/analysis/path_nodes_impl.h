@@ -114,8 +114,8 @@ size_t tsg_npath_spectrum(np_run *w, const double *q, const double *mu, double l
 int tsg_npath_push_point(np_run *w, const double *q, const double *mu, double lambda, int iters,
                          double h, const tsg_node_check *c);
 /* An event at (q, mu, lambda) after the last point; NULL if out of memory. */
-tsg_event *tsg_npath_push_event(np_run *w, tsg_event_kind kind, const double *q,
-                                const double *mu, double lambda);
+tsg_event *tsg_npath_push_event(np_run *w, tsg_event_kind kind, const double *q, const double *mu,
+                                double lambda);
 /* Ends the path at the current point with a loss-of-convergence event
    and the message fmt (with a and b); 0 if out of memory. */
 int tsg_npath_unconverged(np_run *w, const char *fmt, double a, double b);
