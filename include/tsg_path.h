@@ -23,24 +23,32 @@ typedef enum {
 
 /* Options of a path; tsg_path_options_default() fills every field. */
 typedef struct {
-    double lambda_end;   /* the load factor where the path ends (default 1;
+    double lambda_end;    /* the load factor where the path ends (default 1;
                             more than 1 extends the problem's load) */
-    double h_start;      /* first arclength step (scaled units: load factor,
+    double h_start;       /* first arclength step (scaled units: load factor,
                             angles in rad, base coordinates in longest struts) */
-    double h_min, h_max; /* step limits; a step below h_min ends the path */
-    double grow;         /* step growth after an easy step (> 1) */
-    int easy_iter;       /* a corrector taking at most this many iterations is easy */
-    int max_corrector;   /* corrector iterations before the step is halved */
-    double max_change;   /* largest change of an angle (rad) or base coordinate
+    double h_min, h_max;  /* step limits; a step below h_min ends the path */
+    double grow;          /* step growth after an easy step (> 1) */
+    int easy_iter;        /* a corrector taking at most this many iterations is easy */
+    int max_corrector;    /* corrector iterations before the step is halved */
+    double max_change;    /* largest change of an angle (rad) or base coordinate
                             (longest struts) in one step before it is halved */
-    size_t max_points;   /* largest number of points on the path */
-    double event_tol;    /* events located in the load factor to this,
+    size_t max_points;    /* largest number of points on the path */
+    double event_tol;     /* events located in the load factor to this,
                             relative; 0 (the default): the problem's
                             solver.event_tol, the one tolerance of events */
-    double nudge;        /* snap-through: the fold state is nudged this far
+    double nudge;         /* snap-through: the fold state is nudged this far
                             along the critical eigenvector (unit in the
                             metric of the motions, over the longest strut) */
-    int branch_new;      /* at a bifurcation, switch to the crossing branch */
+    double snap_overload; /* snap-through on a structure of nodes and
+                            members: the minimiser runs at the fold's load
+                            factor times 1 + snap_overload, past the fold,
+                            where no equilibrium lies near the fold's state
+                            (at the fold's load Pi is flat to third order
+                            there, and a minimiser stops in that flat
+                            valley); Newton then brings its state back to
+                            the fold's load */
+    int branch_new;       /* at a bifurcation, switch to the crossing branch */
     tsg_after_fold after_fold;
     int snap_max_iter; /* iterations of the snap-through minimisation */
     /* large structures (docs/path.md, "Large structures"): from this many
@@ -68,9 +76,9 @@ typedef struct {
 
 void tsg_path_options_default(tsg_path_options *options);
 /* TSG_OK if every field lies in its range (lambda_end, h_start, h_min,
-   h_max, max_change and nudge > 0 with h_min <= h_max; grow > 1; event_tol
-   in [0, 1); easy_iter >= 0; max_corrector, max_points, snap_max_iter,
-   sparse_min_struts, refine_max, inverse_iter >= 1;
+   h_max, max_change, nudge and snap_overload > 0 with h_min <= h_max; grow
+   > 1; event_tol in [0, 1); easy_iter >= 0; max_corrector, max_points,
+   snap_max_iter, sparse_min_struts, refine_max, inverse_iter >= 1;
    branch_new 0 or 1; a known after_fold); else TSG_EINVAL, and message
    (may be NULL) names the field, its range and its value. */
 tsg_status tsg_path_options_check(const tsg_path_options *options, char *message, size_t msglen);

@@ -41,8 +41,10 @@ static const char nodes_note[] =
     "structure of nodes and members: pseudo-arclength continuation on its coordinates and the "
     "multipliers of its equality constraints, Newton on the bordered KKT system (LU); "
     "stability from the Hessian of the Lagrangian on the constraints' tangent space; events "
-    "slack, fold and bifurcation (floor and contact events, the snap-through after a fold and "
-    "the switch to a crossing branch are located for thesis-format problems only)";
+    "slack, floor (a node not supported in z reaching z = 0), strut and tie contact, fold and "
+    "bifurcation, and after a fold the snap-through (SLSQP or Ipopt with the equality "
+    "constraints, then Newton on the KKT system); the switch to a crossing branch and the "
+    "floor as a constraint (solver.ground) are the thesis format's only";
 
 /* What a path with follower loads is and is not (tsg_path_conservative). */
 static const char follower_note[] =
@@ -116,9 +118,10 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
     if (e->kind == TSG_EVENT_SLACK)
         fprintf(out, ", \"tie\": \"%s\"", tsg_model_tie(m, e->which)->name);
     if (e->kind == TSG_EVENT_GROUND || e->kind == TSG_EVENT_LIFTOFF)
-        fprintf(out, ", \"strut\": %zu", e->which + 1);
-    if (e->kind == TSG_EVENT_STRUT_CONTACT)
-        fprintf(out, ", \"struts\": [%zu, %zu]", e->which + 1, e->other + 1);
+        fprintf(out, ", \"%s\": %zu", tsg_model_is_general(m) ? "node" : "strut", e->which + 1);
+    if (e->kind == TSG_EVENT_STRUT_CONTACT) /* a node state has its own "struts" */
+        fprintf(out, ", \"%s\": [%zu, %zu]", tsg_model_is_general(m) ? "strut_pair" : "struts",
+                e->which + 1, e->other + 1);
     if (e->kind == TSG_EVENT_TIE_CONTACT)
         fprintf(out, ", \"tie\": \"%s\", \"strut\": %zu", tsg_model_tie(m, e->which)->name,
                 e->other + 1);
@@ -182,7 +185,20 @@ static void json_event(FILE *out, const tsg_model *m, const tsg_event *e, size_t
             tsg_json_num(out, e->snap_min_z);
             fprintf(out, ", \"touching\": %s", e->snap_touching ? "true" : "false");
             fputs(", \"q\": ", out);
-            tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
+            if (tsg_model_is_general(m)) {
+                /* q flat, and the nodes there */
+                const size_t nn = tsg_model_nnodes(m);
+                double *x = malloc((3 * nn + 1) * sizeof *x);
+                tsg_json_nums(out, e->snap_q, nq);
+                if (x) {
+                    tsg_model_node_positions(m, e->snap_q, x);
+                    fputs(", \"nodes\": ", out);
+                    tsg_json_matrix(out, x, nn, 3);
+                    free(x);
+                }
+            } else {
+                tsg_json_matrix(out, e->snap_q, nq / TSG_QPS, TSG_QPS);
+            }
             fputs("}", out);
         } else {
             fputs("null", out);
@@ -489,15 +505,17 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
     if (isfinite(e->hv_residual)) /* not computed on a structure of nodes */
         fprintf(out, "; |Hv|/|H| = %.2g, load alignment %.2g", e->hv_residual, e->load_alignment);
     fputc('\n', out);
-    if (e->kind == TSG_EVENT_FOLD && tsg_model_is_general(tsg_path_model(r)))
-        return; /* no snap-through computed: the path's message says so */
+    if (e->kind == TSG_EVENT_FOLD && tsg_model_is_general(tsg_path_model(r)) && !e->snap_q)
+        return; /* no snap-through tried (followed past): the path's message says so */
     if (e->kind == TSG_EVENT_FOLD) {
         if (e->snap)
             fprintf(out,
                     "                 snap-through to a %s, Pi %.6g -> %.6g, largest "
-                    "coordinate jump %.4g%s\n",
-                    tsg_stab_class_name(e->snap_class), e->pi, e->snap_pi, e->snap_max_jump,
-                    e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
+                    "%s %.4g%s\n",
+                    tsg_stab_class_name(e->snap_class), e->pi, e->snap_pi,
+                    tsg_model_is_general(tsg_path_model(r)) ? "node displacement"
+                                                            : "coordinate jump",
+                    e->snap_max_jump, e->snap_valid ? "" : "; NOT PHYSICALLY VALID:");
         else if (e->snap_turns)
             fprintf(out,
                     "                 no stable state to snap to: struts turn through "
@@ -508,7 +526,8 @@ static void rep_fold(FILE *out, const tsg_path_result *r, const tsg_event *e)
         if (e->snap && !e->snap_valid) {
             fputs("                 ", out);
             if (e->snap_min_z < 0)
-                fprintf(out, "its lowest top is below the floor, at z = %.6g%s", e->snap_min_z,
+                fprintf(out, "its lowest %s is below the floor, at z = %.6g%s",
+                        tsg_model_is_general(tsg_path_model(r)) ? "node" : "top", e->snap_min_z,
                         e->snap_touching ? "; " : "");
             if (e->snap_touching)
                 fputs("struts touch or a tie passes through a strut", out);
@@ -532,8 +551,8 @@ static void rep_event(FILE *out, const tsg_path_result *r, const tsg_event *e)
         /* with solver.ground the floor holds it: the points after it say
            the floor's push */
         const tsg_path_point *next = tsg_path_point_at(r, e->point + 1);
-        fprintf(out, ": the top of strut %zu reaches the floor (height %.3g)%s\n", e->which + 1,
-                e->value,
+        fprintf(out, ": %s %zu reaches the floor (height %.3g)%s\n",
+                tsg_model_is_general(m) ? "node" : "the top of strut", e->which + 1, e->value,
                 next && next->top_up && next->load_factor == e->load_factor
                     ? "; the floor holds it from here (solver.ground)"
                     : "");
