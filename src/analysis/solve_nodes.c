@@ -480,7 +480,11 @@ static void failure(nodes_run *w, const char *what, const tsg_backend_info *info
     snprintf(w->r->message, sizeof w->r->message,
              "%s did not converge: %s; reached residual %.3g (tolerance %.3g), nodal imbalance "
              "%.3g, constraints %.3g",
-             what, info->reason[0] ? info->reason : tsg_strerror(s->status), s->residual_max,
+             what,
+             info->reason[0]            ? info->reason
+             : s->status == TSG_ENOCONV ? "the state fails the independent verification"
+                                        : tsg_strerror(s->status),
+             s->residual_max,
              (!w->be || s->polished ? w->o->ftol : w->o->kkt_tol) * s->residual_scale,
              s->nodal_imbalance, s->constraint_max);
 }
