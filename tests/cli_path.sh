@@ -57,13 +57,10 @@ check_grep "solve section2_5 (no ties: the start is singular) does not recommend
 if [ -n "$VG" ]; then
     skip "path stopped by SIGINT and SIGTERM" "not under valgrind (timed)"
 else
-    cat >"$TMP/p24.json" <<'JSON'
-{"source": "tests/cli_path.sh: Example 1 as a prism of 24 struts (scripts/bench_scale.c)",
- "prism": {"n": 24, "strut_length": 100, "top": {"k": 3.3174391631850533, "free_length": 5.275153255018053},
-           "bottom": {"k": 1.9904634979110318, "free_length": 7.837370550312536},
-           "lateral": {"k": 1, "free_length": 80}},
- "loads": [{"strut": "all", "force": [0, 0, -0.625], "at": 100}]}
-JSON
+    # a prism of 120 struts (scripts/path_prism.sh: the family of docs/path.md,
+    # "Large structures", on the sparse path): its 2,000 points take seconds
+    # (a prism of 24 ends its path in less than the second given)
+    sh scripts/path_prism.sh 120 15 >"$TMP/p24.json"
     for sig in INT TERM; do
         interrupt "$sig" 1 path "$TMP/p24.json" --h-max 1e-4 --json
         {
