@@ -171,6 +171,13 @@ tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double 
                              double ratio, double radius, int same_loads, double *x,
                              tsg_branch_end *end);
 
+/* Whether the stability of prev and cur (both known) differ as they do
+   across a fold: by an odd number of negative eigenvalues (the
+   determinant's sign changes), or either singular.  An even change (two
+   eigenvalues crossing at a symmetric bifurcation, Example 1's last step)
+   keeps the determinant's sign, which a simple fold does not. */
+int tsg_branch_class_crossed(const tsg_step *prev, const tsg_step *cur);
+
 /* --- src/analysis/solve.c --- */
 
 /* The checks of the method on entry, thesis model or not: its backend

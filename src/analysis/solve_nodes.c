@@ -587,23 +587,9 @@ static double snap_distance(void *ctx, const double *x1, const double *x2)
     return nodes_distance(c->w->m, x1, x2, c->pa, c->pb);
 }
 
-/* Whether the stability of prev and cur (both known) differ as they do
-   across a fold: by an odd number of negative eigenvalues (the
-   determinant's sign changes), or either singular.  An even change (two
-   eigenvalues crossing at a symmetric bifurcation, Example 1's last step)
-   keeps the determinant's sign, which a simple fold does not. */
-static int class_crossed(const tsg_step *prev, const tsg_step *cur)
-{
-    if (prev->stab_class == TSG_STAB_UNKNOWN || cur->stab_class == TSG_STAB_UNKNOWN)
-        return 0;
-    if (prev->stab_class == TSG_STAB_SINGULAR || cur->stab_class == TSG_STAB_SINGULAR)
-        return prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index;
-    return (prev->stab_index + cur->stab_index) % 2 == 1;
-}
-
 /* Whether the converged state cur at load step s may have left the branch
    of the last equilibrium w->qlast (prev): its stability index changed as
-   across a fold (class_crossed), or (from step 2 on) its nodes lie further
+   across a fold (tsg_branch_class_crossed), or (from step 2 on) its nodes lie further
    from the secant 2 q_{s-1} - q_{s-2} than that secant moved from the last
    equilibrium (the step's expected change) and than polish_radius.
    start: nq, scratch. */
@@ -611,7 +597,7 @@ static int left_branch_suspect(nodes_run *w, snap_ctx *c, size_t s, const tsg_st
                                const tsg_step *cur, double *start)
 {
     size_t i;
-    if (class_crossed(prev, cur))
+    if (tsg_branch_class_crossed(prev, cur))
         return 1;
     if (s < 2 || prev->snap_through)
         return 0; /* no secant: none before, or across a snap */

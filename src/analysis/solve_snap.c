@@ -96,3 +96,12 @@ tsg_status tsg_branch_follow(const tsg_branch *b, const double *xbefore, double 
     free(buf);
     return TSG_OK;
 }
+
+int tsg_branch_class_crossed(const tsg_step *prev, const tsg_step *cur)
+{
+    if (prev->stab_class == TSG_STAB_UNKNOWN || cur->stab_class == TSG_STAB_UNKNOWN)
+        return 0;
+    if (prev->stab_class == TSG_STAB_SINGULAR || cur->stab_class == TSG_STAB_SINGULAR)
+        return prev->stab_class != cur->stab_class || prev->stab_index != cur->stab_index;
+    return (prev->stab_index + cur->stab_index) % 2 == 1;
+}
