@@ -20,7 +20,12 @@
      from it stays there, with the same Pi and class); every entry verified,
      also where the floor bases are collinear;
    - the class at an equilibrium of Example 1 whose floor bases are nearly
-     collinear equals the thesis model's. */
+     collinear equals the thesis model's;
+   - Example 3 as nodes (tests/nodes/example3_nodes.json), turning forces:
+     explored as the dead loads they give at the given nodes, computed here;
+     every entry verified and checked as above; every entry an equilibrium
+     of the thesis model under those loads; the entries both formats' catalogues
+     hold have the same Pi and class. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -133,8 +138,9 @@ static size_t classes(const tsg_catalogue *c, const size_t *perms, size_t nperm,
     return count;
 }
 
-/* Pi = V - W at node positions x, from the model's ties and node loads
-   alone (eqs. 3.37-3.39; W = sum F . x): not tsg_energy. */
+/* Pi = V - W at node positions x, from the model's ties, node loads and
+   dead strut forces alone (eqs. 3.37-3.39; W = sum F . x, a strut's force at
+   its point of application): not tsg_energy. */
 static double pi_from_nodes(const tsg_model *m, const double *x)
 {
     double V = 0, W = 0;
@@ -157,6 +163,14 @@ static double pi_from_nodes(const tsg_model *m, const double *x)
         for (c = 0; c < 3; c++)
             W += F[c] * x[3 * node + c];
     }
+    for (i = 0; i < tsg_model_nloads(m); i++) {
+        /* a dead force on a strut, at `at` from its first node */
+        const tsg_load *l = tsg_model_load(m, i);
+        const double u = l->at / tsg_model_length(m, l->strut);
+        tsg_model_strut_nodes(m, l->strut, nd);
+        for (c = 0; c < 3; c++)
+            W += l->force[c] * ((1 - u) * x[3 * nd[0] + c] + u * x[3 * nd[1] + c]);
+    }
     return V - W;
 }
 
@@ -175,6 +189,18 @@ static double nodal_balance(const tsg_model *m, const tsg_equilibrium *e, double
         tsg_model_node_load(m, i, &node, F);
         for (c = 0; c < 3; c++)
             b[3 * node + c] += F[c], *scale = fmax(*scale, fabs(F[c]));
+    }
+    for (i = 0; i < tsg_model_nloads(m); i++) {
+        /* a dead force on a strut at `at` from its first node: shared by
+           its nodes by the lever rule (moments about each end) */
+        const tsg_load *l = tsg_model_load(m, i);
+        const double u = l->at / tsg_model_length(m, l->strut);
+        tsg_model_strut_nodes(m, l->strut, nd);
+        for (c = 0; c < 3; c++) {
+            b[3 * nd[0] + c] += (1 - u) * l->force[c];
+            b[3 * nd[1] + c] += u * l->force[c];
+            *scale = fmax(*scale, fabs(l->force[c]));
+        }
     }
     for (i = 0; i < tsg_model_nties(m) + tsg_model_nstruts(m); i++) {
         const int tie = i < tsg_model_nties(m);
@@ -685,6 +711,136 @@ static void test_options(void)
     test_int(o.directions, TSG_DIRECTIONS_SPHERE, "explore options: ... and left unchanged");
 }
 
+/* ------------------------------------------------------- Example 3 */
+
+/* Example 3 as nodes (tests/nodes/example3_nodes.json): turning forces of
+   16 N at the tops, their directions from the start (the given nodes), as
+   the thesis format's explore takes them (docs/explore.md). */
+static void test_example3(void)
+{
+    tsg_problem *pt = load("problems/example3.json"), *pn = load("tests/nodes/example3_nodes.json");
+    tsg_catalogue *cn = NULL, *ct = NULL;
+    tsg_problem *pd = NULL;
+    size_t i, k, l, bad = 0, both = 0, agree = 0;
+    double worst = 0, dpi = 0, dload = 0, dboth = 0;
+    if (!pt || !pn) {
+        tsg_problem_free(pt), tsg_problem_free(pn);
+        return;
+    }
+    cn = explore(pn, 100, 20, 1, TSG_DIRECTIONS_AUTO, TSG_SYMMETRY_NONE, "Example 3 as nodes");
+    ct =
+        explore(pt, 100, 20, 1, TSG_DIRECTIONS_AUTO, TSG_SYMMETRY_NONE, "Example 3, thesis format");
+    if (cn) {
+        /* the dead loads explored: 16 N at each top, at the polar angle of
+           its given node plus 270 degrees (Section 4.5, docs/model.md
+           erratum 6), computed here from the file's nodes */
+        const tsg_model *m = tsg_catalogue_model(cn);
+        const tsg_model *m0 = tsg_problem_model_const(pn);
+        size_t nd[2];
+        test_int((long)tsg_model_nloads(m), 6,
+                 "Example 3 as nodes: the catalogue's model has 6 "
+                 "strut loads");
+        for (k = 0; k < tsg_model_nloads(m); k++) {
+            const tsg_load *ld = tsg_model_load(m, k);
+            const double *P;
+            double th;
+            tsg_model_strut_nodes(m0, ld->strut, nd);
+            P = tsg_model_node(m0, nd[1]);
+            th = atan2(P[1], P[0]) + 1.5 * M_PI;
+            dload =
+                fmax(dload, ld->kind != TSG_LOAD_DEAD ? INFINITY
+                                                      : fmax(fabs(ld->force[0] - 16 * cos(th)),
+                                                             fabs(ld->force[1] - 16 * sin(th))) /
+                                                            16);
+            dload = fmax(dload, fabs(ld->force[2]));
+        }
+        test_le(dload, 1e-12,
+                "Example 3 as nodes: the catalogue's loads are dead, 16 N at the polar angle of "
+                "each top's given node + 270 deg (relative)");
+        test_int((long)(tsg_catalogue_count(cn) > 0), 1,
+                 "Example 3 as nodes, 120 starts: some equilibrium found (%zu)",
+                 tsg_catalogue_count(cn));
+        check_entries(pn, cn, "Example 3 as nodes");
+    }
+    if (cn && ct) {
+        /* each entry is an equilibrium of the thesis model under the same
+           dead loads (the thesis catalogue's model): its one-step solve
+           from the entry's q (the node format's bodies of struts with a
+           held base take the thesis' a, b, eps, beta) stays there, with
+           the entry's Pi and class */
+        pd = tsg_problem_alloc(tsg_model_copy(tsg_catalogue_model(ct)));
+        if (pd) {
+            *tsg_problem_options(pd) = *tsg_problem_options(pt);
+            tsg_problem_set_steps(pd, 1);
+            tsg_problem_options(pd)->output = TSG_OUTPUT_ALL & ~(unsigned)TSG_OUTPUT_COMPARISON;
+        }
+        for (k = 0; pd && k < tsg_catalogue_count(cn); k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(cn, k);
+            tsg_result *r = NULL;
+            const tsg_step *s;
+            tsg_problem_start_q(pd, e->q);
+            if (tsg_solve(pd, &r, NULL, 0) != TSG_OK || !r) {
+                bad++;
+                tsg_result_free(r);
+                continue;
+            }
+            s = last_state(r);
+            for (i = 0; i < 6; i++) {
+                size_t c;
+                for (c = 0; c < 3; c++) {
+                    worst = fmax(worst, fabs(s->E[3 * i + c] - e->nodes[6 * i + c]) / 80);
+                    worst = fmax(worst, fabs(s->A[3 * i + c] - e->nodes[6 * i + 3 + c]) / 80);
+                }
+            }
+            dpi = fmax(dpi, fabs(s->pi - e->pi) / fmax(1, fabs(e->pi)));
+            bad +=
+                !s->converged || s->stab_class != e->stab_class || s->stab_index != e->stab_index;
+            tsg_result_free(r);
+        }
+        test_int((long)(pd ? bad : 1), 0,
+                 "Example 3 as nodes: the thesis format's solve from each of the %zu entries "
+                 "converges there with the entry's class and index",
+                 tsg_catalogue_count(cn));
+        test_le(worst, 1e-9,
+                "Example 3 as nodes: ... and stays at its nodes (E_j, A_j over the strut length)");
+        test_le(dpi, 1e-9, "Example 3 as nodes: ... with its Pi (relative)");
+        /* the entries both catalogues hold (the same nodes to the merge's
+           1e-6 of the strut length): the same Pi and class.  Other entries
+           differ because the starts differ (directions on the sphere, not
+           in eps and beta) and so does the Newton (the KKT one on the
+           bodies), which reach other samples of the equilibria */
+        for (k = 0; k < tsg_catalogue_count(cn); k++) {
+            const tsg_equilibrium *e = tsg_catalogue_entry(cn, k);
+            for (l = 0; l < tsg_catalogue_count(ct); l++) {
+                const tsg_equilibrium *f = tsg_catalogue_entry(ct, l);
+                double d = 0;
+                for (i = 0; i < 6; i++) {
+                    size_t c;
+                    for (c = 0; c < 3; c++) {
+                        d = fmax(d, fabs(f->E[3 * i + c] - e->nodes[6 * i + c]) / 80);
+                        d = fmax(d, fabs(f->A[3 * i + c] - e->nodes[6 * i + 3 + c]) / 80);
+                    }
+                }
+                if (d <= 1e-6) {
+                    both++;
+                    dboth = fmax(dboth, fabs(f->pi - e->pi) / fmax(1, fabs(f->pi)));
+                    agree += f->stab_class == e->stab_class && f->stab_index == e->stab_index;
+                    break;
+                }
+            }
+        }
+        test_int((long)(both > 0), 1,
+                 "Example 3: some equilibria in both catalogues (%zu of %zu as nodes, %zu in the "
+                 "thesis format)",
+                 both, tsg_catalogue_count(cn), tsg_catalogue_count(ct));
+        test_le(dboth, 1e-9, "Example 3: ... with the same Pi (relative)");
+        test_int((long)agree, (long)both, "Example 3: ... and the same class and index");
+    }
+    tsg_problem_free(pd);
+    tsg_catalogue_free(cn), tsg_catalogue_free(ct);
+    tsg_problem_free(pt), tsg_problem_free(pn);
+}
+
 int main(void)
 {
     test_options();
@@ -693,5 +849,6 @@ int main(void)
     test_moved();
     test_example1();
     test_collinear_bases();
+    test_example3();
     return test_summary("test_explore_nodes");
 }

@@ -20,11 +20,54 @@
 #include "analysis/explore_impl.h"
 #include "analysis/explore_parts.h"
 #include "core/status_impl.h"
+#include "core/model_impl.h"   /* the loads of a structure of nodes */
 #include "core/problem_impl.h" /* the problem's model and options */
 #include "tsg_energy.h"
 #include "tsg_verify.h"
 
 /* ------------------------------------------------------------- the model */
+
+/* The TURNING loads of the finalised structure of nodes c made the dead
+   loads they give at q (its start state where q is NULL): the force of
+   Section 4.5 with docs/model.md erratum 6, at the polar angle of the
+   strut's reference node (its first node TSG_BASE, its second TSG_TOP)
+   plus the offset, load factor 1, as tsg_model_load_vector computes it
+   (src/physics/energy_bodies.c); c is finalised again. */
+static tsg_status dead_turning_nodes(tsg_model *c, const double *q)
+{
+    const size_t nq = tsg_model_nq(c), nn = tsg_model_nnodes(c);
+    double *qs = malloc((nq + 1) * sizeof *qs), *X = malloc((3 * nn + 1) * sizeof *X);
+    tsg_status st = !qs || !X ? TSG_ENOMEM : TSG_OK;
+    size_t i, nd[2];
+    if (st == TSG_OK && !q) {
+        st = tsg_model_start_state(c, qs);
+        q = qs;
+    }
+    if (st == TSG_OK) {
+        tsg_model_node_positions(c, q, X);
+        for (i = 0; i < c->nloads; i++) {
+            tsg_load *l = &c->loads[i];
+            const double *P;
+            double theta;
+            if (l->kind != TSG_LOAD_TURNING)
+                continue;
+            tsg_model_strut_nodes(c, l->strut, nd);
+            P = X + 3 * nd[l->reference == TSG_TOP ? 1 : 0];
+            theta = atan2(P[1], P[0]) + l->offset;
+            l->kind = TSG_LOAD_DEAD;
+            l->follow = TSG_FOLLOW_STEPS;
+            l->force[0] = l->magnitude * cos(theta);
+            l->force[1] = l->magnitude * sin(theta);
+            l->force[2] = 0;
+            c->nturning--;
+        }
+        tsg_model_unfinalise(c);
+        st = tsg_model_finalise(c, NULL, 0);
+    }
+    free(qs);
+    free(X);
+    return st;
+}
 
 /* A copy of m through the public interface, with every TURNING load replaced
    by the dead load it gives at q0 (energy.c: the polar angle of the
@@ -40,9 +83,12 @@ tsg_status tsg_explore_copy_model(const tsg_model *m, const double *q0, tsg_mode
     size_t j, i;
     *out = NULL;
     if (tsg_model_is_general(m)) {
-        /* a structure of nodes has no turning load: a finalised copy */
+        /* a structure of nodes: a finalised copy, its TURNING loads made
+           dead at q0 (the given nodes where q0 is NULL) */
         c = tsg_model_copy(m);
         st = !c ? TSG_ENOMEM : tsg_model_finalise(c, NULL, 0);
+        if (st == TSG_OK && c->nturning > 0)
+            st = dead_turning_nodes(c, q0);
         if (st != TSG_OK) {
             tsg_model_free(c);
             return st;
@@ -305,8 +351,17 @@ tsg_status tsg_explorer_alloc(const tsg_problem *p, const tsg_explore_options *o
             ex->qL = NULL;
         }
     }
-    if (!ex->general)
+    if (!ex->general) {
         st = tsg_explore_copy_model(p->model, ex->q0, &ex->model);
+    } else if (ex->model->nturning > 0) {
+        /* its turning loads dead at the start, as every start's */
+        tsg_model *c = NULL;
+        st = tsg_explore_copy_model(ex->model, ex->q0, &c);
+        if (st == TSG_OK) {
+            tsg_model_free(ex->model);
+            ex->model = c;
+        }
+    }
     if (st == TSG_OK)
         st = tsg_model_load_vector(ex->model, 1.0, ex->q0, ex->lv);
     if (st == TSG_OK && ex->general)
