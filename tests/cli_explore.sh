@@ -282,5 +282,21 @@ expect 2 empty "--directions: unknown draw 'cube'" "explore --directions cube: a
 for p in problems/*.json tests/path/*.json tests/nodes/*.json; do
     [ -f "$p" ] && check_states explore "$p" --starts 20 --seed 1 --threads 1
 done
+# ... and for Example 3 as nodes (turning forces) that is every entry, not
+# none: the loads solved are the loads verified (docs/explore.md)
+cli explore tests/nodes/example3_nodes.json --starts 20 --seed 1 --threads 1 --no-progress </dev/null
+got=$(grep -c "NOT VERIFIED" "$TMP/stdout")
+n=$(sed -n 's/^  distinct: *\([0-9]*\) equilibria.*/\1/p' "$TMP/stdout")
+[ "$rc" -eq 0 ] && [ "$got" -eq 0 ] && [ "${n:-0}" -gt 0 ] &&
+    pass "explore Example 3 as nodes, 120 starts: $n equilibria, none NOT VERIFIED (observed $got unverified, expected 0)" ||
+    fail "explore Example 3 as nodes: exit $rc, $n equilibria, $got NOT VERIFIED (expected 0)"
+# its --write-start writes the turning forces as the dead ones explored, so
+# that solve reproduces the entry in 0 iterations at its Pi
+cli explore tests/nodes/example3_nodes.json --starts 20 --seed 1 --threads 1 --no-progress \
+    --write-start 1 "$TMP/e3start.json" </dev/null
+pi=$(awk '$1 == "1" { print $2; exit }' "$TMP/stdout")
+cli solve "$TMP/e3start.json" </dev/null
+check_grep "Example 3 as nodes, --write-start 1: solve converges in 0 iterations at its Pi ($pi)" \
+    "converged in 0 iterations; total potential Pi = $(printf '%.6g' "$pi")" "$TMP/stdout"
 
 summary

@@ -25,7 +25,8 @@ static int set_key(cJSON *obj, const char *key, cJSON *item)
 }
 
 /* The loads array with every "turning_force" load replaced by the dead
-   loads of the catalogue's model (one per strut it acts on). */
+   loads of the catalogue's model (one per strut it acts on); a load on a
+   node (a structure of nodes) is copied. */
 static cJSON *dead_loads(const cJSON *loads, const tsg_model *m, int *ok)
 {
     const size_t n = tsg_model_nstruts(m), nl = tsg_model_nloads(m);
@@ -41,7 +42,7 @@ static cJSON *dead_loads(const cJSON *loads, const tsg_model *m, int *ok)
             break;
         if (!cJSON_GetObjectItemCaseSensitive(l, "turning_force")) {
             *ok = cJSON_AddItemToArray(outl, cJSON_Duplicate(l, 1));
-            mi += cnt;
+            mi += st ? cnt : 0; /* a load on a node is no strut load */
             continue;
         }
         for (r = 0; r < cnt && *ok; r++, mi++) {
@@ -143,6 +144,14 @@ tsg_status tsg_write_catalogue_start(FILE *out, const char *text, size_t len,
         return st;
     if (e->nodes) {
         ok = nodes_start(root, m, e);
+        loads = cJSON_GetObjectItemCaseSensitive(root, "loads");
+        if (ok && cJSON_IsArray(loads)) {
+            cJSON *d = dead_loads(loads, m, &ok);
+            if (ok)
+                ok = set_key(root, "loads", d);
+            else
+                cJSON_Delete(d);
+        }
         goto print;
     }
     start = cJSON_CreateObject();
