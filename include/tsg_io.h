@@ -99,6 +99,11 @@ tsg_status tsg_write_csv_ties(FILE *out, const tsg_result *result);
 tsg_status tsg_write_csv_nodes(FILE *out, const tsg_result *result);
 tsg_status tsg_write_csv_members(FILE *out, const tsg_result *result);
 tsg_status tsg_write_csv_reactions(FILE *out, const tsg_result *result);
+/* One row per step and load on a strut of a structure of nodes (the
+   strut by its number in the problem file, its kind, `at`, the force at
+   the state's load factor, a turning force's direction, the joint
+   moments); TSG_EINVAL for a thesis model. */
+tsg_status tsg_write_csv_strut_loads(FILE *out, const tsg_result *result);
 
 /* The writers above need every state of the result, and return TSG_EINVAL
    for a streamed result (tsg_solve_stream) that released some, or for a
@@ -121,7 +126,8 @@ typedef enum {
     TSG_FORMAT_CSV_TIES = 4,     /* tsg_write_csv_ties */
     TSG_FORMAT_CSV_NODES = 5,    /* tsg_write_csv_nodes */
     TSG_FORMAT_CSV_MEMBERS = 6,  /* tsg_write_csv_members */
-    TSG_FORMAT_CSV_REACTIONS = 7 /* tsg_write_csv_reactions */
+    TSG_FORMAT_CSV_REACTIONS = 7,  /* tsg_write_csv_reactions */
+    TSG_FORMAT_CSV_STRUT_LOADS = 8 /* tsg_write_csv_strut_loads */
 } tsg_format;
 tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result);

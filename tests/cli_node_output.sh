@@ -2,16 +2,20 @@
 # SPDX-License-Identifier: MIT
 # The output of a structure of nodes (docs/output.md, "States of a structure
 # of nodes" and "The CSV tables of a structure of nodes"), for every
-# tests/nodes/*.json: `solve --csv PREFIX` writes the four tables of a
-# structure of nodes (steps, nodes, members, reactions) and nothing else,
-# with the documented columns and one row per state and node, member,
-# supported node; every number of the tables is the JSON's (both print
+# tests/nodes/*.json: `solve --csv PREFIX` writes the five tables of a
+# structure of nodes (steps, nodes, members, reactions, strut loads) and
+# nothing else, with the documented columns and one row per state and node,
+# member, supported node, load on a strut; every number of the tables is the JSON's (both print
 # %.17g, so they agree exactly); dx, dy, dz are the node's move from state 0
 # (to 1e-12 of the structure's size); the reactions with the JSON's loads
-# sum to zero (to 1e-9 of the largest force: the statics of the whole
-# structure, which the solver's nodal balance need not be right for);
-# `--csv -` prints the same four tables; and the report's node, member, load
-# and reaction tables show the JSON's numbers to their 6 printed digits.
+# and the forces of the loads on struts sum to zero (to 1e-9 of the largest
+# force: the statics of the whole structure, which the solver's nodal
+# balance need not be right for); `--csv -` prints the same five tables; the
+# report's node, member, load, strut-load and reaction tables show the
+# JSON's numbers to their 6 printed digits; and Examples 2 and 3 as nodes
+# list their loads on struts as the problem files give them times the load
+# factor, Example 3's turning forces as the thesis format's solve applies
+# them.
 
 GROUP=cli-node-output
 . "$(dirname "$0")/lib.sh"
@@ -23,6 +27,7 @@ H_STEPS='step,load_factor,converged,iterations,pi,residual_max,newton3_max,nodal
 H_NODES='step,load_factor,node,x,y,z,dx,dy,dz'
 H_MEMBERS='step,load_factor,kind,member,name,node1,node2,length,free_length,force,tension,slack'
 H_REACTIONS='step,load_factor,node,fix,fx,fy,fz'
+H_STRUT_LOADS='step,load_factor,load,strut,kind,at,fx,fy,fz,direction_deg,moment_eps,moment_beta'
 
 for p in tests/nodes/*.json; do
     name=$(basename "$p" .json)
@@ -43,19 +48,22 @@ for p in tests/nodes/*.json; do
         for f in "$TMP/csv"/*; do
             case $f in
             "$TMP/csv/$name-steps.csv" | "$TMP/csv/$name-nodes.csv" | \
-                "$TMP/csv/$name-members.csv" | "$TMP/csv/$name-reactions.csv") ;;
+                "$TMP/csv/$name-members.csv" | "$TMP/csv/$name-reactions.csv" | \
+                "$TMP/csv/$name-strut_loads.csv") ;;
             *) echo "unexpected file: $f" ;;
             esac
         done
-        for t in steps nodes members reactions; do
+        for t in steps nodes members reactions strut_loads; do
             [ -f "$TMP/csv/$name-$t.csv" ] || echo "missing: $name-$t.csv"
         done
         [ "$(head -n 1 "$TMP/csv/$name-steps.csv")" = "$H_STEPS" ] || echo "steps header"
         [ "$(head -n 1 "$TMP/csv/$name-nodes.csv")" = "$H_NODES" ] || echo "nodes header"
         [ "$(head -n 1 "$TMP/csv/$name-members.csv")" = "$H_MEMBERS" ] || echo "members header"
         [ "$(head -n 1 "$TMP/csv/$name-reactions.csv")" = "$H_REACTIONS" ] || echo "reactions header"
+        [ "$(head -n 1 "$TMP/csv/$name-strut_loads.csv")" = "$H_STRUT_LOADS" ] ||
+            echo "strut_loads header"
     } >"$TMP/why"
-    judge "solve $p --csv PREFIX: the four tables of a structure of nodes with their headers, nothing else"
+    judge "solve $p --csv PREFIX: the five tables of a structure of nodes with their headers, nothing else"
 
     # every number of the tables against the JSON
     python3 - "$TMP/$name.json" "$TMP/csv/$name" >"$TMP/cmp.out" 2>&1 <<'PY'
@@ -75,9 +83,10 @@ nn = len(steps[0]["nodes"])
 nst = len(steps[0]["struts"])
 nti = len(steps[0]["ties"])
 nsup = len(steps[0]["reactions"])
-R = {t: rows(t) for t in ("steps", "nodes", "members", "reactions")}
+nsl = len(steps[0]["strut_loads"])
+R = {t: rows(t) for t in ("steps", "nodes", "members", "reactions", "strut_loads")}
 want = {"steps": len(steps), "nodes": len(steps) * nn, "members": len(steps) * (nst + nti),
-        "reactions": len(steps) * nsup}
+        "reactions": len(steps) * nsup, "strut_loads": len(steps) * nsl}
 for t in R:
     if len(R[t]) != want[t]:
         bad.append("%s: %d rows, expected %d" % (t, len(R[t]), want[t]))
@@ -87,7 +96,8 @@ dmax = 0.0
 balance = 0.0
 checked = 0
 # the document's largest force: the yardstick of the balance
-big = max([1e-300] + [abs(c) for s in steps for r in s["reactions"] + s["loads"]
+big = max([1e-300] + [abs(c) for s in steps
+                      for r in s["reactions"] + s["loads"] + s["strut_loads"]
                       for c in r["force"]])
 for i, s in enumerate(steps):
     st = R["steps"][i]
@@ -144,6 +154,20 @@ for i, s in enumerate(steps):
     for l in s["loads"]:
         for k in range(3):
             net[k] += l["force"][k]
+    for j, l in enumerate(s["strut_loads"]):
+        r = R["strut_loads"][i * nsl + j]
+        if int(r["step"]) != i or int(r["load"]) != l["load"] or int(r["strut"]) != l["strut"] \
+           or r["kind"] != l["kind"]:
+            bad.append("strut_loads row %d: %r, JSON %r" % (i * nsl + j, r, l))
+        pairs = [("at", l["at"]), ("direction_deg", l["direction_deg"]),
+                 ("moment_eps", l["moment_eps"]), ("moment_beta", l["moment_beta"])]
+        pairs += [("f" + c, l["force"][k]) for k, c in enumerate("xyz")]
+        for k, v in pairs:
+            checked += 1
+            if not same(num(r[k]), v):
+                bad.append("strut_loads %d %d %s: %s, JSON %r" % (i, j, k, r[k], v))
+        for k in range(3):
+            net[k] += l["force"][k]
     if s["converged"]:
         balance = max(balance, max(abs(v) for v in net) / big)
 if dmax > 1e-12 * size:
@@ -164,17 +188,17 @@ PY
         show "$TMP/cmp.out"
     fi
 
-    # --csv -: the same four tables on standard output
+    # --csv -: the same five tables on standard output
     cli solve "$p" --csv - </dev/null
     {
-        for t in steps nodes members reactions; do
+        for t in steps nodes members reactions strut_loads; do
             printf '# %s.csv\n' "$t"
             cat "$TMP/csv/$name-$t.csv"
             echo
         done
     } >"$TMP/expect-stdout"
     if [ "$rc" -eq "$json_rc" ] && cmp -s "$TMP/stdout" "$TMP/expect-stdout"; then
-        pass "solve $p --csv -: the four tables on standard output, as the files"
+        pass "solve $p --csv -: the five tables on standard output, as the files"
     else
         fail "solve $p --csv -: exit status $rc (expected $json_rc), or not the files' tables"
         diff "$TMP/expect-stdout" "$TMP/stdout" | sed -n 1,10p
@@ -238,6 +262,22 @@ if s["loads"]:
             big = max(abs(c) for c in l["force"])
             if int(row[0]) != l["node"] or not all(close(a, b, big) for a, b in zip(row[1:], l["force"])):
                 bad.append("load at node %s: %s, JSON %r" % (row[0], row[1:], l["force"]))
+sl = table("Applied loads on struts")
+if s["strut_loads"]:
+    if sl is None or len(sl) != len(s["strut_loads"]):
+        bad.append("the strut loads table")
+    else:
+        for row, l in zip(sl, s["strut_loads"]):
+            big = max(abs(c) for c in l["force"])
+            d = l["direction_deg"]
+            ok = int(row[0]) == l["strut"] and row[1] == l["kind"] and close(row[2], l["at"], 1)
+            ok = ok and all(close(a, b, big) for a, b in zip(row[3:6], l["force"]))
+            ok = ok and (row[6] == "-" if d is None else close(row[6], d, 1))
+            ok = ok and close(row[7], l["moment_eps"], 1) and close(row[8], l["moment_beta"], 1)
+            if not ok:
+                bad.append("load on strut %s: %s, JSON %r" % (row[0], row[1:], l))
+elif sl is not None:
+    bad.append("a strut loads table without loads on struts")
 react = table("Reactions at the supported nodes")
 if s["reactions"]:
     if react is None or len(react) != len(s["reactions"]):
@@ -250,7 +290,7 @@ if s["reactions"]:
                 bad.append("reaction at node %s: %s, JSON %r" % (row[0], row[1:], r["force"]))
 for b in bad[:20]:
     print(b)
-print("%d nodes, %d struts, %d ties, %d loads, %d reactions" % (len(s["nodes"]), len(s["struts"]), len(s["ties"]), len(s["loads"]), len(s["reactions"])))
+print("%d nodes, %d struts, %d ties, %d loads, %d strut loads, %d reactions" % (len(s["nodes"]), len(s["struts"]), len(s["ties"]), len(s["loads"]), len(s["strut_loads"]), len(s["reactions"])))
 sys.exit(1 if bad else 0)
 PY
     if [ $? -eq 0 ]; then

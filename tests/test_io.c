@@ -24,13 +24,14 @@ static const char *const problems[] = {
     "problems/section2_5.json",    "problems/example1.json",    "problems/example2.json",
     "problems/example3.json",      "problems/cable_slack.json", "problems/slack_lateral.json",
     "problems/ground_strut.json",  "problems/slots.json",       "tests/nodes/class2.json",
-    "tests/nodes/free_prism.json",
+    "tests/nodes/free_prism.json", "tests/nodes/example3_nodes.json",
 };
 #define NPROBLEMS (sizeof problems / sizeof problems[0])
 
 /* The CSV tables of a result: the thesis' steps, struts, ties, or a
-   structure of nodes' steps, nodes, members, reactions (docs/output.md). */
-#define NCSV 4
+   structure of nodes' steps, nodes, members, reactions, strut loads
+   (docs/output.md). */
+#define NCSV 5
 static size_t csv_tables(const tsg_result *r, tsg_format f[NCSV])
 {
     if (!tsg_model_is_general(tsg_result_model(r))) {
@@ -38,8 +39,8 @@ static size_t csv_tables(const tsg_result *r, tsg_format f[NCSV])
         return 3;
     }
     f[0] = TSG_FORMAT_CSV_STEPS, f[1] = TSG_FORMAT_CSV_NODES, f[2] = TSG_FORMAT_CSV_MEMBERS;
-    f[3] = TSG_FORMAT_CSV_REACTIONS;
-    return 4;
+    f[3] = TSG_FORMAT_CSV_REACTIONS, f[4] = TSG_FORMAT_CSV_STRUT_LOADS;
+    return 5;
 }
 
 /* A document written into memory by `write`; NULL on failure. */
@@ -127,6 +128,7 @@ static void same_document(const char *what, const char *name, tsg_format format,
         case TSG_FORMAT_CSV_NODES: st = tsg_write_csv_nodes(fa, whole); break;
         case TSG_FORMAT_CSV_MEMBERS: st = tsg_write_csv_members(fa, whole); break;
         case TSG_FORMAT_CSV_REACTIONS: st = tsg_write_csv_reactions(fa, whole); break;
+        case TSG_FORMAT_CSV_STRUT_LOADS: st = tsg_write_csv_strut_loads(fa, whole); break;
         }
         if (format == TSG_FORMAT_REPORT || format == TSG_FORMAT_JSON)
             tsg_write_head(fb, format, p, streamed);

@@ -13,7 +13,7 @@
 
 /* The CSV tables of --csv PREFIX: PREFIX-steps.csv, ... (docs/output.md):
    a thesis model's, and a structure of nodes' (tsg_model_is_general). */
-#define NCSV 4
+#define NCSV 5
 typedef struct {
     size_t n;
     const char *suffix[NCSV];
@@ -24,9 +24,10 @@ static const csv_tables thesis_tables = { 3,
                                           { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_STRUTS,
                                             TSG_FORMAT_CSV_TIES } };
 static const csv_tables node_tables = {
-    4,
-    { "-steps.csv", "-nodes.csv", "-members.csv", "-reactions.csv" },
-    { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_NODES, TSG_FORMAT_CSV_MEMBERS, TSG_FORMAT_CSV_REACTIONS }
+    5,
+    { "-steps.csv", "-nodes.csv", "-members.csv", "-reactions.csv", "-strut_loads.csv" },
+    { TSG_FORMAT_CSV_STEPS, TSG_FORMAT_CSV_NODES, TSG_FORMAT_CSV_MEMBERS, TSG_FORMAT_CSV_REACTIONS,
+      TSG_FORMAT_CSV_STRUT_LOADS }
 };
 
 /* What solve writes as the states come, from tsg_solve_stream's callback:
@@ -192,7 +193,8 @@ static void solve_usage(FILE *out)
           "  --steps         report every state, not just the final one\n"
           "  --csv PREFIX    also write PREFIX-steps.csv, PREFIX-struts.csv, PREFIX-ties.csv\n"
           "                  (a structure of nodes: PREFIX-steps.csv, PREFIX-nodes.csv,\n"
-          "                  PREFIX-members.csv, PREFIX-reactions.csv; '-': the tables on\n"
+          "                  PREFIX-members.csv, PREFIX-reactions.csv,\n"
+          "                  PREFIX-strut_loads.csv; '-': the tables on\n"
           "                  standard output, instead of the report)\n"
           "  --stats         print the times of reading, solving, verifying, writing to\n"
           "                  stderr\n"

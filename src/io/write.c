@@ -25,6 +25,8 @@
 
 static const double RAD_TO_DEG = 57.295779513082320876798154814105;
 
+#define NCOLS_REP(c) (sizeof c / sizeof c[0])
+
 static const char *const coord_names[TSG_QPS] = { "a", "b", "eps", "beta" };
 static const char *const rigid_names[3] = { "x", "y", "rz" };
 
@@ -125,6 +127,72 @@ static int node_load(const tsg_model *m, double lf, size_t i, double F[3])
         loaded = 1;
     }
     return loaded;
+}
+
+/* Load l on a strut of a structure of nodes at state i of r, as the
+   energy applies it (tsg_model_load_vector_bodies): its force at the
+   state's load factor into F[3], the direction of a TURNING force (the
+   polar angle of its reference node plus the offset, radians; NaN for a
+   DEAD load, or when the reference state is not held), the joint moments
+   into M[2].  A TURNING load that turns in steps takes its direction from
+   the state before (the equilibrium its step started from; the start
+   state, from itself), one that follows continuously from the state
+   itself.  The reference node is where its owner puts it (the strut's own
+   copy agrees within the state's constraint_max). */
+static void strut_load_at(const tsg_result *r, size_t i, size_t l, double F[3], double *theta,
+                          double M[2])
+{
+    const tsg_model *m = tsg_result_model(r);
+    const tsg_load *ld = tsg_model_load(m, l);
+    const double lf = tsg_result_step(r, i)->load_factor;
+    int k;
+    *theta = NAN;
+    M[0] = lf * ld->moment_eps;
+    M[1] = lf * ld->moment_beta;
+    if (ld->kind != TSG_LOAD_TURNING) {
+        for (k = 0; k < 3; k++)
+            F[k] = lf * ld->force[k];
+        return;
+    }
+    F[0] = F[1] = F[2] = NAN;
+    {
+        const tsg_step *ref = tsg_result_step(r, i);
+        size_t nd[2];
+        double *x;
+        if (i > 0 && ld->follow == TSG_FOLLOW_STEPS)
+            ref = tsg_result_step(r, i - 1);
+        if (!ref || !ref->q)
+            return;
+        x = malloc((3 * tsg_model_nnodes(m) + 1) * sizeof *x);
+        if (!x)
+            return;
+        tsg_model_node_positions(m, ref->q, x);
+        tsg_model_strut_nodes(m, ld->strut, nd);
+        {
+            const double *p = x + 3 * nd[ld->reference == TSG_TOP ? 1 : 0];
+            *theta = atan2(p[1], p[0]) + ld->offset;
+        }
+        free(x);
+    }
+    F[0] = lf * ld->magnitude * cos(*theta);
+    F[1] = lf * ld->magnitude * sin(*theta);
+    F[2] = 0;
+}
+
+/* The direction of a strut load (strut_load_at) in degrees from 0 to
+   360; NaN stays NaN. */
+static double direction_deg(double theta)
+{
+    double d = fmod(theta * RAD_TO_DEG, 360.0);
+    return d < 0 ? d + 360.0 : d;
+}
+
+/* The kind of a strut load in the outputs. */
+static const char *load_kind_name(const tsg_load *ld)
+{
+    if (ld->kind != TSG_LOAD_TURNING)
+        return "dead";
+    return ld->follow == TSG_FOLLOW_CONTINUOUS ? "follower" : "turning";
 }
 
 /* The node positions displacements are measured from: those of the start
@@ -343,8 +411,38 @@ static void json_contact(FILE *out, const tsg_model *m, const tsg_step *s, int m
     fputs("},\n", out);
 }
 
-static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
+/* "strut_loads": every load on a strut of a structure of nodes at state i
+   (strut_load_at), in the order of the model's loads. */
+static void json_strut_loads(FILE *out, const tsg_result *r, size_t i)
 {
+    const tsg_model *m = tsg_result_model(r);
+    const size_t nl = tsg_model_nloads(m);
+    size_t l;
+    fputs(nl ? "      \"strut_loads\": [\n" : "      \"strut_loads\": [", out);
+    for (l = 0; l < nl; l++) {
+        const tsg_load *ld = tsg_model_load(m, l);
+        double F[3], theta, M[2];
+        strut_load_at(r, i, l, F, &theta, M);
+        fprintf(out, "        {\"load\": %zu, \"strut\": %zu, \"kind\": \"%s\", \"at\": ", l + 1,
+                tsg_model_strut_place(m, ld->strut) + 1, load_kind_name(ld));
+        tsg_json_num(out, ld->at);
+        fputs(", \"force\": ", out);
+        tsg_json_nums(out, F, 3);
+        fputs(", \"direction_deg\": ", out);
+        tsg_json_num(out, direction_deg(theta));
+        fputs(", \"moment_eps\": ", out);
+        tsg_json_num(out, M[0]);
+        fputs(", \"moment_beta\": ", out);
+        tsg_json_num(out, M[1]);
+        fputs(l + 1 < nl ? "},\n" : "}\n", out);
+    }
+    fputs(nl ? "      ],\n" : "],\n", out);
+}
+
+static void json_step_nodes(FILE *out, const tsg_result *r, size_t i)
+{
+    const tsg_model *m = tsg_result_model(r);
+    const tsg_step *s = tsg_result_step(r, i);
     const size_t n = tsg_model_nstruts(m) + tsg_model_nbars(m), nn = tsg_model_nnodes(m);
     size_t j, listed = 0, bar = 0;
     tsg_json_rows(out, "nodes", s->nodes, nn, 3);
@@ -373,6 +471,7 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
         fputs("}", out);
     }
     fputs(listed ? "\n      ],\n" : "],\n", out);
+    json_strut_loads(out, r, i);
     json_field(out, "residual_max", s->residual_max);
     json_field(out, "residual_scale", s->residual_scale);
     json_field(out, "nodal_imbalance", s->nodal_imbalance);
@@ -387,8 +486,10 @@ static void json_step_nodes(FILE *out, const tsg_model *m, const tsg_step *s)
 }
 
 /* One element of "steps", without the comma or newline that follow it. */
-static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
+static void json_step(FILE *out, const tsg_result *r, size_t i)
 {
+    const tsg_model *m = tsg_result_model(r);
+    const tsg_step *s = tsg_result_step(r, i);
     size_t n = tsg_model_nstruts(m);
     fputs("    {\n", out);
     json_field(out, "load_factor", s->load_factor);
@@ -399,7 +500,7 @@ static void json_step(FILE *out, const tsg_model *m, const tsg_step *s)
     json_field(out, "pi", s->pi);
     fprintf(out, "      \"snap_through\": %s,\n", s->snap_through ? "true" : "false");
     if (tsg_model_is_general(m)) {
-        json_step_nodes(out, m, s);
+        json_step_nodes(out, r, i);
         fputs("    }", out);
         return;
     }
@@ -1045,12 +1146,52 @@ static void rep_table(FILE *out, const char *title, const char *const labels[2],
     }
 }
 
+/* The report's table of the loads on struts of a structure of nodes at
+   state i (strut_load_at): one row per load, the strut by its number in
+   the problem file; "-" for the direction of a dead load. */
+static void rep_strut_loads(FILE *out, const tsg_result *r, size_t i)
+{
+    static const char *const labels[2] = { "strut", "kind" };
+    static const char *const cols[] = { "at", "F.x", "F.y", "F.z", "dir(deg)", "M_eps", "M_beta" };
+    const tsg_model *m = tsg_result_model(r);
+    const size_t nl = tsg_model_nloads(m);
+    double zero = 0;
+    size_t l, k;
+    for (l = 0; l < nl; l++) {
+        double F[3], theta, M[2];
+        strut_load_at(r, i, l, F, &theta, M);
+        for (k = 0; k < 3; k++)
+            zero = fmax(zero, fabs(F[k]) * REPORT_ZERO);
+    }
+    fputs("\n  Applied loads on struts (at: from the strut's first node; dir: the turning "
+          "force's)\n",
+          out);
+    rep_heading(out, labels, cols, NCOLS_REP(cols));
+    for (l = 0; l < nl; l++) {
+        const tsg_load *ld = tsg_model_load(m, l);
+        double F[3], theta, M[2];
+        strut_load_at(r, i, l, F, &theta, M);
+        fprintf(out, "  %-7zu %-7s", tsg_model_strut_place(m, ld->strut) + 1, load_kind_name(ld));
+        rep_num(out, ld->at, 0);
+        for (k = 0; k < 3; k++)
+            rep_num(out, F[k], zero);
+        if (isnan(theta))
+            fprintf(out, " %*s", REPORT_WIDTH, "-");
+        else
+            rep_num(out, direction_deg(theta), 0);
+        rep_num(out, M[0], 0);
+        rep_num(out, M[1], 0);
+        fputc('\n', out);
+    }
+}
+
 /* The tables of a state of a structure of nodes: nodes with their
    displacements from the start state, struts with their axial forces, ties,
    the loads at the nodes, the reactions at the supported nodes, and the
    nodal verification. */
-static void rep_state_nodes(FILE *out, const tsg_result *r, const tsg_step *s)
+static void rep_state_nodes(FILE *out, const tsg_result *r, size_t index)
 {
+    const tsg_step *s = tsg_result_step(r, index);
     static const char *const node_labels[2] = { "node", NULL };
     static const char *const strut_labels[2] = { "strut", "nodes" };
     static const char *const react_labels[2] = { "node", "fix" };
@@ -1099,6 +1240,8 @@ static void rep_state_nodes(FILE *out, const tsg_result *r, const tsg_step *s)
             ids[k++] = i;
     if (k)
         rep_table(out, "Applied loads at the nodes", node_labels, load_cols, 3, x, k, ids, NULL);
+    if (tsg_model_nloads(m))
+        rep_strut_loads(out, r, index);
     for (i = 0, k = 0; i < nn; i++)
         if (tsg_model_supported(m, i) || s->node_reaction[3 * i + 2] != 0) {
             /* a node on the floor of solver.ground: its push */
@@ -1151,7 +1294,7 @@ static void rep_state(FILE *out, const tsg_result *r, size_t index)
         rep_snap_text(out, m, snap_of(r, index));
     }
     if (tsg_model_is_general(m)) {
-        rep_state_nodes(out, r, s);
+        rep_state_nodes(out, r, index);
         rep_stability(out, s);
         return;
     }
@@ -1295,6 +1438,12 @@ static const tsg_csv_column csv_reactions_cols[] = { { "step", N_ }, { "load_fac
                                                      { "node", N_ }, { "fix", N_ },
                                                      { "fx", F_ },   { "fy", F_ },
                                                      { "fz", F_ } };
+static const tsg_csv_column csv_strut_loads_cols[] = {
+    { "step", N_ },  { "load_factor", N_ }, { "load", N_ }, { "strut", N_ },
+    { "kind", N_ },  { "at", L_ },          { "fx", F_ },   { "fy", F_ },
+    { "fz", F_ },    { "direction_deg", N_ },    { "moment_eps", W_ },
+    { "moment_beta", W_ }
+};
 #undef L_
 #undef F_
 #undef W_
@@ -1308,7 +1457,7 @@ static const tsg_csv_column csv_reactions_cols[] = { { "step", N_ }, { "load_fac
 static int csv_fits(tsg_format format, const tsg_model *m)
 {
     const int nodes = format == TSG_FORMAT_CSV_NODES || format == TSG_FORMAT_CSV_MEMBERS ||
-                      format == TSG_FORMAT_CSV_REACTIONS;
+                      format == TSG_FORMAT_CSV_REACTIONS || format == TSG_FORMAT_CSV_STRUT_LOADS;
     const int thesis = format == TSG_FORMAT_CSV_STRUTS || format == TSG_FORMAT_CSV_TIES;
     return tsg_model_is_general(m) ? !thesis : !nodes;
 }
@@ -1333,6 +1482,9 @@ static void csv_head(FILE *out, tsg_format format, const tsg_problem *problem, c
         break;
     case TSG_FORMAT_CSV_MEMBERS:
         tsg_csv_header(out, problem, csv_members_cols, NCOLS(csv_members_cols));
+        break;
+    case TSG_FORMAT_CSV_STRUT_LOADS:
+        tsg_csv_header(out, problem, csv_strut_loads_cols, NCOLS(csv_strut_loads_cols));
         break;
     default: tsg_csv_header(out, problem, csv_reactions_cols, NCOLS(csv_reactions_cols)); break;
     }
@@ -1484,12 +1636,34 @@ static void csv_reactions_rows(FILE *out, const tsg_result *result, size_t i)
     }
 }
 
+/* One row per load on a strut (strut_load_at), in the order of the
+   model's loads, as the JSON's "strut_loads". */
+static void csv_strut_loads_rows(FILE *out, const tsg_result *result, size_t i)
+{
+    const tsg_model *m = tsg_result_model(result);
+    const tsg_step *s = tsg_result_step(result, i);
+    size_t l, nl = tsg_model_nloads(m);
+    for (l = 0; l < nl; l++) {
+        const tsg_load *ld = tsg_model_load(m, l);
+        double F[3], theta, M[2];
+        strut_load_at(result, i, l, F, &theta, M);
+        csv_row_start(out, i, s);
+        fprintf(out, ",%zu,%zu,%s", l + 1, tsg_model_strut_place(m, ld->strut) + 1,
+                load_kind_name(ld));
+        tsg_csv_num(out, ld->at);
+        tsg_csv_nums(out, F, 3);
+        tsg_csv_num(out, direction_deg(theta));
+        tsg_csv_nums(out, M, 2);
+        fputc('\n', out);
+    }
+}
+
 /* ------------------------------------------------------ the front ends */
 
 tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_STRUT_LOADS ||
         !csv_fits(format, tsg_result_model(result)))
         return TSG_EINVAL;
     switch (format) {
@@ -1502,7 +1676,7 @@ tsg_status tsg_write_head(FILE *out, tsg_format format, const tsg_problem *probl
 
 tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *result, size_t i)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_STRUT_LOADS ||
         !csv_fits(format, tsg_result_model(result)) || !tsg_result_step(result, i))
         return TSG_EINVAL;
     switch (format) {
@@ -1512,7 +1686,7 @@ tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *resul
            need not know which is the last */
         if (i)
             fputs(",\n", out);
-        json_step(out, tsg_result_model(result), tsg_result_step(result, i));
+        json_step(out, result, i);
         break;
     case TSG_FORMAT_CSV_STEPS: csv_steps_rows(out, result, i); break;
     case TSG_FORMAT_CSV_STRUTS: csv_struts_rows(out, result, i); break;
@@ -1520,6 +1694,7 @@ tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *resul
     case TSG_FORMAT_CSV_NODES: csv_nodes_rows(out, result, i); break;
     case TSG_FORMAT_CSV_MEMBERS: csv_members_rows(out, result, i); break;
     case TSG_FORMAT_CSV_REACTIONS: csv_reactions_rows(out, result, i); break;
+    case TSG_FORMAT_CSV_STRUT_LOADS: csv_strut_loads_rows(out, result, i); break;
     }
     return tsg_write_error(out);
 }
@@ -1527,7 +1702,7 @@ tsg_status tsg_write_state(FILE *out, tsg_format format, const tsg_result *resul
 tsg_status tsg_write_tail(FILE *out, tsg_format format, const tsg_problem *problem,
                           const tsg_result *result)
 {
-    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_REACTIONS ||
+    if (!out || !result || (unsigned)format > TSG_FORMAT_CSV_STRUT_LOADS ||
         !csv_fits(format, tsg_result_model(result)))
         return TSG_EINVAL;
     if (format == TSG_FORMAT_REPORT)
@@ -1596,4 +1771,9 @@ tsg_status tsg_write_csv_members(FILE *out, const tsg_result *result)
 tsg_status tsg_write_csv_reactions(FILE *out, const tsg_result *result)
 {
     return write_whole(out, TSG_FORMAT_CSV_REACTIONS, NULL, result, 0);
+}
+
+tsg_status tsg_write_csv_strut_loads(FILE *out, const tsg_result *result)
+{
+    return write_whole(out, TSG_FORMAT_CSV_STRUT_LOADS, NULL, result, 0);
 }
