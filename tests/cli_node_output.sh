@@ -301,4 +301,77 @@ PY
     fi
 done
 
+# Examples 2 and 3 as nodes: each load on a strut of the JSON is the problem
+# file's times the state's load factor (Example 2's joint moments, such as
+# strut 2's moment_eps -900 at full load: -450 at 0.5; exact, both are one
+# product of the same doubles), Example 3's turning force 16 lambda at 270
+# degrees past the polar angle of its strut's top (second node) at the state
+# before (docs/model.md, "Loads on struts"; 1e-12 of the magnitude), and the
+# same forces as the thesis format's solve of problems/example3.json applies
+# at each state (its "loads", one per strut: an independent path to the same
+# equilibria, so to the solver's accuracy, 1e-8 of the magnitude).
+cli solve tests/nodes/example2_nodes.json --json </dev/null
+cp "$TMP/stdout" "$TMP/e2.json"
+cli solve tests/nodes/example3_nodes.json --json </dev/null
+cp "$TMP/stdout" "$TMP/e3.json"
+cli solve problems/example3.json --json </dev/null
+cp "$TMP/stdout" "$TMP/t3.json"
+python3 - tests/nodes/example2_nodes.json "$TMP/e2.json" tests/nodes/example3_nodes.json \
+    "$TMP/e3.json" "$TMP/t3.json" >"$TMP/ex.out" 2>&1 <<'PY'
+import json, math, sys
+p2, e2, p3, e3, t3 = (json.load(open(f)) for f in sys.argv[1:6])
+bad = []
+half = None
+for s in e2["steps"]:
+    lf = s["load_factor"]
+    sl = s["strut_loads"]
+    if len(sl) != len(p2["loads"]):
+        bad.append("example 2 at %g: %d strut loads, expected %d" % (lf, len(sl), len(p2["loads"])))
+        continue
+    for l, want in zip(sl, p2["loads"]):
+        exp = {"strut": want["strut"], "kind": "dead", "at": 100, "force": [0, 0, 0],
+               "direction_deg": None, "moment_eps": lf * want["moment_eps"],
+               "moment_beta": lf * want["moment_beta"]}
+        got = {k: l[k] for k in exp}
+        if got != exp:
+            bad.append("example 2 at %g: %r, expected %r" % (lf, got, exp))
+    if lf == 0.5:
+        half = sl[1]["moment_eps"]
+print("example 2: strut 2 moment_eps at 0.5 %r (expected -450), at 1 %r (expected -900)"
+      % (half, e2["steps"][-1]["strut_loads"][1]["moment_eps"]))
+if half != -450 or e2["steps"][-1]["strut_loads"][1]["moment_eps"] != -900:
+    bad.append("example 2: strut 2's moment_eps")
+tf = p3["loads"][0]["turning_force"]
+dev = dev_t = 0.0
+st3 = e3["steps"]
+for i, s in enumerate(st3):
+    lf = s["load_factor"]
+    ref = st3[max(i - 1, 0)]
+    for j, l in enumerate(s["strut_loads"]):
+        top = ref["nodes"][ref["struts"][j]["nodes"][1] - 1]
+        th = math.atan2(top[1], top[0]) + math.radians(tf["offset_deg"])
+        F = [lf * tf["magnitude"] * math.cos(th), lf * tf["magnitude"] * math.sin(th), 0]
+        if l["kind"] != "turning" or l["strut"] != j + 1 or l["at"] != 80:
+            bad.append("example 3 at %g: %r" % (lf, l))
+        dev = max(dev, max(abs(a - b) for a, b in zip(l["force"], F)) / tf["magnitude"])
+        dd = (l["direction_deg"] - math.degrees(th)) % 360
+        dev = max(dev, min(dd, 360 - dd) / 360)
+        Ft = t3["steps"][i]["loads"][j]["force"]
+        dev_t = max(dev_t, max(abs(a - b) for a, b in zip(l["force"], Ft)) / tf["magnitude"])
+print("example 3: turning forces off by %.3g of the magnitude (expected 1e-12), "
+      "off the thesis format's by %.3g (expected 1e-8); %d states"
+      % (dev, dev_t, len(st3)))
+if dev > 1e-12 or dev_t > 1e-8 or len(st3) != len(t3["steps"]):
+    bad.append("example 3's turning forces")
+for b in bad[:20]:
+    print(b)
+sys.exit(1 if bad else 0)
+PY
+if [ $? -eq 0 ]; then
+    pass "Examples 2 and 3 as nodes: the loads on struts at each state ($(tr '\n' ' ' <"$TMP/ex.out"))"
+else
+    fail "Examples 2 and 3 as nodes: the loads on struts against the problem files"
+    show "$TMP/ex.out"
+fi
+
 summary
