@@ -119,13 +119,13 @@ tsg_status tsg_write_csv_strut_loads(FILE *out, const tsg_result *result);
    head and tail flush.  problem may be NULL (the report then leaves out
    what it would take from it). */
 typedef enum {
-    TSG_FORMAT_REPORT = 0,       /* tsg_write_report */
-    TSG_FORMAT_JSON = 1,         /* tsg_write_json */
-    TSG_FORMAT_CSV_STEPS = 2,    /* tsg_write_csv_steps */
-    TSG_FORMAT_CSV_STRUTS = 3,   /* tsg_write_csv_struts */
-    TSG_FORMAT_CSV_TIES = 4,     /* tsg_write_csv_ties */
-    TSG_FORMAT_CSV_NODES = 5,    /* tsg_write_csv_nodes */
-    TSG_FORMAT_CSV_MEMBERS = 6,  /* tsg_write_csv_members */
+    TSG_FORMAT_REPORT = 0,         /* tsg_write_report */
+    TSG_FORMAT_JSON = 1,           /* tsg_write_json */
+    TSG_FORMAT_CSV_STEPS = 2,      /* tsg_write_csv_steps */
+    TSG_FORMAT_CSV_STRUTS = 3,     /* tsg_write_csv_struts */
+    TSG_FORMAT_CSV_TIES = 4,       /* tsg_write_csv_ties */
+    TSG_FORMAT_CSV_NODES = 5,      /* tsg_write_csv_nodes */
+    TSG_FORMAT_CSV_MEMBERS = 6,    /* tsg_write_csv_members */
     TSG_FORMAT_CSV_REACTIONS = 7,  /* tsg_write_csv_reactions */
     TSG_FORMAT_CSV_STRUT_LOADS = 8 /* tsg_write_csv_strut_loads */
 } tsg_format;

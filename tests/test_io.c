@@ -21,10 +21,12 @@
 #include "tsg_render.h"
 
 static const char *const problems[] = {
-    "problems/section2_5.json",    "problems/example1.json",    "problems/example2.json",
-    "problems/example3.json",      "problems/cable_slack.json", "problems/slack_lateral.json",
-    "problems/ground_strut.json",  "problems/slots.json",       "tests/nodes/class2.json",
-    "tests/nodes/free_prism.json", "tests/nodes/example3_nodes.json",
+    "problems/section2_5.json",        "problems/example1.json",
+    "problems/example2.json",          "problems/example3.json",
+    "problems/cable_slack.json",       "problems/slack_lateral.json",
+    "problems/ground_strut.json",      "problems/slots.json",
+    "tests/nodes/class2.json",         "tests/nodes/free_prism.json",
+    "tests/nodes/example3_nodes.json",
 };
 #define NPROBLEMS (sizeof problems / sizeof problems[0])
 

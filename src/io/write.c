@@ -1439,10 +1439,12 @@ static const tsg_csv_column csv_reactions_cols[] = { { "step", N_ }, { "load_fac
                                                      { "fx", F_ },   { "fy", F_ },
                                                      { "fz", F_ } };
 static const tsg_csv_column csv_strut_loads_cols[] = {
-    { "step", N_ },  { "load_factor", N_ }, { "load", N_ }, { "strut", N_ },
-    { "kind", N_ },  { "at", L_ },          { "fx", F_ },   { "fy", F_ },
-    { "fz", F_ },    { "direction_deg", N_ },    { "moment_eps", W_ },
-    { "moment_beta", W_ }
+    { "step", N_ },       { "load_factor", N_ },
+    { "load", N_ },       { "strut", N_ },
+    { "kind", N_ },       { "at", L_ },
+    { "fx", F_ },         { "fy", F_ },
+    { "fz", F_ },         { "direction_deg", N_ },
+    { "moment_eps", W_ }, { "moment_beta", W_ }
 };
 #undef L_
 #undef F_
