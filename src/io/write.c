@@ -129,22 +129,48 @@ static int node_load(const tsg_model *m, double lf, size_t i, double F[3])
     return loaded;
 }
 
+/* The node positions the TURNING loads of state i of r take their
+   direction from, as the solver applies them: x[0] for those that turn in
+   steps, the state before (the equilibrium its load step started from; the
+   start state, itself), x[1] for those that follow continuously, the state
+   itself.  Each is NULL when no load needs it, the state is not held or out
+   of memory (the direction is then unknown); free both with free(). */
+static void turning_refs(const tsg_result *r, size_t i, double *x[2])
+{
+    const tsg_model *m = tsg_result_model(r);
+    const size_t nl = tsg_model_nloads(m), nn = tsg_model_nnodes(m);
+    size_t l;
+    int k, need[2] = { 0, 0 };
+    for (l = 0; l < nl; l++) {
+        const tsg_load *ld = tsg_model_load(m, l);
+        if (ld->kind == TSG_LOAD_TURNING)
+            need[ld->follow == TSG_FOLLOW_CONTINUOUS] = 1;
+    }
+    for (k = 0; k < 2; k++) {
+        const tsg_step *ref = tsg_result_step(r, k == 0 && i > 0 ? i - 1 : i);
+        x[k] = NULL;
+        if (!need[k] || !ref || !ref->q || !(x[k] = malloc((3 * nn + 1) * sizeof *x[k])))
+            continue;
+        tsg_model_node_positions(m, ref->q, x[k]);
+    }
+}
+
 /* Load l on a strut of a structure of nodes at state i of r, as the
    energy applies it (tsg_model_load_vector_bodies): its force at the
    state's load factor into F[3], the direction of a TURNING force (the
-   polar angle of its reference node plus the offset, radians; NaN for a
-   DEAD load, or when the reference state is not held), the joint moments
-   into M[2].  A TURNING load that turns in steps takes its direction from
-   the state before (the equilibrium its step started from; the start
-   state, from itself), one that follows continuously from the state
-   itself.  The reference node is where its owner puts it (the strut's own
-   copy agrees within the state's constraint_max). */
-static void strut_load_at(const tsg_result *r, size_t i, size_t l, double F[3], double *theta,
-                          double M[2])
+   polar angle of its reference node in x of turning_refs plus the offset,
+   radians; NaN for a DEAD load, or when x does not hold it: then F is NaN
+   too), the joint moments into M[2].  The reference node is where its
+   owner puts it (the strut's own copy agrees within the state's
+   constraint_max). */
+static void strut_load_at(const tsg_result *r, size_t i, size_t l, double *const x[2], double F[3],
+                          double *theta, double M[2])
 {
     const tsg_model *m = tsg_result_model(r);
     const tsg_load *ld = tsg_model_load(m, l);
     const double lf = tsg_result_step(r, i)->load_factor;
+    const double *xr = x[ld->follow == TSG_FOLLOW_CONTINUOUS];
+    size_t nd[2];
     int k;
     *theta = NAN;
     M[0] = lf * ld->moment_eps;
@@ -155,25 +181,11 @@ static void strut_load_at(const tsg_result *r, size_t i, size_t l, double F[3], 
         return;
     }
     F[0] = F[1] = F[2] = NAN;
-    {
-        const tsg_step *ref = tsg_result_step(r, i);
-        size_t nd[2];
-        double *x;
-        if (i > 0 && ld->follow == TSG_FOLLOW_STEPS)
-            ref = tsg_result_step(r, i - 1);
-        if (!ref || !ref->q)
-            return;
-        x = malloc((3 * tsg_model_nnodes(m) + 1) * sizeof *x);
-        if (!x)
-            return;
-        tsg_model_node_positions(m, ref->q, x);
-        tsg_model_strut_nodes(m, ld->strut, nd);
-        {
-            const double *p = x + 3 * nd[ld->reference == TSG_TOP ? 1 : 0];
-            *theta = atan2(p[1], p[0]) + ld->offset;
-        }
-        free(x);
-    }
+    if (!xr)
+        return;
+    tsg_model_strut_nodes(m, ld->strut, nd);
+    xr += 3 * nd[ld->reference == TSG_TOP ? 1 : 0];
+    *theta = atan2(xr[1], xr[0]) + ld->offset;
     F[0] = lf * ld->magnitude * cos(*theta);
     F[1] = lf * ld->magnitude * sin(*theta);
     F[2] = 0;
@@ -418,11 +430,13 @@ static void json_strut_loads(FILE *out, const tsg_result *r, size_t i)
     const tsg_model *m = tsg_result_model(r);
     const size_t nl = tsg_model_nloads(m);
     size_t l;
+    double *x[2];
+    turning_refs(r, i, x);
     fputs(nl ? "      \"strut_loads\": [\n" : "      \"strut_loads\": [", out);
     for (l = 0; l < nl; l++) {
         const tsg_load *ld = tsg_model_load(m, l);
         double F[3], theta, M[2];
-        strut_load_at(r, i, l, F, &theta, M);
+        strut_load_at(r, i, l, x, F, &theta, M);
         fprintf(out, "        {\"load\": %zu, \"strut\": %zu, \"kind\": \"%s\", \"at\": ", l + 1,
                 tsg_model_strut_place(m, ld->strut) + 1, load_kind_name(ld));
         tsg_json_num(out, ld->at);
@@ -437,6 +451,7 @@ static void json_strut_loads(FILE *out, const tsg_result *r, size_t i)
         fputs(l + 1 < nl ? "},\n" : "}\n", out);
     }
     fputs(nl ? "      ],\n" : "],\n", out);
+    free(x[0]), free(x[1]);
 }
 
 static void json_step_nodes(FILE *out, const tsg_result *r, size_t i)
@@ -1155,11 +1170,12 @@ static void rep_strut_loads(FILE *out, const tsg_result *r, size_t i)
     static const char *const cols[] = { "at", "F.x", "F.y", "F.z", "dir(deg)", "M_eps", "M_beta" };
     const tsg_model *m = tsg_result_model(r);
     const size_t nl = tsg_model_nloads(m);
-    double zero = 0;
+    double zero = 0, *x[2];
     size_t l, k;
+    turning_refs(r, i, x);
     for (l = 0; l < nl; l++) {
         double F[3], theta, M[2];
-        strut_load_at(r, i, l, F, &theta, M);
+        strut_load_at(r, i, l, x, F, &theta, M);
         for (k = 0; k < 3; k++)
             zero = fmax(zero, fabs(F[k]) * REPORT_ZERO);
     }
@@ -1170,7 +1186,7 @@ static void rep_strut_loads(FILE *out, const tsg_result *r, size_t i)
     for (l = 0; l < nl; l++) {
         const tsg_load *ld = tsg_model_load(m, l);
         double F[3], theta, M[2];
-        strut_load_at(r, i, l, F, &theta, M);
+        strut_load_at(r, i, l, x, F, &theta, M);
         fprintf(out, "  %-7zu %-7s", tsg_model_strut_place(m, ld->strut) + 1, load_kind_name(ld));
         rep_num(out, ld->at, 0);
         for (k = 0; k < 3; k++)
@@ -1183,6 +1199,7 @@ static void rep_strut_loads(FILE *out, const tsg_result *r, size_t i)
         rep_num(out, M[1], 0);
         fputc('\n', out);
     }
+    free(x[0]), free(x[1]);
 }
 
 /* The tables of a state of a structure of nodes: nodes with their
@@ -1645,10 +1662,12 @@ static void csv_strut_loads_rows(FILE *out, const tsg_result *result, size_t i)
     const tsg_model *m = tsg_result_model(result);
     const tsg_step *s = tsg_result_step(result, i);
     size_t l, nl = tsg_model_nloads(m);
+    double *x[2];
+    turning_refs(result, i, x);
     for (l = 0; l < nl; l++) {
         const tsg_load *ld = tsg_model_load(m, l);
         double F[3], theta, M[2];
-        strut_load_at(result, i, l, F, &theta, M);
+        strut_load_at(result, i, l, x, F, &theta, M);
         csv_row_start(out, i, s);
         fprintf(out, ",%zu,%zu,%s", l + 1, tsg_model_strut_place(m, ld->strut) + 1,
                 load_kind_name(ld));
@@ -1658,6 +1677,7 @@ static void csv_strut_loads_rows(FILE *out, const tsg_result *result, size_t i)
         tsg_csv_nums(out, M, 2);
         fputc('\n', out);
     }
+    free(x[0]), free(x[1]);
 }
 
 /* ------------------------------------------------------ the front ends */
