@@ -723,10 +723,13 @@ int tsg_joint_at_pole(const double *q, size_t j)
     return cb * cb < DBL_EPSILON;
 }
 
-int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned mask, double *L,
-                      double *Li)
+/* tsg_motion_metric with the longest strut lmax given: the callers that
+   take every strut in turn find it once (tsg_model_longest is O(n), and
+   per strut it made the stability's metric O(n^2)). */
+static int motion_metric(const tsg_model *m, const double *q, size_t j, unsigned mask, double lmax,
+                         double *L, double *Li)
 {
-    const double *qj = q + TSG_QPS * j, Ls = m->length[j], lmax = tsg_model_longest(m);
+    const double *qj = q + TSG_QPS * j, Ls = m->length[j];
     const double se = sin(qj[TSG_Q_EPS]), ce = cos(qj[TSG_Q_EPS]);
     const double sb = sin(qj[TSG_Q_BETA]), cb = cos(qj[TSG_Q_BETA]);
     /* dA/dq and dE/dq, rows a, b, eps, beta (docs/model.md: the top A = E + Ls s,
@@ -775,9 +778,16 @@ int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned ma
     return (int)f;
 }
 
+int tsg_motion_metric(const tsg_model *m, const double *q, size_t j, unsigned mask, double *L,
+                      double *Li)
+{
+    return motion_metric(m, q, j, mask, tsg_model_longest(m), L, Li);
+}
+
 int tsg_motion_metric_on(const tsg_model *m, const double *q, const size_t *idx, size_t ni,
                          double *L, double *Li)
 {
+    const double lmax = tsg_model_longest(m);
     size_t i0 = 0;
     if (L)
         memset(L, 0, ni * ni * sizeof *L);
@@ -789,7 +799,7 @@ int tsg_motion_metric_on(const tsg_model *m, const double *q, const size_t *idx,
         size_t f = 0, a, b;
         while (i0 + f < ni && idx[i0 + f] / TSG_QPS == j)
             mask |= 1u << (idx[i0 + f] % TSG_QPS), f++;
-        if (tsg_motion_metric(m, q, j, mask, Lb, Lib) < 0)
+        if (motion_metric(m, q, j, mask, lmax, Lb, Lib) < 0)
             return -1;
         for (a = 0; a < f; a++)
             for (b = 0; b < f; b++) {
@@ -919,6 +929,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
                                 tsg_stab_class *cls, size_t *index)
 {
     const size_t n = m->n;
+    const double lmax = tsg_model_longest(m);
     size_t gauge[3], ng = 0, nr = 0, j, c;
     double pmin = 0, pmax = 0, escale = 0, *B = NULL;
     tsg_status st;
@@ -946,7 +957,7 @@ tsg_status tsg_sparse_stability(const tsg_model *m, const double *lv, const doub
         for (c = 0; c < TSG_QPS; c++)
             if (mask[TSG_QPS * j + c])
                 bits |= 1u << c, cc[k++] = c;
-        if (tsg_motion_metric(m, q, j, bits, L, Li) < 0) {
+        if (motion_metric(m, q, j, bits, lmax, L, Li) < 0) {
             st = TSG_EDOMAIN;
             break;
         }
