@@ -10,6 +10,13 @@ pkg-config --exists nlopt 2>/dev/null || need="$need libnlopt-dev"
 pkg-config --exists ipopt 2>/dev/null || need="$need coinor-libipopt-dev"
 # LAPACK: the SVD and eigenproblems of the statics module (src/linalg/lapack.c)
 pkg-config --exists lapack 2>/dev/null || need="$need liblapack-dev"
+# OpenBLAS, single-threaded: Debian's alternatives make it the BLAS and LAPACK
+# behind liblapack.so.3 (four times the reference BLAS on the statics' SVD:
+# docs/statics.md, "Speed"); no rebuild, and the build works without it
+case "$(dpkg-query -W -f '${Status}' libopenblas0-serial 2>/dev/null)" in
+*"ok installed"*) ;;
+*) need="$need libopenblas0-serial" ;;
+esac
 # CHOLMOD (SuiteSparse): the sparse LDL^T of src/linalg/sparse_cholmod.c
 [ -f /usr/include/suitesparse/cholmod.h ] || need="$need libsuitesparse-dev"
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"

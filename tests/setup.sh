@@ -17,7 +17,7 @@ check_eq "install-deps.sh without root or sudo: exit" "$?" 2
 check_eq "it writes nothing on stdout" "$(wc -c <"$TMP/out" | tr -d ' ')" 0
 check_grep "it says root is needed" "needs root; ask an administrator to run:" "$TMP/err"
 # the line names every package the build needs, in one apt-get command
-for p in libgsl-dev libcjson-dev libnlopt-dev coinor-libipopt-dev liblapack-dev pkg-config gcc make; do
+for p in libgsl-dev libcjson-dev libnlopt-dev coinor-libipopt-dev liblapack-dev libopenblas0-serial pkg-config gcc make; do
     check_grep "the administrator's line installs $p" "^    apt-get update && apt-get install -y .*\b$p\b" "$TMP/err"
 done
 summary
