@@ -244,7 +244,9 @@ check_eq "slack_lateral.json with solver.tension: no tie flagged in compression"
 # ---------------------------------------- units and strut axial forces
 # The file's "units" (docs/problem-format.md) name the numbers in the report,
 # the JSON and the CSV headers, and change no number: Example 1 with units
-# gives the JSON of Example 1 but for its "units" line.
+# gives the JSON of Example 1 without them, run here (the golden
+# tests/cli/example1.json holds to numdiff's tolerance, not to the bit, on
+# another BLAS), but for its "units" line.
 sed 's/^  "steps": 10,/  "steps": 10, "units": {"length": "mm", "force": "N"},/' \
     problems/example1.json >"$TMP/units.json"
 cli solve "$TMP/units.json" </dev/null
@@ -254,8 +256,9 @@ check_grep "the report names the units" \
 cli solve "$TMP/units.json" --json </dev/null
 check_grep "the JSON carries the units" '^  "units": {"length": "mm", "force": "N"},$' "$TMP/stdout"
 grep -v '^  "units": ' "$TMP/stdout" >"$TMP/units-json.txt"
-grep -v '^  "units": ' tests/cli/example1.json >"$TMP/units-ref.txt"
-check "units change no number: the JSON equals tests/cli/example1.json but for units" \
+cli solve problems/example1.json --json </dev/null
+grep -v '^  "units": ' "$TMP/stdout" >"$TMP/units-ref.txt"
+check "units change no number: the JSON equals Example 1's without units but for units" \
     cmp -s "$TMP/units-json.txt" "$TMP/units-ref.txt"
 # Example 1's last state: each strut's base carries 10 N up (the three 10 N
 # loads, by the cyclic symmetry), and no horizontal force, so its axial force
