@@ -402,15 +402,40 @@ int tsg_read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
     return 1;
 }
 
+int tsg_read_strut_load_fields(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                               tsg_load *load, int *has_at, double *at_value)
+{
+    tsg_jin_place pf = tsg_jin_at_key(at, "force"), pa = tsg_jin_at_key(at, "at"),
+                  pt = tsg_jin_at_key(at, "turning_force"), pme = tsg_jin_at_key(at, "moment_eps"),
+                  pmb = tsg_jin_at_key(at, "moment_beta");
+    const tsg_jin_value *vf = tsg_jin_member(v, "force"), *va = tsg_jin_member(v, "at"),
+                        *vt = tsg_jin_member(v, "turning_force"),
+                        *vme = tsg_jin_member(v, "moment_eps"),
+                        *vmb = tsg_jin_member(v, "moment_beta");
+    *has_at = va != NULL;
+    if (!vf && !vt && !vme && !vmb)
+        return tsg_jin_fail(r, at,
+                            "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
+                            "or \"moment_beta\"");
+    if (vf && vt)
+        return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
+    if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load->force)) ||
+        (vt && !tsg_read_turning(r, vt, &pt, load)) ||
+        (va && !tsg_jin_real(r, va, &pa, TSG_JIN_NONNEGATIVE, at_value)) ||
+        (vme && !tsg_jin_real(r, vme, &pme, TSG_JIN_ANY, &load->moment_eps)) ||
+        (vmb && !tsg_jin_real(r, vmb, &pmb, TSG_JIN_ANY, &load->moment_beta)))
+        return 0;
+    return 1;
+}
+
 static int read_load(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                      tsg_model *m)
 {
-    tsg_jin_place ps = tsg_jin_at_key(at, "strut"), pf = tsg_jin_at_key(at, "force"),
-                  pa = tsg_jin_at_key(at, "at"), pt = tsg_jin_at_key(at, "turning_force"),
-                  pme = tsg_jin_at_key(at, "moment_eps"), pmb = tsg_jin_at_key(at, "moment_beta");
-    const tsg_jin_value *vs, *vf, *va, *vt, *vme, *vmb;
+    tsg_jin_place ps = tsg_jin_at_key(at, "strut"), pa = tsg_jin_at_key(at, "at");
+    const tsg_jin_value *vs;
     size_t first, last, j;
     double at_value = 0;
+    int has_at;
     tsg_load load;
     memset(&load, 0, sizeof load);
     load.kind = TSG_LOAD_DEAD;
@@ -419,25 +444,12 @@ static int read_load(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_pl
         !(vs = tsg_jin_require(r, v, at, "strut")) ||
         !read_struts_selected(r, vs, &ps, tsg_model_nstruts(m), &first, &last))
         return 0;
-    vf = tsg_jin_member(v, "force"), va = tsg_jin_member(v, "at"),
-    vt = tsg_jin_member(v, "turning_force");
-    vme = tsg_jin_member(v, "moment_eps"), vmb = tsg_jin_member(v, "moment_beta");
-    if (!vf && !vt && !vme && !vmb)
-        return tsg_jin_fail(r, at,
-                            "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
-                            "or \"moment_beta\"");
-    if (vf && vt)
-        return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
-    if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load.force)) ||
-        (vt && !tsg_read_turning(r, vt, &pt, &load)) ||
-        (va && !tsg_jin_real(r, va, &pa, TSG_JIN_NONNEGATIVE, &at_value)) ||
-        (vme && !tsg_jin_real(r, vme, &pme, TSG_JIN_ANY, &load.moment_eps)) ||
-        (vmb && !tsg_jin_real(r, vmb, &pmb, TSG_JIN_ANY, &load.moment_beta)))
+    if (!tsg_read_strut_load_fields(r, v, at, &load, &has_at, &at_value))
         return 0;
     for (j = first; j < last; j++) {
         double length = tsg_model_length(m, j);
         load.strut = j;
-        load.at = va ? at_value : length;
+        load.at = has_at ? at_value : length;
         if (load.at > length) {
             char got[TSG_JIN_VALUE_TEXT], max[TSG_JIN_VALUE_TEXT];
             tsg_jin_number_text(load.at, got, sizeof got);

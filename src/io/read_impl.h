@@ -31,6 +31,14 @@ int tsg_read_tie_names_distinct(tsg_jin_reader *r, const tsg_model *m, size_t fi
    into *load (kind TSG_LOAD_TURNING, its offset in radians). */
 int tsg_read_turning(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                      tsg_load *load);
+/* The fields of a load on a strut beside the strut it names, in both
+   formats: "force" or "turning_force", "at", "moment_eps", "moment_beta"
+   of the object v (at place at) into *load, "at" into *at_value with
+   *has_at 1 (0 when it is absent).  1, or 0 with the reader's error (an
+   empty load, force and turning force both given, a field of the wrong
+   type). */
+int tsg_read_strut_load_fields(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
+                               tsg_load *load, int *has_at, double *at_value);
 /* "solver" and "output" into the problem's options. */
 int tsg_read_solver(tsg_jin_reader *r, const tsg_jin_value *v, const tsg_jin_place *at,
                     tsg_options *o);

@@ -339,13 +339,9 @@ static double strut_length(const tsg_model *m, size_t j)
 static int read_strut_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_jin_place *at,
                            size_t i, tsg_model *m, load_origins *lo)
 {
-    tsg_jin_place ps = tsg_jin_at_key(at, "strut"), pf = tsg_jin_at_key(at, "force"),
-                  pa = tsg_jin_at_key(at, "at"), pt = tsg_jin_at_key(at, "turning_force"),
-                  pme = tsg_jin_at_key(at, "moment_eps"), pmb = tsg_jin_at_key(at, "moment_beta");
-    const tsg_jin_value *vs = tsg_jin_member(e, "strut"), *vf = tsg_jin_member(e, "force"),
-                        *va = tsg_jin_member(e, "at"), *vt = tsg_jin_member(e, "turning_force"),
-                        *vme = tsg_jin_member(e, "moment_eps"),
-                        *vmb = tsg_jin_member(e, "moment_beta");
+    tsg_jin_place ps = tsg_jin_at_key(at, "strut"), pa = tsg_jin_at_key(at, "at");
+    const tsg_jin_value *vs = tsg_jin_member(e, "strut");
+    int has_at;
     const size_t nall = tsg_model_nstruts(m) + tsg_model_nbars(m);
     size_t first = 0, last = tsg_model_nstruts(m), j;
     double at_value = 0;
@@ -374,22 +370,12 @@ static int read_strut_load(tsg_jin_reader *r, const tsg_jin_value *e, const tsg_
                                 got);
         last = first + 1;
     }
-    if (!vf && !vt && !vme && !vmb)
-        return tsg_jin_fail(r, at,
-                            "empty load: give \"force\", \"turning_force\", \"moment_eps\" "
-                            "or \"moment_beta\"");
-    if (vf && vt)
-        return tsg_jin_fail(r, at, "\"force\" and \"turning_force\" cannot both be given");
-    if ((vf && !tsg_jin_vector(r, vf, &pf, 3, "[Fx, Fy, Fz]", load.force)) ||
-        (vt && !tsg_read_turning(r, vt, &pt, &load)) ||
-        (va && !tsg_jin_real(r, va, &pa, TSG_JIN_NONNEGATIVE, &at_value)) ||
-        (vme && !tsg_jin_real(r, vme, &pme, TSG_JIN_ANY, &load.moment_eps)) ||
-        (vmb && !tsg_jin_real(r, vmb, &pmb, TSG_JIN_ANY, &load.moment_beta)))
+    if (!tsg_read_strut_load_fields(r, e, at, &load, &has_at, &at_value))
         return 0;
     for (j = first; j < last; j++) {
         const double length = strut_length(m, j);
         load.strut = j;
-        load.at = va ? at_value : length;
+        load.at = has_at ? at_value : length;
         if (load.at > length) {
             char got[TSG_JIN_VALUE_TEXT], max[TSG_JIN_VALUE_TEXT];
             size_t nd[2];
